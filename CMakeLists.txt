@@ -1,0 +1,40 @@
+cmake_minimum_required(VERSION 3.25)
+project(mpcal VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(MPCAL_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(MPCAL_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+
+# Warnings on; no value-changing math flags (no -ffast-math): results must not
+# depend on how the compiler reassociates floating-point sums.
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
+add_library(Random123 INTERFACE IMPORTED)
+target_include_directories(Random123 SYSTEM INTERFACE ${RANDOM123_INCLUDE_DIR})
+
+add_subdirectory(estimators)
+add_subdirectory(sim)
+add_subdirectory(experiments)
+
+if(MPCAL_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(MPCAL_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(experiments/bench)
+endif()
