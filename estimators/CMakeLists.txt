@@ -1,0 +1,15 @@
+# mpcal::estimators: calibration methods. Includes nothing from sim/ or experiments/.
+add_library(mpcal_estimators
+  calibration_model.cc
+  crlb.cc
+  estimate.cc
+  gauss_helmert.cc
+  known_orientation_lsq.cc
+  method.cc
+  normal_equations.cc
+  observation_checks.cc
+  six_position.cc
+)
+add_library(mpcal::estimators ALIAS mpcal_estimators)
+target_include_directories(mpcal_estimators PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(mpcal_estimators PUBLIC Eigen3::Eigen)

@@ -1,0 +1,108 @@
+#include "estimators/calibration_model.h"
+
+#include <stdexcept>
+#include <string>
+
+
+namespace mpcal::estimators {
+
+std::string_view ParamName(int index) {
+  static constexpr std::array<std::string_view, kNumParams> kNames = {
+      "sf_x", "sf_y", "sf_z", "b_x", "b_y", "b_z", "theta_yz", "theta_zy", "theta_zx"};
+  if (index < 0 || index >= kNumParams) {
+    throw std::invalid_argument("ParamName: index " + std::to_string(index) +
+                                " is outside [0, 9)");
+  }
+  return kNames[static_cast<std::size_t>(index)];
+}
+
+CalibrationModel CalibrationModel::FromParts(const Eigen::Vector3d& scale_factor,
+                                             const Eigen::Vector3d& bias,
+                                             const Eigen::Vector3d& theta_rad) {
+  ParamVector xi;
+  xi << scale_factor, bias, theta_rad;
+  return CalibrationModel(xi);
+}
+
+Eigen::Matrix3d CalibrationModel::T() const {
+  Eigen::Matrix3d t;
+  t << 1.0 + xi_[kSfX], 0.0, 0.0,                       // (4)
+      -xi_[kThetaYz], 1.0 + xi_[kSfY], 0.0,
+      xi_[kThetaZy], -xi_[kThetaZx], 1.0 + xi_[kSfZ];
+  return t;
+}
+
+Eigen::Vector3d CalibrationModel::Forward(const Eigen::Vector3d& x) const {
+  return T() * x + bias();  // (4)
+}
+
+namespace {
+
+// x = T^-1 u by forward substitution, written out: Eigen's generic triangular solver
+// does not unroll for 3 x 3 and dominates the Gauss-Helmert loop otherwise.
+Eigen::Vector3d SolveLower(const ParamVector& xi, const Eigen::Vector3d& u) {
+  const double x0 = u[0] / (1.0 + xi[kSfX]);
+  const double x1 = (u[1] + xi[kThetaYz] * x0) / (1.0 + xi[kSfY]);
+  const double x2 = (u[2] - xi[kThetaZy] * x0 + xi[kThetaZx] * x1) / (1.0 + xi[kSfZ]);
+  return {x0, x1, x2};
+}
+
+}  // namespace
+
+Eigen::Vector3d CalibrationModel::Inverse(const Eigen::Vector3d& l) const {
+  return SolveLower(xi_, l - bias());
+}
+
+ForwardJacobianMatrix CalibrationModel::ForwardJacobian(const Eigen::Vector3d& x) const {
+  ForwardJacobianMatrix j = ForwardJacobianMatrix::Zero();
+  for (int axis = 0; axis < 3; ++axis) {
+    j(axis, kSfX + axis) = x[axis];
+    j(axis, kBiasX + axis) = 1.0;
+  }
+  j(1, kThetaYz) = -x[0];
+  j(2, kThetaZy) = x[0];
+  j(2, kThetaZx) = -x[1];
+  return j;
+}
+
+Eigen::Matrix3d CalibrationModel::InverseJacobianObservation() const {
+  Eigen::Matrix3d inverse;
+  for (int c = 0; c < 3; ++c) inverse.col(c) = SolveLower(xi_, Eigen::Vector3d::Unit(c));
+  return inverse;
+}
+
+ForwardJacobianMatrix CalibrationModel::InverseJacobianParams(
+    const Eigen::Vector3d& l) const {
+  const ForwardJacobianMatrix forward = ForwardJacobian(Inverse(l));
+  ForwardJacobianMatrix j;
+  for (int c = 0; c < kNumParams; ++c) j.col(c) = -SolveLower(xi_, forward.col(c));
+  return j;
+}
+
+NormConditionLinearizer::NormConditionLinearizer(const CalibrationModel& model, double K)
+    : t_inverse_(model.InverseJacobianObservation()), bias_(model.bias()), k_squared_(K * K) {}
+
+NormCondition NormConditionLinearizer::operator()(const Eigen::Vector3d& l) const {
+  const Eigen::Vector3d x = t_inverse_ * (l - bias_);
+  // y = T^-T x, so that B = 2 x^T T^-1 = 2 y^T and A = -B ForwardJacobian(x),
+  // written out from the sparsity of ForwardJacobian (see its comment).
+  const Eigen::Vector3d y = t_inverse_.transpose() * x;
+  NormCondition c;
+  c.F = x.squaredNorm() - k_squared_;  // (5)
+  c.B = 2.0 * y.transpose();
+  for (int axis = 0; axis < 3; ++axis) {
+    c.A[kSfX + axis] = -c.B[axis] * x[axis];
+    c.A[kBiasX + axis] = -c.B[axis];
+  }
+  c.A[kThetaYz] = c.B[1] * x[0];
+  c.A[kThetaZy] = -c.B[2] * x[0];
+  c.A[kThetaZx] = c.B[2] * x[1];
+  return c;
+}
+
+NormCondition LinearizeNormCondition(const CalibrationModel& model,
+                                     const Eigen::Vector3d& l, double K) {
+  return NormConditionLinearizer(model, K)(l);
+}
+
+}  // namespace mpcal::estimators

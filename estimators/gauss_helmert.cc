@@ -1,0 +1,188 @@
+// MPM / MMPM: the Gauss-Helmert (implicit) least squares of [Paper, Eqs. (7)-(10)]
+// on the norm condition F(l, xi) = |T^-1 (l - b)|^2 - K^2 = 0 of Eq. (5).
+//
+// At iteration k, with parameters xi_k and adjusted observations L_i (L_i = l_i at
+// the start), each position i gives one scalar condition, linearised as
+//   A_i Delta + B_i delta_i + w_i = 0                                      (7)
+//   w_i = F(L_i, xi_k) + B_i (l_i - L_i)                                   (8)
+// With G^-1 = Sigma_i = v_i I (v_i = sigma_i^2 / N_i), B G^-1 B^T is diagonal,
+// M_i = v_i |B_i|^2, so that
+//   Delta = -(sum A_i^T A_i / M_i)^-1 sum A_i^T w_i / M_i                  (9)
+//   delta_i = -v_i B_i^T (w_i + A_i Delta) / M_i                           (10)
+//   xi_{k+1} = xi_k + Delta,   L_i <- l_i + delta_i.
+// The covariance of xi is (A^T (B G^-1 B^T)^-1 A)^-1 at the last linearisation.
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <vector>
+
+#include "estimators/method.h"
+#include "estimators/normal_equations.h"
+#include "estimators/observation_checks.h"
+
+namespace mpcal::estimators {
+namespace {
+
+// A reading is taken as a face (+-e_axis) for the starting point when it lies
+// within this angle of the axis; sensor errors are far smaller than this.
+constexpr double kFaceCosine = 0.96;  // cos(~16 deg)
+
+// The observation index whose reading points along sign * e_axis, if any: the
+// largest cosine above kFaceCosine, compared as squares (no sqrt or division).
+std::optional<std::size_t> FindFaceByReading(std::span<const StaticObservation> obs,
+                                             int axis, double sign) {
+  std::optional<std::size_t> best;
+  double best_cos2 = kFaceCosine * kFaceCosine;
+  for (std::size_t i = 0; i < obs.size(); ++i) {
+    const double along = sign * obs[i].mean[axis];
+    const double norm2 = obs[i].mean.squaredNorm();
+    if (along <= 0.0 || along * along <= best_cos2 * norm2) continue;
+    best_cos2 = along * along / norm2;
+    best = i;
+  }
+  return best;
+}
+
+// Iteration zero [Paper]: SF and b from the SPM formulas when the six faces are
+// among the readings (found by the readings, since MPM does not know the
+// directions), th = 0; otherwise T = I and b = the mean reading.
+CalibrationModel InitialModel(std::span<const StaticObservation> obs, double K) {
+  ParamVector xi = ParamVector::Zero();
+  for (int axis = 0; axis < 3; ++axis) {
+    const auto plus = FindFaceByReading(obs, axis, 1.0);
+    const auto minus = FindFaceByReading(obs, axis, -1.0);
+    if (!plus || !minus) {
+      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+      for (const StaticObservation& o : obs) mean += o.mean;
+      xi.setZero();
+      xi.segment<3>(kBiasX) = mean / static_cast<double>(obs.size());
+      return CalibrationModel(xi);
+    }
+    const double lp = obs[*plus].mean[axis], lm = obs[*minus].mean[axis];
+    xi[kBiasX + axis] = 0.5 * (lp + lm);
+    xi[kSfX + axis] = (lp - lm) / (2.0 * K) - 1.0;
+  }
+  return CalibrationModel(xi);
+}
+
+// The linearisation of one position, kept for the second pass (10).
+struct PositionTerms {
+  ParamRow A;
+  Eigen::RowVector3d B;
+  double w = 0.0;  // (8)
+  double M = 0.0;  // B Sigma B^T
+};
+
+// Per-thread scratch, grown once to the largest position count seen, so that the
+// trial loop does not allocate.
+struct Scratch {
+  std::vector<Eigen::Vector3d> adjusted;  // L_i
+  std::vector<PositionTerms> terms;
+};
+Scratch& ThreadScratch(std::size_t n) {
+  thread_local Scratch scratch;
+  if (scratch.adjusted.size() < n) {
+    scratch.adjusted.resize(n);
+    scratch.terms.resize(n);
+  }
+  return scratch;
+}
+
+// max_j |Delta_j| / scale_j: SF and th are dimensionless, biases scale with K.
+double ScaledStep(const ParamVector& delta, double K) {
+  double step = 0.0;
+  for (int j = 0; j < kNumParams; ++j) {
+    const bool is_bias = j >= kBiasX && j <= kBiasZ;
+    step = std::max(step, std::abs(delta[j]) / (is_bias ? K : 1.0));
+  }
+  return step;
+}
+
+bool OutsideModel(const ParamVector& xi, double limit) {
+  if (!xi.allFinite()) return true;
+  for (int j : {kSfX, kSfY, kSfZ, kThetaYz, kThetaZy, kThetaZx}) {
+    if (std::abs(xi[j]) > limit) return true;
+  }
+  return false;
+}
+
+// One Gauss-Helmert step at (model, L): fills terms and the normal equations
+// (lower triangle of the normal matrix).
+void Linearize(std::span<const StaticObservation> obs, const CalibrationModel& model,
+               double K, Scratch& s, ParamMatrix& normal, ParamVector& rhs) {
+  normal.setZero();
+  rhs.setZero();
+  const NormConditionLinearizer linearize(model, K);
+  for (std::size_t i = 0; i < obs.size(); ++i) {
+    const NormCondition c = linearize(s.adjusted[i]);
+    PositionTerms& t = s.terms[i];
+    t.A = c.A;
+    t.B = c.B;
+    t.w = c.F + c.B.dot(obs[i].mean - s.adjusted[i]);  // (8)
+    t.M = obs[i].MeanVariance() * c.B.squaredNorm();
+    AccumulateNormal(t.A, t.w, 1.0 / t.M, normal, rhs);
+  }
+}
+
+}  // namespace
+
+Estimate SolveGaussHelmertNorm(std::span<const StaticObservation> observations, double K,
+                               const GaussHelmertOptions& options) {
+  if (auto bad = CheckObservations(observations, K, {.min_positions = kNumParams + 1,
+                                                     .need_directions = false})) {
+    return *bad;
+  }
+  Scratch& s = ThreadScratch(observations.size());
+  for (std::size_t i = 0; i < observations.size(); ++i) {
+    s.adjusted[i] = observations[i].mean;  // L_0 = l
+  }
+  CalibrationModel model = InitialModel(observations, K);
+  ParamMatrix normal;
+  ParamVector rhs;
+  Estimate e;
+  e.estimated.set();
+  for (int k = 1; k <= options.max_iterations; ++k) {
+    Linearize(observations, model, K, s, normal, rhs);
+    const NormalSolution n = SolveNormalEquations(normal, rhs, /*with_inverse=*/false);
+    if (n.singular) {
+      e.status = Status::kSingularDesign;
+      e.message = "MPM: the positions do not determine all nine parameters "
+                  "(too few independent directions)";
+      return e;
+    }
+    const ParamVector delta = -n.solution;  // (9)
+    for (std::size_t i = 0; i < observations.size(); ++i) {
+      const PositionTerms& t = s.terms[i];
+      const double lambda = (t.w + t.A.dot(delta)) / t.M;
+      s.adjusted[i] = observations[i].mean -
+                      observations[i].MeanVariance() * lambda * t.B.transpose();  // (10)
+    }
+    model = CalibrationModel(model.xi() + delta);
+    e.iterations = k;
+    e.final_correction = ScaledStep(delta, K);
+    if (OutsideModel(model.xi(), options.max_abs_scale_or_angle)) {
+      std::ostringstream m;
+      m << "MPM diverged at iteration " << k
+        << ": a scale factor or angle left [-" << options.max_abs_scale_or_angle
+        << ", " << options.max_abs_scale_or_angle << "]";
+      e.status = Status::kDiverged;
+      e.message = m.str();
+      return e;
+    }
+    if (e.final_correction <= options.step_tolerance) {
+      e.xi = model.xi();
+      e.covariance = SolveNormalEquations(normal, rhs, /*with_inverse=*/true).inverse;
+      e.status = Status::kConverged;
+      return e;
+    }
+  }
+  std::ostringstream m;
+  m << "MPM did not converge in " << options.max_iterations
+    << " iterations (last scaled step " << e.final_correction << ")";
+  e.xi = model.xi();
+  e.status = Status::kMaxIterations;
+  e.message = m.str();
+  return e;
+}
+
+}  // namespace mpcal::estimators

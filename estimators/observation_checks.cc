@@ -1,0 +1,55 @@
+#include "estimators/observation_checks.h"
+
+#include <cmath>
+#include <sstream>
+
+namespace mpcal::estimators {
+namespace {
+
+// Messages are formatted only on failure: constructing a stream costs microseconds
+// and takes the global locale lock, which would serialise the trial loop.
+template <typename... Parts>
+std::optional<Estimate> Invalid(const Parts&... parts) {
+  std::ostringstream m;
+  (m << ... << parts);
+  return FailedEstimate(Status::kInvalidInput, m.str());
+}
+
+std::optional<Estimate> CheckOne(const StaticObservation& o, std::size_t i,
+                                 bool need_direction) {
+  if (!o.mean.allFinite()) return Invalid("position ", i, ": mean reading is not finite");
+  if (o.sample_count < 1) {
+    return Invalid("position ", i, ": sample_count ", o.sample_count, " must be >= 1");
+  }
+  if (!std::isfinite(o.sigma) || o.sigma <= 0.0) {
+    return Invalid("position ", i, ": per-sample sigma ", o.sigma,
+                   " must be finite and > 0");
+  }
+  if (!need_direction) return std::nullopt;
+  if (!o.direction) {
+    return Invalid("position ", i, ": the method needs a known direction and none is given");
+  }
+  if (!o.direction->allFinite() || std::abs(o.direction->norm() - 1.0) > 1e-6) {
+    return Invalid("position ", i, ": direction must be a finite unit vector");
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::optional<Estimate> CheckObservations(std::span<const StaticObservation> observations,
+                                          double K, const ObservationRequirements& needs) {
+  if (!std::isfinite(K) || K <= 0.0) {
+    return Invalid("reference magnitude K = ", K, " must be finite and > 0");
+  }
+  if (static_cast<int>(observations.size()) < needs.min_positions) {
+    return Invalid(observations.size(), " positions given; the method needs at least ",
+                   needs.min_positions);
+  }
+  for (std::size_t i = 0; i < observations.size(); ++i) {
+    if (auto bad = CheckOne(observations[i], i, needs.need_directions)) return bad;
+  }
+  return std::nullopt;
+}
+
+}  // namespace mpcal::estimators

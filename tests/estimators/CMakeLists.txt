@@ -1,0 +1,10 @@
+mpcal_add_test(estimators_tests
+  LIBS mpcal::estimators mpcal::sim
+  SOURCES
+    calibration_model_test.cc
+    crlb_test.cc
+    gauss_helmert_test.cc
+    known_orientation_lsq_test.cc
+    six_position_test.cc
+    test_designs.cc
+)

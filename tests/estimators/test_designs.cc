@@ -1,0 +1,76 @@
+#include "tests/estimators/test_designs.h"
+
+#include <cmath>
+#include <numbers>
+
+namespace mpcal::estimators::testing {
+namespace {
+
+constexpr double kMilliG = kGravity * 1e-3;
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+}  // namespace
+
+std::vector<Eigen::Vector3d> Cube26Directions() {
+  std::vector<Eigen::Vector3d> faces, edges, corners;
+  for (int axis = 0; axis < 3; ++axis) {
+    for (double s : {1.0, -1.0}) {
+      Eigen::Vector3d d = Eigen::Vector3d::Zero();
+      d[axis] = s;
+      faces.push_back(d);
+    }
+  }
+  for (int i = -1; i <= 1; ++i) {
+    for (int j = -1; j <= 1; ++j) {
+      for (int k = -1; k <= 1; ++k) {
+        const int nonzero = std::abs(i) + std::abs(j) + std::abs(k);
+        const Eigen::Vector3d d = Eigen::Vector3d(i, j, k).normalized();
+        if (nonzero == 2) edges.push_back(d);
+        if (nonzero == 3) corners.push_back(d);
+      }
+    }
+  }
+  std::vector<Eigen::Vector3d> all = faces;
+  all.insert(all.end(), edges.begin(), edges.end());
+  all.insert(all.end(), corners.begin(), corners.end());
+  return all;
+}
+
+std::vector<Eigen::Vector3d> FaceDirections() {
+  const auto all = Cube26Directions();
+  return {all.begin(), all.begin() + 6};
+}
+
+std::vector<Eigen::Vector3d> CornerDirections() {
+  const auto all = Cube26Directions();
+  return {all.end() - 8, all.end()};
+}
+
+CalibrationModel Table1Accelerometer() {
+  return CalibrationModel::FromParts(Eigen::Vector3d::Constant(5e-4),
+                                     Eigen::Vector3d::Constant(2.0 * kMilliG),
+                                     Eigen::Vector3d::Constant(0.05 * kDeg));
+}
+
+CalibrationModel LargeErrorAccelerometer() {
+  return CalibrationModel::FromParts(Eigen::Vector3d(0.05, -0.04, 0.03),
+                                     Eigen::Vector3d(50.0, -40.0, 30.0) * kMilliG,
+                                     Eigen::Vector3d(2.0, -1.5, 1.0) * kDeg);
+}
+
+std::vector<StaticObservation> NoiseFreeObservations(
+    const CalibrationModel& truth, const std::vector<Eigen::Vector3d>& directions,
+    double K, double sigma, int samples) {
+  std::vector<StaticObservation> obs;
+  for (const Eigen::Vector3d& u : directions) {
+    StaticObservation o;
+    o.mean = truth.Forward(K * u);
+    o.sample_count = samples;
+    o.sigma = sigma;
+    o.direction = u;
+    obs.push_back(o);
+  }
+  return obs;
+}
+
+}  // namespace mpcal::estimators::testing

@@ -1,0 +1,34 @@
+#pragma once
+// Designs and noise-free data for the estimator tests, built from the model alone
+// (independent of sim/), so that the estimators are tested against Eq. (4) itself.
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "estimators/calibration_model.h"
+#include "estimators/observation.h"
+
+namespace mpcal::estimators::testing {
+
+// The 26 directions of a cube: 6 faces, 12 edges, 8 corners (unit vectors).
+std::vector<Eigen::Vector3d> Cube26Directions();
+// The first six of Cube26Directions: +x -x +y -y +z -z.
+std::vector<Eigen::Vector3d> FaceDirections();
+// The eight corners (+-1, +-1, +-1)/sqrt(3).
+std::vector<Eigen::Vector3d> CornerDirections();
+
+// Table 1 true values [Paper, Table 1]: SF 5e-4, b 2 mg, th 0.05 deg (accelerometer).
+CalibrationModel Table1Accelerometer();
+// Large errors: SF 5 %, th 2 deg, bias 50 mg (accelerometer units).
+CalibrationModel LargeErrorAccelerometer();
+
+inline constexpr double kGravity = 9.80665;  // [m/s^2]
+
+// Exact readings l_i = T (K u_i) + b with the given per-sample sigma and count; the
+// known direction is set to u_i.
+std::vector<StaticObservation> NoiseFreeObservations(
+    const CalibrationModel& truth, const std::vector<Eigen::Vector3d>& directions,
+    double K, double sigma = 1e-3, int samples = 100);
+
+}  // namespace mpcal::estimators::testing
