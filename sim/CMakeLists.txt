@@ -1,0 +1,13 @@
+# mpcal::sim: the synthetic sensor. Writes data in the estimators' vocabulary.
+add_library(mpcal_sim
+  generator.cc
+  normal.cc
+  position_set.cc
+)
+add_library(mpcal::sim ALIAS mpcal_sim)
+target_include_directories(mpcal_sim PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(mpcal_sim PUBLIC mpcal::estimators Random123)
+# The fast normal transform must round identically at every SIMD level: no FMA
+# contraction. -fno-math-errno lets sqrt vectorise and changes no value.
+set_source_files_properties(normal.cc PROPERTIES
+  COMPILE_OPTIONS "-ffp-contract=off;-fno-math-errno")

@@ -1,0 +1,184 @@
+#include "sim/position_set.h"
+
+#include <charconv>
+#include <cmath>
+#include <initializer_list>
+#include <numbers>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+#include "sim/normal.h"
+
+namespace mpcal::sim {
+namespace {
+
+constexpr double kUnitTolerance = 1e-6;
+constexpr const char* kKnownSets =
+    "six, cube26, cube18, cube14, cube20, edges12, corners8, fibonacci:N, random:N, "
+    "random:N:SEED";
+
+using Directions = std::vector<Eigen::Vector3d>;
+
+Directions Faces() {
+  return {Eigen::Vector3d::UnitX(), -Eigen::Vector3d::UnitX(),
+          Eigen::Vector3d::UnitY(), -Eigen::Vector3d::UnitY(),
+          Eigen::Vector3d::UnitZ(), -Eigen::Vector3d::UnitZ()};
+}
+
+// For each pair of axes (x,y), (x,z), (y,z): signs (+,+), (+,-), (-,+), (-,-).
+Directions Edges() {
+  constexpr int kPairs[3][2] = {{0, 1}, {0, 2}, {1, 2}};
+  constexpr double kSigns[4][2] = {{1, 1}, {1, -1}, {-1, 1}, {-1, -1}};
+  Directions edges;
+  for (const auto& pair : kPairs) {
+    for (const auto& sign : kSigns) {
+      Eigen::Vector3d u = Eigen::Vector3d::Zero();
+      u[pair[0]] = sign[0];
+      u[pair[1]] = sign[1];
+      edges.push_back(u.normalized());
+    }
+  }
+  return edges;
+}
+
+// (sx, sy, sz) / sqrt(3) with x the slowest sign: (+,+,+), (+,+,-), ..., (-,-,-).
+Directions Corners() {
+  Directions corners;
+  for (int i = 0; i < 8; ++i) {
+    const Eigen::Vector3d u((i & 4) ? -1.0 : 1.0, (i & 2) ? -1.0 : 1.0,
+                            (i & 1) ? -1.0 : 1.0);
+    corners.push_back(u.normalized());
+  }
+  return corners;
+}
+
+Directions Concat(std::initializer_list<Directions> parts) {
+  Directions all;
+  for (const Directions& part : parts) all.insert(all.end(), part.begin(), part.end());
+  return all;
+}
+
+// Fibonacci (golden-angle) lattice [Gonzalez2010]:
+//   z_i = 1 - (2 i + 1) / N,  phi_i = i pi (3 - sqrt 5),  i = 0 .. N-1
+//   u_i = (sqrt(1 - z_i^2) cos phi_i, sqrt(1 - z_i^2) sin phi_i, z_i)
+Directions Fibonacci(int n) {
+  const double golden_angle = std::numbers::pi * (3.0 - std::sqrt(5.0));
+  Directions points;
+  points.reserve(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    const double z = 1.0 - (2.0 * i + 1.0) / n;
+    const double rho = std::sqrt(1.0 - z * z);
+    const double phi = golden_angle * i;
+    points.emplace_back(rho * std::cos(phi), rho * std::sin(phi), z);
+  }
+  return points;
+}
+
+// Uniform on the sphere: a standard normal triple, normalised [Muller1959]. Point
+// i is PreciseNormals variates 0..2 of key (seed, 0), stream (i, 0,
+// kRandomPositions); its norm is never 0 (see PreciseNormals).
+Directions Random(int n, std::uint32_t seed) {
+  const RandomKey key = MakeRandomKey(seed, 0);
+  Directions points;
+  points.reserve(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    Eigen::Vector3d z;
+    PreciseNormals(
+        key, StreamId{static_cast<std::uint32_t>(i), 0, StreamTag::kRandomPositions}, 0,
+        std::span<double>(z.data(), 3));
+    points.push_back(z.normalized());
+  }
+  return points;
+}
+
+// Parses the decimal integer `name` of spec's `form` (e.g. "N" of "random:N") and
+// checks min <= value <= max; the message names the spec.
+std::uint64_t ParseCount(std::string_view spec, std::string_view text, const char* form,
+                         const char* name, std::uint64_t min, std::uint64_t max) {
+  std::uint64_t value = 0;
+  const auto [end, error] =
+      std::from_chars(text.data(), text.data() + text.size(), value);
+  const bool whole = error == std::errc() && end == text.data() + text.size();
+  if (!whole || value < min || value > max) {
+    throw std::invalid_argument("position set '" + std::string(spec) + "': " + form +
+                                " needs " + std::to_string(min) + " <= " + name +
+                                " <= " + std::to_string(max) + ", got '" +
+                                std::string(text) + "'");
+  }
+  return value;
+}
+
+std::string FormatDouble(double x) {
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), x);
+  return std::string(buffer, result.ptr);
+}
+
+constexpr std::uint64_t kMaxPoints = 1'000'000;
+
+// "fibonacci:N", "random:N", "random:N:SEED"; nullopt if spec is not of that form.
+std::optional<Directions> MakeGenerated(std::string_view spec) {
+  const std::size_t colon = spec.find(':');
+  if (colon == std::string_view::npos) return std::nullopt;
+  const std::string_view family = spec.substr(0, colon);
+  std::string_view rest = spec.substr(colon + 1);
+  if (family == "fibonacci") {
+    return Fibonacci(
+        static_cast<int>(ParseCount(spec, rest, "fibonacci:N", "N", 1, kMaxPoints)));
+  }
+  if (family != "random") return std::nullopt;
+  std::uint64_t seed = 1;
+  if (const std::size_t second = rest.find(':'); second != std::string_view::npos) {
+    seed = ParseCount(spec, rest.substr(second + 1), "random:N:SEED", "SEED", 0,
+                      0xFFFFFFFFu);
+    rest = rest.substr(0, second);
+  }
+  const auto n = static_cast<int>(ParseCount(spec, rest, "random:N", "N", 1, kMaxPoints));
+  return Random(n, static_cast<std::uint32_t>(seed));
+}
+
+std::optional<Directions> MakeCube(std::string_view spec) {
+  if (spec == "six") return Faces();
+  if (spec == "cube26") return Concat({Faces(), Edges(), Corners()});
+  if (spec == "cube18") return Concat({Faces(), Edges()});
+  if (spec == "cube14") return Concat({Faces(), Corners()});
+  if (spec == "cube20") return Concat({Edges(), Corners()});
+  if (spec == "edges12") return Edges();
+  if (spec == "corners8") return Corners();
+  return std::nullopt;
+}
+
+}  // namespace
+
+PositionSet MakePositionSet(std::string_view spec) {
+  std::optional<Directions> directions = MakeCube(spec);
+  if (!directions) directions = MakeGenerated(spec);
+  if (!directions) {
+    throw std::invalid_argument("unknown position set '" + std::string(spec) +
+                                "'; expected one of " + kKnownSets);
+  }
+  return PositionSet{std::string(spec), std::move(*directions)};
+}
+
+PositionSet MakePositionSet(const std::vector<Eigen::Vector3d>& directions) {
+  if (directions.empty()) {
+    throw std::invalid_argument("position list: empty; expected at least one direction");
+  }
+  PositionSet set{"list", {}};
+  set.directions.reserve(directions.size());
+  for (std::size_t i = 0; i < directions.size(); ++i) {
+    const Eigen::Vector3d& u = directions[i];
+    const double norm = u.norm();
+    if (!u.allFinite() || std::abs(norm - 1.0) > kUnitTolerance) {
+      throw std::invalid_argument(
+          "position list: direction " + std::to_string(i) + " = (" + FormatDouble(u.x()) +
+          ", " + FormatDouble(u.y()) + ", " + FormatDouble(u.z()) + ") has norm " +
+          FormatDouble(norm) + "; expected a finite unit vector (|norm - 1| <= 1e-6)");
+    }
+    set.directions.push_back(u / norm);
+  }
+  return set;
+}
+
+}  // namespace mpcal::sim

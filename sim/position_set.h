@@ -1,0 +1,42 @@
+#pragma once
+// Sets of static positions: each position is the unit direction of the reference
+// (gravity, or the turntable axis) in the sensor frame.
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace mpcal::sim {
+
+struct PositionSet {
+  std::string name;                         // the spec it was made from, or "list"
+  std::vector<Eigen::Vector3d> directions;  // unit vectors
+};
+
+// A named set:
+//   six       the 6 faces of a cube (+x -x +y -y +z -z)
+//   cube26    6 faces, then 12 edges, then 8 corners (the paper's 26 positions)
+//   cube18    faces + edges      cube14  faces + corners    cube20  edges + corners
+//   edges12   the 12 edge mid-points   corners8  the 8 corners
+//   fibonacci:N   N >= 1 points of the Fibonacci lattice on the sphere
+//   random:N      N >= 1 points uniform on the sphere, seed 1; random:N:SEED
+// Orders: edges are (s1 e_a + s2 e_b)/sqrt(2) for the axis pairs (a,b) = (x,y),
+// (x,z), (y,z), each with signs (s1,s2) = (+,+), (+,-), (-,+), (-,-); corners are
+// (sx, sy, sz)/sqrt(3) with x the slowest sign, from (+,+,+) to (-,-,-). Subsets
+// keep this order.
+// fibonacci: z_i = 1 - (2i + 1)/N, azimuth i * pi (3 - sqrt 5) [Gonzalez2010].
+// random: point i is a normalised triple of PreciseNormals (normal.h) of key
+// (SEED, 0), stream (position i, sensor 0, kRandomPositions) [Muller1959]; the same
+// spec gives the same points everywhere. N <= 1000000, SEED < 2^32.
+// Throws std::invalid_argument naming the spec when it is not one of these.
+PositionSet MakePositionSet(std::string_view spec);
+
+// An explicit, non-empty list of directions, named "list"; each must be finite and
+// of unit norm within 1e-6 (it is then normalised). Throws std::invalid_argument
+// naming the index and the value.
+PositionSet MakePositionSet(const std::vector<Eigen::Vector3d>& directions);
+
+}  // namespace mpcal::sim
