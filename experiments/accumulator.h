@@ -1,0 +1,55 @@
+#pragma once
+// Streaming statistics of the estimation errors, mergeable in a fixed order.
+//
+// A block of trials is reduced in trial order and blocks are merged in block
+// order, so the result is the same bits for any number of threads or processes and
+// after a resume. Welford's update [Welford1962] inside a block and Chan's pairwise
+// merge [Chan1979] across blocks keep the variance accurate even when the errors
+// have a large common offset (e.g. SPM's th, which it does not estimate).
+
+#include <array>
+#include <cstdint>
+
+#include "estimators/estimate.h"
+
+namespace mpcal::experiments {
+
+// Count, mean and sum of squared deviations of a stream of numbers.
+struct RunningMoments {
+  std::int64_t count = 0;
+  double mean = 0.0;
+  double m2 = 0.0;  // sum (x - mean)^2
+
+  void Add(double x);
+  void Merge(const RunningMoments& other);
+  double SampleVariance() const;  // m2 / (count - 1); 0 for count < 2
+};
+
+// Per sensor: for each parameter the moments of the error e = xi_hat - xi and of
+// e^2 (the latter gives the CI of the mean squared error), plus fit accounting.
+struct SensorAccumulator {
+  static constexpr int kMaxIterationsTracked = 32;  // last bin: >= 31 iterations
+
+  std::array<RunningMoments, estimators::kNumParams> error;
+  std::array<RunningMoments, estimators::kNumParams> squared_error;
+  std::array<std::int64_t, estimators::kNumStatuses> status_count{};
+  std::array<std::int64_t, kMaxIterationsTracked> iteration_count{};
+
+  // Adds one fit; a failed fit is only counted, never enters the statistics.
+  void Add(const estimators::Estimate& estimate, const estimators::ParamVector& truth);
+  void Merge(const SensorAccumulator& other);
+  std::int64_t ok() const;
+  std::int64_t failed() const;
+};
+
+// The state of a study after a prefix of blocks: with the block index this is all a
+// checkpoint needs.
+inline constexpr int kMaxSensors = 2;
+struct StudyAccumulator {
+  std::array<SensorAccumulator, kMaxSensors> sensors;
+  std::int64_t trials = 0;
+
+  void Merge(const StudyAccumulator& other);
+};
+
+}  // namespace mpcal::experiments

@@ -1,0 +1,37 @@
+// The Table 1 workload through the Monte Carlo engine: both sensors, cube26, 4100
+// samples per position; trials per second (items/s) for aggregate and raw noise at
+// 1 and 2 threads. Real time, since the work runs on OpenMP threads.
+#include <benchmark/benchmark.h>
+
+#include "experiments/monte_carlo.h"
+#include "experiments/run_study.h"
+#include "experiments/study_config.h"
+
+namespace mpcal::experiments {
+namespace {
+
+const std::string kTable1 = std::string(MPCAL_SOURCE_DIR) + "/experiments/configs/table1.yaml";
+
+void RunTable1(benchmark::State& state, const std::string& mode, std::int64_t trials) {
+  const StudyConfig config = LoadStudyConfig(kTable1, {"noise_generation=" + mode});
+  const std::vector<SensorSetup> setups = MakeSensorSetups(config);
+  MonteCarloOptions options;
+  options.seed = 1;
+  options.trials = trials;
+  options.threads = static_cast<int>(state.range(0));
+  for (auto _ : state) {
+    const MonteCarloResult result = RunMonteCarlo(setups, options);
+    benchmark::DoNotOptimize(result.accumulator.trials);
+  }
+  state.SetItemsProcessed(state.iterations() * trials);
+  state.counters["threads"] = static_cast<double>(options.threads);
+}
+
+void BM_Table1Aggregate(benchmark::State& state) { RunTable1(state, "aggregate", 200000); }
+BENCHMARK(BM_Table1Aggregate)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+
+void BM_Table1Raw(benchmark::State& state) { RunTable1(state, "raw", 2048); }
+BENCHMARK(BM_Table1Raw)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace mpcal::experiments

@@ -1,0 +1,72 @@
+// Cost of the normal variates and of one trial of synthetic data (one thread).
+// items/s is variates per second for the transforms, trials per second for
+// Generate; ns per item = 1e9 / items_per_second.
+
+#include <benchmark/benchmark.h>
+
+#include <vector>
+
+#include "sim/generator.h"
+#include "sim/normal.h"
+
+namespace mpcal::sim {
+namespace {
+
+constexpr RandomKey kKey{1, 2};
+
+// The fast batch transform at one SIMD level (0 baseline, 1 AVX2, 2 AVX-512),
+// in batches of state.range(1) variates.
+void BM_FastNormals(benchmark::State& state) {
+  const auto level = static_cast<SimdLevel>(state.range(0));
+  if (static_cast<int>(level) > static_cast<int>(BestSimdLevel())) {
+    state.SkipWithError("SIMD level not supported by this CPU");
+    return;
+  }
+  std::vector<float> batch(static_cast<std::size_t>(state.range(1)));
+  std::uint32_t position = 0;
+  for (auto _ : state) {
+    FastNormals(level, kKey, StreamId{position++, 0, StreamTag::kWhiteRaw}, 0, batch);
+    benchmark::DoNotOptimize(batch.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * state.range(1));
+}
+BENCHMARK(BM_FastNormals)->ArgNames({"simd", "batch"})->ArgsProduct({{0, 1, 2}, {4096}});
+
+void BM_PreciseNormals(benchmark::State& state) {
+  std::vector<double> batch(static_cast<std::size_t>(state.range(0)));
+  std::uint32_t position = 0;
+  for (auto _ : state) {
+    PreciseNormals(kKey, StreamId{position++, 0, StreamTag::kWhiteAggregate}, 0, batch);
+    benchmark::DoNotOptimize(batch.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+BENCHMARK(BM_PreciseNormals)->ArgName("batch")->Arg(4096);
+
+// One trial: 26 positions (cube26) x 4100 samples, the paper's design.
+void BM_Generate(benchmark::State& state) {
+  GeneratorOptions options;
+  options.truth.noise.white_sigma = 0.05;
+  options.positions = MakePositionSet("cube26");
+  options.reference = 9.80665;
+  options.samples_per_position = 4100;
+  options.mode =
+      state.range(0) == 0 ? NoiseGeneration::kAggregate : NoiseGeneration::kRaw;
+  const Generator generator(options);
+  GeneratorWorkspace workspace;
+  std::vector<estimators::StaticObservation> out(26);
+  std::uint64_t trial = 0;
+  for (auto _ : state) {
+    generator.Generate(1, trial++, out, workspace);
+    benchmark::DoNotOptimize(out.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.SetLabel(state.range(0) == 0 ? "aggregate" : "raw");
+}
+BENCHMARK(BM_Generate)->ArgName("raw")->Arg(0)->Arg(1);
+
+}  // namespace
+}  // namespace mpcal::sim

@@ -1,0 +1,32 @@
+# An example study file: every key of the schema, with its meaning.
+# Each key is documented in README.md beside this file. Units are in the key names.
+# Run it with:  mpcal run experiments/configs/example.yaml --out out/
+# Change a key without editing the file:  --set trials=100 --set gyroscope.method=mspm
+
+study: monte_carlo            # monte_carlo (sample_size_sweep, position_sets: not yet)
+name: example                 # the output folder's name: [A-Za-z0-9_.-]+
+trials: 2000                  # Monte Carlo trials, >= 1
+seed: 1                       # in [0, 2^32); same seed -> same bits
+noise_generation: aggregate   # aggregate (position means from their exact law) | raw
+positions: cube26             # a named set (six, cube26, fibonacci:N, ...) or a list of [x, y, z]
+samples_per_position: 4100    # samples averaged at each position, >= 1
+sample_rate_hz: 819.2         # > 0; ADIS16354 default output rate
+write_trials: false           # optional (default false): also write trials.csv
+
+accelerometer:                # optional section; at least one sensor is required
+  method: mpm                 # spm | mspm | mpm
+  gravity_mps2: 9.80665       # optional (default 9.80665): the reference magnitude, > 0
+  scale_factor: [5.0e-4, 5.0e-4, 5.0e-4]     # SF_x SF_y SF_z [1]
+  bias_mg: [2.0, 2.0, 2.0]                   # b_x b_y b_z [mg], 1 mg = 9.80665e-3 m/s^2
+  nonorthogonality_deg: [0.05, 0.05, 0.05]   # th_yz, th_zy, th_zx [deg]
+  noise:
+    white_sigma_mg: 4.7       # per-sample white noise sigma [mg], > 0
+
+gyroscope:                    # optional section
+  method: mmpm                # spm | mspm | mmpm
+  turntable_rate_dps: 30.0    # the reference rate [deg/s], non-zero; sign = direction
+  scale_factor: [3.0e-4, 3.0e-4, 3.0e-4]     # SF_x SF_y SF_z [1]
+  bias_dps: [0.05, 0.05, 0.05]               # b_x b_y b_z [deg/s]
+  nonorthogonality_deg: [0.02, 0.02, 0.02]   # th_yz, th_zy, th_zx [deg]
+  noise:
+    white_sigma_dps: 0.60     # per-sample white noise sigma [deg/s], > 0

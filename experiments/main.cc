@@ -1,0 +1,159 @@
+// mpcal: Monte Carlo studies of the laboratory calibration of MEMS accelerometers
+// and gyroscopes. Exit status: 0 ok, 1 runtime failure, 2 bad usage or config,
+// 130 interrupted (the results of the finished trials are written).
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <omp.h>
+
+#include "experiments/fit_table.h"
+#include "experiments/progress.h"
+#include "experiments/run_study.h"
+#include "experiments/study_config.h"
+
+namespace mpcal::experiments {
+namespace {
+
+constexpr int kExitOk = 0, kExitRuntime = 1, kExitUsage = 2, kExitInterrupted = 130;
+
+std::atomic<bool> g_stop{false};
+extern "C" void OnSignal(int) { g_stop.store(true); }
+
+struct CommonArgs {
+  std::string config;
+  std::string out;
+  std::vector<std::string> overrides;
+};
+
+void AddCommon(CLI::App& cmd, CommonArgs& args) {
+  cmd.add_option("CONFIG", args.config, "study file (YAML); keys: experiments/configs/README.md")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd.add_option("--out", args.out, "output folder (default: results/<name>)");
+  cmd.add_option("--set", args.overrides,
+                 "override a study key, e.g. --set gyroscope.noise.white_sigma_dps=0.5 "
+                 "or --set positions=[[1,0,0],[0,1,0],[0,0,1]] (repeatable)")
+      ->expected(1)
+      ->allow_extra_args(false)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+}
+
+std::string CommandLine(int argc, char** argv) {
+  std::string line = "mpcal";
+  for (int i = 1; i < argc; ++i) line += std::string(" ") + argv[i];
+  return line;
+}
+
+std::filesystem::path OutDir(const CommonArgs& args, const StudyConfig& config) {
+  return args.out.empty() ? std::filesystem::path("results") / config.name
+                          : std::filesystem::path(args.out);
+}
+
+int Main(int argc, char** argv) {
+  CLI::App app{
+      "mpcal: Monte Carlo studies of MEMS accelerometer and gyroscope calibration by the\n"
+      "six-position (SPM), modified six-position (MSPM), multi-position (MPM) and\n"
+      "turntable multi-position (MMPM) methods, set against the Cramer-Rao bound.\n\n"
+      "  mpcal crlb experiments/configs/table1.yaml          the bound only, in seconds\n"
+      "  mpcal run experiments/configs/table1.yaml           the Monte Carlo study\n"
+      "  mpcal run table1.yaml --trials 500 --set gyroscope.turntable_rate_dps=60\n"
+      "  mpcal fit-table table1.yaml --table experiments/data/paper_table1.csv\n\n"
+      "Outputs go to results/<name>/ (summary.csv, manifest.json, report.md).\n"
+      "Exit status: 0 ok, 1 runtime failure, 2 bad usage or study file, 130 interrupted.",
+      "mpcal"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string(MPCAL_VERSION));
+
+  CommonArgs run_args;
+  CLI::App* run = app.add_subcommand("run", "run a Monte Carlo study");
+  AddCommon(*run, run_args);
+  std::int64_t trials = 0;
+  std::uint64_t seed = 0;
+  int threads = omp_get_max_threads();
+  bool write_trials = false;
+  bool progress = StderrIsTerminal();
+  run->add_option("--trials", trials, "number of trials (overrides the key trials)")
+      ->check(CLI::PositiveNumber);
+  run->add_option("--seed", seed, "random seed (overrides the key seed)");
+  run->add_option("--threads", threads, "worker threads (default: all cores); the results "
+                                        "are identical for any number")
+      ->check(CLI::Range(1, 1024));
+  run->add_flag("--write-trials", write_trials, "also write every fit to trials.csv");
+  run->add_flag("--progress,!--no-progress", progress,
+                "force the progress bar on or off (default: on when stderr is a terminal)");
+
+  CommonArgs crlb_args;
+  CLI::App* crlb = app.add_subcommand(
+      "crlb", "print the Cramer-Rao bound of the study's design and write crlb.csv; no "
+              "simulation");
+  AddCommon(*crlb, crlb_args);
+
+  FitTableArgs fit_args;
+  CommonArgs fit_common;
+  CLI::App* fit = app.add_subcommand(
+      "fit-table", "find the per-sample noise and turntable rate that explain a published "
+                   "table of relative RMS errors, using the bound; writes fit.json");
+  AddCommon(*fit, fit_common);
+  fit->add_option("--table", fit_args.table_csv,
+                  "CSV with columns sensor,parameter,axis,relative_rms_pct")
+      ->required()
+      ->check(CLI::ExistingFile);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? kExitOk : kExitUsage;
+  }
+
+  try {
+    if (run->parsed()) {
+      std::vector<std::string> overrides = run_args.overrides;
+      if (run->count("--trials")) overrides.push_back("trials=" + std::to_string(trials));
+      if (run->count("--seed")) overrides.push_back("seed=" + std::to_string(seed));
+      if (write_trials) overrides.push_back("write_trials=true");
+      const StudyConfig config = LoadStudyConfig(run_args.config, overrides);
+      std::signal(SIGINT, OnSignal);
+      std::signal(SIGTERM, OnSignal);
+      RunStudyOptions options{OutDir(run_args, config), threads, progress, 256,
+                              CommandLine(argc, argv), &g_stop};
+      const RunStudyOutcome outcome = RunStudy(config, options);
+      std::cout << "wrote " << (options.out_dir / "report.md").string() << " ("
+                << outcome.trials_done << " trials, " << outcome.wall_seconds << " s)\n";
+      if (outcome.failed_fits > 0) {
+        std::cerr << "mpcal: warning: " << outcome.failed_fits << " of " << outcome.total_fits
+                  << " fits failed; see report.md\n";
+      }
+      if (outcome.interrupted) {
+        std::cerr << "mpcal: interrupted after " << outcome.trials_done
+                  << " trials; the outputs cover them\n";
+        return kExitInterrupted;
+      }
+      return kExitOk;
+    }
+    if (crlb->parsed()) {
+      const StudyConfig config = LoadStudyConfig(crlb_args.config, crlb_args.overrides);
+      std::cout << WriteCrlb(config, OutDir(crlb_args, config));
+      return kExitOk;
+    }
+    const StudyConfig config = LoadStudyConfig(fit_common.config, fit_common.overrides);
+    fit_args.out_dir = OutDir(fit_common, config);
+    std::cout << RunFitTable(config, fit_args);
+    return kExitOk;
+  } catch (const ConfigError& e) {
+    std::cerr << "mpcal: error: " << e.what() << '\n';
+    return kExitUsage;
+  } catch (const std::exception& e) {
+    std::cerr << "mpcal: error: " << e.what() << '\n';
+    return kExitRuntime;
+  }
+}
+
+}  // namespace
+}  // namespace mpcal::experiments
+
+int main(int argc, char** argv) { return mpcal::experiments::Main(argc, argv); }

@@ -1,0 +1,91 @@
+#include "experiments/published_table.h"
+
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+
+#include "experiments/parameter_table.h"
+#include "experiments/study_config.h"
+
+namespace mpcal::experiments {
+namespace {
+
+constexpr std::string_view kHeader = "sensor,parameter,axis,relative_rms_pct";
+
+[[noreturn]] void Fail(const std::filesystem::path& path, int line, const std::string& what) {
+  throw ConfigError(path.string() + ":" + std::to_string(line) + ": " + what);
+}
+
+std::vector<std::string> SplitCsv(const std::string& line) {
+  std::vector<std::string> fields;
+  std::stringstream s(line);
+  std::string field;
+  while (std::getline(s, field, ',')) fields.push_back(field);
+  if (!line.empty() && line.back() == ',') fields.emplace_back();
+  return fields;
+}
+
+sim::SensorKind ParseSensor(const std::filesystem::path& path, int line, const std::string& s) {
+  if (s == "accelerometer") return sim::SensorKind::kAccelerometer;
+  if (s == "gyroscope") return sim::SensorKind::kGyroscope;
+  Fail(path, line, "sensor '" + s + "' must be accelerometer or gyroscope");
+}
+
+int ParseParameter(const std::filesystem::path& path, int line, sim::SensorKind sensor,
+                   const std::string& parameter, const std::string& axis) {
+  for (int j = 0; j < estimators::kNumParams; ++j) {
+    const ParameterLabel l = LabelOf(sensor, j);
+    if (l.parameter == parameter && l.axis == axis) return j;
+  }
+  Fail(path, line, "no parameter '" + parameter + "' with axis '" + axis +
+                       "' (scale_factor|bias: x,y,z; nonorthogonality: yz,zy,zx)");
+}
+
+double ParseValue(const std::filesystem::path& path, int line, const std::string& text) {
+  std::size_t used = 0;
+  double v = 0.0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || text.empty() || !std::isfinite(v) || v <= 0.0) {
+    Fail(path, line, "relative_rms_pct '" + text + "' must be a finite number > 0");
+  }
+  return v;
+}
+
+}  // namespace
+
+std::vector<PublishedCell> ReadPublishedTable(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError("cannot read table '" + path.string() + "'");
+  std::string text;
+  int line = 1;
+  if (!std::getline(in, text) || text != kHeader) {
+    Fail(path, 1, "the header must be '" + std::string(kHeader) + "'");
+  }
+  std::vector<PublishedCell> cells;
+  std::set<std::pair<int, int>> seen;
+  while (std::getline(in, text)) {
+    ++line;
+    if (text.empty()) continue;
+    const std::vector<std::string> f = SplitCsv(text);
+    if (f.size() != 4) Fail(path, line, "expected 4 fields, got " + std::to_string(f.size()));
+    PublishedCell c;
+    c.sensor = ParseSensor(path, line, f[0]);
+    c.parameter = ParseParameter(path, line, c.sensor, f[1], f[2]);
+    c.relative_rms_pct = ParseValue(path, line, f[3]);
+    c.line = line;
+    if (!seen.insert({static_cast<int>(c.sensor), c.parameter}).second) {
+      Fail(path, line, "the cell " + f[0] + " " + f[1] + " " + f[2] + " appears twice");
+    }
+    cells.push_back(c);
+  }
+  if (cells.empty()) Fail(path, line, "the table has no cells");
+  return cells;
+}
+
+}  // namespace mpcal::experiments

@@ -1,0 +1,23 @@
+#pragma once
+// A published table of relative RMS errors, e.g. [Paper, Table 1]: a CSV with the
+// header sensor,parameter,axis,relative_rms_pct and one row per cell.
+
+#include <filesystem>
+#include <vector>
+
+#include "sim/sensor_truth.h"
+
+namespace mpcal::experiments {
+
+struct PublishedCell {
+  sim::SensorKind sensor = sim::SensorKind::kAccelerometer;
+  int parameter = 0;  // index into xi
+  double relative_rms_pct = 0.0;
+  int line = 0;       // in the file, for messages
+};
+
+// Reads and checks the table (known sensor, parameter and axis names, a finite
+// value > 0, no cell twice). Throws ConfigError naming the file, line and field.
+std::vector<PublishedCell> ReadPublishedTable(const std::filesystem::path& path);
+
+}  // namespace mpcal::experiments

@@ -1,0 +1,316 @@
+#include "experiments/study_config.h"
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <numbers>
+#include <sstream>
+
+#include "experiments/config_yaml.h"
+
+namespace mpcal::experiments {
+
+double MilliGToMps2(double mg) { return mg * 1e-3 * kStandardGravityMps2; }
+double MpsToMilliG(double mps2) { return mps2 / (1e-3 * kStandardGravityMps2); }
+double DegToRad(double deg) { return deg * (std::numbers::pi / 180.0); }
+double RadToDeg(double rad) { return rad * (180.0 / std::numbers::pi); }
+
+namespace {
+
+namespace cy = config_yaml;
+using cy::Choice;
+using cy::Field;
+using cy::KeySchema;
+using cy::NumberRule;
+using estimators::Method;
+
+// ----------------------------------------------------------------------------------
+// The schema: the allowed keys of each section (README.md documents each one).
+// A new noise process adds its keys to k*NoiseKeys and a read in ReadNoise.
+
+constexpr KeySchema kAccelerometerNoiseKeys[] = {{.name = "white_sigma_mg"}};
+constexpr KeySchema kGyroscopeNoiseKeys[] = {{.name = "white_sigma_dps"}};
+
+constexpr KeySchema kAccelerometerKeys[] = {
+    {.name = "method"},
+    {.name = "gravity_mps2", .required = false},
+    {.name = "scale_factor"},
+    {.name = "bias_mg"},
+    {.name = "nonorthogonality_deg"},
+    {.name = "noise", .children = kAccelerometerNoiseKeys},
+};
+constexpr KeySchema kGyroscopeKeys[] = {
+    {.name = "method"},
+    {.name = "turntable_rate_dps"},
+    {.name = "scale_factor"},
+    {.name = "bias_dps"},
+    {.name = "nonorthogonality_deg"},
+    {.name = "noise", .children = kGyroscopeNoiseKeys},
+};
+
+constexpr KeySchema kStudyKeys[] = {
+    {.name = "study"},
+    {.name = "name"},
+    {.name = "trials"},
+    {.name = "seed"},
+    {.name = "noise_generation"},
+    {.name = "positions"},
+    {.name = "samples_per_position"},
+    {.name = "sample_rate_hz"},
+    {.name = "write_trials", .required = false},
+    {.name = "accelerometer", .required = false, .children = kAccelerometerKeys},
+    {.name = "gyroscope", .required = false, .children = kGyroscopeKeys},
+};
+
+// ----------------------------------------------------------------------------------
+// Value tables
+
+enum class StudyKind { kImplemented, kNotImplementedYet };
+constexpr Choice<StudyKind> kStudyKinds[] = {
+    {"monte_carlo", StudyKind::kImplemented},
+    {"sample_size_sweep", StudyKind::kNotImplementedYet},
+    {"position_sets", StudyKind::kNotImplementedYet},
+};
+
+constexpr Choice<sim::NoiseGeneration> kNoiseGenerations[] = {
+    {"aggregate", sim::NoiseGeneration::kAggregate},
+    {"raw", sim::NoiseGeneration::kRaw},
+};
+
+constexpr Choice<Method> kAccelerometerMethods[] = {
+    {"spm", Method::kSixPosition},
+    {"mspm", Method::kKnownOrientationLsq},
+    {"mpm", Method::kNorm},
+};
+constexpr Choice<Method> kGyroscopeMethods[] = {
+    {"spm", Method::kSixPosition},
+    {"mspm", Method::kKnownOrientationLsq},
+    {"mmpm", Method::kNorm},
+};
+
+constexpr NumberRule kPositive{[](double x) { return x > 0.0; }, "must be > 0"};
+constexpr NumberRule kNonZero{[](double x) { return x != 0.0; }, "must be non-zero"};
+constexpr NumberRule kScaleFactor{[](double x) { return std::abs(x) < 0.5; },
+                                  "must be within (-0.5, 0.5)"};
+constexpr NumberRule kAngleDeg{[](double x) { return std::abs(x) < 10.0; },
+                               "must be within (-10, 10) deg"};
+
+// The random key is {seed, trial}, 32 bits each (sim/normal.h, MakeRandomKey): the
+// seed and every trial index 0 .. trials-1 must fit.
+constexpr std::int64_t kMaxSeed = (std::int64_t{1} << 32) - 1;
+constexpr std::int64_t kMaxTrials = std::int64_t{1} << 32;
+constexpr std::int64_t kMaxInt = std::numeric_limits<int>::max();
+
+double Identity(double x) { return x; }
+
+// What differs between the two sensors; everything else is read by the same code.
+struct SensorSpec {
+  std::string_view section;
+  sim::SensorKind kind;
+  std::span<const Choice<Method>> methods;
+  std::string_view reference_key;
+  double reference_default;  // NaN: required
+  NumberRule reference_rule;
+  double (*reference_to_si)(double);
+  std::string_view bias_key;
+  std::string_view white_sigma_key;
+  double (*to_si)(double);  // bias and noise unit -> SI
+};
+
+const SensorSpec kSensors[] = {
+    {"accelerometer", sim::SensorKind::kAccelerometer, kAccelerometerMethods,
+     "gravity_mps2", kStandardGravityMps2, kPositive, Identity, "bias_mg",
+     "white_sigma_mg", MilliGToMps2},
+    {"gyroscope", sim::SensorKind::kGyroscope, kGyroscopeMethods, "turntable_rate_dps",
+     std::numeric_limits<double>::quiet_NaN(), kNonZero, DegToRad, "bias_dps",
+     "white_sigma_dps", DegToRad},
+};
+
+const SensorSpec& OtherSensor(const SensorSpec& spec) {
+  return spec.kind == sim::SensorKind::kAccelerometer ? kSensors[1] : kSensors[0];
+}
+
+// ----------------------------------------------------------------------------------
+// Readers
+
+// One of the sensor's methods; the other sensor's name of a method ("mmpm" for the
+// accelerometer) is an error that gives this sensor's name.
+Method ReadMethod(const Field& field, const SensorSpec& spec) {
+  const std::string text = cy::ReadString(field);
+  for (const Choice<Method>& own : spec.methods) {
+    if (own.name == text) return own.value;
+  }
+  for (const Choice<Method>& other : OtherSensor(spec).methods) {
+    if (other.name != text) continue;
+    for (const Choice<Method>& own : spec.methods) {
+      if (own.value == other.value) {
+        field.FailValue("is the " + std::string(OtherSensor(spec).section) +
+                        "'s name of the norm method; use '" + std::string(own.name) +
+                        "' for the " + std::string(spec.section));
+      }
+    }
+  }
+  return cy::ReadChoice<Method>(field, spec.methods);  // fails with the list
+}
+
+double ReadReference(const Field& section, const SensorSpec& spec) {
+  const Field field = section.Child(spec.reference_key);
+  if (!field.present() && !std::isnan(spec.reference_default)) {
+    return spec.reference_default;
+  }
+  return spec.reference_to_si(cy::ReadNumber(field, spec.reference_rule));
+}
+
+sim::NoiseModel ReadNoise(const Field& noise, const SensorSpec& spec) {
+  sim::NoiseModel model;
+  // The estimators weight by 1/sigma^2: sigma = 0 is not a noise-free sensor here.
+  model.white_sigma =
+      spec.to_si(cy::ReadNumber(noise.Child(spec.white_sigma_key), kPositive));
+  return model;
+}
+
+SensorStudyConfig ReadSensor(const Field& section, const SensorSpec& spec) {
+  SensorStudyConfig sensor;
+  sensor.kind = spec.kind;
+  sensor.method = ReadMethod(section.Child("method"), spec);
+  sensor.reference = ReadReference(section, spec);
+  const Eigen::Vector3d scale_factor =
+      cy::ReadVector3(section.Child("scale_factor"), kScaleFactor);
+  const Eigen::Vector3d bias =
+      cy::ReadVector3(section.Child(spec.bias_key), cy::kAnyFinite).unaryExpr(spec.to_si);
+  const Eigen::Vector3d theta_rad =
+      cy::ReadVector3(section.Child("nonorthogonality_deg"), kAngleDeg)
+          .unaryExpr(&DegToRad);
+  sensor.truth = estimators::CalibrationModel::FromParts(scale_factor, bias, theta_rad);
+  sensor.noise = ReadNoise(section.Child("noise"), spec);
+  return sensor;
+}
+
+std::string ReadStudyKind(const Field& field) {
+  if (cy::ReadChoice<StudyKind>(field, kStudyKinds) == StudyKind::kNotImplementedYet) {
+    field.FailValue("is not implemented yet (implemented: monte_carlo)");
+  }
+  return field.node().Scalar();
+}
+
+// The output folder's name: no separators, not "." or "..".
+std::string ReadName(const Field& field) {
+  const std::string name = cy::ReadString(field);
+  const bool charset_ok =
+      !name.empty() && name.find_first_not_of(
+                           "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmn"
+                           "opqrstuvwxyz0123456789_.-") == std::string::npos;
+  if (!charset_ok || name.find_first_not_of('.') == std::string::npos) {
+    field.FailValue(
+        "must match [A-Za-z0-9_.-]+ and not be '.' or '..' (it names the "
+        "output folder)");
+  }
+  return name;
+}
+
+// A named set (sim::MakePositionSet) or a list of [x, y, z] unit vectors.
+sim::PositionSet ReadPositions(const Field& field) {
+  if (field.present() && field.node().IsScalar()) {
+    try {
+      return sim::MakePositionSet(field.node().Scalar());
+    } catch (const std::invalid_argument& e) {
+      field.FailValue(std::string("is not a position set: ") + e.what());
+    }
+  }
+  if (!field.present() || !field.node().IsSequence()) {
+    field.Fail("value '" + field.ValueText() +
+               "': expected a set name (e.g. cube26) or a list of [x, y, z]");
+  }
+  std::vector<Eigen::Vector3d> directions;
+  for (std::size_t i = 0; i < field.node().size(); ++i) {
+    directions.push_back(cy::ReadVector3(field.Item(i), cy::kAnyFinite));
+  }
+  try {
+    return sim::MakePositionSet(directions);
+  } catch (const std::invalid_argument& e) {
+    // Place the message at the first item rejected on its own, when there is one.
+    for (std::size_t i = 0; i < directions.size(); ++i) {
+      try {
+        sim::MakePositionSet(std::vector<Eigen::Vector3d>{directions[i]});
+      } catch (const std::invalid_argument&) {
+        field.Item(i).FailValue(std::string("is rejected: ") + e.what());
+      }
+    }
+    field.Fail(e.what());
+  }
+}
+
+void ReadSensors(const Field& root, StudyConfig& config) {
+  for (const SensorSpec& spec : kSensors) {
+    const Field section = root.Child(spec.section);
+    if (section.present()) config.sensors.push_back(ReadSensor(section, spec));
+  }
+  if (config.sensors.empty()) {
+    root.FailRaw("no sensor: give an 'accelerometer' or a 'gyroscope' section (or both)");
+  }
+}
+
+StudyConfig ReadStudy(const Field& root) {
+  StudyConfig config;
+  config.study = ReadStudyKind(root.Child("study"));
+  config.name = ReadName(root.Child("name"));
+  config.trials = cy::ReadInteger(root.Child("trials"), 1, kMaxTrials);
+  config.seed =
+      static_cast<std::uint64_t>(cy::ReadInteger(root.Child("seed"), 0, kMaxSeed));
+  config.noise_generation = cy::ReadChoice<sim::NoiseGeneration>(
+      root.Child("noise_generation"), kNoiseGenerations);
+  config.positions = ReadPositions(root.Child("positions"));
+  config.samples_per_position =
+      static_cast<int>(cy::ReadInteger(root.Child("samples_per_position"), 1, kMaxInt));
+  config.sample_rate_hz = cy::ReadNumber(root.Child("sample_rate_hz"), kPositive);
+  const Field write_trials = root.Child("write_trials");
+  config.write_trials = write_trials.present() && cy::ReadBool(write_trials);
+  ReadSensors(root, config);
+  return config;
+}
+
+YAML::Node ParseYaml(const std::string& yaml_text, std::string_view source) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    const std::string line =
+        e.mark.is_null() ? "" : ":" + std::to_string(e.mark.line + 1);
+    throw ConfigError(std::string(source) + line + ": invalid YAML: " + e.msg);
+  }
+  if (root.IsNull()) throw ConfigError(std::string(source) + ": the study file is empty");
+  if (!root.IsMap()) {
+    throw ConfigError(
+        std::string(source) + ":" + std::to_string(root.Mark().line + 1) +
+        ": expected a map of keys (study: ..., name: ...) at the top level");
+  }
+  return root;
+}
+
+}  // namespace
+
+StudyConfig ParseStudyConfig(const std::string& yaml_text, std::string_view source,
+                             const std::vector<std::string>& overrides) {
+  YAML::Node root = ParseYaml(yaml_text, source);
+  std::vector<cy::Override> applied =
+      cy::ApplyOverrides(root, overrides, kStudyKeys, source);
+  const cy::Document document(std::string(source), root, std::move(applied));
+  const Field top = document.Root();
+  cy::CheckKeys(top, kStudyKeys);
+  StudyConfig config = ReadStudy(top);
+  config.source = std::string(source);
+  config.resolved_yaml = YAML::Dump(root);
+  return config;
+}
+
+StudyConfig LoadStudyConfig(const std::string& path,
+                            const std::vector<std::string>& overrides) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError(path + ": cannot open the study file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw ConfigError(path + ": cannot read the study file");
+  return ParseStudyConfig(text.str(), path, overrides);
+}
+
+}  // namespace mpcal::experiments

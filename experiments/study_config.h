@@ -1,0 +1,69 @@
+#pragma once
+// The study file (YAML): parsed, validated and converted to SI once, here, before any
+// trial runs. Keys carry their units (_mg, _dps, _deg, _hz, _mps2); every key is
+// documented in experiments/configs/README.md.
+
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "estimators/calibration_model.h"
+#include "estimators/method.h"
+#include "sim/generator.h"
+#include "sim/position_set.h"
+#include "sim/sensor_truth.h"
+
+namespace mpcal::experiments {
+
+// A bad study file, --set override or value: the message names the file (and line
+// where known), the key, the value and the constraint. The CLI exits 2 on it.
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct SensorStudyConfig {
+  sim::SensorKind kind = sim::SensorKind::kAccelerometer;
+  estimators::Method method = estimators::Method::kNorm;
+  // Signed reference [SI]: gravity [m/s^2] (accelerometer) or turntable rate [rad/s]
+  // (gyroscope; negative = the table turns the other way).
+  double reference = 0.0;
+  estimators::CalibrationModel truth;  // SF [1], bias [m/s^2 | rad/s], th [rad]
+  sim::NoiseModel noise;               // [m/s^2 | rad/s]
+};
+
+struct StudyConfig {
+  std::string source;  // the file path (or "<string>")
+  std::string study = "monte_carlo";
+  std::string name;
+  std::int64_t trials = 0;
+  std::uint64_t seed = 0;
+  sim::NoiseGeneration noise_generation = sim::NoiseGeneration::kAggregate;
+  sim::PositionSet positions;
+  int samples_per_position = 0;
+  double sample_rate_hz = 0.0;
+  bool write_trials = false;
+  std::vector<SensorStudyConfig> sensors;  // accelerometer first, then gyroscope
+  // The study file after --set overrides, as YAML text: the manifest records it.
+  std::string resolved_yaml;
+};
+
+// Loads `path`, applies each "key.path=value" override (the value is YAML: a scalar
+// or a flow sequence such as [1, 0, 0]) and validates. Throws ConfigError.
+StudyConfig LoadStudyConfig(const std::string& path,
+                            const std::vector<std::string>& overrides = {});
+// The same from text; `source` names it in messages.
+StudyConfig ParseStudyConfig(const std::string& yaml_text, std::string_view source,
+                             const std::vector<std::string>& overrides = {});
+
+// Unit conversions at the config boundary.
+inline constexpr double kStandardGravityMps2 = 9.80665;  // 1 g, defines 1 mg
+double MilliGToMps2(double mg);
+double MpsToMilliG(double mps2);
+double DegToRad(double deg);
+double RadToDeg(double rad);
+
+}  // namespace mpcal::experiments

@@ -1,0 +1,109 @@
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "experiments/run_study.h"
+#include "experiments/study_config.h"
+
+namespace mpcal::experiments {
+namespace {
+
+constexpr const char* kStudy = R"(
+study: monte_carlo
+name: determinism
+trials: 1000
+seed: 5
+noise_generation: aggregate
+positions: cube26
+samples_per_position: 4100
+sample_rate_hz: 819.2
+accelerometer:
+  method: mpm
+  scale_factor: [5.0e-4, 5.0e-4, 5.0e-4]
+  bias_mg: [2.0, 2.0, 2.0]
+  nonorthogonality_deg: [0.05, 0.05, 0.05]
+  noise: { white_sigma_mg: 4.7 }
+gyroscope:
+  method: mmpm
+  turntable_rate_dps: 30.0
+  scale_factor: [3.0e-4, 3.0e-4, 3.0e-4]
+  bias_dps: [0.05, 0.05, 0.05]
+  nonorthogonality_deg: [0.02, 0.02, 0.02]
+  noise: { white_sigma_dps: 0.60 }
+)";
+
+std::string ReadFile(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::filesystem::path TempDir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("mpcal_test_" + name + "_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  return dir;
+}
+
+RunStudyOutcome RunInto(const StudyConfig& config, const std::filesystem::path& dir, int threads,
+                    std::int64_t block_size = 64) {
+  RunStudyOptions options;
+  options.out_dir = dir;
+  options.threads = threads;
+  options.block_size = block_size;
+  options.command_line = "test";
+  return RunStudy(config, options);
+}
+
+// The summary is a pure function of the study: the same bytes for 1 and 2 threads
+// (blocks reduced in trial order and merged in block order), and trials.csv too.
+TEST(RunStudy, SummaryIsByteIdenticalForOneAndTwoThreads) {
+  const StudyConfig config = ParseStudyConfig(kStudy, "<test>", {"write_trials=true"});
+  const auto one = TempDir("one"), two = TempDir("two");
+  RunInto(config, one, 1);
+  RunInto(config, two, 2);
+  const std::string summary = ReadFile(one / "summary.csv");
+  ASSERT_GT(summary.size(), 1000u);
+  EXPECT_EQ(summary, ReadFile(two / "summary.csv"));
+  EXPECT_EQ(ReadFile(one / "trials.csv"), ReadFile(two / "trials.csv"));
+  EXPECT_TRUE(std::filesystem::exists(one / "manifest.json"));
+  EXPECT_TRUE(std::filesystem::exists(one / "report.md"));
+  std::filesystem::remove_all(one);
+  std::filesystem::remove_all(two);
+}
+
+TEST(RunStudy, SummaryHasOneRowPerSensorParameterAxisAndNoNaN) {
+  const StudyConfig config = ParseStudyConfig(kStudy, "<test>", {"trials=300"});
+  const auto dir = TempDir("rows");
+  const RunStudyOutcome outcome = RunInto(config, dir, 2);
+  EXPECT_EQ(outcome.trials_done, 300);
+  EXPECT_EQ(outcome.failed_fits, 0);
+  const std::string summary = ReadFile(dir / "summary.csv");
+  EXPECT_EQ(std::count(summary.begin(), summary.end(), '\n'), 1 + 18);
+  EXPECT_EQ(summary.find("nan"), std::string::npos);
+  EXPECT_EQ(summary.find("inf"), std::string::npos);
+  EXPECT_NE(summary.find("gyroscope,nonorthogonality,zx,0.02,deg,300,0,"), std::string::npos);
+  std::filesystem::remove_all(dir);
+}
+
+// MPM needs more positions than its nine parameters: with nine, every fit fails as
+// invalid input, and the summary reports the failures with empty statistics.
+TEST(RunStudy, FailedFitsAreCountedAndLeaveEmptyCells) {
+  const StudyConfig config =
+      ParseStudyConfig(kStudy, "<test>", {"trials=50", "positions=fibonacci:9"});
+  const auto dir = TempDir("fail");
+  const RunStudyOutcome outcome = RunInto(config, dir, 2);
+  EXPECT_EQ(outcome.total_fits, 100);
+  EXPECT_EQ(outcome.failed_fits, 100);
+  const std::string summary = ReadFile(dir / "summary.csv");
+  EXPECT_NE(summary.find("accelerometer,scale_factor,x,0.0005,1,0,50,,,,,,,,"), std::string::npos)
+      << summary;
+  EXPECT_NE(ReadFile(dir / "report.md").find("invalid_input 50"), std::string::npos);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace mpcal::experiments
