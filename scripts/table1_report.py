@@ -53,6 +53,10 @@ def verdict(paper_pct, ours_row, implied_trials):
     return ("paper higher" if z > 0 else "paper lower"), z
 
 
+def tally(counts):
+    return ", ".join(f"{n} {v}" for v, n in sorted(counts.items()))
+
+
 def fmt(x, digits=3):
     return "–" if x is None else f"{x:.{digits}g}"
 
@@ -126,18 +130,24 @@ def main():
             "Ours = relative RMS error of our Monte Carlo, % [95 % CI]; CRLB = relative "
             "Cramér–Rao bound, %. Verdict at the fitted values: the paper's cell agrees when "
             "|log(paper/ours)| ≤ 1.96 × the combined standard error (ours from its interval; "
-            "the paper's from the implied M and the rounding of one decimal).", "",
+            "the paper's from the implied M and the rounding of one decimal). That M is "
+            "inferred from the same cells, so a verdict says whether a cell is consistent "
+            "with the others under one noise level, not that it was predicted independently.",
+            "",
             "| sensor | parameter | axis | paper | ours (fitted) | CRLB (fitted) | verdict | z "
-            "| ours (datasheet 4.7 mg, 0.60 °/s) | CRLB (datasheet) |",
-            "|---|---|---|---|---|---|---|---|---|---|"]
-    counts = {}
+            "| ours (datasheet 4.7 mg, 0.60 °/s, 30 °/s) | CRLB (datasheet) | verdict (datasheet) |",
+            "|---|---|---|---|---|---|---|---|---|---|---|"]
+    counts, counts_d = {}, {}
     for k, p in paper.items():
         fr, dr = fitted[k], datasheet[k]
         v, z = verdict(p, fr, m_value)
+        vd, _ = verdict(p, dr, m_value)
         counts[v] = counts.get(v, 0) + 1
+        counts_d[vd] = counts_d.get(vd, 0) + 1
         out.append(f"| {k[0]} | {k[1]} | {k[2]} | {p} | {ours_cell(fr)} | {fmt(crlb_pct(fr))} | "
-                   f"{v} | {fmt(z, 2)} | {ours_cell(dr)} | {fmt(crlb_pct(dr))} |")
-    out += ["", "Verdicts: " + ", ".join(f"{n} {v}" for v, n in sorted(counts.items())) + ".",
+                   f"{v} | {fmt(z, 2)} | {ours_cell(dr)} | {fmt(crlb_pct(dr))} | {vd} |")
+    out += ["", "Verdicts at the fitted values: " + tally(counts) + "; at the datasheet values: "
+            + tally(counts_d) + ".",
             "", "## What this implies", ""]
     out += implications(fit, fitted, datasheet)
     with open(a.out, "w") as f:

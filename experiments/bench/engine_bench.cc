@@ -30,7 +30,7 @@ void RunTable1(benchmark::State& state, const std::string& mode, std::int64_t tr
 void BM_Table1Aggregate(benchmark::State& state) { RunTable1(state, "aggregate", 200000); }
 BENCHMARK(BM_Table1Aggregate)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 
-void BM_Table1Raw(benchmark::State& state) { RunTable1(state, "raw", 2048); }
+void BM_Table1Raw(benchmark::State& state) { RunTable1(state, "raw", 8192); }
 BENCHMARK(BM_Table1Raw)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 }  // namespace
