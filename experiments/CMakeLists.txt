@@ -20,6 +20,7 @@ find_package(Boost 1.74 REQUIRED)  # header-only Boost.Math: t, chi-square, F qu
 
 add_library(mpcal_experiments
   accumulator.cc
+  checkpoint.cc
   config_yaml.cc
   fit_table.cc
   monte_carlo.cc

@@ -84,6 +84,14 @@ int Main(int argc, char** argv) {
                                         "are identical for any number")
       ->check(CLI::Range(1, 1024));
   run->add_flag("--write-trials", write_trials, "also write every fit to trials.csv");
+  bool resume = false;
+  double checkpoint_interval_s = 5.0;
+  run->add_flag("--resume", resume,
+                "continue the interrupted run in the output folder from its checkpoint.json "
+                "(same CONFIG and --set); the result is the same bytes as an uninterrupted run");
+  run->add_option("--checkpoint-interval", checkpoint_interval_s,
+                  "seconds between checkpoints (default 5)")
+      ->check(CLI::PositiveNumber);
   run->add_flag("--progress,!--no-progress", progress,
                 "force the progress bar on or off (default: on when stderr is a terminal)");
 
@@ -120,17 +128,23 @@ int Main(int argc, char** argv) {
       std::signal(SIGINT, OnSignal);
       std::signal(SIGTERM, OnSignal);
       RunStudyOptions options{OutDir(run_args, config), threads, progress, 256,
-                              CommandLine(argc, argv), &g_stop};
+                              CommandLine(argc, argv), &g_stop, resume,
+                              checkpoint_interval_s};
       const RunStudyOutcome outcome = RunStudy(config, options);
       std::cout << "wrote " << (options.out_dir / "report.md").string() << " ("
                 << outcome.trials_done << " trials, " << outcome.wall_seconds << " s)\n";
-      if (outcome.failed_fits > 0) {
-        std::cerr << "mpcal: warning: " << outcome.failed_fits << " of " << outcome.total_fits
+      if (outcome.failure_threshold_exceeded) {
+        std::cerr << "mpcal: WARNING: " << outcome.failed_fits << " of " << outcome.total_fits
+                  << " fits failed, above max_failure_fraction = "
+                  << config.max_failure_fraction << "; see report.md\n";
+      } else if (outcome.failed_fits > 0) {
+        std::cerr << "mpcal: note: " << outcome.failed_fits << " of " << outcome.total_fits
                   << " fits failed; see report.md\n";
       }
       if (outcome.interrupted) {
         std::cerr << "mpcal: interrupted after " << outcome.trials_done
-                  << " trials; the outputs cover them\n";
+                  << " trials; the outputs cover them. Continue with: "
+                  << CommandLine(argc, argv) << (resume ? "" : " --resume") << "\n";
         return kExitInterrupted;
       }
       return kExitOk;

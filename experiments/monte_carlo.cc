@@ -26,6 +26,12 @@ void CheckSetups(std::span<const SensorSetup> sensors, const MonteCarloOptions& 
   if (options.trials < 1 || options.block_size < 1 || options.threads < 1) {
     throw std::invalid_argument("RunMonteCarlo: trials, block_size and threads must be >= 1");
   }
+  const BlockPlan plan{options.trials, options.block_size};
+  if (options.first_block < 0 || options.first_block > plan.num_blocks()) {
+    throw std::invalid_argument("RunMonteCarlo: first_block " +
+                                std::to_string(options.first_block) + " is outside [0, " +
+                                std::to_string(plan.num_blocks()) + "]");
+  }
 }
 
 }  // namespace
@@ -58,18 +64,20 @@ BlockResult RunBlock(std::span<const SensorSetup> sensors, const MonteCarloOptio
 
 MonteCarloResult RunMonteCarlo(std::span<const SensorSetup> sensors,
                                const MonteCarloOptions& options,
-                               const BlockObserver& observer) {
+                               const BlockObserver& observer,
+                               const StudyAccumulator& prefix) {
   CheckSetups(sensors, options);
   const BlockPlan plan{options.trials, options.block_size};
   MonteCarloResult out;
+  out.accumulator = prefix;
   out.blocks_done = RunBlocksInOrder(
-      plan, 0, options.threads, options.stop,
+      plan, options.first_block, options.threads, options.stop,
       [&](std::int64_t block, int /*thread*/) {
         return RunBlock(sensors, options, plan.begin(block), plan.end(block));
       },
       [&](std::int64_t block, BlockResult&& result) {
         out.accumulator.Merge(result.accumulator);
-        if (observer) observer(block, result);
+        if (observer) observer(block, result, out.accumulator);
       });
   out.interrupted = out.blocks_done < plan.num_blocks();
   return out;

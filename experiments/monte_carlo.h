@@ -34,6 +34,7 @@ struct MonteCarloOptions {
   std::int64_t trials = 0;
   std::int64_t block_size = 256;
   int threads = 1;
+  std::int64_t first_block = 0;            // > 0 when resuming a checkpoint
   bool keep_trials = false;                // fill BlockResult::records
   const std::atomic<bool>* stop = nullptr;  // set asynchronously to stop early
 };
@@ -43,8 +44,10 @@ struct BlockResult {
   std::vector<TrialRecord> records;  // only with keep_trials
 };
 
-// Called in block order with each block's result (to write trials, show progress).
-using BlockObserver = std::function<void(std::int64_t block, const BlockResult&)>;
+// Called in block order with each block's result and the accumulator of all blocks
+// up to and including it (to write trials, show progress, write checkpoints).
+using BlockObserver = std::function<void(std::int64_t block, const BlockResult&,
+                                         const StudyAccumulator& so_far)>;
 
 struct MonteCarloResult {
   StudyAccumulator accumulator;  // over the completed prefix of blocks
@@ -56,8 +59,12 @@ struct MonteCarloResult {
 BlockResult RunBlock(std::span<const SensorSetup> sensors, const MonteCarloOptions& options,
                      std::int64_t begin, std::int64_t end);
 
+// Runs blocks [options.first_block, end) and merges them, in block order, into
+// `prefix` (the accumulator of the blocks before first_block, from a checkpoint):
+// the same merges as one uninterrupted run, hence the same bits.
 MonteCarloResult RunMonteCarlo(std::span<const SensorSetup> sensors,
                                const MonteCarloOptions& options,
-                               const BlockObserver& observer = {});
+                               const BlockObserver& observer = {},
+                               const StudyAccumulator& prefix = {});
 
 }  // namespace mpcal::experiments

@@ -37,8 +37,8 @@ void FailureLines(std::ostringstream& s, const SensorAccumulator& acc, double wa
   s << ".\n";
   if (total > 0 && static_cast<double>(acc.failed()) > warn * static_cast<double>(total)) {
     s << "\n**Warning: " << acc.failed() << " of " << total
-      << " fits failed, above the threshold of " << 100.0 * warn
-      << " %. The statistics use only the converged fits.**\n";
+      << " fits failed, above max_failure_fraction = " << warn
+      << ". The statistics use only the converged fits.**\n";
   }
 }
 
@@ -73,7 +73,7 @@ std::string RenderMonteCarloReport(const ReportContext& context, const StudyConf
     const SensorStudyConfig& sensor = config.sensors[k];
     s << "\n## " << SensorName(sensor.kind) << "\n\n" << DesignLine(config, sensor) << ".\n";
     SensorTable(s, rows, SensorName(sensor.kind));
-    FailureLines(s, accumulators[k], context.failure_warn_fraction);
+    FailureLines(s, accumulators[k], config.max_failure_fraction);
   }
   s << "\nRelative RMS = 100 · RMS(estimate − true) / |true| over the converged fits; the "
        "interval is the large-sample 95 % interval of the mean squared error carried "

@@ -14,7 +14,6 @@ struct ReportContext {
   std::int64_t trials_requested = 0;
   std::int64_t trials_done = 0;
   bool interrupted = false;
-  double failure_warn_fraction = 0.01;  // a sensor above it gets a warning line
 };
 
 // The Monte Carlo report: per sensor, each parameter's relative RMS with its CI,

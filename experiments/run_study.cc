@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "experiments/build_info.h"
+#include "experiments/checkpoint.h"
 #include "experiments/output_files.h"
 #include "experiments/progress.h"
 #include "experiments/report.h"
@@ -15,19 +16,22 @@
 namespace mpcal::experiments {
 namespace {
 
-// trials.csv, streamed in trial order to a temporary file renamed when complete.
+// trials.csv, streamed in trial order to trials.csv.partial, renamed when complete.
+// On resume the partial file is cut back to the length the checkpoint recorded.
 class TrialsWriter {
  public:
-  TrialsWriter(const std::filesystem::path& path, const StudyConfig& config)
-      : path_(path), temporary_(path.string() + ".partial"), out_(temporary_) {
-    if (!out_) throw std::runtime_error("cannot write '" + temporary_.string() + "'");
-    out_ << "trial,sensor,status,iterations";
-    for (int j = 0; j < estimators::kNumParams; ++j) {
-      const ParameterLabel l = LabelOf(sim::SensorKind::kAccelerometer, j);
-      out_ << ',' << l.parameter << '_' << l.axis;
-    }
-    out_ << '\n';
+  TrialsWriter(const std::filesystem::path& path, const StudyConfig& config,
+               std::int64_t resume_bytes)
+      : path_(path), partial_(path.string() + ".partial") {
     for (const SensorStudyConfig& s : config.sensors) kinds_.push_back(s.kind);
+    if (resume_bytes >= 0) {
+      std::filesystem::resize_file(partial_, static_cast<std::uintmax_t>(resume_bytes));
+      out_.open(partial_, std::ios::binary | std::ios::app);
+    } else {
+      out_.open(partial_, std::ios::binary | std::ios::trunc);
+      WriteHeader();
+    }
+    if (!out_) throw std::runtime_error("cannot write '" + partial_.string() + "'");
   }
   void Write(const std::vector<TrialRecord>& records) {
     for (const TrialRecord& r : records) {
@@ -41,17 +45,54 @@ class TrialsWriter {
       out_ << '\n';
     }
   }
+  // Flushes and returns the bytes written so far (for a checkpoint).
+  std::int64_t Flush() {
+    out_.flush();
+    if (!out_) throw std::runtime_error("cannot write '" + partial_.string() + "'");
+    return static_cast<std::int64_t>(out_.tellp());
+  }
   void Commit() {
     out_.close();
-    if (!out_) throw std::runtime_error("cannot write '" + temporary_.string() + "'");
-    std::filesystem::rename(temporary_, path_);
+    if (!out_) throw std::runtime_error("cannot write '" + partial_.string() + "'");
+    std::filesystem::rename(partial_, path_);
   }
 
  private:
-  std::filesystem::path path_, temporary_;
+  void WriteHeader() {
+    out_ << "trial,sensor,status,iterations";
+    for (int j = 0; j < estimators::kNumParams; ++j) {
+      const ParameterLabel l = LabelOf(sim::SensorKind::kAccelerometer, j);
+      out_ << ',' << l.parameter << '_' << l.axis;
+    }
+    out_ << '\n';
+  }
+
+  std::filesystem::path path_, partial_;
   std::ofstream out_;
   std::vector<sim::SensorKind> kinds_;
 };
+
+// The checkpoint to start from: empty, or the one in the output folder when
+// resuming, checked to belong to this study.
+Checkpoint StartingPoint(const StudyConfig& config, const RunStudyOptions& options) {
+  Checkpoint start;
+  start.study_fingerprint = StudyFingerprint(config.resolved_yaml, options.block_size);
+  if (!options.resume) return start;
+  const std::filesystem::path path = options.out_dir / "checkpoint.json";
+  if (!std::filesystem::exists(path)) {
+    throw ConfigError("--resume: no checkpoint.json in '" + options.out_dir.string() +
+                      "' (the run there finished, or never started)");
+  }
+  const Checkpoint found = ReadCheckpoint(path);
+  if (found.study_fingerprint != start.study_fingerprint) {
+    throw ConfigError("--resume: the checkpoint in '" + options.out_dir.string() +
+                      "' was made by a different study file, --set values or block size");
+  }
+  if ((found.trials_csv_bytes >= 0) != config.write_trials) {
+    throw ConfigError("--resume: write_trials differs from the checkpointed run");
+  }
+  return found;
+}
 
 nlohmann::json Manifest(const StudyConfig& config, const RunStudyOptions& options,
                         const RunStudyOutcome& outcome) {
@@ -69,6 +110,7 @@ nlohmann::json Manifest(const StudyConfig& config, const RunStudyOptions& option
   m["trials_requested"] = config.trials;
   m["trials_done"] = outcome.trials_done;
   m["interrupted"] = outcome.interrupted;
+  m["resumed"] = options.resume;
   m["block_size"] = options.block_size;
   m["threads"] = options.threads;
   m["wall_time_s"] = outcome.wall_seconds;
@@ -76,6 +118,37 @@ nlohmann::json Manifest(const StudyConfig& config, const RunStudyOptions& option
       outcome.wall_seconds > 0 ? static_cast<double>(outcome.trials_done) / outcome.wall_seconds
                                : 0.0;
   return m;
+}
+
+// summary.csv, report.md and manifest.json of the trials done so far.
+void WriteOutputs(const StudyConfig& config, const RunStudyOptions& options,
+                  const std::vector<estimators::Crlb>& bounds, const MonteCarloResult& result,
+                  RunStudyOutcome& outcome) {
+  std::vector<SummaryRow> rows;
+  std::vector<SensorAccumulator> accumulators;
+  for (std::size_t k = 0; k < config.sensors.size(); ++k) {
+    const SensorAccumulator& acc = result.accumulator.sensors[k];
+    const auto sensor_rows = BuildSummaryRows(config.sensors[k], acc, bounds[k]);
+    rows.insert(rows.end(), sensor_rows.begin(), sensor_rows.end());
+    accumulators.push_back(acc);
+    outcome.failed_fits += acc.failed();
+    outcome.total_fits += acc.ok() + acc.failed();
+    outcome.failure_threshold_exceeded |=
+        static_cast<double>(acc.failed()) >
+        config.max_failure_fraction * static_cast<double>(acc.ok() + acc.failed());
+  }
+  std::ostringstream summary;
+  WriteSummaryCsv(summary, rows);
+  WriteFileAtomically(options.out_dir / "summary.csv", summary.str());
+  const ReportContext context{"Study `" + config.name + "`",
+                              "Made by `" + options.command_line + "` (mpcal " +
+                                  std::string(Version()) + ", " + std::string(GitRevision()) +
+                                  ").",
+                              config.trials, outcome.trials_done, outcome.interrupted};
+  WriteFileAtomically(options.out_dir / "report.md",
+                      RenderMonteCarloReport(context, config, rows, accumulators));
+  WriteFileAtomically(options.out_dir / "manifest.json",
+                      Manifest(config, options, outcome).dump(2) + "\n");
 }
 
 }  // namespace
@@ -99,49 +172,48 @@ RunStudyOutcome RunStudy(const StudyConfig& config, const RunStudyOptions& optio
   const std::vector<SensorSetup> setups = MakeSensorSetups(config);
   std::vector<estimators::Crlb> bounds;
   for (const SensorStudyConfig& s : config.sensors) bounds.push_back(SensorCrlb(config, s));
+  const Checkpoint start = StartingPoint(config, options);
   EnsureDirectory(options.out_dir);
   std::optional<TrialsWriter> trials;
-  if (config.write_trials) trials.emplace(options.out_dir / "trials.csv", config);
+  if (config.write_trials) {
+    trials.emplace(options.out_dir / "trials.csv", config, start.trials_csv_bytes);
+  }
+  const std::filesystem::path checkpoint_path = options.out_dir / "checkpoint.json";
+  auto checkpoint = [&](std::int64_t next_block, const StudyAccumulator& so_far) {
+    WriteCheckpoint(checkpoint_path, {start.study_fingerprint, next_block, so_far,
+                                      trials ? trials->Flush() : -1});
+  };
 
-  MonteCarloOptions mc{config.seed, config.trials, options.block_size, options.threads,
-                       config.write_trials, options.stop};
+  MonteCarloOptions mc{config.seed,      config.trials,       options.block_size,
+                       options.threads,  start.next_block,    config.write_trials,
+                       options.stop};
   ProgressBar progress(options.progress, config.trials, "trials");
-  std::int64_t done = 0;
-  const auto start = std::chrono::steady_clock::now();
-  const MonteCarloResult result =
-      RunMonteCarlo(setups, mc, [&](std::int64_t, const BlockResult& block) {
-        if (trials) trials->Write(block.records);
-        done += block.accumulator.trials;
-        progress.Update(done);
-      });
+  const auto begin = std::chrono::steady_clock::now();
+  auto last_checkpoint = begin;
+  const MonteCarloResult result = RunMonteCarlo(
+      setups, mc,
+      [&](std::int64_t block, const BlockResult& r, const StudyAccumulator& so_far) {
+        if (trials) trials->Write(r.records);
+        progress.Update(so_far.trials);
+        const auto now = std::chrono::steady_clock::now();
+        if (std::chrono::duration<double>(now - last_checkpoint).count() >=
+            options.checkpoint_interval_s) {
+          checkpoint(block + 1, so_far);
+          last_checkpoint = now;
+        }
+      },
+      start.accumulator);
   RunStudyOutcome outcome;
-  outcome.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  outcome.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
   outcome.trials_done = result.accumulator.trials;
   outcome.interrupted = result.interrupted;
-  if (trials) trials->Commit();
-
-  std::vector<SummaryRow> rows;
-  std::vector<SensorAccumulator> accumulators;
-  for (std::size_t k = 0; k < config.sensors.size(); ++k) {
-    const SensorAccumulator& acc = result.accumulator.sensors[k];
-    const auto sensor_rows = BuildSummaryRows(config.sensors[k], acc, bounds[k]);
-    rows.insert(rows.end(), sensor_rows.begin(), sensor_rows.end());
-    accumulators.push_back(acc);
-    outcome.failed_fits += acc.failed();
-    outcome.total_fits += acc.ok() + acc.failed();
+  if (outcome.interrupted) checkpoint(result.blocks_done, result.accumulator);
+  WriteOutputs(config, options, bounds, result, outcome);
+  if (!outcome.interrupted) {
+    if (trials) trials->Commit();
+    std::filesystem::remove(checkpoint_path);
   }
-  std::ostringstream summary;
-  WriteSummaryCsv(summary, rows);
-  WriteFileAtomically(options.out_dir / "summary.csv", summary.str());
-  const ReportContext context{"Study `" + config.name + "`",
-                              "Made by `" + options.command_line + "` (mpcal " +
-                                  std::string(Version()) + ", " + std::string(GitRevision()) +
-                                  ").",
-                              config.trials, outcome.trials_done, outcome.interrupted};
-  WriteFileAtomically(options.out_dir / "report.md",
-                      RenderMonteCarloReport(context, config, rows, accumulators));
-  WriteFileAtomically(options.out_dir / "manifest.json",
-                      Manifest(config, options, outcome).dump(2) + "\n");
   return outcome;
 }
 

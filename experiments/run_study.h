@@ -1,6 +1,8 @@
 #pragma once
 // `mpcal run` and `mpcal crlb`: a validated study configuration in, the output folder
-// (summary.csv, crlb.csv, manifest.json, report.md, trials.csv) out.
+// (summary.csv, crlb.csv, manifest.json, report.md, trials.csv) out. While a run is
+// unfinished, checkpoint.json holds its state; an interrupted or killed run
+// continues with `resume` and gives the bytes an uninterrupted run would.
 
 #include <atomic>
 #include <cstdint>
@@ -20,6 +22,9 @@ struct RunStudyOptions {
   std::int64_t block_size = 256;
   std::string command_line;  // recorded in the manifest
   const std::atomic<bool>* stop = nullptr;
+  // Continue from out_dir/checkpoint.json (same study file and --set values).
+  bool resume = false;
+  double checkpoint_interval_s = 5.0;  // how often checkpoint.json is rewritten
 };
 
 struct RunStudyOutcome {
@@ -28,6 +33,7 @@ struct RunStudyOutcome {
   double wall_seconds = 0.0;
   std::int64_t failed_fits = 0;
   std::int64_t total_fits = 0;
+  bool failure_threshold_exceeded = false;  // some sensor above max_failure_fraction
 };
 
 // The generator and estimator of each sensor of the study.

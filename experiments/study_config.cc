@@ -58,6 +58,7 @@ constexpr KeySchema kStudyKeys[] = {
     {.name = "samples_per_position"},
     {.name = "sample_rate_hz"},
     {.name = "write_trials", .required = false},
+    {.name = "max_failure_fraction", .required = false},
     {.name = "accelerometer", .required = false, .children = kAccelerometerKeys},
     {.name = "gyroscope", .required = false, .children = kGyroscopeKeys},
 };
@@ -89,6 +90,8 @@ constexpr Choice<Method> kGyroscopeMethods[] = {
 };
 
 constexpr NumberRule kPositive{[](double x) { return x > 0.0; }, "must be > 0"};
+constexpr NumberRule kFraction{[](double x) { return x >= 0.0 && x <= 1.0; },
+                               "must be in [0, 1]"};
 constexpr NumberRule kNonZero{[](double x) { return x != 0.0; }, "must be non-zero"};
 constexpr NumberRule kScaleFactor{[](double x) { return std::abs(x) < 0.5; },
                                   "must be within (-0.5, 0.5)"};
@@ -265,6 +268,10 @@ StudyConfig ReadStudy(const Field& root) {
   config.sample_rate_hz = cy::ReadNumber(root.Child("sample_rate_hz"), kPositive);
   const Field write_trials = root.Child("write_trials");
   config.write_trials = write_trials.present() && cy::ReadBool(write_trials);
+  const Field max_failures = root.Child("max_failure_fraction");
+  if (max_failures.present()) {
+    config.max_failure_fraction = cy::ReadNumber(max_failures, kFraction);
+  }
   ReadSensors(root, config);
   return config;
 }

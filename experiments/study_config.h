@@ -46,6 +46,9 @@ struct StudyConfig {
   int samples_per_position = 0;
   double sample_rate_hz = 0.0;
   bool write_trials = false;
+  // A sensor whose share of failed fits exceeds this is reported loudly (report.md,
+  // stderr); the statistics always use the converged fits only.
+  double max_failure_fraction = 0.01;
   std::vector<SensorStudyConfig> sensors;  // accelerometer first, then gyroscope
   // The study file after --set overrides, as YAML text: the manifest records it.
   std::string resolved_yaml;

@@ -101,7 +101,23 @@ TEST(RunStudy, FailedFitsAreCountedAndLeaveEmptyCells) {
   const std::string summary = ReadFile(dir / "summary.csv");
   EXPECT_NE(summary.find("accelerometer,scale_factor,x,0.0005,1,0,50,,,,,,,,"), std::string::npos)
       << summary;
-  EXPECT_NE(ReadFile(dir / "report.md").find("invalid_input 50"), std::string::npos);
+  EXPECT_TRUE(outcome.failure_threshold_exceeded);
+  const std::string report = ReadFile(dir / "report.md");
+  EXPECT_NE(report.find("invalid_input 50"), std::string::npos);
+  EXPECT_NE(report.find("**Warning: 50 of 50 fits failed"), std::string::npos) << report;
+  std::filesystem::remove_all(dir);
+}
+
+// The threshold is a key: at max_failure_fraction = 1 the same failures are only
+// counted, not flagged.
+TEST(RunStudy, FailureThresholdIsAKey) {
+  const StudyConfig config = ParseStudyConfig(
+      kStudy, "<test>", {"trials=20", "positions=fibonacci:9", "max_failure_fraction=1"});
+  const auto dir = TempDir("threshold");
+  const RunStudyOutcome outcome = RunInto(config, dir, 1);
+  EXPECT_EQ(outcome.failed_fits, 40);
+  EXPECT_FALSE(outcome.failure_threshold_exceeded);
+  EXPECT_EQ(ReadFile(dir / "report.md").find("Warning"), std::string::npos);
   std::filesystem::remove_all(dir);
 }
 

@@ -1,0 +1,133 @@
+// Interruption for real: the mpcal binary as a child process, killed with SIGKILL
+// (no chance to clean up) or stopped with SIGINT, then resumed; the outputs must be
+// the bytes of an uninterrupted run.
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+extern char** environ;
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kConfig = std::string(MPCAL_SOURCE_DIR) + "/experiments/configs/table1.yaml";
+
+// Raw noise makes a trial ~1 ms, so 3000 trials (12 blocks) run for a second or two:
+// long enough to be interrupted between checkpoints written every 0.05 s.
+std::vector<std::string> RunArgs(const fs::path& out) {
+  return {MPCAL_BINARY, "run", kConfig, "--out", out.string(), "--trials", "3000",
+          "--set", "noise_generation=raw", "--write-trials", "--threads", "2",
+          "--no-progress", "--checkpoint-interval", "0.05"};
+}
+
+pid_t Spawn(std::vector<std::string> args) {
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  return rc == 0 ? pid : -1;
+}
+
+int Wait(pid_t pid) {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
+  return WEXITSTATUS(status);
+}
+
+int RunChild(std::vector<std::string> args) { return Wait(Spawn(std::move(args))); }
+
+std::string Read(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+fs::path Fresh(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() /
+                       ("mpcal_resume_" + name + "_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  return dir;
+}
+
+// Waits until the child has written a checkpoint, then `extra` longer.
+void WaitForCheckpoint(const fs::path& dir, std::chrono::milliseconds extra) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (!fs::exists(dir / "checkpoint.json") && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  std::this_thread::sleep_for(extra);
+}
+
+class Resume : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    reference_ = new fs::path(Fresh("reference"));
+    ASSERT_EQ(RunChild(RunArgs(*reference_)), 0);
+  }
+  static void TearDownTestSuite() {
+    fs::remove_all(*reference_);
+    delete reference_;
+  }
+  // Interrupts a run with `signal` after `delay`, resumes it and compares.
+  void InterruptAndResume(int signal, std::chrono::milliseconds delay, int expected_exit) {
+    const fs::path dir = Fresh("run" + std::to_string(signal) + "_" +
+                               std::to_string(delay.count()));
+    const pid_t child = Spawn(RunArgs(dir));
+    ASSERT_GT(child, 0);
+    WaitForCheckpoint(dir, delay);
+    kill(child, signal);
+    ASSERT_EQ(Wait(child), expected_exit);
+    ASSERT_TRUE(fs::exists(dir / "checkpoint.json")) << "the run finished before the signal";
+    std::vector<std::string> resume = RunArgs(dir);
+    resume.push_back("--resume");
+    ASSERT_EQ(RunChild(resume), 0);
+    EXPECT_EQ(Read(dir / "summary.csv"), Read(*reference_ / "summary.csv"));
+    EXPECT_EQ(Read(dir / "trials.csv"), Read(*reference_ / "trials.csv"));
+    EXPECT_FALSE(fs::exists(dir / "checkpoint.json"));
+    fs::remove_all(dir);
+  }
+  static fs::path* reference_;
+};
+fs::path* Resume::reference_ = nullptr;
+
+TEST_F(Resume, AfterSigkillRightAfterTheFirstCheckpoint) {
+  InterruptAndResume(SIGKILL, std::chrono::milliseconds(0), 128 + SIGKILL);
+}
+
+TEST_F(Resume, AfterSigkillMidRun) {
+  InterruptAndResume(SIGKILL, std::chrono::milliseconds(400), 128 + SIGKILL);
+}
+
+TEST_F(Resume, AfterSigintWhichExits130) {
+  InterruptAndResume(SIGINT, std::chrono::milliseconds(200), 130);
+}
+
+TEST_F(Resume, WithoutACheckpointIsAUsageError) {
+  const fs::path dir = Fresh("none");
+  std::vector<std::string> resume = RunArgs(dir);
+  resume.push_back("--resume");
+  EXPECT_EQ(RunChild(resume), 2);
+  EXPECT_FALSE(fs::exists(dir / "summary.csv"));
+}
+
+}  // namespace
