@@ -4,6 +4,7 @@ mpcal_add_test(estimators_tests
     calibration_model_test.cc
     crlb_test.cc
     gauss_helmert_test.cc
+    invariance_test.cc
     known_orientation_lsq_test.cc
     six_position_test.cc
     test_designs.cc
