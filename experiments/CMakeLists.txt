@@ -30,6 +30,7 @@ add_library(mpcal_experiments
   published_table.cc
   report.cc
   run_study.cc
+  sample_size_sweep.cc
   study_config.cc
   summary.cc
   ${MPCAL_BUILD_INFO_CC}

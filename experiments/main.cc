@@ -14,6 +14,7 @@
 #include "experiments/fit_table.h"
 #include "experiments/progress.h"
 #include "experiments/run_study.h"
+#include "experiments/sample_size_sweep.h"
 #include "experiments/study_config.h"
 
 namespace mpcal::experiments {
@@ -130,7 +131,12 @@ int Main(int argc, char** argv) {
       RunStudyOptions options{OutDir(run_args, config), threads, progress, 256,
                               CommandLine(argc, argv), &g_stop, resume,
                               checkpoint_interval_s};
-      const RunStudyOutcome outcome = RunStudy(config, options);
+      if (resume && config.study != "monte_carlo") {
+        throw ConfigError("--resume is available for study: monte_carlo only (for now)");
+      }
+      const RunStudyOutcome outcome = config.study == "sample_size_sweep"
+                                          ? RunSampleSizeSweep(config, options)
+                                          : RunStudy(config, options);
       std::cout << "wrote " << (options.out_dir / "report.md").string() << " ("
                 << outcome.trials_done << " trials, " << outcome.wall_seconds << " s)\n";
       if (outcome.failure_threshold_exceeded) {

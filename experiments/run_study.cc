@@ -35,14 +35,7 @@ class TrialsWriter {
   }
   void Write(const std::vector<TrialRecord>& records) {
     for (const TrialRecord& r : records) {
-      const sim::SensorKind kind = kinds_[static_cast<std::size_t>(r.sensor)];
-      out_ << r.trial << ',' << SensorName(kind) << ',' << estimators::StatusName(r.status)
-           << ',' << r.iterations;
-      for (int j = 0; j < estimators::kNumParams; ++j) {
-        const bool ok = r.status == estimators::Status::kConverged;
-        out_ << ',' << (ok ? FormatNumber(r.xi[j] * LabelOf(kind, j).si_to_display) : "");
-      }
-      out_ << '\n';
+      WriteTrialsCsvRow(out_, r, kinds_[static_cast<std::size_t>(r.sensor)]);
     }
   }
   // Flushes and returns the bytes written so far (for a checkpoint).
@@ -58,14 +51,7 @@ class TrialsWriter {
   }
 
  private:
-  void WriteHeader() {
-    out_ << "trial,sensor,status,iterations";
-    for (int j = 0; j < estimators::kNumParams; ++j) {
-      const ParameterLabel l = LabelOf(sim::SensorKind::kAccelerometer, j);
-      out_ << ',' << l.parameter << '_' << l.axis;
-    }
-    out_ << '\n';
-  }
+  void WriteHeader() { WriteTrialsCsvHeader(out_); }
 
   std::filesystem::path path_, partial_;
   std::ofstream out_;

@@ -1,5 +1,6 @@
 #include "experiments/study_config.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -55,7 +56,8 @@ constexpr KeySchema kStudyKeys[] = {
     {.name = "seed"},
     {.name = "noise_generation"},
     {.name = "positions"},
-    {.name = "samples_per_position"},
+    {.name = "samples_per_position", .required = false},
+    {.name = "trials_at_samples_per_position", .required = false},
     {.name = "sample_rate_hz"},
     {.name = "write_trials", .required = false},
     {.name = "max_failure_fraction", .required = false},
@@ -69,7 +71,7 @@ constexpr KeySchema kStudyKeys[] = {
 enum class StudyKind { kImplemented, kNotImplementedYet };
 constexpr Choice<StudyKind> kStudyKinds[] = {
     {"monte_carlo", StudyKind::kImplemented},
-    {"sample_size_sweep", StudyKind::kNotImplementedYet},
+    {"sample_size_sweep", StudyKind::kImplemented},
     {"position_sets", StudyKind::kNotImplementedYet},
 };
 
@@ -253,6 +255,57 @@ void ReadSensors(const Field& root, StudyConfig& config) {
   }
 }
 
+// The sweep's default grid: octaves from 16 to 20000 through 500, 4100 (the
+// paper's size) and 7000 (where the paper sees no further improvement).
+constexpr int kDefaultSweep[] = {16, 32, 64, 128, 256, 500, 1000, 2000, 4100, 7000, 10000, 20000};
+constexpr int kDefaultTrialsAt[] = {500, 7000};
+
+// A list of increasing integers >= 1.
+std::vector<int> ReadSizeList(const Field& field) {
+  if (!field.node().IsSequence() || field.node().size() == 0) {
+    field.Fail("value '" + field.ValueText() + "': expected a list of integers >= 1");
+  }
+  std::vector<int> sizes;
+  for (std::size_t i = 0; i < field.node().size(); ++i) {
+    sizes.push_back(static_cast<int>(cy::ReadInteger(field.Item(i), 1, kMaxInt)));
+    if (i > 0 && sizes[i] <= sizes[i - 1]) field.Item(i).FailValue("must exceed the one before");
+  }
+  return sizes;
+}
+
+// samples_per_position: an integer for monte_carlo; for sample_size_sweep a list
+// (default kDefaultSweep) and trials_at_samples_per_position, members of it.
+void ReadSampleSizes(const Field& root, StudyConfig& config) {
+  const Field n = root.Child("samples_per_position");
+  const Field at = root.Child("trials_at_samples_per_position");
+  if (config.study != "sample_size_sweep") {
+    if (at.present()) at.FailAtKey("is for study: sample_size_sweep only");
+    if (!n.present()) n.FailRaw("key 'samples_per_position': missing (required)");
+    if (n.node().IsSequence()) n.Fail("a list of sizes is for study: sample_size_sweep");
+    config.samples_per_position = static_cast<int>(cy::ReadInteger(n, 1, kMaxInt));
+    return;
+  }
+  config.sweep_samples_per_position =
+      n.present() ? ReadSizeList(n) : std::vector<int>(std::begin(kDefaultSweep), std::end(kDefaultSweep));
+  config.samples_per_position = config.sweep_samples_per_position.front();
+  const std::vector<int>& grid = config.sweep_samples_per_position;
+  if (!at.present()) {
+    for (int size : kDefaultTrialsAt) {
+      if (std::find(grid.begin(), grid.end(), size) != grid.end()) {
+        config.trials_at_samples_per_position.push_back(size);
+      }
+    }
+    return;
+  }
+  config.trials_at_samples_per_position = ReadSizeList(at);
+  for (std::size_t i = 0; i < config.trials_at_samples_per_position.size(); ++i) {
+    const int size = config.trials_at_samples_per_position[i];
+    if (std::find(grid.begin(), grid.end(), size) == grid.end()) {
+      at.Item(i).FailValue("is not one of samples_per_position");
+    }
+  }
+}
+
 StudyConfig ReadStudy(const Field& root) {
   StudyConfig config;
   config.study = ReadStudyKind(root.Child("study"));
@@ -263,8 +316,7 @@ StudyConfig ReadStudy(const Field& root) {
   config.noise_generation = cy::ReadChoice<sim::NoiseGeneration>(
       root.Child("noise_generation"), kNoiseGenerations);
   config.positions = ReadPositions(root.Child("positions"));
-  config.samples_per_position =
-      static_cast<int>(cy::ReadInteger(root.Child("samples_per_position"), 1, kMaxInt));
+  ReadSampleSizes(root, config);
   config.sample_rate_hz = cy::ReadNumber(root.Child("sample_rate_hz"), kPositive);
   const Field write_trials = root.Child("write_trials");
   config.write_trials = write_trials.present() && cy::ReadBool(write_trials);

@@ -43,7 +43,11 @@ struct StudyConfig {
   std::uint64_t seed = 0;
   sim::NoiseGeneration noise_generation = sim::NoiseGeneration::kAggregate;
   sim::PositionSet positions;
-  int samples_per_position = 0;
+  int samples_per_position = 0;  // monte_carlo; the first grid point of a sweep
+  // sample_size_sweep: the grid of samples per position (increasing), and the sizes
+  // at which every trial's estimate goes to trials.csv.
+  std::vector<int> sweep_samples_per_position;
+  std::vector<int> trials_at_samples_per_position;
   double sample_rate_hz = 0.0;
   bool write_trials = false;
   // A sensor whose share of failed fits exceeds this is reported loudly (report.md,

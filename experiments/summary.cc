@@ -109,11 +109,15 @@ void WriteCrlbCsv(std::ostream& out, const std::vector<CrlbRow>& rows) {
   }
 }
 
-void WriteSummaryCsv(std::ostream& out, const std::vector<SummaryRow>& rows) {
+void WriteSummaryCsv(std::ostream& out, const std::vector<SummaryRow>& rows,
+                     const LeadingColumn& leading) {
+  if (!leading.name.empty()) out << leading.name << ',';
   out << "sensor,parameter,axis,true_value,unit,trials_ok,trials_failed,mean_estimate,bias,"
          "std,rms_error,relative_rms_pct,relative_rms_ci_low_pct,relative_rms_ci_high_pct,"
          "crlb_std,rms_to_crlb\n";
-  for (const SummaryRow& r : rows) {
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const SummaryRow& r = rows[k];
+    if (!leading.name.empty()) out << leading.values.at(k) << ',';
     out << r.bound.sensor << ',' << r.bound.label.parameter << ',' << r.bound.label.axis << ','
         << FormatNumber(r.bound.true_value) << ',' << r.bound.label.unit << ',' << r.trials_ok
         << ',' << r.trials_failed << ',' << FormatNumber(r.mean_estimate) << ','
@@ -123,6 +127,28 @@ void WriteSummaryCsv(std::ostream& out, const std::vector<SummaryRow>& rows) {
         << FormatNumber(r.relative_rms_ci_high_pct) << ',' << FormatNumber(r.bound.crlb_std)
         << ',' << FormatNumber(r.rms_to_crlb) << '\n';
   }
+}
+
+void WriteTrialsCsvHeader(std::ostream& out, std::string_view leading_name) {
+  if (!leading_name.empty()) out << leading_name << ',';
+  out << "trial,sensor,status,iterations";
+  for (int j = 0; j < estimators::kNumParams; ++j) {
+    const ParameterLabel l = LabelOf(sim::SensorKind::kAccelerometer, j);
+    out << ',' << l.parameter << '_' << l.axis;
+  }
+  out << '\n';
+}
+
+void WriteTrialsCsvRow(std::ostream& out, const TrialRecord& r, sim::SensorKind sensor,
+                       std::string_view leading) {
+  if (!leading.empty()) out << leading << ',';
+  out << r.trial << ',' << SensorName(sensor) << ',' << estimators::StatusName(r.status) << ','
+      << r.iterations;
+  const bool ok = r.status == estimators::Status::kConverged;
+  for (int j = 0; j < estimators::kNumParams; ++j) {
+    out << ',' << (ok ? FormatNumber(r.xi[j] * LabelOf(sensor, j).si_to_display) : "");
+  }
+  out << '\n';
 }
 
 }  // namespace mpcal::experiments

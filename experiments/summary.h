@@ -12,6 +12,7 @@
 
 #include "estimators/crlb.h"
 #include "experiments/accumulator.h"
+#include "experiments/monte_carlo.h"
 #include "experiments/parameter_table.h"
 #include "experiments/study_config.h"
 
@@ -54,7 +55,20 @@ std::vector<SummaryRow> BuildSummaryRows(const SensorStudyConfig& sensor,
 estimators::Crlb SensorCrlb(const StudyConfig& config, const SensorStudyConfig& sensor);
 
 void WriteCrlbCsv(std::ostream& out, const std::vector<CrlbRow>& rows);
-void WriteSummaryCsv(std::ostream& out, const std::vector<SummaryRow>& rows);
+
+// An extra first column of a table (e.g. samples_per_position of a sweep): its name
+// and one value per row; no column when the name is empty.
+struct LeadingColumn {
+  std::string_view name;
+  std::vector<std::string> values;
+};
+void WriteSummaryCsv(std::ostream& out, const std::vector<SummaryRow>& rows,
+                     const LeadingColumn& leading = {});
+
+// trials.csv: one row per fit, the estimate in display units (empty when it failed).
+void WriteTrialsCsvHeader(std::ostream& out, std::string_view leading_name = "");
+void WriteTrialsCsvRow(std::ostream& out, const TrialRecord& record, sim::SensorKind sensor,
+                       std::string_view leading = "");
 
 // A number as the tables print it ("%.9g"), or "" when absent or not finite.
 std::string FormatNumber(const std::optional<double>& value);

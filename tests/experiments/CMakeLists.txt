@@ -6,6 +6,7 @@ mpcal_add_test(experiments_tests
     fit_table_test.cc
     resume_test.cc
     run_study_test.cc
+    sample_size_sweep_test.cc
     study_config_test.cc
 )
 # The shipped study files (experiments/configs/*.yaml) are read from the source tree.
