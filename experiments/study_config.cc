@@ -193,7 +193,12 @@ SensorStudyConfig ReadSensor(const Field& section, const SensorSpec& spec) {
 
 std::string ReadStudyKind(const Field& field) {
   if (cy::ReadChoice<StudyKind>(field, kStudyKinds) == StudyKind::kNotImplementedYet) {
-    field.FailValue("is not implemented yet (implemented: monte_carlo)");
+    std::string implemented;
+    for (const Choice<StudyKind>& kind : kStudyKinds) {
+      if (kind.value != StudyKind::kImplemented) continue;
+      implemented += (implemented.empty() ? "" : ", ") + std::string(kind.name);
+    }
+    field.FailValue("is not implemented yet (implemented: " + implemented + ")");
   }
   return field.node().Scalar();
 }

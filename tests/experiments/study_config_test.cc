@@ -280,10 +280,8 @@ TEST(StudyConfigErrors, NamesAndChoices) {
 }
 
 TEST(StudyConfigErrors, StudyKindsNotImplementedYet) {
-  ExpectValueError("study: monte_carlo", "study: sample_size_sweep", "study",
-                   "sample_size_sweep", "not implemented yet");
   ExpectValueError("study: monte_carlo", "study: position_sets", "study", "position_sets",
-                   "not implemented yet");
+                   "not implemented yet (implemented: monte_carlo, sample_size_sweep)");
   ExpectValueError("study: monte_carlo", "study: montecarlo", "study", "montecarlo",
                    "did you mean 'monte_carlo'?");
 }
