@@ -1,6 +1,7 @@
 #include "sim/position_set.h"
 
 #include <charconv>
+#include <algorithm>
 #include <cmath>
 #include <initializer_list>
 #include <numbers>
@@ -15,7 +16,7 @@ namespace {
 
 constexpr double kUnitTolerance = 1e-6;
 constexpr const char* kKnownSets =
-    "six, cube26, cube18, cube14, cube20, edges12, corners8, fibonacci:N, random:N, "
+    "six, cube26, cube18, cube14, cube20, edges12, corners8, fibonacci:N, cap:N:DEG, random:N, "
     "random:N:SEED";
 
 using Directions = std::vector<Eigen::Vector3d>;
@@ -75,6 +76,23 @@ Directions Fibonacci(int n) {
   return points;
 }
 
+// The Fibonacci lattice on the spherical cap within max_deg of +z: z uniform in
+// [cos max_deg, 1] (equal areas), the same golden-angle azimuths. A design for a rig
+// that cannot tilt further, or a deliberately uninformative cluster.
+Directions Cap(int n, double max_deg) {
+  const double golden_angle = std::numbers::pi * (3.0 - std::sqrt(5.0));
+  const double z_min = std::cos(max_deg * std::numbers::pi / 180.0);
+  Directions points;
+  points.reserve(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    const double z = 1.0 - (i + 0.5) / n * (1.0 - z_min);
+    const double rho = std::sqrt(std::max(0.0, 1.0 - z * z));
+    const double phi = golden_angle * i;
+    points.emplace_back(rho * std::cos(phi), rho * std::sin(phi), z);
+  }
+  return points;
+}
+
 // Uniform on the sphere: a standard normal triple, normalised [Muller1959]. Point
 // i is PreciseNormals variates 0..2 of key (seed, 0), stream (i, 0,
 // kRandomPositions); its norm is never 0 (see PreciseNormals).
@@ -126,6 +144,16 @@ std::optional<Directions> MakeGenerated(std::string_view spec) {
   if (family == "fibonacci") {
     return Fibonacci(
         static_cast<int>(ParseCount(spec, rest, "fibonacci:N", "N", 1, kMaxPoints)));
+  }
+  if (family == "cap") {
+    const std::size_t second = rest.find(':');
+    if (second == std::string_view::npos) {
+      throw std::invalid_argument("position set '" + std::string(spec) +
+                                  "': expected cap:N:DEG (DEG the half-angle about +z)");
+    }
+    const auto n = ParseCount(spec, rest.substr(0, second), "cap:N:DEG", "N", 1, kMaxPoints);
+    const auto deg = ParseCount(spec, rest.substr(second + 1), "cap:N:DEG", "DEG", 1, 180);
+    return Cap(static_cast<int>(n), static_cast<double>(deg));
   }
   if (family != "random") return std::nullopt;
   std::uint64_t seed = 1;

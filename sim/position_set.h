@@ -22,6 +22,7 @@ struct PositionSet {
 //   cube18    faces + edges      cube14  faces + corners    cube20  edges + corners
 //   edges12   the 12 edge mid-points   corners8  the 8 corners
 //   fibonacci:N   N >= 1 points of the Fibonacci lattice on the sphere
+//   cap:N:DEG     N Fibonacci points on the cap within DEG (integer 1..180) of +z
 //   random:N      N >= 1 points uniform on the sphere, seed 1; random:N:SEED
 // Orders: edges are (s1 e_a + s2 e_b)/sqrt(2) for the axis pairs (a,b) = (x,y),
 // (x,z), (y,z), each with signs (s1,s2) = (+,+), (+,-), (-,+), (-,-); corners are

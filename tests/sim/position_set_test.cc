@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 
@@ -187,6 +188,31 @@ TEST(PositionSetTest, BadSpecsThrowNamingTheSpec) {
        {"fibonacci:0", "fibonacci:-3", "fibonacci:x", "fibonacci:", "fibonacci:5:1",
         "random:5:", "random:5:-1", "random:5:4294967296", "random:1000001",
         "random:99999999999999999999", "walk:3"}) {
+    const std::string message = InvalidArgumentMessage([&] { MakePositionSet(spec); });
+    EXPECT_NE(message.find(Quoted(spec)), std::string::npos) << spec << ": " << message;
+  }
+}
+
+// cap:N:DEG: unit vectors within DEG of +z (z >= cos DEG up to rounding), spread
+// over the cap: the lowest point is within one lattice step of the rim; the full
+// sphere (DEG 180) has the same z grid as fibonacci:N.
+TEST(PositionSetTest, CapStaysWithinItsHalfAngle) {
+  const PositionSet cap = MakePositionSet("cap:40:30");
+  ASSERT_EQ(cap.directions.size(), 40u);
+  const double z_min = std::cos(30.0 * std::numbers::pi / 180.0);
+  double lowest = 1.0;
+  for (const Eigen::Vector3d& u : cap.directions) {
+    EXPECT_NEAR(u.norm(), 1.0, 1e-15);
+    EXPECT_GE(u.z(), z_min - 1e-15);
+    lowest = std::min(lowest, u.z());
+  }
+  EXPECT_LT(lowest, z_min + (1.0 - z_min) / 40.0);
+  const PositionSet sphere = MakePositionSet("cap:12:180");
+  const PositionSet fibonacci = MakePositionSet("fibonacci:12");
+  for (std::size_t i = 0; i < 12; ++i) {
+    EXPECT_NEAR(sphere.directions[i].z(), fibonacci.directions[i].z(), 1e-15);
+  }
+  for (const char* spec : {"cap:10", "cap:10:0", "cap:10:181", "cap:0:30"}) {
     const std::string message = InvalidArgumentMessage([&] { MakePositionSet(spec); });
     EXPECT_NE(message.find(Quoted(spec)), std::string::npos) << spec << ": " << message;
   }
