@@ -2,6 +2,10 @@
 add_library(mpcal_estimators
   calibration_model.cc
   crlb.cc
+  design_objective.cc
+  design_scores.cc
+  design_search.cc
+  design_subset.cc
   estimate.cc
   gauss_helmert.cc
   known_orientation_lsq.cc
