@@ -22,6 +22,7 @@ add_library(mpcal_experiments
   accumulator.cc
   checkpoint.cc
   config_yaml.cc
+  design_command.cc
   fit_table.cc
   monte_carlo.cc
   output_files.cc

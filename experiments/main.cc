@@ -11,6 +11,7 @@
 #include <CLI/CLI.hpp>
 #include <omp.h>
 
+#include "experiments/design_command.h"
 #include "experiments/fit_table.h"
 #include "experiments/progress.h"
 #include "experiments/run_study.h"
@@ -63,7 +64,8 @@ int Main(int argc, char** argv) {
       "  mpcal crlb experiments/configs/table1.yaml          the bound only, in seconds\n"
       "  mpcal run experiments/configs/table1.yaml           the Monte Carlo study\n"
       "  mpcal run table1.yaml --trials 500 --set gyroscope.turntable_rate_dps=60\n"
-      "  mpcal fit-table table1.yaml --table experiments/data/paper_table1.csv\n\n"
+      "  mpcal fit-table table1.yaml --table experiments/data/paper_table1.csv\n"
+      "  mpcal design --positions 14 --criterion A --method mpm --max-tilt-deg 90\n\n"
       "Outputs go to results/<name>/ (summary.csv, manifest.json, report.md).\n"
       "Exit status: 0 ok, 1 runtime failure, 2 bad usage or study file, 130 interrupted.",
       "mpcal"};
@@ -113,6 +115,32 @@ int Main(int argc, char** argv) {
       ->required()
       ->check(CLI::ExistingFile);
 
+  DesignArgs design_args;
+  CLI::App* design = app.add_subcommand(
+      "design", "search the N positions that minimise the A- or maximise the D-criterion "
+                "of a method's information; writes a positions CSV and compares it with "
+                "cube26 and the named sets of N");
+  design->add_option("--positions", design_args.count, "number of positions N")
+      ->required()
+      ->check(CLI::Range(1, 100000));
+  design->add_option("--criterion", design_args.criterion, "A (trace of the bound) or D "
+                                                           "(determinant of the information)")
+      ->check(CLI::IsMember({"A", "D"}));
+  design->add_option("--method", design_args.method, "mpm, mmpm (norm methods) or mspm")
+      ->check(CLI::IsMember({"mpm", "mmpm", "mspm"}));
+  design->add_option("--max-tilt-deg", design_args.max_tilt_deg,
+                     "reachable tilt of the reference from +z (90: the rig cannot turn the "
+                     "sensor upside down)")
+      ->check(CLI::Range(1.0, 180.0));
+  design->add_option("--reachable", design_args.reachable_csv,
+                     "choose the N best of these orientations (positions CSV: x,y,z)")
+      ->check(CLI::ExistingFile);
+  design->add_option("--starts", design_args.starts, "search starts (default 32)")
+      ->check(CLI::Range(1, 100000));
+  design->add_option("--seed", design_args.seed, "seed of the random starts (default 1)");
+  design->add_option("--out", design_args.out_csv,
+                     "output CSV (default results/designs/<method>_<criterion>_<N>.csv)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -153,6 +181,16 @@ int Main(int argc, char** argv) {
                   << CommandLine(argc, argv) << (resume ? "" : " --resume") << "\n";
         return kExitInterrupted;
       }
+      return kExitOk;
+    }
+    if (design->parsed()) {
+      if (design_args.out_csv.empty()) {
+        design_args.out_csv = std::filesystem::path("results/designs") /
+                              (design_args.method + "_" + design_args.criterion + "_" +
+                               std::to_string(design_args.count) + ".csv");
+      }
+      design_args.command_line = CommandLine(argc, argv);
+      std::cout << RunDesign(design_args);
       return kExitOk;
     }
     if (crlb->parsed()) {

@@ -1,11 +1,13 @@
 #include "sim/position_set.h"
 
-#include <charconv>
 #include <algorithm>
+#include <charconv>
 #include <cmath>
+#include <fstream>
 #include <initializer_list>
 #include <numbers>
 #include <optional>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -17,7 +19,7 @@ namespace {
 constexpr double kUnitTolerance = 1e-6;
 constexpr const char* kKnownSets =
     "six, cube26, cube18, cube14, cube20, edges12, corners8, fibonacci:N, cap:N:DEG, random:N, "
-    "random:N:SEED";
+    "random:N:SEED, PATH.csv";
 
 using Directions = std::vector<Eigen::Vector3d>;
 
@@ -179,7 +181,55 @@ std::optional<Directions> MakeCube(std::string_view spec) {
 
 }  // namespace
 
+PositionSet ReadPositionSetCsv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument("position set file '" + path + "': cannot be read");
+  std::vector<Eigen::Vector3d> directions;
+  std::string line;
+  bool header = false;
+  for (int number = 1; std::getline(in, line); ++number) {
+    if (line.empty() || line[0] == '#') continue;
+    const std::string where = "position set file '" + path + "' line " + std::to_string(number);
+    if (!header) {
+      if (line != "x,y,z") throw std::invalid_argument(where + ": expected the header x,y,z");
+      header = true;
+      continue;
+    }
+    std::istringstream fields(line);
+    Eigen::Vector3d u;
+    char comma1 = 0, comma2 = 0;
+    if (!(fields >> u.x() >> comma1 >> u.y() >> comma2 >> u.z()) || comma1 != ',' ||
+        comma2 != ',' || !(fields >> std::ws).eof()) {
+      throw std::invalid_argument(where + ": '" + line + "' is not three numbers x,y,z");
+    }
+    if (!u.allFinite() || std::abs(u.norm() - 1.0) > kUnitTolerance) {
+      throw std::invalid_argument(where + ": '" + line + "' is not a unit vector");
+    }
+    directions.push_back(u.normalized());
+  }
+  if (directions.empty()) {
+    throw std::invalid_argument("position set file '" + path + "': no directions");
+  }
+  return {path, std::move(directions)};
+}
+
+std::string PositionSetCsv(const std::vector<Eigen::Vector3d>& directions,
+                           const std::string& comment) {
+  std::ostringstream out;
+  std::istringstream lines(comment);
+  for (std::string line; std::getline(lines, line);) out << "# " << line << '\n';
+  out << "x,y,z\n";
+  for (const Eigen::Vector3d& u : directions) {
+    out << FormatDouble(u.x()) << ',' << FormatDouble(u.y()) << ',' << FormatDouble(u.z())
+        << '\n';
+  }
+  return out.str();
+}
+
 PositionSet MakePositionSet(std::string_view spec) {
+  if (spec.size() > 4 && spec.substr(spec.size() - 4) == ".csv") {
+    return ReadPositionSetCsv(std::string(spec));
+  }
   std::optional<Directions> directions = MakeCube(spec);
   if (!directions) directions = MakeGenerated(spec);
   if (!directions) {

@@ -32,8 +32,18 @@ struct PositionSet {
 // random: point i is a normalised triple of PreciseNormals (normal.h) of key
 // (SEED, 0), stream (position i, sensor 0, kRandomPositions) [Muller1959]; the same
 // spec gives the same points everywhere. N <= 1000000, SEED < 2^32.
+//   PATH.csv      the directions in a CSV file (ReadPositionSetCsv), e.g. a design
+//                 that `mpcal design` wrote
 // Throws std::invalid_argument naming the spec when it is not one of these.
 PositionSet MakePositionSet(std::string_view spec);
+
+// A CSV file of directions: a header line `x,y,z`, then one unit vector per line;
+// lines starting with '#' are comments (`mpcal design` records how the set was made
+// there). Throws std::invalid_argument naming the file, line and value.
+PositionSet ReadPositionSetCsv(const std::string& path);
+// Writes `directions` in that format, each line of `comment` as a '#' line first.
+std::string PositionSetCsv(const std::vector<Eigen::Vector3d>& directions,
+                           const std::string& comment);
 
 // An explicit, non-empty list of directions, named "list"; each must be finite and
 // of unit norm within 1e-6 (it is then normalised). Throws std::invalid_argument

@@ -1,8 +1,12 @@
 #include "sim/position_set.h"
 
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -216,6 +220,34 @@ TEST(PositionSetTest, CapStaysWithinItsHalfAngle) {
     const std::string message = InvalidArgumentMessage([&] { MakePositionSet(spec); });
     EXPECT_NE(message.find(Quoted(spec)), std::string::npos) << spec << ": " << message;
   }
+}
+
+// The CSV format of `mpcal design`: written (shortest round-trip decimals), read back
+// and renormalised, which moves a component by at most a few ulp (4.5e-16 = 2 eps of
+// a unit component); comments skipped; bad lines name file and line.
+TEST(PositionSetTest, CsvRoundTripAndErrors) {
+  const auto dir = std::filesystem::temp_directory_path();
+  const std::string path = (dir / ("mpcal_positions_" + std::to_string(::getpid()) + ".csv")).string();
+  const PositionSet fib = MakePositionSet("fibonacci:7");
+  {
+    std::ofstream out(path);
+    out << PositionSetCsv(fib.directions, "a comment\nover two lines");
+  }
+  const PositionSet back = MakePositionSet(path);
+  EXPECT_EQ(back.name, path);
+  ASSERT_EQ(back.directions.size(), 7u);
+  for (std::size_t i = 0; i < 7; ++i) {
+    EXPECT_LE((back.directions[i] - fib.directions[i]).cwiseAbs().maxCoeff(), 4.5e-16);
+  }
+  for (const char* bad : {"x,y,z\n1,0\n", "x,y,z\n2,0,0\n", "1,0,0\n", "x,y,z\n"}) {
+    {
+      std::ofstream out(path);
+      out << bad;
+    }
+    const std::string message = InvalidArgumentMessage([&] { ReadPositionSetCsv(path); });
+    EXPECT_NE(message.find(path), std::string::npos) << message;
+  }
+  std::filesystem::remove(path);
 }
 
 }  // namespace

@@ -1,0 +1,30 @@
+#pragma once
+// `mpcal design`: the N-direction set that optimises the A- or D-criterion of a
+// method (estimators/design_search.h), optionally within a tilt limit or chosen from
+// a list of reachable orientations; saved as a positions CSV that a study file's
+// `positions:` reads, and scored against cube26 and the other named sets of N.
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+
+namespace mpcal::experiments {
+
+struct DesignArgs {
+  int count = 26;
+  std::string criterion = "A";  // A | D
+  std::string method = "mpm";   // mpm | mmpm | mspm
+  std::optional<double> max_tilt_deg;
+  std::filesystem::path reachable_csv;  // empty: the continuous sphere (or cap)
+  int starts = 32;
+  std::uint64_t seed = 1;
+  std::filesystem::path out_csv;
+  std::string command_line;  // recorded in the CSV's comment lines
+};
+
+// Searches, writes out_csv and returns the printable comparison. Throws ConfigError
+// for bad arguments.
+std::string RunDesign(const DesignArgs& args);
+
+}  // namespace mpcal::experiments
