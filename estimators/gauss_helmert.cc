@@ -16,6 +16,8 @@
 #include <sstream>
 #include <vector>
 
+#include <Eigen/Cholesky>
+
 #include "estimators/method.h"
 #include "estimators/normal_equations.h"
 #include "estimators/observation_checks.h"
@@ -43,19 +45,43 @@ std::optional<std::size_t> FindFaceByReading(std::span<const StaticObservation> 
   return best;
 }
 
+// The bias of the sphere that best fits the readings with T = I: |l_i - b|^2 = K^2 is
+// linear in (b, c = |b|^2 - K^2) as 2 l_i^T b - c = |l_i|^2, solved by least squares.
+// For a symmetric set this is about the mean reading; for a set bunched on one side
+// (a cap, a hemisphere) the mean is far off (~0.9 K for a 45 deg cap) and the
+// iteration would diverge from it. Falls back to the mean when the readings do not
+// determine a sphere (e.g. all in one plane).
+Eigen::Vector3d SphereFitBias(std::span<const StaticObservation> obs) {
+  Eigen::Matrix4d normal = Eigen::Matrix4d::Zero();
+  Eigen::Vector4d rhs = Eigen::Vector4d::Zero();
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const StaticObservation& o : obs) {
+    const Eigen::Vector4d row(2.0 * o.mean.x(), 2.0 * o.mean.y(), 2.0 * o.mean.z(), -1.0);
+    normal.noalias() += row * row.transpose();
+    rhs += row * o.mean.squaredNorm();
+    mean += o.mean;
+  }
+  mean /= static_cast<double>(obs.size());
+  const Eigen::LDLT<Eigen::Matrix4d> ldlt(normal);
+  const Eigen::Vector4d solution = ldlt.solve(rhs);
+  const bool determined = ldlt.info() == Eigen::Success && ldlt.isPositive() &&
+                          ldlt.vectorD().minCoeff() > 1e-12 * ldlt.vectorD().maxCoeff() &&
+                          solution.allFinite();
+  return determined ? Eigen::Vector3d(solution.head<3>()) : mean;
+}
+
 // Iteration zero [Paper]: SF and b from the SPM formulas when the six faces are
 // among the readings (found by the readings, since MPM does not know the
-// directions), th = 0; otherwise T = I and b = the mean reading.
+// directions), th = 0; otherwise T = I and b from the sphere fit (the paper's mean
+// reading fails for one-sided sets, see SphereFitBias).
 CalibrationModel InitialModel(std::span<const StaticObservation> obs, double K) {
   ParamVector xi = ParamVector::Zero();
   for (int axis = 0; axis < 3; ++axis) {
     const auto plus = FindFaceByReading(obs, axis, 1.0);
     const auto minus = FindFaceByReading(obs, axis, -1.0);
     if (!plus || !minus) {
-      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-      for (const StaticObservation& o : obs) mean += o.mean;
       xi.setZero();
-      xi.segment<3>(kBiasX) = mean / static_cast<double>(obs.size());
+      xi.segment<3>(kBiasX) = SphereFitBias(obs);
       return CalibrationModel(xi);
     }
     const double lp = obs[*plus].mean[axis], lm = obs[*minus].mean[axis];

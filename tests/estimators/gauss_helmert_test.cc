@@ -76,6 +76,13 @@ TEST(GaussHelmertNorm, CovarianceIsTheBoundAtTheTruth) {
   }
 }
 
+// A one-sided set (a 60 deg cap about +z): the mean reading is ~0.75 K off the
+// bias, a start the iteration diverged from; the sphere-fit start recovers it.
+TEST(GaussHelmertNorm, RecoversFromAOneSidedSet) {
+  ExpectRecovers(testing::LargeErrorAccelerometer(),
+                 sim::MakePositionSet("cap:20:60").directions, kGravity);
+}
+
 TEST(GaussHelmertNorm, TooFewPositionsIsInvalid) {
   const auto obs = NoiseFreeObservations(testing::Table1Accelerometer(),
                                          testing::FaceDirections(), kGravity);
