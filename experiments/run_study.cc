@@ -148,6 +148,8 @@ std::vector<SensorSetup> MakeSensorSetups(const StudyConfig& config) {
     g.positions = config.positions;
     g.reference = s.reference;
     g.samples_per_position = config.samples_per_position;
+    g.sample_rate_hz = config.sample_rate_hz;
+    g.transition_s = config.transition_s;
     g.mode = config.noise_generation;
     setups.push_back({sim::Generator(g), s.method, std::abs(s.reference)});
   }

@@ -27,10 +27,41 @@ using estimators::Method;
 
 // ----------------------------------------------------------------------------------
 // The schema: the allowed keys of each section (README.md documents each one).
-// A new noise process adds its keys to k*NoiseKeys and a read in ReadNoise.
+// A new noise process adds its keys to k*NoiseKeys and k*NoiseNames and a read in
+// ReadNoise.
 
-constexpr KeySchema kAccelerometerNoiseKeys[] = {{.name = "white_sigma_mg"}};
-constexpr KeySchema kGyroscopeNoiseKeys[] = {{.name = "white_sigma_dps"}};
+constexpr KeySchema kAccelerometerNoiseKeys[] = {
+    {.name = "white_sigma_mg", .required = false},  // exactly one of these two
+    {.name = "white_density_mg_per_sqrt_hz", .required = false},
+    {.name = "bias_instability_mg", .required = false},  // both or neither
+    {.name = "bias_instability_tau_s", .required = false},
+    {.name = "random_walk_mg_per_sqrt_s", .required = false},
+    {.name = "quantization_mg", .required = false},
+    {.name = "turn_on_bias_mg", .required = false},
+};
+constexpr KeySchema kGyroscopeNoiseKeys[] = {
+    {.name = "white_sigma_dps", .required = false},
+    {.name = "white_density_dps_per_sqrt_hz", .required = false},
+    {.name = "bias_instability_dps", .required = false},
+    {.name = "bias_instability_tau_s", .required = false},
+    {.name = "random_walk_dps_per_sqrt_s", .required = false},
+    {.name = "quantization_dps", .required = false},
+    {.name = "turn_on_bias_dps", .required = false},
+};
+
+// The same keys by role, for ReadNoise.
+struct NoiseKeyNames {
+  std::string_view white_sigma, white_density, bias_instability, bias_instability_tau,
+      random_walk, quantization, turn_on;
+};
+constexpr NoiseKeyNames kAccelerometerNoiseNames{
+    "white_sigma_mg",      "white_density_mg_per_sqrt_hz", "bias_instability_mg",
+    "bias_instability_tau_s", "random_walk_mg_per_sqrt_s", "quantization_mg",
+    "turn_on_bias_mg"};
+constexpr NoiseKeyNames kGyroscopeNoiseNames{
+    "white_sigma_dps",     "white_density_dps_per_sqrt_hz", "bias_instability_dps",
+    "bias_instability_tau_s", "random_walk_dps_per_sqrt_s", "quantization_dps",
+    "turn_on_bias_dps"};
 
 constexpr KeySchema kAccelerometerKeys[] = {
     {.name = "method"},
@@ -58,7 +89,9 @@ constexpr KeySchema kStudyKeys[] = {
     {.name = "positions"},
     {.name = "samples_per_position", .required = false},
     {.name = "trials_at_samples_per_position", .required = false},
+    {.name = "total_samples", .required = false},
     {.name = "sample_rate_hz"},
+    {.name = "transition_s", .required = false},
     {.name = "write_trials", .required = false},
     {.name = "max_failure_fraction", .required = false},
     {.name = "accelerometer", .required = false, .children = kAccelerometerKeys},
@@ -68,11 +101,11 @@ constexpr KeySchema kStudyKeys[] = {
 // ----------------------------------------------------------------------------------
 // Value tables
 
-enum class StudyKind { kImplemented, kNotImplementedYet };
+enum class StudyKind { kMonteCarlo, kSampleSizeSweep, kPositionSets };
 constexpr Choice<StudyKind> kStudyKinds[] = {
-    {"monte_carlo", StudyKind::kImplemented},
-    {"sample_size_sweep", StudyKind::kImplemented},
-    {"position_sets", StudyKind::kNotImplementedYet},
+    {"monte_carlo", StudyKind::kMonteCarlo},
+    {"sample_size_sweep", StudyKind::kSampleSizeSweep},
+    {"position_sets", StudyKind::kPositionSets},
 };
 
 constexpr Choice<sim::NoiseGeneration> kNoiseGenerations[] = {
@@ -118,17 +151,17 @@ struct SensorSpec {
   NumberRule reference_rule;
   double (*reference_to_si)(double);
   std::string_view bias_key;
-  std::string_view white_sigma_key;
+  const NoiseKeyNames* noise_keys;
   double (*to_si)(double);  // bias and noise unit -> SI
 };
 
 const SensorSpec kSensors[] = {
     {"accelerometer", sim::SensorKind::kAccelerometer, kAccelerometerMethods,
      "gravity_mps2", kStandardGravityMps2, kPositive, Identity, "bias_mg",
-     "white_sigma_mg", MilliGToMps2},
+     &kAccelerometerNoiseNames, MilliGToMps2},
     {"gyroscope", sim::SensorKind::kGyroscope, kGyroscopeMethods, "turntable_rate_dps",
      std::numeric_limits<double>::quiet_NaN(), kNonZero, DegToRad, "bias_dps",
-     "white_sigma_dps", DegToRad},
+     &kGyroscopeNoiseNames, DegToRad},
 };
 
 const SensorSpec& OtherSensor(const SensorSpec& spec) {
@@ -166,15 +199,70 @@ double ReadReference(const Field& section, const SensorSpec& spec) {
   return spec.reference_to_si(cy::ReadNumber(field, spec.reference_rule));
 }
 
-sim::NoiseModel ReadNoise(const Field& noise, const SensorSpec& spec) {
-  sim::NoiseModel model;
+constexpr NumberRule kNonNegative{[](double x) { return x >= 0.0; }, "must be >= 0"};
+
+// An optional noise magnitude (0 = off) in the sensor's unit, in SI; 0 if absent.
+double ReadOptionalNoise(const Field& noise, std::string_view key,
+                         const SensorSpec& spec) {
+  const Field field = noise.Child(key);
+  return field.present() ? spec.to_si(cy::ReadNumber(field, kNonNegative)) : 0.0;
+}
+
+// The white per-sample sigma: white_sigma, or the density converted here, once,
+// to density * sqrt(sample_rate_hz) (sim::WhiteSigmaPerSample), so that every user
+// of NoiseModel::white_sigma (the estimators' weight, the bound) sees it.
+double ReadWhiteSigma(const Field& noise, const SensorSpec& spec,
+                      const StudyConfig& study) {
+  const NoiseKeyNames& keys = *spec.noise_keys;
+  const Field sigma = noise.Child(keys.white_sigma);
+  const Field density = noise.Child(keys.white_density);
+  std::string both = "'";  // (appends: GCC 12 warns falsely on "'" + std::string)
+  both.append(keys.white_sigma).append("' (per sample) or '");
+  both.append(keys.white_density).append("'");
+  if (sigma.present() && density.present()) {
+    density.FailAtKey("give either " + both + ", not both");
+  }
   // The estimators weight by 1/sigma^2: sigma = 0 is not a noise-free sensor here.
-  model.white_sigma =
-      spec.to_si(cy::ReadNumber(noise.Child(spec.white_sigma_key), kPositive));
+  if (sigma.present()) return spec.to_si(cy::ReadNumber(sigma, kPositive));
+  if (!density.present()) sigma.FailAtKey("missing (required): give " + both);
+  sim::NoiseModel white;
+  white.white_density_per_sqrt_hz = spec.to_si(cy::ReadNumber(density, kPositive));
+  return sim::WhiteSigmaPerSample(white, study.sample_rate_hz);
+}
+
+// The noise section in SI (sim/sensor_truth.h); `study` gives the sample rate and
+// the noise generation read before it.
+sim::NoiseModel ReadNoise(const Field& noise, const SensorSpec& spec,
+                          const StudyConfig& study) {
+  const NoiseKeyNames& keys = *spec.noise_keys;
+  sim::NoiseModel model;
+  model.white_sigma = ReadWhiteSigma(noise, spec, study);
+  const Field bias = noise.Child(keys.bias_instability);
+  const Field tau = noise.Child(keys.bias_instability_tau);
+  if (bias.present() != tau.present()) {
+    (bias.present() ? tau : bias)
+        .FailAtKey("missing: give '" + std::string(keys.bias_instability) + "' and '" +
+                   std::string(keys.bias_instability_tau) + "' together (or neither)");
+  }
+  if (bias.present()) {
+    model.bias_instability_sigma = spec.to_si(cy::ReadNumber(bias, kNonNegative));
+    model.bias_instability_tau_s = cy::ReadNumber(tau, kPositive);
+  }
+  model.random_walk_per_sqrt_s = ReadOptionalNoise(noise, keys.random_walk, spec);
+  model.turn_on_sigma = ReadOptionalNoise(noise, keys.turn_on, spec);
+  model.quantization_step = ReadOptionalNoise(noise, keys.quantization, spec);
+  if (model.quantization_step > 0.0 &&
+      study.noise_generation != sim::NoiseGeneration::kRaw) {
+    noise.Child(keys.quantization)
+        .FailValue(
+            "needs noise_generation: raw (aggregate mode draws the position means, "
+            "never the samples to quantize)");
+  }
   return model;
 }
 
-SensorStudyConfig ReadSensor(const Field& section, const SensorSpec& spec) {
+SensorStudyConfig ReadSensor(const Field& section, const SensorSpec& spec,
+                             const StudyConfig& study) {
   SensorStudyConfig sensor;
   sensor.kind = spec.kind;
   sensor.method = ReadMethod(section.Child("method"), spec);
@@ -187,19 +275,12 @@ SensorStudyConfig ReadSensor(const Field& section, const SensorSpec& spec) {
       cy::ReadVector3(section.Child("nonorthogonality_deg"), kAngleDeg)
           .unaryExpr(&DegToRad);
   sensor.truth = estimators::CalibrationModel::FromParts(scale_factor, bias, theta_rad);
-  sensor.noise = ReadNoise(section.Child("noise"), spec);
+  sensor.noise = ReadNoise(section.Child("noise"), spec, study);
   return sensor;
 }
 
 std::string ReadStudyKind(const Field& field) {
-  if (cy::ReadChoice<StudyKind>(field, kStudyKinds) == StudyKind::kNotImplementedYet) {
-    std::string implemented;
-    for (const Choice<StudyKind>& kind : kStudyKinds) {
-      if (kind.value != StudyKind::kImplemented) continue;
-      implemented += (implemented.empty() ? "" : ", ") + std::string(kind.name);
-    }
-    field.FailValue("is not implemented yet (implemented: " + implemented + ")");
-  }
+  cy::ReadChoice<StudyKind>(field, kStudyKinds);  // fails naming the kinds
   return field.node().Scalar();
 }
 
@@ -253,7 +334,7 @@ sim::PositionSet ReadPositions(const Field& field) {
 void ReadSensors(const Field& root, StudyConfig& config) {
   for (const SensorSpec& spec : kSensors) {
     const Field section = root.Child(spec.section);
-    if (section.present()) config.sensors.push_back(ReadSensor(section, spec));
+    if (section.present()) config.sensors.push_back(ReadSensor(section, spec, config));
   }
   if (config.sensors.empty()) {
     root.FailRaw("no sensor: give an 'accelerometer' or a 'gyroscope' section (or both)");
@@ -265,9 +346,9 @@ void ReadSensors(const Field& root, StudyConfig& config) {
 constexpr int kDefaultSweep[] = {16, 32, 64, 128, 256, 500, 1000, 2000, 4100, 7000, 10000, 20000};
 constexpr int kDefaultTrialsAt[] = {500, 7000};
 
-// A list of increasing integers >= 1.
-std::vector<int> ReadSizeList(const Field& field) {
-  if (!field.node().IsSequence() || field.node().size() == 0) {
+// A list of increasing integers >= 1 (empty only where allow_empty).
+std::vector<int> ReadSizeList(const Field& field, bool allow_empty = false) {
+  if (!field.node().IsSequence() || (field.node().size() == 0 && !allow_empty)) {
     field.Fail("value '" + field.ValueText() + "': expected a list of integers >= 1");
   }
   std::vector<int> sizes;
@@ -302,13 +383,39 @@ void ReadSampleSizes(const Field& root, StudyConfig& config) {
     }
     return;
   }
-  config.trials_at_samples_per_position = ReadSizeList(at);
+  config.trials_at_samples_per_position = ReadSizeList(at, /*allow_empty=*/true);
   for (std::size_t i = 0; i < config.trials_at_samples_per_position.size(); ++i) {
     const int size = config.trials_at_samples_per_position[i];
     if (std::find(grid.begin(), grid.end(), size) == grid.end()) {
       at.Item(i).FailValue("is not one of samples_per_position");
     }
   }
+}
+
+// positions: one set, or for position_sets a list of sets (names, fibonacci:N,
+// cap:N:DEG, random:N, PATH.csv); total_samples (position_sets only) gives every set
+// the same measuring time.
+void ReadStudyPositions(const Field& root, StudyConfig& config) {
+  const Field f = root.Child("positions");
+  const Field total = root.Child("total_samples");
+  if (config.study != "position_sets") {
+    if (total.present()) total.FailAtKey("is for study: position_sets only");
+    config.positions = ReadPositions(f);
+    return;
+  }
+  if (!f.present() || !f.node().IsSequence() || f.node().size() == 0) {
+    f.Fail("value '" + f.ValueText() +
+           "': position_sets needs a list of sets, e.g. [cube26, cube14, fibonacci:14]");
+  }
+  for (std::size_t i = 0; i < f.node().size(); ++i) {
+    const Field item = f.Item(i);
+    if (!item.node().IsScalar()) {
+      item.Fail("value '" + item.ValueText() + "': expected a set name or PATH.csv");
+    }
+    config.position_sets.push_back(ReadPositions(item));
+  }
+  config.positions = config.position_sets.front();
+  if (total.present()) config.total_samples = cy::ReadInteger(total, 1, kMaxInt);
 }
 
 StudyConfig ReadStudy(const Field& root) {
@@ -320,9 +427,13 @@ StudyConfig ReadStudy(const Field& root) {
       static_cast<std::uint64_t>(cy::ReadInteger(root.Child("seed"), 0, kMaxSeed));
   config.noise_generation = cy::ReadChoice<sim::NoiseGeneration>(
       root.Child("noise_generation"), kNoiseGenerations);
-  config.positions = ReadPositions(root.Child("positions"));
+  ReadStudyPositions(root, config);
   ReadSampleSizes(root, config);
   config.sample_rate_hz = cy::ReadNumber(root.Child("sample_rate_hz"), kPositive);
+  const Field transition = root.Child("transition_s");
+  if (transition.present()) {
+    config.transition_s = cy::ReadNumber(transition, kNonNegative);
+  }
   const Field write_trials = root.Child("write_trials");
   config.write_trials = write_trials.present() && cy::ReadBool(write_trials);
   const Field max_failures = root.Child("max_failure_fraction");

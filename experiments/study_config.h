@@ -42,13 +42,20 @@ struct StudyConfig {
   std::int64_t trials = 0;
   std::uint64_t seed = 0;
   sim::NoiseGeneration noise_generation = sim::NoiseGeneration::kAggregate;
-  sim::PositionSet positions;
+  sim::PositionSet positions;  // position_sets: the first of position_sets
+  // position_sets: the sets compared, and (optional) the total samples over all
+  // positions that every set gets (samples_per_position = total / positions).
+  std::vector<sim::PositionSet> position_sets;
+  std::optional<std::int64_t> total_samples;
   int samples_per_position = 0;  // monte_carlo; the first grid point of a sweep
   // sample_size_sweep: the grid of samples per position (increasing), and the sizes
   // at which every trial's estimate goes to trials.csv.
   std::vector<int> sweep_samples_per_position;
   std::vector<int> trials_at_samples_per_position;
   double sample_rate_hz = 0.0;
+  // Seconds between the last sample of a position and the first of the next,
+  // beyond one sample period (sim::GeneratorOptions::transition_s), >= 0.
+  double transition_s = 0.0;
   bool write_trials = false;
   // A sensor whose share of failed fits exceeds this is reported loudly (report.md,
   // stderr); the statistics always use the converged fits only.

@@ -1,27 +1,52 @@
 #pragma once
 // Synthetic static calibration data: one StaticObservation per position and trial.
 //
-// Per position i, with u_i the unit direction, K the reference and N samples:
+// Per position i (visited in order), with u_i the unit direction, K the reference
+// and N samples:
 //
 //   x_i  = K u_i                      true input              [sensor units]
 //   mu_i = T(xi) x_i + b              true mean reading       [Paper, Eq. (4)]
-//   aggregate:  mean_i = mu_i + (sigma / sqrt(N)) z,  z ~ N(0, I_3)
-//   raw:        mean_i = mu_i + sigma (1/N) sum_{n<N} z_n,  z_n ~ N(0, I_3)
+//   aggregate:  mean_i = mu_i + (sigma / sqrt(N)) z + c + M_i^GM + M_i^RW
+//   raw:        mean_i = (1/N) sum_{k<N} Q(mu_i + c + sigma z_k + b_k + r_k)
+//
+// with sigma the white per-sample sigma, z, z_k ~ N(0, I_3), c the turn-on bias,
+// b_k, r_k the Gauss-Markov and random-walk states, Q the quantization, and M_i the
+// window means of those states drawn from their exact joint law (see
+// sim/noise_process.h for the processes, the time base and the law). The states
+// run through the whole trial, across the transition_s gaps between positions.
+// The observation's sigma is the white per-sample sigma (the estimators' weight);
+// the time-correlated noise, the turn-on bias and the quantization are not in it.
 //
 // Randomness is counter-based (see normal.h): every variate is a pure function of
 // (seed, trial, sensor, position, sample), so the data of a trial do not depend on
 // which thread makes it or in which order trials are made. Key (seed, trial);
-// aggregate z_i[axis] = FastNormals variate 3 i + axis of stream (0, sensor,
-// kWhiteAggregate), one call for all positions (the fast transform's 1.5e-7
-// relative error and its 6.66 sigma tail cut are far below what any Monte Carlo
-// resolves, and the precise transform would cost 3 us of the ~10 us a trial takes);
-// raw z_n[axis] = FastNormals variate axis * N + n of stream (i, sensor, kWhiteRaw).
+// streams (position, sensor, tag) and the variate numbers within them:
+//   aggregate white  z_i[axis] = FastNormals variate 3 i + axis of stream
+//                    (0, sensor, kWhiteAggregate), one call for all positions (the
+//                    fast transform's 1.5e-7 relative error and its 6.66 sigma tail
+//                    cut are far below what any Monte Carlo resolves, and the
+//                    precise transform would cost 3 us of the ~10 us a trial takes);
+//   raw white        z_n[axis] = FastNormals variate axis * N + n of stream
+//                    (i, sensor, kWhiteRaw);
+//   aggregate GM/RW  FastNormals variate 9 i + 3 j + axis of stream (0, sensor,
+//                    kBiasInstabilityAggregate | kRandomWalkAggregate), one call
+//                    for all positions; j = 0 the entry variate (position 0: the
+//                    start of the state; later: the gap from position i - 1),
+//                    j = 1, 2 the window's z1, z2 (WindowLaw);
+//   raw GM/RW        FastNormals variate axis * N + k of stream (i, sensor,
+//                    kBiasInstabilityRaw | kRandomWalkRaw); k = 0 the entry, k >= 1
+//                    the innovation into sample k;
+//   turn-on          c[axis] = turn_on_sigma * PreciseNormals variate axis of
+//                    stream (0, sensor, kTurnOnBias), the same in both modes.
+// A process that is off draws nothing, and adding one leaves the others' bits
+// unchanged.
 
 #include <cstdint>
 #include <span>
 #include <vector>
 
 #include "estimators/observation.h"
+#include "sim/noise_process.h"
 #include "sim/normal.h"
 #include "sim/position_set.h"
 #include "sim/sensor_truth.h"
@@ -29,32 +54,46 @@
 namespace mpcal::sim {
 
 enum class NoiseGeneration {
-  kAggregate,  // the position mean from its exact law, N(mu, sigma^2/N I): O(positions)
+  kAggregate,  // the position means from their exact joint law: O(positions)
   kRaw,        // every sample drawn, then averaged: O(positions * samples)
 };
 
 struct GeneratorOptions {
   SensorKind sensor = SensorKind::kAccelerometer;
   SensorTruth truth;
-  PositionSet positions;       // true directions of the reference
+  PositionSet positions;  // true directions of the reference
   // Reference magnitude with sign [sensor units]: gravity (m/s^2) or turntable rate
   // (rad/s, negative = the table turning the other way). Must be non-zero, finite.
   double reference = 0.0;
   int samples_per_position = 0;  // >= 1
   NoiseGeneration mode = NoiseGeneration::kAggregate;
+  // fs [Hz]: > 0 when truth.noise has a white density, a bias instability or a
+  // random walk; 0 (not given) is allowed otherwise.
+  double sample_rate_hz = 0.0;
+  // Seconds without samples between the last sample of a position and the first
+  // of the next (that step lasts 1/fs + transition_s), >= 0.
+  double transition_s = 0.0;
 };
 
-// Scratch memory of one thread for raw mode (3 N floats); reuse it across trials so
-// that the trial loop never allocates.
+// Scratch memory of one thread (raw mode: 3 N floats per process on, N doubles
+// with time-correlated noise or quantization); reuse it across trials so that the
+// trial loop never allocates.
 struct GeneratorWorkspace {
-  std::vector<float> normals;
+  std::vector<float> normals;       // white
+  std::vector<float> bias_normals;  // Gauss-Markov
+  std::vector<float> walk_normals;  // random walk
+  std::vector<double> samples;      // one axis' samples at one position (raw)
 };
 
 class Generator {
  public:
   // Throws std::invalid_argument naming the bad field: positions empty or not unit
   // vectors, reference not finite or zero, samples_per_position < 1,
-  // truth.noise.white_sigma not finite or < 0, truth.model.xi not finite.
+  // transition_s not finite or < 0, truth.model.xi not finite, and what
+  // ValidateNoiseModel (noise_process.h) rejects: a noise member not finite or < 0,
+  // both white_sigma and a density, a bias instability without its tau,
+  // sample_rate_hz not > 0 when a process needs it, and quantization in aggregate
+  // mode ("quantization needs noise_generation: raw").
   explicit Generator(GeneratorOptions options);
 
   const GeneratorOptions& options() const { return options_; }
@@ -62,9 +101,12 @@ class Generator {
     return static_cast<int>(options_.positions.directions.size());
   }
 
+  // The white per-sample sigma that every observation carries.
+  double white_sigma() const { return white_sigma_; }
+
   // Fills out[0 .. num_positions) for (seed, trial): mean, sample count, the
-  // per-sample sigma of the noise model and the nominal direction (= the true one
-  // for now). Throws std::invalid_argument if out.size() != num_positions() or
+  // white per-sample sigma of the noise model and the nominal direction (= the
+  // true one for now). Throws std::invalid_argument if out.size() != num_positions() or
   // seed or trial does not fit in 32 bits (MakeRandomKey). Allocates nothing once
   // workspace has held this generator's raw-mode buffer.
   void Generate(std::uint64_t seed, std::uint64_t trial,
@@ -75,12 +117,40 @@ class Generator {
   // The white-noise part of position i's mean, in each mode.
   // Aggregate mode draws all positions' variates at once into workspace.normals.
   void DrawAggregateVariates(const RandomKey& key, GeneratorWorkspace& workspace) const;
-  Eigen::Vector3d AggregateWhiteNoise(int position, const GeneratorWorkspace& workspace) const;
+  Eigen::Vector3d AggregateWhiteNoise(int position,
+                                      const GeneratorWorkspace& workspace) const;
   Eigen::Vector3d RawWhiteNoise(const RandomKey& key, int position,
                                 GeneratorWorkspace& workspace) const;
+  // The per-axis states of the time-correlated processes at the last sample of the
+  // position before, carried through a trial.
+  struct States {
+    double bias[3] = {0.0, 0.0, 0.0};
+    double walk[3] = {0.0, 0.0, 0.0};
+  };
+  Eigen::Vector3d TurnOnBias(const RandomKey& key) const;
+  // Position i's mean with the time-correlated noise, turn-on bias or quantization
+  // (base = mu_i + c): aggregate from the window laws, raw from every sample.
+  Eigen::Vector3d AggregateMean(int position, const Eigen::Vector3d& base,
+                                const GeneratorWorkspace& workspace,
+                                States& states) const;
+  Eigen::Vector3d RawMean(const RandomKey& key, int position, const Eigen::Vector3d& base,
+                          GeneratorWorkspace& workspace, States& states) const;
+  // Raw mode: position i's white, GM and RW variates (3 N each) into workspace.
+  void DrawRawVariates(const RandomKey& key, int position,
+                       GeneratorWorkspace& workspace) const;
+  void GenerateWhiteOnly(const RandomKey& key,
+                         std::span<estimators::StaticObservation> out,
+                         GeneratorWorkspace& workspace) const;
+  void Fill(int position, const Eigen::Vector3d& mean,
+            estimators::StaticObservation& o) const;
 
   GeneratorOptions options_;
   std::vector<Eigen::Vector3d> true_means_;  // T (reference * u_i) + b, per position
+  double white_sigma_ = 0.0;  // per sample: white_sigma or density sqrt(fs)
+  CorrelatedProcess bias_;    // Gauss-Markov (on or off)
+  CorrelatedProcess walk_;    // random walk (on or off)
+  // Anything beyond white noise: the white-only path is the Table 1 hot loop.
+  bool white_only_ = true;
 };
 
 }  // namespace mpcal::sim

@@ -41,6 +41,12 @@ enum class StreamTag : std::uint32_t {
   kWhiteAggregate = 1,   // the three position-mean variates of aggregate mode
   kWhiteRaw = 2,         // the 3 N per-sample variates of raw mode
   kRandomPositions = 3,  // the directions of the random:N position sets
+  // Time-correlated noise (sim/generator.h gives the variate layouts):
+  kBiasInstabilityAggregate = 4,  // Gauss-Markov: entry and window variates, aggregate
+  kBiasInstabilityRaw = 5,        // Gauss-Markov: entry and per-sample innovations, raw
+  kRandomWalkAggregate = 6,       // rate random walk, aggregate
+  kRandomWalkRaw = 7,             // rate random walk, raw
+  kTurnOnBias = 8,                // the turn-on bias of each axis, both modes
 };
 
 // Counter words 1..3 of a stream; word 0 is the block index.

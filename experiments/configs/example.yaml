@@ -11,6 +11,7 @@ noise_generation: aggregate   # aggregate (position means from their exact law) 
 positions: cube26             # a named set (six, cube26, fibonacci:N, ...) or a list of [x, y, z]
 samples_per_position: 4100    # samples averaged at each position, >= 1
 sample_rate_hz: 819.2         # > 0; ADIS16354 default output rate
+# transition_s: 0             # optional (default 0): seconds without samples between positions
 write_trials: false           # optional (default false): also write trials.csv
 
 accelerometer:                # optional section; at least one sensor is required
@@ -21,6 +22,13 @@ accelerometer:                # optional section; at least one sensor is require
   nonorthogonality_deg: [0.05, 0.05, 0.05]   # th_yz, th_zy, th_zx [deg]
   noise:
     white_sigma_mg: 4.7       # per-sample white noise sigma [mg], > 0
+    # Optional (sim/noise_process.h; all off by default):
+    # white_density_mg_per_sqrt_hz: 0.16  # instead of white_sigma_mg: sigma = N sqrt(fs)
+    # bias_instability_mg: 0.05           # Gauss-Markov sigma_b [mg], with ...
+    # bias_instability_tau_s: 100         # ... its correlation time [s]
+    # random_walk_mg_per_sqrt_s: 0.002    # rate random walk K [mg/sqrt(s)]
+    # quantization_mg: 0.4672             # LSB [mg]; needs noise_generation: raw
+    # turn_on_bias_mg: 1.0                # per-trial offset sigma [mg]
 
 gyroscope:                    # optional section
   method: mmpm                # spm | mspm | mmpm
@@ -30,3 +38,6 @@ gyroscope:                    # optional section
   nonorthogonality_deg: [0.02, 0.02, 0.02]   # th_yz, th_zy, th_zx [deg]
   noise:
     white_sigma_dps: 0.60     # per-sample white noise sigma [deg/s], > 0
+    # The same optional keys in deg/s: white_density_dps_per_sqrt_hz,
+    # bias_instability_dps + bias_instability_tau_s, random_walk_dps_per_sqrt_s,
+    # quantization_dps, turn_on_bias_dps.

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -279,9 +280,7 @@ TEST(StudyConfigErrors, NamesAndChoices) {
                    "must be one of spm, mspm, mpm");
 }
 
-TEST(StudyConfigErrors, StudyKindsNotImplementedYet) {
-  ExpectValueError("study: monte_carlo", "study: position_sets", "study", "position_sets",
-                   "not implemented yet (implemented: monte_carlo, sample_size_sweep)");
+TEST(StudyConfigErrors, UnknownStudyKind) {
   ExpectValueError("study: monte_carlo", "study: montecarlo", "study", "montecarlo",
                    "did you mean 'monte_carlo'?");
 }
@@ -450,6 +449,145 @@ TEST(StudyConfigOverrides, MissingEqualsOrBadYaml) {
                {"test.yaml: override 'trials10'", "expected key.path=value"});
   ExpectHasAll(ErrorOf(kBase, {"positions=[[1,0,0"}),
                {"override 'positions=[[1,0,0'", "not valid YAML"});
+}
+
+// ----------------------------------------------------------------------------------
+// Noise processes and transition_s
+
+TEST(StudyConfigNoise, ProcessesAreOffByDefault) {
+  const StudyConfig c = ParseStudyConfig(kBase, "test.yaml");
+  EXPECT_EQ(c.transition_s, 0.0);
+  for (const SensorStudyConfig& s : c.sensors) {
+    EXPECT_EQ(s.noise.white_density_per_sqrt_hz, 0.0);
+    EXPECT_EQ(s.noise.bias_instability_sigma, 0.0);
+    EXPECT_EQ(s.noise.bias_instability_tau_s, 0.0);
+    EXPECT_EQ(s.noise.random_walk_per_sqrt_s, 0.0);
+    EXPECT_EQ(s.noise.quantization_step, 0.0);
+    EXPECT_EQ(s.noise.turn_on_sigma, 0.0);
+  }
+}
+
+// The density becomes the per-sample sigma density * sqrt(sample_rate_hz) at load
+// time (the model keeps no density); every other key converts with the sensor unit.
+TEST(StudyConfigNoise, EveryKeyConvertsToSi) {
+  std::string text =
+      Replace(kBase, "noise_generation: aggregate", "noise_generation: raw");
+  text = Replace(text, "  noise: { white_sigma_mg: 4.7 }\n",
+                 "  noise:\n"
+                 "    white_density_mg_per_sqrt_hz: 0.15\n"
+                 "    bias_instability_mg: 0.05\n"
+                 "    bias_instability_tau_s: 100\n"
+                 "    random_walk_mg_per_sqrt_s: 0.002\n"
+                 "    quantization_mg: 0.4672\n"
+                 "    turn_on_bias_mg: 1.5\n");
+  text = Replace(text, "  noise: { white_sigma_dps: 0.60 }\n",
+                 "  noise:\n"
+                 "    white_sigma_dps: 0.60\n"
+                 "    bias_instability_dps: 0.015\n"
+                 "    bias_instability_tau_s: 40\n"
+                 "    random_walk_dps_per_sqrt_s: 0.001\n"
+                 "    quantization_dps: 0.07326\n"
+                 "    turn_on_bias_dps: 0.25\n");
+  text += "transition_s: 2.5\n";
+  const StudyConfig c = ParseStudyConfig(text, "test.yaml");
+  EXPECT_EQ(c.transition_s, 2.5);
+  const sim::NoiseModel& a = c.sensors[0].noise;
+  EXPECT_DOUBLE_EQ(a.white_sigma, 0.15 * 9.80665e-3 * std::sqrt(819.2));
+  EXPECT_EQ(a.white_density_per_sqrt_hz, 0.0);
+  EXPECT_DOUBLE_EQ(a.bias_instability_sigma, 0.05 * 9.80665e-3);
+  EXPECT_EQ(a.bias_instability_tau_s, 100.0);
+  EXPECT_DOUBLE_EQ(a.random_walk_per_sqrt_s, 0.002 * 9.80665e-3);
+  EXPECT_DOUBLE_EQ(a.quantization_step, 0.4672 * 9.80665e-3);
+  EXPECT_DOUBLE_EQ(a.turn_on_sigma, 1.5 * 9.80665e-3);
+  const sim::NoiseModel& g = c.sensors[1].noise;
+  EXPECT_DOUBLE_EQ(g.white_sigma, 0.60 * kDegToRad);
+  EXPECT_DOUBLE_EQ(g.bias_instability_sigma, 0.015 * kDegToRad);
+  EXPECT_EQ(g.bias_instability_tau_s, 40.0);
+  EXPECT_DOUBLE_EQ(g.random_walk_per_sqrt_s, 0.001 * kDegToRad);
+  EXPECT_DOUBLE_EQ(g.quantization_step, 0.07326 * kDegToRad);
+  EXPECT_DOUBLE_EQ(g.turn_on_sigma, 0.25 * kDegToRad);
+  // A zero magnitude is allowed and means off.
+  const StudyConfig off =
+      ParseStudyConfig(Replace(kBase, "white_sigma_mg: 4.7",
+                               "white_sigma_mg: 4.7, random_walk_mg_per_sqrt_s: 0"),
+                       "test.yaml");
+  EXPECT_EQ(off.sensors[0].noise.random_walk_per_sqrt_s, 0.0);
+}
+
+TEST(StudyConfigNoise, ExactlyOneWhiteNoiseKey) {
+  std::string text = Replace(kBase, "white_sigma_mg: 4.7",
+                             "white_sigma_mg: 4.7, white_density_mg_per_sqrt_hz: 0.1");
+  ExpectHasAll(ErrorOf(text), {"key 'accelerometer.noise.white_density_mg_per_sqrt_hz'",
+                               "give either 'white_sigma_mg' (per sample) or "
+                               "'white_density_mg_per_sqrt_hz', not both"});
+  text = Replace(kBase, "white_sigma_dps: 0.60", "turn_on_bias_dps: 0.1");
+  ExpectHasAll(ErrorOf(text),
+               {At(text, "turn_on_bias_dps"),
+                "key 'gyroscope.noise.white_sigma_dps': missing (required): "
+                "give 'white_sigma_dps' (per sample) or "
+                "'white_density_dps_per_sqrt_hz'"});
+  ExpectValueError("white_sigma_mg: 4.7", "white_density_mg_per_sqrt_hz: 0",
+                   "accelerometer.noise.white_density_mg_per_sqrt_hz", "0",
+                   "must be > 0");
+}
+
+TEST(StudyConfigNoise, BiasInstabilityNeedsBothKeys) {
+  std::string text = Replace(kBase, "white_sigma_mg: 4.7",
+                             "white_sigma_mg: 4.7, bias_instability_mg: 0.05");
+  ExpectHasAll(ErrorOf(text),
+               {"key 'accelerometer.noise.bias_instability_tau_s': missing",
+                "give 'bias_instability_mg' and 'bias_instability_tau_s' "
+                "together (or neither)"});
+  text = Replace(kBase, "white_sigma_dps: 0.60",
+                 "white_sigma_dps: 0.60, bias_instability_tau_s: 30");
+  ExpectHasAll(ErrorOf(text), {"key 'gyroscope.noise.bias_instability_dps': missing"});
+  ExpectValueError(
+      "white_sigma_mg: 4.7",
+      "white_sigma_mg: 4.7, bias_instability_mg: 0.05, bias_instability_tau_s: 0",
+      "accelerometer.noise.bias_instability_tau_s", "0", "must be > 0");
+}
+
+TEST(StudyConfigNoise, MagnitudesMustBeNonNegative) {
+  ExpectValueError("white_sigma_mg: 4.7",
+                   "white_sigma_mg: 4.7, random_walk_mg_per_sqrt_s: -1",
+                   "accelerometer.noise.random_walk_mg_per_sqrt_s", "-1", "must be >= 0");
+  ExpectValueError("white_sigma_dps: 0.60",
+                   "white_sigma_dps: 0.60, turn_on_bias_dps: .nan",
+                   "gyroscope.noise.turn_on_bias_dps", ".nan", "must be >= 0");
+  ExpectValueError(
+      "white_sigma_dps: 0.60",
+      "white_sigma_dps: 0.60, bias_instability_dps: -0.1, bias_instability_tau_s: 5",
+      "gyroscope.noise.bias_instability_dps", "-0.1", "must be >= 0");
+}
+
+TEST(StudyConfigNoise, QuantizationNeedsRawGeneration) {
+  const std::string text = Replace(kBase, "white_sigma_dps: 0.60",
+                                   "white_sigma_dps: 0.60, quantization_dps: 0.07326");
+  ExpectHasAll(ErrorOf(text),
+               {At(text, "quantization_dps"), "key 'gyroscope.noise.quantization_dps'",
+                "value '0.07326'", "needs noise_generation: raw"});
+  const StudyConfig raw = ParseStudyConfig(text, "test.yaml", {"noise_generation=raw"});
+  EXPECT_DOUBLE_EQ(raw.sensors[1].noise.quantization_step, 0.07326 * kDegToRad);
+  // 0 is off, and allowed in aggregate mode.
+  EXPECT_EQ(ParseStudyConfig(kBase, "test.yaml", {"gyroscope.noise.quantization_dps=0"})
+                .sensors[1]
+                .noise.quantization_step,
+            0.0);
+}
+
+TEST(StudyConfigNoise, TransitionSeconds) {
+  EXPECT_EQ(ParseStudyConfig(kBase, "test.yaml", {"transition_s=0"}).transition_s, 0.0);
+  EXPECT_EQ(ParseStudyConfig(kBase, "test.yaml", {"transition_s=12.5"}).transition_s,
+            12.5);
+  ExpectHasAll(ErrorOf(kBase + "transition_s: -1\n"),
+               {"key 'transition_s'", "value '-1'", "must be >= 0"});
+}
+
+TEST(StudyConfigNoise, UnknownNoiseKeySuggestsTheNearest) {
+  const std::string text = Replace(kBase, "white_sigma_mg: 4.7",
+                                   "white_sigma_mg: 4.7, bias_instability_tau: 3");
+  ExpectHasAll(ErrorOf(text), {"unknown key 'accelerometer.noise.bias_instability_tau'",
+                               "did you mean 'bias_instability_tau_s'?"});
 }
 
 }  // namespace

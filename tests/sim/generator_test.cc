@@ -214,14 +214,26 @@ TEST(GeneratorTest, TrialsSeedsAndSensorsDiffer) {
 }
 
 TEST(GeneratorTest, WarmTrialLoopDoesNotAllocate) {
-  for (NoiseGeneration mode : {NoiseGeneration::kAggregate, NoiseGeneration::kRaw}) {
-    const Generator g(Options(mode, 0.1, 4100));
-    GeneratorWorkspace ws;
-    std::vector<StaticObservation> out(26);
-    g.Generate(1, 0, out, ws);  // warms the workspace
-    const long before = g_allocations.load();
-    for (std::uint64_t t = 1; t < 20; ++t) g.Generate(1, t, out, ws);
-    EXPECT_EQ(g_allocations.load(), before);
+  for (bool all_processes : {false, true}) {
+    for (NoiseGeneration mode : {NoiseGeneration::kAggregate, NoiseGeneration::kRaw}) {
+      GeneratorOptions o = Options(mode, 0.1, 4100);
+      if (all_processes) {
+        o.sample_rate_hz = 819.2;
+        o.transition_s = 2.0;
+        o.truth.noise.bias_instability_sigma = 0.01;
+        o.truth.noise.bias_instability_tau_s = 30.0;
+        o.truth.noise.random_walk_per_sqrt_s = 0.001;
+        o.truth.noise.turn_on_sigma = 0.02;
+        if (mode == NoiseGeneration::kRaw) o.truth.noise.quantization_step = 4.6e-3;
+      }
+      const Generator g(o);
+      GeneratorWorkspace ws;
+      std::vector<StaticObservation> out(26);
+      g.Generate(1, 0, out, ws);  // warms the workspace
+      const long before = g_allocations.load();
+      for (std::uint64_t t = 1; t < 20; ++t) g.Generate(1, t, out, ws);
+      EXPECT_EQ(g_allocations.load(), before) << "all processes " << all_processes;
+    }
   }
 }
 

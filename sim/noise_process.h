@@ -1,0 +1,179 @@
+#pragma once
+// The noise processes of NoiseModel (sim/sensor_truth.h) in discrete time, and the
+// exact law of what aggregate mode draws instead of the samples.
+//
+// Time base. Samples come at fs = sample_rate_hz, dt = 1/fs. The positions of a
+// trial are visited in order, N = samples_per_position samples each; between the
+// last sample of one position and the first of the next there are transition_s
+// seconds with no samples, so that step lasts h = dt + transition_s. The processes
+// run through the whole trial: drift correlates the positions.
+//
+// Discretisation (exact for the continuous processes sampled at these times):
+//
+//   white            e_k = sigma_d z_k,  sigma_d = white_sigma or N sqrt(fs)    (W)
+//   Gauss-Markov     b_{k+1} = phi b_k + w_k,  phi = exp(-dt/tau),                (GM)
+//                    Var w_k = sigma_b^2 (1 - phi^2),  b_0 ~ N(0, sigma_b^2)
+//   random walk      r_{k+1} = r_k + K sqrt(dt) z_k,  r_0 = 0                    (RW)
+//   across a gap     the same with dt -> h: phi_h = exp(-h/tau),
+//                    Var = sigma_b^2 (1 - phi_h^2) (GM);  Var = K^2 h (RW)
+//   turn-on          c ~ N(0, sigma_on^2), constant through the trial
+//   quantization     Q(x) = q round(x / q)                                        (Q)
+//
+// [IEEE952] Annex C (the Allan signatures), [Gelb1974] (Gauss-Markov).
+// Both GM and RW are the scalar linear-Gaussian recursion x_{k+1} = phi x_k +
+// sqrt(v) z_k (RW: phi = 1), a LinearStep below.
+
+#include <cmath>
+#include <cstdint>
+#include <span>
+#include <string_view>
+
+#include "sim/normal.h"
+#include "sim/sensor_truth.h"
+
+namespace mpcal::sim {
+
+// Per-sample sigma of the white noise: white_sigma, or white_density * sqrt(fs)
+// (W). 0 if neither is set. sample_rate_hz is only read for the density.
+double WhiteSigmaPerSample(const NoiseModel& noise, double sample_rate_hz);
+
+// Throws std::invalid_argument "<noise_name>.<member> = <value>: <constraint>" (or
+// "<rate_name> = ...") unless every member is finite and >= 0, at most one of
+// white_sigma and white_density_per_sqrt_hz is > 0, bias_instability_sigma > 0
+// comes with bias_instability_tau_s > 0, sample_rate_hz is finite and > 0 when the
+// density, the bias instability or the random walk is on (else finite and >= 0:
+// 0 = not given), and quantization_step > 0 only with raw = true ("quantization
+// needs noise_generation: raw").
+void ValidateNoiseModel(const NoiseModel& noise, double sample_rate_hz, bool raw,
+                        std::string_view noise_name, std::string_view rate_name);
+
+// One step of x_{k+1} = phi x_k + sqrt(variance) z_k, z_k ~ N(0, 1).
+struct LinearStep {
+  double phi = 1.0;
+  double variance = 0.0;
+};
+// (GM) over `duration_s`: phi = exp(-d/tau), variance = sigma^2 (1 - phi^2)
+// (computed as -expm1(-2 d/tau), exact for d << tau).
+LinearStep GaussMarkovStep(double sigma, double tau_s, double duration_s);
+// (RW) over `duration_s`: phi = 1, variance = K^2 d.
+LinearStep RandomWalkStep(double k_per_sqrt_s, double duration_s);
+
+// Joint law of a window of N samples x_0 .. x_{N-1} of a LinearStep recursion,
+// given the state x_0 at its first sample: the window mean M = (1/N) sum x_k and
+// the state L = x_{N-1} at its last sample are jointly Gaussian,
+//
+//   [M]   [mean_gain]        [var_mean  cov     ]
+//   [L] ~ [last_gain] x_0,   [cov       var_last]
+//
+// Derivation, n = N - 1 steps with innovations w_j (Var w_j = v), j = 1..n:
+//   x_k = phi^k x_0 + sum_{j=1}^{k} phi^(k-j) w_j
+//   M   = [(1/N) sum_{k=0}^{n} phi^k] x_0 + (1/N) sum_j c_j w_j,
+//         c_j = sum_{k=j}^{n} phi^(k-j) = (1 - phi^i) / (1 - phi),  i = N - j
+//   L   = phi^n x_0 + sum_j phi^(n-j) w_j = phi^n x_0 + sum_i phi^(i-1) w_(N-i)
+// so, summing over i = 1..n (geometric series; RW is the limit phi -> 1):
+//
+//   GM (phi < 1)                                   RW (phi = 1)
+//   mean_gain = (1 - phi^N) / (N (1 - phi))        1
+//   last_gain = phi^n                              1
+//   var_last  = v sum phi^(2(i-1))                 v n
+//             = sigma_b^2 (1 - phi^(2n))
+//   cov       = (v/N) sum (1-phi^i) phi^(i-1)/(1-phi)   v n (n+1) / (2N)
+//             = sigma_b^2 (1 - phi^n)(1 - phi^N) / (N (1 - phi))
+//   var_mean  = (v/N^2) sum (1-phi^i)^2/(1-phi)^2       v n (n+1)(2n+1) / (6N^2)
+//             = v/(N^2 (1-phi)^2) [n - 2 phi (1-phi^n)/(1-phi)
+//                                    + phi^2 (1-phi^(2n))/(1-phi^2)]
+//
+// (GM uses v = sigma_b^2 (1 - phi^2) = sigma_b^2 (1-phi)(1+phi), and
+// sum_{i=1}^{n} (1-phi^i) phi^(i-1) = (1-phi^n)(1-phi^N) / (1-phi^2).)
+// The bracket of var_mean cancels catastrophically when N dt << tau (its terms are
+// ~n, their sum ~(n dt/tau)^2 n/3), so the code does not evaluate it: it builds
+// the window from one-step blocks with the exact composition rule of two
+// consecutive blocks (WindowLaw's .cc), by binary powering in O(log N) — every
+// term a sum of non-negative numbers, so the result is accurate to a few ulps per
+// level for any phi in [0, 1]; the tests check it against the closed forms above.
+// Cholesky factor of the covariance, for sampling with z1, z2 ~ N(0, 1):
+//   M = mean_gain x_0 + l11 z1,   L = last_gain x_0 + l21 z1 + l22 z2
+//   l11 = sqrt(var_mean), l21 = cov / l11 (0 if l11 = 0),
+//   l22 = sqrt(max(0, var_last - l21^2))   (N = 2 is exactly singular: l22 = 0)
+struct WindowLaw {
+  double mean_gain = 1.0;
+  double last_gain = 1.0;
+  double var_mean = 0.0;
+  double cov = 0.0;
+  double var_last = 0.0;
+  double l11 = 0.0, l21 = 0.0, l22 = 0.0;
+};
+// Throws std::invalid_argument unless samples >= 1, 0 <= step.phi <= 1 and
+// step.variance >= 0 (all finite). (phi underflows to 0 for tau << dt: the GM
+// samples are then independent.)
+WindowLaw MakeWindowLaw(const LinearStep& step, int samples);
+
+// One time-correlated process (GM or RW) of one axis, as a generator runs it.
+struct CorrelatedProcess {
+  bool on = false;
+  double initial_sd = 0.0;  // of x_0 at the first sample of the trial: sigma_b | 0
+  LinearStep sample;        // one sample period dt
+  LinearStep gap;           // last sample of a position -> first of the next (h)
+  double sample_sd = 0.0;   // sqrt(sample.variance)
+  double gap_sd = 0.0;      // sqrt(gap.variance)
+  WindowLaw window;         // N = samples_per_position
+};
+// From a NoiseModel that ValidateNoiseModel accepts; `on` is false (and nothing
+// else is set) when the process is off. samples >= 1, transition_s >= 0.
+CorrelatedProcess MakeBiasInstability(const NoiseModel& noise, double sample_rate_hz,
+                                      double transition_s, int samples);
+CorrelatedProcess MakeRandomWalk(const NoiseModel& noise, double sample_rate_hz,
+                                 double transition_s, int samples);
+
+// The state x_0 at the first sample of a position: initial_sd z (first position)
+// or gap.phi x_last + gap_sd z (later ones).
+inline double EnterPosition(const CorrelatedProcess& p, bool first_position,
+                            double x_last, double z) {
+  return first_position ? p.initial_sd * z : p.gap.phi * x_last + p.gap_sd * z;
+}
+
+// Raw mode: out[k] += x_k for k = 0 .. z.size() with x_0 = x0 and x_k = phi
+// x_{k-1} + sample_sd z[k] for k >= 1 (z[0] is the entry variate, not read here).
+// Returns x at the last sample (x0 if z.size() <= 1).
+double AddPath(const CorrelatedProcess& p, double x0, std::span<const float> z,
+               std::span<double> out);
+// The same continuing a path: x_k = phi x_{k-1} + sample_sd z[k] for every k, from
+// x_{-1} = x_before. Returns the last x.
+double ContinuePath(const CorrelatedProcess& p, double x_before, std::span<const float> z,
+                    std::span<double> out);
+
+// (Q): q round(x / q); std::round (ties, probability 0 for a continuous input,
+// away from zero) is exact, symmetric about 0 and independent of the
+// floating-point rounding mode. q = 0 returns x.
+inline double Quantize(double x, double q);
+
+// ---- One long raw stream of one axis: the input of an Allan analysis -------------
+
+struct NoiseSeriesOptions {
+  SensorKind sensor = SensorKind::kAccelerometer;
+  NoiseModel noise;
+  double sample_rate_hz = 0.0;  // fs > 0
+  int axis = 0;                 // 0, 1 or 2
+  double true_reading = 0.0;    // mu: the noise-free reading [u] (matters for Q)
+};
+
+// out[k] = Q(mu + c + e_k + b_k + r_k), k = 0 .. out.size(): the samples of `axis`
+// that raw-mode Generator::Generate (sim/generator.h) draws for (seed, trial) at
+// the first position of a trial with samples_per_position = out.size() — the same
+// variates (streams of position 0; the white and the processes' variate of sample k
+// of `axis` is number axis * out.size() + k), so the mean of the series equals that
+// position's mean up to the order of the sum. A series of another length is
+// another realisation, not a prefix. Generated in chunks: memory is out plus a few
+// KB. Throws std::invalid_argument for a NoiseModel that ValidateNoiseModel(noise,
+// fs, raw = true) rejects, fs <= 0, axis not in 0..2, out empty or longer than
+// 2^31 - 1, or a seed or trial that does not fit in 32 bits.
+void GenerateNoiseSeries(const NoiseSeriesOptions& options, std::uint64_t seed,
+                         std::uint64_t trial, std::span<double> out);
+
+// ---- inline definitions ----------------------------------------------------------
+
+inline double Quantize(double x, double q) {
+  return q > 0.0 ? q * std::round(x / q) : x;  // (Q)
+}
+
+}  // namespace mpcal::sim
