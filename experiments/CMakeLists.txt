@@ -27,12 +27,14 @@ add_library(mpcal_experiments
   monte_carlo.cc
   output_files.cc
   parameter_table.cc
+  position_sets_study.cc
   progress.cc
   published_table.cc
   report.cc
   run_study.cc
   sample_size_sweep.cc
   study_config.cc
+  study_points.cc
   summary.cc
   ${MPCAL_BUILD_INFO_CC}
 )

@@ -13,6 +13,7 @@
 
 #include "experiments/design_command.h"
 #include "experiments/fit_table.h"
+#include "experiments/position_sets_study.h"
 #include "experiments/progress.h"
 #include "experiments/run_study.h"
 #include "experiments/sample_size_sweep.h"
@@ -162,9 +163,10 @@ int Main(int argc, char** argv) {
       if (resume && config.study != "monte_carlo") {
         throw ConfigError("--resume is available for study: monte_carlo only (for now)");
       }
-      const RunStudyOutcome outcome = config.study == "sample_size_sweep"
-                                          ? RunSampleSizeSweep(config, options)
-                                          : RunStudy(config, options);
+      const RunStudyOutcome outcome =
+          config.study == "sample_size_sweep" ? RunSampleSizeSweep(config, options)
+          : config.study == "position_sets"   ? RunPositionSets(config, options)
+                                              : RunStudy(config, options);
       std::cout << "wrote " << (options.out_dir / "report.md").string() << " ("
                 << outcome.trials_done << " trials, " << outcome.wall_seconds << " s)\n";
       if (outcome.failure_threshold_exceeded) {

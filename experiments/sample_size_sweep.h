@@ -3,9 +3,9 @@
 // every samples_per_position of a grid, with the bound at each N, and the log-log
 // slope of the RMS error against N per parameter.
 //
-// Each grid point k runs with its own seed, seed + k * 0x9E3779B9 (mod 2^32), so the
-// Monte Carlo errors of different N are independent (with one seed, aggregate mode
-// would scale the same variates by 1/sqrt(N) and the curve would be exactly straight,
+// Each grid point runs with its own seed (PointSeed, study_points.h), so the Monte
+// Carlo errors of different N are independent (with one seed, aggregate mode would
+// scale the same variates by 1/sqrt(N) and the curve would be exactly straight,
 // hiding the scatter that the slope's interval must account for).
 //
 // Outputs: summary.csv (a leading samples_per_position column), slopes.csv,
@@ -16,8 +16,6 @@
 #include "experiments/run_study.h"
 
 namespace mpcal::experiments {
-
-std::uint64_t SweepPointSeed(std::uint64_t seed, std::size_t point);
 
 RunStudyOutcome RunSampleSizeSweep(const StudyConfig& config, const RunStudyOptions& options);
 

@@ -1,0 +1,149 @@
+#include "experiments/position_sets_study.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "estimators/design_scores.h"
+#include "experiments/output_files.h"
+#include "experiments/parameter_table.h"
+#include "experiments/study_points.h"
+#include "experiments/summary.h"
+#include "sim/position_set.h"
+
+namespace mpcal::experiments {
+namespace {
+
+std::vector<StudyPoint> Points(const StudyConfig& config) {
+  std::vector<StudyPoint> points;
+  for (std::size_t k = 0; k < config.position_sets.size(); ++k) {
+    StudyPoint p{config.position_sets[k].name, config, false};
+    p.config.positions = config.position_sets[k];
+    const auto n = static_cast<double>(p.config.positions.directions.size());
+    if (config.total_samples) {
+      p.config.samples_per_position = static_cast<int>(
+          std::max<long long>(1, std::llround(static_cast<double>(*config.total_samples) / n)));
+    }
+    p.config.seed = PointSeed(config.seed, k);
+    p.keep_trials = config.write_trials;
+    points.push_back(std::move(p));
+  }
+  return points;
+}
+
+estimators::DesignScores Score(const StudyConfig& c, const SensorStudyConfig& s) {
+  const estimators::Design design{c.positions.directions, std::abs(s.reference),
+                                  s.noise.white_sigma, c.samples_per_position};
+  return estimators::ScoreDesign(s.method, s.truth, design);
+}
+
+std::string CriteriaCsv(const std::vector<StudyPoint>& points) {
+  std::ostringstream out;
+  out << "position_set,positions,samples_per_position,sensor,method,rank,unobservable,"
+         "d_criterion,a_criterion,e_criterion,condition_number\n";
+  for (const StudyPoint& p : points) {
+    for (const SensorStudyConfig& s : p.config.sensors) {
+      const estimators::DesignScores scores = Score(p.config, s);
+      std::string unobservable;
+      for (std::string_view name : scores.unobservable) {
+        if (!unobservable.empty()) unobservable += ';';
+        unobservable += name;
+      }
+      out << p.label << ',' << p.config.positions.directions.size() << ','
+          << p.config.samples_per_position << ',' << SensorName(s.kind) << ','
+          << MethodLabel(s.kind, s.method) << ',' << scores.rank << ',' << unobservable;
+      const auto& c = scores.criteria;
+      for (double v : {c ? c->d : NAN, c ? c->a : NAN, c ? c->e : NAN,
+                       c ? c->condition_number : NAN}) {
+        out << ',' << FormatNumber(std::isnan(v) ? std::optional<double>() : v);
+      }
+      out << '\n';
+    }
+  }
+  return out.str();
+}
+
+std::string DirectionsCsv(const std::vector<StudyPoint>& points) {
+  std::ostringstream out;
+  out << "position_set,x,y,z\n";
+  for (const StudyPoint& p : points) {
+    for (const Eigen::Vector3d& u : p.config.positions.directions) {
+      out << p.label << ',' << FormatNumber(u.x()) << ',' << FormatNumber(u.y()) << ','
+          << FormatNumber(u.z()) << '\n';
+    }
+  }
+  return out.str();
+}
+
+// The largest RMS / CRLB over a sensor's observable parameters.
+std::optional<double> WorstRatio(const PointResult& p, std::string_view sensor) {
+  std::optional<double> worst;
+  for (const SummaryRow& r : p.rows) {
+    if (r.bound.sensor == sensor && r.rms_to_crlb) {
+      worst = std::max(worst.value_or(0.0), *r.rms_to_crlb);
+    }
+  }
+  return worst;
+}
+
+std::string Report(const StudyConfig& config, const RunStudyOptions& options,
+                   const std::vector<PointResult>& results) {
+  std::ostringstream s;
+  s << "# Study `" << config.name << "` (position_sets)\n\nMade by `" << options.command_line
+    << "`. Trials per set: " << config.trials << "; ";
+  if (config.total_samples) {
+    s << "equal total samples " << *config.total_samples;
+  } else {
+    s << "equal samples per position " << config.samples_per_position;
+  }
+  s << ". Criteria: scaled information (estimators/design_scores.h): A smaller and D larger "
+       "is better. Relative RMS, % (relative CRLB, %).\n";
+  for (const SensorStudyConfig& sensor : config.sensors) {
+    const std::string_view name = SensorName(sensor.kind);
+    s << "\n## " << name << " (" << MethodLabel(sensor.kind, sensor.method) << ")\n\n"
+      << "| set | positions | N | rank | unobservable | A | D | SF_x | b_x | θ_zx | max RMS/CRLB "
+         "| failed |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    for (const PointResult& p : results) {
+      const estimators::DesignScores sc = Score(p.point->config, sensor);
+      std::string unobservable;
+      for (std::string_view u : sc.unobservable) {
+        unobservable += u;
+        unobservable += ' ';
+      }
+      s << "| `" << p.label << "` | " << p.point->config.positions.directions.size() << " | "
+        << p.point->config.samples_per_position << " | " << sc.rank << " | "
+        << (unobservable.empty() ? "–" : unobservable) << " | "
+        << (sc.criteria ? FormatNumber(sc.criteria->a) : "–") << " | "
+        << (sc.criteria ? FormatNumber(sc.criteria->d) : "–");
+      std::int64_t failed = 0;
+      for (const SummaryRow& r : p.rows) {
+        if (r.bound.sensor != name) continue;
+        failed = r.trials_failed;
+        const bool shown = (r.bound.label.parameter == "scale_factor" && r.bound.label.axis == "x") ||
+                           (r.bound.label.parameter == "bias" && r.bound.label.axis == "x") ||
+                           (r.bound.label.parameter == "nonorthogonality" && r.bound.label.axis == "zx");
+        if (shown) {
+          s << " | " << FormatNumber(r.relative_rms_pct).substr(0, 6) << " ("
+            << FormatNumber(r.bound.relative_crlb_pct).substr(0, 6) << ")";
+        }
+      }
+      s << " | " << FormatNumber(WorstRatio(p, name)).substr(0, 5) << " | " << failed << " |\n";
+    }
+  }
+  return s.str();
+}
+
+}  // namespace
+
+RunStudyOutcome RunPositionSets(const StudyConfig& config, const RunStudyOptions& options) {
+  const std::vector<StudyPoint> points = Points(config);
+  EnsureDirectory(options.out_dir);
+  WriteFileAtomically(options.out_dir / "criteria.csv", CriteriaCsv(points));
+  WriteFileAtomically(options.out_dir / "directions.csv", DirectionsCsv(points));
+  const StudyPointsResult result = RunStudyPoints(config, points, "position_set", options);
+  if (!result.points.empty()) {
+    WriteFileAtomically(options.out_dir / "report.md", Report(config, options, result.points));
+  }
+  return result.outcome;
+}
+
+}  // namespace mpcal::experiments

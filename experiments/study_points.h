@@ -1,0 +1,42 @@
+#pragma once
+// Studies made of several design points, each a monte_carlo run of a variant of the
+// study (sample_size_sweep: one per N; position_sets: one per set). The points run
+// in order, each with its own seed; summary.csv and trials.csv get a leading column
+// naming the point, manifest.json records the whole.
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "experiments/run_study.h"
+#include "experiments/summary.h"
+
+namespace mpcal::experiments {
+
+struct StudyPoint {
+  std::string label;   // the leading column's value (e.g. "4100", "cube14")
+  StudyConfig config;  // the variant; its seed is the point's own
+  bool keep_trials = false;
+};
+
+struct PointResult {
+  std::string label;
+  const StudyPoint* point = nullptr;
+  std::vector<SummaryRow> rows;  // sensors x parameters
+};
+
+struct StudyPointsResult {
+  RunStudyOutcome outcome;
+  std::vector<PointResult> points;  // the points completed (an interrupted one is dropped)
+};
+
+// The seed of point k: seed + k * 0x9E3779B9 (mod 2^32), so that the Monte Carlo
+// errors of the points are independent.
+std::uint64_t PointSeed(std::uint64_t seed, std::size_t point);
+
+// Runs the points and writes summary.csv, trials.csv and manifest.json to out_dir;
+// the caller adds its report.
+StudyPointsResult RunStudyPoints(const StudyConfig& study, const std::vector<StudyPoint>& points,
+                                 std::string_view leading_name, const RunStudyOptions& options);
+
+}  // namespace mpcal::experiments
