@@ -20,6 +20,7 @@ find_package(Boost 1.74 REQUIRED)  # header-only Boost.Math: t, chi-square, F qu
 
 add_library(mpcal_experiments
   accumulator.cc
+  allan_command.cc
   checkpoint.cc
   config_yaml.cc
   design_command.cc

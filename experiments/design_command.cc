@@ -83,11 +83,10 @@ std::string RunDesign(const DesignArgs& args) {
   const auto begin = std::chrono::steady_clock::now();
   estimators::DesignSearchResult best;
   try {
-    best = args.reachable_csv.empty()
+    best = args.reachable.empty()
                ? estimators::OptimizeDesign(problem, options)
                : estimators::SelectDesignSubset(
-                     problem, sim::ReadPositionSetCsv(args.reachable_csv.string()).directions,
-                     options);
+                     problem, sim::MakePositionSet(args.reachable).directions, options);
   } catch (const std::invalid_argument& e) {
     throw ConfigError(std::string("design: ") + e.what());
   }
@@ -104,7 +103,7 @@ std::string RunDesign(const DesignArgs& args) {
   text << "best " << args.count << "-position design for " << args.method << " ("
        << args.criterion << "-criterion";
   if (args.max_tilt_deg) text << ", tilt <= " << *args.max_tilt_deg << " deg";
-  if (!args.reachable_csv.empty()) text << ", from " << args.reachable_csv.string();
+  if (!args.reachable.empty()) text << ", from " << args.reachable;
   text << "), found in " << seconds << " s; wrote " << args.out_csv.string() << "\n\n"
        << "  set                    A (smaller is better)      D (larger is better)       "
           "condition\n"

@@ -16,7 +16,7 @@ struct DesignArgs {
   std::string criterion = "A";  // A | D
   std::string method = "mpm";   // mpm | mmpm | mspm
   std::optional<double> max_tilt_deg;
-  std::filesystem::path reachable_csv;  // empty: the continuous sphere (or cap)
+  std::string reachable;  // a position set spec (name or PATH.csv); empty: the sphere
   int starts = 32;
   std::uint64_t seed = 1;
   std::filesystem::path out_csv;

@@ -11,6 +11,7 @@
 #include <CLI/CLI.hpp>
 #include <omp.h>
 
+#include "experiments/allan_command.h"
 #include "experiments/design_command.h"
 #include "experiments/fit_table.h"
 #include "experiments/position_sets_study.h"
@@ -116,6 +117,29 @@ int Main(int argc, char** argv) {
       ->required()
       ->check(CLI::ExistingFile);
 
+  AllanArgs allan_args;
+  std::string allan_config;
+  CLI::App* allan = app.add_subcommand(
+      "allan", "overlapping Allan deviation, with intervals, of the noise a study file "
+               "generates (raw mode) or of a recorded log; writes allan.csv");
+  allan->add_option("CONFIG", allan_config, "study file whose sensor noise is generated")
+      ->check(CLI::ExistingFile);
+  allan->add_option("--recorded", allan_args.recorded_csv,
+                    "a recorded log instead: CSV with a header, then time [s],x,y,z")
+      ->check(CLI::ExistingFile);
+  allan->add_option("--sensor", allan_args.sensor, "accelerometer or gyroscope")
+      ->check(CLI::IsMember({"accelerometer", "gyroscope"}));
+  allan->add_option("--samples", allan_args.samples, "generated samples per axis (2^20)")
+      ->check(CLI::Range(std::int64_t{16}, std::int64_t{1} << 30));
+  allan->add_option("--seed", allan_args.seed, "seed of the generated stream");
+  std::string allan_out;
+  allan->add_option("--out", allan_out, "output folder (default results/<name>_allan)");
+  std::vector<std::string> allan_overrides;
+  allan->add_option("--set", allan_overrides, "override a study key (as for run)")
+      ->expected(1)
+      ->allow_extra_args(false)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+
   DesignArgs design_args;
   CLI::App* design = app.add_subcommand(
       "design", "search the N positions that minimise the A- or maximise the D-criterion "
@@ -133,9 +157,9 @@ int Main(int argc, char** argv) {
                      "reachable tilt of the reference from +z (90: the rig cannot turn the "
                      "sensor upside down)")
       ->check(CLI::Range(1.0, 180.0));
-  design->add_option("--reachable", design_args.reachable_csv,
-                     "choose the N best of these orientations (positions CSV: x,y,z)")
-      ->check(CLI::ExistingFile);
+  design->add_option("--reachable", design_args.reachable,
+                     "choose the N best of these orientations: a set name (e.g. cube26) or "
+                     "a positions CSV (x,y,z)");
   design->add_option("--starts", design_args.starts, "search starts (default 32)")
       ->check(CLI::Range(1, 100000));
   design->add_option("--seed", design_args.seed, "seed of the random starts (default 1)");
@@ -183,6 +207,15 @@ int Main(int argc, char** argv) {
                   << CommandLine(argc, argv) << (resume ? "" : " --resume") << "\n";
         return kExitInterrupted;
       }
+      return kExitOk;
+    }
+    if (allan->parsed()) {
+      std::optional<StudyConfig> config;
+      if (!allan_config.empty()) config = LoadStudyConfig(allan_config, allan_overrides);
+      allan_args.out_dir = !allan_out.empty() ? std::filesystem::path(allan_out)
+                           : config ? std::filesystem::path("results") / (config->name + "_allan")
+                                    : std::filesystem::path("results/allan");
+      std::cout << RunAllan(config, allan_args);
       return kExitOk;
     }
     if (design->parsed()) {

@@ -38,7 +38,7 @@ def fig3(summary, paper, sensor, out):
         ax.fill_between(n, lo, hi, color=COLORS[axis], alpha=0.25, lw=0)
         ax.plot(n, mc, "o-", color=COLORS[axis], ms=3, lw=1, label=f"Monte Carlo SF_{axis}")
         if axis == "x":
-            ax.plot(n, crlb, "k--", lw=1.4, zorder=5, label="Cramér–Rao bound")
+            ax.plot(n, crlb, "k--", lw=1.4, zorder=5, label="Cramér–Rao bound (white noise)")
             guide = [crlb[0] * (n[0] / k) ** 0.5 * 1.6 for k in n]
             ax.plot(n, guide, ":", color="gray", lw=1, label="1/√N guide")
         if (sensor, axis) in paper:
@@ -81,18 +81,22 @@ def fig2b(trials, true_value, sensor, out):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
-    ap.add_argument("--study", required=True, help="output folder of the sweep")
+    ap.add_argument("--study", required=True, help="output folder of the sweep (Fig. 3)")
+    ap.add_argument("--trials", help="output folder of a sweep with trials.csv (Fig. 2b)")
+    ap.add_argument("--prefix", default="fig3", help="file name prefix of the Fig. 3 plots")
     ap.add_argument("--paper", required=True, help="experiments/data/paper_table1.csv")
     ap.add_argument("--out", required=True)
     a = ap.parse_args()
     summary = read(os.path.join(a.study, "summary.csv"))
-    trials = read(os.path.join(a.study, "trials.csv"))
     paper = {(r["sensor"], r["axis"]): float(r["relative_rms_pct"]) for r in read(a.paper)
              if r["parameter"] == "scale_factor"}
     os.makedirs(a.out, exist_ok=True)
     for sensor in ("accelerometer", "gyroscope"):
         if any(r["sensor"] == sensor for r in summary):
-            fig3(summary, paper, sensor, os.path.join(a.out, f"fig3_{sensor}.png"))
+            fig3(summary, paper, sensor, os.path.join(a.out, f"{a.prefix}_{sensor}.png"))
+    if not a.trials:
+        return
+    trials = read(os.path.join(a.trials, "trials.csv"))
     sensor = "accelerometer" if any(r["sensor"] == "accelerometer" for r in trials) else "gyroscope"
     true_value = next(num(r["true_value"]) for r in summary if r["sensor"] == sensor
                       and r["parameter"] == "scale_factor" and r["axis"] == "x")

@@ -68,6 +68,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--study", required=True, help="output folder of a position_sets study")
     ap.add_argument("--out", required=True, help="PNG to write")
+    ap.add_argument("--append-to", help="a report.md to which a link to the figure is added")
     a = ap.parse_args()
     directions = read(os.path.join(a.study, "directions.csv"))
     criteria = read(os.path.join(a.study, "criteria.csv"))
@@ -87,6 +88,14 @@ def main():
     fig.tight_layout()
     fig.savefig(a.out, dpi=110)
     plt.close(fig)
+    if a.append_to:
+        with open(a.append_to, "a") as f:
+            rel = os.path.relpath(a.out, os.path.dirname(a.append_to))
+            f.write(f"\n## Figure\n\n![directions and errors]({rel})\n\nEach set's directions "
+                    "(equal-area view from +z; rings: lower hemisphere) and the Monte Carlo "
+                    "RMS of the scale factors against the set's A-criterion "
+                    "(scripts/plot_position_sets.py, from directions.csv, criteria.csv and "
+                    "summary.csv).\n")
 
 
 if __name__ == "__main__":

@@ -5,6 +5,7 @@ mpcal_add_test(experiments_tests
     block_engine_test.cc
     fit_table_test.cc
     resume_test.cc
+    position_sets_test.cc
     run_study_test.cc
     sample_size_sweep_test.cc
     study_config_test.cc

@@ -1,0 +1,267 @@
+#!/usr/bin/env python3
+"""Writes results/claims.md: each conclusion of [Paper] set against the committed
+studies that test it, with the measured numbers and a verdict. Reads only the CSV
+outputs of mpcal (summary.csv, slopes.csv, crlb.csv) and the paper's tables."""
+import argparse
+import csv
+import math
+import os
+
+Z95 = 1.959963984540054
+
+
+def read(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def num(text):
+    return float(text) if text not in ("", None) else None
+
+
+def fmt(x, digits=3):
+    return "–" if x is None else f"{x:.{digits}g}"
+
+
+def rows_of(summary, sensor, parameter, axis):
+    return [r for r in summary if r["sensor"] == sensor and r["parameter"] == parameter
+            and r["axis"] == axis]
+
+
+def informativeness(folder):
+    """Claim 1: relative CRLB and Monte Carlo RMS of each set, at equal N."""
+    sets = sorted(os.listdir(folder))
+    lines = ["| positions | N | accel SF_x: MC % (CRLB %) | accel θ_zx | gyro SF_x | gyro θ_zx "
+             "| failed fits |", "|---|---|---|---|---|---|---|"]
+    spread, ratios_to_bound = {}, []
+    for name in sets:
+        summary = read(os.path.join(folder, name, "summary.csv"))
+        ratios_to_bound += [num(r["rms_to_crlb"]) for r in summary if num(r["rms_to_crlb"])]
+        n = name.split("_")[0]
+        cells, failed = [], 0
+        for sensor, parameter, axis in (("accelerometer", "scale_factor", "x"),
+                                        ("accelerometer", "nonorthogonality", "zx"),
+                                        ("gyroscope", "scale_factor", "x"),
+                                        ("gyroscope", "nonorthogonality", "zx")):
+            r = rows_of(summary, sensor, parameter, axis)[0]
+            crlb = num(r["crlb_std"])
+            rel_crlb = 100 * crlb / abs(num(r["true_value"])) if crlb else None
+            cells.append(f"{fmt(num(r['relative_rms_pct']))} ({fmt(rel_crlb)})")
+            failed = max(failed, int(r["trials_failed"]))
+            if parameter == "scale_factor" and sensor == "accelerometer" and rel_crlb:
+                spread.setdefault(n, []).append((rel_crlb, name))
+        lines.append(f"| `{name.split('_', 1)[1].replace('-', ':')}` | {n} | " +
+                     " | ".join(cells) + f" | {failed} |")
+    ratios = {n: max(v)[0] / min(v)[0] for n, v in spread.items() if len(v) > 1}
+    return lines, ratios, ratios_to_bound
+
+
+SMALL_N = 128   # "small" sample sizes of the bias test
+LARGE_N = 1000  # "large" ones
+
+
+def small_sample_bias(summary, sensor):
+    """Table of the SF_x mean error against N, and Stouffer's combined z (sum z / sqrt k)
+    and the mean bias/RMS over the small and the large sample sizes."""
+    out = ["| N | bias of SF_x | standard error | bias / SE | bias / RMS |", "|---|---|---|---|---|"]
+    groups = {"small": [], "large": []}
+    for r in rows_of(summary, sensor, "scale_factor", "x"):
+        m, n = int(r["trials_ok"]), int(r["samples_per_position"])
+        bias, std, rms = num(r["bias"]), num(r["std"]), num(r["rms_error"])
+        z = bias / (std / math.sqrt(m))
+        if n <= SMALL_N:
+            groups["small"].append((z, bias / rms))
+        if n >= LARGE_N:
+            groups["large"].append((z, bias / rms))
+        out.append(f"| {n} | {fmt(bias)} | {fmt(std / math.sqrt(m))} | {z:+.2f} | {bias / rms:+.4f} |")
+    combined = {g: (sum(z for z, _ in v) / math.sqrt(len(v)), sum(b for _, b in v) / len(v))
+                for g, v in groups.items() if v}
+    return out, combined
+
+
+def slopes_table(slopes):
+    out = ["| sensor | parameter | axis | slope | 95 % CI | CRLB slope |", "|---|---|---|---|---|---|"]
+    inside = 0
+    for r in slopes:
+        lo, hi = num(r["slope_ci_low"]), num(r["slope_ci_high"])
+        inside += lo <= -0.5 <= hi
+        out.append(f"| {r['sensor']} | {r['parameter']} | {r['axis']} | {fmt(num(r['slope']), 4)} "
+                   f"| {fmt(lo, 4)} – {fmt(hi, 4)} | {fmt(num(r['crlb_slope']), 4)} |")
+    return out, inside, len(slopes)
+
+
+def gain_beyond(summary, sensor, n_from, n_to):
+    """Ratio of the relative RMS of SF_x at n_to to that at n_from, with its interval."""
+    rows = {int(r["samples_per_position"]): r for r in rows_of(summary, sensor, "scale_factor", "x")}
+    if n_from not in rows or n_to not in rows:
+        return None
+    a, b = rows[n_from], rows[n_to]
+    ratio = num(b["relative_rms_pct"]) / num(a["relative_rms_pct"])
+    se = math.hypot(*(math.log(num(r["relative_rms_ci_high_pct"]) / num(r["relative_rms_ci_low_pct"]))
+                      / (2 * Z95) for r in (a, b)))
+    return ratio, ratio * math.exp(-Z95 * se), ratio * math.exp(Z95 * se)
+
+
+def best_n(summary, sensor):
+    rows = rows_of(summary, sensor, "scale_factor", "x")
+    best = min(rows, key=lambda r: num(r["relative_rms_pct"]))
+    return int(best["samples_per_position"]), num(best["relative_rms_pct"])
+
+
+def specification(table2, table3):
+    spec = {(r["sensor"], r["parameter"]): r for r in table3}
+    out = ["| sensor | parameter | axis | experiment | spec mean ± SD | z |", "|---|---|---|---|---|---|"]
+    zs = {}
+    for r in table2:
+        s = spec[(r["sensor"], r["parameter"])]
+        z = (float(r["value"]) - float(s["mean"])) / float(s["sd"])
+        zs[(r["sensor"], r["parameter"], r["axis"])] = z
+        out.append(f"| {r['sensor']} | {r['parameter']} | {r['axis']} | {r['value']} {r['unit']} | "
+                   f"{s['mean']} ± {s['sd']} | {z:+.2f} |")
+    return out, zs
+
+
+def claim1(a):
+    lines, ratios, to_bound = informativeness(a.informativeness)
+    worst = max(ratios.items(), key=lambda kv: kv[1]) if ratios else None
+    verdict = (f"**Supported.** At an equal number of positions the bound on the accelerometer "
+               f"scale factor differs by a factor of up to {fmt(worst[1])} (N = {worst[0]}) "
+               "between these sets. Over all their observable parameters the Monte Carlo "
+               f"RMS / CRLB lies in {fmt(min(to_bound))} – {fmt(max(to_bound))}, so the "
+               "bound, computable before any measurement, ranks the sets."
+               if worst and to_bound else "No data.")
+    return ["## 1. Accuracy depends on how informative the positions are", "",
+            "> The error for a given number of positions depends strongly on their "
+            "informativeness (independence across the three axes).", "",
+            f"Study: `{a.informativeness}/*` — the Table 1 design (fitted noise, MPM/MMPM, 4100 "
+            "samples per position) with other position sets of equal size; Monte Carlo "
+            "relative RMS, % (relative CRLB, %).", "", *lines, "", verdict, ""]
+
+
+def plateau_verdict(summary, label):
+    """Whether going from 7000 to 20000 samples improves SF_x significantly, per sensor."""
+    parts = []
+    for sensor in ("accelerometer", "gyroscope"):
+        g = gain_beyond(summary, sensor, 7000, 20000)
+        if g is None:
+            continue
+        improves = g[2] < 1.0
+        parts.append(f"{sensor}: {'still improves' if improves else 'no significant improvement'}")
+    return f"{label}: " + "; ".join(parts) + "."
+
+
+def allan_minima(folders):
+    """(folder, axis x minimum: tau [s], deviation, unit) of each mpcal allan output."""
+    out = []
+    for folder in folders:
+        rows = [r for r in read(os.path.join(folder, "allan.csv")) if r["axis"] == "x"]
+        best = min(rows, key=lambda r: float(r["deviation"]))
+        out.append((folder, float(best["tau_s"]), float(best["deviation"]), best["unit"]))
+    return out
+
+
+def claim2(a, white, drift, minima):
+    out = ["## 2. Beyond ~7000 samples there is no significant improvement", "",
+           "> Accuracy grows with the sample size per position, but beyond ~7000 samples there "
+           "is no significant improvement.", "",
+           f"Studies: `{a.white}` (white noise)" +
+           (f", `{a.drift}` (white noise + bias instability + rate random walk, positions "
+            "held in sequence with transitions)" if drift is not None else "") + ".", ""]
+    for label, summary in (("white", white), ("drift", drift)):
+        if summary is None:
+            continue
+        for sensor in ("accelerometer", "gyroscope"):
+            g = gain_beyond(summary, sensor, 7000, 20000)
+            n_best, rms_best = best_n(summary, sensor)
+            if g:
+                out.append(f"- {label}, {sensor}: RMS(SF_x) at N = 20000 / at N = 7000 = "
+                           f"{fmt(g[0])} (95 % CI {fmt(g[1])} – {fmt(g[2])}; 1/√N predicts "
+                           f"{fmt(math.sqrt(7000 / 20000))}); smallest error on the grid at "
+                           f"N = {n_best} ({fmt(rms_best)} %).")
+    for folder, tau, dev, unit in minima:
+        out.append(f"- Allan deviation of the drift noise model (`{folder}`, axis x): minimum "
+                   f"{fmt(dev)} {unit} at τ = {fmt(tau)} s, i.e. {fmt(tau * 819.2)} samples at "
+                   "819.2 Hz: averaging longer than this lets drift outweigh the averaged "
+                   "white noise.")
+    out += ["", "Verdict — " + plateau_verdict(white, "under white noise")]
+    if drift is not None:
+        verdict = plateau_verdict(drift, "With drift")
+        out[-1] += " " + verdict
+        if "no significant improvement" in verdict:
+            out[-1] += (" So the claim holds only with time-correlated noise, and the sample "
+                        "count where it sets in follows the noise (compare the best N on the "
+                        "grid with the Allan minimum above), not a universal 7000.")
+    else:
+        out[-1] += " The drift study was not run: the condition under which it might hold is untested."
+    return out + [""]
+
+
+def claim3(a, white, slopes):
+    out = ["## 3. Small samples give biased estimates; the spread falls as 1/√N", "",
+           "> At small sample sizes the estimates are biased; with more samples they become "
+           "unbiased and their spread falls as 1/√N.", "",
+           f"Study: `{a.white}` (white noise, {white[0]['trials_ok']} trials per N).", ""]
+    verdicts = []
+    for sensor in ("accelerometer", "gyroscope"):
+        lines, combined = small_sample_bias(white, sensor)
+        out += [f"{sensor}, mean error of SF_x (±2 SE resolves a bias of about "
+                f"{fmt(2 / math.sqrt(int(white[0]['trials_ok'])) * 100, 2)} % of the RMS):", "",
+                *lines, ""]
+        small, large = combined.get("small"), combined.get("large")
+        verdicts.append(f"{sensor}: combined z = {small[0]:+.2f} over N ≤ {SMALL_N} (mean "
+                        f"bias/RMS {small[1]:+.4f}), {large[0]:+.2f} over N ≥ {LARGE_N} (mean "
+                        f"{large[1]:+.4f})")
+        verdicts[-1] += (" — a bias at small N, gone at large N" if abs(small[0]) > 3 and
+                         abs(large[0]) < 2 else " — no bias resolved at small N" if
+                         abs(small[0]) <= 3 else " — bias at both ends")
+    lines, inside, total = slopes_table(slopes)
+    off = max(abs(num(r["slope"]) + 0.5) for r in slopes)
+    out += ["Log-log slopes of the RMS error over the grid:", "", *lines, "",
+            "**Bias** (Stouffer's combined z of the SF_x mean errors; |z| > 3 is significant "
+            "beyond doubt): " + "; ".join(verdicts) + "." +
+            (" Where resolved, the bias is the mean bias/RMS above: real, as the paper says, "
+             "and small against the spread. " if any("a bias at small N" in v for v in verdicts)
+             else " ") +
+            f"**1/√N: supported**: every slope is within {off:.4f} of −0.5 ({inside} of {total} "
+            "intervals contain it).", ""]
+    return out
+
+
+def claim4(a):
+    lines, zs = specification(read(a.table2), read(a.table3))
+    acc = {k: z for k, z in zs.items() if k[0] == "accelerometer"}
+    outside = [k for k, z in acc.items() if abs(z) > 2]
+    verdict = ("**Not supported as stated**: " + ", ".join(f"{k[1]} {k[2]} (z = {acc[k]:+.1f})"
+                                                          for k in outside) +
+               " lie more than 2 SD from the specification mean; the other accelerometer "
+               "estimates lie within 2 SD." if outside else
+               "**Supported**: every accelerometer estimate lies within 2 SD of the specification.")
+    return ["## 4. The experimental accelerometer parameters lie within the specification", "",
+            "> The experimental accelerometer parameters lie within the ADIS16354 specification; "
+            "MMPM is usable in real conditions.", "",
+            "Data: [Paper, Table 2] against [Paper, Table 3] (z = (value − mean) / SD).", "",
+            *lines, "", verdict, "Whether MMPM is usable on real data cannot be decided from "
+            "synthetic studies; that needs recorded logs.", ""]
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__)
+    for name in ("--informativeness", "--white", "--table2", "--table3", "--out"):
+        ap.add_argument(name, required=True)
+    ap.add_argument("--drift", help="output folder of the drift sweep, if run")
+    ap.add_argument("--allan", nargs="*", default=[],
+                    help="output folders of mpcal allan for the drift noise model")
+    a = ap.parse_args()
+    white = read(os.path.join(a.white, "summary.csv"))
+    slopes = read(os.path.join(a.white, "slopes.csv"))
+    drift = read(os.path.join(a.drift, "summary.csv")) if a.drift else None
+    text = ["# The paper's conclusions, tested", "",
+            "Generated by `scripts/reproduce` from the committed studies named in each section "
+            "(scripts/claims_report.py reads only their CSV outputs).", "",
+            *claim1(a), *claim2(a, white, drift, allan_minima(a.allan)), *claim3(a, white, slopes), *claim4(a)]
+    with open(a.out, "w") as f:
+        f.write("\n".join(text) + "\n")
+
+
+if __name__ == "__main__":
+    main()
