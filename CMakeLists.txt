@@ -11,10 +11,24 @@ endif()
 
 option(MPCAL_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(MPCAL_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(MPCAL_BUILD_FUZZERS "Build the libFuzzer targets in tests/fuzz (clang only)" OFF)
 
 # Warnings on; no value-changing math flags (no -ffast-math): results must not
 # depend on how the compiler reassociates floating-point sums.
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+
+# Fuzzing instruments every library, not only the targets: the parsers live in the
+# libraries, so that is where the fuzzer needs coverage and the sanitizers need to look.
+if(MPCAL_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "MPCAL_BUILD_FUZZERS=ON needs clang (libFuzzer), but the "
+      "compiler is ${CMAKE_CXX_COMPILER_ID}: use the 'fuzz' preset or "
+      "-DCMAKE_CXX_COMPILER=clang++ in a fresh build directory")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined
+                      -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED)
@@ -33,6 +47,9 @@ if(MPCAL_BUILD_TESTS)
   find_package(GTest REQUIRED)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(MPCAL_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
 endif()
 if(MPCAL_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

@@ -14,8 +14,8 @@ namespace {
 
 constexpr std::string_view kHeader = "sensor,parameter,axis,relative_rms_pct";
 
-[[noreturn]] void Fail(const std::filesystem::path& path, int line, const std::string& what) {
-  throw ConfigError(path.string() + ":" + std::to_string(line) + ": " + what);
+[[noreturn]] void Fail(const std::string& source, int line, const std::string& what) {
+  throw ConfigError(source + ":" + std::to_string(line) + ": " + what);
 }
 
 std::vector<std::string> SplitCsv(const std::string& line) {
@@ -27,23 +27,24 @@ std::vector<std::string> SplitCsv(const std::string& line) {
   return fields;
 }
 
-sim::SensorKind ParseSensor(const std::filesystem::path& path, int line, const std::string& s) {
+sim::SensorKind ParseSensor(const std::string& source, int line, const std::string& s) {
   if (s == "accelerometer") return sim::SensorKind::kAccelerometer;
   if (s == "gyroscope") return sim::SensorKind::kGyroscope;
-  Fail(path, line, "sensor '" + s + "' must be accelerometer or gyroscope");
+  Fail(source, line, "sensor '" + s + "' must be accelerometer or gyroscope");
 }
 
-int ParseParameter(const std::filesystem::path& path, int line, sim::SensorKind sensor,
+int ParseParameter(const std::string& source, int line, sim::SensorKind sensor,
                    const std::string& parameter, const std::string& axis) {
   for (int j = 0; j < estimators::kNumParams; ++j) {
     const ParameterLabel l = LabelOf(sensor, j);
     if (l.parameter == parameter && l.axis == axis) return j;
   }
-  Fail(path, line, "no parameter '" + parameter + "' with axis '" + axis +
-                       "' (scale_factor|bias: x,y,z; nonorthogonality: yz,zy,zx)");
+  Fail(source, line,
+       "no parameter '" + parameter + "' with axis '" + axis +
+           "' (scale_factor|bias: x,y,z; nonorthogonality: yz,zy,zx)");
 }
 
-double ParseValue(const std::filesystem::path& path, int line, const std::string& text) {
+double ParseValue(const std::string& source, int line, const std::string& text) {
   std::size_t used = 0;
   double v = 0.0;
   try {
@@ -52,20 +53,19 @@ double ParseValue(const std::filesystem::path& path, int line, const std::string
     used = 0;
   }
   if (used != text.size() || text.empty() || !std::isfinite(v) || v <= 0.0) {
-    Fail(path, line, "relative_rms_pct '" + text + "' must be a finite number > 0");
+    Fail(source, line, "relative_rms_pct '" + text + "' must be a finite number > 0");
   }
   return v;
 }
 
 }  // namespace
 
-std::vector<PublishedCell> ReadPublishedTable(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError("cannot read table '" + path.string() + "'");
+std::vector<PublishedCell> ReadPublishedTable(std::istream& in,
+                                              const std::string& source) {
   std::string text;
   int line = 1;
   if (!std::getline(in, text) || text != kHeader) {
-    Fail(path, 1, "the header must be '" + std::string(kHeader) + "'");
+    Fail(source, 1, "the header must be '" + std::string(kHeader) + "'");
   }
   std::vector<PublishedCell> cells;
   std::set<std::pair<int, int>> seen;
@@ -73,19 +73,26 @@ std::vector<PublishedCell> ReadPublishedTable(const std::filesystem::path& path)
     ++line;
     if (text.empty()) continue;
     const std::vector<std::string> f = SplitCsv(text);
-    if (f.size() != 4) Fail(path, line, "expected 4 fields, got " + std::to_string(f.size()));
+    if (f.size() != 4)
+      Fail(source, line, "expected 4 fields, got " + std::to_string(f.size()));
     PublishedCell c;
-    c.sensor = ParseSensor(path, line, f[0]);
-    c.parameter = ParseParameter(path, line, c.sensor, f[1], f[2]);
-    c.relative_rms_pct = ParseValue(path, line, f[3]);
+    c.sensor = ParseSensor(source, line, f[0]);
+    c.parameter = ParseParameter(source, line, c.sensor, f[1], f[2]);
+    c.relative_rms_pct = ParseValue(source, line, f[3]);
     c.line = line;
     if (!seen.insert({static_cast<int>(c.sensor), c.parameter}).second) {
-      Fail(path, line, "the cell " + f[0] + " " + f[1] + " " + f[2] + " appears twice");
+      Fail(source, line, "the cell " + f[0] + " " + f[1] + " " + f[2] + " appears twice");
     }
     cells.push_back(c);
   }
-  if (cells.empty()) Fail(path, line, "the table has no cells");
+  if (cells.empty()) Fail(source, line, "the table has no cells");
   return cells;
+}
+
+std::vector<PublishedCell> ReadPublishedTable(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError("cannot read table '" + path.string() + "'");
+  return ReadPublishedTable(in, path.string());
 }
 
 }  // namespace mpcal::experiments

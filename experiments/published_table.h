@@ -3,6 +3,8 @@
 // header sensor,parameter,axis,relative_rms_pct and one row per cell.
 
 #include <filesystem>
+#include <istream>
+#include <string>
 #include <vector>
 
 #include "sim/sensor_truth.h"
@@ -19,5 +21,8 @@ struct PublishedCell {
 // Reads and checks the table (known sensor, parameter and axis names, a finite
 // value > 0, no cell twice). Throws ConfigError naming the file, line and field.
 std::vector<PublishedCell> ReadPublishedTable(const std::filesystem::path& path);
+// The same from a stream; `source` names it in messages.
+std::vector<PublishedCell> ReadPublishedTable(std::istream& in,
+                                              const std::string& source);
 
 }  // namespace mpcal::experiments

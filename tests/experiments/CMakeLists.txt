@@ -4,8 +4,9 @@ mpcal_add_test(experiments_tests
     accumulator_test.cc
     block_engine_test.cc
     fit_table_test.cc
-    resume_test.cc
+    fuzz_regressions_test.cc
     position_sets_test.cc
+    resume_test.cc
     run_study_test.cc
     sample_size_sweep_test.cc
     study_config_test.cc

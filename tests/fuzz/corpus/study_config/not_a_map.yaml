@@ -1,0 +1,8 @@
+--- !tag
+- [study, monte_carlo]
+- ? {complex: key}
+  : value
+- |
+  literal
+  block
+...
