@@ -3,7 +3,6 @@
 #include <stdexcept>
 #include <string>
 
-
 namespace mpcal::estimators {
 
 std::string_view ParamName(int index) {
@@ -26,9 +25,9 @@ CalibrationModel CalibrationModel::FromParts(const Eigen::Vector3d& scale_factor
 
 Eigen::Matrix3d CalibrationModel::T() const {
   Eigen::Matrix3d t;
-  t << 1.0 + xi_[kSfX], 0.0, 0.0,                       // (4)
-      -xi_[kThetaYz], 1.0 + xi_[kSfY], 0.0,
-      xi_[kThetaZy], -xi_[kThetaZx], 1.0 + xi_[kSfZ];
+  t << 1.0 + xi_[kSfX], 0.0, 0.0,  // (4)
+      -xi_[kThetaYz], 1.0 + xi_[kSfY], 0.0, xi_[kThetaZy], -xi_[kThetaZx],
+      1.0 + xi_[kSfZ];
   return t;
 }
 
@@ -80,7 +79,9 @@ ForwardJacobianMatrix CalibrationModel::InverseJacobianParams(
 }
 
 NormConditionLinearizer::NormConditionLinearizer(const CalibrationModel& model, double K)
-    : t_inverse_(model.InverseJacobianObservation()), bias_(model.bias()), k_squared_(K * K) {}
+    : t_inverse_(model.InverseJacobianObservation()),
+      bias_(model.bias()),
+      k_squared_(K * K) {}
 
 NormCondition NormConditionLinearizer::operator()(const Eigen::Vector3d& l) const {
   const Eigen::Vector3d x = t_inverse_ * (l - bias_);

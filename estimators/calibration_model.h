@@ -14,10 +14,9 @@
 // Valid for small angles (the matrix is exact as written; "small" only matters
 // for the physical reading of th as an axis misalignment).
 
+#include <Eigen/Core>
 #include <array>
 #include <string_view>
-
-#include <Eigen/Core>
 
 namespace mpcal::estimators {
 
@@ -29,9 +28,15 @@ using ForwardJacobianMatrix = Eigen::Matrix<double, 3, kNumParams>;
 
 // Index of each parameter in xi.
 enum Param : int {
-  kSfX = 0, kSfY, kSfZ,
-  kBiasX, kBiasY, kBiasZ,
-  kThetaYz, kThetaZy, kThetaZx,
+  kSfX = 0,
+  kSfY,
+  kSfZ,
+  kBiasX,
+  kBiasY,
+  kBiasZ,
+  kThetaYz,
+  kThetaZy,
+  kThetaZx,
 };
 
 // "sf_x", "b_y", "theta_zx", ... for messages and tables.

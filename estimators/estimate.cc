@@ -6,11 +6,16 @@ namespace mpcal::estimators {
 
 std::string_view StatusName(Status status) {
   switch (status) {
-    case Status::kConverged: return "converged";
-    case Status::kMaxIterations: return "max_iterations";
-    case Status::kSingularDesign: return "singular_design";
-    case Status::kDiverged: return "diverged";
-    case Status::kInvalidInput: return "invalid_input";
+    case Status::kConverged:
+      return "converged";
+    case Status::kMaxIterations:
+      return "max_iterations";
+    case Status::kSingularDesign:
+      return "singular_design";
+    case Status::kDiverged:
+      return "diverged";
+    case Status::kInvalidInput:
+      return "invalid_input";
   }
   return "unknown";
 }

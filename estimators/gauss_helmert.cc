@@ -11,12 +11,11 @@
 //   delta_i = -v_i B_i^T (w_i + A_i Delta) / M_i                           (10)
 //   xi_{k+1} = xi_k + Delta,   L_i <- l_i + delta_i.
 // The covariance of xi is (A^T (B G^-1 B^T)^-1 A)^-1 at the last linearisation.
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <vector>
-
-#include <Eigen/Cholesky>
 
 #include "estimators/method.h"
 #include "estimators/normal_equations.h"
@@ -154,8 +153,8 @@ void Linearize(std::span<const StaticObservation> obs, const CalibrationModel& m
 
 Estimate SolveGaussHelmertNorm(std::span<const StaticObservation> observations, double K,
                                const GaussHelmertOptions& options) {
-  if (auto bad = CheckObservations(observations, K, {.min_positions = kNumParams + 1,
-                                                     .need_directions = false})) {
+  if (auto bad = CheckObservations(
+          observations, K, {.min_positions = kNumParams + 1, .need_directions = false})) {
     return *bad;
   }
   Scratch& s = ThreadScratch(observations.size());
@@ -172,8 +171,9 @@ Estimate SolveGaussHelmertNorm(std::span<const StaticObservation> observations, 
     const NormalSolution n = SolveNormalEquations(normal, rhs, /*with_inverse=*/false);
     if (n.singular) {
       e.status = Status::kSingularDesign;
-      e.message = "MPM: the positions do not determine all nine parameters "
-                  "(too few independent directions)";
+      e.message =
+          "MPM: the positions do not determine all nine parameters "
+          "(too few independent directions)";
       return e;
     }
     const ParamVector delta = -n.solution;  // (9)
@@ -188,9 +188,9 @@ Estimate SolveGaussHelmertNorm(std::span<const StaticObservation> observations, 
     e.final_correction = ScaledStep(delta, K);
     if (OutsideModel(model.xi(), options.max_abs_scale_or_angle)) {
       std::ostringstream m;
-      m << "MPM diverged at iteration " << k
-        << ": a scale factor or angle left [-" << options.max_abs_scale_or_angle
-        << ", " << options.max_abs_scale_or_angle << "]";
+      m << "MPM diverged at iteration " << k << ": a scale factor or angle left [-"
+        << options.max_abs_scale_or_angle << ", " << options.max_abs_scale_or_angle
+        << "]";
       e.status = Status::kDiverged;
       e.message = m.str();
       return e;

@@ -12,8 +12,8 @@ namespace mpcal::estimators {
 
 Estimate SolveKnownOrientationLsq(std::span<const StaticObservation> observations,
                                   double K) {
-  if (auto bad = CheckObservations(observations, K, {.min_positions = 1,
-                                                     .need_directions = true})) {
+  if (auto bad = CheckObservations(observations, K,
+                                   {.min_positions = 1, .need_directions = true})) {
     return *bad;
   }
   const CalibrationModel ideal;  // H(x) does not depend on xi

@@ -51,7 +51,8 @@ NormalSolution SolveNormalEquations(const ParamMatrix& N, const ParamVector& rhs
   NormalSolution out;
   const ParamVector diagonal = N.diagonal();
   const auto lower = N.triangularView<Eigen::Lower>();
-  if (!ParamMatrix(lower).allFinite() || !rhs.allFinite() || (diagonal.array() <= 0.0).any()) {
+  if (!ParamMatrix(lower).allFinite() || !rhs.allFinite() ||
+      (diagonal.array() <= 0.0).any()) {
     return out;
   }
   const ParamVector d = diagonal.cwiseSqrt().cwiseInverse();
@@ -63,7 +64,8 @@ NormalSolution SolveNormalEquations(const ParamMatrix& N, const ParamVector& rhs
   if (with_inverse) {  // N^-1 = D S^-1 D
     for (int c = 0; c < kNumParams; ++c) {
       out.inverse.col(c) =
-          d.cwiseProduct(CholeskySolve(factor, inv_diagonal, ParamVector::Unit(c))) * d[c];
+          d.cwiseProduct(CholeskySolve(factor, inv_diagonal, ParamVector::Unit(c))) *
+          d[c];
     }
   }
   out.singular = false;

@@ -8,9 +8,9 @@ namespace mpcal::estimators {
 
 struct NormalSolution {
   bool singular = true;
-  ParamVector solution = ParamVector::Zero();    // N^-1 rhs
-  ParamMatrix inverse = ParamMatrix::Zero();     // N^-1 (the covariance), if asked
-  double min_pivot = 0.0;                        // smallest scaled Cholesky pivot
+  ParamVector solution = ParamVector::Zero();  // N^-1 rhs
+  ParamMatrix inverse = ParamMatrix::Zero();   // N^-1 (the covariance), if asked
+  double min_pivot = 0.0;                      // smallest scaled Cholesky pivot
 };
 
 // Solves N s = rhs for a symmetric positive semi-definite N. The matrix is scaled

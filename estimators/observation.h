@@ -1,9 +1,8 @@
 #pragma once
 // One static position of a calibration: the mean of the samples taken there.
 
-#include <optional>
-
 #include <Eigen/Core>
+#include <optional>
 
 namespace mpcal::estimators {
 

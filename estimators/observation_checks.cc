@@ -27,7 +27,8 @@ std::optional<Estimate> CheckOne(const StaticObservation& o, std::size_t i,
   }
   if (!need_direction) return std::nullopt;
   if (!o.direction) {
-    return Invalid("position ", i, ": the method needs a known direction and none is given");
+    return Invalid("position ", i,
+                   ": the method needs a known direction and none is given");
   }
   if (!o.direction->allFinite() || std::abs(o.direction->norm() - 1.0) > 1e-6) {
     return Invalid("position ", i, ": direction must be a finite unit vector");
@@ -38,7 +39,8 @@ std::optional<Estimate> CheckOne(const StaticObservation& o, std::size_t i,
 }  // namespace
 
 std::optional<Estimate> CheckObservations(std::span<const StaticObservation> observations,
-                                          double K, const ObservationRequirements& needs) {
+                                          double K,
+                                          const ObservationRequirements& needs) {
   if (!std::isfinite(K) || K <= 0.0) {
     return Invalid("reference magnitude K = ", K, " must be finite and > 0");
   }

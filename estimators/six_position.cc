@@ -25,8 +25,8 @@ std::optional<std::size_t> FindFace(std::span<const StaticObservation> obs, int 
 }  // namespace
 
 Estimate SolveSixPosition(std::span<const StaticObservation> observations, double K) {
-  if (auto bad = CheckObservations(observations, K, {.min_positions = 6,
-                                                     .need_directions = true})) {
+  if (auto bad = CheckObservations(observations, K,
+                                   {.min_positions = 6, .need_directions = true})) {
     return *bad;
   }
   Estimate e;
@@ -35,14 +35,15 @@ Estimate SolveSixPosition(std::span<const StaticObservation> observations, doubl
     const auto minus = FindFace(observations, axis, -1.0);
     if (!plus || !minus) {
       std::ostringstream m;
-      m << "SPM needs the positions +" << "xyz"[axis] << " and -" << "xyz"[axis]
-        << " among the known directions; " << (plus ? "-" : "+") << "xyz"[axis]
-        << " is missing";
+      m << "SPM needs the positions +"
+        << "xyz"[axis] << " and -"
+        << "xyz"[axis] << " among the known directions; " << (plus ? "-" : "+")
+        << "xyz"[axis] << " is missing";
       return FailedEstimate(Status::kSingularDesign, m.str());
     }
     const StaticObservation& p = observations[*plus];
     const StaticObservation& q = observations[*minus];
-    e.xi[kBiasX + axis] = 0.5 * (p.mean[axis] + q.mean[axis]);             // b_i
+    e.xi[kBiasX + axis] = 0.5 * (p.mean[axis] + q.mean[axis]);            // b_i
     e.xi[kSfX + axis] = (p.mean[axis] - q.mean[axis]) / (2.0 * K) - 1.0;  // SF_i
     // Covariance of the two linear combinations of independent means.
     const double vp = p.MeanVariance(), vq = q.MeanVariance();

@@ -47,7 +47,8 @@ void SensorAccumulator::Merge(const SensorAccumulator& other) {
     error[j].Merge(other.error[j]);
     squared_error[j].Merge(other.squared_error[j]);
   }
-  for (std::size_t s = 0; s < status_count.size(); ++s) status_count[s] += other.status_count[s];
+  for (std::size_t s = 0; s < status_count.size(); ++s)
+    status_count[s] += other.status_count[s];
   for (std::size_t k = 0; k < iteration_count.size(); ++k) {
     iteration_count[k] += other.iteration_count[k];
   }

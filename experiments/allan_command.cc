@@ -38,8 +38,10 @@ Source Generate(const StudyConfig& config, const AllanArgs& args) {
   const ParameterLabel bias = LabelOf(sensor.kind, estimators::kBiasX);
   Source source{{}, config.sample_rate_hz, std::string(bias.unit)};
   for (int axis = 0; axis < 3; ++axis) {
-    Series s{std::string(1, "xyz"[axis]), std::vector<double>(static_cast<std::size_t>(args.samples))};
-    sim::NoiseSeriesOptions o{sensor.kind, sensor.noise, config.sample_rate_hz, axis, 0.0};
+    Series s{std::string(1, "xyz"[axis]),
+             std::vector<double>(static_cast<std::size_t>(args.samples))};
+    sim::NoiseSeriesOptions o{sensor.kind, sensor.noise, config.sample_rate_hz, axis,
+                              0.0};
     try {
       sim::GenerateNoiseSeries(o, args.seed, 0, s.y);
     } catch (const std::invalid_argument& e) {
@@ -64,13 +66,14 @@ Source ReadRecorded(const std::filesystem::path& path) {
     std::istringstream s(line);
     double v[4];
     char c1 = 0, c2 = 0, c3 = 0;
-    if (!(s >> v[0] >> c1 >> v[1] >> c2 >> v[2] >> c3 >> v[3]) || c1 != ',' || c2 != ',' ||
-        c3 != ',' || !std::isfinite(v[0] + v[1] + v[2] + v[3])) {
+    if (!(s >> v[0] >> c1 >> v[1] >> c2 >> v[2] >> c3 >> v[3]) || c1 != ',' ||
+        c2 != ',' || c3 != ',' || !std::isfinite(v[0] + v[1] + v[2] + v[3])) {
       throw ConfigError(path.string() + ":" + std::to_string(number) +
                         ": expected four finite numbers time,x,y,z");
     }
     t.push_back(v[0]);
-    for (int a = 0; a < 3; ++a) source.axes[static_cast<std::size_t>(a)].y.push_back(v[a + 1]);
+    for (int a = 0; a < 3; ++a)
+      source.axes[static_cast<std::size_t>(a)].y.push_back(v[a + 1]);
   }
   if (t.size() < 4 || !(t.back() > t.front())) {
     throw ConfigError(path.string() + ": needs at least 4 samples with increasing time");
@@ -90,23 +93,27 @@ Source ReadRecorded(const std::filesystem::path& path) {
 
 std::string RunAllan(const std::optional<StudyConfig>& config, const AllanArgs& args) {
   if (args.recorded_csv.empty() && !config) {
-    throw ConfigError("allan: give a study file (to generate its noise) or --recorded CSV");
+    throw ConfigError(
+        "allan: give a study file (to generate its noise) or --recorded CSV");
   }
   const Source source = args.recorded_csv.empty() ? Generate(*config, args)
                                                   : ReadRecorded(args.recorded_csv);
   std::ostringstream csv, text;
   csv << "axis,m,tau_s,deviation,ci_low,ci_high,edf,unit\n";
   text << "overlapping Allan deviation (" << source.unit << "), 68 % intervals; "
-       << source.axes.front().y.size() << " samples at " << source.sample_rate_hz << " Hz\n";
+       << source.axes.front().y.size() << " samples at " << source.sample_rate_hz
+       << " Hz\n";
   for (const Series& s : source.axes) {
     sim::AllanOptions options;
     options.sample_rate_hz = source.sample_rate_hz;
-    const std::vector<sim::AllanPoint> points = sim::OverlappingAllanDeviation(s.y, options);
+    const std::vector<sim::AllanPoint> points =
+        sim::OverlappingAllanDeviation(s.y, options);
     const sim::AllanPoint* lowest = &points.front();
     for (const sim::AllanPoint& p : points) {
-      csv << s.axis << ',' << p.m << ',' << FormatNumber(p.tau_s) << ',' << FormatNumber(p.deviation)
-          << ',' << FormatNumber(p.lower) << ',' << FormatNumber(p.upper) << ','
-          << FormatNumber(p.edf) << ',' << source.unit << '\n';
+      csv << s.axis << ',' << p.m << ',' << FormatNumber(p.tau_s) << ','
+          << FormatNumber(p.deviation) << ',' << FormatNumber(p.lower) << ','
+          << FormatNumber(p.upper) << ',' << FormatNumber(p.edf) << ',' << source.unit
+          << '\n';
       if (p.deviation < lowest->deviation) lowest = &p;
     }
     text << "  axis " << s.axis << ": minimum " << FormatNumber(lowest->deviation) << " "

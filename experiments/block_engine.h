@@ -9,6 +9,8 @@
 // are dropped (a resume recomputes them: each block is a pure function of its
 // index). Exceptions never escape the parallel region: the first is rethrown after.
 
+#include <omp.h>
+
 #include <algorithm>
 #include <atomic>
 #include <cstdint>
@@ -16,8 +18,6 @@
 #include <map>
 #include <mutex>
 #include <utility>
-
-#include <omp.h>
 
 namespace mpcal::experiments {
 
@@ -36,8 +36,9 @@ struct BlockPlan {
 // threads and calls consume(block, result) in increasing block order. Returns the
 // index one past the last consumed block.
 template <typename RunFn, typename ConsumeFn>
-std::int64_t RunBlocksInOrder(const BlockPlan& plan, std::int64_t first_block, int threads,
-                              const std::atomic<bool>* stop, RunFn run, ConsumeFn consume) {
+std::int64_t RunBlocksInOrder(const BlockPlan& plan, std::int64_t first_block,
+                              int threads, const std::atomic<bool>* stop, RunFn run,
+                              ConsumeFn consume) {
   using Result = decltype(run(std::int64_t{0}, 0));
   std::map<std::int64_t, Result> pending;
   std::int64_t next = first_block;

@@ -5,9 +5,9 @@
 
 namespace mpcal::experiments {
 
-std::string_view Version();       // project version
-std::string_view GitRevision();   // `git describe --always --dirty` at build time
-std::string_view Compiler();      // compiler id and version
-std::string_view BuildType();     // CMAKE_BUILD_TYPE
+std::string_view Version();      // project version
+std::string_view GitRevision();  // `git describe --always --dirty` at build time
+std::string_view Compiler();     // compiler id and version
+std::string_view BuildType();    // CMAKE_BUILD_TYPE
 
 }  // namespace mpcal::experiments

@@ -1,9 +1,8 @@
 #include "experiments/checkpoint.h"
 
 #include <fstream>
-#include <stdexcept>
-
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 
 #include "experiments/output_files.h"
 
@@ -75,7 +74,8 @@ Checkpoint ReadCheckpoint(const std::filesystem::path& path) {
     }
     return c;
   } catch (const json::exception& e) {
-    throw std::runtime_error("checkpoint '" + path.string() + "' is unreadable: " + e.what());
+    throw std::runtime_error("checkpoint '" + path.string() +
+                             "' is unreadable: " + e.what());
   }
 }
 

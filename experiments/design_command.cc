@@ -44,7 +44,8 @@ estimators::DesignProblem Problem(const DesignArgs& args) {
 std::string Criterion(const estimators::DesignScores& s, const std::string& which) {
   if (!s.criteria) return "not identifiable (" + std::to_string(s.rank) + ")";
   char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.6g", which == "A" ? s.criteria->a : s.criteria->d);
+  std::snprintf(buffer, sizeof buffer, "%.6g",
+                which == "A" ? s.criteria->a : s.criteria->d);
   return buffer;
 }
 
@@ -104,15 +105,16 @@ std::string RunDesign(const DesignArgs& args) {
        << args.criterion << "-criterion";
   if (args.max_tilt_deg) text << ", tilt <= " << *args.max_tilt_deg << " deg";
   if (!args.reachable.empty()) text << ", from " << args.reachable;
-  text << "), found in " << seconds << " s; wrote " << args.out_csv.string() << "\n\n"
-       << "  set                    A (smaller is better)      D (larger is better)       "
-          "condition\n"
-       << Line("this design", best.scores);
+  text
+      << "), found in " << seconds << " s; wrote " << args.out_csv.string() << "\n\n"
+      << "  set                    A (smaller is better)      D (larger is better)       "
+         "condition\n"
+      << Line("this design", best.scores);
   for (const std::string& name : Baselines(args.count, args.max_tilt_deg)) {
     const sim::PositionSet set = sim::MakePositionSet(name);
     const estimators::Design design{set.directions, kK, kSigma, kSamples};
     text << Line(name, estimators::ScoreDesign(problem.method, problem.truth, design,
-                                                problem.scoring));
+                                               problem.scoring));
   }
   text << "\nUse it with positions: " << args.out_csv.string() << "\n";
   return text.str();

@@ -1,16 +1,15 @@
 #include "experiments/fit_table.h"
 
-#include <cmath>
-#include <cstdio>
-#include <map>
-#include <numbers>
-#include <sstream>
-
 #include <Eigen/Dense>
 #include <boost/math/distributions/chi_squared.hpp>
 #include <boost/math/distributions/fisher_f.hpp>
 #include <boost/math/distributions/students_t.hpp>
+#include <cmath>
+#include <cstdio>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <numbers>
+#include <sstream>
 
 #include "experiments/output_files.h"
 #include "experiments/parameter_table.h"
@@ -50,12 +49,15 @@ Problem MakeProblem(const StudyConfig& config, std::vector<PublishedCell> cells)
     const SensorStudyConfig& s = SensorOf(config, c.sensor);
     const bool is_acc = c.sensor == sim::SensorKind::kAccelerometer;
     (is_acc ? acc : gyro) = true;
-    if (!is_acc) (c.parameter >= estimators::kBiasX && c.parameter <= estimators::kBiasZ
-                      ? gyro_bias : gyro_other) = true;
+    if (!is_acc)
+      (c.parameter >= estimators::kBiasX && c.parameter <= estimators::kBiasZ
+           ? gyro_bias
+           : gyro_other) = true;
     if (s.truth.xi()[c.parameter] == 0.0) {
-      throw ConfigError("table line " + std::to_string(c.line) +
-                        ": the study's true value of this parameter is 0, so its relative "
-                        "error is undefined");
+      throw ConfigError(
+          "table line " + std::to_string(c.line) +
+          ": the study's true value of this parameter is 0, so its relative "
+          "error is undefined");
     }
     p.base[is_acc ? kSigmaAcc : kSigmaGyro] = std::log(s.noise.white_sigma);
     if (!is_acc) p.base[kRateGyro] = std::log(std::abs(s.reference));
@@ -121,7 +123,8 @@ LeastSquares FitLogErrors(const Problem& p) {
   const auto k = static_cast<Eigen::Index>(p.unknowns.size());
   LeastSquares ls;
   ls.theta.resize(k);
-  for (Eigen::Index i = 0; i < k; ++i) ls.theta[i] = p.base[p.unknowns[static_cast<std::size_t>(i)]];
+  for (Eigen::Index i = 0; i < k; ++i)
+    ls.theta[i] = p.base[p.unknowns[static_cast<std::size_t>(i)]];
   for (ls.iterations = 1; ls.iterations <= 50; ++ls.iterations) {
     const Eigen::VectorXd f = Predict(p, FullTheta(p, ls.theta));
     ls.jacobian.resize(f.size(), k);
@@ -129,7 +132,8 @@ LeastSquares FitLogErrors(const Problem& p) {
       Eigen::VectorXd hi = ls.theta, lo = ls.theta;
       hi[i] += 1e-4;
       lo[i] -= 1e-4;
-      ls.jacobian.col(i) = (Predict(p, FullTheta(p, hi)) - Predict(p, FullTheta(p, lo))) / 2e-4;
+      ls.jacobian.col(i) =
+          (Predict(p, FullTheta(p, hi)) - Predict(p, FullTheta(p, lo))) / 2e-4;
     }
     ls.residual = p.y - f;
     const Eigen::VectorXd step = ls.jacobian.colPivHouseholderQr().solve(ls.residual);
@@ -160,7 +164,8 @@ std::pair<Eigen::VectorXd, int> WithinGroup(const Problem& p, const Eigen::Vecto
 double ScatterStatistic(const Problem& p, const Eigen::VectorXd& within, double trials) {
   double s = 0.0;
   for (Eigen::Index c = 0; c < within.size(); ++c) {
-    const double rounding = kPrintedResolutionPct / p.cells[static_cast<std::size_t>(c)].relative_rms_pct;
+    const double rounding =
+        kPrintedResolutionPct / p.cells[static_cast<std::size_t>(c)].relative_rms_pct;
     s += within[c] * within[c] / (0.5 / trials + rounding * rounding / 12.0);
   }
   return s;
@@ -192,8 +197,7 @@ struct FittedValue {
 
 std::vector<FittedValue> FittedValues(const Problem& p, const LeastSquares& ls, double s2,
                                       double t975) {
-  const Eigen::MatrixXd cov =
-      s2 * (ls.jacobian.transpose() * ls.jacobian).inverse();
+  const Eigen::MatrixXd cov = s2 * (ls.jacobian.transpose() * ls.jacobian).inverse();
   std::vector<FittedValue> out;
   for (std::size_t k = 0; k < p.unknowns.size(); ++k) {
     const auto i = static_cast<Eigen::Index>(k);
@@ -208,7 +212,8 @@ std::vector<FittedValue> FittedValues(const Problem& p, const LeastSquares& ls, 
     }
     double sign = 1.0;
     if (p.unknowns[k] == kRateGyro) {
-      sign = std::copysign(1.0, SensorOf(*p.config, sim::SensorKind::kGyroscope).reference);
+      sign =
+          std::copysign(1.0, SensorOf(*p.config, sim::SensorKind::kGyroscope).reference);
     }
     const double v = std::exp(ls.theta[i]) * scale;
     out.push_back({key, sign * v, sign * v * std::exp(-half), sign * v * std::exp(half)});
@@ -231,8 +236,10 @@ void ReportConsistency(int n, int k, int groups, double rss, double rss_groups,
   const double f = ((rss - rss_groups) / (groups - k)) / (rss_groups / (n - groups));
   const double p_value = boost::math::cdf(boost::math::complement(
       boost::math::fisher_f(groups - k, n - groups), std::max(f, 0.0)));
-  j["consistency"] = {{"f_statistic", f}, {"dof", {groups - k, n - groups}},
-                      {"p_value", p_value}, {"consistent_at_5pct", p_value >= 0.05}};
+  j["consistency"] = {{"f_statistic", f},
+                      {"dof", {groups - k, n - groups}},
+                      {"p_value", p_value},
+                      {"consistent_at_5pct", p_value >= 0.05}};
   text << "  consistency of the groups with the design: F(" << groups - k << ", "
        << n - groups << ") = " << Number(f) << ", p = " << Number(p_value) << "\n";
 }
@@ -245,9 +252,11 @@ void ReportImpliedTrials(const Problem& p, const Eigen::VectorXd& within, int do
   const auto m = SolveTrials(p, within, dof);
   const auto low = SolveTrials(p, within, boost::math::quantile(chi2, 0.025));
   const auto high = SolveTrials(p, within, boost::math::quantile(chi2, 0.975));
-  j["implied_trials"] = {{"value", Json(m)}, {"ci95", {Json(low), Json(high)}},
-                         {"note", "null: the scatter is explained by rounding alone "
-                                  "(no upper limit on M)"}};
+  j["implied_trials"] = {{"value", Json(m)},
+                         {"ci95", {Json(low), Json(high)}},
+                         {"note",
+                          "null: the scatter is explained by rounding alone "
+                          "(no upper limit on M)"}};
   text << "  trials implied by the within-group scatter: " << Number(m) << "  (95 % CI "
        << Number(low) << " .. " << Number(high) << ")\n";
 }
@@ -256,13 +265,16 @@ void ReportImpliedTrials(const Problem& p, const Eigen::VectorXd& within, int do
 void ReportCells(const Problem& p, const LeastSquares& ls, nlohmann::json& j,
                  std::ostringstream& text) {
   const Eigen::VectorXd predicted = Predict(p, FullTheta(p, ls.theta));
-  text << "\n  sensor         parameter         axis  paper_%  fitted_crlb_%  residual_log\n";
+  text << "\n  sensor         parameter         axis  paper_%  fitted_crlb_%  "
+          "residual_log\n";
   for (std::size_t c = 0; c < p.cells.size(); ++c) {
     const PublishedCell& cell = p.cells[c];
     const ParameterLabel l = LabelOf(cell.sensor, cell.parameter);
     const auto i = static_cast<Eigen::Index>(c);
-    j["cells"].push_back({{"sensor", SensorName(cell.sensor)}, {"parameter", l.parameter},
-                          {"axis", l.axis}, {"paper_pct", cell.relative_rms_pct},
+    j["cells"].push_back({{"sensor", SensorName(cell.sensor)},
+                          {"parameter", l.parameter},
+                          {"axis", l.axis},
+                          {"paper_pct", cell.relative_rms_pct},
                           {"fitted_crlb_pct", std::exp(predicted[i])},
                           {"residual_log", ls.residual[i]}});
     char line[128];

@@ -1,15 +1,15 @@
 // mpcal: Monte Carlo studies of the laboratory calibration of MEMS accelerometers
 // and gyroscopes. Exit status: 0 ok, 1 runtime failure, 2 bad usage or config,
 // 130 interrupted (the results of the finished trials are written).
+#include <omp.h>
+
+#include <CLI/CLI.hpp>
 #include <atomic>
 #include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <string>
 #include <vector>
-
-#include <CLI/CLI.hpp>
-#include <omp.h>
 
 #include "experiments/allan_command.h"
 #include "experiments/design_command.h"
@@ -35,7 +35,8 @@ struct CommonArgs {
 };
 
 void AddCommon(CLI::App& cmd, CommonArgs& args) {
-  cmd.add_option("CONFIG", args.config, "study file (YAML); keys: experiments/configs/README.md")
+  cmd.add_option("CONFIG", args.config,
+                 "study file (YAML); keys: experiments/configs/README.md")
       ->required()
       ->check(CLI::ExistingFile);
   cmd.add_option("--out", args.out, "output folder (default: results/<name>)");
@@ -60,7 +61,8 @@ std::filesystem::path OutDir(const CommonArgs& args, const StudyConfig& config) 
 
 int Main(int argc, char** argv) {
   CLI::App app{
-      "mpcal: Monte Carlo studies of MEMS accelerometer and gyroscope calibration by the\n"
+      "mpcal: Monte Carlo studies of MEMS accelerometer and gyroscope calibration by "
+      "the\n"
       "six-position (SPM), modified six-position (MSPM), multi-position (MPM) and\n"
       "turntable multi-position (MMPM) methods, set against the Cramer-Rao bound.\n\n"
       "  mpcal crlb experiments/configs/table1.yaml          the bound only, in seconds\n"
@@ -85,32 +87,37 @@ int Main(int argc, char** argv) {
   run->add_option("--trials", trials, "number of trials (overrides the key trials)")
       ->check(CLI::PositiveNumber);
   run->add_option("--seed", seed, "random seed (overrides the key seed)");
-  run->add_option("--threads", threads, "worker threads (default: all cores); the results "
-                                        "are identical for any number")
+  run->add_option("--threads", threads,
+                  "worker threads (default: all cores); the results "
+                  "are identical for any number")
       ->check(CLI::Range(1, 1024));
   run->add_flag("--write-trials", write_trials, "also write every fit to trials.csv");
   bool resume = false;
   double checkpoint_interval_s = 5.0;
-  run->add_flag("--resume", resume,
-                "continue the interrupted run in the output folder from its checkpoint.json "
-                "(same CONFIG and --set); the result is the same bytes as an uninterrupted run");
+  run->add_flag(
+      "--resume", resume,
+      "continue the interrupted run in the output folder from its checkpoint.json "
+      "(same CONFIG and --set); the result is the same bytes as an uninterrupted run");
   run->add_option("--checkpoint-interval", checkpoint_interval_s,
                   "seconds between checkpoints (default 5)")
       ->check(CLI::PositiveNumber);
-  run->add_flag("--progress,!--no-progress", progress,
-                "force the progress bar on or off (default: on when stderr is a terminal)");
+  run->add_flag(
+      "--progress,!--no-progress", progress,
+      "force the progress bar on or off (default: on when stderr is a terminal)");
 
   CommonArgs crlb_args;
   CLI::App* crlb = app.add_subcommand(
-      "crlb", "print the Cramer-Rao bound of the study's design and write crlb.csv; no "
-              "simulation");
+      "crlb",
+      "print the Cramer-Rao bound of the study's design and write crlb.csv; no "
+      "simulation");
   AddCommon(*crlb, crlb_args);
 
   FitTableArgs fit_args;
   CommonArgs fit_common;
   CLI::App* fit = app.add_subcommand(
-      "fit-table", "find the per-sample noise and turntable rate that explain a published "
-                   "table of relative RMS errors, using the bound; writes fit.json");
+      "fit-table",
+      "find the per-sample noise and turntable rate that explain a published "
+      "table of relative RMS errors, using the bound; writes fit.json");
   AddCommon(*fit, fit_common);
   fit->add_option("--table", fit_args.table_csv,
                   "CSV with columns sensor,parameter,axis,relative_rms_pct")
@@ -120,12 +127,14 @@ int Main(int argc, char** argv) {
   AllanArgs allan_args;
   std::string allan_config;
   CLI::App* allan = app.add_subcommand(
-      "allan", "overlapping Allan deviation, with intervals, of the noise a study file "
-               "generates (raw mode) or of a recorded log; writes allan.csv");
+      "allan",
+      "overlapping Allan deviation, with intervals, of the noise a study file "
+      "generates (raw mode) or of a recorded log; writes allan.csv");
   allan->add_option("CONFIG", allan_config, "study file whose sensor noise is generated")
       ->check(CLI::ExistingFile);
-  allan->add_option("--recorded", allan_args.recorded_csv,
-                    "a recorded log instead: CSV with a header, then time [s],x,y,z")
+  allan
+      ->add_option("--recorded", allan_args.recorded_csv,
+                   "a recorded log instead: CSV with a header, then time [s],x,y,z")
       ->check(CLI::ExistingFile);
   allan->add_option("--sensor", allan_args.sensor, "accelerometer or gyroscope")
       ->check(CLI::IsMember({"accelerometer", "gyroscope"}));
@@ -142,24 +151,29 @@ int Main(int argc, char** argv) {
 
   DesignArgs design_args;
   CLI::App* design = app.add_subcommand(
-      "design", "search the N positions that minimise the A- or maximise the D-criterion "
-                "of a method's information; writes a positions CSV and compares it with "
-                "cube26 and the named sets of N");
+      "design",
+      "search the N positions that minimise the A- or maximise the D-criterion "
+      "of a method's information; writes a positions CSV and compares it with "
+      "cube26 and the named sets of N");
   design->add_option("--positions", design_args.count, "number of positions N")
       ->required()
       ->check(CLI::Range(1, 100000));
-  design->add_option("--criterion", design_args.criterion, "A (trace of the bound) or D "
-                                                           "(determinant of the information)")
+  design
+      ->add_option("--criterion", design_args.criterion,
+                   "A (trace of the bound) or D "
+                   "(determinant of the information)")
       ->check(CLI::IsMember({"A", "D"}));
   design->add_option("--method", design_args.method, "mpm, mmpm (norm methods) or mspm")
       ->check(CLI::IsMember({"mpm", "mmpm", "mspm"}));
-  design->add_option("--max-tilt-deg", design_args.max_tilt_deg,
-                     "reachable tilt of the reference from +z (90: the rig cannot turn the "
-                     "sensor upside down)")
+  design
+      ->add_option("--max-tilt-deg", design_args.max_tilt_deg,
+                   "reachable tilt of the reference from +z (90: the rig cannot turn the "
+                   "sensor upside down)")
       ->check(CLI::Range(1.0, 180.0));
-  design->add_option("--reachable", design_args.reachable,
-                     "choose the N best of these orientations: a set name (e.g. cube26) or "
-                     "a positions CSV (x,y,z)");
+  design->add_option(
+      "--reachable", design_args.reachable,
+      "choose the N best of these orientations: a set name (e.g. cube26) or "
+      "a positions CSV (x,y,z)");
   design->add_option("--starts", design_args.starts, "search starts (default 32)")
       ->check(CLI::Range(1, 100000));
   design->add_option("--seed", design_args.seed, "seed of the random starts (default 1)");
@@ -181,9 +195,9 @@ int Main(int argc, char** argv) {
       const StudyConfig config = LoadStudyConfig(run_args.config, overrides);
       std::signal(SIGINT, OnSignal);
       std::signal(SIGTERM, OnSignal);
-      RunStudyOptions options{OutDir(run_args, config), threads, progress, 256,
-                              CommandLine(argc, argv), &g_stop, resume,
-                              checkpoint_interval_s};
+      RunStudyOptions options{
+          OutDir(run_args, config), threads, progress, 256,
+          CommandLine(argc, argv),  &g_stop, resume,   checkpoint_interval_s};
       if (resume && config.study != "monte_carlo") {
         throw ConfigError("--resume is available for study: monte_carlo only (for now)");
       }
@@ -194,12 +208,12 @@ int Main(int argc, char** argv) {
       std::cout << "wrote " << (options.out_dir / "report.md").string() << " ("
                 << outcome.trials_done << " trials, " << outcome.wall_seconds << " s)\n";
       if (outcome.failure_threshold_exceeded) {
-        std::cerr << "mpcal: WARNING: " << outcome.failed_fits << " of " << outcome.total_fits
-                  << " fits failed, above max_failure_fraction = "
+        std::cerr << "mpcal: WARNING: " << outcome.failed_fits << " of "
+                  << outcome.total_fits << " fits failed, above max_failure_fraction = "
                   << config.max_failure_fraction << "; see report.md\n";
       } else if (outcome.failed_fits > 0) {
-        std::cerr << "mpcal: note: " << outcome.failed_fits << " of " << outcome.total_fits
-                  << " fits failed; see report.md\n";
+        std::cerr << "mpcal: note: " << outcome.failed_fits << " of "
+                  << outcome.total_fits << " fits failed; see report.md\n";
       }
       if (outcome.interrupted) {
         std::cerr << "mpcal: interrupted after " << outcome.trials_done
@@ -212,9 +226,10 @@ int Main(int argc, char** argv) {
     if (allan->parsed()) {
       std::optional<StudyConfig> config;
       if (!allan_config.empty()) config = LoadStudyConfig(allan_config, allan_overrides);
-      allan_args.out_dir = !allan_out.empty() ? std::filesystem::path(allan_out)
-                           : config ? std::filesystem::path("results") / (config->name + "_allan")
-                                    : std::filesystem::path("results/allan");
+      allan_args.out_dir =
+          !allan_out.empty() ? std::filesystem::path(allan_out)
+          : config ? std::filesystem::path("results") / (config->name + "_allan")
+                   : std::filesystem::path("results/allan");
       std::cout << RunAllan(config, allan_args);
       return kExitOk;
     }

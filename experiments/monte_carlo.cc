@@ -24,7 +24,8 @@ void CheckSetups(std::span<const SensorSetup> sensors, const MonteCarloOptions& 
                                 " sensors; expected 1 or 2");
   }
   if (options.trials < 1 || options.block_size < 1 || options.threads < 1) {
-    throw std::invalid_argument("RunMonteCarlo: trials, block_size and threads must be >= 1");
+    throw std::invalid_argument(
+        "RunMonteCarlo: trials, block_size and threads must be >= 1");
   }
   const BlockPlan plan{options.trials, options.block_size};
   if (options.first_block < 0 || options.first_block > plan.num_blocks()) {
@@ -36,8 +37,9 @@ void CheckSetups(std::span<const SensorSetup> sensors, const MonteCarloOptions& 
 
 }  // namespace
 
-BlockResult RunBlock(std::span<const SensorSetup> sensors, const MonteCarloOptions& options,
-                     std::int64_t begin, std::int64_t end) {
+BlockResult RunBlock(std::span<const SensorSetup> sensors,
+                     const MonteCarloOptions& options, std::int64_t begin,
+                     std::int64_t end) {
   BlockResult result;
   if (options.keep_trials) {
     result.records.reserve(static_cast<std::size_t>(end - begin) * sensors.size());
@@ -51,7 +53,8 @@ BlockResult RunBlock(std::span<const SensorSetup> sensors, const MonteCarloOptio
                                ws.observations, ws.generator);
       const estimators::Estimate estimate =
           estimators::Calibrate(setup.method, ws.observations, setup.K);
-      result.accumulator.sensors[s].Add(estimate, setup.generator.options().truth.model.xi());
+      result.accumulator.sensors[s].Add(estimate,
+                                        setup.generator.options().truth.model.xi());
       if (options.keep_trials) {
         result.records.push_back({trial, static_cast<int>(s), estimate.status,
                                   estimate.iterations, estimate.xi});

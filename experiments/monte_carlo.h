@@ -34,8 +34,8 @@ struct MonteCarloOptions {
   std::int64_t trials = 0;
   std::int64_t block_size = 256;
   int threads = 1;
-  std::int64_t first_block = 0;            // > 0 when resuming a checkpoint
-  bool keep_trials = false;                // fill BlockResult::records
+  std::int64_t first_block = 0;             // > 0 when resuming a checkpoint
+  bool keep_trials = false;                 // fill BlockResult::records
   const std::atomic<bool>* stop = nullptr;  // set asynchronously to stop early
 };
 
@@ -56,8 +56,9 @@ struct MonteCarloResult {
 };
 
 // The trials [begin, end) of one block, on one thread's workspace.
-BlockResult RunBlock(std::span<const SensorSetup> sensors, const MonteCarloOptions& options,
-                     std::int64_t begin, std::int64_t end);
+BlockResult RunBlock(std::span<const SensorSetup> sensors,
+                     const MonteCarloOptions& options, std::int64_t begin,
+                     std::int64_t end);
 
 // Runs blocks [options.first_block, end) and merges them, in block order, into
 // `prefix` (the accumulator of the blocks before first_block, from a checkpoint):

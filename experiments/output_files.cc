@@ -1,10 +1,10 @@
 #include "experiments/output_files.h"
 
+#include <unistd.h>
+
 #include <fstream>
 #include <stdexcept>
 #include <system_error>
-
-#include <unistd.h>
 
 namespace mpcal::experiments {
 

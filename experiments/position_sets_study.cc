@@ -20,8 +20,8 @@ std::vector<StudyPoint> Points(const StudyConfig& config) {
     p.config.positions = config.position_sets[k];
     const auto n = static_cast<double>(p.config.positions.directions.size());
     if (config.total_samples) {
-      p.config.samples_per_position = static_cast<int>(
-          std::max<long long>(1, std::llround(static_cast<double>(*config.total_samples) / n)));
+      p.config.samples_per_position = static_cast<int>(std::max<long long>(
+          1, std::llround(static_cast<double>(*config.total_samples) / n)));
     }
     p.config.seed = PointSeed(config.seed, k);
     p.keep_trials = config.write_trials;
@@ -88,19 +88,21 @@ std::optional<double> WorstRatio(const PointResult& p, std::string_view sensor) 
 std::string Report(const StudyConfig& config, const RunStudyOptions& options,
                    const std::vector<PointResult>& results) {
   std::ostringstream s;
-  s << "# Study `" << config.name << "` (position_sets)\n\nMade by `" << options.command_line
-    << "`. Trials per set: " << config.trials << "; ";
+  s << "# Study `" << config.name << "` (position_sets)\n\nMade by `"
+    << options.command_line << "`. Trials per set: " << config.trials << "; ";
   if (config.total_samples) {
     s << "equal total samples " << *config.total_samples;
   } else {
     s << "equal samples per position " << config.samples_per_position;
   }
-  s << ". Criteria: scaled information (estimators/design_scores.h): A smaller and D larger "
+  s << ". Criteria: scaled information (estimators/design_scores.h): A smaller and D "
+       "larger "
        "is better. Relative RMS, % (relative CRLB, %).\n";
   for (const SensorStudyConfig& sensor : config.sensors) {
     const std::string_view name = SensorName(sensor.kind);
     s << "\n## " << name << " (" << MethodLabel(sensor.kind, sensor.method) << ")\n\n"
-      << "| set | positions | N | rank | unobservable | A | D | SF_x | b_x | θ_zx | max RMS/CRLB "
+      << "| set | positions | N | rank | unobservable | A | D | SF_x | b_x | θ_zx | max "
+         "RMS/CRLB "
          "| failed |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const PointResult& p : results) {
       const estimators::DesignScores sc = Score(p.point->config, sensor);
@@ -109,8 +111,8 @@ std::string Report(const StudyConfig& config, const RunStudyOptions& options,
         unobservable += u;
         unobservable += ' ';
       }
-      s << "| `" << p.label << "` | " << p.point->config.positions.directions.size() << " | "
-        << p.point->config.samples_per_position << " | " << sc.rank << " | "
+      s << "| `" << p.label << "` | " << p.point->config.positions.directions.size()
+        << " | " << p.point->config.samples_per_position << " | " << sc.rank << " | "
         << (unobservable.empty() ? "–" : unobservable) << " | "
         << (sc.criteria ? FormatNumber(sc.criteria->a) : "–") << " | "
         << (sc.criteria ? FormatNumber(sc.criteria->d) : "–");
@@ -118,15 +120,17 @@ std::string Report(const StudyConfig& config, const RunStudyOptions& options,
       for (const SummaryRow& r : p.rows) {
         if (r.bound.sensor != name) continue;
         failed = r.trials_failed;
-        const bool shown = (r.bound.label.parameter == "scale_factor" && r.bound.label.axis == "x") ||
-                           (r.bound.label.parameter == "bias" && r.bound.label.axis == "x") ||
-                           (r.bound.label.parameter == "nonorthogonality" && r.bound.label.axis == "zx");
+        const bool shown =
+            (r.bound.label.parameter == "scale_factor" && r.bound.label.axis == "x") ||
+            (r.bound.label.parameter == "bias" && r.bound.label.axis == "x") ||
+            (r.bound.label.parameter == "nonorthogonality" && r.bound.label.axis == "zx");
         if (shown) {
           s << " | " << FormatNumber(r.relative_rms_pct).substr(0, 6) << " ("
             << FormatNumber(r.bound.relative_crlb_pct).substr(0, 6) << ")";
         }
       }
-      s << " | " << FormatNumber(WorstRatio(p, name)).substr(0, 5) << " | " << failed << " |\n";
+      s << " | " << FormatNumber(WorstRatio(p, name)).substr(0, 5) << " | " << failed
+        << " |\n";
     }
   }
   return s.str();
@@ -134,14 +138,17 @@ std::string Report(const StudyConfig& config, const RunStudyOptions& options,
 
 }  // namespace
 
-RunStudyOutcome RunPositionSets(const StudyConfig& config, const RunStudyOptions& options) {
+RunStudyOutcome RunPositionSets(const StudyConfig& config,
+                                const RunStudyOptions& options) {
   const std::vector<StudyPoint> points = Points(config);
   EnsureDirectory(options.out_dir);
   WriteFileAtomically(options.out_dir / "criteria.csv", CriteriaCsv(points));
   WriteFileAtomically(options.out_dir / "directions.csv", DirectionsCsv(points));
-  const StudyPointsResult result = RunStudyPoints(config, points, "position_set", options);
+  const StudyPointsResult result =
+      RunStudyPoints(config, points, "position_set", options);
   if (!result.points.empty()) {
-    WriteFileAtomically(options.out_dir / "report.md", Report(config, options, result.points));
+    WriteFileAtomically(options.out_dir / "report.md",
+                        Report(config, options, result.points));
   }
   return result.outcome;
 }

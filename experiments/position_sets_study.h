@@ -13,6 +13,7 @@
 
 namespace mpcal::experiments {
 
-RunStudyOutcome RunPositionSets(const StudyConfig& config, const RunStudyOptions& options);
+RunStudyOutcome RunPositionSets(const StudyConfig& config,
+                                const RunStudyOptions& options);
 
 }  // namespace mpcal::experiments

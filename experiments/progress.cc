@@ -1,9 +1,9 @@
 #include "experiments/progress.h"
 
+#include <unistd.h>
+
 #include <cstdio>
 #include <utility>
-
-#include <unistd.h>
 
 namespace mpcal::experiments {
 namespace {
@@ -51,8 +51,9 @@ void ProgressBar::Draw(std::int64_t done, double elapsed_s) {
   const double rate = elapsed_s > 0 ? static_cast<double>(done) / elapsed_s : 0.0;
   const double eta = rate > 0 ? static_cast<double>(total_ - done) / rate : 0.0;
   std::fprintf(stderr, "\r[%s] %5.1f%% %lld/%lld %s  %.0f %s/s  ETA %s ", bar.c_str(),
-               100.0 * fraction, static_cast<long long>(done), static_cast<long long>(total_),
-               unit_.c_str(), rate, unit_.c_str(), FormatDuration(eta).c_str());
+               100.0 * fraction, static_cast<long long>(done),
+               static_cast<long long>(total_), unit_.c_str(), rate, unit_.c_str(),
+               FormatDuration(eta).c_str());
   std::fflush(stderr);
   drawn_ = true;
 }

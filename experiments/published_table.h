@@ -15,7 +15,7 @@ struct PublishedCell {
   sim::SensorKind sensor = sim::SensorKind::kAccelerometer;
   int parameter = 0;  // index into xi
   double relative_rms_pct = 0.0;
-  int line = 0;       // in the file, for messages
+  int line = 0;  // in the file, for messages
 };
 
 // Reads and checks the table (known sensor, parameter and axis names, a finite

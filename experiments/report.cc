@@ -32,10 +32,12 @@ void FailureLines(std::ostringstream& s, const SensorAccumulator& acc, double wa
   s << "\nFits: " << acc.ok() << " converged of " << total;
   for (int k = 1; k < estimators::kNumStatuses; ++k) {
     const std::int64_t n = acc.status_count[static_cast<std::size_t>(k)];
-    if (n > 0) s << "; " << estimators::StatusName(static_cast<estimators::Status>(k)) << " " << n;
+    if (n > 0)
+      s << "; " << estimators::StatusName(static_cast<estimators::Status>(k)) << " " << n;
   }
   s << ".\n";
-  if (total > 0 && static_cast<double>(acc.failed()) > warn * static_cast<double>(total)) {
+  if (total > 0 &&
+      static_cast<double>(acc.failed()) > warn * static_cast<double>(total)) {
     s << "\n**Warning: " << acc.failed() << " of " << total
       << " fits failed, above max_failure_fraction = " << warn
       << ". The statistics use only the converged fits.**\n";
@@ -44,7 +46,8 @@ void FailureLines(std::ostringstream& s, const SensorAccumulator& acc, double wa
 
 void SensorTable(std::ostringstream& s, const std::vector<SummaryRow>& rows,
                  std::string_view sensor) {
-  s << "\n| parameter | axis | true | unit | relative RMS, % | 95 % CI, % | relative CRLB, % "
+  s << "\n| parameter | axis | true | unit | relative RMS, % | 95 % CI, % | relative "
+       "CRLB, % "
        "| RMS / CRLB | bias / RMS |\n|---|---|---|---|---|---|---|---|---|\n";
   for (const SummaryRow& r : rows) {
     if (r.bound.sensor != sensor) continue;
@@ -53,32 +56,39 @@ void SensorTable(std::ostringstream& s, const std::vector<SummaryRow>& rows,
     s << "| " << r.bound.label.parameter << " | " << r.bound.label.axis << " | "
       << Cell(r.bound.true_value) << " | " << r.bound.label.unit << " | "
       << Pct(r.relative_rms_pct) << " | " << Pct(r.relative_rms_ci_low_pct) << " – "
-      << Pct(r.relative_rms_ci_high_pct) << " | " << Pct(r.bound.relative_crlb_pct) << " | "
-      << Pct(r.rms_to_crlb) << " | " << Pct(bias_ratio) << " |\n";
+      << Pct(r.relative_rms_ci_high_pct) << " | " << Pct(r.bound.relative_crlb_pct)
+      << " | " << Pct(r.rms_to_crlb) << " | " << Pct(bias_ratio) << " |\n";
   }
 }
 
 }  // namespace
 
-std::string RenderMonteCarloReport(const ReportContext& context, const StudyConfig& config,
+std::string RenderMonteCarloReport(const ReportContext& context,
+                                   const StudyConfig& config,
                                    const std::vector<SummaryRow>& rows,
                                    const std::vector<SensorAccumulator>& accumulators) {
   std::ostringstream s;
-  s << "# " << context.title << "\n\n" << context.how_made << "\n\n"
+  s << "# " << context.title << "\n\n"
+    << context.how_made << "\n\n"
     << "Trials: " << context.trials_done << " of " << context.trials_requested
-    << (context.interrupted ? " (**interrupted**: the statistics cover the trials done)" : "")
+    << (context.interrupted ? " (**interrupted**: the statistics cover the trials done)"
+                            : "")
     << "; seed " << config.seed << "; noise generation "
-    << (config.noise_generation == sim::NoiseGeneration::kRaw ? "raw" : "aggregate") << ".\n";
+    << (config.noise_generation == sim::NoiseGeneration::kRaw ? "raw" : "aggregate")
+    << ".\n";
   for (std::size_t k = 0; k < config.sensors.size(); ++k) {
     const SensorStudyConfig& sensor = config.sensors[k];
-    s << "\n## " << SensorName(sensor.kind) << "\n\n" << DesignLine(config, sensor) << ".\n";
+    s << "\n## " << SensorName(sensor.kind) << "\n\n"
+      << DesignLine(config, sensor) << ".\n";
     SensorTable(s, rows, SensorName(sensor.kind));
     FailureLines(s, accumulators[k], config.max_failure_fraction);
   }
-  s << "\nRelative RMS = 100 · RMS(estimate − true) / |true| over the converged fits; the "
+  s << "\nRelative RMS = 100 · RMS(estimate − true) / |true| over the converged fits; "
+       "the "
        "interval is the large-sample 95 % interval of the mean squared error carried "
        "through the square root. CRLB: the Cramér–Rao bound of the design at the true "
-       "values; RMS / CRLB near 1 means the estimator is efficient. – : not applicable.\n";
+       "values; RMS / CRLB near 1 means the estimator is efficient. – : not "
+       "applicable.\n";
   return s.str();
 }
 
@@ -88,8 +98,9 @@ std::string RenderCrlbTable(const StudyConfig& config, const std::vector<CrlbRow
     << config.positions.directions.size() << "), " << config.samples_per_position
     << " samples per position\n\n";
   char line[160];
-  std::snprintf(line, sizeof line, "%-14s %-17s %-4s %-12s %-4s %-14s %-10s %s\n", "sensor",
-                "parameter", "axis", "true", "unit", "crlb_std", "rel_crlb_%", "observable");
+  std::snprintf(line, sizeof line, "%-14s %-17s %-4s %-12s %-4s %-14s %-10s %s\n",
+                "sensor", "parameter", "axis", "true", "unit", "crlb_std", "rel_crlb_%",
+                "observable");
   s << line;
   for (const CrlbRow& r : rows) {
     std::snprintf(line, sizeof line, "%-14s %-17s %-4s %-12s %-4s %-14s %-10s %s\n",

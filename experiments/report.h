@@ -10,7 +10,7 @@ namespace mpcal::experiments {
 
 struct ReportContext {
   std::string title;
-  std::string how_made;       // the command and build, one line
+  std::string how_made;  // the command and build, one line
   std::int64_t trials_requested = 0;
   std::int64_t trials_done = 0;
   bool interrupted = false;
@@ -18,7 +18,8 @@ struct ReportContext {
 
 // The Monte Carlo report: per sensor, each parameter's relative RMS with its CI,
 // the relative CRLB and their ratio; fit failures by status.
-std::string RenderMonteCarloReport(const ReportContext& context, const StudyConfig& config,
+std::string RenderMonteCarloReport(const ReportContext& context,
+                                   const StudyConfig& config,
                                    const std::vector<SummaryRow>& rows,
                                    const std::vector<SensorAccumulator>& accumulators);
 

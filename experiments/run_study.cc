@@ -2,9 +2,8 @@
 
 #include <chrono>
 #include <fstream>
-#include <sstream>
-
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "experiments/build_info.h"
 #include "experiments/checkpoint.h"
@@ -101,15 +100,16 @@ nlohmann::json Manifest(const StudyConfig& config, const RunStudyOptions& option
   m["threads"] = options.threads;
   m["wall_time_s"] = outcome.wall_seconds;
   m["trials_per_s"] =
-      outcome.wall_seconds > 0 ? static_cast<double>(outcome.trials_done) / outcome.wall_seconds
-                               : 0.0;
+      outcome.wall_seconds > 0
+          ? static_cast<double>(outcome.trials_done) / outcome.wall_seconds
+          : 0.0;
   return m;
 }
 
 // summary.csv, report.md and manifest.json of the trials done so far.
 void WriteOutputs(const StudyConfig& config, const RunStudyOptions& options,
-                  const std::vector<estimators::Crlb>& bounds, const MonteCarloResult& result,
-                  RunStudyOutcome& outcome) {
+                  const std::vector<estimators::Crlb>& bounds,
+                  const MonteCarloResult& result, RunStudyOutcome& outcome) {
   std::vector<SummaryRow> rows;
   std::vector<SensorAccumulator> accumulators;
   for (std::size_t k = 0; k < config.sensors.size(); ++k) {
@@ -128,8 +128,8 @@ void WriteOutputs(const StudyConfig& config, const RunStudyOptions& options,
   WriteFileAtomically(options.out_dir / "summary.csv", summary.str());
   const ReportContext context{"Study `" + config.name + "`",
                               "Made by `" + options.command_line + "` (mpcal " +
-                                  std::string(Version()) + ", " + std::string(GitRevision()) +
-                                  ").",
+                                  std::string(Version()) + ", " +
+                                  std::string(GitRevision()) + ").",
                               config.trials, outcome.trials_done, outcome.interrupted};
   WriteFileAtomically(options.out_dir / "report.md",
                       RenderMonteCarloReport(context, config, rows, accumulators));
@@ -159,7 +159,8 @@ std::vector<SensorSetup> MakeSensorSetups(const StudyConfig& config) {
 RunStudyOutcome RunStudy(const StudyConfig& config, const RunStudyOptions& options) {
   const std::vector<SensorSetup> setups = MakeSensorSetups(config);
   std::vector<estimators::Crlb> bounds;
-  for (const SensorStudyConfig& s : config.sensors) bounds.push_back(SensorCrlb(config, s));
+  for (const SensorStudyConfig& s : config.sensors)
+    bounds.push_back(SensorCrlb(config, s));
   const Checkpoint start = StartingPoint(config, options);
   EnsureDirectory(options.out_dir);
   std::optional<TrialsWriter> trials;
@@ -172,8 +173,8 @@ RunStudyOutcome RunStudy(const StudyConfig& config, const RunStudyOptions& optio
                                       trials ? trials->Flush() : -1});
   };
 
-  MonteCarloOptions mc{config.seed,      config.trials,       options.block_size,
-                       options.threads,  start.next_block,    config.write_trials,
+  MonteCarloOptions mc{config.seed,     config.trials,    options.block_size,
+                       options.threads, start.next_block, config.write_trials,
                        options.stop};
   ProgressBar progress(options.progress, config.trials, "trials");
   const auto begin = std::chrono::steady_clock::now();

@@ -21,8 +21,7 @@ struct Slope {
   double value = 0.0, half_width = 0.0;
   int points = 0;
 };
-Slope FitSlope(const std::vector<PointResult>& points, std::size_t row,
-               bool use_bound) {
+Slope FitSlope(const std::vector<PointResult>& points, std::size_t row, bool use_bound) {
   double sw = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
   Slope s;
   for (const PointResult& p : points) {
@@ -32,15 +31,20 @@ Slope FitSlope(const std::vector<PointResult>& points, std::size_t row,
     double w = 1.0;
     if (!use_bound) {
       if (!r.relative_rms_ci_low_pct || !r.relative_rms_ci_high_pct ||
-          *r.relative_rms_ci_low_pct <= 0) continue;
-      const double se = std::log(*r.relative_rms_ci_high_pct / *r.relative_rms_ci_low_pct) /
-                        (2 * kZ95);
+          *r.relative_rms_ci_low_pct <= 0)
+        continue;
+      const double se =
+          std::log(*r.relative_rms_ci_high_pct / *r.relative_rms_ci_low_pct) / (2 * kZ95);
       if (!(se > 0)) continue;
       w = 1.0 / (se * se);
     }
     const double x = std::log(static_cast<double>(p.point->config.samples_per_position));
     const double ly = std::log(*y);
-    sw += w; sx += w * x; sy += w * ly; sxx += w * x * x; sxy += w * x * ly;
+    sw += w;
+    sx += w * x;
+    sy += w * ly;
+    sxx += w * x * x;
+    sxy += w * x * ly;
     ++s.points;
   }
   const double d = sw * sxx - sx * sx;
@@ -57,8 +61,8 @@ std::string SlopesCsv(const std::vector<PointResult>& points) {
     const SummaryRow& r = points.front().rows[k];
     const Slope mc = FitSlope(points, k, false), bound = FitSlope(points, k, true);
     const bool ok = mc.points >= 2;
-    out << r.bound.sensor << ',' << r.bound.label.parameter << ',' << r.bound.label.axis << ','
-        << mc.points << ',' << (ok ? FormatNumber(mc.value) : "") << ','
+    out << r.bound.sensor << ',' << r.bound.label.parameter << ',' << r.bound.label.axis
+        << ',' << mc.points << ',' << (ok ? FormatNumber(mc.value) : "") << ','
         << (ok ? FormatNumber(mc.value - mc.half_width) : "") << ','
         << (ok ? FormatNumber(mc.value + mc.half_width) : "") << ','
         << (bound.points >= 2 ? FormatNumber(bound.value) : "") << '\n';
@@ -68,11 +72,13 @@ std::string SlopesCsv(const std::vector<PointResult>& points) {
 
 // report.md: relative RMS [%] of every parameter against N, then the slopes.
 std::string Report(const StudyConfig& config, const RunStudyOptions& options,
-                   const std::vector<PointResult>& points, const std::string& slopes_csv) {
+                   const std::vector<PointResult>& points,
+                   const std::string& slopes_csv) {
   std::ostringstream s;
   s << "# Study `" << config.name << "` (sample_size_sweep)\n\nMade by `"
     << options.command_line << "` (mpcal " << Version() << ", " << GitRevision()
-    << "). Trials per point: " << config.trials << "; positions `" << config.positions.name
+    << "). Trials per point: " << config.trials << "; positions `"
+    << config.positions.name
     << "`.\n\nRelative RMS error, % (relative CRLB, %):\n\n| N |";
   const std::vector<SummaryRow>& first = points.front().rows;
   for (const SummaryRow& r : first) {
@@ -91,20 +97,23 @@ std::string Report(const StudyConfig& config, const RunStudyOptions& options,
     s << '\n';
   }
   s << "\nLog-log slope of the RMS error against N (weighted least squares over the "
-       "grid, 95 % interval; -0.5 is the 1/sqrt(N) law):\n\n```\n" << slopes_csv << "```\n";
+       "grid, 95 % interval; -0.5 is the 1/sqrt(N) law):\n\n```\n"
+    << slopes_csv << "```\n";
   return s.str();
 }
 
 }  // namespace
 
-RunStudyOutcome RunSampleSizeSweep(const StudyConfig& config, const RunStudyOptions& options) {
+RunStudyOutcome RunSampleSizeSweep(const StudyConfig& config,
+                                   const RunStudyOptions& options) {
   std::vector<StudyPoint> points;
   const auto& at = config.trials_at_samples_per_position;
   for (std::size_t k = 0; k < config.sweep_samples_per_position.size(); ++k) {
     StudyPoint p{std::to_string(config.sweep_samples_per_position[k]), config, false};
     p.config.samples_per_position = config.sweep_samples_per_position[k];
     p.config.seed = PointSeed(config.seed, k);
-    p.keep_trials = std::find(at.begin(), at.end(), p.config.samples_per_position) != at.end();
+    p.keep_trials =
+        std::find(at.begin(), at.end(), p.config.samples_per_position) != at.end();
     points.push_back(std::move(p));
   }
   const StudyPointsResult result =

@@ -17,6 +17,7 @@
 
 namespace mpcal::experiments {
 
-RunStudyOutcome RunSampleSizeSweep(const StudyConfig& config, const RunStudyOptions& options);
+RunStudyOutcome RunSampleSizeSweep(const StudyConfig& config,
+                                   const RunStudyOptions& options);
 
 }  // namespace mpcal::experiments

@@ -55,12 +55,12 @@ struct NoiseKeyNames {
       random_walk, quantization, turn_on;
 };
 constexpr NoiseKeyNames kAccelerometerNoiseNames{
-    "white_sigma_mg",      "white_density_mg_per_sqrt_hz", "bias_instability_mg",
-    "bias_instability_tau_s", "random_walk_mg_per_sqrt_s", "quantization_mg",
+    "white_sigma_mg",         "white_density_mg_per_sqrt_hz", "bias_instability_mg",
+    "bias_instability_tau_s", "random_walk_mg_per_sqrt_s",    "quantization_mg",
     "turn_on_bias_mg"};
 constexpr NoiseKeyNames kGyroscopeNoiseNames{
-    "white_sigma_dps",     "white_density_dps_per_sqrt_hz", "bias_instability_dps",
-    "bias_instability_tau_s", "random_walk_dps_per_sqrt_s", "quantization_dps",
+    "white_sigma_dps",        "white_density_dps_per_sqrt_hz", "bias_instability_dps",
+    "bias_instability_tau_s", "random_walk_dps_per_sqrt_s",    "quantization_dps",
     "turn_on_bias_dps"};
 
 constexpr KeySchema kAccelerometerKeys[] = {
@@ -343,7 +343,8 @@ void ReadSensors(const Field& root, StudyConfig& config) {
 
 // The sweep's default grid: octaves from 16 to 20000 through 500, 4100 (the
 // paper's size) and 7000 (where the paper sees no further improvement).
-constexpr int kDefaultSweep[] = {16, 32, 64, 128, 256, 500, 1000, 2000, 4100, 7000, 10000, 20000};
+constexpr int kDefaultSweep[] = {16,   32,   64,   128,  256,   500,
+                                 1000, 2000, 4100, 7000, 10000, 20000};
 constexpr int kDefaultTrialsAt[] = {500, 7000};
 
 // A list of increasing integers >= 1 (empty only where allow_empty).
@@ -354,7 +355,8 @@ std::vector<int> ReadSizeList(const Field& field, bool allow_empty = false) {
   std::vector<int> sizes;
   for (std::size_t i = 0; i < field.node().size(); ++i) {
     sizes.push_back(static_cast<int>(cy::ReadInteger(field.Item(i), 1, kMaxInt)));
-    if (i > 0 && sizes[i] <= sizes[i - 1]) field.Item(i).FailValue("must exceed the one before");
+    if (i > 0 && sizes[i] <= sizes[i - 1])
+      field.Item(i).FailValue("must exceed the one before");
   }
   return sizes;
 }
@@ -372,7 +374,8 @@ void ReadSampleSizes(const Field& root, StudyConfig& config) {
     return;
   }
   config.sweep_samples_per_position =
-      n.present() ? ReadSizeList(n) : std::vector<int>(std::begin(kDefaultSweep), std::end(kDefaultSweep));
+      n.present() ? ReadSizeList(n)
+                  : std::vector<int>(std::begin(kDefaultSweep), std::end(kDefaultSweep));
   config.samples_per_position = config.sweep_samples_per_position.front();
   const std::vector<int>& grid = config.sweep_samples_per_position;
   if (!at.present()) {

@@ -2,9 +2,8 @@
 
 #include <chrono>
 #include <fstream>
-#include <sstream>
-
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "experiments/build_info.h"
 #include "experiments/output_files.h"
@@ -15,14 +14,17 @@ namespace {
 
 // One point: the Monte Carlo run, its trials streamed to `trials`, its rows.
 PointResult RunPoint(const StudyPoint& point, const RunStudyOptions& options,
-                     std::ofstream& trials, ProgressBar& progress, RunStudyOutcome& outcome) {
+                     std::ofstream& trials, ProgressBar& progress,
+                     RunStudyOutcome& outcome) {
   const StudyConfig& c = point.config;
   const std::vector<SensorSetup> setups = MakeSensorSetups(c);
-  const MonteCarloOptions mc{c.seed, c.trials, options.block_size, options.threads, 0,
-                             point.keep_trials, options.stop};
+  const MonteCarloOptions mc{c.seed,          c.trials, options.block_size,
+                             options.threads, 0,        point.keep_trials,
+                             options.stop};
   const std::int64_t done_before = outcome.trials_done;
   const MonteCarloResult result = RunMonteCarlo(
-      setups, mc, [&](std::int64_t, const BlockResult& r, const StudyAccumulator& so_far) {
+      setups, mc,
+      [&](std::int64_t, const BlockResult& r, const StudyAccumulator& so_far) {
         for (const TrialRecord& t : r.records) {
           WriteTrialsCsvRow(trials, t, c.sensors[static_cast<std::size_t>(t.sensor)].kind,
                             point.label);
@@ -43,7 +45,8 @@ PointResult RunPoint(const StudyPoint& point, const RunStudyOptions& options,
   return out;
 }
 
-std::string SummaryCsv(const std::vector<PointResult>& points, std::string_view leading_name) {
+std::string SummaryCsv(const std::vector<PointResult>& points,
+                       std::string_view leading_name) {
   std::vector<SummaryRow> rows;
   LeadingColumn leading{leading_name, {}};
   for (const PointResult& p : points) {
@@ -61,8 +64,10 @@ std::uint64_t PointSeed(std::uint64_t seed, std::size_t point) {
   return (seed + static_cast<std::uint64_t>(point) * 0x9E3779B9u) & 0xFFFFFFFFu;
 }
 
-StudyPointsResult RunStudyPoints(const StudyConfig& study, const std::vector<StudyPoint>& points,
-                                 std::string_view leading_name, const RunStudyOptions& options) {
+StudyPointsResult RunStudyPoints(const StudyConfig& study,
+                                 const std::vector<StudyPoint>& points,
+                                 std::string_view leading_name,
+                                 const RunStudyOptions& options) {
   EnsureDirectory(options.out_dir);
   const std::filesystem::path partial = options.out_dir / "trials.csv.partial";
   std::ofstream trials(partial, std::ios::binary | std::ios::trunc);
@@ -78,22 +83,30 @@ StudyPointsResult RunStudyPoints(const StudyConfig& study, const std::vector<Stu
     result.points.push_back(std::move(done));
   }
   RunStudyOutcome& o = result.outcome;
-  o.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
-  o.failure_threshold_exceeded = static_cast<double>(o.failed_fits) >
-                                 study.max_failure_fraction * static_cast<double>(o.total_fits);
+  o.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+  o.failure_threshold_exceeded =
+      static_cast<double>(o.failed_fits) >
+      study.max_failure_fraction * static_cast<double>(o.total_fits);
   trials.close();
   std::filesystem::rename(partial, options.out_dir / "trials.csv");
   if (!result.points.empty()) {
-    WriteFileAtomically(options.out_dir / "summary.csv", SummaryCsv(result.points, leading_name));
+    WriteFileAtomically(options.out_dir / "summary.csv",
+                        SummaryCsv(result.points, leading_name));
   }
-  const nlohmann::json m = {
-      {"mpcal_version", Version()},  {"git_revision", GitRevision()},
-      {"compiler", Compiler()},      {"command", options.command_line},
-      {"config_resolved", study.resolved_yaml}, {"study", study.study},
-      {"seed", study.seed},          {"points_requested", points.size()},
-      {"points_done", result.points.size()}, {"trials_done", o.trials_done},
-      {"interrupted", o.interrupted}, {"threads", options.threads},
-      {"wall_time_s", o.wall_seconds}};
+  const nlohmann::json m = {{"mpcal_version", Version()},
+                            {"git_revision", GitRevision()},
+                            {"compiler", Compiler()},
+                            {"command", options.command_line},
+                            {"config_resolved", study.resolved_yaml},
+                            {"study", study.study},
+                            {"seed", study.seed},
+                            {"points_requested", points.size()},
+                            {"points_done", result.points.size()},
+                            {"trials_done", o.trials_done},
+                            {"interrupted", o.interrupted},
+                            {"threads", options.threads},
+                            {"wall_time_s", o.wall_seconds}};
   WriteFileAtomically(options.out_dir / "manifest.json", m.dump(2) + "\n");
   return result;
 }

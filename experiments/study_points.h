@@ -27,7 +27,8 @@ struct PointResult {
 
 struct StudyPointsResult {
   RunStudyOutcome outcome;
-  std::vector<PointResult> points;  // the points completed (an interrupted one is dropped)
+  std::vector<PointResult>
+      points;  // the points completed (an interrupted one is dropped)
 };
 
 // The seed of point k: seed + k * 0x9E3779B9 (mod 2^32), so that the Monte Carlo
@@ -36,7 +37,9 @@ std::uint64_t PointSeed(std::uint64_t seed, std::size_t point);
 
 // Runs the points and writes summary.csv, trials.csv and manifest.json to out_dir;
 // the caller adds its report.
-StudyPointsResult RunStudyPoints(const StudyConfig& study, const std::vector<StudyPoint>& points,
-                                 std::string_view leading_name, const RunStudyOptions& options);
+StudyPointsResult RunStudyPoints(const StudyConfig& study,
+                                 const std::vector<StudyPoint>& points,
+                                 std::string_view leading_name,
+                                 const RunStudyOptions& options);
 
 }  // namespace mpcal::experiments

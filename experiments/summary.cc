@@ -45,9 +45,12 @@ void FillStatistics(const SensorAccumulator& acc, int j, double true_si, double 
 
 std::string_view ObservabilityName(Observability o) {
   switch (o) {
-    case Observability::kObservable: return "true";
-    case Observability::kUnobservable: return "false";
-    case Observability::kNotEstimated: return "not_estimated";
+    case Observability::kObservable:
+      return "true";
+    case Observability::kUnobservable:
+      return "false";
+    case Observability::kNotEstimated:
+      return "not_estimated";
   }
   return "unknown";
 }
@@ -93,7 +96,8 @@ std::vector<SummaryRow> BuildSummaryRows(const SensorStudyConfig& sensor,
     row.bound = bounds[static_cast<std::size_t>(j)];
     row.trials_ok = accumulator.ok();
     row.trials_failed = accumulator.failed();
-    FillStatistics(accumulator, j, sensor.truth.xi()[j], row.bound.label.si_to_display, row);
+    FillStatistics(accumulator, j, sensor.truth.xi()[j], row.bound.label.si_to_display,
+                   row);
     rows.push_back(row);
   }
   return rows;
@@ -103,29 +107,31 @@ void WriteCrlbCsv(std::ostream& out, const std::vector<CrlbRow>& rows) {
   out << "sensor,parameter,axis,true_value,unit,crlb_std,relative_crlb_pct,observable\n";
   for (const CrlbRow& r : rows) {
     out << r.sensor << ',' << r.label.parameter << ',' << r.label.axis << ','
-        << FormatNumber(r.true_value) << ',' << r.label.unit << ',' << FormatNumber(r.crlb_std)
-        << ',' << FormatNumber(r.relative_crlb_pct) << ',' << ObservabilityName(r.observability)
-        << '\n';
+        << FormatNumber(r.true_value) << ',' << r.label.unit << ','
+        << FormatNumber(r.crlb_std) << ',' << FormatNumber(r.relative_crlb_pct) << ','
+        << ObservabilityName(r.observability) << '\n';
   }
 }
 
 void WriteSummaryCsv(std::ostream& out, const std::vector<SummaryRow>& rows,
                      const LeadingColumn& leading) {
   if (!leading.name.empty()) out << leading.name << ',';
-  out << "sensor,parameter,axis,true_value,unit,trials_ok,trials_failed,mean_estimate,bias,"
-         "std,rms_error,relative_rms_pct,relative_rms_ci_low_pct,relative_rms_ci_high_pct,"
+  out << "sensor,parameter,axis,true_value,unit,trials_ok,trials_failed,mean_estimate,"
+         "bias,"
+         "std,rms_error,relative_rms_pct,relative_rms_ci_low_pct,relative_rms_ci_high_"
+         "pct,"
          "crlb_std,rms_to_crlb\n";
   for (std::size_t k = 0; k < rows.size(); ++k) {
     const SummaryRow& r = rows[k];
     if (!leading.name.empty()) out << leading.values.at(k) << ',';
-    out << r.bound.sensor << ',' << r.bound.label.parameter << ',' << r.bound.label.axis << ','
-        << FormatNumber(r.bound.true_value) << ',' << r.bound.label.unit << ',' << r.trials_ok
-        << ',' << r.trials_failed << ',' << FormatNumber(r.mean_estimate) << ','
-        << FormatNumber(r.bias) << ',' << FormatNumber(r.std) << ','
+    out << r.bound.sensor << ',' << r.bound.label.parameter << ',' << r.bound.label.axis
+        << ',' << FormatNumber(r.bound.true_value) << ',' << r.bound.label.unit << ','
+        << r.trials_ok << ',' << r.trials_failed << ',' << FormatNumber(r.mean_estimate)
+        << ',' << FormatNumber(r.bias) << ',' << FormatNumber(r.std) << ','
         << FormatNumber(r.rms_error) << ',' << FormatNumber(r.relative_rms_pct) << ','
         << FormatNumber(r.relative_rms_ci_low_pct) << ','
-        << FormatNumber(r.relative_rms_ci_high_pct) << ',' << FormatNumber(r.bound.crlb_std)
-        << ',' << FormatNumber(r.rms_to_crlb) << '\n';
+        << FormatNumber(r.relative_rms_ci_high_pct) << ','
+        << FormatNumber(r.bound.crlb_std) << ',' << FormatNumber(r.rms_to_crlb) << '\n';
   }
 }
 
@@ -142,8 +148,8 @@ void WriteTrialsCsvHeader(std::ostream& out, std::string_view leading_name) {
 void WriteTrialsCsvRow(std::ostream& out, const TrialRecord& r, sim::SensorKind sensor,
                        std::string_view leading) {
   if (!leading.empty()) out << leading << ',';
-  out << r.trial << ',' << SensorName(sensor) << ',' << estimators::StatusName(r.status) << ','
-      << r.iterations;
+  out << r.trial << ',' << SensorName(sensor) << ',' << estimators::StatusName(r.status)
+      << ',' << r.iterations;
   const bool ok = r.status == estimators::Status::kConverged;
   for (int j = 0; j < estimators::kNumParams; ++j) {
     out << ',' << (ok ? FormatNumber(r.xi[j] * LabelOf(sensor, j).si_to_display) : "");

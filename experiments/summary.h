@@ -20,7 +20,8 @@ namespace mpcal::experiments {
 
 // Whether the bound applies to a parameter.
 enum class Observability { kObservable, kUnobservable, kNotEstimated };
-std::string_view ObservabilityName(Observability o);  // "true" | "false" | "not_estimated"
+std::string_view ObservabilityName(
+    Observability o);  // "true" | "false" | "not_estimated"
 
 struct CrlbRow {
   std::string_view sensor;
@@ -36,12 +37,14 @@ struct SummaryRow {
   std::int64_t trials_ok = 0;
   std::int64_t trials_failed = 0;
   std::optional<double> mean_estimate, bias, std, rms_error;
-  std::optional<double> relative_rms_pct, relative_rms_ci_low_pct, relative_rms_ci_high_pct;
+  std::optional<double> relative_rms_pct, relative_rms_ci_low_pct,
+      relative_rms_ci_high_pct;
   std::optional<double> rms_to_crlb;
 };
 
 // The nine rows of one sensor's bound.
-std::vector<CrlbRow> BuildCrlbRows(const SensorStudyConfig& sensor, const estimators::Crlb& crlb);
+std::vector<CrlbRow> BuildCrlbRows(const SensorStudyConfig& sensor,
+                                   const estimators::Crlb& crlb);
 
 // The nine rows of one sensor's Monte Carlo result. The 95 % interval of the
 // relative RMS is the large-sample (CLT) interval of the mean squared error,
@@ -67,8 +70,8 @@ void WriteSummaryCsv(std::ostream& out, const std::vector<SummaryRow>& rows,
 
 // trials.csv: one row per fit, the estimate in display units (empty when it failed).
 void WriteTrialsCsvHeader(std::ostream& out, std::string_view leading_name = "");
-void WriteTrialsCsvRow(std::ostream& out, const TrialRecord& record, sim::SensorKind sensor,
-                       std::string_view leading = "");
+void WriteTrialsCsvRow(std::ostream& out, const TrialRecord& record,
+                       sim::SensorKind sensor, std::string_view leading = "");
 
 // A number as the tables print it ("%.9g"), or "" when absent or not finite.
 std::string FormatNumber(const std::optional<double>& value);

@@ -18,7 +18,8 @@ namespace {
 
 constexpr double kUnitTolerance = 1e-6;
 constexpr const char* kKnownSets =
-    "six, cube26, cube18, cube14, cube20, edges12, corners8, fibonacci:N, cap:N:DEG, random:N, "
+    "six, cube26, cube18, cube14, cube20, edges12, corners8, fibonacci:N, cap:N:DEG, "
+    "random:N, "
     "random:N:SEED, PATH.csv";
 
 using Directions = std::vector<Eigen::Vector3d>;
@@ -153,8 +154,10 @@ std::optional<Directions> MakeGenerated(std::string_view spec) {
       throw std::invalid_argument("position set '" + std::string(spec) +
                                   "': expected cap:N:DEG (DEG the half-angle about +z)");
     }
-    const auto n = ParseCount(spec, rest.substr(0, second), "cap:N:DEG", "N", 1, kMaxPoints);
-    const auto deg = ParseCount(spec, rest.substr(second + 1), "cap:N:DEG", "DEG", 1, 180);
+    const auto n =
+        ParseCount(spec, rest.substr(0, second), "cap:N:DEG", "N", 1, kMaxPoints);
+    const auto deg =
+        ParseCount(spec, rest.substr(second + 1), "cap:N:DEG", "DEG", 1, 180);
     return Cap(static_cast<int>(n), static_cast<double>(deg));
   }
   if (family != "random") return std::nullopt;
@@ -183,15 +186,18 @@ std::optional<Directions> MakeCube(std::string_view spec) {
 
 PositionSet ReadPositionSetCsv(const std::string& path) {
   std::ifstream in(path);
-  if (!in) throw std::invalid_argument("position set file '" + path + "': cannot be read");
+  if (!in)
+    throw std::invalid_argument("position set file '" + path + "': cannot be read");
   std::vector<Eigen::Vector3d> directions;
   std::string line;
   bool header = false;
   for (int number = 1; std::getline(in, line); ++number) {
     if (line.empty() || line[0] == '#') continue;
-    const std::string where = "position set file '" + path + "' line " + std::to_string(number);
+    const std::string where =
+        "position set file '" + path + "' line " + std::to_string(number);
     if (!header) {
-      if (line != "x,y,z") throw std::invalid_argument(where + ": expected the header x,y,z");
+      if (line != "x,y,z")
+        throw std::invalid_argument(where + ": expected the header x,y,z");
       header = true;
       continue;
     }

@@ -2,12 +2,11 @@
 // Sets of static positions: each position is the unit direction of the reference
 // (gravity, or the turntable axis) in the sensor frame.
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace mpcal::sim {
 

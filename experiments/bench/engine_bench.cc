@@ -10,7 +10,8 @@
 namespace mpcal::experiments {
 namespace {
 
-const std::string kTable1 = std::string(MPCAL_SOURCE_DIR) + "/experiments/configs/table1.yaml";
+const std::string kTable1 =
+    std::string(MPCAL_SOURCE_DIR) + "/experiments/configs/table1.yaml";
 
 void RunTable1(benchmark::State& state, const std::string& mode, std::int64_t trials,
                int threads, const std::vector<std::string>& more = {}) {
@@ -33,7 +34,11 @@ void RunTable1(benchmark::State& state, const std::string& mode, std::int64_t tr
 void BM_Table1Aggregate(benchmark::State& state) {
   RunTable1(state, "aggregate", 200000, static_cast<int>(state.range(0)));
 }
-BENCHMARK(BM_Table1Aggregate)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Table1Aggregate)
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 void BM_Table1Raw(benchmark::State& state) {
   RunTable1(state, "raw", 8192, static_cast<int>(state.range(0)));
@@ -47,7 +52,10 @@ void BM_SweepPointAggregate(benchmark::State& state) {
   RunTable1(state, "aggregate", 100000, 1,
             {"samples_per_position=" + std::to_string(state.range(0))});
 }
-BENCHMARK(BM_SweepPointAggregate)->Arg(100)->Arg(1000000)->UseRealTime()
+BENCHMARK(BM_SweepPointAggregate)
+    ->Arg(100)
+    ->Arg(1000000)
+    ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

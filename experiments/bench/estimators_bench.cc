@@ -1,8 +1,8 @@
 // The calibration solvers on the Table 1 design (26 positions): time per fit.
+#include <benchmark/benchmark.h>
+
 #include <numbers>
 #include <vector>
-
-#include <benchmark/benchmark.h>
 
 #include "estimators/crlb.h"
 #include "estimators/method.h"
@@ -61,7 +61,8 @@ void BM_CrlbNormCube26(benchmark::State& state) {
                             4.7e-3 * kGravity, 4100};
   const estimators::CalibrationModel truth;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(estimators::ComputeCrlb(estimators::Method::kNorm, truth, design));
+    benchmark::DoNotOptimize(
+        estimators::ComputeCrlb(estimators::Method::kNorm, truth, design));
   }
 }
 BENCHMARK(BM_CrlbNormCube26);

@@ -2,14 +2,15 @@
 // differences (h = cbrt(eps) max(1, |p|): truncation O(h^2) and rounding O(eps/h)
 // are both ~4e-11 relative, so 1e-7 relative leaves a wide margin yet catches any
 // wrong term, which is O(1)).
+#include "estimators/calibration_model.h"
+
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <functional>
 #include <limits>
 #include <random>
 
-#include <gtest/gtest.h>
-
-#include "estimators/calibration_model.h"
 #include "tests/estimators/test_designs.h"
 
 namespace mpcal::estimators {
@@ -35,7 +36,8 @@ std::vector<Point> Points() {
       xi[kBiasX + j] = 0.5 * u(rng);
       xi[kThetaYz + j] = 0.03 * u(rng);
     }
-    points.push_back({CalibrationModel(xi), 10.0 * Eigen::Vector3d(u(rng), u(rng), u(rng))});
+    points.push_back(
+        {CalibrationModel(xi), 10.0 * Eigen::Vector3d(u(rng), u(rng), u(rng))});
   }
   // Edge cases: the ideal sensor and inputs along an axis.
   points.push_back({CalibrationModel(), Eigen::Vector3d(0.0, 0.0, 9.8)});
@@ -50,7 +52,8 @@ double Step(double p) {
 // Central-difference Jacobian of f: R^n -> R^m at p.
 template <int M, int N>
 Eigen::Matrix<double, M, N> NumericJacobian(
-    const std::function<Eigen::Matrix<double, M, 1>(const Eigen::Matrix<double, N, 1>&)>& f,
+    const std::function<Eigen::Matrix<double, M, 1>(const Eigen::Matrix<double, N, 1>&)>&
+        f,
     const Eigen::Matrix<double, N, 1>& p) {
   Eigen::Matrix<double, M, N> j;
   for (int c = 0; c < N; ++c) {
@@ -67,7 +70,9 @@ template <typename A, typename B>
 void ExpectClose(const A& analytic, const B& numeric) {
   const double scale = std::max(1.0, numeric.cwiseAbs().maxCoeff());
   EXPECT_LE((analytic - numeric).cwiseAbs().maxCoeff(), kRelTol * scale)
-      << "analytic\n" << analytic << "\nnumeric\n" << numeric;
+      << "analytic\n"
+      << analytic << "\nnumeric\n"
+      << numeric;
 }
 
 TEST(CalibrationModel, InverseUndoesForward) {
@@ -79,8 +84,8 @@ TEST(CalibrationModel, InverseUndoesForward) {
 }
 
 TEST(CalibrationModel, MatrixHasThePaperLayout) {
-  const CalibrationModel m = CalibrationModel::FromParts(
-      {0.1, 0.2, 0.3}, {0, 0, 0}, {0.01, 0.02, 0.03});
+  const CalibrationModel m =
+      CalibrationModel::FromParts({0.1, 0.2, 0.3}, {0, 0, 0}, {0.01, 0.02, 0.03});
   Eigen::Matrix3d expected;
   expected << 1.1, 0, 0, -0.01, 1.2, 0, 0.02, -0.03, 1.3;  // Eq. (4)
   EXPECT_EQ(m.T(), expected);
@@ -102,7 +107,8 @@ TEST(CalibrationModel, InverseJacobiansMatchDifferences) {
     ExpectClose(p.model.InverseJacobianObservation(), NumericJacobian<3, 3>(f_l, l));
     const std::function<Eigen::Vector3d(const ParamVector&)> f_xi =
         [&](const ParamVector& xi) { return CalibrationModel(xi).Inverse(l); };
-    ExpectClose(p.model.InverseJacobianParams(l), NumericJacobian<3, 9>(f_xi, p.model.xi()));
+    ExpectClose(p.model.InverseJacobianParams(l),
+                NumericJacobian<3, 9>(f_xi, p.model.xi()));
   }
 }
 
@@ -114,7 +120,8 @@ TEST(CalibrationModel, NormConditionGradientsMatchDifferences) {
     EXPECT_NEAR(c.F, p.x.squaredNorm() - K * K, 1e-12 * std::max(1.0, K * K));  // (5)
     const std::function<Eigen::Matrix<double, 1, 1>(const ParamVector&)> f_xi =
         [&](const ParamVector& xi) {
-          return Eigen::Matrix<double, 1, 1>(LinearizeNormCondition(CalibrationModel(xi), l, K).F);
+          return Eigen::Matrix<double, 1, 1>(
+              LinearizeNormCondition(CalibrationModel(xi), l, K).F);
         };
     ExpectClose(c.A, NumericJacobian<1, 9>(f_xi, p.model.xi()));
     const std::function<Eigen::Matrix<double, 1, 1>(const Eigen::Vector3d&)> f_l =

@@ -1,9 +1,9 @@
 // MPM / MMPM: the Gauss-Helmert norm solver [Paper, Eqs. (7)-(10)].
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <limits>
 #include <numbers>
-
-#include <gtest/gtest.h>
 
 #include "estimators/crlb.h"
 #include "estimators/method.h"
@@ -34,8 +34,8 @@ std::vector<Eigen::Vector3d> WithoutFaces() {  // edges + corners: the T = I sta
 // Exact data: the solution is the truth up to rounding of readings ~K, amplified
 // by the scaled condition of the normal matrix (~1e2): 1e-12 relative to the
 // parameter's scale (1 for SF and th, K for b) is a wide bound.
-void ExpectRecovers(const CalibrationModel& truth, const std::vector<Eigen::Vector3d>& dirs,
-                    double K) {
+void ExpectRecovers(const CalibrationModel& truth,
+                    const std::vector<Eigen::Vector3d>& dirs, double K) {
   const auto obs = NoiseFreeObservations(truth, dirs, K);
   const Estimate e = SolveGaussHelmertNorm(obs, K);
   ASSERT_TRUE(e.ok()) << e.message;
@@ -66,7 +66,8 @@ TEST(GaussHelmertNorm, RecoversWithoutTheSixFaces) {
 // CRLB module computes independently; they agree to rounding of a 9 x 9 inverse.
 TEST(GaussHelmertNorm, CovarianceIsTheBoundAtTheTruth) {
   const CalibrationModel truth = testing::Table1Accelerometer();
-  const auto obs = NoiseFreeObservations(truth, Cube26Directions(), kGravity, 0.046, 4100);
+  const auto obs =
+      NoiseFreeObservations(truth, Cube26Directions(), kGravity, 0.046, 4100);
   const Estimate e = SolveGaussHelmertNorm(obs, kGravity);
   ASSERT_TRUE(e.ok());
   const Design design{Cube26Directions(), kGravity, 0.046, 4100};
@@ -92,7 +93,8 @@ TEST(GaussHelmertNorm, TooFewPositionsIsInvalid) {
 }
 
 TEST(GaussHelmertNorm, NonFiniteReadingIsInvalid) {
-  auto obs = NoiseFreeObservations(testing::Table1Accelerometer(), Cube26Directions(), kGravity);
+  auto obs =
+      NoiseFreeObservations(testing::Table1Accelerometer(), Cube26Directions(), kGravity);
   obs[7].mean.z() = std::numeric_limits<double>::infinity();
   const Estimate e = SolveGaussHelmertNorm(obs, kGravity);
   EXPECT_EQ(e.status, Status::kInvalidInput);
@@ -115,7 +117,8 @@ TEST(GaussHelmertNorm, CoplanarDirectionsAreSingular) {
     const double a = 2 * std::numbers::pi * k / 16;
     equator.emplace_back(std::cos(a), std::sin(a), 0.0);
   }
-  const auto obs = NoiseFreeObservations(testing::Table1Accelerometer(), equator, kGravity);
+  const auto obs =
+      NoiseFreeObservations(testing::Table1Accelerometer(), equator, kGravity);
   const Estimate e = SolveGaussHelmertNorm(obs, kGravity);
   EXPECT_EQ(e.status, Status::kSingularDesign) << e.message;
   EXPECT_TRUE(e.xi.allFinite());

@@ -1,11 +1,11 @@
 // Properties of the estimators that hold for any data: the order of the positions
 // does not matter, and the norm methods never look at the directions.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <numeric>
 #include <random>
-
-#include <Eigen/Geometry>
-#include <gtest/gtest.h>
 
 #include "estimators/method.h"
 #include "sim/generator.h"
@@ -39,11 +39,13 @@ TEST(Invariance, EstimateDoesNotDependOnThePositionOrder) {
     auto shuffled = obs;
     std::shuffle(shuffled.begin(), shuffled.end(), rng);
     for (Method m : {Method::kNorm, Method::kKnownOrientationLsq, Method::kSixPosition}) {
-      const Estimate a = Calibrate(m, obs, kGravity), b = Calibrate(m, shuffled, kGravity);
+      const Estimate a = Calibrate(m, obs, kGravity),
+                     b = Calibrate(m, shuffled, kGravity);
       ASSERT_TRUE(a.ok() && b.ok()) << a.message << b.message;
       for (int j = 0; j < kNumParams; ++j) {
         const double scale = (j >= kBiasX && j <= kBiasZ) ? kGravity : 1.0;
-        EXPECT_NEAR(a.xi[j], b.xi[j], 1e-13 * scale) << MethodName(m) << " " << ParamName(j);
+        EXPECT_NEAR(a.xi[j], b.xi[j], 1e-13 * scale)
+            << MethodName(m) << " " << ParamName(j);
       }
     }
   }
@@ -67,7 +69,8 @@ TEST(Invariance, NormMethodRecoversTheTruthForARotatedPositionSet) {
   std::mt19937_64 rng(9);
   std::normal_distribution<double> z(0.0, 1.0);  // test data only
   for (int k = 0; k < 10; ++k) {
-    const Eigen::Quaterniond q = Eigen::Quaterniond(z(rng), z(rng), z(rng), z(rng)).normalized();
+    const Eigen::Quaterniond q =
+        Eigen::Quaterniond(z(rng), z(rng), z(rng), z(rng)).normalized();
     std::vector<Eigen::Vector3d> rotated;
     for (const Eigen::Vector3d& u : testing::Cube26Directions()) rotated.push_back(q * u);
     auto obs = testing::NoiseFreeObservations(truth, rotated, kGravity);

@@ -1,7 +1,7 @@
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <numbers>
-
-#include <gtest/gtest.h>
 
 #include "estimators/method.h"
 #include "tests/estimators/test_designs.h"
@@ -16,7 +16,8 @@ using testing::NoiseFreeObservations;
 
 // Exact data: the residual is rounding of readings ~10 (~2e-15) amplified by the
 // condition of the 9 x 9 normal matrix (~10 after scaling); 1e-12 is a wide bound.
-void ExpectRecovers(const CalibrationModel& truth, const std::vector<Eigen::Vector3d>& dirs) {
+void ExpectRecovers(const CalibrationModel& truth,
+                    const std::vector<Eigen::Vector3d>& dirs) {
   const auto obs = NoiseFreeObservations(truth, dirs, kGravity);
   const Estimate e = SolveKnownOrientationLsq(obs, kGravity);
   ASSERT_TRUE(e.ok()) << e.message;
@@ -44,14 +45,16 @@ TEST(KnownOrientationLsq, CoplanarDirectionsAreSingular) {
     const double a = 2 * std::numbers::pi * k / 12;
     equator.emplace_back(std::cos(a), std::sin(a), 0.0);
   }
-  const auto obs = NoiseFreeObservations(testing::Table1Accelerometer(), equator, kGravity);
+  const auto obs =
+      NoiseFreeObservations(testing::Table1Accelerometer(), equator, kGravity);
   const Estimate e = SolveKnownOrientationLsq(obs, kGravity);
   EXPECT_EQ(e.status, Status::kSingularDesign) << e.message;
   EXPECT_TRUE(e.xi.allFinite());
 }
 
 TEST(KnownOrientationLsq, RejectsNonFiniteReading) {
-  auto obs = NoiseFreeObservations(testing::Table1Accelerometer(), Cube26Directions(), kGravity);
+  auto obs =
+      NoiseFreeObservations(testing::Table1Accelerometer(), Cube26Directions(), kGravity);
   obs[5].mean.y() = std::numeric_limits<double>::quiet_NaN();
   const Estimate e = SolveKnownOrientationLsq(obs, kGravity);
   EXPECT_EQ(e.status, Status::kInvalidInput);

@@ -48,14 +48,16 @@ TEST(SixPosition, CovarianceIsTheLawOfTheTwoMeans) {
 TEST(SixPosition, MissingFaceIsASingularDesign) {
   auto directions = Cube26Directions();
   directions.erase(directions.begin() + 3);  // -y
-  const auto obs = NoiseFreeObservations(testing::Table1Accelerometer(), directions, kGravity);
+  const auto obs =
+      NoiseFreeObservations(testing::Table1Accelerometer(), directions, kGravity);
   const Estimate e = SolveSixPosition(obs, kGravity);
   EXPECT_EQ(e.status, Status::kSingularDesign);
   EXPECT_NE(e.message.find("-y"), std::string::npos) << e.message;
 }
 
 TEST(SixPosition, NeedsKnownDirections) {
-  auto obs = NoiseFreeObservations(testing::Table1Accelerometer(), FaceDirections(), kGravity);
+  auto obs =
+      NoiseFreeObservations(testing::Table1Accelerometer(), FaceDirections(), kGravity);
   obs[2].direction.reset();
   const Estimate e = SolveSixPosition(obs, kGravity);
   EXPECT_EQ(e.status, Status::kInvalidInput);

@@ -2,9 +2,8 @@
 // Designs and noise-free data for the estimator tests, built from the model alone
 // (independent of sim/), so that the estimators are tested against Eq. (4) itself.
 
-#include <vector>
-
 #include <Eigen/Core>
+#include <vector>
 
 #include "estimators/calibration_model.h"
 #include "estimators/observation.h"

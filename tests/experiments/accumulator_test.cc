@@ -1,10 +1,10 @@
-#include <cmath>
-#include <random>
-#include <vector>
+#include "experiments/accumulator.h"
 
 #include <gtest/gtest.h>
 
-#include "experiments/accumulator.h"
+#include <cmath>
+#include <random>
+#include <vector>
 
 namespace mpcal::experiments {
 namespace {
@@ -69,7 +69,8 @@ TEST(SensorAccumulator, FailedFitsAreCountedNotAveraged) {
   good.status = estimators::Status::kConverged;
   good.iterations = 3;
   good.xi.setConstant(2.0);
-  estimators::Estimate bad = estimators::FailedEstimate(estimators::Status::kSingularDesign, "x");
+  estimators::Estimate bad =
+      estimators::FailedEstimate(estimators::Status::kSingularDesign, "x");
   bad.xi.setConstant(1e300);
   const estimators::ParamVector truth = estimators::ParamVector::Constant(1.0);
   acc.Add(good, truth);
@@ -77,7 +78,8 @@ TEST(SensorAccumulator, FailedFitsAreCountedNotAveraged) {
   acc.Add(bad, truth);
   EXPECT_EQ(acc.ok(), 1);
   EXPECT_EQ(acc.failed(), 2);
-  EXPECT_EQ(acc.status_count[static_cast<std::size_t>(estimators::Status::kSingularDesign)], 2);
+  EXPECT_EQ(
+      acc.status_count[static_cast<std::size_t>(estimators::Status::kSingularDesign)], 2);
   EXPECT_EQ(acc.iteration_count[3], 1);
   EXPECT_EQ(acc.error[0].mean, 1.0);
   EXPECT_EQ(acc.squared_error[0].mean, 1.0);

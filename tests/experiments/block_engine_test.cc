@@ -1,10 +1,12 @@
-#include <atomic>
-#include <stdexcept>
-#include <vector>
+#include "experiments/block_engine.h"
 
 #include <gtest/gtest.h>
 
-#include "experiments/block_engine.h"
+#include <atomic>
+#include <chrono>
+#include <stdexcept>
+#include <thread>
+#include <vector>
 
 namespace mpcal::experiments {
 namespace {
@@ -27,16 +29,27 @@ TEST(RunBlocksInOrder, ConsumesInBlockOrderForAnyThreadCount) {
           seen.push_back(b);
         });
     ASSERT_EQ(done, plan.num_blocks());
-    for (std::size_t i = 0; i < seen.size(); ++i) EXPECT_EQ(seen[i], static_cast<std::int64_t>(i));
+    for (std::size_t i = 0; i < seen.size(); ++i)
+      EXPECT_EQ(seen[i], static_cast<std::int64_t>(i));
   }
 }
 
+// Blocks after 60 wait (up to 10 s) for the stop, so that however the threads are
+// scheduled none can run ahead to the end before block 50 is consumed and stops the
+// run: only blocks already in flight then complete.
 TEST(RunBlocksInOrder, StopLeavesAContiguousPrefix) {
   const BlockPlan plan{100000, 10};
   std::atomic<bool> stop{false};
   std::vector<std::int64_t> seen;
   const std::int64_t done = RunBlocksInOrder(
-      plan, 0, 2, &stop, [](std::int64_t b, int) { return b; },
+      plan, 0, 2, &stop,
+      [&](std::int64_t b, int) {
+        const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+        while (b > 60 && !stop.load() && std::chrono::steady_clock::now() < deadline) {
+          std::this_thread::sleep_for(std::chrono::microseconds(50));
+        }
+        return b;
+      },
       [&](std::int64_t b, std::int64_t&&) {
         seen.push_back(b);
         if (b == 50) stop.store(true);
@@ -50,8 +63,9 @@ TEST(RunBlocksInOrder, StopLeavesAContiguousPrefix) {
 TEST(RunBlocksInOrder, ResumesFromAGivenBlock) {
   const BlockPlan plan{100, 10};
   std::vector<std::int64_t> seen;
-  RunBlocksInOrder(plan, 6, 2, nullptr, [](std::int64_t b, int) { return b; },
-                   [&](std::int64_t b, std::int64_t&&) { seen.push_back(b); });
+  RunBlocksInOrder(
+      plan, 6, 2, nullptr, [](std::int64_t b, int) { return b; },
+      [&](std::int64_t b, std::int64_t&&) { seen.push_back(b); });
   EXPECT_EQ(seen, (std::vector<std::int64_t>{6, 7, 8, 9}));
 }
 

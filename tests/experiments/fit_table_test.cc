@@ -1,19 +1,21 @@
+#include "experiments/fit_table.h"
+
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <random>
 
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
-
-#include "experiments/fit_table.h"
 #include "experiments/parameter_table.h"
 #include "experiments/summary.h"
 
 namespace mpcal::experiments {
 namespace {
 
-const std::string kSource = std::string(MPCAL_SOURCE_DIR) + "/experiments/configs/table1.yaml";
+const std::string kSource =
+    std::string(MPCAL_SOURCE_DIR) + "/experiments/configs/table1.yaml";
 
 std::filesystem::path TempDir(const std::string& name) {
   const auto dir = std::filesystem::temp_directory_path() /
@@ -26,8 +28,8 @@ std::filesystem::path TempDir(const std::string& name) {
 // A table made from the bound at known noise and rate, perturbed per cell by
 // `perturb`, written as the published-table CSV.
 template <typename Perturb>
-std::filesystem::path MakeTable(const std::filesystem::path& dir, const StudyConfig& truth,
-                                Perturb perturb) {
+std::filesystem::path MakeTable(const std::filesystem::path& dir,
+                                const StudyConfig& truth, Perturb perturb) {
   const auto path = dir / "table.csv";
   std::ofstream out(path);
   out << "sensor,parameter,axis,relative_rms_pct\n";
@@ -53,9 +55,10 @@ nlohmann::json Fit(const StudyConfig& start, const std::filesystem::path& table,
 // finite-difference Jacobian.
 TEST(FitTable, RecoversTheNoiseAndRateOfAnExactTable) {
   const auto dir = TempDir("exact");
-  const StudyConfig truth = LoadStudyConfig(kSource, {"accelerometer.noise.white_sigma_mg=5.5",
-                                                      "gyroscope.noise.white_sigma_dps=0.9",
-                                                      "gyroscope.turntable_rate_dps=45"});
+  const StudyConfig truth =
+      LoadStudyConfig(kSource, {"accelerometer.noise.white_sigma_mg=5.5",
+                                "gyroscope.noise.white_sigma_dps=0.9",
+                                "gyroscope.turntable_rate_dps=45"});
   const auto table = MakeTable(dir, truth, [](double r) { return r; });
   const nlohmann::json fit = Fit(LoadStudyConfig(kSource), table, dir);
   EXPECT_NEAR(fit["accelerometer"]["white_sigma_mg"]["value"].get<double>(), 5.5, 5.5e-6);

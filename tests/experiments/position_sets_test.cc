@@ -1,10 +1,10 @@
 // The position_sets study, mpcal design's CSV and mpcal allan, end to end on small
 // inputs.
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-
-#include <gtest/gtest.h>
 
 #include "experiments/allan_command.h"
 #include "experiments/design_command.h"
@@ -54,7 +54,8 @@ TEST(PositionSets, ParsesListsAndEqualTime) {
   ASSERT_EQ(c.position_sets.size(), 3u);
   EXPECT_EQ(c.position_sets[1].directions.size(), 14u);
   EXPECT_EQ(*c.total_samples, 106600);
-  EXPECT_THROW(ParseStudyConfig(kStudy, "<test>", {"positions=[[1, 0, 0]]"}), ConfigError);
+  EXPECT_THROW(ParseStudyConfig(kStudy, "<test>", {"positions=[[1, 0, 0]]"}),
+               ConfigError);
   EXPECT_THROW(ParseStudyConfig(kStudy, "<test>", {"study=monte_carlo"}), ConfigError);
 }
 
@@ -72,9 +73,11 @@ TEST(PositionSets, RunsEverySetAndReportsTheUnobservable) {
   EXPECT_EQ(outcome.trials_done, 900);
   EXPECT_EQ(outcome.failed_fits, 300);
   const std::string criteria = Read(dir / "criteria.csv");
-  EXPECT_NE(criteria.find("cube14,14,7614,accelerometer,mpm,9,,"), std::string::npos) << criteria;
+  EXPECT_NE(criteria.find("cube14,14,7614,accelerometer,mpm,9,,"), std::string::npos)
+      << criteria;
   EXPECT_NE(criteria.find("corners8,8,13325,accelerometer,mpm,7,sf_x;sf_y;sf_z,,,,"),
-            std::string::npos) << criteria;
+            std::string::npos)
+      << criteria;
   const std::string summary = Read(dir / "summary.csv");
   EXPECT_EQ(summary.rfind("position_set,sensor,", 0), 0u);
   EXPECT_EQ(summary.find("nan"), std::string::npos);

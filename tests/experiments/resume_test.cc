@@ -2,6 +2,7 @@
 // (no chance to clean up) or stopped with SIGINT, then resumed; the outputs must be
 // the bytes of an uninterrupted run.
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -15,22 +16,33 @@
 #include <thread>
 #include <vector>
 
-#include <gtest/gtest.h>
-
 extern char** environ;
 
 namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kConfig = std::string(MPCAL_SOURCE_DIR) + "/experiments/configs/table1.yaml";
+const std::string kConfig =
+    std::string(MPCAL_SOURCE_DIR) + "/experiments/configs/table1.yaml";
 
 // Raw noise makes a trial ~1 ms, so 3000 trials (12 blocks) run for a second or two:
 // long enough to be interrupted between checkpoints written every 0.05 s.
 std::vector<std::string> RunArgs(const fs::path& out) {
-  return {MPCAL_BINARY, "run", kConfig, "--out", out.string(), "--trials", "3000",
-          "--set", "noise_generation=raw", "--write-trials", "--threads", "2",
-          "--no-progress", "--checkpoint-interval", "0.05"};
+  return {MPCAL_BINARY,
+          "run",
+          kConfig,
+          "--out",
+          out.string(),
+          "--trials",
+          "3000",
+          "--set",
+          "noise_generation=raw",
+          "--write-trials",
+          "--threads",
+          "2",
+          "--no-progress",
+          "--checkpoint-interval",
+          "0.05"};
 }
 
 pid_t Spawn(std::vector<std::string> args) {
@@ -72,7 +84,8 @@ fs::path Fresh(const std::string& name) {
 // Waits until the child has written a checkpoint, then `extra` longer.
 void WaitForCheckpoint(const fs::path& dir, std::chrono::milliseconds extra) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
-  while (!fs::exists(dir / "checkpoint.json") && std::chrono::steady_clock::now() < deadline) {
+  while (!fs::exists(dir / "checkpoint.json") &&
+         std::chrono::steady_clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   std::this_thread::sleep_for(extra);
@@ -89,15 +102,17 @@ class Resume : public ::testing::Test {
     delete reference_;
   }
   // Interrupts a run with `signal` after `delay`, resumes it and compares.
-  void InterruptAndResume(int signal, std::chrono::milliseconds delay, int expected_exit) {
-    const fs::path dir = Fresh("run" + std::to_string(signal) + "_" +
-                               std::to_string(delay.count()));
+  void InterruptAndResume(int signal, std::chrono::milliseconds delay,
+                          int expected_exit) {
+    const fs::path dir =
+        Fresh("run" + std::to_string(signal) + "_" + std::to_string(delay.count()));
     const pid_t child = Spawn(RunArgs(dir));
     ASSERT_GT(child, 0);
     WaitForCheckpoint(dir, delay);
     kill(child, signal);
     ASSERT_EQ(Wait(child), expected_exit);
-    ASSERT_TRUE(fs::exists(dir / "checkpoint.json")) << "the run finished before the signal";
+    ASSERT_TRUE(fs::exists(dir / "checkpoint.json"))
+        << "the run finished before the signal";
     std::vector<std::string> resume = RunArgs(dir);
     resume.push_back("--resume");
     ASSERT_EQ(RunChild(resume), 0);

@@ -1,10 +1,11 @@
+#include "experiments/run_study.h"
+
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
-#include <gtest/gtest.h>
-
-#include "experiments/run_study.h"
 #include "experiments/study_config.h"
 
 namespace mpcal::experiments {
@@ -48,8 +49,8 @@ std::filesystem::path TempDir(const std::string& name) {
   return dir;
 }
 
-RunStudyOutcome RunInto(const StudyConfig& config, const std::filesystem::path& dir, int threads,
-                    std::int64_t block_size = 64) {
+RunStudyOutcome RunInto(const StudyConfig& config, const std::filesystem::path& dir,
+                        int threads, std::int64_t block_size = 64) {
   RunStudyOptions options;
   options.out_dir = dir;
   options.threads = threads;
@@ -85,7 +86,8 @@ TEST(RunStudy, SummaryHasOneRowPerSensorParameterAxisAndNoNaN) {
   EXPECT_EQ(std::count(summary.begin(), summary.end(), '\n'), 1 + 18);
   EXPECT_EQ(summary.find("nan"), std::string::npos);
   EXPECT_EQ(summary.find("inf"), std::string::npos);
-  EXPECT_NE(summary.find("gyroscope,nonorthogonality,zx,0.02,deg,300,0,"), std::string::npos);
+  EXPECT_NE(summary.find("gyroscope,nonorthogonality,zx,0.02,deg,300,0,"),
+            std::string::npos);
   std::filesystem::remove_all(dir);
 }
 
@@ -99,7 +101,8 @@ TEST(RunStudy, FailedFitsAreCountedAndLeaveEmptyCells) {
   EXPECT_EQ(outcome.total_fits, 100);
   EXPECT_EQ(outcome.failed_fits, 100);
   const std::string summary = ReadFile(dir / "summary.csv");
-  EXPECT_NE(summary.find("accelerometer,scale_factor,x,0.0005,1,0,50,,,,,,,,"), std::string::npos)
+  EXPECT_NE(summary.find("accelerometer,scale_factor,x,0.0005,1,0,50,,,,,,,,"),
+            std::string::npos)
       << summary;
   EXPECT_TRUE(outcome.failure_threshold_exceeded);
   const std::string report = ReadFile(dir / "report.md");

@@ -1,11 +1,12 @@
+#include "experiments/sample_size_sweep.h"
+
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
-#include <gtest/gtest.h>
-
-#include "experiments/sample_size_sweep.h"
 #include "experiments/study_config.h"
 
 namespace mpcal::experiments {
@@ -52,8 +53,8 @@ TEST(SampleSizeSweep, ListsAndDefaultsParse) {
   const StudyConfig d =
       ParseStudyConfig(no_grid, "<test>", {"trials_at_samples_per_position=[500]"});
   EXPECT_EQ(d.sweep_samples_per_position.front(), 16);
-  EXPECT_NE(std::find(d.sweep_samples_per_position.begin(), d.sweep_samples_per_position.end(),
-                      4100),
+  EXPECT_NE(std::find(d.sweep_samples_per_position.begin(),
+                      d.sweep_samples_per_position.end(), 4100),
             d.sweep_samples_per_position.end());
 }
 

@@ -1,8 +1,7 @@
 #include "sim/position_set.h"
 
-#include <unistd.h>
-
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -227,7 +226,8 @@ TEST(PositionSetTest, CapStaysWithinItsHalfAngle) {
 // a unit component); comments skipped; bad lines name file and line.
 TEST(PositionSetTest, CsvRoundTripAndErrors) {
   const auto dir = std::filesystem::temp_directory_path();
-  const std::string path = (dir / ("mpcal_positions_" + std::to_string(::getpid()) + ".csv")).string();
+  const std::string path =
+      (dir / ("mpcal_positions_" + std::to_string(::getpid()) + ".csv")).string();
   const PositionSet fib = MakePositionSet("fibonacci:7");
   {
     std::ofstream out(path);
