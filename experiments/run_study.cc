@@ -81,24 +81,10 @@ Checkpoint StartingPoint(const StudyConfig& config, const RunStudyOptions& optio
 
 nlohmann::json Manifest(const StudyConfig& config, const RunStudyOptions& options,
                         const RunStudyOutcome& outcome) {
-  nlohmann::json m;
-  m["mpcal_version"] = Version();
-  m["git_revision"] = GitRevision();
-  m["compiler"] = Compiler();
-  m["build_type"] = BuildType();
-  m["command"] = options.command_line;
-  m["config_source"] = config.source;
-  m["config_resolved"] = config.resolved_yaml;
-  m["study"] = config.study;
-  m["name"] = config.name;
-  m["seed"] = config.seed;
+  nlohmann::json m = ManifestProvenance(config, options, outcome);
   m["trials_requested"] = config.trials;
-  m["trials_done"] = outcome.trials_done;
-  m["interrupted"] = outcome.interrupted;
   m["resumed"] = options.resume;
   m["block_size"] = options.block_size;
-  m["threads"] = options.threads;
-  m["wall_time_s"] = outcome.wall_seconds;
   m["trials_per_s"] =
       outcome.wall_seconds > 0
           ? static_cast<double>(outcome.trials_done) / outcome.wall_seconds
@@ -138,6 +124,25 @@ void WriteOutputs(const StudyConfig& config, const RunStudyOptions& options,
 }
 
 }  // namespace
+
+nlohmann::json ManifestProvenance(const StudyConfig& config,
+                                  const RunStudyOptions& options,
+                                  const RunStudyOutcome& outcome) {
+  return {{"mpcal_version", Version()},
+          {"git_revision", GitRevision()},
+          {"compiler", Compiler()},
+          {"build_type", BuildType()},
+          {"command", options.command_line},
+          {"config_source", config.source},
+          {"config_resolved", config.resolved_yaml},
+          {"study", config.study},
+          {"name", config.name},
+          {"seed", config.seed},
+          {"trials_done", outcome.trials_done},
+          {"interrupted", outcome.interrupted},
+          {"threads", options.threads},
+          {"wall_time_s", outcome.wall_seconds}};
+}
 
 std::vector<SensorSetup> MakeSensorSetups(const StudyConfig& config) {
   std::vector<SensorSetup> setups;

@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cstdint>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -35,6 +36,12 @@ struct RunStudyOutcome {
   std::int64_t total_fits = 0;
   bool failure_threshold_exceeded = false;  // some sensor above max_failure_fraction
 };
+
+// The fields every manifest.json records: build, command, resolved study, seed,
+// trials done, threads, wall time.
+nlohmann::json ManifestProvenance(const StudyConfig& config,
+                                  const RunStudyOptions& options,
+                                  const RunStudyOutcome& outcome);
 
 // The generator and estimator of each sensor of the study.
 std::vector<SensorSetup> MakeSensorSetups(const StudyConfig& config);

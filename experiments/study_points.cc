@@ -5,7 +5,6 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "experiments/build_info.h"
 #include "experiments/output_files.h"
 #include "experiments/progress.h"
 
@@ -94,19 +93,9 @@ StudyPointsResult RunStudyPoints(const StudyConfig& study,
     WriteFileAtomically(options.out_dir / "summary.csv",
                         SummaryCsv(result.points, leading_name));
   }
-  const nlohmann::json m = {{"mpcal_version", Version()},
-                            {"git_revision", GitRevision()},
-                            {"compiler", Compiler()},
-                            {"command", options.command_line},
-                            {"config_resolved", study.resolved_yaml},
-                            {"study", study.study},
-                            {"seed", study.seed},
-                            {"points_requested", points.size()},
-                            {"points_done", result.points.size()},
-                            {"trials_done", o.trials_done},
-                            {"interrupted", o.interrupted},
-                            {"threads", options.threads},
-                            {"wall_time_s", o.wall_seconds}};
+  nlohmann::json m = ManifestProvenance(study, options, o);
+  m["points_requested"] = points.size();
+  m["points_done"] = result.points.size();
   WriteFileAtomically(options.out_dir / "manifest.json", m.dump(2) + "\n");
   return result;
 }
