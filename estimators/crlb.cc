@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <optional>
 #include <sstream>
@@ -94,19 +95,22 @@ Eigen::Matrix<double, 3, 2> TangentBasis(const Eigen::Vector3d& u) {
   return basis;
 }
 
-// SPM's six positions +x -x +y -y +z -z (the first match of each), or nothing when
-// one is missing.
+// The positions SPM uses: every one at +x -x +y -y +z -z, or nothing when a face
+// is missing.
 std::optional<std::vector<Eigen::Vector3d>> FindSixFaces(
     const std::vector<Eigen::Vector3d>& directions) {
   std::vector<Eigen::Vector3d> faces;
   for (int axis = 0; axis < 3; ++axis) {
     for (const double sign : {1.0, -1.0}) {
       const Eigen::Vector3d target = sign * Eigen::Vector3d::Unit(axis);
-      const auto it = std::find_if(
-          directions.begin(), directions.end(),
-          [&](const auto& u) { return (u - target).norm() <= kDirectionTolerance; });
-      if (it == directions.end()) return std::nullopt;
-      faces.push_back(*it);
+      const auto at_face = [&](const Eigen::Vector3d& u) {
+        return (u - target).norm() <= kDirectionTolerance;
+      };
+      if (std::none_of(directions.begin(), directions.end(), at_face)) {
+        return std::nullopt;
+      }
+      std::copy_if(directions.begin(), directions.end(), std::back_inserter(faces),
+                   at_face);
     }
   }
   return faces;

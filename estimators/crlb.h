@@ -55,8 +55,9 @@ struct Crlb {
 };
 
 // The bound of `method` for `design` at `truth`:
-//   kSixPosition         SF, b from the six +-axis directions found in the design
-//                        (within 1e-6), th known (= 0); without all six faces
+//   kSixPosition         SF, b from every position of the design at one of the six
+//                        +-axis directions (within 1e-6), th known (= 0), as
+//                        SolveSixPosition uses them; without all six faces
 //                        nothing is observable (rank 0; not an error);
 //   kKnownOrientationLsq all 9, FisherKnownOrientation;
 //   kNorm                all 9, FisherExplicitNorm.

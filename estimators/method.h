@@ -28,8 +28,10 @@ struct GaussHelmertOptions {
 };
 
 // SPM [Paper; Syed2007]: b_i = (l_i+ + l_i-)/2, SF_i = (l_i+ - l_i-)/(2K) - 1, from
-// the six observations whose known direction is +-e_i (within 1e-6); th is not
-// estimated. Needs every observation's direction.
+// the observations whose known direction is +-e_i (within 1e-6), l_i+- the
+// inverse-variance weighted mean of axis i's readings over all of them (one each in
+// the six-position set; two where a turntable turns both ways); th is not
+// estimated, the other positions are not used. Needs every observation's direction.
 Estimate SolveSixPosition(std::span<const StaticObservation> observations, double K);
 
 // MSPM: all nine parameters by weighted linear least squares on l = T (K d) + b with

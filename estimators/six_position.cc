@@ -11,15 +11,27 @@ namespace {
 
 constexpr double kDirectionTolerance = 1e-6;
 
-// The index of the observation whose known direction is sign * e_axis.
-std::optional<std::size_t> FindFace(std::span<const StaticObservation> obs, int axis,
-                                    double sign) {
+// A face's reading on its own axis: the inverse-variance weighted mean over every
+// observation whose known direction is sign * e_axis (a face visited more than once,
+// e.g. a turntable turning both ways), and that mean's variance.
+struct Face {
+  double mean = 0.0;
+  double variance = 0.0;
+};
+
+std::optional<Face> FindFace(std::span<const StaticObservation> obs, int axis,
+                             double sign) {
   Eigen::Vector3d face = Eigen::Vector3d::Zero();
   face[axis] = sign;
-  for (std::size_t i = 0; i < obs.size(); ++i) {
-    if ((*obs[i].direction - face).norm() <= kDirectionTolerance) return i;
+  double weight_sum = 0.0, weighted_sum = 0.0;
+  for (const StaticObservation& o : obs) {
+    if ((*o.direction - face).norm() > kDirectionTolerance) continue;
+    const double w = 1.0 / o.MeanVariance();
+    weight_sum += w;
+    weighted_sum += w * o.mean[axis];
   }
-  return std::nullopt;
+  if (weight_sum == 0.0) return std::nullopt;
+  return Face{weighted_sum / weight_sum, 1.0 / weight_sum};
 }
 
 }  // namespace
@@ -41,12 +53,10 @@ Estimate SolveSixPosition(std::span<const StaticObservation> observations, doubl
         << "xyz"[axis] << " is missing";
       return FailedEstimate(Status::kSingularDesign, m.str());
     }
-    const StaticObservation& p = observations[*plus];
-    const StaticObservation& q = observations[*minus];
-    e.xi[kBiasX + axis] = 0.5 * (p.mean[axis] + q.mean[axis]);            // b_i
-    e.xi[kSfX + axis] = (p.mean[axis] - q.mean[axis]) / (2.0 * K) - 1.0;  // SF_i
+    e.xi[kBiasX + axis] = 0.5 * (plus->mean + minus->mean);            // b_i
+    e.xi[kSfX + axis] = (plus->mean - minus->mean) / (2.0 * K) - 1.0;  // SF_i
     // Covariance of the two linear combinations of independent means.
-    const double vp = p.MeanVariance(), vq = q.MeanVariance();
+    const double vp = plus->variance, vq = minus->variance;
     e.covariance(kBiasX + axis, kBiasX + axis) = 0.25 * (vp + vq);
     e.covariance(kSfX + axis, kSfX + axis) = 0.25 * (vp + vq) / (K * K);
     e.covariance(kSfX + axis, kBiasX + axis) = 0.25 * (vp - vq) / K;

@@ -7,6 +7,7 @@ add_library(mpcal_sim
   noise_process.cc
   normal.cc
   position_set.cc
+  rig.cc
 )
 add_library(mpcal::sim ALIAS mpcal_sim)
 target_include_directories(mpcal_sim PUBLIC ${PROJECT_SOURCE_DIR})

@@ -96,13 +96,21 @@ double Sum(std::span<const T> x) {
          ((partial[4] + partial[5]) + (partial[6] + partial[7]));
 }
 
+// The options checked, then their rig.
+Rig MakeRig(const GeneratorOptions& options) {
+  Validate(options);
+  return Rig(options.positions, options.sensor, options.reference, options.rig,
+             options.samples_per_position, options.sample_rate_hz);
+}
+
 }  // namespace
 
-Generator::Generator(GeneratorOptions options) : options_(std::move(options)) {
-  Validate(options_);
-  true_means_.reserve(options_.positions.directions.size());
-  for (const Eigen::Vector3d& u : options_.positions.directions) {
-    true_means_.push_back(options_.truth.model.Forward(options_.reference * u));  // (4)
+Generator::Generator(GeneratorOptions options)
+    : options_(std::move(options)), rig_(MakeRig(options_)) {
+  if (!rig_.random()) {
+    GeneratorWorkspace workspace;
+    ComputeTrueMeans(RandomKey{}, workspace);  // draws nothing
+    true_means_ = std::move(workspace.true_means);
   }
   const NoiseModel& noise = options_.truth.noise;
   const double fs = options_.sample_rate_hz;
@@ -243,7 +251,23 @@ void Generator::Fill(int position, const Eigen::Vector3d& mean,
   o.mean = mean;
   o.sample_count = options_.samples_per_position;
   o.sigma = white_sigma_;
-  o.direction = options_.positions.directions[static_cast<std::size_t>(position)];
+  o.direction = rig_.nominal_directions()[static_cast<std::size_t>(position)];
+}
+
+void Generator::ComputeTrueMeans(const RandomKey& key,
+                                 GeneratorWorkspace& workspace) const {
+  const auto n = static_cast<std::size_t>(num_positions());
+  workspace.true_means.resize(n);  // no allocation once the workspace is warm
+  const std::span<Eigen::Vector3d> means(workspace.true_means);
+  rig_.TrueInputs(key, means, workspace.rig);
+  for (Eigen::Vector3d& m : means) m = options_.truth.model.Forward(m);  // (4)
+}
+
+std::span<const Eigen::Vector3d> Generator::TrueMeans(
+    const RandomKey& key, GeneratorWorkspace& workspace) const {
+  if (!rig_.random()) return true_means_;
+  ComputeTrueMeans(key, workspace);
+  return workspace.true_means;
 }
 
 // White noise only (the Table 1 studies): the loop as it was before the other
@@ -270,18 +294,19 @@ void Generator::Generate(std::uint64_t seed, std::uint64_t trial,
                                 std::to_string(num_positions()) + " (one per position)");
   }
   const RandomKey key = MakeRandomKey(seed, trial);
-  if (white_only_) {
+  if (white_only_ && !rig_.random()) {
     GenerateWhiteOnly(key, out, workspace);
     return;
   }
   const bool aggregate = options_.mode == NoiseGeneration::kAggregate;
   if (aggregate) DrawAggregateVariates(key, workspace);
+  const std::span<const Eigen::Vector3d> true_means = TrueMeans(key, workspace);
   const Eigen::Vector3d turn_on = TurnOnBias(key);
   States states;
   // Positions in the order they are visited, samples_per_position samples each;
   // the states carry from position i - 1 to position i across the gap.
   for (int i = 0; i < num_positions(); ++i) {
-    const Eigen::Vector3d base = true_means_[static_cast<std::size_t>(i)] + turn_on;
+    const Eigen::Vector3d base = true_means[static_cast<std::size_t>(i)] + turn_on;
     Fill(i,
          aggregate ? AggregateMean(i, base, workspace, states)
                    : RawMean(key, i, base, workspace, states),

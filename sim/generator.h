@@ -1,10 +1,10 @@
 #pragma once
 // Synthetic static calibration data: one StaticObservation per position and trial.
 //
-// Per position i (visited in order), with u_i the unit direction, K the reference
-// and N samples:
+// Per position (visit) i, in order, with N samples:
 //
-//   x_i  = K u_i                      true input              [sensor units]
+//   x_i  = K u_i                      true input, ideal rig   [sensor units]
+//          (sim/rig.h: pose error, turntable rate and Earth rate in general)
 //   mu_i = T(xi) x_i + b              true mean reading       [Paper, Eq. (4)]
 //   aggregate:  mean_i = mu_i + (sigma / sqrt(N)) z + c + M_i^GM + M_i^RW
 //   raw:        mean_i = (1/N) sum_{k<N} Q(mu_i + c + sigma z_k + b_k + r_k)
@@ -37,7 +37,8 @@
 //                    kBiasInstabilityRaw | kRandomWalkRaw); k = 0 the entry, k >= 1
 //                    the innovation into sample k;
 //   turn-on          c[axis] = turn_on_sigma * PreciseNormals variate axis of
-//                    stream (0, sensor, kTurnOnBias), the same in both modes.
+//                    stream (0, sensor, kTurnOnBias), the same in both modes;
+//   rig              the streams of sim/rig.h, the same in both modes.
 // A process that is off draws nothing, and adding one leaves the others' bits
 // unchanged.
 
@@ -49,6 +50,7 @@
 #include "sim/noise_process.h"
 #include "sim/normal.h"
 #include "sim/position_set.h"
+#include "sim/rig.h"
 #include "sim/sensor_truth.h"
 
 namespace mpcal::sim {
@@ -61,7 +63,8 @@ enum class NoiseGeneration {
 struct GeneratorOptions {
   SensorKind sensor = SensorKind::kAccelerometer;
   SensorTruth truth;
-  PositionSet positions;  // true directions of the reference
+  PositionSet positions;  // the mounts u_k: nominal directions of the reference
+  RigErrors rig;          // how the true inputs depart from them (sim/rig.h)
   // Reference magnitude with sign [sensor units]: gravity (m/s^2) or turntable rate
   // (rad/s, negative = the table turning the other way). Must be non-zero, finite.
   double reference = 0.0;
@@ -79,10 +82,12 @@ struct GeneratorOptions {
 // with time-correlated noise or quantization); reuse it across trials so that the
 // trial loop never allocates.
 struct GeneratorWorkspace {
-  std::vector<float> normals;       // white
-  std::vector<float> bias_normals;  // Gauss-Markov
-  std::vector<float> walk_normals;  // random walk
-  std::vector<double> samples;      // one axis' samples at one position (raw)
+  std::vector<float> normals;               // white
+  std::vector<float> bias_normals;          // Gauss-Markov
+  std::vector<float> walk_normals;          // random walk
+  std::vector<double> samples;              // one axis' samples at one position (raw)
+  RigWorkspace rig;                         // the rig's draws
+  std::vector<Eigen::Vector3d> true_means;  // per visit, when the rig is random
 };
 
 class Generator {
@@ -97,18 +102,21 @@ class Generator {
   explicit Generator(GeneratorOptions options);
 
   const GeneratorOptions& options() const { return options_; }
-  int num_positions() const {
-    return static_cast<int>(options_.positions.directions.size());
+  // The visits: one per mount, two with rig.both_directions (sim/rig.h).
+  int num_positions() const { return rig_.num_visits(); }
+  // d_i of every visit, as the observations carry them.
+  const std::vector<Eigen::Vector3d>& nominal_directions() const {
+    return rig_.nominal_directions();
   }
 
   // The white per-sample sigma that every observation carries.
   double white_sigma() const { return white_sigma_; }
 
   // Fills out[0 .. num_positions) for (seed, trial): mean, sample count, the
-  // white per-sample sigma of the noise model and the nominal direction (= the
-  // true one for now). Throws std::invalid_argument if out.size() != num_positions() or
-  // seed or trial does not fit in 32 bits (MakeRandomKey). Allocates nothing once
-  // workspace has held this generator's raw-mode buffer.
+  // white per-sample sigma of the noise model and the nominal direction d_i. Throws
+  // std::invalid_argument if out.size() != num_positions() or seed or trial does not fit
+  // in 32 bits (MakeRandomKey). Allocates nothing once workspace has held this
+  // generator's raw-mode buffer.
   void Generate(std::uint64_t seed, std::uint64_t trial,
                 std::span<estimators::StaticObservation> out,
                 GeneratorWorkspace& workspace) const;
@@ -143,9 +151,15 @@ class Generator {
                          GeneratorWorkspace& workspace) const;
   void Fill(int position, const Eigen::Vector3d& mean,
             estimators::StaticObservation& o) const;
+  // T x_i + b of every visit of trial `key` into workspace.true_means.
+  void ComputeTrueMeans(const RandomKey& key, GeneratorWorkspace& workspace) const;
+  // The same, or the fixed true_means_ when the rig is not random.
+  std::span<const Eigen::Vector3d> TrueMeans(const RandomKey& key,
+                                             GeneratorWorkspace& workspace) const;
 
   GeneratorOptions options_;
-  std::vector<Eigen::Vector3d> true_means_;  // T (reference * u_i) + b, per position
+  Rig rig_;
+  std::vector<Eigen::Vector3d> true_means_;  // T x_i + b per visit (rig not random)
   double white_sigma_ = 0.0;  // per sample: white_sigma or density sqrt(fs)
   CorrelatedProcess bias_;    // Gauss-Markov (on or off)
   CorrelatedProcess walk_;    // random walk (on or off)

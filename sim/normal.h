@@ -47,6 +47,10 @@ enum class StreamTag : std::uint32_t {
   kRandomWalkAggregate = 6,       // rate random walk, aggregate
   kRandomWalkRaw = 7,             // rate random walk, raw
   kTurnOnBias = 8,                // the turn-on bias of each axis, both modes
+  // The calibration rig (sim/rig.h gives the variate layouts):
+  kPoseError = 9,       // the small rotation of each mount
+  kTurntableRate = 10,  // the scatter of each visit's table rate
+  kEarthHeading = 11,   // the heading of the horizontal Earth rate in each window
 };
 
 // Counter words 1..3 of a stream; word 0 is the block index.

@@ -204,6 +204,21 @@ TEST(CrlbTest, SixPositionBoundMatchesHandComputation) {
   ExpectConsistent(crlb);
 }
 
+// Every face twice (a turntable turning both ways): SPM uses both, the information
+// doubles and every std falls by sqrt(2), to the rounding of the eigen-solve (1e-13).
+TEST(CrlbTest, SixPositionUsesEveryVisitOfAFace) {
+  std::vector<Eigen::Vector3d> twice = Cube26Directions();
+  for (int k = 0; k < 6; ++k) twice.push_back(Cube26Directions()[k]);  // the faces
+  const Crlb once = ComputeCrlb(Method::kSixPosition, Table1Accelerometer(),
+                                AccelDesign(Cube26Directions()));
+  const Crlb doubled =
+      ComputeCrlb(Method::kSixPosition, Table1Accelerometer(), AccelDesign(twice));
+  for (int j = kSfX; j <= kBiasZ; ++j) {
+    EXPECT_NEAR(doubled.std[j] * std::sqrt(2.0), once.std[j], 1e-13 * once.std[j])
+        << ParamName(j);
+  }
+}
+
 // --- Scaling --------------------------------------------------------------------
 
 // J is proportional to N / sigma^2 and the correlation-scaled matrix is unchanged, so

@@ -45,6 +45,26 @@ TEST(SixPosition, CovarianceIsTheLawOfTheTwoMeans) {
   EXPECT_DOUBLE_EQ(e.covariance(kSfZ, kBiasZ), 0.0);
 }
 
+// A face visited twice (a turntable turning both ways) enters as the
+// inverse-variance weighted mean of its readings: with variances v and 3 v at +x,
+// l+ = (3 a + b) / 4 and var(l+) = 3 v / 4. The readings are exact in binary.
+TEST(SixPosition, PoolsEveryObservationOfAFace) {
+  auto obs = NoiseFreeObservations(CalibrationModel(), FaceDirections(), kGravity,
+                                   /*sigma=*/0.05, /*samples=*/400);
+  StaticObservation again = obs[0];  // +x
+  obs[0].mean.x() = 10.0;
+  again.mean.x() = 9.0;
+  again.sample_count = 400 / 3;  // v' = 0.05^2 / 133 ~ 3 v
+  obs.push_back(again);
+  const Estimate e = SolveSixPosition(obs, kGravity);
+  ASSERT_TRUE(e.ok()) << e.message;
+  const double w0 = 1.0 / obs[0].MeanVariance(), w1 = 1.0 / again.MeanVariance();
+  const double plus = (w0 * 10.0 + w1 * 9.0) / (w0 + w1);
+  EXPECT_DOUBLE_EQ(e.xi[kBiasX], 0.5 * (plus + obs[1].mean.x()));
+  const double v_plus = 1.0 / (w0 + w1);
+  EXPECT_DOUBLE_EQ(e.covariance(kBiasX, kBiasX), 0.25 * (v_plus + obs[1].MeanVariance()));
+}
+
 TEST(SixPosition, MissingFaceIsASingularDesign) {
   auto directions = Cube26Directions();
   directions.erase(directions.begin() + 3);  // -y

@@ -213,6 +213,45 @@ TEST(GeneratorTest, TrialsSeedsAndSensorsDiffer) {
   }
 }
 
+// Every rig error on a gyroscope turning both ways: the draws live in the workspace.
+TEST(GeneratorTest, WarmTrialLoopDoesNotAllocateWithRigErrors) {
+  for (NoiseGeneration mode : {NoiseGeneration::kAggregate, NoiseGeneration::kRaw}) {
+    GeneratorOptions o = Options(mode, 0.01, 4100);
+    o.sensor = SensorKind::kGyroscope;
+    o.reference = 0.5;
+    o.sample_rate_hz = 819.2;
+    o.rig = {.pose_sigma_rad = 1e-3,
+             .both_directions = true,
+             .rate_error = 1e-4,
+             .rate_jitter_sigma = 1e-4,
+             .latitude_rad = 0.98};
+    const Generator g(o);
+    ASSERT_EQ(g.num_positions(), 52);
+    GeneratorWorkspace ws;
+    std::vector<StaticObservation> out(52);
+    g.Generate(1, 0, out, ws);  // warms the workspace
+    const long before = g_allocations.load();
+    for (std::uint64_t t = 1; t < 20; ++t) g.Generate(1, t, out, ws);
+    EXPECT_EQ(g_allocations.load(), before);
+  }
+}
+
+// The observations carry the input's nominal direction: -u_k for a table turning
+// the other way, so that the known-orientation methods see the right sign.
+TEST(GeneratorTest, ObservationsCarryTheSignedNominalDirection) {
+  GeneratorOptions o = Options(NoiseGeneration::kAggregate, 0.0, 10);
+  o.sensor = SensorKind::kGyroscope;
+  o.reference = -0.5;
+  const Generator g(o);
+  GeneratorWorkspace ws;
+  const auto out = Trial(g, 1, 0, ws);
+  const auto& mounts = g.options().positions.directions;
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    EXPECT_EQ(*out[i].direction, -mounts[i]);
+    EXPECT_EQ(out[i].mean, TableOneAccelerometer().Forward(0.5 * -mounts[i]));
+  }
+}
+
 TEST(GeneratorTest, WarmTrialLoopDoesNotAllocate) {
   for (bool all_processes : {false, true}) {
     for (NoiseGeneration mode : {NoiseGeneration::kAggregate, NoiseGeneration::kRaw}) {

@@ -1,0 +1,171 @@
+#include "sim/rig.h"
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+namespace mpcal::sim {
+namespace {
+
+[[noreturn]] void Reject(const std::string& field, double value, const char* constraint) {
+  throw std::invalid_argument("GeneratorOptions.rig." + field + " = " +
+                              std::to_string(value) + ": " + constraint);
+}
+
+void Validate(const RigErrors& e, SensorKind sensor, double reference,
+              double sample_rate_hz) {
+  if (!std::isfinite(e.pose_sigma_rad) || e.pose_sigma_rad < 0.0) {
+    Reject("pose_sigma_rad", e.pose_sigma_rad, "must be finite and >= 0");
+  }
+  if (!std::isfinite(e.rate_error) || e.rate_error <= -1.0) {
+    Reject("rate_error", e.rate_error, "must be finite and > -1");
+  }
+  if (!std::isfinite(e.rate_jitter_sigma) || e.rate_jitter_sigma < 0.0) {
+    Reject("rate_jitter_sigma", e.rate_jitter_sigma, "must be finite and >= 0");
+  }
+  if (e.latitude_rad && !(std::abs(*e.latitude_rad) <= 0.5 * std::numbers::pi)) {
+    Reject("latitude_rad", *e.latitude_rad, "must be in [-pi/2, pi/2]");
+  }
+  const bool turntable = e.both_directions || e.rate_error != 0.0 ||
+                         e.rate_jitter_sigma > 0.0 || e.latitude_rad.has_value();
+  if (turntable && sensor != SensorKind::kGyroscope) {
+    throw std::invalid_argument(
+        "GeneratorOptions.rig: both_directions, rate_error, rate_jitter_sigma and "
+        "latitude_rad describe a turntable: they are for the gyroscope only");
+  }
+  if (!e.latitude_rad) return;
+  if (!(sample_rate_hz > 0.0)) {
+    Reject("latitude_rad", *e.latitude_rad,
+           "needs sample_rate_hz > 0 (the horizontal Earth rate turns between samples)");
+  }
+  if (!(std::abs(reference) / sample_rate_hz < std::numbers::pi)) {
+    Reject("latitude_rad", *e.latitude_rad,
+           "needs |reference| / sample_rate_hz < pi (less than half a turn per sample)");
+  }
+}
+
+}  // namespace
+
+Eigen::Matrix<double, 3, 2> PerpendicularBasis(const Eigen::Vector3d& v) {
+  Eigen::Index smallest = 0;
+  v.cwiseAbs().minCoeff(&smallest);
+  const Eigen::Vector3d e1 = v.cross(Eigen::Vector3d::Unit(smallest)).normalized();
+  Eigen::Matrix<double, 3, 2> basis;
+  basis << e1, v.cross(e1);
+  return basis;
+}
+
+Eigen::Vector3d RotateBy(const Eigen::Vector3d& phi, const Eigen::Vector3d& u) {
+  const double angle = phi.norm();
+  if (angle == 0.0) return u;
+  return Eigen::AngleAxisd(angle, phi / angle) * u;  // Rodrigues
+}
+
+double DirichletMean(double step_rad, int samples) {
+  const double half = 0.5 * step_rad;
+  if (half == 0.0) return 1.0;
+  return std::sin(samples * half) / (samples * std::sin(half));  // (Dirichlet)
+}
+
+Rig::Rig(const PositionSet& mounts, SensorKind sensor, double reference, RigErrors errors,
+         int samples_per_position, double sample_rate_hz)
+    : mounts_(mounts.directions),
+      sensor_(sensor),
+      reference_(reference),
+      errors_(std::move(errors)),
+      samples_(samples_per_position),
+      sample_rate_hz_(sample_rate_hz) {
+  Validate(errors_, sensor_, reference_, sample_rate_hz_);
+  const double nominal_sign = reference_ < 0.0 ? -1.0 : 1.0;
+  for (std::size_t k = 0; k < mounts_.size(); ++k) {
+    for (const double sense : {1.0, -1.0}) {
+      if (sense < 0.0 && !errors_.both_directions) break;
+      visits_.push_back({static_cast<int>(k), sense});
+      nominal_.push_back(sense * nominal_sign * mounts_[k]);
+    }
+  }
+  random_ = errors_.pose_sigma_rad > 0.0 || errors_.rate_jitter_sigma > 0.0 ||
+            errors_.latitude_rad.has_value();
+}
+
+void Rig::DrawMountDirections(const RandomKey& key, RigWorkspace& workspace) const {
+  workspace.mount_directions.assign(mounts_.begin(), mounts_.end());
+  const double sigma = errors_.pose_sigma_rad;
+  if (!(sigma > 0.0)) return;
+  workspace.normals.resize(3 * mounts_.size());
+  PreciseNormals(key,
+                 StreamId{0, static_cast<std::uint32_t>(sensor_), StreamTag::kPoseError},
+                 0, workspace.normals);
+  for (std::size_t k = 0; k < mounts_.size(); ++k) {
+    const Eigen::Vector3d phi =
+        sigma * Eigen::Vector3d(workspace.normals[3 * k], workspace.normals[3 * k + 1],
+                                workspace.normals[3 * k + 2]);
+    workspace.mount_directions[k] = RotateBy(phi, mounts_[k]);
+  }
+}
+
+void Rig::DrawRates(const RandomKey& key, RigWorkspace& workspace) const {
+  const std::size_t n = visits_.size();
+  workspace.rates.resize(n);
+  const double sigma = errors_.rate_jitter_sigma;
+  if (sigma > 0.0) {
+    workspace.normals.resize(n);
+    PreciseNormals(
+        key, StreamId{0, static_cast<std::uint32_t>(sensor_), StreamTag::kTurntableRate},
+        0, workspace.normals);
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const double jitter = sigma > 0.0 ? sigma * workspace.normals[i] : 0.0;
+    workspace.rates[i] =
+        visits_[i].sense * reference_ * (1.0 + errors_.rate_error + jitter);
+  }
+}
+
+void Rig::AddEarthRate(const RandomKey& key, std::span<Eigen::Vector3d> out,
+                       RigWorkspace& workspace) const {
+  const double lat = *errors_.latitude_rad;
+  const double axial = kEarthRateRadPerS * std::sin(lat);
+  const double horizontal = kEarthRateRadPerS * std::cos(lat);
+  workspace.normals.resize(2 * visits_.size());
+  PreciseNormals(
+      key, StreamId{0, static_cast<std::uint32_t>(sensor_), StreamTag::kEarthHeading}, 0,
+      workspace.normals);
+  for (std::size_t i = 0; i < visits_.size(); ++i) {
+    const Eigen::Vector3d& v =
+        workspace.mount_directions[static_cast<std::size_t>(visits_[i].mount)];
+    // A pair of PreciseNormals is never (0, 0): its direction is uniform.
+    const Eigen::Vector2d heading =
+        Eigen::Vector2d(workspace.normals[2 * i], workspace.normals[2 * i + 1])
+            .normalized();
+    const double rho = DirichletMean(workspace.rates[i] / sample_rate_hz_, samples_);
+    out[i] += axial * v + horizontal * rho * (PerpendicularBasis(v) * heading);
+  }
+}
+
+void Rig::TrueInputs(const RandomKey& key, std::span<Eigen::Vector3d> out,
+                     RigWorkspace& workspace) const {
+  if (out.size() != visits_.size()) {
+    throw std::invalid_argument("Rig::TrueInputs: out has " + std::to_string(out.size()) +
+                                " elements, expected " + std::to_string(visits_.size()) +
+                                " (one per visit)");
+  }
+  DrawMountDirections(key, workspace);
+  if (sensor_ == SensorKind::kAccelerometer) {
+    for (std::size_t i = 0; i < visits_.size(); ++i) {
+      out[i] = reference_ *
+               workspace.mount_directions[static_cast<std::size_t>(visits_[i].mount)];
+    }
+    return;
+  }
+  DrawRates(key, workspace);
+  for (std::size_t i = 0; i < visits_.size(); ++i) {
+    out[i] = workspace.rates[i] *
+             workspace.mount_directions[static_cast<std::size_t>(visits_[i].mount)];
+  }
+  if (errors_.latitude_rad) AddEarthRate(key, out, workspace);
+}
+
+}  // namespace mpcal::sim
