@@ -31,9 +31,7 @@ std::vector<StudyPoint> Points(const StudyConfig& config) {
 }
 
 estimators::DesignScores Score(const StudyConfig& c, const SensorStudyConfig& s) {
-  const estimators::Design design{c.positions.directions, std::abs(s.reference),
-                                  s.noise.white_sigma, c.samples_per_position};
-  return estimators::ScoreDesign(s.method, s.truth, design);
+  return estimators::ScoreDesign(s.method, s.truth, SensorDesign(c, s));
 }
 
 std::string CriteriaCsv(const std::vector<StudyPoint>& points) {

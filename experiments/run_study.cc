@@ -151,6 +151,7 @@ std::vector<SensorSetup> MakeSensorSetups(const StudyConfig& config) {
     g.sensor = s.kind;
     g.truth = {s.truth, s.noise};
     g.positions = config.positions;
+    g.rig = s.rig;
     g.reference = s.reference;
     g.samples_per_position = config.samples_per_position;
     g.sample_rate_hz = config.sample_rate_hz;

@@ -63,6 +63,18 @@ constexpr NoiseKeyNames kGyroscopeNoiseNames{
     "bias_instability_tau_s", "random_walk_dps_per_sqrt_s",    "quantization_dps",
     "turn_on_bias_dps"};
 
+// The calibration rig (sim/rig.h); every key optional, all off by default.
+constexpr KeySchema kAccelerometerRigKeys[] = {
+    {.name = "pose_error_deg", .required = false},
+};
+constexpr KeySchema kGyroscopeRigKeys[] = {
+    {.name = "pose_error_deg", .required = false},
+    {.name = "rate_error_ppm", .required = false},
+    {.name = "rate_jitter_ppm", .required = false},
+    {.name = "both_directions", .required = false},
+    {.name = "site_latitude_deg", .required = false},
+};
+
 constexpr KeySchema kAccelerometerKeys[] = {
     {.name = "method"},
     {.name = "gravity_mps2", .required = false},
@@ -70,6 +82,7 @@ constexpr KeySchema kAccelerometerKeys[] = {
     {.name = "bias_mg"},
     {.name = "nonorthogonality_deg"},
     {.name = "noise", .children = kAccelerometerNoiseKeys},
+    {.name = "rig", .required = false, .children = kAccelerometerRigKeys},
 };
 constexpr KeySchema kGyroscopeKeys[] = {
     {.name = "method"},
@@ -78,6 +91,7 @@ constexpr KeySchema kGyroscopeKeys[] = {
     {.name = "bias_dps"},
     {.name = "nonorthogonality_deg"},
     {.name = "noise", .children = kGyroscopeNoiseKeys},
+    {.name = "rig", .required = false, .children = kGyroscopeRigKeys},
 };
 
 constexpr KeySchema kStudyKeys[] = {
@@ -261,6 +275,40 @@ sim::NoiseModel ReadNoise(const Field& noise, const SensorSpec& spec,
   return model;
 }
 
+constexpr NumberRule kLatitude{[](double x) { return std::abs(x) <= 90.0; },
+                               "must be in [-90, 90] deg"};
+constexpr NumberRule kRateErrorPpm{[](double x) { return x > -1e6; },
+                                   "must be > -1000000 (the table must turn)"};
+constexpr double kPpm = 1e-6;
+
+// The rig section (absent: the ideal rig); the keys of the gyroscope's turntable
+// are not in the accelerometer's schema. `reference` is the sensor's, in SI.
+sim::RigErrors ReadRig(const Field& rig, double reference, const StudyConfig& study) {
+  sim::RigErrors errors;
+  if (!rig.present()) return errors;
+  const Field pose = rig.Child("pose_error_deg");
+  if (pose.present())
+    errors.pose_sigma_rad = DegToRad(cy::ReadNumber(pose, kNonNegative));
+  const Field rate = rig.Child("rate_error_ppm");
+  if (rate.present()) errors.rate_error = kPpm * cy::ReadNumber(rate, kRateErrorPpm);
+  const Field jitter = rig.Child("rate_jitter_ppm");
+  if (jitter.present()) {
+    errors.rate_jitter_sigma = kPpm * cy::ReadNumber(jitter, kNonNegative);
+  }
+  const Field both = rig.Child("both_directions");
+  errors.both_directions = both.present() && cy::ReadBool(both);
+  const Field latitude = rig.Child("site_latitude_deg");
+  if (latitude.present()) {
+    errors.latitude_rad = DegToRad(cy::ReadNumber(latitude, kLatitude));
+    if (!(std::abs(reference) / study.sample_rate_hz < std::numbers::pi)) {
+      latitude.FailAtKey(
+          "needs the table to turn less than half a turn per sample "
+          "(|turntable_rate_dps| < 180 * sample_rate_hz)");
+    }
+  }
+  return errors;
+}
+
 SensorStudyConfig ReadSensor(const Field& section, const SensorSpec& spec,
                              const StudyConfig& study) {
   SensorStudyConfig sensor;
@@ -276,6 +324,7 @@ SensorStudyConfig ReadSensor(const Field& section, const SensorSpec& spec,
           .unaryExpr(&DegToRad);
   sensor.truth = estimators::CalibrationModel::FromParts(scale_factor, bias, theta_rad);
   sensor.noise = ReadNoise(section.Child("noise"), spec, study);
+  sensor.rig = ReadRig(section.Child("rig"), sensor.reference, study);
   return sensor;
 }
 

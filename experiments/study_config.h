@@ -14,6 +14,7 @@
 #include "estimators/method.h"
 #include "sim/generator.h"
 #include "sim/position_set.h"
+#include "sim/rig.h"
 #include "sim/sensor_truth.h"
 
 namespace mpcal::experiments {
@@ -33,6 +34,7 @@ struct SensorStudyConfig {
   double reference = 0.0;
   estimators::CalibrationModel truth;  // SF [1], bias [m/s^2 | rad/s], th [rad]
   sim::NoiseModel noise;               // [m/s^2 | rad/s]
+  sim::RigErrors rig;                  // [rad], relative, latitude [rad]
 };
 
 struct StudyConfig {

@@ -62,10 +62,17 @@ std::string FormatNumber(const std::optional<double>& value) {
   return buffer;
 }
 
+estimators::Design SensorDesign(const StudyConfig& config,
+                                const SensorStudyConfig& sensor) {
+  return {sim::NominalDirections(config.positions, sensor.reference,
+                                 sensor.rig.both_directions),
+          std::abs(sensor.reference), sensor.noise.white_sigma,
+          config.samples_per_position};
+}
+
 estimators::Crlb SensorCrlb(const StudyConfig& config, const SensorStudyConfig& sensor) {
-  const estimators::Design design{config.positions.directions, std::abs(sensor.reference),
-                                  sensor.noise.white_sigma, config.samples_per_position};
-  return estimators::ComputeCrlb(sensor.method, sensor.truth, design);
+  return estimators::ComputeCrlb(sensor.method, sensor.truth,
+                                 SensorDesign(config, sensor));
 }
 
 std::vector<CrlbRow> BuildCrlbRows(const SensorStudyConfig& sensor,

@@ -54,7 +54,12 @@ std::vector<SummaryRow> BuildSummaryRows(const SensorStudyConfig& sensor,
                                          const SensorAccumulator& accumulator,
                                          const estimators::Crlb& crlb);
 
-// The bound of one sensor of a study (its method, positions, reference and noise).
+// The design one sensor of a study sees: the nominal directions of its visits
+// (sim::NominalDirections), |reference|, the white sigma and N.
+estimators::Design SensorDesign(const StudyConfig& config,
+                                const SensorStudyConfig& sensor);
+// The bound of one sensor of a study (its method and SensorDesign), for white
+// noise and the ideal rig: the rig's errors are not in it.
 estimators::Crlb SensorCrlb(const StudyConfig& config, const SensorStudyConfig& sensor);
 
 void WriteCrlbCsv(std::ostream& out, const std::vector<CrlbRow>& rows);

@@ -64,6 +64,17 @@ Eigen::Vector3d RotateBy(const Eigen::Vector3d& phi, const Eigen::Vector3d& u) {
   return Eigen::AngleAxisd(angle, phi / angle) * u;  // Rodrigues
 }
 
+std::vector<Eigen::Vector3d> NominalDirections(const PositionSet& mounts,
+                                               double reference, bool both_directions) {
+  const double nominal_sign = reference < 0.0 ? -1.0 : 1.0;
+  std::vector<Eigen::Vector3d> nominal;
+  for (const Eigen::Vector3d& u : mounts.directions) {
+    nominal.push_back(nominal_sign * u);
+    if (both_directions) nominal.push_back(-nominal_sign * u);
+  }
+  return nominal;
+}
+
 double DirichletMean(double step_rad, int samples) {
   const double half = 0.5 * step_rad;
   if (half == 0.0) return 1.0;
@@ -79,13 +90,10 @@ Rig::Rig(const PositionSet& mounts, SensorKind sensor, double reference, RigErro
       samples_(samples_per_position),
       sample_rate_hz_(sample_rate_hz) {
   Validate(errors_, sensor_, reference_, sample_rate_hz_);
-  const double nominal_sign = reference_ < 0.0 ? -1.0 : 1.0;
+  nominal_ = NominalDirections(mounts, reference_, errors_.both_directions);
   for (std::size_t k = 0; k < mounts_.size(); ++k) {
-    for (const double sense : {1.0, -1.0}) {
-      if (sense < 0.0 && !errors_.both_directions) break;
-      visits_.push_back({static_cast<int>(k), sense});
-      nominal_.push_back(sense * nominal_sign * mounts_[k]);
-    }
+    visits_.push_back({static_cast<int>(k), 1.0});
+    if (errors_.both_directions) visits_.push_back({static_cast<int>(k), -1.0});
   }
   random_ = errors_.pose_sigma_rad > 0.0 || errors_.rate_jitter_sigma > 0.0 ||
             errors_.latitude_rad.has_value();

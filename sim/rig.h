@@ -73,6 +73,11 @@ Eigen::Matrix<double, 3, 2> PerpendicularBasis(const Eigen::Vector3d& v);
 // exp([phi]x) u by Rodrigues' formula; u itself when phi = 0.
 Eigen::Vector3d RotateBy(const Eigen::Vector3d& phi, const Eigen::Vector3d& u);
 
+// d_i of every visit of `mounts` in the order visited: each mount once, or with
+// both_directions twice in a row (s = +1, then -1).
+std::vector<Eigen::Vector3d> NominalDirections(const PositionSet& mounts,
+                                               double reference, bool both_directions);
+
 // rho of (Dirichlet): the mean of cos(beta - k D) over k = 0 .. n-1 is
 // rho cos(beta - (n - 1) D / 2). Needs |D| < 2 pi and n >= 1.
 double DirichletMean(double step_rad, int samples);

@@ -3,7 +3,7 @@
 # Run it with:  mpcal run experiments/configs/example.yaml --out out/
 # Change a key without editing the file:  --set trials=100 --set gyroscope.method=mspm
 
-study: monte_carlo            # monte_carlo (sample_size_sweep, position_sets: not yet)
+study: monte_carlo            # monte_carlo | sample_size_sweep | position_sets | parameter_sweep
 name: example                 # the output folder's name: [A-Za-z0-9_.-]+
 trials: 2000                  # Monte Carlo trials, >= 1
 seed: 1                       # in [0, 2^32); same seed -> same bits
@@ -29,6 +29,8 @@ accelerometer:                # optional section; at least one sensor is require
     # random_walk_mg_per_sqrt_s: 0.002    # rate random walk K [mg/sqrt(s)]
     # quantization_mg: 0.4672             # LSB [mg]; needs noise_generation: raw
     # turn_on_bias_mg: 1.0                # per-trial offset sigma [mg]
+  # rig:                      # optional (sim/rig.h): the ideal rig when absent
+  #   pose_error_deg: 0.1     # sigma of a random small rotation of each position [deg]
 
 gyroscope:                    # optional section
   method: mmpm                # spm | mspm | mmpm
@@ -41,3 +43,9 @@ gyroscope:                    # optional section
     # The same optional keys in deg/s: white_density_dps_per_sqrt_hz,
     # bias_instability_dps + bias_instability_tau_s, random_walk_dps_per_sqrt_s,
     # quantization_dps, turn_on_bias_dps.
+  # rig:                      # optional (sim/rig.h): the ideal rig and turntable when absent
+  #   pose_error_deg: 0.1     # sigma of a random small rotation of each mount [deg]
+  #   rate_error_ppm: 100     # systematic relative error of the table's rate [ppm]
+  #   rate_jitter_ppm: 50     # each visit's own relative rate error, sigma [ppm]
+  #   both_directions: true   # visit each mount turning +rate, then -rate
+  #   site_latitude_deg: 56.5 # add the Earth's rotation at this latitude
