@@ -8,6 +8,7 @@ mpcal_add_test(estimators_tests
     known_orientation_lsq_test.cc
     six_position_test.cc
     test_designs.cc
+    test_util.cc
     design_scores_test.cc
     design_search_test.cc
 )

@@ -13,7 +13,7 @@
 
 #include "tests/estimators/test_designs.h"
 
-namespace mpcal::estimators {
+namespace mpcal::estimators::testing {
 namespace {
 
 constexpr int kPoints = 20;
@@ -41,7 +41,7 @@ std::vector<Point> Points() {
   }
   // Edge cases: the ideal sensor and inputs along an axis.
   points.push_back({CalibrationModel(), Eigen::Vector3d(0.0, 0.0, 9.8)});
-  points.push_back({testing::LargeErrorAccelerometer(), Eigen::Vector3d(9.8, 0.0, 0.0)});
+  points.push_back({LargeErrorAccelerometer(), Eigen::Vector3d(9.8, 0.0, 0.0)});
   return points;
 }
 
@@ -139,4 +139,4 @@ TEST(CalibrationModel, ParamNamesAndBadIndex) {
 }
 
 }  // namespace
-}  // namespace mpcal::estimators
+}  // namespace mpcal::estimators::testing

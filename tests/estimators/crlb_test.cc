@@ -7,28 +7,19 @@
 #include <algorithm>
 #include <bitset>
 #include <cmath>
-#include <cstdint>
 #include <functional>
 #include <initializer_list>
 #include <limits>
 #include <numbers>
-#include <random>
-#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "tests/estimators/test_designs.h"
+#include "tests/estimators/test_util.h"
 
-namespace mpcal::estimators {
+namespace mpcal::estimators::testing {
 namespace {
-
-using testing::CornerDirections;
-using testing::Cube26Directions;
-using testing::FaceDirections;
-using testing::kGravity;
-using testing::LargeErrorAccelerometer;
-using testing::Table1Accelerometer;
 
 constexpr double kMilliG = kGravity * 1e-3;
 constexpr double kDeg = std::numbers::pi / 180.0;
@@ -47,21 +38,6 @@ CalibrationModel GyroTable1() {
   return CalibrationModel::FromParts(Eigen::Vector3d::Constant(3e-4),
                                      Eigen::Vector3d::Constant(0.05 * kDeg),
                                      Eigen::Vector3d::Constant(0.02 * kDeg));
-}
-
-// Unit vectors from a fixed-seed mt19937_64 (its output is specified by the
-// standard; the std distributions are not, so the uniforms are made here).
-std::vector<Eigen::Vector3d> RandomDirections(int count, std::uint64_t seed) {
-  std::mt19937_64 engine(seed);
-  const auto uniform = [&] {
-    return -1.0 + 2.0 * static_cast<double>(engine() >> 11) * 0x1p-53;
-  };
-  std::vector<Eigen::Vector3d> directions;
-  while (static_cast<int>(directions.size()) < count) {
-    const Eigen::Vector3d v(uniform(), uniform(), uniform());
-    if (v.norm() > 0.1 && v.norm() <= 1.0) directions.push_back(v.normalized());
-  }
-  return directions;
 }
 
 // `count` equally spaced directions on the great circle orthogonal to `normal`.
@@ -411,14 +387,7 @@ void ExpectInvalid(const Design& design, const CalibrationModel& truth,
       [&] { ComputeCrlb(Method::kNorm, truth, design); },
       [&] { ComputeCrlb(Method::kSixPosition, truth, design); },
   };
-  for (const auto& call : calls) {
-    try {
-      call();
-      ADD_FAILURE() << "no exception for a bad " << field;
-    } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
-    }
-  }
+  for (const auto& call : calls) ExpectInvalidArgument(call, field);
 }
 
 TEST(CrlbTest, BadDesignsThrowNamingTheField) {
@@ -463,4 +432,4 @@ TEST(CrlbTest, BadTruthThrowsNamingTheParameter) {
 }
 
 }  // namespace
-}  // namespace mpcal::estimators
+}  // namespace mpcal::estimators::testing

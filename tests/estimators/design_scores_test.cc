@@ -5,27 +5,17 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
-#include <cstdint>
-#include <functional>
 #include <limits>
-#include <random>
-#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <utility>
 #include <vector>
 
 #include "tests/estimators/test_designs.h"
+#include "tests/estimators/test_util.h"
 
-namespace mpcal::estimators {
+namespace mpcal::estimators::testing {
 namespace {
-
-using testing::CornerDirections;
-using testing::Cube26Directions;
-using testing::FaceDirections;
-using testing::kGravity;
-using testing::LargeErrorAccelerometer;
-using testing::Table1Accelerometer;
 
 constexpr int kSamples = 4100;                // [Paper]
 constexpr double kSigma = 4.7e-3 * kGravity;  // ADIS16354 accelerometer noise
@@ -215,19 +205,6 @@ ParamMatrix FiniteDifferenceFisher(const CalibrationModel& truth, const Design& 
   return J;
 }
 
-std::vector<Eigen::Vector3d> RandomDirections(int count, std::uint64_t seed) {
-  std::mt19937_64 engine(seed);
-  const auto uniform = [&] {
-    return -1.0 + 2.0 * static_cast<double>(engine() >> 11) * 0x1p-53;
-  };
-  std::vector<Eigen::Vector3d> directions;
-  while (static_cast<int>(directions.size()) < count) {
-    const Eigen::Vector3d v(uniform(), uniform(), uniform());
-    if (v.norm() > 0.1 && v.norm() <= 1.0) directions.push_back(v.normalized());
-  }
-  return directions;
-}
-
 // F is a polynomial in l and smooth in xi: the differences carry ~h^2 ~ 4e-11
 // truncation and eps |F terms| / h ~ 2e-11 rounding, relative to entries ~K^2; the
 // eigenvalues of the scaled matrix (condition < 100 here) then agree to ~1e-9: 1e-7.
@@ -309,27 +286,13 @@ TEST(DesignScoresTest, RankDeficientDesignsAreFlaggedWithNames) {
   ExpectNotIdentifiable(ScoreDesign(Method::kSixPosition, Table1Accelerometer(),
                                     AccelDesign(CornerDirections())),
                         0, {"sf_x", "sf_y", "sf_z", "b_x", "b_y", "b_z"});
-  std::vector<Eigen::Vector3d> equator;
-  for (int k = 0; k < 12; ++k) {
-    const double phi = 2.0 * std::acos(-1.0) * k / 12;
-    equator.emplace_back(std::cos(phi), std::sin(phi), 0.0);
-  }
   ExpectNotIdentifiable(ScoreDesign(Method::kKnownOrientationLsq, Table1Accelerometer(),
-                                    AccelDesign(equator)),
+                                    AccelDesign(EquatorDirections(12))),
                         8, {"sf_z"});
 }
 
 // --- Preconditions
 // -----------------------------------------------------------------------
-
-void ExpectInvalid(const std::function<void()>& call, const std::string& field) {
-  try {
-    call();
-    ADD_FAILURE() << "no exception for a bad " << field;
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
-  }
-}
 
 TEST(DesignScoresTest, BadInputsThrowNamingTheField) {
   const Design design = AccelDesign(Cube26Directions());
@@ -337,15 +300,16 @@ TEST(DesignScoresTest, BadInputsThrowNamingTheField) {
     DesignScoreOptions options;
     options.parameter_scales = DefaultParameterScales(design.K);
     (*options.parameter_scales)[kBiasY] = bad;
-    ExpectInvalid(
+    ExpectInvalidArgument(
         [&] { ScoreDesign(Method::kNorm, CalibrationModel(), design, options); },
         "parameter_scales[b_y]");
   }
-  ExpectInvalid([] { DefaultParameterScales(0.0); }, "K");
+  ExpectInvalidArgument([] { DefaultParameterScales(0.0); }, "K");
   Design bad = design;
   bad.sigma = -1.0;
-  ExpectInvalid([&] { ScoreDesign(Method::kNorm, CalibrationModel(), bad); }, "sigma");
+  ExpectInvalidArgument([&] { ScoreDesign(Method::kNorm, CalibrationModel(), bad); },
+                        "sigma");
 }
 
 }  // namespace
-}  // namespace mpcal::estimators
+}  // namespace mpcal::estimators::testing

@@ -7,18 +7,15 @@
 #include <limits>
 #include <numbers>
 #include <set>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "estimators/design_scores.h"
 #include "tests/estimators/test_designs.h"
+#include "tests/estimators/test_util.h"
 
-namespace mpcal::estimators {
+namespace mpcal::estimators::testing {
 namespace {
-
-using testing::Cube26Directions;
-using testing::kGravity;
 
 constexpr int kSamples = 4100;                // [Paper]
 constexpr double kSigma = 4.7e-3 * kGravity;  // ADIS16354 accelerometer noise
@@ -144,7 +141,7 @@ std::vector<Eigen::Vector3d> CapLattice(int n, double max_tilt_deg) {
 // test_designs.h move the criteria by a few per cent from the ideal sensor's).
 TEST(DesignSearchTest, SearchAtAGivenTruthScoresAtThatTruth) {
   DesignProblem p = AccelProblem(Method::kNorm, DesignCriterion::kD, 14);
-  p.truth = testing::LargeErrorAccelerometer();
+  p.truth = LargeErrorAccelerometer();
   const DesignSearchResult r = OptimizeDesign(p, FewStarts(1));
   ASSERT_TRUE(r.criterion.has_value());
   EXPECT_EQ(*r.criterion, Criterion(p, r.directions));
@@ -242,15 +239,6 @@ TEST(DesignSearchTest, SameInputsGiveTheSameBits) {
 // --- Preconditions
 // -----------------------------------------------------------------------
 
-void ExpectInvalid(const std::function<void()>& call, const std::string& field) {
-  try {
-    call();
-    ADD_FAILURE() << "no exception for a bad " << field;
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
-  }
-}
-
 TEST(DesignSearchTest, BadProblemsThrowNamingTheField) {
   const DesignProblem good = AccelProblem(Method::kNorm, DesignCriterion::kA, 12);
   const auto both = [](const DesignProblem& p, const DesignSearchOptions& o) {
@@ -260,7 +248,7 @@ TEST(DesignSearchTest, BadProblemsThrowNamingTheField) {
   };
   const auto expect = [&](const DesignProblem& p, const DesignSearchOptions& o,
                           const std::string& field) {
-    for (const auto& call : both(p, o)) ExpectInvalid(call, field);
+    for (const auto& call : both(p, o)) ExpectInvalidArgument(call, field);
   };
   DesignProblem p = good;
   p.method = Method::kSixPosition;
@@ -295,12 +283,12 @@ TEST(DesignSearchTest, BadProblemsThrowNamingTheField) {
 
 TEST(DesignSearchTest, BadCandidatesThrowNamingTheIndex) {
   DesignProblem p = AccelProblem(Method::kNorm, DesignCriterion::kA, 27);
-  ExpectInvalid([&] { SelectDesignSubset(p, Cube26Directions()); }, "count");
+  ExpectInvalidArgument([&] { SelectDesignSubset(p, Cube26Directions()); }, "count");
   p.count = 10;
   std::vector<Eigen::Vector3d> candidates = Cube26Directions();
   candidates[2] *= 1.1;
-  ExpectInvalid([&] { SelectDesignSubset(p, candidates); }, "candidates[2]");
+  ExpectInvalidArgument([&] { SelectDesignSubset(p, candidates); }, "candidates[2]");
 }
 
 }  // namespace
-}  // namespace mpcal::estimators
+}  // namespace mpcal::estimators::testing

@@ -10,12 +10,8 @@
 #include "sim/generator.h"
 #include "tests/estimators/test_designs.h"
 
-namespace mpcal::estimators {
+namespace mpcal::estimators::testing {
 namespace {
-
-using testing::Cube26Directions;
-using testing::kGravity;
-using testing::NoiseFreeObservations;
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kTurntableRadps = 30.0 * kDeg;
@@ -50,8 +46,8 @@ void ExpectRecovers(const CalibrationModel& truth,
 }
 
 TEST(GaussHelmertNorm, RecoversAccelerometerExactly) {
-  ExpectRecovers(testing::Table1Accelerometer(), Cube26Directions(), kGravity);
-  ExpectRecovers(testing::LargeErrorAccelerometer(), Cube26Directions(), kGravity);
+  ExpectRecovers(Table1Accelerometer(), Cube26Directions(), kGravity);
+  ExpectRecovers(LargeErrorAccelerometer(), Cube26Directions(), kGravity);
 }
 
 TEST(GaussHelmertNorm, RecoversTurntableGyroscopeExactly) {
@@ -59,13 +55,13 @@ TEST(GaussHelmertNorm, RecoversTurntableGyroscopeExactly) {
 }
 
 TEST(GaussHelmertNorm, RecoversWithoutTheSixFaces) {
-  ExpectRecovers(testing::LargeErrorAccelerometer(), WithoutFaces(), kGravity);
+  ExpectRecovers(LargeErrorAccelerometer(), WithoutFaces(), kGravity);
 }
 
 // At the truth the returned covariance is the inverse GH normal matrix, which the
 // CRLB module computes independently; they agree to rounding of a 9 x 9 inverse.
 TEST(GaussHelmertNorm, CovarianceIsTheBoundAtTheTruth) {
-  const CalibrationModel truth = testing::Table1Accelerometer();
+  const CalibrationModel truth = Table1Accelerometer();
   const auto obs =
       NoiseFreeObservations(truth, Cube26Directions(), kGravity, 0.046, 4100);
   const Estimate e = SolveGaussHelmertNorm(obs, kGravity);
@@ -80,21 +76,20 @@ TEST(GaussHelmertNorm, CovarianceIsTheBoundAtTheTruth) {
 // A one-sided set (a 60 deg cap about +z): the mean reading is ~0.75 K off the
 // bias, a start the iteration diverged from; the sphere-fit start recovers it.
 TEST(GaussHelmertNorm, RecoversFromAOneSidedSet) {
-  ExpectRecovers(testing::LargeErrorAccelerometer(),
-                 sim::MakePositionSet("cap:20:60").directions, kGravity);
+  ExpectRecovers(LargeErrorAccelerometer(), sim::MakePositionSet("cap:20:60").directions,
+                 kGravity);
 }
 
 TEST(GaussHelmertNorm, TooFewPositionsIsInvalid) {
-  const auto obs = NoiseFreeObservations(testing::Table1Accelerometer(),
-                                         testing::FaceDirections(), kGravity);
+  const auto obs =
+      NoiseFreeObservations(Table1Accelerometer(), FaceDirections(), kGravity);
   const Estimate e = SolveGaussHelmertNorm(obs, kGravity);
   EXPECT_EQ(e.status, Status::kInvalidInput);
   EXPECT_NE(e.message.find("at least 10"), std::string::npos) << e.message;
 }
 
 TEST(GaussHelmertNorm, NonFiniteReadingIsInvalid) {
-  auto obs =
-      NoiseFreeObservations(testing::Table1Accelerometer(), Cube26Directions(), kGravity);
+  auto obs = NoiseFreeObservations(Table1Accelerometer(), Cube26Directions(), kGravity);
   obs[7].mean.z() = std::numeric_limits<double>::infinity();
   const Estimate e = SolveGaussHelmertNorm(obs, kGravity);
   EXPECT_EQ(e.status, Status::kInvalidInput);
@@ -103,7 +98,7 @@ TEST(GaussHelmertNorm, NonFiniteReadingIsInvalid) {
 
 TEST(GaussHelmertNorm, NonPositiveReferenceIsInvalid) {
   const auto obs =
-      NoiseFreeObservations(testing::Table1Accelerometer(), Cube26Directions(), kGravity);
+      NoiseFreeObservations(Table1Accelerometer(), Cube26Directions(), kGravity);
   for (double K : {0.0, -kGravity, std::numeric_limits<double>::quiet_NaN()}) {
     const Estimate e = SolveGaussHelmertNorm(obs, K);
     EXPECT_EQ(e.status, Status::kInvalidInput);
@@ -112,13 +107,8 @@ TEST(GaussHelmertNorm, NonPositiveReferenceIsInvalid) {
 }
 
 TEST(GaussHelmertNorm, CoplanarDirectionsAreSingular) {
-  std::vector<Eigen::Vector3d> equator;
-  for (int k = 0; k < 16; ++k) {
-    const double a = 2 * std::numbers::pi * k / 16;
-    equator.emplace_back(std::cos(a), std::sin(a), 0.0);
-  }
   const auto obs =
-      NoiseFreeObservations(testing::Table1Accelerometer(), equator, kGravity);
+      NoiseFreeObservations(Table1Accelerometer(), EquatorDirections(16), kGravity);
   const Estimate e = SolveGaussHelmertNorm(obs, kGravity);
   EXPECT_EQ(e.status, Status::kSingularDesign) << e.message;
   EXPECT_TRUE(e.xi.allFinite());
@@ -134,7 +124,7 @@ TEST(GaussHelmertNorm, CoplanarDirectionsAreSingular) {
 TEST(GaussHelmertNorm, MonteCarloSpreadMatchesTheCramerRaoBound) {
   constexpr int kTrials = 400;
   constexpr double kK = 4.5;
-  const CalibrationModel truth = testing::Table1Accelerometer();
+  const CalibrationModel truth = Table1Accelerometer();
   const double sigma = 4.7e-3 * kGravity;
   sim::GeneratorOptions options;
   options.truth = {truth, {.white_sigma = sigma}};
@@ -164,4 +154,4 @@ TEST(GaussHelmertNorm, MonteCarloSpreadMatchesTheCramerRaoBound) {
 }
 
 }  // namespace
-}  // namespace mpcal::estimators
+}  // namespace mpcal::estimators::testing

@@ -11,14 +11,12 @@
 #include "sim/generator.h"
 #include "tests/estimators/test_designs.h"
 
-namespace mpcal::estimators {
+namespace mpcal::estimators::testing {
 namespace {
-
-using testing::kGravity;
 
 std::vector<StaticObservation> NoisyTable1Trial(std::uint64_t trial) {
   sim::GeneratorOptions options;
-  options.truth = {testing::Table1Accelerometer(), {.white_sigma = 4.7e-3 * kGravity}};
+  options.truth = {Table1Accelerometer(), {.white_sigma = 4.7e-3 * kGravity}};
   options.positions = sim::MakePositionSet("cube26");
   options.reference = kGravity;
   options.samples_per_position = 4100;
@@ -65,22 +63,22 @@ TEST(Invariance, NormMethodIgnoresTheDirections) {
 // exact data the truth, for any rotation (tolerance as in gauss_helmert_test).
 // With known orientation, forgetting to rotate the nominal directions breaks MSPM.
 TEST(Invariance, NormMethodRecoversTheTruthForARotatedPositionSet) {
-  const CalibrationModel truth = testing::LargeErrorAccelerometer();
+  const CalibrationModel truth = LargeErrorAccelerometer();
   std::mt19937_64 rng(9);
   std::normal_distribution<double> z(0.0, 1.0);  // test data only
   for (int k = 0; k < 10; ++k) {
     const Eigen::Quaterniond q =
         Eigen::Quaterniond(z(rng), z(rng), z(rng), z(rng)).normalized();
     std::vector<Eigen::Vector3d> rotated;
-    for (const Eigen::Vector3d& u : testing::Cube26Directions()) rotated.push_back(q * u);
-    auto obs = testing::NoiseFreeObservations(truth, rotated, kGravity);
+    for (const Eigen::Vector3d& u : Cube26Directions()) rotated.push_back(q * u);
+    auto obs = NoiseFreeObservations(truth, rotated, kGravity);
     const Estimate mpm = SolveGaussHelmertNorm(obs, kGravity);
     ASSERT_TRUE(mpm.ok()) << mpm.message;
     for (int j = 0; j < kNumParams; ++j) {
       const double scale = (j >= kBiasX && j <= kBiasZ) ? kGravity : 1.0;
       EXPECT_NEAR(mpm.xi[j], truth.xi()[j], 1e-12 * scale) << ParamName(j);
     }
-    const auto nominal = testing::Cube26Directions();
+    const auto nominal = Cube26Directions();
     for (std::size_t i = 0; i < obs.size(); ++i) obs[i].direction = nominal[i];
     const Estimate mspm = SolveKnownOrientationLsq(obs, kGravity);
     EXPECT_GT((mspm.xi - truth.xi()).cwiseAbs().maxCoeff(), 1e-3);
@@ -88,4 +86,4 @@ TEST(Invariance, NormMethodRecoversTheTruthForARotatedPositionSet) {
 }
 
 }  // namespace
-}  // namespace mpcal::estimators
+}  // namespace mpcal::estimators::testing

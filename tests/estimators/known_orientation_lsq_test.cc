@@ -1,18 +1,12 @@
 #include <gtest/gtest.h>
 
-#include <cmath>
-#include <numbers>
+#include <limits>
 
 #include "estimators/method.h"
 #include "tests/estimators/test_designs.h"
 
-namespace mpcal::estimators {
+namespace mpcal::estimators::testing {
 namespace {
-
-using testing::Cube26Directions;
-using testing::FaceDirections;
-using testing::kGravity;
-using testing::NoiseFreeObservations;
 
 // Exact data: the residual is rounding of readings ~10 (~2e-15) amplified by the
 // condition of the 9 x 9 normal matrix (~10 after scaling); 1e-12 is a wide bound.
@@ -29,32 +23,26 @@ void ExpectRecovers(const CalibrationModel& truth,
 }
 
 TEST(KnownOrientationLsq, RecoversAllParametersExactly) {
-  ExpectRecovers(testing::Table1Accelerometer(), Cube26Directions());
-  ExpectRecovers(testing::LargeErrorAccelerometer(), Cube26Directions());
+  ExpectRecovers(Table1Accelerometer(), Cube26Directions());
+  ExpectRecovers(LargeErrorAccelerometer(), Cube26Directions());
 }
 
 // The six faces alone determine all nine: the z-row regressors [K d_z, 1, K d_x,
 // -K d_y] are independent over +-x, +-y, +-z (the paper measures >= 9 positions).
 TEST(KnownOrientationLsq, SixFacesSuffice) {
-  ExpectRecovers(testing::LargeErrorAccelerometer(), FaceDirections());
+  ExpectRecovers(LargeErrorAccelerometer(), FaceDirections());
 }
 
 TEST(KnownOrientationLsq, CoplanarDirectionsAreSingular) {
-  std::vector<Eigen::Vector3d> equator;
-  for (int k = 0; k < 12; ++k) {
-    const double a = 2 * std::numbers::pi * k / 12;
-    equator.emplace_back(std::cos(a), std::sin(a), 0.0);
-  }
   const auto obs =
-      NoiseFreeObservations(testing::Table1Accelerometer(), equator, kGravity);
+      NoiseFreeObservations(Table1Accelerometer(), EquatorDirections(12), kGravity);
   const Estimate e = SolveKnownOrientationLsq(obs, kGravity);
   EXPECT_EQ(e.status, Status::kSingularDesign) << e.message;
   EXPECT_TRUE(e.xi.allFinite());
 }
 
 TEST(KnownOrientationLsq, RejectsNonFiniteReading) {
-  auto obs =
-      NoiseFreeObservations(testing::Table1Accelerometer(), Cube26Directions(), kGravity);
+  auto obs = NoiseFreeObservations(Table1Accelerometer(), Cube26Directions(), kGravity);
   obs[5].mean.y() = std::numeric_limits<double>::quiet_NaN();
   const Estimate e = SolveKnownOrientationLsq(obs, kGravity);
   EXPECT_EQ(e.status, Status::kInvalidInput);
@@ -62,4 +50,4 @@ TEST(KnownOrientationLsq, RejectsNonFiniteReading) {
 }
 
 }  // namespace
-}  // namespace mpcal::estimators
+}  // namespace mpcal::estimators::testing

@@ -3,20 +3,15 @@
 #include "estimators/method.h"
 #include "tests/estimators/test_designs.h"
 
-namespace mpcal::estimators {
+namespace mpcal::estimators::testing {
 namespace {
-
-using testing::Cube26Directions;
-using testing::FaceDirections;
-using testing::kGravity;
-using testing::NoiseFreeObservations;
 
 // SPM is exact for SF and b even with non-orthogonality: in Eq. (4) the reading
 // along axis i at +-K e_i is +-K(1 + SF_i) + b_i, whatever th. Rounding of two
 // readings of ~10 in a difference: ~1e-15; allow 1e-13 (absolute, SF and m/s^2).
 TEST(SixPosition, RecoversScaleAndBiasExactly) {
   for (const CalibrationModel& truth :
-       {testing::Table1Accelerometer(), testing::LargeErrorAccelerometer()}) {
+       {Table1Accelerometer(), LargeErrorAccelerometer()}) {
     const auto obs = NoiseFreeObservations(truth, Cube26Directions(), kGravity);
     const Estimate e = SolveSixPosition(obs, kGravity);
     ASSERT_TRUE(e.ok()) << e.message;
@@ -35,7 +30,7 @@ TEST(SixPosition, RecoversScaleAndBiasExactly) {
 // var(b_i) = (v+ + v-)/4 and var(SF_i) = (v+ + v-)/(4 K^2) for the half sum and the
 // half difference of two independent means of variance v = sigma^2/N.
 TEST(SixPosition, CovarianceIsTheLawOfTheTwoMeans) {
-  const auto obs = NoiseFreeObservations(testing::Table1Accelerometer(), FaceDirections(),
+  const auto obs = NoiseFreeObservations(Table1Accelerometer(), FaceDirections(),
                                          kGravity, /*sigma=*/0.05, /*samples=*/400);
   const Estimate e = SolveSixPosition(obs, kGravity);
   ASSERT_TRUE(e.ok());
@@ -48,16 +43,14 @@ TEST(SixPosition, CovarianceIsTheLawOfTheTwoMeans) {
 TEST(SixPosition, MissingFaceIsASingularDesign) {
   auto directions = Cube26Directions();
   directions.erase(directions.begin() + 3);  // -y
-  const auto obs =
-      NoiseFreeObservations(testing::Table1Accelerometer(), directions, kGravity);
+  const auto obs = NoiseFreeObservations(Table1Accelerometer(), directions, kGravity);
   const Estimate e = SolveSixPosition(obs, kGravity);
   EXPECT_EQ(e.status, Status::kSingularDesign);
   EXPECT_NE(e.message.find("-y"), std::string::npos) << e.message;
 }
 
 TEST(SixPosition, NeedsKnownDirections) {
-  auto obs =
-      NoiseFreeObservations(testing::Table1Accelerometer(), FaceDirections(), kGravity);
+  auto obs = NoiseFreeObservations(Table1Accelerometer(), FaceDirections(), kGravity);
   obs[2].direction.reset();
   const Estimate e = SolveSixPosition(obs, kGravity);
   EXPECT_EQ(e.status, Status::kInvalidInput);
@@ -65,4 +58,4 @@ TEST(SixPosition, NeedsKnownDirections) {
 }
 
 }  // namespace
-}  // namespace mpcal::estimators
+}  // namespace mpcal::estimators::testing

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <random>
 
 namespace mpcal::estimators::testing {
 namespace {
@@ -44,6 +45,28 @@ std::vector<Eigen::Vector3d> FaceDirections() {
 std::vector<Eigen::Vector3d> CornerDirections() {
   const auto all = Cube26Directions();
   return {all.end() - 8, all.end()};
+}
+
+std::vector<Eigen::Vector3d> RandomDirections(int count, std::uint64_t seed) {
+  std::mt19937_64 engine(seed);
+  const auto uniform = [&] {
+    return -1.0 + 2.0 * static_cast<double>(engine() >> 11) * 0x1p-53;
+  };
+  std::vector<Eigen::Vector3d> directions;
+  while (static_cast<int>(directions.size()) < count) {
+    const Eigen::Vector3d v(uniform(), uniform(), uniform());
+    if (v.norm() > 0.1 && v.norm() <= 1.0) directions.push_back(v.normalized());
+  }
+  return directions;
+}
+
+std::vector<Eigen::Vector3d> EquatorDirections(int count) {
+  std::vector<Eigen::Vector3d> directions;
+  for (int k = 0; k < count; ++k) {
+    const double phi = 2 * std::numbers::pi * k / count;
+    directions.emplace_back(std::cos(phi), std::sin(phi), 0.0);
+  }
+  return directions;
 }
 
 CalibrationModel Table1Accelerometer() {

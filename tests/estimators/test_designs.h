@@ -1,8 +1,11 @@
 #pragma once
 // Designs and noise-free data for the estimator tests, built from the model alone
 // (independent of sim/), so that the estimators are tested against Eq. (4) itself.
+// The estimator tests are written inside mpcal::estimators::testing, so that they
+// name these and the checks of test_util.h without a list of using-declarations.
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <vector>
 
 #include "estimators/calibration_model.h"
@@ -16,6 +19,13 @@ std::vector<Eigen::Vector3d> Cube26Directions();
 std::vector<Eigen::Vector3d> FaceDirections();
 // The eight corners (+-1, +-1, +-1)/sqrt(3).
 std::vector<Eigen::Vector3d> CornerDirections();
+// `count` unit vectors, uniform on the sphere, from a fixed-seed mt19937_64 (its
+// output is specified by the standard; the std distributions are not, so the
+// uniforms are made here): the same directions on every platform.
+std::vector<Eigen::Vector3d> RandomDirections(int count, std::uint64_t seed);
+// `count` equally spaced directions on the equator z = 0, from +x towards +y: a
+// coplanar design (u_z = 0 at every position), the tests' singular design.
+std::vector<Eigen::Vector3d> EquatorDirections(int count);
 
 // Table 1 true values [Paper, Table 1]: SF 5e-4, b 2 mg, th 0.05 deg (accelerometer).
 CalibrationModel Table1Accelerometer();

@@ -10,6 +10,7 @@ mpcal_add_test(experiments_tests
     run_study_test.cc
     sample_size_sweep_test.cc
     study_config_test.cc
+    test_files.cc
 )
 # The shipped study files (experiments/configs/*.yaml) are read from the source tree.
 target_compile_definitions(experiments_tests PRIVATE MPCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -4,20 +4,20 @@
 
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
 #include "experiments/allan_command.h"
 #include "experiments/design_command.h"
 #include "experiments/position_sets_study.h"
 #include "experiments/study_config.h"
 #include "sim/position_set.h"
+#include "tests/experiments/test_files.h"
 
-namespace mpcal::experiments {
+namespace mpcal::experiments::testing {
 namespace {
 
 namespace fs = std::filesystem;
 
-constexpr const char* kStudy = R"(
+const std::string kStudy = Concat({R"(
 study: position_sets
 name: sets
 trials: 300
@@ -26,28 +26,8 @@ noise_generation: aggregate
 positions: [cube26, cube14, corners8]
 samples_per_position: 4100
 sample_rate_hz: 819.2
-accelerometer:
-  method: mpm
-  scale_factor: [5.0e-4, 5.0e-4, 5.0e-4]
-  bias_mg: [2.0, 2.0, 2.0]
-  nonorthogonality_deg: [0.05, 0.05, 0.05]
-  noise: { white_sigma_mg: 4.7 }
-)";
-
-std::string Read(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-fs::path Fresh(const std::string& name) {
-  std::ostringstream leaf;  // (operator+ on strings trips GCC 12's -Wrestrict here)
-  leaf << "mpcal_ps_" << name << '_' << ::getpid();
-  const fs::path dir = fs::temp_directory_path() / leaf.str();
-  fs::remove_all(dir);
-  return dir;
-}
+)",
+                                   kAccelerometerYaml});
 
 TEST(PositionSets, ParsesListsAndEqualTime) {
   const StudyConfig c = ParseStudyConfig(kStudy, "<test>", {"total_samples=106600"});
@@ -64,7 +44,7 @@ TEST(PositionSets, ParsesListsAndEqualTime) {
 // (MPM needs more than 9 positions) without a NaN anywhere.
 TEST(PositionSets, RunsEverySetAndReportsTheUnobservable) {
   const StudyConfig c = ParseStudyConfig(kStudy, "<test>", {"total_samples=106600"});
-  const fs::path dir = Fresh("run");
+  const fs::path dir = FreshTempDir("ps_run");
   RunStudyOptions options;
   options.out_dir = dir;
   options.threads = 2;
@@ -72,22 +52,22 @@ TEST(PositionSets, RunsEverySetAndReportsTheUnobservable) {
   const RunStudyOutcome outcome = RunPositionSets(c, options);
   EXPECT_EQ(outcome.trials_done, 900);
   EXPECT_EQ(outcome.failed_fits, 300);
-  const std::string criteria = Read(dir / "criteria.csv");
+  const std::string criteria = ReadFile(dir / "criteria.csv");
   EXPECT_NE(criteria.find("cube14,14,7614,accelerometer,mpm,9,,"), std::string::npos)
       << criteria;
   EXPECT_NE(criteria.find("corners8,8,13325,accelerometer,mpm,7,sf_x;sf_y;sf_z,,,,"),
             std::string::npos)
       << criteria;
-  const std::string summary = Read(dir / "summary.csv");
+  const std::string summary = ReadFile(dir / "summary.csv");
   EXPECT_EQ(summary.rfind("position_set,sensor,", 0), 0u);
   EXPECT_EQ(summary.find("nan"), std::string::npos);
-  EXPECT_NE(Read(dir / "report.md").find("sf_x sf_y sf_z"), std::string::npos);
+  EXPECT_NE(ReadFile(dir / "report.md").find("sf_x sf_y sf_z"), std::string::npos);
   fs::remove_all(dir);
 }
 
 // The design is written as a positions CSV that a study reads back.
 TEST(Design, WritesAPositionsCsvThatStudiesRead) {
-  const fs::path dir = Fresh("design");
+  const fs::path dir = FreshTempDir("ps_design");
   DesignArgs args;
   args.count = 12;
   args.starts = 4;
@@ -106,7 +86,7 @@ TEST(Design, WritesAPositionsCsvThatStudiesRead) {
 // (0.5 here: an exact alternating +-0.5 signal has Allan variance (1/2)<(dy)^2> =
 // 0.5, deviation 0.707 at tau = 1/fs); a non-uniform time column is rejected.
 TEST(Allan, ReadsARecordedLog) {
-  const fs::path dir = Fresh("allan");
+  const fs::path dir = FreshTempDir("ps_allan");
   fs::create_directories(dir);
   {
     std::ofstream out(dir / "log.csv");
@@ -120,7 +100,7 @@ TEST(Allan, ReadsARecordedLog) {
   args.recorded_csv = dir / "log.csv";
   args.out_dir = dir;
   RunAllan(std::nullopt, args);
-  const std::string csv = Read(dir / "allan.csv");
+  const std::string csv = ReadFile(dir / "allan.csv");
   EXPECT_NE(csv.find("x,1,0.01,0.707106781"), std::string::npos) << csv;
   {
     std::ofstream out(dir / "bad.csv");
@@ -132,4 +112,4 @@ TEST(Allan, ReadsARecordedLog) {
 }
 
 }  // namespace
-}  // namespace mpcal::experiments
+}  // namespace mpcal::experiments::testing

@@ -10,14 +10,16 @@
 
 #include <chrono>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "tests/experiments/test_files.h"
+
 extern char** environ;
 
+namespace mpcal::experiments::testing {
 namespace {
 
 namespace fs = std::filesystem;
@@ -67,20 +69,6 @@ int Wait(pid_t pid) {
 
 int RunChild(std::vector<std::string> args) { return Wait(Spawn(std::move(args))); }
 
-std::string Read(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-fs::path Fresh(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() /
-                       ("mpcal_resume_" + name + "_" + std::to_string(getpid()));
-  fs::remove_all(dir);
-  return dir;
-}
-
 // Waits until the child has written a checkpoint, then `extra` longer.
 void WaitForCheckpoint(const fs::path& dir, std::chrono::milliseconds extra) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
@@ -94,7 +82,7 @@ void WaitForCheckpoint(const fs::path& dir, std::chrono::milliseconds extra) {
 class Resume : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    reference_ = new fs::path(Fresh("reference"));
+    reference_ = new fs::path(FreshTempDir("resume_reference"));
     ASSERT_EQ(RunChild(RunArgs(*reference_)), 0);
   }
   static void TearDownTestSuite() {
@@ -104,8 +92,9 @@ class Resume : public ::testing::Test {
   // Interrupts a run with `signal` after `delay`, resumes it and compares.
   void InterruptAndResume(int signal, std::chrono::milliseconds delay,
                           int expected_exit) {
-    const fs::path dir =
-        Fresh("run" + std::to_string(signal) + "_" + std::to_string(delay.count()));
+    std::ostringstream name;
+    name << "resume_run" << signal << '_' << delay.count();
+    const fs::path dir = FreshTempDir(name.str());
     const pid_t child = Spawn(RunArgs(dir));
     ASSERT_GT(child, 0);
     WaitForCheckpoint(dir, delay);
@@ -116,8 +105,8 @@ class Resume : public ::testing::Test {
     std::vector<std::string> resume = RunArgs(dir);
     resume.push_back("--resume");
     ASSERT_EQ(RunChild(resume), 0);
-    EXPECT_EQ(Read(dir / "summary.csv"), Read(*reference_ / "summary.csv"));
-    EXPECT_EQ(Read(dir / "trials.csv"), Read(*reference_ / "trials.csv"));
+    EXPECT_EQ(ReadFile(dir / "summary.csv"), ReadFile(*reference_ / "summary.csv"));
+    EXPECT_EQ(ReadFile(dir / "trials.csv"), ReadFile(*reference_ / "trials.csv"));
     EXPECT_FALSE(fs::exists(dir / "checkpoint.json"));
     fs::remove_all(dir);
   }
@@ -138,7 +127,7 @@ TEST_F(Resume, AfterSigintWhichExits130) {
 }
 
 TEST_F(Resume, WithoutACheckpointIsAUsageError) {
-  const fs::path dir = Fresh("none");
+  const fs::path dir = FreshTempDir("resume_none");
   std::vector<std::string> resume = RunArgs(dir);
   resume.push_back("--resume");
   EXPECT_EQ(RunChild(resume), 2);
@@ -146,3 +135,4 @@ TEST_F(Resume, WithoutACheckpointIsAUsageError) {
 }
 
 }  // namespace
+}  // namespace mpcal::experiments::testing

@@ -3,15 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include "experiments/study_config.h"
+#include "tests/experiments/test_files.h"
 
-namespace mpcal::experiments {
+namespace mpcal::experiments::testing {
 namespace {
 
-constexpr const char* kStudy = R"(
+const std::string kStudy = Concat({R"(
 study: monte_carlo
 name: determinism
 trials: 1000
@@ -20,34 +19,8 @@ noise_generation: aggregate
 positions: cube26
 samples_per_position: 4100
 sample_rate_hz: 819.2
-accelerometer:
-  method: mpm
-  scale_factor: [5.0e-4, 5.0e-4, 5.0e-4]
-  bias_mg: [2.0, 2.0, 2.0]
-  nonorthogonality_deg: [0.05, 0.05, 0.05]
-  noise: { white_sigma_mg: 4.7 }
-gyroscope:
-  method: mmpm
-  turntable_rate_dps: 30.0
-  scale_factor: [3.0e-4, 3.0e-4, 3.0e-4]
-  bias_dps: [0.05, 0.05, 0.05]
-  nonorthogonality_deg: [0.02, 0.02, 0.02]
-  noise: { white_sigma_dps: 0.60 }
-)";
-
-std::string ReadFile(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::filesystem::path TempDir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("mpcal_test_" + name + "_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(dir);
-  return dir;
-}
+)",
+                                   kAccelerometerYaml, kGyroscopeYaml});
 
 RunStudyOutcome RunInto(const StudyConfig& config, const std::filesystem::path& dir,
                         int threads, std::int64_t block_size = 64) {
@@ -63,7 +36,7 @@ RunStudyOutcome RunInto(const StudyConfig& config, const std::filesystem::path& 
 // (blocks reduced in trial order and merged in block order), and trials.csv too.
 TEST(RunStudy, SummaryIsByteIdenticalForOneAndTwoThreads) {
   const StudyConfig config = ParseStudyConfig(kStudy, "<test>", {"write_trials=true"});
-  const auto one = TempDir("one"), two = TempDir("two");
+  const auto one = FreshTempDir("test_one"), two = FreshTempDir("test_two");
   RunInto(config, one, 1);
   RunInto(config, two, 2);
   const std::string summary = ReadFile(one / "summary.csv");
@@ -78,7 +51,7 @@ TEST(RunStudy, SummaryIsByteIdenticalForOneAndTwoThreads) {
 
 TEST(RunStudy, SummaryHasOneRowPerSensorParameterAxisAndNoNaN) {
   const StudyConfig config = ParseStudyConfig(kStudy, "<test>", {"trials=300"});
-  const auto dir = TempDir("rows");
+  const auto dir = FreshTempDir("test_rows");
   const RunStudyOutcome outcome = RunInto(config, dir, 2);
   EXPECT_EQ(outcome.trials_done, 300);
   EXPECT_EQ(outcome.failed_fits, 0);
@@ -96,7 +69,7 @@ TEST(RunStudy, SummaryHasOneRowPerSensorParameterAxisAndNoNaN) {
 TEST(RunStudy, FailedFitsAreCountedAndLeaveEmptyCells) {
   const StudyConfig config =
       ParseStudyConfig(kStudy, "<test>", {"trials=50", "positions=fibonacci:9"});
-  const auto dir = TempDir("fail");
+  const auto dir = FreshTempDir("test_fail");
   const RunStudyOutcome outcome = RunInto(config, dir, 2);
   EXPECT_EQ(outcome.total_fits, 100);
   EXPECT_EQ(outcome.failed_fits, 100);
@@ -116,7 +89,7 @@ TEST(RunStudy, FailedFitsAreCountedAndLeaveEmptyCells) {
 TEST(RunStudy, FailureThresholdIsAKey) {
   const StudyConfig config = ParseStudyConfig(
       kStudy, "<test>", {"trials=20", "positions=fibonacci:9", "max_failure_fraction=1"});
-  const auto dir = TempDir("threshold");
+  const auto dir = FreshTempDir("test_threshold");
   const RunStudyOutcome outcome = RunInto(config, dir, 1);
   EXPECT_EQ(outcome.failed_fits, 40);
   EXPECT_FALSE(outcome.failure_threshold_exceeded);
@@ -125,4 +98,4 @@ TEST(RunStudy, FailureThresholdIsAKey) {
 }
 
 }  // namespace
-}  // namespace mpcal::experiments
+}  // namespace mpcal::experiments::testing

@@ -4,15 +4,15 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 
 #include "experiments/study_config.h"
+#include "tests/experiments/test_files.h"
 
-namespace mpcal::experiments {
+namespace mpcal::experiments::testing {
 namespace {
 
-constexpr const char* kSweep = R"(
+const std::string kSweep = Concat({R"(
 study: sample_size_sweep
 name: sweep
 trials: 400
@@ -22,20 +22,8 @@ positions: cube26
 samples_per_position: [100, 1000, 10000]
 trials_at_samples_per_position: [1000]
 sample_rate_hz: 819.2
-accelerometer:
-  method: mpm
-  scale_factor: [5.0e-4, 5.0e-4, 5.0e-4]
-  bias_mg: [2.0, 2.0, 2.0]
-  nonorthogonality_deg: [0.05, 0.05, 0.05]
-  noise: { white_sigma_mg: 4.7 }
-)";
-
-std::string ReadFile(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+)",
+                                   kAccelerometerYaml});
 
 std::vector<std::string> Lines(const std::string& text) {
   std::vector<std::string> lines;
@@ -78,9 +66,7 @@ TEST(SampleSizeSweep, BadListsNameTheKey) {
 // probability ~7e-6 per row, 9 rows).
 TEST(SampleSizeSweep, SlopesFollowTheInverseSquareRootLaw) {
   const StudyConfig config = ParseStudyConfig(kSweep, "<test>");
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("mpcal_sweep_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(dir);
+  const auto dir = FreshTempDir("sweep");
   RunStudyOptions options;
   options.out_dir = dir;
   options.threads = 2;
@@ -111,4 +97,4 @@ TEST(SampleSizeSweep, SlopesFollowTheInverseSquareRootLaw) {
 }
 
 }  // namespace
-}  // namespace mpcal::experiments
+}  // namespace mpcal::experiments::testing

@@ -8,12 +8,15 @@
 #include <string>
 #include <vector>
 
-namespace mpcal::experiments {
+#include "tests/experiments/test_files.h"
+
+namespace mpcal::experiments::testing {
 namespace {
 
 using estimators::Method;
 
-// A valid study, in three pieces so that tests can leave a sensor out.
+// A valid study, in three pieces so that tests can leave a sensor out: the header
+// and the shared sensor sections of test_files.h.
 const std::string kHeader = R"(study: monte_carlo
 name: base
 trials: 100
@@ -23,22 +26,7 @@ positions: cube26
 samples_per_position: 4100
 sample_rate_hz: 819.2
 )";
-const std::string kAccelerometer = R"(accelerometer:
-  method: mpm
-  scale_factor: [5.0e-4, 5.0e-4, 5.0e-4]
-  bias_mg: [2.0, 2.0, 2.0]
-  nonorthogonality_deg: [0.05, 0.05, 0.05]
-  noise: { white_sigma_mg: 4.7 }
-)";
-const std::string kGyroscope = R"(gyroscope:
-  method: mmpm
-  turntable_rate_dps: 30.0
-  scale_factor: [3.0e-4, 3.0e-4, 3.0e-4]
-  bias_dps: [0.05, 0.05, 0.05]
-  nonorthogonality_deg: [0.02, 0.02, 0.02]
-  noise: { white_sigma_dps: 0.60 }
-)";
-const std::string kBase = kHeader + kAccelerometer + kGyroscope;
+const std::string kBase = kHeader + kAccelerometerYaml + kGyroscopeYaml;
 
 constexpr double kDegToRad = std::numbers::pi / 180.0;
 
@@ -189,10 +177,10 @@ TEST(StudyConfig, NegativeTurntableRateKeepsItsSign) {
 }
 
 TEST(StudyConfig, EitherSensorAlone) {
-  const StudyConfig a = ParseStudyConfig(kHeader + kAccelerometer, "test.yaml");
+  const StudyConfig a = ParseStudyConfig(kHeader + kAccelerometerYaml, "test.yaml");
   ASSERT_EQ(a.sensors.size(), 1u);
   EXPECT_EQ(a.sensors[0].kind, sim::SensorKind::kAccelerometer);
-  const StudyConfig g = ParseStudyConfig(kHeader + kGyroscope, "test.yaml");
+  const StudyConfig g = ParseStudyConfig(kHeader + kGyroscopeYaml, "test.yaml");
   ASSERT_EQ(g.sensors.size(), 1u);
   EXPECT_EQ(g.sensors[0].kind, sim::SensorKind::kGyroscope);
 }
@@ -322,10 +310,10 @@ TEST(StudyConfigErrors, MissingKeys) {
 }
 
 TEST(StudyConfigErrors, EmptyOrMistypedSection) {
-  std::string text = kHeader + kAccelerometer + "gyroscope:\n";
+  std::string text = kHeader + kAccelerometerYaml + "gyroscope:\n";
   ExpectHasAll(ErrorOf(text),
                {At(text, "gyroscope:"), "key 'gyroscope'", "the section is empty"});
-  text = kHeader + kAccelerometer + "gyroscope: 3\n";
+  text = kHeader + kAccelerometerYaml + "gyroscope: 3\n";
   ExpectHasAll(ErrorOf(text), {At(text, "gyroscope:"), "key 'gyroscope'", "value '3'",
                                "expected a map of keys"});
 }
@@ -412,7 +400,7 @@ TEST(StudyConfigOverrides, LaterOverrideWins) {
 TEST(StudyConfigOverrides, CreateASection) {
   // A new section from overrides alone: complete, it parses...
   const StudyConfig c = ParseStudyConfig(
-      kHeader + kAccelerometer, "test.yaml",
+      kHeader + kAccelerometerYaml, "test.yaml",
       {"gyroscope.method=mmpm", "gyroscope.turntable_rate_dps=10",
        "gyroscope.scale_factor=[0, 0, 0]", "gyroscope.bias_dps=[0.1, 0.2, 0.3]",
        "gyroscope.nonorthogonality_deg=[0, 0, 0]",
@@ -421,9 +409,10 @@ TEST(StudyConfigOverrides, CreateASection) {
   EXPECT_DOUBLE_EQ(c.sensors[1].truth.bias()[2], 0.3 * kDegToRad);
   EXPECT_DOUBLE_EQ(c.sensors[1].noise.white_sigma, 0.5 * kDegToRad);
   // ...incomplete, validation names the missing key and the override.
-  ExpectHasAll(ErrorOf(kHeader + kAccelerometer, {"gyroscope.noise.white_sigma_dps=0.5"}),
-               {"test.yaml: override 'gyroscope.noise.white_sigma_dps=0.5'",
-                "key 'gyroscope.method': missing (required)"});
+  ExpectHasAll(
+      ErrorOf(kHeader + kAccelerometerYaml, {"gyroscope.noise.white_sigma_dps=0.5"}),
+      {"test.yaml: override 'gyroscope.noise.white_sigma_dps=0.5'",
+       "key 'gyroscope.method': missing (required)"});
 }
 
 TEST(StudyConfigOverrides, BadValueNamesTheOverride) {
@@ -591,4 +580,4 @@ TEST(StudyConfigNoise, UnknownNoiseKeySuggestsTheNearest) {
 }
 
 }  // namespace
-}  // namespace mpcal::experiments
+}  // namespace mpcal::experiments::testing

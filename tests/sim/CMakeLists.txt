@@ -6,6 +6,7 @@ mpcal_add_test(sim_tests
     noise_process_test.cc
     normal_test.cc
     position_set_test.cc
+    test_util.cc
 )
 # normal_test recomputes the fast transform from its scalar pieces and compares
 # bits: like sim/normal.cc it must not contract float operations into FMAs.

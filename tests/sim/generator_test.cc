@@ -10,9 +10,10 @@
 #include <limits>
 #include <new>
 #include <numbers>
-#include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "tests/sim/test_util.h"
 
 // Counts heap allocations of this test binary, to check that a warm trial loop
 // allocates nothing. Not inlined, so that GCC does not pair malloc with a
@@ -29,7 +30,7 @@ std::atomic<long> g_allocations{0};
 [[gnu::noinline]] void operator delete(void* p) noexcept { std::free(p); }
 [[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
-namespace mpcal::sim {
+namespace mpcal::sim::testing {
 namespace {
 
 using estimators::CalibrationModel;
@@ -237,17 +238,6 @@ TEST(GeneratorTest, WarmTrialLoopDoesNotAllocate) {
   }
 }
 
-// The message of the std::invalid_argument that f throws (empty if none).
-template <typename F>
-std::string InvalidArgumentMessage(F f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "";
-}
-
 TEST(GeneratorTest, BadOptionsThrowNamingTheField) {
   const double kNan = std::numeric_limits<double>::quiet_NaN();
   const double kInf = std::numeric_limits<double>::infinity();
@@ -303,4 +293,4 @@ TEST(GeneratorTest, GenerateChecksItsArguments) {
 }
 
 }  // namespace
-}  // namespace mpcal::sim
+}  // namespace mpcal::sim::testing

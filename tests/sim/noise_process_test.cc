@@ -11,8 +11,9 @@
 
 #include "sim/generator.h"
 #include "sim/normal.h"
+#include "tests/sim/test_util.h"
 
-namespace mpcal::sim {
+namespace mpcal::sim::testing {
 namespace {
 
 using estimators::CalibrationModel;
@@ -288,6 +289,17 @@ void ExpectAggregateRawAndTheoryAgree(const NoiseModel& noise, double fs,
   }
 }
 
+// Every process at once: white, Gauss-Markov (tau = 2 s), random walk, turn-on bias.
+NoiseModel Everything() {
+  NoiseModel noise;
+  noise.white_sigma = 0.05;
+  noise.bias_instability_sigma = 0.02;
+  noise.bias_instability_tau_s = 2.0;
+  noise.random_walk_per_sqrt_s = 0.03;
+  noise.turn_on_sigma = 0.01;
+  return noise;
+}
+
 // Six positions of N = 64 samples at 100 Hz (a window of 0.64 s): the processes'
 // times are comparable with the window and the gaps, so the position means are
 // visibly correlated and the random walk's variance grows along the trial.
@@ -318,13 +330,7 @@ TEST(AggregateVsRawTest, RandomWalkAlone) {
 }
 
 TEST(AggregateVsRawTest, AllProcessesWithTransitions) {
-  NoiseModel noise;
-  noise.white_sigma = 0.05;
-  noise.bias_instability_sigma = 0.02;
-  noise.bias_instability_tau_s = 2.0;
-  noise.random_walk_per_sqrt_s = 0.03;
-  noise.turn_on_sigma = 0.01;
-  ExpectAggregateRawAndTheoryAgree(noise, 100.0, 0.4, 64, kTrials);
+  ExpectAggregateRawAndTheoryAgree(Everything(), 100.0, 0.4, 64, kTrials);
 }
 
 // ----------------------------------------------------------------------------------
@@ -377,16 +383,6 @@ TEST(WhiteDensityTest, GivesSigmaDensityTimesSqrtRate) {
   EXPECT_EQ(WhiteSigmaPerSample(sigma, 819.2), sigma.white_sigma);
 }
 
-NoiseModel Everything() {
-  NoiseModel noise;
-  noise.white_sigma = 0.05;
-  noise.bias_instability_sigma = 0.02;
-  noise.bias_instability_tau_s = 2.0;
-  noise.random_walk_per_sqrt_s = 0.03;
-  noise.turn_on_sigma = 0.01;
-  return noise;
-}
-
 std::vector<double> Series(const NoiseModel& noise, double fs, int axis, double reading,
                            std::size_t length, std::uint64_t seed = 8,
                            std::uint64_t trial = 1) {
@@ -435,17 +431,6 @@ TEST(QuantizationTest, RawMeansAverageQuantizedSamples) {
       EXPECT_NEAR(k, std::round(k), 1e-9 * std::abs(k)) << o.mean[a];
     }
   }
-}
-
-// The message of the std::invalid_argument that f throws (empty if none).
-template <typename F>
-std::string InvalidArgumentMessage(F f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "";
 }
 
 TEST(QuantizationTest, AggregateModeRefusesNamingTheField) {
@@ -628,4 +613,4 @@ TEST(NoiseDeterminismTest, AddingAProcessKeepsTheOthersVariates) {
 }
 
 }  // namespace
-}  // namespace mpcal::sim
+}  // namespace mpcal::sim::testing

@@ -7,10 +7,11 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
-#include <stdexcept>
 #include <string>
 
-namespace mpcal::sim {
+#include "tests/sim/test_util.h"
+
+namespace mpcal::sim::testing {
 namespace {
 
 using Eigen::Vector3d;
@@ -30,17 +31,6 @@ bool Contains(const std::vector<Vector3d>& all, const std::vector<Vector3d>& par
     if (all[offset + i] != part[i]) return false;
   }
   return true;
-}
-
-// The message of the std::invalid_argument that f throws (empty if none).
-template <typename F>
-std::string InvalidArgumentMessage(F f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "";
 }
 
 TEST(PositionSetTest, SixIsTheFacesInOrder) {
@@ -251,4 +241,4 @@ TEST(PositionSetTest, CsvRoundTripAndErrors) {
 }
 
 }  // namespace
-}  // namespace mpcal::sim
+}  // namespace mpcal::sim::testing

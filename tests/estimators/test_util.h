@@ -1,0 +1,13 @@
+#pragma once
+// Checks shared by the estimator tests (the precondition tests of STYLE.md, item 5).
+
+#include <functional>
+#include <string>
+
+namespace mpcal::estimators::testing {
+
+// Expects `call` to throw std::invalid_argument whose message names `field`; adds a
+// failure if it returns instead. Any other exception escapes to the test.
+void ExpectInvalidArgument(const std::function<void()>& call, const std::string& field);
+
+}  // namespace mpcal::estimators::testing

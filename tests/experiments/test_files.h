@@ -1,0 +1,45 @@
+#pragma once
+// Files the experiments tests write and read back: study files built from shared
+// sensor sections, a fresh directory for a run's outputs, and reading an output.
+// The tests that use them are written inside mpcal::experiments::testing.
+
+#include <filesystem>
+#include <initializer_list>
+#include <string>
+#include <string_view>
+
+namespace mpcal::experiments::testing {
+
+// The accelerometer of [Paper, Table 1] as a study-file section: MPM; SF 5e-4,
+// b 2 mg, th 0.05 deg; white noise 4.7 mg (ADIS16354).
+inline constexpr char kAccelerometerYaml[] = R"(accelerometer:
+  method: mpm
+  scale_factor: [5.0e-4, 5.0e-4, 5.0e-4]
+  bias_mg: [2.0, 2.0, 2.0]
+  nonorthogonality_deg: [0.05, 0.05, 0.05]
+  noise: { white_sigma_mg: 4.7 }
+)";
+
+// The gyroscope of [Paper, Table 1] on a 30 deg/s turntable, as a study-file section:
+// MMPM; SF 3e-4, b 0.05 deg/s, th 0.02 deg; white noise 0.60 deg/s.
+inline constexpr char kGyroscopeYaml[] = R"(gyroscope:
+  method: mmpm
+  turntable_rate_dps: 30.0
+  scale_factor: [3.0e-4, 3.0e-4, 3.0e-4]
+  bias_dps: [0.05, 0.05, 0.05]
+  nonorthogonality_deg: [0.02, 0.02, 0.02]
+  noise: { white_sigma_dps: 0.60 }
+)";
+
+// `parts` one after another: a study file from its header and sections. (It
+// appends: operator+ chains on strings trip GCC 12's -Wrestrict.)
+std::string Concat(std::initializer_list<std::string_view> parts);
+
+// The bytes of the file at `path` (empty if it cannot be opened).
+std::string ReadFile(const std::filesystem::path& path);
+
+// The path <temp>/mpcal_<name>_<pid>, with whatever was there removed (the directory
+// is not created): a place of this process's own for one run's outputs.
+std::filesystem::path FreshTempDir(std::string_view name);
+
+}  // namespace mpcal::experiments::testing

@@ -1,0 +1,16 @@
+#include "tests/sim/test_util.h"
+
+#include <stdexcept>
+
+namespace mpcal::sim::testing {
+
+std::string InvalidArgumentMessage(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace mpcal::sim::testing
