@@ -7,6 +7,7 @@ mpcal_add_test(sim_tests
     normal_test.cc
     position_set_test.cc
     rig_test.cc
+    test_util.cc
 )
 # normal_test recomputes the fast transform from its scalar pieces and compares
 # bits: like sim/normal.cc it must not contract float operations into FMAs.
