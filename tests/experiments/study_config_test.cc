@@ -579,5 +579,58 @@ TEST(StudyConfigNoise, UnknownNoiseKeySuggestsTheNearest) {
                                "did you mean 'bias_instability_tau_s'?"});
 }
 
+// ----------------------------------------------------------------------------------
+// The rig
+
+TEST(StudyConfigRig, AbsentIsTheIdealRig) {
+  for (const SensorStudyConfig& s : ParseStudyConfig(kBase, "test.yaml").sensors) {
+    EXPECT_EQ(s.rig.pose_sigma_rad, 0.0);
+    EXPECT_FALSE(s.rig.both_directions);
+    EXPECT_EQ(s.rig.rate_error, 0.0);
+    EXPECT_EQ(s.rig.rate_jitter_sigma, 0.0);
+    EXPECT_FALSE(s.rig.latitude_rad.has_value());
+  }
+}
+
+// EXPECT_DOUBLE_EQ: the parser and the test may multiply in another order.
+TEST(StudyConfigRig, EveryKeyConvertsToSi) {
+  const StudyConfig c = ParseStudyConfig(
+      kBase, "test.yaml",
+      {"accelerometer.rig.pose_error_deg=0.2", "gyroscope.rig.pose_error_deg=0.5",
+       "gyroscope.rig.rate_error_ppm=-150", "gyroscope.rig.rate_jitter_ppm=20",
+       "gyroscope.rig.both_directions=true", "gyroscope.rig.site_latitude_deg=56.5"});
+  EXPECT_DOUBLE_EQ(c.sensors[0].rig.pose_sigma_rad, 0.2 * kDegToRad);
+  const sim::RigErrors& g = c.sensors[1].rig;
+  EXPECT_DOUBLE_EQ(g.pose_sigma_rad, 0.5 * kDegToRad);
+  EXPECT_DOUBLE_EQ(g.rate_error, -150e-6);
+  EXPECT_DOUBLE_EQ(g.rate_jitter_sigma, 20e-6);
+  EXPECT_TRUE(g.both_directions);
+  ASSERT_TRUE(g.latitude_rad.has_value());
+  EXPECT_DOUBLE_EQ(*g.latitude_rad, 56.5 * kDegToRad);
+}
+
+TEST(StudyConfigRig, BadValuesNameTheKey) {
+  ExpectHasAll(ErrorOf(kBase, {"accelerometer.rig.pose_error_deg=-0.1"}),
+               {"key 'accelerometer.rig.pose_error_deg'", "value '-0.1'", ">= 0"});
+  ExpectHasAll(ErrorOf(kBase, {"gyroscope.rig.site_latitude_deg=91"}),
+               {"key 'gyroscope.rig.site_latitude_deg'", "[-90, 90]"});
+  ExpectHasAll(ErrorOf(kBase, {"gyroscope.rig.rate_error_ppm=-1e6"}),
+               {"key 'gyroscope.rig.rate_error_ppm'", "> -1000000"});
+  ExpectHasAll(ErrorOf(kBase, {"gyroscope.rig.rate_jitter_ppm=-1"}),
+               {"key 'gyroscope.rig.rate_jitter_ppm'", ">= 0"});
+  ExpectHasAll(ErrorOf(kBase, {"gyroscope.rig.both_directions=2"}),
+               {"key 'gyroscope.rig.both_directions'"});
+  // 30 deg/s at 0.1 Hz is 300 deg a sample: the window mean is not defined.
+  ExpectHasAll(
+      ErrorOf(kBase, {"sample_rate_hz=0.1", "gyroscope.rig.site_latitude_deg=0"}),
+      {"key 'gyroscope.rig.site_latitude_deg'", "half a turn per sample"});
+}
+
+// The turntable keys are not in the accelerometer's schema.
+TEST(StudyConfigRig, TurntableKeysAreForTheGyroscope) {
+  ExpectHasAll(ErrorOf(kBase, {"accelerometer.rig.site_latitude_deg=45"}),
+               {"unknown key 'accelerometer.rig.site_latitude_deg'", "pose_error_deg"});
+}
+
 }  // namespace
 }  // namespace mpcal::experiments::testing
