@@ -28,6 +28,7 @@ add_library(mpcal_experiments
   monte_carlo.cc
   output_files.cc
   parameter_table.cc
+  parameter_sweep.cc
   position_sets_study.cc
   progress.cc
   published_table.cc

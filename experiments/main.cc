@@ -14,6 +14,7 @@
 #include "experiments/allan_command.h"
 #include "experiments/design_command.h"
 #include "experiments/fit_table.h"
+#include "experiments/parameter_sweep.h"
 #include "experiments/position_sets_study.h"
 #include "experiments/progress.h"
 #include "experiments/run_study.h"
@@ -204,6 +205,7 @@ int Main(int argc, char** argv) {
       const RunStudyOutcome outcome =
           config.study == "sample_size_sweep" ? RunSampleSizeSweep(config, options)
           : config.study == "position_sets"   ? RunPositionSets(config, options)
+          : config.study == "parameter_sweep" ? RunParameterSweep(config, options)
                                               : RunStudy(config, options);
       std::cout << "wrote " << (options.out_dir / "report.md").string() << " ("
                 << outcome.trials_done << " trials, " << outcome.wall_seconds << " s)\n";

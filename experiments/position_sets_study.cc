@@ -6,6 +6,7 @@
 #include "estimators/design_scores.h"
 #include "experiments/output_files.h"
 #include "experiments/parameter_table.h"
+#include "experiments/report.h"
 #include "experiments/study_points.h"
 #include "experiments/summary.h"
 #include "sim/position_set.h"
@@ -72,17 +73,6 @@ std::string DirectionsCsv(const std::vector<StudyPoint>& points) {
   return out.str();
 }
 
-// The largest RMS / CRLB over a sensor's observable parameters.
-std::optional<double> WorstRatio(const PointResult& p, std::string_view sensor) {
-  std::optional<double> worst;
-  for (const SummaryRow& r : p.rows) {
-    if (r.bound.sensor == sensor && r.rms_to_crlb) {
-      worst = std::max(worst.value_or(0.0), *r.rms_to_crlb);
-    }
-  }
-  return worst;
-}
-
 std::string Report(const StudyConfig& config, const RunStudyOptions& options,
                    const std::vector<PointResult>& results) {
   std::ostringstream s;
@@ -113,21 +103,9 @@ std::string Report(const StudyConfig& config, const RunStudyOptions& options,
         << " | " << p.point->config.samples_per_position << " | " << sc.rank << " | "
         << (unobservable.empty() ? "–" : unobservable) << " | "
         << (sc.criteria ? FormatNumber(sc.criteria->a) : "–") << " | "
-        << (sc.criteria ? FormatNumber(sc.criteria->d) : "–");
-      std::int64_t failed = 0;
-      for (const SummaryRow& r : p.rows) {
-        if (r.bound.sensor != name) continue;
-        failed = r.trials_failed;
-        const bool shown =
-            (r.bound.label.parameter == "scale_factor" && r.bound.label.axis == "x") ||
-            (r.bound.label.parameter == "bias" && r.bound.label.axis == "x") ||
-            (r.bound.label.parameter == "nonorthogonality" && r.bound.label.axis == "zx");
-        if (shown) {
-          s << " | " << FormatNumber(r.relative_rms_pct).substr(0, 6) << " ("
-            << FormatNumber(r.bound.relative_crlb_pct).substr(0, 6) << ")";
-        }
-      }
-      s << " | " << FormatNumber(WorstRatio(p, name)).substr(0, 5) << " | " << failed
+        << (sc.criteria ? FormatNumber(sc.criteria->d) : "–")
+        << KeyParameterCells(p.rows, name) << " | "
+        << FormatRatio(WorstRmsToCrlb(p.rows, name)) << " | " << FailedFits(p.rows, name)
         << " |\n";
     }
   }

@@ -1,6 +1,8 @@
 #include "experiments/report.h"
 
+#include <algorithm>
 #include <sstream>
+#include <utility>
 
 #include "estimators/method.h"
 
@@ -90,6 +92,47 @@ std::string RenderMonteCarloReport(const ReportContext& context,
        "values; RMS / CRLB near 1 means the estimator is efficient. – : not "
        "applicable.\n";
   return s.str();
+}
+
+std::string KeyParameterCells(const std::vector<SummaryRow>& rows,
+                              std::string_view sensor) {
+  std::string cells;
+  for (const auto& [parameter, axis] :
+       {std::pair{"scale_factor", "x"}, {"bias", "x"}, {"nonorthogonality", "zx"}}) {
+    for (const SummaryRow& r : rows) {
+      if (r.bound.sensor == sensor && r.bound.label.parameter == parameter &&
+          r.bound.label.axis == axis) {
+        cells.append(" | ").append(Pct(r.relative_rms_pct));
+        cells.append(" (").append(Pct(r.bound.relative_crlb_pct)).append(")");
+      }
+    }
+  }
+  return cells;
+}
+
+std::optional<double> WorstRmsToCrlb(const std::vector<SummaryRow>& rows,
+                                     std::string_view sensor) {
+  std::optional<double> worst;
+  for (const SummaryRow& r : rows) {
+    if (r.bound.sensor == sensor && r.rms_to_crlb) {
+      worst = std::max(worst.value_or(0.0), *r.rms_to_crlb);
+    }
+  }
+  return worst;
+}
+
+std::string FormatRatio(const std::optional<double>& ratio) {
+  if (!ratio) return "–";
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.3f", *ratio);
+  return buffer;
+}
+
+std::int64_t FailedFits(const std::vector<SummaryRow>& rows, std::string_view sensor) {
+  for (const SummaryRow& r : rows) {
+    if (r.bound.sensor == sensor) return r.trials_failed;
+  }
+  return 0;
 }
 
 std::string RenderCrlbTable(const StudyConfig& config, const std::vector<CrlbRow>& rows) {

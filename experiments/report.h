@@ -1,7 +1,9 @@
 #pragma once
 // report.md: the human-readable tables of a study.
 
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "experiments/summary.h"
@@ -22,6 +24,18 @@ std::string RenderMonteCarloReport(const ReportContext& context,
                                    const StudyConfig& config,
                                    const std::vector<SummaryRow>& rows,
                                    const std::vector<SensorAccumulator>& accumulators);
+
+// Cells of a multi-point report for one sensor's rows: " | SF_x | b_x | th_zx",
+// each "relative RMS (relative CRLB)", %.
+std::string KeyParameterCells(const std::vector<SummaryRow>& rows,
+                              std::string_view sensor);
+// The largest RMS / CRLB over a sensor's observable parameters, if any.
+std::optional<double> WorstRmsToCrlb(const std::vector<SummaryRow>& rows,
+                                     std::string_view sensor);
+// A ratio as the reports print it: 3 decimals, "–" when absent.
+std::string FormatRatio(const std::optional<double>& ratio);
+// A sensor's failed fits (every row of a sensor holds the same count).
+std::int64_t FailedFits(const std::vector<SummaryRow>& rows, std::string_view sensor);
 
 // The bound alone, as `mpcal crlb` prints it.
 std::string RenderCrlbTable(const StudyConfig& config, const std::vector<CrlbRow>& rows);

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "experiments/config_yaml.h"
+#include "experiments/study_points.h"
 
 namespace mpcal::experiments {
 
@@ -94,6 +95,12 @@ constexpr KeySchema kGyroscopeKeys[] = {
     {.name = "rig", .required = false, .children = kGyroscopeRigKeys},
 };
 
+constexpr KeySchema kSweepKeys[] = {
+    {.name = "keys"},
+    {.name = "values"},
+    {.name = "methods", .required = false},
+};
+
 constexpr KeySchema kStudyKeys[] = {
     {.name = "study"},
     {.name = "name"},
@@ -108,6 +115,7 @@ constexpr KeySchema kStudyKeys[] = {
     {.name = "transition_s", .required = false},
     {.name = "write_trials", .required = false},
     {.name = "max_failure_fraction", .required = false},
+    {.name = "sweep", .required = false, .children = kSweepKeys},
     {.name = "accelerometer", .required = false, .children = kAccelerometerKeys},
     {.name = "gyroscope", .required = false, .children = kGyroscopeKeys},
 };
@@ -115,12 +123,16 @@ constexpr KeySchema kStudyKeys[] = {
 // ----------------------------------------------------------------------------------
 // Value tables
 
-enum class StudyKind { kMonteCarlo, kSampleSizeSweep, kPositionSets };
+enum class StudyKind { kMonteCarlo, kSampleSizeSweep, kPositionSets, kParameterSweep };
 constexpr Choice<StudyKind> kStudyKinds[] = {
     {"monte_carlo", StudyKind::kMonteCarlo},
     {"sample_size_sweep", StudyKind::kSampleSizeSweep},
     {"position_sets", StudyKind::kPositionSets},
+    {"parameter_sweep", StudyKind::kParameterSweep},
 };
+
+// sweep.methods: the accelerometer's names; "mmpm" is taken as "mpm".
+constexpr std::string_view kSweepMethods[] = {"spm", "mspm", "mpm", "mmpm"};
 
 constexpr Choice<sim::NoiseGeneration> kNoiseGenerations[] = {
     {"aggregate", sim::NoiseGeneration::kAggregate},
@@ -470,6 +482,72 @@ void ReadStudyPositions(const Field& root, StudyConfig& config) {
   if (total.present()) config.total_samples = cy::ReadInteger(total, 1, kMaxInt);
 }
 
+// A non-empty list of scalars, as written.
+std::vector<std::string> ReadScalarList(const Field& field, std::string_view what) {
+  if (!field.node().IsSequence() || field.node().size() == 0) {
+    field.Fail("value '" + field.ValueText() + "': expected a list of " +
+               std::string(what));
+  }
+  std::vector<std::string> items;
+  for (std::size_t i = 0; i < field.node().size(); ++i) {
+    const Field item = field.Item(i);
+    if (!item.node().IsScalar()) {
+      item.Fail("value '" + item.ValueText() + "': expected one of " + std::string(what));
+    }
+    items.push_back(item.node().Scalar());
+  }
+  return items;
+}
+
+// The leading column: the keys' common last part ("pose_error_deg"), else "value".
+std::string SweepColumn(const std::vector<std::string>& keys) {
+  const auto last = [](const std::string& key) {
+    return key.substr(key.find_last_of('.') + 1);
+  };
+  for (const std::string& key : keys) {
+    if (last(key) != last(keys.front())) return "value";
+  }
+  return last(keys.front());
+}
+
+// sweep: for study: parameter_sweep, and required there.
+void ReadSweep(const Field& root, StudyConfig& config) {
+  const Field sweep = root.Child("sweep");
+  if (config.study != "parameter_sweep") {
+    if (sweep.present()) sweep.FailAtKey("is for study: parameter_sweep only");
+    return;
+  }
+  if (!sweep.present()) {
+    sweep.FailRaw("key 'sweep': missing (required for study: parameter_sweep)");
+  }
+  ParameterSweep s;
+  const Field keys = sweep.Child("keys");
+  s.keys = ReadScalarList(keys, "study keys, e.g. [gyroscope.rig.pose_error_deg]");
+  s.values = ReadScalarList(sweep.Child("values"), "values, e.g. [0, 0.01, 0.1]");
+  const Field methods = sweep.Child("methods");
+  if (methods.present()) {
+    s.methods = ReadScalarList(methods, "methods: spm, mspm, mpm");
+    for (std::size_t i = 0; i < s.methods.size(); ++i) {
+      std::string& m = s.methods[i];
+      if (std::find(std::begin(kSweepMethods), std::end(kSweepMethods), m) ==
+          std::end(kSweepMethods)) {
+        cy::FailChoice(methods.Item(i), std::span(kSweepMethods).first(3));
+      }
+      if (m == "mmpm") m = "mpm";
+    }
+  }
+  for (std::size_t i = 0; i < s.keys.size(); ++i) {
+    const std::string& key = s.keys[i];
+    const bool method_key = key.ends_with(".method");
+    if (key == "study" || key.starts_with("sweep") || (method_key && methods.present())) {
+      keys.Item(i).FailValue(method_key ? "is set by sweep.methods"
+                                        : "cannot be swept (it defines the sweep)");
+    }
+  }
+  s.column = SweepColumn(s.keys);
+  config.sweep = std::move(s);
+}
+
 StudyConfig ReadStudy(const Field& root) {
   StudyConfig config;
   config.study = ReadStudyKind(root.Child("study"));
@@ -492,8 +570,30 @@ StudyConfig ReadStudy(const Field& root) {
   if (max_failures.present()) {
     config.max_failure_fraction = cy::ReadNumber(max_failures, kFraction);
   }
+  ReadSweep(root, config);
   ReadSensors(root, config);
   return config;
+}
+
+// What every point of a sweep overrides: the study without its sweep section.
+std::string SweepPointYaml(const YAML::Node& root) {
+  YAML::Node point = YAML::Clone(root);
+  point.remove("sweep");
+  point["study"] = "monte_carlo";
+  return YAML::Dump(point);
+}
+
+// The method override of one sensor section for a sweep's method name ("mpm" is
+// the norm method, whatever the sensor calls it).
+std::string MethodOverride(const SensorSpec& spec, const std::string& method) {
+  std::string name = method;
+  if (method == "mpm") {
+    for (const Choice<Method>& own : spec.methods) {
+      if (own.value == Method::kNorm) name = own.name;
+    }
+  }
+  std::string text(spec.section);
+  return text.append(".method=").append(name);
 }
 
 YAML::Node ParseYaml(const std::string& yaml_text, std::string_view source) {
@@ -527,7 +627,41 @@ StudyConfig ParseStudyConfig(const std::string& yaml_text, std::string_view sour
   StudyConfig config = ReadStudy(top);
   config.source = std::string(source);
   config.resolved_yaml = YAML::Dump(root);
+  if (config.sweep) {
+    config.sweep->point_yaml = SweepPointYaml(root);
+    ParameterSweepPoints(config);  // every point valid before any trial runs
+  }
   return config;
+}
+
+std::vector<SweepPoint> ParameterSweepPoints(const StudyConfig& study) {
+  if (!study.sweep) return {};
+  const ParameterSweep& sweep = *study.sweep;
+  const std::vector<std::string> own_method{""};
+  const auto& methods = sweep.methods.empty() ? own_method : sweep.methods;
+  std::vector<SweepPoint> points;
+  for (std::size_t v = 0; v < sweep.values.size(); ++v) {
+    for (const std::string& method : methods) {
+      std::vector<std::string> overrides;
+      for (const std::string& key : sweep.keys) {
+        overrides.push_back(std::string(key).append("=").append(sweep.values[v]));
+      }
+      if (!method.empty()) {
+        for (const SensorSpec& spec : kSensors) {
+          if (std::find_if(study.sensors.begin(), study.sensors.end(),
+                           [&](const auto& s) { return s.kind == spec.kind; }) !=
+              study.sensors.end()) {
+            overrides.push_back(MethodOverride(spec, method));
+          }
+        }
+      }
+      SweepPoint p{sweep.values[v], method,
+                   ParseStudyConfig(sweep.point_yaml, study.source, overrides)};
+      p.config.seed = PointSeed(study.seed, v);
+      points.push_back(std::move(p));
+    }
+  }
+  return points;
 }
 
 StudyConfig LoadStudyConfig(const std::string& path,

@@ -37,6 +37,20 @@ struct SensorStudyConfig {
   sim::RigErrors rig;                  // [rad], relative, latitude [rad]
 };
 
+// parameter_sweep: the monte_carlo study run once for every value of `values` (and
+// every method of `methods`), each value written to every key of `keys`.
+struct ParameterSweep {
+  std::vector<std::string> keys;  // dotted value keys, e.g. gyroscope.rig.pose_error_deg
+  std::vector<std::string> values;  // YAML scalars, as written
+  // "spm", "mspm" or "mpm" (the norm method: MPM, or MMPM for the gyroscope); empty:
+  // each sensor's own method.
+  std::vector<std::string> methods;
+  std::string column;  // the leading column: the keys' last part, or "value"
+  // The study without `sweep` and with study: monte_carlo, as YAML text: what each
+  // point overrides.
+  std::string point_yaml;
+};
+
 struct StudyConfig {
   std::string source;  // the file path (or "<string>")
   std::string study = "monte_carlo";
@@ -62,6 +76,7 @@ struct StudyConfig {
   // A sensor whose share of failed fits exceeds this is reported loudly (report.md,
   // stderr); the statistics always use the converged fits only.
   double max_failure_fraction = 0.01;
+  std::optional<ParameterSweep> sweep;     // parameter_sweep only
   std::vector<SensorStudyConfig> sensors;  // accelerometer first, then gyroscope
   // The study file after --set overrides, as YAML text: the manifest records it.
   std::string resolved_yaml;
@@ -74,6 +89,18 @@ StudyConfig LoadStudyConfig(const std::string& path,
 // The same from text; `source` names it in messages.
 StudyConfig ParseStudyConfig(const std::string& yaml_text, std::string_view source,
                              const std::vector<std::string>& overrides = {});
+
+// One point of a parameter_sweep: the value, the method ("" when the sweep has
+// none) and the monte_carlo study it runs, with the seed of the value's index
+// (PointSeed), so that every method of a value sees the same data.
+struct SweepPoint {
+  std::string value;
+  std::string method;
+  StudyConfig config;
+};
+// The points of a parameter_sweep study, values outer and methods inner, each
+// validated as a study of its own. Throws ConfigError naming the key and value.
+std::vector<SweepPoint> ParameterSweepPoints(const StudyConfig& study);
 
 // Unit conversions at the config boundary.
 inline constexpr double kStandardGravityMps2 = 9.80665;  // 1 g, defines 1 mg

@@ -5,6 +5,7 @@ mpcal_add_test(experiments_tests
     block_engine_test.cc
     fit_table_test.cc
     fuzz_regressions_test.cc
+    parameter_sweep_test.cc
     position_sets_test.cc
     resume_test.cc
     run_study_test.cc
