@@ -1,0 +1,351 @@
+#!/usr/bin/env python3
+"""results/rig_errors/report.md and its figures, from the summary.csv of the rig
+parameter_sweep studies only (every number below is read or computed from them):
+
+pose_error.png  relative RMS of SF, b and th (mean over the axes) against the pose
+                error, per method, with each method's bound of the ideal rig;
+turntable.png   the mean SF error against the table's rate error, the SF RMS against
+                the rate's scatter, and the mean SF error against the site latitude,
+                turning one way and both ways, each with its first-order prediction.
+"""
+import argparse
+import csv
+import math
+import os
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+EARTH_RATE = 7.292115e-5  # rad/s, WGS 84 (sim/rig.h)
+METHOD_STYLE = {"spm": ("tab:orange", "s"), "mspm": ("tab:green", "^"), "mpm": ("tab:blue", "o")}
+METHOD_LABEL = {("accelerometer", "mpm"): "MPM", ("gyroscope", "mpm"): "MMPM",
+                ("accelerometer", "spm"): "SPM", ("gyroscope", "spm"): "SPM",
+                ("accelerometer", "mspm"): "MSPM", ("gyroscope", "mspm"): "MSPM"}
+PARAMETERS = [("scale_factor", "SF"), ("bias", "b"), ("nonorthogonality", "θ")]
+
+
+def read(folder):
+    with open(os.path.join(folder, "summary.csv"), newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def column(rows):
+    return next(iter(rows[0]))  # the swept key: the first leading column
+
+
+def values(rows):
+    key, seen = column(rows), []
+    for r in rows:
+        if r[key] not in seen:
+            seen.append(r[key])
+    return seen
+
+
+def select(rows, value, method, sensor, parameter):
+    key = column(rows)
+    return [r for r in rows if r[key] == value and r["method"] == method and
+            r["sensor"] == sensor and r["parameter"] == parameter]
+
+
+def mean_of(rows, field):
+    xs = [float(r[field]) for r in rows if r[field]]
+    return sum(xs) / len(xs) if xs else None
+
+
+def mean_bias(rows):
+    """Mean error over the axes and its standard error (std / sqrt(M) per axis)."""
+    b = [float(r["bias"]) for r in rows]
+    se = [float(r["std"]) / math.sqrt(int(r["trials_ok"])) for r in rows]
+    return sum(b) / len(b), math.sqrt(sum(s * s for s in se)) / len(se)
+
+
+def positions(xs):
+    """Plot positions on a log axis: 0 one decade below the smallest non-zero."""
+    nonzero = [x for x in xs if x > 0]
+    zero_at = min(nonzero) / 10 if nonzero else 1.0
+    return [x if x > 0 else zero_at for x in xs], zero_at
+
+
+def sensors(rows):
+    return [s for s in ("accelerometer", "gyroscope") if any(r["sensor"] == s for r in rows)]
+
+
+def methods(rows):
+    return [m for m in ("spm", "mspm", "mpm") if any(r["method"] == m for r in rows)]
+
+
+# --- pose error ---------------------------------------------------------------------
+
+def pose_figure(rows, out):
+    vals = values(rows)
+    xs, zero_at = positions([float(v) for v in vals])
+    fig, axes = plt.subplots(len(sensors(rows)), 3, figsize=(12, 3.6 * len(sensors(rows))),
+                             squeeze=False)
+    for i, sensor in enumerate(sensors(rows)):
+        for j, (parameter, symbol) in enumerate(PARAMETERS):
+            ax = axes[i][j]
+            for m in methods(rows):
+                color, marker = METHOD_STYLE[m]
+                ys = [mean_of(select(rows, v, m, sensor, parameter), "relative_rms_pct")
+                      for v in vals]
+                label = METHOD_LABEL[(sensor, m)]
+                if parameter == "nonorthogonality" and m == "spm":
+                    label += " (θ taken as 0)"
+                ax.plot(xs, ys, marker=marker, color=color, ms=4, lw=1, label=label)
+                bound = mean_of(select(rows, vals[0], m, sensor, parameter),
+                                "crlb_std")
+                true = mean_of(select(rows, vals[0], m, sensor, parameter), "true_value")
+                if bound and true:
+                    ax.axhline(100 * bound / abs(true), color=color, ls="--", lw=0.7)
+            ax.set_xscale("log")
+            ax.set_yscale("log")
+            ticks = [zero_at] + [x for x in xs if x > zero_at]
+            ax.set_xticks(ticks)
+            ax.set_xticklabels(["0"] + [f"{x:g}" for x in ticks[1:]], fontsize=7)
+            ax.set_xlabel("pose error σ_p [deg]")
+            ax.set_ylabel(f"relative RMS of {symbol} [%]")
+            ax.set_title(f"{sensor}: {symbol}", fontsize=9)
+            ax.grid(True, which="both", alpha=0.3)
+            if j != 1:
+                ax.legend(fontsize=7)
+    fig.suptitle("Pose error: known-orientation methods against the norm method "
+                 "(dashed: bound of the ideal rig)", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(out, dpi=130)
+    plt.close(fig)
+
+
+def crossover(rows, sensor, method, against="mpm"):
+    """The smallest swept value at which `method`'s mean SF RMS exceeds `against`'s."""
+    for v in values(rows):
+        a = mean_of(select(rows, v, method, sensor, "scale_factor"), "relative_rms_pct")
+        b = mean_of(select(rows, v, against, sensor, "scale_factor"), "relative_rms_pct")
+        if a is not None and b is not None and a > b:
+            return v
+    return None
+
+
+# Far beyond the sampling error of an RMS (1/sqrt(2 M) = 1.6 % at M = 2000 trials).
+GROWTH = 0.10
+
+
+def degrades_from(rows, sensor, method):
+    """The smallest value at which the mean SF RMS exceeds its first value's by GROWTH."""
+    vals = values(rows)
+    base = mean_of(select(rows, vals[0], method, sensor, "scale_factor"), "relative_rms_pct")
+    for v in vals[1:]:
+        if mean_of(select(rows, v, method, sensor, "scale_factor"),
+                   "relative_rms_pct") > (1 + GROWTH) * base:
+            return v
+    return None
+
+
+def worst_ratio(rows, method, sensor):
+    ratios = [float(r["rms_to_crlb"]) for r in rows
+              if r["method"] == method and r["sensor"] == sensor and r["rms_to_crlb"]]
+    return max(ratios) if ratios else None
+
+
+def pose_section(rows):
+    vals = values(rows)
+    out = ["## Pose error\n",
+           "Each position's true direction is the nominal one turned by a random small "
+           "rotation, σ_p per component (`rig.pose_error_deg`), new in every trial; SPM, "
+           "MSPM and the norm method calibrate the same data at each value. Relative RMS, "
+           "%, mean over the three axes; the bound is that of the ideal rig.\n",
+           "![pose error](pose_error.png)\n"]
+    for sensor in sensors(rows):
+        out.append(f"\n### {sensor}\n")
+        header = "| σ_p [deg] | " + " | ".join(
+            f"{METHOD_LABEL[(sensor, m)]} {s}" for m in methods(rows)
+            for p, s in PARAMETERS if not (m == "spm" and p == "nonorthogonality")) + " |"
+        out.append(header)
+        out.append("|" + "---|" * (header.count("|") - 1))
+        for v in vals:
+            cells = []
+            for m in methods(rows):
+                for p, _ in PARAMETERS:
+                    if m == "spm" and p == "nonorthogonality":
+                        continue
+                    cells.append(f"{mean_of(select(rows, v, m, sensor, p), 'relative_rms_pct'):.3g}")
+            out.append(f"| {v} | " + " | ".join(cells) + " |")
+        norm = METHOD_LABEL[(sensor, "mpm")]
+        out.append("")
+        out.append(f"- {norm}: the largest RMS/CRLB over every value and parameter is "
+                   f"{worst_ratio(rows, 'mpm', sensor):.3f}; the pose error does not "
+                   "reach it (it never reads a direction).")
+        for m in ("mspm", "spm"):
+            v = crossover(rows, sensor, m)
+            at_zero = mean_of(select(rows, vals[0], m, sensor, "scale_factor"),
+                              "relative_rms_pct")
+            norm_zero = mean_of(select(rows, vals[0], "mpm", sensor, "scale_factor"),
+                                "relative_rms_pct")
+            if v is None:
+                text = f"its SF error stays below {norm}'s over the whole range"
+            elif v == vals[0]:
+                text = f"its SF error exceeds {norm}'s at every value"
+            else:
+                text = f"from σ_p = {v}° on its SF error exceeds {norm}'s"
+            worse = degrades_from(rows, sensor, m)
+            grows = (f"it grows more than {GROWTH:.0%} above its σ_p = 0 value from "
+                     f"σ_p = {worse}° on" if worse else
+                     f"it stays within {GROWTH:.0%} of its σ_p = 0 value")
+            out.append(f"- {METHOD_LABEL[(sensor, m)]}: SF {at_zero:.3g} % at σ_p = 0 "
+                       f"({norm}: {norm_zero:.3g} %); {text}; {grows}.")
+    return out
+
+
+# --- turntable ----------------------------------------------------------------------
+
+def sf_bias_ppm(rows, value, method):
+    b, se = mean_bias(select(rows, value, method, "gyroscope", "scale_factor"))
+    return 1e6 * b, 1e6 * se
+
+
+def true_sf(rows):
+    return mean_of([r for r in rows if r["sensor"] == "gyroscope" and
+                    r["parameter"] == "scale_factor"], "true_value")
+
+
+def rate_of(folder):
+    """The turntable rate [rad/s] recorded in the study's manifest."""
+    import json
+    with open(os.path.join(folder, "manifest.json")) as f:
+        resolved = json.load(f)["config_resolved"]
+    for line in resolved.splitlines():
+        if line.strip().startswith("turntable_rate_dps:"):
+            return math.radians(float(line.split(":", 1)[1]))
+    raise SystemExit(f"{folder}/manifest.json: no turntable_rate_dps")
+
+
+def turntable_figure(rate, jitter, earth, earth_both, rate_rad, out):
+    fig, axes = plt.subplots(1, 3, figsize=(13, 3.8))
+    sf = true_sf(rate)
+    ax = axes[0]
+    vals = [v for v in values(rate) if float(v) > 0]
+    for m in methods(rate):
+        color, marker = METHOD_STYLE[m]
+        ax.plot([float(v) for v in vals], [sf_bias_ppm(rate, v, m)[0] for v in vals],
+                marker=marker, color=color, ms=4, lw=1, label=METHOD_LABEL[("gyroscope", m)])
+    ax.plot([float(v) for v in vals], [(1 + sf) * float(v) for v in vals], "k--", lw=0.7,
+            label="(1 + SF) e")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("table rate error e [ppm]")
+    ax.set_ylabel("mean SF error [ppm]")
+    ax.set_title("systematic rate error", fontsize=9)
+    ax.legend(fontsize=7)
+    ax = axes[1]
+    vals = values(jitter)
+    xs, zero_at = positions([float(v) for v in vals])
+    for m in methods(jitter):
+        color, marker = METHOD_STYLE[m]
+        ax.plot(xs, [mean_of(select(jitter, v, m, "gyroscope", "scale_factor"),
+                             "relative_rms_pct") for v in vals],
+                marker=marker, color=color, ms=4, lw=1, label=METHOD_LABEL[("gyroscope", m)])
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xticks([zero_at] + [x for x in xs if x > zero_at])
+    ax.set_xticklabels(["0"] + [f"{x:g}" for x in xs if x > zero_at], fontsize=7)
+    ax.set_xlabel("rate scatter σ_e per visit [ppm]")
+    ax.set_ylabel("relative RMS of SF [%]")
+    ax.set_title("rate scatter", fontsize=9)
+    ax.legend(fontsize=7)
+    ax = axes[2]
+    lats = [float(v) for v in values(earth)]
+    for rows, ls, what in ((earth, "-", "one way"), (earth_both, ":", "both ways")):
+        b = [sf_bias_ppm(rows, v, "mpm") for v in values(rows)]
+        ax.errorbar(lats, [x for x, _ in b], yerr=[2 * s for _, s in b], ls=ls, marker="o",
+                    ms=4, color="tab:blue", capsize=2, label=f"MMPM, {what}")
+    ax.plot(lats, [1e6 * (1 + sf) * EARTH_RATE * math.sin(math.radians(x)) / rate_rad
+                   for x in lats], "k--", lw=0.7, label="(1 + SF) W sin(lat) / w")
+    ax.axhline(0, color="gray", lw=0.5)
+    ax.set_xlabel("site latitude [deg]")
+    ax.set_ylabel("mean SF error [ppm] (bars: 2 SE)")
+    ax.set_title("Earth rate", fontsize=9)
+    ax.legend(fontsize=7)
+    fig.suptitle("Turntable imperfections and the gyroscope scale factor", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(out, dpi=130)
+    plt.close(fig)
+
+
+def turntable_section(rate, jitter, earth, earth_both, rate_rad):
+    sf = true_sf(rate)
+    out = ["\n## Turntable\n",
+           f"The gyroscope of Table 1 (true SF {sf:g}) on a table at "
+           f"{math.degrees(rate_rad):g} °/s. Mean SF error over the three axes, ppm, ± "
+           "its standard error; first-order predictions from sim/rig.h.\n",
+           "![turntable](turntable.png)\n",
+           "\n### Systematic rate error e (`rig.rate_error_ppm`)\n",
+           "| e [ppm] | (1 + SF) e | " + " | ".join(
+               METHOD_LABEL[("gyroscope", m)] for m in methods(rate)) + " |",
+           "|---|---|" + "---|" * len(methods(rate))]
+    for v in values(rate):
+        cells = [f"{x:.1f} ± {s:.1f}" for x, s in (sf_bias_ppm(rate, v, m) for m in methods(rate))]
+        out.append(f"| {v} | {(1 + sf) * float(v):.1f} | " + " | ".join(cells) + " |")
+    out += ["", "Every method takes the rate as its reference, so none can tell a fast "
+            "table from a large scale factor: the error passes into SF one for one.",
+            "\n### Rate scatter σ_e (`rig.rate_jitter_ppm`)\n",
+            "| σ_e [ppm] | " + " | ".join(
+                f"{METHOD_LABEL[('gyroscope', m)]} SF RMS [%] (RMS/CRLB)"
+                for m in methods(jitter)) + " |",
+            "|---|" + "---|" * len(methods(jitter))]
+    for v in values(jitter):
+        cells = []
+        for m in methods(jitter):
+            rows = select(jitter, v, m, "gyroscope", "scale_factor")
+            cells.append(f"{mean_of(rows, 'relative_rms_pct'):.3g} "
+                         f"({mean_of(rows, 'rms_to_crlb'):.3f})")
+        out.append(f"| {v} | " + " | ".join(cells) + " |")
+    out += ["\n### Earth rate (`rig.site_latitude_deg`; `rig.both_directions`)\n",
+            "| latitude [deg] | (1 + SF) W sin(lat) / w | MMPM one way | MMPM both ways "
+            "| z both ways |", "|---|---|---|---|---|"]
+    worst_z = 0.0
+    for v in values(earth):
+        pred = 1e6 * (1 + sf) * EARTH_RATE * math.sin(math.radians(float(v))) / rate_rad
+        one, one_se = sf_bias_ppm(earth, v, "mpm")
+        both, both_se = sf_bias_ppm(earth_both, v, "mpm")
+        worst_z = max(worst_z, abs(both / both_se))
+        out.append(f"| {v} | {pred:.1f} | {one:.1f} ± {one_se:.1f} | {both:.1f} ± "
+                   f"{both_se:.1f} | {both / both_se:+.2f} |")
+    out += ["", f"Turning both ways the largest |z| of the mean SF error is {worst_z:.2f} "
+            f"over {len(values(earth))} latitudes "
+            f"({'consistent with' if worst_z < 3 else 'NOT consistent with'} no error at "
+            "|z| < 3): the pair cancels the axial Earth rate, at the cost of twice the "
+            "visits (which also halve the variance)."]
+    return out
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--pose", required=True, help="the rig_pose_error study folder")
+    ap.add_argument("--rate", required=True, help="the rig_rate_error study folder")
+    ap.add_argument("--jitter", required=True, help="the rig_rate_jitter study folder")
+    ap.add_argument("--earth", required=True, help="the rig_earth_rate study folder")
+    ap.add_argument("--earth-both", required=True, help="the same, both_directions: true")
+    ap.add_argument("--out", required=True, help="the folder for report.md and figures")
+    a = ap.parse_args()
+    pose, rate, jitter = read(a.pose), read(a.rate), read(a.jitter)
+    earth, earth_both = read(a.earth), read(a.earth_both)
+    rate_rad = rate_of(a.rate)
+    os.makedirs(a.out, exist_ok=True)
+    pose_figure(pose, os.path.join(a.out, "pose_error.png"))
+    turntable_figure(rate, jitter, earth, earth_both, rate_rad,
+                     os.path.join(a.out, "turntable.png"))
+    lines = ["# The price of assuming known orientations, and of the turntable\n",
+             "Made by `scripts/reproduce` (`scripts/rig_errors_report.py`) from the "
+             "summary.csv of the studies in this folder; each study's manifest.json "
+             "records its command and study file. Every number here is computed from "
+             "them.\n"]
+    lines += pose_section(pose)
+    lines += turntable_section(rate, jitter, earth, earth_both, rate_rad)
+    with open(os.path.join(a.out, "report.md"), "w") as f:
+        f.write("\n".join(lines) + "\n")
+
+
+if __name__ == "__main__":
+    main()
