@@ -31,34 +31,14 @@ std::vector<StudyPoint> Points(const StudyConfig& config) {
   return points;
 }
 
-estimators::DesignScores Score(const StudyConfig& c, const SensorStudyConfig& s) {
-  return estimators::ScoreDesign(s.method, s.truth, SensorDesign(c, s));
-}
-
-std::string CriteriaCsv(const std::vector<StudyPoint>& points) {
-  std::ostringstream out;
-  out << "position_set,positions,samples_per_position,sensor,method,rank,unobservable,"
-         "d_criterion,a_criterion,e_criterion,condition_number\n";
+std::vector<CriteriaRow> Criteria(const std::vector<StudyPoint>& points) {
+  std::vector<CriteriaRow> rows;
   for (const StudyPoint& p : points) {
     for (const SensorStudyConfig& s : p.config.sensors) {
-      const estimators::DesignScores scores = Score(p.config, s);
-      std::string unobservable;
-      for (std::string_view name : scores.unobservable) {
-        if (!unobservable.empty()) unobservable += ';';
-        unobservable += name;
-      }
-      out << p.label << ',' << p.config.positions.directions.size() << ','
-          << p.config.samples_per_position << ',' << SensorName(s.kind) << ','
-          << MethodLabel(s.kind, s.method) << ',' << scores.rank << ',' << unobservable;
-      const auto& c = scores.criteria;
-      for (double v : {c ? c->d : NAN, c ? c->a : NAN, c ? c->e : NAN,
-                       c ? c->condition_number : NAN}) {
-        out << ',' << FormatNumber(std::isnan(v) ? std::optional<double>() : v);
-      }
-      out << '\n';
+      rows.push_back(BuildCriteriaRow(p.config, s, p.label));
     }
   }
-  return out.str();
+  return rows;
 }
 
 std::string DirectionsCsv(const std::vector<StudyPoint>& points) {
@@ -93,7 +73,8 @@ std::string Report(const StudyConfig& config, const RunStudyOptions& options,
          "RMS/CRLB "
          "| failed |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const PointResult& p : results) {
-      const estimators::DesignScores sc = Score(p.point->config, sensor);
+      const estimators::DesignScores sc =
+          BuildCriteriaRow(p.point->config, sensor, p.label).scores;
       std::string unobservable;
       for (std::string_view u : sc.unobservable) {
         unobservable += u;
@@ -118,7 +99,9 @@ RunStudyOutcome RunPositionSets(const StudyConfig& config,
                                 const RunStudyOptions& options) {
   const std::vector<StudyPoint> points = Points(config);
   EnsureDirectory(options.out_dir);
-  WriteFileAtomically(options.out_dir / "criteria.csv", CriteriaCsv(points));
+  std::ostringstream criteria;
+  WriteCriteriaCsv(criteria, Criteria(points));
+  WriteFileAtomically(options.out_dir / "criteria.csv", criteria.str());
   WriteFileAtomically(options.out_dir / "directions.csv", DirectionsCsv(points));
   const StudyPointsResult result =
       RunStudyPoints(config, points, "position_set", options);

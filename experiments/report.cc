@@ -1,6 +1,7 @@
 #include "experiments/report.h"
 
 #include <algorithm>
+#include <initializer_list>
 #include <sstream>
 #include <utility>
 
@@ -135,24 +136,80 @@ std::int64_t FailedFits(const std::vector<SummaryRow>& rows, std::string_view se
   return 0;
 }
 
-std::string RenderCrlbTable(const StudyConfig& config, const std::vector<CrlbRow>& rows) {
+namespace {
+
+// A row of aligned columns: each cell padded to its width in characters (UTF-8 code
+// points, so that "–" takes one), one space between.
+std::string AlignedRow(std::initializer_list<std::pair<std::string, int>> cells) {
+  std::string row;
+  for (const auto& [text, width] : cells) {
+    row += text;
+    const auto chars = std::count_if(text.begin(), text.end(),
+                                     [](char c) { return (c & 0xC0) != 0x80; });
+    row.append(static_cast<std::size_t>(std::max<std::ptrdiff_t>(1, width - chars + 1)),
+               ' ');
+  }
+  row.back() = '\n';
+  return row;
+}
+
+std::string CriterionCell(const std::optional<estimators::DesignCriteria>& c,
+                          double estimators::DesignCriteria::*member) {
+  return Cell(c ? std::optional<double>((*c).*member) : std::nullopt);
+}
+
+}  // namespace
+
+std::string RenderCrlbTable(const StudyConfig& config, const std::vector<CrlbRow>& rows,
+                            const std::vector<CriteriaRow>& criteria) {
   std::ostringstream s;
   s << "Cramér–Rao bound, positions " << config.positions.name << " ("
     << config.positions.directions.size() << "), " << config.samples_per_position
     << " samples per position\n\n";
-  char line[160];
-  std::snprintf(line, sizeof line, "%-14s %-17s %-4s %-12s %-4s %-14s %-10s %s\n",
-                "sensor", "parameter", "axis", "true", "unit", "crlb_std", "rel_crlb_%",
-                "observable");
-  s << line;
+  s << AlignedRow({{"sensor", 14},
+                   {"parameter", 17},
+                   {"axis", 4},
+                   {"true", 12},
+                   {"unit", 4},
+                   {"crlb_std", 14},
+                   {"rel_crlb_%", 10},
+                   {"observable", 0}});
   for (const CrlbRow& r : rows) {
-    std::snprintf(line, sizeof line, "%-14s %-17s %-4s %-12s %-4s %-14s %-10s %s\n",
-                  std::string(r.sensor).c_str(), std::string(r.label.parameter).c_str(),
-                  std::string(r.label.axis).c_str(), FormatNumber(r.true_value).c_str(),
-                  std::string(r.label.unit).c_str(), Cell(r.crlb_std).c_str(),
-                  Pct(r.relative_crlb_pct).c_str(),
-                  std::string(ObservabilityName(r.observability)).c_str());
-    s << line;
+    s << AlignedRow({{std::string(r.sensor), 14},
+                     {std::string(r.label.parameter), 17},
+                     {std::string(r.label.axis), 4},
+                     {FormatNumber(r.true_value), 12},
+                     {std::string(r.label.unit), 4},
+                     {Cell(r.crlb_std), 14},
+                     {Pct(r.relative_crlb_pct), 10},
+                     {std::string(ObservabilityName(r.observability)), 0}});
+  }
+  s << "\nDesign scores (scaled information, estimators/design_scores.h; A smaller, D "
+       "and E larger is better)\n\n";
+  s << AlignedRow({{"sensor", 14},
+                   {"method", 6},
+                   {"positions", 9},
+                   {"rank", 4},
+                   {"D", 14},
+                   {"A", 14},
+                   {"E", 14},
+                   {"condition", 0}});
+  using estimators::DesignCriteria;
+  for (const CriteriaRow& r : criteria) {
+    const auto& c = r.scores.criteria;
+    s << AlignedRow({{std::string(r.sensor), 14},
+                     {std::string(r.method), 6},
+                     {std::to_string(r.positions), 9},
+                     {std::to_string(r.scores.rank), 4},
+                     {CriterionCell(c, &DesignCriteria::d), 14},
+                     {CriterionCell(c, &DesignCriteria::a), 14},
+                     {CriterionCell(c, &DesignCriteria::e), 14},
+                     {CriterionCell(c, &DesignCriteria::condition_number), 0}});
+    if (!r.scores.unobservable.empty()) {
+      s << "  " << r.sensor << " (" << r.method << "): not identifiable; unobservable:";
+      for (std::string_view name : r.scores.unobservable) s << ' ' << name;
+      s << '\n';
+    }
   }
   return s.str();
 }

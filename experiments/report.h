@@ -37,7 +37,8 @@ std::string FormatRatio(const std::optional<double>& ratio);
 // A sensor's failed fits (every row of a sensor holds the same count).
 std::int64_t FailedFits(const std::vector<SummaryRow>& rows, std::string_view sensor);
 
-// The bound alone, as `mpcal crlb` prints it.
-std::string RenderCrlbTable(const StudyConfig& config, const std::vector<CrlbRow>& rows);
+// The bound alone and the design's scores, as `mpcal crlb` prints them.
+std::string RenderCrlbTable(const StudyConfig& config, const std::vector<CrlbRow>& rows,
+                            const std::vector<CriteriaRow>& criteria);
 
 }  // namespace mpcal::experiments

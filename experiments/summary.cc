@@ -120,6 +120,39 @@ void WriteCrlbCsv(std::ostream& out, const std::vector<CrlbRow>& rows) {
   }
 }
 
+CriteriaRow BuildCriteriaRow(const StudyConfig& config, const SensorStudyConfig& sensor,
+                             std::string position_set) {
+  const estimators::Design design = SensorDesign(config, sensor);
+  return {std::move(position_set),
+          design.directions.size(),
+          config.samples_per_position,
+          SensorName(sensor.kind),
+          MethodLabel(sensor.kind, sensor.method),
+          estimators::ScoreDesign(sensor.method, sensor.truth, design)};
+}
+
+void WriteCriteriaCsv(std::ostream& out, const std::vector<CriteriaRow>& rows) {
+  out << "position_set,positions,samples_per_position,sensor,method,rank,unobservable,"
+         "d_criterion,a_criterion,e_criterion,condition_number\n";
+  for (const CriteriaRow& r : rows) {
+    std::string unobservable;
+    for (std::string_view name : r.scores.unobservable) {
+      if (!unobservable.empty()) unobservable += ';';
+      unobservable += name;
+    }
+    out << r.position_set << ',' << r.positions << ',' << r.samples_per_position << ','
+        << r.sensor << ',' << r.method << ',' << r.scores.rank << ',' << unobservable;
+    const auto& c = r.scores.criteria;
+    for (const std::optional<double> v :
+         {c ? std::optional(c->d) : std::nullopt, c ? std::optional(c->a) : std::nullopt,
+          c ? std::optional(c->e) : std::nullopt,
+          c ? std::optional(c->condition_number) : std::nullopt}) {
+      out << ',' << FormatNumber(v);
+    }
+    out << '\n';
+  }
+}
+
 void WriteSummaryCsv(std::ostream& out, const std::vector<SummaryRow>& rows,
                      const LeadingColumn& leading) {
   if (!leading.name.empty()) out << leading.name << ',';

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "estimators/crlb.h"
+#include "estimators/design_scores.h"
 #include "experiments/accumulator.h"
 #include "experiments/monte_carlo.h"
 #include "experiments/parameter_table.h"
@@ -63,6 +64,23 @@ estimators::Design SensorDesign(const StudyConfig& config,
 estimators::Crlb SensorCrlb(const StudyConfig& config, const SensorStudyConfig& sensor);
 
 void WriteCrlbCsv(std::ostream& out, const std::vector<CrlbRow>& rows);
+
+// How informative the positions are for one sensor and its method: rank,
+// unobservable parameters, the scaled D-, A-, E-criteria and the condition number
+// (estimators/design_scores.h), at the truth, of SensorDesign.
+struct CriteriaRow {
+  std::string position_set;   // its name, or the point's label
+  std::size_t positions = 0;  // the visits (twice the set turning both ways)
+  int samples_per_position = 0;
+  std::string_view sensor;
+  std::string_view method;  // MethodLabel
+  estimators::DesignScores scores;
+};
+CriteriaRow BuildCriteriaRow(const StudyConfig& config, const SensorStudyConfig& sensor,
+                             std::string position_set);
+// criteria.csv: the unobservable parameters joined by ';', empty criteria when the
+// design does not identify every estimated parameter.
+void WriteCriteriaCsv(std::ostream& out, const std::vector<CriteriaRow>& rows);
 
 // An extra first column of a table (e.g. samples_per_position of a sweep): its name
 // and one value per row; no column when the name is empty.

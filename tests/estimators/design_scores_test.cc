@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "sim/position_set.h"
 #include "tests/estimators/test_designs.h"
 #include "tests/estimators/test_util.h"
 
@@ -224,6 +225,73 @@ TEST(DesignScoresTest, NormCriteriaMatchFiniteDifferenceFisher) {
     ASSERT_TRUE(s.identifiable());
     ExpectCriteriaNear(*s.criteria, FromEigenvalues({l.data(), l.data() + l.size()}),
                        1e-7, "n = " + std::to_string(design.directions.size()));
+  }
+}
+
+// --- Every named position set against an independent information -------------------
+
+// MSPM's information from the rows of H = dl/dxi written out from Eq. (4) (as in
+// KnownOrientationMatchesClosedForm, unscaled): l is linear in xi, so H holds at any
+// truth.
+ParamMatrix KnownOrientationFisherByHand(const Design& d) {
+  const double s2 = d.sigma * d.sigma / d.samples_per_position;
+  ParamMatrix J = ParamMatrix::Zero();
+  for (const Eigen::Vector3d& u : d.directions) {
+    const Eigen::Vector3d x = d.K * u;
+    Eigen::Matrix<double, 3, kNumParams> H = Eigen::Matrix<double, 3, kNumParams>::Zero();
+    H(0, kSfX) = x.x();
+    H(1, kSfY) = x.y();
+    H(2, kSfZ) = x.z();
+    H(0, kBiasX) = H(1, kBiasY) = H(2, kBiasZ) = 1.0;
+    H(1, kThetaYz) = -x.x();
+    H(2, kThetaZy) = x.x();
+    H(2, kThetaZx) = -x.y();
+    J += H.transpose() * H / s2;
+  }
+  return J;
+}
+
+// sqrt(diag(J^-1)), J inverted through its scaled form (condition < 1e4 here).
+ParamVector BoundOf(const ParamMatrix& J, const ParamVector& c) {
+  const ParamMatrix Js = c.asDiagonal() * J * c.asDiagonal();
+  const ParamMatrix inverse = c.asDiagonal() * Js.inverse() * c.asDiagonal();
+  return inverse.diagonal().cwiseSqrt();
+}
+
+// Every named set of sim/position_set.h, as the library makes it: MPM's bound against
+// the finite-difference information (1e-7 relative on the criteria, so ~1e-6 on a
+// bound through the inverse: 1e-5), MSPM's against the hand-written H (rounding:
+// 1e-10). A set the norm cannot resolve (six: th; corners8: the SF) has that many
+// eigenvalues of the finite-difference information below 1e-6 of the largest.
+TEST(DesignScoresTest, EveryNamedSetsBoundMatchesAnIndependentInformation) {
+  const CalibrationModel truth = Table1Accelerometer();
+  for (const char* spec : {"six", "cube26", "cube18", "cube14", "cube20", "edges12",
+                           "corners8", "fibonacci:14", "fibonacci:26", "cap:14:90",
+                           "cap:26:45", "random:14", "random:26:3"}) {
+    const Design design = AccelDesign(sim::MakePositionSet(spec).directions);
+    const ParamVector c = DefaultParameterScales(design.K);
+    const DesignScores mspm = ScoreDesign(Method::kKnownOrientationLsq, truth, design);
+    ASSERT_TRUE(mspm.identifiable()) << spec;
+    const ParamVector by_hand = BoundOf(KnownOrientationFisherByHand(design), c);
+    const DesignScores mpm = ScoreDesign(Method::kNorm, truth, design);
+    const ParamMatrix fd = FiniteDifferenceFisher(truth, design);
+    const Eigen::VectorXd l =
+        Eigen::SelfAdjointEigenSolver<ParamMatrix>(c.asDiagonal() * fd * c.asDiagonal())
+            .eigenvalues();
+    const auto resolved = std::count_if(
+        l.data(), l.data() + l.size(), [&](double v) { return v > 1e-6 * l.maxCoeff(); });
+    EXPECT_EQ(mpm.rank, resolved) << spec;
+    const std::string_view name(spec);
+    EXPECT_EQ(mpm.identifiable(), name != "six" && name != "corners8") << spec;
+    const ParamVector by_differences =
+        mpm.identifiable() ? BoundOf(fd, c) : ParamVector();
+    for (int j = 0; j < kNumParams; ++j) {
+      EXPECT_NEAR(mspm.crlb_std[j], by_hand[j], 1e-10 * by_hand[j]) << spec << " " << j;
+      if (mpm.identifiable()) {
+        EXPECT_NEAR(mpm.crlb_std[j], by_differences[j], 1e-5 * by_differences[j])
+            << spec << " " << j;
+      }
+    }
   }
 }
 

@@ -3,6 +3,7 @@ mpcal_add_test(experiments_tests
   SOURCES
     accumulator_test.cc
     block_engine_test.cc
+    crlb_command_test.cc
     fit_table_test.cc
     fuzz_regressions_test.cc
     parameter_sweep_test.cc
