@@ -227,6 +227,33 @@ def claim3(a, white, slopes):
     return out
 
 
+def rig_evidence(folder):
+    """What the rig studies say about MMPM in real conditions (results/rig_errors)."""
+    if not folder:
+        return []
+    pose = read(os.path.join(folder, "pose_error", "summary.csv"))
+    worst = max(num(r["rms_to_crlb"]) for r in pose
+                if r["method"] == "mpm" and r["rms_to_crlb"])
+    top = pose[-1]["pose_error_deg"]
+
+    def sf_bias(study, latitude):
+        rows = [r for r in read(os.path.join(folder, study, "summary.csv"))
+                if r["site_latitude_deg"] == latitude and r["method"] == "mpm" and
+                r["sensor"] == "gyroscope" and r["parameter"] == "scale_factor"]
+        return (sum(num(r["bias"]) for r in rows) / len(rows), num(rows[0]["true_value"]))
+
+    lat = "56.5"  # Tomsk, where [Paper] calibrated
+    one, true = sf_bias("earth_rate", lat)
+    both, _ = sf_bias("earth_rate_both", lat)
+    return ["What the synthetic rig studies can say (results/rig_errors/report.md): the norm "
+            f"methods are immune to mounting errors (largest RMS/CRLB {worst:.3f} up to a "
+            f"pose error of {top}°, where MSPM's and SPM's errors are many times their bounds), but the turntable's rate error "
+            "passes one for one into the gyro scale factors, and at the latitude of Tomsk "
+            f"({lat}°) the Earth rate shifts each gyro SF by {1e6 * one:+.0f} ppm when the "
+            f"table turns one way ({100 * one / true:.0f} % of Table 1's true SF {true:g}), "
+            f"{1e6 * both:+.1f} ppm when it turns both ways. The paper does not say which.", ""]
+
+
 def claim4(a):
     lines, zs = specification(read(a.table2), read(a.table3))
     acc = {k: z for k, z in zs.items() if k[0] == "accelerometer"}
@@ -241,7 +268,7 @@ def claim4(a):
             "MMPM is usable in real conditions.", "",
             "Data: [Paper, Table 2] against [Paper, Table 3] (z = (value − mean) / SD).", "",
             *lines, "", verdict, "Whether MMPM is usable on real data cannot be decided from "
-            "synthetic studies; that needs recorded logs.", ""]
+            "synthetic studies; that needs recorded logs.", "", *rig_evidence(a.rig)]
 
 
 def main():
@@ -249,6 +276,7 @@ def main():
     for name in ("--informativeness", "--white", "--table2", "--table3", "--out"):
         ap.add_argument(name, required=True)
     ap.add_argument("--drift", help="output folder of the drift sweep, if run")
+    ap.add_argument("--rig", help="the folder of the rig_errors studies, if run")
     ap.add_argument("--allan", nargs="*", default=[],
                     help="output folders of mpcal allan for the drift noise model")
     a = ap.parse_args()
