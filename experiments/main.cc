@@ -78,7 +78,12 @@ int Main(int argc, char** argv) {
   app.set_version_flag("--version", std::string(MPCAL_VERSION));
 
   CommonArgs run_args;
-  CLI::App* run = app.add_subcommand("run", "run a Monte Carlo study");
+  CLI::App* run = app.add_subcommand(
+      "run",
+      "run a Monte Carlo study: the file's `study` key picks one design point "
+      "(monte_carlo), a grid of sample sizes (sample_size_sweep), several position "
+      "sets (position_sets) or the values of any key, methods side by side "
+      "(parameter_sweep); e.g. experiments/configs/rig_pose_error.yaml");
   AddCommon(*run, run_args);
   std::int64_t trials = 0;
   std::uint64_t seed = 0;

@@ -1,5 +1,6 @@
 #include "experiments/published_table.h"
 
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <set>
@@ -44,18 +45,28 @@ int ParseParameter(const std::string& source, int line, sim::SensorKind sensor,
            "' (scale_factor|bias: x,y,z; nonorthogonality: yz,zy,zx)");
 }
 
+// A decimal number (fixed or scientific; no hex, inf or nan) > 0 and within the
+// normal range of a double.
 double ParseValue(const std::string& source, int line, const std::string& text) {
-  std::size_t used = 0;
   double v = 0.0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), v,
+                                            std::chars_format::general);
+  if (error == std::errc::result_out_of_range) {
+    Fail(source, line, "relative_rms_pct '" + text + "' is out of the range of a double");
   }
-  if (used != text.size() || text.empty() || !std::isfinite(v) || v <= 0.0) {
-    Fail(source, line, "relative_rms_pct '" + text + "' must be a finite number > 0");
+  if (error != std::errc() || end != text.data() + text.size() || !std::isfinite(v) ||
+      v <= 0.0) {
+    Fail(source, line,
+         "relative_rms_pct '" + text + "' must be a decimal number > 0 (e.g. 8.1)");
   }
   return v;
+}
+
+// One line without its end: a trailing '\r' (a file saved with CRLF ends) goes.
+bool ReadLine(std::istream& in, std::string& text) {
+  if (!std::getline(in, text)) return false;
+  if (!text.empty() && text.back() == '\r') text.pop_back();
+  return true;
 }
 
 }  // namespace
@@ -64,12 +75,12 @@ std::vector<PublishedCell> ReadPublishedTable(std::istream& in,
                                               const std::string& source) {
   std::string text;
   int line = 1;
-  if (!std::getline(in, text) || text != kHeader) {
+  if (!ReadLine(in, text) || text != kHeader) {
     Fail(source, 1, "the header must be '" + std::string(kHeader) + "'");
   }
   std::vector<PublishedCell> cells;
   std::set<std::pair<int, int>> seen;
-  while (std::getline(in, text)) {
+  while (ReadLine(in, text)) {
     ++line;
     if (text.empty()) continue;
     const std::vector<std::string> f = SplitCsv(text);

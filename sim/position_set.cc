@@ -192,6 +192,7 @@ PositionSet ReadPositionSetCsv(const std::string& path) {
   std::string line;
   bool header = false;
   for (int number = 1; std::getline(in, line); ++number) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();  // CRLF line ends
     if (line.empty() || line[0] == '#') continue;
     const std::string where =
         "position set file '" + path + "' line " + std::to_string(number);

@@ -7,8 +7,10 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <random>
+#include <sstream>
 
 #include "experiments/parameter_table.h"
+#include "experiments/published_table.h"
 #include "experiments/summary.h"
 
 namespace mpcal::experiments {
@@ -106,6 +108,35 @@ TEST(FitTable, BadTableNamesTheLine) {
     EXPECT_NE(std::string(e.what()).find("'w'"), std::string::npos) << e.what();
   }
   std::filesystem::remove_all(dir);
+}
+
+// The value field: decimal numbers only, a clear word for each kind of bad value;
+// CRLF line ends are read like LF.
+TEST(PublishedTable, ValuesAndLineEnds) {
+  const std::string header = "sensor,parameter,axis,relative_rms_pct";
+  const auto read = [&](const std::string& value, const char* end = "\n") {
+    std::istringstream in(header + end + "accelerometer,bias,x," + value + end);
+    return ReadPublishedTable(in, "t.csv");
+  };
+  EXPECT_EQ(read("8.1").front().relative_rms_pct, 8.1);
+  EXPECT_EQ(read("8.1e0", "\r\n").front().relative_rms_pct, 8.1);
+  const auto error_of = [&](const std::string& value) -> std::string {
+    try {
+      read(value);
+    } catch (const ConfigError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  for (const char* bad : {"0x1p3", "inf", "nan", "-1", "0", "8.1%", ""}) {
+    EXPECT_NE(error_of(bad).find("must be a decimal number > 0"), std::string::npos)
+        << bad << ": " << error_of(bad);
+  }
+  for (const char* huge_or_tiny : {"1e400", "1e-400"}) {
+    EXPECT_NE(error_of(huge_or_tiny).find("out of the range of a double"),
+              std::string::npos)
+        << error_of(huge_or_tiny);
+  }
 }
 
 }  // namespace

@@ -229,6 +229,12 @@ TEST(PositionSetTest, CsvRoundTripAndErrors) {
   for (std::size_t i = 0; i < 7; ++i) {
     EXPECT_LE((back.directions[i] - fib.directions[i]).cwiseAbs().maxCoeff(), 4.5e-16);
   }
+  {
+    std::ofstream out(path);
+    out << "# saved with CRLF ends\r\nx,y,z\r\n1,0,0\r\n0,0,-1\r\n";
+  }
+  ASSERT_EQ(ReadPositionSetCsv(path).directions.size(), 2u);
+  EXPECT_EQ(ReadPositionSetCsv(path).directions[1], Eigen::Vector3d(0, 0, -1));
   for (const char* bad : {"x,y,z\n1,0\n", "x,y,z\n2,0,0\n", "1,0,0\n", "x,y,z\n"}) {
     {
       std::ofstream out(path);
