@@ -22,11 +22,26 @@ std::string Pct(const std::optional<double>& value) {
   return buffer;
 }
 
+// The rig's errors in the study file's units, "" for the ideal rig.
+std::string RigText(const sim::RigErrors& rig) {
+  std::ostringstream s;
+  if (rig.pose_sigma_rad > 0)
+    s << "; pose error " << RadToDeg(rig.pose_sigma_rad) << " deg";
+  if (rig.both_directions) s << "; turning both ways";
+  if (rig.rate_error != 0) s << "; rate error " << 1e6 * rig.rate_error << " ppm";
+  if (rig.rate_jitter_sigma > 0) {
+    s << "; rate scatter " << 1e6 * rig.rate_jitter_sigma << " ppm";
+  }
+  if (rig.latitude_rad)
+    s << "; Earth rate at latitude " << RadToDeg(*rig.latitude_rad) << " deg";
+  return s.str();
+}
+
 std::string DesignLine(const StudyConfig& config, const SensorStudyConfig& sensor) {
   std::ostringstream s;
   s << "method " << MethodLabel(sensor.kind, sensor.method) << ", positions `"
     << config.positions.name << "` (" << config.positions.directions.size() << "), "
-    << config.samples_per_position << " samples per position";
+    << config.samples_per_position << " samples per position" << RigText(sensor.rig);
   return s.str();
 }
 

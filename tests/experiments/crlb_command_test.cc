@@ -28,14 +28,6 @@ sample_rate_hz: 819.2
 )",
                                    kAccelerometerYaml, kGyroscopeYaml});
 
-// The lines of a CSV file.
-std::vector<std::string> Lines(const std::string& text) {
-  std::vector<std::string> lines;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) lines.push_back(line);
-  return lines;
-}
-
 // criteria.csv holds what ScoreDesign gives for each sensor's design, and the
 // printed table shows it.
 TEST(CrlbCommand, WritesTheBoundAndTheDesignScores) {

@@ -25,13 +25,6 @@ sample_rate_hz: 819.2
 )",
                                    kAccelerometerYaml});
 
-std::vector<std::string> Lines(const std::string& text) {
-  std::vector<std::string> lines;
-  std::istringstream s(text);
-  for (std::string line; std::getline(s, line);) lines.push_back(line);
-  return lines;
-}
-
 TEST(SampleSizeSweep, ListsAndDefaultsParse) {
   const StudyConfig c = ParseStudyConfig(kSweep, "<test>");
   EXPECT_EQ(c.sweep_samples_per_position, (std::vector<int>{100, 1000, 10000}));

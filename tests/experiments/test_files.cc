@@ -20,6 +20,13 @@ std::string ReadFile(const std::filesystem::path& path) {
   return s.str();
 }
 
+std::vector<std::string> Lines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream s(text);
+  for (std::string line; std::getline(s, line);) lines.push_back(line);
+  return lines;
+}
+
 std::filesystem::path FreshTempDir(std::string_view name) {
   std::ostringstream leaf;
   leaf << "mpcal_" << name << '_' << ::getpid();

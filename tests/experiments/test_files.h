@@ -7,6 +7,7 @@
 #include <initializer_list>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace mpcal::experiments::testing {
 
@@ -37,6 +38,9 @@ std::string Concat(std::initializer_list<std::string_view> parts);
 
 // The bytes of the file at `path` (empty if it cannot be opened).
 std::string ReadFile(const std::filesystem::path& path);
+
+// The lines of `text`, without their ends.
+std::vector<std::string> Lines(const std::string& text);
 
 // The path <temp>/mpcal_<name>_<pid>, with whatever was there removed (the directory
 // is not created): a place of this process's own for one run's outputs.
