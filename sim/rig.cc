@@ -1,6 +1,6 @@
 #include "sim/rig.h"
 
-#include <Eigen/Geometry>
+#include <Eigen/Geometry>  // cross
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -61,7 +61,9 @@ Eigen::Matrix<double, 3, 2> PerpendicularBasis(const Eigen::Vector3d& v) {
 Eigen::Vector3d RotateBy(const Eigen::Vector3d& phi, const Eigen::Vector3d& u) {
   const double angle = phi.norm();
   if (angle == 0.0) return u;
-  return Eigen::AngleAxisd(angle, phi / angle) * u;  // Rodrigues
+  const Eigen::Vector3d k = phi / angle;
+  const double c = std::cos(angle), s = std::sin(angle);
+  return c * u + s * k.cross(u) + ((1.0 - c) * k.dot(u)) * k;  // Rodrigues
 }
 
 std::vector<Eigen::Vector3d> NominalDirections(const PositionSet& mounts,
@@ -104,9 +106,9 @@ void Rig::DrawMountDirections(const RandomKey& key, RigWorkspace& workspace) con
   const double sigma = errors_.pose_sigma_rad;
   if (!(sigma > 0.0)) return;
   workspace.normals.resize(3 * mounts_.size());
-  PreciseNormals(key,
-                 StreamId{0, static_cast<std::uint32_t>(sensor_), StreamTag::kPoseError},
-                 0, workspace.normals);
+  FastNormals(key,
+              StreamId{0, static_cast<std::uint32_t>(sensor_), StreamTag::kPoseError}, 0,
+              workspace.normals);
   for (std::size_t k = 0; k < mounts_.size(); ++k) {
     const Eigen::Vector3d phi =
         sigma * Eigen::Vector3d(workspace.normals[3 * k], workspace.normals[3 * k + 1],
@@ -121,7 +123,7 @@ void Rig::DrawRates(const RandomKey& key, RigWorkspace& workspace) const {
   const double sigma = errors_.rate_jitter_sigma;
   if (sigma > 0.0) {
     workspace.normals.resize(n);
-    PreciseNormals(
+    FastNormals(
         key, StreamId{0, static_cast<std::uint32_t>(sensor_), StreamTag::kTurntableRate},
         0, workspace.normals);
   }
@@ -138,17 +140,25 @@ void Rig::AddEarthRate(const RandomKey& key, std::span<Eigen::Vector3d> out,
   const double axial = kEarthRateRadPerS * std::sin(lat);
   const double horizontal = kEarthRateRadPerS * std::cos(lat);
   workspace.normals.resize(2 * visits_.size());
-  PreciseNormals(
-      key, StreamId{0, static_cast<std::uint32_t>(sensor_), StreamTag::kEarthHeading}, 0,
-      workspace.normals);
+  FastNormals(key,
+              StreamId{0, static_cast<std::uint32_t>(sensor_), StreamTag::kEarthHeading},
+              0, workspace.normals);
+  // rho is even in the rate: one value for every visit unless the rate scatters.
+  const bool one_rho = !(errors_.rate_jitter_sigma > 0.0);
+  const double fixed_rho =
+      one_rho ? DirichletMean(workspace.rates.front() / sample_rate_hz_, samples_) : 0.0;
   for (std::size_t i = 0; i < visits_.size(); ++i) {
     const Eigen::Vector3d& v =
         workspace.mount_directions[static_cast<std::size_t>(visits_[i].mount)];
-    // A pair of PreciseNormals is never (0, 0): its direction is uniform.
+    // The direction of a Box-Muller pair is its uniform angle. The fast transform's
+    // u rounds to 1 with probability ~3e-8, giving the pair (0, 0); that visit then
+    // takes the heading e1 (a bias far below anything a study resolves).
+    const Eigen::Vector2d z(workspace.normals[2 * i], workspace.normals[2 * i + 1]);
     const Eigen::Vector2d heading =
-        Eigen::Vector2d(workspace.normals[2 * i], workspace.normals[2 * i + 1])
-            .normalized();
-    const double rho = DirichletMean(workspace.rates[i] / sample_rate_hz_, samples_);
+        z.squaredNorm() > 0.0 ? z.normalized() : Eigen::Vector2d::UnitX();
+    const double rho =
+        one_rho ? fixed_rho
+                : DirichletMean(workspace.rates[i] / sample_rate_hz_, samples_);
     out[i] += axial * v + horizontal * rho * (PerpendicularBasis(v) * heading);
   }
 }

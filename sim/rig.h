@@ -35,11 +35,13 @@
 //   cancels the axial component in the pair: x_+ + x_- = 2 W sin(lat) v_k + the two
 //   horizontal means, so |x_+| - |w| and |x_-| - |w| have opposite signs.
 //
-// Randomness (normal.h), PreciseNormals of the key (seed, trial), streams
+// Randomness (normal.h), FastNormals of the key (seed, trial), streams
 // (0, sensor, tag): kPoseError variate 3 k + axis is phi_k[axis] / sigma_p;
 // kTurntableRate variate i is z_i; kEarthHeading variates 2 i, 2 i + 1 are the
-// coordinates of h_i (normalised) in the basis of PerpendicularBasis(v_k). An error
-// that is off draws nothing.
+// coordinates of h_i (normalised) in the basis of PerpendicularBasis(v_k). (The fast
+// transform's 1.5e-7 relative error is far below what any study resolves, and the
+// precise one made the rig cost more than the solve.) An error that is off draws
+// nothing.
 
 #include <Eigen/Core>
 #include <optional>
@@ -84,7 +86,7 @@ double DirichletMean(double step_rad, int samples);
 
 // Scratch memory of one thread for Rig::TrueInputs; reuse it across trials.
 struct RigWorkspace {
-  std::vector<double> normals;                    // the draws of one error
+  std::vector<float> normals;                     // the draws of one error
   std::vector<Eigen::Vector3d> mount_directions;  // v_k
   std::vector<double> rates;                      // w_i (1 + e + sigma_e z_i)
 };

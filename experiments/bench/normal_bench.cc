@@ -68,5 +68,33 @@ void BM_Generate(benchmark::State& state) {
 }
 BENCHMARK(BM_Generate)->ArgName("raw")->Arg(0)->Arg(1);
 
+// One aggregate trial of a gyroscope on a turntable with every rig error on (pose
+// error, rate error and scatter, Earth rate; one way, 26 visits): the rig's cost
+// against BM_Generate/raw:0, whose true means are fixed.
+void BM_GenerateRig(benchmark::State& state) {
+  GeneratorOptions options;
+  options.sensor = SensorKind::kGyroscope;
+  options.truth.noise.white_sigma = 0.01;
+  options.positions = MakePositionSet("cube26");
+  options.reference = 0.5236;
+  options.samples_per_position = 4100;
+  options.sample_rate_hz = 819.2;
+  options.rig = {.pose_sigma_rad = 1e-3,
+                 .rate_error = 1e-4,
+                 .rate_jitter_sigma = 1e-4,
+                 .latitude_rad = 0.986};
+  const Generator generator(options);
+  GeneratorWorkspace workspace;
+  std::vector<estimators::StaticObservation> out(26);
+  std::uint64_t trial = 0;
+  for (auto _ : state) {
+    generator.Generate(1, trial++, out, workspace);
+    benchmark::DoNotOptimize(out.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_GenerateRig);
+
 }  // namespace
 }  // namespace mpcal::sim
