@@ -4,7 +4,11 @@
 // Per position (visit) i, in order, with N samples:
 //
 //   x_i  = K u_i                      true input, ideal rig   [sensor units]
-//          (sim/rig.h: pose error, turntable rate and Earth rate in general)
+//          (sim/rig.h: pose error, turntable rate and Earth rate in general;
+//          constant within a position, so the horizontal Earth rate enters raw
+//          mode as its window mean: exact for the mean of unquantized samples,
+//          and with quantization its variation within the window, at most
+//          2 W cos(lat) = 1.5e-4 rad/s, is not resolved into the samples)
 //   mu_i = T(xi) x_i + b              true mean reading       [Paper, Eq. (4)]
 //   aggregate:  mean_i = mu_i + (sigma / sqrt(N)) z + c + M_i^GM + M_i^RW
 //   raw:        mean_i = (1/N) sum_{k<N} Q(mu_i + c + sigma z_k + b_k + r_k)

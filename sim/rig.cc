@@ -79,8 +79,11 @@ std::vector<Eigen::Vector3d> NominalDirections(const PositionSet& mounts,
 
 double DirichletMean(double step_rad, int samples) {
   const double half = 0.5 * step_rad;
-  if (half == 0.0) return 1.0;
-  return std::sin(samples * half) / (samples * std::sin(half));  // (Dirichlet)
+  const double denominator = samples * std::sin(half);
+  // D a multiple 2 pi m of a turn (m = 0: no turning): every sample at one phase,
+  // rho = cos((n - 1) pi m) = +-1.
+  if (denominator == 0.0) return std::cos((samples - 1) * half);
+  return std::sin(samples * half) / denominator;  // (Dirichlet)
 }
 
 Rig::Rig(const PositionSet& mounts, SensorKind sensor, double reference, RigErrors errors,

@@ -81,7 +81,7 @@ std::vector<Eigen::Vector3d> NominalDirections(const PositionSet& mounts,
                                                double reference, bool both_directions);
 
 // rho of (Dirichlet): the mean of cos(beta - k D) over k = 0 .. n-1 is
-// rho cos(beta - (n - 1) D / 2). Needs |D| < 2 pi and n >= 1.
+// rho cos(beta - (n - 1) D / 2); |rho| <= 1. Needs n >= 1.
 double DirichletMean(double step_rad, int samples);
 
 // Scratch memory of one thread for Rig::TrueInputs; reuse it across trials.
