@@ -28,8 +28,8 @@ std::string Report(const StudyConfig& config, const RunStudyOptions& options,
                    const std::vector<PointResult>& results) {
   const ParameterSweep& sweep = *config.sweep;
   std::ostringstream s;
-  s << "# Study `" << config.name << "` (parameter_sweep)\n\nMade by `"
-    << options.command_line << "`. Swept: ";
+  s << "# Study `" << config.name << "` (parameter_sweep)\n\n"
+    << MadeBy(options.command_line) << " Swept: ";
   for (std::size_t k = 0; k < sweep.keys.size(); ++k) {
     s << (k ? ", `" : "`") << sweep.keys[k] << '`';
   }

@@ -56,8 +56,8 @@ std::string DirectionsCsv(const std::vector<StudyPoint>& points) {
 std::string Report(const StudyConfig& config, const RunStudyOptions& options,
                    const std::vector<PointResult>& results) {
   std::ostringstream s;
-  s << "# Study `" << config.name << "` (position_sets)\n\nMade by `"
-    << options.command_line << "`. Trials per set: " << config.trials << "; ";
+  s << "# Study `" << config.name << "` (position_sets)\n\n"
+    << MadeBy(options.command_line) << " Trials per set: " << config.trials << "; ";
   if (config.total_samples) {
     s << "equal total samples " << *config.total_samples;
   } else {

@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "estimators/method.h"
+#include "experiments/build_info.h"
 
 namespace mpcal::experiments {
 namespace {
@@ -108,6 +109,12 @@ std::string RenderMonteCarloReport(const ReportContext& context,
        "values; RMS / CRLB near 1 means the estimator is efficient. – : not "
        "applicable.\n";
   return s.str();
+}
+
+std::string MadeBy(std::string_view command_line) {
+  std::string s = "Made by `";
+  s.append(command_line).append("` (mpcal ").append(Version()).append(", ");
+  return s.append(GitRevision()).append(").");
 }
 
 std::string KeyParameterCells(const std::vector<SummaryRow>& rows,

@@ -10,6 +10,9 @@
 
 namespace mpcal::experiments {
 
+// "Made by `<command line>` (mpcal <version>, <git revision>)." for a report's head.
+std::string MadeBy(std::string_view command_line);
+
 struct ReportContext {
   std::string title;
   std::string how_made;  // the command and build, one line

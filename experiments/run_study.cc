@@ -112,10 +112,7 @@ void WriteOutputs(const StudyConfig& config, const RunStudyOptions& options,
   std::ostringstream summary;
   WriteSummaryCsv(summary, rows);
   WriteFileAtomically(options.out_dir / "summary.csv", summary.str());
-  const ReportContext context{"Study `" + config.name + "`",
-                              "Made by `" + options.command_line + "` (mpcal " +
-                                  std::string(Version()) + ", " +
-                                  std::string(GitRevision()) + ").",
+  const ReportContext context{"Study `" + config.name + "`", MadeBy(options.command_line),
                               config.trials, outcome.trials_done, outcome.interrupted};
   WriteFileAtomically(options.out_dir / "report.md",
                       RenderMonteCarloReport(context, config, rows, accumulators));

@@ -4,9 +4,9 @@
 #include <cmath>
 #include <sstream>
 
-#include "experiments/build_info.h"
 #include "experiments/output_files.h"
 #include "experiments/parameter_table.h"
+#include "experiments/report.h"
 #include "experiments/study_points.h"
 #include "experiments/summary.h"
 
@@ -75,10 +75,9 @@ std::string Report(const StudyConfig& config, const RunStudyOptions& options,
                    const std::vector<PointResult>& points,
                    const std::string& slopes_csv) {
   std::ostringstream s;
-  s << "# Study `" << config.name << "` (sample_size_sweep)\n\nMade by `"
-    << options.command_line << "` (mpcal " << Version() << ", " << GitRevision()
-    << "). Trials per point: " << config.trials << "; positions `"
-    << config.positions.name
+  s << "# Study `" << config.name << "` (sample_size_sweep)\n\n"
+    << MadeBy(options.command_line) << " Trials per point: " << config.trials
+    << "; positions `" << config.positions.name
     << "`.\n\nRelative RMS error, % (relative CRLB, %):\n\n| N |";
   const std::vector<SummaryRow>& first = points.front().rows;
   for (const SummaryRow& r : first) {
