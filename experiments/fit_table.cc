@@ -1,5 +1,7 @@
 #include "experiments/fit_table.h"
 
+#include <yaml-cpp/yaml.h>
+
 #include <Eigen/Dense>
 #include <boost/math/distributions/chi_squared.hpp>
 #include <boost/math/distributions/fisher_f.hpp>
@@ -286,12 +288,31 @@ void ReportCells(const Problem& p, const LeastSquares& ls, nlohmann::json& j,
   }
 }
 
-void WriteFitFiles(const FitTableArgs& args, const std::vector<FittedValue>& fitted,
-                   const nlohmann::json& j) {
+// The --set line that gives the study a fitted value: the white noise under the key
+// the study file uses, a density being sigma / sqrt(sample_rate_hz) in the same unit
+// per sqrt(Hz) (sim::WhiteSigmaPerSample), so that the override does not clash with
+// it.
+std::string OverrideLine(const StudyConfig& config, const FittedValue& v) {
+  const std::string_view sigma_key = ".noise.white_sigma_";
+  const std::size_t at = v.key.find(sigma_key);
+  if (at == std::string::npos) return v.key + "=" + Number(v.value);
+  const std::string sensor = v.key.substr(0, at);
+  const std::string unit = v.key.substr(at + sigma_key.size());
+  std::string density = "white_density_";
+  density.append(unit).append("_per_sqrt_hz");
+  const YAML::Node study = YAML::Load(config.resolved_yaml);
+  if (!study[sensor]["noise"][density].IsDefined()) return v.key + "=" + Number(v.value);
+  std::string line = sensor;
+  line.append(".noise.").append(density).append("=");
+  return line + Number(v.value / std::sqrt(config.sample_rate_hz));
+}
+
+void WriteFitFiles(const StudyConfig& config, const FitTableArgs& args,
+                   const std::vector<FittedValue>& fitted, const nlohmann::json& j) {
   EnsureDirectory(args.out_dir);
   WriteFileAtomically(args.out_dir / "fit.json", j.dump(2) + "\n");
   std::string overrides;
-  for (const FittedValue& v : fitted) overrides += v.key + "=" + Number(v.value) + "\n";
+  for (const FittedValue& v : fitted) overrides += OverrideLine(config, v) + "\n";
   WriteFileAtomically(args.out_dir / "fit_overrides.txt", overrides);
 }
 
@@ -333,7 +354,7 @@ std::string RunFitTable(const StudyConfig& config, const FitTableArgs& args) {
   ReportConsistency(n, k, groups, rss, within.squaredNorm(), j, text);
   ReportImpliedTrials(p, within, n - groups, j, text);
   ReportCells(p, ls, j, text);
-  WriteFitFiles(args, fitted, j);
+  WriteFitFiles(config, args, fitted, j);
   text << "\nwrote " << (args.out_dir / "fit.json").string() << "\n";
   return text.str();
 }

@@ -31,8 +31,9 @@ struct FitTableArgs {
   std::filesystem::path out_dir;
 };
 
-// Fits, writes fit.json and fit_overrides.txt (one --set key=value per line) to
-// out_dir, and returns a printable summary. Throws ConfigError for a bad table.
+// Fits, writes fit.json and fit_overrides.txt (one --set key=value per line; the
+// white noise under the key the study file uses, sigma or density) to out_dir, and
+// returns a printable summary. Throws ConfigError for a bad table.
 std::string RunFitTable(const StudyConfig& config, const FitTableArgs& args);
 
 }  // namespace mpcal::experiments

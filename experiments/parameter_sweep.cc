@@ -11,7 +11,7 @@ namespace mpcal::experiments {
 namespace {
 
 // The leading cells of a point: "<value>" or "<value>,<method>" (neither holds a
-// comma: values are YAML scalars of a number key, methods are names).
+// comma: ReadSweep rejects such values, methods are names).
 std::string Label(const SweepPoint& p) {
   return p.method.empty() ? p.value : p.value + "," + p.method;
 }

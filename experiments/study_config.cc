@@ -523,7 +523,14 @@ void ReadSweep(const Field& root, StudyConfig& config) {
   ParameterSweep s;
   const Field keys = sweep.Child("keys");
   s.keys = ReadScalarList(keys, "study keys, e.g. [gyroscope.rig.pose_error_deg]");
-  s.values = ReadScalarList(sweep.Child("values"), "values, e.g. [0, 0.01, 0.1]");
+  const Field values = sweep.Child("values");
+  s.values = ReadScalarList(values, "values, e.g. [0, 0.01, 0.1]");
+  for (std::size_t i = 0; i < s.values.size(); ++i) {
+    if (s.values[i].find_first_of(",\"\n") != std::string::npos) {
+      values.Item(i).FailValue(
+          "cannot hold a comma, quote or line end (it is a CSV cell)");
+    }
+  }
   const Field methods = sweep.Child("methods");
   if (methods.present()) {
     s.methods = ReadScalarList(methods, "methods: spm, mspm, mpm");

@@ -14,7 +14,7 @@
 namespace mpcal::experiments {
 
 struct StudyPoint {
-  std::string label;   // the leading column's value (e.g. "4100", "cube14")
+  std::string label;   // the leading cells (e.g. "4100", "cube14", "0.1,mspm")
   StudyConfig config;  // the variant; its seed is the point's own
   bool keep_trials = false;
 };
@@ -36,7 +36,8 @@ struct StudyPointsResult {
 std::uint64_t PointSeed(std::uint64_t seed, std::size_t point);
 
 // Runs the points and writes summary.csv, trials.csv and manifest.json to out_dir;
-// the caller adds its report.
+// the caller adds its report. `leading_name` may name several columns separated by
+// commas ("pose_error_deg,method"); every label then holds that many cells.
 StudyPointsResult RunStudyPoints(const StudyConfig& study,
                                  const std::vector<StudyPoint>& points,
                                  std::string_view leading_name,

@@ -10,6 +10,7 @@ turntable.png   the mean SF error against the table's rate error, the SF RMS aga
 """
 import argparse
 import csv
+import json
 import math
 import os
 
@@ -211,7 +212,6 @@ def true_sf(rows):
 
 def rate_of(folder):
     """The turntable rate [rad/s] recorded in the study's manifest."""
-    import json
     with open(os.path.join(folder, "manifest.json")) as f:
         resolved = json.load(f)["config_resolved"]
     for line in resolved.splitlines():

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
+#include <vector>
 
 #include "experiments/parameter_table.h"
 #include "experiments/published_table.h"
@@ -68,6 +69,37 @@ TEST(FitTable, RecoversTheNoiseAndRateOfAnExactTable) {
   EXPECT_NEAR(fit["gyroscope"]["turntable_rate_dps"]["value"].get<double>(), 45.0, 45e-6);
   EXPECT_EQ(fit["cells"].size(), 18u);
   EXPECT_TRUE(std::filesystem::exists(dir / "fit_overrides.txt"));
+  std::filesystem::remove_all(dir);
+}
+
+// A study that gives the accelerometer's white noise as a density gets a density
+// override (sigma / sqrt(fs)), which it accepts, and which brings back the fitted
+// sigma (to the fit's 1e-6).
+TEST(FitTable, OverridesUseTheStudysWhiteNoiseKey) {
+  const auto dir = TempDir("density");
+  const StudyConfig truth =
+      LoadStudyConfig(kSource, {"accelerometer.noise.white_sigma_mg=5.5"});
+  const auto table = MakeTable(dir, truth, [](double r) { return r; });
+  std::ifstream in(kSource);
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string yaml = text.str();
+  const std::string sigma = "white_sigma_mg: 4.7";
+  ASSERT_NE(yaml.find(sigma), std::string::npos);
+  yaml.replace(yaml.find(sigma), sigma.size(), "white_density_mg_per_sqrt_hz: 0.164");
+  RunFitTable(ParseStudyConfig(yaml, "density.yaml"), {table, dir});
+  std::ifstream overrides_file(dir / "fit_overrides.txt");
+  std::vector<std::string> overrides;
+  for (std::string line; std::getline(overrides_file, line);) overrides.push_back(line);
+  ASSERT_EQ(overrides.size(), 3u);
+  EXPECT_EQ(overrides[0].rfind("accelerometer.noise.white_density_mg_per_sqrt_hz=", 0),
+            0u)
+      << overrides[0];
+  EXPECT_EQ(overrides[1].rfind("gyroscope.noise.white_sigma_dps=", 0), 0u)
+      << overrides[1];
+  const StudyConfig fitted = ParseStudyConfig(yaml, "density.yaml", overrides);
+  EXPECT_NEAR(fitted.sensors[0].noise.white_sigma, MilliGToMps2(5.5),
+              MilliGToMps2(5.5e-6));
   std::filesystem::remove_all(dir);
 }
 

@@ -100,6 +100,7 @@ TEST(ParameterSweep, BadSweepsNameTheKeyAndValue) {
   ExpectHas(ErrorOf({"sweep.keys=[gyroscope.method]"}), "is set by sweep.methods");
   ExpectHas(ErrorOf({"sweep.methods=[spm, lsq]"}), "key 'sweep.methods[1]'");
   ExpectHas(ErrorOf({"sweep.values=[]"}), "expected a list of values");
+  ExpectHas(ErrorOf({"sweep.values=[0, \"1,2\"]"}), "cannot hold a comma");
   const std::string no_sweep =
       kStudy.substr(0, kStudy.find("sweep:\n")) + kAccelerometerYaml;
   ExpectHas(ErrorOf({}, no_sweep), "key 'sweep': missing");
