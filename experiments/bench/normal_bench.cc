@@ -45,6 +45,21 @@ void BM_PreciseNormals(benchmark::State& state) {
 }
 BENCHMARK(BM_PreciseNormals)->ArgName("batch")->Arg(4096);
 
+// Trials of `options`' generator, one per iteration.
+void GenerateTrials(benchmark::State& state, const GeneratorOptions& options) {
+  const Generator generator(options);
+  GeneratorWorkspace workspace;
+  std::vector<estimators::StaticObservation> out(
+      static_cast<std::size_t>(generator.num_positions()));
+  std::uint64_t trial = 0;
+  for (auto _ : state) {
+    generator.Generate(1, trial++, out, workspace);
+    benchmark::DoNotOptimize(out.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
 // One trial: 26 positions (cube26) x 4100 samples, the paper's design.
 void BM_Generate(benchmark::State& state) {
   GeneratorOptions options;
@@ -54,16 +69,7 @@ void BM_Generate(benchmark::State& state) {
   options.samples_per_position = 4100;
   options.mode =
       state.range(0) == 0 ? NoiseGeneration::kAggregate : NoiseGeneration::kRaw;
-  const Generator generator(options);
-  GeneratorWorkspace workspace;
-  std::vector<estimators::StaticObservation> out(26);
-  std::uint64_t trial = 0;
-  for (auto _ : state) {
-    generator.Generate(1, trial++, out, workspace);
-    benchmark::DoNotOptimize(out.data());
-    benchmark::ClobberMemory();
-  }
-  state.SetItemsProcessed(state.iterations());
+  GenerateTrials(state, options);
   state.SetLabel(state.range(0) == 0 ? "aggregate" : "raw");
 }
 BENCHMARK(BM_Generate)->ArgName("raw")->Arg(0)->Arg(1);
@@ -83,16 +89,7 @@ void BM_GenerateRig(benchmark::State& state) {
                  .rate_error = 1e-4,
                  .rate_jitter_sigma = 1e-4,
                  .latitude_rad = 0.986};
-  const Generator generator(options);
-  GeneratorWorkspace workspace;
-  std::vector<estimators::StaticObservation> out(26);
-  std::uint64_t trial = 0;
-  for (auto _ : state) {
-    generator.Generate(1, trial++, out, workspace);
-    benchmark::DoNotOptimize(out.data());
-    benchmark::ClobberMemory();
-  }
-  state.SetItemsProcessed(state.iterations());
+  GenerateTrials(state, options);
 }
 BENCHMARK(BM_GenerateRig);
 
