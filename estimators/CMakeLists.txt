@@ -13,6 +13,7 @@ add_library(mpcal_estimators
   known_orientation_lsq.cc
   method.cc
   nonlinear_least_squares.cc
+  norm_positions.cc
   normal_equations.cc
   number_text.cc
   observation_checks.cc
@@ -25,3 +26,8 @@ target_include_directories(mpcal_estimators PUBLIC ${PROJECT_SOURCE_DIR})
 # Header-only Boost.Math: the normal and chi-square quantiles of the fit diagnostics.
 find_package(Boost 1.74 REQUIRED)
 target_link_libraries(mpcal_estimators PUBLIC Eigen3::Eigen PRIVATE Boost::headers)
+# The Gauss-Helmert position kernels must round identically in their baseline and
+# AVX2 builds: no FMA contraction. Their vector helpers are always inlined, so GCC's
+# note that passing an AVX vector changes the ABI does not apply.
+set_source_files_properties(norm_positions.cc PROPERTIES
+  COMPILE_OPTIONS "-ffp-contract=off;$<$<CXX_COMPILER_ID:GNU>:-Wno-psabi>")

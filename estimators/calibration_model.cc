@@ -113,24 +113,6 @@ NormConditionLinearizer::NormConditionLinearizer(const CalibrationModel& model, 
       bias_(model.bias()),
       k_squared_(K * K) {}
 
-NormCondition NormConditionLinearizer::operator()(const Eigen::Vector3d& l) const {
-  const Eigen::Vector3d x = t_inverse_ * (l - bias_);
-  // y = T^-T x, so that B = 2 x^T T^-1 = 2 y^T and A = -B ForwardJacobian(x),
-  // written out from the sparsity of ForwardJacobian (see its comment).
-  const Eigen::Vector3d y = t_inverse_.transpose() * x;
-  NormCondition c;
-  c.F = x.squaredNorm() - k_squared_;  // (5)
-  c.B = 2.0 * y.transpose();
-  for (int axis = 0; axis < 3; ++axis) {
-    c.A[kSfX + axis] = -c.B[axis] * x[axis];
-    c.A[kBiasX + axis] = -c.B[axis];
-  }
-  c.A[kThetaYz] = c.B[1] * x[0];
-  c.A[kThetaZy] = -c.B[2] * x[0];
-  c.A[kThetaZx] = c.B[2] * x[1];
-  return c;
-}
-
 NormCondition LinearizeNormCondition(const CalibrationModel& model,
                                      const Eigen::Vector3d& l, double K) {
   return NormConditionLinearizer(model, K)(l);

@@ -14,13 +14,15 @@
 #include "estimators/gauss_helmert.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
-#include <vector>
 
+#include "estimators/norm_positions.h"
 #include "estimators/normal_equations.h"
 #include "estimators/number_text.h"
 #include "estimators/observation_checks.h"
@@ -33,20 +35,25 @@ namespace {
 // within this angle of the axis; sensor errors are far smaller than this.
 constexpr double kFaceCosine = 0.96;  // cos(~16 deg)
 
-// The observation index whose reading points along sign * e_axis, if any: the
-// largest cosine above kFaceCosine, compared as squares (no sqrt or division).
-std::optional<std::size_t> FindFaceByReading(std::span<const StaticObservation> obs,
-                                             int axis, double sign) {
-  std::optional<std::size_t> best;
-  double best_cos2 = kFaceCosine * kFaceCosine;
+// The six faces +x, -x, +y, -y, +z, -z: for each, the observation whose reading
+// points along it with the largest cosine above kFaceCosine, compared as squares (no
+// sqrt or division), if any. One pass over the readings.
+using Faces = std::array<std::optional<std::size_t>, 6>;
+Faces FindFacesByReading(std::span<const StaticObservation> obs) {
+  Faces faces;
+  std::array<double, 6> best_cos2;
+  best_cos2.fill(kFaceCosine * kFaceCosine);
   for (std::size_t i = 0; i < obs.size(); ++i) {
-    const double along = sign * obs[i].mean[axis];
     const double norm2 = obs[i].mean.squaredNorm();
-    if (along <= 0.0 || along * along <= best_cos2 * norm2) continue;
-    best_cos2 = along * along / norm2;
-    best = i;
+    for (int axis = 0; axis < 3; ++axis) {
+      const double along = obs[i].mean[axis];
+      const int f = 2 * axis + (along < 0.0 ? 1 : 0);
+      if (along == 0.0 || along * along <= best_cos2[f] * norm2) continue;
+      best_cos2[f] = along * along / norm2;
+      faces[f] = i;
+    }
   }
-  return best;
+  return faces;
 }
 
 // The bias of the sphere that best fits the readings with T = I (estimators/
@@ -66,48 +73,45 @@ Eigen::Vector3d SphereFitBias(std::span<const StaticObservation> obs) {
   return sphere.determined ? sphere.center : mean;
 }
 
-// Iteration zero [Paper]: SF and b from the SPM formulas when the six faces are
-// among the readings (found by the readings, since MPM does not know the
-// directions), th = 0; otherwise T = I and b from the sphere fit (the paper's mean
-// reading fails for one-sided sets, see SphereFitBias).
+// The angles from the cross-axis readings of the faces: by Eq. (4), the faces +-K e_x
+// read l_y = -+th_yz K + b_y and l_z = +-th_zy K + b_z, and +-K e_y read
+// l_z = -+th_zx K + b_z, so half the difference of each pair over K is an angle.
+void AnglesFromFaces(std::span<const StaticObservation> obs,
+                     const std::array<std::size_t, 6>& face, double K, ParamVector& xi) {
+  const auto half_difference = [&](int axis, int component) {
+    return (obs[face[2 * axis]].mean[component] - obs[face[2 * axis + 1]].mean[component]) /
+           (2.0 * K);
+  };
+  xi[kThetaYz] = -half_difference(0, 1);
+  xi[kThetaZy] = half_difference(0, 2);
+  xi[kThetaZx] = -half_difference(1, 2);
+}
+
+// Iteration zero: with the six faces among the readings (found by the readings,
+// since MPM does not know the directions), the SPM formulas [Paper] for SF and b and
+// the faces' cross-axis readings for th (AnglesFromFaces), so that the start is exact
+// without noise and within the noise of six positions otherwise; the paper starts
+// with th = 0, an error of the size of th, which costs one more iteration. Without
+// the faces, T = I and b from the sphere fit (the paper's mean reading fails for
+// one-sided sets, see SphereFitBias).
 CalibrationModel InitialModel(std::span<const StaticObservation> obs, double K) {
   ParamVector xi = ParamVector::Zero();
-  for (int axis = 0; axis < 3; ++axis) {
-    const auto plus = FindFaceByReading(obs, axis, 1.0);
-    const auto minus = FindFaceByReading(obs, axis, -1.0);
-    if (!plus || !minus) {
-      xi.setZero();
+  const Faces found = FindFacesByReading(obs);
+  std::array<std::size_t, 6> face{};
+  for (int f = 0; f < 6; ++f) {
+    if (!found[f]) {
       xi.segment<3>(kBiasX) = SphereFitBias(obs);
       return CalibrationModel(xi);
     }
-    const double lp = obs[*plus].mean[axis], lm = obs[*minus].mean[axis];
+    face[f] = *found[f];
+  }
+  for (int axis = 0; axis < 3; ++axis) {
+    const double lp = obs[face[2 * axis]].mean[axis], lm = obs[face[2 * axis + 1]].mean[axis];
     xi[kBiasX + axis] = 0.5 * (lp + lm);
     xi[kSfX + axis] = (lp - lm) / (2.0 * K) - 1.0;
   }
+  AnglesFromFaces(obs, face, K, xi);
   return CalibrationModel(xi);
-}
-
-// The linearisation of one position, kept for the second pass (10).
-struct PositionTerms {
-  ParamRow A;
-  Eigen::RowVector3d B;
-  double w = 0.0;  // (8)
-  double M = 0.0;  // B Sigma B^T
-};
-
-// Per-thread scratch, grown once to the largest position count seen, so that the
-// trial loop does not allocate.
-struct Scratch {
-  std::vector<Eigen::Vector3d> adjusted;  // L_i
-  std::vector<PositionTerms> terms;
-};
-Scratch& ThreadScratch(std::size_t n) {
-  thread_local Scratch scratch;
-  if (scratch.adjusted.size() < n) {
-    scratch.adjusted.resize(n);
-    scratch.terms.resize(n);
-  }
-  return scratch;
 }
 
 // max_j |Delta_j| / scale_j: SF and th are dimensionless, biases scale with K.
@@ -118,6 +122,19 @@ double ScaledStep(const ParamVector& delta, double K) {
     step = std::max(step, std::abs(delta[j]) / (is_bias ? K : 1.0));
   }
   return step;
+}
+
+// Whether the iteration has converged after a scaled step of `step`, the one before
+// it `previous` (infinite at the first). The iteration converges linearly, at a rate
+// of the order of the noise relative to K (Table 1: ~5e-5, steps 9e-4, 7e-7, 3e-11),
+// so the error left after the step is about step rho / (1 - rho) with the rate
+// rho = step / previous, the standard a-posteriori estimate of a contraction; the
+// test takes the step itself or that estimate, which spares the confirming
+// iteration whose step only shows the tolerance met.
+bool Converged(double step, double previous, double tolerance) {
+  if (step <= tolerance) return true;
+  return std::isfinite(previous) && step < previous &&
+         step * step / (previous - step) <= tolerance;
 }
 
 // Outside the model's domain (CalibrationModel::Admits) or beyond the small-error
@@ -147,24 +164,6 @@ std::optional<int> UndeterminedParameter(const ParamMatrix& covariance, double l
   return std::nullopt;
 }
 
-// One Gauss-Helmert step at (model, L): fills terms and the normal equations
-// (lower triangle of the normal matrix).
-void Linearize(std::span<const StaticObservation> obs, const CalibrationModel& model,
-               double K, Scratch& s, ParamMatrix& normal, ParamVector& rhs) {
-  normal.setZero();
-  rhs.setZero();
-  const NormConditionLinearizer linearize(model, K);
-  for (std::size_t i = 0; i < obs.size(); ++i) {
-    const NormCondition c = linearize(s.adjusted[i]);
-    PositionTerms& t = s.terms[i];
-    t.A = c.A;
-    t.B = c.B;
-    t.w = c.F + c.B.dot(obs[i].mean - s.adjusted[i]);  // (8)
-    t.M = obs[i].MeanVariance() * c.B.squaredNorm();
-    AccumulateNormal(t.A, t.w, 1.0 / t.M, normal, rhs);
-  }
-}
-
 [[noreturn]] void RejectOption(const char* field, double value, const char* constraint) {
   throw std::invalid_argument(std::string("GaussHelmertOptions.") + field + " = " +
                               NumberText(value) + " must be " + constraint);
@@ -189,18 +188,17 @@ Estimate SolveGaussHelmertNorm(std::span<const StaticObservation> observations, 
           observations, K, {.min_positions = kNumParams + 1, .need_directions = false})) {
     return *bad;
   }
-  Scratch& s = ThreadScratch(observations.size());
-  for (std::size_t i = 0; i < observations.size(); ++i) {
-    s.adjusted[i] = observations[i].mean;  // L_0 = l
-  }
+  thread_local NormPositions positions;  // grown once per thread: no allocation per fit
+  positions.Load(observations);          // L_0 = l
   CalibrationModel model = InitialModel(observations, K);
   ParamMatrix normal;
   ParamVector rhs;
   Estimate e;
   e.estimated.set();
+  double previous_step = std::numeric_limits<double>::infinity();
   for (int k = 1; k <= options.max_iterations; ++k) {
-    Linearize(observations, model, K, s, normal, rhs);
-    const NormalSolution n = SolveNormalEquations(normal, rhs, /*with_inverse=*/false);
+    positions.Linearize(model, K, normal, rhs);
+    const NormalSolution n = SolveNormalEquations(normal, rhs);
     if (n.singular) {
       e.xi = model.xi();
       e.status = Status::kSingularDesign;
@@ -210,12 +208,7 @@ Estimate SolveGaussHelmertNorm(std::span<const StaticObservation> observations, 
       return e;
     }
     const ParamVector delta = -n.solution;  // (9)
-    for (std::size_t i = 0; i < observations.size(); ++i) {
-      const PositionTerms& t = s.terms[i];
-      const double lambda = (t.w + t.A.dot(delta)) / t.M;
-      s.adjusted[i] = observations[i].mean -
-                      observations[i].MeanVariance() * lambda * t.B.transpose();  // (10)
-    }
+    positions.Adjust(delta);  // (10)
     e.xi = model.xi() + delta;  // the last iterate, kept for diagnosis if it fails
     e.iterations = k;
     e.final_correction = ScaledStep(delta, K);
@@ -230,8 +223,8 @@ Estimate SolveGaussHelmertNorm(std::span<const StaticObservation> observations, 
       return e;
     }
     model = CalibrationModel(e.xi);
-    if (e.final_correction <= options.step_tolerance) {
-      e.covariance = SolveNormalEquations(normal, rhs, /*with_inverse=*/true).inverse;
+    if (Converged(e.final_correction, previous_step, options.step_tolerance)) {
+      e.covariance = n.Inverse();
       const std::optional<int> undetermined =
           UndeterminedParameter(e.covariance, options.max_abs_scale_or_angle);
       if (!undetermined) {
@@ -251,6 +244,7 @@ Estimate SolveGaussHelmertNorm(std::span<const StaticObservation> observations, 
       e.message = m.str();
       return e;
     }
+    previous_step = e.final_correction;
   }
   std::ostringstream m;
   m << "MPM did not converge in " << options.max_iterations

@@ -11,7 +11,9 @@ namespace mpcal::estimators {
 
 struct GaussHelmertOptions {
   int max_iterations = 30;  // >= 1
-  // Converged when max_j |Delta_j| / scale_j <= step_tolerance (finite, > 0), with
+  // Converged when the scaled step s_k = max_j |Delta_j| / scale_j, or the error left
+  // after it as estimated from the last two steps, s_k^2 / (s_{k-1} - s_k) (linear
+  // convergence, gauss_helmert.cc), is <= step_tolerance (finite, > 0), with
   // scale_j = 1 for SF and th (dimensionless / rad) and K for the biases, and the
   // solution determines every SF and th: 5 sd_j <= max_abs_scale_or_angle, sd_j from
   // the fit's covariance; otherwise the fit is kSingularDesign.

@@ -6,10 +6,31 @@
 //   (sum H_i^T H_i / v_i) xi = sum H_i^T (l_i - x_i) / v_i
 #include "estimators/known_orientation_lsq.h"
 
+#include <array>
+
 #include "estimators/normal_equations.h"
 #include "estimators/observation_checks.h"
 
 namespace mpcal::estimators {
+namespace {
+
+// AccumulateNormal for a row whose only nonzero entries are `values` at the
+// parameters `index`: the lower triangle of N += w a^T a, rhs += w a^T y.
+template <int Count>
+void AccumulateSparseRow(const std::array<int, Count>& index,
+                         const std::array<double, Count>& values, double y, double w,
+                         ParamMatrix& N, ParamVector& rhs) {
+  for (int p = 0; p < Count; ++p) {
+    const double wa = w * values[p];
+    for (int q = 0; q < Count; ++q) {
+      const int i = index[q], j = index[p];
+      if (i >= j) N(i, j) += wa * values[q];
+    }
+    rhs[index[p]] += wa * y;
+  }
+}
+
+}  // namespace
 
 Estimate SolveKnownOrientationLsq(std::span<const StaticObservation> observations,
                                   double K) {
@@ -17,18 +38,22 @@ Estimate SolveKnownOrientationLsq(std::span<const StaticObservation> observation
                                    {.min_positions = 1, .need_directions = true})) {
     return *bad;
   }
-  const CalibrationModel ideal;  // H(x) does not depend on xi
+  // H(x) is block sparse (ForwardJacobian): row x reads (SF_x, b_x), row y
+  // (SF_y, b_y, th_yz), row z (SF_z, b_z, th_zy, th_zx); each row adds only its own
+  // block, 19 products per position instead of 3 x 45.
   ParamMatrix normal = ParamMatrix::Zero();
   ParamVector rhs = ParamVector::Zero();
   for (const StaticObservation& o : observations) {
     const Eigen::Vector3d x = K * *o.direction;
-    const ForwardJacobianMatrix h = ideal.ForwardJacobian(x);
     const Eigen::Vector3d y = o.mean - x;
-    for (int axis = 0; axis < 3; ++axis) {  // three scalar observations per position
-      AccumulateNormal(h.row(axis), y[axis], 1.0 / o.MeanVariance(), normal, rhs);
-    }
+    const double w = 1.0 / o.MeanVariance();
+    AccumulateSparseRow<2>({kSfX, kBiasX}, {x[0], 1.0}, y[0], w, normal, rhs);
+    AccumulateSparseRow<3>({kSfY, kBiasY, kThetaYz}, {x[1], 1.0, -x[0]}, y[1], w, normal,
+                           rhs);
+    AccumulateSparseRow<4>({kSfZ, kBiasZ, kThetaZy, kThetaZx}, {x[2], 1.0, x[0], -x[1]},
+                           y[2], w, normal, rhs);
   }
-  const NormalSolution s = SolveNormalEquations(normal, rhs, /*with_inverse=*/true);
+  const NormalSolution s = SolveNormalEquations(normal, rhs);
   if (s.singular) {
     return FailedEstimate(Status::kSingularDesign,
                           "MSPM: the known directions do not determine all nine "
@@ -36,7 +61,7 @@ Estimate SolveKnownOrientationLsq(std::span<const StaticObservation> observation
   }
   Estimate e;
   e.xi = s.solution;
-  e.covariance = s.inverse;
+  e.covariance = s.Inverse();
   e.estimated.set();
   e.status = Status::kConverged;
   return e;

@@ -9,22 +9,27 @@ namespace mpcal::estimators {
 struct NormalSolution {
   bool singular = true;
   ParamVector solution = ParamVector::Zero();  // N^-1 rhs
-  ParamMatrix inverse = ParamMatrix::Zero();   // N^-1 (the covariance), if asked
-  double min_pivot = 0.0;                      // smallest scaled Cholesky pivot
+  double min_pivot = 0.0;                      // smallest scaled pivot
+  // N^-1 (the covariance) from the factorisation below, n^3/3 products; zero when
+  // singular. An iteration needs it at its last step only.
+  ParamMatrix Inverse() const;
+
+  // The factorisation D N D = L diag(1 / inv_pivot) L^T, with L unit lower
+  // triangular in the strict lower triangle of `factor` and D = diag(scale).
+  ParamMatrix factor;
+  ParamVector scale;
+  ParamVector inv_pivot;
 };
 
 // Solves N s = rhs for a symmetric positive semi-definite N. The matrix is scaled
 // to unit diagonal, S = D N D with D = diag(N_jj)^-1/2, so that parameters of
-// different units compare. The Cholesky pivot L_jj^2 of S is 1 - R_j^2, the share
+// different units compare. The pivot D_j of S = L D L^T is 1 - R_j^2, the share
 // of parameter j's information not explained by the parameters before it; N is
 // singular when a diagonal entry is not positive or a pivot is below kMinPivot
 // (1e-12: parameter j is then determined 10^6 times worse than if it were alone;
-// exact rank loss leaves pivots of ~1e-16).
+// exact rank loss leaves pivots of ~1e-16). Only the lower triangle of N is read.
 inline constexpr double kMinPivot = 1e-12;
-// Only the lower triangle of N is read. `inverse` (full) is filled only when
-// with_inverse (an iteration needs it at the end only).
-NormalSolution SolveNormalEquations(const ParamMatrix& N, const ParamVector& rhs,
-                                    bool with_inverse);
+NormalSolution SolveNormalEquations(const ParamMatrix& N, const ParamVector& rhs);
 
 // Adds one scalar observation a xi ~ y with weight w to the normal equations:
 // the lower triangle of N += w a^T a, rhs += w a^T y (45 products instead of 81).

@@ -19,19 +19,29 @@ struct Face {
   double variance = 0.0;
 };
 
-std::optional<Face> FindFace(std::span<const StaticObservation> obs, int axis,
-                             double sign) {
-  Eigen::Vector3d face = Eigen::Vector3d::Zero();
-  face[axis] = sign;
-  double weight_sum = 0.0, weighted_sum = 0.0;
+// The faces +x, -x, +y, -y, +z, -z (index 2 axis + (sign < 0)), in one pass: a
+// direction within kUnitVectorTolerance of a face has that face's axis as its
+// largest component, so each observation is compared with one face only, by squared
+// distance (no square root).
+std::array<std::optional<Face>, 6> FindFaces(std::span<const StaticObservation> obs) {
+  std::array<double, 6> weight_sum{}, weighted_sum{};
   for (const StaticObservation& o : obs) {
-    if ((*o.direction - face).norm() > kUnitVectorTolerance) continue;
+    const Eigen::Vector3d& d = *o.direction;
+    int axis = 0;
+    d.cwiseAbs().maxCoeff(&axis);
+    Eigen::Vector3d face = Eigen::Vector3d::Zero();
+    face[axis] = d[axis] < 0.0 ? -1.0 : 1.0;
+    if ((d - face).squaredNorm() > kUnitVectorTolerance * kUnitVectorTolerance) continue;
+    const int f = 2 * axis + (d[axis] < 0.0 ? 1 : 0);
     const double w = 1.0 / o.MeanVariance();
-    weight_sum += w;
-    weighted_sum += w * o.mean[axis];
+    weight_sum[f] += w;
+    weighted_sum[f] += w * o.mean[axis];
   }
-  if (weight_sum == 0.0) return std::nullopt;
-  return Face{weighted_sum / weight_sum, 1.0 / weight_sum};
+  std::array<std::optional<Face>, 6> faces;
+  for (int f = 0; f < 6; ++f) {
+    if (weight_sum[f] > 0.0) faces[f] = Face{weighted_sum[f] / weight_sum[f], 1.0 / weight_sum[f]};
+  }
+  return faces;
 }
 
 }  // namespace
@@ -41,10 +51,11 @@ Estimate SolveSixPosition(std::span<const StaticObservation> observations, doubl
                                    {.min_positions = 6, .need_directions = true})) {
     return *bad;
   }
+  const std::array<std::optional<Face>, 6> faces = FindFaces(observations);
   Estimate e;
   for (int axis = 0; axis < 3; ++axis) {
-    const auto plus = FindFace(observations, axis, 1.0);
-    const auto minus = FindFace(observations, axis, -1.0);
+    const std::optional<Face>& plus = faces[2 * axis];
+    const std::optional<Face>& minus = faces[2 * axis + 1];
     if (!plus || !minus) {
       std::ostringstream m;
       m << "SPM needs the positions +"

@@ -15,6 +15,7 @@ mpcal_add_test(estimators_tests
     known_orientation_lsq_test.cc
     method_test.cc
     nonlinear_least_squares_test.cc
+    norm_positions_test.cc
     normal_equations_test.cc
     number_text_test.cc
     observation_checks_test.cc

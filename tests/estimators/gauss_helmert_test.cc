@@ -3,6 +3,7 @@
 
 #include <Eigen/Cholesky>
 #include <algorithm>
+#include <cstdint>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -36,32 +37,41 @@ std::vector<Eigen::Vector3d> WithoutFaces() {  // edges + corners: the T = I sta
 // Exact data: the solution is the truth up to rounding of readings ~K, amplified
 // by the scaled condition of the normal matrix (~1e2): 1e-12 relative to the
 // parameter's scale (1 for SF and th, K for b) is a wide bound.
-void ExpectRecovers(const CalibrationModel& truth,
-                    const std::vector<Eigen::Vector3d>& dirs, double K) {
+Estimate ExpectRecovers(const CalibrationModel& truth,
+                        const std::vector<Eigen::Vector3d>& dirs, double K) {
   const auto obs = NoiseFreeObservations(truth, dirs, K);
   const Estimate e = SolveGaussHelmertNorm(obs, K);
-  ASSERT_TRUE(e.ok()) << e.message;
-  // Not vacuous: th != 0, so neither start (SPM with th = 0, or T = I) is the truth,
-  // and the solver had to iterate.
-  ASSERT_GT(truth.theta_rad().cwiseAbs().minCoeff(), 1e-5);
-  EXPECT_GE(e.iterations, 2);
+  EXPECT_TRUE(e.ok()) << e.message;
+  EXPECT_GT(truth.theta_rad().cwiseAbs().minCoeff(), 1e-5);  // th != 0 to recover
   for (int j = 0; j < kNumParams; ++j) {
     const double scale = (j >= kBiasX && j <= kBiasZ) ? K : 1.0;
     EXPECT_NEAR(e.xi[j], truth.xi()[j], 1e-12 * scale) << ParamName(j);
   }
+  return e;
+}
+
+// With the six faces the start (SPM formulas, th from the faces' cross-axis
+// readings) is exact at exact data: one step, of rounding size (a few u K relative
+// to K, amplified by the scaled condition; 1e-13 is wide).
+void ExpectRecoversFromTheFaceStart(const CalibrationModel& truth, double K) {
+  const Estimate e = ExpectRecovers(truth, Cube26Directions(), K);
+  EXPECT_EQ(e.iterations, 1);
+  EXPECT_LE(e.final_correction, 1e-13);
 }
 
 TEST(GaussHelmertNorm, RecoversAccelerometerExactly) {
-  ExpectRecovers(Table1Accelerometer(), Cube26Directions(), kGravity);
-  ExpectRecovers(LargeErrorAccelerometer(), Cube26Directions(), kGravity);
+  ExpectRecoversFromTheFaceStart(Table1Accelerometer(), kGravity);
+  ExpectRecoversFromTheFaceStart(LargeErrorAccelerometer(), kGravity);
 }
 
 TEST(GaussHelmertNorm, RecoversTurntableGyroscopeExactly) {
-  ExpectRecovers(Table1Gyroscope(), Cube26Directions(), kTurntableRadps);
+  ExpectRecoversFromTheFaceStart(Table1Gyroscope(), kTurntableRadps);
 }
 
+// Without the faces the start is T = I, far from the truth: the solver iterates.
 TEST(GaussHelmertNorm, RecoversWithoutTheSixFaces) {
-  ExpectRecovers(LargeErrorAccelerometer(), WithoutFaces(), kGravity);
+  const Estimate e = ExpectRecovers(LargeErrorAccelerometer(), WithoutFaces(), kGravity);
+  EXPECT_GE(e.iterations, 3);
 }
 
 // At the truth the returned covariance is the inverse GH normal matrix, which the
@@ -170,9 +180,11 @@ double ScaledDistance(const ParamVector& a, const ParamVector& b, double K) {
   return d;
 }
 
-// The start on the six faces, written from the SPM formulas [Paper] for data whose
-// first six positions are +x -x +y -y +z -z (Cube26Directions): th = 0,
-// b_i = (l_i+ + l_i-) / 2, SF_i = (l_i+ - l_i-) / (2K) - 1.
+// The start on the six faces, written from Eq. (4) for data whose first six
+// positions are +x -x +y -y +z -z (Cube26Directions): b_i = (l_i+ + l_i-) / 2,
+// SF_i = (l_i+ - l_i-) / (2K) - 1 [Paper, SPM], and the angles from the cross-axis
+// readings, th_yz = -(l_y(+x) - l_y(-x)) / (2K), th_zy = (l_z(+x) - l_z(-x)) / (2K),
+// th_zx = -(l_z(+y) - l_z(-y)) / (2K).
 ParamVector FaceStart(const std::vector<StaticObservation>& obs, double K) {
   ParamVector xi = ParamVector::Zero();
   for (int axis = 0; axis < 3; ++axis) {
@@ -180,6 +192,9 @@ ParamVector FaceStart(const std::vector<StaticObservation>& obs, double K) {
     xi[kBiasX + axis] = 0.5 * (lp + lm);
     xi[kSfX + axis] = (lp - lm) / (2.0 * K) - 1.0;
   }
+  xi[kThetaYz] = -(obs[0].mean.y() - obs[1].mean.y()) / (2.0 * K);
+  xi[kThetaZy] = (obs[0].mean.z() - obs[1].mean.z()) / (2.0 * K);
+  xi[kThetaZx] = -(obs[2].mean.z() - obs[3].mean.z()) / (2.0 * K);
   return xi;
 }
 
@@ -226,19 +241,20 @@ void ExpectFailureKeepsItsState(const Estimate& e, Status status) {
   EXPECT_TRUE(std::isfinite(e.final_correction));
 }
 
-// max_iterations = 1 from the face start, which is not the answer (th = 0 against
-// 2 deg): the estimate is the first iterate, closer to the truth than the start.
+// max_iterations = 1 from the face start, which is not the answer (one edge reads
+// 1 % long): the estimate is the first iterate, closer to the answer than the start.
 TEST(GaussHelmertNorm, IterationCapKeepsTheLastIterate) {
-  const CalibrationModel truth = LargeErrorAccelerometer();
-  const auto obs = NoiseFreeObservations(truth, Cube26Directions(), kGravity);
+  const auto obs = Cube26WithOneEdgeOff(LargeErrorAccelerometer(), kGravity);
+  const Estimate answer = SolveGaussHelmertNorm(obs, kGravity);
+  ASSERT_TRUE(answer.ok()) << answer.message;
   const Estimate e = SolveGaussHelmertNorm(obs, kGravity, {.max_iterations = 1});
   ExpectFailureKeepsItsState(e, Status::kMaxIterations);
   ExpectIsOneStep(e, obs, kGravity);
   EXPECT_GT(e.final_correction, GaussHelmertOptions{}.step_tolerance);
   const ParamVector xi0 = FaceStart(obs, kGravity);
-  ASSERT_GT(ScaledDistance(xi0, truth.xi(), kGravity), 1e-2);  // not the answer
-  EXPECT_LT(ScaledDistance(e.xi, truth.xi(), kGravity),
-            ScaledDistance(xi0, truth.xi(), kGravity));
+  ASSERT_GT(ScaledDistance(xi0, answer.xi, kGravity), 1e-4);  // not the answer
+  EXPECT_LT(ScaledDistance(e.xi, answer.xi, kGravity),
+            ScaledDistance(xi0, answer.xi, kGravity));
   EXPECT_NE(e.message.find("did not converge in 1 iteration ("), std::string::npos)
       << e.message;
 }
@@ -264,22 +280,48 @@ TEST(GaussHelmertNorm, FinalCorrectionScalesTheBiasStepByK) {
 
 // A second step gets closer still, and the message counts both.
 TEST(GaussHelmertNorm, IterationCapCountsEveryStep) {
-  const CalibrationModel truth = LargeErrorAccelerometer();
-  const auto obs = NoiseFreeObservations(truth, Cube26Directions(), kGravity);
+  const auto obs = Cube26WithOneEdgeOff(LargeErrorAccelerometer(), kGravity);
+  const Estimate answer = SolveGaussHelmertNorm(obs, kGravity);
   const Estimate one = SolveGaussHelmertNorm(obs, kGravity, {.max_iterations = 1});
   const Estimate two = SolveGaussHelmertNorm(obs, kGravity, {.max_iterations = 2});
+  ASSERT_TRUE(answer.ok()) << answer.message;
+  ASSERT_GE(answer.iterations, 3);  // the cap of 2 stops it
   ExpectFailureKeepsItsState(two, Status::kMaxIterations);
   EXPECT_EQ(two.iterations, 2);
-  EXPECT_LT(ScaledDistance(two.xi, truth.xi(), kGravity),
-            ScaledDistance(one.xi, truth.xi(), kGravity));
+  EXPECT_LT(ScaledDistance(two.xi, answer.xi, kGravity),
+            ScaledDistance(one.xi, answer.xi, kGravity));
   EXPECT_NE(two.message.find("did not converge in 2 iterations"), std::string::npos)
       << two.message;
 }
 
+// The convergence test that spares the confirming iteration (gauss_helmert.h): on
+// 50 noisy Table 1 trials it stops after two steps, and the answer is within the
+// tolerance of the one an iteration run to rounding gives (step_tolerance 1e-15,
+// whose confirming step is itself rounding).
+TEST(GaussHelmertNorm, EstimatedRemainingErrorIsWithinTheTolerance) {
+  const CalibrationModel truth = Table1Accelerometer();
+  sim::GeneratorOptions options;
+  options.truth = {truth, {.white_sigma = 4.7e-3 * kGravity}};
+  options.positions = sim::MakePositionSet("cube26");
+  options.reference = kGravity;
+  options.samples_per_position = 4100;
+  const sim::Generator generator(options);
+  std::vector<StaticObservation> obs(26);
+  sim::GeneratorWorkspace workspace;
+  for (int t = 0; t < 50; ++t) {
+    generator.Generate(11, static_cast<std::uint64_t>(t), obs, workspace);
+    const Estimate fast = SolveGaussHelmertNorm(obs, kGravity);
+    const Estimate tight = SolveGaussHelmertNorm(obs, kGravity, {.step_tolerance = 1e-15});
+    ASSERT_TRUE(fast.ok() && tight.ok()) << fast.message << tight.message;
+    EXPECT_EQ(fast.iterations, 2) << "trial " << t;
+    EXPECT_GT(tight.iterations, fast.iterations) << "trial " << t;
+    EXPECT_LE(ScaledDistance(fast.xi, tight.xi, kGravity), 1e-10) << "trial " << t;
+  }
+}
+
 // A limit of 0.01 on |SF| with a 5 % scale error: the first iterate leaves it.
 TEST(GaussHelmertNorm, IterateBeyondTheLimitDiverges) {
-  const auto obs =
-      NoiseFreeObservations(LargeErrorAccelerometer(), Cube26Directions(), kGravity);
+  const auto obs = Cube26WithOneEdgeOff(LargeErrorAccelerometer(), kGravity);
   const Estimate e =
       SolveGaussHelmertNorm(obs, kGravity, {.max_abs_scale_or_angle = 0.01});
   ExpectFailureKeepsItsState(e, Status::kDiverged);

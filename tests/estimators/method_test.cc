@@ -91,8 +91,7 @@ TEST(Calibrate, DispatchesToEachSolver) {
 
 // The options reach the norm solver: one iteration stops it short.
 TEST(Calibrate, PassesTheOptionsToTheNormSolver) {
-  const auto obs =
-      NoiseFreeObservations(LargeErrorAccelerometer(), Cube26Directions(), kGravity);
+  const auto obs = Cube26WithOneEdgeOff(LargeErrorAccelerometer(), kGravity);
   const GaussHelmertOptions one_step{.max_iterations = 1};
   const Estimate direct = SolveGaussHelmertNorm(obs, kGravity, one_step);
   ASSERT_EQ(direct.status, Status::kMaxIterations);

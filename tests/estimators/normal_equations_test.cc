@@ -67,7 +67,9 @@ ParamVector ScalingOf(const ParamMatrix& N) {
 
 // Tolerance of the comparison with Eigen's LDLT, relative, in the scaled unknowns
 // y = D^-1 x. Each solver is backward stable: the computed y solves (S + dS) y = Db
-// with |dS| <= gamma_{3n+1} |R^T| |R| entrywise [Higham2002, Thm 10.4], and with
+// with |dS| <= gamma_{3n+1} |R^T| |R| entrywise [Higham2002, Thm 10.4] (the mpcal
+// solver's LDL^T is that Cholesky factor without square roots, R = D^1/2 L^T, and
+// |L| |D| |L^T| = |R^T| |R|), and with
 // unit diagonal |R^T| |R| has entries <= 1 (Cauchy-Schwarz), so ||dS||_2 <= n
 // gamma_{3n+1}. Forming S = D N D and undoing it adds <= 6 u per entry, hence
 // n gamma_{3n+7}. Forward error <= ||S^-1||_2 ||dS||_2 per solver; two solvers.
@@ -101,7 +103,7 @@ TEST(SolveNormalEquations, AgreesWithLdltOnRandomPositiveDefiniteMatrices) {
         const ParamMatrix S = d.asDiagonal() * N * d.asDiagonal();
         const double lambda_min = LambdaMin(S);
         const double tol = LdltTolerance(lambda_min);
-        const NormalSolution n = SolveNormalEquations(N, rhs, /*with_inverse=*/true);
+        const NormalSolution n = SolveNormalEquations(N, rhs);
         ASSERT_FALSE(n.singular) << "condition " << condition;
         const Eigen::LDLT<ParamMatrix> ldlt(N);
         const ParamVector x = ldlt.solve(rhs);
@@ -109,7 +111,7 @@ TEST(SolveNormalEquations, AgreesWithLdltOnRandomPositiveDefiniteMatrices) {
         EXPECT_LE(RelativeError(n.solution.cwiseQuotient(d), x.cwiseQuotient(d)), tol)
             << "condition " << condition << " badly_scaled " << badly_scaled;
         for (int c = 0; c < kN; ++c) {  // D^-1 N^-1 e_c: column c of S^-1 D^-1
-          EXPECT_LE(RelativeError(n.inverse.col(c).cwiseQuotient(d),
+          EXPECT_LE(RelativeError(n.Inverse().col(c).cwiseQuotient(d),
                                   inverse.col(c).cwiseQuotient(d)),
                     tol)
               << "column " << c << " condition " << condition;
@@ -130,8 +132,8 @@ TEST(SolveNormalEquations, ChangeOfUnitsByPowersOfTwoIsExact) {
   ParamVector e;
   for (int i = 0; i < kN; ++i) e[i] = std::ldexp(1.0, 10 * (i - 4));  // 2^-40 .. 2^40
   const ParamMatrix N_scaled = e.asDiagonal() * N * e.asDiagonal();
-  const NormalSolution a = SolveNormalEquations(N, rhs, true);
-  const NormalSolution b = SolveNormalEquations(N_scaled, e.cwiseProduct(rhs), true);
+  const NormalSolution a = SolveNormalEquations(N, rhs);
+  const NormalSolution b = SolveNormalEquations(N_scaled, e.cwiseProduct(rhs));
   ASSERT_FALSE(a.singular);
   ASSERT_FALSE(b.singular);
   EXPECT_EQ(a.min_pivot, b.min_pivot);
@@ -148,34 +150,20 @@ TEST(SolveNormalEquations, ReadsOnlyTheLowerTriangle) {
   for (int j = 1; j < kN; ++j) {
     for (int i = 0; i < j; ++i) garbage(i, j) = (i + j) % 2 == 0 ? kNaN : 1e300;
   }
-  const NormalSolution clean = SolveNormalEquations(N, rhs, true);
-  const NormalSolution dirty = SolveNormalEquations(garbage, rhs, true);
+  const NormalSolution clean = SolveNormalEquations(N, rhs);
+  const NormalSolution dirty = SolveNormalEquations(garbage, rhs);
   ASSERT_FALSE(dirty.singular);
   EXPECT_EQ(dirty.min_pivot, clean.min_pivot);
   EXPECT_EQ(dirty.solution, clean.solution);
-  EXPECT_EQ(dirty.inverse, clean.inverse);
-}
-
-// Without the inverse: the same solution bits, and inverse left at zero.
-TEST(SolveNormalEquations, InverseOnlyWhenAsked) {
-  Uniform uniform(13);
-  const ParamMatrix N = RandomPositiveDefinite(uniform, 1e4, /*badly_scaled=*/true);
-  const ParamVector rhs = uniform.Vector();
-  const NormalSolution with = SolveNormalEquations(N, rhs, true);
-  const NormalSolution without = SolveNormalEquations(N, rhs, false);
-  ASSERT_FALSE(without.singular);
-  EXPECT_EQ(without.solution, with.solution);
-  EXPECT_EQ(without.min_pivot, with.min_pivot);
-  EXPECT_EQ(without.inverse, ParamMatrix::Zero());
-  EXPECT_NE(with.inverse, ParamMatrix::Zero());
+  EXPECT_EQ(dirty.Inverse(), clean.Inverse());
 }
 
 void ExpectSingular(const ParamMatrix& N, const ParamVector& rhs, const char* what) {
-  const NormalSolution n = SolveNormalEquations(N, rhs, /*with_inverse=*/true);
+  const NormalSolution n = SolveNormalEquations(N, rhs);
   EXPECT_TRUE(n.singular) << what << ", min_pivot " << n.min_pivot;
   EXPECT_LT(n.min_pivot, kMinPivot) << what;
   EXPECT_EQ(n.solution, ParamVector::Zero()) << what;
-  EXPECT_EQ(n.inverse, ParamMatrix::Zero()) << what;
+  EXPECT_EQ(n.Inverse(), ParamMatrix::Zero()) << what;
 }
 
 // A 20 x 9 random design's A^T A, badly scaled columns.
@@ -193,7 +181,7 @@ TEST(SolveNormalEquations, ExactRankLossIsSingular) {
   const ParamVector rhs = uniform.Vector();
   Eigen::Matrix<double, 20, kN> a;
   ParamMatrix N = RandomGram(uniform, a);
-  ASSERT_FALSE(SolveNormalEquations(N, rhs, false).singular);  // before the damage
+  ASSERT_FALSE(SolveNormalEquations(N, rhs).singular);  // before the damage
   N.row(4).setZero();
   N.col(4).setZero();
   ExpectSingular(N, rhs, "zero column");
@@ -227,12 +215,12 @@ TEST(SolveNormalEquations, RankTestThresholdIsKMinPivotInAnyUnits) {
   Uniform uniform(19);
   const ParamVector rhs = uniform.Vector();
   const NormalSolution above =
-      SolveNormalEquations(CorrelatedPair(1.01 * kMinPivot, uniform), rhs, false);
+      SolveNormalEquations(CorrelatedPair(1.01 * kMinPivot, uniform), rhs);
   EXPECT_FALSE(above.singular);
   EXPECT_NEAR(above.min_pivot, 1.01 * kMinPivot, 3e-15);
   EXPECT_TRUE(above.solution.allFinite());
   const NormalSolution below =
-      SolveNormalEquations(CorrelatedPair(0.99 * kMinPivot, uniform), rhs, false);
+      SolveNormalEquations(CorrelatedPair(0.99 * kMinPivot, uniform), rhs);
   EXPECT_TRUE(below.singular);
   EXPECT_NEAR(below.min_pivot, 0.99 * kMinPivot, 3e-15);
 }
@@ -241,7 +229,7 @@ TEST(SolveNormalEquations, NonFiniteOrNonPositiveDiagonalIsSingular) {
   Uniform uniform(23);
   const ParamMatrix N = RandomPositiveDefinite(uniform, 10.0, /*badly_scaled=*/false);
   const ParamVector rhs = uniform.Vector();
-  ASSERT_FALSE(SolveNormalEquations(N, rhs, false).singular);
+  ASSERT_FALSE(SolveNormalEquations(N, rhs).singular);
   for (const double bad : {kNaN, kInf, -kInf}) {
     ParamMatrix off = N;
     off(6, 1) = bad;

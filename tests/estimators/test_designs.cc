@@ -96,4 +96,11 @@ std::vector<StaticObservation> NoiseFreeObservations(
   return obs;
 }
 
+std::vector<StaticObservation> Cube26WithOneEdgeOff(const CalibrationModel& truth,
+                                                    double K) {
+  std::vector<StaticObservation> obs = NoiseFreeObservations(truth, Cube26Directions(), K);
+  obs[6].mean *= 1.01;
+  return obs;
+}
+
 }  // namespace mpcal::estimators::testing

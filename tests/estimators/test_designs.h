@@ -40,4 +40,11 @@ std::vector<StaticObservation> NoiseFreeObservations(
     const CalibrationModel& truth, const std::vector<Eigen::Vector3d>& directions,
     double K, double sigma = 1e-3, int samples = 100);
 
+// NoiseFreeObservations of cube26 with its first edge position (index 6, after the
+// six faces) read 1 % long: the faces, and so the Gauss-Helmert start, are those of
+// the truth, while the least-squares answer is not, so that the iteration has steps
+// to take (at exact data the face start is the answer).
+std::vector<StaticObservation> Cube26WithOneEdgeOff(const CalibrationModel& truth,
+                                                    double K);
+
 }  // namespace mpcal::estimators::testing
