@@ -2,6 +2,7 @@
 #include "estimators/six_position.h"
 
 #include <array>
+#include <cmath>
 #include <optional>
 #include <sstream>
 
@@ -29,9 +30,10 @@ std::array<std::optional<Face>, 6> FindFaces(std::span<const StaticObservation> 
     const Eigen::Vector3d& d = *o.direction;
     int axis = 0;
     d.cwiseAbs().maxCoeff(&axis);
-    Eigen::Vector3d face = Eigen::Vector3d::Zero();
-    face[axis] = d[axis] < 0.0 ? -1.0 : 1.0;
-    if ((d - face).squaredNorm() > kUnitVectorTolerance * kUnitVectorTolerance) continue;
+    const double along = std::abs(d[axis]) - 1.0;  // |d - face|^2, term by term
+    const double off1 = d[(axis + 1) % 3], off2 = d[(axis + 2) % 3];
+    const double distance2 = along * along + off1 * off1 + off2 * off2;
+    if (distance2 > kUnitVectorTolerance * kUnitVectorTolerance) continue;
     const int f = 2 * axis + (d[axis] < 0.0 ? 1 : 0);
     const double w = 1.0 / o.MeanVariance();
     weight_sum[f] += w;

@@ -5,10 +5,6 @@
 
 namespace mpcal::estimators {
 
-bool IsUnitVector(const Eigen::Vector3d& u) {
-  return u.allFinite() && std::abs(u.norm() - 1.0) <= kUnitVectorTolerance;
-}
-
 Eigen::Matrix<double, 3, 2> PerpendicularBasis(const Eigen::Vector3d& u) {
   Eigen::Index smallest = 0;
   u.cwiseAbs().minCoeff(&smallest);

@@ -3,6 +3,7 @@
 // built on it.
 
 #include <Eigen/Core>
+#include <cmath>
 
 namespace mpcal::estimators {
 
@@ -12,8 +13,11 @@ namespace mpcal::estimators {
 // below any difference between distinct positions of a design.
 inline constexpr double kUnitVectorTolerance = 1e-6;
 
-// Finite and of unit norm within kUnitVectorTolerance.
-bool IsUnitVector(const Eigen::Vector3d& u);
+// Finite and of unit norm within kUnitVectorTolerance. Inline: every solver checks
+// each direction, and a call per direction kept the square roots from overlapping.
+inline bool IsUnitVector(const Eigen::Vector3d& u) {
+  return u.allFinite() && std::abs(u.norm() - 1.0) <= kUnitVectorTolerance;
+}
 
 // An orthonormal pair (e1, e2) perpendicular to the unit vector u, built on the axis
 // e_k where |u_k| is smallest: e1 = normalize(u x e_k), e2 = u x e1. Then
