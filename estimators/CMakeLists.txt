@@ -27,7 +27,7 @@ target_include_directories(mpcal_estimators PUBLIC ${PROJECT_SOURCE_DIR})
 find_package(Boost 1.74 REQUIRED)
 target_link_libraries(mpcal_estimators PUBLIC Eigen3::Eigen PRIVATE Boost::headers)
 # The Gauss-Helmert position kernels must round identically in their baseline and
-# AVX2 builds: no FMA contraction. Their vector helpers are always inlined, so GCC's
+# AVX2 builds: no FMA contraction. Their vector helpers are always inlined, so the
 # note that passing an AVX vector changes the ABI does not apply.
 set_source_files_properties(norm_positions.cc PROPERTIES
-  COMPILE_OPTIONS "-ffp-contract=off;$<$<CXX_COMPILER_ID:GNU>:-Wno-psabi>")
+  COMPILE_OPTIONS "-ffp-contract=off;-Wno-psabi")

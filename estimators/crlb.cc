@@ -3,11 +3,13 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
 
+#include "estimators/norm_positions.h"
 #include "estimators/number_text.h"
 #include "estimators/param_subset.h"
 #include "estimators/unit_vector.h"
@@ -16,10 +18,11 @@ namespace mpcal::estimators {
 namespace {
 
 constexpr double kEps = std::numeric_limits<double>::epsilon();
-// Roundings in one position's term of the information, at most: the triangular solve
-// n = T^-T u (5 per entry), x = K u and the product with H (2), |n|^2 (5), the
-// division by s^2 |n|^2 and the outer product (3).
-constexpr double kTermRoundings = 16.0;
+// Roundings in one position's term of the information, at most, along its longest
+// chain (NormPositions::Information): T^-1 by forward substitution (5 per entry),
+// x = K u (1), B = 2 x^T T^-1 (5), an entry of A = -B ForwardJacobian(x) (1), |B|^2
+// and M = s^2 |B|^2 (6), the weight 1 / M and the product of two entries (3).
+constexpr double kTermRoundings = 24.0;
 
 void ValidateDirections(const std::vector<Eigen::Vector3d>& directions) {
   if (directions.empty()) {
@@ -99,17 +102,27 @@ ParamMatrix KnownOrientationSum(const CalibrationModel& truth, const Design& des
   return info;
 }
 
-// sum_i H_i^T n_i n_i^T H_i / (s_i^2 |n_i|^2), n_i = T^-T u_i (crlb.h).
+// sum_i H_i^T n_i n_i^T H_i / (s_i^2 |n_i|^2), n_i = T^-T u_i (crlb.h): the
+// Gauss-Helmert normal matrix at the truth, built by the solver's own position
+// passes (NormPositions::Information) from x_i = K u_i, in chunks of kChunk
+// positions so that memory stays O(1).
 ParamMatrix NormSum(const CalibrationModel& truth, const Design& design) {
-  const Eigen::Matrix3d T_transposed = truth.T().transpose();
+  constexpr std::size_t kChunk = 256;
+  thread_local NormPositions positions;
+  std::array<Eigen::Vector3d, kChunk> inputs;
+  std::array<double, kChunk> variances;
   ParamMatrix info = ParamMatrix::Zero();
-  for (std::size_t i = 0; i < design.directions.size(); ++i) {
-    const Eigen::Vector3d& u = design.directions[i];
-    const double s2 = MeanVariance(design, i);
-    const Eigen::Vector3d n = T_transposed.triangularView<Eigen::Upper>().solve(u);
-    const ParamVector g = truth.ForwardJacobian(design.K * u).transpose() * n;  // H^T n
-    // A_i^T (B_i G_i^-1 B_i^T)^-1 A_i = g g^T / (s_i^2 |n|^2)  (9)
-    info.noalias() += g * g.transpose() / (s2 * n.squaredNorm());
+  const std::size_t n = design.directions.size();
+  for (std::size_t first = 0; first < n; first += kChunk) {
+    const std::size_t count = std::min(kChunk, n - first);
+    for (std::size_t k = 0; k < count; ++k) {
+      inputs[k] = design.K * design.directions[first + k];
+      variances[k] = MeanVariance(design, first + k);
+    }
+    ParamMatrix chunk;
+    positions.LoadInputs({inputs.data(), count}, {variances.data(), count});
+    positions.Information(truth, chunk);
+    info += chunk;
   }
   return info;
 }
@@ -187,10 +200,10 @@ Information MethodInformation(Method method, const CalibrationModel& truth,
 // does not): M = sum_i m_i m_i^T / s_i^2 (norm methods; H~_i^T H~_i / s_i^2 with
 // known directions), with m_i dimensionless and its entries at most 1 in magnitude,
 // whatever K, s_i and the units. Each m_i is made from u_i in at most
-// kTermRoundings = 16 roundings.
+// kTermRoundings = 24 roundings.
 //
 // (1) Columns at the rounding level. An entry of m_i is then in error by at most
-//     16 eps |m_i| absolutely, so a column with M_jj <= (2 16 eps)^2 trace M
+//     24 eps |m_i| absolutely, so a column with M_jj <= (2 24 eps)^2 trace M
 //     (trace M = sum_i |m_i|^2 / s_i^2) is rounding noise: the information of that
 //     parameter is 0 to working precision. It is not estimable, and it is left out,
 //     as an exactly zero column is (which changes no other bound). A band of
@@ -198,14 +211,14 @@ Information MethodInformation(Method method, const CalibrationModel& truth,
 // (2) Null eigenvalues. An entry of m_i is a single product (H has one nonzero per
 //     column) of components of u and of n = T^-T u, so it is accurate to a few eps
 //     of itself, unless a component of n is a cancellation. Then every entry of J, a
-//     sum of n products, has a rounding error <= (n + 16) eps sum_i |m_ij m_ik| <=
-//     (n + 16) eps sqrt(J_jj J_kk) (Cauchy-Schwarz, with the weights 1/s_i^2)
+//     sum of n products, has a rounding error <= (n + 24) eps sum_i |m_ij m_ik| <=
+//     (n + 24) eps sqrt(J_jj J_kk) (Cauchy-Schwarz, with the weights 1/s_i^2)
 //     [Higham2002, Sec. 3.1]. In the correlation-scaled C = D J D,
 //     D = diag(J_jj)^-1/2 (unit diagonal, invariant to the units, K and the s_i),
-//     every entry then moves by <= (n + 16) eps, so
-//     ||dC||_2 <= ||dC||_F <= p (n + 16) eps on p parameters, and by Weyl's theorem
+//     every entry then moves by <= (n + 24) eps, so
+//     ||dC||_2 <= ||dC||_F <= p (n + 24) eps on p parameters, and by Weyl's theorem
 //     so does every eigenvalue [GolubVanLoan2013, Sec. 8.1]. An eigenvalue
-//     <= tau = c (n + 16) eps lambda_max with c = 2p (that bound with a factor 2 of
+//     <= tau = c (n + 24) eps lambda_max with c = 2p (that bound with a factor 2 of
 //     margin; lambda_max >= 1, the largest diagonal entry) cannot be told from 0:
 //     null. A column made of cancellations yet above the level of (1), from a design
 //     within ~1e-12 of one that cannot see the parameter, is the case this leaves

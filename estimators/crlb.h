@@ -49,9 +49,10 @@ ParamMatrix FisherExplicitNorm(const CalibrationModel& truth, const Design& desi
 // with G_i^-1 = s_i^2 I, in closed form: at the truth x_i = K u_i, so
 // A_i = -2 K n_i^T H_i and B_i = 2 K n_i^T with n_i = T^-T u_i, and the matrix is
 // sum_i H_i^T n_i n_i^T H_i / (s_i^2 |n_i|^2), the information of the norm methods
-// (equal to FisherExplicitNorm). Made from u_i itself, with no round trip through a
+// (equal to FisherExplicitNorm). Built by the solver's own position passes
+// (NormPositions::Information) from x_i = K u_i itself, with no round trip through a
 // reading, so a parameter the design cannot see keeps an exactly zero column (u_z = 0
-// gives n_z = 0: T^T is upper triangular). O(n) time, O(1) memory.
+// gives B_z = 0: T^-1 is lower triangular). O(n) time, O(1) memory.
 ParamMatrix FisherGaussHelmertNorm(const CalibrationModel& truth, const Design& design);
 
 struct Crlb {

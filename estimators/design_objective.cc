@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "estimators/norm_positions.h"
 #include "estimators/number_text.h"
 #include "estimators/unit_vector.h"
 
@@ -67,21 +68,37 @@ void Validate(const DesignProblem& p, const DesignSearchOptions& o) {
 TermModel::TermModel(const DesignProblem& p)
     : method_(p.method),
       truth_(p.truth),
+      t_inverse_(p.truth.InverseJacobianObservation()),
       design_{{Eigen::Vector3d::UnitZ()}, p.K, p.sigma, p.samples_per_position},
       scales_(ResolveParameterScales(p.scoring, p.K)) {}
 
 ParamMatrix TermModel::operator()(const Eigen::Vector3d& u) {
+  if (method_ == Method::kNorm) {
+    const NormRow row = NormRowAtInput(t_inverse_, design_.K * u, Variance());
+    const ParamRow a = row.a.cwiseProduct(scales_.transpose());  // C a
+    return row.weight * a.transpose() * a;                      // J_s = C J C
+  }
   design_.directions[0] = u;
-  const ParamMatrix J = method_ == Method::kNorm
-                            ? FisherGaussHelmertNorm(truth_, design_)
-                            : FisherKnownOrientation(truth_, design_);
-  return scales_.asDiagonal() * J * scales_.asDiagonal();  // J_s = C J C
+  const ParamMatrix J = FisherKnownOrientation(truth_, design_);
+  return scales_.asDiagonal() * J * scales_.asDiagonal();
+}
+
+double TermModel::Inner(const Eigen::Vector3d& u, const ParamMatrix& G) {
+  if (method_ != Method::kNorm) return G.cwiseProduct((*this)(u)).sum();
+  const NormRow row = NormRowAtInput(t_inverse_, design_.K * u, Variance());
+  const ParamRow a = row.a.cwiseProduct(scales_.transpose());
+  return row.weight * (a * G * a.transpose())(0, 0);
+}
+
+double TermModel::Variance() const {
+  return design_.sigma * design_.sigma / design_.samples_per_position;
 }
 
 Objective::Objective(DesignCriterion criterion, double ridge)
     : criterion_(criterion), ridge_(ridge) {}
 
 double Objective::Value(const ParamMatrix& J) const {
+  ++evaluations_;
   const Eigen::LLT<ParamMatrix> llt = Factor(J, ridge_);
   if (criterion_ == DesignCriterion::kD) {
     return -2.0 * llt.matrixLLT().diagonal().array().log().sum();  // -ln det M
@@ -133,7 +150,7 @@ double Uniform(std::mt19937_64& engine) {
 }
 
 DesignSearchResult Finish(const DesignProblem& p, std::vector<Eigen::Vector3d> directions,
-                          int best_start, int iterations) {
+                          int best_start, int iterations, std::int64_t evaluations) {
   DesignSearchResult result;
   result.directions = std::move(directions);
   result.scores = ScoreDesign(
@@ -144,6 +161,7 @@ DesignSearchResult Finish(const DesignProblem& p, std::vector<Eigen::Vector3d> d
                                                           : result.scores.criteria->d;
   }
   result.iterations = iterations;
+  result.evaluations = evaluations;
   result.best_start = best_start;
   return result;
 }

@@ -4,6 +4,7 @@
 // reachable cap, validation and the result. Not part of the library's interface.
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <optional>
 #include <random>
 #include <string>
@@ -22,17 +23,23 @@ void Require(bool ok, const std::string& field, double value, const char* constr
 // | |u| - 1 | <= 1e-6 (the tolerance of Design's directions).
 void RequireUnit(const Eigen::Vector3d& u, const std::string& field);
 
-// The scaled information C J_i C of one position, J_i = FisherGaussHelmertNorm (O(1)
-// per position, the norm methods) or FisherKnownOrientation of a one-direction
-// design, at problem.truth.
+// The scaled information C J_i C of one position at problem.truth: for the norm
+// methods the solver's row of the position (NormRowAtInput, the rank-one term of
+// FisherGaussHelmertNorm), for MSPM FisherKnownOrientation of a one-direction design.
 class TermModel {
  public:
   explicit TermModel(const DesignProblem& problem);
   ParamMatrix operator()(const Eigen::Vector3d& u);
+  // <G, C J_i C> = sum_jk G_jk (C J_i C)_jk, for the gradient: w (C a)^T G (C a) for
+  // the norm methods' rank-one term, without forming it.
+  double Inner(const Eigen::Vector3d& u, const ParamMatrix& G);
 
  private:
+  double Variance() const;  // sigma^2 / N of a position
+
   Method method_;
   CalibrationModel truth_;
+  Eigen::Matrix3d t_inverse_;  // T^-1 of the truth
   Design design_;  // one direction, overwritten per call (no allocation)
   ParamVector scales_;
 };
@@ -47,10 +54,13 @@ class Objective {
   Objective(DesignCriterion criterion, double ridge);
   double Value(const ParamMatrix& J) const;
   ParamMatrix Gradient(const ParamMatrix& J) const;
+  // How many times Value was called (a search's count of evaluated designs).
+  std::int64_t evaluations() const { return evaluations_; }
 
  private:
   DesignCriterion criterion_;
   double ridge_;
+  mutable std::int64_t evaluations_ = 0;
 };
 
 // The ridge r = 1e-9 trace(J) / p of a reference information J.
@@ -85,6 +95,6 @@ double Uniform(std::mt19937_64& engine);
 // The result for the best set: its ScoreDesign at problem.truth and the criterion.
 DesignSearchResult Finish(const DesignProblem& problem,
                           std::vector<Eigen::Vector3d> directions, int best_start,
-                          int iterations);
+                          int iterations, std::int64_t evaluations);
 
 }  // namespace mpcal::estimators::design_internal

@@ -64,9 +64,9 @@ Eigen::Vector3d TangentGradient(const Eigen::Vector3d& u, const ParamMatrix& G,
   const Eigen::Vector3d e2 = u.cross(e1);
   Eigen::Vector3d r = Eigen::Vector3d::Zero();
   for (const Eigen::Vector3d& e : {e1, e2}) {
-    const ParamMatrix dJ = term((u + kTangentStep * e).normalized()) -
-                           term((u - kTangentStep * e).normalized());
-    r += G.cwiseProduct(dJ).sum() / (2.0 * kTangentStep) * e;
+    const double d_inner = term.Inner((u + kTangentStep * e).normalized(), G) -
+                           term.Inner((u - kTangentStep * e).normalized(), G);
+    r += d_inner / (2.0 * kTangentStep) * e;
   }
   return r;
 }
@@ -145,7 +145,7 @@ DesignSearchResult OptimizeDesign(const DesignProblem& problem,
     }
   }
   return design_internal::Finish(problem, std::move(best.directions), best_start,
-                                 iterations);
+                                 iterations, objective.evaluations());
 }
 
 }  // namespace mpcal::estimators

@@ -72,6 +72,7 @@ struct DesignSearchResult {
   std::optional<double> criterion;  // its A or D (as asked); absent: not identifiable
   DesignScores scores;              // ScoreDesign of the set at problem.truth
   int iterations = 0;               // steps / accepted exchanges, over all starts
+  std::int64_t evaluations = 0;     // criterion values computed, over all starts
   int best_start = 0;               // the start that gave `directions`
 };
 

@@ -44,7 +44,39 @@ constexpr int kMisclosure = NormPositions::kMisclosure;
 // sums held in registers (5 groups: 10 of the 16 SSE2 registers, 5 of AVX2's).
 constexpr int kRowBlock = 5;
 
-// See NormPositions::LinearizeRows.
+// The rows of the norm condition at x = T^-1 (L - b): B = 2 x^T T^-1,
+// A = dF/dxi = -B ForwardJacobian(x) (calibration_model.h) and the weight
+// 1 / M = real / (v |B|^2). V is Lanes (a group of positions) or double (one): the
+// one formula for the solver's passes, the bound and the design search.
+template <typename V>
+struct Rows {
+  V a[kNumParams];
+  V weight;
+};
+template <typename V>
+[[gnu::always_inline]] inline Rows<V> RowsAt(const Eigen::Matrix3d& t, V x0, V x1, V x2,
+                                             V variance, V real) {
+  const V B0 = 2.0 * (t(0, 0) * x0 + t(1, 0) * x1 + t(2, 0) * x2);
+  const V B1 = 2.0 * (t(1, 1) * x1 + t(2, 1) * x2);
+  const V B2 = 2.0 * (t(2, 2) * x2);
+  return {{-B0 * x0, -B1 * x1, -B2 * x2, -B0, -B1, -B2, B1 * x0, -B2 * x0, B2 * x1},
+          real / (variance * (B0 * B0 + B1 * B1 + B2 * B2))};
+}
+static_assert(kSfX == 0 && kSfY == 1 && kSfZ == 2 && kBiasX == 3 && kBiasY == 4 &&
+                  kBiasZ == 5 && kThetaYz == 6 && kThetaZy == 7 && kThetaZx == 8,
+              "RowsAt lists A in the order of xi");
+
+// Stores the rows of group o and its misclosures w.
+[[gnu::always_inline]] inline void StoreRows(NormPositions::Arrays& a, std::size_t o,
+                                             const Eigen::Matrix3d& t, Lanes x0, Lanes x1,
+                                             Lanes x2, Lanes w) {
+  const Rows<Lanes> r = RowsAt(t, x0, x1, x2, Load(a.variance, o), Load(a.real, o));
+  for (int j = 0; j < kNumParams; ++j) Store(a.row[j], o, r.a[j]);
+  Store(a.row[kMisclosure], o, w);
+  Store(a.weight, o, r.weight);
+}
+
+// See NormPositions::Linearize: the rows at (model, L).
 [[gnu::always_inline]] inline void LinearizeRowsKernel(NormPositions::Arrays& a,
                                                        const CalibrationModel& model,
                                                        double K) {
@@ -64,20 +96,20 @@ constexpr int kRowBlock = 5;
     const Lanes B1 = 2.0 * (t11 * x1 + t21 * x2);
     const Lanes B2 = 2.0 * (t22 * x2);
     const Lanes F = x0 * x0 + x1 * x1 + x2 * x2 - k_squared;  // (5)
-    Store(a.row[kMisclosure], o,
-          F + B0 * (Load(a.reading[0], o) - L0) + B1 * (Load(a.reading[1], o) - L1) +
-              B2 * (Load(a.reading[2], o) - L2));  // (8)
-    Store(a.weight, o,
-          Load(a.real, o) / (Load(a.variance, o) * (B0 * B0 + B1 * B1 + B2 * B2)));  // 1/M
-    Store(a.row[kSfX], o, -B0 * x0);  // A = dF/dxi = -B ForwardJacobian(x)
-    Store(a.row[kSfY], o, -B1 * x1);
-    Store(a.row[kSfZ], o, -B2 * x2);
-    Store(a.row[kBiasX], o, -B0);
-    Store(a.row[kBiasY], o, -B1);
-    Store(a.row[kBiasZ], o, -B2);
-    Store(a.row[kThetaYz], o, B1 * x0);
-    Store(a.row[kThetaZy], o, -B2 * x0);
-    Store(a.row[kThetaZx], o, B2 * x1);
+    const Lanes w = F + B0 * (Load(a.reading[0], o) - L0) +
+                    B1 * (Load(a.reading[1], o) - L1) +
+                    B2 * (Load(a.reading[2], o) - L2);  // (8)
+    StoreRows(a, o, t, x0, x1, x2, w);
+  }
+}
+
+// See NormPositions::Information: the rows at the truth, from x itself, w = 0.
+[[gnu::always_inline]] inline void InputRowsKernel(NormPositions::Arrays& a,
+                                                   const CalibrationModel& truth) {
+  const Eigen::Matrix3d t = truth.InverseJacobianObservation();
+  for (std::size_t o = 0; o < a.padded; o += NormPositions::kLanes) {
+    StoreRows(a, o, t, Load(a.adjusted[0], o), Load(a.adjusted[1], o),
+              Load(a.adjusted[2], o), Lanes{});
   }
 }
 
@@ -134,6 +166,7 @@ template <int Count>
 
 struct Kernels {
   void (*linearize)(NormPositions::Arrays&, const CalibrationModel&, double);
+  void (*input_rows)(NormPositions::Arrays&, const CalibrationModel&);
   void (*accumulate)(const NormPositions::Arrays&, ParamMatrix&, ParamVector&);
   void (*adjust)(NormPositions::Arrays&, const ParamVector&);
 };
@@ -142,6 +175,7 @@ constexpr Kernels kBaseline = {
     [](NormPositions::Arrays& a, const CalibrationModel& m, double K) {
       LinearizeRowsKernel(a, m, K);
     },
+    [](NormPositions::Arrays& a, const CalibrationModel& m) { InputRowsKernel(a, m); },
     [](const NormPositions::Arrays& a, ParamMatrix& n, ParamVector& r) {
       AccumulateRowsKernel(a, n, r);
     },
@@ -152,6 +186,10 @@ constexpr Kernels kBaseline = {
                                            const CalibrationModel& m, double K) {
   LinearizeRowsKernel(a, m, K);
 }
+[[gnu::target("avx2")]] void InputRowsAvx2(NormPositions::Arrays& a,
+                                           const CalibrationModel& m) {
+  InputRowsKernel(a, m);
+}
 [[gnu::target("avx2")]] void AccumulateAvx2(const NormPositions::Arrays& a,
                                             ParamMatrix& n, ParamVector& r) {
   AccumulateRowsKernel(a, n, r);
@@ -159,7 +197,7 @@ constexpr Kernels kBaseline = {
 [[gnu::target("avx2")]] void AdjustAvx2(NormPositions::Arrays& a, const ParamVector& d) {
   AdjustKernel(a, d);
 }
-constexpr Kernels kAvx2 = {LinearizeAvx2, AccumulateAvx2, AdjustAvx2};
+constexpr Kernels kAvx2 = {LinearizeAvx2, InputRowsAvx2, AccumulateAvx2, AdjustAvx2};
 #endif
 
 const Kernels& KernelsFor(bool avx2) {
@@ -172,6 +210,15 @@ const Kernels& KernelsFor(bool avx2) {
 
 }  // namespace
 
+NormRow NormRowAtInput(const Eigen::Matrix3d& t_inverse, const Eigen::Vector3d& x,
+                       double variance) {
+  const Rows<double> r = RowsAt(t_inverse, x[0], x[1], x[2], variance, 1.0);
+  NormRow row;
+  for (int j = 0; j < kNumParams; ++j) row.a[j] = r.a[j];
+  row.weight = r.weight;
+  return row;
+}
+
 bool NormPositions::CpuHasAvx2() {
 #if MPCAL_NORM_POSITIONS_X86
   __builtin_cpu_init();
@@ -183,8 +230,7 @@ bool NormPositions::CpuHasAvx2() {
 
 NormPositions::NormPositions(bool avx2) : avx2_(avx2 && CpuHasAvx2()) {}
 
-void NormPositions::Load(std::span<const StaticObservation> observations) {
-  const std::size_t n = observations.size();
+void NormPositions::Resize(std::size_t n) {
   a_.padded = (n + kLanes - 1) / kLanes * kLanes;
   const auto grow = [&](std::vector<double>& c) {
     if (c.size() < a_.padded) c.resize(a_.padded);
@@ -195,6 +241,11 @@ void NormPositions::Load(std::span<const StaticObservation> observations) {
   }
   for (std::vector<double>& c : a_.row) grow(c);
   for (std::vector<double>* c : {&a_.variance, &a_.real, &a_.weight}) grow(*c);
+}
+
+void NormPositions::Load(std::span<const StaticObservation> observations) {
+  const std::size_t n = observations.size();
+  Resize(n);
   for (std::size_t p = 0; p < a_.padded; ++p) {
     const bool real = p < n;
     const StaticObservation& o = observations[real ? p : 0];
@@ -204,6 +255,27 @@ void NormPositions::Load(std::span<const StaticObservation> observations) {
     a_.variance[p] = o.MeanVariance();
     a_.real[p] = real ? 1.0 : 0.0;
   }
+}
+
+void NormPositions::LoadInputs(std::span<const Eigen::Vector3d> inputs,
+                               std::span<const double> variances) {
+  const std::size_t n = inputs.size();
+  Resize(n);
+  for (std::size_t p = 0; p < a_.padded; ++p) {
+    const bool real = p < n;
+    const std::size_t i = real ? p : 0;
+    for (int axis = 0; axis < 3; ++axis) a_.adjusted[axis][p] = inputs[i][axis];
+    a_.variance[p] = variances[i];
+    a_.real[p] = real ? 1.0 : 0.0;
+  }
+}
+
+void NormPositions::Information(const CalibrationModel& truth, ParamMatrix& information) {
+  const Kernels& kernels = KernelsFor(avx2_);
+  kernels.input_rows(a_, truth);
+  ParamVector unused;
+  kernels.accumulate(a_, information, unused);
+  information.triangularView<Eigen::StrictlyUpper>() = information.transpose();
 }
 
 void NormPositions::Linearize(const CalibrationModel& model, double K,

@@ -40,13 +40,21 @@ class NormPositions {
   // L_i = l_i - v_i B_i^T (w_i + A_i delta) / M_i                            (10)
   void Adjust(const ParamVector& delta);
 
+  // The same normal matrix at the truth, for the Cramer-Rao bound (crlb.h): takes
+  // the true inputs x_i = K u_i and variances v_i, and Information gives
+  // sum_i A_i^T A_i / M_i with A_i and B_i formed from x_i itself (no round trip
+  // through a reading), so that a component zero in every x_i leaves an exactly zero
+  // column. The same rows and sums as Linearize.
+  void LoadInputs(std::span<const Eigen::Vector3d> inputs, std::span<const double> variances);
+  void Information(const CalibrationModel& truth, ParamMatrix& information);
+
   // One array per quantity, of the padded position count (a multiple of kLanes).
   // Padding lanes repeat the first position and have weight 0, so they add nothing
   // to the sums.
   struct Arrays {
     std::size_t padded = 0;
     std::vector<double> reading[3];   // l_i
-    std::vector<double> adjusted[3];  // L_i
+    std::vector<double> adjusted[3];  // L_i (LoadInputs: x_i)
     std::vector<double> variance;     // v_i
     std::vector<double> real;         // 1 for a position, 0 for padding
     std::vector<double> row[kRows];   // A_i and w_i (8) at the last linearisation
@@ -54,8 +62,22 @@ class NormPositions {
   };
 
  private:
+  // Pads the position count to whole groups and grows the arrays to it.
+  void Resize(std::size_t n);
+
   bool avx2_;
   Arrays a_;
 };
+
+// One position's row of the normal matrix at the truth, with the same formula as
+// NormPositions::Information: the information of the position is weight a^T a.
+// t_inverse is T^-1 of the truth (CalibrationModel::InverseJacobianObservation),
+// formed once by the caller.
+struct NormRow {
+  ParamRow a;
+  double weight = 0.0;
+};
+NormRow NormRowAtInput(const Eigen::Matrix3d& t_inverse, const Eigen::Vector3d& x,
+                       double variance);
 
 }  // namespace mpcal::estimators

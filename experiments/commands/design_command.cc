@@ -1,6 +1,8 @@
 #include "experiments/commands/design_command.h"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <sstream>
@@ -124,7 +126,9 @@ std::string RunDesign(const DesignArgs& args) {
   if (args.max_tilt_deg) text << ", tilt <= " << *args.max_tilt_deg << " deg";
   if (!args.reachable.empty()) text << ", from " << args.reachable;
   text
-      << "), found in " << seconds << " s; wrote " << args.out_csv.string() << "\n\n"
+      << "), found in " << seconds << " s (" << best.evaluations << " designs evaluated, "
+      << std::llround(static_cast<double>(best.evaluations) / std::max(seconds, 1e-9))
+      << " per s); wrote " << args.out_csv.string() << "\n\n"
       << "  set                    A (smaller is better)      D (larger is better)       "
          "condition\n"
       << Line("this design", best.scores);
