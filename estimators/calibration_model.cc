@@ -62,7 +62,11 @@ Eigen::Matrix3d CalibrationModel::T() const {
 }
 
 Eigen::Vector3d CalibrationModel::Forward(const Eigen::Vector3d& x) const {
-  return T() * x + bias();  // (4)
+  // l = T x + b (4), T lower triangular, written out (forming T cost more than this).
+  return {(1.0 + xi_[kSfX]) * x[0] + xi_[kBiasX],
+          (-xi_[kThetaYz] * x[0] + (1.0 + xi_[kSfY]) * x[1]) + xi_[kBiasY],
+          (xi_[kThetaZy] * x[0] - xi_[kThetaZx] * x[1] + (1.0 + xi_[kSfZ]) * x[2]) +
+              xi_[kBiasZ]};
 }
 
 namespace {

@@ -54,12 +54,36 @@ void Validate(const RigErrors& e, SensorKind sensor, double reference,
 
 }  // namespace
 
+namespace {
+
+// Below this angle the series of sin and cos below are exact to rounding: their
+// first omitted terms, a^6 / 5040 and a^6 / 40320 relative, are < 2e-16 at 1e-2
+// (a pose error of 1 mrad is far inside), and a libm call per position cost more
+// than the rest of a rig trial.
+constexpr double kSeriesAngle = 1e-2;
+
+// sin(a) / a and (1 - cos a) / a^2.
+struct RodriguesFactors {
+  double sinc;
+  double versine;
+};
+RodriguesFactors FactorsOf(double angle) {
+  if (angle < kSeriesAngle) {
+    const double a2 = angle * angle;
+    return {1.0 - a2 / 6.0 * (1.0 - a2 / 20.0), 0.5 - a2 / 24.0 * (1.0 - a2 / 30.0)};
+  }
+  return {std::sin(angle) / angle, (1.0 - std::cos(angle)) / (angle * angle)};
+}
+
+}  // namespace
+
 Eigen::Vector3d RotateBy(const Eigen::Vector3d& phi, const Eigen::Vector3d& u) {
   const double angle = phi.norm();
   if (angle == 0.0) return u;
-  const Eigen::Vector3d k = phi / angle;
-  const double c = std::cos(angle), s = std::sin(angle);
-  return c * u + s * k.cross(u) + ((1.0 - c) * k.dot(u)) * k;  // Rodrigues
+  const RodriguesFactors f = FactorsOf(angle);
+  const double c = 1.0 - f.versine * angle * angle;
+  // Rodrigues, with k = phi / angle: c u + sin(angle) k x u + (1 - c)(k.u) k
+  return c * u + f.sinc * phi.cross(u) + (f.versine * phi.dot(u)) * phi;
 }
 
 std::vector<Eigen::Vector3d> NominalDirections(const PositionSet& mounts,
@@ -86,7 +110,11 @@ std::vector<int> VisitSampleCounts(const PositionSet& mounts, int samples_per_po
 
 double DirichletMean(double step_rad, int samples) {
   const double half = 0.5 * step_rad;
-  const double denominator = samples * std::sin(half);
+  // sin(half) by its series below kSeriesAngle (a turntable step per sample is
+  // ~1e-3 rad): half * sinc(half), sinc as in FactorsOf.
+  const double sin_half =
+      std::abs(half) < kSeriesAngle ? half * FactorsOf(std::abs(half)).sinc : std::sin(half);
+  const double denominator = samples * sin_half;
   // D a multiple 2 pi m of a turn (m = 0: no turning): every sample at one phase,
   // rho = cos((n - 1) pi m) = +-1.
   if (denominator == 0.0) return std::cos((samples - 1) * half);
