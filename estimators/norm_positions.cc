@@ -68,9 +68,7 @@ static_assert(kSfX == 0 && kSfY == 1 && kSfZ == 2 && kBiasX == 3 && kBiasY == 4 
 
 // Stores the rows of group o and its misclosures w.
 [[gnu::always_inline]] inline void StoreRows(NormPositions::Arrays& a, std::size_t o,
-                                             const Eigen::Matrix3d& t, Lanes x0, Lanes x1,
-                                             Lanes x2, Lanes w) {
-  const Rows<Lanes> r = RowsAt(t, x0, x1, x2, Load(a.variance, o), Load(a.real, o));
+                                             const Rows<Lanes>& r, Lanes w) {
   for (int j = 0; j < kNumParams; ++j) Store(a.row[j], o, r.a[j]);
   Store(a.row[kMisclosure], o, w);
   Store(a.weight, o, r.weight);
@@ -81,25 +79,22 @@ static_assert(kSfX == 0 && kSfY == 1 && kSfZ == 2 && kBiasX == 3 && kBiasY == 4 
                                                        const CalibrationModel& model,
                                                        double K) {
   const Eigen::Matrix3d t = model.InverseJacobianObservation();  // T^-1, lower
-  const double t00 = t(0, 0), t10 = t(1, 0), t11 = t(1, 1);
-  const double t20 = t(2, 0), t21 = t(2, 1), t22 = t(2, 2);
   const Eigen::Vector3d b = model.bias();
   const double k_squared = K * K;
   for (std::size_t o = 0; o < a.padded; o += NormPositions::kLanes) {
     const Lanes L0 = Load(a.adjusted[0], o), L1 = Load(a.adjusted[1], o),
                 L2 = Load(a.adjusted[2], o);
     const Lanes u0 = L0 - b[0], u1 = L1 - b[1], u2 = L2 - b[2];
-    const Lanes x0 = t00 * u0;  // x = T^-1 (L - b)
-    const Lanes x1 = t10 * u0 + t11 * u1;
-    const Lanes x2 = t20 * u0 + t21 * u1 + t22 * u2;
-    const Lanes B0 = 2.0 * (t00 * x0 + t10 * x1 + t20 * x2);  // B = 2 x^T T^-1
-    const Lanes B1 = 2.0 * (t11 * x1 + t21 * x2);
-    const Lanes B2 = 2.0 * (t22 * x2);
+    const Lanes x0 = t(0, 0) * u0;  // x = T^-1 (L - b)
+    const Lanes x1 = t(1, 0) * u0 + t(1, 1) * u1;
+    const Lanes x2 = t(2, 0) * u0 + t(2, 1) * u1 + t(2, 2) * u2;
+    const Rows<Lanes> r = RowsAt(t, x0, x1, x2, Load(a.variance, o), Load(a.real, o));
     const Lanes F = x0 * x0 + x1 * x1 + x2 * x2 - k_squared;  // (5)
-    const Lanes w = F + B0 * (Load(a.reading[0], o) - L0) +
-                    B1 * (Load(a.reading[1], o) - L1) +
-                    B2 * (Load(a.reading[2], o) - L2);  // (8)
-    StoreRows(a, o, t, x0, x1, x2, w);
+    // w = F + B (l - L) (8), with B = -A_b
+    const Lanes w = F - r.a[kBiasX] * (Load(a.reading[0], o) - L0) -
+                    r.a[kBiasY] * (Load(a.reading[1], o) - L1) -
+                    r.a[kBiasZ] * (Load(a.reading[2], o) - L2);
+    StoreRows(a, o, r, w);
   }
 }
 
@@ -108,8 +103,10 @@ static_assert(kSfX == 0 && kSfY == 1 && kSfZ == 2 && kBiasX == 3 && kBiasY == 4 
                                                    const CalibrationModel& truth) {
   const Eigen::Matrix3d t = truth.InverseJacobianObservation();
   for (std::size_t o = 0; o < a.padded; o += NormPositions::kLanes) {
-    StoreRows(a, o, t, Load(a.adjusted[0], o), Load(a.adjusted[1], o),
-              Load(a.adjusted[2], o), Lanes{});
+    StoreRows(a, o,
+              RowsAt(t, Load(a.adjusted[0], o), Load(a.adjusted[1], o),
+                     Load(a.adjusted[2], o), Load(a.variance, o), Load(a.real, o)),
+              Lanes{});
   }
 }
 
