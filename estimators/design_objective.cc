@@ -76,7 +76,7 @@ ParamMatrix TermModel::operator()(const Eigen::Vector3d& u) {
   if (method_ == Method::kNorm) {
     const NormRow row = NormRowAtInput(t_inverse_, design_.K * u, Variance());
     const ParamRow a = row.a.cwiseProduct(scales_.transpose());  // C a
-    return row.weight * a.transpose() * a;                      // J_s = C J C
+    return row.weight * a.transpose() * a;                       // J_s = C J C
   }
   design_.directions[0] = u;
   const ParamMatrix J = FisherKnownOrientation(truth_, design_);

@@ -40,7 +40,7 @@ class TermModel {
   Method method_;
   CalibrationModel truth_;
   Eigen::Matrix3d t_inverse_;  // T^-1 of the truth
-  Design design_;  // one direction, overwritten per call (no allocation)
+  Design design_;              // one direction, overwritten per call (no allocation)
   ParamVector scales_;
 };
 

@@ -137,9 +137,8 @@ DesignSearchResult SelectDesignSubset(const DesignProblem& problem,
   std::sort(best.members.begin(), best.members.end());
   std::vector<Eigen::Vector3d> directions;
   for (const int m : best.members) directions.push_back(candidates[m]);
-  DesignSearchResult result =
-      design_internal::Finish(problem, std::move(directions), best_start, iterations,
-                              objective.evaluations());
+  DesignSearchResult result = design_internal::Finish(
+      problem, std::move(directions), best_start, iterations, objective.evaluations());
   result.indices = best.members;
   return result;
 }

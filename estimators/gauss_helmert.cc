@@ -79,7 +79,8 @@ Eigen::Vector3d SphereFitBias(std::span<const StaticObservation> obs) {
 void AnglesFromFaces(std::span<const StaticObservation> obs,
                      const std::array<std::size_t, 6>& face, double K, ParamVector& xi) {
   const auto half_difference = [&](int axis, int component) {
-    return (obs[face[2 * axis]].mean[component] - obs[face[2 * axis + 1]].mean[component]) /
+    return (obs[face[2 * axis]].mean[component] -
+            obs[face[2 * axis + 1]].mean[component]) /
            (2.0 * K);
   };
   xi[kThetaYz] = -half_difference(0, 1);
@@ -106,7 +107,8 @@ CalibrationModel InitialModel(std::span<const StaticObservation> obs, double K) 
     face[f] = *found[f];
   }
   for (int axis = 0; axis < 3; ++axis) {
-    const double lp = obs[face[2 * axis]].mean[axis], lm = obs[face[2 * axis + 1]].mean[axis];
+    const double lp = obs[face[2 * axis]].mean[axis],
+                 lm = obs[face[2 * axis + 1]].mean[axis];
     xi[kBiasX + axis] = 0.5 * (lp + lm);
     xi[kSfX + axis] = (lp - lm) / (2.0 * K) - 1.0;
   }
@@ -208,7 +210,7 @@ Estimate SolveGaussHelmertNorm(std::span<const StaticObservation> observations, 
       return e;
     }
     const ParamVector delta = -n.solution;  // (9)
-    positions.Adjust(delta);  // (10)
+    positions.Adjust(delta);                // (10)
     e.xi = model.xi() + delta;  // the last iterate, kept for diagnosis if it fails
     e.iterations = k;
     e.final_correction = ScaledStep(delta, K);

@@ -123,7 +123,8 @@ template <int Count>
   for (int k = 0; k < Count; ++k) *out[k] = LaneSum(sums[k]);
 }
 
-// See NormPositions::AccumulateRows.
+// The sums of NormPositions::Linearize and Information: the lower triangle of
+// sum_i weight_i r_i r_i^T over the rows r = (A, w), with rhs in its last row.
 [[gnu::always_inline]] inline void AccumulateRowsKernel(const NormPositions::Arrays& a,
                                                         ParamMatrix& normal,
                                                         ParamVector& rhs) {
@@ -136,11 +137,21 @@ template <int Count>
         out[k] = i == kMisclosure ? &rhs[j] : &normal(i, j);
       }
       switch (count) {
-        case 5: AccumulateBlock<5>(a, j, first, out); break;
-        case 4: AccumulateBlock<4>(a, j, first, out); break;
-        case 3: AccumulateBlock<3>(a, j, first, out); break;
-        case 2: AccumulateBlock<2>(a, j, first, out); break;
-        default: AccumulateBlock<1>(a, j, first, out); break;
+        case 5:
+          AccumulateBlock<5>(a, j, first, out);
+          break;
+        case 4:
+          AccumulateBlock<4>(a, j, first, out);
+          break;
+        case 3:
+          AccumulateBlock<3>(a, j, first, out);
+          break;
+        case 2:
+          AccumulateBlock<2>(a, j, first, out);
+          break;
+        default:
+          AccumulateBlock<1>(a, j, first, out);
+          break;
       }
     }
   }
@@ -282,6 +293,8 @@ void NormPositions::Linearize(const CalibrationModel& model, double K,
   kernels.accumulate(a_, normal, rhs);
 }
 
-void NormPositions::Adjust(const ParamVector& delta) { KernelsFor(avx2_).adjust(a_, delta); }
+void NormPositions::Adjust(const ParamVector& delta) {
+  KernelsFor(avx2_).adjust(a_, delta);
+}
 
 }  // namespace mpcal::estimators

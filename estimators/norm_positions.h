@@ -45,7 +45,8 @@ class NormPositions {
   // sum_i A_i^T A_i / M_i with A_i and B_i formed from x_i itself (no round trip
   // through a reading), so that a component zero in every x_i leaves an exactly zero
   // column. The same rows and sums as Linearize.
-  void LoadInputs(std::span<const Eigen::Vector3d> inputs, std::span<const double> variances);
+  void LoadInputs(std::span<const Eigen::Vector3d> inputs,
+                  std::span<const double> variances);
   void Information(const CalibrationModel& truth, ParamMatrix& information);
 
   // One array per quantity, of the padded position count (a multiple of kLanes).

@@ -110,7 +110,8 @@ NormalSolution SolveNormalEquations(const ParamMatrix& N, const ParamVector& rhs
   }
   out.min_pivot = LdltInPlace(out.factor, out.inv_pivot);
   if (!(out.min_pivot >= kMinPivot)) return out;
-  out.solution = d.cwiseProduct(LdltSolve(out.factor, out.inv_pivot, d.cwiseProduct(rhs)));
+  out.solution =
+      d.cwiseProduct(LdltSolve(out.factor, out.inv_pivot, d.cwiseProduct(rhs)));
   out.singular = false;
   return out;
 }

@@ -41,7 +41,8 @@ std::array<std::optional<Face>, 6> FindFaces(std::span<const StaticObservation> 
   }
   std::array<std::optional<Face>, 6> faces;
   for (int f = 0; f < 6; ++f) {
-    if (weight_sum[f] > 0.0) faces[f] = Face{weighted_sum[f] / weight_sum[f], 1.0 / weight_sum[f]};
+    if (weight_sum[f] > 0.0)
+      faces[f] = Face{weighted_sum[f] / weight_sum[f], 1.0 / weight_sum[f]};
   }
   return faces;
 }

@@ -44,6 +44,12 @@ MSPM = N * (3 + 3 + 1 + 19 * 2 + 9 + 18) + SOLVE + INVERSE
 # checks of the observation (finite, unit direction: 10); the six formulas (48).
 SPM = N * (8 + 4 + 10) + 48
 
+# The bound of cube26: the information by the solver's rows (NormPositions::
+# Information: the rows, 26, and the sums, 122, per lane), then Eigen's symmetric
+# eigendecomposition of the 9 x 9 (about 9 n^3 with the vectors [Golub & Van Loan,
+# Sec. 8.3]).
+CRLB = LANES * (26 + 122) + 9 * P ** 3
+
 KERNELS = [
     ("BM_GaussHelmertCube26", GH, "flop",
      "2 iterations x (28 lanes x %d + 9 x 9 solve %d) + inverse %d + start"
@@ -51,6 +57,7 @@ KERNELS = [
     ("BM_KnownOrientationLsqCube26", MSPM, "flop",
      "26 x 72 (three sparse rows) + solve + inverse"),
     ("BM_SixPositionCube26", SPM, "flop", "26 x 22 + 48"),
+    ("BM_CrlbNormCube26", CRLB, "flop", "28 lanes x 148 + eigendecomposition 9 x 9^3"),
 ]
 NORMALS = [
     ("BM_Generate/raw:0", 26 * 3, "26 positions x 3 axes, one mean each"),

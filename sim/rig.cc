@@ -112,8 +112,9 @@ double DirichletMean(double step_rad, int samples) {
   const double half = 0.5 * step_rad;
   // sin(half) by its series below kSeriesAngle (a turntable step per sample is
   // ~1e-3 rad): half * sinc(half), sinc as in FactorsOf.
-  const double sin_half =
-      std::abs(half) < kSeriesAngle ? half * FactorsOf(std::abs(half)).sinc : std::sin(half);
+  const double sin_half = std::abs(half) < kSeriesAngle
+                              ? half * FactorsOf(std::abs(half)).sinc
+                              : std::sin(half);
   const double denominator = samples * sin_half;
   // D a multiple 2 pi m of a turn (m = 0: no turning): every sample at one phase,
   // rho = cos((n - 1) pi m) = +-1.

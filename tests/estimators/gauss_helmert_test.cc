@@ -3,8 +3,8 @@
 
 #include <Eigen/Cholesky>
 #include <algorithm>
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numbers>
 #include <string>
@@ -311,7 +311,8 @@ TEST(GaussHelmertNorm, EstimatedRemainingErrorIsWithinTheTolerance) {
   for (int t = 0; t < 50; ++t) {
     generator.Generate(11, static_cast<std::uint64_t>(t), obs, workspace);
     const Estimate fast = SolveGaussHelmertNorm(obs, kGravity);
-    const Estimate tight = SolveGaussHelmertNorm(obs, kGravity, {.step_tolerance = 1e-15});
+    const Estimate tight =
+        SolveGaussHelmertNorm(obs, kGravity, {.step_tolerance = 1e-15});
     ASSERT_TRUE(fast.ok() && tight.ok()) << fast.message << tight.message;
     EXPECT_EQ(fast.iterations, 2) << "trial " << t;
     EXPECT_GT(tight.iterations, fast.iterations) << "trial " << t;

@@ -4,8 +4,8 @@
 
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <array>
+#include <cmath>
 #include <random>
 
 #include "tests/estimators/test_designs.h"
@@ -22,7 +22,8 @@ std::vector<StaticObservation> Readings() {
   std::mt19937_64 engine(7);
   for (StaticObservation& o : obs) {
     for (int axis = 0; axis < 3; ++axis) {
-      o.mean[axis] += 1e-3 * kGravity * (static_cast<double>(engine() >> 11) * 0x1p-53 - 0.5);
+      o.mean[axis] +=
+          1e-3 * kGravity * (static_cast<double>(engine() >> 11) * 0x1p-53 - 0.5);
     }
   }
   return obs;
@@ -53,7 +54,8 @@ TEST(NormPositions, BaselineAndAvx2GiveTheSameBits) {
   const auto a = TwoPasses(baseline), b = TwoPasses(avx2);
   for (int k = 0; k < 2; ++k) {
     for (int j = 0; j < kNumParams; ++j) {
-      for (int i = j; i < kNumParams; ++i) EXPECT_EQ(a[k].normal(i, j), b[k].normal(i, j));
+      for (int i = j; i < kNumParams; ++i)
+        EXPECT_EQ(a[k].normal(i, j), b[k].normal(i, j));
       EXPECT_EQ(a[k].rhs[j], b[k].rhs[j]);
     }
   }

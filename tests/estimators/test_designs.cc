@@ -98,7 +98,8 @@ std::vector<StaticObservation> NoiseFreeObservations(
 
 std::vector<StaticObservation> Cube26WithOneEdgeOff(const CalibrationModel& truth,
                                                     double K) {
-  std::vector<StaticObservation> obs = NoiseFreeObservations(truth, Cube26Directions(), K);
+  std::vector<StaticObservation> obs =
+      NoiseFreeObservations(truth, Cube26Directions(), K);
   obs[6].mean *= 1.01;
   return obs;
 }
