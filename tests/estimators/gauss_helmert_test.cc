@@ -299,17 +299,8 @@ TEST(GaussHelmertNorm, IterationCapCountsEveryStep) {
 // tolerance of the one an iteration run to rounding gives (step_tolerance 1e-15,
 // whose confirming step is itself rounding).
 TEST(GaussHelmertNorm, EstimatedRemainingErrorIsWithinTheTolerance) {
-  const CalibrationModel truth = Table1Accelerometer();
-  sim::GeneratorOptions options;
-  options.truth = {truth, {.white_sigma = 4.7e-3 * kGravity}};
-  options.positions = sim::MakePositionSet("cube26");
-  options.reference = kGravity;
-  options.samples_per_position = 4100;
-  const sim::Generator generator(options);
-  std::vector<StaticObservation> obs(26);
-  sim::GeneratorWorkspace workspace;
   for (int t = 0; t < 50; ++t) {
-    generator.Generate(11, static_cast<std::uint64_t>(t), obs, workspace);
+    const auto obs = NoisyTable1Trial(11, static_cast<std::uint64_t>(t));
     const Estimate fast = SolveGaussHelmertNorm(obs, kGravity);
     const Estimate tight =
         SolveGaussHelmertNorm(obs, kGravity, {.step_tolerance = 1e-15});

@@ -8,24 +8,10 @@
 #include <random>
 
 #include "estimators/method.h"
-#include "sim/generator.h"
 #include "tests/estimators/test_designs.h"
 
 namespace mpcal::estimators::testing {
 namespace {
-
-std::vector<StaticObservation> NoisyTable1Trial(std::uint64_t trial) {
-  sim::GeneratorOptions options;
-  options.truth = {Table1Accelerometer(), {.white_sigma = 4.7e-3 * kGravity}};
-  options.positions = sim::MakePositionSet("cube26");
-  options.reference = kGravity;
-  options.samples_per_position = 4100;
-  const sim::Generator generator(options);
-  std::vector<StaticObservation> obs(26);
-  sim::GeneratorWorkspace workspace;
-  generator.Generate(3, trial, obs, workspace);
-  return obs;
-}
 
 // Permuting the positions only reorders floating-point sums: the estimates agree
 // to rounding (~1e-15 relative to each parameter's scale, amplified by the normal
@@ -33,7 +19,7 @@ std::vector<StaticObservation> NoisyTable1Trial(std::uint64_t trial) {
 TEST(Invariance, EstimateDoesNotDependOnThePositionOrder) {
   std::mt19937_64 rng(5);
   for (std::uint64_t trial = 0; trial < 5; ++trial) {
-    const auto obs = NoisyTable1Trial(trial);
+    const auto obs = NoisyTable1Trial(3, trial);
     auto shuffled = obs;
     std::shuffle(shuffled.begin(), shuffled.end(), rng);
     for (Method m : {Method::kNorm, Method::kKnownOrientationLsq, Method::kSixPosition}) {
@@ -51,7 +37,7 @@ TEST(Invariance, EstimateDoesNotDependOnThePositionOrder) {
 
 // MPM never reads the directions: wrong directions, or none, give the same bits.
 TEST(Invariance, NormMethodIgnoresTheDirections) {
-  auto obs = NoisyTable1Trial(0);
+  auto obs = NoisyTable1Trial(3, 0);
   const Estimate reference = SolveGaussHelmertNorm(obs, kGravity);
   for (StaticObservation& o : obs) o.direction = -*o.direction;
   EXPECT_EQ(SolveGaussHelmertNorm(obs, kGravity).xi, reference.xi);

@@ -4,6 +4,8 @@
 #include <numbers>
 #include <random>
 
+#include "sim/generator.h"
+
 namespace mpcal::estimators::testing {
 namespace {
 
@@ -93,6 +95,19 @@ std::vector<StaticObservation> NoiseFreeObservations(
     o.direction = u;
     obs.push_back(o);
   }
+  return obs;
+}
+
+std::vector<StaticObservation> NoisyTable1Trial(std::uint64_t seed, std::uint64_t trial) {
+  sim::GeneratorOptions options;
+  options.truth = {Table1Accelerometer(), {.white_sigma = 4.7e-3 * kGravity}};
+  options.positions = sim::MakePositionSet("cube26");
+  options.reference = kGravity;
+  options.samples_per_position = 4100;
+  const sim::Generator generator(options);
+  std::vector<StaticObservation> obs(26);
+  sim::GeneratorWorkspace workspace;
+  generator.Generate(seed, trial, obs, workspace);
   return obs;
 }
 

@@ -40,6 +40,10 @@ std::vector<StaticObservation> NoiseFreeObservations(
     const CalibrationModel& truth, const std::vector<Eigen::Vector3d>& directions,
     double K, double sigma = 1e-3, int samples = 100);
 
+// One trial of the Table 1 accelerometer on cube26 (sigma 4.7 mg, 4100 samples a
+// position, aggregate white noise), from sim's generator with this seed and trial.
+std::vector<StaticObservation> NoisyTable1Trial(std::uint64_t seed, std::uint64_t trial);
+
 // NoiseFreeObservations of cube26 with its first edge position (index 6, after the
 // six faces) read 1 % long: the faces, and so the Gauss-Helmert start, are those of
 // the truth, while the least-squares answer is not, so that the iteration has steps
