@@ -28,7 +28,8 @@ struct GaussHelmertOptions {
 void ValidateGaussHelmertOptions(const GaussHelmertOptions& options);
 
 // The iteration of [Paper, Eqs. (7)-(10)] on the norm condition (5), from the SPM
-// formulas on the faces found by their readings (or a sphere fit). Directions are
+// formulas on the faces found by their readings with the angles from the faces'
+// cross-axis readings (or from a sphere fit without the faces). Directions are
 // not used. Needs more positions than parameters. Throws std::invalid_argument for
 // invalid options; a fit that fails is an Estimate with its status, the parameters
 // it estimates and its last iterate.
