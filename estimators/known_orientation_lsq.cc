@@ -6,31 +6,10 @@
 //   (sum H_i^T H_i / v_i) xi = sum H_i^T (l_i - x_i) / v_i
 #include "estimators/known_orientation_lsq.h"
 
-#include <array>
-
 #include "estimators/normal_equations.h"
 #include "estimators/observation_checks.h"
 
 namespace mpcal::estimators {
-namespace {
-
-// AccumulateNormal for a row whose only nonzero entries are `values` at the
-// parameters `index`: the lower triangle of N += w a^T a, rhs += w a^T y.
-template <int Count>
-void AccumulateSparseRow(const std::array<int, Count>& index,
-                         const std::array<double, Count>& values, double y, double w,
-                         ParamMatrix& N, ParamVector& rhs) {
-  for (int p = 0; p < Count; ++p) {
-    const double wa = w * values[p];
-    for (int q = 0; q < Count; ++q) {
-      const int i = index[q], j = index[p];
-      if (i >= j) N(i, j) += wa * values[q];
-    }
-    rhs[index[p]] += wa * y;
-  }
-}
-
-}  // namespace
 
 Estimate SolveKnownOrientationLsq(std::span<const StaticObservation> observations,
                                   double K) {

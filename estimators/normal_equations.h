@@ -2,6 +2,8 @@
 // Solving the 9 x 9 normal equations of the least-squares methods, with a rank test
 // that does not depend on the units of the parameters.
 
+#include <array>
+
 #include "estimators/calibration_model.h"
 
 namespace mpcal::estimators {
@@ -31,14 +33,21 @@ struct NormalSolution {
 inline constexpr double kMinPivot = 1e-12;
 NormalSolution SolveNormalEquations(const ParamMatrix& N, const ParamVector& rhs);
 
-// Adds one scalar observation a xi ~ y with weight w to the normal equations:
-// the lower triangle of N += w a^T a, rhs += w a^T y (45 products instead of 81).
-inline void AccumulateNormal(const ParamRow& a, double y, double w, ParamMatrix& N,
-                             ParamVector& rhs) {
-  for (int j = 0; j < kNumParams; ++j) {
-    const double wa = w * a[j];
-    for (int i = j; i < kNumParams; ++i) N(i, j) += wa * a[i];
-    rhs[j] += wa * y;
+// Adds one scalar observation a xi ~ y with weight w to the normal equations, for a
+// row a whose only nonzero entries are `values` at the distinct parameters `index`
+// (in any order): the lower triangle of N += w a^T a, rhs += w a^T y, in
+// Count (Count + 1) / 2 products (MSPM's rows have 2, 3 and 4 of the 9 entries).
+template <int Count>
+void AccumulateSparseRow(const std::array<int, Count>& index,
+                         const std::array<double, Count>& values, double y, double w,
+                         ParamMatrix& N, ParamVector& rhs) {
+  for (int p = 0; p < Count; ++p) {
+    const double wa = w * values[p];
+    for (int q = 0; q < Count; ++q) {
+      const int i = index[q], j = index[p];
+      if (i >= j) N(i, j) += wa * values[q];
+    }
+    rhs[index[p]] += wa * y;
   }
 }
 

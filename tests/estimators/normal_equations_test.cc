@@ -6,6 +6,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/QR>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -248,12 +249,13 @@ TEST(SolveNormalEquations, NonFiniteOrNonPositiveDiagonalIsSingular) {
   }
 }
 
-// AccumulateNormal against w a^T a and w a^T y formed explicitly, over 30 rows of
-// mixed scale onto a starting matrix: each entry is a sum of 31 terms, each product
-// rounded twice, so it is within gamma_33 of the sum of the terms' magnitudes
-// [Higham2002, Sec. 3.1]; the explicit sum has the same bound, hence 2 gamma_33.
-// The upper triangle is never touched.
-TEST(AccumulateNormal, AddsTheWeightedOuterProductToTheLowerTriangle) {
+// AccumulateSparseRow against w a^T a and w a^T y formed explicitly, over 30 dense
+// rows (all nine parameters) and 30 rows on four parameters listed out of order, of
+// mixed scale, onto a starting matrix: each entry is a sum of at most 61 terms, each
+// product rounded twice, so it is within gamma_63 of the sum of the terms'
+// magnitudes [Higham2002, Sec. 3.1]; the explicit sum has the same bound, hence
+// 2 gamma_63. The upper triangle is never touched.
+TEST(AccumulateSparseRow, AddsTheWeightedOuterProductToTheLowerTriangle) {
   Uniform uniform(29);
   constexpr double kUpperSentinel = -12345.0;
   ParamMatrix N = ParamMatrix::Identity(), expected = N, magnitude = N;
@@ -262,25 +264,40 @@ TEST(AccumulateNormal, AddsTheWeightedOuterProductToTheLowerTriangle) {
   }
   ParamVector rhs = ParamVector::Constant(0.5), expected_rhs = rhs;
   ParamVector rhs_magnitude = rhs;
-  for (int r = 0; r < 30; ++r) {
-    const ParamRow a = uniform.Vector().transpose() * std::pow(10.0, 3.0 * uniform());
-    const double y = uniform(), w = std::pow(10.0, 2.0 * uniform());
-    AccumulateNormal(a, y, w, N, rhs);
+  const auto add_expected = [&](const ParamRow& a, double y, double w) {
     expected += w * a.transpose() * a;
     magnitude += w * a.cwiseAbs().transpose() * a.cwiseAbs();
     expected_rhs += w * y * a.transpose();
     rhs_magnitude += std::abs(w * y) * a.cwiseAbs().transpose();
+  };
+  for (int r = 0; r < 30; ++r) {
+    const ParamRow a = uniform.Vector().transpose() * std::pow(10.0, 3.0 * uniform());
+    const double y = uniform(), w = std::pow(10.0, 2.0 * uniform());
+    std::array<int, kN> index;
+    std::array<double, kN> values;
+    for (int j = 0; j < kN; ++j) index[j] = j, values[j] = a[j];
+    AccumulateSparseRow<kN>(index, values, y, w, N, rhs);
+    add_expected(a, y, w);
+  }
+  const std::array<int, 4> sparse = {kThetaZx, kSfZ, kThetaZy, kBiasZ};
+  for (int r = 0; r < 30; ++r) {
+    std::array<double, 4> values;
+    ParamRow a = ParamRow::Zero();
+    for (int k = 0; k < 4; ++k) a[sparse[k]] = values[k] = uniform();
+    const double y = uniform(), w = std::pow(10.0, 2.0 * uniform());
+    AccumulateSparseRow<4>(sparse, values, y, w, N, rhs);
+    add_expected(a, y, w);
   }
   for (int j = 0; j < kN; ++j) {
     for (int i = 0; i < kN; ++i) {
       if (i < j) {
         EXPECT_EQ(N(i, j), kUpperSentinel) << i << "," << j;
       } else {
-        EXPECT_NEAR(N(i, j), expected(i, j), 2.0 * Gamma(33) * magnitude(i, j))
+        EXPECT_NEAR(N(i, j), expected(i, j), 2.0 * Gamma(63) * magnitude(i, j))
             << i << "," << j;
       }
     }
-    EXPECT_NEAR(rhs[j], expected_rhs[j], 2.0 * Gamma(33) * rhs_magnitude[j]) << j;
+    EXPECT_NEAR(rhs[j], expected_rhs[j], 2.0 * Gamma(63) * rhs_magnitude[j]) << j;
   }
 }
 
