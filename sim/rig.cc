@@ -52,10 +52,6 @@ void Validate(const RigErrors& e, SensorKind sensor, double reference,
   }
 }
 
-}  // namespace
-
-namespace {
-
 // Below this angle the series of sin and cos below are exact to rounding: their
 // first omitted terms, a^6 / 5040 and a^6 / 40320 relative, are < 2e-16 at 1e-2
 // (a pose error of 1 mrad is far inside), and a libm call per position cost more
