@@ -256,8 +256,13 @@ TEST(StudyRun, ADamagedCheckpointOrPartialFileIsRefused) {
   };
   write(checkpoint, good.substr(0, good.size() / 2));  // truncated
   EXPECT_NE(ResumeError(config, dir).find("not JSON"), std::string::npos);
+  // next_block one higher: how many blocks finished before the interrupt depends on
+  // the machine's speed, so the edit must differ from whatever value was written.
   std::string edited = good;
-  edited.replace(edited.find("\"next_block\": "), 15, "\"next_block\": 9");
+  const std::size_t value = edited.find("\"next_block\": ") + 14;
+  const std::size_t digits = edited.find_first_not_of("0123456789", value) - value;
+  edited.replace(value, digits,
+                 std::to_string(std::stoll(edited.substr(value, digits)) + 1));
   write(checkpoint, edited);
   EXPECT_NE(ResumeError(config, dir).find("checksum"), std::string::npos);
   write(checkpoint, good);
