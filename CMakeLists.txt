@@ -36,6 +36,16 @@ find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenSSL 3 REQUIRED)  # SHA-256 of the files a study or calibration reads
+# MPI (Open MPI from Debian: libopenmpi-dev, openmpi-bin) for `mpirun -n R mpcal run`;
+# on by default when found. Without it a binary launched as several ranks refuses.
+if(NOT DEFINED MPCAL_WITH_MPI)
+  find_package(MPI COMPONENTS CXX QUIET)
+  set(mpcal_mpi_default ${MPI_CXX_FOUND})
+endif()
+option(MPCAL_WITH_MPI "Build mpcal run for MPI jobs (mpirun)" ${mpcal_mpi_default})
+if(MPCAL_WITH_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+endif()
 find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
 add_library(Random123 INTERFACE IMPORTED)
 target_include_directories(Random123 SYSTEM INTERFACE ${RANDOM123_INCLUDE_DIR})

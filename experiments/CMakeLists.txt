@@ -3,6 +3,7 @@
 # dependencies (tests/layering_test.cmake checks the includes):
 #
 #   commands -> studies -> engine, output -> config
+#   commands -> cluster -> engine -> config
 #   commands -> calibration -> logs, output -> config
 #
 # config   the study file: schema, YAML reading, ConfigError, units, names
@@ -11,6 +12,7 @@
 # studies  one runner per study kind, the bound of a study, fit-table
 # logs     recorded logs and their analysis (the Allan deviation); no sim/
 # calibration  a recorded log calibrated by the estimators; no sim/
+# cluster  `mpcal run` as an MPI job: rank 0's remote workers, the other ranks' loop
 # commands one file per subcommand; main.cc only wires CLI11 to them
 find_package(Boost 1.74 REQUIRED)  # header-only Boost.Math: t, chi-square, F quantiles
 
@@ -20,6 +22,7 @@ add_subdirectory(output)
 add_subdirectory(logs)
 add_subdirectory(calibration)
 add_subdirectory(studies)
+add_subdirectory(cluster)
 add_subdirectory(commands)
 
 # Everything the CLI links, for the tests and fuzzers that exercise the whole.

@@ -3,7 +3,6 @@
 // status: 0 ok, 1 runtime failure, 2 bad usage or input, 130 interrupted.
 #include <CLI/CLI.hpp>
 #include <iostream>
-#include <new>
 #include <string>
 
 #include "experiments/commands/allan_command.h"
@@ -13,10 +12,9 @@
 #include "experiments/commands/crlb_command.h"
 #include "experiments/commands/design_command.h"
 #include "experiments/commands/fit_table_command.h"
+#include "experiments/commands/merge_command.h"
 #include "experiments/commands/run_command.h"
 #include "experiments/commands/simulate_log_command.h"
-#include "experiments/config/activity.h"
-#include "experiments/config/config_error.h"
 
 namespace mpcal::experiments {
 namespace {
@@ -28,6 +26,8 @@ constexpr char kDescription[] =
     "  mpcal crlb experiments/configs/table1.yaml          the bound only, in seconds\n"
     "  mpcal run experiments/configs/table1.yaml           the Monte Carlo study\n"
     "  mpcal run table1.yaml --trials 500 --set gyroscope.turntable_rate_dps=60\n"
+    "  mpirun -n 4 mpcal run table1.yaml --threads 2    the same bytes on 4 MPI ranks\n"
+    "  mpcal run table1.yaml --shard 2/8 --out s2       one shard; then mpcal merge\n"
     "  mpcal fit-table table1.yaml --table experiments/data/paper_table1.csv\n"
     "  mpcal design --positions 14 --criterion A --method mpm --max-tilt-deg 90\n"
     "  mpcal simulate-log study.yaml --out log.csv      a synthetic recorded log\n"
@@ -36,11 +36,6 @@ constexpr char kDescription[] =
     "  mpcal apply results/calibration_log/calibration.json log.csv --out fixed.csv\n\n"
     "Outputs go to results/<name>/ (summary.csv, manifest.json, report.md).\n"
     "Exit status: 0 ok, 1 runtime failure, 2 bad usage or study file, 130 interrupted.";
-
-// " while <what the command was doing>" (activity.h), or "" when nothing was recorded.
-std::string While(const std::string& activities) {
-  return activities.empty() ? "" : " while " + activities;
-}
 
 int Main(int argc, char** argv) {
   CLI::App app{kDescription, "mpcal"};
@@ -54,6 +49,7 @@ int Main(int argc, char** argv) {
   CalibrateArgs calibrate_args;
   ApplyArgs apply_args;
   SimulateLogArgs simulate_args;
+  MergeArgs merge_args;
   CLI::App* run = AddRunCommand(app, run_args);
   CLI::App* crlb = AddCrlbCommand(app, crlb_args);
   CLI::App* fit = AddFitTableCommand(app, fit_args);
@@ -62,6 +58,7 @@ int Main(int argc, char** argv) {
   CLI::App* calibrate = AddCalibrateCommand(app, calibrate_args);
   CLI::App* apply = AddApplyCommand(app, apply_args);
   CLI::App* simulate = AddSimulateLogCommand(app, simulate_args);
+  CLI::App* merge = AddMergeCommand(app, merge_args);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -70,7 +67,7 @@ int Main(int argc, char** argv) {
   const std::string command_line = CommandLine(argc, argv);
   for (std::string* line :
        {&run_args.command_line, &design_args.command_line, &calibrate_args.command_line,
-        &apply_args.command_line, &simulate_args.command_line}) {
+        &apply_args.command_line, &simulate_args.command_line, &merge_args.command_line}) {
     *line = command_line;
   }
   try {
@@ -82,18 +79,11 @@ int Main(int argc, char** argv) {
     if (calibrate->parsed()) return CalibrateCommand(calibrate_args);
     if (apply->parsed()) return ApplyCommand(apply_args);
     if (simulate->parsed()) return SimulateLogCommand(simulate_args);
-  } catch (const ConfigError& e) {
-    TakeFailedActivities();  // the message names its file, key and value itself
-    std::cerr << "mpcal: error: " << e.what() << '\n';
-    return kExitUsage;
-  } catch (const std::bad_alloc&) {
-    std::cerr << "mpcal: error: out of memory" << While(TakeFailedActivities())
-              << ": the inputs are too large for this machine (`"
-              << CommandLine(argc, argv) << "`)\n";
-    return kExitRuntime;
-  } catch (const std::exception& e) {
-    std::cerr << "mpcal: error: " << e.what() << While(TakeFailedActivities()) << '\n';
-    return kExitRuntime;
+    if (merge->parsed()) return MergeCommand(merge_args);
+  } catch (...) {
+    const Failure failure = DescribeFailure(std::current_exception(), command_line);
+    std::cerr << "mpcal: error: " << failure.message << '\n';
+    return failure.status;
   }
   return kExitUsage;
 }

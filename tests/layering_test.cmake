@@ -18,8 +18,9 @@ set(allowed_calibration
   "estimators;experiments/config;experiments/output;experiments/logs;experiments/calibration")
 set(allowed_studies
   "estimators;sim;experiments/config;experiments/engine;experiments/output;experiments/studies")
+set(allowed_cluster "estimators;sim;experiments/config;experiments/engine;experiments/cluster")
 set(allowed_commands
-  "estimators;sim;experiments/config;experiments/engine;experiments/output;experiments/studies;experiments/logs;experiments/calibration;experiments/commands")
+  "estimators;sim;experiments/config;experiments/engine;experiments/output;experiments/studies;experiments/cluster;experiments/logs;experiments/calibration;experiments/commands")
 set(allowed_main "experiments/commands;experiments/config")
 
 # The layer of a file and the prefix of its own folder.

@@ -8,10 +8,11 @@ add_library(mpcal_commands
   crlb_command.cc
   design_command.cc
   fit_table_command.cc
+  merge_command.cc
   run_command.cc
   simulate_log_command.cc
 )
 add_library(mpcal::commands ALIAS mpcal_commands)
 target_include_directories(mpcal_commands PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(mpcal_commands PUBLIC mpcal::studies mpcal::calibration mpcal::logs mpcal::output
+target_link_libraries(mpcal_commands PUBLIC mpcal::studies mpcal::cluster mpcal::calibration mpcal::logs mpcal::output
   mpcal::config CLI11::CLI11 OpenMP::OpenMP_CXX)

@@ -1,8 +1,12 @@
 #include "experiments/commands/cli.h"
 
 #include <csignal>
+#include <new>
 
 #include "estimators/number_text.h"
+#include "experiments/cluster/cluster.h"
+#include "experiments/config/activity.h"
+#include "experiments/config/config_error.h"
 #include "experiments/config/decimal_number.h"
 
 namespace mpcal::experiments {
@@ -84,6 +88,35 @@ std::string CommandLine(int argc, char** argv) {
   std::string line = "mpcal";
   for (int i = 1; i < argc; ++i) line.append(" ").append(ShellQuote(argv[i]));
   return line;
+}
+
+namespace {
+
+// " while <what the command was doing>" (activity.h), or "" when nothing was recorded.
+std::string While(const std::string& activities) {
+  return activities.empty() ? "" : " while " + activities;
+}
+
+}  // namespace
+
+Failure DescribeFailure(std::exception_ptr error, std::string_view command_line) {
+  try {
+    std::rethrow_exception(error);
+  } catch (const ConfigError& e) {
+    TakeFailedActivities();  // the message names its file, key and value itself
+    return {kExitUsage, e.what()};
+  } catch (const RankFailure& e) {
+    TakeFailedActivities();  // rank 0's activity is not the rank's
+    return {e.exit_status, e.what()};
+  } catch (const std::bad_alloc&) {
+    return {kExitRuntime, "out of memory" + While(TakeFailedActivities()) +
+                              ": the inputs are too large for this machine (`" +
+                              std::string(command_line) + "`)"};
+  } catch (const std::exception& e) {
+    return {kExitRuntime, e.what() + While(TakeFailedActivities())};
+  } catch (...) {
+    return {kExitRuntime, "an unknown error" + While(TakeFailedActivities())};
+  }
 }
 
 void InstallStopHandlers() {

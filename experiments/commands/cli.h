@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 #include <atomic>
+#include <exception>
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -46,6 +47,14 @@ std::string CommandLine(int argc, char** argv);
 // a finite decimal number in [min, max].
 CLI::Validator NonEmpty();
 CLI::Validator DecimalInRange(double min, double max);
+
+// How a command's exception is reported: its exit status and its message (what
+// follows "mpcal: error: "), naming what the command was doing (config/activity.h).
+struct Failure {
+  int status = kExitRuntime;
+  std::string message;
+};
+Failure DescribeFailure(std::exception_ptr error, std::string_view command_line);
 
 // Sets the stop flag on SIGINT and SIGTERM (the run checkpoints and exits 130).
 void InstallStopHandlers();

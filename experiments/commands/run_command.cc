@@ -5,8 +5,11 @@
 #include <iostream>
 #include <optional>
 
+#include "experiments/cluster/cluster.h"
+#include "experiments/config/config_error.h"
 #include "experiments/output/progress.h"
 #include "experiments/studies/run_study.h"
+#include "experiments/studies/study_shard.h"
 
 namespace mpcal::experiments {
 
@@ -41,6 +44,17 @@ CLI::App* AddRunCommand(CLI::App& app, RunArgs& args) {
   run->add_flag("--progress,!--no-progress", args.progress,
                 "force the progress bar on or off (default: on when stderr is a "
                 "terminal)");
+  run->add_option("--shard", args.shard,
+                  "compute only shard I of N (1 <= I <= N) into OUT/shard.mpcal, for a "
+                  "batch-job array; `mpcal merge` of all N folders writes the same "
+                  "bytes as one process. As an MPI job (mpirun -n R mpcal run ...) "
+                  "no shard is needed: the ranks share the blocks")
+      ->type_name("I/N");
+  run->footer(
+      "Beyond one machine: `mpirun -n R mpcal run STUDY --threads T` runs the blocks on "
+      "R ranks x T threads (rank 0 writes everything; the same bytes for any R, T); "
+      "`mpcal run STUDY --shard I/N --out DIR_I` for I = 1..N, then `mpcal merge "
+      "DIR_1 ... DIR_N --out DIR`. See README, Beyond one machine.");
   return run;
 }
 
@@ -72,16 +86,23 @@ void PrintWarnings(const StudyConfig& config, const StudyRun& run) {
   }
 }
 
-}  // namespace
+// What the reports say made them: the command less where and how it ran.
+std::string StudyCommand(const RunArgs& args) {
+  std::string command = "mpcal run " + ShellQuote(args.study.config);
+  for (const std::string& o : args.study.overrides) command += " --set " + ShellQuote(o);
+  if (!args.trials.empty()) command += " --trials " + ShellQuote(args.trials);
+  if (!args.seed.empty()) command += " --seed " + ShellQuote(args.seed);
+  if (args.write_trials) command += " --write-trials";
+  return command;
+}
 
-int RunCommand(const RunArgs& args) {
-  const StudyConfig config = LoadStudyConfig(args.study.config, Overrides(args));
-  InstallStopHandlers();
-  std::optional<ProgressBar> bar;
+RunStudyOptions Options(const RunArgs& args, const StudyConfig& config,
+                        std::optional<ProgressBar>& bar) {
   RunStudyOptions options;
   options.out_dir = OutDir(args.study, config);
   options.threads = args.threads;
   options.command_line = args.command_line;
+  options.study_command = StudyCommand(args);
   options.stop = &StopFlag();
   options.resume = args.resume;
   options.checkpoint_interval_s = args.checkpoint_interval_s;
@@ -91,6 +112,23 @@ int RunCommand(const RunArgs& args) {
       bar->Update(done);
     };
   }
+  return options;
+}
+
+int InterruptedStatus(const RunArgs& args, std::int64_t done, std::int64_t requested) {
+  std::cerr << "mpcal: interrupted after " << done << " of " << requested
+            << " trials; the outputs cover them. Continue with: " << args.command_line
+            << (args.resume ? "" : " --resume") << "\n";
+  return kExitInterrupted;
+}
+
+// The study on this process's threads, and `remote`'s when given (rank 0 of a job).
+int RunWhole(const RunArgs& args, RemoteWorkers<BlockResult>* remote) {
+  const StudyConfig config = LoadStudyConfig(args.study.config, Overrides(args));
+  InstallStopHandlers();
+  std::optional<ProgressBar> bar;
+  RunStudyOptions options = Options(args, config, bar);
+  options.remote = remote;
   const StudyRun run = RunStudy(config, options);
   bar.reset();  // ends the bar's line before the messages below
   const RunStudyOutcome& o = run.outcome;
@@ -98,16 +136,71 @@ int RunCommand(const RunArgs& args) {
             << o.trials_done << " trials, " << o.wall_seconds << " s)\n";
   PrintWarnings(config, run);
   if (!o.interrupted) return kExitOk;
-  if (o.complete) {
-    std::cerr << "mpcal: interrupted, but every trial had finished: the outputs are "
-                 "complete\n";
-  } else {
-    std::cerr << "mpcal: interrupted after " << o.trials_done << " of "
-              << o.trials_requested
-              << " trials; the outputs cover them. Continue with: " << args.command_line
-              << (args.resume ? "" : " --resume") << "\n";
-  }
+  if (!o.complete) return InterruptedStatus(args, o.trials_done, o.trials_requested);
+  std::cerr << "mpcal: interrupted, but every trial had finished: the outputs are "
+               "complete\n";
   return kExitInterrupted;
+}
+
+// Shard I of N into OUT/shard.mpcal.
+int RunShard(const RunArgs& args) {
+  const ShardSpec shard = ParseShardSpec(args.shard);
+  const StudyConfig config = LoadStudyConfig(args.study.config, Overrides(args));
+  InstallStopHandlers();
+  std::optional<ProgressBar> bar;
+  const RunStudyOptions options = Options(args, config, bar);
+  const ShardRunOutcome o =
+      RunStudyShard(config, shard, {args.study.config, Overrides(args)}, options);
+  bar.reset();
+  std::cout << "wrote " << (options.out_dir / kShardFileName).string() << " (shard "
+            << shard.index << "/" << shard.count << ": " << o.blocks_done << " of "
+            << o.blocks << " blocks, " << o.trials_done << " trials, " << o.wall_seconds
+            << " s)\n";
+  if (o.complete) return o.interrupted ? kExitInterrupted : kExitOk;
+  return InterruptedStatus(args, o.trials_done, o.trials);
+}
+
+// A rank other than 0: computes the blocks rank 0 hands it.
+int ServeRankZero(MpiJob& job, const RunArgs& args) {
+  InstallStopHandlers();
+  std::optional<StudyConfig> config;
+  std::optional<StudyBlocks> blocks;
+  try {
+    config = LoadStudyConfig(args.study.config, Overrides(args));
+    const std::vector<StudyPoint> points = StudyPoints(*config);
+    blocks = MakeStudyBlocks(points, 0);
+  } catch (...) {
+    const Failure failure = DescribeFailure(std::current_exception(), args.command_line);
+    return job.Fail(failure.status, failure.message);
+  }
+  return job.Serve(blocks->plan, blocks->schedule, args.threads, &StopFlag());
+}
+
+// Rank 0: the study, with the other ranks as remote workers; then the job's end.
+int RunAsRankZero(MpiJob& job, const RunArgs& args) {
+  int status = kExitOk;
+  try {
+    status = RunWhole(args, &job.Workers());
+  } catch (...) {
+    const Failure failure = DescribeFailure(std::current_exception(), args.command_line);
+    std::cerr << "mpcal: error: " << failure.message << '\n';
+    status = failure.status;
+  }
+  return job.Finish(status);
+}
+
+}  // namespace
+
+int RunCommand(const RunArgs& args) {
+  if (!args.shard.empty() && LaunchedRanks() > 1) {
+    throw ConfigError(
+        "--shard: this process is one of several MPI ranks; an MPI job shares the "
+        "blocks among its ranks by itself (drop --shard), and shards are for separate "
+        "processes (a batch-job array)");
+  }
+  const std::unique_ptr<MpiJob> job = JoinMpiJob();
+  if (job == nullptr) return args.shard.empty() ? RunWhole(args, nullptr) : RunShard(args);
+  return job->rank() == 0 ? RunAsRankZero(*job, args) : ServeRankZero(*job, args);
 }
 
 }  // namespace mpcal::experiments

@@ -1,5 +1,7 @@
 #pragma once
-// `mpcal run STUDY`: the Monte Carlo study of any kind, with --resume for every kind.
+// `mpcal run STUDY`: the Monte Carlo study of any kind, with --resume for every kind;
+// as one process, as an MPI job (mpirun -n R, cluster/cluster.h) or as one shard of
+// a batch-job array (--shard I/N, studies/study_shard.h).
 
 #include <CLI/CLI.hpp>
 #include <cstdint>
@@ -20,6 +22,7 @@ struct RunArgs {
   bool resume = false;
   double checkpoint_interval_s = 5.0;
   bool progress = false;
+  std::string shard;  // "I/N", or "" for the whole study
   std::string command_line;
 };
 

@@ -2,6 +2,7 @@
 # checkpoint holds. No file formats.
 add_library(mpcal_engine
   accumulator.cc
+  block_codec.cc
   checkpoint.cc
   monte_carlo.cc
 )

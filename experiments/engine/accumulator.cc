@@ -69,4 +69,19 @@ void StudyAccumulator::Merge(const StudyAccumulator& other) {
   trials += other.trials;
 }
 
+std::optional<std::string> AccumulatorInconsistency(const StudyAccumulator& a) {
+  for (const SensorAccumulator& s : a.sensors) {
+    const std::int64_t fits = s.ok() + s.failed();
+    if (fits != a.trials && fits != 0) return "fits and trials disagree";
+    std::int64_t iterations = 0;
+    for (const std::int64_t n : s.iteration_count) iterations += n;
+    bool moments_ok = iterations == s.ok();
+    for (std::size_t k = 0; k < s.error.size(); ++k) {
+      moments_ok &= s.error[k].count == s.ok() && s.squared_error[k].count == s.ok();
+    }
+    if (!moments_ok) return "the moments do not count the converged fits";
+  }
+  return std::nullopt;
+}
+
 }  // namespace mpcal::experiments

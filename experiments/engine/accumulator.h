@@ -9,6 +9,8 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
+#include <string>
 
 #include "estimators/estimate.h"
 
@@ -51,5 +53,12 @@ struct StudyAccumulator {
 
   void Merge(const StudyAccumulator& other);
 };
+
+// Whether the counts of an accumulator read from outside (a checkpoint, a shard, a
+// rank's message) agree with each other: every sensor's fits (ok + failed) are the
+// trials or none (a sensor the study does not have), and its moments and iteration
+// histogram hold exactly its converged fits. What disagrees, in words; nullopt when
+// all agree.
+std::optional<std::string> AccumulatorInconsistency(const StudyAccumulator& a);
 
 }  // namespace mpcal::experiments

@@ -12,10 +12,15 @@
 // finished beyond a gap are dropped (a resume recomputes them: each block is a pure
 // function of its index). Other exceptions never escape a worker or the consumer:
 // the first is rethrown after all have stopped.
+//
+// Blocks may also be computed elsewhere (other MPI ranks) or read back (shard files):
+// a RemoteWorkers object, run on a thread of its own, claims blocks from the same
+// counter through a BlockPort and hands their results over as the local workers do.
 
 #include <omp.h>
 
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <exception>
@@ -44,6 +49,14 @@ struct Exchange {
   std::atomic<bool> any_abandoned{false};
   std::exception_ptr error;
   std::atomic<bool> failed{false};
+  const std::atomic<bool>* stop = nullptr;
+  std::atomic<std::int64_t> claimed{0};  // the next block to hand out
+  std::int64_t num_blocks = 0;
+  std::size_t max_pending = 0;
+
+  bool Stopping() const {
+    return failed.load() || any_abandoned.load() || (stop != nullptr && stop->load());
+  }
 
   void Abandon(std::int64_t block) {
     const std::lock_guard<std::mutex> lock(mutex);
@@ -62,20 +75,76 @@ struct Exchange {
 
 }  // namespace block_engine_internal
 
+// What a RemoteWorkers object sees of the engine. Thread-safe.
+template <typename Result>
+class BlockPort {
+ public:
+  static constexpr std::int64_t kNoRoom = -2;  // too many blocks wait: Wait, then retry
+  static constexpr std::int64_t kNoMore = -1;  // all claimed, or the run stops
+
+  explicit BlockPort(block_engine_internal::Exchange<Result>& x) : x_(x) {}
+
+  // The next block to compute, kNoRoom or kNoMore; never blocks.
+  std::int64_t Claim() {
+    const std::lock_guard<std::mutex> lock(x_.mutex);
+    if (x_.Stopping()) return kNoMore;
+    if (x_.pending.size() > x_.max_pending) return kNoRoom;
+    const std::int64_t block = x_.claimed.fetch_add(1);
+    return block < x_.num_blocks ? block : kNoMore;
+  }
+  void Deliver(std::int64_t block, Result result) {
+    const std::lock_guard<std::mutex> lock(x_.mutex);
+    x_.pending.emplace(block, std::move(result));
+    x_.changed.notify_all();
+  }
+  void Abandon(std::int64_t block) { x_.Abandon(block); }
+  void Fail(std::exception_ptr e) { x_.Fail(e); }
+  bool Stopping() const { return x_.Stopping(); }
+  // Until the exchange changes (a block consumed, a failure), at most `timeout`.
+  void Wait(std::chrono::microseconds timeout) {
+    std::unique_lock<std::mutex> lock(x_.mutex);
+    x_.changed.wait_for(lock, timeout);
+  }
+
+ private:
+  block_engine_internal::Exchange<Result>& x_;
+};
+
+// Workers outside this process's threads. Serve runs on a thread of the engine's
+// from the start of the run; it returns once none of the blocks it claimed is still
+// out (each delivered or abandoned), or, when the run stops, once it gives up on
+// them (a block it never delivers leaves a gap: the consumer stops before it).
+template <typename Result>
+class RemoteWorkers {
+ public:
+  virtual ~RemoteWorkers() = default;
+  virtual int threads() const = 0;  // the workers it stands for (bounds the pending)
+  virtual void Serve(BlockPort<Result>& port) = 0;
+  // Some of its workers gave up blocks for a stop request of their own.
+  virtual bool interrupted() const { return false; }
+};
+
 // Runs run(block, thread) for blocks [first_block, num_blocks) on `threads` worker
-// threads and calls consume(block, result) in increasing block order on one more
-// thread. A worker that finds more than max_pending = 4 threads + 4 blocks waiting to
-// be consumed waits for the consumer (memory stays bounded when consuming is the
-// slower part). So after a stop at most max_pending + 2 threads blocks finish: those
-// waiting, those just handed over and those being computed.
+// threads (and `remote`'s, when given; threads may then be 0) and calls
+// consume(block, result) in increasing block order on one more thread. A worker that
+// finds more than max_pending = 4 threads + 4 blocks waiting to be consumed waits for
+// the consumer (memory stays bounded when consuming is the slower part). So after a
+// stop at most max_pending + 2 threads blocks finish: those waiting, those just
+// handed over and those being computed.
 // Returns the index one past the last consumed block.
 template <typename RunFn, typename ConsumeFn>
-std::int64_t RunBlocksInOrder(std::int64_t num_blocks, std::int64_t first_block,
-                              int threads, const std::atomic<bool>* stop, RunFn run,
-                              ConsumeFn consume) {
+std::int64_t RunBlocksInOrder(
+    std::int64_t num_blocks, std::int64_t first_block, int threads,
+    const std::atomic<bool>* stop, RunFn run, ConsumeFn consume,
+    RemoteWorkers<decltype(run(std::int64_t{0}, 0))>* remote = nullptr) {
   using Result = decltype(run(std::int64_t{0}, 0));
   block_engine_internal::Exchange<Result> x;
-  const std::size_t max_pending = 4 * static_cast<std::size_t>(threads) + 4;
+  const int all_threads = threads + (remote != nullptr ? remote->threads() : 0);
+  const std::size_t max_pending = 4 * static_cast<std::size_t>(all_threads) + 4;
+  x.stop = stop;
+  x.claimed.store(first_block);
+  x.num_blocks = num_blocks;
+  x.max_pending = max_pending;
   std::int64_t next = first_block;
   std::thread consumer([&] {
     std::unique_lock<std::mutex> lock(x.mutex);
@@ -106,13 +175,22 @@ std::int64_t RunBlocksInOrder(std::int64_t num_blocks, std::int64_t first_block,
   // each thread a range of its own to steal from). Out of order, a worker waiting for
   // room could hold the very block the consumer waits for: with libomp the engine
   // deadlocked once the pending blocks filled up.
-  std::atomic<std::int64_t> claimed{first_block};
-#pragma omp parallel num_threads(threads)
-  for (std::int64_t block = claimed.fetch_add(1); block < num_blocks;
-       block = claimed.fetch_add(1)) {
-    if (x.failed.load() || x.any_abandoned.load() || (stop != nullptr && stop->load())) {
-      break;
-    }
+  std::thread remote_thread;
+  if (remote != nullptr) {
+    remote_thread = std::thread([&] {
+      BlockPort<Result> port(x);
+      try {
+        remote->Serve(port);
+      } catch (...) {
+        x.Fail(std::current_exception());
+      }
+    });
+  }
+  std::atomic<std::int64_t>& claimed = x.claimed;
+#pragma omp parallel num_threads(threads > 0 ? threads : 1) if (threads > 0)
+  for (std::int64_t block = threads > 0 ? claimed.fetch_add(1) : num_blocks;
+       block < num_blocks; block = claimed.fetch_add(1)) {
+    if (x.Stopping()) break;
     try {
       Result result = run(block, omp_get_thread_num());
       std::unique_lock<std::mutex> lock(x.mutex);
@@ -132,6 +210,7 @@ std::int64_t RunBlocksInOrder(std::int64_t num_blocks, std::int64_t first_block,
       x.Fail(std::current_exception());
     }
   }
+  if (remote_thread.joinable()) remote_thread.join();
   {
     const std::lock_guard<std::mutex> lock(x.mutex);
     x.workers_done = true;

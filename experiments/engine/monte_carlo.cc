@@ -35,7 +35,9 @@ void CheckPlan(std::span<const PlanPoint> points, const EngineOptions& options,
                                   std::to_string(n) + " sensors; expected 1 or 2");
     }
   }
-  if (options.threads < 1) throw std::invalid_argument("RunPlan: threads must be >= 1");
+  if (options.threads < (options.remote != nullptr ? 0 : 1)) {
+    throw std::invalid_argument("RunPlan: too few threads");
+  }
   if (start.next_block < 0 || start.next_block > schedule.num_blocks() ||
       (!start.points.empty() && start.points.size() != points.size())) {
     throw std::invalid_argument(
@@ -125,9 +127,11 @@ EngineResult RunPlan(std::span<const PlanPoint> points, const EngineOptions& opt
         out.state.points[b.point].Merge(result.accumulator);
         out.state.next_block = index + 1;
         if (observer) observer(b, result, out.state);
-      });
+      },
+      options.remote);
   out.complete = out.state.next_block == schedule.num_blocks();
-  out.stop_requested = options.stop != nullptr && options.stop->load();
+  out.stop_requested = (options.stop != nullptr && options.stop->load()) ||
+                       (options.remote != nullptr && options.remote->interrupted());
   return out;
 }
 

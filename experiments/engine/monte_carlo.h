@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "estimators/method.h"
+#include "experiments/engine/block_engine.h"
 #include "experiments/engine/accumulator.h"
 #include "sim/generator.h"
 
@@ -69,15 +70,17 @@ class BlockSchedule {
   std::int64_t block_size_;
 };
 
-struct EngineOptions {
-  std::int64_t block_size = 256;
-  int threads = 1;
-  const std::atomic<bool>* stop = nullptr;  // set asynchronously to stop early
-};
-
 struct BlockResult {
   StudyAccumulator accumulator;
   std::vector<TrialRecord> records;  // only with keep_trials
+};
+
+struct EngineOptions {
+  std::int64_t block_size = 256;
+  int threads = 1;  // >= 1, or >= 0 with remote
+  const std::atomic<bool>* stop = nullptr;  // set asynchronously to stop early
+  // Blocks computed by other processes or read back from shards (block_engine.h).
+  RemoteWorkers<BlockResult>* remote = nullptr;
 };
 
 // The whole state of a run after a prefix of blocks: what a checkpoint holds.

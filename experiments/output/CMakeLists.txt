@@ -23,6 +23,7 @@ add_library(mpcal_output
   output_files.cc
   progress.cc
   report.cc
+  shard_file.cc
   summary.cc
   trials_csv.cc
   ${MPCAL_BUILD_INFO_CC}

@@ -8,6 +8,7 @@
 
 #include "experiments/config/config_error.h"
 #include "experiments/config/digest.h"
+#include "experiments/output/json_reader.h"
 #include "experiments/output/output_files.h"
 
 namespace mpcal::experiments {
@@ -37,20 +38,10 @@ json ToJson(const StudyAccumulator& a) {
   return {{"trials", a.trials}, {"sensors", sensors}};
 }
 
-json ToJson(const RunFingerprint& f) {
-  json inputs = json::array();
-  for (const auto& [path, digest] : f.inputs) inputs.push_back({path, digest});
-  return {{"study_yaml", f.study_yaml},
-          {"block_size", f.block_size},
-          {"version", f.version},
-          {"revision", f.revision},
-          {"inputs", inputs}};
-}
-
 json Payload(const Checkpoint& c) {
   json points = json::array();
   for (const StudyAccumulator& a : c.state.points) points.push_back(ToJson(a));
-  return {{"fingerprint", ToJson(c.fingerprint)},
+  return {{"fingerprint", FingerprintJson(c.fingerprint)},
           {"next_block", c.state.next_block},
           {"points", points},
           {"trials_csv_bytes", c.trials_csv_bytes},
@@ -59,55 +50,14 @@ json Payload(const Checkpoint& c) {
           {"wall_seconds", c.wall_seconds}};
 }
 
-constexpr std::int64_t kMaxCount = std::int64_t{1} << 53;
-
-// Reading: every field checked, with a message naming it.
-struct Reader {
-  const std::string& source;
-
-  [[noreturn]] void Fail(const std::string& what) const {
-    throw ConfigError("checkpoint '" + source + "' is invalid: " + what +
-                      " (remove it to start afresh)");
-  }
-  const json& At(const json& j, const char* key) const {
-    if (!j.is_object() || !j.contains(key)) Fail(std::string("no field '") + key + "'");
-    return j.at(key);
-  }
-  // An integer in [min, max]. The default max, 2^53, is beyond any run (a point's
-  // trials are < 2^32) and keeps every sum of the counts of a file far from
-  // overflow; an unsigned JSON integer above it is refused before any cast wraps it.
-  std::int64_t Count(const json& j, const char* what, std::int64_t min = 0,
-                     std::int64_t max = kMaxCount) const {
-    const bool in_range = j.is_number_integer() &&
-                          !(j.is_number_unsigned() &&
-                            j.get<std::uint64_t>() > static_cast<std::uint64_t>(max)) &&
-                          j.get<std::int64_t>() >= min && j.get<std::int64_t>() <= max;
-    if (!in_range) {
-      Fail(std::string(what) + " must be an integer in [" + std::to_string(min) + ", " +
-           std::to_string(max) + "]");
-    }
-    return j.get<std::int64_t>();
-  }
-  double Finite(const json& j, const char* what) const {
-    if (!j.is_number() || !std::isfinite(j.get<double>())) {
-      Fail(std::string(what) + " must be a finite number");
-    }
-    return j.get<double>();
-  }
-  std::string Text(const json& j, const char* what) const {
-    if (!j.is_string()) Fail(std::string(what) + " must be a string");
-    return j.get<std::string>();
-  }
-};
-
-RunningMoments MomentsFrom(const Reader& r, const json& j) {
+RunningMoments MomentsFrom(const JsonReader& r, const json& j) {
   if (!j.is_array() || j.size() != 3) r.Fail("moments must be [count, mean, m2]");
   return {r.Count(j[0], "a moment count"), r.Finite(j[1], "a mean"),
           r.Finite(j[2], "a sum of squares")};
 }
 
 template <std::size_t N>
-std::array<std::int64_t, N> CountsFrom(const Reader& r, const json& j, const char* what) {
+std::array<std::int64_t, N> CountsFrom(const JsonReader& r, const json& j, const char* what) {
   if (!j.is_array() || j.size() != N) {
     r.Fail(std::string(what) + " must have " + std::to_string(N) + " entries");
   }
@@ -116,7 +66,7 @@ std::array<std::int64_t, N> CountsFrom(const Reader& r, const json& j, const cha
   return counts;
 }
 
-SensorAccumulator SensorFrom(const Reader& r, const json& j) {
+SensorAccumulator SensorFrom(const JsonReader& r, const json& j) {
   SensorAccumulator a;
   const json& error = r.At(j, "error");
   const json& squared = r.At(j, "squared_error");
@@ -135,42 +85,16 @@ SensorAccumulator SensorFrom(const Reader& r, const json& j) {
   return a;
 }
 
-// The counts of an accumulator agree with each other: every sensor's fits (ok +
-// failed) are the trials or none (a sensor the study does not have), and its
-// moments and iteration histogram hold exactly its converged fits.
-void CheckCounts(const Reader& r, const StudyAccumulator& a, std::size_t point) {
-  const std::string where = "point " + std::to_string(point) + ": ";
-  for (const SensorAccumulator& s : a.sensors) {
-    const std::int64_t fits = s.ok() + s.failed();
-    if (fits != a.trials && fits != 0) r.Fail(where + "fits and trials disagree");
-    std::int64_t iterations = 0;
-    for (const std::int64_t n : s.iteration_count) iterations += n;
-    bool moments_ok = iterations == s.ok();
-    for (std::size_t k = 0; k < s.error.size(); ++k) {
-      moments_ok &= s.error[k].count == s.ok() && s.squared_error[k].count == s.ok();
-    }
-    if (!moments_ok) r.Fail(where + "the moments do not count the converged fits");
+// The counts of an accumulator agree with each other (AccumulatorInconsistency).
+void CheckCounts(const JsonReader& r, const StudyAccumulator& a, std::size_t point) {
+  if (const auto why = AccumulatorInconsistency(a)) {
+    r.Fail("point " + std::to_string(point) + ": " + *why);
   }
 }
 
-RunFingerprint FingerprintFrom(const Reader& r, const json& j) {
-  RunFingerprint f;
-  f.study_yaml = r.Text(r.At(j, "study_yaml"), "study_yaml");
-  f.block_size = r.Count(r.At(j, "block_size"), "block_size", 1);
-  f.version = r.Text(r.At(j, "version"), "version");
-  f.revision = r.Text(r.At(j, "revision"), "revision");
-  const json& inputs = r.At(j, "inputs");
-  if (!inputs.is_array()) r.Fail("inputs must be a list");
-  for (const json& i : inputs) {
-    if (!i.is_array() || i.size() != 2) r.Fail("an input must be [path, sha256]");
-    f.inputs.emplace_back(r.Text(i[0], "an input path"), r.Text(i[1], "a digest"));
-  }
-  return f;
-}
-
-Checkpoint FromPayload(const Reader& r, const json& p) {
+Checkpoint FromPayload(const JsonReader& r, const json& p) {
   Checkpoint c;
-  c.fingerprint = FingerprintFrom(r, r.At(p, "fingerprint"));
+  c.fingerprint = FingerprintFromJson(r, r.At(p, "fingerprint"));
   c.state.next_block = r.Count(r.At(p, "next_block"), "next_block");
   const json& points = r.At(p, "points");
   if (!points.is_array() || points.empty()) r.Fail("points must be a non-empty list");
@@ -197,6 +121,31 @@ Checkpoint FromPayload(const Reader& r, const json& p) {
 
 }  // namespace
 
+json FingerprintJson(const RunFingerprint& f) {
+  json inputs = json::array();
+  for (const auto& [path, digest] : f.inputs) inputs.push_back({path, digest});
+  return {{"study_yaml", f.study_yaml},
+          {"block_size", f.block_size},
+          {"version", f.version},
+          {"revision", f.revision},
+          {"inputs", inputs}};
+}
+
+RunFingerprint FingerprintFromJson(const JsonReader& r, const json& j) {
+  RunFingerprint f;
+  f.study_yaml = r.Text(r.At(j, "study_yaml"), "study_yaml");
+  f.block_size = r.Count(r.At(j, "block_size"), "block_size", 1);
+  f.version = r.Text(r.At(j, "version"), "version");
+  f.revision = r.Text(r.At(j, "revision"), "revision");
+  const json& inputs = r.At(j, "inputs");
+  if (!inputs.is_array()) r.Fail("inputs must be a list");
+  for (const json& i : inputs) {
+    if (!i.is_array() || i.size() != 2) r.Fail("an input must be [path, sha256]");
+    f.inputs.emplace_back(r.Text(i[0], "an input path"), r.Text(i[1], "a digest"));
+  }
+  return f;
+}
+
 std::string CheckpointJson(const Checkpoint& checkpoint) {
   const json payload = Payload(checkpoint);
   const json file = {{"format", kFormat},
@@ -211,7 +160,7 @@ void WriteCheckpoint(const std::filesystem::path& path, const Checkpoint& checkp
 }
 
 Checkpoint ParseCheckpoint(const std::string& text, const std::string& source) {
-  const Reader r{source};
+  const JsonReader r{"checkpoint '" + source + "'", " (remove it to start afresh)"};
   // The JSON parser stops at a NUL byte: what follows would pass unseen.
   if (const std::size_t nul = text.find('\0'); nul != std::string::npos) {
     r.Fail("a NUL byte at offset " + std::to_string(nul) + " (padded or damaged?)");

@@ -9,11 +9,17 @@
 //    "payload_sha256": "<64 hex>", "payload": {...}}
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "experiments/engine/checkpoint.h"
+#include "experiments/output/json_reader.h"
 
 namespace mpcal::experiments {
+
+// The fingerprint as JSON, and back (checked; also a shard's header, shard_file.h).
+nlohmann::json FingerprintJson(const RunFingerprint& fingerprint);
+RunFingerprint FingerprintFromJson(const JsonReader& r, const nlohmann::json& j);
 
 std::string CheckpointJson(const Checkpoint& checkpoint);
 void WriteCheckpoint(const std::filesystem::path& path, const Checkpoint& checkpoint);

@@ -10,6 +10,7 @@ add_library(mpcal_studies
   sensor_setup.cc
   study_bound.cc
   study_run.cc
+  study_shard.cc
 )
 add_library(mpcal::studies ALIAS mpcal_studies)
 target_include_directories(mpcal_studies PUBLIC ${PROJECT_SOURCE_DIR})

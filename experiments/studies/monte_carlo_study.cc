@@ -5,10 +5,13 @@
 
 namespace mpcal::experiments {
 
+std::vector<StudyPoint> MonteCarloStudyPoints(const StudyConfig& config) {
+  return {{"", config, config.write_trials}};
+}
+
 StudyRun RunMonteCarloStudy(const StudyConfig& config, const RunStudyOptions& options) {
-  const StudyPoint point{"", config, config.write_trials};
-  const StudyRun run =
-      RunStudyPoints(config, {&point, 1}, {"", config.write_trials}, options);
+  const std::vector<StudyPoint> points = MonteCarloStudyPoints(config);
+  const StudyRun run = RunStudyPoints(config, points, {"", config.write_trials}, options);
   const PointResult& result = run.points.front();
   WriteFileAtomically(options.out_dir / "summary.csv",
                       SummaryCsv(run, "", /*include_partial=*/true));
@@ -16,7 +19,7 @@ StudyRun RunMonteCarloStudy(const StudyConfig& config, const RunStudyOptions& op
       result.accumulator.sensors.begin(),
       result.accumulator.sensors.begin() +
           static_cast<std::ptrdiff_t>(config.sensors.size()));
-  const ReportContext context{"Study `" + config.name + "`", MadeBy(options.command_line),
+  const ReportContext context{"Study `" + config.name + "`", MadeBy(options.study_command),
                               config.trials, run.outcome.trials_done,
                               !run.outcome.complete};
   WriteFileAtomically(options.out_dir / "report.md",

@@ -7,6 +7,8 @@
 
 namespace mpcal::experiments {
 
+// Its one point.
+std::vector<StudyPoint> MonteCarloStudyPoints(const StudyConfig& config);
 StudyRun RunMonteCarloStudy(const StudyConfig& config, const RunStudyOptions& options);
 
 }  // namespace mpcal::experiments

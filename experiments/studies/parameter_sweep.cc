@@ -16,20 +16,12 @@ std::string Label(const SweepPoint& p) {
                   : p.value;
 }
 
-std::vector<StudyPoint> Points(const StudyConfig& config) {
-  std::vector<StudyPoint> points;
-  for (SweepPoint& p : ParameterSweepPoints(config)) {
-    points.push_back({Label(p), std::move(p.config), config.write_trials});
-  }
-  return points;
-}
-
 std::string Report(const StudyConfig& config, const RunStudyOptions& options,
                    const StudyRun& run) {
   const auto& sweep = config.As<ParameterSweepStudy>();
   std::ostringstream s;
   s << "# Study `" << config.name << "` (parameter_sweep)\n\n"
-    << MadeBy(options.command_line) << " Swept: ";
+    << MadeBy(options.study_command) << " Swept: ";
   for (std::size_t k = 0; k < sweep.keys.size(); ++k) {
     s << (k ? ", `" : "`") << sweep.keys[k] << '`';
   }
@@ -59,9 +51,17 @@ std::string Report(const StudyConfig& config, const RunStudyOptions& options,
 
 }  // namespace
 
+std::vector<StudyPoint> ParameterSweepStudyPoints(const StudyConfig& config) {
+  std::vector<StudyPoint> points;
+  for (SweepPoint& p : ParameterSweepPoints(config)) {
+    points.push_back({Label(p), std::move(p.config), config.write_trials});
+  }
+  return points;
+}
+
 StudyRun RunParameterSweep(const StudyConfig& config, const RunStudyOptions& options) {
   const auto& sweep = config.As<ParameterSweepStudy>();
-  const std::vector<StudyPoint> points = Points(config);
+  const std::vector<StudyPoint> points = ParameterSweepStudyPoints(config);
   std::string leading = sweep.column;
   if (!sweep.methods.empty()) leading += ",method";
   const StudyRun run = RunMultiPointStudy(config, points, leading, options);

@@ -15,6 +15,8 @@
 
 namespace mpcal::experiments {
 
+// A point per value (and method), in the sweep's order.
+std::vector<StudyPoint> ParameterSweepStudyPoints(const StudyConfig& config);
 StudyRun RunParameterSweep(const StudyConfig& config, const RunStudyOptions& options);
 
 }  // namespace mpcal::experiments

@@ -12,9 +12,8 @@
 #include "sim/position_set.h"
 
 namespace mpcal::experiments {
-namespace {
 
-std::vector<StudyPoint> Points(const StudyConfig& config) {
+std::vector<StudyPoint> PositionSetsStudyPoints(const StudyConfig& config) {
   const auto& study = config.As<PositionSetsStudy>();
   std::vector<StudyPoint> points;
   for (std::size_t k = 0; k < study.sets.size(); ++k) {
@@ -31,6 +30,8 @@ std::vector<StudyPoint> Points(const StudyConfig& config) {
   }
   return points;
 }
+
+namespace {
 
 std::vector<CriteriaRow> Criteria(const std::vector<StudyPoint>& points) {
   std::vector<CriteriaRow> rows;
@@ -59,7 +60,7 @@ std::string Report(const StudyConfig& config, const RunStudyOptions& options,
   const auto& study = config.As<PositionSetsStudy>();
   std::ostringstream s;
   s << "# Study `" << config.name << "` (position_sets)\n\n"
-    << MadeBy(options.command_line) << " Trials per set: " << config.trials << "; ";
+    << MadeBy(options.study_command) << " Trials per set: " << config.trials << "; ";
   if (study.total_samples) {
     s << "equal total samples " << *study.total_samples;
   } else {
@@ -101,7 +102,7 @@ std::string Report(const StudyConfig& config, const RunStudyOptions& options,
 }  // namespace
 
 StudyRun RunPositionSets(const StudyConfig& config, const RunStudyOptions& options) {
-  const std::vector<StudyPoint> points = Points(config);
+  const std::vector<StudyPoint> points = PositionSetsStudyPoints(config);
   std::ostringstream criteria;
   WriteCriteriaCsv(criteria, Criteria(points));
   const std::string directions = DirectionsCsv(points);

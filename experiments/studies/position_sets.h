@@ -13,6 +13,8 @@
 
 namespace mpcal::experiments {
 
+// A point per position set, in the study's order.
+std::vector<StudyPoint> PositionSetsStudyPoints(const StudyConfig& config);
 StudyRun RunPositionSets(const StudyConfig& config, const RunStudyOptions& options);
 
 }  // namespace mpcal::experiments

@@ -28,7 +28,28 @@ struct Runner {
   }
 };
 
+struct PointMaker {
+  const StudyConfig& config;
+
+  std::vector<StudyPoint> operator()(const MonteCarloStudy&) const {
+    return MonteCarloStudyPoints(config);
+  }
+  std::vector<StudyPoint> operator()(const SampleSizeSweepStudy&) const {
+    return SampleSizeSweepStudyPoints(config);
+  }
+  std::vector<StudyPoint> operator()(const PositionSetsStudy&) const {
+    return PositionSetsStudyPoints(config);
+  }
+  std::vector<StudyPoint> operator()(const ParameterSweepStudy&) const {
+    return ParameterSweepStudyPoints(config);
+  }
+};
+
 }  // namespace
+
+std::vector<StudyPoint> StudyPoints(const StudyConfig& config) {
+  return std::visit(PointMaker{config}, config.variant);
+}
 
 StudyRun RunStudy(const StudyConfig& config, const RunStudyOptions& options) {
   return std::visit(Runner{config, options}, config.variant);

@@ -5,6 +5,9 @@
 
 namespace mpcal::experiments {
 
+// The design points of a study of any kind, as its run makes them.
+std::vector<StudyPoint> StudyPoints(const StudyConfig& config);
+
 StudyRun RunStudy(const StudyConfig& config, const RunStudyOptions& options);
 
 }  // namespace mpcal::experiments

@@ -78,7 +78,7 @@ std::string Report(const StudyConfig& config, const RunStudyOptions& options,
   const std::vector<const PointResult*> points = CompletePoints(run);
   std::ostringstream s;
   s << "# Study `" << config.name << "` (sample_size_sweep)\n\n"
-    << MadeBy(options.command_line) << " Trials per point: " << config.trials
+    << MadeBy(options.study_command) << " Trials per point: " << config.trials
     << "; positions `" << config.positions.name
     << "`.\n\nRelative RMS error, % (relative CRLB, %):\n\n| N |";
   const std::vector<SummaryRow>& first = points.front()->rows;
@@ -106,7 +106,7 @@ std::string Report(const StudyConfig& config, const RunStudyOptions& options,
 
 }  // namespace
 
-StudyRun RunSampleSizeSweep(const StudyConfig& config, const RunStudyOptions& options) {
+std::vector<StudyPoint> SampleSizeSweepStudyPoints(const StudyConfig& config) {
   const auto& sweep = config.As<SampleSizeSweepStudy>();
   const auto& at = sweep.trials_at_samples_per_position;
   std::vector<StudyPoint> points;
@@ -118,6 +118,11 @@ StudyRun RunSampleSizeSweep(const StudyConfig& config, const RunStudyOptions& op
         std::find(at.begin(), at.end(), p.config.samples_per_position) != at.end();
     points.push_back(std::move(p));
   }
+  return points;
+}
+
+StudyRun RunSampleSizeSweep(const StudyConfig& config, const RunStudyOptions& options) {
+  const std::vector<StudyPoint> points = SampleSizeSweepStudyPoints(config);
   const StudyRun run =
       RunMultiPointStudy(config, points, "samples_per_position", options);
   const std::vector<const PointResult*> complete = CompletePoints(run);

@@ -17,6 +17,8 @@
 
 namespace mpcal::experiments {
 
+// A point per samples_per_position, in the grid's order.
+std::vector<StudyPoint> SampleSizeSweepStudyPoints(const StudyConfig& config);
 StudyRun RunSampleSizeSweep(const StudyConfig& config, const RunStudyOptions& options);
 
 }  // namespace mpcal::experiments

@@ -30,11 +30,6 @@ constexpr const char* kRunOutputs[] = {
     "summary.csv", "trials.csv",   "trials.csv.partial", "report.md", "manifest.json",
     "slopes.csv",  "criteria.csv", "directions.csv",     "crlb.csv"};
 
-RunFingerprint Fingerprint(const StudyConfig& study, const RunStudyOptions& options) {
-  return {study.resolved_yaml, options.block_size, std::string(Version()),
-          std::string(GitRevision()), study.inputs};
-}
-
 // A fresh run: refuses a folder with an unfinished run, clears an earlier run's files.
 std::vector<std::string> PrepareFreshFolder(const fs::path& dir) {
   if (fs::exists(dir / "checkpoint.json")) {
@@ -255,7 +250,7 @@ Start ResumeFrom(Checkpoint expected, std::span<const StudyPoint> points,
 Start StartRun(const StudyConfig& study, std::span<const StudyPoint> points,
                const StudyLayout& layout, const BlockSchedule& schedule,
                const RunStudyOptions& options) {
-  Checkpoint fresh{Fingerprint(study, options), {}, -1, "", 0, 0.0};
+  Checkpoint fresh{StudyFingerprint(study, options.block_size), {}, -1, "", 0, 0.0};
   fresh.state.points.resize(points.size());
   EnsureDirectory(options.out_dir);
   if (options.resume) {
@@ -303,6 +298,20 @@ class Checkpointer {
 
 }  // namespace
 
+StudyBlocks MakeStudyBlocks(std::span<const StudyPoint> points, std::int64_t block_size) {
+  const std::int64_t size = block_size > 0 ? block_size : BlockSizeFor(points);
+  return {MakePlan(points), BlockSchedule(TrialsOf(points), size)};
+}
+
+void CheckStudyDesign(const StudyConfig& study, std::span<const StudyPoint> points) {
+  RequireIdentifiable(study, points, PointBounds(points));
+}
+
+RunFingerprint StudyFingerprint(const StudyConfig& study, std::int64_t block_size) {
+  return {study.resolved_yaml, block_size, std::string(Version()),
+          std::string(GitRevision()), study.inputs};
+}
+
 std::int64_t BlockSizeFor(std::span<const StudyPoint> points) {
   constexpr double kWorkPerBlock = 1 << 24;  // [samples]
   constexpr double kAggregateWorkPerPosition = 64;
@@ -345,7 +354,8 @@ StudyRun RunStudyPoints(const StudyConfig& study, std::span<const StudyPoint> po
                    " in all, over " + std::to_string(points.size()) +
                    " design point(s))");
   const EngineResult result = RunPlan(
-      plan, {options.block_size, options.threads, options.stop}, start.checkpoint.state,
+      plan, {options.block_size, options.threads, options.stop, options.remote},
+      start.checkpoint.state,
       [&](const BlockSchedule::Block& b, const BlockResult& r, const EngineState& state) {
         if (start.trials && !r.records.empty()) {
           start.trials->Write(TrialRows(points[b.point], r));

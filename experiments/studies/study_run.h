@@ -19,6 +19,8 @@
 #include "estimators/crlb.h"
 #include "experiments/config/study_config.h"
 #include "experiments/engine/accumulator.h"
+#include "experiments/engine/checkpoint.h"
+#include "experiments/engine/monte_carlo.h"
 #include "experiments/output/summary.h"
 
 namespace mpcal::experiments {
@@ -33,6 +35,13 @@ struct RunStudyOptions {
   // (blocks merge in block order), so a resume needs the same.
   std::int64_t block_size = 0;
   std::string command_line;  // recorded in the manifest
+  // What the reports say made them: the command less where and how it ran (--out,
+  // --threads, ...), so that a run on one process, on MPI ranks or merged from shards
+  // writes the same bytes.
+  std::string study_command;
+  // Blocks computed by other MPI ranks or read back from shard files; threads may
+  // then be 0.
+  RemoteWorkers<BlockResult>* remote = nullptr;
   const std::atomic<bool>* stop = nullptr;
   // Continue from out_dir/checkpoint.json (same study file, --set values, input
   // files, binary and block size).
@@ -71,6 +80,23 @@ struct StudyPoint {
 // (0.35 us: 110k trials/s of 2 x 26 positions). A block holds 2^24 of them (0.09 s)
 // of its costliest point, and at least one trial.
 std::int64_t BlockSizeFor(std::span<const StudyPoint> points);
+
+// The plan of a study's points and its schedule of blocks (block_size 0:
+// BlockSizeFor), for a process that computes blocks for another (an MPI rank, a
+// shard). Validates every point.
+struct StudyBlocks {
+  std::vector<PlanPoint> plan;
+  BlockSchedule schedule;
+};
+StudyBlocks MakeStudyBlocks(std::span<const StudyPoint> points, std::int64_t block_size);
+
+// The bound of every point computed, refusing a design that leaves a parameter its
+// method estimates undetermined unless the study allows it (what a run checks
+// before its first trial). Throws ConfigError.
+void CheckStudyDesign(const StudyConfig& study, std::span<const StudyPoint> points);
+
+// What a run's result depends on besides its blocks (engine/checkpoint.h).
+RunFingerprint StudyFingerprint(const StudyConfig& study, std::int64_t block_size);
 
 struct PointResult {
   const StudyPoint* point = nullptr;

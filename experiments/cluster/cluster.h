@@ -1,0 +1,74 @@
+#pragma once
+// `mpcal run` as an MPI job (mpirun -n R mpcal run STUDY): rank 0 runs the study as
+// one process would, its engine handing blocks to the other ranks' threads as they
+// ask (engine/block_engine.h, RemoteWorkers) and merging their results in block
+// order, so every output is the bytes of one process; the other ranks only compute
+// the blocks rank 0 hands them. Rank 0 alone writes files and prints.
+//
+// The protocol (point to point, MPI_COMM_WORLD; every message to rank 0 carries its
+// kind, the sender's thread and a block index):
+//   a rank's main thread:  join (its threads) | setup failed (exit status, message)
+//   a rank's thread:       ask | result (the block, block_codec.h) | abandoned |
+//                          error (message) | leave
+//   rank 0 to a thread:    a block, or none (no more: every block is claimed, or the
+//                          run stops); an ask waits for an answer while more than
+//                          the engine's bound of blocks wait to be merged
+//   rank 0 to a rank:      exit (the job's exit status), once its threads are done
+// A thread asks for its next block before computing the current one, so the answer
+// travels while it computes.
+//
+// Built without MPI (MPCAL_WITH_MPI off) JoinMpiJob refuses to run as one of several
+// ranks instead of running R copies of the study into one folder.
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <stdexcept>
+#include <string>
+
+#include "experiments/engine/monte_carlo.h"
+
+namespace mpcal::experiments {
+
+// A failure another rank reported: its exit status and its message ("rank 3: ...").
+struct RankFailure : std::runtime_error {
+  RankFailure(int status, const std::string& message)
+      : std::runtime_error(message), exit_status(status) {}
+  int exit_status;
+};
+
+class MpiJob {
+ public:
+  virtual ~MpiJob() = default;  // MPI_Finalize
+  virtual int rank() const = 0;
+  virtual int size() const = 0;
+
+  // Rank 0: the other ranks' threads, for the engine (RunStudyOptions::remote).
+  // Its Serve throws RankFailure when a rank reports one.
+  virtual RemoteWorkers<BlockResult>& Workers() = 0;
+  // Rank 0, last: answers what the other ranks still ask, tells every rank the
+  // job's exit status and returns it. The status is `status`, or a rank's failure's
+  // when rank 0's run ended without one of its own.
+  virtual int Finish(int status) = 0;
+
+  // Other ranks: computes the blocks rank 0 hands out on `threads` threads until it
+  // has no more (or `stop` is set), then waits for rank 0's exit status and returns it.
+  virtual int Serve(std::span<const PlanPoint> plan, const BlockSchedule& schedule,
+                    int threads, const std::atomic<bool>* stop) = 0;
+  // Other ranks, instead of Serve: this rank could not set up (e.g. its study file
+  // is unreadable); rank 0 ends the job with the message. Returns the job's status.
+  virtual int Fail(int status, const std::string& message) = 0;
+};
+
+// The number of ranks the launcher started, from its environment (Open MPI's
+// OMPI_COMM_WORLD_SIZE, PMI_SIZE of MPICH and Intel MPI); 1 when none.
+int LaunchedRanks();
+
+// The job this process is a rank of, or nullptr when it runs alone (not launched
+// by an MPI launcher, or as one rank). Initialises MPI (MPI_THREAD_MULTIPLE).
+// Throws ConfigError when launched as several ranks by a binary built without MPI,
+// or when the MPI library lacks thread support.
+std::unique_ptr<MpiJob> JoinMpiJob();
+
+}  // namespace mpcal::experiments

@@ -1,0 +1,385 @@
+// JoinMpiJob of a build with MPI: the protocol of cluster.h.
+#include <mpi.h>
+
+#include <chrono>
+#include <cstring>
+#include <deque>
+#include <functional>
+#include <map>
+#include <mutex>
+#include <set>
+#include <thread>
+#include <utility>
+
+#include "experiments/cluster/cluster.h"
+#include "experiments/config/config_error.h"
+#include "experiments/engine/block_codec.h"
+
+namespace mpcal::experiments {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr int kToRoot = 1;
+constexpr int kExitTag = 2;
+constexpr int kReplyTag = 100;  // + the asking thread
+// How long rank 0 waits, once the run stops, for the blocks still out at other
+// ranks (each takes ~0.1 s at most; a rank that was killed never answers).
+constexpr auto kGrace = std::chrono::seconds(5);
+
+enum class Kind : std::uint8_t { kJoin, kSetupFailed, kAsk, kResult, kAbandoned, kError, kLeave };
+
+struct Message {
+  Kind kind = Kind::kAsk;
+  std::int32_t thread = 0;
+  std::int64_t block = -1;
+  std::string payload;
+};
+
+template <typename T>
+void Put(T value, std::string& out) {
+  char bytes[sizeof(T)];
+  std::memcpy(bytes, &value, sizeof(T));
+  out.append(bytes, sizeof(T));
+}
+template <typename T>
+T Take(std::string_view& in) {
+  T value{};
+  if (in.size() < sizeof(T)) throw std::invalid_argument("a short message");
+  std::memcpy(&value, in.data(), sizeof(T));
+  in.remove_prefix(sizeof(T));
+  return value;
+}
+
+std::string Encode(const Message& m) {
+  std::string out;
+  Put(static_cast<std::uint8_t>(m.kind), out);
+  Put(m.thread, out);
+  Put(m.block, out);
+  return out + m.payload;
+}
+Message Decode(std::string_view in) {
+  Message m;
+  m.kind = static_cast<Kind>(Take<std::uint8_t>(in));
+  m.thread = Take<std::int32_t>(in);
+  m.block = Take<std::int64_t>(in);
+  m.payload = std::string(in);
+  return m;
+}
+
+// The MPI calls of every thread, under one mutex and non-blocking, completed by
+// polling with the mutex released in between: no thread holds the library while it
+// waits, and a thread waiting for an answer costs no core (Open MPI's blocking calls
+// spin).
+class Mpi {
+ public:
+  void Send(int dest, int tag, const std::string& bytes) {
+    MPI_Request request;
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      MPI_Isend(bytes.data(), static_cast<int>(bytes.size()), MPI_BYTE, dest, tag,
+                MPI_COMM_WORLD, &request);
+    }
+    Complete(request);
+  }
+  std::string Receive(int source, int tag) {
+    for (Backoff wait;; wait.Sleep()) {
+      int source_found = 0;
+      if (std::string bytes; TryReceive(source, tag, &source_found, &bytes)) return bytes;
+    }
+  }
+  // A message with `tag` from `source` (MPI_ANY_SOURCE: any), if one has arrived.
+  bool TryReceive(int source, int tag, int* from, std::string* bytes) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    int flag = 0;
+    MPI_Status status;
+    MPI_Iprobe(source, tag, MPI_COMM_WORLD, &flag, &status);
+    if (!flag) return false;
+    int count = 0;
+    MPI_Get_count(&status, MPI_BYTE, &count);
+    bytes->resize(static_cast<std::size_t>(count));
+    MPI_Recv(bytes->data(), count, MPI_BYTE, status.MPI_SOURCE, tag, MPI_COMM_WORLD,
+             MPI_STATUS_IGNORE);
+    *from = status.MPI_SOURCE;
+    return true;
+  }
+
+  // Sleeps of 10 us doubling up to 1 ms: quick answers stay quick, long waits idle.
+  struct Backoff {
+    std::chrono::microseconds next{10};
+    void Sleep() {
+      std::this_thread::sleep_for(next);
+      next = std::min(next * 2, std::chrono::microseconds(1000));
+    }
+    void Reset() { next = std::chrono::microseconds(10); }
+  };
+
+ private:
+  void Complete(MPI_Request& request) {
+    for (Backoff wait;; wait.Sleep()) {
+      int done = 0;
+      {
+        const std::lock_guard<std::mutex> lock(mutex_);
+        MPI_Test(&request, &done, MPI_STATUS_IGNORE);
+      }
+      if (done) return;
+    }
+  }
+  std::mutex mutex_;
+};
+
+std::string BlockAnswer(std::int64_t block) {
+  std::string out;
+  Put(block, out);
+  return out;
+}
+
+// Rank 0's side: what every other rank's threads asked and hold.
+class Root final : public RemoteWorkers<BlockResult> {
+ public:
+  Root(Mpi& mpi, int size) : mpi_(mpi), size_(size) {}
+
+  // Until every rank has joined or failed; throws the first failure.
+  void AwaitRanks() {
+    // An early ask waits (kNoRoom) until the run starts.
+    Loop([] { return BlockPort<BlockResult>::kNoRoom; }, nullptr,
+         [&] { return ranks_heard_ == size_ - 1; }, /*grace=*/false);
+    if (failure_) throw *failure_;
+  }
+  int threads() const override { return threads_total_; }
+  bool interrupted() const override { return interrupted_; }
+  void Serve(BlockPort<BlockResult>& port) override {
+    Loop([&] { return port.Claim(); }, &port, [&] { return AllDone(); }, true);
+    if (failure_) throw *failure_;
+  }
+  // Answers none to every ask until all are done, then sends every rank `status`.
+  void Finish(int status) {
+    if (!stop_seen_) stop_seen_ = Clock::now();
+    Loop([] { return BlockPort<BlockResult>::kNoMore; }, nullptr,
+         [&] { return AllDone(); }, true);
+    std::string bytes;
+    Put(static_cast<std::int32_t>(status), bytes);
+    for (int r = 1; r < size_; ++r) mpi_.Send(r, kExitTag, bytes);
+  }
+
+ private:
+  struct Thread {
+    bool asking = false;
+    bool closed = false;
+    std::set<std::int64_t> out;  // blocks handed to it, not yet back
+  };
+  using Key = std::pair<int, int>;  // rank, thread
+
+  bool AllDone() const {
+    if (ranks_heard_ < size_ - 1) return false;
+    for (const auto& [key, t] : threads_) {
+      if (!t.closed || !t.out.empty()) return false;
+    }
+    return static_cast<int>(threads_.size()) == threads_total_;
+  }
+
+  // Answers asks by `claim` and handles messages until `done`; with `grace`, gives
+  // up kGrace after the run began to stop (a rank that was killed never answers).
+  void Loop(const std::function<std::int64_t()>& claim, BlockPort<BlockResult>* port,
+            const std::function<bool()>& done, bool grace) {
+    for (Mpi::Backoff wait; !done();) {
+      Answer(claim);
+      int from = 0;
+      std::string bytes;
+      if (mpi_.TryReceive(MPI_ANY_SOURCE, kToRoot, &from, &bytes)) {
+        Handle(from, Decode(bytes), port);
+        wait.Reset();
+        continue;
+      }
+      if (grace) {
+        const bool stopping = failure_ || port == nullptr || port->Stopping();
+        if (stopping && !stop_seen_) stop_seen_ = Clock::now();
+        if (stop_seen_ && Clock::now() - *stop_seen_ > kGrace) return;
+      }
+      if (port != nullptr) {
+        port->Wait(wait.next);
+        wait.next = std::min(wait.next * 2, std::chrono::microseconds(1000));
+      } else {
+        wait.Sleep();
+      }
+    }
+  }
+
+  // The asks that wait, answered in order while there is room.
+  void Answer(const std::function<std::int64_t()>& claim) {
+    while (!asks_.empty()) {
+      const std::int64_t block = failure_ ? BlockPort<BlockResult>::kNoMore : claim();
+      if (block == BlockPort<BlockResult>::kNoRoom) return;
+      const Key key = asks_.front();
+      asks_.pop_front();
+      Thread& t = threads_[key];
+      t.asking = false;
+      if (block >= 0) {
+        t.out.insert(block);
+      } else {
+        t.closed = true;
+      }
+      mpi_.Send(key.first, kReplyTag + key.second, BlockAnswer(block));
+    }
+  }
+
+  void Handle(int from, const Message& m, BlockPort<BlockResult>* port) {
+    const Key key{from, m.thread};
+    const auto fail = [&](int status, const std::string& what) {
+      const RankFailure failure(status, "rank " + std::to_string(from) + ": " + what);
+      if (!failure_) failure_ = failure;
+      if (port != nullptr) port->Fail(std::make_exception_ptr(failure));
+    };
+    switch (m.kind) {
+      case Kind::kJoin:
+        threads_total_ += m.thread;
+        ++ranks_heard_;
+        return;
+      case Kind::kSetupFailed: {
+        std::string_view payload = m.payload;
+        const auto status = Take<std::int32_t>(payload);
+        ++ranks_heard_;
+        fail(status, std::string(payload));
+        return;
+      }
+      case Kind::kAsk:
+        threads_[key].asking = true;
+        asks_.push_back(key);
+        return;
+      case Kind::kResult:
+        threads_[key].out.erase(m.block);
+        if (port == nullptr) return;  // the run is over: dropped
+        try {
+          port->Deliver(m.block, DecodeBlockResult(m.payload));
+        } catch (const std::exception& e) {
+          fail(1, std::string("its result of block ") + std::to_string(m.block) +
+                      " is damaged: " + e.what());
+        }
+        return;
+      case Kind::kAbandoned:
+        threads_[key].out.erase(m.block);
+        interrupted_ = true;
+        if (port != nullptr) port->Abandon(m.block);
+        return;
+      case Kind::kError: {
+        Thread& t = threads_[key];
+        t.out.clear();
+        t.closed = !t.asking;  // an ask that waits is answered none
+        fail(1, m.payload);
+        return;
+      }
+      case Kind::kLeave:
+        threads_[key].closed = true;
+        return;
+    }
+    fail(1, "an unknown message");
+  }
+
+  Mpi& mpi_;
+  int size_;
+  int ranks_heard_ = 0;
+  int threads_total_ = 0;
+  std::map<Key, Thread> threads_;
+  std::deque<Key> asks_;
+  std::optional<RankFailure> failure_;
+  std::optional<Clock::time_point> stop_seen_;
+  bool interrupted_ = false;
+};
+
+// One thread of another rank: asks for a block, asks for the next while computing
+// it, sends it; until rank 0 answers none or the rank stops.
+void ServeThread(Mpi& mpi, int thread, std::span<const PlanPoint> plan,
+                 const BlockSchedule& schedule, const std::atomic<bool>* stop) {
+  const auto send = [&](Kind kind, std::int64_t block, std::string payload = {}) {
+    mpi.Send(0, kToRoot, Encode({kind, thread, block, std::move(payload)}));
+  };
+  const auto answer = [&] {
+    std::string_view bytes = mpi.Receive(0, kReplyTag + thread);
+    return Take<std::int64_t>(bytes);
+  };
+  send(Kind::kAsk, -1);
+  for (std::int64_t block = answer(); block >= 0; block = answer()) {
+    if (stop != nullptr && stop->load()) {
+      send(Kind::kAbandoned, block);
+      send(Kind::kLeave, -1);
+      return;
+    }
+    send(Kind::kAsk, -1);
+    try {
+      const BlockSchedule::Block b = schedule.at(block);
+      const PlanPoint& point = plan[b.point];
+      std::string bytes;
+      AppendBlockResult(RunBlock(point, b.begin, b.end, stop),
+                        static_cast<int>(point.sensors.size()), bytes);
+      send(Kind::kResult, block, std::move(bytes));
+    } catch (const BlockAbandoned&) {
+      send(Kind::kAbandoned, block);
+    } catch (const std::exception& e) {
+      send(Kind::kError, block, e.what());
+      answer();  // rank 0 answers none (or a block it no longer expects)
+      return;
+    }
+  }
+}
+
+class Job final : public MpiJob {
+ public:
+  Job(int rank, int size) : rank_(rank), size_(size), root_(mpi_, size) {}
+  ~Job() override { MPI_Finalize(); }
+  int rank() const override { return rank_; }
+  int size() const override { return size_; }
+
+  RemoteWorkers<BlockResult>& Workers() override {
+    root_.AwaitRanks();
+    return root_;
+  }
+  int Finish(int status) override {
+    root_.Finish(status);
+    return status;
+  }
+  int Serve(std::span<const PlanPoint> plan, const BlockSchedule& schedule, int threads,
+            const std::atomic<bool>* stop) override {
+    mpi_.Send(0, kToRoot, Encode({Kind::kJoin, threads, -1, {}}));
+    std::vector<std::thread> workers;
+    for (int t = 0; t < threads; ++t) {
+      workers.emplace_back([&, t] { ServeThread(mpi_, t, plan, schedule, stop); });
+    }
+    for (std::thread& w : workers) w.join();
+    return ExitStatus();
+  }
+  int Fail(int status, const std::string& message) override {
+    std::string payload;
+    Put(static_cast<std::int32_t>(status), payload);
+    mpi_.Send(0, kToRoot, Encode({Kind::kSetupFailed, 0, -1, payload + message}));
+    return ExitStatus();
+  }
+
+ private:
+  int ExitStatus() {
+    std::string_view bytes = mpi_.Receive(0, kExitTag);
+    return Take<std::int32_t>(bytes);
+  }
+
+  int rank_, size_;
+  Mpi mpi_;
+  Root root_;
+};
+
+}  // namespace
+
+std::unique_ptr<MpiJob> JoinMpiJob() {
+  if (LaunchedRanks() <= 1) return nullptr;
+  int provided = 0;
+  MPI_Init_thread(nullptr, nullptr, MPI_THREAD_MULTIPLE, &provided);
+  if (provided < MPI_THREAD_SERIALIZED) {
+    MPI_Finalize();
+    throw ConfigError(
+        "the MPI library offers no thread support (MPI_THREAD_SERIALIZED or more), "
+        "which mpcal's ranks need");
+  }
+  int rank = 0, size = 1;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  return std::make_unique<Job>(rank, size);
+}
+
+}  // namespace mpcal::experiments

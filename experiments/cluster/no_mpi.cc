@@ -1,0 +1,20 @@
+// JoinMpiJob of a build without MPI.
+#include <string>
+
+#include "experiments/cluster/cluster.h"
+#include "experiments/config/config_error.h"
+
+namespace mpcal::experiments {
+
+std::unique_ptr<MpiJob> JoinMpiJob() {
+  const int ranks = LaunchedRanks();
+  if (ranks <= 1) return nullptr;
+  throw ConfigError(
+      "this mpcal was built without MPI, but the launcher started it as one of " +
+      std::to_string(ranks) +
+      " ranks: each would run the whole study into the same folder. Rebuild with MPI "
+      "(apt-get install libopenmpi-dev openmpi-bin; cmake -DMPCAL_WITH_MPI=ON), run it "
+      "as one process, or give each process a shard (--shard I/N, then mpcal merge)");
+}
+
+}  // namespace mpcal::experiments

@@ -1,0 +1,50 @@
+#include "experiments/commands/merge_command.h"
+
+#include <filesystem>
+#include <iostream>
+#include <optional>
+
+#include "experiments/output/progress.h"
+#include "experiments/studies/study_shard.h"
+
+namespace mpcal::experiments {
+
+CLI::App* AddMergeCommand(CLI::App& app, MergeArgs& args) {
+  CLI::App* merge = app.add_subcommand(
+      "merge",
+      "merge the shards of a study (each folder from `mpcal run STUDY --shard I/N --out "
+      "DIR_I`, given in any order) into the files one `mpcal run STUDY` would write, "
+      "byte for byte: summary.csv, trials.csv, report.md, ...; refuses shards that are "
+      "missing, given twice, unfinished, damaged, or of another study or binary. The "
+      "study file is loaded again from where the shards' runs named it");
+  args.progress = StderrIsTerminal();
+  merge->add_option("DIR", args.shard_dirs, "the shards' folders")->required();
+  merge->add_option("--out", args.out, "output folder")->required()->check(NonEmpty());
+  merge->add_flag("--progress,!--no-progress", args.progress,
+                  "force the progress bar on or off (default: on when stderr is a "
+                  "terminal)");
+  return merge;
+}
+
+int MergeCommand(const MergeArgs& args) {
+  std::optional<ProgressBar> bar;
+  RunStudyOptions options;
+  options.out_dir = args.out;
+  options.command_line = args.command_line;
+  if (args.progress) {
+    options.on_progress = [&bar](std::int64_t done, std::int64_t total) {
+      if (!bar) bar.emplace(true, total, "trials");
+      bar->Update(done);
+    };
+  }
+  const std::vector<std::filesystem::path> dirs(args.shard_dirs.begin(),
+                                                args.shard_dirs.end());
+  const MergedStudy merged = MergeStudyShards(dirs, options);
+  bar.reset();
+  std::cout << "wrote " << (options.out_dir / "report.md").string() << " ("
+            << merged.run.outcome.trials_done << " trials from " << dirs.size()
+            << " shards)\n";
+  return kExitOk;
+}
+
+}  // namespace mpcal::experiments

@@ -1,0 +1,146 @@
+#include "experiments/engine/block_codec.h"
+
+#include <bit>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+
+namespace mpcal::experiments {
+namespace {
+
+static_assert(std::endian::native == std::endian::little,
+              "the block encoding is little-endian");
+
+template <typename T>
+void Put(T value, std::string& out) {
+  char bytes[sizeof(T)];
+  std::memcpy(bytes, &value, sizeof(T));
+  out.append(bytes, sizeof(T));
+}
+
+void PutMoments(const RunningMoments& m, std::string& out) {
+  Put(m.count, out);
+  Put(m.mean, out);
+  Put(m.m2, out);
+}
+
+// Reads the encoding front to back; every read checks that the bytes are there.
+class Cursor {
+ public:
+  explicit Cursor(std::string_view bytes) : bytes_(bytes) {}
+
+  template <typename T>
+  T Get(const char* what) {
+    if (bytes_.size() < sizeof(T)) Fail(std::string("it ends inside ") + what);
+    T value;
+    std::memcpy(&value, bytes_.data(), sizeof(T));
+    bytes_.remove_prefix(sizeof(T));
+    return value;
+  }
+  std::int64_t Count(const char* what) {
+    const auto n = Get<std::int64_t>(what);
+    if (n < 0 || n > kMaxCount) Fail(std::string(what) + " out of range");
+    return n;
+  }
+  double Finite(const char* what) {
+    const auto x = Get<double>(what);
+    if (!std::isfinite(x)) Fail(std::string(what) + " is not finite");
+    return x;
+  }
+  RunningMoments Moments() {
+    RunningMoments m;
+    m.count = Count("a moment count");
+    m.mean = Finite("a mean");
+    m.m2 = Finite("a sum of squares");
+    if (m.m2 < 0) Fail("a sum of squares is negative");
+    return m;
+  }
+  std::size_t left() const { return bytes_.size(); }
+  [[noreturn]] static void Fail(const std::string& what) {
+    throw std::invalid_argument("a block result is invalid: " + what);
+  }
+
+ private:
+  // Beyond any run (a point has < 2^32 trials), far from overflow in any sum.
+  static constexpr std::int64_t kMaxCount = std::int64_t{1} << 53;
+  std::string_view bytes_;
+};
+
+SensorAccumulator GetSensor(Cursor& in) {
+  SensorAccumulator a;
+  for (std::size_t k = 0; k < a.error.size(); ++k) {
+    a.error[k] = in.Moments();
+    a.squared_error[k] = in.Moments();
+  }
+  for (std::int64_t& n : a.status_count) n = in.Count("a status count");
+  for (std::int64_t& n : a.iteration_count) n = in.Count("an iteration count");
+  return a;
+}
+
+TrialRecord GetRecord(Cursor& in, int sensors) {
+  TrialRecord t;
+  t.trial = in.Count("a record's trial");
+  t.sensor = in.Get<std::int32_t>("a record's sensor");
+  const auto status = in.Get<std::int32_t>("a record's status");
+  t.iterations = in.Get<std::int32_t>("a record's iterations");
+  if (t.sensor < 0 || t.sensor >= sensors) Cursor::Fail("a record's sensor is unknown");
+  if (status < 0 || status >= estimators::kNumStatuses) {
+    Cursor::Fail("a record's status is unknown");
+  }
+  if (t.iterations < 0) Cursor::Fail("a record's iterations are negative");
+  t.status = static_cast<estimators::Status>(status);
+  for (int j = 0; j < estimators::kNumParams; ++j) t.xi[j] = in.Get<double>("a record");
+  return t;
+}
+
+}  // namespace
+
+void AppendBlockResult(const BlockResult& result, int sensors, std::string& out) {
+  Put(static_cast<std::uint32_t>(sensors), out);
+  Put(result.accumulator.trials, out);
+  for (int s = 0; s < sensors; ++s) {
+    const SensorAccumulator& a = result.accumulator.sensors[static_cast<std::size_t>(s)];
+    for (std::size_t k = 0; k < a.error.size(); ++k) {
+      PutMoments(a.error[k], out);
+      PutMoments(a.squared_error[k], out);
+    }
+    for (const std::int64_t n : a.status_count) Put(n, out);
+    for (const std::int64_t n : a.iteration_count) Put(n, out);
+  }
+  Put(static_cast<std::uint64_t>(result.records.size()), out);
+  for (const TrialRecord& t : result.records) {
+    Put(t.trial, out);
+    Put(static_cast<std::int32_t>(t.sensor), out);
+    Put(static_cast<std::int32_t>(t.status), out);
+    Put(static_cast<std::int32_t>(t.iterations), out);
+    for (int j = 0; j < estimators::kNumParams; ++j) Put(t.xi[j], out);
+  }
+}
+
+BlockResult DecodeBlockResult(std::string_view bytes) {
+  Cursor in(bytes);
+  const auto sensors = in.Get<std::uint32_t>("the sensor count");
+  if (sensors < 1 || sensors > static_cast<std::uint32_t>(kMaxSensors)) {
+    Cursor::Fail("it has " + std::to_string(sensors) + " sensors, not 1 or 2");
+  }
+  BlockResult result;
+  result.accumulator.trials = in.Count("the trials");
+  for (std::uint32_t s = 0; s < sensors; ++s) {
+    result.accumulator.sensors[s] = GetSensor(in);
+  }
+  if (const auto why = AccumulatorInconsistency(result.accumulator)) Cursor::Fail(*why);
+  const auto records = in.Get<std::uint64_t>("the record count");
+  const auto fits = static_cast<std::uint64_t>(result.accumulator.trials) * sensors;
+  if (records > fits) Cursor::Fail("it has more records than fits");
+  constexpr std::size_t kRecordBytes = 8 + 3 * 4 + 8 * estimators::kNumParams;
+  if (in.left() != records * kRecordBytes) {
+    Cursor::Fail("its length does not match its record count");
+  }
+  result.records.reserve(records);
+  for (std::uint64_t k = 0; k < records; ++k) {
+    result.records.push_back(GetRecord(in, static_cast<int>(sensors)));
+  }
+  return result;
+}
+
+}  // namespace mpcal::experiments
