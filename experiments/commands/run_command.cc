@@ -122,13 +122,17 @@ int InterruptedStatus(const RunArgs& args, std::int64_t done, std::int64_t reque
   return kExitInterrupted;
 }
 
-// The study on this process's threads, and `remote`'s when given (rank 0 of a job).
-int RunWhole(const RunArgs& args, RemoteWorkers<BlockResult>* remote) {
+// The study on this process's threads, and the other ranks' of `job` when given
+// (rank 0 of a job).
+int RunWhole(const RunArgs& args, MpiJob* job) {
   const StudyConfig config = LoadStudyConfig(args.study.config, Overrides(args));
   InstallStopHandlers();
   std::optional<ProgressBar> bar;
   RunStudyOptions options = Options(args, config, bar);
-  options.remote = remote;
+  if (job != nullptr) {
+    options.remote = &job->Workers();
+    options.ranks = job->size();
+  }
   const StudyRun run = RunStudy(config, options);
   bar.reset();  // ends the bar's line before the messages below
   const RunStudyOutcome& o = run.outcome;
@@ -180,7 +184,7 @@ int ServeRankZero(MpiJob& job, const RunArgs& args) {
 int RunAsRankZero(MpiJob& job, const RunArgs& args) {
   int status = kExitOk;
   try {
-    status = RunWhole(args, &job.Workers());
+    status = RunWhole(args, &job);
   } catch (...) {
     const Failure failure = DescribeFailure(std::current_exception(), args.command_line);
     std::cerr << "mpcal: error: " << failure.message << '\n';

@@ -205,6 +205,7 @@ nlohmann::json Manifest(const StudyConfig& study, const RunStudyOptions& options
           {"complete", o.complete},
           {"resumed", options.resume},
           {"invocations", o.invocations},
+          {"ranks", options.ranks},
           {"threads", options.threads},
           {"block_size", options.block_size},
           {"wall_time_s", o.wall_seconds},

@@ -42,6 +42,7 @@ struct RunStudyOptions {
   // Blocks computed by other MPI ranks or read back from shard files; threads may
   // then be 0.
   RemoteWorkers<BlockResult>* remote = nullptr;
+  int ranks = 1;  // the MPI ranks of the job (recorded in the manifest)
   const std::atomic<bool>* stop = nullptr;
   // Continue from out_dir/checkpoint.json (same study file, --set values, input
   // files, binary and block size).

@@ -20,6 +20,7 @@ mpcal_add_test(engine_tests
   LIBS mpcal::engine mpcal_experiments_test_files
   SOURCES
     engine/accumulator_test.cc
+    engine/block_codec_test.cc
     engine/block_engine_test.cc
 )
 mpcal_add_test(output_tests
@@ -28,6 +29,7 @@ mpcal_add_test(output_tests
     output/checkpoint_file_fuzz_inputs_test.cc
     output/checkpoint_file_test.cc
     output/output_files_test.cc
+    output/shard_file_fuzz_inputs_test.cc
     output/summary_test.cc
     output/trials_csv_test.cc
 )
@@ -56,7 +58,21 @@ mpcal_add_test(studies_tests
     studies/sample_size_sweep_test.cc
     studies/sensor_setup_test.cc
     studies/study_run_test.cc
+    studies/study_shard_test.cc
 )
+mpcal_add_test(cluster_tests
+  LIBS mpcal::cluster
+  SOURCES cluster/launch_test.cc
+)
+# mpirun -n 1, 2, 3, 16 against one process, a killed rank, a bad study (a script:
+# the ranks are processes of the launcher's).
+if(MPCAL_WITH_MPI)
+  target_compile_definitions(cluster_tests PRIVATE MPCAL_TEST_WITH_MPI)
+  add_test(NAME mpi_jobs
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/mpi_jobs_test.sh
+            $<TARGET_FILE:mpcal> ${MPIEXEC_EXECUTABLE} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(mpi_jobs PROPERTIES TIMEOUT 900)
+endif()
 # The calibration layer is tested on the logs of `mpcal simulate-log` (a command), as
 # `mpcal calibrate` reads them: a small library of that simulation and its truth.
 add_library(mpcal_simulated_calibration STATIC calibration/simulated_calibration.cc)

@@ -26,6 +26,8 @@ mpcal_add_fuzzer(recorded_log_fuzz LIBS mpcal::logs)
 mpcal_add_fuzzer(calibration_file_fuzz LIBS mpcal::calibration)
 # The checkpoint reader (`mpcal run --resume`'s input) alone.
 mpcal_add_fuzzer(checkpoint_file_fuzz LIBS mpcal::output)
+# The shard reader (`mpcal merge`'s input, with the block codec it uses) alone.
+mpcal_add_fuzzer(shard_file_fuzz LIBS mpcal::output)
 # The positions CSV and user-intervals readers, the hand-written CSVs, in one target.
 mpcal_add_fuzzer(positions_intervals_csv_fuzz LIBS mpcal::logs mpcal::sim)
 

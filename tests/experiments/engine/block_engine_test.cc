@@ -155,6 +155,70 @@ TEST(RunBlocksInOrder, AnExceptionWhileConsumingReachesTheCaller) {
   EXPECT_EQ(seen, (std::vector<std::int64_t>{0, 1, 2}));
 }
 
+// Remote workers that compute b * b on a thread of their own, slowly enough that
+// the local threads claim blocks too; with `fail_at` >= 0 they fail at that block.
+class SquaringWorkers final : public RemoteWorkers<std::int64_t> {
+ public:
+  explicit SquaringWorkers(std::int64_t fail_at = -1) : fail_at_(fail_at) {}
+  int threads() const override { return 1; }
+  void Serve(BlockPort<std::int64_t>& port) override {
+    for (;;) {
+      const std::int64_t b = port.Claim();
+      if (b == BlockPort<std::int64_t>::kNoMore) return;
+      if (b == BlockPort<std::int64_t>::kNoRoom) {
+        port.Wait(std::chrono::milliseconds(1));
+        continue;
+      }
+      if (b == fail_at_) throw std::runtime_error("remote failure");
+      std::this_thread::sleep_for(std::chrono::microseconds(20));
+      port.Deliver(b, b * b);
+      ++served;
+    }
+  }
+  std::atomic<std::int64_t> served{0};
+
+ private:
+  std::int64_t fail_at_;
+};
+
+TEST(RunBlocksInOrder, RemoteWorkersShareTheBlocksAndTheOrder) {
+  const std::int64_t blocks = 997;
+  for (int threads : {0, 1, 2}) {
+    SquaringWorkers remote;
+    std::vector<std::int64_t> seen;
+    const std::int64_t done = RunBlocksInOrder(
+        blocks, 3, threads, nullptr,
+        [](std::int64_t b, int) {
+          std::this_thread::sleep_for(std::chrono::microseconds(20));
+          return b * b;
+        },
+        [&](std::int64_t b, std::int64_t&& r) {
+          EXPECT_EQ(r, b * b);
+          seen.push_back(b);
+        },
+        &remote);
+    ASSERT_EQ(done, blocks);
+    ASSERT_EQ(seen.size(), static_cast<std::size_t>(blocks - 3));
+    for (std::size_t i = 0; i < seen.size(); ++i) {
+      EXPECT_EQ(seen[i], static_cast<std::int64_t>(i) + 3);
+    }
+    EXPECT_GT(remote.served.load(), 0) << threads << " local threads";
+    if (threads == 0) {
+      EXPECT_EQ(remote.served.load(), blocks - 3);
+    }
+  }
+}
+
+TEST(RunBlocksInOrder, ARemoteFailureEndsTheRunWithIt) {
+  SquaringWorkers remote(/*fail_at=*/0);
+  std::vector<std::int64_t> seen;
+  EXPECT_THROW(RunBlocksInOrder(
+                   100, 0, 0, nullptr, [](std::int64_t b, int) { return b; },
+                   [&](std::int64_t b, std::int64_t&&) { seen.push_back(b); }, &remote),
+               std::runtime_error);
+  EXPECT_TRUE(seen.empty());
+}
+
 TEST(BlockSchedule, NumbersTheBlocksOfEveryPointInTurn) {
   const std::int64_t trials[] = {1000, 256, 1};
   const BlockSchedule s(trials, 256);

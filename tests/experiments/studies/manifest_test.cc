@@ -94,6 +94,7 @@ const std::set<std::string> kFields = {"mpcal_version",
                                        "complete",
                                        "resumed",
                                        "invocations",
+                                       "ranks",
                                        "threads",
                                        "block_size",
                                        "wall_time_s",
@@ -175,6 +176,7 @@ TEST(Manifest, EveryKindRecordsEveryFieldOfACompleteRun) {
     EXPECT_EQ(m.at("complete"), true);
     EXPECT_EQ(m.at("resumed"), false);
     EXPECT_EQ(m.at("invocations"), 1);
+    EXPECT_EQ(m.at("ranks"), 1);
     EXPECT_EQ(m.at("threads"), 2);
     EXPECT_EQ(m.at("block_size"), 64);
     ExpectTheTimes(m);

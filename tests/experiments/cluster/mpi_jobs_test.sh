@@ -1,0 +1,96 @@
+#!/usr/bin/env bash
+# `mpirun -n R mpcal run` against one process (cluster/cluster.h), on the shipped
+# study files of every kind, small: 1, 2, 3 and 16 ranks (oversubscribed on any
+# machine) give the bytes of one process in every file but manifest.json; a rank
+# killed with SIGKILL fails the job and --resume (on another number of ranks)
+# finishes to the same bytes; a setup error on the ranks ends the job with its
+# message and status 2 on every rank; shards of different studies do not merge.
+#   mpi_jobs_test.sh MPCAL MPIEXEC SOURCE_DIR
+set -euo pipefail
+mpcal=$1 mpiexec=$2 source_dir=$3
+cd "$source_dir"
+work=$(mktemp -d "${TMPDIR:-/tmp}/mpcal_mpi_jobs.XXXXXX")
+trap 'rm -rf "$work"' EXIT
+# Root in CI, one machine, no network: allow root, oversubscribe, shared memory only.
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+mpirun=("$mpiexec" --oversubscribe --mca btl self,vader)
+
+fail() { echo "mpi_jobs_test: FAIL: $*" >&2; exit 1; }
+same_outputs() {  # same_outputs DIR_A DIR_B: every file but manifest.json
+  local f n=0
+  for f in "$1"/*; do
+    [[ $(basename "$f") == manifest.json ]] && continue
+    cmp -s "$f" "$2/$(basename "$f")" || fail "$f differs from $2/$(basename "$f")"
+    n=$((n + 1))
+  done
+  [[ $(ls "$1" | wc -l) == $(ls "$2" | wc -l) ]] || fail "$1 and $2 hold other files"
+  ((n >= 2)) || fail "$1 holds too few files"
+}
+
+studies=(
+  "table1.yaml --trials 3000 --write-trials"          # monte_carlo
+  "convergence.yaml --trials 200"                      # sample_size_sweep
+  "position_sets.yaml --trials 300"                    # position_sets
+  "rig_pose_error.yaml --trials 200"                   # parameter_sweep
+)
+for spec in "${studies[@]}"; do
+  read -r -a args <<<"$spec"
+  args[0]=experiments/configs/${args[0]}
+  one=$work/one
+  rm -rf "$one"
+  "$mpcal" run "${args[@]}" --threads 2 --out "$one" --no-progress >/dev/null 2>&1
+  for ranks in 1 2 3 16; do
+    out=$work/ranks_$ranks
+    rm -rf "$out"
+    "${mpirun[@]}" -n "$ranks" "$mpcal" run "${args[@]}" --threads 1 --out "$out" \
+      --no-progress >/dev/null 2>&1 || fail "$ranks ranks: ${args[*]} failed"
+    same_outputs "$one" "$out"
+  done
+  echo "mpi_jobs_test: ${args[0]}: 1, 2, 3 and 16 ranks give the bytes of one process"
+done
+
+# A rank killed with SIGKILL: the job fails; --resume on 3 ranks finishes the run.
+raw=(experiments/configs/table1.yaml --set noise_generation=raw --trials 6000)
+"$mpcal" run "${raw[@]}" --threads 2 --out "$work/raw_one" >/dev/null 2>&1
+killed=$work/raw_killed
+"${mpirun[@]}" -n 2 "$mpcal" run "${raw[@]}" --threads 1 --out "$killed" \
+  --checkpoint-interval 0.1 --no-progress >"$work/killed.log" 2>&1 &
+job=$!
+for _ in $(seq 600); do [[ -f $killed/checkpoint.json ]] && break; sleep 0.05; done
+[[ -f $killed/checkpoint.json ]] || fail "no checkpoint appeared"
+rank1=""
+for pid in $(pgrep -P "$job" || true); do
+  if tr '\0' '\n' <"/proc/$pid/environ" 2>/dev/null | grep -qx OMPI_COMM_WORLD_RANK=1; then
+    rank1=$pid
+  fi
+done
+[[ -n $rank1 ]] || fail "rank 1 of the job not found"
+kill -KILL "$rank1"
+status=0
+wait "$job" || status=$?
+((status != 0)) || fail "the job with a killed rank exited 0"
+"${mpirun[@]}" -n 3 "$mpcal" run "${raw[@]}" --threads 1 --out "$killed" --resume \
+  --no-progress >/dev/null 2>&1 || fail "--resume after the kill failed"
+same_outputs "$work/raw_one" "$killed"
+echo "mpi_jobs_test: a rank killed with SIGKILL fails the job (status $status);" \
+  "--resume on 3 ranks finishes to the same bytes"
+
+# A bad study file: every rank fails its setup; one message, status 2 everywhere.
+status=0
+"${mpirun[@]}" -n 3 "$mpcal" run experiments/configs/table1.yaml --set trials=-1 \
+  --out "$work/bad" >"$work/bad.log" 2>&1 || status=$?
+((status == 2)) || fail "a bad study file gave status $status, not 2"
+grep -q "trials" "$work/bad.log" || fail "the message does not name the key"
+echo "mpi_jobs_test: a bad study file ends the job with status 2 and names the key"
+
+# Shards of two different studies do not merge.
+"$mpcal" run experiments/configs/table1.yaml --trials 500 --shard 1/2 --out "$work/s1" \
+  >/dev/null
+"$mpcal" run experiments/configs/table1.yaml --trials 501 --shard 2/2 --out "$work/s2" \
+  >/dev/null
+status=0
+"$mpcal" merge "$work/s1" "$work/s2" --out "$work/merged" >"$work/merge.log" 2>&1 ||
+  status=$?
+((status == 2)) || fail "mismatched shards merged (status $status)"
+grep -q "is not of the same study" "$work/merge.log" || fail "merge: $(cat "$work/merge.log")"
+echo "mpi_jobs_test: shards of different studies are refused"

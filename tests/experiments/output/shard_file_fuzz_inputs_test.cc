@@ -1,0 +1,90 @@
+// Replays shard_file_fuzz's inputs in the normal suite, under any compiler: the seed
+// corpus (tests/fuzz/corpus/shard_file/) and every input the fuzzer ever failed on
+// (tests/fuzz/regressions/shard_file/), through the target's own code
+// (tests/fuzz/shard_file_checks.h): each input as it is and with its trailer's
+// checksum repaired must give a valid shard or a ConfigError.
+
+#include <gtest/gtest.h>
+
+#include <exception>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "experiments/config/config_error.h"
+#include "experiments/output/shard_file.h"
+#include "tests/experiments/test_files.h"
+#include "tests/fuzz/shard_file_checks.h"
+
+namespace mpcal::experiments {
+namespace {
+
+namespace fs = std::filesystem;
+
+// "" for a valid shard or a ConfigError; else what went wrong.
+std::string OutcomeOf(const std::string& bytes) {
+  try {
+    return fuzzing::ShardProblem(ParseShard(bytes, "<fuzz>"));
+  } catch (const ConfigError&) {
+    return "";
+  } catch (const std::exception& e) {
+    return std::string("an exception other than ConfigError: ") + e.what();
+  } catch (...) {
+    return "an exception not derived from std::exception";
+  }
+}
+
+// The seeds are shards `mpcal run --shard` wrote, each accepted as it is, its
+// trailer already the one the repair writes; together they hold a shard of more than
+// one block, blocks with records, and blocks of one sensor and of two (the two ways
+// the round trip of ShardProblem encodes a block).
+TEST(ShardFileFuzzInputs, TheSeedsAreShardsOfOneAndTwoSensorsWithRecords) {
+  const std::vector<fs::path> files = testing::FuzzInputs("shard_file", {"corpus"});
+  ASSERT_EQ(files.size(), 3u);
+  bool several_blocks = false, records = false, one_sensor = false, two_sensors = false;
+  for (const fs::path& file : files) {
+    const std::string bytes = testing::ReadFile(file);
+    EXPECT_EQ(fuzzing::WithShardChecksum(bytes), bytes) << file;
+    const Shard shard = ParseShard(bytes, file.string());
+    EXPECT_TRUE(shard.complete()) << file;
+    several_blocks |= shard.blocks.size() > 1;
+    for (const BlockResult& block : shard.blocks) {
+      records |= !block.records.empty();
+      (fuzzing::SensorsToEncode(block) == 1 ? one_sensor : two_sensors) = true;
+    }
+  }
+  EXPECT_TRUE(several_blocks);
+  EXPECT_TRUE(records);
+  EXPECT_TRUE(one_sensor);
+  EXPECT_TRUE(two_sensors);
+}
+
+// An edit of the header is refused by the checksum as it is; the repaired trailer
+// takes it on to the header's checks, which here accept it.
+TEST(ShardFileFuzzInputs, TheRepairedChecksumTakesAnEditPastTheTrailer) {
+  const std::string seed = testing::ReadFile(fs::path(MPCAL_SOURCE_DIR) /
+                                             "tests/fuzz/corpus/shard_file" /
+                                             "two_sensors_one_block.mpcal");
+  std::string edited = seed;
+  const std::size_t at = edited.find("\"invocations\":1");
+  ASSERT_NE(at, std::string::npos);
+  edited[at + std::string("\"invocations\":").size()] = '2';
+  EXPECT_THROW(ParseShard(edited, "<edited>"), ConfigError);
+  const Shard repaired = ParseShard(fuzzing::WithShardChecksum(edited), "<repaired>");
+  EXPECT_EQ(repaired.header.invocations, 2);
+  EXPECT_EQ(fuzzing::ShardProblem(repaired), "");
+}
+
+TEST(ShardFileFuzzInputs, EveryInputGivesAValidShardOrAConfigError) {
+  const std::vector<fs::path> files = testing::FuzzInputs("shard_file");
+  ASSERT_FALSE(files.empty()) << "no input replayed: the seed corpus is missing";
+  for (const fs::path& file : files) {
+    const std::string bytes = testing::ReadFile(file);
+    EXPECT_EQ(OutcomeOf(bytes), "") << file;
+    EXPECT_EQ(OutcomeOf(fuzzing::WithShardChecksum(bytes)), "")
+        << file << " with its trailer's checksum repaired";
+  }
+}
+
+}  // namespace
+}  // namespace mpcal::experiments
