@@ -65,9 +65,9 @@ int Main(int argc, char** argv) {
     return app.exit(e) == 0 ? kExitOk : kExitUsage;
   }
   const std::string command_line = CommandLine(argc, argv);
-  for (std::string* line :
-       {&run_args.command_line, &design_args.command_line, &calibrate_args.command_line,
-        &apply_args.command_line, &simulate_args.command_line, &merge_args.command_line}) {
+  for (std::string* line : {&run_args.command_line, &design_args.command_line,
+                            &calibrate_args.command_line, &apply_args.command_line,
+                            &simulate_args.command_line, &merge_args.command_line}) {
     *line = command_line;
   }
   try {

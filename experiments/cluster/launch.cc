@@ -11,7 +11,8 @@ int LaunchedRanks() {
     if (value == nullptr) continue;
     char* end = nullptr;
     const long n = std::strtol(value, &end, 10);
-    if (end != value && *end == '\0' && n >= 1 && n <= (1 << 24)) return static_cast<int>(n);
+    if (end != value && *end == '\0' && n >= 1 && n <= (1 << 24))
+      return static_cast<int>(n);
   }
   return 1;
 }

@@ -26,7 +26,15 @@ constexpr int kReplyTag = 100;  // + the asking thread
 // ranks (each takes ~0.1 s at most; a rank that was killed never answers).
 constexpr auto kGrace = std::chrono::seconds(5);
 
-enum class Kind : std::uint8_t { kJoin, kSetupFailed, kAsk, kResult, kAbandoned, kError, kLeave };
+enum class Kind : std::uint8_t {
+  kJoin,
+  kSetupFailed,
+  kAsk,
+  kResult,
+  kAbandoned,
+  kError,
+  kLeave
+};
 
 struct Message {
   Kind kind = Kind::kAsk;

@@ -44,6 +44,12 @@ CLI::App* AddRunCommand(CLI::App& app, RunArgs& args) {
   run->add_flag("--progress,!--no-progress", args.progress,
                 "force the progress bar on or off (default: on when stderr is a "
                 "terminal)");
+  run->add_option("--block-size", args.block_size,
+                  "trials per block, the unit of work (default: 256, fewer for long "
+                  "trials: ~0.1 s of one core). Part of the result's bits (blocks merge "
+                  "in order): a resume and every shard need the same. Larger blocks "
+                  "keep rank 0 of a large MPI job from being the limit (README)")
+      ->check(CLI::Range(std::int64_t{1}, std::int64_t{1} << 32));
   run->add_option("--shard", args.shard,
                   "compute only shard I of N (1 <= I <= N) into OUT/shard.mpcal, for a "
                   "batch-job array; `mpcal merge` of all N folders writes the same "
@@ -93,6 +99,7 @@ std::string StudyCommand(const RunArgs& args) {
   if (!args.trials.empty()) command += " --trials " + ShellQuote(args.trials);
   if (!args.seed.empty()) command += " --seed " + ShellQuote(args.seed);
   if (args.write_trials) command += " --write-trials";
+  if (args.block_size > 0) command += " --block-size " + std::to_string(args.block_size);
   return command;
 }
 
@@ -106,6 +113,7 @@ RunStudyOptions Options(const RunArgs& args, const StudyConfig& config,
   options.stop = &StopFlag();
   options.resume = args.resume;
   options.checkpoint_interval_s = args.checkpoint_interval_s;
+  options.block_size = args.block_size;
   if (args.progress) {
     options.on_progress = [&bar](std::int64_t done, std::int64_t total) {
       if (!bar) bar.emplace(true, total, "trials");
@@ -172,7 +180,7 @@ int ServeRankZero(MpiJob& job, const RunArgs& args) {
   try {
     config = LoadStudyConfig(args.study.config, Overrides(args));
     const std::vector<StudyPoint> points = StudyPoints(*config);
-    blocks = MakeStudyBlocks(points, 0);
+    blocks = MakeStudyBlocks(points, args.block_size);
   } catch (...) {
     const Failure failure = DescribeFailure(std::current_exception(), args.command_line);
     return job.Fail(failure.status, failure.message);
@@ -203,7 +211,8 @@ int RunCommand(const RunArgs& args) {
         "processes (a batch-job array)");
   }
   const std::unique_ptr<MpiJob> job = JoinMpiJob();
-  if (job == nullptr) return args.shard.empty() ? RunWhole(args, nullptr) : RunShard(args);
+  if (job == nullptr)
+    return args.shard.empty() ? RunWhole(args, nullptr) : RunShard(args);
   return job->rank() == 0 ? RunAsRankZero(*job, args) : ServeRankZero(*job, args);
 }
 

@@ -22,7 +22,8 @@ struct RunArgs {
   bool resume = false;
   double checkpoint_interval_s = 5.0;
   bool progress = false;
-  std::string shard;  // "I/N", or "" for the whole study
+  std::string shard;            // "I/N", or "" for the whole study
+  std::int64_t block_size = 0;  // trials per block; 0: BlockSizeFor
   std::string command_line;
 };
 

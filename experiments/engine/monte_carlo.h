@@ -15,8 +15,8 @@
 #include <vector>
 
 #include "estimators/method.h"
-#include "experiments/engine/block_engine.h"
 #include "experiments/engine/accumulator.h"
+#include "experiments/engine/block_engine.h"
 #include "sim/generator.h"
 
 namespace mpcal::experiments {
@@ -77,7 +77,7 @@ struct BlockResult {
 
 struct EngineOptions {
   std::int64_t block_size = 256;
-  int threads = 1;  // >= 1, or >= 0 with remote
+  int threads = 1;                          // >= 1, or >= 0 with remote
   const std::atomic<bool>* stop = nullptr;  // set asynchronously to stop early
   // Blocks computed by other processes or read back from shards (block_engine.h).
   RemoteWorkers<BlockResult>* remote = nullptr;

@@ -57,7 +57,8 @@ RunningMoments MomentsFrom(const JsonReader& r, const json& j) {
 }
 
 template <std::size_t N>
-std::array<std::int64_t, N> CountsFrom(const JsonReader& r, const json& j, const char* what) {
+std::array<std::int64_t, N> CountsFrom(const JsonReader& r, const json& j,
+                                       const char* what) {
   if (!j.is_array() || j.size() != N) {
     r.Fail(std::string(what) + " must have " + std::to_string(N) + " entries");
   }
@@ -171,7 +172,7 @@ Checkpoint ParseCheckpoint(const std::string& text, const std::string& source) {
   } catch (const json::exception& e) {
     r.Fail(std::string("not JSON (truncated?): ") + e.what());
   }
-  if (!file.is_object() || file.value("format", "") != kFormat) {
+  if (!file.is_object() || !file.contains("format") || file.at("format") != kFormat) {
     r.Fail("not an mpcal checkpoint");
   }
   if (r.Count(r.At(file, "format_version"), "format_version") != kFormatVersion) {

@@ -48,7 +48,9 @@ json HeaderJson(const ShardHeader& h, std::int64_t blocks) {
 
 // The header's fields, checked; returns the number of blocks the file holds.
 std::int64_t HeaderFrom(const JsonReader& r, const json& j, ShardHeader& h) {
-  if (!j.is_object() || j.value("format", "") != kFormat) r.Fail("not an mpcal shard");
+  if (!j.is_object() || !j.contains("format") || j.at("format") != kFormat) {
+    r.Fail("not an mpcal shard");
+  }
   if (r.Count(r.At(j, "format_version"), "format_version") != kFormatVersion) {
     r.Fail("format_version must be " + std::to_string(kFormatVersion) +
            " (made by another version of mpcal)");
@@ -142,7 +144,8 @@ Shard ParseShard(const std::string& bytes, const std::string& source) {
       std::string_view(bytes).substr(0, kMagic.size()) != kMagic) {
     r.Fail("not an mpcal shard (or truncated)");
   }
-  const std::string_view body = std::string_view(bytes).substr(0, bytes.size() - kTrailerBytes);
+  const std::string_view body =
+      std::string_view(bytes).substr(0, bytes.size() - kTrailerBytes);
   const std::string_view trailer = std::string_view(bytes).substr(body.size());
   if (trailer.substr(0, kTrailerTag.size()) != kTrailerTag || trailer.back() != '\n' ||
       trailer.substr(kTrailerTag.size(), 64) != Sha256Hex(body)) {
@@ -158,7 +161,7 @@ Shard ParseShard(const std::string& bytes, const std::string& source) {
   }
   Shard shard;
   const std::int64_t blocks = HeaderFrom(r, header_json, shard.header);
-  shard.blocks.reserve(static_cast<std::size_t>(blocks));
+  // No reserve: the header's count is only a claim until the blocks are read.
   for (std::int64_t k = 0; k < blocks; ++k) {
     try {
       shard.blocks.push_back(DecodeBlockResult(parts.Next("a block")));

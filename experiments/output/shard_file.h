@@ -68,7 +68,8 @@ struct Shard {
 // each with its u64 length before it (AppendShardBlock).
 std::string ShardBytes(const ShardHeader& header, std::int64_t blocks,
                        const std::string& blocks_encoded);
-void AppendShardBlock(const BlockResult& result, int sensors, std::string& blocks_encoded);
+void AppendShardBlock(const BlockResult& result, int sensors,
+                      std::string& blocks_encoded);
 
 // The shard in `bytes`, checked: its format, checksum, header fields, that it holds
 // no more blocks than its shard has, and every block (DecodeBlockResult). Throws

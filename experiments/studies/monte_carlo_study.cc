@@ -19,9 +19,9 @@ StudyRun RunMonteCarloStudy(const StudyConfig& config, const RunStudyOptions& op
       result.accumulator.sensors.begin(),
       result.accumulator.sensors.begin() +
           static_cast<std::ptrdiff_t>(config.sensors.size()));
-  const ReportContext context{"Study `" + config.name + "`", MadeBy(options.study_command),
-                              config.trials, run.outcome.trials_done,
-                              !run.outcome.complete};
+  const ReportContext context{"Study `" + config.name + "`",
+                              MadeBy(options.study_command), config.trials,
+                              run.outcome.trials_done, !run.outcome.complete};
   WriteFileAtomically(options.out_dir / "report.md",
                       RenderMonteCarloReport(context, config, result.rows, accumulators));
   return run;

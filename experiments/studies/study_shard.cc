@@ -64,8 +64,8 @@ std::optional<Shard> ShardToResume(const ShardHeader& header, const fs::path& di
   const fs::path path = dir / kShardFileName;
   if (!resume) {
     if (fs::exists(path) && !ReadShard(dir).complete()) {
-      throw ConfigError("'" + dir.string() +
-                        "' holds an unfinished shard (" + std::string(kShardFileName) +
+      throw ConfigError("'" + dir.string() + "' holds an unfinished shard (" +
+                        std::string(kShardFileName) +
                         "): continue it with --resume, or remove it to start afresh");
     }
     return std::nullopt;
@@ -79,7 +79,8 @@ std::optional<Shard> ShardToResume(const ShardHeader& header, const fs::path& di
     throw ConfigError("--resume: the shard in '" + dir.string() +
                       "' does not belong to this run: " + why);
   };
-  if (const auto why = FingerprintMismatch(header.fingerprint, found.header.fingerprint)) {
+  if (const auto why =
+          FingerprintMismatch(header.fingerprint, found.header.fingerprint)) {
     refuse(*why);
   }
   if (!(found.header.shard == header.shard)) {
@@ -144,15 +145,17 @@ std::vector<Shard> ShardsByIndex(std::span<const fs::path> dirs) {
       const ShardHeader& first = shards.front().header;
       const std::string against = " as '" + dirs.front().string() + "'";
       if (const auto why = FingerprintMismatch(first.fingerprint, h.fingerprint)) {
-        throw ConfigError("merge: " + name + " is not of the same study" + against + ": " +
-                          *why);
+        throw ConfigError("merge: " + name + " is not of the same study" + against +
+                          ": " + *why);
       }
       if (h.shard.count != first.shard.count) {
-        throw ConfigError("merge: " + name + " is one of " + std::to_string(h.shard.count) +
-                          " shards, not of " + std::to_string(first.shard.count) + against);
+        throw ConfigError("merge: " + name + " is one of " +
+                          std::to_string(h.shard.count) + " shards, not of " +
+                          std::to_string(first.shard.count) + against);
       }
       if (h.config_path != first.config_path || h.overrides != first.overrides ||
-          h.study_command != first.study_command || h.study_blocks != first.study_blocks) {
+          h.study_command != first.study_command ||
+          h.study_blocks != first.study_blocks) {
         throw ConfigError("merge: " + name + " was run by another command" + against);
       }
     }
@@ -169,8 +172,8 @@ std::vector<Shard> ShardsByIndex(std::span<const fs::path> dirs) {
     if (!given.contains(i)) missing << (missing.tellp() > 0 ? ", " : "") << i;
   }
   if (missing.tellp() > 0) {
-    throw ConfigError("merge: of " + std::to_string(count) + " shards, these are missing: " +
-                      missing.str());
+    throw ConfigError("merge: of " + std::to_string(count) +
+                      " shards, these are missing: " + missing.str());
   }
   std::sort(shards.begin(), shards.end(), [](const Shard& a, const Shard& b) {
     return a.header.shard.index < b.header.shard.index;
@@ -187,9 +190,14 @@ ShardRunOutcome RunStudyShard(const StudyConfig& study, const ShardSpec& shard,
   const StudyBlocks blocks = MakeStudyBlocks(points, options.block_size);
   CheckStudyDesign(study, points);
   const std::int64_t block_size = blocks.schedule.block_size();
-  ShardHeader header{StudyFingerprint(study, block_size), origin.config_path,
-                     origin.overrides, options.study_command, shard,
-                     blocks.schedule.num_blocks(), 0, 0.0};
+  ShardHeader header{StudyFingerprint(study, block_size),
+                     origin.config_path,
+                     origin.overrides,
+                     options.study_command,
+                     shard,
+                     blocks.schedule.num_blocks(),
+                     0,
+                     0.0};
   EnsureDirectory(options.out_dir);
   std::optional<Shard> resumed = ShardToResume(header, options.out_dir, options.resume);
   if (resumed) {
@@ -237,7 +245,8 @@ MergedStudy MergeStudyShards(std::span<const fs::path> dirs,
   std::vector<Shard> shards = ShardsByIndex(dirs);
   const ShardHeader& h = shards.front().header;
   MergedStudy merged{LoadStudyConfig(h.config_path, h.overrides), {}};
-  const RunFingerprint expected = StudyFingerprint(merged.config, h.fingerprint.block_size);
+  const RunFingerprint expected =
+      StudyFingerprint(merged.config, h.fingerprint.block_size);
   if (const auto why = FingerprintMismatch(expected, h.fingerprint)) {
     throw ConfigError("merge: the shards do not belong to the study '" + h.config_path +
                       "' as this binary loads it: " + *why);

@@ -95,7 +95,8 @@ inline bool SameHeader(const ShardHeader& a, const ShardHeader& b) {
 // record of sensor 1 and no more records than trials. 2 always does, as every field
 // is written as its bits and 2 sensors allow every record a block can have.
 inline int SensorsToEncode(const BlockResult& block) {
-  const bool sensor_1_default = SameSensor(block.accumulator.sensors[1], SensorAccumulator{});
+  const bool sensor_1_default =
+      SameSensor(block.accumulator.sensors[1], SensorAccumulator{});
   const bool records_of_sensor_0 =
       std::none_of(block.records.begin(), block.records.end(),
                    [](const TrialRecord& t) { return t.sensor == 1; });
@@ -110,7 +111,8 @@ inline int SensorsToEncode(const BlockResult& block) {
 inline std::string BlockProblem(const BlockResult& block) {
   const StudyAccumulator& a = block.accumulator;
   if (a.trials < 0) return "a negative trial count";
-  if (const auto why = AccumulatorInconsistency(a)) return "counts that disagree: " + *why;
+  if (const auto why = AccumulatorInconsistency(a))
+    return "counts that disagree: " + *why;
   for (const SensorAccumulator& s : a.sensors) {
     for (std::size_t k = 0; k < s.error.size(); ++k) {
       for (const RunningMoments& m : {s.error[k], s.squared_error[k]}) {
@@ -145,15 +147,16 @@ inline std::string RoundTripProblem(const Shard& shard) {
   for (const BlockResult& block : shard.blocks) {
     AppendShardBlock(block, SensorsToEncode(block), encoded);
   }
-  const std::string written = ShardBytes(
-      shard.header, static_cast<std::int64_t>(shard.blocks.size()), encoded);
+  const std::string written =
+      ShardBytes(shard.header, static_cast<std::int64_t>(shard.blocks.size()), encoded);
   Shard again;
   try {
     again = ParseShard(written, "<rewritten>");
   } catch (const ConfigError& e) {
     return std::string("a shard whose own file is refused: ") + e.what();
   }
-  if (!SameHeader(shard.header, again.header)) return "a header that reads back as another";
+  if (!SameHeader(shard.header, again.header))
+    return "a header that reads back as another";
   if (again.blocks.size() != shard.blocks.size()) {
     return "a shard that reads back with another number of blocks";
   }

@@ -20,9 +20,11 @@ namespace {
 void CheckOne(const std::string& bytes) {
   namespace ex = mpcal::experiments;
   try {
-    const std::string problem = ex::fuzzing::ShardProblem(ex::ParseShard(bytes, "<fuzz>"));
+    const std::string problem =
+        ex::fuzzing::ShardProblem(ex::ParseShard(bytes, "<fuzz>"));
     if (!problem.empty()) {
-      std::fprintf(stderr, "shard_file_fuzz: an accepted file gives %s\n", problem.c_str());
+      std::fprintf(stderr, "shard_file_fuzz: an accepted file gives %s\n",
+                   problem.c_str());
       std::abort();
     }
   } catch (const ex::ConfigError&) {

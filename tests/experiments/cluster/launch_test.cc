@@ -14,9 +14,7 @@ namespace {
 // Sets an environment variable for the scope.
 class ScopedEnv {
  public:
-  ScopedEnv(const char* name, const char* value) : name_(name) {
-    setenv(name, value, 1);
-  }
+  ScopedEnv(const char* name, const char* value) : name_(name) { setenv(name, value, 1); }
   ~ScopedEnv() { unsetenv(name_); }
 
  private:

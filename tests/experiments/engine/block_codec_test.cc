@@ -80,8 +80,8 @@ std::string Refusal(const std::string& bytes) {
 TEST(BlockCodec, RefusesDamagedBytesSayingWhy) {
   std::string bytes;
   AppendBlockResult(SomeBlock(), 2, bytes);
-  for (std::size_t cut : {std::size_t{0}, std::size_t{3}, std::size_t{100},
-                          bytes.size() - 1}) {
+  for (std::size_t cut :
+       {std::size_t{0}, std::size_t{3}, std::size_t{100}, bytes.size() - 1}) {
     EXPECT_NE(Refusal(bytes.substr(0, cut)).find("invalid"), std::string::npos) << cut;
   }
   EXPECT_NE(Refusal(bytes + "x").find("length"), std::string::npos);

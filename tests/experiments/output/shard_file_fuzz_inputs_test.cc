@@ -62,9 +62,9 @@ TEST(ShardFileFuzzInputs, TheSeedsAreShardsOfOneAndTwoSensorsWithRecords) {
 // An edit of the header is refused by the checksum as it is; the repaired trailer
 // takes it on to the header's checks, which here accept it.
 TEST(ShardFileFuzzInputs, TheRepairedChecksumTakesAnEditPastTheTrailer) {
-  const std::string seed = testing::ReadFile(fs::path(MPCAL_SOURCE_DIR) /
-                                             "tests/fuzz/corpus/shard_file" /
-                                             "two_sensors_one_block.mpcal");
+  const std::string seed =
+      testing::ReadFile(fs::path(MPCAL_SOURCE_DIR) / "tests/fuzz/corpus/shard_file" /
+                        "two_sensors_one_block.mpcal");
   std::string edited = seed;
   const std::size_t at = edited.find("\"invocations\":1");
   ASSERT_NE(at, std::string::npos);
