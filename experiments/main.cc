@@ -72,6 +72,7 @@ int Main(int argc, char** argv) {
   }
   try {
     if (run->parsed()) return RunCommand(run_args);
+    RequireOneProcess(app.get_subcommands().front()->get_name());
     if (crlb->parsed()) return CrlbCommand(crlb_args);
     if (fit->parsed()) return FitTableCommand(fit_args);
     if (allan->parsed()) return AllanCommand(allan_args);

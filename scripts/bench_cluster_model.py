@@ -57,47 +57,50 @@ def main():
     n_blocks = math.ceil(trials / block)
     t_b = one / n_blocks
     bytes_per_block = m["shard_bytes"][0][0] / n_blocks
-    c_0 = statistics.median(r[0] for r in m["merge"]) / n_blocks
+    small_blocks = math.ceil(200_000 / block)
+    c_0 = statistics.median((r[0] - r[1]) / (n_blocks - small_blocks) for r in m["merge"])
+    raw_one, raw_trials = per["raw"]
+    raw_block = int(m["block_size_raw"][0][0])
     out += ["",
             f"Per block of Table 1, aggregate ({block} trials, {n_blocks} blocks): "
             f"**{bytes_per_block:.0f} bytes** sent to rank 0 (the block's accumulators, "
             f"engine/block_codec.h; a shard file holds the same), "
             f"**{t_b * 1e3:.2f} ms** on one core, and **{c_0 * 1e6:.1f} µs** of rank 0's "
-            "time (the wall time of `mpcal merge` of 4 shards per block: reading, "
-            "checking, decoding and merging in order, plus the bound and the files, so an "
-            "upper bound).", "",
+            "time (the slope of `mpcal merge`'s wall time against the blocks, 4 shards of "
+            "10^6 and of 2 x 10^5 trials: reading, checking, decoding and merging in order, "
+            "as rank 0 does a message; of it, encoding, decoding with its checks and "
+            "merging take "
+            f"{m['codec_ns'][0][0] / 1e3:.1f} µs, BM_BlockToRankZero). A raw block "
+            f"({raw_block} trials) is the same bytes and "
+            f"{raw_one / math.ceil(raw_trials / raw_block) * 1e3:.0f} ms.", "",
             "The efficiency model (scripts/bench_cluster_model.py):", "",
             "    T_R = max(W / R, N_b c_0) + t_b,   E = W / (R T_R)", "",
-            "with W = N_b t_b the work, R the workers, t_b a block's time, c_0 rank 0's "
-            "per block. Rank 0 is the limit once R c_0 > t_b; the last block limits "
-            "once R t_b is a tenth of W.", "",
-            "| workers R | study | block | E (model) | what limits it |", "|---|---|---|---|---|"]
-    for trials_total in (1_000_000, 10_000_000):
-        W = one * trials_total / trials
-        for R in (2, 100, 1000):
-            nb = math.ceil(trials_total / block)
-            E = efficiency(R, W, nb, t_b, c_0)
-            limit = "rank 0's merge" if R * c_0 > t_b else ("the last block" if E < 0.9 else "—")
-            out.append(f"| {R} | {trials_total:.0e} trials | {block} trials | {E:.2f} | {limit} |")
-    # The block sizes that keep E >= 0.9 at 1000 workers on the 10^7-trial study.
-    R, W = 1000, one * 10_000_000 / trials
-    t_trial = t_b / block
-    low, high = R * c_0 / 0.9, W / (9 * R)
-    out += ["",
-            f"At 1000 workers, 10^7 Table 1 trials (W = {W:.0f} core-s, {t_trial * 1e6:.2f} µs a "
-            f"trial): E >= 0.9 needs rank 0 busy at most 90 % (t_b >= R c_0 / 0.9 = "
-            f"{low * 1e3:.1f} ms) and a last block short against the run "
-            f"(t_b <= W / 9R = {high * 1e3:.0f} ms): blocks of "
-            f"**{math.ceil(low / t_trial)} to {math.floor(high / t_trial)} trials** "
-            f"(`--block-size`), against the default {block}. "
-            + ("The window is empty: the study is too small for 1000 workers."
-               if low > high else
-               f"E.g. `--block-size {2 ** math.ceil(math.log2(low / t_trial))}` gives "
-               f"E = {efficiency(R, W, math.ceil(10_000_000 / 2 ** math.ceil(math.log2(low / t_trial))), 2 ** math.ceil(math.log2(low / t_trial)) * t_trial, c_0):.2f} "
-               "in the model."),
-            "", "Not measured here: a real network (latency adds to nothing while a "
-            "rank's next block is asked for ahead; bandwidth is R x bytes / t_b), and "
-            "more than 2 cores."]
+            "with W = N_b t_b the work, R the workers (ranks x threads), t_b a block's "
+            "time, c_0 rank 0's time per block. Rank 0 is the limit once R c_0 > t_b; the "
+            "last block once R t_b nears a tenth of W. E >= 0.9 needs blocks of "
+            "t_b in [R c_0 / 0.9, W / 9R].", "",
+            "| study | W | R | E, default block | E >= 0.9 at R = 1000 with blocks of |",
+            "|---|---|---|---|---|"]
+    studies = (("Table 1 aggregate, 10^7 trials", 10**7, one / trials, block),
+               ("Table 1 aggregate, 10^9 trials", 10**9, one / trials, block),
+               ("Table 1 raw, 10^6 trials", 10**6, raw_one / raw_trials, raw_block))
+    for name, n, t_trial, default in studies:
+        W = n * t_trial
+        low, high = 1000 * c_0 / 0.9 / t_trial, W / 9000 / t_trial
+        window = (f"{math.ceil(low)} to {math.floor(high)} trials" if low <= high
+                  else "none: too little work for 1000 workers")
+        for R in (100, 1000):
+            E = efficiency(R, W, math.ceil(n / default), default * t_trial, c_0)
+            limit = " (rank 0's merge)" if R * c_0 > default * t_trial else ""
+            out.append(f"| {name} | {W:.0f} core-s | {R} | {E:.2f} at {default} trials"
+                       f"{limit} | {window if R == 1000 else ''} |")
+    out += ["", f"So from ~{t_b / c_0:.0f} workers on, the default {block}-trial aggregate "
+            f"block ({t_b * 1e3:.1f} ms) is too short: rank 0 then spends more per block than "
+            "the workers take to make one. "
+            "`--block-size` in the window fixes it; raw blocks are already in it. "
+            "Not measured here: a real network (its latency is hidden while a rank asks "
+            "for its next block ahead; its bandwidth must carry R x bytes / t_b) and more "
+            "than 2 cores."]
     print("\n".join(out))
 
 

@@ -62,6 +62,22 @@ void AddStudyArgs(CLI::App& command, StudyArgs& args) {
   AddSetOption(command, args.overrides);
 }
 
+void AddProgressFlag(CLI::App& command, bool& progress) {
+  progress = StderrIsTerminal();
+  command.add_flag("--progress,!--no-progress", progress,
+                   "force the progress bar on or off (default: on when stderr is a "
+                   "terminal; under mpirun it is not: give --progress)");
+}
+
+std::function<void(std::int64_t, std::int64_t)> TrialsProgress(
+    bool enabled, std::optional<ProgressBar>& bar) {
+  if (!enabled) return {};
+  return [&bar](std::int64_t done, std::int64_t total) {
+    if (!bar) bar.emplace(true, total, "trials");
+    bar->Update(done);
+  };
+}
+
 std::filesystem::path OutDir(const StudyArgs& args, const StudyConfig& config) {
   return args.out.empty() ? std::filesystem::path("results") / config.name
                           : std::filesystem::path(args.out);
@@ -117,6 +133,15 @@ Failure DescribeFailure(std::exception_ptr error, std::string_view command_line)
   } catch (...) {
     return {kExitRuntime, "an unknown error" + While(TakeFailedActivities())};
   }
+}
+
+void RequireOneProcess(std::string_view command) {
+  const int ranks = LaunchedRanks();
+  if (ranks <= 1) return;
+  throw ConfigError("`mpcal " + std::string(command) + "` runs as one process, not as " +
+                    std::to_string(ranks) +
+                    " MPI ranks (each would do all the work into the same files); only "
+                    "`mpcal run` shares a study among ranks");
 }
 
 void InstallStopHandlers() {

@@ -7,11 +7,14 @@
 #include <atomic>
 #include <exception>
 #include <filesystem>
+#include <functional>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "experiments/config/study_config.h"
+#include "experiments/output/progress.h"
 
 namespace mpcal::experiments {
 
@@ -31,6 +34,13 @@ struct StudyArgs {
 void AddStudyArgs(CLI::App& command, StudyArgs& args);
 // Adds a repeatable --set to `command`.
 void AddSetOption(CLI::App& command, std::vector<std::string>& overrides);
+
+// --progress/--no-progress into `progress`, on by default when stderr is a terminal.
+void AddProgressFlag(CLI::App& command, bool& progress);
+// The progress callback of a run (RunStudyOptions::on_progress): draws the trials
+// done in `bar`, made at the first call; none unless `enabled`.
+std::function<void(std::int64_t, std::int64_t)> TrialsProgress(
+    bool enabled, std::optional<ProgressBar>& bar);
 
 // --out, or results/<the study's name>.
 std::filesystem::path OutDir(const StudyArgs& args, const StudyConfig& config);
@@ -55,6 +65,10 @@ struct Failure {
   std::string message;
 };
 Failure DescribeFailure(std::exception_ptr error, std::string_view command_line);
+
+// Throws ConfigError when this process is one of several MPI ranks: only `mpcal run`
+// shares its work among ranks; the others would each do all of it.
+void RequireOneProcess(std::string_view command);
 
 // Sets the stop flag on SIGINT and SIGTERM (the run checkpoints and exits 130).
 void InstallStopHandlers();

@@ -4,7 +4,6 @@
 #include <iostream>
 #include <optional>
 
-#include "experiments/output/progress.h"
 #include "experiments/studies/study_shard.h"
 
 namespace mpcal::experiments {
@@ -17,12 +16,9 @@ CLI::App* AddMergeCommand(CLI::App& app, MergeArgs& args) {
       "byte for byte: summary.csv, trials.csv, report.md, ...; refuses shards that are "
       "missing, given twice, unfinished, damaged, or of another study or binary. The "
       "study file is loaded again from where the shards' runs named it");
-  args.progress = StderrIsTerminal();
   merge->add_option("DIR", args.shard_dirs, "the shards' folders")->required();
   merge->add_option("--out", args.out, "output folder")->required()->check(NonEmpty());
-  merge->add_flag("--progress,!--no-progress", args.progress,
-                  "force the progress bar on or off (default: on when stderr is a "
-                  "terminal)");
+  AddProgressFlag(*merge, args.progress);
   return merge;
 }
 
@@ -31,12 +27,7 @@ int MergeCommand(const MergeArgs& args) {
   RunStudyOptions options;
   options.out_dir = args.out;
   options.command_line = args.command_line;
-  if (args.progress) {
-    options.on_progress = [&bar](std::int64_t done, std::int64_t total) {
-      if (!bar) bar.emplace(true, total, "trials");
-      bar->Update(done);
-    };
-  }
+  options.on_progress = TrialsProgress(args.progress, bar);
   const std::vector<std::filesystem::path> dirs(args.shard_dirs.begin(),
                                                 args.shard_dirs.end());
   const MergedStudy merged = MergeStudyShards(dirs, options);

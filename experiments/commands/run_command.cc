@@ -22,7 +22,6 @@ CLI::App* AddRunCommand(CLI::App& app, RunArgs& args) {
       "(parameter_sweep); e.g. experiments/configs/rig_pose_error.yaml");
   AddStudyArgs(*run, args.study);
   args.threads = omp_get_max_threads();
-  args.progress = StderrIsTerminal();
   run->add_option("--trials", args.trials,
                   "number of trials, 1 .. 2^32 (overrides the key trials)");
   run->add_option("--seed", args.seed,
@@ -41,9 +40,7 @@ CLI::App* AddRunCommand(CLI::App& app, RunArgs& args) {
                   "seconds between checkpoints (default 5; a kill -9 loses at most "
                   "this much work)")
       ->check(DecimalInRange(0.01, 86400.0));
-  run->add_flag("--progress,!--no-progress", args.progress,
-                "force the progress bar on or off (default: on when stderr is a "
-                "terminal)");
+  AddProgressFlag(*run, args.progress);
   run->add_option("--block-size", args.block_size,
                   "trials per block, the unit of work (default: 256, fewer for long "
                   "trials: ~0.1 s of one core). Part of the result's bits (blocks merge "
@@ -114,12 +111,7 @@ RunStudyOptions Options(const RunArgs& args, const StudyConfig& config,
   options.resume = args.resume;
   options.checkpoint_interval_s = args.checkpoint_interval_s;
   options.block_size = args.block_size;
-  if (args.progress) {
-    options.on_progress = [&bar](std::int64_t done, std::int64_t total) {
-      if (!bar) bar.emplace(true, total, "trials");
-      bar->Update(done);
-    };
-  }
+  options.on_progress = TrialsProgress(args.progress, bar);
   return options;
 }
 

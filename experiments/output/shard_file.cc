@@ -1,6 +1,8 @@
 #include "experiments/output/shard_file.h"
 
+#include <algorithm>
 #include <cstring>
+#include <memory>
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -70,26 +72,7 @@ std::int64_t HeaderFrom(const JsonReader& r, const json& j, ShardHeader& h) {
   return r.Count(r.At(j, "blocks"), "blocks", 0, h.shard.BlocksOf(h.study_blocks));
 }
 
-// Reads the length-prefixed parts of the file front to back.
-class Parts {
- public:
-  Parts(std::string_view bytes, const JsonReader& r) : bytes_(bytes), r_(r) {}
-  std::string_view Next(const char* what) {
-    if (bytes_.size() < 8) r_.Fail(std::string("it ends before ") + what);
-    std::uint64_t n = 0;
-    std::memcpy(&n, bytes_.data(), 8);
-    bytes_.remove_prefix(8);
-    if (n > bytes_.size()) r_.Fail(std::string("it ends inside ") + what);
-    const std::string_view part = bytes_.substr(0, n);
-    bytes_.remove_prefix(n);
-    return part;
-  }
-  bool empty() const { return bytes_.empty(); }
-
- private:
-  std::string_view bytes_;
-  const JsonReader& r_;
-};
+constexpr std::size_t kChunkBytes = std::size_t{1} << 20;  // of the checksum's pass
 
 }  // namespace
 
@@ -138,48 +121,121 @@ std::string ShardBytes(const ShardHeader& header, std::int64_t blocks,
   return out;
 }
 
-Shard ParseShard(const std::string& bytes, const std::string& source) {
-  const JsonReader r{"shard '" + source + "'", ""};
-  if (bytes.size() < kMagic.size() + kTrailerBytes ||
-      std::string_view(bytes).substr(0, kMagic.size()) != kMagic) {
-    r.Fail("not an mpcal shard (or truncated)");
+ShardReader::ShardReader(std::unique_ptr<std::istream> in, std::string source)
+    : in_(std::move(in)), source_(std::move(source)) {
+  in_->seekg(0, std::ios::end);
+  const std::streamoff size = in_->tellg();
+  if (!*in_ || size < static_cast<std::streamoff>(kMagic.size() + kTrailerBytes)) {
+    Fail("not an mpcal shard (or truncated)");
   }
-  const std::string_view body =
-      std::string_view(bytes).substr(0, bytes.size() - kTrailerBytes);
-  const std::string_view trailer = std::string_view(bytes).substr(body.size());
-  if (trailer.substr(0, kTrailerTag.size()) != kTrailerTag || trailer.back() != '\n' ||
-      trailer.substr(kTrailerTag.size(), 64) != Sha256Hex(body)) {
-    r.Fail("its checksum does not match its content (truncated, edited or damaged)");
-  }
-  Parts parts(body.substr(kMagic.size()), r);
-  const std::string_view header_text = parts.Next("its header");
+  body_end_ = size - static_cast<std::streamoff>(kTrailerBytes);
+  CheckChecksum();
+  in_->seekg(0);
+  if (Read(kMagic.size(), "its format") != kMagic) Fail("not an mpcal shard");
   json header_json;
   try {
-    header_json = json::parse(header_text);
+    header_json = json::parse(Read(ReadLength("its header"), "its header"));
   } catch (const json::exception& e) {
-    r.Fail(std::string("its header is not JSON: ") + e.what());
+    Fail(std::string("its header is not JSON: ") + e.what());
   }
-  Shard shard;
-  const std::int64_t blocks = HeaderFrom(r, header_json, shard.header);
-  // No reserve: the header's count is only a claim until the blocks are read.
-  for (std::int64_t k = 0; k < blocks; ++k) {
-    try {
-      shard.blocks.push_back(DecodeBlockResult(parts.Next("a block")));
-    } catch (const std::invalid_argument& e) {
-      r.Fail("block " + std::to_string(k) + ": " + e.what());
+  const JsonReader r{"shard '" + source_ + "'", ""};
+  blocks_ = HeaderFrom(r, header_json, header_);
+  CheckBlockLengths();
+}
+
+void ShardReader::Fail(const std::string& what) const {
+  throw ConfigError("shard '" + source_ + "' is invalid: " + what);
+}
+
+std::string ShardReader::Read(std::uint64_t n, const char* what) {
+  if (!*in_ || static_cast<std::uint64_t>(body_end_ - in_->tellg()) < n) {
+    Fail(std::string("it ends inside ") + what);
+  }
+  std::string bytes(static_cast<std::size_t>(n), '\0');
+  in_->read(bytes.data(), static_cast<std::streamsize>(n));
+  if (!*in_) Fail(std::string("it could not be read (") + what + ")");
+  return bytes;
+}
+
+std::uint64_t ShardReader::ReadLength(const char* what) {
+  const std::string bytes = Read(8, what);
+  std::uint64_t n = 0;
+  std::memcpy(&n, bytes.data(), 8);
+  return n;
+}
+
+void ShardReader::CheckChecksum() {
+  Sha256 digest;
+  in_->seekg(0);
+  std::string chunk;
+  for (std::streamoff left = body_end_; left > 0;) {
+    chunk.resize(static_cast<std::size_t>(std::min<std::streamoff>(left, kChunkBytes)));
+    in_->read(chunk.data(), static_cast<std::streamsize>(chunk.size()));
+    if (!*in_) Fail("it could not be read");
+    digest.Update(chunk);
+    left -= static_cast<std::streamoff>(chunk.size());
+  }
+  std::string trailer(kTrailerBytes, '\0');
+  in_->read(trailer.data(), static_cast<std::streamsize>(trailer.size()));
+  const std::string_view t = trailer;
+  if (!*in_ || t.substr(0, kTrailerTag.size()) != kTrailerTag || t.back() != '\n' ||
+      t.substr(kTrailerTag.size(), 64) != digest.Hex()) {
+    Fail("its checksum does not match its content (truncated, edited or damaged)");
+  }
+}
+
+// Every block's length fits, and the last ends where the trailer begins; then back
+// to the first block. (The header's count is only a claim until this walk.)
+void ShardReader::CheckBlockLengths() {
+  const std::streamoff first = in_->tellg();
+  for (std::int64_t k = 0; k < blocks_; ++k) {
+    const std::uint64_t n = ReadLength("a block's length");
+    if (static_cast<std::uint64_t>(body_end_ - in_->tellg()) < n) {
+      Fail("it ends inside block " + std::to_string(k));
     }
+    in_->seekg(static_cast<std::streamoff>(n), std::ios::cur);
   }
-  if (!parts.empty()) r.Fail("it has bytes after its last block");
+  if (in_->tellg() != body_end_) Fail("it has bytes after its last block");
+  in_->seekg(first);
+}
+
+BlockResult ShardReader::Next() {
+  if (read_ >= blocks_) Fail("a block past its last was asked for");
+  const std::string bytes = Read(ReadLength("a block's length"), "a block");
+  try {
+    ++read_;
+    return DecodeBlockResult(bytes);
+  } catch (const std::invalid_argument& e) {
+    Fail("block " + std::to_string(read_ - 1) + ": " + e.what());
+  }
+}
+
+namespace {
+
+Shard ReadWhole(ShardReader reader) {
+  Shard shard{reader.header(), {}};
+  for (std::int64_t k = 0; k < reader.blocks(); ++k) shard.blocks.push_back(reader.Next());
   return shard;
 }
 
-Shard ReadShard(const std::filesystem::path& dir) {
-  const std::filesystem::path path = dir / kShardFileName;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError("no shard file '" + path.string() + "'");
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
-  return ParseShard(bytes.str(), path.string());
+}  // namespace
+
+Shard ParseShard(const std::string& bytes, const std::string& source) {
+  return ReadWhole(ShardReader(std::make_unique<std::istringstream>(bytes), source));
 }
+
+ShardReader OpenShard(const std::filesystem::path& dir) {
+  const std::filesystem::path path = dir / kShardFileName;
+  auto in = std::make_unique<std::ifstream>(path, std::ios::binary);
+  if (!*in) {
+    throw ConfigError("no shard file '" + path.string() + "'" +
+                      (std::filesystem::exists(path)
+                           ? " that can be opened (too many open files? ulimit -n)"
+                           : ""));
+  }
+  return ShardReader(std::move(in), path.string());
+}
+
+Shard ReadShard(const std::filesystem::path& dir) { return ReadWhole(OpenShard(dir)); }
 
 }  // namespace mpcal::experiments

@@ -15,6 +15,8 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <istream>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -71,11 +73,39 @@ std::string ShardBytes(const ShardHeader& header, std::int64_t blocks,
 void AppendShardBlock(const BlockResult& result, int sensors,
                       std::string& blocks_encoded);
 
-// The shard in `bytes`, checked: its format, checksum, header fields, that it holds
-// no more blocks than its shard has, and every block (DecodeBlockResult). Throws
-// ConfigError naming `source` and what is wrong.
+// A shard read block by block (what the merge holds of each shard: its header and
+// a file position). Opening checks the format and checksum (one pass over the file),
+// the header's fields, that it holds no more blocks than its shard has and that
+// their lengths fill the file; each block is checked as it is read
+// (DecodeBlockResult). Throws ConfigError naming `source` and what is wrong.
+class ShardReader {
+ public:
+  ShardReader(std::unique_ptr<std::istream> in, std::string source);
+  const ShardHeader& header() const { return header_; }
+  std::int64_t blocks() const { return blocks_; }  // that the file holds
+  bool complete() const { return blocks_ == header_.shard.BlocksOf(header_.study_blocks); }
+  BlockResult Next();  // the next block (ConfigError past the last)
+
+ private:
+  [[noreturn]] void Fail(const std::string& what) const;
+  std::string Read(std::uint64_t n, const char* what);
+  std::uint64_t ReadLength(const char* what);
+  void CheckChecksum();
+  void CheckBlockLengths();
+
+  std::unique_ptr<std::istream> in_;
+  std::string source_;
+  std::streamoff body_end_ = 0;  // where the trailer begins
+  ShardHeader header_;
+  std::int64_t blocks_ = 0;
+  std::int64_t read_ = 0;
+};
+
+// The shard in `bytes`, read whole (ShardReader's checks, and every block's).
 Shard ParseShard(const std::string& bytes, const std::string& source);
-// dir/shard.mpcal; throws ConfigError naming the file when missing or invalid.
+// dir/shard.mpcal, opened or read whole; ConfigError naming the file when missing
+// or invalid.
+ShardReader OpenShard(const std::filesystem::path& dir);
 Shard ReadShard(const std::filesystem::path& dir);
 
 }  // namespace mpcal::experiments

@@ -104,7 +104,7 @@ std::int64_t TrialsOfShard(const StudyBlocks& blocks, const ShardSpec& shard) {
 // (the block order: no local thread claims any).
 class ShardBlocks final : public RemoteWorkers<BlockResult> {
  public:
-  explicit ShardBlocks(std::vector<Shard>& by_index) : shards_(by_index) {}
+  explicit ShardBlocks(std::vector<ShardReader>& by_index) : shards_(by_index) {}
   int threads() const override { return 1; }
   void Serve(BlockPort<BlockResult>& port) override {
     const auto count = static_cast<std::int64_t>(shards_.size());
@@ -115,34 +115,34 @@ class ShardBlocks final : public RemoteWorkers<BlockResult> {
         port.Wait(std::chrono::milliseconds(1));
         continue;
       }
-      auto& blocks = shards_[static_cast<std::size_t>(b % count)].blocks;
-      port.Deliver(b, std::move(blocks[static_cast<std::size_t>(b / count)]));
+      // A shard's k-th block is study block (I - 1) + k N, claimed in this order.
+      port.Deliver(b, shards_[static_cast<std::size_t>(b % count)].Next());
     }
   }
 
  private:
-  std::vector<Shard>& shards_;
+  std::vector<ShardReader>& shards_;
 };
 
 // Every shard of one study, each complete, in shard order; ConfigError otherwise.
-std::vector<Shard> ShardsByIndex(std::span<const fs::path> dirs) {
+std::vector<ShardReader> ShardsByIndex(std::span<const fs::path> dirs) {
   if (dirs.empty()) throw ConfigError("merge: no shard folders given");
   std::map<std::int64_t, fs::path> given;
-  std::vector<Shard> shards;
+  std::vector<ShardReader> shards;
   for (const fs::path& dir : dirs) {
     const Activity activity("reading the shard in '" + dir.string() + "'");
-    Shard s = ReadShard(dir);
-    const ShardHeader& h = s.header;
+    ShardReader s = OpenShard(dir);
+    const ShardHeader& h = s.header();
     const std::string name = "shard " + std::to_string(h.shard.index) + "/" +
                              std::to_string(h.shard.count) + " ('" + dir.string() + "')";
     if (!s.complete()) {
       throw ConfigError("merge: " + name + " is unfinished (" +
-                        std::to_string(s.blocks.size()) + " of " +
+                        std::to_string(s.blocks()) + " of " +
                         std::to_string(h.shard.BlocksOf(h.study_blocks)) +
                         " blocks): continue it with the same command and --resume");
     }
     if (!shards.empty()) {
-      const ShardHeader& first = shards.front().header;
+      const ShardHeader& first = shards.front().header();
       const std::string against = " as '" + dirs.front().string() + "'";
       if (const auto why = FingerprintMismatch(first.fingerprint, h.fingerprint)) {
         throw ConfigError("merge: " + name + " is not of the same study" + against +
@@ -166,7 +166,7 @@ std::vector<Shard> ShardsByIndex(std::span<const fs::path> dirs) {
     }
     shards.push_back(std::move(s));
   }
-  const std::int64_t count = shards.front().header.shard.count;
+  const std::int64_t count = shards.front().header().shard.count;
   std::ostringstream missing;
   for (std::int64_t i = 1; i <= count; ++i) {
     if (!given.contains(i)) missing << (missing.tellp() > 0 ? ", " : "") << i;
@@ -175,8 +175,8 @@ std::vector<Shard> ShardsByIndex(std::span<const fs::path> dirs) {
     throw ConfigError("merge: of " + std::to_string(count) +
                       " shards, these are missing: " + missing.str());
   }
-  std::sort(shards.begin(), shards.end(), [](const Shard& a, const Shard& b) {
-    return a.header.shard.index < b.header.shard.index;
+  std::sort(shards.begin(), shards.end(), [](const ShardReader& a, const ShardReader& b) {
+    return a.header().shard.index < b.header().shard.index;
   });
   return shards;
 }
@@ -242,8 +242,8 @@ ShardRunOutcome RunStudyShard(const StudyConfig& study, const ShardSpec& shard,
 
 MergedStudy MergeStudyShards(std::span<const fs::path> dirs,
                              const RunStudyOptions& options) {
-  std::vector<Shard> shards = ShardsByIndex(dirs);
-  const ShardHeader& h = shards.front().header;
+  std::vector<ShardReader> shards = ShardsByIndex(dirs);
+  const ShardHeader h = shards.front().header();
   MergedStudy merged{LoadStudyConfig(h.config_path, h.overrides), {}};
   const RunFingerprint expected =
       StudyFingerprint(merged.config, h.fingerprint.block_size);

@@ -43,10 +43,11 @@ struct MergedStudy {
   StudyRun run;
 };
 
-// Reads the shards in `dirs` (any order), checks that they are every shard of one
+// Opens the shards in `dirs` (any order), checks that they are every shard of one
 // study, made by this binary, each complete (naming a shard missing, given twice,
 // unfinished or of another study), loads the study as the shards' runs did and runs
-// it with its blocks read from the shards. Uses out_dir, command_line and
+// it with its blocks read from the shards one at a time, in block order (memory:
+// one open file a shard). Uses out_dir, command_line and
 // on_progress of `options`. Throws ConfigError.
 MergedStudy MergeStudyShards(std::span<const std::filesystem::path> dirs,
                              const RunStudyOptions& options);

@@ -17,6 +17,27 @@ std::string Concat(std::initializer_list<std::string_view> parts) {
   return text;
 }
 
+std::vector<std::string> EveryStudyKind(std::string_view header, int trials) {
+  const std::string n = std::to_string(trials);
+  const std::string twice = std::to_string(2 * trials);
+  return {
+      Concat({"study: monte_carlo\npositions: cube26\nsamples_per_position: 4100\n"
+              "trials: ",
+              twice, header, kAccelerometerYaml, kGyroscopeYaml}),
+      Concat({"study: sample_size_sweep\npositions: cube26\n"
+              "samples_per_position: [100, 1000]\ntrials_at_samples_per_position: [100]\n"
+              "trials: ",
+              n, header, kAccelerometerYaml}),
+      Concat({"study: position_sets\npositions: [cube26, cube14]\n"
+              "samples_per_position: 4100\ntrials: ",
+              n, header, kGyroscopeYaml}),
+      Concat({"study: parameter_sweep\npositions: cube26\nsamples_per_position: 4100\n"
+              "sweep:\n  keys: [accelerometer.rig.pose_error_deg]\n  values: [0, 0.1]\n"
+              "  methods: [mspm, mpm]\ntrials: ",
+              n, header, kAccelerometerYaml}),
+  };
+}
+
 std::string ReadFile(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   std::ostringstream s;

@@ -36,6 +36,13 @@ inline constexpr char kGyroscopeYaml[] = R"(gyroscope:
 // appends: operator+ chains on strings trip GCC 12's -Wrestrict.)
 std::string Concat(std::initializer_list<std::string_view> parts);
 
+// A small study of every kind, each after `header` (name, seed, ...): monte_carlo of
+// both sensors on cube26 with 2 x `trials` trials; then, with `trials` a point,
+// sample_size_sweep of the accelerometer at N = 100 and 1000 keeping the fits at 100,
+// position_sets of the gyroscope on cube26 and cube14, and parameter_sweep of the
+// accelerometer's pose error (0, 0.1 deg) with MSPM and MPM.
+std::vector<std::string> EveryStudyKind(std::string_view header, int trials);
+
 // The bytes of the file at `path` (empty if it cannot be opened).
 std::string ReadFile(const std::filesystem::path& path);
 

@@ -1,9 +1,11 @@
 // The Table 1 workload through the Monte Carlo engine: both sensors, cube26, 4100
 // samples per position; trials per second (items/s) for aggregate and raw noise at
-// 1 and 2 threads. Real time, since the work runs on OpenMP threads.
+// 1 and 2 threads. Real time, since the work runs on OpenMP threads. And what rank 0
+// of an MPI job spends on a block besides receiving it.
 #include <benchmark/benchmark.h>
 
 #include "experiments/config/study_config.h"
+#include "experiments/engine/block_codec.h"
 #include "experiments/engine/monte_carlo.h"
 #include "experiments/studies/sensor_setup.h"
 
@@ -55,6 +57,25 @@ BENCHMARK(BM_SweepPointAggregate)
     ->Arg(1000000)
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
+
+// A block of Table 1 (256 aggregate trials, both sensors) on its way from a rank to
+// rank 0's accumulator: encoded, decoded (and checked) and merged, as rank 0 does
+// with every message besides receiving it. Its bytes are the counter "bytes".
+void BM_BlockToRankZero(benchmark::State& state) {
+  const StudyConfig config = LoadStudyConfig(kTable1, {"noise_generation=aggregate"});
+  const PlanPoint point{MakeSensorSetups(config), 1, 256, false};
+  const BlockResult block = RunBlock(point, 0, 256);
+  StudyAccumulator merged;
+  std::string bytes;
+  for (auto _ : state) {
+    bytes.clear();
+    AppendBlockResult(block, 2, bytes);
+    merged.Merge(DecodeBlockResult(bytes).accumulator);
+    benchmark::DoNotOptimize(merged.trials);
+  }
+  state.counters["bytes"] = static_cast<double>(bytes.size());
+}
+BENCHMARK(BM_BlockToRankZero);
 
 }  // namespace
 }  // namespace mpcal::experiments

@@ -3,8 +3,9 @@
 # study files of every kind, small: 1, 2, 3 and 16 ranks (oversubscribed on any
 # machine) give the bytes of one process in every file but manifest.json; a rank
 # killed with SIGKILL fails the job and --resume (on another number of ranks)
-# finishes to the same bytes; a setup error on the ranks ends the job with its
-# message and status 2 on every rank; shards of different studies do not merge.
+# finishes to the same bytes; SIGTERM to the ranks checkpoints and exits 130; a setup
+# error on the ranks ends the job with its message and status 2 on every rank; shards
+# of different studies do not merge.
 #   mpi_jobs_test.sh MPCAL MPIEXEC SOURCE_DIR
 set -euo pipefail
 mpcal=$1 mpiexec=$2 source_dir=$3
@@ -75,6 +76,25 @@ same_outputs "$work/raw_one" "$killed"
 echo "mpi_jobs_test: a rank killed with SIGKILL fails the job (status $status);" \
   "--resume on 3 ranks finishes to the same bytes"
 
+# SIGTERM to the ranks (what a scheduler's cancel sends): a checkpoint, status 130 from
+# every rank; --resume in one process finishes to the same bytes.
+stopped=$work/raw_stopped
+"${mpirun[@]}" -n 2 "$mpcal" run "${raw[@]}" --threads 1 --out "$stopped" \
+  --checkpoint-interval 0.1 --no-progress >"$work/stopped.log" 2>&1 &
+job=$!
+for _ in $(seq 600); do [[ -f $stopped/checkpoint.json ]] && break; sleep 0.05; done
+[[ -f $stopped/checkpoint.json ]] || fail "no checkpoint appeared"
+pkill -TERM -P "$job"
+status=0
+wait "$job" || status=$?
+((status == 130)) || fail "SIGTERM to the ranks gave status $status, not 130"
+grep -q -- "--resume" "$work/stopped.log" || fail "no 'Continue with' line"
+"$mpcal" run "${raw[@]}" --threads 2 --out "$stopped" --resume >/dev/null 2>&1 ||
+  fail "--resume after SIGTERM failed"
+same_outputs "$work/raw_one" "$stopped"
+echo "mpi_jobs_test: SIGTERM to the ranks checkpoints, exits 130 and resumes to the" \
+  "same bytes"
+
 # A bad study file: every rank fails its setup; one message, status 2 everywhere.
 status=0
 "${mpirun[@]}" -n 3 "$mpcal" run experiments/configs/table1.yaml --set trials=-1 \
@@ -82,6 +102,14 @@ status=0
 ((status == 2)) || fail "a bad study file gave status $status, not 2"
 grep -q "trials" "$work/bad.log" || fail "the message does not name the key"
 echo "mpi_jobs_test: a bad study file ends the job with status 2 and names the key"
+
+# Another command as several ranks refuses rather than run twice into one folder.
+status=0
+"${mpirun[@]}" -n 2 "$mpcal" crlb experiments/configs/table1.yaml --out "$work/crlb" \
+  >"$work/crlb.log" 2>&1 || status=$?
+((status == 2)) || fail "mpcal crlb on 2 ranks gave status $status, not 2"
+grep -q "runs as one process" "$work/crlb.log" || fail "crlb: $(cat "$work/crlb.log")"
+echo "mpi_jobs_test: mpcal crlb on 2 ranks refuses"
 
 # Shards of two different studies do not merge.
 "$mpcal" run experiments/configs/table1.yaml --trials 500 --shard 1/2 --out "$work/s1" \

@@ -34,24 +34,7 @@ write_trials: true
 )";
 
 // One study of every kind, small: 64-trial blocks make a dozen or more blocks each.
-std::vector<std::string> StudiesOfEveryKind() {
-  return {
-      Concat({"study: monte_carlo\npositions: cube26\nsamples_per_position: 4100\n"
-              "trials: 3000",
-              kHeader, kAccelerometerYaml, kGyroscopeYaml}),
-      Concat({"study: sample_size_sweep\npositions: cube26\n"
-              "samples_per_position: [100, 1000]\ntrials_at_samples_per_position: [100]\n"
-              "trials: 1500",
-              kHeader, kAccelerometerYaml}),
-      Concat({"study: position_sets\npositions: [cube26, cube14]\n"
-              "samples_per_position: 4100\ntrials: 1500",
-              kHeader, kGyroscopeYaml}),
-      Concat({"study: parameter_sweep\npositions: cube26\nsamples_per_position: 4100\n"
-              "sweep:\n  keys: [accelerometer.rig.pose_error_deg]\n  values: [0, 0.1]\n"
-              "  methods: [mspm, mpm]\ntrials: 1500",
-              kHeader, kAccelerometerYaml}),
-  };
-}
+std::vector<std::string> StudiesOfEveryKind() { return EveryStudyKind(kHeader, 1500); }
 
 RunStudyOptions Options(const fs::path& dir) {
   RunStudyOptions o;
