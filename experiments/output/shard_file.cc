@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cstring>
-#include <memory>
 #include <fstream>
 #include <limits>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
@@ -214,7 +214,8 @@ namespace {
 
 Shard ReadWhole(ShardReader reader) {
   Shard shard{reader.header(), {}};
-  for (std::int64_t k = 0; k < reader.blocks(); ++k) shard.blocks.push_back(reader.Next());
+  for (std::int64_t k = 0; k < reader.blocks(); ++k)
+    shard.blocks.push_back(reader.Next());
   return shard;
 }
 

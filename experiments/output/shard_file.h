@@ -83,7 +83,9 @@ class ShardReader {
   ShardReader(std::unique_ptr<std::istream> in, std::string source);
   const ShardHeader& header() const { return header_; }
   std::int64_t blocks() const { return blocks_; }  // that the file holds
-  bool complete() const { return blocks_ == header_.shard.BlocksOf(header_.study_blocks); }
+  bool complete() const {
+    return blocks_ == header_.shard.BlocksOf(header_.study_blocks);
+  }
   BlockResult Next();  // the next block (ConfigError past the last)
 
  private:

@@ -12,9 +12,12 @@ mpcal=$1 mpiexec=$2 source_dir=$3
 cd "$source_dir"
 work=$(mktemp -d "${TMPDIR:-/tmp}/mpcal_mpi_jobs.XXXXXX")
 trap 'rm -rf "$work"' EXIT
-# Root in CI, one machine, no network: allow root, oversubscribe, shared memory only.
+# Root in CI, one machine, no network: allow root, oversubscribe, shared memory only,
+# copied through the shared segment (a container may forbid the cross-process reads
+# of vader's single-copy mechanism).
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
-mpirun=("$mpiexec" --oversubscribe --mca btl self,vader)
+mpirun=("$mpiexec" --oversubscribe --mca btl self,vader
+  --mca btl_vader_single_copy_mechanism none)
 
 fail() { echo "mpi_jobs_test: FAIL: $*" >&2; exit 1; }
 same_outputs() {  # same_outputs DIR_A DIR_B: every file but manifest.json
@@ -50,15 +53,22 @@ for spec in "${studies[@]}"; do
   echo "mpi_jobs_test: ${args[0]}: 1, 2, 3 and 16 ranks give the bytes of one process"
 done
 
-# A rank killed with SIGKILL: the job fails; --resume on 3 ranks finishes the run.
+# A raw Table 1 run of a few seconds, for signals to land in.
 raw=(experiments/configs/table1.yaml --set noise_generation=raw --trials 6000)
 "$mpcal" run "${raw[@]}" --threads 2 --out "$work/raw_one" >/dev/null 2>&1
+# start_raw_job DIR: the raw run on 2 ranks into DIR in the background (its mpirun's
+# pid in $job), once its first checkpoint is written.
+start_raw_job() {
+  "${mpirun[@]}" -n 2 "$mpcal" run "${raw[@]}" --threads 1 --out "$1" \
+    --checkpoint-interval 0.1 --no-progress >"$1.log" 2>&1 &
+  job=$!
+  for _ in $(seq 600); do [[ -f $1/checkpoint.json ]] && break; sleep 0.05; done
+  [[ -f $1/checkpoint.json ]] || fail "no checkpoint appeared in $1"
+}
+
+# A rank killed with SIGKILL: the job fails; --resume on 3 ranks finishes the run.
 killed=$work/raw_killed
-"${mpirun[@]}" -n 2 "$mpcal" run "${raw[@]}" --threads 1 --out "$killed" \
-  --checkpoint-interval 0.1 --no-progress >"$work/killed.log" 2>&1 &
-job=$!
-for _ in $(seq 600); do [[ -f $killed/checkpoint.json ]] && break; sleep 0.05; done
-[[ -f $killed/checkpoint.json ]] || fail "no checkpoint appeared"
+start_raw_job "$killed"
 rank1=""
 for pid in $(pgrep -P "$job" || true); do
   if tr '\0' '\n' <"/proc/$pid/environ" 2>/dev/null | grep -qx OMPI_COMM_WORLD_RANK=1; then
@@ -79,16 +89,12 @@ echo "mpi_jobs_test: a rank killed with SIGKILL fails the job (status $status);"
 # SIGTERM to the ranks (what a scheduler's cancel sends): a checkpoint, status 130 from
 # every rank; --resume in one process finishes to the same bytes.
 stopped=$work/raw_stopped
-"${mpirun[@]}" -n 2 "$mpcal" run "${raw[@]}" --threads 1 --out "$stopped" \
-  --checkpoint-interval 0.1 --no-progress >"$work/stopped.log" 2>&1 &
-job=$!
-for _ in $(seq 600); do [[ -f $stopped/checkpoint.json ]] && break; sleep 0.05; done
-[[ -f $stopped/checkpoint.json ]] || fail "no checkpoint appeared"
+start_raw_job "$stopped"
 pkill -TERM -P "$job"
 status=0
 wait "$job" || status=$?
 ((status == 130)) || fail "SIGTERM to the ranks gave status $status, not 130"
-grep -q -- "--resume" "$work/stopped.log" || fail "no 'Continue with' line"
+grep -q -- "--resume" "$stopped.log" || fail "no 'Continue with' line"
 "$mpcal" run "${raw[@]}" --threads 2 --out "$stopped" --resume >/dev/null 2>&1 ||
   fail "--resume after SIGTERM failed"
 same_outputs "$work/raw_one" "$stopped"
