@@ -2,6 +2,7 @@
 add_library(mpcal_estimators
   calibration_conventions.cc
   calibration_model.cc
+  correlated_norm_positions.cc
   crlb.cc
   design_objective.cc
   design_scores.cc
@@ -14,6 +15,7 @@ add_library(mpcal_estimators
   method.cc
   nonlinear_least_squares.cc
   norm_positions.cc
+  position_covariance.cc
   normal_equations.cc
   number_text.cc
   observation_checks.cc

@@ -73,6 +73,15 @@ void ValidateSampleCounts(const Design& design) {
 void ValidateDesign(const Design& design) {
   ValidateDirections(design.directions);
   ValidatePositive("K", design.K);
+  if (design.covariance) {
+    const auto n = static_cast<Eigen::Index>(design.directions.size());
+    if (design.covariance->positions() != n) {
+      throw std::invalid_argument(
+          "Design.covariance has " + std::to_string(design.covariance->positions()) +
+          " positions, expected one per direction (" + std::to_string(n) + ")");
+    }
+    return;
+  }
   ValidatePositive("sigma", design.sigma);
   ValidateSampleCounts(design);
 }
@@ -93,7 +102,54 @@ void AddKnownOrientationTerm(const CalibrationModel& truth, const Eigen::Vector3
   info.noalias() += H.transpose() * H / s2;
 }
 
+// sum_a H_a^T C^-1 H_a (crlb.h), H_a the rows of axis a of every position's H_i:
+// X = L^-1 H_a with C = L L^T, and X^T X.
+ParamMatrix CorrelatedKnownOrientation(const CalibrationModel& truth,
+                                       const std::vector<Eigen::Vector3d>& directions,
+                                       double K, const PositionCovariance& C) {
+  const auto n = static_cast<Eigen::Index>(directions.size());
+  std::array<Eigen::MatrixXd, 3> H;
+  H.fill(Eigen::MatrixXd(n, kNumParams));
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const ForwardJacobianMatrix Hi =
+        truth.ForwardJacobian(K * directions[static_cast<std::size_t>(i)]);  // (4)
+    for (int a = 0; a < 3; ++a) H[a].row(i) = Hi.row(a);
+  }
+  ParamMatrix info = ParamMatrix::Zero();
+  for (int a = 0; a < 3; ++a) {
+    const Eigen::MatrixXd X = C.factor().matrixL().solve(H[a]);
+    info.noalias() += X.transpose() * X;
+  }
+  return info;
+}
+
+// A^T M^-1 A with M_ij = C_ij B_i B_j^T (crlb.h), A_i and B_i = -(A_i's bias
+// entries) from the rows of NormRowAtInput at x_i = K u_i, the solver's formula.
+ParamMatrix CorrelatedNorm(const CalibrationModel& truth, const Design& design) {
+  const PositionCovariance& C = *design.covariance;
+  const auto n = C.positions();
+  const Eigen::Matrix3d t_inverse = truth.InverseJacobianObservation();
+  Eigen::MatrixXd A(n, kNumParams), B(n, 3);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const NormRow r = NormRowAtInput(
+        t_inverse, design.K * design.directions[static_cast<std::size_t>(i)], 1.0);
+    A.row(i) = r.a;
+    B.row(i) = -r.a.segment<3>(kBiasX);
+  }
+  const Eigen::MatrixXd M = C.matrix().cwiseProduct(B * B.transpose());
+  const Eigen::LLT<Eigen::MatrixXd> m(M);
+  if (m.info() != Eigen::Success) {
+    throw std::logic_error("CorrelatedNorm: B (I (x) C) B^T is not positive definite");
+  }
+  const Eigen::MatrixXd X = m.matrixL().solve(A);
+  return X.transpose() * X;
+}
+
 ParamMatrix KnownOrientationSum(const CalibrationModel& truth, const Design& design) {
+  if (design.covariance) {
+    return CorrelatedKnownOrientation(truth, design.directions, design.K,
+                                      *design.covariance);
+  }
   ParamMatrix info = ParamMatrix::Zero();
   for (std::size_t i = 0; i < design.directions.size(); ++i) {
     AddKnownOrientationTerm(truth, design.directions[i], design.K,
@@ -107,6 +163,7 @@ ParamMatrix KnownOrientationSum(const CalibrationModel& truth, const Design& des
 // passes (NormPositions::Information) from x_i = K u_i, in chunks of kChunk
 // positions so that memory stays O(1).
 ParamMatrix NormSum(const CalibrationModel& truth, const Design& design) {
+  if (design.covariance) return CorrelatedNorm(truth, design);
   constexpr std::size_t kChunk = 256;
   thread_local NormPositions positions;
   std::array<Eigen::Vector3d, kChunk> inputs;
@@ -152,13 +209,24 @@ Information SixFaceInformation(const CalibrationModel& truth, const Design& desi
     if (std::none_of(directions.begin(), directions.end(), at)) return {};
   }
   Information info;
+  std::vector<Eigen::Index> used;
   for (int face = 0; face < 6; ++face) {
     for (std::size_t i = 0; i < directions.size(); ++i) {
       if (!AtFace(directions[i], face)) continue;
-      AddKnownOrientationTerm(truth, directions[i], design.K, MeanVariance(design, i),
-                              info.matrix);
+      used.push_back(static_cast<Eigen::Index>(i));
+      if (!design.covariance) {
+        AddKnownOrientationTerm(truth, directions[i], design.K, MeanVariance(design, i),
+                                info.matrix);
+      }
       info.positions += 1.0;
     }
+  }
+  if (design.covariance) {
+    std::vector<Eigen::Vector3d> faces;
+    for (const Eigen::Index i : used)
+      faces.push_back(directions[static_cast<std::size_t>(i)]);
+    info.matrix = CorrelatedKnownOrientation(truth, faces, design.K,
+                                             design.covariance->Restricted(used));
   }
   return info;
 }
@@ -298,6 +366,27 @@ Estimability Analyse(const ParamMatrix& J, const std::vector<int>& resolved,
   return e;
 }
 
+// The weight of the stacked means, (I_3 (x) C)^-1 in the order (position, axis):
+// W_(3i+a),(3j+b) = delta_ab (C^-1)_ij, or 1 / s_i^2 on the diagonal (white).
+Eigen::MatrixXd StackedWeight(const Design& design) {
+  const auto n = static_cast<Eigen::Index>(design.directions.size());
+  Eigen::MatrixXd C_inverse = Eigen::MatrixXd::Zero(n, n);
+  if (design.covariance) {
+    C_inverse = design.covariance->factor().solve(Eigen::MatrixXd::Identity(n, n));
+  } else {
+    for (Eigen::Index i = 0; i < n; ++i) {
+      C_inverse(i, i) = 1.0 / MeanVariance(design, static_cast<std::size_t>(i));
+    }
+  }
+  Eigen::MatrixXd W = Eigen::MatrixXd::Zero(3 * n, 3 * n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    for (Eigen::Index j = 0; j < n; ++j) {
+      W.block<3, 3>(3 * i, 3 * j).diagonal().setConstant(C_inverse(i, j));
+    }
+  }
+  return W;
+}
+
 }  // namespace
 
 ParamMatrix FisherKnownOrientation(const CalibrationModel& truth, const Design& design) {
@@ -309,26 +398,20 @@ ParamMatrix FisherExplicitNorm(const CalibrationModel& truth, const Design& desi
   ValidateDesign(design);
   const Eigen::Matrix3d T = truth.T();
   const auto n = static_cast<Eigen::Index>(design.directions.size());
-  // Full information of (xi, a_1, c_1, ..., a_n, c_n); position i has Jacobian
-  // [H_i  0 .. G_i .. 0] with G_i = dl_i/d(a_i, c_i) at 0.
-  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(kNumParams + 2 * n, kNumParams + 2 * n);
+  // The Jacobian of the stacked means by (xi, a_1, c_1, ..., a_n, c_n); position i
+  // has the rows [H_i  0 .. G_i .. 0] with G_i = dl_i/d(a_i, c_i) at 0.
+  Eigen::MatrixXd D = Eigen::MatrixXd::Zero(3 * n, kNumParams + 2 * n);
   for (Eigen::Index i = 0; i < n; ++i) {
     const Eigen::Vector3d& u = design.directions[static_cast<std::size_t>(i)];
-    const double s2 = MeanVariance(design, static_cast<std::size_t>(i));
-    const ForwardJacobianMatrix H = truth.ForwardJacobian(design.K * u);  // dl_i/dxi (4)
+    D.block<3, kNumParams>(3 * i, 0) = truth.ForwardJacobian(design.K * u);  // (4)
     // d normalize(u + a e1 + c e2)/d(a, c) at 0 = (I - u u^T)[e1 e2] = [e1 e2], so
     // G_i = K T [e1 e2].
-    const Eigen::Matrix<double, 3, 2> G = design.K * T * PerpendicularBasis(u);
-    const Eigen::Index c = kNumParams + 2 * i;
-    J.topLeftCorner<kNumParams, kNumParams>() += H.transpose() * H / s2;
-    J.block<kNumParams, 2>(0, c) = H.transpose() * G / s2;
-    J.block<2, kNumParams>(c, 0) = G.transpose() * H / s2;
-    J.block<2, 2>(c, c) = G.transpose() * G / s2;
+    D.block<3, 2>(3 * i, kNumParams + 2 * i) = design.K * T * PerpendicularBasis(u);
   }
+  const Eigen::MatrixXd J = D.transpose() * StackedWeight(design) * D;  // [Kay1993]
   // Information of xi with the nuisances unknown: the Schur complement
   //   J_xx - J_xn J_nn^-1 J_nx  [Kay1993, Sec. 3.7: (J^-1)_xx = (J_xx - ..)^-1].
-  // J_nn is block diagonal with G_i^T G_i / s_i^2, positive definite for K > 0, T
-  // regular.
+  // J_nn is positive definite for K > 0, T regular and W positive definite.
   const Eigen::LLT<Eigen::MatrixXd> nuisance(J.bottomRightCorner(2 * n, 2 * n));
   if (nuisance.info() != Eigen::Success) {
     throw std::logic_error(

@@ -12,18 +12,34 @@
 //   J = sum_i H_i^T n_i n_i^T H_i / (s_i^2 |n_i|^2),   n_i = T^-T u_i.
 // Everything is evaluated at the true parameters.
 //
+// Correlated noise (Design::covariance: drift makes the positions' errors
+// correlated, Cov(e_i[a], e_j[b]) = delta_ab C_ij, position_covariance.h): the
+// stacked means l = h(xi, u) + e, e ~ N(0, I_3 (x) C) give [Kay1993, Sec. 3.9]
+//   known orientation   J = sum_a H_a^T C^-1 H_a,  H_a (n x 9): row i = row a of H_i
+//   norm methods        J = A^T M^-1 A,  M = B (I_3 (x) C) B^T,  M_ij = C_ij B_i B_j^T
+// with A_i = -B_i H_i and B_i = 2 K n_i^T, the rows of the Gauss-Helmert
+// normal matrix at the truth (A_i, B_i 1 x 9 and 1 x 3). The second is the Schur
+// complement of the nuisance directions: B_i G_i = 0 (the norm condition does not
+// change along the sphere) and [B^T G] spans R^3n, so W - W G (G^T W G)^-1 G^T W =
+// B^T (B W^-1 B^T)^-1 B for W = (I_3 (x) C)^-1 (the oblique projection onto the
+// conditions); FisherExplicitNorm computes the left side, the tests compare.
+// With C = diag(s_i^2) both reduce to the sums above.
+//
 // Preconditions (every function here; std::invalid_argument naming the field and
 // value otherwise): at least one direction, each a unit vector (IsUnitVector of
 // unit_vector.h); K, sigma finite and > 0; samples empty and samples_per_position
-// >= 1, or samples one count >= 1 per direction. The truth is a CalibrationModel,
+// >= 1, or samples one count >= 1 per direction (or, instead of sigma and the
+// counts, a covariance of one position per direction). The truth is a CalibrationModel,
 // valid by construction (calibration_model.h).
 
 #include <Eigen/Core>
 #include <bitset>
+#include <optional>
 #include <vector>
 
 #include "estimators/calibration_model.h"
 #include "estimators/method.h"
+#include "estimators/position_covariance.h"
 
 namespace mpcal::estimators {
 
@@ -35,10 +51,14 @@ struct Design {
   // N_i of each position, aligned with directions; empty: samples_per_position for
   // every one (which is not read when samples is given).
   std::vector<int> samples = {};
+  // The covariance C of one axis' position means, aligned with directions, when
+  // the noise correlates the positions (drift); sigma and the counts are then not
+  // read. Empty: white noise, C = diag(sigma^2 / N_i).
+  std::optional<PositionCovariance> covariance = std::nullopt;
 };
 
 // Information of xi with known directions (MSPM; SPM uses it on its six faces).
-// O(n) time, O(1) memory.
+// O(n) time, O(1) memory; with a covariance O(n^2) for its factor's solves.
 ParamMatrix FisherKnownOrientation(const CalibrationModel& truth, const Design& design);
 // Information of xi from the explicit model with 2 nuisance parameters per position
 // (tangent-plane directions), the nuisances eliminated numerically on the dense
@@ -52,7 +72,8 @@ ParamMatrix FisherExplicitNorm(const CalibrationModel& truth, const Design& desi
 // (equal to FisherExplicitNorm). Built by the solver's own position passes
 // (NormPositions::Information) from x_i = K u_i itself, with no round trip through a
 // reading, so a parameter the design cannot see keeps an exactly zero column (u_z = 0
-// gives B_z = 0: T^-1 is lower triangular). O(n) time, O(1) memory.
+// gives B_z = 0: T^-1 is lower triangular). O(n) time, O(1) memory; with a
+// covariance A^T M^-1 A above from the same rows, O(n^3) time, O(n^2) memory.
 ParamMatrix FisherGaussHelmertNorm(const CalibrationModel& truth, const Design& design);
 
 struct Crlb {

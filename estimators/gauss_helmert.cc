@@ -22,6 +22,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "estimators/correlated_norm_positions.h"
 #include "estimators/norm_positions.h"
 #include "estimators/normal_equations.h"
 #include "estimators/number_text.h"
@@ -183,15 +184,65 @@ void ValidateGaussHelmertOptions(const GaussHelmertOptions& o) {
   }
 }
 
-Estimate SolveGaussHelmertNorm(std::span<const StaticObservation> observations, double K,
-                               const GaussHelmertOptions& options) {
-  ValidateGaussHelmertOptions(options);
-  if (auto bad = CheckObservations(
-          observations, K, {.min_positions = kNumParams + 1, .need_directions = false})) {
-    return *bad;
+namespace {
+
+// The positions' two passes, diagonal (NormPositions) or full (Correlated-
+// NormPositions) weight; false: the weight matrix M is not positive definite.
+bool LinearizeAt(NormPositions& p, const CalibrationModel& model, double K,
+                 ParamMatrix& normal, ParamVector& rhs) {
+  p.Linearize(model, K, normal, rhs);
+  return true;
+}
+bool LinearizeAt(CorrelatedNormPositions& p, const CalibrationModel& model, double K,
+                 ParamMatrix& normal, ParamVector& rhs) {
+  return p.Linearize(model, K, normal, rhs);
+}
+
+Estimate SingularDesign(const ParamVector& xi) {
+  Estimate e;
+  e.estimated.set();
+  e.xi = xi;
+  e.status = Status::kSingularDesign;
+  e.message =
+      "MPM: the positions do not determine all nine parameters "
+      "(too few independent directions)";
+  return e;
+}
+
+// The fit left the model at iteration k.
+void Diverged(int k, double limit, Estimate& e) {
+  std::ostringstream m;
+  m << "MPM diverged at iteration " << k << ": a scale factor or angle left [-"
+    << NumberText(limit) << ", " << NumberText(limit)
+    << "] or an iterate left the model's domain (1 + SF > 0, finite)";
+  e.status = Status::kDiverged;
+  e.message = m.str();
+}
+
+// The fit converged: its covariance N^-1, and kConverged unless the solution
+// leaves a scale factor or angle undetermined (UndeterminedParameter).
+void Finish(const NormalSolution& n, double limit, Estimate& e) {
+  e.covariance = n.Inverse();
+  const std::optional<int> undetermined = UndeterminedParameter(e.covariance, limit);
+  if (!undetermined) {
+    e.status = Status::kConverged;
+    return;
   }
-  thread_local NormPositions positions;  // grown once per thread: no allocation per fit
-  positions.Load(observations);          // L_0 = l
+  std::ostringstream m;
+  m << "MPM: the step vanished at a point the positions do not determine: the "
+       "fit's own standard deviation of "
+    << ParamName(*undetermined) << " is "
+    << NumberText(std::sqrt(e.covariance(*undetermined, *undetermined)))
+    << ", more than a fifth of the model's domain [-" << NumberText(limit) << ", "
+    << NumberText(limit) << "] (the design is nearly not identifiable)";
+  e.status = Status::kSingularDesign;
+  e.message = m.str();
+}
+
+// The iteration (7)-(10) from InitialModel on loaded positions.
+template <typename Positions>
+Estimate Iterate(std::span<const StaticObservation> observations, double K,
+                 const GaussHelmertOptions& options, Positions& positions) {
   CalibrationModel model = InitialModel(observations, K);
   ParamMatrix normal;
   ParamVector rhs;
@@ -199,51 +250,21 @@ Estimate SolveGaussHelmertNorm(std::span<const StaticObservation> observations, 
   e.estimated.set();
   double previous_step = std::numeric_limits<double>::infinity();
   for (int k = 1; k <= options.max_iterations; ++k) {
-    positions.Linearize(model, K, normal, rhs);
+    if (!LinearizeAt(positions, model, K, normal, rhs)) return SingularDesign(model.xi());
     const NormalSolution n = SolveNormalEquations(normal, rhs);
-    if (n.singular) {
-      e.xi = model.xi();
-      e.status = Status::kSingularDesign;
-      e.message =
-          "MPM: the positions do not determine all nine parameters "
-          "(too few independent directions)";
-      return e;
-    }
+    if (n.singular) return SingularDesign(model.xi());
     const ParamVector delta = -n.solution;  // (9)
     positions.Adjust(delta);                // (10)
     e.xi = model.xi() + delta;  // the last iterate, kept for diagnosis if it fails
     e.iterations = k;
     e.final_correction = ScaledStep(delta, K);
     if (OutsideModel(e.xi, options.max_abs_scale_or_angle)) {
-      std::ostringstream m;
-      m << "MPM diverged at iteration " << k << ": a scale factor or angle left [-"
-        << NumberText(options.max_abs_scale_or_angle) << ", "
-        << NumberText(options.max_abs_scale_or_angle)
-        << "] or an iterate left the model's domain (1 + SF > 0, finite)";
-      e.status = Status::kDiverged;
-      e.message = m.str();
+      Diverged(k, options.max_abs_scale_or_angle, e);
       return e;
     }
     model = CalibrationModel(e.xi);
     if (Converged(e.final_correction, previous_step, options.step_tolerance)) {
-      e.covariance = n.Inverse();
-      const std::optional<int> undetermined =
-          UndeterminedParameter(e.covariance, options.max_abs_scale_or_angle);
-      if (!undetermined) {
-        e.status = Status::kConverged;
-        return e;
-      }
-      std::ostringstream m;
-      m << "MPM: the step vanished at a point the positions do not determine: the "
-           "fit's own standard deviation of "
-        << ParamName(*undetermined) << " is "
-        << NumberText(std::sqrt(e.covariance(*undetermined, *undetermined)))
-        << ", more than a fifth of the model's domain [-"
-        << NumberText(options.max_abs_scale_or_angle) << ", "
-        << NumberText(options.max_abs_scale_or_angle)
-        << "] (the design is nearly not identifiable)";
-      e.status = Status::kSingularDesign;
-      e.message = m.str();
+      Finish(n, options.max_abs_scale_or_angle, e);
       return e;
     }
     previous_step = e.final_correction;
@@ -255,6 +276,33 @@ Estimate SolveGaussHelmertNorm(std::span<const StaticObservation> observations, 
   e.status = Status::kMaxIterations;
   e.message = m.str();
   return e;
+}
+
+}  // namespace
+
+Estimate SolveGaussHelmertNorm(std::span<const StaticObservation> observations, double K,
+                               const GaussHelmertOptions& options) {
+  ValidateGaussHelmertOptions(options);
+  if (auto bad = CheckObservations(
+          observations, K, {.min_positions = kNumParams + 1, .need_directions = false})) {
+    return *bad;
+  }
+  thread_local NormPositions positions;  // grown once per thread: no allocation per fit
+  positions.Load(observations);          // L_0 = l
+  return Iterate(observations, K, options, positions);
+}
+
+Estimate SolveGaussHelmertNorm(std::span<const StaticObservation> observations, double K,
+                               const PositionCovariance& covariance,
+                               const GaussHelmertOptions& options) {
+  ValidateGaussHelmertOptions(options);
+  if (auto bad = CheckObservations(
+          observations, K, {.min_positions = kNumParams + 1, .need_directions = false})) {
+    return *bad;
+  }
+  thread_local CorrelatedNormPositions positions;  // sized once per thread and design
+  positions.Load(observations, covariance);        // L_0 = l
+  return Iterate(observations, K, options, positions);
 }
 
 }  // namespace mpcal::estimators

@@ -6,6 +6,7 @@
 
 #include "estimators/estimate.h"
 #include "estimators/observation.h"
+#include "estimators/position_covariance.h"
 
 namespace mpcal::estimators {
 
@@ -34,6 +35,17 @@ void ValidateGaussHelmertOptions(const GaussHelmertOptions& options);
 // invalid options; a fit that fails is an Estimate with its status, the parameters
 // it estimates and its last iterate.
 Estimate SolveGaussHelmertNorm(std::span<const StaticObservation> observations, double K,
+                               const GaussHelmertOptions& options = {});
+
+// The same iteration with the full weight: the means' covariance I_3 (x) C in
+// place of the paper's diagonal G^-1 = diag(sigma_i^2 / N_i) I_3
+// (correlated_norm_positions.h gives the equations); the observations' sigma and
+// counts are checked as for the diagonal fit, but not used. The estimate's covariance is
+// (A^T M^-1 A)^-1 in the units of C. With C = diag(sigma_i^2 / N_i) it is the diagonal
+// fit up to rounding. Throws std::invalid_argument when C does not have one position per
+// observation.
+Estimate SolveGaussHelmertNorm(std::span<const StaticObservation> observations, double K,
+                               const PositionCovariance& covariance,
                                const GaussHelmertOptions& options = {});
 
 }  // namespace mpcal::estimators

@@ -3,6 +3,7 @@
 add_library(mpcal_sim
   generator.cc
   log_generator.cc
+  mean_covariance.cc
   noise_process.cc
   normal.cc
   position_checks.cc

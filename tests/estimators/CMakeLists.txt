@@ -9,6 +9,7 @@ mpcal_add_test(estimators_tests
     design_scores_test.cc
     design_search_test.cc
     estimate_test.cc
+    full_weight_test.cc
     fit_diagnostics_test.cc
     gauss_helmert_test.cc
     invariance_test.cc

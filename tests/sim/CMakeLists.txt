@@ -3,6 +3,7 @@ mpcal_add_test(sim_tests
   SOURCES
     generator_test.cc
     log_generator_test.cc
+    mean_covariance_test.cc
     noise_process_test.cc
     normal_test.cc
     position_set_test.cc
