@@ -90,6 +90,23 @@ Method ReadMethod(const Field& field, sim::SensorKind kind) {
   cy::FailChoice(field, names);
 }
 
+constexpr cy::Choice<Weighting> kWeightings[] = {
+    {"diagonal", Weighting::kDiagonal},
+    {"full", Weighting::kFull},
+};
+
+// weighting (absent: diagonal); full is a weight of the norm method's fit.
+Weighting ReadWeighting(const Field& field, Method method, sim::SensorKind kind) {
+  if (!field.present()) return Weighting::kDiagonal;
+  const Weighting weighting = cy::ReadChoice<Weighting>(field, kWeightings);
+  if (weighting == Weighting::kFull && method != Method::kNorm) {
+    field.FailValue("needs method: " + std::string(MethodLabel(kind, Method::kNorm)) +
+                    " (the full weight is the Gauss-Helmert fit's; " +
+                    std::string(MethodLabel(kind, method)) + " has none)");
+  }
+  return weighting;
+}
+
 double ReadReference(const Field& section, const SensorSpec& spec) {
   const Field field = section.Child(spec.reference_key);
   if (!field.present() && !std::isnan(spec.reference_default)) {
@@ -236,6 +253,7 @@ SensorStudyConfig ReadSensor(const Field& section, const SensorSpec& spec,
   SensorStudyConfig sensor;
   sensor.kind = spec.kind;
   sensor.method = ReadMethod(section.Child("method"), spec.kind);
+  sensor.weighting = ReadWeighting(section.Child("weighting"), sensor.method, spec.kind);
   sensor.reference = ReadReference(section, spec);
   const Eigen::Vector3d scale_factor =
       cy::ReadVector3(section.Child("scale_factor"), kScaleFactor);
@@ -254,6 +272,13 @@ SensorStudyConfig ReadSensor(const Field& section, const SensorSpec& spec,
 }
 
 }  // namespace
+
+std::string_view WeightingName(Weighting weighting) {
+  for (const cy::Choice<Weighting>& c : kWeightings) {
+    if (c.value == weighting) return c.name;
+  }
+  return "unknown";
+}
 
 std::vector<SensorStudyConfig> ReadSensors(const Field& root,
                                            const SensorContext& context) {

@@ -23,9 +23,17 @@
 
 namespace mpcal::experiments {
 
+// The weight of the norm method's fit: the paper's diagonal G (white noise), or
+// the full covariance of the position means under the sensor's whole noise model
+// (sim/mean_covariance.h), which is efficient when drift correlates the positions.
+enum class Weighting { kDiagonal, kFull };
+// "diagonal", "full".
+std::string_view WeightingName(Weighting weighting);
+
 struct SensorStudyConfig {
   sim::SensorKind kind = sim::SensorKind::kAccelerometer;
   estimators::Method method = estimators::Method::kNorm;
+  Weighting weighting = Weighting::kDiagonal;  // kFull: the norm method only
   // Signed reference [SI]: gravity [m/s^2] (accelerometer) or turntable rate [rad/s]
   // (gyroscope; negative = the table turns the other way).
   double reference = 0.0;

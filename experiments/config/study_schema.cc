@@ -36,6 +36,7 @@ constexpr KeySchema kGyroscopeRigKeys[] = {
 
 constexpr KeySchema kAccelerometerKeys[] = {
     {.name = "method"},
+    {.name = "weighting", .required = false},
     {.name = "gravity_mps2", .required = false},
     {.name = "scale_factor"},
     {.name = "bias_mg"},
@@ -45,6 +46,7 @@ constexpr KeySchema kAccelerometerKeys[] = {
 };
 constexpr KeySchema kGyroscopeKeys[] = {
     {.name = "method"},
+    {.name = "weighting", .required = false},
     {.name = "turntable_rate_dps"},
     {.name = "scale_factor"},
     {.name = "bias_dps"},

@@ -10,6 +10,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <memory>
 #include <functional>
 #include <span>
 #include <vector>
@@ -25,6 +26,9 @@ struct SensorSetup {
   sim::Generator generator;  // knows the truth and the noise
   estimators::Method method = estimators::Method::kNorm;
   double K = 0.0;  // reference magnitude the estimator is told [SI]
+  // The norm method's full weight (estimators/gauss_helmert.h), shared by the
+  // threads; null: the method's own (the paper's diagonal G).
+  std::shared_ptr<const estimators::PositionCovariance> full_weight;
 };
 
 // One design point: its sensors, seed and trials; keep_trials fills each block's

@@ -7,6 +7,7 @@
 
 #include "estimators/method.h"
 #include "experiments/output/build_info.h"
+#include "sim/mean_covariance.h"
 
 namespace mpcal::experiments {
 namespace {
@@ -90,7 +91,7 @@ bool Unidentifiable(const std::vector<SummaryRow>& rows, std::string_view sensor
 }
 
 void SensorTable(std::ostringstream& s, const std::vector<SummaryRow>& rows,
-                 std::string_view sensor) {
+                 std::string_view sensor, bool correlated) {
   const bool unidentifiable = Unidentifiable(rows, sensor);
   if (unidentifiable) {
     s << "\n**Not identifiable**: the design leaves parameters this method estimates "
@@ -99,8 +100,10 @@ void SensorTable(std::ostringstream& s, const std::vector<SummaryRow>& rows,
          "design that cannot determine the parameters.\n";
   }
   s << "\n| parameter | axis | true | unit | relative RMS, % | 95 % CI, % | relative "
-       "CRLB, % "
-       "| RMS / CRLB | bias / RMS |\n|---|---|---|---|---|---|---|---|---|\n";
+       "CRLB, % | RMS / CRLB | bias / RMS |"
+    << (correlated ? " relative CRLB, full noise, % | RMS / CRLB, full noise |" : "")
+    << "\n|---|---|---|---|---|---|---|---|---|" << (correlated ? "---|---|" : "")
+    << "\n";
   for (const SummaryRow& r : rows) {
     if (r.bound.sensor != sensor) continue;
     std::optional<double> bias_ratio;
@@ -111,7 +114,12 @@ void SensorTable(std::ostringstream& s, const std::vector<SummaryRow>& rows,
       << r.bound.label.unit << " | " << Pct(r.relative_rms_pct) << " | "
       << Pct(r.relative_rms_ci_low_pct) << " – " << Pct(r.relative_rms_ci_high_pct)
       << " | " << (unobservable ? "unobservable" : Pct(r.bound.relative_crlb_pct))
-      << " | " << Pct(r.rms_to_crlb) << " | " << Pct(bias_ratio) << " |\n";
+      << " | " << Pct(r.rms_to_crlb) << " | " << Pct(bias_ratio) << " |";
+    if (correlated) {
+      s << " " << Pct(r.bound.relative_crlb_full_noise_pct) << " | "
+        << Pct(r.rms_to_crlb_full_noise) << " |";
+    }
+    s << "\n";
   }
 }
 
@@ -134,14 +142,17 @@ std::string RenderMonteCarloReport(const ReportContext& context,
     const SensorStudyConfig& sensor = config.sensors[k];
     s << "\n## " << SensorName(sensor.kind) << "\n\n"
       << DesignLine(config, sensor) << ".\n";
-    SensorTable(s, rows, SensorName(sensor.kind));
+    SensorTable(s, rows, SensorName(sensor.kind), sim::CorrelatesPositions(sensor.noise));
     FailureLines(s, accumulators[k], config.max_failure_fraction);
   }
   s << "\nRelative RMS = 100 · RMS(estimate − true) / |true| over the converged fits; "
        "the "
        "interval is the large-sample 95 % interval of the mean squared error carried "
        "through the square root. CRLB: the Cramér–Rao bound of the design at the true "
-       "values; RMS / CRLB near 1 means the estimator is efficient. – : not "
+       "values under white noise alone (the paper's model); RMS / CRLB near 1 means the "
+       "estimator is efficient. Full noise: the bound under the sensor's whole noise "
+       "model (drift and turn-on bias correlate the positions' means): the bound "
+       "an estimator can reach when drift puts the white one out of reach. – : not "
        "applicable.\n";
   return s.str();
 }
@@ -221,7 +232,10 @@ std::string RenderCrlbTable(const StudyConfig& config, const std::vector<CrlbRow
                             const std::vector<CriteriaRow>& criteria) {
   std::ostringstream s;
   s << "Cramér–Rao bound, positions " << config.positions.name << " ("
-    << config.positions.directions.size() << "), " << SampleCountText(config) << "\n\n";
+    << config.positions.directions.size() << "), " << SampleCountText(config)
+    << "\ncrlb_std: under white noise alone; full_noise_std: under the sensor's whole "
+       "noise model (drift, turn-on bias), the same when nothing correlates the "
+       "positions\n\n";
   s << AlignedRow({{"sensor", 14},
                    {"parameter", 17},
                    {"axis", 4},
@@ -229,6 +243,8 @@ std::string RenderCrlbTable(const StudyConfig& config, const std::vector<CrlbRow
                    {"unit", 4},
                    {"crlb_std", 14},
                    {"rel_crlb_%", 10},
+                   {"full_noise_std", 14},
+                   {"rel_full_%", 10},
                    {"observable", 0}});
   for (const CrlbRow& r : rows) {
     s << AlignedRow({{std::string(r.sensor), 14},
@@ -238,6 +254,8 @@ std::string RenderCrlbTable(const StudyConfig& config, const std::vector<CrlbRow
                      {std::string(r.label.unit), 4},
                      {Cell(r.crlb_std), 14},
                      {Pct(r.relative_crlb_pct), 10},
+                     {Cell(r.crlb_full_noise_std), 14},
+                     {Pct(r.relative_crlb_full_noise_pct), 10},
                      {std::string(ObservabilityName(r.observability)), 0}});
   }
   s << "\nDesign scores (scaled information, estimators/design_scores.h; A smaller, D "

@@ -22,10 +22,13 @@ constexpr std::string_view kSummaryColumns[] = {"sensor",
                                                 "relative_rms_ci_low_pct",
                                                 "relative_rms_ci_high_pct",
                                                 "crlb_std",
-                                                "rms_to_crlb"};
+                                                "rms_to_crlb",
+                                                "crlb_full_noise_std",
+                                                "rms_to_crlb_full_noise"};
 constexpr std::string_view kCrlbColumns[] = {
     "sensor",   "parameter",         "axis",      "true_value", "unit",
-    "crlb_std", "relative_crlb_pct", "observable"};
+    "crlb_std", "relative_crlb_pct", "observable", "crlb_full_noise_std",
+    "relative_crlb_full_noise_pct"};
 constexpr std::string_view kCriteriaColumns[] = {
     "position_set", "positions",   "samples_per_position", "sensor",
     "method",       "rank",        "unobservable",         "d_criterion",
@@ -56,6 +59,9 @@ void FillStatistics(const SensorAccumulator& acc, int j, double true_si, double 
   if (row.bound.crlb_std && *row.bound.crlb_std > 0.0) {
     row.rms_to_crlb = *row.rms_error / *row.bound.crlb_std;
   }
+  if (row.bound.crlb_full_noise_std && *row.bound.crlb_full_noise_std > 0.0) {
+    row.rms_to_crlb_full_noise = *row.rms_error / *row.bound.crlb_full_noise_std;
+  }
   // A spread needs two fits: with one the std and the interval are not 0 but absent.
   if (e.count < kMinFitsForSpread) return;
   row.std = std::sqrt(e.SampleVariance()) * f;
@@ -81,17 +87,22 @@ std::string_view ObservabilityName(Observability o) {
 }
 
 std::vector<CrlbRow> BuildCrlbRows(const SensorStudyConfig& sensor,
-                                   const estimators::Crlb& crlb) {
+                                   const SensorBounds& bounds) {
   std::vector<CrlbRow> rows;
   for (int j = 0; j < estimators::kNumParams; ++j) {
     CrlbRow row;
     row.sensor = SensorName(sensor.kind);
     row.label = LabelOf(sensor.kind, j);
     row.true_value = sensor.truth.xi()[j] * row.label.si_to_display;
-    row.observability = ObservabilityOf(crlb, j);
+    row.observability = ObservabilityOf(bounds.white, j);
     if (row.observability == Observability::kObservable) {
-      row.crlb_std = crlb.std[j] * row.label.si_to_display;
+      row.crlb_std = bounds.white.std[j] * row.label.si_to_display;
       row.relative_crlb_pct = RelativePct(*row.crlb_std, row.true_value);
+    }
+    if (ObservabilityOf(bounds.full_noise, j) == Observability::kObservable) {
+      row.crlb_full_noise_std = bounds.full_noise.std[j] * row.label.si_to_display;
+      row.relative_crlb_full_noise_pct =
+          RelativePct(*row.crlb_full_noise_std, row.true_value);
     }
     rows.push_back(row);
   }
@@ -100,9 +111,9 @@ std::vector<CrlbRow> BuildCrlbRows(const SensorStudyConfig& sensor,
 
 std::vector<SummaryRow> BuildSummaryRows(const SensorStudyConfig& sensor,
                                          const SensorAccumulator& accumulator,
-                                         const estimators::Crlb& crlb) {
+                                         const SensorBounds& sensor_bounds) {
   std::vector<SummaryRow> rows;
-  const std::vector<CrlbRow> bounds = BuildCrlbRows(sensor, crlb);
+  const std::vector<CrlbRow> bounds = BuildCrlbRows(sensor, sensor_bounds);
   for (int j = 0; j < estimators::kNumParams; ++j) {
     SummaryRow row;
     row.bound = bounds[static_cast<std::size_t>(j)];
@@ -121,7 +132,8 @@ void WriteCrlbCsv(std::ostream& out, const std::vector<CrlbRow>& rows) {
     out << r.sensor << ',' << r.label.parameter << ',' << r.label.axis << ','
         << FormatNumber(r.true_value) << ',' << r.label.unit << ','
         << FormatNumber(r.crlb_std) << ',' << FormatNumber(r.relative_crlb_pct) << ','
-        << ObservabilityName(r.observability) << '\n';
+        << ObservabilityName(r.observability) << ',' << FormatNumber(r.crlb_full_noise_std)
+        << ',' << FormatNumber(r.relative_crlb_full_noise_pct) << '\n';
   }
 }
 
@@ -160,7 +172,9 @@ void WriteSummaryCsv(std::ostream& out, const std::vector<SummaryRow>& rows,
         << FormatNumber(r.rms_error) << ',' << FormatNumber(r.relative_rms_pct) << ','
         << FormatNumber(r.relative_rms_ci_low_pct) << ','
         << FormatNumber(r.relative_rms_ci_high_pct) << ','
-        << FormatNumber(r.bound.crlb_std) << ',' << FormatNumber(r.rms_to_crlb) << '\n';
+        << FormatNumber(r.bound.crlb_std) << ',' << FormatNumber(r.rms_to_crlb) << ','
+        << FormatNumber(r.bound.crlb_full_noise_std) << ','
+        << FormatNumber(r.rms_to_crlb_full_noise) << '\n';
   }
 }
 

@@ -25,13 +25,25 @@ enum class Observability { kObservable, kUnobservable, kNotEstimated };
 std::string_view ObservabilityName(
     Observability o);  // "true" | "false" | "not_estimated"
 
+// The two bounds of one sensor: under white noise alone (the paper's model; the
+// columns crlb_std, relative_crlb_pct, rms_to_crlb) and under the sensor's whole
+// noise model, drift included (the position means' covariance of
+// sim/mean_covariance.h; columns *_full_noise). They are the same bound when the
+// noise does not correlate the positions (sim::CorrelatesPositions).
+struct SensorBounds {
+  estimators::Crlb white;
+  estimators::Crlb full_noise;
+};
+
 struct CrlbRow {
   std::string_view sensor;
   ParameterLabel label;
   double true_value = 0.0;
-  Observability observability = Observability::kObservable;
-  std::optional<double> crlb_std;
-  std::optional<double> relative_crlb_pct;
+  Observability observability = Observability::kObservable;  // of the white bound
+  std::optional<double> crlb_std;           // white noise
+  std::optional<double> relative_crlb_pct;  // white noise
+  std::optional<double> crlb_full_noise_std;
+  std::optional<double> relative_crlb_full_noise_pct;
 };
 
 struct SummaryRow {
@@ -41,12 +53,13 @@ struct SummaryRow {
   std::optional<double> mean_estimate, bias, std, rms_error;
   std::optional<double> relative_rms_pct, relative_rms_ci_low_pct,
       relative_rms_ci_high_pct;
-  std::optional<double> rms_to_crlb;
+  std::optional<double> rms_to_crlb;             // to the white-noise bound
+  std::optional<double> rms_to_crlb_full_noise;  // to the full-noise bound
 };
 
 // The nine rows of one sensor's bound.
 std::vector<CrlbRow> BuildCrlbRows(const SensorStudyConfig& sensor,
-                                   const estimators::Crlb& crlb);
+                                   const SensorBounds& bounds);
 
 // The fewest converged fits with a standard deviation and an interval; with fewer
 // those cells are empty (and the report says why).
@@ -58,7 +71,7 @@ inline constexpr std::int64_t kMinFitsForSpread = 2;
 // errors too), clipped at 0 and carried through the square root.
 std::vector<SummaryRow> BuildSummaryRows(const SensorStudyConfig& sensor,
                                          const SensorAccumulator& accumulator,
-                                         const estimators::Crlb& crlb);
+                                         const SensorBounds& bounds);
 
 void WriteCrlbCsv(std::ostream& out, const std::vector<CrlbRow>& rows);
 

@@ -1,9 +1,11 @@
 #include "experiments/studies/sensor_setup.h"
 
 #include <cmath>
+#include <memory>
 #include <utility>
 
 #include "estimators/design_scores.h"
+#include "sim/mean_covariance.h"
 #include "sim/rig.h"
 
 namespace mpcal::experiments {
@@ -21,7 +23,13 @@ std::vector<SensorSetup> MakeSensorSetups(const StudyConfig& config) {
     g.sample_rate_hz = config.sample_rate_hz;
     g.transition_s = config.transition_s;
     g.mode = config.noise_generation;
-    setups.push_back({sim::Generator(g), s.method, std::abs(s.reference)});
+    std::shared_ptr<const estimators::PositionCovariance> full_weight;
+    if (s.weighting == Weighting::kFull) {
+      full_weight = std::make_shared<const estimators::PositionCovariance>(
+          SensorMeanCovariance(config, s));
+    }
+    setups.push_back(
+        {sim::Generator(g), s.method, std::abs(s.reference), std::move(full_weight)});
   }
   return setups;
 }
@@ -43,6 +51,26 @@ estimators::Design SensorDesign(const StudyConfig& config,
 estimators::Crlb SensorCrlb(const StudyConfig& config, const SensorStudyConfig& sensor) {
   return estimators::ComputeCrlb(sensor.method, sensor.truth,
                                  SensorDesign(config, sensor));
+}
+
+estimators::PositionCovariance SensorMeanCovariance(const StudyConfig& config,
+                                                    const SensorStudyConfig& sensor) {
+  const std::vector<int> samples = sim::VisitSampleCounts(
+      config.positions, config.samples_per_position, sensor.rig.both_directions);
+  return estimators::PositionCovariance(sim::PositionMeanCovariance(
+      {sensor.noise, config.sample_rate_hz, config.transition_s}, samples));
+}
+
+SensorBounds SensorBoundsOf(const StudyConfig& config, const SensorStudyConfig& sensor) {
+  SensorBounds bounds{SensorCrlb(config, sensor), {}};
+  if (!sim::CorrelatesPositions(sensor.noise)) {
+    bounds.full_noise = bounds.white;
+    return bounds;
+  }
+  estimators::Design design = SensorDesign(config, sensor);
+  design.covariance = SensorMeanCovariance(config, sensor);
+  bounds.full_noise = estimators::ComputeCrlb(sensor.method, sensor.truth, design);
+  return bounds;
 }
 
 CriteriaRow BuildCriteriaRow(const StudyConfig& config, const SensorStudyConfig& sensor,

@@ -24,6 +24,17 @@ estimators::Design SensorDesign(const StudyConfig& config,
 // noise and the ideal rig: the rig's errors are not in it.
 estimators::Crlb SensorCrlb(const StudyConfig& config, const SensorStudyConfig& sensor);
 
+// The covariance of one axis' position means under the sensor's whole noise model
+// (sim::PositionMeanCovariance), the visits in the order SensorDesign lists them:
+// the full weight of the norm method's fit and the full-noise bound.
+estimators::PositionCovariance SensorMeanCovariance(const StudyConfig& config,
+                                                    const SensorStudyConfig& sensor);
+
+// Both bounds of one sensor (output/summary.h): SensorCrlb, and the bound of
+// SensorDesign with SensorMeanCovariance when the noise correlates the positions
+// (the white bound itself when it does not). The rig's errors are in neither.
+SensorBounds SensorBoundsOf(const StudyConfig& config, const SensorStudyConfig& sensor);
+
 CriteriaRow BuildCriteriaRow(const StudyConfig& config, const SensorStudyConfig& sensor,
                              std::string position_set);
 

@@ -15,7 +15,7 @@ std::string WriteStudyBound(const StudyConfig& config,
   std::vector<CrlbRow> rows;
   std::vector<CriteriaRow> criteria;
   for (const SensorStudyConfig& s : config.sensors) {
-    const auto sensor_rows = BuildCrlbRows(s, SensorCrlb(config, s));
+    const auto sensor_rows = BuildCrlbRows(s, SensorBoundsOf(config, s));
     rows.insert(rows.end(), sensor_rows.begin(), sensor_rows.end());
     criteria.push_back(BuildCriteriaRow(config, s, config.positions.name));
   }

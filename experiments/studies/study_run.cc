@@ -113,9 +113,8 @@ std::string UnobservableNames(const estimators::Crlb& bound) {
 
 // The bound of every sensor of every point, [point][sensor], computed once before
 // the first trial (which also refuses a design it cannot be computed for).
-std::vector<std::vector<estimators::Crlb>> PointBounds(
-    std::span<const StudyPoint> points) {
-  std::vector<std::vector<estimators::Crlb>> bounds;
+std::vector<std::vector<SensorBounds>> PointBounds(std::span<const StudyPoint> points) {
+  std::vector<std::vector<SensorBounds>> bounds;
   for (const StudyPoint& p : points) {
     bounds.emplace_back();
     for (const SensorStudyConfig& s : p.config.sensors) {
@@ -124,7 +123,7 @@ std::vector<std::vector<estimators::Crlb>> PointBounds(
           (p.label.empty() ? "" : " at " + p.label) +
           " (positions: " + p.config.positions.name + ", " +
           std::to_string(p.config.positions.directions.size()) + " directions)");
-      bounds.back().push_back(SensorCrlb(p.config, s));
+      bounds.back().push_back(SensorBoundsOf(p.config, s));
     }
   }
   return bounds;
@@ -133,13 +132,13 @@ std::vector<std::vector<estimators::Crlb>> PointBounds(
 // Unless the study allows it, no design that leaves a parameter its method estimates
 // undetermined.
 void RequireIdentifiable(const StudyConfig& study, std::span<const StudyPoint> points,
-                         const std::vector<std::vector<estimators::Crlb>>& bounds) {
+                         const std::vector<std::vector<SensorBounds>>& bounds) {
   std::ostringstream problems;
   for (std::size_t k = 0; k < points.size(); ++k) {
     const StudyPoint& p = points[k];
     for (std::size_t i = 0; i < p.config.sensors.size(); ++i) {
       const SensorStudyConfig& s = p.config.sensors[i];
-      const std::string names = UnobservableNames(bounds[k][i]);
+      const std::string names = UnobservableNames(bounds[k][i].white);
       if (names.empty()) continue;
       problems << "\n  " << SensorName(s.kind) << " (" << MethodLabel(s.kind, s.method)
                << ")" << (p.label.empty() ? "" : " at ") << p.label << ": " << names;
@@ -157,7 +156,7 @@ void RequireIdentifiable(const StudyConfig& study, std::span<const StudyPoint> p
 // The rows, counts and failure accounting of every point.
 std::vector<PointResult> PointResults(
     const StudyConfig& study, std::span<const StudyPoint> points,
-    const std::vector<std::vector<estimators::Crlb>>& bounds, const EngineState& state,
+    const std::vector<std::vector<SensorBounds>>& bounds, const EngineState& state,
     RunStudyOutcome& outcome) {
   std::vector<PointResult> results;
   for (std::size_t k = 0; k < points.size(); ++k) {
@@ -343,7 +342,7 @@ StudyRun RunStudyPoints(const StudyConfig& study, std::span<const StudyPoint> po
   const auto begin = Clock::now();
   const BlockSchedule schedule(TrialsOf(points), options.block_size);
   const std::vector<PlanPoint> plan = MakePlan(points);  // validates every point
-  const std::vector<std::vector<estimators::Crlb>> bounds = PointBounds(points);
+  const std::vector<std::vector<SensorBounds>> bounds = PointBounds(points);
   RequireIdentifiable(study, points, bounds);
   Start start = StartRun(study, points, layout, schedule, options);
   Checkpointer checkpoint(start, options.out_dir, begin);

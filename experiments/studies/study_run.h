@@ -102,7 +102,7 @@ RunFingerprint StudyFingerprint(const StudyConfig& study, std::int64_t block_siz
 struct PointResult {
   const StudyPoint* point = nullptr;
   StudyAccumulator accumulator;          // over the trials done
-  std::vector<estimators::Crlb> bounds;  // per sensor
+  std::vector<SensorBounds> bounds;      // per sensor
   bool complete = false;                 // all its trials done
   std::vector<SummaryRow> rows;          // sensors x parameters
 };

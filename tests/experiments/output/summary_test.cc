@@ -65,17 +65,19 @@ SensorAccumulator Accumulate(const SensorStudyConfig& sensor) {
   return acc;
 }
 
-// A bound of 1e-6 SI for every parameter but th_zx, which is unobservable.
-estimators::Crlb Bound() {
+// A bound of `std` SI for every parameter but th_zx, which is unobservable.
+estimators::Crlb BoundOf(double std) {
   estimators::Crlb crlb;
   crlb.estimated.set();
   crlb.observable.set();
   crlb.observable.reset(estimators::kThetaZx);
-  crlb.std.setConstant(1e-6);
+  crlb.std.setConstant(std);
   crlb.std[estimators::kThetaZx] = 0.0;
   crlb.rank = 8;
   return crlb;
 }
+// White 1e-6, full noise 2e-6: the columns of each bound tell apart.
+SensorBounds Bound() { return {BoundOf(1e-6), BoundOf(2e-6)}; }
 
 // The statistics of parameter j, two-pass, in SI.
 struct Expected {
@@ -140,9 +142,12 @@ TEST(Summary, RowsHoldTheStatisticsOfTheConvergedFitsInDisplayUnits) {
     if (j == estimators::kThetaZx) {  // unobservable: no bound, no ratio
       EXPECT_EQ(r.bound.observability, Observability::kUnobservable);
       EXPECT_FALSE(r.bound.crlb_std || r.rms_to_crlb);
+      EXPECT_FALSE(r.bound.crlb_full_noise_std || r.rms_to_crlb_full_noise);
     } else {
       ExpectNear(r.bound.crlb_std, 1e-6 * f);
       ExpectNear(r.rms_to_crlb, e.rms / 1e-6);
+      ExpectNear(r.bound.crlb_full_noise_std, 2e-6 * f);
+      ExpectNear(r.rms_to_crlb_full_noise, e.rms / 2e-6);
     }
   }
 }
@@ -167,7 +172,7 @@ TEST(Summary, TheFiguresOfOneRowByHand) {
 const char kHeader[] =
     "sensor,parameter,axis,true_value,unit,trials_ok,trials_failed,mean_estimate,bias,"
     "std,rms_error,relative_rms_pct,relative_rms_ci_low_pct,relative_rms_ci_high_pct,"
-    "crlb_std,rms_to_crlb";
+    "crlb_std,rms_to_crlb,crlb_full_noise_std,rms_to_crlb_full_noise";
 
 std::vector<std::string> Cells(const std::string& line) {
   std::vector<std::string> cells;
@@ -193,17 +198,21 @@ TEST(Summary, CsvHasTheColumnsInOrderAndNineDigitNumbers) {
                 FormatNumber(b.rms_error) + "," + FormatNumber(b.relative_rms_pct) + "," +
                 FormatNumber(b.relative_rms_ci_low_pct) + "," +
                 FormatNumber(b.relative_rms_ci_high_pct) + "," +
-                FormatNumber(b.bound.crlb_std) + "," + FormatNumber(b.rms_to_crlb));
+                FormatNumber(b.bound.crlb_std) + "," + FormatNumber(b.rms_to_crlb) + "," +
+                FormatNumber(b.bound.crlb_full_noise_std) + "," +
+                FormatNumber(b.rms_to_crlb_full_noise));
   EXPECT_EQ(FormatNumber(b.bias), "0.0356900675");  // 3.5e-4 / 9.80665e-3, %.9g
   // th_zy (true 0): the relative cells are empty; th_zx: no bound, no ratio.
   const std::vector<std::string> zy = Cells(lines[1 + estimators::kThetaZy]);
-  ASSERT_EQ(zy.size(), 16u);
+  ASSERT_EQ(zy.size(), 18u);
   EXPECT_EQ(zy[3], "0");
   EXPECT_TRUE(zy[11].empty() && zy[12].empty() && zy[13].empty()) << lines[8];
-  EXPECT_FALSE(zy[14].empty() || zy[15].empty()) << lines[8];
+  EXPECT_FALSE(zy[14].empty() || zy[15].empty() || zy[16].empty() || zy[17].empty())
+      << lines[8];
   const std::vector<std::string> zx = Cells(lines[1 + estimators::kThetaZx]);
-  ASSERT_EQ(zx.size(), 16u);
-  EXPECT_TRUE(zx[14].empty() && zx[15].empty()) << lines[9];
+  ASSERT_EQ(zx.size(), 18u);
+  EXPECT_TRUE(zx[14].empty() && zx[15].empty() && zx[16].empty() && zx[17].empty())
+      << lines[9];
 
   std::ostringstream led;
   WriteSummaryCsv(led, rows,
@@ -230,12 +239,14 @@ TEST(Summary, NoConvergedFitLeavesTheStatisticsEmpty) {
     ASSERT_EQ(lines.size(), 10u);
     for (std::size_t k = 1; k < lines.size(); ++k) {
       const std::vector<std::string> cells = Cells(lines[k]);
-      ASSERT_EQ(cells.size(), 16u) << lines[k];
+      ASSERT_EQ(cells.size(), 18u) << lines[k];
       EXPECT_EQ(cells[5], "0");
       EXPECT_EQ(cells[6], std::to_string(acc.failed()));
       for (std::size_t c = 7; c <= 13; ++c) EXPECT_EQ(cells[c], "") << lines[k];
       EXPECT_EQ(cells[15], "") << lines[k];
+      EXPECT_EQ(cells[17], "") << lines[k];
       EXPECT_EQ(cells[14].empty(), k == 1 + estimators::kThetaZx) << lines[k];
+      EXPECT_EQ(cells[16].empty(), k == 1 + estimators::kThetaZx) << lines[k];
     }
   }
 }

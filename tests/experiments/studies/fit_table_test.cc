@@ -37,7 +37,7 @@ std::filesystem::path MakeTable(const std::filesystem::path& dir,
   std::ofstream out(path);
   out << "sensor,parameter,axis,relative_rms_pct\n";
   for (const SensorStudyConfig& s : truth.sensors) {
-    for (const CrlbRow& r : BuildCrlbRows(s, SensorCrlb(truth, s))) {
+    for (const CrlbRow& r : BuildCrlbRows(s, SensorBoundsOf(truth, s))) {
       out << r.sensor << ',' << r.label.parameter << ',' << r.label.axis << ','
           << FormatNumber(perturb(*r.relative_crlb_pct)) << '\n';
     }
