@@ -26,3 +26,11 @@ mpcal_add_test(estimators_tests
     test_util.cc
     unit_vector_test.cc
 )
+
+# Counts the process's heap allocations: a binary of its own.
+mpcal_add_test(estimators_allocation_tests
+  LIBS mpcal::estimators mpcal::sim
+  SOURCES
+    fit_allocation_test.cc
+    test_designs.cc
+)

@@ -55,6 +55,9 @@ std::vector<std::filesystem::path> FuzzInputs(
 
 // The lines of `text`, without their ends.
 std::vector<std::string> Lines(const std::string& text);
+// The comma-separated cells of one CSV line (no quoting), a trailing empty one
+// included.
+std::vector<std::string> CsvCells(const std::string& line);
 
 // The folder <temp>/mpcal_<name>_<pid>, with whatever was there removed (it is not
 // created): a place of this process's own for one run's outputs, removed again when

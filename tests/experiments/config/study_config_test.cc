@@ -171,6 +171,18 @@ TEST(StudyConfig, MethodsAndModesMap) {
   EXPECT_EQ(c.noise_generation, sim::NoiseGeneration::kRaw);
 }
 
+TEST(StudyConfig, WeightingIsDiagonalUnlessFullIsAsked) {
+  const StudyConfig plain = ParseStudyConfig(kBase, "test.yaml");
+  EXPECT_EQ(plain.sensors[0].weighting, Weighting::kDiagonal);
+  EXPECT_EQ(plain.sensors[1].weighting, Weighting::kDiagonal);
+  const StudyConfig full = ParseStudyConfig(
+      kBase, "test.yaml", {"accelerometer.weighting=full", "gyroscope.weighting=full"});
+  EXPECT_EQ(full.sensors[0].weighting, Weighting::kFull);
+  EXPECT_EQ(full.sensors[1].weighting, Weighting::kFull);
+  EXPECT_EQ(WeightingName(Weighting::kFull), "full");
+  EXPECT_EQ(WeightingName(Weighting::kDiagonal), "diagonal");
+}
+
 TEST(StudyConfig, NegativeTurntableRateKeepsItsSign) {
   const StudyConfig c = ParseStudyConfig(
       Replace(kBase, "turntable_rate_dps: 30.0", "turntable_rate_dps: -30.0"),
@@ -326,6 +338,11 @@ TEST(StudyConfigErrors, NamesAndChoices) {
                    "use 'mmpm' for the gyroscope", "mpm\n  turntable");
   ExpectValueError("method: mpm", "method: lsq", "accelerometer.method", "lsq",
                    "must be one of spm, mspm, mpm");
+  ExpectValueError("method: mpm\n", "method: mpm\n  weighting: ful\n",
+                   "accelerometer.weighting", "ful",
+                   "must be one of diagonal, full; did you mean 'full'?", "weighting");
+  ExpectValueError("method: mmpm\n", "method: mspm\n  weighting: full\n",
+                   "gyroscope.weighting", "full", "needs method: mmpm", "weighting");
 }
 
 TEST(StudyConfigErrors, UnknownStudyKind) {

@@ -174,14 +174,6 @@ const char kHeader[] =
     "std,rms_error,relative_rms_pct,relative_rms_ci_low_pct,relative_rms_ci_high_pct,"
     "crlb_std,rms_to_crlb,crlb_full_noise_std,rms_to_crlb_full_noise";
 
-std::vector<std::string> Cells(const std::string& line) {
-  std::vector<std::string> cells;
-  std::istringstream s(line);
-  for (std::string cell; std::getline(s, cell, ',');) cells.push_back(cell);
-  if (!line.empty() && line.back() == ',') cells.emplace_back();
-  return cells;
-}
-
 TEST(Summary, CsvHasTheColumnsInOrderAndNineDigitNumbers) {
   const SensorStudyConfig sensor = Accelerometer();
   const std::vector<SummaryRow> rows =
@@ -203,13 +195,13 @@ TEST(Summary, CsvHasTheColumnsInOrderAndNineDigitNumbers) {
                 FormatNumber(b.rms_to_crlb_full_noise));
   EXPECT_EQ(FormatNumber(b.bias), "0.0356900675");  // 3.5e-4 / 9.80665e-3, %.9g
   // th_zy (true 0): the relative cells are empty; th_zx: no bound, no ratio.
-  const std::vector<std::string> zy = Cells(lines[1 + estimators::kThetaZy]);
+  const std::vector<std::string> zy = CsvCells(lines[1 + estimators::kThetaZy]);
   ASSERT_EQ(zy.size(), 18u);
   EXPECT_EQ(zy[3], "0");
   EXPECT_TRUE(zy[11].empty() && zy[12].empty() && zy[13].empty()) << lines[8];
   EXPECT_FALSE(zy[14].empty() || zy[15].empty() || zy[16].empty() || zy[17].empty())
       << lines[8];
-  const std::vector<std::string> zx = Cells(lines[1 + estimators::kThetaZx]);
+  const std::vector<std::string> zx = CsvCells(lines[1 + estimators::kThetaZx]);
   ASSERT_EQ(zx.size(), 18u);
   EXPECT_TRUE(zx[14].empty() && zx[15].empty() && zx[16].empty() && zx[17].empty())
       << lines[9];
@@ -238,7 +230,7 @@ TEST(Summary, NoConvergedFitLeavesTheStatisticsEmpty) {
     const std::vector<std::string> lines = Lines(csv.str());
     ASSERT_EQ(lines.size(), 10u);
     for (std::size_t k = 1; k < lines.size(); ++k) {
-      const std::vector<std::string> cells = Cells(lines[k]);
+      const std::vector<std::string> cells = CsvCells(lines[k]);
       ASSERT_EQ(cells.size(), 18u) << lines[k];
       EXPECT_EQ(cells[5], "0");
       EXPECT_EQ(cells[6], std::to_string(acc.failed()));

@@ -2,8 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "experiments/config/config_error.h"
 #include "experiments/config/study_config.h"
@@ -62,6 +65,40 @@ TEST(RunStudy, SummaryHasOneRowPerSensorParameterAxisAndNoNaN) {
   EXPECT_EQ(summary.find("inf"), std::string::npos);
   EXPECT_NE(summary.find("gyroscope,nonorthogonality,zx,0.02,deg,300,0,"),
             std::string::npos);
+}
+
+// weighting: full under results/convergence_drift's drift at 20000 samples: each
+// RMS sits on the full-noise bound. M = 1000 trials: RMS / bound has a relative
+// standard error of 1 / sqrt(2M) = 2.2 % for an efficient estimator; k = 5 of it.
+// The white bound is far below (the drift dominates): the two columns differ.
+TEST(RunStudy, FullWeightUnderDriftSitsOnTheFullNoiseBound) {
+  const StudyConfig config = ParseStudyConfig(
+      kStudy, "<test>",
+      {"samples_per_position=20000", "transition_s=10",
+       "accelerometer.noise.bias_instability_mg=0.2",
+       "accelerometer.noise.bias_instability_tau_s=100",
+       "accelerometer.noise.random_walk_mg_per_sqrt_s=0.02",
+       "gyroscope.noise.bias_instability_dps=0.015",
+       "gyroscope.noise.bias_instability_tau_s=100",
+       "gyroscope.noise.random_walk_dps_per_sqrt_s=0.002",
+       "accelerometer.weighting=full", "gyroscope.weighting=full"});
+  const auto dir = FreshTempDir("test_full_weight");
+  RunInto(config, dir, 2);
+  const std::vector<std::string> lines = Lines(ReadFile(dir / "summary.csv"));
+  ASSERT_EQ(lines.size(), 19u);
+  const std::vector<std::string> header = CsvCells(lines[0]);
+  const auto column = [&](const std::string& name) {
+    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) -
+                                    header.begin());
+  };
+  const std::size_t white = column("crlb_std"), full = column("crlb_full_noise_std"),
+                    ratio = column("rms_to_crlb_full_noise");
+  ASSERT_LT(ratio, header.size());
+  for (std::size_t k = 1; k < lines.size(); ++k) {
+    const std::vector<std::string> cells = CsvCells(lines[k]);
+    EXPECT_NEAR(std::stod(cells[ratio]), 1.0, 5.0 / std::sqrt(2.0 * 1000)) << lines[k];
+    EXPECT_GT(std::stod(cells[full]), 1.5 * std::stod(cells[white])) << lines[k];
+  }
 }
 
 // MPM needs more positions than its nine parameters: with nine, every fit fails as

@@ -72,14 +72,6 @@ TEST(SensorSetup, TheDesignAndTheGeneratorTakeEveryVisitsCount) {
   }
 }
 
-// The columns of a summary.csv row.
-std::vector<std::string> Cells(const std::string& row) {
-  std::vector<std::string> cells;
-  std::istringstream in(row);
-  for (std::string cell; std::getline(in, cell, ',');) cells.push_back(cell);
-  return cells;
-}
-
 // M = 2000 trials: every parameter's RMS error over the CRLB of the counted design
 // within 1 +- k / sqrt(2M) (the RMS of M normal errors has relative sd 1/sqrt(2M);
 // the bias and excess variance of the fits are O(s_i^2 / K^2) < 1e-5 here), k = 4.5:
@@ -95,11 +87,11 @@ TEST(SensorSetup, AMonteCarloRunMatchesTheBoundOfTheCounts) {
   RunStudy(CountedStudy(dir, kTrials), options);
   const std::vector<std::string> rows = Lines(ReadFile(dir / "out" / "summary.csv"));
   ASSERT_EQ(rows.size(), 1u + 18u);
-  const std::vector<std::string> header = Cells(rows[0]);
+  const std::vector<std::string> header = CsvCells(rows[0]);
   ASSERT_EQ(header[5], "trials_ok");
   ASSERT_EQ(header[15], "rms_to_crlb");
   for (std::size_t r = 1; r < rows.size(); ++r) {
-    const std::vector<std::string> cells = Cells(rows[r]);
+    const std::vector<std::string> cells = CsvCells(rows[r]);
     ASSERT_EQ(cells[5], std::to_string(kTrials)) << rows[r];
     EXPECT_NEAR(std::stod(cells[15]), 1.0, kK / std::sqrt(2.0 * kTrials)) << rows[r];
   }
