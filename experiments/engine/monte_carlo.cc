@@ -95,10 +95,10 @@ BlockResult RunBlock(const PlanPoint& point, std::int64_t begin, std::int64_t en
         throw BlockAbandoned{};
       }
       const estimators::Estimate estimate =
-          setup.full_weight ? estimators::SolveGaussHelmertNorm(ws.observations, setup.K,
-                                                                *setup.full_weight)
-                            : estimators::Calibrate(setup.method, ws.observations,
-                                                    setup.K);
+          setup.full_weight
+              ? estimators::SolveGaussHelmertNorm(ws.observations, setup.K,
+                                                  *setup.full_weight)
+              : estimators::Calibrate(setup.method, ws.observations, setup.K);
       result.accumulator.sensors[s].Add(estimate,
                                         setup.generator.options().truth.model.xi());
       if (point.keep_trials) {

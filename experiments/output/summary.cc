@@ -25,10 +25,16 @@ constexpr std::string_view kSummaryColumns[] = {"sensor",
                                                 "rms_to_crlb",
                                                 "crlb_full_noise_std",
                                                 "rms_to_crlb_full_noise"};
-constexpr std::string_view kCrlbColumns[] = {
-    "sensor",   "parameter",         "axis",      "true_value", "unit",
-    "crlb_std", "relative_crlb_pct", "observable", "crlb_full_noise_std",
-    "relative_crlb_full_noise_pct"};
+constexpr std::string_view kCrlbColumns[] = {"sensor",
+                                             "parameter",
+                                             "axis",
+                                             "true_value",
+                                             "unit",
+                                             "crlb_std",
+                                             "relative_crlb_pct",
+                                             "observable",
+                                             "crlb_full_noise_std",
+                                             "relative_crlb_full_noise_pct"};
 constexpr std::string_view kCriteriaColumns[] = {
     "position_set", "positions",   "samples_per_position", "sensor",
     "method",       "rank",        "unobservable",         "d_criterion",
@@ -132,8 +138,9 @@ void WriteCrlbCsv(std::ostream& out, const std::vector<CrlbRow>& rows) {
     out << r.sensor << ',' << r.label.parameter << ',' << r.label.axis << ','
         << FormatNumber(r.true_value) << ',' << r.label.unit << ','
         << FormatNumber(r.crlb_std) << ',' << FormatNumber(r.relative_crlb_pct) << ','
-        << ObservabilityName(r.observability) << ',' << FormatNumber(r.crlb_full_noise_std)
-        << ',' << FormatNumber(r.relative_crlb_full_noise_pct) << '\n';
+        << ObservabilityName(r.observability) << ','
+        << FormatNumber(r.crlb_full_noise_std) << ','
+        << FormatNumber(r.relative_crlb_full_noise_pct) << '\n';
   }
 }
 

@@ -101,10 +101,10 @@ RunFingerprint StudyFingerprint(const StudyConfig& study, std::int64_t block_siz
 
 struct PointResult {
   const StudyPoint* point = nullptr;
-  StudyAccumulator accumulator;          // over the trials done
-  std::vector<SensorBounds> bounds;      // per sensor
-  bool complete = false;                 // all its trials done
-  std::vector<SummaryRow> rows;          // sensors x parameters
+  StudyAccumulator accumulator;      // over the trials done
+  std::vector<SensorBounds> bounds;  // per sensor
+  bool complete = false;             // all its trials done
+  std::vector<SummaryRow> rows;      // sensors x parameters
 };
 
 struct StudyRun {

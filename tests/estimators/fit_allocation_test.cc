@@ -4,26 +4,44 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
-#include <cstdlib>
-#include <new>
+#include <cstddef>
 #include <vector>
 
 #include "estimators/gauss_helmert.h"
 #include "tests/estimators/test_designs.h"
 
-// Not inlined, so that GCC does not pair malloc with a delete-expression and warn
-// (-Wmismatched-new-delete).
+// Counts every call of the C allocator, through which operator new and Eigen's
+// dynamic matrices (std::malloc) both allocate: malloc, calloc and realloc are
+// replaced by counting forwards to glibc's own, as glibc allows for a program
+// ("Replacing malloc" in its manual). Not under AddressSanitizer, which replaces
+// them itself: the test is skipped there.
 namespace {
 std::atomic<long> g_allocations{0};
 }  // namespace
 
-[[gnu::noinline]] void* operator new(std::size_t size) {
+#if !defined(__SANITIZE_ADDRESS__)
+#define MPCAL_COUNTS_ALLOCATIONS 1
+extern "C" {
+void* __libc_malloc(std::size_t size);
+void* __libc_calloc(std::size_t count, std::size_t size);
+void* __libc_realloc(void* p, std::size_t size);
+void __libc_free(void* p);
+
+void* malloc(std::size_t size) {
   g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
+  return __libc_malloc(size);
 }
-[[gnu::noinline]] void operator delete(void* p) noexcept { std::free(p); }
-[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void* calloc(std::size_t count, std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_calloc(count, size);
+}
+void* realloc(void* p, std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_realloc(p, size);
+}
+void free(void* p) { __libc_free(p); }
+}
+#endif
 
 namespace mpcal::estimators::testing {
 namespace {
@@ -40,10 +58,10 @@ PositionCovariance Correlated(int n) {
   return PositionCovariance(C);
 }
 
-TEST(FitAllocation, WarmFitsDoNotAllocate) {
-  const PositionCovariance C = Correlated(26);
-  std::vector<std::vector<StaticObservation>> trials;
-  for (std::uint64_t t = 0; t < 5; ++t) trials.push_back(NoisyTable1Trial(3, t));
+// Checks the fits of `trials` (one design) after a first one: none allocates.
+void ExpectWarmFitsDoNotAllocate(
+    const std::vector<std::vector<StaticObservation>>& trials) {
+  const PositionCovariance C = Correlated(static_cast<int>(trials[0].size()));
   for (const bool full : {false, true}) {
     const auto fit = [&](const std::vector<StaticObservation>& obs) {
       return full ? SolveGaussHelmertNorm(obs, kGravity, C)
@@ -52,14 +70,29 @@ TEST(FitAllocation, WarmFitsDoNotAllocate) {
     const long cold = g_allocations.load();
     ASSERT_TRUE(fit(trials[0]).ok());  // warms the thread's positions
     const long before = g_allocations.load();
+    long steps = 0;
+    for (std::size_t t = 1; t < trials.size(); ++t) steps += fit(trials[t]).iterations;
+    const long after = g_allocations.load();
     EXPECT_GT(before, cold) << "the first fit sizes its arrays: the counter counts";
-    for (std::size_t t = 1; t < trials.size(); ++t) {
-      const Estimate e = fit(trials[t]);
-      EXPECT_TRUE(e.ok()) << e.message;
-      EXPECT_GE(e.iterations, 2);  // the fits took steps
-    }
-    EXPECT_EQ(g_allocations.load(), before) << (full ? "full" : "diagonal");
+    EXPECT_EQ(after, before) << (full ? "full" : "diagonal");
+    EXPECT_GE(steps, 2 * static_cast<long>(trials.size() - 1));  // the fits took steps
   }
+}
+
+// Cube26 (Eigen's unblocked Cholesky, n < 32) and 60 positions (blocked), each a
+// new size for the thread.
+TEST(FitAllocation, WarmFitsDoNotAllocate) {
+#if !defined(MPCAL_COUNTS_ALLOCATIONS)
+  GTEST_SKIP() << "AddressSanitizer replaces the allocator";
+#endif
+  std::vector<std::vector<StaticObservation>> cube26, random60;
+  for (std::uint64_t t = 0; t < 5; ++t) cube26.push_back(NoisyTable1Trial(3, t));
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    random60.push_back(NoiseFreeObservations(Table1Accelerometer(),
+                                             RandomDirections(60, seed), kGravity));
+  }
+  ExpectWarmFitsDoNotAllocate(cube26);
+  ExpectWarmFitsDoNotAllocate(random60);
 }
 
 }  // namespace

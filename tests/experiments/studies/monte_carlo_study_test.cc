@@ -72,16 +72,16 @@ TEST(RunStudy, SummaryHasOneRowPerSensorParameterAxisAndNoNaN) {
 // standard error of 1 / sqrt(2M) = 2.2 % for an efficient estimator; k = 5 of it.
 // The white bound is far below (the drift dominates): the two columns differ.
 TEST(RunStudy, FullWeightUnderDriftSitsOnTheFullNoiseBound) {
-  const StudyConfig config = ParseStudyConfig(
-      kStudy, "<test>",
-      {"samples_per_position=20000", "transition_s=10",
-       "accelerometer.noise.bias_instability_mg=0.2",
-       "accelerometer.noise.bias_instability_tau_s=100",
-       "accelerometer.noise.random_walk_mg_per_sqrt_s=0.02",
-       "gyroscope.noise.bias_instability_dps=0.015",
-       "gyroscope.noise.bias_instability_tau_s=100",
-       "gyroscope.noise.random_walk_dps_per_sqrt_s=0.002",
-       "accelerometer.weighting=full", "gyroscope.weighting=full"});
+  const StudyConfig config =
+      ParseStudyConfig(kStudy, "<test>",
+                       {"samples_per_position=20000", "transition_s=10",
+                        "accelerometer.noise.bias_instability_mg=0.2",
+                        "accelerometer.noise.bias_instability_tau_s=100",
+                        "accelerometer.noise.random_walk_mg_per_sqrt_s=0.02",
+                        "gyroscope.noise.bias_instability_dps=0.015",
+                        "gyroscope.noise.bias_instability_tau_s=100",
+                        "gyroscope.noise.random_walk_dps_per_sqrt_s=0.002",
+                        "accelerometer.weighting=full", "gyroscope.weighting=full"});
   const auto dir = FreshTempDir("test_full_weight");
   RunInto(config, dir, 2);
   const std::vector<std::string> lines = Lines(ReadFile(dir / "summary.csv"));
