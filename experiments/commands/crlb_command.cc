@@ -10,7 +10,7 @@ namespace mpcal::experiments {
 CLI::App* AddCrlbCommand(CLI::App& app, CrlbArgs& args) {
   CLI::App* crlb = app.add_subcommand(
       "crlb",
-      "print the Cramer-Rao bound of the study's design and write crlb.csv; no "
+      "print the Cramer-Rao bound of the study's design and write crlb.csv (and positions.csv); no "
       "simulation");
   AddStudyArgs(*crlb, args.study);
   return crlb;

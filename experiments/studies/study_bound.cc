@@ -7,6 +7,7 @@
 #include "experiments/output/report.h"
 #include "experiments/output/summary.h"
 #include "experiments/studies/sensor_setup.h"
+#include "sim/position_set.h"
 
 namespace mpcal::experiments {
 
@@ -25,6 +26,14 @@ std::string WriteStudyBound(const StudyConfig& config,
   EnsureDirectory(out_dir);
   WriteFileAtomically(out_dir / "crlb.csv", csv.str());
   WriteFileAtomically(out_dir / "criteria.csv", criteria_csv.str());
+  // The mounts in the order the study visits them, as `positions:` reads them back:
+  // under drift their order changes the bound, and this is the file to reorder.
+  WriteFileAtomically(
+      out_dir / "positions.csv",
+      sim::PositionSetCsv(config.positions.directions,
+                          "positions " + config.positions.name + " of study " +
+                              config.name + ", in the order visited",
+                          config.positions.samples));
   return RenderCrlbTable(config, rows, criteria);
 }
 

@@ -3,7 +3,10 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "estimators/design_scores.h"
 #include "experiments/config/study_config.h"
@@ -50,6 +53,40 @@ TEST(CrlbCommand, WritesTheBoundAndTheDesignScores) {
     EXPECT_EQ(criteria[k + 1], expected);
     EXPECT_NE(table.find(FormatNumber(scores.criteria->a)), std::string::npos) << table;
   }
+}
+
+// positions.csv lists the mounts in the order visited, in the format `positions:`
+// reads: a study of that file has the same bound under drift, where the order
+// matters, to the digits of the file (9 significant digits of each component move
+// a bound by ~1e-9 of itself; 1e-7 is wide); the file reversed has another.
+TEST(CrlbCommand, WritesThePositionsInTheOrderVisited) {
+  const std::vector<std::string> drift = {
+      "transition_s=10", "accelerometer.noise.random_walk_mg_per_sqrt_s=0.02",
+      "gyroscope.noise.random_walk_dps_per_sqrt_s=0.002"};
+  const StudyConfig c = ParseStudyConfig(kStudy, "crlb.yaml", drift);
+  const TempDir dir = FreshTempDir("crlb_positions");
+  WriteStudyBound(c, dir);
+  const std::vector<std::string> lines = Lines(ReadFile(dir / "positions.csv"));
+  ASSERT_EQ(lines.size(), 2u + 26u);
+  EXPECT_EQ(lines[1], "x,y,z");
+  EXPECT_EQ(lines[2], "1,0,0");  // cube26 begins with +x
+  std::vector<std::string> with_file = drift;
+  with_file.push_back("positions=" + (dir / "positions.csv").string());
+  const StudyConfig again = ParseStudyConfig(kStudy, "crlb.yaml", with_file);
+  const SensorBounds a = SensorBoundsOf(c, c.sensors[0]);
+  const SensorBounds b = SensorBoundsOf(again, again.sensors[0]);
+  for (int j = 0; j < estimators::kNumParams; ++j) {
+    EXPECT_NEAR(b.full_noise.std[j], a.full_noise.std[j], 1e-7 * a.full_noise.std[j]);
+  }
+  std::string reversed = lines[0] + "\n" + lines[1] + "\n";
+  for (std::size_t k = lines.size() - 1; k >= 2; --k) reversed += lines[k] + "\n";
+  const fs::path reversed_path = dir / "reversed.csv";
+  std::ofstream(reversed_path) << reversed;
+  with_file.back() = "positions=" + reversed_path.string();
+  const StudyConfig backwards = ParseStudyConfig(kStudy, "crlb.yaml", with_file);
+  const SensorBounds r = SensorBoundsOf(backwards, backwards.sensors[0]);
+  EXPECT_GT((r.full_noise.std - a.full_noise.std).cwiseAbs().maxCoeff(),
+            1e-3 * a.full_noise.std.minCoeff());
 }
 
 // A design that cannot see every parameter: a clear row with the unobservable
