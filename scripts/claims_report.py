@@ -160,13 +160,52 @@ def allan_minima(folders):
     return out
 
 
-def claim2(a, white, drift, minima):
+def plateau_origin(drift, drift_full, lo=7000, hi=20000):
+    """Is the drift plateau of SF_x in the data (the full-noise bound flattens) or in
+    the paper's estimator (only its diagonal G does)? Lines and a verdict."""
+    out, in_data = [], []
+    for sensor in ("accelerometer", "gyroscope"):
+        rows = {int(r["samples_per_position"]): r
+                for r in rows_of(drift, sensor, "scale_factor", "x")}
+        if lo not in rows or hi not in rows or num(rows[lo]["crlb_full_noise_std"]) is None:
+            continue
+        bound = num(rows[hi]["crlb_full_noise_std"]) / num(rows[lo]["crlb_full_noise_std"])
+        diagonal = num(rows[hi]["rms_error"]) / num(rows[lo]["rms_error"])
+        full = None
+        if drift_full is not None:
+            f = {int(r["samples_per_position"]): r
+                 for r in rows_of(drift_full, sensor, "scale_factor", "x")}
+            full = num(f[hi]["rms_error"]) / num(f[lo]["rms_error"])
+        in_data.append(bound > 0.9)
+        out.append(f"- With drift, {sensor}: from N = {lo} to {hi} the bound under the whole "
+                   f"noise model on SF_x changes by a factor {fmt(bound)} (white noise alone: "
+                   f"{fmt(math.sqrt(lo / hi))}); the paper's diagonal G's RMS by {fmt(diagonal)}"
+                   + (f", the full-weight fit's by {fmt(full)}" if full is not None else "")
+                   + ".")
+    if not in_data:
+        return out, ""
+    if all(in_data):
+        verdict = ("The plateau is **in the data**: the Cramér–Rao bound under the drift "
+                   "itself stops falling (it gains under 10 % from 7000 to 20000 samples), so "
+                   "no estimator can do better by averaging longer; the paper's estimator "
+                   "only adds a loss of its own on top (results/drift/report.md).")
+    elif not any(in_data):
+        verdict = ("The plateau is **in the estimator**: the bound under the drift still "
+                   "falls by more than 10 % from 7000 to 20000 samples.")
+    else:
+        verdict = "The plateau is in the data for one sensor and in the estimator for the other."
+    return out, verdict
+
+
+def claim2(a, white, drift, minima, drift_full=None):
     out = ["## 2. Beyond ~7000 samples there is no significant improvement", "",
            "> Accuracy grows with the sample size per position, but beyond ~7000 samples there "
            "is no significant improvement.", "",
            f"Studies: `{a.white}` (white noise)" +
            (f", `{a.drift}` (white noise + bias instability + rate random walk, positions "
-            "held in sequence with transitions)" if drift is not None else "") + ".", ""]
+            "held in sequence with transitions)" if drift is not None else "") +
+           (f", `{a.drift_full}` (the same with the full-weight fit)"
+            if drift_full is not None else "") + ".", ""]
     for label, summary in (("white", white), ("drift", drift)):
         if summary is None:
             continue
@@ -183,6 +222,8 @@ def claim2(a, white, drift, minima):
                    f"{fmt(dev)} {unit} at τ = {fmt(tau)} s, i.e. {fmt(tau * 819.2)} samples at "
                    "819.2 Hz: averaging longer than this lets drift outweigh the averaged "
                    "white noise.")
+    origin_lines, origin = plateau_origin(drift, drift_full) if drift is not None else ([], "")
+    out += origin_lines
     out += ["", "Verdict — " + plateau_verdict(white, "under white noise")]
     if drift is not None:
         verdict = plateau_verdict(drift, "With drift")
@@ -191,6 +232,8 @@ def claim2(a, white, drift, minima):
             out[-1] += (" So the claim holds only with time-correlated noise, and the sample "
                         "count where it sets in follows the noise (compare the best N on the "
                         "grid with the Allan minimum above), not a universal 7000.")
+        if origin:
+            out[-1] += " " + origin
     else:
         out[-1] += " The drift study was not run: the condition under which it might hold is untested."
     return out + [""]
@@ -276,6 +319,7 @@ def main():
     for name in ("--informativeness", "--white", "--table2", "--table3", "--out"):
         ap.add_argument(name, required=True)
     ap.add_argument("--drift", help="output folder of the drift sweep, if run")
+    ap.add_argument("--drift-full", help="the same sweep with weighting: full, if run")
     ap.add_argument("--rig", help="the folder of the rig_errors studies, if run")
     ap.add_argument("--allan", nargs="*", default=[],
                     help="output folders of mpcal allan for the drift noise model")
@@ -283,10 +327,12 @@ def main():
     white = read(os.path.join(a.white, "summary.csv"))
     slopes = read(os.path.join(a.white, "slopes.csv"))
     drift = read(os.path.join(a.drift, "summary.csv")) if a.drift else None
+    drift_full = read(os.path.join(a.drift_full, "summary.csv")) if a.drift_full else None
     text = ["# The paper's conclusions, tested", "",
             "Generated by `scripts/reproduce` from the committed studies named in each section "
             "(scripts/claims_report.py reads only their CSV outputs).", "",
-            *claim1(a), *claim2(a, white, drift, allan_minima(a.allan)), *claim3(a, white, slopes), *claim4(a)]
+            *claim1(a), *claim2(a, white, drift, allan_minima(a.allan), drift_full),
+            *claim3(a, white, slopes), *claim4(a)]
     with open(a.out, "w") as f:
         f.write("\n".join(text) + "\n")
 

@@ -8,10 +8,10 @@
 namespace mpcal::experiments {
 
 CLI::App* AddCrlbCommand(CLI::App& app, CrlbArgs& args) {
-  CLI::App* crlb = app.add_subcommand(
-      "crlb",
-      "print the Cramer-Rao bound of the study's design and write crlb.csv (and positions.csv); no "
-      "simulation");
+  CLI::App* crlb = app.add_subcommand("crlb",
+                                      "print the Cramer-Rao bound of the study's design "
+                                      "and write crlb.csv (and positions.csv); no "
+                                      "simulation");
   AddStudyArgs(*crlb, args.study);
   return crlb;
 }

@@ -9,6 +9,7 @@
 #include "experiments/output/report.h"
 #include "experiments/output/summary.h"
 #include "experiments/studies/sensor_setup.h"
+#include "sim/mean_covariance.h"
 
 namespace mpcal::experiments {
 namespace {
@@ -19,13 +20,20 @@ struct Slope {
   double value = 0.0, half_width = 0.0;
   int points = 0;
 };
+// What a slope is fitted to: the Monte Carlo RMS, or one of the two bounds.
+enum class SlopeOf { kRms, kWhiteBound, kFullNoiseBound };
+
 Slope FitSlope(const std::vector<const PointResult*>& points, std::size_t row,
-               bool use_bound) {
+               SlopeOf of) {
   double sw = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
   Slope s;
+  const bool use_bound = of != SlopeOf::kRms;
   for (const PointResult* p : points) {
     const SummaryRow& r = p->rows[row];
-    const std::optional<double> y = use_bound ? r.bound.crlb_std : r.rms_error;
+    const std::optional<double> y = of == SlopeOf::kRms ? r.rms_error
+                                    : of == SlopeOf::kWhiteBound
+                                        ? r.bound.crlb_std
+                                        : r.bound.crlb_full_noise_std;
     if (!y || *y <= 0) continue;
     double w = 1.0;
     if (!use_bound) {
@@ -55,19 +63,23 @@ Slope FitSlope(const std::vector<const PointResult*>& points, std::size_t row,
 
 std::string SlopesCsv(const std::vector<const PointResult*>& points) {
   std::ostringstream out;
-  constexpr std::string_view kColumns[] = {"sensor",        "parameter", "axis",
-                                           "points",        "slope",     "slope_ci_low",
-                                           "slope_ci_high", "crlb_slope"};
+  constexpr std::string_view kColumns[] = {
+      "sensor",        "parameter",  "axis",
+      "points",        "slope",      "slope_ci_low",
+      "slope_ci_high", "crlb_slope", "crlb_full_noise_slope"};
   WriteCsvHeader(out, kColumns);
   for (std::size_t k = 0; k < points.front()->rows.size(); ++k) {
     const SummaryRow& r = points.front()->rows[k];
-    const Slope mc = FitSlope(points, k, false), bound = FitSlope(points, k, true);
+    const Slope mc = FitSlope(points, k, SlopeOf::kRms),
+                bound = FitSlope(points, k, SlopeOf::kWhiteBound),
+                full = FitSlope(points, k, SlopeOf::kFullNoiseBound);
     const bool ok = mc.points >= 2;
     out << r.bound.sensor << ',' << r.bound.label.parameter << ',' << r.bound.label.axis
         << ',' << mc.points << ',' << (ok ? FormatNumber(mc.value) : "") << ','
         << (ok ? FormatNumber(mc.value - mc.half_width) : "") << ','
         << (ok ? FormatNumber(mc.value + mc.half_width) : "") << ','
-        << (bound.points >= 2 ? FormatNumber(bound.value) : "") << '\n';
+        << (bound.points >= 2 ? FormatNumber(bound.value) : "") << ','
+        << (full.points >= 2 ? FormatNumber(full.value) : "") << '\n';
   }
   return out.str();
 }
@@ -76,11 +88,17 @@ std::string SlopesCsv(const std::vector<const PointResult*>& points) {
 std::string Report(const StudyConfig& config, const RunStudyOptions& options,
                    const StudyRun& run, const std::string& slopes_csv) {
   const std::vector<const PointResult*> points = CompletePoints(run);
+  const bool correlated = std::any_of(
+      config.sensors.begin(), config.sensors.end(),
+      [](const SensorStudyConfig& c) { return sim::CorrelatesPositions(c.noise); });
   std::ostringstream s;
   s << "# Study `" << config.name << "` (sample_size_sweep)\n\n"
     << MadeBy(options.study_command) << " Trials per point: " << config.trials
-    << "; positions `" << config.positions.name
-    << "`.\n\nRelative RMS error, % (relative CRLB, %):\n\n| N |";
+    << "; positions `" << config.positions.name << "`.\n\nRelative RMS error, % "
+    << (correlated
+            ? "(relative CRLB under white noise, %; under the whole noise model, %)"
+            : "(relative CRLB, %)")
+    << ":\n\n| N |";
   const std::vector<SummaryRow>& first = points.front()->rows;
   for (const SummaryRow& r : first) {
     s << ' ' << r.bound.sensor.substr(0, 5) << ' ' << r.bound.label.parameter.substr(0, 5)
@@ -93,7 +111,11 @@ std::string Report(const StudyConfig& config, const RunStudyOptions& options,
     s << "| " << p->point->label << " |";
     for (const SummaryRow& r : p->rows) {
       s << ' ' << FormatNumber(r.relative_rms_pct).substr(0, 6) << " ("
-        << FormatNumber(r.bound.relative_crlb_pct).substr(0, 6) << ") |";
+        << FormatNumber(r.bound.relative_crlb_pct).substr(0, 6);
+      if (correlated) {
+        s << "; " << FormatNumber(r.bound.relative_crlb_full_noise_pct).substr(0, 6);
+      }
+      s << ") |";
     }
     s << '\n';
   }

@@ -76,10 +76,12 @@ TEST(SampleSizeSweep, SlopesFollowTheInverseSquareRootLaw) {
     for (int i = 0; std::getline(row, field, ','); ++i) {
       if (i >= 4) v.push_back(std::stod(field));
     }
-    ASSERT_EQ(v.size(), 4u) << slopes[k];  // slope, low, high, crlb_slope
+    // slope, low, high, crlb_slope, crlb_full_noise_slope
+    ASSERT_EQ(v.size(), 5u) << slopes[k];
     const double half = (v[2] - v[1]) / 2 * (4.5 / 1.959963984540054);
     EXPECT_NEAR(v[0], -0.5, half) << slopes[k];
     EXPECT_NEAR(v[3], -0.5, 1e-9) << slopes[k];  // the bound is exactly sigma/sqrt(N)
+    EXPECT_EQ(v[4], v[3]) << slopes[k];  // white noise: the full-noise bound is it
   }
   const auto summary = Lines(ReadFile(dir / "summary.csv"));
   EXPECT_EQ(summary.size(), 1u + 3u * 9u);
