@@ -3,24 +3,12 @@
 studies that test it, with the measured numbers and a verdict. Reads only the CSV
 outputs of mpcal (summary.csv, slopes.csv, crlb.csv) and the paper's tables."""
 import argparse
-import csv
 import math
 import os
 
+from result_tables import fmt, num, read
+
 Z95 = 1.959963984540054
-
-
-def read(path):
-    with open(path, newline="") as f:
-        return list(csv.DictReader(f))
-
-
-def num(text):
-    return float(text) if text not in ("", None) else None
-
-
-def fmt(x, digits=3):
-    return "–" if x is None else f"{x:.{digits}g}"
 
 
 def rows_of(summary, sensor, parameter, axis):

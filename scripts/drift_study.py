@@ -13,29 +13,16 @@
 The bound is `mpcal crlb`'s (crlb.csv, full-noise columns); the Monte Carlo is
 `mpcal run`'s. Every mpcal command run is listed in the report."""
 import argparse
-import csv
 import math
 import os
 import random
 import subprocess
 
 from drift_figures import plot_dwell, plot_sample_size
+from result_tables import fmt, num, read
 
 SENSORS = ("accelerometer", "gyroscope")
 KEY_PARAMETERS = (("scale_factor", "x"), ("bias", "x"), ("nonorthogonality", "zx"))
-
-
-def read(path):
-    with open(path, newline="") as f:
-        return list(csv.DictReader(f))
-
-
-def num(text):
-    return float(text) if text not in ("", None) else None
-
-
-def fmt(x, digits=3):
-    return "–" if x is None else f"{x:.{digits}g}"
 
 
 class Mpcal:

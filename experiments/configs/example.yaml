@@ -16,6 +16,7 @@ write_trials: false           # optional (default false): also write trials.csv
 
 accelerometer:                # optional section; at least one sensor is required
   method: mpm                 # spm | mspm | mpm
+  weighting: diagonal         # optional: diagonal (the paper's G) | full (mpm: the means' covariance under drift)
   gravity_mps2: 9.80665       # optional (default 9.80665): the reference magnitude, > 0
   scale_factor: [5.0e-4, 5.0e-4, 5.0e-4]     # SF_x SF_y SF_z [1]
   bias_mg: [2.0, 2.0, 2.0]                   # b_x b_y b_z [mg], 1 mg = 9.80665e-3 m/s^2
@@ -34,6 +35,7 @@ accelerometer:                # optional section; at least one sensor is require
 
 gyroscope:                    # optional section
   method: mmpm                # spm | mspm | mmpm
+  weighting: diagonal         # optional: diagonal | full (mmpm only)
   turntable_rate_dps: 30.0    # the reference rate [deg/s], non-zero; sign = direction
   scale_factor: [3.0e-4, 3.0e-4, 3.0e-4]     # SF_x SF_y SF_z [1]
   bias_dps: [0.05, 0.05, 0.05]               # b_x b_y b_z [deg/s]

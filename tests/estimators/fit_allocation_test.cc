@@ -54,22 +54,10 @@ void free(void* p) { __libc_free(p); }
 namespace mpcal::estimators::testing {
 namespace {
 
-// A correlated covariance of n positions (a random walk's min(i, j), a common
-// term and a white diagonal).
-PositionCovariance Correlated(int n) {
-  Eigen::MatrixXd C(n, n);
-  for (int i = 0; i < n; ++i) {
-    for (int j = 0; j < n; ++j) {
-      C(i, j) = 1e-9 * (std::min(i, j) + 1) + 4e-9 + (i == j ? 5e-9 : 0.0);
-    }
-  }
-  return PositionCovariance(C);
-}
-
 // Checks the fits of `trials` (one design) after a first one: none allocates.
 void ExpectWarmFitsDoNotAllocate(
     const std::vector<std::vector<StaticObservation>>& trials) {
-  const PositionCovariance C = Correlated(static_cast<int>(trials[0].size()));
+  const PositionCovariance C = DriftLikeCovariance(static_cast<int>(trials[0].size()));
   for (const bool full : {false, true}) {
     const auto fit = [&](const std::vector<StaticObservation>& obs) {
       return full ? SolveGaussHelmertNorm(obs, kGravity, C)

@@ -25,18 +25,6 @@ namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kMg = 1e-3 * kGravity;
 
-// A correlated covariance of n positions: a random walk's min(i, j) plus a common
-// term and a white diagonal, of the size of Table 1's means (~1e-4 m/s^2).
-PositionCovariance DriftLikeCovariance(int n) {
-  Eigen::MatrixXd C(n, n);
-  for (int i = 0; i < n; ++i) {
-    for (int j = 0; j < n; ++j) {
-      C(i, j) = 1e-9 * (std::min(i, j) + 1) + 4e-9 + (i == j ? 5e-9 : 0.0);
-    }
-  }
-  return PositionCovariance(C);
-}
-
 PositionCovariance WhiteCovariance(int n, double variance) {
   return PositionCovariance(Eigen::MatrixXd::Identity(n, n) * variance);
 }

@@ -1,5 +1,6 @@
 #include "tests/estimators/test_designs.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -117,6 +118,16 @@ std::vector<StaticObservation> Cube26WithOneEdgeOff(const CalibrationModel& trut
       NoiseFreeObservations(truth, Cube26Directions(), K);
   obs[6].mean *= 1.01;
   return obs;
+}
+
+PositionCovariance DriftLikeCovariance(int n) {
+  Eigen::MatrixXd C(n, n);
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      C(i, j) = 1e-9 * (std::min(i, j) + 1) + 4e-9 + (i == j ? 5e-9 : 0.0);
+    }
+  }
+  return PositionCovariance(C);
 }
 
 }  // namespace mpcal::estimators::testing

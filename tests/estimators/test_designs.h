@@ -10,6 +10,7 @@
 
 #include "estimators/calibration_model.h"
 #include "estimators/observation.h"
+#include "estimators/position_covariance.h"
 
 namespace mpcal::estimators::testing {
 
@@ -50,5 +51,10 @@ std::vector<StaticObservation> NoisyTable1Trial(std::uint64_t seed, std::uint64_
 // to take (at exact data the face start is the answer).
 std::vector<StaticObservation> Cube26WithOneEdgeOff(const CalibrationModel& truth,
                                                     double K);
+
+// The covariance of n correlated position means, of the size of Table 1's (~1e-4
+// m/s^2): a random walk's 1e-9 min(i + 1, j + 1), a common 4e-9 and a white 5e-9 on
+// the diagonal [m^2/s^4].
+PositionCovariance DriftLikeCovariance(int n);
 
 }  // namespace mpcal::estimators::testing
