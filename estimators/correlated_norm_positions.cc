@@ -29,6 +29,7 @@ void CorrelatedNormPositions::Load(std::span<const StaticObservation> observatio
   M_.resize(n, n);
   w_.resize(n);
   lambda_.resize(n);
+  misclosure_.resize(n);
 }
 
 bool CorrelatedNormPositions::Linearize(const CalibrationModel& model, double K,
@@ -50,10 +51,10 @@ bool CorrelatedNormPositions::Linearize(const CalibrationModel& model, double K,
   if (factor_.info() != Eigen::Success) return false;
   X_ = A_;
   factor_.matrixL().solveInPlace(X_);  // X = R^-1 A
-  lambda_ = w_;
-  factor_.matrixL().solveInPlace(lambda_);  // R^-1 w
-  normal.noalias() = X_.transpose() * X_;   // (9)
-  rhs.noalias() = X_.transpose() * lambda_;
+  misclosure_ = w_;
+  factor_.matrixL().solveInPlace(misclosure_);  // R^-1 w
+  normal.noalias() = X_.transpose() * X_;       // (9)
+  rhs.noalias() = X_.transpose() * misclosure_;
   return true;
 }
 

@@ -41,11 +41,14 @@ class CorrelatedNormPositions {
   // L = l + delta (10).
   void Adjust(const ParamVector& delta);
 
+  // w^T M^-1 w of the last Linearize (true).
+  double WeightedMisclosure() const { return misclosure_.squaredNorm(); }
+
  private:
   const PositionCovariance* covariance_ = nullptr;
   Eigen::MatrixX3d reading_, adjusted_, B_, step_;  // l, L, B, lambda_j B_j
   Eigen::MatrixXd A_, X_, M_;
-  Eigen::VectorXd w_, lambda_;
+  Eigen::VectorXd w_, lambda_, misclosure_;  // misclosure_: R^-1 w
   Eigen::LLT<Eigen::MatrixXd> factor_;
 };
 

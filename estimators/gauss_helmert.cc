@@ -305,4 +305,18 @@ Estimate SolveGaussHelmertNorm(std::span<const StaticObservation> observations, 
   return Iterate(observations, K, options, positions);
 }
 
+std::optional<double> FullWeightVarianceFactor(
+    std::span<const StaticObservation> observations, double K,
+    const PositionCovariance& covariance, const ParamVector& xi) {
+  const auto n = static_cast<int>(observations.size());
+  CorrelatedNormPositions positions;
+  positions.Load(observations, covariance);  // L = l
+  ParamMatrix normal;
+  ParamVector rhs;
+  if (n <= kNumParams || !positions.Linearize(CalibrationModel(xi), K, normal, rhs)) {
+    return std::nullopt;
+  }
+  return positions.WeightedMisclosure() / (n - kNumParams);
+}
+
 }  // namespace mpcal::estimators

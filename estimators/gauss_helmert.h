@@ -2,6 +2,7 @@
 // MPM / MMPM: the Gauss-Helmert (implicit) least squares of [Paper, Eqs. (7)-(10)] on
 // the norm condition (5); gauss_helmert.cc gives the iteration.
 
+#include <optional>
 #include <span>
 
 #include "estimators/estimate.h"
@@ -47,5 +48,15 @@ Estimate SolveGaussHelmertNorm(std::span<const StaticObservation> observations, 
 Estimate SolveGaussHelmertNorm(std::span<const StaticObservation> observations, double K,
                                const PositionCovariance& covariance,
                                const GaussHelmertOptions& options = {});
+
+// The a-posteriori variance factor of a full-weight fit, to first order:
+//   sigma0^2 = w^T M^-1 w / (n - 9),  w_i = F(l_i, xi)  (5),  M = B (I_3 (x) C) B^T
+// at the estimate xi, with the readings themselves (the adjusted observations differ
+// from them by the noise: the difference is of second order in w). Empty for n <= 9
+// (no redundancy) or a degenerate M. Throws std::invalid_argument when C does not
+// have one position per observation.
+std::optional<double> FullWeightVarianceFactor(
+    std::span<const StaticObservation> observations, double K,
+    const PositionCovariance& covariance, const ParamVector& xi);
 
 }  // namespace mpcal::estimators

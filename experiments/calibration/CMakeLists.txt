@@ -5,6 +5,7 @@ add_library(mpcal_calibration
   apply_calibration.cc
   calibration_file.cc
   calibration_report.cc
+  drift_weight.cc
   log_calibration.cc
   log_units.cc
   nominal_scale.cc

@@ -162,6 +162,7 @@ std::string CalibrationJson(const CalibrationResult& result,
             {"intervals_found", result.intervals.size()},
             {"sigma0", std::sqrt(result.diagnostics.variance_factor.value_or(1.0))},
             {"white_noise_per_sample", result.sigma},
+            {"weighting", request.full_weight ? "full" : "diagonal"},
             {"parameters", Parameters(result.estimate.xi.cwiseProduct(f))},
             {"correction", Correction(model, request.scale)},
             {"conventions", Conventions(model, request.scale)},
@@ -175,6 +176,10 @@ std::string CalibrationJson(const CalibrationResult& result,
               {"version", provenance.version},
               {"revision", provenance.revision}}}};
   j.update(Uncertainty(result, f));
+  if (result.random_walk) {
+    j["random_walk_per_sqrt_s"] = result.random_walk->random_walk;  // [SI / sqrt(s)]
+    j["sigma0_full_weight"] = std::sqrt(result.full_weight_variance_factor.value_or(1.0));
+  }
   return j.dump(2) + "\n";
 }
 

@@ -82,6 +82,18 @@ void ResidualSection(std::ostringstream& s, const CalibrationResult& r,
     << ". White noise per sample (pooled over the intervals): " << FormatNumber(r.sigma)
     << " " << SiUnitName(q.scale.sensor) << ". Outliers at a false-alarm rate of "
     << FormatNumber(d.false_alarm_rate) << ": " << d.outliers.size() << ".\n";
+  if (r.random_walk) {
+    s << "\nWeighting full: the intervals above were fitted again, weighted by the "
+         "covariance of their means under the white noise and the random walk K = "
+      << FormatNumber(r.random_walk->random_walk) << " " << SiUnitName(q.scale.sensor)
+      << "/√s measured in the initial static stretch (Allan fit of "
+      << r.random_walk->points << " points); that fit's σ0 = "
+      << (r.full_weight_variance_factor
+              ? FormatNumber(std::sqrt(*r.full_weight_variance_factor))
+              : "– (no redundancy)")
+      << " scales the σ column. The χ² test, the outlier test and the residuals of "
+         "intervals.csv are the diagonal fit's.\n";
+  }
 }
 
 void AlternativesSection(std::ostringstream& s, const CalibrationResult& r,

@@ -242,6 +242,34 @@ std::vector<std::string> Undetermined(const estimators::Crlb& bound, double K) {
   return names;
 }
 
+// The end of the initial static stretch: the samples with t < t_0 + init_static_s.
+std::size_t InitialStretchEnd(std::span<const double> t, double init_static_s) {
+  return static_cast<std::size_t>(
+      std::lower_bound(t.begin(), t.end(), t.front() + init_static_s) - t.begin());
+}
+
+// Fits the chosen intervals again with the full weight (drift_weight.h).
+void RefitWithFullWeight(std::span<const double> t, std::span<const Eigen::Vector3d> si,
+                         const CalibrationRequest& r, Trial& trial,
+                         CalibrationResult& result, const std::string& source) {
+  const RandomWalkFit walk =
+      FitRandomWalk(t, si, InitialStretchEnd(t, r.detection.init_static_s));
+  const estimators::PositionCovariance C(IntervalMeanCovariance(
+      t, trial.intervals, trial.used, trial.sigma, walk.random_walk));
+  const estimators::Estimate full =
+      estimators::SolveGaussHelmertNorm(trial.observations, r.reference, C);
+  if (!full.ok()) {
+    throw CalibrationError(source + ": the full-weight fit failed (" +
+                           std::string(estimators::StatusName(full.status)) +
+                           "): " + full.message);
+  }
+  trial.estimate = full;
+  result.full_weight_variance_factor =
+      estimators::FullWeightVarianceFactor(trial.observations, r.reference, C, full.xi);
+  result.random_walk = walk;
+  result.design.covariance = C;
+}
+
 }  // namespace
 
 int MinimumIntervals(Method method) {
@@ -278,7 +306,11 @@ CalibrationResult CalibrateLog(std::span<const double> t,
   if (request.reject_outliers) {
     trial = RejectOutliers(std::move(trial), request, result.outliers_removed);
   }
+  if (request.full_weight) RefitWithFullWeight(t, si, request, trial, result, source);
+  const std::optional<estimators::PositionCovariance> covariance =
+      result.design.covariance;
   result.design = DesignOf(trial, request);
+  result.design.covariance = covariance;
   result.bound = estimators::ComputeCrlb(
       request.method, estimators::CalibrationModel(trial.estimate.xi), result.design);
   if (const auto names = Undetermined(result.bound, request.reference); !names.empty()) {
@@ -295,8 +327,10 @@ CalibrationResult CalibrateLog(std::span<const double> t,
   result.observations = std::move(trial.observations);
   result.estimate = std::move(trial.estimate);
   result.diagnostics = std::move(*trial.diagnostics);
-  result.covariance = std::max(1.0, result.diagnostics.variance_factor.value_or(1.0)) *
-                      result.bound.covariance;
+  const std::optional<double> factor = request.full_weight
+                                           ? result.full_weight_variance_factor
+                                           : result.diagnostics.variance_factor;
+  result.covariance = std::max(1.0, factor.value_or(1.0)) * result.bound.covariance;
   return result;
 }
 

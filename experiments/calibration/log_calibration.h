@@ -37,6 +37,7 @@
 #include "estimators/fit_diagnostics.h"
 #include "estimators/method.h"
 #include "estimators/observation.h"
+#include "experiments/calibration/drift_weight.h"
 #include "experiments/calibration/log_units.h"
 #include "experiments/logs/static_intervals.h"
 #include "experiments/logs/user_intervals.h"
@@ -66,6 +67,11 @@ struct CalibrationRequest {
   std::optional<std::vector<Eigen::Vector3d>> positions;
   bool reject_outliers = false;
   double false_alarm_rate = 0.01;  // of the outlier test (fit_diagnostics.h)
+  // The norm method only, not with reject_outliers: after the intervals are chosen
+  // (by the diagonal fit's sigma0, as above), fit them again weighted by the
+  // covariance of their means under white noise and the random walk measured in the
+  // initial static stretch (drift_weight.h).
+  bool full_weight = false;
 };
 
 // One candidate threshold of the detector and what its intervals gave.
@@ -98,6 +104,13 @@ struct CalibrationResult {
   // does not explain (motion in an interval, a model error), and inflates it.
   estimators::ParamMatrix covariance = estimators::ParamMatrix::Zero();
   int outliers_removed = 0;
+  // With full_weight: the random walk of the initial stretch (drift_weight.h) and
+  // the full-weight fit's sigma0^2 (FullWeightVarianceFactor), which scales the
+  // reported covariance instead of the diagonal fit's; the design has the
+  // covariance, so the bound is the full-noise one. The diagnostics (and the
+  // threshold's choice) stay those of the diagonal fit.
+  std::optional<RandomWalkFit> random_walk;
+  std::optional<double> full_weight_variance_factor;
 };
 
 // Calibrates from the log's time column t [s] and the sensor's readings (in the

@@ -90,6 +90,12 @@ CLI::App* AddCalibrateCommand(CLI::App& app, CalibrateArgs& args) {
       ->check(CLI::ExistingFile);
   c->add_flag("--reject-outliers", args.reject_outliers,
               "fit again without the intervals the outlier test flags");
+  c->add_option("--weighting", args.weighting,
+                "diagonal (default: the paper's G, white noise) or full: fit the chosen "
+                "intervals again weighted by their means' covariance under the random "
+                "walk measured in the initial static stretch (mpm, mmpm; not with "
+                "--reject-outliers)")
+      ->check(CLI::IsMember({"diagonal", "full"}));
   c->add_option("--trials", args.trials,
                 "trials of the Monte Carlo that predicts this calibration's spread "
                 "(default 2000; 0: none)")
@@ -189,6 +195,17 @@ CalibrationRequest MakeRequest(const CalibrateArgs& a, const RecordedLog& log) {
     }
   }
   r.reject_outliers = a.reject_outliers;
+  r.full_weight = a.weighting == "full";
+  if (r.full_weight && known) {
+    throw ConfigError(
+        "--weighting full is the Gauss-Helmert fit's (mpm, mmpm); --method " + a.method +
+        " has no weight matrix to change");
+  }
+  if (r.full_weight && r.reject_outliers) {
+    throw ConfigError(
+        "--weighting full with --reject-outliers: the outlier test reads each "
+        "interval's residual under the diagonal weight; give one of them");
+  }
   return r;
 }
 

@@ -30,7 +30,8 @@ struct CalibrateArgs {
   std::string intervals_csv;
   std::string positions_csv;
   bool reject_outliers = false;
-  int trials = 2000;  // of the prediction; 0: none
+  std::string weighting = "diagonal";  // diagonal | full (the norm methods)
+  int trials = 2000;                   // of the prediction; 0: none
   int threads = 1;
   std::string command_line;
 };

@@ -1,5 +1,6 @@
 #include "experiments/commands/calibration_study.h"
 
+#include <algorithm>
 #include <numeric>
 #include <sstream>
 
@@ -41,7 +42,23 @@ std::string SensorSection(const CalibrationResult& r, const CalibrationRequest& 
     << "\n  nonorthogonality_deg: " << List(model.theta_rad(), kDegPerRad)
     << "\n  noise:\n    " << (acc ? "white_sigma_mg: " : "white_sigma_dps: ")
     << NumberText(r.sigma * unit) << "\n";
+  if (r.random_walk) {
+    s << "    " << (acc ? "random_walk_mg_per_sqrt_s: " : "random_walk_dps_per_sqrt_s: ")
+      << NumberText(r.random_walk->random_walk * unit) << "\n  weighting: full\n";
+  }
   return s.str();
+}
+
+// The mean time from the last sample of one used interval to the first of the next,
+// less one sample period: the study's transition_s (its gaps are all equal; the
+// log's are not, so a full-weight design approximates them by their mean).
+double MeanTransition(const CalibrationResult& r, double sample_rate_hz) {
+  double sum = 0.0;
+  for (std::size_t k = 1; k < r.used.size(); ++k) {
+    sum += r.intervals[r.used[k]].start_s - r.intervals[r.used[k - 1]].end_s;
+  }
+  const double gaps = static_cast<double>(r.used.size()) - 1.0;
+  return gaps > 0.0 ? std::max(0.0, sum / gaps - 1.0 / sample_rate_hz) : 0.0;
 }
 
 estimators::ParamVector BoundStd(const CalibrationRequest& q,
@@ -65,8 +82,12 @@ std::string CalibrationDesignYaml(const CalibrationResult& result,
        "# predicts how much repeating the calibration would scatter.\n# "
     << made_by << "\n\nstudy: monte_carlo\nname: " << name << "\ntrials: " << trials
     << "\nseed: 1\nnoise_generation: aggregate\npositions: " << positions_csv.string()
-    << "\nsample_rate_hz: " << NumberText(sample_rate_hz) << "\n\n"
-    << SensorSection(result, request);
+    << "\nsample_rate_hz: " << NumberText(sample_rate_hz) << "\n";
+  if (result.random_walk) {
+    s << "transition_s: " << NumberText(MeanTransition(result, sample_rate_hz))
+      << "            # the mean gap between the log's intervals\n";
+  }
+  s << "\n" << SensorSection(result, request);
   return s.str();
 }
 

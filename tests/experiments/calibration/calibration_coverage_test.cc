@@ -107,6 +107,25 @@ TEST(CalibrationCoverage, HandheldAccelerometerMpm) {
       Coverage(study, AccelerometerCountsRequest(), 0, "accelerometer", 20));
 }
 
+// The same under a strong rate random walk (0.3 mg/sqrt(s): ~3 mg over the log,
+// against 0.1 mg of white noise in a 4 s mean), fitted with --weighting full: the
+// walk measured in the initial 35 s (drift_weight.h), the reported sd from the
+// full-weight fit's bound and sigma0. (The diagonal fit is overconfident under such
+// a walk: `mpcal calibrate` of log_handheld.yaml with it covered 50 % of the nine
+// parameters' intervals over 40 seeds, the full weight 97 %.) The full weight's
+// intervals hold the coverage p(r) above, within the same binomial tolerance (the
+// walk's estimate from 35 s adds a scatter to sd_0 that p(r) does not model: the
+// test checks it is small).
+TEST(CalibrationCoverage, HandheldAccelerometerMpmFullWeightUnderRandomWalk) {
+  const StudyConfig study = ExampleStudy(
+      "log_handheld.yaml",
+      {"positions=fibonacci:20", "samples_per_position=400", "log.initial_static_s=35",
+       "accelerometer.noise.random_walk_mg_per_sqrt_s=0.3"});
+  CalibrationRequest request = AccelerometerCountsRequest();
+  request.full_weight = true;
+  ExpectBinomialCoverage(Coverage(study, request, 0, "accelerometer", 20));
+}
+
 // log_turntable.yaml's gyroscope (MMPM at 30 deg/s both ways, raw counts, jitter):
 // cube26, two rotations a pose, 52 intervals, r = 43.
 TEST(CalibrationCoverage, TurntableGyroscopeMmpm) {

@@ -110,6 +110,27 @@ TEST(NoiseFreeLog, TurntableGyroscopeMmpmRecoversTheTruth) {
   ExpectRecovers(result, study.sensors[0].truth, request.reference);
 }
 
+// --weighting full on exact data: the walk measured in a noise-free stretch is 0,
+// the covariance the white one of the noise-free sigma, and the full-weight fit
+// reaches the truth to the same rounding.
+TEST(NoiseFreeLog, FullWeightRecoversTheTruth) {
+  for (const bool gyroscope : {false, true}) {
+    const StudyConfig study =
+        NoiseFree(gyroscope ? kNoiseFreeTurntable : kNoiseFreeHandheld);
+    const SimulatedRecording rec = SimulateRecording(study, study.seed);
+    CalibrationRequest request =
+        gyroscope ? InUnits(TurntableGyroscopeCountsRequest(), LogUnit::kDps)
+                  : InUnits(AccelerometerCountsRequest(), LogUnit::kMps2);
+    request.full_weight = true;
+    const CalibrationResult result =
+        CalibrateLog(rec.log.t, rec.log.series[gyroscope ? 1 : 0], request, "imu.csv");
+    ASSERT_TRUE(result.random_walk.has_value());
+    EXPECT_EQ(result.random_walk->random_walk, 0.0);
+    ASSERT_TRUE(result.design.covariance.has_value());
+    ExpectRecovers(result, study.sensors[0].truth, request.reference);
+  }
+}
+
 // A true dwell: a run of static segments of truth.json with no motion between them
 // (the initial stretch and the first pose's dwell are one), in the log's time.
 struct TrueDwell {

@@ -154,6 +154,16 @@ TEST(CalibrateCommand, BadFlagsNameTheFlagAndWriteNothing) {
   args = CountsArgs(log, dir / "out");
   args.method = "mspm";
   ExpectConfigError(args, {"--method mspm needs --positions"});
+  args = CountsArgs(log, dir / "out");
+  args.weighting = "full";
+  args.reject_outliers = true;
+  ExpectConfigError(args, {"--weighting full with --reject-outliers"});
+  args = CountsArgs(log, dir / "out");
+  args.method = "mspm";
+  args.positions_csv = (dir / "positions.csv").string();
+  WriteFileAtomically(dir / "positions.csv", "x,y,z\n1,0,0\n");
+  args.weighting = "full";
+  ExpectConfigError(args, {"--weighting full is the Gauss-Helmert fit's", "mspm"});
 }
 
 // An unknown unit is refused by the parser (CLI::ParseError: exit 2), before any run;
