@@ -40,8 +40,8 @@ struct CrlbRow {
   ParameterLabel label;
   double true_value = 0.0;
   Observability observability = Observability::kObservable;  // of the white bound
-  std::optional<double> crlb_std;           // white noise
-  std::optional<double> relative_crlb_pct;  // white noise
+  std::optional<double> crlb_std;                            // white noise
+  std::optional<double> relative_crlb_pct;                   // white noise
   std::optional<double> crlb_full_noise_std;
   std::optional<double> relative_crlb_full_noise_pct;
 };
