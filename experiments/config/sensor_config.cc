@@ -273,13 +273,6 @@ SensorStudyConfig ReadSensor(const Field& section, const SensorSpec& spec,
 
 }  // namespace
 
-std::string_view WeightingName(Weighting weighting) {
-  for (const cy::Choice<Weighting>& c : kWeightings) {
-    if (c.value == weighting) return c.name;
-  }
-  return "unknown";
-}
-
 std::vector<SensorStudyConfig> ReadSensors(const Field& root,
                                            const SensorContext& context) {
   std::vector<SensorStudyConfig> sensors;

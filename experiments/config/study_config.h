@@ -27,8 +27,6 @@ namespace mpcal::experiments {
 // the full covariance of the position means under the sensor's whole noise model
 // (sim/mean_covariance.h), which is efficient when drift correlates the positions.
 enum class Weighting { kDiagonal, kFull };
-// "diagonal", "full".
-std::string_view WeightingName(Weighting weighting);
 
 struct SensorStudyConfig {
   sim::SensorKind kind = sim::SensorKind::kAccelerometer;

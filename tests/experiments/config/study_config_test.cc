@@ -179,8 +179,6 @@ TEST(StudyConfig, WeightingIsDiagonalUnlessFullIsAsked) {
       kBase, "test.yaml", {"accelerometer.weighting=full", "gyroscope.weighting=full"});
   EXPECT_EQ(full.sensors[0].weighting, Weighting::kFull);
   EXPECT_EQ(full.sensors[1].weighting, Weighting::kFull);
-  EXPECT_EQ(WeightingName(Weighting::kFull), "full");
-  EXPECT_EQ(WeightingName(Weighting::kDiagonal), "diagonal");
 }
 
 TEST(StudyConfig, NegativeTurntableRateKeepsItsSign) {
