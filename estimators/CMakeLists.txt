@@ -11,15 +11,20 @@ add_library(mpcal_estimators
   estimate.cc
   fit_diagnostics.cc
   gauss_helmert.cc
+  gyro_frame_model.cc
+  gyro_integration.cc
+  integration_data.cc
   known_orientation_lsq.cc
   method.cc
   nonlinear_least_squares.cc
   norm_positions.cc
   position_covariance.cc
+  rotation_integration.cc
   normal_equations.cc
   number_text.cc
   observation_checks.cc
   six_position.cc
+  so3.cc
   sphere_fit.cc
   unit_vector.cc
 )

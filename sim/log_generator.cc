@@ -7,7 +7,9 @@
 #include <stdexcept>
 #include <string>
 
+#include "estimators/gyro_frame_model.h"
 #include "estimators/number_text.h"
+#include "estimators/so3.h"
 #include "estimators/unit_vector.h"
 #include "sim/noise_process.h"
 #include "sim/position_checks.h"
@@ -16,6 +18,9 @@ namespace mpcal::sim {
 namespace {
 
 using estimators::NumberText;
+using estimators::RightJacobian;
+using estimators::RotationExp;
+using estimators::RotationLog;
 
 constexpr double kMaxSamples = std::numeric_limits<int>::max();  // RawWindow's int
 constexpr double kMaxJitter = 0.45;
@@ -72,6 +77,9 @@ void Validate(const LogOptions& options) {
   CheckAtLeast("gravity_mps2", options.gravity_mps2, 0.0, true);
   ValidateTurntable(options);
   ValidateMotion(options.motion);
+  if (!options.gyroscope_rotation_rad.allFinite()) {
+    Reject("gyroscope_rotation_rad", "not finite", "every component must be finite");
+  }
   ValidateNoiseModel(options.accelerometer.noise, options.sample_rate_hz, true,
                      "LogOptions.accelerometer.noise", "LogOptions.sample_rate_hz");
   ValidateNoiseModel(options.gyroscope.noise, options.sample_rate_hz, true,
@@ -113,37 +121,6 @@ void CheckLogLength(const LogOptions& options, std::int64_t initial,
 
 Eigen::Vector3d Up(const Eigen::Quaterniond& q) {
   return q.conjugate() * Eigen::Vector3d::UnitZ();  // up = q^-1 e_z
-}
-
-// exp of a rotation vector v: (cos(|v|/2), sin(|v|/2) v/|v|).
-Eigen::Quaterniond Exp(const Eigen::Vector3d& v) {
-  const double angle = v.norm();
-  if (angle == 0.0) return Eigen::Quaterniond::Identity();
-  Eigen::Quaterniond q;
-  q.w() = std::cos(0.5 * angle);
-  q.vec() = (std::sin(0.5 * angle) / angle) * v;
-  return q;
-}
-
-// The rotation vector of q, of norm in [0, pi].
-Eigen::Vector3d Log(const Eigen::Quaterniond& q) {
-  const Eigen::AngleAxisd angle_axis(q);
-  return angle_axis.angle() * angle_axis.axis();
-}
-
-// J_r(phi) of (RATE). 1 - cos a = 2 sin^2(a/2) (no cancellation); (a - sin a)/a^3
-// cancels for small a, where its series 1/6 - a^2/120 + a^4/5040 is used (the
-// dropped term a^6/362880 < 3e-24 at a < 1e-3).
-Eigen::Matrix3d RightJacobian(const Eigen::Vector3d& phi) {
-  const double a = phi.norm();
-  const double half_sine = std::sin(0.5 * a);
-  const double c1 = a == 0.0 ? 0.5 : 2.0 * half_sine * half_sine / (a * a);
-  const double a2 = a * a;
-  const double c2 =
-      a < 1e-3 ? 1.0 / 6.0 - a2 / 120.0 + a2 * a2 / 5040.0 : (a - std::sin(a)) / (a2 * a);
-  Eigen::Matrix3d k;
-  k << 0.0, -phi.z(), phi.y(), phi.z(), 0.0, -phi.x(), -phi.y(), phi.x(), 0.0;
-  return Eigen::Matrix3d::Identity() - c1 * k + c2 * (k * k);
 }
 
 // The minimal rotation taking unit a to unit b: normalize(1 + a.b, a x b), for
@@ -232,10 +209,10 @@ Eigen::Quaterniond LogTrajectory::AddPhase(Phase phase, std::int64_t samples,
   LogSegment& segment = phase.segment;
   Eigen::Quaterniond end = q;
   if (segment.kind == LogSegment::kMoving) {
-    end = q * Exp(phase.rotation);
+    end = q * RotationExp(phase.rotation);
   } else {
     segment.up = Up(q);
-    end = q * Exp((phase.duration_s * segment.rate_radps) * segment.up);
+    end = q * RotationExp((phase.duration_s * segment.rate_radps) * segment.up);
   }
   phases_.push_back(phase);
   return end;
@@ -274,9 +251,9 @@ Eigen::Quaterniond LogTrajectory::AddMove(int position, const Eigen::Quaterniond
   const double psi =
       options_.motion.twist_deg * kDegree * std::erf(z[9] / std::sqrt(2.0));
   const Eigen::Quaterniond rotation =
-      RotationTaking(a, Up(q), m) * Exp(psi * a);  // R(u_k -> up) exp(psi u_k)
+      RotationTaking(a, Up(q), m) * RotationExp(psi * a);  // R(u_k -> up) exp(psi u_k)
   Phase phase{.segment = {.kind = LogSegment::kMoving, .position = position},
-              .rotation = Log(rotation)};
+              .rotation = RotationLog(rotation)};
   const double scale = options_.motion.handheld_deg * kDegree / std::sqrt(3.0);  // (WB)
   for (int c = 0; c < 3; ++c) {
     phase.wobble[c] = scale * Eigen::Vector3d(z[3 * c], z[3 * c + 1], z[3 * c + 2]);
@@ -300,8 +277,8 @@ LogState LogTrajectory::At(double t_s) const {
   if (segment.kind == LogSegment::kMoving) return MovingState(phase, t_s);
   const double g = options_.gravity_mps2;
   const double angle = (t_s - phase.begin_s) * segment.rate_radps;
-  return LogState{phase.start * Exp(angle * segment.up), segment.rate_radps * segment.up,
-                  g * segment.up};
+  return LogState{phase.start * RotationExp(angle * segment.up),
+                  segment.rate_radps * segment.up, g * segment.up};
 }
 
 // q(t) = q_b exp(s Phi) exp(phi) and w_b by (RATE).
@@ -310,8 +287,9 @@ LogState LogTrajectory::MovingState(const Phase& phase, double t_s) const {
   const double tau = (t_s - phase.begin_s) / d;
   const Profile s = Smoothstep(tau);
   const VectorProfile phi = Wobble(phase.wobble, tau);
-  const Eigen::Quaterniond wobble = Exp(phi.value);
-  const Eigen::Quaterniond q = phase.start * Exp(s.value * phase.rotation) * wobble;
+  const Eigen::Quaterniond wobble = RotationExp(phi.value);
+  const Eigen::Quaterniond q =
+      phase.start * RotationExp(s.value * phase.rotation) * wobble;
   const Eigen::Vector3d rate = wobble.conjugate() * ((s.rate / d) * phase.rotation) +
                                RightJacobian(phi.value) * (phi.rate / d);  // (RATE)
   return LogState{q, rate, options_.gravity_mps2 * Up(q)};
@@ -375,9 +353,13 @@ void AddNoise(const NoiseModel& model, double fs, const RandomKey& key, SensorKi
 
 }  // namespace
 
-SyntheticLog GenerateLog(const LogOptions& options, std::uint64_t seed) {
+SyntheticLog GenerateLog(const LogOptions& options, std::uint64_t seed,
+                         std::uint64_t trial) {
   const LogTrajectory trajectory(options, seed);
   const RandomKey key = MakeRandomKey(seed, 0);
+  const RandomKey noise_key = MakeRandomKey(seed, trial);
+  const estimators::GyroFrameModel gyroscope(options.gyroscope.model,
+                                             options.gyroscope_rotation_rad);
   SyntheticLog log;
   log.t = SampleTimes(options, key, trajectory.num_samples());
   log.accelerometer.resize(log.t.size());
@@ -385,14 +367,28 @@ SyntheticLog GenerateLog(const LogOptions& options, std::uint64_t seed) {
   for (std::size_t k = 0; k < log.t.size(); ++k) {
     const LogState state = trajectory.At(log.t[k]);
     log.accelerometer[k] = options.accelerometer.model.Forward(state.specific_force_mps2);
-    log.gyroscope[k] = options.gyroscope.model.Forward(state.rate_radps);  // (4)
+    log.gyroscope[k] = gyroscope.Forward(state.rate_radps);  // (4), R^T
   }
-  AddNoise(options.accelerometer.noise, options.sample_rate_hz, key,
+  AddNoise(options.accelerometer.noise, options.sample_rate_hz, noise_key,
            SensorKind::kAccelerometer, log.accelerometer);
-  AddNoise(options.gyroscope.noise, options.sample_rate_hz, key, SensorKind::kGyroscope,
-           log.gyroscope);
+  AddNoise(options.gyroscope.noise, options.sample_rate_hz, noise_key,
+           SensorKind::kGyroscope, log.gyroscope);
   log.segments = trajectory.segments();
   return log;
+}
+
+std::vector<estimators::SampleRange> RestRanges(const SyntheticLog& log) {
+  std::vector<estimators::SampleRange> ranges;
+  bool in_rest = false;
+  for (const LogSegment& segment : log.segments) {
+    const bool rest = segment.kind == LogSegment::kStatic;
+    const auto begin = static_cast<std::size_t>(segment.begin);
+    const auto end = static_cast<std::size_t>(segment.end);
+    if (rest && in_rest) ranges.back().end = end;
+    if (rest && !in_rest) ranges.push_back({begin, end});
+    in_rest = rest;
+  }
+  return ranges;
 }
 
 }  // namespace mpcal::sim

@@ -10,8 +10,10 @@
 //
 //   f_b(t) = q(t)^-1 (0, 0, g) = g up(t),   up(t) = q(t)^-1 e_z        [m/s^2]
 //   w_b(t) = vee(q(t)^-1 dq/dt (t)) (twice the vector part)             [rad/s]
-//   readings  l_a = T(xi_a) f_b + b_a + noise,  l_g = T(xi_g) w_b + b_g + noise
-//             [Paper, Eq. (4)]
+//   readings  l_a = T(xi_a) f_b + b_a + noise,  l_g = T(xi_g) R^T w_b + b_g + noise
+//             [Paper, Eq. (4)], R = exp([rho]x) the gyroscope's frame relative to
+//             the accelerometer's (estimators/gyro_frame_model.h; rho = 0: R = I
+//             exactly, the readings of Eq. (4) alone)
 //
 // No Earth rate, no rig error (sim/rig.h): the poses are exactly the positions'
 // directions, up to rounding. The log is a sequence of phases of whole samples, in
@@ -74,9 +76,11 @@
 // draws nothing. Readings are in SI units (m/s^2, rad/s); the conversion to counts
 // is the caller's.
 //
-// Randomness (normal.h), key (seed, trial 0). Every variate has a fixed number in
-// its stream, so turning a feature on or off changes no other bits; the noise and
-// the jitter draw nothing when off, the motion always draws its 12 per move:
+// Randomness (normal.h), key (seed, trial 0), and for the noise (seed, trial): a
+// study's trials share the motion and the sample times (one design) and draw their
+// own noise; trial 0 is the log of `mpcal simulate-log`. Every variate has a fixed number
+// in its stream, so turning a feature on or off changes no other bits; the noise and the
+// jitter draw nothing when off, the motion always draws its 12 per move:
 //   noise    the streams of sim/generator.h's raw mode at position 0 with N = L:
 //            kWhiteRaw, kBiasInstabilityRaw, kRandomWalkRaw (axis * L + k), and
 //            kTurnOnBias, of each sensor (sensor word = SensorKind);
@@ -98,6 +102,7 @@
 #include <optional>
 #include <vector>
 
+#include "estimators/integration_data.h"
 #include "sim/normal.h"
 #include "sim/position_set.h"
 #include "sim/sensor_truth.h"
@@ -126,6 +131,8 @@ struct LogOptions {
   std::optional<double> turntable_rate_radps;
   bool both_directions = false;
   LogMotion motion;
+  // rho [rad] of the gyroscope's readings above (finite).
+  Eigen::Vector3d gyroscope_rotation_rad = Eigen::Vector3d::Zero();
 };
 
 struct LogSegment {
@@ -163,8 +170,8 @@ class LogTrajectory {
   // sample_rate_hz or gravity_mps2 not finite and > 0, turntable_rate_radps not
   // finite or 0, both_directions without a turntable rate, a motion member out of
   // its range (motion_s also when it rounds to 0 samples), more than 2^31 - 1
-  // samples, what ValidateNoiseModel (raw mode) rejects in either sensor's noise,
-  // and a seed that does not fit in 32 bits.
+  // samples, what ValidateNoiseModel (raw mode) rejects in either sensor's noise, a
+  // gyroscope_rotation_rad not finite, and a seed that does not fit in 32 bits.
   LogTrajectory(const LogOptions& options, std::uint64_t seed);
 
   std::int64_t num_samples() const { return num_samples_; }  // L
@@ -198,8 +205,14 @@ class LogTrajectory {
   std::vector<Phase> phases_;
 };
 
-// The samples of one log: t, both sensors' readings at t_k, and the segments.
-// Throws what LogTrajectory throws.
-SyntheticLog GenerateLog(const LogOptions& options, std::uint64_t seed);
+// The samples of one log: t, both sensors' readings at t_k, and the segments; the
+// noise of `trial` (header). Throws what LogTrajectory throws (which includes a
+// gyroscope_rotation_rad that is not finite), and for a trial beyond 32 bits.
+SyntheticLog GenerateLog(const LogOptions& options, std::uint64_t seed,
+                         std::uint64_t trial = 0);
+
+// The log's rests, one per pose: each run of consecutive static segments as one
+// range of samples (the initial stretch and the first dwell are one), in order.
+std::vector<estimators::SampleRange> RestRanges(const SyntheticLog& log);
 
 }  // namespace mpcal::sim

@@ -12,6 +12,8 @@ mpcal_add_test(estimators_tests
     full_weight_test.cc
     fit_diagnostics_test.cc
     gauss_helmert_test.cc
+    gyro_frame_model_test.cc
+    gyro_integration_test.cc
     invariance_test.cc
     known_orientation_lsq_test.cc
     method_test.cc
@@ -20,6 +22,7 @@ mpcal_add_test(estimators_tests
     normal_equations_test.cc
     number_text_test.cc
     observation_checks_test.cc
+    rotation_integration_test.cc
     six_position_test.cc
     sphere_fit_test.cc
     test_designs.cc
