@@ -23,7 +23,7 @@
 // and q_m normalised once at the end. Error: for uniform h, RK4's own global error
 // is O(h^4), and the cubic's midpoint error is at most (9/16)(h^4/4!) max|w''''|
 // per interval, weighted 2h/3 in q: the rotation is fourth order in h overall, for
-// rates with four bounded derivatives (the log generator's moves have them;
+// rates with four bounded derivatives [Hairer2006] (the log generator's moves have them;
 // rotation_integration_test measures the order and the error at 100 Hz).
 //
 // Derivatives. When w_i = w_i(p) for parameters p (the gyro's calibration), the

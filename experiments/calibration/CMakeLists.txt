@@ -6,6 +6,7 @@ add_library(mpcal_calibration
   calibration_file.cc
   calibration_report.cc
   drift_weight.cc
+  imu_calibration.cc
   log_calibration.cc
   log_units.cc
   nominal_scale.cc

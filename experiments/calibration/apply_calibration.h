@@ -3,6 +3,7 @@
 // time and every other column as written, the sensor's three columns replaced by
 // x = matrix (l - offset) in SI (m/s^2 or rad/s), %.9g.
 
+#include <span>
 #include <string>
 #include <string_view>
 
@@ -10,11 +11,13 @@
 
 namespace mpcal::experiments {
 
-// The corrected text of `log_text` (read from `source`, with the calibration's column
-// spec unless `columns` is given). The log is checked as `mpcal calibrate` checks it
-// (every row; ConfigError naming the line). Rows are written comma-separated; the
-// header line, if any, is kept; comments are replaced by one provenance comment.
-std::string ApplyCalibration(const AppliedCalibration& calibration,
+// The corrected text of `log_text` (read from `source`, with each calibration's
+// column spec; `columns` replaces the spec of a one-sensor calibration). The log is
+// checked as `mpcal calibrate` checks it (every row; ConfigError naming the line).
+// An IMU file's two calibrations correct their own columns, which must not
+// overlap (ConfigError naming them). Rows are written comma-separated; the header
+// line, if any, is kept; comments are replaced by one provenance comment.
+std::string ApplyCalibration(std::span<const AppliedCalibration> calibrations,
                              std::string_view log_text, const std::string& source,
                              const std::string& columns, const std::string& made_by);
 

@@ -110,6 +110,73 @@ json Units(const CalibrationRequest& q) {
   return units;
 }
 
+// ---- the gyroscope of an IMU --------------------------------------------------------
+
+// SI to the file's unit of each of the twelve: as DisplayFactors, rho in degrees.
+estimators::GyroParamVector GyroDisplayFactors(const LogScale& scale) {
+  estimators::GyroParamVector f;
+  f << DisplayFactors(scale), Eigen::Vector3d::Constant(kDegPerRad);
+  return f;
+}
+
+json GyroParameters(const estimators::GyroParamVector& display) {
+  json j = Parameters(display.head<estimators::kNumParams>());
+  j["frame_rotation_deg"] = Vector(display.tail<3>());
+  return j;
+}
+
+// x_a = R T^-1 (G l - b_SI) = (R T^-1 G) (l - G^-1 b_SI)                    (G)
+json GyroCorrection(const estimators::GyroFrameModel& model, const LogScale& scale) {
+  return {
+      {"offset", Vector(scale.FromSi(model.paper().bias()))},
+      {"matrix", Matrix(model.InverseJacobianObservation() * scale.gain.asDiagonal())},
+      {"frame", "accelerometer"},
+      {"equation",
+       "x = matrix (l - offset): l the log's gyro reading, x in rad/s in the "
+       "accelerometer's frame"}};
+}
+
+json GyroscopeJson(const GyroCalibrationResult& g, const LogScale& scale,
+                   estimators::GyroBiasPoses bias_poses, const std::string& columns) {
+  const estimators::GyroParamVector f = GyroDisplayFactors(scale);
+  json covariance = json::array();
+  for (int i = 0; i < estimators::kNumGyroParams; ++i) {
+    json row = json::array();
+    for (int j = 0; j < estimators::kNumGyroParams; ++j) {
+      row.push_back(g.covariance(i, j) * f[i] * f[j]);
+    }
+    covariance.push_back(row);
+  }
+  json units = {{"log", LogUnitName(scale.unit)}, {"calibrated", "rad/s"}};
+  if (scale.unit == LogUnit::kCounts) {
+    units["nominal_scale"] = Vector(scale.nominal_scale);
+    units["nominal_unit"] = LogUnitName(scale.nominal_unit);
+  }
+  return {
+      {"format", kFormat},
+      {"format_version", kFormatVersion},
+      {"sensor", "gyroscope"},
+      {"method", "integration"},
+      {"units", units},
+      {"poses_used", g.poses},
+      {"bias_from", bias_poses == estimators::GyroBiasPoses::kFirst
+                        ? "the first static interval (the initial stretch)"
+                        : "every static interval, jointly with the rotations"},
+      {"sigma0", std::sqrt(g.estimate.variance_factor)},
+      {"white_noise_per_sample", g.sigma},
+      {"parameters", GyroParameters(g.estimate.xi.cwiseProduct(f))},
+      {"standard_deviation",
+       GyroParameters(g.covariance.diagonal().cwiseSqrt().cwiseProduct(f))},
+      {"standard_deviation_a_priori",
+       GyroParameters(g.estimate.covariance.diagonal().cwiseSqrt().cwiseProduct(f))},
+      {"covariance", covariance},
+      {"covariance_order",
+       "sf_x sf_y sf_z b_x b_y b_z theta_yz theta_zy theta_zx rho_x rho_y rho_z (units "
+       "as parameters; rho = frame_rotation_deg)"},
+      {"correction", GyroCorrection(estimators::GyroFrameModel(g.estimate.xi), scale)},
+      {"log", {{"columns", columns}}}};
+}
+
 // ---- reading ---------------------------------------------------------------------
 
 struct Reader {
@@ -183,8 +250,60 @@ std::string CalibrationJson(const CalibrationResult& result,
   return j.dump(2) + "\n";
 }
 
-AppliedCalibration ParseCalibrationFile(const std::string& text,
-                                        const std::string& source) {
+namespace {
+
+// One sensor's object (the whole file, or one of an IMU file's two).
+AppliedCalibration ParseSensor(const Reader& r, const json& j, const std::string& at) {
+  AppliedCalibration a;
+  const std::string sensor = r.Text(r.At(j, "sensor"), at + "sensor");
+  if (sensor != "accelerometer" && sensor != "gyroscope") {
+    r.Fail(at + "sensor '" + sensor + "' must be accelerometer or gyroscope");
+  }
+  a.sensor =
+      sensor == "accelerometer" ? LogSensor::kAccelerometer : LogSensor::kGyroscope;
+  a.columns = r.Text(r.At(r.At(j, "log"), "columns"), at + "log.columns");
+  a.log_unit = r.Text(r.At(r.At(j, "units"), "log"), at + "units.log");
+  const json& correction = r.At(j, "correction");
+  a.offset = r.Vector3(r.At(correction, "offset"), at + "correction.offset");
+  const json& matrix = r.At(correction, "matrix");
+  if (!matrix.is_array() || matrix.size() != 3) {
+    r.Fail(at + "correction.matrix must be 3 rows of 3 numbers");
+  }
+  for (int row = 0; row < 3; ++row) {
+    a.matrix.row(row) = r.Vector3(matrix[static_cast<std::size_t>(row)],
+                                  at + "correction.matrix row " + std::to_string(row))
+                            .transpose();
+  }
+  const double determinant = a.matrix.determinant();
+  if (!std::isfinite(determinant) || determinant == 0.0) {
+    r.Fail(at + "correction.matrix is singular or its determinant overflows (" +
+           estimators::NumberText(determinant) + ")");
+  }
+  return a;
+}
+
+}  // namespace
+
+std::string ImuCalibrationJson(const ImuCalibrationResult& result,
+                               const ImuCalibrationRequest& request,
+                               const CalibrationProvenance& provenance,
+                               const std::string& gyroscope_columns) {
+  const json accelerometer = json::parse(
+      CalibrationJson(result.accelerometer, request.accelerometer, provenance));
+  json j = {{"format", kFormat},
+            {"format_version", kFormatVersion},
+            {"sensor", "imu"},
+            {"accelerometer", accelerometer},
+            {"gyroscope", GyroscopeJson(result.gyroscope, request.gyroscope_scale,
+                                        request.bias_poses, gyroscope_columns)},
+            {"log", accelerometer.at("log")},
+            {"made_by", accelerometer.at("made_by")}};
+  j["log"]["columns"] = provenance.columns + " and " + gyroscope_columns;
+  return j.dump(2) + "\n";
+}
+
+std::vector<AppliedCalibration> ParseCalibrationFile(const std::string& text,
+                                                     const std::string& source) {
   const Reader r{source};
   json j;
   try {
@@ -198,32 +317,15 @@ AppliedCalibration ParseCalibrationFile(const std::string& text,
   if (r.At(j, "format_version") != kFormatVersion) {
     r.Fail("format_version must be " + std::to_string(kFormatVersion));
   }
-  AppliedCalibration a;
-  const std::string sensor = r.Text(r.At(j, "sensor"), "sensor");
-  if (sensor != "accelerometer" && sensor != "gyroscope") {
-    r.Fail("sensor '" + sensor + "' must be accelerometer or gyroscope");
+  if (!(j.contains("sensor") && j["sensor"] == "imu")) return {ParseSensor(r, j, "")};
+  std::vector<AppliedCalibration> both = {
+      ParseSensor(r, r.At(j, "accelerometer"), "accelerometer."),
+      ParseSensor(r, r.At(j, "gyroscope"), "gyroscope.")};
+  if (both[0].sensor != LogSensor::kAccelerometer ||
+      both[1].sensor != LogSensor::kGyroscope) {
+    r.Fail("an imu file's accelerometer and gyroscope objects must be of those sensors");
   }
-  a.sensor =
-      sensor == "accelerometer" ? LogSensor::kAccelerometer : LogSensor::kGyroscope;
-  a.columns = r.Text(r.At(r.At(j, "log"), "columns"), "log.columns");
-  a.log_unit = r.Text(r.At(r.At(j, "units"), "log"), "units.log");
-  const json& correction = r.At(j, "correction");
-  a.offset = r.Vector3(r.At(correction, "offset"), "correction.offset");
-  const json& matrix = r.At(correction, "matrix");
-  if (!matrix.is_array() || matrix.size() != 3) {
-    r.Fail("correction.matrix must be 3 rows of 3 numbers");
-  }
-  for (int row = 0; row < 3; ++row) {
-    a.matrix.row(row) = r.Vector3(matrix[static_cast<std::size_t>(row)],
-                                  "correction.matrix row " + std::to_string(row))
-                            .transpose();
-  }
-  const double determinant = a.matrix.determinant();
-  if (!std::isfinite(determinant) || determinant == 0.0) {
-    r.Fail("correction.matrix is singular or its determinant overflows (" +
-           estimators::NumberText(determinant) + ")");
-  }
-  return a;
+  return both;
 }
 
 }  // namespace mpcal::experiments

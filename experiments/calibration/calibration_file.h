@@ -21,10 +21,21 @@
 //
 // With the log's path, size and SHA-256, its column spec and units, the command,
 // version and revision. ParseCalibrationFile reads back what `mpcal apply` needs.
+//
+// An IMU's file (`calibrate --sensor imu`): "sensor": "imu", and an
+// "accelerometer" and a "gyroscope" object, each with the keys of a single
+// sensor's file (and its format keys, so that either can be cut out and used
+// alone). The gyroscope's (method "integration", imu_calibration.h) has the
+// paper's nine parameters and frame_rotation_deg, 12 x 12 covariance, and its
+// correction maps the log's gyro reading into the accelerometer's frame, in rad/s
+// ("frame": "accelerometer"); it has no "conventions" (those forms have no rotation
+// to the other sensor).
 
 #include <Eigen/Core>
 #include <string>
+#include <vector>
 
+#include "experiments/calibration/imu_calibration.h"
 #include "experiments/calibration/log_calibration.h"
 #include "experiments/calibration/log_units.h"
 
@@ -46,6 +57,13 @@ std::string CalibrationJson(const CalibrationResult& result,
                             const CalibrationRequest& request,
                             const CalibrationProvenance& provenance);
 
+// The IMU's file; `gyroscope_columns` is the gyroscope's column spec (provenance
+// has the accelerometer's).
+std::string ImuCalibrationJson(const ImuCalibrationResult& result,
+                               const ImuCalibrationRequest& request,
+                               const CalibrationProvenance& provenance,
+                               const std::string& gyroscope_columns);
+
 // What applying a calibration needs: which columns, in what units, and the
 // correction x = matrix (l - offset).
 struct AppliedCalibration {
@@ -57,10 +75,10 @@ struct AppliedCalibration {
 };
 
 // Reads calibration.json (any file with those fields: the other keys are not
-// needed). Throws ConfigError naming `source` and the field: not JSON, not a
-// calibration of format 1, a missing or mistyped field, a non-finite number, a
-// singular matrix.
-AppliedCalibration ParseCalibrationFile(const std::string& text,
-                                        const std::string& source);
+// needed): one sensor's correction, or an IMU file's two (accelerometer first).
+// Throws ConfigError naming `source` and the field: not JSON, not a calibration of
+// format 1, a missing or mistyped field, a non-finite number, a singular matrix.
+std::vector<AppliedCalibration> ParseCalibrationFile(const std::string& text,
+                                                     const std::string& source);
 
 }  // namespace mpcal::experiments

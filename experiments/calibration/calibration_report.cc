@@ -215,4 +215,43 @@ std::string CalibrationReport(const CalibrationResult& result,
   return s.str();
 }
 
+std::string GyroscopeReportSection(const GyroCalibrationResult& g, const LogScale& scale,
+                                   estimators::GyroBiasPoses bias_poses) {
+  std::ostringstream s;
+  s << "\n## Gyroscope: by the rotations between the static intervals\n\n"
+    << "Integration method [Tedaldi2014] (estimators/gyro_integration.h): the gyro's "
+       "rotation over each motion, integrated by RK4 on the samples' own times, must "
+       "carry the gravity direction the calibrated accelerometer measured before it "
+       "onto the one after it; "
+    << g.poses << " static intervals, " << g.estimate.residuals
+    << " residuals, bias from "
+    << (bias_poses == estimators::GyroBiasPoses::kFirst
+            ? "the first interval (the initial stretch)"
+            : "every interval, jointly with the rotations")
+    << ". σ0 " << FormatNumber(std::sqrt(g.estimate.variance_factor))
+    << "; white noise per sample (pooled over the intervals) " << FormatNumber(g.sigma)
+    << " rad/s. The correction maps the gyro's reading into the accelerometer's "
+       "frame; frame_rotation is the rotation of the gyro's axes relative to it, "
+       "which a turntable's norm condition (MMPM) cannot see.\n\n"
+    << "| parameter | estimate | σ | σ a priori |\n|---|---|---|---|\n";
+  for (int j = 0; j < estimators::kNumGyroParams; ++j) {
+    const double f = j <= estimators::kSfZ     ? 1.0
+                     : j <= estimators::kBiasZ ? 1.0 / scale.gain[j - estimators::kBiasX]
+                                               : kDegPerRad;
+    s << "| " << estimators::GyroParamName(j);
+    if (j >= estimators::kBiasX && j <= estimators::kBiasZ) {
+      s << " [" << LogUnitName(scale.unit) << "]";
+    } else if (j > estimators::kBiasZ) {
+      s << " [deg]";
+    }
+    s << " | " << FormatNumber(g.estimate.xi[j] * f) << " | "
+      << FormatNumber(std::sqrt(g.covariance(j, j)) * f) << " | "
+      << FormatNumber(std::sqrt(g.estimate.covariance(j, j)) * f) << " |\n";
+  }
+  s << "\nσ is max(1, σ0) times the a-priori σ, the Cramér–Rao bound of these "
+       "residuals under the measured white noise of both sensors (the "
+       "accelerometer's calibration error included).\n";
+  return s.str();
+}
+
 }  // namespace mpcal::experiments

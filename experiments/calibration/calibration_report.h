@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "experiments/calibration/calibration_file.h"
+#include "experiments/calibration/imu_calibration.h"
 #include "experiments/calibration/log_calibration.h"
 
 namespace mpcal::experiments {
@@ -47,5 +48,12 @@ std::string CalibrationReport(const CalibrationResult& result,
                               const CalibrationProvenance& provenance,
                               const std::optional<CalibrationPrediction>& prediction,
                               const std::vector<ProcedureBound>& alternatives);
+
+// The gyroscope's section of an IMU's report.md: its twelve parameters in the
+// file's units (bias in log units, angles in degrees) with both deviations, the
+// fit's sigma0 and where the bias came from.
+std::string GyroscopeReportSection(const GyroCalibrationResult& gyroscope,
+                                   const LogScale& scale,
+                                   estimators::GyroBiasPoses bias_poses);
 
 }  // namespace mpcal::experiments

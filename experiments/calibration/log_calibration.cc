@@ -27,15 +27,6 @@ bool TurntableSegments(const CalibrationRequest& r) {
   return r.sensor == LogSensor::kGyroscope && r.method == Method::kNorm;
 }
 
-// The readings in SI, once.
-std::vector<Eigen::Vector3d> ToSi(std::span<const Eigen::Vector3d> readings,
-                                  const LogScale& scale) {
-  std::vector<Eigen::Vector3d> si;
-  si.reserve(readings.size());
-  for (const Eigen::Vector3d& l : readings) si.push_back(scale.ToSi(l));
-  return si;
-}
-
 // The indices of the intervals a fit uses: used, and of the kind the method reads
 // (rotations for MMPM, static otherwise).
 std::vector<std::size_t> UsableIntervals(const std::vector<LogInterval>& intervals,
@@ -288,7 +279,7 @@ CalibrationResult CalibrateLog(std::span<const double> t,
                                std::span<const Eigen::Vector3d> readings,
                                const CalibrationRequest& request,
                                const std::string& source) {
-  const std::vector<Eigen::Vector3d> si = ToSi(readings, request.scale);
+  const std::vector<Eigen::Vector3d> si = ReadingsToSi(readings, request.scale);
   CalibrationResult result;
   Trial trial;
   if (request.user_intervals) {

@@ -111,4 +111,12 @@ LogScale MakeLogScale(LogSensor sensor, LogUnit unit,
   return scale;
 }
 
+std::vector<Eigen::Vector3d> ReadingsToSi(std::span<const Eigen::Vector3d> readings,
+                                          const LogScale& scale) {
+  std::vector<Eigen::Vector3d> si;
+  si.reserve(readings.size());
+  for (const Eigen::Vector3d& l : readings) si.push_back(scale.ToSi(l));
+  return si;
+}
+
 }  // namespace mpcal::experiments

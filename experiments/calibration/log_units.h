@@ -11,8 +11,10 @@
 
 #include <Eigen/Core>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace mpcal::experiments {
 
@@ -49,6 +51,10 @@ struct LogScale {
   Eigen::Vector3d ToSi(const Eigen::Vector3d& log_value) const;
   Eigen::Vector3d FromSi(const Eigen::Vector3d& si_reading) const;
 };
+
+// Every reading of a log in SI, once (l_SI = gain .* l).
+std::vector<Eigen::Vector3d> ReadingsToSi(std::span<const Eigen::Vector3d> readings,
+                                          const LogScale& scale);
 
 // The scale of a log of `sensor` in `unit`; for counts, nominal_scale (one value for
 // every axis or three) in counts per nominal_unit. Throws ConfigError naming the

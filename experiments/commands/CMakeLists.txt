@@ -3,6 +3,7 @@ add_library(mpcal_commands
   allan_command.cc
   apply_command.cc
   calibrate_command.cc
+  calibrate_imu_command.cc
   calibration_study.cc
   cli.cc
   crlb_command.cc

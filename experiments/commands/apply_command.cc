@@ -33,12 +33,12 @@ CLI::App* AddApplyCommand(CLI::App& app, ApplyArgs& args) {
 int ApplyCommand(const ApplyArgs& args) {
   std::optional<Activity> activity;
   activity.emplace("reading the calibration file '" + args.calibration + "'");
-  const AppliedCalibration calibration = ParseCalibrationFile(
+  const std::vector<AppliedCalibration> calibrations = ParseCalibrationFile(
       log_text::WholeFile(args.calibration, "calibration file"), args.calibration);
   activity.emplace("applying the calibration to the log '" + args.log + "'");
   const std::string text = log_text::WholeFile(args.log, "log");
   WriteFileAtomically(args.out,
-                      ApplyCalibration(calibration, text, args.log, args.columns,
+                      ApplyCalibration(calibrations, text, args.log, args.columns,
                                        "made by: " + args.command_line));
   std::cout << "wrote " << args.out << "\n";
   return kExitOk;

@@ -36,9 +36,12 @@ CLI::App* AddCalibrateCommand(CLI::App& app, CalibrateArgs& args) {
                 "blanks, '#' comments, an optional header of names")
       ->required()
       ->check(CLI::ExistingFile);
-  c->add_option("--sensor", args.sensor, "accelerometer or gyroscope")
+  c->add_option("--sensor", args.sensor,
+                "accelerometer, gyroscope, or imu: both from one log of 7 columns "
+                "(t,ax,ay,az,gx,gy,gz), the accelerometer by mpm, then the gyroscope "
+                "by the rotations between its static intervals (no turntable)")
       ->required()
-      ->check(CLI::IsMember({"accelerometer", "gyroscope"}));
+      ->check(CLI::IsMember({"accelerometer", "gyroscope", "imu"}));
   c->add_option("--units", args.units,
                 "the log's units, declared, never guessed: counts, mps2, g, mg "
                 "(accelerometer), dps, rps (gyroscope)")
@@ -52,7 +55,8 @@ CLI::App* AddCalibrateCommand(CLI::App& app, CalibrateArgs& args) {
       ->check(NonEmpty());
   c->add_option("--columns", args.columns,
                 "the time and three axes: indices (0,4,5,6) or header names "
-                "(time,gx,gy,gz); default: the first four columns");
+                "(time,gx,gy,gz); default: the first four columns. imu: the time "
+                "and six axes, accelerometer first (default 0,1,2,3,4,5,6)");
   c->add_option("--nominal-scale", args.nominal_scale,
                 "counts per --nominal-unit (one value, or three: x,y,z); the fit then "
                 "gives SF relative to it. An accelerometer in counts without it: S "
@@ -100,6 +104,22 @@ CLI::App* AddCalibrateCommand(CLI::App& app, CalibrateArgs& args) {
                 "trials of the Monte Carlo that predicts this calibration's spread "
                 "(default 2000; 0: none)")
       ->check(CLI::Range(0, 10000000));
+  c->add_option("--gyro-units", args.gyro_units,
+                "imu: the gyroscope's units, counts, dps or rps (default: counts when "
+                "--units counts)")
+      ->check(CLI::IsMember({"counts", "dps", "rps"}));
+  c->add_option("--gyro-nominal-scale", args.gyro_nominal_scale,
+                "imu: the gyroscope's counts per --gyro-nominal-unit (one value, or "
+                "three: x,y,z), needed for a gyroscope in counts")
+      ->delimiter(',')
+      ->expected(1, 3);
+  c->add_option("--gyro-nominal-unit", args.gyro_nominal_unit,
+                "imu: the unit of --gyro-nominal-scale (default dps)")
+      ->check(CLI::IsMember({"dps", "rps"}));
+  c->add_option("--gyro-bias", args.gyro_bias,
+                "imu: the gyroscope's bias from the first static interval (first, "
+                "default: the initial stretch) or jointly from every one (joint)")
+      ->check(CLI::IsMember({"first", "joint"}));
   args.threads = omp_get_max_threads();
   c->add_option("--threads", args.threads, "threads of that Monte Carlo")
       ->check(CLI::Range(1, 1024));
@@ -121,13 +141,20 @@ estimators::Method MethodOf(const CalibrateArgs& a) {
   return gravity ? *gravity : *table;
 }
 
+}  // namespace
+
+std::optional<Eigen::Vector3d> NominalScaleOf(const std::vector<double>& values,
+                                              const std::string& flag) {
+  if (values.empty()) return std::nullopt;
+  if (values.size() == 1) return Eigen::Vector3d::Constant(values[0]);
+  if (values.size() != 3) throw ConfigError(flag + " takes one value or three (x,y,z)");
+  return Eigen::Vector3d(values[0], values[1], values[2]);
+}
+
+namespace {
+
 std::optional<Eigen::Vector3d> NominalScale(const CalibrateArgs& a) {
-  if (a.nominal_scale.empty()) return std::nullopt;
-  if (a.nominal_scale.size() == 1) return Eigen::Vector3d::Constant(a.nominal_scale[0]);
-  if (a.nominal_scale.size() != 3) {
-    throw ConfigError("--nominal-scale takes one value or three (x,y,z)");
-  }
-  return Eigen::Vector3d(a.nominal_scale[0], a.nominal_scale[1], a.nominal_scale[2]);
+  return NominalScaleOf(a.nominal_scale, "--nominal-scale");
 }
 
 // The reference K [SI], and whether the default gravity is used.
@@ -168,7 +195,10 @@ LogScale ScaleOf(const CalibrateArgs& a, const CalibrationRequest& r,
   return scale;
 }
 
-CalibrationRequest MakeRequest(const CalibrateArgs& a, const RecordedLog& log) {
+}  // namespace
+
+CalibrationRequest MakeCalibrationRequest(const CalibrateArgs& a,
+                                          const RecordedLog& log) {
   CalibrationRequest r;
   r.sensor = SensorOf(a);
   r.method = MethodOf(a);
@@ -209,13 +239,13 @@ CalibrationRequest MakeRequest(const CalibrateArgs& a, const RecordedLog& log) {
   return r;
 }
 
-std::filesystem::path OutDir(const CalibrateArgs& a) {
+std::filesystem::path CalibrationOutDir(const CalibrateArgs& a) {
   if (!a.out.empty()) return a.out;
   return std::filesystem::path("results") /
          ("calibration_" + std::filesystem::path(a.log).stem().string());
 }
 
-double MedianRate(const std::vector<double>& t) {
+double MedianSampleRate(const std::vector<double>& t) {
   std::vector<double> dt;
   for (std::size_t k = 1; k < t.size(); ++k) dt.push_back(t[k] - t[k - 1]);
   std::nth_element(dt.begin(), dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2),
@@ -223,9 +253,29 @@ double MedianRate(const std::vector<double>& t) {
   return 1.0 / dt[dt.size() / 2];
 }
 
-// The parameters with their reported standard deviations, in the log's units.
-void PrintSummary(const CalibrationResult& r, const CalibrationRequest& q,
-                  const std::filesystem::path& dir) {
+std::optional<CalibrationPrediction> WriteCalibrationStudy(
+    const std::filesystem::path& dir, const std::vector<double>& t,
+    std::span<const Eigen::Vector3d> readings, const CalibrationResult& result,
+    const CalibrationRequest& request, const CalibrateArgs& args,
+    std::optional<Activity>& activity) {
+  const std::string made_by = "made by: " + args.command_line;
+  WriteFileAtomically(dir / "intervals.csv", IntervalsCsv(result, request.scale));
+  WriteFileAtomically(dir / "norm.csv", NormCsv(t, readings, result, request.scale));
+  WriteFileAtomically(dir / "positions.csv", CalibrationPositionsCsv(result, made_by));
+  WriteFileAtomically(
+      dir / "design.yaml",
+      CalibrationDesignYaml(result, request, "calibration_study", MedianSampleRate(t),
+                            dir / "positions.csv", std::max(args.trials, 1), made_by));
+  if (args.trials == 0) return std::nullopt;
+  activity.emplace("predicting the " + std::string(LogSensorName(request.sensor)) +
+                   "'s accuracy (--trials " + std::to_string(args.trials) + ")");
+  const CalibrationPrediction prediction =
+      PredictCalibration(dir / "design.yaml", dir / "prediction", args.threads);
+  activity.emplace("writing the report to '" + dir.string() + "'");
+  return prediction;
+}
+
+void PrintCalibrationSummary(const CalibrationResult& r, const CalibrationRequest& q) {
   const estimators::ParamMatrix& reported = r.covariance;
   std::cout << LogSensorName(q.sensor) << " calibrated from " << r.used.size() << " of "
             << r.intervals.size() << " intervals; " << r.choice << "; sigma0 "
@@ -240,24 +290,28 @@ void PrintSummary(const CalibrationResult& r, const CalibrationRequest& q,
               << FormatNumber(r.estimate.xi[j] * f) << " +- "
               << FormatNumber(std::sqrt(reported(j, j)) * f) << "\n";
   }
-  std::cout << "wrote " << (dir / "calibration.json").string() << ", "
-            << (dir / "report.md").string() << ", design.yaml\n";
 }
 
-}  // namespace
-
 int CalibrateCommand(const CalibrateArgs& args) {
+  if (args.sensor == "imu") return CalibrateImuCommand(args);
+  if (!args.gyro_units.empty() || !args.gyro_nominal_scale.empty() ||
+      !args.gyro_nominal_unit.empty() || args.gyro_bias != "first") {
+    throw ConfigError(
+        "--gyro-units, --gyro-nominal-scale, --gyro-nominal-unit and "
+        "--gyro-bias are for --sensor imu");
+  }
   const std::string columns = args.columns.empty() ? "0,1,2,3" : args.columns;
   std::optional<Activity> activity;
   activity.emplace("reading the log '" + args.log + "' (--columns " + columns + ")");
   const RecordedLog log = ReadRecordedLog(args.log, {columns});
   activity.emplace("calibrating the log '" + args.log + "' (" +
                    std::to_string(log.t.size()) + " rows)");
-  const CalibrationRequest request = MakeRequest(args, log);
+  const CalibrationRequest request = MakeCalibrationRequest(args, log);
   const CalibrationResult result =
       CalibrateLog(log.t, log.series.front(), request, args.log);
-  activity.emplace("writing the calibration to '" + OutDir(args).string() + "'");
-  const std::filesystem::path dir = OutDir(args);
+  activity.emplace("writing the calibration to '" + CalibrationOutDir(args).string() +
+                   "'");
+  const std::filesystem::path dir = CalibrationOutDir(args);
   const CalibrationProvenance provenance{log.path,
                                          log.bytes,
                                          log.sha256,
@@ -270,26 +324,14 @@ int CalibrateCommand(const CalibrateArgs& args) {
   const std::string made_by = "made by: " + args.command_line;
   WriteFileAtomically(dir / "calibration.json",
                       CalibrationJson(result, request, provenance));
-  WriteFileAtomically(dir / "intervals.csv", IntervalsCsv(result, request.scale));
-  WriteFileAtomically(dir / "norm.csv",
-                      NormCsv(log.t, log.series.front(), result, request.scale));
-  WriteFileAtomically(dir / "positions.csv", CalibrationPositionsCsv(result, made_by));
-  WriteFileAtomically(
-      dir / "design.yaml",
-      CalibrationDesignYaml(result, request, "calibration_study", MedianRate(log.t),
-                            dir / "positions.csv", std::max(args.trials, 1), made_by));
-  std::optional<CalibrationPrediction> prediction;
-  if (args.trials > 0) {
-    activity.emplace("predicting the calibration's accuracy (--trials " +
-                     std::to_string(args.trials) + ")");
-    prediction =
-        PredictCalibration(dir / "design.yaml", dir / "prediction", args.threads);
-    activity.emplace("writing the report to '" + dir.string() + "'");
-  }
+  const std::optional<CalibrationPrediction> prediction = WriteCalibrationStudy(
+      dir, log.t, log.series.front(), result, request, args, activity);
   WriteFileAtomically(dir / "report.md",
                       CalibrationReport(result, request, provenance, prediction,
                                         AlternativeProcedures(result, request)));
-  PrintSummary(result, request, dir);
+  PrintCalibrationSummary(result, request);
+  std::cout << "wrote " << (dir / "calibration.json").string() << ", "
+            << (dir / "report.md").string() << ", design.yaml\n";
   return kExitOk;
 }
 

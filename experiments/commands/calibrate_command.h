@@ -4,17 +4,23 @@
 // very calibration is (design.yaml, positions.csv, prediction/).
 
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
+#include "experiments/calibration/calibration_report.h"
+#include "experiments/calibration/log_calibration.h"
 #include "experiments/commands/cli.h"
+#include "experiments/config/activity.h"
+#include "experiments/logs/recorded_log.h"
 
 namespace mpcal::experiments {
 
 struct CalibrateArgs {
   std::string log;
-  std::string sensor;  // accelerometer | gyroscope
+  std::string sensor;  // accelerometer | gyroscope | imu
   std::string method;  // default: mpm (accelerometer), mmpm (gyroscope)
   std::string out;     // default: results/calibration_<log stem>
   std::string units;
@@ -32,6 +38,11 @@ struct CalibrateArgs {
   bool reject_outliers = false;
   std::string weighting = "diagonal";  // diagonal | full (the norm methods)
   int trials = 2000;                   // of the prediction; 0: none
+  // --sensor imu: the gyroscope's units and nominal scale, and its bias's source.
+  std::string gyro_units;
+  std::vector<double> gyro_nominal_scale;
+  std::string gyro_nominal_unit;
+  std::string gyro_bias = "first";  // first | joint
   int threads = 1;
   std::string command_line;
 };
@@ -41,5 +52,28 @@ CLI::App* AddCalibrateCommand(CLI::App& app, CalibrateArgs& args);
 // (exit 2) and CalibrationError when the log cannot be calibrated (exit 1), having
 // written nothing.
 int CalibrateCommand(const CalibrateArgs& args);
+
+// The pieces the IMU's calibration (calibrate_imu_command.cc) shares with one
+// sensor's: the request of args.sensor's columns of `log` (series 0), the output
+// folder, the log's median sample rate [Hz].
+CalibrationRequest MakeCalibrationRequest(const CalibrateArgs& args,
+                                          const RecordedLog& log);
+std::filesystem::path CalibrationOutDir(const CalibrateArgs& args);
+double MedianSampleRate(const std::vector<double>& t);
+// One value for every axis, or three; ConfigError naming `flag` otherwise.
+std::optional<Eigen::Vector3d> NominalScaleOf(const std::vector<double>& values,
+                                              const std::string& flag);
+// intervals.csv, norm.csv, positions.csv and design.yaml of one sensor's calibration
+// into dir, and (args.trials > 0) the Monte Carlo of that design.
+std::optional<CalibrationPrediction> WriteCalibrationStudy(
+    const std::filesystem::path& dir, const std::vector<double>& t,
+    std::span<const Eigen::Vector3d> readings, const CalibrationResult& result,
+    const CalibrationRequest& request, const CalibrateArgs& args,
+    std::optional<Activity>& activity);
+// The parameters with their reported standard deviations, in the log's units.
+void PrintCalibrationSummary(const CalibrationResult& result,
+                             const CalibrationRequest& request);
+// `calibrate --sensor imu`.
+int CalibrateImuCommand(const CalibrateArgs& args);
 
 }  // namespace mpcal::experiments

@@ -41,6 +41,7 @@ sim::LogOptions Options(const StudyConfig& c) {
   o.samples_per_position = c.samples_per_position;
   o.sample_rate_hz = c.sample_rate_hz;
   const SensorStudyConfig* g = Find(c, sim::SensorKind::kGyroscope);
+  if (g != nullptr) o.gyroscope_rotation_rad = g->frame_rotation_rad;
   if (g != nullptr && g->method == estimators::Method::kNorm) {
     o.turntable_rate_radps = g->reference;
     o.both_directions = g->rig.both_directions;
@@ -141,6 +142,8 @@ SimulatedLogFiles SimulateLog(const StudyConfig& config, std::uint64_t seed,
                                     log.gyroscope_counts_per_dps * kDegPerRad, log)},
       {"segments", SegmentsJson(s)},
       {"made_by", made_by}};
+  truth["gyroscope"]["frame_rotation_deg"] =
+      Vector(options.gyroscope_rotation_rad * kDegPerRad);
   if (log.adc_offset_counts) {
     truth["adc"] = {{"offset_counts", *log.adc_offset_counts},
                     {"accelerometer_counts_per_mps2", log.accelerometer_counts_per_mps2},

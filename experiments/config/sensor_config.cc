@@ -266,6 +266,10 @@ SensorStudyConfig ReadSensor(const Field& section, const SensorSpec& spec,
       cy::ReadVector3(section.Child("nonorthogonality_deg"), kAngleDeg)
           .unaryExpr(&DegToRad);
   sensor.truth = estimators::CalibrationModel::FromParts(scale_factor, bias, theta_rad);
+  const Field rotation = section.Child("frame_rotation_deg");  // the gyroscope's only
+  if (rotation.present()) {
+    sensor.frame_rotation_rad = cy::ReadVector3(rotation, kAngleDeg).unaryExpr(&DegToRad);
+  }
   sensor.noise = ReadNoise(section.Child("noise"), spec, context, sensor.reference);
   sensor.rig = ReadRig(section.Child("rig"), sensor.reference, context);
   return sensor;

@@ -36,8 +36,12 @@ struct SensorStudyConfig {
   // (gyroscope; negative = the table turns the other way).
   double reference = 0.0;
   estimators::CalibrationModel truth;  // SF [1], bias [m/s^2 | rad/s], th [rad]
-  sim::NoiseModel noise;               // [m/s^2 | rad/s]
-  sim::RigErrors rig;                  // [rad], relative, latitude [rad]
+  // The gyroscope's axes relative to the accelerometer's frame (rho of
+  // estimators/gyro_frame_model.h) [rad]; zero for the accelerometer. The logs of
+  // simulate-log and the integration method see it; MMPM cannot.
+  Eigen::Vector3d frame_rotation_rad = Eigen::Vector3d::Zero();
+  sim::NoiseModel noise;  // [m/s^2 | rad/s]
+  sim::RigErrors rig;     // [rad], relative, latitude [rad]
 };
 
 // The kinds of study, in the order of StudyVariant's alternatives.

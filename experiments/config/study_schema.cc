@@ -51,6 +51,7 @@ constexpr KeySchema kGyroscopeKeys[] = {
     {.name = "scale_factor"},
     {.name = "bias_dps"},
     {.name = "nonorthogonality_deg"},
+    {.name = "frame_rotation_deg", .required = false},
     {.name = "noise", .children = kGyroscopeNoiseKeys},
     {.name = "rig", .required = false, .children = kGyroscopeRigKeys},
 };

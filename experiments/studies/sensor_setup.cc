@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "estimators/design_scores.h"
+#include "experiments/config/config_error.h"
 #include "sim/mean_covariance.h"
 #include "sim/rig.h"
 
@@ -13,6 +14,13 @@ namespace mpcal::experiments {
 std::vector<SensorSetup> MakeSensorSetups(const StudyConfig& config) {
   std::vector<SensorSetup> setups;
   for (const SensorStudyConfig& s : config.sensors) {
+    if (!s.frame_rotation_rad.isZero() && s.method != estimators::Method::kNorm) {
+      throw ConfigError(config.source +
+                        ": gyroscope.frame_rotation_deg: the positions' generator does "
+                        "not turn spm's or mspm's known directions by it (only "
+                        "simulate-log's logs carry it, and mmpm cannot see it): set it "
+                        "to [0, 0, 0] for this method");
+    }
     sim::GeneratorOptions g;
     g.sensor = s.kind;
     g.truth = {s.truth, s.noise};

@@ -112,7 +112,10 @@ void ExpectRejected(const std::string& text, const std::string& field) {
 
 TEST(ParseCalibrationFile, ReadsWhatCalibrationJsonWrites) {
   const Calibrated& c = Handheld();
-  const AppliedCalibration a = ParseCalibrationFile(c.json_text, "cal.json");
+  const std::vector<AppliedCalibration> both =
+      ParseCalibrationFile(c.json_text, "cal.json");
+  ASSERT_EQ(both.size(), 1u);
+  const AppliedCalibration& a = both.front();
   EXPECT_EQ(a.sensor, LogSensor::kAccelerometer);
   EXPECT_EQ(a.columns, "0,1,2,3");
   EXPECT_EQ(a.log_unit, "counts");

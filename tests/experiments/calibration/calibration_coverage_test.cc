@@ -1,6 +1,7 @@
 // Coverage of `mpcal calibrate` on `mpcal simulate-log`: over 200 fixed seeds, how
 // often the 95 % interval calibration.json implies, estimate +- 1.96 sigma, holds
-// the truth, for each of the nine parameters.
+// the truth, for each of the nine parameters (twelve for the gyroscope by
+// integration, below).
 //
 // The reported standard deviation is max(1, sigma0) times the bound sd_0
 // (log_calibration.h), sigma0^2 = Omega / r ~ chi^2_r / r with r = n - 9 the
@@ -23,9 +24,11 @@
 #include <boost/math/quadrature/gauss_kronrod.hpp>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <limits>
 #include <string>
 
+#include "experiments/calibration/calibration_file.h"
 #include "tests/experiments/calibration/simulated_calibration.h"
 
 namespace mpcal::experiments::testing {
@@ -132,6 +135,47 @@ TEST(CalibrationCoverage, TurntableGyroscopeMmpm) {
   const StudyConfig study = ExampleStudy("log_turntable.yaml");
   ExpectBinomialCoverage(
       Coverage(study, TurntableGyroscopeCountsRequest(), 1, "gyroscope", 52));
+}
+
+// The gyroscope by integration (calibrate --sensor imu) on log_imu.yaml made a
+// little shorter: 30 poses of 3 s by hand, 2 s moves, 40 s static, raw counts,
+// +-10 % jitter. Its reported sd is max(1, sigma0) times the a-priori one, sigma0^2
+// of the m whitened residuals (2 per motion, 3 of the first rest) against the 12
+// parameters: r = m - 12 = 49, and p(r) as above for each of the twelve.
+TEST(CalibrationCoverage, HandheldGyroscopeByIntegration) {
+  const StudyConfig study =
+      ExampleStudy("log_imu.yaml", {"positions=fibonacci:30", "log.initial_static_s=40"});
+  std::array<int, estimators::kNumGyroParams> covered{};
+  double mean = 0.0, variance = 0.0;
+  for (int s = 0; s < kSeeds; ++s) {
+    const SimulatedRecording rec = SimulateRecording(study, kFirstSeed + s);
+    const ImuCalibrationResult result = CalibrateImuLog(
+        rec.log.t, rec.log.series[0], rec.log.series[1], ImuCountsRequest(), "imu.csv");
+    EXPECT_EQ(result.gyroscope.poses, 30) << "seed " << kFirstSeed + s;
+    const ReportedGyroCalibration reported = ReadReportedGyroscope(
+        nlohmann::json::parse(ImuCalibrationJson(result, ImuCountsRequest(), {}, ""))
+            .at("gyroscope"));
+    const estimators::GyroParamVector truth = TrueGyroParameters(rec.truth);
+    for (int j = 0; j < estimators::kNumGyroParams; ++j) {
+      if (std::abs(reported.parameters[j] - truth[j]) <=
+          kZ95 * reported.standard_deviation[j]) {
+        ++covered[static_cast<std::size_t>(j)];
+      }
+    }
+    const double p = ReportedCoverage(result.gyroscope.estimate.residuals -
+                                      estimators::kNumGyroParams);
+    mean += p;
+    variance += p * (1.0 - p);
+  }
+  std::printf("expected %.1f of %d seeds covered:", mean, kSeeds);
+  for (const int c : covered) std::printf(" %d", c);
+  std::printf("\n");
+  for (int j = 0; j < estimators::kNumGyroParams; ++j) {
+    EXPECT_NEAR(covered[static_cast<std::size_t>(j)], mean,
+                kToleranceSd * std::sqrt(variance))
+        << estimators::GyroParamName(j) << ": covered in "
+        << covered[static_cast<std::size_t>(j)] << " of " << kSeeds << " seeds";
+  }
 }
 
 }  // namespace

@@ -35,8 +35,8 @@ std::string OutcomeOf(const std::string& text) {
   }
 }
 
-// The seeds reach both outcomes: the two valid files (one written by calibrate) and
-// the six broken ones.
+// The seeds reach both outcomes: the three valid files (one written by calibrate, one
+// an IMU's two sensors) and the six broken ones.
 TEST(CalibrationFileFuzzInputs, TheSeedCorpusHasValidAndInvalidFiles) {
   int valid = 0, rejected = 0;
   for (const fs::path& file : testing::FuzzInputs("calibration_file", {"corpus"})) {
@@ -47,7 +47,7 @@ TEST(CalibrationFileFuzzInputs, TheSeedCorpusHasValidAndInvalidFiles) {
       ++rejected;
     }
   }
-  EXPECT_EQ(valid, 2);
+  EXPECT_EQ(valid, 3);
   EXPECT_EQ(rejected, 6);
 }
 

@@ -5,6 +5,7 @@
 #include "experiments/calibration/calibration_file.h"
 #include "experiments/commands/simulate_log_command.h"
 #include "experiments/config/units.h"
+#include "sim/sensor_truth.h"
 #include "tests/experiments/test_files.h"
 
 namespace mpcal::experiments::testing {
@@ -29,6 +30,36 @@ estimators::ParamVector Group(const json& g, const char* sf, const char* bias,
 estimators::ParamVector Group(const json& g) {
   return Group(g, "scale_factor", "bias", "nonorthogonality_deg");
 }
+
+// log_imu.yaml in units (no ADC: simulate-log writes the shortest text that reads
+// back as the same double) at the ADIS16354's own 819.2 Hz, 30 poses of 3 s, with
+// every noise taken away (the study file needs a white noise > 0).
+constexpr char kNoiseFreeImu[] = R"(
+study: monte_carlo
+name: noise_free_imu
+trials: 1
+seed: 7
+noise_generation: raw
+positions: fibonacci:30
+samples_per_position: 2458
+sample_rate_hz: 819.2
+log: { initial_static_s: 30.0, motion_s: 2.0, handheld_deg: 5.0, twist_deg: 30.0,
+       timestamp_jitter: 0.1 }
+accelerometer:
+  method: mpm
+  scale_factor: [0.004, -0.003, 0.006]
+  bias_mg: [12.0, -8.0, 20.0]
+  nonorthogonality_deg: [0.08, -0.05, 0.12]
+  noise: { white_sigma_mg: 4.7 }
+gyroscope:
+  method: mspm
+  turntable_rate_dps: 30.0
+  scale_factor: [0.002, 0.003, -0.002]
+  bias_dps: [0.3, -0.2, 0.1]
+  nonorthogonality_deg: [0.03, 0.05, -0.04]
+  frame_rotation_deg: [0.5, -0.8, 0.3]
+  noise: { white_sigma_dps: 0.60 }
+)";
 
 }  // namespace
 
@@ -63,6 +94,41 @@ CalibrationRequest TurntableGyroscopeCountsRequest() {
                          LogUnit::kDps);
   r.reference = DegToRad(30.0);
   return r;
+}
+
+StudyConfig NoiseFreeImuStudy() {
+  StudyConfig study = ParseStudyConfig(kNoiseFreeImu, "noise_free_imu.yaml");
+  for (SensorStudyConfig& s : study.sensors) s.noise = sim::NoiseModel{};
+  return study;
+}
+
+ImuCalibrationRequest ImuCountsRequest() {
+  ImuCalibrationRequest r;
+  r.accelerometer = AccelerometerCountsRequest();
+  r.gyroscope_scale = MakeLogScale(LogSensor::kGyroscope, LogUnit::kCounts,
+                                   Eigen::Vector3d::Constant(100.0), LogUnit::kDps);
+  return r;
+}
+
+namespace {
+
+estimators::GyroParamVector GyroGroup(const json& g, const char* bias) {
+  estimators::GyroParamVector v;
+  v << Group(g, "scale_factor", bias, "nonorthogonality_deg"),
+      Eigen::Vector3d(g.at("frame_rotation_deg")[0], g.at("frame_rotation_deg")[1],
+                      g.at("frame_rotation_deg")[2]);
+  return v;
+}
+
+}  // namespace
+
+ReportedGyroCalibration ReadReportedGyroscope(const json& gyroscope) {
+  return {GyroGroup(gyroscope.at("parameters"), "bias"),
+          GyroGroup(gyroscope.at("standard_deviation"), "bias")};
+}
+
+estimators::GyroParamVector TrueGyroParameters(const json& truth) {
+  return GyroGroup(truth.at("gyroscope"), "bias_log_units");
 }
 
 ReportedCalibration ReadReported(const json& calibration) {

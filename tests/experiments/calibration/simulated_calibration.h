@@ -9,6 +9,8 @@
 #include <vector>
 
 #include "estimators/calibration_model.h"
+#include "estimators/gyro_frame_model.h"
+#include "experiments/calibration/imu_calibration.h"
 #include "experiments/calibration/log_calibration.h"
 #include "experiments/config/study_config.h"
 #include "experiments/logs/recorded_log.h"
@@ -35,6 +37,12 @@ SimulatedRecording SimulateRecording(const StudyConfig& config, std::uint64_t se
 // MMPM at 30 deg/s.
 CalibrationRequest AccelerometerCountsRequest();
 CalibrationRequest TurntableGyroscopeCountsRequest();
+// `calibrate --sensor imu --units counts --nominal-scale 300 --gyro-nominal-scale
+// 100`: the accelerometer's request above and the gyroscope's count scale.
+ImuCalibrationRequest ImuCountsRequest();
+// log_imu.yaml's sensors in units (mps2, dps) at the ADIS16354's own 819.2 Hz, 30
+// poses of 3 s by hand, every noise taken away: a log of the true readings.
+StudyConfig NoiseFreeImuStudy();
 
 // A parameter vector as calibration.json writes it: the order of
 // estimators::ParamIndex, in the file's units (SF relative to the nominal scale, the
@@ -53,6 +61,14 @@ ReportedCalibration Reported(const CalibrationResult& result,
 // calibration.json's units: scale_factor, bias_log_units, nonorthogonality_deg.
 estimators::ParamVector TrueParameters(const nlohmann::json& truth,
                                        const std::string& sensor);
+
+// The gyroscope's twelve of an IMU's calibration.json (its "gyroscope" object) and
+// of truth.json, in the file's units (rho = frame_rotation_deg last).
+struct ReportedGyroCalibration {
+  estimators::GyroParamVector parameters, standard_deviation;
+};
+ReportedGyroCalibration ReadReportedGyroscope(const nlohmann::json& gyroscope);
+estimators::GyroParamVector TrueGyroParameters(const nlohmann::json& truth);
 
 // The comma-separated fields of one line of an applied log.
 std::vector<std::string> Fields(const std::string& line);

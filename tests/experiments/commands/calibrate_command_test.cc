@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "experiments/calibration/calibration_file.h"
 #include "experiments/commands/simulate_log_command.h"
 #include "experiments/config/config_error.h"
 #include "experiments/config/units.h"
@@ -244,6 +245,58 @@ TEST(CalibrateCommand, SixFacesCalibrateWithPositions) {
           << estimators::ParamName(j);
     }
   }
+}
+
+// `mpcal calibrate LOG --sensor imu --units mps2 --gyro-units dps` on a noise-free
+// log (NoiseFreeImuStudy: 819.2 Hz, where the integration's error is 2e-11): the
+// gyroscope's twelve parameters of calibration.json against truth.json's to 1e-9 of
+// each one's scale (1 for SF, 1 deg/s for the bias in the log's deg/s, and 1e-9 rad
+// = 5.7e-8 deg for the angles), and its correction maps into the accelerometer's
+// frame: an IMU file of two objects that `apply` reads.
+TEST(CalibrateCommand, ImuRecoversTheGyroscopeWithoutATurntable) {
+  const TempDir dir = FreshTempDir("calibrate_imu");
+  CalibrateArgs args =
+      CountsArgs(WriteSimulatedLog(dir.path(), NoiseFreeImuStudy()), dir.path() / "out");
+  args.sensor = "imu";
+  args.units = "mps2";
+  args.nominal_scale.clear();
+  args.gyro_units = "dps";
+  ASSERT_EQ(CalibrateCommand(args), kExitOk);
+  const json calibration = ReadJson(dir.path() / "out" / "calibration.json");
+  EXPECT_EQ(calibration.at("sensor"), "imu");
+  EXPECT_EQ(calibration.at("gyroscope").at("method"), "integration");
+  EXPECT_EQ(calibration.at("gyroscope").at("correction").at("frame"), "accelerometer");
+  const estimators::GyroParamVector reported =
+      ReadReportedGyroscope(calibration.at("gyroscope")).parameters;
+  const estimators::GyroParamVector truth =
+      TrueGyroParameters(ReadJson(dir.path() / "truth.json"));
+  for (int j = 0; j < estimators::kNumGyroParams; ++j) {
+    const double scale = j >= estimators::kThetaYz ? kDegPerRad : 1.0;
+    EXPECT_NEAR(reported[j], truth[j], 1e-9 * scale) << estimators::GyroParamName(j);
+  }
+  EXPECT_EQ(
+      ParseCalibrationFile(ReadFile(dir.path() / "out" / "calibration.json"), "c").size(),
+      2u);
+}
+
+TEST(CalibrateCommand, ImuFlagsThatDoNotApplyNameThemselves) {
+  const TempDir dir = FreshTempDir("calibrate_imu_flags");
+  const fs::path log = WriteSimulatedLog(dir.path(), ExampleStudy("log_imu.yaml"));
+  CalibrateArgs args = CountsArgs(log, dir.path() / "out");
+  args.sensor = "imu";
+  ExpectConfigError(args, {"--gyro-nominal-scale"});  // counts need it
+  args.gyro_nominal_scale = {100.0};
+  args.method = "mspm";
+  ExpectConfigError(args, {"--method mspm"});
+  args.method.clear();
+  args.turntable_rate_dps = 30.0;
+  ExpectConfigError(args, {"--turntable-rate-dps"});
+  args.turntable_rate_dps.reset();
+  args.columns = "0,1,2,3";
+  ExpectConfigError(args, {"--columns '0,1,2,3'", "six axes"});
+  args = CountsArgs(log, dir.path() / "out");
+  args.gyro_bias = "joint";
+  ExpectConfigError(args, {"--gyro-bias", "--sensor imu"});
 }
 
 }  // namespace

@@ -1,0 +1,100 @@
+#include "experiments/calibration/imu_calibration.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "estimators/integration_data.h"
+#include "experiments/config/units.h"
+
+namespace mpcal::experiments {
+namespace {
+
+// The limits of log_calibration.h, for the gyroscope's a-priori deviations [SI].
+constexpr double kMaxScaleFactorSd = 0.1;
+constexpr double kMaxBiasSdRadps = 0.1;
+constexpr double kMaxAngleSdRad = 5.0 * kRadPerDeg;
+// The white noise given to the fit of a noise-free log [rad/s].
+constexpr double kNoiseFreeSigmaRadps = 1e-12;
+
+// The used intervals in time order, as sample ranges.
+std::vector<estimators::SampleRange> Rests(const CalibrationResult& accel) {
+  std::vector<estimators::SampleRange> ranges;
+  for (const std::size_t i : accel.used) {
+    ranges.push_back({accel.intervals[i].begin, accel.intervals[i].end});
+  }
+  std::sort(ranges.begin(), ranges.end(),
+            [](const auto& a, const auto& b) { return a.begin < b.begin; });
+  return ranges;
+}
+
+// (P) of log_calibration.h over the rests, for the gyroscope's readings.
+double PooledSigma(std::span<const double> t, std::span<const Eigen::Vector3d> si,
+                   const std::vector<estimators::SampleRange>& rests) {
+  double sum = 0.0, dof = 0.0;
+  for (const estimators::SampleRange& r : rests) {
+    const LogInterval in = IntervalOf(t, si, r.begin, r.end);
+    const double n1 = static_cast<double>(in.samples) - 1.0;
+    sum += n1 * in.std.squaredNorm();
+    dof += 3.0 * n1;
+  }
+  const double sigma = dof > 0.0 ? std::sqrt(sum / dof) : 0.0;
+  return std::max(sigma, kNoiseFreeSigmaRadps);
+}
+
+void CheckDetermined(const estimators::GyroEstimate& e, const std::string& source) {
+  std::string names;
+  for (int j = 0; j < estimators::kNumGyroParams; ++j) {
+    const double limit = j <= estimators::kSfZ     ? kMaxScaleFactorSd
+                         : j <= estimators::kBiasZ ? kMaxBiasSdRadps
+                                                   : kMaxAngleSdRad;
+    const double sd = std::sqrt(e.covariance(j, j));
+    if (!(sd > 0.0 && sd <= limit)) {
+      names += (names.empty() ? "" : ", ") + std::string(estimators::GyroParamName(j));
+    }
+  }
+  if (!names.empty()) {
+    throw CalibrationError(source +
+                           ": the rotations between the static intervals do "
+                           "not determine the gyroscope's " +
+                           names +
+                           " (an a-priori standard deviation beyond SF 0.1, bias 0.1 "
+                           "rad/s, angle 5 deg): turn the IMU about every axis");
+  }
+}
+
+}  // namespace
+
+ImuCalibrationResult CalibrateImuLog(std::span<const double> t,
+                                     std::span<const Eigen::Vector3d> accelerometer,
+                                     std::span<const Eigen::Vector3d> gyroscope,
+                                     const ImuCalibrationRequest& request,
+                                     const std::string& source) {
+  ImuCalibrationResult result;
+  result.accelerometer = CalibrateLog(t, accelerometer, request.accelerometer, source);
+  const CalibrationResult& accel = result.accelerometer;
+  const std::vector<Eigen::Vector3d> accel_si =
+      ReadingsToSi(accelerometer, request.accelerometer.scale);
+  const std::vector<Eigen::Vector3d> gyro_si =
+      ReadingsToSi(gyroscope, request.gyroscope_scale);
+  const std::vector<estimators::SampleRange> rests = Rests(accel);
+  GyroCalibrationResult& gyro = result.gyroscope;
+  gyro.poses = static_cast<int>(rests.size());
+  gyro.sigma = PooledSigma(t, gyro_si, rests);
+  const estimators::IntegrationData data = estimators::IntegrationDataFromIntervals(
+      t, accel_si, gyro_si, rests, accel.sigma, gyro.sigma);
+  gyro.estimate = estimators::CalibrateGyroByIntegration(
+      data, estimators::CalibrationModel(accel.estimate.xi),
+      request.accelerometer.reference, {.bias_poses = request.bias_poses, .solver = {}});
+  if (!gyro.estimate.ok()) {
+    throw CalibrationError(source + ": the gyroscope's fit by integration failed (" +
+                           std::string(estimators::StatusName(gyro.estimate.status)) +
+                           "): " + gyro.estimate.message);
+  }
+  CheckDetermined(gyro.estimate, source);
+  gyro.covariance =
+      std::max(1.0, gyro.estimate.variance_factor) * gyro.estimate.covariance;
+  return result;
+}
+
+}  // namespace mpcal::experiments

@@ -1,0 +1,53 @@
+#pragma once
+// The calibration of an IMU from one log of both sensors, without a turntable: the
+// accelerometer by MPM on its static intervals (log_calibration.h), then the
+// gyroscope by the rotations between those same intervals [Tedaldi2014]
+// (estimators/gyro_integration.h), its correction mapping into the
+// accelerometer's frame.
+//
+// The gyroscope's white noise per sample is pooled over the same intervals by the
+// accelerometer's rule (P), so each motion's integrated noise and each rest's mean
+// weigh by the measured scatter. Its reported covariance is max(1, sigma0^2) times
+// the fit's a-priori one (the bound of these residuals), as for the accelerometer.
+// The fit is refused (CalibrationError) when it does not converge or leaves a
+// parameter with an a-priori standard deviation beyond SF 0.1, bias 0.1 rad/s,
+// angle 5 deg.
+
+#include <Eigen/Core>
+#include <span>
+#include <string>
+
+#include "estimators/gyro_integration.h"
+#include "experiments/calibration/log_calibration.h"
+#include "experiments/calibration/log_units.h"
+
+namespace mpcal::experiments {
+
+struct ImuCalibrationRequest {
+  CalibrationRequest accelerometer;  // sensor accelerometer, method MPM
+  LogScale gyroscope_scale;          // sensor gyroscope
+  estimators::GyroBiasPoses bias_poses = estimators::GyroBiasPoses::kFirst;
+};
+
+struct GyroCalibrationResult {
+  int poses = 0;                      // the accelerometer's used intervals
+  double sigma = 0.0;                 // pooled white noise per sample [rad/s]
+  estimators::GyroEstimate estimate;  // [SI]
+  // max(1, sigma0^2) times estimate.covariance.
+  estimators::GyroParamMatrix covariance = estimators::GyroParamMatrix::Zero();
+};
+
+struct ImuCalibrationResult {
+  CalibrationResult accelerometer;
+  GyroCalibrationResult gyroscope;
+};
+
+// Throws what CalibrateLog throws, and CalibrationError for a gyroscope fit that
+// fails or leaves parameters undetermined (naming them).
+ImuCalibrationResult CalibrateImuLog(std::span<const double> t,
+                                     std::span<const Eigen::Vector3d> accelerometer,
+                                     std::span<const Eigen::Vector3d> gyroscope,
+                                     const ImuCalibrationRequest& request,
+                                     const std::string& source);
+
+}  // namespace mpcal::experiments
