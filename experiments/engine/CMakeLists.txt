@@ -3,6 +3,7 @@
 add_library(mpcal_engine
   accumulator.cc
   block_codec.cc
+  integration_trial.cc
   checkpoint.cc
   monte_carlo.cc
 )

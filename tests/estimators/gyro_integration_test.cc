@@ -7,7 +7,6 @@
 #include <vector>
 
 #include "estimators/integration_data.h"
-#include "estimators/method.h"
 #include "estimators/nonlinear_least_squares.h"
 #include "sim/log_generator.h"
 
@@ -15,14 +14,11 @@ namespace mpcal::estimators {
 namespace {
 
 constexpr double kGravity = 9.80665;
-constexpr double kDegree = 3.14159265358979323846 / 180.0;
 
 struct ImuSetup {
   double fs = 100.0;
   int poses = 16;
   double dwell_s = 2.0;
-  double accel_sigma = 0.0;  // [m/s^2]
-  double gyro_sigma = 0.0;   // [rad/s]
 };
 
 CalibrationModel AccelTruth() {
@@ -42,9 +38,7 @@ GyroFrameModel GyroTruth() {
 sim::LogOptions ImuLog(const ImuSetup& setup) {
   sim::LogOptions o;
   o.accelerometer.model = AccelTruth();
-  o.accelerometer.noise.white_sigma = setup.accel_sigma;
   o.gyroscope.model = GyroTruth().paper();
-  o.gyroscope.noise.white_sigma = setup.gyro_sigma;
   o.gyroscope_rotation_rad = GyroTruth().rho_rad();
   o.positions = sim::MakePositionSet("fibonacci:" + std::to_string(setup.poses));
   o.samples_per_position = static_cast<int>(std::lround(setup.dwell_s * setup.fs));
@@ -57,28 +51,13 @@ sim::LogOptions ImuLog(const ImuSetup& setup) {
   return o;
 }
 
-IntegrationData Data(const ImuSetup& setup, std::uint64_t trial) {
-  const sim::SyntheticLog log = sim::GenerateLog(ImuLog(setup), 21, trial);
+// The noise-free log of `setup`.
+IntegrationData Data(const ImuSetup& setup) {
+  const sim::SyntheticLog log = sim::GenerateLog(ImuLog(setup), 21);
   const std::vector<SampleRange> rests = sim::RestRanges(log);
   // Noise-free data still need a positive weight: any sigma gives the same fit.
-  const double sa = setup.accel_sigma > 0 ? setup.accel_sigma : 0.01;
-  const double sg = setup.gyro_sigma > 0 ? setup.gyro_sigma : 0.01;
-  return IntegrationDataFromIntervals(log.t, log.accelerometer, log.gyroscope, rests, sa,
-                                      sg);
-}
-
-// The accelerometer by MPM on the same poses, as the log pipeline does.
-CalibrationModel FitAccelerometer(const IntegrationData& data) {
-  std::vector<StaticObservation> observations;
-  for (const StaticPose& pose : data.poses) {
-    observations.push_back({.mean = pose.accelerometer_mean,
-                            .sample_count = pose.samples,
-                            .sigma = data.accelerometer_sigma,
-                            .direction = std::nullopt});
-  }
-  const Estimate e = Calibrate(Method::kNorm, observations, kGravity);
-  EXPECT_TRUE(e.ok()) << e.message;
-  return CalibrationModel(e.xi);
+  return IntegrationDataFromIntervals(log.t, log.accelerometer, log.gyroscope, rests,
+                                      0.01, 0.01);
 }
 
 double MaxError(const GyroParamVector& a, const GyroParamVector& b) {
@@ -93,7 +72,7 @@ double MaxError(const GyroParamVector& a, const GyroParamVector& b) {
 TEST(CalibrateGyroByIntegration, RecoversTheTruthWithoutNoise) {
   for (const double fs : {100.0, 200.0, 819.2}) {
     const ImuSetup setup{.fs = fs};
-    const IntegrationData data = Data(setup, 0);
+    const IntegrationData data = Data(setup);
     for (const GyroBiasPoses bias : {GyroBiasPoses::kFirst, GyroBiasPoses::kAll}) {
       const GyroEstimate e = CalibrateGyroByIntegration(
           data, AccelTruth(), kGravity,
@@ -110,7 +89,7 @@ TEST(CalibrateGyroByIntegration, RecoversTheTruthWithoutNoise) {
 }
 
 TEST(EvaluateIntegrationResiduals, JacobianMatchesCentralDifferences) {
-  const IntegrationData data = Data({.poses = 12}, 0);
+  const IntegrationData data = Data({.poses = 12});
   GyroParamVector at = GyroTruth().xi();
   at.array() += 0.003;
   const GyroFrameModel weight_at(at);
@@ -131,44 +110,12 @@ TEST(EvaluateIntegrationResiduals, JacobianMatchesCentralDifferences) {
   }
 }
 
-// Monte Carlo against the bound: the same motion (one design), the noise of each
-// trial; the accelerometer calibrated by MPM on each trial's poses, so its error is
-// in both. RMS of every parameter within 5 RMS / sqrt(2 M) of the bound's sigma,
-// mean within 5 sigma / sqrt(M). ADIS16354-like noise per sample at 100 Hz.
-TEST(CalibrateGyroByIntegration, MonteCarloSpreadIsTheBound) {
-  const ImuSetup noisy{
-      .poses = 12, .dwell_s = 1.0, .accel_sigma = 0.046, .gyro_sigma = 0.6 * kDegree};
-  const ImuSetup clean{.poses = 12, .dwell_s = 1.0};
-  IntegrationData truth_data = Data(clean, 0);
-  truth_data.accelerometer_sigma = noisy.accel_sigma;
-  truth_data.gyroscope_sigma = noisy.gyro_sigma;
-  const GyroParamMatrix information =
-      IntegrationInformation(truth_data, AccelTruth(), GyroTruth(), kGravity);
-  const GyroParamMatrix bound = information.inverse();
-  constexpr int kTrials = 400;
-  GyroParamVector sum = GyroParamVector::Zero(), sum_squares = GyroParamVector::Zero();
-  for (int trial = 1; trial <= kTrials; ++trial) {
-    const IntegrationData data = Data(noisy, trial);
-    const GyroEstimate e =
-        CalibrateGyroByIntegration(data, FitAccelerometer(data), kGravity);
-    ASSERT_TRUE(e.ok()) << "trial " << trial << ": " << e.message;
-    const GyroParamVector error = e.xi - GyroTruth().xi();
-    sum += error;
-    sum_squares += error.cwiseProduct(error);
-  }
-  for (int j = 0; j < kNumGyroParams; ++j) {
-    const double sigma = std::sqrt(bound(j, j));
-    const double rms = std::sqrt(sum_squares[j] / kTrials);
-    std::printf("%-8s bound %.3g  rms %.3g  ratio %.3f\n",
-                std::string(GyroParamName(j)).c_str(), sigma, rms, rms / sigma);
-    EXPECT_NEAR(rms / sigma, 1.0, 5.0 / std::sqrt(2.0 * kTrials)) << GyroParamName(j);
-    EXPECT_LT(std::abs(sum[j] / kTrials), 5.0 * sigma / std::sqrt(kTrials))
-        << GyroParamName(j);
-  }
-}
+// The Monte Carlo against the bound (IntegrationInformation) is
+// tests/experiments/engine/integration_trial_test.cc: the trial as the engine runs
+// it, 400 trials (a statistical test, not run under the sanitizers).
 
 TEST(ValidateIntegrationData, NamesTheBadField) {
-  IntegrationData data = Data({.poses = 8}, 0);
+  IntegrationData data = Data({.poses = 8});
   data.motions.pop_back();
   try {
     ValidateIntegrationData(data, AccelTruth(), kGravity, {});
@@ -177,11 +124,11 @@ TEST(ValidateIntegrationData, NamesTheBadField) {
     EXPECT_NE(std::string(e.what()).find("IntegrationData.motions"), std::string::npos)
         << e.what();
   }
-  data = Data({.poses = 8}, 0);
+  data = Data({.poses = 8});
   data.gyroscope_sigma = 0.0;
   EXPECT_THROW(ValidateIntegrationData(data, AccelTruth(), kGravity, {}),
                std::invalid_argument);
-  data = Data({.poses = 4}, 0);  // 6 + 3 residuals < 12
+  data = Data({.poses = 4});  // 6 + 3 residuals < 12
   EXPECT_THROW(ValidateIntegrationData(data, AccelTruth(), kGravity, {}),
                std::invalid_argument);
 }

@@ -23,6 +23,12 @@ mpcal_add_test(engine_tests
     engine/block_codec_test.cc
     engine/block_engine_test.cc
 )
+# 400 trials of the integration method, each a whole raw log: a statistical test.
+mpcal_add_test(integration_trial_tests
+  LIBS mpcal::engine
+  SOURCES engine/integration_trial_test.cc
+  LABELS statistical
+)
 mpcal_add_test(output_tests
   LIBS mpcal::output mpcal_experiments_test_files
   SOURCES

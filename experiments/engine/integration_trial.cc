@@ -1,0 +1,87 @@
+#include "experiments/engine/integration_trial.h"
+
+#include <Eigen/LU>
+#include <stdexcept>
+#include <vector>
+
+#include "estimators/integration_data.h"
+#include "estimators/method.h"
+
+namespace mpcal::experiments {
+namespace {
+
+void CheckWhiteNoise(const sim::LogOptions& log) {
+  if (!(log.accelerometer.noise.white_sigma > 0.0 &&
+        log.gyroscope.noise.white_sigma > 0.0)) {
+    throw std::invalid_argument(
+        "IntegrationDesign.log: both sensors need a white sigma > 0 (the fits weigh "
+        "by it)");
+  }
+}
+
+// The poses and motions of one log, weighted by the design's white sigmas.
+estimators::IntegrationData DataOf(const IntegrationDesign& design,
+                                   const sim::SyntheticLog& log) {
+  const std::vector<estimators::SampleRange> rests = sim::RestRanges(log);
+  return estimators::IntegrationDataFromIntervals(
+      log.t, log.accelerometer, log.gyroscope, rests,
+      design.log.accelerometer.noise.white_sigma, design.log.gyroscope.noise.white_sigma);
+}
+
+estimators::Estimate FitAccelerometer(const estimators::IntegrationData& data,
+                                      double gravity) {
+  std::vector<estimators::StaticObservation> observations;
+  observations.reserve(data.poses.size());
+  for (const estimators::StaticPose& pose : data.poses) {
+    observations.push_back({.mean = pose.accelerometer_mean,
+                            .sample_count = pose.samples,
+                            .sigma = data.accelerometer_sigma,
+                            .direction = std::nullopt});
+  }
+  return estimators::Calibrate(estimators::Method::kNorm, observations, gravity);
+}
+
+}  // namespace
+
+IntegrationTrialResult RunIntegrationTrial(const IntegrationDesign& design,
+                                           std::uint64_t seed, std::uint64_t trial) {
+  CheckWhiteNoise(design.log);
+  const sim::SyntheticLog log = sim::GenerateLog(design.log, seed, trial);
+  const estimators::IntegrationData data = DataOf(design, log);
+  IntegrationTrialResult result;
+  result.accelerometer = FitAccelerometer(data, design.log.gravity_mps2);
+  if (!result.accelerometer.ok()) {
+    result.gyroscope.status = result.accelerometer.status;
+    result.gyroscope.message =
+        "the accelerometer's fit failed: " + result.accelerometer.message;
+    return result;
+  }
+  result.gyroscope = estimators::CalibrateGyroByIntegration(
+      data, estimators::CalibrationModel(result.accelerometer.xi),
+      design.log.gravity_mps2, design.options);
+  return result;
+}
+
+estimators::GyroParamMatrix IntegrationBound(const IntegrationDesign& design,
+                                             std::uint64_t seed) {
+  CheckWhiteNoise(design.log);
+  sim::LogOptions noise_free = design.log;
+  noise_free.accelerometer.noise = {};
+  noise_free.gyroscope.noise = {};
+  const estimators::IntegrationData data =
+      DataOf(design, sim::GenerateLog(noise_free, seed));
+  const estimators::GyroParamMatrix information = estimators::IntegrationInformation(
+      data, design.log.accelerometer.model,
+      estimators::GyroFrameModel(design.log.gyroscope.model,
+                                 design.log.gyroscope_rotation_rad),
+      design.log.gravity_mps2, design.options);
+  const Eigen::FullPivLU<estimators::GyroParamMatrix> lu(information);
+  if (!lu.isInvertible()) {
+    throw std::invalid_argument(
+        "IntegrationBound: the rotations between the poses do not determine the "
+        "gyroscope's 12 parameters (turn about every axis)");
+  }
+  return lu.inverse();
+}
+
+}  // namespace mpcal::experiments
