@@ -62,7 +62,11 @@ ParamVector ResolveParameterScales(const DesignScoreOptions& options, double K) 
 
 DesignScores ScoreDesign(Method method, const CalibrationModel& truth,
                          const Design& design, const DesignScoreOptions& options) {
-  const Crlb crlb = ComputeCrlb(method, truth, design);  // validates design, truth
+  // ComputeCrlb validates the design and the truth.
+  return ScoreBound(ComputeCrlb(method, truth, design), design.K, options);
+}
+
+DesignScores ScoreBound(const Crlb& crlb, double K, const DesignScoreOptions& options) {
   DesignScores s;
   s.rank = crlb.rank;
   s.estimated = crlb.estimated;
@@ -71,7 +75,7 @@ DesignScores ScoreDesign(Method method, const CalibrationModel& truth,
     if (s.estimated[j] && !s.observable[j]) s.unobservable.push_back(ParamName(j));
   }
   s.crlb_std = crlb.std;
-  s.parameter_scales = ResolveParameterScales(options, design.K);
+  s.parameter_scales = ResolveParameterScales(options, K);
   const auto C = s.parameter_scales.asDiagonal();
   s.scaled_fisher = C * crlb.fisher * C;  // J_s = C J C [Kay1993, Sec. 3.8]
   if (s.rank > 0 && static_cast<std::size_t>(s.rank) == s.estimated.count()) {

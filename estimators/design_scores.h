@@ -90,5 +90,9 @@ struct DesignScores {
 // (std::invalid_argument naming the field otherwise).
 DesignScores ScoreDesign(Method method, const CalibrationModel& truth,
                          const Design& design, const DesignScoreOptions& options = {});
+// The same from a bound already computed (a method without a Design: the
+// gyroscope by integration), K the reference of the parameter scales.
+DesignScores ScoreBound(const Crlb& crlb, double K,
+                        const DesignScoreOptions& options = {});
 
 }  // namespace mpcal::estimators

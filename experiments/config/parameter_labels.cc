@@ -49,4 +49,13 @@ ParameterLabel LabelOf(sim::SensorKind sensor, int index) {
   return {"nonorthogonality", kPlanes[k], "deg", kDegPerRad};
 }
 
+ParameterLabel FrameRotationLabel(int axis) {
+  static constexpr std::array<std::string_view, 3> kAxes = {"x", "y", "z"};
+  if (axis < 0 || axis >= 3) {
+    throw std::invalid_argument("FrameRotationLabel: axis " + std::to_string(axis) +
+                                " is outside [0, 3)");
+  }
+  return {"frame_rotation", kAxes[static_cast<std::size_t>(axis)], "deg", kDegPerRad};
+}
+
 }  // namespace mpcal::experiments

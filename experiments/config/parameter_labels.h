@@ -25,6 +25,9 @@ struct ParameterLabel {
 
 // The label of parameter `index` (0..8, the order of xi) of `sensor`.
 ParameterLabel LabelOf(sim::SensorKind sensor, int index);
+// The gyroscope's frame rotation rho (estimators/gyro_frame_model.h), axis 0..2:
+// frame_rotation, x y z, deg.
+ParameterLabel FrameRotationLabel(int axis);
 
 // "accelerometer" | "gyroscope", and back (empty for any other text).
 std::string_view SensorName(sim::SensorKind sensor);

@@ -72,6 +72,9 @@ sim::SensorKind OtherSensor(sim::SensorKind kind) {
 // One of the sensor's methods (estimators::ParseMethodName); the other sensor's name
 // of the norm method ("mmpm" for the accelerometer) is an error that gives this
 // sensor's name.
+// The gyroscope's method without a turntable (SensorStudyConfig::integration).
+constexpr std::string_view kIntegration = "integration";
+
 Method ReadMethod(const Field& field, sim::SensorKind kind) {
   const std::string text = cy::ReadString(field);
   if (const auto method = estimators::ParseMethodName(text, ReferenceOf(kind))) {
@@ -83,6 +86,12 @@ Method ReadMethod(const Field& field, sim::SensorKind kind) {
                     "'s name of the norm method; use '" +
                     std::string(MethodLabel(kind, Method::kNorm)) + "' for the " +
                     std::string(SensorName(kind)));
+  }
+  if (kind == sim::SensorKind::kGyroscope) {
+    const std::string_view names[] = {MethodLabel(kind, Method::kSixPosition),
+                                      MethodLabel(kind, Method::kKnownOrientationLsq),
+                                      MethodLabel(kind, Method::kNorm), kIntegration};
+    cy::FailChoice(field, names);
   }
   const std::string_view names[] = {MethodLabel(kind, Method::kSixPosition),
                                     MethodLabel(kind, Method::kKnownOrientationLsq),
@@ -252,7 +261,10 @@ SensorStudyConfig ReadSensor(const Field& section, const SensorSpec& spec,
                              const SensorContext& context) {
   SensorStudyConfig sensor;
   sensor.kind = spec.kind;
-  sensor.method = ReadMethod(section.Child("method"), spec.kind);
+  const Field method = section.Child("method");
+  sensor.integration =
+      spec.kind == sim::SensorKind::kGyroscope && cy::ReadString(method) == kIntegration;
+  sensor.method = sensor.integration ? Method::kNorm : ReadMethod(method, spec.kind);
   sensor.weighting = ReadWeighting(section.Child("weighting"), sensor.method, spec.kind);
   sensor.reference = ReadReference(section, spec);
   const Eigen::Vector3d scale_factor =

@@ -9,6 +9,7 @@
 #include "experiments/config/activity.h"
 #include "experiments/config/config_yaml.h"
 #include "experiments/config/digest.h"
+#include "experiments/config/parameter_labels.h"
 #include "experiments/config/sensor_config.h"
 #include "experiments/config/study_schema.h"
 #include "experiments/config/sweep_config.h"
@@ -249,6 +250,40 @@ void ReadStudyPositions(const Field& root, StudyConfig& config) {
 }
 
 // The study's own keys, then the sensor sections, in the order of the file's schema.
+// The gyroscope by integration integrates a whole log's samples, of the poses the
+// accelerometer calibrates by MPM: one design point (monte_carlo), raw noise, an MPM
+// accelerometer, the paper's diagonal weight and the ideal rig (no rig in a log).
+void CheckIntegration(const Field& root, const StudyConfig& config) {
+  const auto gyroscope =
+      std::find_if(config.sensors.begin(), config.sensors.end(),
+                   [](const SensorStudyConfig& s) { return s.integration; });
+  if (gyroscope == config.sensors.end()) return;
+  const Field method = root.Child("gyroscope").Child("method");
+  const auto accelerometer = std::find_if(
+      config.sensors.begin(), config.sensors.end(), [](const SensorStudyConfig& s) {
+        return s.kind == sim::SensorKind::kAccelerometer;
+      });
+  if (config.kind() != StudyKind::kMonteCarlo) {
+    method.FailValue("is for study: monte_carlo only (one design: its log's motion)");
+  }
+  if (config.noise_generation != sim::NoiseGeneration::kRaw) {
+    method.FailValue("needs noise_generation: raw (it integrates the samples)");
+  }
+  if (accelerometer == config.sensors.end() ||
+      accelerometer->method != estimators::Method::kNorm) {
+    method.FailValue(
+        "needs an accelerometer section with method: mpm (its calibrated gravity "
+        "directions are the reference)");
+  }
+  if (gyroscope->weighting != Weighting::kDiagonal) {
+    method.FailValue("has no weighting: full");
+  }
+  if (root.Child("gyroscope").Child("rig").present() ||
+      root.Child("accelerometer").Child("rig").present()) {
+    method.FailValue("takes the ideal rig: a log has no rig section");
+  }
+}
+
 StudyConfig ReadStudy(const Field& root) {
   StudyConfig config;
   config.variant =
@@ -278,6 +313,7 @@ StudyConfig ReadStudy(const Field& root) {
   ReadSweep(root, config);
   config.log = ReadLogSettings(root);
   config.sensors = ReadSensors(root, {config.sample_rate_hz, config.noise_generation});
+  CheckIntegration(root, config);
   return config;
 }
 
@@ -383,6 +419,10 @@ YAML::Node ParseYaml(const std::string& yaml_text, std::string_view source) {
 }
 
 }  // namespace
+
+std::string_view MethodLabelOf(const SensorStudyConfig& sensor) {
+  return sensor.integration ? "integration" : MethodLabel(sensor.kind, sensor.method);
+}
 
 std::string_view StudyKindName(StudyKind kind) {
   for (const Choice<StudyKind>& c : kStudyKinds) {

@@ -36,6 +36,12 @@ struct SensorStudyConfig {
   // (gyroscope; negative = the table turns the other way).
   double reference = 0.0;
   estimators::CalibrationModel truth;  // SF [1], bias [m/s^2 | rad/s], th [rad]
+  // The gyroscope by the rotations between the accelerometer's static poses
+  // (method: integration, estimators/gyro_integration.h), from a whole log of the
+  // study's poses and `log` motion (experiments/engine/integration_trial.h); `method`
+  // is then kNorm and read by nothing, `reference` not used. monte_carlo studies
+  // only (study_config.cc checks the rest: raw noise, an MPM accelerometer, no rig).
+  bool integration = false;
   // The gyroscope's axes relative to the accelerometer's frame (rho of
   // estimators/gyro_frame_model.h) [rad]; zero for the accelerometer. The logs of
   // simulate-log and the integration method see it; MMPM cannot.
@@ -43,6 +49,9 @@ struct SensorStudyConfig {
   sim::NoiseModel noise;  // [m/s^2 | rad/s]
   sim::RigErrors rig;     // [rad], relative, latitude [rad]
 };
+
+// The method as the study file names it: "integration", or MethodLabel's name.
+std::string_view MethodLabelOf(const SensorStudyConfig& sensor);
 
 // The kinds of study, in the order of StudyVariant's alternatives.
 enum class StudyKind { kMonteCarlo, kSampleSizeSweep, kPositionSets, kParameterSweep };

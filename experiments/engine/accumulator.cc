@@ -42,10 +42,22 @@ void SensorAccumulator::Add(const estimators::Estimate& estimate,
   }
 }
 
+void SensorAccumulator::AddFrameRotation(const Eigen::Vector3d& error_rad) {
+  for (int a = 0; a < 3; ++a) {
+    frame_rotation_error[static_cast<std::size_t>(a)].Add(error_rad[a]);
+    frame_rotation_squared_error[static_cast<std::size_t>(a)].Add(error_rad[a] *
+                                                                  error_rad[a]);
+  }
+}
+
 void SensorAccumulator::Merge(const SensorAccumulator& other) {
   for (std::size_t j = 0; j < error.size(); ++j) {
     error[j].Merge(other.error[j]);
     squared_error[j].Merge(other.squared_error[j]);
+  }
+  for (std::size_t a = 0; a < frame_rotation_error.size(); ++a) {
+    frame_rotation_error[a].Merge(other.frame_rotation_error[a]);
+    frame_rotation_squared_error[a].Merge(other.frame_rotation_squared_error[a]);
   }
   for (std::size_t s = 0; s < status_count.size(); ++s)
     status_count[s] += other.status_count[s];
@@ -79,6 +91,12 @@ std::optional<std::string> AccumulatorInconsistency(const StudyAccumulator& a) {
     for (std::size_t k = 0; k < s.error.size(); ++k) {
       moments_ok &= s.error[k].count == s.ok() && s.squared_error[k].count == s.ok();
     }
+    const std::int64_t rotations = s.frame_rotation_error[0].count;
+    for (std::size_t k = 0; k < s.frame_rotation_error.size(); ++k) {
+      moments_ok &= s.frame_rotation_error[k].count == rotations &&
+                    s.frame_rotation_squared_error[k].count == rotations;
+    }
+    moments_ok &= rotations == 0 || rotations == s.ok();
     if (!moments_ok) return "the moments do not count the converged fits";
   }
   return std::nullopt;

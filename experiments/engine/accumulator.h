@@ -7,6 +7,7 @@
 // merge [Chan1979] across blocks keep the variance accurate even when the errors
 // have a large common offset (e.g. SPM's th, which it does not estimate).
 
+#include <Eigen/Core>
 #include <array>
 #include <cstdint>
 #include <optional>
@@ -36,9 +37,18 @@ struct SensorAccumulator {
   std::array<RunningMoments, estimators::kNumParams> squared_error;
   std::array<std::int64_t, estimators::kNumStatuses> status_count{};
   std::array<std::int64_t, kMaxIterationsTracked> iteration_count{};
+  // The gyroscope by integration only: the error of its frame rotation rho
+  // (estimators/gyro_frame_model.h) [rad], for every converged fit; empty (count 0)
+  // for every other method.
+  std::array<RunningMoments, 3> frame_rotation_error;
+  std::array<RunningMoments, 3> frame_rotation_squared_error;
 
   // Adds one fit; a failed fit is only counted, never enters the statistics.
   void Add(const estimators::Estimate& estimate, const estimators::ParamVector& truth);
+  // The frame rotation's error of a converged fit Add has counted.
+  void AddFrameRotation(const Eigen::Vector3d& error_rad);
+  // Whether the frame rotation's moments hold anything.
+  bool has_frame_rotation() const { return frame_rotation_error[0].count > 0; }
   void Merge(const SensorAccumulator& other);
   std::int64_t ok() const;
   std::int64_t failed() const;
@@ -57,7 +67,8 @@ struct StudyAccumulator {
 // Whether the counts of an accumulator read from outside (a checkpoint, a shard, a
 // rank's message) agree with each other: every sensor's fits (ok + failed) are the
 // trials or none (a sensor the study does not have), and its moments and iteration
-// histogram hold exactly its converged fits. What disagrees, in words; nullopt when
+// histogram hold exactly its converged fits (the frame rotation's: those, or
+// none). What disagrees, in words; nullopt when
 // all agree.
 std::optional<std::string> AccumulatorInconsistency(const StudyAccumulator& a);
 

@@ -66,7 +66,7 @@ class Cursor {
   std::string_view bytes_;
 };
 
-SensorAccumulator GetSensor(Cursor& in) {
+SensorAccumulator GetSensor(Cursor& in, bool frame_rotation) {
   SensorAccumulator a;
   for (std::size_t k = 0; k < a.error.size(); ++k) {
     a.error[k] = in.Moments();
@@ -74,6 +74,11 @@ SensorAccumulator GetSensor(Cursor& in) {
   }
   for (std::int64_t& n : a.status_count) n = in.Count("a status count");
   for (std::int64_t& n : a.iteration_count) n = in.Count("an iteration count");
+  if (!frame_rotation) return a;
+  for (std::size_t k = 0; k < a.frame_rotation_error.size(); ++k) {
+    a.frame_rotation_error[k] = in.Moments();
+    a.frame_rotation_squared_error[k] = in.Moments();
+  }
   return a;
 }
 
@@ -96,7 +101,13 @@ TrialRecord GetRecord(Cursor& in, int sensors) {
 }  // namespace
 
 void AppendBlockResult(const BlockResult& result, int sensors, std::string& out) {
-  Put(static_cast<std::uint32_t>(sensors), out);
+  bool frame_rotation = false;
+  for (int s = 0; s < sensors; ++s) {
+    frame_rotation |=
+        result.accumulator.sensors[static_cast<std::size_t>(s)].has_frame_rotation();
+  }
+  Put(static_cast<std::uint32_t>(sensors) | (frame_rotation ? kFrameRotationFlag : 0u),
+      out);
   Put(result.accumulator.trials, out);
   for (int s = 0; s < sensors; ++s) {
     const SensorAccumulator& a = result.accumulator.sensors[static_cast<std::size_t>(s)];
@@ -106,6 +117,11 @@ void AppendBlockResult(const BlockResult& result, int sensors, std::string& out)
     }
     for (const std::int64_t n : a.status_count) Put(n, out);
     for (const std::int64_t n : a.iteration_count) Put(n, out);
+    if (!frame_rotation) continue;
+    for (std::size_t k = 0; k < a.frame_rotation_error.size(); ++k) {
+      PutMoments(a.frame_rotation_error[k], out);
+      PutMoments(a.frame_rotation_squared_error[k], out);
+    }
   }
   Put(static_cast<std::uint64_t>(result.records.size()), out);
   for (const TrialRecord& t : result.records) {
@@ -119,14 +135,16 @@ void AppendBlockResult(const BlockResult& result, int sensors, std::string& out)
 
 BlockResult DecodeBlockResult(std::string_view bytes) {
   Cursor in(bytes);
-  const auto sensors = in.Get<std::uint32_t>("the sensor count");
+  const auto word = in.Get<std::uint32_t>("the sensor count");
+  const bool frame_rotation = (word & kFrameRotationFlag) != 0;
+  const std::uint32_t sensors = word & ~kFrameRotationFlag;
   if (sensors < 1 || sensors > static_cast<std::uint32_t>(kMaxSensors)) {
     Cursor::Fail("it has " + std::to_string(sensors) + " sensors, not 1 or 2");
   }
   BlockResult result;
   result.accumulator.trials = in.Count("the trials");
   for (std::uint32_t s = 0; s < sensors; ++s) {
-    result.accumulator.sensors[s] = GetSensor(in);
+    result.accumulator.sensors[s] = GetSensor(in, frame_rotation);
   }
   if (const auto why = AccumulatorInconsistency(result.accumulator)) Cursor::Fail(*why);
   const auto records = in.Get<std::uint64_t>("the record count");

@@ -4,9 +4,10 @@
 // so rank 0 merges exactly what the rank computed: the merge in block order is then
 // the same bits as in one process.
 //
-//   u32 sensors (1 or 2)   i64 trials
+//   u32 sensors (1 or 2; | kFrameRotationFlag)   i64 trials
 //   per sensor:  9 x (error: i64 count, f64 mean, f64 m2; squared error: the same)
 //                5 x i64 status counts, 32 x i64 iteration counts
+//                with the flag: 3 x the frame rotation's two moments (accumulator.h)
 //   u64 records; per record: i64 trial, i32 sensor, i32 status, i32 iterations,
 //                9 x f64 xi
 //
@@ -19,6 +20,10 @@
 #include "experiments/engine/monte_carlo.h"
 
 namespace mpcal::experiments {
+
+// Set in the sensor word when a sensor holds the frame rotation's moments (the
+// gyroscope by integration); every other block is encoded as before it existed.
+inline constexpr std::uint32_t kFrameRotationFlag = 0x100;
 
 // Appends the encoding of `result` (its first `sensors` sensors) to `out`.
 void AppendBlockResult(const BlockResult& result, int sensors, std::string& out);

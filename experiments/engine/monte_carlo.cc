@@ -48,6 +48,31 @@ void CheckPlan(std::span<const PlanPoint> points, const EngineOptions& options,
   }
 }
 
+// The paper's nine of a fit by integration as an Estimate (its covariance block).
+estimators::Estimate PapersNine(const estimators::GyroEstimate& g) {
+  estimators::Estimate e;
+  e.xi = g.xi.head<estimators::kNumParams>();
+  e.covariance =
+      g.covariance.topLeftCorner<estimators::kNumParams, estimators::kNumParams>();
+  e.estimated.set();
+  e.iterations = g.iterations;
+  e.status = g.status;
+  e.message = g.message;
+  return e;
+}
+
+// One trial of an integration sensor into its accumulator.
+estimators::Estimate RunIntegration(const SensorSetup& setup, std::uint64_t seed,
+                                    std::uint64_t trial, SensorAccumulator& accumulator) {
+  const estimators::GyroEstimate g =
+      RunIntegrationTrial(*setup.integration, seed, trial).gyroscope;
+  const estimators::Estimate estimate = PapersNine(g);
+  accumulator.Add(estimate, setup.generator.options().truth.model.xi());
+  if (estimate.ok())
+    accumulator.AddFrameRotation(g.xi.tail<3>() - setup.frame_rotation_rad);
+  return estimate;
+}
+
 }  // namespace
 
 BlockSchedule::BlockSchedule(std::span<const std::int64_t> trials_per_point,
@@ -87,10 +112,20 @@ BlockResult RunBlock(const PlanPoint& point, std::int64_t begin, std::int64_t en
   for (std::int64_t trial = begin; trial < end; ++trial) {
     for (std::size_t s = 0; s < point.sensors.size(); ++s) {
       const SensorSetup& setup = point.sensors[s];
+      const auto t = static_cast<std::uint64_t>(trial);
+      if (setup.integration) {
+        if (stop != nullptr && stop->load()) throw BlockAbandoned{};
+        const estimators::Estimate estimate =
+            RunIntegration(setup, point.seed, t, result.accumulator.sensors[s]);
+        if (point.keep_trials) {
+          result.records.push_back({trial, static_cast<int>(s), estimate.status,
+                                    estimate.iterations, estimate.xi});
+        }
+        continue;
+      }
       ws.observations.resize(static_cast<std::size_t>(setup.generator.num_positions()));
       try {
-        setup.generator.Generate(point.seed, static_cast<std::uint64_t>(trial),
-                                 ws.observations, ws.generator);
+        setup.generator.Generate(point.seed, t, ws.observations, ws.generator);
       } catch (const sim::GenerationCancelled&) {
         throw BlockAbandoned{};
       }

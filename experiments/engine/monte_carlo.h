@@ -18,6 +18,7 @@
 #include "estimators/method.h"
 #include "experiments/engine/accumulator.h"
 #include "experiments/engine/block_engine.h"
+#include "experiments/engine/integration_trial.h"
 #include "sim/generator.h"
 
 namespace mpcal::experiments {
@@ -29,9 +30,17 @@ struct SensorSetup {
   // The norm method's full weight (estimators/gauss_helmert.h), shared by the
   // threads; null: the method's own (the paper's diagonal G).
   std::shared_ptr<const estimators::PositionCovariance> full_weight;
+  // The gyroscope by integration (integration_trial.h): each trial is a whole log
+  // and its fits, not the generator's positions (which are then not drawn); the
+  // paper's nine go to the accumulator as any method's, the frame rotation to its
+  // own moments. Null: the generator and `method`.
+  std::shared_ptr<const IntegrationDesign> integration;
+  // The truth of the frame rotation rho [rad] (integration only).
+  Eigen::Vector3d frame_rotation_rad = Eigen::Vector3d::Zero();
 };
 
-// One design point: its sensors, seed and trials; keep_trials fills each block's
+// One design point: its sensors, seed and trials (for the integration method the
+// seed also draws the design's motion, trial-independent); keep_trials fills each block's
 // records (what trials.csv records).
 struct PlanPoint {
   std::vector<SensorSetup> sensors;  // 1 or 2

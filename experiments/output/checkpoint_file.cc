@@ -29,6 +29,13 @@ json ToJson(const SensorAccumulator& a) {
   }
   j["status_count"] = a.status_count;
   j["iteration_count"] = a.iteration_count;
+  if (a.has_frame_rotation()) {  // the gyroscope by integration only
+    for (std::size_t k = 0; k < a.frame_rotation_error.size(); ++k) {
+      j["frame_rotation_error"].push_back(ToJson(a.frame_rotation_error[k]));
+      j["frame_rotation_squared_error"].push_back(
+          ToJson(a.frame_rotation_squared_error[k]));
+    }
+  }
   return j;
 }
 
@@ -83,6 +90,20 @@ SensorAccumulator SensorFrom(const JsonReader& r, const json& j) {
       CountsFrom<estimators::kNumStatuses>(r, r.At(j, "status_count"), "a status count");
   a.iteration_count = CountsFrom<SensorAccumulator::kMaxIterationsTracked>(
       r, r.At(j, "iteration_count"), "an iteration count");
+  if (!j.contains("frame_rotation_error") &&
+      !j.contains("frame_rotation_squared_error")) {
+    return a;
+  }
+  const json& rotation = r.At(j, "frame_rotation_error");
+  const json& rotation_squared = r.At(j, "frame_rotation_squared_error");
+  if (!rotation.is_array() || !rotation_squared.is_array() || rotation.size() != 3 ||
+      rotation_squared.size() != 3) {
+    r.Fail("a sensor's frame rotation needs 3 error and 3 squared-error moments");
+  }
+  for (std::size_t k = 0; k < 3; ++k) {
+    a.frame_rotation_error[k] = MomentsFrom(r, rotation[k]);
+    a.frame_rotation_squared_error[k] = MomentsFrom(r, rotation_squared[k]);
+  }
   return a;
 }
 

@@ -54,9 +54,9 @@ std::string SampleCountText(const StudyConfig& config) {
 
 std::string DesignLine(const StudyConfig& config, const SensorStudyConfig& sensor) {
   std::ostringstream s;
-  s << "method " << MethodLabel(sensor.kind, sensor.method) << ", positions `"
-    << config.positions.name << "` (" << config.positions.directions.size() << "), "
-    << SampleCountText(config) << RigText(sensor.rig);
+  s << "method " << MethodLabelOf(sensor) << ", positions `" << config.positions.name
+    << "` (" << config.positions.directions.size() << "), " << SampleCountText(config)
+    << RigText(sensor.rig);
   return s.str();
 }
 

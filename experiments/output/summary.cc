@@ -52,10 +52,8 @@ Observability ObservabilityOf(const estimators::Crlb& crlb, int j) {
 }
 
 // Fills the Monte Carlo columns of row j from the error moments (SI -> display).
-void FillStatistics(const SensorAccumulator& acc, int j, double true_si, double f,
-                    SummaryRow& row) {
-  const RunningMoments& e = acc.error[static_cast<std::size_t>(j)];
-  const RunningMoments& e2 = acc.squared_error[static_cast<std::size_t>(j)];
+void FillStatistics(const RunningMoments& e, const RunningMoments& e2, double true_si,
+                    double f, SummaryRow& row) {
   if (e.count == 0) return;
   const double n = static_cast<double>(e.count);
   row.mean_estimate = (true_si + e.mean) * f;
@@ -112,6 +110,18 @@ std::vector<CrlbRow> BuildCrlbRows(const SensorStudyConfig& sensor,
     }
     rows.push_back(row);
   }
+  if (!bounds.frame_rotation_std) return rows;
+  for (int a = 0; a < 3; ++a) {
+    CrlbRow row;
+    row.sensor = SensorName(sensor.kind);
+    row.label = FrameRotationLabel(a);
+    row.true_value = sensor.frame_rotation_rad[a] * row.label.si_to_display;
+    row.crlb_std = (*bounds.frame_rotation_std)[a] * row.label.si_to_display;
+    row.relative_crlb_pct = RelativePct(*row.crlb_std, row.true_value);
+    row.crlb_full_noise_std = row.crlb_std;
+    row.relative_crlb_full_noise_pct = row.relative_crlb_pct;
+    rows.push_back(row);
+  }
   return rows;
 }
 
@@ -120,13 +130,19 @@ std::vector<SummaryRow> BuildSummaryRows(const SensorStudyConfig& sensor,
                                          const SensorBounds& sensor_bounds) {
   std::vector<SummaryRow> rows;
   const std::vector<CrlbRow> bounds = BuildCrlbRows(sensor, sensor_bounds);
-  for (int j = 0; j < estimators::kNumParams; ++j) {
+  for (std::size_t j = 0; j < bounds.size(); ++j) {
     SummaryRow row;
-    row.bound = bounds[static_cast<std::size_t>(j)];
+    row.bound = bounds[j];
     row.trials_ok = accumulator.ok();
     row.trials_failed = accumulator.failed();
-    FillStatistics(accumulator, j, sensor.truth.xi()[j], row.bound.label.si_to_display,
-                   row);
+    const bool rotation = j >= static_cast<std::size_t>(estimators::kNumParams);
+    const std::size_t k = rotation ? j - estimators::kNumParams : j;
+    const double truth = rotation ? sensor.frame_rotation_rad[static_cast<int>(k)]
+                                  : sensor.truth.xi()[static_cast<int>(j)];
+    FillStatistics(rotation ? accumulator.frame_rotation_error[k] : accumulator.error[k],
+                   rotation ? accumulator.frame_rotation_squared_error[k]
+                            : accumulator.squared_error[k],
+                   truth, row.bound.label.si_to_display, row);
     rows.push_back(row);
   }
   return rows;

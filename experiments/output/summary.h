@@ -33,6 +33,9 @@ std::string_view ObservabilityName(
 struct SensorBounds {
   estimators::Crlb white;
   estimators::Crlb full_noise;
+  // The gyroscope by integration: the bound of its frame rotation rho [rad] (rows
+  // frame_rotation x y z after the nine); absent for every other method.
+  std::optional<Eigen::Vector3d> frame_rotation_std;
 };
 
 struct CrlbRow {
@@ -57,7 +60,7 @@ struct SummaryRow {
   std::optional<double> rms_to_crlb_full_noise;  // to the full-noise bound
 };
 
-// The nine rows of one sensor's bound.
+// The nine rows of one sensor's bound (twelve with a frame rotation).
 std::vector<CrlbRow> BuildCrlbRows(const SensorStudyConfig& sensor,
                                    const SensorBounds& bounds);
 
@@ -65,9 +68,9 @@ std::vector<CrlbRow> BuildCrlbRows(const SensorStudyConfig& sensor,
 // those cells are empty (and the report says why).
 inline constexpr std::int64_t kMinFitsForSpread = 2;
 
-// The nine rows of one sensor's Monte Carlo result. The 95 % interval of the
-// relative RMS is the large-sample (CLT) interval of the mean squared error,
-// mean(e^2) +- 1.96 sd(e^2)/sqrt(M) (sd from the trials, so it holds for biased
+// The nine rows of one sensor's Monte Carlo result (twelve with a frame rotation). The 95
+// % interval of the relative RMS is the large-sample (CLT) interval of the mean squared
+// error, mean(e^2) +- 1.96 sd(e^2)/sqrt(M) (sd from the trials, so it holds for biased
 // errors too), clipped at 0 and carried through the square root.
 std::vector<SummaryRow> BuildSummaryRows(const SensorStudyConfig& sensor,
                                          const SensorAccumulator& accumulator,

@@ -11,6 +11,36 @@
 
 namespace mpcal::experiments {
 
+namespace {
+
+// The integration's bound, all twelve [SI].
+estimators::GyroParamMatrix IntegrationCovariance(const StudyConfig& config,
+                                                  const SensorStudyConfig& gyroscope) {
+  return IntegrationBound(IntegrationDesignOf(config, gyroscope), config.seed);
+}
+
+}  // namespace
+
+IntegrationDesign IntegrationDesignOf(const StudyConfig& config,
+                                      const SensorStudyConfig& gyroscope) {
+  IntegrationDesign d;
+  for (const SensorStudyConfig& s : config.sensors) {
+    if (s.kind == sim::SensorKind::kAccelerometer) {
+      d.log.accelerometer = {s.truth, s.noise};
+      d.log.gravity_mps2 = std::abs(s.reference);
+    }
+  }
+  d.log.gyroscope = {gyroscope.truth, gyroscope.noise};
+  d.log.gyroscope_rotation_rad = gyroscope.frame_rotation_rad;
+  d.log.positions = config.positions;
+  d.log.samples_per_position = config.samples_per_position;
+  d.log.sample_rate_hz = config.sample_rate_hz;
+  const LogSettings& log = config.log;
+  d.log.motion = {log.initial_static_s, log.motion_s, log.handheld_deg, log.twist_deg,
+                  log.timestamp_jitter};
+  return d;
+}
+
 std::vector<SensorSetup> MakeSensorSetups(const StudyConfig& config) {
   std::vector<SensorSetup> setups;
   for (const SensorStudyConfig& s : config.sensors) {
@@ -36,8 +66,14 @@ std::vector<SensorSetup> MakeSensorSetups(const StudyConfig& config) {
       full_weight = std::make_shared<const estimators::PositionCovariance>(
           SensorMeanCovariance(config, s));
     }
-    setups.push_back(
-        {sim::Generator(g), s.method, std::abs(s.reference), std::move(full_weight)});
+    std::shared_ptr<const IntegrationDesign> integration;
+    if (s.integration) {
+      integration =
+          std::make_shared<const IntegrationDesign>(IntegrationDesignOf(config, s));
+    }
+    setups.push_back({sim::Generator(g), s.method, std::abs(s.reference),
+                      std::move(full_weight), std::move(integration),
+                      s.frame_rotation_rad});
   }
   return setups;
 }
@@ -57,8 +93,19 @@ estimators::Design SensorDesign(const StudyConfig& config,
 }
 
 estimators::Crlb SensorCrlb(const StudyConfig& config, const SensorStudyConfig& sensor) {
-  return estimators::ComputeCrlb(sensor.method, sensor.truth,
-                                 SensorDesign(config, sensor));
+  if (!sensor.integration) {
+    return estimators::ComputeCrlb(sensor.method, sensor.truth,
+                                   SensorDesign(config, sensor));
+  }
+  constexpr int n = estimators::kNumParams;
+  estimators::Crlb crlb;
+  crlb.covariance = IntegrationCovariance(config, sensor).topLeftCorner<n, n>();
+  crlb.std = crlb.covariance.diagonal().cwiseSqrt();
+  crlb.fisher = crlb.covariance.inverse();
+  crlb.estimated.set();
+  crlb.observable.set();
+  crlb.rank = n;
+  return crlb;
 }
 
 estimators::PositionCovariance SensorMeanCovariance(const StudyConfig& config,
@@ -70,7 +117,13 @@ estimators::PositionCovariance SensorMeanCovariance(const StudyConfig& config,
 }
 
 SensorBounds SensorBoundsOf(const StudyConfig& config, const SensorStudyConfig& sensor) {
-  SensorBounds bounds{SensorCrlb(config, sensor), {}};
+  SensorBounds bounds{SensorCrlb(config, sensor), {}, std::nullopt};
+  if (sensor.integration) {
+    bounds.full_noise = bounds.white;  // the bound of white noise only
+    bounds.frame_rotation_std =
+        IntegrationCovariance(config, sensor).diagonal().tail<3>().cwiseSqrt();
+    return bounds;
+  }
   if (!sim::CorrelatesPositions(sensor.noise)) {
     bounds.full_noise = bounds.white;
     return bounds;
@@ -88,8 +141,10 @@ CriteriaRow BuildCriteriaRow(const StudyConfig& config, const SensorStudyConfig&
           design.directions.size(),
           config.samples_per_position,
           SensorName(sensor.kind),
-          MethodLabel(sensor.kind, sensor.method),
-          estimators::ScoreDesign(sensor.method, sensor.truth, design)};
+          MethodLabelOf(sensor),
+          sensor.integration
+              ? estimators::ScoreBound(SensorCrlb(config, sensor), design.K)
+              : estimators::ScoreDesign(sensor.method, sensor.truth, design)};
 }
 
 }  // namespace mpcal::experiments

@@ -7,6 +7,7 @@
 
 #include "estimators/crlb.h"
 #include "experiments/config/study_config.h"
+#include "experiments/engine/integration_trial.h"
 #include "experiments/engine/monte_carlo.h"
 #include "experiments/output/summary.h"
 
@@ -15,13 +16,20 @@ namespace mpcal::experiments {
 // The generator and estimator of each sensor of the study.
 std::vector<SensorSetup> MakeSensorSetups(const StudyConfig& config);
 
+// The design of the gyroscope by integration (SensorStudyConfig::integration): the
+// study's accelerometer and gyroscope, poses, samples, rate and `log` motion.
+IntegrationDesign IntegrationDesignOf(const StudyConfig& config,
+                                      const SensorStudyConfig& gyroscope);
+
 // The design one sensor of a study sees: the nominal directions of its visits
 // (sim::NominalDirections), |reference|, the white sigma and N, or with positions
 // that carry their own counts N_i of every visit (sim::VisitSampleCounts).
 estimators::Design SensorDesign(const StudyConfig& config,
                                 const SensorStudyConfig& sensor);
 // The bound of one sensor of a study (its method and SensorDesign), for white
-// noise and the ideal rig: the rig's errors are not in it.
+// noise and the ideal rig: the rig's errors are not in it. The gyroscope by
+// integration: the paper's nine of IntegrationBound (its marginal bound; the
+// information is the inverse of that block).
 estimators::Crlb SensorCrlb(const StudyConfig& config, const SensorStudyConfig& sensor);
 
 // The covariance of one axis' position means under the sensor's whole noise model
@@ -32,7 +40,8 @@ estimators::PositionCovariance SensorMeanCovariance(const StudyConfig& config,
 
 // Both bounds of one sensor (output/summary.h): SensorCrlb, and the bound of
 // SensorDesign with SensorMeanCovariance when the noise correlates the positions
-// (the white bound itself when it does not). The rig's errors are in neither.
+// (the white bound itself when it does not). The rig's errors are in neither. The
+// gyroscope by integration: its white bound twice, and the frame rotation's.
 SensorBounds SensorBoundsOf(const StudyConfig& config, const SensorStudyConfig& sensor);
 
 CriteriaRow BuildCriteriaRow(const StudyConfig& config, const SensorStudyConfig& sensor,

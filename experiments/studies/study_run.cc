@@ -140,8 +140,8 @@ void RequireIdentifiable(const StudyConfig& study, std::span<const StudyPoint> p
       const SensorStudyConfig& s = p.config.sensors[i];
       const std::string names = UnobservableNames(bounds[k][i].white);
       if (names.empty()) continue;
-      problems << "\n  " << SensorName(s.kind) << " (" << MethodLabel(s.kind, s.method)
-               << ")" << (p.label.empty() ? "" : " at ") << p.label << ": " << names;
+      problems << "\n  " << SensorName(s.kind) << " (" << MethodLabelOf(s) << ")"
+               << (p.label.empty() ? "" : " at ") << p.label << ": " << names;
     }
   }
   if (problems.tellp() == 0 || study.allow_unidentifiable) return;

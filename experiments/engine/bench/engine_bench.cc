@@ -6,6 +6,7 @@
 
 #include "experiments/config/study_config.h"
 #include "experiments/engine/block_codec.h"
+#include "experiments/engine/integration_trial.h"
 #include "experiments/engine/monte_carlo.h"
 #include "experiments/studies/sensor_setup.h"
 
@@ -44,6 +45,30 @@ void BM_Table1Raw(benchmark::State& state) {
   RunTable1(state, "raw", 8192, static_cast<int>(state.range(0)));
 }
 BENCHMARK(BM_Table1Raw)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+
+// One trial of the gyroscope by integration on log_imu.yaml's design (36 poses by
+// hand, 3 s each, 2 s moves, 45 s static, 100 Hz; 22,300 samples of both sensors):
+// the log, the accelerometer's MPM and the gyroscope's fit. Items: trials.
+void BM_IntegrationTrialLogImu(benchmark::State& state) {
+  const StudyConfig config = LoadStudyConfig(std::string(MPCAL_SOURCE_DIR) +
+                                             "/experiments/configs/log_imu.yaml");
+  IntegrationDesign design;
+  sim::LogOptions& o = design.log;
+  o.accelerometer = {config.sensors[0].truth, config.sensors[0].noise};
+  o.gyroscope = {config.sensors[1].truth, config.sensors[1].noise};
+  o.gyroscope_rotation_rad = config.sensors[1].frame_rotation_rad;
+  o.positions = config.positions;
+  o.samples_per_position = config.samples_per_position;
+  o.sample_rate_hz = config.sample_rate_hz;
+  o.motion = {config.log.initial_static_s, config.log.motion_s, config.log.handheld_deg,
+              config.log.twist_deg, config.log.timestamp_jitter};
+  std::uint64_t trial = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(RunIntegrationTrial(design, config.seed, trial++));
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_IntegrationTrialLogImu)->Unit(benchmark::kMillisecond);
 
 // One point of a white-noise sample-size sweep in aggregate mode, one thread: its
 // cost must not depend on N (the position means are drawn from their law, not from

@@ -134,6 +134,29 @@ TEST(StudyConfig, ExampleFileParsesToSi) {
   EXPECT_DOUBLE_EQ(g.noise.white_sigma, 0.60 * kDegToRad);
 }
 
+// The gyroscope by integration: turntable_or_not.yaml reads it, with its frame
+// rotation; what it cannot run with is refused at the method, naming why.
+TEST(StudyConfig, IntegrationIsTheGyroscopesAndNeedsItsSetting) {
+  const std::string text = ReadFile(ConfigsDir() + "/turntable_or_not.yaml");
+  const StudyConfig c = ParseStudyConfig(text, "test.yaml");
+  ASSERT_EQ(c.sensors.size(), 2u);
+  EXPECT_TRUE(c.sensors[1].integration);
+  EXPECT_FALSE(c.sensors[0].integration);
+  EXPECT_EQ(MethodLabelOf(c.sensors[1]), "integration");
+  EXPECT_NEAR(c.sensors[1].frame_rotation_rad.y(), -0.8 * std::numbers::pi / 180.0,
+              1e-15);
+  ExpectHasAll(ErrorOf(text, {"noise_generation=aggregate"}),
+               {"gyroscope.method", "noise_generation: raw"});
+  ExpectHasAll(ErrorOf(text, {"accelerometer.method=mspm"}),
+               {"gyroscope.method", "method: mpm"});
+  ExpectHasAll(ErrorOf(text, {"gyroscope.rig.pose_error_deg=0.1"}),
+               {"gyroscope.method", "ideal rig"});
+  ExpectHasAll(ErrorOf(Replace(text, "  method: integration", "  method: integrate")),
+               {"gyroscope.method", "integration"});
+  ExpectHasAll(ErrorOf(Replace(text, "  method: mpm", "  method: integration")),
+               {"accelerometer.method"});
+}
+
 TEST(StudyConfig, Table1FileLoads) {
   const StudyConfig c = LoadStudyConfig(ConfigsDir() + "table1.yaml");
   EXPECT_EQ(c.name, "table1");

@@ -67,6 +67,43 @@ TEST(BlockCodec, ReadsBackEveryBit) {
   }
 }
 
+// The gyroscope by integration's frame rotation moments travel behind a flag in the
+// sensor word: a block without them is encoded as before the flag existed (its
+// first word is the sensor count alone), one with them reads back bit for bit.
+TEST(BlockCodec, FrameRotationMomentsTravelBehindTheirFlag) {
+  BlockResult block = SomeBlock();
+  std::string plain;
+  AppendBlockResult(block, 2, plain);
+  std::uint32_t word = 0;
+  std::memcpy(&word, plain.data(), sizeof word);
+  EXPECT_EQ(word, 2u);
+  for (int trial = 0; trial < 2; ++trial) {  // sensor 1's two converged fits
+    block.accumulator.sensors[1].AddFrameRotation(
+        Eigen::Vector3d(std::nextafter(0.01, 1.0), -0.02 * trial, 1e-3 / 3.0));
+  }
+  std::string bytes;
+  AppendBlockResult(block, 2, bytes);
+  std::memcpy(&word, bytes.data(), sizeof word);
+  EXPECT_EQ(word, 2u | kFrameRotationFlag);
+  const BlockResult back = DecodeBlockResult(bytes);
+  for (std::size_t s = 0; s < 2; ++s) {
+    const SensorAccumulator& a = block.accumulator.sensors[s];
+    const SensorAccumulator& b = back.accumulator.sensors[s];
+    for (std::size_t k = 0; k < 3; ++k) {
+      EXPECT_EQ(a.frame_rotation_error[k].count, b.frame_rotation_error[k].count);
+      EXPECT_TRUE(
+          SameBits(a.frame_rotation_error[k].mean, b.frame_rotation_error[k].mean));
+      EXPECT_TRUE(SameBits(a.frame_rotation_squared_error[k].m2,
+                           b.frame_rotation_squared_error[k].m2));
+    }
+  }
+  // Moments of fewer fits than converged are refused, as the others are.
+  block.accumulator.sensors[1].frame_rotation_error[0].count = 1;
+  bytes.clear();
+  AppendBlockResult(block, 2, bytes);
+  EXPECT_THROW(DecodeBlockResult(bytes), std::invalid_argument);
+}
+
 // The message of the std::invalid_argument that decoding `bytes` throws.
 std::string Refusal(const std::string& bytes) {
   try {

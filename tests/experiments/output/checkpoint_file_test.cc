@@ -94,6 +94,11 @@ void ExpectSameBits(const Checkpoint& a, const Checkpoint& b) {
         ExpectSameBits(x.error[k], y.error[k]);
         ExpectSameBits(x.squared_error[k], y.squared_error[k]);
       }
+      for (std::size_t k = 0; k < x.frame_rotation_error.size(); ++k) {
+        ExpectSameBits(x.frame_rotation_error[k], y.frame_rotation_error[k]);
+        ExpectSameBits(x.frame_rotation_squared_error[k],
+                       y.frame_rotation_squared_error[k]);
+      }
       EXPECT_EQ(x.status_count, y.status_count);
       EXPECT_EQ(x.iteration_count, y.iteration_count);
     }
@@ -116,6 +121,24 @@ TEST(CheckpointFile, ARoundTripKeepsEveryBit) {
   none.trials_csv_bytes = -1;
   none.trials_csv_sha256.clear();
   ExpectSameBits(none, ParseCheckpoint(CheckpointJson(none), "c.json"));
+}
+
+// The gyroscope by integration's frame rotation moments: written only for the
+// sensor that has them, read back bit for bit; a file without them (every
+// checkpoint before they existed) reads as none.
+TEST(CheckpointFile, FrameRotationMomentsRoundTrip) {
+  Checkpoint c = Example();
+  SensorAccumulator& gyro = c.state.points[0].sensors[0];
+  for (std::int64_t k = 0; k < gyro.ok(); ++k) {
+    gyro.AddFrameRotation(Eigen::Vector3d(1e-3 / 3.0, -2e-3 * static_cast<double>(k),
+                                          std::nextafter(4e-4, 1.0)));
+  }
+  const std::string text = CheckpointJson(c);
+  EXPECT_NE(text.find("frame_rotation_error"), std::string::npos);
+  const Checkpoint back = ParseCheckpoint(text, "c.json");
+  ExpectSameBits(c, back);
+  EXPECT_EQ(CheckpointJson(back), text);
+  EXPECT_EQ(CheckpointJson(Example()).find("frame_rotation"), std::string::npos);
 }
 
 TEST(CheckpointFile, WrittenAndReadAsAFile) {

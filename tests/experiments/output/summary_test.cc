@@ -77,7 +77,7 @@ estimators::Crlb BoundOf(double std) {
   return crlb;
 }
 // White 1e-6, full noise 2e-6: the columns of each bound tell apart.
-SensorBounds Bound() { return {BoundOf(1e-6), BoundOf(2e-6)}; }
+SensorBounds Bound() { return {BoundOf(1e-6), BoundOf(2e-6), std::nullopt}; }
 
 // The statistics of parameter j, two-pass, in SI.
 struct Expected {

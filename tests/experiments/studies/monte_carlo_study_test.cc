@@ -53,6 +53,36 @@ TEST(RunStudy, SummaryIsByteIdenticalForOneAndTwoThreads) {
   EXPECT_TRUE(std::filesystem::exists(one / "report.md"));
 }
 
+// The gyroscope by integration through the engine (turntable_or_not.yaml, shortened):
+// the same bytes for 1 and 2 threads (blocks of 16: several per run), twelve rows of
+// the gyroscope (the paper's nine and frame_rotation x y z, each with its bound), no
+// NaN. Its Monte Carlo against the bound is integration_trial_test.
+TEST(RunStudy, IntegrationStudyIsByteIdenticalAndReportsTheFrameRotation) {
+  const StudyConfig config = LoadStudyConfig(
+      std::string(MPCAL_SOURCE_DIR) + "/experiments/configs/turntable_or_not.yaml",
+      {"trials=40", "positions=fibonacci:14", "samples_per_position=300",
+       "log.initial_static_s=30"});
+  const auto one = FreshTempDir("test_integration_one");
+  const auto two = FreshTempDir("test_integration_two");
+  EXPECT_EQ(RunInto(config, one, 1, 16).trials_done, 40);
+  RunInto(config, two, 2, 16);
+  const std::string summary = ReadFile(one / "summary.csv");
+  EXPECT_EQ(summary, ReadFile(two / "summary.csv"));
+  EXPECT_EQ(summary.find("nan"), std::string::npos);
+  int gyroscope_rows = 0, rotation_rows = 0;
+  for (const std::string& line : Lines(summary)) {
+    if (line.rfind("gyroscope,", 0) != 0) continue;
+    ++gyroscope_rows;
+    if (line.rfind("gyroscope,frame_rotation,", 0) == 0) {
+      ++rotation_rows;
+      EXPECT_NE(line.find(",deg,"), std::string::npos) << line;
+    }
+  }
+  EXPECT_EQ(gyroscope_rows, 12);
+  EXPECT_EQ(rotation_rows, 3);
+  EXPECT_NE(ReadFile(one / "report.md").find("method integration"), std::string::npos);
+}
+
 TEST(RunStudy, SummaryHasOneRowPerSensorParameterAxisAndNoNaN) {
   const StudyConfig config = ParseStudyConfig(kStudy, "<test>", {"trials=300"});
   const auto dir = FreshTempDir("test_rows");
