@@ -45,7 +45,10 @@
 // The residuals of different motions are correlated through the u_k they share
 // and through K_a; the weight is the dense covariance's Cholesky factor. The fit is
 // the project's Levenberg-Marquardt (nonlinear_least_squares.h) with the scheme's
-// exact Jacobian (rotation_integration.h), from xi_g = 0 but b = g_first. Its
+// exact Jacobian (rotation_integration.h), from xi_g = 0 but b = g_first: 12 dense
+// unknowns and ~100 residuals need no sparse solver, and the tangent of the scheme
+// is cheaper and more exact than automatic differentiation through it, so Ceres
+// Solver would add a dependency and nothing else. Its
 // covariance (J^T J)^-1 of the whitened residuals is the inverse of the
 // information below at the estimate: the Cramer-Rao bound of xi_g from these
 // residuals [Kay1993, Sec. 3.9], under white noise, evaluated at the truth by

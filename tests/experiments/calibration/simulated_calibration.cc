@@ -32,18 +32,19 @@ estimators::ParamVector Group(const json& g) {
 }
 
 // log_imu.yaml in units (no ADC: simulate-log writes the shortest text that reads
-// back as the same double) at the ADIS16354's own 819.2 Hz, 30 poses of 3 s, with
-// every noise taken away (the study file needs a white noise > 0).
+// back as the same double) at half the ADIS16354's own rate, 409.6 Hz, 16 poses of
+// 3 s after 8 s static (calibrate with --init-static-s 6), with every noise taken
+// away (the study file needs a white noise > 0). Small, for the sanitizer suite.
 constexpr char kNoiseFreeImu[] = R"(
 study: monte_carlo
 name: noise_free_imu
 trials: 1
 seed: 7
 noise_generation: raw
-positions: fibonacci:30
-samples_per_position: 2458
-sample_rate_hz: 819.2
-log: { initial_static_s: 30.0, motion_s: 2.0, handheld_deg: 5.0, twist_deg: 30.0,
+positions: fibonacci:16
+samples_per_position: 1229
+sample_rate_hz: 409.6
+log: { initial_static_s: 8.0, motion_s: 2.0, handheld_deg: 5.0, twist_deg: 30.0,
        timestamp_jitter: 0.1 }
 accelerometer:
   method: mpm

@@ -40,8 +40,9 @@ CalibrationRequest TurntableGyroscopeCountsRequest();
 // `calibrate --sensor imu --units counts --nominal-scale 300 --gyro-nominal-scale
 // 100`: the accelerometer's request above and the gyroscope's count scale.
 ImuCalibrationRequest ImuCountsRequest();
-// log_imu.yaml's sensors in units (mps2, dps) at the ADIS16354's own 819.2 Hz, 30
-// poses of 3 s by hand, every noise taken away: a log of the true readings.
+// log_imu.yaml's sensors in units (mps2, dps) at 409.6 Hz, 16 poses of 3 s by hand
+// after 8 s static (calibrate it with init_static_s 6), every noise taken away: a
+// log of the true readings.
 StudyConfig NoiseFreeImuStudy();
 
 // A parameter vector as calibration.json writes it: the order of

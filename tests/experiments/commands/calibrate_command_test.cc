@@ -247,8 +247,8 @@ TEST(CalibrateCommand, SixFacesCalibrateWithPositions) {
   }
 }
 
-// `mpcal calibrate LOG --sensor imu --units mps2 --gyro-units dps` on a noise-free
-// log (NoiseFreeImuStudy: 819.2 Hz, where the integration's error is 2e-11): the
+// `mpcal calibrate LOG --sensor imu --units mps2 --gyro-units dps --init-static-s 6`
+// on a noise-free log (NoiseFreeImuStudy: 409.6 Hz, the integration's error 4e-10): the
 // gyroscope's twelve parameters of calibration.json against truth.json's to 1e-9 of
 // each one's scale (1 for SF, 1 deg/s for the bias in the log's deg/s, and 1e-9 rad
 // = 5.7e-8 deg for the angles), and its correction maps into the accelerometer's
@@ -261,6 +261,7 @@ TEST(CalibrateCommand, ImuRecoversTheGyroscopeWithoutATurntable) {
   args.units = "mps2";
   args.nominal_scale.clear();
   args.gyro_units = "dps";
+  args.init_static_s = 6.0;
   ASSERT_EQ(CalibrateCommand(args), kExitOk);
   const json calibration = ReadJson(dir.path() / "out" / "calibration.json");
   EXPECT_EQ(calibration.at("sensor"), "imu");

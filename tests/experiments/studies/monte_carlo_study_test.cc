@@ -53,19 +53,20 @@ TEST(RunStudy, SummaryIsByteIdenticalForOneAndTwoThreads) {
   EXPECT_TRUE(std::filesystem::exists(one / "report.md"));
 }
 
-// The gyroscope by integration through the engine (turntable_or_not.yaml, shortened):
-// the same bytes for 1 and 2 threads (blocks of 16: several per run), twelve rows of
+// The gyroscope by integration through the engine (turntable_or_not.yaml, made small
+// for the sanitizer suite): the same bytes for 1 and 2 threads (blocks of 4: several
+// per run), twelve rows of
 // the gyroscope (the paper's nine and frame_rotation x y z, each with its bound), no
 // NaN. Its Monte Carlo against the bound is integration_trial_test.
 TEST(RunStudy, IntegrationStudyIsByteIdenticalAndReportsTheFrameRotation) {
   const StudyConfig config = LoadStudyConfig(
       std::string(MPCAL_SOURCE_DIR) + "/experiments/configs/turntable_or_not.yaml",
-      {"trials=40", "positions=fibonacci:14", "samples_per_position=300",
-       "log.initial_static_s=30"});
+      {"trials=12", "positions=fibonacci:12", "samples_per_position=300",
+       "log.initial_static_s=5"});
   const auto one = FreshTempDir("test_integration_one");
   const auto two = FreshTempDir("test_integration_two");
-  EXPECT_EQ(RunInto(config, one, 1, 16).trials_done, 40);
-  RunInto(config, two, 2, 16);
+  EXPECT_EQ(RunInto(config, one, 1, 4).trials_done, 12);
+  RunInto(config, two, 2, 4);
   const std::string summary = ReadFile(one / "summary.csv");
   EXPECT_EQ(summary, ReadFile(two / "summary.csv"));
   EXPECT_EQ(summary.find("nan"), std::string::npos);
