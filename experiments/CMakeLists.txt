@@ -4,9 +4,11 @@
 #
 #   commands -> studies -> engine, output -> config
 #   commands -> cluster -> engine -> config
+#   engine -> navigation -> sim
 #   commands -> calibration -> logs, output -> config
 #
 # config   the study file: schema, YAML reading, ConfigError, units, names
+# navigation  the position error the calibration's residuals leave ([Paper, Eq. (1)])
 # engine   blocks of trials, the Monte Carlo loop, accumulators, checkpoint state
 # output   rows, CSV, Markdown, number formatting, atomic files, progress, build info
 # studies  one runner per study kind, the bound of a study, fit-table
@@ -17,6 +19,7 @@
 find_package(Boost 1.74 REQUIRED)  # header-only Boost.Math: t, chi-square, F quantiles
 
 add_subdirectory(config)
+add_subdirectory(navigation)
 add_subdirectory(engine)
 add_subdirectory(output)
 add_subdirectory(logs)

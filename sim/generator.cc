@@ -145,7 +145,7 @@ Generator::Generator(GeneratorOptions options)
     : options_(std::move(options)), rig_(MakeRig(options_)) {
   if (!rig_.random()) {
     GeneratorWorkspace workspace;
-    ComputeTrueMeans(RandomKey{}, workspace);  // draws nothing
+    ComputeTrueMeans(RandomKey{}, options_.truth.model, workspace);  // draws nothing
     true_means_ = std::move(workspace.true_means);
   }
   const NoiseModel& noise = options_.truth.noise;
@@ -268,24 +268,26 @@ void Generator::Fill(int position, const Eigen::Vector3d& mean,
 }
 
 void Generator::ComputeTrueMeans(const RandomKey& key,
+                                 const estimators::CalibrationModel& model,
                                  GeneratorWorkspace& workspace) const {
   const auto n = static_cast<std::size_t>(num_positions());
   workspace.true_means.resize(n);  // no allocation once the workspace is warm
   const std::span<Eigen::Vector3d> means(workspace.true_means);
   rig_.TrueInputs(key, means, workspace.rig);
-  for (Eigen::Vector3d& m : means) m = options_.truth.model.Forward(m);  // (4)
+  for (Eigen::Vector3d& m : means) m = model.Forward(m);  // (4)
 }
 
 std::span<const Eigen::Vector3d> Generator::TrueMeans(
     const RandomKey& key, GeneratorWorkspace& workspace) const {
   if (!rig_.random()) return true_means_;
-  ComputeTrueMeans(key, workspace);
+  ComputeTrueMeans(key, options_.truth.model, workspace);
   return workspace.true_means;
 }
 
 // White noise only (the Table 1 studies): the loop as it was before the other
 // processes existed, so that their branches cost this path nothing.
 void Generator::GenerateWhiteOnly(const RandomKey& key,
+                                  std::span<const Eigen::Vector3d> true_means,
                                   std::span<estimators::StaticObservation> out,
                                   GeneratorWorkspace& workspace) const {
   const bool aggregate = options_.mode == NoiseGeneration::kAggregate;
@@ -293,27 +295,47 @@ void Generator::GenerateWhiteOnly(const RandomKey& key,
   for (int i = 0; i < num_positions(); ++i) {
     const Eigen::Vector3d white = aggregate ? AggregateWhiteNoise(i, workspace)
                                             : RawWhiteNoise(key, i, workspace.cancel);
-    Fill(i, true_means_[static_cast<std::size_t>(i)] + white,
+    Fill(i, true_means[static_cast<std::size_t>(i)] + white,
          out[static_cast<std::size_t>(i)]);
+  }
+}
+
+void Generator::CheckOut(std::span<const estimators::StaticObservation> out) const {
+  if (out.size() != static_cast<std::size_t>(num_positions())) {
+    throw std::invalid_argument("Generator::Generate: out has " +
+                                std::to_string(out.size()) + " elements, expected " +
+                                std::to_string(num_positions()) + " (one per position)");
   }
 }
 
 void Generator::Generate(std::uint64_t seed, std::uint64_t trial,
                          std::span<estimators::StaticObservation> out,
                          GeneratorWorkspace& workspace) const {
-  if (out.size() != static_cast<std::size_t>(num_positions())) {
-    throw std::invalid_argument("Generator::Generate: out has " +
-                                std::to_string(out.size()) + " elements, expected " +
-                                std::to_string(num_positions()) + " (one per position)");
-  }
+  CheckOut(out);
   const RandomKey key = MakeRandomKey(seed, trial);
+  GenerateAbout(key, TrueMeans(key, workspace), out, workspace);
+}
+
+void Generator::Generate(std::uint64_t seed, std::uint64_t trial,
+                         const estimators::CalibrationModel& model,
+                         std::span<estimators::StaticObservation> out,
+                         GeneratorWorkspace& workspace) const {
+  CheckOut(out);
+  const RandomKey key = MakeRandomKey(seed, trial);
+  ComputeTrueMeans(key, model, workspace);
+  GenerateAbout(key, workspace.true_means, out, workspace);
+}
+
+void Generator::GenerateAbout(const RandomKey& key,
+                              std::span<const Eigen::Vector3d> true_means,
+                              std::span<estimators::StaticObservation> out,
+                              GeneratorWorkspace& workspace) const {
   if (white_only_ && !rig_.random()) {
-    GenerateWhiteOnly(key, out, workspace);
+    GenerateWhiteOnly(key, true_means, out, workspace);
     return;
   }
   const bool aggregate = options_.mode == NoiseGeneration::kAggregate;
   if (aggregate) DrawAggregateVariates(key, workspace);
-  const std::span<const Eigen::Vector3d> true_means = TrueMeans(key, workspace);
   const std::array<double, 3> c = TurnOnBias(options_.truth.noise, key, options_.sensor);
   const Eigen::Vector3d turn_on(c[0], c[1], c[2]);
   States states{};

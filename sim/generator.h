@@ -146,6 +146,14 @@ class Generator {
   void Generate(std::uint64_t seed, std::uint64_t trial,
                 std::span<estimators::StaticObservation> out,
                 GeneratorWorkspace& workspace) const;
+  // The same for a sensor whose true parameters in this trial are `model` (a
+  // population: the truth drawn per trial) in place of options().truth.model; the
+  // noise, the rig and every variate are the same as Generate's, so a model equal to
+  // options().truth.model gives Generate's bits.
+  void Generate(std::uint64_t seed, std::uint64_t trial,
+                const estimators::CalibrationModel& model,
+                std::span<estimators::StaticObservation> out,
+                GeneratorWorkspace& workspace) const;
 
  private:
   // The white-noise part of position i's mean, in each mode.
@@ -166,15 +174,22 @@ class Generator {
   Eigen::Vector3d RawMean(const RandomKey& key, int position, const Eigen::Vector3d& base,
                           GeneratorWorkspace& workspace, States& states) const;
   void GenerateWhiteOnly(const RandomKey& key,
+                         std::span<const Eigen::Vector3d> true_means,
                          std::span<estimators::StaticObservation> out,
                          GeneratorWorkspace& workspace) const;
+  // Every position of trial `key` about the true means given.
+  void GenerateAbout(const RandomKey& key, std::span<const Eigen::Vector3d> true_means,
+                     std::span<estimators::StaticObservation> out,
+                     GeneratorWorkspace& workspace) const;
+  void CheckOut(std::span<const estimators::StaticObservation> out) const;
   void Fill(int position, const Eigen::Vector3d& mean,
             estimators::StaticObservation& o) const;
   int SamplesAt(int position) const {
     return rig_.visit_samples()[static_cast<std::size_t>(position)];
   }
   // T x_i + b of every visit of trial `key` into workspace.true_means.
-  void ComputeTrueMeans(const RandomKey& key, GeneratorWorkspace& workspace) const;
+  void ComputeTrueMeans(const RandomKey& key, const estimators::CalibrationModel& model,
+                        GeneratorWorkspace& workspace) const;
   // The same, or the fixed true_means_ when the rig is not random.
   std::span<const Eigen::Vector3d> TrueMeans(const RandomKey& key,
                                              GeneratorWorkspace& workspace) const;

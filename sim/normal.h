@@ -55,6 +55,8 @@ enum class StreamTag : std::uint32_t {
   // Synthetic logs (sim/log_generator.h gives the variate layouts):
   kLogTimestampJitter = 12,  // the jitter of each sample time
   kLogMotion = 13,           // each reorientation's wobble, twist and antipodal axis
+  // A population of sensors (experiments/engine/population.h):
+  kPopulationTruth = 14,  // the nine true parameters drawn for each trial
 };
 
 // Counter words 1..3 of a stream; word 0 is the block index.

@@ -11,16 +11,19 @@ cmake_minimum_required(VERSION 3.25)
 set(allowed_estimators "estimators")
 set(allowed_sim "estimators;sim")
 set(allowed_config "estimators;sim;experiments/config")
-set(allowed_engine "estimators;sim;experiments/engine")
-set(allowed_output "estimators;sim;experiments/config;experiments/engine;experiments/output")
+set(allowed_navigation "estimators;sim;experiments/navigation")
+set(allowed_engine "estimators;sim;experiments/navigation;experiments/engine")
+set(allowed_output
+  "estimators;sim;experiments/config;experiments/navigation;experiments/engine;experiments/output")
 set(allowed_logs "estimators;experiments/config;experiments/logs")
 set(allowed_calibration
   "estimators;experiments/config;experiments/output;experiments/logs;experiments/calibration")
 set(allowed_studies
-  "estimators;sim;experiments/config;experiments/engine;experiments/output;experiments/studies")
-set(allowed_cluster "estimators;sim;experiments/config;experiments/engine;experiments/cluster")
+  "estimators;sim;experiments/config;experiments/navigation;experiments/engine;experiments/output;experiments/studies")
+set(allowed_cluster
+  "estimators;sim;experiments/config;experiments/navigation;experiments/engine;experiments/cluster")
 set(allowed_commands
-  "estimators;sim;experiments/config;experiments/engine;experiments/output;experiments/studies;experiments/cluster;experiments/logs;experiments/calibration;experiments/commands")
+  "estimators;sim;experiments/config;experiments/navigation;experiments/engine;experiments/output;experiments/studies;experiments/cluster;experiments/logs;experiments/calibration;experiments/commands")
 set(allowed_main "experiments/commands;experiments/config")
 
 # The layer of a file and the prefix of its own folder.

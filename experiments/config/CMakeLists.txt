@@ -6,6 +6,7 @@ add_library(mpcal_config
   decimal_number.cc
   digest.cc
   log_settings.cc
+  navigation_settings.cc
   parameter_labels.cc
   published_table.cc
   sensor_config.cc

@@ -1,5 +1,6 @@
 #include "experiments/config/sensor_config.h"
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -257,6 +258,64 @@ sim::RigErrors ReadRig(const Field& rig, double reference, const SensorContext& 
   return errors;
 }
 
+// The three groups of the paper's nine as a sensor section names them: their key,
+// where they start in xi and their unit to SI.
+struct ParameterGroup {
+  std::string_view key;
+  int first;
+  double (*to_si)(double);
+};
+std::array<ParameterGroup, 3> GroupsOf(const SensorSpec& spec) {
+  return {{{"scale_factor", estimators::kSfX, Identity},
+           {spec.bias_key, estimators::kBiasX, spec.to_si},
+           {"nonorthogonality_deg", estimators::kThetaYz, DegToRad}}};
+}
+
+// The largest |z| of the population's draws (sim/normal.h, PreciseNormals): a
+// truth mean + z sd is always within the rules of the truth keys when
+// |mean| + kMaxDrawnZ sd is.
+constexpr double kMaxDrawnZ = 8.57;
+
+// `population_sd`: the spread of each true parameter over the population [SI].
+estimators::ParamVector ReadPopulationSd(const Field& section, const SensorSpec& spec,
+                                         const SensorStudyConfig& sensor) {
+  estimators::ParamVector sd = estimators::ParamVector::Zero();
+  if (!section.present()) return sd;
+  const Eigen::Vector3d limit_of[] = {
+      Eigen::Vector3d::Constant(0.5),
+      Eigen::Vector3d::Constant(kMaxMagnitudeOfReference * std::abs(sensor.reference)),
+      Eigen::Vector3d::Constant(DegToRad(10.0))};
+  std::size_t g = 0;
+  for (const ParameterGroup& group : GroupsOf(spec)) {
+    const Field f = section.Child(group.key);
+    const Eigen::Vector3d limit = limit_of[g++];
+    if (!f.present()) continue;
+    const Eigen::Vector3d v = cy::ReadVector3(f, kNonNegative).unaryExpr(group.to_si);
+    const Eigen::Vector3d mean = sensor.truth.xi().segment<3>(group.first);
+    if (((mean.cwiseAbs() + kMaxDrawnZ * v).array() >= limit.array()).any()) {
+      f.FailAtKey(
+          "the mean +- 8.57 sd (the widest draw) must stay within the truth key's "
+          "range: a sensor drawn there would break the model (1 + SF > 0, small angles)");
+    }
+    sd.segment<3>(group.first) = v;
+  }
+  return sd;
+}
+
+// `spec`: the largest acceptable |estimate - truth| of each parameter given [SI].
+std::array<std::optional<double>, estimators::kNumParams> ReadSpec(
+    const Field& section, const SensorSpec& spec) {
+  std::array<std::optional<double>, estimators::kNumParams> limits{};
+  if (!section.present()) return limits;
+  for (const ParameterGroup& group : GroupsOf(spec)) {
+    const Field f = section.Child(group.key);
+    if (!f.present()) continue;
+    const Eigen::Vector3d v = cy::ReadVector3(f, kPositive).unaryExpr(group.to_si);
+    for (int a = 0; a < 3; ++a) limits[static_cast<std::size_t>(group.first + a)] = v[a];
+  }
+  return limits;
+}
+
 SensorStudyConfig ReadSensor(const Field& section, const SensorSpec& spec,
                              const SensorContext& context) {
   SensorStudyConfig sensor;
@@ -284,6 +343,8 @@ SensorStudyConfig ReadSensor(const Field& section, const SensorSpec& spec,
   }
   sensor.noise = ReadNoise(section.Child("noise"), spec, context, sensor.reference);
   sensor.rig = ReadRig(section.Child("rig"), sensor.reference, context);
+  sensor.population_sd = ReadPopulationSd(section.Child("population_sd"), spec, sensor);
+  sensor.spec = ReadSpec(section.Child("spec"), spec);
   return sensor;
 }
 

@@ -284,6 +284,35 @@ void CheckIntegration(const Field& root, const StudyConfig& config) {
   }
 }
 
+// The integration method draws its whole log from one truth (its design's motion
+// and bound are made once): a population is for the other methods.
+void CheckPopulation(const Field& root, const StudyConfig& config) {
+  for (const SensorStudyConfig& s : config.sensors) {
+    if (s.drawn() && s.integration) {
+      root.Child("gyroscope")
+          .Child("population_sd")
+          .FailAtKey("is not for method: integration (one truth per design)");
+    }
+  }
+}
+
+// The navigation error needs both sensors' residuals in the same frame: an
+// accelerometer and a gyroscope, neither by integration (its frame rotation is a
+// twelfth parameter the budget does not take).
+void CheckNavigation(const Field& root, const StudyConfig& config) {
+  if (!config.navigation) return;
+  const Field section = root.Child("navigation");
+  if (config.kind() != StudyKind::kMonteCarlo) {
+    section.FailAtKey("is for study: monte_carlo only (one design point)");
+  }
+  if (config.sensors.size() != 2) {
+    section.FailAtKey("needs both an accelerometer and a gyroscope section");
+  }
+  if (config.sensors[1].integration) {
+    section.FailAtKey("is not for the gyroscope's method: integration");
+  }
+}
+
 StudyConfig ReadStudy(const Field& root) {
   StudyConfig config;
   config.variant =
@@ -314,6 +343,9 @@ StudyConfig ReadStudy(const Field& root) {
   config.log = ReadLogSettings(root);
   config.sensors = ReadSensors(root, {config.sample_rate_hz, config.noise_generation});
   CheckIntegration(root, config);
+  CheckPopulation(root, config);
+  config.navigation = ReadNavigationSettings(root);
+  CheckNavigation(root, config);
   return config;
 }
 

@@ -3,6 +3,7 @@
 // trial runs. Keys carry their units (_mg, _dps, _deg, _hz, _mps2); every key is
 // documented in experiments/configs/README.md (the schema is study_schema.h).
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -15,6 +16,7 @@
 #include "estimators/method.h"
 #include "experiments/config/config_error.h"
 #include "experiments/config/log_settings.h"
+#include "experiments/config/navigation_settings.h"
 #include "experiments/config/units.h"
 #include "sim/generator.h"
 #include "sim/position_set.h"
@@ -48,6 +50,21 @@ struct SensorStudyConfig {
   Eigen::Vector3d frame_rotation_rad = Eigen::Vector3d::Zero();
   sim::NoiseModel noise;  // [m/s^2 | rad/s]
   sim::RigErrors rig;     // [rad], relative, latitude [rad]
+  // A population of sensors (`population_sd`): each trial's true xi drawn from
+  // N(truth.xi(), diag(population_sd^2)) (experiments/engine/population.h) [SI];
+  // zero entries are fixed at truth. All zero: one fixed sensor, as the paper's.
+  estimators::ParamVector population_sd = estimators::ParamVector::Zero();
+  // The largest acceptable |xi_hat - xi| of each parameter (`spec`) [SI]; absent:
+  // no limit on that parameter. The yield counts the trials within.
+  std::array<std::optional<double>, estimators::kNumParams> spec{};
+
+  bool drawn() const { return (population_sd.array() > 0.0).any(); }
+  bool has_spec() const {
+    for (const auto& s : spec) {
+      if (s) return true;
+    }
+    return false;
+  }
 };
 
 // The method as the study file names it: "integration", or MethodLabel's name.
@@ -123,6 +140,9 @@ struct StudyConfig {
   std::vector<SensorStudyConfig> sensors;  // accelerometer first, then gyroscope
   StudyVariant variant;                    // what the kind adds
   LogSettings log;                         // `mpcal simulate-log` only
+  // The position error of the residuals after an outage (`navigation`): needs
+  // both sensors; absent: not computed.
+  std::optional<NavigationSettings> navigation;
   // Every file the study reads (positions CSVs, also those of a sweep's points), with
   // the SHA-256 of its content: a resume refuses a run whose inputs have changed.
   std::vector<std::pair<std::string, std::string>> inputs;

@@ -34,6 +34,18 @@ constexpr KeySchema kGyroscopeRigKeys[] = {
     {.name = "site_latitude_deg", .required = false},
 };
 
+// The truth's spread over a population and the spec: the truth keys, each optional.
+constexpr KeySchema kAccelerometerParameterKeys[] = {
+    {.name = "scale_factor", .required = false},
+    {.name = "bias_mg", .required = false},
+    {.name = "nonorthogonality_deg", .required = false},
+};
+constexpr KeySchema kGyroscopeParameterKeys[] = {
+    {.name = "scale_factor", .required = false},
+    {.name = "bias_dps", .required = false},
+    {.name = "nonorthogonality_deg", .required = false},
+};
+
 constexpr KeySchema kAccelerometerKeys[] = {
     {.name = "method"},
     {.name = "weighting", .required = false},
@@ -43,6 +55,8 @@ constexpr KeySchema kAccelerometerKeys[] = {
     {.name = "nonorthogonality_deg"},
     {.name = "noise", .children = kAccelerometerNoiseKeys},
     {.name = "rig", .required = false, .children = kAccelerometerRigKeys},
+    {.name = "population_sd", .required = false, .children = kAccelerometerParameterKeys},
+    {.name = "spec", .required = false, .children = kAccelerometerParameterKeys},
 };
 constexpr KeySchema kGyroscopeKeys[] = {
     {.name = "method"},
@@ -54,6 +68,8 @@ constexpr KeySchema kGyroscopeKeys[] = {
     {.name = "frame_rotation_deg", .required = false},
     {.name = "noise", .children = kGyroscopeNoiseKeys},
     {.name = "rig", .required = false, .children = kGyroscopeRigKeys},
+    {.name = "population_sd", .required = false, .children = kGyroscopeParameterKeys},
+    {.name = "spec", .required = false, .children = kGyroscopeParameterKeys},
 };
 
 constexpr KeySchema kSweepKeys[] = {
@@ -74,6 +90,16 @@ constexpr KeySchema kLogKeys[] = {
     {.name = "gyroscope_counts_per_dps", .required = false},
 };
 
+// The position error of the residuals after an outage (config/navigation_settings.h).
+constexpr KeySchema kNavigationKeys[] = {
+    {.name = "durations_s"},
+    {.name = "speed_mps", .required = false},
+    {.name = "turn_deg", .required = false},
+    {.name = "turn_rate_dps", .required = false},
+    {.name = "mount_roll_deg", .required = false},
+    {.name = "mount_pitch_deg", .required = false},
+};
+
 constexpr KeySchema kStudyKeys[] = {
     {.name = "study"},
     {.name = "name"},
@@ -91,6 +117,7 @@ constexpr KeySchema kStudyKeys[] = {
     {.name = "max_failure_fraction", .required = false},
     {.name = "sweep", .required = false, .children = kSweepKeys},
     {.name = "log", .required = false, .children = kLogKeys},
+    {.name = "navigation", .required = false, .children = kNavigationKeys},
     {.name = "accelerometer", .required = false, .children = kAccelerometerKeys},
     {.name = "gyroscope", .required = false, .children = kGyroscopeKeys},
 };

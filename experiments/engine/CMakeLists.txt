@@ -6,7 +6,11 @@ add_library(mpcal_engine
   integration_trial.cc
   checkpoint.cc
   monte_carlo.cc
+  navigation_trial.cc
+  population.cc
+  quantile_sketch.cc
 )
 add_library(mpcal::engine ALIAS mpcal_engine)
 target_include_directories(mpcal_engine PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(mpcal_engine PUBLIC mpcal::sim mpcal::estimators OpenMP::OpenMP_CXX)
+target_link_libraries(mpcal_engine PUBLIC mpcal::navigation mpcal::sim mpcal::estimators
+  OpenMP::OpenMP_CXX)

@@ -12,8 +12,10 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "estimators/estimate.h"
+#include "experiments/engine/quantile_sketch.h"
 
 namespace mpcal::experiments {
 
@@ -28,8 +30,12 @@ struct RunningMoments {
   double SampleVariance() const;  // m2 / (count - 1); 0 for count < 2
 };
 
+// The largest acceptable |xi_hat - xi| of each parameter [SI]; absent: no limit.
+using SpecLimits = std::array<std::optional<double>, estimators::kNumParams>;
+
 // Per sensor: for each parameter the moments of the error e = xi_hat - xi and of
-// e^2 (the latter gives the CI of the mean squared error), plus fit accounting.
+// e^2 (the latter gives the CI of the mean squared error), the quantiles of |e|,
+// the trials within a spec, plus fit accounting.
 struct SensorAccumulator {
   static constexpr int kMaxIterationsTracked = 32;  // last bin: >= 31 iterations
 
@@ -42,9 +48,20 @@ struct SensorAccumulator {
   // for every other method.
   std::array<RunningMoments, 3> frame_rotation_error;
   std::array<RunningMoments, 3> frame_rotation_squared_error;
+  // |e| of every converged fit, per parameter (and of the frame rotation's error
+  // with it). A sketch holding fewer than its moments' count (a checkpoint written
+  // before sketches existed) gives no quantiles.
+  std::array<QuantileSketch, estimators::kNumParams> abs_error;
+  std::array<QuantileSketch, 3> frame_rotation_abs_error;
+  // The yield: per parameter with a limit, the converged fits with |e| <= limit;
+  // and the converged fits with every limited parameter within. A failed fit is
+  // never within.
+  std::array<std::int64_t, estimators::kNumParams> within_spec{};
+  std::int64_t all_within_spec = 0;
 
   // Adds one fit; a failed fit is only counted, never enters the statistics.
-  void Add(const estimators::Estimate& estimate, const estimators::ParamVector& truth);
+  void Add(const estimators::Estimate& estimate, const estimators::ParamVector& truth,
+           const SpecLimits& spec = {});
   // The frame rotation's error of a converged fit Add has counted.
   void AddFrameRotation(const Eigen::Vector3d& error_rad);
   // Whether the frame rotation's moments hold anything.
@@ -54,12 +71,34 @@ struct SensorAccumulator {
   std::int64_t failed() const;
 };
 
+// One statistic of a magnitude x (a position error [m]): the moments of x and of
+// x^2 (the RMS and its interval) and the quantiles.
+struct MagnitudeStatistics {
+  RunningMoments moments;
+  RunningMoments squared;
+  QuantileSketch sketch;
+
+  void Add(double magnitude) {
+    moments.Add(magnitude);
+    squared.Add(magnitude * magnitude);
+    sketch.Add(magnitude);
+  }
+  void Merge(const MagnitudeStatistics& other) {
+    moments.Merge(other.moments);
+    squared.Merge(other.squared);
+    sketch.Merge(other.sketch);
+  }
+};
+
 // The state of a study after a prefix of blocks: with the block index this is all a
 // checkpoint needs.
 inline constexpr int kMaxSensors = 2;
 struct StudyAccumulator {
   std::array<SensorAccumulator, kMaxSensors> sensors;
   std::int64_t trials = 0;
+  // The navigation error of the residuals, cell by cell in the layout of
+  // experiments/navigation/navigation_cells.h; empty without a navigation section.
+  std::vector<MagnitudeStatistics> navigation;
 
   void Merge(const StudyAccumulator& other);
 };
@@ -68,8 +107,9 @@ struct StudyAccumulator {
 // rank's message) agree with each other: every sensor's fits (ok + failed) are the
 // trials or none (a sensor the study does not have), and its moments and iteration
 // histogram hold exactly its converged fits (the frame rotation's: those, or
-// none). What disagrees, in words; nullopt when
-// all agree.
+// none), its sketches nothing or exactly those, its within-spec counts no more;
+// every navigation cell counts no more than the trials, its sketch as its moments.
+// What disagrees, in words; nullopt when all agree.
 std::optional<std::string> AccumulatorInconsistency(const StudyAccumulator& a);
 
 }  // namespace mpcal::experiments

@@ -8,6 +8,11 @@
 //   per sensor:  9 x (error: i64 count, f64 mean, f64 m2; squared error: the same)
 //                5 x i64 status counts, 32 x i64 iteration counts
 //                with the flag: 3 x the frame rotation's two moments (accumulator.h)
+//                with kSketchFlag: 9 x sketch of |e| (3 more with the frame rotation),
+//                9 x i64 within spec, i64 all within spec
+//   with kNavigationFlag: u64 cells; per cell: moments of x, of x^2, sketch
+//   sketch:      i64 n, n x f64 exact values; i64 zeros; i64 bins, per bin i32
+//                index, i64 count (quantile_sketch.h)
 //   u64 records; per record: i64 trial, i32 sensor, i32 status, i32 iterations,
 //                9 x f64 xi
 //
@@ -24,6 +29,11 @@ namespace mpcal::experiments {
 // Set in the sensor word when a sensor holds the frame rotation's moments (the
 // gyroscope by integration); every other block is encoded as before it existed.
 inline constexpr std::uint32_t kFrameRotationFlag = 0x100;
+// Set when the sensors carry their sketches and within-spec counts (every block
+// since they exist; a block without them decodes with empty sketches).
+inline constexpr std::uint32_t kSketchFlag = 0x200;
+// Set when the block holds navigation cells (navigation_trial.h).
+inline constexpr std::uint32_t kNavigationFlag = 0x400;
 
 // Appends the encoding of `result` (its first `sensors` sensors) to `out`.
 void AppendBlockResult(const BlockResult& result, int sensors, std::string& out);

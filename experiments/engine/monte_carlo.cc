@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "experiments/engine/block_engine.h"
+#include "experiments/engine/population.h"
 
 namespace mpcal::experiments {
 namespace {
@@ -67,7 +68,7 @@ estimators::Estimate RunIntegration(const SensorSetup& setup, std::uint64_t seed
   const estimators::GyroEstimate g =
       RunIntegrationTrial(*setup.integration, seed, trial).gyroscope;
   const estimators::Estimate estimate = PapersNine(g);
-  accumulator.Add(estimate, setup.generator.options().truth.model.xi());
+  accumulator.Add(estimate, setup.generator.options().truth.model.xi(), setup.spec);
   if (estimate.ok())
     accumulator.AddFrameRotation(g.xi.tail<3>() - setup.frame_rotation_rad);
   return estimate;
@@ -101,45 +102,75 @@ BlockSchedule::Block BlockSchedule::at(std::int64_t index) const {
           std::min(trials_[point], (local + 1) * block_size_)};
 }
 
+namespace {
+
+// The truth of one sensor in one trial: the generator's, or drawn (population.h).
+estimators::ParamVector TrialTruth(const SensorSetup& setup, std::uint64_t seed,
+                                   std::uint64_t trial) {
+  const sim::GeneratorOptions& g = setup.generator.options();
+  if (!setup.drawn()) return g.truth.model.xi();
+  return DrawTruth(g.truth.model.xi(), setup.population_sd, g.sensor, seed, trial);
+}
+
+// One trial of a generator sensor: its positions, its fit.
+estimators::Estimate RunPositions(const SensorSetup& setup, std::uint64_t seed,
+                                  std::uint64_t trial,
+                                  const estimators::ParamVector& truth,
+                                  TrialWorkspace& ws) {
+  ws.observations.resize(static_cast<std::size_t>(setup.generator.num_positions()));
+  try {
+    if (setup.drawn()) {
+      setup.generator.Generate(seed, trial, estimators::CalibrationModel(truth),
+                               ws.observations, ws.generator);
+    } else {
+      setup.generator.Generate(seed, trial, ws.observations, ws.generator);
+    }
+  } catch (const sim::GenerationCancelled&) {
+    throw BlockAbandoned{};
+  }
+  return setup.full_weight
+             ? estimators::SolveGaussHelmertNorm(ws.observations, setup.K,
+                                                 *setup.full_weight)
+             : estimators::Calibrate(setup.method, ws.observations, setup.K);
+}
+
+}  // namespace
+
 BlockResult RunBlock(const PlanPoint& point, std::int64_t begin, std::int64_t end,
                      const std::atomic<bool>* stop) {
   BlockResult result;
   if (point.keep_trials) {
     result.records.reserve(static_cast<std::size_t>(end - begin) * point.sensors.size());
   }
+  if (point.navigation) {
+    result.accumulator.navigation.resize(NumNavigationCells(*point.navigation));
+  }
   TrialWorkspace& ws = ThreadWorkspace();
   ws.generator.cancel = stop;
+  std::array<estimators::ParamVector, kMaxSensors> truths;
+  std::array<estimators::Estimate, kMaxSensors> estimates;
   for (std::int64_t trial = begin; trial < end; ++trial) {
     for (std::size_t s = 0; s < point.sensors.size(); ++s) {
       const SensorSetup& setup = point.sensors[s];
       const auto t = static_cast<std::uint64_t>(trial);
+      SensorAccumulator& accumulator = result.accumulator.sensors[s];
       if (setup.integration) {
         if (stop != nullptr && stop->load()) throw BlockAbandoned{};
-        const estimators::Estimate estimate =
-            RunIntegration(setup, point.seed, t, result.accumulator.sensors[s]);
-        if (point.keep_trials) {
-          result.records.push_back({trial, static_cast<int>(s), estimate.status,
-                                    estimate.iterations, estimate.xi});
-        }
-        continue;
+        truths[s] = setup.generator.options().truth.model.xi();
+        estimates[s] = RunIntegration(setup, point.seed, t, accumulator);
+      } else {
+        truths[s] = TrialTruth(setup, point.seed, t);
+        estimates[s] = RunPositions(setup, point.seed, t, truths[s], ws);
+        accumulator.Add(estimates[s], truths[s], setup.spec);
       }
-      ws.observations.resize(static_cast<std::size_t>(setup.generator.num_positions()));
-      try {
-        setup.generator.Generate(point.seed, t, ws.observations, ws.generator);
-      } catch (const sim::GenerationCancelled&) {
-        throw BlockAbandoned{};
-      }
-      const estimators::Estimate estimate =
-          setup.full_weight
-              ? estimators::SolveGaussHelmertNorm(ws.observations, setup.K,
-                                                  *setup.full_weight)
-              : estimators::Calibrate(setup.method, ws.observations, setup.K);
-      result.accumulator.sensors[s].Add(estimate,
-                                        setup.generator.options().truth.model.xi());
       if (point.keep_trials) {
-        result.records.push_back({trial, static_cast<int>(s), estimate.status,
-                                  estimate.iterations, estimate.xi});
+        result.records.push_back({trial, static_cast<int>(s), estimates[s].status,
+                                  estimates[s].iterations, estimates[s].xi});
       }
+    }
+    if (point.navigation) {
+      AddNavigationTrial(*point.navigation, truths, estimates,
+                         result.accumulator.navigation);
     }
     ++result.accumulator.trials;
   }

@@ -19,6 +19,7 @@
 #include "experiments/engine/accumulator.h"
 #include "experiments/engine/block_engine.h"
 #include "experiments/engine/integration_trial.h"
+#include "experiments/engine/navigation_trial.h"
 #include "sim/generator.h"
 
 namespace mpcal::experiments {
@@ -37,6 +38,13 @@ struct SensorSetup {
   std::shared_ptr<const IntegrationDesign> integration;
   // The truth of the frame rotation rho [rad] (integration only).
   Eigen::Vector3d frame_rotation_rad = Eigen::Vector3d::Zero();
+  // A population (population.h): each trial's truth drawn about the generator's,
+  // with these SDs [SI]; all zero: the generator's truth in every trial.
+  estimators::ParamVector population_sd = estimators::ParamVector::Zero();
+  // The yield's limits (accumulator.h).
+  SpecLimits spec{};
+
+  bool drawn() const { return (population_sd.array() > 0.0).any(); }
 };
 
 // One design point: its sensors, seed and trials (for the integration method the
@@ -47,6 +55,9 @@ struct PlanPoint {
   std::uint64_t seed = 0;
   std::int64_t trials = 0;  // >= 1
   bool keep_trials = false;
+  // The position error of the residuals (navigation_trial.h): both sensors, the
+  // accelerometer first; null: not computed.
+  std::shared_ptr<const NavigationPlan> navigation;
 };
 
 // One fit, as trials.csv records it.

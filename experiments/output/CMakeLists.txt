@@ -19,6 +19,7 @@ add_custom_target(mpcal_build_info
 
 add_library(mpcal_output
   checkpoint_file.cc
+  navigation_table.cc
   number_format.cc
   output_files.cc
   progress.cc
@@ -32,4 +33,5 @@ add_dependencies(mpcal_output mpcal_build_info)
 add_library(mpcal::output ALIAS mpcal_output)
 target_include_directories(mpcal_output PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mpcal_output
-  PUBLIC mpcal::engine mpcal::config nlohmann_json::nlohmann_json)
+  PUBLIC mpcal::engine mpcal::config nlohmann_json::nlohmann_json
+  PRIVATE Boost::headers)

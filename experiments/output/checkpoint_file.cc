@@ -1,10 +1,13 @@
 #include "experiments/output/checkpoint_file.h"
 
+#include <algorithm>
 #include <cstdint>
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include "experiments/config/config_error.h"
 #include "experiments/config/digest.h"
@@ -21,6 +24,12 @@ constexpr int kFormatVersion = 2;
 
 json ToJson(const RunningMoments& m) { return {m.count, m.mean, m.m2}; }
 
+json ToJson(const QuantileSketch& q) {
+  json bins = json::array();
+  for (const QuantileSketch::Bin& b : q.bins()) bins.push_back({b.index, b.count});
+  return {{"exact", q.exact_values()}, {"zeros", q.zero_count()}, {"bins", bins}};
+}
+
 json ToJson(const SensorAccumulator& a) {
   json j;
   for (std::size_t k = 0; k < a.error.size(); ++k) {
@@ -35,6 +44,25 @@ json ToJson(const SensorAccumulator& a) {
       j["frame_rotation_squared_error"].push_back(
           ToJson(a.frame_rotation_squared_error[k]));
     }
+    if (!a.frame_rotation_abs_error[0].empty()) {
+      for (const QuantileSketch& q : a.frame_rotation_abs_error) {
+        j["frame_rotation_abs_error"].push_back(ToJson(q));
+      }
+    }
+  }
+  // Written when there is something to say, so that a checkpoint from before the
+  // sketches existed is written back as it was read.
+  const bool sketches = std::any_of(a.abs_error.begin(), a.abs_error.end(),
+                                    [](const QuantileSketch& q) { return !q.empty(); });
+  if (sketches) {
+    for (const QuantileSketch& q : a.abs_error) j["abs_error"].push_back(ToJson(q));
+  }
+  const bool yield =
+      a.all_within_spec != 0 || std::any_of(a.within_spec.begin(), a.within_spec.end(),
+                                            [](std::int64_t n) { return n != 0; });
+  if (sketches || yield) {
+    j["within_spec"] = a.within_spec;
+    j["all_within_spec"] = a.all_within_spec;
   }
   return j;
 }
@@ -42,7 +70,11 @@ json ToJson(const SensorAccumulator& a) {
 json ToJson(const StudyAccumulator& a) {
   json sensors = json::array();
   for (const SensorAccumulator& s : a.sensors) sensors.push_back(ToJson(s));
-  return {{"trials", a.trials}, {"sensors", sensors}};
+  json j = {{"trials", a.trials}, {"sensors", sensors}};
+  for (const MagnitudeStatistics& c : a.navigation) {
+    j["navigation"].push_back({ToJson(c.moments), ToJson(c.squared), ToJson(c.sketch)});
+  }
+  return j;
 }
 
 json Payload(const Checkpoint& c) {
@@ -74,6 +106,69 @@ std::array<std::int64_t, N> CountsFrom(const JsonReader& r, const json& j,
   return counts;
 }
 
+QuantileSketch SketchFrom(const JsonReader& r, const json& j) {
+  const json& exact = r.At(j, "exact");
+  const json& bins = r.At(j, "bins");
+  if (!exact.is_array() || !bins.is_array())
+    r.Fail("a sketch needs exact and bins lists");
+  std::vector<double> values;
+  for (const json& v : exact) values.push_back(r.Finite(v, "a sketch's value"));
+  std::vector<QuantileSketch::Bin> parts;
+  for (const json& b : bins) {
+    if (!b.is_array() || b.size() != 2) r.Fail("a sketch's bin must be [index, count]");
+    parts.push_back({static_cast<std::int32_t>(r.Count(b[0], "a bin index",
+                                                       QuantileSketch::kMinBinIndex,
+                                                       QuantileSketch::kMaxBinIndex)),
+                     r.Count(b[1], "a bin count")});
+  }
+  try {
+    return QuantileSketch::FromParts(
+        std::move(values), r.Count(r.At(j, "zeros"), "zeros"), std::move(parts));
+  } catch (const std::invalid_argument& e) {
+    r.Fail(e.what());
+  }
+}
+
+template <std::size_t N>
+std::array<QuantileSketch, N> SketchesFrom(const JsonReader& r, const json& j) {
+  if (!j.is_array() || j.size() != N) {
+    r.Fail("a sensor needs " + std::to_string(N) + " sketches");
+  }
+  std::array<QuantileSketch, N> out;
+  for (std::size_t k = 0; k < N; ++k) out[k] = SketchFrom(r, j[k]);
+  return out;
+}
+
+// The sketches and the within-spec counts: absent in a checkpoint written before
+// they existed (its quantiles are then not reported).
+void SketchesFrom(const JsonReader& r, const json& j, SensorAccumulator& a) {
+  if (j.contains("abs_error")) {
+    a.abs_error = SketchesFrom<estimators::kNumParams>(r, j.at("abs_error"));
+  }
+  if (j.contains("frame_rotation_abs_error")) {
+    a.frame_rotation_abs_error = SketchesFrom<3>(r, j.at("frame_rotation_abs_error"));
+  }
+  if (j.contains("within_spec")) {
+    a.within_spec =
+        CountsFrom<estimators::kNumParams>(r, j.at("within_spec"), "a within-spec count");
+    a.all_within_spec = r.Count(r.At(j, "all_within_spec"), "all_within_spec");
+  }
+}
+
+std::vector<MagnitudeStatistics> NavigationFrom(const JsonReader& r, const json& point) {
+  std::vector<MagnitudeStatistics> cells;
+  if (!point.contains("navigation")) return cells;
+  const json& j = point.at("navigation");
+  if (!j.is_array()) r.Fail("navigation must be a list of cells");
+  for (const json& c : j) {
+    if (!c.is_array() || c.size() != 3) {
+      r.Fail("a navigation cell is [moments, squared moments, sketch]");
+    }
+    cells.push_back({MomentsFrom(r, c[0]), MomentsFrom(r, c[1]), SketchFrom(r, c[2])});
+  }
+  return cells;
+}
+
 SensorAccumulator SensorFrom(const JsonReader& r, const json& j) {
   SensorAccumulator a;
   const json& error = r.At(j, "error");
@@ -90,6 +185,7 @@ SensorAccumulator SensorFrom(const JsonReader& r, const json& j) {
       CountsFrom<estimators::kNumStatuses>(r, r.At(j, "status_count"), "a status count");
   a.iteration_count = CountsFrom<SensorAccumulator::kMaxIterationsTracked>(
       r, r.At(j, "iteration_count"), "an iteration count");
+  SketchesFrom(r, j, a);
   if (!j.contains("frame_rotation_error") &&
       !j.contains("frame_rotation_squared_error")) {
     return a;
@@ -130,6 +226,7 @@ Checkpoint FromPayload(const JsonReader& r, const json& p) {
     for (std::size_t s = 0; s < a.sensors.size(); ++s) {
       a.sensors[s] = SensorFrom(r, sensors[s]);
     }
+    a.navigation = NavigationFrom(r, points[k]);
     CheckCounts(r, a, k);
     c.state.points.push_back(a);
   }

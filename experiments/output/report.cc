@@ -123,6 +123,56 @@ void SensorTable(std::ostringstream& s, const std::vector<SummaryRow>& rows,
   }
 }
 
+// A population's table (SensorStudyConfig::drawn): absolute errors, as relative
+// ones mean nothing when the truth crosses zero.
+void PopulationTable(std::ostringstream& s, const std::vector<SummaryRow>& rows,
+                     const SensorStudyConfig& sensor) {
+  s << "\nA population: each trial's sensor drawn from N(mean, SD²) per parameter "
+       "(`population_sd`); the errors are absolute, the bound the population's "
+       "(the root of the mean CRLB variance over 64 drawn sensors).\n"
+    << "\n| parameter | axis | mean | SD | unit | bias | RMS | 95 % CI | CRLB | RMS / "
+       "CRLB | p50 \\|e\\| | p99 \\|e\\| "
+       "|\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  const std::string_view name = SensorName(sensor.kind);
+  int j = 0;
+  for (const SummaryRow& r : rows) {
+    if (r.bound.sensor != name) continue;
+    const std::optional<double> sd =
+        j < estimators::kNumParams
+            ? std::optional(sensor.population_sd[j] * r.bound.label.si_to_display)
+            : std::nullopt;
+    ++j;
+    s << "| " << r.bound.label.parameter << " | " << r.bound.label.axis << " | "
+      << Cell(r.bound.true_value) << " | " << Cell(sd) << " | " << r.bound.label.unit
+      << " | " << Pct(r.bias) << " | " << Pct(r.rms_error) << " | " << Pct(r.rms_ci_low)
+      << " – " << Pct(r.rms_ci_high) << " | " << Pct(r.bound.crlb_std) << " | "
+      << Pct(r.rms_to_crlb) << " | " << Pct(r.abs_error_quantile[0]) << " | "
+      << Pct(r.abs_error_quantile[2]) << " |\n";
+  }
+}
+
+// The yield of a sensor with a spec: per limited parameter and jointly.
+void YieldTable(std::ostringstream& s, const std::vector<SummaryRow>& rows,
+                const SensorStudyConfig& sensor, const SensorAccumulator& acc) {
+  if (!sensor.has_spec()) return;
+  const std::string_view name = SensorName(sensor.kind);
+  s << "\nYield against the spec (the share of all trials with |estimate − true| ≤ "
+       "the limit; a failed fit is out; exact 95 % binomial interval):\n"
+    << "\n| parameter | axis | limit | unit | yield, % | 95 % CI, % |\n"
+       "|---|---|---|---|---|---|\n";
+  for (const SummaryRow& r : rows) {
+    if (r.bound.sensor != name || !r.spec) continue;
+    s << "| " << r.bound.label.parameter << " | " << r.bound.label.axis << " | "
+      << Cell(r.spec) << " | " << r.bound.label.unit << " | " << Pct(r.yield_pct) << " | "
+      << Pct(r.yield_ci_low_pct) << " – " << Pct(r.yield_ci_high_pct) << " |\n";
+  }
+  const std::int64_t trials = acc.ok() + acc.failed();
+  if (trials == 0) return;
+  const Yield all = BinomialYield(acc.all_within_spec, trials);
+  s << "| **all limited** | | | | **" << Pct(all.pct) << "** | " << Pct(all.ci_low_pct)
+    << " – " << Pct(all.ci_high_pct) << " |\n";
+}
+
 }  // namespace
 
 std::string RenderMonteCarloReport(const ReportContext& context,
@@ -142,7 +192,13 @@ std::string RenderMonteCarloReport(const ReportContext& context,
     const SensorStudyConfig& sensor = config.sensors[k];
     s << "\n## " << SensorName(sensor.kind) << "\n\n"
       << DesignLine(config, sensor) << ".\n";
-    SensorTable(s, rows, SensorName(sensor.kind), sim::CorrelatesPositions(sensor.noise));
+    if (sensor.drawn()) {
+      PopulationTable(s, rows, sensor);
+    } else {
+      SensorTable(s, rows, SensorName(sensor.kind),
+                  sim::CorrelatesPositions(sensor.noise));
+    }
+    YieldTable(s, rows, sensor, accumulators[k]);
     FailureLines(s, accumulators[k], config.max_failure_fraction);
   }
   s << "\nRelative RMS = 100 · RMS(estimate − true) / |true| over the converged fits; "

@@ -1,5 +1,6 @@
 #include "experiments/output/summary.h"
 
+#include <boost/math/distributions/binomial.hpp>
 #include <cmath>
 #include <cstdio>
 
@@ -24,7 +25,17 @@ constexpr std::string_view kSummaryColumns[] = {"sensor",
                                                 "crlb_std",
                                                 "rms_to_crlb",
                                                 "crlb_full_noise_std",
-                                                "rms_to_crlb_full_noise"};
+                                                "rms_to_crlb_full_noise",
+                                                "rms_ci_low",
+                                                "rms_ci_high",
+                                                "abs_error_p50",
+                                                "abs_error_p90",
+                                                "abs_error_p99",
+                                                "abs_error_p999",
+                                                "spec",
+                                                "yield_pct",
+                                                "yield_ci_low_pct",
+                                                "yield_ci_high_pct"};
 constexpr std::string_view kCrlbColumns[] = {"sensor",
                                              "parameter",
                                              "axis",
@@ -51,15 +62,39 @@ Observability ObservabilityOf(const estimators::Crlb& crlb, int j) {
   return crlb.observable[k] ? Observability::kObservable : Observability::kUnobservable;
 }
 
-// Fills the Monte Carlo columns of row j from the error moments (SI -> display).
-void FillStatistics(const RunningMoments& e, const RunningMoments& e2, double true_si,
-                    double f, SummaryRow& row) {
+// The errors of one row as the accumulator holds them.
+struct RowErrors {
+  const RunningMoments& e;
+  const RunningMoments& e2;
+  const QuantileSketch& abs_e;
+};
+
+// The quantile columns, when the sketch holds every converged fit.
+void FillQuantiles(const QuantileSketch& q, std::int64_t fits, double f,
+                   SummaryRow& row) {
+  if (q.count() != fits || fits == 0) return;
+  for (std::size_t k = 0; k < kAbsErrorPerMille.size(); ++k) {
+    row.abs_error_quantile[k] = *q.Quantile(kAbsErrorPerMille[k], 1000) * f;
+  }
+}
+
+// Fills the Monte Carlo columns of row j from the error moments (SI -> display);
+// `relative`: the truth is one value (not a population's), so the relative
+// columns mean something.
+void FillStatistics(const RowErrors& errors, double true_si, double f, bool relative,
+                    SummaryRow& row) {
+  const RunningMoments& e = errors.e;
+  const RunningMoments& e2 = errors.e2;
   if (e.count == 0) return;
+  FillQuantiles(errors.abs_e, e.count, f, row);
   const double n = static_cast<double>(e.count);
-  row.mean_estimate = (true_si + e.mean) * f;
+  if (relative) row.mean_estimate = (true_si + e.mean) * f;
   row.bias = e.mean * f;
   row.rms_error = std::sqrt(e2.mean) * f;
-  row.relative_rms_pct = RelativePct(*row.rms_error, row.bound.true_value);
+  const auto RelativeOrNone = [&](double v) {
+    return relative ? RelativePct(v, row.bound.true_value) : std::nullopt;
+  };
+  row.relative_rms_pct = RelativeOrNone(*row.rms_error);
   if (row.bound.crlb_std && *row.bound.crlb_std > 0.0) {
     row.rms_to_crlb = *row.rms_error / *row.bound.crlb_std;
   }
@@ -72,11 +107,32 @@ void FillStatistics(const RunningMoments& e, const RunningMoments& e2, double tr
   const double half_width = kZ95 * std::sqrt(e2.SampleVariance() / n);
   const double low = std::sqrt(std::max(0.0, e2.mean - half_width)) * f;
   const double high = std::sqrt(e2.mean + half_width) * f;
-  row.relative_rms_ci_low_pct = RelativePct(low, row.bound.true_value);
-  row.relative_rms_ci_high_pct = RelativePct(high, row.bound.true_value);
+  row.rms_ci_low = low;
+  row.rms_ci_high = high;
+  row.relative_rms_ci_low_pct = RelativeOrNone(low);
+  row.relative_rms_ci_high_pct = RelativeOrNone(high);
+}
+
+void FillYield(std::optional<double> limit_si, std::int64_t within, std::int64_t trials,
+               double f, SummaryRow& row) {
+  if (!limit_si || trials == 0) return;
+  row.spec = *limit_si * f;
+  const Yield y = BinomialYield(within, trials);
+  row.yield_pct = y.pct;
+  row.yield_ci_low_pct = y.ci_low_pct;
+  row.yield_ci_high_pct = y.ci_high_pct;
 }
 
 }  // namespace
+
+Yield BinomialYield(std::int64_t within, std::int64_t trials) {
+  using boost::math::binomial_distribution;
+  const auto n = static_cast<double>(trials), k = static_cast<double>(within);
+  constexpr double kTail = 0.025;  // each side of the 95 % interval
+  return {100.0 * k / n,
+          100.0 * binomial_distribution<>::find_lower_bound_on_p(n, k, kTail),
+          100.0 * binomial_distribution<>::find_upper_bound_on_p(n, k, kTail)};
+}
 
 std::string_view ObservabilityName(Observability o) {
   switch (o) {
@@ -139,10 +195,17 @@ std::vector<SummaryRow> BuildSummaryRows(const SensorStudyConfig& sensor,
     const std::size_t k = rotation ? j - estimators::kNumParams : j;
     const double truth = rotation ? sensor.frame_rotation_rad[static_cast<int>(k)]
                                   : sensor.truth.xi()[static_cast<int>(j)];
-    FillStatistics(rotation ? accumulator.frame_rotation_error[k] : accumulator.error[k],
-                   rotation ? accumulator.frame_rotation_squared_error[k]
-                            : accumulator.squared_error[k],
-                   truth, row.bound.label.si_to_display, row);
+    const double f = row.bound.label.si_to_display;
+    FillStatistics(
+        {rotation ? accumulator.frame_rotation_error[k] : accumulator.error[k],
+         rotation ? accumulator.frame_rotation_squared_error[k]
+                  : accumulator.squared_error[k],
+         rotation ? accumulator.frame_rotation_abs_error[k] : accumulator.abs_error[k]},
+        truth, f, !sensor.drawn(), row);
+    if (!rotation) {
+      FillYield(sensor.spec[k], accumulator.within_spec[k],
+                accumulator.ok() + accumulator.failed(), f, row);
+    }
     rows.push_back(row);
   }
   return rows;
@@ -197,7 +260,13 @@ void WriteSummaryCsv(std::ostream& out, const std::vector<SummaryRow>& rows,
         << FormatNumber(r.relative_rms_ci_high_pct) << ','
         << FormatNumber(r.bound.crlb_std) << ',' << FormatNumber(r.rms_to_crlb) << ','
         << FormatNumber(r.bound.crlb_full_noise_std) << ','
-        << FormatNumber(r.rms_to_crlb_full_noise) << '\n';
+        << FormatNumber(r.rms_to_crlb_full_noise) << ',' << FormatNumber(r.rms_ci_low)
+        << ',' << FormatNumber(r.rms_ci_high);
+    for (const std::optional<double>& q : r.abs_error_quantile)
+      out << ',' << FormatNumber(q);
+    out << ',' << FormatNumber(r.spec) << ',' << FormatNumber(r.yield_pct) << ','
+        << FormatNumber(r.yield_ci_low_pct) << ',' << FormatNumber(r.yield_ci_high_pct)
+        << '\n';
   }
 }
 

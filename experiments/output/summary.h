@@ -5,6 +5,8 @@
 // successful trial, a parameter the method does not estimate or the design does not
 // observe, or a relative error of a parameter whose true value is 0.
 
+#include <array>
+#include <cstdint>
 #include <optional>
 #include <ostream>
 #include <string>
@@ -58,7 +60,25 @@ struct SummaryRow {
       relative_rms_ci_high_pct;
   std::optional<double> rms_to_crlb;             // to the white-noise bound
   std::optional<double> rms_to_crlb_full_noise;  // to the full-noise bound
+  // The 95 % interval of the RMS error itself (display unit): what a population's
+  // rows give in place of the relative interval.
+  std::optional<double> rms_ci_low, rms_ci_high;
+  // Quantiles of |e| over the converged fits (QuantileSketch; display unit).
+  std::array<std::optional<double>, 4> abs_error_quantile;
+  // The spec's limit and the yield: the share of all trials (a failed fit is out)
+  // with |e| <= limit, and its 95 % Clopper-Pearson interval [%].
+  std::optional<double> spec;
+  std::optional<double> yield_pct, yield_ci_low_pct, yield_ci_high_pct;
 };
+
+// The quantiles of |e| summary.csv gives, as fractions numerator / 1000.
+inline constexpr std::array<int, 4> kAbsErrorPerMille = {500, 900, 990, 999};
+
+// The share k / n [%] and its exact (Clopper-Pearson) 95 % interval [%].
+struct Yield {
+  double pct = 0.0, ci_low_pct = 0.0, ci_high_pct = 0.0;
+};
+Yield BinomialYield(std::int64_t within, std::int64_t trials);
 
 // The nine rows of one sensor's bound (twelve with a frame rotation).
 std::vector<CrlbRow> BuildCrlbRows(const SensorStudyConfig& sensor,
@@ -69,9 +89,13 @@ std::vector<CrlbRow> BuildCrlbRows(const SensorStudyConfig& sensor,
 inline constexpr std::int64_t kMinFitsForSpread = 2;
 
 // The nine rows of one sensor's Monte Carlo result (twelve with a frame rotation). The 95
-// % interval of the relative RMS is the large-sample (CLT) interval of the mean squared
+// % interval of the RMS is the large-sample (CLT) interval of the mean squared
 // error, mean(e^2) +- 1.96 sd(e^2)/sqrt(M) (sd from the trials, so it holds for biased
-// errors too), clipped at 0 and carried through the square root.
+// errors too), clipped at 0 and carried through the square root. With a population
+// (SensorStudyConfig::drawn) the truth differs per trial: true_value is the
+// population's mean, and the relative columns and mean_estimate stay empty (a
+// relative error of a truth that crosses zero means nothing); the bound is the
+// population's (SensorBounds).
 std::vector<SummaryRow> BuildSummaryRows(const SensorStudyConfig& sensor,
                                          const SensorAccumulator& accumulator,
                                          const SensorBounds& bounds);

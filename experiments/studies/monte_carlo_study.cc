@@ -1,7 +1,11 @@
 #include "experiments/studies/monte_carlo_study.h"
 
+#include <sstream>
+
+#include "experiments/output/navigation_table.h"
 #include "experiments/output/output_files.h"
 #include "experiments/output/report.h"
+#include "experiments/studies/sensor_setup.h"
 
 namespace mpcal::experiments {
 
@@ -22,8 +26,16 @@ StudyRun RunMonteCarloStudy(const StudyConfig& config, const RunStudyOptions& op
   const ReportContext context{"Study `" + config.name + "`",
                               MadeBy(options.study_command), config.trials,
                               run.outcome.trials_done, !run.outcome.complete};
-  WriteFileAtomically(options.out_dir / "report.md",
-                      RenderMonteCarloReport(context, config, result.rows, accumulators));
+  std::string report = RenderMonteCarloReport(context, config, result.rows, accumulators);
+  if (const auto plan = NavigationPlanOf(config)) {
+    const std::vector<NavigationRow> rows =
+        BuildNavigationRows(*plan, result.accumulator.navigation);
+    std::ostringstream csv;
+    WriteNavigationCsv(csv, rows);
+    WriteFileAtomically(options.out_dir / "navigation.csv", csv.str());
+    report += RenderNavigationSection(*plan, rows);
+  }
+  WriteFileAtomically(options.out_dir / "report.md", report);
   return run;
 }
 

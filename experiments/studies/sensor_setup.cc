@@ -6,6 +6,7 @@
 
 #include "estimators/design_scores.h"
 #include "experiments/config/config_error.h"
+#include "experiments/engine/population.h"
 #include "sim/mean_covariance.h"
 #include "sim/rig.h"
 
@@ -73,9 +74,25 @@ std::vector<SensorSetup> MakeSensorSetups(const StudyConfig& config) {
     }
     setups.push_back({sim::Generator(g), s.method, std::abs(s.reference),
                       std::move(full_weight), std::move(integration),
-                      s.frame_rotation_rad});
+                      s.frame_rotation_rad, s.population_sd, s.spec});
   }
   return setups;
+}
+
+std::shared_ptr<const NavigationPlan> NavigationPlanOf(const StudyConfig& config) {
+  if (!config.navigation) return nullptr;
+  const NavigationSettings& n = *config.navigation;
+  sim::NavigationScenario stationary;
+  stationary.gravity_mps2 = std::abs(config.sensors.front().reference);
+  sim::NavigationScenario moving = stationary;
+  moving.speed_mps = n.speed_mps;
+  moving.turn_deg = n.turn_deg;
+  moving.turn_rate_dps = n.turn_rate_dps;
+  moving.mount_roll_deg = n.mount_roll_deg;
+  moving.mount_pitch_deg = n.mount_pitch_deg;
+  sim::CheckNavigationScenario(moving);
+  return std::make_shared<const NavigationPlan>(
+      NavigationPlan{{"stationary", "moving"}, {stationary, moving}, n.durations_s});
 }
 
 estimators::Design SensorDesign(const StudyConfig& config,
@@ -116,7 +133,43 @@ estimators::PositionCovariance SensorMeanCovariance(const StudyConfig& config,
       {sensor.noise, config.sample_rate_hz, config.transition_s}, samples));
 }
 
+namespace {
+
+// The population's truths the bound is averaged over: those of trials
+// 0 .. kPopulationBoundDraws - 1 at the study's seed.
+constexpr int kPopulationBoundDraws = 64;
+
+// The bound's covariance averaged over the draws, its std the root of the mean
+// variance: the RMS error an efficient estimator has over the population,
+// E_xi[CRLB(xi)], the number an RMS over the population's trials is set against.
+// Observability and rank are those of the population's mean.
+void AverageOverDraws(estimators::Crlb& crlb, const estimators::ParamMatrix& sum) {
+  crlb.covariance = sum / static_cast<double>(kPopulationBoundDraws);
+  crlb.std = crlb.covariance.diagonal().cwiseMax(0.0).cwiseSqrt();
+}
+
+}  // namespace
+
 SensorBounds SensorBoundsOf(const StudyConfig& config, const SensorStudyConfig& sensor) {
+  if (sensor.drawn()) {
+    SensorStudyConfig mean = sensor;
+    mean.population_sd.setZero();
+    SensorBounds bounds = SensorBoundsOf(config, mean);
+    estimators::ParamMatrix white = estimators::ParamMatrix::Zero();
+    estimators::ParamMatrix full = estimators::ParamMatrix::Zero();
+    for (int q = 0; q < kPopulationBoundDraws; ++q) {
+      SensorStudyConfig draw = mean;
+      draw.truth = estimators::CalibrationModel(
+          DrawTruth(sensor.truth.xi(), sensor.population_sd, sensor.kind, config.seed,
+                    static_cast<std::uint64_t>(q)));
+      const SensorBounds b = SensorBoundsOf(config, draw);
+      white += b.white.covariance;
+      full += b.full_noise.covariance;
+    }
+    AverageOverDraws(bounds.white, white);
+    AverageOverDraws(bounds.full_noise, full);
+    return bounds;
+  }
   SensorBounds bounds{SensorCrlb(config, sensor), {}, std::nullopt};
   if (sensor.integration) {
     bounds.full_noise = bounds.white;  // the bound of white noise only

@@ -16,6 +16,11 @@ namespace mpcal::experiments {
 // The generator and estimator of each sensor of the study.
 std::vector<SensorSetup> MakeSensorSetups(const StudyConfig& config);
 
+// The scenarios of the study's `navigation` section (null without one):
+// "stationary" (level, at rest, no turn) and "moving" (the section's speed, turn
+// and mount), both under the accelerometer's gravity.
+std::shared_ptr<const NavigationPlan> NavigationPlanOf(const StudyConfig& config);
+
 // The design of the gyroscope by integration (SensorStudyConfig::integration): the
 // study's accelerometer and gyroscope, poses, samples, rate and `log` motion.
 IntegrationDesign IntegrationDesignOf(const StudyConfig& config,

@@ -70,8 +70,8 @@ void CheckResumedState(const EngineState& state, std::span<const StudyPoint> poi
 std::vector<PlanPoint> MakePlan(std::span<const StudyPoint> points) {
   std::vector<PlanPoint> plan;
   for (const StudyPoint& p : points) {
-    plan.push_back(
-        {MakeSensorSetups(p.config), p.config.seed, p.config.trials, p.keep_trials});
+    plan.push_back({MakeSensorSetups(p.config), p.config.seed, p.config.trials,
+                    p.keep_trials, NavigationPlanOf(p.config)});
   }
   return plan;
 }

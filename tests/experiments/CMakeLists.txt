@@ -22,6 +22,14 @@ mpcal_add_test(engine_tests
     engine/accumulator_test.cc
     engine/block_codec_test.cc
     engine/block_engine_test.cc
+    engine/population_test.cc
+    engine/quantile_sketch_test.cc
+)
+# The budget and the strapdown against each other; its own program, as it counts
+# the C allocator's calls (the trial loop must not allocate).
+mpcal_add_test(navigation_tests
+  LIBS mpcal::navigation
+  SOURCES navigation/navigation_error_test.cc
 )
 # 400 trials of the integration method, each a whole raw log: a statistical test.
 mpcal_add_test(integration_trial_tests
@@ -60,6 +68,7 @@ mpcal_add_test(studies_tests
     studies/manifest_test.cc
     studies/monte_carlo_study_test.cc
     studies/parameter_sweep_test.cc
+    studies/population_study_test.cc
     studies/position_sets_test.cc
     studies/sample_size_sweep_test.cc
     studies/sensor_setup_test.cc

@@ -9,6 +9,7 @@ mpcal_add_test(sim_tests
     position_set_test.cc
     raw_sampler_test.cc
     rig_test.cc
+    strapdown_test.cc
     test_util.cc
 )
 # normal_test recomputes the fast transform from its scalar pieces and compares

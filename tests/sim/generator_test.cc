@@ -199,6 +199,40 @@ TEST(GeneratorTest, ACancelFlagStopsRawGenerationAndChangesNoBit) {
   EXPECT_TRUE(SameBits(Trial(raw, 3, 1, cancelled), Trial(raw, 3, 1, plain)));
 }
 
+// A trial's own truth (a population's draw): the generator's truth given as the
+// trial's gives Generate's bits, in both modes and with drift and a random rig; a
+// different truth moves every mean by exactly the model's change, noise unchanged.
+TEST(GeneratorTest, ATrialsOwnTruthKeepsTheNoiseBits) {
+  for (const bool drift : {false, true}) {
+    for (const NoiseGeneration mode :
+         {NoiseGeneration::kAggregate, NoiseGeneration::kRaw}) {
+      GeneratorOptions o = Options(mode, 0.02, 64);
+      if (drift) {
+        o.truth.noise.bias_instability_sigma = 1e-3;
+        o.truth.noise.bias_instability_tau_s = 50;
+        o.sample_rate_hz = 100;
+        o.rig.pose_sigma_rad = 1e-3;
+      }
+      const Generator g(o);
+      GeneratorWorkspace ws;
+      std::vector<StaticObservation> own(static_cast<std::size_t>(g.num_positions()));
+      g.Generate(4, 9, o.truth.model, own, ws);
+      EXPECT_TRUE(SameBits(own, Trial(g, 4, 9, ws))) << drift;
+      if (drift) continue;  // with the rig, the true inputs are drawn: compared above
+      const CalibrationModel other = CalibrationModel::FromParts(
+          Eigen::Vector3d(1e-3, 0, -2e-3), Eigen::Vector3d(0.01, 0.02, -0.03),
+          Eigen::Vector3d(1e-3, 0, 0));
+      g.Generate(4, 9, other, own, ws);
+      const std::vector<StaticObservation> base = Trial(g, 4, 9, ws);
+      for (std::size_t i = 0; i < own.size(); ++i) {
+        const Eigen::Vector3d x = 9.80665 * g.nominal_directions()[i];
+        const Eigen::Vector3d shift = other.Forward(x) - o.truth.model.Forward(x);
+        EXPECT_LT((own[i].mean - base[i].mean - shift).norm(), 1e-12) << i;
+      }
+    }
+  }
+}
+
 TEST(GeneratorTest, TrialsAreIndependentOfGenerationOrder) {
   for (NoiseGeneration mode : {NoiseGeneration::kAggregate, NoiseGeneration::kRaw}) {
     const Generator g(Options(mode, 0.1, 100));

@@ -21,7 +21,7 @@ void RunTable1(benchmark::State& state, const std::string& mode, std::int64_t tr
   std::vector<std::string> overrides = {"noise_generation=" + mode};
   overrides.insert(overrides.end(), more.begin(), more.end());
   const StudyConfig config = LoadStudyConfig(kTable1, overrides);
-  const PlanPoint point{MakeSensorSetups(config), 1, trials, false};
+  const PlanPoint point{MakeSensorSetups(config), 1, trials, false, nullptr};
   EngineOptions options;
   options.threads = threads;
   for (auto _ : state) {
@@ -88,7 +88,7 @@ BENCHMARK(BM_SweepPointAggregate)
 // with every message besides receiving it. Its bytes are the counter "bytes".
 void BM_BlockToRankZero(benchmark::State& state) {
   const StudyConfig config = LoadStudyConfig(kTable1, {"noise_generation=aggregate"});
-  const PlanPoint point{MakeSensorSetups(config), 1, 256, false};
+  const PlanPoint point{MakeSensorSetups(config), 1, 256, false, nullptr};
   const BlockResult block = RunBlock(point, 0, 256);
   StudyAccumulator merged;
   std::string bytes;

@@ -73,7 +73,8 @@ TEST(SchemaDocs, EveryKeyOfTheSchemaHasARowInTheReadme) {
         << "'" << path << "' has no row `" << LastPart(path) << "` in README.md";
   }
   // The sections have rows of their own too.
-  for (const char* section : {"sweep", "accelerometer", "gyroscope", "noise", "rig"}) {
+  for (const char* section :
+       {"sweep", "accelerometer", "gyroscope", "noise", "rig", "population_sd", "spec"}) {
     EXPECT_TRUE(rows.contains(section)) << section;
   }
 }
@@ -85,7 +86,8 @@ TEST(SchemaDocs, EveryRowOfTheReadmeIsAKeyOfTheSchema) {
   EXPECT_GT(documented.size(), 40u);
   for (const std::string& key : documented) {
     const bool section = key == "sweep" || key == "accelerometer" || key == "gyroscope" ||
-                         key == "noise" || key == "rig";
+                         key == "noise" || key == "rig" || key == "population_sd" ||
+                         key == "spec" || key == "navigation";
     EXPECT_TRUE(names.contains(key) || section)
         << "README.md documents `" << key << "`, which is not in the schema";
   }

@@ -157,6 +157,41 @@ TEST(StudyConfig, IntegrationIsTheGyroscopesAndNeedsItsSetting) {
                {"accelerometer.method"});
 }
 
+// adis16354_population.yaml: Table 3's spread in SI, the spec, the navigation
+// section; what cannot run with them is refused naming the key and why.
+TEST(StudyConfig, PopulationSpecAndNavigationAreReadAndChecked) {
+  const std::string text = ReadFile(ConfigsDir() + "/adis16354_population.yaml");
+  const StudyConfig c = ParseStudyConfig(text, "test.yaml");
+  ASSERT_EQ(c.sensors.size(), 2u);
+  EXPECT_TRUE(c.sensors[0].drawn() && c.sensors[1].drawn());
+  EXPECT_DOUBLE_EQ(c.sensors[0].population_sd[estimators::kBiasX], 1.0 * 9.80665e-3);
+  EXPECT_DOUBLE_EQ(c.sensors[1].population_sd[estimators::kBiasY], 0.25 * kDegToRad);
+  EXPECT_DOUBLE_EQ(c.sensors[1].population_sd[estimators::kThetaZx], 0.02 * kDegToRad);
+  ASSERT_TRUE(c.sensors[1].spec[estimators::kSfZ]);
+  EXPECT_DOUBLE_EQ(*c.sensors[1].spec[estimators::kSfZ], 3.3e-4);
+  ASSERT_TRUE(c.navigation);
+  EXPECT_EQ(c.navigation->durations_s.size(), 10u);
+  EXPECT_DOUBLE_EQ(c.navigation->mount_roll_deg, 20.0);
+  // A draw that could leave the model's domain (|mean| + 8.57 SD >= 0.5).
+  ExpectHasAll(ErrorOf(text, {"accelerometer.population_sd.scale_factor=[0.06, 0, 0]"}),
+               {"accelerometer.population_sd.scale_factor", "8.57"});
+  ExpectHasAll(ErrorOf(text, {"gyroscope.spec.bias_dps=[0, 1, 1]"}),
+               {"gyroscope.spec.bias_dps[0]", "> 0"});
+  ExpectHasAll(ErrorOf(text, {"navigation.durations_s=[10, 5]"}),
+               {"navigation.durations_s[1]", "exceed"});
+  ExpectHasAll(ErrorOf(text, {"navigation.mount_pitch_deg=90"}),
+               {"navigation.mount_pitch_deg"});
+  ExpectHasAll(
+      ErrorOf(text, {"study=sample_size_sweep", "samples_per_position=[100, 200]"}),
+      {"navigation", "monte_carlo"});
+  const std::string one_sensor = text.substr(0, text.find("gyroscope:"));
+  ExpectHasAll(ErrorOf(one_sensor + "navigation:\n  durations_s: [10]\n"),
+               {"navigation", "both an accelerometer and a gyroscope"});
+  const std::string integration = ReadFile(ConfigsDir() + "/turntable_or_not.yaml");
+  ExpectHasAll(ErrorOf(integration, {"gyroscope.population_sd.bias_dps=[0.1, 0.1, 0.1]"}),
+               {"gyroscope.population_sd", "integration"});
+}
+
 TEST(StudyConfig, Table1FileLoads) {
   const StudyConfig c = LoadStudyConfig(ConfigsDir() + "table1.yaml");
   EXPECT_EQ(c.name, "table1");

@@ -68,15 +68,15 @@ TEST(BlockCodec, ReadsBackEveryBit) {
 }
 
 // The gyroscope by integration's frame rotation moments travel behind a flag in the
-// sensor word: a block without them is encoded as before the flag existed (its
-// first word is the sensor count alone), one with them reads back bit for bit.
+// sensor word: a block without them has the sensor count and the sketches' flag
+// alone, one with them reads back bit for bit.
 TEST(BlockCodec, FrameRotationMomentsTravelBehindTheirFlag) {
   BlockResult block = SomeBlock();
   std::string plain;
   AppendBlockResult(block, 2, plain);
   std::uint32_t word = 0;
   std::memcpy(&word, plain.data(), sizeof word);
-  EXPECT_EQ(word, 2u);
+  EXPECT_EQ(word, 2u | kSketchFlag);
   for (int trial = 0; trial < 2; ++trial) {  // sensor 1's two converged fits
     block.accumulator.sensors[1].AddFrameRotation(
         Eigen::Vector3d(std::nextafter(0.01, 1.0), -0.02 * trial, 1e-3 / 3.0));
@@ -84,7 +84,7 @@ TEST(BlockCodec, FrameRotationMomentsTravelBehindTheirFlag) {
   std::string bytes;
   AppendBlockResult(block, 2, bytes);
   std::memcpy(&word, bytes.data(), sizeof word);
-  EXPECT_EQ(word, 2u | kFrameRotationFlag);
+  EXPECT_EQ(word, 2u | kFrameRotationFlag | kSketchFlag);
   const BlockResult back = DecodeBlockResult(bytes);
   for (std::size_t s = 0; s < 2; ++s) {
     const SensorAccumulator& a = block.accumulator.sensors[s];
@@ -112,6 +112,54 @@ std::string Refusal(const std::string& bytes) {
     return e.what();
   }
   return "(accepted)";
+}
+
+// The sketches, the within-spec counts and the navigation cells read back equal
+// (==: the same multiset of the same bits), past the sketch's exact capacity too.
+TEST(BlockCodec, SketchesYieldAndNavigationReadBack) {
+  BlockResult block = SomeBlock();
+  block.accumulator.sensors[0].within_spec[3] = 2;
+  block.accumulator.sensors[0].all_within_spec = 1;
+  std::string bytes;
+  AppendBlockResult(block, 2, bytes);
+  std::uint32_t word = 0;
+  std::memcpy(&word, bytes.data(), sizeof word);
+  EXPECT_EQ(word, 2u | kSketchFlag);
+  const BlockResult back = DecodeBlockResult(bytes);
+  for (std::size_t s = 0; s < 2; ++s) {
+    const SensorAccumulator& a = block.accumulator.sensors[s];
+    const SensorAccumulator& b = back.accumulator.sensors[s];
+    EXPECT_EQ(a.abs_error, b.abs_error);
+    EXPECT_EQ(a.within_spec, b.within_spec);
+    EXPECT_EQ(a.all_within_spec, b.all_within_spec);
+  }
+  // Navigation cells of 2000 trials (no sensor fits: a sensor counts none or all):
+  // cell 0 exact, cell 1 a histogram, cell 2 empty.
+  block = BlockResult{};
+  block.accumulator.trials = 2000;
+  block.accumulator.navigation.resize(3);
+  for (int k = 0; k < 2000; ++k) {
+    block.accumulator.navigation[k < 5 ? 0 : 1].Add(std::nextafter(k * 0.1, 1e9) / 3.0);
+  }
+  bytes.clear();
+  AppendBlockResult(block, 1, bytes);
+  std::memcpy(&word, bytes.data(), sizeof word);
+  EXPECT_EQ(word, 1u | kSketchFlag | kNavigationFlag);
+  const BlockResult cells = DecodeBlockResult(bytes);
+  ASSERT_EQ(cells.accumulator.navigation.size(), 3u);
+  EXPECT_FALSE(cells.accumulator.navigation[1].sketch.exact());
+  for (std::size_t c = 0; c < 3; ++c) {
+    const MagnitudeStatistics& a = block.accumulator.navigation[c];
+    const MagnitudeStatistics& b = cells.accumulator.navigation[c];
+    EXPECT_EQ(a.sketch, b.sketch);
+    EXPECT_TRUE(SameBits(a.moments.m2, b.moments.m2));
+    EXPECT_TRUE(SameBits(a.squared.mean, b.squared.mean));
+  }
+  // A cell whose sketch counts other than its moments is refused.
+  block.accumulator.navigation[0].sketch.Add(1.0);
+  bytes.clear();
+  AppendBlockResult(block, 1, bytes);
+  EXPECT_NE(Refusal(bytes).find("sketch does not count"), std::string::npos);
 }
 
 TEST(BlockCodec, RefusesDamagedBytesSayingWhy) {

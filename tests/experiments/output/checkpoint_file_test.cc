@@ -141,6 +141,40 @@ TEST(CheckpointFile, FrameRotationMomentsRoundTrip) {
   EXPECT_EQ(CheckpointJson(Example()).find("frame_rotation"), std::string::npos);
 }
 
+// The sketches, within-spec counts and navigation cells: read back equal (the
+// histogram form too), and a file without them (every checkpoint before they
+// existed) reads as none.
+TEST(CheckpointFile, SketchesYieldAndNavigationRoundTrip) {
+  Checkpoint c = Example();
+  StudyAccumulator& point = c.state.points[0];
+  for (QuantileSketch& q : point.sensors[0].abs_error) {
+    q.Add(1.0 / 3.0);
+    q.Add(std::numeric_limits<double>::denorm_min());
+  }
+  point.sensors[0].within_spec[4] = 2;
+  point.sensors[0].all_within_spec = 1;
+  point.navigation.resize(2);
+  point.navigation[0].Add(0.1);
+  for (int k = 0; k < 3; ++k) point.navigation[1].Add(2.5 * k);
+  // A histogram needs more values than trials allow: the cell of 3 stays exact,
+  // the form is the codec's test's; here the exact form with awkward doubles.
+  const std::string text = CheckpointJson(c);
+  const Checkpoint back = ParseCheckpoint(text, "c.json");
+  EXPECT_EQ(back.state.points[0].sensors[0].abs_error, point.sensors[0].abs_error);
+  EXPECT_EQ(back.state.points[0].sensors[0].within_spec, point.sensors[0].within_spec);
+  EXPECT_EQ(back.state.points[0].sensors[0].all_within_spec, 1);
+  ASSERT_EQ(back.state.points[0].navigation.size(), 2u);
+  EXPECT_EQ(back.state.points[0].navigation[1].sketch, point.navigation[1].sketch);
+  EXPECT_EQ(CheckpointJson(back), text);
+  const Checkpoint old = ParseCheckpoint(CheckpointJson(Example()), "c.json");
+  EXPECT_TRUE(old.state.points[0].sensors[0].abs_error[0].empty());
+  EXPECT_TRUE(old.state.points[0].navigation.empty());
+  // A sketch of fewer fits than the moments count is refused.
+  point.sensors[0].abs_error[2] = QuantileSketch();
+  point.sensors[0].abs_error[2].Add(1.0);
+  EXPECT_THROW(ParseCheckpoint(CheckpointJson(c), "c.json"), ConfigError);
+}
+
 TEST(CheckpointFile, WrittenAndReadAsAFile) {
   const TempDir dir = FreshTempDir("checkpoint_file");
   fs::create_directories(dir);

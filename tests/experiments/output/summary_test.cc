@@ -169,10 +169,44 @@ TEST(Summary, TheFiguresOfOneRowByHand) {
   ExpectNear(r.relative_rms_ci_high_pct, std::sqrt(13.5 + half) * mg * 100.0 / 2.0);
 }
 
+// The quantiles of |e| are the nearest-rank order statistics of the four fits
+// (1, 3, 1, 5 x 1e-4 for b_z: p50 = the 2nd smallest, 1e-4; p90, p99, p99.9 = the
+// 4th, 5e-4), in mg; the yield counts every trial (the failed one is out) with the
+// Clopper-Pearson interval: 2 of 5 within a limit of 2e-4 (|e| = 1, 1, 3, 5 x 1e-4).
+TEST(Summary, QuantilesAreOrderStatisticsAndTheYieldCountsEveryTrial) {
+  SensorStudyConfig sensor = Accelerometer();
+  sensor.spec[estimators::kBiasZ] = 2e-4;
+  SensorAccumulator acc;
+  for (int t = 0; t < 4; ++t) {
+    estimators::Estimate e;
+    e.status = estimators::Status::kConverged;
+    for (int j = 0; j < kNumParams; ++j) e.xi[j] = sensor.truth.xi()[j] + Error(j, t);
+    acc.Add(e, sensor.truth.xi(), sensor.spec);
+  }
+  acc.Add(estimators::FailedEstimate(estimators::Status::kDiverged, "x"),
+          sensor.truth.xi(), sensor.spec);
+  const SummaryRow r = BuildSummaryRows(sensor, acc, Bound())[estimators::kBiasZ];
+  const double mg = MpsToMilliG(1.0);
+  ExpectNear(r.abs_error_quantile[0], 1e-4 * mg);
+  for (std::size_t k = 1; k < 4; ++k) ExpectNear(r.abs_error_quantile[k], 5e-4 * mg);
+  ExpectNear(r.spec, 2e-4 * mg);
+  ExpectNear(r.yield_pct, 40.0);
+  // Clopper-Pearson for 2 of 5: the 2.5 % and 97.5 % beta quantiles, 5.27 % and
+  // 85.3 % (any table of exact binomial intervals).
+  ASSERT_TRUE(r.yield_ci_low_pct && r.yield_ci_high_pct);
+  EXPECT_NEAR(*r.yield_ci_low_pct, 5.27, 0.01);
+  EXPECT_NEAR(*r.yield_ci_high_pct, 85.34, 0.01);
+  EXPECT_EQ(acc.all_within_spec, 2);
+  // A parameter without a limit has no yield.
+  EXPECT_FALSE(BuildSummaryRows(sensor, acc, Bound())[estimators::kBiasX].yield_pct);
+}
+
 const char kHeader[] =
     "sensor,parameter,axis,true_value,unit,trials_ok,trials_failed,mean_estimate,bias,"
     "std,rms_error,relative_rms_pct,relative_rms_ci_low_pct,relative_rms_ci_high_pct,"
-    "crlb_std,rms_to_crlb,crlb_full_noise_std,rms_to_crlb_full_noise";
+    "crlb_std,rms_to_crlb,crlb_full_noise_std,rms_to_crlb_full_noise,rms_ci_low,"
+    "rms_ci_high,abs_error_p50,abs_error_p90,abs_error_p99,abs_error_p999,spec,yield_pct,"
+    "yield_ci_low_pct,yield_ci_high_pct";
 
 TEST(Summary, CsvHasTheColumnsInOrderAndNineDigitNumbers) {
   const SensorStudyConfig sensor = Accelerometer();
@@ -192,17 +226,22 @@ TEST(Summary, CsvHasTheColumnsInOrderAndNineDigitNumbers) {
                 FormatNumber(b.relative_rms_ci_high_pct) + "," +
                 FormatNumber(b.bound.crlb_std) + "," + FormatNumber(b.rms_to_crlb) + "," +
                 FormatNumber(b.bound.crlb_full_noise_std) + "," +
-                FormatNumber(b.rms_to_crlb_full_noise));
+                FormatNumber(b.rms_to_crlb_full_noise) + "," +
+                FormatNumber(b.rms_ci_low) + "," + FormatNumber(b.rms_ci_high) + "," +
+                FormatNumber(b.abs_error_quantile[0]) + "," +
+                FormatNumber(b.abs_error_quantile[1]) + "," +
+                FormatNumber(b.abs_error_quantile[2]) + "," +
+                FormatNumber(b.abs_error_quantile[3]) + ",,,,");
   EXPECT_EQ(FormatNumber(b.bias), "0.0356900675");  // 3.5e-4 / 9.80665e-3, %.9g
   // th_zy (true 0): the relative cells are empty; th_zx: no bound, no ratio.
   const std::vector<std::string> zy = CsvCells(lines[1 + estimators::kThetaZy]);
-  ASSERT_EQ(zy.size(), 18u);
+  ASSERT_EQ(zy.size(), 28u);
   EXPECT_EQ(zy[3], "0");
   EXPECT_TRUE(zy[11].empty() && zy[12].empty() && zy[13].empty()) << lines[8];
   EXPECT_FALSE(zy[14].empty() || zy[15].empty() || zy[16].empty() || zy[17].empty())
       << lines[8];
   const std::vector<std::string> zx = CsvCells(lines[1 + estimators::kThetaZx]);
-  ASSERT_EQ(zx.size(), 18u);
+  ASSERT_EQ(zx.size(), 28u);
   EXPECT_TRUE(zx[14].empty() && zx[15].empty() && zx[16].empty() && zx[17].empty())
       << lines[9];
 
@@ -231,7 +270,7 @@ TEST(Summary, NoConvergedFitLeavesTheStatisticsEmpty) {
     ASSERT_EQ(lines.size(), 10u);
     for (std::size_t k = 1; k < lines.size(); ++k) {
       const std::vector<std::string> cells = CsvCells(lines[k]);
-      ASSERT_EQ(cells.size(), 18u) << lines[k];
+      ASSERT_EQ(cells.size(), 28u) << lines[k];
       EXPECT_EQ(cells[5], "0");
       EXPECT_EQ(cells[6], std::to_string(acc.failed()));
       for (std::size_t c = 7; c <= 13; ++c) EXPECT_EQ(cells[c], "") << lines[k];

@@ -1,0 +1,230 @@
+#!/usr/bin/env python3
+"""Writes results/navigation/: what calibration buys in the field.
+
+For the ADIS16354 population (--config: adis16354_population.yaml, [Paper, Table 3]),
+each method calibrates the same drawn sensors (one seed): SPM, MSPM and MPM/MMPM on
+cube26, MSPM and MPM/MMPM on the best 14-position design (--design, `mpcal design`'s
+A-optimal 14). Each study's navigation.csv gives the horizontal position error of the
+residuals after each outage; the raw sensor (0 - true) is the same in every study
+(checked here). The report tabulates RMS and p99 after 10, 60 and 300 s, the source
+that dominates after calibration, the yield against the config's spec, and the check
+of the first-order budget ([Paper, Eq. (1)]) against the strapdown propagation. The
+figure plots the median error against the outage with a p5-p95 band. Every mpcal
+command run is listed in the report."""
+import argparse
+import os
+import subprocess
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+from result_tables import fmt, num, read  # noqa: E402
+
+REPORTED = (10.0, 60.0, 300.0)
+SCENARIOS = ("stationary", "moving")
+
+
+def studies(design):
+    """(folder, label, overrides) of every method and design."""
+    both = lambda a, g: [f"accelerometer.method={a}", f"gyroscope.method={g}"]  # noqa
+    return [
+        ("spm_cube26", "SPM, cube26", both("spm", "spm")),
+        ("mspm_cube26", "MSPM, cube26", both("mspm", "mspm")),
+        ("mpm_cube26", "MPM/MMPM, cube26", both("mpm", "mmpm")),
+        ("mspm_best14", "MSPM, best 14", both("mspm", "mspm") + [f"positions={design}"]),
+        ("mpm_best14", "MPM/MMPM, best 14",
+         both("mpm", "mmpm") + [f"positions={design}"]),
+    ]
+
+
+class Mpcal:
+    def __init__(self, binary, config):
+        self.binary, self.config, self.commands = binary, config, []
+
+    def run(self, out, sets):
+        args = [self.binary, "run", self.config, "--out", out]
+        for kv in sets:
+            args += ["--set", kv]
+        subprocess.run(args, check=True, stdout=subprocess.DEVNULL)
+        self.commands.append(" ".join(args))
+
+
+def cells(folder):
+    """navigation.csv as {(scenario, duration, calibration, quantity): row}."""
+    rows = read(os.path.join(folder, "navigation.csv"))
+    return {(r["scenario"], float(r["duration_s"]), r["calibration"], r["quantity"]): r
+            for r in rows}
+
+
+def raw_cells(table):
+    return {k: v for k, v in table.items() if k[2] == "uncalibrated"}
+
+
+def dominant(table, scenario, duration):
+    """The source with the largest RMS after calibration, and that RMS."""
+    sources = [(num(r["rms_m"]), k[3]) for k, r in table.items()
+               if k[:3] == (scenario, duration, "calibrated")
+               and not k[3].endswith("_total")]
+    rms, name = max(sources)
+    return name.replace("_", " "), rms
+
+
+def position_table(results, scenario):
+    head = "| calibration |" + "".join(f" RMS {d:g} s | p99 {d:g} s |" for d in REPORTED)
+    lines = [head, "|---|" + "---|---|" * len(REPORTED)]
+    first = next(iter(results.values()))
+    rows = [("none (raw sensor)", first, "uncalibrated")]
+    rows += [(label, table, "calibrated") for label, table in results.items()]
+    for label, table, calibration in rows:
+        cells_ = []
+        for d in REPORTED:
+            r = table[(scenario, d, calibration, "strapdown_total")]
+            cells_ += [fmt(num(r["rms_m"])), fmt(num(r["p99_m"]))]
+        lines.append(f"| {label} | " + " | ".join(cells_) + " |")
+    return "\n".join(lines)
+
+
+def dominant_table(results, scenario):
+    lines = ["| calibration |" + "".join(f" {d:g} s |" for d in REPORTED),
+             "|---|" + "---|" * len(REPORTED)]
+    for label, table in results.items():
+        parts = []
+        for d in REPORTED:
+            name, rms = dominant(table, scenario, d)
+            parts.append(f"{name} ({fmt(rms)} m)")
+        lines.append(f"| {label} | " + " | ".join(parts) + " |")
+    return "\n".join(lines)
+
+
+def check_table(table, durations):
+    """The budget against the strapdown: the ratio of their RMS per duration, and
+    the largest |ratio - 1| of each calibration."""
+    lines = ["| scenario | calibration |" + "".join(f" {d:g} s |" for d in durations),
+             "|---|---|" + "---|" * len(durations)]
+    worst = {}
+    for scenario in SCENARIOS:
+        for calibration in ("calibrated", "uncalibrated"):
+            parts = []
+            for d in durations:
+                first = num(table[(scenario, d, calibration, "first_order_total")]["rms_m"])
+                full = num(table[(scenario, d, calibration, "strapdown_total")]["rms_m"])
+                ratio = first / full if full else None
+                parts.append(fmt(ratio, 4))
+                if ratio is not None:
+                    key = calibration
+                    worst[key] = max(worst.get(key, 0.0), abs(ratio - 1.0))
+            lines.append(f"| {scenario} | {calibration} | " + " | ".join(parts) + " |")
+    return "\n".join(lines), worst
+
+
+def yield_rows(folder):
+    """The joint yields from report.md's '**all limited**' rows, per sensor."""
+    out, sensor = {}, None
+    with open(os.path.join(folder, "report.md")) as f:
+        for line in f:
+            if line.startswith("## "):
+                sensor = line[3:].strip()
+            if line.startswith("| **all limited**"):
+                cells_ = [c.strip() for c in line.strip().strip("|").split("|")]
+                out[sensor] = (cells_[4].strip("*"), cells_[5])
+    return out
+
+
+def plot(results, durations, path):
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2), sharey=True)
+    first = next(iter(results.values()))
+    series = [("none (raw)", first, "uncalibrated")]
+    series += [(label, t, "calibrated") for label, t in results.items()]
+    for ax, scenario in zip(axes, SCENARIOS):
+        for label, table, calibration in series:
+            rows = [table[(scenario, d, calibration, "strapdown_total")] for d in durations]
+            median = [num(r["p50_m"]) for r in rows]
+            low, high = [num(r["p5_m"]) for r in rows], [num(r["p95_m"]) for r in rows]
+            line, = ax.plot(durations, median, marker="o", ms=3, label=label)
+            ax.fill_between(durations, low, high, color=line.get_color(), alpha=0.15)
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_title(scenario)
+        ax.set_xlabel("outage Δt [s]")
+        ax.grid(True, which="both", alpha=0.3)
+    axes[0].set_ylabel("horizontal position error [m] (median, p5–p95)")
+    axes[1].legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__)
+    p.add_argument("--mpcal", required=True)
+    p.add_argument("--config", required=True)
+    p.add_argument("--design", required=True, help="the best 14-position design (CSV)")
+    p.add_argument("--trials", type=int, default=5000)
+    p.add_argument("--out", required=True)
+    args = p.parse_args()
+    mpcal = Mpcal(args.mpcal, args.config)
+    results = {}
+    for folder, label, sets in studies(args.design):
+        out = os.path.join(args.out, folder)
+        mpcal.run(out, sets + [f"trials={args.trials}"])
+        results[label] = cells(out)
+    raws = [raw_cells(t) for t in results.values()]
+    if any(r != raws[0] for r in raws):
+        raise SystemExit("the raw sensors differ between studies: not one population")
+    first = next(iter(results.values()))
+    durations = sorted({k[1] for k in first})
+    plot(results, durations, os.path.join(args.out, "navigation.png"))
+    check_study = "MPM/MMPM, cube26"
+    check, worst = check_table(results[check_study],
+                               [d for d in REPORTED if d in durations])
+    yields = {label: yield_rows(os.path.join(args.out, folder))
+              for folder, label, _ in studies(args.design)}
+
+    with open(os.path.join(args.out, "report.md"), "w") as f:
+        f.write("# What calibration buys in the field\n\n")
+        f.write(
+            f"A population of ADIS16354 parts ([Paper, Table 3]: `{args.config}`), "
+            f"{args.trials} sensors drawn once and calibrated by each method; the "
+            "horizontal position error a strapdown INS accumulates in an outage from "
+            "each calibration's residuals (estimate − true) and from the raw sensor's "
+            "(0 − true, the same sensors in every study). Stationary: level, at rest. "
+            "Moving: the config's speed after its turn, the IMU at its mount "
+            "attitude (`experiments/navigation/navigation_error.h` states both, and "
+            "the flat, non-rotating Earth both propagations assume). Errors by the "
+            "full strapdown propagation (`sim/strapdown.h`).\n\n")
+        for scenario in SCENARIOS:
+            f.write(f"## {scenario}: position error [m]\n\n")
+            f.write(position_table(results, scenario) + "\n\n")
+            f.write(f"The source that dominates after calibration ({scenario}; "
+                    "its RMS):\n\n" + dominant_table(results, scenario) + "\n\n")
+        f.write("![position error against the outage](navigation.png)\n\n")
+        f.write("## Yield against the spec\n\n"
+                "The share of the drawn sensors whose every limited parameter ends "
+                "within the config's `spec` (exact 95 % binomial interval):\n\n"
+                "| calibration | accelerometer, % | gyroscope, % |\n|---|---|---|\n")
+        for label, y in yields.items():
+            a, g = y.get("accelerometer", ("–", "")), y.get("gyroscope", ("–", ""))
+            f.write(f"| {label} | {a[0]} ({a[1]}) | {g[0]} ({g[1]}) |\n")
+        f.write(
+            "\n## Eq. (1) against the strapdown\n\n"
+            "RMS of the first-order budget over RMS of the full strapdown "
+            f"propagation ({check_study}'s calibration; the raw sensor is every "
+            "study's):"
+            "\n\n" + check + "\n\n")
+        f.write(
+            f"After calibration the two agree to {fmt(100 * worst['calibrated'], 2)} % "
+            "or better at every duration: the budget is exact to first order and "
+            "what it neglects (products of residuals, the attitude error's second "
+            "order, the heading drift turning the tilt) is second order in the "
+            "residuals. For the raw sensor the attitude error reaches tens of "
+            f"degrees and the budget is off by up to {fmt(100 * worst['uncalibrated'], 2)} "
+            "%: Eq. (1) holds for calibrated sensors, not for raw MEMS over long "
+            "outages. Both assume a flat, non-rotating Earth: no Schuler feedback "
+            "(which would bound the tilt-driven growth: g b t³/6 overstates it by "
+            "(ω_s t)²/20 = 0.7 % at 300 s), no Coriolis, no vertical channel.\n\n")
+        f.write("## Commands\n\n```\n" + "\n".join(mpcal.commands) + "\n```\n")
+
+
+if __name__ == "__main__":
+    main()
