@@ -4,6 +4,8 @@
 // propagation that checks the first-order budget of [Paper, Eq. (1)]
 // (experiments/navigation/navigation_error.h).
 //
+// The strapdown equations as [Titterton2004] write them, reduced to the scenario.
+//
 // The scenario. Flat, non-rotating Earth, constant gravity g; navigation frame n =
 // (x forward at the initial heading, y left, z up). At rest the specific force is
 // f_n = (0, 0, g) and the gravity vector g_n = (0, 0, -g). The IMU frame b is the

@@ -6,9 +6,17 @@
 # `spec`; navigation.csv the position error the residuals leave after an outage.
 #
 # The noise is the datasheet figure of table1.yaml (not from the paper); the
-# turntable rate our choice, as there. The spec is one tenth of Table 3's SD for the
-# scale factor and bias (a calibration should remove 90 % of the part-to-part
-# spread) and the non-orthogonality's mean: see results/navigation/report.md.
+# turntable rate our choice, as there.
+#
+# The spec (our choice): the residual each parameter may leave so that, alone, it
+# keeps the horizontal error of a 60 s outage within L = 10 m by Eq. (1)'s term for
+# it (navigation: below; g = 9.80665, dt = 60 s, A = 90 deg, V = 10 m/s):
+#   accelerometer bias          2 L / dt^2            = 5.56e-3 m/s^2 = 0.57 mg
+#   accelerometer SF and theta  2 L / (g dt^2), f = g = 5.7e-4 (0.032 deg)
+#   gyroscope bias              6 L / (g dt^3)        = 2.83e-5 rad/s = 0.0016 deg/s
+#   gyroscope SF                L / (A V dt)          = 0.0106
+#   gyroscope theta             2 L / (A g dt^2)      = 3.6e-4 rad = 0.021 deg
+# Each limit alone; every parameter at its limit at once would exceed L.
 
 study: monte_carlo
 name: adis16354_population
@@ -30,9 +38,9 @@ accelerometer:
     bias_mg: [1.0, 1.0, 1.0]
     nonorthogonality_deg: [0.05, 0.05, 0.05]
   spec:
-    scale_factor: [3.3e-4, 3.3e-4, 3.3e-4]
-    bias_mg: [0.1, 0.1, 0.1]
-    nonorthogonality_deg: [0.005, 0.005, 0.005]
+    scale_factor: [5.7e-4, 5.7e-4, 5.7e-4]
+    bias_mg: [0.57, 0.57, 0.57]
+    nonorthogonality_deg: [0.032, 0.032, 0.032]
   noise:
     white_sigma_mg: 4.7
 
@@ -47,9 +55,9 @@ gyroscope:
     bias_dps: [0.25, 0.25, 0.25]
     nonorthogonality_deg: [0.02, 0.02, 0.02]
   spec:
-    scale_factor: [3.3e-4, 3.3e-4, 3.3e-4]
-    bias_dps: [0.025, 0.025, 0.025]
-    nonorthogonality_deg: [0.002, 0.002, 0.002]
+    scale_factor: [0.0106, 0.0106, 0.0106]
+    bias_dps: [0.0016, 0.0016, 0.0016]
+    nonorthogonality_deg: [0.021, 0.021, 0.021]
   noise:
     white_sigma_dps: 0.60
 

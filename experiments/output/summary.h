@@ -66,7 +66,7 @@ struct SummaryRow {
   // Quantiles of |e| over the converged fits (QuantileSketch; display unit).
   std::array<std::optional<double>, 4> abs_error_quantile;
   // The spec's limit and the yield: the share of all trials (a failed fit is out)
-  // with |e| <= limit, and its 95 % Clopper-Pearson interval [%].
+  // with |e| <= limit, and its 95 % Clopper-Pearson interval [ClopperPearson1934] [%].
   std::optional<double> spec;
   std::optional<double> yield_pct, yield_ci_low_pct, yield_ci_high_pct;
 };

@@ -168,7 +168,7 @@ TEST(StudyConfig, PopulationSpecAndNavigationAreReadAndChecked) {
   EXPECT_DOUBLE_EQ(c.sensors[1].population_sd[estimators::kBiasY], 0.25 * kDegToRad);
   EXPECT_DOUBLE_EQ(c.sensors[1].population_sd[estimators::kThetaZx], 0.02 * kDegToRad);
   ASSERT_TRUE(c.sensors[1].spec[estimators::kSfZ]);
-  EXPECT_DOUBLE_EQ(*c.sensors[1].spec[estimators::kSfZ], 3.3e-4);
+  EXPECT_DOUBLE_EQ(*c.sensors[1].spec[estimators::kSfZ], 0.0106);
   ASSERT_TRUE(c.navigation);
   EXPECT_EQ(c.navigation->durations_s.size(), 10u);
   EXPECT_DOUBLE_EQ(c.navigation->mount_roll_deg, 20.0);

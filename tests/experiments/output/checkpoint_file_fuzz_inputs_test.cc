@@ -45,8 +45,9 @@ bool Accepted(const std::string& text) {
   }
 }
 
-// The seeds reach both outcomes as they are: the checkpoint an interrupted run wrote
-// (and the same with blanks around its fields, the same content) are accepted, the
+// The seeds reach both outcomes as they are: the checkpoints interrupted runs wrote
+// (one of a population with sketches, yields and navigation cells; and one with
+// blanks around its fields, the same content) are accepted, the
 // seven broken ones refused. With their payload's checksum (all but the truncated
 // one, not JSON), those broken only in the checksum or by the NULs after the text
 // (which the re-written text drops) are accepted too, the four others still refused
@@ -60,9 +61,9 @@ TEST(CheckpointFileFuzzInputs, TheSeedCorpusHasValidAndInvalidCheckpoints) {
       ++(Accepted(*stamped) ? valid_stamped : rejected_stamped);
     }
   }
-  EXPECT_EQ(valid, 2);
+  EXPECT_EQ(valid, 3);
   EXPECT_EQ(rejected, 7);
-  EXPECT_EQ(valid_stamped, 4);
+  EXPECT_EQ(valid_stamped, 5);
   EXPECT_EQ(rejected_stamped, 4);
 }
 

@@ -36,12 +36,14 @@ std::string OutcomeOf(const std::string& bytes) {
 
 // The seeds are shards `mpcal run --shard` wrote, each accepted as it is, its
 // trailer already the one the repair writes; together they hold a shard of more than
-// one block, blocks with records, and blocks of one sensor and of two (the two ways
-// the round trip of ShardProblem encodes a block).
+// one block, blocks with records, blocks of one sensor and of two (the two ways
+// the round trip of ShardProblem encodes a block), blocks from before the sketches
+// existed and a population's with sketches and navigation cells.
 TEST(ShardFileFuzzInputs, TheSeedsAreShardsOfOneAndTwoSensorsWithRecords) {
   const std::vector<fs::path> files = testing::FuzzInputs("shard_file", {"corpus"});
-  ASSERT_EQ(files.size(), 3u);
+  ASSERT_EQ(files.size(), 4u);
   bool several_blocks = false, records = false, one_sensor = false, two_sensors = false;
+  bool navigation = false, sketches = false, no_sketches = false;
   for (const fs::path& file : files) {
     const std::string bytes = testing::ReadFile(file);
     EXPECT_EQ(fuzzing::WithShardChecksum(bytes), bytes) << file;
@@ -50,6 +52,8 @@ TEST(ShardFileFuzzInputs, TheSeedsAreShardsOfOneAndTwoSensorsWithRecords) {
     several_blocks |= shard.blocks.size() > 1;
     for (const BlockResult& block : shard.blocks) {
       records |= !block.records.empty();
+      navigation |= !block.accumulator.navigation.empty();
+      (block.accumulator.sensors[0].abs_error[0].empty() ? no_sketches : sketches) = true;
       (fuzzing::SensorsToEncode(block) == 1 ? one_sensor : two_sensors) = true;
     }
   }
@@ -57,6 +61,7 @@ TEST(ShardFileFuzzInputs, TheSeedsAreShardsOfOneAndTwoSensorsWithRecords) {
   EXPECT_TRUE(records);
   EXPECT_TRUE(one_sensor);
   EXPECT_TRUE(two_sensors);
+  EXPECT_TRUE(navigation && sketches && no_sketches);
 }
 
 // An edit of the header is refused by the checksum as it is; the repaired trailer

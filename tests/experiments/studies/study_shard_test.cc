@@ -31,8 +31,18 @@ sample_rate_hz: 819.2
 write_trials: true
 )";
 
-// One study of every kind; 32-trial blocks make 10 or more blocks each.
-std::vector<std::string> StudiesOfEveryKind() { return EveryStudyKind(kHeader, 300); }
+// One study of every kind, and the population with its yield and navigation cells
+// (adis16354_population.yaml at 300 trials); 32-trial blocks make 10 or more
+// blocks each.
+std::vector<std::string> StudiesOfEveryKind() {
+  std::vector<std::string> studies = EveryStudyKind(kHeader, 300);
+  std::string population = ReadFile(std::string(MPCAL_SOURCE_DIR) +
+                                    "/experiments/configs/adis16354_population.yaml");
+  const std::string trials = "trials: 2000";
+  population.replace(population.find(trials), trials.size(), "trials: 300");
+  studies.push_back(population);
+  return studies;
+}
 
 RunStudyOptions Options(const fs::path& dir) {
   RunStudyOptions o;
