@@ -49,7 +49,8 @@ std::string Cell(const std::string& summary, const std::string& row_prefix,
 }
 
 TEST(PopulationStudy, IsByteIdenticalForOneAndTwoThreadsWithAbsoluteRows) {
-  const StudyConfig config = Population({"trials=300"});
+  // Two short outages: the strapdown's steps grow with the longest (sanitizer suite).
+  const StudyConfig config = Population({"trials=300", "navigation.durations_s=[1, 10]"});
   const auto one = FreshTempDir("test_population_one");
   const auto two = FreshTempDir("test_population_two");
   RunInto(config, one, 1);

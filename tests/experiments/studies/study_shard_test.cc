@@ -32,7 +32,8 @@ write_trials: true
 )";
 
 // One study of every kind, and the population with its yield and navigation cells
-// (adis16354_population.yaml at 300 trials); 32-trial blocks make 10 or more
+// (adis16354_population.yaml at 300 trials, outages of 1 and 10 s: the strapdown's
+// steps grow with the longest); 32-trial blocks make 10 or more
 // blocks each.
 std::vector<std::string> StudiesOfEveryKind() {
   std::vector<std::string> studies = EveryStudyKind(kHeader, 300);
@@ -40,6 +41,8 @@ std::vector<std::string> StudiesOfEveryKind() {
                                     "/experiments/configs/adis16354_population.yaml");
   const std::string trials = "trials: 2000";
   population.replace(population.find(trials), trials.size(), "trials: 300");
+  const std::string durations = "durations_s: [1, 2, 5, 10, 20, 30, 60, 120, 180, 300]";
+  population.replace(population.find(durations), durations.size(), "durations_s: [1, 10]");
   studies.push_back(population);
   return studies;
 }
