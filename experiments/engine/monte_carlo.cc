@@ -134,6 +134,18 @@ estimators::Estimate RunPositions(const SensorSetup& setup, std::uint64_t seed,
              : estimators::Calibrate(setup.method, ws.observations, setup.K);
 }
 
+// A point of more than QuantileSketch::kExactCapacity trials ends in histograms
+// whatever its blocks are: its blocks bin their own values (in the worker threads),
+// so that the merge in block order only adds counts. The same bits either way.
+void BinSketchesIfLarge(const PlanPoint& point, StudyAccumulator& a) {
+  if (point.trials <= QuantileSketch::kExactCapacity) return;
+  for (SensorAccumulator& s : a.sensors) {
+    for (QuantileSketch& q : s.abs_error) q.StartBinned();
+    for (QuantileSketch& q : s.frame_rotation_abs_error) q.StartBinned();
+  }
+  for (MagnitudeStatistics& c : a.navigation) c.sketch.StartBinned();
+}
+
 }  // namespace
 
 BlockResult RunBlock(const PlanPoint& point, std::int64_t begin, std::int64_t end,
@@ -145,6 +157,7 @@ BlockResult RunBlock(const PlanPoint& point, std::int64_t begin, std::int64_t en
   if (point.navigation) {
     result.accumulator.navigation.resize(NumNavigationCells(*point.navigation));
   }
+  BinSketchesIfLarge(point, result.accumulator);
   TrialWorkspace& ws = ThreadWorkspace();
   ws.generator.cancel = stop;
   std::array<estimators::ParamVector, kMaxSensors> truths;

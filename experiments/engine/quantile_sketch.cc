@@ -34,49 +34,6 @@ double LogRepresentativeOffset() {
   return offset;
 }
 
-// The bins of a sorted run of magnitudes; its zeros go to *zeros. The run is
-// sorted, so its bin indexes are non-decreasing if log() is monotone; sorting them
-// anyway makes the result canonical without relying on that.
-std::vector<Bin> BinsOf(const std::vector<double>& values, std::int64_t* zeros) {
-  std::vector<std::int32_t> indexes;
-  indexes.reserve(values.size());
-  *zeros = 0;
-  for (double v : values) {
-    if (v == 0.0) {
-      ++*zeros;
-    } else {
-      indexes.push_back(QuantileSketch::BinIndex(v));
-    }
-  }
-  std::sort(indexes.begin(), indexes.end());
-  std::vector<Bin> bins;
-  for (std::int32_t i : indexes) {
-    if (bins.empty() || bins.back().index != i) bins.push_back({i, 0});
-    ++bins.back().count;
-  }
-  return bins;
-}
-
-// The sorted union of two sparse histograms, counts of a shared index added. Integer
-// addition is exact, so the result does not depend on which operand is which.
-std::vector<Bin> MergeBins(const std::vector<Bin>& a, const std::vector<Bin>& b) {
-  std::vector<Bin> merged;
-  merged.reserve(a.size() + b.size());
-  auto i = a.begin(), j = b.begin();
-  while (i != a.end() || j != b.end()) {
-    if (j == b.end() || (i != a.end() && i->index < j->index)) {
-      merged.push_back(*i++);
-    } else if (i == a.end() || j->index < i->index) {
-      merged.push_back(*j++);
-    } else {
-      merged.push_back({i->index, i->count + j->count});
-      ++i;
-      ++j;
-    }
-  }
-  return merged;
-}
-
 // k = max(1, ceil(num * n / den)) in integers, 0 <= num <= den, 1 <= den, 0 <= n.
 // The fraction is first reduced (999/1000 stays, 2^62/2^62 becomes 1/1). With
 // n = q * den + r (0 <= r < den): num * n / den = num * q + num * r / den, where
@@ -154,12 +111,6 @@ std::int64_t CheckHistogramForm(std::int64_t zero_count, const std::vector<Bin>&
     }
     total += bins[i].count;
   }
-  if (total <= QuantileSketch::kExactCapacity) {
-    throw std::invalid_argument(where + "a histogram with total count " +
-                                std::to_string(total) + " <= the exact capacity " +
-                                std::to_string(QuantileSketch::kExactCapacity) +
-                                " (such a sketch is always exact)");
-  }
   return total;
 }
 
@@ -179,7 +130,7 @@ void QuantileSketch::Add(double magnitude) {
   }
   if (magnitude == 0.0) magnitude = 0.0;  // -0 -> +0: one bit pattern per value
   CheckCount(count() + 1);
-  if (exact() && count() < kExactCapacity) {
+  if (!binned_ && count() < kExactCapacity) {
     // Once per block: its trial loop then never reallocates.
     if (exact_values_.capacity() == 0) exact_values_.reserve(kExactCapacity);
     exact_values_.insert(
@@ -187,8 +138,54 @@ void QuantileSketch::Add(double magnitude) {
         magnitude);
     return;
   }
-  if (exact()) ConvertToHistogram();
+  if (!binned_) ConvertToHistogram();
   AddToHistogram(magnitude);
+}
+
+void QuantileSketch::StartBinned() {
+  if (!empty()) {
+    throw std::logic_error("QuantileSketch::StartBinned: the sketch holds values");
+  }
+  binned_ = true;
+}
+
+bool QuantileSketch::operator==(const QuantileSketch& other) const {
+  // The dense counts span exactly the lowest to the highest bin holding a value, so
+  // equal counts over equal spans are equal histograms.
+  const bool same_bins = (counts_.empty() && other.counts_.empty()) ||
+                         (first_index_ == other.first_index_ && counts_ == other.counts_);
+  return binned_ == other.binned_ && histogram_count_ == other.histogram_count_ &&
+         zero_count_ == other.zero_count_ && exact_values_ == other.exact_values_ &&
+         same_bins;
+}
+
+const std::vector<QuantileSketch::Bin>& QuantileSketch::bins() const {
+  bins_.clear();
+  for (std::size_t k = 0; k < counts_.size(); ++k) {
+    if (counts_[k] > 0)
+      bins_.push_back({first_index_ + static_cast<std::int32_t>(k), counts_[k]});
+  }
+  return bins_;
+}
+
+// Widens the dense span to hold bins lo..hi.
+void QuantileSketch::Span(std::int32_t lo, std::int32_t hi) {
+  if (counts_.empty()) {
+    first_index_ = lo;
+    counts_.assign(static_cast<std::size_t>(hi - lo) + 1, 0);
+    return;
+  }
+  const std::int32_t last = first_index_ + static_cast<std::int32_t>(counts_.size()) - 1;
+  if (lo < first_index_) {
+    counts_.insert(counts_.begin(), static_cast<std::size_t>(first_index_ - lo), 0);
+    first_index_ = lo;
+  }
+  if (hi > last) counts_.resize(counts_.size() + static_cast<std::size_t>(hi - last), 0);
+}
+
+void QuantileSketch::CountBin(std::int32_t index, std::int64_t n) {
+  Span(index, index);
+  counts_[static_cast<std::size_t>(index - first_index_)] += n;
 }
 
 void QuantileSketch::Merge(const QuantileSketch& other) {
@@ -200,7 +197,7 @@ void QuantileSketch::Merge(const QuantileSketch& other) {
   if (other.empty()) return;
   const std::int64_t total = count() + other.count();  // both <= 2^53: no overflow
   CheckCount(total);
-  if (exact() && other.exact() && total <= kExactCapacity) {
+  if (!binned_ && !other.binned_ && total <= kExactCapacity) {
     std::vector<double> merged;
     merged.reserve(kExactCapacity);
     std::merge(exact_values_.begin(), exact_values_.end(), other.exact_values_.begin(),
@@ -208,21 +205,24 @@ void QuantileSketch::Merge(const QuantileSketch& other) {
     exact_values_ = std::move(merged);
     return;
   }
-  if (exact()) ConvertToHistogram();
-  if (other.exact()) {
-    std::int64_t zeros = 0;
-    const std::vector<Bin> other_bins = BinsOf(other.exact_values_, &zeros);
-    zero_count_ += zeros;
-    bins_ = MergeBins(bins_, other_bins);
+  if (!binned_) ConvertToHistogram();
+  if (!other.binned_) {
+    for (const double v : other.exact_values_) AddToHistogram(v);
   } else {
     zero_count_ += other.zero_count_;
-    bins_ = MergeBins(bins_, other.bins_);
+    if (!other.counts_.empty()) {
+      const auto n = static_cast<std::int32_t>(other.counts_.size());
+      Span(other.first_index_, other.first_index_ + n - 1);
+      const auto at = static_cast<std::size_t>(other.first_index_ - first_index_);
+      for (std::size_t k = 0; k < other.counts_.size(); ++k)
+        counts_[at + k] += other.counts_[k];
+    }
   }
   histogram_count_ = total;
 }
 
 std::int64_t QuantileSketch::count() const {
-  return exact() ? static_cast<std::int64_t>(exact_values_.size()) : histogram_count_;
+  return binned_ ? histogram_count_ : static_cast<std::int64_t>(exact_values_.size());
 }
 
 std::optional<double> QuantileSketch::Quantile(std::int64_t numerator,
@@ -240,9 +240,10 @@ std::optional<double> QuantileSketch::Quantile(std::int64_t numerator,
   // the k-th value; only its value is rounded, to the bin's representative.
   std::int64_t cumulative = zero_count_;
   if (k <= cumulative) return 0.0;
-  for (const Bin& bin : bins_) {
-    cumulative += bin.count;
-    if (k <= cumulative) return BinRepresentative(bin.index);
+  for (std::size_t j = 0; j < counts_.size(); ++j) {
+    cumulative += counts_[j];
+    if (k <= cumulative)
+      return BinRepresentative(first_index_ + static_cast<std::int32_t>(j));
   }
   throw std::logic_error("QuantileSketch: the bins hold fewer values than count()");
 }
@@ -290,35 +291,28 @@ QuantileSketch QuantileSketch::FromParts(std::vector<double> exact_values,
         "one or the other)");
   }
   sketch.histogram_count_ = CheckHistogramForm(zero_count, bins);
+  sketch.binned_ = true;
   sketch.zero_count_ = zero_count;
-  sketch.bins_ = std::move(bins);
+  for (const Bin& b : bins) sketch.CountBin(b.index, b.count);
   return sketch;
 }
 
 // Bins every exact value; the sketch stays a histogram from here on (its count only
 // grows, so it never again fits the exact capacity).
 void QuantileSketch::ConvertToHistogram() {
-  histogram_count_ = static_cast<std::int64_t>(exact_values_.size());
-  bins_ = BinsOf(exact_values_, &zero_count_);
+  binned_ = true;
+  const std::vector<double> values = std::move(exact_values_);
   exact_values_ = {};  // frees the capacity too
+  for (const double v : values) AddToHistogram(v);
 }
 
 void QuantileSketch::AddToHistogram(double magnitude) {
   if (magnitude == 0.0) {
     ++zero_count_;
-    ++histogram_count_;
-    return;
-  }
-  const std::int32_t i = BinIndex(magnitude);
-  const auto it =
-      std::lower_bound(bins_.begin(), bins_.end(), i,
-                       [](const Bin& b, std::int32_t x) { return b.index < x; });
-  if (it != bins_.end() && it->index == i) {
-    ++it->count;
   } else {
-    bins_.insert(it, Bin{i, 1});
+    CountBin(BinIndex(magnitude), 1);
   }
-  ++histogram_count_;  // after the insert, which may throw
+  ++histogram_count_;
 }
 
 }  // namespace mpcal::experiments

@@ -18,8 +18,12 @@
 // Both regimes are canonical (a sorted multiset; a sorted sparse vector of integer
 // counts whose bin of a value does not depend on when it was binned), and whether a
 // sketch is exact depends only on its total count, which does not depend on the
-// grouping either. (The bin of a value goes through log(), so the processes of one
-// study are assumed to run one build, as for every other floating-point statistic.)
+// grouping either. A sketch may also be binned from the start (StartBinned): the
+// engine's blocks of a run that will hold more than kExactCapacity values, so that
+// the threads bin their own values and the merge in block order only adds counts.
+// Such a run ends in the same histogram as one whose blocks were exact. (The bin of a
+// value goes through log(), so the processes of one study are assumed to run one build,
+// as for every other floating-point statistic.)
 //
 // Why a value-relative sketch and not a rank-error one (GK, KLL): the report gives
 // p99.9. A rank-error sketch returns a value whose rank is within eps*n of the
@@ -64,8 +68,11 @@ class QuantileSketch {
 
   std::int64_t count() const;
   bool empty() const { return count() == 0; }
-  // True in the exact regime (count <= kExactCapacity, never converted).
-  bool exact() const { return zero_count_ == 0 && bins_.empty(); }
+  // True in the exact regime (count <= kExactCapacity, never converted or binned).
+  bool exact() const { return !binned_; }
+  // Makes an empty sketch a histogram from its first value on (std::logic_error if
+  // it holds any).
+  void StartBinned();
 
   // The nearest-rank quantile q = numerator / denominator, 0 <= q <= 1: the k-th
   // smallest value x_(k) with
@@ -108,18 +115,19 @@ class QuantileSketch {
   // index with counts >= 1.
   const std::vector<double>& exact_values() const { return exact_values_; }
   std::int64_t zero_count() const { return zero_count_; }
-  const std::vector<Bin>& bins() const { return bins_; }
+  const std::vector<Bin>& bins() const;
 
   // Rebuilds a sketch from its parts as read from outside, checking that they are
-  // one of the two forms above (and the histogram's total > kExactCapacity, its
-  // indexes in [kMinBinIndex, kMaxBinIndex], total <= kMaxCount);
+  // one of the two forms above (the histogram's indexes in [kMinBinIndex,
+  // kMaxBinIndex], its total <= kMaxCount; a histogram of few values is a block's
+  // binned from the start; no zeros and no bins is the exact form);
   // std::invalid_argument saying what is wrong otherwise.
   // FromParts(x.exact_values(), x.zero_count(), x.bins()) == x.
   static QuantileSketch FromParts(std::vector<double> exact_values,
                                   std::int64_t zero_count, std::vector<Bin> bins);
 
   // Same multiset (exact) or same counts (histogram).
-  bool operator==(const QuantileSketch&) const = default;
+  bool operator==(const QuantileSketch& other) const;
 
  private:
   void ConvertToHistogram();
@@ -127,8 +135,16 @@ class QuantileSketch {
 
   std::vector<double> exact_values_;  // exact regime only, sorted ascending
   std::int64_t zero_count_ = 0;       // histogram regime only
-  std::vector<Bin> bins_;             // histogram regime only, ascending index
+  // The histogram as dense counts of bins first_index_ .. first_index_ + size - 1,
+  // the span exactly from the lowest to the highest bin holding a value (a merge
+  // in block order only adds counts); bins() gives it sparse, in bins_.
+  void Span(std::int32_t lo, std::int32_t hi);
+  void CountBin(std::int32_t index, std::int64_t n);
+  std::int32_t first_index_ = 0;
+  std::vector<std::int64_t> counts_;
+  mutable std::vector<Bin> bins_;     // bins()'s answer, rebuilt at each call
   std::int64_t histogram_count_ = 0;  // zero_count_ + sum of bins_ counts
+  bool binned_ = false;               // the histogram regime
 };
 
 }  // namespace mpcal::experiments

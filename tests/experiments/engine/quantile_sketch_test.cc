@@ -314,7 +314,6 @@ TEST(QuantileSketch, RefusesBadParts) {
   EXPECT_TRUE(Contains(message({std::numeric_limits<double>::infinity()}, 0, {}),
                        "finite and >= +0"));
   EXPECT_TRUE(Contains(message(std::vector<double>(1025, 1.0), 0, {}), "capacity"));
-  EXPECT_TRUE(Contains(message({}, 1000, {{0, 24}}), "always exact"));
   EXPECT_TRUE(Contains(message({}, 0, {{1, 600}, {1, 600}}), "strictly ascending"));
   EXPECT_TRUE(Contains(message({}, 0, {{2, 600}, {1, 600}}), "strictly ascending"));
   EXPECT_TRUE(Contains(message({}, 1100, {{3, 0}}), "must be >= 1"));
@@ -326,6 +325,40 @@ TEST(QuantileSketch, RefusesBadParts) {
       Contains(message({}, 0, {{QuantileSketch::kMaxBinIndex + 1, 2000}}), "outside"));
   EXPECT_TRUE(
       Contains(message({}, 0, {{QuantileSketch::kMinBinIndex - 1, 2000}}), "outside"));
+}
+
+// Blocks binned from the start (what the engine does for a run of more than
+// kExactCapacity values) end in the same histogram as exact blocks merged, in any
+// order; an exact sketch merged into a binned one is binned, and a binned sketch of
+// few values reads back from its parts as itself.
+TEST(QuantileSketch, BinnedBlocksEndInTheSameHistogram) {
+  const std::vector<double> x = SixDecades(5000, 23, 10);
+  QuantileSketch exact_blocks, binned_blocks, reversed;
+  std::vector<QuantileSketch> blocks;
+  for (std::size_t b = 0; b < x.size(); b += 256) {
+    QuantileSketch e, h;
+    h.StartBinned();
+    for (std::size_t i = b; i < std::min(x.size(), b + 256); ++i) {
+      e.Add(x[i]);
+      h.Add(x[i]);
+    }
+    EXPECT_FALSE(h.exact());
+    exact_blocks.Merge(e);
+    binned_blocks.Merge(h);
+    blocks.push_back(h);
+  }
+  for (auto it = blocks.rbegin(); it != blocks.rend(); ++it) reversed.Merge(*it);
+  EXPECT_EQ(binned_blocks, exact_blocks);
+  EXPECT_EQ(reversed, exact_blocks);
+  const QuantileSketch& small = blocks.front();
+  EXPECT_EQ(QuantileSketch::FromParts(small.exact_values(), small.zero_count(),
+                                      small.bins()),
+            small);
+  QuantileSketch mixed = blocks.front();
+  mixed.Merge(SketchOf({1.0, 2.0}));
+  EXPECT_FALSE(mixed.exact());
+  EXPECT_EQ(mixed.count(), 258);
+  EXPECT_THROW(mixed.StartBinned(), std::logic_error);
 }
 
 TEST(QuantileSketch, RoundTripsThroughItsParts) {
