@@ -26,6 +26,8 @@ constexpr char kDescription[] =
     "  mpcal crlb experiments/configs/table1.yaml          the bound only, in seconds\n"
     "  mpcal run experiments/configs/table1.yaml           the Monte Carlo study\n"
     "  mpcal run table1.yaml --trials 500 --set gyroscope.turntable_rate_dps=60\n"
+    "  mpcal run experiments/configs/adis16354_population.yaml   a population of\n"
+    "      sensors (Table 3): quantiles, yield, the navigation error (navigation.csv)\n"
     "  mpirun -n 4 mpcal run table1.yaml --threads 2    the same bytes on 4 MPI ranks\n"
     "  mpcal run table1.yaml --shard 2/8 --out s2       one shard; then mpcal merge\n"
     "  mpcal fit-table table1.yaml --table experiments/data/paper_table1.csv\n"

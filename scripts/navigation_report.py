@@ -13,14 +13,13 @@ figure plots the median error against the outage with a p5-p95 band. Every mpcal
 command run is listed in the report."""
 import argparse
 import os
-import subprocess
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from result_tables import fmt, num, read  # noqa: E402
+from result_tables import Mpcal, fmt, num, read  # noqa: E402
 
 REPORTED = (10.0, 60.0, 300.0)
 SCENARIOS = ("stationary", "moving")
@@ -37,18 +36,6 @@ def studies(design):
         ("mpm_best14", "MPM/MMPM, best 14",
          both("mpm", "mmpm") + [f"positions={design}"]),
     ]
-
-
-class Mpcal:
-    def __init__(self, binary, config):
-        self.binary, self.config, self.commands = binary, config, []
-
-    def run(self, out, sets):
-        args = [self.binary, "run", self.config, "--out", out]
-        for kv in sets:
-            args += ["--set", kv]
-        subprocess.run(args, check=True, stdout=subprocess.DEVNULL)
-        self.commands.append(" ".join(args))
 
 
 def cells(folder):

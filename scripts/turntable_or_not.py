@@ -12,14 +12,13 @@ method's Monte Carlo RMS is set against its own bound; the verdict is computed f
 the numbers. Every mpcal command run is listed in the report."""
 import argparse
 import os
-import subprocess
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from result_tables import fmt, num, read  # noqa: E402
+from result_tables import Mpcal, fmt, num, read  # noqa: E402
 
 PARAMETERS = ("scale_factor", "bias", "nonorthogonality")
 MOUNTS = 26  # cube26
@@ -48,17 +47,10 @@ def equal_time(config):
     return total, poses, int(table_time * fs / (2 * MOUNTS)), fs
 
 
-class Mpcal:
-    def __init__(self, binary, config):
-        self.binary, self.config, self.commands = binary, config, []
-
-    def run(self, out, sets):
-        args = [self.binary, "run", self.config, "--out", out]
-        for kv in sets:
-            args += ["--set", kv]
-        subprocess.run(args, check=True, stdout=subprocess.DEVNULL)
-        self.commands.append(" ".join(args))
-        return read(os.path.join(out, "summary.csv"))
+def run_summary(mpcal, out, sets):
+    """One study's summary.csv rows, after running it."""
+    mpcal.run(out, sets)
+    return read(os.path.join(out, "summary.csv"))
 
 
 def gyro_rows(summary):
@@ -161,9 +153,9 @@ def main():
         sigma = sigma0 * scale
         label = f"{sigma:g}dps"
         noise = f"gyroscope.noise.white_sigma_dps={sigma:g}"
-        integration = gyro_rows(mpcal.run(os.path.join(a.out, "integration_" + label),
-                                          [noise]))
-        mmpm = gyro_rows(mpcal.run(os.path.join(a.out, "mmpm_" + label), [
+        integration = gyro_rows(
+            run_summary(mpcal, os.path.join(a.out, "integration_" + label), [noise]))
+        mmpm = gyro_rows(run_summary(mpcal, os.path.join(a.out, "mmpm_" + label), [
             noise, "gyroscope.method=mmpm", "positions=cube26",
             f"samples_per_position={n_table}", "gyroscope.rig.both_directions=true",
             "noise_generation=aggregate"]))

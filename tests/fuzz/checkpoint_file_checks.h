@@ -54,6 +54,12 @@ inline std::string SensorProblem(const SensorAccumulator& s, std::int64_t trials
       if (m.count != converged) return "moments of other fits than the converged";
       if (!std::isfinite(m.mean) || !std::isfinite(m.m2)) return "a moment not finite";
     }
+    if (!s.abs_error[k].empty() && s.abs_error[k].count() != converged) {
+      return "a sketch of other fits than the converged";
+    }
+    if (s.within_spec[k] < 0 || s.within_spec[k] > converged) {
+      return "a within-spec count outside [0, converged]";
+    }
   }
   return "";
 }
@@ -94,6 +100,11 @@ inline std::string CheckpointProblem(const Checkpoint& checkpoint,
     for (const SensorAccumulator& s : point.sensors) {
       if (const std::string problem = SensorProblem(s, point.trials); !problem.empty()) {
         return problem;
+      }
+    }
+    for (const MagnitudeStatistics& c : point.navigation) {
+      if (c.moments.count > point.trials || c.sketch.count() != c.moments.count) {
+        return "a navigation cell of other trials";
       }
     }
   }

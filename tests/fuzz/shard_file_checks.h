@@ -57,7 +57,15 @@ inline bool SameSensor(const SensorAccumulator& a, const SensorAccumulator& b) {
       return false;
     }
   }
-  return a.status_count == b.status_count && a.iteration_count == b.iteration_count;
+  return a.status_count == b.status_count && a.iteration_count == b.iteration_count &&
+         a.abs_error == b.abs_error &&
+         a.frame_rotation_abs_error == b.frame_rotation_abs_error &&
+         a.within_spec == b.within_spec && a.all_within_spec == b.all_within_spec;
+}
+
+inline bool SameCell(const MagnitudeStatistics& a, const MagnitudeStatistics& b) {
+  return SameMoments(a.moments, b.moments) && SameMoments(a.squared, b.squared) &&
+         a.sketch == b.sketch;
 }
 
 inline bool SameRecord(const TrialRecord& a, const TrialRecord& b) {
@@ -77,7 +85,10 @@ inline bool SameBlock(const BlockResult& a, const BlockResult& b) {
     if (!SameSensor(a.accumulator.sensors[s], b.accumulator.sensors[s])) return false;
   }
   return std::equal(a.records.begin(), a.records.end(), b.records.begin(),
-                    b.records.end(), SameRecord);
+                    b.records.end(), SameRecord) &&
+         std::equal(a.accumulator.navigation.begin(), a.accumulator.navigation.end(),
+                    b.accumulator.navigation.begin(), b.accumulator.navigation.end(),
+                    SameCell);
 }
 
 inline bool SameHeader(const ShardHeader& a, const ShardHeader& b) {

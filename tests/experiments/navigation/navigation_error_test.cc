@@ -18,44 +18,9 @@
 
 #include "sim/strapdown.h"
 
-// Counts every call of the C allocator (operator new and Eigen's dynamic matrices
-// both go through it), to check that the budget and the strapdown allocate nothing.
-// Under AddressSanitizer, which replaces the allocator itself, the test is skipped.
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-#if defined(__SANITIZE_ADDRESS__)  // GCC
-#define MPCAL_UNDER_ASAN 1
-#elif defined(__has_feature)  // clang
-#if __has_feature(address_sanitizer)
-#define MPCAL_UNDER_ASAN 1
-#endif
-#endif
-
-#if !defined(MPCAL_UNDER_ASAN)
-#define MPCAL_COUNTS_ALLOCATIONS 1
-extern "C" {
-void* __libc_malloc(std::size_t size);
-void* __libc_calloc(std::size_t count, std::size_t size);
-void* __libc_realloc(void* p, std::size_t size);
-void __libc_free(void* p);
-
-void* malloc(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t count, std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_calloc(count, size);
-}
-void* realloc(void* p, std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_realloc(p, size);
-}
-void free(void* p) { __libc_free(p); }
-}
-#endif
+// Counts every call of the C allocator, to check that the budget and the strapdown
+// allocate nothing; skipped under AddressSanitizer.
+#include "tests/counting_allocator.h"
 
 namespace mpcal::experiments {
 namespace {
