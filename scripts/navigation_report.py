@@ -106,6 +106,26 @@ def check_table(table, durations):
     return "\n".join(lines), worst
 
 
+SOURCES = ("accelerometer_bias", "accelerometer_scale_factor",
+           "accelerometer_non_orthogonality", "gyroscope_bias", "gyroscope_scale_factor",
+           "gyroscope_non_orthogonality", "first_order_total", "strapdown_total")
+
+
+def terms_table(table, duration):
+    """Each term's RMS and p99 [m] at one duration, raw and calibrated."""
+    lines = ["| term |" + "".join(f" {s} {c}: RMS | p99 |" for s in SCENARIOS
+                                  for c in ("raw", "calibrated")),
+             "|---|" + "---|---|" * 4]
+    for q in SOURCES:
+        parts = []
+        for scenario in SCENARIOS:
+            for calibration in ("uncalibrated", "calibrated"):
+                r = table[(scenario, duration, calibration, q)]
+                parts += [fmt(num(r["rms_m"])), fmt(num(r["p99_m"]))]
+        lines.append(f"| {q.replace('_', ' ')} | " + " | ".join(parts) + " |")
+    return "\n".join(lines)
+
+
 def yield_rows(folder):
     """The joint yields from report.md's '**all limited**' rows, per sensor."""
     out, sensor = {}, None
@@ -186,6 +206,10 @@ def main():
             f.write(f"The source that dominates after calibration ({scenario}; "
                     "its RMS):\n\n" + dominant_table(results, scenario) + "\n\n")
         f.write("![position error against the outage](navigation.png)\n\n")
+        f.write(f"## Each term after 60 s ({check_study})\n\n"
+                "The first-order budget's sources one by one (each alone: the totals "
+                "are of their vector sum), then its total and the strapdown's:\n\n"
+                + terms_table(results[check_study], 60.0) + "\n\n")
         f.write("## Yield against the spec\n\n"
                 "The share of the drawn sensors whose every limited parameter ends "
                 "within the config's `spec` (exact 95 % binomial interval):\n\n"
@@ -201,10 +225,12 @@ def main():
             "\n\n" + check + "\n\n")
         f.write(
             f"After calibration the two agree to {fmt(100 * worst['calibrated'], 2)} % "
-            "or better at every duration: the budget is exact to first order and "
-            "what it neglects (products of residuals, the attitude error's second "
-            "order, the heading drift turning the tilt) is second order in the "
-            "residuals. For the raw sensor the attitude error reaches tens of "
+            "or better at every duration: the budget is exact to first order, and "
+            "what it neglects is of second order: products of residuals, the "
+            "attitude error's second order, the heading drift turning the tilt, and "
+            "the residual times the sensor's own scale factor and angles (the "
+            "T̂⁻¹ ≈ I of navigation_error.h, ~3e-3 of a term for a Table 3 sensor). "
+            "For the raw sensor the attitude error reaches tens of "
             f"degrees and the budget is off by up to {fmt(100 * worst['uncalibrated'], 2)} "
             "%: Eq. (1) holds for calibrated sensors, not for raw MEMS over long "
             "outages. Both assume a flat, non-rotating Earth: no Schuler feedback "
