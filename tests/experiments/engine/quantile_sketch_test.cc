@@ -351,9 +351,9 @@ TEST(QuantileSketch, BinnedBlocksEndInTheSameHistogram) {
   EXPECT_EQ(binned_blocks, exact_blocks);
   EXPECT_EQ(reversed, exact_blocks);
   const QuantileSketch& small = blocks.front();
-  EXPECT_EQ(QuantileSketch::FromParts(small.exact_values(), small.zero_count(),
-                                      small.bins()),
-            small);
+  EXPECT_EQ(
+      QuantileSketch::FromParts(small.exact_values(), small.zero_count(), small.bins()),
+      small);
   QuantileSketch mixed = blocks.front();
   mixed.Merge(SketchOf({1.0, 2.0}));
   EXPECT_FALSE(mixed.exact());

@@ -42,7 +42,8 @@ std::vector<std::string> StudiesOfEveryKind() {
   const std::string trials = "trials: 2000";
   population.replace(population.find(trials), trials.size(), "trials: 300");
   const std::string durations = "durations_s: [1, 2, 5, 10, 20, 30, 60, 120, 180, 300]";
-  population.replace(population.find(durations), durations.size(), "durations_s: [1, 10]");
+  population.replace(population.find(durations), durations.size(),
+                     "durations_s: [1, 10]");
   studies.push_back(population);
   return studies;
 }
