@@ -292,11 +292,15 @@ TEST(QuantileSketch, RefusesBadValuesAndFractions) {
       "inf"));
   EXPECT_TRUE(s.empty());  // nothing was added
   s.Add(1.0);
-  for (const auto& [num, den] : std::vector<std::pair<std::int64_t, std::int64_t>>{
+  // Pairs, not a structured binding: clang 14 (the sanitizer build) cannot capture
+  // one in a lambda.
+  for (const std::pair<std::int64_t, std::int64_t>& fraction :
+       std::vector<std::pair<std::int64_t, std::int64_t>>{
            {1, 0}, {-1, 2}, {3, 2}, {0, -1}}) {
-    EXPECT_TRUE(Contains(InvalidArgumentMessage([&] { (void)s.Quantile(num, den); }),
+    EXPECT_TRUE(Contains(InvalidArgumentMessage(
+                             [&] { (void)s.Quantile(fraction.first, fraction.second); }),
                          "numerator / denominator"))
-        << num << "/" << den;
+        << fraction.first << "/" << fraction.second;
   }
   // A bad fraction is refused even when there is nothing to answer.
   EXPECT_FALSE(
