@@ -15,15 +15,15 @@
 //   histogram  as soon as the count would exceed kExactCapacity: the log-spaced bins
 //              of DDSketch [Masson2019] with integer counts, plus a count of exact
 //              zeros. Once a histogram, always a histogram.
-// Both regimes are canonical (a sorted multiset; a sorted sparse vector of integer
-// counts whose bin of a value does not depend on when it was binned), and whether a
-// sketch is exact depends only on its total count, which does not depend on the
-// grouping either. A sketch may also be binned from the start (StartBinned): the
-// engine's blocks of a run that will hold more than kExactCapacity values, so that
-// the threads bin their own values and the merge in block order only adds counts.
-// Such a run ends in the same histogram as one whose blocks were exact. (The bin of a
-// value goes through log(), so the processes of one study are assumed to run one build,
-// as for every other floating-point statistic.)
+// Both regimes are canonical (a sorted multiset; integer counts over exactly the
+// span of occupied bins, the bin of a value not depending on when it was binned),
+// and whether a sketch is exact depends only on its total count, which does not
+// depend on the grouping either. A sketch may also be binned from the start
+// (StartBinned): the engine's blocks of a run that will hold more than kExactCapacity
+// values, so that the threads bin their own values and the merge in block order only adds
+// counts. Such a run ends in the same histogram as one whose blocks were exact. (The bin
+// of a value goes through log(), so the processes of one study are assumed to run one
+// build, as for every other floating-point statistic.)
 //
 // Why a value-relative sketch and not a rank-error one (GK, KLL): the report gives
 // p99.9. A rank-error sketch returns a value whose rank is within eps*n of the
@@ -112,7 +112,9 @@ class QuantileSketch {
 
   // The state, for codecs. Exact regime: exact_values() sorted ascending, the rest
   // empty. Histogram regime: exact_values() empty, bins() strictly ascending by
-  // index with counts >= 1.
+  // index with counts >= 1 (built from the dense counts at each call, into a
+  // member: not for two threads reading one sketch at once, which the engine never
+  // does).
   const std::vector<double>& exact_values() const { return exact_values_; }
   std::int64_t zero_count() const { return zero_count_; }
   const std::vector<Bin>& bins() const;
@@ -143,7 +145,7 @@ class QuantileSketch {
   std::int32_t first_index_ = 0;
   std::vector<std::int64_t> counts_;
   mutable std::vector<Bin> bins_;     // bins()'s answer, rebuilt at each call
-  std::int64_t histogram_count_ = 0;  // zero_count_ + sum of bins_ counts
+  std::int64_t histogram_count_ = 0;  // zero_count_ + sum of counts_
   bool binned_ = false;               // the histogram regime
 };
 
