@@ -1,40 +1,45 @@
 # mpcal::estimators: calibration methods. Includes nothing from sim/ or experiments/.
+# One library, its sources by concern: model/ (the error model, observations,
+# estimates), solvers/ (the methods and their fits), bound/ (Fisher information and
+# the Cramer-Rao bound), design/ (scores and optimal position sets), gyro/ (the
+# gyroscope by integration) and internal/ (headers shared by those, not for users).
+# base/ below it is a library of its own (mpcal::base).
+add_subdirectory(base)
 add_library(mpcal_estimators
-  calibration_conventions.cc
-  calibration_model.cc
-  correlated_norm_positions.cc
-  crlb.cc
-  design_objective.cc
-  design_scores.cc
-  design_search.cc
-  design_subset.cc
-  estimate.cc
-  fit_diagnostics.cc
-  gauss_helmert.cc
-  gyro_frame_model.cc
-  gyro_integration.cc
-  integration_data.cc
-  known_orientation_lsq.cc
-  method.cc
-  nonlinear_least_squares.cc
-  norm_positions.cc
-  position_covariance.cc
-  rotation_integration.cc
-  normal_equations.cc
-  number_text.cc
-  observation_checks.cc
-  six_position.cc
-  so3.cc
-  sphere_fit.cc
-  unit_vector.cc
+  bound/crlb.cc
+  design/design_scores.cc
+  design/design_search.cc
+  design/design_subset.cc
+  gyro/gyro_frame_model.cc
+  gyro/gyro_integration.cc
+  gyro/integration_data.cc
+  internal/correlated_norm_positions.cc
+  internal/design_objective.cc
+  internal/norm_positions.cc
+  internal/normal_equations.cc
+  internal/observation_checks.cc
+  internal/rotation_integration.cc
+  model/calibration_conventions.cc
+  model/calibration_model.cc
+  model/estimate.cc
+  model/position_covariance.cc
+  model/so3.cc
+  model/unit_vector.cc
+  solvers/fit_diagnostics.cc
+  solvers/gauss_helmert.cc
+  solvers/known_orientation_lsq.cc
+  solvers/method.cc
+  solvers/nonlinear_least_squares.cc
+  solvers/six_position.cc
+  solvers/sphere_fit.cc
 )
 add_library(mpcal::estimators ALIAS mpcal_estimators)
 target_include_directories(mpcal_estimators PUBLIC ${PROJECT_SOURCE_DIR})
 # Header-only Boost.Math: the normal and chi-square quantiles of the fit diagnostics.
 find_package(Boost 1.74 REQUIRED)
-target_link_libraries(mpcal_estimators PUBLIC Eigen3::Eigen PRIVATE Boost::headers)
+target_link_libraries(mpcal_estimators PUBLIC mpcal::base Eigen3::Eigen PRIVATE Boost::headers)
 # The Gauss-Helmert position kernels must round identically in their baseline and
 # AVX2 builds: no FMA contraction. Their vector helpers are always inlined, so the
 # note that passing an AVX vector changes the ABI does not apply.
-set_source_files_properties(norm_positions.cc PROPERTIES
+set_source_files_properties(internal/norm_positions.cc PROPERTIES
   COMPILE_OPTIONS "-ffp-contract=off;-Wno-psabi")

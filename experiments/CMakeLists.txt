@@ -1,19 +1,23 @@
 # mpcal::experiments: studies, the Monte Carlo engine, config and reports; the CLI.
 # One library per sub-folder, so that the build enforces the direction of the
-# dependencies (tests/layering_test.cmake checks the includes):
+# dependencies (tests/layering_test.cmake checks the includes,
+# tests/link_sets_test.cmake what each library links):
 #
 #   commands -> studies -> engine, output -> config
 #   commands -> cluster -> engine -> config
 #   engine -> navigation -> sim
-#   commands -> calibration -> logs, output -> config
+#   commands -> calibration -> logs -> estimators (no sim/, no engine)
 #
-# config   the study file: schema, YAML reading, ConfigError, units, names
+# Everything stands on estimators/ and its base layer (estimators/base: units,
+# ConfigError, number text, digests, atomic files, the JSON reader).
+#
+# config   the study file: schema, YAML reading and writing, names
 # navigation  the position error the calibration's residuals leave ([Paper, Eq. (1)])
 # engine   blocks of trials, the Monte Carlo loop, accumulators, checkpoint state
-# output   rows, CSV, Markdown, number formatting, atomic files, progress, build info
+# output   rows, CSV, Markdown, progress, build info, checkpoint and shard files
 # studies  one runner per study kind, the bound of a study, fit-table
 # logs     recorded logs and their analysis (the Allan deviation); no sim/
-# calibration  a recorded log calibrated by the estimators; no sim/
+# calibration  a recorded log calibrated by the estimators; no sim/, no engine
 # cluster  `mpcal run` as an MPI job: rank 0's remote workers, the other ranks' loop
 # commands one file per subcommand; main.cc only wires CLI11 to them
 find_package(Boost 1.74 REQUIRED)  # header-only Boost.Math: t, chi-square, F quantiles

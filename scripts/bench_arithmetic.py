@@ -8,7 +8,7 @@ operations (or of normal variates), the time that count takes at the machine's
 peak for the instructions mpcal uses, the measured median, and their ratio.
 
 Peak: mpcal's kernels use no FMA (so that every instruction set rounds alike, see
-estimators/norm_positions.cc and sim/normal.cc), so a core's peak is one vector
+estimators/internal/norm_positions.cc and sim/normal.cc), so a core's peak is one vector
 multiply and one vector add per cycle: 8 double operations per cycle with AVX2's
 four lanes. The counts are of the algorithms as written, for cube26 (26 positions,
 padded to 28 lanes in the Gauss-Helmert passes); the derivation of each is below.

@@ -7,7 +7,7 @@
 #include <string>
 #include <utility>
 
-#include "estimators/number_text.h"
+#include "estimators/base/number_text.h"
 #include "sim/normal.h"
 #include "sim/position_checks.h"
 
@@ -47,13 +47,11 @@ void ValidateSampleCounts(const GeneratorOptions& options) {
 void Validate(const GeneratorOptions& options) {
   ValidatePositionSet(options.positions, "GeneratorOptions");
   if (!std::isfinite(options.reference) || options.reference == 0.0) {
-    Reject("reference", estimators::NumberText(options.reference),
-           "must be finite and non-zero");
+    Reject("reference", NumberText(options.reference), "must be finite and non-zero");
   }
   ValidateSampleCounts(options);
   if (!std::isfinite(options.transition_s) || options.transition_s < 0.0) {
-    Reject("transition_s", estimators::NumberText(options.transition_s),
-           "must be finite and >= 0");
+    Reject("transition_s", NumberText(options.transition_s), "must be finite and >= 0");
   }
   if (options.mode != NoiseGeneration::kAggregate &&
       options.mode != NoiseGeneration::kRaw) {

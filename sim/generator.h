@@ -56,7 +56,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "estimators/observation.h"
+#include "estimators/model/observation.h"
 #include "sim/noise_process.h"
 #include "sim/normal.h"
 #include "sim/position_set.h"

@@ -7,17 +7,16 @@
 #include <stdexcept>
 #include <string>
 
-#include "estimators/gyro_frame_model.h"
-#include "estimators/number_text.h"
-#include "estimators/so3.h"
-#include "estimators/unit_vector.h"
+#include "estimators/base/number_text.h"
+#include "estimators/gyro/gyro_frame_model.h"
+#include "estimators/model/so3.h"
+#include "estimators/model/unit_vector.h"
 #include "sim/noise_process.h"
 #include "sim/position_checks.h"
 
 namespace mpcal::sim {
 namespace {
 
-using estimators::NumberText;
 using estimators::RightJacobian;
 using estimators::RotationExp;
 using estimators::RotationLog;

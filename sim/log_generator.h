@@ -12,7 +12,7 @@
 //   w_b(t) = vee(q(t)^-1 dq/dt (t)) (twice the vector part)             [rad/s]
 //   readings  l_a = T(xi_a) f_b + b_a + noise,  l_g = T(xi_g) R^T w_b + b_g + noise
 //             [Paper, Eq. (4)], R = exp([rho]x) the gyroscope's frame relative to
-//             the accelerometer's (estimators/gyro_frame_model.h; rho = 0: R = I
+//             the accelerometer's (estimators/gyro/gyro_frame_model.h; rho = 0: R = I
 //             exactly, the readings of Eq. (4) alone)
 //
 // No Earth rate, no rig error (sim/rig.h): the poses are exactly the positions'
@@ -102,7 +102,7 @@
 #include <optional>
 #include <vector>
 
-#include "estimators/integration_data.h"
+#include "estimators/gyro/integration_data.h"
 #include "sim/normal.h"
 #include "sim/position_set.h"
 #include "sim/sensor_truth.h"

@@ -8,7 +8,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "estimators/number_text.h"
+#include "estimators/base/number_text.h"
 
 namespace mpcal::sim {
 namespace {
@@ -17,7 +17,7 @@ namespace {
                          std::string_view constraint) {
   std::string field(name);
   if (!member.empty()) field += "." + std::string(member);
-  throw std::invalid_argument(field + " = " + estimators::NumberText(value) + ": " +
+  throw std::invalid_argument(field + " = " + NumberText(value) + ": " +
                               std::string(constraint));
 }
 
@@ -84,7 +84,7 @@ void ValidateNoiseModel(const NoiseModel& noise, double sample_rate_hz, bool raw
   if (noise.white_sigma > 0.0 && noise.white_density_per_sqrt_hz > 0.0) {
     Reject(noise_name, "white_density_per_sqrt_hz", noise.white_density_per_sqrt_hz,
            "give white_sigma or white_density_per_sqrt_hz, not both (white_sigma = " +
-               estimators::NumberText(noise.white_sigma) + ")");
+               NumberText(noise.white_sigma) + ")");
   }
   if (noise.bias_instability_sigma > 0.0 && noise.bias_instability_tau_s <= 0.0) {
     Reject(noise_name, "bias_instability_tau_s", noise.bias_instability_tau_s,
@@ -124,9 +124,8 @@ WindowLaw MakeWindowLaw(const LinearStep& step, int samples) {
   }
   if (!(step.phi >= 0.0 && step.phi <= 1.0) || !std::isfinite(step.variance) ||
       step.variance < 0.0) {
-    throw std::invalid_argument("MakeWindowLaw: step (phi " +
-                                estimators::NumberText(step.phi) + ", variance " +
-                                estimators::NumberText(step.variance) +
+    throw std::invalid_argument("MakeWindowLaw: step (phi " + NumberText(step.phi) +
+                                ", variance " + NumberText(step.variance) +
                                 "): needs 0 <= phi <= 1 and a finite variance >= 0");
   }
   const double n_samples = samples;

@@ -3,8 +3,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "estimators/number_text.h"
-#include "estimators/unit_vector.h"
+#include "estimators/base/number_text.h"
+#include "estimators/model/unit_vector.h"
 
 namespace mpcal::sim {
 
@@ -21,10 +21,9 @@ void ValidatePositionSet(const PositionSet& positions, std::string_view owner) {
   for (std::size_t i = 0; i < positions.directions.size(); ++i) {
     const Eigen::Vector3d& u = positions.directions[i];
     if (!estimators::IsUnitVector(u)) {
-      reject(
-          "positions.directions[" + std::to_string(i) + "]",
-          estimators::VectorText(u) + " (norm " + estimators::NumberText(u.norm()) + ")",
-          "must be a finite unit vector");
+      reject("positions.directions[" + std::to_string(i) + "]",
+             VectorText(u) + " (norm " + NumberText(u.norm()) + ")",
+             "must be a finite unit vector");
     }
   }
 }

@@ -1,6 +1,6 @@
 #pragma once
 // The one check of a position set that a generator is given: at least one direction,
-// each a finite unit vector (estimators/unit_vector.h).
+// each a finite unit vector (estimators/model/unit_vector.h).
 
 #include <string_view>
 

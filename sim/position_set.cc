@@ -11,8 +11,9 @@
 #include <stdexcept>
 #include <string>
 
-#include "estimators/number_text.h"
-#include "estimators/unit_vector.h"
+#include "estimators/base/number_text.h"
+#include "estimators/base/units.h"
+#include "estimators/model/unit_vector.h"
 #include "sim/normal.h"
 
 namespace mpcal::sim {
@@ -86,7 +87,7 @@ Directions Fibonacci(int n) {
 // that cannot tilt further, or a deliberately uninformative cluster.
 Directions Cap(int n, double max_deg) {
   const double golden_angle = std::numbers::pi * (3.0 - std::sqrt(5.0));
-  const double z_min = std::cos(max_deg * std::numbers::pi / 180.0);
+  const double z_min = std::cos(DegToRad(max_deg));
   Directions points;
   points.reserve(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
@@ -284,8 +285,7 @@ std::string PositionSetCsv(const std::vector<Eigen::Vector3d>& directions,
   out << (samples.empty() ? kHeader : kHeaderWithSamples) << '\n';
   for (std::size_t i = 0; i < directions.size(); ++i) {
     const Eigen::Vector3d& u = directions[i];
-    out << estimators::NumberText(u.x()) << ',' << estimators::NumberText(u.y()) << ','
-        << estimators::NumberText(u.z());
+    out << NumberText(u.x()) << ',' << NumberText(u.y()) << ',' << NumberText(u.z());
     if (!samples.empty()) out << ',' << samples[i];
     out << '\n';
   }
@@ -322,10 +322,9 @@ PositionSet MakePositionSet(const std::vector<Eigen::Vector3d>& directions) {
     const double norm = u.norm();
     if (!u.allFinite() || std::abs(norm - 1.0) > kUnitVectorTolerance) {
       throw std::invalid_argument(
-          "position list: direction " + std::to_string(i) + " = (" +
-          estimators::NumberText(u.x()) + ", " + estimators::NumberText(u.y()) + ", " +
-          estimators::NumberText(u.z()) + ") has norm " + estimators::NumberText(norm) +
-          "; expected a finite unit vector (|norm - 1| <= 1e-6)");
+          "position list: direction " + std::to_string(i) + " = (" + NumberText(u.x()) +
+          ", " + NumberText(u.y()) + ", " + NumberText(u.z()) + ") has norm " +
+          NumberText(norm) + "; expected a finite unit vector (|norm - 1| <= 1e-6)");
     }
     set.directions.push_back(u / norm);
   }

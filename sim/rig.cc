@@ -9,15 +9,15 @@
 #include <string>
 #include <utility>
 
-#include "estimators/number_text.h"
-#include "estimators/unit_vector.h"
+#include "estimators/base/number_text.h"
+#include "estimators/model/unit_vector.h"
 
 namespace mpcal::sim {
 namespace {
 
 [[noreturn]] void Reject(const std::string& field, double value, const char* constraint) {
   throw std::invalid_argument("GeneratorOptions.rig." + field + " = " +
-                              estimators::NumberText(value) + ": " + constraint);
+                              NumberText(value) + ": " + constraint);
 }
 
 void Validate(const RigErrors& e, SensorKind sensor, double reference,

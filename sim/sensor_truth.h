@@ -3,7 +3,7 @@
 
 #include <cstdint>
 
-#include "estimators/calibration_model.h"
+#include "estimators/model/calibration_model.h"
 
 namespace mpcal::sim {
 

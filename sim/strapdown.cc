@@ -7,8 +7,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "estimators/number_text.h"
-#include "estimators/so3.h"
+#include "estimators/base/number_text.h"
+#include "estimators/model/so3.h"
 
 namespace mpcal::sim {
 namespace {
@@ -20,8 +20,8 @@ constexpr double kMaxSteps = 1e9;
 
 [[noreturn]] void RejectField(const std::string& field, double value,
                               const std::string& constraint) {
-  throw std::invalid_argument("NavigationScenario." + field + " = " +
-                              estimators::NumberText(value) + ": " + constraint);
+  throw std::invalid_argument("NavigationScenario." + field + " = " + NumberText(value) +
+                              ": " + constraint);
 }
 
 [[noreturn]] void RejectArgument(const std::string& what) {
@@ -50,23 +50,20 @@ void CheckDurations(std::span<const double> durations_s, std::size_t errors_size
                    " entries, durations_s " + std::to_string(durations_s.size()));
   }
   if (!(std::isfinite(max_step_s) && max_step_s > 0.0)) {
-    RejectArgument("max_step_s = " + estimators::NumberText(max_step_s) +
-                   ": must be finite and > 0");
+    RejectArgument("max_step_s = " + NumberText(max_step_s) + ": must be finite and > 0");
   }
   double previous = 0.0;
   for (std::size_t i = 0; i < durations_s.size(); ++i) {
     const double d = durations_s[i];
     if (!(std::isfinite(d) && d > previous)) {
-      RejectArgument("durations_s[" + std::to_string(i) +
-                     "] = " + estimators::NumberText(d) +
+      RejectArgument("durations_s[" + std::to_string(i) + "] = " + NumberText(d) +
                      ": must be finite, > 0 and > the previous duration");
     }
     previous = d;
   }
   if (!durations_s.empty() && durations_s.back() / max_step_s > kMaxSteps) {
     RejectArgument("durations_s.back() / max_step_s = " +
-                   estimators::NumberText(durations_s.back() / max_step_s) +
-                   ": more than 1e9 steps");
+                   NumberText(durations_s.back() / max_step_s) + ": more than 1e9 steps");
   }
 }
 

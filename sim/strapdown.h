@@ -36,7 +36,7 @@
 #include <Eigen/Core>
 #include <span>
 
-#include "estimators/calibration_model.h"
+#include "estimators/model/calibration_model.h"
 
 namespace mpcal::sim {
 

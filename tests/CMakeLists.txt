@@ -29,3 +29,21 @@ add_test(NAME layering_rejects_an_upward_include
           -DMIN_FILES=2 -P ${CMAKE_CURRENT_SOURCE_DIR}/layering_test.cmake)
 set_tests_properties(layering_rejects_an_upward_include PROPERTIES
   PASS_REGULAR_EXPRESSION "reaches_up.h \\(estimators\\) includes")
+
+# What each library links, transitively (tests/link_sets.cmake), checked against
+# what it may not (tests/link_sets_test.cmake); and the check rejects a fixture in
+# which logs/ links the simulator.
+include(${CMAKE_CURRENT_SOURCE_DIR}/link_sets.cmake)
+set(mpcal_link_sets_file ${CMAKE_CURRENT_BINARY_DIR}/link_sets.cmake)
+mpcal_write_link_sets(${mpcal_link_sets_file} mpcal_base mpcal_estimators mpcal_sim
+  mpcal_config mpcal_navigation mpcal_engine mpcal_output mpcal_logs mpcal_calibration
+  mpcal_studies mpcal_cluster mpcal_commands)
+add_test(NAME link_sets
+  COMMAND ${CMAKE_COMMAND} -DLINK_SETS=${mpcal_link_sets_file}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/link_sets_test.cmake)
+add_test(NAME link_sets_rejects_a_forbidden_link
+  COMMAND ${CMAKE_COMMAND}
+          -DLINK_SETS=${CMAKE_CURRENT_SOURCE_DIR}/link_sets_fixture/logs_links_sim.cmake
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/link_sets_test.cmake)
+set_tests_properties(link_sets_rejects_a_forbidden_link PROPERTIES
+  PASS_REGULAR_EXPRESSION "mpcal_logs links mpcal_sim")

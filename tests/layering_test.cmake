@@ -8,28 +8,33 @@
 #   cmake -DSOURCE_DIR=<repo> [-DMIN_FILES=n] -P tests/layering_test.cmake
 cmake_minimum_required(VERSION 3.25)
 
-set(allowed_estimators "estimators")
-set(allowed_sim "estimators;sim")
-set(allowed_config "estimators;sim;experiments/config")
-set(allowed_navigation "estimators;sim;experiments/navigation")
-set(allowed_engine "estimators;sim;experiments/navigation;experiments/engine")
+set(allowed_base "estimators/base")
+# estimators/internal/: headers the estimators share among their folders, for no one
+# above (the tests excepted, which are not checked here).
+set(allowed_estimators "estimators/base;estimators;estimators/internal")
+set(allowed_sim "estimators/base;estimators;sim")
+set(allowed_config "estimators/base;estimators;sim;experiments/config")
+set(allowed_navigation "estimators/base;estimators;sim;experiments/navigation")
+set(allowed_engine "estimators/base;estimators;sim;experiments/navigation;experiments/engine")
 set(allowed_output
-  "estimators;sim;experiments/config;experiments/navigation;experiments/engine;experiments/output")
-set(allowed_logs "estimators;experiments/config;experiments/logs")
+  "estimators/base;estimators;sim;experiments/config;experiments/navigation;experiments/engine;experiments/output")
+set(allowed_logs "estimators/base;estimators;experiments/logs")
 set(allowed_calibration
-  "estimators;experiments/config;experiments/output;experiments/logs;experiments/calibration")
+  "estimators/base;estimators;experiments/logs;experiments/calibration")
 set(allowed_studies
-  "estimators;sim;experiments/config;experiments/navigation;experiments/engine;experiments/output;experiments/studies")
+  "estimators/base;estimators;sim;experiments/config;experiments/navigation;experiments/engine;experiments/output;experiments/studies")
 set(allowed_cluster
-  "estimators;sim;experiments/config;experiments/navigation;experiments/engine;experiments/cluster")
+  "estimators/base;estimators;sim;experiments/config;experiments/navigation;experiments/engine;experiments/cluster")
 set(allowed_commands
-  "estimators;sim;experiments/config;experiments/navigation;experiments/engine;experiments/output;experiments/studies;experiments/cluster;experiments/logs;experiments/calibration;experiments/commands")
-set(allowed_main "experiments/commands;experiments/config")
+  "estimators/base;estimators;sim;experiments/config;experiments/navigation;experiments/engine;experiments/output;experiments/studies;experiments/cluster;experiments/logs;experiments/calibration;experiments/commands")
+set(allowed_main "estimators/base;experiments/commands;experiments/config")
 
 # The layer of a file and the prefix of its own folder.
 function(layer_of file out)
   file(RELATIVE_PATH rel "${SOURCE_DIR}" "${file}")
-  if(rel MATCHES "^estimators/")
+  if(rel MATCHES "^estimators/base/")
+    set(${out} base PARENT_SCOPE)
+  elseif(rel MATCHES "^estimators/")
     set(${out} estimators PARENT_SCOPE)
   elseif(rel MATCHES "^sim/")
     set(${out} sim PARENT_SCOPE)
@@ -62,6 +67,8 @@ foreach(file IN LISTS sources)
   foreach(line IN LISTS includes)
     string(REGEX REPLACE "^#include \"([^\"]+)\".*" "\\1" header "${line}")
     if(header MATCHES "^(experiments/[a-z_]+)/")
+      set(target ${CMAKE_MATCH_1})
+    elseif(header MATCHES "^(estimators/(base|internal))/")
       set(target ${CMAKE_MATCH_1})
     elseif(header MATCHES "^(estimators|sim)/")
       set(target ${CMAKE_MATCH_1})

@@ -4,16 +4,17 @@
 #include <numbers>
 #include <vector>
 
-#include "estimators/crlb.h"
-#include "estimators/method.h"
+#include "estimators/base/units.h"
+#include "estimators/bound/crlb.h"
+#include "estimators/solvers/method.h"
 #include "sim/generator.h"
 #include "sim/mean_covariance.h"
 
 namespace mpcal {
 namespace {
 
-constexpr double kGravity = 9.80665;
-constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr double kGravity = kStandardGravityMps2;
+constexpr double kDeg = kRadPerDeg;
 
 // One noisy trial of the Table 1 accelerometer (sigma 4.7 mg, 4100 samples).
 std::vector<estimators::StaticObservation> Table1Trial() {

@@ -1,6 +1,7 @@
 # mpcal::calibration: the calibration of a recorded log by the estimators, its
-# calibration.json and its report. Depends on estimators/, config/, output/ and logs/,
-# never on sim/: what it fits from a log must not know a simulated truth.
+# calibration.json and its report. Depends on estimators/ (and the base layer) and
+# logs/, never on sim/ or the engine: what it fits from a log must not know a
+# simulated truth (tests/link_sets_test.cmake checks what it links).
 add_library(mpcal_calibration
   apply_calibration.cc
   calibration_file.cc
@@ -13,5 +14,4 @@ add_library(mpcal_calibration
 )
 add_library(mpcal::calibration ALIAS mpcal_calibration)
 target_include_directories(mpcal_calibration PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(mpcal_calibration PUBLIC mpcal::logs mpcal::output mpcal::config
-  nlohmann_json::nlohmann_json)
+target_link_libraries(mpcal_calibration PUBLIC mpcal::logs nlohmann_json::nlohmann_json)

@@ -4,10 +4,10 @@
 #include <string>
 #include <vector>
 
-#include "experiments/config/config_error.h"
+#include "estimators/base/config_error.h"
+#include "estimators/base/number_format.h"
 #include "experiments/logs/log_text.h"
 #include "experiments/logs/recorded_log.h"
-#include "experiments/output/number_format.h"
 
 namespace mpcal::experiments {
 

@@ -4,10 +4,10 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "estimators/calibration_conventions.h"
-#include "estimators/number_text.h"
-#include "experiments/config/config_error.h"
-#include "experiments/config/units.h"
+#include "estimators/base/config_error.h"
+#include "estimators/base/number_text.h"
+#include "estimators/base/units.h"
+#include "estimators/model/calibration_conventions.h"
 
 namespace mpcal::experiments {
 namespace {
@@ -277,7 +277,7 @@ AppliedCalibration ParseSensor(const Reader& r, const json& j, const std::string
   const double determinant = a.matrix.determinant();
   if (!std::isfinite(determinant) || determinant == 0.0) {
     r.Fail(at + "correction.matrix is singular or its determinant overflows (" +
-           estimators::NumberText(determinant) + ")");
+           NumberText(determinant) + ")");
   }
   return a;
 }

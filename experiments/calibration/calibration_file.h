@@ -16,8 +16,9 @@
 //                     convention-free form any tool can apply
 //   conventions       the same correction as the upper-triangular misalignment x
 //                     scale x bias of [Tedaldi2014] and the lower-triangular
-//                     intrinsics of [Rehder2016] (estimators/calibration_conventions.h),
-//                     in log units, with the rotation between their frames and ours
+//                     intrinsics of [Rehder2016]
+//                     (estimators/model/calibration_conventions.h), in log units, with
+//                     the rotation between their frames and ours
 //
 // With the log's path, size and SHA-256, its column spec and units, the command,
 // version and revision. ParseCalibrationFile reads back what `mpcal apply` needs.

@@ -2,9 +2,9 @@
 
 #include <sstream>
 
-#include "estimators/number_text.h"
-#include "experiments/config/units.h"
-#include "experiments/output/number_format.h"
+#include "estimators/base/number_format.h"
+#include "estimators/base/number_text.h"
+#include "estimators/base/units.h"
 
 namespace mpcal::experiments {
 namespace {
@@ -59,7 +59,7 @@ void DetectionSection(std::ostringstream& s, const CalibrationResult& r) {
   if (!r.candidates.empty()) {
     s << "\n| multiplier | intervals | σ0² |\n|---|---|---|\n";
     for (const ThresholdCandidate& c : r.candidates) {
-      s << "| " << estimators::NumberText(c.multiplier) << " | " << c.intervals << " | "
+      s << "| " << NumberText(c.multiplier) << " | " << c.intervals << " | "
         << (c.variance_factor ? FormatNumber(*c.variance_factor) : "– (" + c.note + ")")
         << " |\n";
     }
@@ -116,8 +116,8 @@ void AlternativesSection(std::ostringstream& s, const CalibrationResult& r,
 std::string ScaleNote(const LogScale& scale) {
   if (scale.unit != LogUnit::kCounts) return "";
   const bool one = scale.nominal_scale.isConstant(scale.nominal_scale.x());
-  std::string value = one ? FormatNumber(scale.nominal_scale.x())
-                          : estimators::VectorText(scale.nominal_scale);
+  std::string value =
+      one ? FormatNumber(scale.nominal_scale.x()) : VectorText(scale.nominal_scale);
   return ", SF relative to the nominal scale " + value + " counts per " +
          std::string(LogUnitName(scale.nominal_unit)) +
          (scale.nominal_scale_estimated
@@ -186,7 +186,7 @@ std::string CalibrationReport(const CalibrationResult& result,
     << provenance.command << "` (mpcal " << provenance.version << ", "
     << provenance.revision << "). " << LogSensorName(request.sensor) << ", "
     << result.used.size() << " intervals, "
-    << "reference K = " << estimators::NumberText(request.reference) << " "
+    << "reference K = " << NumberText(request.reference) << " "
     << SiUnitName(request.scale.sensor)
     << (provenance.reference_default ? " (the default standard gravity: give "
                                        "--gravity-mps2 with the local value)"
@@ -219,7 +219,8 @@ std::string GyroscopeReportSection(const GyroCalibrationResult& g, const LogScal
                                    estimators::GyroBiasPoses bias_poses) {
   std::ostringstream s;
   s << "\n## Gyroscope: by the rotations between the static intervals\n\n"
-    << "Integration method [Tedaldi2014] (estimators/gyro_integration.h): the gyro's "
+    << "Integration method [Tedaldi2014] (estimators/gyro/gyro_integration.h): the "
+       "gyro's "
        "rotation over each motion, integrated by RK4 on the samples' own times, must "
        "carry the gravity direction the calibrated accelerometer measured before it "
        "onto the one after it; "

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <vector>
 
-#include "estimators/integration_data.h"
-#include "experiments/config/units.h"
+#include "estimators/base/units.h"
+#include "estimators/gyro/integration_data.h"
 
 namespace mpcal::experiments {
 namespace {

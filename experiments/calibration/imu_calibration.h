@@ -2,7 +2,7 @@
 // The calibration of an IMU from one log of both sensors, without a turntable: the
 // accelerometer by MPM on its static intervals (log_calibration.h), then the
 // gyroscope by the rotations between those same intervals [Tedaldi2014]
-// (estimators/gyro_integration.h), its correction mapping into the
+// (estimators/gyro/gyro_integration.h), its correction mapping into the
 // accelerometer's frame.
 //
 // The gyroscope's white noise per sample is pooled over the same intervals by the
@@ -17,7 +17,7 @@
 #include <span>
 #include <string>
 
-#include "estimators/gyro_integration.h"
+#include "estimators/gyro/gyro_integration.h"
 #include "experiments/calibration/log_calibration.h"
 #include "experiments/calibration/log_units.h"
 

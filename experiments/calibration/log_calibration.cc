@@ -5,10 +5,10 @@
 #include <limits>
 #include <sstream>
 
-#include "estimators/number_text.h"
-#include "experiments/config/config_error.h"
-#include "experiments/config/units.h"
-#include "experiments/output/number_format.h"
+#include "estimators/base/config_error.h"
+#include "estimators/base/number_format.h"
+#include "estimators/base/number_text.h"
+#include "estimators/base/units.h"
 
 namespace mpcal::experiments {
 namespace {
@@ -169,14 +169,14 @@ Trial ChooseThreshold(const MovingVarianceDetector& detector, const CalibrationR
     std::ostringstream m;
     m << "no threshold of the detector gives intervals the fit can use:";
     for (const ThresholdCandidate& c : result.candidates) {
-      m << "\n  multiplier " << estimators::NumberText(c.multiplier) << ": " << c.note;
+      m << "\n  multiplier " << NumberText(c.multiplier) << ": " << c.note;
     }
     m << ScaleHint(detector, r);
     if (r.positions) throw ConfigError(m.str());
     throw CalibrationError(m.str());
   }
   std::ostringstream why;
-  why << "detector threshold " << estimators::NumberText(*result.multiplier)
+  why << "detector threshold " << NumberText(*result.multiplier)
       << " x the initial stretch's variance, chosen as the smallest a-posteriori "
       << "variance factor (" << FormatNumber(VarianceFactor(*best)) << ") of "
       << result.candidates.size() << " thresholds tried";
@@ -191,7 +191,7 @@ Trial RejectOutliers(Trial t, const CalibrationRequest& r, int& removed) {
     LogInterval& in = t.intervals[t.used[static_cast<std::size_t>(k)]];
     in.used = false;
     in.reason = "outlier (standardised residual " +
-                estimators::NumberText(t.diagnostics->positions[k].standardized) + ")";
+                NumberText(t.diagnostics->positions[k].standardized) + ")";
     ++removed;
   }
   std::string note;

@@ -16,12 +16,12 @@
 // The detector's threshold (a multiplier of the initial static stretch's own
 // variance) is chosen by the fit: among the candidate multipliers, the one whose
 // intervals give the smallest a-posteriori variance factor sigma0^2
-// (estimators/fit_diagnostics.h) — motion that leaks into an interval biases its
+// (estimators/solvers/fit_diagnostics.h) — motion that leaks into an interval biases its
 // mean and shows as misclosure [Tedaldi2014].
 //
 // The fit is refused (CalibrationError, exit 1) when it does not converge, and when
 // the intervals do not determine a parameter: not estimable at the fit (the bound's
-// range test, estimators/crlb.h), or with an a-priori standard deviation beyond
+// range test, estimators/bound/crlb.h), or with an a-priori standard deviation beyond
 // what any calibration could mean (SF 0.1, bias 0.1 K, angle 5 deg): the parameters
 // are named, never reported as numbers.
 
@@ -32,11 +32,11 @@
 #include <string>
 #include <vector>
 
-#include "estimators/crlb.h"
-#include "estimators/estimate.h"
-#include "estimators/fit_diagnostics.h"
-#include "estimators/method.h"
-#include "estimators/observation.h"
+#include "estimators/bound/crlb.h"
+#include "estimators/model/estimate.h"
+#include "estimators/model/observation.h"
+#include "estimators/solvers/fit_diagnostics.h"
+#include "estimators/solvers/method.h"
 #include "experiments/calibration/drift_weight.h"
 #include "experiments/calibration/log_units.h"
 #include "experiments/logs/static_intervals.h"

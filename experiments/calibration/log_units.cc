@@ -3,9 +3,9 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "estimators/number_text.h"
-#include "experiments/config/config_error.h"
-#include "experiments/config/units.h"
+#include "estimators/base/config_error.h"
+#include "estimators/base/number_text.h"
+#include "estimators/base/units.h"
 
 namespace mpcal::experiments {
 namespace {
@@ -97,7 +97,7 @@ LogScale MakeLogScale(LogSensor sensor, LogUnit unit,
   for (int j = 0; j < 3; ++j) {
     const double s = (*nominal_scale)[j];
     if (!std::isfinite(s) || !(s > 0.0)) {
-      refuse("--nominal-scale " + estimators::NumberText(s) + " must be finite and > 0");
+      refuse("--nominal-scale " + NumberText(s) + " must be finite and > 0");
     }
   }
   scale.nominal_scale = *nominal_scale;

@@ -3,8 +3,8 @@
 #include <Eigen/Eigenvalues>
 #include <vector>
 
-#include "estimators/sphere_fit.h"
-#include "experiments/config/config_error.h"
+#include "estimators/base/config_error.h"
+#include "estimators/solvers/sphere_fit.h"
 
 namespace mpcal::experiments {
 namespace {

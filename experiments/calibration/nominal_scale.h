@@ -2,8 +2,8 @@
 // The nominal scale of an accelerometer log in raw counts when the user gives none:
 // the static intervals are found in counts (the detector compares each axis with its
 // own initial variance, so its units do not matter), and the sphere through their
-// mean readings (estimators/sphere_fit.h) has radius R ~ (1 + SF) S K, the mean SF
-// of the three axes aside. S = R / K counts per m/s^2 is then the scale the fit is
+// mean readings (estimators/solvers/sphere_fit.h) has radius R ~ (1 + SF) S K, the mean
+// SF of the three axes aside. S = R / K counts per m/s^2 is then the scale the fit is
 // relative to: its SF are small departures from S, the correction x = M (l - o) is
 // the same as with any other S (T absorbs it), and calibration.json says S was
 // estimated. A gyroscope's turntable segments are found by their rate, which needs

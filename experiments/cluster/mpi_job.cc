@@ -11,8 +11,8 @@
 #include <thread>
 #include <utility>
 
+#include "estimators/base/config_error.h"
 #include "experiments/cluster/cluster.h"
-#include "experiments/config/config_error.h"
 #include "experiments/engine/block_codec.h"
 
 namespace mpcal::experiments {

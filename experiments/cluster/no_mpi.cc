@@ -1,8 +1,8 @@
 // JoinMpiJob of a build without MPI.
 #include <string>
 
+#include "estimators/base/config_error.h"
 #include "experiments/cluster/cluster.h"
-#include "experiments/config/config_error.h"
 
 namespace mpcal::experiments {
 

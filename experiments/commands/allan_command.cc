@@ -6,10 +6,10 @@
 #include <sstream>
 #include <vector>
 
-#include "experiments/config/activity.h"
+#include "estimators/base/activity.h"
+#include "estimators/base/atomic_files.h"
 #include "experiments/config/parameter_labels.h"
 #include "experiments/logs/allan.h"
-#include "experiments/output/output_files.h"
 #include "experiments/output/summary.h"
 #include "sim/noise_process.h"
 

@@ -3,11 +3,11 @@
 #include <iostream>
 #include <optional>
 
+#include "estimators/base/activity.h"
+#include "estimators/base/atomic_files.h"
 #include "experiments/calibration/apply_calibration.h"
 #include "experiments/calibration/calibration_file.h"
-#include "experiments/config/activity.h"
 #include "experiments/logs/log_text.h"
-#include "experiments/output/output_files.h"
 
 namespace mpcal::experiments {
 

@@ -6,20 +6,20 @@
 #include <iostream>
 #include <optional>
 
-#include "estimators/number_text.h"
+#include "estimators/base/activity.h"
+#include "estimators/base/atomic_files.h"
+#include "estimators/base/config_error.h"
+#include "estimators/base/number_format.h"
+#include "estimators/base/number_text.h"
+#include "estimators/base/units.h"
 #include "experiments/calibration/calibration_file.h"
 #include "experiments/calibration/calibration_report.h"
 #include "experiments/calibration/log_calibration.h"
 #include "experiments/calibration/nominal_scale.h"
 #include "experiments/commands/calibration_study.h"
-#include "experiments/config/activity.h"
-#include "experiments/config/config_error.h"
-#include "experiments/config/units.h"
 #include "experiments/logs/recorded_log.h"
 #include "experiments/logs/user_intervals.h"
 #include "experiments/output/build_info.h"
-#include "experiments/output/number_format.h"
-#include "experiments/output/output_files.h"
 #include "sim/position_set.h"
 
 namespace mpcal::experiments {

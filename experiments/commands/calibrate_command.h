@@ -10,10 +10,10 @@
 #include <string>
 #include <vector>
 
+#include "estimators/base/activity.h"
 #include "experiments/calibration/calibration_report.h"
 #include "experiments/calibration/log_calibration.h"
 #include "experiments/commands/cli.h"
-#include "experiments/config/activity.h"
 #include "experiments/logs/recorded_log.h"
 
 namespace mpcal::experiments {

@@ -5,17 +5,17 @@
 #include <optional>
 #include <sstream>
 
+#include "estimators/base/activity.h"
+#include "estimators/base/atomic_files.h"
+#include "estimators/base/config_error.h"
+#include "estimators/base/number_format.h"
+#include "estimators/base/units.h"
 #include "experiments/calibration/calibration_file.h"
 #include "experiments/calibration/calibration_report.h"
 #include "experiments/calibration/imu_calibration.h"
 #include "experiments/commands/calibrate_command.h"
 #include "experiments/commands/calibration_study.h"
-#include "experiments/config/activity.h"
-#include "experiments/config/config_error.h"
-#include "experiments/config/units.h"
 #include "experiments/output/build_info.h"
-#include "experiments/output/number_format.h"
-#include "experiments/output/output_files.h"
 
 namespace mpcal::experiments {
 namespace {

@@ -4,17 +4,15 @@
 #include <numeric>
 #include <sstream>
 
-#include "estimators/design_search.h"
-#include "estimators/number_text.h"
+#include "estimators/base/number_text.h"
+#include "estimators/base/units.h"
+#include "estimators/design/design_search.h"
 #include "experiments/config/study_config.h"
-#include "experiments/config/units.h"
 #include "experiments/studies/run_study.h"
 #include "sim/position_set.h"
 
 namespace mpcal::experiments {
 namespace {
-
-using estimators::NumberText;
 
 // "[x, y, z]" of v * factor. (Appends: a chain of operator+ trips GCC 12's
 // -Wrestrict.)

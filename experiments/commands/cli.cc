@@ -3,11 +3,11 @@
 #include <csignal>
 #include <new>
 
-#include "estimators/number_text.h"
+#include "estimators/base/activity.h"
+#include "estimators/base/config_error.h"
+#include "estimators/base/decimal_number.h"
+#include "estimators/base/number_text.h"
 #include "experiments/cluster/cluster.h"
-#include "experiments/config/activity.h"
-#include "experiments/config/config_error.h"
-#include "experiments/config/decimal_number.h"
 
 namespace mpcal::experiments {
 namespace {
@@ -26,8 +26,7 @@ CLI::Validator NonEmpty() {
 }
 
 CLI::Validator DecimalInRange(double min, double max) {
-  const std::string range =
-      "[" + estimators::NumberText(min) + ", " + estimators::NumberText(max) + "]";
+  const std::string range = "[" + NumberText(min) + ", " + NumberText(max) + "]";
   return CLI::Validator(
       [=](const std::string& text) {
         const DecimalNumber n = ParseDecimal(text);

@@ -2,7 +2,7 @@
 
 #include <iostream>
 
-#include "experiments/config/activity.h"
+#include "estimators/base/activity.h"
 #include "experiments/studies/study_bound.h"
 
 namespace mpcal::experiments {

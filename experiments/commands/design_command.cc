@@ -8,11 +8,11 @@
 #include <sstream>
 #include <vector>
 
-#include "estimators/design_search.h"
-#include "experiments/config/activity.h"
-#include "experiments/config/config_error.h"
-#include "experiments/config/units.h"
-#include "experiments/output/output_files.h"
+#include "estimators/base/activity.h"
+#include "estimators/base/atomic_files.h"
+#include "estimators/base/config_error.h"
+#include "estimators/base/units.h"
+#include "estimators/design/design_search.h"
 #include "sim/position_set.h"
 
 namespace mpcal::experiments {
@@ -116,7 +116,8 @@ std::string RunDesign(const DesignArgs& args) {
   std::ostringstream how;
   how << "made by: " << args.command_line << "\n"
       << args.criterion << "-criterion " << Criterion(best.scores, args.criterion)
-      << " (scaled information, estimators/design_scores.h), method " << args.method;
+      << " (scaled information, estimators/design/design_scores.h), method "
+      << args.method;
   EnsureDirectory(args.out_csv.parent_path().empty() ? "." : args.out_csv.parent_path());
   WriteFileAtomically(args.out_csv, sim::PositionSetCsv(best.directions, how.str()));
 

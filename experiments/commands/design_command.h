@@ -1,7 +1,7 @@
 #pragma once
 // `mpcal design`: the N-direction set that optimises the A- or D-criterion of a
-// method (estimators/design_search.h), optionally within a tilt limit or chosen from
-// a list of reachable orientations; saved as a positions CSV that a study file's
+// method (estimators/design/design_search.h), optionally within a tilt limit or chosen
+// from a list of reachable orientations; saved as a positions CSV that a study file's
 // `positions:` reads, and scored against cube26 and the other named sets of N.
 
 #include <CLI/CLI.hpp>

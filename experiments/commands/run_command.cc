@@ -5,8 +5,8 @@
 #include <iostream>
 #include <optional>
 
+#include "estimators/base/config_error.h"
 #include "experiments/cluster/cluster.h"
-#include "experiments/config/config_error.h"
 #include "experiments/output/progress.h"
 #include "experiments/studies/run_study.h"
 #include "experiments/studies/study_shard.h"

@@ -6,11 +6,11 @@
 #include <optional>
 #include <sstream>
 
-#include "estimators/number_text.h"
-#include "experiments/config/activity.h"
-#include "experiments/config/units.h"
-#include "experiments/output/number_format.h"
-#include "experiments/output/output_files.h"
+#include "estimators/base/activity.h"
+#include "estimators/base/atomic_files.h"
+#include "estimators/base/number_format.h"
+#include "estimators/base/number_text.h"
+#include "estimators/base/units.h"
 #include "sim/log_generator.h"
 
 namespace mpcal::experiments {
@@ -59,7 +59,7 @@ std::string Cell(double si, double counts_per_si, const LogSettings& log,
   if (log.adc_offset_counts) {
     return std::to_string(std::llround(*log.adc_offset_counts + counts_per_si * si));
   }
-  return estimators::NumberText(si * si_to_unit);
+  return NumberText(si * si_to_unit);
 }
 
 std::string LogText(const sim::SyntheticLog& s, const LogSettings& log,
@@ -72,7 +72,7 @@ std::string LogText(const sim::SyntheticLog& s, const LogSettings& log,
                                 : "accelerometer m/s^2, gyroscope deg/s")
       << "; the truth is in truth.json\nt,ax,ay,az,gx,gy,gz\n";
   for (std::size_t k = 0; k < s.t.size(); ++k) {
-    out << estimators::NumberText(s.t[k]);
+    out << NumberText(s.t[k]);
     for (int a = 0; a < 3; ++a) {
       out << ',' << Cell(s.accelerometer[k][a], acc_counts, log, 1.0);
     }

@@ -1,10 +1,7 @@
-# mpcal::config: the study file (schema, YAML, ConfigError, units, names) and the
+# mpcal::config: the study file (schema, YAML, names) and the
 # other inputs a study reads (published tables).
 add_library(mpcal_config
-  activity.cc
   config_yaml.cc
-  decimal_number.cc
-  digest.cc
   log_settings.cc
   navigation_settings.cc
   parameter_labels.cc
@@ -16,5 +13,4 @@ add_library(mpcal_config
 )
 add_library(mpcal::config ALIAS mpcal_config)
 target_include_directories(mpcal_config PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(mpcal_config PUBLIC mpcal::sim mpcal::estimators yaml-cpp
-  PRIVATE OpenSSL::Crypto)
+target_link_libraries(mpcal_config PUBLIC mpcal::sim mpcal::estimators yaml-cpp)

@@ -6,8 +6,8 @@
 #include <set>
 #include <utility>
 
-#include "experiments/config/config_error.h"
-#include "experiments/config/decimal_number.h"
+#include "estimators/base/config_error.h"
+#include "estimators/base/decimal_number.h"
 
 namespace mpcal::experiments::config_yaml {
 namespace {

@@ -4,7 +4,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "experiments/config/units.h"
+#include "estimators/base/units.h"
 
 namespace mpcal::experiments {
 

@@ -10,8 +10,8 @@
 #include <optional>
 #include <string_view>
 
-#include "estimators/calibration_model.h"
-#include "estimators/method.h"
+#include "estimators/model/calibration_model.h"
+#include "estimators/solvers/method.h"
 #include "sim/sensor_truth.h"
 
 namespace mpcal::experiments {
@@ -25,7 +25,7 @@ struct ParameterLabel {
 
 // The label of parameter `index` (0..8, the order of xi) of `sensor`.
 ParameterLabel LabelOf(sim::SensorKind sensor, int index);
-// The gyroscope's frame rotation rho (estimators/gyro_frame_model.h), axis 0..2:
+// The gyroscope's frame rotation rho (estimators/gyro/gyro_frame_model.h), axis 0..2:
 // frame_rotation, x y z, deg.
 ParameterLabel FrameRotationLabel(int axis);
 

@@ -7,7 +7,7 @@
 #include <sstream>
 #include <string>
 
-#include "experiments/config/config_error.h"
+#include "estimators/base/config_error.h"
 #include "experiments/config/parameter_labels.h"
 
 namespace mpcal::experiments {

@@ -6,7 +6,7 @@
 #include <limits>
 #include <numbers>
 
-#include "estimators/number_text.h"
+#include "estimators/base/number_text.h"
 #include "experiments/config/parameter_labels.h"
 #include "experiments/config/study_schema.h"
 
@@ -145,9 +145,9 @@ double WithinReference(const Field& field, const SensorSpec& spec, double si,
   if (!(si >= min * k) || !(si <= max * k)) {
     const double per_unit = spec.to_si(1.0);
     field.FailAtKey(std::string(what) + "must be within [" + Rounded(min * k / per_unit) +
-                    ", " + Rounded(max * k / per_unit) + "] (" +
-                    estimators::NumberText(min) + " to " + estimators::NumberText(max) +
-                    " times " + std::string(spec.reference_key) +
+                    ", " + Rounded(max * k / per_unit) + "] (" + NumberText(min) +
+                    " to " + NumberText(max) + " times " +
+                    std::string(spec.reference_key) +
                     "): beyond, the bound and the fits are not computed in double "
                     "precision");
   }

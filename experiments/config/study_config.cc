@@ -6,9 +6,9 @@
 #include <optional>
 #include <sstream>
 
-#include "experiments/config/activity.h"
+#include "estimators/base/activity.h"
+#include "estimators/base/digest.h"
 #include "experiments/config/config_yaml.h"
-#include "experiments/config/digest.h"
 #include "experiments/config/parameter_labels.h"
 #include "experiments/config/sensor_config.h"
 #include "experiments/config/study_schema.h"

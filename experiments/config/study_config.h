@@ -12,12 +12,12 @@
 #include <variant>
 #include <vector>
 
-#include "estimators/calibration_model.h"
-#include "estimators/method.h"
-#include "experiments/config/config_error.h"
+#include "estimators/base/config_error.h"
+#include "estimators/base/units.h"
+#include "estimators/model/calibration_model.h"
+#include "estimators/solvers/method.h"
 #include "experiments/config/log_settings.h"
 #include "experiments/config/navigation_settings.h"
-#include "experiments/config/units.h"
 #include "sim/generator.h"
 #include "sim/position_set.h"
 #include "sim/rig.h"
@@ -39,13 +39,13 @@ struct SensorStudyConfig {
   double reference = 0.0;
   estimators::CalibrationModel truth;  // SF [1], bias [m/s^2 | rad/s], th [rad]
   // The gyroscope by the rotations between the accelerometer's static poses
-  // (method: integration, estimators/gyro_integration.h), from a whole log of the
+  // (method: integration, estimators/gyro/gyro_integration.h), from a whole log of the
   // study's poses and `log` motion (experiments/engine/integration_trial.h); `method`
   // is then kNorm and read by nothing, `reference` not used. monte_carlo studies
   // only (study_config.cc checks the rest: raw noise, an MPM accelerometer, no rig).
   bool integration = false;
   // The gyroscope's axes relative to the accelerometer's frame (rho of
-  // estimators/gyro_frame_model.h) [rad]; zero for the accelerometer. The logs of
+  // estimators/gyro/gyro_frame_model.h) [rad]; zero for the accelerometer. The logs of
   // simulate-log and the integration method see it; MMPM cannot.
   Eigen::Vector3d frame_rotation_rad = Eigen::Vector3d::Zero();
   sim::NoiseModel noise;  // [m/s^2 | rad/s]

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "estimators/estimate.h"
+#include "estimators/model/estimate.h"
 #include "experiments/engine/quantile_sketch.h"
 
 namespace mpcal::experiments {
@@ -44,7 +44,7 @@ struct SensorAccumulator {
   std::array<std::int64_t, estimators::kNumStatuses> status_count{};
   std::array<std::int64_t, kMaxIterationsTracked> iteration_count{};
   // The gyroscope by integration only: the error of its frame rotation rho
-  // (estimators/gyro_frame_model.h) [rad], for every converged fit; empty (count 0)
+  // (estimators/gyro/gyro_frame_model.h) [rad], for every converged fit; empty (count 0)
   // for every other method.
   std::array<RunningMoments, 3> frame_rotation_error;
   std::array<RunningMoments, 3> frame_rotation_squared_error;

@@ -4,8 +4,8 @@
 #include <stdexcept>
 #include <vector>
 
-#include "estimators/integration_data.h"
-#include "estimators/method.h"
+#include "estimators/gyro/integration_data.h"
+#include "estimators/solvers/method.h"
 
 namespace mpcal::experiments {
 namespace {

@@ -9,7 +9,7 @@
 // the generator's segments (sim::RestRanges: the truth of where the poses are, as
 // aggregate mode knows its positions), the accelerometer by MPM on their means
 // (white sigma of its noise model), then the gyroscope by integration
-// (estimators/gyro_integration.h) with the accelerometer's estimate.
+// (estimators/gyro/gyro_integration.h) with the accelerometer's estimate.
 //
 // The bound: the information of the same residuals on the design's noise-free log
 // at the truth (estimators::IntegrationInformation), with the white sigmas of the
@@ -21,8 +21,8 @@
 
 #include <cstdint>
 
-#include "estimators/estimate.h"
-#include "estimators/gyro_integration.h"
+#include "estimators/gyro/gyro_integration.h"
+#include "estimators/model/estimate.h"
 #include "sim/log_generator.h"
 
 namespace mpcal::experiments {

@@ -15,7 +15,7 @@
 #include <span>
 #include <vector>
 
-#include "estimators/method.h"
+#include "estimators/solvers/method.h"
 #include "experiments/engine/accumulator.h"
 #include "experiments/engine/block_engine.h"
 #include "experiments/engine/integration_trial.h"
@@ -28,7 +28,7 @@ struct SensorSetup {
   sim::Generator generator;  // knows the truth and the noise
   estimators::Method method = estimators::Method::kNorm;
   double K = 0.0;  // reference magnitude the estimator is told [SI]
-  // The norm method's full weight (estimators/gauss_helmert.h), shared by the
+  // The norm method's full weight (estimators/solvers/gauss_helmert.h), shared by the
   // threads; null: the method's own (the paper's diagonal G).
   std::shared_ptr<const estimators::PositionCovariance> full_weight;
   // The gyroscope by integration (integration_trial.h): each trial is a whole log

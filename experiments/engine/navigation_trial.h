@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "estimators/estimate.h"
+#include "estimators/model/estimate.h"
 #include "experiments/engine/accumulator.h"
 #include "experiments/navigation/navigation_error.h"
 #include "sim/strapdown.h"

@@ -13,7 +13,7 @@
 
 #include <cstdint>
 
-#include "estimators/calibration_model.h"
+#include "estimators/model/calibration_model.h"
 #include "sim/sensor_truth.h"
 
 namespace mpcal::experiments {

@@ -1,5 +1,6 @@
-# mpcal::logs: recorded logs and their analysis. Depends on estimators/ and config/
-# only, never on sim/: what it computes from a log must not know a simulated truth.
+# mpcal::logs: recorded logs and their analysis. Depends on estimators/ (and the base
+# layer) only, never on sim/: what it computes from a log must not know a simulated
+# truth (tests/link_sets_test.cmake checks what it links).
 add_library(mpcal_logs
   allan.cc
   log_text.cc
@@ -9,6 +10,4 @@ add_library(mpcal_logs
 )
 add_library(mpcal::logs ALIAS mpcal_logs)
 target_include_directories(mpcal_logs PUBLIC ${PROJECT_SOURCE_DIR})
-# config: ConfigError is the answer to a bad input file, SHA-256 records the log.
-target_link_libraries(mpcal_logs PUBLIC mpcal::estimators mpcal::config
-  PRIVATE Boost::headers)
+target_link_libraries(mpcal_logs PUBLIC mpcal::estimators PRIVATE Boost::headers)

@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "estimators/number_text.h"
+#include "estimators/base/number_text.h"
 
 namespace mpcal::experiments {
 namespace {
@@ -87,18 +87,16 @@ double AllanEdf(std::int64_t n, std::int64_t m, AllanNoise noise) {
 std::vector<AllanPoint> OverlappingAllanDeviation(std::span<const double> y,
                                                   const AllanOptions& options) {
   if (!std::isfinite(options.sample_rate_hz) || options.sample_rate_hz <= 0.0) {
-    Reject("sample_rate_hz", estimators::NumberText(options.sample_rate_hz),
-           "must be > 0");
+    Reject("sample_rate_hz", NumberText(options.sample_rate_hz), "must be > 0");
   }
   if (!(options.confidence > 0.0 && options.confidence < 1.0)) {
-    Reject("confidence", estimators::NumberText(options.confidence), "must be in (0, 1)");
+    Reject("confidence", NumberText(options.confidence), "must be in (0, 1)");
   }
   const auto n = static_cast<std::int64_t>(y.size());
   if (n < 2) Reject("y.size()", std::to_string(n), "needs at least 2 samples");
   for (std::size_t k = 0; k < y.size(); ++k) {
     if (!std::isfinite(y[k])) {
-      Reject("y[" + std::to_string(k) + "]", estimators::NumberText(y[k]),
-             "must be finite");
+      Reject("y[" + std::to_string(k) + "]", NumberText(y[k]), "must be finite");
     }
   }
   const std::vector<std::int64_t> sizes =

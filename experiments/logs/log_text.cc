@@ -10,7 +10,7 @@
 #include <iterator>
 #include <system_error>
 
-#include "experiments/config/config_error.h"
+#include "estimators/base/config_error.h"
 
 namespace mpcal::experiments::log_text {
 namespace {

@@ -6,10 +6,10 @@
 #include <cstring>
 #include <system_error>
 
-#include "estimators/number_text.h"
-#include "experiments/config/config_error.h"
-#include "experiments/config/decimal_number.h"
-#include "experiments/config/digest.h"
+#include "estimators/base/config_error.h"
+#include "estimators/base/decimal_number.h"
+#include "estimators/base/digest.h"
+#include "estimators/base/number_text.h"
 #include "experiments/logs/log_text.h"
 
 namespace mpcal::experiments {
@@ -147,7 +147,7 @@ class RowReader {
     }
     Fail(source_, row.number,
          column + ": time " + Quoted(text) + " goes backwards" + before + " has " +
-             estimators::NumberText(previous) + ")");
+             NumberText(previous) + ")");
   }
 
   RecordedLog& log_;

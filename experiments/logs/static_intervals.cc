@@ -6,13 +6,11 @@
 #include <stdexcept>
 #include <utility>
 
-#include "estimators/number_text.h"
-#include "experiments/config/config_error.h"
+#include "estimators/base/config_error.h"
+#include "estimators/base/number_text.h"
 
 namespace mpcal::experiments {
 namespace {
-
-using estimators::NumberText;
 
 [[noreturn]] void Reject(const std::string& field, double value,
                          const std::string& rule) {
@@ -44,8 +42,7 @@ void CheckSeries(std::span<const double> t, std::span<const Eigen::Vector3d> sam
     }
     if (!samples[i].allFinite()) {
       throw std::invalid_argument("MovingVarianceDetector: samples[" + std::to_string(i) +
-                                  "] = " + estimators::VectorText(samples[i]) +
-                                  ": must be finite");
+                                  "] = " + VectorText(samples[i]) + ": must be finite");
     }
   }
 }

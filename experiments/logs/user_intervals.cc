@@ -3,15 +3,14 @@
 #include <algorithm>
 #include <utility>
 
-#include "estimators/number_text.h"
-#include "experiments/config/config_error.h"
-#include "experiments/config/decimal_number.h"
+#include "estimators/base/config_error.h"
+#include "estimators/base/decimal_number.h"
+#include "estimators/base/number_text.h"
 #include "experiments/logs/log_text.h"
 
 namespace mpcal::experiments {
 namespace {
 
-using estimators::NumberText;
 using log_text::DataLine;
 using log_text::Fail;
 using log_text::Quoted;

@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "estimators/number_text.h"
+#include "estimators/base/number_text.h"
 
 namespace mpcal::experiments {
 namespace {
@@ -104,9 +104,8 @@ PositionErrorBudget FirstOrderPositionError(const ParamVector& accel_truth,
                                             const sim::NavigationScenario& scenario,
                                             double duration_s) {
   if (!(std::isfinite(duration_s) && duration_s >= 0.0)) {
-    throw std::invalid_argument(
-        "FirstOrderPositionError: duration_s = " + estimators::NumberText(duration_s) +
-        ": must be finite and >= 0");
+    throw std::invalid_argument("FirstOrderPositionError: duration_s = " +
+                                NumberText(duration_s) + ": must be finite and >= 0");
   }
   const double dt = duration_s;
   const sim::ScenarioGeometry geo = sim::MakeScenarioGeometry(scenario);

@@ -56,7 +56,7 @@
 #include <cstddef>
 #include <string_view>
 
-#include "estimators/calibration_model.h"
+#include "estimators/model/calibration_model.h"
 #include "sim/strapdown.h"
 
 namespace mpcal::experiments {

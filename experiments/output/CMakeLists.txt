@@ -1,4 +1,4 @@
-# mpcal::output: summary rows, CSV, Markdown, number formatting, atomic files, the
+# mpcal::output: summary rows, CSV, Markdown, the trials file, the
 # progress bar, checkpoint.json and the build's provenance.
 
 # build_info.cc is regenerated at every build so the manifest's git revision is
@@ -20,8 +20,6 @@ add_custom_target(mpcal_build_info
 add_library(mpcal_output
   checkpoint_file.cc
   navigation_table.cc
-  number_format.cc
-  output_files.cc
   progress.cc
   report.cc
   shard_file.cc

@@ -9,10 +9,10 @@
 #include <utility>
 #include <vector>
 
-#include "experiments/config/config_error.h"
-#include "experiments/config/digest.h"
-#include "experiments/output/json_reader.h"
-#include "experiments/output/output_files.h"
+#include "estimators/base/atomic_files.h"
+#include "estimators/base/config_error.h"
+#include "estimators/base/digest.h"
+#include "estimators/base/json_reader.h"
 
 namespace mpcal::experiments {
 namespace {

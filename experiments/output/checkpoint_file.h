@@ -12,8 +12,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "estimators/base/json_reader.h"
 #include "experiments/engine/checkpoint.h"
-#include "experiments/output/json_reader.h"
 
 namespace mpcal::experiments {
 

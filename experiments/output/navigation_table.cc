@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <sstream>
 
-#include "experiments/output/number_format.h"
+#include "estimators/base/number_format.h"
 
 namespace mpcal::experiments {
 namespace {

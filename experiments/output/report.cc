@@ -5,7 +5,7 @@
 #include <sstream>
 #include <utility>
 
-#include "estimators/method.h"
+#include "estimators/solvers/method.h"
 #include "experiments/output/build_info.h"
 #include "sim/mean_covariance.h"
 
@@ -314,7 +314,8 @@ std::string RenderCrlbTable(const StudyConfig& config, const std::vector<CrlbRow
                      {Pct(r.relative_crlb_full_noise_pct), 10},
                      {std::string(ObservabilityName(r.observability)), 0}});
   }
-  s << "\nDesign scores (scaled information, estimators/design_scores.h; A smaller, D "
+  s << "\nDesign scores (scaled information, estimators/design/design_scores.h; A "
+       "smaller, D "
        "and E larger is better)\n\n";
   s << AlignedRow({{"sensor", 14},
                    {"method", 6},

@@ -10,11 +10,11 @@
 #include <stdexcept>
 #include <string_view>
 
-#include "experiments/config/config_error.h"
-#include "experiments/config/digest.h"
+#include "estimators/base/config_error.h"
+#include "estimators/base/digest.h"
+#include "estimators/base/json_reader.h"
 #include "experiments/engine/block_codec.h"
 #include "experiments/output/checkpoint_file.h"
-#include "experiments/output/json_reader.h"
 
 namespace mpcal::experiments {
 namespace {

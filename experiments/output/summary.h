@@ -12,13 +12,13 @@
 #include <string>
 #include <vector>
 
-#include "estimators/crlb.h"
-#include "estimators/design_scores.h"
+#include "estimators/base/number_format.h"
+#include "estimators/bound/crlb.h"
+#include "estimators/design/design_scores.h"
 #include "experiments/config/parameter_labels.h"
 #include "experiments/config/study_config.h"
 #include "experiments/engine/accumulator.h"
 #include "experiments/engine/monte_carlo.h"
-#include "experiments/output/number_format.h"
 
 namespace mpcal::experiments {
 
@@ -104,7 +104,7 @@ void WriteCrlbCsv(std::ostream& out, const std::vector<CrlbRow>& rows);
 
 // How informative the positions are for one sensor and its method: rank,
 // unobservable parameters, the scaled D-, A-, E-criteria and the condition number
-// (estimators/design_scores.h), at the truth (studies/sensor_setup.h builds it).
+// (estimators/design/design_scores.h), at the truth (studies/sensor_setup.h builds it).
 struct CriteriaRow {
   std::string position_set;   // its name, or the point's label
   std::size_t positions = 0;  // the visits (twice the set turning both ways)

@@ -3,9 +3,9 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "experiments/config/config_error.h"
+#include "estimators/base/config_error.h"
+#include "estimators/base/number_format.h"
 #include "experiments/config/parameter_labels.h"
-#include "experiments/output/number_format.h"
 
 namespace mpcal::experiments {
 

@@ -12,7 +12,7 @@
 #include <string>
 #include <string_view>
 
-#include "experiments/config/digest.h"
+#include "estimators/base/digest.h"
 #include "experiments/engine/monte_carlo.h"
 #include "sim/sensor_truth.h"
 

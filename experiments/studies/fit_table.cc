@@ -13,10 +13,10 @@
 #include <numbers>
 #include <sstream>
 
-#include "estimators/nonlinear_least_squares.h"
+#include "estimators/base/atomic_files.h"
+#include "estimators/solvers/nonlinear_least_squares.h"
 #include "experiments/config/parameter_labels.h"
 #include "experiments/config/published_table.h"
-#include "experiments/output/output_files.h"
 #include "experiments/output/summary.h"
 #include "experiments/studies/sensor_setup.h"
 
@@ -115,7 +115,7 @@ Eigen::VectorXd Predict(const Problem& p, const Eigen::Vector3d& theta) {
 }
 
 // The fit of the log errors by the shared nonlinear least squares
-// (estimators/nonlinear_least_squares.h), residual r = y - f(theta) and its
+// (estimators/solvers/nonlinear_least_squares.h), residual r = y - f(theta) and its
 // central-difference Jacobian. The bound is exactly proportional to sigma, and the
 // scale-factor and angle bounds exactly to 1/K (the information of xi at reference K
 // is D_K J(1) D_K, D_K = K on SF and th, 1 on b, also with the nuisances), so f is

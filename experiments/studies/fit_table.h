@@ -5,11 +5,10 @@
 //
 // Model of cell c (sensor s, parameter j), with r_c the published relative RMS [%]:
 //   log r_c = log(100 CRLB_j(sigma_s, K_s) / |xi_j|) + rho_c
-// fitted by least squares (estimators/nonlinear_least_squares.h, which reports its
-// status: a fit that does not converge is an error) over theta = (log sigma_acc,
-// log sigma_gyro, log K_gyro) (each only when the table can determine it). The
-// covariance of theta is s^2 (J^T J)^-1 with s^2 = RSS / (n - p), intervals with
-// Student's t.
+// fitted by least squares (estimators/solvers/nonlinear_least_squares.h, which reports
+// its status: a fit that does not converge is an error) over theta = (log sigma_acc, log
+// sigma_gyro, log K_gyro) (each only when the table can determine it). The covariance of
+// theta is s^2 (J^T J)^-1 with s^2 = RSS / (n - p), intervals with Student's t.
 //
 // Consistency with the design: each (sensor, parameter) group of axes gets a free
 // offset; F = ((RSS - RSS_g) / (G - p)) / (RSS_g / (n - G)) against F(G-p, n-G). A

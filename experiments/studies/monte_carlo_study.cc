@@ -2,8 +2,8 @@
 
 #include <sstream>
 
+#include "estimators/base/atomic_files.h"
 #include "experiments/output/navigation_table.h"
-#include "experiments/output/output_files.h"
 #include "experiments/output/report.h"
 #include "experiments/studies/sensor_setup.h"
 

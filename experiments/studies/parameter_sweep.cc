@@ -2,8 +2,8 @@
 
 #include <sstream>
 
+#include "estimators/base/atomic_files.h"
 #include "experiments/config/parameter_labels.h"
-#include "experiments/output/output_files.h"
 #include "experiments/output/report.h"
 
 namespace mpcal::experiments {

@@ -3,9 +3,9 @@
 #include <cmath>
 #include <sstream>
 
-#include "estimators/design_scores.h"
+#include "estimators/base/atomic_files.h"
+#include "estimators/design/design_scores.h"
 #include "experiments/config/parameter_labels.h"
-#include "experiments/output/output_files.h"
 #include "experiments/output/report.h"
 #include "experiments/output/summary.h"
 #include "experiments/studies/sensor_setup.h"
@@ -66,7 +66,8 @@ std::string Report(const StudyConfig& config, const RunStudyOptions& options,
   } else {
     s << "equal samples per position " << config.samples_per_position;
   }
-  s << ". Criteria: scaled information (estimators/design_scores.h): A smaller and D "
+  s << ". Criteria: scaled information (estimators/design/design_scores.h): A smaller "
+       "and D "
        "larger "
        "is better. Relative RMS, % (relative CRLB, %).\n";
   for (const SensorStudyConfig& sensor : config.sensors) {

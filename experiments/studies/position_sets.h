@@ -2,8 +2,8 @@
 // The position_sets study: the same sensor and method over several position sets,
 // at equal samples per position or (total_samples) at equal total measuring time.
 // Each set is scored before any trial (rank, unobservable parameters, the scaled D-,
-// A-, E-criteria and condition number, estimators/design_scores.h) and then run as a
-// monte_carlo point with its own seed, so the Monte Carlo RMS can be set against the
+// A-, E-criteria and condition number, estimators/design/design_scores.h) and then run as
+// a monte_carlo point with its own seed, so the Monte Carlo RMS can be set against the
 // bound of every observable set.
 //
 // Outputs: summary.csv (a leading position_set column), criteria.csv,

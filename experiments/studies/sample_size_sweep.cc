@@ -4,8 +4,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "estimators/base/atomic_files.h"
 #include "experiments/config/parameter_labels.h"
-#include "experiments/output/output_files.h"
 #include "experiments/output/report.h"
 #include "experiments/output/summary.h"
 #include "experiments/studies/sensor_setup.h"

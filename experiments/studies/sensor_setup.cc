@@ -4,8 +4,8 @@
 #include <memory>
 #include <utility>
 
-#include "estimators/design_scores.h"
-#include "experiments/config/config_error.h"
+#include "estimators/base/config_error.h"
+#include "estimators/design/design_scores.h"
 #include "experiments/engine/population.h"
 #include "sim/mean_covariance.h"
 #include "sim/rig.h"

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "estimators/crlb.h"
+#include "estimators/bound/crlb.h"
 #include "experiments/config/study_config.h"
 #include "experiments/engine/integration_trial.h"
 #include "experiments/engine/monte_carlo.h"

@@ -3,7 +3,7 @@
 #include <sstream>
 #include <vector>
 
-#include "experiments/output/output_files.h"
+#include "estimators/base/atomic_files.h"
 #include "experiments/output/report.h"
 #include "experiments/output/summary.h"
 #include "experiments/studies/sensor_setup.h"

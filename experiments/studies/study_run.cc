@@ -9,12 +9,12 @@
 #include <optional>
 #include <sstream>
 
-#include "experiments/config/activity.h"
+#include "estimators/base/activity.h"
+#include "estimators/base/atomic_files.h"
 #include "experiments/engine/checkpoint.h"
 #include "experiments/engine/monte_carlo.h"
 #include "experiments/output/build_info.h"
 #include "experiments/output/checkpoint_file.h"
-#include "experiments/output/output_files.h"
 #include "experiments/output/trials_csv.h"
 #include "experiments/studies/sensor_setup.h"
 

@@ -16,7 +16,7 @@
 #include <string_view>
 #include <vector>
 
-#include "estimators/crlb.h"
+#include "estimators/bound/crlb.h"
 #include "experiments/config/study_config.h"
 #include "experiments/engine/accumulator.h"
 #include "experiments/engine/checkpoint.h"

@@ -5,10 +5,10 @@
 #include <map>
 #include <sstream>
 
-#include "experiments/config/activity.h"
-#include "experiments/config/config_error.h"
+#include "estimators/base/activity.h"
+#include "estimators/base/atomic_files.h"
+#include "estimators/base/config_error.h"
 #include "experiments/engine/block_engine.h"
-#include "experiments/output/output_files.h"
 #include "experiments/studies/run_study.h"
 
 namespace mpcal::experiments {

@@ -6,6 +6,7 @@
 
 #include <vector>
 
+#include "estimators/base/units.h"
 #include "sim/generator.h"
 #include "sim/normal.h"
 
@@ -65,7 +66,7 @@ void BM_Generate(benchmark::State& state) {
   GeneratorOptions options;
   options.truth.noise.white_sigma = 0.05;
   options.positions = MakePositionSet("cube26");
-  options.reference = 9.80665;
+  options.reference = kStandardGravityMps2;
   options.samples_per_position = 4100;
   options.mode =
       state.range(0) == 0 ? NoiseGeneration::kAggregate : NoiseGeneration::kRaw;

@@ -8,9 +8,9 @@
 #include <cstdint>
 #include <vector>
 
-#include "estimators/calibration_model.h"
-#include "estimators/observation.h"
-#include "estimators/position_covariance.h"
+#include "estimators/model/calibration_model.h"
+#include "estimators/model/observation.h"
+#include "estimators/model/position_covariance.h"
 
 namespace mpcal::estimators::testing {
 

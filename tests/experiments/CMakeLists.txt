@@ -8,9 +8,7 @@ target_compile_definitions(mpcal_experiments_test_files PUBLIC
 mpcal_add_test(config_tests
   LIBS mpcal::config mpcal_experiments_test_files
   SOURCES
-    config/activity_test.cc
     config/config_yaml_test.cc
-    config/digest_test.cc
     config/fuzz_regressions_test.cc
     config/schema_docs_test.cc
     config/study_config_counts_test.cc
@@ -42,7 +40,6 @@ mpcal_add_test(output_tests
   SOURCES
     output/checkpoint_file_fuzz_inputs_test.cc
     output/checkpoint_file_test.cc
-    output/output_files_test.cc
     output/shard_file_fuzz_inputs_test.cc
     output/summary_test.cc
     output/trials_csv_test.cc

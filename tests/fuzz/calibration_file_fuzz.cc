@@ -10,8 +10,8 @@
 #include <cstdlib>
 #include <string>
 
+#include "estimators/base/config_error.h"
 #include "experiments/calibration/calibration_file.h"
-#include "experiments/config/config_error.h"
 #include "tests/fuzz/calibration_file_checks.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -15,8 +15,8 @@
 #include <optional>
 #include <string>
 
-#include "experiments/config/config_error.h"
-#include "experiments/config/digest.h"
+#include "estimators/base/config_error.h"
+#include "estimators/base/digest.h"
 #include "experiments/engine/checkpoint.h"
 #include "experiments/output/checkpoint_file.h"
 

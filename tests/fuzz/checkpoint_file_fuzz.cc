@@ -12,7 +12,7 @@
 #include <optional>
 #include <string>
 
-#include "experiments/config/config_error.h"
+#include "estimators/base/config_error.h"
 #include "experiments/output/checkpoint_file.h"
 #include "tests/fuzz/checkpoint_file_checks.h"
 

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "estimators/unit_vector.h"
+#include "estimators/model/unit_vector.h"
 #include "experiments/logs/user_intervals.h"
 #include "sim/position_set.h"
 

@@ -15,7 +15,7 @@
 #include <string>
 #include <string_view>
 
-#include "experiments/config/config_error.h"
+#include "estimators/base/config_error.h"
 #include "experiments/logs/user_intervals.h"
 #include "sim/position_set.h"
 #include "tests/fuzz/positions_intervals_csv_checks.h"

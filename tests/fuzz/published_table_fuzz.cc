@@ -15,7 +15,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::istringstream in(std::string(reinterpret_cast<const char*>(data), size));
   try {
     mpcal::experiments::ReadPublishedTable(in, "<fuzz>");
-  } catch (const mpcal::experiments::ConfigError&) {
+  } catch (const mpcal::ConfigError&) {
     // Rejected with a message: the expected outcome for most inputs.
   }
   return 0;

@@ -11,7 +11,7 @@
 #include <string>
 #include <string_view>
 
-#include "experiments/config/config_error.h"
+#include "estimators/base/config_error.h"
 #include "experiments/logs/recorded_log.h"
 #include "tests/fuzz/recorded_log_input.h"
 

@@ -18,8 +18,8 @@
 #include <cstring>
 #include <string>
 
-#include "experiments/config/config_error.h"
-#include "experiments/config/digest.h"
+#include "estimators/base/config_error.h"
+#include "estimators/base/digest.h"
 #include "experiments/engine/accumulator.h"
 #include "experiments/engine/block_codec.h"
 #include "experiments/output/shard_file.h"

@@ -11,7 +11,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "experiments/config/config_error.h"
+#include "estimators/base/config_error.h"
 #include "experiments/output/shard_file.h"
 #include "tests/fuzz/shard_file_checks.h"
 

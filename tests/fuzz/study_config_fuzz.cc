@@ -12,7 +12,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {
     mpcal::experiments::ParseStudyConfig(text, "<fuzz>");
-  } catch (const mpcal::experiments::ConfigError&) {
+  } catch (const mpcal::ConfigError&) {
     // Rejected with a message: the expected outcome for most inputs.
   }
   return 0;

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "estimators/method.h"
-#include "estimators/unit_vector.h"
+#include "estimators/model/unit_vector.h"
+#include "estimators/solvers/method.h"
 #include "sim/generator.h"
 
 namespace mpcal::sim {

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "estimators/base/config_error.h"
 #include "experiments/calibration/calibration_file.h"
-#include "experiments/config/config_error.h"
 #include "tests/experiments/calibration/simulated_calibration.h"
 #include "tests/experiments/test_files.h"
 

@@ -29,7 +29,7 @@ ImuCalibrationRequest InUnits() {
 
 // The gyroscope's truth to 1e-9 of each parameter's scale (1 for SF and angles
 // [rad], 1 rad/s for the bias). The integration's error, fourth order in the sample
-// period (estimators/rotation_integration.h), was 6.5e-9 at 200 Hz on such moves
+// period (estimators/internal/rotation_integration.h), was 6.5e-9 at 200 Hz on such moves
 // (gyro_integration_test), so 6.5e-9 / (409.6 / 200)^4 = 4e-10 here; exact readings
 // leave the rounding of the means and the accelerometer's 1e-11
 // (log_calibration_test). The truth's own parameters are >= 1.7e-3 (5e-4 rad for

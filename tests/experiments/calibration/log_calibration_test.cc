@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "experiments/config/units.h"
+#include "estimators/base/units.h"
 #include "sim/sensor_truth.h"
 #include "tests/experiments/calibration/simulated_calibration.h"
 

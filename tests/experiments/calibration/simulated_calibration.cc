@@ -2,9 +2,9 @@
 
 #include <sstream>
 
+#include "estimators/base/units.h"
 #include "experiments/calibration/calibration_file.h"
 #include "experiments/commands/simulate_log_command.h"
-#include "experiments/config/units.h"
 #include "sim/sensor_truth.h"
 #include "tests/experiments/test_files.h"
 

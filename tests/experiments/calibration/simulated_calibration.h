@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "estimators/calibration_model.h"
-#include "estimators/gyro_frame_model.h"
+#include "estimators/gyro/gyro_frame_model.h"
+#include "estimators/model/calibration_model.h"
 #include "experiments/calibration/imu_calibration.h"
 #include "experiments/calibration/log_calibration.h"
 #include "experiments/config/study_config.h"

@@ -5,8 +5,8 @@
 #include <cstdlib>
 #include <string>
 
+#include "estimators/base/config_error.h"
 #include "experiments/cluster/cluster.h"
-#include "experiments/config/config_error.h"
 
 namespace mpcal::experiments {
 namespace {

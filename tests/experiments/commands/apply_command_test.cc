@@ -9,10 +9,10 @@
 #include <string>
 #include <vector>
 
+#include "estimators/base/atomic_files.h"
+#include "estimators/base/config_error.h"
 #include "experiments/commands/calibrate_command.h"
 #include "experiments/commands/simulate_log_command.h"
-#include "experiments/config/config_error.h"
-#include "experiments/output/output_files.h"
 #include "tests/experiments/calibration/simulated_calibration.h"
 #include "tests/experiments/test_files.h"
 

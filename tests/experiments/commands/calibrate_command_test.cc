@@ -11,11 +11,11 @@
 #include <string>
 #include <vector>
 
+#include "estimators/base/atomic_files.h"
+#include "estimators/base/config_error.h"
+#include "estimators/base/units.h"
 #include "experiments/calibration/calibration_file.h"
 #include "experiments/commands/simulate_log_command.h"
-#include "experiments/config/config_error.h"
-#include "experiments/config/units.h"
-#include "experiments/output/output_files.h"
 #include "experiments/studies/sensor_setup.h"
 #include "sim/position_set.h"
 #include "tests/experiments/calibration/simulated_calibration.h"

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "estimators/design_scores.h"
+#include "estimators/design/design_scores.h"
 #include "experiments/config/study_config.h"
 #include "experiments/output/summary.h"
 #include "experiments/studies/sensor_setup.h"

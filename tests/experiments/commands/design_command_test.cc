@@ -13,10 +13,10 @@
 #include <string>
 #include <vector>
 
-#include "estimators/design_scores.h"
-#include "estimators/unit_vector.h"
+#include "estimators/base/units.h"
+#include "estimators/design/design_scores.h"
+#include "estimators/model/unit_vector.h"
 #include "experiments/config/study_config.h"
-#include "experiments/config/units.h"
 #include "sim/position_set.h"
 #include "tests/experiments/test_files.h"
 

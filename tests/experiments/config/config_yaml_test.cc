@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "experiments/config/config_error.h"
+#include "estimators/base/config_error.h"
 
 namespace mpcal::experiments::config_yaml {
 namespace {

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "experiments/config/config_error.h"
+#include "estimators/base/config_error.h"
 #include "experiments/logs/user_intervals.h"
 #include "sim/position_set.h"
 #include "tests/experiments/test_files.h"

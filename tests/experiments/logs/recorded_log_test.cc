@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "experiments/config/config_error.h"
-#include "experiments/config/digest.h"
+#include "estimators/base/config_error.h"
+#include "estimators/base/digest.h"
 #include "tests/experiments/test_files.h"
 
 namespace mpcal::experiments {

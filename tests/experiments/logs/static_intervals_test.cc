@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "experiments/config/config_error.h"
+#include "estimators/base/config_error.h"
 #include "experiments/logs/recorded_log.h"
 #include "tests/experiments/logs/synthetic_log.h"
 

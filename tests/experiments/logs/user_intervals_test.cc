@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "experiments/config/config_error.h"
+#include "estimators/base/config_error.h"
 #include "tests/experiments/test_files.h"
 
 namespace mpcal::experiments {

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "experiments/config/config_error.h"
+#include "estimators/base/config_error.h"
 #include "experiments/output/checkpoint_file.h"
 #include "tests/experiments/test_files.h"
 #include "tests/fuzz/checkpoint_file_checks.h"

@@ -13,7 +13,7 @@
 #include <limits>
 #include <string>
 
-#include "experiments/config/config_error.h"
+#include "estimators/base/config_error.h"
 #include "tests/experiments/test_files.h"
 
 namespace mpcal::experiments::testing {

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "experiments/config/config_error.h"
+#include "estimators/base/config_error.h"
 #include "experiments/output/shard_file.h"
 #include "tests/experiments/test_files.h"
 #include "tests/fuzz/shard_file_checks.h"

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "experiments/config/units.h"
+#include "estimators/base/units.h"
 #include "tests/experiments/test_files.h"
 
 namespace mpcal::experiments::testing {

@@ -10,9 +10,9 @@
 #include <sstream>
 #include <string>
 
-#include "experiments/config/config_error.h"
-#include "experiments/config/digest.h"
-#include "experiments/config/units.h"
+#include "estimators/base/config_error.h"
+#include "estimators/base/digest.h"
+#include "estimators/base/units.h"
 #include "tests/experiments/test_files.h"
 
 namespace mpcal::experiments::testing {

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "experiments/config/digest.h"
+#include "estimators/base/digest.h"
 #include "experiments/config/study_config.h"
 #include "experiments/output/build_info.h"
 #include "experiments/studies/run_study.h"

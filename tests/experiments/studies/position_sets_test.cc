@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "experiments/config/config_error.h"
+#include "estimators/base/config_error.h"
 #include "experiments/config/study_config.h"
 #include "sim/position_set.h"
 #include "tests/experiments/test_files.h"

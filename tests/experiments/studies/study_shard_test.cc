@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "experiments/config/config_error.h"
+#include "estimators/base/config_error.h"
 #include "experiments/config/study_config.h"
 #include "experiments/studies/run_study.h"
 #include "tests/experiments/test_files.h"

@@ -1,0 +1,16 @@
+# mpcal::base: the vocabulary every layer shares, below sim/ and estimators/: units
+# and constants, errors with context (ConfigError, Activity), number text in and
+# out, SHA-256 digests, atomic files and the checked JSON reader. Namespace mpcal
+# itself, so every layer names it unqualified. It depends on no other part of mpcal.
+add_library(mpcal_base
+  activity.cc
+  atomic_files.cc
+  decimal_number.cc
+  digest.cc
+  number_format.cc
+  number_text.cc
+)
+add_library(mpcal::base ALIAS mpcal_base)
+target_include_directories(mpcal_base PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(mpcal_base PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE OpenSSL::Crypto)

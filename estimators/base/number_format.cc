@@ -1,0 +1,20 @@
+#include "estimators/base/number_format.h"
+
+#include <cmath>
+#include <cstdio>
+
+namespace mpcal {
+
+std::string FormatNumber(const std::optional<double>& value) {
+  if (!value || !std::isfinite(*value)) return "";
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.9g", *value);
+  return buffer;
+}
+
+void WriteCsvHeader(std::ostream& out, std::span<const std::string_view> columns) {
+  for (std::size_t k = 0; k < columns.size(); ++k) out << (k ? "," : "") << columns[k];
+  out << '\n';
+}
+
+}  // namespace mpcal

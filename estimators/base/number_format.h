@@ -1,0 +1,24 @@
+#pragma once
+// Numbers as the tables print them: "%.9g" (nine significant digits: the Monte Carlo
+// statistics are resolved to far fewer, and the same value always prints the same
+// text), "" when absent or not finite (an empty CSV cell: not applicable).
+
+#include <optional>
+#include <ostream>
+#include <span>
+#include <string>
+#include <string_view>
+
+namespace mpcal {
+
+std::string FormatNumber(const std::optional<double>& value);
+
+// A CSV header: the column names joined by commas, then a line end. Every table
+// lists its columns as an array of names, one literal each, so that a column can be
+// found by searching for its name.
+void WriteCsvHeader(std::ostream& out, std::span<const std::string_view> columns);
+
+// The standard normal 0.975 quantile: the half-width factor of a 95 % interval.
+inline constexpr double kZ95 = 1.959963984540054;
+
+}  // namespace mpcal

@@ -1,0 +1,381 @@
+#include "estimators/gyro/gyro_integration.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "estimators/base/number_text.h"
+#include "estimators/internal/rotation_integration.h"
+#include "estimators/model/so3.h"
+#include "estimators/model/unit_vector.h"
+
+namespace mpcal::estimators {
+namespace {
+
+using Basis = Eigen::Matrix<double, 3, 2>;
+using MotionRates = RateSeries<kNumGyroParams>;
+
+[[noreturn]] void Reject(const std::string& field, const std::string& constraint) {
+  throw std::invalid_argument("IntegrationData." + field + ": " + constraint);
+}
+
+void CheckPositive(const std::string& field, double value) {
+  if (!(std::isfinite(value) && value > 0.0)) {
+    Reject(field, NumberText(value) + " must be finite and > 0");
+  }
+}
+
+void ValidateMotion(const GyroMotion& motion, const std::string& field) {
+  if (motion.t.size() < 2 || motion.readings.size() != motion.t.size()) {
+    Reject(field, std::to_string(motion.t.size()) + " times and " +
+                      std::to_string(motion.readings.size()) +
+                      " readings: need as many of each, at least 2");
+  }
+  for (std::size_t j = 0; j < motion.t.size(); ++j) {
+    const bool increases = j == 0 || motion.t[j] > motion.t[j - 1];
+    if (!std::isfinite(motion.t[j]) || !increases || !motion.readings[j].allFinite()) {
+      Reject(field + ".t[" + std::to_string(j) + "]",
+             "times must be finite and increase, readings finite");
+    }
+  }
+}
+
+int NumResiduals(const IntegrationData& data, const IntegrationOptions& options) {
+  const int n = static_cast<int>(data.poses.size());
+  const int bias = options.bias_poses == GyroBiasPoses::kAll ? n : 1;
+  return 2 * (n - 1) + 3 * bias;
+}
+
+// p = R(q)^T u = u - 2 w (v x u) + 2 v x (v x u) for a unit q = (w, v), and dp/dq.
+Eigen::Matrix<double, 3, 4> RotatedTransposeJacobian(const Eigen::Quaterniond& q,
+                                                     const Eigen::Vector3d& u) {
+  const Eigen::Vector3d v = q.vec();
+  Eigen::Matrix<double, 3, 4> d;
+  d.col(0) = -2.0 * v.cross(u);
+  d.rightCols<3>() =
+      2.0 * q.w() * Skew(u) - 2.0 * Skew(v.cross(u)) - 2.0 * Skew(v) * Skew(u);
+  return d;
+}
+
+// The tables of one motion that do not depend on xi_g.
+struct MotionTables {
+  std::vector<MidpointStencil> stencils;
+  std::vector<Eigen::Vector3d> midpoint_readings;  // (MID) of the readings
+  std::vector<double> weights;                     // a_j (SampleWeights)
+};
+
+// The whitened residuals (RES), (BIAS) and their Jacobian, with the weight above.
+class IntegrationProblem {
+ public:
+  IntegrationProblem(const IntegrationData& data, const CalibrationModel& accel,
+                     double gravity, const IntegrationOptions& options);
+
+  int num_residuals() const { return num_residuals_; }
+  // Cov of the rotation residuals at `model`, factored.
+  void SetWeight(const GyroFrameModel& model);
+  // Whitened residuals and (when jacobian is not null) their Jacobian at model.
+  void Evaluate(const GyroFrameModel& model, Eigen::VectorXd& residual,
+                Eigen::MatrixXd* jacobian) const;
+
+ private:
+  Eigen::MatrixXd AccelerometerGain() const;    // K_a, 9 x 3n
+  Eigen::MatrixXd DirectionCovariance() const;  // Cov(du), 3n x 3n
+  Eigen::Matrix3d RotationNoise(int k, const GyroFrameModel& model) const;
+  Eigen::Quaterniond Rotation(int k, const GyroFrameModel& model) const;  // Q_k
+  void FillRates(int k, const GyroFrameModel& model, MotionRates& rates) const;
+
+  const IntegrationData& data_;
+  const CalibrationModel& accel_;
+  double gravity_;
+  IntegrationOptions options_;
+  int num_residuals_;
+  std::vector<Eigen::Vector3d> u_;  // u_k
+  std::vector<double> x_norm_;      // |x_k|
+  std::vector<Basis> basis_;        // E_k+1 of motion k
+  std::vector<MotionTables> tables_;
+  Eigen::LLT<Eigen::MatrixXd> weight_;
+};
+
+IntegrationProblem::IntegrationProblem(const IntegrationData& data,
+                                       const CalibrationModel& accel, double gravity,
+                                       const IntegrationOptions& options)
+    : data_(data),
+      accel_(accel),
+      gravity_(gravity),
+      options_(options),
+      num_residuals_(NumResiduals(data, options)) {
+  for (const StaticPose& pose : data.poses) {
+    const Eigen::Vector3d x = accel.Inverse(pose.accelerometer_mean);
+    x_norm_.push_back(x.norm());
+    u_.push_back(x / x.norm());
+  }
+  for (std::size_t k = 0; k < data.motions.size(); ++k) {
+    const GyroMotion& motion = data.motions[k];
+    basis_.push_back(PerpendicularBasis(u_[k + 1]));
+    MotionTables tables;
+    tables.stencils = MidpointStencils(motion.t);
+    tables.midpoint_readings = MidpointValues(tables.stencils, motion.readings);
+    tables.weights = SampleWeights(motion.t, tables.stencils);
+    tables_.push_back(std::move(tables));
+  }
+}
+
+void IntegrationProblem::FillRates(int k, const GyroFrameModel& model,
+                                   MotionRates& rates) const {
+  const GyroMotion& motion = data_.motions[static_cast<std::size_t>(k)];
+  const MotionTables& tables = tables_[static_cast<std::size_t>(k)];
+  rates.sample.resize(motion.t.size());
+  rates.d_sample.resize(motion.t.size());
+  rates.midpoint.resize(tables.midpoint_readings.size());
+  rates.d_midpoint.resize(tables.midpoint_readings.size());
+  for (std::size_t j = 0; j < motion.t.size(); ++j) {
+    rates.sample[j] = model.Inverse(motion.readings[j]);  // (G)
+    rates.d_sample[j] = model.InverseJacobianParams(motion.readings[j]);
+  }
+  // (G) is affine in l and the weights (MID) sum to 1: the corrected midpoint is
+  // the correction of the interpolated reading.
+  for (std::size_t j = 0; j < rates.midpoint.size(); ++j) {
+    rates.midpoint[j] = model.Inverse(tables.midpoint_readings[j]);
+    rates.d_midpoint[j] = model.InverseJacobianParams(tables.midpoint_readings[j]);
+  }
+}
+
+Eigen::Quaterniond IntegrationProblem::Rotation(int k,
+                                                const GyroFrameModel& model) const {
+  MotionRates rates;
+  FillRates(k, model, rates);
+  return IntegrateRotation(data_.motions[static_cast<std::size_t>(k)].t, rates.sample,
+                           rates.midpoint);
+}
+
+Eigen::MatrixXd IntegrationProblem::AccelerometerGain() const {
+  const int n = static_cast<int>(data_.poses.size());
+  const double variance = data_.accelerometer_sigma * data_.accelerometer_sigma;
+  const NormConditionLinearizer linearize(accel_, gravity_);
+  ParamMatrix normal = ParamMatrix::Zero();
+  Eigen::MatrixXd rhs(kNumParams, 3 * n);
+  for (int k = 0; k < n; ++k) {
+    const StaticPose& pose = data_.poses[static_cast<std::size_t>(k)];
+    const NormCondition c = linearize(pose.accelerometer_mean);
+    const double w = pose.samples / (variance * c.B.squaredNorm());  // W_k
+    normal += w * c.A.transpose() * c.A;
+    rhs.middleCols<3>(3 * k) = -w * c.A.transpose() * c.B;
+  }
+  const Eigen::FullPivLU<ParamMatrix> lu(normal);
+  if (!lu.isInvertible()) {
+    throw std::invalid_argument(
+        "IntegrationData.poses: the poses do not determine the accelerometer's nine "
+        "parameters (IntegrationOptions.accelerometer_from_poses)");
+  }
+  return lu.solve(rhs);  // K_a
+}
+
+Eigen::MatrixXd IntegrationProblem::DirectionCovariance() const {
+  const int n = static_cast<int>(data_.poses.size());
+  Eigen::MatrixXd d = Eigen::MatrixXd::Zero(3 * n, 3 * n);  // du = D da
+  Eigen::MatrixXd psi(3 * n, kNumParams);                   // du / dxi_a
+  for (int k = 0; k < n; ++k) {
+    const Eigen::Matrix3d p =
+        (Eigen::Matrix3d::Identity() - u_[k] * u_[k].transpose()) / x_norm_[k];
+    d.block<3, 3>(3 * k, 3 * k) = p * accel_.InverseJacobianObservation();
+    psi.middleRows<3>(3 * k) =
+        p * accel_.InverseJacobianParams(data_.poses[k].accelerometer_mean);
+  }
+  if (options_.accelerometer_from_poses) d += psi * AccelerometerGain();
+  Eigen::VectorXd variance(3 * n);
+  for (int k = 0; k < n; ++k) {
+    const double s = data_.accelerometer_sigma;
+    variance.segment<3>(3 * k).setConstant(s * s / data_.poses[k].samples);
+  }
+  return d * variance.asDiagonal() * d.transpose();
+}
+
+// sigma_g^2 sum_j a_j^2 R_j^T S S^T R_j, R_j from sample j's time to the end.
+Eigen::Matrix3d IntegrationProblem::RotationNoise(int k,
+                                                  const GyroFrameModel& model) const {
+  const GyroMotion& motion = data_.motions[static_cast<std::size_t>(k)];
+  const MotionTables& tables = tables_[static_cast<std::size_t>(k)];
+  MotionRates rates;
+  FillRates(k, model, rates);
+  const std::vector<Eigen::Quaterniond> path =
+      IntegrateRotationPath(motion.t, rates.sample, rates.midpoint);
+  const Eigen::Matrix3d s = model.InverseJacobianObservation();
+  Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();
+  for (std::size_t j = 0; j < path.size(); ++j) {
+    const Eigen::Matrix3d r = (path[j].conjugate() * path.back()).toRotationMatrix();
+    const Eigen::Matrix3d g = tables.weights[j] * r.transpose() * s;
+    sum += g * g.transpose();
+  }
+  return data_.gyroscope_sigma * data_.gyroscope_sigma * sum;
+}
+
+void IntegrationProblem::SetWeight(const GyroFrameModel& model) {
+  const int n = static_cast<int>(data_.poses.size());
+  const int m = 2 * (n - 1);
+  Eigen::MatrixXd gamma = Eigen::MatrixXd::Zero(m, 3 * n);
+  Eigen::MatrixXd covariance = Eigen::MatrixXd::Zero(m, m);
+  for (int k = 0; k + 1 < n; ++k) {
+    const Eigen::Matrix3d r = Rotation(k, model).toRotationMatrix();
+    const Eigen::Vector3d p = r.transpose() * u_[k];
+    const Eigen::Matrix<double, 2, 3> et = basis_[k].transpose();
+    gamma.block<2, 3>(2 * k, 3 * k) = et * r.transpose();
+    gamma.block<2, 3>(2 * k, 3 * (k + 1)) = -et;
+    const Eigen::Matrix<double, 2, 3> rotation = et * Skew(p);
+    covariance.block<2, 2>(2 * k, 2 * k) =
+        rotation * RotationNoise(k, model) * rotation.transpose();
+  }
+  covariance += gamma * DirectionCovariance() * gamma.transpose();
+  weight_.compute(covariance);
+  if (weight_.info() != Eigen::Success) {
+    throw std::invalid_argument(
+        "IntegrationData: the rotation residuals' covariance is not positive definite");
+  }
+}
+
+void IntegrationProblem::Evaluate(const GyroFrameModel& model, Eigen::VectorXd& residual,
+                                  Eigen::MatrixXd* jacobian) const {
+  const int n = static_cast<int>(data_.poses.size());
+  const int m = 2 * (n - 1);
+  residual.resize(num_residuals_);
+  if (jacobian) jacobian->setZero(num_residuals_, kNumGyroParams);
+  MotionRates rates;
+  for (int k = 0; k + 1 < n; ++k) {
+    FillRates(k, model, rates);
+    const auto rotation = IntegrateRotationTangent(data_.motions[k].t, rates);
+    const Eigen::Vector3d p = rotation.q.conjugate() * u_[k];
+    const Eigen::Matrix<double, 2, 3> et = basis_[k].transpose();
+    residual.segment<2>(2 * k) = et * (p - u_[k + 1]);  // (RES)
+    if (jacobian) {
+      jacobian->middleRows<2>(2 * k) =
+          et * RotatedTransposeJacobian(rotation.q, u_[k]) * rotation.d_q;
+    }
+  }
+  const auto lower = weight_.matrixL();
+  lower.solveInPlace(residual.head(m));
+  if (jacobian) lower.solveInPlace(jacobian->topRows(m));
+  int row = m;
+  for (int k = 0; k < n; ++k) {
+    if (k > 0 && options_.bias_poses == GyroBiasPoses::kFirst) break;
+    const StaticPose& pose = data_.poses[static_cast<std::size_t>(k)];
+    const double w = std::sqrt(pose.samples) / data_.gyroscope_sigma;
+    residual.segment<3>(row) =
+        w * (pose.gyroscope_mean - model.paper().bias());  // (BIAS)
+    if (jacobian) {
+      jacobian->block<3, 3>(row, kBiasX) = -w * Eigen::Matrix3d::Identity();
+    }
+    row += 3;
+  }
+}
+
+GyroParamVector StartingPoint(const IntegrationData& data) {
+  GyroParamVector xi = GyroParamVector::Zero();
+  xi.segment<3>(kBiasX) = data.poses.front().gyroscope_mean;
+  return xi;
+}
+
+}  // namespace
+
+void ValidateIntegrationData(const IntegrationData& data, const CalibrationModel& accel,
+                             double gravity, const IntegrationOptions& options) {
+  const std::size_t n = data.poses.size();
+  if (n < 2) Reject("poses", std::to_string(n) + " poses: need at least 2");
+  if (data.motions.size() != n - 1) {
+    Reject("motions", std::to_string(data.motions.size()) + " motions for " +
+                          std::to_string(n) + " poses: need one between each two");
+  }
+  CheckPositive("accelerometer_sigma", data.accelerometer_sigma);
+  CheckPositive("gyroscope_sigma", data.gyroscope_sigma);
+  if (!(std::isfinite(gravity) && gravity > 0.0)) {
+    throw std::invalid_argument("gravity = " + NumberText(gravity) +
+                                " must be finite and > 0");
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    const StaticPose& pose = data.poses[k];
+    const std::string field = "poses[" + std::to_string(k) + "]";
+    if (pose.samples < 1) Reject(field + ".samples", "must be >= 1");
+    if (!pose.accelerometer_mean.allFinite() || !pose.gyroscope_mean.allFinite()) {
+      Reject(field, "means must be finite");
+    }
+    if (!(accel.Inverse(pose.accelerometer_mean).norm() > 0.0)) {
+      Reject(field + ".accelerometer_mean", "is the accelerometer's bias: no direction");
+    }
+  }
+  for (std::size_t k = 0; k + 1 < n; ++k) {
+    ValidateMotion(data.motions[k], "motions[" + std::to_string(k) + "]");
+  }
+  if (NumResiduals(data, options) < kNumGyroParams) {
+    Reject("poses", std::to_string(n) + " poses give " +
+                        std::to_string(NumResiduals(data, options)) +
+                        " residuals: need at least 12");
+  }
+}
+
+GyroEstimate CalibrateGyroByIntegration(const IntegrationData& data,
+                                        const CalibrationModel& accelerometer,
+                                        double gravity,
+                                        const IntegrationOptions& options) {
+  ValidateIntegrationData(data, accelerometer, gravity, options);
+  IntegrationProblem problem(data, accelerometer, gravity, options);
+  const GyroParamVector start = StartingPoint(data);
+  problem.SetWeight(GyroFrameModel(start));
+  const auto evaluate = [&problem](const Eigen::VectorXd& x, Eigen::VectorXd& r,
+                                   Eigen::MatrixXd* j) {
+    if (!GyroFrameModel::Admits(x)) {
+      r.setConstant(std::numeric_limits<double>::quiet_NaN());
+      if (j) j->setConstant(std::numeric_limits<double>::quiet_NaN());
+      return;
+    }
+    problem.Evaluate(GyroFrameModel(GyroParamVector(x)), r, j);
+  };
+  NonlinearLeastSquaresProblem nlls{
+      .num_residuals = problem.num_residuals(),
+      .residual = [&](const Eigen::VectorXd& x,
+                      Eigen::VectorXd& r) { evaluate(x, r, nullptr); },
+      .jacobian =
+          [&](const Eigen::VectorXd& x, Eigen::MatrixXd& j) {
+            Eigen::VectorXd r;
+            evaluate(x, r, &j);
+          },
+  };
+  const NonlinearLeastSquaresResult fit =
+      SolveNonlinearLeastSquares(nlls, start, options.solver);
+  GyroEstimate estimate;
+  estimate.xi = fit.x;
+  if (fit.covariance_unscaled.size() == kNumGyroParams * kNumGyroParams) {
+    estimate.covariance = fit.covariance_unscaled;
+  }
+  estimate.variance_factor = fit.residual_variance;
+  estimate.residuals = problem.num_residuals();
+  estimate.iterations = fit.iterations;
+  estimate.status = fit.status;
+  estimate.message = fit.message;
+  return estimate;
+}
+
+IntegrationResiduals EvaluateIntegrationResiduals(const IntegrationData& data,
+                                                  const CalibrationModel& accelerometer,
+                                                  double gravity,
+                                                  const GyroFrameModel& gyroscope,
+                                                  const GyroFrameModel& weight_at,
+                                                  const IntegrationOptions& options) {
+  ValidateIntegrationData(data, accelerometer, gravity, options);
+  IntegrationProblem problem(data, accelerometer, gravity, options);
+  problem.SetWeight(weight_at);
+  IntegrationResiduals result;
+  problem.Evaluate(gyroscope, result.residual, &result.jacobian);
+  return result;
+}
+
+GyroParamMatrix IntegrationInformation(const IntegrationData& data,
+                                       const CalibrationModel& accelerometer,
+                                       const GyroFrameModel& gyroscope, double gravity,
+                                       const IntegrationOptions& options) {
+  const IntegrationResiduals r = EvaluateIntegrationResiduals(
+      data, accelerometer, gravity, gyroscope, gyroscope, options);
+  return r.jacobian.transpose() * r.jacobian;
+}
+
+}  // namespace mpcal::estimators

@@ -1,0 +1,147 @@
+#pragma once
+// The gyroscope's calibration without a turntable: from the rotations between the
+// accelerometer's static poses [Tedaldi2014]. The gyro's integrated rotation over
+// the motion from pose k to pose k+1 must carry the gravity direction the
+// calibrated accelerometer measured at k onto the one it measured at k+1.
+//
+// Model: the gyroscope's Eq. (4) turned into the accelerometer's frame,
+// w_a = R(rho) T^-1 (l - b) (gyro_frame_model.h), 12 parameters xi_g.
+//
+// Data of n static poses, in time order, and the n - 1 motions between them:
+//   a_k, g_k  the accelerometer's and the gyroscope's mean readings over the N_k
+//             samples of pose k                           [m/s^2], [rad/s]
+//   motion k  the gyro's samples from the last sample of pose k to the first of
+//             pose k+1, on their own times
+//
+//   u_k   = x_k / |x_k|,  x_k = T_a^-1 (a_k - b_a)    gravity's direction, by the
+//           accelerometer's calibration (MPM on the same poses)
+//   Q_k   = the rotation of the body over motion k, body at k -> body at k+1, by
+//           integrating w_a(l) of every sample (rotation_integration.h)
+//   p_k   = R(Q_k)^T u_k                              u_k seen from pose k+1
+//
+//   r_k   = E_k+1^T (p_k - u_k+1)     (2 per motion)                          (RES)
+//   r_b,k = g_k - b                   (3 per bias pose)                       (BIAS)
+//
+// E_k+1 (3 x 2) = PerpendicularBasis(u_k+1): the two components that a rotation
+// error can change (p and u are unit vectors). The bias poses: the first (whose
+// mean is the initial static stretch, as the toolkits take it), or every pose
+// (bias estimated jointly from all rests). No Earth rate: at rest the gyroscope
+// reads b (7.3e-5 rad/s of the Earth is not modelled).
+//
+// Weight. The residuals are whitened by their covariance at the start, to first
+// order in the noise (white, per sample: sigma_a, sigma_g):
+//
+//   dr_k = E^T (R_k^T du_k - du_k+1 + [p_k]x dphi_k)
+//   du   = (P_k/|x_k|) (T_a^-1 da_k + dx_k/dxi_a K_a da),  P_k = I - u_k u_k^T
+//   Cov(da_k) = sigma_a^2 / N_k I,  K_a = d xi_a / d a: the MPM fit's own gain,
+//        -(sum A_i^T W_i A_i)^-1 A_i^T W_i B_i (its Gauss-Helmert rows at the
+//        estimate, W_i = N_i / (sigma_a^2 B_i B_i^T)), so that the
+//        accelerometer's calibration error, shared by every u_k, is in the weight
+//   dphi_k = sum_j a_j R_j^T S dl_j,  Cov = sigma_g^2 sum_j a_j^2 R_j^T S S^T R_j
+//        S = R T^-1, a_j the scheme's weight of sample j (SampleWeights), R_j the
+//        rotation from sample j's time to the motion's end
+//   Cov(r_b,k) = sigma_g^2 / N_k I
+//
+// The residuals of different motions are correlated through the u_k they share
+// and through K_a; the weight is the dense covariance's Cholesky factor. The fit is
+// the project's Levenberg-Marquardt (nonlinear_least_squares.h) with the scheme's
+// exact Jacobian (rotation_integration.h), from xi_g = 0 but b = g_first: 12 dense
+// unknowns and ~100 residuals need no sparse solver, and the tangent of the scheme
+// is cheaper and more exact than automatic differentiation through it, so Ceres
+// Solver would add a dependency and nothing else. Its
+// covariance (J^T J)^-1 of the whitened residuals is the inverse of the
+// information below at the estimate: the Cramer-Rao bound of xi_g from these
+// residuals [Kay1993, Sec. 3.9], under white noise, evaluated at the truth by
+// IntegrationInformation.
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "estimators/gyro/gyro_frame_model.h"
+#include "estimators/model/calibration_model.h"
+#include "estimators/model/estimate.h"
+#include "estimators/solvers/nonlinear_least_squares.h"
+
+namespace mpcal::estimators {
+
+struct StaticPose {
+  Eigen::Vector3d accelerometer_mean = Eigen::Vector3d::Zero();  // a_k [m/s^2]
+  Eigen::Vector3d gyroscope_mean = Eigen::Vector3d::Zero();      // g_k [rad/s]
+  int samples = 0;                                               // N_k >= 1
+};
+
+struct GyroMotion {
+  std::vector<double> t;                  // [s], strictly increasing, >= 2 samples
+  std::vector<Eigen::Vector3d> readings;  // [rad/s] at t
+};
+
+struct IntegrationData {
+  std::vector<StaticPose> poses;     // n >= 2, in time order
+  std::vector<GyroMotion> motions;   // n - 1: motion k from pose k to pose k+1
+  double accelerometer_sigma = 0.0;  // per-sample white noise [m/s^2], > 0
+  double gyroscope_sigma = 0.0;      // per-sample white noise [rad/s], > 0
+};
+
+enum class GyroBiasPoses {
+  kFirst,  // (BIAS) at the first pose only: the initial static stretch
+  kAll,    // (BIAS) at every pose: estimated jointly with the rotations
+};
+
+struct IntegrationOptions {
+  GyroBiasPoses bias_poses = GyroBiasPoses::kFirst;
+  // The accelerometer was calibrated by MPM (diagonal weight) on these poses'
+  // means: its error is in the weight (K_a above). false: it is known exactly.
+  bool accelerometer_from_poses = true;
+  NonlinearLeastSquaresOptions solver;
+};
+
+struct GyroEstimate {
+  GyroParamVector xi = GyroParamVector::Zero();
+  // (J^T J)^-1 of the whitened residuals at xi: the a-priori covariance.
+  GyroParamMatrix covariance = GyroParamMatrix::Zero();
+  double variance_factor = 0.0;  // sigma0^2 = |r|^2 / (m - 12) of the whitened r
+  int residuals = 0;             // m
+  int iterations = 0;
+  Status status = Status::kInvalidInput;
+  std::string message;  // empty when converged
+
+  bool ok() const { return status == Status::kConverged; }
+};
+
+// Throws std::invalid_argument naming the field: fewer than 2 poses, motions not n
+// - 1, a motion with fewer than 2 samples or sizes that differ or times that do
+// not increase, a non-finite mean or reading, N_k < 1, a sigma or the gravity not
+// finite and > 0, an accelerometer mean at its bias (no direction), or fewer
+// residuals than 12.
+void ValidateIntegrationData(const IntegrationData& data, const CalibrationModel& accel,
+                             double gravity, const IntegrationOptions& options);
+
+// The fit; the accelerometer's calibration (and gravity, for K_a) as given.
+// Throws what ValidateIntegrationData throws.
+GyroEstimate CalibrateGyroByIntegration(const IntegrationData& data,
+                                        const CalibrationModel& accelerometer,
+                                        double gravity,
+                                        const IntegrationOptions& options = {});
+
+// What the fit minimises: the whitened residuals (RES) then (BIAS), and their
+// Jacobian (m x 12), at `gyroscope`, weighted at `weight_at`.
+struct IntegrationResiduals {
+  Eigen::VectorXd residual;
+  Eigen::MatrixXd jacobian;
+};
+IntegrationResiduals EvaluateIntegrationResiduals(const IntegrationData& data,
+                                                  const CalibrationModel& accelerometer,
+                                                  double gravity,
+                                                  const GyroFrameModel& gyroscope,
+                                                  const GyroFrameModel& weight_at,
+                                                  const IntegrationOptions& options = {});
+
+// J^T J of the whitened residuals at `gyroscope`, weighted at it: on noise-free
+// data at the truth, the Fisher information of xi_g (its inverse the bound).
+GyroParamMatrix IntegrationInformation(const IntegrationData& data,
+                                       const CalibrationModel& accelerometer,
+                                       const GyroFrameModel& gyroscope, double gravity,
+                                       const IntegrationOptions& options = {});
+
+}  // namespace mpcal::estimators

@@ -1,0 +1,101 @@
+#include "estimators/internal/rotation_integration.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace mpcal::estimators {
+
+std::vector<MidpointStencil> MidpointStencils(std::span<const double> t) {
+  if (t.size() < 2) {
+    throw std::invalid_argument("MidpointStencils: " + std::to_string(t.size()) +
+                                " sample times, need at least 2");
+  }
+  const int m = static_cast<int>(t.size()) - 1;
+  std::vector<MidpointStencil> stencils(static_cast<std::size_t>(m));
+  for (int j = 0; j < m; ++j) {
+    if (!(t[j + 1] > t[j])) {
+      throw std::invalid_argument("MidpointStencils: time " + std::to_string(j + 1) +
+                                  " does not follow time " + std::to_string(j));
+    }
+    MidpointStencil& s = stencils[static_cast<std::size_t>(j)];
+    s.size = std::min(4, m + 1);
+    s.first = std::clamp(j - 1, 0, m + 1 - s.size);
+    // Lagrange weights at the midpoint, times taken from t_j for their rounding.
+    const double x = 0.5 * (t[j + 1] - t[j]);
+    for (int i = 0; i < s.size; ++i) {
+      double c = 1.0;
+      const double ti = t[s.first + i] - t[j];
+      for (int k = 0; k < s.size; ++k) {
+        if (k == i) continue;
+        const double tk = t[s.first + k] - t[j];
+        c *= (x - tk) / (ti - tk);
+      }
+      s.weight[i] = c;  // (MID)
+    }
+  }
+  return stencils;
+}
+
+std::vector<Eigen::Vector3d> MidpointValues(std::span<const MidpointStencil> stencils,
+                                            std::span<const Eigen::Vector3d> w) {
+  std::vector<Eigen::Vector3d> values(stencils.size());
+  for (std::size_t j = 0; j < stencils.size(); ++j) {
+    const MidpointStencil& s = stencils[j];
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (int i = 0; i < s.size; ++i) sum += s.weight[i] * w[s.first + i];  // (MID)
+    values[j] = sum;
+  }
+  return values;
+}
+
+std::vector<Eigen::Quaterniond> IntegrateRotationPath(
+    std::span<const double> t, std::span<const Eigen::Vector3d> sample,
+    std::span<const Eigen::Vector3d> midpoint) {
+  using rotation_integration_detail::Derivative;
+  using rotation_integration_detail::ToQuaternion;
+  std::vector<Eigen::Quaterniond> path;
+  path.reserve(t.size());
+  Eigen::Vector4d q(1, 0, 0, 0);
+  path.push_back(ToQuaternion(q));
+  for (std::size_t j = 0; j + 1 < t.size(); ++j) {  // (RK4)
+    const double h = t[j + 1] - t[j];
+    const Eigen::Vector4d k1 = Derivative(q, sample[j]);
+    const Eigen::Vector4d k2 = Derivative(q + 0.5 * h * k1, midpoint[j]);
+    const Eigen::Vector4d k3 = Derivative(q + 0.5 * h * k2, midpoint[j]);
+    const Eigen::Vector4d k4 = Derivative(q + h * k3, sample[j + 1]);
+    q += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    path.push_back(ToQuaternion(q.normalized()));
+  }
+  return path;
+}
+
+Eigen::Quaterniond IntegrateRotation(std::span<const double> t,
+                                     std::span<const Eigen::Vector3d> sample,
+                                     std::span<const Eigen::Vector3d> midpoint) {
+  return IntegrateRotationPath(t, sample, midpoint).back();
+}
+
+std::vector<double> SampleWeights(std::span<const double> t,
+                                  std::span<const MidpointStencil> stencils) {
+  std::vector<double> a(t.size(), 0.0);
+  for (std::size_t j = 0; j + 1 < t.size(); ++j) {
+    const double h = t[j + 1] - t[j];
+    a[j] += h / 6.0;
+    a[j + 1] += h / 6.0;
+    const MidpointStencil& s = stencils[j];
+    for (int i = 0; i < s.size; ++i) a[s.first + i] += (4.0 * h / 6.0) * s.weight[i];
+  }
+  return a;
+}
+
+namespace rotation_integration_detail {
+
+Eigen::Quaterniond ToQuaternion(const Eigen::Vector4d& q) {
+  return Eigen::Quaterniond(q[0], q[1], q[2], q[3]);
+}
+
+}  // namespace rotation_integration_detail
+
+}  // namespace mpcal::estimators
