@@ -23,7 +23,6 @@ using estimators::RotationLog;
 
 constexpr double kMaxSamples = std::numeric_limits<int>::max();  // RawWindow's int
 constexpr double kMaxJitter = 0.45;
-constexpr double kDegree = std::numbers::pi / 180.0;
 // 1 + a.b at or below this: a and b within 1.4e-3 rad of antipodal.
 constexpr double kNearAntipodal = 1e-6;
 // Motion variates per move (header): wobble 0..8, twist 9, antipodal axis 10, 11.
@@ -46,8 +45,8 @@ void CheckAtLeast(const std::string& field, double value, double low, bool stric
 void ValidateMotion(const LogMotion& motion) {
   CheckAtLeast("motion.initial_static_s", motion.initial_static_s, 0.0, false);
   CheckAtLeast("motion.motion_s", motion.motion_s, 0.0, true);
-  CheckAtLeast("motion.handheld_deg", motion.handheld_deg, 0.0, false);
-  CheckAtLeast("motion.twist_deg", motion.twist_deg, 0.0, false);
+  CheckAtLeast("motion.handheld_rad", motion.handheld_rad, 0.0, false);
+  CheckAtLeast("motion.twist_rad", motion.twist_rad, 0.0, false);
   const double j = motion.timestamp_jitter;
   if (!(j >= 0.0 && j <= kMaxJitter)) {
     Reject("motion.timestamp_jitter", NumberText(j),
@@ -247,13 +246,12 @@ Eigen::Quaterniond LogTrajectory::AddMove(int position, const Eigen::Quaterniond
   const Eigen::Vector3d a = options_.positions.directions[position];
   const Eigen::Vector3d m =
       (estimators::PerpendicularBasis(a) * Eigen::Vector2d(z[10], z[11])).normalized();
-  const double psi =
-      options_.motion.twist_deg * kDegree * std::erf(z[9] / std::sqrt(2.0));
+  const double psi = options_.motion.twist_rad * std::erf(z[9] / std::sqrt(2.0));
   const Eigen::Quaterniond rotation =
       RotationTaking(a, Up(q), m) * RotationExp(psi * a);  // R(u_k -> up) exp(psi u_k)
   Phase phase{.segment = {.kind = LogSegment::kMoving, .position = position},
               .rotation = RotationLog(rotation)};
-  const double scale = options_.motion.handheld_deg * kDegree / std::sqrt(3.0);  // (WB)
+  const double scale = options_.motion.handheld_rad / std::sqrt(3.0);  // (WB)
   for (int c = 0; c < 3; ++c) {
     phase.wobble[c] = scale * Eigen::Vector3d(z[3 * c], z[3 * c + 1], z[3 * c + 2]);
   }

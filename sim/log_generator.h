@@ -50,11 +50,11 @@
 //                followed by the minimal m -> b, m a random unit vector
 //                perpendicular to a (exactly antipodal: a half turn about a random
 //                axis perpendicular to u_k).
-//     psi      = twist_deg (pi/180) erf(z_9 / sqrt 2): uniform on (-twist, twist)
-//     phi(tau) = (handheld_deg (pi/180) / sqrt 3) sum_{m=1}^{3} c_m h_m(tau),
+//     psi      = twist_rad erf(z_9 / sqrt 2): uniform on (-twist, twist)
+//     phi(tau) = (handheld_rad / sqrt 3) sum_{m=1}^{3} c_m h_m(tau),
 //                h_m(tau) = sin^4(pi m tau),  c_m ~ N(0, I_3): a smooth random
 //                rotation vector, zero with three zero derivatives at both ends;
-//                each component's standard deviation is <= handheld_deg at every
+//                each component's standard deviation is <= handheld_rad at every
 //                instant.                                                  (WB)
 //     w_b      = exp(phi)^-1 Phi s'(tau) / D + J_r(phi) phi'(tau) / D,       (RATE)
 //                J_r(phi) = I - (1 - cos a)/a^2 [phi]x + (a - sin a)/a^3 [phi]x^2,
@@ -102,6 +102,7 @@
 #include <optional>
 #include <vector>
 
+#include "estimators/base/units.h"
 #include "estimators/gyro/integration_data.h"
 #include "sim/normal.h"
 #include "sim/position_set.h"
@@ -112,17 +113,17 @@ namespace mpcal::sim {
 struct LogMotion {
   double initial_static_s = 40.0;  // rest at the first position before anything moves
   double motion_s = 2.0;      // each reorientation, and the stop between two senses, > 0
-  double handheld_deg = 0.0;  // wobble amplitude (WB), >= 0; 0: the geodesic alone
-  double twist_deg = 0.0;     // bound of the twist about the new up, >= 0
+  double handheld_rad = 0.0;  // wobble amplitude (WB), >= 0; 0: the geodesic alone
+  double twist_rad = 0.0;     // bound of the twist about the new up, >= 0
   double timestamp_jitter = 0.0;  // j in [0, 0.45]: t_k = (k + U(-j, j)) / fs
 };
 
 struct LogOptions {
-  SensorTruth accelerometer, gyroscope;  // both are always logged
-  double gravity_mps2 = 9.80665;         // g, finite and > 0
-  PositionSet positions;                 // the poses u_k, in order (unit vectors)
-  int samples_per_position = 0;          // N >= 1
-  double sample_rate_hz = 0.0;           // fs, finite and > 0
+  SensorTruth accelerometer, gyroscope;        // both are always logged
+  double gravity_mps2 = kStandardGravityMps2;  // g, finite and > 0
+  PositionSet positions;                       // the poses u_k, in order (unit vectors)
+  int samples_per_position = 0;                // N >= 1
+  double sample_rate_hz = 0.0;                 // fs, finite and > 0
   // Turntable log (MMPM): every dwell turns at this signed rate w [rad/s] (finite,
   // non-zero) about u_k, the table axis; with both_directions (needs the rate) each
   // dwell at +w is followed by a stop and one at -w. Absent: every dwell is at rest

@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "estimators/base/digest.h"
 #include "estimators/base/number_text.h"
 #include "estimators/base/units.h"
 #include "estimators/model/unit_vector.h"
@@ -273,7 +274,11 @@ PositionSet ReadPositionSetCsv(const std::string& path) {
     throw std::invalid_argument("position set file '" + path + "': cannot be read");
   std::ostringstream text;
   text << in.rdbuf();
-  return ParsePositionSetCsv(text.str(), path);
+  if (in.bad())
+    throw std::invalid_argument("position set file '" + path + "': cannot be read");
+  PositionSet set = ParsePositionSetCsv(text.str(), path);
+  set.sha256 = Sha256Hex(text.str());
+  return set;
 }
 
 std::string PositionSetCsv(const std::vector<Eigen::Vector3d>& directions,
@@ -305,6 +310,22 @@ PositionSet MakePositionSet(std::string_view spec) {
   return PositionSet{std::string(spec), std::move(*directions)};
 }
 
+namespace {
+
+// u, a unit vector to rounding, normalised again until it is its own normalisation
+// (a step or two): a list written with every digit and read back is then the same
+// directions, bit for bit.
+Eigen::Vector3d OwnNormalisation(Eigen::Vector3d u) {
+  for (int step = 0; step < 4; ++step) {
+    const Eigen::Vector3d v = u / u.norm();
+    if (v == u) break;
+    u = v;
+  }
+  return u;
+}
+
+}  // namespace
+
 PositionSet MakePositionSet(const std::vector<Eigen::Vector3d>& directions) {
   if (directions.empty()) {
     throw std::invalid_argument("position list: empty; expected at least one direction");
@@ -326,7 +347,7 @@ PositionSet MakePositionSet(const std::vector<Eigen::Vector3d>& directions) {
           ", " + NumberText(u.y()) + ", " + NumberText(u.z()) + ") has norm " +
           NumberText(norm) + "; expected a finite unit vector (|norm - 1| <= 1e-6)");
     }
-    set.directions.push_back(u / norm);
+    set.directions.push_back(OwnNormalisation(u / norm));
   }
   return set;
 }

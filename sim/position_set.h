@@ -17,6 +17,11 @@ struct PositionSet {
   // CSV file's samples column. Empty (every named set and list): each position
   // takes the samples_per_position of its user (GeneratorOptions, a study).
   std::vector<int> samples = {};
+  // The SHA-256 of the file it was read from (ReadPositionSetCsv), so that a run
+  // records exactly what it used; empty for a named set or a list.
+  std::string sha256 = {};
+
+  bool operator==(const PositionSet&) const = default;
 };
 
 // The most positions a set may have, however it is given (a name, a CSV file, a

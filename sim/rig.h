@@ -69,6 +69,8 @@ struct RigErrors {
   double rate_jitter_sigma = 0.0;  // sigma_e, relative, >= 0
   std::optional<double> latitude_rad =
       std::nullopt;  // in [-pi/2, pi/2]; none: no Earth rate
+
+  bool operator==(const RigErrors&) const = default;
 };
 
 // exp([phi]x) u by Rodrigues' formula; u itself when phi = 0.

@@ -40,6 +40,8 @@ struct NoiseModel {
   double random_walk_per_sqrt_s = 0.0;
   double quantization_step = 0.0;  // q [u] (the LSB); needs NoiseGeneration::kRaw
   double turn_on_sigma = 0.0;      // sigma_on [u]
+
+  bool operator==(const NoiseModel&) const = default;
 };
 
 struct SensorTruth {

@@ -13,7 +13,6 @@
 namespace mpcal::sim {
 namespace {
 
-constexpr double kRadPerDeg = std::numbers::pi / 180.0;
 // More RK4 steps than this in one call is a unit mistake, not a study (1e9 steps of
 // 0.05 s are 1.6 years of outage).
 constexpr double kMaxSteps = 1e9;
@@ -133,24 +132,25 @@ void CheckNavigationScenario(const NavigationScenario& s) {
     const char* name;
     double value;
   } fields[] = {{"speed_mps", s.speed_mps},
-                {"turn_deg", s.turn_deg},
-                {"turn_rate_dps", s.turn_rate_dps},
-                {"mount_roll_deg", s.mount_roll_deg},
-                {"mount_pitch_deg", s.mount_pitch_deg},
+                {"turn_rad", s.turn_rad},
+                {"turn_rate_radps", s.turn_rate_radps},
+                {"mount_roll_rad", s.mount_roll_rad},
+                {"mount_pitch_rad", s.mount_pitch_rad},
                 {"gravity_mps2", s.gravity_mps2}};
   for (const auto& field : fields) {
     if (!std::isfinite(field.value))
       RejectField(field.name, field.value, "must be finite");
   }
   if (!(s.speed_mps >= 0.0)) RejectField("speed_mps", s.speed_mps, "must be >= 0");
-  if (!(s.turn_rate_dps > 0.0)) {
-    RejectField("turn_rate_dps", s.turn_rate_dps, "must be > 0");
+  if (!(s.turn_rate_radps > 0.0)) {
+    RejectField("turn_rate_radps", s.turn_rate_radps, "must be > 0");
   }
-  if (!(std::abs(s.mount_roll_deg) < 90.0)) {
-    RejectField("mount_roll_deg", s.mount_roll_deg, "|roll| must be < 90 degrees");
+  constexpr double kRightAngle = std::numbers::pi / 2.0;
+  if (!(std::abs(s.mount_roll_rad) < kRightAngle)) {
+    RejectField("mount_roll_rad", s.mount_roll_rad, "|roll| must be < pi/2");
   }
-  if (!(std::abs(s.mount_pitch_deg) < 90.0)) {
-    RejectField("mount_pitch_deg", s.mount_pitch_deg, "|pitch| must be < 90 degrees");
+  if (!(std::abs(s.mount_pitch_rad) < kRightAngle)) {
+    RejectField("mount_pitch_rad", s.mount_pitch_rad, "|pitch| must be < pi/2");
   }
   if (!(s.gravity_mps2 > 0.0)) RejectField("gravity_mps2", s.gravity_mps2, "must be > 0");
 }
@@ -168,10 +168,9 @@ double HorizontalError(const Eigen::Vector3d& dp_n_m) {
 
 ScenarioGeometry MakeScenarioGeometry(const NavigationScenario& s) {
   ScenarioGeometry g;
-  g.mount = RotationY(s.mount_pitch_deg * kRadPerDeg) *
-            RotationX(s.mount_roll_deg * kRadPerDeg);
-  g.turn_rad = s.turn_deg * kRadPerDeg;
-  const double rate = s.turn_rate_dps * kRadPerDeg;            // |W|
+  g.mount = RotationY(s.mount_pitch_rad) * RotationX(s.mount_roll_rad);
+  g.turn_rad = s.turn_rad;
+  const double rate = s.turn_rate_radps;                       // |W|
   g.turn_duration_s = std::abs(g.turn_rad) / rate;             // T = |A| / |W|
   const double signed_rate = std::copysign(rate, g.turn_rad);  // W, W T = A
   g.turn_rate_b_radps = g.mount.transpose() * Eigen::Vector3d(0.0, 0.0, signed_rate);

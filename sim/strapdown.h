@@ -14,7 +14,7 @@
 //   C_mount = Ry(pitch) Rx(roll)                                   (body -> nav)
 //
 // 1. Turn (0 <= t <= T). Just before the outage the vehicle turns in place about the
-//    vertical by A (turn_deg) at the rate W = sign(A) turn_rate_dps, T = |A| / rate:
+//    vertical by A (turn_rad) at the rate W = sign(A) turn_rate_radps, T = |A| / rate:
 //      C(t) = Rz(W t) C_mount,  w_b = C_mount^T (0, 0, W) (constant),
 //      f_b(t) = C(t)^T f_n.
 //    The INS attitude is exact at t = 0 and propagated with the calibrated gyro.
@@ -36,24 +36,25 @@
 #include <Eigen/Core>
 #include <span>
 
+#include "estimators/base/units.h"
 #include "estimators/model/calibration_model.h"
 
 namespace mpcal::sim {
 
-// Angles and rates in degrees, as a study states them; MakeScenarioGeometry is where
-// they become SI.
+// In SI, as everything in sim/ (a study states the angles in degrees and converts
+// them once, at its boundary).
 struct NavigationScenario {
-  double speed_mps = 0.0;         // V, >= 0
-  double turn_deg = 0.0;          // A, the heading change before the outage; any sign
-  double turn_rate_dps = 30.0;    // |W| [deg/s], > 0
-  double mount_roll_deg = 0.0;    // |roll| < 90
-  double mount_pitch_deg = 0.0;   // |pitch| < 90
-  double gravity_mps2 = 9.80665;  // g, > 0
+  double speed_mps = 0.0;  // V, >= 0
+  double turn_rad = 0.0;   // A, the heading change before the outage; any sign
+  double turn_rate_radps = DegToRad(30.0);     // |W|, > 0
+  double mount_roll_rad = 0.0;                 // |roll| < pi/2
+  double mount_pitch_rad = 0.0;                // |pitch| < pi/2
+  double gravity_mps2 = kStandardGravityMps2;  // g, > 0
 };
 
 // Throws std::invalid_argument naming the first bad field, its value and the
-// constraint: every value finite, speed >= 0, turn rate > 0, |roll| and |pitch| < 90
-// degrees, gravity > 0. Once per study: the two error functions that follow assume it
+// constraint: every value finite, speed >= 0, turn rate > 0, |roll| and |pitch| <
+// pi/2, gravity > 0. Once per study: the two error functions that follow assume it
 // (StrapdownPositionErrors checks it again, FirstOrderPositionError does not).
 void CheckNavigationScenario(const NavigationScenario& scenario);
 

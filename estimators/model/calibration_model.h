@@ -62,6 +62,7 @@ class CalibrationModel {
   static bool Admits(const ParamVector& xi);
 
   const ParamVector& xi() const { return xi_; }
+  bool operator==(const CalibrationModel& other) const { return xi_ == other.xi_; }
   Eigen::Vector3d scale_factor() const { return xi_.segment<3>(kSfX); }
   Eigen::Vector3d bias() const { return xi_.segment<3>(kBiasX); }
   Eigen::Vector3d theta_rad() const { return xi_.segment<3>(kThetaYz); }

@@ -7,6 +7,7 @@
 #include <string>
 #include <string_view>
 
+#include "estimators/base/config_error.h"
 #include "experiments/calibration/calibration_file.h"
 
 namespace mpcal::experiments {

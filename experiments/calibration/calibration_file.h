@@ -36,6 +36,7 @@
 #include <string>
 #include <vector>
 
+#include "estimators/base/config_error.h"
 #include "experiments/calibration/imu_calibration.h"
 #include "experiments/calibration/log_calibration.h"
 #include "experiments/calibration/log_units.h"

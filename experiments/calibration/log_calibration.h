@@ -32,6 +32,7 @@
 #include <string>
 #include <vector>
 
+#include "estimators/base/config_error.h"
 #include "estimators/bound/crlb.h"
 #include "estimators/model/estimate.h"
 #include "estimators/model/observation.h"

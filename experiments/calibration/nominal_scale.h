@@ -13,6 +13,7 @@
 #include <span>
 #include <string>
 
+#include "estimators/base/config_error.h"
 #include "experiments/logs/static_intervals.h"
 
 namespace mpcal::experiments {

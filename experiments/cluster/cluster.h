@@ -27,6 +27,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "estimators/base/config_error.h"
 #include "experiments/engine/monte_carlo.h"
 
 namespace mpcal::experiments {

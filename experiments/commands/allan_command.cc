@@ -8,7 +8,9 @@
 
 #include "estimators/base/activity.h"
 #include "estimators/base/atomic_files.h"
+#include "estimators/base/config_error.h"
 #include "experiments/config/parameter_labels.h"
+#include "experiments/config/study_yaml.h"
 #include "experiments/logs/allan.h"
 #include "experiments/output/summary.h"
 #include "sim/noise_process.h"

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "estimators/base/config_error.h"
 #include "experiments/commands/cli.h"
 #include "experiments/config/study_config.h"
 

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "estimators/base/activity.h"
+#include "estimators/base/config_error.h"
 #include "experiments/calibration/calibration_report.h"
 #include "experiments/calibration/log_calibration.h"
 #include "experiments/commands/cli.h"

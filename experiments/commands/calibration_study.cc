@@ -8,6 +8,7 @@
 #include "estimators/base/units.h"
 #include "estimators/design/design_search.h"
 #include "experiments/config/study_config.h"
+#include "experiments/config/study_yaml.h"
 #include "experiments/studies/run_study.h"
 #include "sim/position_set.h"
 

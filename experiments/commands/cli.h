@@ -13,6 +13,7 @@
 #include <string_view>
 #include <vector>
 
+#include "estimators/base/config_error.h"
 #include "experiments/config/study_config.h"
 #include "experiments/output/progress.h"
 

@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "estimators/base/config_error.h"
 #include "experiments/commands/cli.h"
 
 namespace mpcal::experiments {

@@ -10,6 +10,7 @@
 #include <optional>
 #include <string>
 
+#include "estimators/base/config_error.h"
 #include "experiments/commands/cli.h"
 
 namespace mpcal::experiments {

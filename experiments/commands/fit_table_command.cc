@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "estimators/base/activity.h"
+#include "experiments/config/study_yaml.h"
 #include "experiments/studies/fit_table.h"
 
 namespace mpcal::experiments {

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "estimators/base/config_error.h"
 #include "experiments/commands/cli.h"
 
 namespace mpcal::experiments {

@@ -7,6 +7,8 @@
 
 #include "estimators/base/config_error.h"
 #include "experiments/cluster/cluster.h"
+#include "experiments/config/key_error.h"
+#include "experiments/config/study_yaml.h"
 #include "experiments/output/progress.h"
 #include "experiments/studies/run_study.h"
 #include "experiments/studies/study_shard.h"
@@ -63,11 +65,39 @@ CLI::App* AddRunCommand(CLI::App& app, RunArgs& args) {
 
 namespace {
 
-std::vector<std::string> Overrides(const RunArgs& args) {
+// --trials, --seed and --write-trials: settings of the study's keys, read as the
+// keys read their values.
+StudyPatch CommandLineSettings(const RunArgs& args) {
+  StudyPatch patch;
+  const auto add = [&](const std::string& key, const std::string& flag,
+                       const std::string& text) {
+    try {
+      patch.push_back({.key = key,
+                       .value = ReadValueText(key, text, StudyKind::kMonteCarlo),
+                       .origin = flag + " " + text});
+    } catch (const KeyError& e) {
+      throw ConfigError(flag + " " + text + ": " + e.what());
+    }
+  };
+  if (!args.trials.empty()) add("trials", "--trials", args.trials);
+  if (!args.seed.empty()) add("seed", "--seed", args.seed);
+  if (args.write_trials) {
+    patch.push_back({.key = "write_trials", .value = true, .origin = "--write-trials"});
+  }
+  return patch;
+}
+
+// The study file with --set and the command line's settings.
+StudyConfig LoadRunStudy(const RunArgs& args) {
+  return LoadStudyConfig(args.study.config, args.study.overrides,
+                         CommandLineSettings(args));
+}
+
+// What a shard records of how its study was loaded: the --set texts, then the
+// command line's settings.
+std::vector<std::string> RecordedOverrides(const RunArgs& args) {
   std::vector<std::string> overrides = args.study.overrides;
-  if (!args.trials.empty()) overrides.push_back("trials=" + args.trials);
-  if (!args.seed.empty()) overrides.push_back("seed=" + args.seed);
-  if (args.write_trials) overrides.push_back("write_trials=true");
+  for (const Setting& s : CommandLineSettings(args)) overrides.push_back(SettingText(s));
   return overrides;
 }
 
@@ -106,6 +136,7 @@ RunStudyOptions Options(const RunArgs& args, const StudyConfig& config,
   options.out_dir = OutDir(args.study, config);
   options.threads = args.threads;
   options.command_line = args.command_line;
+  options.study_source = args.study.config;
   options.study_command = StudyCommand(args);
   options.stop = &StopFlag();
   options.resume = args.resume;
@@ -125,7 +156,7 @@ int InterruptedStatus(const RunArgs& args, std::int64_t done, std::int64_t reque
 // The study on this process's threads, and the other ranks' of `job` when given
 // (rank 0 of a job).
 int RunWhole(const RunArgs& args, MpiJob* job) {
-  const StudyConfig config = LoadStudyConfig(args.study.config, Overrides(args));
+  const StudyConfig config = LoadRunStudy(args);
   InstallStopHandlers();
   std::optional<ProgressBar> bar;
   RunStudyOptions options = Options(args, config, bar);
@@ -149,12 +180,12 @@ int RunWhole(const RunArgs& args, MpiJob* job) {
 // Shard I of N into OUT/shard.mpcal.
 int RunShard(const RunArgs& args) {
   const ShardSpec shard = ParseShardSpec(args.shard);
-  const StudyConfig config = LoadStudyConfig(args.study.config, Overrides(args));
+  const StudyConfig config = LoadRunStudy(args);
   InstallStopHandlers();
   std::optional<ProgressBar> bar;
   const RunStudyOptions options = Options(args, config, bar);
   const ShardRunOutcome o =
-      RunStudyShard(config, shard, {args.study.config, Overrides(args)}, options);
+      RunStudyShard(config, shard, {args.study.config, RecordedOverrides(args)}, options);
   bar.reset();
   std::cout << "wrote " << (options.out_dir / kShardFileName).string() << " (shard "
             << shard.index << "/" << shard.count << ": " << o.blocks_done << " of "
@@ -170,7 +201,7 @@ int ServeRankZero(MpiJob& job, const RunArgs& args) {
   std::optional<StudyConfig> config;
   std::optional<StudyBlocks> blocks;
   try {
-    config = LoadStudyConfig(args.study.config, Overrides(args));
+    config = LoadRunStudy(args);
     const std::vector<StudyPoint> points = StudyPoints(*config);
     blocks = MakeStudyBlocks(points, args.block_size);
   } catch (...) {

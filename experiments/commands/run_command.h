@@ -7,14 +7,15 @@
 #include <cstdint>
 #include <string>
 
+#include "estimators/base/config_error.h"
 #include "experiments/commands/cli.h"
 
 namespace mpcal::experiments {
 
 struct RunArgs {
   StudyArgs study;
-  // --trials and --seed as written: they become the overrides trials=... and
-  // seed=..., checked (and named in messages) like the keys of the file.
+  // --trials and --seed as written: each is read as its key reads a value, and set
+  // as a typed setting of the study (named in messages as the flag).
   std::string trials;
   std::string seed;
   int threads = 1;

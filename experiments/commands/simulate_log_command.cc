@@ -8,9 +8,11 @@
 
 #include "estimators/base/activity.h"
 #include "estimators/base/atomic_files.h"
+#include "estimators/base/config_error.h"
 #include "estimators/base/number_format.h"
 #include "estimators/base/number_text.h"
 #include "estimators/base/units.h"
+#include "experiments/config/study_yaml.h"
 #include "sim/log_generator.h"
 
 namespace mpcal::experiments {
@@ -18,35 +20,29 @@ namespace {
 
 using nlohmann::json;
 
-const SensorStudyConfig* Find(const StudyConfig& c, sim::SensorKind kind) {
-  for (const SensorStudyConfig& s : c.sensors) {
-    if (s.kind == kind) return &s;
-  }
-  return nullptr;
-}
-
 // A sensor of the study, or the ideal noise-free one when the study has none.
 sim::SensorTruth TruthOf(const StudyConfig& c, sim::SensorKind kind) {
-  const SensorStudyConfig* s = Find(c, kind);
-  return s ? sim::SensorTruth{s->truth, s->noise} : sim::SensorTruth{};
+  const SensorStudyConfig* s = FindSensor(c, kind);
+  return s ? sim::SensorTruth{s->truth, PerSampleNoise(*s, c.sample_rate_hz)}
+           : sim::SensorTruth{};
 }
 
 sim::LogOptions Options(const StudyConfig& c) {
   sim::LogOptions o;
   o.accelerometer = TruthOf(c, sim::SensorKind::kAccelerometer);
   o.gyroscope = TruthOf(c, sim::SensorKind::kGyroscope);
-  if (const auto* a = Find(c, sim::SensorKind::kAccelerometer))
+  if (const auto* a = FindSensor(c, sim::SensorKind::kAccelerometer))
     o.gravity_mps2 = a->reference;
   o.positions = c.positions;
   o.samples_per_position = c.samples_per_position;
   o.sample_rate_hz = c.sample_rate_hz;
-  const SensorStudyConfig* g = Find(c, sim::SensorKind::kGyroscope);
+  const SensorStudyConfig* g = FindSensor(c, sim::SensorKind::kGyroscope);
   if (g != nullptr) o.gyroscope_rotation_rad = g->frame_rotation_rad;
   if (g != nullptr && g->method == estimators::Method::kNorm) {
     o.turntable_rate_radps = g->reference;
     o.both_directions = g->rig.both_directions;
   }
-  o.motion = {c.log.initial_static_s, c.log.motion_s, c.log.handheld_deg, c.log.twist_deg,
+  o.motion = {c.log.initial_static_s, c.log.motion_s, c.log.handheld_rad, c.log.twist_rad,
               c.log.timestamp_jitter};
   return o;
 }
@@ -121,18 +117,18 @@ json SegmentsJson(const sim::SyntheticLog& s) {
 
 }  // namespace
 
-SimulatedLogFiles SimulateLog(const StudyConfig& config, std::uint64_t seed,
-                              const std::string& made_by) {
+SimulatedLogFiles SimulateLog(const StudyConfig& config, const std::string& source,
+                              std::uint64_t seed, const std::string& made_by) {
   const sim::LogOptions options = Options(config);
   sim::SyntheticLog s;
   try {
     s = sim::GenerateLog(options, seed);
   } catch (const std::invalid_argument& e) {
-    throw ConfigError(config.source + ": simulate-log: " + e.what());
+    throw ConfigError(source + ": simulate-log: " + e.what());
   }
   const LogSettings& log = config.log;
   json truth = {
-      {"study", config.source},
+      {"study", source},
       {"seed", seed},
       {"samples", s.t.size()},
       {"units", log.adc_offset_counts ? "counts" : "mps2 and dps"},
@@ -179,7 +175,7 @@ int SimulateLogCommand(const SimulateLogArgs& args) {
                    "' (positions: " + config.positions.name + ", samples_per_position: " +
                    std::to_string(config.samples_per_position) + ")");
   const SimulatedLogFiles files =
-      SimulateLog(config, seed, "made by: " + args.command_line);
+      SimulateLog(config, args.study.config, seed, "made by: " + args.command_line);
   const std::filesystem::path out(args.study.out);
   const std::filesystem::path dir = out.parent_path().empty() ? "." : out.parent_path();
   activity.emplace("writing the log to '" + out.string() + "'");

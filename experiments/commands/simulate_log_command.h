@@ -30,7 +30,8 @@ struct SimulatedLogFiles {
   std::string log;
   std::string truth_json;
 };
-SimulatedLogFiles SimulateLog(const StudyConfig& config, std::uint64_t seed,
-                              const std::string& made_by);
+// `source` names the study file in truth.json and in messages.
+SimulatedLogFiles SimulateLog(const StudyConfig& config, const std::string& source,
+                              std::uint64_t seed, const std::string& made_by);
 
 }  // namespace mpcal::experiments

@@ -1,15 +1,18 @@
-# mpcal::config: the study file (schema, YAML, names) and the
-# other inputs a study reads (published tables).
+# mpcal::config: a study as a value (StudyConfig), its schema, its patches and rules,
+# the study file read and written, and the other inputs a study reads (published
+# tables). internal/ is what the schema's rows are made of.
 add_library(mpcal_config
   config_yaml.cc
-  log_settings.cc
-  navigation_settings.cc
+  internal/schema_access.cc
   parameter_labels.cc
   published_table.cc
-  sensor_config.cc
+  sensor_schema.cc
   study_config.cc
+  study_patch.cc
+  study_rules.cc
   study_schema.cc
-  sweep_config.cc
+  study_yaml.cc
+  sweep_points.cc
 )
 add_library(mpcal::config ALIAS mpcal_config)
 target_include_directories(mpcal_config PUBLIC ${PROJECT_SOURCE_DIR})

@@ -44,23 +44,6 @@ std::string FlowText(const YAML::Node& node) {
   return emitter.c_str();
 }
 
-std::vector<std::string> SplitPath(const std::string& path) {
-  std::vector<std::string> parts;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t dot = path.find('.', start);
-    parts.push_back(path.substr(start, dot - start));
-    if (dot == std::string::npos) return parts;
-    start = dot + 1;
-  }
-}
-
-[[noreturn]] void FailOverride(std::string_view source, const std::string& text,
-                               std::string_view message) {
-  throw ConfigError(std::string(source) + ": override '" + text +
-                    "': " + std::string(message));
-}
-
 }  // namespace
 
 // ----------------------------------------------------------------------------------
@@ -90,7 +73,9 @@ std::string Document::Where(const std::string& path, const YAML::Mark& mark) con
 
 void Document::Fail(const std::string& path, const YAML::Mark& mark,
                     std::string_view message) const {
-  throw ConfigError(Where(path, mark) + ": " + std::string(message));
+  const std::string where = Where(path, mark);
+  throw ConfigError(where.empty() ? std::string(message)
+                                  : where + ": " + std::string(message));
 }
 
 Field::Field(const Document* doc, YAML::Node node, std::string path, YAML::Mark key_mark,
@@ -186,119 +171,19 @@ std::string SuggestName(std::string_view name, std::span<const std::string_view>
   return "; expected one of: " + Join(names);
 }
 
-std::string SuggestKey(std::string_view key, std::span<const KeySchema> schema) {
-  std::vector<std::string_view> names;
-  for (const KeySchema& k : schema) names.push_back(k.name);
-  return SuggestName(key, names);
+std::string ChoiceMessage(std::string_view text,
+                          std::span<const std::string_view> names) {
+  std::string message = "must be one of " + Join(names);
+  const std::string suggestion = SuggestName(text, names);
+  if (suggestion.starts_with("; did you mean")) message += suggestion;
+  return message;
 }
 
-// ----------------------------------------------------------------------------------
-// Key checks
-
-void CheckKeys(const Field& section, std::span<const KeySchema> schema) {
-  const YAML::Node& node = section.node();
-  if (node.IsNull()) section.FailAtKey("the section is empty");
-  if (!node.IsMap())
-    section.Fail("value '" + section.ValueText() + "': expected a map of keys");
-  std::set<std::string> seen;
-  for (auto it = node.begin(); it != node.end(); ++it) {
-    const Field child = section.Entry(it->first, it->second);
-    const std::string key =
-        it->first.IsScalar() ? it->first.Scalar() : FlowText(it->first);
-    const auto known = std::find_if(schema.begin(), schema.end(),
-                                    [&](const KeySchema& k) { return k.name == key; });
-    if (known == schema.end()) {
-      child.FailRaw("unknown key '" + child.path() + "'" + SuggestKey(key, schema));
-    }
-    if (!seen.insert(key).second)
-      child.FailRaw("key '" + child.path() + "' is given twice");
-    if (known->is_section()) CheckKeys(child, known->children);
-  }
-  for (const KeySchema& k : schema) {
-    if (k.required && !seen.contains(std::string(k.name))) {
-      section.Child(k.name).FailAtKey("missing (required)");
-    }
-  }
-}
-
-// ----------------------------------------------------------------------------------
-// Overrides
-
-namespace {
-
-// The schema row of each component of `parts`; throws for an unknown key.
-void CheckOverridePath(const std::vector<std::string>& parts,
-                       std::span<const KeySchema> schema, std::string_view source,
-                       const std::string& text) {
-  std::string path;
-  for (std::size_t i = 0; i < parts.size(); ++i) {
-    path = JoinPath(path, parts[i]);
-    if (parts[i].empty()) FailOverride(source, text, "empty key in the path");
-    const auto known =
-        std::find_if(schema.begin(), schema.end(),
-                     [&](const KeySchema& k) { return k.name == parts[i]; });
-    if (known == schema.end()) {
-      FailOverride(source, text,
-                   "unknown key '" + path + "'" + SuggestKey(parts[i], schema));
-    }
-    if (i + 1 < parts.size() && !known->is_section()) {
-      FailOverride(source, text, "key '" + path + "' is a value, not a section");
-    }
-    schema = known->children;
-  }
-}
-
-void ApplyOverride(YAML::Node& root, const std::string& text,
-                   std::span<const KeySchema> schema, std::string_view source,
-                   std::vector<Override>& applied) {
-  const std::size_t eq = text.find('=');
-  if (eq == std::string::npos) FailOverride(source, text, "expected key.path=value");
-  const std::string path = text.substr(0, eq);
-  const std::vector<std::string> parts = SplitPath(path);
-  CheckOverridePath(parts, schema, source, text);
-  // Two overrides of one key (`--trials 10 --set trials=20`), or of a section and a
-  // key in it: the later would silently replace the earlier, unread and unchecked.
-  for (const Override& earlier : applied) {
-    const std::string& a = earlier.path;
-    const bool overlap =
-        a == path || path.starts_with(a + ".") || a.starts_with(path + ".");
-    if (overlap) {
-      FailOverride(source, text,
-                   "key '" + path + "' is also set by override '" + earlier.text +
-                       "' (--trials, --seed and --write-trials are overrides too): "
-                       "give each key once");
-    }
-  }
-  YAML::Node value;
-  try {
-    value = YAML::Load(text.substr(eq + 1));
-  } catch (const YAML::Exception& e) {
-    FailOverride(source, text, "the value is not valid YAML: " + e.msg);
-  }
-  YAML::Node cur = root;  // shares; reset() below re-binds (operator= would copy into)
-  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
-    YAML::Node next = cur[parts[i]];
-    if (!next.IsDefined() || next.IsNull())
-      cur[parts[i]] = YAML::Node(YAML::NodeType::Map);
-    if (!cur[parts[i]].IsMap()) {
-      FailOverride(source, text, "'" + parts[i] + "' in the file is not a section");
-    }
-    cur.reset(cur[parts[i]]);
-  }
-  cur[parts.back()] = value;
-  applied.push_back(Override{text, path});
-}
-
-}  // namespace
-
-std::vector<Override> ApplyOverrides(YAML::Node& root,
-                                     const std::vector<std::string>& overrides,
-                                     std::span<const KeySchema> schema,
-                                     std::string_view source) {
-  std::vector<Override> applied;
-  for (const std::string& text : overrides)
-    ApplyOverride(root, text, schema, source, applied);
-  return applied;
+std::string IntegerRangeText(std::int64_t min, std::int64_t max) {
+  return max == std::numeric_limits<std::int64_t>::max()
+             ? "must be an integer >= " + std::to_string(min)
+             : "must be an integer in [" + std::to_string(min) + ", " +
+                   std::to_string(max) + "]";
 }
 
 // ----------------------------------------------------------------------------------
@@ -336,10 +221,7 @@ double ReadNumber(const Field& field, NumberRule rule) {
 
 std::int64_t ReadInteger(const Field& field, std::int64_t min, std::int64_t max) {
   if (!field.present()) field.FailAtKey("missing (required)");
-  const std::string range = max == std::numeric_limits<std::int64_t>::max()
-                                ? "must be an integer >= " + std::to_string(min)
-                                : "must be an integer in [" + std::to_string(min) + ", " +
-                                      std::to_string(max) + "]";
+  const std::string range = IntegerRangeText(min, max);
   RejectTag(field);
   if (!IsPlainScalar(field.node())) field.FailValue(range);
   const DecimalInteger number = ParseDecimalInteger(field.node().Scalar());
@@ -384,11 +266,7 @@ Eigen::Vector3d ReadVector3(const Field& field, NumberRule rule) {
 }
 
 void FailChoice(const Field& field, std::span<const std::string_view> names) {
-  const std::string text = field.ValueText();
-  std::string message = "must be one of " + Join(names);
-  const std::string suggestion = SuggestName(text, names);
-  if (suggestion.starts_with("; did you mean")) message += suggestion;
-  field.FailValue(message);
+  field.FailValue(ChoiceMessage(field.ValueText(), names));
 }
 
 }  // namespace mpcal::experiments::config_yaml

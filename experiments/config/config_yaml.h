@@ -1,10 +1,7 @@
 #pragma once
-// Schema-driven reading of a YAML study file: the allowed keys of each section, the
-// place (file:line, or the --set override) of every key for messages, typed readers
-// that check a constraint, and the application of "a.b.c=value" overrides.
-//
-// Nothing here knows the study's keys; study_config.cc holds the schema tables. A new
-// key is one row in a table plus one read in study_config.cc.
+// Reading a YAML study file: the place (file:line, or the --set override) of every
+// key for messages, and typed readers of a node. Nothing here knows the study's
+// keys; study_schema.h holds them.
 
 #include <yaml-cpp/yaml.h>
 
@@ -17,18 +14,10 @@
 
 namespace mpcal::experiments::config_yaml {
 
-// One allowed key of a map. A key with children is a section (a map of keys); a key
-// without children is a value, whose type the reader checks.
-struct KeySchema {
-  std::string_view name;
-  bool required = true;
-  std::span<const KeySchema> children = {};
-  bool is_section() const { return !children.empty(); }
-};
-
-// A --set override "a.b.c=value" as applied to the tree.
+// A setting given outside the file (a --set override "a.b.c=value", --trials): its
+// messages name it instead of a line.
 struct Override {
-  std::string text;  // as given, for messages
+  std::string text;  // as given, for messages: "trials=10"
   std::string path;  // "a.b.c"
 };
 
@@ -88,21 +77,14 @@ class Field {
   YAML::Mark value_mark_;
 };
 
-// Levenshtein distance; "did you mean 'x'?" when a candidate is close, else the list.
+// Levenshtein distance; "; did you mean 'x'?" when a candidate is close, else
+// "; expected one of: ...".
 std::size_t EditDistance(std::string_view a, std::string_view b);
-std::string SuggestKey(std::string_view key, std::span<const KeySchema> schema);
 std::string SuggestName(std::string_view name, std::span<const std::string_view> names);
-
-// Checks `section` against `schema`, recursively: every key known and given once,
-// every required key present, every section a non-empty map. Throws ConfigError.
-void CheckKeys(const Field& section, std::span<const KeySchema> schema);
-
-// Applies each "a.b.c=value" (value parsed as YAML) to `root`, a map: the path must
-// name a key of `schema`; missing sections on the way are created. Throws ConfigError.
-std::vector<Override> ApplyOverrides(YAML::Node& root,
-                                     const std::vector<std::string>& overrides,
-                                     std::span<const KeySchema> schema,
-                                     std::string_view source);
+// "must be one of a, b, c", with "; did you mean 'b'?" when `text` is close to one.
+std::string ChoiceMessage(std::string_view text, std::span<const std::string_view> names);
+// "must be an integer in [min, max]" (">= min" when max is the largest int64).
+std::string IntegerRangeText(std::int64_t min, std::int64_t max);
 
 // A constraint on a number, with the words that state it ("must be > 0").
 struct NumberRule {
@@ -110,6 +92,12 @@ struct NumberRule {
   std::string_view text;
 };
 inline constexpr NumberRule kAnyFinite{[](double) { return true; }, "must be finite"};
+// A constraint on a text.
+struct TextRule {
+  bool (*ok)(std::string_view);
+  std::string_view text;
+};
+inline constexpr TextRule kAnyText{[](std::string_view) { return true; }, ""};
 
 // A plain (unquoted) number that is finite and satisfies `rule`.
 double ReadNumber(const Field& field, NumberRule rule);

@@ -1,29 +1,25 @@
 #pragma once
 // The `log` section of a study file: how `mpcal simulate-log` writes one trial of the
-// study as the text a logger records (sim/log_generator.h has the physics).
+// study as the text a logger records (sim/log_generator.h has the physics). In SI,
+// but for the counts per unit of a log in counts, which are the logger's own.
 
 #include <optional>
-
-#include "experiments/config/config_yaml.h"
 
 namespace mpcal::experiments {
 
 struct LogSettings {
   double initial_static_s = 40.0;  // static at the first position, >= 0 [s]
   double motion_s = 2.0;           // each reorientation, > 0 [s]
-  double handheld_deg = 0.0;       // wobble of each reorientation, >= 0
-  double twist_deg = 0.0;          // random twist about the new up, >= 0
+  double handheld_rad = 0.0;       // wobble of each reorientation, >= 0
+  double twist_rad = 0.0;          // random twist about the new up, >= 0
   double timestamp_jitter = 0.0;   // of the sample period, in [0, 0.45]
-  // Raw ADC counts: reading = round(offset + S l_SI), with S the counts per unit of
-  // each sensor; absent: the log in units (m/s^2 and deg/s).
+  // Raw ADC counts: reading = round(offset + S l), with S the counts per unit of
+  // each sensor (m/s^2, deg/s); absent: the log in units (m/s^2 and deg/s).
   std::optional<double> adc_offset_counts;
   double accelerometer_counts_per_mps2 = 0.0;  // > 0 with an offset
   double gyroscope_counts_per_dps = 0.0;       // > 0 with an offset
-};
 
-// The `log` section of `root` (absent: every default). Throws ConfigError naming
-// the key: a value out of its range, counts per unit without the offset or the
-// offset without both counts per unit.
-LogSettings ReadLogSettings(const config_yaml::Field& root);
+  bool operator==(const LogSettings&) const = default;
+};
 
 }  // namespace mpcal::experiments

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "estimators/base/config_error.h"
 #include "sim/sensor_truth.h"
 
 namespace mpcal::experiments {

@@ -1,7 +1,9 @@
 #pragma once
-// The study file (YAML): parsed, validated and converted to SI once, here, before any
-// trial runs. Keys carry their units (_mg, _dps, _deg, _hz, _mps2); every key is
-// documented in experiments/configs/README.md (the schema is study_schema.h).
+// A study as a value: what a study file says, in SI, built from YAML
+// (study_yaml.h) or in code, changed by typed patches (study_patch.h), checked by one
+// Validate and written back by WriteStudyYaml. Keys carry their units in a file
+// (_mg, _dps, _deg, _hz, _mps2); every key is in the schema (study_schema.h) and
+// documented in experiments/configs/README.md.
 
 #include <array>
 #include <cstdint>
@@ -12,8 +14,6 @@
 #include <variant>
 #include <vector>
 
-#include "estimators/base/config_error.h"
-#include "estimators/base/units.h"
 #include "estimators/model/calibration_model.h"
 #include "estimators/solvers/method.h"
 #include "experiments/config/log_settings.h"
@@ -39,17 +39,20 @@ struct SensorStudyConfig {
   double reference = 0.0;
   estimators::CalibrationModel truth;  // SF [1], bias [m/s^2 | rad/s], th [rad]
   // The gyroscope by the rotations between the accelerometer's static poses
-  // (method: integration, estimators/gyro/gyro_integration.h), from a whole log of the
-  // study's poses and `log` motion (experiments/engine/integration_trial.h); `method`
-  // is then kNorm and read by nothing, `reference` not used. monte_carlo studies
-  // only (study_config.cc checks the rest: raw noise, an MPM accelerometer, no rig).
+  // (method: integration, estimators/gyro/gyro_integration.h), from a whole log of
+  // the study's poses and `log` motion (experiments/engine/integration_trial.h);
+  // `method` is then kNorm and read by nothing, `reference` not used. Validate
+  // states where it applies (monte_carlo, raw noise, an MPM accelerometer, no rig).
   bool integration = false;
   // The gyroscope's axes relative to the accelerometer's frame (rho of
-  // estimators/gyro/gyro_frame_model.h) [rad]; zero for the accelerometer. The logs of
-  // simulate-log and the integration method see it; MMPM cannot.
+  // estimators/gyro/gyro_frame_model.h) [rad]; zero for the accelerometer. The logs
+  // of simulate-log and the integration method see it; MMPM cannot.
   Eigen::Vector3d frame_rotation_rad = Eigen::Vector3d::Zero();
-  sim::NoiseModel noise;  // [m/s^2 | rad/s]
-  sim::RigErrors rig;     // [rad], relative, latitude [rad]
+  // [m/s^2 | rad/s]. The white noise as stated: a per-sample sigma or a density (one
+  // of them), so that a change of sample_rate_hz changes the per-sample sigma of a
+  // density; PerSampleNoise resolves it.
+  sim::NoiseModel noise;
+  sim::RigErrors rig;  // [rad], relative, latitude [rad]
   // A population of sensors (`population_sd`): each trial's true xi drawn from
   // N(truth.xi(), diag(population_sd^2)) (experiments/engine/population.h) [SI];
   // zero entries are fixed at truth. All zero: one fixed sensor, as the paper's.
@@ -65,28 +68,45 @@ struct SensorStudyConfig {
     }
     return false;
   }
+  bool operator==(const SensorStudyConfig&) const = default;
 };
+
+// The noise of `sensor` with its white noise as a per-sample sigma at
+// `sample_rate_hz` (sim::WhiteSigmaPerSample): what the bounds and the generators
+// take.
+sim::NoiseModel PerSampleNoise(const SensorStudyConfig& sensor, double sample_rate_hz);
 
 // The method as the study file names it: "integration", or MethodLabel's name.
 std::string_view MethodLabelOf(const SensorStudyConfig& sensor);
 
 // The kinds of study, in the order of StudyVariant's alternatives.
 enum class StudyKind { kMonteCarlo, kSampleSizeSweep, kPositionSets, kParameterSweep };
-// "monte_carlo", "sample_size_sweep", "position_sets", "parameter_sweep".
+// "monte_carlo", "sample_size_sweep", "position_sets", "parameter_sweep", and back.
 std::string_view StudyKindName(StudyKind kind);
+std::optional<StudyKind> ParseStudyKind(std::string_view name);
 
 // What each kind adds to the design point every study has (StudyConfig). A
 // multi-point study varies that design point: its first point is the design point.
 
 // monte_carlo: one design point.
-struct MonteCarloStudy {};
+struct MonteCarloStudy {
+  bool operator==(const MonteCarloStudy&) const = default;
+};
 
 // sample_size_sweep: the design point at every samples_per_position of a grid
-// (increasing), and the sizes at which every trial's estimate goes to trials.csv.
+// (increasing), and the sizes at which every trial's estimate goes to trials.csv
+// (absent: TrialsAtSamplesPerPosition's default).
 struct SampleSizeSweepStudy {
-  std::vector<int> samples_per_position;
-  std::vector<int> trials_at_samples_per_position;
+  // The default grid: octaves from 16 to 20000 through 500, 4100 (the paper's size)
+  // and 7000 (where the paper sees no further improvement).
+  std::vector<int> samples_per_position = {16,   32,   64,   128,  256,   500,
+                                           1000, 2000, 4100, 7000, 10000, 20000};
+  std::optional<std::vector<int>> trials_at_samples_per_position;
+  bool operator==(const SampleSizeSweepStudy&) const = default;
 };
+// The sizes of the grid whose fits go to trials.csv: the study's, or the grid's
+// members among 500 and 7000 (Fig. 2b's).
+std::vector<int> TrialsAtSamplesPerPosition(const SampleSizeSweepStudy& sweep);
 
 // position_sets: the sets compared, and (optional) the total samples over all
 // positions that every set gets (samples_per_position = total / positions; not with
@@ -94,27 +114,25 @@ struct SampleSizeSweepStudy {
 struct PositionSetsStudy {
   std::vector<sim::PositionSet> sets;
   std::optional<std::int64_t> total_samples;
+  bool operator==(const PositionSetsStudy&) const = default;
 };
 
 // parameter_sweep: the monte_carlo study run once for every value of `values` (and
-// every method of `methods`), each value written to every key of `keys`.
+// every method of `methods`), each value written to every key of `keys`
+// (sweep_points.h).
 struct ParameterSweepStudy {
   std::vector<std::string> keys;  // dotted value keys, e.g. gyroscope.rig.pose_error_deg
-  std::vector<std::string> values;  // YAML scalars, as written
+  std::vector<std::string> values;  // as written: each is read as every key reads it
   // The norm method is named "mpm" here, whatever the sensor calls it (MMPM for the
   // gyroscope); empty: each sensor's own method.
   std::vector<estimators::Method> methods;
-  std::string column;  // the leading column: the keys' last part, or "value"
-  // The study without `sweep` and with study: monte_carlo, as YAML text: what each
-  // point overrides.
-  std::string point_yaml;
+  bool operator==(const ParameterSweepStudy&) const = default;
 };
 
 using StudyVariant = std::variant<MonteCarloStudy, SampleSizeSweepStudy,
                                   PositionSetsStudy, ParameterSweepStudy>;
 
 struct StudyConfig {
-  std::string source;  // the file path (or "<string>")
   std::string name;
   std::int64_t trials = 0;
   std::uint64_t seed = 0;
@@ -143,41 +161,32 @@ struct StudyConfig {
   // The position error of the residuals after an outage (`navigation`): needs
   // both sensors; absent: not computed.
   std::optional<NavigationSettings> navigation;
-  // Every file the study reads (positions CSVs, also those of a sweep's points), with
-  // the SHA-256 of its content: a resume refuses a run whose inputs have changed.
-  std::vector<std::pair<std::string, std::string>> inputs;
-  // The study file after --set overrides, as YAML text: the manifest records it.
-  std::string resolved_yaml;
 
   StudyKind kind() const { return static_cast<StudyKind>(variant.index()); }
   template <class Kind>
   const Kind& As() const {
     return std::get<Kind>(variant);
   }
+  bool operator==(const StudyConfig&) const = default;
 };
 
-// Loads `path`, applies each "key.path=value" override (the value is YAML: a scalar
-// or a flow sequence such as [1, 0, 0]) and validates. Throws ConfigError.
-StudyConfig LoadStudyConfig(const std::string& path,
-                            const std::vector<std::string>& overrides = {});
-// The same from text; `source` names it in messages.
-StudyConfig ParseStudyConfig(const std::string& yaml_text, std::string_view source,
-                             const std::vector<std::string>& overrides = {});
+// The sensor of `kind`, or nullptr.
+const SensorStudyConfig* FindSensor(const StudyConfig& study, sim::SensorKind kind);
+
+// Checks every rule of a study: each key's own (its type's range, in the key's unit;
+// study_schema.h) and every rule between keys (study_rules.cc) — the sensors, the
+// study kinds, the sweep's points (each validated as a study of its own), the
+// designs a method can or cannot fit; none is left for setup time. Throws KeyError
+// naming the key, the value and the rule.
+void Validate(const StudyConfig& study);
+
+// Every file the study reads (positions CSVs, also those of a sweep's points), with
+// the SHA-256 of the content it read: a resume refuses a run whose inputs have
+// changed.
+std::vector<std::pair<std::string, std::string>> StudyInputs(const StudyConfig& study);
 
 // The seed of point k of a multi-point study: seed + k * 0x9E3779B9 (mod 2^32), so
 // that the Monte Carlo errors of the points are independent.
 std::uint64_t PointSeed(std::uint64_t seed, std::size_t point);
-
-// One point of a parameter_sweep: the value, the method (absent when the sweep has
-// none) and the monte_carlo study it runs, with the seed of the value's index
-// (PointSeed), so that every method of a value sees the same data.
-struct SweepPoint {
-  std::string value;
-  std::optional<estimators::Method> method;
-  StudyConfig config;
-};
-// The points of a parameter_sweep study, values outer and methods inner, each
-// validated as a study of its own. Throws ConfigError naming the key and value.
-std::vector<SweepPoint> ParameterSweepPoints(const StudyConfig& study);
 
 }  // namespace mpcal::experiments

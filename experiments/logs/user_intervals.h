@@ -11,6 +11,7 @@
 #include <string_view>
 #include <vector>
 
+#include "estimators/base/config_error.h"
 #include "experiments/logs/static_intervals.h"
 
 namespace mpcal::experiments {

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "estimators/base/config_error.h"
 #include "estimators/base/json_reader.h"
 #include "experiments/engine/checkpoint.h"
 

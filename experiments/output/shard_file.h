@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "estimators/base/config_error.h"
 #include "experiments/engine/checkpoint.h"
 #include "experiments/engine/monte_carlo.h"
 
@@ -82,6 +83,7 @@ class ShardReader {
  public:
   ShardReader(std::unique_ptr<std::istream> in, std::string source);
   const ShardHeader& header() const { return header_; }
+  const std::string& source() const { return source_; }
   std::int64_t blocks() const { return blocks_; }  // that the file holds
   bool complete() const {
     return blocks_ == header_.shard.BlocksOf(header_.study_blocks);

@@ -245,12 +245,14 @@ void WriteCriteriaCsv(std::ostream& out, const std::vector<CriteriaRow>& rows) {
 }
 
 void WriteSummaryCsv(std::ostream& out, const std::vector<SummaryRow>& rows,
-                     const LeadingColumn& leading) {
-  if (!leading.name.empty()) out << leading.name << ',';
+                     const LeadingColumns& leading) {
+  for (const std::string& name : leading.names) out << name << ',';
   WriteCsvHeader(out, kSummaryColumns);
   for (std::size_t k = 0; k < rows.size(); ++k) {
     const SummaryRow& r = rows[k];
-    if (!leading.name.empty()) out << leading.values.at(k) << ',';
+    if (!leading.names.empty()) {
+      for (const std::string& cell : leading.cells.at(k)) out << cell << ',';
+    }
     out << r.bound.sensor << ',' << r.bound.label.parameter << ',' << r.bound.label.axis
         << ',' << FormatNumber(r.bound.true_value) << ',' << r.bound.label.unit << ','
         << r.trials_ok << ',' << r.trials_failed << ',' << FormatNumber(r.mean_estimate)

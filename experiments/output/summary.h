@@ -117,13 +117,13 @@ struct CriteriaRow {
 // design does not identify every estimated parameter.
 void WriteCriteriaCsv(std::ostream& out, const std::vector<CriteriaRow>& rows);
 
-// An extra first column of a table (e.g. samples_per_position of a sweep): its name
-// and one value per row; no column when the name is empty.
-struct LeadingColumn {
-  std::string_view name;
-  std::vector<std::string> values;
+// Extra first columns of a table (e.g. samples_per_position of a sweep; the value
+// and the method of a parameter sweep): their names and each row's cells.
+struct LeadingColumns {
+  std::vector<std::string> names;
+  std::vector<std::vector<std::string>> cells;  // per row, one per name
 };
 void WriteSummaryCsv(std::ostream& out, const std::vector<SummaryRow>& rows,
-                     const LeadingColumn& leading = {});
+                     const LeadingColumns& leading = {});
 
 }  // namespace mpcal::experiments

@@ -9,8 +9,8 @@
 
 namespace mpcal::experiments {
 
-void WriteTrialsCsvHeader(std::ostream& out, std::string_view leading_names) {
-  if (!leading_names.empty()) out << leading_names << ',';
+void WriteTrialsCsvHeader(std::ostream& out, std::span<const std::string> leading_names) {
+  for (const std::string& name : leading_names) out << name << ',';
   out << "trial,sensor,status,iterations";
   for (int j = 0; j < estimators::kNumParams; ++j) {
     const ParameterLabel l = LabelOf(sim::SensorKind::kAccelerometer, j);
@@ -20,8 +20,8 @@ void WriteTrialsCsvHeader(std::ostream& out, std::string_view leading_names) {
 }
 
 void WriteTrialsCsvRow(std::ostream& out, const TrialRecord& r, sim::SensorKind sensor,
-                       std::string_view leading_cells) {
-  if (!leading_cells.empty()) out << leading_cells << ',';
+                       std::span<const std::string> leading_cells) {
+  for (const std::string& cell : leading_cells) out << cell << ',';
   out << r.trial << ',' << SensorName(sensor) << ',' << estimators::StatusName(r.status)
       << ',' << r.iterations;
   const bool ok = r.status == estimators::Status::kConverged;
@@ -32,7 +32,7 @@ void WriteTrialsCsvRow(std::ostream& out, const TrialRecord& r, sim::SensorKind 
 }
 
 TrialsCsvFile::TrialsCsvFile(const std::filesystem::path& path,
-                             std::string_view leading_names)
+                             std::span<const std::string> leading_names)
     : path_(path), partial_(path.string() + ".partial") {
   out_.open(partial_, std::ios::binary | std::ios::trunc);
   if (!out_) throw std::runtime_error("cannot write '" + partial_.string() + "'");

@@ -9,24 +9,30 @@
 #include <filesystem>
 #include <fstream>
 #include <ostream>
+#include <span>
 #include <string>
 #include <string_view>
 
+#include "estimators/base/config_error.h"
 #include "estimators/base/digest.h"
 #include "experiments/engine/monte_carlo.h"
 #include "sim/sensor_truth.h"
 
 namespace mpcal::experiments {
 
-// The header, with leading columns (e.g. "samples_per_position") when not empty.
-void WriteTrialsCsvHeader(std::ostream& out, std::string_view leading_names = "");
+// The header, with leading columns first (e.g. "samples_per_position"; "value",
+// "method"), and a row with its leading cells.
+void WriteTrialsCsvHeader(std::ostream& out,
+                          std::span<const std::string> leading_names = {});
 void WriteTrialsCsvRow(std::ostream& out, const TrialRecord& record,
-                       sim::SensorKind sensor, std::string_view leading_cells = "");
+                       sim::SensorKind sensor,
+                       std::span<const std::string> leading_cells = {});
 
 class TrialsCsvFile {
  public:
   // A new partial file with its header: `path` + ".partial".
-  TrialsCsvFile(const std::filesystem::path& path, std::string_view leading_names);
+  TrialsCsvFile(const std::filesystem::path& path,
+                std::span<const std::string> leading_names);
   // The partial file of an interrupted run, checked against its checkpoint's length
   // and digest, cut back to that length. Throws ConfigError naming the file when it
   // is missing, shorter or differs.

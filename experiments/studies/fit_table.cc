@@ -1,7 +1,5 @@
 #include "experiments/studies/fit_table.h"
 
-#include <yaml-cpp/yaml.h>
-
 #include <Eigen/Dense>
 #include <boost/math/distributions/chi_squared.hpp>
 #include <boost/math/distributions/fisher_f.hpp>
@@ -14,9 +12,14 @@
 #include <sstream>
 
 #include "estimators/base/atomic_files.h"
+#include "estimators/base/config_error.h"
+#include "estimators/base/decimal_number.h"
+#include "estimators/base/number_format.h"
 #include "estimators/solvers/nonlinear_least_squares.h"
 #include "experiments/config/parameter_labels.h"
 #include "experiments/config/published_table.h"
+#include "experiments/config/study_patch.h"
+#include "experiments/config/study_schema.h"
 #include "experiments/output/summary.h"
 #include "experiments/studies/sensor_setup.h"
 
@@ -62,7 +65,8 @@ Problem MakeProblem(const StudyConfig& config, std::vector<PublishedCell> cells)
           ": the study's true value of this parameter is 0, so its relative "
           "error is undefined");
     }
-    p.base[is_acc ? kSigmaAcc : kSigmaGyro] = std::log(s.noise.white_sigma);
+    p.base[is_acc ? kSigmaAcc : kSigmaGyro] =
+        std::log(PerSampleNoise(s, config.sample_rate_hz).white_sigma);
     if (!is_acc) p.base[kRateGyro] = std::log(std::abs(s.reference));
   }
   if (acc) p.unknowns.push_back(kSigmaAcc);
@@ -91,6 +95,7 @@ SensorStudyConfig WithTheta(const StudyConfig& config, sim::SensorKind kind,
   SensorStudyConfig s = SensorOf(config, kind);
   const bool is_acc = kind == sim::SensorKind::kAccelerometer;
   s.noise.white_sigma = std::exp(theta[is_acc ? kSigmaAcc : kSigmaGyro]);
+  s.noise.white_density_per_sqrt_hz = 0.0;
   if (!is_acc) s.reference = std::copysign(std::exp(theta[kRateGyro]), s.reference);
   return s;
 }
@@ -178,11 +183,30 @@ std::optional<double> SolveTrials(const Problem& p, const Eigen::VectorXd& withi
 
 namespace {
 
+// A fitted unknown as the setting of a study key, in the key's unit.
 struct FittedValue {
-  std::string key;     // the study key it sets
-  double value = 0.0;  // display unit
-  double low = 0.0, high = 0.0;
+  std::string key;  // "accelerometer.noise.white_sigma_mg"
+  double value = 0.0;
+  double low = 0.0, high = 0.0;  // its 95 % interval
 };
+
+// The key an unknown sets and its value there [SI]: the white noise in the form
+// the study states it (a per-sample sigma, or a density sigma / sqrt(fs),
+// sim::WhiteSigmaPerSample), or the signed turntable rate.
+std::pair<std::string, double> KeyAndSi(const Problem& p, Unknown u, double magnitude) {
+  if (u == kRateGyro) {
+    const double sign =
+        std::copysign(1.0, SensorOf(*p.config, sim::SensorKind::kGyroscope).reference);
+    return {"gyroscope.turntable_rate_dps", sign * magnitude};
+  }
+  const sim::SensorKind kind =
+      u == kSigmaAcc ? sim::SensorKind::kAccelerometer : sim::SensorKind::kGyroscope;
+  const bool density = SensorOf(*p.config, kind).noise.white_density_per_sqrt_hz > 0.0;
+  const std::string key = std::string(SensorName(kind)) + ".noise." +
+                          std::string(NoiseKeyOf(kind, density ? NoiseKey::kWhiteDensity
+                                                               : NoiseKey::kWhiteSigma));
+  return {key, density ? magnitude / std::sqrt(p.config->sample_rate_hz) : magnitude};
+}
 
 std::vector<FittedValue> FittedValues(const Problem& p,
                                       const estimators::NonlinearLeastSquaresResult& ls,
@@ -192,23 +216,21 @@ std::vector<FittedValue> FittedValues(const Problem& p,
   for (std::size_t k = 0; k < p.unknowns.size(); ++k) {
     const auto i = static_cast<Eigen::Index>(k);
     const double half = t975 * std::sqrt(cov(i, i));
-    double scale = kDegPerRad;
-    std::string key = "gyroscope.noise.white_sigma_dps";
-    if (p.unknowns[k] == kSigmaAcc) {
-      scale = 1.0 / MilliGToMps2(1.0);
-      key = "accelerometer.noise.white_sigma_mg";
-    } else if (p.unknowns[k] == kRateGyro) {
-      key = "gyroscope.turntable_rate_dps";
-    }
-    double sign = 1.0;
-    if (p.unknowns[k] == kRateGyro) {
-      sign =
-          std::copysign(1.0, SensorOf(*p.config, sim::SensorKind::kGyroscope).reference);
-    }
-    const double v = std::exp(ls.x[i]) * scale;
-    out.push_back({key, sign * v, sign * v * std::exp(-half), sign * v * std::exp(half)});
+    const auto [key, si] = KeyAndSi(p, p.unknowns[k], std::exp(ls.x[i]));
+    const double v = FromSi(FindValueKey(key)->row->value.unit, si);
+    out.push_back({key, v, v * std::exp(-half), v * std::exp(half)});
   }
   return out;
+}
+
+// The fitted values as a patch of the study, each to the nine digits the fit prints
+// (and fit_overrides.txt gives --set).
+StudyPatch FittedPatch(const std::vector<FittedValue>& fitted) {
+  StudyPatch patch;
+  for (const FittedValue& v : fitted) {
+    patch.push_back({.key = v.key, .value = *ParseDecimal(FormatNumber(v.value)).value});
+  }
+  return patch;
 }
 
 std::string Number(double v) { return FormatNumber(v); }
@@ -276,31 +298,13 @@ void ReportCells(const Problem& p, const estimators::NonlinearLeastSquaresResult
   }
 }
 
-// The --set line that gives the study a fitted value: the white noise under the key
-// the study file uses, a density being sigma / sqrt(sample_rate_hz) in the same unit
-// per sqrt(Hz) (sim::WhiteSigmaPerSample), so that the override does not clash with
-// it.
-std::string OverrideLine(const StudyConfig& config, const FittedValue& v) {
-  const std::string_view sigma_key = ".noise.white_sigma_";
-  const std::size_t at = v.key.find(sigma_key);
-  if (at == std::string::npos) return v.key + "=" + Number(v.value);
-  const std::string sensor = v.key.substr(0, at);
-  const std::string unit = v.key.substr(at + sigma_key.size());
-  std::string density = "white_density_";
-  density.append(unit).append("_per_sqrt_hz");
-  const YAML::Node study = YAML::Load(config.resolved_yaml);
-  if (!study[sensor]["noise"][density].IsDefined()) return v.key + "=" + Number(v.value);
-  std::string line = sensor;
-  line.append(".noise.").append(density).append("=");
-  return line + Number(v.value / std::sqrt(config.sample_rate_hz));
-}
-
-void WriteFitFiles(const StudyConfig& config, const FitTableArgs& args,
-                   const std::vector<FittedValue>& fitted, const nlohmann::json& j) {
+// fit.json, and fit_overrides.txt: the patch, one --set key=value per line.
+void WriteFitFiles(const FitTableArgs& args, const StudyPatch& patch,
+                   const nlohmann::json& j) {
   EnsureDirectory(args.out_dir);
   WriteFileAtomically(args.out_dir / "fit.json", j.dump(2) + "\n");
   std::string overrides;
-  for (const FittedValue& v : fitted) overrides += OverrideLine(config, v) + "\n";
+  for (const Setting& s : patch) overrides += SettingText(s) + "\n";
   WriteFileAtomically(args.out_dir / "fit_overrides.txt", overrides);
 }
 
@@ -348,7 +352,7 @@ std::string RunFitTable(const StudyConfig& config, const FitTableArgs& args) {
   ReportConsistency(n, k, groups, rss, within.squaredNorm(), j, text);
   ReportImpliedTrials(p, within, n - groups, j, text);
   ReportCells(p, ls, j, text);
-  WriteFitFiles(config, args, fitted, j);
+  WriteFitFiles(args, FittedPatch(fitted), j);
   text << "\nwrote " << (args.out_dir / "fit.json").string() << "\n";
   return text.str();
 }

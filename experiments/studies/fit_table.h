@@ -23,6 +23,7 @@
 #include <filesystem>
 #include <string>
 
+#include "estimators/base/config_error.h"
 #include "experiments/config/study_config.h"
 
 namespace mpcal::experiments {

@@ -10,15 +10,16 @@
 namespace mpcal::experiments {
 
 std::vector<StudyPoint> MonteCarloStudyPoints(const StudyConfig& config) {
-  return {{"", config, config.write_trials}};
+  return {StudyPoint{.cells = {}, .config = config, .keep_trials = config.write_trials}};
 }
 
 StudyRun RunMonteCarloStudy(const StudyConfig& config, const RunStudyOptions& options) {
   const std::vector<StudyPoint> points = MonteCarloStudyPoints(config);
-  const StudyRun run = RunStudyPoints(config, points, {"", config.write_trials}, options);
+  const StudyRun run = RunStudyPoints(
+      config, points, {.leading_names = {}, .trials_file = config.write_trials}, options);
   const PointResult& result = run.points.front();
   WriteFileAtomically(options.out_dir / "summary.csv",
-                      SummaryCsv(run, "", /*include_partial=*/true));
+                      SummaryCsv(run, {}, /*include_partial=*/true));
   std::vector<SensorAccumulator> accumulators(
       result.accumulator.sensors.begin(),
       result.accumulator.sensors.begin() +

@@ -4,16 +4,17 @@
 
 #include "estimators/base/atomic_files.h"
 #include "experiments/config/parameter_labels.h"
+#include "experiments/config/sweep_points.h"
 #include "experiments/output/report.h"
 
 namespace mpcal::experiments {
 namespace {
 
-// The leading cells of a point: "<value>" or "<value>,<method>" (neither holds a
-// comma: ReadSweep rejects such values, methods are names).
-std::string Label(const SweepPoint& p) {
-  return p.method ? p.value + "," + std::string(estimators::MethodName(*p.method))
-                  : p.value;
+// The leading cells of a point: its value, and its method when the sweep has
+// methods.
+std::vector<std::string> Cells(const SweepPoint& p) {
+  if (!p.method) return {p.value};
+  return {p.value, std::string(estimators::MethodName(*p.method))};
 }
 
 std::string Report(const StudyConfig& config, const RunStudyOptions& options,
@@ -32,14 +33,13 @@ std::string Report(const StudyConfig& config, const RunStudyOptions& options,
   // A point's sensors are the study's, in the same order.
   for (std::size_t k = 0; k < config.sensors.size(); ++k) {
     const std::string_view name = SensorName(config.sensors[k].kind);
-    s << "\n## " << name << "\n\n| " << sweep.column
+    s << "\n## " << name << "\n\n| " << SweepColumn(sweep)
       << " | method | SF_x | b_x | θ_zx | max RMS/CRLB | failed |\n"
          "|---|---|---|---|---|---|---|\n";
     for (const PointResult* pr : CompletePoints(run)) {
       const PointResult& p = *pr;
       const SensorStudyConfig& used = p.point->config.sensors[k];
-      const std::string value = p.point->label.substr(0, p.point->label.find(','));
-      s << "| " << value << " | " << MethodLabel(used.kind, used.method)
+      s << "| " << p.point->cells.front() << " | " << MethodLabel(used.kind, used.method)
         << KeyParameterCells(p.rows, name) << " | "
         << FormatRatio(WorstRmsToCrlb(p.rows, name)) << " | " << FailedFits(p.rows, name)
         << " |\n";
@@ -54,7 +54,7 @@ std::string Report(const StudyConfig& config, const RunStudyOptions& options,
 std::vector<StudyPoint> ParameterSweepStudyPoints(const StudyConfig& config) {
   std::vector<StudyPoint> points;
   for (SweepPoint& p : ParameterSweepPoints(config)) {
-    points.push_back({Label(p), std::move(p.config), config.write_trials});
+    points.push_back({Cells(p), std::move(p.config), config.write_trials});
   }
   return points;
 }
@@ -62,8 +62,8 @@ std::vector<StudyPoint> ParameterSweepStudyPoints(const StudyConfig& config) {
 StudyRun RunParameterSweep(const StudyConfig& config, const RunStudyOptions& options) {
   const auto& sweep = config.As<ParameterSweepStudy>();
   const std::vector<StudyPoint> points = ParameterSweepStudyPoints(config);
-  std::string leading = sweep.column;
-  if (!sweep.methods.empty()) leading += ",method";
+  std::vector<std::string> leading = {SweepColumn(sweep)};
+  if (!sweep.methods.empty()) leading.push_back("method");
   const StudyRun run = RunMultiPointStudy(config, points, leading, options);
   if (!CompletePoints(run).empty()) {
     WriteFileAtomically(options.out_dir / "report.md", Report(config, options, run));

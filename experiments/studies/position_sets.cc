@@ -17,7 +17,7 @@ std::vector<StudyPoint> PositionSetsStudyPoints(const StudyConfig& config) {
   const auto& study = config.As<PositionSetsStudy>();
   std::vector<StudyPoint> points;
   for (std::size_t k = 0; k < study.sets.size(); ++k) {
-    StudyPoint p{study.sets[k].name, config, false};
+    StudyPoint p{{study.sets[k].name}, config, false};
     p.config.positions = study.sets[k];
     const auto n = static_cast<double>(p.config.positions.directions.size());
     if (study.total_samples) {
@@ -37,7 +37,7 @@ std::vector<CriteriaRow> Criteria(const std::vector<StudyPoint>& points) {
   std::vector<CriteriaRow> rows;
   for (const StudyPoint& p : points) {
     for (const SensorStudyConfig& s : p.config.sensors) {
-      rows.push_back(BuildCriteriaRow(p.config, s, p.label));
+      rows.push_back(BuildCriteriaRow(p.config, s, p.Label()));
     }
   }
   return rows;
@@ -48,7 +48,7 @@ std::string DirectionsCsv(const std::vector<StudyPoint>& points) {
   out << "position_set,x,y,z\n";
   for (const StudyPoint& p : points) {
     for (const Eigen::Vector3d& u : p.config.positions.directions) {
-      out << p.label << ',' << FormatNumber(u.x()) << ',' << FormatNumber(u.y()) << ','
+      out << p.Label() << ',' << FormatNumber(u.x()) << ',' << FormatNumber(u.y()) << ','
           << FormatNumber(u.z()) << '\n';
     }
   }
@@ -78,7 +78,7 @@ std::string Report(const StudyConfig& config, const RunStudyOptions& options,
          "| failed |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const PointResult* pr : CompletePoints(run)) {
       const PointResult& p = *pr;
-      const std::string& label = p.point->label;
+      const std::string label = p.point->Label();
       const estimators::DesignScores sc =
           BuildCriteriaRow(p.point->config, sensor, label).scores;
       std::string unobservable;
@@ -107,7 +107,7 @@ StudyRun RunPositionSets(const StudyConfig& config, const RunStudyOptions& optio
   std::ostringstream criteria;
   WriteCriteriaCsv(criteria, Criteria(points));
   const std::string directions = DirectionsCsv(points);
-  const StudyRun run = RunMultiPointStudy(config, points, "position_set", options);
+  const StudyRun run = RunMultiPointStudy(config, points, {"position_set"}, options);
   WriteFileAtomically(options.out_dir / "criteria.csv", criteria.str());
   WriteFileAtomically(options.out_dir / "directions.csv", directions);
   if (!CompletePoints(run).empty()) {

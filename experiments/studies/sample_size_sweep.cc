@@ -108,7 +108,7 @@ std::string Report(const StudyConfig& config, const RunStudyOptions& options,
   for (std::size_t k = 0; k < first.size(); ++k) s << "---|";
   s << '\n';
   for (const PointResult* p : points) {
-    s << "| " << p->point->label << " |";
+    s << "| " << p->point->Label() << " |";
     for (const SummaryRow& r : p->rows) {
       s << ' ' << FormatNumber(r.relative_rms_pct).substr(0, 6) << " ("
         << FormatNumber(r.bound.relative_crlb_pct).substr(0, 6);
@@ -130,10 +130,10 @@ std::string Report(const StudyConfig& config, const RunStudyOptions& options,
 
 std::vector<StudyPoint> SampleSizeSweepStudyPoints(const StudyConfig& config) {
   const auto& sweep = config.As<SampleSizeSweepStudy>();
-  const auto& at = sweep.trials_at_samples_per_position;
+  const std::vector<int> at = TrialsAtSamplesPerPosition(sweep);
   std::vector<StudyPoint> points;
   for (std::size_t k = 0; k < sweep.samples_per_position.size(); ++k) {
-    StudyPoint p{std::to_string(sweep.samples_per_position[k]), config, false};
+    StudyPoint p{{std::to_string(sweep.samples_per_position[k])}, config, false};
     p.config.samples_per_position = sweep.samples_per_position[k];
     p.config.seed = PointSeed(config.seed, k);
     p.keep_trials =
@@ -146,7 +146,7 @@ std::vector<StudyPoint> SampleSizeSweepStudyPoints(const StudyConfig& config) {
 StudyRun RunSampleSizeSweep(const StudyConfig& config, const RunStudyOptions& options) {
   const std::vector<StudyPoint> points = SampleSizeSweepStudyPoints(config);
   const StudyRun run =
-      RunMultiPointStudy(config, points, "samples_per_position", options);
+      RunMultiPointStudy(config, points, {"samples_per_position"}, options);
   const std::vector<const PointResult*> complete = CompletePoints(run);
   if (!complete.empty()) {
     const std::string slopes = SlopesCsv(complete);

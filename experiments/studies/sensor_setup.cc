@@ -27,17 +27,17 @@ IntegrationDesign IntegrationDesignOf(const StudyConfig& config,
   IntegrationDesign d;
   for (const SensorStudyConfig& s : config.sensors) {
     if (s.kind == sim::SensorKind::kAccelerometer) {
-      d.log.accelerometer = {s.truth, s.noise};
+      d.log.accelerometer = {s.truth, PerSampleNoise(s, config.sample_rate_hz)};
       d.log.gravity_mps2 = std::abs(s.reference);
     }
   }
-  d.log.gyroscope = {gyroscope.truth, gyroscope.noise};
+  d.log.gyroscope = {gyroscope.truth, PerSampleNoise(gyroscope, config.sample_rate_hz)};
   d.log.gyroscope_rotation_rad = gyroscope.frame_rotation_rad;
   d.log.positions = config.positions;
   d.log.samples_per_position = config.samples_per_position;
   d.log.sample_rate_hz = config.sample_rate_hz;
   const LogSettings& log = config.log;
-  d.log.motion = {log.initial_static_s, log.motion_s, log.handheld_deg, log.twist_deg,
+  d.log.motion = {log.initial_static_s, log.motion_s, log.handheld_rad, log.twist_rad,
                   log.timestamp_jitter};
   return d;
 }
@@ -45,16 +45,9 @@ IntegrationDesign IntegrationDesignOf(const StudyConfig& config,
 std::vector<SensorSetup> MakeSensorSetups(const StudyConfig& config) {
   std::vector<SensorSetup> setups;
   for (const SensorStudyConfig& s : config.sensors) {
-    if (!s.frame_rotation_rad.isZero() && s.method != estimators::Method::kNorm) {
-      throw ConfigError(config.source +
-                        ": gyroscope.frame_rotation_deg: the positions' generator does "
-                        "not turn spm's or mspm's known directions by it (only "
-                        "simulate-log's logs carry it, and mmpm cannot see it): set it "
-                        "to [0, 0, 0] for this method");
-    }
     sim::GeneratorOptions g;
     g.sensor = s.kind;
-    g.truth = {s.truth, s.noise};
+    g.truth = {s.truth, PerSampleNoise(s, config.sample_rate_hz)};
     g.positions = config.positions;
     g.rig = s.rig;
     g.reference = s.reference;
@@ -86,10 +79,10 @@ std::shared_ptr<const NavigationPlan> NavigationPlanOf(const StudyConfig& config
   stationary.gravity_mps2 = std::abs(config.sensors.front().reference);
   sim::NavigationScenario moving = stationary;
   moving.speed_mps = n.speed_mps;
-  moving.turn_deg = n.turn_deg;
-  moving.turn_rate_dps = n.turn_rate_dps;
-  moving.mount_roll_deg = n.mount_roll_deg;
-  moving.mount_pitch_deg = n.mount_pitch_deg;
+  moving.turn_rad = n.turn_rad;
+  moving.turn_rate_radps = n.turn_rate_radps;
+  moving.mount_roll_rad = n.mount_roll_rad;
+  moving.mount_pitch_rad = n.mount_pitch_rad;
   sim::CheckNavigationScenario(moving);
   return std::make_shared<const NavigationPlan>(
       NavigationPlan{{"stationary", "moving"}, {stationary, moving}, n.durations_s});
@@ -100,7 +93,8 @@ estimators::Design SensorDesign(const StudyConfig& config,
   const sim::PositionSet& positions = config.positions;
   const bool both = sensor.rig.both_directions;
   estimators::Design design{sim::NominalDirections(positions, sensor.reference, both),
-                            std::abs(sensor.reference), sensor.noise.white_sigma,
+                            std::abs(sensor.reference),
+                            PerSampleNoise(sensor, config.sample_rate_hz).white_sigma,
                             config.samples_per_position};
   // A mount's count is that of both its visits, as the generator takes them.
   if (!positions.samples.empty()) {

@@ -11,6 +11,8 @@
 
 #include "estimators/base/activity.h"
 #include "estimators/base/atomic_files.h"
+#include "estimators/base/config_error.h"
+#include "experiments/config/study_yaml.h"
 #include "experiments/engine/checkpoint.h"
 #include "experiments/engine/monte_carlo.h"
 #include "experiments/output/build_info.h"
@@ -67,7 +69,24 @@ void CheckResumedState(const EngineState& state, std::span<const StudyPoint> poi
   }
 }
 
+// What the Monte Carlo can simulate of a valid study: the gyroscope's frame rotation
+// turns the logs of simulate-log and the integration method, but not the known
+// directions spm and mspm are given (and mmpm cannot see it).
+void RequireSimulable(std::span<const StudyPoint> points) {
+  for (const StudyPoint& p : points) {
+    for (const SensorStudyConfig& s : p.config.sensors) {
+      if (!s.frame_rotation_rad.isZero(0.0) && s.method != estimators::Method::kNorm) {
+        throw ConfigError(
+            "gyroscope.frame_rotation_deg: the positions' generator does not turn spm's "
+            "or mspm's known directions by it (only simulate-log's logs carry it, and "
+            "mmpm cannot see it): set it to [0, 0, 0] for this method");
+      }
+    }
+  }
+}
+
 std::vector<PlanPoint> MakePlan(std::span<const StudyPoint> points) {
+  RequireSimulable(points);
   std::vector<PlanPoint> plan;
   for (const StudyPoint& p : points) {
     plan.push_back({MakeSensorSetups(p.config), p.config.seed, p.config.trials,
@@ -94,7 +113,7 @@ std::string TrialRows(const StudyPoint& point, const BlockResult& result) {
   for (const TrialRecord& t : result.records) {
     WriteTrialsCsvRow(rows, t,
                       point.config.sensors[static_cast<std::size_t>(t.sensor)].kind,
-                      point.label);
+                      point.cells);
   }
   return rows.str();
 }
@@ -120,7 +139,7 @@ std::vector<std::vector<SensorBounds>> PointBounds(std::span<const StudyPoint> p
     for (const SensorStudyConfig& s : p.config.sensors) {
       const Activity activity(
           "computing the Cramer-Rao bound of the " + std::string(SensorName(s.kind)) +
-          (p.label.empty() ? "" : " at " + p.label) +
+          (p.cells.empty() ? "" : " at " + p.Label()) +
           " (positions: " + p.config.positions.name + ", " +
           std::to_string(p.config.positions.directions.size()) + " directions)");
       bounds.back().push_back(SensorBoundsOf(p.config, s));
@@ -141,7 +160,7 @@ void RequireIdentifiable(const StudyConfig& study, std::span<const StudyPoint> p
       const std::string names = UnobservableNames(bounds[k][i].white);
       if (names.empty()) continue;
       problems << "\n  " << SensorName(s.kind) << " (" << MethodLabelOf(s) << ")"
-               << (p.label.empty() ? "" : " at ") << p.label << ": " << names;
+               << (p.cells.empty() ? "" : " at ") << p.Label() << ": " << names;
     }
   }
   if (problems.tellp() == 0 || study.allow_unidentifiable) return;
@@ -190,9 +209,9 @@ nlohmann::json Manifest(const StudyConfig& study, const RunStudyOptions& options
           {"compiler", Compiler()},
           {"build_type", BuildType()},
           {"command", options.command_line},
-          {"config_source", study.source},
-          {"config_resolved", study.resolved_yaml},
-          {"inputs", study.inputs},
+          {"config_source", options.study_source},
+          {"config_resolved", WriteStudyYaml(study)},
+          {"inputs", StudyInputs(study)},
           {"study", StudyKindName(study.kind())},
           {"name", study.name},
           {"seed", study.seed},
@@ -304,12 +323,13 @@ StudyBlocks MakeStudyBlocks(std::span<const StudyPoint> points, std::int64_t blo
 }
 
 void CheckStudyDesign(const StudyConfig& study, std::span<const StudyPoint> points) {
+  RequireSimulable(points);
   RequireIdentifiable(study, points, PointBounds(points));
 }
 
 RunFingerprint StudyFingerprint(const StudyConfig& study, std::int64_t block_size) {
-  return {study.resolved_yaml, block_size, std::string(Version()),
-          std::string(GitRevision()), study.inputs};
+  return {WriteStudyYaml(study), block_size, std::string(Version()),
+          std::string(GitRevision()), StudyInputs(study)};
 }
 
 std::int64_t BlockSizeFor(std::span<const StudyPoint> points) {
@@ -386,7 +406,7 @@ StudyRun RunStudyPoints(const StudyConfig& study, std::span<const StudyPoint> po
 }
 
 StudyRun RunMultiPointStudy(const StudyConfig& study, std::span<const StudyPoint> points,
-                            const std::string& leading_names,
+                            const std::vector<std::string>& leading_names,
                             const RunStudyOptions& options) {
   StudyRun run = RunStudyPoints(study, points, {leading_names, true}, options);
   if (!CompletePoints(run).empty()) {
@@ -394,6 +414,12 @@ StudyRun RunMultiPointStudy(const StudyConfig& study, std::span<const StudyPoint
                         SummaryCsv(run, leading_names, /*include_partial=*/false));
   }
   return run;
+}
+
+std::string StudyPoint::Label() const {
+  std::string label;
+  for (const std::string& cell : cells) label += (label.empty() ? "" : ", ") + cell;
+  return label;
 }
 
 std::vector<const PointResult*> CompletePoints(const StudyRun& run) {
@@ -411,21 +437,21 @@ std::string IncompleteRunNote(const StudyRun& run) {
   s << "\n**Interrupted**: " << complete.size() << " of " << run.points.size()
     << " points complete";
   for (std::size_t k = 0; k < complete.size(); ++k) {
-    s << (k == 0 ? " (`" : ", `") << complete[k]->point->label << '`'
+    s << (k == 0 ? " (`" : ", `") << complete[k]->point->Label() << '`'
       << (k + 1 == complete.size() ? ")" : "");
   }
   s << "; only those are reported. Continue with the same command and `--resume`.\n";
   return s.str();
 }
 
-std::string SummaryCsv(const StudyRun& run, std::string_view leading_names,
+std::string SummaryCsv(const StudyRun& run, std::span<const std::string> leading_names,
                        bool include_partial) {
   std::vector<SummaryRow> rows;
-  LeadingColumn leading{leading_names, {}};
+  LeadingColumns leading{{leading_names.begin(), leading_names.end()}, {}};
   for (const PointResult& p : run.points) {
     if (!p.complete && !include_partial) continue;
     rows.insert(rows.end(), p.rows.begin(), p.rows.end());
-    leading.values.insert(leading.values.end(), p.rows.size(), p.point->label);
+    leading.cells.insert(leading.cells.end(), p.rows.size(), p.point->cells);
   }
   std::ostringstream out;
   WriteSummaryCsv(out, rows, leading);

@@ -16,6 +16,7 @@
 #include <string_view>
 #include <vector>
 
+#include "estimators/base/config_error.h"
 #include "estimators/bound/crlb.h"
 #include "experiments/config/study_config.h"
 #include "experiments/engine/accumulator.h"
@@ -35,6 +36,7 @@ struct RunStudyOptions {
   // (blocks merge in block order), so a resume needs the same.
   std::int64_t block_size = 0;
   std::string command_line;  // recorded in the manifest
+  std::string study_source;  // the study file's path (the manifest records it)
   // What the reports say made them: the command less where and how it ran (--out,
   // --threads, ...), so that a run on one process, on MPI ranks or merged from shards
   // writes the same bytes.
@@ -64,13 +66,16 @@ struct RunStudyOutcome {
   bool failure_threshold_exceeded = false;
 };
 
-// One design point: the leading cells of its rows (empty for monte_carlo; e.g.
-// "4100", "cube14", "0.1,mspm"), the variant of the study it runs (with its own
-// seed) and whether its fits go to trials.csv.
+// One design point: the leading cells of its rows (none for monte_carlo; e.g.
+// {"4100"}, {"cube14"}, {"0.1", "mspm"}), the variant of the study it runs (with its
+// own seed) and whether its fits go to trials.csv.
 struct StudyPoint {
-  std::string label;
+  std::vector<std::string> cells;
   StudyConfig config;
   bool keep_trials = false;
+
+  // The cells as a person reads them in a message: "0.1, mspm".
+  std::string Label() const;
 };
 
 // The trials per block of a study: 256, or fewer where a trial is long, so that a
@@ -114,9 +119,9 @@ struct StudyRun {
 };
 
 // How the run lays out its files: the leading column names of summary.csv and
-// trials.csv ("" for none) and whether trials.csv is written at all.
+// trials.csv (none for monte_carlo) and whether trials.csv is written at all.
 struct StudyLayout {
-  std::string leading_names;
+  std::vector<std::string> leading_names;
   bool trials_file = false;
 };
 
@@ -134,7 +139,7 @@ StudyRun RunStudyPoints(const StudyConfig& study, std::span<const StudyPoint> po
 // keeps its fits) and summary.csv of the complete points, when there are any; a
 // point is reported whole or not at all.
 StudyRun RunMultiPointStudy(const StudyConfig& study, std::span<const StudyPoint> points,
-                            const std::string& leading_names,
+                            const std::vector<std::string>& leading_names,
                             const RunStudyOptions& options);
 
 // The complete points of a run.
@@ -146,7 +151,7 @@ std::string IncompleteRunNote(const StudyRun& run);
 
 // summary.csv of the points in `run` that are complete (all of them, complete or
 // not, with include_partial), with the leading column `leading_names`.
-std::string SummaryCsv(const StudyRun& run, std::string_view leading_names,
+std::string SummaryCsv(const StudyRun& run, std::span<const std::string> leading_names,
                        bool include_partial);
 
 }  // namespace mpcal::experiments

@@ -8,6 +8,7 @@
 #include "estimators/base/activity.h"
 #include "estimators/base/atomic_files.h"
 #include "estimators/base/config_error.h"
+#include "experiments/config/study_yaml.h"
 #include "experiments/engine/block_engine.h"
 #include "experiments/studies/run_study.h"
 
@@ -244,7 +245,10 @@ MergedStudy MergeStudyShards(std::span<const fs::path> dirs,
                              const RunStudyOptions& options) {
   std::vector<ShardReader> shards = ShardsByIndex(dirs);
   const ShardHeader h = shards.front().header();
-  MergedStudy merged{LoadStudyConfig(h.config_path, h.overrides), {}};
+  // The study the shards ran, as their header records it (the study file, resolved).
+  MergedStudy merged{ParseStudyConfig(h.fingerprint.study_yaml,
+                                      "the study of " + shards.front().source()),
+                     {}};
   const RunFingerprint expected =
       StudyFingerprint(merged.config, h.fingerprint.block_size);
   if (const auto why = FingerprintMismatch(expected, h.fingerprint)) {
@@ -262,6 +266,7 @@ MergedStudy MergeStudyShards(std::span<const fs::path> dirs,
   run_options.remote = &blocks;
   run_options.block_size = h.fingerprint.block_size;
   run_options.study_command = h.study_command;
+  run_options.study_source = h.config_path;
   run_options.resume = false;
   run_options.stop = nullptr;
   merged.run = RunStudy(merged.config, run_options);

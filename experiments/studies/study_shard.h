@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "estimators/base/config_error.h"
 #include "experiments/output/shard_file.h"
 #include "experiments/studies/study_run.h"
 

@@ -13,6 +13,7 @@ mpcal_add_test(config_tests
     config/schema_docs_test.cc
     config/study_config_counts_test.cc
     config/study_config_test.cc
+    config/study_value_test.cc
 )
 mpcal_add_test(engine_tests
   LIBS mpcal::engine mpcal_experiments_test_files

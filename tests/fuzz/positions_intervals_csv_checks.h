@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "estimators/base/config_error.h"
 #include "estimators/model/unit_vector.h"
 #include "experiments/logs/user_intervals.h"
 #include "sim/position_set.h"

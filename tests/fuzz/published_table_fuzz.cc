@@ -8,6 +8,7 @@
 #include <sstream>
 #include <string>
 
+#include "estimators/base/config_error.h"
 #include "experiments/config/published_table.h"
 #include "experiments/config/study_config.h"
 

@@ -13,6 +13,7 @@
 #include <string_view>
 #include <vector>
 
+#include "estimators/base/config_error.h"
 #include "experiments/logs/recorded_log.h"
 
 namespace mpcal::experiments::fuzzing {

@@ -29,8 +29,8 @@ LogOptions BaseOptions() {
   o.sample_rate_hz = 100.0;
   o.motion.initial_static_s = 3.0;
   o.motion.motion_s = 2.0;
-  o.motion.handheld_deg = 10.0;
-  o.motion.twist_deg = 45.0;
+  o.motion.handheld_rad = DegToRad(10.0);
+  o.motion.twist_rad = DegToRad(45.0);
   o.motion.timestamp_jitter = 0.45;
   return o;
 }
@@ -469,10 +469,10 @@ TEST(LogGeneratorTest, InvalidOptionsNameTheField) {
        "LogOptions.motion.motion_s = 0: must be finite and > 0"},
       {[](LogOptions& o) { o.motion.motion_s = 0.004; },
        "LogOptions.motion.motion_s = 0.004: must round to at least one sample"},
-      {[](LogOptions& o) { o.motion.handheld_deg = NAN; },
-       "LogOptions.motion.handheld_deg = nan: must be finite and >= 0"},
-      {[](LogOptions& o) { o.motion.twist_deg = -1.0; },
-       "LogOptions.motion.twist_deg = -1: must be finite and >= 0"},
+      {[](LogOptions& o) { o.motion.handheld_rad = NAN; },
+       "LogOptions.motion.handheld_rad = nan: must be finite and >= 0"},
+      {[](LogOptions& o) { o.motion.twist_rad = -1.0; },
+       "LogOptions.motion.twist_rad = -1: must be finite and >= 0"},
       {[](LogOptions& o) { o.motion.timestamp_jitter = 0.5; },
        "LogOptions.motion.timestamp_jitter = 0.5: must be in [0, 0.45]"},
       {[](LogOptions& o) { o.motion.initial_static_s = 3e7; },

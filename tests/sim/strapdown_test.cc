@@ -25,10 +25,10 @@ constexpr double kMg = kG * 1e-3;
 NavigationScenario TiltedTurning() {
   NavigationScenario s;
   s.speed_mps = 20.0;
-  s.turn_deg = 90.0;
-  s.turn_rate_dps = 30.0;
-  s.mount_roll_deg = 10.0;
-  s.mount_pitch_deg = -5.0;
+  s.turn_rad = DegToRad(90.0);
+  s.turn_rate_radps = DegToRad(30.0);
+  s.mount_roll_rad = DegToRad(10.0);
+  s.mount_pitch_rad = DegToRad(-5.0);
   return s;
 }
 
@@ -123,7 +123,7 @@ TEST(StrapdownTest, MatchesTheClosedFormHeadingOfAGyroScaleFactor) {
   const double s = 1e-2;
   NavigationScenario scenario;
   scenario.speed_mps = 10.0;
-  scenario.turn_deg = -90.0;  // a right turn: W < 0
+  scenario.turn_rad = DegToRad(-90.0);  // a right turn: W < 0
   const CalibrationModel correction = CalibrationModel::FromParts(
       Vector3d(0.0, 0.0, s), Vector3d::Zero(), Vector3d::Zero());
   const std::vector<double> durations = {60.0};
@@ -147,15 +147,16 @@ TEST(StrapdownTest, RejectsABadScenario) {
     double value;
     std::string name;
   };
-  const Case cases[] = {{&NavigationScenario::speed_mps, -1.0, "speed_mps"},
-                        {&NavigationScenario::speed_mps, inf, "speed_mps"},
-                        {&NavigationScenario::turn_deg, nan, "turn_deg"},
-                        {&NavigationScenario::turn_rate_dps, 0.0, "turn_rate_dps"},
-                        {&NavigationScenario::turn_rate_dps, -30.0, "turn_rate_dps"},
-                        {&NavigationScenario::mount_roll_deg, 90.0, "mount_roll_deg"},
-                        {&NavigationScenario::mount_pitch_deg, -95.0, "mount_pitch_deg"},
-                        {&NavigationScenario::gravity_mps2, 0.0, "gravity_mps2"},
-                        {&NavigationScenario::gravity_mps2, nan, "gravity_mps2"}};
+  const Case cases[] = {
+      {&NavigationScenario::speed_mps, -1.0, "speed_mps"},
+      {&NavigationScenario::speed_mps, inf, "speed_mps"},
+      {&NavigationScenario::turn_rad, nan, "turn_rad"},
+      {&NavigationScenario::turn_rate_radps, 0.0, "turn_rate_radps"},
+      {&NavigationScenario::turn_rate_radps, -0.5, "turn_rate_radps"},
+      {&NavigationScenario::mount_roll_rad, std::numbers::pi / 2, "mount_roll_rad"},
+      {&NavigationScenario::mount_pitch_rad, -1.7, "mount_pitch_rad"},
+      {&NavigationScenario::gravity_mps2, 0.0, "gravity_mps2"},
+      {&NavigationScenario::gravity_mps2, nan, "gravity_mps2"}};
   const std::vector<double> durations = {10.0};
   std::vector<Vector3d> errors(1);
   for (const Case& c : cases) {

@@ -5,6 +5,7 @@
 #include <benchmark/benchmark.h>
 
 #include "experiments/config/study_config.h"
+#include "experiments/config/study_yaml.h"
 #include "experiments/engine/block_codec.h"
 #include "experiments/engine/integration_trial.h"
 #include "experiments/engine/monte_carlo.h"
@@ -60,8 +61,8 @@ void BM_IntegrationTrialLogImu(benchmark::State& state) {
   o.positions = config.positions;
   o.samples_per_position = config.samples_per_position;
   o.sample_rate_hz = config.sample_rate_hz;
-  o.motion = {config.log.initial_static_s, config.log.motion_s, config.log.handheld_deg,
-              config.log.twist_deg, config.log.timestamp_jitter};
+  o.motion = {config.log.initial_static_s, config.log.motion_s, config.log.handheld_rad,
+              config.log.twist_rad, config.log.timestamp_jitter};
   std::uint64_t trial = 0;
   for (auto _ : state) {
     benchmark::DoNotOptimize(RunIntegrationTrial(design, config.seed, trial++));

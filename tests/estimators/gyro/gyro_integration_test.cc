@@ -45,8 +45,8 @@ sim::LogOptions ImuLog(const ImuSetup& setup) {
   o.sample_rate_hz = setup.fs;
   o.motion = {.initial_static_s = 30.0,
               .motion_s = 2.0,
-              .handheld_deg = 5.0,
-              .twist_deg = 45.0,
+              .handheld_rad = DegToRad(5.0),
+              .twist_rad = DegToRad(45.0),
               .timestamp_jitter = 0.1};
   return o;
 }

@@ -74,8 +74,8 @@ double WorstMoveError(double fs) {
   o.sample_rate_hz = fs;
   o.motion = {.initial_static_s = 0.0,
               .motion_s = 1.5,
-              .handheld_deg = 8.0,
-              .twist_deg = 60.0,
+              .handheld_rad = DegToRad(8.0),
+              .twist_rad = DegToRad(60.0),
               .timestamp_jitter = 0.45};
   const sim::LogTrajectory trajectory(o, 5);
   const sim::SyntheticLog log = sim::GenerateLog(o, 5);

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "estimators/base/units.h"
+#include "experiments/config/study_yaml.h"
 #include "sim/sensor_truth.h"
 #include "tests/experiments/calibration/simulated_calibration.h"
 

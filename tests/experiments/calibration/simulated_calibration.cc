@@ -5,6 +5,7 @@
 #include "estimators/base/units.h"
 #include "experiments/calibration/calibration_file.h"
 #include "experiments/commands/simulate_log_command.h"
+#include "experiments/config/study_yaml.h"
 #include "sim/sensor_truth.h"
 #include "tests/experiments/test_files.h"
 
@@ -71,7 +72,8 @@ StudyConfig ExampleStudy(const std::string& file,
 }
 
 SimulatedRecording SimulateRecording(const StudyConfig& config, std::uint64_t seed) {
-  const SimulatedLogFiles files = SimulateLog(config, seed, "made by: a test");
+  const SimulatedLogFiles files =
+      SimulateLog(config, "test.yaml", seed, "made by: a test");
   SimulatedRecording r{files.log, json::parse(files.truth_json), {}};
   r.log = ParseRecordedLog(r.text, "imu.csv", {"0,1,2,3", "0,4,5,6"});
   return r;

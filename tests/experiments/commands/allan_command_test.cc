@@ -11,8 +11,10 @@
 #include <string>
 #include <vector>
 
+#include "estimators/base/config_error.h"
 #include "experiments/config/parameter_labels.h"
 #include "experiments/config/study_config.h"
+#include "experiments/config/study_yaml.h"
 #include "tests/experiments/test_files.h"
 
 namespace mpcal::experiments::testing {

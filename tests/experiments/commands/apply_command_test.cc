@@ -28,7 +28,8 @@ TEST(ApplyCommand, CorrectsTheCalibrationsColumnsOnly) {
   const TempDir dir = FreshTempDir("apply_columns");
   fs::create_directories(dir.path());
   const StudyConfig study = ExampleStudy("log_turntable.yaml");
-  const SimulatedLogFiles files = SimulateLog(study, study.seed, "made by: a test");
+  const SimulatedLogFiles files =
+      SimulateLog(study, "test.yaml", study.seed, "made by: a test");
   WriteFileAtomically(dir / "imu.csv", files.log);
   CalibrateArgs c;
   c.log = (dir / "imu.csv").string();

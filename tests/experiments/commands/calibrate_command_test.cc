@@ -16,6 +16,7 @@
 #include "estimators/base/units.h"
 #include "experiments/calibration/calibration_file.h"
 #include "experiments/commands/simulate_log_command.h"
+#include "experiments/config/study_yaml.h"
 #include "experiments/studies/sensor_setup.h"
 #include "sim/position_set.h"
 #include "tests/experiments/calibration/simulated_calibration.h"
@@ -34,7 +35,8 @@ const std::vector<std::string> kShortHandheld = {
 // Writes one simulated log as `mpcal simulate-log` does, into dir/imu.csv and
 // dir/truth.json; returns the log's path.
 fs::path WriteSimulatedLog(const fs::path& dir, const StudyConfig& study) {
-  const SimulatedLogFiles files = SimulateLog(study, study.seed, "made by: a test");
+  const SimulatedLogFiles files =
+      SimulateLog(study, "test.yaml", study.seed, "made by: a test");
   fs::create_directories(dir);
   WriteFileAtomically(dir / "imu.csv", files.log);
   WriteFileAtomically(dir / "truth.json", files.truth_json);

@@ -10,6 +10,7 @@
 
 #include "estimators/design/design_scores.h"
 #include "experiments/config/study_config.h"
+#include "experiments/config/study_yaml.h"
 #include "experiments/output/summary.h"
 #include "experiments/studies/sensor_setup.h"
 #include "experiments/studies/study_bound.h"

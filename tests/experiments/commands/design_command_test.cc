@@ -13,10 +13,12 @@
 #include <string>
 #include <vector>
 
+#include "estimators/base/config_error.h"
 #include "estimators/base/units.h"
 #include "estimators/design/design_scores.h"
 #include "estimators/model/unit_vector.h"
 #include "experiments/config/study_config.h"
+#include "experiments/config/study_yaml.h"
 #include "sim/position_set.h"
 #include "tests/experiments/test_files.h"
 

@@ -1,4 +1,4 @@
-// The schema-driven YAML readers, on small documents of their own: each reader's
+// The YAML readers, on small documents of their own: each reader's
 // value, and each failure's exact message (place, key, value, constraint).
 #include "experiments/config/config_yaml.h"
 
@@ -14,12 +14,10 @@
 namespace mpcal::experiments::config_yaml {
 namespace {
 
-// A document of `text` named "t.yaml", with `overrides` applied (to `schema`).
+// A document of `text` named "t.yaml"; `overrides` name the keys given outside it.
 struct Doc {
-  explicit Doc(const std::string& text, std::span<const KeySchema> schema = {},
-               const std::vector<std::string>& overrides = {})
-      : root(YAML::Load(text)),
-        document("t.yaml", root, ApplyOverrides(root, overrides, schema, "t.yaml")) {}
+  explicit Doc(const std::string& text, std::vector<Override> overrides = {})
+      : root(YAML::Load(text)), document("t.yaml", root, std::move(overrides)) {}
   Field Child(std::string_view key) const { return document.Root().Child(key); }
 
   YAML::Node root;
@@ -122,86 +120,35 @@ TEST(ConfigYaml, ReadChoice) {
             "t.yaml: key 'e': missing (required)");
 }
 
-constexpr KeySchema kInner[] = {{.name = "sigma"}, {.name = "tau", .required = false}};
-constexpr KeySchema kSchema[] = {
-    {.name = "rate"},
-    {.name = "mode", .required = false},
-    {.name = "noise", .children = kInner},
-};
-
-TEST(ConfigYaml, CheckKeys) {
-  const auto check = [](const std::string& text) {
-    const Doc d(text);
-    CheckKeys(d.document.Root(), kSchema);
-  };
-  check("rate: 1\nnoise:\n  sigma: 2\n");
-  check("rate: 1\nmode: x\nnoise: {sigma: 2, tau: 3}\n");
-  EXPECT_EQ(ErrorOf([&] { check("rate: 1\nnoise:\n  sigm: 2\n"); }),
-            "t.yaml:3: unknown key 'noise.sigm'; did you mean 'sigma'?");
-  EXPECT_EQ(ErrorOf([&] { check("rate: 1\nnoise:\n  sigma: 2\nvolume: 3\n"); }),
-            "t.yaml:4: unknown key 'volume'; expected one of: rate, mode, noise");
-  EXPECT_EQ(ErrorOf([&] { check("rate: 1\nrate: 2\nnoise:\n  sigma: 2\n"); }),
-            "t.yaml:2: key 'rate' is given twice");
-  EXPECT_EQ(ErrorOf([&] { check("rate: 1\nnoise:\n  tau: 2\n"); }),
-            "t.yaml:2: key 'noise.sigma': missing (required)");
-  EXPECT_EQ(ErrorOf([&] { check("noise:\n  sigma: 2\n"); }),
-            "t.yaml: key 'rate': missing (required)");
-  EXPECT_EQ(ErrorOf([&] { check("rate: 1\nnoise:\n"); }),
-            "t.yaml:2: key 'noise': the section is empty");
-  EXPECT_EQ(ErrorOf([&] { check("rate: 1\nnoise: 5\n"); }),
-            "t.yaml:2: key 'noise': value '5': expected a map of keys");
-}
-
-TEST(ConfigYaml, ApplyOverrides) {
-  const Doc d("rate: 1\n", kSchema, {"rate=-2", "noise.sigma=[1, 2]", "mode=fast"});
-  EXPECT_EQ(d.root["rate"].as<double>(), -2.0);
-  EXPECT_EQ(d.root["noise"]["sigma"].size(), 2u);  // the section was created
-  EXPECT_EQ(d.root["mode"].as<std::string>(), "fast");
-  // A value an override wrote is placed at the override.
+// A key given outside the file is placed at the override that gave it.
+TEST(ConfigYaml, OverridesArePlacedAtTheOverride) {
+  const Doc d("rate: -2\nnoise: {sigma: [1, 2]}\n",
+              {{"rate=-2", "rate"}, {"noise.sigma=[1, 2]", "noise.sigma"}});
   EXPECT_EQ(ErrorOf([&] { ReadNumber(d.Child("rate"), kPositive); }),
             "t.yaml: override 'rate=-2': key 'rate': value '-2' must be > 0");
   EXPECT_EQ(ErrorOf([&] { ReadNumber(d.Child("noise").Child("sigma"), kAnyFinite); }),
             "t.yaml: override 'noise.sigma=[1, 2]': key 'noise.sigma': value '[1, 2]': "
             "expected a number");
-  // A key is overridden once: a second override of it, of its section or of a key
-  // in it would replace the first unread.
-  EXPECT_EQ(ErrorOf([] {
-              Doc("rate: 1\n", kSchema, {"rate=0x10", "rate=3"});
-            }),
-            "t.yaml: override 'rate=3': key 'rate' is also set by override 'rate=0x10' "
-            "(--trials, --seed and --write-trials are overrides too): give each key "
-            "once");
-  EXPECT_NE(ErrorOf([] {
-              Doc("rate: 1\n", kSchema, {"noise={sigma: 1}", "noise.sigma=2"});
-            }).find("key 'noise.sigma' is also set by override 'noise={sigma: 1}'"),
-            std::string::npos);
-  EXPECT_NE(ErrorOf([] {
-              Doc("rate: 1\n", kSchema, {"noise.sigma=2", "noise={sigma: 1}"});
-            }).find("key 'noise' is also set by override 'noise.sigma=2'"),
-            std::string::npos);
-  EXPECT_EQ(Doc("rate: 1\n", kSchema, {"noise.sigma=2", "noise.tau=3"})
-                .root["noise"]["tau"]
-                .as<int>(),
-            3);
+}
 
-  const auto fails = [](const std::string& override_text) {
-    return ErrorOf([&] { Doc("rate: 1\nmode: 4\n", kSchema, {override_text}); });
-  };
-  EXPECT_EQ(fails("rate"), "t.yaml: override 'rate': expected key.path=value");
-  EXPECT_EQ(fails("rat=1"),
-            "t.yaml: override 'rat=1': unknown key 'rat'; did you mean 'rate'?");
-  EXPECT_EQ(fails("noise.sigm=1"),
-            "t.yaml: override 'noise.sigm=1': unknown key 'noise.sigm'; did you mean "
-            "'sigma'?");
-  EXPECT_EQ(fails("rate.x=1"),
-            "t.yaml: override 'rate.x=1': key 'rate' is a value, not a section");
-  EXPECT_EQ(fails("noise..sigma=1"),
-            "t.yaml: override 'noise..sigma=1': empty key in the path");
-  EXPECT_TRUE(
-      fails("rate=[1,")
-          .starts_with("t.yaml: override 'rate=[1,': the value is not valid YAML: "));
-  EXPECT_EQ(ErrorOf([] { Doc("rate: 1\nnoise: 4\n", kSchema, {"noise.sigma=1"}); }),
-            "t.yaml: override 'noise.sigma=1': 'noise' in the file is not a section");
+// Without a source, a message is the key's alone (a value read outside a file).
+TEST(ConfigYaml, NoSourceNoPlace) {
+  const YAML::Node node = YAML::Load("abc");
+  const Document document("", node, {});
+  const Field field(&document, node, "trials", YAML::Mark::null_mark(),
+                    YAML::Mark::null_mark());
+  EXPECT_EQ(ErrorOf([&] { ReadNumber(field, kAnyFinite); }),
+            "key 'trials': value 'abc': expected a number");
+}
+
+TEST(ConfigYaml, MessagesOfAChoiceAndARange) {
+  const std::string_view modes[] = {"aggregate", "raw"};
+  EXPECT_EQ(ChoiceMessage("agregate", modes),
+            "must be one of aggregate, raw; did you mean 'aggregate'?");
+  EXPECT_EQ(ChoiceMessage("xyz", modes), "must be one of aggregate, raw");
+  EXPECT_EQ(IntegerRangeText(1, 10), "must be an integer in [1, 10]");
+  EXPECT_EQ(IntegerRangeText(0, std::numeric_limits<std::int64_t>::max()),
+            "must be an integer >= 0");
 }
 
 TEST(ConfigYaml, EditDistance) {
@@ -229,7 +176,6 @@ TEST(ConfigYaml, SuggestName) {
   // Ties go to the first candidate.
   EXPECT_EQ(SuggestName("ab", std::vector<std::string_view>{"aa", "bb"}),
             "; did you mean 'aa'?");
-  EXPECT_EQ(SuggestKey("mod", kSchema), "; did you mean 'mode'?");
 }
 
 }  // namespace

@@ -15,8 +15,10 @@
 #include <string>
 #include <vector>
 
+#include "estimators/base/config_error.h"
 #include "experiments/config/published_table.h"
 #include "experiments/config/study_config.h"
+#include "experiments/config/study_yaml.h"
 #include "tests/experiments/test_files.h"
 
 namespace mpcal::experiments {
@@ -44,13 +46,23 @@ std::string EscapedFrom(const std::function<void()>& parse) {
   return "";
 }
 
+// And a study accepted reads back as itself once written (the fuzzer's property).
 TEST(FuzzRegressions, StudyConfigInputsParseOrThrowConfigError) {
   const std::vector<fs::path> files = testing::FuzzInputs("study_config");
   ASSERT_FALSE(files.empty()) << "no input replayed: the seed corpus is missing";
+  int accepted = 0;
   for (const fs::path& file : files) {
     const std::string text = ReadBytes(file);
-    EXPECT_EQ(EscapedFrom([&] { ParseStudyConfig(text, "<fuzz>"); }), "") << file;
+    EXPECT_EQ(EscapedFrom([&] {
+                const StudyConfig study = ParseStudyConfig(text, "<fuzz>");
+                ++accepted;
+                EXPECT_EQ(ParseStudyConfig(WriteStudyYaml(study), "<written>"), study)
+                    << file;
+              }),
+              "")
+        << file;
   }
+  EXPECT_GT(accepted, 0) << "no input was a study: the round trip was not tried";
 }
 
 TEST(FuzzRegressions, PublishedTableInputsParseOrThrowConfigError) {

@@ -8,7 +8,9 @@
 #include <string>
 #include <vector>
 
+#include "estimators/base/config_error.h"
 #include "experiments/config/study_config.h"
+#include "experiments/config/study_yaml.h"
 #include "tests/experiments/test_files.h"
 
 namespace mpcal::experiments::testing {
@@ -65,8 +67,9 @@ TEST_F(StudyConfigCounts, TheFilesCountsNeedNoSamplesPerPosition) {
       ParseStudyConfig(Study("monte_carlo", "positions: " + counted_ + "\n", ""), "t");
   EXPECT_EQ(c.samples_per_position, 0);
   EXPECT_EQ(c.positions.samples, (std::vector<int>{4100, 300, 12, 4100, 7, 1}));
-  ASSERT_EQ(c.inputs.size(), 1u);
-  EXPECT_EQ(c.inputs[0].first, counted_);
+  const auto inputs = StudyInputs(c);
+  ASSERT_EQ(inputs.size(), 1u);
+  EXPECT_EQ(inputs[0].first, counted_);
 }
 
 TEST_F(StudyConfigCounts, SamplesPerPositionBesidesTheFilesCountsIsRefused) {

@@ -9,6 +9,8 @@
 #include <utility>
 #include <vector>
 
+#include "estimators/base/config_error.h"
+#include "experiments/config/study_yaml.h"
 #include "tests/experiments/test_files.h"
 
 namespace mpcal::experiments::testing {
@@ -98,7 +100,6 @@ TEST(UnitConversion, MatchesTheDefinitions) {
 // EXPECT_DOUBLE_EQ (4 ulp): the parser and the test may multiply in another order.
 TEST(StudyConfig, ExampleFileParsesToSi) {
   const StudyConfig c = LoadStudyConfig(ConfigsDir() + "example.yaml");
-  EXPECT_EQ(c.source, ConfigsDir() + "example.yaml");
   EXPECT_EQ(c.kind(), StudyKind::kMonteCarlo);
   EXPECT_EQ(StudyKindName(c.kind()), "monte_carlo");
   EXPECT_EQ(c.name, "example");
@@ -171,7 +172,7 @@ TEST(StudyConfig, PopulationSpecAndNavigationAreReadAndChecked) {
   EXPECT_DOUBLE_EQ(*c.sensors[1].spec[estimators::kSfZ], 0.0106);
   ASSERT_TRUE(c.navigation);
   EXPECT_EQ(c.navigation->durations_s.size(), 10u);
-  EXPECT_DOUBLE_EQ(c.navigation->mount_roll_deg, 20.0);
+  EXPECT_DOUBLE_EQ(RadToDeg(c.navigation->mount_roll_rad), 20.0);
   // A draw that could leave the model's domain (|mean| + 8.57 SD >= 0.5).
   ExpectHasAll(ErrorOf(text, {"accelerometer.population_sd.scale_factor=[0.06, 0, 0]"}),
                {"accelerometer.population_sd.scale_factor", "8.57"});
@@ -519,11 +520,8 @@ TEST(StudyConfigOverrides, ScalarListAndNested) {
   EXPECT_EQ(c.positions.directions.size(), 3u);
   EXPECT_DOUBLE_EQ(c.sensors[0].noise.white_sigma, 1.0 * 9.80665e-3);
   EXPECT_EQ(c.sensors[1].method, Method::kSixPosition);
-  // The resolved tree records the overrides and parses to the same study.
-  const StudyConfig again = ParseStudyConfig(c.resolved_yaml, "resolved");
-  EXPECT_EQ(again.trials, 10);
-  EXPECT_EQ(again.positions.directions, c.positions.directions);
-  EXPECT_EQ(again.sensors[0].noise.white_sigma, c.sensors[0].noise.white_sigma);
+  // The study written records the overrides and reads back as the same study.
+  EXPECT_EQ(ParseStudyConfig(WriteStudyYaml(c), "written"), c);
 }
 
 // `mpcal run --trials 10 --set trials=0x10` ran 10 trials and never read 0x10.
@@ -615,9 +613,15 @@ TEST(StudyConfigNoise, EveryKeyConvertsToSi) {
   text += "transition_s: 2.5\n";
   const StudyConfig c = ParseStudyConfig(text, "test.yaml");
   EXPECT_EQ(c.transition_s, 2.5);
+  // The density as stated (a change of sample_rate_hz changes the per-sample sigma),
+  // and its per-sample sigma where the bounds and generators take it.
   const sim::NoiseModel& a = c.sensors[0].noise;
-  EXPECT_DOUBLE_EQ(a.white_sigma, 0.15 * 9.80665e-3 * std::sqrt(819.2));
-  EXPECT_EQ(a.white_density_per_sqrt_hz, 0.0);
+  EXPECT_EQ(a.white_sigma, 0.0);
+  EXPECT_DOUBLE_EQ(a.white_density_per_sqrt_hz, 0.15 * 9.80665e-3);
+  EXPECT_DOUBLE_EQ(PerSampleNoise(c.sensors[0], c.sample_rate_hz).white_sigma,
+                   0.15 * 9.80665e-3 * std::sqrt(819.2));
+  EXPECT_EQ(PerSampleNoise(c.sensors[0], c.sample_rate_hz).white_density_per_sqrt_hz,
+            0.0);
   EXPECT_DOUBLE_EQ(a.bias_instability_sigma, 0.05 * 9.80665e-3);
   EXPECT_EQ(a.bias_instability_tau_s, 100.0);
   EXPECT_DOUBLE_EQ(a.random_walk_per_sqrt_s, 0.002 * 9.80665e-3);

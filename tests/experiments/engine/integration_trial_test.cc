@@ -34,8 +34,8 @@ IntegrationDesign HandheldDesign() {
   o.sample_rate_hz = 100.0;
   o.motion = {.initial_static_s = 30.0,
               .motion_s = 2.0,
-              .handheld_deg = 5.0,
-              .twist_deg = 30.0,
+              .handheld_rad = DegToRad(5.0),
+              .twist_rad = DegToRad(30.0),
               .timestamp_jitter = 0.1};
   return d;
 }

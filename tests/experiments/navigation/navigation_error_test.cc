@@ -53,14 +53,14 @@ ParamVector Angles(const Vector3d& theta) {
 sim::NavigationScenario Level(double speed_mps = 0.0, double turn_deg = 0.0) {
   sim::NavigationScenario s;
   s.speed_mps = speed_mps;
-  s.turn_deg = turn_deg;
+  s.turn_rad = DegToRad(turn_deg);
   return s;
 }
 
 sim::NavigationScenario TiltedTurning() {
   sim::NavigationScenario s = Level(20.0, 90.0);
-  s.mount_roll_deg = 10.0;
-  s.mount_pitch_deg = -5.0;
+  s.mount_roll_rad = DegToRad(10.0);
+  s.mount_pitch_rad = DegToRad(-5.0);
   return s;
 }
 

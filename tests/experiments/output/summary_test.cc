@@ -247,7 +247,8 @@ TEST(Summary, CsvHasTheColumnsInOrderAndNineDigitNumbers) {
 
   std::ostringstream led;
   WriteSummaryCsv(led, rows,
-                  {"samples_per_position", std::vector<std::string>(9, "4100")});
+                  {.names = {"samples_per_position"},
+                   .cells = std::vector<std::vector<std::string>>(9, {"4100"})});
   const std::vector<std::string> led_lines = Lines(led.str());
   EXPECT_EQ(led_lines[0], std::string("samples_per_position,") + kHeader);
   EXPECT_EQ(led_lines[1], "4100," + lines[1]);

@@ -27,7 +27,8 @@ constexpr char kColumns[] =
 TEST(TrialsCsv, HeaderWithAndWithoutLeadingColumns) {
   std::ostringstream plain, led;
   WriteTrialsCsvHeader(plain);
-  WriteTrialsCsvHeader(led, "value,method");
+  const std::vector<std::string> names = {"value", "method"};
+  WriteTrialsCsvHeader(led, names);
   EXPECT_EQ(plain.str(), std::string(kColumns) + "\n");
   EXPECT_EQ(led.str(), std::string("value,method,") + kColumns + "\n");
 }
@@ -53,7 +54,7 @@ TEST(TrialsCsv, AConvergedAndAFailedRow) {
             "17,gyroscope,converged,4,0.001,-0.002,0.5,0.05,-1,0,0.02,0.125,-3\n");
   std::ostringstream failed;
   WriteTrialsCsvRow(failed, Record(18, estimators::Status::kMaxIterations),
-                    sim::SensorKind::kGyroscope, "0.1,mspm");
+                    sim::SensorKind::kGyroscope, std::vector<std::string>{"0.1", "mspm"});
   EXPECT_EQ(failed.str(), "0.1,mspm,18,gyroscope,max_iterations,4,,,,,,,,,\n");
   // The accelerometer's bias in mg.
   TrialRecord a = Record(0, estimators::Status::kConverged);
@@ -68,7 +69,7 @@ TEST(TrialsCsv, AConvergedAndAFailedRow) {
 std::string Row(int trial) {
   std::ostringstream out;
   WriteTrialsCsvRow(out, Record(trial, estimators::Status::kConverged),
-                    sim::SensorKind::kGyroscope, "4100");
+                    sim::SensorKind::kGyroscope, std::vector<std::string>{"4100"});
   return out.str();
 }
 
@@ -81,7 +82,7 @@ TEST(TrialsCsvFile, WritesFlushesAndCommits) {
   const TempDir dir = FreshTempDir("trials_commit");
   fs::create_directories(dir);
   const fs::path path = dir / "trials.csv";
-  TrialsCsvFile file(path, "samples_per_position");
+  TrialsCsvFile file(path, std::vector<std::string>{"samples_per_position"});
   const std::string header = std::string("samples_per_position,") + kColumns + "\n";
   EXPECT_EQ(file.Flush(), static_cast<std::int64_t>(header.size()));
   EXPECT_EQ(ReadFile(dir / "trials.csv.partial"), header);
@@ -107,7 +108,7 @@ TEST(TrialsCsvFile, ResumesFromTheRecordedLengthAndDigest) {
   std::int64_t bytes = 0;
   std::string digest;
   {
-    TrialsCsvFile file(path, "samples_per_position");
+    TrialsCsvFile file(path, std::vector<std::string>{"samples_per_position"});
     file.Write(Row(0));
     bytes = file.Flush();
     digest = file.Sha256Hex();

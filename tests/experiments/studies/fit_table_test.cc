@@ -10,8 +10,10 @@
 #include <sstream>
 #include <vector>
 
+#include "estimators/base/config_error.h"
 #include "experiments/config/parameter_labels.h"
 #include "experiments/config/published_table.h"
+#include "experiments/config/study_yaml.h"
 #include "experiments/output/summary.h"
 #include "experiments/studies/sensor_setup.h"
 
@@ -102,8 +104,8 @@ TEST(FitTable, OverridesUseTheStudysWhiteNoiseKey) {
   EXPECT_EQ(overrides[1].rfind("gyroscope.noise.white_sigma_dps=", 0), 0u)
       << overrides[1];
   const StudyConfig fitted = ParseStudyConfig(yaml, "density.yaml", overrides);
-  EXPECT_NEAR(fitted.sensors[0].noise.white_sigma, MilliGToMps2(5.5),
-              MilliGToMps2(5.5e-6));
+  EXPECT_NEAR(PerSampleNoise(fitted.sensors[0], fitted.sample_rate_hz).white_sigma,
+              MilliGToMps2(5.5), MilliGToMps2(5.5e-6));
 }
 
 // Cells scattered as Monte Carlo estimates over M = 500 trials would be (log sd

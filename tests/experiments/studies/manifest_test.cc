@@ -14,6 +14,7 @@
 
 #include "estimators/base/digest.h"
 #include "experiments/config/study_config.h"
+#include "experiments/config/study_yaml.h"
 #include "experiments/output/build_info.h"
 #include "experiments/studies/run_study.h"
 #include "sim/position_set.h"
@@ -68,6 +69,7 @@ RunStudyOptions Options(const fs::path& dir) {
   o.threads = 2;
   o.block_size = 64;
   o.command_line = "mpcal run 'the study.yaml' --threads 2";
+  o.study_source = "the study.yaml";
   return o;
 }
 
@@ -118,24 +120,13 @@ void ExpectTheBuild(const json& m) {
   }
 }
 
-// config_resolved is a study file of its own: it parses back to the same study, and
-// resolving it again gives the same text.
+// config_resolved is a study file of its own: it reads back as the same study, and
+// writing that again gives the same text.
 void ExpectTheResolvedStudy(const json& m, const StudyConfig& config) {
-  const StudyConfig back =
-      ParseStudyConfig(m.at("config_resolved").get<std::string>(), "resolved.yaml");
-  EXPECT_EQ(back.resolved_yaml, config.resolved_yaml);
-  EXPECT_EQ(back.kind(), config.kind());
-  EXPECT_EQ(back.name, config.name);
-  EXPECT_EQ(back.seed, config.seed);
-  EXPECT_EQ(back.trials, config.trials);
-  EXPECT_EQ(back.positions.directions, config.positions.directions);
-  EXPECT_EQ(back.samples_per_position, config.samples_per_position);
-  EXPECT_EQ(back.sample_rate_hz, config.sample_rate_hz);
-  ASSERT_EQ(back.sensors.size(), config.sensors.size());
-  for (std::size_t s = 0; s < back.sensors.size(); ++s) {
-    EXPECT_EQ(back.sensors[s].truth.xi(), config.sensors[s].truth.xi());
-    EXPECT_EQ(back.sensors[s].noise.white_sigma, config.sensors[s].noise.white_sigma);
-  }
+  const std::string text = m.at("config_resolved").get<std::string>();
+  const StudyConfig back = ParseStudyConfig(text, "resolved.yaml");
+  EXPECT_EQ(back, config);
+  EXPECT_EQ(WriteStudyYaml(back), text);
 }
 
 // The times: this invocation's wall time, all invocations' together, and the

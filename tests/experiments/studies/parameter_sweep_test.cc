@@ -7,7 +7,10 @@
 #include <numbers>
 #include <sstream>
 
+#include "estimators/base/config_error.h"
 #include "experiments/config/study_config.h"
+#include "experiments/config/study_yaml.h"
+#include "experiments/config/sweep_points.h"
 #include "experiments/studies/run_study.h"
 #include "tests/experiments/test_files.h"
 
@@ -52,7 +55,7 @@ void ExpectHas(const std::string& message, const std::string& part) {
 TEST(ParameterSweep, PointsCoverValuesTimesMethods) {
   const StudyConfig c = ParseStudyConfig(kStudy, "sweep.yaml");
   ASSERT_EQ(c.kind(), StudyKind::kParameterSweep);
-  EXPECT_EQ(c.As<ParameterSweepStudy>().column, "pose_error_deg");
+  EXPECT_EQ(SweepColumn(c.As<ParameterSweepStudy>()), "pose_error_deg");
   const std::vector<SweepPoint> points = ParameterSweepPoints(c);
   ASSERT_EQ(points.size(), 4u);
   EXPECT_EQ(points[1].value, "0");
@@ -86,7 +89,9 @@ TEST(ParameterSweep, WithoutMethodsTheSensorsKeepTheirOwn) {
   ASSERT_EQ(points.size(), 2u);
   EXPECT_FALSE(points[0].method.has_value());
   EXPECT_EQ(points[0].config.sensors[0].method, estimators::Method::kNorm);
-  ExpectHas(ErrorOf({}, text), "key 'gyroscope.method': missing");
+  ExpectHas(ErrorOf({}, text),
+            "key 'sweep.keys[1]': value 'gyroscope.rig.pose_error_deg' is a key of the "
+            "gyroscope, which the study has no section of");
 }
 
 TEST(ParameterSweep, BadSweepsNameTheKeyAndValue) {

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "experiments/config/study_config.h"
+#include "experiments/config/study_yaml.h"
 #include "experiments/engine/monte_carlo.h"
 #include "experiments/engine/population.h"
 #include "experiments/output/summary.h"

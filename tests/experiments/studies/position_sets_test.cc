@@ -8,6 +8,7 @@
 
 #include "estimators/base/config_error.h"
 #include "experiments/config/study_config.h"
+#include "experiments/config/study_yaml.h"
 #include "sim/position_set.h"
 #include "tests/experiments/test_files.h"
 

@@ -6,7 +6,9 @@
 #include <filesystem>
 #include <sstream>
 
+#include "estimators/base/config_error.h"
 #include "experiments/config/study_config.h"
+#include "experiments/config/study_yaml.h"
 #include "tests/experiments/test_files.h"
 
 namespace mpcal::experiments::testing {

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "experiments/config/study_config.h"
+#include "experiments/config/study_yaml.h"
 #include "experiments/studies/run_study.h"
 #include "sim/rig.h"
 #include "tests/experiments/test_files.h"

@@ -15,7 +15,9 @@
 #include <string>
 #include <vector>
 
+#include "estimators/base/config_error.h"
 #include "experiments/config/study_config.h"
+#include "experiments/config/study_yaml.h"
 #include "experiments/output/checkpoint_file.h"
 #include "experiments/studies/run_study.h"
 #include "tests/experiments/test_files.h"
@@ -58,7 +60,8 @@ TEST(BlockSizeFor, LongTrialsGetSmallBlocks) {
   };
   const auto block = [](std::vector<StudyConfig> configs) {
     std::vector<StudyPoint> points;
-    for (StudyConfig& c : configs) points.push_back({"", std::move(c)});
+    for (StudyConfig& c : configs)
+      points.push_back({.cells = {}, .config = std::move(c)});
     return BlockSizeFor(points);
   };
   const std::string table1 = "positions: cube26\nsamples_per_position: 4100\ntrials: 9";
@@ -155,7 +158,7 @@ TEST(StudyRun, AnInterruptedSweepReportsItsCompletePoints) {
   const std::vector<const PointResult*> complete = CompletePoints(run);
   ASSERT_EQ(complete.size(), 1u);
   const std::string report = ReadFile(dir / "report.md");
-  EXPECT_NE(report.find("**Interrupted**: 1 of 4 points complete (`0,mspm`)"),
+  EXPECT_NE(report.find("**Interrupted**: 1 of 4 points complete (`0, mspm`)"),
             std::string::npos)
       << report;
   EXPECT_EQ(report.find("| 0 | mpm |"), std::string::npos) << report;
@@ -215,8 +218,8 @@ TEST(StudyRun, AResumeAfterAnInputFileChangedIsRefusedNamingIt) {
   };
   write_set(0.0);
   const StudyConfig before = MonteCarlo({"positions=" + csv.string()});
-  ASSERT_EQ(before.inputs.size(), 1u);
-  EXPECT_EQ(before.inputs[0].first, csv.string());
+  ASSERT_EQ(StudyInputs(before).size(), 1u);
+  EXPECT_EQ(StudyInputs(before)[0].first, csv.string());
   RunUntil(before, dir / "out", 128);
   write_set(-0.0);  // the same directions, other bytes
   const std::string error =

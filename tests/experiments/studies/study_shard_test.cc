@@ -15,6 +15,7 @@
 
 #include "estimators/base/config_error.h"
 #include "experiments/config/study_config.h"
+#include "experiments/config/study_yaml.h"
 #include "experiments/studies/run_study.h"
 #include "tests/experiments/test_files.h"
 

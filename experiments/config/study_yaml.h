@@ -1,0 +1,41 @@
+#pragma once
+// A study file: YAML read into a study (StudyConfig) and written from one. Reading
+// turns the file's keys, the --set overrides and the command line's typed settings
+// into one patch (study_patch.h), applies it to an empty study and validates the
+// result; every message names the file and line (or the override) of the key. Read
+// -> write -> read is the identity.
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "estimators/base/config_error.h"
+#include "experiments/config/study_config.h"
+#include "experiments/config/study_patch.h"
+
+namespace mpcal::experiments {
+
+// Loads `path`, applies each --set override "key.path=value" (the value is YAML as a
+// user writes it: a scalar or a flow sequence such as [1, 0, 0]) and then each typed
+// setting of `settings` (--trials, --seed; an override of a key the file gives wins),
+// and validates. Throws ConfigError naming the file, line or override, and key.
+StudyConfig LoadStudyConfig(const std::string& path,
+                            const std::vector<std::string>& overrides = {},
+                            const StudyPatch& settings = {});
+// The same from text; `source` names it in messages.
+StudyConfig ParseStudyConfig(const std::string& yaml_text, std::string_view source,
+                             const std::vector<std::string>& overrides = {},
+                             const StudyPatch& settings = {});
+
+// The study as a study file, every key the schema's: required keys always, optional
+// ones where they differ from their default, numbers in each key's unit with every
+// digit they need to read back as the same value; `comment`'s lines first, as '#'
+// lines. A person reads it, and ParseStudyConfig gives the same study again.
+std::string WriteStudyYaml(const StudyConfig& study, std::string_view comment = "");
+
+// The value a user wrote for `key` (YAML text, as a --set value or a sweep value)
+// as the key takes it; KeyError naming the key when it is not of the key's type.
+SettingValue ReadValueText(const std::string& key, const std::string& text,
+                           StudyKind kind);
+
+}  // namespace mpcal::experiments
