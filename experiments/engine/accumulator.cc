@@ -1,10 +1,37 @@
 #include "experiments/engine/accumulator.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <stdexcept>
 
 namespace mpcal::experiments {
+namespace {
+
+// Merges the fields of `from` into those of `into`, each by its own rule: counts
+// add, leaves (moments, sketches) and states merge themselves, arrays element by
+// element, a list of cells cell by cell (an empty list takes the other's cells).
+struct MergeFields {
+  void operator()(const char*, std::int64_t& into, std::int64_t from) { into += from; }
+  template <class T>
+  requires requires(T& a, const T& b) { a.Merge(b); }
+  void operator()(const char*, T& into, const T& from) { into.Merge(from); }
+  template <class T, std::size_t N>
+  void operator()(const char* name, std::array<T, N>& into,
+                  const std::array<T, N>& from) {
+    for (std::size_t k = 0; k < N; ++k) (*this)(name, into[k], from[k]);
+  }
+  template <class T>
+  void operator()(const char* name, std::vector<T>& into, const std::vector<T>& from) {
+    if (into.empty()) into.resize(from.size());
+    if (!from.empty() && from.size() != into.size()) {
+      throw std::invalid_argument(std::string("Merge: ") + name + " differ in length");
+    }
+    for (std::size_t k = 0; k < from.size(); ++k) (*this)(name, into[k], from[k]);
+  }
+};
+
+}  // namespace
 
 void RunningMoments::Add(double x) {  // [Welford1962]
   ++count;
@@ -29,6 +56,12 @@ void RunningMoments::Merge(const RunningMoments& other) {  // [Chan1979]
 
 double RunningMoments::SampleVariance() const {
   return count < 2 ? 0.0 : m2 / static_cast<double>(count - 1);
+}
+
+bool RunningMoments::operator==(const RunningMoments& other) const {
+  return count == other.count &&
+         std::bit_cast<std::uint64_t>(mean) == std::bit_cast<std::uint64_t>(other.mean) &&
+         std::bit_cast<std::uint64_t>(m2) == std::bit_cast<std::uint64_t>(other.m2);
 }
 
 void SensorAccumulator::Add(const estimators::Estimate& estimate,
@@ -62,23 +95,13 @@ void SensorAccumulator::AddFrameRotation(const Eigen::Vector3d& error_rad) {
 }
 
 void SensorAccumulator::Merge(const SensorAccumulator& other) {
-  for (std::size_t j = 0; j < error.size(); ++j) {
-    error[j].Merge(other.error[j]);
-    squared_error[j].Merge(other.squared_error[j]);
-    abs_error[j].Merge(other.abs_error[j]);
-    within_spec[j] += other.within_spec[j];
-  }
-  all_within_spec += other.all_within_spec;
-  for (std::size_t a = 0; a < frame_rotation_error.size(); ++a) {
-    frame_rotation_error[a].Merge(other.frame_rotation_error[a]);
-    frame_rotation_squared_error[a].Merge(other.frame_rotation_squared_error[a]);
-    frame_rotation_abs_error[a].Merge(other.frame_rotation_abs_error[a]);
-  }
-  for (std::size_t s = 0; s < status_count.size(); ++s)
-    status_count[s] += other.status_count[s];
-  for (std::size_t k = 0; k < iteration_count.size(); ++k) {
-    iteration_count[k] += other.iteration_count[k];
-  }
+  MergeFields merge;
+  VisitFields(merge, *this, other);
+}
+
+void MagnitudeStatistics::Merge(const MagnitudeStatistics& other) {
+  MergeFields merge;
+  VisitFields(merge, *this, other);
 }
 
 std::int64_t SensorAccumulator::ok() const {
@@ -99,12 +122,8 @@ void StudyAccumulator::Merge(const StudyAccumulator& other) {
   if (!cells_agree) {
     throw std::invalid_argument("StudyAccumulator::Merge: navigation cells differ");
   }
-  for (std::size_t s = 0; s < sensors.size(); ++s) sensors[s].Merge(other.sensors[s]);
-  trials += other.trials;
-  if (navigation.empty()) navigation.resize(other.navigation.size());
-  for (std::size_t c = 0; c < other.navigation.size(); ++c) {
-    navigation[c].Merge(other.navigation[c]);
-  }
+  MergeFields merge;
+  VisitFields(merge, *this, other);
 }
 
 std::optional<std::string> AccumulatorInconsistency(const StudyAccumulator& a) {

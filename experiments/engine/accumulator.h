@@ -16,6 +16,7 @@
 
 #include "estimators/estimate.h"
 #include "experiments/engine/quantile_sketch.h"
+#include "experiments/engine/state_fields.h"
 
 namespace mpcal::experiments {
 
@@ -28,6 +29,8 @@ struct RunningMoments {
   void Add(double x);
   void Merge(const RunningMoments& other);
   double SampleVariance() const;  // m2 / (count - 1); 0 for count < 2
+  // The same bits (the engine promises bits: -0 is not +0 here).
+  bool operator==(const RunningMoments& other) const;
 };
 
 // The largest acceptable |xi_hat - xi| of each parameter [SI]; absent: no limit.
@@ -59,6 +62,22 @@ struct SensorAccumulator {
   std::array<std::int64_t, estimators::kNumParams> within_spec{};
   std::int64_t all_within_spec = 0;
 
+  // The field list (state_fields.h): Merge, the block codec and checkpoint.json
+  // walk it. A new statistic is a member, a line here and its rows in summary.h.
+  template <class V, class... S>
+  static void VisitFields(V& v, S&... s) {
+    v("error", s.error...);
+    v("squared_error", s.squared_error...);
+    v("status_count", s.status_count...);
+    v("iteration_count", s.iteration_count...);
+    v("frame_rotation_error", s.frame_rotation_error...);
+    v("frame_rotation_squared_error", s.frame_rotation_squared_error...);
+    v("abs_error", s.abs_error...);
+    v("frame_rotation_abs_error", s.frame_rotation_abs_error...);
+    v("within_spec", s.within_spec...);
+    v("all_within_spec", s.all_within_spec...);
+  }
+
   // Adds one fit; a failed fit is only counted, never enters the statistics.
   void Add(const estimators::Estimate& estimate, const estimators::ParamVector& truth,
            const SpecLimits& spec = {});
@@ -66,9 +85,10 @@ struct SensorAccumulator {
   void AddFrameRotation(const Eigen::Vector3d& error_rad);
   // Whether the frame rotation's moments hold anything.
   bool has_frame_rotation() const { return frame_rotation_error[0].count > 0; }
-  void Merge(const SensorAccumulator& other);
+  void Merge(const SensorAccumulator& other);  // every field by its own merge
   std::int64_t ok() const;
   std::int64_t failed() const;
+  bool operator==(const SensorAccumulator&) const = default;  // every field
 };
 
 // One statistic of a magnitude x (a position error [m]): the moments of x and of
@@ -83,10 +103,14 @@ struct MagnitudeStatistics {
     squared.Add(magnitude * magnitude);
     sketch.Add(magnitude);
   }
-  void Merge(const MagnitudeStatistics& other) {
-    moments.Merge(other.moments);
-    squared.Merge(other.squared);
-    sketch.Merge(other.sketch);
+  void Merge(const MagnitudeStatistics& other);
+  bool operator==(const MagnitudeStatistics&) const = default;
+
+  template <class V, class... S>
+  static void VisitFields(V& v, S&... s) {
+    v("moments", s.moments...);
+    v("squared", s.squared...);
+    v("sketch", s.sketch...);
   }
 };
 
@@ -100,7 +124,18 @@ struct StudyAccumulator {
   // experiments/navigation/navigation_cells.h; empty without a navigation section.
   std::vector<MagnitudeStatistics> navigation;
 
+  // Two sides with navigation cells must have as many (an empty side, one of no
+  // trials or of a study without a navigation section, takes the other's);
+  // std::invalid_argument otherwise.
   void Merge(const StudyAccumulator& other);
+  bool operator==(const StudyAccumulator&) const = default;
+
+  template <class V, class... S>
+  static void VisitFields(V& v, S&... s) {
+    v("trials", s.trials...);
+    v("sensors", s.sensors...);
+    v("navigation", s.navigation...);
+  }
 };
 
 // Whether the counts of an accumulator read from outside (a checkpoint, a shard, a
