@@ -20,21 +20,61 @@ void Put(T value, std::string& out) {
   out.append(bytes, sizeof(T));
 }
 
-void PutMoments(const RunningMoments& m, std::string& out) {
-  Put(m.count, out);
-  Put(m.mean, out);
-  Put(m.m2, out);
-}
+// Writes a state's fields in the order of its list (the layout of block_codec.h).
+class FieldWriter {
+ public:
+  // `states`: how many of an array of states the block has (its sensors).
+  FieldWriter(std::string& out, std::uint32_t states) : out_(out), states_(states) {}
 
-void PutSketch(const QuantileSketch& q, std::string& out) {
-  Put(static_cast<std::int64_t>(q.exact_values().size()), out);
-  for (const double v : q.exact_values()) Put(v, out);
-  Put(q.zero_count(), out);
-  Put(static_cast<std::int64_t>(q.bins().size()), out);
-  for (const QuantileSketch::Bin& b : q.bins()) {
-    Put(b.index, out);
-    Put(b.count, out);
+  void operator()(const char*, std::int64_t n) { Put(n, out_); }
+  void operator()(const char*, const RunningMoments& m) {
+    Put(m.count, out_);
+    Put(m.mean, out_);
+    Put(m.m2, out_);
   }
+  void operator()(const char*, const QuantileSketch& q) {
+    Put(static_cast<std::int64_t>(q.exact_values().size()), out_);
+    for (const double v : q.exact_values()) Put(v, out_);
+    Put(q.zero_count(), out_);
+    Put(static_cast<std::int64_t>(q.bins().size()), out_);
+    for (const QuantileSketch::Bin& b : q.bins()) {
+      Put(b.index, out_);
+      Put(b.count, out_);
+    }
+  }
+  template <HasFieldList T>
+  void operator()(const char*, const T& state) {
+    T::VisitFields(*this, state);
+  }
+  template <class T, std::size_t N>
+  void operator()(const char* name, const std::array<T, N>& fields) {
+    std::size_t n = N;
+    if constexpr (HasFieldList<T>) {
+      Put(states_, out_);
+      n = states_;
+    }
+    for (std::size_t k = 0; k < n; ++k) (*this)(name, fields[k]);
+  }
+  template <HasFieldList T>
+  void operator()(const char* name, const std::vector<T>& cells) {
+    Put(static_cast<std::uint64_t>(cells.size()), out_);
+    for (const T& c : cells) (*this)(name, c);
+  }
+
+ private:
+  std::string& out_;
+  std::uint32_t states_;
+};
+
+// The bytes of a default (empty) T: the fewest any T takes.
+template <HasFieldList T>
+std::size_t FewestBytes() {
+  static const std::size_t bytes = [] {
+    std::string out;
+    FieldWriter(out, 1)("", T{});
+    return out.size();
+  }();
+  return bytes;
 }
 
 // Reads the encoding front to back; every read checks that the bytes are there.
@@ -103,6 +143,63 @@ class Cursor {
   std::string_view bytes_;
 };
 
+// Reads a state's fields in the order of its list, each checked (Cursor).
+class FieldReader {
+ public:
+  explicit FieldReader(Cursor& in) : in_(in) {}
+
+  void operator()(const char* name, std::int64_t& n) { n = in_.Count(name); }
+  void operator()(const char*, RunningMoments& m) { m = in_.Moments(); }
+  void operator()(const char*, QuantileSketch& q) { q = in_.Sketch(); }
+  template <HasFieldList T>
+  void operator()(const char*, T& state) {
+    T::VisitFields(*this, state);
+  }
+  template <class T, std::size_t N>
+  void operator()(const char* name, std::array<T, N>& fields) {
+    std::size_t n = N;
+    if constexpr (HasFieldList<T>) {
+      states_ = in_.Get<std::uint32_t>(name);
+      if (states_ < 1 || states_ > N) {
+        Cursor::Fail("it has " + std::to_string(states_) + " " + name + ", not 1 or " +
+                     std::to_string(N));
+      }
+      n = states_;
+    }
+    for (std::size_t k = 0; k < n; ++k) (*this)(name, fields[k]);
+  }
+  template <HasFieldList T>
+  void operator()(const char* name, std::vector<T>& cells) {
+    const auto n = in_.Get<std::uint64_t>(name);
+    if (n > in_.left() / FewestBytes<T>()) {
+      Cursor::Fail(std::string("it ends inside ") + name);
+    }
+    cells.resize(static_cast<std::size_t>(n));
+    for (T& c : cells) (*this)(name, c);
+  }
+  // How many of the array of states the bytes held (the block's sensors).
+  std::uint32_t states() const { return states_; }
+
+ private:
+  Cursor& in_;
+  std::uint32_t states_ = 0;
+};
+
+// Release 0.1's encoding, as that release read it (block_codec.h): the sensor word's
+// bits say which parts follow. Frozen: a field added since is never read here.
+namespace release_0_1 {
+
+constexpr std::uint32_t kFrameRotationFlag = 0x100;
+constexpr std::uint32_t kSketchFlag = 0x200;
+constexpr std::uint32_t kNavigationFlag = 0x400;
+constexpr std::uint32_t kFlags = kFrameRotationFlag | kSketchFlag | kNavigationFlag;
+
+// Whether `word`, the first of an encoding, is a sensor word of release 0.1.
+bool IsSensorWord(std::uint32_t word) {
+  const std::uint32_t sensors = word & ~kFlags;
+  return sensors == 1 || sensors == 2;
+}
+
 SensorAccumulator GetSensor(Cursor& in, bool frame_rotation, bool sketches) {
   SensorAccumulator a;
   for (std::size_t k = 0; k < a.error.size(); ++k) {
@@ -140,6 +237,20 @@ std::vector<MagnitudeStatistics> GetNavigation(Cursor& in) {
   return out;
 }
 
+// The accumulator after the sensor word `word`; returns the block's sensors.
+std::uint32_t GetAccumulator(std::uint32_t word, Cursor& in, StudyAccumulator& a) {
+  const std::uint32_t sensors = word & ~kFlags;
+  a.trials = in.Count("the trials");
+  for (std::uint32_t s = 0; s < sensors; ++s) {
+    a.sensors[s] =
+        GetSensor(in, (word & kFrameRotationFlag) != 0, (word & kSketchFlag) != 0);
+  }
+  if ((word & kNavigationFlag) != 0) a.navigation = GetNavigation(in);
+  return sensors;
+}
+
+}  // namespace release_0_1
+
 TrialRecord GetRecord(Cursor& in, int sensors) {
   TrialRecord t;
   t.trial = in.Count("a record's trial");
@@ -156,48 +267,29 @@ TrialRecord GetRecord(Cursor& in, int sensors) {
   return t;
 }
 
+// The accumulator of either format; returns the block's sensors.
+std::uint32_t GetAccumulator(Cursor& in, StudyAccumulator& a) {
+  const auto word = in.Get<std::uint32_t>("the format version");
+  if (word == kBlockFormatVersion) {
+    FieldReader reader(in);
+    StudyAccumulator::VisitFields(reader, a);
+    return reader.states();
+  }
+  if (release_0_1::IsSensorWord(word)) return release_0_1::GetAccumulator(word, in, a);
+  Cursor::Fail("its format " + std::to_string(word) + " is neither version " +
+               std::to_string(kBlockFormatVersion) + " nor release 0.1's");
+}
+
 }  // namespace
 
 void AppendBlockResult(const BlockResult& result, int sensors, std::string& out) {
-  bool frame_rotation = false;
-  for (int s = 0; s < sensors; ++s) {
-    frame_rotation |=
-        result.accumulator.sensors[static_cast<std::size_t>(s)].has_frame_rotation();
+  if (sensors < 1 || sensors > kMaxSensors) {
+    throw std::invalid_argument(
+        "AppendBlockResult: sensors = " + std::to_string(sensors) + " (must be 1 or 2)");
   }
-  const bool navigation = !result.accumulator.navigation.empty();
-  Put(static_cast<std::uint32_t>(sensors) | (frame_rotation ? kFrameRotationFlag : 0u) |
-          kSketchFlag | (navigation ? kNavigationFlag : 0u),
-      out);
-  Put(result.accumulator.trials, out);
-  for (int s = 0; s < sensors; ++s) {
-    const SensorAccumulator& a = result.accumulator.sensors[static_cast<std::size_t>(s)];
-    for (std::size_t k = 0; k < a.error.size(); ++k) {
-      PutMoments(a.error[k], out);
-      PutMoments(a.squared_error[k], out);
-    }
-    for (const std::int64_t n : a.status_count) Put(n, out);
-    for (const std::int64_t n : a.iteration_count) Put(n, out);
-    if (frame_rotation) {
-      for (std::size_t k = 0; k < a.frame_rotation_error.size(); ++k) {
-        PutMoments(a.frame_rotation_error[k], out);
-        PutMoments(a.frame_rotation_squared_error[k], out);
-      }
-    }
-    for (const QuantileSketch& q : a.abs_error) PutSketch(q, out);
-    if (frame_rotation) {
-      for (const QuantileSketch& q : a.frame_rotation_abs_error) PutSketch(q, out);
-    }
-    for (const std::int64_t n : a.within_spec) Put(n, out);
-    Put(a.all_within_spec, out);
-  }
-  if (navigation) {
-    Put(static_cast<std::uint64_t>(result.accumulator.navigation.size()), out);
-    for (const MagnitudeStatistics& c : result.accumulator.navigation) {
-      PutMoments(c.moments, out);
-      PutMoments(c.squared, out);
-      PutSketch(c.sketch, out);
-    }
-  }
+  Put(kBlockFormatVersion, out);
+  FieldWriter writer(out, static_cast<std::uint32_t>(sensors));
+  StudyAccumulator::VisitFields(writer, result.accumulator);
   Put(static_cast<std::uint64_t>(result.records.size()), out);
   for (const TrialRecord& t : result.records) {
     Put(t.trial, out);
@@ -210,21 +302,8 @@ void AppendBlockResult(const BlockResult& result, int sensors, std::string& out)
 
 BlockResult DecodeBlockResult(std::string_view bytes) {
   Cursor in(bytes);
-  const auto word = in.Get<std::uint32_t>("the sensor count");
-  const bool frame_rotation = (word & kFrameRotationFlag) != 0;
-  const bool sketches = (word & kSketchFlag) != 0;
-  const bool navigation = (word & kNavigationFlag) != 0;
-  const std::uint32_t sensors =
-      word & ~(kFrameRotationFlag | kSketchFlag | kNavigationFlag);
-  if (sensors < 1 || sensors > static_cast<std::uint32_t>(kMaxSensors)) {
-    Cursor::Fail("it has " + std::to_string(sensors) + " sensors, not 1 or 2");
-  }
   BlockResult result;
-  result.accumulator.trials = in.Count("the trials");
-  for (std::uint32_t s = 0; s < sensors; ++s) {
-    result.accumulator.sensors[s] = GetSensor(in, frame_rotation, sketches);
-  }
-  if (navigation) result.accumulator.navigation = GetNavigation(in);
+  const std::uint32_t sensors = GetAccumulator(in, result.accumulator);
   if (const auto why = AccumulatorInconsistency(result.accumulator)) Cursor::Fail(*why);
   const auto records = in.Get<std::uint64_t>("the record count");
   const auto fits = static_cast<std::uint64_t>(result.accumulator.trials) * sensors;

@@ -6,9 +6,12 @@
 
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <limits>
 #include <stdexcept>
 #include <string>
+
+#include "tests/experiments/test_files.h"
 
 namespace mpcal::experiments {
 namespace {
@@ -37,11 +40,26 @@ BlockResult SomeBlock() {
 
 bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
+bool SameRecords(const std::vector<TrialRecord>& a, const std::vector<TrialRecord>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    if (a[k].trial != b[k].trial || a[k].sensor != b[k].sensor ||
+        a[k].status != b[k].status || a[k].iterations != b[k].iterations) {
+      return false;
+    }
+    for (int j = 0; j < estimators::kNumParams; ++j) {
+      if (!SameBits(a[k].xi[j], b[k].xi[j])) return false;
+    }
+  }
+  return true;
+}
+
 TEST(BlockCodec, ReadsBackEveryBit) {
   const BlockResult block = SomeBlock();
   std::string bytes;
   AppendBlockResult(block, 2, bytes);
   const BlockResult back = DecodeBlockResult(bytes);
+  EXPECT_EQ(back.accumulator, block.accumulator);
   EXPECT_EQ(back.accumulator.trials, 3);
   for (std::size_t s = 0; s < 2; ++s) {
     const SensorAccumulator& a = block.accumulator.sensors[s];
@@ -67,36 +85,21 @@ TEST(BlockCodec, ReadsBackEveryBit) {
   }
 }
 
-// The gyroscope by integration's frame rotation moments travel behind a flag in the
-// sensor word: a block without them has the sensor count and the sketches' flag
-// alone, one with them reads back bit for bit.
-TEST(BlockCodec, FrameRotationMomentsTravelBehindTheirFlag) {
+// Every block begins with the format version, whatever it holds; the frame
+// rotation's moments of the gyroscope by integration read back bit for bit (==
+// compares the doubles' bits).
+TEST(BlockCodec, FrameRotationMomentsReadBack) {
   BlockResult block = SomeBlock();
-  std::string plain;
-  AppendBlockResult(block, 2, plain);
-  std::uint32_t word = 0;
-  std::memcpy(&word, plain.data(), sizeof word);
-  EXPECT_EQ(word, 2u | kSketchFlag);
   for (int trial = 0; trial < 2; ++trial) {  // sensor 1's two converged fits
     block.accumulator.sensors[1].AddFrameRotation(
         Eigen::Vector3d(std::nextafter(0.01, 1.0), -0.02 * trial, 1e-3 / 3.0));
   }
   std::string bytes;
   AppendBlockResult(block, 2, bytes);
+  std::uint32_t word = 0;
   std::memcpy(&word, bytes.data(), sizeof word);
-  EXPECT_EQ(word, 2u | kFrameRotationFlag | kSketchFlag);
-  const BlockResult back = DecodeBlockResult(bytes);
-  for (std::size_t s = 0; s < 2; ++s) {
-    const SensorAccumulator& a = block.accumulator.sensors[s];
-    const SensorAccumulator& b = back.accumulator.sensors[s];
-    for (std::size_t k = 0; k < 3; ++k) {
-      EXPECT_EQ(a.frame_rotation_error[k].count, b.frame_rotation_error[k].count);
-      EXPECT_TRUE(
-          SameBits(a.frame_rotation_error[k].mean, b.frame_rotation_error[k].mean));
-      EXPECT_TRUE(SameBits(a.frame_rotation_squared_error[k].m2,
-                           b.frame_rotation_squared_error[k].m2));
-    }
-  }
+  EXPECT_EQ(word, kBlockFormatVersion);
+  EXPECT_EQ(DecodeBlockResult(bytes).accumulator, block.accumulator);
   // Moments of fewer fits than converged are refused, as the others are.
   block.accumulator.sensors[1].frame_rotation_error[0].count = 1;
   bytes.clear();
@@ -122,17 +125,7 @@ TEST(BlockCodec, SketchesYieldAndNavigationReadBack) {
   block.accumulator.sensors[0].all_within_spec = 1;
   std::string bytes;
   AppendBlockResult(block, 2, bytes);
-  std::uint32_t word = 0;
-  std::memcpy(&word, bytes.data(), sizeof word);
-  EXPECT_EQ(word, 2u | kSketchFlag);
-  const BlockResult back = DecodeBlockResult(bytes);
-  for (std::size_t s = 0; s < 2; ++s) {
-    const SensorAccumulator& a = block.accumulator.sensors[s];
-    const SensorAccumulator& b = back.accumulator.sensors[s];
-    EXPECT_EQ(a.abs_error, b.abs_error);
-    EXPECT_EQ(a.within_spec, b.within_spec);
-    EXPECT_EQ(a.all_within_spec, b.all_within_spec);
-  }
+  EXPECT_EQ(DecodeBlockResult(bytes).accumulator, block.accumulator);
   // Navigation cells of 2000 trials (no sensor fits: a sensor counts none or all):
   // cell 0 exact, cell 1 a histogram, cell 2 empty.
   block = BlockResult{};
@@ -143,18 +136,10 @@ TEST(BlockCodec, SketchesYieldAndNavigationReadBack) {
   }
   bytes.clear();
   AppendBlockResult(block, 1, bytes);
-  std::memcpy(&word, bytes.data(), sizeof word);
-  EXPECT_EQ(word, 1u | kSketchFlag | kNavigationFlag);
   const BlockResult cells = DecodeBlockResult(bytes);
   ASSERT_EQ(cells.accumulator.navigation.size(), 3u);
   EXPECT_FALSE(cells.accumulator.navigation[1].sketch.exact());
-  for (std::size_t c = 0; c < 3; ++c) {
-    const MagnitudeStatistics& a = block.accumulator.navigation[c];
-    const MagnitudeStatistics& b = cells.accumulator.navigation[c];
-    EXPECT_EQ(a.sketch, b.sketch);
-    EXPECT_TRUE(SameBits(a.moments.m2, b.moments.m2));
-    EXPECT_TRUE(SameBits(a.squared.mean, b.squared.mean));
-  }
+  EXPECT_EQ(cells.accumulator, block.accumulator);
   // A cell whose sketch counts other than its moments is refused.
   block.accumulator.navigation[0].sketch.Add(1.0);
   bytes.clear();
@@ -170,22 +155,84 @@ TEST(BlockCodec, RefusesDamagedBytesSayingWhy) {
     EXPECT_NE(Refusal(bytes.substr(0, cut)).find("invalid"), std::string::npos) << cut;
   }
   EXPECT_NE(Refusal(bytes + "x").find("length"), std::string::npos);
+  // Another format version (4), or none the release before wrote (a sensor word
+  // of 3 sensors).
+  std::string version_4 = bytes;
+  version_4[0] = 4;
+  EXPECT_NE(Refusal(version_4).find("its format 4 is neither version 3 nor release 0.1"),
+            std::string::npos);
+  // The layout: u32 version, i64 trials, u32 sensors, then sensor 0's first moments.
+  constexpr std::size_t kTrials = 4, kSensors = 12, kFirstMean = 16 + 8;
   // One sensor said where two are encoded: the bytes no longer line up.
   std::string one_sensor = bytes;
-  one_sensor[0] = 1;
+  one_sensor[kSensors] = 1;
   EXPECT_EQ(Refusal(one_sensor).find("(accepted)"), std::string::npos);
   std::string three_sensors = bytes;
-  three_sensors[0] = 3;
+  three_sensors[kSensors] = 3;
   EXPECT_NE(Refusal(three_sensors).find("3 sensors"), std::string::npos);
-  // The trials (after the u32 sensor count) made 4: the fits no longer add up.
+  // The trials made 4: the fits no longer add up.
   std::string more_trials = bytes;
-  more_trials[4] = 4;
+  more_trials[kTrials] = 4;
   EXPECT_NE(Refusal(more_trials).find("fits and trials disagree"), std::string::npos);
-  // The first mean (after the count of the first moments) made NaN.
+  // The first mean made NaN.
   std::string nan_mean = bytes;
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  std::memcpy(nan_mean.data() + 4 + 8 + 8, &nan, sizeof nan);
+  std::memcpy(nan_mean.data() + kFirstMean, &nan, sizeof nan);
   EXPECT_NE(Refusal(nan_mean).find("not finite"), std::string::npos);
+  // A list of cells longer than its bytes could hold: refused before it is made.
+  // (An empty cell: two moments of 24 bytes, a sketch of three zero counts.)
+  constexpr std::size_t kEmptyCellBytes = 2 * 24 + 3 * 8;
+  StudyAccumulator cells;
+  cells.navigation.resize(1);
+  std::string claimed;
+  AppendBlockResult({cells, {}}, 1, claimed);
+  const std::size_t count_at = claimed.size() - 8 - kEmptyCellBytes - 8;
+  const std::uint64_t huge = std::uint64_t{1} << 60;
+  std::memcpy(claimed.data() + count_at, &huge, sizeof huge);
+  EXPECT_NE(Refusal(claimed).find("it ends inside navigation"), std::string::npos);
+}
+
+// The encodings release 0.1 wrote, with a sensor word where a version now is
+// (tests/experiments/data/release_0_1/: block 0 of each study's shard; the state
+// they hold is checked against the engine's in
+// tests/experiments/studies/previous_release_test.cc): each decodes, holds the parts
+// its study has, and reads back as the same block once written in this version.
+TEST(BlockCodec, ReadsTheEncodingsOfRelease01) {
+  struct Fixture {
+    const char* study;
+    std::int64_t trials;
+    int sensors;
+    std::size_t records;
+  };
+  const Fixture fixtures[] = {{"two_sensors", 8, 2, 16}, {"one_sensor", 10, 1, 0},
+                              {"sweep", 10, 2, 20},      {"integration", 2, 2, 0},
+                              {"population", 8, 2, 0},   {"binned", 1100, 1, 0}};
+  const std::filesystem::path root =
+      std::filesystem::path(MPCAL_SOURCE_DIR) / "tests/experiments/data/release_0_1";
+  for (const Fixture& f : fixtures) {
+    SCOPED_TRACE(f.study);
+    const std::string bytes = testing::ReadFile(root / f.study / "block_0.bin");
+    ASSERT_FALSE(bytes.empty());
+    std::uint32_t word = 0;
+    std::memcpy(&word, bytes.data(), sizeof word);
+    EXPECT_EQ(word & 0xFF, static_cast<std::uint32_t>(f.sensors));  // no version
+    const BlockResult block = DecodeBlockResult(bytes);
+    const StudyAccumulator& a = block.accumulator;
+    EXPECT_EQ(a.trials, f.trials);
+    EXPECT_EQ(block.records.size(), f.records);
+    EXPECT_EQ(a.sensors[0].ok() + a.sensors[0].failed(), f.trials);
+    EXPECT_EQ(a.sensors[1].ok() + a.sensors[1].failed(), f.sensors == 2 ? f.trials : 0);
+    EXPECT_EQ(a.sensors[0].abs_error[0].count(), a.sensors[0].ok());
+    EXPECT_EQ(a.sensors[1].has_frame_rotation(), f.study == std::string("integration"));
+    EXPECT_EQ(!a.navigation.empty(), f.study == std::string("population"));
+    EXPECT_EQ(a.sensors[0].within_spec[0] > 0, f.study == std::string("population"));
+    EXPECT_EQ(a.sensors[0].abs_error[0].exact(), f.study != std::string("binned"));
+    std::string again;
+    AppendBlockResult(block, f.sensors, again);
+    const BlockResult back = DecodeBlockResult(again);
+    EXPECT_EQ(back.accumulator, block.accumulator);
+    EXPECT_TRUE(SameRecords(back.records, block.records));
+  }
 }
 
 }  // namespace
