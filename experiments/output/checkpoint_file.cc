@@ -20,90 +20,13 @@ namespace {
 using nlohmann::json;
 
 constexpr char kFormat[] = "mpcal checkpoint";
-constexpr int kFormatVersion = 2;
-
-json ToJson(const RunningMoments& m) { return {m.count, m.mean, m.m2}; }
-
-json ToJson(const QuantileSketch& q) {
-  json bins = json::array();
-  for (const QuantileSketch::Bin& b : q.bins()) bins.push_back({b.index, b.count});
-  return {{"exact", q.exact_values()}, {"zeros", q.zero_count()}, {"bins", bins}};
-}
-
-json ToJson(const SensorAccumulator& a) {
-  json j;
-  for (std::size_t k = 0; k < a.error.size(); ++k) {
-    j["error"].push_back(ToJson(a.error[k]));
-    j["squared_error"].push_back(ToJson(a.squared_error[k]));
-  }
-  j["status_count"] = a.status_count;
-  j["iteration_count"] = a.iteration_count;
-  if (a.has_frame_rotation()) {  // the gyroscope by integration only
-    for (std::size_t k = 0; k < a.frame_rotation_error.size(); ++k) {
-      j["frame_rotation_error"].push_back(ToJson(a.frame_rotation_error[k]));
-      j["frame_rotation_squared_error"].push_back(
-          ToJson(a.frame_rotation_squared_error[k]));
-    }
-    if (!a.frame_rotation_abs_error[0].empty()) {
-      for (const QuantileSketch& q : a.frame_rotation_abs_error) {
-        j["frame_rotation_abs_error"].push_back(ToJson(q));
-      }
-    }
-  }
-  // Written when there is something to say, so that a checkpoint from before the
-  // sketches existed is written back as it was read.
-  const bool sketches = std::any_of(a.abs_error.begin(), a.abs_error.end(),
-                                    [](const QuantileSketch& q) { return !q.empty(); });
-  if (sketches) {
-    for (const QuantileSketch& q : a.abs_error) j["abs_error"].push_back(ToJson(q));
-  }
-  const bool yield =
-      a.all_within_spec != 0 || std::any_of(a.within_spec.begin(), a.within_spec.end(),
-                                            [](std::int64_t n) { return n != 0; });
-  if (sketches || yield) {
-    j["within_spec"] = a.within_spec;
-    j["all_within_spec"] = a.all_within_spec;
-  }
-  return j;
-}
-
-json ToJson(const StudyAccumulator& a) {
-  json sensors = json::array();
-  for (const SensorAccumulator& s : a.sensors) sensors.push_back(ToJson(s));
-  json j = {{"trials", a.trials}, {"sensors", sensors}};
-  for (const MagnitudeStatistics& c : a.navigation) {
-    j["navigation"].push_back({ToJson(c.moments), ToJson(c.squared), ToJson(c.sketch)});
-  }
-  return j;
-}
-
-json Payload(const Checkpoint& c) {
-  json points = json::array();
-  for (const StudyAccumulator& a : c.state.points) points.push_back(ToJson(a));
-  return {{"fingerprint", FingerprintJson(c.fingerprint)},
-          {"next_block", c.state.next_block},
-          {"points", points},
-          {"trials_csv_bytes", c.trials_csv_bytes},
-          {"trials_csv_sha256", c.trials_csv_sha256},
-          {"invocations", c.invocations},
-          {"wall_seconds", c.wall_seconds}};
-}
+constexpr int kFormatVersion = 3;
+constexpr int kRelease01FormatVersion = 2;
 
 RunningMoments MomentsFrom(const JsonReader& r, const json& j) {
   if (!j.is_array() || j.size() != 3) r.Fail("moments must be [count, mean, m2]");
   return {r.Count(j[0], "a moment count"), r.Finite(j[1], "a mean"),
           r.Finite(j[2], "a sum of squares")};
-}
-
-template <std::size_t N>
-std::array<std::int64_t, N> CountsFrom(const JsonReader& r, const json& j,
-                                       const char* what) {
-  if (!j.is_array() || j.size() != N) {
-    r.Fail(std::string(what) + " must have " + std::to_string(N) + " entries");
-  }
-  std::array<std::int64_t, N> counts{};
-  for (std::size_t k = 0; k < N; ++k) counts[k] = r.Count(j[k], what);
-  return counts;
 }
 
 QuantileSketch SketchFrom(const JsonReader& r, const json& j) {
@@ -127,6 +50,93 @@ QuantileSketch SketchFrom(const JsonReader& r, const json& j) {
   } catch (const std::invalid_argument& e) {
     r.Fail(e.what());
   }
+}
+
+// The accumulator's field list (accumulator.h) as JSON: a state is an object of its
+// fields by name, an array or a list of cells a list, a count an integer, moments
+// [count, mean, m2], a sketch {"exact": [...], "zeros": n, "bins": [[index, count],
+// ...]}. Every field is written; reading wants every one (a field the list does not
+// name is ignored, as the checksum already vouches for the text).
+class StateJson {
+ public:
+  static json Write(std::int64_t n) { return n; }
+  static json Write(const RunningMoments& m) { return {m.count, m.mean, m.m2}; }
+  static json Write(const QuantileSketch& q) {
+    json bins = json::array();
+    for (const QuantileSketch::Bin& b : q.bins()) bins.push_back({b.index, b.count});
+    return {{"exact", q.exact_values()}, {"zeros", q.zero_count()}, {"bins", bins}};
+  }
+  template <class T, std::size_t N>
+  static json Write(const std::array<T, N>& fields) {
+    json list = json::array();
+    for (const T& f : fields) list.push_back(Write(f));
+    return list;
+  }
+  template <HasFieldList T>
+  static json Write(const std::vector<T>& cells) {
+    json list = json::array();
+    for (const T& c : cells) list.push_back(Write(c));
+    return list;
+  }
+  template <HasFieldList T>
+  static json Write(const T& state) {
+    json object = json::object();
+    const auto field = [&object](const char* name, const auto& f) {
+      object[name] = Write(f);
+    };
+    T::VisitFields(field, state);
+    return object;
+  }
+
+  explicit StateJson(const JsonReader& r) : r_(r) {}
+
+  void Read(const json& j, const char* name, std::int64_t& n) const {
+    n = r_.Count(j, name);
+  }
+  void Read(const json& j, const char*, RunningMoments& m) const {
+    m = MomentsFrom(r_, j);
+  }
+  void Read(const json& j, const char*, QuantileSketch& q) const {
+    q = SketchFrom(r_, j);
+  }
+  template <class T, std::size_t N>
+  void Read(const json& j, const char* name, std::array<T, N>& fields) const {
+    if (!j.is_array() || j.size() != N) {
+      r_.Fail(std::string(name) + " must be a list of " + std::to_string(N));
+    }
+    for (std::size_t k = 0; k < N; ++k) Read(j[k], name, fields[k]);
+  }
+  template <HasFieldList T>
+  void Read(const json& j, const char* name, std::vector<T>& cells) const {
+    if (!j.is_array()) r_.Fail(std::string(name) + " must be a list");
+    cells.resize(j.size());
+    for (std::size_t k = 0; k < j.size(); ++k) Read(j[k], name, cells[k]);
+  }
+  template <HasFieldList T>
+  void Read(const json& j, const char* name, T& state) const {
+    if (!j.is_object()) r_.Fail(std::string(name) + " must be an object");
+    const auto field = [&](const char* key, auto& f) { Read(r_.At(j, key), key, f); };
+    T::VisitFields(field, state);
+  }
+
+ private:
+  const JsonReader& r_;
+};
+
+// The points of release 0.1's checkpoints (format_version 2), as that release read
+// them: a key per part, written only when the part held something. Frozen: a field
+// added since is never read here, it stays empty.
+namespace release_0_1 {
+
+template <std::size_t N>
+std::array<std::int64_t, N> CountsFrom(const JsonReader& r, const json& j,
+                                       const char* what) {
+  if (!j.is_array() || j.size() != N) {
+    r.Fail(std::string(what) + " must have " + std::to_string(N) + " entries");
+  }
+  std::array<std::int64_t, N> counts{};
+  for (std::size_t k = 0; k < N; ++k) counts[k] = r.Count(j[k], what);
+  return counts;
 }
 
 template <std::size_t N>
@@ -203,32 +213,58 @@ SensorAccumulator SensorFrom(const JsonReader& r, const json& j) {
   return a;
 }
 
-// The counts of an accumulator agree with each other (AccumulatorInconsistency).
-void CheckCounts(const JsonReader& r, const StudyAccumulator& a, std::size_t point) {
-  if (const auto why = AccumulatorInconsistency(a)) {
-    r.Fail("point " + std::to_string(point) + ": " + *why);
+StudyAccumulator PointFrom(const JsonReader& r, const json& point) {
+  StudyAccumulator a;
+  a.trials = r.Count(r.At(point, "trials"), "trials");
+  const json& sensors = r.At(point, "sensors");
+  if (!sensors.is_array() || sensors.size() != a.sensors.size()) {
+    r.Fail("a point needs " + std::to_string(a.sensors.size()) + " sensors");
   }
+  for (std::size_t s = 0; s < a.sensors.size(); ++s) {
+    a.sensors[s] = SensorFrom(r, sensors[s]);
+  }
+  a.navigation = NavigationFrom(r, point);
+  return a;
 }
 
-Checkpoint FromPayload(const JsonReader& r, const json& p) {
+}  // namespace release_0_1
+
+json Payload(const Checkpoint& c) {
+  json points = json::array();
+  for (const StudyAccumulator& a : c.state.points) points.push_back(StateJson::Write(a));
+  return {{"fingerprint", FingerprintJson(c.fingerprint)},
+          {"next_block", c.state.next_block},
+          {"points", points},
+          {"trials_csv_bytes", c.trials_csv_bytes},
+          {"trials_csv_sha256", c.trials_csv_sha256},
+          {"invocations", c.invocations},
+          {"wall_seconds", c.wall_seconds}};
+}
+
+// The accumulator of a point, in the file's format version; its counts checked to
+// agree with each other (AccumulatorInconsistency).
+StudyAccumulator PointFrom(const JsonReader& r, const json& point, std::int64_t version,
+                           std::size_t index) {
+  StudyAccumulator a;
+  if (version == kFormatVersion) {
+    StateJson(r).Read(point, "a point", a);
+  } else {
+    a = release_0_1::PointFrom(r, point);
+  }
+  if (const auto why = AccumulatorInconsistency(a)) {
+    r.Fail("point " + std::to_string(index) + ": " + *why);
+  }
+  return a;
+}
+
+Checkpoint FromPayload(const JsonReader& r, const json& p, std::int64_t version) {
   Checkpoint c;
   c.fingerprint = FingerprintFromJson(r, r.At(p, "fingerprint"));
   c.state.next_block = r.Count(r.At(p, "next_block"), "next_block");
   const json& points = r.At(p, "points");
   if (!points.is_array() || points.empty()) r.Fail("points must be a non-empty list");
   for (std::size_t k = 0; k < points.size(); ++k) {
-    StudyAccumulator a;
-    a.trials = r.Count(r.At(points[k], "trials"), "trials");
-    const json& sensors = r.At(points[k], "sensors");
-    if (!sensors.is_array() || sensors.size() != a.sensors.size()) {
-      r.Fail("a point needs " + std::to_string(a.sensors.size()) + " sensors");
-    }
-    for (std::size_t s = 0; s < a.sensors.size(); ++s) {
-      a.sensors[s] = SensorFrom(r, sensors[s]);
-    }
-    a.navigation = NavigationFrom(r, points[k]);
-    CheckCounts(r, a, k);
-    c.state.points.push_back(a);
+    c.state.points.push_back(PointFrom(r, points[k], version, k));
   }
   c.trials_csv_bytes = r.Count(r.At(p, "trials_csv_bytes"), "trials_csv_bytes", -1);
   c.trials_csv_sha256 = r.Text(r.At(p, "trials_csv_sha256"), "trials_csv_sha256");
@@ -293,15 +329,17 @@ Checkpoint ParseCheckpoint(const std::string& text, const std::string& source) {
   if (!file.is_object() || !file.contains("format") || file.at("format") != kFormat) {
     r.Fail("not an mpcal checkpoint");
   }
-  if (r.Count(r.At(file, "format_version"), "format_version") != kFormatVersion) {
-    r.Fail("format_version must be " + std::to_string(kFormatVersion));
+  const std::int64_t version = r.Count(r.At(file, "format_version"), "format_version");
+  if (version != kFormatVersion && version != kRelease01FormatVersion) {
+    r.Fail("format_version must be " + std::to_string(kFormatVersion) + " (or " +
+           std::to_string(kRelease01FormatVersion) + ", release 0.1's)");
   }
   const json& payload = r.At(file, "payload");
   if (r.Text(r.At(file, "payload_sha256"), "payload_sha256") !=
       Sha256Hex(payload.dump())) {
     r.Fail("its checksum does not match its content (edited or damaged)");
   }
-  return FromPayload(r, payload);
+  return FromPayload(r, payload, version);
 }
 
 Checkpoint ReadCheckpoint(const std::filesystem::path& path) {

@@ -89,6 +89,53 @@ inline bool SaysWhatTheFileSays(const nlohmann::json& file, const nlohmann::json
   return file == read;
 }
 
+// A sensor with nothing in it, as this version writes it.
+inline nlohmann::json EmptySensorJson() {
+  Checkpoint empty;
+  empty.fingerprint.block_size = 1;
+  empty.state.points.resize(1);
+  empty.invocations = 1;
+  return nlohmann::json::parse(
+      CheckpointJson(empty))["payload"]["points"][0]["sensors"][0];
+}
+
+// `read`, a payload written back in this version, made release 0.1's layout for
+// comparing with `file`, a payload of that release (format_version 2) the reader
+// accepted: a navigation cell as [moments, squared, sketch], and of each sensor only
+// the keys the file has (that release wrote a part only when it held something, and
+// knew fewer). "" when every key left out holds what an empty part does, as the
+// reader must leave a part the file does not have; else that key.
+inline std::string ToRelease01Layout(const nlohmann::json& file, nlohmann::json& read) {
+  const nlohmann::json empty = EmptySensorJson();
+  for (std::size_t p = 0; p < read.at("points").size(); ++p) {
+    nlohmann::json& point = read["points"][p];
+    const nlohmann::json& file_point = file.at("points").at(p);
+    nlohmann::json cells = nlohmann::json::array();
+    for (const nlohmann::json& c : point.at("navigation")) {
+      cells.push_back({c.at("moments"), c.at("squared"), c.at("sketch")});
+    }
+    point["navigation"] = cells;
+    if (!file_point.contains("navigation")) {
+      if (!cells.empty()) return "navigation";
+      point.erase("navigation");
+    }
+    for (std::size_t s = 0; s < point.at("sensors").size(); ++s) {
+      nlohmann::json& sensor = point["sensors"][s];
+      const nlohmann::json& file_sensor = file_point.at("sensors").at(s);
+      for (auto it = sensor.begin(); it != sensor.end();) {
+        if (file_sensor.contains(it.key())) {
+          ++it;
+        } else if (*it == empty.at(it.key())) {
+          it = sensor.erase(it);
+        } else {
+          return it.key();
+        }
+      }
+    }
+  }
+  return "";
+}
+
 // "" when `checkpoint`, read from `text`, keeps the promises; else the broken one.
 inline std::string CheckpointProblem(const Checkpoint& checkpoint,
                                      const std::string& text) {
@@ -112,8 +159,15 @@ inline std::string CheckpointProblem(const Checkpoint& checkpoint,
   if (checkpoint.invocations < 1) return "fewer than one invocation";
   if (!std::isfinite(checkpoint.wall_seconds)) return "a wall time not finite";
   const std::string written = CheckpointJson(checkpoint);
-  const nlohmann::json read = nlohmann::json::parse(written)["payload"];
-  if (!SaysWhatTheFileSays(nlohmann::json::parse(text)["payload"], read)) {
+  nlohmann::json read = nlohmann::json::parse(written)["payload"];
+  const nlohmann::json file = nlohmann::json::parse(text);
+  if (file.at("format_version") == 2) {
+    if (const std::string key = ToRelease01Layout(file.at("payload"), read);
+        !key.empty()) {
+      return "a part the file does not have that is not empty: " + key;
+    }
+  }
+  if (!SaysWhatTheFileSays(file.at("payload"), read)) {
     return "a field that is not the file's value";
   }
   try {

@@ -123,9 +123,8 @@ TEST(CheckpointFile, ARoundTripKeepsEveryBit) {
   ExpectSameBits(none, ParseCheckpoint(CheckpointJson(none), "c.json"));
 }
 
-// The gyroscope by integration's frame rotation moments: written only for the
-// sensor that has them, read back bit for bit; a file without them (every
-// checkpoint before they existed) reads as none.
+// The gyroscope by integration's frame rotation moments read back bit for bit (==
+// compares the doubles' bits); every field is written, held or not.
 TEST(CheckpointFile, FrameRotationMomentsRoundTrip) {
   Checkpoint c = Example();
   SensorAccumulator& gyro = c.state.points[0].sensors[0];
@@ -134,16 +133,14 @@ TEST(CheckpointFile, FrameRotationMomentsRoundTrip) {
                                           std::nextafter(4e-4, 1.0)));
   }
   const std::string text = CheckpointJson(c);
-  EXPECT_NE(text.find("frame_rotation_error"), std::string::npos);
   const Checkpoint back = ParseCheckpoint(text, "c.json");
   ExpectSameBits(c, back);
+  EXPECT_EQ(back.state.points, c.state.points);
   EXPECT_EQ(CheckpointJson(back), text);
-  EXPECT_EQ(CheckpointJson(Example()).find("frame_rotation"), std::string::npos);
+  EXPECT_NE(CheckpointJson(Example()).find("frame_rotation_error"), std::string::npos);
 }
 
-// The sketches, within-spec counts and navigation cells: read back equal (the
-// histogram form too), and a file without them (every checkpoint before they
-// existed) reads as none.
+// The sketches, within-spec counts and navigation cells read back equal.
 TEST(CheckpointFile, SketchesYieldAndNavigationRoundTrip) {
   Checkpoint c = Example();
   StudyAccumulator& point = c.state.points[0];
@@ -160,19 +157,42 @@ TEST(CheckpointFile, SketchesYieldAndNavigationRoundTrip) {
   // the form is the codec's test's; here the exact form with awkward doubles.
   const std::string text = CheckpointJson(c);
   const Checkpoint back = ParseCheckpoint(text, "c.json");
-  EXPECT_EQ(back.state.points[0].sensors[0].abs_error, point.sensors[0].abs_error);
-  EXPECT_EQ(back.state.points[0].sensors[0].within_spec, point.sensors[0].within_spec);
-  EXPECT_EQ(back.state.points[0].sensors[0].all_within_spec, 1);
-  ASSERT_EQ(back.state.points[0].navigation.size(), 2u);
-  EXPECT_EQ(back.state.points[0].navigation[1].sketch, point.navigation[1].sketch);
+  EXPECT_EQ(back.state.points, c.state.points);
   EXPECT_EQ(CheckpointJson(back), text);
-  const Checkpoint old = ParseCheckpoint(CheckpointJson(Example()), "c.json");
-  EXPECT_TRUE(old.state.points[0].sensors[0].abs_error[0].empty());
-  EXPECT_TRUE(old.state.points[0].navigation.empty());
   // A sketch of fewer fits than the moments count is refused.
   point.sensors[0].abs_error[2] = QuantileSketch();
   point.sensors[0].abs_error[2].Add(1.0);
   EXPECT_THROW(ParseCheckpoint(CheckpointJson(c), "c.json"), ConfigError);
+}
+
+// The checkpoints release 0.1 wrote (format_version 2, a key per part only when it
+// held something; tests/experiments/data/release_0_1/interrupted/): each reads, with
+// the parts its study has, and once written in this version reads back as the same
+// state. (That the state is the one its run computed:
+// tests/experiments/studies/previous_release_test.cc.)
+TEST(CheckpointFile, ReadsTheCheckpointsOfRelease01) {
+  const fs::path root =
+      fs::path(MPCAL_SOURCE_DIR) / "tests/experiments/data/release_0_1/interrupted";
+  for (const char* study :
+       {"interrupted_two_sensors", "interrupted_population", "interrupted_integration"}) {
+    SCOPED_TRACE(study);
+    const std::string text = ReadFile(root / study / "checkpoint.json");
+    ASSERT_NE(text.find("\"format_version\": 2"), std::string::npos);
+    const Checkpoint old = ParseCheckpoint(text, study);
+    ASSERT_EQ(old.state.points.size(), 1u);
+    const StudyAccumulator& a = old.state.points[0];
+    EXPECT_GT(a.trials, 0);
+    EXPECT_EQ(a.sensors[1].ok() + a.sensors[1].failed(), a.trials);
+    EXPECT_EQ(a.sensors[1].abs_error[0].count(), a.sensors[1].ok());
+    EXPECT_EQ(a.sensors[1].has_frame_rotation(),
+              std::string(study) == "interrupted_integration");
+    EXPECT_EQ(!a.navigation.empty(), std::string(study) == "interrupted_population");
+    const std::string written = CheckpointJson(old);
+    EXPECT_NE(written.find("\"format_version\": 3"), std::string::npos);
+    const Checkpoint back = ParseCheckpoint(written, "rewritten");
+    ExpectSameBits(old, back);
+    EXPECT_EQ(back.state.points, old.state.points);
+  }
 }
 
 TEST(CheckpointFile, WrittenAndReadAsAFile) {
@@ -238,8 +258,8 @@ TEST(CheckpointFile, DamagedTextIsRefused) {
   // A field added to the payload (still valid JSON) changes its checksum too.
   EXPECT_EQ(Refusal(Replaced(good, "\"next_block\": 1", "\"next_block\": 1, \"x\": 0")),
             checksum);
-  EXPECT_EQ(Refusal(Replaced(good, "\"format_version\": 2", "\"format_version\": 3")),
-            Invalid("format_version must be 2"));
+  EXPECT_EQ(Refusal(Replaced(good, "\"format_version\": 3", "\"format_version\": 4")),
+            Invalid("format_version must be 3 (or 2, release 0.1's)"));
   EXPECT_EQ(Refusal(Replaced(good, "\"mpcal checkpoint\"", "\"other\"")),
             Invalid("not an mpcal checkpoint"));
   EXPECT_EQ(Refusal("[1, 2]"), Invalid("not an mpcal checkpoint"));
