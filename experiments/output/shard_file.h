@@ -11,7 +11,9 @@
 //   per block: u64 n, then n bytes of its result
 //   "sha256 <64 hex digits of every byte before>\n"
 //
-// Integers little-endian. The checksum refuses a truncated or altered file.
+// Integers little-endian. The checksum refuses a truncated or altered file. Each
+// block carries its own format version (block_codec.h), so a shard of release 0.1,
+// its blocks in that release's encoding, reads as it did.
 
 #include <cstdint>
 #include <filesystem>

@@ -70,6 +70,7 @@ mpcal_add_test(studies_tests
     studies/parameter_sweep_test.cc
     studies/population_study_test.cc
     studies/position_sets_test.cc
+    studies/previous_release_test.cc
     studies/sample_size_sweep_test.cc
     studies/sensor_setup_test.cc
     studies/study_run_test.cc

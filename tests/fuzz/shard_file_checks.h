@@ -46,28 +46,6 @@ inline bool SameBits(double a, double b) {
   return a_bits == b_bits;
 }
 
-inline bool SameMoments(const RunningMoments& a, const RunningMoments& b) {
-  return a.count == b.count && SameBits(a.mean, b.mean) && SameBits(a.m2, b.m2);
-}
-
-inline bool SameSensor(const SensorAccumulator& a, const SensorAccumulator& b) {
-  for (std::size_t k = 0; k < a.error.size(); ++k) {
-    if (!SameMoments(a.error[k], b.error[k]) ||
-        !SameMoments(a.squared_error[k], b.squared_error[k])) {
-      return false;
-    }
-  }
-  return a.status_count == b.status_count && a.iteration_count == b.iteration_count &&
-         a.abs_error == b.abs_error &&
-         a.frame_rotation_abs_error == b.frame_rotation_abs_error &&
-         a.within_spec == b.within_spec && a.all_within_spec == b.all_within_spec;
-}
-
-inline bool SameCell(const MagnitudeStatistics& a, const MagnitudeStatistics& b) {
-  return SameMoments(a.moments, b.moments) && SameMoments(a.squared, b.squared) &&
-         a.sketch == b.sketch;
-}
-
 inline bool SameRecord(const TrialRecord& a, const TrialRecord& b) {
   if (a.trial != b.trial || a.sensor != b.sensor || a.status != b.status ||
       a.iterations != b.iterations) {
@@ -79,16 +57,11 @@ inline bool SameRecord(const TrialRecord& a, const TrialRecord& b) {
   return true;
 }
 
+// The same accumulator (every field; its == compares the doubles' bits) and records.
 inline bool SameBlock(const BlockResult& a, const BlockResult& b) {
-  if (a.accumulator.trials != b.accumulator.trials) return false;
-  for (std::size_t s = 0; s < a.accumulator.sensors.size(); ++s) {
-    if (!SameSensor(a.accumulator.sensors[s], b.accumulator.sensors[s])) return false;
-  }
-  return std::equal(a.records.begin(), a.records.end(), b.records.begin(),
-                    b.records.end(), SameRecord) &&
-         std::equal(a.accumulator.navigation.begin(), a.accumulator.navigation.end(),
-                    b.accumulator.navigation.begin(), b.accumulator.navigation.end(),
-                    SameCell);
+  return a.accumulator == b.accumulator &&
+         std::equal(a.records.begin(), a.records.end(), b.records.begin(),
+                    b.records.end(), SameRecord);
 }
 
 inline bool SameHeader(const ShardHeader& a, const ShardHeader& b) {
@@ -106,8 +79,7 @@ inline bool SameHeader(const ShardHeader& a, const ShardHeader& b) {
 // record of sensor 1 and no more records than trials. 2 always does, as every field
 // is written as its bits and 2 sensors allow every record a block can have.
 inline int SensorsToEncode(const BlockResult& block) {
-  const bool sensor_1_default =
-      SameSensor(block.accumulator.sensors[1], SensorAccumulator{});
+  const bool sensor_1_default = block.accumulator.sensors[1] == SensorAccumulator{};
   const bool records_of_sensor_0 =
       std::none_of(block.records.begin(), block.records.end(),
                    [](const TrialRecord& t) { return t.sensor == 1; });

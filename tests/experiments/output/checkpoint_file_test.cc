@@ -75,34 +75,11 @@ Checkpoint Example() {
 
 std::uint64_t Bits(double x) { return std::bit_cast<std::uint64_t>(x); }
 
-void ExpectSameBits(const RunningMoments& a, const RunningMoments& b) {
-  EXPECT_EQ(a.count, b.count);
-  EXPECT_EQ(Bits(a.mean), Bits(b.mean)) << a.mean << " vs " << b.mean;
-  EXPECT_EQ(Bits(a.m2), Bits(b.m2)) << a.m2 << " vs " << b.m2;
-}
-
+// Every field (the accumulators' == compares the doubles' bits).
 void ExpectSameBits(const Checkpoint& a, const Checkpoint& b) {
   EXPECT_EQ(a.fingerprint, b.fingerprint);
   EXPECT_EQ(a.state.next_block, b.state.next_block);
-  ASSERT_EQ(a.state.points.size(), b.state.points.size());
-  for (std::size_t p = 0; p < a.state.points.size(); ++p) {
-    EXPECT_EQ(a.state.points[p].trials, b.state.points[p].trials);
-    for (std::size_t s = 0; s < a.state.points[p].sensors.size(); ++s) {
-      const SensorAccumulator& x = a.state.points[p].sensors[s];
-      const SensorAccumulator& y = b.state.points[p].sensors[s];
-      for (std::size_t k = 0; k < x.error.size(); ++k) {
-        ExpectSameBits(x.error[k], y.error[k]);
-        ExpectSameBits(x.squared_error[k], y.squared_error[k]);
-      }
-      for (std::size_t k = 0; k < x.frame_rotation_error.size(); ++k) {
-        ExpectSameBits(x.frame_rotation_error[k], y.frame_rotation_error[k]);
-        ExpectSameBits(x.frame_rotation_squared_error[k],
-                       y.frame_rotation_squared_error[k]);
-      }
-      EXPECT_EQ(x.status_count, y.status_count);
-      EXPECT_EQ(x.iteration_count, y.iteration_count);
-    }
-  }
+  EXPECT_EQ(a.state.points, b.state.points);
   EXPECT_EQ(a.trials_csv_bytes, b.trials_csv_bytes);
   EXPECT_EQ(a.trials_csv_sha256, b.trials_csv_sha256);
   EXPECT_EQ(a.invocations, b.invocations);
@@ -135,7 +112,6 @@ TEST(CheckpointFile, FrameRotationMomentsRoundTrip) {
   const std::string text = CheckpointJson(c);
   const Checkpoint back = ParseCheckpoint(text, "c.json");
   ExpectSameBits(c, back);
-  EXPECT_EQ(back.state.points, c.state.points);
   EXPECT_EQ(CheckpointJson(back), text);
   EXPECT_NE(CheckpointJson(Example()).find("frame_rotation_error"), std::string::npos);
 }
@@ -191,7 +167,6 @@ TEST(CheckpointFile, ReadsTheCheckpointsOfRelease01) {
     EXPECT_NE(written.find("\"format_version\": 3"), std::string::npos);
     const Checkpoint back = ParseCheckpoint(written, "rewritten");
     ExpectSameBits(old, back);
-    EXPECT_EQ(back.state.points, old.state.points);
   }
 }
 

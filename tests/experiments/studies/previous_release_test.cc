@@ -1,0 +1,208 @@
+// The files release 0.1 wrote (tests/experiments/data/release_0_1/, README there)
+// read with today's readers: its shards' blocks are the blocks this engine computes
+// and merge to the files that release's `mpcal merge` wrote; its checkpoints hold the
+// state of the blocks before their interruption, merged as that release merged them,
+// and give the summary.csv its interrupted runs wrote.
+//
+// `mpcal merge` itself refuses shards of another binary (FingerprintMismatch: the
+// study as this binary loads it must be the one the shards were run with); here the
+// shards' blocks go through the merge's own path, RunStudy with the blocks read from
+// the shards, less that check.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstring>
+#include <filesystem>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "experiments/config/study_config.h"
+#include "experiments/engine/block_codec.h"
+#include "experiments/output/checkpoint_file.h"
+#include "experiments/output/shard_file.h"
+#include "experiments/output/summary.h"
+#include "experiments/studies/run_study.h"
+#include "experiments/studies/sensor_setup.h"
+#include "tests/experiments/test_files.h"
+
+namespace mpcal::experiments::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kSource = MPCAL_SOURCE_DIR;
+const fs::path kRoot = kSource / "tests/experiments/data/release_0_1";
+
+// The studies of the shard fixtures, each a folder with shard_1 ... shard_N.
+const char* const kShardStudies[] = {"two_sensors", "one_sensor", "sweep",
+                                     "integration", "population", "binned"};
+const char* const kInterruptedStudies[] = {
+    "interrupted_two_sensors", "interrupted_population", "interrupted_integration"};
+
+// A study's shards read back: their header (of shard 1) and every block, in the
+// study's block order.
+struct SavedShards {
+  ShardHeader header;
+  std::vector<BlockResult> blocks;
+};
+
+SavedShards ReadShards(const fs::path& study_dir) {
+  SavedShards saved;
+  for (std::int64_t i = 1;; ++i) {
+    const fs::path dir = study_dir / ("shard_" + std::to_string(i));
+    if (!fs::exists(dir)) break;
+    ShardReader reader = OpenShard(dir);
+    const ShardHeader& h = reader.header();
+    if (i == 1) {
+      saved.header = h;
+      saved.blocks.resize(static_cast<std::size_t>(h.study_blocks));
+    }
+    EXPECT_TRUE(reader.complete());
+    for (std::int64_t k = 0; k < reader.blocks(); ++k) {
+      saved.blocks[static_cast<std::size_t>(h.shard.StudyBlock(k))] = reader.Next();
+    }
+  }
+  return saved;
+}
+
+// The study a shard's run loaded, loaded again as the merge does (its path is
+// relative to the repository's root, where the fixtures were made).
+StudyConfig StudyOf(const ShardHeader& h) {
+  return LoadStudyConfig((kSource / h.config_path).string(), h.overrides);
+}
+
+// Blocks read back, handed to the engine in the order it claims them (the shards'
+// ShardBlocks of study_shard.cc, from memory).
+class SavedBlocks final : public RemoteWorkers<BlockResult> {
+ public:
+  explicit SavedBlocks(const std::vector<BlockResult>& blocks) : blocks_(blocks) {}
+  int threads() const override { return 1; }
+  void Serve(BlockPort<BlockResult>& port) override {
+    for (;;) {
+      const std::int64_t b = port.Claim();
+      if (b == BlockPort<BlockResult>::kNoMore) return;
+      if (b == BlockPort<BlockResult>::kNoRoom) {
+        port.Wait(std::chrono::milliseconds(1));
+        continue;
+      }
+      port.Deliver(b, blocks_[static_cast<std::size_t>(b)]);
+    }
+  }
+
+ private:
+  const std::vector<BlockResult>& blocks_;
+};
+
+bool SameRecords(const std::vector<TrialRecord>& a, const std::vector<TrialRecord>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    if (a[k].trial != b[k].trial || a[k].sensor != b[k].sensor ||
+        a[k].status != b[k].status || a[k].iterations != b[k].iterations ||
+        std::memcmp(a[k].xi.data(), b[k].xi.data(), sizeof(double) * a[k].xi.size()) !=
+            0) {
+      return false;
+    }
+  }
+  return true;
+}
+
+// The files of a folder by name, report.md and manifest.json aside (they name the
+// binary that wrote them).
+std::set<std::string> ComparedFiles(const fs::path& dir) {
+  std::set<std::string> names;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    const std::string name = entry.path().filename().string();
+    if (name != "report.md" && name != "manifest.json") names.insert(name);
+  }
+  return names;
+}
+
+TEST(PreviousRelease, ItsShardsMergeToTheFilesItsMergeWrote) {
+  const TempDir out = FreshTempDir("previous_release_merge");
+  for (const char* study : kShardStudies) {
+    SCOPED_TRACE(study);
+    const SavedShards shards = ReadShards(kRoot / study);
+    SavedBlocks blocks(shards.blocks);
+    RunStudyOptions options;
+    options.out_dir = out / study;
+    options.threads = 0;
+    options.remote = &blocks;
+    options.block_size = shards.header.fingerprint.block_size;
+    options.study_command = shards.header.study_command;
+    RunStudy(StudyOf(shards.header), options);
+    const fs::path recorded = kRoot / study / "merged";
+    ASSERT_EQ(ComparedFiles(options.out_dir), ComparedFiles(recorded));
+    for (const std::string& name : ComparedFiles(recorded)) {
+      EXPECT_EQ(ReadFile(options.out_dir / name), ReadFile(recorded / name)) << name;
+    }
+  }
+}
+
+// A block as it arrives: encoded and decoded. (An empty sketch arrives in the exact
+// form, also one a large point's block started binned; it holds nothing either way.)
+BlockResult Travelled(const BlockResult& block, int sensors) {
+  std::string bytes;
+  AppendBlockResult(block, sensors, bytes);
+  return DecodeBlockResult(bytes);
+}
+
+// Every block of the shards is the block this engine computes, as it arrives, bit for
+// bit; and block_0.bin, as a rank sends it, is the shards' block 0.
+TEST(PreviousRelease, ItsBlocksAreTheBlocksThisEngineComputes) {
+  for (const char* study : kShardStudies) {
+    SCOPED_TRACE(study);
+    const SavedShards shards = ReadShards(kRoot / study);
+    const StudyBlocks plan = MakeStudyBlocks(StudyPoints(StudyOf(shards.header)),
+                                             shards.header.fingerprint.block_size);
+    ASSERT_EQ(plan.schedule.num_blocks(), shards.header.study_blocks);
+    for (std::int64_t b = 0; b < plan.schedule.num_blocks(); ++b) {
+      const BlockSchedule::Block block = plan.schedule.at(b);
+      const PlanPoint& point = plan.plan[block.point];
+      const BlockResult computed = Travelled(RunBlock(point, block.begin, block.end),
+                                             static_cast<int>(point.sensors.size()));
+      const BlockResult& saved = shards.blocks[static_cast<std::size_t>(b)];
+      EXPECT_EQ(saved.accumulator, computed.accumulator) << "block " << b;
+      EXPECT_TRUE(SameRecords(saved.records, computed.records)) << "block " << b;
+    }
+    const BlockResult sent = DecodeBlockResult(ReadFile(kRoot / study / "block_0.bin"));
+    EXPECT_EQ(sent.accumulator, shards.blocks[0].accumulator);
+    EXPECT_TRUE(SameRecords(sent.records, shards.blocks[0].records));
+  }
+}
+
+// A checkpoint holds the blocks before its interruption as this engine computes them,
+// merged in block order (release 0.1 merged them field by field: the population's
+// holds three blocks), and its summary rows are those its interrupted run wrote.
+TEST(PreviousRelease, ItsCheckpointsHoldTheStateTheirRunsComputed) {
+  for (const char* study : kInterruptedStudies) {
+    SCOPED_TRACE(study);
+    const Checkpoint checkpoint =
+        ReadCheckpoint(kRoot / "interrupted" / study / "checkpoint.json");
+    const StudyConfig config =
+        LoadStudyConfig((kRoot / "studies" / (std::string(study) + ".yaml")).string());
+    const StudyBlocks plan =
+        MakeStudyBlocks(StudyPoints(config), checkpoint.fingerprint.block_size);
+    std::vector<StudyAccumulator> merged(checkpoint.state.points.size());
+    for (std::int64_t b = 0; b < checkpoint.state.next_block; ++b) {
+      const BlockSchedule::Block block = plan.schedule.at(b);
+      merged[block.point].Merge(
+          RunBlock(plan.plan[block.point], block.begin, block.end).accumulator);
+    }
+    EXPECT_EQ(checkpoint.state.points, merged);
+    std::vector<SummaryRow> rows;
+    for (std::size_t s = 0; s < config.sensors.size(); ++s) {
+      const SensorStudyConfig& sensor = config.sensors[s];
+      const std::vector<SummaryRow> of_sensor = BuildSummaryRows(
+          sensor, checkpoint.state.points[0].sensors[s], SensorBoundsOf(config, sensor));
+      rows.insert(rows.end(), of_sensor.begin(), of_sensor.end());
+    }
+    std::ostringstream summary;
+    WriteSummaryCsv(summary, rows);
+    EXPECT_EQ(summary.str(), ReadFile(kRoot / "interrupted" / study / "summary.csv"));
+  }
+}
+
+}  // namespace
+}  // namespace mpcal::experiments::testing
