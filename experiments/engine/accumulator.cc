@@ -64,6 +64,16 @@ bool RunningMoments::operator==(const RunningMoments& other) const {
          std::bit_cast<std::uint64_t>(m2) == std::bit_cast<std::uint64_t>(other.m2);
 }
 
+bool RunningMax::Admits(std::int64_t count, double value) {
+  return count >= 0 && std::isfinite(value) && value >= 0.0 &&
+         (count > 0 || value == 0.0);
+}
+
+bool RunningMax::operator==(const RunningMax& other) const {
+  return count == other.count &&
+         std::bit_cast<std::uint64_t>(value) == std::bit_cast<std::uint64_t>(other.value);
+}
+
 void SensorAccumulator::Add(const estimators::Estimate& estimate,
                             const estimators::ParamVector& truth,
                             const SpecLimits& spec) {
@@ -77,6 +87,7 @@ void SensorAccumulator::Add(const estimators::Estimate& estimate,
     error[j].Add(e);
     squared_error[j].Add(e * e);
     abs_error[j].Add(std::abs(e));
+    abs_error_max[j].Add(std::abs(e));
     if (!spec[j]) continue;
     const bool within = std::abs(e) <= *spec[j];
     within_spec[j] += within ? 1 : 0;
@@ -91,6 +102,7 @@ void SensorAccumulator::AddFrameRotation(const Eigen::Vector3d& error_rad) {
     frame_rotation_squared_error[static_cast<std::size_t>(a)].Add(error_rad[a] *
                                                                   error_rad[a]);
     frame_rotation_abs_error[static_cast<std::size_t>(a)].Add(std::abs(error_rad[a]));
+    frame_rotation_abs_error_max[static_cast<std::size_t>(a)].Add(std::abs(error_rad[a]));
   }
 }
 
@@ -155,6 +167,16 @@ std::optional<std::string> AccumulatorInconsistency(const StudyAccumulator& a) {
       }
     }
     if (s.all_within_spec > s.ok()) return "more fits within spec than converged";
+    for (const RunningMax& m : s.abs_error_max) {
+      if (m.count != 0 && m.count != s.ok()) {
+        return "a maximum does not count the converged fits";
+      }
+    }
+    for (const RunningMax& m : s.frame_rotation_abs_error_max) {
+      if (m.count != 0 && m.count != rotations) {
+        return "a maximum does not count the frame rotations";
+      }
+    }
   }
   for (const MagnitudeStatistics& c : a.navigation) {
     if (c.moments.count > a.trials)

@@ -8,6 +8,7 @@
 // have a large common offset (e.g. SPM's th, which it does not estimate).
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <optional>
@@ -31,6 +32,27 @@ struct RunningMoments {
   double SampleVariance() const;  // m2 / (count - 1); 0 for count < 2
   // The same bits (the engine promises bits: -0 is not +0 here).
   bool operator==(const RunningMoments& other) const;
+};
+
+// The largest of a stream of magnitudes, with how many it has seen. Its merge (the
+// larger value, the counts added) is exact and does not depend on the order or
+// grouping: the same bits for any thread count, shard split or resume.
+struct RunningMax {
+  std::int64_t count = 0;
+  double value = 0.0;  // the largest magnitude added; 0 before the first
+
+  void Add(double magnitude) {  // finite, >= 0
+    ++count;
+    value = std::max(value, magnitude);
+  }
+  void Merge(const RunningMax& other) {
+    count += other.count;
+    value = std::max(value, other.value);
+  }
+  // Whether Add can make (count, value): count >= 0, value finite and >= 0, and 0
+  // when count is 0 (what a reader checks of a file).
+  static bool Admits(std::int64_t count, double value);
+  bool operator==(const RunningMax& other) const;  // the same bits
 };
 
 // The largest acceptable |xi_hat - xi| of each parameter [SI]; absent: no limit.
@@ -61,6 +83,11 @@ struct SensorAccumulator {
   // never within.
   std::array<std::int64_t, estimators::kNumParams> within_spec{};
   std::int64_t all_within_spec = 0;
+  // The worst |e| of the converged fits, per parameter (and of the frame rotation's
+  // error with it). One counting fewer than its moments (a file of release 0.1,
+  // which did not have it) gives no maximum.
+  std::array<RunningMax, estimators::kNumParams> abs_error_max;
+  std::array<RunningMax, 3> frame_rotation_abs_error_max;
 
   // The field list (state_fields.h): Merge, the block codec and checkpoint.json
   // walk it. A new statistic is a member, a line here and its rows in summary.h.
@@ -76,6 +103,8 @@ struct SensorAccumulator {
     v("frame_rotation_abs_error", s.frame_rotation_abs_error...);
     v("within_spec", s.within_spec...);
     v("all_within_spec", s.all_within_spec...);
+    v("abs_error_max", s.abs_error_max...);
+    v("frame_rotation_abs_error_max", s.frame_rotation_abs_error_max...);
   }
 
   // Adds one fit; a failed fit is only counted, never enters the statistics.
@@ -142,7 +171,8 @@ struct StudyAccumulator {
 // rank's message) agree with each other: every sensor's fits (ok + failed) are the
 // trials or none (a sensor the study does not have), and its moments and iteration
 // histogram hold exactly its converged fits (the frame rotation's: those, or
-// none), its sketches nothing or exactly those, its within-spec counts no more;
+// none), its sketches and maxima nothing or exactly those, its within-spec counts
+// no more;
 // every navigation cell counts no more than the trials, its sketch as its moments.
 // What disagrees, in words; nullopt when all agree.
 std::optional<std::string> AccumulatorInconsistency(const StudyAccumulator& a);

@@ -32,6 +32,10 @@ class FieldWriter {
     Put(m.mean, out_);
     Put(m.m2, out_);
   }
+  void operator()(const char*, const RunningMax& m) {
+    Put(m.count, out_);
+    Put(m.value, out_);
+  }
   void operator()(const char*, const QuantileSketch& q) {
     Put(static_cast<std::int64_t>(q.exact_values().size()), out_);
     for (const double v : q.exact_values()) Put(v, out_);
@@ -108,6 +112,13 @@ class Cursor {
     if (m.m2 < 0) Fail("a sum of squares is negative");
     return m;
   }
+  RunningMax Max() {
+    RunningMax m;
+    m.count = Count("a maximum's count");
+    m.value = Finite("a maximum");
+    if (!RunningMax::Admits(m.count, m.value)) Fail("a maximum is not a magnitude's");
+    return m;
+  }
   QuantileSketch Sketch() {
     const std::int64_t n = Count("a sketch's value count");
     if (static_cast<std::uint64_t>(n) > bytes_.size() / sizeof(double)) {
@@ -150,6 +161,7 @@ class FieldReader {
 
   void operator()(const char* name, std::int64_t& n) { n = in_.Count(name); }
   void operator()(const char*, RunningMoments& m) { m = in_.Moments(); }
+  void operator()(const char*, RunningMax& m) { m = in_.Max(); }
   void operator()(const char*, QuantileSketch& q) { q = in_.Sketch(); }
   template <HasFieldList T>
   void operator()(const char*, T& state) {

@@ -8,6 +8,7 @@
 //   the accumulator's field list (accumulator.h, state_fields.h) in its order:
 //     count          i64
 //     moments        i64 count, f64 mean, f64 m2
+//     maximum        i64 count, f64 value
 //     sketch         i64 n, n x f64 exact values; i64 zeros; i64 bins, per bin i32
 //                    index, i64 count (quantile_sketch.h)
 //     array          its elements; an array of states (the sensors): u32 n (1 or 2,

@@ -29,6 +29,13 @@ RunningMoments MomentsFrom(const JsonReader& r, const json& j) {
           r.Finite(j[2], "a sum of squares")};
 }
 
+RunningMax MaxFrom(const JsonReader& r, const json& j) {
+  if (!j.is_array() || j.size() != 2) r.Fail("a maximum must be [count, value]");
+  const RunningMax m{r.Count(j[0], "a maximum's count"), r.Finite(j[1], "a maximum")};
+  if (!RunningMax::Admits(m.count, m.value)) r.Fail("a maximum is not a magnitude's");
+  return m;
+}
+
 QuantileSketch SketchFrom(const JsonReader& r, const json& j) {
   const json& exact = r.At(j, "exact");
   const json& bins = r.At(j, "bins");
@@ -54,13 +61,15 @@ QuantileSketch SketchFrom(const JsonReader& r, const json& j) {
 
 // The accumulator's field list (accumulator.h) as JSON: a state is an object of its
 // fields by name, an array or a list of cells a list, a count an integer, moments
-// [count, mean, m2], a sketch {"exact": [...], "zeros": n, "bins": [[index, count],
+// [count, mean, m2], a maximum [count, value], a sketch {"exact": [...], "zeros": n,
+// "bins": [[index, count],
 // ...]}. Every field is written; reading wants every one (a field the list does not
 // name is ignored, as the checksum already vouches for the text).
 class StateJson {
  public:
   static json Write(std::int64_t n) { return n; }
   static json Write(const RunningMoments& m) { return {m.count, m.mean, m.m2}; }
+  static json Write(const RunningMax& m) { return {m.count, m.value}; }
   static json Write(const QuantileSketch& q) {
     json bins = json::array();
     for (const QuantileSketch::Bin& b : q.bins()) bins.push_back({b.index, b.count});
@@ -96,6 +105,7 @@ class StateJson {
   void Read(const json& j, const char*, RunningMoments& m) const {
     m = MomentsFrom(r_, j);
   }
+  void Read(const json& j, const char*, RunningMax& m) const { m = MaxFrom(r_, j); }
   void Read(const json& j, const char*, QuantileSketch& q) const {
     q = SketchFrom(r_, j);
   }

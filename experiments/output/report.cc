@@ -131,8 +131,8 @@ void PopulationTable(std::ostringstream& s, const std::vector<SummaryRow>& rows,
        "(`population_sd`); the errors are absolute, the bound the population's "
        "(the root of the mean CRLB variance over 64 drawn sensors).\n"
     << "\n| parameter | axis | mean | SD | unit | bias | RMS | 95 % CI | CRLB | RMS / "
-       "CRLB | p50 \\|e\\| | p99 \\|e\\| "
-       "|\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+       "CRLB | p50 \\|e\\| | p99 \\|e\\| | max \\|e\\| "
+       "|\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   const std::string_view name = SensorName(sensor.kind);
   int j = 0;
   for (const SummaryRow& r : rows) {
@@ -147,7 +147,7 @@ void PopulationTable(std::ostringstream& s, const std::vector<SummaryRow>& rows,
       << " | " << Pct(r.bias) << " | " << Pct(r.rms_error) << " | " << Pct(r.rms_ci_low)
       << " – " << Pct(r.rms_ci_high) << " | " << Pct(r.bound.crlb_std) << " | "
       << Pct(r.rms_to_crlb) << " | " << Pct(r.abs_error_quantile[0]) << " | "
-      << Pct(r.abs_error_quantile[2]) << " |\n";
+      << Pct(r.abs_error_quantile[2]) << " | " << Pct(r.abs_error_max) << " |\n";
   }
 }
 

@@ -35,7 +35,8 @@ constexpr std::string_view kSummaryColumns[] = {"sensor",
                                                 "spec",
                                                 "yield_pct",
                                                 "yield_ci_low_pct",
-                                                "yield_ci_high_pct"};
+                                                "yield_ci_high_pct",
+                                                "abs_error_max"};
 constexpr std::string_view kCrlbColumns[] = {"sensor",
                                              "parameter",
                                              "axis",
@@ -67,6 +68,7 @@ struct RowErrors {
   const RunningMoments& e;
   const RunningMoments& e2;
   const QuantileSketch& abs_e;
+  const RunningMax& abs_e_max;
 };
 
 // The quantile columns, when the sketch holds every converged fit.
@@ -87,6 +89,7 @@ void FillStatistics(const RowErrors& errors, double true_si, double f, bool rela
   const RunningMoments& e2 = errors.e2;
   if (e.count == 0) return;
   FillQuantiles(errors.abs_e, e.count, f, row);
+  if (errors.abs_e_max.count == e.count) row.abs_error_max = errors.abs_e_max.value * f;
   const double n = static_cast<double>(e.count);
   if (relative) row.mean_estimate = (true_si + e.mean) * f;
   row.bias = e.mean * f;
@@ -200,7 +203,9 @@ std::vector<SummaryRow> BuildSummaryRows(const SensorStudyConfig& sensor,
         {rotation ? accumulator.frame_rotation_error[k] : accumulator.error[k],
          rotation ? accumulator.frame_rotation_squared_error[k]
                   : accumulator.squared_error[k],
-         rotation ? accumulator.frame_rotation_abs_error[k] : accumulator.abs_error[k]},
+         rotation ? accumulator.frame_rotation_abs_error[k] : accumulator.abs_error[k],
+         rotation ? accumulator.frame_rotation_abs_error_max[k]
+                  : accumulator.abs_error_max[k]},
         truth, f, !sensor.drawn(), row);
     if (!rotation) {
       FillYield(sensor.spec[k], accumulator.within_spec[k],
@@ -266,7 +271,7 @@ void WriteSummaryCsv(std::ostream& out, const std::vector<SummaryRow>& rows,
       out << ',' << FormatNumber(q);
     out << ',' << FormatNumber(r.spec) << ',' << FormatNumber(r.yield_pct) << ','
         << FormatNumber(r.yield_ci_low_pct) << ',' << FormatNumber(r.yield_ci_high_pct)
-        << '\n';
+        << ',' << FormatNumber(r.abs_error_max) << '\n';
   }
 }
 

@@ -69,6 +69,8 @@ struct SummaryRow {
   // with |e| <= limit, and its 95 % Clopper-Pearson interval [ClopperPearson1934] [%].
   std::optional<double> spec;
   std::optional<double> yield_pct, yield_ci_low_pct, yield_ci_high_pct;
+  // The largest |e| over the converged fits (display unit): the worst calibration.
+  std::optional<double> abs_error_max;
 };
 
 // The quantiles of |e| summary.csv gives, as fractions numerator / 1000.

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 #include <stdexcept>
 #include <vector>
@@ -111,9 +112,15 @@ SensorAccumulator SomeSensor(int fits, double scale, unsigned seed, bool rotatio
   return a;
 }
 
-// The merge as release 0.1 wrote it, field by field: the oracle the walk of the
-// field list must equal bit for bit.
+// The merge as release 0.1 wrote it, field by field (and the maxima, added since,
+// by their own merge): the oracle the walk of the field list must equal bit for bit.
 void ReleaseMerge(SensorAccumulator& a, const SensorAccumulator& b) {
+  for (std::size_t j = 0; j < a.abs_error_max.size(); ++j) {
+    a.abs_error_max[j].Merge(b.abs_error_max[j]);
+  }
+  for (std::size_t k = 0; k < a.frame_rotation_abs_error_max.size(); ++k) {
+    a.frame_rotation_abs_error_max[k].Merge(b.frame_rotation_abs_error_max[k]);
+  }
   for (std::size_t j = 0; j < a.error.size(); ++j) {
     a.error[j].Merge(b.error[j]);
     a.squared_error[j].Merge(b.squared_error[j]);
@@ -197,6 +204,41 @@ TEST(StudyAccumulator, MergesSensorsTrialsAndCells) {
   StudyAccumulator trials_without_cells = b;
   trials_without_cells.navigation.clear();
   EXPECT_THROW(a.Merge(trials_without_cells), std::invalid_argument);
+}
+
+// The worst |e| of each parameter and of the frame rotation: the largest of the
+// values added, exactly (an exact sketch holds them all: its last is the largest),
+// and the same bits for any grouping of the merges (the maximum of a set).
+TEST(SensorAccumulator, TheMaximumIsTheWorstErrorForAnyGrouping) {
+  const SensorAccumulator a = SomeSensor(40, 1e-3, 7, true);
+  for (std::size_t j = 0; j < a.abs_error_max.size(); ++j) {
+    EXPECT_EQ(a.abs_error_max[j].count, a.ok());
+    EXPECT_EQ(a.abs_error_max[j].value, a.abs_error[j].exact_values().back());
+  }
+  for (std::size_t k = 0; k < 3; ++k) {
+    EXPECT_EQ(a.frame_rotation_abs_error_max[k].value,
+              a.frame_rotation_abs_error[k].exact_values().back());
+  }
+  const SensorAccumulator b = SomeSensor(30, 4e-3, 8, true);
+  const SensorAccumulator c = SomeSensor(20, 2e-3, 9, true);
+  SensorAccumulator ab_c = a, a_bc = a, bc = b, c_ba = c;
+  ab_c.Merge(b);
+  ab_c.Merge(c);
+  bc.Merge(c);
+  a_bc.Merge(bc);
+  SensorAccumulator ba = b;
+  ba.Merge(a);
+  c_ba.Merge(ba);
+  for (std::size_t j = 0; j < a.abs_error_max.size(); ++j) {
+    EXPECT_EQ(ab_c.abs_error_max[j], a_bc.abs_error_max[j]);
+    EXPECT_EQ(ab_c.abs_error_max[j], c_ba.abs_error_max[j]);
+    EXPECT_EQ(ab_c.abs_error_max[j].value, ab_c.abs_error[j].exact_values().back());
+  }
+  EXPECT_EQ(ab_c.frame_rotation_abs_error_max, c_ba.frame_rotation_abs_error_max);
+  EXPECT_TRUE(RunningMax::Admits(0, 0.0));
+  EXPECT_FALSE(RunningMax::Admits(0, 1.0));  // a maximum of nothing
+  EXPECT_FALSE(RunningMax::Admits(1, -1.0));
+  EXPECT_FALSE(RunningMax::Admits(1, std::numeric_limits<double>::infinity()));
 }
 
 }  // namespace

@@ -124,7 +124,8 @@ TEST(Summary, RowsHoldTheStatisticsOfTheConvergedFitsInDisplayUnits) {
     ExpectNear(r.bias, e.mean * f);
     ExpectNear(r.std, e.std * f);
     ExpectNear(r.rms_error, e.rms * f);
-    if (j == estimators::kThetaZy) {  // true value 0: no relative error
+    ExpectNear(r.abs_error_max, 5.0 * Scale(j) * f);  // |d_t| <= 5 in both lists
+    if (j == estimators::kThetaZy) {                  // true value 0: no relative error
       EXPECT_FALSE(r.relative_rms_pct || r.relative_rms_ci_low_pct ||
                    r.relative_rms_ci_high_pct);
     } else {
@@ -201,12 +202,25 @@ TEST(Summary, QuantilesAreOrderStatisticsAndTheYieldCountsEveryTrial) {
   EXPECT_FALSE(BuildSummaryRows(sensor, acc, Bound())[estimators::kBiasX].yield_pct);
 }
 
+// A state of release 0.1 (no maximum, a checkpoint older still: no sketches) gives
+// the other statistics and leaves those cells empty.
+TEST(Summary, WithoutTheMaximumOrTheSketchesTheirCellsAreEmpty) {
+  const SensorStudyConfig sensor = Accelerometer();
+  SensorAccumulator acc = Accumulate(sensor);
+  acc.abs_error_max = {};
+  acc.abs_error = {};
+  const SummaryRow r = BuildSummaryRows(sensor, acc, Bound())[estimators::kBiasX];
+  EXPECT_TRUE(r.rms_error);
+  EXPECT_FALSE(r.abs_error_max);
+  EXPECT_FALSE(r.abs_error_quantile[0] || r.abs_error_quantile[3]);
+}
+
 const char kHeader[] =
     "sensor,parameter,axis,true_value,unit,trials_ok,trials_failed,mean_estimate,bias,"
     "std,rms_error,relative_rms_pct,relative_rms_ci_low_pct,relative_rms_ci_high_pct,"
     "crlb_std,rms_to_crlb,crlb_full_noise_std,rms_to_crlb_full_noise,rms_ci_low,"
     "rms_ci_high,abs_error_p50,abs_error_p90,abs_error_p99,abs_error_p999,spec,yield_pct,"
-    "yield_ci_low_pct,yield_ci_high_pct";
+    "yield_ci_low_pct,yield_ci_high_pct,abs_error_max";
 
 TEST(Summary, CsvHasTheColumnsInOrderAndNineDigitNumbers) {
   const SensorStudyConfig sensor = Accelerometer();
@@ -231,17 +245,18 @@ TEST(Summary, CsvHasTheColumnsInOrderAndNineDigitNumbers) {
                 FormatNumber(b.abs_error_quantile[0]) + "," +
                 FormatNumber(b.abs_error_quantile[1]) + "," +
                 FormatNumber(b.abs_error_quantile[2]) + "," +
-                FormatNumber(b.abs_error_quantile[3]) + ",,,,");
+                FormatNumber(b.abs_error_quantile[3]) + ",,,,," +
+                FormatNumber(b.abs_error_max));
   EXPECT_EQ(FormatNumber(b.bias), "0.0356900675");  // 3.5e-4 / 9.80665e-3, %.9g
   // th_zy (true 0): the relative cells are empty; th_zx: no bound, no ratio.
   const std::vector<std::string> zy = CsvCells(lines[1 + estimators::kThetaZy]);
-  ASSERT_EQ(zy.size(), 28u);
+  ASSERT_EQ(zy.size(), 29u);
   EXPECT_EQ(zy[3], "0");
   EXPECT_TRUE(zy[11].empty() && zy[12].empty() && zy[13].empty()) << lines[8];
   EXPECT_FALSE(zy[14].empty() || zy[15].empty() || zy[16].empty() || zy[17].empty())
       << lines[8];
   const std::vector<std::string> zx = CsvCells(lines[1 + estimators::kThetaZx]);
-  ASSERT_EQ(zx.size(), 28u);
+  ASSERT_EQ(zx.size(), 29u);
   EXPECT_TRUE(zx[14].empty() && zx[15].empty() && zx[16].empty() && zx[17].empty())
       << lines[9];
 
@@ -270,12 +285,13 @@ TEST(Summary, NoConvergedFitLeavesTheStatisticsEmpty) {
     ASSERT_EQ(lines.size(), 10u);
     for (std::size_t k = 1; k < lines.size(); ++k) {
       const std::vector<std::string> cells = CsvCells(lines[k]);
-      ASSERT_EQ(cells.size(), 28u) << lines[k];
+      ASSERT_EQ(cells.size(), 29u) << lines[k];
       EXPECT_EQ(cells[5], "0");
       EXPECT_EQ(cells[6], std::to_string(acc.failed()));
       for (std::size_t c = 7; c <= 13; ++c) EXPECT_EQ(cells[c], "") << lines[k];
       EXPECT_EQ(cells[15], "") << lines[k];
       EXPECT_EQ(cells[17], "") << lines[k];
+      EXPECT_EQ(cells[28], "") << lines[k];
       EXPECT_EQ(cells[14].empty(), k == 1 + estimators::kThetaZx) << lines[k];
       EXPECT_EQ(cells[16].empty(), k == 1 + estimators::kThetaZx) << lines[k];
     }

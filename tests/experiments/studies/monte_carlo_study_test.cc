@@ -9,7 +9,9 @@
 #include <vector>
 
 #include "experiments/config/config_error.h"
+#include "experiments/config/parameter_labels.h"
 #include "experiments/config/study_config.h"
+#include "experiments/output/number_format.h"
 #include "experiments/studies/run_study.h"
 #include "tests/experiments/test_files.h"
 
@@ -51,6 +53,42 @@ TEST(RunStudy, SummaryIsByteIdenticalForOneAndTwoThreads) {
   EXPECT_EQ(ReadFile(one / "trials.csv"), ReadFile(two / "trials.csv"));
   EXPECT_TRUE(std::filesystem::exists(one / "manifest.json"));
   EXPECT_TRUE(std::filesystem::exists(one / "report.md"));
+}
+
+// abs_error_max is the worst |xi_hat - xi| of the converged fits, recounted from
+// every fit the engine made (its records, full precision): the same double, so the
+// same text, in each sensor's row of each parameter.
+TEST(RunStudy, TheWorstErrorIsTheRecountOfEveryFit) {
+  const StudyConfig config = ParseStudyConfig(kStudy, "<test>", {"trials=300"});
+  const auto dir = FreshTempDir("test_worst_error");
+  RunInto(config, dir, 2);
+  const StudyBlocks blocks = MakeStudyBlocks(StudyPoints(config), 64);
+  std::vector<std::vector<double>> worst(2, std::vector<double>(9, 0.0));
+  PlanPoint point = blocks.plan[0];
+  point.keep_trials = true;
+  for (std::int64_t b = 0; b < blocks.schedule.num_blocks(); ++b) {
+    const BlockSchedule::Block block = blocks.schedule.at(b);
+    for (const TrialRecord& t : RunBlock(point, block.begin, block.end).records) {
+      if (t.status != estimators::Status::kConverged) continue;
+      const auto s = static_cast<std::size_t>(t.sensor);
+      const estimators::ParamVector truth = config.sensors[s].truth.xi();
+      for (int j = 0; j < estimators::kNumParams; ++j) {
+        worst[s][static_cast<std::size_t>(j)] =
+            std::max(worst[s][static_cast<std::size_t>(j)], std::abs(t.xi[j] - truth[j]));
+      }
+    }
+  }
+  const std::vector<std::string> lines = Lines(ReadFile(dir / "summary.csv"));
+  ASSERT_EQ(lines.size(), 19u);
+  EXPECT_EQ(CsvCells(lines[0]).back(), "abs_error_max");
+  for (std::size_t s = 0; s < 2; ++s) {
+    for (int j = 0; j < estimators::kNumParams; ++j) {
+      const double f = LabelOf(config.sensors[s].kind, j).si_to_display;
+      EXPECT_EQ(CsvCells(lines[1 + 9 * s + static_cast<std::size_t>(j)]).back(),
+                FormatNumber(worst[s][static_cast<std::size_t>(j)] * f))
+          << "sensor " << s << ", parameter " << j;
+    }
+  }
 }
 
 // The gyroscope by integration through the engine (turntable_or_not.yaml, made small

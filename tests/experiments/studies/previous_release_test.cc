@@ -2,7 +2,8 @@
 // read with today's readers: its shards' blocks are the blocks this engine computes
 // and merge to the files that release's `mpcal merge` wrote; its checkpoints hold the
 // state of the blocks before their interruption, merged as that release merged them,
-// and give the summary.csv its interrupted runs wrote.
+// and give the summary.csv its interrupted runs wrote. That release did not have the
+// maxima (abs_error_max): they read as none, and their column is empty.
 //
 // `mpcal merge` itself refuses shards of another binary (FingerprintMismatch: the
 // study as this binary loads it must be the one the shards were run with); here the
@@ -108,6 +109,27 @@ bool SameRecords(const std::vector<TrialRecord>& a, const std::vector<TrialRecor
   return true;
 }
 
+// A state as release 0.1 knew it: without the maxima, which came after.
+StudyAccumulator WithoutMaxima(StudyAccumulator a) {
+  for (SensorAccumulator& s : a.sensors) {
+    s.abs_error_max = {};
+    s.frame_rotation_abs_error_max = {};
+  }
+  return a;
+}
+
+// A summary.csv of release 0.1 with the column added since, abs_error_max, empty:
+// what its files give today.
+std::string WithEmptyMaxima(const std::string& summary) {
+  std::string out;
+  bool header = true;
+  for (const std::string& line : Lines(summary)) {
+    out += line + (header ? ",abs_error_max" : ",") + "\n";
+    header = false;
+  }
+  return out;
+}
+
 // The files of a folder by name, report.md and manifest.json aside (they name the
 // binary that wrote them).
 std::set<std::string> ComparedFiles(const fs::path& dir) {
@@ -135,7 +157,10 @@ TEST(PreviousRelease, ItsShardsMergeToTheFilesItsMergeWrote) {
     const fs::path recorded = kRoot / study / "merged";
     ASSERT_EQ(ComparedFiles(options.out_dir), ComparedFiles(recorded));
     for (const std::string& name : ComparedFiles(recorded)) {
-      EXPECT_EQ(ReadFile(options.out_dir / name), ReadFile(recorded / name)) << name;
+      const std::string old = ReadFile(recorded / name);
+      EXPECT_EQ(ReadFile(options.out_dir / name),
+                name == "summary.csv" ? WithEmptyMaxima(old) : old)
+          << name;
     }
   }
 }
@@ -163,7 +188,7 @@ TEST(PreviousRelease, ItsBlocksAreTheBlocksThisEngineComputes) {
       const BlockResult computed = Travelled(RunBlock(point, block.begin, block.end),
                                              static_cast<int>(point.sensors.size()));
       const BlockResult& saved = shards.blocks[static_cast<std::size_t>(b)];
-      EXPECT_EQ(saved.accumulator, computed.accumulator) << "block " << b;
+      EXPECT_EQ(saved.accumulator, WithoutMaxima(computed.accumulator)) << "block " << b;
       EXPECT_TRUE(SameRecords(saved.records, computed.records)) << "block " << b;
     }
     const BlockResult sent = DecodeBlockResult(ReadFile(kRoot / study / "block_0.bin"));
@@ -190,7 +215,8 @@ TEST(PreviousRelease, ItsCheckpointsHoldTheStateTheirRunsComputed) {
       merged[block.point].Merge(
           RunBlock(plan.plan[block.point], block.begin, block.end).accumulator);
     }
-    EXPECT_EQ(checkpoint.state.points, merged);
+    ASSERT_EQ(merged.size(), 1u);
+    EXPECT_EQ(checkpoint.state.points[0], WithoutMaxima(merged[0]));
     std::vector<SummaryRow> rows;
     for (std::size_t s = 0; s < config.sensors.size(); ++s) {
       const SensorStudyConfig& sensor = config.sensors[s];
@@ -200,7 +226,8 @@ TEST(PreviousRelease, ItsCheckpointsHoldTheStateTheirRunsComputed) {
     }
     std::ostringstream summary;
     WriteSummaryCsv(summary, rows);
-    EXPECT_EQ(summary.str(), ReadFile(kRoot / "interrupted" / study / "summary.csv"));
+    EXPECT_EQ(summary.str(),
+              WithEmptyMaxima(ReadFile(kRoot / "interrupted" / study / "summary.csv")));
   }
 }
 
