@@ -46,9 +46,11 @@ bool Accepted(const std::string& text) {
 }
 
 // The seeds reach both outcomes as they are: the checkpoints interrupted runs wrote
-// (one of a population with sketches, yields and navigation cells; and one with
-// blanks around its fields, the same content) are accepted, the
-// seven broken ones refused. With their payload's checksum (all but the truncated
+// are accepted, three of release 0.1 (format_version 2: one of a population with
+// sketches, yields and navigation cells; one with blanks around its fields, the
+// same content) and three of this version (format_3_*: two sensors, a population
+// with navigation cells, the gyroscope by integration), and the seven broken ones
+// (of release 0.1) refused. With their payload's checksum (all but the truncated
 // one, not JSON), those broken only in the checksum or by the NULs after the text
 // (which the re-written text drops) are accepted too, the four others still refused
 // by the checks after it.
@@ -61,9 +63,9 @@ TEST(CheckpointFileFuzzInputs, TheSeedCorpusHasValidAndInvalidCheckpoints) {
       ++(Accepted(*stamped) ? valid_stamped : rejected_stamped);
     }
   }
-  EXPECT_EQ(valid, 3);
+  EXPECT_EQ(valid, 6);
   EXPECT_EQ(rejected, 7);
-  EXPECT_EQ(valid_stamped, 5);
+  EXPECT_EQ(valid_stamped, 8);
   EXPECT_EQ(rejected_stamped, 4);
 }
 

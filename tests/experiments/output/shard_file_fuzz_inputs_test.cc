@@ -6,12 +6,15 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
+#include <cstring>
 #include <exception>
 #include <filesystem>
 #include <string>
 #include <vector>
 
 #include "experiments/config/config_error.h"
+#include "experiments/engine/block_codec.h"
 #include "experiments/output/shard_file.h"
 #include "tests/experiments/test_files.h"
 #include "tests/fuzz/shard_file_checks.h"
@@ -34,25 +37,43 @@ std::string OutcomeOf(const std::string& bytes) {
   }
 }
 
+// The word a shard's first block begins with: the format version, or a sensor word
+// of release 0.1 (engine/block_codec.h); 0 without blocks.
+std::uint32_t FirstBlockWord(const std::string& bytes) {
+  constexpr std::size_t kMagic = 12;  // "mpcal shard\n"
+  std::uint64_t header = 0;
+  std::memcpy(&header, bytes.data() + kMagic, sizeof header);
+  const std::size_t block = kMagic + 8 + header + 8;  // after the block's length
+  if (block + 4 > bytes.size()) return 0;
+  std::uint32_t word = 0;
+  std::memcpy(&word, bytes.data() + block, sizeof word);
+  return word;
+}
+
 // The seeds are shards `mpcal run --shard` wrote, each accepted as it is, its
 // trailer already the one the repair writes; together they hold a shard of more than
 // one block, blocks with records, blocks of one sensor and of two (the two ways
 // the round trip of ShardProblem encodes a block), blocks from before the sketches
-// existed and a population's with sketches and navigation cells.
+// existed, a population's with sketches and navigation cells, the frame rotation of
+// the gyroscope by integration, and blocks of both encodings: release 0.1's (a
+// sensor word first) and this version's (format_3_*).
 TEST(ShardFileFuzzInputs, TheSeedsAreShardsOfOneAndTwoSensorsWithRecords) {
   const std::vector<fs::path> files = testing::FuzzInputs("shard_file", {"corpus"});
-  ASSERT_EQ(files.size(), 4u);
+  ASSERT_EQ(files.size(), 7u);
   bool several_blocks = false, records = false, one_sensor = false, two_sensors = false;
-  bool navigation = false, sketches = false, no_sketches = false;
+  bool navigation = false, sketches = false, no_sketches = false, rotation = false;
+  int format_3 = 0, release_0_1 = 0;
   for (const fs::path& file : files) {
     const std::string bytes = testing::ReadFile(file);
     EXPECT_EQ(fuzzing::WithShardChecksum(bytes), bytes) << file;
     const Shard shard = ParseShard(bytes, file.string());
     EXPECT_TRUE(shard.complete()) << file;
+    ++(FirstBlockWord(bytes) == kBlockFormatVersion ? format_3 : release_0_1);
     several_blocks |= shard.blocks.size() > 1;
     for (const BlockResult& block : shard.blocks) {
       records |= !block.records.empty();
       navigation |= !block.accumulator.navigation.empty();
+      rotation |= block.accumulator.sensors[1].has_frame_rotation();
       (block.accumulator.sensors[0].abs_error[0].empty() ? no_sketches : sketches) = true;
       (fuzzing::SensorsToEncode(block) == 1 ? one_sensor : two_sensors) = true;
     }
@@ -61,7 +82,9 @@ TEST(ShardFileFuzzInputs, TheSeedsAreShardsOfOneAndTwoSensorsWithRecords) {
   EXPECT_TRUE(records);
   EXPECT_TRUE(one_sensor);
   EXPECT_TRUE(two_sensors);
-  EXPECT_TRUE(navigation && sketches && no_sketches);
+  EXPECT_TRUE(navigation && sketches && no_sketches && rotation);
+  EXPECT_EQ(format_3, 3);
+  EXPECT_EQ(release_0_1, 4);
 }
 
 // An edit of the header is refused by the checksum as it is; the repaired trailer
