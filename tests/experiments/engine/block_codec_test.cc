@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "tests/experiments/engine/filled_state.h"
 #include "tests/experiments/test_files.h"
 
 namespace mpcal::experiments {
@@ -105,6 +106,16 @@ TEST(BlockCodec, FrameRotationMomentsReadBack) {
   bytes.clear();
   AppendBlockResult(block, 2, bytes);
   EXPECT_THROW(DecodeBlockResult(bytes), std::invalid_argument);
+}
+
+// Every field of the list, each holding something (sketches in both forms, the
+// frame rotation, the yield, cells), reads back equal: the whole state, ==.
+TEST(BlockCodec, EveryFieldReadsBack) {
+  const BlockResult block{testing::FilledState(), {}};
+  ASSERT_FALSE(block.accumulator.sensors[0].abs_error[0].exact());
+  std::string bytes;
+  AppendBlockResult(block, 2, bytes);
+  EXPECT_EQ(DecodeBlockResult(bytes).accumulator, block.accumulator);
 }
 
 // The message of the std::invalid_argument that decoding `bytes` throws.

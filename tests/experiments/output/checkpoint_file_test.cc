@@ -14,6 +14,7 @@
 #include <string>
 
 #include "experiments/config/config_error.h"
+#include "tests/experiments/engine/filled_state.h"
 #include "tests/experiments/test_files.h"
 
 namespace mpcal::experiments::testing {
@@ -168,6 +169,18 @@ TEST(CheckpointFile, ReadsTheCheckpointsOfRelease01) {
     const Checkpoint back = ParseCheckpoint(written, "rewritten");
     ExpectSameBits(old, back);
   }
+}
+
+// Every field of the list, each holding something (sketches in both forms, the
+// frame rotation, the yield, cells), reads back equal (==), in two points.
+TEST(CheckpointFile, EveryFieldRoundTrips) {
+  Checkpoint c = Example();
+  c.state.points = {FilledState(), StudyAccumulator{}};
+  ASSERT_FALSE(c.state.points[0].navigation[0].sketch.exact());
+  const std::string text = CheckpointJson(c);
+  const Checkpoint back = ParseCheckpoint(text, "c.json");
+  ExpectSameBits(c, back);
+  EXPECT_EQ(CheckpointJson(back), text);
 }
 
 TEST(CheckpointFile, WrittenAndReadAsAFile) {
