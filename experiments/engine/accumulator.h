@@ -59,8 +59,8 @@ struct RunningMax {
 using SpecLimits = std::array<std::optional<double>, estimators::kNumParams>;
 
 // Per sensor: for each parameter the moments of the error e = xi_hat - xi and of
-// e^2 (the latter gives the CI of the mean squared error), the quantiles of |e|,
-// the trials within a spec, plus fit accounting.
+// e^2 (the latter gives the CI of the mean squared error), the quantiles and the
+// largest of |e|, the trials within a spec, plus fit accounting.
 struct SensorAccumulator {
   static constexpr int kMaxIterationsTracked = 32;  // last bin: >= 31 iterations
 
@@ -90,7 +90,9 @@ struct SensorAccumulator {
   std::array<RunningMax, 3> frame_rotation_abs_error_max;
 
   // The field list (state_fields.h): Merge, the block codec and checkpoint.json
-  // walk it. A new statistic is a member, a line here and its rows in summary.h.
+  // walk it. A new statistic is a member, its line here, its update in Add and its
+  // column (output/summary.h); a new kind of leaf also its encoding in the block
+  // codec and checkpoint.json.
   template <class V, class... S>
   static void VisitFields(V& v, S&... s) {
     v("error", s.error...);
