@@ -8,6 +8,7 @@
 // have a large common offset (e.g. SPM's th, which it does not estimate).
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <optional>
@@ -16,6 +17,7 @@
 
 #include "estimators/model/estimate.h"
 #include "experiments/engine/quantile_sketch.h"
+#include "experiments/engine/state_fields.h"
 
 namespace mpcal::experiments {
 
@@ -28,14 +30,37 @@ struct RunningMoments {
   void Add(double x);
   void Merge(const RunningMoments& other);
   double SampleVariance() const;  // m2 / (count - 1); 0 for count < 2
+  // The same bits (the engine promises bits: -0 is not +0 here).
+  bool operator==(const RunningMoments& other) const;
+};
+
+// The largest of a stream of magnitudes, with how many it has seen. Its merge (the
+// larger value, the counts added) is exact and does not depend on the order or
+// grouping: the same bits for any thread count, shard split or resume.
+struct RunningMax {
+  std::int64_t count = 0;
+  double value = 0.0;  // the largest magnitude added; 0 before the first
+
+  void Add(double magnitude) {  // finite, >= 0
+    ++count;
+    value = std::max(value, magnitude);
+  }
+  void Merge(const RunningMax& other) {
+    count += other.count;
+    value = std::max(value, other.value);
+  }
+  // Whether Add can make (count, value): count >= 0, value finite and >= 0, and 0
+  // when count is 0 (what a reader checks of a file).
+  static bool Admits(std::int64_t count, double value);
+  bool operator==(const RunningMax& other) const;  // the same bits
 };
 
 // The largest acceptable |xi_hat - xi| of each parameter [SI]; absent: no limit.
 using SpecLimits = std::array<std::optional<double>, estimators::kNumParams>;
 
 // Per sensor: for each parameter the moments of the error e = xi_hat - xi and of
-// e^2 (the latter gives the CI of the mean squared error), the quantiles of |e|,
-// the trials within a spec, plus fit accounting.
+// e^2 (the latter gives the CI of the mean squared error), the quantiles and the
+// largest of |e|, the trials within a spec, plus fit accounting.
 struct SensorAccumulator {
   static constexpr int kMaxIterationsTracked = 32;  // last bin: >= 31 iterations
 
@@ -58,6 +83,31 @@ struct SensorAccumulator {
   // never within.
   std::array<std::int64_t, estimators::kNumParams> within_spec{};
   std::int64_t all_within_spec = 0;
+  // The worst |e| of the converged fits, per parameter (and of the frame rotation's
+  // error with it). One counting fewer than its moments (a file of release 0.1,
+  // which did not have it) gives no maximum.
+  std::array<RunningMax, estimators::kNumParams> abs_error_max;
+  std::array<RunningMax, 3> frame_rotation_abs_error_max;
+
+  // The field list (state_fields.h): Merge, the block codec and checkpoint.json
+  // walk it. A new statistic is a member, its line here, its update in Add and its
+  // column (output/summary.h); a new kind of leaf also its encoding in the block
+  // codec and checkpoint.json.
+  template <class V, class... S>
+  static void VisitFields(V& v, S&... s) {
+    v("error", s.error...);
+    v("squared_error", s.squared_error...);
+    v("status_count", s.status_count...);
+    v("iteration_count", s.iteration_count...);
+    v("frame_rotation_error", s.frame_rotation_error...);
+    v("frame_rotation_squared_error", s.frame_rotation_squared_error...);
+    v("abs_error", s.abs_error...);
+    v("frame_rotation_abs_error", s.frame_rotation_abs_error...);
+    v("within_spec", s.within_spec...);
+    v("all_within_spec", s.all_within_spec...);
+    v("abs_error_max", s.abs_error_max...);
+    v("frame_rotation_abs_error_max", s.frame_rotation_abs_error_max...);
+  }
 
   // Adds one fit; a failed fit is only counted, never enters the statistics.
   void Add(const estimators::Estimate& estimate, const estimators::ParamVector& truth,
@@ -66,9 +116,10 @@ struct SensorAccumulator {
   void AddFrameRotation(const Eigen::Vector3d& error_rad);
   // Whether the frame rotation's moments hold anything.
   bool has_frame_rotation() const { return frame_rotation_error[0].count > 0; }
-  void Merge(const SensorAccumulator& other);
+  void Merge(const SensorAccumulator& other);  // every field by its own merge
   std::int64_t ok() const;
   std::int64_t failed() const;
+  bool operator==(const SensorAccumulator&) const = default;  // every field
 };
 
 // One statistic of a magnitude x (a position error [m]): the moments of x and of
@@ -83,10 +134,14 @@ struct MagnitudeStatistics {
     squared.Add(magnitude * magnitude);
     sketch.Add(magnitude);
   }
-  void Merge(const MagnitudeStatistics& other) {
-    moments.Merge(other.moments);
-    squared.Merge(other.squared);
-    sketch.Merge(other.sketch);
+  void Merge(const MagnitudeStatistics& other);
+  bool operator==(const MagnitudeStatistics&) const = default;
+
+  template <class V, class... S>
+  static void VisitFields(V& v, S&... s) {
+    v("moments", s.moments...);
+    v("squared", s.squared...);
+    v("sketch", s.sketch...);
   }
 };
 
@@ -100,14 +155,26 @@ struct StudyAccumulator {
   // experiments/navigation/navigation_cells.h; empty without a navigation section.
   std::vector<MagnitudeStatistics> navigation;
 
+  // Two sides with navigation cells must have as many (an empty side, one of no
+  // trials or of a study without a navigation section, takes the other's);
+  // std::invalid_argument otherwise.
   void Merge(const StudyAccumulator& other);
+  bool operator==(const StudyAccumulator&) const = default;
+
+  template <class V, class... S>
+  static void VisitFields(V& v, S&... s) {
+    v("trials", s.trials...);
+    v("sensors", s.sensors...);
+    v("navigation", s.navigation...);
+  }
 };
 
 // Whether the counts of an accumulator read from outside (a checkpoint, a shard, a
 // rank's message) agree with each other: every sensor's fits (ok + failed) are the
 // trials or none (a sensor the study does not have), and its moments and iteration
 // histogram hold exactly its converged fits (the frame rotation's: those, or
-// none), its sketches nothing or exactly those, its within-spec counts no more;
+// none), its sketches and maxima nothing or exactly those, its within-spec counts
+// no more;
 // every navigation cell counts no more than the trials, its sketch as its moments.
 // What disagrees, in words; nullopt when all agree.
 std::optional<std::string> AccumulatorInconsistency(const StudyAccumulator& a);
