@@ -84,6 +84,13 @@ std::vector<Eigen::Vector3d> MovingVariance(std::span<const Eigen::Vector3d> x,
   return v;
 }
 
+// The mean of the first n samples (b0: the init stretch's).
+Eigen::Vector3d MeanOfFirst(std::span<const Eigen::Vector3d> x, std::size_t n) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < n; ++i) sum += x[i];
+  return sum / static_cast<double>(n);
+}
+
 }  // namespace
 
 LogInterval IntervalOf(std::span<const double> t,
@@ -153,8 +160,7 @@ void MovingVarianceDetector::ComputeMotionRatio() {
   const std::size_t h = half_window_;
   for (std::size_t i = h; i + h < init_samples_; ++i) rho_ += v[i];
   rho_ /= static_cast<double>(init_samples_ - 2 * h);  // (R)
-  for (std::size_t i = 0; i < init_samples_; ++i) initial_mean_ += samples_[i];
-  initial_mean_ /= static_cast<double>(init_samples_);
+  initial_mean_ = MeanOfFirst(samples_, init_samples_);
   // A noise-free log (a simulation without noise) has rho at the rounding of (V):
   // the threshold is then relative to that rounding's bound, 4 eps n max|x - x_0|^2 /
   // (m - 1) with a margin of 4 over the estimate at (V), so that only what changes
@@ -174,6 +180,15 @@ void MovingVarianceDetector::ComputeMotionRatio() {
       if (rho_[a] > 0.0) ratio_[i] = std::max(ratio_[i], v[i][a] / rho_[a]);  // (M)
     }
   }
+}
+
+MovingVarianceDetector MovingVarianceDetector::WithSamples(
+    std::span<const Eigen::Vector3d> samples) const {
+  CheckSeries(t_, samples);
+  MovingVarianceDetector other = *this;
+  other.samples_.assign(samples.begin(), samples.end());
+  other.initial_mean_ = MeanOfFirst(samples, init_samples_);
+  return other;
 }
 
 bool MovingVarianceDetector::IsStatic(std::size_t i, double multiplier) const {

@@ -76,7 +76,9 @@ LogInterval IntervalOf(std::span<const double> t,
                        std::size_t end);
 
 // Built once per sensor's series (the moving variance of every sample), then asked
-// for intervals at any multiplier in O(n).
+// for intervals at any multiplier in O(n). The ratio (M) does not depend on the
+// series' units (each axis is measured against its own rho), so a log in raw counts
+// is detected once and its intervals read in SI by WithSamples.
 class MovingVarianceDetector {
  public:
   // Copies t and samples. Throws std::invalid_argument for options out of range or
@@ -102,6 +104,14 @@ class MovingVarianceDetector {
   // A too-short one keeps its reason from StaticIntervals; its kind is rotation when
   // at the table's rate, else static.
   std::vector<LogInterval> RateSegments(double multiplier, const RateOptions& rate) const;
+
+  // The same detection over another series of the same log, e.g. its readings in SI
+  // when this detector was built on its raw counts: the motion ratio r (M), and so
+  // the bounds of every interval at every multiplier, are this detector's (nothing is
+  // computed again); the intervals' means and standard deviations, and b0, are
+  // those of `samples`. noise_variance() stays rho (R) of the series r was computed
+  // on. Throws std::invalid_argument unless samples has one finite value per time.
+  MovingVarianceDetector WithSamples(std::span<const Eigen::Vector3d> samples) const;
 
   std::size_t half_window() const { return half_window_; }        // h [samples]
   double median_period_s() const { return median_period_s_; }     // T [s]

@@ -213,6 +213,49 @@ TEST(RateSegments, FindsBothSensesAndLabelsTheStops) {
   }
 }
 
+// WithSamples: the turntable log's counts detected once and read in deg/s (a gain
+// per axis, as a nominal scale gives): the motion ratio is the same vector, so every
+// interval has the same bounds at every multiplier, and its statistics are those of
+// the new series, to the bit (IntervalOf on it); b0 too, so the rate segments are
+// classified alike with the table rate in the new units.
+TEST(StaticIntervals, WithSamplesKeepsTheDetectionAndReadsTheNewSeries) {
+  const SyntheticOptions options = GyroscopeOptions();
+  const Parsed p = Generate(kTurntableDwells, options);
+  const MovingVarianceDetector counts = Detector(p.log);
+  const Eigen::Vector3d gain(1.0 / 100.0, 1.0 / 101.0, 1.0 / 99.0);  // dps per count
+  std::vector<Eigen::Vector3d> dps;
+  for (const Eigen::Vector3d& x : p.log.series[0]) dps.push_back(gain.cwiseProduct(x));
+  const MovingVarianceDetector in_dps = counts.WithSamples(dps);
+  EXPECT_EQ(in_dps.motion_ratio(), counts.motion_ratio());
+  for (const double m : {2.0, 3.0, 10.0}) {
+    const std::vector<LogInterval> a = counts.StaticIntervals(m);
+    const std::vector<LogInterval> b = in_dps.StaticIntervals(m);
+    ASSERT_EQ(a.size(), b.size()) << m;
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      EXPECT_EQ(a[k].begin, b[k].begin) << m << " " << k;
+      EXPECT_EQ(a[k].end, b[k].end) << m << " " << k;
+      EXPECT_EQ(a[k].used, b[k].used) << m << " " << k;
+      const LogInterval own = IntervalOf(p.log.t, dps, b[k].begin, b[k].end);
+      EXPECT_EQ(b[k].mean, own.mean) << m << " " << k;
+      EXPECT_EQ(b[k].std, own.std) << m << " " << k;
+    }
+  }
+  RateOptions rate;
+  rate.table_rate = kTableRate_dps * options.counts_per_unit;
+  const std::vector<LogInterval> a = counts.RateSegments(kMultiplier, rate);
+  // The table's rate in deg/s: each axis reads it within 1 % (100 counts per deg/s
+  // times gains of 1/99 .. 1/101), far inside the 20 % tolerance.
+  rate.table_rate = kTableRate_dps;
+  const std::vector<LogInterval> b = in_dps.RateSegments(kMultiplier, rate);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    EXPECT_EQ(a[k].kind, b[k].kind) << k;
+    EXPECT_EQ(a[k].used, b[k].used) << k;
+  }
+  EXPECT_THROW(counts.WithSamples(std::span(dps).first(dps.size() - 1)),
+               std::invalid_argument);
+}
+
 TEST(StaticIntervalsErrors, OptionsAndArguments) {
   const Parsed p = Generate(kAccelerometerDwells, SyntheticOptions{});
   for (const auto& [field, change] :
