@@ -32,6 +32,11 @@ const UnitRow& Row(LogUnit unit) {
   throw std::invalid_argument("LogUnit: unknown unit");
 }
 
+// The unit a nominal scale is per when none is given.
+LogUnit DefaultNominalUnit(LogSensor sensor) {
+  return sensor == LogSensor::kAccelerometer ? LogUnit::kMps2 : LogUnit::kDps;
+}
+
 }  // namespace
 
 std::string_view LogSensorName(LogSensor sensor) {
@@ -71,42 +76,54 @@ Eigen::Vector3d LogScale::FromSi(const Eigen::Vector3d& si_reading) const {
   return si_reading.cwiseQuotient(gain);
 }
 
-LogScale MakeLogScale(LogSensor sensor, LogUnit unit,
-                      const std::optional<Eigen::Vector3d>& nominal_scale,
-                      std::optional<LogUnit> nominal_unit) {
-  const std::string_view sensor_name = LogSensorName(sensor);
+void CheckLogScale(LogSensor sensor, LogUnit unit,
+                   const std::optional<Eigen::Vector3d>& nominal_scale,
+                   std::optional<LogUnit> nominal_unit, const ScaleFlags& flags) {
+  const std::string sensor_name(LogSensorName(sensor));
   const auto refuse = [&](const std::string& what) {
-    throw ConfigError("--units " + std::string(LogUnitName(unit)) + ": " + what);
+    throw ConfigError(std::string(flags.units) + " " + std::string(LogUnitName(unit)) +
+                      ": " + what);
   };
+  const std::string scale_flag(flags.nominal_scale);
   if (!UnitFits(unit, sensor)) {
-    refuse("is not a unit of the " + std::string(sensor_name) +
+    refuse("is not a unit of the " + sensor_name +
            (sensor == LogSensor::kAccelerometer ? " (counts, mps2, g or mg)"
                                                 : " (counts, dps or rps)"));
   }
-  LogScale scale;
-  scale.sensor = sensor;
-  scale.unit = unit;
   if (unit != LogUnit::kCounts) {
-    if (nominal_scale) refuse("--nominal-scale is for a log in counts");
-    scale.gain.setConstant(SiPerUnit(unit));
-    return scale;
+    if (nominal_scale) refuse(scale_flag + " is for a log in counts");
+    return;
   }
   if (!nominal_scale) {
-    refuse("give --nominal-scale S (counts per unit: the datasheet's sensitivity)");
+    refuse("give " + scale_flag + " S (counts per unit: the datasheet's sensitivity)");
   }
   for (int j = 0; j < 3; ++j) {
     const double s = (*nominal_scale)[j];
     if (!std::isfinite(s) || !(s > 0.0)) {
-      refuse("--nominal-scale " + NumberText(s) + " must be finite and > 0");
+      refuse(scale_flag + " " + NumberText(s) + " must be finite and > 0");
     }
   }
-  scale.nominal_scale = *nominal_scale;
-  scale.nominal_unit = nominal_unit.value_or(
-      sensor == LogSensor::kAccelerometer ? LogUnit::kMps2 : LogUnit::kDps);
-  if (scale.nominal_unit == LogUnit::kCounts || !UnitFits(scale.nominal_unit, sensor)) {
-    throw ConfigError("--nominal-unit " + std::string(LogUnitName(scale.nominal_unit)) +
-                      " is not a physical unit of the " + std::string(sensor_name));
+  const LogUnit n = nominal_unit.value_or(DefaultNominalUnit(sensor));
+  if (n == LogUnit::kCounts || !UnitFits(n, sensor)) {
+    throw ConfigError(std::string(flags.nominal_unit) + " " +
+                      std::string(LogUnitName(n)) + " is not a physical unit of the " +
+                      sensor_name);
   }
+}
+
+LogScale MakeLogScale(LogSensor sensor, LogUnit unit,
+                      const std::optional<Eigen::Vector3d>& nominal_scale,
+                      std::optional<LogUnit> nominal_unit, const ScaleFlags& flags) {
+  CheckLogScale(sensor, unit, nominal_scale, nominal_unit, flags);
+  LogScale scale;
+  scale.sensor = sensor;
+  scale.unit = unit;
+  if (unit != LogUnit::kCounts) {
+    scale.gain.setConstant(SiPerUnit(unit));
+    return scale;
+  }
+  scale.nominal_scale = *nominal_scale;
+  scale.nominal_unit = nominal_unit.value_or(DefaultNominalUnit(sensor));
   scale.gain = nominal_scale->cwiseInverse() * SiPerUnit(scale.nominal_unit);
   return scale;
 }

@@ -56,12 +56,27 @@ struct LogScale {
 std::vector<Eigen::Vector3d> ReadingsToSi(std::span<const Eigen::Vector3d> readings,
                                           const LogScale& scale);
 
+// The flags a scale's messages name: one sensor's, or an imu's gyroscope's
+// (--gyro-units, --gyro-nominal-scale, --gyro-nominal-unit).
+struct ScaleFlags {
+  std::string_view units = "--units";
+  std::string_view nominal_scale = "--nominal-scale";
+  std::string_view nominal_unit = "--nominal-unit";
+};
+
+// Throws ConfigError naming the flag for a scale MakeLogScale refuses: a unit of the
+// other sensor, counts without a nominal scale, a nominal scale not finite and > 0,
+// a nominal scale for a log in units, a nominal unit not a physical unit of the
+// sensor.
+void CheckLogScale(LogSensor sensor, LogUnit unit,
+                   const std::optional<Eigen::Vector3d>& nominal_scale,
+                   std::optional<LogUnit> nominal_unit, const ScaleFlags& flags = {});
+
 // The scale of a log of `sensor` in `unit`; for counts, nominal_scale (one value for
-// every axis or three) in counts per nominal_unit. Throws ConfigError naming the
-// flag: a unit of the other sensor, counts without a nominal scale, a nominal scale
-// not finite and > 0, a nominal scale for a log in units.
+// every axis or three) in counts per nominal_unit (default mps2 or dps). Throws what
+// CheckLogScale throws.
 LogScale MakeLogScale(LogSensor sensor, LogUnit unit,
                       const std::optional<Eigen::Vector3d>& nominal_scale,
-                      std::optional<LogUnit> nominal_unit);
+                      std::optional<LogUnit> nominal_unit, const ScaleFlags& flags = {});
 
 }  // namespace mpcal::experiments
