@@ -6,6 +6,7 @@ add_library(mpcal_calibration
   apply_calibration.cc
   calibration_file.cc
   calibration_report.cc
+  calibration_request.cc
   drift_weight.cc
   imu_calibration.cc
   log_calibration.cc

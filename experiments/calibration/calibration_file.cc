@@ -95,7 +95,7 @@ json Uncertainty(const CalibrationResult& r, const estimators::ParamVector& f) {
        "sf_x sf_y sf_z b_x b_y b_z theta_yz theta_zy theta_zx (units as parameters)"}};
 }
 
-json Units(const CalibrationRequest& q) {
+json Units(const CalibrationSetup& q) {
   json units = {{"log", LogUnitName(q.scale.unit)},
                 {"calibrated", SiUnitName(q.scale.sensor)}};
   if (q.scale.unit == LogUnit::kCounts) {
@@ -136,8 +136,8 @@ json GyroCorrection(const estimators::GyroFrameModel& model, const LogScale& sca
        "accelerometer's frame"}};
 }
 
-json GyroscopeJson(const GyroCalibrationResult& g, const LogScale& scale,
-                   estimators::GyroBiasPoses bias_poses, const std::string& columns) {
+json GyroscopeJson(const GyroCalibrationResult& g, const std::string& columns) {
+  const LogScale& scale = g.scale;
   const estimators::GyroParamVector f = GyroDisplayFactors(scale);
   json covariance = json::array();
   for (int i = 0; i < estimators::kNumGyroParams; ++i) {
@@ -159,7 +159,7 @@ json GyroscopeJson(const GyroCalibrationResult& g, const LogScale& scale,
       {"method", "integration"},
       {"units", units},
       {"poses_used", g.poses},
-      {"bias_from", bias_poses == estimators::GyroBiasPoses::kFirst
+      {"bias_from", g.bias_poses == estimators::GyroBiasPoses::kFirst
                         ? "the first static interval (the initial stretch)"
                         : "every static interval, jointly with the rotations"},
       {"sigma0", std::sqrt(g.estimate.variance_factor)},
@@ -207,8 +207,8 @@ struct Reader {
 }  // namespace
 
 std::string CalibrationJson(const CalibrationResult& result,
-                            const CalibrationRequest& request,
                             const CalibrationProvenance& provenance) {
+  const CalibrationSetup& request = result.setup;
   const estimators::CalibrationModel model(result.estimate.xi);
   const estimators::ParamVector f = DisplayFactors(request.scale);
   json j = {{"format", kFormat},
@@ -224,12 +224,12 @@ std::string CalibrationJson(const CalibrationResult& result,
                                                                    : "turntable_rate"},
               {"value", request.reference},
               {"unit", SiUnitName(request.scale.sensor)},
-              {"default_used", provenance.reference_default}}},
+              {"default_used", request.reference_default}}},
             {"intervals_used", result.used.size()},
             {"intervals_found", result.intervals.size()},
             {"sigma0", std::sqrt(result.diagnostics.variance_factor.value_or(1.0))},
             {"white_noise_per_sample", result.sigma},
-            {"weighting", request.full_weight ? "full" : "diagonal"},
+            {"weighting", FitWeightingName(request.weighting)},
             {"parameters", Parameters(result.estimate.xi.cwiseProduct(f))},
             {"correction", Correction(model, request.scale)},
             {"conventions", Conventions(model, request.scale)},
@@ -285,17 +285,15 @@ AppliedCalibration ParseSensor(const Reader& r, const json& j, const std::string
 }  // namespace
 
 std::string ImuCalibrationJson(const ImuCalibrationResult& result,
-                               const ImuCalibrationRequest& request,
                                const CalibrationProvenance& provenance,
                                const std::string& gyroscope_columns) {
-  const json accelerometer = json::parse(
-      CalibrationJson(result.accelerometer, request.accelerometer, provenance));
+  const json accelerometer =
+      json::parse(CalibrationJson(result.accelerometer, provenance));
   json j = {{"format", kFormat},
             {"format_version", kFormatVersion},
             {"sensor", "imu"},
             {"accelerometer", accelerometer},
-            {"gyroscope", GyroscopeJson(result.gyroscope, request.gyroscope_scale,
-                                        request.bias_poses, gyroscope_columns)},
+            {"gyroscope", GyroscopeJson(result.gyroscope, gyroscope_columns)},
             {"log", accelerometer.at("log")},
             {"made_by", accelerometer.at("made_by")}};
   j["log"]["columns"] = provenance.columns + " and " + gyroscope_columns;

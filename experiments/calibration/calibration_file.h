@@ -47,21 +47,19 @@ struct CalibrationProvenance {
   std::string log_path;
   std::uintmax_t log_bytes = 0;
   std::string log_sha256;
-  std::string columns;             // the column spec of the sensor's readings
-  bool reference_default = false;  // gravity defaulted to 9.80665
+  std::string columns;  // the column spec of the sensor's readings
   std::string command;
   std::string version;
   std::string revision;
 };
 
+// The file of one sensor's calibration, in the units of its setup.
 std::string CalibrationJson(const CalibrationResult& result,
-                            const CalibrationRequest& request,
                             const CalibrationProvenance& provenance);
 
 // The IMU's file; `gyroscope_columns` is the gyroscope's column spec (provenance
 // has the accelerometer's).
 std::string ImuCalibrationJson(const ImuCalibrationResult& result,
-                               const ImuCalibrationRequest& request,
                                const CalibrationProvenance& provenance,
                                const std::string& gyroscope_columns);
 

@@ -36,7 +36,7 @@ std::optional<std::size_t> FitIndex(const CalibrationResult& r, std::size_t i) {
 }
 
 void ParameterTable(std::ostringstream& s, const CalibrationResult& r,
-                    const CalibrationRequest& q,
+                    const CalibrationSetup& q,
                     const std::optional<CalibrationPrediction>& prediction) {
   const estimators::ParamMatrix& reported = r.covariance;
   s << "| parameter | value | σ | σ (a priori: the bound) |"
@@ -72,7 +72,7 @@ void DetectionSection(std::ostringstream& s, const CalibrationResult& r) {
 }
 
 void ResidualSection(std::ostringstream& s, const CalibrationResult& r,
-                     const CalibrationRequest& q) {
+                     const CalibrationSetup& q) {
   const estimators::FitDiagnostics& d = r.diagnostics;
   s << "\n## Residuals\n\nσ0 = "
     << (d.variance_factor ? FormatNumber(std::sqrt(*d.variance_factor))
@@ -97,7 +97,7 @@ void ResidualSection(std::ostringstream& s, const CalibrationResult& r,
 }
 
 void AlternativesSection(std::ostringstream& s, const CalibrationResult& r,
-                         const CalibrationRequest& q,
+                         const CalibrationSetup& q,
                          const std::vector<ProcedureBound>& alternatives) {
   if (alternatives.empty()) return;
   s << "\n## What another procedure would give (the bound at this truth and noise)\n\n"
@@ -177,10 +177,10 @@ std::string NormCsv(std::span<const double> t, std::span<const Eigen::Vector3d> 
 }
 
 std::string CalibrationReport(const CalibrationResult& result,
-                              const CalibrationRequest& request,
                               const CalibrationProvenance& provenance,
                               const std::optional<CalibrationPrediction>& prediction,
                               const std::vector<ProcedureBound>& alternatives) {
+  const CalibrationSetup& request = result.setup;
   std::ostringstream s;
   s << "# Calibration of `" << provenance.log_path << "`\n\nMade by `"
     << provenance.command << "` (mpcal " << provenance.version << ", "
@@ -188,9 +188,9 @@ std::string CalibrationReport(const CalibrationResult& result,
     << result.used.size() << " intervals, "
     << "reference K = " << NumberText(request.reference) << " "
     << SiUnitName(request.scale.sensor)
-    << (provenance.reference_default ? " (the default standard gravity: give "
-                                       "--gravity-mps2 with the local value)"
-                                     : "")
+    << (request.reference_default ? " (the default standard gravity: give "
+                                    "--gravity-mps2 with the local value)"
+                                  : "")
     << "; the log in " << LogUnitName(request.scale.unit) << ScaleNote(request.scale)
     << ".\n\n";
   ParameterTable(s, result, request, prediction);
@@ -215,8 +215,8 @@ std::string CalibrationReport(const CalibrationResult& result,
   return s.str();
 }
 
-std::string GyroscopeReportSection(const GyroCalibrationResult& g, const LogScale& scale,
-                                   estimators::GyroBiasPoses bias_poses) {
+std::string GyroscopeReportSection(const GyroCalibrationResult& g) {
+  const LogScale& scale = g.scale;
   std::ostringstream s;
   s << "\n## Gyroscope: by the rotations between the static intervals\n\n"
     << "Integration method [Tedaldi2014] (estimators/gyro/gyro_integration.h): the "
@@ -226,7 +226,7 @@ std::string GyroscopeReportSection(const GyroCalibrationResult& g, const LogScal
        "onto the one after it; "
     << g.poses << " static intervals, " << g.estimate.residuals
     << " residuals, bias from "
-    << (bias_poses == estimators::GyroBiasPoses::kFirst
+    << (g.bias_poses == estimators::GyroBiasPoses::kFirst
             ? "the first interval (the initial stretch)"
             : "every interval, jointly with the rotations")
     << ". σ0 " << FormatNumber(std::sqrt(g.estimate.variance_factor))

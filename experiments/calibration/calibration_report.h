@@ -44,7 +44,6 @@ struct ProcedureBound {
 };
 
 std::string CalibrationReport(const CalibrationResult& result,
-                              const CalibrationRequest& request,
                               const CalibrationProvenance& provenance,
                               const std::optional<CalibrationPrediction>& prediction,
                               const std::vector<ProcedureBound>& alternatives);
@@ -52,8 +51,6 @@ std::string CalibrationReport(const CalibrationResult& result,
 // The gyroscope's section of an IMU's report.md: its twelve parameters in the
 // file's units (bias in log units, angles in degrees) with both deviations, the
 // fit's sigma0 and where the bias came from.
-std::string GyroscopeReportSection(const GyroCalibrationResult& gyroscope,
-                                   const LogScale& scale,
-                                   estimators::GyroBiasPoses bias_poses);
+std::string GyroscopeReportSection(const GyroCalibrationResult& gyroscope);
 
 }  // namespace mpcal::experiments

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "estimators/base/units.h"
@@ -68,24 +70,32 @@ void CheckDetermined(const estimators::GyroEstimate& e, const std::string& sourc
 ImuCalibrationResult CalibrateImuLog(std::span<const double> t,
                                      std::span<const Eigen::Vector3d> accelerometer,
                                      std::span<const Eigen::Vector3d> gyroscope,
-                                     const ImuCalibrationRequest& request,
+                                     const CalibrationRequest& request,
                                      const std::string& source) {
+  if (request.sensor != CalibrationSensor::kImu) {
+    throw std::invalid_argument("CalibrateImuLog: sensor " +
+                                std::string(CalibrationSensorName(request.sensor)) +
+                                ": that is CalibrateLog's");
+  }
+  Validate(request);
   ImuCalibrationResult result;
-  result.accelerometer = CalibrateLog(t, accelerometer, request.accelerometer, source);
+  GyroCalibrationResult& gyro = result.gyroscope;
+  gyro.scale = GyroscopeScale(request);
+  gyro.bias_poses = request.gyro_bias;
+  result.accelerometer =
+      CalibrateLog(t, accelerometer, AccelerometerRequest(request), source);
   const CalibrationResult& accel = result.accelerometer;
   const std::vector<Eigen::Vector3d> accel_si =
-      ReadingsToSi(accelerometer, request.accelerometer.scale);
-  const std::vector<Eigen::Vector3d> gyro_si =
-      ReadingsToSi(gyroscope, request.gyroscope_scale);
+      ReadingsToSi(accelerometer, accel.setup.scale);
+  const std::vector<Eigen::Vector3d> gyro_si = ReadingsToSi(gyroscope, gyro.scale);
   const std::vector<estimators::SampleRange> rests = Rests(accel);
-  GyroCalibrationResult& gyro = result.gyroscope;
   gyro.poses = static_cast<int>(rests.size());
   gyro.sigma = PooledSigma(t, gyro_si, rests);
   const estimators::IntegrationData data = estimators::IntegrationDataFromIntervals(
       t, accel_si, gyro_si, rests, accel.sigma, gyro.sigma);
   gyro.estimate = estimators::CalibrateGyroByIntegration(
-      data, estimators::CalibrationModel(accel.estimate.xi),
-      request.accelerometer.reference, {.bias_poses = request.bias_poses, .solver = {}});
+      data, estimators::CalibrationModel(accel.estimate.xi), accel.setup.reference,
+      {.bias_poses = gyro.bias_poses, .solver = {}});
   if (!gyro.estimate.ok()) {
     throw CalibrationError(source + ": the gyroscope's fit by integration failed (" +
                            std::string(estimators::StatusName(gyro.estimate.status)) +

@@ -18,18 +18,15 @@
 #include <string>
 
 #include "estimators/gyro/gyro_integration.h"
+#include "experiments/calibration/calibration_request.h"
 #include "experiments/calibration/log_calibration.h"
 #include "experiments/calibration/log_units.h"
 
 namespace mpcal::experiments {
 
-struct ImuCalibrationRequest {
-  CalibrationRequest accelerometer;  // sensor accelerometer, method MPM
-  LogScale gyroscope_scale;          // sensor gyroscope
-  estimators::GyroBiasPoses bias_poses = estimators::GyroBiasPoses::kFirst;
-};
-
 struct GyroCalibrationResult {
+  LogScale scale;  // of the gyroscope's columns (GyroscopeScale)
+  estimators::GyroBiasPoses bias_poses = estimators::GyroBiasPoses::kFirst;
   int poses = 0;                      // the accelerometer's used intervals
   double sigma = 0.0;                 // pooled white noise per sample [rad/s]
   estimators::GyroEstimate estimate;  // [SI]
@@ -42,12 +39,15 @@ struct ImuCalibrationResult {
   GyroCalibrationResult gyroscope;
 };
 
-// Throws what CalibrateLog throws, and CalibrationError for a gyroscope fit that
-// fails or leaves parameters undetermined (naming them).
+// request.sensor must be imu (std::invalid_argument otherwise): the accelerometer's
+// part (AccelerometerRequest) as CalibrateLog calibrates it, the gyroscope's columns
+// in GyroscopeScale. Throws ConfigError for a request Validate refuses (before any
+// fit), what CalibrateLog throws, and CalibrationError for a gyroscope fit that fails
+// or leaves parameters undetermined (naming them).
 ImuCalibrationResult CalibrateImuLog(std::span<const double> t,
                                      std::span<const Eigen::Vector3d> accelerometer,
                                      std::span<const Eigen::Vector3d> gyroscope,
-                                     const ImuCalibrationRequest& request,
+                                     const CalibrationRequest& request,
                                      const std::string& source);
 
 }  // namespace mpcal::experiments

@@ -9,6 +9,7 @@
 #include "estimators/base/number_format.h"
 #include "estimators/base/number_text.h"
 #include "estimators/base/units.h"
+#include "experiments/calibration/nominal_scale.h"
 
 namespace mpcal::experiments {
 namespace {
@@ -23,16 +24,23 @@ constexpr double kMaxAngleSdRad = 5.0 * kRadPerDeg;
 // The white noise given to the fit of a noise-free log, relative to K.
 constexpr double kNoiseFreeSigma = 1e-12;
 
-bool TurntableSegments(const CalibrationRequest& r) {
-  return r.sensor == LogSensor::kGyroscope && r.method == Method::kNorm;
+// What one fit reads: the request, its decisions and the log's scale.
+struct Plan {
+  const CalibrationRequest& request;
+  CalibrationSetup setup;
+  std::vector<double> multipliers;
+};
+
+bool TurntableSegments(const Plan& p) {
+  return p.setup.sensor == LogSensor::kGyroscope && p.setup.method == Method::kNorm;
 }
 
 // The indices of the intervals a fit uses: used, and of the kind the method reads
 // (rotations for MMPM, static otherwise).
 std::vector<std::size_t> UsableIntervals(const std::vector<LogInterval>& intervals,
-                                         const CalibrationRequest& r) {
+                                         const Plan& p) {
   const IntervalKind wanted =
-      TurntableSegments(r) ? IntervalKind::kRotation : IntervalKind::kStatic;
+      TurntableSegments(p) ? IntervalKind::kRotation : IntervalKind::kStatic;
   std::vector<std::size_t> used;
   for (std::size_t i = 0; i < intervals.size(); ++i) {
     if (intervals[i].used && intervals[i].kind == wanted) used.push_back(i);
@@ -54,7 +62,7 @@ double PooledSigma(const std::vector<LogInterval>& intervals,
 
 std::vector<estimators::StaticObservation> Observations(
     const std::vector<LogInterval>& intervals, const std::vector<std::size_t>& used,
-    double sigma, const CalibrationRequest& r) {
+    double sigma, const std::optional<std::vector<Eigen::Vector3d>>& positions) {
   std::vector<estimators::StaticObservation> obs;
   for (std::size_t k = 0; k < used.size(); ++k) {
     const LogInterval& in = intervals[used[k]];
@@ -62,7 +70,7 @@ std::vector<estimators::StaticObservation> Observations(
     o.mean = in.mean;
     o.sample_count = static_cast<int>(in.samples);
     o.sigma = sigma;
-    if (r.positions) o.direction = (*r.positions)[k];
+    if (positions) o.direction = (*positions)[k];
     obs.push_back(o);
   }
   return obs;
@@ -70,9 +78,10 @@ std::vector<estimators::StaticObservation> Observations(
 
 // The intervals of the log at one multiplier, or the user's.
 std::vector<LogInterval> FindIntervals(const MovingVarianceDetector& detector,
-                                       const CalibrationRequest& r, double multiplier) {
-  if (TurntableSegments(r)) {
-    return detector.RateSegments(multiplier, {r.reference, r.rate_tolerance});
+                                       const Plan& p, double multiplier) {
+  if (TurntableSegments(p)) {
+    return detector.RateSegments(multiplier,
+                                 {p.setup.reference, p.request.rate_tolerance});
   }
   return detector.StaticIntervals(multiplier);
 }
@@ -87,34 +96,36 @@ struct Trial {
 };
 
 // The fit of one set of intervals, with what went wrong as a note.
-Trial FitIntervals(std::vector<LogInterval> intervals, const CalibrationRequest& r,
-                   std::string& note) {
+Trial FitIntervals(std::vector<LogInterval> intervals, const Plan& p, std::string& note) {
+  const Method method = p.setup.method;
+  const double K = p.setup.reference;
+  const std::optional<std::vector<Eigen::Vector3d>>& positions = p.request.positions;
   Trial t{std::move(intervals), {}, 0.0, {}, {}, std::nullopt};
-  t.used = UsableIntervals(t.intervals, r);
+  t.used = UsableIntervals(t.intervals, p);
   const int n = static_cast<int>(t.used.size());
-  if (r.positions && n != static_cast<int>(r.positions->size())) {
+  if (positions && n != static_cast<int>(positions->size())) {
     note = std::to_string(n) + " intervals, the positions file lists " +
-           std::to_string(r.positions->size());
+           std::to_string(positions->size());
     return t;
   }
-  if (n < MinimumIntervals(r.method)) {
+  if (n < MinimumIntervals(method)) {
     note = std::to_string(n) + " intervals, " +
-           std::string(estimators::MethodName(r.method)) + " needs " +
-           std::to_string(MinimumIntervals(r.method));
+           std::string(estimators::MethodName(method)) + " needs " +
+           std::to_string(MinimumIntervals(method));
     return t;
   }
   // A noise-free log (simulated) has sigma = 0; the weights need one, and with
   // exact data the estimate does not depend on it: kNoiseFreeSigma K.
-  t.sigma = std::max(PooledSigma(t.intervals, t.used), kNoiseFreeSigma * r.reference);
-  t.observations = Observations(t.intervals, t.used, t.sigma, r);
-  t.estimate = estimators::Calibrate(r.method, t.observations, r.reference);
+  t.sigma = std::max(PooledSigma(t.intervals, t.used), kNoiseFreeSigma * K);
+  t.observations = Observations(t.intervals, t.used, t.sigma, positions);
+  t.estimate = estimators::Calibrate(method, t.observations, K);
   if (!t.estimate.ok()) {
     note = std::string(estimators::StatusName(t.estimate.status)) + ": " +
            t.estimate.message;
     return t;
   }
-  t.diagnostics = estimators::DiagnoseFit(r.method, t.observations, r.reference,
-                                          t.estimate, {r.false_alarm_rate});
+  t.diagnostics = estimators::DiagnoseFit(method, t.observations, K, t.estimate,
+                                          {p.request.false_alarm_rate});
   return t;
 }
 
@@ -126,10 +137,10 @@ double VarianceFactor(const Trial& t) {
 // A hint for a fit that fails everywhere: the half-range of the interval means
 // against K (about 1 + SF for any set that reaches round the sphere), the usual sign
 // of a wrong --units, --nominal-scale or reference.
-std::string ScaleHint(const MovingVarianceDetector& detector,
-                      const CalibrationRequest& r) {
+std::string ScaleHint(const MovingVarianceDetector& detector, const Plan& p) {
+  const double K = p.setup.reference;
   const std::vector<LogInterval> intervals =
-      FindIntervals(detector, r, r.multipliers.front());
+      FindIntervals(detector, p, p.multipliers.front());
   Eigen::Vector3d low =
       Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
   Eigen::Vector3d high = -low;
@@ -138,25 +149,24 @@ std::string ScaleHint(const MovingVarianceDetector& detector,
     high = high.cwiseMax(in.mean);
   }
   const double half_range = 0.5 * (high - low).maxCoeff();
-  if (!std::isfinite(half_range) ||
-      (half_range > 0.5 * r.reference && half_range < 2.0 * r.reference)) {
+  if (!std::isfinite(half_range) || (half_range > 0.5 * K && half_range < 2.0 * K)) {
     return "";
   }
   return "\nthe interval means span +-" + FormatNumber(half_range) +
          " SI for a reference "
          "of " +
-         FormatNumber(r.reference) +
+         FormatNumber(K) +
          ": check --units, --nominal-scale and the "
          "reference";
 }
 
 // Tries every multiplier and keeps the trial of the smallest sigma0^2.
-Trial ChooseThreshold(const MovingVarianceDetector& detector, const CalibrationRequest& r,
+Trial ChooseThreshold(const MovingVarianceDetector& detector, const Plan& p,
                       CalibrationResult& result) {
   std::optional<Trial> best;
-  for (const double m : r.multipliers) {
+  for (const double m : p.multipliers) {
     ThresholdCandidate c{m, 0, std::nullopt, ""};
-    Trial t = FitIntervals(FindIntervals(detector, r, m), r, c.note);
+    Trial t = FitIntervals(FindIntervals(detector, p, m), p, c.note);
     c.intervals = static_cast<int>(t.used.size());
     if (t.diagnostics) c.variance_factor = VarianceFactor(t);
     result.candidates.push_back(c);
@@ -171,8 +181,8 @@ Trial ChooseThreshold(const MovingVarianceDetector& detector, const CalibrationR
     for (const ThresholdCandidate& c : result.candidates) {
       m << "\n  multiplier " << NumberText(c.multiplier) << ": " << c.note;
     }
-    m << ScaleHint(detector, r);
-    if (r.positions) throw ConfigError(m.str());
+    m << ScaleHint(detector, p);
+    if (p.request.positions) throw ConfigError(m.str());
     throw CalibrationError(m.str());
   }
   std::ostringstream why;
@@ -185,7 +195,7 @@ Trial ChooseThreshold(const MovingVarianceDetector& detector, const CalibrationR
 }
 
 // Marks the flagged intervals as outliers and fits again without them.
-Trial RejectOutliers(Trial t, const CalibrationRequest& r, int& removed) {
+Trial RejectOutliers(Trial t, const Plan& p, int& removed) {
   if (!t.diagnostics || t.diagnostics->outliers.empty()) return t;
   for (const int k : t.diagnostics->outliers) {
     LogInterval& in = t.intervals[t.used[static_cast<std::size_t>(k)]];
@@ -195,7 +205,7 @@ Trial RejectOutliers(Trial t, const CalibrationRequest& r, int& removed) {
     ++removed;
   }
   std::string note;
-  Trial refit = FitIntervals(std::move(t.intervals), r, note);
+  Trial refit = FitIntervals(std::move(t.intervals), p, note);
   if (!refit.diagnostics) {
     throw CalibrationError("without its " + std::to_string(removed) +
                            " outliers the log cannot be fitted: " + note);
@@ -205,9 +215,9 @@ Trial RejectOutliers(Trial t, const CalibrationRequest& r, int& removed) {
 
 // The design of the calibration: the fitted directions (norm methods) or the given
 // ones, with each interval's count.
-estimators::Design DesignOf(const Trial& t, const CalibrationRequest& r) {
+estimators::Design DesignOf(const Trial& t, double K) {
   estimators::Design d;
-  d.K = r.reference;
+  d.K = K;
   d.sigma = t.sigma;
   const estimators::CalibrationModel model(t.estimate.xi);
   for (const estimators::StaticObservation& o : t.observations) {
@@ -241,14 +251,15 @@ std::size_t InitialStretchEnd(std::span<const double> t, double init_static_s) {
 
 // Fits the chosen intervals again with the full weight (drift_weight.h).
 void RefitWithFullWeight(std::span<const double> t, std::span<const Eigen::Vector3d> si,
-                         const CalibrationRequest& r, Trial& trial,
-                         CalibrationResult& result, const std::string& source) {
+                         const Plan& p, Trial& trial, CalibrationResult& result,
+                         const std::string& source) {
+  const double K = p.setup.reference;
   const RandomWalkFit walk =
-      FitRandomWalk(t, si, InitialStretchEnd(t, r.detection.init_static_s));
+      FitRandomWalk(t, si, InitialStretchEnd(t, p.request.detection.init_static_s));
   const estimators::PositionCovariance C(IntervalMeanCovariance(
       t, trial.intervals, trial.used, trial.sigma, walk.random_walk));
   const estimators::Estimate full =
-      estimators::SolveGaussHelmertNorm(trial.observations, r.reference, C);
+      estimators::SolveGaussHelmertNorm(trial.observations, K, C);
   if (!full.ok()) {
     throw CalibrationError(source + ": the full-weight fit failed (" +
                            std::string(estimators::StatusName(full.status)) +
@@ -256,9 +267,92 @@ void RefitWithFullWeight(std::span<const double> t, std::span<const Eigen::Vecto
   }
   trial.estimate = full;
   result.full_weight_variance_factor =
-      estimators::FullWeightVarianceFactor(trial.observations, r.reference, C, full.xi);
+      estimators::FullWeightVarianceFactor(trial.observations, K, C, full.xi);
   result.random_walk = walk;
   result.design.covariance = C;
+}
+
+// The request's decisions; the scale is the given one until Detect estimates it.
+CalibrationSetup SetupOf(const CalibrationRequest& q) {
+  const CalibrationReference reference = ResolveReference(q);
+  CalibrationSetup setup{.sensor = FittedSensor(q),
+                         .method = MethodOf(q),
+                         .reference = reference.value,
+                         .reference_default = reference.standard_gravity_default,
+                         .scale = {},
+                         .weighting = q.weighting};
+  if (!NeedsNominalScaleEstimate(q)) setup.scale = GivenScale(q);
+  return setup;
+}
+
+// The readings in SI and, unless the user gave the intervals, their detector.
+struct Series {
+  std::vector<Eigen::Vector3d> si;
+  std::optional<MovingVarianceDetector> detector;
+};
+
+// The detection of the log, once. With the nominal scale to estimate, it runs on the
+// counts: their intervals at the strictest multiplier give S (nominal_scale.h), and
+// the same detection is read in SI for the fit; otherwise on the readings in SI.
+Series Detect(std::span<const double> t, std::span<const Eigen::Vector3d> readings,
+              Plan& p, const std::string& source) {
+  const CalibrationRequest& q = p.request;
+  Series series;
+  if (!NeedsNominalScaleEstimate(q)) {
+    series.si = ReadingsToSi(readings, p.setup.scale);
+    if (!q.user_intervals) series.detector.emplace(t, series.si, q.detection, source);
+    return series;
+  }
+  const MovingVarianceDetector counts(t, readings, q.detection, source);
+  const double strictest = *std::min_element(p.multipliers.begin(), p.multipliers.end());
+  const EstimatedNominalScale s =
+      EstimateNominalScale(counts, strictest, p.setup.reference, source);
+  p.setup.scale =
+      MakeLogScale(p.setup.sensor, LogUnit::kCounts,
+                   Eigen::Vector3d::Constant(s.counts_per_mps2), std::nullopt);
+  p.setup.scale.nominal_scale_estimated = true;
+  series.si = ReadingsToSi(readings, p.setup.scale);
+  if (!q.user_intervals) series.detector = counts.WithSamples(series.si);
+  return series;
+}
+
+// The fit of the intervals: the user's, or the detector's at the threshold chosen;
+// again without the outliers when asked; again with the full weight when asked.
+Trial FitLog(std::span<const double> t, const Series& series, const Plan& p,
+             CalibrationResult& result, const std::string& source) {
+  const CalibrationRequest& q = p.request;
+  Trial trial;
+  if (q.user_intervals) {
+    std::string note;
+    trial = FitIntervals(UserIntervalRecords(*q.user_intervals, t, series.si, source), p,
+                         note);
+    if (!trial.diagnostics) {
+      throw CalibrationError(source + ": the given intervals cannot be fitted: " + note);
+    }
+    result.choice = "intervals given by the user";
+  } else {
+    trial = ChooseThreshold(*series.detector, p, result);
+  }
+  if (q.reject_outliers) {
+    trial = RejectOutliers(std::move(trial), p, result.outliers_removed);
+  }
+  if (p.setup.weighting == FitWeighting::kFull) {
+    RefitWithFullWeight(t, series.si, p, trial, result, source);
+  }
+  return trial;
+}
+
+// Throws CalibrationError naming the parameters the intervals do not determine.
+void RefuseUndetermined(const estimators::Crlb& bound, double K,
+                        const std::string& source) {
+  const std::vector<std::string> names = Undetermined(bound, K);
+  if (names.empty()) return;
+  std::string list;
+  for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+  throw CalibrationError(
+      source + ": the intervals do not determine " + list +
+      " (not estimable, or an a-priori standard deviation beyond SF 0.1, bias 0.1 K, "
+      "angle 5 deg): add positions out of the plane or cone the intervals lie in");
 }
 
 }  // namespace
@@ -279,48 +373,31 @@ CalibrationResult CalibrateLog(std::span<const double> t,
                                std::span<const Eigen::Vector3d> readings,
                                const CalibrationRequest& request,
                                const std::string& source) {
-  const std::vector<Eigen::Vector3d> si = ReadingsToSi(readings, request.scale);
+  if (request.sensor == CalibrationSensor::kImu) {
+    throw std::invalid_argument("CalibrateLog: sensor imu: that is CalibrateImuLog's");
+  }
+  Validate(request);
+  Plan p{request, SetupOf(request), ThresholdMultipliers(request)};
+  const Series series = Detect(t, readings, p, source);
   CalibrationResult result;
-  Trial trial;
-  if (request.user_intervals) {
-    std::string note;
-    trial = FitIntervals(UserIntervalRecords(*request.user_intervals, t, si, source),
-                         request, note);
-    if (!trial.diagnostics) {
-      throw CalibrationError(source + ": the given intervals cannot be fitted: " + note);
-    }
-    result.choice = "intervals given by the user";
-  } else {
-    const MovingVarianceDetector detector(t, si, request.detection, source);
-    trial = ChooseThreshold(detector, request, result);
-  }
-  if (request.reject_outliers) {
-    trial = RejectOutliers(std::move(trial), request, result.outliers_removed);
-  }
-  if (request.full_weight) RefitWithFullWeight(t, si, request, trial, result, source);
+  Trial trial = FitLog(t, series, p, result, source);
+  const bool full = p.setup.weighting == FitWeighting::kFull;
   const std::optional<estimators::PositionCovariance> covariance =
       result.design.covariance;
-  result.design = DesignOf(trial, request);
+  result.design = DesignOf(trial, p.setup.reference);
   result.design.covariance = covariance;
   result.bound = estimators::ComputeCrlb(
-      request.method, estimators::CalibrationModel(trial.estimate.xi), result.design);
-  if (const auto names = Undetermined(result.bound, request.reference); !names.empty()) {
-    std::string list;
-    for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
-    throw CalibrationError(
-        source + ": the intervals do not determine " + list +
-        " (not estimable, or an a-priori standard deviation beyond SF 0.1, bias 0.1 K, "
-        "angle 5 deg): add positions out of the plane or cone the intervals lie in");
-  }
+      p.setup.method, estimators::CalibrationModel(trial.estimate.xi), result.design);
+  RefuseUndetermined(result.bound, p.setup.reference, source);
+  result.setup = std::move(p.setup);
   result.intervals = std::move(trial.intervals);
   result.used = std::move(trial.used);
   result.sigma = trial.sigma;
   result.observations = std::move(trial.observations);
   result.estimate = std::move(trial.estimate);
   result.diagnostics = std::move(*trial.diagnostics);
-  const std::optional<double> factor = request.full_weight
-                                           ? result.full_weight_variance_factor
-                                           : result.diagnostics.variance_factor;
+  const std::optional<double> factor =
+      full ? result.full_weight_variance_factor : result.diagnostics.variance_factor;
   result.covariance = std::max(1.0, factor.value_or(1.0)) * result.bound.covariance;
   return result;
 }

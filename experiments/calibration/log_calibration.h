@@ -37,6 +37,7 @@
 #include "estimators/model/observation.h"
 #include "estimators/solvers/fit_diagnostics.h"
 #include "estimators/solvers/method.h"
+#include "experiments/calibration/calibration_request.h"
 #include "experiments/calibration/drift_weight.h"
 #include "experiments/calibration/log_units.h"
 #include "experiments/logs/static_intervals.h"
@@ -51,27 +52,20 @@ class CalibrationError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-struct CalibrationRequest {
+// What a calibration ran with: the request's decisions (calibration_request.h) and
+// the log's scale, given or estimated from the log.
+struct CalibrationSetup {
   LogSensor sensor = LogSensor::kAccelerometer;
   estimators::Method method = estimators::Method::kNorm;
-  LogScale scale;
   // K [SI]: local gravity (accelerometer) or the turntable's rate (gyroscope, MMPM).
   double reference = 0.0;
-  IntervalOptions detection;
-  // The detector's threshold multipliers to try (one: no choice); ignored with
-  // user intervals.
-  std::vector<double> multipliers = {2, 2.5, 3, 4, 5, 6, 8, 10, 12, 15, 20, 30};
-  double rate_tolerance = 0.2;  // MMPM: |omega - K| <= tolerance K is a rotation
-  std::optional<std::vector<UserInterval>> user_intervals;
-  // SPM, MSPM: the nominal direction of the reference for each interval, in order.
-  std::optional<std::vector<Eigen::Vector3d>> positions;
-  bool reject_outliers = false;
-  double false_alarm_rate = 0.01;  // of the outlier test (fit_diagnostics.h)
+  bool reference_default = false;  // standard gravity, not given
+  LogScale scale;
   // The norm method only, not with reject_outliers: after the intervals are chosen
   // (by the diagonal fit's sigma0, as above), fit them again weighted by the
   // covariance of their means under white noise and the random walk measured in the
   // initial static stretch (drift_weight.h).
-  bool full_weight = false;
+  FitWeighting weighting = FitWeighting::kDiagonal;
 };
 
 // One candidate threshold of the detector and what its intervals gave.
@@ -83,6 +77,7 @@ struct ThresholdCandidate {
 };
 
 struct CalibrationResult {
+  CalibrationSetup setup;
   std::vector<LogInterval> intervals;  // every interval found, used or not (reason)
   std::vector<std::size_t> used;       // indices into intervals, in fit order
   std::vector<ThresholdCandidate> candidates;
@@ -104,7 +99,7 @@ struct CalibrationResult {
   // does not explain (motion in an interval, a model error), and inflates it.
   estimators::ParamMatrix covariance = estimators::ParamMatrix::Zero();
   int outliers_removed = 0;
-  // With full_weight: the random walk of the initial stretch (drift_weight.h) and
+  // With the full weight: the random walk of the initial stretch (drift_weight.h) and
   // the full-weight fit's sigma0^2 (FullWeightVarianceFactor), which scales the
   // reported covariance instead of the diagonal fit's; the design has the
   // covariance, so the bound is the full-noise one. The diagnostics (and the
@@ -113,10 +108,15 @@ struct CalibrationResult {
   std::optional<double> full_weight_variance_factor;
 };
 
-// Calibrates from the log's time column t [s] and the sensor's readings (in the
-// log's units). Throws ConfigError for requests the log cannot meet as given (too
-// few intervals, a positions count that differs from the intervals' — naming both)
-// and CalibrationError for a fit that fails or leaves parameters undetermined.
+// Calibrates one sensor (request.sensor accelerometer or gyroscope; an imu's is
+// CalibrateImuLog's: std::invalid_argument) from the log's time column t [s] and the
+// sensor's readings (in the log's units). The detector runs once: on the readings in
+// SI, or, when the nominal scale is estimated (NeedsNominalScaleEstimate), on the
+// counts, whose intervals give the scale and then, read in SI
+// (MovingVarianceDetector::WithSamples), the fit. Throws ConfigError for a request
+// Validate refuses and for requests the log cannot meet as given (too few intervals,
+// a positions count that differs from the intervals' — naming both), and
+// CalibrationError for a fit that fails or leaves parameters undetermined.
 CalibrationResult CalibrateLog(std::span<const double> t,
                                std::span<const Eigen::Vector3d> readings,
                                const CalibrationRequest& request,

@@ -16,14 +16,11 @@ constexpr double kMinOutOfPlane = 1e-3;
 
 }  // namespace
 
-EstimatedNominalScale EstimateNominalScale(std::span<const double> t,
-                                           std::span<const Eigen::Vector3d> counts,
-                                           const IntervalOptions& detection,
+EstimatedNominalScale EstimateNominalScale(const MovingVarianceDetector& counts,
                                            double multiplier, double gravity_mps2,
                                            const std::string& source) {
-  const MovingVarianceDetector detector(t, counts, detection, source);
   std::vector<Eigen::Vector3d> means;
-  for (const LogInterval& in : detector.StaticIntervals(multiplier)) {
+  for (const LogInterval& in : counts.StaticIntervals(multiplier)) {
     if (in.used) means.push_back(in.mean);
   }
   // The fit is translation-invariant; about the means' centroid its normal

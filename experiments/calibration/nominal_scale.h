@@ -9,8 +9,6 @@
 // estimated. A gyroscope's turntable segments are found by their rate, which needs
 // the scale first: it is not estimated.
 
-#include <Eigen/Core>
-#include <span>
 #include <string>
 
 #include "experiments/logs/static_intervals.h"
@@ -23,13 +21,11 @@ struct EstimatedNominalScale {
   int intervals = 0;             // the static intervals the sphere went through
 };
 
-// From the log's time column and counts, the detection options and the strictest
-// threshold multiplier of the calibration, and local gravity K [m/s^2]. Throws
-// ConfigError (naming --nominal-scale) when the intervals found do not determine a
-// sphere: fewer than four, or all on one plane.
-EstimatedNominalScale EstimateNominalScale(std::span<const double> t,
-                                           std::span<const Eigen::Vector3d> counts,
-                                           const IntervalOptions& detection,
+// From the detection of the log in counts (the calibration's own: it is not run
+// again), the strictest threshold multiplier of the calibration, and local gravity K
+// [m/s^2]. Throws ConfigError (naming --nominal-scale) when the intervals found do
+// not determine a sphere: fewer than four, or all on one plane.
+EstimatedNominalScale EstimateNominalScale(const MovingVarianceDetector& counts,
                                            double multiplier, double gravity_mps2,
                                            const std::string& source);
 

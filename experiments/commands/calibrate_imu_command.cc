@@ -37,50 +37,8 @@ std::pair<std::string, std::string> SplitImuColumns(const std::string& spec) {
           entries[0] + "," + entries[4] + "," + entries[5] + "," + entries[6]};
 }
 
-void RefuseOneSensorFlags(const CalibrateArgs& a) {
-  if (!a.method.empty() && a.method != "mpm") {
-    throw ConfigError(
-        "--sensor imu calibrates the accelerometer by mpm and the "
-        "gyroscope by integration: --method " +
-        a.method + " is not one");
-  }
-  if (a.turntable_rate_dps) {
-    throw ConfigError(
-        "--sensor imu needs no turntable: --turntable-rate-dps is for "
-        "--sensor gyroscope (mmpm)");
-  }
-  if (!a.positions_csv.empty()) throw ConfigError("--positions is for mspm and spm");
-  if (a.weighting != "diagonal") {
-    throw ConfigError(
-        "--sensor imu with --weighting full: the gyroscope's weight takes "
-        "the accelerometer's diagonal mpm fit; give --sensor accelerometer");
-  }
-}
-
-LogScale GyroscopeScale(const CalibrateArgs& a) {
-  std::string units = a.gyro_units;
-  if (units.empty() && a.units == "counts") units = "counts";
-  if (units.empty()) {
-    throw ConfigError("--sensor imu with --units " + a.units +
-                      " needs --gyro-units (dps or rps) for the gyroscope's columns");
-  }
-  if (units != "counts" && !a.gyro_nominal_scale.empty()) {
-    throw ConfigError("--gyro-nominal-scale is for a gyroscope in counts");
-  }
-  if (units == "counts" && a.gyro_nominal_scale.empty()) {
-    throw ConfigError(
-        "a gyroscope in counts needs --gyro-nominal-scale (counts per "
-        "--gyro-nominal-unit, default dps)");
-  }
-  std::optional<LogUnit> nominal_unit;
-  if (!a.gyro_nominal_unit.empty()) nominal_unit = ParseLogUnit(a.gyro_nominal_unit);
-  if (units == "counts" && !nominal_unit) nominal_unit = LogUnit::kDps;
-  return MakeLogScale(LogSensor::kGyroscope, *ParseLogUnit(units),
-                      NominalScaleOf(a.gyro_nominal_scale, "--gyro-nominal-scale"),
-                      nominal_unit);
-}
-
-void PrintGyroscopeSummary(const GyroCalibrationResult& g, const LogScale& scale) {
+void PrintGyroscopeSummary(const GyroCalibrationResult& g) {
+  const LogScale& scale = g.scale;
   std::cout << "gyroscope calibrated by integration over " << g.poses
             << " static intervals; sigma0 "
             << FormatNumber(std::sqrt(g.estimate.variance_factor)) << "\n";
@@ -96,8 +54,7 @@ void PrintGyroscopeSummary(const GyroCalibrationResult& g, const LogScale& scale
 
 }  // namespace
 
-int CalibrateImuCommand(const CalibrateArgs& args) {
-  RefuseOneSensorFlags(args);
+int CalibrateImuCommand(const CalibrateArgs& args, const CalibrationRequest& request) {
   const std::string columns = args.columns.empty() ? kImuColumns : args.columns;
   const auto [accel_columns, gyro_columns] = SplitImuColumns(columns);
   std::optional<Activity> activity;
@@ -105,40 +62,28 @@ int CalibrateImuCommand(const CalibrateArgs& args) {
   const RecordedLog log = ReadRecordedLog(args.log, {accel_columns, gyro_columns});
   activity.emplace("calibrating the log '" + args.log + "' (" +
                    std::to_string(log.t.size()) + " rows)");
-  CalibrateArgs accel_args = args;
-  accel_args.sensor = "accelerometer";
-  ImuCalibrationRequest request;
-  request.accelerometer = MakeCalibrationRequest(accel_args, log);
-  request.gyroscope_scale = GyroscopeScale(args);
-  request.bias_poses = args.gyro_bias == "joint" ? estimators::GyroBiasPoses::kAll
-                                                 : estimators::GyroBiasPoses::kFirst;
   const ImuCalibrationResult result =
       CalibrateImuLog(log.t, log.series[0], log.series[1], request, args.log);
   const std::filesystem::path dir = CalibrationOutDir(args);
   activity.emplace("writing the calibration to '" + dir.string() + "'");
-  const CalibrationProvenance provenance{log.path,
-                                         log.bytes,
-                                         log.sha256,
-                                         accel_columns,
-                                         !args.gravity_mps2.has_value(),
-                                         args.command_line,
-                                         std::string(Version()),
-                                         std::string(GitRevision())};
+  const CalibrationProvenance provenance{.log_path = log.path,
+                                         .log_bytes = log.bytes,
+                                         .log_sha256 = log.sha256,
+                                         .columns = accel_columns,
+                                         .command = args.command_line,
+                                         .version = std::string(Version()),
+                                         .revision = std::string(GitRevision())};
   EnsureDirectory(dir);
   const CalibrationResult& accel = result.accelerometer;
-  const CalibrationRequest& accel_request = request.accelerometer;
   WriteFileAtomically(dir / "calibration.json",
-                      ImuCalibrationJson(result, request, provenance, gyro_columns));
-  const std::optional<CalibrationPrediction> prediction = WriteCalibrationStudy(
-      dir, log.t, log.series[0], accel, accel_request, args, activity);
-  WriteFileAtomically(
-      dir / "report.md",
-      CalibrationReport(accel, accel_request, provenance, prediction,
-                        AlternativeProcedures(accel, accel_request)) +
-          GyroscopeReportSection(result.gyroscope, request.gyroscope_scale,
-                                 request.bias_poses));
-  PrintCalibrationSummary(accel, accel_request);
-  PrintGyroscopeSummary(result.gyroscope, request.gyroscope_scale);
+                      ImuCalibrationJson(result, provenance, gyro_columns));
+  const std::optional<CalibrationPrediction> prediction =
+      WriteCalibrationStudy(dir, log.t, log.series[0], accel, args, activity);
+  WriteFileAtomically(dir / "report.md", CalibrationReport(accel, provenance, prediction,
+                                                           AlternativeProcedures(accel)) +
+                                             GyroscopeReportSection(result.gyroscope));
+  PrintCalibrationSummary(accel);
+  PrintGyroscopeSummary(result.gyroscope);
   std::cout << "wrote " << (dir / "calibration.json").string() << ", "
             << (dir / "report.md").string() << ", design.yaml\n";
   return kExitOk;

@@ -24,7 +24,7 @@ std::string List(const Eigen::Vector3d& v, double factor) {
 
 // The sensor section of the study: the fitted parameters as the truth, the measured
 // white noise, the method and the reference.
-std::string SensorSection(const CalibrationResult& r, const CalibrationRequest& q) {
+std::string SensorSection(const CalibrationResult& r, const CalibrationSetup& q) {
   const estimators::CalibrationModel model(r.estimate.xi);
   const bool acc = q.sensor == LogSensor::kAccelerometer;
   const double unit = acc ? 1.0 / MilliGToMps2(1.0) : kDegPerRad;  // SI -> mg | dps
@@ -59,7 +59,7 @@ double MeanTransition(const CalibrationResult& r, double sample_rate_hz) {
   return gaps > 0.0 ? std::max(0.0, sum / gaps - 1.0 / sample_rate_hz) : 0.0;
 }
 
-estimators::ParamVector BoundStd(const CalibrationRequest& q,
+estimators::ParamVector BoundStd(const CalibrationSetup& q,
                                  const estimators::CalibrationModel& truth,
                                  const estimators::Design& design) {
   return estimators::ComputeCrlb(q.method, truth, design).std;
@@ -68,7 +68,6 @@ estimators::ParamVector BoundStd(const CalibrationRequest& q,
 }  // namespace
 
 std::string CalibrationDesignYaml(const CalibrationResult& result,
-                                  const CalibrationRequest& request,
                                   const std::string& name, double sample_rate_hz,
                                   const std::filesystem::path& positions_csv, int trials,
                                   const std::string& made_by) {
@@ -85,7 +84,7 @@ std::string CalibrationDesignYaml(const CalibrationResult& result,
     s << "transition_s: " << NumberText(MeanTransition(result, sample_rate_hz))
       << "            # the mean gap between the log's intervals\n";
   }
-  s << "\n" << SensorSection(result, request);
+  s << "\n" << SensorSection(result, result.setup);
   return s.str();
 }
 
@@ -115,8 +114,8 @@ CalibrationPrediction PredictCalibration(const std::filesystem::path& design_yam
   return p;
 }
 
-std::vector<ProcedureBound> AlternativeProcedures(const CalibrationResult& result,
-                                                  const CalibrationRequest& request) {
+std::vector<ProcedureBound> AlternativeProcedures(const CalibrationResult& result) {
+  const CalibrationSetup& request = result.setup;
   const estimators::CalibrationModel truth(result.estimate.xi);
   const estimators::Design& own = result.design;
   const int n = static_cast<int>(own.directions.size());

@@ -18,7 +18,6 @@ namespace mpcal::experiments {
 // design.yaml's text; its positions are read from `positions_csv` (the path as a
 // study file names it, relative to the folder mpcal runs in).
 std::string CalibrationDesignYaml(const CalibrationResult& result,
-                                  const CalibrationRequest& request,
                                   const std::string& name, double sample_rate_hz,
                                   const std::filesystem::path& positions_csv, int trials,
                                   const std::string& made_by);
@@ -35,7 +34,6 @@ CalibrationPrediction PredictCalibration(const std::filesystem::path& design_yam
 // The bound at the fitted truth and noise of: cube26 at the same total samples, the
 // same positions with twice the dwell, and (norm methods) the best design of the
 // same count found by the design search at the same total time.
-std::vector<ProcedureBound> AlternativeProcedures(const CalibrationResult& result,
-                                                  const CalibrationRequest& request);
+std::vector<ProcedureBound> AlternativeProcedures(const CalibrationResult& result);
 
 }  // namespace mpcal::experiments

@@ -42,7 +42,7 @@ Calibrated CalibrateHandheld() {
       CalibrateLog(c.recording.log.t, c.recording.log.series[0], c.request, "imu.csv");
   CalibrationProvenance provenance;
   provenance.columns = "0,1,2,3";
-  c.json_text = CalibrationJson(c.result, c.request, provenance);
+  c.json_text = CalibrationJson(c.result, provenance);
   return c;
 }
 
@@ -84,7 +84,7 @@ TEST(ApplyCalibration, TheCalibratedNormIsKInTheStaticIntervals) {
       ApplyCalibration(ParseCalibrationFile(c.json_text, "calibration.json"),
                        c.recording.text, "imu.csv", "", "made by: a test");
   const RecordedLog log = ParseRecordedLog(applied, "applied.csv", {"0,1,2,3"});
-  const double K = c.request.reference, sigma = c.result.sigma;
+  const double K = c.result.setup.reference, sigma = c.result.sigma;
   ASSERT_GE(c.result.used.size(), 10u);
   for (const std::size_t i : c.result.used) {
     const LogInterval& in = c.result.intervals[i];
@@ -122,9 +122,9 @@ TEST(ParseCalibrationFile, ReadsWhatCalibrationJsonWrites) {
   const estimators::CalibrationModel model(c.result.estimate.xi);
   // x = T^-1 (G l - b) exactly at l = offset + G^-1 T K u, to rounding (1e-12 K).
   const Eigen::Vector3d u = Eigen::Vector3d(1, 2, 3).normalized();
-  const double K = c.request.reference;
+  const double K = c.result.setup.reference;
   const Eigen::Vector3d l =
-      a.offset + c.request.scale.FromSi(model.Forward(K * u) - model.bias());
+      a.offset + c.result.setup.scale.FromSi(model.Forward(K * u) - model.bias());
   EXPECT_LE((a.matrix * (l - a.offset) - K * u).norm(), 1e-12 * K);
 }
 

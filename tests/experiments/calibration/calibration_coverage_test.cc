@@ -86,7 +86,7 @@ CoverageCount Coverage(const StudyConfig& study, const CalibrationRequest& reque
         CalibrateLog(rec.log.t, rec.log.series[series_index], request, "imu.csv");
     EXPECT_EQ(result.used.size(), dwells) << "seed " << kFirstSeed + s;
     const int redundancy = static_cast<int>(result.used.size()) - estimators::kNumParams;
-    Count(Reported(result, request), TrueParameters(rec.truth, sensor), redundancy, c);
+    Count(Reported(result), TrueParameters(rec.truth, sensor), redundancy, c);
   }
   return c;
 }
@@ -125,7 +125,7 @@ TEST(CalibrationCoverage, HandheldAccelerometerMpmFullWeightUnderRandomWalk) {
       {"positions=fibonacci:20", "samples_per_position=400", "log.initial_static_s=35",
        "accelerometer.noise.random_walk_mg_per_sqrt_s=0.3"});
   CalibrationRequest request = AccelerometerCountsRequest();
-  request.full_weight = true;
+  request.weighting = FitWeighting::kFull;
   ExpectBinomialCoverage(Coverage(study, request, 0, "accelerometer", 20));
 }
 
@@ -153,8 +153,7 @@ TEST(CalibrationCoverage, HandheldGyroscopeByIntegration) {
         rec.log.t, rec.log.series[0], rec.log.series[1], ImuCountsRequest(), "imu.csv");
     EXPECT_EQ(result.gyroscope.poses, 30) << "seed " << kFirstSeed + s;
     const ReportedGyroCalibration reported = ReadReportedGyroscope(
-        nlohmann::json::parse(ImuCalibrationJson(result, ImuCountsRequest(), {}, ""))
-            .at("gyroscope"));
+        nlohmann::json::parse(ImuCalibrationJson(result, {}, "")).at("gyroscope"));
     const estimators::GyroParamVector truth = TrueGyroParameters(rec.truth);
     for (int j = 0; j < estimators::kNumGyroParams; ++j) {
       if (std::abs(reported.parameters[j] - truth[j]) <=

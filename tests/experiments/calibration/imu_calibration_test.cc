@@ -18,12 +18,10 @@ namespace {
 
 using nlohmann::json;
 
-ImuCalibrationRequest InUnits() {
-  ImuCalibrationRequest r = ImuCountsRequest();
-  r.accelerometer.scale =
-      MakeLogScale(LogSensor::kAccelerometer, LogUnit::kMps2, std::nullopt, std::nullopt);
-  r.gyroscope_scale =
-      MakeLogScale(LogSensor::kGyroscope, LogUnit::kDps, std::nullopt, std::nullopt);
+CalibrationRequest ImuInUnits() {
+  CalibrationRequest r = InUnits(ImuCountsRequest(), LogUnit::kMps2);
+  r.gyro_units = LogUnit::kDps;
+  r.gyro_nominal_scale.reset();
   return r;
 }
 
@@ -42,8 +40,8 @@ ImuCalibrationRequest InUnits() {
 TEST(NoiseFreeImuLog, RecoversBothSensorsTruthAndApplyCorrectsBoth) {
   const StudyConfig study = NoiseFreeImuStudy();
   const SimulatedRecording rec = SimulateRecording(study, study.seed);
-  ImuCalibrationRequest request = InUnits();
-  request.accelerometer.detection.init_static_s = 6.0;
+  CalibrationRequest request = ImuInUnits();
+  request.detection.init_static_s = 6.0;
   const ImuCalibrationResult result =
       CalibrateImuLog(rec.log.t, rec.log.series[0], rec.log.series[1], request, "imu");
   EXPECT_EQ(result.gyroscope.poses, 16);
@@ -63,7 +61,7 @@ TEST(NoiseFreeImuLog, RecoversBothSensorsTruthAndApplyCorrectsBoth) {
   CalibrationProvenance provenance;
   provenance.columns = "0,1,2,3";
   const std::vector<AppliedCalibration> both = ParseCalibrationFile(
-      ImuCalibrationJson(result, request, provenance, "0,4,5,6"), "calibration.json");
+      ImuCalibrationJson(result, provenance, "0,4,5,6"), "calibration.json");
   ASSERT_EQ(both.size(), 2u);
   EXPECT_EQ(both[1].columns, "0,4,5,6");
   const std::string applied =

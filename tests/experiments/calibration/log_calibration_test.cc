@@ -1,5 +1,6 @@
 // CalibrateLog on logs of `mpcal simulate-log`: the truth recovered from a noise-free
-// log to rounding, and every dwell of a handheld log found.
+// log to rounding, every dwell of a handheld log found, the nominal scale estimated
+// from the calibration's one detection, and the request validated first.
 #include "experiments/calibration/log_calibration.h"
 
 #include <gtest/gtest.h>
@@ -7,7 +8,9 @@
 #include <string>
 #include <vector>
 
+#include "estimators/base/config_error.h"
 #include "estimators/base/units.h"
+#include "experiments/calibration/imu_calibration.h"
 #include "sim/sensor_truth.h"
 #include "tests/experiments/calibration/simulated_calibration.h"
 
@@ -85,11 +88,6 @@ void ExpectRecovers(const CalibrationResult& result,
   }
 }
 
-CalibrationRequest InUnits(CalibrationRequest r, LogUnit unit) {
-  r.scale = MakeLogScale(r.sensor, unit, std::nullopt, std::nullopt);
-  return r;
-}
-
 TEST(NoiseFreeLog, AccelerometerMpmRecoversTheTruth) {
   const StudyConfig study = NoiseFree(kNoiseFreeHandheld);
   const SimulatedRecording rec = SimulateRecording(study, study.seed);
@@ -97,7 +95,7 @@ TEST(NoiseFreeLog, AccelerometerMpmRecoversTheTruth) {
       InUnits(AccelerometerCountsRequest(), LogUnit::kMps2);
   const CalibrationResult result =
       CalibrateLog(rec.log.t, rec.log.series[0], request, "imu.csv");
-  ExpectRecovers(result, study.sensors[0].truth, request.reference);
+  ExpectRecovers(result, study.sensors[0].truth, result.setup.reference);
 }
 
 TEST(NoiseFreeLog, TurntableGyroscopeMmpmRecoversTheTruth) {
@@ -107,7 +105,7 @@ TEST(NoiseFreeLog, TurntableGyroscopeMmpmRecoversTheTruth) {
       InUnits(TurntableGyroscopeCountsRequest(), LogUnit::kDps);
   const CalibrationResult result =
       CalibrateLog(rec.log.t, rec.log.series[1], request, "imu.csv");
-  ExpectRecovers(result, study.sensors[0].truth, request.reference);
+  ExpectRecovers(result, study.sensors[0].truth, result.setup.reference);
 }
 
 // --weighting full on exact data: the walk measured in a noise-free stretch is 0,
@@ -121,13 +119,13 @@ TEST(NoiseFreeLog, FullWeightRecoversTheTruth) {
     CalibrationRequest request =
         gyroscope ? InUnits(TurntableGyroscopeCountsRequest(), LogUnit::kDps)
                   : InUnits(AccelerometerCountsRequest(), LogUnit::kMps2);
-    request.full_weight = true;
+    request.weighting = FitWeighting::kFull;
     const CalibrationResult result =
         CalibrateLog(rec.log.t, rec.log.series[gyroscope ? 1 : 0], request, "imu.csv");
     ASSERT_TRUE(result.random_walk.has_value());
     EXPECT_EQ(result.random_walk->random_walk, 0.0);
     ASSERT_TRUE(result.design.covariance.has_value());
-    ExpectRecovers(result, study.sensors[0].truth, request.reference);
+    ExpectRecovers(result, study.sensors[0].truth, result.setup.reference);
   }
 }
 
@@ -152,14 +150,9 @@ std::vector<TrueDwell> TrueDwells(const json& truth) {
   return dwells;
 }
 
-// log_handheld.yaml as written (40 poses by hand, raw counts, +-10 % jitter): the fit
-// uses one interval inside each true dwell, and no dwell is left out.
-TEST(HandheldLog, EveryDwellIsFoundOnce) {
-  const StudyConfig study = ExampleStudy("log_handheld.yaml");
-  const SimulatedRecording rec = SimulateRecording(study, study.seed);
-  const CalibrationResult result =
-      CalibrateLog(rec.log.t, rec.log.series[0], AccelerometerCountsRequest(), "imu.csv");
-  const std::vector<TrueDwell> dwells = TrueDwells(rec.truth);
+// The fit uses one interval inside each true dwell, and no dwell is left out.
+void ExpectEveryDwellFoundOnce(const CalibrationResult& result, const json& truth) {
+  const std::vector<TrueDwell> dwells = TrueDwells(truth);
   ASSERT_EQ(dwells.size(), 40u);
   std::vector<int> found(dwells.size(), 0);
   for (const std::size_t i : result.used) {
@@ -178,6 +171,90 @@ TEST(HandheldLog, EveryDwellIsFoundOnce) {
                            << dwells[d].end_s << " s";
   }
   EXPECT_EQ(result.used.size(), dwells.size());
+}
+
+// log_handheld.yaml as written (40 poses by hand, raw counts, +-10 % jitter).
+TEST(HandheldLog, EveryDwellIsFoundOnce) {
+  const StudyConfig study = ExampleStudy("log_handheld.yaml");
+  const SimulatedRecording rec = SimulateRecording(study, study.seed);
+  ExpectEveryDwellFoundOnce(
+      CalibrateLog(rec.log.t, rec.log.series[0], AccelerometerCountsRequest(), "imu.csv"),
+      rec.truth);
+}
+
+// The same log without a nominal scale: S from the sphere through the intervals
+// found in counts, and the fit on those intervals read in SI (one detection,
+// MovingVarianceDetector::WithSamples). It is the calibration with that S given,
+// which detects in SI: the two detections' motion ratios differ by rounding only,
+// and on a noisy log no sample's ratio lies within rounding of a multiplier, so the
+// intervals, the fit and its bound are the same, bit for bit; only the scale's
+// provenance differs.
+TEST(EstimatedNominalScale, CalibratesAsTheSameScaleGiven) {
+  const StudyConfig study = ExampleStudy(
+      "log_handheld.yaml",
+      {"positions=fibonacci:20", "samples_per_position=400", "log.initial_static_s=35"});
+  const SimulatedRecording rec = SimulateRecording(study, study.seed);
+  CalibrationRequest request = AccelerometerCountsRequest();
+  request.nominal_scale.reset();
+  const CalibrationResult estimated =
+      CalibrateLog(rec.log.t, rec.log.series[0], request, "imu.csv");
+  const LogScale& scale = estimated.setup.scale;
+  ASSERT_TRUE(scale.nominal_scale_estimated);
+  EXPECT_NEAR(scale.nominal_scale.x(), 300.0, 3.0);  // ~(1 + SF) 300, SF ~ 5e-3
+  request.nominal_scale = scale.nominal_scale;
+  const CalibrationResult given =
+      CalibrateLog(rec.log.t, rec.log.series[0], request, "imu.csv");
+  EXPECT_FALSE(given.setup.scale.nominal_scale_estimated);
+  EXPECT_EQ(given.setup.scale.gain, scale.gain);
+  ASSERT_EQ(given.intervals.size(), estimated.intervals.size());
+  for (std::size_t i = 0; i < given.intervals.size(); ++i) {
+    EXPECT_EQ(given.intervals[i].begin, estimated.intervals[i].begin) << i;
+    EXPECT_EQ(given.intervals[i].end, estimated.intervals[i].end) << i;
+    EXPECT_EQ(given.intervals[i].mean, estimated.intervals[i].mean) << i;
+  }
+  EXPECT_EQ(given.used, estimated.used);
+  EXPECT_EQ(given.multiplier, estimated.multiplier);
+  EXPECT_EQ(given.sigma, estimated.sigma);
+  EXPECT_EQ(given.estimate.xi, estimated.estimate.xi);
+  EXPECT_EQ(given.covariance, estimated.covariance);
+}
+
+// log_handheld.yaml with its white noise far below one count (1e-9 mg against
+// 1/300 m/s^2 = 0.34 mg per count): the counts are constant at rest. Detected in
+// counts, the running sums of the moving variance (static_intervals.h, (V)) are
+// exact integers and a dwell's variance exactly 0, so with the scale estimated
+// every dwell is found once, as from the noisy log.
+TEST(EstimatedNominalScale, FindsEveryDwellOfALogWithoutNoiseAboveOneCount) {
+  const StudyConfig study =
+      ExampleStudy("log_handheld.yaml", {"accelerometer.noise.white_sigma_mg=1e-9"});
+  const SimulatedRecording rec = SimulateRecording(study, study.seed);
+  CalibrationRequest request = AccelerometerCountsRequest();
+  request.nominal_scale.reset();
+  const CalibrationResult result =
+      CalibrateLog(rec.log.t, rec.log.series[0], request, "imu.csv");
+  EXPECT_TRUE(result.setup.scale.nominal_scale_estimated);
+  ExpectEveryDwellFoundOnce(result, rec.truth);
+}
+
+// The request is validated before the log is looked at: an empty log with the full
+// weight and outlier rejection is refused for the pair, not for its length; the
+// sensor of each entry point is its own.
+TEST(CalibrateLog, RefusesARequestValidateRefusesBeforeReadingTheLog) {
+  CalibrationRequest request = AccelerometerCountsRequest();
+  request.weighting = FitWeighting::kFull;
+  request.reject_outliers = true;
+  try {
+    CalibrateLog({}, {}, request, "imu.csv");
+    ADD_FAILURE() << "the full weight with outlier rejection was run";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("--weighting full with --reject-outliers"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(CalibrateLog({}, {}, ImuCountsRequest(), "imu.csv"),
+               std::invalid_argument);
+  EXPECT_THROW(CalibrateImuLog({}, {}, {}, AccelerometerCountsRequest(), "imu.csv"),
+               std::invalid_argument);
 }
 
 }  // namespace

@@ -30,6 +30,11 @@ RecordedLog Parse(const std::vector<Dwell>& dwells, const SyntheticOptions& opti
   return ParseRecordedLog(MakeSyntheticLog(dwells, options).text, "log.csv", {});
 }
 
+// The detection of the log in counts, as the calibration makes it.
+MovingVarianceDetector Counts(const RecordedLog& log) {
+  return MovingVarianceDetector(log.t, log.series[0], {}, log.path);
+}
+
 // Poses of gravity [g] round the sphere, a 40 s static start.
 const std::vector<Dwell> kPoses = {
     {Unit(0, 0, 1), 40.0},  {Unit(0, 0, -1), 6.0},  {Unit(1, 0, 0), 6.0},
@@ -47,7 +52,7 @@ TEST(NominalScale, IsTheRadiusOfTheStaticReadingsOverGravity) {
   const SyntheticOptions options;  // 300 counts per g, offset 32768, noise 2 counts
   const RecordedLog log = Parse(kPoses, options);
   const EstimatedNominalScale s =
-      EstimateNominalScale(log.t, log.series[0], {}, kStrictest, kGravityMps2, "log.csv");
+      EstimateNominalScale(Counts(log), kStrictest, kGravityMps2, "log.csv");
   EXPECT_EQ(s.intervals, static_cast<int>(kPoses.size()));
   const double tolerance = 5.0 * std::sqrt(4.0 + 1.0 / 12.0) / std::sqrt(300.0);
   EXPECT_NEAR(s.radius_counts, options.counts_per_unit, tolerance);
@@ -63,7 +68,7 @@ TEST(NominalScale, PosesOnOnePlaneAskForTheNominalScale) {
   };
   const RecordedLog log = Parse(planar, SyntheticOptions{});
   try {
-    EstimateNominalScale(log.t, log.series[0], {}, kStrictest, kGravityMps2, "log.csv");
+    EstimateNominalScale(Counts(log), kStrictest, kGravityMps2, "log.csv");
     FAIL() << "a planar log gave a scale";
   } catch (const ConfigError& e) {
     const std::string what = e.what();

@@ -79,21 +79,26 @@ SimulatedRecording SimulateRecording(const StudyConfig& config, std::uint64_t se
 
 CalibrationRequest AccelerometerCountsRequest() {
   CalibrationRequest r;
-  r.sensor = LogSensor::kAccelerometer;
-  r.method = estimators::Method::kNorm;
-  r.scale = MakeLogScale(r.sensor, LogUnit::kCounts, Eigen::Vector3d::Constant(300.0),
-                         std::nullopt);
-  r.reference = kStandardGravityMps2;
+  r.sensor = CalibrationSensor::kAccelerometer;
+  r.units = LogUnit::kCounts;
+  r.nominal_scale = Eigen::Vector3d::Constant(300.0);
   return r;
 }
 
 CalibrationRequest TurntableGyroscopeCountsRequest() {
   CalibrationRequest r;
-  r.sensor = LogSensor::kGyroscope;
-  r.method = estimators::Method::kNorm;
-  r.scale = MakeLogScale(r.sensor, LogUnit::kCounts, Eigen::Vector3d::Constant(100.0),
-                         LogUnit::kDps);
-  r.reference = DegToRad(30.0);
+  r.sensor = CalibrationSensor::kGyroscope;
+  r.units = LogUnit::kCounts;
+  r.nominal_scale = Eigen::Vector3d::Constant(100.0);
+  r.nominal_unit = LogUnit::kDps;
+  r.turntable_rate_radps = DegToRad(30.0);
+  return r;
+}
+
+CalibrationRequest InUnits(CalibrationRequest r, LogUnit unit) {
+  r.units = unit;
+  r.nominal_scale.reset();
+  r.nominal_unit.reset();
   return r;
 }
 
@@ -103,11 +108,10 @@ StudyConfig NoiseFreeImuStudy() {
   return study;
 }
 
-ImuCalibrationRequest ImuCountsRequest() {
-  ImuCalibrationRequest r;
-  r.accelerometer = AccelerometerCountsRequest();
-  r.gyroscope_scale = MakeLogScale(LogSensor::kGyroscope, LogUnit::kCounts,
-                                   Eigen::Vector3d::Constant(100.0), LogUnit::kDps);
+CalibrationRequest ImuCountsRequest() {
+  CalibrationRequest r = AccelerometerCountsRequest();
+  r.sensor = CalibrationSensor::kImu;
+  r.gyro_nominal_scale = Eigen::Vector3d::Constant(100.0);
   return r;
 }
 
@@ -138,9 +142,8 @@ ReportedCalibration ReadReported(const json& calibration) {
           Group(calibration.at("standard_deviation_a_priori"))};
 }
 
-ReportedCalibration Reported(const CalibrationResult& result,
-                             const CalibrationRequest& request) {
-  return ReadReported(json::parse(CalibrationJson(result, request, {})));
+ReportedCalibration Reported(const CalibrationResult& result) {
+  return ReadReported(json::parse(CalibrationJson(result, {})));
 }
 
 estimators::ParamVector TrueParameters(const json& truth, const std::string& sensor) {

@@ -38,8 +38,10 @@ SimulatedRecording SimulateRecording(const StudyConfig& config, std::uint64_t se
 CalibrationRequest AccelerometerCountsRequest();
 CalibrationRequest TurntableGyroscopeCountsRequest();
 // `calibrate --sensor imu --units counts --nominal-scale 300 --gyro-nominal-scale
-// 100`: the accelerometer's request above and the gyroscope's count scale.
-ImuCalibrationRequest ImuCountsRequest();
+// 100`: the accelerometer's settings above and the gyroscope's count scale.
+CalibrationRequest ImuCountsRequest();
+// The request with the sensor's columns in `unit` (no nominal scale).
+CalibrationRequest InUnits(CalibrationRequest request, LogUnit unit);
 // log_imu.yaml's sensors in units (mps2, dps) at 409.6 Hz, 16 poses of 3 s by hand
 // after 8 s static (calibrate it with init_static_s 6), every noise taken away: a
 // log of the true readings.
@@ -55,8 +57,7 @@ struct ReportedCalibration {
 };
 // The three groups of calibration.json as written by CalibrationJson.
 ReportedCalibration ReadReported(const nlohmann::json& calibration);
-ReportedCalibration Reported(const CalibrationResult& result,
-                             const CalibrationRequest& request);
+ReportedCalibration Reported(const CalibrationResult& result);
 
 // The true parameters of `sensor` ("accelerometer" | "gyroscope") in truth.json, in
 // calibration.json's units: scale_factor, bias_log_units, nonorthogonality_deg.

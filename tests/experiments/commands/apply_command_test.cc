@@ -32,10 +32,10 @@ TEST(ApplyCommand, CorrectsTheCalibrationsColumnsOnly) {
   WriteFileAtomically(dir / "imu.csv", files.log);
   CalibrateArgs c;
   c.log = (dir / "imu.csv").string();
-  c.sensor = "gyroscope";
-  c.units = "counts";
+  c.request.sensor = CalibrationSensor::kGyroscope;
+  c.request.units = LogUnit::kCounts;
   c.nominal_scale = {100.0};
-  c.nominal_unit = "dps";
+  c.request.nominal_unit = LogUnit::kDps;
   c.columns = "0,4,5,6";
   c.turntable_rate_dps = 30.0;
   c.out = (dir / "cal").string();

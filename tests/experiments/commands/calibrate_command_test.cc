@@ -46,8 +46,8 @@ fs::path WriteSimulatedLog(const fs::path& dir, const StudyConfig& study) {
 CalibrateArgs CountsArgs(const fs::path& log, const fs::path& out) {
   CalibrateArgs a;
   a.log = log.string();
-  a.sensor = "accelerometer";
-  a.units = "counts";
+  a.request.sensor = CalibrationSensor::kAccelerometer;
+  a.request.units = LogUnit::kCounts;
   a.nominal_scale = {300.0};
   a.out = out.string();
   a.trials = 0;
@@ -91,9 +91,9 @@ TEST(CalibrateCommand, TheAPrioriDeviationsAreTheBoundOfTheWrittenDesign) {
   const fs::path table =
       WriteSimulatedLog(dir / "turntable", ExampleStudy("log_turntable.yaml"));
   CalibrateArgs gyro = CountsArgs(table, dir / "gyroscope");
-  gyro.sensor = "gyroscope";
+  gyro.request.sensor = CalibrationSensor::kGyroscope;
   gyro.nominal_scale = {100.0};
-  gyro.nominal_unit = "dps";
+  gyro.request.nominal_unit = LogUnit::kDps;
   gyro.columns = "0,4,5,6";
   gyro.turntable_rate_dps = 30.0;
   ExpectAPrioriIsTheBound(gyro, 100.0 * kDegPerRad);
@@ -147,23 +147,23 @@ TEST(CalibrateCommand, BadFlagsNameTheFlagAndWriteNothing) {
   const fs::path log = dir / "log.csv";
   WriteFileAtomically(log, LogWithRow("0.02,32768,32769,35711"));
   CalibrateArgs args = CountsArgs(log, dir / "out");
-  args.units = "dps";
+  args.request.units = LogUnit::kDps;
   ExpectConfigError(args, {"--units dps", "not a unit of the accelerometer"});
   args = CountsArgs(log, dir / "out");
-  args.units = "mps2";
+  args.request.units = LogUnit::kMps2;
   ExpectConfigError(args, {"--units mps2", "--nominal-scale is for a log in counts"});
   args = CountsArgs(log, dir / "out");
-  args.method = "mspm";
+  args.request.method = CalibrationMethod::kMspm;
   ExpectConfigError(args, {"--method mspm needs --positions"});
   args = CountsArgs(log, dir / "out");
-  args.weighting = "full";
-  args.reject_outliers = true;
+  args.request.weighting = FitWeighting::kFull;
+  args.request.reject_outliers = true;
   ExpectConfigError(args, {"--weighting full with --reject-outliers"});
   args = CountsArgs(log, dir / "out");
-  args.method = "mspm";
+  args.request.method = CalibrationMethod::kMspm;
   args.positions_csv = (dir / "positions.csv").string();
   WriteFileAtomically(dir / "positions.csv", "x,y,z\n1,0,0\n");
-  args.weighting = "full";
+  args.request.weighting = FitWeighting::kFull;
   ExpectConfigError(args, {"--weighting full is the Gauss-Helmert fit's", "mspm"});
 }
 
@@ -180,7 +180,7 @@ TEST(CalibrateCommand, AnUnknownUnitIsAParseError) {
     CalibrateArgs args;
     AddCalibrateCommand(app, args);
     EXPECT_NO_THROW(app.parse(line + " --units counts", false));
-    EXPECT_EQ(args.units, "counts");
+    EXPECT_EQ(args.request.units, LogUnit::kCounts);
   }
   CLI::App app;
   CalibrateArgs args;
@@ -212,7 +212,7 @@ fs::path WritePositions(const fs::path& path, std::size_t count) {
 TEST(CalibrateCommand, APositionsCountMismatchNamesBothCounts) {
   const TempDir dir = FreshTempDir("calibrate_positions_count");
   CalibrateArgs args = CountsArgs(WriteSimulatedLog(dir, SixFaces()), dir / "out");
-  args.method = "mspm";
+  args.request.method = CalibrationMethod::kMspm;
   args.positions_csv = WritePositions(dir / "five.csv", 5).string();
   ExpectConfigError(args, {"6 intervals, the positions file lists 5"});
 }
@@ -225,10 +225,12 @@ TEST(CalibrateCommand, SixFacesCalibrateWithPositions) {
   const fs::path log = WriteSimulatedLog(dir, SixFaces());
   const estimators::ParamVector truth =
       TrueParameters(ReadJson(dir / "truth.json"), "accelerometer");
-  for (const std::string method : {"mspm", "spm"}) {
+  for (const auto& [method, named] :
+       {std::pair<std::string, CalibrationMethod>{"mspm", CalibrationMethod::kMspm},
+        {"spm", CalibrationMethod::kSpm}}) {
     SCOPED_TRACE(method);
     CalibrateArgs args = CountsArgs(log, dir / method);
-    args.method = method;
+    args.request.method = named;
     args.positions_csv = WritePositions(dir / "six.csv", 6).string();
     ASSERT_EQ(CalibrateCommand(args), kExitOk);
     const json cal = ReadJson(dir / method / "calibration.json");
@@ -257,11 +259,11 @@ TEST(CalibrateCommand, ImuRecoversTheGyroscopeWithoutATurntable) {
   const TempDir dir = FreshTempDir("calibrate_imu");
   CalibrateArgs args =
       CountsArgs(WriteSimulatedLog(dir.path(), NoiseFreeImuStudy()), dir.path() / "out");
-  args.sensor = "imu";
-  args.units = "mps2";
+  args.request.sensor = CalibrationSensor::kImu;
+  args.request.units = LogUnit::kMps2;
   args.nominal_scale.clear();
-  args.gyro_units = "dps";
-  args.init_static_s = 6.0;
+  args.request.gyro_units = LogUnit::kDps;
+  args.request.detection.init_static_s = 6.0;
   ASSERT_EQ(CalibrateCommand(args), kExitOk);
   const json calibration = ReadJson(dir.path() / "out" / "calibration.json");
   EXPECT_EQ(calibration.at("sensor"), "imu");
@@ -284,19 +286,19 @@ TEST(CalibrateCommand, ImuFlagsThatDoNotApplyNameThemselves) {
   const TempDir dir = FreshTempDir("calibrate_imu_flags");
   const fs::path log = WriteSimulatedLog(dir.path(), ExampleStudy("log_imu.yaml"));
   CalibrateArgs args = CountsArgs(log, dir.path() / "out");
-  args.sensor = "imu";
+  args.request.sensor = CalibrationSensor::kImu;
   ExpectConfigError(args, {"--gyro-nominal-scale"});  // counts need it
   args.gyro_nominal_scale = {100.0};
-  args.method = "mspm";
+  args.request.method = CalibrationMethod::kMspm;
   ExpectConfigError(args, {"--method mspm"});
-  args.method.clear();
+  args.request.method.reset();
   args.turntable_rate_dps = 30.0;
   ExpectConfigError(args, {"--turntable-rate-dps"});
   args.turntable_rate_dps.reset();
   args.columns = "0,1,2,3";
   ExpectConfigError(args, {"--columns '0,1,2,3'", "six axes"});
   args = CountsArgs(log, dir.path() / "out");
-  args.gyro_bias = "joint";
+  args.request.gyro_bias = estimators::GyroBiasPoses::kAll;
   ExpectConfigError(args, {"--gyro-bias", "--sensor imu"});
 }
 
