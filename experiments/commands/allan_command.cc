@@ -8,6 +8,7 @@
 
 #include "estimators/base/activity.h"
 #include "estimators/base/atomic_files.h"
+#include "experiments/commands/flag_choices.h"
 #include "experiments/config/parameter_labels.h"
 #include "experiments/logs/allan.h"
 #include "experiments/output/summary.h"
@@ -27,11 +28,12 @@ struct Source {
   std::string unit;
 };
 
-const SensorStudyConfig& FindSensor(const StudyConfig& config, const std::string& name) {
+const SensorStudyConfig& FindSensor(const StudyConfig& config, sim::SensorKind kind) {
   for (const SensorStudyConfig& s : config.sensors) {
-    if (SensorName(s.kind) == name) return s;
+    if (s.kind == kind) return s;
   }
-  throw ConfigError("--sensor " + name + ": the study file has no such sensor section");
+  throw ConfigError("--sensor " + std::string(SensorName(kind)) +
+                    ": the study file has no such sensor section");
 }
 
 // Three axes of raw-mode noise from the sensor's model, in display units.
@@ -138,8 +140,10 @@ CLI::App* AddAllanCommand(CLI::App& app, AllanCommandArgs& args) {
       ->add_option("--recorded", args.allan.recorded_csv,
                    "a recorded log instead: CSV with a header, then time [s],x,y,z")
       ->check(CLI::ExistingFile);
-  allan->add_option("--sensor", args.allan.sensor, "accelerometer or gyroscope")
-      ->check(CLI::IsMember({"accelerometer", "gyroscope"}));
+  WithChoices(
+      allan->add_option("--sensor", args.allan.sensor, "accelerometer or gyroscope"),
+      NamedChoices({sim::SensorKind::kAccelerometer, sim::SensorKind::kGyroscope},
+                   SensorName));
   allan->add_option("--samples", args.allan.samples, "generated samples per axis (2^20)")
       ->check(CLI::Range(std::int64_t{16}, std::int64_t{1} << 30));
   allan->add_option("--seed", args.allan.seed, "seed of the generated stream");

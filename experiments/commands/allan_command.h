@@ -14,12 +14,13 @@
 
 #include "experiments/commands/cli.h"
 #include "experiments/config/study_config.h"
+#include "sim/sensor_truth.h"
 
 namespace mpcal::experiments {
 
 struct AllanArgs {
   std::filesystem::path recorded_csv;  // empty: generate from the study's sensor
-  std::string sensor = "accelerometer";
+  sim::SensorKind sensor = sim::SensorKind::kAccelerometer;
   std::int64_t samples = 1 << 20;
   std::uint64_t seed = 1;
   std::filesystem::path out_dir;

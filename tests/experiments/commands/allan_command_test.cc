@@ -198,7 +198,7 @@ TEST(Allan, RejectsANonUniformTimeColumnAndANonNumberNamingWhere) {
 TEST(Allan, NeedsAStudyOrALog) {
   AllanArgs args;
   EXPECT_THROW(RunAllan(std::nullopt, args), ConfigError);
-  args.sensor = "gyroscope";  // the study has an accelerometer only
+  args.sensor = sim::SensorKind::kGyroscope;  // the study has an accelerometer only
   try {
     RunAllan(WhiteNoiseStudy(), args);
     ADD_FAILURE() << "a missing sensor section was accepted";
