@@ -200,7 +200,8 @@ TEST(EstimatedNominalScale, CalibratesAsTheSameScaleGiven) {
       CalibrateLog(rec.log.t, rec.log.series[0], request, "imu.csv");
   const LogScale& scale = estimated.setup.scale;
   ASSERT_TRUE(scale.nominal_scale_estimated);
-  EXPECT_NEAR(scale.nominal_scale.x(), 300.0, 3.0);  // ~(1 + SF) 300, SF ~ 5e-3
+  // R ~ (1 + mean SF) 300 counts, |SF| <= 6e-3 in the study: within 1 % of 300.
+  EXPECT_NEAR(scale.nominal_scale.x(), 300.0, 3.0);
   request.nominal_scale = scale.nominal_scale;
   const CalibrationResult given =
       CalibrateLog(rec.log.t, rec.log.series[0], request, "imu.csv");

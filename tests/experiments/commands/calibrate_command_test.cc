@@ -167,8 +167,9 @@ TEST(CalibrateCommand, BadFlagsNameTheFlagAndWriteNothing) {
   ExpectConfigError(args, {"--weighting full is the Gauss-Helmert fit's", "mspm"});
 }
 
-// An unknown unit is refused by the parser (CLI::ParseError: exit 2), before any run;
-// the same line with a known unit parses.
+// An unknown unit is refused by the parser (CLI::ParseError: exit 2), before any run,
+// with the choices; so is the enum's integer, which CheckedTransformer alone would
+// take. The same line with a known unit parses.
 TEST(CalibrateCommand, AnUnknownUnitIsAParseError) {
   const TempDir dir = FreshTempDir("calibrate_unit");
   fs::create_directories(dir.path());
@@ -182,16 +183,55 @@ TEST(CalibrateCommand, AnUnknownUnitIsAParseError) {
     EXPECT_NO_THROW(app.parse(line + " --units counts", false));
     EXPECT_EQ(args.request.units, LogUnit::kCounts);
   }
+  for (const std::string value : {"furlongs", "0"}) {
+    CLI::App app;
+    CalibrateArgs args;
+    AddCalibrateCommand(app, args);
+    try {
+      app.parse(line + " --units " + value, false);
+      ADD_FAILURE() << "--units " << value << " accepted";
+    } catch (const CLI::ParseError& e) {
+      EXPECT_EQ(std::string(e.what()),
+                "--units: " + value + " not in {counts,mps2,g,mg,dps,rps}");
+    }
+  }
+}
+
+// Every flag with a few values parses to its enum (flag_choices.h), and --help lists
+// each one's names.
+TEST(CalibrateCommand, FlagsParseToTheirEnumsAndTheHelpListsTheNames) {
   CLI::App app;
   CalibrateArgs args;
-  AddCalibrateCommand(app, args);
-  try {
-    app.parse(line + " --units furlongs", false);
-    ADD_FAILURE() << "--units furlongs accepted";
-  } catch (const CLI::ParseError& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find("--units"), std::string::npos) << what;
-    EXPECT_NE(what.find("furlongs"), std::string::npos) << what;
+  CLI::App* calibrate = AddCalibrateCommand(app, args);
+  const fs::path log = fs::path(MPCAL_SOURCE_DIR) / "README.md";  // any existing file
+  app.parse("calibrate " + log.string() +
+                " --sensor imu --units mg --method mpm --nominal-unit g "
+                "--weighting full --gyro-units rps --gyro-nominal-unit rps "
+                "--gyro-bias joint",
+            false);
+  const CalibrationRequest& q = args.request;
+  EXPECT_EQ(q.sensor, CalibrationSensor::kImu);
+  EXPECT_EQ(q.units, LogUnit::kMg);
+  EXPECT_EQ(q.method, CalibrationMethod::kMpm);
+  EXPECT_EQ(q.nominal_unit, LogUnit::kG);
+  EXPECT_EQ(q.weighting, FitWeighting::kFull);
+  EXPECT_EQ(q.gyro_units, LogUnit::kRps);
+  EXPECT_EQ(q.gyro_nominal_unit, LogUnit::kRps);
+  EXPECT_EQ(q.gyro_bias, estimators::GyroBiasPoses::kAll);
+  CalibrateArgs defaults;
+  CLI::App other;
+  AddCalibrateCommand(other, defaults);
+  other.parse("calibrate " + log.string() + " --sensor gyroscope --units dps", false);
+  EXPECT_EQ(defaults.request.sensor, CalibrationSensor::kGyroscope);
+  EXPECT_FALSE(defaults.request.method.has_value());
+  EXPECT_EQ(defaults.request.weighting, FitWeighting::kDiagonal);
+  EXPECT_EQ(defaults.request.gyro_bias, estimators::GyroBiasPoses::kFirst);
+  const std::string help = calibrate->help();
+  for (const std::string names :
+       {"{accelerometer,gyroscope,imu}", "{counts,mps2,g,mg,dps,rps}",
+        "{mpm,mmpm,mspm,spm}", "{mps2,g,mg,dps,rps}", "{diagonal,full}",
+        "{counts,dps,rps}", "{dps,rps}", "{first,joint}"}) {
+    EXPECT_NE(help.find(names), std::string::npos) << names << " in\n" << help;
   }
 }
 
