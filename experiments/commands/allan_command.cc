@@ -9,6 +9,7 @@
 #include "estimators/base/activity.h"
 #include "estimators/base/atomic_files.h"
 #include "estimators/base/config_error.h"
+#include "experiments/commands/flag_choices.h"
 #include "experiments/config/parameter_labels.h"
 #include "experiments/config/study_yaml.h"
 #include "experiments/logs/allan.h"
@@ -29,23 +30,22 @@ struct Source {
   std::string unit;
 };
 
-const SensorStudyConfig& FindSensor(const StudyConfig& config, const std::string& name) {
-  for (const SensorStudyConfig& s : config.sensors) {
-    if (SensorName(s.kind) == name) return s;
-  }
-  throw ConfigError("--sensor " + name + ": the study file has no such sensor section");
+const SensorStudyConfig& SensorOf(const StudyConfig& config, sim::SensorKind kind) {
+  if (const SensorStudyConfig* s = FindSensor(config, kind)) return *s;
+  throw ConfigError("--sensor " + std::string(SensorName(kind)) +
+                    ": the study file has no such sensor section");
 }
 
 // Three axes of raw-mode noise from the sensor's model, in display units.
 Source Generate(const StudyConfig& config, const AllanArgs& args) {
-  const SensorStudyConfig& sensor = FindSensor(config, args.sensor);
+  const SensorStudyConfig& sensor = SensorOf(config, args.sensor);
   const ParameterLabel bias = LabelOf(sensor.kind, estimators::kBiasX);
   Source source{{}, config.sample_rate_hz, std::string(bias.unit)};
   for (int axis = 0; axis < 3; ++axis) {
     Series s{std::string(1, "xyz"[axis]),
              std::vector<double>(static_cast<std::size_t>(args.samples))};
-    sim::NoiseSeriesOptions o{sensor.kind, sensor.noise, config.sample_rate_hz, axis,
-                              0.0};
+    sim::NoiseSeriesOptions o{sensor.kind, PerSampleNoise(sensor, config.sample_rate_hz),
+                              config.sample_rate_hz, axis, 0.0};
     try {
       sim::GenerateNoiseSeries(o, args.seed, 0, s.y);
     } catch (const std::invalid_argument& e) {
@@ -140,8 +140,10 @@ CLI::App* AddAllanCommand(CLI::App& app, AllanCommandArgs& args) {
       ->add_option("--recorded", args.allan.recorded_csv,
                    "a recorded log instead: CSV with a header, then time [s],x,y,z")
       ->check(CLI::ExistingFile);
-  allan->add_option("--sensor", args.allan.sensor, "accelerometer or gyroscope")
-      ->check(CLI::IsMember({"accelerometer", "gyroscope"}));
+  WithChoices(
+      allan->add_option("--sensor", args.allan.sensor, "accelerometer or gyroscope"),
+      NamedChoices({sim::SensorKind::kAccelerometer, sim::SensorKind::kGyroscope},
+                   SensorName));
   allan->add_option("--samples", args.allan.samples, "generated samples per axis (2^20)")
       ->check(CLI::Range(std::int64_t{16}, std::int64_t{1} << 30));
   allan->add_option("--seed", args.allan.seed, "seed of the generated stream");
