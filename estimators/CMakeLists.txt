@@ -18,6 +18,7 @@ add_library(mpcal_estimators
   method.cc
   nonlinear_least_squares.cc
   norm_positions.cc
+  order_search.cc
   position_covariance.cc
   rotation_integration.cc
   normal_equations.cc

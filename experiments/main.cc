@@ -13,6 +13,7 @@
 #include "experiments/commands/design_command.h"
 #include "experiments/commands/fit_table_command.h"
 #include "experiments/commands/merge_command.h"
+#include "experiments/commands/order_command.h"
 #include "experiments/commands/run_command.h"
 #include "experiments/commands/simulate_log_command.h"
 
@@ -32,6 +33,8 @@ constexpr char kDescription[] =
     "  mpcal run table1.yaml --shard 2/8 --out s2       one shard; then mpcal merge\n"
     "  mpcal fit-table table1.yaml --table experiments/data/paper_table1.csv\n"
     "  mpcal design --positions 14 --criterion A --method mpm --max-tilt-deg 90\n"
+    "  mpcal order experiments/configs/drift.yaml      the order of the positions that\n"
+    "      lowers the bound under drift\n"
     "  mpcal simulate-log study.yaml --out log.csv      a synthetic recorded log\n"
     "  mpcal calibrate log.csv --sensor accelerometer --units counts --nominal-scale "
     "300\n"
@@ -52,11 +55,13 @@ int Main(int argc, char** argv) {
   ApplyArgs apply_args;
   SimulateLogArgs simulate_args;
   MergeArgs merge_args;
+  OrderArgs order_args;
   CLI::App* run = AddRunCommand(app, run_args);
   CLI::App* crlb = AddCrlbCommand(app, crlb_args);
   CLI::App* fit = AddFitTableCommand(app, fit_args);
   CLI::App* allan = AddAllanCommand(app, allan_args);
   CLI::App* design = AddDesignCommand(app, design_args);
+  CLI::App* order = AddOrderCommand(app, order_args);
   CLI::App* calibrate = AddCalibrateCommand(app, calibrate_args);
   CLI::App* apply = AddApplyCommand(app, apply_args);
   CLI::App* simulate = AddSimulateLogCommand(app, simulate_args);
@@ -67,9 +72,10 @@ int Main(int argc, char** argv) {
     return app.exit(e) == 0 ? kExitOk : kExitUsage;
   }
   const std::string command_line = CommandLine(argc, argv);
-  for (std::string* line : {&run_args.command_line, &design_args.command_line,
-                            &calibrate_args.command_line, &apply_args.command_line,
-                            &simulate_args.command_line, &merge_args.command_line}) {
+  for (std::string* line :
+       {&run_args.command_line, &design_args.command_line, &calibrate_args.command_line,
+        &apply_args.command_line, &simulate_args.command_line, &merge_args.command_line,
+        &order_args.command_line}) {
     *line = command_line;
   }
   try {
@@ -79,6 +85,7 @@ int Main(int argc, char** argv) {
     if (fit->parsed()) return FitTableCommand(fit_args);
     if (allan->parsed()) return AllanCommand(allan_args);
     if (design->parsed()) return DesignCommand(design_args);
+    if (order->parsed()) return OrderCommand(order_args);
     if (calibrate->parsed()) return CalibrateCommand(calibrate_args);
     if (apply->parsed()) return ApplyCommand(apply_args);
     if (simulate->parsed()) return SimulateLogCommand(simulate_args);

@@ -10,6 +10,7 @@ add_library(mpcal_commands
   design_command.cc
   fit_table_command.cc
   merge_command.cc
+  order_command.cc
   run_command.cc
   simulate_log_command.cc
 )

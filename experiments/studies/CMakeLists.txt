@@ -3,12 +3,14 @@
 add_library(mpcal_studies
   fit_table.cc
   monte_carlo_study.cc
+  order_report.cc
   parameter_sweep.cc
   position_sets.cc
   sample_size_sweep.cc
   run_study.cc
   sensor_setup.cc
   study_bound.cc
+  study_order.cc
   study_run.cc
   study_shard.cc
 )

@@ -22,6 +22,7 @@ mpcal_add_test(estimators_tests
     normal_equations_test.cc
     number_text_test.cc
     observation_checks_test.cc
+    order_search_test.cc
     rotation_integration_test.cc
     six_position_test.cc
     sphere_fit_test.cc

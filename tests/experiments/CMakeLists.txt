@@ -73,6 +73,7 @@ mpcal_add_test(studies_tests
     studies/sample_size_sweep_test.cc
     studies/sensor_setup_test.cc
     studies/study_run_test.cc
+    studies/study_order_test.cc
     studies/study_shard_test.cc
 )
 mpcal_add_test(cluster_tests
