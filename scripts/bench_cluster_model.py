@@ -41,7 +41,7 @@ def main():
     out = ["## Beyond one machine", "",
            f"Written by `scripts/bench_cluster`; {a.machine}; {a.mpi}, shared memory "
            "(`mpirun --oversubscribe --mca btl self,vader`). Wall time from each run's "
-           "manifest, the median of 3 runs alternated.", "",
+           "run.json, the median of 3 runs alternated.", "",
            "| study | 1 rank x 1 thread | 1 rank x 2 threads | 2 ranks x 1 thread | "
            "2 ranks / 2 threads | efficiency of 2 ranks |", "|---|---|---|---|---|---|"]
     per = {}

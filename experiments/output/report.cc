@@ -215,8 +215,7 @@ std::string RenderMonteCarloReport(const ReportContext& context,
 
 std::string MadeBy(std::string_view command_line) {
   std::string s = "Made by `";
-  s.append(command_line).append("` (mpcal ").append(Version()).append(", ");
-  return s.append(GitRevision()).append(").");
+  return s.append(command_line).append("` (mpcal ").append(Version()).append(").");
 }
 
 std::string KeyParameterCells(const std::vector<SummaryRow>& rows,

@@ -10,7 +10,8 @@
 
 namespace mpcal::experiments {
 
-// "Made by `<command line>` (mpcal <version>, <git revision>)." for a report's head.
+// "Made by `<command line>` (mpcal <version>)." for a report's head: no revision or
+// time, so that a report regenerates to the same bytes (run.json records the build).
 std::string MadeBy(std::string_view command_line);
 
 struct ReportContext {

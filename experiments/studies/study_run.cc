@@ -27,8 +27,8 @@ using Clock = std::chrono::steady_clock;
 // The files a run writes into its folder: a fresh run removes those an earlier one
 // left, so that nothing stale sits beside its results.
 constexpr const char* kRunOutputs[] = {
-    "summary.csv", "trials.csv",   "trials.csv.partial", "report.md", "manifest.json",
-    "slopes.csv",  "criteria.csv", "directions.csv",     "crlb.csv"};
+    "summary.csv", "trials.csv", "trials.csv.partial", "report.md",      "manifest.json",
+    "run.json",    "slopes.csv", "criteria.csv",       "directions.csv", "crlb.csv"};
 
 // A fresh run: refuses a folder with an unfinished run, clears an earlier run's files.
 std::vector<std::string> PrepareFreshFolder(const fs::path& dir) {
@@ -180,15 +180,16 @@ std::vector<PointResult> PointResults(
   return results;
 }
 
+// manifest.json: what the results are a function of (the study as resolved, its
+// inputs, the seed, the block size, the version) and how far they got. Nothing in it
+// changes from one run of the same command to the next, so that committed results
+// regenerate to the same bytes.
 nlohmann::json Manifest(const StudyConfig& study, const RunStudyOptions& options,
                         const StudyRun& run) {
   const RunStudyOutcome& o = run.outcome;
   std::size_t points_done = 0;
   for (const PointResult& p : run.points) points_done += p.complete ? 1 : 0;
   return {{"mpcal_version", Version()},
-          {"git_revision", GitRevision()},
-          {"compiler", Compiler()},
-          {"build_type", BuildType()},
           {"command", options.command_line},
           {"config_source", study.source},
           {"config_resolved", study.resolved_yaml},
@@ -202,11 +203,20 @@ nlohmann::json Manifest(const StudyConfig& study, const RunStudyOptions& options
           {"points_done", points_done},
           {"interrupted", o.interrupted},
           {"complete", o.complete},
+          {"block_size", options.block_size}};
+}
+
+// run.json: how this run went, which differs from run to run of the same command:
+// the build (revision, compiler, build type), where it ran (ranks, threads), its
+// history (resumed, invocations) and its times.
+nlohmann::json RunRecord(const RunStudyOptions& options, const RunStudyOutcome& o) {
+  return {{"git_revision", GitRevision()},
+          {"compiler", Compiler()},
+          {"build_type", BuildType()},
           {"resumed", options.resume},
           {"invocations", o.invocations},
           {"ranks", options.ranks},
           {"threads", options.threads},
-          {"block_size", options.block_size},
           {"wall_time_s", o.wall_seconds},
           {"total_wall_time_s", o.total_wall_seconds},
           {"trials_per_s", o.total_wall_seconds > 0
@@ -382,6 +392,8 @@ StudyRun RunStudyPoints(const StudyConfig& study, std::span<const StudyPoint> po
   o.total_wall_seconds = start.checkpoint.wall_seconds + o.wall_seconds;
   WriteFileAtomically(options.out_dir / "manifest.json",
                       Manifest(study, options, run).dump(2) + "\n");
+  WriteFileAtomically(options.out_dir / "run.json",
+                      RunRecord(options, run.outcome).dump(2) + "\n");
   return run;
 }
 

@@ -3,7 +3,7 @@
 // (engine/monte_carlo.h), with everything around them that every study kind shares:
 // the bound of each point checked before the first trial, trials.csv, the progress
 // bar, checkpoint.json while the run is unfinished and --resume from it (for every
-// kind), and manifest.json. Each kind (monte_carlo_study.h, sample_size_sweep.h,
+// kind), and manifest.json and run.json. Each kind (monte_carlo_study.h, sample_size_sweep.h,
 // position_sets.h, parameter_sweep.h) makes its points and writes its tables and
 // report from what this returns.
 
@@ -42,7 +42,7 @@ struct RunStudyOptions {
   // Blocks computed by other MPI ranks or read back from shard files; threads may
   // then be 0.
   RemoteWorkers<BlockResult>* remote = nullptr;
-  int ranks = 1;  // the MPI ranks of the job (recorded in the manifest)
+  int ranks = 1;  // the MPI ranks of the job (recorded in run.json)
   const std::atomic<bool>* stop = nullptr;
   // Continue from out_dir/checkpoint.json (same study file, --set values, input
   // files, binary and block size).
@@ -125,7 +125,9 @@ struct StudyLayout {
 // checkpoint; with options.resume it continues that checkpoint, refusing one made
 // under another fingerprint (engine/checkpoint.h) with a ConfigError naming what
 // differs. Writes trials.csv (complete) or trials.csv.partial and checkpoint.json
-// (interrupted), and manifest.json; the caller writes summary.csv and report.md.
+// (interrupted), manifest.json (what the results depend on, the same bytes for every
+// run of one command) and run.json (build, threads, ranks, times: what differs from
+// run to run); the caller writes summary.csv and report.md.
 StudyRun RunStudyPoints(const StudyConfig& study, std::span<const StudyPoint> points,
                         const StudyLayout& layout, const RunStudyOptions& options);
 

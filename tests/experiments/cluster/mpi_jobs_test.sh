@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
 # `mpirun -n R mpcal run` against one process (cluster/cluster.h), on the shipped
 # study files of every kind, small: 1, 2, 3 and 16 ranks (oversubscribed on any
-# machine) give the bytes of one process in every file but manifest.json; a rank
-# killed with SIGKILL fails the job and --resume (on another number of ranks)
-# finishes to the same bytes; SIGTERM to the ranks checkpoints and exits 130; a setup
-# error on the ranks ends the job with its message and status 2 on every rank; shards
-# of different studies do not merge.
+# machine) give the bytes of one process in every file but manifest.json (the command)
+# and run.json (ranks, threads, times); a rank killed with SIGKILL fails the job and
+# --resume (on another number of ranks) finishes to the same bytes; SIGTERM to the
+# ranks checkpoints and exits 130; a setup error on the ranks ends the job with its
+# message and status 2 on every rank; shards of different studies do not merge.
 #   mpi_jobs_test.sh MPCAL MPIEXEC SOURCE_DIR
 set -euo pipefail
 mpcal=$1 mpiexec=$2 source_dir=$3
@@ -20,10 +20,10 @@ mpirun=("$mpiexec" --oversubscribe --mca btl self,vader
   --mca btl_vader_single_copy_mechanism none)
 
 fail() { echo "mpi_jobs_test: FAIL: $*" >&2; exit 1; }
-same_outputs() {  # same_outputs DIR_A DIR_B: every file but manifest.json
+same_outputs() {  # same_outputs DIR_A DIR_B: every file but manifest.json and run.json
   local f n=0
   for f in "$1"/*; do
-    [[ $(basename "$f") == manifest.json ]] && continue
+    [[ $(basename "$f") == manifest.json || $(basename "$f") == run.json ]] && continue
     cmp -s "$f" "$2/$(basename "$f")" || fail "$f differs from $2/$(basename "$f")"
     n=$((n + 1))
   done

@@ -1,6 +1,7 @@
-// manifest.json after a run of every study kind: every field present (and no other),
-// each with the value of the run that wrote it; after an interruption and a resume,
-// the counts and times of both invocations.
+// manifest.json and run.json after a run of every study kind: every field present (and
+// no other), each with the value of the run that wrote it; the manifest the same bytes
+// for another run of the same command (on another number of threads); after an
+// interruption and a resume, the counts and times of both invocations.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -74,47 +75,47 @@ RunStudyOptions Options(const fs::path& dir) {
 json ReadManifest(const fs::path& dir) {
   return json::parse(ReadFile(dir / "manifest.json"));
 }
-
-const std::set<std::string> kFields = {"mpcal_version",
-                                       "git_revision",
-                                       "compiler",
-                                       "build_type",
-                                       "command",
-                                       "config_source",
-                                       "config_resolved",
-                                       "inputs",
-                                       "study",
-                                       "name",
-                                       "seed",
-                                       "trials_requested",
-                                       "trials_done",
-                                       "points_requested",
-                                       "points_done",
-                                       "interrupted",
-                                       "complete",
-                                       "resumed",
-                                       "invocations",
-                                       "ranks",
-                                       "threads",
-                                       "block_size",
-                                       "wall_time_s",
-                                       "total_wall_time_s",
-                                       "trials_per_s"};
-
-void ExpectExactlyTheFields(const json& m) {
-  std::set<std::string> found;
-  for (const auto& [key, value] : m.items()) found.insert(key);
-  EXPECT_EQ(found, kFields);
+json ReadRunRecord(const fs::path& dir) {
+  return json::parse(ReadFile(dir / "run.json"));
 }
 
-// What the binary says of itself, recorded as it says it.
-void ExpectTheBuild(const json& m) {
+// What the results depend on: the same for every run of one command.
+const std::set<std::string> kManifestFields = {"mpcal_version",
+                                               "command",
+                                               "config_source",
+                                               "config_resolved",
+                                               "inputs",
+                                               "study",
+                                               "name",
+                                               "seed",
+                                               "trials_requested",
+                                               "trials_done",
+                                               "points_requested",
+                                               "points_done",
+                                               "interrupted",
+                                               "complete",
+                                               "block_size"};
+// How the run went: its build, where it ran, its history and times.
+const std::set<std::string> kRunFields = {
+    "git_revision", "compiler", "build_type",  "resumed",           "invocations",
+    "ranks",        "threads",  "wall_time_s", "total_wall_time_s", "trials_per_s"};
+
+void ExpectExactlyTheFields(const json& m, const std::set<std::string>& fields) {
+  std::set<std::string> found;
+  for (const auto& [key, value] : m.items()) found.insert(key);
+  EXPECT_EQ(found, fields);
+}
+
+// What the binary says of itself, recorded as it says it: the version in the
+// manifest, the rest of the build in run.json.
+void ExpectTheBuild(const json& m, const json& r) {
   EXPECT_EQ(m.at("mpcal_version"), std::string(Version()));
-  EXPECT_EQ(m.at("git_revision"), std::string(GitRevision()));
-  EXPECT_EQ(m.at("compiler"), std::string(Compiler()));
-  EXPECT_EQ(m.at("build_type"), std::string(BuildType()));
-  for (const char* key : {"mpcal_version", "git_revision", "compiler"}) {
-    EXPECT_FALSE(m.at(key).get<std::string>().empty()) << key;
+  EXPECT_EQ(r.at("git_revision"), std::string(GitRevision()));
+  EXPECT_EQ(r.at("compiler"), std::string(Compiler()));
+  EXPECT_EQ(r.at("build_type"), std::string(BuildType()));
+  EXPECT_FALSE(m.at("mpcal_version").get<std::string>().empty());
+  for (const char* key : {"git_revision", "compiler"}) {
+    EXPECT_FALSE(r.at(key).get<std::string>().empty()) << key;
   }
 }
 
@@ -138,12 +139,12 @@ void ExpectTheResolvedStudy(const json& m, const StudyConfig& config) {
   }
 }
 
-// The times: this invocation's wall time, all invocations' together, and the
-// throughput over them, trials_done / total_wall_time_s.
-void ExpectTheTimes(const json& m) {
-  const double wall = m.at("wall_time_s").get<double>();
-  const double total = m.at("total_wall_time_s").get<double>();
-  const double rate = m.at("trials_per_s").get<double>();
+// The times (run.json): this invocation's wall time, all invocations' together, and
+// the throughput over them, trials_done (of the manifest) / total_wall_time_s.
+void ExpectTheTimes(const json& m, const json& r) {
+  const double wall = r.at("wall_time_s").get<double>();
+  const double total = r.at("total_wall_time_s").get<double>();
+  const double rate = r.at("trials_per_s").get<double>();
   EXPECT_TRUE(std::isfinite(wall) && wall > 0.0) << wall;
   EXPECT_TRUE(std::isfinite(total) && total >= wall) << total;
   EXPECT_TRUE(std::isfinite(rate) && rate > 0.0) << rate;
@@ -158,8 +159,10 @@ TEST(Manifest, EveryKindRecordsEveryFieldOfACompleteRun) {
     const StudyRun run = RunStudy(config, Options(dir));
     ASSERT_TRUE(run.outcome.complete);
     const json m = ReadManifest(dir);
-    ExpectExactlyTheFields(m);
-    ExpectTheBuild(m);
+    const json r = ReadRunRecord(dir);
+    ExpectExactlyTheFields(m, kManifestFields);
+    ExpectExactlyTheFields(r, kRunFields);
+    ExpectTheBuild(m, r);
     EXPECT_EQ(m.at("command"), "mpcal run 'the study.yaml' --threads 2");
     EXPECT_EQ(m.at("config_source"), "the study.yaml");
     ExpectTheResolvedStudy(m, config);
@@ -174,13 +177,29 @@ TEST(Manifest, EveryKindRecordsEveryFieldOfACompleteRun) {
     EXPECT_EQ(m.at("points_done"), kind.points);
     EXPECT_EQ(m.at("interrupted"), false);
     EXPECT_EQ(m.at("complete"), true);
-    EXPECT_EQ(m.at("resumed"), false);
-    EXPECT_EQ(m.at("invocations"), 1);
-    EXPECT_EQ(m.at("ranks"), 1);
-    EXPECT_EQ(m.at("threads"), 2);
     EXPECT_EQ(m.at("block_size"), 64);
-    ExpectTheTimes(m);
+    EXPECT_EQ(r.at("resumed"), false);
+    EXPECT_EQ(r.at("invocations"), 1);
+    EXPECT_EQ(r.at("ranks"), 1);
+    EXPECT_EQ(r.at("threads"), 2);
+    ExpectTheTimes(m, r);
   }
+}
+
+// The manifest is the same bytes for the same command, however it runs (here on one
+// thread instead of two): what differs goes to run.json.
+TEST(Manifest, IsTheSameBytesForAnotherRunOfTheSameCommand) {
+  const StudyConfig config =
+      ParseStudyConfig(StudiesOfEveryKind()[0].yaml, "the study.yaml");
+  const TempDir a = FreshTempDir("manifest_again_a"),
+                b = FreshTempDir("manifest_again_b");
+  RunStudy(config, Options(a));
+  RunStudyOptions one = Options(b);
+  one.threads = 1;
+  RunStudy(config, one);
+  EXPECT_EQ(ReadFile(a / "manifest.json"), ReadFile(b / "manifest.json"));
+  EXPECT_EQ(ReadFile(a / "report.md"), ReadFile(b / "report.md"));
+  EXPECT_EQ(ReadRunRecord(b).at("threads"), 1);
 }
 
 // A positions CSV is an input: its path and the SHA-256 of its bytes.
@@ -214,37 +233,41 @@ TEST(Manifest, AnInterruptedAndResumedRunCountsBothInvocations) {
   const StudyRun stopped = RunStudy(config, o);
   ASSERT_FALSE(stopped.outcome.complete);
   const json first = ReadManifest(dir);
-  ExpectExactlyTheFields(first);
+  const json first_run = ReadRunRecord(dir);
+  ExpectExactlyTheFields(first, kManifestFields);
+  ExpectExactlyTheFields(first_run, kRunFields);
   EXPECT_EQ(first.at("interrupted"), true);
   EXPECT_EQ(first.at("complete"), false);
-  EXPECT_EQ(first.at("resumed"), false);
-  EXPECT_EQ(first.at("invocations"), 1);
+  EXPECT_EQ(first_run.at("resumed"), false);
+  EXPECT_EQ(first_run.at("invocations"), 1);
   EXPECT_EQ(first.at("trials_requested"), 2000);
   EXPECT_EQ(first.at("trials_done"), stopped.outcome.trials_done);
   EXPECT_GE(first.at("trials_done").get<std::int64_t>(), 256);
   EXPECT_LT(first.at("trials_done").get<std::int64_t>(), 2000);
   EXPECT_EQ(first.at("points_requested"), 1);
   EXPECT_EQ(first.at("points_done"), 0);
-  ExpectTheTimes(first);
+  ExpectTheTimes(first, first_run);
 
   RunStudyOptions again = Options(dir);
   again.resume = true;
   ASSERT_TRUE(RunStudy(config, again).outcome.complete);
   const json second = ReadManifest(dir);
-  ExpectExactlyTheFields(second);
+  const json second_run = ReadRunRecord(dir);
+  ExpectExactlyTheFields(second, kManifestFields);
+  ExpectExactlyTheFields(second_run, kRunFields);
   EXPECT_EQ(second.at("interrupted"), false);
   EXPECT_EQ(second.at("complete"), true);
-  EXPECT_EQ(second.at("resumed"), true);
-  EXPECT_EQ(second.at("invocations"), 2);
+  EXPECT_EQ(second_run.at("resumed"), true);
+  EXPECT_EQ(second_run.at("invocations"), 2);
   EXPECT_EQ(second.at("trials_done"), 2000);
   EXPECT_EQ(second.at("points_done"), 1);
-  ExpectTheTimes(second);
+  ExpectTheTimes(second, second_run);
   // The checkpoint carried the first invocation's time up to its last checkpoint,
-  // which it wrote before it took the time its own manifest records.
-  const double carried = second.at("total_wall_time_s").get<double>() -
-                         second.at("wall_time_s").get<double>();
+  // which it wrote before it took the time its own run.json records.
+  const double carried = second_run.at("total_wall_time_s").get<double>() -
+                         second_run.at("wall_time_s").get<double>();
   EXPECT_GT(carried, 0.0);
-  EXPECT_LE(carried, first.at("total_wall_time_s").get<double>());
+  EXPECT_LE(carried, first_run.at("total_wall_time_s").get<double>());
 }
 
 }  // namespace

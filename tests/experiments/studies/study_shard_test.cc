@@ -58,12 +58,15 @@ RunStudyOptions Options(const fs::path& dir) {
   return o;
 }
 
-// Every file a run writes but the manifest (which records times and the command).
+// Every file a run writes but the manifest (which records the command) and run.json
+// (its times).
 std::vector<std::string> Outputs(const fs::path& dir) {
   std::vector<std::string> files;
   for (const auto& entry : fs::directory_iterator(dir)) {
     const std::string name = entry.path().filename().string();
-    if (name != "manifest.json") files.push_back(name + ":" + ReadFile(entry.path()));
+    if (name != "manifest.json" && name != "run.json") {
+      files.push_back(name + ":" + ReadFile(entry.path()));
+    }
   }
   std::sort(files.begin(), files.end());
   return files;
