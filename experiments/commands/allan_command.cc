@@ -143,7 +143,8 @@ CLI::App* AddAllanCommand(CLI::App& app, AllanCommandArgs& args) {
   allan->add_option("--samples", args.allan.samples, "generated samples per axis (2^20)")
       ->check(CLI::Range(std::int64_t{16}, std::int64_t{1} << 30));
   allan->add_option("--seed", args.allan.seed, "seed of the generated stream");
-  allan->add_option("--out", args.out, "output folder (default results/<name>_allan)")
+  allan->add_option("--out", args.out, "output folder (required)")
+      ->required()
       ->check(NonEmpty());
   AddSetOption(*allan, args.overrides);
   return allan;
@@ -152,10 +153,7 @@ CLI::App* AddAllanCommand(CLI::App& app, AllanCommandArgs& args) {
 int AllanCommand(AllanCommandArgs args) {
   std::optional<StudyConfig> config;
   if (!args.config.empty()) config = LoadStudyConfig(args.config, args.overrides);
-  args.allan.out_dir = !args.out.empty() ? std::filesystem::path(args.out)
-                       : config
-                           ? std::filesystem::path("results") / (config->name + "_allan")
-                           : std::filesystem::path("results/allan");
+  args.allan.out_dir = args.out;
   const Activity activity("computing the Allan deviation");
   std::cout << RunAllan(config, args.allan);
   return kExitOk;

@@ -30,7 +30,7 @@ struct AllanArgs {
 std::string RunAllan(const std::optional<StudyConfig>& config, const AllanArgs& args);
 
 // The command line of `mpcal allan`: an optional study file and its --set values, the
-// output folder (default results/<name>_allan, or results/allan for a log).
+// output folder (required: no default folder inside the current one).
 struct AllanCommandArgs {
   AllanArgs allan;
   std::string config;

@@ -51,7 +51,8 @@ CLI::App* AddCalibrateCommand(CLI::App& app, CalibrateArgs& args) {
                 "mpm (default, accelerometer), mmpm (default, gyroscope on a "
                 "turntable), mspm or spm (with --positions)")
       ->check(CLI::IsMember({"mpm", "mmpm", "mspm", "spm"}));
-  c->add_option("--out", args.out, "output folder (default results/calibration_<log>)")
+  c->add_option("--out", args.out, "output folder (required)")
+      ->required()
       ->check(NonEmpty());
   c->add_option("--columns", args.columns,
                 "the time and three axes: indices (0,4,5,6) or header names "
@@ -239,11 +240,7 @@ CalibrationRequest MakeCalibrationRequest(const CalibrateArgs& a,
   return r;
 }
 
-std::filesystem::path CalibrationOutDir(const CalibrateArgs& a) {
-  if (!a.out.empty()) return a.out;
-  return std::filesystem::path("results") /
-         ("calibration_" + std::filesystem::path(a.log).stem().string());
-}
+std::filesystem::path CalibrationOutDir(const CalibrateArgs& a) { return a.out; }
 
 double MedianSampleRate(const std::vector<double>& t) {
   std::vector<double> dt;

@@ -22,7 +22,7 @@ struct CalibrateArgs {
   std::string log;
   std::string sensor;  // accelerometer | gyroscope | imu
   std::string method;  // default: mpm (accelerometer), mmpm (gyroscope)
-  std::string out;     // default: results/calibration_<log stem>
+  std::string out;     // required: no default folder inside the current one
   std::string units;
   std::vector<double> nominal_scale;  // 1 or 3 values, counts only
   std::string nominal_unit;

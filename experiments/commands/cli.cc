@@ -57,7 +57,9 @@ void AddStudyArgs(CLI::App& command, StudyArgs& args) {
                   "study file (YAML); keys: experiments/configs/README.md")
       ->required()
       ->check(CLI::ExistingFile);
-  command.add_option("--out", args.out, "output folder (default: results/<name>)")
+  command
+      .add_option("--out", args.out,
+                  "output folder; without it the command prints and writes nothing")
       ->check(NonEmpty());
   AddSetOption(command, args.overrides);
 }
@@ -76,11 +78,6 @@ std::function<void(std::int64_t, std::int64_t)> TrialsProgress(
     if (!bar) bar.emplace(true, total, "trials");
     bar->Update(done);
   };
-}
-
-std::filesystem::path OutDir(const StudyArgs& args, const StudyConfig& config) {
-  return args.out.empty() ? std::filesystem::path("results") / config.name
-                          : std::filesystem::path(args.out);
 }
 
 std::string ShellQuote(std::string_view text) {

@@ -25,10 +25,12 @@ inline constexpr int kExitRuntime = 1;
 inline constexpr int kExitUsage = 2;
 inline constexpr int kExitInterrupted = 130;
 
-// A study file, its --set overrides and the output folder.
+// A study file, its --set overrides and the output folder. No command writes a
+// file without --out: a default folder under the current one would put results into
+// whatever repository the user stands in (and over committed ones of the same name).
 struct StudyArgs {
   std::string config;
-  std::string out;
+  std::string out;  // empty: write nothing (mpcal run requires it)
   std::vector<std::string> overrides;
 };
 void AddStudyArgs(CLI::App& command, StudyArgs& args);
@@ -41,9 +43,6 @@ void AddProgressFlag(CLI::App& command, bool& progress);
 // done in `bar`, made at the first call; none unless `enabled`.
 std::function<void(std::int64_t, std::int64_t)> TrialsProgress(
     bool enabled, std::optional<ProgressBar>& bar);
-
-// --out, or results/<the study's name>.
-std::filesystem::path OutDir(const StudyArgs& args, const StudyConfig& config);
 
 // `text` as one shell word: as it is when it holds only safe characters, else in
 // single quotes (a ' inside as '\'').

@@ -10,8 +10,8 @@ namespace mpcal::experiments {
 CLI::App* AddCrlbCommand(CLI::App& app, CrlbArgs& args) {
   CLI::App* crlb = app.add_subcommand("crlb",
                                       "print the Cramer-Rao bound of the study's design "
-                                      "and write crlb.csv (and positions.csv); no "
-                                      "simulation");
+                                      "and with --out write crlb.csv, criteria.csv and "
+                                      "positions.csv; no simulation");
   AddStudyArgs(*crlb, args.study);
   return crlb;
 }
@@ -22,7 +22,7 @@ int CrlbCommand(const CrlbArgs& args) {
                           "' (positions: " + config.positions.name + ", " +
                           std::to_string(config.positions.directions.size()) +
                           " directions)");
-  std::cout << WriteStudyBound(config, OutDir(args.study, config));
+  std::cout << WriteStudyBound(config, args.study.out);
   return kExitOk;
 }
 

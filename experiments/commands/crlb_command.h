@@ -1,6 +1,6 @@
 #pragma once
 // `mpcal crlb STUDY`: the Cramér–Rao bound and design scores of a study's design
-// point, without simulation; writes crlb.csv and criteria.csv.
+// point, without simulation; with --out writes crlb.csv, criteria.csv, positions.csv.
 
 #include <CLI/CLI.hpp>
 

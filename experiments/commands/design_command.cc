@@ -117,8 +117,12 @@ std::string RunDesign(const DesignArgs& args) {
   how << "made by: " << args.command_line << "\n"
       << args.criterion << "-criterion " << Criterion(best.scores, args.criterion)
       << " (scaled information, estimators/design_scores.h), method " << args.method;
-  EnsureDirectory(args.out_csv.parent_path().empty() ? "." : args.out_csv.parent_path());
-  WriteFileAtomically(args.out_csv, sim::PositionSetCsv(best.directions, how.str()));
+  const std::string csv = sim::PositionSetCsv(best.directions, how.str());
+  if (!args.out_csv.empty()) {
+    EnsureDirectory(args.out_csv.parent_path().empty() ? "."
+                                                       : args.out_csv.parent_path());
+    WriteFileAtomically(args.out_csv, csv);
+  }
 
   std::ostringstream text;
   text << "best " << args.count << "-position design for " << args.method << " ("
@@ -128,7 +132,10 @@ std::string RunDesign(const DesignArgs& args) {
   text
       << "), found in " << seconds << " s (" << best.evaluations << " designs evaluated, "
       << std::llround(static_cast<double>(best.evaluations) / std::max(seconds, 1e-9))
-      << " per s); wrote " << args.out_csv.string() << "\n\n"
+      << " per s); "
+      << (args.out_csv.empty() ? "no --out: nothing written (the design is below)"
+                               : "wrote " + args.out_csv.string())
+      << "\n\n"
       << "  set                    A (smaller is better)      D (larger is better)       "
          "condition\n"
       << Line("this design", best.scores);
@@ -138,7 +145,11 @@ std::string RunDesign(const DesignArgs& args) {
     text << Line(name, estimators::ScoreDesign(problem.method, problem.truth, design,
                                                problem.scoring));
   }
-  text << "\nUse it with positions: " << args.out_csv.string() << "\n";
+  if (args.out_csv.empty()) {
+    text << "\n" << csv;
+  } else {
+    text << "\nUse it with positions: " << args.out_csv.string() << "\n";
+  }
   return text.str();
 }
 
@@ -170,17 +181,12 @@ CLI::App* AddDesignCommand(CLI::App& app, DesignArgs& args) {
   design->add_option("--seed", args.seed, "seed of the random starts (default 1)");
   design
       ->add_option("--out", args.out_csv,
-                   "output CSV (default results/designs/<method>_<criterion>_<N>.csv)")
+                   "output CSV; without it the design is printed and nothing is written")
       ->check(NonEmpty());
   return design;
 }
 
-int DesignCommand(DesignArgs args) {
-  if (args.out_csv.empty()) {
-    args.out_csv =
-        std::filesystem::path("results/designs") /
-        (args.method + "_" + args.criterion + "_" + std::to_string(args.count) + ".csv");
-  }
+int DesignCommand(const DesignArgs& args) {
   std::cout << RunDesign(args);
   return kExitOk;
 }

@@ -26,12 +26,12 @@ struct DesignArgs {
   std::string command_line;  // recorded in the CSV's comment lines
 };
 
-// Searches, writes out_csv and returns the printable comparison. Throws ConfigError
-// for bad arguments.
+// Searches, writes out_csv (nothing when it is empty: the design's CSV is then part of
+// the text) and returns the printable comparison. Throws ConfigError for bad
+// arguments.
 std::string RunDesign(const DesignArgs& args);
 
 CLI::App* AddDesignCommand(CLI::App& app, DesignArgs& args);
-// out_csv defaults to results/designs/<method>_<criterion>_<N>.csv.
-int DesignCommand(DesignArgs args);
+int DesignCommand(const DesignArgs& args);
 
 }  // namespace mpcal::experiments

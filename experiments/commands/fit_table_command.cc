@@ -11,7 +11,8 @@ CLI::App* AddFitTableCommand(CLI::App& app, FitTableCommandArgs& args) {
   CLI::App* fit = app.add_subcommand(
       "fit-table",
       "find the per-sample noise and turntable rate that explain a published "
-      "table of relative RMS errors, using the bound; writes fit.json");
+      "table of relative RMS errors, using the bound; with --out writes fit.json and "
+      "fit_overrides.txt");
   AddStudyArgs(*fit, args.study);
   fit->add_option("--table", args.table_csv,
                   "CSV with columns sensor,parameter,axis,relative_rms_pct")
@@ -24,7 +25,7 @@ int FitTableCommand(const FitTableCommandArgs& args) {
   const StudyConfig config = LoadStudyConfig(args.study.config, args.study.overrides);
   const Activity activity("fitting the noise model to the table '" + args.table_csv +
                           "'");
-  std::cout << RunFitTable(config, {args.table_csv, OutDir(args.study, config)});
+  std::cout << RunFitTable(config, {args.table_csv, args.study.out});
   return kExitOk;
 }
 

@@ -21,6 +21,8 @@ CLI::App* AddRunCommand(CLI::App& app, RunArgs& args) {
       "sets (position_sets) or the values of any key, methods side by side "
       "(parameter_sweep); e.g. experiments/configs/rig_pose_error.yaml");
   AddStudyArgs(*run, args.study);
+  // A run's results are its files: it needs to be told where they go.
+  run->get_option("--out")->required()->description("output folder (required)");
   args.threads = omp_get_max_threads();
   run->add_option("--trials", args.trials,
                   "number of trials, 1 .. 2^32 (overrides the key trials)");
@@ -100,10 +102,9 @@ std::string StudyCommand(const RunArgs& args) {
   return command;
 }
 
-RunStudyOptions Options(const RunArgs& args, const StudyConfig& config,
-                        std::optional<ProgressBar>& bar) {
+RunStudyOptions Options(const RunArgs& args, std::optional<ProgressBar>& bar) {
   RunStudyOptions options;
-  options.out_dir = OutDir(args.study, config);
+  options.out_dir = args.study.out;
   options.threads = args.threads;
   options.command_line = args.command_line;
   options.study_command = StudyCommand(args);
@@ -128,7 +129,7 @@ int RunWhole(const RunArgs& args, MpiJob* job) {
   const StudyConfig config = LoadStudyConfig(args.study.config, Overrides(args));
   InstallStopHandlers();
   std::optional<ProgressBar> bar;
-  RunStudyOptions options = Options(args, config, bar);
+  RunStudyOptions options = Options(args, bar);
   if (job != nullptr) {
     options.remote = &job->Workers();
     options.ranks = job->size();
@@ -152,7 +153,7 @@ int RunShard(const RunArgs& args) {
   const StudyConfig config = LoadStudyConfig(args.study.config, Overrides(args));
   InstallStopHandlers();
   std::optional<ProgressBar> bar;
-  const RunStudyOptions options = Options(args, config, bar);
+  const RunStudyOptions options = Options(args, bar);
   const ShardRunOutcome o =
       RunStudyShard(config, shard, {args.study.config, Overrides(args)}, options);
   bar.reset();

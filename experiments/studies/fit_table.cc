@@ -348,8 +348,12 @@ std::string RunFitTable(const StudyConfig& config, const FitTableArgs& args) {
   ReportConsistency(n, k, groups, rss, within.squaredNorm(), j, text);
   ReportImpliedTrials(p, within, n - groups, j, text);
   ReportCells(p, ls, j, text);
-  WriteFitFiles(config, args, fitted, j);
-  text << "\nwrote " << (args.out_dir / "fit.json").string() << "\n";
+  if (args.out_dir.empty()) {
+    text << "\n(no --out: nothing written)\n";
+  } else {
+    WriteFitFiles(config, args, fitted, j);
+    text << "\nwrote " << (args.out_dir / "fit.json").string() << "\n";
+  }
   return text.str();
 }
 

@@ -34,8 +34,9 @@ struct FitTableArgs {
 };
 
 // Fits, writes fit.json and fit_overrides.txt (one --set key=value per line; the
-// white noise under the key the study file uses, sigma or density) to out_dir, and
-// returns a printable summary. Throws ConfigError for a bad table.
+// white noise under the key the study file uses, sigma or density) to out_dir (nothing
+// when it is empty), and returns a printable summary. Throws ConfigError for a bad
+// table.
 std::string RunFitTable(const StudyConfig& config, const FitTableArgs& args);
 
 }  // namespace mpcal::experiments

@@ -20,6 +20,7 @@ std::string WriteStudyBound(const StudyConfig& config,
     rows.insert(rows.end(), sensor_rows.begin(), sensor_rows.end());
     criteria.push_back(BuildCriteriaRow(config, s, config.positions.name));
   }
+  if (out_dir.empty()) return RenderCrlbTable(config, rows, criteria);
   std::ostringstream csv, criteria_csv;
   WriteCrlbCsv(csv, rows);
   WriteCriteriaCsv(criteria_csv, criteria);

@@ -10,8 +10,8 @@
 namespace mpcal::experiments {
 
 // Writes crlb.csv, criteria.csv and positions.csv (the mounts in the order visited,
-// in the format `positions:` reads) to out_dir and returns the table `mpcal crlb`
-// prints.
+// in the format `positions:` reads) to out_dir (nothing when it is empty) and returns
+// the table `mpcal crlb` prints.
 std::string WriteStudyBound(const StudyConfig& config,
                             const std::filesystem::path& out_dir);
 

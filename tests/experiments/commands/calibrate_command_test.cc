@@ -174,7 +174,8 @@ TEST(CalibrateCommand, AnUnknownUnitIsAParseError) {
   fs::create_directories(dir.path());
   const fs::path log = dir / "log.csv";
   WriteFileAtomically(log, LogWithRow("0.02,32768,32769,35711"));
-  const std::string line = "calibrate " + log.string() + " --sensor accelerometer";
+  const std::string line = "calibrate " + log.string() +
+                           " --sensor accelerometer --out " + (dir / "cal").string();
   {
     CLI::App app;
     CalibrateArgs args;

@@ -57,14 +57,5 @@ TEST(CommandLine, NamesTheProgramMpcalAndQuotesEveryArgument) {
   EXPECT_EQ(CommandLine(1, argv.data()), "mpcal");
 }
 
-TEST(OutDir, TheOutOptionOrResultsSlashTheName) {
-  StudyConfig config;
-  config.name = "table1";
-  StudyArgs args;
-  EXPECT_EQ(OutDir(args, config), std::filesystem::path("results/table1"));
-  args.out = "/tmp/elsewhere";
-  EXPECT_EQ(OutDir(args, config), std::filesystem::path("/tmp/elsewhere"));
-}
-
 }  // namespace
 }  // namespace mpcal::experiments::testing

@@ -313,5 +313,19 @@ TEST(Design, NeverRecommendsANonIdentifiableDesign) {
   EXPECT_FALSE(fs::exists(dir / "design.csv"));
 }
 
+// Without --out the design is printed, the same file text as --out would write, and
+// nothing is written.
+TEST(Design, WithoutAnOutputFilePrintsTheDesign) {
+  const TempDir dir = FreshTempDir("ps_design_printed");
+  DesignArgs args;
+  args.starts = 2;
+  args.count = 12;
+  const Designed written = Design(args, dir);
+  args.command_line = "test";  // as Design gives it
+  const std::string printed = RunDesign(args);
+  EXPECT_NE(printed.find("nothing written"), std::string::npos) << printed;
+  EXPECT_TRUE(printed.ends_with(written.csv)) << printed;
+}
+
 }  // namespace
 }  // namespace mpcal::experiments::testing
