@@ -9,6 +9,7 @@ add_library(mpcal_sim
   position_checks.cc
   position_set.cc
   rig.cc
+  rig_first_order.cc
   strapdown.cc
 )
 add_library(mpcal::sim ALIAS mpcal_sim)

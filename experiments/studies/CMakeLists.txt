@@ -13,6 +13,7 @@ add_library(mpcal_studies
   study_order.cc
   study_run.cc
   study_shard.cc
+  study_tables.cc
 )
 add_library(mpcal::studies ALIAS mpcal_studies)
 target_include_directories(mpcal_studies PUBLIC ${PROJECT_SOURCE_DIR})

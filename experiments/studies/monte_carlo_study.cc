@@ -6,6 +6,7 @@
 #include "experiments/output/output_files.h"
 #include "experiments/output/report.h"
 #include "experiments/studies/sensor_setup.h"
+#include "experiments/studies/study_tables.h"
 
 namespace mpcal::experiments {
 
@@ -19,6 +20,7 @@ StudyRun RunMonteCarloStudy(const StudyConfig& config, const RunStudyOptions& op
   const PointResult& result = run.points.front();
   WriteFileAtomically(options.out_dir / "summary.csv",
                       SummaryCsv(run, "", /*include_partial=*/true));
+  WriteStudyTables(run, "", /*include_partial=*/true, options.out_dir);
   std::vector<SensorAccumulator> accumulators(
       result.accumulator.sensors.begin(),
       result.accumulator.sensors.begin() +

@@ -17,6 +17,7 @@
 #include "experiments/output/output_files.h"
 #include "experiments/output/trials_csv.h"
 #include "experiments/studies/sensor_setup.h"
+#include "experiments/studies/study_tables.h"
 
 namespace mpcal::experiments {
 namespace {
@@ -27,8 +28,9 @@ using Clock = std::chrono::steady_clock;
 // The files a run writes into its folder: a fresh run removes those an earlier one
 // left, so that nothing stale sits beside its results.
 constexpr const char* kRunOutputs[] = {
-    "summary.csv", "trials.csv", "trials.csv.partial", "report.md",      "manifest.json",
-    "run.json",    "slopes.csv", "criteria.csv",       "directions.csv", "crlb.csv"};
+    "summary.csv",    "trials.csv", "trials.csv.partial", "report.md",
+    "manifest.json",  "run.json",   "slopes.csv",         "criteria.csv",
+    "directions.csv", "crlb.csv",   "yield.csv",          "rig_prediction.csv"};
 
 // A fresh run: refuses a folder with an unfinished run, clears an earlier run's files.
 std::vector<std::string> PrepareFreshFolder(const fs::path& dir) {
@@ -404,6 +406,7 @@ StudyRun RunMultiPointStudy(const StudyConfig& study, std::span<const StudyPoint
   if (!CompletePoints(run).empty()) {
     WriteFileAtomically(options.out_dir / "summary.csv",
                         SummaryCsv(run, leading_names, /*include_partial=*/false));
+    WriteStudyTables(run, leading_names, /*include_partial=*/false, options.out_dir);
   }
   return run;
 }

@@ -75,6 +75,7 @@ mpcal_add_test(studies_tests
     studies/study_run_test.cc
     studies/study_order_test.cc
     studies/study_shard_test.cc
+    studies/study_tables_test.cc
 )
 mpcal_add_test(cluster_tests
   LIBS mpcal::cluster

@@ -8,6 +8,7 @@ mpcal_add_test(sim_tests
     normal_test.cc
     position_set_test.cc
     raw_sampler_test.cc
+    rig_first_order_test.cc
     rig_test.cc
     strapdown_test.cc
     test_util.cc

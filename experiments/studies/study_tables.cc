@@ -1,0 +1,102 @@
+#include "experiments/studies/study_tables.h"
+
+#include <array>
+#include <sstream>
+
+#include "experiments/config/parameter_labels.h"
+#include "experiments/output/number_format.h"
+#include "experiments/output/output_files.h"
+#include "experiments/output/summary.h"
+#include "sim/rig_first_order.h"
+
+namespace mpcal::experiments {
+namespace {
+
+// The header: the leading names (if any), then `columns`.
+void Header(std::ostringstream& csv, std::string_view leading_names,
+            std::initializer_list<std::string_view> columns) {
+  if (!leading_names.empty()) csv << leading_names << ',';
+  WriteCsvHeader(csv, std::span(columns.begin(), columns.size()));
+}
+
+void Leading(std::ostringstream& csv, const PointResult& p) {
+  if (!p.point->label.empty()) csv << p.point->label << ',';
+}
+
+bool Reported(const PointResult& p, bool include_partial) {
+  return p.complete || include_partial;
+}
+
+}  // namespace
+
+std::optional<std::string> JointYieldCsv(const StudyRun& run,
+                                         std::string_view leading_names,
+                                         bool include_partial) {
+  std::ostringstream csv;
+  Header(csv, leading_names,
+         {"sensor", "limited_parameters", "trials", "within_all", "yield_pct",
+          "yield_ci_low_pct", "yield_ci_high_pct"});
+  bool any = false;
+  for (const PointResult& p : run.points) {
+    if (!Reported(p, include_partial)) continue;
+    const std::vector<SensorStudyConfig>& sensors = p.point->config.sensors;
+    for (std::size_t s = 0; s < sensors.size(); ++s) {
+      if (!sensors[s].has_spec()) continue;
+      const SensorAccumulator& acc = p.accumulator.sensors[s];
+      const std::int64_t trials = acc.ok() + acc.failed();
+      int limited = 0;
+      for (const auto& limit : sensors[s].spec) limited += limit ? 1 : 0;
+      Leading(csv, p);
+      csv << SensorName(sensors[s].kind) << ',' << limited << ',' << trials << ','
+          << acc.all_within_spec << ',';
+      if (trials > 0) {
+        const Yield y = BinomialYield(acc.all_within_spec, trials);
+        csv << FormatNumber(y.pct) << ',' << FormatNumber(y.ci_low_pct) << ','
+            << FormatNumber(y.ci_high_pct) << '\n';
+      } else {
+        csv << ",,\n";  // no trial: not applicable
+      }
+      any = true;
+    }
+  }
+  return any ? std::optional(csv.str()) : std::nullopt;
+}
+
+std::optional<std::string> RigPredictionCsv(const StudyRun& run,
+                                            std::string_view leading_names,
+                                            bool include_partial) {
+  std::ostringstream csv;
+  Header(csv, leading_names,
+         {"sensor", "parameter", "axis", "true_value", "unit", "first_order_bias"});
+  bool shifted = false;
+  for (const PointResult& p : run.points) {
+    if (!Reported(p, include_partial)) continue;
+    for (const SensorStudyConfig& s : p.point->config.sensors) {
+      if (s.kind != sim::SensorKind::kGyroscope || s.integration) continue;
+      shifted |= sim::ShiftsScaleFactors(s.rig);
+      const Eigen::Vector3d sf = s.truth.scale_factor();
+      const Eigen::Vector3d bias =
+          sim::FirstOrderScaleFactorError(sf, s.rig, s.reference);
+      for (int a = 0; a < 3; ++a) {
+        const ParameterLabel label = LabelOf(s.kind, estimators::kSfX + a);
+        Leading(csv, p);
+        csv << SensorName(s.kind) << ',' << label.parameter << ',' << label.axis << ','
+            << FormatNumber(sf[a] * label.si_to_display) << ',' << label.unit << ','
+            << FormatNumber(bias[a] * label.si_to_display) << '\n';
+      }
+    }
+  }
+  return shifted ? std::optional(csv.str()) : std::nullopt;
+}
+
+void WriteStudyTables(const StudyRun& run, std::string_view leading_names,
+                      bool include_partial, const std::filesystem::path& out_dir) {
+  if (const auto yield = JointYieldCsv(run, leading_names, include_partial)) {
+    WriteFileAtomically(out_dir / "yield.csv", *yield);
+  }
+  if (const auto rig = RigPredictionCsv(run, leading_names, include_partial)) {
+    WriteFileAtomically(out_dir / "rig_prediction.csv", *rig);
+  }
+}
+
+}  // namespace mpcal::experiments

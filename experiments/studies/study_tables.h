@@ -1,0 +1,37 @@
+#pragma once
+// Tables a run writes beside summary.csv, from its points, for what summary.csv's
+// rows (one per sensor x parameter x axis) cannot hold:
+//
+//   yield.csv           each sensor with a `spec`: the share of its trials with every
+//                       limited parameter within its limit (a failed fit is out), and
+//                       its exact 95 % interval (the "all limited" line of report.md)
+//   rig_prediction.csv  each gyroscope on a table with a rate error or an Earth rate:
+//                       the first-order mean error of its scale factors
+//                       (sim/rig_first_order.h), the line its Monte Carlo mean sits on
+//
+// Each with the leading columns of the study's summary.csv (its points' labels), for
+// the points summary.csv reports.
+
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "experiments/studies/study_run.h"
+
+namespace mpcal::experiments {
+
+// yield.csv's text; absent when no sensor of any point has a spec.
+std::optional<std::string> JointYieldCsv(const StudyRun& run,
+                                         std::string_view leading_names,
+                                         bool include_partial);
+
+// rig_prediction.csv's text; absent when no point's rig shifts a scale factor.
+std::optional<std::string> RigPredictionCsv(const StudyRun& run,
+                                            std::string_view leading_names,
+                                            bool include_partial);
+
+// Writes both (those that are not absent) to options.out_dir.
+void WriteStudyTables(const StudyRun& run, std::string_view leading_names,
+                      bool include_partial, const std::filesystem::path& out_dir);
+
+}  // namespace mpcal::experiments
