@@ -35,34 +35,41 @@ std::vector<std::string> SensorNames(const StudyConfig& config) {
 
 std::string Text(double value) { return FormatNumber(value); }
 
+// One row per sensor of one order; `search` the passes and swaps that found it ("," for
+// the orders no search found).
 void OrderRows(std::ostringstream& csv, const SetOrder& set, const char* order,
-               const std::string& draw, double objective,
+               const std::string& draw, const std::string& search, double objective,
                const std::vector<double>& bounds,
                const std::vector<std::string>& sensors) {
   for (std::size_t s = 0; s < sensors.size(); ++s) {
     csv << set.positions << ',' << set.samples_per_position << ',' << order << ',' << draw
-        << ',' << Text(objective) << ',' << sensors[s] << ',' << Text(bounds[s]) << '\n';
+        << ',' << search << ',' << Text(objective) << ',' << sensors[s] << ','
+        << Text(bounds[s]) << '\n';
   }
 }
 
 std::string OrdersCsv(const SetOrder& set, const std::vector<std::string>& sensors) {
-  static constexpr std::array<std::string_view, 7> kColumns = {
+  static constexpr std::array<std::string_view, 9> kColumns = {
       "positions",
       "samples_per_position",
       "order",
       "draw",
+      "passes",
+      "swaps",
       "objective",
       "sensor",
       "mean_relative_crlb_full_noise_pct"};
   std::ostringstream csv;
   WriteCsvHeader(csv, kColumns);
-  OrderRows(csv, set, "listed", "", set.search.listed.value, set.listed_bounds, sensors);
+  OrderRows(csv, set, "listed", "", ",", set.search.listed.value, set.listed_bounds,
+            sensors);
   for (std::size_t k = 0; k < set.search.random.size(); ++k) {
-    OrderRows(csv, set, "random", std::to_string(k), set.search.random[k].value,
+    OrderRows(csv, set, "random", std::to_string(k), ",", set.search.random[k].value,
               set.random_bounds[k], sensors);
   }
-  OrderRows(csv, set, "searched", "", set.search.searched.value, set.searched_bounds,
-            sensors);
+  OrderRows(csv, set, "searched", "",
+            std::to_string(set.search.passes) + "," + std::to_string(set.search.swaps),
+            set.search.searched.value, set.searched_bounds, sensors);
   return csv.str();
 }
 

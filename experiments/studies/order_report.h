@@ -4,7 +4,8 @@
 //
 // In out_dir (nothing is written without one):
 //   orders.csv           the study's positions: the listed order, each random order
-//                        and the searched one; per sensor its B_s [%] and the order's J
+//                        (its draw) and the searched one (the passes and swaps that
+//                        found it); per sensor its B_s [%] and the order's J
 //   best_order_SET.csv   the study's positions in the searched order (`positions:`
 //                        reads it), SET the set's name with ':' as '-'
 //   equal_time.csv       (with equal-time sets) each set at the study's total time: n,
