@@ -1,12 +1,9 @@
-"""The figures of results/drift/report.md (scripts/drift_study.py)."""
+"""The figures of results/drift/report.md (scripts/drift_report.py)."""
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-
-
-def _num(text):
-    return float(text) if text not in ("", None) else None
+from mpcal_results.read import num  # noqa: E402
 
 
 def _series(summary, sensor, parameter, axis, column):
@@ -15,9 +12,9 @@ def _series(summary, sensor, parameter, axis, column):
     rows.sort(key=lambda r: int(r["samples_per_position"]))
     ns = [int(r["samples_per_position"]) for r in rows]
     if column in ("crlb_full_noise_std", "crlb_std"):
-        ys = [_num(r[column]) / abs(_num(r["true_value"])) * 100 for r in rows]
+        ys = [num(r[column]) / abs(num(r["true_value"])) * 100 for r in rows]
     else:
-        ys = [_num(r[column]) for r in rows]
+        ys = [num(r[column]) for r in rows]
     return ns, ys
 
 

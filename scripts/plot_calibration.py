@@ -12,18 +12,13 @@ Reads only DIR/norm.csv and DIR/intervals.csv. Run it with an interpreter that h
 matplotlib: `$(scripts/find_python) scripts/plot_calibration.py DIR`.
 """
 import argparse
-import csv
 import os
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-
-
-def read_csv(path):
-    with open(path, newline="") as f:
-        return list(csv.DictReader(f))
+from mpcal_results.read import folder_table  # noqa: E402
 
 
 def shade(ax, intervals, legend):
@@ -41,7 +36,7 @@ def shade(ax, intervals, legend):
 
 
 def plot_norm(folder, intervals):
-    rows = read_csv(os.path.join(folder, "norm.csv"))
+    rows = folder_table(folder, "norm.csv")
     t = [float(r["t_s"]) for r in rows]
     fig, (top, bottom) = plt.subplots(2, 1, figsize=(11, 6), sharex=True)
     for axis, color in zip("xyz", ("tab:blue", "tab:orange", "tab:purple")):
@@ -99,7 +94,7 @@ def main():
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("folder", help="the --out folder of mpcal calibrate")
     a = p.parse_args()
-    intervals = read_csv(os.path.join(a.folder, "intervals.csv"))
+    intervals = folder_table(a.folder, "intervals.csv")
     plot_norm(a.folder, intervals)
     plot_residuals(a.folder, intervals)
     print(f"wrote {a.folder}/norm.png and {a.folder}/residuals.png")

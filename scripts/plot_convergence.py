@@ -5,8 +5,6 @@ outputs (and, for the titles, the noise terms in its manifest.json): fig3_<senso
 guide and the paper's N = 4100 value) and fig2b.png (every trial's SF_x estimate at two
 sample sizes, with their means)."""
 import argparse
-import csv
-import json
 import os
 
 import matplotlib
@@ -14,6 +12,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from figure_style import readable_log_axis  # noqa: E402
+from mpcal_results import read  # noqa: E402
+from mpcal_results.read import num  # noqa: E402
 
 AXES = ("x", "y", "z")
 COLORS = {"x": "tab:blue", "y": "tab:orange", "z": "tab:green"}
@@ -26,50 +26,15 @@ NOISE_TERMS = (("white", "white noise"), ("bias_instability_tau", None),
                ("bias_instability", "bias instability"), ("random_walk", "random walk"))
 
 
-def read(path):
-    with open(path, newline="") as f:
-        return list(csv.DictReader(f))
-
-
-def num(text):
-    return float(text) if text else None
-
-
-def noise_block(resolved, sensor):
-    """The key: value lines under <sensor>:\n  noise: of a manifest's resolved study."""
-    lines, inside, depth = [], False, None
-    for line in resolved.splitlines():
-        indent = len(line) - len(line.lstrip())
-        if indent == 0:
-            inside, depth = line.startswith(f"{sensor}:"), None
-        elif inside and line.strip() == "noise:":
-            depth = indent
-        elif depth is not None and indent > depth and ":" in line:
-            lines.append(line.strip())
-        elif depth is not None:
-            depth = None
-    return lines
-
-
-def is_zero(text):
-    try:
-        return float(text) == 0
-    except ValueError:
-        return False
-
-
 def noise_of(study, sensor):
-    """The sensor's noise terms, e.g. 'white noise + random walk', from manifest.json."""
-    path = os.path.join(study, "manifest.json")
-    if not os.path.exists(path):
+    """The sensor's noise terms, e.g. 'white noise + random walk', from the study as
+    its manifest.json resolved it."""
+    if not os.path.exists(os.path.join(study, "manifest.json")):
         return None
-    with open(path) as f:
-        resolved = json.load(f)["config_resolved"]
     names = []
-    for line in noise_block(resolved, sensor):
-        key, value = (part.strip() for part in line.split(":", 1))
+    for key, value in read.resolved_study(study)[sensor]["noise"].items():
         name = next((n for prefix, n in NOISE_TERMS if key.startswith(prefix)), key)
-        if name and not is_zero(value) and name not in names:
+        if name and value != 0 and name not in names:
             names.append(name)
     return " + ".join(names)
 
@@ -155,8 +120,8 @@ def main():
     ap.add_argument("--paper", required=True, help="experiments/data/paper_table1.csv")
     ap.add_argument("--out", required=True)
     a = ap.parse_args()
-    summary = read(os.path.join(a.study, "summary.csv"))
-    paper = {(r["sensor"], r["axis"]): float(r["relative_rms_pct"]) for r in read(a.paper)
+    summary = read.folder_table(a.study)
+    paper = {(r["sensor"], r["axis"]): float(r["relative_rms_pct"]) for r in read.table(a.paper)
              if r["parameter"] == "scale_factor"}
     os.makedirs(a.out, exist_ok=True)
     for sensor in ("accelerometer", "gyroscope"):
@@ -165,7 +130,7 @@ def main():
                  os.path.join(a.out, f"{a.prefix}_{sensor}.png"))
     if not a.trials:
         return
-    trials = read(os.path.join(a.trials, "trials.csv"))
+    trials = read.folder_table(a.trials, "trials.csv")
     sensor = "accelerometer" if any(r["sensor"] == "accelerometer" for r in trials) else "gyroscope"
     true_value = next(num(r["true_value"]) for r in summary if r["sensor"] == sensor
                       and r["parameter"] == "scale_factor" and r["axis"] == "x")

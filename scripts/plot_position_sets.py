@@ -5,7 +5,6 @@ dots are the upper hemisphere, rings the lower) and, for each sensor, the Monte 
 RMS error of the scale factors against the A-criterion of the set, the sets near the
 best A-criterion also in a zoomed inset."""
 import argparse
-import csv
 import math
 import os
 
@@ -15,11 +14,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from figure_style import readable_log_axis  # noqa: E402
 from matplotlib.transforms import Bbox  # noqa: E402
-
-
-def read(path):
-    with open(path, newline="") as f:
-        return list(csv.DictReader(f))
+from mpcal_results import read  # noqa: E402
 
 
 def lambert(x, y, z):
@@ -176,9 +171,9 @@ def main():
     ap.add_argument("--out", required=True, help="PNG to write")
     ap.add_argument("--append-to", help="a report.md to which a link to the figure is added")
     a = ap.parse_args()
-    directions = read(os.path.join(a.study, "directions.csv"))
-    criteria = read(os.path.join(a.study, "criteria.csv"))
-    summary = read(os.path.join(a.study, "summary.csv"))
+    directions = read.folder_table(a.study, "directions.csv")
+    criteria = read.folder_table(a.study, "criteria.csv")
+    summary = read.folder_table(a.study)
     names = list(dict.fromkeys(r["position_set"] for r in directions))[:15]
     rows = (len(names) + 4) // 5
     fig = plt.figure(figsize=(11, 2.1 * rows + 4.4))

@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
-"""results/rig_errors/report.md and its figures, from the summary.csv of the rig
-parameter_sweep studies only (every number below is read or computed from them):
+"""results/rig_errors/report.md and its figures, from the outputs of the rig
+parameter_sweep studies only (summary.csv; rig_prediction.csv, mpcal's first-order
+prediction of the rig's SF error; manifest.json for the table's rate):
 
 pose_error.png  relative RMS of SF, b and th (mean over the axes) against the pose
                 error, per method, with each method's bound of the ideal rig;
@@ -9,9 +10,6 @@ turntable.png   the mean SF error against the table's rate error, the SF RMS aga
                 turning one way and both ways, each with its first-order prediction.
 """
 import argparse
-import csv
-import json
-import math
 import os
 
 import matplotlib
@@ -19,8 +17,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from figure_style import readable_log_axis, zero_on_log_axis  # noqa: E402
-
-EARTH_RATE = 7.292115e-5  # rad/s, WGS 84 (sim/rig.h)
+from mpcal_results import read, stats, verdicts  # noqa: E402
 # Open markers, larger for the methods drawn first, keep coinciding curves visible.
 METHOD_STYLE = {"spm": dict(color="tab:orange", marker="s", ms=8, mfc="none", mew=1.1),
                 "mspm": dict(color="tab:green", marker="^", ms=6.5, mfc="none", mew=1.1),
@@ -33,39 +30,25 @@ PARAMETER_NAME = {"scale_factor": "scale factor", "bias": "bias",
                   "nonorthogonality": "non-orthogonality"}
 
 
-def read(folder):
-    with open(os.path.join(folder, "summary.csv"), newline="") as f:
-        return list(csv.DictReader(f))
-
-
-def column(rows):
-    return next(iter(rows[0]))  # the swept key: the first leading column
-
-
 def values(rows):
-    key, seen = column(rows), []
-    for r in rows:
-        if r[key] not in seen:
-            seen.append(r[key])
-    return seen
+    return read.distinct(rows, read.leading_column(rows))
 
 
 def select(rows, value, method, sensor, parameter):
-    key = column(rows)
-    return [r for r in rows if r[key] == value and r["method"] == method and
-            r["sensor"] == sensor and r["parameter"] == parameter]
+    return read.where(rows, **{read.leading_column(rows): value}, method=method,
+                      sensor=sensor, parameter=parameter)
 
 
 def mean_of(rows, field):
     xs = [float(r[field]) for r in rows if r[field]]
-    return sum(xs) / len(xs) if xs else None
+    return stats.mean(xs) if xs else None
 
 
 def mean_bias(rows):
     """Mean error over the axes and its standard error (std / sqrt(M) per axis)."""
-    b = [float(r["bias"]) for r in rows]
-    se = [float(r["std"]) / math.sqrt(int(r["trials_ok"])) for r in rows]
-    return sum(b) / len(b), math.sqrt(sum(s * s for s in se)) / len(se)
+    return stats.mean_with_standard_error([float(r["bias"]) for r in rows],
+                                          [float(r["std"]) for r in rows],
+                                          [int(r["trials_ok"]) for r in rows])
 
 
 def positions(xs):
@@ -130,29 +113,21 @@ def pose_figure(rows, out):
     plt.close(fig)
 
 
+def sf_rms(rows, sensor, method):
+    """The mean SF relative RMS over the axes at a swept value, as a function."""
+    return lambda v: mean_of(select(rows, v, method, sensor, "scale_factor"),
+                             "relative_rms_pct")
+
+
 def crossover(rows, sensor, method, against="mpm"):
     """The smallest swept value at which `method`'s mean SF RMS exceeds `against`'s."""
-    for v in values(rows):
-        a = mean_of(select(rows, v, method, sensor, "scale_factor"), "relative_rms_pct")
-        b = mean_of(select(rows, v, against, sensor, "scale_factor"), "relative_rms_pct")
-        if a is not None and b is not None and a > b:
-            return v
-    return None
-
-
-# Far beyond the sampling error of an RMS (1/sqrt(2 M) = 1.6 % at M = 2000 trials).
-GROWTH = 0.10
+    return verdicts.first_exceeding(values(rows), sf_rms(rows, sensor, method),
+                                    sf_rms(rows, sensor, against))
 
 
 def degrades_from(rows, sensor, method):
     """The smallest value at which the mean SF RMS exceeds its first value's by GROWTH."""
-    vals = values(rows)
-    base = mean_of(select(rows, vals[0], method, sensor, "scale_factor"), "relative_rms_pct")
-    for v in vals[1:]:
-        if mean_of(select(rows, v, method, sensor, "scale_factor"),
-                   "relative_rms_pct") > (1 + GROWTH) * base:
-            return v
-    return None
+    return verdicts.degrades_from(values(rows), sf_rms(rows, sensor, method))
 
 
 def worst_ratio(rows, method, sensor):
@@ -202,9 +177,9 @@ def pose_section(rows):
             else:
                 text = f"from σ_p = {v}° on its SF error exceeds {norm}'s"
             worse = degrades_from(rows, sensor, m)
-            grows = (f"it grows more than {GROWTH:.0%} above its σ_p = 0 value from "
+            grows = (f"it grows more than {verdicts.GROWTH:.0%} above its σ_p = 0 value from "
                      f"σ_p = {worse}° on" if worse else
-                     f"it stays within {GROWTH:.0%} of its σ_p = 0 value")
+                     f"it stays within {verdicts.GROWTH:.0%} of its σ_p = 0 value")
             out.append(f"- {METHOD_LABEL[(sensor, m)]}: SF {at_zero:.3g} % at σ_p = 0 "
                        f"({norm}: {norm_zero:.3g} %); {text}; {grows}.")
     return out
@@ -222,24 +197,27 @@ def true_sf(rows):
                     r["parameter"] == "scale_factor"], "true_value")
 
 
-def rate_of(folder):
-    """The turntable rate [rad/s] recorded in the study's manifest."""
-    with open(os.path.join(folder, "manifest.json")) as f:
-        resolved = json.load(f)["config_resolved"]
-    for line in resolved.splitlines():
-        if line.strip().startswith("turntable_rate_dps:"):
-            return math.radians(float(line.split(":", 1)[1]))
-    raise SystemExit(f"{folder}/manifest.json: no turntable_rate_dps")
+def rate_dps(folder):
+    """The turntable rate [deg/s] of the study, as its manifest resolved it."""
+    return float(read.resolved_study(folder)["gyroscope"]["turntable_rate_dps"])
 
 
-def rate_error_panel(ax, rate):
-    sf = true_sf(rate)
+def predicted_ppm(prediction, value):
+    """mpcal's first-order mean SF error [ppm] at a swept value (rig_prediction.csv),
+    the mean over the axes (of the first method: it is every method's)."""
+    rows = read.where(prediction, **{read.leading_column(prediction): value},
+                      sensor="gyroscope", parameter="scale_factor")
+    first = rows[0]["method"]
+    return 1e6 * stats.mean(float(r["first_order_bias"]) for r in rows if r["method"] == first)
+
+
+def rate_error_panel(ax, rate, prediction):
     vals = [v for v in values(rate) if float(v) > 0]
     for m in methods(rate):
         ax.plot([float(v) for v in vals], [sf_bias_ppm(rate, v, m)[0] for v in vals], lw=1,
                 label=METHOD_LABEL[("gyroscope", m)], **METHOD_STYLE[m])
-    ax.plot([float(v) for v in vals], [(1 + sf) * float(v) for v in vals], "k--", lw=0.8,
-            label="prediction (1 + SF) e")
+    ax.plot([float(v) for v in vals], [predicted_ppm(prediction, v) for v in vals], "k--",
+            lw=0.8, label="prediction (1 + SF) e")
     ax.set_xscale("log")
     ax.set_yscale("log")
     readable_log_axis(ax.xaxis)
@@ -267,30 +245,30 @@ def rate_jitter_panel(ax, jitter):
     ax.legend(fontsize=8, loc="upper left")
 
 
-def earth_rate_panel(ax, earth, earth_both, sf, rate_rad):
+def earth_rate_panel(ax, earth, earth_both, prediction, rate):
     lats = [float(v) for v in values(earth)]
     for rows, ls, mfc, what in ((earth, "-", "tab:blue", "one way"),
                                 (earth_both, ":", "white", "both ways")):
         b = [sf_bias_ppm(rows, v, "mpm") for v in values(rows)]
         ax.errorbar(lats, [x for x, _ in b], yerr=[2 * s for _, s in b], ls=ls, marker="o",
                     ms=5, mfc=mfc, color="tab:blue", capsize=2, label=f"MMPM, turning {what}")
-    ax.plot(lats, [1e6 * (1 + sf) * EARTH_RATE * math.sin(math.radians(x)) / rate_rad
-                   for x in lats], "k--", lw=0.8,
+    ax.plot(lats, [predicted_ppm(prediction, v) for v in values(earth)], "k--", lw=0.8,
             label=r"prediction $(1 + \mathrm{SF})\,\Omega_E \sin\varphi\,/\,\omega$")
     ax.axhline(0, color="gray", lw=0.5)
     ax.set_xlabel("site latitude φ [deg]")
     ax.set_ylabel("mean SF error [ppm] (bars: 2 SE)")
     ax.set_title(r"Earth rate $\Omega_E$ at a table rate $\omega$ = "
-                 f"{math.degrees(rate_rad):.3g} °/s", fontsize=9)
+                 f"{rate:.3g} °/s", fontsize=9)
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8, loc="upper left")
 
 
-def turntable_figure(rate, jitter, earth, earth_both, rate_rad, out):
+def turntable_figure(studies, rate, out):
     fig, axes = plt.subplots(1, 3, figsize=(14, 4.2))
-    rate_error_panel(axes[0], rate)
-    rate_jitter_panel(axes[1], jitter)
-    earth_rate_panel(axes[2], earth, earth_both, true_sf(rate), rate_rad)
+    rate_error_panel(axes[0], studies["rate"], studies["rate_prediction"])
+    rate_jitter_panel(axes[1], studies["jitter"])
+    earth_rate_panel(axes[2], studies["earth"], studies["earth_both"],
+                     studies["earth_prediction"], rate)
     for ax in axes[:2]:
         ax.grid(True, which="both", alpha=0.3)
     fig.suptitle("Turntable imperfections and the gyroscope scale factor "
@@ -300,12 +278,15 @@ def turntable_figure(rate, jitter, earth, earth_both, rate_rad, out):
     plt.close(fig)
 
 
-def turntable_section(rate, jitter, earth, earth_both, rate_rad):
+def turntable_section(studies, rate_dps_value):
+    rate, jitter = studies["rate"], studies["jitter"]
+    earth, earth_both = studies["earth"], studies["earth_both"]
     sf = true_sf(rate)
     out = ["\n## Turntable\n",
            f"The gyroscope of Table 1 (true SF {sf:g}) on a table at "
-           f"{math.degrees(rate_rad):g} °/s. Mean SF error over the three axes, ppm, ± "
-           "its standard error; first-order predictions from sim/rig.h.\n",
+           f"{rate_dps_value:g} °/s. Mean SF error over the three axes, ppm, ± "
+           "its standard error; first-order predictions from mpcal's rig_prediction.csv "
+           "(sim/rig_first_order.h).\n",
            "![turntable](turntable.png)\n",
            "\n### Systematic rate error e (`rig.rate_error_ppm`)\n",
            "| e [ppm] | (1 + SF) e | " + " | ".join(
@@ -313,7 +294,8 @@ def turntable_section(rate, jitter, earth, earth_both, rate_rad):
            "|---|---|" + "---|" * len(methods(rate))]
     for v in values(rate):
         cells = [f"{x:.1f} ± {s:.1f}" for x, s in (sf_bias_ppm(rate, v, m) for m in methods(rate))]
-        out.append(f"| {v} | {(1 + sf) * float(v):.1f} | " + " | ".join(cells) + " |")
+        out.append(f"| {v} | {predicted_ppm(studies['rate_prediction'], v):.1f} | " +
+                   " | ".join(cells) + " |")
     out += ["", "Every method takes the rate as its reference, so none can tell a fast "
             "table from a large scale factor: the error passes into SF one for one.",
             "\n### Rate scatter σ_e (`rig.rate_jitter_ppm`)\n",
@@ -333,7 +315,7 @@ def turntable_section(rate, jitter, earth, earth_both, rate_rad):
             "| z both ways |", "|---|---|---|---|---|"]
     worst_z = 0.0
     for v in values(earth):
-        pred = 1e6 * (1 + sf) * EARTH_RATE * math.sin(math.radians(float(v))) / rate_rad
+        pred = predicted_ppm(studies["earth_prediction"], v)
         one, one_se = sf_bias_ppm(earth, v, "mpm")
         both, both_se = sf_bias_ppm(earth_both, v, "mpm")
         worst_z = max(worst_z, abs(both / both_se))
@@ -341,7 +323,7 @@ def turntable_section(rate, jitter, earth, earth_both, rate_rad):
                    f"{both_se:.1f} | {both / both_se:+.2f} |")
     out += ["", f"Turning both ways the largest |z| of the mean SF error is {worst_z:.2f} "
             f"over {len(values(earth))} latitudes "
-            f"({'consistent with' if worst_z < 3 else 'NOT consistent with'} no error at "
+            f"({'consistent with' if verdicts.consistent_with_zero(worst_z) else 'NOT consistent with'} no error at "
             "|z| < 3): the pair cancels the axial Earth rate, at the cost of twice the "
             "visits (which also halve the variance)."]
     return out
@@ -357,20 +339,23 @@ def main():
     ap.add_argument("--earth-both", required=True, help="the same, both_directions: true")
     ap.add_argument("--out", required=True, help="the folder for report.md and figures")
     a = ap.parse_args()
-    pose, rate, jitter = read(a.pose), read(a.rate), read(a.jitter)
-    earth, earth_both = read(a.earth), read(a.earth_both)
-    rate_rad = rate_of(a.rate)
+    pose = read.folder_table(a.pose)
+    studies = {"rate": read.folder_table(a.rate), "jitter": read.folder_table(a.jitter),
+               "earth": read.folder_table(a.earth),
+               "earth_both": read.folder_table(a.earth_both),
+               "rate_prediction": read.folder_table(a.rate, "rig_prediction.csv"),
+               "earth_prediction": read.folder_table(a.earth, "rig_prediction.csv")}
+    rate = rate_dps(a.rate)
     os.makedirs(a.out, exist_ok=True)
     pose_figure(pose, os.path.join(a.out, "pose_error.png"))
-    turntable_figure(rate, jitter, earth, earth_both, rate_rad,
-                     os.path.join(a.out, "turntable.png"))
+    turntable_figure(studies, rate, os.path.join(a.out, "turntable.png"))
     lines = ["# The price of assuming known orientations, and of the turntable\n",
              "Made by `scripts/reproduce` (`scripts/rig_errors_report.py`) from the "
-             "summary.csv of the studies in this folder; each study's manifest.json "
-             "records its command and study file. Every number here is computed from "
-             "them.\n"]
+             "outputs of the studies in this folder; each study's manifest.json "
+             "records its command and study file. Every number here is read or computed "
+             "from them.\n"]
     lines += pose_section(pose)
-    lines += turntable_section(rate, jitter, earth, earth_both, rate_rad)
+    lines += turntable_section(studies, rate)
     with open(os.path.join(a.out, "report.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
 
