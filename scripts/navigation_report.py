@@ -1,16 +1,18 @@
 #!/usr/bin/env python3
-"""Writes results/navigation/: what calibration buys in the field.
+"""Writes results/navigation/report.md: what calibration buys in the field, from
+mpcal's outputs only.
 
-For the ADIS16354 population (--config: adis16354_population.yaml, [Paper, Table 3]),
-each method calibrates the same drawn sensors (one seed): SPM, MSPM and MPM/MMPM on
-cube26, MSPM and MPM/MMPM on the best 14-position design (--design, `mpcal design`'s
-A-optimal 14). Each study's navigation.csv gives the horizontal position error of the
-residuals after each outage; the raw sensor (0 - true) is the same in every study
-(checked here). The report tabulates RMS and p99 after 10, 60 and 300 s, the source
-that dominates after calibration, the yield against the config's spec, and the check
-of the first-order budget ([Paper, Eq. (1)]) against the strapdown propagation. The
-figure plots the median error against the outage with a p5-p95 band. Every mpcal
-command run is listed in the report."""
+For the ADIS16354 population (adis16354_population.yaml, [Paper, Table 3]), each
+method calibrates the same drawn sensors (one seed): --studies gives the folders of
+`mpcal run`, e.g. SPM, MSPM and MPM/MMPM on cube26 and on the best 14-position design
+(--design, `mpcal design`'s A-optimal 14); each is named by its methods and positions.
+Each study's navigation.csv gives the horizontal position error of the residuals after
+each outage; the raw sensor (0 - true) is the same in every study (checked here). The
+report tabulates RMS and p99 after 10, 60 and 300 s, the source that dominates after
+calibration, the joint yield against the study's spec (yield.csv), and the check of
+the first-order budget ([Paper, Eq. (1)]) against the strapdown propagation. The
+figure plots the median error against the outage with a p5-p95 band. Every study's
+command is listed in the report."""
 import argparse
 import os
 
@@ -19,28 +21,29 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from result_tables import Mpcal, fmt, num, read  # noqa: E402
+from mpcal_results import read, verdicts  # noqa: E402
+from mpcal_results.read import num  # noqa: E402
+from mpcal_results.text import fmt  # noqa: E402
 
 REPORTED = (10.0, 60.0, 300.0)
 SCENARIOS = ("stationary", "moving")
+CHECK_STUDY = "MPM/MMPM, cube26"  # the calibration whose terms and Eq. (1) are shown
 
 
-def studies(design):
-    """(folder, label, overrides) of every method and design."""
-    both = lambda a, g: [f"accelerometer.method={a}", f"gyroscope.method={g}"]  # noqa
-    return [
-        ("spm_cube26", "SPM, cube26", both("spm", "spm")),
-        ("mspm_cube26", "MSPM, cube26", both("mspm", "mspm")),
-        ("mpm_cube26", "MPM/MMPM, cube26", both("mpm", "mmpm")),
-        ("mspm_best14", "MSPM, best 14", both("mspm", "mspm") + [f"positions={design}"]),
-        ("mpm_best14", "MPM/MMPM, best 14",
-         both("mpm", "mmpm") + [f"positions={design}"]),
-    ]
+def study_label(folder, design):
+    """"SPM, cube26", "MPM/MMPM, best 14", ...: the study's methods and positions."""
+    study = read.resolved_study(folder)
+    methods = list(dict.fromkeys(study[s]["method"].upper()
+                                 for s in ("accelerometer", "gyroscope")))
+    positions = str(study["positions"])
+    if design and positions == design:
+        positions = f"best {len(read.positions_text(design)) - 1}"
+    return f"{'/'.join(methods)}, {positions}"
 
 
 def cells(folder):
     """navigation.csv as {(scenario, duration, calibration, quantity): row}."""
-    rows = read(os.path.join(folder, "navigation.csv"))
+    rows = read.folder_table(folder, "navigation.csv")
     return {(r["scenario"], float(r["duration_s"]), r["calibration"], r["quantity"]): r
             for r in rows}
 
@@ -51,10 +54,9 @@ def raw_cells(table):
 
 def dominant(table, scenario, duration):
     """The source with the largest RMS after calibration, and that RMS."""
-    sources = [(num(r["rms_m"]), k[3]) for k, r in table.items()
-               if k[:3] == (scenario, duration, "calibrated")
-               and not k[3].endswith("_total")]
-    rms, name = max(sources)
+    name, rms = verdicts.dominant({k[3]: num(r["rms_m"]) for k, r in table.items()
+                                   if k[:3] == (scenario, duration, "calibrated")
+                                   and not k[3].endswith("_total")})
     return name.replace("_", " "), rms
 
 
@@ -90,7 +92,7 @@ def check_table(table, durations):
     the largest |ratio - 1| of each calibration."""
     lines = ["| scenario | calibration |" + "".join(f" {d:g} s |" for d in durations),
              "|---|---|" + "---|" * len(durations)]
-    worst = {}
+    ratios = {"calibrated": [], "uncalibrated": []}
     for scenario in SCENARIOS:
         for calibration in ("calibrated", "uncalibrated"):
             parts = []
@@ -99,11 +101,9 @@ def check_table(table, durations):
                 full = num(table[(scenario, d, calibration, "strapdown_total")]["rms_m"])
                 ratio = first / full if full else None
                 parts.append(fmt(ratio, 4))
-                if ratio is not None:
-                    key = calibration
-                    worst[key] = max(worst.get(key, 0.0), abs(ratio - 1.0))
+                ratios[calibration].append(ratio)
             lines.append(f"| {scenario} | {calibration} | " + " | ".join(parts) + " |")
-    return "\n".join(lines), worst
+    return "\n".join(lines), {c: verdicts.worst_relative_gap(r) for c, r in ratios.items()}
 
 
 SOURCES = ("accelerometer_bias", "accelerometer_scale_factor",
@@ -127,16 +127,10 @@ def terms_table(table, duration):
 
 
 def yield_rows(folder):
-    """The joint yields from report.md's '**all limited**' rows, per sensor."""
-    out, sensor = {}, None
-    with open(os.path.join(folder, "report.md")) as f:
-        for line in f:
-            if line.startswith("## "):
-                sensor = line[3:].strip()
-            if line.startswith("| **all limited**"):
-                cells_ = [c.strip() for c in line.strip().strip("|").split("|")]
-                out[sensor] = (cells_[4].strip("*"), cells_[5])
-    return out
+    """The joint yield of each sensor (yield.csv) as (yield, "low – high"), %."""
+    return {r["sensor"]: (fmt(num(r["yield_pct"])),
+                          f"{fmt(num(r['yield_ci_low_pct']))} – {fmt(num(r['yield_ci_high_pct']))}")
+            for r in read.folder_table(folder, "yield.csv")}
 
 
 def plot(results, durations, path):
@@ -163,36 +157,35 @@ def plot(results, durations, path):
 
 
 def main():
-    p = argparse.ArgumentParser(description=__doc__)
-    p.add_argument("--mpcal", required=True)
-    p.add_argument("--config", required=True)
-    p.add_argument("--design", required=True, help="the best 14-position design (CSV)")
-    p.add_argument("--trials", type=int, default=5000)
+    p = argparse.ArgumentParser(description=__doc__,
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--studies", nargs="+", required=True,
+                   help="the mpcal run folders of the population, one per calibration")
+    p.add_argument("--design", help="the positions CSV to call 'best N' (mpcal design's)")
     p.add_argument("--out", required=True)
     args = p.parse_args()
-    mpcal = Mpcal(args.mpcal, args.config)
-    results = {}
-    for folder, label, sets in studies(args.design):
-        out = os.path.join(args.out, folder)
-        mpcal.run(out, sets + [f"trials={args.trials}"])
-        results[label] = cells(out)
+    labels = {folder: study_label(folder, args.design) for folder in args.studies}
+    results = {labels[folder]: cells(folder) for folder in args.studies}
     raws = [raw_cells(t) for t in results.values()]
     if any(r != raws[0] for r in raws):
         raise SystemExit("the raw sensors differ between studies: not one population")
+    manifests = [read.manifest(folder) for folder in args.studies]
+    if len({(m["config_source"], m["seed"], m["trials_done"]) for m in manifests}) != 1:
+        raise SystemExit("the studies are not of one study file, seed and trials")
     first = next(iter(results.values()))
     durations = sorted({k[1] for k in first})
     plot(results, durations, os.path.join(args.out, "navigation.png"))
-    check_study = "MPM/MMPM, cube26"
+    check_study = CHECK_STUDY
     check, worst = check_table(results[check_study],
                                [d for d in REPORTED if d in durations])
-    yields = {label: yield_rows(os.path.join(args.out, folder))
-              for folder, label, _ in studies(args.design)}
+    yields = {labels[folder]: yield_rows(folder) for folder in args.studies}
 
     with open(os.path.join(args.out, "report.md"), "w") as f:
         f.write("# What calibration buys in the field\n\n")
         f.write(
-            f"A population of ADIS16354 parts ([Paper, Table 3]: `{args.config}`), "
-            f"{args.trials} sensors drawn once and calibrated by each method; the "
+            f"A population of ADIS16354 parts ([Paper, Table 3]: "
+            f"`{manifests[0]['config_source']}`), "
+            f"{manifests[0]['trials_done']} sensors drawn once and calibrated by each method; the "
             "horizontal position error a strapdown INS accumulates in an outage from "
             "each calibration's residuals (estimate − true) and from the raw sensor's "
             "(0 − true, the same sensors in every study). SPM uses the six faces "
@@ -239,7 +232,8 @@ def main():
             "outages. Both assume a flat, non-rotating Earth: no Schuler feedback "
             "(which would bound the tilt-driven growth: g b t³/6 overstates it by "
             "(ω_s t)²/20 = 0.7 % at 300 s), no Coriolis, no vertical channel.\n\n")
-        f.write("## Commands\n\n```\n" + "\n".join(mpcal.commands) + "\n```\n")
+        f.write("## Commands\n\n```\n" + "\n".join(m["command"] for m in manifests) +
+                "\n```\n")
 
 
 if __name__ == "__main__":

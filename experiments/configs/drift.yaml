@@ -3,8 +3,8 @@
 # between positions, bias instability and rate random walk at ADIS16354-like levels)
 # as one Monte Carlo point, fitted with the full weight: the covariance of the
 # positions' means under the whole noise model, so that the fit is efficient under
-# drift. scripts/drift_study.py varies the number of positions, their dwell and their
-# order at the same total time from here.
+# drift. `mpcal order` (run by scripts/reproduce) varies the number of positions, their
+# dwell and their order at the same total time from here.
 
 study: monte_carlo
 name: drift

@@ -2,9 +2,9 @@
 # between the accelerometer's static poses (method: integration [Tedaldi2014]), at the
 # ADIS16354's per-sample noise [Paper, Table 1 fit] and the handheld motion of
 # log_imu.yaml: 36 poses by hand, 3 s at each, 2 s moves, 45 s static first, 100 Hz.
-# scripts/turntable_or_not.py runs it against MMPM on a turntable at the same total
-# time (cube26, both senses) and at a better and a worse gyroscope, into
-# results/turntable_or_not/.
+# scripts/reproduce runs it against MMPM on a turntable at the same total time
+# (cube26, both senses; scripts/turntable_design.py) and at a better and a worse
+# gyroscope, into results/turntable_or_not/.
 #
 #   mpcal run experiments/configs/turntable_or_not.yaml --out /tmp/turntable_or_not
 

@@ -1,15 +1,15 @@
 #!/usr/bin/env python3
-"""Writes results/turntable_or_not/: do you need a turntable to calibrate a gyroscope?
+"""Writes results/turntable_or_not/report.md: do you need a turntable to calibrate a
+gyroscope? From mpcal's outputs only.
 
-The gyroscope by integration (--config, method: integration: the rotations between
-the accelerometer's static poses, a handheld log) against MMPM on a turntable (cube26,
-both senses, the config's turntable rate) at the same total time, at the config's gyro
-noise and at --scales of it (a better and a worse gyroscope). Equal time: the
-integration log lasts T = initial + n dwell + (n - 1) motion; the turntable gets the
-same T, its 26 mounts each two senses of N samples with a stop of one motion between
-them and a remount of one motion between mounts, after the same initial rest. Each
-method's Monte Carlo RMS is set against its own bound; the verdict is computed from
-the numbers. Every mpcal command run is listed in the report."""
+The gyroscope by integration (method: integration: the rotations between the
+accelerometer's static poses, a handheld log) against MMPM on a turntable (cube26,
+both senses) at the same total time (mpcal_results/equal_time.py), at several gyro
+noise levels: --integration and --mmpm give the two studies' folders, level by level
+in the same order, from the best gyroscope to the worst; the level run at the study
+file's own noise (no gyroscope.noise.white_sigma_dps override: the ADIS16354's) is
+the reference. Each method's Monte Carlo RMS is set against its own bound; the
+verdict is computed from the numbers."""
 import argparse
 import os
 
@@ -18,39 +18,12 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from result_tables import Mpcal, fmt, num, read  # noqa: E402
+from mpcal_results import equal_time, read, stats, verdicts  # noqa: E402
+from mpcal_results.read import num  # noqa: E402
+from mpcal_results.text import fmt  # noqa: E402
 
 PARAMETERS = ("scale_factor", "bias", "nonorthogonality")
-MOUNTS = 26  # cube26
-
-
-def yaml_number(path, key):
-    """The first `key: value` number of a flat YAML file (no yaml module needed)."""
-    with open(path) as f:
-        for line in f:
-            text = line.split("#")[0].strip()
-            if text.startswith(key + ":"):
-                return float(text.split(":", 1)[1])
-    raise SystemExit(f"{path}: no '{key}'")
-
-
-def equal_time(config):
-    """The integration log's total time T and the turntable's N at that T."""
-    fs = yaml_number(config, "sample_rate_hz")
-    n_dwell = yaml_number(config, "samples_per_position")
-    spec = open(config).read().split("positions:", 1)[1].split()[0]
-    poses = int(spec.split(":")[1])
-    initial, motion = (yaml_number(config, "initial_static_s"),
-                       yaml_number(config, "motion_s"))
-    total = initial + poses * n_dwell / fs + (poses - 1) * motion
-    table_time = total - initial - MOUNTS * motion - (MOUNTS - 1) * motion
-    return total, poses, int(table_time * fs / (2 * MOUNTS)), fs
-
-
-def run_summary(mpcal, out, sets):
-    """One study's summary.csv rows, after running it."""
-    mpcal.run(out, sets)
-    return read(os.path.join(out, "summary.csv"))
+NOISE_KEY = "gyroscope.noise.white_sigma_dps"
 
 
 def gyro_rows(summary):
@@ -58,8 +31,7 @@ def gyro_rows(summary):
 
 
 def mean_over_axes(rows, parameter, column):
-    values = [num(r[column]) for (p, _), r in rows.items() if p == parameter]
-    return sum(values) / len(values)
+    return stats.mean(num(r[column]) for (p, _), r in rows.items() if p == parameter)
 
 
 def comparison_table(mmpm, integration):
@@ -105,7 +77,7 @@ def verdict(levels, reference):
     for lv in levels:
         wins = {p: mean_over_axes(lv["mmpm"], p, "rms_error") /
                 mean_over_axes(lv["integration"], p, "rms_error") for p in PARAMETERS}
-        better = [p for p, w in wins.items() if w > 1]
+        better = verdicts.better_where(wins)
         lines.append(f"- gyro noise {fmt(lv['sigma'])} deg/s: MMPM's mean RMS over the axes "
                      "is " + ", ".join(f"{fmt(w)}x the integration's for {p}"
                                        for p, w in wins.items()) +
@@ -135,41 +107,61 @@ def verdict(levels, reference):
     return lines
 
 
+def level(integration, mmpm):
+    """One noise level: its sigma [deg/s], both methods' gyroscope rows, whether it is
+    the study's own noise, and the two commands."""
+    study = read.resolved_study(integration)
+    if read.resolved_study(mmpm)["gyroscope"]["noise"]["white_sigma_dps"] != \
+            study["gyroscope"]["noise"]["white_sigma_dps"]:
+        raise SystemExit(f"{integration} and {mmpm}: not the same gyro noise")
+    return {"sigma": float(study["gyroscope"]["noise"]["white_sigma_dps"]),
+            "own": not any(kv.startswith(NOISE_KEY + "=") for kv in read.overrides(integration)),
+            "integration": gyro_rows(read.folder_table(integration)),
+            "mmpm": gyro_rows(read.folder_table(mmpm)),
+            "commands": [read.manifest(f)["command"] for f in (integration, mmpm)]}
+
+
+def equal_time_design(integration, mmpm):
+    """(T, poses, N per sense, fs) of the pair, checked to be at equal time."""
+    study = read.resolved_study(integration)
+    total, poses, fs = equal_time.handheld_log(study)
+    n_table = int(read.resolved_study(mmpm)["samples_per_position"])
+    expected = equal_time.turntable_samples_per_sense(
+        total, float(study["log"]["initial_static_s"]), float(study["log"]["motion_s"]), fs)
+    if n_table != expected:
+        raise SystemExit(f"{mmpm}: {n_table} samples per sense, not the {expected} of the "
+                         f"integration's total time {total} s (scripts/turntable_design.py)")
+    return total, poses, n_table, fs
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--mpcal", required=True)
-    ap.add_argument("--config", default="experiments/configs/turntable_or_not.yaml")
-    ap.add_argument("--scales", type=float, nargs="+", default=[0.1, 1.0, 3.0],
-                    help="of the config's gyro noise (1: the ADIS16354's)")
+    ap.add_argument("--integration", nargs="+", required=True,
+                    help="the integration method's study folders, one per noise level")
+    ap.add_argument("--mmpm", nargs="+", required=True,
+                    help="MMPM's at the same levels, in the same order")
     ap.add_argument("--out", required=True)
     a = ap.parse_args()
+    if len(a.integration) != len(a.mmpm):
+        raise SystemExit("--integration and --mmpm: one folder each per noise level")
     os.makedirs(a.out, exist_ok=True)
-    total, poses, n_table, fs = equal_time(a.config)
-    sigma0 = yaml_number(a.config, "white_sigma_dps")
-    mpcal = Mpcal(a.mpcal, a.config)
-    levels = []
-    for scale in a.scales:
-        sigma = sigma0 * scale
-        label = f"{sigma:g}dps"
-        noise = f"gyroscope.noise.white_sigma_dps={sigma:g}"
-        integration = gyro_rows(
-            run_summary(mpcal, os.path.join(a.out, "integration_" + label), [noise]))
-        mmpm = gyro_rows(run_summary(mpcal, os.path.join(a.out, "mmpm_" + label), [
-            noise, "gyroscope.method=mmpm", "positions=cube26",
-            f"samples_per_position={n_table}", "gyroscope.rig.both_directions=true",
-            "noise_generation=aggregate"]))
-        levels.append({"sigma": sigma, "scale": scale, "mmpm": mmpm,
-                       "integration": integration})
-    reference = min(levels, key=lambda lv: abs(lv["scale"] - 1.0))
+    levels = [level(i, m) for i, m in zip(a.integration, a.mmpm)]
+    own = [lv for lv in levels if lv["own"]]
+    if len(own) != 1:
+        raise SystemExit("exactly one level must be run at the study file's own gyro noise")
+    reference = own[0]
+    total, poses, n_table, fs = equal_time_design(a.integration[0], a.mmpm[0])
+    config = read.manifest(a.integration[0])["config_source"]
     lo, hi = on_bound(*(t for lv in levels for t in (lv["mmpm"], lv["integration"])))
     plot(levels, os.path.join(a.out, "turntable_or_not.png"))
     report = [
         "# Do you need a turntable?", "",
         f"The gyroscope calibrated without a turntable, by the rotations between {poses} "
-        f"static poses turned by hand (method `integration`, `{a.config}`), against MMPM "
+        f"static poses turned by hand (method `integration`, `{config}`), against MMPM "
         f"on a turntable (cube26, both senses) at the same total time T = {fmt(total, 4)} s "
-        f"at {fmt(fs)} Hz: the turntable's {MOUNTS} mounts get {n_table} samples per "
+        f"at {fmt(fs)} Hz: the turntable's {equal_time.TURNTABLE_MOUNTS} mounts get "
+        f"{n_table} samples per "
         "sense, after the same initial rest, with a stop and a remount of one motion "
         "each. The accelerometer is calibrated by MPM in both (integration: on the same "
         "poses, its error carried into the gyroscope's weight and bound).", "",
@@ -180,8 +172,11 @@ def main():
     report += comparison_table(reference["mmpm"], reference["integration"])
     report += ["", "![RMS against the gyro's noise](turntable_or_not.png)", ""]
     report += verdict(levels, reference)
-    report += ["## How this was made", "", "`scripts/turntable_or_not.py`; the runs:", ""]
-    report += [f"- `{c}`" for c in mpcal.commands] + [""]
+    report += ["## How this was made", "",
+               "The runs of `scripts/reproduce` (the turntable's design: "
+               "`scripts/turntable_design.py`), this report `scripts/turntable_report.py`:",
+               ""]
+    report += [f"- `{c}`" for lv in levels for c in lv["commands"]] + [""]
     with open(os.path.join(a.out, "report.md"), "w") as f:
         f.write("\n".join(report))
 
