@@ -71,7 +71,8 @@ CLI::App* AddCalibrateCommand(CLI::App& app, CalibrateArgs& args) {
               NamedChoices({CalibrationMethod::kMpm, CalibrationMethod::kMmpm,
                             CalibrationMethod::kMspm, CalibrationMethod::kSpm},
                            CalibrationMethodName));
-  c->add_option("--out", args.out, "output folder (default results/calibration_<log>)")
+  c->add_option("--out", args.out, "output folder (required)")
+      ->required()
       ->check(NonEmpty());
   c->add_option("--columns", args.columns,
                 "the time and three axes: indices (0,4,5,6) or header names "
@@ -179,11 +180,7 @@ CalibrationRequest RequestOf(const CalibrateArgs& a) {
   return q;
 }
 
-std::filesystem::path CalibrationOutDir(const CalibrateArgs& a) {
-  if (!a.out.empty()) return a.out;
-  return std::filesystem::path("results") /
-         ("calibration_" + std::filesystem::path(a.log).stem().string());
-}
+std::filesystem::path CalibrationOutDir(const CalibrateArgs& a) { return a.out; }
 
 double MedianSampleRate(const std::vector<double>& t) {
   std::vector<double> dt;

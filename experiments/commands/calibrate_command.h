@@ -32,7 +32,7 @@ struct CalibrateArgs {
   std::optional<double> turntable_rate_dps;
   std::string intervals_csv;
   std::string positions_csv;
-  std::string out;      // default: results/calibration_<log stem>
+  std::string out;      // required: no default folder inside the current one
   std::string columns;  // default: the first four columns (imu: seven)
   int trials = 2000;    // of the prediction; 0: none
   int threads = 1;

@@ -3,14 +3,17 @@
 add_library(mpcal_studies
   fit_table.cc
   monte_carlo_study.cc
+  order_report.cc
   parameter_sweep.cc
   position_sets.cc
   sample_size_sweep.cc
   run_study.cc
   sensor_setup.cc
   study_bound.cc
+  study_order.cc
   study_run.cc
   study_shard.cc
+  study_tables.cc
 )
 add_library(mpcal::studies ALIAS mpcal_studies)
 target_include_directories(mpcal_studies PUBLIC ${PROJECT_SOURCE_DIR})

@@ -19,6 +19,7 @@
 #include "experiments/output/checkpoint_file.h"
 #include "experiments/output/trials_csv.h"
 #include "experiments/studies/sensor_setup.h"
+#include "experiments/studies/study_tables.h"
 
 namespace mpcal::experiments {
 namespace {
@@ -29,8 +30,9 @@ using Clock = std::chrono::steady_clock;
 // The files a run writes into its folder: a fresh run removes those an earlier one
 // left, so that nothing stale sits beside its results.
 constexpr const char* kRunOutputs[] = {
-    "summary.csv", "trials.csv",   "trials.csv.partial", "report.md", "manifest.json",
-    "slopes.csv",  "criteria.csv", "directions.csv",     "crlb.csv"};
+    "summary.csv",    "trials.csv", "trials.csv.partial", "report.md",
+    "manifest.json",  "run.json",   "slopes.csv",         "criteria.csv",
+    "directions.csv", "crlb.csv",   "yield.csv",          "rig_prediction.csv"};
 
 // A fresh run: refuses a folder with an unfinished run, clears an earlier run's files.
 std::vector<std::string> PrepareFreshFolder(const fs::path& dir) {
@@ -199,15 +201,16 @@ std::vector<PointResult> PointResults(
   return results;
 }
 
+// manifest.json: what the results are a function of (the study as resolved, its
+// inputs, the seed, the block size, the version) and how far they got. Nothing in it
+// changes from one run of the same command to the next, so that committed results
+// regenerate to the same bytes.
 nlohmann::json Manifest(const StudyConfig& study, const RunStudyOptions& options,
                         const StudyRun& run) {
   const RunStudyOutcome& o = run.outcome;
   std::size_t points_done = 0;
   for (const PointResult& p : run.points) points_done += p.complete ? 1 : 0;
   return {{"mpcal_version", Version()},
-          {"git_revision", GitRevision()},
-          {"compiler", Compiler()},
-          {"build_type", BuildType()},
           {"command", options.command_line},
           {"config_source", options.study_source},
           {"config_resolved", WriteStudyYaml(study)},
@@ -221,11 +224,20 @@ nlohmann::json Manifest(const StudyConfig& study, const RunStudyOptions& options
           {"points_done", points_done},
           {"interrupted", o.interrupted},
           {"complete", o.complete},
+          {"block_size", options.block_size}};
+}
+
+// run.json: how this run went, which differs from run to run of the same command:
+// the build (revision, compiler, build type), where it ran (ranks, threads), its
+// history (resumed, invocations) and its times.
+nlohmann::json RunRecord(const RunStudyOptions& options, const RunStudyOutcome& o) {
+  return {{"git_revision", GitRevision()},
+          {"compiler", Compiler()},
+          {"build_type", BuildType()},
           {"resumed", options.resume},
           {"invocations", o.invocations},
           {"ranks", options.ranks},
           {"threads", options.threads},
-          {"block_size", options.block_size},
           {"wall_time_s", o.wall_seconds},
           {"total_wall_time_s", o.total_wall_seconds},
           {"trials_per_s", o.total_wall_seconds > 0
@@ -402,6 +414,8 @@ StudyRun RunStudyPoints(const StudyConfig& study, std::span<const StudyPoint> po
   o.total_wall_seconds = start.checkpoint.wall_seconds + o.wall_seconds;
   WriteFileAtomically(options.out_dir / "manifest.json",
                       Manifest(study, options, run).dump(2) + "\n");
+  WriteFileAtomically(options.out_dir / "run.json",
+                      RunRecord(options, run.outcome).dump(2) + "\n");
   return run;
 }
 
@@ -412,6 +426,7 @@ StudyRun RunMultiPointStudy(const StudyConfig& study, std::span<const StudyPoint
   if (!CompletePoints(run).empty()) {
     WriteFileAtomically(options.out_dir / "summary.csv",
                         SummaryCsv(run, leading_names, /*include_partial=*/false));
+    WriteStudyTables(run, leading_names, /*include_partial=*/false, options.out_dir);
   }
   return run;
 }

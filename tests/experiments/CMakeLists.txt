@@ -72,7 +72,9 @@ mpcal_add_test(studies_tests
     studies/sample_size_sweep_test.cc
     studies/sensor_setup_test.cc
     studies/study_run_test.cc
+    studies/study_order_test.cc
     studies/study_shard_test.cc
+    studies/study_tables_test.cc
 )
 mpcal_add_test(cluster_tests
   LIBS mpcal::cluster
@@ -121,6 +123,7 @@ mpcal_add_test(commands_tests
     commands/cli_test.cc
     commands/crlb_command_test.cc
     commands/design_command_test.cc
+    commands/no_default_out_test.cc
     commands/out_of_memory_test.cc
     commands/resume_test.cc
 )

@@ -177,7 +177,8 @@ TEST(CalibrateCommand, AnUnknownUnitIsAParseError) {
   fs::create_directories(dir.path());
   const fs::path log = dir / "log.csv";
   WriteFileAtomically(log, LogWithRow("0.02,32768,32769,35711"));
-  const std::string line = "calibrate " + log.string() + " --sensor accelerometer";
+  const std::string line = "calibrate " + log.string() +
+                           " --sensor accelerometer --out " + (dir / "cal").string();
   {
     CLI::App app;
     CalibrateArgs args;
@@ -209,7 +210,7 @@ TEST(CalibrateCommand, FlagsParseToTheirEnumsAndTheHelpListsTheNames) {
   app.parse("calibrate " + log.string() +
                 " --sensor imu --units mg --method mpm --nominal-unit g "
                 "--weighting full --gyro-units rps --gyro-nominal-unit rps "
-                "--gyro-bias joint",
+                "--gyro-bias joint --out /tmp/unused",
             false);
   const CalibrationRequest& q = args.request;
   EXPECT_EQ(q.sensor, CalibrationSensor::kImu);
@@ -223,7 +224,8 @@ TEST(CalibrateCommand, FlagsParseToTheirEnumsAndTheHelpListsTheNames) {
   CalibrateArgs defaults;
   CLI::App other;
   AddCalibrateCommand(other, defaults);
-  other.parse("calibrate " + log.string() + " --sensor gyroscope --units dps", false);
+  other.parse("calibrate " + log.string() + " --sensor gyroscope --units dps --out x",
+              false);
   EXPECT_EQ(defaults.request.sensor, CalibrationSensor::kGyroscope);
   EXPECT_FALSE(defaults.request.method.has_value());
   EXPECT_EQ(defaults.request.weighting, FitWeighting::kDiagonal);

@@ -137,7 +137,10 @@ std::set<std::string> ComparedFiles(const fs::path& dir) {
   std::set<std::string> names;
   for (const auto& entry : fs::directory_iterator(dir)) {
     const std::string name = entry.path().filename().string();
-    if (name != "report.md" && name != "manifest.json") names.insert(name);
+    // report.md and the manifests say which release made them.
+    if (name != "report.md" && name != "manifest.json" && name != "run.json") {
+      names.insert(name);
+    }
   }
   return names;
 }
@@ -156,7 +159,10 @@ TEST(PreviousRelease, ItsShardsMergeToTheFilesItsMergeWrote) {
     options.study_command = shards.header.study_command;
     RunStudy(StudyOf(shards.header), options);
     const fs::path recorded = kRoot / study / "merged";
-    ASSERT_EQ(ComparedFiles(options.out_dir), ComparedFiles(recorded));
+    // Every file the release wrote, and beside them only the tables added since.
+    std::set<std::string> written = ComparedFiles(options.out_dir);
+    for (const char* added : {"yield.csv", "rig_prediction.csv"}) written.erase(added);
+    ASSERT_EQ(written, ComparedFiles(recorded));
     for (const std::string& name : ComparedFiles(recorded)) {
       const std::string old = ReadFile(recorded / name);
       EXPECT_EQ(ReadFile(options.out_dir / name),
