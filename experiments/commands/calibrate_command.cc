@@ -198,16 +198,16 @@ std::optional<CalibrationPrediction> WriteCalibrationStudy(
   const std::string made_by = "made by: " + args.command_line;
   WriteFileAtomically(dir / "intervals.csv", IntervalsCsv(result, scale));
   WriteFileAtomically(dir / "norm.csv", NormCsv(t, readings, result, scale));
-  WriteFileAtomically(dir / "positions.csv", CalibrationPositionsCsv(result, made_by));
-  WriteFileAtomically(
-      dir / "design.yaml",
-      CalibrationDesignYaml(result, "calibration_study", MedianSampleRate(t),
-                            dir / "positions.csv", std::max(args.trials, 1), made_by));
+  const StudyConfig study =
+      CalibrationStudy(result, MedianSampleRate(t), dir / "positions.csv",
+                       std::max(args.trials, 1), made_by);
+  WriteFileAtomically(dir / "positions.csv", CalibrationPositionsCsv(study, made_by));
+  WriteFileAtomically(dir / "design.yaml", CalibrationDesignYaml(study, made_by));
   if (args.trials == 0) return std::nullopt;
   activity.emplace("predicting the " + std::string(LogSensorName(result.setup.sensor)) +
                    "'s accuracy (--trials " + std::to_string(args.trials) + ")");
   const CalibrationPrediction prediction =
-      PredictCalibration(dir / "design.yaml", dir / "prediction", args.threads);
+      PredictCalibration(study, dir / "design.yaml", dir / "prediction", args.threads);
   activity.emplace("writing the report to '" + dir.string() + "'");
   return prediction;
 }

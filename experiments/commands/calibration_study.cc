@@ -4,7 +4,7 @@
 #include <numeric>
 #include <sstream>
 
-#include "estimators/base/number_text.h"
+#include "estimators/base/digest.h"
 #include "estimators/base/units.h"
 #include "estimators/design/design_search.h"
 #include "experiments/config/study_config.h"
@@ -14,39 +14,6 @@
 
 namespace mpcal::experiments {
 namespace {
-
-// "[x, y, z]" of v * factor. (Appends: a chain of operator+ trips GCC 12's
-// -Wrestrict.)
-std::string List(const Eigen::Vector3d& v, double factor) {
-  std::string text = "[";
-  text.append(NumberText(v.x() * factor)).append(", ").append(NumberText(v.y() * factor));
-  return text.append(", ").append(NumberText(v.z() * factor)).append("]");
-}
-
-// The sensor section of the study: the fitted parameters as the truth, the measured
-// white noise, the method and the reference.
-std::string SensorSection(const CalibrationResult& r, const CalibrationSetup& q) {
-  const estimators::CalibrationModel model(r.estimate.xi);
-  const bool acc = q.sensor == LogSensor::kAccelerometer;
-  const double unit = acc ? 1.0 / MilliGToMps2(1.0) : kDegPerRad;  // SI -> mg | dps
-  std::ostringstream s;
-  s << (acc ? "accelerometer" : "gyroscope") << ":\n  method: "
-    << estimators::MethodName(q.method, acc ? estimators::Reference::kGravity
-                                            : estimators::Reference::kTurntableRate)
-    << "\n  "
-    << (acc ? "gravity_mps2: " + NumberText(q.reference)
-            : "turntable_rate_dps: " + NumberText(RadToDeg(q.reference)))
-    << "\n  scale_factor: " << List(model.scale_factor(), 1.0) << "\n  "
-    << (acc ? "bias_mg: " : "bias_dps: ") << List(model.bias(), unit)
-    << "\n  nonorthogonality_deg: " << List(model.theta_rad(), kDegPerRad)
-    << "\n  noise:\n    " << (acc ? "white_sigma_mg: " : "white_sigma_dps: ")
-    << NumberText(r.sigma * unit) << "\n";
-  if (r.random_walk) {
-    s << "    " << (acc ? "random_walk_mg_per_sqrt_s: " : "random_walk_dps_per_sqrt_s: ")
-      << NumberText(r.random_walk->random_walk * unit) << "\n  weighting: full\n";
-  }
-  return s.str();
-}
 
 // The mean time from the last sample of one used interval to the first of the next,
 // less one sample period: the study's transition_s (its gaps are all equal; the
@@ -68,45 +35,70 @@ estimators::ParamVector BoundStd(const CalibrationSetup& q,
 
 }  // namespace
 
-std::string CalibrationDesignYaml(const CalibrationResult& result,
-                                  const std::string& name, double sample_rate_hz,
-                                  const std::filesystem::path& positions_csv, int trials,
-                                  const std::string& made_by) {
-  std::ostringstream s;
-  s << "# The Monte Carlo study of one calibration: its positions (the fitted\n"
-       "# directions, each interval's sample count), the white noise measured in the\n"
-       "# intervals and the fitted parameters as the truth. `mpcal crlb` on this file\n"
-       "# prints the a-priori standard deviations of calibration.json; `mpcal run`\n"
-       "# predicts how much repeating the calibration would scatter.\n# "
-    << made_by << "\n\nstudy: monte_carlo\nname: " << name << "\ntrials: " << trials
-    << "\nseed: 1\nnoise_generation: aggregate\npositions: " << positions_csv.string()
-    << "\nsample_rate_hz: " << NumberText(sample_rate_hz) << "\n";
+StudyConfig CalibrationStudy(const CalibrationResult& result, double sample_rate_hz,
+                             const std::filesystem::path& positions_csv, int trials,
+                             const std::string& made_by) {
+  const CalibrationSetup& q = result.setup;
+  StudyConfig study;
+  study.name = "calibration_study";
+  study.trials = trials;
+  study.seed = 1;
+  study.noise_generation = sim::NoiseGeneration::kAggregate;
+  // The fitted directions normalised once more to be their own normalisation, so
+  // that positions.csv reads back as these very positions.
+  study.positions = sim::MakePositionSet(result.design.directions);
+  study.positions.name = positions_csv.string();
+  study.positions.samples = result.design.samples;
+  study.positions.sha256 = Sha256Hex(CalibrationPositionsCsv(study, made_by));
+  study.sample_rate_hz = sample_rate_hz;
+  SensorStudyConfig sensor;
+  sensor.kind = q.sensor == LogSensor::kAccelerometer ? sim::SensorKind::kAccelerometer
+                                                      : sim::SensorKind::kGyroscope;
+  sensor.method = q.method;
+  sensor.reference = q.reference;
+  sensor.truth = estimators::CalibrationModel(result.estimate.xi);
+  sensor.noise.white_sigma = result.sigma;
   if (result.random_walk) {
-    s << "transition_s: " << NumberText(MeanTransition(result, sample_rate_hz))
-      << "            # the mean gap between the log's intervals\n";
+    sensor.noise.random_walk_per_sqrt_s = result.random_walk->random_walk;
+    sensor.weighting = Weighting::kFull;
+    study.transition_s = MeanTransition(result, sample_rate_hz);
   }
-  s << "\n" << SensorSection(result, result.setup);
-  return s.str();
+  study.sensors = {sensor};
+  Validate(study);
+  return study;
 }
 
-std::string CalibrationPositionsCsv(const CalibrationResult& result,
-                                    const std::string& made_by) {
-  return sim::PositionSetCsv(result.design.directions,
+std::string CalibrationPositionsCsv(const StudyConfig& study, const std::string& made_by) {
+  return sim::PositionSetCsv(study.positions.directions,
                              made_by +
                                  "\nthe positions of one calibration, each with "
                                  "its interval's sample count",
-                             result.design.samples);
+                             study.positions.samples);
 }
 
-CalibrationPrediction PredictCalibration(const std::filesystem::path& design_yaml,
+std::string CalibrationDesignYaml(const StudyConfig& study, const std::string& made_by) {
+  return WriteStudyYaml(
+      study,
+      "The Monte Carlo study of one calibration: its positions (the fitted\n"
+      "directions, each interval's sample count), the white noise measured in the\n"
+      "intervals (with weighting: full, the random walk of the initial stretch and\n"
+      "the mean gap between the intervals as transition_s) and the fitted parameters\n"
+      "as the truth. `mpcal crlb` on this file prints the a-priori standard deviations\n"
+      "of calibration.json; `mpcal run` predicts how much repeating the calibration\n"
+      "would scatter.\n" +
+          made_by);
+}
+
+CalibrationPrediction PredictCalibration(const StudyConfig& study,
+                                         const std::filesystem::path& design_yaml,
                                          const std::filesystem::path& out_dir,
                                          int threads) {
-  const StudyConfig config = LoadStudyConfig(design_yaml.string());
   RunStudyOptions options;
   options.out_dir = out_dir;
   options.threads = threads;
   options.command_line = "mpcal run " + design_yaml.string();
-  const StudyRun run = RunStudy(config, options);
+  options.study_source = design_yaml.string();
+  const StudyRun run = RunStudy(study, options);
   const SensorAccumulator& a = run.points.front().accumulator.sensors.front();
   CalibrationPrediction p{run.outcome.trials_done, {}, out_dir.string()};
   for (int j = 0; j < estimators::kNumParams; ++j) {

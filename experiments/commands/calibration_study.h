@@ -12,22 +12,28 @@
 
 #include "experiments/calibration/calibration_report.h"
 #include "experiments/calibration/log_calibration.h"
+#include "experiments/config/study_config.h"
 
 namespace mpcal::experiments {
 
-// design.yaml's text; its positions are read from `positions_csv` (the path as a
-// study file names it, relative to the folder mpcal runs in).
-std::string CalibrationDesignYaml(const CalibrationResult& result,
-                                  const std::string& name, double sample_rate_hz,
-                                  const std::filesystem::path& positions_csv, int trials,
-                                  const std::string& made_by);
-// positions.csv: the design's directions with each interval's count.
-std::string CalibrationPositionsCsv(const CalibrationResult& result,
-                                    const std::string& made_by);
+// The study of one calibration, made in code: its positions (the fitted directions,
+// each with its interval's sample count, named by `positions_csv`, the file that
+// CalibrationPositionsCsv's text is for), the white noise measured in the intervals
+// (and with the full weight the random walk, the mean gap between the intervals as
+// transition_s), the fitted parameters as the truth. Validated; its positions carry
+// the digest of positions.csv as CalibrationPositionsCsv writes it with `made_by`.
+StudyConfig CalibrationStudy(const CalibrationResult& result, double sample_rate_hz,
+                             const std::filesystem::path& positions_csv, int trials,
+                             const std::string& made_by);
+// positions.csv's text: the study's positions with each interval's count.
+std::string CalibrationPositionsCsv(const StudyConfig& study, const std::string& made_by);
+// design.yaml's text: the study, as a person reads and `mpcal run` reads it.
+std::string CalibrationDesignYaml(const StudyConfig& study, const std::string& made_by);
 
-// Runs design.yaml's study into out_dir (threads workers) and returns the RMS of
-// each parameter [SI] and its trial count.
-CalibrationPrediction PredictCalibration(const std::filesystem::path& design_yaml,
+// Runs the study (written to `design_yaml`, which its manifest names) into out_dir
+// (threads workers) and returns the RMS of each parameter [SI] and its trial count.
+CalibrationPrediction PredictCalibration(const StudyConfig& study,
+                                         const std::filesystem::path& design_yaml,
                                          const std::filesystem::path& out_dir,
                                          int threads);
 

@@ -13,6 +13,7 @@
 #include "estimators/base/config_error.h"
 #include "estimators/base/units.h"
 #include "estimators/design/design_search.h"
+#include "experiments/commands/flag_choices.h"
 #include "sim/position_set.h"
 
 namespace mpcal::experiments {
@@ -24,23 +25,15 @@ constexpr double kK = kStandardGravityMps2;
 constexpr double kSigma = 4.7e-3 * kStandardGravityMps2;
 constexpr int kSamples = 4100;
 
+std::string_view CriterionName(estimators::DesignCriterion criterion) {
+  return criterion == estimators::DesignCriterion::kA ? "A" : "D";
+}
+
 estimators::DesignProblem Problem(const DesignArgs& args) {
   estimators::DesignProblem p;
-  // The norm method under either name (MPM, or MMPM on a turntable), or MSPM.
-  const auto method =
-      args.method == "mmpm"
-          ? estimators::ParseMethodName(args.method,
-                                        estimators::Reference::kTurntableRate)
-          : estimators::ParseMethodName(args.method, estimators::Reference::kGravity);
-  if (!method || *method == estimators::Method::kSixPosition) {
-    throw ConfigError("--method '" + args.method + "' must be mpm, mmpm or mspm");
-  }
-  p.method = *method;
-  if (args.criterion != "A" && args.criterion != "D") {
-    throw ConfigError("--criterion '" + args.criterion + "' must be A or D");
-  }
-  p.criterion = args.criterion == "A" ? estimators::DesignCriterion::kA
-                                      : estimators::DesignCriterion::kD;
+  p.method = args.method == DesignMethod::kMspm ? estimators::Method::kKnownOrientationLsq
+                                                : estimators::Method::kNorm;
+  p.criterion = args.criterion;
   p.count = args.count;
   p.K = kK;
   p.sigma = kSigma;
@@ -49,11 +42,12 @@ estimators::DesignProblem Problem(const DesignArgs& args) {
   return p;
 }
 
-std::string Criterion(const estimators::DesignScores& s, const std::string& which) {
+std::string Criterion(const estimators::DesignScores& s,
+                      estimators::DesignCriterion which) {
   if (!s.criteria) return "not identifiable (" + std::to_string(s.rank) + ")";
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%.6g",
-                which == "A" ? s.criteria->a : s.criteria->d);
+                which == estimators::DesignCriterion::kA ? s.criteria->a : s.criteria->d);
   return buffer;
 }
 
@@ -77,12 +71,25 @@ std::vector<std::string> Baselines(int count, std::optional<double> max_tilt_deg
 std::string Line(const std::string& name, const estimators::DesignScores& s) {
   char buffer[200];
   std::snprintf(buffer, sizeof buffer, "  %-22s %-26s %-26s %s\n", name.c_str(),
-                Criterion(s, "A").c_str(), Criterion(s, "D").c_str(),
+                Criterion(s, estimators::DesignCriterion::kA).c_str(),
+                Criterion(s, estimators::DesignCriterion::kD).c_str(),
                 s.criteria ? std::to_string(s.criteria->condition_number).c_str() : "-");
   return buffer;
 }
 
 }  // namespace
+
+std::string_view DesignMethodName(DesignMethod method) {
+  switch (method) {
+    case DesignMethod::kMmpm:
+      return "mmpm";
+    case DesignMethod::kMspm:
+      return "mspm";
+    case DesignMethod::kMpm:
+      break;
+  }
+  return "mpm";
+}
 
 std::string RunDesign(const DesignArgs& args) {
   const estimators::DesignProblem problem = Problem(args);
@@ -104,7 +111,7 @@ std::string RunDesign(const DesignArgs& args) {
   }
   if (!best.scores.criteria) {
     throw ConfigError("design: no identifiable " + std::to_string(args.count) +
-                      "-position design for " + args.method +
+                      "-position design for " + std::string(DesignMethodName(args.method)) +
                       " was found (the best has " + "rank " +
                       std::to_string(best.scores.rank) + " of " +
                       std::to_string(estimators::kNumParams) +
@@ -115,8 +122,10 @@ std::string RunDesign(const DesignArgs& args) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
   std::ostringstream how;
   how << "made by: " << args.command_line << "\n"
-      << args.criterion << "-criterion " << Criterion(best.scores, args.criterion)
-      << " (scaled information, estimators/design/design_scores.h), method " << args.method;
+      << CriterionName(args.criterion) << "-criterion "
+      << Criterion(best.scores, args.criterion)
+      << " (scaled information, estimators/design/design_scores.h), method "
+      << DesignMethodName(args.method);
   const std::string csv = sim::PositionSetCsv(best.directions, how.str());
   if (!args.out_csv.empty()) {
     EnsureDirectory(args.out_csv.parent_path().empty() ? "."
@@ -125,8 +134,9 @@ std::string RunDesign(const DesignArgs& args) {
   }
 
   std::ostringstream text;
-  text << "best " << args.count << "-position design for " << args.method << " ("
-       << args.criterion << "-criterion";
+  text << "best " << args.count << "-position design for "
+       << DesignMethodName(args.method) << " (" << CriterionName(args.criterion)
+       << "-criterion";
   if (args.max_tilt_deg) text << ", tilt <= " << *args.max_tilt_deg << " deg";
   if (!args.reachable.empty()) text << ", from " << args.reachable;
   text
@@ -162,12 +172,15 @@ CLI::App* AddDesignCommand(CLI::App& app, DesignArgs& args) {
   design->add_option("--positions", args.count, "number of positions N")
       ->required()
       ->check(CLI::Range(1, 100000));
-  design
-      ->add_option("--criterion", args.criterion,
-                   "A (trace of the bound) or D (determinant of the information)")
-      ->check(CLI::IsMember({"A", "D"}));
-  design->add_option("--method", args.method, "mpm, mmpm (norm methods) or mspm")
-      ->check(CLI::IsMember({"mpm", "mmpm", "mspm"}));
+  WithChoices(design->add_option(
+                  "--criterion", args.criterion,
+                  "A (trace of the bound) or D (determinant of the information)"),
+              NamedChoices({estimators::DesignCriterion::kA, estimators::DesignCriterion::kD},
+                           CriterionName));
+  WithChoices(design->add_option("--method", args.method,
+                                 "mpm, mmpm (norm methods) or mspm"),
+              NamedChoices({DesignMethod::kMpm, DesignMethod::kMmpm, DesignMethod::kMspm},
+                           DesignMethodName));
   design
       ->add_option("--max-tilt-deg", args.max_tilt_deg,
                    "reachable tilt of the reference from +z (90: the rig cannot turn the "

@@ -11,14 +11,20 @@
 #include <string>
 
 #include "estimators/base/config_error.h"
+#include "estimators/design/design_search.h"
 #include "experiments/commands/cli.h"
 
 namespace mpcal::experiments {
 
+// The methods a design is searched for: the norm method under either of its names
+// (MPM, or MMPM on a turntable: the same information), or MSPM.
+enum class DesignMethod { kMpm, kMmpm, kMspm };
+std::string_view DesignMethodName(DesignMethod method);  // "mpm", "mmpm", "mspm"
+
 struct DesignArgs {
   int count = 26;
-  std::string criterion = "A";  // A | D
-  std::string method = "mpm";   // mpm | mmpm | mspm
+  estimators::DesignCriterion criterion = estimators::DesignCriterion::kA;
+  DesignMethod method = DesignMethod::kMpm;
   std::optional<double> max_tilt_deg;
   std::string reachable;  // a position set spec (name or PATH.csv); empty: the sphere
   int starts = 32;

@@ -101,6 +101,25 @@ TEST(CalibrateCommand, TheAPrioriDeviationsAreTheBoundOfTheWrittenDesign) {
   ExpectAPrioriIsTheBound(gyro, 100.0 * kDegPerRad);
 }
 
+// design.yaml is the study the prediction ran, as the one writer writes it: read
+// back, it is the study the prediction's manifest records, and written again, the
+// same text (after its comment lines).
+TEST(CalibrateCommand, TheDesignIsTheStudyThePredictionRan) {
+  const TempDir dir = FreshTempDir("calibrate_design");
+  const fs::path handheld = WriteSimulatedLog(
+      dir / "handheld", ExampleStudy("log_handheld.yaml", kShortHandheld));
+  CalibrateArgs args = CountsArgs(handheld, dir / "out");
+  args.trials = 24;
+  ASSERT_EQ(CalibrateCommand(args), kExitOk);
+  const std::string text = ReadFile(dir / "out" / "design.yaml");
+  const StudyConfig design = LoadStudyConfig((dir / "out" / "design.yaml").string());
+  const json manifest = ReadJson(dir / "out" / "prediction" / "manifest.json");
+  EXPECT_EQ(manifest.at("config_resolved").get<std::string>(), WriteStudyYaml(design));
+  EXPECT_TRUE(text.ends_with(WriteStudyYaml(design))) << text;
+  EXPECT_EQ(design.trials, 24);
+  EXPECT_EQ(StudyInputs(design).size(), 1u);  // positions.csv, with its digest
+}
+
 // A small log t,ax,ay,az in counts; line 4 (the third row) is replaced by `row`.
 std::string LogWithRow(const std::string& row) {
   std::string text = "t,ax,ay,az\n0.00,32768,32770,35710\n0.01,32767,32771,35709\n";

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <CLI/CLI.hpp>
+
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
 #include <cmath>
@@ -260,7 +262,7 @@ TEST(Design, TheDCriterionIsNoWorseThanTheLattice) {
   DesignArgs args;
   args.count = 12;
   args.starts = 4;
-  args.criterion.assign(1, 'D');
+  args.criterion = estimators::DesignCriterion::kD;
   const Designed d = Design(args, dir);
   ExpectUnitDirections(d, 12);
   const estimators::DesignScores design = Scores(d.directions);
@@ -281,18 +283,34 @@ TEST(Design, BadArgumentsAreConfigErrors) {
   DesignArgs args;
   args.count = 12;
   args.starts = 1;
-  args.criterion.assign(1, 'E');  // (a literal here trips GCC 12 -Wrestrict)
-  EXPECT_NE(ErrorOf(args, dir).find("--criterion 'E' must be A or D"), std::string::npos);
-  args.criterion.assign(1, 'A');
-  args.method = "spm";
-  EXPECT_NE(ErrorOf(args, dir).find("--method 'spm' must be mpm, mmpm or mspm"),
-            std::string::npos);
-  args.method = "lsq";
-  EXPECT_NE(ErrorOf(args, dir).find("--method 'lsq'"), std::string::npos);
-  args.method = "mpm";
   args.reachable = "six";  // 12 of 6 candidates
   EXPECT_NE(ErrorOf(args, dir).find("design: "), std::string::npos);
   EXPECT_FALSE(fs::exists(dir / "design.csv"));
+}
+
+// The flags' names parse to their enums; any other name (SPM has no design to search:
+// its six faces are fixed) is a parse error that lists the names.
+TEST(Design, FlagsParseToTheirEnums) {
+  const auto parse = [](const std::string& flags) {
+    CLI::App app;
+    DesignArgs args;
+    AddDesignCommand(app, args);
+    app.parse("design --positions 12 " + flags, false);
+    return args;
+  };
+  const DesignArgs d = parse("--criterion D --method mmpm");
+  EXPECT_EQ(d.criterion, estimators::DesignCriterion::kD);
+  EXPECT_EQ(d.method, DesignMethod::kMmpm);
+  EXPECT_EQ(parse("").criterion, estimators::DesignCriterion::kA);
+  EXPECT_EQ(parse("--method mspm").method, DesignMethod::kMspm);
+  for (const std::string bad : {"--criterion E", "--method spm", "--method 1"}) {
+    try {
+      parse(bad);
+      ADD_FAILURE() << bad << " parsed";
+    } catch (const CLI::ParseError& e) {
+      EXPECT_NE(std::string(e.what()).find("not in"), std::string::npos) << e.what();
+    }
+  }
 }
 
 // A design the bound calls not identifiable is never recommended: too few positions
@@ -302,7 +320,7 @@ TEST(Design, NeverRecommendsANonIdentifiableDesign) {
   const TempDir dir = FreshTempDir("ps_design_unidentifiable");
   DesignArgs args;
   args.starts = 1;
-  args.method = "mpm";
+  args.method = DesignMethod::kMpm;
   args.count = 5;
   const std::string too_few = ErrorOf(args, dir);
   EXPECT_NE(too_few.find("no identifiable 5-position design for mpm"), std::string::npos)
