@@ -161,13 +161,13 @@ Generator::Generator(GeneratorOptions options)
 
 void Generator::DrawAggregateVariates(const RandomKey& key,
                                       GeneratorWorkspace& workspace) const {
-  workspace.normals.resize(3 * static_cast<std::size_t>(num_positions()));
+  workspace.normals.resize(3 * static_cast<std::size_t>(num_visits()));
   const StreamId stream{0, static_cast<std::uint32_t>(options_.sensor),
                         StreamTag::kWhiteAggregate};
   FastNormals(key, stream, 0, workspace.normals);
   if (white_only_) return;
   const auto sensor = static_cast<std::uint32_t>(options_.sensor);
-  const std::size_t n = 9 * static_cast<std::size_t>(num_positions());
+  const std::size_t n = 9 * static_cast<std::size_t>(num_visits());
   if (noise_.bias.on) {
     workspace.bias_normals.resize(n);
     FastNormals(key, StreamId{0, sensor, StreamTag::kBiasInstabilityAggregate}, 0,
@@ -268,7 +268,7 @@ void Generator::Fill(int position, const Eigen::Vector3d& mean,
 void Generator::ComputeTrueMeans(const RandomKey& key,
                                  const estimators::CalibrationModel& model,
                                  GeneratorWorkspace& workspace) const {
-  const auto n = static_cast<std::size_t>(num_positions());
+  const auto n = static_cast<std::size_t>(num_visits());
   workspace.true_means.resize(n);  // no allocation once the workspace is warm
   const std::span<Eigen::Vector3d> means(workspace.true_means);
   rig_.TrueInputs(key, means, workspace.rig);
@@ -290,7 +290,7 @@ void Generator::GenerateWhiteOnly(const RandomKey& key,
                                   GeneratorWorkspace& workspace) const {
   const bool aggregate = options_.mode == NoiseGeneration::kAggregate;
   if (aggregate) DrawAggregateVariates(key, workspace);
-  for (int i = 0; i < num_positions(); ++i) {
+  for (int i = 0; i < num_visits(); ++i) {
     const Eigen::Vector3d white = aggregate ? AggregateWhiteNoise(i, workspace)
                                             : RawWhiteNoise(key, i, workspace.cancel);
     Fill(i, true_means[static_cast<std::size_t>(i)] + white,
@@ -299,10 +299,10 @@ void Generator::GenerateWhiteOnly(const RandomKey& key,
 }
 
 void Generator::CheckOut(std::span<const estimators::StaticObservation> out) const {
-  if (out.size() != static_cast<std::size_t>(num_positions())) {
+  if (out.size() != static_cast<std::size_t>(num_visits())) {
     throw std::invalid_argument("Generator::Generate: out has " +
                                 std::to_string(out.size()) + " elements, expected " +
-                                std::to_string(num_positions()) + " (one per position)");
+                                std::to_string(num_visits()) + " (one per position)");
   }
 }
 
@@ -339,7 +339,7 @@ void Generator::GenerateAbout(const RandomKey& key,
   States states{};
   // Positions in the order they are visited, N_i samples each; the states carry
   // from position i - 1 to position i across the gap.
-  for (int i = 0; i < num_positions(); ++i) {
+  for (int i = 0; i < num_visits(); ++i) {
     const Eigen::Vector3d base = true_means[static_cast<std::size_t>(i)] + turn_on;
     Fill(i,
          aggregate ? AggregateMean(i, base, workspace, states)

@@ -126,7 +126,7 @@ class Generator {
 
   const GeneratorOptions& options() const { return options_; }
   // The visits: one per mount, two with rig.both_directions (sim/rig.h).
-  int num_positions() const { return rig_.num_visits(); }
+  int num_visits() const { return rig_.num_visits(); }
   // d_i of every visit, as the observations carry them.
   const std::vector<Eigen::Vector3d>& nominal_directions() const {
     return rig_.nominal_directions();
@@ -140,7 +140,7 @@ class Generator {
 
   // Fills out[0 .. num_positions) for (seed, trial): mean, sample count N_i, the
   // white per-sample sigma of the noise model and the nominal direction d_i. Throws
-  // std::invalid_argument if out.size() != num_positions() or seed or trial does not fit
+  // std::invalid_argument if out.size() != num_visits() or seed or trial does not fit
   // in 32 bits (MakeRandomKey). Allocates nothing once workspace has held this
   // generator's raw-mode buffer.
   void Generate(std::uint64_t seed, std::uint64_t trial,

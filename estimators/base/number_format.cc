@@ -12,6 +12,13 @@ std::string FormatNumber(const std::optional<double>& value) {
   return buffer;
 }
 
+std::string ThreeDigits(const std::optional<double>& value) {
+  if (!value) return "–";
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.3g", *value);
+  return buffer;
+}
+
 void WriteCsvHeader(std::ostream& out, std::span<const std::string_view> columns) {
   for (std::size_t k = 0; k < columns.size(); ++k) out << (k ? "," : "") << columns[k];
   out << '\n';

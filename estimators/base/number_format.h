@@ -12,6 +12,10 @@
 namespace mpcal {
 
 std::string FormatNumber(const std::optional<double>& value);
+// A number as a readable table (Markdown) shows it: three significant digits ("%.3g":
+// a relative RMS, a position error), "–" when absent. Also the ends of a range in a
+// message ("must be within [1e-09, 1e+06]").
+std::string ThreeDigits(const std::optional<double>& value);
 
 // A CSV header: the column names joined by commas, then a line end. Every table
 // lists its columns as an array of names, one literal each, so that a column can be

@@ -98,7 +98,7 @@ double MeanVariance(const Design& design, std::size_t i) {
 // H^T H / s^2 of a position with known direction u [Kay1993, Sec. 3.9], added to info.
 void AddKnownOrientationTerm(const CalibrationModel& truth, const Eigen::Vector3d& u,
                              double K, double s2, ParamMatrix& info) {
-  const ForwardJacobianMatrix H = truth.ForwardJacobian(K * u);  // dl_i/dxi (4)
+  const ParamJacobian H = truth.ForwardJacobian(K * u);  // dl_i/dxi (4)
   info.noalias() += H.transpose() * H / s2;
 }
 
@@ -111,7 +111,7 @@ ParamMatrix CorrelatedKnownOrientation(const CalibrationModel& truth,
   std::array<Eigen::MatrixXd, 3> H;
   H.fill(Eigen::MatrixXd(n, kNumParams));
   for (Eigen::Index i = 0; i < n; ++i) {
-    const ForwardJacobianMatrix Hi =
+    const ParamJacobian Hi =
         truth.ForwardJacobian(K * directions[static_cast<std::size_t>(i)]);  // (4)
     for (int a = 0; a < 3; ++a) H[a].row(i) = Hi.row(a);
   }

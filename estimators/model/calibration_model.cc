@@ -86,8 +86,8 @@ Eigen::Vector3d CalibrationModel::Inverse(const Eigen::Vector3d& l) const {
   return SolveLower(xi_, l - bias());
 }
 
-ForwardJacobianMatrix CalibrationModel::ForwardJacobian(const Eigen::Vector3d& x) const {
-  ForwardJacobianMatrix j = ForwardJacobianMatrix::Zero();
+ParamJacobian CalibrationModel::ForwardJacobian(const Eigen::Vector3d& x) const {
+  ParamJacobian j = ParamJacobian::Zero();
   for (int axis = 0; axis < 3; ++axis) {
     j(axis, kSfX + axis) = x[axis];
     j(axis, kBiasX + axis) = 1.0;
@@ -104,10 +104,10 @@ Eigen::Matrix3d CalibrationModel::InverseJacobianObservation() const {
   return inverse;
 }
 
-ForwardJacobianMatrix CalibrationModel::InverseJacobianParams(
+ParamJacobian CalibrationModel::InverseJacobianParams(
     const Eigen::Vector3d& l) const {
-  const ForwardJacobianMatrix forward = ForwardJacobian(Inverse(l));
-  ForwardJacobianMatrix j;
+  const ParamJacobian forward = ForwardJacobian(Inverse(l));
+  ParamJacobian j;
   for (int c = 0; c < kNumParams; ++c) j.col(c) = -SolveLower(xi_, forward.col(c));
   return j;
 }

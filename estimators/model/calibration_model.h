@@ -24,7 +24,8 @@ inline constexpr int kNumParams = 9;
 using ParamVector = Eigen::Matrix<double, kNumParams, 1>;
 using ParamMatrix = Eigen::Matrix<double, kNumParams, kNumParams>;
 using ParamRow = Eigen::Matrix<double, 1, kNumParams>;
-using ForwardJacobianMatrix = Eigen::Matrix<double, 3, kNumParams>;
+// d(a 3-vector)/d xi: the Jacobian of the forward model (l) or of the inverse (x).
+using ParamJacobian = Eigen::Matrix<double, 3, kNumParams>;
 
 // Index of each parameter in xi.
 enum Param : int {
@@ -77,12 +78,12 @@ class CalibrationModel {
 
   // d l / d xi at fixed input x (3 x 9). Columns: SF_j -> x_j e_j; b_j -> e_j;
   // th_yz -> -x_x e_y; th_zy -> x_x e_z; th_zx -> -x_y e_z.
-  ForwardJacobianMatrix ForwardJacobian(const Eigen::Vector3d& x) const;
+  ParamJacobian ForwardJacobian(const Eigen::Vector3d& x) const;
   // d x / d l = T^-1 (3 x 3), independent of l.
   Eigen::Matrix3d InverseJacobianObservation() const;
   // d x / d xi at fixed reading l (3 x 9): differentiating T x + b = l gives
   // T dx + (dl/dxi at x) dxi = 0, so dx/dxi = -T^-1 ForwardJacobian(x).
-  ForwardJacobianMatrix InverseJacobianParams(const Eigen::Vector3d& l) const;
+  ParamJacobian InverseJacobianParams(const Eigen::Vector3d& l) const;
 
  private:
   ParamVector xi_;

@@ -86,7 +86,8 @@ std::vector<LogInterval> FindIntervals(const MovingVarianceDetector& detector,
   return detector.StaticIntervals(multiplier);
 }
 
-struct Trial {
+// The fit of one candidate set of intervals (a threshold's, or the user's).
+struct CandidateFit {
   std::vector<LogInterval> intervals;
   std::vector<std::size_t> used;
   double sigma = 0.0;
@@ -96,11 +97,11 @@ struct Trial {
 };
 
 // The fit of one set of intervals, with what went wrong as a note.
-Trial FitIntervals(std::vector<LogInterval> intervals, const Plan& p, std::string& note) {
+CandidateFit FitIntervals(std::vector<LogInterval> intervals, const Plan& p, std::string& note) {
   const Method method = p.setup.method;
   const double K = p.setup.reference;
   const std::optional<std::vector<Eigen::Vector3d>>& positions = p.request.positions;
-  Trial t{std::move(intervals), {}, 0.0, {}, {}, std::nullopt};
+  CandidateFit t{std::move(intervals), {}, 0.0, {}, {}, std::nullopt};
   t.used = UsableIntervals(t.intervals, p);
   const int n = static_cast<int>(t.used.size());
   if (positions && n != static_cast<int>(positions->size())) {
@@ -130,7 +131,7 @@ Trial FitIntervals(std::vector<LogInterval> intervals, const Plan& p, std::strin
 }
 
 // The variance factor of a trial (redundancy 0: 1, nothing to compare).
-double VarianceFactor(const Trial& t) {
+double VarianceFactor(const CandidateFit& t) {
   return t.diagnostics->variance_factor.value_or(1.0);
 }
 
@@ -161,12 +162,12 @@ std::string ScaleHint(const MovingVarianceDetector& detector, const Plan& p) {
 }
 
 // Tries every multiplier and keeps the trial of the smallest sigma0^2.
-Trial ChooseThreshold(const MovingVarianceDetector& detector, const Plan& p,
+CandidateFit ChooseThreshold(const MovingVarianceDetector& detector, const Plan& p,
                       CalibrationResult& result) {
-  std::optional<Trial> best;
+  std::optional<CandidateFit> best;
   for (const double m : p.multipliers) {
     ThresholdCandidate c{m, 0, std::nullopt, ""};
-    Trial t = FitIntervals(FindIntervals(detector, p, m), p, c.note);
+    CandidateFit t = FitIntervals(FindIntervals(detector, p, m), p, c.note);
     c.intervals = static_cast<int>(t.used.size());
     if (t.diagnostics) c.variance_factor = VarianceFactor(t);
     result.candidates.push_back(c);
@@ -195,7 +196,7 @@ Trial ChooseThreshold(const MovingVarianceDetector& detector, const Plan& p,
 }
 
 // Marks the flagged intervals as outliers and fits again without them.
-Trial RejectOutliers(Trial t, const Plan& p, int& removed) {
+CandidateFit RejectOutliers(CandidateFit t, const Plan& p, int& removed) {
   if (!t.diagnostics || t.diagnostics->outliers.empty()) return t;
   for (const int k : t.diagnostics->outliers) {
     LogInterval& in = t.intervals[t.used[static_cast<std::size_t>(k)]];
@@ -205,7 +206,7 @@ Trial RejectOutliers(Trial t, const Plan& p, int& removed) {
     ++removed;
   }
   std::string note;
-  Trial refit = FitIntervals(std::move(t.intervals), p, note);
+  CandidateFit refit = FitIntervals(std::move(t.intervals), p, note);
   if (!refit.diagnostics) {
     throw CalibrationError("without its " + std::to_string(removed) +
                            " outliers the log cannot be fitted: " + note);
@@ -215,7 +216,7 @@ Trial RejectOutliers(Trial t, const Plan& p, int& removed) {
 
 // The design of the calibration: the fitted directions (norm methods) or the given
 // ones, with each interval's count.
-estimators::Design DesignOf(const Trial& t, double K) {
+estimators::Design DesignOf(const CandidateFit& t, double K) {
   estimators::Design d;
   d.K = K;
   d.sigma = t.sigma;
@@ -251,7 +252,7 @@ std::size_t InitialStretchEnd(std::span<const double> t, double init_static_s) {
 
 // Fits the chosen intervals again with the full weight (drift_weight.h).
 void RefitWithFullWeight(std::span<const double> t, std::span<const Eigen::Vector3d> si,
-                         const Plan& p, Trial& trial, CalibrationResult& result,
+                         const Plan& p, CandidateFit& trial, CalibrationResult& result,
                          const std::string& source) {
   const double K = p.setup.reference;
   const RandomWalkFit walk =
@@ -318,10 +319,10 @@ Series Detect(std::span<const double> t, std::span<const Eigen::Vector3d> readin
 
 // The fit of the intervals: the user's, or the detector's at the threshold chosen;
 // again without the outliers when asked; again with the full weight when asked.
-Trial FitLog(std::span<const double> t, const Series& series, const Plan& p,
+CandidateFit FitLog(std::span<const double> t, const Series& series, const Plan& p,
              CalibrationResult& result, const std::string& source) {
   const CalibrationRequest& q = p.request;
-  Trial trial;
+  CandidateFit trial;
   if (q.user_intervals) {
     std::string note;
     trial = FitIntervals(UserIntervalRecords(*q.user_intervals, t, series.si, source), p,
@@ -380,7 +381,7 @@ CalibrationResult CalibrateLog(std::span<const double> t,
   Plan p{request, SetupOf(request), ThresholdMultipliers(request)};
   const Series series = Detect(t, readings, p, source);
   CalibrationResult result;
-  Trial trial = FitLog(t, series, p, result, source);
+  CandidateFit trial = FitLog(t, series, p, result, source);
   const bool full = p.setup.weighting == FitWeighting::kFull;
   const std::optional<estimators::PositionCovariance> covariance =
       result.design.covariance;

@@ -50,7 +50,7 @@ void CheckPlan(std::span<const PlanPoint> points, const EngineOptions& options,
 }
 
 // The paper's nine of a fit by integration as an Estimate (its covariance block).
-estimators::Estimate PapersNine(const estimators::GyroEstimate& g) {
+estimators::Estimate NineParameterEstimate(const estimators::GyroEstimate& g) {
   estimators::Estimate e;
   e.xi = g.xi.head<estimators::kNumParams>();
   e.covariance =
@@ -67,7 +67,7 @@ estimators::Estimate RunIntegration(const SensorSetup& setup, std::uint64_t seed
                                     std::uint64_t trial, SensorAccumulator& accumulator) {
   const estimators::GyroEstimate g =
       RunIntegrationTrial(*setup.integration, seed, trial).gyroscope;
-  const estimators::Estimate estimate = PapersNine(g);
+  const estimators::Estimate estimate = NineParameterEstimate(g);
   accumulator.Add(estimate, setup.generator.options().truth.model.xi(), setup.spec);
   if (estimate.ok())
     accumulator.AddFrameRotation(g.xi.tail<3>() - setup.frame_rotation_rad);
@@ -117,7 +117,7 @@ estimators::Estimate RunPositions(const SensorSetup& setup, std::uint64_t seed,
                                   std::uint64_t trial,
                                   const estimators::ParamVector& truth,
                                   TrialWorkspace& ws) {
-  ws.observations.resize(static_cast<std::size_t>(setup.generator.num_positions()));
+  ws.observations.resize(static_cast<std::size_t>(setup.generator.num_visits()));
   try {
     if (setup.drawn()) {
       setup.generator.Generate(seed, trial, estimators::CalibrationModel(truth),

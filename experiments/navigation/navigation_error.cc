@@ -25,7 +25,7 @@ struct OutputError {
 };
 
 OutputError FirstOrderOutputError(const ParamVector& dxi, const Vector3d& x) {
-  const estimators::ForwardJacobianMatrix j =
+  const estimators::ParamJacobian j =
       estimators::CalibrationModel().ForwardJacobian(x);
   OutputError e;
   e.scale_factor =

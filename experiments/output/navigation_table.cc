@@ -14,13 +14,6 @@ constexpr std::string_view kColumns[] = {
     "mean_m",   "rms_m",      "rms_ci_low_m", "rms_ci_high_m", "p5_m",
     "p50_m",    "p95_m",      "p99_m"};
 
-std::string Short(const std::optional<double>& v) {
-  if (!v) return "–";
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.3g", *v);
-  return buffer;
-}
-
 // The row of (scenario, duration, calibrated, quantity) in BuildNavigationRows' order.
 const NavigationRow& RowOf(const NavigationPlan& plan,
                            const std::vector<NavigationRow>& rows, std::size_t s,
@@ -115,10 +108,10 @@ std::string RenderNavigationSection(const NavigationPlan& plan,
         }
       }
       const NavigationRow& top = RowOf(plan, rows, sc, d, true, largest);
-      s << "| " << FormatNumber(plan.durations_s[d]) << " | " << Short(raw.rms_m) << " | "
-        << Short(raw.quantile_m[3]) << " | " << Short(raw_eq1.rms_m) << " | "
-        << Short(cal.rms_m) << " | " << Short(cal.quantile_m[3]) << " | "
-        << Short(eq1.rms_m) << " | " << top.quantity << " (" << Short(top.rms_m)
+      s << "| " << FormatNumber(plan.durations_s[d]) << " | " << ThreeDigits(raw.rms_m) << " | "
+        << ThreeDigits(raw.quantile_m[3]) << " | " << ThreeDigits(raw_eq1.rms_m) << " | "
+        << ThreeDigits(cal.rms_m) << " | " << ThreeDigits(cal.quantile_m[3]) << " | "
+        << ThreeDigits(eq1.rms_m) << " | " << top.quantity << " (" << ThreeDigits(top.rms_m)
         << ") |\n";
     }
   }

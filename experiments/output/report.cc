@@ -5,6 +5,7 @@
 #include <sstream>
 #include <utility>
 
+#include "estimators/base/number_format.h"
 #include "estimators/solvers/method.h"
 #include "experiments/output/build_info.h"
 #include "sim/mean_covariance.h"
@@ -15,13 +16,6 @@ namespace {
 std::string Cell(const std::optional<double>& value) {
   const std::string s = FormatNumber(value);
   return s.empty() ? "–" : s;
-}
-
-std::string Pct(const std::optional<double>& value) {
-  if (!value) return "–";
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.3g", *value);
-  return buffer;
 }
 
 // The rig's errors in the study file's units, "" for the ideal rig.
@@ -111,13 +105,13 @@ void SensorTable(std::ostringstream& s, const std::vector<SummaryRow>& rows,
     const bool unobservable = r.bound.observability == Observability::kUnobservable;
     s << "| " << r.bound.label.parameter << (unidentifiable ? " †" : "") << " | "
       << r.bound.label.axis << " | " << Cell(r.bound.true_value) << " | "
-      << r.bound.label.unit << " | " << Pct(r.relative_rms_pct) << " | "
-      << Pct(r.relative_rms_ci_low_pct) << " – " << Pct(r.relative_rms_ci_high_pct)
-      << " | " << (unobservable ? "unobservable" : Pct(r.bound.relative_crlb_pct))
-      << " | " << Pct(r.rms_to_crlb) << " | " << Pct(bias_ratio) << " |";
+      << r.bound.label.unit << " | " << ThreeDigits(r.relative_rms_pct) << " | "
+      << ThreeDigits(r.relative_rms_ci_low_pct) << " – " << ThreeDigits(r.relative_rms_ci_high_pct)
+      << " | " << (unobservable ? "unobservable" : ThreeDigits(r.bound.relative_crlb_pct))
+      << " | " << ThreeDigits(r.rms_to_crlb) << " | " << ThreeDigits(bias_ratio) << " |";
     if (correlated) {
-      s << " " << Pct(r.bound.relative_crlb_full_noise_pct) << " | "
-        << Pct(r.rms_to_crlb_full_noise) << " |";
+      s << " " << ThreeDigits(r.bound.relative_crlb_full_noise_pct) << " | "
+        << ThreeDigits(r.rms_to_crlb_full_noise) << " |";
     }
     s << "\n";
   }
@@ -144,10 +138,10 @@ void PopulationTable(std::ostringstream& s, const std::vector<SummaryRow>& rows,
     ++j;
     s << "| " << r.bound.label.parameter << " | " << r.bound.label.axis << " | "
       << Cell(r.bound.true_value) << " | " << Cell(sd) << " | " << r.bound.label.unit
-      << " | " << Pct(r.bias) << " | " << Pct(r.rms_error) << " | " << Pct(r.rms_ci_low)
-      << " – " << Pct(r.rms_ci_high) << " | " << Pct(r.bound.crlb_std) << " | "
-      << Pct(r.rms_to_crlb) << " | " << Pct(r.abs_error_quantile[0]) << " | "
-      << Pct(r.abs_error_quantile[2]) << " | " << Pct(r.abs_error_max) << " |\n";
+      << " | " << ThreeDigits(r.bias) << " | " << ThreeDigits(r.rms_error) << " | " << ThreeDigits(r.rms_ci_low)
+      << " – " << ThreeDigits(r.rms_ci_high) << " | " << ThreeDigits(r.bound.crlb_std) << " | "
+      << ThreeDigits(r.rms_to_crlb) << " | " << ThreeDigits(r.abs_error_quantile[0]) << " | "
+      << ThreeDigits(r.abs_error_quantile[2]) << " | " << ThreeDigits(r.abs_error_max) << " |\n";
   }
 }
 
@@ -163,14 +157,14 @@ void YieldTable(std::ostringstream& s, const std::vector<SummaryRow>& rows,
   for (const SummaryRow& r : rows) {
     if (r.bound.sensor != name || !r.spec) continue;
     s << "| " << r.bound.label.parameter << " | " << r.bound.label.axis << " | "
-      << Cell(r.spec) << " | " << r.bound.label.unit << " | " << Pct(r.yield_pct) << " | "
-      << Pct(r.yield_ci_low_pct) << " – " << Pct(r.yield_ci_high_pct) << " |\n";
+      << Cell(r.spec) << " | " << r.bound.label.unit << " | " << ThreeDigits(r.yield_pct) << " | "
+      << ThreeDigits(r.yield_ci_low_pct) << " – " << ThreeDigits(r.yield_ci_high_pct) << " |\n";
   }
   const std::int64_t trials = acc.ok() + acc.failed();
   if (trials == 0) return;
   const Yield all = BinomialYield(acc.all_within_spec, trials);
-  s << "| **all limited** | | | | **" << Pct(all.pct) << "** | " << Pct(all.ci_low_pct)
-    << " – " << Pct(all.ci_high_pct) << " |\n";
+  s << "| **all limited** | | | | **" << ThreeDigits(all.pct) << "** | " << ThreeDigits(all.ci_low_pct)
+    << " – " << ThreeDigits(all.ci_high_pct) << " |\n";
 }
 
 }  // namespace
@@ -226,8 +220,8 @@ std::string KeyParameterCells(const std::vector<SummaryRow>& rows,
     for (const SummaryRow& r : rows) {
       if (r.bound.sensor == sensor && r.bound.label.parameter == parameter &&
           r.bound.label.axis == axis) {
-        cells.append(" | ").append(Pct(r.relative_rms_pct));
-        cells.append(" (").append(Pct(r.bound.relative_crlb_pct)).append(")");
+        cells.append(" | ").append(ThreeDigits(r.relative_rms_pct));
+        cells.append(" (").append(ThreeDigits(r.bound.relative_crlb_pct)).append(")");
       }
     }
   }
@@ -308,9 +302,9 @@ std::string RenderCrlbTable(const StudyConfig& config, const std::vector<CrlbRow
                      {FormatNumber(r.true_value), 12},
                      {std::string(r.label.unit), 4},
                      {Cell(r.crlb_std), 14},
-                     {Pct(r.relative_crlb_pct), 10},
+                     {ThreeDigits(r.relative_crlb_pct), 10},
                      {Cell(r.crlb_full_noise_std), 14},
-                     {Pct(r.relative_crlb_full_noise_pct), 10},
+                     {ThreeDigits(r.relative_crlb_full_noise_pct), 10},
                      {std::string(ObservabilityName(r.observability)), 0}});
   }
   s << "\nDesign scores (scaled information, estimators/design/design_scores.h; A "

@@ -11,7 +11,7 @@ add_library(mpcal_studies
   sensor_setup.cc
   study_bound.cc
   study_order.cc
-  study_run.cc
+  point_runner.cc
   study_shard.cc
   study_tables.cc
 )

@@ -3,7 +3,7 @@
 // statistics of the trials done, also when interrupted), report.md, manifest.json,
 // and with write_trials trials.csv.
 
-#include "experiments/studies/study_run.h"
+#include "experiments/studies/point_runner.h"
 
 namespace mpcal::experiments {
 

@@ -11,7 +11,7 @@
 // Outputs: summary.csv and trials.csv with leading columns <key> and (with
 // sweep.methods) method, report.md, manifest.json.
 
-#include "experiments/studies/study_run.h"
+#include "experiments/studies/point_runner.h"
 
 namespace mpcal::experiments {
 

@@ -9,7 +9,7 @@
 // Outputs: summary.csv (a leading position_set column), criteria.csv,
 // directions.csv (for the figure), trials.csv, report.md, manifest.json.
 
-#include "experiments/studies/study_run.h"
+#include "experiments/studies/point_runner.h"
 
 namespace mpcal::experiments {
 

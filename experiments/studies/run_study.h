@@ -1,7 +1,7 @@
 #pragma once
 // `mpcal run`: a study of any kind, by its kind (the variant of StudyConfig).
 
-#include "experiments/studies/study_run.h"
+#include "experiments/studies/point_runner.h"
 
 namespace mpcal::experiments {
 

@@ -13,7 +13,7 @@
 
 #include <cstdint>
 
-#include "experiments/studies/study_run.h"
+#include "experiments/studies/point_runner.h"
 
 namespace mpcal::experiments {
 

@@ -11,7 +11,7 @@
 
 #include "estimators/base/config_error.h"
 #include "experiments/output/shard_file.h"
-#include "experiments/studies/study_run.h"
+#include "experiments/studies/point_runner.h"
 
 namespace mpcal::experiments {
 

@@ -17,7 +17,7 @@
 #include <span>
 #include <string_view>
 
-#include "experiments/studies/study_run.h"
+#include "experiments/studies/point_runner.h"
 
 namespace mpcal::experiments {
 

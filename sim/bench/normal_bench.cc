@@ -51,7 +51,7 @@ void GenerateTrials(benchmark::State& state, const GeneratorOptions& options) {
   const Generator generator(options);
   GeneratorWorkspace workspace;
   std::vector<estimators::StaticObservation> out(
-      static_cast<std::size_t>(generator.num_positions()));
+      static_cast<std::size_t>(generator.num_visits()));
   std::uint64_t trial = 0;
   for (auto _ : state) {
     generator.Generate(1, trial++, out, workspace);

@@ -71,7 +71,7 @@ mpcal_add_test(studies_tests
     studies/previous_release_test.cc
     studies/sample_size_sweep_test.cc
     studies/sensor_setup_test.cc
-    studies/study_run_test.cc
+    studies/point_runner_test.cc
     studies/study_order_test.cc
     studies/study_shard_test.cc
     studies/study_tables_test.cc

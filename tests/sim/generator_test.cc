@@ -59,7 +59,7 @@ GeneratorOptions Options(NoiseGeneration mode, double sigma, int samples) {
 
 std::vector<StaticObservation> Trial(const Generator& g, std::uint64_t seed,
                                      std::uint64_t trial, GeneratorWorkspace& ws) {
-  std::vector<StaticObservation> out(static_cast<std::size_t>(g.num_positions()));
+  std::vector<StaticObservation> out(static_cast<std::size_t>(g.num_visits()));
   g.Generate(seed, trial, out, ws);
   return out;
 }
@@ -190,7 +190,7 @@ TEST(GeneratorTest, ACancelFlagStopsRawGenerationAndChangesNoBit) {
   std::atomic<bool> cancel{true};
   GeneratorWorkspace cancelled;
   cancelled.cancel = &cancel;
-  std::vector<StaticObservation> out(static_cast<std::size_t>(raw.num_positions()));
+  std::vector<StaticObservation> out(static_cast<std::size_t>(raw.num_visits()));
   EXPECT_THROW(raw.Generate(3, 1, out, cancelled), GenerationCancelled);
   const Generator aggregate(Options(NoiseGeneration::kAggregate, 0.1, 100000));
   GeneratorWorkspace plain;
@@ -215,7 +215,7 @@ TEST(GeneratorTest, ATrialsOwnTruthKeepsTheNoiseBits) {
       }
       const Generator g(o);
       GeneratorWorkspace ws;
-      std::vector<StaticObservation> own(static_cast<std::size_t>(g.num_positions()));
+      std::vector<StaticObservation> own(static_cast<std::size_t>(g.num_visits()));
       g.Generate(4, 9, o.truth.model, own, ws);
       EXPECT_TRUE(SameBits(own, Trial(g, 4, 9, ws))) << drift;
       if (drift) continue;  // with the rig, the true inputs are drawn: compared above
@@ -279,7 +279,7 @@ TEST(GeneratorTest, WarmTrialLoopDoesNotAllocateWithRigErrors) {
              .rate_jitter_sigma = 1e-4,
              .latitude_rad = 0.98};
     const Generator g(o);
-    ASSERT_EQ(g.num_positions(), 52);
+    ASSERT_EQ(g.num_visits(), 52);
     GeneratorWorkspace ws;
     std::vector<StaticObservation> out(52);
     g.Generate(1, 0, out, ws);  // warms the workspace

@@ -243,7 +243,7 @@ struct PositionStats {
 
 PositionStats Collect(const GeneratorOptions& options, int trials) {
   const Generator g(options);
-  const int p = g.num_positions();
+  const int p = g.num_visits();
   std::vector<Eigen::Vector3d> mu;
   for (const Eigen::Vector3d& u : options.positions.directions) {
     mu.push_back(options.truth.model.Forward(options.reference * u));
@@ -387,7 +387,7 @@ TEST(AggregateVsRawTest, AllProcessesWithACountPerPosition) {
 std::vector<StaticObservation> Trial(const Generator& g, std::uint64_t seed,
                                      std::uint64_t trial) {
   GeneratorWorkspace ws;
-  std::vector<StaticObservation> out(static_cast<std::size_t>(g.num_positions()));
+  std::vector<StaticObservation> out(static_cast<std::size_t>(g.num_visits()));
   g.Generate(seed, trial, out, ws);
   return out;
 }

@@ -284,7 +284,7 @@ Estimate Calibrate(Method method, RigErrors errors, std::uint64_t trial = 0) {
   o.samples_per_position = kSamples;
   o.sample_rate_hz = kFs;
   const Generator g(o);
-  std::vector<StaticObservation> obs(static_cast<std::size_t>(g.num_positions()));
+  std::vector<StaticObservation> obs(static_cast<std::size_t>(g.num_visits()));
   GeneratorWorkspace ws;
   g.Generate(3, trial, obs, ws);
   for (StaticObservation& ob : obs) ob.sigma = 1e-3 * kDeg;

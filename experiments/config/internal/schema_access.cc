@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "estimators/base/number_format.h"
 #include "estimators/base/number_text.h"
 
 namespace mpcal::experiments::schema {
@@ -58,12 +59,7 @@ std::string WithinReferenceMessage(const SensorStudyConfig& sensor, double min,
   const bool acc = sensor.kind == sim::SensorKind::kAccelerometer;
   const double k = std::abs(sensor.reference) * (acc ? MpsToMilliG(1.0) : RadToDeg(1.0));
   // The ends as a person reads them (3 digits: the limits are orders of magnitude).
-  const auto rounded = [](double x) {
-    char text[32];
-    std::snprintf(text, sizeof text, "%.3g", x);
-    return std::string(text);
-  };
-  return "must be within [" + rounded(min * k) + ", " + rounded(max * k) + "] (" +
+  return "must be within [" + ThreeDigits(min * k) + ", " + ThreeDigits(max * k) + "] (" +
          NumberText(min) + " to " + NumberText(max) + " times " +
          (acc ? "gravity_mps2" : "turntable_rate_dps") +
          "): beyond, the bound and the fits are not computed in double precision";

@@ -4,7 +4,7 @@
 // signal comes right after the first of 39 blocks (about 0.1 s into a run of a
 // second or more), so the run cannot have finished; the resume logic at any point of
 // every study kind is tested in process, without timing, in
-// tests/experiments/studies/study_run_test.cc.
+// tests/experiments/studies/point_runner_test.cc.
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>

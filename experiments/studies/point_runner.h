@@ -1,5 +1,6 @@
 #pragma once
-// Running a study: its design points through the Monte Carlo engine
+// Running a study's points (run_study.h dispatches each kind here): its design
+// points through the Monte Carlo engine
 // (engine/monte_carlo.h), with everything around them that every study kind shares:
 // the bound of each point checked before the first trial, trials.csv, the progress
 // bar, checkpoint.json while the run is unfinished and --resume from it (for every

@@ -5,7 +5,7 @@
 // bytes of an uninterrupted one. After a stop, the blocks in flight still finish:
 // with 2 threads at most 4 * 2 + 4 + 2 * 2 = 16 blocks of 64 trials, 1024 trials
 // (block_engine.h); every stop below leaves more than that to do.
-#include "experiments/studies/study_run.h"
+#include "experiments/studies/point_runner.h"
 
 #include <gtest/gtest.h>
 
@@ -48,7 +48,7 @@ RunStudyOptions Options(const fs::path& dir) {
   return o;
 }
 
-// BlockSizeFor: trials of 2^24 samples' work per block, 1 to 256 (study_run.h).
+// BlockSizeFor: trials of 2^24 samples' work per block, 1 to 256 (point_runner.h).
 TEST(BlockSizeFor, LongTrialsGetSmallBlocks) {
   const auto study = [](const std::string& design, const std::string& noise,
                         bool both_sensors) {

@@ -1,4 +1,4 @@
-#include "experiments/studies/study_run.h"
+#include "experiments/studies/point_runner.h"
 
 #include <algorithm>
 #include <chrono>
