@@ -119,10 +119,7 @@ struct Rows {
                       },
                   .get = [](const StudyConfig& s) -> KeyValue {
                     const SensorStudyConfig* sensor = FindSensor(s, K);
-                    if (sensor == nullptr ||
-                        sensor->weighting == experiments::Weighting::kDiagonal) {
-                      return std::nullopt;
-                    }
+                    if (sensor == nullptr) return std::nullopt;
                     return std::string(schema::NameOf(
                         sensor->weighting,
                         std::span<const Choice<experiments::Weighting>>(kWeightings)));
@@ -385,7 +382,7 @@ constexpr KeySchema kAccelerometerKeys[] = {
                  const SensorStudyConfig* sensor =
                      FindSensor(s, SensorKind::kAccelerometer);
                  if (sensor == nullptr) return std::nullopt;
-                 return UnlessDefault(sensor->reference, kStandardGravityMps2);
+                 return KeyValue(sensor->reference);
                }}},
     Accelerometer::Truth<estimators::kSfX>("scale_factor", kScaleFactor),
     Accelerometer::Truth<estimators::kBiasX>("bias_mg", config_yaml::kAnyFinite),

@@ -233,31 +233,23 @@ constexpr KeySchema kSweepKeys[] = {
 // ---------------------------------------------------------------------------------
 // log: `mpcal simulate-log` (config/log_settings.h)
 
-const LogSettings kLogDefaults{};
-
 constexpr NumberRule kJitter{[](double x) { return x >= 0.0 && x <= 0.45; },
                              "must be in [0, 0.45] (a fraction of the sample period)"};
 
 constexpr KeySchema kLogKeys[] = {
     {.name = "initial_static_s",
      .required = false,
-     .value = {.rule = schema::kNonNegative,
-               .set = [](StudyConfig& s,
-                         const SettingValue& v) { s.log.initial_static_s = Number(v); },
-               .get =
-                   [](const StudyConfig& s) {
-                     return UnlessDefault(s.log.initial_static_s,
-                                          kLogDefaults.initial_static_s);
-                   }}},
+     .value = {
+         .rule = schema::kNonNegative,
+         .set = [](StudyConfig& s,
+                   const SettingValue& v) { s.log.initial_static_s = Number(v); },
+         .get = [](const StudyConfig& s) { return KeyValue(s.log.initial_static_s); }}},
     {.name = "motion_s",
      .required = false,
      .value = {
          .rule = schema::kPositive,
          .set = [](StudyConfig& s, const SettingValue& v) { s.log.motion_s = Number(v); },
-         .get =
-             [](const StudyConfig& s) {
-               return UnlessDefault(s.log.motion_s, kLogDefaults.motion_s);
-             }}},
+         .get = [](const StudyConfig& s) { return KeyValue(s.log.motion_s); }}},
     {.name = "handheld_deg",
      .required = false,
      .value = {
@@ -267,7 +259,7 @@ constexpr KeySchema kLogKeys[] = {
                    const SettingValue& v) { s.log.handheld_rad = DegToRad(Number(v)); },
          .get =
              [](const StudyConfig& s) {
-               return UnlessDefault(FromSi(schema::kDegrees, s.log.handheld_rad), 0.0);
+               return KeyValue(FromSi(schema::kDegrees, s.log.handheld_rad));
              }}},
     {.name = "twist_deg",
      .required = false,
@@ -278,18 +270,15 @@ constexpr KeySchema kLogKeys[] = {
                    const SettingValue& v) { s.log.twist_rad = DegToRad(Number(v)); },
          .get =
              [](const StudyConfig& s) {
-               return UnlessDefault(FromSi(schema::kDegrees, s.log.twist_rad), 0.0);
+               return KeyValue(FromSi(schema::kDegrees, s.log.twist_rad));
              }}},
     {.name = "timestamp_jitter",
      .required = false,
-     .value = {.rule = kJitter,
-               .set = [](StudyConfig& s,
-                         const SettingValue& v) { s.log.timestamp_jitter = Number(v); },
-               .get =
-                   [](const StudyConfig& s) {
-                     return UnlessDefault(s.log.timestamp_jitter,
-                                          kLogDefaults.timestamp_jitter);
-                   }}},
+     .value = {
+         .rule = kJitter,
+         .set = [](StudyConfig& s,
+                   const SettingValue& v) { s.log.timestamp_jitter = Number(v); },
+         .get = [](const StudyConfig& s) { return KeyValue(s.log.timestamp_jitter); }}},
     {.name = "adc_offset_counts",
      .required = false,
      .value = {.set = [](StudyConfig& s,
@@ -324,8 +313,6 @@ constexpr KeySchema kLogKeys[] = {
 // ---------------------------------------------------------------------------------
 // navigation (config/navigation_settings.h)
 
-const NavigationSettings kNavigationDefaults{};
-
 NavigationSettings& Navigation(StudyConfig& study) {
   if (!study.navigation) study.navigation.emplace();
   return *study.navigation;
@@ -353,8 +340,7 @@ constexpr ValueSpec NavigationAngle(NumberRule rule) {
                 const SettingValue& v) { Navigation(s).*kField = DegToRad(Number(v)); },
       .get = [](const StudyConfig& s) -> KeyValue {
         if (!s.navigation) return std::nullopt;
-        return UnlessDefault(FromSi(schema::kDegrees, *s.navigation.*kField),
-                             FromSi(schema::kDegrees, kNavigationDefaults.*kField));
+        return FromSi(schema::kDegrees, *s.navigation.*kField);
       }};
 }
 
@@ -378,8 +364,7 @@ constexpr KeySchema kNavigationKeys[] = {
                          const SettingValue& v) { Navigation(s).speed_mps = Number(v); },
                .get = [](const StudyConfig& s) -> KeyValue {
                  if (!s.navigation) return std::nullopt;
-                 return UnlessDefault(s.navigation->speed_mps,
-                                      kNavigationDefaults.speed_mps);
+                 return KeyValue(s.navigation->speed_mps);
                }}},
     {.name = "turn_deg",
      .required = false,
@@ -397,8 +382,6 @@ constexpr KeySchema kNavigationKeys[] = {
 
 // ---------------------------------------------------------------------------------
 // the top level
-
-const StudyConfig kStudyDefaults{};
 
 constexpr KeySchema kStudyKeys[] = {
     {.name = "study",
@@ -500,40 +483,27 @@ constexpr KeySchema kStudyKeys[] = {
      .value = {
          .rule = schema::kNonNegative,
          .set = [](StudyConfig& s, const SettingValue& v) { s.transition_s = Number(v); },
-         .get =
-             [](const StudyConfig& s) {
-               return UnlessDefault(s.transition_s, kStudyDefaults.transition_s);
-             }}},
+         .get = [](const StudyConfig& s) { return KeyValue(s.transition_s); }}},
     {.name = "write_trials",
      .required = false,
      .value = {.type = ValueType::kBool,
                .set = [](StudyConfig& s,
                          const SettingValue& v) { s.write_trials = schema::Bool(v); },
-               .get =
-                   [](const StudyConfig& s) {
-                     return UnlessDefault(s.write_trials, kStudyDefaults.write_trials);
-                   }}},
+               .get = [](const StudyConfig& s) { return KeyValue(s.write_trials); }}},
     {.name = "allow_unidentifiable",
      .required = false,
      .value = {
          .type = ValueType::kBool,
          .set = [](StudyConfig& s,
                    const SettingValue& v) { s.allow_unidentifiable = schema::Bool(v); },
-         .get =
-             [](const StudyConfig& s) {
-               return UnlessDefault(s.allow_unidentifiable,
-                                    kStudyDefaults.allow_unidentifiable);
-             }}},
+         .get = [](const StudyConfig& s) { return KeyValue(s.allow_unidentifiable); }}},
     {.name = "max_failure_fraction",
      .required = false,
-     .value = {.rule = kFraction,
-               .set = [](StudyConfig& s,
-                         const SettingValue& v) { s.max_failure_fraction = Number(v); },
-               .get =
-                   [](const StudyConfig& s) {
-                     return UnlessDefault(s.max_failure_fraction,
-                                          kStudyDefaults.max_failure_fraction);
-                   }}},
+     .value = {
+         .rule = kFraction,
+         .set = [](StudyConfig& s,
+                   const SettingValue& v) { s.max_failure_fraction = Number(v); },
+         .get = [](const StudyConfig& s) { return KeyValue(s.max_failure_fraction); }}},
     {.name = "sweep", .required = false, .children = kSweepKeys},
     {.name = "log", .required = false, .children = kLogKeys},
     {.name = "navigation", .required = false, .children = kNavigationKeys},

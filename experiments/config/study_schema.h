@@ -45,7 +45,8 @@ struct Unit {
 };
 
 // The value of a key, as StudyConfig holds it, in the key's unit; nullopt when the
-// study has none (an absent section or sensor, an optional key at its default).
+// study has none (an absent section or sensor; an optional key whose value means
+// "off": a noise process of 0, the ideal rig, no spec).
 using KeyValue = std::optional<SettingValue>;
 
 struct ValueSpec {

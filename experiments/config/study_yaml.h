@@ -27,10 +27,12 @@ StudyConfig ParseStudyConfig(const std::string& yaml_text, std::string_view sour
                              const std::vector<std::string>& overrides = {},
                              const StudyPatch& settings = {});
 
-// The study as a study file, every key the schema's: required keys always, optional
-// ones where they differ from their default, numbers in each key's unit with every
-// digit they need to read back as the same value; `comment`'s lines first, as '#'
-// lines. A person reads it, and ParseStudyConfig gives the same study again.
+// The study as a study file, resolved: every key the study holds a value of, its
+// defaults written out (transition_s: 0, the log's motion, weighting: diagonal),
+// leaving out only what is off or absent (a noise process of 0, the ideal rig, an
+// absent section, a spec not given); numbers in each key's unit with the fewest
+// digits that read back as the same value; `comment`'s lines first, as '#' lines. A
+// person reads it, and ParseStudyConfig gives the same study again.
 std::string WriteStudyYaml(const StudyConfig& study, std::string_view comment = "");
 
 // The value a user wrote for `key` (YAML text, as a --set value or a sweep value)

@@ -121,7 +121,6 @@ gyroscope:
       "sweep.keys",
       "sweep.values",
       "sweep.methods",
-      "gyroscope.weighting",
       "gyroscope.frame_rotation_deg",
       "accelerometer.noise.white_density_mg_per_sqrt_hz",
       "gyroscope.noise.white_sigma_dps"};
