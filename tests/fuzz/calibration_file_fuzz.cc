@@ -25,7 +25,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                    problem.c_str());
       std::abort();
     }
-  } catch (const ex::ConfigError&) {
+  } catch (const mpcal::ConfigError&) {
     // Rejected with a message: the expected outcome for most inputs.
   }
   return 0;

@@ -46,7 +46,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     FailIf(ex::fuzzing::UserIntervalsProblem(
                ex::ParseUserIntervals(text, ex::fuzzing::kFuzzSource)),
            "ParseUserIntervals");
-  } catch (const ex::ConfigError&) {
+  } catch (const mpcal::ConfigError&) {
     // Rejected with a message.
   }
   return 0;

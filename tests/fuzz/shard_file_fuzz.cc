@@ -27,7 +27,7 @@ void CheckOne(const std::string& bytes) {
                    problem.c_str());
       std::abort();
     }
-  } catch (const ex::ConfigError&) {
+  } catch (const mpcal::ConfigError&) {
     // Rejected with a message: the expected outcome for most inputs.
   }
 }
