@@ -1,7 +1,9 @@
 # One test program per sub-folder of experiments/, mirroring it; the shared helpers
-# (study snippets, temporary folders, reading files) are a small library.
-add_library(mpcal_experiments_test_files STATIC test_files.cc)
+# (study snippets, temporary folders, reading files, replaying fuzz inputs) are a
+# small library.
+add_library(mpcal_experiments_test_files STATIC fuzz_inputs.cc test_files.cc)
 target_include_directories(mpcal_experiments_test_files PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(mpcal_experiments_test_files PUBLIC GTest::gtest)
 target_compile_definitions(mpcal_experiments_test_files PUBLIC
   MPCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

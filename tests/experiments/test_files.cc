@@ -2,10 +2,8 @@
 
 #include <unistd.h>
 
-#include <algorithm>
 #include <fstream>
 #include <sstream>
-#include <stdexcept>
 #include <system_error>
 #include <utility>
 
@@ -43,25 +41,6 @@ std::string ReadFile(const std::filesystem::path& path) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
-}
-
-std::vector<std::filesystem::path> FuzzInputs(
-    std::string_view target, std::initializer_list<std::string_view> kinds) {
-  namespace fs = std::filesystem;
-  std::vector<fs::path> files;
-  for (const std::string_view kind : kinds) {
-    const fs::path dir = fs::path(MPCAL_SOURCE_DIR) / "tests/fuzz" / kind / target;
-    if (!fs::is_directory(dir)) {
-      throw std::runtime_error("no fuzz inputs folder " + dir.string());
-    }
-    for (const fs::directory_entry& entry : fs::directory_iterator(dir)) {
-      if (entry.is_regular_file() && entry.path().filename() != "README.md") {
-        files.push_back(entry.path());
-      }
-    }
-  }
-  std::sort(files.begin(), files.end());
-  return files;
 }
 
 std::vector<std::string> Lines(const std::string& text) {

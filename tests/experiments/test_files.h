@@ -46,13 +46,6 @@ std::vector<std::string> EveryStudyKind(std::string_view header, int trials);
 // The bytes of the file at `path` (empty if it cannot be opened).
 std::string ReadFile(const std::filesystem::path& path);
 
-// The inputs of the fuzz target `target` in tests/fuzz/<kind>/<target>/ for each of
-// `kinds` ("corpus": the seeds, "regressions": every input it failed on), sorted; a
-// README is not an input. Throws std::runtime_error for a missing folder.
-std::vector<std::filesystem::path> FuzzInputs(
-    std::string_view target,
-    std::initializer_list<std::string_view> kinds = {"corpus", "regressions"});
-
 // The lines of `text`, without their ends.
 std::vector<std::string> Lines(const std::string& text);
 // The comma-separated cells of one CSV line (no quoting), a trailing empty one

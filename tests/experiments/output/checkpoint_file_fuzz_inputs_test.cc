@@ -1,4 +1,4 @@
-// Replays checkpoint_file_fuzz's inputs in the normal suite, under any compiler: the
+// Replays checkpoint_file_fuzz's inputs in the normal suite (fuzz_inputs.h): the
 // seed corpus (tests/fuzz/corpus/checkpoint_file/) and every input the fuzzer ever
 // failed on (tests/fuzz/regressions/checkpoint_file/), through the target's own code
 // (tests/fuzz/checkpoint_file_checks.h): each input as it is and with its payload's
@@ -6,15 +6,12 @@
 
 #include <gtest/gtest.h>
 
-#include <algorithm>
-#include <exception>
 #include <filesystem>
 #include <optional>
 #include <string>
-#include <vector>
 
-#include "estimators/base/config_error.h"
 #include "experiments/output/checkpoint_file.h"
+#include "tests/experiments/fuzz_inputs.h"
 #include "tests/experiments/test_files.h"
 #include "tests/fuzz/checkpoint_file_checks.h"
 
@@ -24,25 +21,13 @@ namespace {
 namespace fs = std::filesystem;
 
 // "" for a valid checkpoint or a ConfigError; else what went wrong.
-std::string OutcomeOf(const std::string& text) {
-  try {
-    return fuzzing::CheckpointProblem(ParseCheckpoint(text, "<fuzz>"), text);
-  } catch (const ConfigError&) {
-    return "";
-  } catch (const std::exception& e) {
-    return std::string("an exception other than ConfigError: ") + e.what();
-  } catch (...) {
-    return "an exception not derived from std::exception";
-  }
+std::string CheckpointProblemOf(const std::string& text) {
+  return testing::ProblemOf(
+      [&] { return fuzzing::CheckpointProblem(ParseCheckpoint(text, "<fuzz>"), text); });
 }
 
 bool Accepted(const std::string& text) {
-  try {
-    ParseCheckpoint(text, "<fuzz>");
-    return true;
-  } catch (const ConfigError&) {
-    return false;
-  }
+  return testing::Accepts([&] { ParseCheckpoint(text, "<fuzz>"); });
 }
 
 // The seeds reach both outcomes as they are: the checkpoints interrupted runs wrote
@@ -70,15 +55,12 @@ TEST(CheckpointFileFuzzInputs, TheSeedCorpusHasValidAndInvalidCheckpoints) {
 }
 
 TEST(CheckpointFileFuzzInputs, EveryInputGivesAValidCheckpointOrAConfigError) {
-  const std::vector<fs::path> files = testing::FuzzInputs("checkpoint_file");
-  ASSERT_FALSE(files.empty()) << "no input replayed: the seed corpus is missing";
-  for (const fs::path& file : files) {
-    const std::string text = testing::ReadFile(file);
-    EXPECT_EQ(OutcomeOf(text), "") << file;
+  testing::ForEachFuzzInput("checkpoint_file", [](const std::string& text) {
+    EXPECT_EQ(CheckpointProblemOf(text), "");
     if (const std::optional<std::string> stamped = fuzzing::WithMatchingChecksum(text)) {
-      EXPECT_EQ(OutcomeOf(*stamped), "") << file << " with its payload's checksum";
+      EXPECT_EQ(CheckpointProblemOf(*stamped), "") << "with its payload's checksum";
     }
-  }
+  });
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-// Replays shard_file_fuzz's inputs in the normal suite, under any compiler: the seed
+// Replays shard_file_fuzz's inputs in the normal suite (fuzz_inputs.h): the seed
 // corpus (tests/fuzz/corpus/shard_file/) and every input the fuzzer ever failed on
 // (tests/fuzz/regressions/shard_file/), through the target's own code
 // (tests/fuzz/shard_file_checks.h): each input as it is and with its trailer's
@@ -8,7 +8,6 @@
 
 #include <cstdint>
 #include <cstring>
-#include <exception>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -16,6 +15,7 @@
 #include "estimators/base/config_error.h"
 #include "experiments/engine/block_codec.h"
 #include "experiments/output/shard_file.h"
+#include "tests/experiments/fuzz_inputs.h"
 #include "tests/experiments/test_files.h"
 #include "tests/fuzz/shard_file_checks.h"
 
@@ -25,16 +25,9 @@ namespace {
 namespace fs = std::filesystem;
 
 // "" for a valid shard or a ConfigError; else what went wrong.
-std::string OutcomeOf(const std::string& bytes) {
-  try {
-    return fuzzing::ShardProblem(ParseShard(bytes, "<fuzz>"));
-  } catch (const ConfigError&) {
-    return "";
-  } catch (const std::exception& e) {
-    return std::string("an exception other than ConfigError: ") + e.what();
-  } catch (...) {
-    return "an exception not derived from std::exception";
-  }
+std::string ShardProblemOf(const std::string& bytes) {
+  return testing::ProblemOf(
+      [&] { return fuzzing::ShardProblem(ParseShard(bytes, "<fuzz>")); });
 }
 
 // The word a shard's first block begins with: the format version, or a sensor word
@@ -104,14 +97,11 @@ TEST(ShardFileFuzzInputs, TheRepairedChecksumTakesAnEditPastTheTrailer) {
 }
 
 TEST(ShardFileFuzzInputs, EveryInputGivesAValidShardOrAConfigError) {
-  const std::vector<fs::path> files = testing::FuzzInputs("shard_file");
-  ASSERT_FALSE(files.empty()) << "no input replayed: the seed corpus is missing";
-  for (const fs::path& file : files) {
-    const std::string bytes = testing::ReadFile(file);
-    EXPECT_EQ(OutcomeOf(bytes), "") << file;
-    EXPECT_EQ(OutcomeOf(fuzzing::WithShardChecksum(bytes)), "")
-        << file << " with its trailer's checksum repaired";
-  }
+  testing::ForEachFuzzInput("shard_file", [](const std::string& bytes) {
+    EXPECT_EQ(ShardProblemOf(bytes), "");
+    EXPECT_EQ(ShardProblemOf(fuzzing::WithShardChecksum(bytes)), "")
+        << "with its trailer's checksum repaired";
+  });
 }
 
 }  // namespace
