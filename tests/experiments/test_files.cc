@@ -15,6 +15,22 @@ std::string Concat(std::initializer_list<std::string_view> parts) {
   return text;
 }
 
+std::string LogGyroscopeYaml(std::string_view method) {
+  return Concat({"gyroscope:\n  method: ", method,
+                 "\n  turntable_rate_dps: 30.0\n"
+                 "  scale_factor: [0.002, 0.003, -0.002]\n"
+                 "  bias_dps: [0.3, -0.2, 0.1]\n"
+                 "  nonorthogonality_deg: [0.03, 0.05, -0.04]\n"
+                 "  noise: { white_sigma_dps: 0.60 }\n"});
+}
+
+std::string Table1Header(std::string_view name, int trials, int seed) {
+  return Concat({"study: monte_carlo\nname: ", name, "\ntrials: ", std::to_string(trials),
+                 "\nseed: ", std::to_string(seed),
+                 "\nnoise_generation: aggregate\npositions: cube26\n"
+                 "samples_per_position: 4100\nsample_rate_hz: 819.2\n"});
+}
+
 std::vector<std::string> EveryStudyKind(std::string_view header, int trials) {
   const std::string n = std::to_string(trials);
   const std::string twice = std::to_string(2 * trials);

@@ -32,9 +32,30 @@ inline constexpr char kGyroscopeYaml[] = R"(gyroscope:
   noise: { white_sigma_dps: 0.60 }
 )";
 
+// The sensors of the simulated recordings (experiments/configs/log_handheld.yaml,
+// log_turntable.yaml, log_imu.yaml) as study-file sections: the errors of an
+// uncalibrated MEMS part, white noise only. The accelerometer by MPM: SF 0.4 %,
+// -0.3 %, 0.6 %; b 12, -8, 20 mg; th 0.08, -0.05, 0.12 deg; 4.7 mg.
+inline constexpr char kLogAccelerometerYaml[] = R"(accelerometer:
+  method: mpm
+  scale_factor: [0.004, -0.003, 0.006]
+  bias_mg: [12.0, -8.0, 20.0]
+  nonorthogonality_deg: [0.08, -0.05, 0.12]
+  noise: { white_sigma_mg: 4.7 }
+)";
+// The gyroscope by `method` ("mmpm", "mspm", ...) on a 30 deg/s turntable: SF 0.2 %,
+// 0.3 %, -0.2 %; b 0.3, -0.2, 0.1 deg/s; th 0.03, 0.05, -0.04 deg; 0.60 deg/s. Keys
+// of its own (rig, frame_rotation_deg) may follow.
+std::string LogGyroscopeYaml(std::string_view method);
+
 // `parts` one after another: a study file from its header and sections. (It
 // appends: operator+ chains on strings trip GCC 12's -Wrestrict.)
 std::string Concat(std::initializer_list<std::string_view> parts);
+
+// The lines of a monte_carlo study of [Paper, Table 1]'s design before its sensor
+// sections: cube26, 4100 samples a position at 819.2 Hz, aggregate noise; the study
+// `name`, `trials` trials from `seed`.
+std::string Table1Header(std::string_view name, int trials, int seed);
 
 // A small study of every kind, each after `header` (name, seed, ...): monte_carlo of
 // both sensors on cube26 with 2 x `trials` trials; then, with `trials` a point,

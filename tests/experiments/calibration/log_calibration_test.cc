@@ -10,10 +10,11 @@
 
 #include "estimators/base/config_error.h"
 #include "estimators/base/units.h"
-#include "experiments/config/study_yaml.h"
 #include "experiments/calibration/imu_calibration.h"
+#include "experiments/config/study_yaml.h"
 #include "sim/sensor_truth.h"
 #include "tests/experiments/calibration/simulated_calibration.h"
+#include "tests/experiments/test_files.h"
 
 namespace mpcal::experiments::testing {
 namespace {
@@ -26,7 +27,7 @@ using nlohmann::json;
 // accelerometer at 20 poses, and log_turntable.yaml's gyroscope. A study file needs
 // a white noise > 0 (the estimators weight by it); NoiseFree() then takes every
 // noise away.
-constexpr char kNoiseFreeHandheld[] = R"(
+const std::string kNoiseFreeHandheld = Concat({R"(
 study: monte_carlo
 name: noise_free_handheld
 trials: 1
@@ -37,14 +38,10 @@ samples_per_position: 400
 sample_rate_hz: 100.0
 log: { initial_static_s: 35.0, motion_s: 2.0, handheld_deg: 5.0, twist_deg: 30.0,
        timestamp_jitter: 0.1 }
-accelerometer:
-  method: mpm
-  scale_factor: [0.004, -0.003, 0.006]
-  bias_mg: [12.0, -8.0, 20.0]
-  nonorthogonality_deg: [0.08, -0.05, 0.12]
-  noise: { white_sigma_mg: 4.7 }
-)";
-constexpr char kNoiseFreeTurntable[] = R"(
+)",
+                                               kLogAccelerometerYaml});
+const std::string kNoiseFreeTurntable =
+    Concat({R"(
 study: monte_carlo
 name: noise_free_turntable
 trials: 1
@@ -55,19 +52,12 @@ samples_per_position: 500
 sample_rate_hz: 100.0
 log: { initial_static_s: 40.0, motion_s: 3.0, handheld_deg: 3.0,
        timestamp_jitter: 0.1 }
-gyroscope:
-  method: mmpm
-  turntable_rate_dps: 30.0
-  scale_factor: [0.002, 0.003, -0.002]
-  bias_dps: [0.3, -0.2, 0.1]
-  nonorthogonality_deg: [0.03, 0.05, -0.04]
-  noise: { white_sigma_dps: 0.60 }
-  rig: { both_directions: true }
-)";
+)",
+            LogGyroscopeYaml("mmpm"), "  rig: { both_directions: true }\n"});
 
 // The study of `yaml` with its one sensor's noise model all zero: a log of the
 // true readings alone (sim/log_generator.h draws no noise then).
-StudyConfig NoiseFree(const char* yaml) {
+StudyConfig NoiseFree(const std::string& yaml) {
   StudyConfig study = ParseStudyConfig(yaml, "noise_free.yaml");
   study.sensors.at(0).noise = sim::NoiseModel{};
   return study;

@@ -36,7 +36,8 @@ estimators::ParamVector Group(const json& g) {
 // back as the same double) at half the ADIS16354's own rate, 409.6 Hz, 16 poses of
 // 3 s after 8 s static (calibrate with --init-static-s 6), with every noise taken
 // away (the study file needs a white noise > 0). Small, for the sanitizer suite.
-constexpr char kNoiseFreeImu[] = R"(
+std::string NoiseFreeImuYaml() {
+  return Concat({R"(
 study: monte_carlo
 name: noise_free_imu
 trials: 1
@@ -47,21 +48,10 @@ samples_per_position: 1229
 sample_rate_hz: 409.6
 log: { initial_static_s: 8.0, motion_s: 2.0, handheld_deg: 5.0, twist_deg: 30.0,
        timestamp_jitter: 0.1 }
-accelerometer:
-  method: mpm
-  scale_factor: [0.004, -0.003, 0.006]
-  bias_mg: [12.0, -8.0, 20.0]
-  nonorthogonality_deg: [0.08, -0.05, 0.12]
-  noise: { white_sigma_mg: 4.7 }
-gyroscope:
-  method: mspm
-  turntable_rate_dps: 30.0
-  scale_factor: [0.002, 0.003, -0.002]
-  bias_dps: [0.3, -0.2, 0.1]
-  nonorthogonality_deg: [0.03, 0.05, -0.04]
-  frame_rotation_deg: [0.5, -0.8, 0.3]
-  noise: { white_sigma_dps: 0.60 }
-)";
+)",
+                 kLogAccelerometerYaml, LogGyroscopeYaml("mspm"),
+                 "  frame_rotation_deg: [0.5, -0.8, 0.3]\n"});
+}
 
 }  // namespace
 
@@ -105,7 +95,7 @@ CalibrationRequest InUnits(CalibrationRequest r, LogUnit unit) {
 }
 
 StudyConfig NoiseFreeImuStudy() {
-  StudyConfig study = ParseStudyConfig(kNoiseFreeImu, "noise_free_imu.yaml");
+  StudyConfig study = ParseStudyConfig(NoiseFreeImuYaml(), "noise_free_imu.yaml");
   for (SensorStudyConfig& s : study.sensors) s.noise = sim::NoiseModel{};
   return study;
 }

@@ -21,17 +21,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kStudy = Concat({R"(
-study: monte_carlo
-name: crlb
-trials: 1
-seed: 1
-noise_generation: aggregate
-positions: cube26
-samples_per_position: 4100
-sample_rate_hz: 819.2
-)",
-                                   kAccelerometerYaml, kGyroscopeYaml});
+const std::string kStudy =
+    Concat({Table1Header("crlb", 1, 1), kAccelerometerYaml, kGyroscopeYaml});
 
 // criteria.csv holds what ScoreDesign gives for each sensor's design, and the
 // printed table shows it.

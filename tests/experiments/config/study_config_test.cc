@@ -20,15 +20,7 @@ using estimators::Method;
 
 // A valid study, in three pieces so that tests can leave a sensor out: the header
 // and the shared sensor sections of test_files.h.
-const std::string kHeader = R"(study: monte_carlo
-name: base
-trials: 100
-seed: 7
-noise_generation: aggregate
-positions: cube26
-samples_per_position: 4100
-sample_rate_hz: 819.2
-)";
+const std::string kHeader = Table1Header("base", 100, 7);
 const std::string kBase = kHeader + kAccelerometerYaml + kGyroscopeYaml;
 
 constexpr double kDegToRad = std::numbers::pi / 180.0;

@@ -25,15 +25,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kHeader = R"(study: monte_carlo
-name: value
-trials: 100
-seed: 7
-noise_generation: aggregate
-positions: cube26
-samples_per_position: 4100
-sample_rate_hz: 819.2
-)";
+const std::string kHeader = Table1Header("value", 100, 7);
 
 std::string ErrorOf(const std::function<void()>& f) {
   try {

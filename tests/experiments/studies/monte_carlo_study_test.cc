@@ -19,17 +19,8 @@
 namespace mpcal::experiments::testing {
 namespace {
 
-const std::string kStudy = Concat({R"(
-study: monte_carlo
-name: determinism
-trials: 1000
-seed: 5
-noise_generation: aggregate
-positions: cube26
-samples_per_position: 4100
-sample_rate_hz: 819.2
-)",
-                                   kAccelerometerYaml, kGyroscopeYaml});
+const std::string kStudy =
+    Concat({Table1Header("determinism", 1000, 5), kAccelerometerYaml, kGyroscopeYaml});
 
 RunStudyOutcome RunInto(const StudyConfig& config, const std::filesystem::path& dir,
                         int threads, std::int64_t block_size = 64) {
