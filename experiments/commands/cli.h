@@ -59,7 +59,8 @@ CLI::Validator NonEmpty();
 CLI::Validator DecimalInRange(double min, double max);
 
 // How a command's exception is reported: its exit status and its message (what
-// follows "mpcal: error: "), naming what the command was doing (config/activity.h).
+// follows "mpcal: error: "), naming what the command was doing
+// (estimators/base/activity.h).
 struct Failure {
   int status = kExitRuntime;
   std::string message;

@@ -152,7 +152,7 @@ struct StudyAccumulator {
   std::array<SensorAccumulator, kMaxSensors> sensors;
   std::int64_t trials = 0;
   // The navigation error of the residuals, cell by cell in the layout of
-  // experiments/navigation/navigation_cells.h; empty without a navigation section.
+  // NavigationCell (engine/navigation_trial.h); empty without a navigation section.
   std::vector<MagnitudeStatistics> navigation;
 
   // Two sides with navigation cells must have as many (an empty side, one of no

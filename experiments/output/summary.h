@@ -1,7 +1,7 @@
 #pragma once
 // The tables a study writes: summary.csv (Monte Carlo against the bound) and
 // crlb.csv (the bound alone), one row per sensor x parameter x axis, values in the
-// display units of parameter_table.h. An empty cell means "not applicable": no
+// display units of config/parameter_labels.h. An empty cell means "not applicable": no
 // successful trial, a parameter the method does not estimate or the design does not
 // observe, or a relative error of a parameter whose true value is 0.
 

@@ -1,5 +1,6 @@
 #pragma once
-// Checks shared by the estimator tests (the precondition tests of STYLE.md, item 5).
+// Checks shared by the estimator tests (the precondition tests: every documented
+// precondition fails with a clear message).
 
 #include <functional>
 #include <string>

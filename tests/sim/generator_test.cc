@@ -484,7 +484,7 @@ TEST(GeneratorTest, BadOptionsThrowNamingTheField) {
     expect_rejects(Options(NoiseGeneration::kRaw, sigma, 10), "truth.noise.white_sigma");
   }
   // A non-finite truth cannot reach the generator: CalibrationModel rejects it
-  // (tests/estimators/calibration_model_test.cc).
+  // (tests/estimators/model/calibration_model_test.cc).
   EXPECT_EQ(
       InvalidArgumentMessage([] { Generator g(Options(NoiseGeneration::kRaw, 0, 1)); }),
       "");
