@@ -48,6 +48,20 @@ std::vector<std::size_t> UsableIntervals(const std::vector<LogInterval>& interva
   return used;
 }
 
+// The fewest intervals the method needs: MPM/MMPM 10 (more than the 9 parameters),
+// MSPM 3, SPM 6.
+int MinimumIntervals(Method method) {
+  switch (method) {
+    case Method::kSixPosition:
+      return 6;
+    case Method::kKnownOrientationLsq:
+      return 3;
+    case Method::kNorm:
+      break;
+  }
+  return estimators::kNumParams + 1;
+}
+
 // (P): the white noise per sample, pooled over the used intervals [SI].
 double PooledSigma(const std::vector<LogInterval>& intervals,
                    const std::vector<std::size_t>& used) {
@@ -97,7 +111,8 @@ struct CandidateFit {
 };
 
 // The fit of one set of intervals, with what went wrong as a note.
-CandidateFit FitIntervals(std::vector<LogInterval> intervals, const Plan& p, std::string& note) {
+CandidateFit FitIntervals(std::vector<LogInterval> intervals, const Plan& p,
+                          std::string& note) {
   const Method method = p.setup.method;
   const double K = p.setup.reference;
   const std::optional<std::vector<Eigen::Vector3d>>& positions = p.request.positions;
@@ -163,7 +178,7 @@ std::string ScaleHint(const MovingVarianceDetector& detector, const Plan& p) {
 
 // Tries every multiplier and keeps the trial of the smallest sigma0^2.
 CandidateFit ChooseThreshold(const MovingVarianceDetector& detector, const Plan& p,
-                      CalibrationResult& result) {
+                             CalibrationResult& result) {
   std::optional<CandidateFit> best;
   for (const double m : p.multipliers) {
     ThresholdCandidate c{m, 0, std::nullopt, ""};
@@ -320,7 +335,7 @@ Series Detect(std::span<const double> t, std::span<const Eigen::Vector3d> readin
 // The fit of the intervals: the user's, or the detector's at the threshold chosen;
 // again without the outliers when asked; again with the full weight when asked.
 CandidateFit FitLog(std::span<const double> t, const Series& series, const Plan& p,
-             CalibrationResult& result, const std::string& source) {
+                    CalibrationResult& result, const std::string& source) {
   const CalibrationRequest& q = p.request;
   CandidateFit trial;
   if (q.user_intervals) {
@@ -357,18 +372,6 @@ void RefuseUndetermined(const estimators::Crlb& bound, double K,
 }
 
 }  // namespace
-
-int MinimumIntervals(Method method) {
-  switch (method) {
-    case Method::kSixPosition:
-      return 6;
-    case Method::kKnownOrientationLsq:
-      return 3;
-    case Method::kNorm:
-      break;
-  }
-  return estimators::kNumParams + 1;
-}
 
 CalibrationResult CalibrateLog(std::span<const double> t,
                                std::span<const Eigen::Vector3d> readings,

@@ -123,8 +123,4 @@ CalibrationResult CalibrateLog(std::span<const double> t,
                                const CalibrationRequest& request,
                                const std::string& source);
 
-// The fewest intervals the method needs: MPM/MMPM 10 (more than the 9 parameters),
-// MSPM 3, SPM 6.
-int MinimumIntervals(estimators::Method method);
-
 }  // namespace mpcal::experiments

@@ -37,21 +37,7 @@ LogUnit DefaultNominalUnit(LogSensor sensor) {
   return sensor == LogSensor::kAccelerometer ? LogUnit::kMps2 : LogUnit::kDps;
 }
 
-}  // namespace
-
-std::string_view LogSensorName(LogSensor sensor) {
-  return sensor == LogSensor::kAccelerometer ? "accelerometer" : "gyroscope";
-}
-
-std::string_view LogUnitName(LogUnit unit) { return Row(unit).name; }
-
-std::optional<LogUnit> ParseLogUnit(std::string_view name) {
-  for (const UnitRow& r : kUnits) {
-    if (r.name == name) return r.unit;
-  }
-  return std::nullopt;
-}
-
+// The SI value of one unit (counts: none, std::invalid_argument).
 double SiPerUnit(LogUnit unit) {
   if (unit == LogUnit::kCounts) {
     throw std::invalid_argument("SiPerUnit: counts have no SI value of their own");
@@ -59,10 +45,19 @@ double SiPerUnit(LogUnit unit) {
   return Row(unit).si;
 }
 
+// Whether `unit` measures what `sensor` does (counts measure either).
 bool UnitFits(LogUnit unit, LogSensor sensor) {
   const UnitRow& r = Row(unit);
   return sensor == LogSensor::kAccelerometer ? r.accelerometer : r.gyroscope;
 }
+
+}  // namespace
+
+std::string_view LogSensorName(LogSensor sensor) {
+  return sensor == LogSensor::kAccelerometer ? "accelerometer" : "gyroscope";
+}
+
+std::string_view LogUnitName(LogUnit unit) { return Row(unit).name; }
 
 std::string_view SiUnitName(LogSensor sensor) {
   return sensor == LogSensor::kAccelerometer ? "m/s^2" : "rad/s";

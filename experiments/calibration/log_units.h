@@ -26,13 +26,8 @@ std::string_view LogSensorName(LogSensor sensor);
 
 enum class LogUnit { kCounts, kMps2, kG, kMg, kDps, kRps };
 
-// "counts", "mps2", "g", "mg", "dps", "rps", and back; empty for any other text.
+// "counts", "mps2", "g", "mg", "dps", "rps".
 std::string_view LogUnitName(LogUnit unit);
-std::optional<LogUnit> ParseLogUnit(std::string_view name);
-// The SI value of one unit (counts: none, std::invalid_argument).
-double SiPerUnit(LogUnit unit);
-// Whether `unit` measures what `sensor` does (counts measure either).
-bool UnitFits(LogUnit unit, LogSensor sensor);
 // "m/s^2" or "rad/s".
 std::string_view SiUnitName(LogSensor sensor);
 

@@ -162,8 +162,10 @@ std::optional<Eigen::Vector3d> NominalScaleOf(const std::vector<double>& values,
   return Eigen::Vector3d(values[0], values[1], values[2]);
 }
 
-}  // namespace
-
+// The request of the flags: args.request with the nominal scales, the turntable's
+// rate in rad/s, and the intervals and positions files read. Throws ConfigError
+// naming the flag (a nominal scale of 2 values, an unreadable file); the rules are
+// Validate's (calibration/calibration_request.h).
 CalibrationRequest RequestOf(const CalibrateArgs& a) {
   CalibrationRequest q = a.request;
   q.nominal_scale = NominalScaleOf(a.nominal_scale, "--nominal-scale");
@@ -180,8 +182,7 @@ CalibrationRequest RequestOf(const CalibrateArgs& a) {
   return q;
 }
 
-std::filesystem::path CalibrationOutDir(const CalibrateArgs& a) { return a.out; }
-
+// The log's median sample rate [Hz].
 double MedianSampleRate(const std::vector<double>& t) {
   std::vector<double> dt;
   for (std::size_t k = 1; k < t.size(); ++k) dt.push_back(t[k] - t[k - 1]);
@@ -189,6 +190,10 @@ double MedianSampleRate(const std::vector<double>& t) {
                    dt.end());
   return 1.0 / dt[dt.size() / 2];
 }
+
+}  // namespace
+
+std::filesystem::path CalibrationOutDir(const CalibrateArgs& a) { return a.out; }
 
 std::optional<CalibrationPrediction> WriteCalibrationStudy(
     const std::filesystem::path& dir, const std::vector<double>& t,

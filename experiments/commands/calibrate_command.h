@@ -26,7 +26,8 @@ struct CalibrateArgs {
   // --nominal-unit, --gravity-mps2, the detector's, --threshold, --reject-outliers,
   // --weighting, --gyro-units, --gyro-nominal-unit, --gyro-bias.
   CalibrationRequest request;
-  // The flags that become fields once read (RequestOf): 1 or 3 values, deg/s, files.
+  // The flags that become fields once read (by CalibrateCommand): 1 or 3 values,
+  // deg/s, files.
   std::vector<double> nominal_scale;
   std::vector<double> gyro_nominal_scale;
   std::optional<double> turntable_rate_dps;
@@ -45,16 +46,9 @@ CLI::App* AddCalibrateCommand(CLI::App& app, CalibrateArgs& args);
 // written nothing. The request is validated before the log is read.
 int CalibrateCommand(const CalibrateArgs& args);
 
-// The request of the flags: args.request with the nominal scales, the turntable's
-// rate in rad/s, and the intervals and positions files read. Throws ConfigError
-// naming the flag (a nominal scale of 2 values, an unreadable file); the rules are
-// Validate's (calibration/calibration_request.h).
-CalibrationRequest RequestOf(const CalibrateArgs& args);
-
 // The pieces the IMU's calibration (calibrate_imu_command.cc) shares with one
-// sensor's: the output folder, the log's median sample rate [Hz].
+// sensor's: the output folder, one sensor's study files, its summary.
 std::filesystem::path CalibrationOutDir(const CalibrateArgs& args);
-double MedianSampleRate(const std::vector<double>& t);
 // intervals.csv, norm.csv, positions.csv and design.yaml of one sensor's calibration
 // into dir, and (args.trials > 0) the Monte Carlo of that design.
 std::optional<CalibrationPrediction> WriteCalibrationStudy(

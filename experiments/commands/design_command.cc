@@ -77,8 +77,7 @@ std::string Line(const std::string& name, const estimators::DesignScores& s) {
   return buffer;
 }
 
-}  // namespace
-
+// "mpm", "mmpm", "mspm".
 std::string_view DesignMethodName(DesignMethod method) {
   switch (method) {
     case DesignMethod::kMmpm:
@@ -90,6 +89,8 @@ std::string_view DesignMethodName(DesignMethod method) {
   }
   return "mpm";
 }
+
+}  // namespace
 
 std::string RunDesign(const DesignArgs& args) {
   const estimators::DesignProblem problem = Problem(args);
@@ -110,13 +111,13 @@ std::string RunDesign(const DesignArgs& args) {
     throw ConfigError(std::string("design: ") + e.what());
   }
   if (!best.scores.criteria) {
-    throw ConfigError("design: no identifiable " + std::to_string(args.count) +
-                      "-position design for " + std::string(DesignMethodName(args.method)) +
-                      " was found (the best has " + "rank " +
-                      std::to_string(best.scores.rank) + " of " +
-                      std::to_string(estimators::kNumParams) +
-                      "): give more --positions, or a wider --max-tilt-deg or "
-                      "--reachable set; nothing was written");
+    throw ConfigError(
+        "design: no identifiable " + std::to_string(args.count) +
+        "-position design for " + std::string(DesignMethodName(args.method)) +
+        " was found (the best has " + "rank " + std::to_string(best.scores.rank) +
+        " of " + std::to_string(estimators::kNumParams) +
+        "): give more --positions, or a wider --max-tilt-deg or "
+        "--reachable set; nothing was written");
   }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
@@ -172,15 +173,15 @@ CLI::App* AddDesignCommand(CLI::App& app, DesignArgs& args) {
   design->add_option("--positions", args.count, "number of positions N")
       ->required()
       ->check(CLI::Range(1, 100000));
-  WithChoices(design->add_option(
-                  "--criterion", args.criterion,
-                  "A (trace of the bound) or D (determinant of the information)"),
-              NamedChoices({estimators::DesignCriterion::kA, estimators::DesignCriterion::kD},
-                           CriterionName));
-  WithChoices(design->add_option("--method", args.method,
-                                 "mpm, mmpm (norm methods) or mspm"),
-              NamedChoices({DesignMethod::kMpm, DesignMethod::kMmpm, DesignMethod::kMspm},
-                           DesignMethodName));
+  WithChoices(
+      design->add_option("--criterion", args.criterion,
+                         "A (trace of the bound) or D (determinant of the information)"),
+      NamedChoices({estimators::DesignCriterion::kA, estimators::DesignCriterion::kD},
+                   CriterionName));
+  WithChoices(
+      design->add_option("--method", args.method, "mpm, mmpm (norm methods) or mspm"),
+      NamedChoices({DesignMethod::kMpm, DesignMethod::kMmpm, DesignMethod::kMspm},
+                   DesignMethodName));
   design
       ->add_option("--max-tilt-deg", args.max_tilt_deg,
                    "reachable tilt of the reference from +z (90: the rig cannot turn the "

@@ -19,7 +19,6 @@ namespace mpcal::experiments {
 // The methods a design is searched for: the norm method under either of its names
 // (MPM, or MMPM on a turntable: the same information), or MSPM.
 enum class DesignMethod { kMpm, kMmpm, kMspm };
-std::string_view DesignMethodName(DesignMethod method);  // "mpm", "mmpm", "mspm"
 
 struct DesignArgs {
   int count = 26;

@@ -19,6 +19,9 @@ using log_text::DataLine;
 using log_text::Fail;
 using log_text::Quoted;
 
+// The first four columns: time and x, y, z. An empty spec means this.
+constexpr char kDefaultColumnSpec[] = "0,1,2,3";
+
 std::string ColumnName(int column, const std::vector<std::string>& header) {
   std::string name = "column " + std::to_string(column);
   if (!header.empty()) name += " (" + header[column] + ")";
@@ -68,8 +71,12 @@ std::string ResolveEntry(std::string_view entry, const std::vector<std::string>&
   return "";
 }
 
-}  // namespace
-
+// Resolves `spec` (empty: kDefaultColumnSpec) against a file of `columns` fields per
+// row and its `header` (empty without a header line). Throws ConfigError
+// "<source>:<line>: column spec '...': ..." (the line that sets the columns: the
+// header, or the first row) when the spec does not have 4 entries, an entry is empty,
+// neither an index nor a name, an index is out of range, a name is not in the header
+// (or is there twice, or there is no header), or a column is named twice.
 LogColumns ParseColumnSpec(std::string_view spec, const std::vector<std::string>& header,
                            int columns, const std::string& source, int line) {
   if (spec.empty()) spec = kDefaultColumnSpec;
@@ -92,8 +99,6 @@ LogColumns ParseColumnSpec(std::string_view spec, const std::vector<std::string>
   }
   return LogColumns{picked[0], {picked[1], picked[2], picked[3]}};
 }
-
-namespace {
 
 // Reads the rows after the column layout is known, into `log`.
 class RowReader {

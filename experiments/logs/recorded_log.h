@@ -14,7 +14,7 @@
 // A column spec "t,x,y,z" names the time column and three axes, each a 0-based column
 // index or a header name: "0,1,2,3", "0,4,5,6", "time,gx,gy,gz". Several specs read
 // one file once (an IMU log t,ax,ay,az,gx,gy,gz for both sensors); all name the same
-// time column.
+// time column. An empty spec, or none, is the first four columns: "0,1,2,3".
 
 #include <Eigen/Core>
 #include <array>
@@ -26,9 +26,6 @@
 
 namespace mpcal::experiments {
 
-// The first four columns: time and x, y, z. An empty spec means this.
-inline constexpr char kDefaultColumnSpec[] = "0,1,2,3";
-
 // The most lines a log may have: 10^7 (28 h at 100 Hz; 10^6 rows are read and
 // calibrated in 1.2 s and 172 MB, and both grow linearly). A longer one is refused
 // before its rows are parsed.
@@ -39,15 +36,6 @@ struct LogColumns {
   int time = 0;
   std::array<int, 3> axes{1, 2, 3};
 };
-
-// Resolves `spec` against a file of `columns` fields per row and its `header` (empty
-// without a header line). Throws ConfigError "<source>:<line>: column spec '...': ..."
-// (the line that sets the columns: the header, or the first row) when the spec does
-// not have 4 entries, an entry is empty, neither an index nor a name, an index is out
-// of range, a name is not in the header (or is there twice, or there is no header),
-// or a column is named twice.
-LogColumns ParseColumnSpec(std::string_view spec, const std::vector<std::string>& header,
-                           int columns, const std::string& source, int line);
 
 struct RecordedLog {
   std::string path;  // as given (the `source` of ParseRecordedLog)
@@ -68,9 +56,12 @@ RecordedLog ReadRecordedLog(const std::filesystem::path& path,
 // The same from memory; `source` names the text in messages and in `path`. Throws
 // ConfigError "<source>:<line>: <reason>" (the file's own line number) naming the
 // column and the offending text: more than kMaxLogLines lines; no data rows; a row with
-// another number of fields than the first; a bad column spec (ParseColumnSpec); a
-// selected field that is not a decimal number, not finite or out of range; time that goes
-// backwards; a duplicate timestamp.
+// another number of fields than the first; a bad column spec ("column spec '...': ...",
+// on the line that sets the columns: the header, or the first row: not 4 entries, an
+// entry empty, neither an index nor a name, an index out of range, a name not in the
+// header, there twice or without a header, a column named twice); a selected field
+// that is not a decimal number, not finite or out of range; time that goes backwards;
+// a duplicate timestamp.
 RecordedLog ParseRecordedLog(std::string_view text, const std::string& source,
                              const std::vector<std::string>& column_specs);
 

@@ -14,14 +14,8 @@ namespace mpcal::experiments {
 
 namespace {
 
-// The integration's bound, all twelve [SI].
-estimators::GyroParamMatrix IntegrationCovariance(const StudyConfig& config,
-                                                  const SensorStudyConfig& gyroscope) {
-  return IntegrationBound(IntegrationDesignOf(config, gyroscope), config.seed);
-}
-
-}  // namespace
-
+// The design of the gyroscope by integration (SensorStudyConfig::integration): the
+// study's accelerometer and gyroscope, poses, samples, rate and `log` motion.
 IntegrationDesign IntegrationDesignOf(const StudyConfig& config,
                                       const SensorStudyConfig& gyroscope) {
   IntegrationDesign d;
@@ -41,6 +35,25 @@ IntegrationDesign IntegrationDesignOf(const StudyConfig& config,
                   log.timestamp_jitter};
   return d;
 }
+
+// The covariance of one axis' position means under the sensor's whole noise model
+// (sim::PositionMeanCovariance), the visits in the order SensorDesign lists them:
+// the full weight of the norm method's fit and the full-noise bound.
+estimators::PositionCovariance SensorMeanCovariance(const StudyConfig& config,
+                                                    const SensorStudyConfig& sensor) {
+  const std::vector<int> samples = sim::VisitSampleCounts(
+      config.positions, config.samples_per_position, sensor.rig.both_directions);
+  return estimators::PositionCovariance(sim::PositionMeanCovariance(
+      {sensor.noise, config.sample_rate_hz, config.transition_s}, samples));
+}
+
+// The integration's bound, all twelve [SI].
+estimators::GyroParamMatrix IntegrationCovariance(const StudyConfig& config,
+                                                  const SensorStudyConfig& gyroscope) {
+  return IntegrationBound(IntegrationDesignOf(config, gyroscope), config.seed);
+}
+
+}  // namespace
 
 std::vector<SensorSetup> MakeSensorSetups(const StudyConfig& config) {
   std::vector<SensorSetup> setups;
@@ -117,14 +130,6 @@ estimators::Crlb SensorCrlb(const StudyConfig& config, const SensorStudyConfig& 
   crlb.observable.set();
   crlb.rank = n;
   return crlb;
-}
-
-estimators::PositionCovariance SensorMeanCovariance(const StudyConfig& config,
-                                                    const SensorStudyConfig& sensor) {
-  const std::vector<int> samples = sim::VisitSampleCounts(
-      config.positions, config.samples_per_position, sensor.rig.both_directions);
-  return estimators::PositionCovariance(sim::PositionMeanCovariance(
-      {sensor.noise, config.sample_rate_hz, config.transition_s}, samples));
 }
 
 namespace {

@@ -21,11 +21,6 @@ std::vector<SensorSetup> MakeSensorSetups(const StudyConfig& config);
 // and mount), both under the accelerometer's gravity.
 std::shared_ptr<const NavigationPlan> NavigationPlanOf(const StudyConfig& config);
 
-// The design of the gyroscope by integration (SensorStudyConfig::integration): the
-// study's accelerometer and gyroscope, poses, samples, rate and `log` motion.
-IntegrationDesign IntegrationDesignOf(const StudyConfig& config,
-                                      const SensorStudyConfig& gyroscope);
-
 // The design one sensor of a study sees: the nominal directions of its visits
 // (sim::NominalDirections), |reference|, the white sigma and N, or with positions
 // that carry their own counts N_i of every visit (sim::VisitSampleCounts).
@@ -37,14 +32,9 @@ estimators::Design SensorDesign(const StudyConfig& config,
 // information is the inverse of that block).
 estimators::Crlb SensorCrlb(const StudyConfig& config, const SensorStudyConfig& sensor);
 
-// The covariance of one axis' position means under the sensor's whole noise model
-// (sim::PositionMeanCovariance), the visits in the order SensorDesign lists them:
-// the full weight of the norm method's fit and the full-noise bound.
-estimators::PositionCovariance SensorMeanCovariance(const StudyConfig& config,
-                                                    const SensorStudyConfig& sensor);
-
 // Both bounds of one sensor (output/summary.h): SensorCrlb, and the bound of
-// SensorDesign with SensorMeanCovariance when the noise correlates the positions
+// SensorDesign with the covariance of the position means under the sensor's whole
+// noise model (sim::PositionMeanCovariance) when the noise correlates the positions
 // (the white bound itself when it does not). The rig's errors are in neither. The
 // gyroscope by integration: its white bound twice, and the frame rotation's.
 SensorBounds SensorBoundsOf(const StudyConfig& config, const SensorStudyConfig& sensor);

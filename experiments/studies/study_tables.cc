@@ -1,11 +1,13 @@
 #include "experiments/studies/study_tables.h"
 
 #include <array>
+#include <optional>
 #include <sstream>
+#include <string_view>
 
-#include "experiments/config/parameter_labels.h"
-#include "estimators/base/number_format.h"
 #include "estimators/base/atomic_files.h"
+#include "estimators/base/number_format.h"
+#include "experiments/config/parameter_labels.h"
 #include "experiments/output/summary.h"
 #include "sim/rig_first_order.h"
 
@@ -27,8 +29,7 @@ bool Reported(const PointResult& p, bool include_partial) {
   return p.complete || include_partial;
 }
 
-}  // namespace
-
+// yield.csv's text; absent when no sensor of any point has a spec.
 std::optional<std::string> JointYieldCsv(const StudyRun& run,
                                          std::span<const std::string> leading_names,
                                          bool include_partial) {
@@ -62,6 +63,7 @@ std::optional<std::string> JointYieldCsv(const StudyRun& run,
   return any ? std::optional(csv.str()) : std::nullopt;
 }
 
+// rig_prediction.csv's text; absent when no point's rig shifts a scale factor.
 std::optional<std::string> RigPredictionCsv(const StudyRun& run,
                                             std::span<const std::string> leading_names,
                                             bool include_partial) {
@@ -88,6 +90,8 @@ std::optional<std::string> RigPredictionCsv(const StudyRun& run,
   }
   return shifted ? std::optional(csv.str()) : std::nullopt;
 }
+
+}  // namespace
 
 void WriteStudyTables(const StudyRun& run, std::span<const std::string> leading_names,
                       bool include_partial, const std::filesystem::path& out_dir) {

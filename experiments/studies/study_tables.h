@@ -12,26 +12,16 @@
 // Each with the leading columns of the study's summary.csv (its points' labels), for
 // the points summary.csv reports.
 
-#include <optional>
-#include <string>
+#include <filesystem>
 #include <span>
-#include <string_view>
+#include <string>
 
 #include "experiments/studies/point_runner.h"
 
 namespace mpcal::experiments {
 
-// yield.csv's text; absent when no sensor of any point has a spec.
-std::optional<std::string> JointYieldCsv(const StudyRun& run,
-                                         std::span<const std::string> leading_names,
-                                         bool include_partial);
-
-// rig_prediction.csv's text; absent when no point's rig shifts a scale factor.
-std::optional<std::string> RigPredictionCsv(const StudyRun& run,
-                                            std::span<const std::string> leading_names,
-                                            bool include_partial);
-
-// Writes both (those that are not absent) to options.out_dir.
+// Writes each table (yield.csv when a sensor of a point has a spec,
+// rig_prediction.csv when a point's rig shifts a scale factor) to out_dir.
 void WriteStudyTables(const StudyRun& run, std::span<const std::string> leading_names,
                       bool include_partial, const std::filesystem::path& out_dir);
 
