@@ -1,12 +1,13 @@
 # mpcal::sim: the synthetic sensor. Writes data in the estimators' vocabulary.
+# internal/: what its own files share, for no one above (tests/layering_test.cmake).
 
 add_library(mpcal_sim
   generator.cc
+  internal/position_checks.cc
   log_generator.cc
   mean_covariance.cc
   noise_process.cc
   normal.cc
-  position_checks.cc
   position_set.cc
   rig.cc
   rig_first_order.cc

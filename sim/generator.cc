@@ -8,8 +8,8 @@
 #include <utility>
 
 #include "estimators/base/number_text.h"
+#include "sim/internal/position_checks.h"
 #include "sim/normal.h"
-#include "sim/position_checks.h"
 
 namespace mpcal::sim {
 namespace {

@@ -11,8 +11,8 @@
 #include "estimators/gyro/gyro_frame_model.h"
 #include "estimators/model/so3.h"
 #include "estimators/model/unit_vector.h"
+#include "sim/internal/position_checks.h"
 #include "sim/noise_process.h"
-#include "sim/position_checks.h"
 
 namespace mpcal::sim {
 namespace {

@@ -30,6 +30,14 @@ add_test(NAME layering_rejects_an_upward_include
           -DMIN_FILES=2 -P ${CMAKE_CURRENT_SOURCE_DIR}/layering_test.cmake)
 set_tests_properties(layering_rejects_an_upward_include PROPERTIES
   PASS_REGULAR_EXPRESSION "reaches_up.h \\(estimators\\) includes")
+# ... and a header that includes another folder's internal/ header, while the folder's
+# own files may (fine.h).
+add_test(NAME layering_rejects_an_internal_header_of_another_folder
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/layering_fixture
+          -DMIN_FILES=2 -P ${CMAKE_CURRENT_SOURCE_DIR}/layering_test.cmake)
+set_tests_properties(layering_rejects_an_internal_header_of_another_folder PROPERTIES
+  PASS_REGULAR_EXPRESSION "peeks_inside.h \\(studies\\) includes \"experiments/config/internal/hidden.h\", internal to experiments/config/"
+  FAIL_REGULAR_EXPRESSION "fine.h")
 
 # What each library links, transitively (tests/link_sets.cmake), checked against
 # what it may not (tests/link_sets_test.cmake); and the check rejects a fixture in

@@ -1,6 +1,7 @@
 # The direction of the dependencies, checked on the sources: every project include
 # ("estimators/...", "sim/...", "experiments/<folder>/...") of a file must be in the
-# list its folder may use. The libraries' CMake targets make the same direction
+# list its folder may use, and a header under <folder>/internal/ is that folder's
+# own: only the files under <folder>/ include it. The libraries' CMake targets make the same direction
 # (a folder links only the ones below it); this check also catches a header that
 # reaches up a layer through an include path the build happens to provide.
 # Benchmarks (*/bench/) are programs, not part of a library, and are not checked.
@@ -66,6 +67,14 @@ foreach(file IN LISTS sources)
   file(STRINGS "${file}" includes REGEX "^#include \"")
   foreach(line IN LISTS includes)
     string(REGEX REPLACE "^#include \"([^\"]+)\".*" "\\1" header "${line}")
+    if(header MATCHES "^(.+)/internal/")
+      set(owner ${CMAKE_MATCH_1})
+      file(RELATIVE_PATH rel "${SOURCE_DIR}" "${file}")
+      if(NOT rel MATCHES "^${owner}/")
+        list(APPEND violations
+          "${rel} (${layer}) includes \"${header}\", internal to ${owner}/")
+      endif()
+    endif()
     if(header MATCHES "^(experiments/[a-z_]+)/")
       set(target ${CMAKE_MATCH_1})
     elseif(header MATCHES "^(estimators/(base|internal))/")

@@ -1,4 +1,5 @@
-# mpcal::commands: one file per subcommand of the CLI, Args -> Run(Args).
+# mpcal::commands: one file per subcommand of the CLI, Args -> Run(Args); internal/:
+# what the subcommands share and nothing else includes (tests/layering_test.cmake).
 add_library(mpcal_commands
   allan_command.cc
   apply_command.cc

@@ -9,7 +9,7 @@
 #include "estimators/base/activity.h"
 #include "estimators/base/atomic_files.h"
 #include "estimators/base/config_error.h"
-#include "experiments/commands/flag_choices.h"
+#include "experiments/commands/internal/flag_choices.h"
 #include "experiments/config/parameter_labels.h"
 #include "experiments/config/study_yaml.h"
 #include "experiments/logs/allan.h"

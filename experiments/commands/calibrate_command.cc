@@ -16,7 +16,7 @@
 #include "experiments/calibration/calibration_report.h"
 #include "experiments/calibration/log_calibration.h"
 #include "experiments/commands/calibration_study.h"
-#include "experiments/commands/flag_choices.h"
+#include "experiments/commands/internal/flag_choices.h"
 #include "experiments/logs/recorded_log.h"
 #include "experiments/logs/user_intervals.h"
 #include "experiments/output/build_info.h"

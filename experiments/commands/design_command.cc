@@ -13,7 +13,7 @@
 #include "estimators/base/config_error.h"
 #include "estimators/base/units.h"
 #include "estimators/design/design_search.h"
-#include "experiments/commands/flag_choices.h"
+#include "experiments/commands/internal/flag_choices.h"
 #include "sim/position_set.h"
 
 namespace mpcal::experiments {

@@ -219,8 +219,8 @@ TEST(CalibrateCommand, AnUnknownUnitIsAParseError) {
   }
 }
 
-// Every flag with a few values parses to its enum (flag_choices.h), and --help lists
-// each one's names.
+// Every flag with a few values parses to its enum (commands/internal/flag_choices.h),
+// and --help lists each one's names.
 TEST(CalibrateCommand, FlagsParseToTheirEnumsAndTheHelpListsTheNames) {
   CLI::App app;
   CalibrateArgs args;

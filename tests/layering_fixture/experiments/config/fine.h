@@ -1,3 +1,4 @@
-// A header that stays in its layer.
+// A header that stays in its layer, and uses an internal header of its own folder.
 #pragma once
 #include "estimators/reaches_up.h"
+#include "experiments/config/internal/hidden.h"

@@ -1,4 +1,4 @@
-#include "sim/position_checks.h"
+#include "sim/internal/position_checks.h"
 
 #include <stdexcept>
 #include <string>

@@ -1,0 +1,2 @@
+// A header internal to experiments/config/: only the files under it may include it.
+#pragma once

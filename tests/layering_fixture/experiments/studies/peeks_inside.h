@@ -1,0 +1,4 @@
+// A header of a layer that may use experiments/config/ but not its internal/ headers:
+// layering_test.cmake must reject it.
+#pragma once
+#include "experiments/config/internal/hidden.h"
