@@ -6,6 +6,8 @@
 
 #include "estimators/base/config_error.h"
 #include "estimators/design/design_scores.h"
+#include "experiments/config/navigation_settings.h"
+#include "experiments/engine/navigation_trial.h"
 #include "experiments/engine/population.h"
 #include "sim/mean_covariance.h"
 #include "sim/rig.h"
@@ -84,6 +86,10 @@ std::vector<SensorSetup> MakeSensorSetups(const StudyConfig& config) {
   }
   return setups;
 }
+
+// Every navigation section a study may have (config/) makes a plan a trial can run
+// (engine/): the two layers do not see each other, so their limits meet here.
+static_assert(kMaxNavigationDurations <= kMaxPlanDurations);
 
 std::shared_ptr<const NavigationPlan> NavigationPlanOf(const StudyConfig& config) {
   if (!config.navigation) return nullptr;
