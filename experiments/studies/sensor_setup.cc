@@ -6,6 +6,8 @@
 
 #include "estimators/base/config_error.h"
 #include "estimators/design/design_scores.h"
+#include "experiments/config/navigation_settings.h"
+#include "experiments/engine/navigation_trial.h"
 #include "experiments/engine/population.h"
 #include "sim/mean_covariance.h"
 #include "sim/rig.h"
@@ -14,14 +16,8 @@ namespace mpcal::experiments {
 
 namespace {
 
-// The integration's bound, all twelve [SI].
-estimators::GyroParamMatrix IntegrationCovariance(const StudyConfig& config,
-                                                  const SensorStudyConfig& gyroscope) {
-  return IntegrationBound(IntegrationDesignOf(config, gyroscope), config.seed);
-}
-
-}  // namespace
-
+// The design of the gyroscope by integration (SensorStudyConfig::integration): the
+// study's accelerometer and gyroscope, poses, samples, rate and `log` motion.
 IntegrationDesign IntegrationDesignOf(const StudyConfig& config,
                                       const SensorStudyConfig& gyroscope) {
   IntegrationDesign d;
@@ -41,6 +37,25 @@ IntegrationDesign IntegrationDesignOf(const StudyConfig& config,
                   log.timestamp_jitter};
   return d;
 }
+
+// The covariance of one axis' position means under the sensor's whole noise model
+// (sim::PositionMeanCovariance), the visits in the order SensorDesign lists them:
+// the full weight of the norm method's fit and the full-noise bound.
+estimators::PositionCovariance SensorMeanCovariance(const StudyConfig& config,
+                                                    const SensorStudyConfig& sensor) {
+  const std::vector<int> samples = sim::VisitSampleCounts(
+      config.positions, config.samples_per_position, sensor.rig.both_directions);
+  return estimators::PositionCovariance(sim::PositionMeanCovariance(
+      {sensor.noise, config.sample_rate_hz, config.transition_s}, samples));
+}
+
+// The integration's bound, all twelve [SI].
+estimators::GyroParamMatrix IntegrationCovariance(const StudyConfig& config,
+                                                  const SensorStudyConfig& gyroscope) {
+  return IntegrationBound(IntegrationDesignOf(config, gyroscope), config.seed);
+}
+
+}  // namespace
 
 std::vector<SensorSetup> MakeSensorSetups(const StudyConfig& config) {
   std::vector<SensorSetup> setups;
@@ -71,6 +86,10 @@ std::vector<SensorSetup> MakeSensorSetups(const StudyConfig& config) {
   }
   return setups;
 }
+
+// Every navigation section a study may have (config/) makes a plan a trial can run
+// (engine/): the two layers do not see each other, so their limits meet here.
+static_assert(kMaxNavigationDurations <= kMaxPlanDurations);
 
 std::shared_ptr<const NavigationPlan> NavigationPlanOf(const StudyConfig& config) {
   if (!config.navigation) return nullptr;
@@ -117,14 +136,6 @@ estimators::Crlb SensorCrlb(const StudyConfig& config, const SensorStudyConfig& 
   crlb.observable.set();
   crlb.rank = n;
   return crlb;
-}
-
-estimators::PositionCovariance SensorMeanCovariance(const StudyConfig& config,
-                                                    const SensorStudyConfig& sensor) {
-  const std::vector<int> samples = sim::VisitSampleCounts(
-      config.positions, config.samples_per_position, sensor.rig.both_directions);
-  return estimators::PositionCovariance(sim::PositionMeanCovariance(
-      {sensor.noise, config.sample_rate_hz, config.transition_s}, samples));
 }
 
 namespace {

@@ -2,10 +2,8 @@
 
 #include <unistd.h>
 
-#include <algorithm>
 #include <fstream>
 #include <sstream>
-#include <stdexcept>
 #include <system_error>
 #include <utility>
 
@@ -15,6 +13,22 @@ std::string Concat(std::initializer_list<std::string_view> parts) {
   std::string text;
   for (const std::string_view part : parts) text.append(part);
   return text;
+}
+
+std::string LogGyroscopeYaml(std::string_view method) {
+  return Concat({"gyroscope:\n  method: ", method,
+                 "\n  turntable_rate_dps: 30.0\n"
+                 "  scale_factor: [0.002, 0.003, -0.002]\n"
+                 "  bias_dps: [0.3, -0.2, 0.1]\n"
+                 "  nonorthogonality_deg: [0.03, 0.05, -0.04]\n"
+                 "  noise: { white_sigma_dps: 0.60 }\n"});
+}
+
+std::string Table1Header(std::string_view name, int trials, int seed) {
+  return Concat({"study: monte_carlo\nname: ", name, "\ntrials: ", std::to_string(trials),
+                 "\nseed: ", std::to_string(seed),
+                 "\nnoise_generation: aggregate\npositions: cube26\n"
+                 "samples_per_position: 4100\nsample_rate_hz: 819.2\n"});
 }
 
 std::vector<std::string> EveryStudyKind(std::string_view header, int trials) {
@@ -43,25 +57,6 @@ std::string ReadFile(const std::filesystem::path& path) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
-}
-
-std::vector<std::filesystem::path> FuzzInputs(
-    std::string_view target, std::initializer_list<std::string_view> kinds) {
-  namespace fs = std::filesystem;
-  std::vector<fs::path> files;
-  for (const std::string_view kind : kinds) {
-    const fs::path dir = fs::path(MPCAL_SOURCE_DIR) / "tests/fuzz" / kind / target;
-    if (!fs::is_directory(dir)) {
-      throw std::runtime_error("no fuzz inputs folder " + dir.string());
-    }
-    for (const fs::directory_entry& entry : fs::directory_iterator(dir)) {
-      if (entry.is_regular_file() && entry.path().filename() != "README.md") {
-        files.push_back(entry.path());
-      }
-    }
-  }
-  std::sort(files.begin(), files.end());
-  return files;
 }
 
 std::vector<std::string> Lines(const std::string& text) {
