@@ -10,9 +10,8 @@ namespace mpcal::sim {
 Eigen::Vector3d FirstOrderScaleFactorError(const Eigen::Vector3d& scale_factor,
                                            const RigErrors& rig, double rate_radps) {
   if (!std::isfinite(rate_radps) || rate_radps == 0.0) {
-    throw std::invalid_argument(
-        "first-order rig error: rate_radps = " + NumberText(rate_radps) +
-        " must be finite and not 0");
+    throw std::invalid_argument("first-order rig error: rate_radps = " +
+                                NumberText(rate_radps) + " must be finite and not 0");
   }
   double relative = rig.rate_error;
   if (rig.latitude_rad && !rig.both_directions) {

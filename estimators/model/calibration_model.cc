@@ -104,8 +104,7 @@ Eigen::Matrix3d CalibrationModel::InverseJacobianObservation() const {
   return inverse;
 }
 
-ParamJacobian CalibrationModel::InverseJacobianParams(
-    const Eigen::Vector3d& l) const {
+ParamJacobian CalibrationModel::InverseJacobianParams(const Eigen::Vector3d& l) const {
   const ParamJacobian forward = ForwardJacobian(Inverse(l));
   ParamJacobian j;
   for (int c = 0; c < kNumParams; ++c) j.col(c) = -SolveLower(xi_, forward.col(c));

@@ -68,7 +68,8 @@ StudyConfig CalibrationStudy(const CalibrationResult& result, double sample_rate
   return study;
 }
 
-std::string CalibrationPositionsCsv(const StudyConfig& study, const std::string& made_by) {
+std::string CalibrationPositionsCsv(const StudyConfig& study,
+                                    const std::string& made_by) {
   return sim::PositionSetCsv(study.positions.directions,
                              made_by +
                                  "\nthe positions of one calibration, each with "

@@ -3,8 +3,8 @@
 #include <iostream>
 
 #include "estimators/base/activity.h"
-#include "experiments/studies/order_report.h"
 #include "experiments/config/study_yaml.h"
+#include "experiments/studies/order_report.h"
 
 namespace mpcal::experiments {
 

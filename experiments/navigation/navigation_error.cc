@@ -25,8 +25,7 @@ struct OutputError {
 };
 
 OutputError FirstOrderOutputError(const ParamVector& dxi, const Vector3d& x) {
-  const estimators::ParamJacobian j =
-      estimators::CalibrationModel().ForwardJacobian(x);
+  const estimators::ParamJacobian j = estimators::CalibrationModel().ForwardJacobian(x);
   OutputError e;
   e.scale_factor =
       -(j.middleCols<3>(estimators::kSfX) * dxi.segment<3>(estimators::kSfX));

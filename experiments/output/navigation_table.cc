@@ -108,11 +108,11 @@ std::string RenderNavigationSection(const NavigationPlan& plan,
         }
       }
       const NavigationRow& top = RowOf(plan, rows, sc, d, true, largest);
-      s << "| " << FormatNumber(plan.durations_s[d]) << " | " << ThreeDigits(raw.rms_m) << " | "
-        << ThreeDigits(raw.quantile_m[3]) << " | " << ThreeDigits(raw_eq1.rms_m) << " | "
-        << ThreeDigits(cal.rms_m) << " | " << ThreeDigits(cal.quantile_m[3]) << " | "
-        << ThreeDigits(eq1.rms_m) << " | " << top.quantity << " (" << ThreeDigits(top.rms_m)
-        << ") |\n";
+      s << "| " << FormatNumber(plan.durations_s[d]) << " | " << ThreeDigits(raw.rms_m)
+        << " | " << ThreeDigits(raw.quantile_m[3]) << " | " << ThreeDigits(raw_eq1.rms_m)
+        << " | " << ThreeDigits(cal.rms_m) << " | " << ThreeDigits(cal.quantile_m[3])
+        << " | " << ThreeDigits(eq1.rms_m) << " | " << top.quantity << " ("
+        << ThreeDigits(top.rms_m) << ") |\n";
     }
   }
   return s.str();

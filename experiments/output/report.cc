@@ -106,9 +106,10 @@ void SensorTable(std::ostringstream& s, const std::vector<SummaryRow>& rows,
     s << "| " << r.bound.label.parameter << (unidentifiable ? " †" : "") << " | "
       << r.bound.label.axis << " | " << Cell(r.bound.true_value) << " | "
       << r.bound.label.unit << " | " << ThreeDigits(r.relative_rms_pct) << " | "
-      << ThreeDigits(r.relative_rms_ci_low_pct) << " – " << ThreeDigits(r.relative_rms_ci_high_pct)
-      << " | " << (unobservable ? "unobservable" : ThreeDigits(r.bound.relative_crlb_pct))
-      << " | " << ThreeDigits(r.rms_to_crlb) << " | " << ThreeDigits(bias_ratio) << " |";
+      << ThreeDigits(r.relative_rms_ci_low_pct) << " – "
+      << ThreeDigits(r.relative_rms_ci_high_pct) << " | "
+      << (unobservable ? "unobservable" : ThreeDigits(r.bound.relative_crlb_pct)) << " | "
+      << ThreeDigits(r.rms_to_crlb) << " | " << ThreeDigits(bias_ratio) << " |";
     if (correlated) {
       s << " " << ThreeDigits(r.bound.relative_crlb_full_noise_pct) << " | "
         << ThreeDigits(r.rms_to_crlb_full_noise) << " |";
@@ -138,10 +139,12 @@ void PopulationTable(std::ostringstream& s, const std::vector<SummaryRow>& rows,
     ++j;
     s << "| " << r.bound.label.parameter << " | " << r.bound.label.axis << " | "
       << Cell(r.bound.true_value) << " | " << Cell(sd) << " | " << r.bound.label.unit
-      << " | " << ThreeDigits(r.bias) << " | " << ThreeDigits(r.rms_error) << " | " << ThreeDigits(r.rms_ci_low)
-      << " – " << ThreeDigits(r.rms_ci_high) << " | " << ThreeDigits(r.bound.crlb_std) << " | "
-      << ThreeDigits(r.rms_to_crlb) << " | " << ThreeDigits(r.abs_error_quantile[0]) << " | "
-      << ThreeDigits(r.abs_error_quantile[2]) << " | " << ThreeDigits(r.abs_error_max) << " |\n";
+      << " | " << ThreeDigits(r.bias) << " | " << ThreeDigits(r.rms_error) << " | "
+      << ThreeDigits(r.rms_ci_low) << " – " << ThreeDigits(r.rms_ci_high) << " | "
+      << ThreeDigits(r.bound.crlb_std) << " | " << ThreeDigits(r.rms_to_crlb) << " | "
+      << ThreeDigits(r.abs_error_quantile[0]) << " | "
+      << ThreeDigits(r.abs_error_quantile[2]) << " | " << ThreeDigits(r.abs_error_max)
+      << " |\n";
   }
 }
 
@@ -157,14 +160,15 @@ void YieldTable(std::ostringstream& s, const std::vector<SummaryRow>& rows,
   for (const SummaryRow& r : rows) {
     if (r.bound.sensor != name || !r.spec) continue;
     s << "| " << r.bound.label.parameter << " | " << r.bound.label.axis << " | "
-      << Cell(r.spec) << " | " << r.bound.label.unit << " | " << ThreeDigits(r.yield_pct) << " | "
-      << ThreeDigits(r.yield_ci_low_pct) << " – " << ThreeDigits(r.yield_ci_high_pct) << " |\n";
+      << Cell(r.spec) << " | " << r.bound.label.unit << " | " << ThreeDigits(r.yield_pct)
+      << " | " << ThreeDigits(r.yield_ci_low_pct) << " – "
+      << ThreeDigits(r.yield_ci_high_pct) << " |\n";
   }
   const std::int64_t trials = acc.ok() + acc.failed();
   if (trials == 0) return;
   const Yield all = BinomialYield(acc.all_within_spec, trials);
-  s << "| **all limited** | | | | **" << ThreeDigits(all.pct) << "** | " << ThreeDigits(all.ci_low_pct)
-    << " – " << ThreeDigits(all.ci_high_pct) << " |\n";
+  s << "| **all limited** | | | | **" << ThreeDigits(all.pct) << "** | "
+    << ThreeDigits(all.ci_low_pct) << " – " << ThreeDigits(all.ci_high_pct) << " |\n";
 }
 
 }  // namespace

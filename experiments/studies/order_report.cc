@@ -6,11 +6,11 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "estimators/base/atomic_files.h"
+#include "estimators/base/number_format.h"
 #include "experiments/config/parameter_labels.h"
 #include "experiments/config/study_yaml.h"
 #include "experiments/output/build_info.h"
-#include "estimators/base/number_format.h"
-#include "estimators/base/atomic_files.h"
 #include "experiments/studies/study_order.h"
 #include "sim/position_set.h"
 
@@ -158,12 +158,16 @@ std::string MonteCarloText(const std::vector<MonteCarloDesign>& designs) {
 
 nlohmann::json Manifest(const StudyConfig& config, const StudyOrderOptions& options) {
   const estimators::OrderSearchOptions& o = options.search;
-  return {{"mpcal_version", Version()},       {"command", options.command_line},
+  return {{"mpcal_version", Version()},
+          {"command", options.command_line},
           {"config_source", options.study_source},
           {"config_resolved", WriteStudyYaml(config)},
-          {"inputs", StudyInputs(config)},    {"name", config.name},
-          {"random_orders", o.random_orders}, {"seed", o.seed},
-          {"max_passes", o.max_passes},       {"tolerance", o.tolerance},
+          {"inputs", StudyInputs(config)},
+          {"name", config.name},
+          {"random_orders", o.random_orders},
+          {"seed", o.seed},
+          {"max_passes", o.max_passes},
+          {"tolerance", o.tolerance},
           {"equal_time", options.equal_time}};
 }
 

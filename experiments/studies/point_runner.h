@@ -4,9 +4,9 @@
 // (engine/monte_carlo.h), with everything around them that every study kind shares:
 // the bound of each point checked before the first trial, trials.csv, the progress
 // bar, checkpoint.json while the run is unfinished and --resume from it (for every
-// kind), and manifest.json and run.json. Each kind (monte_carlo_study.h, sample_size_sweep.h,
-// position_sets.h, parameter_sweep.h) makes its points and writes its tables and
-// report from what this returns.
+// kind), and manifest.json and run.json. Each kind (monte_carlo_study.h,
+// sample_size_sweep.h, position_sets.h, parameter_sweep.h) makes its points and writes
+// its tables and report from what this returns.
 
 #include <atomic>
 #include <cstdint>

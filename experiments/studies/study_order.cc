@@ -21,11 +21,11 @@ std::vector<double> MeanBounds(const StudyConfig& config) {
     for (int j = 0; j < estimators::kNumParams; ++j) {
       const CrlbRow& r = rows[static_cast<std::size_t>(j)];
       if (!r.relative_crlb_full_noise_pct) {
-        throw ConfigError("study '" + config.name + "': mpcal order: " + std::string(r.sensor) +
-                          " " + std::string(r.label.parameter) + " " +
-                          std::string(r.label.axis) +
-                          " has no relative full-noise bound (unobservable, or its true "
-                          "value is 0), so the mean over the nine cannot rank orders");
+        throw ConfigError(
+            "study '" + config.name + "': mpcal order: " + std::string(r.sensor) + " " +
+            std::string(r.label.parameter) + " " + std::string(r.label.axis) +
+            " has no relative full-noise bound (unobservable, or its true "
+            "value is 0), so the mean over the nine cannot rank orders");
       }
       sum += *r.relative_crlb_full_noise_pct;
     }
@@ -97,7 +97,8 @@ SetOrder SearchStudyOrder(const StudyConfig& config,
 
 double StudyTotalTime(const StudyConfig& config) {
   if (!config.positions.samples.empty()) {
-    throw ConfigError("study '" + config.name + "': mpcal order --equal-time: the positions '" +
+    throw ConfigError("study '" + config.name +
+                      "': mpcal order --equal-time: the positions '" +
                       config.positions.name +
                       "' carry their own sample counts, so the study has no one dwell "
                       "to share out; give a set without a samples column");

@@ -1,8 +1,9 @@
 #pragma once
 // `mpcal order`: the order of a study's positions under its whole noise model, and the
 // number of positions and their dwell at the study's total time, from the bound alone
-// (no simulation). Under drift the order changes the bound (estimators/design/order_search.h);
-// this is the search of estimators::SearchOrder with the study's objective:
+// (no simulation). Under drift the order changes the bound
+// (estimators/design/order_search.h); this is the search of estimators::SearchOrder with
+// the study's objective:
 //
 //   B_s(p)  the mean over the nine parameters of sensor s's relative full-noise bound
 //           [%] (relative_crlb_full_noise_pct of crlb.csv: sim/mean_covariance.h's

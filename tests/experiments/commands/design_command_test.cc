@@ -6,7 +6,6 @@
 #include <gtest/gtest.h>
 
 #include <CLI/CLI.hpp>
-
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
 #include <cmath>

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "experiments/config/study_config.h"
+#include "experiments/config/study_yaml.h"
 #include "experiments/engine/block_codec.h"
 #include "experiments/output/checkpoint_file.h"
 #include "experiments/output/shard_file.h"
@@ -27,7 +28,6 @@
 #include "experiments/studies/run_study.h"
 #include "experiments/studies/sensor_setup.h"
 #include "tests/experiments/test_files.h"
-#include "experiments/config/study_yaml.h"
 
 namespace mpcal::experiments::testing {
 namespace {

@@ -12,10 +12,10 @@
 
 #include "estimators/base/config_error.h"
 #include "experiments/config/study_config.h"
+#include "experiments/config/study_yaml.h"
 #include "experiments/studies/order_report.h"
 #include "sim/position_set.h"
 #include "tests/experiments/test_files.h"
-#include "experiments/config/study_yaml.h"
 
 namespace mpcal::experiments::testing {
 namespace {

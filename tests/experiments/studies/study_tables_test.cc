@@ -12,10 +12,10 @@
 #include <vector>
 
 #include "experiments/config/study_config.h"
+#include "experiments/config/study_yaml.h"
 #include "experiments/studies/run_study.h"
 #include "sim/rig.h"
 #include "tests/experiments/test_files.h"
-#include "experiments/config/study_yaml.h"
 
 namespace mpcal::experiments::testing {
 namespace {
