@@ -208,7 +208,11 @@ std::string FlowText(const YAML::Node& node) {
 void CheckKeys(const Field& section, std::span<const KeySchema> schema,
                const std::set<std::string>& typed) {
   const YAML::Node& node = section.node();
-  if (node.IsNull()) section.FailAtKey("the section is empty");
+  // "rig:" and "rig: {}" alike (the top level's own "{}" is missing keys instead).
+  const bool top = section.path().empty();
+  if (node.IsNull() || (!top && node.IsMap() && node.size() == 0)) {
+    section.FailAtKey("the section is empty");
+  }
   if (!node.IsMap())
     section.Fail("value '" + section.ValueText() + "': expected a map of keys");
   std::set<std::string> seen;

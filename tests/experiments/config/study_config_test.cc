@@ -429,7 +429,8 @@ TEST(StudyConfigErrors, MissingKeys) {
   std::string text = Replace(kBase, "  bias_dps: [0.05, 0.05, 0.05]\n", "");
   ExpectHasAll(ErrorOf(text), {At(text, "gyroscope:"), "key 'gyroscope.bias_dps'",
                                "missing (required)"});
-  text = Replace(kBase, "  noise: { white_sigma_mg: 4.7 }\n", "  noise: {}\n");
+  text = Replace(kBase, "  noise: { white_sigma_mg: 4.7 }\n",
+                 "  noise: { turn_on_bias_mg: 1 }\n");
   ExpectHasAll(ErrorOf(text), {"key 'accelerometer.noise.white_sigma_mg'", "missing"});
   text = Replace(kBase, "trials: 100\n", "");
   ExpectHasAll(ErrorOf(text), {"test.yaml: key 'trials': missing (required)"});
@@ -439,6 +440,31 @@ TEST(StudyConfigErrors, EmptyOrMistypedSection) {
   std::string text = kHeader + kAccelerometerYaml + "gyroscope:\n";
   ExpectHasAll(ErrorOf(text),
                {At(text, "gyroscope:"), "key 'gyroscope'", "the section is empty"});
+  // A section documented as non-empty, given as {}: refused like the empty one, in
+  // the file (flow or block style) and as an override.
+  const std::string accelerometer_line = "  noise: { white_sigma_mg: 4.7 }\n";
+  for (const std::string section : {"noise", "rig", "population_sd", "spec"}) {
+    SCOPED_TRACE(section);
+    for (const std::string& form : {section + ": {}", section + ":   {   }"}) {
+      text = Replace(kBase, accelerometer_line,
+                     section == "noise" ? "  " + form + "\n"
+                                        : accelerometer_line + "  " + form + "\n");
+      ExpectHasAll(ErrorOf(text),
+                   {At(text, "  " + form), "key 'accelerometer." + section + "'",
+                    "the section is empty"});
+    }
+    for (const std::string sensor : {"accelerometer", "gyroscope"}) {
+      const std::string key = sensor + "." + section;
+      ExpectHasAll(
+          ErrorOf(kBase, {key + "={}"}),
+          {"override '" + key + "={}'", "key '" + key + "'", "the section is empty"});
+    }
+  }
+  for (const std::string section : {"log", "navigation"}) {
+    text = kBase + section + ": {}\n";
+    ExpectHasAll(ErrorOf(text), {At(text, section + ": {}"), "key '" + section + "'",
+                                 "the section is empty"});
+  }
   text = kHeader + kAccelerometerYaml + "gyroscope: 3\n";
   ExpectHasAll(ErrorOf(text), {At(text, "gyroscope:"), "key 'gyroscope'", "value '3'",
                                "expected a map of keys"});
