@@ -135,7 +135,7 @@ std::string IntervalsCsv(const CalibrationResult& result, const LogScale& scale)
     const LogInterval& in = result.intervals[i];
     const Eigen::Vector3d mean = scale.FromSi(in.mean), sd = scale.FromSi(in.std);
     out << i << ',' << (in.kind == IntervalKind::kStatic ? "static" : "rotation") << ','
-        << FormatNumber(in.start_s) << ',' << FormatNumber(in.end_s) << ',' << in.samples;
+        << NumberText(in.start_s) << ',' << NumberText(in.end_s) << ',' << in.samples;
     for (const double v : {mean.x(), mean.y(), mean.z(), sd.x(), sd.y(), sd.z()}) {
       out << ',' << FormatNumber(v);
     }

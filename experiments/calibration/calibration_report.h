@@ -18,7 +18,11 @@
 
 namespace mpcal::experiments {
 
-// intervals.csv, means and stds in the log's units.
+// intervals.csv, means and stds in the log's units; start_s and end_s (the times of
+// the interval's first and last samples) as the shortest text that reads back as the
+// same double, so that `calibrate --intervals intervals.csv` selects the same samples
+// again (nine digits would move a time by up to 5e-9 relative: off the first sample of
+// the log, or past a sample at either end).
 std::string IntervalsCsv(const CalibrationResult& result, const LogScale& scale);
 
 // norm.csv: t_s, the calibrated reading x = T^-1 (l - b) [SI] and its norm (K in

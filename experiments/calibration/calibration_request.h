@@ -78,7 +78,7 @@ struct CalibrationRequest {
   std::optional<double> threshold;
   std::vector<double> multipliers = {2, 2.5, 3, 4, 5, 6, 8, 10, 12, 15, 20, 30};
   double rate_tolerance = 0.2;  // MMPM: |omega - K| <= tolerance K is a rotation
-  std::optional<std::vector<UserInterval>> user_intervals;  // instead of detecting
+  std::optional<UserIntervalFile> user_intervals;  // instead of detecting
   // SPM, MSPM: the nominal direction of the reference for each interval, in order.
   std::optional<std::vector<Eigen::Vector3d>> positions;
   bool reject_outliers = false;

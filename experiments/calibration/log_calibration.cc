@@ -340,10 +340,16 @@ CandidateFit FitLog(std::span<const double> t, const Series& series, const Plan&
   CandidateFit trial;
   if (q.user_intervals) {
     std::string note;
-    trial = FitIntervals(UserIntervalRecords(*q.user_intervals, t, series.si, source), p,
-                         note);
+    std::vector<LogInterval> given =
+        UserIntervalRecords(*q.user_intervals, t, series.si, source);
+    // On a turntable the intervals the user gives are the turning segments.
+    if (TurntableSegments(p)) {
+      for (LogInterval& in : given) in.kind = IntervalKind::kRotation;
+    }
+    trial = FitIntervals(std::move(given), p, note);
     if (!trial.diagnostics) {
-      throw CalibrationError(source + ": the given intervals cannot be fitted: " + note);
+      throw CalibrationError(source + ": the intervals of " + q.user_intervals->source +
+                             " cannot be fitted: " + note);
     }
     result.choice = "intervals given by the user";
   } else {

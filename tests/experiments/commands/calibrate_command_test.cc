@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -363,6 +364,112 @@ TEST(CalibrateCommand, ImuFlagsThatDoNotApplyNameThemselves) {
   args = CountsArgs(log, dir.path() / "out");
   args.request.gyro_bias = estimators::GyroBiasPoses::kAll;
   ExpectConfigError(args, {"--gyro-bias", "--sensor imu"});
+}
+
+// The used rows of an intervals.csv of calibrate: "start_s,end_s" as written.
+std::vector<std::string> UsedTimes(const fs::path& intervals_csv) {
+  std::vector<std::string> times;
+  for (const std::string& line : DataLines(ReadFile(intervals_csv))) {
+    const std::vector<std::string> f = Fields(line);
+    if (f.size() > 11 && f[11] == "true") times.push_back(f[2] + "," + f[3]);
+  }
+  return times;
+}
+
+// The times of a log as written (its first column).
+std::set<std::string> LogTimes(const fs::path& log) {
+  std::set<std::string> times;
+  for (const std::string& line : DataLines(ReadFile(log))) {
+    times.insert(Fields(line).front());
+  }
+  return times;
+}
+
+// calibrate's own intervals.csv given back as --intervals: the used intervals select
+// the same samples (their times are written as the log's own, the shortest text that
+// reads back as the same double), so the fit is the same to the bit; on a count log of
+// the hand's motion with +-10 % jitter (accelerometer) and a turntable's (gyroscope:
+// rotation rows).
+TEST(CalibrateCommand, ItsOwnIntervalsGiveTheSameCalibrationAgain) {
+  const TempDir dir = FreshTempDir("calibrate_intervals_again");
+  CalibrateArgs accelerometer =
+      CountsArgs(WriteSimulatedLog(dir / "handheld",
+                                   ExampleStudy("log_handheld.yaml", kShortHandheld)),
+                 dir / "accelerometer");
+  CalibrateArgs gyroscope =
+      CountsArgs(WriteSimulatedLog(dir / "turntable", ExampleStudy("log_turntable.yaml")),
+                 dir / "gyroscope");
+  gyroscope.request.sensor = CalibrationSensor::kGyroscope;
+  gyroscope.nominal_scale = {100.0};
+  gyroscope.request.nominal_unit = LogUnit::kDps;
+  gyroscope.columns = "0,4,5,6";
+  gyroscope.turntable_rate_dps = 30.0;
+  for (CalibrateArgs args : {accelerometer, gyroscope}) {
+    SCOPED_TRACE(args.out);
+    ASSERT_EQ(CalibrateCommand(args), kExitOk);
+    const fs::path first(args.out);
+    const std::vector<std::string> used = UsedTimes(first / "intervals.csv");
+    ASSERT_GE(used.size(), 10u);
+    const std::set<std::string> times = LogTimes(args.log);
+    for (const std::string& row : used) {
+      EXPECT_TRUE(times.contains(row.substr(0, row.find(',')))) << row;
+      EXPECT_TRUE(times.contains(row.substr(row.find(',') + 1))) << row;
+    }
+    args.intervals_csv = (first / "intervals.csv").string();
+    args.out = (first.string() + "_again");
+    ASSERT_EQ(CalibrateCommand(args), kExitOk);
+    const json a = ReadJson(first / "calibration.json");
+    const json b = ReadJson(fs::path(args.out) / "calibration.json");
+    EXPECT_EQ(b.at("intervals_used"), a.at("intervals_used"));
+    EXPECT_EQ(b.at("parameters"), a.at("parameters"));
+    EXPECT_EQ(UsedTimes(fs::path(args.out) / "intervals.csv"), used);
+  }
+}
+
+// A row of calibrate's intervals.csv set to used = false is left out; an interval that
+// the log does not hold is refused at its line of the intervals' file, naming the log.
+TEST(CalibrateCommand, GivenIntervalsAreNamedAtTheirOwnFileAndLine) {
+  const TempDir dir = FreshTempDir("calibrate_intervals_named");
+  const CalibrateArgs args = CountsArgs(
+      WriteSimulatedLog(dir / "log", ExampleStudy("log_handheld.yaml", kShortHandheld)),
+      dir / "cal");
+  ASSERT_EQ(CalibrateCommand(args), kExitOk);
+  const std::vector<std::string> lines = Lines(ReadFile(dir / "cal" / "intervals.csv"));
+  std::string edited = lines[0] + "\n";
+  bool dropped = false;
+  for (std::size_t k = 1; k < lines.size(); ++k) {
+    std::string line = lines[k];
+    const std::size_t used = line.find(",true,");
+    if (!dropped && used != std::string::npos) {
+      line.replace(used, 6, ",false,");
+      dropped = true;
+    }
+    edited += line + "\n";
+  }
+  WriteFileAtomically(dir / "fewer.csv", edited);
+  CalibrateArgs fewer = args;
+  fewer.intervals_csv = (dir / "fewer.csv").string();
+  fewer.out = (dir / "fewer").string();
+  ASSERT_EQ(CalibrateCommand(fewer), kExitOk);
+  EXPECT_EQ(
+      ReadJson(dir / "fewer" / "calibration.json").at("intervals_used").get<int>(),
+      ReadJson(dir / "cal" / "calibration.json").at("intervals_used").get<int>() - 1);
+  // The log's time: [t_0, about 35 + 20 * (4 + 2) s]; its first samples are 10 ms apart.
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"t_start_s,t_end_s\n1,2\n5,9000\n", ":3: the interval [5, 9000] s is not within"},
+      {"# by hand\n-1,2\n", ":2: the interval [-1, 2] s is not within"},
+      {"1,2\n3,4\n\n5,5.001\n", ":4: the interval [5, 5.001] s holds"},
+      {lines[0] + "\n0,static,-5,1,3,1,2,3,0.1,0.1,0.1,true,,,\n",
+       ":2: the interval [-5, 1] s is not within"}};
+  for (std::size_t k = 0; k < bad.size(); ++k) {
+    const fs::path file = dir / ("bad" + std::to_string(k) + ".csv");
+    WriteFileAtomically(file, bad[k].first);
+    CalibrateArgs wrong = args;
+    wrong.intervals_csv = file.string();
+    wrong.out = (dir / "wrong").string();
+    SCOPED_TRACE(bad[k].first);
+    ExpectConfigError(wrong, {file.string() + bad[k].second, "the log " + args.log});
+  }
 }
 
 }  // namespace

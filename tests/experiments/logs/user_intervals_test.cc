@@ -47,18 +47,70 @@ TEST(UserIntervals, ReadsAFile) {
   const testing::TempDir dir = testing::FreshTempDir("user_intervals");
   std::filesystem::create_directories(dir.path());
   std::ofstream(dir / "cuts.csv") << "t_start_s,t_end_s\n0.5,1.5\n";
-  const std::vector<UserInterval> read = ReadUserIntervals(dir / "cuts.csv");
-  ASSERT_EQ(read.size(), 1u);
-  EXPECT_EQ(read[0].end_s, 1.5);
+  const UserIntervalFile read = ReadUserIntervals(dir / "cuts.csv");
+  EXPECT_EQ(read.source, (dir / "cuts.csv").string());
+  ASSERT_EQ(read.intervals.size(), 1u);
+  EXPECT_EQ(read.intervals[0].end_s, 1.5);
   EXPECT_NE(ErrorOf([&] {
               ReadUserIntervals(dir / "absent.csv");
             }).find("cannot read the interval list"),
             std::string::npos);
 }
 
+// calibrate's intervals.csv (its header as calibration_report.cc writes it): the rows
+// with used = true, whatever the other columns hold (a rejected row's reason has blanks
+// and commas, past the used column).
+constexpr char kCalibrateHeader[] =
+    "interval,kind,start_s,end_s,samples,mean_x,mean_y,mean_z,std_x,std_y,std_z,used,"
+    "reason,standardized_residual,outlier\n";
+
+TEST(UserIntervals, ReadsTheUsedRowsOfCalibratesIntervalsCsv) {
+  const std::string text =
+      std::string(kCalibrateHeader) +
+      "0,static,0.01,35.004,3500,1,2,3,0.1,0.1,0.1,true,,0.5,false\n"
+      "1,static,37.5,37.52,3,1,2,3,0.1,0.1,0.1,false,too short: static for 0.02 s, "
+      "less than two samples left inside the margins of 5 samples,,\n"
+      "2,static,39.25,43.125,388,1,2,3,0.1,0.1,0.1,true,,,false\n";
+  const std::vector<UserInterval> read = ParseUserIntervals(text, "cal/intervals.csv");
+  ASSERT_EQ(read.size(), 2u);
+  EXPECT_EQ(read[0].start_s, 0.01);
+  EXPECT_EQ(read[0].end_s, 35.004);
+  EXPECT_EQ(read[0].line, 2);
+  EXPECT_EQ(read[1].start_s, 39.25);
+  EXPECT_EQ(read[1].line, 4);
+  // The columns found by name, in any order and with others around them.
+  const std::vector<UserInterval> reordered =
+      ParseUserIntervals("used end_s note start_s\ntrue 2 x 1\nfalse 4 y 3\n", "c.csv");
+  ASSERT_EQ(reordered.size(), 1u);
+  EXPECT_EQ(reordered[0].start_s, 1.0);
+  EXPECT_EQ(reordered[0].end_s, 2.0);
+}
+
+TEST(UserIntervalsErrors, CalibratesFormNamesItsLine) {
+  const std::string h = kCalibrateHeader;
+  ExpectParseError(h + "0,static,1,2,3,1,2,3,0.1,0.1,0.1,false,short,,\n", 2,
+                   "the file has no used intervals (used = true)");
+  ExpectParseError(h + "0,static,1,2,3,1,2,3,0.1,0.1,0.1,yes,,,\n", 2,
+                   "used: 'yes' must be true or false");
+  ExpectParseError(h + "0,static,1,2,3,1,2,3,0.1,0.1,0.1,1,,,\n", 2,
+                   "used: '1' must be true or false");
+  ExpectParseError(h + "0,static,1,2\n", 2,
+                   "expected at least 12 fields (the header's up to used), got 4");
+  ExpectParseError(h + "0,static,1,x,3,1,2,3,0.1,0.1,0.1,true,,,\n", 2,
+                   "end_s: 'x' is not a decimal number");
+  ExpectParseError(h + "0,static,1,2,3,1,2,3,0.1,0.1,0.1,true,,,\n" +
+                       "1,static,1.5,3,3,1,2,3,0.1,0.1,0.1,true,,,\n",
+                   3, "overlaps [1, 2] s (line 2)");
+  ExpectParseError("interval,start_s,end_s\n0,1,2\n", 1,
+                   "or that of calibrate's intervals.csv, with the columns start_s, "
+                   "end_s and used");
+}
+
 TEST(UserIntervalsErrors, EachNamesItsLine) {
   ExpectParseError("# nothing\n", 1, "the file has no intervals");
   ExpectParseError("start,end\n1,2\n", 1, "the header must be t_start_s,t_end_s");
+  ExpectParseError("t_start_s,t_end_s,used\n1,2,true\n", 1,
+                   "the header must be t_start_s,t_end_s");
   ExpectParseError("1,2\n3,4,5\n", 2, "expected 2 fields (t_start_s,t_end_s), got 3");
   ExpectParseError("1,2\n# c\n3,x\n", 3, "t_end_s: 'x' is not a decimal number");
   ExpectParseError("nan,2\n", 1, "t_start_s: 'nan' must be finite");
@@ -76,7 +128,8 @@ TEST(UserIntervals, RecordsTheSamplesInEachInterval) {
   const std::vector<Eigen::Vector3d> x = {{0, 0, 0}, {1, 2, 3}, {3, 2, 1},
                                           {9, 9, 9}, {4, 4, 4}, {6, 6, 6}};
   const std::vector<LogInterval> records = UserIntervalRecords(
-      ParseUserIntervals("0.05,0.2\n0.4,0.5\n", "cuts.csv"), t, x, "cuts.csv");
+      {"cuts.csv", ParseUserIntervals("0.05,0.2\n0.4,0.5\n", "cuts.csv")}, t, x,
+      "log.csv");
   ASSERT_EQ(records.size(), 2u);
   EXPECT_EQ(records[0].begin, 1u);
   EXPECT_EQ(records[0].end, 3u);  // t = 0.1 and 0.2: both ends are inside
@@ -93,19 +146,25 @@ TEST(UserIntervalsErrors, IntervalsOutsideTheLogOrWithoutSamples) {
   const std::vector<Eigen::Vector3d> x(4, Eigen::Vector3d::Zero());
   const auto error = [&](const std::string& text) {
     return ErrorOf([&] {
-      UserIntervalRecords(ParseUserIntervals(text, "cuts.csv"), t, x, "cuts.csv");
+      UserIntervalRecords({"cuts.csv", ParseUserIntervals(text, "cuts.csv")}, t, x,
+                          "log.csv");
     });
   };
   EXPECT_EQ(
       error("0,0.1\n# c\n0.2,0.35\n"),
-      "cuts.csv:3: the interval [0.2, 0.35] s is not within the log's time [0, 0.3] s");
+      "cuts.csv:3: the interval [0.2, 0.35] s is not within the time of the log log.csv "
+      "[0, 0.3] s");
   EXPECT_EQ(
       error("-1,0.1\n").rfind("cuts.csv:1: the interval [-1, 0.1] s is not within", 0),
       0u);
-  EXPECT_EQ(
-      error("0.12,0.18\n"),
-      "cuts.csv:1: the interval [0.12, 0.18] s holds 0 samples of the log, fewer than 2");
-  EXPECT_NE(error("0.15,0.25\n").find("holds 1 sample of the log"), std::string::npos);
+  EXPECT_EQ(error("0.12,0.18\n"),
+            "cuts.csv:1: the interval [0.12, 0.18] s holds 0 samples of the log log.csv, "
+            "fewer than 2");
+  EXPECT_NE(error("0.15,0.25\n").find("holds 1 sample of the log log.csv"),
+            std::string::npos);
+  // Every bad row is named at its own line of the intervals' file, never the log's.
+  EXPECT_EQ(error("0,0.1\n0.2,0.3\n\n# late\n0.31,0.5\n").rfind("cuts.csv:5: ", 0), 0u);
+  EXPECT_EQ(error("t_start_s,t_end_s\n-0.1,0.1\n").rfind("cuts.csv:2: ", 0), 0u);
 }
 
 }  // namespace
