@@ -6,6 +6,7 @@
 #include <numbers>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "estimators/base/number_text.h"
 #include "estimators/gyro/gyro_frame_model.h"
@@ -30,7 +31,7 @@ constexpr std::size_t kMoveVariates = 12;
 
 [[noreturn]] void Reject(const std::string& field, const std::string& value,
                          const std::string& constraint) {
-  throw std::invalid_argument("LogOptions." + field + " = " + value + ": " + constraint);
+  throw LogOptionsError(field, value, constraint);
 }
 
 void CheckAtLeast(const std::string& field, double value, double low, bool strict) {
@@ -171,6 +172,13 @@ VectorProfile Wobble(const std::array<Eigen::Vector3d, 3>& coefficients, double 
 }
 
 }  // namespace
+
+LogOptionsError::LogOptionsError(std::string member, std::string value,
+                                 std::string constraint)
+    : std::invalid_argument("LogOptions." + member + " = " + value + ": " + constraint),
+      member_(std::move(member)),
+      value_(std::move(value)),
+      constraint_(std::move(constraint)) {}
 
 // ---- LogTrajectory ------------------------------------------------------------------
 

@@ -100,6 +100,8 @@
 #include <array>
 #include <cstdint>
 #include <optional>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "estimators/base/units.h"
@@ -155,6 +157,21 @@ struct SyntheticLog {
   std::vector<LogSegment> segments;            // cover [0, L) in order
 };
 
+// What LogTrajectory throws for a member of LogOptions out of its range: the member
+// ("motion.motion_s"), its value as text and the constraint, so that a caller can
+// name the setting the member came from; what() is "LogOptions.<member> = <value>:
+// <constraint>".
+class LogOptionsError : public std::invalid_argument {
+ public:
+  LogOptionsError(std::string member, std::string value, std::string constraint);
+  const std::string& member() const { return member_; }
+  const std::string& value() const { return value_; }
+  const std::string& constraint() const { return constraint_; }
+
+ private:
+  std::string member_, value_, constraint_;
+};
+
 // The truth at one instant.
 struct LogState {
   Eigen::Quaterniond attitude;          // q(t), body to world
@@ -166,13 +183,14 @@ struct LogState {
 // sample times and the noise).
 class LogTrajectory {
  public:
-  // Throws std::invalid_argument naming the field ("LogOptions.<field> = <value>:
-  // <constraint>"): positions empty or not unit vectors, samples_per_position < 1,
+  // Throws LogOptionsError naming the member: samples_per_position < 1,
   // sample_rate_hz or gravity_mps2 not finite and > 0, turntable_rate_radps not
   // finite or 0, both_directions without a turntable rate, a motion member out of
   // its range (motion_s also when it rounds to 0 samples), more than 2^31 - 1
-  // samples, what ValidateNoiseModel (raw mode) rejects in either sensor's noise, a
-  // gyroscope_rotation_rad not finite, and a seed that does not fit in 32 bits.
+  // samples (member positions), a gyroscope_rotation_rad not finite. Throws
+  // std::invalid_argument for positions empty or not unit vectors, what
+  // ValidateNoiseModel (raw mode) rejects in either sensor's noise, and a seed that
+  // does not fit in 32 bits.
   LogTrajectory(const LogOptions& options, std::uint64_t seed);
 
   std::int64_t num_samples() const { return num_samples_; }  // L

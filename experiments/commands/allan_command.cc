@@ -145,8 +145,9 @@ CLI::App* AddAllanCommand(CLI::App& app, AllanCommandArgs& args) {
       NamedChoices({sim::SensorKind::kAccelerometer, sim::SensorKind::kGyroscope},
                    SensorName));
   allan->add_option("--samples", args.allan.samples, "generated samples per axis (2^20)")
-      ->check(CLI::Range(std::int64_t{16}, std::int64_t{1} << 30));
-  allan->add_option("--seed", args.allan.seed, "seed of the generated stream");
+      ->transform(IntegerInRange(16, std::int64_t{1} << 30));
+  allan->add_option("--seed", args.allan.seed, "seed of the generated stream")
+      ->transform(IntegerInRange(0, kMaxSeed));
   allan->add_option("--out", args.out, "output folder (required)")
       ->required()
       ->check(NonEmpty());

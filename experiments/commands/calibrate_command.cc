@@ -127,7 +127,7 @@ CLI::App* AddCalibrateCommand(CLI::App& app, CalibrateArgs& args) {
   c->add_option("--trials", args.trials,
                 "trials of the Monte Carlo that predicts this calibration's spread "
                 "(default 2000; 0: none)")
-      ->check(CLI::Range(0, 10000000));
+      ->transform(IntegerInRange(0, 10000000));
   WithChoices(c->add_option("--gyro-units", q.gyro_units,
                             "imu: the gyroscope's units, counts, dps or rps (default: "
                             "counts when --units counts)"),
@@ -147,7 +147,7 @@ CLI::App* AddCalibrateCommand(CLI::App& app, CalibrateArgs& args) {
               kGyroBias);
   args.threads = omp_get_max_threads();
   c->add_option("--threads", args.threads, "threads of that Monte Carlo")
-      ->check(CLI::Range(1, 1024));
+      ->transform(IntegerInRange(1, 1024));
   return c;
 }
 

@@ -39,6 +39,24 @@ CLI::Validator DecimalInRange(double min, double max) {
       "in " + range);
 }
 
+CLI::Validator IntegerInRange(std::int64_t min, std::int64_t max) {
+  const std::string range = "[" + std::to_string(min) + ", " + std::to_string(max) + "]";
+  return CLI::Validator(
+      [=](std::string& text) {
+        const DecimalNumber real = ParseDecimal(text);
+        if (!real.value) {
+          return "'" + text + "' " + real.problem + " (an integer in " + range + ")";
+        }
+        const DecimalInteger n = ParseDecimalInteger(text);
+        if (!n.value || *n.value < min || *n.value > max) {
+          return "'" + text + "' must be an integer in " + range;
+        }
+        text = std::to_string(*n.value);  // "1e3" as CLI11 converts it: "1000"
+        return std::string();
+      },
+      "integer in " + range);
+}
+
 void AddSetOption(CLI::App& command, std::vector<std::string>& overrides) {
   command
       .add_option("--set", overrides,

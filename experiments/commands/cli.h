@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 #include <atomic>
+#include <cstdint>
 #include <exception>
 #include <filesystem>
 #include <functional>
@@ -57,6 +58,14 @@ std::string CommandLine(int argc, char** argv);
 // a finite decimal number in [min, max].
 CLI::Validator NonEmpty();
 CLI::Validator DecimalInRange(double min, double max);
+// An integer in [min, max], for ->transform() (it rewrites the text to its digits):
+// written as the study file's integers are ("1000", "1e3"); "1.5", "0x10", "-1"
+// below 0 and "1e30" are refused, each saying that it must be an integer in the
+// range (CLI11's own Range says "not in range" of 1.5, and wraps -1 for an unsigned).
+CLI::Validator IntegerInRange(std::int64_t min, std::int64_t max);
+// The range of every --seed: a seed keys the 32-bit counter-based generator
+// (sim/normal.h), as the study's seed key does.
+inline constexpr std::int64_t kMaxSeed = 4294967295;
 
 // How a command's exception is reported: its exit status and its message (what
 // follows "mpcal: error: "), naming what the command was doing

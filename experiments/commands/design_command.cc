@@ -172,7 +172,7 @@ CLI::App* AddDesignCommand(CLI::App& app, DesignArgs& args) {
       "cube26 and the named sets of N");
   design->add_option("--positions", args.count, "number of positions N")
       ->required()
-      ->check(CLI::Range(1, 100000));
+      ->transform(IntegerInRange(1, 100000));
   WithChoices(
       design->add_option("--criterion", args.criterion,
                          "A (trace of the bound) or D (determinant of the information)"),
@@ -191,8 +191,9 @@ CLI::App* AddDesignCommand(CLI::App& app, DesignArgs& args) {
                      "choose the N best of these orientations: a set name (e.g. "
                      "cube26) or a positions CSV (x,y,z)");
   design->add_option("--starts", args.starts, "search starts (default 32)")
-      ->check(CLI::Range(1, 100000));
-  design->add_option("--seed", args.seed, "seed of the random starts (default 1)");
+      ->transform(IntegerInRange(1, 100000));
+  design->add_option("--seed", args.seed, "seed of the random starts (default 1)")
+      ->transform(IntegerInRange(0, kMaxSeed));
   design
       ->add_option("--out", args.out_csv,
                    "output CSV; without it the design is printed and nothing is written")

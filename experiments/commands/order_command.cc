@@ -3,8 +3,8 @@
 #include <iostream>
 
 #include "estimators/base/activity.h"
-#include "experiments/studies/order_report.h"
 #include "experiments/config/study_yaml.h"
+#include "experiments/studies/order_report.h"
 
 namespace mpcal::experiments {
 
@@ -21,10 +21,11 @@ CLI::App* AddOrderCommand(CLI::App& app, OrderArgs& args) {
   order
       ->add_option("--random-orders", args.random_orders,
                    "random orders evaluated for comparison (default 30)")
-      ->check(CLI::Range(0, 100000));
-  order->add_option("--seed", args.seed, "seed of the random orders (default 1)");
+      ->transform(IntegerInRange(0, 100000));
+  order->add_option("--seed", args.seed, "seed of the random orders (default 1)")
+      ->transform(IntegerInRange(0, kMaxSeed));
   order->add_option("--passes", args.passes, "most passes of swaps (default 3)")
-      ->check(CLI::Range(1, 1000));
+      ->transform(IntegerInRange(1, 1000));
   order
       ->add_option("--equal-time", args.equal_time,
                    "position sets (names or CSV files) to compare at the study's total "

@@ -33,7 +33,7 @@ CLI::App* AddRunCommand(CLI::App& app, RunArgs& args) {
   run->add_option("--threads", args.threads,
                   "worker threads (default: all cores); the results are identical for "
                   "any number")
-      ->check(CLI::Range(1, 1024));
+      ->transform(IntegerInRange(1, 1024));
   run->add_flag("--write-trials", args.write_trials,
                 "also write every fit to trials.csv");
   run->add_flag("--resume", args.resume,
@@ -50,7 +50,7 @@ CLI::App* AddRunCommand(CLI::App& app, RunArgs& args) {
                   "trials: ~0.1 s of one core). Part of the result's bits (blocks merge "
                   "in order): a resume and every shard need the same. Larger blocks "
                   "keep rank 0 of a large MPI job from being the limit (README)")
-      ->check(CLI::Range(std::int64_t{1}, std::int64_t{1} << 32));
+      ->transform(IntegerInRange(1, std::int64_t{1} << 32));
   run->add_option("--shard", args.shard,
                   "compute only shard I of N (1 <= I <= N) into OUT/shard.mpcal, for a "
                   "batch-job array; `mpcal merge` of all N folders writes the same "

@@ -13,6 +13,7 @@
 #include "estimators/base/number_text.h"
 #include "estimators/base/units.h"
 #include "experiments/config/study_yaml.h"
+#include "experiments/studies/study_log.h"
 #include "sim/log_generator.h"
 
 namespace mpcal::experiments {
@@ -123,6 +124,8 @@ SimulatedLogFiles SimulateLog(const StudyConfig& config, const std::string& sour
   sim::SyntheticLog s;
   try {
     s = sim::GenerateLog(options, seed);
+  } catch (const sim::LogOptionsError& e) {
+    ThrowAtStudyKey(e, source);
   } catch (const std::invalid_argument& e) {
     throw ConfigError(source + ": simulate-log: " + e.what());
   }
@@ -162,6 +165,7 @@ CLI::App* AddSimulateLogCommand(CLI::App& app, SimulateLogArgs& args) {
       ->required()
       ->check(NonEmpty());
   c->add_option("--seed", args.seed, "the trial's seed (default: the study's)")
+      ->transform(IntegerInRange(0, kMaxSeed))
       ->each([&](const std::string&) { args.seed_given = true; });
   AddSetOption(*c, args.study.overrides);
   return c;

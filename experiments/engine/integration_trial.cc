@@ -77,9 +77,9 @@ estimators::GyroParamMatrix IntegrationBound(const IntegrationDesign& design,
       design.log.gravity_mps2, design.options);
   const Eigen::FullPivLU<estimators::GyroParamMatrix> lu(information);
   if (!lu.isInvertible()) {
-    throw std::invalid_argument(
-        "IntegrationBound: the rotations between the poses do not determine the "
-        "gyroscope's 12 parameters (turn about every axis)");
+    throw UndeterminedIntegration(
+        "the rotations between the poses do not determine the gyroscope's 12 "
+        "parameters (turn about every axis)");
   }
   return lu.inverse();
 }

@@ -20,6 +20,7 @@
 // the log's vectors are allocated per trial.
 
 #include <cstdint>
+#include <stdexcept>
 
 #include "estimators/gyro/gyro_integration.h"
 #include "estimators/model/estimate.h"
@@ -43,9 +44,15 @@ struct IntegrationTrialResult {
 IntegrationTrialResult RunIntegrationTrial(const IntegrationDesign& design,
                                            std::uint64_t seed, std::uint64_t trial);
 
+// What IntegrationBound throws when the rotations of the design's motion do not
+// determine the gyroscope's 12 parameters (the information is singular).
+class UndeterminedIntegration : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
 // The inverse information of the 12 (their bound) for the design's motion of
-// `seed`. Throws as RunIntegrationTrial, and std::invalid_argument when the
-// information is singular.
+// `seed`. Throws as RunIntegrationTrial, and UndeterminedIntegration.
 estimators::GyroParamMatrix IntegrationBound(const IntegrationDesign& design,
                                              std::uint64_t seed);
 

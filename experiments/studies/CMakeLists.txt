@@ -10,6 +10,7 @@ add_library(mpcal_studies
   run_study.cc
   sensor_setup.cc
   study_bound.cc
+  study_log.cc
   study_order.cc
   point_runner.cc
   study_shard.cc

@@ -120,18 +120,6 @@ std::string TrialRows(const StudyPoint& point, const BlockResult& result) {
   return rows.str();
 }
 
-// The unobservable parameters a sensor's method estimates, space-separated.
-std::string UnobservableNames(const estimators::Crlb& bound) {
-  std::ostringstream names;
-  for (int j = 0; j < estimators::kNumParams; ++j) {
-    const auto k = static_cast<std::size_t>(j);
-    if (bound.estimated[k] && !bound.observable[k]) {
-      names << (names.tellp() > 0 ? " " : "") << estimators::ParamName(j);
-    }
-  }
-  return names.str();
-}
-
 // The bound of every sensor of every point, [point][sensor], computed once before
 // the first trial (which also refuses a design it cannot be computed for).
 std::vector<std::vector<SensorBounds>> PointBounds(std::span<const StudyPoint> points) {

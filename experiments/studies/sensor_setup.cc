@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <memory>
+#include <sstream>
 #include <utility>
 
 #include "estimators/base/config_error.h"
@@ -9,6 +10,7 @@
 #include "experiments/config/navigation_settings.h"
 #include "experiments/engine/navigation_trial.h"
 #include "experiments/engine/population.h"
+#include "experiments/studies/study_log.h"
 #include "sim/mean_covariance.h"
 #include "sim/rig.h"
 
@@ -49,13 +51,56 @@ estimators::PositionCovariance SensorMeanCovariance(const StudyConfig& config,
       {sensor.noise, config.sample_rate_hz, config.transition_s}, samples));
 }
 
-// The integration's bound, all twelve [SI].
+// "key 'positions': value 'six' (6 directions)".
+std::string PositionsKey(const StudyConfig& config) {
+  return "key 'positions': value '" + config.positions.name + "' (" +
+         std::to_string(config.positions.directions.size()) + " directions)";
+}
+
+// The integration calibrates the accelerometer by MPM on the same poses first (its
+// error is in the gyroscope's weight): poses that do not determine it are refused,
+// naming what they leave open.
+void RequireDeterminedAccelerometer(const StudyConfig& config, const std::string& where) {
+  for (const SensorStudyConfig& s : config.sensors) {
+    if (s.kind != sim::SensorKind::kAccelerometer) continue;
+    const std::string names = UnobservableNames(SensorCrlb(config, s));
+    if (names.empty()) return;
+    throw ConfigError(where + ": " + PositionsKey(config) +
+                      ": the gyroscope's integration calibrates the accelerometer by "
+                      "mpm on these poses, and they do not determine its " +
+                      names +
+                      ": give at least 9 positions, not all on one plane or cone");
+  }
+}
+
+// The integration's bound, all twelve [SI]; ConfigError naming the key for a study
+// whose log or poses it cannot be computed for.
 estimators::GyroParamMatrix IntegrationCovariance(const StudyConfig& config,
                                                   const SensorStudyConfig& gyroscope) {
-  return IntegrationBound(IntegrationDesignOf(config, gyroscope), config.seed);
+  const std::string where = "study '" + config.name + "'";
+  RequireDeterminedAccelerometer(config, where);
+  try {
+    return IntegrationBound(IntegrationDesignOf(config, gyroscope), config.seed);
+  } catch (const sim::LogOptionsError& e) {
+    ThrowAtStudyKey(e, where);
+  } catch (const UndeterminedIntegration& e) {
+    throw ConfigError(where + ": " + PositionsKey(config) +
+                      " with the log's motion: " + e.what());
+  }
 }
 
 }  // namespace
+
+std::string UnobservableNames(const estimators::Crlb& bound) {
+  std::ostringstream names;
+  for (int j = 0; j < estimators::kNumParams; ++j) {
+    const auto k = static_cast<std::size_t>(j);
+    if (bound.estimated[k] && !bound.observable[k]) {
+      names << (names.tellp() > 0 ? " " : "") << estimators::ParamName(j);
+    }
+  }
+  return names.str();
+}
 
 std::vector<SensorSetup> MakeSensorSetups(const StudyConfig& config) {
   std::vector<SensorSetup> setups;

@@ -30,7 +30,14 @@ estimators::Design SensorDesign(const StudyConfig& config,
 // noise and the ideal rig: the rig's errors are not in it. The gyroscope by
 // integration: the paper's nine of IntegrationBound (its marginal bound; the
 // information is the inverse of that block).
+// ConfigError naming the key when the gyroscope's integration cannot be computed
+// for the study: poses that do not determine the accelerometer (which it calibrates
+// on them first), rotations that do not determine the gyroscope, a log the study's
+// log keys do not allow.
 estimators::Crlb SensorCrlb(const StudyConfig& config, const SensorStudyConfig& sensor);
+// The parameters the bound's method estimates and leaves unobservable,
+// space-separated ("" when none).
+std::string UnobservableNames(const estimators::Crlb& bound);
 
 // Both bounds of one sensor (output/summary.h): SensorCrlb, and the bound of
 // SensorDesign with the covariance of the position means under the sensor's whole

@@ -128,7 +128,8 @@ mpcal_add_test(commands_tests
     commands/no_default_out_test.cc
     commands/out_of_memory_test.cc
     commands/resume_test.cc
+    commands/user_messages_test.cc
 )
-# resume_test runs the mpcal binary as a child process.
+# resume_test and user_messages_test run the mpcal binary as a child process.
 add_dependencies(commands_tests mpcal)
 target_compile_definitions(commands_tests PRIVATE MPCAL_BINARY="$<TARGET_FILE:mpcal>")

@@ -493,5 +493,28 @@ TEST(LogGeneratorTest, InvalidOptionsNameTheField) {
   EXPECT_NE(InvalidArgumentMessage([] { GenerateLog(BaseOptions(), 1ull << 32); }), "");
 }
 
+// The range errors of a member carry it, its value and the constraint apart, for a
+// caller that names the setting the member came from.
+TEST(LogGeneratorTest, ARangeErrorCarriesItsMember) {
+  LogOptions o = BaseOptions();
+  o.motion.motion_s = 0.004;
+  try {
+    GenerateLog(o, 7);
+    ADD_FAILURE() << "no LogOptionsError";
+  } catch (const LogOptionsError& e) {
+    EXPECT_EQ(e.member(), "motion.motion_s");
+    EXPECT_EQ(e.value(), "0.004");
+    EXPECT_EQ(e.constraint().rfind("must round to at least one sample", 0), 0u);
+  }
+  o = BaseOptions();
+  o.samples_per_position = 400000000;
+  try {
+    GenerateLog(o, 7);
+    ADD_FAILURE() << "no LogOptionsError";
+  } catch (const LogOptionsError& e) {
+    EXPECT_EQ(e.member(), "positions");
+  }
+}
+
 }  // namespace
 }  // namespace mpcal::sim::testing
