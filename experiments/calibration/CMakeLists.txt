@@ -9,6 +9,7 @@ add_library(mpcal_calibration
   calibration_request.cc
   drift_weight.cc
   imu_calibration.cc
+  interval_checks.cc
   log_calibration.cc
   log_units.cc
   nominal_scale.cc

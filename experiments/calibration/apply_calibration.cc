@@ -1,5 +1,6 @@
 #include "experiments/calibration/apply_calibration.h"
 
+#include <algorithm>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -27,19 +28,50 @@ std::vector<std::string> ColumnSpecs(std::span<const AppliedCalibration> calibra
   return specs;
 }
 
-void CheckNoSharedAxis(const RecordedLog& log) {
-  for (std::size_t a = 0; a < log.columns.size(); ++a) {
-    for (std::size_t b = a + 1; b < log.columns.size(); ++b) {
-      for (const int x : log.columns[a].axes) {
-        for (const int y : log.columns[b].axes) {
-          if (x == y) {
-            throw ConfigError(log.path + ": the two sensors' columns share column " +
-                              std::to_string(x));
-          }
-        }
-      }
-    }
+// The comment `mpcal apply` writes before the rows of a log it corrected (below).
+constexpr std::string_view kAppliedMarker = ": x = matrix (l - offset) in ";
+constexpr std::string_view kMadeBy = "# made by: ";
+
+// Refuses a log `mpcal apply` wrote: its readings are in SI already, and correcting
+// them again gives nonsense (counts' offset subtracted from m/s^2).
+void RefuseCalibratedLog(std::string_view text, const std::string& source) {
+  std::string made_by;
+  int number = 0;
+  for (std::size_t at = 0; at < text.size();) {
+    const std::size_t end = std::min(text.find('\n', at), text.size());
+    const std::string_view line = text.substr(at, end - at);
+    at = end + 1;
+    ++number;
+    if (line.empty() || line.front() != '#') break;  // the comments before the rows
+    if (line.starts_with(kMadeBy)) made_by = std::string(line.substr(kMadeBy.size()));
+    if (line.find(kAppliedMarker) == std::string_view::npos) continue;
+    throw ConfigError(source + ":" + std::to_string(number) +
+                      ": the log is already calibrated" +
+                      (made_by.empty() ? "" : " by '" + made_by + "'") +
+                      " (its comment '" + std::string(line) +
+                      "'): apply corrects the raw log the calibration was made from");
   }
+}
+
+// Beyond this factor of the calibration's gravity (either way) the median norm of
+// the corrected accelerometer readings says the log is not one this calibration
+// applies to: at rest and by hand the norm stays near K.
+constexpr double kMaxNormOverGravity = 4.0;
+
+void CheckInRange(const AppliedCalibration& c, std::vector<double> norms,
+                  const std::string& source) {
+  if (c.sensor != LogSensor::kAccelerometer || !c.gravity_mps2 || norms.empty()) return;
+  const auto middle = norms.begin() + static_cast<std::ptrdiff_t>(norms.size() / 2);
+  std::nth_element(norms.begin(), middle, norms.end());
+  const double ratio = *middle / *c.gravity_mps2;
+  if (ratio <= kMaxNormOverGravity && ratio >= 1.0 / kMaxNormOverGravity) return;
+  throw ConfigError(source +
+                    ": the corrected accelerometer readings have a median norm "
+                    "of " +
+                    FormatNumber(*middle) + " m/s^2, " + FormatNumber(ratio) +
+                    " times the calibration's gravity " + FormatNumber(*c.gravity_mps2) +
+                    ": far outside what it was calibrated on (is this log in " +
+                    c.log_unit + ", raw, from this sensor?)");
 }
 
 }  // namespace
@@ -47,9 +79,10 @@ void CheckNoSharedAxis(const RecordedLog& log) {
 std::string ApplyCalibration(std::span<const AppliedCalibration> calibrations,
                              std::string_view log_text, const std::string& source,
                              const std::string& columns, const std::string& made_by) {
+  RefuseCalibratedLog(log_text, source);
   const RecordedLog log =
       ParseRecordedLog(log_text, source, ColumnSpecs(calibrations, columns));
-  CheckNoSharedAxis(log);
+  std::vector<std::vector<double>> norms(calibrations.size());
   std::ostringstream out;
   out << "# " << made_by << "\n";
   for (std::size_t s = 0; s < calibrations.size(); ++s) {
@@ -73,6 +106,7 @@ std::string ApplyCalibration(std::span<const AppliedCalibration> calibrations,
         const AppliedCalibration& calibration = calibrations[s];
         const Eigen::Vector3d x =
             calibration.matrix * (log.series[s][row] - calibration.offset);
+        norms[s].push_back(x.norm());
         if (!x.allFinite()) {
           throw ConfigError(source + ":" + std::to_string(line.number) +
                             ": the calibrated reading overflows (matrix (l - offset) is "
@@ -88,6 +122,9 @@ std::string ApplyCalibration(std::span<const AppliedCalibration> calibrations,
     }
     for (std::size_t k = 0; k < cells.size(); ++k) out << (k ? "," : "") << cells[k];
     out << '\n';
+  }
+  for (std::size_t s = 0; s < calibrations.size(); ++s) {
+    CheckInRange(calibrations[s], std::move(norms[s]), source);
   }
   return out.str();
 }

@@ -16,8 +16,12 @@ namespace mpcal::experiments {
 // column spec; `columns` replaces the spec of a one-sensor calibration). The log is
 // checked as `mpcal calibrate` checks it (every row; ConfigError naming the line).
 // An IMU file's two calibrations correct their own columns, which must not
-// overlap (ConfigError naming them). Rows are written comma-separated; the header
-// line, if any, is kept; comments are replaced by one provenance comment.
+// overlap (ConfigError naming them). Refused too (ConfigError): a log `apply` wrote
+// (its own comment says so: naming the command that made it), and an
+// accelerometer's log whose corrected readings have a median norm beyond 4 times,
+// or below a quarter of, the calibration's gravity (other units, another sensor). Rows
+// are written comma-separated; the header line, if any, is kept; comments are replaced by
+// one provenance comment.
 std::string ApplyCalibration(std::span<const AppliedCalibration> calibrations,
                              std::string_view log_text, const std::string& source,
                              const std::string& columns, const std::string& made_by);

@@ -243,6 +243,7 @@ std::string CalibrationJson(const CalibrationResult& result,
               {"version", provenance.version},
               {"revision", provenance.revision}}}};
   j.update(Uncertainty(result, f));
+  if (!result.notes.empty()) j["log_notes"] = result.notes;
   if (result.random_walk) {
     j["random_walk_per_sqrt_s"] = result.random_walk->random_walk;  // [SI / sqrt(s)]
     j["sigma0_full_weight"] = std::sqrt(result.full_weight_variance_factor.value_or(1.0));
@@ -273,6 +274,12 @@ AppliedCalibration ParseSensor(const Reader& r, const json& j, const std::string
     a.matrix.row(row) = r.Vector3(matrix[static_cast<std::size_t>(row)],
                                   at + "correction.matrix row " + std::to_string(row))
                             .transpose();
+  }
+  const json* reference = j.contains("reference") ? &j.at("reference") : nullptr;
+  if (reference && reference->is_object() && reference->contains("kind") &&
+      reference->at("kind") == "gravity") {
+    a.gravity_mps2 = r.Finite(r.At(*reference, "value"), at + "reference.value");
+    if (!(*a.gravity_mps2 > 0.0)) r.Fail(at + "reference.value must be > 0");
   }
   const double determinant = a.matrix.determinant();
   if (!std::isfinite(determinant) || determinant == 0.0) {

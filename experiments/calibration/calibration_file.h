@@ -33,6 +33,7 @@
 // to the other sensor).
 
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -72,6 +73,8 @@ struct AppliedCalibration {
   std::string log_unit;  // as recorded (for messages)
   Eigen::Vector3d offset = Eigen::Vector3d::Zero();
   Eigen::Matrix3d matrix = Eigen::Matrix3d::Identity();
+  // An accelerometer's K ("reference" of kind gravity), when the file has it.
+  std::optional<double> gravity_mps2;
 };
 
 // Reads calibration.json (any file with those fields: the other keys are not

@@ -71,6 +71,14 @@ void DetectionSection(std::ostringstream& s, const CalibrationResult& r) {
   }
 }
 
+// What the log contradicted, before the parameters it concerns.
+void NotesSection(std::ostringstream& s, const CalibrationResult& r) {
+  if (r.notes.empty()) return;
+  s << "**What the log contradicted**, and what this calibration did about it:\n\n";
+  for (const std::string& note : r.notes) s << "- " << note << "\n";
+  s << "\n";
+}
+
 void ResidualSection(std::ostringstream& s, const CalibrationResult& r,
                      const CalibrationSetup& q) {
   const estimators::FitDiagnostics& d = r.diagnostics;
@@ -193,6 +201,7 @@ std::string CalibrationReport(const CalibrationResult& result,
                                   : "")
     << "; the log in " << LogUnitName(request.scale.unit) << ScaleNote(request.scale)
     << ".\n\n";
+  NotesSection(s, result);
   ParameterTable(s, result, request, prediction);
   s << "\nσ is max(1, σ0) times the bound of this calibration's own design "
        "(design.yaml: the fitted directions, each interval's samples, the measured "

@@ -9,6 +9,7 @@
 #include "estimators/base/number_format.h"
 #include "estimators/base/number_text.h"
 #include "estimators/base/units.h"
+#include "experiments/calibration/interval_checks.h"
 #include "experiments/calibration/nominal_scale.h"
 
 namespace mpcal::experiments {
@@ -24,12 +25,18 @@ constexpr double kMaxAngleSdRad = 5.0 * kRadPerDeg;
 // The white noise given to the fit of a noise-free log, relative to K.
 constexpr double kNoiseFreeSigma = 1e-12;
 
-// What one fit reads: the request, its decisions and the log's scale.
+// What one fit reads: the request, its decisions and the log's scale, and the
+// readings as written (what the interval checks read).
 struct Plan {
   const CalibrationRequest& request;
   CalibrationSetup setup;
   std::vector<double> multipliers;
+  std::span<const Eigen::Vector3d> readings;
 };
+
+IntervalCheckOptions CheckOptionsOf(const Plan& p) {
+  return {.sensor = p.setup.sensor, .units = p.request.units};
+}
 
 bool TurntableSegments(const Plan& p) {
   return p.setup.sensor == LogSensor::kGyroscope && p.setup.method == Method::kNorm;
@@ -103,6 +110,9 @@ std::vector<LogInterval> FindIntervals(const MovingVarianceDetector& detector,
 // The fit of one candidate set of intervals (a threshold's, or the user's).
 struct CandidateFit {
   std::vector<LogInterval> intervals;
+  std::vector<std::size_t> foreign;  // rejected by the interval checks
+  std::string mismatch;              // an interval against its --positions direction
+  std::string undetermined;          // what the intervals' design leaves undetermined
   std::vector<std::size_t> used;
   double sigma = 0.0;
   std::vector<estimators::StaticObservation> observations;
@@ -110,13 +120,64 @@ struct CandidateFit {
   std::optional<estimators::FitDiagnostics> diagnostics;
 };
 
+// The estimated parameters that the intervals do not determine.
+std::vector<std::string> Undetermined(const estimators::Crlb& bound, double K) {
+  std::vector<std::string> names;
+  for (int j = 0; j < estimators::kNumParams; ++j) {
+    if (!bound.estimated[j]) continue;
+    const double limit = j <= estimators::kSfZ     ? kMaxScaleFactorSd
+                         : j <= estimators::kBiasZ ? kMaxBiasSdOfK * K
+                                                   : kMaxAngleSdRad;
+    if (!bound.observable[j] || !(bound.std[j] <= limit)) {
+      names.emplace_back(estimators::ParamName(j));
+    }
+  }
+  return names;
+}
+
+std::string NameList(const std::vector<std::string>& names) {
+  std::string list;
+  for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+  return list;
+}
+
+std::string UndeterminedMessage(const std::vector<std::string>& names) {
+  return "the intervals do not determine " + NameList(names) +
+         " (not estimable, or an a-priori standard deviation beyond SF 0.1, bias 0.1 K, "
+         "angle 5 deg): add positions out of the plane or cone the intervals lie in";
+}
+
+// The check of the fit's own bound (RefuseUndetermined), before the fit, on a
+// rough design: the given directions (SPM, MSPM) or, for the norm methods, the
+// directions of the means from their centroid, at the nominal model with the
+// centroid as its bias. Intervals all on one plane or cone, which leave the fit
+// diverging, are named here, as the studies name such a set (point_runner.cc).
+std::vector<std::string> UndeterminedBeforeFit(const CandidateFit& t, const Plan& p) {
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const estimators::StaticObservation& o : t.observations) centroid += o.mean;
+  centroid /= static_cast<double>(t.observations.size());
+  estimators::Design d;
+  d.K = p.setup.reference;
+  d.sigma = t.sigma;
+  for (const estimators::StaticObservation& o : t.observations) {
+    d.directions.push_back(
+        o.direction ? *o.direction : Eigen::Vector3d((o.mean - centroid).normalized()));
+    d.samples.push_back(o.sample_count);
+  }
+  estimators::ParamVector xi = estimators::ParamVector::Zero();
+  xi.segment<3>(estimators::kBiasX) = centroid;
+  return Undetermined(
+      estimators::ComputeCrlb(p.setup.method, estimators::CalibrationModel(xi), d), d.K);
+}
+
 // The fit of one set of intervals, with what went wrong as a note.
 CandidateFit FitIntervals(std::vector<LogInterval> intervals, const Plan& p,
                           std::string& note) {
   const Method method = p.setup.method;
   const double K = p.setup.reference;
   const std::optional<std::vector<Eigen::Vector3d>>& positions = p.request.positions;
-  CandidateFit t{std::move(intervals), {}, 0.0, {}, {}, std::nullopt};
+  CandidateFit t{.intervals = std::move(intervals)};
+  t.foreign = RejectForeignIntervals(t.intervals, p.readings, CheckOptionsOf(p));
   t.used = UsableIntervals(t.intervals, p);
   const int n = static_cast<int>(t.used.size());
   if (positions && n != static_cast<int>(positions->size())) {
@@ -125,15 +186,29 @@ CandidateFit FitIntervals(std::vector<LogInterval> intervals, const Plan& p,
     return t;
   }
   if (n < MinimumIntervals(method)) {
-    note = std::to_string(n) + " intervals, " +
-           std::string(estimators::MethodName(method)) + " needs " +
+    note = std::to_string(n) +
+           (TurntableSegments(p) ? " segments turning at --turntable-rate-dps, "
+                                 : " intervals, ") +
+           std::string(MethodNameOf(p.request)) + " needs " +
            std::to_string(MinimumIntervals(method));
     return t;
+  }
+  if (positions) {
+    if (const auto mismatch = DirectionMismatch(t.intervals, t.used, *positions)) {
+      note = t.mismatch = *mismatch;
+      return t;
+    }
   }
   // A noise-free log (simulated) has sigma = 0; the weights need one, and with
   // exact data the estimate does not depend on it: kNoiseFreeSigma K.
   t.sigma = std::max(PooledSigma(t.intervals, t.used), kNoiseFreeSigma * K);
   t.observations = Observations(t.intervals, t.used, t.sigma, positions);
+  if (const std::vector<std::string> names = UndeterminedBeforeFit(t, p);
+      !names.empty()) {
+    t.undetermined = UndeterminedMessage(names);
+    note = "the intervals do not determine " + NameList(names);
+    return t;
+  }
   t.estimate = estimators::Calibrate(method, t.observations, K);
   if (!t.estimate.ok()) {
     note = std::string(estimators::StatusName(t.estimate.status)) + ": " +
@@ -154,13 +229,15 @@ double VarianceFactor(const CandidateFit& t) {
 // against K (about 1 + SF for any set that reaches round the sphere), the usual sign
 // of a wrong --units, --nominal-scale or reference.
 std::string ScaleHint(const MovingVarianceDetector& detector, const Plan& p) {
+  if (TurntableSegments(p)) return "";  // RateHint's
   const double K = p.setup.reference;
-  const std::vector<LogInterval> intervals =
-      FindIntervals(detector, p, p.multipliers.front());
+  std::vector<LogInterval> intervals = FindIntervals(detector, p, p.multipliers.front());
+  RejectForeignIntervals(intervals, p.readings, CheckOptionsOf(p));
   Eigen::Vector3d low =
       Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
   Eigen::Vector3d high = -low;
   for (const LogInterval& in : intervals) {
+    if (!in.used) continue;
     low = low.cwiseMin(in.mean);
     high = high.cwiseMax(in.mean);
   }
@@ -176,31 +253,98 @@ std::string ScaleHint(const MovingVarianceDetector& detector, const Plan& p) {
          "reference";
 }
 
+// A turntable log without a segment at the given rate: the rates its constant-rate
+// segments turn at (from the initial stretch's mean, at the strictest threshold).
+std::string RateHint(const MovingVarianceDetector& detector, const Plan& p) {
+  if (!TurntableSegments(p)) return "";
+  const std::vector<LogInterval> segments =
+      detector.StaticIntervals(p.multipliers.front());
+  std::vector<double> rates_dps;
+  for (const LogInterval& s : segments) {
+    if (!s.used) continue;
+    const double rate = RadToDeg((s.mean - detector.initial_mean()).norm());
+    if (rate > p.request.rate_tolerance * RadToDeg(p.setup.reference)) {
+      rates_dps.push_back(rate);
+    }
+  }
+  std::sort(rates_dps.begin(), rates_dps.end());
+  std::string list;
+  for (std::size_t k = 0; k < rates_dps.size(); ++k) {
+    if (k > 0 && rates_dps[k] < rates_dps[k - 1] * 1.05) continue;  // one per rate
+    list += (list.empty() ? "" : ", ") + ThreeDigits(rates_dps[k]);
+  }
+  std::string hint = "\nno segment turns at the given --turntable-rate-dps " +
+                     FormatNumber(RadToDeg(p.setup.reference)) + " (+-" +
+                     NumberText(100.0 * p.request.rate_tolerance) + " %)";
+  if (list.empty())
+    return hint +
+           ", and no segment turns at all: is the log's table "
+           "turning, and are these its gyroscope's columns?";
+  return hint + "; the log's constant-rate segments turn at about " + list +
+         " deg/s: check --turntable-rate-dps (and --nominal-scale)";
+}
+
+// The intervals a candidate's checks rejected, one line each.
+std::string ForeignList(const CandidateFit& t) {
+  std::string list;
+  for (const std::size_t i : t.foreign) {
+    list += "\n  " + IntervalName(t.intervals, i) + ": " + t.intervals[i].reason;
+  }
+  return list;
+}
+
+// What the thresholds' failures had in common, kept for the message when none fits:
+// an interval against its --positions direction (the user's input: ConfigError), a
+// design that leaves parameters undetermined, the intervals the checks rejected.
+struct ThresholdFailures {
+  std::string mismatch, undetermined, foreign;
+  void Add(const CandidateFit& t, double multiplier) {
+    if (mismatch.empty()) mismatch = t.mismatch;
+    if (undetermined.empty()) undetermined = t.undetermined;
+    if (foreign.empty() && !t.foreign.empty()) {
+      foreign = "\nintervals rejected as not read from the sensor (at multiplier " +
+                NumberText(multiplier) + "):" + ForeignList(t);
+    }
+  }
+};
+
+// No threshold gave a fit: the reason they share, or each one's.
+[[noreturn]] void RefuseEveryThreshold(const MovingVarianceDetector& detector,
+                                       const Plan& p, const CalibrationResult& result,
+                                       const ThresholdFailures& failures,
+                                       const std::string& source) {
+  if (!failures.mismatch.empty()) throw ConfigError(source + ": " + failures.mismatch);
+  if (!failures.undetermined.empty()) {
+    throw CalibrationError(source + ": " + failures.undetermined + failures.foreign);
+  }
+  std::ostringstream m;
+  m << "no threshold of the detector gives intervals the fit can use:";
+  for (const ThresholdCandidate& c : result.candidates) {
+    m << "\n  multiplier " << NumberText(c.multiplier) << ": " << c.note;
+  }
+  m << failures.foreign << RateHint(detector, p) << ScaleHint(detector, p);
+  if (p.request.positions) throw ConfigError(m.str());
+  throw CalibrationError(m.str());
+}
+
 // Tries every multiplier and keeps the trial of the smallest sigma0^2.
 CandidateFit ChooseThreshold(const MovingVarianceDetector& detector, const Plan& p,
-                             CalibrationResult& result) {
+                             CalibrationResult& result, const std::string& source) {
   std::optional<CandidateFit> best;
+  ThresholdFailures failures;
   for (const double m : p.multipliers) {
     ThresholdCandidate c{m, 0, std::nullopt, ""};
     CandidateFit t = FitIntervals(FindIntervals(detector, p, m), p, c.note);
     c.intervals = static_cast<int>(t.used.size());
     if (t.diagnostics) c.variance_factor = VarianceFactor(t);
     result.candidates.push_back(c);
+    failures.Add(t, m);
     if (t.diagnostics && (!best || VarianceFactor(t) < VarianceFactor(*best))) {
       best = std::move(t);
       result.multiplier = m;
     }
   }
-  if (!best) {
-    std::ostringstream m;
-    m << "no threshold of the detector gives intervals the fit can use:";
-    for (const ThresholdCandidate& c : result.candidates) {
-      m << "\n  multiplier " << NumberText(c.multiplier) << ": " << c.note;
-    }
-    m << ScaleHint(detector, p);
-    if (p.request.positions) throw ConfigError(m.str());
-    throw CalibrationError(m.str());
-  }
+  if (!best) RefuseEveryThreshold(detector, p, result, failures, source);
   std::ostringstream why;
   why << "detector threshold " << NumberText(*result.multiplier)
       << " x the initial stretch's variance, chosen as the smallest a-posteriori "
@@ -222,6 +366,7 @@ CandidateFit RejectOutliers(CandidateFit t, const Plan& p, int& removed) {
   }
   std::string note;
   CandidateFit refit = FitIntervals(std::move(t.intervals), p, note);
+  refit.foreign = std::move(t.foreign);
   if (!refit.diagnostics) {
     throw CalibrationError("without its " + std::to_string(removed) +
                            " outliers the log cannot be fitted: " + note);
@@ -244,34 +389,23 @@ estimators::Design DesignOf(const CandidateFit& t, double K) {
   return d;
 }
 
-// The estimated parameters that the intervals do not determine.
-std::vector<std::string> Undetermined(const estimators::Crlb& bound, double K) {
-  std::vector<std::string> names;
-  for (int j = 0; j < estimators::kNumParams; ++j) {
-    if (!bound.estimated[j]) continue;
-    const double limit = j <= estimators::kSfZ     ? kMaxScaleFactorSd
-                         : j <= estimators::kBiasZ ? kMaxBiasSdOfK * K
-                                                   : kMaxAngleSdRad;
-    if (!bound.observable[j] || !(bound.std[j] <= limit)) {
-      names.emplace_back(estimators::ParamName(j));
-    }
-  }
-  return names;
-}
-
-// The end of the initial static stretch: the samples with t < t_0 + init_static_s.
-std::size_t InitialStretchEnd(std::span<const double> t, double init_static_s) {
+// The end of the initial static stretch: the detector's (cut at its first motion),
+// or with the user's intervals the samples with t < t_0 + init_static_s.
+std::size_t InitialStretchEnd(std::span<const double> t,
+                              const std::optional<MovingVarianceDetector>& detector,
+                              double init_static_s) {
+  if (detector) return detector->init_samples();
   return static_cast<std::size_t>(
       std::lower_bound(t.begin(), t.end(), t.front() + init_static_s) - t.begin());
 }
 
 // Fits the chosen intervals again with the full weight (drift_weight.h).
 void RefitWithFullWeight(std::span<const double> t, std::span<const Eigen::Vector3d> si,
-                         const Plan& p, CandidateFit& trial, CalibrationResult& result,
+                         const std::size_t initial_end, const Plan& p,
+                         CandidateFit& trial, CalibrationResult& result,
                          const std::string& source) {
   const double K = p.setup.reference;
-  const RandomWalkFit walk =
-      FitRandomWalk(t, si, InitialStretchEnd(t, p.request.detection.init_static_s));
+  const RandomWalkFit walk = FitRandomWalk(t, si, initial_end);
   const estimators::PositionCovariance C(IntervalMeanCovariance(
       t, trial.intervals, trial.used, trial.sigma, walk.random_walk));
   const estimators::Estimate full =
@@ -321,8 +455,10 @@ Series Detect(std::span<const double> t, std::span<const Eigen::Vector3d> readin
   }
   const MovingVarianceDetector counts(t, readings, q.detection, source);
   const double strictest = *std::min_element(p.multipliers.begin(), p.multipliers.end());
+  std::vector<LogInterval> intervals = counts.StaticIntervals(strictest);
+  RejectForeignIntervals(intervals, readings, CheckOptionsOf(p));
   const EstimatedNominalScale s =
-      EstimateNominalScale(counts, strictest, p.setup.reference, source);
+      EstimateNominalScale(intervals, p.setup.reference, source);
   p.setup.scale =
       MakeLogScale(p.setup.sensor, LogUnit::kCounts,
                    Eigen::Vector3d::Constant(s.counts_per_mps2), std::nullopt);
@@ -342,18 +478,24 @@ CandidateFit FitLog(std::span<const double> t, const Series& series, const Plan&
     std::string note;
     trial = FitIntervals(UserIntervalRecords(*q.user_intervals, t, series.si, source), p,
                          note);
+    if (!trial.mismatch.empty()) throw ConfigError(source + ": " + trial.mismatch);
+    if (!trial.undetermined.empty()) {
+      throw CalibrationError(source + ": " + trial.undetermined);
+    }
     if (!trial.diagnostics) {
       throw CalibrationError(source + ": the given intervals cannot be fitted: " + note);
     }
     result.choice = "intervals given by the user";
   } else {
-    trial = ChooseThreshold(*series.detector, p, result);
+    trial = ChooseThreshold(*series.detector, p, result, source);
   }
   if (q.reject_outliers) {
     trial = RejectOutliers(std::move(trial), p, result.outliers_removed);
   }
   if (p.setup.weighting == FitWeighting::kFull) {
-    RefitWithFullWeight(t, series.si, p, trial, result, source);
+    RefitWithFullWeight(t, series.si,
+                        InitialStretchEnd(t, series.detector, q.detection.init_static_s),
+                        p, trial, result, source);
   }
   return trial;
 }
@@ -363,12 +505,17 @@ void RefuseUndetermined(const estimators::Crlb& bound, double K,
                         const std::string& source) {
   const std::vector<std::string> names = Undetermined(bound, K);
   if (names.empty()) return;
-  std::string list;
-  for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
-  throw CalibrationError(
-      source + ": the intervals do not determine " + list +
-      " (not estimable, or an a-priori standard deviation beyond SF 0.1, bias 0.1 K, "
-      "angle 5 deg): add positions out of the plane or cone the intervals lie in");
+  throw CalibrationError(source + ": " + UndeterminedMessage(names));
+}
+
+// The initial stretch cut at its first motion, said.
+void NoteInitialStretch(const InitialStretch& stretch, CalibrationResult& result) {
+  if (!stretch.motion_at_s) return;
+  result.notes.push_back(
+      "--init-static-s " + NumberText(stretch.requested_s) + " s: the log moves " +
+      FormatNumber(*stretch.motion_at_s) +
+      " s after its start, so the noise reference of the detector is its first " +
+      FormatNumber(stretch.static_s) + " s of rest");
 }
 
 }  // namespace
@@ -381,9 +528,10 @@ CalibrationResult CalibrateLog(std::span<const double> t,
     throw std::invalid_argument("CalibrateLog: sensor imu: that is CalibrateImuLog's");
   }
   Validate(request);
-  Plan p{request, SetupOf(request), ThresholdMultipliers(request)};
+  Plan p{request, SetupOf(request), ThresholdMultipliers(request), readings};
   const Series series = Detect(t, readings, p, source);
   CalibrationResult result;
+  if (series.detector) NoteInitialStretch(series.detector->initial_stretch(), result);
   CandidateFit trial = FitLog(t, series, p, result, source);
   const bool full = p.setup.weighting == FitWeighting::kFull;
   const std::optional<estimators::PositionCovariance> covariance =
@@ -394,6 +542,10 @@ CalibrationResult CalibrateLog(std::span<const double> t,
       p.setup.method, estimators::CalibrationModel(trial.estimate.xi), result.design);
   RefuseUndetermined(result.bound, p.setup.reference, source);
   result.setup = std::move(p.setup);
+  for (const std::size_t i : trial.foreign) {
+    result.notes.push_back(IntervalName(trial.intervals, i) +
+                           " not used: " + trial.intervals[i].reason);
+  }
   result.intervals = std::move(trial.intervals);
   result.used = std::move(trial.used);
   result.sigma = trial.sigma;

@@ -107,6 +107,11 @@ struct CalibrationResult {
   // threshold's choice) stay those of the diagonal fit.
   std::optional<RandomWalkFit> random_walk;
   std::optional<double> full_weight_variance_factor;
+  // What the log contradicted and what the calibration did about it (an initial
+  // stretch cut at its first motion, intervals rejected as not a pose of the sensor,
+  // glitches dropped), one sentence each: `mpcal calibrate` prints them and writes
+  // them to calibration.json ("log_notes") and report.md. Empty for a clean log.
+  std::vector<std::string> notes;
 };
 
 // Calibrates one sensor (request.sensor accelerometer or gyroscope; an imu's is

@@ -16,11 +16,11 @@ constexpr double kMinOutOfPlane = 1e-3;
 
 }  // namespace
 
-EstimatedNominalScale EstimateNominalScale(const MovingVarianceDetector& counts,
-                                           double multiplier, double gravity_mps2,
+EstimatedNominalScale EstimateNominalScale(const std::vector<LogInterval>& intervals,
+                                           double gravity_mps2,
                                            const std::string& source) {
   std::vector<Eigen::Vector3d> means;
-  for (const LogInterval& in : counts.StaticIntervals(multiplier)) {
+  for (const LogInterval& in : intervals) {
     if (in.used) means.push_back(in.mean);
   }
   // The fit is translation-invariant; about the means' centroid its normal

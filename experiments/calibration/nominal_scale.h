@@ -22,12 +22,12 @@ struct EstimatedNominalScale {
   int intervals = 0;             // the static intervals the sphere went through
 };
 
-// From the detection of the log in counts (the calibration's own: it is not run
-// again), the strictest threshold multiplier of the calibration, and local gravity K
-// [m/s^2]. Throws ConfigError (naming --nominal-scale) when the intervals found do
-// not determine a sphere: fewer than four, or all on one plane.
-EstimatedNominalScale EstimateNominalScale(const MovingVarianceDetector& counts,
-                                           double multiplier, double gravity_mps2,
+// From the static intervals of the log in counts (the calibration's own detection
+// at its strictest threshold multiplier: the used ones) and local gravity K
+// [m/s^2]. Throws ConfigError (naming --nominal-scale) when the intervals do not
+// determine a sphere: fewer than four, or all on one plane.
+EstimatedNominalScale EstimateNominalScale(const std::vector<LogInterval>& intervals,
+                                           double gravity_mps2,
                                            const std::string& source);
 
 }  // namespace mpcal::experiments

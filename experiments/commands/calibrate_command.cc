@@ -17,6 +17,7 @@
 #include "experiments/calibration/log_calibration.h"
 #include "experiments/commands/calibration_study.h"
 #include "experiments/commands/internal/flag_choices.h"
+#include "experiments/logs/glitches.h"
 #include "experiments/logs/recorded_log.h"
 #include "experiments/logs/user_intervals.h"
 #include "experiments/output/build_info.h"
@@ -84,7 +85,8 @@ CLI::App* AddCalibrateCommand(CLI::App& app, CalibrateArgs& args) {
                 "from the radius of the static readings' sphere (said in the output); "
                 "a gyroscope in counts needs it")
       ->delimiter(',')
-      ->expected(1, 3);
+      ->expected(1, 3)
+      ->check(NonEmpty());
   WithChoices(c->add_option("--nominal-unit", q.nominal_unit,
                             "the unit of --nominal-scale (default mps2 or dps)"),
               UnitChoices({LogUnit::kMps2, LogUnit::kG, LogUnit::kMg, LogUnit::kDps,
@@ -136,7 +138,8 @@ CLI::App* AddCalibrateCommand(CLI::App& app, CalibrateArgs& args) {
                 "imu: the gyroscope's counts per --gyro-nominal-unit (one value, or "
                 "three: x,y,z), needed for a gyroscope in counts")
       ->delimiter(',')
-      ->expected(1, 3);
+      ->expected(1, 3)
+      ->check(NonEmpty());
   WithChoices(c->add_option("--gyro-nominal-unit", q.gyro_nominal_unit,
                             "imu: the unit of --gyro-nominal-scale (default dps)"),
               UnitChoices({LogUnit::kDps, LogUnit::kRps}));
@@ -195,6 +198,10 @@ double MedianSampleRate(const std::vector<double>& t) {
 
 std::filesystem::path CalibrationOutDir(const CalibrateArgs& a) { return a.out; }
 
+void AddGlitchNotes(const std::vector<Glitch>& glitches, CalibrationResult& result) {
+  for (const Glitch& g : glitches) result.notes.push_back(GlitchNote(g));
+}
+
 std::optional<CalibrationPrediction> WriteCalibrationStudy(
     const std::filesystem::path& dir, const std::vector<double>& t,
     std::span<const Eigen::Vector3d> readings, const CalibrationResult& result,
@@ -218,6 +225,7 @@ std::optional<CalibrationPrediction> WriteCalibrationStudy(
 }
 
 void PrintCalibrationSummary(const CalibrationResult& r) {
+  for (const std::string& note : r.notes) std::cerr << "mpcal: note: " << note << "\n";
   const LogScale& scale = r.setup.scale;
   const estimators::ParamMatrix& reported = r.covariance;
   std::cout << LogSensorName(r.setup.sensor) << " calibrated from " << r.used.size()
@@ -243,11 +251,12 @@ int CalibrateCommand(const CalibrateArgs& args) {
   const std::string columns = args.columns.empty() ? "0,1,2,3" : args.columns;
   std::optional<Activity> activity;
   activity.emplace("reading the log '" + args.log + "' (--columns " + columns + ")");
-  const RecordedLog log = ReadRecordedLog(args.log, {columns});
+  RecordedLog log = ReadRecordedLog(args.log, {columns});
+  const std::vector<Glitch> glitches = DropGlitches(log);
   activity.emplace("calibrating the log '" + args.log + "' (" +
                    std::to_string(log.t.size()) + " rows)");
-  const CalibrationResult result =
-      CalibrateLog(log.t, log.series.front(), request, args.log);
+  CalibrationResult result = CalibrateLog(log.t, log.series.front(), request, args.log);
+  AddGlitchNotes(glitches, result);
   const std::filesystem::path dir = CalibrationOutDir(args);
   activity.emplace("writing the calibration to '" + dir.string() + "'");
   const CalibrationProvenance provenance{.log_path = log.path,

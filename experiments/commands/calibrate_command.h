@@ -16,6 +16,7 @@
 #include "experiments/calibration/calibration_request.h"
 #include "experiments/calibration/log_calibration.h"
 #include "experiments/commands/cli.h"
+#include "experiments/logs/glitches.h"
 #include "experiments/logs/recorded_log.h"
 
 namespace mpcal::experiments {
@@ -55,7 +56,10 @@ std::optional<CalibrationPrediction> WriteCalibrationStudy(
     const std::filesystem::path& dir, const std::vector<double>& t,
     std::span<const Eigen::Vector3d> readings, const CalibrationResult& result,
     const CalibrateArgs& args, std::optional<Activity>& activity);
-// The parameters with their reported standard deviations, in the log's units.
+// The glitches dropped from the log (logs/glitches.h), as notes of the result.
+void AddGlitchNotes(const std::vector<Glitch>& glitches, CalibrationResult& result);
+// The parameters with their reported standard deviations, in the log's units (on
+// stdout), after the notes of what the log contradicted (on stderr).
 void PrintCalibrationSummary(const CalibrationResult& result);
 // `calibrate --sensor imu`, for the validated request of args.
 int CalibrateImuCommand(const CalibrateArgs& args, const CalibrationRequest& request);

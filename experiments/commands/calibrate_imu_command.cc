@@ -15,6 +15,7 @@
 #include "experiments/calibration/imu_calibration.h"
 #include "experiments/commands/calibrate_command.h"
 #include "experiments/commands/calibration_study.h"
+#include "experiments/logs/glitches.h"
 #include "experiments/output/build_info.h"
 
 namespace mpcal::experiments {
@@ -59,11 +60,13 @@ int CalibrateImuCommand(const CalibrateArgs& args, const CalibrationRequest& req
   const auto [accel_columns, gyro_columns] = SplitImuColumns(columns);
   std::optional<Activity> activity;
   activity.emplace("reading the log '" + args.log + "' (--columns " + columns + ")");
-  const RecordedLog log = ReadRecordedLog(args.log, {accel_columns, gyro_columns});
+  RecordedLog log = ReadRecordedLog(args.log, {accel_columns, gyro_columns});
+  const std::vector<Glitch> glitches = DropGlitches(log);
   activity.emplace("calibrating the log '" + args.log + "' (" +
                    std::to_string(log.t.size()) + " rows)");
-  const ImuCalibrationResult result =
+  ImuCalibrationResult result =
       CalibrateImuLog(log.t, log.series[0], log.series[1], request, args.log);
+  AddGlitchNotes(glitches, result.accelerometer);
   const std::filesystem::path dir = CalibrationOutDir(args);
   activity.emplace("writing the calibration to '" + dir.string() + "'");
   const CalibrationProvenance provenance{.log_path = log.path,

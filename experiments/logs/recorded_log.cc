@@ -161,6 +161,31 @@ class RowReader {
   std::size_t width_;
 };
 
+// Several sensors read their own columns: an axis of one spec in another (an IMU's
+// accelerometer columns given as its gyroscope's) is refused, naming both specs.
+void CheckSeparateAxes(const std::vector<LogColumns>& resolved,
+                       const std::vector<std::string>& specs,
+                       const std::vector<std::string>& header, const std::string& source,
+                       int line) {
+  for (std::size_t a = 0; a < resolved.size(); ++a) {
+    for (std::size_t b = a + 1; b < resolved.size(); ++b) {
+      for (const int x : resolved[a].axes) {
+        if (std::find(resolved[b].axes.begin(), resolved[b].axes.end(), x) ==
+            resolved[b].axes.end()) {
+          continue;
+        }
+        const std::string name =
+            static_cast<std::size_t>(x) < header.size() ? " (" + header[static_cast<std::size_t>(x)] + ")" : "";
+        Fail(source, line,
+             "column spec " + std::to_string(a + 1) + " " + Quoted(specs[a]) +
+                 " and column spec " + std::to_string(b + 1) + " " + Quoted(specs[b]) +
+                 " share column " + std::to_string(x) + name +
+                 ": each sensor reads its own three columns");
+      }
+    }
+  }
+}
+
 std::vector<LogColumns> ResolveSpecs(const std::vector<std::string>& specs,
                                      const std::vector<std::string>& header,
                                      std::size_t width, const std::string& source,
@@ -180,6 +205,7 @@ std::vector<LogColumns> ResolveSpecs(const std::vector<std::string>& specs,
                "): one log has one time");
     }
   }
+  CheckSeparateAxes(resolved, specs, header, source, line);
   return resolved;
 }
 

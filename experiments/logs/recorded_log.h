@@ -14,7 +14,8 @@
 // A column spec "t,x,y,z" names the time column and three axes, each a 0-based column
 // index or a header name: "0,1,2,3", "0,4,5,6", "time,gx,gy,gz". Several specs read
 // one file once (an IMU log t,ax,ay,az,gx,gy,gz for both sensors); all name the same
-// time column. An empty spec, or none, is the first four columns: "0,1,2,3".
+// time column, and no axis is in two of them (each sensor reads its own columns). An
+// empty spec, or none, is the first four columns: "0,1,2,3".
 
 #include <Eigen/Core>
 #include <array>
@@ -59,7 +60,8 @@ RecordedLog ReadRecordedLog(const std::filesystem::path& path,
 // another number of fields than the first; a bad column spec ("column spec '...': ...",
 // on the line that sets the columns: the header, or the first row: not 4 entries, an
 // entry empty, neither an index nor a name, an index out of range, a name not in the
-// header, there twice or without a header, a column named twice); a selected field
+// header, there twice or without a header, a column named twice; specs with other
+// time columns, or sharing an axis, naming both); a selected field
 // that is not a decimal number, not finite or out of range; time that goes backwards;
 // a duplicate timestamp.
 RecordedLog ParseRecordedLog(std::string_view text, const std::string& source,

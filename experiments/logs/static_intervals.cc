@@ -91,6 +91,23 @@ Eigen::Vector3d MeanOfFirst(std::span<const Eigen::Vector3d> x, std::size_t n) {
   return sum / static_cast<double>(n);
 }
 
+// The median of chi^2_k / k by Wilson-Hilferty, (1 - 2/(9k))^3: within 1e-3 of the
+// exact value for k >= 2.
+double ChiSquareMedianOverDof(double k) {
+  const double c = 1.0 - 2.0 / (9.0 * k);
+  return c * c * c;
+}
+
+// The median of axis a of v over the windows [lo, hi).
+double MedianVariance(const std::vector<Eigen::Vector3d>& v, std::size_t lo,
+                      std::size_t hi, int a) {
+  std::vector<double> values;
+  for (std::size_t i = lo; i < hi; ++i) values.push_back(v[i][a]);
+  const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
+  std::nth_element(values.begin(), middle, values.end());
+  return *middle;
+}
+
 }  // namespace
 
 LogInterval IntervalOf(std::span<const double> t,
@@ -155,9 +172,45 @@ MovingVarianceDetector::MovingVarianceDetector(std::span<const double> t,
   ComputeMotionRatio();
 }
 
+void MovingVarianceDetector::CheckInitialStretch(const std::vector<Eigen::Vector3d>& v) {
+  const std::size_t h = half_window_;
+  initial_stretch_.requested_s = options_.init_static_s;
+  Eigen::Vector3d reference = Eigen::Vector3d::Zero();
+  for (int a = 0; a < 3; ++a) {
+    reference[a] = MedianVariance(v, h, init_samples_ - h, a) /
+                   ChiSquareMedianOverDof(static_cast<double>(2 * h));
+  }
+  std::size_t motion = init_samples_;
+  for (std::size_t i = 0; i + h < init_samples_ && motion == init_samples_; ++i) {
+    for (int a = 0; a < 3; ++a) {
+      if (reference[a] > 0.0 && v[i][a] > kInitialMotionRatio * reference[a]) motion = i;
+    }
+  }
+  if (motion < init_samples_) {
+    const std::size_t rest = motion > h ? motion - h : 0;
+    const std::size_t needed = kMinInitialWindows * (2 * h + 1);
+    initial_stretch_.motion_at_s = t_[motion] - t_.front();
+    if (rest < needed) {
+      throw ConfigError(
+          source_ + ": --init-static-s " + NumberText(options_.init_static_s) +
+          " s: the log moves " + NumberText(*initial_stretch_.motion_at_s) +
+          " s after its start (a moving variance over " +
+          NumberText(kInitialMotionRatio) +
+          " times the noise of its first seconds), leaving " +
+          NumberText(rest > 0 ? t_[rest - 1] - t_.front() : 0.0) +
+          " s of rest, less than the " + std::to_string(kMinInitialWindows) +
+          " windows (" + std::to_string(needed) +
+          " samples) the noise reference needs: record a longer rest at the start");
+    }
+    init_samples_ = rest;
+  }
+  initial_stretch_.static_s = t_[init_samples_ - 1] - t_.front();
+}
+
 void MovingVarianceDetector::ComputeMotionRatio() {
   const std::vector<Eigen::Vector3d> v = MovingVariance(samples_, half_window_);
   const std::size_t h = half_window_;
+  CheckInitialStretch(v);
   for (std::size_t i = h; i + h < init_samples_; ++i) rho_ += v[i];
   rho_ /= static_cast<double>(init_samples_ - 2 * h);  // (R)
   initial_mean_ = MeanOfFirst(samples_, init_samples_);

@@ -30,11 +30,17 @@
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
 
 namespace mpcal::experiments {
+
+// Beyond this multiple of the init stretch's robust noise a window in it is motion.
+inline constexpr double kInitialMotionRatio = 30.0;
+// The fewest windows of rest that remain a noise reference.
+inline constexpr std::size_t kMinInitialWindows = 3;
 
 struct IntervalOptions {
   double window_s = 1.0;        // the moving-variance window, > 0 [s]
@@ -75,6 +81,15 @@ LogInterval IntervalOf(std::span<const double> t,
                        std::span<const Eigen::Vector3d> samples, std::size_t begin,
                        std::size_t end);
 
+// The init stretch as asked and as used: cut at the first motion inside it.
+struct InitialStretch {
+  double requested_s = 0.0;  // init_static_s
+  double static_s = 0.0;     // t[init_samples - 1] - t[0]: what the reference holds
+  // Where the first motion inside the requested stretch was seen (the centre of its
+  // window) [s], none when the whole stretch is static.
+  std::optional<double> motion_at_s;
+};
+
 // Built once per sensor's series (the moving variance of every sample), then asked
 // for intervals at any multiplier in O(n). The ratio (M) does not depend on the
 // series' units (each axis is measured against its own rho), so a log in raw counts
@@ -84,7 +99,9 @@ class MovingVarianceDetector {
   // Copies t and samples. Throws std::invalid_argument for options out of range or
   // t and samples of different sizes, naming the field; ConfigError naming `source`
   // for a log the detector cannot use: it lasts less than init_static_s, the window
-  // is less than 3 samples, or the init stretch holds less than one window. An axis
+  // is less than 3 samples, the init stretch holds less than one window, or motion in
+  // it leaves less than kMinInitialWindows windows of rest (naming --init-static-s).
+  // An axis
   // without noise in the init stretch (a noise-free simulated log) is taken relative
   // to the rounding of its readings instead.
   MovingVarianceDetector(std::span<const double> t,
@@ -119,8 +136,11 @@ class MovingVarianceDetector {
   const Eigen::Vector3d& noise_variance() const { return rho_; }  // rho (R)
   const Eigen::Vector3d& initial_mean() const { return initial_mean_; }  // b0
   const std::vector<double>& motion_ratio() const { return ratio_; }     // r (M)
+  const InitialStretch& initial_stretch() const { return initial_stretch_; }
 
  private:
+  // Cuts init_samples_ at the first motion inside the stretch (header).
+  void CheckInitialStretch(const std::vector<Eigen::Vector3d>& v);
   void ComputeMotionRatio();
   bool IsStatic(std::size_t i, double multiplier) const;
   // The interval of the static run [begin, end) less its margins.
@@ -136,6 +156,7 @@ class MovingVarianceDetector {
   Eigen::Vector3d rho_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d initial_mean_ = Eigen::Vector3d::Zero();
   std::vector<double> ratio_;
+  InitialStretch initial_stretch_;
 };
 
 }  // namespace mpcal::experiments

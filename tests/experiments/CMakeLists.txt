@@ -105,6 +105,7 @@ mpcal_add_test(calibration_tests
     calibration/calibration_file_fuzz_inputs_test.cc
     calibration/calibration_request_test.cc
     calibration/log_calibration_test.cc
+    calibration/log_checks_test.cc
     calibration/nominal_scale_test.cc
     logs/synthetic_log.cc
 )

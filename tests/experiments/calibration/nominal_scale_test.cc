@@ -51,8 +51,8 @@ const std::vector<Dwell> kPoses = {
 TEST(NominalScale, IsTheRadiusOfTheStaticReadingsOverGravity) {
   const SyntheticOptions options;  // 300 counts per g, offset 32768, noise 2 counts
   const RecordedLog log = Parse(kPoses, options);
-  const EstimatedNominalScale s =
-      EstimateNominalScale(Counts(log), kStrictest, kGravityMps2, "log.csv");
+  const EstimatedNominalScale s = EstimateNominalScale(
+      Counts(log).StaticIntervals(kStrictest), kGravityMps2, "log.csv");
   EXPECT_EQ(s.intervals, static_cast<int>(kPoses.size()));
   const double tolerance = 5.0 * std::sqrt(4.0 + 1.0 / 12.0) / std::sqrt(300.0);
   EXPECT_NEAR(s.radius_counts, options.counts_per_unit, tolerance);
@@ -68,7 +68,8 @@ TEST(NominalScale, PosesOnOnePlaneAskForTheNominalScale) {
   };
   const RecordedLog log = Parse(planar, SyntheticOptions{});
   try {
-    EstimateNominalScale(Counts(log), kStrictest, kGravityMps2, "log.csv");
+    EstimateNominalScale(Counts(log).StaticIntervals(kStrictest), kGravityMps2,
+                         "log.csv");
     FAIL() << "a planar log gave a scale";
   } catch (const ConfigError& e) {
     const std::string what = e.what();

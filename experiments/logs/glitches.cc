@@ -1,0 +1,93 @@
+#include "experiments/logs/glitches.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <optional>
+
+#include "estimators/base/number_format.h"
+
+namespace mpcal::experiments {
+namespace {
+
+// The median of `values` (the mean of the middle two for an even count); reorders.
+double Median(std::vector<double>& values) {
+  const std::size_t n = values.size();
+  const auto middle = values.begin() + static_cast<std::ptrdiff_t>(n / 2);
+  std::nth_element(values.begin(), middle, values.end());
+  if (n % 2 == 1) return *middle;
+  return 0.5 * (*middle + *std::max_element(values.begin(), middle));
+}
+
+// s_a of (G): the robust white noise per sample of axis a.
+double RobustStepNoise(const std::vector<Eigen::Vector3d>& x, int a) {
+  std::vector<double> steps;
+  for (std::size_t j = 0; j + 1 < x.size(); ++j) {
+    steps.push_back(x[j + 1][a] - x[j][a]);
+  }
+  const double center = Median(steps);
+  for (double& s : steps) s = std::abs(s - center);
+  return 1.4826 * Median(steps) / std::sqrt(2.0);
+}
+
+// m of (G) when row i of axis a is a glitch.
+std::optional<double> GlitchAt(const std::vector<Eigen::Vector3d>& x, std::size_t i,
+                               int a, double noise) {
+  std::array<double, 4> n{x[i - 2][a], x[i - 1][a], x[i + 1][a], x[i + 2][a]};
+  std::sort(n.begin(), n.end());
+  const double m = 0.5 * (n[1] + n[2]);
+  const double d = std::max(m - n[0], n[3] - m);
+  if (std::abs(x[i][a] - m) > kGlitchRatio * std::max(d, noise)) return m;  // (G)
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::vector<Glitch> DropGlitches(RecordedLog& log) {
+  const std::size_t n = log.t.size();
+  std::vector<Glitch> glitches;
+  if (n < 5) return glitches;
+  std::vector<bool> drop(n, false);
+  for (std::size_t s = 0; s < log.series.size(); ++s) {
+    const std::vector<Eigen::Vector3d>& x = log.series[s];
+    for (int a = 0; a < 3; ++a) {
+      const double noise = RobustStepNoise(x, a);
+      for (std::size_t i = 2; i + 2 < n; ++i) {
+        const std::optional<double> m = GlitchAt(x, i, a, noise);
+        if (!m || drop[i]) continue;
+        drop[i] = true;
+        glitches.push_back({.line = log.line[i],
+                            .t_s = log.t[i],
+                            .series = s,
+                            .axis = a,
+                            .column = log.columns[s].axes[static_cast<std::size_t>(a)],
+                            .value = x[i][a],
+                            .neighbours = *m});
+      }
+    }
+  }
+  if (glitches.empty()) return glitches;
+  std::sort(glitches.begin(), glitches.end(),
+            [](const Glitch& a, const Glitch& b) { return a.line < b.line; });
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (drop[i]) continue;
+    log.t[kept] = log.t[i];
+    log.line[kept] = log.line[i];
+    for (std::vector<Eigen::Vector3d>& x : log.series) x[kept] = x[i];
+    ++kept;
+  }
+  log.t.resize(kept);
+  log.line.resize(kept);
+  for (std::vector<Eigen::Vector3d>& x : log.series) x.resize(kept);
+  return glitches;
+}
+
+std::string GlitchNote(const Glitch& g) {
+  return "line " + std::to_string(g.line) + " (t = " + FormatNumber(g.t_s) +
+         " s): column " + std::to_string(g.column) + " reads " + FormatNumber(g.value) +
+         " where its neighbours read " + FormatNumber(g.neighbours) +
+         ": an isolated glitch, the row dropped";
+}
+
+}  // namespace mpcal::experiments
