@@ -97,6 +97,51 @@ TEST(ApplyCalibration, TheCalibratedNormIsKInTheStaticIntervals) {
   }
 }
 
+void ExpectApplyRefused(const std::string& log, const std::vector<std::string>& parts) {
+  const Calibrated& c = Handheld();
+  try {
+    ApplyCalibration(ParseCalibrationFile(c.json_text, "calibration.json"), log, "in.csv",
+                     "", "made by: a test");
+    ADD_FAILURE() << "applied";
+  } catch (const ConfigError& e) {
+    for (const std::string& part : parts) {
+      EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+    }
+  }
+}
+
+// A log apply wrote is refused by its own comment, wherever that comment stands
+// among the leading ones and with CRLF line ends; without the comments, its
+// readings (m/s^2 through a correction of counts: a norm of ~190 m/s^2) are far
+// outside the calibration's gravity, as are the counts read by a calibration of
+// m/s^2's scale (one 300th of them) and a log in g.
+TEST(ApplyCalibration, RefusesAnAlreadyCalibratedLogAndReadingsOutOfRange) {
+  const Calibrated& c = Handheld();
+  const std::string applied = ApplyCalibration(
+      ParseCalibrationFile(c.json_text, "calibration.json"), c.recording.text, "imu.csv",
+      "", "made by: mpcal apply cal.json x");
+  ExpectApplyRefused(applied, {"in.csv:2: the log is already calibrated by 'mpcal "
+                               "apply cal.json x'",
+                               ": x = matrix (l - offset) in m/s^2"});
+  std::string crlf;
+  for (const std::string& line : Lines(applied)) crlf += line + "\r\n";
+  ExpectApplyRefused("# a lab's own comment\r\n" + crlf,
+                     {"in.csv:3: the log is already calibrated"});
+  std::string rows;
+  for (const std::string& line : DataLines(applied)) rows += line + "\n";
+  ExpectApplyRefused(rows, {"median norm of 1", "times the calibration's gravity 9.80665",
+                            "is this log in counts"});
+  std::string in_g = "t,ax,ay,az,gx,gy,gz\n";
+  for (const std::string& line : DataLines(applied)) {
+    const std::vector<std::string> f = Fields(line);
+    if (f[0] == "t") continue;
+    in_g += f[0] + "," + std::to_string(32768 + std::stod(f[1]) / 9.80665) + "," +
+            std::to_string(32768 + std::stod(f[2]) / 9.80665) + "," +
+            std::to_string(32768 + std::stod(f[3]) / 9.80665) + ",0,0,0\n";
+  }
+  ExpectApplyRefused(in_g, {"in.csv: the corrected accelerometer readings"});
+}
+
 // ParseCalibrationFile of calibration.json with one change, and the field its error
 // must name.
 void ExpectRejected(const std::string& text, const std::string& field) {

@@ -177,6 +177,16 @@ TEST(RecordedLogErrors, BadColumnSpecsAtTheLineThatSetsTheColumns) {
               "the column specs name different time columns (0 and 1)");
 }
 
+// Two sensors never read one column (an IMU's accelerometer columns given as its
+// gyroscope's): by index or by name, any axis of one in the other.
+TEST(RecordedLogErrors, ColumnSpecsSharingAnAxisAreRefusedNamingBoth) {
+  ExpectError(kImuLog, {"0,1,2,3", "0,1,2,3"}, 1,
+              "column spec 1 '0,1,2,3' and column spec 2 '0,1,2,3' share column 1 (ax): "
+              "each sensor reads its own three columns");
+  ExpectError(kImuLog, {"time,ax,ay,az", "time,gx,gy,az"}, 1, "share column 3 (az)");
+  ExpectError(kImuLog, {"0,4,5,6", "0,1,2,4"}, 1, "share column 4 (gx)");
+}
+
 TEST(RecordedLogErrors, AnUnknownHeaderNameOrNoHeader) {
   ExpectError("# c\nt,x,y,z\n0,1,2,3\n", {"t,x,y,w"}, 2,
               "column spec 't,x,y,w': no column 'w' in the header (t, x, y, z)");
