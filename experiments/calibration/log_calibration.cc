@@ -9,6 +9,7 @@
 #include "estimators/base/number_format.h"
 #include "estimators/base/number_text.h"
 #include "estimators/base/units.h"
+#include "experiments/calibration/identifiability.h"
 #include "experiments/calibration/interval_checks.h"
 #include "experiments/calibration/nominal_scale.h"
 
@@ -17,11 +18,6 @@ namespace {
 
 using estimators::Method;
 
-// Beyond these a-priori standard deviations a parameter is not determined by the
-// intervals: larger than any calibration error could meaningfully be.
-constexpr double kMaxScaleFactorSd = 0.1;
-constexpr double kMaxBiasSdOfK = 0.1;
-constexpr double kMaxAngleSdRad = 5.0 * kRadPerDeg;
 // The white noise given to the fit of a noise-free log, relative to K.
 constexpr double kNoiseFreeSigma = 1e-12;
 
@@ -120,63 +116,14 @@ struct CandidateFit {
   std::optional<estimators::FitDiagnostics> diagnostics;
 };
 
-// The estimated parameters that the intervals do not determine.
-std::vector<std::string> Undetermined(const estimators::Crlb& bound, double K) {
-  std::vector<std::string> names;
-  for (int j = 0; j < estimators::kNumParams; ++j) {
-    if (!bound.estimated[j]) continue;
-    const double limit = j <= estimators::kSfZ     ? kMaxScaleFactorSd
-                         : j <= estimators::kBiasZ ? kMaxBiasSdOfK * K
-                                                   : kMaxAngleSdRad;
-    if (!bound.observable[j] || !(bound.std[j] <= limit)) {
-      names.emplace_back(estimators::ParamName(j));
-    }
-  }
-  return names;
-}
-
-std::string NameList(const std::vector<std::string>& names) {
-  std::string list;
-  for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
-  return list;
-}
-
-std::string UndeterminedMessage(const std::vector<std::string>& names) {
-  return "the intervals do not determine " + NameList(names) +
-         " (not estimable, or an a-priori standard deviation beyond SF 0.1, bias 0.1 K, "
-         "angle 5 deg): add positions out of the plane or cone the intervals lie in";
-}
-
-// The check of the fit's own bound (RefuseUndetermined), before the fit, on a
-// rough design: the given directions (SPM, MSPM) or, for the norm methods, the
-// directions of the means from their centroid, at the nominal model with the
-// centroid as its bias. Intervals all on one plane or cone, which leave the fit
-// diverging, are named here, as the studies name such a set (point_runner.cc).
-std::vector<std::string> UndeterminedBeforeFit(const CandidateFit& t, const Plan& p) {
-  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  for (const estimators::StaticObservation& o : t.observations) centroid += o.mean;
-  centroid /= static_cast<double>(t.observations.size());
-  estimators::Design d;
-  d.K = p.setup.reference;
-  d.sigma = t.sigma;
-  for (const estimators::StaticObservation& o : t.observations) {
-    d.directions.push_back(
-        o.direction ? *o.direction : Eigen::Vector3d((o.mean - centroid).normalized()));
-    d.samples.push_back(o.sample_count);
-  }
-  estimators::ParamVector xi = estimators::ParamVector::Zero();
-  xi.segment<3>(estimators::kBiasX) = centroid;
-  return Undetermined(
-      estimators::ComputeCrlb(p.setup.method, estimators::CalibrationModel(xi), d), d.K);
-}
-
 // The fit of one set of intervals, with what went wrong as a note.
 CandidateFit FitIntervals(std::vector<LogInterval> intervals, const Plan& p,
                           std::string& note) {
   const Method method = p.setup.method;
   const double K = p.setup.reference;
   const std::optional<std::vector<Eigen::Vector3d>>& positions = p.request.positions;
-  CandidateFit t{.intervals = std::move(intervals)};
+  CandidateFit t;
+  t.intervals = std::move(intervals);
   t.foreign = RejectForeignIntervals(t.intervals, p.readings, CheckOptionsOf(p));
   t.used = UsableIntervals(t.intervals, p);
   const int n = static_cast<int>(t.used.size());
@@ -203,10 +150,11 @@ CandidateFit FitIntervals(std::vector<LogInterval> intervals, const Plan& p,
   // exact data the estimate does not depend on it: kNoiseFreeSigma K.
   t.sigma = std::max(PooledSigma(t.intervals, t.used), kNoiseFreeSigma * K);
   t.observations = Observations(t.intervals, t.used, t.sigma, positions);
-  if (const std::vector<std::string> names = UndeterminedBeforeFit(t, p);
+  if (const std::vector<std::string> names =
+          UndeterminedBeforeFit(method, t.observations, K, t.sigma);
       !names.empty()) {
     t.undetermined = UndeterminedMessage(names);
-    note = "the intervals do not determine " + NameList(names);
+    note = "the intervals do not determine " + ParameterList(names);
     return t;
   }
   t.estimate = estimators::Calibrate(method, t.observations, K);
@@ -503,7 +451,7 @@ CandidateFit FitLog(std::span<const double> t, const Series& series, const Plan&
 // Throws CalibrationError naming the parameters the intervals do not determine.
 void RefuseUndetermined(const estimators::Crlb& bound, double K,
                         const std::string& source) {
-  const std::vector<std::string> names = Undetermined(bound, K);
+  const std::vector<std::string> names = UndeterminedParameters(bound, K);
   if (names.empty()) return;
   throw CalibrationError(source + ": " + UndeterminedMessage(names));
 }

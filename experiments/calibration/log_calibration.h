@@ -24,6 +24,15 @@
 // range test, estimators/bound/crlb.h), or with an a-priori standard deviation beyond
 // what any calibration could mean (SF 0.1, bias 0.1 K, angle 5 deg): the parameters
 // are named, never reported as numbers.
+// That check also runs before each fit on a rough design (identifiability.h), so
+// poses on one plane are named rather than left to diverge.
+//
+// Nothing the log contradicts is fitted over silently (each change a note of the
+// result): the detector's initial stretch is cut at its first motion
+// (static_intervals.h); intervals not read from the sensor (interval_checks.h:
+// frozen, at the ADC rail, far from gravity) are left out, and refused when none
+// else fits; with --positions, an interval whose direction is not its listed one is
+// refused (ConfigError).
 
 #include <Eigen/Core>
 #include <optional>
