@@ -24,6 +24,15 @@
 // range test, estimators/bound/crlb.h), or with an a-priori standard deviation beyond
 // what any calibration could mean (SF 0.1, bias 0.1 K, angle 5 deg): the parameters
 // are named, never reported as numbers.
+// That check also runs before each fit on a rough design (identifiability.h), so
+// poses on one plane are named rather than left to diverge.
+//
+// Nothing the log contradicts is fitted over silently (each change a note of the
+// result): the detector's initial stretch is cut at its first motion
+// (static_intervals.h); intervals not read from the sensor (interval_checks.h:
+// frozen, at the ADC rail, far from gravity) are left out, and refused when none
+// else fits; with --positions, an interval whose direction is not its listed one is
+// refused (ConfigError).
 
 #include <Eigen/Core>
 #include <optional>
@@ -107,6 +116,11 @@ struct CalibrationResult {
   // threshold's choice) stay those of the diagonal fit.
   std::optional<RandomWalkFit> random_walk;
   std::optional<double> full_weight_variance_factor;
+  // What the log contradicted and what the calibration did about it (an initial
+  // stretch cut at its first motion, intervals rejected as not a pose of the sensor,
+  // glitches dropped), one sentence each: `mpcal calibrate` prints them and writes
+  // them to calibration.json ("log_notes") and report.md. Empty for a clean log.
+  std::vector<std::string> notes;
 };
 
 // Calibrates one sensor (request.sensor accelerometer or gyroscope; an imu's is

@@ -105,6 +105,7 @@ mpcal_add_test(calibration_tests
     calibration/calibration_file_fuzz_inputs_test.cc
     calibration/calibration_request_test.cc
     calibration/log_calibration_test.cc
+    calibration/log_checks_test.cc
     calibration/nominal_scale_test.cc
     logs/synthetic_log.cc
 )
@@ -122,6 +123,7 @@ mpcal_add_test(commands_tests
     commands/allan_command_test.cc
     commands/apply_command_test.cc
     commands/calibrate_command_test.cc
+    commands/calibrate_log_checks_test.cc
     commands/cli_test.cc
     commands/crlb_command_test.cc
     commands/design_command_test.cc
