@@ -1,7 +1,9 @@
 #pragma once
 // Output files are written whole or not at all: to a temporary file in the same
 // folder, then renamed over the target (rename is atomic on POSIX file systems),
-// so a reader or an interruption never sees a truncated summary.csv.
+// so a reader or an interruption never sees a truncated summary.csv. A target that
+// exists and is not a regular file (a device such as /dev/null, a FIFO, a pipe of
+// the shell's) is written through instead: opened and written, never renamed over.
 
 #include <filesystem>
 #include <string>
@@ -11,7 +13,16 @@ namespace mpcal {
 // Creates `dir` (and parents) if needed. Throws std::runtime_error naming it.
 void EnsureDirectory(const std::filesystem::path& dir);
 
-// Writes `content` to `path` atomically. Throws std::runtime_error naming the path.
+// Writes `content` to `path` atomically, or through it when it exists and is not a
+// regular file. Throws std::runtime_error naming the path and the system's reason
+// ("No space left on device", "Permission denied", ...); a temporary is never left.
 void WriteFileAtomically(const std::filesystem::path& path, const std::string& content);
+
+// Whether `path` exists and is not a regular file (after following symbolic links).
+bool IsSpecialFile(const std::filesystem::path& path);
+
+// Whether `a` and `b` name one existing file however they are spelled (relative,
+// with `..`, through a symbolic or a hard link): the same device and inode.
+bool SameFile(const std::filesystem::path& a, const std::filesystem::path& b);
 
 }  // namespace mpcal
