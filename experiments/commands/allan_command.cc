@@ -13,6 +13,7 @@
 #include "experiments/config/parameter_labels.h"
 #include "experiments/config/study_yaml.h"
 #include "experiments/logs/allan.h"
+#include "experiments/output/output_folder.h"
 #include "experiments/output/summary.h"
 #include "sim/noise_process.h"
 
@@ -158,8 +159,14 @@ int AllanCommand(AllanCommandArgs args) {
   std::optional<StudyConfig> config;
   if (!args.config.empty()) config = LoadStudyConfig(args.config, args.overrides);
   args.allan.out_dir = args.out;
+  std::vector<std::filesystem::path> inputs;
+  if (config) inputs = StudyInputFiles(*config, args.config);
+  if (!args.allan.recorded_csv.empty()) inputs.emplace_back(args.allan.recorded_csv);
+  OutputFolder folder(args.allan.out_dir, std::move(inputs));
+  folder.Claim(std::vector<std::string>{"allan.csv"});
   const Activity activity("computing the Allan deviation");
   std::cout << RunAllan(config, args.allan);
+  folder.Commit();
   return kExitOk;
 }
 

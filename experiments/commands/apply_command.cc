@@ -8,6 +8,7 @@
 #include "experiments/calibration/apply_calibration.h"
 #include "experiments/calibration/calibration_file.h"
 #include "experiments/logs/log_text.h"
+#include "experiments/output/output_folder.h"
 
 namespace mpcal::experiments {
 
@@ -31,6 +32,8 @@ CLI::App* AddApplyCommand(CLI::App& app, ApplyArgs& args) {
 }
 
 int ApplyCommand(const ApplyArgs& args) {
+  const std::filesystem::path inputs[] = {args.calibration, args.log};
+  RefuseInputAsOutput(args.out, inputs);
   std::optional<Activity> activity;
   activity.emplace("reading the calibration file '" + args.calibration + "'");
   const std::vector<AppliedCalibration> calibrations = ParseCalibrationFile(

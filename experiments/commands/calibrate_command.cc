@@ -20,6 +20,8 @@
 #include "experiments/logs/recorded_log.h"
 #include "experiments/logs/user_intervals.h"
 #include "experiments/output/build_info.h"
+#include "experiments/output/output_folder.h"
+#include "experiments/studies/point_runner.h"
 #include "sim/position_set.h"
 
 namespace mpcal::experiments {
@@ -182,6 +184,25 @@ CalibrationRequest RequestOf(const CalibrateArgs& a) {
   return q;
 }
 
+// An earlier run's prediction/, which would sit beside a calibration it does not
+// belong to (--trials 0), or hold an unfinished run a fresh prediction is refused
+// over (an interrupted calibrate). Removed as that run's output: the files its
+// record names (any other file of a run's name there is refused), its
+// manifest.json, the folder when it is then empty. Whether there was one.
+bool RemoveEarlierPrediction(const std::filesystem::path& prediction) {
+  if (!std::filesystem::exists(prediction)) return false;
+  {
+    OutputFolder folder(prediction, {});
+    folder.Claim(RunOutputNames());
+    folder.RemoveClaimed();
+    folder.Commit();
+  }
+  std::error_code ec;
+  std::filesystem::remove(prediction / kManifestFileName, ec);
+  std::filesystem::remove(prediction, ec);  // fails, as it should, when not empty
+  return true;
+}
+
 // The log's median sample rate [Hz].
 double MedianSampleRate(const std::vector<double>& t) {
   std::vector<double> dt;
@@ -195,6 +216,37 @@ double MedianSampleRate(const std::vector<double>& t) {
 
 std::filesystem::path CalibrationOutDir(const CalibrateArgs& a) { return a.out; }
 
+std::vector<std::filesystem::path> CalibrationInputs(const CalibrateArgs& args) {
+  std::vector<std::filesystem::path> inputs = {args.log};
+  if (!args.intervals_csv.empty()) inputs.emplace_back(args.intervals_csv);
+  if (!args.positions_csv.empty()) inputs.emplace_back(args.positions_csv);
+  return inputs;
+}
+
+std::span<const std::string> CalibrationOutputNames() {
+  static const std::vector<std::string> names = {"calibration.json", "report.md",
+                                                 "intervals.csv",    "norm.csv",
+                                                 "positions.csv",    "design.yaml"};
+  return names;
+}
+
+int CalibrationEnd(const std::filesystem::path& dir,
+                   const std::optional<CalibrationPrediction>& prediction,
+                   const CalibrateArgs& args) {
+  if (!StopFlag().load()) return kExitOk;
+  std::cerr << "mpcal: interrupted: kept calibration.json, report.md, intervals.csv, "
+               "norm.csv, positions.csv and design.yaml in '"
+            << dir.string() << "'; ";
+  if (prediction) {
+    std::cerr << "the prediction in '" << prediction->study_dir << "' covers "
+              << prediction->trials << " of " << args.trials << " trials";
+  } else {
+    std::cerr << "the prediction (--trials " << args.trials << ") was not run";
+  }
+  std::cerr << "; run the command again for the whole of it\n";
+  return kExitInterrupted;
+}
+
 std::optional<CalibrationPrediction> WriteCalibrationStudy(
     const std::filesystem::path& dir, const std::vector<double>& t,
     std::span<const Eigen::Vector3d> readings, const CalibrationResult& result,
@@ -203,16 +255,24 @@ std::optional<CalibrationPrediction> WriteCalibrationStudy(
   const std::string made_by = "made by: " + args.command_line;
   WriteFileAtomically(dir / "intervals.csv", IntervalsCsv(result, scale));
   WriteFileAtomically(dir / "norm.csv", NormCsv(t, readings, result, scale));
-  const StudyConfig study =
-      CalibrationStudy(result, MedianSampleRate(t), dir / "positions.csv",
-                       std::max(args.trials, 1), made_by);
+  const StudyConfig study = CalibrationStudy(result, MedianSampleRate(t), "positions.csv",
+                                             std::max(args.trials, 1), made_by);
   WriteFileAtomically(dir / "positions.csv", CalibrationPositionsCsv(study, made_by));
   WriteFileAtomically(dir / "design.yaml", CalibrationDesignYaml(study, made_by));
+  if (StopFlag().load()) return std::nullopt;
+  const std::filesystem::path earlier = dir / "prediction";
+  if (RemoveEarlierPrediction(earlier) && args.trials == 0) {
+    std::cerr << "mpcal: note: --trials 0: removed the earlier prediction in '"
+              << earlier.string() << "'"
+              << (std::filesystem::exists(earlier) ? " (other files there were kept)"
+                                                   : "")
+              << "\n";
+  }
   if (args.trials == 0) return std::nullopt;
   activity.emplace("predicting the " + std::string(LogSensorName(result.setup.sensor)) +
                    "'s accuracy (--trials " + std::to_string(args.trials) + ")");
-  const CalibrationPrediction prediction =
-      PredictCalibration(study, dir / "design.yaml", dir / "prediction", args.threads);
+  const CalibrationPrediction prediction = PredictCalibration(
+      study, dir / "design.yaml", dir / "prediction", args.threads, &StopFlag());
   activity.emplace("writing the report to '" + dir.string() + "'");
   return prediction;
 }
@@ -235,10 +295,13 @@ void PrintCalibrationSummary(const CalibrationResult& r) {
 }
 
 int CalibrateCommand(const CalibrateArgs& args) {
+  InstallStopHandlers();
   const CalibrationRequest request = RequestOf(args);
   Validate(request);
+  OutputFolder folder(CalibrationOutDir(args), CalibrationInputs(args));
+  folder.Claim(CalibrationOutputNames());
   if (request.sensor == CalibrationSensor::kImu) {
-    return CalibrateImuCommand(args, request);
+    return CalibrateImuCommand(args, request, folder);
   }
   const std::string columns = args.columns.empty() ? "0,1,2,3" : args.columns;
   std::optional<Activity> activity;
@@ -248,7 +311,7 @@ int CalibrateCommand(const CalibrateArgs& args) {
                    std::to_string(log.t.size()) + " rows)");
   const CalibrationResult result =
       CalibrateLog(log.t, log.series.front(), request, args.log);
-  const std::filesystem::path dir = CalibrationOutDir(args);
+  const std::filesystem::path& dir = folder.path();
   activity.emplace("writing the calibration to '" + dir.string() + "'");
   const CalibrationProvenance provenance{.log_path = log.path,
                                          .log_bytes = log.bytes,
@@ -257,17 +320,17 @@ int CalibrateCommand(const CalibrateArgs& args) {
                                          .command = args.command_line,
                                          .version = std::string(Version()),
                                          .revision = std::string(GitRevision())};
-  EnsureDirectory(dir);
   WriteFileAtomically(dir / "calibration.json", CalibrationJson(result, provenance));
   const std::optional<CalibrationPrediction> prediction =
       WriteCalibrationStudy(dir, log.t, log.series.front(), result, args, activity);
   WriteFileAtomically(
       dir / "report.md",
       CalibrationReport(result, provenance, prediction, AlternativeProcedures(result)));
+  folder.Commit();
   PrintCalibrationSummary(result);
   std::cout << "wrote " << (dir / "calibration.json").string() << ", "
             << (dir / "report.md").string() << ", design.yaml\n";
-  return kExitOk;
+  return CalibrationEnd(dir, prediction, args);
 }
 
 }  // namespace mpcal::experiments

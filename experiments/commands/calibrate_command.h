@@ -17,6 +17,7 @@
 #include "experiments/calibration/log_calibration.h"
 #include "experiments/commands/cli.h"
 #include "experiments/logs/recorded_log.h"
+#include "experiments/output/output_folder.h"
 
 namespace mpcal::experiments {
 
@@ -49,15 +50,31 @@ int CalibrateCommand(const CalibrateArgs& args);
 // The pieces the IMU's calibration (calibrate_imu_command.cc) shares with one
 // sensor's: the output folder, one sensor's study files, its summary.
 std::filesystem::path CalibrationOutDir(const CalibrateArgs& args);
+// The files the calibration reads (the log, --intervals, --positions), which no
+// output may be, and those it writes into its folder (prediction/ is a run's folder
+// of its own).
+std::vector<std::filesystem::path> CalibrationInputs(const CalibrateArgs& args);
+std::span<const std::string> CalibrationOutputNames();
+// The end of a calibration whose files are written: kExitOk, or after a stop request
+// (SIGINT, SIGTERM) one line on stderr of what the folder holds and
+// kExitInterrupted.
+int CalibrationEnd(const std::filesystem::path& dir,
+                   const std::optional<CalibrationPrediction>& prediction,
+                   const CalibrateArgs& args);
 // intervals.csv, norm.csv, positions.csv and design.yaml of one sensor's calibration
-// into dir, and (args.trials > 0) the Monte Carlo of that design.
+// into dir, and (args.trials > 0, no stop requested) the Monte Carlo of that design
+// into dir/prediction, which a stop request ends early. An earlier run's prediction/
+// is removed first (only the files its manifest names); with --trials 0 a note on
+// stderr says so.
 std::optional<CalibrationPrediction> WriteCalibrationStudy(
     const std::filesystem::path& dir, const std::vector<double>& t,
     std::span<const Eigen::Vector3d> readings, const CalibrationResult& result,
     const CalibrateArgs& args, std::optional<Activity>& activity);
 // The parameters with their reported standard deviations, in the log's units.
 void PrintCalibrationSummary(const CalibrationResult& result);
-// `calibrate --sensor imu`, for the validated request of args.
-int CalibrateImuCommand(const CalibrateArgs& args, const CalibrationRequest& request);
+// `calibrate --sensor imu`, for the validated request of args, into the folder
+// (locked, its names claimed).
+int CalibrateImuCommand(const CalibrateArgs& args, const CalibrationRequest& request,
+                        OutputFolder& folder);
 
 }  // namespace mpcal::experiments

@@ -16,6 +16,8 @@
 #include "experiments/commands/calibrate_command.h"
 #include "experiments/commands/calibration_study.h"
 #include "experiments/output/build_info.h"
+#include "experiments/output/output_folder.h"
+#include "experiments/studies/point_runner.h"
 
 namespace mpcal::experiments {
 namespace {
@@ -54,7 +56,8 @@ void PrintGyroscopeSummary(const GyroCalibrationResult& g) {
 
 }  // namespace
 
-int CalibrateImuCommand(const CalibrateArgs& args, const CalibrationRequest& request) {
+int CalibrateImuCommand(const CalibrateArgs& args, const CalibrationRequest& request,
+                        OutputFolder& folder) {
   const std::string columns = args.columns.empty() ? kImuColumns : args.columns;
   const auto [accel_columns, gyro_columns] = SplitImuColumns(columns);
   std::optional<Activity> activity;
@@ -64,7 +67,7 @@ int CalibrateImuCommand(const CalibrateArgs& args, const CalibrationRequest& req
                    std::to_string(log.t.size()) + " rows)");
   const ImuCalibrationResult result =
       CalibrateImuLog(log.t, log.series[0], log.series[1], request, args.log);
-  const std::filesystem::path dir = CalibrationOutDir(args);
+  const std::filesystem::path& dir = folder.path();
   activity.emplace("writing the calibration to '" + dir.string() + "'");
   const CalibrationProvenance provenance{.log_path = log.path,
                                          .log_bytes = log.bytes,
@@ -73,7 +76,6 @@ int CalibrateImuCommand(const CalibrateArgs& args, const CalibrationRequest& req
                                          .command = args.command_line,
                                          .version = std::string(Version()),
                                          .revision = std::string(GitRevision())};
-  EnsureDirectory(dir);
   const CalibrationResult& accel = result.accelerometer;
   WriteFileAtomically(dir / "calibration.json",
                       ImuCalibrationJson(result, provenance, gyro_columns));
@@ -82,11 +84,12 @@ int CalibrateImuCommand(const CalibrateArgs& args, const CalibrationRequest& req
   WriteFileAtomically(dir / "report.md", CalibrationReport(accel, provenance, prediction,
                                                            AlternativeProcedures(accel)) +
                                              GyroscopeReportSection(result.gyroscope));
+  folder.Commit();
   PrintCalibrationSummary(accel);
   PrintGyroscopeSummary(result.gyroscope);
   std::cout << "wrote " << (dir / "calibration.json").string() << ", "
             << (dir / "report.md").string() << ", design.yaml\n";
-  return kExitOk;
+  return CalibrationEnd(dir, prediction, args);
 }
 
 }  // namespace mpcal::experiments

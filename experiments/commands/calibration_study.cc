@@ -68,7 +68,8 @@ StudyConfig CalibrationStudy(const CalibrationResult& result, double sample_rate
   return study;
 }
 
-std::string CalibrationPositionsCsv(const StudyConfig& study, const std::string& made_by) {
+std::string CalibrationPositionsCsv(const StudyConfig& study,
+                                    const std::string& made_by) {
   return sim::PositionSetCsv(study.positions.directions,
                              made_by +
                                  "\nthe positions of one calibration, each with "
@@ -92,8 +93,9 @@ std::string CalibrationDesignYaml(const StudyConfig& study, const std::string& m
 CalibrationPrediction PredictCalibration(const StudyConfig& study,
                                          const std::filesystem::path& design_yaml,
                                          const std::filesystem::path& out_dir,
-                                         int threads) {
+                                         int threads, const std::atomic<bool>* stop) {
   RunStudyOptions options;
+  options.stop = stop;
   options.out_dir = out_dir;
   options.threads = threads;
   options.command_line = "mpcal run " + design_yaml.string();

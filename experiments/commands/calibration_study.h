@@ -5,6 +5,7 @@
 // parameters as the truth), its Monte Carlo, and the bound of other procedures at
 // the same truth and noise.
 
+#include <atomic>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -18,7 +19,8 @@ namespace mpcal::experiments {
 
 // The study of one calibration, made in code: its positions (the fitted directions,
 // each with its interval's sample count, named by `positions_csv`, the file that
-// CalibrationPositionsCsv's text is for), the white noise measured in the intervals
+// CalibrationPositionsCsv's text is for, as design.yaml names it: relative to
+// design.yaml's folder), the white noise measured in the intervals
 // (and with the full weight the random walk, the mean gap between the intervals as
 // transition_s), the fitted parameters as the truth. Validated; its positions carry
 // the digest of positions.csv as CalibrationPositionsCsv writes it with `made_by`.
@@ -31,11 +33,13 @@ std::string CalibrationPositionsCsv(const StudyConfig& study, const std::string&
 std::string CalibrationDesignYaml(const StudyConfig& study, const std::string& made_by);
 
 // Runs the study (written to `design_yaml`, which its manifest names) into out_dir
-// (threads workers) and returns the RMS of each parameter [SI] and its trial count.
+// (threads workers) and returns the RMS of each parameter [SI] and its trial count;
+// `stop` (when given) ends it early, as it ends a run.
 CalibrationPrediction PredictCalibration(const StudyConfig& study,
                                          const std::filesystem::path& design_yaml,
                                          const std::filesystem::path& out_dir,
-                                         int threads);
+                                         int threads,
+                                         const std::atomic<bool>* stop = nullptr);
 
 // The bound at the fitted truth and noise of: cube26 at the same total samples, the
 // same positions with twice the dwell, and (norm methods) the best design of the

@@ -4,6 +4,7 @@
 
 #include "estimators/base/activity.h"
 #include "experiments/config/study_yaml.h"
+#include "experiments/output/output_folder.h"
 #include "experiments/studies/study_bound.h"
 
 namespace mpcal::experiments {
@@ -23,7 +24,14 @@ int CrlbCommand(const CrlbArgs& args) {
                           "' (positions: " + config.positions.name + ", " +
                           std::to_string(config.positions.directions.size()) +
                           " directions)");
-  std::cout << WriteStudyBound(config, args.study.out);
+  if (args.study.out.empty()) {
+    std::cout << WriteStudyBound(config, {});
+    return kExitOk;
+  }
+  OutputFolder folder(args.study.out, StudyInputFiles(config, args.study.config));
+  folder.Claim(std::vector<std::string>{"crlb.csv", "criteria.csv", "positions.csv"});
+  std::cout << WriteStudyBound(config, folder.path());
+  folder.Commit();
   return kExitOk;
 }
 

@@ -14,6 +14,7 @@
 #include "estimators/base/units.h"
 #include "estimators/design/design_search.h"
 #include "experiments/commands/internal/flag_choices.h"
+#include "experiments/output/output_folder.h"
 #include "sim/position_set.h"
 
 namespace mpcal::experiments {
@@ -129,6 +130,8 @@ std::string RunDesign(const DesignArgs& args) {
       << DesignMethodName(args.method);
   const std::string csv = sim::PositionSetCsv(best.directions, how.str());
   if (!args.out_csv.empty()) {
+    const std::filesystem::path inputs[] = {args.reachable};
+    RefuseInputAsOutput(args.out_csv, inputs);
     EnsureDirectory(args.out_csv.parent_path().empty() ? "."
                                                        : args.out_csv.parent_path());
     WriteFileAtomically(args.out_csv, csv);

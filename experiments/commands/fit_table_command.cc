@@ -4,6 +4,7 @@
 
 #include "estimators/base/activity.h"
 #include "experiments/config/study_yaml.h"
+#include "experiments/output/output_folder.h"
 #include "experiments/studies/fit_table.h"
 
 namespace mpcal::experiments {
@@ -26,7 +27,16 @@ int FitTableCommand(const FitTableCommandArgs& args) {
   const StudyConfig config = LoadStudyConfig(args.study.config, args.study.overrides);
   const Activity activity("fitting the noise model to the table '" + args.table_csv +
                           "'");
-  std::cout << RunFitTable(config, {args.table_csv, args.study.out});
+  if (args.study.out.empty()) {
+    std::cout << RunFitTable(config, {args.table_csv, {}});
+    return kExitOk;
+  }
+  std::vector<std::filesystem::path> inputs = StudyInputFiles(config, args.study.config);
+  inputs.emplace_back(args.table_csv);
+  OutputFolder folder(args.study.out, std::move(inputs));
+  folder.Claim(std::vector<std::string>{"fit.json", "fit_overrides.txt"});
+  std::cout << RunFitTable(config, {args.table_csv, folder.path()});
+  folder.Commit();
   return kExitOk;
 }
 

@@ -13,6 +13,7 @@
 #include "estimators/base/number_text.h"
 #include "estimators/base/units.h"
 #include "experiments/config/study_yaml.h"
+#include "experiments/output/output_folder.h"
 #include "sim/log_generator.h"
 
 namespace mpcal::experiments {
@@ -66,7 +67,7 @@ std::string LogText(const sim::SyntheticLog& s, const LogSettings& log,
   out << "# " << made_by << "\n# units: "
       << (log.adc_offset_counts ? "raw ADC counts"
                                 : "accelerometer m/s^2, gyroscope deg/s")
-      << "; the truth is in truth.json\nt,ax,ay,az,gx,gy,gz\n";
+      << "; the truth is in <log name>.truth.json beside it\nt,ax,ay,az,gx,gy,gz\n";
   for (std::size_t k = 0; k < s.t.size(); ++k) {
     out << NumberText(s.t[k]);
     for (int a = 0; a < 3; ++a) {
@@ -148,17 +149,24 @@ SimulatedLogFiles SimulateLog(const StudyConfig& config, const std::string& sour
   return {LogText(s, log, made_by), truth.dump(2) + "\n"};
 }
 
+std::filesystem::path TruthPath(const std::filesystem::path& log) {
+  std::filesystem::path truth = log;
+  return truth.replace_filename(log.stem().string() + ".truth.json");
+}
+
 CLI::App* AddSimulateLogCommand(CLI::App& app, SimulateLogArgs& args) {
   CLI::App* c = app.add_subcommand(
       "simulate-log",
       "write one trial of a study as a recorded log (t,ax,ay,az,gx,gy,gz): an initial "
       "static stretch, the positions' dwells (turning, for a gyroscope calibrated by "
       "mmpm), reorientations between them; the study's `log` section sets the motion, "
-      "timestamp jitter and ADC counts; truth.json beside it");
+      "timestamp jitter and ADC counts; the truth beside it in <log name>.truth.json");
   c->add_option("CONFIG", args.study.config, "study file (YAML)")
       ->required()
       ->check(CLI::ExistingFile);
-  c->add_option("--out", args.study.out, "the log file to write (truth.json beside it)")
+  c->add_option("--out", args.study.out,
+                "the log file to write (a regular file; the truth beside it: imu.csv "
+                "-> imu.truth.json)")
       ->required()
       ->check(NonEmpty());
   c->add_option("--seed", args.seed, "the trial's seed (default: the study's)")
@@ -177,13 +185,17 @@ int SimulateLogCommand(const SimulateLogArgs& args) {
   const SimulatedLogFiles files =
       SimulateLog(config, args.study.config, seed, "made by: " + args.command_line);
   const std::filesystem::path out(args.study.out);
-  const std::filesystem::path dir = out.parent_path().empty() ? "." : out.parent_path();
+  const std::filesystem::path truth = TruthPath(out);
+  const std::vector<std::filesystem::path> inputs =
+      StudyInputFiles(config, args.study.config);
+  RefuseInputAsOutput(out, inputs);
+  RefuseInputAsOutput(truth, inputs);
+  RefuseSpecialFileWithSiblings(out, "the truth (" + truth.filename().string() + ")");
   activity.emplace("writing the log to '" + out.string() + "'");
-  EnsureDirectory(dir);
+  EnsureDirectory(out.parent_path().empty() ? "." : out.parent_path());
   WriteFileAtomically(out, files.log);
-  WriteFileAtomically(dir / "truth.json", files.truth_json);
-  std::cout << "wrote " << out.string() << " and " << (dir / "truth.json").string()
-            << "\n";
+  WriteFileAtomically(truth, files.truth_json);
+  std::cout << "wrote " << out.string() << " and " << truth.string() << "\n";
   return kExitOk;
 }
 

@@ -3,10 +3,12 @@
 // records (sim/log_generator.h: static dwells, smooth or handheld reorientations with
 // the matching gyro signal, an initial static stretch, turntable dwells for a
 // gyroscope calibrated by MMPM), in units or raw ADC counts (the study's `log`
-// section), and truth.json beside it: what happened when and the true parameters.
+// section), and its truth beside it (TruthPath): what happened when and the true
+// parameters.
 
 #include <CLI/CLI.hpp>
 #include <cstdint>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -25,7 +27,11 @@ struct SimulateLogArgs {
 CLI::App* AddSimulateLogCommand(CLI::App& app, SimulateLogArgs& args);
 int SimulateLogCommand(const SimulateLogArgs& args);
 
-// The log's text and truth.json's, for a study and seed (the command writes them).
+// Where the truth of the log at `log` goes: beside it, named after it (imu.csv ->
+// imu.truth.json), so that two logs in one folder keep their own.
+std::filesystem::path TruthPath(const std::filesystem::path& log);
+
+// The log's text and its truth's, for a study and seed (the command writes them).
 struct SimulatedLogFiles {
   std::string log;
   std::string truth_json;

@@ -81,6 +81,14 @@ std::vector<std::pair<std::string, std::string>> StudyInputs(const StudyConfig& 
   return inputs;
 }
 
+std::vector<std::filesystem::path> StudyInputFiles(
+    const StudyConfig& study, const std::filesystem::path& study_file) {
+  std::vector<std::filesystem::path> files;
+  if (!study_file.empty()) files.push_back(study_file);
+  for (const auto& [path, digest] : StudyInputs(study)) files.emplace_back(path);
+  return files;
+}
+
 std::uint64_t PointSeed(std::uint64_t seed, std::size_t point) {
   return (seed + static_cast<std::uint64_t>(point) * 0x9E3779B9u) & 0xFFFFFFFFu;
 }

@@ -7,6 +7,7 @@
 
 #include <array>
 #include <cstdint>
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -184,6 +185,9 @@ void Validate(const StudyConfig& study);
 // the SHA-256 of the content it read: a resume refuses a run whose inputs have
 // changed.
 std::vector<std::pair<std::string, std::string>> StudyInputs(const StudyConfig& study);
+// The files a study reads: `study_file` (unless empty) and the files of StudyInputs.
+std::vector<std::filesystem::path> StudyInputFiles(
+    const StudyConfig& study, const std::filesystem::path& study_file);
 
 // The seed of point k of a multi-point study: seed + k * 0x9E3779B9 (mod 2^32), so
 // that the Monte Carlo errors of the points are independent.

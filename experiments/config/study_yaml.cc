@@ -480,6 +480,43 @@ std::optional<YAML::Node> SectionNode(const StudyConfig& study,
 
 }  // namespace
 
+namespace {
+
+// `spec`, a position set file given relative to `folder`, as a path from the
+// current folder; any other spec as it is.
+std::string FromFolder(const std::string& spec, const std::filesystem::path& folder) {
+  const std::filesystem::path path(spec);
+  const bool csv = spec.size() > 4 && spec.ends_with(".csv");
+  return csv && path.is_relative() ? (folder / path).lexically_normal().string() : spec;
+}
+
+// The file's `positions` (a set, or position_sets' list of sets) with its files'
+// paths relative to `folder`, the study file's.
+void ResolvePositionFiles(YAML::Node& root, const std::filesystem::path& folder) {
+  if (folder.empty() || !root.IsMap() || !root["positions"]) return;
+  YAML::Node positions = root["positions"];
+  if (positions.IsScalar()) {
+    positions = FromFolder(positions.Scalar(), folder);
+  } else if (positions.IsSequence()) {
+    for (YAML::Node item : positions) {
+      if (item.IsScalar()) item = FromFolder(item.Scalar(), folder);
+    }
+  }
+}
+
+StudyConfig ParseStudyFile(const std::string& yaml_text, std::string_view source,
+                           const std::filesystem::path& folder,
+                           const std::vector<std::string>& overrides,
+                           const StudyPatch& settings) {
+  YAML::Node root = ParseYaml(yaml_text, source);
+  ResolvePositionFiles(root, folder);
+  std::vector<Override> applied;
+  for (const std::string& text : overrides) ApplyOverride(root, text, source, applied);
+  return ReadStudy(root, source, std::move(applied), settings);
+}
+
+}  // namespace
+
 StudyConfig ParseStudyConfig(const std::string& yaml_text, std::string_view source,
                              const std::vector<std::string>& overrides,
                              const StudyPatch& settings) {
@@ -498,7 +535,8 @@ StudyConfig LoadStudyConfig(const std::string& path,
   std::ostringstream text;
   text << in.rdbuf();
   if (in.bad()) throw ConfigError(path + ": cannot read the study file");
-  return ParseStudyConfig(text.str(), path, overrides, settings);
+  return ParseStudyFile(text.str(), path, std::filesystem::path(path).parent_path(),
+                        overrides, settings);
 }
 
 std::string WriteStudyYaml(const StudyConfig& study, std::string_view comment) {

@@ -18,7 +18,11 @@ namespace mpcal::experiments {
 // Loads `path`, applies each --set override "key.path=value" (the value is YAML as a
 // user writes it: a scalar or a flow sequence such as [1, 0, 0]) and then each typed
 // setting of `settings` (--trials, --seed; an override of a key the file gives wins),
-// and validates. Throws ConfigError naming the file, line or override, and key.
+// and validates. A relative PATH.csv the file gives as `positions` (or in its list
+// of sets) is relative to the file's folder, so that a folder of a study and its
+// files works from anywhere and after a move; one an override gives is relative to
+// the current folder, as a command line's paths are. Throws ConfigError naming the
+// file, line or override, and key.
 StudyConfig LoadStudyConfig(const std::string& path,
                             const std::vector<std::string>& overrides = {},
                             const StudyPatch& settings = {});

@@ -6,11 +6,12 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "estimators/base/atomic_files.h"
+#include "estimators/base/number_format.h"
 #include "experiments/config/parameter_labels.h"
 #include "experiments/config/study_yaml.h"
 #include "experiments/output/build_info.h"
-#include "estimators/base/number_format.h"
-#include "estimators/base/atomic_files.h"
+#include "experiments/output/output_folder.h"
 #include "experiments/studies/study_order.h"
 #include "sim/position_set.h"
 
@@ -158,20 +159,39 @@ std::string MonteCarloText(const std::vector<MonteCarloDesign>& designs) {
 
 nlohmann::json Manifest(const StudyConfig& config, const StudyOrderOptions& options) {
   const estimators::OrderSearchOptions& o = options.search;
-  return {{"mpcal_version", Version()},       {"command", options.command_line},
+  return {{"mpcal_version", Version()},
+          {"command", options.command_line},
           {"config_source", options.study_source},
           {"config_resolved", WriteStudyYaml(config)},
-          {"inputs", StudyInputs(config)},    {"name", config.name},
-          {"random_orders", o.random_orders}, {"seed", o.seed},
-          {"max_passes", o.max_passes},       {"tolerance", o.tolerance},
+          {"inputs", StudyInputs(config)},
+          {"name", config.name},
+          {"random_orders", o.random_orders},
+          {"seed", o.seed},
+          {"max_passes", o.max_passes},
+          {"tolerance", o.tolerance},
           {"equal_time", options.equal_time}};
+}
+
+// The files WriteFiles writes besides manifest.json.
+std::vector<std::string> OutputNames(const StudyConfig& config,
+                                     const StudyOrderOptions& options,
+                                     const std::vector<SetOrder>& sets) {
+  std::vector<std::string> names = {
+      "orders.csv", "best_order_" + FileStem(config.positions.name) + ".csv",
+      "monte_carlo.txt"};
+  if (!options.equal_time.empty()) names.emplace_back("equal_time.csv");
+  for (const SetOrder& set : sets) names.push_back(EqualTimeFile(set));
+  return names;
 }
 
 void WriteFiles(const StudyConfig& config, const StudyOrderOptions& options,
                 const SetOrder& study, const std::vector<SetOrder>& sets) {
   const fs::path& dir = options.out_dir;
   const std::vector<std::string> sensors = SensorNames(config);
-  EnsureDirectory(dir);
+  std::vector<fs::path> inputs = StudyInputFiles(config, options.study_source);
+  for (const std::string& spec : options.equal_time) inputs.emplace_back(spec);
+  OutputFolder folder(dir, std::move(inputs));
+  folder.Claim(OutputNames(config, options, sets));
   WriteFileAtomically(dir / "orders.csv", OrdersCsv(study, sensors));
   const std::string name = config.positions.name;
   WriteFileAtomically(
@@ -197,6 +217,7 @@ void WriteFiles(const StudyConfig& config, const StudyOrderOptions& options,
   WriteFileAtomically(dir / "monte_carlo.txt", MonteCarloText(MonteCarloDesigns(
                                                    config, study, sets, dir, sensors)));
   WriteFileAtomically(dir / "manifest.json", Manifest(config, options).dump(2) + "\n");
+  folder.Commit();
 }
 
 std::string Line(const std::string& what, const std::string& j,

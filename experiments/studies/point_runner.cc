@@ -8,6 +8,7 @@
 #include <numeric>
 #include <optional>
 #include <sstream>
+#include <stdexcept>
 
 #include "estimators/base/activity.h"
 #include "estimators/base/atomic_files.h"
@@ -27,25 +28,18 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-// The files a run writes into its folder: a fresh run removes those an earlier one
-// left, so that nothing stale sits beside its results.
-constexpr const char* kRunOutputs[] = {
-    "summary.csv",    "trials.csv", "trials.csv.partial", "report.md",
-    "manifest.json",  "run.json",   "slopes.csv",         "criteria.csv",
-    "directions.csv", "crlb.csv",   "yield.csv",          "rig_prediction.csv"};
-
-// A fresh run: refuses a folder with an unfinished run, clears an earlier run's files.
-std::vector<std::string> PrepareFreshFolder(const fs::path& dir) {
+// A fresh run: refuses a folder with an unfinished run; removes an earlier run's
+// files (those its folder's record names as they are) and refuses any other file of
+// an output's name.
+std::vector<std::string> PrepareFreshFolder(OutputFolder& folder) {
+  const fs::path& dir = folder.path();
   if (fs::exists(dir / "checkpoint.json")) {
     throw ConfigError("'" + dir.string() +
                       "' holds an unfinished run (checkpoint.json): continue it with "
                       "--resume, or remove the folder to start afresh");
   }
-  std::vector<std::string> cleared;
-  for (const char* name : kRunOutputs) {
-    if (fs::remove(dir / name)) cleared.emplace_back(name);
-  }
-  return cleared;
+  folder.Claim(RunOutputNames());
+  return folder.RemoveClaimed();
 }
 
 // Blocks [0, next_block) of the schedule hold exactly the trials the accumulators
@@ -283,11 +277,15 @@ Start StartRun(const StudyConfig& study, std::span<const StudyPoint> points,
                const RunStudyOptions& options) {
   Checkpoint fresh{StudyFingerprint(study, options.block_size), {}, -1, "", 0, 0.0};
   fresh.state.points.resize(points.size());
-  EnsureDirectory(options.out_dir);
+  if (options.folder == nullptr) {
+    throw std::invalid_argument("RunStudyPoints: no output folder (RunStudy opens it)");
+  }
   if (options.resume) {
+    // The checkpoint, checked against this run, shows the folder a run's own.
+    options.folder->Claim(RunOutputNames(), OutputFolder::Check::kInputsOnly);
     return ResumeFrom(std::move(fresh), points, layout, schedule, options.out_dir);
   }
-  Start start{std::move(fresh), std::nullopt, PrepareFreshFolder(options.out_dir)};
+  Start start{std::move(fresh), std::nullopt, PrepareFreshFolder(*options.folder)};
   if (layout.trials_file) {
     start.trials.emplace(options.out_dir / "trials.csv", layout.leading_names);
   }
@@ -328,6 +326,15 @@ class Checkpointer {
 };
 
 }  // namespace
+
+std::span<const std::string> RunOutputNames() {
+  static const std::vector<std::string> names = {
+      "summary.csv",    "trials.csv", "trials.csv.partial", "report.md",
+      "run.json",       "slopes.csv", "criteria.csv",       "directions.csv",
+      "crlb.csv",       "yield.csv",  "rig_prediction.csv", "navigation.csv",
+      "checkpoint.json"};
+  return names;
+}
 
 StudyBlocks MakeStudyBlocks(std::span<const StudyPoint> points, std::int64_t block_size) {
   const std::int64_t size = block_size > 0 ? block_size : BlockSizeFor(points);

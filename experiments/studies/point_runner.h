@@ -4,9 +4,9 @@
 // (engine/monte_carlo.h), with everything around them that every study kind shares:
 // the bound of each point checked before the first trial, trials.csv, the progress
 // bar, checkpoint.json while the run is unfinished and --resume from it (for every
-// kind), and manifest.json and run.json. Each kind (monte_carlo_study.h, sample_size_sweep.h,
-// position_sets.h, parameter_sweep.h) makes its points and writes its tables and
-// report from what this returns.
+// kind), and manifest.json and run.json. Each kind (monte_carlo_study.h,
+// sample_size_sweep.h, position_sets.h, parameter_sweep.h) makes its points and writes
+// its tables and report from what this returns.
 
 #include <atomic>
 #include <cstdint>
@@ -23,6 +23,7 @@
 #include "experiments/engine/accumulator.h"
 #include "experiments/engine/checkpoint.h"
 #include "experiments/engine/monte_carlo.h"
+#include "experiments/output/output_folder.h"
 #include "experiments/output/summary.h"
 
 namespace mpcal::experiments {
@@ -51,7 +52,18 @@ struct RunStudyOptions {
   // files, binary and block size).
   bool resume = false;
   double checkpoint_interval_s = 5.0;  // how often checkpoint.json is rewritten
+  // Files the run reads besides the study file and the files it names (merge's
+  // shards): no output may be one of them.
+  std::vector<std::filesystem::path> inputs;
+  // The locked out_dir (output/output_folder.h), which RunStudy opens: a fresh run
+  // removes only the files an earlier mpcal command recorded there.
+  OutputFolder* folder = nullptr;
 };
+
+// The files a run may write into its folder besides manifest.json (the folder's
+// record): what a fresh run removes when an earlier mpcal command recorded them, and
+// refuses to replace when it did not.
+std::span<const std::string> RunOutputNames();
 
 struct RunStudyOutcome {
   std::int64_t trials_requested = 0;

@@ -51,8 +51,15 @@ std::vector<StudyPoint> StudyPoints(const StudyConfig& config) {
   return std::visit(PointMaker{config}, config.variant);
 }
 
-StudyRun RunStudy(const StudyConfig& config, const RunStudyOptions& options) {
-  return std::visit(Runner{config, options}, config.variant);
+StudyRun RunStudy(const StudyConfig& config, const RunStudyOptions& given) {
+  std::vector<std::filesystem::path> inputs = StudyInputFiles(config, given.study_source);
+  inputs.insert(inputs.end(), given.inputs.begin(), given.inputs.end());
+  OutputFolder folder(given.out_dir, std::move(inputs));
+  RunStudyOptions options = given;
+  options.folder = &folder;
+  StudyRun run = std::visit(Runner{config, options}, config.variant);
+  folder.Commit();
+  return run;
 }
 
 }  // namespace mpcal::experiments

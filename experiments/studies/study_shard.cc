@@ -199,7 +199,10 @@ ShardRunOutcome RunStudyShard(const StudyConfig& study, const ShardSpec& shard,
                      blocks.schedule.num_blocks(),
                      0,
                      0.0};
-  EnsureDirectory(options.out_dir);
+  OutputFolder folder(options.out_dir, StudyInputFiles(study, origin.config_path));
+  // A shard file is mpcal's by its format (ReadShard checks it).
+  folder.Claim(std::vector<std::string>{kShardFileName},
+               OutputFolder::Check::kInputsOnly);
   std::optional<Shard> resumed = ShardToResume(header, options.out_dir, options.resume);
   if (resumed) {
     header.invocations = resumed->header.invocations;
@@ -238,6 +241,7 @@ ShardRunOutcome RunStudyShard(const StudyConfig& study, const ShardSpec& shard,
   o.complete = o.blocks_done == o.blocks;
   o.interrupted = options.stop != nullptr && options.stop->load();
   o.wall_seconds = SecondsSince(begin);
+  folder.Commit();
   return o;
 }
 
@@ -269,6 +273,7 @@ MergedStudy MergeStudyShards(std::span<const fs::path> dirs,
   run_options.study_source = h.config_path;
   run_options.resume = false;
   run_options.stop = nullptr;
+  for (const fs::path& dir : dirs) run_options.inputs.push_back(dir / kShardFileName);
   merged.run = RunStudy(merged.config, run_options);
   return merged;
 }

@@ -43,6 +43,7 @@ mpcal_add_test(output_tests
   SOURCES
     output/checkpoint_file_fuzz_inputs_test.cc
     output/checkpoint_file_test.cc
+    output/output_folder_test.cc
     output/shard_file_fuzz_inputs_test.cc
     output/summary_test.cc
     output/trials_csv_test.cc
@@ -127,6 +128,7 @@ mpcal_add_test(commands_tests
     commands/design_command_test.cc
     commands/no_default_out_test.cc
     commands/out_of_memory_test.cc
+    commands/output_safety_test.cc
     commands/resume_test.cc
 )
 # resume_test runs the mpcal binary as a child process.

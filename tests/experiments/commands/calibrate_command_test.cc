@@ -103,7 +103,8 @@ TEST(CalibrateCommand, TheAPrioriDeviationsAreTheBoundOfTheWrittenDesign) {
 
 // design.yaml is the study the prediction ran, as the one writer writes it: read
 // back, it is the study the prediction's manifest records, and written again, the
-// same text (after its comment lines).
+// same text (after its comment lines). It names positions.csv relative to its own
+// folder, which the loader resolves from here.
 TEST(CalibrateCommand, TheDesignIsTheStudyThePredictionRan) {
   const TempDir dir = FreshTempDir("calibrate_design");
   const fs::path handheld = WriteSimulatedLog(
@@ -112,7 +113,9 @@ TEST(CalibrateCommand, TheDesignIsTheStudyThePredictionRan) {
   args.trials = 24;
   ASSERT_EQ(CalibrateCommand(args), kExitOk);
   const std::string text = ReadFile(dir / "out" / "design.yaml");
-  const StudyConfig design = LoadStudyConfig((dir / "out" / "design.yaml").string());
+  StudyConfig design = LoadStudyConfig((dir / "out" / "design.yaml").string());
+  EXPECT_EQ(design.positions.name, (dir / "out" / "positions.csv").string());
+  design.positions.name = "positions.csv";
   const json manifest = ReadJson(dir / "out" / "prediction" / "manifest.json");
   EXPECT_EQ(manifest.at("config_resolved").get<std::string>(), WriteStudyYaml(design));
   EXPECT_TRUE(text.ends_with(WriteStudyYaml(design))) << text;

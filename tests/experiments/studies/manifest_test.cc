@@ -96,7 +96,8 @@ const std::set<std::string> kManifestFields = {"mpcal_version",
                                                "points_done",
                                                "interrupted",
                                                "complete",
-                                               "block_size"};
+                                               "block_size",
+                                               "outputs"};
 // How the run went: its build, where it ran, its history and times.
 const std::set<std::string> kRunFields = {
     "git_revision", "compiler", "build_type",  "resumed",           "invocations",

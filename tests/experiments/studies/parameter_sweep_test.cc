@@ -130,7 +130,7 @@ TEST(ParameterSweep, EveryPointIsItsMonteCarloStudy) {
   options.out_dir = dir / "sweep";
   options.threads = 2;
   options.command_line = "test";
-  const RunStudyOutcome outcome = RunParameterSweep(c, options).outcome;
+  const RunStudyOutcome outcome = RunStudy(c, options).outcome;
   EXPECT_EQ(outcome.trials_done, 4 * 300);
   const std::string summary = ReadFile(options.out_dir / "summary.csv");
   EXPECT_EQ(summary.rfind("pose_error_deg,method,sensor,", 0), 0u) << summary;

@@ -9,6 +9,7 @@
 #include "estimators/base/config_error.h"
 #include "experiments/config/study_config.h"
 #include "experiments/config/study_yaml.h"
+#include "experiments/studies/run_study.h"
 #include "sim/position_set.h"
 #include "tests/experiments/test_files.h"
 
@@ -51,7 +52,7 @@ TEST(PositionSets, RefusesAnUnidentifiableSetUnlessAllowed) {
   options.out_dir = dir;
   options.command_line = "test";
   try {
-    RunPositionSets(c, options);
+    RunStudy(c, options);
     FAIL() << "corners8 ran";
   } catch (const ConfigError& e) {
     const std::string what = e.what();
@@ -77,7 +78,7 @@ TEST(PositionSets, RunsEverySetAndReportsTheUnobservable) {
   options.out_dir = dir;
   options.threads = 2;
   options.command_line = "test";
-  const RunStudyOutcome outcome = RunPositionSets(c, options).outcome;
+  const RunStudyOutcome outcome = RunStudy(c, options).outcome;
   EXPECT_EQ(outcome.trials_done, 900);
   EXPECT_EQ(outcome.failed_fits, 300);
   const std::string criteria = ReadFile(dir / "criteria.csv");

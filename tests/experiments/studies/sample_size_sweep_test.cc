@@ -9,6 +9,7 @@
 #include "estimators/base/config_error.h"
 #include "experiments/config/study_config.h"
 #include "experiments/config/study_yaml.h"
+#include "experiments/studies/run_study.h"
 #include "tests/experiments/test_files.h"
 
 namespace mpcal::experiments::testing {
@@ -67,7 +68,7 @@ TEST(SampleSizeSweep, SlopesFollowTheInverseSquareRootLaw) {
   options.out_dir = dir;
   options.threads = 2;
   options.command_line = "test";
-  const RunStudyOutcome outcome = RunSampleSizeSweep(config, options).outcome;
+  const RunStudyOutcome outcome = RunStudy(config, options).outcome;
   EXPECT_EQ(outcome.trials_done, 3 * 400);
   const auto slopes = Lines(ReadFile(dir / "slopes.csv"));
   ASSERT_EQ(slopes.size(), 1u + 9u);

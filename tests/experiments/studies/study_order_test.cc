@@ -6,16 +6,17 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <numeric>
 #include <string>
 #include <vector>
 
 #include "estimators/base/config_error.h"
 #include "experiments/config/study_config.h"
+#include "experiments/config/study_yaml.h"
 #include "experiments/studies/order_report.h"
 #include "sim/position_set.h"
 #include "tests/experiments/test_files.h"
-#include "experiments/config/study_yaml.h"
 
 namespace mpcal::experiments::testing {
 namespace {
@@ -153,12 +154,19 @@ TEST(RunStudyOrder, WritesItsTablesTheSameBytesEveryTimeAndNothingWithoutAFolder
   RunStudyOrder(c, options);
   options.out_dir = b.path();
   RunStudyOrder(c, options);
-  for (const char* file : {"orders.csv", "best_order_six.csv", "equal_time.csv",
-                           "order_six_200.csv", "manifest.json"}) {
+  for (const char* file :
+       {"orders.csv", "best_order_six.csv", "equal_time.csv", "order_six_200.csv"}) {
     const std::string text = ReadFile(a / file);
     EXPECT_FALSE(text.empty()) << file;
     EXPECT_EQ(text, ReadFile(b / file)) << file;
   }
+  // The manifests too, but for the digest of monte_carlo.txt (below).
+  nlohmann::json manifest_a = nlohmann::json::parse(ReadFile(a / "manifest.json"));
+  nlohmann::json manifest_b = nlohmann::json::parse(ReadFile(b / "manifest.json"));
+  EXPECT_EQ(manifest_a["outputs"].size(), 6u);
+  manifest_a["outputs"].erase("monte_carlo.txt");
+  manifest_b["outputs"].erase("monte_carlo.txt");
+  EXPECT_EQ(manifest_a, manifest_b);
   // monte_carlo.txt names the order files by their path in the folder.
   std::string designs_b = ReadFile(b / "monte_carlo.txt");
   for (std::size_t at = designs_b.find(b.string()); at != std::string::npos;
