@@ -11,6 +11,7 @@
 #include "experiments/config/parameter_labels.h"
 #include "experiments/config/study_yaml.h"
 #include "experiments/output/build_info.h"
+#include "experiments/output/output_folder.h"
 #include "experiments/studies/study_order.h"
 #include "sim/position_set.h"
 
@@ -171,11 +172,26 @@ nlohmann::json Manifest(const StudyConfig& config, const StudyOrderOptions& opti
           {"equal_time", options.equal_time}};
 }
 
+// The files WriteFiles writes besides manifest.json.
+std::vector<std::string> OutputNames(const StudyConfig& config,
+                                     const StudyOrderOptions& options,
+                                     const std::vector<SetOrder>& sets) {
+  std::vector<std::string> names = {
+      "orders.csv", "best_order_" + FileStem(config.positions.name) + ".csv",
+      "monte_carlo.txt"};
+  if (!options.equal_time.empty()) names.emplace_back("equal_time.csv");
+  for (const SetOrder& set : sets) names.push_back(EqualTimeFile(set));
+  return names;
+}
+
 void WriteFiles(const StudyConfig& config, const StudyOrderOptions& options,
                 const SetOrder& study, const std::vector<SetOrder>& sets) {
   const fs::path& dir = options.out_dir;
   const std::vector<std::string> sensors = SensorNames(config);
-  EnsureDirectory(dir);
+  std::vector<fs::path> inputs = StudyInputFiles(config, options.study_source);
+  for (const std::string& spec : options.equal_time) inputs.emplace_back(spec);
+  OutputFolder folder(dir, std::move(inputs));
+  folder.Claim(OutputNames(config, options, sets));
   WriteFileAtomically(dir / "orders.csv", OrdersCsv(study, sensors));
   const std::string name = config.positions.name;
   WriteFileAtomically(
@@ -201,6 +217,7 @@ void WriteFiles(const StudyConfig& config, const StudyOrderOptions& options,
   WriteFileAtomically(dir / "monte_carlo.txt", MonteCarloText(MonteCarloDesigns(
                                                    config, study, sets, dir, sensors)));
   WriteFileAtomically(dir / "manifest.json", Manifest(config, options).dump(2) + "\n");
+  folder.Commit();
 }
 
 std::string Line(const std::string& what, const std::string& j,
