@@ -45,12 +45,13 @@ CLI::App* AddRunCommand(CLI::App& app, RunArgs& args) {
                   "this much work)")
       ->check(DecimalInRange(0.01, 86400.0));
   AddProgressFlag(*run, args.progress);
-  run->add_option("--block-size", args.block_size,
-                  "trials per block, the unit of work (default: 256, fewer for long "
-                  "trials: ~0.1 s of one core). Part of the result's bits (blocks merge "
-                  "in order): a resume and every shard need the same. Larger blocks "
-                  "keep rank 0 of a large MPI job from being the limit (README)")
-      ->check(CLI::Range(std::int64_t{1}, std::int64_t{1} << 32));
+  run->add_option(
+         "--block-size", args.block_size,
+         "trials per block, 1 .. 2^16, the unit of work (default: 256, fewer for long "
+         "trials: ~0.1 s of one core). Part of the result's bits (blocks merge "
+         "in order): a resume and every shard need the same. Larger blocks "
+         "keep rank 0 of a large MPI job from being the limit (README)")
+      ->check(CLI::Range(std::int64_t{1}, kMaxBlockSize));
   run->add_option("--shard", args.shard,
                   "compute only shard I of N (1 <= I <= N) into OUT/shard.mpcal, for a "
                   "batch-job array; `mpcal merge` of all N folders writes the same "

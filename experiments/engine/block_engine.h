@@ -6,10 +6,11 @@
 // checkpoint) sees the same sequence for any thread count, and its file I/O never holds
 // up the workers: the lock guards only the hand-over of a finished block.
 //
-// On a stop request no new block starts; blocks in flight finish or are abandoned
-// (run throws BlockAbandoned: a long raw trial stops within a chunk of samples),
-// and the consumed prefix [first_block, returned index) is complete. Blocks
-// finished beyond a gap are dropped (a resume recomputes them: each block is a pure
+// On a stop request no new block starts, and no more are consumed; blocks in flight
+// finish or are abandoned (run throws BlockAbandoned: RunBlock gives up within a
+// trial, a long raw trial within a chunk of samples), and the consumed prefix
+// [first_block, returned index) is complete. Blocks finished but not consumed, or
+// beyond a gap, are dropped (a resume recomputes them: each block is a pure
 // function of its index). Other exceptions never escape a worker or the consumer:
 // the first is rethrown after all have stopped.
 //
@@ -153,6 +154,12 @@ std::int64_t RunBlocksInOrder(
         return x.failed.load() || x.workers_done || x.abandoned == next ||
                (!x.pending.empty() && x.pending.begin()->first == next);
       });
+      // A stop ends the consuming too: whatever waits is dropped, so the stop waits
+      // for at most the one block being consumed (its trials.csv lines).
+      if (x.stop != nullptr && x.stop->load()) {
+        x.changed.notify_all();  // a worker waiting for room stops waiting
+        break;
+      }
       if (x.pending.empty() || x.pending.begin()->first != next) {
         if (x.workers_done || x.failed.load() || x.abandoned == next) break;
         continue;
@@ -200,10 +207,8 @@ std::int64_t RunBlocksInOrder(
       // max_pending wait. (No deadlock: the block the consumer waits for was claimed
       // before every pending one, so its worker is computing it, not waiting; or it
       // was abandoned, and the consumer stops there.)
-      x.changed.wait(lock, [&] {
-        return x.failed.load() || x.any_abandoned.load() ||
-               x.pending.size() <= max_pending;
-      });
+      x.changed.wait(lock,
+                     [&] { return x.Stopping() || x.pending.size() <= max_pending; });
     } catch (const BlockAbandoned&) {
       x.Abandon(block);  // a gap: the consumer stops before it
     } catch (...) {

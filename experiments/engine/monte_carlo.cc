@@ -163,12 +163,15 @@ BlockResult RunBlock(const PlanPoint& point, std::int64_t begin, std::int64_t en
   std::array<estimators::ParamVector, kMaxSensors> truths;
   std::array<estimators::Estimate, kMaxSensors> estimates;
   for (std::int64_t trial = begin; trial < end; ++trial) {
+    // A trial takes microseconds to a fraction of a second (a raw trial's sampling
+    // checks the flag itself): a stop gives up the block within one, however large
+    // the block. One relaxed load a trial; no allocation, no I/O.
+    if (stop != nullptr && stop->load(std::memory_order_relaxed)) throw BlockAbandoned{};
     for (std::size_t s = 0; s < point.sensors.size(); ++s) {
       const SensorSetup& setup = point.sensors[s];
       const auto t = static_cast<std::uint64_t>(trial);
       SensorAccumulator& accumulator = result.accumulator.sensors[s];
       if (setup.integration) {
-        if (stop != nullptr && stop->load()) throw BlockAbandoned{};
         truths[s] = setup.generator.options().truth.model.xi();
         estimates[s] = RunIntegration(setup, point.seed, t, accumulator);
       } else {

@@ -99,6 +99,12 @@ struct BlockResult {
   std::vector<TrialRecord> records;  // only with keep_trials
 };
 
+// The largest block: 2^16 trials, about a quarter of a second of one core for the
+// cheapest trials (Table 1, aggregate noise) and as much again for their 2^17
+// trials.csv lines (two sensors), so that what a stop waits for (the trial in hand,
+// the one block being consumed) stays well within a second.
+inline constexpr std::int64_t kMaxBlockSize = std::int64_t{1} << 16;
+
 struct EngineOptions {
   std::int64_t block_size = 256;
   int threads = 1;                          // >= 1, or >= 0 with remote
@@ -126,7 +132,9 @@ struct EngineResult {
 };
 
 // The trials [begin, end) of one point, on one thread's workspace. With `stop` set
-// during a raw trial's sampling it throws BlockAbandoned (block_engine.h).
+// before a trial, or during a raw trial's sampling, it throws BlockAbandoned
+// (block_engine.h): the block is left out whole, so a stop never waits for the rest
+// of a block and never leaves a part of one in the results.
 BlockResult RunBlock(const PlanPoint& point, std::int64_t begin, std::int64_t end,
                      const std::atomic<bool>* stop = nullptr);
 

@@ -133,5 +133,36 @@ TEST_F(Resume, WithoutACheckpointIsAUsageError) {
   EXPECT_FALSE(fs::exists(dir / "summary.csv"));
 }
 
+// The largest run a study may ask for, in the largest blocks: a stop comes inside the
+// first block (trials.csv.partial appears as the engine starts), which is given up at
+// the next trial; the run checkpoints and exits 130 on SIGINT and SIGTERM alike. A
+// block larger than the largest is refused before anything starts.
+TEST_F(Resume, TheLargestRunInTheLargestBlocksStopsOnASignal) {
+  for (const int signal : {SIGINT, SIGTERM}) {
+    const TempDir dir = FreshTempDir("resume_largest" + std::to_string(signal));
+    std::vector<std::string> args = {
+        MPCAL_BINARY,   "run",       kConfig,      "--out",
+        dir.string(),   "--trials",  "4294967296", "--block-size",
+        "65536",        "--threads", "2",          "--write-trials",
+        "--no-progress"};
+    const pid_t child = Spawn(args);
+    ASSERT_GT(child, 0);
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+    while (!fs::exists(dir / "trials.csv.partial") &&
+           std::chrono::steady_clock::now() < deadline) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    kill(child, signal);
+    EXPECT_EQ(Wait(child), 130) << "signal " << signal;
+    EXPECT_TRUE(fs::exists(dir / "checkpoint.json")) << "signal " << signal;
+    EXPECT_FALSE(fs::exists(dir / "trials.csv")) << "signal " << signal;
+  }
+  const TempDir dir = FreshTempDir("resume_block_too_large");
+  std::vector<std::string> args = RunArgs(dir);
+  args.insert(args.end(), {"--block-size", "65537"});
+  EXPECT_EQ(RunChild(args), 2);
+  EXPECT_FALSE(fs::exists(dir / "checkpoint.json"));
+}
+
 }  // namespace
 }  // namespace mpcal::experiments::testing

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <filesystem>
 #include <string>
@@ -13,6 +14,8 @@
 #include "experiments/config/parameter_labels.h"
 #include "experiments/config/study_config.h"
 #include "experiments/config/study_yaml.h"
+#include "experiments/engine/monte_carlo.h"
+#include "experiments/studies/point_runner.h"
 #include "experiments/studies/run_study.h"
 #include "tests/experiments/test_files.h"
 
@@ -244,6 +247,43 @@ TEST(RunStudy, AnIdentifiableDesignIsNotMarked) {
   const std::string report = ReadFile(dir / "report.md");
   EXPECT_EQ(report.find("†"), std::string::npos);
   EXPECT_EQ(report.find("Not identifiable"), std::string::npos);
+}
+
+// A stop is seen before every trial, whatever the block's size and the noise's kind:
+// a block of 300 trials started with the flag set gives up before its first, leaving
+// nothing of itself (the engine then drops the whole block).
+TEST(RunBlock, AStopGivesUpTheBlockBeforeItsNextTrial) {
+  for (const char* noise : {"noise_generation=aggregate", "noise_generation=raw"}) {
+    const StudyConfig config = ParseStudyConfig(kStudy, "<test>", {"trials=300", noise});
+    const StudyBlocks blocks = MakeStudyBlocks(StudyPoints(config), 300);
+    const std::atomic<bool> stop{true};
+    EXPECT_THROW(RunBlock(blocks.plan[0], 0, 300, &stop), BlockAbandoned) << noise;
+    const std::atomic<bool> go{false};
+    EXPECT_EQ(RunBlock(blocks.plan[0], 0, 300, &go).accumulator.trials, 300) << noise;
+  }
+}
+
+// A stop while block 4 is consumed: nothing after it is consumed (the worker's block in
+// flight is given up or dropped), so the state ends at block 5 whatever the timing,
+// and continuing from it merges the same blocks as one run: the same bits.
+TEST(RunPlan, AStopInsideTheRunResumesToTheBitsOfOneRun) {
+  const StudyConfig config = ParseStudyConfig(kStudy, "<test>", {"trials=1000"});
+  const StudyBlocks blocks = MakeStudyBlocks(StudyPoints(config), 64);
+  const EngineResult whole = RunPlan(blocks.plan, {.block_size = 64, .threads = 2});
+  ASSERT_TRUE(whole.complete);
+  std::atomic<bool> stop{false};
+  const EngineResult cut =
+      RunPlan(blocks.plan, {.block_size = 64, .threads = 2, .stop = &stop}, {},
+              [&](const BlockSchedule::Block& b, const BlockResult&, const EngineState&) {
+                if (b.index == 4) stop.store(true);
+              });
+  EXPECT_TRUE(cut.stop_requested);
+  EXPECT_FALSE(cut.complete);
+  ASSERT_EQ(cut.state.next_block, 5);
+  const EngineResult resumed =
+      RunPlan(blocks.plan, {.block_size = 64, .threads = 2}, cut.state);
+  ASSERT_TRUE(resumed.complete);
+  EXPECT_EQ(resumed.state.points, whole.state.points);
 }
 
 }  // namespace
