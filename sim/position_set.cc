@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <initializer_list>
 #include <numbers>
 #include <optional>
@@ -11,8 +10,10 @@
 #include <stdexcept>
 #include <string>
 
+#include "estimators/base/config_error.h"
 #include "estimators/base/digest.h"
 #include "estimators/base/number_text.h"
+#include "estimators/base/text_file.h"
 #include "estimators/base/units.h"
 #include "estimators/model/unit_vector.h"
 #include "sim/normal.h"
@@ -269,15 +270,19 @@ PositionSet ParsePositionSetCsv(std::string_view text, const std::string& source
 }
 
 PositionSet ReadPositionSetCsv(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    throw std::invalid_argument("position set file '" + path + "': cannot be read");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad())
-    throw std::invalid_argument("position set file '" + path + "': cannot be read");
-  PositionSet set = ParsePositionSetCsv(text.str(), path);
-  set.sha256 = Sha256Hex(text.str());
+  // 10^6 rows of ~60 bytes, with room for comments.
+  constexpr TextLimits kLimits{.max_bytes = std::uintmax_t{1} << 28,
+                               .max_lines = 4 * kMaxPositions,
+                               .max_line_bytes = std::size_t{1} << 16,
+                               .lines_advice = {}};
+  std::string text;
+  try {
+    text = ReadTextFile(path, "position set file", kLimits);
+  } catch (const ConfigError& e) {
+    throw std::invalid_argument(e.what());
+  }
+  PositionSet set = ParsePositionSetCsv(text, path);
+  set.sha256 = Sha256Hex(text);
   return set;
 }
 

@@ -1,6 +1,7 @@
 # mpcal::base: the vocabulary every layer shares, below sim/ and estimators/: units
 # and constants, errors with context (ConfigError, Activity), number text in and
-# out, SHA-256 digests, atomic files and the checked JSON reader. Namespace mpcal
+# out, SHA-256 digests, atomic files, text files read under limits and the checked
+# JSON reader. Namespace mpcal
 # itself, so every layer names it unqualified. It depends on no other part of mpcal.
 add_library(mpcal_base
   activity.cc
@@ -9,6 +10,7 @@ add_library(mpcal_base
   digest.cc
   number_format.cc
   number_text.cc
+  text_file.cc
 )
 add_library(mpcal::base ALIAS mpcal_base)
 target_include_directories(mpcal_base PUBLIC ${PROJECT_SOURCE_DIR})

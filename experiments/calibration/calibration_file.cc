@@ -6,6 +6,7 @@
 
 #include "estimators/base/config_error.h"
 #include "estimators/base/number_text.h"
+#include "estimators/base/text_file.h"
 #include "estimators/base/units.h"
 #include "estimators/model/calibration_conventions.h"
 
@@ -16,6 +17,12 @@ using nlohmann::json;
 
 constexpr char kFormat[] = "mpcal calibration";
 constexpr int kFormatVersion = 1;
+
+// A calibration file is a few KB; anything near this is not one.
+constexpr TextLimits kCalibrationFileLimits{.max_bytes = std::uintmax_t{1} << 24,
+                                            .max_lines = std::uintmax_t{1} << 24,
+                                            .max_line_bytes = std::size_t{1} << 24,
+                                            .lines_advice = {}};
 
 json Vector(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
@@ -302,6 +309,7 @@ std::string ImuCalibrationJson(const ImuCalibrationResult& result,
 
 std::vector<AppliedCalibration> ParseCalibrationFile(const std::string& text,
                                                      const std::string& source) {
+  CheckText(text, kCalibrationFileLimits, source, "calibration file");
   const Reader r{source};
   json j;
   try {
@@ -324,6 +332,11 @@ std::vector<AppliedCalibration> ParseCalibrationFile(const std::string& text,
     r.Fail("an imu file's accelerometer and gyroscope objects must be of those sensors");
   }
   return both;
+}
+
+std::vector<AppliedCalibration> ReadCalibrationFile(const std::filesystem::path& path) {
+  return ParseCalibrationFile(
+      ReadTextFile(path, "calibration file", kCalibrationFileLimits), path.string());
 }
 
 }  // namespace mpcal::experiments

@@ -33,6 +33,7 @@
 // to the other sensor).
 
 #include <Eigen/Core>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -80,5 +81,9 @@ struct AppliedCalibration {
 // format 1, a missing or mistyped field, a non-finite number, a singular matrix.
 std::vector<AppliedCalibration> ParseCalibrationFile(const std::string& text,
                                                      const std::string& source);
+
+// The same from a file, read under limits (estimators/base/text_file.h: 16 MiB, no
+// NUL byte; mpcal's own are a few KB). ConfigError also when it cannot be read.
+std::vector<AppliedCalibration> ReadCalibrationFile(const std::filesystem::path& path);
 
 }  // namespace mpcal::experiments

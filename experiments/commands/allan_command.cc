@@ -1,7 +1,6 @@
 #include "experiments/commands/allan_command.h"
 
 #include <cmath>
-#include <fstream>
 #include <iostream>
 #include <sstream>
 #include <vector>
@@ -13,6 +12,7 @@
 #include "experiments/config/parameter_labels.h"
 #include "experiments/config/study_yaml.h"
 #include "experiments/logs/allan.h"
+#include "experiments/logs/recorded_log.h"
 #include "experiments/output/summary.h"
 #include "sim/noise_process.h"
 
@@ -59,8 +59,7 @@ Source Generate(const StudyConfig& config, const AllanArgs& args) {
 
 // A recorded log: a header line, then time,x,y,z per line, uniformly sampled.
 Source ReadRecorded(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError("allan: cannot read '" + path.string() + "'");
+  std::istringstream in(ReadLogText(path));
   std::string line;
   std::getline(in, line);  // header
   std::vector<double> t;

@@ -7,7 +7,7 @@
 #include "estimators/base/atomic_files.h"
 #include "experiments/calibration/apply_calibration.h"
 #include "experiments/calibration/calibration_file.h"
-#include "experiments/logs/log_text.h"
+#include "experiments/logs/recorded_log.h"
 
 namespace mpcal::experiments {
 
@@ -33,10 +33,10 @@ CLI::App* AddApplyCommand(CLI::App& app, ApplyArgs& args) {
 int ApplyCommand(const ApplyArgs& args) {
   std::optional<Activity> activity;
   activity.emplace("reading the calibration file '" + args.calibration + "'");
-  const std::vector<AppliedCalibration> calibrations = ParseCalibrationFile(
-      log_text::WholeFile(args.calibration, "calibration file"), args.calibration);
+  const std::vector<AppliedCalibration> calibrations =
+      ReadCalibrationFile(args.calibration);
   activity.emplace("applying the calibration to the log '" + args.log + "'");
-  const std::string text = log_text::WholeFile(args.log, "log");
+  const std::string text = ReadLogText(args.log);
   WriteFileAtomically(args.out,
                       ApplyCalibration(calibrations, text, args.log, args.columns,
                                        "made by: " + args.command_line));

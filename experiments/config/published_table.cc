@@ -2,12 +2,12 @@
 
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <set>
 #include <sstream>
 #include <string>
 
 #include "estimators/base/config_error.h"
+#include "estimators/base/text_file.h"
 #include "experiments/config/parameter_labels.h"
 
 namespace mpcal::experiments {
@@ -100,8 +100,12 @@ std::vector<PublishedCell> ReadPublishedTable(std::istream& in,
 }
 
 std::vector<PublishedCell> ReadPublishedTable(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError("cannot read table '" + path.string() + "'");
+  // A published table is a few KB.
+  constexpr TextLimits kLimits{.max_bytes = std::uintmax_t{1} << 24,
+                               .max_lines = std::uintmax_t{1} << 20,
+                               .max_line_bytes = std::size_t{1} << 16,
+                               .lines_advice = {}};
+  std::istringstream in(ReadTextFile(path, "table", kLimits));
   return ReadPublishedTable(in, path.string());
 }
 

@@ -3,13 +3,13 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
-#include <fstream>
 #include <optional>
 #include <set>
 #include <sstream>
 
 #include "estimators/base/activity.h"
 #include "estimators/base/config_error.h"
+#include "estimators/base/text_file.h"
 #include "experiments/config/config_yaml.h"
 #include "experiments/config/internal/schema_access.h"
 #include "experiments/config/key_error.h"
@@ -101,7 +101,14 @@ std::optional<int> SecondDocumentLine(std::string_view text) {
   return std::nullopt;
 }
 
+// A study of 10^6 positions written out is ~70 MB; a flow list may be one line.
+constexpr TextLimits kStudyFileLimits{.max_bytes = std::uintmax_t{1} << 28,
+                                      .max_lines = std::uintmax_t{1} << 28,
+                                      .max_line_bytes = std::size_t{1} << 28,
+                                      .lines_advice = {}};
+
 YAML::Node ParseYaml(const std::string& yaml_text, std::string_view source) {
+  CheckText(yaml_text, kStudyFileLimits, std::string(source), "study file");
   RefuseALeadingFlowEntry(yaml_text, source);
   // A second document would be ignored by a one-document read: that is an error,
   // not a silent loss of what the user wrote.
@@ -493,12 +500,8 @@ StudyConfig LoadStudyConfig(const std::string& path,
                             const std::vector<std::string>& overrides,
                             const StudyPatch& settings) {
   const Activity activity("reading the study file '" + path + "'");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError(path + ": cannot open the study file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw ConfigError(path + ": cannot read the study file");
-  return ParseStudyConfig(text.str(), path, overrides, settings);
+  return ParseStudyConfig(ReadTextFile(path, "study file", kStudyFileLimits), path,
+                          overrides, settings);
 }
 
 std::string WriteStudyYaml(const StudyConfig& study, std::string_view comment) {

@@ -1,14 +1,7 @@
 #include "experiments/logs/log_text.h"
 
-#include <cerrno>
 #include <charconv>
 #include <climits>
-#include <cmath>
-#include <cstring>
-#include <filesystem>
-#include <fstream>
-#include <iterator>
-#include <system_error>
 
 #include "estimators/base/config_error.h"
 
@@ -50,10 +43,13 @@ bool LineReader::Next(DataLine& line, const std::string& source) {
   while (!rest_.empty()) {
     if (line_ == INT_MAX) Fail(source, line_, "the file has more than 2^31 - 1 lines");
     ++line_;
-    const std::size_t end = rest_.find('\n');
+    const std::size_t end = rest_.find_first_of("\r\n");
     std::string_view text = rest_.substr(0, end);
-    rest_.remove_prefix(end == std::string_view::npos ? rest_.size() : end + 1);
-    if (text.ends_with('\r')) text.remove_suffix(1);
+    if (end == std::string_view::npos) {
+      rest_ = {};
+    } else {  // CRLF is one end
+      rest_.remove_prefix(rest_.compare(end, 2, "\r\n") == 0 ? end + 2 : end + 1);
+    }
     text = DataOf(text);
     if (text.empty()) continue;
     line.text = text;
@@ -103,30 +99,15 @@ std::string Quoted(std::string_view field) {
   return text + "'";
 }
 
-// The bytes of the file, in one read where its size is known (a pipe is copied
-// through).
-std::string WholeFile(const std::filesystem::path& path, const std::string& what) {
-  std::error_code error;
-  if (std::filesystem::is_directory(path, error)) {
-    throw ConfigError(path.string() + ": cannot read the " + what + " (a folder)");
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    throw ConfigError(path.string() + ": cannot read the " + what + " (" +
-                      std::strerror(errno) + ")");
-  }
-  std::string text;
-  const bool regular = std::filesystem::is_regular_file(path, error);
-  const std::uintmax_t size = regular ? std::filesystem::file_size(path, error) : 0;
-  if (regular && !error) {
-    text.resize(size);
-    in.read(text.data(), static_cast<std::streamsize>(size));
-    if (static_cast<std::uintmax_t>(in.gcount()) == size) return text;
-  } else {
-    text.assign(std::istreambuf_iterator<char>(in), {});
-    if (!in.bad()) return text;
-  }
-  throw ConfigError(path.string() + ": reading the " + what + " failed");
+void CheckSeparator(const DataLine& line, const std::vector<std::string_view>& fields,
+                    const std::string& source) {
+  const std::size_t at = line.text.find_first_of(";|");
+  if (fields.size() != 1 || at == std::string_view::npos) return;
+  Fail(source, line.number,
+       "one field, " + Quoted(line.text) + ": the file seems to use '" + line.text[at] +
+           "' between fields; fields are separated by a comma or by spaces and tabs "
+           "(replace each '" +
+           line.text[at] + "' by ',')");
 }
 
 void Fail(const std::string& source, int line, const std::string& reason) {

@@ -2,7 +2,7 @@
 // The text of the files experiments/logs reads (recorded logs, interval lists): lines,
 // fields and decimal numbers, with the file's own line numbers for messages.
 //
-//   - a line ends with LF or CRLF (the '\r' goes); a UTF-8 byte-order mark at the
+//   - a line ends with LF, CRLF or a lone CR; a UTF-8 byte-order mark at the
 //     start of the file is skipped;
 //   - '#' starts a comment, to the end of the line (a whole line or after data);
 //   - blank lines (nothing but spaces and tabs, after the comment goes) are skipped;
@@ -11,7 +11,6 @@
 //     comma a field may be empty (",1", "1,,2", "1,2,"), and is kept, so the caller
 //     can name it.
 
-#include <filesystem>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -47,8 +46,10 @@ bool IsName(std::string_view field);
 
 std::string Quoted(std::string_view field);
 
-// The bytes of the file. Throws ConfigError "<path>: cannot read the <what> (...)".
-std::string WholeFile(const std::filesystem::path& path, const std::string& what);
+// A first line of one field that holds a ';' or a '|': the file uses another
+// separator. Throws ConfigError "<source>:<line>: ..." naming it and those read.
+void CheckSeparator(const DataLine& line, const std::vector<std::string_view>& fields,
+                    const std::string& source);
 
 // Throws ConfigError("<source>:<line>: <reason>").
 [[noreturn]] void Fail(const std::string& source, int line, const std::string& reason);

@@ -200,19 +200,39 @@ bool IsHeader(const std::vector<std::string_view>& fields) {
   return std::all_of(fields.begin(), fields.end(), log_text::IsName);
 }
 
+// The first row, on the line that set the layout when there is no header: where it
+// holds names beside numbers or empty fields, it was meant as a header, and its error
+// says why it is not one (a trailing comma, a name with '-' or '.').
+void ReadFirstRow(RowReader& reader, const DataLine& row,
+                  const std::vector<std::string_view>& fields, bool no_header) {
+  try {
+    reader.Read(row, fields);
+  } catch (const ConfigError& e) {
+    const auto field = std::find_if(fields.begin(), fields.end(), [](std::string_view f) {
+      return !log_text::IsName(f);
+    });
+    if (!no_header || field == fields.end() ||
+        std::none_of(fields.begin(), fields.end(), log_text::IsName)) {
+      throw;
+    }
+    throw ConfigError(std::string(e.what()) + "; if line " + std::to_string(row.number) +
+                      " is a header, every field must be a name [A-Za-z_][A-Za-z0-9_]*: "
+                      "field " +
+                      std::to_string(field - fields.begin()) + " " +
+                      (field->empty() ? "is empty (a trailing or doubled comma?)"
+                                      : log_text::Quoted(*field) + " is not"));
+  }
+}
+
 }  // namespace
 
 RecordedLog ParseRecordedLog(std::string_view text, const std::string& source,
                              const std::vector<std::string>& column_specs) {
+  CheckText(text, kLogTextLimits, source, "log");
   RecordedLog log;
   log.path = source;
   log.bytes = text.size();
   const std::size_t rows = LineEnds(text);
-  if (rows > kMaxLogLines) {
-    throw ConfigError(source + ": " + std::to_string(rows) + " lines, more than the " +
-                      std::to_string(kMaxLogLines) +
-                      " a log may have (28 h at 100 Hz): split it, or decimate it");
-  }
   log.sha256 = Sha256Hex(text);
   log_text::LineReader lines(text);
   DataLine row;
@@ -223,6 +243,7 @@ RecordedLog ParseRecordedLog(std::string_view text, const std::string& source,
   log_text::SplitFields(row.text, fields);
   const int layout_line = row.number;
   const std::size_t width = fields.size();
+  log_text::CheckSeparator(row, fields, source);
   if (IsHeader(fields)) {
     log.header.assign(fields.begin(), fields.end());
     if (!lines.Next(row, source)) {
@@ -236,17 +257,21 @@ RecordedLog ParseRecordedLog(std::string_view text, const std::string& source,
   log.series.assign(log.columns.size(), {});
   for (auto& series : log.series) series.reserve(rows + 1);
   RowReader reader(log, source, layout_line, width);
-  while (true) {
-    reader.Read(row, fields);
-    if (!lines.Next(row, source)) break;
+  ReadFirstRow(reader, row, fields, log.header.empty());
+  while (lines.Next(row, source)) {
     log_text::SplitFields(row.text, fields);
+    reader.Read(row, fields);
   }
   return log;
 }
 
 RecordedLog ReadRecordedLog(const std::filesystem::path& path,
                             const std::vector<std::string>& column_specs) {
-  return ParseRecordedLog(log_text::WholeFile(path, "log"), path.string(), column_specs);
+  return ParseRecordedLog(ReadLogText(path), path.string(), column_specs);
+}
+
+std::string ReadLogText(const std::filesystem::path& path) {
+  return ReadTextFile(path, "log", kLogTextLimits);
 }
 
 }  // namespace mpcal::experiments

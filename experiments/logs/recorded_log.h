@@ -4,7 +4,7 @@
 // conversion here).
 //
 // The text (experiments/logs/log_text.h): comma- or whitespace-separated fields, '#'
-// comments, LF or CRLF, blank lines skipped. An optional header line of column names:
+// comments, LF, CRLF or CR, blank lines skipped. An optional header line of column names:
 // the first line with data, when every field is a name [A-Za-z_][A-Za-z0-9_]*. Every
 // row has as many fields as the first (the header, if there is one). The columns a
 // spec selects must hold decimal numbers (log_text::ParseDecimal: finite, no hex, no
@@ -24,12 +24,28 @@
 #include <string_view>
 #include <vector>
 
+#include "estimators/base/text_file.h"
+
 namespace mpcal::experiments {
 
 // The most lines a log may have: 10^7 (28 h at 100 Hz; 10^6 rows are read and
-// calibrated in 1.2 s and 172 MB, and both grow linearly). A longer one is refused
-// before its rows are parsed.
+// calibrated in 1.2 s and 172 MB, and both grow linearly), comments and header
+// included: what calibrate and apply read, and what simulate-log may write. A longer
+// one is refused while it is read, before its rows are parsed.
 inline constexpr std::size_t kMaxLogLines = 10'000'000;
+
+// What a log's text may be (estimators/base/text_file.h): kMaxLogLines lines of at
+// most 64 KiB, 2 GiB in all (200 bytes a line at the most lines), no NUL byte. An
+// interval list is held to the same.
+inline constexpr TextLimits kLogTextLimits{
+    .max_bytes = std::uintmax_t{1} << 31,
+    .max_lines = kMaxLogLines,
+    .max_line_bytes = std::size_t{1} << 16,
+    .lines_advice = " (28 h at 100 Hz): split it, or decimate it"};
+
+// The text of a log file, read under kLogTextLimits. Throws ConfigError naming the
+// file: it cannot be read, is binary (a NUL byte) or beyond a limit.
+std::string ReadLogText(const std::filesystem::path& path);
 
 // A column spec resolved to column indices.
 struct LogColumns {
@@ -54,8 +70,10 @@ RecordedLog ReadRecordedLog(const std::filesystem::path& path,
                             const std::vector<std::string>& column_specs);
 
 // The same from memory; `source` names the text in messages and in `path`. Throws
-// ConfigError "<source>:<line>: <reason>" (the file's own line number) naming the
-// column and the offending text: more than kMaxLogLines lines; no data rows; a row with
+// ConfigError "<source>: ..." for text beyond kLogTextLimits or with a NUL byte, and
+// "<source>:<line>: <reason>" (the file's own line number) naming the column and the
+// offending text: no data rows; a first line of one field with a ';' in it (another
+// separator); a row with
 // another number of fields than the first; a bad column spec ("column spec '...': ...",
 // on the line that sets the columns: the header, or the first row: not 4 entries, an
 // entry empty, neither an index nor a name, an index out of range, a name not in the

@@ -6,7 +6,9 @@
 #include "estimators/base/config_error.h"
 #include "estimators/base/decimal_number.h"
 #include "estimators/base/number_text.h"
+#include "estimators/base/text_file.h"
 #include "experiments/logs/log_text.h"
+#include "experiments/logs/recorded_log.h"
 
 namespace mpcal::experiments {
 namespace {
@@ -70,6 +72,7 @@ void CheckOrder(const UserInterval& previous, const UserInterval& u,
 
 std::vector<UserInterval> ParseUserIntervals(std::string_view text,
                                              const std::string& source) {
+  CheckText(text, kLogTextLimits, source, "list of intervals");
   log_text::LineReader lines(text);
   DataLine row;
   std::vector<std::string_view> fields;
@@ -77,6 +80,7 @@ std::vector<UserInterval> ParseUserIntervals(std::string_view text,
   bool first = true;
   while (lines.Next(row, source)) {
     log_text::SplitFields(row.text, fields);
+    if (first) log_text::CheckSeparator(row, fields, source);
     if (std::exchange(first, false) && IsHeader(fields)) {
       if (fields.size() != 2 || fields[0] != kColumnNames[0] ||
           fields[1] != kColumnNames[1]) {
@@ -95,7 +99,8 @@ std::vector<UserInterval> ParseUserIntervals(std::string_view text,
 }
 
 std::vector<UserInterval> ReadUserIntervals(const std::filesystem::path& path) {
-  return ParseUserIntervals(log_text::WholeFile(path, "interval list"), path.string());
+  return ParseUserIntervals(ReadTextFile(path, "list of intervals", kLogTextLimits),
+                            path.string());
 }
 
 std::vector<LogInterval> UserIntervalRecords(const std::vector<UserInterval>& intervals,

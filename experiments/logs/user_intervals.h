@@ -1,7 +1,7 @@
 #pragma once
 // Intervals the user marks by hand instead of the detector: a CSV of
 // "t_start_s,t_end_s" rows, in the log's time [s], with the text rules of
-// experiments/logs/log_text.h ('#' comments, LF or CRLF, comma or blanks) and an
+// experiments/logs/log_text.h ('#' comments, LF, CRLF or CR, comma or blanks) and an
 // optional header line t_start_s,t_end_s.
 
 #include <Eigen/Core>
@@ -22,7 +22,9 @@ struct UserInterval {
   int line = 0;  // in the file, for messages
 };
 
-// Throws ConfigError "<source>:<line>: <reason>": no rows; a header other than
+// Throws ConfigError "<source>: ..." for text beyond kLogTextLimits (recorded_log.h)
+// or with a NUL byte, and "<source>:<line>: <reason>": one field with a ';' (another
+// separator); no rows; a header other than
 // t_start_s,t_end_s; a row without exactly 2 fields; a field that is not a finite
 // decimal number; start >= end; a row that starts before the one above it (out of
 // order) or before it ends (overlapping).

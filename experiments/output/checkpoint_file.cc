@@ -2,10 +2,8 @@
 
 #include <algorithm>
 #include <cstdint>
-#include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <utility>
 #include <vector>
 
@@ -13,6 +11,7 @@
 #include "estimators/base/config_error.h"
 #include "estimators/base/digest.h"
 #include "estimators/base/json_reader.h"
+#include "estimators/base/text_file.h"
 
 namespace mpcal::experiments {
 namespace {
@@ -353,13 +352,17 @@ Checkpoint ParseCheckpoint(const std::string& text, const std::string& source) {
 }
 
 Checkpoint ReadCheckpoint(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
+  std::error_code error;
+  if (!std::filesystem::exists(path, error)) {
     throw ConfigError("no checkpoint '" + path.string() + "' to resume from");
   }
-  std::ostringstream text;
-  text << in.rdbuf();
-  return ParseCheckpoint(text.str(), path.string());
+  // mpcal writes it as one line of JSON: a few KB a point, a few MB with large
+  // quantile histograms.
+  constexpr TextLimits kLimits{.max_bytes = std::uintmax_t{1} << 30,
+                               .max_lines = std::uintmax_t{1} << 30,
+                               .max_line_bytes = std::size_t{1} << 30,
+                               .lines_advice = {}};
+  return ParseCheckpoint(ReadTextFile(path, "checkpoint", kLimits), path.string());
 }
 
 }  // namespace mpcal::experiments

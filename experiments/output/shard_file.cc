@@ -129,9 +129,12 @@ ShardReader::ShardReader(std::unique_ptr<std::istream> in, std::string source)
     Fail("not an mpcal shard (or truncated)");
   }
   body_end_ = size - static_cast<std::streamoff>(kTrailerBytes);
-  CheckChecksum();
+  // The format first: another file (a NUL-filled or sparse one) is refused at once,
+  // before its whole length is digested.
   in_->seekg(0);
   if (Read(kMagic.size(), "its format") != kMagic) Fail("not an mpcal shard");
+  CheckChecksum();
+  in_->seekg(static_cast<std::streamoff>(kMagic.size()));
   json header_json;
   try {
     header_json = json::parse(Read(ReadLength("its header"), "its header"));

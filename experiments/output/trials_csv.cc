@@ -1,5 +1,6 @@
 #include "experiments/output/trials_csv.h"
 
+#include <algorithm>
 #include <sstream>
 #include <stdexcept>
 
@@ -52,9 +53,15 @@ TrialsCsvFile::TrialsCsvFile(const std::filesystem::path& path, std::int64_t res
                       " bytes, the length its checkpoint recorded");
   }
   std::ifstream in(partial_, std::ios::binary);
-  std::string prefix(static_cast<std::size_t>(resume_bytes), '\0');
-  in.read(prefix.data(), resume_bytes);
-  digest_.Update(prefix);
+  // In pieces: a partial file of many GB is checked in constant memory.
+  std::string piece(std::size_t{1} << 20, '\0');
+  for (std::int64_t left = resume_bytes; left > 0 && in;) {
+    const auto n = static_cast<std::streamsize>(
+        std::min<std::int64_t>(left, static_cast<std::int64_t>(piece.size())));
+    in.read(piece.data(), n);
+    digest_.Update(std::string_view(piece).substr(0, static_cast<std::size_t>(n)));
+    left -= n;
+  }
   if (!in || digest_.Hex() != resume_sha256) {
     throw ConfigError("--resume: '" + partial_.string() +
                       "' differs from what its checkpoint recorded (edited or damaged)");

@@ -46,4 +46,5 @@ mpcal_add_test(base_tests
     base/atomic_files_test.cc
     base/digest_test.cc
     base/number_text_test.cc
+    base/text_file_test.cc
 )

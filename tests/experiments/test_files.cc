@@ -89,4 +89,11 @@ TempDir FreshTempDir(std::string_view name) {
   return TempDir(std::filesystem::temp_directory_path() / leaf.str());
 }
 
+std::filesystem::path SparseFile(const std::filesystem::path& path) {
+  std::filesystem::create_directories(path.parent_path());
+  std::ofstream(path).close();
+  std::filesystem::resize_file(path, std::uintmax_t{2} << 30);
+  return path;
+}
+
 }  // namespace mpcal::experiments::testing

@@ -96,4 +96,8 @@ class TempDir {
 };
 TempDir FreshTempDir(std::string_view name);
 
+// A sparse file of 2 GiB of zeros at `path` (its folder is made): costs no disk, and a
+// reader that reads it whole costs 2 GiB of memory; each reader must refuse it at once.
+std::filesystem::path SparseFile(const std::filesystem::path& path);
+
 }  // namespace mpcal::experiments::testing

@@ -461,7 +461,7 @@ TEST(StudyConfigErrors, UnparsableYamlEmptyFileMissingFile) {
     LoadStudyConfig("/nonexistent/study.yaml");
     ADD_FAILURE() << "no ConfigError";
   } catch (const ConfigError& e) {
-    ExpectHasAll(e.what(), {"/nonexistent/study.yaml", "cannot open"});
+    ExpectHasAll(e.what(), {"/nonexistent/study.yaml", "cannot read the study file"});
   }
 }
 

@@ -4,6 +4,7 @@
 
 #include <fstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "estimators/base/config_error.h"
@@ -21,6 +22,16 @@ RecordedLog Parse(const std::string& text, const std::vector<std::string>& specs
 std::string ErrorOf(const std::string& text, const std::vector<std::string>& specs = {}) {
   try {
     Parse(text, specs);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// The message of the ConfigError that reading the file throws; "" when it reads.
+std::string ErrorOfFile(const std::filesystem::path& path) {
+  try {
+    ReadRecordedLog(path, {});
   } catch (const ConfigError& e) {
     return e.what();
   }
@@ -217,11 +228,73 @@ TEST(RecordedLogErrors, MoreLinesThanTheLimitAreRefusedBeforeTheRowsAreRead) {
   EXPECT_EQ(Parse(text, {}).t.size(), 1u);
   text += '\n';
   const std::string message = ErrorOf(text);
-  EXPECT_EQ(message.rfind("log.csv: 10000001 lines, more than the 10000000 a log may "
-                          "have",
-                          0),
-            0u)
+  EXPECT_EQ(
+      message.rfind("log.csv: more than 10000000 lines, the most a log may have", 0), 0u)
       << message;
+}
+
+// A lone CR ends a line as LF and CRLF do (a logger of the old Mac convention): the
+// rows are all read, with the file's line numbers, whatever mix of ends.
+TEST(RecordedLog, CrOnlyAndMixedLineEndsAreRead) {
+  std::string text = "t,x,y,z\r";
+  for (int k = 0; k < 32800; ++k) text += std::to_string(k) + ",1,2,3\r";
+  const RecordedLog log = Parse(text);
+  ASSERT_EQ(log.t.size(), 32800u);
+  EXPECT_EQ(log.line.back(), 32801);
+  const RecordedLog mixed = Parse("t x y z\r\n0 1 2 3\r1 1 2 3\n2 1 2 3\r\n3 1 2 3");
+  EXPECT_EQ(mixed.t, (std::vector<double>{0, 1, 2, 3}));
+  EXPECT_EQ(mixed.line, (std::vector<int>{2, 3, 4, 5}));
+}
+
+// Another separator, on the first line: the one the file seems to use is named, and
+// those read (a header and a data row alike; '|' as ';').
+TEST(RecordedLogErrors, AnotherSeparatorIsNamed) {
+  const std::vector<std::pair<std::string, char>> cases = {
+      {"t;x;y;z\n0;1;2;3\n", ';'}, {"0;1;2;3\n1;1;2;3\n", ';'}, {"0|1|2|3\n", '|'}};
+  for (const auto& [text, used] : cases) {
+    ExpectError(text, {}, 1,
+                std::string("the file seems to use '") + used +
+                    "' between fields; fields are separated by a comma or by spaces and "
+                    "tabs");
+  }
+}
+
+// A header that is not one (a trailing or doubled comma, a name with '-') says so
+// beside the number it could not read; a NUL in it is binary data.
+TEST(RecordedLogErrors, AHeaderThatIsNotOneSaysWhy) {
+  ExpectError("t,ax,ay,az,\n0,1,2,3,\n", {}, 1,
+              "'t' is not a decimal number; if line 1 is a header, every field must be a "
+              "name [A-Za-z_][A-Za-z0-9_]*: field 4 is empty (a trailing or doubled "
+              "comma?)");
+  ExpectError("t,,ax,ay\n0,1,2,3\n", {}, 1, "field 1 is empty");
+  ExpectError("time,acc-x,acc-y,acc-z\n0,1,2,3\n", {}, 1, "field 1 'acc-x' is not");
+  ExpectError("0,1,2,3,\n0,1,2,3\n", {}, 2, "expected 5 fields");  // no names: no hint
+  EXPECT_EQ(ErrorOf(std::string("t,ax,ay\0,az\n0,1,2,3\n", 20)),
+            "log.csv: binary or NUL data (a NUL byte at byte 7, line 1): a log is text");
+}
+
+// Binary data is refused while the file is read: a sparse file of 2 GiB, a file of
+// NULs, /dev/zero; a line longer than 64 KiB at its 65537th byte (the file may be far
+// longer).
+TEST(RecordedLogErrors, BinaryDataAndHugeLinesAreRefusedWhileReading) {
+  const testing::TempDir dir = testing::FreshTempDir("recorded_log_binary");
+  const std::filesystem::path sparse = testing::SparseFile(dir / "sparse.csv");
+  std::ofstream(dir / "nuls.csv", std::ios::binary) << std::string(70000, '\0');
+  std::ofstream(dir / "long.csv", std::ios::binary) << "0,1,2,3\n"
+                                                    << std::string(1 << 20, '1');
+  for (const std::filesystem::path& path :
+       {sparse, dir / "nuls.csv", std::filesystem::path("/dev/zero")}) {
+    if (!std::filesystem::exists(path)) continue;
+    EXPECT_EQ(ErrorOfFile(path), path.string() +
+                                     ": binary or NUL data (a NUL byte at "
+                                     "byte 0, line 1): a log is text");
+  }
+  EXPECT_EQ(ErrorOfFile(dir / "long.csv"),
+            (dir / "long.csv").string() +
+                ": line 2 is longer than 65536 bytes, the most a line of a log may have");
+  EXPECT_NE(ErrorOf(std::string("0,1,2,3\n") + std::string(70000, '1'))
+                .find("line 2 is longer"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -52,7 +52,7 @@ TEST(UserIntervals, ReadsAFile) {
   EXPECT_EQ(read[0].end_s, 1.5);
   EXPECT_NE(ErrorOf([&] {
               ReadUserIntervals(dir / "absent.csv");
-            }).find("cannot read the interval list"),
+            }).find("cannot read the list of intervals"),
             std::string::npos);
 }
 
@@ -106,6 +106,32 @@ TEST(UserIntervalsErrors, IntervalsOutsideTheLogOrWithoutSamples) {
       error("0.12,0.18\n"),
       "cuts.csv:1: the interval [0.12, 0.18] s holds 0 samples of the log, fewer than 2");
   EXPECT_NE(error("0.15,0.25\n").find("holds 1 sample of the log"), std::string::npos);
+}
+
+// The text rules of the log: CR-only ends read, another separator named, binary data
+// refused while the file is read (a sparse file of 2 GiB, /dev/zero).
+TEST(UserIntervals, CrOnlyEndsAnotherSeparatorAndBinaryData) {
+  const std::vector<UserInterval> cr =
+      ParseUserIntervals("t_start_s,t_end_s\r0.5,1.5\r2,3\r", "cuts.csv");
+  ASSERT_EQ(cr.size(), 2u);
+  EXPECT_EQ(cr[1].line, 3);
+  ExpectParseError("0.5;1.5\n2;3\n", 1, "the file seems to use ';' between fields");
+  EXPECT_EQ(ErrorOf([] {
+              ParseUserIntervals(std::string("0.5,1.5\n2,\0"
+                                             "3\n",
+                                             11),
+                                 "cuts.csv");
+            }),
+            "cuts.csv: binary or NUL data (a NUL byte at byte 10, line 2): a list of "
+            "intervals is text");
+  const testing::TempDir dir = testing::FreshTempDir("user_intervals_binary");
+  const std::filesystem::path sparse = testing::SparseFile(dir / "sparse.csv");
+  EXPECT_NE(ErrorOf([&] { ReadUserIntervals(sparse); }).find("binary or NUL data"),
+            std::string::npos);
+  if (std::filesystem::exists("/dev/zero")) {
+    EXPECT_NE(ErrorOf([] { ReadUserIntervals("/dev/zero"); }).find("binary or NUL data"),
+              std::string::npos);
+  }
 }
 
 }  // namespace
