@@ -1,5 +1,6 @@
 #include "experiments/commands/simulate_log_command.h"
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -13,6 +14,7 @@
 #include "estimators/base/number_text.h"
 #include "estimators/base/units.h"
 #include "experiments/config/study_yaml.h"
+#include "experiments/logs/recorded_log.h"
 #include "sim/log_generator.h"
 
 namespace mpcal::experiments {
@@ -58,15 +60,37 @@ std::string Cell(double si, double counts_per_si, const LogSettings& log,
   return NumberText(si * si_to_unit);
 }
 
+// The comments and the header line of the log.
+std::string LogHead(const LogSettings& log, const std::string& made_by) {
+  return "# " + made_by + "\n# units: " +
+         (log.adc_offset_counts ? "raw ADC counts"
+                                : "accelerometer m/s^2, gyroscope deg/s") +
+         "; the truth is in truth.json\nt,ax,ay,az,gx,gy,gz\n";
+}
+
+// The log may have no more lines than calibrate reads (kMaxLogLines): refused before
+// a sample is drawn, from the trajectory's length (O(positions) to know).
+void CheckLogLines(const sim::LogOptions& options, std::uint64_t seed,
+                   const std::string& head, const std::string& source) {
+  const auto rows =
+      static_cast<std::uintmax_t>(sim::LogTrajectory(options, seed).num_samples());
+  const auto lines =
+      rows + static_cast<std::uintmax_t>(std::count(head.begin(), head.end(), '\n'));
+  if (lines <= kMaxLogLines) return;
+  throw ConfigError(source + ": simulate-log: the study's log would have " +
+                    std::to_string(lines) + " lines (" + std::to_string(rows) +
+                    " rows), more than the " + std::to_string(kMaxLogLines) +
+                    " a log may have for calibrate: fewer positions or "
+                    "samples_per_position, a shorter log.initial_static_s or "
+                    "log.motion_s, or a lower sample_rate_hz");
+}
+
 std::string LogText(const sim::SyntheticLog& s, const LogSettings& log,
-                    const std::string& made_by) {
+                    const std::string& head) {
   const double acc_counts = log.accelerometer_counts_per_mps2;
   const double gyro_counts = log.gyroscope_counts_per_dps * kDegPerRad;  // per rad/s
   std::ostringstream out;
-  out << "# " << made_by << "\n# units: "
-      << (log.adc_offset_counts ? "raw ADC counts"
-                                : "accelerometer m/s^2, gyroscope deg/s")
-      << "; the truth is in truth.json\nt,ax,ay,az,gx,gy,gz\n";
+  out << head;
   for (std::size_t k = 0; k < s.t.size(); ++k) {
     out << NumberText(s.t[k]);
     for (int a = 0; a < 3; ++a) {
@@ -120,13 +144,15 @@ json SegmentsJson(const sim::SyntheticLog& s) {
 SimulatedLogFiles SimulateLog(const StudyConfig& config, const std::string& source,
                               std::uint64_t seed, const std::string& made_by) {
   const sim::LogOptions options = Options(config);
+  const LogSettings& log = config.log;
+  const std::string head = LogHead(log, made_by);
   sim::SyntheticLog s;
   try {
+    CheckLogLines(options, seed, head, source);
     s = sim::GenerateLog(options, seed);
   } catch (const std::invalid_argument& e) {
     throw ConfigError(source + ": simulate-log: " + e.what());
   }
-  const LogSettings& log = config.log;
   json truth = {
       {"study", source},
       {"seed", seed},
@@ -145,7 +171,7 @@ SimulatedLogFiles SimulateLog(const StudyConfig& config, const std::string& sour
                     {"accelerometer_counts_per_mps2", log.accelerometer_counts_per_mps2},
                     {"gyroscope_counts_per_dps", log.gyroscope_counts_per_dps}};
   }
-  return {LogText(s, log, made_by), truth.dump(2) + "\n"};
+  return {LogText(s, log, head), truth.dump(2) + "\n"};
 }
 
 CLI::App* AddSimulateLogCommand(CLI::App& app, SimulateLogArgs& args) {

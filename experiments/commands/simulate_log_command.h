@@ -30,7 +30,10 @@ struct SimulatedLogFiles {
   std::string log;
   std::string truth_json;
 };
-// `source` names the study file in truth.json and in messages.
+// `source` names the study file in truth.json and in messages. Throws ConfigError,
+// before a sample is drawn, when the log would have more lines than calibrate reads
+// (kMaxLogLines, experiments/logs/recorded_log.h), and for what sim::GenerateLog
+// refuses.
 SimulatedLogFiles SimulateLog(const StudyConfig& config, const std::string& source,
                               std::uint64_t seed, const std::string& made_by);
 

@@ -7,12 +7,14 @@
 #include <filesystem>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "estimators/base/atomic_files.h"
 #include "estimators/base/config_error.h"
 #include "experiments/commands/calibrate_command.h"
 #include "experiments/commands/simulate_log_command.h"
+#include "experiments/config/study_yaml.h"
 #include "tests/experiments/calibration/simulated_calibration.h"
 #include "tests/experiments/test_files.h"
 
@@ -74,6 +76,49 @@ TEST(ApplyCommand, ACalibrationThatIsNotOneWritesNothing) {
     EXPECT_NE(std::string(e.what()).find(a.calibration), std::string::npos) << e.what();
   }
   EXPECT_FALSE(fs::exists(dir / "out.csv"));
+}
+
+// A binary calibration file (a sparse file of 2 GiB, /dev/zero) is refused while it
+// is read, naming it, and nothing is written.
+TEST(ApplyCommand, BinaryInputsAreRefusedWhileRead) {
+  const TempDir dir = FreshTempDir("apply_binary");
+  const fs::path sparse = SparseFile(dir / "sparse.bin");
+  WriteFileAtomically(dir / "log.csv", "t,x,y,z\n0,1,2,3\n");
+  std::vector<std::pair<std::string, std::string>> inputs = {
+      {sparse.string(), (dir / "log.csv").string()}};
+  if (fs::exists("/dev/zero"))
+    inputs.emplace_back("/dev/zero", (dir / "log.csv").string());
+  for (const auto& [calibration, log] : inputs) {
+    ApplyArgs a{calibration, log, (dir / "out.csv").string(), "", "mpcal apply"};
+    try {
+      ApplyCommand(a);
+      ADD_FAILURE() << "accepted " << calibration;
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(std::string(e.what()), calibration +
+                                           ": binary or NUL data (a NUL byte at byte 0, "
+                                           "line 1): a calibration file is text");
+    }
+  }
+  EXPECT_FALSE(fs::exists(dir / "out.csv"));
+}
+
+// simulate-log writes no log that calibrate would refuse: 20000 positions make 14
+// million lines, refused before a sample is drawn, with the count and the limit.
+TEST(SimulateLog, ALogLongerThanCalibrateReadsIsRefusedUpFront) {
+  const StudyConfig study = LoadStudyConfig(
+      std::string(MPCAL_SOURCE_DIR) + "/experiments/configs/log_handheld.yaml",
+      {"positions=fibonacci:20000"});
+  try {
+    SimulateLog(study, "log_handheld.yaml", study.seed, "made by: a test");
+    ADD_FAILURE() << "accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind(
+                  "log_handheld.yaml: simulate-log: the study's log would have 14004803 "
+                  "lines (14004800 rows), more than the 10000000 a log may have",
+                  0),
+              0u)
+        << e.what();
+  }
 }
 
 }  // namespace
