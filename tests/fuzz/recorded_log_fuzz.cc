@@ -1,6 +1,7 @@
 // libFuzzer target: the recorded-log reader on arbitrary bytes (and column specs,
 // tests/fuzz/recorded_log_input.h). ConfigError is the reader's answer to a bad log;
-// a log it returns must keep the promises of recorded_log.h, or the target aborts.
+// a log it returns must keep the promises of recorded_log.h, and the text checks
+// under small limits must agree with a recount (TextCheckProblem), or the target aborts.
 // Anything else that escapes (another exception type, which ends in std::terminate),
 // a crash, a sanitizer report or a hang is a finding.
 
@@ -29,6 +30,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
   } catch (const mpcal::ConfigError&) {
     // Rejected with a message: the expected outcome for most inputs.
+  }
+  const std::string text_problem = ex::fuzzing::TextCheckProblem(input.log);
+  if (!text_problem.empty()) {
+    std::fprintf(stderr, "recorded_log_fuzz: the text checks %s\n", text_problem.c_str());
+    std::abort();
   }
   return 0;
 }

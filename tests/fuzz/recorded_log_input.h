@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "estimators/base/config_error.h"
+#include "estimators/base/text_file.h"
 #include "experiments/logs/recorded_log.h"
 
 namespace mpcal::experiments::fuzzing {
@@ -48,6 +49,7 @@ inline std::string RecordedLogProblem(const RecordedLog& log,
   if (log.columns.size() != specs || log.series.size() != specs) return "series per spec";
   if (log.line.size() != log.t.size()) return "a line per row";
   if (log.bytes != input.log.size() || log.sha256.size() != 64) return "size or digest";
+  if (input.log.find('\0') != std::string_view::npos) return "a NUL byte accepted";
   for (const auto& series : log.series) {
     if (series.size() != log.t.size()) return "a reading per row";
     for (const Eigen::Vector3d& x : series) {
@@ -58,6 +60,47 @@ inline std::string RecordedLogProblem(const RecordedLog& log,
     if (!std::isfinite(log.t[i])) return "a time not finite";
     if (i > 0 && !(log.t[i] > log.t[i - 1])) return "time not increasing";
     if (i > 0 && !(log.line[i] > log.line[i - 1])) return "lines not increasing";
+  }
+  return "";
+}
+
+// The reader's text checks (estimators/base/text_file.h) under limits small enough
+// for the fuzzer to reach each, against a plain recount: TextCheck must refuse exactly
+// the texts with a NUL byte, a line of more than 16 bytes, more than 8 lines (LF, CRLF
+// or CR each end one) or more than 256 bytes, fed whole or in pieces of 7 bytes (a
+// CRLF split between two).
+inline std::string TextCheckProblem(std::string_view text) {
+  constexpr TextLimits kSmall{
+      .max_bytes = 256, .max_lines = 8, .max_line_bytes = 16, .lines_advice = {}};
+  bool fits =
+      text.size() <= kSmall.max_bytes && text.find('\0') == std::string_view::npos;
+  std::size_t lines = 0, length = 0;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (text[i] == '\n' && i > 0 && text[i - 1] == '\r') continue;
+    if (text[i] == '\n' || text[i] == '\r') {
+      ++lines;
+      length = 0;
+    } else if (++length > kSmall.max_line_bytes) {
+      fits = false;
+    }
+  }
+  if (length > 0) ++lines;
+  if (lines > kSmall.max_lines) fits = false;
+  for (const std::size_t piece : {text.size(), std::size_t{7}}) {
+    bool refused = false;
+    try {
+      TextCheck check(kSmall, "<fuzz>", "log");
+      for (std::size_t at = 0; at < text.size(); at += piece) {
+        check.Feed(text.substr(at, piece));
+      }
+      check.Finish();
+    } catch (const ConfigError&) {
+      refused = true;
+    }
+    if (refused == fits) {
+      return std::string(fits ? "refused a text within" : "accepted a text beyond") +
+             " its limits (pieces of " + std::to_string(piece) + " bytes)";
+    }
   }
   return "";
 }

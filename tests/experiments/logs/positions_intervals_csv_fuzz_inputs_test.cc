@@ -35,10 +35,11 @@ std::string IntervalsProblem(const std::string& text) {
 }
 
 // The seeds reach both outcomes of each reader: three positions files (a samples
-// column, CRLF, seven-digit directions) and three interval lists (a header and
-// comments, a byte-order mark and CRLF, blanks) are valid for their reader; the
-// positions reader refuses its three broken files and the seven interval lists, the
-// intervals reader its four broken lists and the six positions files.
+// column, CRLF, seven-digit directions) and four interval lists (a header and
+// comments, a byte-order mark and CRLF, blanks, CR-only line ends) are valid for their
+// reader; the positions reader refuses its four broken files (one with a NUL byte) and
+// the ten interval lists, the intervals reader its six broken lists (';' separators, a
+// NUL byte among them) and the seven positions files.
 TEST(PositionsIntervalsCsvFuzzInputs, TheSeedCorpusHasValidAndInvalidFilesOfBoth) {
   const testing::SeedTally positions = testing::TallySeeds<std::invalid_argument>(
       "positions_intervals_csv",
@@ -47,9 +48,9 @@ TEST(PositionsIntervalsCsvFuzzInputs, TheSeedCorpusHasValidAndInvalidFilesOfBoth
       "positions_intervals_csv",
       [](const std::string& text) { ParseUserIntervals(text, kFuzzSource); });
   EXPECT_EQ(positions.accepted, 3);
-  EXPECT_EQ(positions.rejected, 10);
-  EXPECT_EQ(intervals.accepted, 3);
-  EXPECT_EQ(intervals.rejected, 10);
+  EXPECT_EQ(positions.rejected, 14);
+  EXPECT_EQ(intervals.accepted, 4);
+  EXPECT_EQ(intervals.rejected, 13);
 }
 
 TEST(PositionsIntervalsCsvFuzzInputs, EveryInputGivesAValidResultOrTheReadersError) {

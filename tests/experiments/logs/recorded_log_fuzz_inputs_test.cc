@@ -31,5 +31,13 @@ TEST(RecordedLogFuzzInputs, EveryInputGivesAValidLogOrAConfigError) {
   });
 }
 
+// The text checks under small limits, against their recount, on every input; the
+// corpus reaches each limit (NUL bytes, long lines, many lines, CR-only ends).
+TEST(RecordedLogFuzzInputs, TheTextChecksRefuseExactlyTheTextsBeyondTheirLimits) {
+  testing::ReplayFuzzInputs("recorded_log", [](const std::string& bytes) {
+    return fuzzing::TextCheckProblem(fuzzing::SplitRecordedLogInput(bytes).log);
+  });
+}
+
 }  // namespace
 }  // namespace mpcal::experiments
