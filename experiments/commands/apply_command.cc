@@ -8,6 +8,7 @@
 #include "experiments/calibration/apply_calibration.h"
 #include "experiments/calibration/calibration_file.h"
 #include "experiments/logs/log_text.h"
+#include "experiments/logs/recorded_log.h"
 #include "experiments/output/output_folder.h"
 
 namespace mpcal::experiments {
@@ -36,10 +37,10 @@ int ApplyCommand(const ApplyArgs& args) {
   RefuseInputAsOutput(args.out, inputs);
   std::optional<Activity> activity;
   activity.emplace("reading the calibration file '" + args.calibration + "'");
-  const std::vector<AppliedCalibration> calibrations = ParseCalibrationFile(
-      log_text::WholeFile(args.calibration, "calibration file"), args.calibration);
+  const std::vector<AppliedCalibration> calibrations =
+      ReadCalibrationFile(args.calibration);
   activity.emplace("applying the calibration to the log '" + args.log + "'");
-  const std::string text = log_text::WholeFile(args.log, "log");
+  const std::string text = ReadLogText(args.log);
   WriteFileAtomically(args.out,
                       ApplyCalibration(calibrations, text, args.log, args.columns,
                                        "made by: " + args.command_line));

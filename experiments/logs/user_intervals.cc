@@ -7,7 +7,9 @@
 #include "estimators/base/config_error.h"
 #include "estimators/base/decimal_number.h"
 #include "estimators/base/number_text.h"
+#include "estimators/base/text_file.h"
 #include "experiments/logs/log_text.h"
+#include "experiments/logs/recorded_log.h"
 
 namespace mpcal::experiments {
 namespace {
@@ -137,6 +139,7 @@ void CheckOrder(const UserInterval& previous, const UserInterval& u,
 
 std::vector<UserInterval> ParseUserIntervals(std::string_view text,
                                              const std::string& source) {
+  CheckText(text, kLogTextLimits, source, "list of intervals");
   log_text::LineReader lines(text);
   DataLine row;
   std::vector<std::string_view> fields;
@@ -145,6 +148,7 @@ std::vector<UserInterval> ParseUserIntervals(std::string_view text,
   bool first = true;
   while (lines.Next(row, source)) {
     log_text::SplitFields(row.text, fields);
+    if (first) log_text::CheckSeparator(row, fields, source);
     if (std::exchange(first, false) && IsHeader(fields)) {
       layout = LayoutOf(row, fields, source);
       continue;
@@ -164,8 +168,8 @@ std::vector<UserInterval> ParseUserIntervals(std::string_view text,
 
 UserIntervalFile ReadUserIntervals(const std::filesystem::path& path) {
   return {.source = path.string(),
-          .intervals = ParseUserIntervals(log_text::WholeFile(path, "interval list"),
-                                          path.string())};
+          .intervals = ParseUserIntervals(
+              ReadTextFile(path, "list of intervals", kLogTextLimits), path.string())};
 }
 
 std::vector<LogInterval> UserIntervalRecords(const UserIntervalFile& file,

@@ -1,7 +1,7 @@
 #pragma once
 // Intervals the user gives instead of the detector's, in the log's time [s], with the
-// text rules of experiments/logs/log_text.h ('#' comments, LF or CRLF, comma or
-// blanks), in one of two forms:
+// text rules of experiments/logs/log_text.h ('#' comments, LF, CRLF or CR, comma
+// or blanks), in one of two forms:
 //   - rows "t_start_s,t_end_s" (marked by hand), with an optional header line
 //     t_start_s,t_end_s;
 //   - the intervals.csv of `mpcal calibrate` (a header naming start_s, end_s and
@@ -34,7 +34,9 @@ struct UserIntervalFile {
   std::vector<UserInterval> intervals;
 };
 
-// Throws ConfigError "<source>:<line>: <reason>": no rows (calibrate's form: none
+// Throws ConfigError "<source>: ..." for text beyond kLogTextLimits (recorded_log.h)
+// or with a NUL byte, and "<source>:<line>: <reason>": one field with a ';' (another
+// separator); no rows (calibrate's form: none
 // used); a header of neither form; a row without exactly 2 fields (calibrate's form:
 // fewer than its header's up to used); a time that is not a finite decimal number; a
 // used that is neither true nor false; start >= end; a row that starts before the one

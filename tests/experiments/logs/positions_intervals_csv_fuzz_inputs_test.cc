@@ -35,11 +35,12 @@ std::string IntervalsProblem(const std::string& text) {
 }
 
 // The seeds reach both outcomes of each reader: three positions files (a samples
-// column, CRLF, seven-digit directions) and four interval lists (a header and
-// comments, a byte-order mark and CRLF, blanks, calibrate's intervals.csv) are valid
-// for their reader; the positions reader refuses its three broken files and the nine
-// interval lists, the intervals reader its five broken lists (calibrate's with no row
-// used among them) and the six positions files.
+// column, CRLF, seven-digit directions) and five interval lists (a header and
+// comments, a byte-order mark and CRLF, blanks, calibrate's intervals.csv, CR-only
+// line ends) are valid for their reader; the positions reader refuses its four broken
+// files (one with a NUL byte) and the twelve interval lists, the intervals reader its
+// seven broken lists (calibrate's with no row used, ';' separators, a NUL byte among
+// them) and the seven positions files.
 TEST(PositionsIntervalsCsvFuzzInputs, TheSeedCorpusHasValidAndInvalidFilesOfBoth) {
   const testing::SeedTally positions = testing::TallySeeds<std::invalid_argument>(
       "positions_intervals_csv",
@@ -48,9 +49,9 @@ TEST(PositionsIntervalsCsvFuzzInputs, TheSeedCorpusHasValidAndInvalidFilesOfBoth
       "positions_intervals_csv",
       [](const std::string& text) { ParseUserIntervals(text, kFuzzSource); });
   EXPECT_EQ(positions.accepted, 3);
-  EXPECT_EQ(positions.rejected, 12);
-  EXPECT_EQ(intervals.accepted, 4);
-  EXPECT_EQ(intervals.rejected, 11);
+  EXPECT_EQ(positions.rejected, 16);
+  EXPECT_EQ(intervals.accepted, 5);
+  EXPECT_EQ(intervals.rejected, 14);
 }
 
 TEST(PositionsIntervalsCsvFuzzInputs, EveryInputGivesAValidResultOrTheReadersError) {

@@ -53,7 +53,7 @@ TEST(UserIntervals, ReadsAFile) {
   EXPECT_EQ(read.intervals[0].end_s, 1.5);
   EXPECT_NE(ErrorOf([&] {
               ReadUserIntervals(dir / "absent.csv");
-            }).find("cannot read the interval list"),
+            }).find("cannot read the list of intervals"),
             std::string::npos);
 }
 
@@ -165,6 +165,32 @@ TEST(UserIntervalsErrors, IntervalsOutsideTheLogOrWithoutSamples) {
   // Every bad row is named at its own line of the intervals' file, never the log's.
   EXPECT_EQ(error("0,0.1\n0.2,0.3\n\n# late\n0.31,0.5\n").rfind("cuts.csv:5: ", 0), 0u);
   EXPECT_EQ(error("t_start_s,t_end_s\n-0.1,0.1\n").rfind("cuts.csv:2: ", 0), 0u);
+}
+
+// The text rules of the log: CR-only ends read, another separator named, binary data
+// refused while the file is read (a sparse file of 2 GiB, /dev/zero).
+TEST(UserIntervals, CrOnlyEndsAnotherSeparatorAndBinaryData) {
+  const std::vector<UserInterval> cr =
+      ParseUserIntervals("t_start_s,t_end_s\r0.5,1.5\r2,3\r", "cuts.csv");
+  ASSERT_EQ(cr.size(), 2u);
+  EXPECT_EQ(cr[1].line, 3);
+  ExpectParseError("0.5;1.5\n2;3\n", 1, "the file seems to use ';' between fields");
+  EXPECT_EQ(ErrorOf([] {
+              ParseUserIntervals(std::string("0.5,1.5\n2,\0"
+                                             "3\n",
+                                             11),
+                                 "cuts.csv");
+            }),
+            "cuts.csv: binary or NUL data (a NUL byte at byte 10, line 2): a list of "
+            "intervals is text");
+  const testing::TempDir dir = testing::FreshTempDir("user_intervals_binary");
+  const std::filesystem::path sparse = testing::SparseFile(dir / "sparse.csv");
+  EXPECT_NE(ErrorOf([&] { ReadUserIntervals(sparse); }).find("binary or NUL data"),
+            std::string::npos);
+  if (std::filesystem::exists("/dev/zero")) {
+    EXPECT_NE(ErrorOf([] { ReadUserIntervals("/dev/zero"); }).find("binary or NUL data"),
+              std::string::npos);
+  }
 }
 
 }  // namespace
