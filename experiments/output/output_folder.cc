@@ -139,13 +139,13 @@ void RefuseSpecialFileWithSiblings(const fs::path& output, std::string_view sibl
 
 OutputFolder::OutputFolder(fs::path dir, std::vector<fs::path> inputs)
     : dir_(std::move(dir)), inputs_(std::move(inputs)) {
+  created_ = !fs::exists(fs::symlink_status(dir_));
   EnsureDirectory(dir_);
   lock_fd_ = TakeLock(dir_);
   try {
     earlier_ = RecordOf(ReadManifest(dir_));
   } catch (...) {
-    ::unlink((dir_ / kFolderLockFileName).c_str());
-    ::close(lock_fd_);
+    ReleaseLock();
     throw;
   }
 }
@@ -157,8 +157,15 @@ OutputFolder::~OutputFolder() {
     } catch (...) {  // NOLINT(bugprone-empty-catch): the command's own error is reported
     }
   }
+  ReleaseLock();
+}
+
+// A command refused before it wrote anything leaves no folder it made itself.
+void OutputFolder::ReleaseLock() const {
   ::unlink((dir_ / kFolderLockFileName).c_str());
   ::close(lock_fd_);
+  std::error_code ec;
+  if (created_ && fs::is_empty(dir_, ec) && !ec) fs::remove(dir_, ec);
 }
 
 void OutputFolder::Claim(std::span<const std::string> names, Check check) {

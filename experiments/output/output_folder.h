@@ -39,6 +39,7 @@ void RefuseSpecialFileWithSiblings(const std::filesystem::path& output,
 class OutputFolder {
  public:
   // Creates `dir` and takes its lock: ConfigError naming the process that holds it.
+  // A folder it creates and that stays empty is removed again on destruction.
   // `inputs` are the command's input files, which no claimed name may be.
   OutputFolder(std::filesystem::path dir, std::vector<std::filesystem::path> inputs);
   // Records the claimed files when Commit was not reached (an error, an
@@ -65,6 +66,9 @@ class OutputFolder {
 
  private:
   void WriteRecord() const;
+  // Removes the lock file and, when this object made the folder and it is still
+  // empty, the folder.
+  void ReleaseLock() const;
 
   std::filesystem::path dir_;
   std::vector<std::filesystem::path> inputs_;
@@ -73,6 +77,7 @@ class OutputFolder {
   std::map<std::string, std::optional<std::string>> earlier_;
   std::set<std::string> claimed_;
   bool committed_ = false;
+  bool created_ = false;  // the folder did not exist before
 };
 
 }  // namespace mpcal::experiments

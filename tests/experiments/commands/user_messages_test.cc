@@ -88,7 +88,7 @@ TEST(UserMessages, BadFlagsAndStudiesExit2NamingTheFlagOrKey) {
       {{"run", table1, "--threads", "0x10", "--out", out},
        {"--threads", "'0x10' is hex", "an integer in [1, 1024]"}},
       {{"run", table1, "--block-size", "2.5", "--out", out},
-       {"--block-size", integer("2.5", "[1, 4294967296]")}},
+       {"--block-size", integer("2.5", "[1, 65536]")}},
       {{"run", table1, "--trials", "1.5", "--out", out},
        {"--trials 1.5", "must be an integer in [1, 4294967296]"}},
       {{"run", table1, "--trials", "0x10", "--out", out}, {"--trials 0x10", "is hex"}},
