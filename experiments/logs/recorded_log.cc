@@ -174,8 +174,9 @@ void CheckSeparateAxes(const std::vector<LogColumns>& resolved,
             resolved[b].axes.end()) {
           continue;
         }
-        const std::string name =
-            static_cast<std::size_t>(x) < header.size() ? " (" + header[static_cast<std::size_t>(x)] + ")" : "";
+        const std::string name = static_cast<std::size_t>(x) < header.size()
+                                     ? " (" + header[static_cast<std::size_t>(x)] + ")"
+                                     : "";
         Fail(source, line,
              "column spec " + std::to_string(a + 1) + " " + Quoted(specs[a]) +
                  " and column spec " + std::to_string(b + 1) + " " + Quoted(specs[b]) +

@@ -128,12 +128,13 @@ mpcal_add_test(commands_tests
     commands/cli_test.cc
     commands/crlb_command_test.cc
     commands/design_command_test.cc
+    commands/mpcal_binary.cc
     commands/no_default_out_test.cc
     commands/out_of_memory_test.cc
     commands/output_safety_test.cc
     commands/resume_test.cc
     commands/user_messages_test.cc
 )
-# resume_test and user_messages_test run the mpcal binary as a child process.
+# The tests of what a user sees run the mpcal binary as a child process.
 add_dependencies(commands_tests mpcal)
 target_compile_definitions(commands_tests PRIVATE MPCAL_BINARY="$<TARGET_FILE:mpcal>")

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "tests/experiments/commands/mpcal_binary.h"
 #include "tests/experiments/test_files.h"
 
 extern char** environ;
@@ -26,36 +27,11 @@ namespace fs = std::filesystem;
 
 const std::string kConfigs = std::string(MPCAL_SOURCE_DIR) + "/experiments/configs/";
 
-struct Outcome {
-  int status = -1;
-  std::string error;  // stderr
-};
+using Outcome = MpcalOutcome;
 
 // The mpcal binary with `args` in the folder `cwd`: its exit status and stderr.
 Outcome Mpcal(const fs::path& cwd, std::vector<std::string> args) {
-  args.insert(args.begin(), MPCAL_BINARY);
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  const fs::path err =
-      fs::temp_directory_path() / ("mpcal_safety_stderr_" + std::to_string(::getpid()));
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                   0600);
-  posix_spawn_file_actions_addchdir_np(&actions, cwd.c_str());
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  Outcome o;
-  if (rc != 0) return o;
-  int status = 0;
-  waitpid(pid, &status, 0);
-  o.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  o.error = ReadFile(err);
-  fs::remove(err);
-  return o;
+  return RunMpcalBinary(std::move(args), cwd);
 }
 
 void ExpectRefused(const Outcome& o, const std::vector<std::string>& named) {

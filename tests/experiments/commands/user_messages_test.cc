@@ -2,19 +2,15 @@
 // each command exits 2 with a message naming the flag or key and its value, and no
 // message shows an internal name (a function or type such as MakeRandomKey, a
 // member such as LogOptions.positions or IntegrationData.poses).
-#include <fcntl.h>
 #include <gtest/gtest.h>
-#include <spawn.h>
-#include <sys/wait.h>
 
 #include <filesystem>
 #include <regex>
 #include <string>
 #include <vector>
 
+#include "tests/experiments/commands/mpcal_binary.h"
 #include "tests/experiments/test_files.h"
-
-extern char** environ;
 
 namespace mpcal::experiments::testing {
 namespace {
@@ -22,31 +18,6 @@ namespace {
 namespace fs = std::filesystem;
 
 const std::string kConfigs = std::string(MPCAL_SOURCE_DIR) + "/experiments/configs/";
-
-struct Outcome {
-  int status = -1;
-  std::string error;  // stderr
-};
-
-// The mpcal binary with `args`, its stdout discarded and its stderr kept in `err`.
-Outcome RunMpcal(std::vector<std::string> args, const fs::path& err) {
-  args.insert(args.begin(), MPCAL_BINARY);
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                   0600);
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) return {};
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, ReadFile(err)};
-}
 
 // The first internal name in `message`: a word of two capitalised humps or more
 // (MakeRandomKey, LogOptions) or a capitalised word with a member (Design.samples);
@@ -148,7 +119,7 @@ TEST(UserMessages, BadFlagsAndStudiesExit2NamingTheFlagOrKey) {
     std::string line;
     for (const std::string& a : c.args) line += " " + a;
     SCOPED_TRACE(line);
-    const Outcome o = RunMpcal(c.args, dir / "stderr.txt");
+    const MpcalOutcome o = RunMpcalBinary(c.args);
     EXPECT_EQ(o.status, 2) << o.error;
     EXPECT_FALSE(o.error.empty());
     for (const std::string& part : c.parts) {

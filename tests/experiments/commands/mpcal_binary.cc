@@ -1,0 +1,45 @@
+#include "tests/experiments/commands/mpcal_binary.h"
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+
+#include "tests/experiments/test_files.h"
+
+extern char** environ;
+
+namespace mpcal::experiments::testing {
+
+MpcalOutcome RunMpcalBinary(std::vector<std::string> args,
+                            const std::filesystem::path& cwd) {
+  static std::atomic<int> runs{0};
+  const std::filesystem::path err =
+      std::filesystem::temp_directory_path() /
+      ("mpcal_stderr_" + std::to_string(::getpid()) + "_" + std::to_string(runs++));
+  args.insert(args.begin(), MPCAL_BINARY);
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
+                                   0600);
+  if (!cwd.empty()) posix_spawn_file_actions_addchdir_np(&actions, cwd.c_str());
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  MpcalOutcome o;
+  if (rc != 0) return o;
+  int status = 0;
+  waitpid(pid, &status, 0);
+  o.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  o.error = ReadFile(err);
+  std::filesystem::remove(err);
+  return o;
+}
+
+}  // namespace mpcal::experiments::testing

@@ -1,0 +1,21 @@
+#pragma once
+// The mpcal binary run as a child process, for the tests of what a user sees: the
+// exit status and the messages.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace mpcal::experiments::testing {
+
+struct MpcalOutcome {
+  int status = -1;    // the exit status; -1 when it did not start or did not exit
+  std::string error;  // its standard error
+};
+
+// Runs `mpcal args…` in the folder `cwd` (the test's own when empty), its standard
+// output discarded and its standard error kept.
+MpcalOutcome RunMpcalBinary(std::vector<std::string> args,
+                            const std::filesystem::path& cwd = {});
+
+}  // namespace mpcal::experiments::testing
