@@ -24,4 +24,14 @@ void WriteCsvHeader(std::ostream& out, std::span<const std::string_view> columns
   out << '\n';
 }
 
+std::string CsvText(std::string_view text) {
+  if (text.find_first_of(",\"\r\n") == std::string_view::npos) return std::string(text);
+  std::string quoted = "\"";
+  for (const char c : text) {
+    if (c == '"') quoted += '"';
+    quoted += c;
+  }
+  return quoted + '"';
+}
+
 }  // namespace mpcal

@@ -22,6 +22,11 @@ std::string ThreeDigits(const std::optional<double>& value);
 // found by searching for its name.
 void WriteCsvHeader(std::ostream& out, std::span<const std::string_view> columns);
 
+// A text cell of a CSV file: as it is, or (RFC 4180) in double quotes with each quote
+// doubled when it holds a comma, a quote or a line end, so that every row keeps the
+// header's columns.
+std::string CsvText(std::string_view text);
+
 // The standard normal 0.975 quantile: the half-width factor of a 95 % interval.
 inline constexpr double kZ95 = 1.959963984540054;
 

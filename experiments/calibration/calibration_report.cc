@@ -148,7 +148,7 @@ std::string IntervalsCsv(const CalibrationResult& result, const LogScale& scale)
       out << ',' << FormatNumber(v);
     }
     const std::optional<std::size_t> k = FitIndex(result, i);
-    out << ',' << (k ? "true" : "false") << ',' << (k ? "" : in.reason) << ',';
+    out << ',' << (k ? "true" : "false") << ',' << (k ? "" : CsvText(in.reason)) << ',';
     if (k) {
       const estimators::PositionDiagnostic& p = result.diagnostics.positions[*k];
       if (p.testable)

@@ -45,6 +45,7 @@ mpcal_add_test(base_tests
     base/activity_test.cc
     base/atomic_files_test.cc
     base/digest_test.cc
+    base/number_format_test.cc
     base/number_text_test.cc
     base/text_file_test.cc
 )

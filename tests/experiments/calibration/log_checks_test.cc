@@ -18,6 +18,7 @@
 #include "estimators/base/config_error.h"
 #include "estimators/base/units.h"
 #include "estimators/bound/crlb.h"
+#include "experiments/calibration/calibration_report.h"
 #include "experiments/calibration/imu_calibration.h"
 #include "experiments/calibration/interval_checks.h"
 #include "experiments/calibration/log_calibration.h"
@@ -242,6 +243,23 @@ TEST(Glitches, OnTheGyroscopeColumnsDropTheRowOfBoth) {
 
 // ---- 4. intervals not read from the sensor ---------------------------------------
 
+// The fields of a CSV text's rows, read as RFC 4180 quotes them, are as many as its
+// header's: a reason with commas in it stays one cell.
+void ExpectEveryRowHasTheHeadersColumns(const std::string& csv) {
+  const std::vector<std::string> lines = Lines(csv);
+  ASSERT_FALSE(lines.empty());
+  const auto fields = [](const std::string& line) {
+    std::size_t n = 1;
+    bool quoted = false;
+    for (const char c : line) {
+      if (c == '"') quoted = !quoted;
+      if (c == ',' && !quoted) ++n;
+    }
+    return n;
+  };
+  for (const std::string& line : lines) EXPECT_EQ(fields(line), fields(lines[0])) << line;
+}
+
 // 10 s of one reading mid-log (an unplugged sensor: all 0, or all at the rail;
 // detected in counts with the scale given or estimated, or in m/s^2): that interval
 // is rejected, named in a note, and the rest fits to the truth.
@@ -265,6 +283,7 @@ TEST(ForeignIntervals, AnUnpluggedStretchIsNamedAndTheRestFits) {
       const std::string notes = AllNotes(r);
       EXPECT_TRUE(Contains(notes, "not used: frozen: every sample reads")) << notes;
       EXPECT_TRUE(Contains(notes, "interval ")) << notes;
+      ExpectEveryRowHasTheHeadersColumns(IntervalsCsv(r, r.setup.scale));
       if (variant != 1) ExpectTruthWithin5Sigma(r, clean.truth, variant == 0);
     }
   }
