@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <optional>
 
 #include "estimators/base/number_format.h"
@@ -19,15 +20,21 @@ double Median(std::vector<double>& values) {
   return 0.5 * (*middle + *std::max_element(values.begin(), middle));
 }
 
-// s_a of (G): the robust white noise per sample of axis a.
+// s_a of (G): the robust white noise per sample of axis a, and at least the axis's
+// resolution (its smallest step that is not 0), since a quantised axis quieter than
+// half a count has most steps 0 (a MAD of 0) and one count is no glitch.
 double RobustStepNoise(const std::vector<Eigen::Vector3d>& x, int a) {
   std::vector<double> steps;
+  double resolution = std::numeric_limits<double>::infinity();
   for (std::size_t j = 0; j + 1 < x.size(); ++j) {
-    steps.push_back(x[j + 1][a] - x[j][a]);
+    const double step = x[j + 1][a] - x[j][a];
+    steps.push_back(step);
+    if (step != 0.0) resolution = std::min(resolution, std::abs(step));
   }
   const double center = Median(steps);
   for (double& s : steps) s = std::abs(s - center);
-  return 1.4826 * Median(steps) / std::sqrt(2.0);
+  const double noise = 1.4826 * Median(steps) / std::sqrt(2.0);
+  return std::isfinite(resolution) ? std::max(noise, resolution) : noise;
 }
 
 // m of (G) when row i of axis a is a glitch.

@@ -14,9 +14,11 @@
 //
 // s_a = 1.4826 MAD(x[j+1] - x[j]) / sqrt(2): the axis's white noise per sample,
 // robust to motion and to the glitches themselves (half the steps of a log at rest
-// and by hand are noise). Under white noise |x[i] - m| > 10 s_a has probability
-// ~1e-23; a smooth motion moves x[i] with its neighbours (|x[i] - m| well within d).
-// The first and last two rows are not tested (no neighbours on one side).
+// and by hand are noise), and at least the axis's resolution (its smallest step that
+// is not 0: a quantised axis quieter than half a count has a MAD of 0). Under white noise
+// |x[i] - m| > 10 s_a has probability ~1e-23; a smooth motion moves x[i] with its
+// neighbours (|x[i] - m| well within d). The first and last two rows are not tested (no
+// neighbours on one side).
 
 #include <cstddef>
 #include <string>

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <filesystem>
 #include <numbers>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -163,6 +164,31 @@ TEST(InitialStretch, TooShortARestIsRefusedNamingTheOption) {
 }
 
 // ---- clean logs -----------------------------------------------------------------
+
+// A quantised axis quieter than half a count (sigma 0.3 counts: most steps 0, a MAD of
+// 0) at rest: its single counts are no glitches, and a 0 among them still is one.
+TEST(CleanLogs, AQuietQuantisedAxisHasNoGlitches) {
+  RecordedLog log;
+  log.columns.resize(1);
+  log.columns[0].axes = {1, 2, 3};
+  log.series.resize(1);
+  std::mt19937_64 random(7);
+  std::normal_distribution<double> noise(0.0, 0.3);
+  for (int i = 0; i < 3000; ++i) {
+    log.t.push_back(0.01 * i);
+    log.line.push_back(i + 2);
+    Eigen::Vector3d x;
+    for (int a = 0; a < 3; ++a) x[a] = 32768.0 + std::round(noise(random));
+    log.series[0].push_back(x);
+  }
+  RecordedLog clean = log;
+  EXPECT_TRUE(DropGlitches(clean).empty());
+  log.series[0][1500].y() = 0.0;
+  const std::vector<Glitch> glitches = DropGlitches(log);
+  ASSERT_EQ(glitches.size(), 1u);
+  EXPECT_EQ(glitches[0].line, 1502);
+  EXPECT_EQ(glitches[0].column, 2);
+}
 
 // The worked examples as written: no glitch found, the stretch not cut, no interval
 // rejected, no note. (So every check leaves them calibrating bit for bit as before.)
