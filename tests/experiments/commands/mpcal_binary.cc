@@ -13,12 +13,8 @@ extern char** environ;
 
 namespace mpcal::experiments::testing {
 
-MpcalOutcome RunMpcalBinary(std::vector<std::string> args,
-                            const std::filesystem::path& cwd) {
-  static std::atomic<int> runs{0};
-  const std::filesystem::path err =
-      std::filesystem::temp_directory_path() /
-      ("mpcal_stderr_" + std::to_string(::getpid()) + "_" + std::to_string(runs++));
+pid_t StartMpcalBinary(std::vector<std::string> args, const std::filesystem::path& cwd,
+                       const std::filesystem::path& err) {
   args.insert(args.begin(), MPCAL_BINARY);
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
@@ -26,14 +22,24 @@ MpcalOutcome RunMpcalBinary(std::vector<std::string> args,
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                   0600);
+  posix_spawn_file_actions_addopen(&actions, 2, err.empty() ? "/dev/null" : err.c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0600);
   if (!cwd.empty()) posix_spawn_file_actions_addchdir_np(&actions, cwd.c_str());
   pid_t pid = 0;
   const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
+  return rc == 0 ? pid : -1;
+}
+
+MpcalOutcome RunMpcalBinary(std::vector<std::string> args,
+                            const std::filesystem::path& cwd) {
+  static std::atomic<int> runs{0};
+  const std::filesystem::path err =
+      std::filesystem::temp_directory_path() /
+      ("mpcal_stderr_" + std::to_string(::getpid()) + "_" + std::to_string(runs++));
   MpcalOutcome o;
-  if (rc != 0) return o;
+  const pid_t pid = StartMpcalBinary(std::move(args), cwd, err);
+  if (pid < 0) return o;
   int status = 0;
   waitpid(pid, &status, 0);
   o.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;

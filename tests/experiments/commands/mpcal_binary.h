@@ -2,6 +2,8 @@
 // The mpcal binary run as a child process, for the tests of what a user sees: the
 // exit status and the messages.
 
+#include <sys/types.h>
+
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -17,5 +19,11 @@ struct MpcalOutcome {
 // output discarded and its standard error kept.
 MpcalOutcome RunMpcalBinary(std::vector<std::string> args,
                             const std::filesystem::path& cwd = {});
+
+// Starts `mpcal args…` in the folder `cwd` (the test's own when empty) without
+// waiting, its standard output discarded and its standard error written to `err`
+// (discarded when empty): its pid, or -1 when it did not start.
+pid_t StartMpcalBinary(std::vector<std::string> args, const std::filesystem::path& cwd,
+                       const std::filesystem::path& err = {});
 
 }  // namespace mpcal::experiments::testing

@@ -2,10 +2,8 @@
 // (however spelled) is refused naming both, a device is never renamed over, a folder
 // holding the user's own files of an output's name is refused, and a folder in use by
 // another process is refused naming it. The mpcal binary runs as a child process.
-#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -17,8 +15,6 @@
 
 #include "tests/experiments/commands/mpcal_binary.h"
 #include "tests/experiments/test_files.h"
-
-extern char** environ;
 
 namespace mpcal::experiments::testing {
 namespace {
@@ -246,21 +242,11 @@ TEST(OutputSafety, CalibrateWithoutTrialsRemovesAnEarlierPrediction) {
 TEST(OutputSafety, AFolderInUseIsRefusedNamingTheProcess) {
   const TempDir dir = FreshTempDir("safety_lock");
   fs::create_directories(dir);
-  std::vector<std::string> args = {MPCAL_BINARY,    "run",       kConfigs + "table1.yaml",
-                                   "--out",         "busy",      "--trials",
-                                   "100000",        "--set",     "noise_generation=raw",
-                                   "--no-progress", "--threads", "1"};
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addchdir_np(&actions, dir.path().c_str());
-  pid_t first = 0;
-  ASSERT_EQ(posix_spawn(&first, argv[0], &actions, nullptr, argv.data(), environ), 0);
-  posix_spawn_file_actions_destroy(&actions);
+  const pid_t first = StartMpcalBinary(
+      {"run", kConfigs + "table1.yaml", "--out", "busy", "--trials", "100000", "--set",
+       "noise_generation=raw", "--no-progress", "--threads", "1"},
+      dir.path());
+  ASSERT_GT(first, 0);
   // The lock file holds the first's pid once it has the folder (it starts at once).
   const std::string pid = std::to_string(first);
   int status = 0;
@@ -289,21 +275,12 @@ TEST(OutputSafety, AnInterruptedCalibrateSaysWhatItKept) {
   LogAndCalibration(dir);
   fs::remove_all(dir / "cal");
   const fs::path err = dir / "stderr";
-  std::vector<std::string> args = {
-      MPCAL_BINARY, "calibrate", "imu.csv",         "--sensor",  "accelerometer",
-      "--units",    "counts",    "--nominal-scale", "300",       "--out",
-      "cal",        "--trials",  "10000000",        "--threads", "1"};
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, 2, err.c_str(), O_WRONLY | O_CREAT, 0600);
-  posix_spawn_file_actions_addchdir_np(&actions, dir.path().c_str());
-  pid_t pid = 0;
-  ASSERT_EQ(posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ), 0);
-  posix_spawn_file_actions_destroy(&actions);
+  const pid_t pid =
+      StartMpcalBinary({"calibrate", "imu.csv", "--sensor", "accelerometer", "--units",
+                        "counts", "--nominal-scale", "300", "--out", "cal", "--trials",
+                        "10000000", "--threads", "1"},
+                       dir.path(), err);
+  ASSERT_GT(pid, 0);
   int status = 0;
   while (!fs::exists(dir / "cal" / "design.yaml")) {
     ASSERT_EQ(waitpid(pid, &status, WNOHANG), 0) << ReadFile(err);
