@@ -181,8 +181,11 @@ std::string RenderMonteCarloReport(const ReportContext& context,
   s << "# " << context.title << "\n\n"
     << context.how_made << "\n\n"
     << "Trials: " << context.trials_done << " of " << context.trials_requested
-    << (context.interrupted ? " (**interrupted**: the statistics cover the trials done)"
-                            : "")
+    << (!context.write_failure.empty()
+            ? " (**stopped** because a write failed (" + context.write_failure +
+                  "): the statistics cover the trials done)"
+        : context.interrupted ? " (**interrupted**: the statistics cover the trials done)"
+                              : "")
     << "; seed " << config.seed << "; noise generation "
     << (config.noise_generation == sim::NoiseGeneration::kRaw ? "raw" : "aggregate")
     << ".\n";

@@ -20,6 +20,7 @@ struct ReportContext {
   std::int64_t trials_requested = 0;
   std::int64_t trials_done = 0;
   bool interrupted = false;
+  std::string write_failure;  // why a failed write stopped the run, if one did
 };
 
 // The Monte Carlo report: per sensor, each parameter's relative RMS with its CI,

@@ -1,6 +1,8 @@
 #include "experiments/output/trials_csv.h"
 
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <sstream>
 #include <stdexcept>
 
@@ -36,7 +38,7 @@ TrialsCsvFile::TrialsCsvFile(const std::filesystem::path& path,
                              std::span<const std::string> leading_names)
     : path_(path), partial_(path.string() + ".partial") {
   out_.open(partial_, std::ios::binary | std::ios::trunc);
-  if (!out_) throw std::runtime_error("cannot write '" + partial_.string() + "'");
+  if (!out_) FailWrite();
   std::ostringstream header;
   WriteTrialsCsvHeader(header, leading_names);
   Write(header.str());
@@ -70,25 +72,46 @@ TrialsCsvFile::TrialsCsvFile(const std::filesystem::path& path, std::int64_t res
   std::filesystem::resize_file(partial_, static_cast<std::uintmax_t>(resume_bytes));
   bytes_ = resume_bytes;
   out_.open(partial_, std::ios::binary | std::ios::app);
-  if (!out_) throw std::runtime_error("cannot write '" + partial_.string() + "'");
+  if (!out_) FailWrite();
 }
 
 void TrialsCsvFile::Write(std::string_view text) {
   out_ << text;
+  if (!out_) FailWrite();  // at once, while errno still holds the reason
   digest_.Update(text);
   bytes_ += static_cast<std::int64_t>(text.size());
 }
 
 std::int64_t TrialsCsvFile::Flush() {
   out_.flush();
-  if (!out_) throw std::runtime_error("cannot write '" + partial_.string() + "'");
+  if (!out_) FailWrite();
   return bytes_;
 }
 
 void TrialsCsvFile::Commit() {
   out_.close();
-  if (!out_) throw std::runtime_error("cannot write '" + partial_.string() + "'");
+  if (!out_) FailWrite();
   std::filesystem::rename(partial_, path_);
+}
+
+void TrialsCsvFile::Abandon(std::int64_t keep_bytes) noexcept {
+  out_.close();
+  std::error_code
+      ignored;  // cutting a file back frees space: it does not fail for want of it
+  if (keep_bytes < 0) {
+    std::filesystem::remove(partial_, ignored);
+  } else {
+    std::filesystem::resize_file(partial_, static_cast<std::uintmax_t>(keep_bytes),
+                                 ignored);
+  }
+}
+
+// The stream's failure is the last system call's: errno names it (no space, too
+// large a file, permission, a missing folder).
+void TrialsCsvFile::FailWrite() const {
+  const int error = errno;
+  throw std::runtime_error("cannot write '" + partial_.string() +
+                           "': " + (error != 0 ? std::strerror(error) : "write failed"));
 }
 
 }  // namespace mpcal::experiments

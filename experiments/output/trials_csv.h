@@ -39,18 +39,26 @@ class TrialsCsvFile {
   TrialsCsvFile(const std::filesystem::path& path, std::int64_t resume_bytes,
                 const std::string& resume_sha256);
 
+  // Throws std::runtime_error with the system's reason when the text cannot be
+  // written (as do Flush and Commit).
   void Write(std::string_view text);
   // Flushes; the length and digest of everything written so far (for a checkpoint).
   std::int64_t Flush();
   std::string Sha256Hex() const { return digest_.Hex(); }
   // Renames the partial file to `path`.
   void Commit();
+  // After a failed write: closes the partial file and cuts it back to `keep_bytes`
+  // (the length the checkpoint on disk records, so --resume continues it), or
+  // removes it when `keep_bytes` < 0 (no checkpoint to continue). Never throws.
+  void Abandon(std::int64_t keep_bytes) noexcept;
 
  private:
   std::filesystem::path path_, partial_;
   std::ofstream out_;
   Sha256 digest_;
   std::int64_t bytes_ = 0;
+
+  [[noreturn]] void FailWrite() const;
 };
 
 }  // namespace mpcal::experiments

@@ -27,8 +27,11 @@ StudyRun RunMonteCarloStudy(const StudyConfig& config, const RunStudyOptions& op
       result.accumulator.sensors.begin() +
           static_cast<std::ptrdiff_t>(config.sensors.size()));
   const ReportContext context{"Study `" + config.name + "`",
-                              MadeBy(options.study_command), config.trials,
-                              run.outcome.trials_done, !run.outcome.complete};
+                              MadeBy(options.study_command),
+                              config.trials,
+                              run.outcome.trials_done,
+                              !run.outcome.complete,
+                              run.outcome.write_failure};
   std::string report = RenderMonteCarloReport(context, config, result.rows, accumulators);
   if (const auto plan = NavigationPlanOf(config)) {
     const std::vector<NavigationRow> rows =

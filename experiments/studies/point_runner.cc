@@ -213,18 +213,21 @@ nlohmann::json Manifest(const StudyConfig& study, const RunStudyOptions& options
 // the build (revision, compiler, build type), where it ran (ranks, threads), its
 // history (resumed, invocations) and its times.
 nlohmann::json RunRecord(const RunStudyOptions& options, const RunStudyOutcome& o) {
-  return {{"git_revision", GitRevision()},
-          {"compiler", Compiler()},
-          {"build_type", BuildType()},
-          {"resumed", options.resume},
-          {"invocations", o.invocations},
-          {"ranks", options.ranks},
-          {"threads", options.threads},
-          {"wall_time_s", o.wall_seconds},
-          {"total_wall_time_s", o.total_wall_seconds},
-          {"trials_per_s", o.total_wall_seconds > 0
-                               ? static_cast<double>(o.trials_done) / o.total_wall_seconds
-                               : 0.0}};
+  nlohmann::json record = {
+      {"git_revision", GitRevision()},
+      {"compiler", Compiler()},
+      {"build_type", BuildType()},
+      {"resumed", options.resume},
+      {"invocations", o.invocations},
+      {"ranks", options.ranks},
+      {"threads", options.threads},
+      {"wall_time_s", o.wall_seconds},
+      {"total_wall_time_s", o.total_wall_seconds},
+      {"trials_per_s", o.total_wall_seconds > 0
+                           ? static_cast<double>(o.trials_done) / o.total_wall_seconds
+                           : 0.0}};
+  if (!o.write_failure.empty()) record["stopped_by_write_failure"] = o.write_failure;
+  return record;
 }
 
 // Where a run starts: a fresh folder (an earlier run's files cleared) or the
@@ -297,6 +300,8 @@ class Checkpointer {
                      std::chrono::duration<double>(Clock::now() - begin_).count();
     WriteCheckpoint(path_, c);
     last_ = Clock::now();
+    on_disk_bytes_ = c.trials_csv_bytes;
+    on_disk_ = true;
   }
   // Writes one when `interval_s` has passed since the last.
   void WriteEvery(double interval_s, const EngineState& state) {
@@ -305,13 +310,39 @@ class Checkpointer {
     }
   }
   void Remove() const { fs::remove(path_); }
+  // After a failed write: the folder left as the checkpoint on disk describes it
+  // (trials.csv.partial cut back to the length it records), or with no partial file
+  // when there is none. Whether --resume can continue.
+  bool FallBack() {
+    if (start_.trials) start_.trials->Abandon(on_disk_ ? on_disk_bytes_ : -1);
+    return on_disk_;
+  }
 
  private:
   Start& start_;
   fs::path path_;
   Clock::time_point begin_;
   Clock::time_point last_ = Clock::now();
+  bool on_disk_ = start_.checkpoint.invocations > 0;  // a resumed run's checkpoint
+  std::int64_t on_disk_bytes_ = start_.checkpoint.trials_csv_bytes;
 };
+
+// Renames trials.csv into place and removes the checkpoint of a complete run, or
+// writes the checkpoint of an incomplete one. The reason a write failed, or "".
+std::string SaveRunFiles(Start& start, Checkpointer& checkpoint,
+                         const EngineResult& result) {
+  try {
+    if (!result.complete) {
+      checkpoint.Write(result.state);
+    } else {
+      if (start.trials) start.trials->Commit();
+      checkpoint.Remove();
+    }
+    return "";
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+}
 
 }  // namespace
 
@@ -380,16 +411,34 @@ StudyRun RunStudyPoints(const StudyConfig& study, std::span<const StudyPoint> po
   activity.emplace("running the trials (trials: " + std::to_string(total) +
                    " in all, over " + std::to_string(points.size()) +
                    " design point(s))");
-  const EngineResult result = RunPlan(
-      plan, {options.block_size, options.threads, options.stop, options.remote},
-      start.checkpoint.state,
-      [&](const BlockSchedule::Block& b, const BlockResult& r, const EngineState& state) {
-        if (start.trials && !r.records.empty()) {
-          start.trials->Write(TrialRows(points[b.point], r));
-        }
-        if (options.on_progress) options.on_progress(TrialsDone(state), total);
-        checkpoint.WriteEvery(options.checkpoint_interval_s, state);
-      });
+  // A failed write (a full disk, say) stops the run at the last block written: the
+  // state there is reported like an interrupted run's, and the reason kept.
+  std::optional<EngineState> state_at_failure;
+  std::string write_failure;
+  EngineResult result;
+  try {
+    result =
+        RunPlan(plan, {options.block_size, options.threads, options.stop, options.remote},
+                start.checkpoint.state,
+                [&](const BlockSchedule::Block& b, const BlockResult& r,
+                    const EngineState& state) {
+                  try {
+                    if (start.trials && !r.records.empty()) {
+                      start.trials->Write(TrialRows(points[b.point], r));
+                    }
+                    if (options.on_progress)
+                      options.on_progress(TrialsDone(state), total);
+                    checkpoint.WriteEvery(options.checkpoint_interval_s, state);
+                  } catch (const std::exception&) {
+                    state_at_failure = state;
+                    throw;
+                  }
+                });
+  } catch (const std::exception& e) {
+    if (!state_at_failure) throw;
+    write_failure = e.what();
+    result = {std::move(*state_at_failure), false, false};
+  }
   activity.emplace("writing the results to '" + options.out_dir.string() + "'");
   StudyRun run;
   run.cleared_files = start.cleared_files;
@@ -399,12 +448,9 @@ StudyRun RunStudyPoints(const StudyConfig& study, std::span<const StudyPoint> po
   o.complete = result.complete;
   o.invocations = start.checkpoint.invocations + 1;
   run.points = PointResults(study, points, bounds, result.state, o);
-  if (o.complete) {
-    if (start.trials) start.trials->Commit();
-    checkpoint.Remove();
-  } else {
-    checkpoint.Write(result.state);
-  }
+  if (write_failure.empty()) write_failure = SaveRunFiles(start, checkpoint, result);
+  o.write_failure = write_failure;
+  o.resumable = write_failure.empty() ? !o.complete : checkpoint.FallBack();
   o.wall_seconds = std::chrono::duration<double>(Clock::now() - begin).count();
   o.total_wall_seconds = start.checkpoint.wall_seconds + o.wall_seconds;
   WriteFileAtomically(options.out_dir / "manifest.json",
@@ -450,7 +496,12 @@ std::string IncompleteRunNote(const StudyRun& run) {
     s << (k == 0 ? " (`" : ", `") << complete[k]->point->Label() << '`'
       << (k + 1 == complete.size() ? ")" : "");
   }
-  s << "; only those are reported. Continue with the same command and `--resume`.\n";
+  s << "; only those are reported. ";
+  if (!run.outcome.write_failure.empty()) {
+    s << "The run stopped because a write failed (" << run.outcome.write_failure << "). ";
+  }
+  s << (run.outcome.resumable ? "Continue with the same command and `--resume`.\n"
+                              : "Run the same command again to finish it.\n");
   return s.str();
 }
 

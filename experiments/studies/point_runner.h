@@ -77,6 +77,11 @@ struct RunStudyOutcome {
   std::int64_t total_fits = 0;
   // Some sensor at some point failed more than max_failure_fraction of its fits.
   bool failure_threshold_exceeded = false;
+  // Why a write of trials.csv or of a checkpoint stopped the run (empty: none): the
+  // outputs cover the trials done, and `resumable` says whether a checkpoint on disk
+  // (with trials.csv.partial cut back to its length) lets --resume continue it.
+  std::string write_failure;
+  bool resumable = false;
 };
 
 // One design point: the leading cells of its rows (none for monte_carlo; e.g.

@@ -1,5 +1,7 @@
 #include "experiments/studies/run_study.h"
 
+#include <stdexcept>
+#include <string>
 #include <variant>
 
 #include "experiments/studies/monte_carlo_study.h"
@@ -59,6 +61,15 @@ StudyRun RunStudy(const StudyConfig& config, const RunStudyOptions& given) {
   options.folder = &folder;
   StudyRun run = std::visit(Runner{config, options}, config.variant);
   folder.Commit();
+  if (const RunStudyOutcome& o = run.outcome; !o.write_failure.empty()) {
+    throw std::runtime_error(
+        "the run stopped after " + std::to_string(o.trials_done) + " of " +
+        std::to_string(o.trials_requested) + " trials: " + o.write_failure +
+        "; the outputs in '" + given.out_dir.string() + "' cover the trials done. " +
+        (o.resumable ? "Once there is space, continue with the same command and --resume"
+                     : "No checkpoint was written yet: once there is space, run the "
+                       "same command again"));
+  }
   return run;
 }
 

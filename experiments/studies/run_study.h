@@ -8,6 +8,9 @@ namespace mpcal::experiments {
 // The design points of a study of any kind, as its run makes them.
 std::vector<StudyPoint> StudyPoints(const StudyConfig& config);
 
+// Runs the study into its output folder. When a write failed mid-run (a full disk),
+// the outputs that fit are written for the trials done, and then it throws
+// std::runtime_error with the system's reason and whether --resume can continue.
 StudyRun RunStudy(const StudyConfig& config, const RunStudyOptions& options);
 
 }  // namespace mpcal::experiments

@@ -9,9 +9,11 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <sstream>
@@ -73,6 +75,37 @@ int Wait(pid_t pid) {
 
 int RunChild(std::vector<std::string> args) { return Wait(Spawn(std::move(args))); }
 
+// Runs `args` with every file it writes limited to `limit_bytes` (RLIMIT_FSIZE) and
+// SIGXFSZ ignored, so a write past the limit fails with EFBIG ("File too large") as
+// one on a full disk fails with ENOSPC; its standard error to `err`. The exit status.
+int RunChildWithFileLimit(std::vector<std::string> args, std::uintmax_t limit_bytes,
+                          const fs::path& err) {
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const rlimit limit{limit_bytes, limit_bytes};
+    const int out = open("/dev/null", O_WRONLY);
+    const int error = open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+    if (signal(SIGXFSZ, SIG_IGN) == SIG_ERR || out < 0 || error < 0 ||
+        dup2(out, STDOUT_FILENO) < 0 || dup2(error, STDERR_FILENO) < 0 ||
+        setrlimit(RLIMIT_FSIZE, &limit) != 0) {
+      _exit(99);
+    }
+    execv(argv[0], argv.data());
+    _exit(98);
+  }
+  return Wait(pid);
+}
+
+// The run's arguments with checkpoints far apart (none before the end).
+std::vector<std::string> WithoutCheckpoints(std::vector<std::string> args) {
+  const auto flag = std::find(args.begin(), args.end(), "--checkpoint-interval");
+  *(flag + 1) = "86400";
+  return args;
+}
+
 // Waits until the child has written a checkpoint, then `extra` longer.
 void WaitForCheckpoint(const fs::path& dir, std::chrono::milliseconds extra) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
@@ -131,6 +164,61 @@ TEST_F(Resume, WithoutACheckpointIsAUsageError) {
   resume.push_back("--resume");
   EXPECT_EQ(RunChild(resume), 2);
   EXPECT_FALSE(fs::exists(dir / "summary.csv"));
+}
+
+// A full disk as trials.csv grows, before any checkpoint (simulated by a file-size
+// limit a quarter of the finished trials.csv): the run stops at once with the
+// system's reason and exit 1, writes the summary and report of the trials done, and
+// leaves no partial file filling the disk and no checkpoint to resume.
+TEST_F(Resume, AFullDiskBeforeAnyCheckpointKeepsTheSummaryAndFreesTheSpace) {
+  const TempDir dir = FreshTempDir("resume_full_fresh");
+  const fs::path err = dir.path().string() + ".stderr";
+  const auto limit = fs::file_size(*reference_ / "trials.csv") / 4;
+  ASSERT_EQ(RunChildWithFileLimit(WithoutCheckpoints(RunArgs(dir)), limit, err), 1);
+  const std::string message = ReadFile(err);
+  fs::remove(err);
+  EXPECT_NE(message.find("trials.csv.partial': File too large"), std::string::npos)
+      << message;
+  EXPECT_NE(message.find("run the same command again"), std::string::npos) << message;
+  EXPECT_TRUE(fs::exists(dir / "summary.csv"));
+  EXPECT_NE(ReadFile(dir / "report.md").find("a write failed"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir / "trials.csv.partial"));
+  EXPECT_FALSE(fs::exists(dir / "trials.csv"));
+  EXPECT_FALSE(fs::exists(dir / "checkpoint.json"));
+}
+
+// A full disk during a resumed run (the limit halfway between the interrupted run's
+// trials.csv.partial and the finished file's length): the checkpoint it resumed
+// stays, the partial file is cut back to the length that checkpoint records, and a
+// --resume once there is space finishes with the bytes of an uninterrupted run.
+TEST_F(Resume, AFullDiskDuringAResumeKeepsItsCheckpointAndFinishesToTheSameBytes) {
+  const TempDir dir = FreshTempDir("resume_full_resumed");
+  const pid_t child = Spawn(RunArgs(dir));
+  ASSERT_GT(child, 0);
+  WaitForCheckpoint(dir, std::chrono::milliseconds(0));
+  kill(child, SIGINT);
+  ASSERT_EQ(Wait(child), 130);
+  ASSERT_TRUE(fs::exists(dir / "checkpoint.json"))
+      << "the run finished before the signal";
+  const std::string checkpoint = ReadFile(dir / "checkpoint.json");
+  const auto partial = fs::file_size(dir / "trials.csv.partial");
+  const auto limit = (partial + fs::file_size(*reference_ / "trials.csv")) / 2;
+  std::vector<std::string> resume = WithoutCheckpoints(RunArgs(dir));
+  resume.push_back("--resume");
+  const fs::path err = dir.path().string() + ".stderr";
+  ASSERT_EQ(RunChildWithFileLimit(resume, limit, err), 1);
+  const std::string message = ReadFile(err);
+  fs::remove(err);
+  EXPECT_NE(message.find("File too large"), std::string::npos) << message;
+  EXPECT_NE(message.find("continue with the same command and --resume"),
+            std::string::npos)
+      << message;
+  EXPECT_EQ(ReadFile(dir / "checkpoint.json"), checkpoint);
+  EXPECT_EQ(fs::file_size(dir / "trials.csv.partial"), partial);
+  ASSERT_EQ(RunChild(resume), 0);
+  EXPECT_EQ(ReadFile(dir / "summary.csv"), ReadFile(*reference_ / "summary.csv"));
+  EXPECT_EQ(ReadFile(dir / "trials.csv"), ReadFile(*reference_ / "trials.csv"));
+  EXPECT_FALSE(fs::exists(dir / "checkpoint.json"));
 }
 
 // The largest run a study may ask for, in the largest blocks: a stop comes inside the
