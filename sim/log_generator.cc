@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <numbers>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -23,6 +25,7 @@ using estimators::RotationExp;
 using estimators::RotationLog;
 
 constexpr double kMaxSamples = std::numeric_limits<int>::max();  // RawWindow's int
+static_assert(kLogChunk == RawSampler::kChunk, "a piece is one read of every sampler");
 constexpr double kMaxJitter = 0.45;
 // 1 + a.b at or below this: a and b within 1.4e-3 rad of antipodal.
 constexpr double kNearAntipodal = 1e-6;
@@ -304,27 +307,31 @@ LogState LogTrajectory::MovingState(const Phase& phase, double t_s) const {
 
 namespace {
 
-// t_k = (k + d_k) / fs, d_k = j erf(z_k / sqrt 2) (header).
-std::vector<double> SampleTimes(const LogOptions& options, const RandomKey& key,
-                                std::int64_t samples) {
-  const double fs = options.sample_rate_hz;
-  const double j = options.motion.timestamp_jitter;
-  std::vector<double> t(static_cast<std::size_t>(samples));
-  if (j == 0.0) {
-    for (std::size_t k = 0; k < t.size(); ++k) t[k] = static_cast<double>(k) / fs;
-    return t;
-  }
-  VariateStream stream(key, StreamId{0, 0, StreamTag::kLogTimestampJitter}, 0, t.size());
-  for (std::size_t begin = 0; begin < t.size(); begin += VariateStream::kMaxRead) {
-    const std::size_t n = std::min(VariateStream::kMaxRead, t.size() - begin);
-    const std::span<const float> z = stream.Next(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      const double d = j * std::erf(static_cast<double>(z[i]) / std::sqrt(2.0));
-      t[begin + i] = (static_cast<double>(begin + i) + d) / fs;
+// t_k = (k + d_k) / fs, d_k = j erf(z_k / sqrt 2) (header), read in order.
+class SampleClock {
+ public:
+  SampleClock(const LogOptions& options, const RandomKey& key, std::int64_t samples)
+      : fs_(options.sample_rate_hz),
+        jitter_(options.motion.timestamp_jitter),
+        stream_(key, StreamId{0, 0, StreamTag::kLogTimestampJitter}, 0,
+                jitter_ == 0.0 ? 0 : static_cast<std::uint64_t>(samples)) {}
+
+  // The times of samples [first, first + t.size()), t.size() <= kLogChunk.
+  void Next(std::int64_t first, std::span<double> t) {
+    const std::span<const float> z =
+        jitter_ == 0.0 ? std::span<const float>() : stream_.Next(t.size());
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      const double d =
+          z.empty() ? 0.0
+                    : jitter_ * std::erf(static_cast<double>(z[i]) / std::sqrt(2.0));
+      t[i] = (static_cast<double>(first) + static_cast<double>(i) + d) / fs_;
     }
   }
-  return t;
-}
+
+ private:
+  double fs_, jitter_;
+  VariateStream stream_;
+};
 
 bool AnyNoise(const NoiseModel& n) {
   return n.white_sigma != 0.0 || n.white_density_per_sqrt_hz != 0.0 ||
@@ -332,53 +339,120 @@ bool AnyNoise(const NoiseModel& n) {
          n.quantization_step != 0.0 || n.turn_on_sigma != 0.0;
 }
 
-// readings[k][axis] = Q((readings[k][axis] + c) + y_k): the raw samples of one
-// window of L samples at position 0, as GenerateNoiseSeries makes them.
-void AddNoise(const NoiseModel& model, double fs, const RandomKey& key, SensorKind sensor,
-              std::vector<Eigen::Vector3d>& readings) {
-  if (!AnyNoise(model)) return;
-  const SampleNoise noise = MakeSampleNoise(model, fs, 0.0, {});  // no window laws
-  const std::array<double, 3> turn_on = TurnOnBias(model, key, sensor);
-  const int samples = static_cast<int>(readings.size());
-  RawSampler sampler(noise, key, RawWindow{sensor, 0, samples, 0, 2});
-  std::vector<double> y(std::min(readings.size(), RawSampler::kChunk));
-  const double q = model.quantization_step;
-  for (int axis = 0; axis < 3; ++axis) {
-    AxisStates states;
-    for (std::size_t begin = 0; begin < readings.size(); begin += RawSampler::kChunk) {
-      const std::size_t n = std::min(RawSampler::kChunk, readings.size() - begin);
-      sampler.NextNoise(std::span(y).first(n), states);
-      for (std::size_t i = 0; i < n; ++i) {
-        double& reading = readings[begin + i][axis];
-        reading = Quantize((reading + turn_on[axis]) + y[i], q);  // (Q)
+// One sensor's noise over the log, its three axes in lockstep a piece at a time:
+// reading = Q((reading + c) + y_k), the samples of one raw window of L samples per
+// axis at position 0, as GenerateNoiseSeries makes them (axis a reads variates
+// a L + k of each stream, as a window of that axis alone does). Holds references
+// into itself: neither copied nor moved.
+class SensorNoise {
+ public:
+  SensorNoise(const NoiseModel& model, double fs, const RandomKey& key, SensorKind sensor,
+              std::int64_t samples)
+      : on_(AnyNoise(model)),
+        noise_(MakeSampleNoise(model, fs, 0.0, {})),  // no window laws
+        turn_on_(TurnOnBias(model, key, sensor)),
+        quantum_(model.quantization_step) {
+    if (!on_) return;
+    samplers_.reserve(3);
+    for (int axis = 0; axis < 3; ++axis) {
+      samplers_.emplace_back(noise_, key,
+                             RawWindow{sensor, 0, static_cast<int>(samples), axis, axis});
+    }
+  }
+  SensorNoise(const SensorNoise&) = delete;
+  SensorNoise& operator=(const SensorNoise&) = delete;
+
+  // Adds the noise of the next readings.size() <= kLogChunk samples.
+  void Add(std::span<Eigen::Vector3d> readings) {
+    if (!on_) return;
+    const std::span<double> y = std::span(y_).first(readings.size());
+    for (int axis = 0; axis < 3; ++axis) {
+      samplers_[static_cast<std::size_t>(axis)].NextNoise(
+          y, states_[static_cast<std::size_t>(axis)]);
+      for (std::size_t i = 0; i < y.size(); ++i) {
+        double& reading = readings[i][axis];
+        reading = Quantize((reading + turn_on_[axis]) + y[i], quantum_);  // (Q)
       }
     }
   }
-}
+
+ private:
+  bool on_;
+  SampleNoise noise_;
+  std::array<double, 3> turn_on_;
+  double quantum_;
+  std::vector<RawSampler> samplers_;  // one per axis; each refers to noise_
+  std::array<AxisStates, 3> states_{};
+  std::array<double, kLogChunk> y_{};
+};
 
 }  // namespace
 
+// The noise and the clock of one log, drawn a piece at a time.
+struct LogGenerator::Draws {
+  Draws(const LogOptions& options, const RandomKey& key, const RandomKey& noise_key,
+        std::int64_t samples)
+      : clock(options, key, samples),
+        accelerometer(options.accelerometer.noise, options.sample_rate_hz, noise_key,
+                      SensorKind::kAccelerometer, samples),
+        gyroscope(options.gyroscope.noise, options.sample_rate_hz, noise_key,
+                  SensorKind::kGyroscope, samples) {}
+
+  SampleClock clock;
+  SensorNoise accelerometer, gyroscope;
+};
+
+LogGenerator::LogGenerator(const LogOptions& options, std::uint64_t seed,
+                           std::uint64_t trial)
+    : options_(options),
+      trajectory_(options, seed),
+      gyroscope_(options.gyroscope.model, options.gyroscope_rotation_rad),
+      segments_(trajectory_.segments()),
+      draws_(std::make_unique<Draws>(options, MakeRandomKey(seed, 0),
+                                     MakeRandomKey(seed, trial),
+                                     trajectory_.num_samples())),
+      t_(kLogChunk),
+      accelerometer_(kLogChunk),
+      rate_(kLogChunk) {}
+
+LogGenerator::~LogGenerator() = default;
+
+std::optional<LogChunk> LogGenerator::Next() {
+  const std::int64_t samples = trajectory_.num_samples();
+  if (next_ >= samples) return std::nullopt;
+  const auto n = static_cast<std::size_t>(
+      std::min<std::int64_t>(static_cast<std::int64_t>(kLogChunk), samples - next_));
+  const std::span<double> t = std::span(t_).first(n);
+  const std::span<Eigen::Vector3d> accelerometer = std::span(accelerometer_).first(n);
+  const std::span<Eigen::Vector3d> rate = std::span(rate_).first(n);
+  draws_->clock.Next(next_, t);
+  for (std::size_t k = 0; k < n; ++k) {
+    const LogState state = trajectory_.At(t[k]);
+    accelerometer[k] = options_.accelerometer.model.Forward(state.specific_force_mps2);
+    rate[k] = gyroscope_.Forward(state.rate_radps);  // (4), R^T
+  }
+  draws_->accelerometer.Add(accelerometer);
+  draws_->gyroscope.Add(rate);
+  const LogChunk chunk{next_, t, accelerometer, rate};
+  next_ += static_cast<std::int64_t>(n);
+  return chunk;
+}
+
 SyntheticLog GenerateLog(const LogOptions& options, std::uint64_t seed,
                          std::uint64_t trial) {
-  const LogTrajectory trajectory(options, seed);
-  const RandomKey key = MakeRandomKey(seed, 0);
-  const RandomKey noise_key = MakeRandomKey(seed, trial);
-  const estimators::GyroFrameModel gyroscope(options.gyroscope.model,
-                                             options.gyroscope_rotation_rad);
+  LogGenerator generator(options, seed, trial);
   SyntheticLog log;
-  log.t = SampleTimes(options, key, trajectory.num_samples());
-  log.accelerometer.resize(log.t.size());
-  log.gyroscope.resize(log.t.size());
-  for (std::size_t k = 0; k < log.t.size(); ++k) {
-    const LogState state = trajectory.At(log.t[k]);
-    log.accelerometer[k] = options.accelerometer.model.Forward(state.specific_force_mps2);
-    log.gyroscope[k] = gyroscope.Forward(state.rate_radps);  // (4), R^T
+  const auto samples = static_cast<std::size_t>(generator.num_samples());
+  log.t.reserve(samples);
+  log.accelerometer.reserve(samples);
+  log.gyroscope.reserve(samples);
+  while (const std::optional<LogChunk> c = generator.Next()) {
+    log.t.insert(log.t.end(), c->t.begin(), c->t.end());
+    log.accelerometer.insert(log.accelerometer.end(), c->accelerometer.begin(),
+                             c->accelerometer.end());
+    log.gyroscope.insert(log.gyroscope.end(), c->gyroscope.begin(), c->gyroscope.end());
   }
-  AddNoise(options.accelerometer.noise, options.sample_rate_hz, noise_key,
-           SensorKind::kAccelerometer, log.accelerometer);
-  AddNoise(options.gyroscope.noise, options.sample_rate_hz, noise_key,
-           SensorKind::kGyroscope, log.gyroscope);
-  log.segments = trajectory.segments();
+  log.segments = generator.segments();
   return log;
 }
 

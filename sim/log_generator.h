@@ -93,18 +93,22 @@
 //            estimators::PerpendicularBasis(u_{k}) for a near-antipodal move.
 //            They do not depend on fs: the same seed at another rate is the same
 //            path sampled more finely.
-// Memory: the output, and O(positions) for the phases.
+// Memory: the output, and O(positions) for the phases (GenerateLogInChunks: a piece
+// of the output).
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <optional>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "estimators/base/units.h"
+#include "estimators/gyro/gyro_frame_model.h"
 #include "estimators/gyro/integration_data.h"
 #include "sim/normal.h"
 #include "sim/position_set.h"
@@ -229,6 +233,43 @@ class LogTrajectory {
 // gyroscope_rotation_rad that is not finite), and for a trial beyond 32 bits.
 SyntheticLog GenerateLog(const LogOptions& options, std::uint64_t seed,
                          std::uint64_t trial = 0);
+
+// GenerateLog's samples in pieces, for a log too long to hold: samples
+// [first, first + t.size()), t.size() <= kLogChunk.
+inline constexpr std::size_t kLogChunk = 2048;  // RawSampler::kChunk
+struct LogChunk {
+  std::int64_t first = 0;
+  std::span<const double> t;
+  std::span<const Eigen::Vector3d> accelerometer, gyroscope;
+};
+
+// The samples GenerateLog returns, the same bits, a piece at a time in order.
+// Memory: O(kLogChunk + positions), whatever the log's length. The constructor
+// throws what GenerateLog throws.
+class LogGenerator {
+ public:
+  LogGenerator(const LogOptions& options, std::uint64_t seed, std::uint64_t trial = 0);
+  ~LogGenerator();
+  LogGenerator(const LogGenerator&) = delete;
+  LogGenerator& operator=(const LogGenerator&) = delete;
+
+  std::int64_t num_samples() const { return trajectory_.num_samples(); }  // L
+  const std::vector<LogSegment>& segments() const { return segments_; }
+  // The next piece (valid until the next call), or none after the last.
+  std::optional<LogChunk> Next();
+
+ private:
+  struct Draws;  // the noise and the sample clock
+
+  LogOptions options_;
+  LogTrajectory trajectory_;
+  estimators::GyroFrameModel gyroscope_;
+  std::vector<LogSegment> segments_;
+  std::unique_ptr<Draws> draws_;
+  std::int64_t next_ = 0;
+  std::vector<double> t_;
+  std::vector<Eigen::Vector3d> accelerometer_, rate_;
+};
 
 // The log's rests, one per pose: each run of consecutive static segments as one
 // range of samples (the initial stretch and the first dwell are one), in order.

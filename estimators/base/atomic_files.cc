@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string_view>
 #include <system_error>
+#include <utility>
 
 namespace mpcal {
 namespace {
@@ -32,32 +33,6 @@ int WriteAll(int fd, std::string_view content) {
   return 0;
 }
 
-// The file opened for writing, its content written and closed; the errno of the
-// first failure, or 0. (close reports what a network file system defers.)
-int WriteFile(const fs::path& path, int flags, const std::string& content) {
-  const int fd = ::open(path.c_str(), flags | O_WRONLY | O_CLOEXEC, 0644);
-  if (fd < 0) return errno;
-  int error = 0;
-  // Opened without blocking (a FIFO nobody reads is refused, not waited for), then
-  // written blocking, as a pipe needs.
-  if ((flags & O_NONBLOCK) != 0 &&
-      ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) & ~O_NONBLOCK) != 0) {
-    error = errno;
-  }
-  if (error == 0) error = WriteAll(fd, content);
-  if (::close(fd) != 0 && error == 0) error = errno;
-  return error;
-}
-
-void WriteThrough(const fs::path& path, const std::string& content) {
-  if (fs::is_directory(path)) {
-    throw std::runtime_error("cannot write '" + path.string() + "': it is a folder");
-  }
-  if (const int error = WriteFile(path, O_NONBLOCK, content); error != 0) {
-    FailWrite(path, error);
-  }
-}
-
 }  // namespace
 
 void EnsureDirectory(const fs::path& dir) {
@@ -80,23 +55,70 @@ bool SameFile(const fs::path& a, const fs::path& b) {
   return fs::equivalent(a, b, ec) && !ec;
 }
 
-void WriteFileAtomically(const fs::path& path, const std::string& content) {
-  if (IsSpecialFile(path)) return WriteThrough(path, content);
-  const fs::path temporary =
-      path.string() + ".tmp." + std::to_string(static_cast<long>(::getpid()));
-  if (const int error = WriteFile(temporary, O_CREAT | O_TRUNC, content); error != 0) {
-    std::error_code ignored;
-    fs::remove(temporary, ignored);
-    FailWrite(path, error);
+AtomicFileWriter::AtomicFileWriter(fs::path path) : path_(std::move(path)) {
+  int flags = O_WRONLY | O_CLOEXEC;
+  fs::path target = path_;
+  if (IsSpecialFile(path_)) {
+    if (fs::is_directory(path_)) {
+      throw std::runtime_error("cannot write '" + path_.string() + "': it is a folder");
+    }
+    // Opened without blocking (a FIFO nobody reads is refused, not waited for),
+    // then written blocking, as a pipe needs.
+    flags |= O_NONBLOCK;
+  } else {
+    temporary_ = path_.string() + ".tmp." + std::to_string(static_cast<long>(::getpid()));
+    target = temporary_;
+    flags |= O_CREAT | O_TRUNC;
   }
+  fd_ = ::open(target.c_str(), flags, 0644);
+  if (fd_ < 0) Fail(errno);
+  if ((flags & O_NONBLOCK) != 0 &&
+      ::fcntl(fd_, F_SETFL, ::fcntl(fd_, F_GETFL) & ~O_NONBLOCK) != 0) {
+    Fail(errno);
+  }
+}
+
+AtomicFileWriter::~AtomicFileWriter() { Discard(); }
+
+void AtomicFileWriter::Write(std::string_view text) {
+  if (const int error = WriteAll(fd_, text); error != 0) Fail(error);
+}
+
+void AtomicFileWriter::Commit() {
+  // close reports what a network file system defers.
+  const int closed = ::close(fd_);
+  fd_ = -1;
+  if (closed != 0) Fail(errno);
+  if (temporary_.empty()) return;
   std::error_code ec;
-  fs::rename(temporary, path, ec);
+  fs::rename(temporary_, path_, ec);
   if (ec) {
-    std::error_code ignored;
-    fs::remove(temporary, ignored);
-    throw std::runtime_error("cannot rename '" + temporary.string() + "' to '" +
-                             path.string() + "': " + ec.message());
+    const std::string message = "cannot rename '" + temporary_.string() + "' to '" +
+                                path_.string() + "': " + ec.message();
+    Discard();
+    throw std::runtime_error(message);
   }
+  temporary_.clear();
+}
+
+void AtomicFileWriter::Fail(int error) {
+  Discard();
+  FailWrite(path_, error);
+}
+
+void AtomicFileWriter::Discard() noexcept {
+  if (fd_ >= 0) ::close(fd_);
+  fd_ = -1;
+  if (temporary_.empty()) return;
+  std::error_code ignored;
+  fs::remove(temporary_, ignored);
+  temporary_.clear();
+}
+
+void WriteFileAtomically(const fs::path& path, const std::string& content) {
+  AtomicFileWriter writer(path);
+  writer.Write(content);
+  writer.Commit();
 }
 
 }  // namespace mpcal

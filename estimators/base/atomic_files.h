@@ -7,6 +7,7 @@
 
 #include <filesystem>
 #include <string>
+#include <string_view>
 
 namespace mpcal {
 
@@ -17,6 +18,30 @@ void EnsureDirectory(const std::filesystem::path& dir);
 // regular file. Throws std::runtime_error naming the path and the system's reason
 // ("No space left on device", "Permission denied", ...); a temporary is never left.
 void WriteFileAtomically(const std::filesystem::path& path, const std::string& content);
+
+// A file written in pieces as WriteFileAtomically writes one: to a temporary that
+// is renamed over `path` by Commit (or through `path` when it exists and is not a
+// regular file). A writer destroyed before Commit (an exception) removes its
+// temporary. Every failure throws std::runtime_error naming `path` and the system's
+// reason.
+class AtomicFileWriter {
+ public:
+  explicit AtomicFileWriter(std::filesystem::path path);
+  ~AtomicFileWriter();
+  AtomicFileWriter(const AtomicFileWriter&) = delete;
+  AtomicFileWriter& operator=(const AtomicFileWriter&) = delete;
+
+  void Write(std::string_view text);
+  void Commit();
+
+ private:
+  [[noreturn]] void Fail(int error);
+  void Discard() noexcept;
+
+  std::filesystem::path path_;
+  std::filesystem::path temporary_;  // empty when written through
+  int fd_ = -1;
+};
 
 // Whether `path` exists and is not a regular file (after following symbolic links).
 bool IsSpecialFile(const std::filesystem::path& path);

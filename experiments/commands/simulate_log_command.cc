@@ -2,10 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
+#include <string_view>
+#include <vector>
 
 #include "estimators/base/activity.h"
 #include "estimators/base/atomic_files.h"
@@ -87,24 +90,48 @@ void CheckLogLines(const sim::LogOptions& options, std::uint64_t seed,
                     "log.motion_s, or a lower sample_rate_hz");
 }
 
-std::string LogText(const sim::SyntheticLog& s, const LogSettings& log,
-                    const std::string& head) {
+// The rows of one piece of the log.
+std::string LogRows(const sim::LogChunk& c, const LogSettings& log) {
   const double acc_counts = log.accelerometer_counts_per_mps2;
   const double gyro_counts = log.gyroscope_counts_per_dps * kDegPerRad;  // per rad/s
   std::ostringstream out;
-  out << head;
-  for (std::size_t k = 0; k < s.t.size(); ++k) {
-    out << NumberText(s.t[k]);
+  for (std::size_t k = 0; k < c.t.size(); ++k) {
+    out << NumberText(c.t[k]);
     for (int a = 0; a < 3; ++a) {
-      out << ',' << Cell(s.accelerometer[k][a], acc_counts, log, 1.0);
+      out << ',' << Cell(c.accelerometer[k][a], acc_counts, log, 1.0);
     }
     for (int a = 0; a < 3; ++a) {
-      out << ',' << Cell(s.gyroscope[k][a], gyro_counts, log, kDegPerRad);
+      out << ',' << Cell(c.gyroscope[k][a], gyro_counts, log, kDegPerRad);
     }
     out << '\n';
   }
   return out.str();
 }
+
+// The time of every segment's first and last sample, picked from the pieces as they
+// pass (the segments cover the log in order).
+class SegmentTimes {
+ public:
+  explicit SegmentTimes(const std::vector<sim::LogSegment>& segments)
+      : segments_(segments), first_(segments.size()), last_(segments.size()) {}
+
+  void Pick(const sim::LogChunk& c) {
+    const std::int64_t end = c.first + static_cast<std::int64_t>(c.t.size());
+    for (; begins_ < segments_.size() && segments_[begins_].begin < end; ++begins_) {
+      first_[begins_] = c.t[static_cast<std::size_t>(segments_[begins_].begin - c.first)];
+    }
+    for (; ends_ < segments_.size() && segments_[ends_].end <= end; ++ends_) {
+      last_[ends_] = c.t[static_cast<std::size_t>(segments_[ends_].end - 1 - c.first)];
+    }
+  }
+  double first(std::size_t i) const { return first_[i]; }
+  double last(std::size_t i) const { return last_[i]; }
+
+ private:
+  const std::vector<sim::LogSegment>& segments_;
+  std::vector<double> first_, last_;
+  std::size_t begins_ = 0, ends_ = 0;
+};
 
 json Vector(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
@@ -123,50 +150,58 @@ json SensorTruthJson(const sim::SensorTruth& t, double si_to_unit, double counts
   return j;
 }
 
-json SegmentsJson(const sim::SyntheticLog& s) {
-  json segments = json::array();
-  for (const sim::LogSegment& g : s.segments) {
+json SegmentsJson(const std::vector<sim::LogSegment>& segments, const SegmentTimes& t) {
+  json list = json::array();
+  for (std::size_t i = 0; i < segments.size(); ++i) {
+    const sim::LogSegment& g = segments[i];
     const char* kind = g.kind == sim::LogSegment::kStatic     ? "static"
                        : g.kind == sim::LogSegment::kRotating ? "rotating"
                                                               : "moving";
-    segments.push_back({{"kind", kind},
-                        {"begin", g.begin},
-                        {"end", g.end},
-                        {"t_start_s", s.t[static_cast<std::size_t>(g.begin)]},
-                        {"t_end_s", s.t[static_cast<std::size_t>(g.end - 1)]},
-                        {"position", g.position},
-                        {"up", Vector(g.up)},
-                        {"rate_dps", RadToDeg(g.rate_radps)}});
+    list.push_back({{"kind", kind},
+                    {"begin", g.begin},
+                    {"end", g.end},
+                    {"t_start_s", t.first(i)},
+                    {"t_end_s", t.last(i)},
+                    {"position", g.position},
+                    {"up", Vector(g.up)},
+                    {"rate_dps", RadToDeg(g.rate_radps)}});
   }
-  return segments;
+  return list;
 }
 
 }  // namespace
 
-SimulatedLogFiles SimulateLog(const StudyConfig& config, const std::string& source,
-                              std::uint64_t seed, const std::string& made_by) {
+std::string WriteSimulatedLog(const StudyConfig& config, const std::string& source,
+                              std::uint64_t seed, const std::string& made_by,
+                              const std::function<void(std::string_view)>& write) {
   const sim::LogOptions options = Options(config);
   const LogSettings& log = config.log;
   const std::string head = LogHead(log, made_by);
-  sim::SyntheticLog s;
+  std::optional<sim::LogGenerator> generator;
   try {
     CheckLogLines(options, seed, head, source);
-    s = sim::GenerateLog(options, seed);
+    generator.emplace(options, seed);
   } catch (const sim::LogOptionsError& e) {
     ThrowAtStudyKey(e, source);
   } catch (const std::invalid_argument& e) {
     throw ConfigError(source + ": simulate-log: " + e.what());
   }
+  write(head);
+  SegmentTimes times(generator->segments());
+  while (const std::optional<sim::LogChunk> chunk = generator->Next()) {
+    times.Pick(*chunk);
+    write(LogRows(*chunk, log));
+  }
   json truth = {
       {"study", source},
       {"seed", seed},
-      {"samples", s.t.size()},
+      {"samples", generator->num_samples()},
       {"units", log.adc_offset_counts ? "counts" : "mps2 and dps"},
       {"accelerometer", SensorTruthJson(options.accelerometer, 1.0,
                                         log.accelerometer_counts_per_mps2, log)},
       {"gyroscope", SensorTruthJson(options.gyroscope, kDegPerRad,
                                     log.gyroscope_counts_per_dps * kDegPerRad, log)},
-      {"segments", SegmentsJson(s)},
+      {"segments", SegmentsJson(generator->segments(), times)},
       {"made_by", made_by}};
   truth["gyroscope"]["frame_rotation_deg"] =
       Vector(options.gyroscope_rotation_rad * kDegPerRad);
@@ -175,7 +210,15 @@ SimulatedLogFiles SimulateLog(const StudyConfig& config, const std::string& sour
                     {"accelerometer_counts_per_mps2", log.accelerometer_counts_per_mps2},
                     {"gyroscope_counts_per_dps", log.gyroscope_counts_per_dps}};
   }
-  return {LogText(s, log, head), truth.dump(2) + "\n"};
+  return truth.dump(2) + "\n";
+}
+
+SimulatedLogFiles SimulateLog(const StudyConfig& config, const std::string& source,
+                              std::uint64_t seed, const std::string& made_by) {
+  SimulatedLogFiles files;
+  files.truth_json = WriteSimulatedLog(config, source, seed, made_by,
+                                       [&](std::string_view text) { files.log += text; });
+  return files;
 }
 
 std::filesystem::path TruthPath(const std::filesystem::path& log) {
@@ -208,12 +251,6 @@ CLI::App* AddSimulateLogCommand(CLI::App& app, SimulateLogArgs& args) {
 int SimulateLogCommand(const SimulateLogArgs& args) {
   const StudyConfig config = LoadStudyConfig(args.study.config, args.study.overrides);
   const std::uint64_t seed = args.seed_given ? args.seed : config.seed;
-  std::optional<Activity> activity;
-  activity.emplace("simulating the log of study '" + config.name +
-                   "' (positions: " + config.positions.name + ", samples_per_position: " +
-                   std::to_string(config.samples_per_position) + ")");
-  const SimulatedLogFiles files =
-      SimulateLog(config, args.study.config, seed, "made by: " + args.command_line);
   const std::filesystem::path out(args.study.out);
   const std::filesystem::path truth = TruthPath(out);
   const std::vector<std::filesystem::path> inputs =
@@ -221,10 +258,24 @@ int SimulateLogCommand(const SimulateLogArgs& args) {
   RefuseInputAsOutput(out, inputs);
   RefuseInputAsOutput(truth, inputs);
   RefuseSpecialFileWithSiblings(out, "the truth (" + truth.filename().string() + ")");
-  activity.emplace("writing the log to '" + out.string() + "'");
-  EnsureDirectory(out.parent_path().empty() ? "." : out.parent_path());
-  WriteFileAtomically(out, files.log);
-  WriteFileAtomically(truth, files.truth_json);
+  const Activity activity(
+      "simulating the log of study '" + config.name + "' into '" + out.string() +
+      "' (positions: " + config.positions.name +
+      ", samples_per_position: " + std::to_string(config.samples_per_position) + ")");
+  // Row by row into the file, opened once the study is known to make a log: memory
+  // does not grow with the log's length.
+  std::optional<AtomicFileWriter> log;
+  const std::string truth_json = WriteSimulatedLog(
+      config, args.study.config, seed, "made by: " + args.command_line,
+      [&](std::string_view text) {
+        if (!log) {
+          EnsureDirectory(out.parent_path().empty() ? "." : out.parent_path());
+          log.emplace(out);
+        }
+        log->Write(text);
+      });
+  log->Commit();
+  WriteFileAtomically(truth, truth_json);
   std::cout << "wrote " << out.string() << " and " << truth.string() << "\n";
   return kExitOk;
 }

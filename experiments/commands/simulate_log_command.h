@@ -9,7 +9,9 @@
 #include <CLI/CLI.hpp>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "experiments/commands/cli.h"
@@ -42,5 +44,11 @@ struct SimulatedLogFiles {
 // refuses.
 SimulatedLogFiles SimulateLog(const StudyConfig& config, const std::string& source,
                               std::uint64_t seed, const std::string& made_by);
+// The same log's text handed to `write` a piece at a time (memory independent of the
+// log's length); returns the truth's. Throws as SimulateLog does, before `write` is
+// first called.
+std::string WriteSimulatedLog(const StudyConfig& config, const std::string& source,
+                              std::uint64_t seed, const std::string& made_by,
+                              const std::function<void(std::string_view)>& write);
 
 }  // namespace mpcal::experiments

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -369,9 +370,12 @@ NoiseModel EveryProcess(double scale) {
 
 // In a static segment the true reading mu is constant, so the log there is
 // GenerateNoiseSeries(true_reading = mu) of length L, sample for sample: the same
-// RawSampler window through the whole log, motion included (==).
+// RawSampler window through the whole log, motion included (==). The log is drawn in
+// pieces of kLogChunk samples, its three axes in lockstep; with 1000-sample dwells
+// the log is 3.6 pieces long and dwells straddle the pieces' seams.
 TEST(LogGeneratorTest, NoiseIsTheRawSeriesOfTheWholeLog) {
   LogOptions o = BaseOptions();
+  o.samples_per_position = 1000;
   o.accelerometer.noise = EveryProcess(0.01);
   o.gyroscope.noise = EveryProcess(0.001);
   const SyntheticLog log = GenerateLog(o, 7);
@@ -385,7 +389,9 @@ TEST(LogGeneratorTest, NoiseIsTheRawSeriesOfTheWholeLog) {
     const bool accel = sensor == SensorKind::kAccelerometer;
     const auto& noisy = accel ? log.accelerometer : log.gyroscope;
     const auto& truth = accel ? clean.accelerometer : clean.gyroscope;
-    for (const LogSegment& s : {log.segments[0], log.segments.back()}) {
+    ASSERT_GT(log.t.size(), 3 * kLogChunk);
+    for (const LogSegment& s : log.segments) {
+      if (s.kind != LogSegment::kStatic) continue;
       for (int axis = 0; axis < 3; ++axis) {
         const NoiseSeriesOptions options{
             sensor, accel ? o.accelerometer.noise : o.gyroscope.noise, o.sample_rate_hz,
@@ -397,6 +403,32 @@ TEST(LogGeneratorTest, NoiseIsTheRawSeriesOfTheWholeLog) {
       }
     }
   }
+}
+
+// The pieces follow one another, each at most kLogChunk samples, and together are the
+// log GenerateLog returns.
+TEST(LogGeneratorTest, ThePiecesCoverTheLogInOrder) {
+  LogOptions o = BaseOptions();
+  o.samples_per_position = 1000;
+  o.accelerometer.noise = EveryProcess(0.01);
+  LogGenerator generator(o, 7);
+  const SyntheticLog log = GenerateLog(o, 7);
+  std::int64_t next = 0;
+  while (const std::optional<LogChunk> c = generator.Next()) {
+    ASSERT_EQ(c->first, next);
+    ASSERT_LE(c->t.size(), kLogChunk);
+    ASSERT_EQ(c->accelerometer.size(), c->t.size());
+    for (std::size_t k = 0; k < c->t.size(); ++k) {
+      const auto i = static_cast<std::size_t>(next) + k;
+      ASSERT_EQ(c->t[k], log.t[i]);
+      ASSERT_EQ(c->accelerometer[k], log.accelerometer[i]);
+      ASSERT_EQ(c->gyroscope[k], log.gyroscope[i]);
+    }
+    next += static_cast<std::int64_t>(c->t.size());
+  }
+  EXPECT_EQ(next, generator.num_samples());
+  EXPECT_EQ(static_cast<std::size_t>(next), log.t.size());
+  EXPECT_FALSE(generator.Next());
 }
 
 // The sample sd of n = 4000 samples of white noise has relative sd

@@ -45,6 +45,43 @@ TEST(OutputFiles, AnAtomicWriteLeavesTheFileAndNoTemporary) {
   EXPECT_EQ(Entries(dir / "a" / "b"), std::vector<std::string>{"summary.csv"});
 }
 
+// Written in pieces: nothing at the path until Commit (an earlier file stays whole),
+// and a writer given up before Commit (an exception on the way) leaves no temporary.
+TEST(OutputFiles, AFileWrittenInPiecesAppearsWholeAtCommitOrNotAtAll) {
+  const TempDir dir = FreshTempDir("output_pieces");
+  EnsureDirectory(dir);
+  const fs::path path = dir / "imu.csv";
+  WriteFileAtomically(path, "earlier\n");
+  {
+    AtomicFileWriter writer(path);
+    writer.Write("t,ax\n");
+    writer.Write("0,1\n");
+    EXPECT_EQ(ReadFile(path), "earlier\n");
+    writer.Commit();
+  }
+  EXPECT_EQ(ReadFile(path), "t,ax\n0,1\n");
+  {
+    AtomicFileWriter abandoned(path);
+    abandoned.Write("half");
+  }
+  EXPECT_EQ(ReadFile(path), "t,ax\n0,1\n");
+  EXPECT_EQ(Entries(dir), std::vector<std::string>{"imu.csv"});
+  if (fs::exists("/dev/full")) {
+    AtomicFileWriter full("/dev/full");  // a device: written through, not replaced
+    EXPECT_THROW(
+        {
+          try {
+            full.Write(std::string(1 << 16, 'x'));
+            full.Commit();
+          } catch (const std::runtime_error& e) {
+            EXPECT_STREQ(e.what(), "cannot write '/dev/full': No space left on device");
+            throw;
+          }
+        },
+        std::runtime_error);
+  }
+}
+
 // A folder that does not exist: the temporary cannot be written, nothing is left.
 TEST(OutputFiles, AWriteThatFailsNamesTheFileAndLeavesNothing) {
   const TempDir dir = FreshTempDir("output_fail");
