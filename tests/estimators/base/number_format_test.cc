@@ -1,11 +1,67 @@
-// The text cells of CSV files: quoted only when a comma, quote or line end would
+// Numbers people read (ReadableNumber: four significant digits, a value beside its
+// sigma to the sigma's second digit), rates rounded to what timestamps resolve, and
+// the text cells of CSV files: quoted only when a comma, quote or line end would
 // otherwise break the row into other columns.
 #include "estimators/base/number_format.h"
 
 #include <gtest/gtest.h>
 
+#include <limits>
+#include <vector>
+
 namespace mpcal {
 namespace {
+
+TEST(ReadableNumber, FourSignificantDigitsWithoutFloatNoise) {
+  EXPECT_EQ(ReadableNumber(0.7800000000000011), "0.78");
+  EXPECT_EQ(ReadableNumber(100.00000000009095), "100");
+  EXPECT_EQ(ReadableNumber(8173.87), "8174");
+  EXPECT_EQ(ReadableNumber(0.0047123456789), "0.004712");
+  EXPECT_EQ(ReadableNumber(-2.5), "-2.5");
+  EXPECT_EQ(ReadableNumber(0.99996), "1");
+}
+
+TEST(ReadableNumber, TheIntegerPartIsNeverCut) {
+  EXPECT_EQ(ReadableNumber(32768.4), "32768");
+  EXPECT_EQ(ReadableNumber(-123456.7), "-123457");
+  EXPECT_EQ(ReadableNumber(999999.4), "999999");
+  EXPECT_EQ(ReadableNumber(9.99996), "10");
+}
+
+TEST(ReadableNumber, NoNegativeZeroAndExponentsAtTheEnds) {
+  EXPECT_EQ(ReadableNumber(-0.0), "0");
+  EXPECT_EQ(ReadableNumber(0.0), "0");
+  EXPECT_EQ(ReadableNumber(1e-9), "1e-09");
+  EXPECT_EQ(ReadableNumber(-3.14159e-5), "-3.142e-05");
+  EXPECT_EQ(ReadableNumber(1234567.0), "1.235e+06");
+  EXPECT_EQ(ReadableNumber(std::numeric_limits<double>::quiet_NaN()), "nan");
+  EXPECT_EQ(ReadableNumber(-std::numeric_limits<double>::infinity()), "-inf");
+}
+
+TEST(ReadableNumber, AValueBesideItsSigmaKeepsTheSigmasSecondDigit) {
+  EXPECT_EQ(ReadableNumber(32803.4213, 0.2031), "32803.42");
+  EXPECT_EQ(ReadableNumber(0.2031, 0.2031), "0.20");
+  EXPECT_EQ(ReadableNumber(0.0039951, 9.6e-5), "0.003995");
+  EXPECT_EQ(ReadableNumber(-0.0000001, 0.02), "0.000");
+  EXPECT_EQ(ReadableNumber(123456.0, 2345.0), "123500");
+  EXPECT_EQ(ReadableNumber(8173.87, 0.0), "8174");  // no sigma: the four digits
+}
+
+TEST(RoundedToSignificant, TheNearestDecimal) {
+  EXPECT_EQ(RoundedToSignificant(100.00000000009095, 8), 100.0);
+  EXPECT_EQ(RoundedToSignificant(101.01010101, 3), 101.0);
+  EXPECT_EQ(RoundedToSignificant(-0.000123456, 2), -0.00012);
+  EXPECT_EQ(RoundedToSignificant(0.0, 3), 0.0);
+}
+
+TEST(DecimalResolution, TheStepTheTextCarried) {
+  const std::vector<double> four = {12.3456, 12.3556, 1000.0001, 0.01};
+  EXPECT_EQ(DecimalResolution(four, 9), 1e-4);
+  const std::vector<double> whole = {1.0, 2.0, 40.0};
+  EXPECT_EQ(DecimalResolution(whole, 9), 1.0);
+  const std::vector<double> jittered = {0.1 / 3.0, 0.2 / 3.0};
+  EXPECT_EQ(DecimalResolution(jittered, 9), 1e-9);
+}
 
 TEST(CsvText, PlainTextStaysAsItIs) {
   EXPECT_EQ(CsvText(""), "");
