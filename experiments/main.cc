@@ -70,6 +70,12 @@ int Main(int argc, char** argv) {
   CLI::App* simulate = AddSimulateLogCommand(app, simulate_args);
   CLI::App* merge = AddMergeCommand(app, merge_args);
   try {
+    RequireKnownNames(app, argc, argv);
+  } catch (const ConfigError& e) {
+    std::cerr << "mpcal: error: " << e.what() << '\n';
+    return kExitUsage;
+  }
+  try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? kExitOk : kExitUsage;

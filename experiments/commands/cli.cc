@@ -1,5 +1,6 @@
 #include "experiments/commands/cli.h"
 
+#include <algorithm>
 #include <csignal>
 #include <new>
 
@@ -8,6 +9,7 @@
 #include "estimators/base/decimal_number.h"
 #include "estimators/base/number_text.h"
 #include "experiments/cluster/cluster.h"
+#include "experiments/config/config_yaml.h"
 
 namespace mpcal::experiments {
 namespace {
@@ -146,6 +148,63 @@ Failure DescribeFailure(std::exception_ptr error, std::string_view command_line)
     return {kExitRuntime, e.what() + While(TakeFailedActivities())};
   } catch (...) {
     return {kExitRuntime, "an unknown error" + While(TakeFailedActivities())};
+  }
+}
+
+namespace {
+
+// The long flags of `command` ("units", "no-progress", "help"), without their dashes.
+std::vector<std::string> LongFlags(const CLI::App& command) {
+  std::vector<std::string> names;
+  for (const CLI::Option* option : command.get_options()) {
+    for (const std::string& name : option->get_lnames()) names.push_back(name);
+    for (const std::string& name : option->get_fnames()) names.push_back(name);
+  }
+  return names;
+}
+
+// "; did you mean 'x'?" for `name` among `names`, else `otherwise`: the one name it
+// begins (a flag without its unit, "--max-tilt"), else the study file's suggestion.
+std::string NearestName(const std::string& name, const std::vector<std::string>& names,
+                        const std::string& otherwise) {
+  const auto begun = [&](const std::string& n) { return n.starts_with(name); };
+  if (std::count_if(names.begin(), names.end(), begun) == 1) {
+    return "; did you mean '" + *std::find_if(names.begin(), names.end(), begun) + "'?";
+  }
+  const std::vector<std::string_view> views(names.begin(), names.end());
+  const std::string suggestion = config_yaml::SuggestName(name, views);
+  return suggestion.starts_with("; did you mean") ? suggestion : otherwise;
+}
+
+}  // namespace
+
+void RequireKnownNames(const CLI::App& app, int argc, char** argv) {
+  if (argc < 2 || std::string_view(argv[1]).starts_with('-')) return;
+  const std::string name = argv[1];
+  std::vector<std::string> commands;
+  const CLI::App* command = nullptr;
+  for (const CLI::App* sub : app.get_subcommands({})) {
+    commands.push_back(sub->get_name());
+    if (sub->get_name() == name) command = sub;
+  }
+  if (!command) {
+    throw ConfigError(
+        "unknown command '" + name + "'" +
+        config_yaml::SuggestName(
+            name, std::vector<std::string_view>(commands.begin(), commands.end())));
+  }
+  const std::vector<std::string> flags = LongFlags(*command);
+  for (int k = 2; k < argc; ++k) {
+    const std::string_view word = argv[k];
+    if (word == "--") return;  // what follows is no flag
+    if (!word.starts_with("--")) continue;
+    const std::string flag(word.substr(2, word.find('=') - 2));
+    if (std::find(flags.begin(), flags.end(), flag) != flags.end()) continue;
+    std::vector<std::string> dashed;
+    for (const std::string& f : flags) dashed.push_back("--" + f);
+    throw ConfigError("unknown flag '--" + flag + "' of mpcal " + name +
+                      NearestName("--" + flag, dashed,
+                                  "; `mpcal " + name + " --help` lists its flags"));
   }
 }
 

@@ -67,6 +67,13 @@ CLI::Validator IntegerInRange(std::int64_t min, std::int64_t max);
 // (sim/normal.h), as the study's seed key does.
 inline constexpr std::int64_t kMaxSeed = 4294967295;
 
+// Throws ConfigError for a command or a flag `app` does not have, naming it and the
+// nearest one (the study file's suggestion, config_yaml.h): "unknown command
+// 'calibrat'; did you mean 'calibrate'?", "unknown flag '--unit' of mpcal calibrate;
+// did you mean '--units'?". Before CLI11 parses, which would ask for a subcommand or
+// a required flag instead of naming the word it did not know.
+void RequireKnownNames(const CLI::App& app, int argc, char** argv);
+
 // How a command's exception is reported: its exit status and its message (what
 // follows "mpcal: error: "), naming what the command was doing
 // (estimators/base/activity.h).
