@@ -11,6 +11,8 @@
 #include "estimators/base/activity.h"
 #include "estimators/base/atomic_files.h"
 #include "estimators/base/config_error.h"
+#include "estimators/base/number_format.h"
+#include "estimators/base/number_text.h"
 #include "estimators/base/units.h"
 #include "estimators/design/design_search.h"
 #include "experiments/commands/internal/flag_choices.h"
@@ -74,8 +76,27 @@ std::string Line(const std::string& name, const estimators::DesignScores& s) {
   std::snprintf(buffer, sizeof buffer, "  %-22s %-26s %-26s %s\n", name.c_str(),
                 Criterion(s, estimators::DesignCriterion::kA).c_str(),
                 Criterion(s, estimators::DesignCriterion::kD).c_str(),
-                s.criteria ? std::to_string(s.criteria->condition_number).c_str() : "-");
+                s.criteria ? ReadableNumber(s.criteria->condition_number).c_str() : "-");
   return buffer;
+}
+
+// Why the named set is out of reach of --max-tilt-deg, "" when it is within: the
+// positions whose tilt (the angle of u from +z, design_search.h) exceeds it. The
+// search never proposes such a set, so its scores are no alternative on this rig.
+std::string ReachNote(const sim::PositionSet& set, std::optional<double> max_tilt_deg) {
+  if (!max_tilt_deg) return "";
+  int beyond = 0;
+  double widest_deg = 0.0;
+  for (const Eigen::Vector3d& u : set.directions) {
+    const double tilt_deg =
+        RadToDeg(std::acos(std::clamp(u.normalized().z(), -1.0, 1.0)));
+    widest_deg = std::max(widest_deg, tilt_deg);
+    if (tilt_deg > *max_tilt_deg + 1e-9) ++beyond;  // 1e-9 deg: acos's rounding
+  }
+  if (beyond == 0) return "";
+  return "    out of reach of --max-tilt-deg " + NumberText(*max_tilt_deg) + ": " +
+         std::to_string(beyond) + " of its " + std::to_string(set.directions.size()) +
+         " positions tilt further (to " + ReadableNumber(widest_deg) + " deg)\n";
 }
 
 // "mpm", "mmpm", "mspm".
@@ -141,10 +162,11 @@ std::string RunDesign(const DesignArgs& args) {
   text << "best " << args.count << "-position design for "
        << DesignMethodName(args.method) << " (" << CriterionName(args.criterion)
        << "-criterion";
-  if (args.max_tilt_deg) text << ", tilt <= " << *args.max_tilt_deg << " deg";
+  if (args.max_tilt_deg) text << ", tilt <= " << NumberText(*args.max_tilt_deg) << " deg";
   if (!args.reachable.empty()) text << ", from " << args.reachable;
   text
-      << "), found in " << seconds << " s (" << best.evaluations << " designs evaluated, "
+      << "), found in " << ReadableNumber(seconds) << " s (" << best.evaluations
+      << " designs evaluated, "
       << std::llround(static_cast<double>(best.evaluations) / std::max(seconds, 1e-9))
       << " per s); "
       << (args.out_csv.empty() ? "no --out: nothing written (the design is below)"
@@ -157,7 +179,8 @@ std::string RunDesign(const DesignArgs& args) {
     const sim::PositionSet set = sim::MakePositionSet(name);
     const estimators::Design design{set.directions, kK, kSigma, kSamples};
     text << Line(name, estimators::ScoreDesign(problem.method, problem.truth, design,
-                                               problem.scoring));
+                                               problem.scoring))
+         << ReachNote(set, args.max_tilt_deg);
   }
   if (args.out_csv.empty()) {
     text << "\n" << csv;

@@ -10,6 +10,7 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -344,6 +345,48 @@ TEST(Design, WithoutAnOutputFilePrintsTheDesign) {
   const std::string printed = RunDesign(args);
   EXPECT_NE(printed.find("nothing written"), std::string::npos) << printed;
   EXPECT_TRUE(printed.ends_with(written.csv)) << printed;
+}
+
+// The line that follows `name`'s row in the comparison ("" when it is the last).
+std::string LineAfter(const std::string& text, const std::string& name) {
+  const std::vector<std::string> lines = Lines(text);
+  for (std::size_t k = 0; k + 1 < lines.size(); ++k) {
+    if (lines[k].starts_with("  " + name + " ")) return lines[k + 1];
+  }
+  return "";
+}
+
+// A named set the tilt limit excludes is marked below its row, with how many of its
+// positions tilt further and how far: cube14 has -z (180 deg) and four lower corners
+// (125.26 deg) beyond 90 deg, its four side faces at exactly 90 deg within; cube26
+// adds four lower edges (135 deg). The cap's lattice is within; without the limit, or
+// with 180 deg, nothing is marked.
+TEST(Design, NamedSetsBeyondTheTiltAreMarkedOutOfReach) {
+  const TempDir dir = FreshTempDir("ps_design_reach");
+  DesignArgs args;
+  args.starts = 1;
+  args.count = 14;
+  args.max_tilt_deg = 90.0;
+  const std::string text = Design(args, dir).text;
+  EXPECT_EQ(LineAfter(text, "cube14"),
+            "    out of reach of --max-tilt-deg 90: 5 of its 14 positions tilt further "
+            "(to 180 deg)")
+      << text;
+  EXPECT_EQ(LineAfter(text, "cube26"),
+            "    out of reach of --max-tilt-deg 90: 9 of its 26 positions tilt further "
+            "(to 180 deg)")
+      << text;
+  EXPECT_TRUE(LineAfter(text, "fibonacci:14").starts_with("    out of reach")) << text;
+  EXPECT_FALSE(LineAfter(text, "cap:14:90").starts_with("    out of reach")) << text;
+  args.max_tilt_deg = 130.0;
+  EXPECT_EQ(LineAfter(Design(args, dir).text, "cube14"),
+            "    out of reach of --max-tilt-deg 130: 1 of its 14 positions tilt further "
+            "(to 180 deg)");
+  for (const std::optional<double> tilt :
+       {std::optional<double>(), std::optional(180.0)}) {
+    args.max_tilt_deg = tilt;
+    EXPECT_EQ(Design(args, dir).text.find("out of reach"), std::string::npos);
+  }
 }
 
 }  // namespace
