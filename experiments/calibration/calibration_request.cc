@@ -77,7 +77,10 @@ void CheckReference(const CalibrationRequest& q) {
   if (q.gravity_mps2) Refuse("--gravity-mps2 is for an accelerometer");
   if (!q.turntable_rate_radps) {
     Refuse("--sensor gyroscope with " + std::string(MethodNameOf(q)) +
-           " needs --turntable-rate-dps");
+           " needs --turntable-rate-dps (the rate of a turntable log's segments); a "
+           "log turned by hand, without a turntable, is calibrated by --sensor imu: "
+           "the gyroscope from the rotations between the accelerometer's static "
+           "poses, both sensors' columns of one log (t,ax,ay,az,gx,gy,gz)");
   }
 }
 

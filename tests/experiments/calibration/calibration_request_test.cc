@@ -176,17 +176,19 @@ TEST(CalibrationRequestRules, MmpmIsTheGyroscopes) {
 TEST(CalibrationRequestRules, EachReferenceIsItsSensorsAndAGyroscopeNeedsItsRate) {
   ExpectEachRefused(Accelerometer(), {{[](auto& q) { q.turntable_rate_radps = 0.5; },
                                        {"--turntable-rate-dps is for a gyroscope"}}});
-  ExpectEachRefused(Gyroscope(),
-                    {{[](auto& q) { q.gravity_mps2 = 9.81; },
-                      {"--gravity-mps2 is for an accelerometer"}},
-                     {[](auto& q) { q.turntable_rate_radps.reset(); },
-                      {"--sensor gyroscope with mmpm needs --turntable-rate-dps"}},
-                     {[](auto& q) {
-                        q.turntable_rate_radps.reset();
-                        q.method = CalibrationMethod::kMspm;
-                        q.positions = kSixFaces;
-                      },
-                      {"--sensor gyroscope with mspm needs --turntable-rate-dps"}}});
+  ExpectEachRefused(
+      Gyroscope(),
+      {{[](auto& q) { q.gravity_mps2 = 9.81; },
+        {"--gravity-mps2 is for an accelerometer"}},
+       {[](auto& q) { q.turntable_rate_radps.reset(); },
+        {"--sensor gyroscope with mmpm needs --turntable-rate-dps",
+         "without a turntable, is calibrated by --sensor imu"}},
+       {[](auto& q) {
+          q.turntable_rate_radps.reset();
+          q.method = CalibrationMethod::kMspm;
+          q.positions = kSixFaces;
+        },
+        {"--sensor gyroscope with mspm needs --turntable-rate-dps", "--sensor imu"}}});
 }
 
 TEST(CalibrationRequestRules, TheUnitsFitTheSensorAndCountsNeedTheirScale) {

@@ -91,6 +91,13 @@ TEST(UserMessages, BadFlagsAndStudiesExit2NamingTheFlagOrKey) {
        {"--seed", integer("-1", "[0, 4294967295]")}},
       {{"simulate-log", handheld, "--seed", "1.5", "--out", log},
        {"--seed", integer("1.5", "[0, 4294967295]")}},
+      // A gyroscope without a turntable: the rate, and the way out by --sensor imu.
+      {{"calibrate", table1, "--sensor", "gyroscope", "--units", "dps", "--out", out},
+       {"--sensor gyroscope with mmpm needs --turntable-rate-dps",
+        "without a turntable, is calibrated by --sensor imu"}},
+      {{"calibrate", table1, "--sensor", "gyroscope", "--units", "counts",
+        "--nominal-scale", "100", "--nominal-unit", "dps", "--out", out},
+       {"needs --turntable-rate-dps", "--sensor imu", "rotations between"}},
       // A log the study's keys do not allow: the key, not the log's member.
       {{"simulate-log", handheld, "--set", "log.motion_s=0.001", "--out", log},
        {"key 'log.motion_s': value '0.001'", "must round to at least one sample"}},
