@@ -7,6 +7,7 @@
 
 #include "estimators/base/config_error.h"
 #include "estimators/base/number_format.h"
+#include "estimators/base/number_text.h"
 #include "experiments/logs/log_text.h"
 #include "experiments/logs/recorded_log.h"
 
@@ -68,8 +69,8 @@ void CheckInRange(const AppliedCalibration& c, std::vector<double> norms,
   throw ConfigError(source +
                     ": the corrected accelerometer readings have a median norm "
                     "of " +
-                    FormatNumber(*middle) + " m/s^2, " + FormatNumber(ratio) +
-                    " times the calibration's gravity " + FormatNumber(*c.gravity_mps2) +
+                    ReadableNumber(*middle) + " m/s^2, " + ReadableNumber(ratio) +
+                    " times the calibration's gravity " + NumberText(*c.gravity_mps2) +
                     ": far outside what it was calibrated on (is this log in " +
                     c.log_unit + ", raw, from this sensor?)");
 }

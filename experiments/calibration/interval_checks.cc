@@ -111,8 +111,8 @@ std::vector<std::size_t> RejectForeignIntervals(std::vector<LogInterval>& interv
     if (!reason && options.sensor == LogSensor::kAccelerometer && SiLike(options.units)) {
       const double r = in.mean.norm() / norm;
       if (!(r >= 0.5 && r <= 1.5)) {
-        reason = "|mean| " + FormatNumber(in.mean.norm()) + " is " + FormatNumber(r) +
-                 " times the intervals' median " + FormatNumber(norm) +
+        reason = "|mean| " + ReadableNumber(in.mean.norm()) + " is " + ReadableNumber(r) +
+                 " times the intervals' median " + ReadableNumber(norm) +
                  ": not a pose under gravity";
       }
     }

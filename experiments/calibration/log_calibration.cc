@@ -193,10 +193,10 @@ std::string ScaleHint(const MovingVarianceDetector& detector, const Plan& p) {
   if (!std::isfinite(half_range) || (half_range > 0.5 * K && half_range < 2.0 * K)) {
     return "";
   }
-  return "\nthe interval means span +-" + FormatNumber(half_range) +
+  return "\nthe interval means span +-" + ReadableNumber(half_range) +
          " SI for a reference "
          "of " +
-         FormatNumber(K) +
+         NumberText(K) +
          ": check --units, --nominal-scale and the "
          "reference";
 }
@@ -219,10 +219,10 @@ std::string RateHint(const MovingVarianceDetector& detector, const Plan& p) {
   std::string list;
   for (std::size_t k = 0; k < rates_dps.size(); ++k) {
     if (k > 0 && rates_dps[k] < rates_dps[k - 1] * 1.05) continue;  // one per rate
-    list += (list.empty() ? "" : ", ") + ThreeDigits(rates_dps[k]);
+    list += (list.empty() ? "" : ", ") + ReadableNumber(rates_dps[k]);
   }
   std::string hint = "\nno segment turns at the given --turntable-rate-dps " +
-                     FormatNumber(RadToDeg(p.setup.reference)) + " (+-" +
+                     ReadableNumber(RadToDeg(p.setup.reference)) + " (+-" +
                      NumberText(100.0 * p.request.rate_tolerance) + " %)";
   if (list.empty())
     return hint +
@@ -296,7 +296,7 @@ CandidateFit ChooseThreshold(const MovingVarianceDetector& detector, const Plan&
   std::ostringstream why;
   why << "detector threshold " << NumberText(*result.multiplier)
       << " x the initial stretch's variance, chosen as the smallest a-posteriori "
-      << "variance factor (" << FormatNumber(VarianceFactor(*best)) << ") of "
+      << "variance factor (" << ReadableNumber(VarianceFactor(*best)) << ") of "
       << result.candidates.size() << " thresholds tried";
   result.choice = why.str();
   return std::move(*best);
@@ -467,9 +467,9 @@ void NoteInitialStretch(const InitialStretch& stretch, CalibrationResult& result
   if (!stretch.motion_at_s) return;
   result.notes.push_back(
       "--init-static-s " + NumberText(stretch.requested_s) + " s: the log moves " +
-      FormatNumber(*stretch.motion_at_s) +
+      ReadableNumber(*stretch.motion_at_s) +
       " s after its start, so the noise reference of the detector is its first " +
-      FormatNumber(stretch.static_s) + " s of rest");
+      ReadableNumber(stretch.static_s) + " s of rest");
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "estimators/base/config_error.h"
+#include "estimators/base/number_format.h"
 #include "estimators/base/number_text.h"
 
 namespace mpcal::experiments {
@@ -150,7 +151,7 @@ MovingVarianceDetector::MovingVarianceDetector(std::span<const double> t,
     throw ConfigError(source_ + ": " + reason);
   };
   if (t_.size() < 2 || t_.back() - t_.front() < options_.init_static_s) {
-    fail("the log lasts " + NumberText(t_.size() < 2 ? 0.0 : t_.back() - t_.front()) +
+    fail("the log lasts " + ReadableNumber(t_.size() < 2 ? 0.0 : t_.back() - t_.front()) +
          " s, less than init_static_s " + NumberText(options_.init_static_s) + " s");
   }
   median_period_s_ = MedianPeriod(t_);
@@ -159,7 +160,7 @@ MovingVarianceDetector::MovingVarianceDetector(std::span<const double> t,
   if (half_window_ < 1) {
     fail("window_s " + NumberText(options_.window_s) +
          " s is less than 3 samples at the median period " +
-         NumberText(median_period_s_) + " s");
+         ReadableNumber(median_period_s_) + " s");
   }
   const double init_end_s = t_.front() + options_.init_static_s;
   init_samples_ = static_cast<std::size_t>(
@@ -193,11 +194,11 @@ void MovingVarianceDetector::CheckInitialStretch(const std::vector<Eigen::Vector
     if (rest < needed) {
       throw ConfigError(
           source_ + ": --init-static-s " + NumberText(options_.init_static_s) +
-          " s: the log moves " + NumberText(*initial_stretch_.motion_at_s) +
+          " s: the log moves " + ReadableNumber(*initial_stretch_.motion_at_s) +
           " s after its start (a moving variance over " +
           NumberText(kInitialMotionRatio) +
           " times the noise of its first seconds), leaving " +
-          NumberText(rest > 0 ? t_[rest - 1] - t_.front() : 0.0) +
+          ReadableNumber(rest > 0 ? t_[rest - 1] - t_.front() : 0.0) +
           " s of rest, less than the " + std::to_string(kMinInitialWindows) +
           " windows (" + std::to_string(needed) +
           " samples) the noise reference needs: record a longer rest at the start");
@@ -256,7 +257,7 @@ LogInterval MovingVarianceDetector::RunInterval(std::size_t begin,
   if (end - begin < cut_begin + cut_end + 2) {
     LogInterval run = IntervalOf(t_, samples_, begin, end);
     run.used = false;
-    run.reason = "too short: static for " + NumberText(run.end_s - run.start_s) +
+    run.reason = "too short: static for " + ReadableNumber(run.end_s - run.start_s) +
                  " s, less than two samples left inside the margins of " +
                  std::to_string(h) + " samples";
     return run;
@@ -265,8 +266,8 @@ LogInterval MovingVarianceDetector::RunInterval(std::size_t begin,
   const double duration_s = interval.end_s - interval.start_s;
   if (duration_s < options_.min_interval_s) {
     interval.used = false;
-    interval.reason = "too short: " + NumberText(duration_s) + " s < min_interval_s " +
-                      NumberText(options_.min_interval_s) + " s";
+    interval.reason = "too short: " + ReadableNumber(duration_s) +
+                      " s < min_interval_s " + NumberText(options_.min_interval_s) + " s";
   }
   return interval;
 }
@@ -306,10 +307,10 @@ std::vector<LogInterval> MovingVarianceDetector::RateSegments(
       s.kind = IntervalKind::kRotation;
     } else if (omega > band && s.used) {
       s.used = false;
-      s.reason = "turning at " + NumberText(omega) +
-                 ", neither at rest (<= " + NumberText(band) +
-                 ") nor at the table rate " + NumberText(rate.table_rate) + " +- " +
-                 NumberText(band);
+      s.reason = "turning at " + ReadableNumber(omega) +
+                 ", neither at rest (<= " + ReadableNumber(band) +
+                 ") nor at the table rate " + ReadableNumber(rate.table_rate) + " +- " +
+                 ReadableNumber(band);
     }
   }
   return segments;
