@@ -18,6 +18,11 @@ std::string Cell(const std::optional<double>& value) {
   return s.empty() ? "–" : s;
 }
 
+// A value a person reads in a table (number_format.h's rule), "–" when absent.
+std::string ReadableCell(const std::optional<double>& value) {
+  return value ? ReadableNumber(*value) : "–";
+}
+
 // The rig's errors in the study file's units, "" for the ideal rig.
 std::string RigText(const sim::RigErrors& rig) {
   std::ostringstream s;
@@ -89,29 +94,38 @@ void SensorTable(std::ostringstream& s, const std::vector<SummaryRow>& rows,
   const bool unidentifiable = Unidentifiable(rows, sensor);
   if (unidentifiable) {
     s << "\n**Not identifiable**: the design leaves parameters this method estimates "
-         "unobservable (relative CRLB `unobservable`); it ran because the study sets "
+         "unobservable (CRLB `unobservable`); it ran because the study sets "
          "`allow_unidentifiable: true`. Every row marked † comes from fits of a "
          "design that cannot determine the parameters.\n";
   }
-  s << "\n| parameter | axis | true | unit | relative RMS, % | 95 % CI, % | relative "
-       "CRLB, % | RMS / CRLB | bias / RMS |"
+  s << "\n| parameter | axis | true | unit | RMS | CRLB | relative RMS, % | 95 % CI, % | "
+       "relative CRLB, % | RMS / CRLB | bias / RMS |"
     << (correlated ? " relative CRLB, full noise, % | RMS / CRLB, full noise |" : "")
-    << "\n|---|---|---|---|---|---|---|---|---|" << (correlated ? "---|---|" : "")
+    << "\n|---|---|---|---|---|---|---|---|---|---|---|" << (correlated ? "---|---|" : "")
     << "\n";
   for (const SummaryRow& r : rows) {
     if (r.bound.sensor != sensor) continue;
     std::optional<double> bias_ratio;
     if (r.bias && r.rms_error && *r.rms_error > 0) bias_ratio = *r.bias / *r.rms_error;
     const bool unobservable = r.bound.observability == Observability::kUnobservable;
+    // A bias is an offset of any size (an ADC's 32768 counts): its error relative to
+    // it says nothing, so its row gives the absolute RMS and CRLB alone.
+    const bool offset = r.bound.label.parameter == "bias";
+    const auto relative = [&](const std::optional<double>& pct) {
+      return offset ? std::string("–") : ThreeDigits(pct);
+    };
     s << "| " << r.bound.label.parameter << (unidentifiable ? " †" : "") << " | "
-      << r.bound.label.axis << " | " << Cell(r.bound.true_value) << " | "
-      << r.bound.label.unit << " | " << ThreeDigits(r.relative_rms_pct) << " | "
-      << ThreeDigits(r.relative_rms_ci_low_pct) << " – "
-      << ThreeDigits(r.relative_rms_ci_high_pct) << " | "
-      << (unobservable ? "unobservable" : ThreeDigits(r.bound.relative_crlb_pct)) << " | "
+      << r.bound.label.axis << " | " << ReadableCell(r.bound.true_value) << " | "
+      << r.bound.label.unit << " | " << ThreeDigits(r.rms_error) << " | "
+      << (unobservable ? "unobservable" : ThreeDigits(r.bound.crlb_std)) << " | "
+      << relative(r.relative_rms_pct) << " | "
+      << (offset ? "–"
+                 : ThreeDigits(r.relative_rms_ci_low_pct) + " – " +
+                       ThreeDigits(r.relative_rms_ci_high_pct))
+      << " | " << (unobservable ? "–" : relative(r.bound.relative_crlb_pct)) << " | "
       << ThreeDigits(r.rms_to_crlb) << " | " << ThreeDigits(bias_ratio) << " |";
     if (correlated) {
-      s << " " << ThreeDigits(r.bound.relative_crlb_full_noise_pct) << " | "
+      s << " " << relative(r.bound.relative_crlb_full_noise_pct) << " | "
         << ThreeDigits(r.rms_to_crlb_full_noise) << " |";
     }
     s << "\n";
@@ -199,8 +213,9 @@ std::string RenderMonteCarloReport(const ReportContext& context,
     YieldTable(s, rows, sensor, accumulators[k]);
     FailureLines(s, accumulators[k], config.max_failure_fraction);
   }
-  s << "\nRelative RMS = 100 · RMS(estimate − true) / |true| over the converged fits; "
-       "the "
+  s << "\nRMS = RMS(estimate − true) over the converged fits, in the row's unit; "
+       "relative RMS = 100 · RMS / |true|, none for a bias (an offset of any size, an "
+       "ADC's 32768 counts as much as 2 mg: its error is absolute); the "
        "interval is the large-sample 95 % interval of the mean squared error carried "
        "through the square root. CRLB: the Cramér–Rao bound of the design at the true "
        "values under white noise alone (the paper's model); RMS / CRLB near 1 means the "
@@ -276,7 +291,7 @@ std::string AlignedRow(std::initializer_list<std::pair<std::string, int>> cells)
 
 std::string CriterionCell(const std::optional<estimators::DesignCriteria>& c,
                           double estimators::DesignCriteria::*member) {
-  return Cell(c ? std::optional<double>((*c).*member) : std::nullopt);
+  return ReadableCell(c ? std::optional<double>((*c).*member) : std::nullopt);
 }
 
 }  // namespace
@@ -300,15 +315,16 @@ std::string RenderCrlbTable(const StudyConfig& config, const std::vector<CrlbRow
                    {"rel_full_%", 10},
                    {"observable", 0}});
   for (const CrlbRow& r : rows) {
+    const bool offset = r.label.parameter == "bias";  // no relative error: SensorTable
     s << AlignedRow({{std::string(r.sensor), 14},
                      {std::string(r.label.parameter), 17},
                      {std::string(r.label.axis), 4},
-                     {FormatNumber(r.true_value), 12},
+                     {ReadableCell(r.true_value), 12},
                      {std::string(r.label.unit), 4},
-                     {Cell(r.crlb_std), 14},
-                     {ThreeDigits(r.relative_crlb_pct), 10},
-                     {Cell(r.crlb_full_noise_std), 14},
-                     {ThreeDigits(r.relative_crlb_full_noise_pct), 10},
+                     {ReadableCell(r.crlb_std), 14},
+                     {offset ? "–" : ThreeDigits(r.relative_crlb_pct), 10},
+                     {ReadableCell(r.crlb_full_noise_std), 14},
+                     {offset ? "–" : ThreeDigits(r.relative_crlb_full_noise_pct), 10},
                      {std::string(ObservabilityName(r.observability)), 0}});
   }
   s << "\nDesign scores (scaled information, estimators/design/design_scores.h; A "

@@ -24,8 +24,8 @@ namespace fs = std::filesystem;
 const std::string kStudy =
     Concat({Table1Header("crlb", 1, 1), kAccelerometerYaml, kGyroscopeYaml});
 
-// criteria.csv holds what ScoreDesign gives for each sensor's design, and the
-// printed table shows it.
+// criteria.csv holds what ScoreDesign gives for each sensor's design, every digit
+// (nine), and the printed table shows it to four (number_format.h).
 TEST(CrlbCommand, WritesTheBoundAndTheDesignScores) {
   const StudyConfig c = ParseStudyConfig(kStudy, "crlb.yaml");
   const TempDir dir = FreshTempDir("crlb_scores");
@@ -43,8 +43,22 @@ TEST(CrlbCommand, WritesTheBoundAndTheDesignScores) {
         FormatNumber(scores.criteria->a) + "," + FormatNumber(scores.criteria->e) + "," +
         FormatNumber(scores.criteria->condition_number);
     EXPECT_EQ(criteria[k + 1], expected);
-    EXPECT_NE(table.find(FormatNumber(scores.criteria->a)), std::string::npos) << table;
+    EXPECT_NE(table.find(" " + ReadableNumber(scores.criteria->a) + " "),
+              std::string::npos)
+        << table;
   }
+  // A bias is an offset of any size: its rows give the bound, no relative one (2 mg
+  // and 0.05 deg/s true: 4 digits of each, number_format.h).
+  int biases = 0;
+  for (const std::string& line : Lines(table)) {
+    if (line.find(" bias ") == std::string::npos) continue;
+    ++biases;
+    EXPECT_NE(line.find(" – "), std::string::npos) << line;
+    EXPECT_TRUE(line.find(" 2 ") != std::string::npos ||
+                line.find(" 0.05 ") != std::string::npos)
+        << line;
+  }
+  EXPECT_EQ(biases, 6);
 }
 
 // positions.csv lists the mounts in the order visited, in the format `positions:`
