@@ -278,8 +278,9 @@ std::optional<CalibrationPrediction> WriteCalibrationStudy(
   if (args.trials == 0) return std::nullopt;
   activity.emplace("predicting the " + std::string(LogSensorName(result.setup.sensor)) +
                    "'s accuracy (--trials " + std::to_string(args.trials) + ")");
-  const CalibrationPrediction prediction = PredictCalibration(
-      study, dir / "design.yaml", dir / "prediction", args.threads, &StopFlag());
+  const CalibrationPrediction prediction =
+      PredictCalibration(study, dir / "design.yaml", dir / "prediction", args.threads,
+                         args.command_line, &StopFlag());
   activity.emplace("writing the report to '" + dir.string() + "'");
   return prediction;
 }

@@ -93,13 +93,15 @@ std::string CalibrationDesignYaml(const StudyConfig& study, const std::string& m
 CalibrationPrediction PredictCalibration(const StudyConfig& study,
                                          const std::filesystem::path& design_yaml,
                                          const std::filesystem::path& out_dir,
-                                         int threads, const std::atomic<bool>* stop) {
+                                         int threads, const std::string& made_by,
+                                         const std::atomic<bool>* stop) {
   RunStudyOptions options;
   options.stop = stop;
   options.out_dir = out_dir;
   options.threads = threads;
   options.command_line = "mpcal run " + design_yaml.string();
   options.study_source = design_yaml.string();
+  options.study_command = made_by;
   const StudyRun run = RunStudy(study, options);
   const SensorAccumulator& a = run.points.front().accumulator.sensors.front();
   CalibrationPrediction p{run.outcome.trials_done, {}, out_dir.string()};

@@ -34,11 +34,12 @@ std::string CalibrationDesignYaml(const StudyConfig& study, const std::string& m
 
 // Runs the study (written to `design_yaml`, which its manifest names) into out_dir
 // (threads workers) and returns the RMS of each parameter [SI] and its trial count;
-// `stop` (when given) ends it early, as it ends a run.
+// its report says `made_by` (the calibrate command) made it; `stop` (when given)
+// ends it early, as it ends a run.
 CalibrationPrediction PredictCalibration(const StudyConfig& study,
                                          const std::filesystem::path& design_yaml,
                                          const std::filesystem::path& out_dir,
-                                         int threads,
+                                         int threads, const std::string& made_by,
                                          const std::atomic<bool>* stop = nullptr);
 
 // The bound at the fitted truth and noise of: cube26 at the same total samples, the
