@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <cmath>
 #include <iostream>
 #include <optional>
 
@@ -206,13 +207,20 @@ bool RemoveEarlierPrediction(const std::filesystem::path& prediction) {
   return true;
 }
 
-// The log's median sample rate [Hz].
+// The log's median sample rate [Hz], as its timestamps resolve it: the median period
+// P rounded to the timestamps' decimal step q (at most 1 ns), its inverse to the
+// digits that step carries (P is known to q/2, relative q/(2P), so ceil(log10(2P/q))
+// digits): 100 for "0.0000, 0.0100, ...", never the 100.00000000009095 of the
+// subtraction's rounding.
 double MedianSampleRate(const std::vector<double>& t) {
   std::vector<double> dt;
   for (std::size_t k = 1; k < t.size(); ++k) dt.push_back(t[k] - t[k - 1]);
   std::nth_element(dt.begin(), dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2),
                    dt.end());
-  return 1.0 / dt[dt.size() / 2];
+  const double q = DecimalResolution(t, 9);
+  const double period = std::max(q, std::round(dt[dt.size() / 2] / q) * q);
+  const int digits = static_cast<int>(std::ceil(std::log10(2.0 * period / q)));
+  return RoundedToSignificant(1.0 / period, std::max(digits, 1));
 }
 
 }  // namespace
