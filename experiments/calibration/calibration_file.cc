@@ -32,21 +32,22 @@ json Matrix(const Eigen::Matrix3d& m) {
   return rows;
 }
 
-// The factor from SI to the file's unit of each parameter: 1 for SF, 1 / gain_j for
-// the bias (log units), degrees for the angles.
+// The factor from SI to the file's unit of each parameter: 1 for SF, mg or deg/s for
+// the bias (the study file's unit, BiasUnitName), degrees for the angles.
 estimators::ParamVector DisplayFactors(const LogScale& scale) {
   estimators::ParamVector f = estimators::ParamVector::Ones();
   for (int j = 0; j < 3; ++j) {
-    f[estimators::kBiasX + j] = 1.0 / scale.gain[j];
+    f[estimators::kBiasX + j] = BiasUnitPerSi(scale.sensor);
     f[estimators::kThetaYz + j] = kDegPerRad;
   }
   return f;
 }
 
-// The three groups of nine values in the file's units.
-json Parameters(const estimators::ParamVector& display) {
+// The three groups of nine values in the file's units, each named with its unit.
+json Parameters(const estimators::ParamVector& display, LogSensor sensor) {
   return {{"scale_factor", Vector(display.segment<3>(estimators::kSfX))},
-          {"bias", Vector(display.segment<3>(estimators::kBiasX))},
+          {"bias_" + std::string(BiasUnitName(sensor)),
+           Vector(display.segment<3>(estimators::kBiasX))},
           {"nonorthogonality_deg", Vector(display.segment<3>(estimators::kThetaYz))}};
 }
 
@@ -95,8 +96,10 @@ json Uncertainty(const CalibrationResult& r, const estimators::ParamVector& f) {
     covariance.push_back(row);
   }
   return {
-      {"standard_deviation", Parameters(reported.diagonal().cwiseSqrt().cwiseProduct(f))},
-      {"standard_deviation_a_priori", Parameters(r.bound.std.cwiseProduct(f))},
+      {"standard_deviation",
+       Parameters(reported.diagonal().cwiseSqrt().cwiseProduct(f), r.setup.sensor)},
+      {"standard_deviation_a_priori",
+       Parameters(r.bound.std.cwiseProduct(f), r.setup.sensor)},
       {"covariance", covariance},
       {"covariance_order",
        "sf_x sf_y sf_z b_x b_y b_z theta_yz theta_zy theta_zx (units as parameters)"}};
@@ -127,7 +130,7 @@ estimators::GyroParamVector GyroDisplayFactors(const LogScale& scale) {
 }
 
 json GyroParameters(const estimators::GyroParamVector& display) {
-  json j = Parameters(display.head<estimators::kNumParams>());
+  json j = Parameters(display.head<estimators::kNumParams>(), LogSensor::kGyroscope);
   j["frame_rotation_deg"] = Vector(display.tail<3>());
   return j;
 }
@@ -218,6 +221,8 @@ std::string CalibrationJson(const CalibrationResult& result,
   const CalibrationSetup& request = result.setup;
   const estimators::CalibrationModel model(result.estimate.xi);
   const estimators::ParamVector f = DisplayFactors(request.scale);
+  const estimators::ParamVector display = result.estimate.xi.cwiseProduct(f);
+  const double sigma0 = std::sqrt(result.diagnostics.variance_factor.value_or(1.0));
   json j = {{"format", kFormat},
             {"format_version", kFormatVersion},
             {"sensor", LogSensorName(request.sensor)},
@@ -234,10 +239,10 @@ std::string CalibrationJson(const CalibrationResult& result,
               {"default_used", request.reference_default}}},
             {"intervals_used", result.used.size()},
             {"intervals_found", result.intervals.size()},
-            {"sigma0", std::sqrt(result.diagnostics.variance_factor.value_or(1.0))},
+            {"sigma0_diagonal_weight", sigma0},
             {"white_noise_per_sample", result.sigma},
             {"weighting", FitWeightingName(request.weighting)},
-            {"parameters", Parameters(result.estimate.xi.cwiseProduct(f))},
+            {"parameters", Parameters(display, request.sensor)},
             {"correction", Correction(model, request.scale)},
             {"conventions", Conventions(model, request.scale)},
             {"log",

@@ -14,18 +14,22 @@ constexpr std::string_view kIntervalColumns[] = {
     "mean_z",   "std_x", "std_y",   "std_z", "used",    "reason", "standardized_residual",
     "outlier"};
 
-// The display factor of parameter j: 1 (SF), log units per SI (bias), deg (angle).
+// The display factor of parameter j: 1 (SF), mg or deg/s per SI (bias: the study
+// file's unit, log_units.h), deg (angle).
 double Factor(int j, const LogScale& scale) {
   if (j <= estimators::kSfZ) return 1.0;
-  if (j <= estimators::kBiasZ) return 1.0 / scale.gain[j - estimators::kBiasX];
+  if (j <= estimators::kBiasZ) return BiasUnitPerSi(scale.sensor);
   return kDegPerRad;
 }
 
 std::string ParamUnit(int j, const LogScale& scale) {
   if (j <= estimators::kSfZ) return "1";
-  if (j <= estimators::kBiasZ) return std::string(LogUnitName(scale.unit));
+  if (j <= estimators::kBiasZ) return std::string(BiasUnitName(scale.sensor));
   return "deg";
 }
+
+// A standard deviation or RMS as report.md shows it: two significant digits.
+std::string SigmaText(double sigma) { return ReadableNumber(sigma, sigma); }
 
 // The position in the fit of interval i, if it is used.
 std::optional<std::size_t> FitIndex(const CalibrationResult& r, std::size_t i) {
@@ -44,10 +48,11 @@ void ParameterTable(std::ostringstream& s, const CalibrationResult& r,
     << (prediction ? "---|" : "") << "---|\n";
   for (int j = 0; j < estimators::kNumParams; ++j) {
     const double f = Factor(j, q.scale);
-    s << "| " << estimators::ParamName(j) << " | " << FormatNumber(r.estimate.xi[j] * f)
-      << " | " << FormatNumber(std::sqrt(reported(j, j)) * f) << " | "
-      << FormatNumber(r.bound.std[j] * f) << " | ";
-    if (prediction) s << FormatNumber(prediction->rms[j] * f) << " | ";
+    const double sigma = std::sqrt(reported(j, j)) * f;
+    s << "| " << estimators::ParamName(j) << " | "
+      << ReadableNumber(r.estimate.xi[j] * f, sigma) << " | "
+      << ReadableNumber(sigma, sigma) << " | " << SigmaText(r.bound.std[j] * f) << " | ";
+    if (prediction) s << SigmaText(prediction->rms[j] * f) << " | ";
     s << ParamUnit(j, q.scale) << " |\n";
   }
 }
@@ -60,7 +65,7 @@ void DetectionSection(std::ostringstream& s, const CalibrationResult& r) {
     s << "\n| multiplier | intervals | σ0² |\n|---|---|---|\n";
     for (const ThresholdCandidate& c : r.candidates) {
       s << "| " << NumberText(c.multiplier) << " | " << c.intervals << " | "
-        << (c.variance_factor ? FormatNumber(*c.variance_factor) : "– (" + c.note + ")")
+        << (c.variance_factor ? ReadableNumber(*c.variance_factor) : "– (" + c.note + ")")
         << " |\n";
     }
   }
@@ -82,22 +87,22 @@ void NotesSection(std::ostringstream& s, const CalibrationResult& r) {
 void ResidualSection(std::ostringstream& s, const CalibrationResult& r,
                      const CalibrationSetup& q) {
   const estimators::FitDiagnostics& d = r.diagnostics;
-  s << "\n## Residuals\n\nσ0 = "
-    << (d.variance_factor ? FormatNumber(std::sqrt(*d.variance_factor))
+  s << "\n## Residuals\n\nσ0 of the diagonal-weight fit = "
+    << (d.variance_factor ? ReadableNumber(std::sqrt(*d.variance_factor))
                           : "– (no redundancy)")
     << " (1 when the intervals scatter as their white noise says), redundancy "
-    << d.redundancy << ", P(χ² > observed) = " << FormatNumber(d.global_p_value)
-    << ". White noise per sample (pooled over the intervals): " << FormatNumber(r.sigma)
+    << d.redundancy << ", P(χ² > observed) = " << ReadableNumber(d.global_p_value)
+    << ". White noise per sample (pooled over the intervals): " << ReadableNumber(r.sigma)
     << " " << SiUnitName(q.scale.sensor) << ". Outliers at a false-alarm rate of "
-    << FormatNumber(d.false_alarm_rate) << ": " << d.outliers.size() << ".\n";
+    << ReadableNumber(d.false_alarm_rate) << ": " << d.outliers.size() << ".\n";
   if (r.random_walk) {
     s << "\nWeighting full: the intervals above were fitted again, weighted by the "
          "covariance of their means under the white noise and the random walk K = "
-      << FormatNumber(r.random_walk->random_walk) << " " << SiUnitName(q.scale.sensor)
+      << ReadableNumber(r.random_walk->random_walk) << " " << SiUnitName(q.scale.sensor)
       << "/√s measured in the initial static stretch (Allan fit of "
-      << r.random_walk->points << " points); that fit's σ0 = "
+      << r.random_walk->points << " points); σ0 of the full-weight fit = "
       << (r.full_weight_variance_factor
-              ? FormatNumber(std::sqrt(*r.full_weight_variance_factor))
+              ? ReadableNumber(std::sqrt(*r.full_weight_variance_factor))
               : "– (no redundancy)")
       << " scales the σ column. The χ² test, the outlier test and the residuals of "
          "intervals.csv are the diagonal fit's.\n";
@@ -110,13 +115,13 @@ void AlternativesSection(std::ostringstream& s, const CalibrationResult& r,
   if (alternatives.empty()) return;
   s << "\n## What another procedure would give (the bound at this truth and noise)\n\n"
     << "| procedure | σ(SF_x) | σ(b_x) | σ(θ_zx) |\n|---|---|---|---|\n"
-    << "| this calibration | " << FormatNumber(r.bound.std[estimators::kSfX]) << " | "
-    << FormatNumber(r.bound.std[estimators::kBiasX] * Factor(estimators::kBiasX, q.scale))
-    << " | " << FormatNumber(r.bound.std[estimators::kThetaZx] * kDegPerRad) << " |\n";
+    << "| this calibration | " << SigmaText(r.bound.std[estimators::kSfX]) << " | "
+    << SigmaText(r.bound.std[estimators::kBiasX] * Factor(estimators::kBiasX, q.scale))
+    << " | " << SigmaText(r.bound.std[estimators::kThetaZx] * kDegPerRad) << " |\n";
   for (const ProcedureBound& a : alternatives) {
-    s << "| " << a.label << " | " << FormatNumber(a.std[estimators::kSfX]) << " | "
-      << FormatNumber(a.std[estimators::kBiasX] * Factor(estimators::kBiasX, q.scale))
-      << " | " << FormatNumber(a.std[estimators::kThetaZx] * kDegPerRad) << " |\n";
+    s << "| " << a.label << " | " << SigmaText(a.std[estimators::kSfX]) << " | "
+      << SigmaText(a.std[estimators::kBiasX] * Factor(estimators::kBiasX, q.scale))
+      << " | " << SigmaText(a.std[estimators::kThetaZx] * kDegPerRad) << " |\n";
   }
 }
 
@@ -125,7 +130,7 @@ std::string ScaleNote(const LogScale& scale) {
   if (scale.unit != LogUnit::kCounts) return "";
   const bool one = scale.nominal_scale.isConstant(scale.nominal_scale.x());
   std::string value =
-      one ? FormatNumber(scale.nominal_scale.x()) : VectorText(scale.nominal_scale);
+      one ? ReadableNumber(scale.nominal_scale.x()) : VectorText(scale.nominal_scale);
   return ", SF relative to the nominal scale " + value + " counts per " +
          std::string(LogUnitName(scale.nominal_unit)) +
          (scale.nominal_scale_estimated
@@ -225,7 +230,6 @@ std::string CalibrationReport(const CalibrationResult& result,
 }
 
 std::string GyroscopeReportSection(const GyroCalibrationResult& g) {
-  const LogScale& scale = g.scale;
   std::ostringstream s;
   s << "\n## Gyroscope: by the rotations between the static intervals\n\n"
     << "Integration method [Tedaldi2014] (estimators/gyro/gyro_integration.h): the "
@@ -238,25 +242,25 @@ std::string GyroscopeReportSection(const GyroCalibrationResult& g) {
     << (g.bias_poses == estimators::GyroBiasPoses::kFirst
             ? "the first interval (the initial stretch)"
             : "every interval, jointly with the rotations")
-    << ". σ0 " << FormatNumber(std::sqrt(g.estimate.variance_factor))
-    << "; white noise per sample (pooled over the intervals) " << FormatNumber(g.sigma)
+    << ". σ0 " << ReadableNumber(std::sqrt(g.estimate.variance_factor))
+    << "; white noise per sample (pooled over the intervals) " << ReadableNumber(g.sigma)
     << " rad/s. The correction maps the gyro's reading into the accelerometer's "
        "frame; frame_rotation is the rotation of the gyro's axes relative to it, "
        "which a turntable's norm condition (MMPM) cannot see.\n\n"
     << "| parameter | estimate | σ | σ a priori |\n|---|---|---|---|\n";
   for (int j = 0; j < estimators::kNumGyroParams; ++j) {
     const double f = j <= estimators::kSfZ     ? 1.0
-                     : j <= estimators::kBiasZ ? 1.0 / scale.gain[j - estimators::kBiasX]
+                     : j <= estimators::kBiasZ ? BiasUnitPerSi(LogSensor::kGyroscope)
                                                : kDegPerRad;
     s << "| " << estimators::GyroParamName(j);
     if (j >= estimators::kBiasX && j <= estimators::kBiasZ) {
-      s << " [" << LogUnitName(scale.unit) << "]";
+      s << " [" << BiasUnitName(LogSensor::kGyroscope) << "]";
     } else if (j > estimators::kBiasZ) {
       s << " [deg]";
     }
-    s << " | " << FormatNumber(g.estimate.xi[j] * f) << " | "
-      << FormatNumber(std::sqrt(g.covariance(j, j)) * f) << " | "
-      << FormatNumber(std::sqrt(g.estimate.covariance(j, j)) * f) << " |\n";
+    const double sigma = std::sqrt(g.covariance(j, j)) * f;
+    s << " | " << ReadableNumber(g.estimate.xi[j] * f, sigma) << " | " << SigmaText(sigma)
+      << " | " << SigmaText(std::sqrt(g.estimate.covariance(j, j)) * f) << " |\n";
   }
   s << "\nσ is max(1, σ0) times the a-priori σ, the Cramér–Rao bound of these "
        "residuals under the measured white noise of both sensors (the "

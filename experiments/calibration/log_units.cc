@@ -63,6 +63,14 @@ std::string_view SiUnitName(LogSensor sensor) {
   return sensor == LogSensor::kAccelerometer ? "m/s^2" : "rad/s";
 }
 
+std::string_view BiasUnitName(LogSensor sensor) {
+  return sensor == LogSensor::kAccelerometer ? "mg" : "dps";
+}
+
+double BiasUnitPerSi(LogSensor sensor) {
+  return sensor == LogSensor::kAccelerometer ? MpsToMilliG(1.0) : kDegPerRad;
+}
+
 Eigen::Vector3d LogScale::ToSi(const Eigen::Vector3d& log_value) const {
   return gain.cwiseProduct(log_value);
 }

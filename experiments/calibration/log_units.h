@@ -31,6 +31,14 @@ std::string_view LogUnitName(LogUnit unit);
 // "m/s^2" or "rad/s".
 std::string_view SiUnitName(LogSensor sensor);
 
+// The unit a calibration's files give a bias in, whatever the log's unit: the study
+// file's (bias_mg, bias_dps), so that calibration.json, report.md, design.yaml, `mpcal
+// crlb` on it and the prediction's report give one bias in one unit. "mg" or "dps",
+// and its factor from SI. (The correction's offset, what a tool subtracts from the
+// log's readings, stays in the log's unit.)
+std::string_view BiasUnitName(LogSensor sensor);
+double BiasUnitPerSi(LogSensor sensor);
+
 // How the readings of one log become SI: l_SI = gain .* l (per axis), and back.
 struct LogScale {
   LogSensor sensor = LogSensor::kAccelerometer;

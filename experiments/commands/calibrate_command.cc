@@ -295,19 +295,28 @@ std::optional<CalibrationPrediction> WriteCalibrationStudy(
 
 void PrintCalibrationSummary(const CalibrationResult& r) {
   for (const std::string& note : r.notes) std::cerr << "mpcal: note: " << note << "\n";
-  const LogScale& scale = r.setup.scale;
   const estimators::ParamMatrix& reported = r.covariance;
   std::cout << LogSensorName(r.setup.sensor) << " calibrated from " << r.used.size()
-            << " of " << r.intervals.size() << " intervals; " << r.choice << "; sigma0 "
-            << FormatNumber(std::sqrt(r.diagnostics.variance_factor.value_or(1.0)))
-            << "\n";
+            << " of " << r.intervals.size() << " intervals; " << r.choice
+            << "; sigma0 of the diagonal-weight fit "
+            << ReadableNumber(std::sqrt(r.diagnostics.variance_factor.value_or(1.0)));
+  if (r.random_walk) {
+    std::cout << ", of the full-weight fit "
+              << ReadableNumber(std::sqrt(r.full_weight_variance_factor.value_or(1.0)));
+  }
+  std::cout << "\n";
   for (int j = 0; j < estimators::kNumParams; ++j) {
-    const double f = j <= estimators::kSfZ     ? 1.0
-                     : j <= estimators::kBiasZ ? 1.0 / scale.gain[j - estimators::kBiasX]
-                                               : kDegPerRad;
+    const bool bias = j >= estimators::kBiasX && j <= estimators::kBiasZ;
+    const double f = j <= estimators::kSfZ ? 1.0
+                     : bias                ? BiasUnitPerSi(r.setup.sensor)
+                                           : kDegPerRad;
+    const double sigma = std::sqrt(reported(j, j)) * f;
     std::cout << "  " << estimators::ParamName(j) << " = "
-              << FormatNumber(r.estimate.xi[j] * f) << " +- "
-              << FormatNumber(std::sqrt(reported(j, j)) * f) << "\n";
+              << ReadableNumber(r.estimate.xi[j] * f, sigma) << " +- "
+              << ReadableNumber(sigma, sigma)
+              << (bias ? " " + std::string(BiasUnitName(r.setup.sensor))
+                       : std::string(j > estimators::kBiasZ ? " deg" : ""))
+              << "\n";
   }
 }
 

@@ -41,17 +41,21 @@ std::pair<std::string, std::string> SplitImuColumns(const std::string& spec) {
 }
 
 void PrintGyroscopeSummary(const GyroCalibrationResult& g) {
-  const LogScale& scale = g.scale;
   std::cout << "gyroscope calibrated by integration over " << g.poses
             << " static intervals; sigma0 "
-            << FormatNumber(std::sqrt(g.estimate.variance_factor)) << "\n";
+            << ReadableNumber(std::sqrt(g.estimate.variance_factor)) << "\n";
   for (int j = 0; j < estimators::kNumGyroParams; ++j) {
-    const double f = j <= estimators::kSfZ     ? 1.0
-                     : j <= estimators::kBiasZ ? 1.0 / scale.gain[j - estimators::kBiasX]
-                                               : kDegPerRad;
+    const bool bias = j >= estimators::kBiasX && j <= estimators::kBiasZ;
+    const double f = j <= estimators::kSfZ ? 1.0
+                     : bias                ? BiasUnitPerSi(LogSensor::kGyroscope)
+                                           : kDegPerRad;
+    const double sigma = std::sqrt(g.covariance(j, j)) * f;
     std::cout << "  " << estimators::GyroParamName(j) << " = "
-              << FormatNumber(g.estimate.xi[j] * f) << " +- "
-              << FormatNumber(std::sqrt(g.covariance(j, j)) * f) << "\n";
+              << ReadableNumber(g.estimate.xi[j] * f, sigma) << " +- "
+              << ReadableNumber(sigma, sigma)
+              << (bias ? " " + std::string(BiasUnitName(LogSensor::kGyroscope))
+                       : std::string(j > estimators::kBiasZ ? " deg" : ""))
+              << "\n";
   }
 }
 

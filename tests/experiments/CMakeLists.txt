@@ -125,6 +125,7 @@ mpcal_add_test(commands_tests
     commands/apply_command_test.cc
     commands/calibrate_command_test.cc
     commands/calibrate_log_checks_test.cc
+    commands/calibrate_outputs_test.cc
     commands/cli_test.cc
     commands/crlb_command_test.cc
     commands/design_command_test.cc

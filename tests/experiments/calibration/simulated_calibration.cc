@@ -1,9 +1,12 @@
 #include "tests/experiments/calibration/simulated_calibration.h"
 
+#include <optional>
 #include <sstream>
+#include <stdexcept>
 
 #include "estimators/base/units.h"
 #include "experiments/calibration/calibration_file.h"
+#include "experiments/calibration/log_units.h"
 #include "experiments/commands/simulate_log_command.h"
 #include "experiments/config/study_yaml.h"
 #include "sim/sensor_truth.h"
@@ -28,8 +31,40 @@ estimators::ParamVector Group(const json& g, const char* sf, const char* bias,
   return v;
 }
 
-estimators::ParamVector Group(const json& g) {
-  return Group(g, "scale_factor", "bias", "nonorthogonality_deg");
+// The unit of `name` in calibration.json ("counts", "mps2", ...).
+LogUnit UnitNamed(const std::string& name) {
+  for (const LogUnit u : {LogUnit::kCounts, LogUnit::kMps2, LogUnit::kG, LogUnit::kMg,
+                          LogUnit::kDps, LogUnit::kRps}) {
+    if (LogUnitName(u) == name) return u;
+  }
+  throw std::invalid_argument("calibration.json names no unit '" + name + "'");
+}
+
+// The log's units per unit of the file's bias (mg or deg/s), per axis: from the
+// scale the file's "units" record (the nominal scale of a count log).
+Eigen::Vector3d LogUnitsPerBiasUnit(const json& units, LogSensor sensor) {
+  const LogUnit unit = UnitNamed(units.at("log"));
+  std::optional<Eigen::Vector3d> nominal;
+  std::optional<LogUnit> nominal_unit;
+  if (unit == LogUnit::kCounts) {
+    const json& s = units.at("nominal_scale");
+    nominal = Eigen::Vector3d(s[0], s[1], s[2]);
+    nominal_unit = UnitNamed(units.at("nominal_unit"));
+  }
+  const LogScale scale = MakeLogScale(sensor, unit, nominal, nominal_unit);
+  return (scale.gain * BiasUnitPerSi(sensor)).cwiseInverse();
+}
+
+// A group of nine in the log's units: the file's bias (named with its unit) times
+// `per_bias_unit`.
+estimators::ParamVector Group(const json& g, LogSensor sensor,
+                              const Eigen::Vector3d& per_bias_unit) {
+  const std::string bias = "bias_" + std::string(BiasUnitName(sensor));
+  estimators::ParamVector v =
+      Group(g, "scale_factor", bias.c_str(), "nonorthogonality_deg");
+  v.segment<3>(estimators::kBiasX) =
+      v.segment<3>(estimators::kBiasX).cwiseProduct(per_bias_unit);
+  return v;
 }
 
 // log_imu.yaml in units (no ADC: simulate-log writes the shortest text that reads
@@ -109,29 +144,40 @@ CalibrationRequest ImuCountsRequest() {
 
 namespace {
 
-estimators::GyroParamVector GyroGroup(const json& g, const char* bias) {
+estimators::GyroParamVector GyroGroup(const estimators::ParamVector& nine,
+                                      const json& g) {
   estimators::GyroParamVector v;
-  v << Group(g, "scale_factor", bias, "nonorthogonality_deg"),
-      Eigen::Vector3d(g.at("frame_rotation_deg")[0], g.at("frame_rotation_deg")[1],
-                      g.at("frame_rotation_deg")[2]);
+  v << nine, Eigen::Vector3d(g.at("frame_rotation_deg")[0], g.at("frame_rotation_deg")[1],
+                             g.at("frame_rotation_deg")[2]);
   return v;
+}
+
+estimators::GyroParamVector ReadGyroGroup(const json& g, const Eigen::Vector3d& per) {
+  return GyroGroup(Group(g, LogSensor::kGyroscope, per), g);
 }
 
 }  // namespace
 
 ReportedGyroCalibration ReadReportedGyroscope(const json& gyroscope) {
-  return {GyroGroup(gyroscope.at("parameters"), "bias"),
-          GyroGroup(gyroscope.at("standard_deviation"), "bias")};
+  const Eigen::Vector3d per =
+      LogUnitsPerBiasUnit(gyroscope.at("units"), LogSensor::kGyroscope);
+  return {ReadGyroGroup(gyroscope.at("parameters"), per),
+          ReadGyroGroup(gyroscope.at("standard_deviation"), per)};
 }
 
 estimators::GyroParamVector TrueGyroParameters(const json& truth) {
-  return GyroGroup(truth.at("gyroscope"), "bias_log_units");
+  const json& g = truth.at("gyroscope");
+  return GyroGroup(Group(g, "scale_factor", "bias_log_units", "nonorthogonality_deg"), g);
 }
 
 ReportedCalibration ReadReported(const json& calibration) {
-  return {Group(calibration.at("parameters")),
-          Group(calibration.at("standard_deviation")),
-          Group(calibration.at("standard_deviation_a_priori"))};
+  const LogSensor sensor = calibration.at("sensor") == "accelerometer"
+                               ? LogSensor::kAccelerometer
+                               : LogSensor::kGyroscope;
+  const Eigen::Vector3d per = LogUnitsPerBiasUnit(calibration.at("units"), sensor);
+  return {Group(calibration.at("parameters"), sensor, per),
+          Group(calibration.at("standard_deviation"), sensor, per),
+          Group(calibration.at("standard_deviation_a_priori"), sensor, per)};
 }
 
 ReportedCalibration Reported(const CalibrationResult& result) {

@@ -47,9 +47,10 @@ CalibrationRequest InUnits(CalibrationRequest request, LogUnit unit);
 // log of the true readings.
 StudyConfig NoiseFreeImuStudy();
 
-// A parameter vector as calibration.json writes it: the order of
-// estimators::ParamIndex, in the file's units (SF relative to the nominal scale, the
-// bias in log units, the angles in degrees).
+// A parameter vector of calibration.json: the order of estimators::ParamIndex, in
+// truth.json's units (SF relative to the nominal scale, the bias in the log's units:
+// the file's bias_mg or bias_dps converted by the scale its "units" record, the
+// angles in degrees).
 struct ReportedCalibration {
   estimators::ParamVector parameters;
   estimators::ParamVector standard_deviation;  // a posteriori
@@ -65,7 +66,7 @@ estimators::ParamVector TrueParameters(const nlohmann::json& truth,
                                        const std::string& sensor);
 
 // The gyroscope's twelve of an IMU's calibration.json (its "gyroscope" object) and
-// of truth.json, in the file's units (rho = frame_rotation_deg last).
+// of truth.json, in truth.json's units as above (rho = frame_rotation_deg last).
 struct ReportedGyroCalibration {
   estimators::GyroParamVector parameters, standard_deviation;
 };

@@ -62,24 +62,30 @@ json ReadJson(const fs::path& path) { return json::parse(ReadFile(path)); }
 
 // The a-priori standard deviations of calibration.json are the bound of design.yaml
 // as `mpcal crlb design.yaml` computes it (LoadStudyConfig, SensorCrlb: what
-// WriteStudyBound prints). design.yaml and positions.csv write every number in the
-// shortest text that reads back as the same double; the mg and degree conversions
-// and the directions' normalisation move the inputs by a few eps, and the bound is
-// smooth in them: 1e-12 relative bounds the difference (calibration.json itself
-// holds doubles exactly: nlohmann writes the shortest round-trip text).
-void ExpectAPrioriIsTheBound(const CalibrateArgs& args, double counts_per_si) {
+// WriteStudyBound prints), in the same units: the bias in mg or deg/s in both files,
+// whatever the log's unit (`bias_unit`, with `bias_per_si` its factor from SI).
+// design.yaml and positions.csv write every number in the shortest text that reads
+// back as the same double; the mg and degree conversions and the directions'
+// normalisation move the inputs by a few eps, and the bound is smooth in them: 1e-12
+// relative bounds the difference (calibration.json itself holds doubles exactly:
+// nlohmann writes the shortest round-trip text).
+void ExpectAPrioriIsTheBound(const CalibrateArgs& args, const std::string& bias_unit,
+                             double bias_per_si) {
   ASSERT_EQ(CalibrateCommand(args), kExitOk);
   const fs::path out(args.out);
-  const ReportedCalibration reported = ReadReported(ReadJson(out / "calibration.json"));
+  const json a_priori =
+      ReadJson(out / "calibration.json").at("standard_deviation_a_priori");
   const StudyConfig design = LoadStudyConfig((out / "design.yaml").string());
   ASSERT_EQ(design.sensors.size(), 1u);
   const estimators::Crlb bound = SensorCrlb(design, design.sensors[0]);
   for (int j = 0; j < estimators::kNumParams; ++j) {
-    const double to_file = j <= estimators::kSfZ     ? 1.0
-                           : j <= estimators::kBiasZ ? counts_per_si
-                                                     : kDegPerRad;
-    EXPECT_NEAR(reported.standard_deviation_a_priori[j], bound.std[j] * to_file,
-                1e-12 * bound.std[j] * to_file)
+    const bool bias = j >= estimators::kBiasX && j <= estimators::kBiasZ;
+    const double to_file = j <= estimators::kSfZ ? 1.0 : bias ? bias_per_si : kDegPerRad;
+    const std::string group = j <= estimators::kSfZ ? "scale_factor"
+                              : bias                ? "bias_" + bias_unit
+                                                    : "nonorthogonality_deg";
+    const double in_file = a_priori.at(group).at(static_cast<std::size_t>(j % 3));
+    EXPECT_NEAR(in_file, bound.std[j] * to_file, 1e-12 * bound.std[j] * to_file)
         << estimators::ParamName(j);
   }
 }
@@ -88,7 +94,8 @@ TEST(CalibrateCommand, TheAPrioriDeviationsAreTheBoundOfTheWrittenDesign) {
   const TempDir dir = FreshTempDir("calibrate_bound");
   const fs::path handheld = WriteSimulatedLog(
       dir / "handheld", ExampleStudy("log_handheld.yaml", kShortHandheld));
-  ExpectAPrioriIsTheBound(CountsArgs(handheld, dir / "accelerometer"), 300.0);
+  ExpectAPrioriIsTheBound(CountsArgs(handheld, dir / "accelerometer"), "mg",
+                          MpsToMilliG(1.0));
   // log_turntable.yaml's gyroscope as its comment calibrates it: --columns 0,4,5,6
   // --nominal-scale 100 --nominal-unit dps --turntable-rate-dps 30.
   const fs::path table =
@@ -99,7 +106,7 @@ TEST(CalibrateCommand, TheAPrioriDeviationsAreTheBoundOfTheWrittenDesign) {
   gyro.request.nominal_unit = LogUnit::kDps;
   gyro.columns = "0,4,5,6";
   gyro.turntable_rate_dps = 30.0;
-  ExpectAPrioriIsTheBound(gyro, 100.0 * kDegPerRad);
+  ExpectAPrioriIsTheBound(gyro, "dps", kDegPerRad);
 }
 
 // design.yaml is the study the prediction ran, as the one writer writes it: read
