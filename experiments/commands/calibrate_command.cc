@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <cmath>
 #include <iostream>
 #include <optional>
 
@@ -206,13 +207,20 @@ bool RemoveEarlierPrediction(const std::filesystem::path& prediction) {
   return true;
 }
 
-// The log's median sample rate [Hz].
+// The log's median sample rate [Hz], as its timestamps resolve it: the median period
+// P rounded to the timestamps' decimal step q (at most 1 ns), its inverse to the
+// digits that step carries (P is known to q/2, relative q/(2P), so ceil(log10(2P/q))
+// digits): 100 for "0.0000, 0.0100, ...", never the 100.00000000009095 of the
+// subtraction's rounding.
 double MedianSampleRate(const std::vector<double>& t) {
   std::vector<double> dt;
   for (std::size_t k = 1; k < t.size(); ++k) dt.push_back(t[k] - t[k - 1]);
   std::nth_element(dt.begin(), dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2),
                    dt.end());
-  return 1.0 / dt[dt.size() / 2];
+  const double q = DecimalResolution(t, 9);
+  const double period = std::max(q, std::round(dt[dt.size() / 2] / q) * q);
+  const int digits = static_cast<int>(std::ceil(std::log10(2.0 * period / q)));
+  return RoundedToSignificant(1.0 / period, std::max(digits, 1));
 }
 
 }  // namespace
@@ -278,27 +286,37 @@ std::optional<CalibrationPrediction> WriteCalibrationStudy(
   if (args.trials == 0) return std::nullopt;
   activity.emplace("predicting the " + std::string(LogSensorName(result.setup.sensor)) +
                    "'s accuracy (--trials " + std::to_string(args.trials) + ")");
-  const CalibrationPrediction prediction = PredictCalibration(
-      study, dir / "design.yaml", dir / "prediction", args.threads, &StopFlag());
+  const CalibrationPrediction prediction =
+      PredictCalibration(study, dir / "design.yaml", dir / "prediction", args.threads,
+                         args.command_line, &StopFlag());
   activity.emplace("writing the report to '" + dir.string() + "'");
   return prediction;
 }
 
 void PrintCalibrationSummary(const CalibrationResult& r) {
   for (const std::string& note : r.notes) std::cerr << "mpcal: note: " << note << "\n";
-  const LogScale& scale = r.setup.scale;
   const estimators::ParamMatrix& reported = r.covariance;
   std::cout << LogSensorName(r.setup.sensor) << " calibrated from " << r.used.size()
-            << " of " << r.intervals.size() << " intervals; " << r.choice << "; sigma0 "
-            << FormatNumber(std::sqrt(r.diagnostics.variance_factor.value_or(1.0)))
-            << "\n";
+            << " of " << r.intervals.size() << " intervals; " << r.choice
+            << "; sigma0 of the diagonal-weight fit "
+            << ReadableNumber(std::sqrt(r.diagnostics.variance_factor.value_or(1.0)));
+  if (r.random_walk) {
+    std::cout << ", of the full-weight fit "
+              << ReadableNumber(std::sqrt(r.full_weight_variance_factor.value_or(1.0)));
+  }
+  std::cout << "\n";
   for (int j = 0; j < estimators::kNumParams; ++j) {
-    const double f = j <= estimators::kSfZ     ? 1.0
-                     : j <= estimators::kBiasZ ? 1.0 / scale.gain[j - estimators::kBiasX]
-                                               : kDegPerRad;
+    const bool bias = j >= estimators::kBiasX && j <= estimators::kBiasZ;
+    const double f = j <= estimators::kSfZ ? 1.0
+                     : bias                ? BiasUnitPerSi(r.setup.sensor)
+                                           : kDegPerRad;
+    const double sigma = std::sqrt(reported(j, j)) * f;
     std::cout << "  " << estimators::ParamName(j) << " = "
-              << FormatNumber(r.estimate.xi[j] * f) << " +- "
-              << FormatNumber(std::sqrt(reported(j, j)) * f) << "\n";
+              << ReadableNumber(r.estimate.xi[j] * f, sigma) << " +- "
+              << ReadableNumber(sigma, sigma)
+              << (bias ? " " + std::string(BiasUnitName(r.setup.sensor))
+                       : std::string(j > estimators::kBiasZ ? " deg" : ""))
+              << "\n";
   }
 }
 

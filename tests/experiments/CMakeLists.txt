@@ -125,6 +125,7 @@ mpcal_add_test(commands_tests
     commands/apply_command_test.cc
     commands/calibrate_command_test.cc
     commands/calibrate_log_checks_test.cc
+    commands/calibrate_outputs_test.cc
     commands/cli_test.cc
     commands/crlb_command_test.cc
     commands/design_command_test.cc
@@ -133,6 +134,7 @@ mpcal_add_test(commands_tests
     commands/out_of_memory_test.cc
     commands/output_safety_test.cc
     commands/resume_test.cc
+    commands/unknown_names_test.cc
     commands/user_messages_test.cc
 )
 # The tests of what a user sees run the mpcal binary as a child process.
