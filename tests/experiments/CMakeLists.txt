@@ -91,6 +91,12 @@ if(MPCAL_WITH_MPI)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/mpi_jobs_test.sh
             $<TARGET_FILE:mpcal> ${MPIEXEC_EXECUTABLE} ${PROJECT_SOURCE_DIR})
   set_tests_properties(mpi_jobs PROPERTIES TIMEOUT 900)
+  # README's Slurm blocks on a one-node cluster of this machine's (label slurm).
+  add_test(NAME slurm
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/slurm_test.sh
+            $<TARGET_FILE:mpcal> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(slurm PROPERTIES TIMEOUT 900 LABELS slurm SKIP_RETURN_CODE 77
+                       RUN_SERIAL TRUE)
 endif()
 # The calibration layer is tested on the logs of `mpcal simulate-log` (a command), as
 # `mpcal calibrate` reads them: a small library of that simulation and its truth.
