@@ -74,14 +74,25 @@ void CheckInRange(const AppliedCalibration& c, std::vector<double> norms,
                     c.log_unit + ", raw, from this sensor?)");
 }
 
+// The header as fields "name [unit]" between commas.
+std::string HeaderText(const RecordedLog& log) {
+  std::string text;
+  for (std::size_t k = 0; k < log.header.size(); ++k) {
+    text += (k ? "," : "") + log.header[k];
+    if (!log.units[k].empty()) text += " [" + log.units[k] + "]";
+  }
+  return text;
+}
+
 }  // namespace
 
 std::string ApplyCalibration(std::span<const AppliedCalibration> calibrations,
                              std::string_view log_text, const std::string& source,
-                             const std::string& columns, const std::string& made_by) {
+                             const std::string& columns, const std::string& made_by,
+                             std::optional<TimeUnit> time_unit) {
   RefuseCalibratedLog(log_text, source);
   const RecordedLog log =
-      ParseRecordedLog(log_text, source, ColumnSpecs(calibrations, columns));
+      ParseRecordedLog(log_text, source, ColumnSpecs(calibrations, columns), time_unit);
   std::vector<std::vector<double>> norms(calibrations.size());
   std::ostringstream out;
   out << "# " << made_by << "\n";
@@ -95,9 +106,10 @@ std::string ApplyCalibration(std::span<const AppliedCalibration> calibrations,
   log_text::DataLine line;
   std::vector<std::string_view> fields;
   std::size_t row = 0;
-  bool header_pending = !log.header.empty();
+  if (log.header_in_comment) out << "#" << HeaderText(log) << "\n";
+  bool header_pending = !log.header.empty() && !log.header_in_comment;
   while (lines.Next(line, source)) {
-    log_text::SplitFields(line.text, fields);
+    log_text::SplitFields(line.text, fields, log.separator);
     std::vector<std::string> cells(fields.begin(), fields.end());
     if (header_pending) {
       header_pending = false;  // the header line, as written

@@ -3,12 +3,14 @@
 // time and every other column as written, the sensor's three columns replaced by
 // x = matrix (l - offset) in SI (m/s^2 or rad/s), %.9g.
 
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
 
 #include "estimators/base/config_error.h"
 #include "experiments/calibration/calibration_file.h"
+#include "experiments/logs/time_unit.h"
 
 namespace mpcal::experiments {
 
@@ -20,10 +22,12 @@ namespace mpcal::experiments {
 // (its own comment says so: naming the command that made it), and an
 // accelerometer's log whose corrected readings have a median norm beyond 4 times,
 // or below a quarter of, the calibration's gravity (other units, another sensor). Rows
-// are written comma-separated; the header line, if any, is kept; comments are replaced by
-// one provenance comment.
+// are written comma-separated (quotes removed); the header, if any, is kept (a
+// header comment as a comment); other comments are replaced by one provenance
+// comment. `time_unit`: the time column's, as ParseRecordedLog takes it.
 std::string ApplyCalibration(std::span<const AppliedCalibration> calibrations,
                              std::string_view log_text, const std::string& source,
-                             const std::string& columns, const std::string& made_by);
+                             const std::string& columns, const std::string& made_by,
+                             std::optional<TimeUnit> time_unit = std::nullopt);
 
 }  // namespace mpcal::experiments

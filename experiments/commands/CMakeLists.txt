@@ -10,6 +10,7 @@ add_library(mpcal_commands
   crlb_command.cc
   design_command.cc
   fit_table_command.cc
+  internal/log_input.cc
   merge_command.cc
   order_command.cc
   run_command.cc

@@ -1,5 +1,7 @@
 #include "experiments/commands/allan_command.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <iostream>
 #include <sstream>
@@ -8,7 +10,9 @@
 #include "estimators/base/activity.h"
 #include "estimators/base/atomic_files.h"
 #include "estimators/base/config_error.h"
+#include "estimators/base/number_text.h"
 #include "experiments/commands/internal/flag_choices.h"
+#include "experiments/commands/internal/log_input.h"
 #include "experiments/config/parameter_labels.h"
 #include "experiments/config/study_yaml.h"
 #include "experiments/logs/allan.h"
@@ -58,38 +62,49 @@ Source Generate(const StudyConfig& config, const AllanArgs& args) {
   return source;
 }
 
-// A recorded log: a header line, then time,x,y,z per line, uniformly sampled.
-Source ReadRecorded(const std::filesystem::path& path) {
-  std::istringstream in(ReadLogText(path));
-  std::string line;
-  std::getline(in, line);  // header
-  std::vector<double> t;
+// The step beyond which a recorded log is not uniformly sampled, in its median
+// periods: timestamp jitter (+-10 % at 100 Hz) passes, a dropped sample does not.
+constexpr double kMaxStepPeriods = 1.5;
+
+// A recorded log (commands/internal/log_input.h), uniformly sampled: the rows are
+// taken at (N - 1) / (t_last - t_first), their timestamps' jitter ignored.
+Source ReadRecorded(const AllanArgs& args) {
+  const LogSensor sensor = args.sensor == sim::SensorKind::kGyroscope
+                               ? LogSensor::kGyroscope
+                               : LogSensor::kAccelerometer;
+  const LogInput input = ReadLogInput({.log = args.recorded_csv.string(),
+                                       .columns = args.columns,
+                                       .gyro_log = {},
+                                       .gyro_columns = {},
+                                       .time_unit = args.time_unit},
+                                      std::array{sensor}, false);
+  const RecordedLog& log = input.log;
+  const std::string& path = log.path;
+  if (log.t.size() < 4) {
+    throw ConfigError(path + ": " + std::to_string(log.t.size()) +
+                      " rows; the Allan deviation needs 4 at least");
+  }
+  std::vector<double> dt(log.t.size() - 1);
+  for (std::size_t k = 1; k < log.t.size(); ++k) dt[k - 1] = log.t[k] - log.t[k - 1];
+  std::vector<double> sorted = dt;
+  const auto middle = sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2);
+  std::nth_element(sorted.begin(), middle, sorted.end());
+  for (std::size_t k = 0; k < dt.size(); ++k) {
+    if (dt[k] > kMaxStepPeriods * *middle) {
+      throw ConfigError(path + ":" + std::to_string(log.line[k + 1]) + ": a step of " +
+                        NumberText(dt[k]) + " s after line " +
+                        std::to_string(log.line[k]) + ", " + NumberText(dt[k] / *middle) +
+                        " median periods: samples are missing, and the Allan deviation "
+                        "needs a uniformly sampled record (split the log there)");
+    }
+  }
   Source source{{{"x", {}}, {"y", {}}, {"z", {}}}, 0.0, "as recorded"};
-  for (int number = 2; std::getline(in, line); ++number) {
-    if (line.empty()) continue;
-    std::istringstream s(line);
-    double v[4];
-    char c1 = 0, c2 = 0, c3 = 0;
-    if (!(s >> v[0] >> c1 >> v[1] >> c2 >> v[2] >> c3 >> v[3]) || c1 != ',' ||
-        c2 != ',' || c3 != ',' || !std::isfinite(v[0] + v[1] + v[2] + v[3])) {
-      throw ConfigError(path.string() + ":" + std::to_string(number) +
-                        ": expected four finite numbers time,x,y,z");
-    }
-    t.push_back(v[0]);
+  for (const Eigen::Vector3d& reading : log.series.front()) {
     for (int a = 0; a < 3; ++a)
-      source.axes[static_cast<std::size_t>(a)].y.push_back(v[a + 1]);
+      source.axes[static_cast<std::size_t>(a)].y.push_back(reading[a]);
   }
-  if (t.size() < 4 || !(t.back() > t.front())) {
-    throw ConfigError(path.string() + ": needs at least 4 samples with increasing time");
-  }
-  const double dt = (t.back() - t.front()) / static_cast<double>(t.size() - 1);
-  for (std::size_t k = 1; k < t.size(); ++k) {
-    if (std::abs(t[k] - t[k - 1] - dt) > 0.01 * dt) {
-      throw ConfigError(path.string() + ": sample " + std::to_string(k + 1) +
-                        " breaks the uniform sampling (Allan deviation needs it)");
-    }
-  }
-  source.sample_rate_hz = 1.0 / dt;
+  source.sample_rate_hz =
+      static_cast<double>(log.t.size() - 1) / (log.t.back() - log.t.front());
   return source;
 }
 
@@ -100,8 +115,8 @@ std::string RunAllan(const std::optional<StudyConfig>& config, const AllanArgs& 
     throw ConfigError(
         "allan: give a study file (to generate its noise) or --recorded CSV");
   }
-  const Source source = args.recorded_csv.empty() ? Generate(*config, args)
-                                                  : ReadRecorded(args.recorded_csv);
+  const Source source =
+      args.recorded_csv.empty() ? Generate(*config, args) : ReadRecorded(args);
   std::ostringstream csv, text;
   csv << "axis,m,tau_s,deviation,ci_low,ci_high,edf,unit\n";
   text << "overlapping Allan deviation (" << source.unit << "), 68 % intervals; "
@@ -138,8 +153,14 @@ CLI::App* AddAllanCommand(CLI::App& app, AllanCommandArgs& args) {
       ->check(CLI::ExistingFile);
   allan
       ->add_option("--recorded", args.allan.recorded_csv,
-                   "a recorded log instead: CSV with a header, then time [s],x,y,z")
+                   "a recorded log instead, read as calibrate reads one: a time and "
+                   "three axes, uniformly sampled (timestamp jitter is ignored, a "
+                   "missing sample refused)")
       ->check(CLI::ExistingFile);
+  allan->add_option("--columns", args.allan.columns,
+                    "--recorded: the time and three axes, indices or header names "
+                    "(default: the --sensor's by the header's units, else 0,1,2,3)");
+  AddTimeUnitOption(*allan, args.allan.time_unit);
   WithChoices(
       allan->add_option("--sensor", args.allan.sensor, "accelerometer or gyroscope"),
       NamedChoices({sim::SensorKind::kAccelerometer, sim::SensorKind::kGyroscope},

@@ -1,9 +1,9 @@
 #pragma once
 // `mpcal allan`: the overlapping Allan deviation, with confidence intervals, of a
 // stream generated from a study's noise model (raw mode, one axis at a time) or of
-// a recorded log (CSV: time [s] and three axes). Writes allan.csv and returns the
-// printable summary (the minimum of each axis: the averaging time beyond which
-// drift outweighs the averaged white noise).
+// a recorded log (read as calibrate reads one: a time and three axes). Writes allan.csv
+// and returns the printable summary (the minimum of each axis: the averaging time beyond
+// which drift outweighs the averaged white noise).
 
 #include <CLI/CLI.hpp>
 #include <cstdint>
@@ -15,12 +15,15 @@
 #include "estimators/base/config_error.h"
 #include "experiments/commands/cli.h"
 #include "experiments/config/study_config.h"
+#include "experiments/logs/time_unit.h"
 #include "sim/sensor_truth.h"
 
 namespace mpcal::experiments {
 
 struct AllanArgs {
   std::filesystem::path recorded_csv;  // empty: generate from the study's sensor
+  std::string columns;                 // of recorded_csv (default: by unit, or 0,1,2,3)
+  std::optional<TimeUnit> time_unit;   // of recorded_csv (default: header, detected)
   sim::SensorKind sensor = sim::SensorKind::kAccelerometer;
   std::int64_t samples = 1 << 20;
   std::uint64_t seed = 1;

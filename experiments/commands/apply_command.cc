@@ -7,6 +7,7 @@
 #include "estimators/base/atomic_files.h"
 #include "experiments/calibration/apply_calibration.h"
 #include "experiments/calibration/calibration_file.h"
+#include "experiments/commands/internal/log_input.h"
 #include "experiments/logs/log_text.h"
 #include "experiments/logs/recorded_log.h"
 #include "experiments/output/output_folder.h"
@@ -29,6 +30,7 @@ CLI::App* AddApplyCommand(CLI::App& app, ApplyArgs& args) {
       ->check(NonEmpty());
   c->add_option("--columns", args.columns,
                 "the sensor's columns in this log (default: those of the calibration)");
+  AddTimeUnitOption(*c, args.time_unit);
   return c;
 }
 
@@ -43,7 +45,7 @@ int ApplyCommand(const ApplyArgs& args) {
   const std::string text = ReadLogText(args.log);
   WriteFileAtomically(args.out,
                       ApplyCalibration(calibrations, text, args.log, args.columns,
-                                       "made by: " + args.command_line));
+                                       "made by: " + args.command_line, args.time_unit));
   std::cout << "wrote " << args.out << "\n";
   return kExitOk;
 }

@@ -3,9 +3,11 @@
 // same rows, timestamps and other columns (calibration/apply_calibration.h).
 
 #include <CLI/CLI.hpp>
+#include <optional>
 #include <string>
 
 #include "experiments/commands/cli.h"
+#include "experiments/logs/time_unit.h"
 
 namespace mpcal::experiments {
 
@@ -13,8 +15,9 @@ struct ApplyArgs {
   std::string calibration;
   std::string log;
   std::string out;
-  std::string columns;  // default: the calibration's
+  std::string columns;                // default: the calibration's
   std::string command_line;
+  std::optional<TimeUnit> time_unit;  // default: the header's, else detected
 };
 
 CLI::App* AddApplyCommand(CLI::App& app, ApplyArgs& args);

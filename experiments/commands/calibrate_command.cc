@@ -48,8 +48,10 @@ CLI::App* AddCalibrateCommand(CLI::App& app, CalibrateArgs& args) {
       "calibration.json and the study (design.yaml) that predicts how good this very "
       "calibration is; see README 'Calibrating your own sensor'");
   c->add_option("LOG", args.log,
-                "text log: one row per sample, a time [s] and three axes; comma or "
-                "blanks, '#' comments, an optional header of names")
+                "text log: one row per sample, a time and three axes; comma, ';' or "
+                "blanks, '#' comments, an optional header of names with units in "
+                "brackets ('ax [m s^-2]', EuRoC's '#timestamp [ns],w_RS_S_x "
+                "[rad s^-1],...')")
       ->required()
       ->check(CLI::ExistingFile);
   CalibrationRequest& q = args.request;
@@ -62,12 +64,13 @@ CLI::App* AddCalibrateCommand(CLI::App& app, CalibrateArgs& args) {
                             CalibrationSensor::kGyroscope, CalibrationSensor::kImu},
                            CalibrationSensorName))
       ->required();
-  WithChoices(c->add_option("--units", q.units,
+  WithChoices(c->add_option("--units", args.units,
                             "the log's units, declared, never guessed: counts, mps2, g, "
-                            "mg (accelerometer), dps, rps (gyroscope)"),
+                            "mg (accelerometer), dps, rps (gyroscope); default: those "
+                            "the header declares ('[m s^-2]', '[rad s^-1]', ...)"),
               UnitChoices({LogUnit::kCounts, LogUnit::kMps2, LogUnit::kG, LogUnit::kMg,
-                           LogUnit::kDps, LogUnit::kRps}))
-      ->required();
+                           LogUnit::kDps, LogUnit::kRps}));
+  AddTimeUnitOption(*c, args.time_unit);
   WithChoices(c->add_option("--method", q.method,
                             "mpm (default, accelerometer), mmpm (default, gyroscope on "
                             "a turntable), mspm or spm (with --positions)"),
@@ -79,8 +82,17 @@ CLI::App* AddCalibrateCommand(CLI::App& app, CalibrateArgs& args) {
       ->check(NonEmpty());
   c->add_option("--columns", args.columns,
                 "the time and three axes: indices (0,4,5,6) or header names "
-                "(time,gx,gy,gz); default: the first four columns. imu: the time "
-                "and six axes, accelerometer first (default 0,1,2,3,4,5,6)");
+                "(time,gx,gy,gz); default: those the header's units name, else the "
+                "first four columns. imu: the time and six axes, accelerometer first "
+                "(default 0,1,2,3,4,5,6); with --gyro-log, four of LOG");
+  c->add_option("--gyro-log", args.gyro_log,
+                "imu: the gyroscope in a file of its own (LOG then holds the "
+                "accelerometer), on the same clock: its readings are interpolated "
+                "linearly onto the accelerometer's times (error <= h^2/8 max|w''| for "
+                "its step h; README 'Separate files')")
+      ->check(CLI::ExistingFile);
+  c->add_option("--gyro-columns", args.gyro_columns,
+                "imu: the time and three axes of --gyro-log (default as --columns)");
   c->add_option("--nominal-scale", args.nominal_scale,
                 "counts per --nominal-unit (one value, or three: x,y,z); the fit then "
                 "gives SF relative to it. An accelerometer in counts without it: S "
@@ -176,6 +188,7 @@ CalibrationRequest RequestOf(const CalibrateArgs& a) {
   q.nominal_scale = NominalScaleOf(a.nominal_scale, "--nominal-scale");
   q.gyro_nominal_scale = NominalScaleOf(a.gyro_nominal_scale, "--gyro-nominal-scale");
   if (a.turntable_rate_dps) q.turntable_rate_radps = DegToRad(*a.turntable_rate_dps);
+  if (a.units) q.units = *a.units;
   if (!a.intervals_csv.empty()) q.user_intervals = ReadUserIntervals(a.intervals_csv);
   if (!a.positions_csv.empty()) {
     try {
@@ -219,12 +232,36 @@ double MedianSampleRate(const std::vector<double>& t) {
 
 std::filesystem::path CalibrationOutDir(const CalibrateArgs& a) { return a.out; }
 
-void AddGlitchNotes(const std::vector<Glitch>& glitches, CalibrationResult& result) {
-  for (const Glitch& g : glitches) result.notes.push_back(GlitchNote(g));
+LogInput ReadCalibrationLog(const CalibrateArgs& args, CalibrationRequest& request) {
+  const bool imu = request.sensor == CalibrationSensor::kImu;
+  const LogSensor sensor = request.sensor == CalibrationSensor::kGyroscope
+                               ? LogSensor::kGyroscope
+                               : LogSensor::kAccelerometer;
+  std::vector<LogSensor> sensors = {sensor};
+  if (imu) sensors.push_back(LogSensor::kGyroscope);
+  LogInput input = ReadLogInput({.log = args.log,
+                                 .columns = args.columns,
+                                 .gyro_log = args.gyro_log,
+                                 .gyro_columns = args.gyro_columns,
+                                 .time_unit = args.time_unit},
+                                sensors, true);
+  const std::optional<LogUnit> units = UnitOf(input, 0, sensor, args.units, "--units");
+  if (!units) {
+    throw ConfigError("--units: not given, and the header of '" + args.log +
+                      "' declares no unit of the columns " + input.specs.front() +
+                      ": give --units counts|mps2|g|mg|dps|rps");
+  }
+  request.units = *units;
+  if (imu && !request.gyro_units) {
+    request.gyro_units = UnitOf(input, 1, LogSensor::kGyroscope, {}, "--gyro-units");
+  }
+  Validate(request);
+  return input;
 }
 
 std::vector<std::filesystem::path> CalibrationInputs(const CalibrateArgs& args) {
   std::vector<std::filesystem::path> inputs = {args.log};
+  if (!args.gyro_log.empty()) inputs.emplace_back(args.gyro_log);
   if (!args.intervals_csv.empty()) inputs.emplace_back(args.intervals_csv);
   if (!args.positions_csv.empty()) inputs.emplace_back(args.positions_csv);
   return inputs;
@@ -304,22 +341,22 @@ void PrintCalibrationSummary(const CalibrationResult& r) {
 
 int CalibrateCommand(const CalibrateArgs& args) {
   InstallStopHandlers();
-  const CalibrationRequest request = RequestOf(args);
-  Validate(request);
+  CalibrationRequest request = RequestOf(args);
+  if (args.units) Validate(request);
+  std::optional<Activity> activity;
+  activity.emplace("reading the log '" + args.log + "'");
+  const LogInput input = ReadCalibrationLog(args, request);
   OutputFolder folder(CalibrationOutDir(args), CalibrationInputs(args));
   folder.Claim(CalibrationOutputNames());
   if (request.sensor == CalibrationSensor::kImu) {
-    return CalibrateImuCommand(args, request, folder);
+    return CalibrateImuCommand(args, request, input, folder);
   }
-  const std::string columns = args.columns.empty() ? "0,1,2,3" : args.columns;
-  std::optional<Activity> activity;
-  activity.emplace("reading the log '" + args.log + "' (--columns " + columns + ")");
-  RecordedLog log = ReadRecordedLog(args.log, {columns});
-  const std::vector<Glitch> glitches = DropGlitches(log);
+  const RecordedLog& log = input.log;
+  const std::string& columns = input.specs.front();
   activity.emplace("calibrating the log '" + args.log + "' (" +
                    std::to_string(log.t.size()) + " rows)");
   CalibrationResult result = CalibrateLog(log.t, log.series.front(), request, args.log);
-  AddGlitchNotes(glitches, result);
+  result.notes.insert(result.notes.end(), input.notes.begin(), input.notes.end());
   const std::filesystem::path& dir = folder.path();
   activity.emplace("writing the calibration to '" + dir.string() + "'");
   const CalibrationProvenance provenance{.log_path = log.path,

@@ -16,6 +16,7 @@
 #include "experiments/calibration/calibration_request.h"
 #include "experiments/calibration/log_calibration.h"
 #include "experiments/commands/cli.h"
+#include "experiments/commands/internal/log_input.h"
 #include "experiments/logs/glitches.h"
 #include "experiments/logs/recorded_log.h"
 #include "experiments/output/output_folder.h"
@@ -24,20 +25,24 @@ namespace mpcal::experiments {
 
 struct CalibrateArgs {
   std::string log;
-  // The flags that are fields of the request as given: --sensor, --method, --units,
+  // The flags that are fields of the request as given: --sensor, --method,
   // --nominal-unit, --gravity-mps2, the detector's, --threshold, --reject-outliers,
   // --weighting, --gyro-units, --gyro-nominal-unit, --gyro-bias.
   CalibrationRequest request;
   // The flags that become fields once read (by CalibrateCommand): 1 or 3 values,
-  // deg/s, files.
+  // deg/s, files, units the header may give.
   std::vector<double> nominal_scale;
   std::vector<double> gyro_nominal_scale;
   std::optional<double> turntable_rate_dps;
   std::string intervals_csv;
   std::string positions_csv;
   std::string out;      // required: no default folder inside the current one
-  std::string columns;  // default: the first four columns (imu: seven)
-  int trials = 2000;    // of the prediction; 0: none
+  std::string columns;  // default: by the header's units, else the first four (imu: 7)
+  std::optional<LogUnit> units;       // default: the header's (request.units once read)
+  std::string gyro_log;               // imu: the gyroscope's own file
+  std::string gyro_columns;           // its columns (default as for columns)
+  std::optional<TimeUnit> time_unit;  // default: the header's, else detected
+  int trials = 2000;                  // of the prediction; 0: none
   int threads = 1;
   std::string command_line;
 };
@@ -45,7 +50,8 @@ struct CalibrateArgs {
 CLI::App* AddCalibrateCommand(CLI::App& app, CalibrateArgs& args);
 // Returns the exit status; throws ConfigError for bad flags or an unreadable log
 // (exit 2) and CalibrationError when the log cannot be calibrated (exit 1), having
-// written nothing. The request is validated before the log is read.
+// written nothing. The request is validated before the log is read (with --units;
+// without, once its header has given the units).
 int CalibrateCommand(const CalibrateArgs& args);
 
 // The pieces the IMU's calibration (calibrate_imu_command.cc) shares with one
@@ -71,14 +77,17 @@ std::optional<CalibrationPrediction> WriteCalibrationStudy(
     const std::filesystem::path& dir, const std::vector<double>& t,
     std::span<const Eigen::Vector3d> readings, const CalibrationResult& result,
     const CalibrateArgs& args, std::optional<Activity>& activity);
-// The glitches dropped from the log (logs/glitches.h), as notes of the result.
-void AddGlitchNotes(const std::vector<Glitch>& glitches, CalibrationResult& result);
+// The log of the request's sensors (commands/internal/log_input.h), and the request
+// with the units its header declares where no flag gives them (--units, and for an
+// imu --gyro-units), validated. Throws ConfigError: the reader's, the units neither
+// given nor declared, Validate's.
+LogInput ReadCalibrationLog(const CalibrateArgs& args, CalibrationRequest& request);
 // The parameters with their reported standard deviations, in the log's units (on
 // stdout), after the notes of what the log contradicted (on stderr).
 void PrintCalibrationSummary(const CalibrationResult& result);
 // `calibrate --sensor imu`, for the validated request of args, into the folder
 // (locked, its names claimed).
 int CalibrateImuCommand(const CalibrateArgs& args, const CalibrationRequest& request,
-                        OutputFolder& folder);
+                        const LogInput& input, OutputFolder& folder);
 
 }  // namespace mpcal::experiments

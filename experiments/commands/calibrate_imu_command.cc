@@ -3,7 +3,6 @@
 
 #include <iostream>
 #include <optional>
-#include <sstream>
 
 #include "estimators/base/activity.h"
 #include "estimators/base/atomic_files.h"
@@ -15,30 +14,12 @@
 #include "experiments/calibration/imu_calibration.h"
 #include "experiments/commands/calibrate_command.h"
 #include "experiments/commands/calibration_study.h"
-#include "experiments/logs/glitches.h"
 #include "experiments/output/build_info.h"
 #include "experiments/output/output_folder.h"
 #include "experiments/studies/point_runner.h"
 
 namespace mpcal::experiments {
 namespace {
-
-constexpr char kImuColumns[] = "0,1,2,3,4,5,6";
-
-// "t,ax,ay,az,gx,gy,gz" -> the accelerometer's "t,ax,ay,az" and the gyroscope's
-// "t,gx,gy,gz".
-std::pair<std::string, std::string> SplitImuColumns(const std::string& spec) {
-  std::vector<std::string> entries;
-  std::stringstream in(spec);
-  for (std::string entry; std::getline(in, entry, ',');) entries.push_back(entry);
-  if (entries.size() != 7 || spec.back() == ',') {
-    throw ConfigError("--columns '" + spec +
-                      "': --sensor imu takes the time and six axes, accelerometer "
-                      "first (t,ax,ay,az,gx,gy,gz)");
-  }
-  return {entries[0] + "," + entries[1] + "," + entries[2] + "," + entries[3],
-          entries[0] + "," + entries[4] + "," + entries[5] + "," + entries[6]};
-}
 
 void PrintGyroscopeSummary(const GyroCalibrationResult& g) {
   const LogScale& scale = g.scale;
@@ -58,18 +39,17 @@ void PrintGyroscopeSummary(const GyroCalibrationResult& g) {
 }  // namespace
 
 int CalibrateImuCommand(const CalibrateArgs& args, const CalibrationRequest& request,
-                        OutputFolder& folder) {
-  const std::string columns = args.columns.empty() ? kImuColumns : args.columns;
-  const auto [accel_columns, gyro_columns] = SplitImuColumns(columns);
+                        const LogInput& input, OutputFolder& folder) {
+  const RecordedLog& log = input.log;
+  const std::string& accel_columns = input.specs[0];
+  const std::string& gyro_columns = input.specs[1];
   std::optional<Activity> activity;
-  activity.emplace("reading the log '" + args.log + "' (--columns " + columns + ")");
-  RecordedLog log = ReadRecordedLog(args.log, {accel_columns, gyro_columns});
-  const std::vector<Glitch> glitches = DropGlitches(log);
   activity.emplace("calibrating the log '" + args.log + "' (" +
                    std::to_string(log.t.size()) + " rows)");
   ImuCalibrationResult result =
       CalibrateImuLog(log.t, log.series[0], log.series[1], request, args.log);
-  AddGlitchNotes(glitches, result.accelerometer);
+  std::vector<std::string>& notes = result.accelerometer.notes;
+  notes.insert(notes.end(), input.notes.begin(), input.notes.end());
   const std::filesystem::path& dir = folder.path();
   activity.emplace("writing the calibration to '" + dir.string() + "'");
   const CalibrationProvenance provenance{.log_path = log.path,

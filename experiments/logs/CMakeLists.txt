@@ -4,9 +4,11 @@
 add_library(mpcal_logs
   allan.cc
   glitches.cc
+  log_alignment.cc
   log_text.cc
   recorded_log.cc
   static_intervals.cc
+  time_unit.cc
   user_intervals.cc
 )
 add_library(mpcal::logs ALIAS mpcal_logs)

@@ -224,7 +224,124 @@ std::size_t LineEnds(std::string_view text) {
 }
 
 bool IsHeader(const std::vector<std::string_view>& fields) {
-  return std::all_of(fields.begin(), fields.end(), log_text::IsName);
+  log_text::HeaderField parsed;
+  return std::all_of(fields.begin(), fields.end(), [&](std::string_view f) {
+    return log_text::ParseHeaderField(f, parsed);
+  });
+}
+
+void AssignHeader(const std::vector<std::string_view>& fields, int line, bool in_comment,
+                  LogHeader& header) {
+  log_text::HeaderField parsed;
+  for (const std::string_view f : fields) {
+    log_text::ParseHeaderField(f, parsed);
+    header.names.emplace_back(parsed.name);
+    header.units.emplace_back(parsed.unit);
+  }
+  header.in_comment = in_comment;
+  header.line = line;
+}
+
+// A comment just before the first row that is its header (EuRoC, Kalibr): as many
+// header fields as the row, one at least with a unit (a comment of plain words is
+// a comment).
+bool IsCommentHeader(const DataLine& comment, char separator, std::size_t width,
+                     std::vector<std::string_view>& fields) {
+  if (comment.text.empty()) return false;
+  log_text::SplitFields(comment.text, fields, separator);
+  log_text::HeaderField parsed;
+  return fields.size() == width && IsHeader(fields) &&
+         std::any_of(fields.begin(), fields.end(), [&](std::string_view f) {
+           return log_text::ParseHeaderField(f, parsed) && !parsed.unit.empty();
+         });
+}
+
+// The lines that set a log's layout: its separator, its header (a line, a comment
+// or none) and the number of fields of a row, with `row` and `fields` left at the
+// first data row.
+struct Layout {
+  char separator = ',';
+  LogHeader header;
+  int line = 0;  // the line that sets the number of fields
+  std::size_t width = 0;
+};
+
+Layout ReadLayout(log_text::LineReader& lines, const std::string& source, DataLine& row,
+                  std::vector<std::string_view>& fields) {
+  if (!lines.Next(row, source)) {
+    Fail(source, std::max(lines.last_line(), 1), "the log has no data rows");
+  }
+  Layout layout;
+  layout.separator = log_text::SeparatorOf(row);
+  log_text::CheckSeparatorUse(row, layout.separator, source);
+  log_text::SplitFields(row.text, fields, layout.separator);
+  layout.line = row.number;
+  layout.width = fields.size();
+  log_text::CheckSeparator(row, fields, source);
+  if (IsHeader(fields)) {
+    AssignHeader(fields, row.number, false, layout.header);
+    if (!lines.Next(row, source)) {
+      Fail(source, layout.line, "the log has a header line but no data rows");
+    }
+    log_text::CheckSeparatorUse(row, layout.separator, source);
+    log_text::SplitFields(row.text, fields, layout.separator);
+    return layout;
+  }
+  const DataLine comment = lines.comment_before();
+  std::vector<std::string_view> names;
+  if (IsCommentHeader(comment, layout.separator, layout.width, names)) {
+    AssignHeader(names, comment.number, true, layout.header);
+  }
+  return layout;
+}
+
+// The median of t[k+1] - t[k] (at least 2 rows).
+double MedianPeriod(const std::vector<double>& t) {
+  std::vector<double> dt(t.size() - 1);
+  for (std::size_t k = 1; k < t.size(); ++k) dt[k - 1] = t[k] - t[k - 1];
+  const auto middle = dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2);
+  std::nth_element(dt.begin(), middle, dt.end());
+  return *middle;
+}
+
+// The time unit given, or the header's of the time column; ConfigError naming the
+// column when its unit is none of time.
+std::optional<LogTimeUnit> DeclaredTimeUnit(const RecordedLog& log,
+                                            std::optional<TimeUnit> given,
+                                            const std::string& source, int line) {
+  if (given) return LogTimeUnit{.unit = *given, .origin = TimeUnitOrigin::kGiven};
+  const auto column = static_cast<std::size_t>(log.columns.front().time);
+  if (log.units.empty() || log.units[column].empty()) return std::nullopt;
+  if (const std::optional<TimeUnit> unit = TimeUnitNamed(log.units[column])) {
+    return LogTimeUnit{.unit = *unit, .origin = TimeUnitOrigin::kHeader};
+  }
+  Fail(source, line,
+       "the time " + ColumnName(static_cast<int>(column), log.header) + " has the unit " +
+           Quoted(log.units[column]) +
+           " in the header, not one of time (s, ms, us, ns); give --time-unit, or the "
+           "columns with --columns");
+}
+
+// The times as read, in the log's unit, to seconds; ConfigError when two become one
+// (timestamps closer than a double resolves at their size).
+void ConvertTime(RecordedLog& log, std::optional<TimeUnit> given,
+                 const std::string& source, int layout_line) {
+  const std::optional<LogTimeUnit> declared =
+      DeclaredTimeUnit(log, given, source, layout_line);
+  log.time_unit = declared.value_or(LogTimeUnit{});
+  if (log.t.size() >= 2) {
+    log.time_unit = ResolveTimeUnit(MedianPeriod(log.t), declared, source);
+  }
+  const double f = SecondsPerUnit(log.time_unit.unit);
+  if (f == 1.0) return;
+  for (std::size_t k = 0; k < log.t.size(); ++k) {
+    log.t[k] *= f;
+    if (k > 0 && !(log.t[k] > log.t[k - 1])) {
+      Fail(source, log.line[k],
+           "its time and that of line " + std::to_string(log.line[k - 1]) +
+               " are the same number of seconds (as a double)");
+    }
+  }
 }
 
 // The first row, on the line that set the layout when there is no header: where it
@@ -254,7 +371,8 @@ void ReadFirstRow(RowReader& reader, const DataLine& row,
 }  // namespace
 
 RecordedLog ParseRecordedLog(std::string_view text, const std::string& source,
-                             const std::vector<std::string>& column_specs) {
+                             const std::vector<std::string>& column_specs,
+                             std::optional<TimeUnit> time_unit) {
   CheckText(text, kLogTextLimits, source, "log");
   RecordedLog log;
   log.path = source;
@@ -264,37 +382,41 @@ RecordedLog ParseRecordedLog(std::string_view text, const std::string& source,
   log_text::LineReader lines(text);
   DataLine row;
   std::vector<std::string_view> fields;
-  if (!lines.Next(row, source)) {
-    Fail(source, std::max(lines.last_line(), 1), "the log has no data rows");
-  }
-  log_text::SplitFields(row.text, fields);
-  const int layout_line = row.number;
-  const std::size_t width = fields.size();
-  log_text::CheckSeparator(row, fields, source);
-  if (IsHeader(fields)) {
-    log.header.assign(fields.begin(), fields.end());
-    if (!lines.Next(row, source)) {
-      Fail(source, layout_line, "the log has a header line but no data rows");
-    }
-    log_text::SplitFields(row.text, fields);
-  }
-  log.columns = ResolveSpecs(column_specs, log.header, width, source, layout_line);
+  Layout layout = ReadLayout(lines, source, row, fields);
+  log.header = std::move(layout.header.names);
+  log.units = std::move(layout.header.units);
+  log.header_in_comment = layout.header.in_comment;
+  log.separator = layout.separator;
+  const int columns_line = layout.header.line ? layout.header.line : layout.line;
+  log.columns =
+      ResolveSpecs(column_specs, log.header, layout.width, source, columns_line);
   log.t.reserve(rows + 1);
   log.line.reserve(rows + 1);
   log.series.assign(log.columns.size(), {});
   for (auto& series : log.series) series.reserve(rows + 1);
-  RowReader reader(log, source, layout_line, width);
+  RowReader reader(log, source, columns_line, layout.width);
   ReadFirstRow(reader, row, fields, log.header.empty());
   while (lines.Next(row, source)) {
-    log_text::SplitFields(row.text, fields);
+    log_text::CheckSeparatorUse(row, log.separator, source);
+    log_text::SplitFields(row.text, fields, log.separator);
     reader.Read(row, fields);
   }
+  ConvertTime(log, time_unit, source, columns_line);
   return log;
 }
 
+LogHeader ParseLogHeader(std::string_view text, const std::string& source) {
+  CheckText(text, kLogTextLimits, source, "log");
+  log_text::LineReader lines(text);
+  DataLine row;
+  std::vector<std::string_view> fields;
+  return ReadLayout(lines, source, row, fields).header;
+}
+
 RecordedLog ReadRecordedLog(const std::filesystem::path& path,
-                            const std::vector<std::string>& column_specs) {
-  return ParseRecordedLog(ReadLogText(path), path.string(), column_specs);
+                            const std::vector<std::string>& column_specs,
+                            std::optional<TimeUnit> time_unit) {
+  return ParseRecordedLog(ReadLogText(path), path.string(), column_specs, time_unit);
 }
 
 std::string ReadLogText(const std::filesystem::path& path) {

@@ -1,15 +1,19 @@
 #pragma once
-// A recorded sensor log as text: one row per sample, a time column [s] and the
-// sensor's three axes as written (counts, or whatever the logger wrote: no unit
-// conversion here).
+// A recorded sensor log as text: one row per sample, a time column and the sensor's
+// three axes as written (counts, or whatever the logger wrote: no unit conversion of
+// the axes here; the time is converted to seconds, time_unit.h).
 //
-// The text (experiments/logs/log_text.h): comma- or whitespace-separated fields, '#'
-// comments, LF, CRLF or CR, blank lines skipped. An optional header line of column names:
-// the first line with data, when every field is a name [A-Za-z_][A-Za-z0-9_]*. Every
-// row has as many fields as the first (the header, if there is one). The columns a
-// spec selects must hold decimal numbers (log_text::ParseDecimal: finite, no hex, no
-// inf or nan, within the range of a double); the others are counted, not read. Time
-// increases strictly from row to row.
+// The text (experiments/logs/log_text.h): comma-, semicolon- or whitespace-separated
+// fields (one separator a file), '#' comments, LF, CRLF or CR, blank lines skipped.
+// An optional header line of column names: the first line with data, when every field
+// is a name [A-Za-z_][A-Za-z0-9_]*, quoted or not, each with an optional unit in
+// brackets ("ax [m s^-2]"); or, as EuRoC and Kalibr write it, the comment line just
+// before the first row ("#timestamp [ns],w_RS_S_x [rad s^-1],..."), when it has as
+// many such fields as the row and at least one of them a unit. Every row has as many
+// fields as the first (the header, if there is one). The columns a spec selects must
+// hold decimal numbers (log_text::ParseDecimal: finite, no hex, no inf or nan, within
+// the range of a double; a decimal point, not a comma); the others are counted, not
+// read. Time increases strictly from row to row.
 //
 // A column spec "t,x,y,z" names the time column and three axes, each a 0-based column
 // index or a header name: "0,1,2,3", "0,4,5,6", "time,gx,gy,gz". Several specs read
@@ -21,11 +25,13 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "estimators/base/text_file.h"
+#include "experiments/logs/time_unit.h"
 
 namespace mpcal::experiments {
 
@@ -54,13 +60,25 @@ struct LogColumns {
   std::array<int, 3> axes{1, 2, 3};
 };
 
+// A log's header: the column names and, beside each, its unit ("" when none given).
+struct LogHeader {
+  std::vector<std::string> names;  // empty without a header line
+  std::vector<std::string> units;  // one per name
+  bool in_comment = false;         // written as a comment (EuRoC, Kalibr)
+  int line = 0;                    // the file line of the header (0: none)
+};
+
 struct RecordedLog {
   std::string path;  // as given (the `source` of ParseRecordedLog)
   std::uintmax_t bytes = 0;
   std::string sha256;               // of the whole file, 64 lowercase hex digits
   std::vector<std::string> header;  // empty without a header line
+  std::vector<std::string> units;   // the header's unit of each column ("" none)
+  bool header_in_comment = false;   // the header is a comment line
+  char separator = ',';             // ',' (or blanks) or ';'
+  LogTimeUnit time_unit;            // of the time column as written
   std::vector<LogColumns> columns;  // one per column spec, resolved
-  std::vector<double> t;            // [s], strictly increasing
+  std::vector<double> t;            // [s] (converted), strictly increasing
   std::vector<std::vector<Eigen::Vector3d>> series;  // one per column spec, as written
   std::vector<int> line;  // the file line of each row, for messages
 };
@@ -68,7 +86,8 @@ struct RecordedLog {
 // Reads the whole file and parses it (ParseRecordedLog). No specs: one, the default.
 // Throws ConfigError: the file cannot be read, or ParseRecordedLog's errors.
 RecordedLog ReadRecordedLog(const std::filesystem::path& path,
-                            const std::vector<std::string>& column_specs);
+                            const std::vector<std::string>& column_specs,
+                            std::optional<TimeUnit> time_unit = std::nullopt);
 
 // The same from memory; `source` names the text in messages and in `path`. Throws
 // ConfigError "<source>: ..." for text beyond kLogTextLimits or with a NUL byte, and
@@ -81,8 +100,17 @@ RecordedLog ReadRecordedLog(const std::filesystem::path& path,
 // header, there twice or without a header, a column named twice; specs with other
 // time columns, or sharing an axis, naming both); a selected field
 // that is not a decimal number, not finite or out of range; time that goes backwards;
-// a duplicate timestamp.
+// a duplicate timestamp; a ',' in a ';' file (a decimal comma) or a ';' in another;
+// a time unit that is not one (a header's unit of the time column) or a median period
+// that is no plausible rate in it (time_unit.h). The time unit: `time_unit` (given),
+// the header's, or detected.
 RecordedLog ParseRecordedLog(std::string_view text, const std::string& source,
-                             const std::vector<std::string>& column_specs);
+                             const std::vector<std::string>& column_specs,
+                             std::optional<TimeUnit> time_unit = std::nullopt);
+
+// The header of a log's text alone (its first lines), to choose columns by name or
+// unit before the rows are read: empty names when it has none. Throws what
+// ParseRecordedLog throws for those lines.
+LogHeader ParseLogHeader(std::string_view text, const std::string& source);
 
 }  // namespace mpcal::experiments

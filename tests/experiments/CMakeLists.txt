@@ -56,6 +56,8 @@ mpcal_add_test(logs_tests
   SOURCES
     logs/allan_test.cc
     logs/positions_intervals_csv_fuzz_inputs_test.cc
+    logs/log_alignment_test.cc
+    logs/recorded_log_formats_test.cc
     logs/recorded_log_fuzz_inputs_test.cc
     logs/recorded_log_test.cc
     logs/static_intervals_test.cc

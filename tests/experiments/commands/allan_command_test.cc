@@ -172,29 +172,77 @@ TEST(Allan, ReadsARecordedLog) {
   EXPECT_NE(csv.find("x,1,0.01,0.707106781"), std::string::npos) << csv;
 }
 
-// A time column that is not uniform (0, 0.01, 0.05, 0.06: the step is 0.02 on
-// average, the second sample is off by half of it) is refused, naming the sample;
-// a cell that is not a number is refused naming the file's line.
-TEST(Allan, RejectsANonUniformTimeColumnAndANonNumberNamingWhere) {
+// A time column with a missing sample (0, 0.01, 0.05, 0.06, 0.07: a step of four
+// median periods) is refused, naming the line after it; the reader's own errors (a
+// cell that is not a number, a row short of a field) name the file's line, as
+// calibrate's do; fewer than 4 rows are refused.
+TEST(Allan, RejectsAGapAndANonNumberNamingWhere) {
   const TempDir dir = FreshTempDir("ps_allan_bad");
   const fs::path uneven = dir / "uneven.csv";
-  WriteLog(uneven, "0,1,1,1\n0.01,1,1,1\n0.05,1,1,1\n0.06,1,1,1\n");
-  EXPECT_NE(ErrorOf(uneven, dir)
-                .find(uneven.string() + ": sample 2 breaks the uniform sampling"),
-            std::string::npos);
+  WriteLog(uneven, "0,1,1,1\n0.01,1,1,1\n0.05,1,1,1\n0.06,1,1,1\n0.07,1,1,1\n");
+  EXPECT_NE(
+      ErrorOf(uneven, dir).find(uneven.string() + ":4: a step of 0.04 s after line 3"),
+      std::string::npos);
   const fs::path word = dir / "word.csv";
   WriteLog(word, "0,1,1,1\n0.01,1,1,1\n0.02,1,abc,1\n0.03,1,1,1\n0.04,1,1,1\n");
-  EXPECT_NE(ErrorOf(word, dir).find(word.string() +
-                                    ":4: expected four finite numbers time,x,y,z"),
+  EXPECT_NE(ErrorOf(word, dir).find(word.string() + ":4: column 2 (y): 'abc'"),
             std::string::npos);
   const fs::path missing = dir / "missing.csv";
   WriteLog(missing, "0,1,1,1\n0.01,1,1\n");
-  EXPECT_NE(ErrorOf(missing, dir).find(missing.string() + ":3: expected four"),
+  EXPECT_NE(ErrorOf(missing, dir).find(missing.string() + ":3: expected 4 fields"),
             std::string::npos);
   const fs::path short_log = dir / "short.csv";
   WriteLog(short_log, "0,1,1,1\n0.01,1,1,1\n0.02,1,1,1\n");
-  EXPECT_NE(ErrorOf(short_log, dir).find("needs at least 4 samples"), std::string::npos);
+  EXPECT_NE(ErrorOf(short_log, dir).find("3 rows; the Allan deviation needs 4 at least"),
+            std::string::npos);
   EXPECT_FALSE(fs::exists(dir / "allan.csv"));
+}
+
+// Timestamp jitter of +-10 % (a lab logger's) is no gap: the rows are taken at the
+// mean rate, (N - 1) / (t_last - t_first).
+TEST(Allan, JitteredTimestampsAreTakenAtTheirMeanRate) {
+  const TempDir dir = FreshTempDir("ps_allan_jitter");
+  std::ostringstream rows;
+  for (int k = 0; k < 65; ++k) {
+    const double jitter = k == 0 || k == 64 ? 0.0 : (k % 3 - 1) * 0.001;
+    rows << k * 0.01 + jitter << ",1,2,3\n";
+  }
+  WriteLog(dir / "log.csv", rows.str());
+  AllanArgs args;
+  args.recorded_csv = dir / "log.csv";
+  args.out_dir = dir;
+  const std::string text = RunAllan(std::nullopt, args);
+  EXPECT_NE(text.find("65 samples at 100 Hz"), std::string::npos) << text;
+}
+
+// A log without a header keeps its first row: every sample is in the deviation
+// (N - 2m + 1 terms at m = 1: N - 1), also for the other separators and time units
+// the reader takes (';', tabs, ms).
+TEST(Allan, AHeaderlessLogKeepsEverySample) {
+  const TempDir dir = FreshTempDir("ps_allan_headerless");
+  fs::create_directories(dir.path());
+  const std::vector<std::pair<std::string, std::string>> forms = {
+      {",", "0.01"}, {";", "0.01"}, {"\t", "0.01"}, {",", "10"}};
+  for (const auto& [separator, step] : forms) {
+    std::ostringstream rows;
+    for (int k = 0; k < 40; ++k) {
+      rows << k * std::stod(step) << separator << (k % 2) << separator << k % 3
+           << separator << 1.5 << "\n";
+    }
+    std::ofstream(dir / "log.csv") << rows.str();
+    AllanArgs args;
+    args.recorded_csv = dir / "log.csv";
+    args.out_dir = dir;
+    const std::string text = RunAllan(std::nullopt, args);
+    EXPECT_NE(text.find("40 samples at 100 Hz"), std::string::npos)
+        << separator << " " << step << ": " << text;
+    const std::vector<std::string> lines = Lines(ReadFile(dir / "allan.csv"));
+    ASSERT_GT(lines.size(), 1u);
+    EXPECT_EQ(CsvCells(lines[1])[0], "x");
+    EXPECT_EQ(CsvCells(lines[1])[1], "1");
+    // x alternates 0, 1: avar(1) = (1/2) <(dy)^2> = 1/2 over every pair, 39 of them.
+    EXPECT_EQ(CsvCells(lines[1])[3], "0.707106781") << lines[1];
+  }
 }
 
 TEST(Allan, NeedsAStudyOrALog) {

@@ -36,7 +36,7 @@ TEST(ApplyCommand, CorrectsTheCalibrationsColumnsOnly) {
   CalibrateArgs c;
   c.log = (dir / "imu.csv").string();
   c.request.sensor = CalibrationSensor::kGyroscope;
-  c.request.units = LogUnit::kCounts;
+  c.units = LogUnit::kCounts;
   c.nominal_scale = {100.0};
   c.request.nominal_unit = LogUnit::kDps;
   c.columns = "0,4,5,6";
@@ -44,8 +44,12 @@ TEST(ApplyCommand, CorrectsTheCalibrationsColumnsOnly) {
   c.out = (dir / "cal").string();
   c.trials = 0;
   ASSERT_EQ(CalibrateCommand(c), kExitOk);
-  ApplyArgs a{(dir / "cal/calibration.json").string(), c.log,
-              (dir / "applied.csv").string(), "", "mpcal apply"};
+  ApplyArgs a{(dir / "cal/calibration.json").string(),
+              c.log,
+              (dir / "applied.csv").string(),
+              "",
+              "mpcal apply",
+              {}};
   ASSERT_EQ(ApplyCommand(a), kExitOk);
   const std::vector<std::string> in = DataLines(files.log);
   const std::vector<std::string> out = DataLines(ReadFile(dir / "applied.csv"));
@@ -67,8 +71,12 @@ TEST(ApplyCommand, ACalibrationThatIsNotOneWritesNothing) {
   fs::create_directories(dir.path());
   WriteFileAtomically(dir / "cal.json", "{\"format\": \"something else\"}");
   WriteFileAtomically(dir / "log.csv", "t,x,y,z\n0,1,2,3\n");
-  ApplyArgs a{(dir / "cal.json").string(), (dir / "log.csv").string(),
-              (dir / "out.csv").string(), "", "mpcal apply"};
+  ApplyArgs a{(dir / "cal.json").string(),
+              (dir / "log.csv").string(),
+              (dir / "out.csv").string(),
+              "",
+              "mpcal apply",
+              {}};
   try {
     ApplyCommand(a);
     ADD_FAILURE() << "accepted";
@@ -89,7 +97,7 @@ TEST(ApplyCommand, BinaryInputsAreRefusedWhileRead) {
   if (fs::exists("/dev/zero"))
     inputs.emplace_back("/dev/zero", (dir / "log.csv").string());
   for (const auto& [calibration, log] : inputs) {
-    ApplyArgs a{calibration, log, (dir / "out.csv").string(), "", "mpcal apply"};
+    ApplyArgs a{calibration, log, (dir / "out.csv").string(), "", "mpcal apply", {}};
     try {
       ApplyCommand(a);
       ADD_FAILURE() << "accepted " << calibration;

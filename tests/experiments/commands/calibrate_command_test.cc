@@ -50,7 +50,7 @@ CalibrateArgs CountsArgs(const fs::path& log, const fs::path& out) {
   CalibrateArgs a;
   a.log = log.string();
   a.request.sensor = CalibrationSensor::kAccelerometer;
-  a.request.units = LogUnit::kCounts;
+  a.units = LogUnit::kCounts;
   a.nominal_scale = {300.0};
   a.out = out.string();
   a.trials = 0;
@@ -172,10 +172,10 @@ TEST(CalibrateCommand, BadFlagsNameTheFlagAndWriteNothing) {
   const fs::path log = dir / "log.csv";
   WriteFileAtomically(log, LogWithRow("0.02,32768,32769,35711"));
   CalibrateArgs args = CountsArgs(log, dir / "out");
-  args.request.units = LogUnit::kDps;
+  args.units = LogUnit::kDps;
   ExpectConfigError(args, {"--units dps", "not a unit of the accelerometer"});
   args = CountsArgs(log, dir / "out");
-  args.request.units = LogUnit::kMps2;
+  args.units = LogUnit::kMps2;
   ExpectConfigError(args, {"--units mps2", "--nominal-scale is for a log in counts"});
   args = CountsArgs(log, dir / "out");
   args.request.method = CalibrationMethod::kMspm;
@@ -207,7 +207,7 @@ TEST(CalibrateCommand, AnUnknownUnitIsAParseError) {
     CalibrateArgs args;
     AddCalibrateCommand(app, args);
     EXPECT_NO_THROW(app.parse(line + " --units counts", false));
-    EXPECT_EQ(args.request.units, LogUnit::kCounts);
+    EXPECT_EQ(args.units, LogUnit::kCounts);
   }
   for (const std::string value : {"furlongs", "0"}) {
     CLI::App app;
@@ -233,11 +233,12 @@ TEST(CalibrateCommand, FlagsParseToTheirEnumsAndTheHelpListsTheNames) {
   app.parse("calibrate " + log.string() +
                 " --sensor imu --units mg --method mpm --nominal-unit g "
                 "--weighting full --gyro-units rps --gyro-nominal-unit rps "
-                "--gyro-bias joint --out /tmp/unused",
+                "--gyro-bias joint --time-unit us --out /tmp/unused",
             false);
   const CalibrationRequest& q = args.request;
   EXPECT_EQ(q.sensor, CalibrationSensor::kImu);
-  EXPECT_EQ(q.units, LogUnit::kMg);
+  EXPECT_EQ(args.units, LogUnit::kMg);
+  EXPECT_EQ(args.time_unit, TimeUnit::kMicroseconds);
   EXPECT_EQ(q.method, CalibrationMethod::kMpm);
   EXPECT_EQ(q.nominal_unit, LogUnit::kG);
   EXPECT_EQ(q.weighting, FitWeighting::kFull);
@@ -253,11 +254,12 @@ TEST(CalibrateCommand, FlagsParseToTheirEnumsAndTheHelpListsTheNames) {
   EXPECT_FALSE(defaults.request.method.has_value());
   EXPECT_EQ(defaults.request.weighting, FitWeighting::kDiagonal);
   EXPECT_EQ(defaults.request.gyro_bias, estimators::GyroBiasPoses::kFirst);
+  EXPECT_FALSE(defaults.time_unit.has_value());
   const std::string help = calibrate->help();
   for (const std::string names :
        {"{accelerometer,gyroscope,imu}", "{counts,mps2,g,mg,dps,rps}",
         "{mpm,mmpm,mspm,spm}", "{mps2,g,mg,dps,rps}", "{diagonal,full}",
-        "{counts,dps,rps}", "{dps,rps}", "{first,joint}"}) {
+        "{counts,dps,rps}", "{dps,rps}", "{first,joint}", "{s,ms,us,ns}"}) {
     EXPECT_NE(help.find(names), std::string::npos) << names << " in\n" << help;
   }
 }
@@ -327,7 +329,7 @@ TEST(CalibrateCommand, ImuRecoversTheGyroscopeWithoutATurntable) {
   CalibrateArgs args =
       CountsArgs(WriteSimulatedLog(dir.path(), NoiseFreeImuStudy()), dir.path() / "out");
   args.request.sensor = CalibrationSensor::kImu;
-  args.request.units = LogUnit::kMps2;
+  args.units = LogUnit::kMps2;
   args.nominal_scale.clear();
   args.request.gyro_units = LogUnit::kDps;
   args.request.detection.init_static_s = 6.0;

@@ -42,7 +42,7 @@ CalibrateArgs Args(const fs::path& log, const fs::path& out) {
   CalibrateArgs a;
   a.log = log.string();
   a.request.sensor = CalibrationSensor::kAccelerometer;
-  a.request.units = LogUnit::kCounts;
+  a.units = LogUnit::kCounts;
   a.nominal_scale = {300.0};
   a.out = out.string();
   a.trials = 0;

@@ -256,17 +256,13 @@ TEST(RecordedLog, CrOnlyAndMixedLineEndsAreRead) {
   EXPECT_EQ(mixed.line, (std::vector<int>{2, 3, 4, 5}));
 }
 
-// Another separator, on the first line: the one the file seems to use is named, and
-// those read (a header and a data row alike; '|' as ';').
+// A separator the reader does not take ('|'), on the first line: the one the file
+// seems to use is named ( ';' is one it takes: recorded_log_formats_test.cc).
 TEST(RecordedLogErrors, AnotherSeparatorIsNamed) {
-  const std::vector<std::pair<std::string, char>> cases = {
-      {"t;x;y;z\n0;1;2;3\n", ';'}, {"0;1;2;3\n1;1;2;3\n", ';'}, {"0|1|2|3\n", '|'}};
-  for (const auto& [text, used] : cases) {
-    ExpectError(text, {}, 1,
-                std::string("the file seems to use '") + used +
-                    "' between fields; fields are separated by a comma or by spaces and "
-                    "tabs");
-  }
+  ExpectError("0|1|2|3\n", {}, 1,
+              "the file seems to use '|' between fields; fields are separated by a comma "
+              "or by spaces and tabs");
+  ExpectError("t|x|y|z\n0|1|2|3\n", {}, 1, "the file seems to use '|'");
 }
 
 // A header that is not one (a trailing or doubled comma, a name with '-') says so
