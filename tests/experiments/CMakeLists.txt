@@ -126,6 +126,7 @@ mpcal_add_test(commands_tests
     commands/allan_command_test.cc
     commands/apply_command_test.cc
     commands/calibrate_command_test.cc
+    commands/calibrate_formats_test.cc
     commands/calibrate_log_checks_test.cc
     commands/cli_test.cc
     commands/crlb_command_test.cc
