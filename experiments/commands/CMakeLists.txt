@@ -11,6 +11,7 @@ add_library(mpcal_commands
   design_command.cc
   fit_table_command.cc
   internal/log_input.cc
+  internal/noise_figures.cc
   merge_command.cc
   order_command.cc
   run_command.cc

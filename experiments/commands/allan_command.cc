@@ -13,9 +13,11 @@
 #include "estimators/base/number_text.h"
 #include "experiments/commands/internal/flag_choices.h"
 #include "experiments/commands/internal/log_input.h"
+#include "experiments/commands/internal/noise_figures.h"
 #include "experiments/config/parameter_labels.h"
 #include "experiments/config/study_yaml.h"
 #include "experiments/logs/allan.h"
+#include "experiments/logs/allan_fit.h"
 #include "experiments/logs/recorded_log.h"
 #include "experiments/output/output_folder.h"
 #include "experiments/output/summary.h"
@@ -33,7 +35,14 @@ struct Source {
   std::vector<Series> axes;
   double sample_rate_hz = 0.0;
   std::string unit;
+  LogSensor sensor = LogSensor::kAccelerometer;
+  double si_per_unit = 0.0;  // 0: the unit is not known (imu.yaml needs SI)
 };
+
+LogSensor LogSensorOf(sim::SensorKind kind) {
+  return kind == sim::SensorKind::kGyroscope ? LogSensor::kGyroscope
+                                             : LogSensor::kAccelerometer;
+}
 
 const SensorStudyConfig& SensorOf(const StudyConfig& config, sim::SensorKind kind) {
   if (const SensorStudyConfig* s = FindSensor(config, kind)) return *s;
@@ -45,7 +54,11 @@ const SensorStudyConfig& SensorOf(const StudyConfig& config, sim::SensorKind kin
 Source Generate(const StudyConfig& config, const AllanArgs& args) {
   const SensorStudyConfig& sensor = SensorOf(config, args.sensor);
   const ParameterLabel bias = LabelOf(sensor.kind, estimators::kBiasX);
-  Source source{{}, config.sample_rate_hz, std::string(bias.unit)};
+  Source source{.axes = {},
+                .sample_rate_hz = config.sample_rate_hz,
+                .unit = std::string(bias.unit),
+                .sensor = LogSensorOf(sensor.kind),
+                .si_per_unit = 1.0 / bias.si_to_display};
   for (int axis = 0; axis < 3; ++axis) {
     Series s{std::string(1, "xyz"[axis]),
              std::vector<double>(static_cast<std::size_t>(args.samples))};
@@ -69,9 +82,7 @@ constexpr double kMaxStepPeriods = 1.5;
 // A recorded log (commands/internal/log_input.h), uniformly sampled: the rows are
 // taken at (N - 1) / (t_last - t_first), their timestamps' jitter ignored.
 Source ReadRecorded(const AllanArgs& args) {
-  const LogSensor sensor = args.sensor == sim::SensorKind::kGyroscope
-                               ? LogSensor::kGyroscope
-                               : LogSensor::kAccelerometer;
+  const LogSensor sensor = LogSensorOf(args.sensor);
   const LogInput input = ReadLogInput({.log = args.recorded_csv.string(),
                                        .columns = args.columns,
                                        .gyro_log = {},
@@ -98,7 +109,15 @@ Source ReadRecorded(const AllanArgs& args) {
                         "needs a uniformly sampled record (split the log there)");
     }
   }
-  Source source{{{"x", {}}, {"y", {}}, {"z", {}}}, 0.0, "as recorded"};
+  const std::optional<LogUnit> unit = UnitOf(input, 0, sensor, args.units, "--units");
+  Source source{.axes = {{"x", {}}, {"y", {}}, {"z", {}}},
+                .sample_rate_hz = 0.0,
+                .unit = unit ? std::string(LogUnitName(*unit)) : "as recorded",
+                .sensor = sensor,
+                .si_per_unit = 0.0};
+  if (unit && *unit != LogUnit::kCounts) {
+    source.si_per_unit = MakeLogScale(sensor, *unit, {}, {}).gain[0];
+  }
   for (const Eigen::Vector3d& reading : log.series.front()) {
     for (int a = 0; a < 3; ++a)
       source.axes[static_cast<std::size_t>(a)].y.push_back(reading[a]);
@@ -122,10 +141,14 @@ std::string RunAllan(const std::optional<StudyConfig>& config, const AllanArgs& 
   text << "overlapping Allan deviation (" << source.unit << "), 68 % intervals; "
        << source.axes.front().y.size() << " samples at " << source.sample_rate_hz
        << " Hz\n";
-  for (const Series& s : source.axes) {
+  std::array<AxisNoise, 3> noise;
+  for (std::size_t a = 0; a < source.axes.size(); ++a) {
+    const Series& s = source.axes[a];
     AllanOptions options;
     options.sample_rate_hz = source.sample_rate_hz;
     const std::vector<AllanPoint> points = OverlappingAllanDeviation(s.y, options);
+    noise[a] = {.axis = s.axis,
+                .fit = FitAllanNoise(points, static_cast<std::int64_t>(s.y.size()))};
     const AllanPoint* lowest = &points.front();
     for (const AllanPoint& p : points) {
       csv << s.axis << ',' << p.m << ',' << FormatNumber(p.tau_s) << ','
@@ -136,11 +159,22 @@ std::string RunAllan(const std::optional<StudyConfig>& config, const AllanArgs& 
     }
     text << "  axis " << s.axis << ": minimum " << FormatNumber(lowest->deviation) << " "
          << source.unit << " at tau = " << FormatNumber(lowest->tau_s) << " s ("
-         << lowest->m << " samples)\n";
+         << lowest->m << " samples); N = " << FormatNumber(noise[a].fit.white.value)
+         << " +- " << FormatNumber(noise[a].fit.white.sigma)
+         << ", K = " << FormatNumber(noise[a].fit.random_walk.value) << " +- "
+         << FormatNumber(noise[a].fit.random_walk.sigma) << "\n";
   }
   EnsureDirectory(args.out_dir);
   WriteFileAtomically(args.out_dir / "allan.csv", csv.str());
-  text << "wrote " << (args.out_dir / "allan.csv").string() << "\n";
+  WriteFileAtomically(args.out_dir / "noise.csv", NoiseCsv(noise, source.unit));
+  WriteFileAtomically(
+      args.out_dir / "imu.yaml",
+      source.si_per_unit > 0.0
+          ? KalibrImuYaml(noise, source.sensor, source.si_per_unit, source.sample_rate_hz,
+                          "made by: mpcal allan")
+          : "# the log's units are not known (no header units, no --units): imu.yaml "
+            "needs SI; give --units\n");
+  text << "wrote " << (args.out_dir / "allan.csv").string() << ", noise.csv, imu.yaml\n";
   return text.str();
 }
 
@@ -148,7 +182,9 @@ CLI::App* AddAllanCommand(CLI::App& app, AllanCommandArgs& args) {
   CLI::App* allan = app.add_subcommand(
       "allan",
       "overlapping Allan deviation, with intervals, of the noise a study file "
-      "generates (raw mode) or of a recorded log; writes allan.csv");
+      "generates (raw mode) or of a recorded log; writes allan.csv, the fitted "
+      "white noise N, bias instability B and rate random walk K with +-1 sigma "
+      "(noise.csv) and a Kalibr-style imu.yaml in SI");
   allan->add_option("CONFIG", args.config, "study file whose sensor noise is generated")
       ->check(CLI::ExistingFile);
   allan
@@ -161,6 +197,13 @@ CLI::App* AddAllanCommand(CLI::App& app, AllanCommandArgs& args) {
                     "--recorded: the time and three axes, indices or header names "
                     "(default: the --sensor's by the header's units, else 0,1,2,3)");
   AddTimeUnitOption(*allan, args.allan.time_unit);
+  WithChoices(allan->add_option("--units", args.allan.units,
+                                "--recorded: the log's units, for imu.yaml in SI: mps2, "
+                                "g, mg (accelerometer), dps, rps (gyroscope); default: "
+                                "the header's"),
+              NamedChoices({LogUnit::kMps2, LogUnit::kG, LogUnit::kMg, LogUnit::kDps,
+                            LogUnit::kRps},
+                           LogUnitName));
   WithChoices(
       allan->add_option("--sensor", args.allan.sensor, "accelerometer or gyroscope"),
       NamedChoices({sim::SensorKind::kAccelerometer, sim::SensorKind::kGyroscope},
@@ -184,7 +227,7 @@ int AllanCommand(AllanCommandArgs args) {
   if (config) inputs = StudyInputFiles(*config, args.config);
   if (!args.allan.recorded_csv.empty()) inputs.emplace_back(args.allan.recorded_csv);
   OutputFolder folder(args.allan.out_dir, std::move(inputs));
-  folder.Claim(std::vector<std::string>{"allan.csv"});
+  folder.Claim(std::vector<std::string>{"allan.csv", "noise.csv", "imu.yaml"});
   const Activity activity("computing the Allan deviation");
   std::cout << RunAllan(config, args.allan);
   folder.Commit();

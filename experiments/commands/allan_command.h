@@ -1,9 +1,11 @@
 #pragma once
 // `mpcal allan`: the overlapping Allan deviation, with confidence intervals, of a
 // stream generated from a study's noise model (raw mode, one axis at a time) or of
-// a recorded log (read as calibrate reads one: a time and three axes). Writes allan.csv
-// and returns the printable summary (the minimum of each axis: the averaging time beyond
-// which drift outweighs the averaged white noise).
+// a recorded log (read as calibrate reads one: a time and three axes). Writes
+// allan.csv, the fitted noise figures noise.csv and imu.yaml (logs/allan_fit.h,
+// commands/internal/noise_figures.h), and returns the printable summary (the minimum
+// of each axis: the averaging time beyond which drift outweighs the averaged white
+// noise; N and K).
 
 #include <CLI/CLI.hpp>
 #include <cstdint>
@@ -13,6 +15,7 @@
 #include <vector>
 
 #include "estimators/base/config_error.h"
+#include "experiments/calibration/log_units.h"
 #include "experiments/commands/cli.h"
 #include "experiments/config/study_config.h"
 #include "experiments/logs/time_unit.h"
@@ -24,6 +27,7 @@ struct AllanArgs {
   std::filesystem::path recorded_csv;  // empty: generate from the study's sensor
   std::string columns;                 // of recorded_csv (default: by unit, or 0,1,2,3)
   std::optional<TimeUnit> time_unit;   // of recorded_csv (default: header, detected)
+  std::optional<LogUnit> units;        // of recorded_csv (default: the header's)
   sim::SensorKind sensor = sim::SensorKind::kAccelerometer;
   std::int64_t samples = 1 << 20;
   std::uint64_t seed = 1;

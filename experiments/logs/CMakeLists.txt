@@ -3,6 +3,7 @@
 # truth (tests/link_sets_test.cmake checks what it links).
 add_library(mpcal_logs
   allan.cc
+  allan_fit.cc
   glitches.cc
   log_alignment.cc
   log_text.cc

@@ -54,6 +54,7 @@ mpcal_add_test(output_tests
 mpcal_add_test(logs_tests
   LIBS mpcal::logs mpcal::sim mpcal_experiments_test_files
   SOURCES
+    logs/allan_fit_test.cc
     logs/allan_test.cc
     logs/positions_intervals_csv_fuzz_inputs_test.cc
     logs/log_alignment_test.cc

@@ -135,6 +135,64 @@ TEST(Allan, GeneratedWhiteNoiseHasItsSigmaAndSlopeMinusOneHalf) {
   }
 }
 
+// imu.yaml of the generated white noise: accelerometer_noise_density is the largest
+// axis's N in SI, N = sigma / sqrt(fs) = 4.7 mg / 10 = 4.609e-3 m/s^2/sqrt(Hz),
+// within k of the fit's sigma (noise.csv: each axis's N, the EDF of 2^18 samples);
+// the walk is 0 or within k of its sigma (there is none); update_rate is fs.
+TEST(Allan, ImuYamlHoldsTheFittedNoiseInSi) {
+  const TempDir dir = FreshTempDir("ps_allan_imu_yaml");
+  AllanArgs args;
+  args.samples = 1 << 18;
+  args.seed = 5;
+  args.out_dir = dir;
+  RunAllan(WhiteNoiseStudy(), args);
+  const double n_si = 4.7e-3 * 9.80665 / std::sqrt(100.0);
+  const std::vector<std::string> lines = Lines(ReadFile(dir / "noise.csv"));
+  ASSERT_EQ(lines.size(), 10u);
+  EXPECT_EQ(lines[0], "axis,coefficient,value,sigma,unit");
+  double largest = 0.0, sigma = 0.0;
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    const std::vector<std::string> c = CsvCells(lines[i]);
+    if (c[1] == "white_noise_N") {
+      EXPECT_EQ(c[4], "mg*sqrt(s)");
+      EXPECT_NEAR(std::stod(c[2]), 0.47, kK * std::stod(c[3])) << lines[i];
+      if (std::stod(c[2]) > largest) largest = std::stod(c[2]), sigma = std::stod(c[3]);
+    }
+  }
+  const std::string yaml = ReadFile(dir / "imu.yaml");
+  const auto value_of = [&](const std::string& key) {
+    const std::size_t at = yaml.find(key + ": ");
+    EXPECT_NE(at, std::string::npos) << key << " in\n" << yaml;
+    return at == std::string::npos ? -1.0 : std::stod(yaml.substr(at + key.size() + 2));
+  };
+  EXPECT_NEAR(value_of("accelerometer_noise_density"), largest * 9.80665e-3, 1e-9);
+  EXPECT_NEAR(value_of("accelerometer_noise_density"), n_si, kK * sigma * 9.80665e-3);
+  EXPECT_GE(value_of("accelerometer_random_walk"), 0.0);
+  EXPECT_EQ(value_of("update_rate"), 100.0);
+  EXPECT_EQ(yaml.find("gyroscope_noise_density"), std::string::npos);
+}
+
+// A recorded log whose header gives no unit (and no --units) gets an imu.yaml that
+// says why it holds no keys, rather than numbers in an unknown unit.
+TEST(Allan, ImuYamlOfAUnitlessLogSaysWhy) {
+  const TempDir dir = FreshTempDir("ps_allan_unitless");
+  fs::create_directories(dir.path());
+  std::ostringstream rows;
+  for (int k = 0; k < 64; ++k) rows << k * 0.01 << ',' << k % 2 << ",0," << k % 3 << "\n";
+  std::ofstream(dir / "log.csv") << rows.str();
+  AllanArgs args;
+  args.recorded_csv = dir / "log.csv";
+  args.out_dir = dir;
+  RunAllan(std::nullopt, args);
+  const std::string yaml = ReadFile(dir / "imu.yaml");
+  EXPECT_NE(yaml.find("imu.yaml needs SI; give --units"), std::string::npos) << yaml;
+  EXPECT_EQ(yaml.find("noise_density"), std::string::npos);
+  args.units = LogUnit::kG;
+  RunAllan(std::nullopt, args);
+  EXPECT_NE(ReadFile(dir / "imu.yaml").find("accelerometer_noise_density: "),
+            std::string::npos);
+}
+
 void WriteLog(const fs::path& path, const std::string& rows) {
   fs::create_directories(path.parent_path());
   std::ofstream(path) << "time,x,y,z\n" << rows;
