@@ -70,7 +70,7 @@ RecordedLog ReadOne(const std::string& path, const std::string& columns,
   if (log.time_unit.origin != TimeUnitOrigin::kGiven &&
       log.time_unit.unit != TimeUnit::kSeconds) {
     notes.push_back(path + ": the time column is read in " + TimeUnitText(log.time_unit) +
-                    "; --time-unit says otherwise");
+                    "; give --time-unit if it is not");
   }
   if (drop_glitches) {
     const std::string prefix = flags.gyro_log.empty() ? "" : path + ": ";
