@@ -1,5 +1,7 @@
 #include "experiments/commands/allan_command.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <iostream>
 #include <sstream>
@@ -8,10 +10,14 @@
 #include "estimators/base/activity.h"
 #include "estimators/base/atomic_files.h"
 #include "estimators/base/config_error.h"
+#include "estimators/base/number_text.h"
 #include "experiments/commands/internal/flag_choices.h"
+#include "experiments/commands/internal/log_input.h"
+#include "experiments/commands/internal/noise_figures.h"
 #include "experiments/config/parameter_labels.h"
 #include "experiments/config/study_yaml.h"
 #include "experiments/logs/allan.h"
+#include "experiments/logs/allan_fit.h"
 #include "experiments/logs/recorded_log.h"
 #include "experiments/output/output_folder.h"
 #include "experiments/output/summary.h"
@@ -29,7 +35,14 @@ struct Source {
   std::vector<Series> axes;
   double sample_rate_hz = 0.0;
   std::string unit;
+  LogSensor sensor = LogSensor::kAccelerometer;
+  double si_per_unit = 0.0;  // 0: the unit is not known (imu.yaml needs SI)
 };
+
+LogSensor LogSensorOf(sim::SensorKind kind) {
+  return kind == sim::SensorKind::kGyroscope ? LogSensor::kGyroscope
+                                             : LogSensor::kAccelerometer;
+}
 
 const SensorStudyConfig& SensorOf(const StudyConfig& config, sim::SensorKind kind) {
   if (const SensorStudyConfig* s = FindSensor(config, kind)) return *s;
@@ -41,7 +54,11 @@ const SensorStudyConfig& SensorOf(const StudyConfig& config, sim::SensorKind kin
 Source Generate(const StudyConfig& config, const AllanArgs& args) {
   const SensorStudyConfig& sensor = SensorOf(config, args.sensor);
   const ParameterLabel bias = LabelOf(sensor.kind, estimators::kBiasX);
-  Source source{{}, config.sample_rate_hz, std::string(bias.unit)};
+  Source source{.axes = {},
+                .sample_rate_hz = config.sample_rate_hz,
+                .unit = std::string(bias.unit),
+                .sensor = LogSensorOf(sensor.kind),
+                .si_per_unit = 1.0 / bias.si_to_display};
   for (int axis = 0; axis < 3; ++axis) {
     Series s{std::string(1, "xyz"[axis]),
              std::vector<double>(static_cast<std::size_t>(args.samples))};
@@ -58,38 +75,55 @@ Source Generate(const StudyConfig& config, const AllanArgs& args) {
   return source;
 }
 
-// A recorded log: a header line, then time,x,y,z per line, uniformly sampled.
-Source ReadRecorded(const std::filesystem::path& path) {
-  std::istringstream in(ReadLogText(path));
-  std::string line;
-  std::getline(in, line);  // header
-  std::vector<double> t;
-  Source source{{{"x", {}}, {"y", {}}, {"z", {}}}, 0.0, "as recorded"};
-  for (int number = 2; std::getline(in, line); ++number) {
-    if (line.empty()) continue;
-    std::istringstream s(line);
-    double v[4];
-    char c1 = 0, c2 = 0, c3 = 0;
-    if (!(s >> v[0] >> c1 >> v[1] >> c2 >> v[2] >> c3 >> v[3]) || c1 != ',' ||
-        c2 != ',' || c3 != ',' || !std::isfinite(v[0] + v[1] + v[2] + v[3])) {
-      throw ConfigError(path.string() + ":" + std::to_string(number) +
-                        ": expected four finite numbers time,x,y,z");
+// The step beyond which a recorded log is not uniformly sampled, in its median
+// periods: timestamp jitter (+-10 % at 100 Hz) passes, a dropped sample does not.
+constexpr double kMaxStepPeriods = 1.5;
+
+// A recorded log (commands/internal/log_input.h), uniformly sampled: the rows are
+// taken at (N - 1) / (t_last - t_first), their timestamps' jitter ignored.
+Source ReadRecorded(const AllanArgs& args) {
+  const LogSensor sensor = LogSensorOf(args.sensor);
+  const LogInput input = ReadLogInput({.log = args.recorded_csv.string(),
+                                       .columns = args.columns,
+                                       .gyro_log = {},
+                                       .gyro_columns = {},
+                                       .time_unit = args.time_unit},
+                                      std::array{sensor}, false);
+  const RecordedLog& log = input.log;
+  const std::string& path = log.path;
+  if (log.t.size() < 4) {
+    throw ConfigError(path + ": " + std::to_string(log.t.size()) +
+                      " rows; the Allan deviation needs 4 at least");
+  }
+  std::vector<double> dt(log.t.size() - 1);
+  for (std::size_t k = 1; k < log.t.size(); ++k) dt[k - 1] = log.t[k] - log.t[k - 1];
+  std::vector<double> sorted = dt;
+  const auto middle = sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2);
+  std::nth_element(sorted.begin(), middle, sorted.end());
+  for (std::size_t k = 0; k < dt.size(); ++k) {
+    if (dt[k] > kMaxStepPeriods * *middle) {
+      throw ConfigError(path + ":" + std::to_string(log.line[k + 1]) + ": a step of " +
+                        NumberText(dt[k]) + " s after line " +
+                        std::to_string(log.line[k]) + ", " + NumberText(dt[k] / *middle) +
+                        " median periods: samples are missing, and the Allan deviation "
+                        "needs a uniformly sampled record (split the log there)");
     }
-    t.push_back(v[0]);
+  }
+  const std::optional<LogUnit> unit = UnitOf(input, 0, sensor, args.units, "--units");
+  Source source{.axes = {{"x", {}}, {"y", {}}, {"z", {}}},
+                .sample_rate_hz = 0.0,
+                .unit = unit ? std::string(LogUnitName(*unit)) : "as recorded",
+                .sensor = sensor,
+                .si_per_unit = 0.0};
+  if (unit && *unit != LogUnit::kCounts) {
+    source.si_per_unit = MakeLogScale(sensor, *unit, {}, {}).gain[0];
+  }
+  for (const Eigen::Vector3d& reading : log.series.front()) {
     for (int a = 0; a < 3; ++a)
-      source.axes[static_cast<std::size_t>(a)].y.push_back(v[a + 1]);
+      source.axes[static_cast<std::size_t>(a)].y.push_back(reading[a]);
   }
-  if (t.size() < 4 || !(t.back() > t.front())) {
-    throw ConfigError(path.string() + ": needs at least 4 samples with increasing time");
-  }
-  const double dt = (t.back() - t.front()) / static_cast<double>(t.size() - 1);
-  for (std::size_t k = 1; k < t.size(); ++k) {
-    if (std::abs(t[k] - t[k - 1] - dt) > 0.01 * dt) {
-      throw ConfigError(path.string() + ": sample " + std::to_string(k + 1) +
-                        " breaks the uniform sampling (Allan deviation needs it)");
-    }
-  }
-  source.sample_rate_hz = 1.0 / dt;
+  source.sample_rate_hz =
+      static_cast<double>(log.t.size() - 1) / (log.t.back() - log.t.front());
   return source;
 }
 
@@ -100,17 +134,21 @@ std::string RunAllan(const std::optional<StudyConfig>& config, const AllanArgs& 
     throw ConfigError(
         "allan: give a study file (to generate its noise) or --recorded CSV");
   }
-  const Source source = args.recorded_csv.empty() ? Generate(*config, args)
-                                                  : ReadRecorded(args.recorded_csv);
+  const Source source =
+      args.recorded_csv.empty() ? Generate(*config, args) : ReadRecorded(args);
   std::ostringstream csv, text;
   csv << "axis,m,tau_s,deviation,ci_low,ci_high,edf,unit\n";
   text << "overlapping Allan deviation (" << source.unit << "), 68 % intervals; "
        << source.axes.front().y.size() << " samples at " << source.sample_rate_hz
        << " Hz\n";
-  for (const Series& s : source.axes) {
+  std::array<AxisNoise, 3> noise;
+  for (std::size_t a = 0; a < source.axes.size(); ++a) {
+    const Series& s = source.axes[a];
     AllanOptions options;
     options.sample_rate_hz = source.sample_rate_hz;
     const std::vector<AllanPoint> points = OverlappingAllanDeviation(s.y, options);
+    noise[a] = {.axis = s.axis,
+                .fit = FitAllanNoise(points, static_cast<std::int64_t>(s.y.size()))};
     const AllanPoint* lowest = &points.front();
     for (const AllanPoint& p : points) {
       csv << s.axis << ',' << p.m << ',' << FormatNumber(p.tau_s) << ','
@@ -121,11 +159,22 @@ std::string RunAllan(const std::optional<StudyConfig>& config, const AllanArgs& 
     }
     text << "  axis " << s.axis << ": minimum " << FormatNumber(lowest->deviation) << " "
          << source.unit << " at tau = " << FormatNumber(lowest->tau_s) << " s ("
-         << lowest->m << " samples)\n";
+         << lowest->m << " samples); N = " << FormatNumber(noise[a].fit.white.value)
+         << " +- " << FormatNumber(noise[a].fit.white.sigma)
+         << ", K = " << FormatNumber(noise[a].fit.random_walk.value) << " +- "
+         << FormatNumber(noise[a].fit.random_walk.sigma) << "\n";
   }
   EnsureDirectory(args.out_dir);
   WriteFileAtomically(args.out_dir / "allan.csv", csv.str());
-  text << "wrote " << (args.out_dir / "allan.csv").string() << "\n";
+  WriteFileAtomically(args.out_dir / "noise.csv", NoiseCsv(noise, source.unit));
+  WriteFileAtomically(
+      args.out_dir / "imu.yaml",
+      source.si_per_unit > 0.0
+          ? KalibrImuYaml(noise, source.sensor, source.si_per_unit, source.sample_rate_hz,
+                          "made by: mpcal allan")
+          : "# the log's units are not known (no header units, no --units): imu.yaml "
+            "needs SI; give --units\n");
+  text << "wrote " << (args.out_dir / "allan.csv").string() << ", noise.csv, imu.yaml\n";
   return text.str();
 }
 
@@ -133,13 +182,28 @@ CLI::App* AddAllanCommand(CLI::App& app, AllanCommandArgs& args) {
   CLI::App* allan = app.add_subcommand(
       "allan",
       "overlapping Allan deviation, with intervals, of the noise a study file "
-      "generates (raw mode) or of a recorded log; writes allan.csv");
+      "generates (raw mode) or of a recorded log; writes allan.csv, the fitted "
+      "white noise N, bias instability B and rate random walk K with +-1 sigma "
+      "(noise.csv) and a Kalibr-style imu.yaml in SI");
   allan->add_option("CONFIG", args.config, "study file whose sensor noise is generated")
       ->check(CLI::ExistingFile);
   allan
       ->add_option("--recorded", args.allan.recorded_csv,
-                   "a recorded log instead: CSV with a header, then time [s],x,y,z")
+                   "a recorded log instead, read as calibrate reads one: a time and "
+                   "three axes, uniformly sampled (timestamp jitter is ignored, a "
+                   "missing sample refused)")
       ->check(CLI::ExistingFile);
+  allan->add_option("--columns", args.allan.columns,
+                    "--recorded: the time and three axes, indices or header names "
+                    "(default: the --sensor's by the header's units, else 0,1,2,3)");
+  AddTimeUnitOption(*allan, args.allan.time_unit);
+  WithChoices(allan->add_option("--units", args.allan.units,
+                                "--recorded: the log's units, for imu.yaml in SI: mps2, "
+                                "g, mg (accelerometer), dps, rps (gyroscope); default: "
+                                "the header's"),
+              NamedChoices({LogUnit::kMps2, LogUnit::kG, LogUnit::kMg, LogUnit::kDps,
+                            LogUnit::kRps},
+                           LogUnitName));
   WithChoices(
       allan->add_option("--sensor", args.allan.sensor, "accelerometer or gyroscope"),
       NamedChoices({sim::SensorKind::kAccelerometer, sim::SensorKind::kGyroscope},
@@ -163,7 +227,7 @@ int AllanCommand(AllanCommandArgs args) {
   if (config) inputs = StudyInputFiles(*config, args.config);
   if (!args.allan.recorded_csv.empty()) inputs.emplace_back(args.allan.recorded_csv);
   OutputFolder folder(args.allan.out_dir, std::move(inputs));
-  folder.Claim(std::vector<std::string>{"allan.csv"});
+  folder.Claim(std::vector<std::string>{"allan.csv", "noise.csv", "imu.yaml"});
   const Activity activity("computing the Allan deviation");
   std::cout << RunAllan(config, args.allan);
   folder.Commit();

@@ -3,10 +3,13 @@
 # truth (tests/link_sets_test.cmake checks what it links).
 add_library(mpcal_logs
   allan.cc
+  allan_fit.cc
   glitches.cc
+  log_alignment.cc
   log_text.cc
   recorded_log.cc
   static_intervals.cc
+  time_unit.cc
   user_intervals.cc
 )
 add_library(mpcal::logs ALIAS mpcal_logs)

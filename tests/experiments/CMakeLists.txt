@@ -54,8 +54,11 @@ mpcal_add_test(output_tests
 mpcal_add_test(logs_tests
   LIBS mpcal::logs mpcal::sim mpcal_experiments_test_files
   SOURCES
+    logs/allan_fit_test.cc
     logs/allan_test.cc
     logs/positions_intervals_csv_fuzz_inputs_test.cc
+    logs/log_alignment_test.cc
+    logs/recorded_log_formats_test.cc
     logs/recorded_log_fuzz_inputs_test.cc
     logs/recorded_log_test.cc
     logs/static_intervals_test.cc
@@ -130,6 +133,7 @@ mpcal_add_test(commands_tests
     commands/allan_command_test.cc
     commands/apply_command_test.cc
     commands/calibrate_command_test.cc
+    commands/calibrate_formats_test.cc
     commands/calibrate_log_checks_test.cc
     commands/calibrate_outputs_test.cc
     commands/cli_test.cc
