@@ -16,7 +16,10 @@ namespace {
 using nlohmann::json;
 
 constexpr char kFormat[] = "mpcal calibration";
-constexpr int kFormatVersion = 1;
+// 2: the bias named with its unit (bias_mg, bias_dps) and sigma0 named for its fit
+// (sigma0_diagonal_weight); version 1 files, whose correction is the same, still apply.
+constexpr int kFormatVersion = 2;
+constexpr int kFirstFormatVersion = 1;
 
 // A calibration file is a few KB; anything near this is not one.
 constexpr TextLimits kCalibrationFileLimits{.max_bytes = std::uintmax_t{1} << 24,
@@ -332,8 +335,10 @@ std::vector<AppliedCalibration> ParseCalibrationFile(const std::string& text,
   if (!j.is_object() || !j.contains("format") || j["format"] != kFormat) {
     r.Fail("not an mpcal calibration (no \"format\": \"mpcal calibration\")");
   }
-  if (r.At(j, "format_version") != kFormatVersion) {
-    r.Fail("format_version must be " + std::to_string(kFormatVersion));
+  if (const json& v = r.At(j, "format_version");
+      !v.is_number_integer() || v < kFirstFormatVersion || v > kFormatVersion) {
+    r.Fail("format_version must be " + std::to_string(kFirstFormatVersion) + " to " +
+           std::to_string(kFormatVersion));
   }
   if (!(j.contains("sensor") && j["sensor"] == "imu")) return {ParseSensor(r, j, "")};
   std::vector<AppliedCalibration> both = {

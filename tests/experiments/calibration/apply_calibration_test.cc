@@ -195,6 +195,24 @@ TEST(ParseCalibrationFile, NamesTheFieldItRejects) {
   ExpectRejected(j.dump(), "no field 'columns'");
   ExpectRejected(good.dump().substr(0, 100), "not JSON");
   ExpectRejected("[1, 2, 3]", "not an mpcal calibration");
+  for (const json version : {json(0), json(3), json(1.5), json("2")}) {
+    j = good;
+    j["format_version"] = version;
+    ExpectRejected(j.dump(), "format_version must be 1 to 2");
+  }
+}
+
+// Version 2 renamed the bias and sigma0 keys; the correction a version 1 file carries
+// is the same, so it still applies, to the same numbers.
+TEST(ParseCalibrationFile, AppliesAVersion1File) {
+  json j = json::parse(Handheld().json_text);
+  ASSERT_EQ(j["format_version"], 2);
+  const std::vector<AppliedCalibration> now = ParseCalibrationFile(j.dump(), "cal.json");
+  j["format_version"] = 1;
+  const std::vector<AppliedCalibration> v1 = ParseCalibrationFile(j.dump(), "cal.json");
+  ASSERT_EQ(v1.size(), now.size());
+  EXPECT_EQ(v1.front().matrix, now.front().matrix);
+  EXPECT_EQ(v1.front().offset, now.front().offset);
 }
 
 // A number beyond a double in the text (1e999): the JSON reader refuses it, naming
