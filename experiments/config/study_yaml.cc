@@ -537,6 +537,15 @@ StudyConfig ParseStudyConfig(const std::string& yaml_text, std::string_view sour
   return ReadStudy(root, source, std::move(applied), settings);
 }
 
+StudyConfig ReadStudyConfigTree(const YAML::Node& root, std::string_view source) {
+  if (!root.IsMap()) {
+    throw ConfigError(
+        std::string(source) +
+        ": expected a map of keys (study: ..., name: ...) at the top level");
+  }
+  return ReadStudy(root, source, {}, {});
+}
+
 StudyConfig LoadStudyConfig(const std::string& path,
                             const std::vector<std::string>& overrides,
                             const StudyPatch& settings) {
@@ -557,8 +566,7 @@ std::string WriteStudyYaml(const StudyConfig& study, std::string_view comment) {
 
 SettingValue ReadValueText(const std::string& key, const std::string& text,
                            StudyKind kind) {
-  const std::optional<ValueKey> row = FindValueKey(key);
-  if (!row) throw KeyError(key, KeyError::Place::kRaw, NotAValueKey(key));
+  if (!FindValueKey(key)) throw KeyError(key, KeyError::Place::kRaw, NotAValueKey(key));
   YAML::Node node;
   try {
     node = YAML::Load(text);
@@ -566,6 +574,13 @@ SettingValue ReadValueText(const std::string& key, const std::string& text,
     throw KeyError(key, KeyError::Place::kKey,
                    "value '" + text + "' is not valid YAML: " + e.msg);
   }
+  return ReadValueNode(key, node, kind);
+}
+
+SettingValue ReadValueNode(const std::string& key, const YAML::Node& node,
+                           StudyKind kind) {
+  const std::optional<ValueKey> row = FindValueKey(key);
+  if (!row) throw KeyError(key, KeyError::Place::kRaw, NotAValueKey(key));
   const cy::Document document("", node, {});
   const Field field(&document, node, key, YAML::Mark::null_mark(),
                     YAML::Mark::null_mark());

@@ -5,6 +5,8 @@
 // result; every message names the file and line (or the override) of the key. Read
 // -> write -> read is the identity.
 
+#include <yaml-cpp/yaml.h>
+
 #include <string>
 #include <string_view>
 #include <vector>
@@ -31,6 +33,11 @@ StudyConfig ParseStudyConfig(const std::string& yaml_text, std::string_view sour
                              const std::vector<std::string>& overrides = {},
                              const StudyPatch& settings = {});
 
+// The same from a tree built in code (the Python module's dict): its nodes have no
+// place in a file, so every message names `source` and the key. A relative PATH.csv
+// is relative to the current folder.
+StudyConfig ReadStudyConfigTree(const YAML::Node& root, std::string_view source);
+
 // The study as a study file, resolved: every key the study holds a value of, its
 // defaults written out (transition_s: 0, the log's motion, weighting: diagonal),
 // leaving out only what is off or absent (a noise process of 0, the ideal rig, an
@@ -42,6 +49,9 @@ std::string WriteStudyYaml(const StudyConfig& study, std::string_view comment = 
 // The value a user wrote for `key` (YAML text, as a --set value or a sweep value)
 // as the key takes it; KeyError naming the key when it is not of the key's type.
 SettingValue ReadValueText(const std::string& key, const std::string& text,
+                           StudyKind kind);
+// The same from a node built in code (plain scalars tagged "?", strings "!").
+SettingValue ReadValueNode(const std::string& key, const YAML::Node& node,
                            StudyKind kind);
 
 }  // namespace mpcal::experiments

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "estimators/base/config_error.h"
+#include "experiments/config/key_error.h"
 #include "experiments/config/study_yaml.h"
 #include "tests/experiments/test_files.h"
 
@@ -787,6 +788,63 @@ TEST(StudyConfigRig, BadValuesNameTheKey) {
 TEST(StudyConfigRig, TurntableKeysAreForTheGyroscope) {
   ExpectHasAll(ErrorOf(kBase, {"accelerometer.rig.site_latitude_deg=45"}),
                {"unknown key 'accelerometer.rig.site_latitude_deg'", "pose_error_deg"});
+}
+
+// A copy of `node` built in code, as the Python module builds a dict's: no place in
+// a file (null marks), the tags of plain ("?") and quoted ("!") scalars kept.
+YAML::Node Unplaced(const YAML::Node& node) {
+  if (node.IsMap()) {
+    YAML::Node map(YAML::NodeType::Map);
+    for (const auto& entry : node) map[entry.first.Scalar()] = Unplaced(entry.second);
+    return map;
+  }
+  if (node.IsSequence()) {
+    YAML::Node sequence(YAML::NodeType::Sequence);
+    for (const YAML::Node& item : node) sequence.push_back(Unplaced(item));
+    return sequence;
+  }
+  YAML::Node scalar(node.Scalar());
+  scalar.SetTag(node.Tag());
+  return scalar;
+}
+
+TEST(StudyConfigTree, ATreeBuiltInCodeIsTheStudyOfItsFile) {
+  EXPECT_EQ(ReadStudyConfigTree(Unplaced(YAML::Load(kBase)), "tree"),
+            ParseStudyConfig(kBase, "base.yaml"));
+}
+
+// Its messages name the source and the key, as a file's do, without a line.
+TEST(StudyConfigTree, ItsMessagesNameTheKeyWithoutALine) {
+  const auto message = [](const std::string& text) {
+    try {
+      ReadStudyConfigTree(Unplaced(YAML::Load(text)), "tree");
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(
+      message(Replace(kBase, "trials: 100", "trials: 0")).rfind("tree: key 'trials'", 0),
+      0u)
+      << message(Replace(kBase, "trials: 100", "trials: 0"));
+  EXPECT_EQ(message(Replace(kBase, "trials: 100", "trialz: 100"))
+                .rfind("tree: unknown key 'trialz'", 0),
+            0u);
+  // a quoted number is a text, not the number a key takes
+  EXPECT_NE(
+      message(Replace(kBase, "trials: 100", "trials: \"100\"")).find("key 'trials'"),
+      std::string::npos);
+  EXPECT_NE(message("[1, 2]").find("tree: expected a map of keys"), std::string::npos);
+}
+
+// The value of one key from a node built in code: what Study.set reads.
+TEST(StudyConfigTree, AValueNodeReadsAsItsText) {
+  const StudyKind kind = StudyKind::kMonteCarlo;
+  EXPECT_EQ(
+      ReadValueNode("accelerometer.bias_mg", Unplaced(YAML::Load("[1, 2.5, -3]")), kind),
+      ReadValueText("accelerometer.bias_mg", "[1, 2.5, -3]", kind));
+  EXPECT_THROW(ReadValueNode("accelerometer.bias_mgg", YAML::Load("1"), kind), KeyError);
+  EXPECT_THROW(ReadValueNode("trials", Unplaced(YAML::Load("\"12\"")), kind), KeyError);
 }
 
 }  // namespace
