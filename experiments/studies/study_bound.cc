@@ -11,13 +11,20 @@
 
 namespace mpcal::experiments {
 
-std::string WriteStudyBound(const StudyConfig& config,
-                            const std::filesystem::path& out_dir) {
+std::vector<CrlbRow> StudyCrlbRows(const StudyConfig& config) {
   std::vector<CrlbRow> rows;
-  std::vector<CriteriaRow> criteria;
   for (const SensorStudyConfig& s : config.sensors) {
     const auto sensor_rows = BuildCrlbRows(s, SensorBoundsOf(config, s));
     rows.insert(rows.end(), sensor_rows.begin(), sensor_rows.end());
+  }
+  return rows;
+}
+
+std::string WriteStudyBound(const StudyConfig& config,
+                            const std::filesystem::path& out_dir) {
+  const std::vector<CrlbRow> rows = StudyCrlbRows(config);
+  std::vector<CriteriaRow> criteria;
+  for (const SensorStudyConfig& s : config.sensors) {
     criteria.push_back(BuildCriteriaRow(config, s, config.positions.name));
   }
   if (out_dir.empty()) return RenderCrlbTable(config, rows, criteria);
