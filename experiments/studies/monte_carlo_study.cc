@@ -2,7 +2,6 @@
 
 #include <sstream>
 
-#include "estimators/base/atomic_files.h"
 #include "experiments/output/navigation_table.h"
 #include "experiments/output/report.h"
 #include "experiments/studies/sensor_setup.h"
@@ -16,12 +15,12 @@ std::vector<StudyPoint> MonteCarloStudyPoints(const StudyConfig& config) {
 
 StudyRun RunMonteCarloStudy(const StudyConfig& config, const RunStudyOptions& options) {
   const std::vector<StudyPoint> points = MonteCarloStudyPoints(config);
-  const StudyRun run = RunStudyPoints(
+  StudyRun run = RunStudyPoints(
       config, points, {.leading_names = {}, .trials_file = config.write_trials}, options);
   const PointResult& result = run.points.front();
-  WriteFileAtomically(options.out_dir / "summary.csv",
-                      SummaryCsv(run, {}, /*include_partial=*/true));
-  WriteStudyTables(run, {}, /*include_partial=*/true, options.out_dir);
+  WriteRunFile(run, options, "summary.csv",
+               SummaryCsv(run, {}, /*include_partial=*/true));
+  WriteStudyTables(run, {}, /*include_partial=*/true, options);
   std::vector<SensorAccumulator> accumulators(
       result.accumulator.sensors.begin(),
       result.accumulator.sensors.begin() +
@@ -35,10 +34,10 @@ StudyRun RunMonteCarloStudy(const StudyConfig& config, const RunStudyOptions& op
         BuildNavigationRows(*plan, result.accumulator.navigation);
     std::ostringstream csv;
     WriteNavigationCsv(csv, rows);
-    WriteFileAtomically(options.out_dir / "navigation.csv", csv.str());
+    WriteRunFile(run, options, "navigation.csv", csv.str());
     report += RenderNavigationSection(*plan, rows);
   }
-  WriteFileAtomically(options.out_dir / "report.md", report);
+  WriteRunFile(run, options, "report.md", std::move(report));
   return run;
 }
 

@@ -2,7 +2,6 @@
 
 #include <sstream>
 
-#include "estimators/base/atomic_files.h"
 #include "experiments/config/parameter_labels.h"
 #include "experiments/config/sweep_points.h"
 #include "experiments/output/report.h"
@@ -64,9 +63,9 @@ StudyRun RunParameterSweep(const StudyConfig& config, const RunStudyOptions& opt
   const std::vector<StudyPoint> points = ParameterSweepStudyPoints(config);
   std::vector<std::string> leading = {SweepColumn(sweep)};
   if (!sweep.methods.empty()) leading.push_back("method");
-  const StudyRun run = RunMultiPointStudy(config, points, leading, options);
+  StudyRun run = RunMultiPointStudy(config, points, leading, options);
   if (!CompletePoints(run).empty()) {
-    WriteFileAtomically(options.out_dir / "report.md", Report(config, options, run));
+    WriteRunFile(run, options, "report.md", Report(config, options, run));
   }
   return run;
 }

@@ -227,11 +227,13 @@ nlohmann::json RunRecord(const RunStudyOptions& options, const RunStudyOutcome& 
                                : 0.0}};
 }
 
-// Where a run starts: a fresh folder (an earlier run's files cleared) or the
-// checkpoint it resumes, checked against this run; and its trials.csv file.
+// Where a run starts: a fresh folder (an earlier run's files cleared), the
+// checkpoint it resumes, checked against this run, or memory; and its trials.csv
+// file, or that file's text in memory.
 struct Start {
   Checkpoint checkpoint;
   std::optional<TrialsCsvFile> trials;
+  std::optional<std::string> trials_text;
   std::vector<std::string> cleared_files;
 };
 
@@ -243,7 +245,7 @@ Start ResumeFrom(Checkpoint expected, std::span<const StudyPoint> points,
     throw ConfigError("--resume: no checkpoint.json in '" + dir.string() +
                       "' (the run there finished, or never started)");
   }
-  Start start{ReadCheckpoint(path), std::nullopt, {}};
+  Start start{ReadCheckpoint(path), std::nullopt, std::nullopt, {}};
   const Checkpoint& found = start.checkpoint;
   if (const auto why = FingerprintMismatch(expected.fingerprint, found.fingerprint)) {
     throw ConfigError("--resume: the checkpoint in '" + dir.string() +
@@ -265,6 +267,18 @@ Start StartRun(const StudyConfig& study, std::span<const StudyPoint> points,
                const RunStudyOptions& options) {
   Checkpoint fresh{StudyFingerprint(study, options.block_size), {}, -1, "", 0, 0.0};
   fresh.state.points.resize(points.size());
+  if (options.out_dir.empty()) {
+    if (options.resume) {
+      throw std::invalid_argument("RunStudyPoints: a run in memory cannot resume");
+    }
+    Start start{std::move(fresh), std::nullopt, std::nullopt, {}};
+    if (layout.trials_file) {
+      std::ostringstream header;
+      WriteTrialsCsvHeader(header, layout.leading_names);
+      start.trials_text = header.str();
+    }
+    return start;
+  }
   if (options.folder == nullptr) {
     throw std::invalid_argument("RunStudyPoints: no output folder (RunStudy opens it)");
   }
@@ -273,7 +287,8 @@ Start StartRun(const StudyConfig& study, std::span<const StudyPoint> points,
     options.folder->Claim(RunOutputNames(), OutputFolder::Check::kInputsOnly);
     return ResumeFrom(std::move(fresh), points, layout, schedule, options.out_dir);
   }
-  Start start{std::move(fresh), std::nullopt, PrepareFreshFolder(*options.folder)};
+  Start start{std::move(fresh), std::nullopt, std::nullopt,
+              PrepareFreshFolder(*options.folder)};
   if (layout.trials_file) {
     start.trials.emplace(options.out_dir / "trials.csv", layout.leading_names);
   }
@@ -281,13 +296,16 @@ Start StartRun(const StudyConfig& study, std::span<const StudyPoint> points,
 }
 
 // Writes checkpoint.json for a state, with the trials file's length and digest and
-// the time of every invocation so far.
+// the time of every invocation so far; nothing for a run in memory (no `dir`).
 class Checkpointer {
  public:
   Checkpointer(Start& start, const fs::path& dir, Clock::time_point begin)
-      : start_(start), path_(dir / "checkpoint.json"), begin_(begin) {}
+      : start_(start),
+        path_(dir.empty() ? fs::path() : dir / "checkpoint.json"),
+        begin_(begin) {}
 
   void Write(const EngineState& state) {
+    if (path_.empty()) return;
     Checkpoint c = start_.checkpoint;
     c.state = state;
     c.trials_csv_bytes = start_.trials ? start_.trials->Flush() : -1;
@@ -304,7 +322,9 @@ class Checkpointer {
       Write(state);
     }
   }
-  void Remove() const { fs::remove(path_); }
+  void Remove() const {
+    if (!path_.empty()) fs::remove(path_);
+  }
 
  private:
   Start& start_;
@@ -322,6 +342,12 @@ std::span<const std::string> RunOutputNames() {
       "crlb.csv",       "yield.csv",  "rig_prediction.csv", "navigation.csv",
       "checkpoint.json"};
   return names;
+}
+
+void WriteRunFile(StudyRun& run, const RunStudyOptions& options, const std::string& name,
+                  std::string content) {
+  if (!options.out_dir.empty()) WriteFileAtomically(options.out_dir / name, content);
+  run.files[name] = std::move(content);
 }
 
 StudyBlocks MakeStudyBlocks(std::span<const StudyPoint> points, std::int64_t block_size) {
@@ -384,13 +410,17 @@ StudyRun RunStudyPoints(const StudyConfig& study, std::span<const StudyPoint> po
       plan, {options.block_size, options.threads, options.stop, options.remote},
       start.checkpoint.state,
       [&](const BlockSchedule::Block& b, const BlockResult& r, const EngineState& state) {
-        if (start.trials && !r.records.empty()) {
-          start.trials->Write(TrialRows(points[b.point], r));
+        if (!r.records.empty() && (start.trials || start.trials_text)) {
+          const std::string rows = TrialRows(points[b.point], r);
+          if (start.trials) start.trials->Write(rows);
+          if (start.trials_text) *start.trials_text += rows;
         }
         if (options.on_progress) options.on_progress(TrialsDone(state), total);
         checkpoint.WriteEvery(options.checkpoint_interval_s, state);
       });
-  activity.emplace("writing the results to '" + options.out_dir.string() + "'");
+  activity.emplace(options.out_dir.empty()
+                       ? std::string("keeping the results")
+                       : "writing the results to '" + options.out_dir.string() + "'");
   StudyRun run;
   run.cleared_files = start.cleared_files;
   RunStudyOutcome& o = run.outcome;
@@ -407,10 +437,10 @@ StudyRun RunStudyPoints(const StudyConfig& study, std::span<const StudyPoint> po
   }
   o.wall_seconds = std::chrono::duration<double>(Clock::now() - begin).count();
   o.total_wall_seconds = start.checkpoint.wall_seconds + o.wall_seconds;
-  WriteFileAtomically(options.out_dir / "manifest.json",
-                      Manifest(study, options, run).dump(2) + "\n");
-  WriteFileAtomically(options.out_dir / "run.json",
-                      RunRecord(options, run.outcome).dump(2) + "\n");
+  if (start.trials_text) run.files["trials.csv"] = std::move(*start.trials_text);
+  WriteRunFile(run, options, "manifest.json",
+               Manifest(study, options, run).dump(2) + "\n");
+  WriteRunFile(run, options, "run.json", RunRecord(options, run.outcome).dump(2) + "\n");
   return run;
 }
 
@@ -419,9 +449,9 @@ StudyRun RunMultiPointStudy(const StudyConfig& study, std::span<const StudyPoint
                             const RunStudyOptions& options) {
   StudyRun run = RunStudyPoints(study, points, {leading_names, true}, options);
   if (!CompletePoints(run).empty()) {
-    WriteFileAtomically(options.out_dir / "summary.csv",
-                        SummaryCsv(run, leading_names, /*include_partial=*/false));
-    WriteStudyTables(run, leading_names, /*include_partial=*/false, options.out_dir);
+    WriteRunFile(run, options, "summary.csv",
+                 SummaryCsv(run, leading_names, /*include_partial=*/false));
+    WriteStudyTables(run, leading_names, /*include_partial=*/false, options);
   }
   return run;
 }

@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <span>
 #include <string>
 #include <string_view>
@@ -29,6 +30,9 @@
 namespace mpcal::experiments {
 
 struct RunStudyOptions {
+  // The run's folder. Empty: a run in memory (the Python module's): no file is
+  // written, no checkpoint (no resume), and every output, trials.csv included, is
+  // only in StudyRun::files.
   std::filesystem::path out_dir;
   int threads = 1;
   // Called after every block, in block order, with the trials done and requested
@@ -129,7 +133,16 @@ struct StudyRun {
   RunStudyOutcome outcome;
   std::vector<PointResult> points;         // every point, in order, complete or not
   std::vector<std::string> cleared_files;  // an earlier run's, removed by a fresh run
+  // What the run wrote, by file name (summary.csv, report.md, navigation.csv, ...),
+  // for a caller in the same process; trials.csv only in a run in memory (a run
+  // into a folder streams it there).
+  std::map<std::string, std::string> files;
 };
+
+// Keeps `content` as run.files[name] and, when the run has a folder, writes it there
+// (atomically).
+void WriteRunFile(StudyRun& run, const RunStudyOptions& options, const std::string& name,
+                  std::string content);
 
 // How the run lays out its files: the leading column names of summary.csv and
 // trials.csv (none for monte_carlo) and whether trials.csv is written at all.
@@ -138,14 +151,15 @@ struct StudyLayout {
   bool trials_file = false;
 };
 
-// Runs the points. A fresh run clears the output files an earlier run left in
-// out_dir (saying so on stderr) and refuses a folder with an unfinished run's
-// checkpoint; with options.resume it continues that checkpoint, refusing one made
-// under another fingerprint (engine/checkpoint.h) with a ConfigError naming what
-// differs. Writes trials.csv (complete) or trials.csv.partial and checkpoint.json
-// (interrupted), manifest.json (what the results depend on, the same bytes for every
-// run of one command) and run.json (build, threads, ranks, times: what differs from
-// run to run); the caller writes summary.csv and report.md.
+// Runs the points. A run in memory (no out_dir) writes the files below into
+// StudyRun::files only, and none is written without a folder. A fresh run clears the
+// output files an earlier run left in out_dir (saying so on stderr) and refuses a folder
+// with an unfinished run's checkpoint; with options.resume it continues that checkpoint,
+// refusing one made under another fingerprint (engine/checkpoint.h) with a ConfigError
+// naming what differs. Writes trials.csv (complete) or trials.csv.partial and
+// checkpoint.json (interrupted), manifest.json (what the results depend on, the same
+// bytes for every run of one command) and run.json (build, threads, ranks, times: what
+// differs from run to run); the caller writes summary.csv and report.md.
 StudyRun RunStudyPoints(const StudyConfig& study, std::span<const StudyPoint> points,
                         const StudyLayout& layout, const RunStudyOptions& options);
 

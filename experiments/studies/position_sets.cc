@@ -3,7 +3,6 @@
 #include <cmath>
 #include <sstream>
 
-#include "estimators/base/atomic_files.h"
 #include "estimators/design/design_scores.h"
 #include "experiments/config/parameter_labels.h"
 #include "experiments/output/report.h"
@@ -107,11 +106,11 @@ StudyRun RunPositionSets(const StudyConfig& config, const RunStudyOptions& optio
   std::ostringstream criteria;
   WriteCriteriaCsv(criteria, Criteria(points));
   const std::string directions = DirectionsCsv(points);
-  const StudyRun run = RunMultiPointStudy(config, points, {"position_set"}, options);
-  WriteFileAtomically(options.out_dir / "criteria.csv", criteria.str());
-  WriteFileAtomically(options.out_dir / "directions.csv", directions);
+  StudyRun run = RunMultiPointStudy(config, points, {"position_set"}, options);
+  WriteRunFile(run, options, "criteria.csv", criteria.str());
+  WriteRunFile(run, options, "directions.csv", directions);
   if (!CompletePoints(run).empty()) {
-    WriteFileAtomically(options.out_dir / "report.md", Report(config, options, run));
+    WriteRunFile(run, options, "report.md", Report(config, options, run));
   }
   return run;
 }

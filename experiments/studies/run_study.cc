@@ -52,6 +52,7 @@ std::vector<StudyPoint> StudyPoints(const StudyConfig& config) {
 }
 
 StudyRun RunStudy(const StudyConfig& config, const RunStudyOptions& given) {
+  if (given.out_dir.empty()) return std::visit(Runner{config, given}, config.variant);
   std::vector<std::filesystem::path> inputs = StudyInputFiles(config, given.study_source);
   inputs.insert(inputs.end(), given.inputs.begin(), given.inputs.end());
   OutputFolder folder(given.out_dir, std::move(inputs));

@@ -8,6 +8,8 @@ namespace mpcal::experiments {
 // The design points of a study of any kind, as its run makes them.
 std::vector<StudyPoint> StudyPoints(const StudyConfig& config);
 
+// Into options.out_dir, locked for the run; or, without one, in memory (the run's
+// files only in StudyRun::files).
 StudyRun RunStudy(const StudyConfig& config, const RunStudyOptions& options);
 
 }  // namespace mpcal::experiments

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <sstream>
 
-#include "estimators/base/atomic_files.h"
 #include "experiments/config/parameter_labels.h"
 #include "experiments/output/report.h"
 #include "experiments/output/summary.h"
@@ -145,14 +144,12 @@ std::vector<StudyPoint> SampleSizeSweepStudyPoints(const StudyConfig& config) {
 
 StudyRun RunSampleSizeSweep(const StudyConfig& config, const RunStudyOptions& options) {
   const std::vector<StudyPoint> points = SampleSizeSweepStudyPoints(config);
-  const StudyRun run =
-      RunMultiPointStudy(config, points, {"samples_per_position"}, options);
+  StudyRun run = RunMultiPointStudy(config, points, {"samples_per_position"}, options);
   const std::vector<const PointResult*> complete = CompletePoints(run);
   if (!complete.empty()) {
     const std::string slopes = SlopesCsv(complete);
-    WriteFileAtomically(options.out_dir / "slopes.csv", slopes);
-    WriteFileAtomically(options.out_dir / "report.md",
-                        Report(config, options, run, slopes));
+    WriteRunFile(run, options, "slopes.csv", slopes);
+    WriteRunFile(run, options, "report.md", Report(config, options, run, slopes));
   }
   return run;
 }

@@ -5,7 +5,6 @@
 #include <sstream>
 #include <string_view>
 
-#include "estimators/base/atomic_files.h"
 #include "estimators/base/number_format.h"
 #include "experiments/config/parameter_labels.h"
 #include "experiments/output/summary.h"
@@ -93,13 +92,13 @@ std::optional<std::string> RigPredictionCsv(const StudyRun& run,
 
 }  // namespace
 
-void WriteStudyTables(const StudyRun& run, std::span<const std::string> leading_names,
-                      bool include_partial, const std::filesystem::path& out_dir) {
-  if (const auto yield = JointYieldCsv(run, leading_names, include_partial)) {
-    WriteFileAtomically(out_dir / "yield.csv", *yield);
+void WriteStudyTables(StudyRun& run, std::span<const std::string> leading_names,
+                      bool include_partial, const RunStudyOptions& options) {
+  if (auto yield = JointYieldCsv(run, leading_names, include_partial)) {
+    WriteRunFile(run, options, "yield.csv", std::move(*yield));
   }
-  if (const auto rig = RigPredictionCsv(run, leading_names, include_partial)) {
-    WriteFileAtomically(out_dir / "rig_prediction.csv", *rig);
+  if (auto rig = RigPredictionCsv(run, leading_names, include_partial)) {
+    WriteRunFile(run, options, "rig_prediction.csv", std::move(*rig));
   }
 }
 

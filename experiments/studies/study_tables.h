@@ -12,7 +12,6 @@
 // Each with the leading columns of the study's summary.csv (its points' labels), for
 // the points summary.csv reports.
 
-#include <filesystem>
 #include <span>
 #include <string>
 
@@ -21,8 +20,9 @@
 namespace mpcal::experiments {
 
 // Writes each table (yield.csv when a sensor of a point has a spec,
-// rig_prediction.csv when a point's rig shifts a scale factor) to out_dir.
-void WriteStudyTables(const StudyRun& run, std::span<const std::string> leading_names,
-                      bool include_partial, const std::filesystem::path& out_dir);
+// rig_prediction.csv when a point's rig shifts a scale factor) as a file of the run
+// (WriteRunFile).
+void WriteStudyTables(StudyRun& run, std::span<const std::string> leading_names,
+                      bool include_partial, const RunStudyOptions& options);
 
 }  // namespace mpcal::experiments

@@ -286,5 +286,47 @@ TEST(StudyRun, AFreshRunClearsAnEarlierRunAndRefusesAnUnfinishedOne) {
   EXPECT_FALSE(fs::exists(dir / "trials.csv"));
 }
 
+// A run without a folder (the Python module's) writes nothing and keeps every file
+// a run into a folder writes, with the same bytes: trials.csv too, which a run into
+// a folder streams to disk instead of keeping. run.json records times, so it is the
+// one file compared by its presence alone; manifest.json is compared before the
+// folder adds its record of outputs.
+TEST(StudyRun, ARunInMemoryKeepsTheFilesOfARunIntoAFolder) {
+  for (const std::string& text : StudiesOfEveryKind()) {
+    const StudyConfig config = ParseStudyConfig(text, "resumable.yaml");
+    SCOPED_TRACE(std::string(StudyKindName(config.kind())));
+    const TempDir dir = FreshTempDir("run_in_folder");
+    const StudyRun on_disk = RunStudy(config, Options(dir));
+    const TempDir cwd = FreshTempDir("run_in_memory");
+    fs::create_directories(cwd.path());
+    const fs::path before = fs::current_path();
+    fs::current_path(cwd);
+    const StudyRun in_memory = RunStudy(config, Options(""));
+    fs::current_path(before);
+    EXPECT_TRUE(fs::is_empty(cwd));
+    ASSERT_TRUE(in_memory.outcome.complete);
+    EXPECT_EQ(in_memory.files.at("trials.csv"), ReadFile(dir / "trials.csv"));
+    EXPECT_FALSE(on_disk.files.contains("trials.csv"));
+    for (const auto& [name, content] : on_disk.files) {
+      if (name == "run.json") continue;
+      ASSERT_TRUE(in_memory.files.contains(name)) << name;
+      EXPECT_EQ(in_memory.files.at(name), content) << name;
+      // what the folder holds (its manifest gains the record of its outputs)
+      if (name != "manifest.json") {
+        EXPECT_EQ(content, ReadFile(dir / name)) << name;
+      }
+    }
+    EXPECT_GE(on_disk.files.size(), 4u);  // summary, report, manifest, run
+    EXPECT_TRUE(in_memory.files.contains("run.json"));
+  }
+}
+
+// A run in memory has no checkpoint to resume.
+TEST(StudyRun, ARunInMemoryCannotResume) {
+  RunStudyOptions o = Options("");
+  o.resume = true;
+  EXPECT_THROW(RunStudy(MonteCarlo(), o), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace mpcal::experiments::testing
