@@ -11,6 +11,7 @@
 #include "estimators/base/activity.h"
 #include "estimators/base/atomic_files.h"
 #include "estimators/base/config_error.h"
+#include "estimators/base/number_text.h"
 #include "estimators/base/units.h"
 #include "estimators/design/design_search.h"
 #include "experiments/commands/internal/flag_choices.h"
@@ -18,6 +19,23 @@
 #include "sim/position_set.h"
 
 namespace mpcal::experiments {
+
+std::string_view CriterionName(estimators::DesignCriterion criterion) {
+  return criterion == estimators::DesignCriterion::kA ? "A" : "D";
+}
+
+std::string_view DesignMethodName(DesignMethod method) {
+  switch (method) {
+    case DesignMethod::kMmpm:
+      return "mmpm";
+    case DesignMethod::kMspm:
+      return "mspm";
+    case DesignMethod::kMpm:
+      break;
+  }
+  return "mpm";
+}
+
 namespace {
 
 // The scale of the problem only sets the printed bounds, not the ranking of designs
@@ -25,10 +43,6 @@ namespace {
 constexpr double kK = kStandardGravityMps2;
 constexpr double kSigma = 4.7e-3 * kStandardGravityMps2;
 constexpr int kSamples = 4100;
-
-std::string_view CriterionName(estimators::DesignCriterion criterion) {
-  return criterion == estimators::DesignCriterion::kA ? "A" : "D";
-}
 
 estimators::DesignProblem Problem(const DesignArgs& args) {
   estimators::DesignProblem p;
@@ -78,27 +92,35 @@ std::string Line(const std::string& name, const estimators::DesignScores& s) {
   return buffer;
 }
 
-// "mpm", "mmpm", "mspm".
-std::string_view DesignMethodName(DesignMethod method) {
-  switch (method) {
-    case DesignMethod::kMmpm:
-      return "mmpm";
-    case DesignMethod::kMspm:
-      return "mspm";
-    case DesignMethod::kMpm:
-      break;
+// The flags' ranges, for a caller that did not go through CLI11.
+void CheckDesignArgs(const DesignArgs& args) {
+  const auto fail = [](const std::string& what) { throw ConfigError("design: " + what); };
+  if (args.count < 1 || args.count > kMaxDesignPositions) {
+    fail("positions " + std::to_string(args.count) + " must be in [1, " +
+         std::to_string(kMaxDesignPositions) + "]");
   }
-  return "mpm";
+  if (args.starts < 1 || args.starts > kMaxDesignStarts) {
+    fail("starts " + std::to_string(args.starts) + " must be in [1, " +
+         std::to_string(kMaxDesignStarts) + "]");
+  }
+  if (args.seed > static_cast<std::uint64_t>(kMaxSeed)) {
+    fail("seed " + std::to_string(args.seed) + " must be in [0, " +
+         std::to_string(kMaxSeed) + "]");
+  }
+  if (args.max_tilt_deg &&
+      !(*args.max_tilt_deg >= kMinTiltDeg && *args.max_tilt_deg <= kMaxTiltDeg)) {
+    fail("max_tilt_deg " + NumberText(*args.max_tilt_deg) + " must be in [1, 180]");
+  }
 }
 
 }  // namespace
 
-std::string RunDesign(const DesignArgs& args) {
+estimators::DesignSearchResult SearchDesign(const DesignArgs& args) {
+  CheckDesignArgs(args);
   const estimators::DesignProblem problem = Problem(args);
   estimators::DesignSearchOptions options;
   options.starts = args.starts;
   options.seed = args.seed;
-  const auto begin = std::chrono::steady_clock::now();
   estimators::DesignSearchResult best;
   const Activity activity("searching the best design (--positions " +
                           std::to_string(args.count) + ", --starts " +
@@ -120,15 +142,27 @@ std::string RunDesign(const DesignArgs& args) {
         "): give more --positions, or a wider --max-tilt-deg or "
         "--reachable set; nothing was written");
   }
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+  return best;
+}
+
+std::string DesignCsv(const DesignArgs& args,
+                      const estimators::DesignSearchResult& best) {
   std::ostringstream how;
   how << "made by: " << args.command_line << "\n"
       << CriterionName(args.criterion) << "-criterion "
       << Criterion(best.scores, args.criterion)
       << " (scaled information, estimators/design/design_scores.h), method "
       << DesignMethodName(args.method);
-  const std::string csv = sim::PositionSetCsv(best.directions, how.str());
+  return sim::PositionSetCsv(best.directions, how.str());
+}
+
+std::string RunDesign(const DesignArgs& args) {
+  const estimators::DesignProblem problem = Problem(args);
+  const auto begin = std::chrono::steady_clock::now();
+  const estimators::DesignSearchResult best = SearchDesign(args);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+  const std::string csv = DesignCsv(args, best);
   if (!args.out_csv.empty()) {
     const std::filesystem::path inputs[] = {args.reachable};
     RefuseInputAsOutput(args.out_csv, inputs);
@@ -175,7 +209,7 @@ CLI::App* AddDesignCommand(CLI::App& app, DesignArgs& args) {
       "cube26 and the named sets of N");
   design->add_option("--positions", args.count, "number of positions N")
       ->required()
-      ->transform(IntegerInRange(1, 100000));
+      ->transform(IntegerInRange(1, kMaxDesignPositions));
   WithChoices(
       design->add_option("--criterion", args.criterion,
                          "A (trace of the bound) or D (determinant of the information)"),
@@ -189,12 +223,12 @@ CLI::App* AddDesignCommand(CLI::App& app, DesignArgs& args) {
       ->add_option("--max-tilt-deg", args.max_tilt_deg,
                    "reachable tilt of the reference from +z (90: the rig cannot turn the "
                    "sensor upside down)")
-      ->check(CLI::Range(1.0, 180.0));
+      ->check(CLI::Range(kMinTiltDeg, kMaxTiltDeg));
   design->add_option("--reachable", args.reachable,
                      "choose the N best of these orientations: a set name (e.g. "
                      "cube26) or a positions CSV (x,y,z)");
   design->add_option("--starts", args.starts, "search starts (default 32)")
-      ->transform(IntegerInRange(1, 100000));
+      ->transform(IntegerInRange(1, kMaxDesignStarts));
   design->add_option("--seed", args.seed, "seed of the random starts (default 1)")
       ->transform(IntegerInRange(0, kMaxSeed));
   design
