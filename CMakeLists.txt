@@ -46,6 +46,28 @@ option(MPCAL_WITH_MPI "Build mpcal run for MPI jobs (mpirun)" ${mpcal_mpi_defaul
 if(MPCAL_WITH_MPI)
   find_package(MPI REQUIRED COMPONENTS CXX)
 endif()
+# The Python module (experiments/python: `import mpcal`), a second door onto the
+# libraries the CLI links, when pybind11 is found (Debian: pybind11-dev,
+# python3-pybind11); without it the CLI builds alone. Debian's interpreter, whose
+# numpy and pandas the module and its tests use, unless another is named. The module
+# links the static libraries into a shared object: they are then position-independent
+# code, which changes no arithmetic.
+option(MPCAL_BUILD_PYTHON "Build the Python module when pybind11 is found" ON)
+if(MPCAL_BUILD_PYTHON AND NOT MPCAL_BUILD_FUZZERS)
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development)
+  if(Python3_FOUND)
+    find_package(pybind11 CONFIG)
+  endif()
+  if(pybind11_FOUND)
+    set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  else()
+    message(STATUS "pybind11 or the Python 3 headers not found: the Python module is "
+      "not built (install pybind11-dev python3-pybind11 python3-dev)")
+  endif()
+endif()
 find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
 add_library(Random123 INTERFACE IMPORTED)
 target_include_directories(Random123 SYSTEM INTERFACE ${RANDOM123_INCLUDE_DIR})

@@ -20,6 +20,7 @@
 # calibration  a recorded log calibrated by the estimators; no sim/, no engine
 # cluster  `mpcal run` as an MPI job: rank 0's remote workers, the other ranks' loop
 # commands one file per subcommand; main.cc only wires CLI11 to them
+# python   the Python module `mpcal`: the same libraries, a second door
 find_package(Boost 1.74 REQUIRED)  # header-only Boost.Math: t, chi-square, F quantiles
 
 add_subdirectory(config)
@@ -36,6 +37,11 @@ add_subdirectory(commands)
 add_library(mpcal_experiments INTERFACE)
 add_library(mpcal::experiments ALIAS mpcal_experiments)
 target_link_libraries(mpcal_experiments INTERFACE mpcal::commands)
+
+# The Python module (python/), when pybind11 was found (the top-level CMakeLists.txt).
+if(pybind11_FOUND)
+  add_subdirectory(python)
+endif()
 
 add_executable(mpcal main.cc)
 target_link_libraries(mpcal PRIVATE mpcal::commands CLI11::CLI11)

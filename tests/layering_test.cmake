@@ -29,6 +29,8 @@ set(allowed_cluster
 set(allowed_commands
   "estimators/base;estimators;sim;experiments/config;experiments/navigation;experiments/engine;experiments/output;experiments/studies;experiments/cluster;experiments/logs;experiments/calibration;experiments/commands")
 set(allowed_main "estimators/base;experiments/commands;experiments/config")
+# The Python module: a second door at the top, beside main.cc.
+set(allowed_python "${allowed_commands};experiments/python")
 
 # The layer of a file and the prefix of its own folder.
 function(layer_of file out)

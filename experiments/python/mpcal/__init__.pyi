@@ -1,0 +1,146 @@
+# Type stubs of the Python module mpcal (the compiled mpcal._mpcal and its package).
+# A table is a pandas DataFrame, or a dict of numpy arrays when pandas is absent.
+
+import os
+from typing import Any, Optional, Sequence, Tuple, Union
+
+import numpy as np
+import numpy.typing as npt
+
+Table = Any  # pandas.DataFrame | dict[str, np.ndarray]
+ArrayLike = npt.ArrayLike
+PathLike = Union[str, os.PathLike]
+
+class ConfigError(ValueError):
+    """A bad study, key, value, argument or input file (the CLI's exit 2)."""
+
+class CalibrationError(RuntimeError):
+    """A log that cannot be calibrated as asked (the CLI's exit 1)."""
+
+class Study:
+    """A study as a value: what a study file says, validated."""
+
+    @staticmethod
+    def from_yaml(path: PathLike) -> Study: ...
+    @staticmethod
+    def from_dict(d: dict) -> Study: ...
+    def set(self, key: str, value: Any) -> Study: ...
+    def copy(self) -> Study: ...
+    def to_yaml(self) -> str: ...
+    def crlb(self) -> Table: ...
+    def run(
+        self,
+        trials: Optional[int] = None,
+        threads: Optional[int] = None,
+        progress: bool = True,
+        out: Optional[PathLike] = None,
+    ) -> RunResult: ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def kind(self) -> str: ...
+    @property
+    def trials(self) -> int: ...
+    @property
+    def seed(self) -> int: ...
+    @property
+    def source(self) -> str: ...
+    def __eq__(self, other: object) -> bool: ...
+
+class RunResult:
+    """What Study.run computed: the tables mpcal run writes."""
+
+    @property
+    def summary(self) -> Optional[Table]: ...
+    @property
+    def navigation(self) -> Optional[Table]: ...
+    @property
+    def trials(self) -> Optional[Table]: ...
+    @property
+    def report(self) -> Optional[str]: ...
+    @property
+    def files(self) -> dict[str, str]: ...
+    @property
+    def trials_done(self) -> int: ...
+    @property
+    def failed_fits(self) -> int: ...
+    @property
+    def wall_seconds(self) -> float: ...
+
+class Calibration:
+    """A calibration from calibrate(): calibration.json's numbers."""
+
+    @property
+    def sensor(self) -> str: ...
+    @property
+    def notes(self) -> list[str]: ...
+    @property
+    def json(self) -> dict: ...
+    @property
+    def covariance(
+        self,
+    ) -> Union[np.ndarray, Tuple[np.ndarray, np.ndarray]]: ...
+    def to_json(self) -> str: ...
+    def apply(
+        self, readings: ArrayLike, gyro: Optional[ArrayLike] = None
+    ) -> Union[np.ndarray, Tuple[np.ndarray, np.ndarray]]: ...
+
+def calibrate(
+    t: ArrayLike,
+    acc: Optional[ArrayLike] = None,
+    gyro: Optional[ArrayLike] = None,
+    *,
+    sensor: Optional[str] = None,
+    units: str = "counts",
+    method: Optional[str] = None,
+    nominal_scale: Optional[Union[float, Sequence[float]]] = None,
+    nominal_unit: Optional[str] = None,
+    gravity_mps2: Optional[float] = None,
+    turntable_rate_dps: Optional[float] = None,
+    init_static_s: Optional[float] = None,
+    min_interval_s: Optional[float] = None,
+    window_s: Optional[float] = None,
+    threshold: Optional[float] = None,
+    reject_outliers: bool = False,
+    weighting: str = "diagonal",
+    gyro_units: Optional[str] = None,
+    gyro_nominal_scale: Optional[Union[float, Sequence[float]]] = None,
+    gyro_nominal_unit: Optional[str] = None,
+    gyro_bias: str = "first",
+) -> Calibration: ...
+
+class Design:
+    """The best design mpcal design finds."""
+
+    directions: np.ndarray
+    method: str
+    criterion: str
+    a: Optional[float]
+    d: Optional[float]
+    condition_number: Optional[float]
+    rank: int
+    evaluations: int
+    csv: str
+
+def design(
+    positions: int,
+    *,
+    criterion: str = "A",
+    method: str = "mpm",
+    max_tilt_deg: Optional[float] = None,
+    reachable: str = "",
+    starts: int = 32,
+    seed: int = 1,
+) -> Design: ...
+
+class SimulatedLog:
+    """One trial of a study as the log mpcal simulate-log writes."""
+
+    t: np.ndarray
+    acc: np.ndarray
+    gyro: np.ndarray
+    truth: dict
+    text: str
+    truth_json: str
+
+def simulate_log(study: Study, *, seed: Optional[int] = None) -> SimulatedLog: ...
