@@ -70,12 +70,3 @@ def frame_columns(table):
 
     names = list(table.columns) if hasattr(table, "columns") else list(table)
     return {n: [value(v) for v in list(table[n])] for n in names}
-
-
-@pytest.fixture
-def small_study_file(tmp_path):
-    """table1.yaml at 40 trials: a few hundred ms of both sensors' fits."""
-    text = (CONFIGS / "table1.yaml").read_text()
-    path = tmp_path / "table1.yaml"
-    path.write_text(text)
-    return path

@@ -44,3 +44,22 @@ def test_bad_design_arguments_are_config_errors():
                           (dict(positions=3), "no identifiable 3-position design")]:
         with pytest.raises(mpcal.ConfigError, match=match):
             mpcal.design(**kwargs)
+
+
+def test_a_design_csv_beside_a_study_file_is_found_from_any_folder(tmp_path, monkeypatch):
+    folder = tmp_path / "study"
+    folder.mkdir()
+    found = mpcal.design(12, starts=2)
+    (folder / "design.csv").write_text(found.csv)
+    from conftest import CONFIGS
+
+    text = (CONFIGS / "table1.yaml").read_text().replace("positions: cube26",
+                                                         "positions: design.csv")
+    (folder / "study.yaml").write_text(text)
+    by_value = mpcal.Study.from_yaml(CONFIGS / "table1.yaml").set("positions",
+                                                                  found.directions)
+    monkeypatch.chdir(tmp_path)
+    for spelling in ["study/study.yaml", str(folder / "study.yaml"),
+                     "study/../study/study.yaml"]:
+        study = mpcal.Study.from_yaml(spelling)
+        assert list(study.crlb()["crlb_std"]) == list(by_value.crlb()["crlb_std"]), spelling

@@ -103,11 +103,12 @@ def test_nothing_is_written_without_out_and_the_cli_files_with_it(tmp_path):
     finally:
         os.chdir(cwd)
     assert set(os.listdir(tmp_path)) == before
-    result = mpcal.Study.from_yaml(TABLE1).run(trials=8, threads=2, progress=False,
-                                               out=tmp_path / "run")
-    for name in ["summary.csv", "report.md", "manifest.json", "run.json"]:
-        assert (tmp_path / "run" / name).exists(), name
-    assert result.files["summary.csv"] == (tmp_path / "run" / "summary.csv").read_text()
+    for out in [tmp_path / "run", str(tmp_path / "as_text")]:  # a Path or a str
+        result = mpcal.Study.from_yaml(TABLE1).run(trials=8, threads=2, progress=False,
+                                                   out=out)
+        for name in ["summary.csv", "report.md", "manifest.json", "run.json"]:
+            assert (tmp_path / out / name).exists(), name
+        assert result.files["summary.csv"] == (tmp_path / out / "summary.csv").read_text()
 
 
 def test_bad_run_arguments_are_config_errors():
