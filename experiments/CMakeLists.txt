@@ -18,7 +18,8 @@
 # studies  one runner per study kind, the bound of a study, fit-table
 # logs     recorded logs and their analysis (the Allan deviation); no sim/
 # calibration  a recorded log calibrated by the estimators; no sim/, no engine
-# cluster  `mpcal run` as an MPI job: rank 0's remote workers, the other ranks' loop
+# cluster  `mpcal run` as an MPI job: rank 0's remote workers, the other ranks' loop;
+#          the single-process and the MPI definition of joining a job, one a binary
 # commands one file per subcommand; main.cc only wires CLI11 to them
 find_package(Boost 1.74 REQUIRED)  # header-only Boost.Math: t, chi-square, F quantiles
 
@@ -35,8 +36,16 @@ add_subdirectory(commands)
 # Everything the CLI links, for the tests and fuzzers that exercise the whole.
 add_library(mpcal_experiments INTERFACE)
 add_library(mpcal::experiments ALIAS mpcal_experiments)
-target_link_libraries(mpcal_experiments INTERFACE mpcal::commands)
+target_link_libraries(mpcal_experiments INTERFACE mpcal::commands mpcal::cluster_alone)
 
+# Two builds of one CLI: `mpcal` runs as one process and links no MPI, so that a lab
+# that never uses a cluster needs no MPI library; `mpcal-mpi` is the same program whose
+# `run` shares a study among the ranks of an MPI job (cluster/CMakeLists.txt).
 add_executable(mpcal main.cc)
-target_link_libraries(mpcal PRIVATE mpcal::commands CLI11::CLI11)
+target_link_libraries(mpcal PRIVATE mpcal::commands mpcal::cluster_alone CLI11::CLI11)
 target_compile_definitions(mpcal PRIVATE MPCAL_VERSION="${PROJECT_VERSION}")
+if(MPCAL_WITH_MPI)
+  add_executable(mpcal-mpi main.cc)
+  target_link_libraries(mpcal-mpi PRIVATE mpcal::commands mpcal::cluster_mpi CLI11::CLI11)
+  target_compile_definitions(mpcal-mpi PRIVATE MPCAL_VERSION="${PROJECT_VERSION}")
+endif()

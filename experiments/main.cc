@@ -30,7 +30,7 @@ constexpr char kDescription[] =
     "  mpcal run experiments/configs/adis16354_population.yaml --out pop   a population\n"
     "      of sensors (Table 3): quantiles, yield, the navigation error "
     "(navigation.csv)\n"
-    "  mpirun -n 4 mpcal run table1.yaml --threads 2 --out t   the same bytes on 4 "
+    "  mpirun -n 4 mpcal-mpi run table1.yaml --threads 2 --out t   the same bytes on 4 "
     "ranks\n"
     "  mpcal run table1.yaml --shard 2/8 --out s2       one shard; then mpcal merge\n"
     "  mpcal fit-table table1.yaml --table experiments/data/paper_table1.csv\n"

@@ -1,4 +1,4 @@
-// JoinMpiJob of a build without MPI.
+// JoinMpiJob of `mpcal`, which links no MPI (`mpcal-mpi` links mpi_job.cc's).
 #include <string>
 
 #include "estimators/base/config_error.h"
@@ -12,9 +12,10 @@ std::unique_ptr<MpiJob> JoinMpiJob() {
   throw ConfigError(
       "this mpcal was built without MPI, but the launcher started it as one of " +
       std::to_string(ranks) +
-      " ranks: each would run the whole study into the same folder. Rebuild with MPI "
-      "(apt-get install libopenmpi-dev openmpi-bin; cmake -DMPCAL_WITH_MPI=ON), run it "
-      "as one process, or give each process a shard (--shard I/N, then mpcal merge)");
+      " ranks: each would run the whole study into the same folder. Launch mpcal-mpi, "
+      "the MPI build (package mpcal-mpi; from source: apt-get install libopenmpi-dev "
+      "openmpi-bin, cmake -DMPCAL_WITH_MPI=ON), run mpcal as one process, or give each "
+      "process a shard (--shard I/N, then mpcal merge)");
 }
 
 }  // namespace mpcal::experiments

@@ -55,11 +55,12 @@ CLI::App* AddRunCommand(CLI::App& app, RunArgs& args) {
   run->add_option("--shard", args.shard,
                   "compute only shard I of N (1 <= I <= N) into OUT/shard.mpcal, for a "
                   "batch-job array; `mpcal merge` of all N folders writes the same "
-                  "bytes as one process. As an MPI job (mpirun -n R mpcal run ...) "
+                  "bytes as one process. As an MPI job (mpirun -n R mpcal-mpi run ...) "
                   "no shard is needed: the ranks share the blocks")
       ->type_name("I/N");
   run->footer(
-      "Beyond one machine: `mpirun -n R mpcal run STUDY --threads T` runs the blocks on "
+      "Beyond one machine: `mpirun -n R mpcal-mpi run STUDY --threads T` runs the blocks "
+      "on "
       "R ranks x T threads (rank 0 writes everything; the same bytes for any R, T); "
       "`mpcal run STUDY --shard I/N --out DIR_I` for I = 1..N, then `mpcal merge "
       "DIR_1 ... DIR_N --out DIR`. See README, Beyond one machine.");

@@ -80,22 +80,21 @@ mpcal_add_test(studies_tests
     studies/study_tables_test.cc
 )
 mpcal_add_test(cluster_tests
-  LIBS mpcal::cluster
+  LIBS mpcal::cluster_alone
   SOURCES cluster/launch_test.cc
 )
-# mpirun -n 1, 2, 3, 16 against one process, a killed rank, a bad study (a script:
-# the ranks are processes of the launcher's).
+# mpirun -n 1, 2, 3, 16 of mpcal-mpi against one process, a killed rank, a bad study
+# (a script: the ranks are processes of the launcher's).
 if(MPCAL_WITH_MPI)
-  target_compile_definitions(cluster_tests PRIVATE MPCAL_TEST_WITH_MPI)
   add_test(NAME mpi_jobs
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/mpi_jobs_test.sh
-            $<TARGET_FILE:mpcal> ${MPIEXEC_EXECUTABLE} ${PROJECT_SOURCE_DIR})
+            $<TARGET_FILE:mpcal-mpi> ${MPIEXEC_EXECUTABLE} ${PROJECT_SOURCE_DIR})
   set_tests_properties(mpi_jobs PROPERTIES TIMEOUT 900)
 endif()
 # The calibration layer is tested on the logs of `mpcal simulate-log` (a command), as
 # `mpcal calibrate` reads them: a small library of that simulation and its truth.
 add_library(mpcal_simulated_calibration STATIC calibration/simulated_calibration.cc)
-target_link_libraries(mpcal_simulated_calibration PUBLIC mpcal::commands
+target_link_libraries(mpcal_simulated_calibration PUBLIC mpcal::experiments
   mpcal_experiments_test_files)
 mpcal_add_test(calibration_tests
   LIBS mpcal_simulated_calibration
@@ -119,7 +118,7 @@ mpcal_add_test(calibration_coverage_tests
   LABELS statistical
 )
 mpcal_add_test(commands_tests
-  LIBS mpcal::commands mpcal_simulated_calibration mpcal_experiments_test_files
+  LIBS mpcal::experiments mpcal_simulated_calibration mpcal_experiments_test_files
   SOURCES
     commands/allan_command_test.cc
     commands/apply_command_test.cc

@@ -1,5 +1,5 @@
-// The launcher's environment (cluster/cluster.h): the ranks it started, and a binary
-// built without MPI refusing to run as one of several.
+// The launcher's environment (cluster/cluster.h): the ranks it started, and `mpcal`,
+// built without MPI (mpcal::cluster_alone), refusing to run as one of several.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -37,7 +37,6 @@ TEST(LaunchedRanks, ReadsTheLaunchersEnvironment) {
 
 TEST(JoinMpiJob, RunsAloneOutsideALauncher) { EXPECT_EQ(JoinMpiJob(), nullptr); }
 
-#ifndef MPCAL_TEST_WITH_MPI
 TEST(JoinMpiJob, WithoutMpiRefusesToBeOneOfSeveralRanks) {
   const ScopedEnv env("OMPI_COMM_WORLD_SIZE", "3");
   try {
@@ -48,9 +47,9 @@ TEST(JoinMpiJob, WithoutMpiRefusesToBeOneOfSeveralRanks) {
     EXPECT_NE(message.find("built without MPI"), std::string::npos) << message;
     EXPECT_NE(message.find("one of 3 ranks"), std::string::npos) << message;
     EXPECT_NE(message.find("--shard"), std::string::npos) << message;
+    EXPECT_NE(message.find("Launch mpcal-mpi"), std::string::npos) << message;
   }
 }
-#endif
 
 }  // namespace
 }  // namespace mpcal::experiments
