@@ -46,6 +46,12 @@ option(MPCAL_WITH_MPI "Build mpcal run for MPI jobs (mpirun)" ${mpcal_mpi_defaul
 if(MPCAL_WITH_MPI)
   find_package(MPI REQUIRED COMPONENTS CXX)
 endif()
+# The install's layout (GNUInstallDirs): the binary in bin/, the shipped studies and
+# tables in share/mpcal/, found from the binary by the path between the two (the
+# build tree mirrors it, experiments/CMakeLists.txt).
+include(GNUInstallDirs)
+file(RELATIVE_PATH MPCAL_SHIPPED_FROM_BINARY ${CMAKE_INSTALL_FULL_BINDIR}
+  ${CMAKE_INSTALL_FULL_DATADIR}/mpcal)
 find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
 add_library(Random123 INTERFACE IMPORTED)
 target_include_directories(Random123 SYSTEM INTERFACE ${RANDOM123_INCLUDE_DIR})

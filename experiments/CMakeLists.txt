@@ -38,6 +38,16 @@ add_library(mpcal_experiments INTERFACE)
 add_library(mpcal::experiments ALIAS mpcal_experiments)
 target_link_libraries(mpcal_experiments INTERFACE mpcal::commands mpcal::cluster_alone)
 
+# The build tree holds the shipped files where the install does, relative to the
+# binary's folder, as links into the checkout: a binary that was never installed
+# finds them as an installed one does (commands/shipped_files.h).
+set(mpcal_shipped_in_build ${CMAKE_CURRENT_BINARY_DIR}/${MPCAL_SHIPPED_FROM_BINARY})
+file(MAKE_DIRECTORY ${mpcal_shipped_in_build})
+foreach(folder configs data)
+  file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/${folder} ${mpcal_shipped_in_build}/${folder}
+    SYMBOLIC)
+endforeach()
+
 # Two builds of one CLI: `mpcal` runs as one process and links no MPI, so that a lab
 # that never uses a cluster needs no MPI library; `mpcal-mpi` is the same program whose
 # `run` shares a study among the ranks of an MPI job (cluster/CMakeLists.txt).

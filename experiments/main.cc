@@ -15,6 +15,7 @@
 #include "experiments/commands/merge_command.h"
 #include "experiments/commands/order_command.h"
 #include "experiments/commands/run_command.h"
+#include "experiments/commands/shipped_files.h"
 #include "experiments/commands/simulate_log_command.h"
 
 namespace mpcal::experiments {
@@ -24,18 +25,20 @@ constexpr char kDescription[] =
     "mpcal: Monte Carlo studies of MEMS accelerometer and gyroscope calibration by the\n"
     "six-position (SPM), modified six-position (MSPM), multi-position (MPM) and\n"
     "turntable multi-position (MMPM) methods, set against the Cramer-Rao bound.\n\n"
-    "  mpcal crlb experiments/configs/table1.yaml          the bound only, in seconds\n"
-    "  mpcal run experiments/configs/table1.yaml --out t1   the Monte Carlo study\n"
+    "  mpcal crlb table1                   the bound only, in seconds (table1: a "
+    "shipped\n"
+    "      study, by name; mpcal --list-studies names them and says where they are)\n"
+    "  mpcal run table1 --out t1           the Monte Carlo study\n"
     "  mpcal run table1.yaml --trials 500 --set gyroscope.turntable_rate_dps=60 --out t\n"
-    "  mpcal run experiments/configs/adis16354_population.yaml --out pop   a population\n"
+    "  mpcal run adis16354_population --out pop   a population\n"
     "      of sensors (Table 3): quantiles, yield, the navigation error "
     "(navigation.csv)\n"
     "  mpirun -n 4 mpcal-mpi run table1.yaml --threads 2 --out t   the same bytes on 4 "
     "ranks\n"
     "  mpcal run table1.yaml --shard 2/8 --out s2       one shard; then mpcal merge\n"
-    "  mpcal fit-table table1.yaml --table experiments/data/paper_table1.csv\n"
+    "  mpcal fit-table table1 --table paper_table1   the noise that explains Table 1\n"
     "  mpcal design --positions 14 --criterion A --method mpm --max-tilt-deg 90\n"
-    "  mpcal order experiments/configs/drift.yaml      the order of the positions that\n"
+    "  mpcal order drift                   the order of the positions that\n"
     "      lowers the bound under drift\n"
     "  mpcal simulate-log study.yaml --out log.csv      a synthetic recorded log\n"
     "  mpcal calibrate log.csv --sensor accelerometer --units counts --nominal-scale "
@@ -49,6 +52,14 @@ int Main(int argc, char** argv) {
   CLI::App app{kDescription, "mpcal"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string(MPCAL_VERSION));
+  app.add_flag_callback(
+      "--list-studies",
+      [] {
+        std::cout << ListShipped(ShippedDir());
+        throw CLI::Success();
+      },
+      "list the shipped studies and tables and the folders they are in; a name stands "
+      "for its file wherever a command takes one");
   RunArgs run_args;
   CrlbArgs crlb_args;
   FitTableCommandArgs fit_args;

@@ -13,9 +13,14 @@ add_library(mpcal_commands
   merge_command.cc
   order_command.cc
   run_command.cc
+  shipped_files.cc
   simulate_log_command.cc
 )
 add_library(mpcal::commands ALIAS mpcal_commands)
 target_include_directories(mpcal_commands PUBLIC ${PROJECT_SOURCE_DIR})
+# Where the binary finds the shipped studies and tables: the install's path from its
+# bin/ to share/mpcal/ (shipped_files.h; top-level CMakeLists.txt).
+target_compile_definitions(mpcal_commands PRIVATE
+  MPCAL_SHIPPED_FROM_BINARY="${MPCAL_SHIPPED_FROM_BINARY}")
 target_link_libraries(mpcal_commands PUBLIC mpcal::studies mpcal::cluster mpcal::calibration mpcal::logs mpcal::output
   mpcal::config CLI11::CLI11 OpenMP::OpenMP_CXX)

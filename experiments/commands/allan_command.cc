@@ -9,6 +9,7 @@
 #include "estimators/base/atomic_files.h"
 #include "estimators/base/config_error.h"
 #include "experiments/commands/internal/flag_choices.h"
+#include "experiments/commands/shipped_files.h"
 #include "experiments/config/parameter_labels.h"
 #include "experiments/config/study_yaml.h"
 #include "experiments/logs/allan.h"
@@ -134,8 +135,11 @@ CLI::App* AddAllanCommand(CLI::App& app, AllanCommandArgs& args) {
       "allan",
       "overlapping Allan deviation, with intervals, of the noise a study file "
       "generates (raw mode) or of a recorded log; writes allan.csv");
-  allan->add_option("CONFIG", args.config, "study file whose sensor noise is generated")
-      ->check(CLI::ExistingFile);
+  allan
+      ->add_option("CONFIG", args.config,
+                   "study file whose sensor noise is generated, or the name of a shipped "
+                   "study (mpcal --list-studies)")
+      ->transform(GivenOrShipped(ShippedKind::kStudy));
   allan
       ->add_option("--recorded", args.allan.recorded_csv,
                    "a recorded log instead: CSV with a header, then time [s],x,y,z")

@@ -8,6 +8,7 @@
 #include "estimators/base/decimal_number.h"
 #include "estimators/base/number_text.h"
 #include "experiments/cluster/cluster.h"
+#include "experiments/commands/shipped_files.h"
 
 namespace mpcal::experiments {
 namespace {
@@ -71,9 +72,10 @@ void AddSetOption(CLI::App& command, std::vector<std::string>& overrides) {
 void AddStudyArgs(CLI::App& command, StudyArgs& args) {
   command
       .add_option("CONFIG", args.config,
-                  "study file (YAML); keys: experiments/configs/README.md")
+                  "study file (YAML), or the name of a shipped study (mpcal "
+                  "--list-studies); keys: experiments/configs/README.md")
       ->required()
-      ->check(CLI::ExistingFile);
+      ->transform(GivenOrShipped(ShippedKind::kStudy));
   command
       .add_option("--out", args.out,
                   "output folder; without it the command prints and writes nothing")

@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "estimators/base/activity.h"
+#include "experiments/commands/shipped_files.h"
 #include "experiments/config/study_yaml.h"
 #include "experiments/output/output_folder.h"
 #include "experiments/studies/fit_table.h"
@@ -17,9 +18,10 @@ CLI::App* AddFitTableCommand(CLI::App& app, FitTableCommandArgs& args) {
       "fit_overrides.txt");
   AddStudyArgs(*fit, args.study);
   fit->add_option("--table", args.table_csv,
-                  "CSV with columns sensor,parameter,axis,relative_rms_pct")
+                  "CSV with columns sensor,parameter,axis,relative_rms_pct, or the name "
+                  "of a shipped table (paper_table1; mpcal --list-studies)")
       ->required()
-      ->check(CLI::ExistingFile);
+      ->transform(GivenOrShipped(ShippedKind::kTable));
   return fit;
 }
 

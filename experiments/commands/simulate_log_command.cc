@@ -13,6 +13,7 @@
 #include "estimators/base/number_format.h"
 #include "estimators/base/number_text.h"
 #include "estimators/base/units.h"
+#include "experiments/commands/shipped_files.h"
 #include "experiments/config/study_yaml.h"
 #include "experiments/logs/recorded_log.h"
 #include "experiments/output/output_folder.h"
@@ -190,9 +191,11 @@ CLI::App* AddSimulateLogCommand(CLI::App& app, SimulateLogArgs& args) {
       "static stretch, the positions' dwells (turning, for a gyroscope calibrated by "
       "mmpm), reorientations between them; the study's `log` section sets the motion, "
       "timestamp jitter and ADC counts; the truth beside it in <log name>.truth.json");
-  c->add_option("CONFIG", args.study.config, "study file (YAML)")
+  c->add_option(
+       "CONFIG", args.study.config,
+       "study file (YAML), or the name of a shipped study (mpcal --list-studies)")
       ->required()
-      ->check(CLI::ExistingFile);
+      ->transform(GivenOrShipped(ShippedKind::kStudy));
   c->add_option("--out", args.study.out,
                 "the log file to write (a regular file; the truth beside it: imu.csv "
                 "-> imu.truth.json)")

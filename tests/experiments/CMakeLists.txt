@@ -132,6 +132,7 @@ mpcal_add_test(commands_tests
     commands/out_of_memory_test.cc
     commands/output_safety_test.cc
     commands/resume_test.cc
+    commands/shipped_files_test.cc
     commands/user_messages_test.cc
 )
 # The tests of what a user sees run the mpcal binary as a child process.
