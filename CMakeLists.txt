@@ -50,6 +50,9 @@ endif()
 # tables in share/mpcal/, found from the binary by the path between the two (the
 # build tree mirrors it, experiments/CMakeLists.txt).
 include(GNUInstallDirs)
+set(MPCAL_INSTALL_SHAREDIR ${CMAKE_INSTALL_DATADIR}/mpcal)
+set(MPCAL_INSTALL_INCLUDEDIR ${CMAKE_INSTALL_INCLUDEDIR}/mpcal)
+set(CMAKE_INSTALL_DEFAULT_COMPONENT_NAME runtime)
 file(RELATIVE_PATH MPCAL_SHIPPED_FROM_BINARY ${CMAKE_INSTALL_FULL_BINDIR}
   ${CMAKE_INSTALL_FULL_DATADIR}/mpcal)
 find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)

@@ -35,7 +35,10 @@ add_library(mpcal_estimators
   solvers/sphere_fit.cc
 )
 add_library(mpcal::estimators ALIAS mpcal_estimators)
-target_include_directories(mpcal_estimators PUBLIC ${PROJECT_SOURCE_DIR})
+# Installed as mpcal::estimators (experiments/install), its headers under include/mpcal/.
+set_target_properties(mpcal_estimators PROPERTIES EXPORT_NAME estimators)
+target_include_directories(mpcal_estimators PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:${MPCAL_INSTALL_INCLUDEDIR}>)
 # Header-only Boost.Math: the normal and chi-square quantiles of the fit diagnostics.
 find_package(Boost 1.74 REQUIRED)
 target_link_libraries(mpcal_estimators PUBLIC mpcal::base Eigen3::Eigen PRIVATE Boost::headers)

@@ -14,7 +14,10 @@ add_library(mpcal_sim
   strapdown.cc
 )
 add_library(mpcal::sim ALIAS mpcal_sim)
-target_include_directories(mpcal_sim PUBLIC ${PROJECT_SOURCE_DIR})
+# Installed as mpcal::sim (experiments/install), its headers under include/mpcal/.
+set_target_properties(mpcal_sim PROPERTIES EXPORT_NAME sim)
+target_include_directories(mpcal_sim PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:${MPCAL_INSTALL_INCLUDEDIR}>)
 target_link_libraries(mpcal_sim PUBLIC mpcal::estimators Random123)
 # The fast normal transform must round identically at every SIMD level: no FMA
 # contraction. -fno-math-errno lets sqrt vectorise and changes no value.

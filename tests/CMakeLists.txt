@@ -19,6 +19,7 @@ add_subdirectory(estimators)
 add_subdirectory(sim)
 add_subdirectory(experiments)
 add_subdirectory(scripts)
+add_subdirectory(package)
 
 # No include points up the layers (tests/layering_test.cmake); and the check itself
 # rejects a fixture tree whose lowest layer includes from the top.

@@ -13,6 +13,9 @@ add_library(mpcal_base
   text_file.cc
 )
 add_library(mpcal::base ALIAS mpcal_base)
-target_include_directories(mpcal_base PUBLIC ${PROJECT_SOURCE_DIR})
+# Installed as mpcal::base (experiments/install), its headers under include/mpcal/.
+set_target_properties(mpcal_base PROPERTIES EXPORT_NAME base)
+target_include_directories(mpcal_base PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:${MPCAL_INSTALL_INCLUDEDIR}>)
 target_link_libraries(mpcal_base PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE OpenSSL::Crypto)
