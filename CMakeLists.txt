@@ -83,3 +83,6 @@ if(MPCAL_BUILD_BENCHMARKS)
   target_link_libraries(mpcal_bench PRIVATE mpcal::experiments benchmark::benchmark_main)
   target_compile_definitions(mpcal_bench PRIVATE MPCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+
+# The Debian packages of what experiments/install installs.
+include(experiments/install/package.cmake)
