@@ -57,3 +57,19 @@ add_test(NAME link_sets_rejects_a_forbidden_link
           -P ${CMAKE_CURRENT_SOURCE_DIR}/link_sets_test.cmake)
 set_tests_properties(link_sets_rejects_a_forbidden_link PROPERTIES
   PASS_REGULAR_EXPRESSION "mpcal_logs links mpcal_sim")
+
+# Every source file carries the licence's SPDX line (scripts/spdx-check: C++, CMake,
+# scripts, Python, the shipped study files), also those added later; and the check
+# names a file without it.
+add_test(NAME spdx_lines
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/spdx-check ${PROJECT_SOURCE_DIR})
+add_test(NAME spdx_check_names_a_file_without_the_line
+  COMMAND bash -c [[
+    dir=$(mktemp -d) && trap 'rm -rf "$dir"' EXIT && cd "$dir" && git init -q &&
+    printf '// SPDX-License-Identifier: BSD-3-Clause\nint a;\n' >good.cc &&
+    printf '#!/bin/sh\necho\n' >tool && printf 'int b;\n' >bad.h &&
+    printf 'x: 1\n' >other.yaml && git add . && /usr/bin/python3 "$0" "$dir"
+  ]] ${PROJECT_SOURCE_DIR}/scripts/spdx-check)
+set_tests_properties(spdx_check_names_a_file_without_the_line PROPERTIES
+  PASS_REGULAR_EXPRESSION "2 source files lack[^\n]*\n  bad.h\n  tool\n"
+  FAIL_REGULAR_EXPRESSION "good.cc|other.yaml")
