@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # mpcal::estimators: calibration methods. Includes nothing from sim/ or experiments/.
 # One library, its sources by concern: model/ (the error model, observations,
 # estimates), solvers/ (the methods and their fits), bound/ (Fisher information and

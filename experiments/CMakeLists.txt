@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # mpcal::experiments: studies, the Monte Carlo engine, config and reports; the CLI.
 # One library per sub-folder, so that the build enforces the direction of the
 # dependencies (tests/layering_test.cmake checks the includes,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // mpcal: Monte Carlo studies of the laboratory calibration of MEMS accelerometers
 // and gyroscopes. This file only wires CLI11 to the subcommands (commands/); exit
 // status: 0 ok, 1 runtime failure, 2 bad usage or input, 130 interrupted.

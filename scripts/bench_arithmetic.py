@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """How far each mpcal kernel is from the arithmetic it needs.
 
 Usage: bench_arithmetic.py NEW_DIR

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """The section "Beyond one machine" of results/BENCHMARKS.md from scripts/bench_cluster's
 measurements: strong scaling on this machine and an efficiency model of many ranks.
 

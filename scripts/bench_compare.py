@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """Compares Google Benchmark JSON runs of two mpcal_bench binaries.
 
 Usage: bench_compare.py NEW_DIR OLD_DIR

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-3-Clause
 """Writes results/claims.md: each conclusion of [Paper] set against the committed
 studies that test it, with the measured numbers and a verdict. Reads only the outputs
 of mpcal (summary.csv, slopes.csv, allan.csv) and the paper's tables; the statistics

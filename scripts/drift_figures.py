@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """The figures of results/drift/report.md (scripts/drift_report.py)."""
 import matplotlib
 

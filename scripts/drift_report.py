@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-3-Clause
 """Writes results/drift/report.md: the bound and the best estimator under drift, from
 mpcal's outputs only.
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """Axis helpers shared by the plot scripts, so that every figure reads the same way."""
 from matplotlib import ticker
 

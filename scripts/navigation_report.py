@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-3-Clause
 """Writes results/navigation/report.md: what calibration buys in the field, from
 mpcal's outputs only.
 

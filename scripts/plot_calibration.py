@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-3-Clause
 """The two pictures of a log calibration (`mpcal calibrate ... --out DIR`):
 
   DIR/norm.png       the calibrated reading over time (its three axes, and its norm:

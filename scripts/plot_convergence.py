@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-3-Clause
 """Figures of the sample_size_sweep study ([Paper, Fig. 3, Fig. 2b]) from its CSV
 outputs (and, for the titles, the noise terms in its manifest.json): fig3_<sensor>.png
 (relative RMS of the scale factor against N, with the 95 % band, the CRLB, a 1/sqrt(N)

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-3-Clause
 """Figures of the position_sets study from its CSV outputs only:
 position_sets.png — each set's directions (Lambert equal-area view from +z: filled
 dots are the upper hemisphere, rings the lower) and, for each sensor, the Monte Carlo

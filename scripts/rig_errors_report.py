@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-3-Clause
 """results/rig_errors/report.md and its figures, from the outputs of the rig
 parameter_sweep studies only (summary.csv; rig_prediction.csv, mpcal's first-order
 prediction of the rig's SF error; manifest.json for the table's rate):

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-3-Clause
 """Writes results/table1/report.md: the paper's Table 1 cell by cell against our
 Monte Carlo (at the fitted noise and at the datasheet noise) and the Cramér–Rao bound.
 Reads only the outputs of `mpcal fit-table` and `mpcal run`."""

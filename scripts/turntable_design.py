@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-3-Clause
 """Prints the --set values (one a line, as scripts/reproduce reads them) that turn the
 study of the gyroscope by integration (turntable_or_not.yaml) into MMPM on a
 turntable at the same total time (mpcal_results/equal_time.py)."""

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-3-Clause
 """Writes results/turntable_or_not/report.md: do you need a turntable to calibrate a
 gyroscope? From mpcal's outputs only.
 

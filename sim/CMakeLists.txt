@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # mpcal::sim: the synthetic sensor. Writes data in the estimators' vocabulary.
 # internal/: what its own files share, for no one above (tests/layering_test.cmake).
 

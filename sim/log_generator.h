@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // One trial of a calibration as the samples a real logger records: both sensors at
 // every sample, through the rests, the turntable dwells and the reorientations

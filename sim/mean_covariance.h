@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The covariance of one axis' position means under every noise process of a
 // NoiseModel: the law aggregate mode draws them from (sim/noise_process.h), whole.

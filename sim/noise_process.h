@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The noise processes of NoiseModel (sim/sensor_truth.h) in discrete time, and the
 // exact law of what aggregate mode draws instead of the samples.

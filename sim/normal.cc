@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "sim/normal.h"
 
 // This file is compiled with -ffp-contract=off (no FMA contraction, so every SIMD

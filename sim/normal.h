@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Counter-based standard normal variates. Every variate is a pure function of
 // (key, stream, index): no generator state, so the numbers never depend on the

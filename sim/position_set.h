@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Sets of static positions: each position is the unit direction of the reference
 // (gravity, or the turntable axis) in the sensor frame.

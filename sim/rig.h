@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The calibration rig: how each position is really set up, against what the
 // known-orientation methods (SPM, MSPM) assume. The norm methods (MPM, MMPM) never

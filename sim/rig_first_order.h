@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // What the turntable's errors do to a gyroscope's scale factors, to first order: the
 // prediction a Monte Carlo of the rig (rig.h) is set against.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The synthetic sensor: the true calibration parameters and the noise processes.
 

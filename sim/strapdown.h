@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The horizontal position error of a strapdown INS after an outage, from the residual
 // errors of its calibrated accelerometer and gyroscope: the full nonlinear

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 include(GoogleTest)
 
 # mpcal_add_test(NAME LIBS <libraries> SOURCES <files> [LABELS <labels>])

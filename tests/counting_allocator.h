@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Include in exactly one file of a test program of its own: it replaces the C
 // allocator of the whole process.

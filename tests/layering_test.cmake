@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # The direction of the dependencies, checked on the sources: every project include
 # ("estimators/...", "sim/...", "experiments/<folder>/...") of a file must be in the
 # list its folder may use, and a header under <folder>/internal/ is that folder's

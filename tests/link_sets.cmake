@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # The libraries each mpcal library links, transitively, as the build resolves them:
 # the link sets, which the includes alone cannot show (a library may link one whose
 # headers it never includes, and pull in everything below it). Included by

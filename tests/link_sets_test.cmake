@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # What a library links, transitively, may not reach up or sideways: checked on the
 # link sets the build resolved (tests/link_sets.cmake writes them), not only on the
 # includes (tests/layering_test.cmake). What reads a recorded log (logs/,

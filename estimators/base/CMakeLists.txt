@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # mpcal::base: the vocabulary every layer shares, below sim/ and estimators/: units
 # and constants, errors with context (ConfigError, Activity), number text in and
 # out, SHA-256 digests, atomic files, text files read under limits and the checked

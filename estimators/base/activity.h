@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // What a command was doing when an exception without context of its own left it
 // (std::bad_alloc, a library's std::runtime_error): each phase of a command opens an

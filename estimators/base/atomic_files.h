@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Output files are written whole or not at all: to a temporary file in the same
 // folder, then renamed over the target (rename is atomic on POSIX file systems),

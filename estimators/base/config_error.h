@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // A bad study file, --set override, command-line value or input file: the message
 // names the file (and line where known), the key, the value and the constraint. The

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "estimators/base/decimal_number.h"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Numbers as a person writes them: plain decimal, read the same way in a study file,
 // a --set value and every CSV the suite reads. YAML 1.1 (and yaml-cpp) would read

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // SHA-256 digests (OpenSSL's EVP interface [FIPS180-4]) of the files a study or a
 // calibration reads, of checkpoint payloads and of streamed output, as 64 lowercase

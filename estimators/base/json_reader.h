@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Reading a JSON file made by mpcal (checkpoint.json, a shard's header): every field
 // checked, with a message naming the file, the field and what it must be.

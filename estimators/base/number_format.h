@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Numbers as the tables print them: "%.9g" (nine significant digits: the Monte Carlo
 // statistics are resolved to far fewer, and the same value always prints the same

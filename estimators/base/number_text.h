@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Numbers in messages: the shortest text that reads back as the same double ("0.05",
 // "1e-09", "-inf", "nan"), so a message shows the value that was rejected, not a

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "estimators/base/text_file.h"
 
 #include <algorithm>

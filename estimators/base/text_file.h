@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Text from outside (a recorded log, a list of intervals or positions, a study or
 // calibration file, a checkpoint), checked while it is read: a file that is too

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Units at the boundary of the study file and the reports: SI inside the code, the
 // units of the keys (_mg, _dps, _deg, _ppm) outside. Converted once, here.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The calibration solvers on the Table 1 design (26 positions): time per fit.
 #include <benchmark/benchmark.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Fisher information and the Cramer-Rao lower bound of xi for a calibration design.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "estimators/design/design_scores.h"
 
 #include <Eigen/Eigenvalues>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // How informative a set of positions is for a method: rank and unobservable
 // parameters, the per-parameter Cramer-Rao bound, and the classical optimal-design

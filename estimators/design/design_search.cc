@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "estimators/design/design_search.h"
 
 #include <Eigen/Geometry>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Optimal calibration designs: the N directions that minimise the A-criterion or
 // maximise the D-criterion of design_scores.h for a method [Pukelsheim2006, Ch. 6],

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // SelectDesignSubset of design_search.h: the best N-subset of reachable orientations
 // by greedy forward selection and Fedorov exchange [Fedorov1972].
 #include <algorithm>

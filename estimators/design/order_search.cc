@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "estimators/design/order_search.h"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The order in which a design visits its positions, where the order matters. Under
 // white noise it does not (the information is a sum over the positions, crlb.h);

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The gyroscope's error model when it is calibrated against the accelerometer's
 // frame (the integration method, gyro_integration.h): the paper's Eq. (4) in the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The gyroscope's calibration without a turntable: from the rotations between the
 // accelerometer's static poses [Tedaldi2014]. The gyro's integrated rotation over

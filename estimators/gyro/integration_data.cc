@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "estimators/gyro/integration_data.h"
 
 #include <stdexcept>

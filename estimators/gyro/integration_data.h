@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The data of the integration method (gyro_integration.h) from a log's samples and
 // its static intervals: one pose per interval (both sensors' means over it) and

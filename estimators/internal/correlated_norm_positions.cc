@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "estimators/internal/correlated_norm_positions.h"
 
 #include <stdexcept>

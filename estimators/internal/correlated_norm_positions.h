@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The positions of a Gauss-Helmert fit on the norm condition (5) whose means have a
 // full covariance I_3 (x) C (position_covariance.h), for the iteration of

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Internal to the design searches (design_search.cc, design_subset.cc): the scaled
 // information of one position, the objective phi with its matrix gradient, the

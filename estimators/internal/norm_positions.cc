@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The two passes of the Gauss-Helmert iteration over the positions (gauss_helmert.cc
 // states the equations), a group of kLanes positions at a time.
 //

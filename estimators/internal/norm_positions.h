@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The positions of a Gauss-Helmert fit on the norm condition (5), laid out for the
 // iteration's two passes over them (gauss_helmert.cc, Eqs. (7)-(10)): one array per

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "estimators/internal/normal_equations.h"
 
 #include <algorithm>

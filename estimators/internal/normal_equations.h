@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Solving the 9 x 9 normal equations of the least-squares methods, with a rank test
 // that does not depend on the units of the parameters.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Preconditions shared by the calibration methods. A violated precondition is a
 // failed Estimate (Status::kInvalidInput) with a message naming the position and

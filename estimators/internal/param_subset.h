@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // A subset of the parameters of xi (those a method estimates, those the data inform)
 // and the submatrix of a 9 x 9 parameter matrix on it: one helper for crlb.cc and

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The rotation of a body over a span of gyroscope samples, and its derivative with
 // respect to the calibration parameters, by a fourth-order scheme on the samples'

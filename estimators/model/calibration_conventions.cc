@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The correction of a CalibrationModel in other tools' forms; the equations (C1)-(C5)
 // and the frames are in calibration_conventions.h.
 #include "estimators/model/calibration_conventions.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The correction of a fitted CalibrationModel in the forms other calibration tools
 // read and write, and back. Every form is a linear correction of the reading l,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The sensor error model of [Paper, Eq. (4)]: lower-triangular scale factor and
 // non-orthogonality with respect to the X axis, plus a bias.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The result of one calibration fit. A failed fit is data: a Status and a message,
 // never an exception or a NaN.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // One static position of a calibration: the mean of the samples taken there.
 

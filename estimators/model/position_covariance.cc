@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "estimators/model/position_covariance.h"
 
 #include <cmath>

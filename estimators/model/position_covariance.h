@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The covariance of the positions' mean readings when the noise correlates them
 // (drift: bias instability, random walk, turn-on bias), for the full-weight

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Rotation vectors and unit quaternions: the few maps of SO(3) that the gyroscope's
 // calibration (estimators/) and the log generator (sim/) share [Sola2018].

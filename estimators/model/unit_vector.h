@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Unit directions, as every part of mpcal takes them: one tolerance and the helpers
 // built on it.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Diagnostics of a converged fit; the equations (D1)-(D4) are in fit_diagnostics.h.
 #include "estimators/solvers/fit_diagnostics.h"
 

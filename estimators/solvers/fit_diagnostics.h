@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Diagnostics of a converged calibration fit against its observations: the
 // a-posteriori variance factor, each position's residual, its standardised residual,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // MPM / MMPM: the Gauss-Helmert (implicit) least squares of [Paper, Eqs. (7)-(10)]
 // on the norm condition F(l, xi) = |T^-1 (l - b)|^2 - K^2 = 0 of Eq. (5).
 //

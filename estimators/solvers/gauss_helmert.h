@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // MPM / MMPM: the Gauss-Helmert (implicit) least squares of [Paper, Eqs. (7)-(10)] on
 // the norm condition (5); gauss_helmert.cc gives the iteration.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // MSPM, the modified six-position method: known directions, linear least squares.
 //
 // With the known input x_i = K d_i, Eq. (4) is linear in xi:

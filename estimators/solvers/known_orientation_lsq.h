@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // MSPM, the modified six-position method: known directions, linear least squares.
 

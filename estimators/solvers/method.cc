@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "estimators/solvers/method.h"
 
 namespace mpcal::estimators {

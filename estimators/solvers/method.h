@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The four calibration methods of [Paper] and the solver each uses: one header per
 // solver (six_position.h, known_orientation_lsq.h, gauss_helmert.h); this one names

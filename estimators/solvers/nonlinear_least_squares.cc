@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Levenberg-Marquardt as a trust-region method with Marquardt's scaling [More1978]
 // (the algorithm of MINPACK's lmder, without its column pivoting).
 //

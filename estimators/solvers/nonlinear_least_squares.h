@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Dense nonlinear least squares for the small fits outside the Gauss-Helmert
 // calibration (n up to about a dozen unknowns, m up to a few thousand residuals):

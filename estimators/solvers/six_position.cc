@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // SPM, the six-position method [Paper; Syed2007].
 #include "estimators/solvers/six_position.h"
 

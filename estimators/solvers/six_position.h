@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // SPM, the six-position method [Paper; Syed2007].
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "estimators/solvers/sphere_fit.h"
 
 #include <Eigen/Cholesky>

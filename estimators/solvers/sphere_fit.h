@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The sphere through points p_i in the least-squares sense of its algebraic form,
 // linear in the centre c and d = |c|^2 - R^2:

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # mpcal::calibration: the calibration of a recorded log by the estimators, its
 # calibration.json and its report. Depends on estimators/ (and the base layer) and
 # logs/, never on sim/ or the engine: what it fits from a log must not know a

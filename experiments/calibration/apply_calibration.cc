@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "experiments/calibration/apply_calibration.h"
 
 #include <algorithm>

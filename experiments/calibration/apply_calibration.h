@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // `mpcal apply`: a recorded log corrected by a calibration: every data row kept, its
 // time and every other column as written, the sensor's three columns replaced by

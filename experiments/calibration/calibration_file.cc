@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "experiments/calibration/calibration_file.h"
 
 #include <Eigen/LU>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // calibration.json: a calibration from a recorded log, in the units of the log, for
 // people and for other tools.

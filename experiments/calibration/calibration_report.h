@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The readable side of a log calibration: intervals.csv (every interval found, used
 // or not and why, with its standardised residual), norm.csv (the norm of the reading

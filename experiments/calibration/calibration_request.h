@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // What a calibration of a recorded log is asked to do, as a value: built from the
 // flags of `mpcal calibrate` (commands/calibrate_command.cc maps each flag onto a

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "experiments/calibration/drift_weight.h"
 
 #include <algorithm>

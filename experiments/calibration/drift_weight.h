@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The full weight of a log's Gauss-Helmert fit (weighting: full): the sensor's rate
 // random walk measured in the log's initial static stretch, and the covariance of

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "experiments/calibration/identifiability.h"
 
 #include "estimators/base/units.h"

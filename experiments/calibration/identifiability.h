@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Whether a calibration's intervals determine the parameters its method estimates:
 // the bound of their design (estimators/bound/crlb.h) names a parameter that is not

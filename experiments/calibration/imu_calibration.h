@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The calibration of an IMU from one log of both sensors, without a turntable: the
 // accelerometer by MPM on its static intervals (log_calibration.h), then the

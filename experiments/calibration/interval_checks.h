@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Intervals the detector (or the user) found that are no pose of the sensor: the
 // readings did not come from it. Each is rejected with its reason before the fit

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The calibration of one sensor from a recorded log, by the same estimators as the
 // Monte Carlo (estimators/): the positions found in the log (logs/static_intervals.h)

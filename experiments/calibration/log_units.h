@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The units of a recorded log, declared by the user, never guessed, and the one
 // conversion of its readings to SI (m/s^2, rad/s) that the fit works in.

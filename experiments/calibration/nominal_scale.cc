@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "experiments/calibration/nominal_scale.h"
 
 #include <Eigen/Eigenvalues>

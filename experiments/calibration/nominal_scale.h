@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The nominal scale of an accelerometer log in raw counts when the user gives none:
 // the static intervals are found in counts (the detector compares each axis with its

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # mpcal::cluster: `mpcal run` as an MPI job (cluster.h). The library declares
 # JoinMpiJob and each executable links one definition of it, so that the `mpcal`
 # users install never links libmpi: mpcal::cluster_alone (no_mpi.cc) is that of

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // `mpcal run` as an MPI job (mpirun -n R mpcal run STUDY): rank 0 runs the study as
 // one process would, its engine handing blocks to the other ranks' threads as they

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // JoinMpiJob of a build with MPI: the protocol of cluster.h.
 #include <mpi.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // JoinMpiJob of `mpcal`, which links no MPI (`mpcal-mpi` links mpi_job.cc's).
 #include <string>
 

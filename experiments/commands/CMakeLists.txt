@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # mpcal::commands: one file per subcommand of the CLI, Args -> Run(Args); internal/:
 # what the subcommands share and nothing else includes (tests/layering_test.cmake).
 add_library(mpcal_commands

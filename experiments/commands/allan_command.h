@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // `mpcal allan`: the overlapping Allan deviation, with confidence intervals, of a
 // stream generated from a study's noise model (raw mode, one axis at a time) or of

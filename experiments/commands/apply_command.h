@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // `mpcal apply CALIBRATION LOG --out FILE`: the log corrected by calibration.json,
 // same rows, timestamps and other columns (calibration/apply_calibration.h).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // `mpcal calibrate LOG`: a recorded log in, a calibration out (calibration.json,
 // intervals.csv, norm.csv, report.md) with the study that predicts how good this

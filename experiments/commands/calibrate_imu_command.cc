@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // `mpcal calibrate LOG --sensor imu`: the accelerometer by MPM and the gyroscope by
 // the rotations between its static intervals, from one log of both sensors.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Closing the loop of a log calibration with the simulator: the monte_carlo study of
 // this very calibration (design.yaml + positions.csv: the fitted directions as

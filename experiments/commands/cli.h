@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // What every subcommand of the CLI shares: exit codes, the study-file arguments, the
 // output folder, the command line as it is recorded and shown, and the stop flag

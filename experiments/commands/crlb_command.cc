@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "experiments/commands/crlb_command.h"
 
 #include <iostream>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // `mpcal crlb STUDY`: the Cramér–Rao bound and design scores of a study's design
 // point, without simulation; with --out writes crlb.csv, criteria.csv, positions.csv.

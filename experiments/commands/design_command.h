@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // `mpcal design`: the N-direction set that optimises the A- or D-criterion of a
 // method (estimators/design/design_search.h), optionally within a tilt limit or chosen

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // `mpcal fit-table STUDY --table CSV`: the per-sample noise and turntable rate that
 // explain a published table of relative RMS errors (studies/fit_table.h).

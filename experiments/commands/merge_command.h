@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // `mpcal merge DIR_1 ... DIR_N --out DIR`: the shards of a study (mpcal run --shard
 // I/N) merged into the files one process would have written (studies/study_shard.h).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // `mpcal order STUDY`: the order of a study's positions that lowers its bound under
 // drift, and the number of positions and their dwell at the study's total time

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // `mpcal run STUDY`: the Monte Carlo study of any kind, with --resume for every kind;
 // as one process, as an MPI job (mpirun -n R, cluster/cluster.h) or as one shard of

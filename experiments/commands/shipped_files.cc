@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "experiments/commands/shipped_files.h"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The study files and tables mpcal ships, found by name. An installed binary,
 // <prefix>/bin/mpcal, has them in <prefix>/share/mpcal/: configs/ (the studies) and

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "experiments/commands/simulate_log_command.h"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // `mpcal simulate-log STUDY --out log.txt`: one trial of a study as the text a logger
 // records (sim/log_generator.h: static dwells, smooth or handheld reorientations with

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # mpcal::config: a study as a value (StudyConfig), its schema, its patches and rules,
 # the study file read and written, and the other inputs a study reads (published
 # tables). internal/ is what the schema's rows are made of.

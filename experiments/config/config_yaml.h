@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Reading a YAML study file: the place (file:line, or the --set override) of every
 // key for messages, and typed readers of a node. Nothing here knows the study's

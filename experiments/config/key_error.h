@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // A rule of a study broken at one key: what Apply and Validate throw (study_patch.h,
 // study_config.h). Its message names the key and the value as the study holds it,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The `log` section of a study file: how `mpcal simulate-log` writes one trial of the
 // study as the text a logger records (sim/log_generator.h has the physics). In SI,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The `navigation` section of a study file: the position error the calibration's
 // residuals leave after an outage of each duration, for two scenarios

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "experiments/config/parameter_labels.h"
 
 #include <array>

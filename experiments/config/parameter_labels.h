@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // How the nine parameters are named and shown in tables: parameter, axis, unit, and
 // the factor from SI (the code's unit) to the display unit.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // A published table of relative RMS errors, e.g. [Paper, Table 1]: a CSV with the
 // header sensor,parameter,axis,relative_rms_pct and one row per cell.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The keys of the sensor sections (`accelerometer`, `gyroscope`): method, reference,
 // true parameters, noise, rig, population and spec. Each sensor names its bias and
 // noise keys in its own unit (mg, deg/s); everything else is read by the same rows.

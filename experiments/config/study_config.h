@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // A study as a value: what a study file says, in SI, built from YAML
 // (study_yaml.h) or in code, changed by typed patches (study_patch.h), checked by one

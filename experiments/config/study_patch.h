@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // A change to a study as a value: settings of the study file's keys, each in the
 // key's own unit, as a user writes it (bias_mg in mg, pose_error_deg in degrees),

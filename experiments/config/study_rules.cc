@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Validate: every rule of a study, each stated once. A key's own rule (its range)
 // is its schema row's (study_schema.h), checked here on every key the study holds;
 // the rules between keys follow, in the order of the file's sections.

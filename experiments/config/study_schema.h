@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The schema of a study file: every key, once. A section lists its keys; a value key
 // knows its type, its unit (the conversion between the key's unit and SI), its own

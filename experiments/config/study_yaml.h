@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // A study file: YAML read into a study (StudyConfig) and written from one. Reading
 // turns the file's keys, the --set overrides and the command line's typed settings

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "experiments/config/sweep_points.h"
 
 #include "experiments/config/key_error.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The points of a parameter_sweep study: the study as monte_carlo, with each value
 // of `sweep.values` set to every key of `sweep.keys` (and each method of

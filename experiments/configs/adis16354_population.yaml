@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # A population of ADIS16354 parts [Paper, Table 3]: each trial calibrates a sensor
 # of its own, its nine true parameters per sensor drawn from the datasheet's spread
 # (mean, SD per parameter), by MPM (accelerometer) and MMPM (gyroscope, turntable)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # [Paper, Fig. 3 and Fig. 2b]: the relative RMS error against the sample size per
 # position, for the Table 1 design under white noise. scripts/reproduce runs it at
 # the noise and turntable rate fitted to the paper's Table 1 (mpcal fit-table).

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # The convergence sweep of convergence.yaml with time-correlated noise, to test the
 # paper's "beyond ~7000 samples no significant improvement": bias instability
 # (first-order Gauss-Markov) and rate random walk at ADIS16354-like levels, positions

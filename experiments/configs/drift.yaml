@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # The bound and the best estimator under drift (results/drift/): the design point of
 # convergence_drift.yaml (cube26, 4100 samples a position, 10 s to turn the sensor
 # between positions, bias instability and rate random walk at ADIS16354-like levels)

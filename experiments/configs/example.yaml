@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # An example study file: every key of the schema, with its meaning.
 # Each key is documented in README.md beside this file. Units are in the key names.
 # Run it with:  mpcal run experiments/configs/example.yaml --out out/

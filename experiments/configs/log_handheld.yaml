@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # A calibration as a new user records one, for `mpcal simulate-log` and the README's
 # worked example: an IMU turned by hand through 40 poses, 5 s at each, the first
 # 50 s static, 100 Hz with +-10 % timestamp jitter, raw 16-bit ADC counts (offset

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # A whole IMU calibrated without a turntable, as a new user records it: turned by
 # hand through 36 poses, 3 s at each, 2 s moves with a wobble and a random twist, the
 # first 45 s static, 100 Hz with +-10 % timestamp jitter, raw 16-bit ADC counts

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # A turntable calibration of the gyroscope (MMPM) as a logger records it: the IMU
 # mounted in 26 orientations (cube26), the table turning at 30 deg/s both ways for 5 s
 # at each, stopped and remounted between them, the first 40 s static; 100 Hz with

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Which positions, and how many? The Table 1 sensor (MPM accelerometer, MMPM gyro)
 # over position sets of the paper's cube and others, at 4100 samples per position.
 # scripts/reproduce also runs it at equal total measuring time

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # The Earth's rotation on a vertical-axis turntable, against the site latitude
 # (56.5 deg is Tomsk, where [Paper] calibrated). Its axial part W sin(lat) adds to the
 # table rate in one sense and subtracts in the other: turning one way, every SF is

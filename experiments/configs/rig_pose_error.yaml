@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # The price of assuming known orientations (issue: position sets, item 4): SPM and
 # MSPM take every position's direction as known, MPM/MMPM read only the input's
 # magnitude. Each position's true direction is off the nominal one by a random small

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # The turntable's systematic rate error e: the table turns at (1 + e) times its
 # nominal rate. Every method that takes the rate as its reference (SPM, MSPM, MMPM)
 # sees T (1 + e) times too large: each SF is off by (1 + SF) e, each angle by e th,

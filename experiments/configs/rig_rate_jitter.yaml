@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # The scatter of the turntable's rate from visit to visit (sigma in ppm of the rate,
 # about the nominal): noise along the input that averaging the samples of a position
 # does not reduce. It matches the white noise of a position's mean at

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # [Paper, Table 1]: simulation of the multi-position methods (MPM for the
 # accelerometers, MMPM for the gyros), 26 positions, 4100 samples per position, true
 # values SF 5e-4 / 3e-4, bias 2 mg / 0.05 deg/s, non-orthogonality 0.05 / 0.02 deg.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Do you need a turntable? The gyroscope calibrated without one, by the rotations
 # between the accelerometer's static poses (method: integration [Tedaldi2014]), at the
 # ADIS16354's per-sample noise [Paper, Table 1 fit] and the handheld motion of

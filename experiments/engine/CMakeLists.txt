@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # mpcal::engine: blocks of trials, the Monte Carlo loop, accumulators, the state a
 # checkpoint holds. No file formats.
 add_library(mpcal_engine

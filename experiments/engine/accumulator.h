@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Streaming statistics of the estimation errors, mergeable in a fixed order.
 //

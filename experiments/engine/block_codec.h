@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // A block's result as bytes: what an MPI rank sends rank 0 (cluster/) and what a
 // shard file stores per block (output/shard_file.h). Doubles travel as their bits,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The Monte Carlo engine's scheduling: blocks of trials are the unit of work. Blocks
 // run in parallel (OpenMP threads claiming the next block from a shared counter); their

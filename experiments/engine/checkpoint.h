@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The state of an unfinished study and what it must match to be resumed. With the
 // blocks run in order, the index of the next block and the accumulators of the

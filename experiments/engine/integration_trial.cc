@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "experiments/engine/integration_trial.h"
 
 #include <Eigen/LU>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // One trial of the gyroscope's calibration by integration as the Monte Carlo runs
 // it, and the bound it is measured against: the unit the engine's `integration`

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The Monte Carlo engine: a study is a list of points, each a Monte Carlo run of its
 // own (sensors, seed, trials); per trial and sensor, generator -> estimator -> the

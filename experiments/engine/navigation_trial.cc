@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "experiments/engine/navigation_trial.h"
 
 #include <stdexcept>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The navigation error of each trial's residuals, as cells of statistics: for each
 // scenario, outage duration and calibration (the fits' residuals, or none: the raw

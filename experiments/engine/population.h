@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // A population of sensors: each trial calibrates a sensor of its own, its nine true
 // parameters drawn from the spread of the parts one buys ([Paper, Table 3] gives

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Quantiles of the error magnitudes |e| of a study, mergeable so that the result is
 // the same bits for any merge order or grouping.

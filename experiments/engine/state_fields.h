@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The field list of a state that travels (accumulator.h): what crosses a thread, a
 // process or a file is declared once, as a list its readers and writers walk (the

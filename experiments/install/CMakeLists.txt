@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # What `cmake --install` puts in place, by component (package.cmake packs them):
 #   runtime      bin/mpcal; share/mpcal/configs (the shipped studies) and data (the
 #                paper's tables), which the binary finds from its own folder;

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Writes help2man's include file for mpcal.1: a COMMANDS section with the --help of
 # every subcommand `mpcal --help` lists (so the page follows the program), and the
 # FILES and SEE ALSO sections.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Bash completion of mpcal and mpcal-mpi (installed as
 # share/bash-completion/completions/mpcal and mpcal-mpi). It asks the binary it
 # completes: the subcommands and options from its --help, the shipped studies and

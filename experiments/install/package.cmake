@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # The Debian packages (cpack -G DEB in the build tree; scripts/package-check builds,
 # installs and tries them). One package per group of components (CMakeLists.txt
 # beside this file says what each holds):

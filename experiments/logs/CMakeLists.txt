@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # mpcal::logs: recorded logs and their analysis. Depends on estimators/ (and the base
 # layer) only, never on sim/: what it computes from a log must not know a simulated
 # truth (tests/link_sets_test.cmake checks what it links).

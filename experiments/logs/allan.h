@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Overlapping Allan deviation of a uniformly sampled series, with confidence
 // intervals — the standard look at a sensor's noise processes [IEEE952].

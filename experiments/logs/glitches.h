@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Isolated glitches of a recorded log: a single row whose reading on one axis jumps
 // far from both its neighbours while they agree with each other, as a dropped bit or

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The text of the files experiments/logs reads (recorded logs, interval lists): lines,
 // fields and decimal numbers, with the file's own line numbers for messages.

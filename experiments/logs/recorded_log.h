@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // A recorded sensor log as text: one row per sample, a time column [s] and the
 // sensor's three axes as written (counts, or whatever the logger wrote: no unit

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Where a recorded log holds still: the static intervals of an accelerometer log (SPM,
 // MSPM, MPM) and the constant-rate segments of a gyroscope log on a turntable (MMPM),

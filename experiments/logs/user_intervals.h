@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Intervals the user gives instead of the detector's, in the log's time [s], with the
 // text rules of experiments/logs/log_text.h ('#' comments, LF, CRLF or CR, comma

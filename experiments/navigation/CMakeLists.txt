@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # mpcal::navigation: the position error the calibration's residuals leave after an
 # outage, by the first-order budget of [Paper, Eq. (1)] (the full strapdown check is
 # sim/strapdown.h).

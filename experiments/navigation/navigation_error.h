@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The first-order position error budget of a strapdown INS after an outage of dt,
 // from the residual calibration errors of its accelerometer (a) and gyroscope (g):

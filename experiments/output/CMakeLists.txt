@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # mpcal::output: summary rows, CSV, Markdown, the trials file, the
 # progress bar, checkpoint.json and the build's provenance.
 

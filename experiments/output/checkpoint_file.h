@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // checkpoint.json: the state of an unfinished study (engine/checkpoint.h), written
 // atomically every few seconds and on interruption. Doubles are stored in JSON's

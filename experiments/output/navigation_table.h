@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // navigation.csv and the report's navigation section: the position error the
 // residuals leave after each outage (engine/navigation_trial.h), one row per

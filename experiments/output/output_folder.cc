@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "experiments/output/output_folder.h"
 
 #include <fcntl.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The folder a command writes its results into, shared by every command that has one
 // (run, merge, crlb, order, fit-table, allan, calibrate): nothing there that mpcal did

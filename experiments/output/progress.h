@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // A one-line progress bar with rate and ETA on stderr, redrawn at most 10 times a
 // second; silent when disabled (stderr not a terminal, or --no-progress).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // shard.mpcal: what `mpcal run --shard I/N` computed, for `mpcal merge`. Shard I of N
 // holds the blocks b = (I - 1) + k N of the study's schedule, k = 0, 1, ..., each as

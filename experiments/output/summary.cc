@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "experiments/output/summary.h"
 
 #include <boost/math/distributions/binomial.hpp>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The tables a study writes: summary.csv (Monte Carlo against the bound) and
 // crlb.csv (the bound alone), one row per sensor x parameter x axis, values in the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "experiments/output/trials_csv.h"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // trials.csv: one row per fit, the estimate in display units (empty when it failed),
 // streamed in trial order to trials.csv.partial and renamed to trials.csv when the

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Writes build_info.cc with the current git revision; run at every build so that the
 # revision a manifest records is the one the binary was built from. The file is
 # only replaced when its content changes, so an unchanged tree does not relink.

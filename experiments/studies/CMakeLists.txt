@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # mpcal::studies: one runner per study kind, the bound and scores of a study's
 # design, and fit-table.
 add_library(mpcal_studies

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // `mpcal fit-table`: which per-sample noise and turntable rate explain a published
 // table of relative RMS errors, if the published errors sit at the Cramér–Rao bound

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The monte_carlo study: one design point (Table 1). Outputs: summary.csv (the
 // statistics of the trials done, also when interrupted), report.md, manifest.json,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // What `mpcal order` writes and prints: the order searches of study_order.h as tables,
 // the searched orders as positions CSVs, and the designs worth a Monte Carlo run.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The parameter_sweep study: the monte_carlo study at every value of one study key
 // (or of several keys set together, e.g. the pose error of both sensors), optionally

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "experiments/studies/point_runner.h"
 
 #include <algorithm>

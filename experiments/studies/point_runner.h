@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Running a study's points (run_study.h dispatches each kind here): its design
 // points through the Monte Carlo engine

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The position_sets study: the same sensor and method over several position sets,
 // at equal samples per position or (total_samples) at equal total measuring time.

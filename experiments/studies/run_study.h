@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // `mpcal run`: a study of any kind, by its kind (the variant of StudyConfig).
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "experiments/studies/sample_size_sweep.h"
 
 #include <algorithm>

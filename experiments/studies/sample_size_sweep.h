@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The sample_size_sweep study ([Paper, Fig. 3, Fig. 2b]): the monte_carlo study at
 // every samples_per_position of a grid, with the bound at each N, and the log-log

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // What one sensor of a study is made of: the generator and estimator the Monte Carlo
 // runs, the design the bound is computed for, and the design's scores.

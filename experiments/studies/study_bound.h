@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // `mpcal crlb`: the Cramér–Rao bound and the design scores of a study's design point,
 // without simulation.

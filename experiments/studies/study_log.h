@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // A study's log (mpcal simulate-log, the gyroscope by integration) is made of
 // sim::LogOptions set from the study's keys; a member the log refuses is reported at

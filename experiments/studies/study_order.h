@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // `mpcal order`: the order of a study's positions under its whole noise model, and the
 // number of positions and their dwell at the study's total time, from the bound alone

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // A study cut into shards, for a batch-job array without MPI: `mpcal run --shard I/N`
 // computes shard I's blocks into DIR/shard.mpcal (output/shard_file.h), and

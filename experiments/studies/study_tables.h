@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Tables a run writes beside summary.csv, from its points, for what summary.csv's
 // rows (one per sensor x parameter x axis) cannot hold:

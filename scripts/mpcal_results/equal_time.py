@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """The turntable at the handheld log's total time (results/turntable_or_not): the
 integration method's log lasts T = initial rest + n poses x dwell + (n - 1) motions;
 MMPM on a turntable gets the same T: the same initial rest, then its mounts each

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """mpcal's output files as Python values: CSV tables as lists of dicts (one per row,
 the cells as text), numbers by `num`, manifest.json with its resolved study file
 parsed, and the selections of rows the reports make."""

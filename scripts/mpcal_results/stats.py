@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """The statistics the reports compute from mpcal's outputs: means and standard errors
 of Monte Carlo means, Stouffer's combined z, ratios of RMS errors with their
 intervals, and the Allan minimum. Each takes plain numbers (or rows of read.table)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """The verdicts the reports state, each a function of the numbers with its threshold
 named here once: what decides a sentence of a report is tested (tests/scripts/), not
 read back from the report's own prose."""

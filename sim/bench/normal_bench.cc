@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Cost of the normal variates and of one trial of synthetic data (one thread).
 // items/s is variates per second for the transforms, trials per second for
 // Generate; ns per item = 1e9 / items_per_second.

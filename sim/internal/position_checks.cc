@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "sim/internal/position_checks.h"
 
 #include <stdexcept>

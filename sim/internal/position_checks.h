@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The one check of a position set that a generator is given: at least one direction,
 // each a finite unit vector (estimators/model/unit_vector.h).

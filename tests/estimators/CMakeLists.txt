@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 mpcal_add_test(estimators_tests
   LIBS mpcal::estimators mpcal::sim
   SOURCES

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "tests/estimators/test_designs.h"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Designs and noise-free data for the estimator tests, built from the model alone
 // (independent of sim/), so that the estimators are tested against Eq. (4) itself.

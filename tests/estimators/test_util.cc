@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "tests/estimators/test_util.h"
 
 #include <gtest/gtest.h>

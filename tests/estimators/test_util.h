@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Checks shared by the estimator tests (the precondition tests: every documented
 // precondition fails with a clear message).

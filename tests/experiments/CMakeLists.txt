@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # One test program per sub-folder of experiments/, mirroring it; the shared helpers
 # (study snippets, temporary folders, reading files, replaying fuzz inputs) are a
 # small library.

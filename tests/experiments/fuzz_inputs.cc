@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "tests/experiments/fuzz_inputs.h"
 
 #include <algorithm>

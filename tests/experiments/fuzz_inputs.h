@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Replaying a fuzz target's inputs in the normal suite, under any compiler: the seed
 // corpus (tests/fuzz/corpus/<target>/) and every input the fuzzer ever failed on

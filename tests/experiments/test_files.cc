@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "tests/experiments/test_files.h"
 
 #include <unistd.h>

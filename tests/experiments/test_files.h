@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Files the experiments tests write and read back: study files built from shared
 // sensor sections, a fresh directory for a run's outputs, and reading an output.

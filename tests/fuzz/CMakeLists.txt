@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # libFuzzer targets (MPCAL_BUILD_FUZZERS=ON, clang): the `fuzz` preset builds them and
 # scripts/fuzz runs them. The libraries are already instrumented (top-level
 # CMakeLists.txt); -fsanitize=fuzzer here adds libFuzzer's main.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // What a calibration file that ParseCalibrationFile accepts must give (shared by
 // calibration_file_fuzz and its replay test): one or two sensors, each with a finite

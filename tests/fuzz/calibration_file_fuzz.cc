@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // libFuzzer target: the calibration-file reader (`mpcal apply`'s input) on arbitrary
 // bytes. ConfigError is the reader's answer to a bad file; a calibration it returns
 // must keep the promises of tests/fuzz/calibration_file_checks.h, or the target

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // What checkpoint_file_fuzz does with one input, shared with the test that replays its
 // corpus and regressions (tests/experiments/output/checkpoint_file_fuzz_inputs_test.cc),

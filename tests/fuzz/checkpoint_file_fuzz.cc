@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // libFuzzer target: the checkpoint reader (`mpcal run --resume`'s input) on arbitrary
 // bytes, as they are and with the checksum their payload has
 // (tests/fuzz/checkpoint_file_checks.h). ConfigError is the reader's answer to a bad

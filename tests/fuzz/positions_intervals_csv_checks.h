@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // What positions_intervals_csv_fuzz does with one input, shared with the test that
 // replays its corpus and regressions

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // libFuzzer target: the two small CSV readers of hand-written files, the positions CSV
 // (ParsePositionSetCsv) and the user intervals (ParseUserIntervals), each on every
 // input: their texts are alike (numbers, commas, '#' comments), so a seed of one is a

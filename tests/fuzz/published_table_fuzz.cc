@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // libFuzzer target: the published-table CSV reader on arbitrary bytes. ConfigError
 // is the reader's answer to a bad table; anything else that escapes (another
 // exception type, which ends in std::terminate), a crash, a sanitizer report or a

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // libFuzzer target: the recorded-log reader on arbitrary bytes (and column specs,
 // tests/fuzz/recorded_log_input.h). ConfigError is the reader's answer to a bad log;
 // a log it returns must keep the promises of recorded_log.h, and the text checks

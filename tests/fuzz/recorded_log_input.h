@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // What recorded_log_fuzz does with one input, shared with the test that replays its
 // corpus and regressions (tests/experiments/logs/recorded_log_fuzz_inputs_test.cc),

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // libFuzzer target: the shard reader (`mpcal merge`'s input, shard.mpcal) on arbitrary
 // bytes, as they are and with the trailer checksum their content has
 // (tests/fuzz/shard_file_checks.h). ConfigError is the reader's answer to a bad file;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // libFuzzer target: the study-file parser on arbitrary bytes. ConfigError is the
 // parser's answer to a bad file; anything else that escapes (another exception type,
 // which ends in std::terminate), a crash, a sanitizer report or a hang is a finding.

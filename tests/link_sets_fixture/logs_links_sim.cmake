@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # A link set in which logs/ reaches the simulator: tests/link_sets_test.cmake must
 # refuse it (the test link_sets_rejects_a_forbidden_link).
 set(links_mpcal_base "")

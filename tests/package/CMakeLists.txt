@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # mpcal as a lab installs it: each test installs the build into a temporary prefix
 # of its own (cmake --install; experiments/install says what goes where) and uses it
 # from outside the checkout. Run after the whole build, as ctest is.

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # The bash completion (experiments/install/mpcal.bash) against the program it
 # completes: every subcommand the sources define (app.add_subcommand), the options of
 # a subcommand, the shipped studies where a study is taken and not elsewhere, and the

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # The C++ package as a lab's own program uses it: the development component
 # installed into a temporary prefix, tests/package/consumer configured against it
 # with find_package(mpcal) alone, built and run (a noise-free calibration that must

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # The tree `cmake --install` makes, used from a folder outside the checkout: every
 # file in place, nothing that names the build or the source tree, mpcal without MPI,
 # the shipped studies and tables found by name (also through a link to the binary, not

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """The report scripts' package and scripts are imported from scripts/, as the scripts
 import it when run (their folder is first on sys.path)."""
 import os

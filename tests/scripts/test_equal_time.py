@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """mpcal_results.equal_time: the turntable at the handheld log's total time."""
 import os
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """mpcal_results.read: the one reader of mpcal's outputs."""
 import json
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """The report scripts on the committed outputs, as scripts/reproduce runs them (its
 arguments), give the committed reports byte for byte: the reports are a function of
 mpcal's outputs alone. (The figures and the other reports are checked the same way by

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """mpcal_results.stats, against values worked by hand or by an independent route."""
 import math
 import random

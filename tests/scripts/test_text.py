@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """mpcal_results.text: the one number formatter."""
 from mpcal_results.text import fixed, fmt, signed
 

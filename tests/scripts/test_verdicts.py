@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """mpcal_results.verdicts: each verdict on both sides of its threshold."""
 import math
 

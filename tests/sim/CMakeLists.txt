@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 mpcal_add_test(sim_tests
   LIBS mpcal::sim
   SOURCES

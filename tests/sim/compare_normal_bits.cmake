@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # cmake -DLIBRARY_DUMP=... -DPORTABLE_DUMP=... -DOUT_DIR=... -P compare_normal_bits.cmake
 #
 # Runs normal_bits_dump built against the library and built from sim/normal.cc with

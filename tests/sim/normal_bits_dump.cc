@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Writes the bits of FastNormals, PreciseNormals and the fast transform's scalar
 // pieces for a fixed set of requests to the file argv[1], one hex float per line,
 // and the SIMD level that FastNormals ran at to stdout. Built twice: against the

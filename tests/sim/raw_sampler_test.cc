@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The raw-sample path (VariateStream, RawSampler) and its two users,
 // GenerateNoiseSeries and raw-mode Generator::Generate, against references that
 // draw every variate of a position in one FastNormals call and make the samples of

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The first-order rig prediction's cases; that the simulated rig's mean SF error
 // sits on it is tests/experiments/studies/study_tables_test.cc.
 #include "sim/rig_first_order.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Helpers shared by the sim tests, which are written inside mpcal::sim::testing to
 // name them directly.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // A flag whose value is one of a few names, held as its enum (no flag value is
 // compared as text): CLI11's CheckedTransformer maps each name to the enum, and an

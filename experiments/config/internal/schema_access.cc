@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "experiments/config/internal/schema_access.h"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // What the schema's rows are made of (study_schema.cc, sensor_schema.cc): values of
 // the type a row states (Apply has checked it), the units of the keys, and the

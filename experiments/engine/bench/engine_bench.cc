@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The Table 1 workload through the Monte Carlo engine: both sensors, cube26, 4100
 // samples per position; trials per second (items/s) for aggregate and raw noise at
 // 1 and 2 threads. Real time, since the work runs on OpenMP threads. And what rank 0

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Output files are written whole through a temporary beside them, which never stays
 // behind; folders are created with their parents.
 #include "estimators/base/atomic_files.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // SHA-256 against the published test vectors of [FIPS180-4] (NIST's example
 // computations), the running digest's snapshots, and digests of file prefixes.
 #include "estimators/base/digest.h"

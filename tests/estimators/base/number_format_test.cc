@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The text cells of CSV files: quoted only when a comma, quote or line end would
 // otherwise break the row into other columns.
 #include "estimators/base/number_format.h"

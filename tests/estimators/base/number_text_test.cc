@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Numbers in messages (number_text.h).
 #include "estimators/base/number_text.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Text read under limits: each limit refuses what is beyond it and takes what is
 // within, whole or in pieces; NUL bytes (binary data, sparse or zero-filled files,
 // /dev/zero) are refused at the first piece, without reading the rest.

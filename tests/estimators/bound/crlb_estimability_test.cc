@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Estimability and the bound at the truth (estimators/bound/crlb.h) against an
 // independent calculation: the full information of the explicit model with its nuisances,
 // built from Eq. (4) written out here in long double, decomposed in long double.

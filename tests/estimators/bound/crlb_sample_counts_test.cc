@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The Cramer-Rao bound of a design whose positions average different numbers of
 // samples (Design::samples): against independent computations, bit for bit against
 // the uniform design when the counts are equal, and against the Monte Carlo spread

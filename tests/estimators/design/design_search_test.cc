@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The design searches of design_search.h. This file also covers design_objective.cc
 // (the objective, the cap, validation: through OptimizeDesign) and design_subset.cc
 // (SelectDesignSubset), which implement that header and have no tests of their own.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "estimators/gyro/gyro_frame_model.h"
 
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The Gauss-Helmert position passes (norm_positions.h): the same bits from the
 // baseline and the AVX2 kernels, and the sums of the equations they implement.
 #include "estimators/internal/norm_positions.h"

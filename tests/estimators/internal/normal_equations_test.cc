@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The 9 x 9 normal-equation solver and its unit-free rank test (normal_equations.h).
 #include "estimators/internal/normal_equations.h"
 

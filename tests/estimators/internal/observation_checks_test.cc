@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The preconditions shared by the methods (observation_checks.h): each violation is
 // a failed Estimate (kInvalidInput) whose message names the position and the value.
 #include "estimators/internal/observation_checks.h"

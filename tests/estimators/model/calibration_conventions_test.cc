@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The correction in other tools' forms: (C1)-(C5) of calibration_conventions.h.
 #include "estimators/model/calibration_conventions.h"
 

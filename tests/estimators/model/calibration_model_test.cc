@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The model of [Paper, Eq. (4)] and its analytic Jacobians against central
 // differences (h = cbrt(eps) max(1, |p|): truncation O(h^2) and rounding O(eps/h)
 // are both ~4e-11 relative, so 1e-7 relative leaves a wide margin yet catches any

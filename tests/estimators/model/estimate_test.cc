@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The result of a fit: its status names and the failed estimate (estimate.h).
 #include "estimators/model/estimate.h"
 

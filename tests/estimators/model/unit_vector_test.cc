@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "estimators/model/unit_vector.h"
 
 #include <gtest/gtest.h>

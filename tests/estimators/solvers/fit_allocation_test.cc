@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The trial loop's fits allocate nothing once a thread has fitted a design of that
 // size: the Gauss-Helmert fit, diagonal and full weight. A binary of its own, since
 // it counts every heap allocation of the process.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The full-weight Gauss-Helmert fit and the bound under correlated noise
 // (correlated_norm_positions.h, crlb.h): exact recovery, the diagonal special case,
 // the two routes to the information, and Monte Carlo under drift on the bound.

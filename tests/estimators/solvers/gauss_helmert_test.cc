@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // MPM / MMPM: the Gauss-Helmert norm solver [Paper, Eqs. (7)-(10)].
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Properties of the estimators that hold for any data: the order of the positions
 // does not matter, and the norm methods never look at the directions.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The methods' names and the dispatch to their solvers (method.h).
 #include "estimators/solvers/method.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "estimators/solvers/nonlinear_least_squares.h"
 
 #include <gtest/gtest.h>

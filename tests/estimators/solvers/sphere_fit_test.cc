@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The algebraic sphere fit (estimators/solvers/sphere_fit.h).
 #include "estimators/solvers/sphere_fit.h"
 

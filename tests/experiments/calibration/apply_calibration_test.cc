@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // `mpcal apply` (ApplyCalibration) on the log a calibration came from, and the
 // rejections of ParseCalibrationFile.
 #include "experiments/calibration/apply_calibration.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Coverage of `mpcal calibrate` on `mpcal simulate-log`: over 200 fixed seeds, how
 // often the 95 % interval calibration.json implies, estimate +- 1.96 sigma, holds
 // the truth, for each of the nine parameters (twelve for the gyroscope by

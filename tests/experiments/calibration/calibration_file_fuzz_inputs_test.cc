@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Replays calibration_file_fuzz's inputs in the normal suite (fuzz_inputs.h): the
 // seed corpus (tests/fuzz/corpus/calibration_file/) and every input the fuzzer ever
 // failed on (tests/fuzz/regressions/calibration_file/), with the target's own checks

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The rules of a calibration request (experiments/calibration/calibration_request.h):
 // each one refused by Validate with a message that names its flag, and the decisions
 // the calibration takes from a valid request.

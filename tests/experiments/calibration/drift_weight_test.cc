@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The full weight of a log's fit: the random walk from the initial stretch and the
 // covariance of the intervals' means (experiments/calibration/drift_weight.h).
 #include "experiments/calibration/drift_weight.h"

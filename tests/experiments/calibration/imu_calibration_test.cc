@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // CalibrateImuLog on logs of `mpcal simulate-log` without a turntable: the truth of
 // both sensors recovered from a noise-free log, and apply's two corrections.
 #include "experiments/calibration/imu_calibration.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // CalibrateLog on logs of `mpcal simulate-log`: the truth recovered from a noise-free
 // log to rounding, every dwell of a handheld log found, the nominal scale estimated
 // from the calibration's one detection, and the request validated first.

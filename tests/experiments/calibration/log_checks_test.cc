@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // A calibration never reports what its log contradicts: on logs of `mpcal
 // simulate-log` (raw counts, the hand's motion, +-10 % jitter) with the defect a lab
 // records injected, the initial stretch is cut at its first motion, a glitch row is

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The nominal scale of a count log estimated from its static intervals
 // (experiments/calibration/nominal_scale.h).
 #include "experiments/calibration/nominal_scale.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The calibration layer's tests run it on logs of `mpcal simulate-log` (SimulateLog:
 // the very text the command writes, and its truth.json), read back as a recorded log

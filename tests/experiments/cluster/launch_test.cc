@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The launcher's environment (cluster/cluster.h): the ranks it started, and `mpcal`,
 // built without MPI (mpcal::cluster_alone), refusing to run as one of several.
 #include <gtest/gtest.h>

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # `mpirun -n R mpcal-mpi run` against one process (cluster/cluster.h), on the shipped
 # study files of every kind, small: 1, 2, 3 and 16 ranks (oversubscribed on any
 # machine) give the bytes of one process in every file but manifest.json (the command)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // `mpcal allan` on recorded and generated series: the values of allan.csv, and the
 // recorded log's rejections, each naming where.
 #include "experiments/commands/allan_command.h"

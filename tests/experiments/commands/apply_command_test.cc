@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // `mpcal apply` on the calibration `mpcal calibrate` wrote: the calibration's own
 // columns are the ones corrected, every other field stays as written.
 #include "experiments/commands/apply_command.h"

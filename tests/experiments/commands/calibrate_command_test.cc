@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // `mpcal calibrate` on logs of `mpcal simulate-log`: the a-priori standard deviations
 // are the bound of the design it writes; the reader's and the flags' rejections name
 // what is wrong and write nothing; SPM and MSPM with --positions.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // `mpcal calibrate` says what the log contradicted where a user reads it (stderr,
 // calibration.json's log_notes, report.md), refuses an IMU's columns read twice, and
 // names the flag of an empty nominal scale.

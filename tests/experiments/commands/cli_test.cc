@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The command line as the manifest records it: every argument one shell word that
 // pastes back as it was given.
 #include "experiments/commands/cli.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // `mpcal crlb`: the bound and the design scores of a study, without trials.
 #include <gtest/gtest.h>
 

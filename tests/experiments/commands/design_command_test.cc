@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // `mpcal design`: the search written as a positions CSV, scored against the named
 // sets, and the values checked: the written set, its A-criterion recomputed from the
 // file, and the printed comparison.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "tests/experiments/commands/mpcal_binary.h"
 
 #include <fcntl.h>

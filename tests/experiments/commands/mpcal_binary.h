@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The mpcal binary run as a child process, for the tests of what a user sees: the
 // exit status and the messages.

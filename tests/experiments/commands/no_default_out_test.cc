@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Without --out no command writes a file: run in an empty folder (as a user would in a
 // checkout), the commands that print leave it empty, and `mpcal run` and `mpcal allan`,
 // whose results are files, refuse to start (exit 2) instead of choosing a folder.

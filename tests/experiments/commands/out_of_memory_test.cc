@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Running out of memory for real: the mpcal binary as a child process under an
 // address-space limit (RLIMIT_AS), asked for the largest position set it accepts
 // (fibonacci:1000000, ~80 MB for the bound). The message must say what was being

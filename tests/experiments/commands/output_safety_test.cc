@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // No command destroys or replaces what the user owns: an output that is an input
 // (however spelled) is refused naming both, a device is never renamed over, a folder
 // holding the user's own files of an output's name is refused, and a folder in use by

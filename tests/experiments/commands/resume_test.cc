@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Interruption for real: the mpcal binary as a child process, killed with SIGKILL
 // (no chance to clean up) or stopped with SIGINT the moment its first checkpoint
 // appears, then resumed; the outputs must be the bytes of an uninterrupted run. The

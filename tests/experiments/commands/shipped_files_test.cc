@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The shipped studies and tables found by name (commands/shipped_files.h): the lookup
 // on a folder of its own, and every command that takes a study, run as the binary
 // from a folder that holds no study (its shipped files are the build tree's, laid out

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // What a user's mistake prints: the mpcal binary run on bad flags and bad studies of
 // each command exits 2 with a message naming the flag or key and its value, and no
 // message shows an internal name (a function or type such as MakeRandomKey, a

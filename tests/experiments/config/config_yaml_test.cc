@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The YAML readers, on small documents of their own: each reader's
 // value, and each failure's exact message (place, key, value, constraint).
 #include "experiments/config/config_yaml.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Replays the study-file and published-table fuzzers' inputs in the normal suite
 // (fuzz_inputs.h): the seed corpus (tests/fuzz/corpus/<target>/) and every input a
 // fuzzer ever failed on (tests/fuzz/regressions/<target>/). Each must parse or be

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The schema (study_schema.h) and its documentation agree: every key of the schema
 // has a row in experiments/configs/README.md, every row there is a key, and every
 // key example.yaml writes (or shows in a comment) is one of the schema's.

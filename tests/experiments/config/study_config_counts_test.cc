@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // A positions file with a samples column in a study: samples_per_position is then
 // the count of the sets without one, and what would conflict is refused by name.
 

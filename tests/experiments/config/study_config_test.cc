@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "experiments/config/study_config.h"
 
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // A study as a value: read -> write -> read is the identity (every shipped study, and
 // every key the schema has), a study built and changed in code by typed patches
 // validates as a file does, and Validate refuses what a file could not say.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // A block's result as bytes (block_codec.h): read back bit for bit, and refused,
 // with a reason, when cut short, padded or inconsistent.
 #include "experiments/engine/block_codec.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // A study's state with every field of its field list holding something, filled only
 // through Add (never through the list): a round trip through a format that gives

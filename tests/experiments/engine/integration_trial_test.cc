@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // One trial of the integration method as the engine will run it, against its bound:
 // Monte Carlo RMS of each of the 12 within sampling error of the bound, for the
 // ADIS16354's white noise on a handheld design (the motion of the seed, the noise of

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The population's draws (population.h): a pure function of (seed, trial), fixed
 // parameters exactly at their mean, one parameter's draw independent of whether the
 // others are drawn, and the sample moments those of N(mean, sd^2).

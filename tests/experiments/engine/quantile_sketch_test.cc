@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The quantile sketch (quantile_sketch.h): exact order statistics up to the exact
 // capacity, within alpha relative beyond it, the same bits for any merge order, and
 // refusal of bad input with a reason.

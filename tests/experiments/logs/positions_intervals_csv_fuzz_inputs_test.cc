@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Replays positions_intervals_csv_fuzz's inputs in the normal suite (fuzz_inputs.h):
 // the seed corpus (tests/fuzz/corpus/positions_intervals_csv/) and every input the
 // fuzzer ever failed on (tests/fuzz/regressions/positions_intervals_csv/), through

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Replays recorded_log_fuzz's inputs in the normal suite (fuzz_inputs.h): the seed
 // corpus (tests/fuzz/corpus/recorded_log/) and every input the fuzzer ever failed on
 // (tests/fuzz/regressions/recorded_log/), through the target's own code

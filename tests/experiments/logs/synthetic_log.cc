@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "tests/experiments/logs/synthetic_log.h"
 
 #include <cmath>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // A tiny deterministic generator of recorded-log text for the tests of the log
 // readers and the interval detectors (no sim/: experiments/logs must not need it).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Replays checkpoint_file_fuzz's inputs in the normal suite (fuzz_inputs.h): the
 // seed corpus (tests/fuzz/corpus/checkpoint_file/) and every input the fuzzer ever
 // failed on (tests/fuzz/regressions/checkpoint_file/), through the target's own code

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // checkpoint.json: a round trip keeps every bit, and a checkpoint that is
 // truncated, padded, edited, of another format, or whose counts disagree is refused
 // with a message saying what is wrong.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The output folder every command shares: only mpcal's recorded files are replaced
 // or removed, no output is an input however it is spelled, one process at a time.
 #include "experiments/output/output_folder.h"

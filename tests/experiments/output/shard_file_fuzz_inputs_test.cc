@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Replays shard_file_fuzz's inputs in the normal suite (fuzz_inputs.h): the seed
 // corpus (tests/fuzz/corpus/shard_file/) and every input the fuzzer ever failed on
 // (tests/fuzz/regressions/shard_file/), through the target's own code

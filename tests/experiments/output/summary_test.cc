@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // summary.csv from a small accumulator whose statistics are computed by hand: mean,
 // bias, std, RMS and the 95 % interval of the relative RMS, in display units; empty
 // cells where nothing applies; the columns in order.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // trials.csv: the header, a converged and a failed row, and the partial file a run
 // streams, commits, and resumes from its checkpoint's length and digest.
 #include "experiments/output/trials_csv.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // manifest.json and run.json after a run of every study kind: every field present (and
 // no other), each with the value of the run that wrote it; the manifest the same bytes
 // for another run of the same command (on another number of threads); after an

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The parameter_sweep study: its points, their validation, and a run end to end.
 #include "experiments/studies/parameter_sweep.h"
 

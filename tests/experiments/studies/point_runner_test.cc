@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Running, interrupting and resuming a study of every kind, in process and without
 // timing: a stop is requested from the progress callback after a given number of
 // trials, and a kill -9 is emulated by copying the output folder at that moment (the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // A population of sensors ([Paper, Table 3]; experiments/configs/
 // adis16354_population.yaml) through the engine: the same bytes for any thread
 // count, absolute rows, quantiles of |e| against the exact order statistics of the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The position_sets study end to end on small inputs.
 #include "experiments/studies/position_sets.h"
 

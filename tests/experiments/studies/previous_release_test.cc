@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The files release 0.1 wrote (tests/experiments/data/release_0_1/, README there)
 // read with today's readers: its shards' blocks are the blocks this engine computes
 // and merge to the files that release's `mpcal merge` wrote; its checkpoints hold the

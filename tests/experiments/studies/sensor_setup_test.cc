@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The sensors of a study whose positions file gives each position's sample count:
 // the generator, the design of the bound and a Monte Carlo run agree on the counts.
 #include "experiments/studies/sensor_setup.h"

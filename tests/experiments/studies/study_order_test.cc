@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "experiments/studies/study_order.h"
 
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // A study cut into shards (--shard I/N) and merged back writes the bytes of one
 // process, for every study kind, any shard count and any order of the shards given;
 // an interrupted shard resumes to the same shard; the merge refuses shards that are

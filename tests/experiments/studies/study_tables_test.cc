@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The tables beside summary.csv (studies/study_tables.h): the first-order rig
 // prediction against the simulator and the estimator, and the joint yield against the
 // per-parameter ones.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # A program of a lab's own that uses the installed C++ package: find_package(mpcal)
 # and the targets mpcal::estimators and mpcal::sim, nothing else of the checkout
 # (tests/package/consumer_test.sh builds it against a tree installed into a temporary

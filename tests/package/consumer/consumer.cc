@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // A noise-free MPM calibration through the installed package: the readings of an
 // accelerometer with the errors of [Paper, Table 1] on sim's cube26 positions, fitted
 // by the Gauss-Helmert norm solver, must give the true parameters back. Exit 0 when
