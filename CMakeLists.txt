@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 cmake_minimum_required(VERSION 3.25)
 project(mpcal VERSION 0.1.0 LANGUAGES CXX)
 
@@ -68,6 +69,15 @@ if(MPCAL_BUILD_PYTHON AND NOT MPCAL_BUILD_FUZZERS)
       "not built (install pybind11-dev python3-pybind11 python3-dev)")
   endif()
 endif()
+# The install's layout (GNUInstallDirs): the binary in bin/, the shipped studies and
+# tables in share/mpcal/, found from the binary by the path between the two (the
+# build tree mirrors it, experiments/CMakeLists.txt).
+include(GNUInstallDirs)
+set(MPCAL_INSTALL_SHAREDIR ${CMAKE_INSTALL_DATADIR}/mpcal)
+set(MPCAL_INSTALL_INCLUDEDIR ${CMAKE_INSTALL_INCLUDEDIR}/mpcal)
+set(CMAKE_INSTALL_DEFAULT_COMPONENT_NAME runtime)
+file(RELATIVE_PATH MPCAL_SHIPPED_FROM_BINARY ${CMAKE_INSTALL_FULL_BINDIR}
+  ${CMAKE_INSTALL_FULL_DATADIR}/mpcal)
 find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
 add_library(Random123 INTERFACE IMPORTED)
 target_include_directories(Random123 SYSTEM INTERFACE ${RANDOM123_INCLUDE_DIR})
@@ -96,3 +106,6 @@ if(MPCAL_BUILD_BENCHMARKS)
   target_link_libraries(mpcal_bench PRIVATE mpcal::experiments benchmark::benchmark_main)
   target_compile_definitions(mpcal_bench PRIVATE MPCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+
+# The Debian packages of what experiments/install installs.
+include(experiments/install/package.cmake)

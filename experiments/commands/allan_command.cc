@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "experiments/commands/allan_command.h"
 
 #include <algorithm>
@@ -14,6 +15,7 @@
 #include "experiments/commands/internal/flag_choices.h"
 #include "experiments/commands/internal/log_input.h"
 #include "experiments/commands/internal/noise_figures.h"
+#include "experiments/commands/shipped_files.h"
 #include "experiments/config/parameter_labels.h"
 #include "experiments/config/study_yaml.h"
 #include "experiments/logs/allan.h"
@@ -185,8 +187,11 @@ CLI::App* AddAllanCommand(CLI::App& app, AllanCommandArgs& args) {
       "generates (raw mode) or of a recorded log; writes allan.csv, the fitted "
       "white noise N, bias instability B and rate random walk K with +-1 sigma "
       "(noise.csv) and a Kalibr-style imu.yaml in SI");
-  allan->add_option("CONFIG", args.config, "study file whose sensor noise is generated")
-      ->check(CLI::ExistingFile);
+  allan
+      ->add_option("CONFIG", args.config,
+                   "study file whose sensor noise is generated, or the name of a shipped "
+                   "study (mpcal --list-studies)")
+      ->transform(GivenOrShipped(ShippedKind::kStudy));
   allan
       ->add_option("--recorded", args.allan.recorded_csv,
                    "a recorded log instead, read as calibrate reads one: a time and "

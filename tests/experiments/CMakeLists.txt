@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # One test program per sub-folder of experiments/, mirroring it; the shared helpers
 # (study snippets, temporary folders, reading files, replaying fuzz inputs) are a
 # small library.
@@ -83,16 +84,15 @@ mpcal_add_test(studies_tests
     studies/study_tables_test.cc
 )
 mpcal_add_test(cluster_tests
-  LIBS mpcal::cluster
+  LIBS mpcal::cluster_alone
   SOURCES cluster/launch_test.cc
 )
-# mpirun -n 1, 2, 3, 16 against one process, a killed rank, a bad study (a script:
-# the ranks are processes of the launcher's).
+# mpirun -n 1, 2, 3, 16 of mpcal-mpi against one process, a killed rank, a bad study
+# (a script: the ranks are processes of the launcher's).
 if(MPCAL_WITH_MPI)
-  target_compile_definitions(cluster_tests PRIVATE MPCAL_TEST_WITH_MPI)
   add_test(NAME mpi_jobs
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/mpi_jobs_test.sh
-            $<TARGET_FILE:mpcal> ${MPIEXEC_EXECUTABLE} ${PROJECT_SOURCE_DIR})
+            $<TARGET_FILE:mpcal-mpi> ${MPIEXEC_EXECUTABLE} ${PROJECT_SOURCE_DIR})
   set_tests_properties(mpi_jobs PROPERTIES TIMEOUT 900)
   # README's Slurm blocks on a one-node cluster of this machine's (label slurm).
   add_test(NAME slurm
@@ -104,7 +104,7 @@ endif()
 # The calibration layer is tested on the logs of `mpcal simulate-log` (a command), as
 # `mpcal calibrate` reads them: a small library of that simulation and its truth.
 add_library(mpcal_simulated_calibration STATIC calibration/simulated_calibration.cc)
-target_link_libraries(mpcal_simulated_calibration PUBLIC mpcal::commands
+target_link_libraries(mpcal_simulated_calibration PUBLIC mpcal::experiments
   mpcal_experiments_test_files)
 mpcal_add_test(calibration_tests
   LIBS mpcal_simulated_calibration
@@ -128,7 +128,7 @@ mpcal_add_test(calibration_coverage_tests
   LABELS statistical
 )
 mpcal_add_test(commands_tests
-  LIBS mpcal::commands mpcal_simulated_calibration mpcal_experiments_test_files
+  LIBS mpcal::experiments mpcal_simulated_calibration mpcal_experiments_test_files
   SOURCES
     commands/allan_command_test.cc
     commands/apply_command_test.cc
@@ -145,6 +145,7 @@ mpcal_add_test(commands_tests
     commands/output_safety_test.cc
     commands/resume_test.cc
     commands/unknown_names_test.cc
+    commands/shipped_files_test.cc
     commands/user_messages_test.cc
 )
 # The tests of what a user sees run the mpcal binary as a child process.

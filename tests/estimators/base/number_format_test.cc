@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Numbers people read (ReadableNumber: four significant digits, a value beside its
 // sigma to the sigma's second digit), rates rounded to what timestamps resolve, and
 // the text cells of CSV files: quoted only when a comma, quote or line end would
