@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // A log's header as a declaration of its units (EuRoC and Kalibr write
 // "a_RS_S_x [m s^-2]", "w_RS_S_x [rad s^-1]"): the sensor units its brackets name,

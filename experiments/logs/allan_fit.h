@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The noise coefficients of a sensor axis fitted to its overlapping Allan variance
 // (allan.h): white noise N (angle / velocity random walk), bias instability B and rate

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Two logs of one IMU on their own clocks (separate accelerometer and gyroscope files,
 // as imu_tk takes them, at other times or rates) made one: the second's readings

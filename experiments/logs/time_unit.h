@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The unit of a log's time column, and the one conversion of its timestamps to
 // seconds. Given (--time-unit), declared by the header ("timestamp [ns]"), or

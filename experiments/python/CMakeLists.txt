@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # The Python module `mpcal` (README, From Python): the package mpcal/ (its Python
 # files and type stubs) around the compiled mpcal/_mpcal, which links the libraries
 # the CLI links (mpcal::commands and everything below it) and adds only conversions.

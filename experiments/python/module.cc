@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // `import mpcal`: the Python module's entry (mpcal/_mpcal), the bindings of
 // py_study.cc, py_calibration.cc and py_design.cc.
 

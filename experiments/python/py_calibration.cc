@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // mpcal.calibrate: `mpcal calibrate`'s library (experiments/calibration) on arrays
 // instead of a log file: the same glitch removal, request, fit and calibration.json;
 // mpcal.Calibration applies it as `mpcal apply` does (x = matrix (l - offset)).

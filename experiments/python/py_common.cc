@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "experiments/python/py_common.h"
 
 #include <pybind11/numpy.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // What the bindings of the Python module (`import mpcal`) share: the error classes,
 // tables as the CLI writes them turned into Python values, Python values turned

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // mpcal.design: the search of `mpcal design` (commands/design_command.h);
 // mpcal.simulate_log: the log `mpcal simulate-log` writes
 // (commands/simulate_log_command.h), read back by the log reader calibrate uses, so

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Study.run: the study runner of `mpcal run` (experiments/studies/run_study.h) on a
 // worker thread, with the calling thread waiting for it without the GIL and
 // checking for signals ten times a second; the result's tables are the files the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // mpcal.Study: read from a study file or a dict, changed by set() through the typed
 // patch that --set takes, written by to_yaml(), bounded by crlb(), run by run()
 // (py_run.cc).

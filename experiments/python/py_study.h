@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // mpcal.Study: a study as a value (experiments/config/study_config.h) with the
 // place it came from, for messages and for the files a run refuses to write over.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # The Python module's tests (pytest, Debian's interpreter), against the module the
 # build made (PYTHONPATH) and the CLI (MPCAL_BINARY) they compare it with. Writes no
 # cache and no bytecode into the tree.

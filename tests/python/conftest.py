@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """The tests of the Python module run against the build's module (PYTHONPATH, set
 by the CTest in tests/python/CMakeLists.txt) and compare it with the build's CLI
 (MPCAL_BINARY): the same study, the same numbers, the same messages."""

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """mpcal.calibrate on arrays gives `mpcal calibrate`'s calibration.json numbers on the
 same log, and Calibration.apply `mpcal apply`'s readings; mpcal.simulate_log is the
 log `mpcal simulate-log` writes. The log is a lab's: raw 16-bit counts, 100 Hz with

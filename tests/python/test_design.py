@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """mpcal.design: the search of `mpcal design`, the same directions."""
 import numpy as np
 import pytest

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """Ctrl-C in a long Study.run: KeyboardInterrupt within a block of trials, the
 engine's threads ended, the interpreter intact (the child exits by the exception)."""
 import os

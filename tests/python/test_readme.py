@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """The README's example of the module (section 'From Python') runs as written, in a
 folder of its own, and plots what it says it plots."""
 import os

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """Study.crlb() and Study.run(): the tables of `mpcal crlb --out` and `mpcal run`,
 the same columns and the same values to the last bit (both are the CLI's writer's
 text, read exactly), with nothing written unless asked."""

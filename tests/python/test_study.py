@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """Study: read from a file or a dict, set() by the typed path --set takes, written
 back by to_yaml(); every bad key or value a mpcal.ConfigError with the CLI's message."""
 import math

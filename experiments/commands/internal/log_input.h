@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The log a command reads, as its flags say: LOG (and, for an IMU, --gyro-log), the
 // columns of each sensor (--columns and --gyro-columns; else those the header's units

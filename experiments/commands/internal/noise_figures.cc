@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "experiments/commands/internal/noise_figures.h"
 
 #include <algorithm>

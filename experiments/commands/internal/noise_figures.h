@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The noise figures `mpcal allan` writes beside allan.csv: noise.csv, each axis's
 // white noise N, bias instability B and rate random walk K with +-1 sigma

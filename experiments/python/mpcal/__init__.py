@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """mpcal from Python: the Monte Carlo study suite for calibrating MEMS IMUs.
 
 A thin door onto the C++ libraries the ``mpcal`` command line links: the same

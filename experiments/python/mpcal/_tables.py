@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """Tables as the mpcal CLI writes them (CSV, RFC 4180), read into Python values.
 
 Each column becomes one numpy array: int64 when every cell is an integer, float64

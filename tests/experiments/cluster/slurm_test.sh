@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # README's Slurm recipe on a real one-node Slurm cluster: this machine, its CPUs, the
 # daemons (munged, slurmctld, slurmd) started from a configuration written into a
 # temporary folder and stopped on any exit. It runs README's code blocks marked

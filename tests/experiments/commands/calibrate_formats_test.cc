@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // `mpcal calibrate --sensor imu` on the forms of a log labs and datasets record: a
 // EuRoC/Kalibr file (ns since the epoch, gyroscope first, SI units named in its
 // header comment) with no --units or --columns, and the accelerometer and gyroscope

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // What `mpcal calibrate` writes for a person to read, on simulated handheld count logs
 // (log_handheld.yaml made shorter): the design's sample rate as the log's timestamps
 // resolve it, one unit for the bias in calibration.json, report.md, design.yaml and

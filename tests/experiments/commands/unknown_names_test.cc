@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // A mistyped command or flag: the mpcal binary names the word it does not know and
 // the nearest one it has (the study file's suggestion), exit 2, for every command;
 // a word near nothing points to the command's --help.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The forms of a log the one reader takes beyond comma-separated seconds
 // (experiments/logs/recorded_log.h): EuRoC's header comment with units, quoted
 // header fields, ';' and tab separators, comments and CRLF; the time units; and what
