@@ -200,7 +200,8 @@ PyCalibration Calibrate(const Array& t_array, const py::object& acc,
     py::gil_scoped_release release;
     ex::ImuCalibrationResult r =
         ex::CalibrateImuLog(log.t, log.series[0], log.series[1], request, kSource);
-    ex::AddGlitchNotes(glitches, r.accelerometer);
+    for (const ex::Glitch& g : glitches)
+      r.accelerometer.notes.push_back(ex::GlitchNote(g));
     out.json =
         ex::ImuCalibrationJson(r, Provenance(kAccelerometerColumns), kGyroscopeColumns);
     out.notes = r.accelerometer.notes;
@@ -211,7 +212,7 @@ PyCalibration Calibrate(const Array& t_array, const py::object& acc,
     const std::vector<ex::Glitch> glitches = ex::DropGlitches(log);
     py::gil_scoped_release release;
     ex::CalibrationResult r = ex::CalibrateLog(log.t, log.series[0], request, kSource);
-    ex::AddGlitchNotes(glitches, r);
+    for (const ex::Glitch& g : glitches) r.notes.push_back(ex::GlitchNote(g));
     out.json = ex::CalibrationJson(
         r, Provenance(accelerometer ? kAccelerometerColumns : kGyroscopeColumns));
     out.notes = r.notes;

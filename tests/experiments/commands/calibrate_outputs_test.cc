@@ -59,7 +59,7 @@ CalibrateArgs Calibration(const fs::path& dir, const std::string& log_text, int 
   CalibrateArgs a;
   a.log = (dir / "imu.csv").string();
   a.request.sensor = CalibrationSensor::kAccelerometer;
-  a.request.units = LogUnit::kCounts;
+  a.units = LogUnit::kCounts;
   a.nominal_scale = {300.0};
   a.out = (dir / "cal").string();
   a.trials = trials;
