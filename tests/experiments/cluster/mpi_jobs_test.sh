@@ -21,16 +21,7 @@ mpirun=("$mpiexec" --oversubscribe --mca btl self,vader
   --mca btl_vader_single_copy_mechanism none)
 
 fail() { echo "mpi_jobs_test: FAIL: $*" >&2; exit 1; }
-same_outputs() {  # same_outputs DIR_A DIR_B: every file but manifest.json and run.json
-  local f n=0
-  for f in "$1"/*; do
-    [[ $(basename "$f") == manifest.json || $(basename "$f") == run.json ]] && continue
-    cmp -s "$f" "$2/$(basename "$f")" || fail "$f differs from $2/$(basename "$f")"
-    n=$((n + 1))
-  done
-  [[ $(ls "$1" | wc -l) == $(ls "$2" | wc -l) ]] || fail "$1 and $2 hold other files"
-  ((n >= 2)) || fail "$1 holds too few files"
-}
+source "$(dirname "${BASH_SOURCE[0]}")/same_outputs.sh"
 
 studies=(
   "table1.yaml --trials 3000 --write-trials"          # monte_carlo

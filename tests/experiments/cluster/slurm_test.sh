@@ -96,16 +96,7 @@ for block in shards.sbatch submit mpi; do
   [[ -n $(readme_block "$block") ]] || fail "README has no block '$block'"
 done
 
-same_outputs() {  # same_outputs DIR_A DIR_B: every file but manifest.json and run.json
-  local f n=0
-  for f in "$1"/*; do
-    [[ $(basename "$f") == manifest.json || $(basename "$f") == run.json ]] && continue
-    cmp -s "$f" "$2/$(basename "$f")" || fail "$f differs from $2/$(basename "$f")"
-    n=$((n + 1))
-  done
-  [[ $(ls "$1" | wc -l) == $(ls "$2" | wc -l) ]] || fail "$1 and $2 hold other files"
-  ((n >= 2)) || fail "$1 holds too few files"
-}
+source "$(dirname "${BASH_SOURCE[0]}")/same_outputs.sh"
 
 # The study, run as README's blocks run it: from its folder, mpcal on the PATH, Open
 # MPI allowed to run as root on one machine without a network (as README's MPI

@@ -2,6 +2,7 @@
 #include "tests/experiments/commands/mpcal_binary.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -47,6 +48,29 @@ MpcalOutcome RunMpcalBinary(std::vector<std::string> args,
   o.error = ReadFile(err);
   std::filesystem::remove(err);
   return o;
+}
+
+int RunWithLimit(std::vector<std::string> args, int resource, rlim_t limit,
+                 const std::filesystem::path& err) {
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const rlimit bound{limit, limit};
+    const int out = open("/dev/null", O_WRONLY);
+    const int error = open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+    if (signal(SIGXFSZ, SIG_IGN) == SIG_ERR || out < 0 || error < 0 ||
+        dup2(out, STDOUT_FILENO) < 0 || dup2(error, STDERR_FILENO) < 0 ||
+        setrlimit(resource, &bound) != 0) {
+      _exit(99);
+    }
+    execv(argv[0], argv.data());
+    _exit(98);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
 }  // namespace mpcal::experiments::testing

@@ -22,6 +22,7 @@
 #include <thread>
 #include <vector>
 
+#include "tests/experiments/commands/mpcal_binary.h"
 #include "tests/experiments/test_files.h"
 
 extern char** environ;
@@ -75,30 +76,6 @@ int Wait(pid_t pid) {
 }
 
 int RunChild(std::vector<std::string> args) { return Wait(Spawn(std::move(args))); }
-
-// Runs `args` with every file it writes limited to `limit_bytes` (RLIMIT_FSIZE) and
-// SIGXFSZ ignored, so a write past the limit fails with EFBIG ("File too large") as
-// one on a full disk fails with ENOSPC; its standard error to `err`. The exit status.
-int RunChildWithFileLimit(std::vector<std::string> args, std::uintmax_t limit_bytes,
-                          const fs::path& err) {
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  const pid_t pid = fork();
-  if (pid == 0) {
-    const rlimit limit{limit_bytes, limit_bytes};
-    const int out = open("/dev/null", O_WRONLY);
-    const int error = open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
-    if (signal(SIGXFSZ, SIG_IGN) == SIG_ERR || out < 0 || error < 0 ||
-        dup2(out, STDOUT_FILENO) < 0 || dup2(error, STDERR_FILENO) < 0 ||
-        setrlimit(RLIMIT_FSIZE, &limit) != 0) {
-      _exit(99);
-    }
-    execv(argv[0], argv.data());
-    _exit(98);
-  }
-  return Wait(pid);
-}
 
 // The run's arguments with checkpoints far apart (none before the end).
 std::vector<std::string> WithoutCheckpoints(std::vector<std::string> args) {
@@ -175,7 +152,7 @@ TEST_F(Resume, AFullDiskBeforeAnyCheckpointKeepsTheSummaryAndFreesTheSpace) {
   const TempDir dir = FreshTempDir("resume_full_fresh");
   const fs::path err = dir.path().string() + ".stderr";
   const auto limit = fs::file_size(*reference_ / "trials.csv") / 4;
-  ASSERT_EQ(RunChildWithFileLimit(WithoutCheckpoints(RunArgs(dir)), limit, err), 1);
+  ASSERT_EQ(RunWithLimit(WithoutCheckpoints(RunArgs(dir)), RLIMIT_FSIZE, limit, err), 1);
   const std::string message = ReadFile(err);
   fs::remove(err);
   EXPECT_NE(message.find("trials.csv.partial': File too large"), std::string::npos)
@@ -207,7 +184,7 @@ TEST_F(Resume, AFullDiskDuringAResumeKeepsItsCheckpointAndFinishesToTheSameBytes
   std::vector<std::string> resume = WithoutCheckpoints(RunArgs(dir));
   resume.push_back("--resume");
   const fs::path err = dir.path().string() + ".stderr";
-  ASSERT_EQ(RunChildWithFileLimit(resume, limit, err), 1);
+  ASSERT_EQ(RunWithLimit(resume, RLIMIT_FSIZE, limit, err), 1);
   const std::string message = ReadFile(err);
   fs::remove(err);
   EXPECT_NE(message.find("File too large"), std::string::npos) << message;
