@@ -16,7 +16,7 @@ struct ApplyArgs {
   std::string calibration;
   std::string log;
   std::string out;
-  std::string columns;                // default: the calibration's
+  std::string columns;  // default: the calibration's
   std::string command_line;
   std::optional<TimeUnit> time_unit;  // default: the header's, else detected
 };

@@ -10,8 +10,8 @@
 #include "estimators/base/decimal_number.h"
 #include "estimators/base/number_text.h"
 #include "experiments/cluster/cluster.h"
-#include "experiments/config/config_yaml.h"
 #include "experiments/commands/shipped_files.h"
+#include "experiments/config/config_yaml.h"
 
 namespace mpcal::experiments {
 namespace {
