@@ -23,7 +23,11 @@ add_subdirectory(scripts)
 if(TARGET mpcal_python)
   add_subdirectory(python)
 endif()
-add_subdirectory(package)
+# The installed tree is the Release build's: the sanitizer tree's libraries want the
+# sanitizer runtime in whatever links them, which a lab's program does not have.
+if(NOT MPCAL_BUILD_FUZZERS)
+  add_subdirectory(package)
+endif()
 
 # No include points up the layers (tests/layering_test.cmake); and the check itself
 # rejects a fixture tree whose lowest layer includes from the top.
