@@ -34,9 +34,7 @@ struct Calibrated {
 // log_handheld.yaml at 20 poses (raw counts, jitter), calibrated from its
 // accelerometer columns.
 Calibrated CalibrateHandheld() {
-  const StudyConfig study = ExampleStudy(
-      "log_handheld.yaml",
-      {"positions=fibonacci:20", "samples_per_position=400", "log.initial_static_s=35"});
+  const StudyConfig study = ExampleStudy("log_handheld.yaml", kShortHandheld);
   Calibrated c{
       SimulateRecording(study, study.seed), AccelerometerCountsRequest(), {}, {}};
   c.result =

@@ -104,9 +104,7 @@ void ExpectBinomialCoverage(const CoverageCount& c) {
 // log_handheld.yaml's accelerometer (MPM, raw counts, the hand's wobble and twist,
 // +-10 % jitter) at 20 poses of 4 s after 35 s static: 20 intervals, r = 11.
 TEST(CalibrationCoverage, HandheldAccelerometerMpm) {
-  const StudyConfig study = ExampleStudy(
-      "log_handheld.yaml",
-      {"positions=fibonacci:20", "samples_per_position=400", "log.initial_static_s=35"});
+  const StudyConfig study = ExampleStudy("log_handheld.yaml", kShortHandheld);
   ExpectBinomialCoverage(
       Coverage(study, AccelerometerCountsRequest(), 0, "accelerometer", 20));
 }

@@ -182,9 +182,7 @@ TEST(HandheldLog, EveryDwellIsFoundOnce) {
 // intervals, the fit and its bound are the same, bit for bit; only the scale's
 // provenance differs.
 TEST(EstimatedNominalScale, CalibratesAsTheSameScaleGiven) {
-  const StudyConfig study = ExampleStudy(
-      "log_handheld.yaml",
-      {"positions=fibonacci:20", "samples_per_position=400", "log.initial_static_s=35"});
+  const StudyConfig study = ExampleStudy("log_handheld.yaml", kShortHandheld);
   const SimulatedRecording rec = SimulateRecording(study, study.seed);
   CalibrationRequest request = AccelerometerCountsRequest();
   request.nominal_scale.reset();

@@ -18,6 +18,11 @@
 
 namespace mpcal::experiments::testing {
 
+// log_handheld.yaml's overrides for a short log of the same kind (raw counts, the
+// hand's motion, +-10 % jitter): 20 poses of 400 samples after a 35 s rest.
+inline const std::vector<std::string> kShortHandheld = {
+    "positions=fibonacci:20", "samples_per_position=400", "log.initial_static_s=35"};
+
 // The study files of the worked examples (experiments/configs/), with overrides.
 StudyConfig ExampleStudy(const std::string& file,
                          const std::vector<std::string>& overrides = {});

@@ -30,10 +30,6 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-// log_handheld.yaml (raw counts, the hand's motion, +-10 % jitter) made shorter.
-const std::vector<std::string> kShortHandheld = {
-    "positions=fibonacci:20", "samples_per_position=400", "log.initial_static_s=35"};
-
 // Writes one simulated log as `mpcal simulate-log` does, into dir/imu.csv and
 // dir/truth.json; returns the log's path.
 fs::path WriteSimulatedLog(const fs::path& dir, const StudyConfig& study) {

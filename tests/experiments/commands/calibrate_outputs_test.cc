@@ -30,9 +30,6 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-const std::vector<std::string> kShortHandheld = {
-    "positions=fibonacci:20", "samples_per_position=400", "log.initial_static_s=35"};
-
 // `text` with each data row's time written with `decimals` decimals, as a logger of
 // that resolution writes it (the +-10 % jitter keeps the rows in order at 1 ms).
 std::string WithTimesRounded(const std::string& text, int decimals) {
