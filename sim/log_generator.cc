@@ -66,6 +66,28 @@ void ValidateTurntable(const LogOptions& options) {
   }
 }
 
+void ValidateMisfits(const LogMisfits& m) {
+  if (m.latitude_rad && !(std::abs(*m.latitude_rad) <= std::numbers::pi / 2.0)) {
+    Reject("misfits.latitude_rad", NumberText(*m.latitude_rad),
+           "must be in [-pi/2, pi/2]");
+  }
+  if (!(std::abs(m.gyroscope_time_offset_s) <= 1.0)) {
+    Reject("misfits.gyroscope_time_offset_s", NumberText(m.gyroscope_time_offset_s),
+           "must be finite and in [-1, 1] s");
+  }
+  if (m.gyroscope_full_scale_radps) {
+    CheckAtLeast("misfits.gyroscope_full_scale_radps", *m.gyroscope_full_scale_radps, 0.0,
+                 true);
+  }
+}
+
+// The Earth's rate in the world frame (x north, z up), zero without a latitude.
+Eigen::Vector3d EarthRateWorld(const LogMisfits& m) {
+  if (!m.latitude_rad) return Eigen::Vector3d::Zero();
+  return kEarthRateRadPerS *
+         Eigen::Vector3d(std::cos(*m.latitude_rad), 0.0, std::sin(*m.latitude_rad));
+}
+
 void Validate(const LogOptions& options) {
   ValidatePositionSet(options.positions, "LogOptions");
   if (options.samples_per_position < 1) {
@@ -79,6 +101,7 @@ void Validate(const LogOptions& options) {
   if (!options.gyroscope_rotation_rad.allFinite()) {
     Reject("gyroscope_rotation_rad", "not finite", "every component must be finite");
   }
+  ValidateMisfits(options.misfits);
   ValidateNoiseModel(options.accelerometer.noise, options.sample_rate_hz, true,
                      "LogOptions.accelerometer.noise", "LogOptions.sample_rate_hz");
   ValidateNoiseModel(options.gyroscope.noise, options.sample_rate_hz, true,
@@ -369,15 +392,24 @@ SyntheticLog GenerateLog(const LogOptions& options, std::uint64_t seed,
   log.t = SampleTimes(options, key, trajectory.num_samples());
   log.accelerometer.resize(log.t.size());
   log.gyroscope.resize(log.t.size());
+  const LogMisfits& misfits = options.misfits;
+  const Eigen::Vector3d earth_w = EarthRateWorld(misfits);
   for (std::size_t k = 0; k < log.t.size(); ++k) {
     const LogState state = trajectory.At(log.t[k]);
     log.accelerometer[k] = options.accelerometer.model.Forward(state.specific_force_mps2);
-    log.gyroscope[k] = gyroscope.Forward(state.rate_radps);  // (4), R^T
+    const LogState gyro_state = trajectory.At(log.t[k] + misfits.gyroscope_time_offset_s);
+    const Eigen::Vector3d rate =
+        gyro_state.rate_radps + gyro_state.attitude.conjugate() * earth_w;
+    log.gyroscope[k] = gyroscope.Forward(rate);  // (4), R^T
   }
   AddNoise(options.accelerometer.noise, options.sample_rate_hz, noise_key,
            SensorKind::kAccelerometer, log.accelerometer);
   AddNoise(options.gyroscope.noise, options.sample_rate_hz, noise_key,
            SensorKind::kGyroscope, log.gyroscope);
+  if (misfits.gyroscope_full_scale_radps) {
+    const double f = *misfits.gyroscope_full_scale_radps;
+    for (Eigen::Vector3d& g : log.gyroscope) g = g.cwiseMax(-f).cwiseMin(f);
+  }
   log.segments = trajectory.segments();
   return log;
 }

@@ -15,8 +15,17 @@
 //             the accelerometer's (estimators/gyro/gyro_frame_model.h; rho = 0: R = I
 //             exactly, the readings of Eq. (4) alone)
 //
-// No Earth rate, no rig error (sim/rig.h): the poses are exactly the positions'
-// directions, up to rounding. The log is a sequence of phases of whole samples, in
+// No rig error (sim/rig.h): the poses are exactly the positions' directions, up to
+// rounding. Three misfits of a real IMU that a calibration may not model, each off
+// by default (LogMisfits):
+//   Earth rate   w_b += q(t)^-1 W_E (cos lat, 0, sin lat), world x north, z up,
+//                W_E = 7.292115e-5 rad/s: at rest the gyro reads b + its projection
+//   time offset  the gyro's sample k is the rate at t_k + dt (its stream late by -dt
+//                against the accelerometer's): near a move, a rest sample of one
+//                sensor sees motion
+//   full scale   each gyro reading clipped to [-F, F] per axis after the noise, as an
+//                ADC at its rails: the fast moves lose rate, and their rotation
+//                with it The log is a sequence of phases of whole samples, in
 // order (u_k = positions.directions[k], n positions, N = samples_per_position,
 // S = round(initial_static_s fs), M = round(motion_s fs)):
 //
@@ -120,6 +129,12 @@ struct LogMotion {
   double timestamp_jitter = 0.0;  // j in [0, 0.45]: t_k = (k + U(-j, j)) / fs
 };
 
+struct LogMisfits {
+  std::optional<double> latitude_rad;    // the Earth's rate at this latitude, |.| <= pi/2
+  double gyroscope_time_offset_s = 0.0;  // dt, finite, |dt| <= 1 s
+  std::optional<double> gyroscope_full_scale_radps;  // F, finite and > 0
+};
+
 struct LogOptions {
   SensorTruth accelerometer, gyroscope;        // both are always logged
   double gravity_mps2 = kStandardGravityMps2;  // g, finite and > 0
@@ -136,6 +151,7 @@ struct LogOptions {
   LogMotion motion;
   // rho [rad] of the gyroscope's readings above (finite).
   Eigen::Vector3d gyroscope_rotation_rad = Eigen::Vector3d::Zero();
+  LogMisfits misfits;
 };
 
 struct LogSegment {
@@ -187,7 +203,8 @@ class LogTrajectory {
   // sample_rate_hz or gravity_mps2 not finite and > 0, turntable_rate_radps not
   // finite or 0, both_directions without a turntable rate, a motion member out of
   // its range (motion_s also when it rounds to 0 samples), more than 2^31 - 1
-  // samples (member positions), a gyroscope_rotation_rad not finite. Throws
+  // samples (member positions), a gyroscope_rotation_rad not finite, a misfit out
+  // of its range (misfits.latitude_rad, ...). Throws
   // std::invalid_argument for positions empty or not unit vectors, what
   // ValidateNoiseModel (raw mode) rejects in either sensor's noise, and a seed that
   // does not fit in 32 bits.

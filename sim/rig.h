@@ -52,13 +52,12 @@
 #include <string_view>
 #include <vector>
 
+#include "estimators/base/units.h"
 #include "sim/normal.h"
 #include "sim/position_set.h"
 #include "sim/sensor_truth.h"
 
 namespace mpcal::sim {
-
-inline constexpr double kEarthRateRadPerS = 7.292115e-5;  // WGS 84
 
 // Every member zero / off by default: the ideal rig that SPM and MSPM assume.
 struct RigErrors {

@@ -10,6 +10,7 @@ inline constexpr double kStandardGravityMps2 = 9.80665;  // 1 g, defines 1 mg
 inline constexpr double kRadPerDeg = std::numbers::pi / 180.0;
 inline constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 inline constexpr double kPpm = 1e-6;
+inline constexpr double kEarthRateRadPerS = 7.292115e-5;  // WGS 84
 
 inline constexpr double MilliGToMps2(double mg) {
   return mg * 1e-3 * kStandardGravityMps2;

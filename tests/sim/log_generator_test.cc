@@ -215,6 +215,44 @@ TEST(LogGeneratorTest, ReadingsAreTheTruthAtTheJitteredTimes) {
   EXPECT_GT(largest_shift, 1e-3);
 }
 
+// ---- The misfits of a real IMU -----------------------------------------------------
+
+// Each misfit on its own, noise-free: the gyro reads the truth at t_k + dt with the
+// Earth's rate turned into the body, then clipped to the full scale. The bits are
+// the model's (the same expressions as the generator); off, a misfit changes nothing.
+TEST(LogGeneratorTest, MisfitsAreTheEarthRateTheStreamOffsetAndTheRails) {
+  const LogOptions clean = BaseOptions();
+  const LogTrajectory trajectory(clean, 7);
+  const SyntheticLog base = GenerateLog(clean, 7);
+  LogOptions o = clean;
+  o.misfits.latitude_rad = DegToRad(48.0);
+  o.misfits.gyroscope_time_offset_s = -0.03;
+  o.misfits.gyroscope_full_scale_radps = 1.0;
+  const SyntheticLog log = GenerateLog(o, 7);
+  ASSERT_EQ(log.t, base.t);
+  EXPECT_TRUE(SameBits(log.accelerometer, base.accelerometer));
+  const Eigen::Vector3d earth =
+      kEarthRateRadPerS *
+      Eigen::Vector3d(std::cos(DegToRad(48.0)), 0.0, std::sin(DegToRad(48.0)));
+  int clipped = 0;
+  for (std::size_t k = 0; k < log.t.size(); ++k) {
+    const LogState s = trajectory.At(log.t[k] - 0.03);
+    const Eigen::Vector3d expected =
+        o.gyroscope.model.Forward(s.rate_radps + s.attitude.conjugate() * earth)
+            .cwiseMax(-1.0)
+            .cwiseMin(1.0);
+    ASSERT_EQ(log.gyroscope[k], expected) << k;
+    clipped += log.gyroscope[k].cwiseAbs().maxCoeff() == 1.0 ? 1 : 0;
+  }
+  EXPECT_GT(clipped, 10);  // the moves reach 1 rad/s
+  // At rest the Earth's rate is there: 7.3e-5 rad/s, far above the rounding.
+  const Eigen::Vector3d at_rest = log.gyroscope[0] - base.gyroscope[0];
+  EXPECT_NEAR(at_rest.norm(), kEarthRateRadPerS, 2e-6);  // SF up to 2 %
+  LogOptions off = clean;
+  off.misfits.gyroscope_time_offset_s = 0.0;
+  EXPECT_TRUE(SameBits(GenerateLog(off, 7).gyroscope, base.gyroscope));
+}
+
 // ---- The gyro is the derivative of the attitude -----------------------------------
 
 // Central differences of q(t) at 20 times inside the moves: (Log(q(t)^-1 q(t+h)) -
@@ -455,6 +493,13 @@ TEST(LogGeneratorTest, InvalidOptionsNameTheField) {
        "LogOptions.positions.directions[2] = (1, 1, 0)"},
       {[](LogOptions& o) { o.samples_per_position = 0; },
        "LogOptions.samples_per_position = 0: must be >= 1"},
+      {[](LogOptions& o) { o.misfits.latitude_rad = 2.0; },
+       "LogOptions.misfits.latitude_rad = 2: must be in [-pi/2, pi/2]"},
+      {[](LogOptions& o) { o.misfits.gyroscope_time_offset_s = 1.5; },
+       "LogOptions.misfits.gyroscope_time_offset_s = 1.5: must be finite and in [-1, 1] "
+       "s"},
+      {[](LogOptions& o) { o.misfits.gyroscope_full_scale_radps = 0.0; },
+       "LogOptions.misfits.gyroscope_full_scale_radps = 0: must be finite and > 0"},
       {[](LogOptions& o) { o.sample_rate_hz = -1.0; },
        "LogOptions.sample_rate_hz = -1: must be finite and > 0"},
       {[](LogOptions& o) { o.gravity_mps2 = 0.0; },

@@ -97,7 +97,7 @@ TEST(RigPrediction, IsTheMeanScaleFactorErrorOfTheSimulatedRig) {
       const double earth =
           std::string(both) == "true"
               ? 0.0
-              : sim::kEarthRateRadPerS * std::sin(56.5 * M_PI / 180) / (30 * M_PI / 180);
+              : kEarthRateRadPerS * std::sin(56.5 * M_PI / 180) / (30 * M_PI / 180);
       for (int a = 0; a < 3; ++a) {
         // The prediction is the formula of sim/rig_first_order.h, to the cell's nine
         // digits ...
