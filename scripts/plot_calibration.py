@@ -6,9 +6,12 @@
                      used shaded, those found and not used hatched: where the
                      positions are and what the detector kept;
   DIR/residuals.png  the standardised residual of each used interval (N(0, 1) when the
-                     model and the noise are right), with the outlier test's bound.
+                     model and the noise are right), with the outlier test's bound;
+  DIR/rests.png      (--sensor imu) the corrected gyroscope's mean in each static
+                     interval, per axis, with its 3 sd band plus the Earth's rate:
+                     where the calibrated gyro does not read zero at rest.
 
-Reads only DIR/norm.csv and DIR/intervals.csv. Run it with an interpreter that has
+Reads only DIR/norm.csv, DIR/intervals.csv and DIR/rests.csv (when there). Run it with an interpreter that has
 matplotlib: `$(scripts/find_python) scripts/plot_calibration.py DIR`.
 """
 import argparse
@@ -90,6 +93,37 @@ def plot_residuals(folder, intervals):
     plt.close(fig)
 
 
+EARTH_RATE_DPS = 7.292115e-5 * 180.0 / 3.141592653589793
+
+
+def plot_rests(folder):
+    rests = folder_table(folder, "rests.csv")
+    fig, axes = plt.subplots(3, 1, figsize=(11, 6.4), sharex=True)
+    index = [int(r["interval"]) for r in rests]
+    for ax, axis in zip(axes, "xyz"):
+        mean = [float(r[f"mean_{axis}_dps"]) for r in rests]
+        band = [3 * float(r[f"sd_{axis}_dps"]) + EARTH_RATE_DPS for r in rests]
+        ax.fill_between(index, [-b for b in band], band, step="mid", color="0.88",
+                        lw=0, label="3 sd + Earth's rate")
+        off = [r["reads_zero"] != "true" for r in rests]
+        ax.scatter([i for i, o in zip(index, off) if not o],
+                   [m for m, o in zip(mean, off) if not o], s=18, color="tab:blue",
+                   label="corrected mean")
+        if any(off):
+            ax.scatter([i for i, o in zip(index, off) if o],
+                       [m for m, o in zip(mean, off) if o], s=40, marker="x",
+                       color="tab:red", label="not reading zero")
+        ax.axhline(0, color="0.3", lw=0.8)
+        ax.set_ylabel(f"{axis} [deg/s]")
+        ax.grid(alpha=0.3)
+    axes[0].set_title("the corrected gyroscope at rest")
+    axes[0].legend(loc="upper right", fontsize=8, framealpha=0.9)
+    axes[-1].set_xlabel("static interval (rests.csv)")
+    fig.tight_layout()
+    fig.savefig(os.path.join(folder, "rests.png"), dpi=120)
+    plt.close(fig)
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("folder", help="the --out folder of mpcal calibrate")
@@ -97,7 +131,11 @@ def main():
     intervals = folder_table(a.folder, "intervals.csv")
     plot_norm(a.folder, intervals)
     plot_residuals(a.folder, intervals)
-    print(f"wrote {a.folder}/norm.png and {a.folder}/residuals.png")
+    wrote = ["norm.png", "residuals.png"]
+    if os.path.exists(os.path.join(a.folder, "rests.csv")):
+        plot_rests(a.folder)
+        wrote.append("rests.png")
+    print(f"wrote {', '.join(os.path.join(a.folder, w) for w in wrote)}")
 
 
 if __name__ == "__main__":

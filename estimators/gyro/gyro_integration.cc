@@ -45,7 +45,7 @@ void ValidateMotion(const GyroMotion& motion, const std::string& field) {
 
 int NumResiduals(const IntegrationData& data, const IntegrationOptions& options) {
   const int n = static_cast<int>(data.poses.size());
-  const int bias = options.bias_poses == GyroBiasPoses::kAll ? n : 1;
+  const int bias = options.bias == GyroBiasSource::kAllRests ? n : 1;
   return 2 * (n - 1) + 3 * bias;
 }
 
@@ -258,7 +258,7 @@ void IntegrationProblem::Evaluate(const GyroFrameModel& model, Eigen::VectorXd& 
   if (jacobian) lower.solveInPlace(jacobian->topRows(m));
   int row = m;
   for (int k = 0; k < n; ++k) {
-    if (k > 0 && options_.bias_poses == GyroBiasPoses::kFirst) break;
+    if (k > 0 && options_.bias == GyroBiasSource::kInitialRest) break;
     const StaticPose& pose = data_.poses[static_cast<std::size_t>(k)];
     const double w = std::sqrt(pose.samples) / data_.gyroscope_sigma;
     residual.segment<3>(row) =
@@ -274,6 +274,54 @@ GyroParamVector StartingPoint(const IntegrationData& data) {
   GyroParamVector xi = GyroParamVector::Zero();
   xi.segment<3>(kBiasX) = data.poses.front().gyroscope_mean;
   return xi;
+}
+
+// The unknowns of the solve: all twelve, or the nine but b (initial rest: b fixed
+// at the start's g_0).
+class FreeParameters {
+ public:
+  FreeParameters(GyroBiasSource bias, const GyroParamVector& start) : start_(start) {
+    for (int j = 0; j < kNumGyroParams; ++j) {
+      const bool is_bias = j >= kBiasX && j <= kBiasZ;
+      if (bias == GyroBiasSource::kAllRests || !is_bias) index_.push_back(j);
+    }
+  }
+  GyroParamVector Full(const Eigen::VectorXd& x) const {
+    GyroParamVector xi = start_;
+    for (std::size_t i = 0; i < index_.size(); ++i) xi[index_[i]] = x[i];
+    return xi;
+  }
+  Eigen::VectorXd Reduced(const GyroParamVector& xi) const { return xi(index_); }
+  Eigen::MatrixXd Columns(const Eigen::MatrixXd& m) const {
+    return m(Eigen::all, index_);
+  }
+  const std::vector<int>& index() const { return index_; }
+
+ private:
+  GyroParamVector start_;
+  std::vector<int> index_;
+};
+
+// (FIX): the covariance of the nine fitted at a fixed b, and of b itself.
+GyroParamMatrix FixedBiasCovariance(const FreeParameters& nine,
+                                    const Eigen::MatrixXd& c_f,
+                                    const Eigen::MatrixXd& j_b,
+                                    const Eigen::MatrixXd& j_f, double bias_variance) {
+  const Eigen::MatrixXd gain = -c_f * j_f.transpose() * j_b;  // G
+  const Eigen::Matrix3d sigma_b = bias_variance * Eigen::Matrix3d::Identity();
+  const Eigen::MatrixXd free = c_f + gain * sigma_b * gain.transpose();
+  const Eigen::MatrixXd cross = gain * sigma_b;
+  GyroParamMatrix cov = GyroParamMatrix::Zero();
+  const std::vector<int>& index = nine.index();
+  for (std::size_t a = 0; a < index.size(); ++a) {
+    for (std::size_t b = 0; b < index.size(); ++b) cov(index[a], index[b]) = free(a, b);
+    for (int b = 0; b < 3; ++b) {
+      cov(index[a], kBiasX + b) = cross(a, b);
+      cov(kBiasX + b, index[a]) = cross(a, b);
+    }
+  }
+  cov.block<3, 3>(kBiasX, kBiasX) = sigma_b;
+  return cov;
 }
 
 }  // namespace
@@ -321,14 +369,18 @@ GyroEstimate CalibrateGyroByIntegration(const IntegrationData& data,
   IntegrationProblem problem(data, accelerometer, gravity, options);
   const GyroParamVector start = StartingPoint(data);
   problem.SetWeight(GyroFrameModel(start));
-  const auto evaluate = [&problem](const Eigen::VectorXd& x, Eigen::VectorXd& r,
-                                   Eigen::MatrixXd* j) {
-    if (!GyroFrameModel::Admits(x)) {
+  const FreeParameters free(options.bias, start);
+  const auto evaluate = [&problem, &free](const Eigen::VectorXd& x, Eigen::VectorXd& r,
+                                          Eigen::MatrixXd* j) {
+    const GyroParamVector xi = free.Full(x);
+    if (!GyroFrameModel::Admits(xi)) {
       r.setConstant(std::numeric_limits<double>::quiet_NaN());
       if (j) j->setConstant(std::numeric_limits<double>::quiet_NaN());
       return;
     }
-    problem.Evaluate(GyroFrameModel(GyroParamVector(x)), r, j);
+    Eigen::MatrixXd full;
+    problem.Evaluate(GyroFrameModel(xi), r, j ? &full : nullptr);
+    if (j) *j = free.Columns(full);
   };
   NonlinearLeastSquaresProblem nlls{
       .num_residuals = problem.num_residuals(),
@@ -341,17 +393,27 @@ GyroEstimate CalibrateGyroByIntegration(const IntegrationData& data,
           },
   };
   const NonlinearLeastSquaresResult fit =
-      SolveNonlinearLeastSquares(nlls, start, options.solver);
+      SolveNonlinearLeastSquares(nlls, free.Reduced(start), options.solver);
   GyroEstimate estimate;
-  estimate.xi = fit.x;
-  if (fit.covariance_unscaled.size() == kNumGyroParams * kNumGyroParams) {
-    estimate.covariance = fit.covariance_unscaled;
-  }
-  estimate.variance_factor = fit.residual_variance;
+  estimate.xi = free.Full(fit.x);
   estimate.residuals = problem.num_residuals();
+  estimate.variance_factor =
+      fit.residual.squaredNorm() / (estimate.residuals - kNumGyroParams);
   estimate.iterations = fit.iterations;
   estimate.status = fit.status;
   estimate.message = fit.message;
+  if (fit.covariance_unscaled.size() == 0 || !fit.ok()) return estimate;
+  if (options.bias == GyroBiasSource::kAllRests) {
+    estimate.covariance = fit.covariance_unscaled;
+    return estimate;
+  }
+  Eigen::VectorXd r;
+  Eigen::MatrixXd jacobian;
+  problem.Evaluate(GyroFrameModel(estimate.xi), r, &jacobian);
+  const double first = data.poses.front().samples;
+  estimate.covariance = FixedBiasCovariance(
+      free, fit.covariance_unscaled, jacobian.middleCols<3>(kBiasX),
+      free.Columns(jacobian), data.gyroscope_sigma * data.gyroscope_sigma / first);
   return estimate;
 }
 

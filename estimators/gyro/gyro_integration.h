@@ -23,10 +23,14 @@
 //   r_b,k = g_k - b                   (3 per bias pose)                       (BIAS)
 //
 // E_k+1 (3 x 2) = PerpendicularBasis(u_k+1): the two components that a rotation
-// error can change (p and u are unit vectors). The bias poses: the first (whose
-// mean is the initial static stretch, as the toolkits take it), or every pose
-// (bias estimated jointly from all rests). No Earth rate: at rest the gyroscope
-// reads b (7.3e-5 rad/s of the Earth is not modelled).
+// error can change (p and u are unit vectors). The bias (GyroBiasSource):
+//   initial rest  b = g_0, fixed: the mean of the first pose (the initial static
+//                 stretch), as the toolkits take it [Tedaldi2014]; the fit is over
+//                 the other nine, with one (BIAS) row at pose 0 that is then 0
+//   all rests     every pose's (BIAS) rows: each rest an observation of zero rate,
+//                 b estimated jointly with the rotations
+// No Earth rate: at rest the gyroscope reads b (7.3e-5 rad/s of the Earth is not
+// modelled).
 //
 // Weight. The residuals are whitened by their covariance at the start, to first
 // order in the noise (white, per sample: sigma_a, sigma_g):
@@ -45,14 +49,23 @@
 // The residuals of different motions are correlated through the u_k they share
 // and through K_a; the weight is the dense covariance's Cholesky factor. The fit is
 // the project's Levenberg-Marquardt (nonlinear_least_squares.h) with the scheme's
-// exact Jacobian (rotation_integration.h), from xi_g = 0 but b = g_first: 12 dense
+// exact Jacobian (rotation_integration.h), from xi_g = 0 but b = g_0: 12 dense
 // unknowns and ~100 residuals need no sparse solver, and the tangent of the scheme
 // is cheaper and more exact than automatic differentiation through it, so Ceres
-// Solver would add a dependency and nothing else. Its
-// covariance (J^T J)^-1 of the whitened residuals is the inverse of the
+// Solver would add a dependency and nothing else.
+//
+// Covariance. All rests: (J^T J)^-1 of the whitened residuals, the inverse of the
 // information below at the estimate: the Cramer-Rao bound of xi_g from these
 // residuals [Kay1993, Sec. 3.9], under white noise, evaluated at the truth by
-// IntegrationInformation.
+// IntegrationInformation. Initial rest: the nine are fitted at b = g_0, so the
+// error of g_0 (Cov = sigma_g^2 / N_0 I) carries into them through the fit's gain,
+// to first order (J_f, J_b the columns of the free nine and of b):
+//
+//   C_f = (J_f^T J_f)^-1,  G = -C_f J_f^T J_b,  Sigma_b = sigma_g^2 / N_0 I
+//   Cov = [C_f + G Sigma_b G^T, G Sigma_b; Sigma_b G^T, Sigma_b]           (FIX)
+//
+// (the motions' information on b is not used, so IntegrationInformation, which
+// counts it, is a bound this estimate comes within that much of).
 
 #include <Eigen/Core>
 #include <string>
@@ -83,13 +96,13 @@ struct IntegrationData {
   double gyroscope_sigma = 0.0;      // per-sample white noise [rad/s], > 0
 };
 
-enum class GyroBiasPoses {
-  kFirst,  // (BIAS) at the first pose only: the initial static stretch
-  kAll,    // (BIAS) at every pose: estimated jointly with the rotations
+enum class GyroBiasSource {
+  kInitialRest,  // b fixed to the first pose's mean: the initial static stretch
+  kAllRests,     // (BIAS) at every pose: estimated jointly with the rotations
 };
 
 struct IntegrationOptions {
-  GyroBiasPoses bias_poses = GyroBiasPoses::kFirst;
+  GyroBiasSource bias = GyroBiasSource::kAllRests;
   // The accelerometer was calibrated by MPM (diagonal weight) on these poses'
   // means: its error is in the weight (K_a above). false: it is known exactly.
   bool accelerometer_from_poses = true;
@@ -98,10 +111,10 @@ struct IntegrationOptions {
 
 struct GyroEstimate {
   GyroParamVector xi = GyroParamVector::Zero();
-  // (J^T J)^-1 of the whitened residuals at xi: the a-priori covariance.
+  // The a-priori covariance at xi: (J^T J)^-1 of the whitened residuals, or (FIX).
   GyroParamMatrix covariance = GyroParamMatrix::Zero();
   double variance_factor = 0.0;  // sigma0^2 = |r|^2 / (m - 12) of the whitened r
-  int residuals = 0;             // m
+  int residuals = 0;             // m (with the one (BIAS) row of a fixed b)
   int iterations = 0;
   Status status = Status::kInvalidInput;
   std::string message;  // empty when converged

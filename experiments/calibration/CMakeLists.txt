@@ -8,6 +8,7 @@ add_library(mpcal_calibration
   calibration_report.cc
   calibration_request.cc
   drift_weight.cc
+  gyro_rests.cc
   identifiability.cc
   imu_calibration.cc
   interval_checks.cc

@@ -143,6 +143,16 @@ json GyroCorrection(const estimators::GyroFrameModel& model, const LogScale& sca
        "accelerometer's frame"}};
 }
 
+// How many rests read zero after the correction (gyro_rests.h), and where each is.
+json RestsJson(const std::vector<GyroRest>& rests) {
+  int zero = 0;
+  for (const GyroRest& r : rests) zero += r.reads_zero ? 1 : 0;
+  return {{"file", "rests.csv"},
+          {"intervals", rests.size()},
+          {"reading_zero", zero},
+          {"rule", "|mean| <= 3 sd + 7.292115e-5 rad/s on every axis"}};
+}
+
 json GyroscopeJson(const GyroCalibrationResult& g, const std::string& columns) {
   const LogScale& scale = g.scale;
   const estimators::GyroParamVector f = GyroDisplayFactors(scale);
@@ -166,9 +176,8 @@ json GyroscopeJson(const GyroCalibrationResult& g, const std::string& columns) {
       {"method", "integration"},
       {"units", units},
       {"poses_used", g.poses},
-      {"bias_from", g.bias_poses == estimators::GyroBiasPoses::kFirst
-                        ? "the first static interval (the initial stretch)"
-                        : "every static interval, jointly with the rotations"},
+      {"bias_from", GyroBiasFrom(g)},
+      {"rests", RestsJson(g.rests)},
       {"sigma0", std::sqrt(g.estimate.variance_factor)},
       {"white_noise_per_sample", g.sigma},
       {"parameters", GyroParameters(g.estimate.xi.cwiseProduct(f))},

@@ -224,6 +224,37 @@ std::string CalibrationReport(const CalibrationResult& result,
   return s.str();
 }
 
+namespace {
+
+// The corrected gyroscope at rest (gyro_rests.h), one row per static interval.
+void RestSection(std::ostream& s, const GyroCalibrationResult& g) {
+  int zero = 0;
+  for (const GyroRest& r : g.rests) zero += r.reads_zero ? 1 : 0;
+  s << "\n### Gyroscope at rest\n\n"
+    << zero << " of " << g.rests.size()
+    << " static intervals read zero after the correction: on every axis |mean| <= 3 "
+       "sd of that mean (its own samples' and the bias's) plus the Earth's rate, "
+       "7.3e-5 rad/s = 0.0042 deg/s, which the model does not take out (rests.csv; "
+       "`scripts/plot_calibration.py` draws it).\n";
+  for (const std::string& note : g.notes) s << "\n- " << note << "\n";
+  s << "\n| interval | start [s] | mean x, y, z [deg/s] | sd x, y, z [deg/s] | reads "
+       "zero |\n|---|---|---|---|---|\n";
+  for (std::size_t k = 0; k < g.rests.size(); ++k) {
+    const GyroRest& r = g.rests[k];
+    s << "| " << k << " | " << FormatNumber(r.start_s) << " | ";
+    for (int a = 0; a < 3; ++a) {
+      s << (a ? ", " : "") << FormatNumber(RadToDeg(r.mean_radps[a]));
+    }
+    s << " | ";
+    for (int a = 0; a < 3; ++a) {
+      s << (a ? ", " : "") << FormatNumber(RadToDeg(r.sd_radps[a]));
+    }
+    s << " | " << (r.reads_zero ? "yes" : "no") << " |\n";
+  }
+}
+
+}  // namespace
+
 std::string GyroscopeReportSection(const GyroCalibrationResult& g) {
   const LogScale& scale = g.scale;
   std::ostringstream s;
@@ -233,12 +264,8 @@ std::string GyroscopeReportSection(const GyroCalibrationResult& g) {
        "rotation over each motion, integrated by RK4 on the samples' own times, must "
        "carry the gravity direction the calibrated accelerometer measured before it "
        "onto the one after it; "
-    << g.poses << " static intervals, " << g.estimate.residuals
-    << " residuals, bias from "
-    << (g.bias_poses == estimators::GyroBiasPoses::kFirst
-            ? "the first interval (the initial stretch)"
-            : "every interval, jointly with the rotations")
-    << ". σ0 " << FormatNumber(std::sqrt(g.estimate.variance_factor))
+    << g.poses << " static intervals, " << g.estimate.residuals << " residuals; the bias "
+    << GyroBiasFrom(g) << ". σ0 " << FormatNumber(std::sqrt(g.estimate.variance_factor))
     << "; white noise per sample (pooled over the intervals) " << FormatNumber(g.sigma)
     << " rad/s. The correction maps the gyro's reading into the accelerometer's "
        "frame; frame_rotation is the rotation of the gyro's axes relative to it, "
@@ -261,6 +288,7 @@ std::string GyroscopeReportSection(const GyroCalibrationResult& g) {
   s << "\nσ is max(1, σ0) times the a-priori σ, the Cramér–Rao bound of these "
        "residuals under the measured white noise of both sensors (the "
        "accelerometer's calibration error included).\n";
+  RestSection(s, g);
   return s.str();
 }
 

@@ -194,8 +194,7 @@ void Validate(const CalibrationRequest& q) {
     CheckGyroscope(q);
     return;
   }
-  if (q.gyro_units || q.gyro_nominal_scale || q.gyro_nominal_unit ||
-      q.gyro_bias != estimators::GyroBiasPoses::kFirst) {
+  if (q.gyro_units || q.gyro_nominal_scale || q.gyro_nominal_unit || q.gyro_bias) {
     Refuse(
         "--gyro-units, --gyro-nominal-scale, --gyro-nominal-unit and --gyro-bias are "
         "for --sensor imu");
@@ -249,8 +248,12 @@ CalibrationRequest AccelerometerRequest(const CalibrationRequest& imu) {
   q.gyro_units.reset();
   q.gyro_nominal_scale.reset();
   q.gyro_nominal_unit.reset();
-  q.gyro_bias = estimators::GyroBiasPoses::kFirst;
+  q.gyro_bias.reset();
   return q;
+}
+
+estimators::GyroBiasSource GyroBias(const CalibrationRequest& imu) {
+  return imu.gyro_bias.value_or(estimators::GyroBiasSource::kAllRests);
 }
 
 LogUnit GyroscopeUnits(const CalibrationRequest& imu) {

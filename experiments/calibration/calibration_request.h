@@ -85,11 +85,12 @@ struct CalibrationRequest {
   double false_alarm_rate = 0.01;  // of the outlier test (fit_diagnostics.h)
   FitWeighting weighting = FitWeighting::kDiagonal;
   // The imu's gyroscope: its units (default: counts when `units` is counts), its
-  // nominal scale and unit (default dps) for counts, and where its bias comes from.
+  // nominal scale and unit (default dps) for counts, and where its bias comes from
+  // (default GyroBias's).
   std::optional<LogUnit> gyro_units;
   std::optional<Eigen::Vector3d> gyro_nominal_scale;
   std::optional<LogUnit> gyro_nominal_unit;
-  estimators::GyroBiasPoses gyro_bias = estimators::GyroBiasPoses::kFirst;
+  std::optional<estimators::GyroBiasSource> gyro_bias;
 };
 
 // Every rule of the header, once; throws ConfigError naming the flag (and value).
@@ -127,6 +128,12 @@ std::vector<double> ThresholdMultipliers(const CalibrationRequest& request);
 // The imu's accelerometer as a one-sensor request: the same log settings, the
 // gyroscope's removed.
 CalibrationRequest AccelerometerRequest(const CalibrationRequest& imu);
+// Where the imu's gyroscope bias comes from: as given, or every rest (all rests).
+// Measured on simulated handheld logs with each misfit the fit does not model
+// (imu_bias_source_test.cc): the initial rest alone leaves the later rests' means
+// off zero by the bias drift between them, which every rest averages out; the motions'
+// pull on a joint bias is held by the rests' weight.
+estimators::GyroBiasSource GyroBias(const CalibrationRequest& imu);
 // The imu's gyroscope columns: their units and scale.
 LogUnit GyroscopeUnits(const CalibrationRequest& imu);
 LogScale GyroscopeScale(const CalibrationRequest& imu);

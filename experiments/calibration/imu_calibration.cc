@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "estimators/base/number_text.h"
 #include "estimators/base/units.h"
 #include "estimators/gyro/integration_data.h"
 
@@ -42,6 +43,27 @@ double PooledSigma(std::span<const double> t, std::span<const Eigen::Vector3d> s
   }
   const double sigma = dof > 0.0 ? std::sqrt(sum / dof) : 0.0;
   return std::max(sigma, kNoiseFreeSigmaRadps);
+}
+
+std::vector<GyroRestTimes> RestTimes(std::span<const double> t,
+                                     const std::vector<estimators::SampleRange>& rests) {
+  std::vector<GyroRestTimes> times;
+  for (const estimators::SampleRange& r : rests) {
+    times.push_back({.start_s = t[r.begin], .end_s = t[r.end - 1]});
+  }
+  return times;
+}
+
+// The rests that do not read zero (gyro_rests.h), as one note.
+std::vector<std::string> RestNotes(const std::vector<GyroRest>& rests) {
+  int off = 0;
+  for (const GyroRest& r : rests) off += r.reads_zero ? 0 : 1;
+  if (off == 0) return {};
+  return {"the corrected gyroscope does not read zero at rest in " + std::to_string(off) +
+          " of " + std::to_string(rests.size()) +
+          " static intervals (its mean beyond 3 sigma of that mean plus the Earth's "
+          "rate on some axis; rests.csv): a bias that drifts between the rests, or "
+          "motion the model does not explain"};
 }
 
 void CheckDetermined(const estimators::GyroEstimate& e, const std::string& source) {
@@ -81,7 +103,7 @@ ImuCalibrationResult CalibrateImuLog(std::span<const double> t,
   ImuCalibrationResult result;
   GyroCalibrationResult& gyro = result.gyroscope;
   gyro.scale = GyroscopeScale(request);
-  gyro.bias_poses = request.gyro_bias;
+  gyro.bias = GyroBias(request);
   result.accelerometer =
       CalibrateLog(t, accelerometer, AccelerometerRequest(request), source);
   const CalibrationResult& accel = result.accelerometer;
@@ -95,7 +117,7 @@ ImuCalibrationResult CalibrateImuLog(std::span<const double> t,
       t, accel_si, gyro_si, rests, accel.sigma, gyro.sigma);
   gyro.estimate = estimators::CalibrateGyroByIntegration(
       data, estimators::CalibrationModel(accel.estimate.xi), accel.setup.reference,
-      {.bias_poses = gyro.bias_poses, .solver = {}});
+      {.bias = gyro.bias, .solver = {}});
   if (!gyro.estimate.ok()) {
     throw CalibrationError(source + ": the gyroscope's fit by integration failed (" +
                            std::string(estimators::StatusName(gyro.estimate.status)) +
@@ -104,7 +126,25 @@ ImuCalibrationResult CalibrateImuLog(std::span<const double> t,
   CheckDetermined(gyro.estimate, source);
   gyro.covariance =
       std::max(1.0, gyro.estimate.variance_factor) * gyro.estimate.covariance;
+  gyro.rests = CheckGyroRests(data, RestTimes(t, rests), gyro.estimate.xi,
+                              gyro.covariance, gyro.bias);
+  gyro.notes = RestNotes(gyro.rests);
   return result;
+}
+
+std::string GyroBiasFrom(const GyroCalibrationResult& gyro) {
+  if (gyro.bias == estimators::GyroBiasSource::kAllRests) {
+    return "estimated jointly with the rotations, each of the " +
+           std::to_string(gyro.rests.size()) +
+           " static intervals an observation of zero rate (the Earth's rate not "
+           "modelled) (--gyro-bias all-rests)";
+  }
+  const GyroRest& first = gyro.rests.front();
+  return "fixed to the mean of the first static interval used (t = " +
+         NumberText(first.start_s) + " to " + NumberText(first.end_s) + " s, " +
+         std::to_string(first.samples) +
+         " samples), not fitted; the other nine parameters fitted at it "
+         "(--gyro-bias initial-rest)";
 }
 
 }  // namespace mpcal::experiments

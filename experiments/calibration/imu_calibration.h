@@ -11,7 +11,8 @@
 // the fit's a-priori one (the bound of these residuals), as for the accelerometer.
 // The fit is refused (CalibrationError) when it does not converge or leaves a
 // parameter with an a-priori standard deviation beyond SF 0.1, bias 0.1 rad/s,
-// angle 5 deg.
+// angle 5 deg. Every rest is then checked to read zero (gyro_rests.h); those that do
+// not are said in a note.
 
 #include <Eigen/Core>
 #include <span>
@@ -19,6 +20,7 @@
 
 #include "estimators/gyro/gyro_integration.h"
 #include "experiments/calibration/calibration_request.h"
+#include "experiments/calibration/gyro_rests.h"
 #include "experiments/calibration/log_calibration.h"
 #include "experiments/calibration/log_units.h"
 
@@ -26,13 +28,19 @@ namespace mpcal::experiments {
 
 struct GyroCalibrationResult {
   LogScale scale;  // of the gyroscope's columns (GyroscopeScale)
-  estimators::GyroBiasPoses bias_poses = estimators::GyroBiasPoses::kFirst;
+  estimators::GyroBiasSource bias = estimators::GyroBiasSource::kAllRests;
   int poses = 0;                      // the accelerometer's used intervals
   double sigma = 0.0;                 // pooled white noise per sample [rad/s]
   estimators::GyroEstimate estimate;  // [SI]
   // max(1, sigma0^2) times estimate.covariance.
   estimators::GyroParamMatrix covariance = estimators::GyroParamMatrix::Zero();
+  std::vector<GyroRest> rests;  // one per pose, in time order (rests.csv)
+  // What the calibration found at rest, one sentence each (printed, in the report).
+  std::vector<std::string> notes;
 };
+
+// Where the bias came from, in words: calibration.json's bias_from and the report's.
+std::string GyroBiasFrom(const GyroCalibrationResult& gyro);
 
 struct ImuCalibrationResult {
   CalibrationResult accelerometer;

@@ -29,9 +29,9 @@ namespace mpcal::experiments {
 namespace {
 
 // The flags' names of the gyroscope's bias source (the library names none).
-const FlagChoices<estimators::GyroBiasPoses> kGyroBias = {
-    {"first", estimators::GyroBiasPoses::kFirst},
-    {"joint", estimators::GyroBiasPoses::kAll}};
+const FlagChoices<estimators::GyroBiasSource> kGyroBias = {
+    {"initial-rest", estimators::GyroBiasSource::kInitialRest},
+    {"all-rests", estimators::GyroBiasSource::kAllRests}};
 
 // The units a flag takes, by their names (log_units.h).
 FlagChoices<LogUnit> UnitChoices(std::initializer_list<LogUnit> units) {
@@ -146,9 +146,10 @@ CLI::App* AddCalibrateCommand(CLI::App& app, CalibrateArgs& args) {
                             "imu: the unit of --gyro-nominal-scale (default dps)"),
               UnitChoices({LogUnit::kDps, LogUnit::kRps}));
   WithChoices(c->add_option("--gyro-bias", q.gyro_bias,
-                            "imu: the gyroscope's bias from the first static interval "
-                            "(first, default: the initial stretch) or jointly from "
-                            "every one (joint)"),
+                            "imu: the gyroscope's bias: all-rests (default: every "
+                            "static interval an observation of zero rate, fitted "
+                            "jointly with the rotations) or initial-rest (fixed to the "
+                            "mean of the first static interval, the initial stretch)"),
               kGyroBias);
   args.threads = omp_get_max_threads();
   c->add_option("--threads", args.threads, "threads of that Monte Carlo")

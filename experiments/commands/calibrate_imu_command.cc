@@ -41,6 +41,7 @@ std::pair<std::string, std::string> SplitImuColumns(const std::string& spec) {
 }
 
 void PrintGyroscopeSummary(const GyroCalibrationResult& g) {
+  for (const std::string& note : g.notes) std::cerr << "mpcal: note: " << note << "\n";
   const LogScale& scale = g.scale;
   std::cout << "gyroscope calibrated by integration over " << g.poses
             << " static intervals; sigma0 "
@@ -59,6 +60,7 @@ void PrintGyroscopeSummary(const GyroCalibrationResult& g) {
 
 int CalibrateImuCommand(const CalibrateArgs& args, const CalibrationRequest& request,
                         OutputFolder& folder) {
+  folder.Claim(std::vector<std::string>{"rests.csv"});
   const std::string columns = args.columns.empty() ? kImuColumns : args.columns;
   const auto [accel_columns, gyro_columns] = SplitImuColumns(columns);
   std::optional<Activity> activity;
@@ -82,6 +84,7 @@ int CalibrateImuCommand(const CalibrateArgs& args, const CalibrationRequest& req
   const CalibrationResult& accel = result.accelerometer;
   WriteFileAtomically(dir / "calibration.json",
                       ImuCalibrationJson(result, provenance, gyro_columns));
+  WriteFileAtomically(dir / "rests.csv", GyroRestsCsv(result.gyroscope.rests));
   const std::optional<CalibrationPrediction> prediction =
       WriteCalibrationStudy(dir, log.t, log.series[0], accel, args, activity);
   WriteFileAtomically(dir / "report.md", CalibrationReport(accel, provenance, prediction,
@@ -91,7 +94,7 @@ int CalibrateImuCommand(const CalibrateArgs& args, const CalibrationRequest& req
   PrintCalibrationSummary(accel);
   PrintGyroscopeSummary(result.gyroscope);
   std::cout << "wrote " << (dir / "calibration.json").string() << ", "
-            << (dir / "report.md").string() << ", design.yaml\n";
+            << (dir / "report.md").string() << ", rests.csv, design.yaml\n";
   return CalibrationEnd(dir, prediction, args);
 }
 

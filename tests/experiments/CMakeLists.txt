@@ -113,6 +113,12 @@ mpcal_add_test(calibration_tests
 # 200 seeds of simulate-log and calibrate each for two sensors; Student's t quantiles
 # from Boost.Math (header-only).
 find_package(Boost 1.74 REQUIRED)
+# Short simulated handheld logs with each misfit of a real IMU, calibrated by the
+# library directly (no simulate-log text): the gyroscope's bias source.
+mpcal_add_test(gyro_bias_source_tests
+  LIBS mpcal::calibration mpcal::sim
+  SOURCES calibration/gyro_bias_source_test.cc
+)
 mpcal_add_test(calibration_coverage_tests
   LIBS mpcal_simulated_calibration Boost::headers
   SOURCES calibration/calibration_coverage_test.cc
@@ -124,6 +130,7 @@ mpcal_add_test(commands_tests
     commands/allan_command_test.cc
     commands/apply_command_test.cc
     commands/calibrate_command_test.cc
+    commands/calibrate_imu_rests_test.cc
     commands/calibrate_log_checks_test.cc
     commands/cli_test.cc
     commands/crlb_command_test.cc

@@ -72,15 +72,15 @@ double MaxError(const GyroParamVector& a, const GyroParamVector& b) {
 TEST(CalibrateGyroByIntegration, RecoversTheTruthWithoutNoise) {
   struct Case {
     double fs;
-    GyroBiasPoses bias;
+    GyroBiasSource bias;
     double tolerance;
   };
-  for (const Case c :
-       {Case{100.0, GyroBiasPoses::kFirst, 1e-6}, Case{100.0, GyroBiasPoses::kAll, 1e-6},
-        Case{200.0, GyroBiasPoses::kFirst, 1e-7}}) {
-    const GyroEstimate e = CalibrateGyroByIntegration(
-        Data({.fs = c.fs}), AccelTruth(), kGravity,
-        IntegrationOptions{.bias_poses = c.bias, .solver = {}});
+  for (const Case c : {Case{100.0, GyroBiasSource::kInitialRest, 1e-6},
+                       Case{100.0, GyroBiasSource::kAllRests, 1e-6},
+                       Case{200.0, GyroBiasSource::kInitialRest, 1e-7}}) {
+    const GyroEstimate e =
+        CalibrateGyroByIntegration(Data({.fs = c.fs}), AccelTruth(), kGravity,
+                                   IntegrationOptions{.bias = c.bias, .solver = {}});
     ASSERT_TRUE(e.ok()) << e.message;
     const double error = MaxError(e.xi, GyroTruth().xi());
     std::printf("fs %.0f Hz, bias %d: max |xi - truth| = %.3g\n", c.fs,
@@ -130,7 +130,12 @@ TEST(ValidateIntegrationData, NamesTheBadField) {
   data.gyroscope_sigma = 0.0;
   EXPECT_THROW(ValidateIntegrationData(data, AccelTruth(), kGravity, {}),
                std::invalid_argument);
-  data = Data({.poses = 4});  // 6 + 3 residuals < 12
+  data = Data({.poses = 4});  // 6 + 3 residuals < 12 with the initial rest's bias
+  EXPECT_THROW(ValidateIntegrationData(data, AccelTruth(), kGravity,
+                                       {.bias = GyroBiasSource::kInitialRest}),
+               std::invalid_argument);
+  EXPECT_NO_THROW(ValidateIntegrationData(data, AccelTruth(), kGravity, {}));  // 6 + 12
+  data = Data({.poses = 2});  // 2 + 6 residuals < 12 with every rest's
   EXPECT_THROW(ValidateIntegrationData(data, AccelTruth(), kGravity, {}),
                std::invalid_argument);
 }

@@ -140,8 +140,9 @@ TEST(CalibrationCoverage, TurntableGyroscopeMmpm) {
 // The gyroscope by integration (calibrate --sensor imu) on log_imu.yaml made a
 // little shorter: 30 poses of 3 s by hand, 2 s moves, 40 s static, raw counts,
 // +-10 % jitter. Its reported sd is max(1, sigma0) times the a-priori one, sigma0^2
-// of the m whitened residuals (2 per motion, 3 of the first rest) against the 12
-// parameters: r = m - 12 = 49, and p(r) as above for each of the twelve.
+// of the m whitened residuals (2 per motion, 3 per rest: the default bias source,
+// every rest) against the 12 parameters: r = m - 12 = 58 + 90 - 12 = 136, and p(r)
+// as above for each of the twelve.
 TEST(CalibrationCoverage, HandheldGyroscopeByIntegration) {
   const StudyConfig study =
       ExampleStudy("log_imu.yaml", {"positions=fibonacci:30", "log.initial_static_s=40"});

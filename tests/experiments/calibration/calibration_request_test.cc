@@ -17,7 +17,7 @@
 namespace mpcal::experiments {
 namespace {
 
-using estimators::GyroBiasPoses;
+using estimators::GyroBiasSource;
 using estimators::Method;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -99,13 +99,18 @@ TEST(CalibrationRequestRules, TheCommandsRequestsAreValid) {
   CalibrationRequest full = Gyroscope();
   full.weighting = FitWeighting::kFull;
   EXPECT_NO_THROW(Validate(full));
-  // An explicit mpm for the imu, and the default bias source named for one sensor.
+  // An explicit mpm for the imu, and each bias source for it.
   CalibrationRequest imu_mpm = Imu();
   imu_mpm.method = CalibrationMethod::kMpm;
   EXPECT_NO_THROW(Validate(imu_mpm));
-  CalibrationRequest first = Accelerometer();
-  first.gyro_bias = GyroBiasPoses::kFirst;
-  EXPECT_NO_THROW(Validate(first));
+  for (const GyroBiasSource bias :
+       {GyroBiasSource::kInitialRest, GyroBiasSource::kAllRests}) {
+    CalibrationRequest imu = Imu();
+    imu.gyro_bias = bias;
+    EXPECT_NO_THROW(Validate(imu));
+    EXPECT_EQ(GyroBias(imu), bias);
+  }
+  EXPECT_EQ(GyroBias(Imu()), GyroBiasSource::kAllRests);  // the default
 }
 
 TEST(CalibrationRequestRules, ValuesMustBeFiniteAndPositive) {
@@ -154,7 +159,8 @@ TEST(CalibrationRequestRules, TheGyroscopeSettingsAreTheImus) {
       {{[](auto& q) { q.gyro_units = LogUnit::kDps; }, {message}},
        {[](auto& q) { q.gyro_nominal_scale = Eigen::Vector3d::Ones(); }, {message}},
        {[](auto& q) { q.gyro_nominal_unit = LogUnit::kRps; }, {message}},
-       {[](auto& q) { q.gyro_bias = GyroBiasPoses::kAll; }, {message}}});
+       {[](auto& q) { q.gyro_bias = GyroBiasSource::kAllRests; }, {message}},
+       {[](auto& q) { q.gyro_bias = GyroBiasSource::kInitialRest; }, {message}}});
   ExpectEachRefused(Gyroscope(),
                     {{[](auto& q) { q.gyro_units = LogUnit::kDps; }, {message}}});
 }
@@ -335,7 +341,7 @@ TEST(CalibrationRequestDecisions, TheThresholdReplacesTheMultipliersTried) {
 TEST(CalibrationRequestDecisions, TheImusAccelerometerAndGyroscope) {
   CalibrationRequest imu = Imu();
   imu.gravity_mps2 = 9.81;
-  imu.gyro_bias = GyroBiasPoses::kAll;
+  imu.gyro_bias = GyroBiasSource::kAllRests;
   imu.gyro_nominal_unit = LogUnit::kRps;
   const CalibrationRequest a = AccelerometerRequest(imu);
   EXPECT_EQ(a.sensor, CalibrationSensor::kAccelerometer);
@@ -343,7 +349,7 @@ TEST(CalibrationRequestDecisions, TheImusAccelerometerAndGyroscope) {
   EXPECT_EQ(a.nominal_scale, imu.nominal_scale);
   EXPECT_EQ(a.gravity_mps2, 9.81);
   EXPECT_FALSE(a.gyro_nominal_scale || a.gyro_units || a.gyro_nominal_unit);
-  EXPECT_EQ(a.gyro_bias, GyroBiasPoses::kFirst);
+  EXPECT_FALSE(a.gyro_bias.has_value());
   EXPECT_NO_THROW(Validate(a));
   EXPECT_EQ(GyroscopeUnits(imu), LogUnit::kCounts);  // with the accelerometer's counts
   const LogScale rps = GyroscopeScale(imu);          // 100 counts per rad/s

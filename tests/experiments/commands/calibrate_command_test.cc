@@ -233,7 +233,7 @@ TEST(CalibrateCommand, FlagsParseToTheirEnumsAndTheHelpListsTheNames) {
   app.parse("calibrate " + log.string() +
                 " --sensor imu --units mg --method mpm --nominal-unit g "
                 "--weighting full --gyro-units rps --gyro-nominal-unit rps "
-                "--gyro-bias joint --out /tmp/unused",
+                "--gyro-bias initial-rest --out /tmp/unused",
             false);
   const CalibrationRequest& q = args.request;
   EXPECT_EQ(q.sensor, CalibrationSensor::kImu);
@@ -243,7 +243,7 @@ TEST(CalibrateCommand, FlagsParseToTheirEnumsAndTheHelpListsTheNames) {
   EXPECT_EQ(q.weighting, FitWeighting::kFull);
   EXPECT_EQ(q.gyro_units, LogUnit::kRps);
   EXPECT_EQ(q.gyro_nominal_unit, LogUnit::kRps);
-  EXPECT_EQ(q.gyro_bias, estimators::GyroBiasPoses::kAll);
+  EXPECT_EQ(q.gyro_bias, estimators::GyroBiasSource::kInitialRest);
   CalibrateArgs defaults;
   CLI::App other;
   AddCalibrateCommand(other, defaults);
@@ -252,12 +252,12 @@ TEST(CalibrateCommand, FlagsParseToTheirEnumsAndTheHelpListsTheNames) {
   EXPECT_EQ(defaults.request.sensor, CalibrationSensor::kGyroscope);
   EXPECT_FALSE(defaults.request.method.has_value());
   EXPECT_EQ(defaults.request.weighting, FitWeighting::kDiagonal);
-  EXPECT_EQ(defaults.request.gyro_bias, estimators::GyroBiasPoses::kFirst);
+  EXPECT_FALSE(defaults.request.gyro_bias.has_value());
   const std::string help = calibrate->help();
   for (const std::string names :
        {"{accelerometer,gyroscope,imu}", "{counts,mps2,g,mg,dps,rps}",
         "{mpm,mmpm,mspm,spm}", "{mps2,g,mg,dps,rps}", "{diagonal,full}",
-        "{counts,dps,rps}", "{dps,rps}", "{first,joint}"}) {
+        "{counts,dps,rps}", "{dps,rps}", "{initial-rest,all-rests}"}) {
     EXPECT_NE(help.find(names), std::string::npos) << names << " in\n" << help;
   }
 }
@@ -365,7 +365,7 @@ TEST(CalibrateCommand, ImuFlagsThatDoNotApplyNameThemselves) {
   args.columns = "0,1,2,3";
   ExpectConfigError(args, {"--columns '0,1,2,3'", "six axes"});
   args = CountsArgs(log, dir.path() / "out");
-  args.request.gyro_bias = estimators::GyroBiasPoses::kAll;
+  args.request.gyro_bias = estimators::GyroBiasSource::kAllRests;
   ExpectConfigError(args, {"--gyro-bias", "--sensor imu"});
 }
 

@@ -1,0 +1,124 @@
+// `mpcal calibrate --sensor imu` then `mpcal apply` on a simulated raw-count handheld
+// log: the applied gyroscope's mean over every static interval of rests.csv is that
+// file's mean, and reads zero within its noise (gyro_rests.h), for both bias sources;
+// calibration.json's bias_from says which was used.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "estimators/base/atomic_files.h"
+#include "estimators/base/number_text.h"
+#include "estimators/base/units.h"
+#include "experiments/commands/apply_command.h"
+#include "experiments/commands/calibrate_command.h"
+#include "experiments/commands/simulate_log_command.h"
+#include "tests/experiments/calibration/simulated_calibration.h"
+#include "tests/experiments/test_files.h"
+
+namespace mpcal::experiments::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct RestRow {
+  double start_s = 0.0, end_s = 0.0;
+  Eigen::Vector3d mean_dps, sd_dps;
+  bool reads_zero = false;
+};
+
+std::vector<RestRow> ReadRests(const fs::path& csv) {
+  std::vector<RestRow> rows;
+  const std::vector<std::string> lines = DataLines(ReadFile(csv));
+  for (std::size_t k = 1; k < lines.size(); ++k) {  // after the header
+    const std::vector<std::string> f = Fields(lines[k]);
+    EXPECT_EQ(f.size(), 15u) << lines[k];
+    if (f.size() != 15u) continue;
+    RestRow r{.start_s = std::stod(f[1]),
+              .end_s = std::stod(f[2]),
+              .mean_dps = {std::stod(f[4]), std::stod(f[5]), std::stod(f[6])},
+              .sd_dps = {std::stod(f[7]), std::stod(f[8]), std::stod(f[9])},
+              .reads_zero = f[14] == "true"};
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+// log_imu.yaml shortened to 16 poses, raw counts with jitter: `simulate-log`'s text.
+fs::path WriteImuLog(const fs::path& dir) {
+  const StudyConfig study =
+      ExampleStudy("log_imu.yaml", {"positions=fibonacci:16", "log.initial_static_s=35"});
+  const SimulatedLogFiles files =
+      SimulateLog(study, "log_imu.yaml", study.seed, "made by: a test");
+  fs::create_directories(dir);
+  WriteFileAtomically(dir / "imu.csv", files.log);
+  return dir / "imu.csv";
+}
+
+CalibrateArgs ImuArgs(const fs::path& log, const fs::path& out) {
+  CalibrateArgs a;
+  a.log = log.string();
+  a.request.sensor = CalibrationSensor::kImu;
+  a.request.units = LogUnit::kCounts;
+  a.nominal_scale = {300.0};
+  a.gyro_nominal_scale = {100.0};
+  a.out = out.string();
+  a.trials = 0;
+  a.command_line = "mpcal calibrate " + a.log;
+  return a;
+}
+
+// The applied log's gyro columns (4, 5, 6 in rad/s) averaged over [start, end]: the
+// same samples the rest's mean was taken over. rests.csv prints %.9g of deg/s and
+// the applied log %.9g of rad/s: a relative 1e-8 of each sample's |w| <~ 0.05 rad/s
+// at rest, so 1e-9 deg/s bounds the difference with room.
+TEST(CalibrateImuRests, AppliedGyroReadsZeroInEveryRestForEachBiasSource) {
+  const TempDir dir = FreshTempDir("calibrate_imu_rests");
+  const fs::path log = WriteImuLog(dir.path());
+  for (const std::string source : {"all-rests", "initial-rest"}) {
+    CalibrateArgs args = ImuArgs(log, dir.path() / source);
+    args.request.gyro_bias = source == "all-rests"
+                                 ? estimators::GyroBiasSource::kAllRests
+                                 : estimators::GyroBiasSource::kInitialRest;
+    ASSERT_EQ(CalibrateCommand(args), kExitOk);
+    const fs::path out = dir.path() / source;
+    const nlohmann::json gyro =
+        nlohmann::json::parse(ReadFile(out / "calibration.json")).at("gyroscope");
+    const std::string bias_from = gyro.at("bias_from");
+    EXPECT_NE(bias_from.find("--gyro-bias " + source), std::string::npos) << bias_from;
+    const std::vector<RestRow> rests = ReadRests(out / "rests.csv");
+    ASSERT_EQ(rests.size(), 16u);
+    EXPECT_EQ(gyro.at("rests").at("reading_zero"), 16);
+    if (source == "initial-rest") {
+      EXPECT_NE(bias_from.find(NumberText(rests[0].start_s)), std::string::npos)
+          << bias_from;
+      EXPECT_EQ(rests[0].mean_dps, Eigen::Vector3d::Zero());
+    }
+    ApplyArgs a{(out / "calibration.json").string(), log.string(),
+                (out / "applied.csv").string(), "", "mpcal apply"};
+    ASSERT_EQ(ApplyCommand(a), kExitOk);
+    const RecordedLog applied =
+        ReadRecordedLog((out / "applied.csv").string(), {"0,4,5,6"});
+    for (const RestRow& r : rests) {
+      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+      int n = 0;
+      for (std::size_t k = 0; k < applied.t.size(); ++k) {
+        if (applied.t[k] < r.start_s || applied.t[k] > r.end_s) continue;
+        sum += applied.series[0][k];
+        ++n;
+      }
+      const Eigen::Vector3d mean_dps = sum / n * kDegPerRad;
+      EXPECT_LT((mean_dps - r.mean_dps).cwiseAbs().maxCoeff(), 1e-9) << r.start_s;
+      const Eigen::Vector3d bound = 3.0 * r.sd_dps.array() + RadToDeg(kEarthRateRadPerS);
+      EXPECT_TRUE((mean_dps.cwiseAbs().array() <= bound.array()).all())
+          << source << " rest at " << r.start_s << ": " << mean_dps.transpose();
+      EXPECT_TRUE(r.reads_zero);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace mpcal::experiments::testing
