@@ -43,10 +43,27 @@ void ValidateMotion(const GyroMotion& motion, const std::string& field) {
   }
 }
 
+// The first row of each motion's (RES) pair, -1 for a motion left out.
+std::vector<int> MotionRows(const IntegrationData& data) {
+  std::vector<int> rows;
+  int row = 0;
+  for (const GyroMotion& motion : data.motions) {
+    rows.push_back(motion.left_out ? -1 : row);
+    if (!motion.left_out) row += 2;
+  }
+  return rows;
+}
+
+int NumRotationResiduals(const IntegrationData& data) {
+  int m = 0;
+  for (const GyroMotion& motion : data.motions) m += motion.left_out ? 0 : 2;
+  return m;
+}
+
 int NumResiduals(const IntegrationData& data, const IntegrationOptions& options) {
   const int n = static_cast<int>(data.poses.size());
   const int bias = options.bias == GyroBiasSource::kAllRests ? n : 1;
-  return 2 * (n - 1) + 3 * bias;
+  return NumRotationResiduals(data) + 3 * bias;
 }
 
 // p = R(q)^T u = u - 2 w (v x u) + 2 v x (v x u) for a unit q = (w, v), and dp/dq.
@@ -92,6 +109,7 @@ class IntegrationProblem {
   double gravity_;
   IntegrationOptions options_;
   int num_residuals_;
+  std::vector<int> rows_;           // MotionRows
   std::vector<Eigen::Vector3d> u_;  // u_k
   std::vector<double> x_norm_;      // |x_k|
   std::vector<Basis> basis_;        // E_k+1 of motion k
@@ -106,7 +124,8 @@ IntegrationProblem::IntegrationProblem(const IntegrationData& data,
       accel_(accel),
       gravity_(gravity),
       options_(options),
-      num_residuals_(NumResiduals(data, options)) {
+      num_residuals_(NumResiduals(data, options)),
+      rows_(MotionRows(data)) {
   for (const StaticPose& pose : data.poses) {
     const Eigen::Vector3d x = accel.Inverse(pose.accelerometer_mean);
     x_norm_.push_back(x.norm());
@@ -214,17 +233,19 @@ Eigen::Matrix3d IntegrationProblem::RotationNoise(int k,
 
 void IntegrationProblem::SetWeight(const GyroFrameModel& model) {
   const int n = static_cast<int>(data_.poses.size());
-  const int m = 2 * (n - 1);
+  const int m = NumRotationResiduals(data_);
   Eigen::MatrixXd gamma = Eigen::MatrixXd::Zero(m, 3 * n);
   Eigen::MatrixXd covariance = Eigen::MatrixXd::Zero(m, m);
   for (int k = 0; k + 1 < n; ++k) {
+    const int row = rows_[static_cast<std::size_t>(k)];
+    if (row < 0) continue;
     const Eigen::Matrix3d r = Rotation(k, model).toRotationMatrix();
     const Eigen::Vector3d p = r.transpose() * u_[k];
     const Eigen::Matrix<double, 2, 3> et = basis_[k].transpose();
-    gamma.block<2, 3>(2 * k, 3 * k) = et * r.transpose();
-    gamma.block<2, 3>(2 * k, 3 * (k + 1)) = -et;
+    gamma.block<2, 3>(row, 3 * k) = et * r.transpose();
+    gamma.block<2, 3>(row, 3 * (k + 1)) = -et;
     const Eigen::Matrix<double, 2, 3> rotation = et * Skew(p);
-    covariance.block<2, 2>(2 * k, 2 * k) =
+    covariance.block<2, 2>(row, row) =
         rotation * RotationNoise(k, model) * rotation.transpose();
   }
   covariance += gamma * DirectionCovariance() * gamma.transpose();
@@ -238,18 +259,20 @@ void IntegrationProblem::SetWeight(const GyroFrameModel& model) {
 void IntegrationProblem::Evaluate(const GyroFrameModel& model, Eigen::VectorXd& residual,
                                   Eigen::MatrixXd* jacobian) const {
   const int n = static_cast<int>(data_.poses.size());
-  const int m = 2 * (n - 1);
+  const int m = NumRotationResiduals(data_);
   residual.resize(num_residuals_);
   if (jacobian) jacobian->setZero(num_residuals_, kNumGyroParams);
   MotionRates rates;
   for (int k = 0; k + 1 < n; ++k) {
+    const int row = rows_[static_cast<std::size_t>(k)];
+    if (row < 0) continue;
     FillRates(k, model, rates);
     const auto rotation = IntegrateRotationTangent(data_.motions[k].t, rates);
     const Eigen::Vector3d p = rotation.q.conjugate() * u_[k];
     const Eigen::Matrix<double, 2, 3> et = basis_[k].transpose();
-    residual.segment<2>(2 * k) = et * (p - u_[k + 1]);  // (RES)
+    residual.segment<2>(row) = et * (p - u_[k + 1]);  // (RES)
     if (jacobian) {
-      jacobian->middleRows<2>(2 * k) =
+      jacobian->middleRows<2>(row) =
           et * RotatedTransposeJacobian(rotation.q, u_[k]) * rotation.d_q;
     }
   }

@@ -87,6 +87,9 @@ struct StaticPose {
 struct GyroMotion {
   std::vector<double> t;                  // [s], strictly increasing, >= 2 samples
   std::vector<Eigen::Vector3d> readings;  // [rad/s] at t
+  // No (RES) rows: its readings do not give its rotation (a sample at the ADC's
+  // rail). Poses k and k+1 then keep their other motions and their (BIAS) rows.
+  bool left_out = false;
 };
 
 struct IntegrationData {

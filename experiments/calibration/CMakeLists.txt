@@ -9,6 +9,7 @@ add_library(mpcal_calibration
   calibration_request.cc
   drift_weight.cc
   gyro_rests.cc
+  gyro_saturation.cc
   identifiability.cc
   imu_calibration.cc
   interval_checks.cc

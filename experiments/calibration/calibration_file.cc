@@ -153,6 +153,19 @@ json RestsJson(const std::vector<GyroRest>& rests) {
           {"rule", "|mean| <= 3 sd + 7.292115e-5 rad/s on every axis"}};
 }
 
+// The motions left out of the fit as clipped (gyro_saturation.h).
+json ClippedJson(const std::vector<ClippedMotion>& clipped) {
+  json motions = json::array();
+  for (const ClippedMotion& c : clipped) {
+    motions.push_back({{"motion", c.motion},
+                       {"start_s", c.start_s},
+                       {"end_s", c.end_s},
+                       {"clipped_samples", c.clipped_samples},
+                       {"reason", "clipped"}});
+  }
+  return motions;
+}
+
 json GyroscopeJson(const GyroCalibrationResult& g, const std::string& columns) {
   const LogScale& scale = g.scale;
   const estimators::GyroParamVector f = GyroDisplayFactors(scale);
@@ -178,6 +191,8 @@ json GyroscopeJson(const GyroCalibrationResult& g, const std::string& columns) {
       {"poses_used", g.poses},
       {"bias_from", GyroBiasFrom(g)},
       {"rests", RestsJson(g.rests)},
+      {"motions_left_out", ClippedJson(g.clipped)},
+      {"residuals", g.estimate.residuals},
       {"sigma0", std::sqrt(g.estimate.variance_factor)},
       {"white_noise_per_sample", g.sigma},
       {"parameters", GyroParameters(g.estimate.xi.cwiseProduct(f))},

@@ -236,7 +236,6 @@ void RestSection(std::ostream& s, const GyroCalibrationResult& g) {
        "sd of that mean (its own samples' and the bias's) plus the Earth's rate, "
        "7.3e-5 rad/s = 0.0042 deg/s, which the model does not take out (rests.csv; "
        "`scripts/plot_calibration.py` draws it).\n";
-  for (const std::string& note : g.notes) s << "\n- " << note << "\n";
   s << "\n| interval | start [s] | mean x, y, z [deg/s] | sd x, y, z [deg/s] | reads "
        "zero |\n|---|---|---|---|---|\n";
   for (std::size_t k = 0; k < g.rests.size(); ++k) {
@@ -269,8 +268,9 @@ std::string GyroscopeReportSection(const GyroCalibrationResult& g) {
     << "; white noise per sample (pooled over the intervals) " << FormatNumber(g.sigma)
     << " rad/s. The correction maps the gyro's reading into the accelerometer's "
        "frame; frame_rotation is the rotation of the gyro's axes relative to it, "
-       "which a turntable's norm condition (MMPM) cannot see.\n\n"
-    << "| parameter | estimate | σ | σ a priori |\n|---|---|---|---|\n";
+       "which a turntable's norm condition (MMPM) cannot see.\n\n";
+  for (const std::string& note : g.notes) s << "- " << note << "\n\n";
+  s << "| parameter | estimate | σ | σ a priori |\n|---|---|---|---|\n";
   for (int j = 0; j < estimators::kNumGyroParams; ++j) {
     const double f = j <= estimators::kSfZ     ? 1.0
                      : j <= estimators::kBiasZ ? 1.0 / scale.gain[j - estimators::kBiasX]

@@ -30,6 +30,9 @@ void CheckValues(const CalibrationRequest& q) {
     Positive("--turntable-rate-dps", RadToDeg(*q.turntable_rate_radps));
   }
   if (q.threshold) Positive("--threshold", *q.threshold);
+  if (q.gyro_full_scale_radps) {
+    Positive("--gyro-full-scale-dps", RadToDeg(*q.gyro_full_scale_radps));
+  }
   Positive("--window-s", q.detection.window_s);
   Positive("--init-static-s", q.detection.init_static_s);
   const double min_s = q.detection.min_interval_s;
@@ -194,10 +197,11 @@ void Validate(const CalibrationRequest& q) {
     CheckGyroscope(q);
     return;
   }
-  if (q.gyro_units || q.gyro_nominal_scale || q.gyro_nominal_unit || q.gyro_bias) {
+  if (q.gyro_units || q.gyro_nominal_scale || q.gyro_nominal_unit || q.gyro_bias ||
+      q.gyro_full_scale_radps) {
     Refuse(
-        "--gyro-units, --gyro-nominal-scale, --gyro-nominal-unit and --gyro-bias are "
-        "for --sensor imu");
+        "--gyro-units, --gyro-nominal-scale, --gyro-nominal-unit, --gyro-bias and "
+        "--gyro-full-scale-dps are for --sensor imu");
   }
   CheckOneSensor(q);
 }
@@ -249,6 +253,7 @@ CalibrationRequest AccelerometerRequest(const CalibrationRequest& imu) {
   q.gyro_nominal_scale.reset();
   q.gyro_nominal_unit.reset();
   q.gyro_bias.reset();
+  q.gyro_full_scale_radps.reset();
   return q;
 }
 

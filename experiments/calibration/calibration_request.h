@@ -91,6 +91,8 @@ struct CalibrationRequest {
   std::optional<Eigen::Vector3d> gyro_nominal_scale;
   std::optional<LogUnit> gyro_nominal_unit;
   std::optional<estimators::GyroBiasSource> gyro_bias;
+  // The gyroscope's full scale [rad/s] (gyro_saturation.h), finite and > 0.
+  std::optional<double> gyro_full_scale_radps;
 };
 
 // Every rule of the header, once; throws ConfigError naming the flag (and value).

@@ -66,6 +66,37 @@ std::vector<std::string> RestNotes(const std::vector<GyroRest>& rests) {
           "motion the model does not explain"};
 }
 
+// The motions that may clip (gyro_saturation.h), left out and said; CalibrationError
+// when too few are left for the twelve.
+void LeaveOutClippedMotions(std::span<const double> t,
+                            std::span<const Eigen::Vector3d> readings,
+                            std::span<const Eigen::Vector3d> si,
+                            const std::vector<estimators::SampleRange>& rests,
+                            const CalibrationRequest& request,
+                            GyroCalibrationResult& gyro,
+                            estimators::IntegrationData& data,
+                            const std::string& source) {
+  const SaturationOptions options{.units = GyroscopeUnits(request),
+                                  .full_scale_radps = request.gyro_full_scale_radps};
+  gyro.clipped = FindClippedMotions(t, readings, si, rests, options);
+  if (gyro.clipped.empty()) return;
+  for (const ClippedMotion& c : gyro.clipped) {
+    data.motions[static_cast<std::size_t>(c.motion)].left_out = true;
+  }
+  const int motions = static_cast<int>(data.motions.size());
+  gyro.notes.push_back(ClippedMotionsNote(gyro.clipped, motions, options));
+  const int kept = motions - static_cast<int>(gyro.clipped.size());
+  const int bias_rows = gyro.bias == estimators::GyroBiasSource::kAllRests
+                            ? 3 * static_cast<int>(data.poses.size())
+                            : 3;
+  if (2 * kept + bias_rows < estimators::kNumGyroParams) {
+    throw CalibrationError(source + ": " + gyro.notes.back() + "; " +
+                           std::to_string(kept) +
+                           " motions are too few to calibrate the gyroscope: turn it "
+                           "more slowly");
+  }
+}
+
 void CheckDetermined(const estimators::GyroEstimate& e, const std::string& source) {
   std::string names;
   for (int j = 0; j < estimators::kNumGyroParams; ++j) {
@@ -113,22 +144,24 @@ ImuCalibrationResult CalibrateImuLog(std::span<const double> t,
   const std::vector<estimators::SampleRange> rests = Rests(accel);
   gyro.poses = static_cast<int>(rests.size());
   gyro.sigma = PooledSigma(t, gyro_si, rests);
-  const estimators::IntegrationData data = estimators::IntegrationDataFromIntervals(
+  estimators::IntegrationData data = estimators::IntegrationDataFromIntervals(
       t, accel_si, gyro_si, rests, accel.sigma, gyro.sigma);
+  LeaveOutClippedMotions(t, gyroscope, gyro_si, rests, request, gyro, data, source);
   gyro.estimate = estimators::CalibrateGyroByIntegration(
       data, estimators::CalibrationModel(accel.estimate.xi), accel.setup.reference,
       {.bias = gyro.bias, .solver = {}});
   if (!gyro.estimate.ok()) {
     throw CalibrationError(source + ": the gyroscope's fit by integration failed (" +
                            std::string(estimators::StatusName(gyro.estimate.status)) +
-                           "): " + gyro.estimate.message);
+                           "): " + gyro.estimate.message +
+                           (gyro.clipped.empty() ? "" : "; " + gyro.notes.front()));
   }
   CheckDetermined(gyro.estimate, source);
   gyro.covariance =
       std::max(1.0, gyro.estimate.variance_factor) * gyro.estimate.covariance;
   gyro.rests = CheckGyroRests(data, RestTimes(t, rests), gyro.estimate.xi,
                               gyro.covariance, gyro.bias);
-  gyro.notes = RestNotes(gyro.rests);
+  for (std::string& note : RestNotes(gyro.rests)) gyro.notes.push_back(note);
   return result;
 }
 

@@ -21,6 +21,7 @@
 #include "estimators/gyro/gyro_integration.h"
 #include "experiments/calibration/calibration_request.h"
 #include "experiments/calibration/gyro_rests.h"
+#include "experiments/calibration/gyro_saturation.h"
 #include "experiments/calibration/log_calibration.h"
 #include "experiments/calibration/log_units.h"
 
@@ -34,7 +35,8 @@ struct GyroCalibrationResult {
   estimators::GyroEstimate estimate;  // [SI]
   // max(1, sigma0^2) times estimate.covariance.
   estimators::GyroParamMatrix covariance = estimators::GyroParamMatrix::Zero();
-  std::vector<GyroRest> rests;  // one per pose, in time order (rests.csv)
+  std::vector<GyroRest> rests;         // one per pose, in time order (rests.csv)
+  std::vector<ClippedMotion> clipped;  // the motions left out (gyro_saturation.h)
   // What the calibration found at rest, one sentence each (printed, in the report).
   std::vector<std::string> notes;
 };

@@ -151,6 +151,11 @@ CLI::App* AddCalibrateCommand(CLI::App& app, CalibrateArgs& args) {
                             "jointly with the rotations) or initial-rest (fixed to the "
                             "mean of the first static interval, the initial stretch)"),
               kGyroBias);
+  c->add_option("--gyro-full-scale-dps", args.gyro_full_scale_dps,
+                "imu: the gyroscope's full scale; a motion with a rate at 98 % of it "
+                "is left out of the fit (as is one within 2 % of the ADC's rails, in "
+                "counts)")
+      ->check(DecimalInRange(1e-3, 1e6));
   args.threads = omp_get_max_threads();
   c->add_option("--threads", args.threads, "threads of that Monte Carlo")
       ->transform(IntegerInRange(1, 1024));
@@ -177,6 +182,7 @@ CalibrationRequest RequestOf(const CalibrateArgs& a) {
   q.nominal_scale = NominalScaleOf(a.nominal_scale, "--nominal-scale");
   q.gyro_nominal_scale = NominalScaleOf(a.gyro_nominal_scale, "--gyro-nominal-scale");
   if (a.turntable_rate_dps) q.turntable_rate_radps = DegToRad(*a.turntable_rate_dps);
+  if (a.gyro_full_scale_dps) q.gyro_full_scale_radps = DegToRad(*a.gyro_full_scale_dps);
   if (!a.intervals_csv.empty()) q.user_intervals = ReadUserIntervals(a.intervals_csv);
   if (!a.positions_csv.empty()) {
     try {

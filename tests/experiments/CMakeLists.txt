@@ -114,10 +114,13 @@ mpcal_add_test(calibration_tests
 # from Boost.Math (header-only).
 find_package(Boost 1.74 REQUIRED)
 # Short simulated handheld logs with each misfit of a real IMU, calibrated by the
-# library directly (no simulate-log text): the gyroscope's bias source.
-mpcal_add_test(gyro_bias_source_tests
+# library directly (no simulate-log text): the gyroscope's bias source and its
+# clipped motions.
+mpcal_add_test(gyro_misfit_tests
   LIBS mpcal::calibration mpcal::sim
-  SOURCES calibration/gyro_bias_source_test.cc
+  SOURCES
+    calibration/gyro_bias_source_test.cc
+    calibration/gyro_saturation_test.cc
 )
 mpcal_add_test(calibration_coverage_tests
   LIBS mpcal_simulated_calibration Boost::headers

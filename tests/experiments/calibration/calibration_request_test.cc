@@ -152,15 +152,18 @@ TEST(CalibrationRequestRules, TheImuIsCalibratedByMpmAndIntegration) {
 
 TEST(CalibrationRequestRules, TheGyroscopeSettingsAreTheImus) {
   const std::string message =
-      "--gyro-units, --gyro-nominal-scale, --gyro-nominal-unit and --gyro-bias are for "
-      "--sensor imu";
+      "--gyro-units, --gyro-nominal-scale, --gyro-nominal-unit, --gyro-bias and "
+      "--gyro-full-scale-dps are for --sensor imu";
   ExpectEachRefused(
       Accelerometer(),
       {{[](auto& q) { q.gyro_units = LogUnit::kDps; }, {message}},
        {[](auto& q) { q.gyro_nominal_scale = Eigen::Vector3d::Ones(); }, {message}},
        {[](auto& q) { q.gyro_nominal_unit = LogUnit::kRps; }, {message}},
        {[](auto& q) { q.gyro_bias = GyroBiasSource::kAllRests; }, {message}},
-       {[](auto& q) { q.gyro_bias = GyroBiasSource::kInitialRest; }, {message}}});
+       {[](auto& q) { q.gyro_bias = GyroBiasSource::kInitialRest; }, {message}},
+       {[](auto& q) { q.gyro_full_scale_radps = 5.0; }, {message}}});
+  ExpectEachRefused(Imu(), {{[](auto& q) { q.gyro_full_scale_radps = -DegToRad(300.0); },
+                             {"--gyro-full-scale-dps -300 must be finite and > 0"}}});
   ExpectEachRefused(Gyroscope(),
                     {{[](auto& q) { q.gyro_units = LogUnit::kDps; }, {message}}});
 }

@@ -120,5 +120,30 @@ TEST(CalibrateImuRests, AppliedGyroReadsZeroInEveryRestForEachBiasSource) {
   }
 }
 
+// --gyro-full-scale-dps 100 on a log whose moves turn faster: the motions that reach
+// 98 % of it are left out of the fit, listed in calibration.json within the log's
+// span, and the fit still converges on the others.
+TEST(CalibrateImuRests, MotionsAtTheFullScaleAreLeftOutAndListed) {
+  const TempDir dir = FreshTempDir("calibrate_imu_full_scale");
+  const fs::path log = WriteImuLog(dir.path());
+  CalibrateArgs args = ImuArgs(log, dir.path() / "out");
+  args.gyro_full_scale_dps = 100.0;
+  ASSERT_EQ(CalibrateCommand(args), kExitOk);
+  const nlohmann::json gyro =
+      nlohmann::json::parse(ReadFile(dir.path() / "out" / "calibration.json"))
+          .at("gyroscope");
+  const nlohmann::json& left_out = gyro.at("motions_left_out");
+  ASSERT_GT(left_out.size(), 0u);
+  EXPECT_LT(left_out.size(), 15u);
+  for (const nlohmann::json& m : left_out) {
+    EXPECT_LT(m.at("start_s").get<double>(), m.at("end_s").get<double>());
+    EXPECT_GT(m.at("clipped_samples").get<int>(), 0);
+  }
+  const int residuals = gyro.at("residuals");
+  EXPECT_EQ(residuals, 2 * (15 - static_cast<int>(left_out.size())) + 3 * 16);
+  const std::string report = ReadFile(dir.path() / "out" / "report.md");
+  EXPECT_NE(report.find("left out of its fit"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace mpcal::experiments::testing
