@@ -281,7 +281,7 @@ void IntegrationProblem::Evaluate(const GyroFrameModel& model, Eigen::VectorXd& 
   if (jacobian) lower.solveInPlace(jacobian->topRows(m));
   int row = m;
   for (int k = 0; k < n; ++k) {
-    if (k > 0 && options_.bias == GyroBiasSource::kInitialRest) break;
+    if (k > 0 && options_.bias != GyroBiasSource::kAllRests) break;
     const StaticPose& pose = data_.poses[static_cast<std::size_t>(k)];
     const double w = std::sqrt(pose.samples) / data_.gyroscope_sigma;
     residual.segment<3>(row) =
@@ -306,7 +306,7 @@ class FreeParameters {
   FreeParameters(GyroBiasSource bias, const GyroParamVector& start) : start_(start) {
     for (int j = 0; j < kNumGyroParams; ++j) {
       const bool is_bias = j >= kBiasX && j <= kBiasZ;
-      if (bias == GyroBiasSource::kAllRests || !is_bias) index_.push_back(j);
+      if (bias != GyroBiasSource::kInitialRest || !is_bias) index_.push_back(j);
     }
   }
   GyroParamVector Full(const Eigen::VectorXd& x) const {
@@ -421,12 +421,14 @@ GyroEstimate CalibrateGyroByIntegration(const IntegrationData& data,
   estimate.xi = free.Full(fit.x);
   estimate.residuals = problem.num_residuals();
   estimate.variance_factor =
-      fit.residual.squaredNorm() / (estimate.residuals - kNumGyroParams);
+      options.bias == GyroBiasSource::kInitialRest
+          ? fit.residual.squaredNorm() / (estimate.residuals - kNumGyroParams)
+          : fit.residual_variance;
   estimate.iterations = fit.iterations;
   estimate.status = fit.status;
   estimate.message = fit.message;
   if (fit.covariance_unscaled.size() == 0 || !fit.ok()) return estimate;
-  if (options.bias == GyroBiasSource::kAllRests) {
+  if (options.bias != GyroBiasSource::kInitialRest) {
     estimate.covariance = fit.covariance_unscaled;
     return estimate;
   }

@@ -29,6 +29,12 @@
 //                 the other nine, with one (BIAS) row at pose 0 that is then 0
 //   all rests     every pose's (BIAS) rows: each rest an observation of zero rate,
 //                 b estimated jointly with the rotations
+//   initial rest observed   pose 0's (BIAS) rows only, b fitted: the efficient
+//                 estimator of a log whose motions the model explains, which the
+//                 integration study (experiments/engine/integration_trial.h) runs
+//                 against IntegrationInformation; under a misfit of the motions b
+//                 leaves g_0, so a calibration of a real log takes one of the two
+//                 above
 // No Earth rate: at rest the gyroscope reads b (7.3e-5 rad/s of the Earth is not
 // modelled).
 //
@@ -54,9 +60,9 @@
 // is cheaper and more exact than automatic differentiation through it, so Ceres
 // Solver would add a dependency and nothing else.
 //
-// Covariance. All rests: (J^T J)^-1 of the whitened residuals, the inverse of the
-// information below at the estimate: the Cramer-Rao bound of xi_g from these
-// residuals [Kay1993, Sec. 3.9], under white noise, evaluated at the truth by
+// Covariance. All rests, initial rest observed: (J^T J)^-1 of the whitened residuals, the
+// inverse of the information below at the estimate: the Cramer-Rao bound of xi_g from
+// these residuals [Kay1993, Sec. 3.9], under white noise, evaluated at the truth by
 // IntegrationInformation. Initial rest: the nine are fitted at b = g_0, so the
 // error of g_0 (Cov = sigma_g^2 / N_0 I) carries into them through the fit's gain,
 // to first order (J_f, J_b the columns of the free nine and of b):
@@ -100,12 +106,13 @@ struct IntegrationData {
 };
 
 enum class GyroBiasSource {
-  kInitialRest,  // b fixed to the first pose's mean: the initial static stretch
-  kAllRests,     // (BIAS) at every pose: estimated jointly with the rotations
+  kInitialRest,          // b fixed to the first pose's mean: the initial static stretch
+  kAllRests,             // (BIAS) at every pose: estimated jointly with the rotations
+  kInitialRestObserved,  // (BIAS) at the first pose only, b fitted
 };
 
 struct IntegrationOptions {
-  GyroBiasSource bias = GyroBiasSource::kAllRests;
+  GyroBiasSource bias = GyroBiasSource::kInitialRestObserved;
   // The accelerometer was calibrated by MPM (diagonal weight) on these poses'
   // means: its error is in the weight (K_a above). false: it is known exactly.
   bool accelerometer_from_poses = true;

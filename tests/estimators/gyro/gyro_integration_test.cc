@@ -77,6 +77,7 @@ TEST(CalibrateGyroByIntegration, RecoversTheTruthWithoutNoise) {
   };
   for (const Case c : {Case{100.0, GyroBiasSource::kInitialRest, 1e-6},
                        Case{100.0, GyroBiasSource::kAllRests, 1e-6},
+                       Case{100.0, GyroBiasSource::kInitialRestObserved, 1e-6},
                        Case{200.0, GyroBiasSource::kInitialRest, 1e-7}}) {
     const GyroEstimate e =
         CalibrateGyroByIntegration(Data({.fs = c.fs}), AccelTruth(), kGravity,
@@ -134,9 +135,11 @@ TEST(ValidateIntegrationData, NamesTheBadField) {
   EXPECT_THROW(ValidateIntegrationData(data, AccelTruth(), kGravity,
                                        {.bias = GyroBiasSource::kInitialRest}),
                std::invalid_argument);
-  EXPECT_NO_THROW(ValidateIntegrationData(data, AccelTruth(), kGravity, {}));  // 6 + 12
+  EXPECT_NO_THROW(ValidateIntegrationData(
+      data, AccelTruth(), kGravity, {.bias = GyroBiasSource::kAllRests}));  // 6 + 12
   data = Data({.poses = 2});  // 2 + 6 residuals < 12 with every rest's
-  EXPECT_THROW(ValidateIntegrationData(data, AccelTruth(), kGravity, {}),
+  EXPECT_THROW(ValidateIntegrationData(data, AccelTruth(), kGravity,
+                                       {.bias = GyroBiasSource::kAllRests}),
                std::invalid_argument);
 }
 

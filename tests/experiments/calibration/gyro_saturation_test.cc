@@ -121,7 +121,8 @@ TEST(FindClippedMotions, LeftOutTheyLeaveACalibrationThatCoversTheTruth) {
         estimators::Calibrate(estimators::Method::kNorm, obs, log.gravity_mps2);
     ASSERT_TRUE(accel.ok()) << accel.message;
     const estimators::GyroEstimate g = estimators::CalibrateGyroByIntegration(
-        data, estimators::CalibrationModel(accel.xi), log.gravity_mps2);
+        data, estimators::CalibrationModel(accel.xi), log.gravity_mps2,
+        {.bias = estimators::GyroBiasSource::kAllRests, .solver = {}});
     ASSERT_TRUE(g.ok()) << g.message;
     const int r = g.residuals - estimators::kNumGyroParams;
     sum_f += g.variance_factor;
