@@ -70,6 +70,28 @@ void ValidateTurntable(const LogOptions& options) {
   }
 }
 
+void ValidateMisfits(const LogMisfits& m) {
+  if (m.latitude_rad && !(std::abs(*m.latitude_rad) <= std::numbers::pi / 2.0)) {
+    Reject("misfits.latitude_rad", NumberText(*m.latitude_rad),
+           "must be in [-pi/2, pi/2]");
+  }
+  if (!(std::abs(m.gyroscope_time_offset_s) <= 1.0)) {
+    Reject("misfits.gyroscope_time_offset_s", NumberText(m.gyroscope_time_offset_s),
+           "must be finite and in [-1, 1] s");
+  }
+  if (m.gyroscope_full_scale_radps) {
+    CheckAtLeast("misfits.gyroscope_full_scale_radps", *m.gyroscope_full_scale_radps, 0.0,
+                 true);
+  }
+}
+
+// The Earth's rate in the world frame (x north, z up), zero without a latitude.
+Eigen::Vector3d EarthRateWorld(const LogMisfits& m) {
+  if (!m.latitude_rad) return Eigen::Vector3d::Zero();
+  return kEarthRateRadPerS *
+         Eigen::Vector3d(std::cos(*m.latitude_rad), 0.0, std::sin(*m.latitude_rad));
+}
+
 void Validate(const LogOptions& options) {
   ValidatePositionSet(options.positions, "LogOptions");
   if (options.samples_per_position < 1) {
@@ -83,6 +105,7 @@ void Validate(const LogOptions& options) {
   if (!options.gyroscope_rotation_rad.allFinite()) {
     Reject("gyroscope_rotation_rad", "not finite", "every component must be finite");
   }
+  ValidateMisfits(options.misfits);
   ValidateNoiseModel(options.accelerometer.noise, options.sample_rate_hz, true,
                      "LogOptions.accelerometer.noise", "LogOptions.sample_rate_hz");
   ValidateNoiseModel(options.gyroscope.noise, options.sample_rate_hz, true,
@@ -427,13 +450,22 @@ std::optional<LogChunk> LogGenerator::Next() {
   const std::span<Eigen::Vector3d> accelerometer = std::span(accelerometer_).first(n);
   const std::span<Eigen::Vector3d> rate = std::span(rate_).first(n);
   draws_->clock.Next(next_, t);
+  const LogMisfits& misfits = options_.misfits;
+  const Eigen::Vector3d earth_w = EarthRateWorld(misfits);
   for (std::size_t k = 0; k < n; ++k) {
     const LogState state = trajectory_.At(t[k]);
     accelerometer[k] = options_.accelerometer.model.Forward(state.specific_force_mps2);
-    rate[k] = gyroscope_.Forward(state.rate_radps);  // (4), R^T
+    const LogState gyro_state = trajectory_.At(t[k] + misfits.gyroscope_time_offset_s);
+    const Eigen::Vector3d w =
+        gyro_state.rate_radps + gyro_state.attitude.conjugate() * earth_w;
+    rate[k] = gyroscope_.Forward(w);  // (4), R^T
   }
   draws_->accelerometer.Add(accelerometer);
   draws_->gyroscope.Add(rate);
+  if (misfits.gyroscope_full_scale_radps) {
+    const double f = *misfits.gyroscope_full_scale_radps;
+    for (Eigen::Vector3d& g : rate) g = g.cwiseMax(-f).cwiseMin(f);
+  }
   const LogChunk chunk{next_, t, accelerometer, rate};
   next_ += static_cast<std::int64_t>(n);
   return chunk;

@@ -44,10 +44,27 @@ void ValidateMotion(const GyroMotion& motion, const std::string& field) {
   }
 }
 
+// The first row of each motion's (RES) pair, -1 for a motion left out.
+std::vector<int> MotionRows(const IntegrationData& data) {
+  std::vector<int> rows;
+  int row = 0;
+  for (const GyroMotion& motion : data.motions) {
+    rows.push_back(motion.left_out ? -1 : row);
+    if (!motion.left_out) row += 2;
+  }
+  return rows;
+}
+
+int NumRotationResiduals(const IntegrationData& data) {
+  int m = 0;
+  for (const GyroMotion& motion : data.motions) m += motion.left_out ? 0 : 2;
+  return m;
+}
+
 int NumResiduals(const IntegrationData& data, const IntegrationOptions& options) {
   const int n = static_cast<int>(data.poses.size());
-  const int bias = options.bias_poses == GyroBiasPoses::kAll ? n : 1;
-  return 2 * (n - 1) + 3 * bias;
+  const int bias = options.bias == GyroBiasSource::kAllRests ? n : 1;
+  return NumRotationResiduals(data) + 3 * bias;
 }
 
 // p = R(q)^T u = u - 2 w (v x u) + 2 v x (v x u) for a unit q = (w, v), and dp/dq.
@@ -93,6 +110,7 @@ class IntegrationProblem {
   double gravity_;
   IntegrationOptions options_;
   int num_residuals_;
+  std::vector<int> rows_;           // MotionRows
   std::vector<Eigen::Vector3d> u_;  // u_k
   std::vector<double> x_norm_;      // |x_k|
   std::vector<Basis> basis_;        // E_k+1 of motion k
@@ -107,7 +125,8 @@ IntegrationProblem::IntegrationProblem(const IntegrationData& data,
       accel_(accel),
       gravity_(gravity),
       options_(options),
-      num_residuals_(NumResiduals(data, options)) {
+      num_residuals_(NumResiduals(data, options)),
+      rows_(MotionRows(data)) {
   for (const StaticPose& pose : data.poses) {
     const Eigen::Vector3d x = accel.Inverse(pose.accelerometer_mean);
     x_norm_.push_back(x.norm());
@@ -215,17 +234,19 @@ Eigen::Matrix3d IntegrationProblem::RotationNoise(int k,
 
 void IntegrationProblem::SetWeight(const GyroFrameModel& model) {
   const int n = static_cast<int>(data_.poses.size());
-  const int m = 2 * (n - 1);
+  const int m = NumRotationResiduals(data_);
   Eigen::MatrixXd gamma = Eigen::MatrixXd::Zero(m, 3 * n);
   Eigen::MatrixXd covariance = Eigen::MatrixXd::Zero(m, m);
   for (int k = 0; k + 1 < n; ++k) {
+    const int row = rows_[static_cast<std::size_t>(k)];
+    if (row < 0) continue;
     const Eigen::Matrix3d r = Rotation(k, model).toRotationMatrix();
     const Eigen::Vector3d p = r.transpose() * u_[k];
     const Eigen::Matrix<double, 2, 3> et = basis_[k].transpose();
-    gamma.block<2, 3>(2 * k, 3 * k) = et * r.transpose();
-    gamma.block<2, 3>(2 * k, 3 * (k + 1)) = -et;
+    gamma.block<2, 3>(row, 3 * k) = et * r.transpose();
+    gamma.block<2, 3>(row, 3 * (k + 1)) = -et;
     const Eigen::Matrix<double, 2, 3> rotation = et * Skew(p);
-    covariance.block<2, 2>(2 * k, 2 * k) =
+    covariance.block<2, 2>(row, row) =
         rotation * RotationNoise(k, model) * rotation.transpose();
   }
   covariance += gamma * DirectionCovariance() * gamma.transpose();
@@ -239,18 +260,20 @@ void IntegrationProblem::SetWeight(const GyroFrameModel& model) {
 void IntegrationProblem::Evaluate(const GyroFrameModel& model, Eigen::VectorXd& residual,
                                   Eigen::MatrixXd* jacobian) const {
   const int n = static_cast<int>(data_.poses.size());
-  const int m = 2 * (n - 1);
+  const int m = NumRotationResiduals(data_);
   residual.resize(num_residuals_);
   if (jacobian) jacobian->setZero(num_residuals_, kNumGyroParams);
   MotionRates rates;
   for (int k = 0; k + 1 < n; ++k) {
+    const int row = rows_[static_cast<std::size_t>(k)];
+    if (row < 0) continue;
     FillRates(k, model, rates);
     const auto rotation = IntegrateRotationTangent(data_.motions[k].t, rates);
     const Eigen::Vector3d p = rotation.q.conjugate() * u_[k];
     const Eigen::Matrix<double, 2, 3> et = basis_[k].transpose();
-    residual.segment<2>(2 * k) = et * (p - u_[k + 1]);  // (RES)
+    residual.segment<2>(row) = et * (p - u_[k + 1]);  // (RES)
     if (jacobian) {
-      jacobian->middleRows<2>(2 * k) =
+      jacobian->middleRows<2>(row) =
           et * RotatedTransposeJacobian(rotation.q, u_[k]) * rotation.d_q;
     }
   }
@@ -259,7 +282,7 @@ void IntegrationProblem::Evaluate(const GyroFrameModel& model, Eigen::VectorXd& 
   if (jacobian) lower.solveInPlace(jacobian->topRows(m));
   int row = m;
   for (int k = 0; k < n; ++k) {
-    if (k > 0 && options_.bias_poses == GyroBiasPoses::kFirst) break;
+    if (k > 0 && options_.bias != GyroBiasSource::kAllRests) break;
     const StaticPose& pose = data_.poses[static_cast<std::size_t>(k)];
     const double w = std::sqrt(pose.samples) / data_.gyroscope_sigma;
     residual.segment<3>(row) =
@@ -275,6 +298,54 @@ GyroParamVector StartingPoint(const IntegrationData& data) {
   GyroParamVector xi = GyroParamVector::Zero();
   xi.segment<3>(kBiasX) = data.poses.front().gyroscope_mean;
   return xi;
+}
+
+// The unknowns of the solve: all twelve, or the nine but b (initial rest: b fixed
+// at the start's g_0).
+class FreeParameters {
+ public:
+  FreeParameters(GyroBiasSource bias, const GyroParamVector& start) : start_(start) {
+    for (int j = 0; j < kNumGyroParams; ++j) {
+      const bool is_bias = j >= kBiasX && j <= kBiasZ;
+      if (bias != GyroBiasSource::kInitialRest || !is_bias) index_.push_back(j);
+    }
+  }
+  GyroParamVector Full(const Eigen::VectorXd& x) const {
+    GyroParamVector xi = start_;
+    for (std::size_t i = 0; i < index_.size(); ++i) xi[index_[i]] = x[i];
+    return xi;
+  }
+  Eigen::VectorXd Reduced(const GyroParamVector& xi) const { return xi(index_); }
+  Eigen::MatrixXd Columns(const Eigen::MatrixXd& m) const {
+    return m(Eigen::all, index_);
+  }
+  const std::vector<int>& index() const { return index_; }
+
+ private:
+  GyroParamVector start_;
+  std::vector<int> index_;
+};
+
+// (FIX): the covariance of the nine fitted at a fixed b, and of b itself.
+GyroParamMatrix FixedBiasCovariance(const FreeParameters& nine,
+                                    const Eigen::MatrixXd& c_f,
+                                    const Eigen::MatrixXd& j_b,
+                                    const Eigen::MatrixXd& j_f, double bias_variance) {
+  const Eigen::MatrixXd gain = -c_f * j_f.transpose() * j_b;  // G
+  const Eigen::Matrix3d sigma_b = bias_variance * Eigen::Matrix3d::Identity();
+  const Eigen::MatrixXd free = c_f + gain * sigma_b * gain.transpose();
+  const Eigen::MatrixXd cross = gain * sigma_b;
+  GyroParamMatrix cov = GyroParamMatrix::Zero();
+  const std::vector<int>& index = nine.index();
+  for (std::size_t a = 0; a < index.size(); ++a) {
+    for (std::size_t b = 0; b < index.size(); ++b) cov(index[a], index[b]) = free(a, b);
+    for (int b = 0; b < 3; ++b) {
+      cov(index[a], kBiasX + b) = cross(a, b);
+      cov(kBiasX + b, index[a]) = cross(a, b);
+    }
+  }
+  cov.block<3, 3>(kBiasX, kBiasX) = sigma_b;
+  return cov;
 }
 
 }  // namespace
@@ -322,14 +393,18 @@ GyroEstimate CalibrateGyroByIntegration(const IntegrationData& data,
   IntegrationProblem problem(data, accelerometer, gravity, options);
   const GyroParamVector start = StartingPoint(data);
   problem.SetWeight(GyroFrameModel(start));
-  const auto evaluate = [&problem](const Eigen::VectorXd& x, Eigen::VectorXd& r,
-                                   Eigen::MatrixXd* j) {
-    if (!GyroFrameModel::Admits(x)) {
+  const FreeParameters free(options.bias, start);
+  const auto evaluate = [&problem, &free](const Eigen::VectorXd& x, Eigen::VectorXd& r,
+                                          Eigen::MatrixXd* j) {
+    const GyroParamVector xi = free.Full(x);
+    if (!GyroFrameModel::Admits(xi)) {
       r.setConstant(std::numeric_limits<double>::quiet_NaN());
       if (j) j->setConstant(std::numeric_limits<double>::quiet_NaN());
       return;
     }
-    problem.Evaluate(GyroFrameModel(GyroParamVector(x)), r, j);
+    Eigen::MatrixXd full;
+    problem.Evaluate(GyroFrameModel(xi), r, j ? &full : nullptr);
+    if (j) *j = free.Columns(full);
   };
   NonlinearLeastSquaresProblem nlls{
       .num_residuals = problem.num_residuals(),
@@ -342,17 +417,29 @@ GyroEstimate CalibrateGyroByIntegration(const IntegrationData& data,
           },
   };
   const NonlinearLeastSquaresResult fit =
-      SolveNonlinearLeastSquares(nlls, start, options.solver);
+      SolveNonlinearLeastSquares(nlls, free.Reduced(start), options.solver);
   GyroEstimate estimate;
-  estimate.xi = fit.x;
-  if (fit.covariance_unscaled.size() == kNumGyroParams * kNumGyroParams) {
-    estimate.covariance = fit.covariance_unscaled;
-  }
-  estimate.variance_factor = fit.residual_variance;
+  estimate.xi = free.Full(fit.x);
   estimate.residuals = problem.num_residuals();
+  estimate.variance_factor =
+      options.bias == GyroBiasSource::kInitialRest
+          ? fit.residual.squaredNorm() / (estimate.residuals - kNumGyroParams)
+          : fit.residual_variance;
   estimate.iterations = fit.iterations;
   estimate.status = fit.status;
   estimate.message = fit.message;
+  if (fit.covariance_unscaled.size() == 0 || !fit.ok()) return estimate;
+  if (options.bias != GyroBiasSource::kInitialRest) {
+    estimate.covariance = fit.covariance_unscaled;
+    return estimate;
+  }
+  Eigen::VectorXd r;
+  Eigen::MatrixXd jacobian;
+  problem.Evaluate(GyroFrameModel(estimate.xi), r, &jacobian);
+  const double first = data.poses.front().samples;
+  estimate.covariance = FixedBiasCovariance(
+      free, fit.covariance_unscaled, jacobian.middleCols<3>(kBiasX),
+      free.Columns(jacobian), data.gyroscope_sigma * data.gyroscope_sigma / first);
   return estimate;
 }
 

@@ -31,9 +31,9 @@ namespace mpcal::experiments {
 namespace {
 
 // The flags' names of the gyroscope's bias source (the library names none).
-const FlagChoices<estimators::GyroBiasPoses> kGyroBias = {
-    {"first", estimators::GyroBiasPoses::kFirst},
-    {"joint", estimators::GyroBiasPoses::kAll}};
+const FlagChoices<estimators::GyroBiasSource> kGyroBias = {
+    {"initial-rest", estimators::GyroBiasSource::kInitialRest},
+    {"all-rests", estimators::GyroBiasSource::kAllRests}};
 
 // The units a flag takes, by their names (log_units.h).
 FlagChoices<LogUnit> UnitChoices(std::initializer_list<LogUnit> units) {
@@ -160,10 +160,16 @@ CLI::App* AddCalibrateCommand(CLI::App& app, CalibrateArgs& args) {
                             "imu: the unit of --gyro-nominal-scale (default dps)"),
               UnitChoices({LogUnit::kDps, LogUnit::kRps}));
   WithChoices(c->add_option("--gyro-bias", q.gyro_bias,
-                            "imu: the gyroscope's bias from the first static interval "
-                            "(first, default: the initial stretch) or jointly from "
-                            "every one (joint)"),
+                            "imu: the gyroscope's bias: all-rests (default: every "
+                            "static interval an observation of zero rate, fitted "
+                            "jointly with the rotations) or initial-rest (fixed to the "
+                            "mean of the first static interval, the initial stretch)"),
               kGyroBias);
+  c->add_option("--gyro-full-scale-dps", args.gyro_full_scale_dps,
+                "imu: the gyroscope's full scale; a motion with a rate at 98 % of it "
+                "is left out of the fit (as is one within 2 % of the ADC's rails, in "
+                "counts)")
+      ->check(DecimalInRange(1e-3, 1e6));
   args.threads = omp_get_max_threads();
   c->add_option("--threads", args.threads, "threads of that Monte Carlo")
       ->transform(IntegerInRange(1, 1024));
@@ -191,6 +197,7 @@ CalibrationRequest RequestOf(const CalibrateArgs& a) {
   q.gyro_nominal_scale = NominalScaleOf(a.gyro_nominal_scale, "--gyro-nominal-scale");
   if (a.turntable_rate_dps) q.turntable_rate_radps = DegToRad(*a.turntable_rate_dps);
   if (a.units) q.units = *a.units;
+  if (a.gyro_full_scale_dps) q.gyro_full_scale_radps = DegToRad(*a.gyro_full_scale_dps);
   if (!a.intervals_csv.empty()) q.user_intervals = ReadUserIntervals(a.intervals_csv);
   if (!a.positions_csv.empty()) {
     try {

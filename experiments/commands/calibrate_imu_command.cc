@@ -23,6 +23,7 @@ namespace mpcal::experiments {
 namespace {
 
 void PrintGyroscopeSummary(const GyroCalibrationResult& g) {
+  for (const std::string& note : g.notes) std::cerr << "mpcal: note: " << note << "\n";
   std::cout << "gyroscope calibrated by integration over " << g.poses
             << " static intervals; sigma0 "
             << ReadableNumber(std::sqrt(g.estimate.variance_factor)) << "\n";
@@ -45,6 +46,7 @@ void PrintGyroscopeSummary(const GyroCalibrationResult& g) {
 
 int CalibrateImuCommand(const CalibrateArgs& args, const CalibrationRequest& request,
                         const LogInput& input, OutputFolder& folder) {
+  folder.Claim(std::vector<std::string>{"rests.csv"});
   const RecordedLog& log = input.log;
   const std::string& accel_columns = input.specs[0];
   const std::string& gyro_columns = input.specs[1];
@@ -67,6 +69,7 @@ int CalibrateImuCommand(const CalibrateArgs& args, const CalibrationRequest& req
   const CalibrationResult& accel = result.accelerometer;
   WriteFileAtomically(dir / "calibration.json",
                       ImuCalibrationJson(result, provenance, gyro_columns));
+  WriteFileAtomically(dir / "rests.csv", GyroRestsCsv(result.gyroscope.rests));
   const std::optional<CalibrationPrediction> prediction =
       WriteCalibrationStudy(dir, log.t, log.series[0], accel, args, activity);
   WriteFileAtomically(dir / "report.md", CalibrationReport(accel, provenance, prediction,
@@ -76,7 +79,7 @@ int CalibrateImuCommand(const CalibrateArgs& args, const CalibrationRequest& req
   PrintCalibrationSummary(accel);
   PrintGyroscopeSummary(result.gyroscope);
   std::cout << "wrote " << (dir / "calibration.json").string() << ", "
-            << (dir / "report.md").string() << ", design.yaml\n";
+            << (dir / "report.md").string() << ", rests.csv, design.yaml\n";
   return CalibrationEnd(dir, prediction, args);
 }
 

@@ -119,8 +119,7 @@ struct CalibrateKwargs {
       init_static_s, min_interval_s, window_s, threshold;
   bool reject_outliers = false;
   std::string weighting;
-  py::object gyro_units, gyro_nominal_scale, gyro_nominal_unit;
-  std::string gyro_bias;
+  py::object gyro_units, gyro_nominal_scale, gyro_nominal_unit, gyro_bias;
 };
 
 ex::CalibrationRequest RequestOf(const CalibrateKwargs& a) {
@@ -152,10 +151,14 @@ ex::CalibrationRequest RequestOf(const CalibrateKwargs& a) {
   q.gyro_units = UnitOf("gyro_units", a.gyro_units);
   q.gyro_nominal_scale = ScaleOf(a.gyro_nominal_scale, "gyro_nominal_scale");
   q.gyro_nominal_unit = UnitOf("gyro_nominal_unit", a.gyro_nominal_unit);
-  using B = estimators::GyroBiasPoses;
-  q.gyro_bias = ChoiceOf("gyro_bias", a.gyro_bias, {B::kFirst, B::kAll}, [](B b) {
-    return b == B::kFirst ? "first" : "joint";  // the --gyro-bias names
-  });
+  if (!a.gyro_bias.is_none()) {
+    using B = estimators::GyroBiasSource;
+    q.gyro_bias = ChoiceOf("gyro_bias", a.gyro_bias.cast<std::string>(),
+                           {B::kInitialRest, B::kAllRests}, [](B b) {
+                             // the --gyro-bias names
+                             return b == B::kInitialRest ? "initial-rest" : "all-rests";
+                           });
+  }
   return q;
 }
 
@@ -299,7 +302,7 @@ void BindCalibration(py::module_& m) {
          const py::object& window_s, const py::object& threshold, bool reject_outliers,
          const std::string& weighting, const py::object& gyro_units,
          const py::object& gyro_nominal_scale, const py::object& gyro_nominal_unit,
-         const std::string& gyro_bias) {
+         const py::object& gyro_bias) {
         const std::string sensor_name = !sensor.is_none() ? sensor.cast<std::string>()
                                         : !gyro.is_none()
                                             ? (acc.is_none() ? "gyroscope" : "imu")
@@ -332,7 +335,7 @@ void BindCalibration(py::module_& m) {
       py::arg("threshold") = py::none(), py::arg("reject_outliers") = false,
       py::arg("weighting") = "diagonal", py::arg("gyro_units") = py::none(),
       py::arg("gyro_nominal_scale") = py::none(),
-      py::arg("gyro_nominal_unit") = py::none(), py::arg("gyro_bias") = "first",
+      py::arg("gyro_nominal_unit") = py::none(), py::arg("gyro_bias") = py::none(),
       "Calibrates a sensor from arrays as `mpcal calibrate` does from a log: t (n,) "
       "[s], acc and/or gyro (n, 3) in `units`. sensor: accelerometer (acc alone), "
       "gyroscope (gyro alone) or imu (both). The other arguments are the flags of "

@@ -122,6 +122,15 @@ mpcal_add_test(calibration_tests
 # 200 seeds of simulate-log and calibrate each for two sensors; Student's t quantiles
 # from Boost.Math (header-only).
 find_package(Boost 1.74 REQUIRED)
+# Short simulated handheld logs with each misfit of a real IMU, calibrated by the
+# library directly (no simulate-log text): the gyroscope's bias source and its
+# clipped motions.
+mpcal_add_test(gyro_misfit_tests
+  LIBS mpcal::calibration mpcal::sim
+  SOURCES
+    calibration/gyro_bias_source_test.cc
+    calibration/gyro_saturation_test.cc
+)
 mpcal_add_test(calibration_coverage_tests
   LIBS mpcal_simulated_calibration Boost::headers
   SOURCES calibration/calibration_coverage_test.cc
@@ -134,6 +143,7 @@ mpcal_add_test(commands_tests
     commands/apply_command_test.cc
     commands/calibrate_command_test.cc
     commands/calibrate_formats_test.cc
+    commands/calibrate_imu_rests_test.cc
     commands/calibrate_log_checks_test.cc
     commands/calibrate_outputs_test.cc
     commands/cli_test.cc

@@ -106,7 +106,7 @@ def calibrate(
     gyro_units: Optional[str] = None,
     gyro_nominal_scale: Optional[Union[float, Sequence[float]]] = None,
     gyro_nominal_unit: Optional[str] = None,
-    gyro_bias: str = "first",
+    gyro_bias: Optional[str] = None,  # "all-rests" (the default) or "initial-rest"
 ) -> Calibration: ...
 
 class Design:
