@@ -94,6 +94,9 @@ class IntegrationProblem {
   int num_residuals() const { return num_residuals_; }
   // Cov of the rotation residuals at `model`, factored.
   void SetWeight(const GyroFrameModel& model);
+  // Each motion's residual before whitening, with its block of the weight's
+  // covariance (after SetWeight).
+  std::vector<MotionResidual> MotionResiduals(const GyroFrameModel& model) const;
   // Whitened residuals and (when jacobian is not null) their Jacobian at model.
   void Evaluate(const GyroFrameModel& model, Eigen::VectorXd& residual,
                 Eigen::MatrixXd* jacobian) const;
@@ -115,6 +118,7 @@ class IntegrationProblem {
   std::vector<double> x_norm_;      // |x_k|
   std::vector<Basis> basis_;        // E_k+1 of motion k
   std::vector<MotionTables> tables_;
+  Eigen::MatrixXd covariance_;  // of the rotation residuals (SetWeight)
   Eigen::LLT<Eigen::MatrixXd> weight_;
 };
 
@@ -250,6 +254,7 @@ void IntegrationProblem::SetWeight(const GyroFrameModel& model) {
         rotation * RotationNoise(k, model) * rotation.transpose();
   }
   covariance += gamma * DirectionCovariance() * gamma.transpose();
+  covariance_ = covariance;
   weight_.compute(covariance);
   if (weight_.info() != Eigen::Success) {
     throw std::invalid_argument(
@@ -292,6 +297,22 @@ void IntegrationProblem::Evaluate(const GyroFrameModel& model, Eigen::VectorXd& 
     }
     row += 3;
   }
+}
+
+std::vector<MotionResidual> IntegrationProblem::MotionResiduals(
+    const GyroFrameModel& model) const {
+  std::vector<MotionResidual> out(data_.motions.size());
+  for (std::size_t k = 0; k < data_.motions.size(); ++k) {
+    const int row = rows_[k];
+    MotionResidual& m = out[k];
+    m.left_out = row < 0;
+    if (m.left_out) continue;
+    const Eigen::Vector3d p = Rotation(static_cast<int>(k), model).conjugate() * u_[k];
+    m.r = basis_[k].transpose() * (p - u_[k + 1]);  // (RES)
+    m.covariance = covariance_.block<2, 2>(row, row);
+    m.chi2 = m.r.dot(m.covariance.ldlt().solve(m.r));
+  }
+  return out;
 }
 
 GyroParamVector StartingPoint(const IntegrationData& data) {
@@ -464,6 +485,15 @@ GyroParamMatrix IntegrationInformation(const IntegrationData& data,
   const IntegrationResiduals r = EvaluateIntegrationResiduals(
       data, accelerometer, gravity, gyroscope, gyroscope, options);
   return r.jacobian.transpose() * r.jacobian;
+}
+
+std::vector<MotionResidual> IntegrationMotionResiduals(
+    const IntegrationData& data, const CalibrationModel& accelerometer, double gravity,
+    const GyroFrameModel& gyroscope, const IntegrationOptions& options) {
+  ValidateIntegrationData(data, accelerometer, gravity, options);
+  IntegrationProblem problem(data, accelerometer, gravity, options);
+  problem.SetWeight(gyroscope);
+  return problem.MotionResiduals(gyroscope);
 }
 
 }  // namespace mpcal::estimators

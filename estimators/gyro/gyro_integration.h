@@ -168,4 +168,20 @@ GyroParamMatrix IntegrationInformation(const IntegrationData& data,
                                        const GyroFrameModel& gyroscope, double gravity,
                                        const IntegrationOptions& options = {});
 
+// Each motion's (RES) before whitening, at `gyroscope` and weighted at it: r_k
+// [rad] in the basis E_k+1 and its 2 x 2 block of the residuals' covariance, the
+// a-priori one of the weight above (the twelve fitted parameters take up 12 of the
+// m degrees of freedom in all, so at the estimate the sum of the chi2 below is
+// m - 12 on average, not m). chi2 = r^T C^-1 r, chi-square with 2 degrees of
+// freedom under the model. A left-out motion has no row: left_out and r = 0.
+struct MotionResidual {
+  bool left_out = false;
+  Eigen::Vector2d r = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();
+  double chi2 = 0.0;
+};
+std::vector<MotionResidual> IntegrationMotionResiduals(
+    const IntegrationData& data, const CalibrationModel& accelerometer, double gravity,
+    const GyroFrameModel& gyroscope, const IntegrationOptions& options = {});
+
 }  // namespace mpcal::estimators

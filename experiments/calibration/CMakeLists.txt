@@ -10,6 +10,7 @@ add_library(mpcal_calibration
   calibration_request.cc
   drift_weight.cc
   header_units.cc
+  gyro_motions.cc
   gyro_rests.cc
   gyro_saturation.cc
   identifiability.cc

@@ -259,6 +259,27 @@ void RestSection(std::ostream& s, const GyroCalibrationResult& g) {
   }
 }
 
+// The motions' misfits (gyro_motions.h): how many the noise explains, the worst.
+void MotionSection(std::ostream& s, const GyroCalibrationResult& g) {
+  int fitted = 0, off = 0;
+  double chi2 = 0.0;
+  for (const GyroMotionCheck& m : g.motions) {
+    if (m.left_out) continue;
+    ++fitted;
+    chi2 += m.chi2;
+    off += m.p_value < 1e-3 ? 1 : 0;
+  }
+  s << "\n### Gyroscope over the motions\n\n"
+    << fitted << " motions fitted ("
+    << g.motions.size() - static_cast<std::size_t>(fitted)
+    << " left out); their misfit, the angle by which the integrated rotation misses "
+       "the next rest's gravity direction, against its own noise: chi2 "
+    << ReadableNumber(chi2) << " over " << fitted
+    << " motions (2 each under the model, less the twelve fitted), " << off
+    << " beyond p < 0.001 (motions.csv: each motion's times, peak rate, misfit, sd, "
+       "chi2 and p).\n";
+}
+
 }  // namespace
 
 std::string GyroscopeReportSection(const GyroCalibrationResult& g) {
@@ -295,6 +316,7 @@ std::string GyroscopeReportSection(const GyroCalibrationResult& g) {
        "residuals under the measured white noise of both sensors (the "
        "accelerometer's calibration error included).\n";
   RestSection(s, g);
+  MotionSection(s, g);
   return s.str();
 }
 

@@ -148,9 +148,10 @@ ImuCalibrationResult CalibrateImuLog(std::span<const double> t,
   estimators::IntegrationData data = estimators::IntegrationDataFromIntervals(
       t, accel_si, gyro_si, rests, accel.sigma, gyro.sigma);
   LeaveOutClippedMotions(t, gyroscope, gyro_si, rests, request, gyro, data, source);
-  gyro.estimate = estimators::CalibrateGyroByIntegration(
-      data, estimators::CalibrationModel(accel.estimate.xi), accel.setup.reference,
-      {.bias = gyro.bias, .solver = {}});
+  const estimators::CalibrationModel accel_model(accel.estimate.xi);
+  const estimators::IntegrationOptions options{.bias = gyro.bias, .solver = {}};
+  gyro.estimate = estimators::CalibrateGyroByIntegration(data, accel_model,
+                                                         accel.setup.reference, options);
   if (!gyro.estimate.ok()) {
     throw CalibrationError(source + ": the gyroscope's fit by integration failed (" +
                            std::string(estimators::StatusName(gyro.estimate.status)) +
@@ -163,6 +164,11 @@ ImuCalibrationResult CalibrateImuLog(std::span<const double> t,
   gyro.rests = CheckGyroRests(data, RestTimes(t, rests), gyro.estimate.xi,
                               gyro.covariance, gyro.bias);
   for (std::string& note : RestNotes(gyro.rests)) gyro.notes.push_back(note);
+  gyro.motions = CheckGyroMotions(data, accel_model, accel.setup.reference,
+                                  gyro.estimate.xi, options);
+  if (std::string note = MisfitMotionsNote(gyro.motions); !note.empty()) {
+    gyro.notes.push_back(std::move(note));
+  }
   return result;
 }
 

@@ -12,8 +12,9 @@
 // the fit's a-priori one (the bound of these residuals), as for the accelerometer.
 // The fit is refused (CalibrationError) when it does not converge or leaves a
 // parameter with an a-priori standard deviation beyond SF 0.1, bias 0.1 rad/s,
-// angle 5 deg. Every rest is then checked to read zero (gyro_rests.h); those that do
-// not are said in a note.
+// angle 5 deg. Every rest is then checked to read zero (gyro_rests.h) and every
+// motion's misfit against its noise (gyro_motions.h); those that fail are said in
+// a note.
 
 #include <Eigen/Core>
 #include <span>
@@ -21,6 +22,7 @@
 
 #include "estimators/gyro/gyro_integration.h"
 #include "experiments/calibration/calibration_request.h"
+#include "experiments/calibration/gyro_motions.h"
 #include "experiments/calibration/gyro_rests.h"
 #include "experiments/calibration/gyro_saturation.h"
 #include "experiments/calibration/log_calibration.h"
@@ -36,8 +38,9 @@ struct GyroCalibrationResult {
   estimators::GyroEstimate estimate;  // [SI]
   // max(1, sigma0^2) times estimate.covariance.
   estimators::GyroParamMatrix covariance = estimators::GyroParamMatrix::Zero();
-  std::vector<GyroRest> rests;         // one per pose, in time order (rests.csv)
-  std::vector<ClippedMotion> clipped;  // the motions left out (gyro_saturation.h)
+  std::vector<GyroRest> rests;           // one per pose, in time order (rests.csv)
+  std::vector<ClippedMotion> clipped;    // the motions left out (gyro_saturation.h)
+  std::vector<GyroMotionCheck> motions;  // one per motion, in order (motions.csv)
   // What the calibration found at rest, one sentence each (printed, in the report).
   std::vector<std::string> notes;
 };

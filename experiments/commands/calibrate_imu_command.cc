@@ -46,7 +46,7 @@ void PrintGyroscopeSummary(const GyroCalibrationResult& g) {
 
 int CalibrateImuCommand(const CalibrateArgs& args, const CalibrationRequest& request,
                         const LogInput& input, OutputFolder& folder) {
-  folder.Claim(std::vector<std::string>{"rests.csv"});
+  folder.Claim(std::vector<std::string>{"rests.csv", "motions.csv"});
   const RecordedLog& log = input.log;
   const std::string& accel_columns = input.specs[0];
   const std::string& gyro_columns = input.specs[1];
@@ -70,6 +70,7 @@ int CalibrateImuCommand(const CalibrateArgs& args, const CalibrationRequest& req
   WriteFileAtomically(dir / "calibration.json",
                       ImuCalibrationJson(result, provenance, gyro_columns));
   WriteFileAtomically(dir / "rests.csv", GyroRestsCsv(result.gyroscope.rests));
+  WriteFileAtomically(dir / "motions.csv", GyroMotionsCsv(result.gyroscope.motions));
   const std::optional<CalibrationPrediction> prediction =
       WriteCalibrationStudy(dir, log.t, log.series[0], accel, args, activity);
   WriteFileAtomically(dir / "report.md", CalibrationReport(accel, provenance, prediction,
@@ -79,7 +80,7 @@ int CalibrateImuCommand(const CalibrateArgs& args, const CalibrationRequest& req
   PrintCalibrationSummary(accel);
   PrintGyroscopeSummary(result.gyroscope);
   std::cout << "wrote " << (dir / "calibration.json").string() << ", "
-            << (dir / "report.md").string() << ", rests.csv, design.yaml\n";
+            << (dir / "report.md").string() << ", rests.csv, motions.csv, design.yaml\n";
   return CalibrationEnd(dir, prediction, args);
 }
 

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <vector>
 
@@ -112,6 +113,49 @@ TEST(EvaluateIntegrationResiduals, JacobianMatchesCentralDifferences) {
     const double scale = std::max(1.0, r.jacobian.col(j).norm());
     EXPECT_LT((fd.col(j) - r.jacobian.col(j)).norm(), 1e-6 * scale) << GyroParamName(j);
   }
+}
+
+// Noise-free at the truth every motion's residual is the integration error alone
+// (< 1e-6 rad, as for the recovery above).
+TEST(IntegrationMotionResiduals, VanishAtTheTruthWithoutNoise) {
+  const IntegrationData data = Data({.poses = 12});
+  const std::vector<MotionResidual> m =
+      IntegrationMotionResiduals(data, AccelTruth(), kGravity, GyroTruth());
+  ASSERT_EQ(m.size(), data.motions.size());
+  for (const MotionResidual& r : m) {
+    EXPECT_FALSE(r.left_out);
+    EXPECT_LT(r.r.norm(), 1e-6);
+    EXPECT_GT(r.covariance.determinant(), 0.0);
+  }
+}
+
+// With white noise, at the truth and with the accelerometer known exactly, each
+// motion's chi2 is chi-square with 2 degrees of freedom to first order: mean 2, sd 2.
+// 20 seeds x 15 motions = 300 values, so the mean's sd is 2 / sqrt(300) = 0.115 for
+// independent motions (neighbours share a pose's direction, which widens it a
+// little); the tolerance 0.6 is 5 sd. A weight that left out the gyroscope's or the
+// poses' noise would put the mean well above 3; one that doubled it, near 1.
+TEST(IntegrationMotionResiduals, ChiSquareWithTwoDegreesOfFreedomUnderNoise) {
+  sim::LogOptions o = ImuLog({});
+  o.accelerometer.noise.white_sigma = 4.7e-3 * kGravity;
+  o.gyroscope.noise.white_sigma = DegToRad(0.6);
+  const IntegrationOptions options{
+      .bias = GyroBiasSource::kAllRests, .accelerometer_from_poses = false, .solver = {}};
+  double sum = 0.0;
+  int count = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    const sim::SyntheticLog log = sim::GenerateLog(o, seed);
+    const IntegrationData data = IntegrationDataFromIntervals(
+        log.t, log.accelerometer, log.gyroscope, sim::RestRanges(log),
+        o.accelerometer.noise.white_sigma, o.gyroscope.noise.white_sigma);
+    for (const MotionResidual& r :
+         IntegrationMotionResiduals(data, AccelTruth(), kGravity, GyroTruth(), options)) {
+      sum += r.chi2;
+      ++count;
+    }
+  }
+  EXPECT_EQ(count, 300);
+  EXPECT_NEAR(sum / count, 2.0, 0.6);
 }
 
 // The Monte Carlo against the bound (IntegrationInformation) is

@@ -2,9 +2,11 @@
 // `mpcal calibrate --sensor imu` then `mpcal apply` on a simulated raw-count handheld
 // log: the applied gyroscope's mean over every static interval of rests.csv is that
 // file's mean, and reads zero within its noise (gyro_rests.h), for both bias sources;
-// calibration.json's bias_from says which was used.
+// calibration.json's bias_from says which was used. motions.csv has every motion,
+// the left-out ones without a misfit.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -148,6 +150,38 @@ TEST(CalibrateImuRests, MotionsAtTheFullScaleAreLeftOutAndListed) {
   EXPECT_EQ(residuals, 2 * (15 - static_cast<int>(left_out.size())) + 3 * 16);
   const std::string report = ReadFile(dir.path() / "out" / "report.md");
   EXPECT_NE(report.find("left out of its fit"), std::string::npos);
+  EXPECT_NE(report.find("Gyroscope over the motions"), std::string::npos);
+
+  // motions.csv: one row per motion (15 between 16 rests), the left-out ones as in
+  // calibration.json with empty misfit cells; p = exp(-chi2 / 2) to the 9 digits
+  // both are written with (a relative 1e-8, and chi2 / 2 times that for p).
+  const std::vector<std::string> lines =
+      DataLines(ReadFile(dir.path() / "out" / "motions.csv"));
+  ASSERT_EQ(lines.size(), 16u);
+  EXPECT_EQ(lines[0],
+            "motion,start_s,end_s,samples,peak_rate_dps,left_out,misfit_deg,sd_deg,"
+            "chi2,p_value");
+  std::size_t left = 0;
+  for (std::size_t k = 1; k < lines.size(); ++k) {
+    ASSERT_EQ(std::count(lines[k].begin(), lines[k].end(), ','), 9) << lines[k];
+    std::vector<std::string> f = Fields(lines[k]);
+    f.resize(10);  // the split leaves out trailing empty cells
+    EXPECT_LT(std::stod(f[1]), std::stod(f[2]));
+    EXPECT_GT(std::stod(f[4]), 0.0);
+    if (f[5] == "true") {
+      ++left;
+      EXPECT_TRUE(f[6].empty() && f[9].empty()) << lines[k];
+      // an axis at >= 98 % of the 100 deg/s: the corrected norm is at least that
+      // less the scale factors' 0.3 % (the frame rotation keeps the norm)
+      EXPECT_GE(std::stod(f[4]), 97.5) << lines[k];
+      continue;
+    }
+    const double chi2 = std::stod(f[8]), p = std::stod(f[9]);
+    EXPECT_GE(chi2, 0.0);
+    EXPECT_NEAR(p, std::exp(-chi2 / 2.0), 1e-8 * (1.0 + chi2) * p + 1e-300);
+    EXPECT_GT(std::stod(f[7]), 0.0);
+  }
+  EXPECT_EQ(left, left_out.size());
 }
 
 }  // namespace
