@@ -19,6 +19,7 @@
 #include "experiments/calibration/log_calibration.h"
 #include "experiments/commands/calibration_study.h"
 #include "experiments/commands/internal/flag_choices.h"
+#include "experiments/commands/internal/noise_figures.h"
 #include "experiments/logs/glitches.h"
 #include "experiments/logs/recorded_log.h"
 #include "experiments/logs/user_intervals.h"
@@ -284,10 +285,25 @@ std::vector<std::filesystem::path> CalibrationInputs(const CalibrateArgs& args) 
 }
 
 std::span<const std::string> CalibrationOutputNames() {
-  static const std::vector<std::string> names = {"calibration.json", "report.md",
-                                                 "intervals.csv",    "norm.csv",
-                                                 "positions.csv",    "design.yaml"};
+  static const std::vector<std::string> names = {
+      "calibration.json", "report.md",   "intervals.csv", "norm.csv",
+      "positions.csv",    "design.yaml", "imu.yaml"};
   return names;
+}
+
+double MeanSampleRate(std::span<const double> t) {
+  return static_cast<double>(t.size() - 1) / (t.back() - t.front());
+}
+
+CalibrationNoise MeasuredNoise(const CalibrationResult& r, std::span<const double> t) {
+  CalibrationNoise noise{.sample_rate_hz = MeanSampleRate(t)};
+  if (r.setup.sensor == LogSensor::kAccelerometer) {
+    noise.accelerometer_sigma = r.sigma;
+    if (r.random_walk) noise.accelerometer_random_walk = r.random_walk->random_walk;
+  } else {
+    noise.gyroscope_sigma = r.sigma;
+  }
+  return noise;
 }
 
 int CalibrationEnd(const std::filesystem::path& dir,
@@ -393,6 +409,9 @@ int CalibrateCommand(const CalibrateArgs& args) {
                                          .version = std::string(Version()),
                                          .revision = std::string(GitRevision())};
   WriteFileAtomically(dir / "calibration.json", CalibrationJson(result, provenance));
+  WriteFileAtomically(
+      dir / "imu.yaml",
+      CalibrationImuYaml(MeasuredNoise(result, log.t), "made by: " + args.command_line));
   const std::optional<CalibrationPrediction> prediction =
       WriteCalibrationStudy(dir, log.t, log.series.front(), result, args, activity);
   WriteFileAtomically(
@@ -401,7 +420,7 @@ int CalibrateCommand(const CalibrateArgs& args) {
   folder.Commit();
   PrintCalibrationSummary(result);
   std::cout << "wrote " << (dir / "calibration.json").string() << ", "
-            << (dir / "report.md").string() << ", design.yaml\n";
+            << (dir / "report.md").string() << ", imu.yaml, design.yaml\n";
   return CalibrationEnd(dir, prediction, args);
 }
 

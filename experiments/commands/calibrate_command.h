@@ -18,6 +18,7 @@
 #include "experiments/calibration/log_calibration.h"
 #include "experiments/commands/cli.h"
 #include "experiments/commands/internal/log_input.h"
+#include "experiments/commands/internal/noise_figures.h"
 #include "experiments/logs/glitches.h"
 #include "experiments/logs/recorded_log.h"
 #include "experiments/output/output_folder.h"
@@ -67,6 +68,11 @@ std::span<const std::string> CalibrationOutputNames();
 // The end of a calibration whose files are written: kExitOk, or after a stop request
 // (SIGINT, SIGTERM) one line on stderr of what the folder holds and
 // kExitInterrupted.
+// What the calibration measured of the sensor's noise (imu.yaml), at the log's mean
+// rate over `t`.
+CalibrationNoise MeasuredNoise(const CalibrationResult& result,
+                               std::span<const double> t);
+
 int CalibrationEnd(const std::filesystem::path& dir,
                    const std::optional<CalibrationPrediction>& prediction,
                    const CalibrateArgs& args);

@@ -15,6 +15,7 @@
 #include "experiments/calibration/imu_calibration.h"
 #include "experiments/commands/calibrate_command.h"
 #include "experiments/commands/calibration_study.h"
+#include "experiments/commands/internal/noise_figures.h"
 #include "experiments/output/build_info.h"
 #include "experiments/output/output_folder.h"
 #include "experiments/studies/point_runner.h"
@@ -71,6 +72,10 @@ int CalibrateImuCommand(const CalibrateArgs& args, const CalibrationRequest& req
                       ImuCalibrationJson(result, provenance, gyro_columns));
   WriteFileAtomically(dir / "rests.csv", GyroRestsCsv(result.gyroscope.rests));
   WriteFileAtomically(dir / "motions.csv", GyroMotionsCsv(result.gyroscope.motions));
+  CalibrationNoise noise = MeasuredNoise(accel, log.t);
+  noise.gyroscope_sigma = result.gyroscope.sigma;
+  WriteFileAtomically(dir / "imu.yaml",
+                      CalibrationImuYaml(noise, "made by: " + args.command_line));
   const std::optional<CalibrationPrediction> prediction =
       WriteCalibrationStudy(dir, log.t, log.series[0], accel, args, activity);
   WriteFileAtomically(dir / "report.md", CalibrationReport(accel, provenance, prediction,
@@ -80,7 +85,8 @@ int CalibrateImuCommand(const CalibrateArgs& args, const CalibrationRequest& req
   PrintCalibrationSummary(accel);
   PrintGyroscopeSummary(result.gyroscope);
   std::cout << "wrote " << (dir / "calibration.json").string() << ", "
-            << (dir / "report.md").string() << ", rests.csv, motions.csv, design.yaml\n";
+            << (dir / "report.md").string()
+            << ", rests.csv, motions.csv, imu.yaml, design.yaml\n";
   return CalibrationEnd(dir, prediction, args);
 }
 

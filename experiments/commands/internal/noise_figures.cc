@@ -2,6 +2,7 @@
 #include "experiments/commands/internal/noise_figures.h"
 
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 
 #include "estimators/base/number_format.h"
@@ -60,6 +61,35 @@ std::string KalibrImuYaml(const std::array<AxisNoise, 3>& axes, LogSensor sensor
   out << prefix << "_noise_density: " << FormatNumber(white * si_per_unit) << "\n"
       << prefix << "_random_walk: " << FormatNumber(walk * si_per_unit) << "\n"
       << "update_rate: " << FormatNumber(sample_rate_hz) << "\n";
+  return out.str();
+}
+
+std::string CalibrationImuYaml(const CalibrationNoise& noise,
+                               const std::string& made_by) {
+  const double root_rate = std::sqrt(noise.sample_rate_hz);
+  std::ostringstream out;
+  out << "# " << made_by << "\n"
+      << "# Kalibr-style IMU noise from the calibration's static intervals, SI: white "
+         "noise density sigma_per_sample / sqrt(update_rate) (pooled over the three "
+         "axes), the random walks in SI per sqrt(s).\n";
+  if (noise.accelerometer_sigma) {
+    out << "accelerometer_noise_density: "
+        << FormatNumber(*noise.accelerometer_sigma / root_rate) << "\n";
+    if (!noise.accelerometer_random_walk) {
+      out << "# not measured (the fit's --weighting diagonal; --weighting full fits it "
+             "in the initial stretch, `mpcal allan` on a long static record): 0\n";
+    }
+    out << "accelerometer_random_walk: "
+        << FormatNumber(noise.accelerometer_random_walk.value_or(0.0)) << "\n";
+  }
+  if (noise.gyroscope_sigma) {
+    out << "gyroscope_noise_density: " << FormatNumber(*noise.gyroscope_sigma / root_rate)
+        << "\n"
+        << "# not measured by the calibration (`mpcal allan` on a long static record "
+           "gives it): 0\n"
+        << "gyroscope_random_walk: 0\n";
+  }
+  out << "update_rate: " << FormatNumber(noise.sample_rate_hz) << "\n";
   return out.str();
 }
 

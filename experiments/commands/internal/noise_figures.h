@@ -14,6 +14,7 @@
 // others in a filter's model). A term the fit left out is 0, said in a comment.
 
 #include <array>
+#include <optional>
 #include <string>
 
 #include "experiments/calibration/log_units.h"
@@ -34,5 +35,20 @@ std::string NoiseCsv(const std::array<AxisNoise, 3>& axes, const std::string& un
 std::string KalibrImuYaml(const std::array<AxisNoise, 3>& axes, LogSensor sensor,
                           double si_per_unit, double sample_rate_hz,
                           const std::string& made_by);
+
+// What a calibration measured of the noise (calibrate's imu.yaml): the white noise
+// per sample pooled over its static intervals [SI], the accelerometer's random walk
+// of a full-weight fit [SI / sqrt(s)], and the log's mean rate [Hz].
+struct CalibrationNoise {
+  std::optional<double> accelerometer_sigma, accelerometer_random_walk, gyroscope_sigma;
+  double sample_rate_hz = 0.0;
+};
+
+// imu.yaml of a calibration: the same keys, the densities N = sigma_d / sqrt(fs)
+// (sigma_d = N sqrt(fs), the convention of sim/sensor_truth.h and Kalibr's), each
+// the three axes' pooled value; a random walk it did not measure is 0 with a
+// comment pointing to `mpcal allan` on a long static record. Keys of a sensor not
+// calibrated are left out.
+std::string CalibrationImuYaml(const CalibrationNoise& noise, const std::string& made_by);
 
 }  // namespace mpcal::experiments

@@ -3,8 +3,9 @@
 // log: the applied gyroscope's mean over every static interval of rests.csv is that
 // file's mean, and reads zero within its noise (gyro_rests.h), for both bias sources;
 // calibration.json's bias_from says which was used. motions.csv has every motion,
-// the left-out ones without a misfit.
+// the left-out ones without a misfit; imu.yaml gives the white noise the log has.
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cmath>
@@ -182,6 +183,28 @@ TEST(CalibrateImuRests, MotionsAtTheFullScaleAreLeftOutAndListed) {
     EXPECT_GT(std::stod(f[7]), 0.0);
   }
   EXPECT_EQ(left, left_out.size());
+}
+
+// imu.yaml of `calibrate --sensor imu`: the white noise densities the log was made
+// with (4.7 mg and 0.6 deg/s per sample at 100 Hz, sigma / sqrt(fs)), from the
+// pooled per-sample sigma of 16 rests x ~250 samples x 3 axes (~12000 degrees of
+// freedom: a relative standard error 1 / sqrt(2 dof) = 0.65 %); the tolerance 3 %
+// is 4.6 of it. No random walk is measured by the diagonal fit: 0, said.
+TEST(CalibrateImuRests, ImuYamlGivesTheLogsWhiteNoiseDensities) {
+  const TempDir dir = FreshTempDir("calibrate_imu_yaml");
+  const fs::path log = WriteImuLog(dir.path());
+  ASSERT_EQ(CalibrateCommand(ImuArgs(log, dir.path() / "out")), kExitOk);
+  const std::string text = ReadFile(dir.path() / "out" / "imu.yaml");
+  const YAML::Node yaml = YAML::Load(text);
+  const double accel = 4.7e-3 * 9.80665 / std::sqrt(100.0);
+  const double gyro = DegToRad(0.6) / std::sqrt(100.0);
+  EXPECT_NEAR(yaml["accelerometer_noise_density"].as<double>(), accel, 0.03 * accel);
+  EXPECT_NEAR(yaml["gyroscope_noise_density"].as<double>(), gyro, 0.03 * gyro);
+  EXPECT_EQ(yaml["accelerometer_random_walk"].as<double>(), 0.0);
+  EXPECT_EQ(yaml["gyroscope_random_walk"].as<double>(), 0.0);
+  EXPECT_NEAR(yaml["update_rate"].as<double>(), 100.0, 0.5);
+  EXPECT_NE(text.find("not measured"), std::string::npos);
+  EXPECT_NE(text.find("made by: mpcal calibrate"), std::string::npos);
 }
 
 }  // namespace
