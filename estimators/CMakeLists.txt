@@ -11,6 +11,7 @@ add_library(mpcal_estimators
   design/design_scores.cc
   design/design_search.cc
   design/design_subset.cc
+  design/fixture_pose.cc
   design/order_search.cc
   gyro/gyro_frame_model.cc
   gyro/gyro_integration.cc

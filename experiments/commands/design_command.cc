@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <numeric>
 #include <sstream>
 #include <vector>
 
@@ -16,7 +17,9 @@
 #include "estimators/base/number_text.h"
 #include "estimators/base/units.h"
 #include "estimators/design/design_search.h"
+#include "estimators/design/fixture_pose.h"
 #include "experiments/commands/internal/flag_choices.h"
+#include "experiments/output/fixture_table.h"
 #include "experiments/output/output_folder.h"
 #include "sim/position_set.h"
 
@@ -111,6 +114,23 @@ std::string ReachNote(const sim::PositionSet& set, std::optional<double> max_til
   return "    out of reach of --max-tilt-deg " + NumberText(*max_tilt_deg) + ": " +
          std::to_string(beyond) + " of its " + std::to_string(set.directions.size()) +
          " positions tilt further (to " + ReadableNumber(widest_deg) + " deg)\n";
+}
+
+// The design's positions in the nearest-neighbour visiting order, with the fixture
+// angles of each (output/fixture_table.h), and its turns against the listed order's.
+std::string VisitingOrder(const std::vector<Eigen::Vector3d>& directions) {
+  const std::vector<int> order = estimators::NearestNeighbourOrder(directions);
+  std::vector<int> listed(directions.size());
+  std::iota(listed.begin(), listed.end(), 0);
+  std::vector<Eigen::Vector3d> visited;
+  for (const int k : order) visited.push_back(directions[k]);
+  return "\nA visiting order, nearest neighbour (from the position nearest level, each "
+         "next the nearest one not yet visited): " +
+         ReadableNumber(RadToDeg(estimators::TotalTurnRad(directions, order))) +
+         " deg of turns in all, " +
+         ReadableNumber(RadToDeg(estimators::TotalTurnRad(directions, listed))) +
+         " deg in the CSV's order.\n" + FixtureConvention() + "\n\n" +
+         FixtureTable(visited);
 }
 
 // The flags' ranges, for a caller that did not go through CLI11.
@@ -216,6 +236,7 @@ std::string RunDesign(const DesignArgs& args) {
                                                problem.scoring))
          << ReachNote(set, args.max_tilt_deg);
   }
+  text << VisitingOrder(best.directions);
   if (args.out_csv.empty()) {
     text << "\n" << csv;
   } else {

@@ -9,6 +9,7 @@ mpcal_add_test(estimators_tests
     bound/crlb_test.cc
     design/design_scores_test.cc
     design/design_search_test.cc
+    design/fixture_pose_test.cc
     design/order_search_test.cc
     model/estimate_test.cc
     solvers/full_weight_test.cc

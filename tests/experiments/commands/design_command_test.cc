@@ -12,6 +12,7 @@
 #include <cmath>
 #include <map>
 #include <optional>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -19,6 +20,7 @@
 #include "estimators/base/config_error.h"
 #include "estimators/base/units.h"
 #include "estimators/design/design_scores.h"
+#include "estimators/design/fixture_pose.h"
 #include "estimators/model/unit_vector.h"
 #include "experiments/config/study_config.h"
 #include "experiments/config/study_yaml.h"
@@ -387,6 +389,68 @@ TEST(Design, NamedSetsBeyondTheTiltAreMarkedOutOfReach) {
        {std::optional<double>(), std::optional(180.0)}) {
     args.max_tilt_deg = tilt;
     EXPECT_EQ(Design(args, dir).text.find("out of reach"), std::string::npos);
+  }
+}
+
+// The rows of the printed visiting order: u, roll and pitch [deg] as printed.
+struct PrintedPose {
+  Eigen::Vector3d u;
+  double roll_deg = 0.0, pitch_deg = 0.0;
+};
+std::vector<PrintedPose> PrintedPoses(const std::string& text) {
+  std::vector<PrintedPose> poses;
+  for (const std::string& line : Lines(text)) {
+    if (!line.starts_with("| ") || line.starts_with("| #")) continue;
+    std::vector<std::string> cells;
+    std::istringstream row(line.substr(1));
+    for (std::string cell; std::getline(row, cell, '|');) cells.push_back(cell);
+    PrintedPose p;
+    p.u = {std::stod(cells[1]), std::stod(cells[2]), std::stod(cells[3])};
+    p.roll_deg = std::stod(cells[4]);
+    p.pitch_deg = std::stod(cells[5]);
+    poses.push_back(p);
+  }
+  return poses;
+}
+
+// Each position of the design is printed once, in a visiting order that starts
+// nearest level and turns less than the CSV's order, with fixture angles that put
+// the reference along its u. Tolerances: u is printed to 1e-4 (half a unit 5e-5 per
+// component), the angles to 0.01 deg (5e-3 deg = 8.7e-5 rad of half a unit each, so
+// u(roll, pitch) moves by at most ~1.8e-4); 3e-4 covers both.
+TEST(Design, PrintsFixtureAnglesInANearestNeighbourOrder) {
+  const TempDir dir = FreshTempDir("ps_design_order");
+  for (const std::optional<double> tilt :
+       {std::optional<double>(), std::optional(90.0)}) {
+    DesignArgs args;
+    args.starts = 2;
+    args.count = 12;
+    args.max_tilt_deg = tilt;
+    const Designed d = Design(args, dir);
+    const std::vector<PrintedPose> poses = PrintedPoses(d.text);
+    ASSERT_EQ(poses.size(), d.directions.size()) << d.text;
+    std::vector<bool> used(d.directions.size(), false);
+    for (const PrintedPose& p : poses) {
+      const Eigen::Vector3d from_angles = estimators::ReferenceDirectionOf(
+          {.roll_rad = DegToRad(p.roll_deg), .pitch_rad = DegToRad(p.pitch_deg)});
+      EXPECT_LT((from_angles - p.u).lpNorm<Eigen::Infinity>(), 3e-4) << p.u.transpose();
+      std::size_t match = 0;
+      while (match < d.directions.size() &&
+             (used[match] ||
+              (d.directions[match] - p.u).lpNorm<Eigen::Infinity>() > 5.1e-5)) {
+        ++match;
+      }
+      ASSERT_LT(match, d.directions.size())
+          << "no design position at " << p.u.transpose();
+      used[match] = true;
+    }
+    for (const Eigen::Vector3d& u : d.directions)
+      EXPECT_GE(poses[0].u.z(), u.z() - 5.1e-5);
+    const std::regex turns(
+        R"(: ([0-9.]+) deg of turns in all, ([0-9.]+) deg in the CSV's order)");
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(d.text, m, turns)) << d.text;
+    EXPECT_LT(std::stod(m[1]), std::stod(m[2]));
   }
 }
 
