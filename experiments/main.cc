@@ -15,6 +15,7 @@
 #include "experiments/commands/fit_table_command.h"
 #include "experiments/commands/merge_command.h"
 #include "experiments/commands/order_command.h"
+#include "experiments/commands/plan_command.h"
 #include "experiments/commands/run_command.h"
 #include "experiments/commands/shipped_files.h"
 #include "experiments/commands/simulate_log_command.h"
@@ -41,6 +42,8 @@ constexpr char kDescription[] =
     "  mpcal design --positions 14 --criterion A --method mpm --max-tilt-deg 90\n"
     "  mpcal order drift                   the order of the positions that\n"
     "      lowers the bound under drift\n"
+    "  mpcal plan table1 --target accelerometer.nonorthogonality<=0.01deg --out p\n"
+    "      the shortest procedure whose bound meets the target, checked by Monte Carlo\n"
     "  mpcal simulate-log study.yaml --out log.csv      a synthetic recorded log\n"
     "  mpcal calibrate log.csv --sensor accelerometer --units counts --nominal-scale "
     "300 --out cal\n"
@@ -71,12 +74,14 @@ int Main(int argc, char** argv) {
   SimulateLogArgs simulate_args;
   MergeArgs merge_args;
   OrderArgs order_args;
+  PlanArgs plan_args;
   CLI::App* run = AddRunCommand(app, run_args);
   CLI::App* crlb = AddCrlbCommand(app, crlb_args);
   CLI::App* fit = AddFitTableCommand(app, fit_args);
   CLI::App* allan = AddAllanCommand(app, allan_args);
   CLI::App* design = AddDesignCommand(app, design_args);
   CLI::App* order = AddOrderCommand(app, order_args);
+  CLI::App* plan = AddPlanCommand(app, plan_args);
   CLI::App* calibrate = AddCalibrateCommand(app, calibrate_args);
   CLI::App* apply = AddApplyCommand(app, apply_args);
   CLI::App* simulate = AddSimulateLogCommand(app, simulate_args);
@@ -96,7 +101,7 @@ int Main(int argc, char** argv) {
   for (std::string* line :
        {&run_args.command_line, &design_args.command_line, &calibrate_args.command_line,
         &apply_args.command_line, &simulate_args.command_line, &merge_args.command_line,
-        &order_args.command_line}) {
+        &order_args.command_line, &plan_args.command_line}) {
     *line = command_line;
   }
   try {
@@ -107,6 +112,7 @@ int Main(int argc, char** argv) {
     if (allan->parsed()) return AllanCommand(allan_args);
     if (design->parsed()) return DesignCommand(design_args);
     if (order->parsed()) return OrderCommand(order_args);
+    if (plan->parsed()) return PlanCommand(plan_args);
     if (calibrate->parsed()) return CalibrateCommand(calibrate_args);
     if (apply->parsed()) return ApplyCommand(apply_args);
     if (simulate->parsed()) return SimulateLogCommand(simulate_args);

@@ -15,6 +15,7 @@ add_library(mpcal_commands
   internal/noise_figures.cc
   merge_command.cc
   order_command.cc
+  plan_command.cc
   run_command.cc
   shipped_files.cc
   simulate_log_command.cc

@@ -5,6 +5,10 @@ add_library(mpcal_studies
   fit_table.cc
   monte_carlo_study.cc
   order_report.cc
+  plan_confirm.cc
+  plan_report.cc
+  plan_search.cc
+  plan_target.cc
   parameter_sweep.cc
   position_sets.cc
   sample_size_sweep.cc

@@ -73,6 +73,8 @@ mpcal_add_test(studies_tests
     studies/manifest_test.cc
     studies/monte_carlo_study_test.cc
     studies/parameter_sweep_test.cc
+    studies/plan_search_test.cc
+    studies/plan_target_test.cc
     studies/population_study_test.cc
     studies/position_sets_test.cc
     studies/previous_release_test.cc
@@ -143,6 +145,7 @@ mpcal_add_test(commands_tests
     commands/no_default_out_test.cc
     commands/out_of_memory_test.cc
     commands/output_safety_test.cc
+    commands/plan_command_test.cc
     commands/resume_test.cc
     commands/unknown_names_test.cc
     commands/shipped_files_test.cc

@@ -31,7 +31,7 @@ offers "$(complete_words --)" --help --version --list-studies
 offers "$(complete_words run --t)" --trials --threads
 offers "$(complete_words run --no)" --no-progress
 offers "$(complete_words crlb --out x --s)" --set
-for command in run crlb fit-table order simulate-log allan; do
+for command in run crlb fit-table order plan simulate-log allan; do
   offers "$(complete_words "$command" tab)" table1
 done
 if complete_words calibrate tab | grep -qx table1; then

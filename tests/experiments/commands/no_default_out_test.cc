@@ -32,6 +32,7 @@ TEST(NoDefaultOut, NoCommandWritesIntoTheCurrentFolderUnasked) {
        0},
       {{"order", kConfigs + "drift.yaml", "--random-orders", "2", "--passes", "1"}, 0},
       {{"design", "--positions", "9", "--starts", "1"}, 0},
+      {{"plan", table1, "--target", "accelerometer.bias<=0.5mg", "--trials", "20"}, 0},
       {{"run", table1, "--trials", "10"}, 2},
       {{"allan", table1, "--samples", "4096"}, 2},
   };

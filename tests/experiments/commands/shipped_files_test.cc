@@ -87,6 +87,7 @@ TEST(ShippedStudies, EveryCommandThatTakesAStudyFindsItByName) {
       {"crlb", "table1.yaml"},
       {"fit-table", "table1", "--table", "paper_table1"},
       {"order", "drift"},
+      {"plan", "table1", "--target", "accelerometer.bias<=1mg"},
       {"simulate-log", "log_imu", "--out", "log.csv"},
       {"allan", "drift", "--out", "o"},
   };

@@ -1,0 +1,97 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "experiments/commands/plan_command.h"
+
+#include <iostream>
+
+#include "estimators/base/activity.h"
+#include "estimators/base/atomic_files.h"
+#include "experiments/commands/internal/flag_choices.h"
+#include "experiments/config/study_yaml.h"
+#include "experiments/output/output_folder.h"
+#include "experiments/studies/plan_report.h"
+
+namespace mpcal::experiments {
+
+CLI::App* AddPlanCommand(CLI::App& app, PlanArgs& args) {
+  CLI::App* plan = app.add_subcommand(
+      "plan",
+      "find the shortest procedure on a rig whose Cramer-Rao bound meets every "
+      "--target: the method, the positions (named sets and the design search's best "
+      "N, in a nearest-neighbour visiting order) and the samples per position, for the "
+      "least total time n N/fs + (n-1) remount; checks it by Monte Carlo, prints the "
+      "next best plans and what halving each target costs; with --out writes plan.md "
+      "(the procedure: fixture roll/pitch or cube face/edge/corner of each position, "
+      "dwell, order, turntable rate and sense, total time), plan.yaml (its study, for "
+      "run and crlb) and positions.csv. Methods by --rig: turntable: accelerometer "
+      "SPM, MSPM or MPM, gyroscope MMPM; fixture: accelerometer SPM, MSPM or MPM; "
+      "handheld: accelerometer MPM (the gyroscope by integration is not searched). "
+      "Exit 1 when no plan within the limits meets the targets (the message names "
+      "each target and the closest any plan gets)");
+  AddStudyArgs(*plan, args.study);
+  plan->add_option("--target", args.targets,
+                   "KEY<=VALUE[UNIT], repeatable: the largest 1-sigma (RMS) error of "
+                   "SENSOR.PARAMETER[.AXIS] (every axis when none), e.g. "
+                   "accelerometer.nonorthogonality<=0.01deg, "
+                   "accelerometer.scale_factor.x<=50ppm, gyroscope.bias<=0.005dps; "
+                   "units: scale_factor ppm, % or none; bias mg, ug, g, mps2 or dps, "
+                   "dph, rps; nonorthogonality deg, arcsec, mrad, rad")
+      ->required();
+  WithChoices(plan->add_option("--rig", args.rig,
+                               "turntable (default), fixture or handheld: which methods "
+                               "are possible"),
+              NamedChoices({PlanRig::kTurntable, PlanRig::kFixture, PlanRig::kHandheld},
+                           PlanRigName));
+  plan->add_option("--max-tilt-deg", args.max_tilt_deg,
+                   "largest tilt of the reference from +z the rig reaches (90: never "
+                   "upside down); sets beyond it are not considered")
+      ->check(DecimalInRange(1.0, 180.0));
+  plan->add_option("--remount-s", args.remount_s,
+                   "time of one remount or transition between two positions (default 10)")
+      ->check(DecimalInRange(0.0, 1e6));
+  plan->add_option("--max-total-s", args.max_total_s,
+                   "longest total time on the rig (default 3600)")
+      ->check(DecimalInRange(1e-3, 1e9));
+  plan->add_option("--trials", args.trials,
+                   "trials of the Monte Carlo check (default 200: RMS/bound to ~5 %; 0: "
+                   "no check)")
+      ->transform(IntegerInRange(0, 1000000));
+  plan->add_option("--threads", args.threads, "threads of the check (default 1)")
+      ->transform(IntegerInRange(1, 1024));
+  return plan;
+}
+
+int PlanCommand(const PlanArgs& args) {
+  const StudyConfig config = LoadStudyConfig(args.study.config, args.study.overrides);
+  PlanOptions options;
+  options.rig = args.rig;
+  options.max_tilt_deg = args.max_tilt_deg;
+  options.remount_s = args.remount_s;
+  options.max_total_s = args.max_total_s;
+  for (const std::string& text : args.targets) {
+    options.targets.push_back(ParsePlanTarget(text));
+  }
+  const Activity activity("planning study '" + config.name + "'");
+  const Plan plan =
+      MakePlan(config, options, {.trials = args.trials, .threads = args.threads});
+  if (!plan.reached()) {
+    std::cerr << "mpcal: error: " << UnreachableText(plan) << "\n";
+    return kExitRuntime;
+  }
+  std::cout << PlanText(plan);
+  if (args.study.out.empty()) {
+    std::cout << "\nno --out: nothing written\n";
+    return kExitOk;
+  }
+  OutputFolder folder(args.study.out, StudyInputFiles(config, args.study.config));
+  folder.Claim(std::vector<std::string>{"plan.md", "plan.yaml", "positions.csv"});
+  WriteFileAtomically(folder.path() / "plan.md", PlanMarkdown(plan));
+  WriteFileAtomically(folder.path() / "plan.yaml",
+                      WriteStudyYaml(plan.study, "the plan of: " + args.command_line));
+  WriteFileAtomically(folder.path() / "positions.csv", PlanPositionsCsv(plan));
+  folder.Commit();
+  std::cout << "\nwrote plan.md, plan.yaml and positions.csv in " << args.study.out
+            << "\n";
+  return kExitOk;
+}
+
+}  // namespace mpcal::experiments

@@ -1,0 +1,242 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "experiments/studies/plan_report.h"
+
+#include <cmath>
+#include <numeric>
+#include <sstream>
+
+#include "estimators/base/number_format.h"
+#include "estimators/base/number_text.h"
+#include "estimators/base/units.h"
+#include "estimators/design/fixture_pose.h"
+#include "experiments/config/parameter_labels.h"
+#include "experiments/output/fixture_table.h"
+
+namespace mpcal::experiments {
+namespace {
+
+// How many alternatives beside the best are printed.
+constexpr std::size_t kAlternatives = 3;
+
+std::string InUnit(double si, const PlanTarget& target) {
+  if (!std::isfinite(si)) return "unobservable";
+  return ReadableNumber(si / target.si_per_unit) +
+         (target.unit.empty() ? "" : " " + target.unit);
+}
+
+// 0 .. n-1: the positions of a plan are stored in their visiting order.
+std::vector<int> ListedOrder(std::size_t n) {
+  std::vector<int> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  return order;
+}
+
+std::string Seconds(double s) { return ReadableNumber(s) + " s"; }
+
+std::string ChoiceLine(const Plan& plan, const PlanChoice& c) {
+  std::ostringstream line;
+  line << ChoiceMethods(plan.base, c) << " on " << c.candidate.set_label << ": "
+       << c.candidate.positions.directions.size() << " positions x "
+       << c.samples_per_position << " samples ("
+       << Seconds(c.samples_per_position / plan.base.sample_rate_hz) << "), total "
+       << Seconds(c.total_s);
+  return line.str();
+}
+
+std::string BoundsList(const Plan& plan, const PlanChoice& c) {
+  std::string list;
+  for (std::size_t t = 0; t < plan.options.targets.size(); ++t) {
+    list += (t == 0 ? "" : ", ") + plan.options.targets[t].key + " " +
+            InUnit(c.bound_si[t], plan.options.targets[t]);
+  }
+  return list;
+}
+
+std::string Header(const Plan& plan) {
+  std::ostringstream text;
+  text << "plan for study '" << plan.base.name << "' on a "
+       << PlanRigName(plan.options.rig) << " (remount " << Seconds(plan.options.remount_s)
+       << ", at most " << Seconds(plan.options.max_total_s);
+  if (plan.options.max_tilt_deg) {
+    text << ", tilt <= " << NumberText(*plan.options.max_tilt_deg) << " deg";
+  }
+  text << "): " << plan.result.candidates
+       << " methods x position sets searched; a target limits the 1-sigma (RMS) error, "
+          "against the Cramer-Rao bound of the study's whole noise model\n";
+  return text.str();
+}
+
+std::string CheckLines(const Plan& plan) {
+  std::ostringstream text;
+  text << "Monte Carlo check (" << plan.study.trials << " trials, seed "
+       << plan.study.seed
+       << "): the worst axis of each target, RMS / bound with its 95 % interval "
+          "(1.96/sqrt(2 n) relative)\n";
+  for (std::size_t t = 0; t < plan.checks.size(); ++t) {
+    const TargetCheck& c = plan.checks[t];
+    const PlanTarget& target = plan.options.targets[t];
+    text << "  " << target.text << ": RMS " << InUnit(c.rms_si, target) << ", bound "
+         << InUnit(c.bound_si, target) << ", RMS/bound " << ReadableNumber(c.ratio)
+         << " [" << ReadableNumber(c.ratio_low) << ", " << ReadableNumber(c.ratio_high)
+         << "]\n";
+  }
+  return text.str();
+}
+
+std::string TighteningLines(const Plan& plan) {
+  std::ostringstream text;
+  const double best_s = plan.result.choices.front().total_s;
+  text << "tightening one target by 2x:\n";
+  for (std::size_t t = 0; t < plan.tightened.size(); ++t) {
+    const PlanTarget halved = ScaledTarget(plan.options.targets[t], 0.5);
+    text << "  " << halved.text << ": ";
+    if (const auto& c = plan.tightened[t]) {
+      text << Seconds(c->total_s) << " (" << ReadableNumber(c->total_s / best_s) << "x), "
+           << ChoiceLine(plan, *c) << "\n";
+    } else {
+      text << "no plan within " << Seconds(plan.options.max_total_s) << "\n";
+    }
+  }
+  return text.str();
+}
+
+std::string TurntableLine(const Plan& plan) {
+  const SensorStudyConfig* gyro = FindSensor(plan.study, sim::SensorKind::kGyroscope);
+  if (gyro == nullptr) return "";
+  const double rate_dps = RadToDeg(gyro->reference);
+  return "Turntable: " + ReadableNumber(std::abs(rate_dps)) + " deg/s, " +
+         (rate_dps > 0 ? "counter-clockwise" : "clockwise") +
+         " seen from above (the sense of turntable_rate_dps: positive about the table's "
+         "up axis), the same at every position; record the samples while it turns at "
+         "that constant rate.\n";
+}
+
+}  // namespace
+
+std::string ChoiceMethods(const StudyConfig& base, const PlanChoice& choice) {
+  std::string text;
+  for (std::size_t i = 0; i < base.sensors.size(); ++i) {
+    const sim::SensorKind kind = base.sensors[i].kind;
+    text += (i == 0 ? "" : ", ") + std::string(SensorName(kind)) + " " +
+            std::string(MethodLabel(kind, choice.candidate.methods[i]));
+  }
+  return text;
+}
+
+Plan MakePlan(const StudyConfig& study, const PlanOptions& options,
+              const PlanRunOptions& run) {
+  Plan plan;
+  plan.options = options;
+  plan.base = PlanBaseStudy(study, options);
+  if (run.trials > 0) plan.base.trials = run.trials;
+  const std::vector<PlanCandidate> candidates = PlanCandidates(plan.base, options);
+  plan.result = SearchPlan(plan.base, candidates, options.targets, options);
+  plan.result.candidates = static_cast<int>(candidates.size());
+  plan.study = plan.base;
+  if (!plan.reached()) return plan;
+  plan.study = PlanStudy(plan.base, plan.result.choices.front());
+  plan.study.name = plan.base.name + "_plan";
+  if (run.trials > 0) plan.checks = ConfirmPlan(plan.study, options.targets, run.threads);
+  for (std::size_t t = 0; t < options.targets.size(); ++t) {
+    std::vector<PlanTarget> tighter = options.targets;
+    tighter[t] = ScaledTarget(tighter[t], 0.5);
+    PlanResult r = SearchPlan(plan.base, candidates, tighter, options);
+    plan.tightened.push_back(r.choices.empty() ? std::nullopt
+                                               : std::optional(r.choices.front()));
+  }
+  return plan;
+}
+
+std::string UnreachableText(const Plan& plan) {
+  std::ostringstream text;
+  text << "no plan meets the targets on --rig " << PlanRigName(plan.options.rig)
+       << " within --max-total-s " << NumberText(plan.options.max_total_s);
+  if (plan.options.max_tilt_deg) {
+    text << " and --max-tilt-deg " << NumberText(*plan.options.max_tilt_deg);
+  }
+  text << " (" << plan.result.candidates << " methods x position sets searched)";
+  const std::string reason = NoMethodReason(plan.base, plan.options);
+  if (!reason.empty()) return text.str() + ": " + reason;
+  for (std::size_t t = 0; t < plan.options.targets.size(); ++t) {
+    const PlanTarget& target = plan.options.targets[t];
+    const double closest = plan.result.closest_si[t];
+    text << "\n  " << target.text << ": "
+         << (closest <= target.limit_si ? "met alone, at best "
+                                        : "not met; alone, the closest any plan gets is ")
+         << InUnit(closest, target);
+  }
+  return text.str();
+}
+
+std::string PlanText(const Plan& plan) {
+  if (!plan.reached()) return Header(plan) + UnreachableText(plan) + "\n";
+  const PlanChoice& best = plan.result.choices.front();
+  std::ostringstream text;
+  text << Header(plan) << "\nbest: " << ChoiceLine(plan, best) << "\n";
+  for (std::size_t t = 0; t < plan.options.targets.size(); ++t) {
+    text << "  " << plan.options.targets[t].text << ": bound "
+         << InUnit(best.bound_si[t], plan.options.targets[t]) << "\n";
+  }
+  if (!plan.checks.empty()) text << "\n" << CheckLines(plan);
+  text << "\nnext best:\n";
+  for (std::size_t k = 1; k < plan.result.choices.size() && k <= kAlternatives; ++k) {
+    const PlanChoice& c = plan.result.choices[k];
+    text << "  " << ChoiceLine(plan, c) << "; " << BoundsList(plan, c) << "\n";
+  }
+  text << "\n" << TighteningLines(plan);
+  return text.str();
+}
+
+std::string PlanMarkdown(const Plan& plan) {
+  const PlanChoice& best = plan.result.choices.front();
+  const auto& u = best.candidate.positions.directions;
+  const double dwell_s = best.samples_per_position / plan.base.sample_rate_hz;
+  std::ostringstream md;
+  md << "# Calibration procedure: " << plan.base.name << "\n\n"
+     << "Rig: " << PlanRigName(plan.options.rig)
+     << ". Methods: " << ChoiceMethods(plan.base, best)
+     << ". Positions: " << best.candidate.set_label << ", " << u.size()
+     << " of them, in nearest-neighbour order (from the position nearest level, each "
+        "next the nearest one not yet visited; "
+     << ReadableNumber(RadToDeg(estimators::TotalTurnRad(u, ListedOrder(u.size()))))
+     << " deg of turns in all).\n\n"
+     << "At each position: " << best.samples_per_position << " samples at "
+     << NumberText(plan.base.sample_rate_hz) << " Hz (" << Seconds(dwell_s)
+     << "); between two positions a remount of " << Seconds(plan.options.remount_s)
+     << ". Total time on the rig: " << Seconds(best.total_s) << " ("
+     << Seconds(dwell_s * static_cast<double>(u.size())) << " recording, "
+     << Seconds(plan.options.remount_s * static_cast<double>(u.size() - 1))
+     << " remounting).\n\n"
+     << TurntableLine(plan) << (TurntableLine(plan).empty() ? "" : "\n")
+     << FixtureConvention() << "\n\n"
+     << FixtureTable(u, {.samples_per_position = best.samples_per_position,
+                         .sample_rate_hz = plan.base.sample_rate_hz,
+                         .remount_s = plan.options.remount_s})
+     << "\n## Expected accuracy (1-sigma)\n\n"
+     << "| target | Cramer-Rao bound | Monte Carlo RMS | RMS/bound [95 %] |\n"
+     << "|---|---|---|---|\n";
+  for (std::size_t t = 0; t < plan.options.targets.size(); ++t) {
+    const PlanTarget& target = plan.options.targets[t];
+    md << "| " << target.text << " | " << InUnit(best.bound_si[t], target) << " | ";
+    if (t < plan.checks.size()) {
+      const TargetCheck& c = plan.checks[t];
+      md << InUnit(c.rms_si, target) << " | " << ReadableNumber(c.ratio) << " ["
+         << ReadableNumber(c.ratio_low) << ", " << ReadableNumber(c.ratio_high)
+         << "] |\n";
+    } else {
+      md << "- | - |\n";
+    }
+  }
+  md << "\nThe study of this plan is plan.yaml (`mpcal run plan.yaml --out DIR`, `mpcal "
+        "crlb plan.yaml`); positions.csv lists the positions in this order.\n";
+  return md.str();
+}
+
+std::string PlanPositionsCsv(const Plan& plan) {
+  return sim::PositionSetCsv(plan.study.positions.directions,
+                             "positions of the plan of study " + plan.base.name + " (" +
+                                 plan.result.choices.front().candidate.set_label +
+                                 "), in the order visited");
+}
+
+}  // namespace mpcal::experiments

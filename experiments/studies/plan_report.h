@@ -1,0 +1,56 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+// `mpcal plan` end to end: the search (plan_search.h), the chosen plan's study, its
+// Monte Carlo check (plan_confirm.h), what tightening each target by 2x costs, and
+// the texts: what the command prints and plan.md, the procedure a technician
+// follows.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "experiments/config/study_config.h"
+#include "experiments/studies/plan_confirm.h"
+#include "experiments/studies/plan_search.h"
+
+namespace mpcal::experiments {
+
+struct PlanRunOptions {
+  std::int64_t trials = 200;  // of the Monte Carlo check; 0: none
+  int threads = 1;
+};
+
+struct Plan {
+  PlanOptions options;
+  StudyConfig base;                 // PlanBaseStudy
+  PlanResult result;                // the choices, best first; none: unreachable
+  StudyConfig study;                // the best choice's (plan.yaml); the base when none
+  std::vector<TargetCheck> checks;  // per target; empty without a check
+  // Per target: the best choice with that target's limit halved (none: unreachable).
+  std::vector<std::optional<PlanChoice>> tightened;
+
+  bool reached() const { return !result.choices.empty(); }
+};
+
+// Searches, and when a choice meets every target, checks it and prices the
+// tightenings. The study's trials become run.trials (its seed stays). Throws
+// ConfigError for bad options or a study the plan cannot take.
+Plan MakePlan(const StudyConfig& study, const PlanOptions& options,
+              const PlanRunOptions& run);
+
+// What `mpcal plan` prints: the best choice with each target's bound, the Monte
+// Carlo check, the alternatives, the tightenings; or, unreachable, which targets
+// are and the closest each gets within the limits.
+std::string PlanText(const Plan& plan);
+// The message of an unreachable plan (one line per target missed).
+std::string UnreachableText(const Plan& plan);
+// plan.md: the procedure.
+std::string PlanMarkdown(const Plan& plan);
+// positions.csv: the positions in the order visited (the format `positions:` reads).
+std::string PlanPositionsCsv(const Plan& plan);
+
+// "mpm", "mmpm", ... of each sensor of the choice: "accelerometer mpm, gyroscope mmpm".
+std::string ChoiceMethods(const StudyConfig& base, const PlanChoice& choice);
+
+}  // namespace mpcal::experiments

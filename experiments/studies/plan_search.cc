@@ -1,0 +1,351 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "experiments/studies/plan_search.h"
+
+#include <algorithm>
+#include <climits>
+#include <cmath>
+#include <limits>
+#include <utility>
+
+#include "estimators/base/config_error.h"
+#include "estimators/base/number_text.h"
+#include "estimators/base/units.h"
+#include "estimators/design/design_search.h"
+#include "estimators/design/fixture_pose.h"
+#include "experiments/config/parameter_labels.h"
+#include "experiments/studies/sensor_setup.h"
+#include "experiments/studies/study_bound.h"
+#include "sim/mean_covariance.h"
+
+namespace mpcal::experiments {
+namespace {
+
+using estimators::Method;
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+void CheckOptions(const PlanOptions& options) {
+  if (options.targets.empty()) throw ConfigError("plan: give at least one --target");
+  if (options.max_tilt_deg &&
+      !(*options.max_tilt_deg > 0.0 && *options.max_tilt_deg <= 180.0)) {
+    throw ConfigError("plan: --max-tilt-deg " + NumberText(*options.max_tilt_deg) +
+                      " must be in (0, 180]");
+  }
+  if (!(options.remount_s >= 0.0) || !std::isfinite(options.remount_s)) {
+    throw ConfigError("plan: --remount-s " + NumberText(options.remount_s) +
+                      " must be >= 0");
+  }
+  if (!(options.max_total_s > 0.0) || !std::isfinite(options.max_total_s)) {
+    throw ConfigError("plan: --max-total-s " + NumberText(options.max_total_s) +
+                      " must be > 0");
+  }
+  if (options.design_starts < 1) throw ConfigError("plan: design starts must be >= 1");
+}
+
+bool Targets(std::span<const PlanTarget> targets, sim::SensorKind kind) {
+  return std::any_of(targets.begin(), targets.end(),
+                     [kind](const PlanTarget& t) { return t.sensor == kind; });
+}
+
+// The methods the rig allows for one sensor.
+std::vector<Method> RigMethods(PlanRig rig, sim::SensorKind kind) {
+  if (kind == sim::SensorKind::kAccelerometer) {
+    if (rig == PlanRig::kHandheld) return {Method::kNorm};
+    return {Method::kSixPosition, Method::kKnownOrientationLsq, Method::kNorm};
+  }
+  if (rig == PlanRig::kTurntable) return {Method::kNorm};
+  return {};
+}
+
+bool WithinTilt(const sim::PositionSet& set, std::optional<double> max_tilt_deg) {
+  if (!max_tilt_deg) return true;
+  return std::all_of(set.directions.begin(), set.directions.end(), [&](const auto& u) {
+    const double tilt_deg =
+        RadToDeg(std::acos(std::clamp(u.normalized().z(), -1.0, 1.0)));
+    return tilt_deg <= *max_tilt_deg + 1e-9;  // 1e-9 deg: acos's rounding
+  });
+}
+
+// A candidate without methods: its positions as a list in the nearest-neighbour
+// order (a list, not the set's name, which stands for the listed order: plan.yaml
+// and every bound see the order visited), `label` naming the set in reports.
+PlanCandidate InVisitingOrder(const std::string& label,
+                              const std::vector<Eigen::Vector3d>& directions) {
+  std::vector<Eigen::Vector3d> ordered;
+  for (const int k : estimators::NearestNeighbourOrder(directions)) {
+    ordered.push_back(directions[k]);
+  }
+  return {.set_label = label, .methods = {}, .positions = sim::MakePositionSet(ordered)};
+}
+
+// The named sets within the tilt limit, and the designs of kPlanDesignCounts for
+// the method `design_method` (the norm method or MSPM).
+std::vector<PlanCandidate> CandidateSets(const StudyConfig& base, Method design_method,
+                                         const PlanOptions& options) {
+  std::vector<std::string> names = {"six", "cube14", "cube18", "cube26"};
+  for (const int n : kPlanDesignCounts) {
+    names.push_back("fibonacci:" + std::to_string(n));
+    if (options.max_tilt_deg && *options.max_tilt_deg >= 1.0 &&
+        *options.max_tilt_deg < 180.0) {
+      names.push_back("cap:" + std::to_string(n) + ":" +
+                      std::to_string(static_cast<int>(*options.max_tilt_deg)));
+    }
+  }
+  std::vector<PlanCandidate> sets;
+  for (const std::string& name : names) {
+    const sim::PositionSet set = sim::MakePositionSet(name);
+    if (WithinTilt(set, options.max_tilt_deg)) {
+      sets.push_back(InVisitingOrder(name, set.directions));
+    }
+  }
+  const double k = std::abs(base.sensors.front().reference);
+  for (const int n : kPlanDesignCounts) {
+    // The scale of K and sigma sets the bound, not the ranking (design_scores.h).
+    const estimators::DesignProblem problem{.method = design_method,
+                                            .criterion = estimators::DesignCriterion::kA,
+                                            .count = n,
+                                            .K = k,
+                                            .sigma = 1e-3 * k,
+                                            .samples_per_position = 1,
+                                            .truth = {},
+                                            .scoring = {},
+                                            .max_tilt_deg = options.max_tilt_deg};
+    estimators::DesignSearchOptions search;
+    search.starts = options.design_starts;
+    search.seed = options.design_seed;
+    const estimators::DesignSearchResult best =
+        estimators::OptimizeDesign(problem, search);
+    if (best.scores.criteria) {
+      sets.push_back(InVisitingOrder("design:" + std::to_string(n), best.directions));
+    }
+  }
+  return sets;
+}
+
+bool Meets(std::span<const double> bounds, std::span<const PlanTarget> targets) {
+  for (std::size_t t = 0; t < targets.size(); ++t) {
+    if (!(bounds[t] <= targets[t].limit_si)) return false;
+  }
+  return true;
+}
+
+// The norm method's fit needs more positions than parameters (the Gauss-Helmert
+// solve's redundancy, estimators/solvers/gauss_helmert.cc: min_positions
+// kNumParams + 1); its bound does not see that.
+bool Fits(const PlanCandidate& c) {
+  const bool norm =
+      std::find(c.methods.begin(), c.methods.end(), Method::kNorm) != c.methods.end();
+  return !norm || c.positions.directions.size() > estimators::kNumParams;
+}
+
+// Every parameter each sensor's method estimates is observable (what a run checks
+// before its first trial, point_runner.h), also those no target names.
+bool Identifiable(const StudyConfig& study) {
+  return std::all_of(study.sensors.begin(), study.sensors.end(), [&](const auto& s) {
+    return UnobservableNames(SensorCrlb(study, s)).empty();
+  });
+}
+
+// The most samples per position within max_total_s (0: not one).
+int MostSamples(std::size_t positions, double sample_rate_hz,
+                const PlanOptions& options) {
+  const double n = static_cast<double>(positions);
+  const double dwell_s = (options.max_total_s - (n - 1.0) * options.remount_s) / n;
+  return static_cast<int>(std::clamp(std::floor(dwell_s * sample_rate_hz), 0.0,
+                                     static_cast<double>(INT_MAX)));
+}
+
+// The candidate at its least dwell meeting every target, or nothing; `closest` takes
+// the bounds at the longest dwell within the time limit.
+std::optional<PlanChoice> LeastDwell(const StudyConfig& base,
+                                     const PlanCandidate& candidate,
+                                     std::span<const PlanTarget> targets,
+                                     const PlanOptions& options,
+                                     std::vector<double>& closest) {
+  const int most =
+      MostSamples(candidate.positions.directions.size(), base.sample_rate_hz, options);
+  if (most < 1) return std::nullopt;
+  const auto bounds_at = [&](int samples) {
+    PlanChoice choice{.candidate = candidate,
+                      .samples_per_position = samples,
+                      .total_s = 0.0,
+                      .bound_si = {}};
+    choice.bound_si = TargetBounds(PlanStudy(base, choice), targets);
+    return choice;
+  };
+  PlanChoice high = bounds_at(most);
+  if (!Identifiable(PlanStudy(base, high))) return std::nullopt;
+  for (std::size_t t = 0; t < targets.size(); ++t) {
+    closest[t] = std::min(closest[t], high.bound_si[t]);
+  }
+  if (!Meets(high.bound_si, targets)) return std::nullopt;
+  // The white-noise guess: sigma_t(N) = sigma_t(most) sqrt(most / N).
+  double ratio = 0.0;
+  for (std::size_t t = 0; t < targets.size(); ++t) {
+    ratio = std::max(ratio, high.bound_si[t] / targets[t].limit_si);
+  }
+  int low = 0;  // fails (or is no dwell)
+  const int guess = std::clamp(
+      static_cast<int>(std::ceil(static_cast<double>(most) * ratio * ratio)), 1, most);
+  for (const int trial : {guess, guess - 1}) {
+    if (trial <= low || trial >= high.samples_per_position) continue;
+    PlanChoice at = bounds_at(trial);
+    if (Meets(at.bound_si, targets)) {
+      high = std::move(at);
+    } else {
+      low = trial;
+    }
+  }
+  while (high.samples_per_position - low > 1) {
+    const int mid = low + (high.samples_per_position - low) / 2;
+    PlanChoice at = bounds_at(mid);
+    if (Meets(at.bound_si, targets)) {
+      high = std::move(at);
+    } else {
+      low = mid;
+    }
+  }
+  high.total_s =
+      PlanTotalSeconds(candidate.positions.directions.size(), high.samples_per_position,
+                       base.sample_rate_hz, options.remount_s);
+  return high;
+}
+
+}  // namespace
+
+std::string_view PlanRigName(PlanRig rig) {
+  switch (rig) {
+    case PlanRig::kFixture:
+      return "fixture";
+    case PlanRig::kHandheld:
+      return "handheld";
+    case PlanRig::kTurntable:
+      break;
+  }
+  return "turntable";
+}
+
+double PlanTotalSeconds(std::size_t positions, int samples_per_position,
+                        double sample_rate_hz, double remount_s) {
+  const double n = static_cast<double>(positions);
+  return n * samples_per_position / sample_rate_hz + (n - 1.0) * remount_s;
+}
+
+StudyConfig PlanBaseStudy(const StudyConfig& study, const PlanOptions& options) {
+  CheckOptions(options);
+  StudyConfig base = study;
+  base.variant = MonteCarloStudy{};
+  base.transition_s = options.remount_s;
+  base.navigation.reset();
+  base.sensors.clear();
+  for (const auto kind : {sim::SensorKind::kAccelerometer, sim::SensorKind::kGyroscope}) {
+    if (!Targets(options.targets, kind)) continue;
+    const SensorStudyConfig* sensor = FindSensor(study, kind);
+    if (sensor == nullptr) {
+      throw ConfigError("plan: a target names the " + std::string(SensorName(kind)) +
+                        " and study '" + study.name + "' has no " +
+                        std::string(SensorName(kind)) + " section");
+    }
+    base.sensors.push_back(*sensor);
+    base.sensors.back().spec = {};
+  }
+  return base;
+}
+
+std::string NoMethodReason(const StudyConfig& base, const PlanOptions& options) {
+  for (const SensorStudyConfig& s : base.sensors) {
+    if (!RigMethods(options.rig, s.kind).empty()) continue;
+    if (options.rig == PlanRig::kHandheld) {
+      return "plan does not search the gyroscope by integration (a handheld log) yet: "
+             "give --rig turntable for MMPM, or run a study with gyroscope.method: "
+             "integration";
+    }
+    return "no method of --rig " + std::string(PlanRigName(options.rig)) +
+           " calibrates the " + std::string(SensorName(s.kind)) +
+           " (MMPM needs --rig turntable)";
+  }
+  if (base.sensors.back().kind == sim::SensorKind::kGyroscope &&
+      base.sensors.back().reference == 0.0) {
+    return "the study's gyroscope has no turntable_rate_dps for MMPM";
+  }
+  return "";
+}
+
+std::vector<PlanCandidate> PlanCandidates(const StudyConfig& base,
+                                          const PlanOptions& options) {
+  CheckOptions(options);
+  std::vector<PlanCandidate> candidates;
+  if (!NoMethodReason(base, options).empty()) return candidates;
+  // The accelerometer's methods (or the gyroscope's alone) vary; a gyroscope beside
+  // an accelerometer has one method on every rig that has one. SPM takes the norm
+  // method's sets (its bound sees only their faces).
+  std::vector<PlanCandidate> norm_sets, mspm_sets;
+  for (const Method method : RigMethods(options.rig, base.sensors.front().kind)) {
+    const bool mspm = method == Method::kKnownOrientationLsq;
+    std::vector<PlanCandidate>& sets = mspm ? mspm_sets : norm_sets;
+    if (sets.empty()) sets = CandidateSets(base, mspm ? method : Method::kNorm, options);
+    for (PlanCandidate c : sets) {
+      c.methods = {method};
+      if (base.sensors.size() == 2) c.methods.push_back(Method::kNorm);
+      if (Fits(c)) candidates.push_back(std::move(c));
+    }
+  }
+  return candidates;
+}
+
+PlanResult SearchPlan(const StudyConfig& base, std::span<const PlanCandidate> candidates,
+                      std::span<const PlanTarget> targets, const PlanOptions& options) {
+  PlanResult result;
+  result.closest_si.assign(targets.size(), kInfinity);
+  result.candidates = static_cast<int>(candidates.size());
+  for (const PlanCandidate& candidate : candidates) {
+    if (auto choice = LeastDwell(base, candidate, targets, options, result.closest_si)) {
+      result.choices.push_back(std::move(*choice));
+    }
+  }
+  std::stable_sort(
+      result.choices.begin(), result.choices.end(),
+      [](const PlanChoice& a, const PlanChoice& b) { return a.total_s < b.total_s; });
+  return result;
+}
+
+StudyConfig PlanStudy(const StudyConfig& base, const PlanChoice& choice) {
+  StudyConfig study = base;
+  study.positions = choice.candidate.positions;
+  study.samples_per_position = choice.samples_per_position;
+  for (std::size_t i = 0; i < study.sensors.size(); ++i) {
+    SensorStudyConfig& s = study.sensors[i];
+    s.method = choice.candidate.methods[i];
+    s.integration = false;
+    // Under drift the full-noise bound is the full-weight fit's (README, "Drift").
+    const bool drift = sim::CorrelatesPositions(PerSampleNoise(s, study.sample_rate_hz));
+    s.weighting =
+        s.method == Method::kNorm && drift ? Weighting::kFull : Weighting::kDiagonal;
+  }
+  Validate(study);
+  return study;
+}
+
+std::vector<double> TargetBounds(const StudyConfig& study,
+                                 std::span<const PlanTarget> targets) {
+  const std::vector<CrlbRow> rows = StudyCrlbRows(study);
+  std::vector<double> bounds;
+  for (const PlanTarget& target : targets) {
+    double worst = 0.0;
+    for (const int index : target.indices) {
+      const ParameterLabel label = LabelOf(target.sensor, index);
+      double bound = kInfinity;
+      for (const CrlbRow& row : rows) {
+        if (row.sensor == SensorName(target.sensor) &&
+            row.label.parameter == label.parameter && row.label.axis == label.axis &&
+            row.crlb_full_noise_std) {
+          bound = *row.crlb_full_noise_std / label.si_to_display;
+        }
+      }
+      worst = std::max(worst, bound);
+    }
+    bounds.push_back(worst);
+  }
+  return bounds;
+}
+
+}  // namespace mpcal::experiments

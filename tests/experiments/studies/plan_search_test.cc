@@ -1,0 +1,182 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// `mpcal plan`'s search and check on [Paper, Table 1]'s sensors: the chosen plan's
+// study read back from its YAML has the bound printed, its dwell is the least that
+// meets the targets, its Monte Carlo RMS sits on the bound, no named set is faster,
+// and a target out of reach is reported as such.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <regex>
+#include <string>
+#include <vector>
+
+#include "estimators/base/config_error.h"
+#include "estimators/base/number_format.h"
+#include "estimators/base/units.h"
+#include "experiments/config/study_yaml.h"
+#include "experiments/studies/plan_report.h"
+#include "tests/experiments/test_files.h"
+
+namespace mpcal::experiments::testing {
+namespace {
+
+StudyConfig Table1(int trials) {
+  return ParseStudyConfig(
+      Concat({Table1Header("plan", trials, 1), kAccelerometerYaml, kGyroscopeYaml}),
+      "plan test study");
+}
+
+PlanOptions Options(std::vector<std::string> targets, PlanRig rig = PlanRig::kTurntable) {
+  PlanOptions options;
+  options.rig = rig;
+  options.remount_s = 10.0;
+  options.max_total_s = 3600.0;
+  for (const std::string& t : targets) options.targets.push_back(ParsePlanTarget(t));
+  return options;
+}
+
+const std::vector<std::string> kTargets = {"accelerometer.nonorthogonality<=0.01deg",
+                                           "accelerometer.bias.x<=0.5mg",
+                                           "gyroscope.bias<=0.02dps"};
+
+// One plan for the tests that read it (the design searches take most of its time).
+const Plan& TurntablePlan() {
+  static const Plan plan =
+      MakePlan(Table1(1), Options(kTargets), {.trials = 300, .threads = 2});
+  return plan;
+}
+
+TEST(MakePlan, ItsStudyReadBackFromYamlHasTheBoundItPrints) {
+  const Plan& plan = TurntablePlan();
+  ASSERT_TRUE(plan.reached());
+  const StudyConfig read_back = ParseStudyConfig(WriteStudyYaml(plan.study), "plan.yaml");
+  const std::vector<double> bounds = TargetBounds(read_back, plan.options.targets);
+  const std::string text = PlanText(plan);
+  for (std::size_t t = 0; t < kTargets.size(); ++t) {
+    const PlanTarget& target = plan.options.targets[t];
+    EXPECT_LE(bounds[t], target.limit_si) << target.text;
+    const std::regex line(
+        "  " +
+        std::regex_replace(target.text, std::regex(R"([.^$|()\[\]*+?{}\\])"), R"(\$&)") +
+        ": bound ([0-9.e+-]+) " + target.unit + "\n");
+    std::smatch printed;
+    ASSERT_TRUE(std::regex_search(text, printed, line)) << text;
+    EXPECT_EQ(printed[1].str(), ReadableNumber(bounds[t] / target.si_per_unit))
+        << target.text;
+  }
+}
+
+TEST(MakePlan, ChoosesTheLeastDwellThatMeetsEveryTarget) {
+  const Plan& plan = TurntablePlan();
+  ASSERT_TRUE(plan.reached());
+  PlanChoice shorter = plan.result.choices.front();
+  ASSERT_GT(shorter.samples_per_position, 1);
+  shorter.samples_per_position -= 1;
+  const std::vector<double> bounds =
+      TargetBounds(PlanStudy(plan.base, shorter), plan.options.targets);
+  bool misses = false;
+  for (std::size_t t = 0; t < bounds.size(); ++t) {
+    misses = misses || bounds[t] > plan.options.targets[t].limit_si;
+  }
+  EXPECT_TRUE(misses);
+  for (std::size_t k = 1; k < plan.result.choices.size(); ++k) {
+    EXPECT_LE(plan.result.choices[k - 1].total_s, plan.result.choices[k].total_s);
+  }
+  const PlanChoice& best = plan.result.choices.front();
+  EXPECT_DOUBLE_EQ(best.total_s,
+                   PlanTotalSeconds(best.candidate.positions.directions.size(),
+                                    best.samples_per_position, 819.2, 10.0));
+}
+
+// RMS / bound of n = 300 fits has the relative standard error 1/sqrt(2n) = 4.1 %;
+// k = 5 of it for any seed. The bound itself meets the target.
+TEST(MakePlan, ItsMonteCarloRmsIsWithinSamplingOfTheBoundThatMeetsTheTarget) {
+  const Plan& plan = TurntablePlan();
+  ASSERT_EQ(plan.checks.size(), kTargets.size());
+  for (std::size_t t = 0; t < kTargets.size(); ++t) {
+    const TargetCheck& c = plan.checks[t];
+    EXPECT_EQ(c.fits, 300);
+    EXPECT_NEAR(c.ratio, 1.0, 5.0 / std::sqrt(2.0 * 300)) << kTargets[t];
+    EXPECT_LE(c.bound_si, plan.options.targets[t].limit_si) << kTargets[t];
+    EXPECT_LT(c.ratio_low, c.ratio);
+    EXPECT_GT(c.ratio_high, c.ratio);
+  }
+}
+
+TEST(MakePlan, IsNeverSlowerThanTheBestNamedSetAtTheSameDwellSearch) {
+  const Plan& plan = TurntablePlan();
+  ASSERT_TRUE(plan.reached());
+  const std::vector<PlanCandidate> all = PlanCandidates(plan.base, plan.options);
+  for (const std::string named : {"cube26", "cube14", "fibonacci:14", "fibonacci:26"}) {
+    std::vector<PlanCandidate> only;
+    for (const PlanCandidate& c : all) {
+      if (c.set_label == named) only.push_back(c);
+    }
+    ASSERT_FALSE(only.empty()) << named;
+    const PlanResult r = SearchPlan(plan.base, only, plan.options.targets, plan.options);
+    ASSERT_FALSE(r.choices.empty()) << named;
+    EXPECT_LE(plan.result.choices.front().total_s, r.choices.front().total_s) << named;
+  }
+}
+
+TEST(MakePlan, HalvingATargetCostsTimeAndIsPriced) {
+  const Plan& plan = TurntablePlan();
+  ASSERT_EQ(plan.tightened.size(), kTargets.size());
+  for (std::size_t t = 0; t < kTargets.size(); ++t) {
+    ASSERT_TRUE(plan.tightened[t].has_value()) << kTargets[t];
+    EXPECT_GE(plan.tightened[t]->total_s, plan.result.choices.front().total_s);
+    EXPECT_LE(plan.tightened[t]->bound_si[t], 0.5 * plan.options.targets[t].limit_si);
+  }
+}
+
+TEST(MakePlan, ReportsATargetOutOfReachWithTheClosestItGets) {
+  PlanOptions options = Options({"accelerometer.bias<=0.001mg", "gyroscope.bias<=1dps"});
+  options.max_total_s = 600.0;
+  const Plan plan = MakePlan(Table1(1), options, {.trials = 0, .threads = 1});
+  EXPECT_FALSE(plan.reached());
+  EXPECT_GT(plan.result.closest_si[0], options.targets[0].limit_si);
+  EXPECT_LE(plan.result.closest_si[1], options.targets[1].limit_si);
+  const std::string text = UnreachableText(plan);
+  EXPECT_NE(text.find("no plan meets the targets"), std::string::npos) << text;
+  EXPECT_NE(
+      text.find(
+          "accelerometer.bias<=0.001mg: not met; alone, the closest any plan gets is"),
+      std::string::npos)
+      << text;
+  EXPECT_NE(text.find("gyroscope.bias<=1dps: met alone"), std::string::npos) << text;
+}
+
+TEST(MakePlan, FindsNoGyroscopeMethodOnAFixtureOrByHand) {
+  for (const PlanRig rig : {PlanRig::kFixture, PlanRig::kHandheld}) {
+    const Plan plan = MakePlan(Table1(1), Options({"gyroscope.bias<=0.02dps"}, rig),
+                               {.trials = 0, .threads = 1});
+    EXPECT_FALSE(plan.reached());
+    EXPECT_EQ(plan.result.candidates, 0);
+    EXPECT_NE(UnreachableText(plan).find("gyroscope"), std::string::npos);
+  }
+}
+
+TEST(MakePlan, KeepsEveryPositionWithinTheTiltLimitOnAFixture) {
+  PlanOptions options =
+      Options({"accelerometer.scale_factor<=100ppm"}, PlanRig::kFixture);
+  options.max_tilt_deg = 90.0;
+  const Plan plan = MakePlan(Table1(1), options, {.trials = 0, .threads = 1});
+  ASSERT_TRUE(plan.reached());
+  EXPECT_EQ(plan.study.sensors.size(), 1u);  // the gyroscope has no target
+  for (const PlanChoice& c : plan.result.choices) {
+    for (const Eigen::Vector3d& u : c.candidate.positions.directions) {
+      EXPECT_GE(u.z(), -1e-12) << c.candidate.set_label;
+    }
+  }
+}
+
+TEST(PlanBaseStudy, RefusesATargetOfASensorTheStudyLacks) {
+  const StudyConfig accelerometer_only = ParseStudyConfig(
+      Concat({Table1Header("plan", 1, 1), kAccelerometerYaml}), "plan test study");
+  EXPECT_THROW(PlanBaseStudy(accelerometer_only, Options({"gyroscope.bias<=0.02dps"})),
+               ConfigError);
+}
+
+}  // namespace
+}  // namespace mpcal::experiments::testing
