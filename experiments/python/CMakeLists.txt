@@ -11,6 +11,7 @@ pybind11_add_module(mpcal_python MODULE NO_EXTRAS
   py_calibration.cc
   py_common.cc
   py_design.cc
+  py_plan.cc
   py_run.cc
   py_study.cc
 )

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // `import mpcal`: the Python module's entry (mpcal/_mpcal), the bindings of
-// py_study.cc, py_calibration.cc and py_design.cc.
+// py_study.cc, py_calibration.cc, py_design.cc and py_plan.cc.
 
 #include "experiments/python/py_common.h"
 
@@ -14,4 +14,5 @@ PYBIND11_MODULE(_mpcal, m) {
   mpcal::python::BindRunResult(m);
   mpcal::python::BindCalibration(m);
   mpcal::python::BindDesign(m);
+  mpcal::python::BindPlan(m);
 }

@@ -53,5 +53,6 @@ void BindStudy(py::module_& m);
 void BindRunResult(py::module_& m);
 void BindCalibration(py::module_& m);
 void BindDesign(py::module_& m);
+void BindPlan(py::module_& m);
 
 }  // namespace mpcal::python

@@ -10,6 +10,7 @@ study files and keys, the same numbers, the same messages.
     bound = study.crlb()                 # crlb.csv as a DataFrame
     result = study.run(threads=2)        # summary.csv as result.summary
     cal = mpcal.calibrate(t, acc, units="counts")
+    p = mpcal.plan(study, targets=["gyroscope.bias<=0.02dps"])   # mpcal plan
 
 Tables are pandas DataFrames (a dict of numpy arrays when pandas is absent), with
 the columns and values of the CSV files the CLI writes. Errors a user can cause
@@ -21,11 +22,13 @@ from mpcal._mpcal import (
     Calibration,
     ConfigError,
     Design,
+    Plan,
     RunResult,
     SimulatedLog,
     Study,
     calibrate,
     design,
+    plan,
     simulate_log,
 )
 
@@ -34,11 +37,13 @@ __all__ = [
     "Calibration",
     "ConfigError",
     "Design",
+    "Plan",
     "RunResult",
     "SimulatedLog",
     "Study",
     "calibrate",
     "design",
+    "plan",
     "simulate_log",
 ]
 

@@ -133,6 +133,33 @@ def design(
     seed: int = 1,
 ) -> Design: ...
 
+class Plan:
+    """The shortest procedure mpcal plan finds."""
+
+    reached: bool
+    best: Optional[dict]
+    alternatives: list
+    study: Optional[Study]
+    checks: dict
+    closest: dict
+    tightened: dict
+    text: str
+    markdown: str
+    positions_csv: str
+    study_yaml: str
+
+def plan(
+    study: Study,
+    *,
+    targets: Sequence[str],
+    rig: str = "turntable",
+    max_tilt_deg: Optional[float] = None,
+    remount_s: float = 10.0,
+    max_total_s: float = 3600.0,
+    trials: int = 200,
+    threads: int = 1,
+) -> Plan: ...
+
 class SimulatedLog:
     """One trial of a study as the log mpcal simulate-log writes."""
 
