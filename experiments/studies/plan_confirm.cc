@@ -1,13 +1,37 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "experiments/studies/plan_confirm.h"
 
+#include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "estimators/base/config_error.h"
 #include "experiments/config/parameter_labels.h"
 #include "experiments/studies/run_study.h"
 
 namespace mpcal::experiments {
+
+namespace {
+
+// The summary row of parameter `index` of the target's sensor, with an RMS and a
+// bound; ConfigError when it has none.
+const SummaryRow& RowOf(const std::vector<SummaryRow>& rows, const PlanTarget& target,
+                        int index) {
+  const ParameterLabel label = LabelOf(target.sensor, index);
+  for (const SummaryRow& row : rows) {
+    if (row.bound.sensor == SensorName(target.sensor) &&
+        row.bound.label.parameter == label.parameter &&
+        row.bound.label.axis == label.axis && row.rms_error &&
+        row.bound.crlb_full_noise_std) {
+      return row;
+    }
+  }
+  throw ConfigError("plan: the Monte Carlo check of " + target.key + " has no RMS of " +
+                    std::string(label.parameter) + " " + std::string(label.axis) +
+                    " (no converged fit)");
+}
+
+}  // namespace
 
 std::vector<TargetCheck> ConfirmPlan(const StudyConfig& study,
                                      std::span<const PlanTarget> targets, int threads) {
@@ -18,28 +42,18 @@ std::vector<TargetCheck> ConfirmPlan(const StudyConfig& study,
   std::vector<TargetCheck> checks;
   for (const PlanTarget& target : targets) {
     TargetCheck check;
+    double sum_squares = 0.0;
     for (const int index : target.indices) {
-      const ParameterLabel label = LabelOf(target.sensor, index);
-      for (const SummaryRow& row : rows) {
-        if (row.bound.sensor != SensorName(target.sensor) ||
-            row.bound.label.parameter != label.parameter ||
-            row.bound.label.axis != label.axis) {
-          continue;
-        }
-        if (!row.rms_error || !row.bound.crlb_full_noise_std) {
-          throw ConfigError("plan: the Monte Carlo check of " + target.key +
-                            " has no RMS error (no converged fit)");
-        }
-        const double rms = *row.rms_error / label.si_to_display;
-        const double bound = *row.bound.crlb_full_noise_std / label.si_to_display;
-        if (check.fits == 0 || rms / bound > check.ratio) {
-          check = {.rms_si = rms,
-                   .bound_si = bound,
-                   .ratio = rms / bound,
-                   .fits = row.trials_ok};
-        }
-      }
+      const SummaryRow& row = RowOf(rows, target, index);
+      const double si_to_display = row.bound.label.si_to_display;
+      const double rms = *row.rms_error / si_to_display;
+      const double bound = *row.bound.crlb_full_noise_std / si_to_display;
+      sum_squares += (rms / bound) * (rms / bound);
+      check.rms_si = std::max(check.rms_si, rms);
+      check.bound_si = std::max(check.bound_si, bound);
+      check.fits = check.fits == 0 ? row.trials_ok : std::min(check.fits, row.trials_ok);
     }
+    check.ratio = std::sqrt(sum_squares / static_cast<double>(target.indices.size()));
     const double half_width = 1.96 / std::sqrt(2.0 * static_cast<double>(check.fits));
     check.ratio_low = check.ratio * (1.0 - half_width);
     check.ratio_high = check.ratio * (1.0 + half_width);

@@ -4,8 +4,11 @@
 // run` runs), each target's RMS error against its bound.
 //
 // The RMS of n unbiased normal errors of std sigma: RMS^2 ~ sigma^2 chi^2_n / n, so
-// RMS / sigma has the relative standard error 1 / sqrt(2 n); the interval given is
-// ratio (1 -+ 1.96 / sqrt(2 n)) (95 %, the normal approximation, good for n >~ 30).
+// RMS / sigma has the relative standard error 1 / sqrt(2 n). A target of k axes
+// takes the ratio over them, r = sqrt(mean_i (RMS_i / sigma_i)^2) (the worst axis's
+// would be biased up by the choice); its interval is r (1 -+ 1.96 / sqrt(2 n)), that
+// of one axis (95 %, the normal approximation, good for n >~ 30): the axes of one
+// trial are correlated, so k n independent errors would claim too narrow a one.
 
 #include <cstdint>
 #include <span>
@@ -17,12 +20,11 @@
 namespace mpcal::experiments {
 
 struct TargetCheck {
-  // The axis of the target with the largest RMS / bound.
-  double rms_si = 0.0;
-  double bound_si = 0.0;
-  double ratio = 0.0;  // rms / bound
+  double rms_si = 0.0;    // the largest RMS of its axes
+  double bound_si = 0.0;  // the largest bound of its axes
+  double ratio = 0.0;     // r above
   double ratio_low = 0.0, ratio_high = 0.0;
-  std::int64_t fits = 0;  // converged fits of that axis
+  std::int64_t fits = 0;  // the fewest converged fits of its axes
 };
 
 // Runs `study` (trials and seed as it says) on `threads` and checks each target.

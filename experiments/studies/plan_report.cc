@@ -70,8 +70,8 @@ std::string CheckLines(const Plan& plan) {
   std::ostringstream text;
   text << "Monte Carlo check (" << plan.study.trials << " trials, seed "
        << plan.study.seed
-       << "): the worst axis of each target, RMS / bound with its 95 % interval "
-          "(1.96/sqrt(2 n) relative)\n";
+       << "): the largest RMS and bound of each target's axes, and RMS / bound over "
+          "them (root mean square) with its 95 % interval (1.96/sqrt(2 n) relative)\n";
   for (std::size_t t = 0; t < plan.checks.size(); ++t) {
     const TargetCheck& c = plan.checks[t];
     const PlanTarget& target = plan.options.targets[t];
