@@ -154,8 +154,111 @@ int MostSamples(std::size_t positions, double sample_rate_hz,
                                      static_cast<double>(INT_MAX)));
 }
 
+// The dwell's bounds of one candidate.
+class DwellBounds {
+ public:
+  DwellBounds(const StudyConfig& base, const PlanCandidate& candidate,
+              std::span<const PlanTarget> targets)
+      : base_(base), candidate_(candidate), targets_(targets) {}
+
+  PlanChoice At(int samples) const {
+    PlanChoice choice{.candidate = candidate_,
+                      .samples_per_position = samples,
+                      .total_s = 0.0,
+                      .bound_si = {}};
+    choice.bound_si = TargetBounds(PlanStudy(base_, choice), targets_);
+    return choice;
+  }
+  bool Meets(const PlanChoice& choice) const {
+    return experiments::Meets(choice.bound_si, targets_);
+  }
+
+  // The least dwell in (low, high] that meets, `high` meeting and `low` not (0: no
+  // dwell), by bisection: it takes the bound to fall with N in between.
+  PlanChoice Bisect(int low, PlanChoice high) const {
+    while (high.samples_per_position - low > 1) {
+      const int mid = low + (high.samples_per_position - low) / 2;
+      PlanChoice at = At(mid);
+      if (Meets(at)) {
+        high = std::move(at);
+      } else {
+        low = mid;
+      }
+    }
+    return high;
+  }
+
+ private:
+  const StudyConfig& base_;
+  const PlanCandidate& candidate_;
+  std::span<const PlanTarget> targets_;
+};
+
+void TakeClosest(const PlanChoice& choice, std::vector<double>& closest) {
+  for (std::size_t t = 0; t < closest.size(); ++t) {
+    closest[t] = std::min(closest[t], choice.bound_si[t]);
+  }
+}
+
+// White noise: sigma_t(N) = sigma_t(most) sqrt(most / N) gives the least N, which is
+// checked (with N - 1) and bisected when the bound's rounding moved it.
+std::optional<PlanChoice> WhiteLeastDwell(const DwellBounds& dwell, PlanChoice at_most,
+                                          std::span<const PlanTarget> targets,
+                                          std::vector<double>& closest) {
+  TakeClosest(at_most, closest);
+  if (!dwell.Meets(at_most)) return std::nullopt;
+  double ratio = 0.0;
+  for (std::size_t t = 0; t < targets.size(); ++t) {
+    ratio = std::max(ratio, at_most.bound_si[t] / targets[t].limit_si);
+  }
+  const int most = at_most.samples_per_position;
+  const int guess = std::clamp(
+      static_cast<int>(std::ceil(static_cast<double>(most) * ratio * ratio)), 1, most);
+  int low = 0;
+  PlanChoice high = std::move(at_most);
+  for (const int trial : {guess, guess - 1}) {
+    if (trial <= low || trial >= high.samples_per_position) continue;
+    PlanChoice at = dwell.At(trial);
+    if (dwell.Meets(at)) {
+      high = std::move(at);
+    } else {
+      low = trial;
+    }
+  }
+  return dwell.Bisect(low, std::move(high));
+}
+
+// Under drift the bound need not fall with N (drift grows with the dwell): the
+// octaves N = most, most/2, ... 1 (rounded up), the least that meets, then bisected
+// down to the next octave.
+std::optional<PlanChoice> DriftLeastDwell(const DwellBounds& dwell, PlanChoice at_most,
+                                          std::vector<double>& closest) {
+  std::optional<PlanChoice> least;
+  int below = 0;
+  for (PlanChoice at = std::move(at_most);;) {
+    TakeClosest(at, closest);
+    const int n = at.samples_per_position;
+    if (dwell.Meets(at)) {
+      least = std::move(at);
+      below = 0;
+    } else if (least && below == 0) {
+      below = n;
+    }
+    if (n == 1) break;
+    at = dwell.At((n + 1) / 2);
+  }
+  if (!least) return std::nullopt;
+  return dwell.Bisect(below, std::move(*least));
+}
+
+bool Drifts(const StudyConfig& study) {
+  return std::any_of(study.sensors.begin(), study.sensors.end(), [&](const auto& s) {
+    return sim::CorrelatesPositions(PerSampleNoise(s, study.sample_rate_hz));
+  });
+}
+
 // The candidate at its least dwell meeting every target, or nothing; `closest` takes
-// the bounds at the longest dwell within the time limit.
+// the bounds of the dwells evaluated within the time limit.
 std::optional<PlanChoice> LeastDwell(const StudyConfig& base,
                                      const PlanCandidate& candidate,
                                      std::span<const PlanTarget> targets,
@@ -164,50 +267,18 @@ std::optional<PlanChoice> LeastDwell(const StudyConfig& base,
   const int most =
       MostSamples(candidate.positions.directions.size(), base.sample_rate_hz, options);
   if (most < 1) return std::nullopt;
-  const auto bounds_at = [&](int samples) {
-    PlanChoice choice{.candidate = candidate,
-                      .samples_per_position = samples,
-                      .total_s = 0.0,
-                      .bound_si = {}};
-    choice.bound_si = TargetBounds(PlanStudy(base, choice), targets);
-    return choice;
-  };
-  PlanChoice high = bounds_at(most);
-  if (!Identifiable(PlanStudy(base, high))) return std::nullopt;
-  for (std::size_t t = 0; t < targets.size(); ++t) {
-    closest[t] = std::min(closest[t], high.bound_si[t]);
+  const DwellBounds dwell(base, candidate, targets);
+  PlanChoice at_most = dwell.At(most);
+  if (!Identifiable(PlanStudy(base, at_most))) return std::nullopt;
+  std::optional<PlanChoice> least =
+      Drifts(base) ? DriftLeastDwell(dwell, std::move(at_most), closest)
+                   : WhiteLeastDwell(dwell, std::move(at_most), targets, closest);
+  if (least) {
+    least->total_s = PlanTotalSeconds(candidate.positions.directions.size(),
+                                      least->samples_per_position, base.sample_rate_hz,
+                                      options.remount_s);
   }
-  if (!Meets(high.bound_si, targets)) return std::nullopt;
-  // The white-noise guess: sigma_t(N) = sigma_t(most) sqrt(most / N).
-  double ratio = 0.0;
-  for (std::size_t t = 0; t < targets.size(); ++t) {
-    ratio = std::max(ratio, high.bound_si[t] / targets[t].limit_si);
-  }
-  int low = 0;  // fails (or is no dwell)
-  const int guess = std::clamp(
-      static_cast<int>(std::ceil(static_cast<double>(most) * ratio * ratio)), 1, most);
-  for (const int trial : {guess, guess - 1}) {
-    if (trial <= low || trial >= high.samples_per_position) continue;
-    PlanChoice at = bounds_at(trial);
-    if (Meets(at.bound_si, targets)) {
-      high = std::move(at);
-    } else {
-      low = trial;
-    }
-  }
-  while (high.samples_per_position - low > 1) {
-    const int mid = low + (high.samples_per_position - low) / 2;
-    PlanChoice at = bounds_at(mid);
-    if (Meets(at.bound_si, targets)) {
-      high = std::move(at);
-    } else {
-      low = mid;
-    }
-  }
-  high.total_s =
-      PlanTotalSeconds(candidate.positions.directions.size(), high.samples_per_position,
-                       base.sample_rate_hz, options.remount_s);
-  return high;
+  return least;
 }
 
 }  // namespace

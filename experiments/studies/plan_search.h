@@ -22,10 +22,13 @@
 //
 // (on a turntable the samples are taken while it turns, so its rotation time is the
 // dwell). The dwell: under white noise the bound falls as 1/sqrt(N), so the least N
-// meeting every target is N0 max_t (sigma_t(N0) / limit_t)^2 rounded up; it is then
-// checked and bisected on the bound under the study's whole noise model (the full-
-// noise bound, drift included, in the nearest-neighbour order, a remount of r as
-// the study's transition_s), which assumes that the bound falls with N.
+// meeting every target is N_max max_t (sigma_t(N_max) / limit_t)^2 rounded up (N_max
+// the longest dwell within max_total_s), checked and bisected on the bound. Under
+// drift (a noise that correlates the positions) the bound need not fall with N: the
+// octaves N_max, N_max/2, ... 1 are evaluated and the least that meets is bisected
+// down to the octave below. The bound is the full-noise one (drift included, in the
+// nearest-neighbour order, a remount of r as the study's transition_s), with the
+// norm methods' full weighting under drift (README, "Drift").
 
 #include <cstdint>
 #include <optional>

@@ -171,6 +171,32 @@ TEST(MakePlan, KeepsEveryPositionWithinTheTiltLimitOnAFixture) {
   }
 }
 
+// Under drift (bias instability, rate random walk) the bound need not fall with the
+// dwell: the plan's is the least meeting the targets, and the norm methods take the
+// full weight whose RMS sits on the full-noise bound. Tolerance as above (n = 300).
+TEST(MakePlan, UnderDriftMeetsTheTargetsWithTheFullWeight) {
+  const StudyConfig drift =
+      LoadStudyConfig(std::string(MPCAL_SOURCE_DIR) + "/experiments/configs/drift.yaml");
+  const Plan plan =
+      MakePlan(drift, Options({"accelerometer.bias<=0.3mg", "gyroscope.bias<=0.05dps"}),
+               {.trials = 300, .threads = 2});
+  ASSERT_TRUE(plan.reached());
+  for (const SensorStudyConfig& s : plan.study.sensors) {
+    EXPECT_EQ(s.weighting, s.method == estimators::Method::kNorm ? Weighting::kFull
+                                                                 : Weighting::kDiagonal);
+  }
+  for (std::size_t t = 0; t < plan.checks.size(); ++t) {
+    EXPECT_NEAR(plan.checks[t].ratio, 1.0, 5.0 / std::sqrt(2.0 * 300));
+    EXPECT_LE(plan.checks[t].bound_si, plan.options.targets[t].limit_si);
+  }
+  PlanChoice shorter = plan.result.choices.front();
+  shorter.samples_per_position -= 1;
+  const std::vector<double> bounds =
+      TargetBounds(PlanStudy(plan.base, shorter), plan.options.targets);
+  EXPECT_TRUE(bounds[0] > plan.options.targets[0].limit_si ||
+              bounds[1] > plan.options.targets[1].limit_si);
+}
+
 TEST(PlanBaseStudy, RefusesATargetOfASensorTheStudyLacks) {
   const StudyConfig accelerometer_only = ParseStudyConfig(
       Concat({Table1Header("plan", 1, 1), kAccelerometerYaml}), "plan test study");
