@@ -317,7 +317,6 @@ StudyConfig PlanBaseStudy(const StudyConfig& study, const PlanOptions& options) 
                         std::string(SensorName(kind)) + " section");
     }
     base.sensors.push_back(*sensor);
-    base.sensors.back().spec = {};
   }
   return base;
 }

@@ -86,9 +86,10 @@ struct PlanResult {
   int candidates = 0;
 };
 
-// `study` reduced to what a plan runs: a monte_carlo study of the sensors the
-// targets name, transition_s the remount time. Throws ConfigError for options out of
-// range, a target whose sensor the study lacks, a study that is not monte_carlo.
+// `study` reduced to what a plan runs: a monte_carlo study (of any kind's design
+// point) of the sensors the targets name, without a navigation section, transition_s
+// the remount time. Throws ConfigError for options out of range and a target whose
+// sensor the study lacks.
 StudyConfig PlanBaseStudy(const StudyConfig& study, const PlanOptions& options);
 
 // Every candidate the rig allows for the targets' sensors (the design searches
