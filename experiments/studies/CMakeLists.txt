@@ -5,6 +5,7 @@ add_library(mpcal_studies
   fit_table.cc
   monte_carlo_study.cc
   order_report.cc
+  plan_candidates.cc
   plan_confirm.cc
   plan_report.cc
   plan_search.cc

@@ -7,11 +7,6 @@
 #include <limits>
 #include <utility>
 
-#include "estimators/base/config_error.h"
-#include "estimators/base/number_text.h"
-#include "estimators/base/units.h"
-#include "estimators/design/design_search.h"
-#include "estimators/design/fixture_pose.h"
 #include "experiments/config/parameter_labels.h"
 #include "experiments/studies/sensor_setup.h"
 #include "experiments/studies/study_bound.h"
@@ -23,118 +18,11 @@ namespace {
 using estimators::Method;
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
-void CheckOptions(const PlanOptions& options) {
-  if (options.targets.empty()) throw ConfigError("plan: give at least one --target");
-  if (options.max_tilt_deg &&
-      !(*options.max_tilt_deg > 0.0 && *options.max_tilt_deg <= 180.0)) {
-    throw ConfigError("plan: --max-tilt-deg " + NumberText(*options.max_tilt_deg) +
-                      " must be in (0, 180]");
-  }
-  if (!(options.remount_s >= 0.0) || !std::isfinite(options.remount_s)) {
-    throw ConfigError("plan: --remount-s " + NumberText(options.remount_s) +
-                      " must be >= 0");
-  }
-  if (!(options.max_total_s > 0.0) || !std::isfinite(options.max_total_s)) {
-    throw ConfigError("plan: --max-total-s " + NumberText(options.max_total_s) +
-                      " must be > 0");
-  }
-  if (options.design_starts < 1) throw ConfigError("plan: design starts must be >= 1");
-}
-
-bool Targets(std::span<const PlanTarget> targets, sim::SensorKind kind) {
-  return std::any_of(targets.begin(), targets.end(),
-                     [kind](const PlanTarget& t) { return t.sensor == kind; });
-}
-
-// The methods the rig allows for one sensor.
-std::vector<Method> RigMethods(PlanRig rig, sim::SensorKind kind) {
-  if (kind == sim::SensorKind::kAccelerometer) {
-    if (rig == PlanRig::kHandheld) return {Method::kNorm};
-    return {Method::kSixPosition, Method::kKnownOrientationLsq, Method::kNorm};
-  }
-  if (rig == PlanRig::kTurntable) return {Method::kNorm};
-  return {};
-}
-
-bool WithinTilt(const sim::PositionSet& set, std::optional<double> max_tilt_deg) {
-  if (!max_tilt_deg) return true;
-  return std::all_of(set.directions.begin(), set.directions.end(), [&](const auto& u) {
-    const double tilt_deg =
-        RadToDeg(std::acos(std::clamp(u.normalized().z(), -1.0, 1.0)));
-    return tilt_deg <= *max_tilt_deg + 1e-9;  // 1e-9 deg: acos's rounding
-  });
-}
-
-// A candidate without methods: its positions as a list in the nearest-neighbour
-// order (a list, not the set's name, which stands for the listed order: plan.yaml
-// and every bound see the order visited), `label` naming the set in reports.
-PlanCandidate InVisitingOrder(const std::string& label,
-                              const std::vector<Eigen::Vector3d>& directions) {
-  std::vector<Eigen::Vector3d> ordered;
-  for (const int k : estimators::NearestNeighbourOrder(directions)) {
-    ordered.push_back(directions[k]);
-  }
-  return {.set_label = label, .methods = {}, .positions = sim::MakePositionSet(ordered)};
-}
-
-// The named sets within the tilt limit, and the designs of kPlanDesignCounts for
-// the method `design_method` (the norm method or MSPM).
-std::vector<PlanCandidate> CandidateSets(const StudyConfig& base, Method design_method,
-                                         const PlanOptions& options) {
-  std::vector<std::string> names = {"six", "cube14", "cube18", "cube26"};
-  for (const int n : kPlanDesignCounts) {
-    names.push_back("fibonacci:" + std::to_string(n));
-    if (options.max_tilt_deg && *options.max_tilt_deg >= 1.0 &&
-        *options.max_tilt_deg < 180.0) {
-      names.push_back("cap:" + std::to_string(n) + ":" +
-                      std::to_string(static_cast<int>(*options.max_tilt_deg)));
-    }
-  }
-  std::vector<PlanCandidate> sets;
-  for (const std::string& name : names) {
-    const sim::PositionSet set = sim::MakePositionSet(name);
-    if (WithinTilt(set, options.max_tilt_deg)) {
-      sets.push_back(InVisitingOrder(name, set.directions));
-    }
-  }
-  const double k = std::abs(base.sensors.front().reference);
-  for (const int n : kPlanDesignCounts) {
-    // The scale of K and sigma sets the bound, not the ranking (design_scores.h).
-    const estimators::DesignProblem problem{.method = design_method,
-                                            .criterion = estimators::DesignCriterion::kA,
-                                            .count = n,
-                                            .K = k,
-                                            .sigma = 1e-3 * k,
-                                            .samples_per_position = 1,
-                                            .truth = {},
-                                            .scoring = {},
-                                            .max_tilt_deg = options.max_tilt_deg};
-    estimators::DesignSearchOptions search;
-    search.starts = options.design_starts;
-    search.seed = options.design_seed;
-    const estimators::DesignSearchResult best =
-        estimators::OptimizeDesign(problem, search);
-    if (best.scores.criteria) {
-      sets.push_back(InVisitingOrder("design:" + std::to_string(n), best.directions));
-    }
-  }
-  return sets;
-}
-
 bool Meets(std::span<const double> bounds, std::span<const PlanTarget> targets) {
   for (std::size_t t = 0; t < targets.size(); ++t) {
     if (!(bounds[t] <= targets[t].limit_si)) return false;
   }
   return true;
-}
-
-// The norm method's fit needs more positions than parameters (the Gauss-Helmert
-// solve's redundancy, estimators/solvers/gauss_helmert.cc: min_positions
-// kNumParams + 1); its bound does not see that.
-bool Fits(const PlanCandidate& c) {
-  const bool norm =
-      std::find(c.methods.begin(), c.methods.end(), Method::kNorm) != c.methods.end();
-  return !norm || c.positions.directions.size() > estimators::kNumParams;
 }
 
 // Every parameter each sensor's method estimates is observable (what a run checks
@@ -283,83 +171,10 @@ std::optional<PlanChoice> LeastDwell(const StudyConfig& base,
 
 }  // namespace
 
-std::string_view PlanRigName(PlanRig rig) {
-  switch (rig) {
-    case PlanRig::kFixture:
-      return "fixture";
-    case PlanRig::kHandheld:
-      return "handheld";
-    case PlanRig::kTurntable:
-      break;
-  }
-  return "turntable";
-}
-
 double PlanTotalSeconds(std::size_t positions, int samples_per_position,
                         double sample_rate_hz, double remount_s) {
   const double n = static_cast<double>(positions);
   return n * samples_per_position / sample_rate_hz + (n - 1.0) * remount_s;
-}
-
-StudyConfig PlanBaseStudy(const StudyConfig& study, const PlanOptions& options) {
-  CheckOptions(options);
-  StudyConfig base = study;
-  base.variant = MonteCarloStudy{};
-  base.transition_s = options.remount_s;
-  base.navigation.reset();
-  base.sensors.clear();
-  for (const auto kind : {sim::SensorKind::kAccelerometer, sim::SensorKind::kGyroscope}) {
-    if (!Targets(options.targets, kind)) continue;
-    const SensorStudyConfig* sensor = FindSensor(study, kind);
-    if (sensor == nullptr) {
-      throw ConfigError("plan: a target names the " + std::string(SensorName(kind)) +
-                        " and study '" + study.name + "' has no " +
-                        std::string(SensorName(kind)) + " section");
-    }
-    base.sensors.push_back(*sensor);
-  }
-  return base;
-}
-
-std::string NoMethodReason(const StudyConfig& base, const PlanOptions& options) {
-  for (const SensorStudyConfig& s : base.sensors) {
-    if (!RigMethods(options.rig, s.kind).empty()) continue;
-    if (options.rig == PlanRig::kHandheld) {
-      return "plan does not search the gyroscope by integration (a handheld log) yet: "
-             "give --rig turntable for MMPM, or run a study with gyroscope.method: "
-             "integration";
-    }
-    return "no method of --rig " + std::string(PlanRigName(options.rig)) +
-           " calibrates the " + std::string(SensorName(s.kind)) +
-           " (MMPM needs --rig turntable)";
-  }
-  if (base.sensors.back().kind == sim::SensorKind::kGyroscope &&
-      base.sensors.back().reference == 0.0) {
-    return "the study's gyroscope has no turntable_rate_dps for MMPM";
-  }
-  return "";
-}
-
-std::vector<PlanCandidate> PlanCandidates(const StudyConfig& base,
-                                          const PlanOptions& options) {
-  CheckOptions(options);
-  std::vector<PlanCandidate> candidates;
-  if (!NoMethodReason(base, options).empty()) return candidates;
-  // The accelerometer's methods (or the gyroscope's alone) vary; a gyroscope beside
-  // an accelerometer has one method on every rig that has one. SPM takes the norm
-  // method's sets (its bound sees only their faces).
-  std::vector<PlanCandidate> norm_sets, mspm_sets;
-  for (const Method method : RigMethods(options.rig, base.sensors.front().kind)) {
-    const bool mspm = method == Method::kKnownOrientationLsq;
-    std::vector<PlanCandidate>& sets = mspm ? mspm_sets : norm_sets;
-    if (sets.empty()) sets = CandidateSets(base, mspm ? method : Method::kNorm, options);
-    for (PlanCandidate c : sets) {
-      c.methods = {method};
-      if (base.sensors.size() == 2) c.methods.push_back(Method::kNorm);
-      if (Fits(c)) candidates.push_back(std::move(c));
-    }
-  }
-  return candidates;
 }
 
 PlanResult SearchPlan(const StudyConfig& base, std::span<const PlanCandidate> candidates,

@@ -3,18 +3,8 @@
 // `mpcal plan`: the shortest procedure on a rig whose Cramer-Rao bound meets every
 // target (plan_target.h), from the bound alone (studies/study_bound.h: what `mpcal
 // crlb` prints), confirmed by a Monte Carlo run of the chosen study (run_study.h).
+// The methods and sets it searches: plan_candidates.h.
 //
-// Methods by rig (the sensors the targets name; each plan calibrates only those):
-//   turntable  accelerometer SPM, MSPM or MPM; gyroscope MMPM (its rate and sense
-//              the study's turntable_rate_dps)
-//   fixture    accelerometer SPM, MSPM or MPM; no gyroscope method
-//   handheld   accelerometer MPM; the gyroscope by integration is not searched
-// Candidates whose design leaves a parameter of a method unobservable (targeted or
-// not: a run refuses them) are left out. Position sets: six, cube14, cube18, cube26,
-// fibonacci:N, with a tilt limit cap:N:DEG, and the design search's best N
-// (estimators/design/design_search.h, the A-criterion for the accelerometer's method) for
-// N in kPlanDesignCounts; every set in the nearest-neighbour visiting order
-// (estimators/design/fixture_pose.h), and only sets within the tilt limit.
 //
 // Time on the rig of n positions of N samples at fs, a remount of r between two:
 //
@@ -37,38 +27,11 @@
 #include <string_view>
 #include <vector>
 
-#include "estimators/solvers/method.h"
 #include "experiments/config/study_config.h"
+#include "experiments/studies/plan_candidates.h"
 #include "experiments/studies/plan_target.h"
-#include "sim/position_set.h"
 
 namespace mpcal::experiments {
-
-enum class PlanRig { kTurntable, kFixture, kHandheld };
-// "turntable", "fixture", "handheld".
-std::string_view PlanRigName(PlanRig rig);
-
-// The sizes of the designs (and of the Fibonacci sets) searched: from 10, the
-// fewest the norm method fits (more positions than its nine parameters).
-inline constexpr int kPlanDesignCounts[] = {10, 12, 14, 18, 26};
-
-struct PlanOptions {
-  std::vector<PlanTarget> targets;  // at least one
-  PlanRig rig = PlanRig::kTurntable;
-  std::optional<double> max_tilt_deg;  // (0, 180]; absent: the whole sphere
-  double remount_s = 10.0;             // >= 0
-  double max_total_s = 3600.0;         // > 0
-  int design_starts = 8;               // of each design search
-  std::uint64_t design_seed = 1;
-};
-
-// One way to take the data: a method per sensor of the plan's study and a set of
-// positions in the order visited.
-struct PlanCandidate {
-  std::string set_label;                    // "cube26", "design:14", "cap:12:90"
-  std::vector<estimators::Method> methods;  // per sensor of the plan's base study
-  sim::PositionSet positions;               // in the visiting order
-};
 
 // A candidate at its least dwell.
 struct PlanChoice {
@@ -85,19 +48,6 @@ struct PlanResult {
   std::vector<double> closest_si;
   int candidates = 0;
 };
-
-// `study` reduced to what a plan runs: a monte_carlo study (of any kind's design
-// point) of the sensors the targets name, without a navigation section, transition_s
-// the remount time. Throws ConfigError for options out of range and a target whose
-// sensor the study lacks.
-StudyConfig PlanBaseStudy(const StudyConfig& study, const PlanOptions& options);
-
-// Every candidate the rig allows for the targets' sensors (the design searches
-// run here). Empty when the rig has no method for a targeted sensor.
-std::vector<PlanCandidate> PlanCandidates(const StudyConfig& base,
-                                          const PlanOptions& options);
-// Why the rig has no candidates ("" when it has some).
-std::string NoMethodReason(const StudyConfig& base, const PlanOptions& options);
 
 // The least dwell of every candidate; the choices that meet every target, by time.
 PlanResult SearchPlan(const StudyConfig& base, std::span<const PlanCandidate> candidates,
