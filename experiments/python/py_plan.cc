@@ -51,6 +51,33 @@ py::dict ChoiceDict(const ex::Plan& plan, const ex::PlanChoice& choice) {
   return d;
 }
 
+// A target's Monte Carlo check, in the target's unit.
+py::dict CheckDict(const ex::TargetCheck& c, const ex::PlanTarget& target) {
+  py::dict check;
+  check["rms"] = c.rms_si / target.si_per_unit;
+  check["bound"] = c.bound_si / target.si_per_unit;
+  check["ratio"] = c.ratio;
+  check["ratio_interval"] = py::make_tuple(c.ratio_low, c.ratio_high);
+  check["fits"] = c.fits;
+  return check;
+}
+
+// The options of `mpcal plan`'s flags, from the keyword arguments.
+ex::PlanOptions OptionsOf(const std::vector<std::string>& targets, const std::string& rig,
+                          std::optional<double> max_tilt_deg, double remount_s,
+                          double max_total_s) {
+  using R = ex::PlanRig;
+  ex::PlanOptions options;
+  options.rig =
+      ChoiceOf("rig", rig, {R::kTurntable, R::kFixture, R::kHandheld}, ex::PlanRigName);
+  options.max_tilt_deg = max_tilt_deg;
+  options.remount_s = remount_s;
+  options.max_total_s = max_total_s;
+  for (const std::string& text : targets)
+    options.targets.push_back(ex::ParsePlanTarget(text));
+  return options;
+}
+
 struct PyPlan {
   bool reached = false;
   py::object best, study;  // None when not reached
@@ -62,15 +89,8 @@ struct PyPlan {
 PyPlan Plan(const PyStudy& study, const std::vector<std::string>& targets,
             const std::string& rig, std::optional<double> max_tilt_deg, double remount_s,
             double max_total_s, std::int64_t trials, int threads) {
-  using R = ex::PlanRig;
-  ex::PlanOptions options;
-  options.rig =
-      ChoiceOf("rig", rig, {R::kTurntable, R::kFixture, R::kHandheld}, ex::PlanRigName);
-  options.max_tilt_deg = max_tilt_deg;
-  options.remount_s = remount_s;
-  options.max_total_s = max_total_s;
-  for (const std::string& text : targets)
-    options.targets.push_back(ex::ParsePlanTarget(text));
+  const ex::PlanOptions options =
+      OptionsOf(targets, rig, max_tilt_deg, remount_s, max_total_s);
   if (trials < 0)
     throw ConfigError("plan: trials " + std::to_string(trials) + " must be >= 0");
   if (threads < 1)
@@ -90,16 +110,7 @@ PyPlan Plan(const PyStudy& study, const std::vector<std::string>& targets,
       out.closest[key] = plan.result.closest_si[t] / target.si_per_unit;
       continue;
     }
-    if (t < plan.checks.size()) {
-      const ex::TargetCheck& c = plan.checks[t];
-      py::dict check;
-      check["rms"] = c.rms_si / target.si_per_unit;
-      check["bound"] = c.bound_si / target.si_per_unit;
-      check["ratio"] = c.ratio;
-      check["ratio_interval"] = py::make_tuple(c.ratio_low, c.ratio_high);
-      check["fits"] = c.fits;
-      out.checks[key] = check;
-    }
+    if (t < plan.checks.size()) out.checks[key] = CheckDict(plan.checks[t], target);
     out.tightened[py::str(ex::ScaledTarget(target, 0.5).text)] =
         plan.tightened[t] ? py::object(ChoiceDict(plan, *plan.tightened[t])) : py::none();
   }
