@@ -1,0 +1,236 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "experiments/studies/plan_search.h"
+
+#include <algorithm>
+#include <climits>
+#include <cmath>
+#include <limits>
+#include <utility>
+
+#include "experiments/config/parameter_labels.h"
+#include "experiments/studies/sensor_setup.h"
+#include "experiments/studies/study_bound.h"
+#include "sim/mean_covariance.h"
+
+namespace mpcal::experiments {
+namespace {
+
+using estimators::Method;
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+bool Meets(std::span<const double> bounds, std::span<const PlanTarget> targets) {
+  for (std::size_t t = 0; t < targets.size(); ++t) {
+    if (!(bounds[t] <= targets[t].limit_si)) return false;
+  }
+  return true;
+}
+
+// Every parameter each sensor's method estimates is observable (what a run checks
+// before its first trial, point_runner.h), also those no target names.
+bool Identifiable(const StudyConfig& study) {
+  return std::all_of(study.sensors.begin(), study.sensors.end(), [&](const auto& s) {
+    return UnobservableNames(SensorCrlb(study, s)).empty();
+  });
+}
+
+// The most samples per position within max_total_s (0: not one).
+int MostSamples(std::size_t positions, double sample_rate_hz,
+                const PlanOptions& options) {
+  const double n = static_cast<double>(positions);
+  const double dwell_s = (options.max_total_s - (n - 1.0) * options.remount_s) / n;
+  return static_cast<int>(std::clamp(std::floor(dwell_s * sample_rate_hz), 0.0,
+                                     static_cast<double>(INT_MAX)));
+}
+
+// The dwell's bounds of one candidate.
+class DwellBounds {
+ public:
+  DwellBounds(const StudyConfig& base, const PlanCandidate& candidate,
+              std::span<const PlanTarget> targets)
+      : base_(base), candidate_(candidate), targets_(targets) {}
+
+  PlanChoice At(int samples) const {
+    PlanChoice choice{.candidate = candidate_,
+                      .samples_per_position = samples,
+                      .total_s = 0.0,
+                      .bound_si = {}};
+    choice.bound_si = TargetBounds(PlanStudy(base_, choice), targets_);
+    return choice;
+  }
+  bool Meets(const PlanChoice& choice) const {
+    return experiments::Meets(choice.bound_si, targets_);
+  }
+
+  // The least dwell in (low, high] that meets, `high` meeting and `low` not (0: no
+  // dwell), by bisection: it takes the bound to fall with N in between.
+  PlanChoice Bisect(int low, PlanChoice high) const {
+    while (high.samples_per_position - low > 1) {
+      const int mid = low + (high.samples_per_position - low) / 2;
+      PlanChoice at = At(mid);
+      if (Meets(at)) {
+        high = std::move(at);
+      } else {
+        low = mid;
+      }
+    }
+    return high;
+  }
+
+ private:
+  const StudyConfig& base_;
+  const PlanCandidate& candidate_;
+  std::span<const PlanTarget> targets_;
+};
+
+void TakeClosest(const PlanChoice& choice, std::vector<double>& closest) {
+  for (std::size_t t = 0; t < closest.size(); ++t) {
+    closest[t] = std::min(closest[t], choice.bound_si[t]);
+  }
+}
+
+// White noise: sigma_t(N) = sigma_t(most) sqrt(most / N) gives the least N, which is
+// checked (with N - 1) and bisected when the bound's rounding moved it.
+std::optional<PlanChoice> WhiteLeastDwell(const DwellBounds& dwell, PlanChoice at_most,
+                                          std::span<const PlanTarget> targets,
+                                          std::vector<double>& closest) {
+  TakeClosest(at_most, closest);
+  if (!dwell.Meets(at_most)) return std::nullopt;
+  double ratio = 0.0;
+  for (std::size_t t = 0; t < targets.size(); ++t) {
+    ratio = std::max(ratio, at_most.bound_si[t] / targets[t].limit_si);
+  }
+  const int most = at_most.samples_per_position;
+  const int guess = std::clamp(
+      static_cast<int>(std::ceil(static_cast<double>(most) * ratio * ratio)), 1, most);
+  int low = 0;
+  PlanChoice high = std::move(at_most);
+  for (const int trial : {guess, guess - 1}) {
+    if (trial <= low || trial >= high.samples_per_position) continue;
+    PlanChoice at = dwell.At(trial);
+    if (dwell.Meets(at)) {
+      high = std::move(at);
+    } else {
+      low = trial;
+    }
+  }
+  return dwell.Bisect(low, std::move(high));
+}
+
+// Under drift the bound need not fall with N (drift grows with the dwell): the
+// octaves N = most, most/2, ... 1 (rounded up), the least that meets, then bisected
+// down to the next octave.
+std::optional<PlanChoice> DriftLeastDwell(const DwellBounds& dwell, PlanChoice at_most,
+                                          std::vector<double>& closest) {
+  std::optional<PlanChoice> least;
+  int below = 0;
+  for (PlanChoice at = std::move(at_most);;) {
+    TakeClosest(at, closest);
+    const int n = at.samples_per_position;
+    if (dwell.Meets(at)) {
+      least = std::move(at);
+      below = 0;
+    } else if (least && below == 0) {
+      below = n;
+    }
+    if (n == 1) break;
+    at = dwell.At((n + 1) / 2);
+  }
+  if (!least) return std::nullopt;
+  return dwell.Bisect(below, std::move(*least));
+}
+
+bool Drifts(const StudyConfig& study) {
+  return std::any_of(study.sensors.begin(), study.sensors.end(), [&](const auto& s) {
+    return sim::CorrelatesPositions(PerSampleNoise(s, study.sample_rate_hz));
+  });
+}
+
+// The candidate at its least dwell meeting every target, or nothing; `closest` takes
+// the bounds of the dwells evaluated within the time limit.
+std::optional<PlanChoice> LeastDwell(const StudyConfig& base,
+                                     const PlanCandidate& candidate,
+                                     std::span<const PlanTarget> targets,
+                                     const PlanOptions& options,
+                                     std::vector<double>& closest) {
+  const int most =
+      MostSamples(candidate.positions.directions.size(), base.sample_rate_hz, options);
+  if (most < 1) return std::nullopt;
+  const DwellBounds dwell(base, candidate, targets);
+  PlanChoice at_most = dwell.At(most);
+  if (!Identifiable(PlanStudy(base, at_most))) return std::nullopt;
+  std::optional<PlanChoice> least =
+      Drifts(base) ? DriftLeastDwell(dwell, std::move(at_most), closest)
+                   : WhiteLeastDwell(dwell, std::move(at_most), targets, closest);
+  if (least) {
+    least->total_s = PlanTotalSeconds(candidate.positions.directions.size(),
+                                      least->samples_per_position, base.sample_rate_hz,
+                                      options.remount_s);
+  }
+  return least;
+}
+
+}  // namespace
+
+double PlanTotalSeconds(std::size_t positions, int samples_per_position,
+                        double sample_rate_hz, double remount_s) {
+  const double n = static_cast<double>(positions);
+  return n * samples_per_position / sample_rate_hz + (n - 1.0) * remount_s;
+}
+
+PlanResult SearchPlan(const StudyConfig& base, std::span<const PlanCandidate> candidates,
+                      std::span<const PlanTarget> targets, const PlanOptions& options) {
+  PlanResult result;
+  result.closest_si.assign(targets.size(), kInfinity);
+  result.candidates = static_cast<int>(candidates.size());
+  for (const PlanCandidate& candidate : candidates) {
+    if (auto choice = LeastDwell(base, candidate, targets, options, result.closest_si)) {
+      result.choices.push_back(std::move(*choice));
+    }
+  }
+  std::stable_sort(
+      result.choices.begin(), result.choices.end(),
+      [](const PlanChoice& a, const PlanChoice& b) { return a.total_s < b.total_s; });
+  return result;
+}
+
+StudyConfig PlanStudy(const StudyConfig& base, const PlanChoice& choice) {
+  StudyConfig study = base;
+  study.positions = choice.candidate.positions;
+  study.samples_per_position = choice.samples_per_position;
+  for (std::size_t i = 0; i < study.sensors.size(); ++i) {
+    SensorStudyConfig& s = study.sensors[i];
+    s.method = choice.candidate.methods[i];
+    s.integration = false;
+    // Under drift the full-noise bound is the full-weight fit's (README, "Drift").
+    const bool drift = sim::CorrelatesPositions(PerSampleNoise(s, study.sample_rate_hz));
+    s.weighting =
+        s.method == Method::kNorm && drift ? Weighting::kFull : Weighting::kDiagonal;
+  }
+  Validate(study);
+  return study;
+}
+
+std::vector<double> TargetBounds(const StudyConfig& study,
+                                 std::span<const PlanTarget> targets) {
+  const std::vector<CrlbRow> rows = StudyCrlbRows(study);
+  std::vector<double> bounds;
+  for (const PlanTarget& target : targets) {
+    double worst = 0.0;
+    for (const int index : target.indices) {
+      const ParameterLabel label = LabelOf(target.sensor, index);
+      double bound = kInfinity;
+      for (const CrlbRow& row : rows) {
+        if (row.sensor == SensorName(target.sensor) &&
+            row.label.parameter == label.parameter && row.label.axis == label.axis &&
+            row.crlb_full_noise_std) {
+          bound = *row.crlb_full_noise_std / label.si_to_display;
+        }
+      }
+      worst = std::max(worst, bound);
+    }
+    bounds.push_back(worst);
+  }
+  return bounds;
+}
+
+}  // namespace mpcal::experiments

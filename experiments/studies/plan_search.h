@@ -1,0 +1,68 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+// `mpcal plan`: the shortest procedure on a rig whose Cramer-Rao bound meets every
+// target (plan_target.h), from the bound alone (studies/study_bound.h: what `mpcal
+// crlb` prints), confirmed by a Monte Carlo run of the chosen study (run_study.h).
+// The methods and sets it searches: plan_candidates.h.
+//
+//
+// Time on the rig of n positions of N samples at fs, a remount of r between two:
+//
+//   T = n N / fs + (n - 1) r
+//
+// (on a turntable the samples are taken while it turns, so its rotation time is the
+// dwell). The dwell: under white noise the bound falls as 1/sqrt(N), so the least N
+// meeting every target is N_max max_t (sigma_t(N_max) / limit_t)^2 rounded up (N_max
+// the longest dwell within max_total_s), checked and bisected on the bound. Under
+// drift (a noise that correlates the positions) the bound need not fall with N: the
+// octaves N_max, N_max/2, ... 1 are evaluated and the least that meets is bisected
+// down to the octave below. The bound is the full-noise one (drift included, in the
+// nearest-neighbour order, a remount of r as the study's transition_s), with the
+// norm methods' full weighting under drift (README, "Drift").
+
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "experiments/config/study_config.h"
+#include "experiments/studies/plan_candidates.h"
+#include "experiments/studies/plan_target.h"
+
+namespace mpcal::experiments {
+
+// A candidate at its least dwell.
+struct PlanChoice {
+  PlanCandidate candidate;
+  int samples_per_position = 0;
+  double total_s = 0.0;
+  std::vector<double> bound_si;  // per target: the largest bound of its axes
+};
+
+struct PlanResult {
+  std::vector<PlanChoice> choices;  // meeting every target, by total time
+  // With no choice: per target, the least bound any candidate reaches within
+  // max_total_s [SI] (infinite when none observes it).
+  std::vector<double> closest_si;
+  int candidates = 0;
+};
+
+// The least dwell of every candidate; the choices that meet every target, by time.
+PlanResult SearchPlan(const StudyConfig& base, std::span<const PlanCandidate> candidates,
+                      std::span<const PlanTarget> targets, const PlanOptions& options);
+
+// The study of a choice: the base with its methods, positions and dwell.
+StudyConfig PlanStudy(const StudyConfig& base, const PlanChoice& choice);
+
+// Per target, the largest full-noise bound of its axes in `study` [SI], from the
+// rows `mpcal crlb` prints (StudyCrlbRows); infinite when one is unobservable.
+std::vector<double> TargetBounds(const StudyConfig& study,
+                                 std::span<const PlanTarget> targets);
+
+// T above [s].
+double PlanTotalSeconds(std::size_t positions, int samples_per_position,
+                        double sample_rate_hz, double remount_s);
+
+}  // namespace mpcal::experiments
