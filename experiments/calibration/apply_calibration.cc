@@ -91,10 +91,10 @@ std::string HeaderText(const RecordedLog& log) {
 std::string ApplyCalibration(std::span<const AppliedCalibration> calibrations,
                              std::string_view log_text, const std::string& source,
                              const std::string& columns, const std::string& made_by,
-                             std::optional<TimeUnit> time_unit) {
+                             const LogTiming& timing) {
   RefuseCalibratedLog(log_text, source);
   const RecordedLog log =
-      ParseRecordedLog(log_text, source, ColumnSpecs(calibrations, columns), time_unit);
+      ParseRecordedLog(log_text, source, ColumnSpecs(calibrations, columns), timing);
   std::vector<std::vector<double>> norms(calibrations.size());
   std::ostringstream out;
   out << "# " << made_by << "\n";

@@ -11,7 +11,7 @@
 
 #include "estimators/base/config_error.h"
 #include "experiments/calibration/calibration_file.h"
-#include "experiments/logs/time_unit.h"
+#include "experiments/logs/recorded_log.h"
 
 namespace mpcal::experiments {
 
@@ -25,10 +25,11 @@ namespace mpcal::experiments {
 // or below a quarter of, the calibration's gravity (other units, another sensor). Rows
 // are written comma-separated (quotes removed); the header, if any, is kept (a
 // header comment as a comment); other comments are replaced by one provenance
-// comment. `time_unit`: the time column's, as ParseRecordedLog takes it.
+// comment. `timing`: the time column's unit, or the log's sample rate, as
+// ParseRecordedLog takes them.
 std::string ApplyCalibration(std::span<const AppliedCalibration> calibrations,
                              std::string_view log_text, const std::string& source,
                              const std::string& columns, const std::string& made_by,
-                             std::optional<TimeUnit> time_unit = std::nullopt);
+                             const LogTiming& timing = {});
 
 }  // namespace mpcal::experiments

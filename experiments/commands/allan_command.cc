@@ -89,7 +89,8 @@ Source ReadRecorded(const AllanArgs& args) {
                                        .columns = args.columns,
                                        .gyro_log = {},
                                        .gyro_columns = {},
-                                       .time_unit = args.time_unit},
+                                       .time_unit = args.time_unit,
+                                       .sample_rate_hz = args.sample_rate_hz},
                                       std::array{sensor}, false);
   const RecordedLog& log = input.log;
   const std::string& path = log.path;
@@ -202,6 +203,7 @@ CLI::App* AddAllanCommand(CLI::App& app, AllanCommandArgs& args) {
                     "--recorded: the time and three axes, indices or header names "
                     "(default: the --sensor's by the header's units, else 0,1,2,3)");
   AddTimeUnitOption(*allan, args.allan.time_unit);
+  AddSampleRateOption(*allan, args.allan.sample_rate_hz);
   WithChoices(allan->add_option("--units", args.allan.units,
                                 "--recorded: the log's units, for imu.yaml in SI: mps2, "
                                 "g, mg (accelerometer), dps, rps (gyroscope); default: "

@@ -25,10 +25,11 @@
 namespace mpcal::experiments {
 
 struct AllanArgs {
-  std::filesystem::path recorded_csv;  // empty: generate from the study's sensor
-  std::string columns;                 // of recorded_csv (default: by unit, or 0,1,2,3)
-  std::optional<TimeUnit> time_unit;   // of recorded_csv (default: header, detected)
-  std::optional<LogUnit> units;        // of recorded_csv (default: the header's)
+  std::filesystem::path recorded_csv;    // empty: generate from the study's sensor
+  std::string columns;                   // of recorded_csv (default: by unit, or 0,1,2,3)
+  std::optional<TimeUnit> time_unit;     // of recorded_csv (default: header, detected)
+  std::optional<double> sample_rate_hz;  // of recorded_csv without times
+  std::optional<LogUnit> units;          // of recorded_csv (default: the header's)
   sim::SensorKind sensor = sim::SensorKind::kAccelerometer;
   std::int64_t samples = 1 << 20;
   std::uint64_t seed = 1;

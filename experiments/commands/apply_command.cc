@@ -32,6 +32,7 @@ CLI::App* AddApplyCommand(CLI::App& app, ApplyArgs& args) {
   c->add_option("--columns", args.columns,
                 "the sensor's columns in this log (default: those of the calibration)");
   AddTimeUnitOption(*c, args.time_unit);
+  AddSampleRateOption(*c, args.sample_rate_hz);
   return c;
 }
 
@@ -46,7 +47,9 @@ int ApplyCommand(const ApplyArgs& args) {
   const std::string text = ReadLogText(args.log);
   WriteFileAtomically(args.out,
                       ApplyCalibration(calibrations, text, args.log, args.columns,
-                                       "made by: " + args.command_line, args.time_unit));
+                                       "made by: " + args.command_line,
+                                       {.unit = args.time_unit,
+                                        .sample_rate_hz = args.sample_rate_hz}));
   std::cout << "wrote " << args.out << "\n";
   return kExitOk;
 }

@@ -18,7 +18,8 @@ struct ApplyArgs {
   std::string out;
   std::string columns;  // default: the calibration's
   std::string command_line;
-  std::optional<TimeUnit> time_unit;  // default: the header's, else detected
+  std::optional<TimeUnit> time_unit;     // default: the header's, else detected
+  std::optional<double> sample_rate_hz;  // a log without times
 };
 
 CLI::App* AddApplyCommand(CLI::App& app, ApplyArgs& args);

@@ -73,6 +73,7 @@ CLI::App* AddCalibrateCommand(CLI::App& app, CalibrateArgs& args) {
               UnitChoices({LogUnit::kCounts, LogUnit::kMps2, LogUnit::kG, LogUnit::kMg,
                            LogUnit::kDps, LogUnit::kRps}));
   AddTimeUnitOption(*c, args.time_unit);
+  AddSampleRateOption(*c, args.sample_rate_hz);
   WithChoices(c->add_option("--method", q.method,
                             "mpm (default, accelerometer), mmpm (default, gyroscope on "
                             "a turntable), mspm or spm (with --positions)"),
@@ -252,7 +253,8 @@ LogInput ReadCalibrationLog(const CalibrateArgs& args, CalibrationRequest& reque
                                  .columns = args.columns,
                                  .gyro_log = args.gyro_log,
                                  .gyro_columns = args.gyro_columns,
-                                 .time_unit = args.time_unit},
+                                 .time_unit = args.time_unit,
+                                 .sample_rate_hz = args.sample_rate_hz},
                                 sensors, true);
   const std::optional<LogUnit> units = UnitOf(input, 0, sensor, args.units, "--units");
   if (!units) {

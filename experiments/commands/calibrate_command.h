@@ -43,7 +43,8 @@ struct CalibrateArgs {
   std::string gyro_log;               // imu: the gyroscope's own file
   std::string gyro_columns;           // its columns (default as for columns)
   std::optional<TimeUnit> time_unit;  // default: the header's, else detected
-  int trials = 2000;                  // of the prediction; 0: none
+  std::optional<double> sample_rate_hz;  // a log without times
+  int trials = 2000;                     // of the prediction; 0: none
   int threads = 1;
   std::string command_line;
 };

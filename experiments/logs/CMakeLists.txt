@@ -9,6 +9,7 @@ add_library(mpcal_logs
   log_alignment.cc
   log_text.cc
   recorded_log.cc
+  sample_index.cc
   static_intervals.cc
   time_unit.cc
   user_intervals.cc

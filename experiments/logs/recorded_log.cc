@@ -12,6 +12,7 @@
 #include "estimators/base/digest.h"
 #include "estimators/base/number_text.h"
 #include "experiments/logs/log_text.h"
+#include "experiments/logs/sample_index.h"
 
 namespace mpcal::experiments {
 namespace {
@@ -20,8 +21,10 @@ using log_text::DataLine;
 using log_text::Fail;
 using log_text::Quoted;
 
-// The first four columns: time and x, y, z. An empty spec means this.
+// The first four columns: time and x, y, z. An empty spec means this, or, at a
+// sample rate for rows of three fields, the three axes without a time.
 constexpr char kDefaultColumnSpec[] = "0,1,2,3";
+constexpr char kDefaultAxesSpec[] = "0,1,2";
 
 std::string ColumnName(int column, const std::vector<std::string>& header) {
   std::string name = "column " + std::to_string(column);
@@ -72,27 +75,36 @@ std::string ResolveEntry(std::string_view entry, const std::vector<std::string>&
   return "";
 }
 
-// Resolves `spec` (empty: kDefaultColumnSpec) against a file of `columns` fields per
-// row and its `header` (empty without a header line). Throws ConfigError
+// Resolves `spec` (empty: kDefaultColumnSpec, or kDefaultAxesSpec at a sample rate for
+// rows of three fields) against a file of `columns` fields per row and its `header`
+// (empty without a header line). Three entries, the axes without a time, at a sample
+// rate (`by_rate`). Throws ConfigError
 // "<source>:<line>: column spec '...': ..." (the line that sets the columns: the
 // header, or the first row) when the spec does not have 4 entries, an entry is empty,
 // neither an index nor a name, an index is out of range, a name is not in the header
 // (or is there twice, or there is no header), or a column is named twice.
 LogColumns ParseColumnSpec(std::string_view spec, const std::vector<std::string>& header,
-                           int columns, const std::string& source, int line) {
-  if (spec.empty()) spec = kDefaultColumnSpec;
+                           int columns, bool by_rate, const std::string& source,
+                           int line) {
+  if (spec.empty())
+    spec = by_rate && columns == 3 ? kDefaultAxesSpec : kDefaultColumnSpec;
   const auto fail = [&](const std::string& reason) {
     Fail(source, line, "column spec " + Quoted(spec) + ": " + reason);
   };
   std::vector<std::string_view> entries;
   log_text::SplitFields(spec, entries);
-  if (entries.size() != 4) {
+  const std::size_t wanted = by_rate && entries.size() == 3 ? 3 : 4;
+  if (entries.size() != wanted) {
     fail("needs 4 entries, the time column and three axes (e.g. 0,1,2,3 or " +
-         std::string("t,ax,ay,az), got ") + std::to_string(entries.size()));
+         std::string("t,ax,ay,az; with --sample-rate-hz, or the three axes alone), "
+                     "got ") +
+         std::to_string(entries.size()));
   }
-  std::array<int, 4> picked{};
-  for (std::size_t k = 0; k < entries.size(); ++k) {
-    const std::string problem = ResolveEntry(entries[k], header, columns, picked[k]);
+  std::array<int, 4> picked{kNoTimeColumn};
+  const std::size_t first = 4 - wanted;  // 1 without a time column
+  for (std::size_t k = first; k < 4; ++k) {
+    const std::string problem =
+        ResolveEntry(entries[k - first], header, columns, picked[k]);
     if (!problem.empty()) fail(problem);
     if (std::find(picked.begin(), picked.begin() + k, picked[k]) != picked.begin() + k) {
       fail(ColumnName(picked[k], header) + " is named twice");
@@ -105,8 +117,12 @@ LogColumns ParseColumnSpec(std::string_view spec, const std::vector<std::string>
 class RowReader {
  public:
   RowReader(RecordedLog& log, const std::string& source, int layout_line,
-            std::size_t width)
-      : log_(log), source_(source), layout_line_(layout_line), width_(width) {}
+            std::size_t width, bool by_rate)
+      : log_(log),
+        source_(source),
+        layout_line_(layout_line),
+        width_(width),
+        by_rate_(by_rate) {}
 
   void Read(const DataLine& row, const std::vector<std::string_view>& fields) {
     if (fields.size() != width_) {
@@ -117,8 +133,15 @@ class RowReader {
                ": " + Quoted(row.text));
     }
     const int time_column = log_.columns.front().time;
-    const double t = Number(row, fields, time_column);
-    if (!log_.t.empty()) CheckTime(row, fields[time_column], t);
+    double t = static_cast<double>(log_.t.size());  // the row, without a time column
+    if (time_column != kNoTimeColumn) {
+      t = Number(row, fields, time_column);
+      if (by_rate_) {
+        CheckIndex(row, fields[time_column], t);
+      } else if (!log_.t.empty()) {
+        CheckTime(row, fields[time_column], t);
+      }
+    }
     for (std::size_t s = 0; s < log_.columns.size(); ++s) {
       const std::array<int, 3>& axes = log_.columns[s].axes;
       Eigen::Vector3d reading;  // x, y, z in turn: the first bad field is the one named
@@ -156,10 +179,20 @@ class RowReader {
              NumberText(previous) + ")");
   }
 
+  void CheckIndex(const DataLine& row, std::string_view text, double n) const {
+    const std::string problem = SampleIndexProblem(
+        n, text, log_.t.empty() ? std::nullopt : std::optional<double>(log_.t.back()),
+        log_.line.empty() ? 0 : log_.line.back());
+    if (problem.empty()) return;
+    Fail(source_, row.number,
+         ColumnName(log_.columns.front().time, log_.header) + ": " + problem);
+  }
+
   RecordedLog& log_;
   const std::string& source_;
   int layout_line_;
   std::size_t width_;
+  bool by_rate_;  // the time column a sample index
 };
 
 // Several sensors read their own columns: an axis of one spec in another (an IMU's
@@ -190,15 +223,15 @@ void CheckSeparateAxes(const std::vector<LogColumns>& resolved,
 
 std::vector<LogColumns> ResolveSpecs(const std::vector<std::string>& specs,
                                      const std::vector<std::string>& header,
-                                     std::size_t width, const std::string& source,
-                                     int line) {
+                                     std::size_t width, bool by_rate,
+                                     const std::string& source, int line) {
   const int columns = static_cast<int>(std::min<std::size_t>(width, INT_MAX));
   std::vector<LogColumns> resolved;
   for (const std::string& spec : specs) {
-    resolved.push_back(ParseColumnSpec(spec, header, columns, source, line));
+    resolved.push_back(ParseColumnSpec(spec, header, columns, by_rate, source, line));
   }
   if (resolved.empty())
-    resolved.push_back(ParseColumnSpec("", header, columns, source, line));
+    resolved.push_back(ParseColumnSpec("", header, columns, by_rate, source, line));
   for (const LogColumns& c : resolved) {
     if (c.time != resolved.front().time) {
       Fail(source, line,
@@ -278,6 +311,7 @@ Layout ReadLayout(log_text::LineReader& lines, const std::string& source, DataLi
   log_text::SplitFields(row.text, fields, layout.separator);
   layout.line = row.number;
   layout.width = fields.size();
+  layout.header.width = fields.size();
   log_text::CheckSeparator(row, fields, source);
   if (IsHeader(fields)) {
     AssignHeader(fields, row.number, false, layout.header);
@@ -324,11 +358,19 @@ std::optional<LogTimeUnit> DeclaredTimeUnit(const RecordedLog& log,
 }
 
 // The times as read, in the log's unit, to seconds; ConfigError when two become one
-// (timestamps closer than a double resolves at their size).
-void ConvertTime(RecordedLog& log, std::optional<TimeUnit> given,
-                 const std::string& source, int layout_line) {
+// (timestamps closer than a double resolves at their size). At a sample rate R: the
+// index (or row) over R.
+void ConvertTime(RecordedLog& log, const LogTiming& timing, const std::string& source,
+                 int layout_line) {
+  if (timing.sample_rate_hz) {
+    for (double& t : log.t) t /= *timing.sample_rate_hz;
+    log.time_unit =
+        LogTimeUnit{.unit = TimeUnit::kSeconds, .origin = TimeUnitOrigin::kGiven};
+    log.sample_rate_hz = timing.sample_rate_hz;
+    return;
+  }
   const std::optional<LogTimeUnit> declared =
-      DeclaredTimeUnit(log, given, source, layout_line);
+      DeclaredTimeUnit(log, timing.unit, source, layout_line);
   log.time_unit = declared.value_or(LogTimeUnit{});
   if (log.t.size() >= 2) {
     log.time_unit = ResolveTimeUnit(MedianPeriod(log.t), declared, source);
@@ -373,7 +415,7 @@ void ReadFirstRow(RowReader& reader, const DataLine& row,
 
 RecordedLog ParseRecordedLog(std::string_view text, const std::string& source,
                              const std::vector<std::string>& column_specs,
-                             std::optional<TimeUnit> time_unit) {
+                             const LogTiming& timing) {
   CheckText(text, kLogTextLimits, source, "log");
   RecordedLog log;
   log.path = source;
@@ -389,20 +431,22 @@ RecordedLog ParseRecordedLog(std::string_view text, const std::string& source,
   log.header_in_comment = layout.header.in_comment;
   log.separator = layout.separator;
   const int columns_line = layout.header.line ? layout.header.line : layout.line;
+  const bool by_rate = timing.sample_rate_hz.has_value();
   log.columns =
-      ResolveSpecs(column_specs, log.header, layout.width, source, columns_line);
+      ResolveSpecs(column_specs, log.header, layout.width, by_rate, source, columns_line);
+  CheckLogTiming(log, timing, source, columns_line);
   log.t.reserve(rows + 1);
   log.line.reserve(rows + 1);
   log.series.assign(log.columns.size(), {});
   for (auto& series : log.series) series.reserve(rows + 1);
-  RowReader reader(log, source, columns_line, layout.width);
+  RowReader reader(log, source, columns_line, layout.width, by_rate);
   ReadFirstRow(reader, row, fields, log.header.empty());
   while (lines.Next(row, source)) {
     log_text::CheckSeparatorUse(row, log.separator, source);
     log_text::SplitFields(row.text, fields, log.separator);
     reader.Read(row, fields);
   }
-  ConvertTime(log, time_unit, source, columns_line);
+  ConvertTime(log, timing, source, columns_line);
   return log;
 }
 
@@ -416,8 +460,8 @@ LogHeader ParseLogHeader(std::string_view text, const std::string& source) {
 
 RecordedLog ReadRecordedLog(const std::filesystem::path& path,
                             const std::vector<std::string>& column_specs,
-                            std::optional<TimeUnit> time_unit) {
-  return ParseRecordedLog(ReadLogText(path), path.string(), column_specs, time_unit);
+                            const LogTiming& timing) {
+  return ParseRecordedLog(ReadLogText(path), path.string(), column_specs, timing);
 }
 
 std::string ReadLogText(const std::filesystem::path& path) {

@@ -21,6 +21,10 @@
 // one file once (an IMU log t,ax,ay,az,gx,gy,gz for both sensors); all name the same
 // time column, and no axis is in two of them (each sensor reads its own columns). An
 // empty spec, or none, is the first four columns: "0,1,2,3".
+//
+// A log without times (sample_index.h), with a sample rate R given: the spec's time
+// column holds a sample index (t = n / R), or the spec names three axes and no time
+// ("ax,ay,az": t = row / R; the default when the rows have three fields).
 
 #include <Eigen/Core>
 #include <array>
@@ -55,9 +59,20 @@ inline constexpr TextLimits kLogTextLimits{
 // file: it cannot be read, is binary (a NUL byte) or beyond a limit.
 std::string ReadLogText(const std::filesystem::path& path);
 
+// How the rows get their times: from the time column in `unit` (given; else the
+// header's, else detected: time_unit.h), or, with `sample_rate_hz`, from a sample
+// index or the row number (sample_index.h). Not both.
+struct LogTiming {
+  std::optional<TimeUnit> unit;
+  std::optional<double> sample_rate_hz;
+};
+
+// The time column of a spec that names none (a log read at a sample rate).
+inline constexpr int kNoTimeColumn = -1;
+
 // A column spec resolved to column indices.
 struct LogColumns {
-  int time = 0;
+  int time = 0;  // kNoTimeColumn: none
   std::array<int, 3> axes{1, 2, 3};
 };
 
@@ -67,19 +82,21 @@ struct LogHeader {
   std::vector<std::string> units;  // one per name
   bool in_comment = false;         // written as a comment (EuRoC, Kalibr)
   int line = 0;                    // the file line of the header (0: none)
+  std::size_t width = 0;           // the fields of a row
 };
 
 struct RecordedLog {
   std::string path;  // as given (the `source` of ParseRecordedLog)
   std::uintmax_t bytes = 0;
-  std::string sha256;               // of the whole file, 64 lowercase hex digits
-  std::vector<std::string> header;  // empty without a header line
-  std::vector<std::string> units;   // the header's unit of each column ("" none)
-  bool header_in_comment = false;   // the header is a comment line
-  char separator = ',';             // ',' (or blanks) or ';'
-  LogTimeUnit time_unit;            // of the time column as written
-  std::vector<LogColumns> columns;  // one per column spec, resolved
-  std::vector<double> t;            // [s] (converted), strictly increasing
+  std::string sha256;                    // of the whole file, 64 lowercase hex digits
+  std::vector<std::string> header;       // empty without a header line
+  std::vector<std::string> units;        // the header's unit of each column ("" none)
+  bool header_in_comment = false;        // the header is a comment line
+  char separator = ',';                  // ',' (or blanks) or ';'
+  LogTimeUnit time_unit;                 // of the time column as written
+  std::optional<double> sample_rate_hz;  // the rate the times were made from [Hz]
+  std::vector<LogColumns> columns;       // one per column spec, resolved
+  std::vector<double> t;                 // [s] (converted), strictly increasing
   std::vector<std::vector<Eigen::Vector3d>> series;  // one per column spec, as written
   std::vector<int> line;  // the file line of each row, for messages
 };
@@ -88,7 +105,7 @@ struct RecordedLog {
 // Throws ConfigError: the file cannot be read, or ParseRecordedLog's errors.
 RecordedLog ReadRecordedLog(const std::filesystem::path& path,
                             const std::vector<std::string>& column_specs,
-                            std::optional<TimeUnit> time_unit = std::nullopt);
+                            const LogTiming& timing = {});
 
 // The same from memory; `source` names the text in messages and in `path`. Throws
 // ConfigError "<source>: ..." for text beyond kLogTextLimits or with a NUL byte, and
@@ -103,11 +120,15 @@ RecordedLog ReadRecordedLog(const std::filesystem::path& path,
 // that is not a decimal number, not finite or out of range; time that goes backwards;
 // a duplicate timestamp; a ',' in a ';' file (a decimal comma) or a ';' in another;
 // a time unit that is not one (a header's unit of the time column) or a median period
-// that is no plausible rate in it (time_unit.h). The time unit: `time_unit` (given),
-// the header's, or detected.
+// that is no plausible rate in it (time_unit.h). The time unit: `timing.unit` (given),
+// the header's, or detected. With a sample rate: a sample index that is no integer,
+// skips or repeats (naming the line, the two indices and --sample-rate-hz), a time
+// unit given too, or a time column the header gives a unit of time. Without one: a
+// time column named as a sample index, unless its unit is given or declared (naming
+// --sample-rate-hz).
 RecordedLog ParseRecordedLog(std::string_view text, const std::string& source,
                              const std::vector<std::string>& column_specs,
-                             std::optional<TimeUnit> time_unit = std::nullopt);
+                             const LogTiming& timing = {});
 
 // The header of a log's text alone (its first lines), to choose columns by name or
 // unit before the rows are read: empty names when it has none. Throws what

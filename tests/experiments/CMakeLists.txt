@@ -62,6 +62,7 @@ mpcal_add_test(logs_tests
     logs/recorded_log_formats_test.cc
     logs/recorded_log_fuzz_inputs_test.cc
     logs/recorded_log_test.cc
+    logs/sample_index_test.cc
     logs/static_intervals_test.cc
     logs/synthetic_log.cc
     logs/user_intervals_test.cc

@@ -21,16 +21,21 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   namespace ex = mpcal::experiments;
   const ex::fuzzing::RecordedLogInput input = ex::fuzzing::SplitRecordedLogInput(
       std::string_view(reinterpret_cast<const char*>(data), size));
-  try {
-    const ex::RecordedLog log = ex::ParseRecordedLog(input.log, "<fuzz>", input.specs);
-    const std::string problem = ex::fuzzing::RecordedLogProblem(log, input);
-    if (!problem.empty()) {
-      std::fprintf(stderr, "recorded_log_fuzz: a returned log breaks a promise: %s\n",
-                   problem.c_str());
-      std::abort();
+  for (const ex::LogTiming& timing :
+       {ex::LogTiming{},
+        ex::LogTiming{.sample_rate_hz = ex::fuzzing::kFuzzSampleRateHz}}) {
+    try {
+      const ex::RecordedLog log =
+          ex::ParseRecordedLog(input.log, "<fuzz>", input.specs, timing);
+      const std::string problem = ex::fuzzing::RecordedLogProblem(log, input);
+      if (!problem.empty()) {
+        std::fprintf(stderr, "recorded_log_fuzz: a returned log breaks a promise: %s\n",
+                     problem.c_str());
+        std::abort();
+      }
+    } catch (const mpcal::ConfigError&) {
+      // Rejected with a message: the expected outcome for most inputs.
     }
-  } catch (const mpcal::ConfigError&) {
-    // Rejected with a message: the expected outcome for most inputs.
   }
   const std::string text_problem = ex::fuzzing::TextCheckProblem(input.log);
   if (!text_problem.empty()) {

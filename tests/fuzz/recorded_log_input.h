@@ -6,7 +6,9 @@
 //
 // An input with a NUL byte carries column specs before the first NUL, separated by
 // ';' ("time,ax,ay,az;time,gx,gy,gz\0<log>"); without one the whole input is the log,
-// read with the default spec. The answer must be a valid log or a ConfigError.
+// read with the default spec. Each input is read twice: with its time column, and at
+// kFuzzSampleRateHz (its time column a sample index, or, with specs of three entries,
+// none: logs/sample_index.h). The answer must be a valid log or a ConfigError.
 
 #include <cmath>
 #include <cstddef>
@@ -19,6 +21,9 @@
 #include "experiments/logs/recorded_log.h"
 
 namespace mpcal::experiments::fuzzing {
+
+// The rate of the second reading (that of imucal's six-face sessions).
+inline constexpr double kFuzzSampleRateHz = 204.8;
 
 struct RecordedLogInput {
   std::vector<std::string> specs;

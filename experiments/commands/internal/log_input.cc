@@ -4,40 +4,55 @@
 #include <sstream>
 
 #include "estimators/base/config_error.h"
+#include "experiments/commands/cli.h"
 #include "experiments/commands/internal/flag_choices.h"
 #include "experiments/logs/glitches.h"
 #include "experiments/logs/log_alignment.h"
+#include "experiments/logs/time_unit.h"
 
 namespace mpcal::experiments {
 namespace {
 
 constexpr char kFirstColumns[] = "0,1,2,3";
 constexpr char kImuSecondColumns[] = "0,4,5,6";
+// A log without a time column, at --sample-rate-hz: its rows hold the axes alone.
+constexpr char kFirstAxes[] = "0,1,2";
+constexpr char kImuSecondAxes[] = "3,4,5";
 
 // "t,ax,ay,az,gx,gy,gz" -> the accelerometer's "t,ax,ay,az" and the gyroscope's
-// "t,gx,gy,gz".
-std::vector<std::string> SplitImuColumns(const std::string& spec) {
+// "t,gx,gy,gz"; at a sample rate also "ax,ay,az,gx,gy,gz" (no time column).
+std::vector<std::string> SplitImuColumns(const std::string& spec, bool by_rate) {
   std::vector<std::string> entries;
   std::stringstream in(spec);
   for (std::string entry; std::getline(in, entry, ',');) entries.push_back(entry);
+  if (by_rate && entries.size() == 6 && spec.back() != ',') {
+    return {entries[0] + "," + entries[1] + "," + entries[2],
+            entries[3] + "," + entries[4] + "," + entries[5]};
+  }
   if (entries.size() != 7 || spec.back() == ',') {
     throw ConfigError("--columns '" + spec +
                       "': --sensor imu takes the time and six axes, accelerometer "
-                      "first (t,ax,ay,az,gx,gy,gz); with --gyro-log, the time and "
-                      "three axes of each file");
+                      "first (t,ax,ay,az,gx,gy,gz; with --sample-rate-hz, or the six "
+                      "axes alone); with --gyro-log, the time and three axes of each "
+                      "file");
   }
   return {entries[0] + "," + entries[1] + "," + entries[2] + "," + entries[3],
           entries[0] + "," + entries[4] + "," + entries[5] + "," + entries[6]};
 }
 
 // The specs of `sensors` in one file: given, by the header's units (each sensor's
-// found), or the first columns.
+// found), or the first columns (at a sample rate, rows of three fields a sensor: the
+// axes alone).
 std::vector<std::string> SpecsOf(const std::string& columns, const LogHeader& header,
-                                 std::span<const LogSensor> sensors,
+                                 std::span<const LogSensor> sensors, bool by_rate,
                                  std::vector<std::string>& notes) {
   if (!columns.empty()) {
-    return sensors.size() == 2 ? SplitImuColumns(columns)
+    return sensors.size() == 2 ? SplitImuColumns(columns, by_rate)
                                : std::vector<std::string>{columns};
+  }
+  if (by_rate && header.width == 3 * sensors.size()) {
+    if (sensors.size() == 2) return {kFirstAxes, kImuSecondAxes};
+    return {kFirstAxes};
   }
   std::vector<std::string> by_unit;
   for (const LogSensor sensor : sensors) {
@@ -64,8 +79,11 @@ RecordedLog ReadOne(const std::string& path, const std::string& columns,
                     std::vector<AxisUnits>& axes, std::vector<std::string>& notes) {
   const std::string text = ReadLogText(path);
   const LogHeader header = ParseLogHeader(text, path);
-  const std::vector<std::string> mine = SpecsOf(columns, header, sensors, notes);
-  RecordedLog log = ParseRecordedLog(text, path, mine, flags.time_unit);
+  const bool by_rate = flags.sample_rate_hz.has_value();
+  const std::vector<std::string> mine = SpecsOf(columns, header, sensors, by_rate, notes);
+  RecordedLog log =
+      ParseRecordedLog(text, path, mine,
+                       {.unit = flags.time_unit, .sample_rate_hz = flags.sample_rate_hz});
   specs.insert(specs.end(), mine.begin(), mine.end());
   for (std::size_t s = 0; s < mine.size(); ++s) axes.push_back(AxisUnitsOf(log, s));
   if (log.time_unit.origin != TimeUnitOrigin::kGiven &&
@@ -121,6 +139,16 @@ CLI::Option* AddTimeUnitOption(CLI::App& command, std::optional<TimeUnit>& time_
       NamedChoices({TimeUnit::kSeconds, TimeUnit::kMilliseconds, TimeUnit::kMicroseconds,
                     TimeUnit::kNanoseconds},
                    TimeUnitName));
+}
+
+CLI::Option* AddSampleRateOption(CLI::App& command, std::optional<double>& rate_hz) {
+  return command
+      .add_option("--sample-rate-hz", rate_hz,
+                  "the rate of a log without times: its first column a sample index "
+                  "(n_samples, counting by 1: t = n / R) or no time column at all "
+                  "(t = row / R; --columns names the axes alone, e.g. ax,ay,az); "
+                  "not with a time column or --time-unit")
+      ->check(DecimalInRange(kMinRateHz, kMaxRateHz));
 }
 
 std::optional<LogUnit> UnitOf(const LogInput& input, std::size_t s, LogSensor sensor,

@@ -3,7 +3,8 @@
 // The log a command reads, as its flags say: LOG (and, for an IMU, --gyro-log), the
 // columns of each sensor (--columns and --gyro-columns; else those the header's units
 // name, calibration/header_units.h; else the first ones), the time unit
-// (--time-unit, else the header's, else detected: logs/time_unit.h). One reader
+// (--time-unit, else the header's, else detected: logs/time_unit.h), or the rate of a
+// log without times (--sample-rate-hz: logs/sample_index.h). One reader
 // (logs/recorded_log.h) for calibrate, apply and allan.
 //
 // Two files are one log on the accelerometer's times: each file's glitches are
@@ -29,6 +30,7 @@ struct LogInputFlags {
   std::string gyro_log;  // empty: one file holds both sensors of an IMU
   std::string gyro_columns;
   std::optional<TimeUnit> time_unit;
+  std::optional<double> sample_rate_hz;  // a log of sample indices, or no time column
 };
 
 struct LogInput {
@@ -49,6 +51,8 @@ LogInput ReadLogInput(const LogInputFlags& flags, std::span<const LogSensor> sen
 
 // --time-unit s|ms|us|ns, the time column's unit, on `command`.
 CLI::Option* AddTimeUnitOption(CLI::App& command, std::optional<TimeUnit>& time_unit);
+// --sample-rate-hz R, the rate of a log without times, on `command`.
+CLI::Option* AddSampleRateOption(CLI::App& command, std::optional<double>& rate_hz);
 
 // The unit of series `s` of the input: `given`, else the header's
 // (calibration/header_units.h); none when neither says.

@@ -18,7 +18,7 @@ namespace {
 
 RecordedLog Parse(const std::string& text, const std::vector<std::string>& specs = {},
                   std::optional<TimeUnit> unit = std::nullopt) {
-  return ParseRecordedLog(text, "log.csv", specs, unit);
+  return ParseRecordedLog(text, "log.csv", specs, {.unit = unit});
 }
 
 std::string ErrorOf(const std::string& text, const std::vector<std::string>& specs = {},

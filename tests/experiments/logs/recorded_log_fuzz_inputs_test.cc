@@ -22,6 +22,16 @@ TEST(RecordedLogFuzzInputs, TheSeedCorpusHasValidAndInvalidLogs) {
       });
   EXPECT_GE(seeds.accepted, 5);
   EXPECT_GE(seeds.rejected, 3);
+  // At a sample rate, the seeds of sample indices and of logs without a time column
+  // are read, and one that skips an index is not.
+  const testing::SeedTally at_rate =
+      testing::TallySeeds("recorded_log", [](const std::string& bytes) {
+        const fuzzing::RecordedLogInput input = fuzzing::SplitRecordedLogInput(bytes);
+        ParseRecordedLog(input.log, "<fuzz>", input.specs,
+                         {.sample_rate_hz = fuzzing::kFuzzSampleRateHz});
+      });
+  EXPECT_GE(at_rate.accepted, 3);
+  EXPECT_GE(at_rate.rejected, 3);
 }
 
 TEST(RecordedLogFuzzInputs, EveryInputGivesAValidLogOrAConfigError) {
@@ -29,6 +39,16 @@ TEST(RecordedLogFuzzInputs, EveryInputGivesAValidLogOrAConfigError) {
     const fuzzing::RecordedLogInput input = fuzzing::SplitRecordedLogInput(bytes);
     return fuzzing::RecordedLogProblem(ParseRecordedLog(input.log, "<fuzz>", input.specs),
                                        input);
+  });
+}
+
+TEST(RecordedLogFuzzInputs, EveryInputAtASampleRateGivesAValidLogOrAConfigError) {
+  testing::ReplayFuzzInputs("recorded_log", [](const std::string& bytes) {
+    const fuzzing::RecordedLogInput input = fuzzing::SplitRecordedLogInput(bytes);
+    return fuzzing::RecordedLogProblem(
+        ParseRecordedLog(input.log, "<fuzz>", input.specs,
+                         {.sample_rate_hz = fuzzing::kFuzzSampleRateHz}),
+        input);
   });
 }
 
