@@ -12,6 +12,7 @@ add_library(mpcal_calibration
   header_units.cc
   identifiability.cc
   imu_calibration.cc
+  imucal_file.cc
   interval_checks.cc
   log_calibration.cc
   log_units.cc

@@ -10,6 +10,7 @@
 #include "estimators/base/text_file.h"
 #include "estimators/base/units.h"
 #include "estimators/model/calibration_conventions.h"
+#include "experiments/calibration/imucal_file.h"
 
 namespace mpcal::experiments {
 namespace {
@@ -326,6 +327,7 @@ std::string ImuCalibrationJson(const ImuCalibrationResult& result,
 std::vector<AppliedCalibration> ParseCalibrationFile(const std::string& text,
                                                      const std::string& source) {
   CheckText(text, kCalibrationFileLimits, source, "calibration file");
+  if (IsImucalJson(text)) return AppliedFromImucal(ParseImucalJson(text, source), source);
   const Reader r{source};
   json j;
   try {

@@ -21,6 +21,9 @@
 //                     (estimators/model/calibration_conventions.h), in log units, with
 //                     the rotation between their frames and ours
 //
+// Beside it, calibrate writes the same correction in imucal's form,
+// calibration.imucal.json (imucal_file.h).
+//
 // With the log's path, size and SHA-256, its column spec and units, the command,
 // version and revision. ParseCalibrationFile reads back what `mpcal apply` needs.
 //
@@ -80,7 +83,8 @@ struct AppliedCalibration {
 };
 
 // Reads calibration.json (any file with those fields: the other keys are not
-// needed): one sensor's correction, or an IMU file's two (accelerometer first).
+// needed): one sensor's correction, or an IMU file's two (accelerometer first); or
+// imucal's calibration file (a "cal_type" key: imucal_file.h, AppliedFromImucal).
 // Throws ConfigError naming `source` and the field: not JSON, not a calibration of
 // format 1, a missing or mistyped field, a non-finite number, a singular matrix.
 std::vector<AppliedCalibration> ParseCalibrationFile(const std::string& text,

@@ -20,7 +20,10 @@ CLI::App* AddApplyCommand(CLI::App& app, ApplyArgs& args) {
       "apply",
       "correct a recorded log with a calibration.json (x = matrix (l - offset)): the "
       "same rows, timestamps and other columns, the sensor's three columns in SI");
-  c->add_option("CALIBRATION", args.calibration, "calibration.json of mpcal calibrate")
+  c->add_option("CALIBRATION", args.calibration,
+                "calibration.json of mpcal calibrate, or imucal's calibration file "
+                "(calibration.imucal.json: the accelerometer on columns 0,1,2,3, the "
+                "gyroscope on 0,4,5,6)")
       ->required()
       ->check(CLI::ExistingFile);
   c->add_option("LOG", args.log, "the log to correct")
@@ -45,11 +48,11 @@ int ApplyCommand(const ApplyArgs& args) {
       ReadCalibrationFile(args.calibration);
   activity.emplace("applying the calibration to the log '" + args.log + "'");
   const std::string text = ReadLogText(args.log);
-  WriteFileAtomically(args.out,
-                      ApplyCalibration(calibrations, text, args.log, args.columns,
-                                       "made by: " + args.command_line,
-                                       {.unit = args.time_unit,
-                                        .sample_rate_hz = args.sample_rate_hz}));
+  WriteFileAtomically(
+      args.out,
+      ApplyCalibration(calibrations, text, args.log, args.columns,
+                       "made by: " + args.command_line,
+                       {.unit = args.time_unit, .sample_rate_hz = args.sample_rate_hz}));
   std::cout << "wrote " << args.out << "\n";
   return kExitOk;
 }

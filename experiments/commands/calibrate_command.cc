@@ -16,6 +16,7 @@
 #include "estimators/base/units.h"
 #include "experiments/calibration/calibration_file.h"
 #include "experiments/calibration/calibration_report.h"
+#include "experiments/calibration/imucal_file.h"
 #include "experiments/calibration/log_calibration.h"
 #include "experiments/commands/calibration_study.h"
 #include "experiments/commands/internal/flag_choices.h"
@@ -279,17 +280,27 @@ std::vector<std::filesystem::path> CalibrationInputs(const CalibrateArgs& args) 
 }
 
 std::span<const std::string> CalibrationOutputNames() {
-  static const std::vector<std::string> names = {"calibration.json", "report.md",
-                                                 "intervals.csv",    "norm.csv",
-                                                 "positions.csv",    "design.yaml"};
+  static const std::vector<std::string> names = {
+      "calibration.json", "calibration.imucal.json", "report.md",  "intervals.csv",
+      "norm.csv",         "positions.csv",           "design.yaml"};
   return names;
+}
+
+void WriteCalibrationFiles(const std::filesystem::path& dir,
+                           const std::string& calibration_json) {
+  WriteFileAtomically(dir / "calibration.json", calibration_json);
+  const std::vector<AppliedCalibration> written =
+      ParseCalibrationFile(calibration_json, (dir / "calibration.json").string());
+  WriteFileAtomically(dir / "calibration.imucal.json",
+                      ImucalJson(ImucalFromCalibrations(written)));
 }
 
 int CalibrationEnd(const std::filesystem::path& dir,
                    const std::optional<CalibrationPrediction>& prediction,
                    const CalibrateArgs& args) {
   if (!StopFlag().load()) return kExitOk;
-  std::cerr << "mpcal: interrupted: kept calibration.json, report.md, intervals.csv, "
+  std::cerr << "mpcal: interrupted: kept calibration.json, calibration.imucal.json, "
+               "report.md, intervals.csv, "
                "norm.csv, positions.csv and design.yaml in '"
             << dir.string() << "'; ";
   if (prediction) {
@@ -387,7 +398,7 @@ int CalibrateCommand(const CalibrateArgs& args) {
                                          .command = args.command_line,
                                          .version = std::string(Version()),
                                          .revision = std::string(GitRevision())};
-  WriteFileAtomically(dir / "calibration.json", CalibrationJson(result, provenance));
+  WriteCalibrationFiles(dir, CalibrationJson(result, provenance));
   const std::optional<CalibrationPrediction> prediction =
       WriteCalibrationStudy(dir, log.t, log.series.front(), result, args, activity);
   WriteFileAtomically(

@@ -64,6 +64,10 @@ std::filesystem::path CalibrationOutDir(const CalibrateArgs& args);
 // of its own).
 std::vector<std::filesystem::path> CalibrationInputs(const CalibrateArgs& args);
 std::span<const std::string> CalibrationOutputNames();
+// calibration.json (its text `calibration_json`) and the same calibration in
+// imucal's form, calibration.imucal.json (calibration/imucal_file.h), into dir.
+void WriteCalibrationFiles(const std::filesystem::path& dir,
+                           const std::string& calibration_json);
 // The end of a calibration whose files are written: kExitOk, or after a stop request
 // (SIGINT, SIGTERM) one line on stderr of what the folder holds and
 // kExitInterrupted.

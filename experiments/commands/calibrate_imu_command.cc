@@ -65,8 +65,7 @@ int CalibrateImuCommand(const CalibrateArgs& args, const CalibrationRequest& req
                                          .version = std::string(Version()),
                                          .revision = std::string(GitRevision())};
   const CalibrationResult& accel = result.accelerometer;
-  WriteFileAtomically(dir / "calibration.json",
-                      ImuCalibrationJson(result, provenance, gyro_columns));
+  WriteCalibrationFiles(dir, ImuCalibrationJson(result, provenance, gyro_columns));
   const std::optional<CalibrationPrediction> prediction =
       WriteCalibrationStudy(dir, log.t, log.series[0], accel, args, activity);
   WriteFileAtomically(dir / "report.md", CalibrationReport(accel, provenance, prediction,

@@ -113,6 +113,8 @@ mpcal_add_test(calibration_tests
     calibration/apply_calibration_test.cc
     calibration/drift_weight_test.cc
     calibration/imu_calibration_test.cc
+    calibration/imucal_file_fuzz_inputs_test.cc
+    calibration/imucal_file_test.cc
     calibration/calibration_file_fuzz_inputs_test.cc
     calibration/calibration_request_test.cc
     calibration/log_calibration_test.cc

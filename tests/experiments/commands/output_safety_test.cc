@@ -292,7 +292,10 @@ TEST(OutputSafety, AnInterruptedCalibrateSaysWhatItKept) {
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 130) << status;
   const std::string said = ReadFile(err);
   EXPECT_EQ(Lines(said).size(), 1u) << said;
-  EXPECT_EQ(said.rfind("mpcal: interrupted: kept calibration.json, report.md,", 0), 0u)
+  EXPECT_EQ(said.rfind("mpcal: interrupted: kept calibration.json, "
+                       "calibration.imucal.json, report.md,",
+                       0),
+            0u)
       << said;
   EXPECT_NE(said.find("in 'cal'"), std::string::npos) << said;
   const Outcome again =
