@@ -21,6 +21,7 @@
 #include "experiments/commands/calibration_study.h"
 #include "experiments/commands/internal/flag_choices.h"
 #include "experiments/logs/glitches.h"
+#include "experiments/logs/imucal_sections.h"
 #include "experiments/logs/recorded_log.h"
 #include "experiments/logs/user_intervals.h"
 #include "experiments/output/build_info.h"
@@ -129,7 +130,10 @@ CLI::App* AddCalibrateCommand(CLI::App& app, CalibrateArgs& args) {
                 "a fixed threshold multiplier instead of choosing it by the fit")
       ->check(DecimalInRange(1.0, 1e6));
   c->add_option("--intervals", args.intervals_csv,
-                "the intervals instead of detecting them: CSV t_start_s,t_end_s")
+                "the intervals instead of detecting them: CSV t_start_s,t_end_s, or "
+                "imucal's section list (JSON {\"x_p\": {\"start\": 540, \"end\": "
+                "1271}, ...} in samples: its six faces, with their directions for "
+                "mspm and spm, x_p +x up)")
       ->check(CLI::ExistingFile);
   c->add_option("--positions", args.positions_csv,
                 "the nominal direction of each interval, in order (SPM, MSPM): a "
@@ -193,7 +197,16 @@ CalibrationRequest RequestOf(const CalibrateArgs& a) {
   q.gyro_nominal_scale = NominalScaleOf(a.gyro_nominal_scale, "--gyro-nominal-scale");
   if (a.turntable_rate_dps) q.turntable_rate_radps = DegToRad(*a.turntable_rate_dps);
   if (a.units) q.units = *a.units;
-  if (!a.intervals_csv.empty()) q.user_intervals = ReadUserIntervals(a.intervals_csv);
+  const bool section_list =
+      !a.intervals_csv.empty() && IsSectionListFile(a.intervals_csv);
+  if (!a.intervals_csv.empty() && !section_list) {
+    q.user_intervals = ReadUserIntervals(a.intervals_csv);
+  }
+  const bool known =
+      q.method == CalibrationMethod::kMspm || q.method == CalibrationMethod::kSpm;
+  if (section_list && known && a.positions_csv.empty()) {
+    q.positions = FaceDirections(ReadImucalSections(a.intervals_csv));
+  }
   if (!a.positions_csv.empty()) {
     try {
       q.positions = sim::ReadPositionSetCsv(a.positions_csv).directions;
@@ -257,6 +270,12 @@ LogInput ReadCalibrationLog(const CalibrateArgs& args, CalibrationRequest& reque
                                  .time_unit = args.time_unit,
                                  .sample_rate_hz = args.sample_rate_hz},
                                 sensors, true);
+  if (!args.intervals_csv.empty() && IsSectionListFile(args.intervals_csv)) {
+    const std::vector<ImucalSection> sections = ReadImucalSections(args.intervals_csv);
+    request.user_intervals = FaceIntervals(sections, args.intervals_csv, input.log.t,
+                                           input.log.sample_rate_hz, args.log);
+    input.notes.push_back(SectionListNote(sections, args.intervals_csv));
+  }
   const std::optional<LogUnit> units = UnitOf(input, 0, sensor, args.units, "--units");
   if (!units) {
     throw ConfigError("--units: not given, and the header of '" + args.log +

@@ -6,6 +6,7 @@ add_library(mpcal_logs
   allan.cc
   allan_fit.cc
   glitches.cc
+  imucal_sections.cc
   log_alignment.cc
   log_text.cc
   recorded_log.cc

@@ -58,6 +58,8 @@ mpcal_add_test(logs_tests
     logs/allan_fit_test.cc
     logs/allan_test.cc
     logs/positions_intervals_csv_fuzz_inputs_test.cc
+    logs/imucal_sections_fuzz_inputs_test.cc
+    logs/imucal_sections_test.cc
     logs/log_alignment_test.cc
     logs/recorded_log_formats_test.cc
     logs/recorded_log_fuzz_inputs_test.cc
@@ -149,6 +151,7 @@ mpcal_add_test(commands_tests
     commands/resume_test.cc
     commands/unknown_names_test.cc
     commands/shipped_files_test.cc
+    commands/six_face_session_test.cc
     commands/user_messages_test.cc
 )
 # The tests of what a user sees run the mpcal binary as a child process.

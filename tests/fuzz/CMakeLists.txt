@@ -31,6 +31,8 @@ mpcal_add_fuzzer(checkpoint_file_fuzz LIBS mpcal::output)
 mpcal_add_fuzzer(shard_file_fuzz LIBS mpcal::output)
 # The positions CSV and user-intervals readers, the hand-written CSVs, in one target.
 mpcal_add_fuzzer(positions_intervals_csv_fuzz LIBS mpcal::logs mpcal::sim)
+# imucal's section list (`calibrate --intervals FILE.json`) alone.
+mpcal_add_fuzzer(imucal_sections_fuzz LIBS mpcal::logs)
 # imucal's calibration file (what `mpcal apply` also reads) alone.
 mpcal_add_fuzzer(imucal_file_fuzz LIBS mpcal::calibration)
 
