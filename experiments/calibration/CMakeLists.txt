@@ -15,6 +15,7 @@ add_library(mpcal_calibration
   gyro_saturation.cc
   identifiability.cc
   imu_calibration.cc
+  imucal_file.cc
   interval_checks.cc
   log_calibration.cc
   log_units.cc

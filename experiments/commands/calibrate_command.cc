@@ -16,11 +16,13 @@
 #include "estimators/base/units.h"
 #include "experiments/calibration/calibration_file.h"
 #include "experiments/calibration/calibration_report.h"
+#include "experiments/calibration/imucal_file.h"
 #include "experiments/calibration/log_calibration.h"
 #include "experiments/commands/calibration_study.h"
 #include "experiments/commands/internal/flag_choices.h"
 #include "experiments/commands/internal/noise_figures.h"
 #include "experiments/logs/glitches.h"
+#include "experiments/logs/imucal_sections.h"
 #include "experiments/logs/recorded_log.h"
 #include "experiments/logs/user_intervals.h"
 #include "experiments/output/build_info.h"
@@ -74,6 +76,7 @@ CLI::App* AddCalibrateCommand(CLI::App& app, CalibrateArgs& args) {
               UnitChoices({LogUnit::kCounts, LogUnit::kMps2, LogUnit::kG, LogUnit::kMg,
                            LogUnit::kDps, LogUnit::kRps}));
   AddTimeUnitOption(*c, args.time_unit);
+  AddSampleRateOption(*c, args.sample_rate_hz);
   WithChoices(c->add_option("--method", q.method,
                             "mpm (default, accelerometer), mmpm (default, gyroscope on "
                             "a turntable), mspm or spm (with --positions)"),
@@ -128,7 +131,10 @@ CLI::App* AddCalibrateCommand(CLI::App& app, CalibrateArgs& args) {
                 "a fixed threshold multiplier instead of choosing it by the fit")
       ->check(DecimalInRange(1.0, 1e6));
   c->add_option("--intervals", args.intervals_csv,
-                "the intervals instead of detecting them: CSV t_start_s,t_end_s")
+                "the intervals instead of detecting them: CSV t_start_s,t_end_s, or "
+                "imucal's section list (JSON {\"x_p\": {\"start\": 540, \"end\": "
+                "1271}, ...} in samples: its six faces, with their directions for "
+                "mspm and spm, x_p +x up)")
       ->check(CLI::ExistingFile);
   c->add_option("--positions", args.positions_csv,
                 "the nominal direction of each interval, in order (SPM, MSPM): a "
@@ -199,7 +205,16 @@ CalibrationRequest RequestOf(const CalibrateArgs& a) {
   if (a.turntable_rate_dps) q.turntable_rate_radps = DegToRad(*a.turntable_rate_dps);
   if (a.units) q.units = *a.units;
   if (a.gyro_full_scale_dps) q.gyro_full_scale_radps = DegToRad(*a.gyro_full_scale_dps);
-  if (!a.intervals_csv.empty()) q.user_intervals = ReadUserIntervals(a.intervals_csv);
+  const bool section_list =
+      !a.intervals_csv.empty() && IsSectionListFile(a.intervals_csv);
+  if (!a.intervals_csv.empty() && !section_list) {
+    q.user_intervals = ReadUserIntervals(a.intervals_csv);
+  }
+  const bool known =
+      q.method == CalibrationMethod::kMspm || q.method == CalibrationMethod::kSpm;
+  if (section_list && known && a.positions_csv.empty()) {
+    q.positions = FaceDirections(ReadImucalSections(a.intervals_csv));
+  }
   if (!a.positions_csv.empty()) {
     try {
       q.positions = sim::ReadPositionSetCsv(a.positions_csv).directions;
@@ -260,8 +275,15 @@ LogInput ReadCalibrationLog(const CalibrateArgs& args, CalibrationRequest& reque
                                  .columns = args.columns,
                                  .gyro_log = args.gyro_log,
                                  .gyro_columns = args.gyro_columns,
-                                 .time_unit = args.time_unit},
+                                 .time_unit = args.time_unit,
+                                 .sample_rate_hz = args.sample_rate_hz},
                                 sensors, true);
+  if (!args.intervals_csv.empty() && IsSectionListFile(args.intervals_csv)) {
+    const std::vector<ImucalSection> sections = ReadImucalSections(args.intervals_csv);
+    request.user_intervals = FaceIntervals(sections, args.intervals_csv, input.log.t,
+                                           input.log.sample_rate_hz, args.log);
+    input.notes.push_back(SectionListNote(sections, args.intervals_csv));
+  }
   const std::optional<LogUnit> units = UnitOf(input, 0, sensor, args.units, "--units");
   if (!units) {
     throw ConfigError("--units: not given, and the header of '" + args.log +
@@ -286,8 +308,8 @@ std::vector<std::filesystem::path> CalibrationInputs(const CalibrateArgs& args) 
 
 std::span<const std::string> CalibrationOutputNames() {
   static const std::vector<std::string> names = {
-      "calibration.json", "report.md",   "intervals.csv", "norm.csv",
-      "positions.csv",    "design.yaml", "imu.yaml"};
+      "calibration.json", "calibration.imucal.json", "report.md",   "intervals.csv",
+      "norm.csv",         "positions.csv",           "design.yaml", "imu.yaml"};
   return names;
 }
 
@@ -306,11 +328,21 @@ CalibrationNoise MeasuredNoise(const CalibrationResult& r, std::span<const doubl
   return noise;
 }
 
+void WriteCalibrationFiles(const std::filesystem::path& dir,
+                           const std::string& calibration_json) {
+  WriteFileAtomically(dir / "calibration.json", calibration_json);
+  const std::vector<AppliedCalibration> written =
+      ParseCalibrationFile(calibration_json, (dir / "calibration.json").string());
+  WriteFileAtomically(dir / "calibration.imucal.json",
+                      ImucalJson(ImucalFromCalibrations(written)));
+}
+
 int CalibrationEnd(const std::filesystem::path& dir,
                    const std::optional<CalibrationPrediction>& prediction,
                    const CalibrateArgs& args) {
   if (!StopFlag().load()) return kExitOk;
-  std::cerr << "mpcal: interrupted: kept calibration.json, report.md, intervals.csv, "
+  std::cerr << "mpcal: interrupted: kept calibration.json, calibration.imucal.json, "
+               "report.md, intervals.csv, "
                "norm.csv, positions.csv and design.yaml in '"
             << dir.string() << "'; ";
   if (prediction) {
@@ -408,7 +440,7 @@ int CalibrateCommand(const CalibrateArgs& args) {
                                          .command = args.command_line,
                                          .version = std::string(Version()),
                                          .revision = std::string(GitRevision())};
-  WriteFileAtomically(dir / "calibration.json", CalibrationJson(result, provenance));
+  WriteCalibrationFiles(dir, CalibrationJson(result, provenance));
   WriteFileAtomically(
       dir / "imu.yaml",
       CalibrationImuYaml(MeasuredNoise(result, log.t), "made by: " + args.command_line));
@@ -420,7 +452,8 @@ int CalibrateCommand(const CalibrateArgs& args) {
   folder.Commit();
   PrintCalibrationSummary(result);
   std::cout << "wrote " << (dir / "calibration.json").string() << ", "
-            << (dir / "report.md").string() << ", imu.yaml, design.yaml\n";
+            << (dir / "report.md").string()
+            << ", calibration.imucal.json, imu.yaml, design.yaml\n";
   return CalibrationEnd(dir, prediction, args);
 }
 

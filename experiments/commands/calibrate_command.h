@@ -45,7 +45,8 @@ struct CalibrateArgs {
   std::string gyro_log;               // imu: the gyroscope's own file
   std::string gyro_columns;           // its columns (default as for columns)
   std::optional<TimeUnit> time_unit;  // default: the header's, else detected
-  int trials = 2000;                  // of the prediction; 0: none
+  std::optional<double> sample_rate_hz;  // a log without times
+  int trials = 2000;                     // of the prediction; 0: none
   int threads = 1;
   std::string command_line;
 };
@@ -65,6 +66,10 @@ std::filesystem::path CalibrationOutDir(const CalibrateArgs& args);
 // of its own).
 std::vector<std::filesystem::path> CalibrationInputs(const CalibrateArgs& args);
 std::span<const std::string> CalibrationOutputNames();
+// calibration.json (its text `calibration_json`) and the same calibration in
+// imucal's form, calibration.imucal.json (calibration/imucal_file.h), into dir.
+void WriteCalibrationFiles(const std::filesystem::path& dir,
+                           const std::string& calibration_json);
 // The end of a calibration whose files are written: kExitOk, or after a stop request
 // (SIGINT, SIGTERM) one line on stderr of what the folder holds and
 // kExitInterrupted.

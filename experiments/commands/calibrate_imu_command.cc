@@ -68,8 +68,7 @@ int CalibrateImuCommand(const CalibrateArgs& args, const CalibrationRequest& req
                                          .version = std::string(Version()),
                                          .revision = std::string(GitRevision())};
   const CalibrationResult& accel = result.accelerometer;
-  WriteFileAtomically(dir / "calibration.json",
-                      ImuCalibrationJson(result, provenance, gyro_columns));
+  WriteCalibrationFiles(dir, ImuCalibrationJson(result, provenance, gyro_columns));
   WriteFileAtomically(dir / "rests.csv", GyroRestsCsv(result.gyroscope.rests));
   WriteFileAtomically(dir / "motions.csv", GyroMotionsCsv(result.gyroscope.motions));
   CalibrationNoise noise = MeasuredNoise(accel, log.t);
@@ -84,9 +83,10 @@ int CalibrateImuCommand(const CalibrateArgs& args, const CalibrationRequest& req
   folder.Commit();
   PrintCalibrationSummary(accel);
   PrintGyroscopeSummary(result.gyroscope);
-  std::cout << "wrote " << (dir / "calibration.json").string() << ", "
-            << (dir / "report.md").string()
-            << ", rests.csv, motions.csv, imu.yaml, design.yaml\n";
+  std::cout
+      << "wrote " << (dir / "calibration.json").string() << ", "
+      << (dir / "report.md").string()
+      << ", calibration.imucal.json, rests.csv, motions.csv, imu.yaml, design.yaml\n";
   return CalibrationEnd(dir, prediction, args);
 }
 

@@ -6,9 +6,11 @@ add_library(mpcal_logs
   allan.cc
   allan_fit.cc
   glitches.cc
+  imucal_sections.cc
   log_alignment.cc
   log_text.cc
   recorded_log.cc
+  sample_index.cc
   static_intervals.cc
   time_unit.cc
   user_intervals.cc

@@ -58,10 +58,13 @@ mpcal_add_test(logs_tests
     logs/allan_fit_test.cc
     logs/allan_test.cc
     logs/positions_intervals_csv_fuzz_inputs_test.cc
+    logs/imucal_sections_fuzz_inputs_test.cc
+    logs/imucal_sections_test.cc
     logs/log_alignment_test.cc
     logs/recorded_log_formats_test.cc
     logs/recorded_log_fuzz_inputs_test.cc
     logs/recorded_log_test.cc
+    logs/sample_index_test.cc
     logs/static_intervals_test.cc
     logs/synthetic_log.cc
     logs/user_intervals_test.cc
@@ -114,6 +117,8 @@ mpcal_add_test(calibration_tests
     calibration/apply_calibration_test.cc
     calibration/drift_weight_test.cc
     calibration/imu_calibration_test.cc
+    calibration/imucal_file_fuzz_inputs_test.cc
+    calibration/imucal_file_test.cc
     calibration/calibration_file_fuzz_inputs_test.cc
     calibration/calibration_request_test.cc
     calibration/log_calibration_test.cc
@@ -159,6 +164,7 @@ mpcal_add_test(commands_tests
     commands/resume_test.cc
     commands/unknown_names_test.cc
     commands/shipped_files_test.cc
+    commands/six_face_session_test.cc
     commands/user_messages_test.cc
 )
 # The tests of what a user sees run the mpcal binary as a child process.
