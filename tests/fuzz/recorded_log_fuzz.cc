@@ -22,8 +22,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const ex::fuzzing::RecordedLogInput input = ex::fuzzing::SplitRecordedLogInput(
       std::string_view(reinterpret_cast<const char*>(data), size));
   for (const ex::LogTiming& timing :
-       {ex::LogTiming{},
-        ex::LogTiming{.sample_rate_hz = ex::fuzzing::kFuzzSampleRateHz}}) {
+       {ex::LogTiming{}, ex::LogTiming{.unit = std::nullopt,
+                         .sample_rate_hz = ex::fuzzing::kFuzzSampleRateHz}}) {
     try {
       const ex::RecordedLog log =
           ex::ParseRecordedLog(input.log, "<fuzz>", input.specs, timing);

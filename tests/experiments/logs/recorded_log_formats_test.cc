@@ -18,7 +18,8 @@ namespace {
 
 RecordedLog Parse(const std::string& text, const std::vector<std::string>& specs = {},
                   std::optional<TimeUnit> unit = std::nullopt) {
-  return ParseRecordedLog(text, "log.csv", specs, {.unit = unit});
+  return ParseRecordedLog(text, "log.csv", specs,
+                          {.unit = unit, .sample_rate_hz = std::nullopt});
 }
 
 std::string ErrorOf(const std::string& text, const std::vector<std::string>& specs = {},

@@ -27,8 +27,9 @@ TEST(RecordedLogFuzzInputs, TheSeedCorpusHasValidAndInvalidLogs) {
   const testing::SeedTally at_rate =
       testing::TallySeeds("recorded_log", [](const std::string& bytes) {
         const fuzzing::RecordedLogInput input = fuzzing::SplitRecordedLogInput(bytes);
-        ParseRecordedLog(input.log, "<fuzz>", input.specs,
-                         {.sample_rate_hz = fuzzing::kFuzzSampleRateHz});
+        ParseRecordedLog(
+            input.log, "<fuzz>", input.specs,
+            {.unit = std::nullopt, .sample_rate_hz = fuzzing::kFuzzSampleRateHz});
       });
   EXPECT_GE(at_rate.accepted, 3);
   EXPECT_GE(at_rate.rejected, 3);
@@ -46,8 +47,9 @@ TEST(RecordedLogFuzzInputs, EveryInputAtASampleRateGivesAValidLogOrAConfigError)
   testing::ReplayFuzzInputs("recorded_log", [](const std::string& bytes) {
     const fuzzing::RecordedLogInput input = fuzzing::SplitRecordedLogInput(bytes);
     return fuzzing::RecordedLogProblem(
-        ParseRecordedLog(input.log, "<fuzz>", input.specs,
-                         {.sample_rate_hz = fuzzing::kFuzzSampleRateHz}),
+        ParseRecordedLog(
+            input.log, "<fuzz>", input.specs,
+            {.unit = std::nullopt, .sample_rate_hz = fuzzing::kFuzzSampleRateHz}),
         input);
   });
 }

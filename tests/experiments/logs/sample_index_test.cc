@@ -58,7 +58,8 @@ std::string IndexLog(const std::string& name, int first, int rows) {
 
 TEST(SampleIndex, AnIndexColumnGivesTimesNOverTheRate) {
   for (const std::string name : {"n_samples", "sample", "Index", "N", ""}) {
-    const RecordedLog log = Parse(IndexLog(name, 540, 5), {.sample_rate_hz = kRateHz});
+    const RecordedLog log =
+        Parse(IndexLog(name, 540, 5), {.unit = std::nullopt, .sample_rate_hz = kRateHz});
     ASSERT_EQ(log.t.size(), 5u) << name;
     for (std::size_t k = 0; k < 5; ++k) {
       EXPECT_EQ(log.t[k], static_cast<double>(540 + k) / kRateHz) << name;
@@ -74,7 +75,8 @@ TEST(SampleIndex, NoTimeColumnGivesTimesRowOverTheRate) {
   const std::string plain = "1 2 3\n4 5 6\n7 8 9\n";
   for (const auto& [text, spec] : std::vector<std::pair<std::string, std::string>>{
            {headed, "acc_x,acc_y,acc_z"}, {headed, ""}, {plain, ""}, {plain, "0,1,2"}}) {
-    const RecordedLog log = Parse(text, {.sample_rate_hz = 100.0}, {spec});
+    const RecordedLog log =
+        Parse(text, {.unit = std::nullopt, .sample_rate_hz = 100.0}, {spec});
     ASSERT_EQ(log.t.size(), 3u) << spec;
     EXPECT_EQ(log.columns[0].time, kNoTimeColumn);
     for (std::size_t k = 0; k < 3; ++k) {
@@ -83,14 +85,15 @@ TEST(SampleIndex, NoTimeColumnGivesTimesRowOverTheRate) {
     }
   }
   // The axes alone of a wider log: the other columns are counted, not read.
-  const RecordedLog imu = Parse("1,2,3,4,5,6\n7,8,9,10,11,12\n", {.sample_rate_hz = 50.0},
-                                {"0,1,2", "3,4,5"});
+  const RecordedLog imu =
+      Parse("1,2,3,4,5,6\n7,8,9,10,11,12\n",
+            {.unit = std::nullopt, .sample_rate_hz = 50.0}, {"0,1,2", "3,4,5"});
   EXPECT_EQ(imu.series[1][1].z(), 12.0);
   EXPECT_EQ(imu.t[1], 0.02);
 }
 
 TEST(SampleIndex, AGapARepeatOrAStepBackIsRefusedNamingTheRowAndBothIndices) {
-  const LogTiming at_rate{.sample_rate_hz = kRateHz};
+  const LogTiming at_rate{.unit = std::nullopt, .sample_rate_hz = kRateHz};
   const std::string head = "n_samples,acc_x,acc_y,acc_z\n0,1,2,3\n1,1,2,3\n2,1,2,3\n";
   ExpectError(head + "5,1,2,3\n", at_rate,
               {"log.csv:5:", "n_samples", "5 after 2 (line 4)",
@@ -115,31 +118,36 @@ TEST(SampleIndex, AnIndexWithoutTheRateIsRefusedNamingTheFlag) {
   // Unnamed, it is read as times (1 Hz in seconds, detected): an index has a name.
   EXPECT_EQ(Parse(IndexLog("", 0, 10), {}).t[3], 3.0);
   // Its unit given or declared says it holds times: read as such.
-  EXPECT_EQ(Parse(IndexLog("n", 0, 10), {.unit = TimeUnit::kMilliseconds}).t[3], 0.003);
+  EXPECT_EQ(Parse(IndexLog("n", 0, 10),
+                  {.unit = TimeUnit::kMilliseconds, .sample_rate_hz = std::nullopt})
+                .t[3],
+            0.003);
   EXPECT_EQ(Parse("t [ms],x,y,z\n0,1,2,3\n1,1,2,3\n2,1,2,3\n", {}).t[2], 0.002);
 }
 
 TEST(SampleIndex, TheRateWithATimeColumnOrATimeUnitIsRefusedNamingBoth) {
   const std::string timed = "t [s],x,y,z\n0.0,1,2,3\n0.01,1,2,3\n";
-  ExpectError(timed, {.sample_rate_hz = 100.0},
+  ExpectError(timed, {.unit = std::nullopt, .sample_rate_hz = 100.0},
               {"log.csv:1:", "column 0 (t)", "'s'", "--sample-rate-hz", "--columns"});
   ExpectError("#timestamp [ns],x,y,z\n0,1,2,3\n5000000,1,2,3\n",
-              {.sample_rate_hz = 200.0}, {"'ns'", "--sample-rate-hz"});
+              {.unit = std::nullopt, .sample_rate_hz = 200.0},
+              {"'ns'", "--sample-rate-hz"});
   ExpectError(IndexLog("n_samples", 0, 3),
               {.unit = TimeUnit::kSeconds, .sample_rate_hz = 100.0},
               {"--sample-rate-hz and --time-unit"});
   // The time left out of the spec: the rows at the rate.
-  EXPECT_EQ(Parse(timed, {.sample_rate_hz = 100.0}, {"x,y,z"}).t[1], 0.01);
+  EXPECT_EQ(Parse(timed, {.unit = std::nullopt, .sample_rate_hz = 100.0}, {"x,y,z"}).t[1],
+            0.01);
 }
 
 TEST(SampleIndex, ARateOutsideThePlausibleOnesOrASpecOfThreeWithoutOneIsRefused) {
   for (const double rate : {0.5, 2e5, -1.0}) {
-    ExpectError(IndexLog("", 0, 3), {.sample_rate_hz = rate},
+    ExpectError(IndexLog("", 0, 3), {.unit = std::nullopt, .sample_rate_hz = rate},
                 {"--sample-rate-hz", "must be within 1 to 1e+05 Hz"});
   }
   ExpectError("1,2,3\n4,5,6\n", {}, {"needs 4 entries", "--sample-rate-hz"}, {"0,1,2"});
-  ExpectError("1,2,3\n4,5,6\n", {.sample_rate_hz = 10.0}, {"needs 4 entries", "got 2"},
-              {"0,1"});
+  ExpectError("1,2,3\n4,5,6\n", {.unit = std::nullopt, .sample_rate_hz = 10.0},
+              {"needs 4 entries", "got 2"}, {"0,1"});
 }
 
 }  // namespace
