@@ -9,6 +9,9 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
+
+#include "experiments/engine/internal/fast_bin_index.h"
 
 namespace mpcal::experiments {
 namespace {
@@ -27,6 +30,8 @@ double LogGamma() {
   static const double log_gamma = std::log(QuantileSketch::kGamma);
   return log_gamma;
 }
+
+const FastBinIndex kFastBinIndex(LogGamma());
 
 // log(2 / (gamma + 1)) = log(1 - alpha): the representative's offset below the
 // bin's upper edge, in the log domain.
@@ -115,6 +120,11 @@ std::int64_t CheckHistogramForm(std::int64_t zero_count, const std::vector<Bin>&
   return total;
 }
 
+[[noreturn]] void RejectMagnitude(double magnitude) {
+  throw std::invalid_argument("QuantileSketch::Add: magnitude = " + Str(magnitude) +
+                              " (must be finite and >= 0)");
+}
+
 void CheckCount(std::int64_t total) {
   if (total > QuantileSketch::kMaxCount) {
     throw std::overflow_error("QuantileSketch: the count " + std::to_string(total) +
@@ -125,10 +135,19 @@ void CheckCount(std::int64_t total) {
 }  // namespace
 
 void QuantileSketch::Add(double magnitude) {
-  if (!std::isfinite(magnitude) || magnitude < 0.0) {
-    throw std::invalid_argument("QuantileSketch::Add: magnitude = " + Str(magnitude) +
-                                " (must be finite and >= 0)");
+  // One test for NaN, the infinities and the negatives (-0 passes).
+  if (!(magnitude >= 0.0 && magnitude <= std::numeric_limits<double>::max())) {
+    RejectMagnitude(magnitude);
   }
+  if (binned_ && histogram_count_ < kMaxCount) {  // the engine's blocks
+    AddToHistogram(magnitude);
+    return;
+  }
+  AddExactOrLast(magnitude);
+}
+
+// The exact regime, its conversion, and a histogram at kMaxCount: out of Add's way.
+void QuantileSketch::AddExactOrLast(double magnitude) {
   if (magnitude == 0.0) magnitude = 0.0;  // -0 -> +0: one bit pattern per value
   CheckCount(count() + 1);
   if (!binned_ && count() < kExactCapacity) {
@@ -151,10 +170,17 @@ void QuantileSketch::StartBinned() {
 }
 
 bool QuantileSketch::operator==(const QuantileSketch& other) const {
-  // The dense counts span exactly the lowest to the highest bin holding a value, so
-  // equal counts over equal spans are equal histograms.
-  const bool same_bins = (counts_.empty() && other.counts_.empty()) ||
-                         (first_index_ == other.first_index_ && counts_ == other.counts_);
+  // Equal counts over the occupied bins are equal histograms, whatever room either
+  // span has around them.
+  const auto [begin, end] = Occupied();
+  const auto [other_begin, other_end] = other.Occupied();
+  const bool same_bins =
+      (begin == end && other_begin == other_end) ||
+      (first_index_ + static_cast<std::int32_t>(begin) ==
+           other.first_index_ + static_cast<std::int32_t>(other_begin) &&
+       std::equal(counts_.begin() + begin, counts_.begin() + end,
+                  other.counts_.begin() + other_begin,
+                  other.counts_.begin() + other_end));
   return binned_ == other.binned_ && histogram_count_ == other.histogram_count_ &&
          zero_count_ == other.zero_count_ && exact_values_ == other.exact_values_ &&
          same_bins;
@@ -169,22 +195,39 @@ const std::vector<QuantileSketch::Bin>& QuantileSketch::bins() const {
   return bins_;
 }
 
-// Widens the dense span to hold bins lo..hi.
-void QuantileSketch::Span(std::int32_t lo, std::int32_t hi) {
-  if (counts_.empty()) {
-    first_index_ = lo;
-    counts_.assign(static_cast<std::size_t>(hi - lo) + 1, 0);
-    return;
-  }
-  const std::int32_t last = first_index_ + static_cast<std::int32_t>(counts_.size()) - 1;
-  if (lo < first_index_) {
-    counts_.insert(counts_.begin(), static_cast<std::size_t>(first_index_ - lo), 0);
-    first_index_ = lo;
-  }
-  if (hi > last) counts_.resize(counts_.size() + static_cast<std::size_t>(hi - last), 0);
+std::pair<std::size_t, std::size_t> QuantileSketch::Occupied() const {
+  const auto nonzero = [](std::int64_t n) { return n != 0; };
+  const auto first = std::find_if(counts_.begin(), counts_.end(), nonzero);
+  if (first == counts_.end()) return {0, 0};
+  const auto last = std::find_if(counts_.rbegin(), counts_.rend(), nonzero);
+  return {static_cast<std::size_t>(first - counts_.begin()),
+          static_cast<std::size_t>(counts_.rend() - last)};
 }
 
-void QuantileSketch::CountBin(std::int32_t index, std::int64_t n) {
+// Widens the dense span to hold bins lo..hi, with room beyond them on each side it
+// widens: kMinRoom bins, or half the span, within the range of bins. A block's values
+// then move the span a few times rather than at each new extreme (a new lowest value
+// moved every count), and the merges in block order rarely.
+void QuantileSketch::Span(std::int32_t lo, std::int32_t hi) {
+  const auto size = static_cast<std::int32_t>(counts_.size());
+  const std::int32_t last = first_index_ + size - 1;
+  if (size > 0 && lo >= first_index_ && hi <= last) return;
+  const std::int32_t room = std::max(kMinRoom, size / 2);
+  const std::int32_t new_first =
+      size > 0 && lo >= first_index_ ? first_index_ : std::max(kMinBinIndex, lo - room);
+  const std::int32_t new_last =
+      size > 0 && hi <= last ? last : std::min(kMaxBinIndex, hi + room);
+  std::vector<std::int64_t> widened(static_cast<std::size_t>(new_last - new_first) + 1,
+                                    0);
+  if (size > 0)
+    std::copy(counts_.begin(), counts_.end(),
+              widened.begin() + (first_index_ - new_first));
+  counts_ = std::move(widened);
+  first_index_ = new_first;
+}
+
+// Out of line: AddToHistogram's rare path.
+[[gnu::noinline]] void QuantileSketch::CountBin(std::int32_t index, std::int64_t n) {
   Span(index, index);
   counts_[static_cast<std::size_t>(index - first_index_)] += n;
 }
@@ -211,12 +254,13 @@ void QuantileSketch::Merge(const QuantileSketch& other) {
     for (const double v : other.exact_values_) AddToHistogram(v);
   } else {
     zero_count_ += other.zero_count_;
-    if (!other.counts_.empty()) {
-      const auto n = static_cast<std::int32_t>(other.counts_.size());
-      Span(other.first_index_, other.first_index_ + n - 1);
-      const auto at = static_cast<std::size_t>(other.first_index_ - first_index_);
-      for (std::size_t k = 0; k < other.counts_.size(); ++k)
-        counts_[at + k] += other.counts_[k];
+    const auto [begin, end] = other.Occupied();
+    if (begin < end) {
+      const std::int32_t lo = other.first_index_ + static_cast<std::int32_t>(begin);
+      Span(lo, lo + static_cast<std::int32_t>(end - begin) - 1);
+      const auto at = static_cast<std::size_t>(lo - first_index_);
+      for (std::size_t k = begin; k < end; ++k)
+        counts_[at + k - begin] += other.counts_[k];
     }
   }
   histogram_count_ = total;
@@ -255,7 +299,7 @@ std::int32_t QuantileSketch::BinIndex(double magnitude) {
                                 Str(magnitude) + " (must be finite and > 0)");
   }
   // |log(v) / log(gamma)| <= 74444 for every finite v > 0: fits int32.
-  return static_cast<std::int32_t>(std::ceil(std::log(magnitude) / LogGamma()));
+  return kFastBinIndex(magnitude);
 }
 
 double QuantileSketch::BinRepresentative(std::int32_t index) {
@@ -308,10 +352,18 @@ void QuantileSketch::ConvertToHistogram() {
 }
 
 void QuantileSketch::AddToHistogram(double magnitude) {
-  if (magnitude == 0.0) {
+  if (magnitude == 0.0) {  // +0 and -0
     ++zero_count_;
   } else {
-    CountBin(BinIndex(magnitude), 1);
+    const std::int32_t index = kFastBinIndex(magnitude);
+    // Below first_index_ the difference wraps to beyond the size: one comparison.
+    const auto offset = static_cast<std::size_t>(
+        static_cast<std::uint32_t>(index) - static_cast<std::uint32_t>(first_index_));
+    if (offset < counts_.size()) {
+      ++counts_[offset];
+    } else {
+      CountBin(index, 1);
+    }
   }
   ++histogram_count_;
 }

@@ -16,15 +16,16 @@
 //   histogram  as soon as the count would exceed kExactCapacity: the log-spaced bins
 //              of DDSketch [Masson2019] with integer counts, plus a count of exact
 //              zeros. Once a histogram, always a histogram.
-// Both regimes are canonical (a sorted multiset; integer counts over exactly the
-// span of occupied bins, the bin of a value not depending on when it was binned),
-// and whether a sketch is exact depends only on its total count, which does not
-// depend on the grouping either. A sketch may also be binned from the start
-// (StartBinned): the engine's blocks of a run that will hold more than kExactCapacity
-// values, so that the threads bin their own values and the merge in block order only adds
-// counts. Such a run ends in the same histogram as one whose blocks were exact. (The bin
-// of a value goes through log(), so the processes of one study are assumed to run one
-// build, as for every other floating-point statistic.)
+// Both regimes are canonical (a sorted multiset; integer counts per bin, the bin of
+// a value not depending on when it was binned, == and bins() seeing only the bins
+// that hold values), and whether a sketch is exact depends only on its total count,
+// which does not depend on the grouping either. A sketch may also be binned from the
+// start (StartBinned): the engine's blocks of a run that will hold more than
+// kExactCapacity values, so that the threads bin their own values and the merge in block
+// order only adds counts. Such a run ends in the same histogram as one whose blocks were
+// exact. (The bin of a value goes through log(), so the processes of one study are
+// assumed to run one build, as for every other floating-point statistic; BinIndex gives
+// the bins of log() without calling it for nearly every value, quantile_sketch.cc.)
 //
 // Why a value-relative sketch and not a rank-error one (GK, KLL): the report gives
 // p99.9. A rank-error sketch returns a value whose rank is within eps*n of the
@@ -36,6 +37,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <utility>
 #include <vector>
 
 namespace mpcal::experiments {
@@ -133,16 +135,21 @@ class QuantileSketch {
   bool operator==(const QuantileSketch& other) const;
 
  private:
+  void AddExactOrLast(double magnitude);
   void ConvertToHistogram();
   void AddToHistogram(double magnitude);
 
   std::vector<double> exact_values_;  // exact regime only, sorted ascending
   std::int64_t zero_count_ = 0;       // histogram regime only
-  // The histogram as dense counts of bins first_index_ .. first_index_ + size - 1,
-  // the span exactly from the lowest to the highest bin holding a value (a merge
-  // in block order only adds counts); bins() gives it sparse, in bins_.
+  // The histogram as dense counts of bins first_index_ .. first_index_ + size - 1:
+  // every bin holding a value, and room around them (Span), so that a block's values
+  // and the merges in block order only add counts nearly always. bins() gives it
+  // sparse, in bins_; == compares the occupied part, Occupied(): the offsets
+  // [begin, end) from the lowest to the highest bin holding a value.
   void Span(std::int32_t lo, std::int32_t hi);
   void CountBin(std::int32_t index, std::int64_t n);
+  std::pair<std::size_t, std::size_t> Occupied() const;
+  static constexpr std::int32_t kMinRoom = 128;  // bins, ~0.55 of a decade
   std::int32_t first_index_ = 0;
   std::vector<std::int64_t> counts_;
   mutable std::vector<Bin> bins_;     // bins()'s answer, rebuilt at each call

@@ -5,11 +5,17 @@
 // of an MPI job spends on a block besides receiving it.
 #include <benchmark/benchmark.h>
 
+#include <array>
+#include <cmath>
+#include <random>
+#include <vector>
+
 #include "experiments/config/study_config.h"
 #include "experiments/config/study_yaml.h"
 #include "experiments/engine/block_codec.h"
 #include "experiments/engine/integration_trial.h"
 #include "experiments/engine/monte_carlo.h"
+#include "experiments/engine/quantile_sketch.h"
 #include "experiments/studies/sensor_setup.h"
 
 namespace mpcal::experiments {
@@ -47,6 +53,38 @@ void BM_Table1Raw(benchmark::State& state) {
   RunTable1(state, "raw", 8192, static_cast<int>(state.range(0)));
 }
 BENCHMARK(BM_Table1Raw)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+
+// The quantile sketches of a block of Table 1 trials, as the engine keeps them: 18
+// binned sketches (two sensors' nine |e|), 256 trials' values added in the worker,
+// then merged into the run's in block order. Items: trials, so that its time per
+// item beside BM_Table1Aggregate/1's is the sketches' share of a trial. The values
+// are |N(0, s_k)| with the scales s_k of 1e-5 to 1e1 the parameters' errors span,
+// drawn once (16 blocks of them, cycled).
+void BM_SketchesOfABlock(benchmark::State& state) {
+  constexpr int kSketches = 2 * estimators::kNumParams, kTrials = 256, kBlocks = 16;
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> normal;
+  std::vector<double> values(std::size_t{kSketches} * kTrials * kBlocks);
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    values[i] =
+        std::abs(normal(rng)) *
+        std::pow(10.0, -5.0 + 6.0 * static_cast<double>(i % kSketches) / kSketches);
+  }
+  std::array<QuantileSketch, kSketches> run;
+  std::size_t next = 0;
+  for (auto _ : state) {
+    std::array<QuantileSketch, kSketches> block;
+    for (QuantileSketch& q : block) q.StartBinned();
+    for (int t = 0; t < kTrials; ++t) {
+      for (QuantileSketch& q : block) q.Add(values[next++]);
+    }
+    next %= values.size();
+    for (int k = 0; k < kSketches; ++k) run[k].Merge(block[k]);
+  }
+  benchmark::DoNotOptimize(run[0].count());
+  state.SetItemsProcessed(state.iterations() * kTrials);
+}
+BENCHMARK(BM_SketchesOfABlock);
 
 // One trial of the gyroscope by integration on log_imu.yaml's design (36 poses by
 // hand, 3 s each, 2 s moves, 45 s static, 100 Hz; 22,300 samples of both sensors):

@@ -177,6 +177,41 @@ TEST(QuantileSketch, BinEdgesAndRepresentatives) {
   }
 }
 
+// BinIndex bins most values without log() (quantile_sketch.cc) and must give exactly
+// the bins of its definition, i = ceil(log(v) / log(gamma)), which committed
+// histograms hold: on doubles drawn uniformly over their bit patterns (every binade,
+// subnormals too), on the values next to the edges of bins across the range (where
+// the shortcut must give way to the definition), and on the powers of two, whose
+// mantissa is the first of its table.
+TEST(QuantileSketch, BinIndexIsItsDefinitionToTheBit) {
+  const double log_gamma = std::log(QuantileSketch::kGamma);
+  const auto definition = [&](double v) {
+    return static_cast<std::int32_t>(std::ceil(std::log(v) / log_gamma));
+  };
+  std::mt19937_64 rng(29);
+  int checked = 0;
+  for (int k = 0; k < 200000; ++k) {
+    const double v = std::bit_cast<double>(rng() >> 1);  // sign bit clear
+    if (!std::isfinite(v) || v == 0.0) continue;
+    ASSERT_EQ(QuantileSketch::BinIndex(v), definition(v)) << v;
+    ++checked;
+  }
+  EXPECT_GT(checked, 199000);  // only the exponent 2047 (inf, NaN): 1 in 2048
+  for (std::int32_t i = QuantileSketch::kMinBinIndex + 1;
+       i <= QuantileSketch::kMaxBinIndex; i += 97) {
+    double v = std::exp(i * log_gamma);  // an edge, to within ulps
+    if (!std::isfinite(v) || v == 0.0) continue;
+    for (int step = 0; step < 4; ++step) v = std::nextafter(v, 0.0);
+    for (int step = 0; step < 8 && v > 0.0; ++step, v = std::nextafter(v, 1e308)) {
+      ASSERT_EQ(QuantileSketch::BinIndex(v), definition(v)) << v;
+    }
+  }
+  for (int e = -1074; e <= 1023; ++e) {
+    const double v = std::ldexp(1.0, e);
+    ASSERT_EQ(QuantileSketch::BinIndex(v), definition(v)) << v;
+  }
+}
+
 // 5000 values in blocks of 256 (the last one short), the way the engine cuts trials.
 std::vector<QuantileSketch> Blocks(const std::vector<double>& x, std::size_t size) {
   std::vector<QuantileSketch> blocks;
