@@ -10,7 +10,15 @@ function(mpcal_add_test name)
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
   if(ARG_LABELS)
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}")
+    # A statistical suite's tests take up to half a minute each: a COST starts them
+    # first where ctest has no timings of its own yet (a fresh clone), rather than
+    # last, one core running the slowest while the other waits.
+    set(cost "")
+    if("statistical" IN_LIST ARG_LABELS)
+      set(cost COST 20)
+    endif()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+      PROPERTIES LABELS "${ARG_LABELS}" ${cost})
   else()
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
   endif()

@@ -93,7 +93,8 @@ if(MPCAL_WITH_MPI)
   add_test(NAME mpi_jobs
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/mpi_jobs_test.sh
             $<TARGET_FILE:mpcal-mpi> ${MPIEXEC_EXECUTABLE} ${PROJECT_SOURCE_DIR})
-  set_tests_properties(mpi_jobs PROPERTIES TIMEOUT 900)
+  # ~35 s, the longest test: COST starts it first on a fresh clone (tests/CMakeLists.txt).
+  set_tests_properties(mpi_jobs PROPERTIES TIMEOUT 900 COST 35)
   # README's Slurm blocks on a one-node cluster of this machine's (label slurm).
   add_test(NAME slurm
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/slurm_test.sh
