@@ -318,7 +318,8 @@ double MeanSampleRate(std::span<const double> t) {
 }
 
 CalibrationNoise MeasuredNoise(const CalibrationResult& r, std::span<const double> t) {
-  CalibrationNoise noise{.sample_rate_hz = MeanSampleRate(t)};
+  CalibrationNoise noise;
+  noise.sample_rate_hz = MeanSampleRate(t);
   if (r.setup.sensor == LogSensor::kAccelerometer) {
     noise.accelerometer_sigma = r.sigma;
     if (r.random_walk) noise.accelerometer_random_walk = r.random_walk->random_walk;
