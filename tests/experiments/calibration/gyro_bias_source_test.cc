@@ -15,36 +15,12 @@
 #include "estimators/solvers/method.h"
 #include "experiments/calibration/gyro_rests.h"
 #include "sim/log_generator.h"
+#include "tests/experiments/calibration/short_handheld_log.h"
 
 namespace mpcal::experiments {
 namespace {
 
 using estimators::GyroBiasSource;
-
-// 12 poses by hand, 3 s each at 100 Hz after 20 s static, 2 s moves with a 5 deg
-// wobble and a twist of up to 30 deg, +-10 % jitter; log_imu.yaml's truth with a
-// gyro of 0.1 deg/s per sample and 4.7 mg for the accelerometer.
-sim::LogOptions ShortHandheldLog() {
-  sim::LogOptions o;
-  o.accelerometer.model = estimators::CalibrationModel::FromParts(
-      {0.004, -0.003, 0.006}, {0.1177, -0.0785, 0.1961},
-      {DegToRad(0.08), DegToRad(-0.05), DegToRad(0.12)});
-  o.accelerometer.noise.white_sigma = MilliGToMps2(4.7);
-  o.gyroscope.model = estimators::CalibrationModel::FromParts(
-      {0.002, 0.003, -0.002}, {DegToRad(0.3), DegToRad(-0.2), DegToRad(0.1)},
-      {DegToRad(0.03), DegToRad(0.05), DegToRad(-0.04)});
-  o.gyroscope.noise.white_sigma = DegToRad(0.1);
-  o.gyroscope_rotation_rad = Eigen::Vector3d(0.5, -0.8, 0.3) * kRadPerDeg;
-  o.positions = sim::MakePositionSet("fibonacci:12");
-  o.samples_per_position = 300;
-  o.sample_rate_hz = 100.0;
-  o.motion = {.initial_static_s = 20.0,
-              .motion_s = 2.0,
-              .handheld_rad = DegToRad(5.0),
-              .twist_rad = DegToRad(30.0),
-              .timestamp_jitter = 0.1};
-  return o;
-}
 
 struct Misfit {
   std::string name;
@@ -55,7 +31,7 @@ struct Misfit {
 // 0.01 deg/s over 60 s), the Earth's rate at 48 deg, the gyro's stream 50 ms (five
 // samples) late, a full scale of 150 deg/s that the faster moves reach.
 std::vector<Misfit> Misfits() {
-  std::vector<Misfit> m(5, {"", ShortHandheldLog()});
+  std::vector<Misfit> m(5, {"", ShortHandheldLog(12)});
   m[0].name = "none";
   m[1].name = "bias drift";
   m[1].log.gyroscope.noise.bias_instability_sigma = DegToRad(0.01);
@@ -179,7 +155,7 @@ TEST(GyroBiasSource, AllRestsReadsZeroAtLeastAsOftenOnEachMisfit) {
 // the bound.
 TEST(GyroBiasSource, ReportedCovarianceCoversTheTruthForBothSources) {
   constexpr int kSeeds = 200;
-  const sim::LogOptions log = ShortHandheldLog();
+  const sim::LogOptions log = ShortHandheldLog(12);
   const estimators::GyroParamVector truth = Truth(log);
   for (const GyroBiasSource bias :
        {GyroBiasSource::kInitialRest, GyroBiasSource::kAllRests}) {
@@ -203,7 +179,7 @@ TEST(GyroBiasSource, ReportedCovarianceCoversTheTruthForBothSources) {
 // Fixed to the initial rest, the bias is that rest's mean to the last bit and its
 // variance sigma_g^2 / N_0; the rest then reads exactly zero.
 TEST(GyroBiasSource, InitialRestFixesTheBiasToItsMean) {
-  const GyroFit fit = Fit(ShortHandheldLog(), 3, GyroBiasSource::kInitialRest);
+  const GyroFit fit = Fit(ShortHandheldLog(12), 3, GyroBiasSource::kInitialRest);
   const estimators::StaticPose& first = fit.data.poses.front();
   EXPECT_EQ(fit.estimate.xi.segment<3>(estimators::kBiasX), first.gyroscope_mean);
   const double variance = fit.data.gyroscope_sigma * fit.data.gyroscope_sigma;

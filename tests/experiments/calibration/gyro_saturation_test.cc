@@ -12,6 +12,7 @@
 #include "estimators/gyro/integration_data.h"
 #include "estimators/solvers/method.h"
 #include "sim/log_generator.h"
+#include "tests/experiments/calibration/short_handheld_log.h"
 
 namespace mpcal::experiments {
 namespace {
@@ -68,30 +69,13 @@ TEST(FindClippedMotions, NamesTheMotionsNearARailOrTheFullScale) {
   EXPECT_NE(note.find("--gyro-full-scale-dps 57.2957795"), std::string::npos) << note;
 }
 
-// A short handheld log (gyro_bias_source_test's) whose gyro clips at 150 deg/s: the
+// A short handheld log (short_handheld_log.h) whose gyro clips at 150 deg/s: the
 // fit with every motion has sigma0 up to 11 there; with the clipped motions left out,
 // over 200 seeds each parameter's 95 % interval holds the truth in [178, 200] of them
 // (binomial (200, 0.95): 190 expected, sd 3.1, 4 sd), and sigma0^2 averages 1 within
 // 4 sd of its mean over the seeds (each sigma0^2 ~ chi2_r / r, sd sqrt(2 / r)).
 TEST(FindClippedMotions, LeftOutTheyLeaveACalibrationThatCoversTheTruth) {
-  sim::LogOptions log;
-  log.accelerometer.model = estimators::CalibrationModel::FromParts(
-      {0.004, -0.003, 0.006}, {0.1177, -0.0785, 0.1961},
-      {DegToRad(0.08), DegToRad(-0.05), DegToRad(0.12)});
-  log.accelerometer.noise.white_sigma = MilliGToMps2(4.7);
-  log.gyroscope.model = estimators::CalibrationModel::FromParts(
-      {0.002, 0.003, -0.002}, {DegToRad(0.3), DegToRad(-0.2), DegToRad(0.1)},
-      {DegToRad(0.03), DegToRad(0.05), DegToRad(-0.04)});
-  log.gyroscope.noise.white_sigma = DegToRad(0.1);
-  log.gyroscope_rotation_rad = Eigen::Vector3d(0.5, -0.8, 0.3) * kRadPerDeg;
-  log.positions = sim::MakePositionSet("fibonacci:16");
-  log.samples_per_position = 300;
-  log.sample_rate_hz = 100.0;
-  log.motion = {.initial_static_s = 20.0,
-                .motion_s = 2.0,
-                .handheld_rad = DegToRad(5.0),
-                .twist_rad = DegToRad(30.0),
-                .timestamp_jitter = 0.1};
+  sim::LogOptions log = ShortHandheldLog(16);
   log.misfits.gyroscope_full_scale_radps = DegToRad(150.0);
   const SaturationOptions options{.units = LogUnit::kRps,
                                   .full_scale_radps = DegToRad(150.0)};
