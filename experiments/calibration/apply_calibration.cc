@@ -23,6 +23,14 @@ std::vector<std::string> ColumnSpecs(std::span<const AppliedCalibration> calibra
         "--columns is for a one-sensor calibration; an IMU file's "
         "accelerometer and gyroscope keep their own");
   }
+  if (calibrations.size() == 2 && calibrations[0].columns == calibrations[1].columns) {
+    throw ConfigError(
+        "the calibration's accelerometer and gyroscope both read columns '" +
+        calibrations[0].columns +
+        "' (each of its own file: it was made with --gyro-log): correct one "
+        "sensor at a time, --sensor accelerometer or --sensor gyroscope, "
+        "with --columns for this log's");
+  }
   std::vector<std::string> specs;
   for (const AppliedCalibration& c : calibrations) {
     specs.push_back(columns.empty() ? c.columns : columns);

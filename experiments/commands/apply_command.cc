@@ -3,11 +3,15 @@
 
 #include <iostream>
 #include <optional>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "estimators/base/activity.h"
 #include "estimators/base/atomic_files.h"
 #include "experiments/calibration/apply_calibration.h"
 #include "experiments/calibration/calibration_file.h"
+#include "experiments/commands/internal/flag_choices.h"
 #include "experiments/commands/internal/log_input.h"
 #include "experiments/logs/log_text.h"
 #include "experiments/logs/recorded_log.h"
@@ -34,9 +38,32 @@ CLI::App* AddApplyCommand(CLI::App& app, ApplyArgs& args) {
       ->check(NonEmpty());
   c->add_option("--columns", args.columns,
                 "the sensor's columns in this log (default: those of the calibration)");
+  WithChoices(
+      c->add_option("--sensor", args.sensor,
+                    "correct only this sensor of an IMU calibration (default: "
+                    "every sensor it holds), e.g. each file of one made from "
+                    "two (--gyro-log), with --columns for this log's"),
+      NamedChoices({LogSensor::kAccelerometer, LogSensor::kGyroscope}, LogSensorName));
   AddTimeUnitOption(*c, args.time_unit);
   AddSampleRateOption(*c, args.sample_rate_hz);
   return c;
+}
+
+std::vector<AppliedCalibration> OfSensor(std::vector<AppliedCalibration> calibrations,
+                                         std::optional<LogSensor> sensor,
+                                         const std::string& source) {
+  if (!sensor) return calibrations;
+  std::string held;
+  std::vector<AppliedCalibration> kept;
+  for (AppliedCalibration& c : calibrations) {
+    held += (held.empty() ? "" : " and ") + std::string(LogSensorName(c.sensor));
+    if (c.sensor == *sensor) kept.push_back(std::move(c));
+  }
+  if (kept.empty()) {
+    throw ConfigError("--sensor " + std::string(LogSensorName(*sensor)) + ": '" + source +
+                      "' calibrates the " + held + " only");
+  }
+  return kept;
 }
 
 int ApplyCommand(const ApplyArgs& args) {
@@ -45,7 +72,7 @@ int ApplyCommand(const ApplyArgs& args) {
   std::optional<Activity> activity;
   activity.emplace("reading the calibration file '" + args.calibration + "'");
   const std::vector<AppliedCalibration> calibrations =
-      ReadCalibrationFile(args.calibration);
+      OfSensor(ReadCalibrationFile(args.calibration), args.sensor, args.calibration);
   activity.emplace("applying the calibration to the log '" + args.log + "'");
   const std::string text = ReadLogText(args.log);
   WriteFileAtomically(

@@ -50,6 +50,8 @@ TEST(ApplyCommand, CorrectsTheCalibrationsColumnsOnly) {
               (dir / "applied.csv").string(),
               "",
               "mpcal apply",
+              {},
+              {},
               {}};
   ASSERT_EQ(ApplyCommand(a), kExitOk);
   const std::vector<std::string> in = DataLines(files.log);
@@ -77,6 +79,8 @@ TEST(ApplyCommand, ACalibrationThatIsNotOneWritesNothing) {
               (dir / "out.csv").string(),
               "",
               "mpcal apply",
+              {},
+              {},
               {}};
   try {
     ApplyCommand(a);
@@ -98,7 +102,8 @@ TEST(ApplyCommand, BinaryInputsAreRefusedWhileRead) {
   if (fs::exists("/dev/zero"))
     inputs.emplace_back("/dev/zero", (dir / "log.csv").string());
   for (const auto& [calibration, log] : inputs) {
-    ApplyArgs a{calibration, log, (dir / "out.csv").string(), "", "mpcal apply", {}};
+    ApplyArgs a{calibration, log, (dir / "out.csv").string(), "", "mpcal apply", {},
+                {},          {}};
     try {
       ApplyCommand(a);
       ADD_FAILURE() << "accepted " << calibration;

@@ -11,12 +11,14 @@
 #include <cstdint>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "estimators/base/atomic_files.h"
 #include "estimators/base/units.h"
+#include "experiments/commands/apply_command.h"
 #include "experiments/commands/calibrate_command.h"
 #include "experiments/commands/simulate_log_command.h"
 #include "experiments/logs/recorded_log.h"
@@ -202,6 +204,68 @@ TEST_F(CalibrateFormats, SeparateFilesGiveTheJoinedLogsCalibration) {
   const std::string report = ReadFile(*dir_ / "s" / "report.md");
   EXPECT_NE(report.find("interpolated linearly onto the accelerometer's times"),
             std::string::npos);
+}
+
+// A calibration made from two files corrects each file with --sensor: without it the
+// two sensors would read the same columns (refused, naming the flag); each file
+// keeps its rows, and its corrected accelerometer reads g in the first (static)
+// row to its noise (4.7 mg per sample: 5 % is > 10 sigma), the gyroscope near 0
+// (0.6 deg/s per sample: 5 deg/s is > 8 sigma). --sensor of a sensor the file does
+// not hold is refused naming what it holds.
+TEST_F(CalibrateFormats, ATwoFileCalibrationAppliesToEachFileWithSensor) {
+  WriteFileAtomically(*dir_ / "accel.csv", "t,ax,ay,az\n" + Rows(*recording_, 0, 0));
+  WriteFileAtomically(*dir_ / "gyro.csv", "t,gx,gy,gz\n" + Rows(*recording_, 1, 1));
+  CalibrateArgs args = CountsImuArgs(*dir_ / "accel.csv", *dir_ / "two");
+  args.gyro_log = (*dir_ / "gyro.csv").string();
+  Calibrate(args);
+  const std::string calibration = (*dir_ / "two" / "calibration.json").string();
+  const auto apply = [&](const std::string& log, std::optional<LogSensor> sensor) {
+    ApplyArgs a{calibration,
+                (*dir_ / log).string(),
+                (*dir_ / ("applied_" + log)).string(),
+                "",
+                "mpcal apply",
+                std::nullopt,
+                std::nullopt,
+                sensor};
+    return ApplyCommand(a);
+  };
+  try {
+    apply("accel.csv", std::nullopt);
+    ADD_FAILURE() << "applied both sensors to one file's columns";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("--sensor accelerometer"), std::string::npos)
+        << e.what();
+  }
+  ASSERT_EQ(apply("accel.csv", LogSensor::kAccelerometer), kExitOk);
+  ASSERT_EQ(apply("gyro.csv", LogSensor::kGyroscope), kExitOk);
+  const RecordedLog accel = ReadRecordedLog(*dir_ / "applied_accel.csv", {"0,1,2,3"});
+  const RecordedLog gyro = ReadRecordedLog(*dir_ / "applied_gyro.csv", {"0,1,2,3"});
+  EXPECT_EQ(accel.t.size(), (recording_->t.size() + 1) / 2);
+  EXPECT_EQ(gyro.t.size(), recording_->t.size() / 2);
+  EXPECT_NEAR(accel.series[0].front().norm(), 9.80665, 0.05 * 9.80665);
+  EXPECT_LT(gyro.series[0].front().norm(), DegToRad(5.0));
+
+  CalibrateArgs one = CountsImuArgs(*dir_ / "accel.csv", *dir_ / "one");
+  one.request.sensor = CalibrationSensor::kAccelerometer;
+  one.gyro_nominal_scale.clear();
+  ASSERT_EQ(CalibrateCommand(one), kExitOk);
+  ApplyArgs wrong{(*dir_ / "one" / "calibration.json").string(),
+                  (*dir_ / "accel.csv").string(),
+                  (*dir_ / "wrong.csv").string(),
+                  "",
+                  "mpcal apply",
+                  std::nullopt,
+                  std::nullopt,
+                  LogSensor::kGyroscope};
+  try {
+    ApplyCommand(wrong);
+    ADD_FAILURE() << "applied a gyroscope the file does not hold";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("calibrates the accelerometer only"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 // What the two-file form refuses: --gyro-log for one sensor, --gyro-columns without

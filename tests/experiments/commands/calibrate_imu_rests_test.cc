@@ -106,6 +106,8 @@ TEST(CalibrateImuRests, AppliedGyroReadsZeroInEveryRestForEachBiasSource) {
                 (out / "applied.csv").string(),
                 "",
                 "mpcal apply",
+                {},
+                {},
                 {}};
     ASSERT_EQ(ApplyCommand(a), kExitOk);
     const RecordedLog applied =
