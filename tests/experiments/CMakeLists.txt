@@ -132,12 +132,16 @@ mpcal_add_test(calibration_tests
 find_package(Boost 1.74 REQUIRED)
 # Short simulated handheld logs with each misfit of a real IMU, calibrated by the
 # library directly (no simulate-log text): the gyroscope's bias source and its
-# clipped motions.
+# clipped motions. Statistical: the coverage tests calibrate 200 logs each (27 s in
+# Release, 4 min for one of them under the sanitizers), so they run in Release only,
+# with the rail and bias-fixing checks beside them; the sanitizer stage still runs
+# the clipped-motion path through calibrate (CalibrateImuRests).
 mpcal_add_test(gyro_misfit_tests
   LIBS mpcal::calibration mpcal::sim
   SOURCES
     calibration/gyro_bias_source_test.cc
     calibration/gyro_saturation_test.cc
+  LABELS statistical
 )
 mpcal_add_test(calibration_coverage_tests
   LIBS mpcal_simulated_calibration Boost::headers
