@@ -10,10 +10,13 @@
                      model and the noise are right), with the outlier test's bound;
   DIR/rests.png      (--sensor imu) the corrected gyroscope's mean in each static
                      interval, per axis, with its 3 sd band plus the Earth's rate:
-                     where the calibrated gyro does not read zero at rest.
+                     where the calibrated gyro does not read zero at rest;
+  DIR/motions.png    (--sensor imu) each motion's chi2 (chi-square with 2 degrees of
+                     freedom under the model) against the p = 0.001 line, the
+                     left-out (clipped) motions marked: where sigma0 comes from.
 
-Reads only DIR/norm.csv, DIR/intervals.csv and DIR/rests.csv (when there). Run it with an interpreter that has
-matplotlib: `$(scripts/find_python) scripts/plot_calibration.py DIR`.
+Reads only DIR/norm.csv, DIR/intervals.csv, DIR/rests.csv and DIR/motions.csv (when
+there). Run it with an interpreter that has matplotlib: `$(scripts/find_python) scripts/plot_calibration.py DIR`.
 """
 import argparse
 import os
@@ -23,6 +26,17 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from mpcal_results.read import folder_table  # noqa: E402
+
+
+def scatter_flagged(ax, x, y, flagged, label, flagged_label):
+    """Points as dots, the flagged ones as red crosses (when there are any)."""
+    ax.scatter([a for a, f in zip(x, flagged) if not f],
+               [b for b, f in zip(y, flagged) if not f], s=18, color="tab:blue",
+               label=label)
+    if any(flagged):
+        ax.scatter([a for a, f in zip(x, flagged) if f],
+                   [b for b, f in zip(y, flagged) if f], s=40, marker="x",
+                   color="tab:red", label=flagged_label)
 
 
 def shade(ax, intervals, legend):
@@ -76,13 +90,8 @@ def plot_residuals(folder, intervals):
     outlier = [r["outlier"] == "true" for r in used]
     fig, ax = plt.subplots(figsize=(11, 3.4))
     ax.axhspan(-2, 2, color="0.9", lw=0, label="±2 (95 % of N(0, 1))")
-    ax.scatter([i for i, o in zip(index, outlier) if not o],
-               [v for v, o in zip(value, outlier) if not o], s=18, color="tab:blue",
-               label="standardised residual")
-    if any(outlier):
-        ax.scatter([i for i, o in zip(index, outlier) if o],
-                   [v for v, o in zip(value, outlier) if o], s=40, marker="x",
-                   color="tab:red", label="flagged as outlier")
+    scatter_flagged(ax, index, value, outlier, "standardised residual",
+                    "flagged as outlier")
     ax.axhline(0, color="0.3", lw=0.8)
     ax.set_xlabel("interval (intervals.csv)")
     ax.set_ylabel("standardised residual [1]")
@@ -107,13 +116,7 @@ def plot_rests(folder):
         ax.fill_between(index, [-b for b in band], band, step="mid", color="0.88",
                         lw=0, label="3 sd + Earth's rate")
         off = [r["reads_zero"] != "true" for r in rests]
-        ax.scatter([i for i, o in zip(index, off) if not o],
-                   [m for m, o in zip(mean, off) if not o], s=18, color="tab:blue",
-                   label="corrected mean")
-        if any(off):
-            ax.scatter([i for i, o in zip(index, off) if o],
-                       [m for m, o in zip(mean, off) if o], s=40, marker="x",
-                       color="tab:red", label="not reading zero")
+        scatter_flagged(ax, index, mean, off, "corrected mean", "not reading zero")
         ax.axhline(0, color="0.3", lw=0.8)
         ax.set_ylabel(f"{axis} [deg/s]")
         ax.grid(alpha=0.3)
@@ -122,6 +125,35 @@ def plot_rests(folder):
     axes[-1].set_xlabel("static interval (rests.csv)")
     fig.tight_layout()
     fig.savefig(os.path.join(folder, "rests.png"), dpi=120)
+    plt.close(fig)
+
+
+# chi2 with 2 degrees of freedom beyond which p < 0.001: -2 ln(0.001)
+MISFIT_CHI2 = 13.815510557964274
+
+
+def plot_motions(folder):
+    motions = folder_table(folder, "motions.csv")
+    fitted = [r for r in motions if r["left_out"] != "true"]
+    left_out = [int(r["motion"]) for r in motions if r["left_out"] == "true"]
+    fig, ax = plt.subplots(figsize=(11, 3.4))
+    for k, m in enumerate(left_out):
+        ax.axvspan(m - 0.5, m + 0.5, color="0.85", lw=0,
+                   label="left out (clipped)" if k == 0 else None)
+    index = [int(r["motion"]) for r in fitted]
+    chi2 = [float(r["chi2"]) for r in fitted]
+    scatter_flagged(ax, index, chi2, [c > MISFIT_CHI2 for c in chi2], "chi2 of the misfit",
+                    "beyond p < 0.001")
+    ax.axhline(2, color="0.3", lw=0.8, label="2: its mean under the model")
+    ax.axhline(MISFIT_CHI2, color="tab:red", lw=0.8, ls="--", label="p = 0.001")
+    ax.set_yscale("symlog", linthresh=1)
+    ax.set_xlabel("motion (motions.csv)")
+    ax.set_ylabel("chi2, 2 degrees of freedom")
+    ax.set_title("the gyroscope's misfit over each motion")
+    ax.legend(loc="best", fontsize=8, framealpha=0.9)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(os.path.join(folder, "motions.png"), dpi=120)
     plt.close(fig)
 
 
@@ -136,6 +168,9 @@ def main():
     if os.path.exists(os.path.join(a.folder, "rests.csv")):
         plot_rests(a.folder)
         wrote.append("rests.png")
+    if os.path.exists(os.path.join(a.folder, "motions.csv")):
+        plot_motions(a.folder)
+        wrote.append("motions.png")
     print(f"wrote {', '.join(os.path.join(a.folder, w) for w in wrote)}")
 
 
