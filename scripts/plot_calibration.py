@@ -39,6 +39,18 @@ def scatter_flagged(ax, x, y, flagged, label, flagged_label):
                    color="tab:red", label=flagged_label)
 
 
+def finish(fig, ax, folder, name, xlabel, ylabel, title, legend_loc="upper right"):
+    """Labels, legend and grid of a one-axes figure, saved as DIR/name."""
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    ax.legend(loc=legend_loc, fontsize=8, framealpha=0.9)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(os.path.join(folder, name), dpi=120)
+    plt.close(fig)
+
+
 def shade(ax, intervals, legend):
     used_label, rejected_label = "used interval", "found, not used"
     for r in intervals:
@@ -93,14 +105,8 @@ def plot_residuals(folder, intervals):
     scatter_flagged(ax, index, value, outlier, "standardised residual",
                     "flagged as outlier")
     ax.axhline(0, color="0.3", lw=0.8)
-    ax.set_xlabel("interval (intervals.csv)")
-    ax.set_ylabel("standardised residual [1]")
-    ax.set_title("the fit's residual per interval")
-    ax.legend(loc="upper right", fontsize=8, framealpha=0.9)
-    ax.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(os.path.join(folder, "residuals.png"), dpi=120)
-    plt.close(fig)
+    finish(fig, ax, folder, "residuals.png", "interval (intervals.csv)",
+           "standardised residual [1]", "the fit's residual per interval")
 
 
 EARTH_RATE_DPS = 7.292115e-5 * 180.0 / 3.141592653589793
@@ -147,14 +153,9 @@ def plot_motions(folder):
     ax.axhline(2, color="0.3", lw=0.8, label="2: its mean under the model")
     ax.axhline(MISFIT_CHI2, color="tab:red", lw=0.8, ls="--", label="p = 0.001")
     ax.set_yscale("symlog", linthresh=1)
-    ax.set_xlabel("motion (motions.csv)")
-    ax.set_ylabel("chi2, 2 degrees of freedom")
-    ax.set_title("the gyroscope's misfit over each motion")
-    ax.legend(loc="best", fontsize=8, framealpha=0.9)
-    ax.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(os.path.join(folder, "motions.png"), dpi=120)
-    plt.close(fig)
+    finish(fig, ax, folder, "motions.png", "motion (motions.csv)",
+           "chi2, 2 degrees of freedom", "the gyroscope's misfit over each motion",
+           legend_loc="best")
 
 
 def main():

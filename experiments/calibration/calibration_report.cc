@@ -267,7 +267,7 @@ void MotionSection(std::ostream& s, const GyroCalibrationResult& g) {
     if (m.left_out) continue;
     ++fitted;
     chi2 += m.chi2;
-    off += m.p_value < 1e-3 ? 1 : 0;
+    off += m.p_value < kMisfitP ? 1 : 0;
   }
   s << "\n### Gyroscope over the motions\n\n"
     << fitted << " motions fitted ("

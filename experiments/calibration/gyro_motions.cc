@@ -12,7 +12,6 @@
 namespace mpcal::experiments {
 namespace {
 
-constexpr double kMisfitP = 1e-3;  // the note's threshold on p_k
 constexpr std::size_t kNamedMotions = 3;
 
 constexpr std::string_view kMotionColumns[] = {

@@ -25,6 +25,8 @@
 
 namespace mpcal::experiments {
 
+inline constexpr double kMisfitP = 1e-3;  // a motion beyond the noise: p_k below it
+
 struct GyroMotionCheck {
   double start_s = 0.0, end_s = 0.0;
   int samples = 0;
