@@ -10,8 +10,10 @@
 // the mutations on to the checks of every field. A checkpoint the reader returns must
 // keep the promises of checkpoint_file.h and engine/checkpoint.h (CheckpointProblem).
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -100,12 +102,33 @@ inline nlohmann::json EmptySensorJson() {
       CheckpointJson(empty))["payload"]["points"][0]["sensors"][0];
 }
 
+// Whether release 0.1's reader takes `key` from `sensor`, a sensor of a file in its
+// format: a key it knew, when the file has it (all_within_spec only beside
+// within_spec, as that release wrote them). A key it did not know (one added since,
+// such as abs_error_max) is ignored there, as every unknown field is.
+inline bool Release01Reads(const nlohmann::json& sensor, const std::string& key) {
+  static const char* const kKnown[] = {"error",
+                                       "squared_error",
+                                       "status_count",
+                                       "iteration_count",
+                                       "frame_rotation_error",
+                                       "frame_rotation_squared_error",
+                                       "abs_error",
+                                       "frame_rotation_abs_error",
+                                       "within_spec",
+                                       "all_within_spec"};
+  const bool known =
+      std::find(std::begin(kKnown), std::end(kKnown), key) != std::end(kKnown);
+  return known && sensor.contains(key) &&
+         (key != "all_within_spec" || sensor.contains("within_spec"));
+}
+
 // `read`, a payload written back in this version, made release 0.1's layout for
 // comparing with `file`, a payload of that release (format_version 2) the reader
 // accepted: a navigation cell as [moments, squared, sketch], and of each sensor only
-// the keys the file has (that release wrote a part only when it held something, and
-// knew fewer). "" when every key left out holds what an empty part does, as the
-// reader must leave a part the file does not have; else that key.
+// the keys that release's reader takes from the file (it wrote a part only when the
+// part held something, and knew fewer). "" when every key left out holds what an
+// empty part does, as the reader must leave a part it does not take; else that key.
 inline std::string ToRelease01Layout(const nlohmann::json& file, nlohmann::json& read) {
   const nlohmann::json empty = EmptySensorJson();
   for (std::size_t p = 0; p < read.at("points").size(); ++p) {
@@ -124,7 +147,7 @@ inline std::string ToRelease01Layout(const nlohmann::json& file, nlohmann::json&
       nlohmann::json& sensor = point["sensors"][s];
       const nlohmann::json& file_sensor = file_point.at("sensors").at(s);
       for (auto it = sensor.begin(); it != sensor.end();) {
-        if (file_sensor.contains(it.key())) {
+        if (Release01Reads(file_sensor, it.key())) {
           ++it;
         } else if (*it == empty.at(it.key())) {
           it = sensor.erase(it);
