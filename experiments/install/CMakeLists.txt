@@ -30,15 +30,24 @@ install(FILES mpcal.bash RENAME mpcal DESTINATION ${mpcal_completions} COMPONENT
 # The man page: help2man on the built binary, with every subcommand's --help
 # (man_commands.cmake), compressed as Debian ships man pages (-n: no time stamp).
 find_program(HELP2MAN help2man)
+# help2man reads `mpcal --help` without its examples (man_commands.cmake writes them
+# as they are printed) through a stand-in named mpcal, which prints that text.
 if(HELP2MAN)
   set(man_include ${CMAKE_CURRENT_BINARY_DIR}/mpcal.h2m)
   set(man_page ${CMAKE_CURRENT_BINARY_DIR}/mpcal.1)
+  set(man_help ${CMAKE_CURRENT_BINARY_DIR}/man_help/help.txt)
+  file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/man_help/mpcal
+    CONTENT "#!/bin/sh\nexec cat '${man_help}'\n")
+  file(CHMOD ${CMAKE_CURRENT_BINARY_DIR}/man_help/mpcal
+    PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE
+                WORLD_READ WORLD_EXECUTE)
   add_custom_command(OUTPUT ${man_page}.gz
     COMMAND ${CMAKE_COMMAND} -DMPCAL=$<TARGET_FILE:mpcal> -DOUTPUT=${man_include}
-            -P ${CMAKE_CURRENT_SOURCE_DIR}/man_commands.cmake
+            -DHELP_TEXT=${man_help} -P ${CMAKE_CURRENT_SOURCE_DIR}/man_commands.cmake
     COMMAND ${HELP2MAN} --no-info --no-discard-stderr --include ${man_include}
             --name "Monte Carlo studies of MEMS IMU calibration"
-            --version-string ${PROJECT_VERSION} --output ${man_page} $<TARGET_FILE:mpcal>
+            --version-string ${PROJECT_VERSION} --output ${man_page}
+            ${CMAKE_CURRENT_BINARY_DIR}/man_help/mpcal
     COMMAND gzip -9nf ${man_page}
     DEPENDS mpcal ${CMAKE_CURRENT_SOURCE_DIR}/man_commands.cmake
     COMMENT "Writing the man page mpcal.1 from mpcal --help")
@@ -52,8 +61,12 @@ if(MPCAL_WITH_MPI)
   install(TARGETS mpcal-mpi RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT mpi)
   install(FILES mpcal.bash RENAME mpcal-mpi DESTINATION ${mpcal_completions}
     COMPONENT mpi)
+  # Its page is mpcal's, under its name: a link to the compressed page, as Debian
+  # links a man page's other names (a .so request in an uncompressed page is not).
   if(HELP2MAN)
-    install(FILES mpcal-mpi.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1 COMPONENT mpi)
+    file(CREATE_LINK mpcal.1.gz ${CMAKE_CURRENT_BINARY_DIR}/mpcal-mpi.1.gz SYMBOLIC)
+    install(FILES ${CMAKE_CURRENT_BINARY_DIR}/mpcal-mpi.1.gz
+      DESTINATION ${CMAKE_INSTALL_MANDIR}/man1 COMPONENT mpi)
   endif()
 endif()
 

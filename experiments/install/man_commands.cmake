@@ -1,8 +1,10 @@
 # SPDX-License-Identifier: BSD-3-Clause
-# Writes help2man's include file for mpcal.1: a COMMANDS section with the --help of
-# every subcommand `mpcal --help` lists (so the page follows the program), and the
-# FILES and SEE ALSO sections.
-#   cmake -DMPCAL=<binary> -DOUTPUT=<file> -P man_commands.cmake
+# Writes help2man's include file for mpcal.1: an EXAMPLES section with the example
+# lines of `mpcal --help` as they are printed, a COMMANDS section with the --help of
+# every subcommand it lists (so the page follows the program), and the FILES and SEE
+# ALSO sections; and HELP_TEXT, `mpcal --help` without its examples, for help2man
+# to read (it would reflow the examples' aligned columns into tagged paragraphs).
+#   cmake -DMPCAL=<binary> -DOUTPUT=<file> -DHELP_TEXT=<file> -P man_commands.cmake
 cmake_minimum_required(VERSION 3.25)
 
 # `text` as roff lines in no-fill mode: backslashes escaped, no line read as a request.
@@ -16,13 +18,29 @@ execute_process(COMMAND "${MPCAL}" --help OUTPUT_VARIABLE help RESULT_VARIABLE s
 if(NOT status EQUAL 0)
   message(FATAL_ERROR "${MPCAL} --help failed (${status})")
 endif()
+# The examples are the first paragraph of indented lines: after the first blank line,
+# up to the next one.
+string(FIND "${help}" "\n\n  " examples_begin)
+if(examples_begin EQUAL -1)
+  message(FATAL_ERROR "${MPCAL} --help has no paragraph of examples")
+endif()
+math(EXPR examples_begin "${examples_begin} + 2")
+string(SUBSTRING "${help}" ${examples_begin} -1 rest)
+string(FIND "${rest}" "\n\n" examples_length)
+string(SUBSTRING "${rest}" 0 ${examples_length} examples)
+string(SUBSTRING "${help}" 0 ${examples_begin} before)
+math(EXPR after_begin "${examples_length} + 2")
+string(SUBSTRING "${rest}" ${after_begin} -1 after)
+file(WRITE "${HELP_TEXT}" "${before}${after}")
+
 string(REGEX MATCH "\nSubcommands:\n.*" listing "${help}")
 string(REGEX MATCHALL "\n  [a-z][a-z-]*" names "${listing}")
 if(NOT names)
   message(FATAL_ERROR "${MPCAL} --help lists no subcommands")
 endif()
 
-set(page "[COMMANDS]\n")
+mpcal_roff_lines("${examples}\n" examples)
+set(page "[EXAMPLES]\n.nf\n${examples}.fi\n[COMMANDS]\n")
 foreach(name IN LISTS names)
   string(STRIP "${name}" name)
   execute_process(COMMAND "${MPCAL}" ${name} --help OUTPUT_VARIABLE command_help

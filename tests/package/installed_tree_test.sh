@@ -4,7 +4,8 @@
 # file in place, nothing that names the build or the source tree, mpcal without MPI,
 # the shipped studies and tables found by name (also through a link to the binary, not
 # by a copy of it elsewhere), a file of the current folder before a shipped one, and
-# the man page with every subcommand.
+# the man page with every subcommand and the examples as --help prints them, and
+# mpcal-mpi's page a link to it.
 #   installed_tree_test.sh BUILD_DIR SOURCE_DIR VERSION
 set -euo pipefail
 build=$(realpath "$1") source=$(realpath "$2") version=$3
@@ -73,4 +74,13 @@ for command in $("$mpcal" --help | awk '/^Subcommands:/ { on = 1; next } on { pr
   grep -qx "\.SS $command" <<<"$man_page" || fail "the man page has no section on $command"
 done
 grep -q '^\.TH MPCAL "1"' <<<"$man_page" || fail "the man page has no title"
+# The examples of --help, line for line in no-fill mode (help2man would reflow them).
+grep -qzF $'.SH EXAMPLES\n.nf\n' <<<"$man_page" || fail "the man page has no EXAMPLES"
+while IFS= read -r line; do
+  grep -qxF -- "$line" <<<"$man_page" || fail "the man page lacks the example '$line'"
+done < <("$mpcal" --help | awk 'NF == 0 { if (on) exit; blank = 1; next } blank { on = 1; print }')
+if [[ -x $prefix/bin/mpcal-mpi ]]; then
+  [[ $(readlink "$prefix/share/man/man1/mpcal-mpi.1.gz") == mpcal.1.gz ]] ||
+    fail "mpcal-mpi.1.gz is not a link to mpcal.1.gz"
+fi
 echo "installed_tree_test: the installed mpcal finds its studies, tables and docs"
