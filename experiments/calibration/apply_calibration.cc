@@ -2,6 +2,7 @@
 #include "experiments/calibration/apply_calibration.h"
 
 #include <algorithm>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -9,6 +10,7 @@
 #include "estimators/base/config_error.h"
 #include "estimators/base/number_format.h"
 #include "estimators/base/number_text.h"
+#include "experiments/calibration/header_units.h"
 #include "experiments/logs/log_text.h"
 #include "experiments/logs/recorded_log.h"
 
@@ -84,6 +86,30 @@ void CheckInRange(const AppliedCalibration& c, std::vector<double> norms,
                     c.log_unit + ", raw, from this sensor?)");
 }
 
+// Refuses a log whose header declares (EuRoC's and Kalibr's "w_RS_S_x [rad s^-1]")
+// another unit for the calibration's columns than the log it was made from, or a unit
+// of the other sensor: counts' offset subtracted from m/s^2, or a gyroscope's
+// correction on an accelerometer's columns, gives nonsense. Compared only when the
+// three columns declare one unit of the table (header_units.h) and the calibration
+// names one (an imucal file without from_unit does not).
+void CheckDeclaredUnit(const AppliedCalibration& c, const RecordedLog& log,
+                       std::size_t series) {
+  const AxisUnits axes = AxisUnitsOf(log, series);
+  const std::optional<LogUnit> calibrated = LogUnitNamed(c.log_unit);
+  const std::optional<LogUnit> declared = LogUnitNamed(axes.units[0]);
+  for (const std::string& unit : axes.units) {
+    if (!declared || LogUnitNamed(unit) != declared) return;
+  }
+  if (!calibrated || *declared == *calibrated) return;
+  throw ConfigError(axes.path + ": its header declares the " +
+                    std::string(LogSensorName(c.sensor)) + "'s columns " + axes.names[0] +
+                    ", " + axes.names[1] + ", " + axes.names[2] + " in " + axes.units[0] +
+                    " (" + std::string(LogUnitName(*declared)) +
+                    "), and the calibration was made from a log in " + c.log_unit +
+                    ": apply it to a log in the units it was made from, or "
+                    "calibrate this one");
+}
+
 // The header as fields "name [unit]" between commas.
 std::string HeaderText(const RecordedLog& log) {
   std::string text;
@@ -103,6 +129,9 @@ std::string ApplyCalibration(std::span<const AppliedCalibration> calibrations,
   RefuseCalibratedLog(log_text, source);
   const RecordedLog log =
       ParseRecordedLog(log_text, source, ColumnSpecs(calibrations, columns), timing);
+  for (std::size_t s = 0; s < calibrations.size(); ++s) {
+    CheckDeclaredUnit(calibrations[s], log, s);
+  }
   std::vector<std::vector<double>> norms(calibrations.size());
   std::ostringstream out;
   out << "# " << made_by << "\n";

@@ -20,7 +20,9 @@ namespace mpcal::experiments {
 // checked as `mpcal calibrate` checks it (every row; ConfigError naming the line).
 // An IMU file's two calibrations correct their own columns, which must not
 // overlap (ConfigError naming them). Refused too (ConfigError): a log `apply` wrote
-// (its own comment says so: naming the command that made it), and an
+// (its own comment says so: naming the command that made it), a log whose header
+// declares another unit for the calibration's columns than it was made from (naming
+// both; EuRoC's "[m s^-2]", header_units.h), and an
 // accelerometer's log whose corrected readings have a median norm beyond 4 times,
 // or below a quarter of, the calibration's gravity (other units, another sensor). Rows
 // are written comma-separated (quotes removed); the header, if any, is kept (a

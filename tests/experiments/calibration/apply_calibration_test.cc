@@ -141,6 +141,35 @@ TEST(ApplyCalibration, RefusesAnAlreadyCalibratedLogAndReadingsOutOfRange) {
   ExpectApplyRefused(in_g, {"in.csv: the corrected accelerometer readings"});
 }
 
+// The log's rows under a header whose accelerometer columns (1, 2, 3) declare `unit`.
+std::string WithAccelerometerUnit(const std::string& unit) {
+  std::string log =
+      "t [s],ax [" + unit + "],ay [" + unit + "],az [" + unit + "],gx,gy,gz\n";
+  for (const std::string& line : DataLines(Handheld().recording.text)) {
+    if (Fields(line)[0] != "t") log += line + "\n";
+  }
+  return log;
+}
+
+// A header that declares other units for the calibration's columns than the log it
+// was made from (counts), or a gyroscope's unit, is refused naming both; the units it
+// was made from, or a unit outside the table, are applied as before.
+TEST(ApplyCalibration, RefusesAHeaderThatDeclaresOtherUnits) {
+  ExpectApplyRefused(WithAccelerometerUnit("m s^-2"),
+                     {"in.csv: its header declares the accelerometer's columns ax, ay, "
+                      "az in m s^-2 (mps2)",
+                      "made from a log in counts"});
+  ExpectApplyRefused(WithAccelerometerUnit("mg"), {"in mg (mg)", "in counts"});
+  ExpectApplyRefused(WithAccelerometerUnit("rad/s"), {"in rad/s (rps)", "in counts"});
+  const std::vector<AppliedCalibration> calibration =
+      ParseCalibrationFile(Handheld().json_text, "calibration.json");
+  for (const std::string unit : {"counts", "LSB", "V"}) {
+    EXPECT_NO_THROW(ApplyCalibration(calibration, WithAccelerometerUnit(unit), "in.csv",
+                                     "", "made by: a test"))
+        << unit;
+  }
+}
+
 // ParseCalibrationFile of calibration.json with one change, and the field its error
 // must name.
 void ExpectRejected(const std::string& text, const std::string& field) {
@@ -194,7 +223,7 @@ TEST(ParseCalibrationFile, NamesTheFieldItRejects) {
   ExpectRejected(j.dump(), "no field 'columns'");
   ExpectRejected(good.dump().substr(0, 100), "not JSON");
   ExpectRejected("[1, 2, 3]", "not an mpcal calibration");
-  for (const json version : {json(0), json(3), json(1.5), json("2")}) {
+  for (const json& version : {json(0), json(3), json(1.5), json("2")}) {
     j = good;
     j["format_version"] = version;
     ExpectRejected(j.dump(), "format_version must be 1 to 2");
