@@ -174,7 +174,8 @@ json ClippedJson(const std::vector<ClippedMotion>& clipped) {
   return motions;
 }
 
-json GyroscopeJson(const GyroCalibrationResult& g, const std::string& columns) {
+json GyroscopeJson(const GyroCalibrationResult& g, const CalibrationLogFile& file,
+                   const std::string& columns) {
   const LogScale& scale = g.scale;
   const estimators::GyroParamVector f = GyroDisplayFactors(scale);
   json covariance = json::array();
@@ -213,7 +214,11 @@ json GyroscopeJson(const GyroCalibrationResult& g, const std::string& columns) {
        "sf_x sf_y sf_z b_x b_y b_z theta_yz theta_zy theta_zx rho_x rho_y rho_z (units "
        "as parameters; rho = frame_rotation_deg)"},
       {"correction", GyroCorrection(estimators::GyroFrameModel(g.estimate.xi), scale)},
-      {"log", {{"columns", columns}}}};
+      {"log",
+       {{"path", file.path},
+        {"bytes", file.bytes},
+        {"sha256", file.sha256},
+        {"columns", columns}}}};
 }
 
 // ---- reading ---------------------------------------------------------------------
@@ -334,17 +339,25 @@ AppliedCalibration ParseSensor(const Reader& r, const json& j, const std::string
 
 std::string ImuCalibrationJson(const ImuCalibrationResult& result,
                                const CalibrationProvenance& provenance,
-                               const std::string& gyroscope_columns) {
+                               const std::string& gyroscope_columns,
+                               const std::optional<CalibrationLogFile>& gyroscope_file) {
   const json accelerometer =
       json::parse(CalibrationJson(result.accelerometer, provenance));
+  const CalibrationLogFile file =
+      gyroscope_file.value_or(CalibrationLogFile{.path = provenance.log_path,
+                                                 .bytes = provenance.log_bytes,
+                                                 .sha256 = provenance.log_sha256});
   json j = {{"format", kFormat},
             {"format_version", kFormatVersion},
             {"sensor", "imu"},
             {"accelerometer", accelerometer},
-            {"gyroscope", GyroscopeJson(result.gyroscope, gyroscope_columns)},
+            {"gyroscope", GyroscopeJson(result.gyroscope, file, gyroscope_columns)},
             {"log", accelerometer.at("log")},
             {"made_by", accelerometer.at("made_by")}};
-  j["log"]["columns"] = provenance.columns + " and " + gyroscope_columns;
+  // One file: the top level's log holds both sensors' columns; two: the
+  // accelerometer's file, and the gyroscope's names its own.
+  if (!gyroscope_file)
+    j["log"]["columns"] = provenance.columns + " and " + gyroscope_columns;
   return j.dump(2) + "\n";
 }
 

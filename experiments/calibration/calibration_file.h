@@ -64,11 +64,20 @@ struct CalibrationProvenance {
 std::string CalibrationJson(const CalibrationResult& result,
                             const CalibrationProvenance& provenance);
 
+// A log file as calibration.json names it.
+struct CalibrationLogFile {
+  std::string path;
+  std::uintmax_t bytes = 0;
+  std::string sha256;
+};
+
 // The IMU's file; `gyroscope_columns` is the gyroscope's column spec (provenance
-// has the accelerometer's).
-std::string ImuCalibrationJson(const ImuCalibrationResult& result,
-                               const CalibrationProvenance& provenance,
-                               const std::string& gyroscope_columns);
+// has the accelerometer's), of `gyroscope_file` when it has its own (--gyro-log),
+// else of the accelerometer's log. The gyroscope's "log" names its file either way.
+std::string ImuCalibrationJson(
+    const ImuCalibrationResult& result, const CalibrationProvenance& provenance,
+    const std::string& gyroscope_columns,
+    const std::optional<CalibrationLogFile>& gyroscope_file = std::nullopt);
 
 // What applying a calibration needs: which columns, in what units, and the
 // correction x = matrix (l - offset).

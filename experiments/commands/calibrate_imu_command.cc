@@ -68,7 +68,8 @@ int CalibrateImuCommand(const CalibrateArgs& args, const CalibrationRequest& req
                                          .version = std::string(Version()),
                                          .revision = std::string(GitRevision())};
   const CalibrationResult& accel = result.accelerometer;
-  WriteCalibrationFiles(dir, ImuCalibrationJson(result, provenance, gyro_columns));
+  WriteCalibrationFiles(
+      dir, ImuCalibrationJson(result, provenance, gyro_columns, input.gyro_file));
   WriteFileAtomically(dir / "rests.csv", GyroRestsCsv(result.gyroscope.rests));
   WriteFileAtomically(dir / "motions.csv", GyroMotionsCsv(result.gyroscope.motions));
   CalibrationNoise noise = MeasuredNoise(accel, log.t);

@@ -120,6 +120,7 @@ LogInput ReadLogInput(const LogInputFlags& flags, std::span<const LogSensor> sen
   const RecordedLog gyro =
       ReadOne(flags.gyro_log, flags.gyro_columns, sensors.subspan(1), flags,
               drop_glitches, input.specs, input.axes, input.notes);
+  input.gyro_file = {.path = gyro.path, .bytes = gyro.bytes, .sha256 = gyro.sha256};
   const std::size_t rows = input.log.t.size();
   AppendInterpolated(input.log, gyro);
   input.notes.push_back(flags.gyro_log +

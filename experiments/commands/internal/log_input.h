@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "experiments/calibration/calibration_file.h"
 #include "experiments/calibration/header_units.h"
 #include "experiments/calibration/log_units.h"
 #include "experiments/logs/recorded_log.h"
@@ -37,6 +38,8 @@ struct LogInput {
   RecordedLog log;                 // one series per sensor, in the order asked
   std::vector<std::string> specs;  // the column spec of each series, as read
   std::vector<AxisUnits> axes;     // what its file's header says of each series
+  // The gyroscope's own file (--gyro-log), as calibration.json names it.
+  std::optional<CalibrationLogFile> gyro_file;
   // What the reader decided that no flag said (columns by the header's units, a time
   // unit detected or declared other than seconds) and the glitches dropped.
   std::vector<std::string> notes;

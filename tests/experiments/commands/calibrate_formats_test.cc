@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "estimators/base/atomic_files.h"
+#include "estimators/base/digest.h"
 #include "estimators/base/units.h"
 #include "experiments/commands/apply_command.h"
 #include "experiments/commands/calibrate_command.h"
@@ -204,6 +205,34 @@ TEST_F(CalibrateFormats, SeparateFilesGiveTheJoinedLogsCalibration) {
   const std::string report = ReadFile(*dir_ / "s" / "report.md");
   EXPECT_NE(report.find("interpolated linearly onto the accelerometer's times"),
             std::string::npos);
+}
+
+// The file a log object of calibration.json names is that file: its path, size and
+// digest; its columns as given.
+void ExpectNamesTheFile(const json& log, const fs::path& file,
+                        const std::string& columns) {
+  EXPECT_EQ(log.at("path"), file.string());
+  EXPECT_EQ(log.at("bytes"), fs::file_size(file));
+  EXPECT_EQ(log.at("sha256"), FileSha256Hex(file));
+  EXPECT_EQ(log.at("columns"), columns);
+}
+
+// calibration.json names the file each sensor was calibrated from: with --gyro-log
+// the gyroscope's own file, and the top level the accelerometer's; from one log, that
+// log for both, its columns at the top level both sensors'.
+TEST_F(CalibrateFormats, TheCalibrationNamesEachSensorsFile) {
+  WriteFileAtomically(*dir_ / "accel.csv", "t,ax,ay,az\n" + Rows(*recording_, 0, 0));
+  WriteFileAtomically(*dir_ / "gyro.csv", "t,gx,gy,gz\n" + Rows(*recording_, 1, 1));
+  CalibrateArgs args = CountsImuArgs(*dir_ / "accel.csv", *dir_ / "named");
+  args.gyro_log = (*dir_ / "gyro.csv").string();
+  ASSERT_EQ(CalibrateCommand(args), kExitOk);
+  const json two = json::parse(ReadFile(*dir_ / "named" / "calibration.json"));
+  ExpectNamesTheFile(two.at("log"), *dir_ / "accel.csv", "0,1,2,3");
+  ExpectNamesTheFile(two.at("accelerometer").at("log"), *dir_ / "accel.csv", "0,1,2,3");
+  ExpectNamesTheFile(two.at("gyroscope").at("log"), *dir_ / "gyro.csv", "0,1,2,3");
+  const json one = json::parse(ReadFile(*dir_ / "j" / "calibration.json"));
+  ExpectNamesTheFile(one.at("log"), *dir_ / "joined.csv", "0,1,2,3 and 0,4,5,6");
+  ExpectNamesTheFile(one.at("gyroscope").at("log"), *dir_ / "joined.csv", "0,4,5,6");
 }
 
 // A calibration made from two files corrects each file with --sensor: without it the
