@@ -285,7 +285,8 @@ Estimate SolveGaussHelmertNorm(std::span<const StaticObservation> observations, 
                                const GaussHelmertOptions& options) {
   ValidateGaussHelmertOptions(options);
   if (auto bad = CheckObservations(
-          observations, K, {.min_positions = kNumParams + 1, .need_directions = false})) {
+          observations, K,
+          {.min_positions = kNormFitMinPositions, .need_directions = false})) {
     return *bad;
   }
   thread_local NormPositions positions;  // grown once per thread: no allocation per fit
@@ -298,7 +299,8 @@ Estimate SolveGaussHelmertNorm(std::span<const StaticObservation> observations, 
                                const GaussHelmertOptions& options) {
   ValidateGaussHelmertOptions(options);
   if (auto bad = CheckObservations(
-          observations, K, {.min_positions = kNumParams + 1, .need_directions = false})) {
+          observations, K,
+          {.min_positions = kNormFitMinPositions, .need_directions = false})) {
     return *bad;
   }
   thread_local CorrelatedNormPositions positions;  // sized once per thread and design

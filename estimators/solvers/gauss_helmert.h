@@ -30,10 +30,14 @@ struct GaussHelmertOptions {
 // unless every field satisfies its constraint above.
 void ValidateGaussHelmertOptions(const GaussHelmertOptions& options);
 
+// The fewest positions the norm fit takes: one more than its parameters, for the
+// redundancy its variance factor (sigma0) needs.
+inline constexpr int kNormFitMinPositions = kNumParams + 1;
+
 // The iteration of [Paper, Eqs. (7)-(10)] on the norm condition (5), from the SPM
 // formulas on the faces found by their readings with the angles from the faces'
 // cross-axis readings (or from a sphere fit without the faces). Directions are
-// not used. Needs more positions than parameters. Throws std::invalid_argument for
+// not used. Needs kNormFitMinPositions. Throws std::invalid_argument for
 // invalid options; a fit that fails is an Estimate with its status, the parameters
 // it estimates and its last iterate.
 Estimate SolveGaussHelmertNorm(std::span<const StaticObservation> observations, double K,

@@ -60,7 +60,24 @@ std::string DesignLine(const StudyConfig& config, const SensorStudyConfig& senso
   return s.str();
 }
 
-void FailureLines(std::ostringstream& s, const SensorAccumulator& acc, double warn) {
+// Why every fit of a norm-method sensor fails when the design has fewer positions
+// than that fit takes (kNormFitMinPositions); empty otherwise.
+std::string TooFewPositionsLine(const StudyConfig& config,
+                                const SensorStudyConfig& sensor) {
+  const auto positions = std::ssize(config.positions.directions);
+  if (sensor.method != estimators::Method::kNorm ||
+      positions >= estimators::kNormFitMinPositions) {
+    return "";
+  }
+  return "\nThe " + std::string(MethodLabelOf(sensor)) + " fit needs at least " +
+         std::to_string(estimators::kNormFitMinPositions) + " positions (its " +
+         std::to_string(estimators::kNumParams) +
+         " parameters and one more for its sigma0); this design has " +
+         std::to_string(positions) + ", so every fit is invalid_input.\n";
+}
+
+void FailureLines(std::ostringstream& s, const SensorAccumulator& acc, double warn,
+                  const std::string& why) {
   const std::int64_t total = acc.ok() + acc.failed();
   s << "\nFits: " << acc.ok() << " converged of " << total;
   for (int k = 1; k < estimators::kNumStatuses; ++k) {
@@ -68,7 +85,7 @@ void FailureLines(std::ostringstream& s, const SensorAccumulator& acc, double wa
     if (n > 0)
       s << "; " << estimators::StatusName(static_cast<estimators::Status>(k)) << " " << n;
   }
-  s << ".\n";
+  s << ".\n" << why;
   if (acc.ok() < kMinFitsForSpread) {
     s << "\nWith fewer than " << kMinFitsForSpread
       << " converged fits there is no spread: the std and the intervals are left "
@@ -215,7 +232,8 @@ std::string RenderMonteCarloReport(const ReportContext& context,
                   sim::CorrelatesPositions(sensor.noise));
     }
     YieldTable(s, rows, sensor, accumulators[k]);
-    FailureLines(s, accumulators[k], config.max_failure_fraction);
+    FailureLines(s, accumulators[k], config.max_failure_fraction,
+                 TooFewPositionsLine(config, sensor));
   }
   s << "\nRMS = RMS(estimate − true) over the converged fits, in the row's unit; "
        "relative RMS = 100 · RMS / |true|, none for a bias (an offset of any size, an "

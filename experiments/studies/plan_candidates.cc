@@ -119,12 +119,11 @@ std::vector<PlanCandidate> CandidateSets(const StudyConfig& base, Method design_
 }
 
 // The norm method's fit needs more positions than parameters (the Gauss-Helmert
-// solve's redundancy, estimators/solvers/gauss_helmert.cc: min_positions
-// kNumParams + 1); its bound does not see that.
+// solve's redundancy, kNormFitMinPositions); its bound does not see that.
 bool Fits(const PlanCandidate& c) {
   const bool norm =
       std::find(c.methods.begin(), c.methods.end(), Method::kNorm) != c.methods.end();
-  return !norm || c.positions.directions.size() > estimators::kNumParams;
+  return !norm || std::ssize(c.positions.directions) >= estimators::kNormFitMinPositions;
 }
 
 }  // namespace

@@ -48,7 +48,7 @@ TEST(RunStudy, SummaryIsByteIdenticalForOneAndTwoThreads) {
   EXPECT_EQ(summary, ReadFile(two / "summary.csv"));
   EXPECT_EQ(ReadFile(one / "trials.csv"), ReadFile(two / "trials.csv"));
   EXPECT_TRUE(std::filesystem::exists(one / "manifest.json"));
-  EXPECT_TRUE(std::filesystem::exists(one / "report.md"));
+  EXPECT_EQ(ReadFile(one / "report.md").find("fit needs at least"), std::string::npos);
 }
 
 // abs_error_max is the worst |xi_hat - xi| of the converged fits, recounted from
@@ -182,6 +182,12 @@ TEST(RunStudy, FailedFitsAreCountedAndLeaveEmptyCells) {
   EXPECT_TRUE(outcome.failure_threshold_exceeded);
   const std::string report = ReadFile(dir / "report.md");
   EXPECT_NE(report.find("invalid_input 50"), std::string::npos);
+  EXPECT_NE(report.find("The mpm fit needs at least 10 positions (its 9 parameters and "
+                        "one more for its sigma0); this design has 9, so every fit is "
+                        "invalid_input."),
+            std::string::npos)
+      << report;
+  EXPECT_NE(report.find("The mmpm fit needs at least 10 positions"), std::string::npos);
   EXPECT_NE(report.find("**Warning: 50 of 50 fits failed"), std::string::npos) << report;
 }
 
