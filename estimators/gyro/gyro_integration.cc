@@ -17,7 +17,9 @@ namespace mpcal::estimators {
 namespace {
 
 using Basis = Eigen::Matrix<double, 3, 2>;
-using MotionRates = RateSeries<kNumGyroParams>;
+// d theta / d xi_g: the rates' affine map w = M l + c (CorrectedRotationTangent's
+// theta) against the twelve.
+using ThetaJacobian = Eigen::Matrix<double, 12, kNumGyroParams>;
 
 [[noreturn]] void Reject(const std::string& field, const std::string& constraint) {
   throw std::invalid_argument("IntegrationData." + field + ": " + constraint);
@@ -67,14 +69,26 @@ int NumResiduals(const IntegrationData& data, const IntegrationOptions& options)
   return NumRotationResiduals(data) + 3 * bias;
 }
 
-// p = R(q)^T u = u - 2 w (v x u) + 2 v x (v x u) for a unit q = (w, v), and dp/dq.
-Eigen::Matrix<double, 3, 4> RotatedTransposeJacobian(const Eigen::Quaterniond& q,
-                                                     const Eigen::Vector3d& u) {
-  const Eigen::Vector3d v = q.vec();
-  Eigen::Matrix<double, 3, 4> d;
-  d.col(0) = -2.0 * v.cross(u);
-  d.rightCols<3>() =
-      2.0 * q.w() * Skew(u) - 2.0 * Skew(v.cross(u)) - 2.0 * Skew(v) * Skew(u);
+// (G) as the affine map it is, w_a = M l + c: M = R T^-1, c = -M b.
+struct AffineRate {
+  explicit AffineRate(const GyroFrameModel& model)
+      : m(model.InverseJacobianObservation()),
+        c(model.Inverse(Eigen::Vector3d::Zero())) {}
+  Eigen::Vector3d operator()(const Eigen::Vector3d& l) const { return m * l + c; }
+  Eigen::Matrix3d m;
+  Eigen::Vector3d c;
+};
+
+// (G) is affine in l, so InverseJacobianParams is affine in l too:
+// dc/dxi = J(0) and d(M e_b)/dxi = J(e_b) - J(0).
+ThetaJacobian ThetaJacobianOf(const GyroFrameModel& model) {
+  const GyroJacobian at_zero = model.InverseJacobianParams(Eigen::Vector3d::Zero());
+  ThetaJacobian d;
+  d.topRows<3>() = at_zero;
+  for (int b = 0; b < 3; ++b) {
+    d.middleRows<3>(3 + 3 * b) =
+        model.InverseJacobianParams(Eigen::Vector3d::Unit(b)) - at_zero;
+  }
   return d;
 }
 
@@ -97,16 +111,20 @@ class IntegrationProblem {
   // Each motion's residual before whitening, with its block of the weight's
   // covariance (after SetWeight).
   std::vector<MotionResidual> MotionResiduals(const GyroFrameModel& model) const;
-  // Whitened residuals and (when jacobian is not null) their Jacobian at model.
+  // Whitened residuals and their Jacobian at model, in one pass over the samples.
   void Evaluate(const GyroFrameModel& model, Eigen::VectorXd& residual,
-                Eigen::MatrixXd* jacobian) const;
+                Eigen::MatrixXd& jacobian) const;
 
  private:
   Eigen::MatrixXd AccelerometerGain() const;    // K_a, 9 x 3n
   Eigen::MatrixXd DirectionCovariance() const;  // Cov(du), 3n x 3n
-  Eigen::Matrix3d RotationNoise(int k, const GyroFrameModel& model) const;
+  // Q_k and sigma_g^2 sum_j a_j^2 R_j^T S S^T R_j, from one integration.
+  struct NoisyRotation {
+    Eigen::Quaterniond q;
+    Eigen::Matrix3d noise;
+  };
+  NoisyRotation RotationWithNoise(int k, const GyroFrameModel& model) const;
   Eigen::Quaterniond Rotation(int k, const GyroFrameModel& model) const;  // Q_k
-  void FillRates(int k, const GyroFrameModel& model, MotionRates& rates) const;
 
   const IntegrationData& data_;
   const CalibrationModel& accel_;
@@ -147,32 +165,14 @@ IntegrationProblem::IntegrationProblem(const IntegrationData& data,
   }
 }
 
-void IntegrationProblem::FillRates(int k, const GyroFrameModel& model,
-                                   MotionRates& rates) const {
-  const GyroMotion& motion = data_.motions[static_cast<std::size_t>(k)];
-  const MotionTables& tables = tables_[static_cast<std::size_t>(k)];
-  rates.sample.resize(motion.t.size());
-  rates.d_sample.resize(motion.t.size());
-  rates.midpoint.resize(tables.midpoint_readings.size());
-  rates.d_midpoint.resize(tables.midpoint_readings.size());
-  for (std::size_t j = 0; j < motion.t.size(); ++j) {
-    rates.sample[j] = model.Inverse(motion.readings[j]);  // (G)
-    rates.d_sample[j] = model.InverseJacobianParams(motion.readings[j]);
-  }
-  // (G) is affine in l and the weights (MID) sum to 1: the corrected midpoint is
-  // the correction of the interpolated reading.
-  for (std::size_t j = 0; j < rates.midpoint.size(); ++j) {
-    rates.midpoint[j] = model.Inverse(tables.midpoint_readings[j]);
-    rates.d_midpoint[j] = model.InverseJacobianParams(tables.midpoint_readings[j]);
-  }
-}
-
 Eigen::Quaterniond IntegrationProblem::Rotation(int k,
                                                 const GyroFrameModel& model) const {
-  MotionRates rates;
-  FillRates(k, model, rates);
-  return IntegrateRotation(data_.motions[static_cast<std::size_t>(k)].t, rates.sample,
-                           rates.midpoint);
+  const AffineRate rate_of(model);
+  return IntegrateCorrectedRotation(
+      data_.motions[static_cast<std::size_t>(k)].t,
+      data_.motions[static_cast<std::size_t>(k)].readings,
+      tables_[static_cast<std::size_t>(k)].midpoint_readings,
+      rate_of);  // (G)
 }
 
 Eigen::MatrixXd IntegrationProblem::AccelerometerGain() const {
@@ -218,14 +218,18 @@ Eigen::MatrixXd IntegrationProblem::DirectionCovariance() const {
 }
 
 // sigma_g^2 sum_j a_j^2 R_j^T S S^T R_j, R_j from sample j's time to the end.
-Eigen::Matrix3d IntegrationProblem::RotationNoise(int k,
-                                                  const GyroFrameModel& model) const {
+IntegrationProblem::NoisyRotation IntegrationProblem::RotationWithNoise(
+    int k, const GyroFrameModel& model) const {
   const GyroMotion& motion = data_.motions[static_cast<std::size_t>(k)];
   const MotionTables& tables = tables_[static_cast<std::size_t>(k)];
-  MotionRates rates;
-  FillRates(k, model, rates);
+  const AffineRate rate_of(model);
+  std::vector<Eigen::Vector3d> sample, midpoint;  // (G) of the readings, (MID)
+  for (const Eigen::Vector3d& l : motion.readings) sample.push_back(rate_of(l));
+  for (const Eigen::Vector3d& l : tables.midpoint_readings) {
+    midpoint.push_back(rate_of(l));
+  }
   const std::vector<Eigen::Quaterniond> path =
-      IntegrateRotationPath(motion.t, rates.sample, rates.midpoint);
+      IntegrateRotationPath(motion.t, sample, midpoint);
   const Eigen::Matrix3d s = model.InverseJacobianObservation();
   Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();
   for (std::size_t j = 0; j < path.size(); ++j) {
@@ -233,7 +237,7 @@ Eigen::Matrix3d IntegrationProblem::RotationNoise(int k,
     const Eigen::Matrix3d g = tables.weights[j] * r.transpose() * s;
     sum += g * g.transpose();
   }
-  return data_.gyroscope_sigma * data_.gyroscope_sigma * sum;
+  return {.q = path.back(), .noise = data_.gyroscope_sigma * data_.gyroscope_sigma * sum};
 }
 
 void IntegrationProblem::SetWeight(const GyroFrameModel& model) {
@@ -244,14 +248,14 @@ void IntegrationProblem::SetWeight(const GyroFrameModel& model) {
   for (int k = 0; k + 1 < n; ++k) {
     const int row = rows_[static_cast<std::size_t>(k)];
     if (row < 0) continue;
-    const Eigen::Matrix3d r = Rotation(k, model).toRotationMatrix();
+    const NoisyRotation rotation = RotationWithNoise(k, model);
+    const Eigen::Matrix3d r = rotation.q.toRotationMatrix();
     const Eigen::Vector3d p = r.transpose() * u_[k];
     const Eigen::Matrix<double, 2, 3> et = basis_[k].transpose();
     gamma.block<2, 3>(row, 3 * k) = et * r.transpose();
     gamma.block<2, 3>(row, 3 * (k + 1)) = -et;
-    const Eigen::Matrix<double, 2, 3> rotation = et * Skew(p);
-    covariance.block<2, 2>(row, row) =
-        rotation * RotationNoise(k, model) * rotation.transpose();
+    const Eigen::Matrix<double, 2, 3> turn = et * Skew(p);
+    covariance.block<2, 2>(row, row) = turn * rotation.noise * turn.transpose();
   }
   covariance += gamma * DirectionCovariance() * gamma.transpose();
   covariance_ = covariance;
@@ -263,28 +267,30 @@ void IntegrationProblem::SetWeight(const GyroFrameModel& model) {
 }
 
 void IntegrationProblem::Evaluate(const GyroFrameModel& model, Eigen::VectorXd& residual,
-                                  Eigen::MatrixXd* jacobian) const {
+                                  Eigen::MatrixXd& jacobian) const {
   const int n = static_cast<int>(data_.poses.size());
   const int m = NumRotationResiduals(data_);
   residual.resize(num_residuals_);
-  if (jacobian) jacobian->setZero(num_residuals_, kNumGyroParams);
-  MotionRates rates;
+  jacobian.setZero(num_residuals_, kNumGyroParams);
+  const AffineRate rate_of(model);
+  const ThetaJacobian d_theta = ThetaJacobianOf(model);
   for (int k = 0; k + 1 < n; ++k) {
     const int row = rows_[static_cast<std::size_t>(k)];
     if (row < 0) continue;
-    FillRates(k, model, rates);
-    const auto rotation = IntegrateRotationTangent(data_.motions[k].t, rates);
-    const Eigen::Vector3d p = rotation.q.conjugate() * u_[k];
+    const GyroMotion& motion = data_.motions[static_cast<std::size_t>(k)];
+    const auto& midpoints = tables_[static_cast<std::size_t>(k)].midpoint_readings;
     const Eigen::Matrix<double, 2, 3> et = basis_[k].transpose();
-    residual.segment<2>(row) = et * (p - u_[k + 1]);  // (RES)
-    if (jacobian) {
-      jacobian->middleRows<2>(row) =
-          et * RotatedTransposeJacobian(rotation.q, u_[k]) * rotation.d_q;
-    }
+    const CorrectedRotationTangent rotation =
+        IntegrateCorrectedRotationTangent(motion.t, motion.readings, midpoints, rate_of);
+    residual.segment<2>(row) =
+        et * (rotation.q.conjugate() * u_[k] - u_[k + 1]);  // (RES)
+    // Q -> Exp(phi) Q moves p = R(Q)^T u by R(Q)^T [u]x phi.
+    jacobian.middleRows<2>(row) = et * rotation.q.conjugate().toRotationMatrix() *
+                                  Skew(u_[k]) * rotation.d_phi * d_theta;
   }
   const auto lower = weight_.matrixL();
   lower.solveInPlace(residual.head(m));
-  if (jacobian) lower.solveInPlace(jacobian->topRows(m));
+  lower.solveInPlace(jacobian.topRows(m));
   int row = m;
   for (int k = 0; k < n; ++k) {
     if (k > 0 && options_.bias != GyroBiasSource::kAllRests) break;
@@ -292,9 +298,7 @@ void IntegrationProblem::Evaluate(const GyroFrameModel& model, Eigen::VectorXd& 
     const double w = std::sqrt(pose.samples) / data_.gyroscope_sigma;
     residual.segment<3>(row) =
         w * (pose.gyroscope_mean - model.paper().bias());  // (BIAS)
-    if (jacobian) {
-      jacobian->block<3, 3>(row, kBiasX) = -w * Eigen::Matrix3d::Identity();
-    }
+    jacobian.block<3, 3>(row, kBiasX) = -w * Eigen::Matrix3d::Identity();
     row += 3;
   }
 }
@@ -415,26 +419,39 @@ GyroEstimate CalibrateGyroByIntegration(const IntegrationData& data,
   const GyroParamVector start = StartingPoint(data);
   problem.SetWeight(GyroFrameModel(start));
   const FreeParameters free(options.bias, start);
-  const auto evaluate = [&problem, &free](const Eigen::VectorXd& x, Eigen::VectorXd& r,
-                                          Eigen::MatrixXd* j) {
+  // Residual and Jacobian in one pass over the samples: the solver asks for J only
+  // at the point of the residual it evaluated last (the start, or a step it has
+  // just accepted), so each residual's pass computes J too and keeps it for that
+  // request; a rejected step's J is the price (these fits accept nearly every step).
+  Eigen::MatrixXd full;  // J of the twelve
+  Eigen::MatrixXd last_jacobian;
+  Eigen::VectorXd jacobian_at;
+  const auto evaluate = [&](const Eigen::VectorXd& x, Eigen::VectorXd& r,
+                            Eigen::MatrixXd& j) {
     const GyroParamVector xi = free.Full(x);
     if (!GyroFrameModel::Admits(xi)) {
       r.setConstant(std::numeric_limits<double>::quiet_NaN());
-      if (j) j->setConstant(std::numeric_limits<double>::quiet_NaN());
+      j.setConstant(r.size(), x.size(), std::numeric_limits<double>::quiet_NaN());
       return;
     }
-    Eigen::MatrixXd full;
-    problem.Evaluate(GyroFrameModel(xi), r, j ? &full : nullptr);
-    if (j) *j = free.Columns(full);
+    problem.Evaluate(GyroFrameModel(xi), r, full);
+    j = free.Columns(full);
   };
   NonlinearLeastSquaresProblem nlls{
       .num_residuals = problem.num_residuals(),
-      .residual = [&](const Eigen::VectorXd& x,
-                      Eigen::VectorXd& r) { evaluate(x, r, nullptr); },
+      .residual =
+          [&](const Eigen::VectorXd& x, Eigen::VectorXd& r) {
+            evaluate(x, r, last_jacobian);
+            jacobian_at = x;
+          },
       .jacobian =
           [&](const Eigen::VectorXd& x, Eigen::MatrixXd& j) {
-            Eigen::VectorXd r;
-            evaluate(x, r, &j);
+            if (x == jacobian_at) {
+              j = last_jacobian;
+              return;
+            }
+            Eigen::VectorXd r(problem.num_residuals());
+            evaluate(x, r, j);
           },
   };
   const NonlinearLeastSquaresResult fit =
@@ -456,7 +473,7 @@ GyroEstimate CalibrateGyroByIntegration(const IntegrationData& data,
   }
   Eigen::VectorXd r;
   Eigen::MatrixXd jacobian;
-  problem.Evaluate(GyroFrameModel(estimate.xi), r, &jacobian);
+  problem.Evaluate(GyroFrameModel(estimate.xi), r, jacobian);
   const double first = data.poses.front().samples;
   estimate.covariance = FixedBiasCovariance(
       free, fit.covariance_unscaled, jacobian.middleCols<3>(kBiasX),
@@ -474,7 +491,7 @@ IntegrationResiduals EvaluateIntegrationResiduals(const IntegrationData& data,
   IntegrationProblem problem(data, accelerometer, gravity, options);
   problem.SetWeight(weight_at);
   IntegrationResiduals result;
-  problem.Evaluate(gyroscope, result.residual, &result.jacobian);
+  problem.Evaluate(gyroscope, result.residual, result.jacobian);
   return result;
 }
 

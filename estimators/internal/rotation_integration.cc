@@ -54,19 +54,16 @@ std::vector<Eigen::Vector3d> MidpointValues(std::span<const MidpointStencil> ste
 std::vector<Eigen::Quaterniond> IntegrateRotationPath(
     std::span<const double> t, std::span<const Eigen::Vector3d> sample,
     std::span<const Eigen::Vector3d> midpoint) {
-  using rotation_integration_detail::Derivative;
   using rotation_integration_detail::ToQuaternion;
   std::vector<Eigen::Quaterniond> path;
   path.reserve(t.size());
   Eigen::Vector4d q(1, 0, 0, 0);
   path.push_back(ToQuaternion(q));
-  for (std::size_t j = 0; j + 1 < t.size(); ++j) {  // (RK4)
-    const double h = t[j + 1] - t[j];
-    const Eigen::Vector4d k1 = Derivative(q, sample[j]);
-    const Eigen::Vector4d k2 = Derivative(q + 0.5 * h * k1, midpoint[j]);
-    const Eigen::Vector4d k3 = Derivative(q + 0.5 * h * k2, midpoint[j]);
-    const Eigen::Vector4d k4 = Derivative(q + h * k3, sample[j + 1]);
-    q += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  for (std::size_t j = 0; j + 1 < t.size(); ++j) {
+    const rotation_integration_detail::StepStages stages =
+        rotation_integration_detail::StagesFromOne(t[j + 1] - t[j], sample[j],
+                                                   midpoint[j], sample[j + 1]);
+    q = rotation_integration_detail::Multiply(q, stages.p);  // (RK4)
     path.push_back(ToQuaternion(q.normalized()));
   }
   return path;
@@ -92,6 +89,27 @@ std::vector<double> SampleWeights(std::span<const double> t,
 }
 
 namespace rotation_integration_detail {
+
+StepTangent StepTangentOf(const Eigen::Vector4d& q, const Eigen::Vector4d& next, double h,
+                          const Eigen::Vector3d& wm, const Eigen::Vector3d& w1,
+                          const StepStages& stages) {
+  const Eigen::Vector4d one(1, 0, 0, 0);
+  const Eigen::Vector4d mid = Pure(wm), end = Pure(w1);
+  const double wm2 = wm.squaredNorm();
+  const Eigen::Vector4d x =
+      (0.5 - h * h * wm2 / 16.0) * one + 0.25 * h * mid - (h * h * h * wm2 / 64.0) * end;
+  const Eigen::Vector4d y1 =
+      one + 0.25 * h * mid + (h * h / 16.0) * MultiplyPure(mid, w1);
+  const Eigen::Vector4d y2 = one + 0.25 * h * end;
+  const Eigen::Vector4d inverse =
+      Eigen::Vector4d(next[0], -next[1], -next[2], -next[3]) / next.squaredNorm();
+  StepTangent s;  // (TAN), the factors h/6 and h/12 on the right (Sandwich is linear)
+  s.start = Sandwich(q, (h / 6.0) * Multiply(x, inverse));
+  s.end = Sandwich(Multiply(q, stages.q4), (h / 12.0) * inverse);
+  s.midpoint = Sandwich(Multiply(q, stages.q2), (h / 6.0) * Multiply(y1, inverse)) +
+               Sandwich(Multiply(q, stages.q3), (h / 6.0) * Multiply(y2, inverse));
+  return s;
+}
 
 Eigen::Quaterniond ToQuaternion(const Eigen::Vector4d& q) {
   return Eigen::Quaterniond(q[0], q[1], q[2], q[3]);

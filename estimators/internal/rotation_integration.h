@@ -21,16 +21,19 @@
 //   k1 = f(q_j, w_j), k2 = f(q_j + h/2 k1, w_mid,j), k3 = f(q_j + h/2 k2, w_mid,j),
 //   k4 = f(q_j + h k3, w_j+1),  q_j+1 = q_j + h/6 (k1 + 2 k2 + 2 k3 + k4)     (RK4)
 //
-// and q_m normalised once at the end. Error: for uniform h, RK4's own global error
-// is O(h^4), and the cubic's midpoint error is at most (9/16)(h^4/4!) max|w''''|
-// per interval, weighted 2h/3 in q: the rotation is fourth order in h overall, for
-// rates with four bounded derivatives [Hairer2006] (the log generator's moves have them;
-// rotation_integration_test measures the order and the error at 100 Hz).
+// and q_m normalised once at the end. (K) is linear in q and f(q, w) = q (x) f(1, w),
+// so the step is computed as q_j+1 = q_j (x) p_j, p_j the step from q = 1: the
+// same RK4, the steps independent of each other but for one product each. Error: for
+// uniform h, RK4's own global error is O(h^4), and the cubic's midpoint error is at most
+// (9/16)(h^4/4!) max|w''''| per interval, weighted 2h/3 in q: the rotation is fourth
+// order in h overall, for rates with four bounded derivatives [Hairer2006] (the log
+// generator's moves have them; rotation_integration_test measures the order and the error
+// at 100 Hz).
 //
-// Derivatives. When w_i = w_i(p) for parameters p (the gyro's calibration), the
-// scheme is differentiated as it stands (its tangent, forward mode): dq/dp is exact
-// for the discrete q, so a Gauss-Newton step on it sees the same function it
-// minimises.
+// Derivatives. For rates affine in the readings (a gyroscope's calibration), the
+// scheme is differentiated as it stands (IntegrateCorrectedRotationTangent): the
+// derivative is exact for the discrete q, so a Gauss-Newton step on it sees the
+// same function it minimises.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -55,15 +58,6 @@ std::vector<MidpointStencil> MidpointStencils(std::span<const double> t);
 std::vector<Eigen::Vector3d> MidpointValues(std::span<const MidpointStencil> stencils,
                                             std::span<const Eigen::Vector3d> w);
 
-// Rates at the samples and the midpoints with their derivatives with respect to P
-// parameters (3 x P each), for the tangent of the scheme.
-template <int P>
-struct RateSeries {
-  using Jacobian = Eigen::Matrix<double, 3, P>;
-  std::vector<Eigen::Vector3d> sample, midpoint;  // m + 1 and m
-  std::vector<Jacobian> d_sample, d_midpoint;
-};
-
 // q(t_m) of (K) by (RK4) from the rates at the samples and the midpoints.
 Eigen::Quaterniond IntegrateRotation(std::span<const double> t,
                                      std::span<const Eigen::Vector3d> sample,
@@ -73,16 +67,48 @@ std::vector<Eigen::Quaterniond> IntegrateRotationPath(
     std::span<const double> t, std::span<const Eigen::Vector3d> sample,
     std::span<const Eigen::Vector3d> midpoint);
 
-// The same and d(q_m)/dp (4 x P, quaternion coefficients w, x, y, z) by the
-// scheme's tangent; `rates` holds the derivatives.
-template <int P>
-struct RotationWithTangent {
+// Rates affine in the readings, w = M l + c (a gyroscope's calibration), computed
+// by rate_of(l) from the readings l_i at the samples and their (MID) values at the
+// midpoints (MidpointValues of the readings: (MID) commutes with an affine map whose
+// weights sum to 1). The q(t_m) of IntegrateRotation on the corrected rates (to
+// the rounding of the midpoints), without storing them.
+template <class RateOf>
+Eigen::Quaterniond IntegrateCorrectedRotation(std::span<const double> t,
+                                              std::span<const Eigen::Vector3d> readings,
+                                              std::span<const Eigen::Vector3d> midpoints,
+                                              const RateOf& rate_of);
+
+// The same, and its derivative with respect to theta = (c, M e_x, M e_y, M e_z)
+// (12) as a left perturbation:
+//
+//   q_m(theta + d) = Exp(Phi d) (x) q_m(theta)  to first order,  Phi 3 x 12 [rad]
+//
+// in one pass over the samples. (K) is linear in q, so each (RK4) step is a right
+// product, q_j+1 = q_j (x) p_j, p_j the step from q = 1, and
+//
+//   dq_m = Y (x) q_m,   Y = sum_j q_j (x) dp_j (x) q_j+1^-1,   Phi = 2 vec(Y)   (TAN)
+//   dp_j = h/6 [D_j (x) X + q4 (x) D_j+1 / 2 + q2 (x) D_mid (x) Y1
+//               + q3 (x) D_mid (x) Y2]
+//
+// D = (0, dw); the stages from 1, W = (0, w): q2 = 1 + h/4 W_j, k2 = q2 W_mid / 2,
+// q3 = 1 + h/2 k2, k3 = q3 W_mid / 2, q4 = 1 + h k3, and
+//
+//   X  = 1/2 - h^2 |w_mid|^2 / 16 + h/4 W_mid - h^3 |w_mid|^2 / 64 W_j+1
+//   Y1 = 1 + h/4 W_mid + h^2/16 W_mid (x) W_j+1,    Y2 = 1 + h/4 W_j+1
+//
+// (the derivative of p_j's polynomial in the three rates; vec(Y)'s scalar part
+// only scales q_m, which the final normalisation removes). dw = dc + sum_b l_b
+// dM e_b gives Phi's columns. This is the scheme's own derivative, rearranged
+// (not a first-order model of the continuous rotation): about 500 operations a
+// step where the forward tangent of the four stages, 12 columns each, takes 2000.
+struct CorrectedRotationTangent {
   Eigen::Quaterniond q;
-  Eigen::Matrix<double, 4, P> d_q;
+  Eigen::Matrix<double, 3, 12> d_phi;  // Phi: columns c, then M e_x, M e_y, M e_z
 };
-template <int P>
-RotationWithTangent<P> IntegrateRotationTangent(std::span<const double> t,
-                                                const RateSeries<P>& rates);
+template <class RateOf>
+CorrectedRotationTangent IntegrateCorrectedRotationTangent(
+    std::span<const double> t, std::span<const Eigen::Vector3d> readings,
+    std::span<const Eigen::Vector3d> midpoints, const RateOf& rate_of);
 
 // The weight of each sample's rate in the rotation vector of the span, to first
 // order in the rate's errors: phi = sum_i a_i dw_i (in the end frame after
@@ -92,76 +118,135 @@ std::vector<double> SampleWeights(std::span<const double> t,
 
 namespace rotation_integration_detail {
 
-// f(q, w) = 1/2 q (x) (0, w) of (K), q as (w, x, y, z), and its tangent
-// df = 1/2 [dq (x) (0, w) + q (x) (0, dw)].
-inline Eigen::Vector4d Derivative(const Eigen::Vector4d& q, const Eigen::Vector3d& w) {
-  const Eigen::Vector3d v = q.tail<3>();
-  Eigen::Vector4d f;
-  f[0] = -0.5 * v.dot(w);
-  f.tail<3>() = 0.5 * (q[0] * w + v.cross(w));
-  return f;
+// a (x) b, quaternions as (w, x, y, z).
+inline Eigen::Vector4d Multiply(const Eigen::Vector4d& a, const Eigen::Vector4d& b) {
+  return {a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3],
+          a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
+          a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1],
+          a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0]};
 }
 
-template <int P>
-Eigen::Matrix<double, 4, P> DerivativeTangent(const Eigen::Vector4d& q,
-                                              const Eigen::Matrix<double, 4, P>& dq,
-                                              const Eigen::Vector3d& w,
-                                              const Eigen::Matrix<double, 3, P>& dw) {
-  const Eigen::Vector3d v = q.tail<3>();
-  Eigen::Matrix3d w_cross, v_cross;
-  w_cross << 0, -w.z(), w.y(), w.z(), 0, -w.x(), -w.y(), w.x(), 0;
-  v_cross << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  Eigen::Matrix<double, 4, P> df;
-  df.row(0) = -0.5 * (w.transpose() * dq.template bottomRows<3>() + v.transpose() * dw);
-  df.template bottomRows<3>() =
-      0.5 *
-      (w * dq.row(0) + q[0] * dw - w_cross * dq.template bottomRows<3>() + v_cross * dw);
-  return df;
+// a (x) (0, w).
+inline Eigen::Vector4d MultiplyPure(const Eigen::Vector4d& a, const Eigen::Vector3d& w) {
+  return {
+      -(a[1] * w[0] + a[2] * w[1] + a[3] * w[2]), a[0] * w[0] + a[2] * w[2] - a[3] * w[1],
+      a[0] * w[1] - a[1] * w[2] + a[3] * w[0], a[0] * w[2] + a[1] * w[1] - a[2] * w[0]};
+}
+
+inline Eigen::Vector4d Pure(const Eigen::Vector3d& w) {
+  return Eigen::Vector4d(0.0, w.x(), w.y(), w.z());
+}
+
+// One (RK4) step of (K) from q = 1 over h, f(q, w) = 1/2 q (x) (0, w): the stages
+// q2, q3, q4 and the step p. (K) is linear in q, so the step from any q is q (x) p,
+// and the steps are independent of each other but for that product.
+struct StepStages {
+  Eigen::Vector4d q2, q3, q4, p;
+};
+inline StepStages StagesFromOne(double h, const Eigen::Vector3d& w0,
+                                const Eigen::Vector3d& wm, const Eigen::Vector3d& w1) {
+  const Eigen::Vector4d one(1, 0, 0, 0);
+  StepStages s;
+  const Eigen::Vector4d k1 = 0.5 * Pure(w0);
+  s.q2 = one + 0.5 * h * k1;
+  const Eigen::Vector4d k2 = 0.5 * MultiplyPure(s.q2, wm);
+  s.q3 = one + 0.5 * h * k2;
+  const Eigen::Vector4d k3 = 0.5 * MultiplyPure(s.q3, wm);
+  s.q4 = one + h * k3;
+  const Eigen::Vector4d k4 = 0.5 * MultiplyPure(s.q4, w1);
+  s.p = one + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);  // (RK4)
+  return s;
+}
+
+// The 3 x 3 matrix of d -> vec(a (x) (0, d) (x) b):
+//   (a_w b_w + a_v . b_v) I - (a_v b_v^T + b_v a_v^T) + [b_w a_v - a_w b_v]x
+// (for a unit a and b = a^-1, the rotation matrix of a).
+inline Eigen::Matrix3d Sandwich(const Eigen::Vector4d& a, const Eigen::Vector4d& b) {
+  const double d = a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3];
+  const double x1 = b[0] * a[1] - a[0] * b[1], x2 = b[0] * a[2] - a[0] * b[2],
+               x3 = b[0] * a[3] - a[0] * b[3];  // b_w a_v - a_w b_v
+  const double s12 = a[1] * b[2] + a[2] * b[1], s13 = a[1] * b[3] + a[3] * b[1],
+               s23 = a[2] * b[3] + a[3] * b[2];
+  Eigen::Matrix3d s;
+  s << d - 2.0 * a[1] * b[1], -s12 - x3, -s13 + x2,  //
+      -s12 + x3, d - 2.0 * a[2] * b[2], -s23 - x1,   //
+      -s13 - x2, -s23 + x1, d - 2.0 * a[3] * b[3];
+  return s;
+}
+
+// One step's terms of (TAN): the 3 x 3 weights of dw_j, dw_mid, dw_j+1 in
+// vec(q_j (x) dp_j (x) q_j+1^-1).
+struct StepTangent {
+  Eigen::Matrix3d start, midpoint, end;
+};
+StepTangent StepTangentOf(const Eigen::Vector4d& q, const Eigen::Vector4d& next, double h,
+                          const Eigen::Vector3d& wm, const Eigen::Vector3d& w1,
+                          const StepStages& stages);
+
+// Y += C dw/dtheta at reading l: columns c, then l_b for M e_b.
+inline void AddReading(Eigen::Matrix<double, 3, 12>& y, const Eigen::Matrix3d& c,
+                       const Eigen::Vector3d& l) {
+  y.leftCols<3>() += c;
+  for (int b = 0; b < 3; ++b) y.middleCols<3>(3 + 3 * b) += l[b] * c;
+}
+
+// The steps of IntegrateCorrectedRotation, calling on_step(j, q_j, q_j+1, h, w_mid,
+// w_j+1, stages) after each; returns q_m before normalisation.
+template <class RateOf, class OnStep>
+Eigen::Vector4d IntegrateSteps(std::span<const double> t,
+                               std::span<const Eigen::Vector3d> readings,
+                               std::span<const Eigen::Vector3d> midpoints,
+                               const RateOf& rate_of, OnStep&& on_step) {
+  Eigen::Vector4d q(1, 0, 0, 0);
+  Eigen::Vector3d w0 = rate_of(readings[0]);
+  for (std::size_t j = 0; j + 1 < t.size(); ++j) {
+    const double h = t[j + 1] - t[j];
+    const Eigen::Vector3d wm = rate_of(midpoints[j]);
+    const Eigen::Vector3d w1 = rate_of(readings[j + 1]);
+    const StepStages stages = StagesFromOne(h, w0, wm, w1);
+    const Eigen::Vector4d next = Multiply(q, stages.p);  // (RK4)
+    on_step(j, q, next, h, wm, w1, stages);
+    q = next;
+    w0 = w1;
+  }
+  return q;
 }
 
 Eigen::Quaterniond ToQuaternion(const Eigen::Vector4d& q);
 
 }  // namespace rotation_integration_detail
 
-template <int P>
-RotationWithTangent<P> IntegrateRotationTangent(std::span<const double> t,
-                                                const RateSeries<P>& rates) {
-  using rotation_integration_detail::Derivative;
-  using rotation_integration_detail::DerivativeTangent;
-  using Tangent = Eigen::Matrix<double, 4, P>;
-  Eigen::Vector4d q(1, 0, 0, 0);
-  Tangent dq = Tangent::Zero();
-  for (std::size_t j = 0; j + 1 < t.size(); ++j) {  // (RK4) and its tangent
-    const double h = t[j + 1] - t[j];
-    const Eigen::Vector3d& w0 = rates.sample[j];
-    const Eigen::Vector3d& wm = rates.midpoint[j];
-    const Eigen::Vector3d& w1 = rates.sample[j + 1];
-    const auto& dw0 = rates.d_sample[j];
-    const auto& dwm = rates.d_midpoint[j];
-    const auto& dw1 = rates.d_sample[j + 1];
-    const Eigen::Vector4d k1 = Derivative(q, w0);
-    const Tangent dk1 = DerivativeTangent<P>(q, dq, w0, dw0);
-    const Eigen::Vector4d q2 = q + 0.5 * h * k1;
-    const Tangent dq2 = dq + 0.5 * h * dk1;
-    const Eigen::Vector4d k2 = Derivative(q2, wm);
-    const Tangent dk2 = DerivativeTangent<P>(q2, dq2, wm, dwm);
-    const Eigen::Vector4d q3 = q + 0.5 * h * k2;
-    const Tangent dq3 = dq + 0.5 * h * dk2;
-    const Eigen::Vector4d k3 = Derivative(q3, wm);
-    const Tangent dk3 = DerivativeTangent<P>(q3, dq3, wm, dwm);
-    const Eigen::Vector4d q4 = q + h * k3;
-    const Tangent dq4 = dq + h * dk3;
-    const Eigen::Vector4d k4 = Derivative(q4, w1);
-    const Tangent dk4 = DerivativeTangent<P>(q4, dq4, w1, dw1);
-    q += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-    dq += (h / 6.0) * (dk1 + 2.0 * dk2 + 2.0 * dk3 + dk4);
-  }
-  // q / |q| and its derivative (I - q q^T / |q|^2) dq / |q|.
-  const double norm = q.norm();
-  const Eigen::Vector4d unit = q / norm;
-  RotationWithTangent<P> result;
-  result.q = rotation_integration_detail::ToQuaternion(unit);
-  result.d_q = (dq - unit * (unit.transpose() * dq)) / norm;
+template <class RateOf>
+Eigen::Quaterniond IntegrateCorrectedRotation(std::span<const double> t,
+                                              std::span<const Eigen::Vector3d> readings,
+                                              std::span<const Eigen::Vector3d> midpoints,
+                                              const RateOf& rate_of) {
+  const Eigen::Vector4d q = rotation_integration_detail::IntegrateSteps(
+      t, readings, midpoints, rate_of, [](auto&&...) {});
+  return rotation_integration_detail::ToQuaternion(q.normalized());
+}
+
+template <class RateOf>
+CorrectedRotationTangent IntegrateCorrectedRotationTangent(
+    std::span<const double> t, std::span<const Eigen::Vector3d> readings,
+    std::span<const Eigen::Vector3d> midpoints, const RateOf& rate_of) {
+  namespace detail = rotation_integration_detail;
+  Eigen::Matrix<double, 3, 12> y = Eigen::Matrix<double, 3, 12>::Zero();
+  Eigen::Matrix3d pending = Eigen::Matrix3d::Zero();  // sample j's weight so far
+  const Eigen::Vector4d q = detail::IntegrateSteps(
+      t, readings, midpoints, rate_of,
+      [&](std::size_t j, const Eigen::Vector4d& at, const Eigen::Vector4d& next, double h,
+          const Eigen::Vector3d& wm, const Eigen::Vector3d& w1,
+          const detail::StepStages& stages) {
+        const detail::StepTangent s = detail::StepTangentOf(at, next, h, wm, w1, stages);
+        detail::AddReading(y, pending + s.start, readings[j]);  // (TAN)
+        detail::AddReading(y, s.midpoint, midpoints[j]);
+        pending = s.end;
+      });
+  detail::AddReading(y, pending, readings[t.size() - 1]);
+  CorrectedRotationTangent result;
+  result.q = detail::ToQuaternion(q.normalized());
+  result.d_phi = 2.0 * y;
   return result;
 }
 

@@ -109,52 +109,87 @@ TEST(IntegrateRotation, IsFourthOrderOnHandheldMoves) {
   EXPECT_GT(e100 / e200, 8.0);
 }
 
-// The tangent against central differences of the scheme itself, with the rates an
-// affine function of 3 parameters, w_i(p) = w_i + M_i p (h = cbrt(eps), the
-// tolerance of nonlinear_least_squares.h's CentralDifferenceJacobian: a few
-// eps^(2/3) times the scale, 1e-8 here).
-TEST(IntegrateRotationTangent, MatchesCentralDifferences) {
+// Rates affine in 12 parameters, w = M l + c, on jittered times with a fast
+// turn (up to 3 rad/s) and readings of a few rad/s.
+struct AffineCase {
   std::vector<double> t;
-  std::vector<Eigen::Vector3d> w;
-  std::vector<Eigen::Matrix3d> m;
-  for (int j = 0; j <= 40; ++j) {
-    const double x = 0.01 * j + 0.002 * std::sin(7.0 * j);
-    t.push_back(x);
-    w.push_back(Eigen::Vector3d(3.0 * std::sin(4.0 * x), 2.0 * x, std::cos(x)));
-    m.push_back(Eigen::Matrix3d::Identity() +
-                0.3 * std::cos(x) * Eigen::Matrix3d::Ones());
+  std::vector<Eigen::Vector3d> readings, midpoints;
+  Eigen::Matrix3d m;
+  Eigen::Vector3d c;
+
+  AffineCase() {
+    for (int j = 0; j <= 40; ++j) {
+      const double x = 0.01 * j + 0.002 * std::sin(7.0 * j);
+      t.push_back(x);
+      readings.push_back(Eigen::Vector3d(3.0 * std::sin(4.0 * x), 2.0 * x, std::cos(x)));
+    }
+    midpoints = MidpointValues(MidpointStencils(t), readings);
+    m << 1.01, 0.02, -0.01, 0.003, 0.98, 0.015, -0.02, 0.01, 1.02;
+    c = Eigen::Vector3d(0.01, -0.02, 0.005);
   }
-  const std::vector<MidpointStencil> stencils = MidpointStencils(t);
-  const auto rates = [&](const Eigen::Vector3d& p) {
-    RateSeries<3> r;
-    for (std::size_t j = 0; j < t.size(); ++j) {
-      r.sample.push_back(w[j] + m[j] * p);
-      r.d_sample.push_back(m[j]);
+  static Eigen::Matrix3d M(const Eigen::Matrix<double, 12, 1>& theta) {
+    Eigen::Matrix3d m;
+    for (int b = 0; b < 3; ++b) m.col(b) = theta.segment<3>(3 + 3 * b);
+    return m;
+  }
+  Eigen::Matrix<double, 12, 1> Theta() const {
+    Eigen::Matrix<double, 12, 1> theta;
+    theta << c, m.col(0), m.col(1), m.col(2);
+    return theta;
+  }
+  Eigen::Quaterniond Rotation(const Eigen::Matrix<double, 12, 1>& theta) const {
+    const Eigen::Matrix3d mt = M(theta);
+    const Eigen::Vector3d ct = theta.head<3>();
+    return IntegrateCorrectedRotation(
+        t, readings, midpoints, [&](const Eigen::Vector3d& l) { return mt * l + ct; });
+  }
+};
+
+// The corrected integrators take the same steps as IntegrateRotation on the
+// corrected rates: the same bits.
+TEST(IntegrateCorrectedRotation, IsIntegrateRotationOfTheCorrectedRates) {
+  const AffineCase a;
+  std::vector<Eigen::Vector3d> sample;
+  for (const Eigen::Vector3d& l : a.readings) sample.push_back(a.m * l + a.c);
+  const Eigen::Quaterniond q =
+      IntegrateRotation(a.t, sample, MidpointValues(MidpointStencils(a.t), sample));
+  const auto rate_of = [&](const Eigen::Vector3d& l) { return a.m * l + a.c; };
+  const Eigen::Quaterniond direct =
+      IntegrateCorrectedRotation(a.t, a.readings, a.midpoints, rate_of);
+  const Eigen::Quaterniond with_tangent =
+      IntegrateCorrectedRotationTangent(a.t, a.readings, a.midpoints, rate_of).q;
+  // The midpoints of the corrected rates and the corrected midpoints differ in
+  // rounding only (MID is linear): the angle within a few eps.
+  EXPECT_LT(AngleBetween(q, direct), 1e-14);
+  EXPECT_EQ(direct.coeffs(), with_tangent.coeffs());
+}
+
+// Phi against central differences of the scheme itself, as a left perturbation
+// (h = cbrt(eps), the tolerance of nonlinear_least_squares.h's
+// CentralDifferenceJacobian: a few eps^(2/3) times the scale, 1e-8 here), at the
+// case's parameters and at the identity (c = 0, M = I).
+TEST(IntegrateCorrectedRotationTangent, MatchesCentralDifferences) {
+  const AffineCase a;
+  Eigen::Matrix<double, 12, 1> identity = Eigen::Matrix<double, 12, 1>::Zero();
+  identity[3] = identity[7] = identity[11] = 1.0;
+  for (const Eigen::Matrix<double, 12, 1>& theta : {a.Theta(), identity}) {
+    const Eigen::Matrix3d mt = AffineCase::M(theta);
+    const Eigen::Vector3d ct = theta.head<3>();
+    const CorrectedRotationTangent at = IntegrateCorrectedRotationTangent(
+        a.t, a.readings, a.midpoints,
+        [&](const Eigen::Vector3d& l) { return mt * l + ct; });
+    for (int col = 0; col < 12; ++col) {
+      const double h = std::cbrt(kEps) * std::max(1.0, std::abs(theta[col]));
+      Eigen::Matrix<double, 12, 1> plus = theta, minus = theta;
+      plus[col] += h;
+      minus[col] -= h;
+      const Eigen::Vector3d fd = (RotationLog(a.Rotation(plus) * at.q.conjugate()) -
+                                  RotationLog(a.Rotation(minus) * at.q.conjugate())) /
+                                 (plus[col] - minus[col]);
+      EXPECT_LT((fd - at.d_phi.col(col)).norm(),
+                1e-8 * std::max(1.0, at.d_phi.col(col).norm()))
+          << col;
     }
-    r.midpoint = MidpointValues(stencils, r.sample);
-    for (const MidpointStencil& s : stencils) {
-      Eigen::Matrix3d d = Eigen::Matrix3d::Zero();
-      for (int i = 0; i < s.size; ++i) d += s.weight[i] * m[s.first + i];
-      r.d_midpoint.push_back(d);
-    }
-    return r;
-  };
-  const Eigen::Vector3d p0(0.1, -0.2, 0.05);
-  const RotationWithTangent<3> at = IntegrateRotationTangent(t, rates(p0));
-  EXPECT_LT(
-      AngleBetween(at.q, IntegrateRotation(t, rates(p0).sample, rates(p0).midpoint)),
-      1e-14);
-  for (int c = 0; c < 3; ++c) {
-    const double h = std::cbrt(kEps);
-    Eigen::Vector3d plus = p0, minus = p0;
-    plus[c] += h;
-    minus[c] -= h;
-    const Eigen::Quaterniond qp = IntegrateRotationTangent(t, rates(plus)).q;
-    const Eigen::Quaterniond qm = IntegrateRotationTangent(t, rates(minus)).q;
-    const Eigen::Vector4d fd = (qp.coeffs() - qm.coeffs()) / (plus[c] - minus[c]);
-    // coeffs() is (x, y, z, w); the tangent is (w, x, y, z).
-    const Eigen::Vector4d tangent(at.d_q(1, c), at.d_q(2, c), at.d_q(3, c), at.d_q(0, c));
-    EXPECT_LT((fd - tangent).norm(), 1e-8 * std::max(1.0, tangent.norm())) << c;
   }
 }
 
