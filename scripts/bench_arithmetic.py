@@ -51,6 +51,33 @@ SPM = N * (8 + 4 + 10) + 48
 # Sec. 8.3]).
 CRLB = LANES * (26 + 122) + 9 * P ** 3
 
+# The gyroscope's integration fit of log_imu.yaml (BM_IntegrationFitLogImu): 36
+# poses, 35 motions of 201 RK4 steps (7035 steps, 7070 samples), 70 rotation
+# residuals, 4 steps of Levenberg-Marquardt, so 5 passes of residual and Jacobian
+# (the start and each step: estimators/gyro/gyro_integration.cc). A step of the
+# forward pass (estimators/internal/rotation_integration.h): two corrected rates
+# (2 x 18), the stages from 1 (three products by a pure quaternion, 20 each, and
+# their sums, 131 in all), the product q (x) p (28) and h. Its tangent (TAN): X, Y1,
+# Y2 and 1/q (91), six quaternion products (168) and their scalings, four Sandwich
+# matrices (46 each), 477 in all; then the readings' weights into Phi (135).
+INTEGRATION_STEPS = 35 * 201
+INTEGRATION_SAMPLES = 35 * 202
+FORWARD_STEP = 1 + 2 * 18 + 131 + 28
+TANGENT_STEP = FORWARD_STEP + 477 + 135
+# The weight, once: the forward pass kept as a path (each q normalised, 12 more), and
+# per sample the transported noise (a product, a rotation matrix, two 3 x 3 products
+# and the sum: 166). Dense: the directions' covariance D V D^T (3n = 108: the psi K_a
+# term 108^2 x 17, D V D^T 108^2 x 215), its map to the residuals Gamma C Gamma^T
+# (70 x 108 x 215 + 70^2 x 215), its Cholesky factor (70^3 / 3) and per pass the
+# whitening of r and J (70^2 x 13).
+WEIGHT = INTEGRATION_SAMPLES * (FORWARD_STEP + 12 + 166)
+DENSE = (108**2 * 17 + 108**2 * 215 + 70 * 108 * 215 + 70**2 * 215 + 70**3 // 3
+         + 5 * 70**2 * 13)
+# Per pass and motion, the chain of J to the twelve (2 x 3 x 12 x 12: ~800), and the
+# solver's QR of the 73 x 12 Jacobian per step (~20000).
+INTEGRATION_FIT = (5 * INTEGRATION_STEPS * TANGENT_STEP + 5 * 35 * 800 + WEIGHT + DENSE
+                   + 5 * 20000)
+
 KERNELS = [
     ("BM_GaussHelmertCube26", GH, "flop",
      "2 iterations x (28 lanes x %d + 9 x 9 solve %d) + inverse %d + start"
@@ -59,6 +86,9 @@ KERNELS = [
      "26 x 72 (three sparse rows) + solve + inverse"),
     ("BM_SixPositionCube26", SPM, "flop", "26 x 22 + 48"),
     ("BM_CrlbNormCube26", CRLB, "flop", "28 lanes x 148 + eigendecomposition 9 x 9^3"),
+    ("BM_IntegrationFitLogImu", INTEGRATION_FIT, "flop",
+     "5 passes x 7035 steps x %d + weight %d + dense %d + chain and solver"
+     % (TANGENT_STEP, WEIGHT, DENSE)),
 ]
 NORMALS = [
     ("BM_Generate/raw:0", 26 * 3, "26 positions x 3 axes, one mean each"),

@@ -10,6 +10,7 @@
 #include <random>
 #include <vector>
 
+#include "estimators/gyro/integration_data.h"
 #include "experiments/config/study_config.h"
 #include "experiments/config/study_yaml.h"
 #include "experiments/engine/block_codec.h"
@@ -86,12 +87,9 @@ void BM_SketchesOfABlock(benchmark::State& state) {
 }
 BENCHMARK(BM_SketchesOfABlock);
 
-// One trial of the gyroscope by integration on log_imu.yaml's design (36 poses by
-// hand, 3 s each, 2 s moves, 45 s static, 100 Hz; 22,300 samples of both sensors):
-// the log, the accelerometer's MPM and the gyroscope's fit. Items: trials.
-void BM_IntegrationTrialLogImu(benchmark::State& state) {
-  const StudyConfig config = LoadStudyConfig(std::string(MPCAL_SOURCE_DIR) +
-                                             "/experiments/configs/log_imu.yaml");
+// log_imu.yaml's design for the integration benchmarks: 36 poses by hand, 3 s each,
+// 2 s moves, 45 s static, 100 Hz; 22,300 samples of both sensors.
+IntegrationDesign LogImuIntegrationDesign(const StudyConfig& config) {
   IntegrationDesign design;
   sim::LogOptions& o = design.log;
   o.accelerometer = {config.sensors[0].truth, config.sensors[0].noise};
@@ -102,6 +100,17 @@ void BM_IntegrationTrialLogImu(benchmark::State& state) {
   o.sample_rate_hz = config.sample_rate_hz;
   o.motion = {config.log.initial_static_s, config.log.motion_s, config.log.handheld_rad,
               config.log.twist_rad, config.log.timestamp_jitter};
+  return design;
+}
+
+const std::string kLogImu =
+    std::string(MPCAL_SOURCE_DIR) + "/experiments/configs/log_imu.yaml";
+
+// One trial of the gyroscope by integration on log_imu.yaml's design: the log, the
+// accelerometer's MPM and the gyroscope's fit. Items: trials.
+void BM_IntegrationTrialLogImu(benchmark::State& state) {
+  const StudyConfig config = LoadStudyConfig(kLogImu);
+  const IntegrationDesign design = LogImuIntegrationDesign(config);
   std::uint64_t trial = 0;
   for (auto _ : state) {
     benchmark::DoNotOptimize(RunIntegrationTrial(design, config.seed, trial++));
@@ -109,6 +118,24 @@ void BM_IntegrationTrialLogImu(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_IntegrationTrialLogImu)->Unit(benchmark::kMillisecond);
+
+// The gyroscope's fit of that trial alone (trial 0's log, 35 motions of 201 steps,
+// the accelerometer at its truth): the share of the trial that
+// scripts/bench_arithmetic.py counts. Items: fits.
+void BM_IntegrationFitLogImu(benchmark::State& state) {
+  const StudyConfig config = LoadStudyConfig(kLogImu);
+  const IntegrationDesign design = LogImuIntegrationDesign(config);
+  const sim::SyntheticLog log = sim::GenerateLog(design.log, config.seed, 0);
+  const estimators::IntegrationData data = estimators::IntegrationDataFromIntervals(
+      log.t, log.accelerometer, log.gyroscope, sim::RestRanges(log),
+      design.log.accelerometer.noise.white_sigma, design.log.gyroscope.noise.white_sigma);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(estimators::CalibrateGyroByIntegration(
+        data, design.log.accelerometer.model, design.log.gravity_mps2, design.options));
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_IntegrationFitLogImu)->Unit(benchmark::kMillisecond);
 
 // One point of a white-noise sample-size sweep in aggregate mode, one thread: its
 // cost must not depend on N (the position means are drawn from their law, not from
