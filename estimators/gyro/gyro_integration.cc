@@ -3,6 +3,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -223,11 +224,10 @@ IntegrationProblem::NoisyRotation IntegrationProblem::RotationWithNoise(
   const GyroMotion& motion = data_.motions[static_cast<std::size_t>(k)];
   const MotionTables& tables = tables_[static_cast<std::size_t>(k)];
   const AffineRate rate_of(model);
-  std::vector<Eigen::Vector3d> sample, midpoint;  // (G) of the readings, (MID)
-  for (const Eigen::Vector3d& l : motion.readings) sample.push_back(rate_of(l));
-  for (const Eigen::Vector3d& l : tables.midpoint_readings) {
-    midpoint.push_back(rate_of(l));
-  }
+  std::vector<Eigen::Vector3d> sample(motion.readings.size());  // (G) of the readings
+  std::vector<Eigen::Vector3d> midpoint(tables.midpoint_readings.size());  // (MID)
+  std::ranges::transform(motion.readings, sample.begin(), rate_of);
+  std::ranges::transform(tables.midpoint_readings, midpoint.begin(), rate_of);
   const std::vector<Eigen::Quaterniond> path =
       IntegrateRotationPath(motion.t, sample, midpoint);
   const Eigen::Matrix3d s = model.InverseJacobianObservation();
