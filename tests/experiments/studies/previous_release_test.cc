@@ -12,6 +12,7 @@
 // the shards, less that check.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstring>
 #include <filesystem>
@@ -43,6 +44,9 @@ const char* const kShardStudies[] = {"two_sensors", "one_sensor", "sweep",
                                      "integration", "population", "binned"};
 const char* const kInterruptedStudies[] = {
     "interrupted_two_sensors", "interrupted_population", "interrupted_integration"};
+// The studies of the gyroscope by integration, whose fits are iterative.
+const std::set<std::string> kIntegrationStudies = {"integration",
+                                                   "interrupted_integration"};
 
 // A study's shards read back: their header (of shard 1) and every block, in the
 // study's block order.
@@ -132,6 +136,52 @@ std::string WithEmptyMaxima(const std::string& summary) {
   return out;
 }
 
+// The summary.csv of one point's state.
+std::string SummaryOf(const StudyConfig& config, const StudyAccumulator& point) {
+  std::vector<SummaryRow> rows;
+  for (std::size_t s = 0; s < config.sensors.size(); ++s) {
+    const SensorStudyConfig& sensor = config.sensors[s];
+    const std::vector<SummaryRow> of_sensor =
+        BuildSummaryRows(sensor, point.sensors[s], SensorBoundsOf(config, sensor));
+    rows.insert(rows.end(), of_sensor.begin(), of_sensor.end());
+  }
+  std::ostringstream summary;
+  WriteSummaryCsv(summary, rows);
+  return summary.str();
+}
+
+// The integration method's fits reach the same minimum by another path of rounding
+// than release 0.1's (its Jacobian was the forward tangent of the RK4 stages,
+// today's the same derivative as quaternion products: rotation_integration.h), so
+// its states are today's to within the fits' convergence, not to the bit. A fit stops
+// when the predicted decrease is below cost_tolerance = 1e-12 of the cost
+// (nonlinear_least_squares.h): a last step of |J p| <= 1e-6 |r|, in whitened units
+// (~70 residuals) about 1e-5 of a parameter's standard deviation. So every count the
+// same, and every statistic of a parameter within 1e-4 of its standard deviation
+// (the column std), every other number (ratios, percentages) within 1e-4 of itself.
+void ExpectWithinConvergence(const std::string& saved, const std::string& computed) {
+  static const std::set<std::string> kInParameterUnits = {
+      "mean_estimate", "bias",           "std",           "rms_error",
+      "rms_ci_low",    "rms_ci_high",    "abs_error_p50", "abs_error_p90",
+      "abs_error_p99", "abs_error_p999", "abs_error_max"};
+  const std::vector<std::string> a = Lines(saved), b = Lines(computed);
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_EQ(a.front(), b.front());
+  const std::vector<std::string> header = CsvCells(a.front());
+  const auto std_column = std::find(header.begin(), header.end(), "std") - header.begin();
+  for (std::size_t r = 1; r < a.size(); ++r) {
+    const std::vector<std::string> x = CsvCells(a[r]), y = CsvCells(b[r]);
+    ASSERT_EQ(x.size(), y.size());
+    const double sd = std::stod(x[static_cast<std::size_t>(std_column)]);
+    for (std::size_t c = 0; c < x.size(); ++c) {
+      if (x[c] == y[c]) continue;
+      const double u = std::stod(x[c]), v = std::stod(y[c]);
+      const double scale = kInParameterUnits.count(header[c]) ? sd : std::abs(u);
+      EXPECT_LE(std::abs(u - v), 1e-4 * scale) << header[c] << " of " << a[r];
+    }
+  }
+}
+
 // The files of a folder by name, report.md and manifest.json aside (they name the
 // binary that wrote them).
 std::set<std::string> ComparedFiles(const fs::path& dir) {
@@ -187,6 +237,7 @@ TEST(PreviousRelease, ItsBlocksAreTheBlocksThisEngineComputes) {
   for (const char* study : kShardStudies) {
     SCOPED_TRACE(study);
     const SavedShards shards = ReadShards(kRoot / study);
+    const StudyConfig config = StudyOf(shards.header);
     const StudyBlocks plan = MakeStudyBlocks(StudyPoints(StudyOf(shards.header)),
                                              shards.header.fingerprint.block_size);
     ASSERT_EQ(plan.schedule.num_blocks(), shards.header.study_blocks);
@@ -196,7 +247,13 @@ TEST(PreviousRelease, ItsBlocksAreTheBlocksThisEngineComputes) {
       const BlockResult computed = Travelled(RunBlock(point, block.begin, block.end),
                                              static_cast<int>(point.sensors.size()));
       const BlockResult& saved = shards.blocks[static_cast<std::size_t>(b)];
-      EXPECT_EQ(saved.accumulator, WithoutMaxima(computed.accumulator)) << "block " << b;
+      if (kIntegrationStudies.count(study)) {
+        ExpectWithinConvergence(SummaryOf(config, saved.accumulator),
+                                SummaryOf(config, WithoutMaxima(computed.accumulator)));
+      } else {
+        EXPECT_EQ(saved.accumulator, WithoutMaxima(computed.accumulator))
+            << "block " << b;
+      }
       EXPECT_TRUE(SameRecords(saved.records, computed.records)) << "block " << b;
     }
     const BlockResult sent = DecodeBlockResult(ReadFile(kRoot / study / "block_0.bin"));
@@ -224,17 +281,13 @@ TEST(PreviousRelease, ItsCheckpointsHoldTheStateTheirRunsComputed) {
           RunBlock(plan.plan[block.point], block.begin, block.end).accumulator);
     }
     ASSERT_EQ(merged.size(), 1u);
-    EXPECT_EQ(checkpoint.state.points[0], WithoutMaxima(merged[0]));
-    std::vector<SummaryRow> rows;
-    for (std::size_t s = 0; s < config.sensors.size(); ++s) {
-      const SensorStudyConfig& sensor = config.sensors[s];
-      const std::vector<SummaryRow> of_sensor = BuildSummaryRows(
-          sensor, checkpoint.state.points[0].sensors[s], SensorBoundsOf(config, sensor));
-      rows.insert(rows.end(), of_sensor.begin(), of_sensor.end());
+    if (kIntegrationStudies.count(study)) {
+      ExpectWithinConvergence(SummaryOf(config, checkpoint.state.points[0]),
+                              SummaryOf(config, WithoutMaxima(merged[0])));
+    } else {
+      EXPECT_EQ(checkpoint.state.points[0], WithoutMaxima(merged[0]));
     }
-    std::ostringstream summary;
-    WriteSummaryCsv(summary, rows);
-    EXPECT_EQ(summary.str(),
+    EXPECT_EQ(SummaryOf(config, checkpoint.state.points[0]),
               WithEmptyMaxima(ReadFile(kRoot / "interrupted" / study / "summary.csv")));
   }
 }
