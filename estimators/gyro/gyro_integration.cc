@@ -351,6 +351,55 @@ class FreeParameters {
   std::vector<int> index_;
 };
 
+// The solve's residual and Jacobian of the free parameters, in one pass over the
+// samples: the solver asks for J only at the point of the residual it evaluated
+// last (the start, or a step it has just accepted), so each residual's pass computes
+// J too and keeps it for that request; a rejected step's J is the price (these fits
+// accept nearly every step).
+class OnePassEvaluation {
+ public:
+  OnePassEvaluation(const IntegrationProblem& problem, const FreeParameters& free)
+      : problem_(problem), free_(free) {}
+  // Valid while this object lives.
+  NonlinearLeastSquaresProblem Problem() {
+    return {
+        .num_residuals = problem_.num_residuals(),
+        .residual =
+            [this](const Eigen::VectorXd& x, Eigen::VectorXd& r) {
+              Evaluate(x, r, last_jacobian_);
+              jacobian_at_ = x;
+            },
+        .jacobian =
+            [this](const Eigen::VectorXd& x, Eigen::MatrixXd& j) {
+              if (x == jacobian_at_) {
+                j = last_jacobian_;
+                return;
+              }
+              Eigen::VectorXd r(problem_.num_residuals());
+              Evaluate(x, r, j);
+            },
+    };
+  }
+
+ private:
+  void Evaluate(const Eigen::VectorXd& x, Eigen::VectorXd& r, Eigen::MatrixXd& j) {
+    const GyroParamVector xi = free_.Full(x);
+    if (!GyroFrameModel::Admits(xi)) {
+      r.setConstant(std::numeric_limits<double>::quiet_NaN());
+      j.setConstant(r.size(), x.size(), std::numeric_limits<double>::quiet_NaN());
+      return;
+    }
+    problem_.Evaluate(GyroFrameModel(xi), r, full_);
+    j = free_.Columns(full_);
+  }
+
+  const IntegrationProblem& problem_;
+  const FreeParameters& free_;
+  Eigen::MatrixXd full_;           // J of the twelve
+  Eigen::MatrixXd last_jacobian_;  // of the free ones at jacobian_at_
+  Eigen::VectorXd jacobian_at_;
+};
+
 // (FIX): the covariance of the nine fitted at a fixed b, and of b itself.
 GyroParamMatrix FixedBiasCovariance(const FreeParameters& nine,
                                     const Eigen::MatrixXd& c_f,
@@ -419,43 +468,9 @@ GyroEstimate CalibrateGyroByIntegration(const IntegrationData& data,
   const GyroParamVector start = StartingPoint(data);
   problem.SetWeight(GyroFrameModel(start));
   const FreeParameters free(options.bias, start);
-  // Residual and Jacobian in one pass over the samples: the solver asks for J only
-  // at the point of the residual it evaluated last (the start, or a step it has
-  // just accepted), so each residual's pass computes J too and keeps it for that
-  // request; a rejected step's J is the price (these fits accept nearly every step).
-  Eigen::MatrixXd full;  // J of the twelve
-  Eigen::MatrixXd last_jacobian;
-  Eigen::VectorXd jacobian_at;
-  const auto evaluate = [&](const Eigen::VectorXd& x, Eigen::VectorXd& r,
-                            Eigen::MatrixXd& j) {
-    const GyroParamVector xi = free.Full(x);
-    if (!GyroFrameModel::Admits(xi)) {
-      r.setConstant(std::numeric_limits<double>::quiet_NaN());
-      j.setConstant(r.size(), x.size(), std::numeric_limits<double>::quiet_NaN());
-      return;
-    }
-    problem.Evaluate(GyroFrameModel(xi), r, full);
-    j = free.Columns(full);
-  };
-  NonlinearLeastSquaresProblem nlls{
-      .num_residuals = problem.num_residuals(),
-      .residual =
-          [&](const Eigen::VectorXd& x, Eigen::VectorXd& r) {
-            evaluate(x, r, last_jacobian);
-            jacobian_at = x;
-          },
-      .jacobian =
-          [&](const Eigen::VectorXd& x, Eigen::MatrixXd& j) {
-            if (x == jacobian_at) {
-              j = last_jacobian;
-              return;
-            }
-            Eigen::VectorXd r(problem.num_residuals());
-            evaluate(x, r, j);
-          },
-  };
-  const NonlinearLeastSquaresResult fit =
-      SolveNonlinearLeastSquares(nlls, free.Reduced(start), options.solver);
+  OnePassEvaluation evaluation(problem, free);
+  const NonlinearLeastSquaresResult fit = SolveNonlinearLeastSquares(
+      evaluation.Problem(), free.Reduced(start), options.solver);
   GyroEstimate estimate;
   estimate.xi = free.Full(fit.x);
   estimate.residuals = problem.num_residuals();
