@@ -69,8 +69,8 @@ def main():
             f"**{t_b * 1e3:.2f} ms** on one core, and **{c_0 * 1e6:.1f} µs** of rank 0's "
             "time (the slope of `mpcal merge`'s wall time against the blocks, 4 shards of "
             "10^6 and of 2 x 10^5 trials: reading, checking, decoding and merging in order, "
-            "as rank 0 does a message; of it, encoding, decoding with its checks and "
-            "merging take "
+            "as rank 0 does a message; of it, decoding with its checks and merging "
+            "take "
             f"{m['codec_ns'][0][0] / 1e3:.1f} µs, BM_BlockToRankZero). A raw block "
             f"({raw_block} trials) is the same bytes and "
             f"{raw_one / math.ceil(raw_trials / raw_block) * 1e3:.0f} ms.", "",

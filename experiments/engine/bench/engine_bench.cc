@@ -123,24 +123,40 @@ BENCHMARK(BM_SweepPointAggregate)
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 
-// A block of Table 1 (256 aggregate trials, both sensors) on its way from a rank to
-// rank 0's accumulator: encoded, decoded (and checked) and merged, as rank 0 does
-// with every message besides receiving it. Its bytes are the counter "bytes".
-void BM_BlockToRankZero(benchmark::State& state) {
+// A block of Table 1 (256 aggregate trials, both sensors) of a run of 10^6 trials, so
+// its sketches are histograms as in the runs that go to a cluster, on its way from a
+// rank to rank 0's accumulator. BM_BlockToRankZero: what rank 0 does with every
+// message besides receiving it: decode (and check) and merge in block order. Its
+// bytes are the counter "bytes". BM_BlockEncode: the rank's share, the encoding.
+BlockResult BlockOfALargeRun() {
   const StudyConfig config = LoadStudyConfig(kTable1, {"noise_generation=aggregate"});
-  const PlanPoint point{MakeSensorSetups(config), 1, 256, false, nullptr};
-  const BlockResult block = RunBlock(point, 0, 256);
-  StudyAccumulator merged;
+  const PlanPoint point{MakeSensorSetups(config), 1, 1000000, false, nullptr};
+  return RunBlock(point, 0, 256);
+}
+
+void BM_BlockToRankZero(benchmark::State& state) {
   std::string bytes;
+  AppendBlockResult(BlockOfALargeRun(), 2, bytes);
+  StudyAccumulator merged;
   for (auto _ : state) {
-    bytes.clear();
-    AppendBlockResult(block, 2, bytes);
     merged.Merge(DecodeBlockResult(bytes).accumulator);
     benchmark::DoNotOptimize(merged.trials);
   }
   state.counters["bytes"] = static_cast<double>(bytes.size());
 }
 BENCHMARK(BM_BlockToRankZero);
+
+void BM_BlockEncode(benchmark::State& state) {
+  const BlockResult block = BlockOfALargeRun();
+  std::string bytes;
+  for (auto _ : state) {
+    bytes.clear();
+    AppendBlockResult(block, 2, bytes);
+    benchmark::DoNotOptimize(bytes.data());
+  }
+  state.counters["bytes"] = static_cast<double>(bytes.size());
+}
+BENCHMARK(BM_BlockEncode);
 
 }  // namespace
 }  // namespace mpcal::experiments
