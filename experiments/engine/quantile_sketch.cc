@@ -80,23 +80,27 @@ void CheckExactForm(const std::vector<double>& values) {
   }
 }
 
+// The message names bins[i] only when it fails: rank 0 checks every bin of every
+// block it receives.
 void CheckBin(const std::vector<Bin>& bins, std::size_t i) {
-  const std::string where = "QuantileSketch::FromParts: bins[" + std::to_string(i) + "]";
+  const auto where = [i] {
+    return "QuantileSketch::FromParts: bins[" + std::to_string(i) + "]";
+  };
   const Bin& b = bins[i];
   if (b.index < QuantileSketch::kMinBinIndex || b.index > QuantileSketch::kMaxBinIndex) {
-    throw std::invalid_argument(where + ".index = " + std::to_string(b.index) +
+    throw std::invalid_argument(where() + ".index = " + std::to_string(b.index) +
                                 " is outside [" +
                                 std::to_string(QuantileSketch::kMinBinIndex) + ", " +
                                 std::to_string(QuantileSketch::kMaxBinIndex) + "]");
   }
   if (i > 0 && b.index <= bins[i - 1].index) {
-    throw std::invalid_argument(where + ".index = " + std::to_string(b.index) +
+    throw std::invalid_argument(where() + ".index = " + std::to_string(b.index) +
                                 " is not above bins[" + std::to_string(i - 1) +
                                 "].index = " + std::to_string(bins[i - 1].index) +
                                 " (must be strictly ascending)");
   }
   if (b.count < 1) {
-    throw std::invalid_argument(where + ".count = " + std::to_string(b.count) +
+    throw std::invalid_argument(where() + ".count = " + std::to_string(b.count) +
                                 " (must be >= 1)");
   }
 }
@@ -170,23 +174,15 @@ void QuantileSketch::StartBinned() {
 }
 
 bool QuantileSketch::operator==(const QuantileSketch& other) const {
-  // Equal counts over the occupied bins are equal histograms, whatever room either
-  // span has around them.
-  const auto [begin, end] = Occupied();
-  const auto [other_begin, other_end] = other.Occupied();
-  const bool same_bins =
-      (begin == end && other_begin == other_end) ||
-      (first_index_ + static_cast<std::int32_t>(begin) ==
-           other.first_index_ + static_cast<std::int32_t>(other_begin) &&
-       std::equal(counts_.begin() + begin, counts_.begin() + end,
-                  other.counts_.begin() + other_begin,
-                  other.counts_.begin() + other_end));
+  // The same bins holding values are equal histograms, dense or sparse, whatever
+  // room either span has around them.
   return binned_ == other.binned_ && histogram_count_ == other.histogram_count_ &&
          zero_count_ == other.zero_count_ && exact_values_ == other.exact_values_ &&
-         same_bins;
+         bins() == other.bins();
 }
 
 const std::vector<QuantileSketch::Bin>& QuantileSketch::bins() const {
+  if (!sparse_bins_.empty()) return sparse_bins_;
   bins_.clear();
   for (std::size_t k = 0; k < counts_.size(); ++k) {
     if (counts_[k] > 0)
@@ -228,6 +224,7 @@ void QuantileSketch::Span(std::int32_t lo, std::int32_t hi) {
 
 // Out of line: AddToHistogram's rare path.
 [[gnu::noinline]] void QuantileSketch::CountBin(std::int32_t index, std::int64_t n) {
+  if (!sparse_bins_.empty()) Densify();
   Span(index, index);
   counts_[static_cast<std::size_t>(index - first_index_)] += n;
 }
@@ -250,20 +247,42 @@ void QuantileSketch::Merge(const QuantileSketch& other) {
     return;
   }
   if (!binned_) ConvertToHistogram();
+  if (!sparse_bins_.empty()) Densify();
   if (!other.binned_) {
     for (const double v : other.exact_values_) AddToHistogram(v);
   } else {
     zero_count_ += other.zero_count_;
-    const auto [begin, end] = other.Occupied();
-    if (begin < end) {
-      const std::int32_t lo = other.first_index_ + static_cast<std::int32_t>(begin);
-      Span(lo, lo + static_cast<std::int32_t>(end - begin) - 1);
-      const auto at = static_cast<std::size_t>(lo - first_index_);
-      for (std::size_t k = begin; k < end; ++k)
-        counts_[at + k - begin] += other.counts_[k];
-    }
+    MergeBins(other);
   }
   histogram_count_ = total;
+}
+
+// Adds the bins of the histogram `other` to the dense counts: a sparse one bin by
+// bin (a block rank 0 received), a dense one over its occupied span.
+void QuantileSketch::MergeBins(const QuantileSketch& other) {
+  if (!other.sparse_bins_.empty()) {
+    Span(other.sparse_bins_.front().index, other.sparse_bins_.back().index);
+    for (const Bin& b : other.sparse_bins_) {
+      counts_[static_cast<std::size_t>(b.index - first_index_)] += b.count;
+    }
+    return;
+  }
+  const auto [begin, end] = other.Occupied();
+  if (begin == end) return;
+  const std::int32_t lo = other.first_index_ + static_cast<std::int32_t>(begin);
+  Span(lo, lo + static_cast<std::int32_t>(end - begin) - 1);
+  const auto at = static_cast<std::size_t>(lo - first_index_);
+  for (std::size_t k = begin; k < end; ++k) counts_[at + k - begin] += other.counts_[k];
+}
+
+// The sparse bins of FromParts into dense counts, for values to be added.
+void QuantileSketch::Densify() {
+  const std::vector<Bin> sparse = std::move(sparse_bins_);
+  sparse_bins_ = {};
+  Span(sparse.front().index, sparse.back().index);
+  for (const Bin& b : sparse) {
+    counts_[static_cast<std::size_t>(b.index - first_index_)] += b.count;
+  }
 }
 
 std::int64_t QuantileSketch::count() const {
@@ -285,6 +304,10 @@ std::optional<double> QuantileSketch::Quantile(std::int64_t numerator,
   // the k-th value; only its value is rounded, to the bin's representative.
   std::int64_t cumulative = zero_count_;
   if (k <= cumulative) return 0.0;
+  for (const Bin& b : sparse_bins_) {
+    cumulative += b.count;
+    if (k <= cumulative) return BinRepresentative(b.index);
+  }
   for (std::size_t j = 0; j < counts_.size(); ++j) {
     cumulative += counts_[j];
     if (k <= cumulative)
@@ -338,7 +361,7 @@ QuantileSketch QuantileSketch::FromParts(std::vector<double> exact_values,
   sketch.histogram_count_ = CheckHistogramForm(zero_count, bins);
   sketch.binned_ = true;
   sketch.zero_count_ = zero_count;
-  for (const Bin& b : bins) sketch.CountBin(b.index, b.count);
+  sketch.sparse_bins_ = std::move(bins);
   return sketch;
 }
 

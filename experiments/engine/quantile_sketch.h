@@ -115,9 +115,9 @@ class QuantileSketch {
 
   // The state, for codecs. Exact regime: exact_values() sorted ascending, the rest
   // empty. Histogram regime: exact_values() empty, bins() strictly ascending by
-  // index with counts >= 1 (built from the dense counts at each call, into a
-  // member: not for two threads reading one sketch at once, which the engine never
-  // does).
+  // index with counts >= 1 (of a dense histogram built from its counts at each
+  // call, into a member: not for two threads reading one sketch at once, which the
+  // engine never does).
   const std::vector<double>& exact_values() const { return exact_values_; }
   std::int64_t zero_count() const { return zero_count_; }
   const std::vector<Bin>& bins() const;
@@ -127,7 +127,10 @@ class QuantileSketch {
   // kMaxBinIndex], its total <= kMaxCount; a histogram of few values is a block's
   // binned from the start; no zeros and no bins is the exact form);
   // std::invalid_argument saying what is wrong otherwise.
-  // FromParts(x.exact_values(), x.zero_count(), x.bins()) == x.
+  // FromParts(x.exact_values(), x.zero_count(), x.bins()) == x. A histogram keeps
+  // `bins` as they are (sparse) until values are added or merged into it: merged
+  // into another, as rank 0 merges a block it received, it costs its bins, not the
+  // span between its lowest and highest.
   static QuantileSketch FromParts(std::vector<double> exact_values,
                                   std::int64_t zero_count, std::vector<Bin> bins);
 
@@ -144,14 +147,18 @@ class QuantileSketch {
   // The histogram as dense counts of bins first_index_ .. first_index_ + size - 1:
   // every bin holding a value, and room around them (Span), so that a block's values
   // and the merges in block order only add counts nearly always. bins() gives it
-  // sparse, in bins_; == compares the occupied part, Occupied(): the offsets
-  // [begin, end) from the lowest to the highest bin holding a value.
+  // sparse, in bins_; Occupied(): the offsets [begin, end) from the lowest to the
+  // highest bin holding a value. Or, from FromParts, sparse_bins_ and no counts_
+  // until Densify (at the first value added or merged into it).
   void Span(std::int32_t lo, std::int32_t hi);
   void CountBin(std::int32_t index, std::int64_t n);
+  void Densify();
+  void MergeBins(const QuantileSketch& other);
   std::pair<std::size_t, std::size_t> Occupied() const;
   static constexpr std::int32_t kMinRoom = 128;  // bins, ~0.55 of a decade
   std::int32_t first_index_ = 0;
   std::vector<std::int64_t> counts_;
+  std::vector<Bin> sparse_bins_;      // FromParts's histogram, until Densify
   mutable std::vector<Bin> bins_;     // bins()'s answer, rebuilt at each call
   std::int64_t histogram_count_ = 0;  // zero_count_ + sum of counts_
   bool binned_ = false;               // the histogram regime
