@@ -80,8 +80,7 @@ void CheckExactForm(const std::vector<double>& values) {
   }
 }
 
-// The message names bins[i] only when it fails: rank 0 checks every bin of every
-// block it receives.
+// Throws saying what is wrong with bins[i], which CheckHistogramForm found wrong.
 void CheckBin(const std::vector<Bin>& bins, std::size_t i) {
   const auto where = [i] {
     return "QuantileSketch::FromParts: bins[" + std::to_string(i) + "]";
@@ -106,6 +105,8 @@ void CheckBin(const std::vector<Bin>& bins, std::size_t i) {
 }
 
 // The total count of a histogram read from outside, after checking it.
+// One test of each bin, with no message built unless one fails: rank 0 checks
+// every bin of every block it receives.
 std::int64_t CheckHistogramForm(std::int64_t zero_count, const std::vector<Bin>& bins) {
   const std::string where = "QuantileSketch::FromParts: ";
   std::int64_t total = zero_count;  // <= kMaxCount throughout: no overflow below
@@ -113,13 +114,18 @@ std::int64_t CheckHistogramForm(std::int64_t zero_count, const std::vector<Bin>&
     throw std::invalid_argument(where + "zero_count = " + std::to_string(zero_count) +
                                 " exceeds 2^53");
   }
+  std::int32_t previous = QuantileSketch::kMinBinIndex - 1;
   for (std::size_t i = 0; i < bins.size(); ++i) {
-    CheckBin(bins, i);
-    if (bins[i].count > QuantileSketch::kMaxCount - total) {
+    const Bin& b = bins[i];
+    if (b.index <= previous || b.index > QuantileSketch::kMaxBinIndex || b.count < 1) {
+      CheckBin(bins, i);
+    }
+    if (b.count > QuantileSketch::kMaxCount - total) {
       throw std::invalid_argument(where + "the total count exceeds 2^53 at bins[" +
                                   std::to_string(i) + "]");
     }
-    total += bins[i].count;
+    total += b.count;
+    previous = b.index;
   }
   return total;
 }
