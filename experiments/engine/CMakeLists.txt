@@ -10,6 +10,7 @@ add_library(mpcal_engine
   navigation_trial.cc
   population.cc
   quantile_sketch.cc
+  internal/sketch_codec.cc
 )
 add_library(mpcal::engine ALIAS mpcal_engine)
 target_include_directories(mpcal_engine PUBLIC ${PROJECT_SOURCE_DIR})

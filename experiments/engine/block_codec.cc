@@ -4,15 +4,21 @@
 #include <bit>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 #include <utility>
 #include <vector>
+
+#include "experiments/engine/internal/sketch_codec.h"
 
 namespace mpcal::experiments {
 namespace {
 
 static_assert(std::endian::native == std::endian::little,
               "the block encoding is little-endian");
+
+// The format before kBlockFormatVersion, still read (shards and tests hold it).
+constexpr std::uint32_t kBlockFormatVersion3 = 3;
 
 template <typename T>
 void Put(T value, std::string& out) {
@@ -21,32 +27,29 @@ void Put(T value, std::string& out) {
   out.append(bytes, sizeof(T));
 }
 
+// A count as a varint; a negative one (never the engine's) as 2^64 + n, which the
+// reader refuses.
+void PutCount(std::int64_t n, std::string& out) {
+  PutVarint(static_cast<std::uint64_t>(n), out);
+}
+
 // Writes a state's fields in the order of its list (the layout of block_codec.h).
 class FieldWriter {
  public:
   // `states`: how many of an array of states the block has (its sensors).
   FieldWriter(std::string& out, std::uint32_t states) : out_(out), states_(states) {}
 
-  void operator()(const char*, std::int64_t n) { Put(n, out_); }
+  void operator()(const char*, std::int64_t n) { PutCount(n, out_); }
   void operator()(const char*, const RunningMoments& m) {
-    Put(m.count, out_);
+    PutCount(m.count, out_);
     Put(m.mean, out_);
     Put(m.m2, out_);
   }
   void operator()(const char*, const RunningMax& m) {
-    Put(m.count, out_);
+    PutCount(m.count, out_);
     Put(m.value, out_);
   }
-  void operator()(const char*, const QuantileSketch& q) {
-    Put(static_cast<std::int64_t>(q.exact_values().size()), out_);
-    for (const double v : q.exact_values()) Put(v, out_);
-    Put(q.zero_count(), out_);
-    Put(static_cast<std::int64_t>(q.bins().size()), out_);
-    for (const QuantileSketch::Bin& b : q.bins()) {
-      Put(b.index, out_);
-      Put(b.count, out_);
-    }
-  }
+  void operator()(const char*, const QuantileSketch& q) { AppendSketch(q, out_); }
   template <HasFieldList T>
   void operator()(const char*, const T& state) {
     T::VisitFields(*this, state);
@@ -55,14 +58,14 @@ class FieldWriter {
   void operator()(const char* name, const std::array<T, N>& fields) {
     std::size_t n = N;
     if constexpr (HasFieldList<T>) {
-      Put(states_, out_);
+      PutVarint(states_, out_);
       n = states_;
     }
     for (std::size_t k = 0; k < n; ++k) (*this)(name, fields[k]);
   }
   template <HasFieldList T>
   void operator()(const char* name, const std::vector<T>& cells) {
-    Put(static_cast<std::uint64_t>(cells.size()), out_);
+    PutVarint(cells.size(), out_);
     for (const T& c : cells) (*this)(name, c);
   }
 
@@ -83,10 +86,12 @@ std::size_t FewestBytes() {
 }
 
 // Reads the encoding front to back; every read checks that the bytes are there.
+// Integers are fixed-width (format 3, release 0.1) until UseVarints (format 4).
 class Cursor {
  public:
   explicit Cursor(std::string_view bytes) : bytes_(bytes) {}
 
+  void UseVarints() { varints_ = true; }
   template <typename T>
   T Get(const char* what) {
     if (bytes_.size() < sizeof(T)) Fail(std::string("it ends inside ") + what);
@@ -96,9 +101,27 @@ class Cursor {
     return value;
   }
   std::int64_t Count(const char* what) {
+    if (!varints_) return FixedCount(what);
+    const auto n = Unsigned<std::uint64_t>(what);
+    if (n > static_cast<std::uint64_t>(kMaxCount)) {
+      Fail(std::string(what) + " out of range");
+    }
+    return static_cast<std::int64_t>(n);
+  }
+  // An i64 count in any format (a record's trial).
+  std::int64_t FixedCount(const char* what) {
     const auto n = Get<std::int64_t>(what);
     if (n < 0 || n > kMaxCount) Fail(std::string(what) + " out of range");
     return n;
+  }
+  // A length or a word of the array of states: a T, or a varint of at most T's max.
+  template <typename T>
+  T Unsigned(const char* what) {
+    if (!varints_) return Get<T>(what);
+    std::uint64_t n = 0;
+    if (!TakeVarint(bytes_, n)) Fail(std::string("it ends inside ") + what);
+    if (n > std::numeric_limits<T>::max()) Fail(std::string(what) + " out of range");
+    return static_cast<T>(n);
   }
   double Finite(const char* what) {
     const auto x = Get<double>(what);
@@ -121,6 +144,13 @@ class Cursor {
     return m;
   }
   QuantileSketch Sketch() {
+    if (varints_) {
+      try {
+        return TakeSketch(bytes_);
+      } catch (const std::invalid_argument& e) {
+        Fail(e.what());
+      }
+    }
     const std::int64_t n = Count("a sketch's value count");
     if (static_cast<std::uint64_t>(n) > bytes_.size() / sizeof(double)) {
       Fail("it ends inside a sketch's values");
@@ -153,6 +183,7 @@ class Cursor {
   // Beyond any run (a point has < 2^32 trials), far from overflow in any sum.
   static constexpr std::int64_t kMaxCount = std::int64_t{1} << 53;
   std::string_view bytes_;
+  bool varints_ = false;
 };
 
 // Reads a state's fields in the order of its list, each checked (Cursor).
@@ -172,7 +203,7 @@ class FieldReader {
   void operator()(const char* name, std::array<T, N>& fields) {
     std::size_t n = N;
     if constexpr (HasFieldList<T>) {
-      states_ = in_.Get<std::uint32_t>(name);
+      states_ = in_.Unsigned<std::uint32_t>(name);
       if (states_ < 1 || states_ > N) {
         Cursor::Fail("it has " + std::to_string(states_) + " " + name + ", not 1 or " +
                      std::to_string(N));
@@ -183,7 +214,8 @@ class FieldReader {
   }
   template <HasFieldList T>
   void operator()(const char* name, std::vector<T>& cells) {
-    const auto n = in_.Get<std::uint64_t>(name);
+    const auto n = in_.Unsigned<std::uint64_t>(name);
+    // The fewest of format 4, below format 3's: a bound for both.
     if (n > in_.left() / FewestBytes<T>()) {
       Cursor::Fail(std::string("it ends inside ") + name);
     }
@@ -266,7 +298,7 @@ std::uint32_t GetAccumulator(std::uint32_t word, Cursor& in, StudyAccumulator& a
 
 TrialRecord GetRecord(Cursor& in, int sensors) {
   TrialRecord t;
-  t.trial = in.Count("a record's trial");
+  t.trial = in.FixedCount("a record's trial");
   t.sensor = in.Get<std::int32_t>("a record's sensor");
   const auto status = in.Get<std::int32_t>("a record's status");
   t.iterations = in.Get<std::int32_t>("a record's iterations");
@@ -280,17 +312,20 @@ TrialRecord GetRecord(Cursor& in, int sensors) {
   return t;
 }
 
-// The accumulator of either format; returns the block's sensors.
+// The accumulator of any format; returns the block's sensors. Format 3 is format 4
+// with fixed-width integers and sketches (block_codec.h).
 std::uint32_t GetAccumulator(Cursor& in, StudyAccumulator& a) {
   const auto word = in.Get<std::uint32_t>("the format version");
-  if (word == kBlockFormatVersion) {
+  if (word == kBlockFormatVersion || word == kBlockFormatVersion3) {
+    if (word == kBlockFormatVersion) in.UseVarints();
     FieldReader reader(in);
     StudyAccumulator::VisitFields(reader, a);
     return reader.states();
   }
   if (release_0_1::IsSensorWord(word)) return release_0_1::GetAccumulator(word, in, a);
   Cursor::Fail("its format " + std::to_string(word) + " is neither version " +
-               std::to_string(kBlockFormatVersion) + " nor release 0.1's");
+               std::to_string(kBlockFormatVersion) + " nor " +
+               std::to_string(kBlockFormatVersion3) + " nor release 0.1's");
 }
 
 }  // namespace
@@ -303,7 +338,7 @@ void AppendBlockResult(const BlockResult& result, int sensors, std::string& out)
   Put(kBlockFormatVersion, out);
   FieldWriter writer(out, static_cast<std::uint32_t>(sensors));
   StudyAccumulator::VisitFields(writer, result.accumulator);
-  Put(static_cast<std::uint64_t>(result.records.size()), out);
+  PutVarint(result.records.size(), out);
   for (const TrialRecord& t : result.records) {
     Put(t.trial, out);
     Put(static_cast<std::int32_t>(t.sensor), out);
@@ -318,7 +353,7 @@ BlockResult DecodeBlockResult(std::string_view bytes) {
   BlockResult result;
   const std::uint32_t sensors = GetAccumulator(in, result.accumulator);
   if (const auto why = AccumulatorInconsistency(result.accumulator)) Cursor::Fail(*why);
-  const auto records = in.Get<std::uint64_t>("the record count");
+  const auto records = in.Unsigned<std::uint64_t>("the record count");
   const auto fits = static_cast<std::uint64_t>(result.accumulator.trials) * sensors;
   if (records > fits) Cursor::Fail("it has more records than fits");
   constexpr std::size_t kRecordBytes = 8 + 3 * 4 + 8 * estimators::kNumParams;

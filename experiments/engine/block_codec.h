@@ -7,16 +7,22 @@
 //
 //   u32 format version (kBlockFormatVersion)
 //   the accumulator's field list (accumulator.h, state_fields.h) in its order:
-//     count          i64
-//     moments        i64 count, f64 mean, f64 m2
-//     maximum        i64 count, f64 value
-//     sketch         i64 n, n x f64 exact values; i64 zeros; i64 bins, per bin i32
-//                    index, i64 count (quantile_sketch.h)
-//     array          its elements; an array of states (the sensors): u32 n (1 or 2,
-//                    the block's sensors), then its first n
-//     list of cells  u64 n, then n states (the navigation cells; 0 without)
-//   u64 records; per record: i64 trial, i32 sensor, i32 status, i32 iterations,
+//     count          varint
+//     moments        varint count, f64 mean, f64 m2
+//     maximum        varint count, f64 value
+//     sketch         its exact values, zeros and bins (internal/sketch_codec.h: the
+//                    bins as a bitmap and runs of bits, or as varint gaps and counts)
+//     array          its elements; an array of states (the sensors): varint n (1 or
+//                    2, the block's sensors), then its first n
+//     list of cells  varint n, then n states (the navigation cells; 0 without)
+//   varint records; per record: i64 trial, i32 sensor, i32 status, i32 iterations,
 //                9 x f64 xi
+// (a varint: LEB128, 7 bits a byte, least significant first). A block of Table 1,
+// 256 trials with histograms of ~180 bins each, takes ~3.5 KB (41 KB in format 3).
+//
+// Format 3, still read: the same fields with fixed-width integers (i64 counts; u32
+// sensors; u64 cells and records) and each sketch as i64 n, n x f64 exact values;
+// i64 zeros; i64 bins, per bin i32 index, i64 count.
 //
 // Release 0.1 wrote no version word: its encodings begin with the sensor word, 1 or 2
 // with a bit for each part that came later (0x100 the frame rotation's moments,
@@ -35,12 +41,12 @@ namespace mpcal::experiments {
 
 // The version of the encoding AppendBlockResult writes. A field added to, removed
 // from or moved in the accumulator's list makes a new one.
-inline constexpr std::uint32_t kBlockFormatVersion = 3;
+inline constexpr std::uint32_t kBlockFormatVersion = 4;
 
 // Appends the encoding of `result` (its first `sensors` sensors) to `out`.
 void AppendBlockResult(const BlockResult& result, int sensors, std::string& out);
 
-// The result encoded in `bytes` (this version's encoding or release 0.1's), which
+// The result encoded in `bytes` (format 4 or 3, or release 0.1's encoding), which
 // must hold exactly one. Checked as a checkpoint is: finite moments, counts that
 // agree (AccumulatorInconsistency), no list longer than its bytes could hold,
 // records of known statuses and of sensors the block has, no more records than

@@ -14,7 +14,7 @@
 //
 // Integers little-endian. The checksum refuses a truncated or altered file. Each
 // block carries its own format version (block_codec.h), so a shard of release 0.1,
-// its blocks in that release's encoding, reads as it did.
+// its blocks in that release's encoding, or of block format 3, reads as it did.
 
 #include <cstdint>
 #include <filesystem>

@@ -24,6 +24,7 @@ mpcal_add_test(engine_tests
     engine/accumulator_test.cc
     engine/block_codec_test.cc
     engine/block_engine_test.cc
+    engine/internal/sketch_codec_test.cc
     engine/population_test.cc
     engine/quantile_sketch_test.cc
 )

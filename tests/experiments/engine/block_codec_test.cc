@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "experiments/engine/internal/sketch_codec.h"
 #include "tests/experiments/engine/filled_state.h"
 #include "tests/experiments/test_files.h"
 
@@ -167,14 +168,16 @@ TEST(BlockCodec, RefusesDamagedBytesSayingWhy) {
     EXPECT_NE(Refusal(bytes.substr(0, cut)).find("invalid"), std::string::npos) << cut;
   }
   EXPECT_NE(Refusal(bytes + "x").find("length"), std::string::npos);
-  // Another format version (4), or none the release before wrote (a sensor word
+  // Another format version (5), or none the release before wrote (a sensor word
   // of 3 sensors).
-  std::string version_4 = bytes;
-  version_4[0] = 4;
-  EXPECT_NE(Refusal(version_4).find("its format 4 is neither version 3 nor release 0.1"),
-            std::string::npos);
-  // The layout: u32 version, i64 trials, u32 sensors, then sensor 0's first moments.
-  constexpr std::size_t kTrials = 4, kSensors = 12, kFirstMean = 16 + 8;
+  std::string version_5 = bytes;
+  version_5[0] = 5;
+  EXPECT_NE(
+      Refusal(version_5).find("its format 5 is neither version 4 nor 3 nor release 0.1"),
+      std::string::npos);
+  // The layout: u32 version, varint trials (3: one byte), varint sensors, then sensor
+  // 0's first moments: varint count (3), f64 mean.
+  constexpr std::size_t kTrials = 4, kSensors = 5, kFirstMean = 7;
   // One sensor said where two are encoded: the bytes no longer line up.
   std::string one_sensor = bytes;
   one_sensor[kSensors] = 1;
@@ -192,16 +195,27 @@ TEST(BlockCodec, RefusesDamagedBytesSayingWhy) {
   std::memcpy(nan_mean.data() + kFirstMean, &nan, sizeof nan);
   EXPECT_NE(Refusal(nan_mean).find("not finite"), std::string::npos);
   // A list of cells longer than its bytes could hold: refused before it is made.
-  // (An empty cell: two moments of 24 bytes, a sketch of three zero counts.)
-  constexpr std::size_t kEmptyCellBytes = 2 * 24 + 3 * 8;
+  // The end of a block of one empty cell: varint cells (1), the cell (two moments
+  // of a varint count and two f64, a sketch of three zero varints), varint records.
+  constexpr std::size_t kEmptyCellBytes = 2 * 17 + 3;
   StudyAccumulator cells;
   cells.navigation.resize(1);
-  std::string claimed;
-  AppendBlockResult({cells, {}}, 1, claimed);
-  const std::size_t count_at = claimed.size() - 8 - kEmptyCellBytes - 8;
-  const std::uint64_t huge = std::uint64_t{1} << 60;
-  std::memcpy(claimed.data() + count_at, &huge, sizeof huge);
+  std::string one_cell;
+  AppendBlockResult({cells, {}}, 1, one_cell);
+  const std::size_t count_at = one_cell.size() - 1 - kEmptyCellBytes - 1;
+  ASSERT_EQ(one_cell[count_at], 1);
+  std::string claimed = one_cell.substr(0, count_at);
+  PutVarint(std::uint64_t{1} << 60, claimed);
+  claimed += one_cell.substr(count_at + 1);
   EXPECT_NE(Refusal(claimed).find("it ends inside navigation"), std::string::npos);
+  // A count beyond 2^53, and a varint beyond 64 bits (ten bytes of 0xFF, then 0x01).
+  std::string big_trials = bytes.substr(0, kTrials);
+  PutVarint((std::uint64_t{1} << 53) + 1, big_trials);
+  big_trials += bytes.substr(kTrials + 1);
+  EXPECT_NE(Refusal(big_trials).find("trials out of range"), std::string::npos);
+  const std::string too_long = bytes.substr(0, kTrials) + std::string(10, '\xFF') +
+                               '\x01' + bytes.substr(kTrials + 1);
+  EXPECT_NE(Refusal(too_long).find("it ends inside trials"), std::string::npos);
 }
 
 // The encodings release 0.1 wrote, with a sensor word where a version now is
