@@ -8,6 +8,7 @@
 add_subdirectory(base)
 add_library(mpcal_estimators
   bound/crlb.cc
+  bound/mounted_crlb.cc
   design/design_scores.cc
   design/design_search.cc
   design/design_subset.cc
@@ -17,6 +18,7 @@ add_library(mpcal_estimators
   gyro/gyro_integration.cc
   gyro/integration_data.cc
   internal/correlated_norm_positions.cc
+  internal/design_checks.cc
   internal/design_objective.cc
   internal/norm_positions.cc
   internal/normal_equations.cc
@@ -24,6 +26,7 @@ add_library(mpcal_estimators
   internal/rotation_integration.cc
   model/calibration_conventions.cc
   model/calibration_model.cc
+  model/mounting_rotation.cc
   model/estimate.cc
   model/position_covariance.cc
   model/so3.cc

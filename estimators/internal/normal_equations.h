@@ -3,7 +3,9 @@
 // Solving the 9 x 9 normal equations of the least-squares methods, with a rank test
 // that does not depend on the units of the parameters.
 
+#include <Eigen/Cholesky>
 #include <array>
+#include <optional>
 
 #include "estimators/model/calibration_model.h"
 
@@ -33,6 +35,27 @@ struct NormalSolution {
 // exact rank loss leaves pivots of ~1e-16). Only the lower triangle of N is read.
 inline constexpr double kMinPivot = 1e-12;
 NormalSolution SolveNormalEquations(const ParamMatrix& N, const ParamVector& rhs);
+
+// The inverse of a symmetric positive semi-definite N of fixed size n (the
+// known-orientation fits with the mounting rotation: 4 x 4 and 12 x 12), by the rank
+// test above on S = D N D: empty when a diagonal entry is not positive or a pivot of
+// S's LDL^T (Eigen's, with symmetric pivoting) is below kMinPivot. No heap.
+template <int n>
+std::optional<Eigen::Matrix<double, n, n>> ScaledInverse(
+    const Eigen::Matrix<double, n, n>& N) {
+  using Vector = Eigen::Matrix<double, n, 1>;
+  const Vector diagonal = N.diagonal();
+  if (!(diagonal.array() > 0.0).all()) return std::nullopt;
+  const Vector d = diagonal.cwiseSqrt().cwiseInverse();
+  const Eigen::Matrix<double, n, n> S = d.asDiagonal() * N * d.asDiagonal();
+  const Eigen::LDLT<Eigen::Matrix<double, n, n>> ldlt(S);
+  if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() >= kMinPivot)) {
+    return std::nullopt;
+  }
+  const Eigen::Matrix<double, n, n> S_inverse =
+      ldlt.solve(Eigen::Matrix<double, n, n>::Identity());
+  return Eigen::Matrix<double, n, n>(d.asDiagonal() * S_inverse * d.asDiagonal());
+}
 
 // Adds one scalar observation a xi ~ y with weight w to the normal equations, for a
 // row a whose only nonzero entries are `values` at the distinct parameters `index`

@@ -4,10 +4,12 @@
 // never an exception or a NaN.
 
 #include <bitset>
+#include <optional>
 #include <string>
 #include <string_view>
 
 #include "estimators/model/calibration_model.h"
+#include "estimators/model/mounting_rotation.h"
 
 namespace mpcal::estimators {
 
@@ -20,6 +22,12 @@ enum class Status {
 };
 inline constexpr int kNumStatuses = 5;
 
+// The mounting rotation phi of mounting_rotation.h, as a fit estimated it.
+struct MountingEstimate {
+  Eigen::Vector3d phi_rad = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();  // of phi [rad^2]
+};
+
 // "converged", "max_iterations", "singular_design", "diverged", "invalid_input".
 std::string_view StatusName(Status status);
 
@@ -30,6 +38,11 @@ struct Estimate {
   ParamMatrix covariance = ParamMatrix::Zero();
   // Which entries of xi the method estimates (SPM leaves th at 0: not estimated).
   std::bitset<kNumParams> estimated;
+  // The mounting rotation, when the method estimated it with xi (MSPM with
+  // MountingRotation::kEstimate, method.h): xi is then the sensor's own and the
+  // calibrated output is in the fixture's frame, (M2); covariance is xi's block of
+  // the joint covariance of (xi, phi).
+  std::optional<MountingEstimate> mounting;
   int iterations = 0;
   double final_correction = 0.0;  // max_j |Delta_j| / scale_j of the last step
   Status status = Status::kInvalidInput;

@@ -8,25 +8,31 @@
 #include <boost/math/distributions/chi_squared.hpp>
 #include <boost/math/distributions/normal.hpp>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
 #include "estimators/base/number_text.h"
 #include "estimators/internal/observation_checks.h"
 #include "estimators/internal/param_subset.h"
+#include "estimators/model/mounting_rotation.h"
 #include "estimators/model/unit_vector.h"
 
 namespace mpcal::estimators {
 namespace {
 
-// Matrices of at most 3 rows (k) and 9 columns (p): fixed storage, no heap.
+// Matrices of at most 3 rows (k) and 12 columns (p: the nine, and MSPM's mounting
+// rotation): fixed storage, no heap.
+constexpr int kMaxColumns = kNumMountedParams;
 using RowVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 3, 1>;
 using RowJacobian =
-    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, kNumParams>;
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, kMaxColumns>;
+using FullJacobian =
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, kMaxColumns>;
 using SmallSquare = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, 3>;
 using Normal =
-    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kNumParams, kNumParams>;
-using Step = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kNumParams, 1>;
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxColumns, kMaxColumns>;
+using Step = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxColumns, 1>;
 
 // Double precision throughout (Boost.Math otherwise evaluates in long double).
 using DoublePolicy =
@@ -41,8 +47,7 @@ struct Rows {
 };
 
 // J_i restricted to the estimated parameters.
-RowJacobian Columns(const Eigen::Matrix<double, Eigen::Dynamic, kNumParams, 0, 3>& full,
-                    const std::vector<int>& estimated) {
+RowJacobian Columns(const FullJacobian& full, const std::vector<int>& estimated) {
   RowJacobian j(full.rows(), static_cast<Eigen::Index>(estimated.size()));
   for (std::size_t c = 0; c < estimated.size(); ++c) {
     j.col(static_cast<Eigen::Index>(c)) = full.col(estimated[c]);
@@ -59,12 +64,21 @@ Rows NormRows(const NormConditionLinearizer& linearize, const StaticObservation&
   return {RowVector::Constant(1, c.F / sqrt_m), Columns(c.A / sqrt_m, estimated)};
 }
 
-// MSPM rows (k = 3): e = l - (T K d + b), J = -H(K d) / sqrt(v).
-Rows KnownOrientationRows(const CalibrationModel& model, double K,
+// MSPM rows (k = 3): e = l - (T K d + b), J = -H(K d) / sqrt(v); with the mounting
+// rotation phi, e = l - (T R^T K d + b), J = -MountedForwardJacobian / sqrt(v) (M1):
+// the rows of the linear model in (A, b) at its solution, reparameterised.
+Rows KnownOrientationRows(const CalibrationModel& model,
+                          const std::optional<MountingEstimate>& mounting, double K,
                           const StaticObservation& o, const std::vector<int>& estimated,
                           PositionDiagnostic& d) {
   const Eigen::Vector3d x = K * *o.direction;
   const double sqrt_v = std::sqrt(o.MeanVariance());
+  if (mounting) {
+    d.residual = o.mean - MountedForward(model, mounting->phi_rad, x);  // (M1)
+    return {d.residual / sqrt_v,
+            Columns(-MountedForwardJacobian(model, mounting->phi_rad, x) / sqrt_v,
+                    estimated)};
+  }
   d.residual = o.mean - model.Forward(x);  // (4)
   return {d.residual / sqrt_v, Columns(-model.ForwardJacobian(x) / sqrt_v, estimated)};
 }
@@ -81,10 +95,9 @@ Rows SixPositionRows(const CalibrationModel& model, double K, const StaticObserv
       const double sqrt_v = std::sqrt(o.MeanVariance());
       const double predicted = model.bias()[axis] + s * K * model.T()(axis, axis);
       d.residual[axis] = o.mean[axis] - predicted;
-      Eigen::Matrix<double, 1, kNumParams> full =
-          Eigen::Matrix<double, 1, kNumParams>::Zero();
-      full[kSfX + axis] = -s * K / sqrt_v;
-      full[kBiasX + axis] = -1.0 / sqrt_v;
+      FullJacobian full = FullJacobian::Zero(1, kNumParams);
+      full(0, kSfX + axis) = -s * K / sqrt_v;
+      full(0, kBiasX + axis) = -1.0 / sqrt_v;
       return {RowVector::Constant(1, d.residual[axis] / sqrt_v),
               Columns(full, estimated)};
     }
@@ -93,9 +106,10 @@ Rows SixPositionRows(const CalibrationModel& model, double K, const StaticObserv
 }
 
 std::vector<Rows> WhitenedRows(Method method, std::span<const StaticObservation> obs,
-                               double K, const CalibrationModel& model,
+                               double K, const Estimate& estimate,
                                const std::vector<int>& estimated,
                                std::vector<PositionDiagnostic>& positions) {
+  const CalibrationModel model(estimate.xi);
   const NormConditionLinearizer linearize(model, K);
   std::vector<Rows> rows;
   for (std::size_t i = 0; i < obs.size(); ++i) {
@@ -105,7 +119,8 @@ std::vector<Rows> WhitenedRows(Method method, std::span<const StaticObservation>
         rows.push_back(NormRows(linearize, obs[i], estimated, d));
         break;
       case Method::kKnownOrientationLsq:
-        rows.push_back(KnownOrientationRows(model, K, obs[i], estimated, d));
+        rows.push_back(
+            KnownOrientationRows(model, estimate.mounting, K, obs[i], estimated, d));
         break;
       case Method::kSixPosition:
         rows.push_back(SixPositionRows(model, K, obs[i], estimated, d));
@@ -239,6 +254,12 @@ void CheckArguments(Method method, std::span<const StaticObservation> observatio
            " is not the set the method " + std::string(MethodName(method)) +
            " estimates (" + expected.to_string() + ", bit j = xi_j from the right)");
   }
+  if (estimate.mounting && method != Method::kKnownOrientationLsq) {
+    Reject(
+        "estimate.mounting is set: only the method mspm estimates the mounting "
+        "rotation, not " +
+        std::string(MethodName(method)));
+  }
   const bool need_directions = method != Method::kNorm;
   if (auto bad = CheckObservations(
           observations, K, {.min_positions = 1, .need_directions = need_directions})) {
@@ -256,9 +277,12 @@ FitDiagnostics DiagnoseFit(Method method, std::span<const StaticObservation> obs
   out.rows_per_position = method == Method::kKnownOrientationLsq ? 3 : 1;
   out.false_alarm_rate = options.false_alarm_rate;
   out.positions.resize(observations.size());
-  const std::vector<int> estimated = ParamIndices(estimate.estimated);
-  const std::vector<Rows> rows = WhitenedRows(
-      method, observations, K, CalibrationModel(estimate.xi), estimated, out.positions);
+  std::vector<int> estimated = ParamIndices(estimate.estimated);
+  if (estimate.mounting) {
+    for (int a = 0; a < 3; ++a) estimated.push_back(kMountingX + a);
+  }
+  const std::vector<Rows> rows =
+      WhitenedRows(method, observations, K, estimate, estimated, out.positions);
   out.redundancy = -static_cast<int>(estimated.size());
   for (std::size_t i = 0; i < rows.size(); ++i) {
     out.redundancy += static_cast<int>(rows[i].r.size());

@@ -15,6 +15,8 @@
 //     A_i, B_i of Eq. (7) at (l_i, xi^),  v_i = sigma_i^2 / N_i;
 //   MSPM, k = 3:  r_i = e_i / sqrt(v_i),  e_i = l_i - (T K d_i + b),
 //     J_i = -H(K d_i) / sqrt(v_i),  H = CalibrationModel::ForwardJacobian;
+//   MSPM with the mounting rotation phi (mounting_rotation.h), k = 3, p = 12:
+//     e_i = l_i - (T R^T K d_i + b) (M1),  J_i = -MountedForwardJacobian / sqrt(v_i);
 //   SPM, k = 1 for an observation at a face d_i = s e_j (s = +-1), 0 elsewhere:
 //     r_i = e_i / sqrt(v_i),  e_i = l_ij - (b_j + s K (1 + SF_j)),
 //     J_i = -(s K, 1) / sqrt(v_i) in the columns (SF_j, b_j).
@@ -24,18 +26,20 @@
 // |T^-1 (l_i - L_i)|^2, and A_i, B_i are taken at l_i instead of L_i; both are
 // relative errors of order sqrt(v_i) / K, the noise-to-reference ratio of one
 // position's mean (~5e-4 for 4.7 mg noise and 100 samples). MSPM and SPM are linear
-// in xi: their rows are exact.
+// in xi: their rows are exact. MSPM with the mounting rotation is linear in (A, b)
+// (mounting_rotation.h), of which (xi, phi) is a reparameterisation: the same
+// residuals, and the same hat matrix from the Jacobian at the solution.
 //
 // With the normal matrix N = sum_i J_i^T J_i and the hat blocks H_ii = J_i N^-1 J_i^T:
 //
 //   Omega = sum_i |r_i|^2,  redundancy r = (number of rows) - p,
 //   sigma0^2 = Omega / r                                                     (D1)
 //
-// (norm: r = n - 9; MSPM: r = 3n - 9; SPM: r = the face observations - 6, 0 for the
-// six-position set, where sigma0^2 is not defined). Omega ~ chi2(r) and
-// E[sigma0^2] = 1 when the model and the sigma_i are right. The leverage of a
-// position is h_i = tr H_ii, with sum_i h_i = p. For a linear Gaussian model the
-// fitted rows are (I - H) epsilon [Cook1982, Ch. 2], so Cov(r_i) = I - H_ii and
+// (norm: r = n - 9; MSPM: r = 3n - 9, with the mounting rotation 3n - 12; SPM: r = the
+// face observations - 6, 0 for the six-position set, where sigma0^2 is not defined).
+// Omega ~ chi2(r) and E[sigma0^2] = 1 when the model and the sigma_i are right. The
+// leverage of a position is h_i = tr H_ii, with sum_i h_i = p. For a linear Gaussian
+// model the fitted rows are (I - H) epsilon [Cook1982, Ch. 2], so Cov(r_i) = I - H_ii and
 //
 //   t_i = r_i^T (I - H_ii)^-1 r_i ~ chi2(k);  k = 1:  s_i = r_i / sqrt(1 - h_i) ~ N(0, 1)
 //                                                                            (D2)
@@ -118,7 +122,8 @@ struct FitDiagnostics {
 // Diagnostics of `estimate`, the converged fit of `method` to `observations` with
 // reference K. Throws std::invalid_argument naming the field and value for invalid
 // options, an estimate that did not converge or whose `estimated` is not the
-// method's (all nine; SPM: SF and b), or observations the method would reject (the
+// method's (all nine; SPM: SF and b), a mounting rotation with a method other than
+// MSPM, or observations the method would reject (the
 // message of CheckObservations). O(n) time and memory.
 FitDiagnostics DiagnoseFit(Method method, std::span<const StaticObservation> observations,
                            double K, const Estimate& estimate,

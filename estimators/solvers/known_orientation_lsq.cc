@@ -7,10 +7,53 @@
 //   (sum H_i^T H_i / v_i) xi = sum H_i^T (l_i - x_i) / v_i
 #include "estimators/solvers/known_orientation_lsq.h"
 
+#include <optional>
+
 #include "estimators/internal/normal_equations.h"
 #include "estimators/internal/observation_checks.h"
+#include "estimators/model/mounting_rotation.h"
 
 namespace mpcal::estimators {
+namespace {
+
+using Regressors = Eigen::Matrix<double, 4, 1>;  // [x_f; 1]
+
+// The general matrix's least squares: N = sum w z z^T, C = sum w z l^T with
+// z = [K d; 1], so that [A^T; b^T] = N^-1 C. Empty when N is singular.
+struct GeneralFit {
+  Eigen::Matrix3d A;
+  Eigen::Vector3d b;
+};
+std::optional<GeneralFit> FitGeneralMatrix(std::span<const StaticObservation> obs,
+                                           double K) {
+  Eigen::Matrix4d N = Eigen::Matrix4d::Zero();
+  Eigen::Matrix<double, 4, 3> C = Eigen::Matrix<double, 4, 3>::Zero();
+  for (const StaticObservation& o : obs) {
+    Regressors z;
+    z << K * *o.direction, 1.0;
+    const double w = 1.0 / o.MeanVariance();
+    N.noalias() += w * z * z.transpose();
+    C.noalias() += w * z * o.mean.transpose();  // (M1), l_r = A_r x_f + b_r
+  }
+  const std::optional<Eigen::Matrix4d> N_inverse = ScaledInverse<4>(N);
+  if (!N_inverse) return std::nullopt;
+  const Eigen::Matrix<double, 4, 3> X = *N_inverse * C;
+  return GeneralFit{.A = X.topRows<3>().transpose(), .b = X.row(3).transpose()};
+}
+
+// The information of (xi, phi) at the solution, sum J_i^T J_i / v_i.
+MountedMatrix MountedInformation(const MountedParameters& p,
+                                 std::span<const StaticObservation> obs, double K) {
+  MountedMatrix info = MountedMatrix::Zero();
+  for (const StaticObservation& o : obs) {
+    const MountedJacobian J =
+        MountedForwardJacobian(p.model, p.phi_rad, K * *o.direction);
+    info.noalias() += J.transpose() * J / o.MeanVariance();
+  }
+  return info;
+}
+
+}  // namespace
 
 Estimate SolveKnownOrientationLsq(std::span<const StaticObservation> observations,
                                   double K) {
@@ -42,6 +85,42 @@ Estimate SolveKnownOrientationLsq(std::span<const StaticObservation> observation
   Estimate e;
   e.xi = s.solution;
   e.covariance = s.Inverse();
+  e.estimated.set();
+  e.status = Status::kConverged;
+  return e;
+}
+
+Estimate SolveMountedKnownOrientationLsq(std::span<const StaticObservation> observations,
+                                         double K) {
+  if (auto bad = CheckObservations(observations, K,
+                                   {.min_positions = 1, .need_directions = true})) {
+    return *bad;
+  }
+  const std::optional<GeneralFit> fit = FitGeneralMatrix(observations, K);
+  if (!fit) {
+    return FailedEstimate(Status::kSingularDesign,
+                          "MSPM with the mounting rotation: the known directions do not "
+                          "determine the 3 x 3 matrix and the bias (all in one plane, or "
+                          "fewer than four positions)");
+  }
+  const std::optional<MountedParameters> p = SplitMountedMatrix(fit->A, fit->b);
+  if (!p) {
+    return FailedEstimate(Status::kInvalidInput,
+                          "MSPM with the mounting rotation: the readings make an axis "
+                          "read against its direction (the fitted matrix has det <= 0)");
+  }
+  const std::optional<MountedMatrix> covariance =
+      ScaledInverse<kNumMountedParams>(MountedInformation(*p, observations, K));
+  if (!covariance) {
+    return FailedEstimate(Status::kSingularDesign,
+                          "MSPM with the mounting rotation: the known directions do not "
+                          "determine the twelve parameters");
+  }
+  Estimate e;
+  e.xi = p->model.xi();
+  e.covariance = covariance->topLeftCorner<kNumParams, kNumParams>();
+  e.mounting = MountingEstimate{.phi_rad = p->phi_rad,
+                                .covariance = covariance->bottomRightCorner<3, 3>()};
   e.estimated.set();
   e.status = Status::kConverged;
   return e;

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "estimators/solvers/method.h"
 
+#include <string>
+
 namespace mpcal::estimators {
 
 std::string_view MethodName(Method method, Reference reference) {
@@ -23,8 +25,34 @@ std::optional<Method> ParseMethodName(std::string_view name, Reference reference
   return std::nullopt;
 }
 
+std::string_view MountingRotationName(MountingRotation mounting) {
+  return mounting == MountingRotation::kEstimate ? "estimate" : "none";
+}
+
+std::optional<std::string_view> MountingRotationRefusal(Method method) {
+  switch (method) {
+    case Method::kSixPosition:
+      return "spm reads each face on its own axis only, where a small mounting rotation "
+             "acts at second order: it cannot estimate it (mspm on the same faces does)";
+    case Method::kKnownOrientationLsq:
+      return std::nullopt;
+    case Method::kNorm:
+      return "the norm methods (mpm, mmpm) see only the magnitude of the calibrated "
+             "reading, which no rotation changes: the mounting rotation is not "
+             "observable by them";
+  }
+  return "unknown method";
+}
+
 Estimate Calibrate(Method method, std::span<const StaticObservation> observations,
-                   double K, const GaussHelmertOptions& options) {
+                   double K, const GaussHelmertOptions& options,
+                   MountingRotation mounting) {
+  if (mounting == MountingRotation::kEstimate) {
+    if (const auto refusal = MountingRotationRefusal(method)) {
+      return FailedEstimate(Status::kInvalidInput, std::string(*refusal));
+    }
+    return SolveMountedKnownOrientationLsq(observations, K);
+  }
   switch (method) {
     case Method::kSixPosition:
       return SolveSixPosition(observations, K);

@@ -35,8 +35,21 @@ std::string_view MethodName(Method method, Reference reference = Reference::kGra
 // other text, including the other reference's name of the norm method.
 std::optional<Method> ParseMethodName(std::string_view name, Reference reference);
 
-// Dispatches to the solver of `method`.
+// Whether a fit estimates the sensor's mounting rotation in its fixture
+// (mounting_rotation.h): MSPM only, where the known directions observe it.
+enum class MountingRotation { kNone, kEstimate };
+// "none" | "estimate".
+std::string_view MountingRotationName(MountingRotation mounting);
+
+// Why `method` does not estimate the mounting rotation (mounting_rotation.h,
+// Observability); empty for MSPM, which does.
+std::optional<std::string_view> MountingRotationRefusal(Method method);
+
+// Dispatches to the solver of `method`; with MountingRotation::kEstimate, MSPM's
+// SolveMountedKnownOrientationLsq, and for any other method an Estimate with
+// Status kInvalidInput and MountingRotationRefusal's message.
 Estimate Calibrate(Method method, std::span<const StaticObservation> observations,
-                   double K, const GaussHelmertOptions& options = {});
+                   double K, const GaussHelmertOptions& options = {},
+                   MountingRotation mounting = MountingRotation::kNone);
 
 }  // namespace mpcal::estimators

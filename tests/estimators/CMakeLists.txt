@@ -4,6 +4,7 @@ mpcal_add_test(estimators_tests
   SOURCES
     model/calibration_conventions_test.cc
     model/calibration_model_test.cc
+    model/mounting_rotation_test.cc
     bound/crlb_estimability_test.cc
     bound/crlb_sample_counts_test.cc
     bound/crlb_test.cc
@@ -20,6 +21,7 @@ mpcal_add_test(estimators_tests
     solvers/invariance_test.cc
     solvers/known_orientation_lsq_test.cc
     solvers/method_test.cc
+    solvers/mounted_known_orientation_test.cc
     solvers/nonlinear_least_squares_test.cc
     internal/norm_positions_test.cc
     internal/normal_equations_test.cc
