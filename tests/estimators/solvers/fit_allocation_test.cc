@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The trial loop's fits allocate nothing once a thread has fitted a design of that
-// size: the Gauss-Helmert fit, diagonal and full weight. A binary of its own, since
-// it counts every heap allocation of the process.
+// size: the Gauss-Helmert fit, diagonal and full weight; MSPM with the mounting
+// rotation. A binary of its own, since it counts every heap allocation of the
+// process.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -9,6 +10,7 @@
 #include <vector>
 
 #include "estimators/solvers/gauss_helmert.h"
+#include "estimators/solvers/known_orientation_lsq.h"
 #include "tests/counting_allocator.h"
 #include "tests/estimators/test_designs.h"
 
@@ -50,6 +52,23 @@ TEST(FitAllocation, WarmFitsDoNotAllocate) {
   }
   ExpectWarmFitsDoNotAllocate(cube26);
   ExpectWarmFitsDoNotAllocate(random60);
+}
+
+// MSPM with the mounting rotation: fixed-size normal matrices (4 x 4, 12 x 12) and
+// an Estimate of fixed-size members, so no fit allocates, the first one neither.
+TEST(FitAllocation, MountedKnownOrientationFitsDoNotAllocate) {
+#if !defined(MPCAL_COUNTS_ALLOCATIONS)
+  GTEST_SKIP() << "AddressSanitizer replaces the allocator";
+#endif
+  std::vector<std::vector<StaticObservation>> trials;
+  for (std::uint64_t t = 0; t < 5; ++t) trials.push_back(NoisyTable1Trial(3, t));
+  const long before = g_allocations.load();
+  int converged = 0;
+  for (const std::vector<StaticObservation>& obs : trials) {
+    converged += SolveMountedKnownOrientationLsq(obs, kGravity).mounting.has_value();
+  }
+  EXPECT_EQ(g_allocations.load(), before);
+  EXPECT_EQ(converged, 5);
 }
 
 }  // namespace
