@@ -13,6 +13,7 @@
 
 #include "estimators/base/number_text.h"
 #include "estimators/gyro/gyro_frame_model.h"
+#include "estimators/model/mounting_rotation.h"
 #include "estimators/model/so3.h"
 #include "estimators/model/unit_vector.h"
 #include "sim/internal/position_checks.h"
@@ -86,6 +87,13 @@ void ValidateMisfits(const LogMisfits& m) {
 }
 
 // The Earth's rate in the world frame (x north, z up), zero without a latitude.
+// R_m^T = exp([phi]x)^T, or none for phi = 0, so that an unmounted log's readings
+// are Eq. (4)'s alone, bit for bit.
+std::optional<Eigen::Matrix3d> FixtureToSensor(const Eigen::Vector3d& phi_rad) {
+  if (phi_rad.isZero(0.0)) return std::nullopt;
+  return estimators::MountingMatrix(phi_rad).transpose();
+}
+
 Eigen::Vector3d EarthRateWorld(const LogMisfits& m) {
   if (!m.latitude_rad) return Eigen::Vector3d::Zero();
   return kEarthRateRadPerS *
@@ -104,6 +112,9 @@ void Validate(const LogOptions& options) {
   ValidateMotion(options.motion);
   if (!options.gyroscope_rotation_rad.allFinite()) {
     Reject("gyroscope_rotation_rad", "not finite", "every component must be finite");
+  }
+  if (!options.mounting_rotation_rad.allFinite()) {
+    Reject("mounting_rotation_rad", "not finite", "every component must be finite");
   }
   ValidateMisfits(options.misfits);
   ValidateNoiseModel(options.accelerometer.noise, options.sample_rate_hz, true,
@@ -431,6 +442,7 @@ LogGenerator::LogGenerator(const LogOptions& options, std::uint64_t seed,
     : options_(options),
       trajectory_(options, seed),
       gyroscope_(options.gyroscope.model, options.gyroscope_rotation_rad),
+      fixture_to_sensor_(FixtureToSensor(options.mounting_rotation_rad)),
       segments_(trajectory_.segments()),
       draws_(std::make_unique<Draws>(options, MakeRandomKey(seed, 0),
                                      MakeRandomKey(seed, trial),
@@ -454,11 +466,12 @@ std::optional<LogChunk> LogGenerator::Next() {
   const Eigen::Vector3d earth_w = EarthRateWorld(misfits);
   for (std::size_t k = 0; k < n; ++k) {
     const LogState state = trajectory_.At(t[k]);
-    accelerometer[k] = options_.accelerometer.model.Forward(state.specific_force_mps2);
+    accelerometer[k] = options_.accelerometer.model.Forward(
+        InSensorFrame(state.specific_force_mps2));  // (4), R_m^T
     const LogState gyro_state = trajectory_.At(t[k] + misfits.gyroscope_time_offset_s);
     const Eigen::Vector3d w =
         gyro_state.rate_radps + gyro_state.attitude.conjugate() * earth_w;
-    rate[k] = gyroscope_.Forward(w);  // (4), R^T
+    rate[k] = gyroscope_.Forward(InSensorFrame(w));  // (4), R^T R_m^T
   }
   draws_->accelerometer.Add(accelerometer);
   draws_->gyroscope.Add(rate);

@@ -15,6 +15,12 @@
 //             [Paper, Eq. (4)], R = exp([rho]x) the gyroscope's frame relative to
 //             the accelerometer's (estimators/gyro/gyro_frame_model.h; rho = 0: R = I
 //             exactly, the readings of Eq. (4) alone)
+//   mounting  with a mounting rotation phi (the accelerometer's axes, and with them
+//             the gyroscope's, held rotated in the fixture whose frame the poses
+//             u_k are in; estimators/model/mounting_rotation.h, (M1)), both sensors
+//             read the body's f_b and w_b turned into their frame first:
+//             l_a = T(xi_a) R_m^T f_b + b_a,  l_g = T(xi_g) R^T R_m^T w_b + b_g,
+//             R_m = exp([phi]x); phi = 0 (the default) turns nothing
 //
 // No rig error (sim/rig.h): the poses are exactly the positions' directions, up to
 // rounding. Three misfits of a real IMU that a calibration may not model, each off
@@ -158,6 +164,8 @@ struct LogOptions {
   LogMotion motion;
   // rho [rad] of the gyroscope's readings above (finite).
   Eigen::Vector3d gyroscope_rotation_rad = Eigen::Vector3d::Zero();
+  // phi [rad] of the mounting above (finite).
+  Eigen::Vector3d mounting_rotation_rad = Eigen::Vector3d::Zero();
   LogMisfits misfits;
 };
 
@@ -210,7 +218,8 @@ class LogTrajectory {
   // sample_rate_hz or gravity_mps2 not finite and > 0, turntable_rate_radps not
   // finite or 0, both_directions without a turntable rate, a motion member out of
   // its range (motion_s also when it rounds to 0 samples), more than 2^31 - 1
-  // samples (member positions), a gyroscope_rotation_rad not finite, a misfit out
+  // samples (member positions), a gyroscope_rotation_rad or mounting_rotation_rad
+  // not finite, a misfit out
   // of its range (misfits.latitude_rad, ...). Throws
   // std::invalid_argument for positions empty or not unit vectors, what
   // ValidateNoiseModel (raw mode) rejects in either sensor's noise, and a seed that
@@ -250,7 +259,8 @@ class LogTrajectory {
 
 // The samples of one log: t, both sensors' readings at t_k, and the segments; the
 // noise of `trial` (header). Throws what LogTrajectory throws (which includes a
-// gyroscope_rotation_rad that is not finite), and for a trial beyond 32 bits.
+// gyroscope_rotation_rad or mounting_rotation_rad that is not finite), and for a
+// trial beyond 32 bits.
 SyntheticLog GenerateLog(const LogOptions& options, std::uint64_t seed,
                          std::uint64_t trial = 0);
 
@@ -281,9 +291,16 @@ class LogGenerator {
  private:
   struct Draws;  // the noise and the sample clock
 
+  // A body-frame vector as the sensors' frame sees it, R_m^T v (mounting).
+  Eigen::Vector3d InSensorFrame(const Eigen::Vector3d& v) const {
+    return fixture_to_sensor_ ? Eigen::Vector3d(*fixture_to_sensor_ * v) : v;
+  }
+
   LogOptions options_;
   LogTrajectory trajectory_;
   estimators::GyroFrameModel gyroscope_;
+  // R_m^T of the mounting, fixture to sensor; none when phi = 0.
+  std::optional<Eigen::Matrix3d> fixture_to_sensor_;
   std::vector<LogSegment> segments_;
   std::unique_ptr<Draws> draws_;
   std::int64_t next_ = 0;

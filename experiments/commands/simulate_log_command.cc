@@ -17,8 +17,10 @@
 #include "estimators/base/number_format.h"
 #include "estimators/base/number_text.h"
 #include "estimators/base/units.h"
+#include "estimators/model/unit_vector.h"
 #include "experiments/commands/shipped_files.h"
 #include "experiments/config/study_yaml.h"
+#include "experiments/logs/imucal_sections.h"
 #include "experiments/logs/recorded_log.h"
 #include "experiments/output/output_folder.h"
 #include "experiments/studies/study_log.h"
@@ -40,8 +42,10 @@ sim::LogOptions Options(const StudyConfig& c) {
   sim::LogOptions o;
   o.accelerometer = TruthOf(c, sim::SensorKind::kAccelerometer);
   o.gyroscope = TruthOf(c, sim::SensorKind::kGyroscope);
-  if (const auto* a = FindSensor(c, sim::SensorKind::kAccelerometer))
+  if (const auto* a = FindSensor(c, sim::SensorKind::kAccelerometer)) {
     o.gravity_mps2 = a->reference;
+    o.mounting_rotation_rad = a->mounting_rotation_rad;
+  }
   o.positions = c.positions;
   o.samples_per_position = c.samples_per_position;
   o.sample_rate_hz = c.sample_rate_hz;
@@ -171,7 +175,68 @@ json SegmentsJson(const std::vector<sim::LogSegment>& segments, const SegmentTim
   return list;
 }
 
+[[noreturn]] void RefuseSections(const std::string& source, const std::string& why) {
+  throw ConfigError(source + ": simulate-log --sections: " + why);
+}
+
+// The face a pose's direction is, within kUnitVectorTolerance: its section's axis
+// and sign, or none.
+std::optional<ImucalSection> FaceOf(const Eigen::Vector3d& u) {
+  for (int axis = 0; axis < 3; ++axis) {
+    for (const int sign : {1, -1}) {
+      if ((u - sign * Eigen::Vector3d::Unit(axis)).norm() >
+          estimators::kUnitVectorTolerance)
+        continue;
+      return ImucalSection{.name = std::string(1, "xyz"[axis]) + (sign > 0 ? "_p" : "_a"),
+                           .axis = axis,
+                           .sign = sign};
+    }
+  }
+  return std::nullopt;
+}
+
 }  // namespace
+
+std::string RestSectionsJson(const StudyConfig& config, const std::string& source,
+                             std::uint64_t seed) {
+  const sim::LogOptions options = Options(config);
+  if (options.turntable_rate_radps)
+    RefuseSections(source, "the dwells turn on a turntable: no rests");
+  const std::vector<Eigen::Vector3d>& u = options.positions.directions;
+  std::vector<ImucalSection> sections;
+  for (std::size_t k = 0; k < u.size(); ++k) {
+    const std::optional<ImucalSection> face = FaceOf(u[k]);
+    if (!face) {
+      RefuseSections(source, "positions: position " + std::to_string(k) + " " +
+                                 VectorText(u[k]) +
+                                 " is not one of the six faces +-x, +-y, +-z");
+    }
+    for (const ImucalSection& s : sections) {
+      if (s.name == face->name)
+        RefuseSections(source, "positions: the face " + s.name + " twice");
+    }
+    sections.push_back(*face);
+  }
+  if (sections.size() != 6) {
+    RefuseSections(source, "positions: " + std::to_string(sections.size()) +
+                               " poses, not the six faces");
+  }
+  std::optional<sim::LogTrajectory> trajectory;
+  try {
+    trajectory.emplace(options, seed);
+  } catch (const sim::LogOptionsError& e) {
+    ThrowAtStudyKey(e, source);
+  }
+  bool in_rest = false;  // each pose's run of static segments, as sim::RestRanges
+  for (const sim::LogSegment& g : trajectory->segments()) {
+    const bool rest = g.kind == sim::LogSegment::kStatic;
+    ImucalSection& s = sections[static_cast<std::size_t>(g.position)];
+    if (rest && !in_rest) s.start = g.begin;
+    if (rest) s.end = g.end;
+    in_rest = rest;
+  }
+  return ImucalSectionsJson(sections);
+}
 
 std::string WriteSimulatedLog(const StudyConfig& config, const std::string& source,
                               std::uint64_t seed, const std::string& made_by,
@@ -207,6 +272,8 @@ std::string WriteSimulatedLog(const StudyConfig& config, const std::string& sour
       {"made_by", made_by}};
   truth["gyroscope"]["frame_rotation_deg"] =
       Vector(options.gyroscope_rotation_rad * kDegPerRad);
+  truth["accelerometer"]["mounting_rotation_deg"] =
+      Vector(options.mounting_rotation_rad * kDegPerRad);
   if (log.adc_offset_counts) {
     truth["adc"] = {{"offset_counts", *log.adc_offset_counts},
                     {"accelerometer_counts_per_mps2", log.accelerometer_counts_per_mps2},
@@ -248,6 +315,11 @@ CLI::App* AddSimulateLogCommand(CLI::App& app, SimulateLogArgs& args) {
   c->add_option("--seed", args.seed, "the trial's seed (default: the study's)")
       ->transform(IntegerInRange(0, kMaxSeed))
       ->each([&](const std::string&) { args.seed_given = true; });
+  c->add_option("--sections", args.sections,
+                "also write the rests as imucal's section list (JSON, sample indices) "
+                "to this file, for calibrate --intervals: a study whose positions are "
+                "the six faces")
+      ->check(NonEmpty());
   AddSetOption(*c, args.study.overrides);
   return c;
 }
@@ -261,11 +333,15 @@ int SimulateLogCommand(const SimulateLogArgs& args) {
       StudyInputFiles(config, args.study.config);
   RefuseInputAsOutput(out, inputs);
   RefuseInputAsOutput(truth, inputs);
+  const std::filesystem::path sections(args.sections);
+  if (!args.sections.empty()) RefuseInputAsOutput(sections, inputs);
   RefuseSpecialFileWithSiblings(out, "the truth (" + truth.filename().string() + ")");
   const Activity activity(
       "simulating the log of study '" + config.name + "' into '" + out.string() +
       "' (positions: " + config.positions.name +
       ", samples_per_position: " + std::to_string(config.samples_per_position) + ")");
+  const std::string sections_json =
+      args.sections.empty() ? "" : RestSectionsJson(config, args.study.config, seed);
   // Row by row into the file, opened once the study is known to make a log: memory
   // does not grow with the log's length.
   std::optional<AtomicFileWriter> log;
@@ -280,7 +356,9 @@ int SimulateLogCommand(const SimulateLogArgs& args) {
       });
   log->Commit();
   WriteFileAtomically(truth, truth_json);
-  std::cout << "wrote " << out.string() << " and " << truth.string() << "\n";
+  if (!args.sections.empty()) WriteFileAtomically(sections, sections_json);
+  std::cout << "wrote " << out.string() << " and " << truth.string()
+            << (args.sections.empty() ? "" : " and " + sections.string()) << "\n";
   return kExitOk;
 }
 

@@ -24,6 +24,8 @@ struct SimulateLogArgs {
   StudyArgs study;  // study.out: the log file
   std::uint64_t seed = 0;
   bool seed_given = false;
+  // Where to write the rests as imucal's section list (a six-face study), if asked.
+  std::string sections;
   std::string command_line;
 };
 
@@ -45,6 +47,13 @@ struct SimulatedLogFiles {
 // refuses.
 SimulatedLogFiles SimulateLog(const StudyConfig& config, const std::string& source,
                               std::uint64_t seed, const std::string& made_by);
+// The rests of the study's log as imucal's section list (logs/imucal_sections.h):
+// one section per pose, its whole rest (the initial stretch with the first dwell),
+// named by the pose's direction (x_p for +x up, ...). Throws ConfigError naming
+// `source` unless the positions are the six faces +-x, +-y, +-z, each once, and the
+// dwells static (no turntable).
+std::string RestSectionsJson(const StudyConfig& config, const std::string& source,
+                             std::uint64_t seed);
 // The same log's text handed to `write` a piece at a time (memory independent of the
 // log's length); returns the truth's. Throws as SimulateLog does, before `write` is
 // first called.

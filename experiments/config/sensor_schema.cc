@@ -388,6 +388,23 @@ constexpr KeySchema kAccelerometerKeys[] = {
     Accelerometer::Truth<estimators::kSfX>("scale_factor", kScaleFactor),
     Accelerometer::Truth<estimators::kBiasX>("bias_mg", config_yaml::kAnyFinite),
     Accelerometer::Truth<estimators::kThetaYz>("nonorthogonality_deg", kAngleDeg),
+    {.name = "mounting_rotation_deg",
+     .required = false,
+     .value = {.type = ValueType::kVector3,
+               .unit = schema::kDegrees,
+               .rule = kAngleDeg,
+               .set =
+                   [](StudyConfig& s, const SettingValue& v) {
+                     SensorFor(s, SensorKind::kAccelerometer).mounting_rotation_rad =
+                         schema::ToSi3(schema::kDegrees, Vector3(v));
+                   },
+               .get = [](const StudyConfig& s) -> KeyValue {
+                 const SensorStudyConfig* sensor =
+                     FindSensor(s, SensorKind::kAccelerometer);
+                 if (sensor == nullptr) return std::nullopt;
+                 return UnlessZero(
+                     schema::FromSi3(schema::kDegrees, sensor->mounting_rotation_rad));
+               }}},
     {.name = "noise", .children = kAccelerometerNoiseKeys},
     {.name = "rig", .required = false, .children = kAccelerometerRigKeys},
     {.name = "population_sd", .required = false, .children = kAccelerometerSpreadKeys},

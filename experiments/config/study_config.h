@@ -50,6 +50,10 @@ struct SensorStudyConfig {
   // estimators/gyro/gyro_frame_model.h) [rad]; zero for the accelerometer. The logs
   // of simulate-log and the integration method see it; MMPM cannot.
   Eigen::Vector3d frame_rotation_rad = Eigen::Vector3d::Zero();
+  // The accelerometer's axes (and with them the gyroscope's) relative to the
+  // fixture's frame of the poses (phi of estimators/model/mounting_rotation.h) [rad];
+  // zero for the gyroscope. The logs of simulate-log carry it.
+  Eigen::Vector3d mounting_rotation_rad = Eigen::Vector3d::Zero();
   // [m/s^2 | rad/s]. The white noise as stated: a per-sample sigma or a density (one
   // of them), so that a change of sample_rate_hz changes the per-sample sigma of a
   // density; PerSampleNoise resolves it.

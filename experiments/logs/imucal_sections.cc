@@ -216,4 +216,12 @@ UserIntervalFile FaceIntervals(std::span<const ImucalSection> sections,
   return file;
 }
 
+std::string ImucalSectionsJson(std::span<const ImucalSection> sections) {
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
+  for (const ImucalSection& s : sections) {
+    j[s.name] = {{"start", s.start}, {"end", s.end}};
+  }
+  return j.dump(2) + "\n";
+}
+
 }  // namespace mpcal::experiments

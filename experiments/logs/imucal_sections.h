@@ -61,6 +61,10 @@ std::vector<Eigen::Vector3d> FaceDirections(std::span<const ImucalSection> secti
 std::string SectionListNote(std::span<const ImucalSection> sections,
                             const std::string& source);
 
+// The text of a section list of these sections, in their order, each {"start",
+// "end"} (ParseImucalSections reads it back; `line` is not written).
+std::string ImucalSectionsJson(std::span<const ImucalSection> sections);
+
 // The faces as intervals of the log's times `t`: sample k is row k, or, for a log
 // whose times were made at a sample rate (`sample_rate_hz`: the index or row over
 // it), the row at t_0 + k / R (so rows a reader dropped, glitches, move nothing).

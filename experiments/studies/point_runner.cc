@@ -68,10 +68,18 @@ void CheckResumedState(const EngineState& state, std::span<const StudyPoint> poi
 
 // What the Monte Carlo can simulate of a valid study: the gyroscope's frame rotation
 // turns the logs of simulate-log and the integration method, but not the known
-// directions spm and mspm are given (and mmpm cannot see it).
+// directions spm and mspm are given (and mmpm cannot see it); the accelerometer's
+// mounting rotation turns simulate-log's logs only.
 void RequireSimulable(std::span<const StudyPoint> points) {
   for (const StudyPoint& p : points) {
     for (const SensorStudyConfig& s : p.config.sensors) {
+      if (!s.mounting_rotation_rad.isZero(0.0)) {
+        throw ConfigError(
+            "accelerometer.mounting_rotation_deg: only simulate-log's logs carry it "
+            "(calibrate --method mspm --mounting-rotation estimate fits them); the "
+            "positions' generator of run and crlb does not turn the known directions "
+            "by it: set it to [0, 0, 0] here");
+      }
       if (!s.frame_rotation_rad.isZero(0.0) && s.method != estimators::Method::kNorm) {
         throw ConfigError(
             "gyroscope.frame_rotation_deg: the positions' generator does not turn spm's "

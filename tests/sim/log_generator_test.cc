@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "estimators/model/mounting_rotation.h"
 #include "sim/noise_process.h"
 #include "tests/sim/test_util.h"
 
@@ -215,6 +216,36 @@ TEST(LogGeneratorTest, ReadingsAreTheTruthAtTheJitteredTimes) {
         std::max(largest_shift, (on_grid.rate_radps - state.rate_radps).norm());
   }
   EXPECT_GT(largest_shift, 1e-3);
+}
+
+// A mounting rotation turns what both sensors read by R_m^T (M1): noise-free, every
+// sample is the model's reading of R_m^T f_b and R_m^T w_b (the generator's own
+// expressions, so ==), at a static face l_a = T R_m^T g u + b to rounding; the
+// motion and the times are those of the unmounted log.
+TEST(LogGeneratorTest, MountingRotationTurnsBothSensors) {
+  LogOptions o = BaseOptions();
+  o.mounting_rotation_rad = DegToRad(0.8) * Eigen::Vector3d(0.6, -0.5, 0.6).normalized();
+  const SyntheticLog log = GenerateLog(o, 7);
+  const SyntheticLog unmounted = GenerateLog(BaseOptions(), 7);
+  const LogTrajectory trajectory(o, 7);
+  ASSERT_EQ(log.t, unmounted.t);
+  const Eigen::Matrix3d Rt =
+      estimators::MountingMatrix(o.mounting_rotation_rad).transpose();
+  for (std::size_t k = 0; k < log.t.size(); ++k) {
+    const LogState state = trajectory.At(log.t[k]);
+    ASSERT_EQ(log.accelerometer[k],
+              o.accelerometer.model.Forward(Rt * state.specific_force_mps2));
+    ASSERT_EQ(log.gyroscope[k], o.gyroscope.model.Forward(Rt * state.rate_radps));
+  }
+  const LogSegment& face = log.segments.front();
+  const Eigen::Vector3d u = o.positions.directions[face.position];
+  const Eigen::Vector3d expected = estimators::MountedForward(
+      o.accelerometer.model, o.mounting_rotation_rad, o.gravity_mps2 * u);
+  EXPECT_LE((log.accelerometer[face.begin] - expected).norm(), 1e-13 * o.gravity_mps2);
+  EXPECT_GT((log.accelerometer[face.begin] - unmounted.accelerometer[face.begin]).norm(),
+            0.1);  // 0.8 deg of g: not vacuous
+  o.mounting_rotation_rad.x() = std::nan("");
+  EXPECT_THROW(LogTrajectory(o, 7), LogOptionsError);
 }
 
 // ---- The misfits of a real IMU -----------------------------------------------------

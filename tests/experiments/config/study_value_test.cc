@@ -80,6 +80,7 @@ TEST(StudyValue, EveryKeyAwayFromItsDefaultReadsBackAsItself) {
   scale_factor: [5.1e-4, -3.3e-4, 1.0e-3]
   bias_mg: [2.1, -0.7, 13.3]
   nonorthogonality_deg: [0.051, -0.02, 0.3]
+  mounting_rotation_deg: [0.48, -0.4, 0.47]
   noise:
     white_sigma_mg: 4.71
     bias_instability_mg: 0.13
