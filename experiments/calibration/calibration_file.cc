@@ -10,6 +10,7 @@
 #include "estimators/base/text_file.h"
 #include "estimators/base/units.h"
 #include "estimators/model/calibration_conventions.h"
+#include "estimators/model/mounting_rotation.h"
 #include "experiments/calibration/imucal_file.h"
 
 namespace mpcal::experiments {
@@ -57,18 +58,56 @@ json Parameters(const estimators::ParamVector& display, LogSensor sensor) {
 }
 
 // The correction in log units: x = T^-1 (G l - b_SI) = (T^-1 G) (l - G^-1 b_SI).
-json Correction(const estimators::CalibrationModel& model, const LogScale& scale) {
+// R of (M2) (estimators/model/mounting_rotation.h), the sensor's frame to the
+// fixture's: the identity without a mounting rotation.
+Eigen::Matrix3d FixtureFromSensor(const CalibrationResult& r) {
+  return r.mounting ? estimators::MountingMatrix(r.mounting->phi_rad)
+                    : Eigen::Matrix3d::Identity();
+}
+
+// "fixture" when the mounting rotation is estimated (the output is then in the
+// fixture's frame), else "sensor".
+const char* FrameName(const CalibrationResult& r) {
+  return r.mounting ? "fixture" : "sensor";
+}
+
+// x = R T^-1 (G l - b_SI) = (R T^-1 G) (l - G^-1 b_SI)                 (M2), R = I
+// without the mounting rotation.
+json Correction(const CalibrationResult& r) {
+  const estimators::CalibrationModel model(r.estimate.xi);
+  const LogScale& scale = r.setup.scale;
   const Eigen::Matrix3d g = scale.gain.asDiagonal();
-  return {{"offset", Vector(scale.FromSi(model.bias()))},
-          {"matrix", Matrix(model.InverseJacobianObservation() * g)},
-          {"equation", "x = matrix (l - offset): l the log's reading, x in " +
-                           std::string(SiUnitName(scale.sensor))}};
+  return {
+      {"offset", Vector(scale.FromSi(model.bias()))},
+      {"matrix", Matrix(FixtureFromSensor(r) * model.InverseJacobianObservation() * g)},
+      {"frame", FrameName(r)},
+      {"equation", "x = matrix (l - offset): l the log's reading, x in " +
+                       std::string(SiUnitName(scale.sensor)) + " in the " + FrameName(r) +
+                       "'s frame"}};
+}
+
+// The mounting rotation phi in degrees, its standard deviations (reported and a
+// priori) and its equation.
+json MountingJson(const MountingResult& m) {
+  return {{"rotation_vector_deg", Vector(m.phi_rad * kDegPerRad)},
+          {"standard_deviation_deg",
+           Vector(m.covariance.diagonal().cwiseSqrt() * kDegPerRad)},
+          {"standard_deviation_a_priori_deg", Vector(m.bound.std.tail<3>() * kDegPerRad)},
+          {"equation",
+           "l = T R^T x_fixture + b, R = exp([phi]x) the sensor's frame to the "
+           "fixture's (x_fixture = R x_sensor)"}};
 }
 
 // The other tools' forms in log units: their scale absorbs the gain G (K_a G, still
 // diagonal), their lower-triangular M becomes G^-1 M (still lower triangular), their
 // bias the offset in log units.
-json Conventions(const estimators::CalibrationModel& model, const LogScale& scale) {
+// With the mounting rotation, "ours" is the fixture's frame: the upper form's
+// rotation gains R (x_fixture = R x_sensor) and the intrinsics' C gains R^T (the
+// sensor from the fixture: l = T R^T x_fixture + b, (M1)).
+json Conventions(const CalibrationResult& r) {
+  const estimators::CalibrationModel model(r.estimate.xi);
+  const LogScale& scale = r.setup.scale;
+  const Eigen::Matrix3d R = FixtureFromSensor(r);
   const estimators::UpperTriangularForm upper =
       estimators::ToUpperTriangularCorrection(model);
   const estimators::LowerTriangularIntrinsics lower =
@@ -81,13 +120,16 @@ json Conventions(const estimators::CalibrationModel& model, const LogScale& scal
         {"misalignment", Matrix(upper.correction.misalignment)},
         {"scale", Vector(upper.correction.scale.cwiseProduct(scale.gain))},
         {"bias", Vector(offset)},
-        {"rotation_ours_from_theirs", Matrix(upper.rotation_model_from_form)}}},
+        {"rotation_ours_from_theirs", Matrix(R * upper.rotation_model_from_form)}}},
       {"lower_triangular_intrinsics",
        {{"reference", "Rehder2016"},
-        {"equation", "l = M C x_imu + b; C the identity here: x_imu is our frame"},
+        {"equation", r.mounting ? "l = M C x_imu + b; C the sensor's frame from the "
+                                  "fixture's here: x_imu is the fixture's frame"
+                                : "l = M C x_imu + b; C the identity here: x_imu is "
+                                  "our frame"},
         {"M", Matrix(scale.gain.cwiseInverse().asDiagonal() * lower.M)},
         {"b", Vector(offset)},
-        {"C", Matrix(lower.rotation_sensor_from_imu)}}}};
+        {"C", Matrix(lower.rotation_sensor_from_imu * R.transpose())}}}};
 }
 
 json Uncertainty(const CalibrationResult& r, const estimators::ParamVector& f) {
@@ -248,7 +290,6 @@ struct Reader {
 std::string CalibrationJson(const CalibrationResult& result,
                             const CalibrationProvenance& provenance) {
   const CalibrationSetup& request = result.setup;
-  const estimators::CalibrationModel model(result.estimate.xi);
   const estimators::ParamVector f = DisplayFactors(request.scale);
   const estimators::ParamVector display = result.estimate.xi.cwiseProduct(f);
   const double sigma0 = std::sqrt(result.diagnostics.variance_factor.value_or(1.0));
@@ -272,8 +313,9 @@ std::string CalibrationJson(const CalibrationResult& result,
             {"white_noise_per_sample", result.sigma},
             {"weighting", FitWeightingName(request.weighting)},
             {"parameters", Parameters(display, request.sensor)},
-            {"correction", Correction(model, request.scale)},
-            {"conventions", Conventions(model, request.scale)},
+            {"frame", FrameName(result)},
+            {"correction", Correction(result)},
+            {"conventions", Conventions(result)},
             {"log",
              {{"path", provenance.log_path},
               {"bytes", provenance.log_bytes},
@@ -284,6 +326,7 @@ std::string CalibrationJson(const CalibrationResult& result,
               {"version", provenance.version},
               {"revision", provenance.revision}}}};
   j.update(Uncertainty(result, f));
+  if (result.mounting) j["mounting_rotation"] = MountingJson(*result.mounting);
   if (!result.notes.empty()) j["log_notes"] = result.notes;
   if (result.random_walk) {
     j["random_walk_per_sqrt_s"] = result.random_walk->random_walk;  // [SI / sqrt(s)]

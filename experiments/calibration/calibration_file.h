@@ -12,8 +12,16 @@
 //                                 measured white noise): `mpcal crlb design.yaml`
 //   covariance        9 x 9, max(1, sigma0^2) times the bound's, in the order and
 //                     units of the parameters
+//   frame             "sensor", or "fixture" with the mounting rotation estimated
+//                     (mspm --mounting-rotation estimate): the frame of the
+//                     calibrated output (estimators/model/mounting_rotation.h)
+//   mounting_rotation with it only: rotation_vector_deg [3] phi, its
+//                     standard_deviation_deg (max(1, sigma0) times the bound) and
+//                     standard_deviation_a_priori_deg; the bound of the nine above
+//                     is then that of the twelve
 //   correction        offset o [3] (log units), matrix M [3 x 3] (SI per log unit):
-//                     the calibrated reading x = M (l - o) [m/s^2 | rad/s], the
+//                     the calibrated reading x = M (l - o) [m/s^2 | rad/s] in that
+//                     frame (M = R T^-1 G with the rotation, (M2)), the
 //                     convention-free form any tool can apply
 //   conventions       the same correction as the upper-triangular misalignment x
 //                     scale x bias of [Tedaldi2014] and the lower-triangular

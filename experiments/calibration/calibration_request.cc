@@ -119,12 +119,21 @@ void CheckPositionsAndWeighting(const CalibrationRequest& q) {
   }
 }
 
-// One sensor's fit: the rules of the method, reference, scale, positions, weighting.
+void CheckMounting(const CalibrationRequest& q) {
+  if (q.mounting != estimators::MountingRotation::kEstimate) return;
+  if (const auto refusal = estimators::MountingRotationRefusal(MethodOf(q))) {
+    Refuse("--mounting-rotation estimate is for --method mspm: " + std::string(*refusal));
+  }
+}
+
+// One sensor's fit: the rules of the method, mounting, reference, scale, positions,
+// weighting.
 void CheckOneSensor(const CalibrationRequest& q) {
   if (q.method == CalibrationMethod::kMmpm &&
       FittedSensor(q) == LogSensor::kAccelerometer) {
     Refuse("--method mmpm is the gyroscope's; use mpm for the accelerometer");
   }
+  CheckMounting(q);
   CheckReference(q);
   CheckScale(q);
   CheckPositionsAndWeighting(q);

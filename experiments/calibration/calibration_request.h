@@ -17,6 +17,9 @@
 //   one sensor   the --gyro-* settings are the imu's
 //   method       mmpm is the gyroscope's (mpm names the same estimator with the
 //                turntable's rate as K for a gyroscope: accepted)
+//   mounting     the mounting rotation is estimated by mspm only
+//                (estimators/model/mounting_rotation.h: spm cannot see it, the norm
+//                methods by construction not)
 //   reference    gravity is the accelerometer's, a turntable rate the gyroscope's,
 //                and a gyroscope needs it (K of every method)
 //   scale        the log's units fit the sensor; counts need a nominal scale,
@@ -82,6 +85,10 @@ struct CalibrationRequest {
   std::optional<UserIntervalFile> user_intervals;  // instead of detecting
   // SPM, MSPM: the nominal direction of the reference for each interval, in order.
   std::optional<std::vector<Eigen::Vector3d>> positions;
+  // MSPM: the sensor's rotation in its fixture estimated with the nine, the
+  // calibrated output then in the fixture's frame (mounting_rotation.h). Not by
+  // default: it changes the frame of the output, a choice the user makes knowingly.
+  estimators::MountingRotation mounting = estimators::MountingRotation::kNone;
   bool reject_outliers = false;
   double false_alarm_rate = 0.01;  // of the outlier test (fit_diagnostics.h)
   FitWeighting weighting = FitWeighting::kDiagonal;

@@ -158,7 +158,7 @@ CandidateFit FitIntervals(std::vector<LogInterval> intervals, const Plan& p,
     note = "the intervals do not determine " + ParameterList(names);
     return t;
   }
-  t.estimate = estimators::Calibrate(method, t.observations, K);
+  t.estimate = estimators::Calibrate(method, t.observations, K, {}, p.setup.mounting);
   if (!t.estimate.ok()) {
     note = std::string(estimators::StatusName(t.estimate.status)) + ": " +
            t.estimate.message;
@@ -379,7 +379,8 @@ CalibrationSetup SetupOf(const CalibrationRequest& q) {
                          .reference = reference.value,
                          .reference_default = reference.standard_gravity_default,
                          .scale = {},
-                         .weighting = q.weighting};
+                         .weighting = q.weighting,
+                         .mounting = q.mounting};
   if (!NeedsNominalScaleEstimate(q)) setup.scale = GivenScale(q);
   return setup;
 }
@@ -473,6 +474,27 @@ void NoteInitialStretch(const InitialStretch& stretch, CalibrationResult& result
       ReadableNumber(stretch.static_s) + " s of rest");
 }
 
+// The bound of the twelve at the estimate (mounted_crlb.h) replaces the nine's: the
+// rotation shares A's off-diagonal entries with th, whose bound it widens.
+void BoundTheMounting(double inflation, CalibrationResult& result) {
+  const estimators::MountingEstimate& m = *result.estimate.mounting;
+  MountingResult mounting{
+      .phi_rad = m.phi_rad,
+      .bound = estimators::ComputeMountedCrlb(
+          estimators::CalibrationModel(result.estimate.xi), m.phi_rad, result.design)};
+  if (!mounting.bound.regular) {
+    throw CalibrationError(
+        "the intervals do not determine the twelve parameters of mspm with the "
+        "mounting rotation");
+  }
+  const estimators::MountedMatrix& c = mounting.bound.covariance;
+  mounting.covariance = inflation * c.bottomRightCorner<3, 3>();
+  result.bound.covariance =
+      c.topLeftCorner<estimators::kNumParams, estimators::kNumParams>();
+  result.bound.std = result.bound.covariance.diagonal().cwiseSqrt();
+  result.mounting = mounting;
+}
+
 }  // namespace
 
 CalibrationResult CalibrateLog(std::span<const double> t,
@@ -509,7 +531,9 @@ CalibrationResult CalibrateLog(std::span<const double> t,
   result.diagnostics = std::move(*trial.diagnostics);
   const std::optional<double> factor =
       full ? result.full_weight_variance_factor : result.diagnostics.variance_factor;
-  result.covariance = std::max(1.0, factor.value_or(1.0)) * result.bound.covariance;
+  const double inflation = std::max(1.0, factor.value_or(1.0));
+  if (result.estimate.mounting) BoundTheMounting(inflation, result);
+  result.covariance = inflation * result.bound.covariance;
   return result;
 }
 

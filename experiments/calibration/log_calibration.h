@@ -44,6 +44,7 @@
 
 #include "estimators/base/config_error.h"
 #include "estimators/bound/crlb.h"
+#include "estimators/bound/mounted_crlb.h"
 #include "estimators/model/estimate.h"
 #include "estimators/model/observation.h"
 #include "estimators/solvers/fit_diagnostics.h"
@@ -77,6 +78,18 @@ struct CalibrationSetup {
   // covariance of their means under white noise and the random walk measured in the
   // initial static stretch (drift_weight.h).
   FitWeighting weighting = FitWeighting::kDiagonal;
+  // MSPM with the sensor's rotation in its fixture (request.mounting).
+  estimators::MountingRotation mounting = estimators::MountingRotation::kNone;
+};
+
+// The mounting rotation of an MSPM fit that estimated it (mounting_rotation.h): phi,
+// its reported covariance (the same max(1, sigma0^2) times the bound's as the nine),
+// and the bound of the twelve at the estimate (mounted_crlb.h), whose xi block is
+// then the nine's bound.
+struct MountingResult {
+  Eigen::Vector3d phi_rad = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();  // [rad^2]
+  estimators::MountedCrlb bound;
 };
 
 // One candidate threshold of the detector and what its intervals gave.
@@ -109,6 +122,11 @@ struct CalibrationResult {
   // the smallest sigma0, which biases it low; sigma0 > 1 is misclosure the noise
   // does not explain (motion in an interval, a model error), and inflates it.
   estimators::ParamMatrix covariance = estimators::ParamMatrix::Zero();
+  // With the mounting rotation estimated: the calibrated output is in the fixture's
+  // frame, (M2); bound.covariance and bound.std are then the twelve's bound restricted
+  // to the nine (bound.fisher, rank and observable stay the nine's, which decided
+  // estimability).
+  std::optional<MountingResult> mounting;
   int outliers_removed = 0;
   // With the full weight: the random walk of the initial stretch (drift_weight.h) and
   // the full-weight fit's sigma0^2 (FullWeightVarianceFactor), which scales the

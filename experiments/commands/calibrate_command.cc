@@ -140,6 +140,14 @@ CLI::App* AddCalibrateCommand(CLI::App& app, CalibrateArgs& args) {
                 "the nominal direction of each interval, in order (SPM, MSPM): a "
                 "positions CSV x,y,z")
       ->check(CLI::ExistingFile);
+  WithChoices(
+      c->add_option("--mounting-rotation", q.mounting,
+                    "none (default) or estimate: mspm fits the sensor's rotation in "
+                    "its fixture with the nine, and the calibrated output is in the "
+                    "fixture's frame (spm and the norm methods cannot see it)"),
+      NamedChoices(
+          {estimators::MountingRotation::kNone, estimators::MountingRotation::kEstimate},
+          estimators::MountingRotationName));
   c->add_flag("--reject-outliers", q.reject_outliers,
               "fit again without the intervals the outlier test flags");
   WithChoices(
@@ -378,6 +386,13 @@ std::optional<CalibrationPrediction> WriteCalibrationStudy(
               << "\n";
   }
   if (args.trials == 0) return std::nullopt;
+  if (result.mounting) {
+    std::cerr << "mpcal: note: --mounting-rotation estimate: no prediction (--trials): "
+                 "design.yaml is mspm's study without the rotation, which the Monte "
+                 "Carlo cannot simulate yet; calibration.json's a-priori deviations "
+                 "are the bound with it\n";
+    return std::nullopt;
+  }
   activity.emplace("predicting the " + std::string(LogSensorName(result.setup.sensor)) +
                    "'s accuracy (--trials " + std::to_string(args.trials) + ")");
   const CalibrationPrediction prediction =
@@ -399,6 +414,17 @@ void PrintCalibrationSummary(const CalibrationResult& r) {
               << ReadableNumber(std::sqrt(r.full_weight_variance_factor.value_or(1.0)));
   }
   std::cout << "\n";
+  if (r.mounting) {
+    const Eigen::Vector3d sd = r.mounting->covariance.diagonal().cwiseSqrt() * kDegPerRad;
+    std::cout << "  mounting rotation (sensor to fixture; the output is in the "
+                 "fixture's frame):\n";
+    for (int a = 0; a < 3; ++a) {
+      std::cout << "    phi_"
+                << "xyz"[a] << " = "
+                << ReadableNumber(r.mounting->phi_rad[a] * kDegPerRad, sd[a]) << " +- "
+                << ReadableNumber(sd[a], sd[a]) << " deg\n";
+    }
+  }
   for (int j = 0; j < estimators::kNumParams; ++j) {
     const bool bias = j >= estimators::kBiasX && j <= estimators::kBiasZ;
     const double f = j <= estimators::kSfZ ? 1.0

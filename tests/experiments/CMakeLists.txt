@@ -161,6 +161,7 @@ mpcal_add_test(commands_tests
     commands/cli_test.cc
     commands/crlb_command_test.cc
     commands/design_command_test.cc
+    commands/mounting_rotation_session_test.cc
     commands/mpcal_binary.cc
     commands/no_default_out_test.cc
     commands/out_of_memory_test.cc

@@ -29,7 +29,11 @@
 #include <limits>
 #include <string>
 
+#include "estimators/base/units.h"
+#include "estimators/model/mounting_rotation.h"
 #include "experiments/calibration/calibration_file.h"
+#include "experiments/commands/simulate_log_command.h"
+#include "experiments/logs/imucal_sections.h"
 #include "tests/experiments/calibration/simulated_calibration.h"
 
 namespace mpcal::experiments::testing {
@@ -134,6 +138,57 @@ TEST(CalibrationCoverage, TurntableGyroscopeMmpm) {
   const StudyConfig study = ExampleStudy("log_turntable.yaml");
   ExpectBinomialCoverage(
       Coverage(study, TurntableGyroscopeCountsRequest(), 1, "gyroscope", 52));
+}
+
+// A six-face session with the sensor held 1.97 deg rotated in its fixture
+// (log_handheld.yaml's accelerometer, raw counts, the hand's motion between the
+// faces, jitter; 4 s a face), calibrated as `calibrate --method mspm
+// --mounting-rotation estimate --intervals sections.json` with simulate-log's section
+// list: r = 3 * 6 - 12 = 6, and p(r) as above for the nine and the three angles.
+TEST(CalibrationCoverage, SixFaceMspmWithTheMountingRotation) {
+  const StudyConfig study = ExampleStudy(
+      "log_handheld.yaml",
+      {"positions=six", "samples_per_position=400", "log.initial_static_s=35",
+       "accelerometer.mounting_rotation_deg=[1.2,-1.0,1.2]"});
+  CalibrationRequest request = AccelerometerCountsRequest();
+  request.method = CalibrationMethod::kMspm;
+  request.mounting = estimators::MountingRotation::kEstimate;
+  const double p = ReportedCoverage(3 * 6 - estimators::kNumMountedParams);
+  std::array<int, estimators::kNumMountedParams> covered{};
+  for (int s = 0; s < kSeeds; ++s) {
+    const std::uint64_t seed = kFirstSeed + s;
+    const SimulatedRecording rec = SimulateRecording(study, seed);
+    const std::vector<ImucalSection> sections =
+        ParseImucalSections(RestSectionsJson(study, "six.yaml", seed), "sections.json");
+    request.user_intervals =
+        FaceIntervals(sections, "sections.json", rec.log.t, std::nullopt, "imu.csv");
+    request.positions = FaceDirections(sections);
+    const CalibrationResult result =
+        CalibrateLog(rec.log.t, rec.log.series[0], request, "imu.csv");
+    ASSERT_TRUE(result.mounting.has_value()) << "seed " << seed;
+    const ReportedCalibration reported = Reported(result);
+    const estimators::ParamVector truth = TrueParameters(rec.truth, "accelerometer");
+    for (int j = 0; j < estimators::kNumParams; ++j) {
+      covered[static_cast<std::size_t>(j)] +=
+          std::abs(reported.parameters[j] - truth[j]) <=
+          kZ95 * reported.standard_deviation[j];
+    }
+    const nlohmann::json& true_deg = rec.truth["accelerometer"]["mounting_rotation_deg"];
+    for (int a = 0; a < 3; ++a) {
+      const double error =
+          result.mounting->phi_rad[a] * kDegPerRad - true_deg[a].get<double>();
+      const double sd = std::sqrt(result.mounting->covariance(a, a)) * kDegPerRad;
+      covered[static_cast<std::size_t>(estimators::kMountingX + a)] +=
+          std::abs(error) <= kZ95 * sd;
+    }
+  }
+  const double mean = kSeeds * p;
+  const double tolerance = kToleranceSd * std::sqrt(kSeeds * p * (1.0 - p));
+  for (int j = 0; j < estimators::kNumMountedParams; ++j) {
+    EXPECT_NEAR(covered[static_cast<std::size_t>(j)], mean, tolerance)
+        << j << ": covered in " << covered[static_cast<std::size_t>(j)] << " of "
+        << kSeeds << " seeds";
+  }
 }
 
 // The gyroscope by integration (calibrate --sensor imu) on log_imu.yaml made a
