@@ -6,6 +6,7 @@
 #include "estimators/base/number_format.h"
 #include "estimators/base/number_text.h"
 #include "estimators/base/units.h"
+#include "estimators/model/mounting_rotation.h"
 
 namespace mpcal::experiments {
 namespace {
@@ -56,6 +57,18 @@ void ParameterTable(std::ostringstream& s, const CalibrationResult& r,
     if (prediction) s << SigmaText(prediction->rms[j] * f) << " | ";
     s << ParamUnit(j, q.scale) << " |\n";
   }
+  if (!r.mounting) return;
+  for (int a = 0; a < 3; ++a) {  // the mounting rotation, in the fixture's frame
+    const double sigma = std::sqrt(r.mounting->covariance(a, a)) * kDegPerRad;
+    s << "| mounting_"
+      << "xyz"[a] << " | " << ReadableNumber(r.mounting->phi_rad[a] * kDegPerRad, sigma)
+      << " | " << ReadableNumber(sigma, sigma) << " | "
+      << SigmaText(r.mounting->bound.std[estimators::kMountingX + a] * kDegPerRad)
+      << " | " << (prediction ? "– | " : "") << "deg |\n";
+  }
+  s << "\nThe mounting rotation φ turns the sensor's axes into the fixture's "
+       "(l = T Rᵀ x + b, R = exp([φ]×)): the calibrated output is in the fixture's "
+       "frame.\n";
 }
 
 void DetectionSection(std::ostringstream& s, const CalibrationResult& r) {

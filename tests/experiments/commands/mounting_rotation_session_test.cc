@@ -139,6 +139,10 @@ TEST(MountingRotationSession, MspmWithTheRotationFitsWhereWithoutItMisfits) {
                 5.0 * sd)
         << a;
   }
+  // report.md has the rotation's rows only when it was estimated.
+  EXPECT_NE(ReadFile(dir / "mounted/report.md").find("| mounting_z |"),
+            std::string::npos);
+  EXPECT_EQ(ReadFile(dir / "plain/report.md").find("| mounting_"), std::string::npos);
   // Without the rotation, MSPM reads it as non-orthogonality: th off by ~0.4 deg.
   const ReportedCalibration p = ReadReported(plain);
   EXPECT_GT((p.parameters - truth).segment<3>(estimators::kThetaYz).cwiseAbs().maxCoeff(),
