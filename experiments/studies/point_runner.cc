@@ -72,14 +72,8 @@ void CheckResumedState(const EngineState& state, std::span<const StudyPoint> poi
 // mounting rotation turns simulate-log's logs only.
 void RequireSimulable(std::span<const StudyPoint> points) {
   for (const StudyPoint& p : points) {
+    RequireNoMountingRotation(p.config);
     for (const SensorStudyConfig& s : p.config.sensors) {
-      if (!s.mounting_rotation_rad.isZero(0.0)) {
-        throw ConfigError(
-            "accelerometer.mounting_rotation_deg: only simulate-log's logs carry it "
-            "(calibrate --method mspm --mounting-rotation estimate fits them); the "
-            "positions' generator of run and crlb does not turn the known directions "
-            "by it: set it to [0, 0, 0] here");
-      }
       if (!s.frame_rotation_rad.isZero(0.0) && s.method != estimators::Method::kNorm) {
         throw ConfigError(
             "gyroscope.frame_rotation_deg: the positions' generator does not turn spm's "

@@ -251,4 +251,15 @@ CriteriaRow BuildCriteriaRow(const StudyConfig& config, const SensorStudyConfig&
               : estimators::ScoreDesign(sensor.method, sensor.truth, design)};
 }
 
+void RequireNoMountingRotation(const StudyConfig& config) {
+  for (const SensorStudyConfig& s : config.sensors) {
+    if (s.mounting_rotation_rad.isZero(0.0)) continue;
+    throw ConfigError(
+        "accelerometer.mounting_rotation_deg: only simulate-log's logs carry it "
+        "(calibrate --method mspm --mounting-rotation estimate fits them); the "
+        "positions' generator of run and crlb does not turn the known directions by "
+        "it: set it to [0, 0, 0] here");
+  }
+}
+
 }  // namespace mpcal::experiments

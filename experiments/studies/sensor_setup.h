@@ -17,6 +17,11 @@ namespace mpcal::experiments {
 // The generator and estimator of each sensor of the study.
 std::vector<SensorSetup> MakeSensorSetups(const StudyConfig& config);
 
+// The accelerometer's mounting rotation is simulate-log's only: the positions'
+// generator of run and crlb does not turn the known directions by it. Throws
+// ConfigError naming the key when it is not zero.
+void RequireNoMountingRotation(const StudyConfig& config);
+
 // The scenarios of the study's `navigation` section (null without one):
 // "stationary" (level, at rest, no turn) and "moving" (the section's speed, turn
 // and mount), both under the accelerometer's gravity.

@@ -23,6 +23,7 @@ std::vector<CrlbRow> StudyCrlbRows(const StudyConfig& config) {
 
 std::string WriteStudyBound(const StudyConfig& config,
                             const std::filesystem::path& out_dir) {
+  RequireNoMountingRotation(config);
   const std::vector<CrlbRow> rows = StudyCrlbRows(config);
   std::vector<CriteriaRow> criteria;
   for (const SensorStudyConfig& s : config.sensors) {

@@ -124,6 +124,8 @@ TEST(UserMessages, BadFlagsAndStudiesExit2NamingTheFlagOrKey) {
       {{"run", example, "--set", "accelerometer.mounting_rotation_deg=[0.8,0,0]", "--out",
         out},
        {"accelerometer.mounting_rotation_deg", "only simulate-log"}},
+      {{"crlb", example, "--set", "accelerometer.mounting_rotation_deg=[0.8,0,0]"},
+       {"accelerometer.mounting_rotation_deg", "only simulate-log"}},
       {{"crlb", example, "--set", "accelerometer.mounting_rotation_deg=[0,12,0]"},
        {"key 'accelerometer.mounting_rotation_deg[1]'", "(-10, 10) deg"}},
       {{"simulate-log", handheld, "--sections", (dir / "s.json").string(), "--out", log},
