@@ -68,9 +68,11 @@ void CheckResumedState(const EngineState& state, std::span<const StudyPoint> poi
 
 // What the Monte Carlo can simulate of a valid study: the gyroscope's frame rotation
 // turns the logs of simulate-log and the integration method, but not the known
-// directions spm and mspm are given (and mmpm cannot see it).
+// directions spm and mspm are given (and mmpm cannot see it); the accelerometer's
+// mounting rotation turns simulate-log's logs only.
 void RequireSimulable(std::span<const StudyPoint> points) {
   for (const StudyPoint& p : points) {
+    RequireNoMountingRotation(p.config);
     for (const SensorStudyConfig& s : p.config.sensors) {
       if (!s.frame_rotation_rad.isZero(0.0) && s.method != estimators::Method::kNorm) {
         throw ConfigError(
