@@ -148,6 +148,26 @@ struct Rows {
                                                sensor->truth.xi().segment<3>(kFirst));
                       }}};
   }
+  // A small rotation of the sensor (three angles, deg; optional, 0 when absent).
+  template <Eigen::Vector3d SensorStudyConfig::*kField>
+  static constexpr KeySchema Rotation(std::string_view name) {
+    return {
+        .name = name,
+        .required = false,
+        .value = {.type = ValueType::kVector3,
+                  .unit = schema::kDegrees,
+                  .rule = kAngleDeg,
+                  .set =
+                      [](StudyConfig& s, const SettingValue& v) {
+                        SensorFor(s, K).*kField =
+                            schema::ToSi3(schema::kDegrees, Vector3(v));
+                      },
+                  .get = [](const StudyConfig& s) -> KeyValue {
+                    const SensorStudyConfig* sensor = FindSensor(s, K);
+                    if (sensor == nullptr) return std::nullopt;
+                    return UnlessZero(schema::FromSi3(schema::kDegrees, sensor->*kField));
+                  }}};
+  }
   // The unit of the group of xi that begins at `first`.
   static constexpr Unit TruthUnit(int first) {
     if (first == estimators::kBiasX) return kUnit;
@@ -388,23 +408,8 @@ constexpr KeySchema kAccelerometerKeys[] = {
     Accelerometer::Truth<estimators::kSfX>("scale_factor", kScaleFactor),
     Accelerometer::Truth<estimators::kBiasX>("bias_mg", config_yaml::kAnyFinite),
     Accelerometer::Truth<estimators::kThetaYz>("nonorthogonality_deg", kAngleDeg),
-    {.name = "mounting_rotation_deg",
-     .required = false,
-     .value = {.type = ValueType::kVector3,
-               .unit = schema::kDegrees,
-               .rule = kAngleDeg,
-               .set =
-                   [](StudyConfig& s, const SettingValue& v) {
-                     SensorFor(s, SensorKind::kAccelerometer).mounting_rotation_rad =
-                         schema::ToSi3(schema::kDegrees, Vector3(v));
-                   },
-               .get = [](const StudyConfig& s) -> KeyValue {
-                 const SensorStudyConfig* sensor =
-                     FindSensor(s, SensorKind::kAccelerometer);
-                 if (sensor == nullptr) return std::nullopt;
-                 return UnlessZero(
-                     schema::FromSi3(schema::kDegrees, sensor->mounting_rotation_rad));
-               }}},
+    Accelerometer::Rotation<&SensorStudyConfig::mounting_rotation_rad>(
+        "mounting_rotation_deg"),
     {.name = "noise", .children = kAccelerometerNoiseKeys},
     {.name = "rig", .required = false, .children = kAccelerometerRigKeys},
     {.name = "population_sd", .required = false, .children = kAccelerometerSpreadKeys},
@@ -429,22 +434,7 @@ constexpr KeySchema kGyroscopeKeys[] = {
     Gyroscope::Truth<estimators::kSfX>("scale_factor", kScaleFactor),
     Gyroscope::Truth<estimators::kBiasX>("bias_dps", config_yaml::kAnyFinite),
     Gyroscope::Truth<estimators::kThetaYz>("nonorthogonality_deg", kAngleDeg),
-    {.name = "frame_rotation_deg",
-     .required = false,
-     .value = {.type = ValueType::kVector3,
-               .unit = schema::kDegrees,
-               .rule = kAngleDeg,
-               .set =
-                   [](StudyConfig& s, const SettingValue& v) {
-                     SensorFor(s, SensorKind::kGyroscope).frame_rotation_rad =
-                         schema::ToSi3(schema::kDegrees, Vector3(v));
-                   },
-               .get = [](const StudyConfig& s) -> KeyValue {
-                 const SensorStudyConfig* sensor = FindSensor(s, SensorKind::kGyroscope);
-                 if (sensor == nullptr) return std::nullopt;
-                 return UnlessZero(
-                     schema::FromSi3(schema::kDegrees, sensor->frame_rotation_rad));
-               }}},
+    Gyroscope::Rotation<&SensorStudyConfig::frame_rotation_rad>("frame_rotation_deg"),
     {.name = "noise", .children = kGyroscopeNoiseKeys},
     {.name = "rig", .required = false, .children = kGyroscopeRigKeys},
     {.name = "population_sd", .required = false, .children = kGyroscopeSpreadKeys},
