@@ -151,7 +151,8 @@ TEST(RunStudyOrder, WritesItsTablesTheSameBytesEveryTimeAndNothingWithoutAFolder
   StudyOrderOptions options{.search = {.random_orders = 4},
                             .equal_time = {"six", "corners8"},
                             .out_dir = a.path(),
-                            .command_line = "mpcal order test"};
+                            .command_line = "mpcal order test",
+                            .study_source = ""};
   RunStudyOrder(c, options);
   options.out_dir = b.path();
   RunStudyOrder(c, options);
