@@ -11,17 +11,11 @@
 #include <atomic>
 #include <cstddef>
 
+#include "tests/under_asan.h"
+
 namespace {
 std::atomic<long> g_allocations{0};
 }  // namespace
-
-#if defined(__SANITIZE_ADDRESS__)  // GCC
-#define MPCAL_UNDER_ASAN 1
-#elif defined(__has_feature)  // clang
-#if __has_feature(address_sanitizer)
-#define MPCAL_UNDER_ASAN 1
-#endif
-#endif
 
 #if !defined(MPCAL_UNDER_ASAN)
 #define MPCAL_COUNTS_ALLOCATIONS 1

@@ -13,14 +13,7 @@
 
 #include "tests/experiments/commands/mpcal_binary.h"
 #include "tests/experiments/test_files.h"
-
-#if defined(__SANITIZE_ADDRESS__)
-#define MPCAL_UNDER_ASAN 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define MPCAL_UNDER_ASAN 1
-#endif
-#endif
+#include "tests/under_asan.h"
 
 namespace mpcal::experiments::testing {
 namespace {

@@ -24,6 +24,7 @@
 
 #include "tests/experiments/commands/mpcal_binary.h"
 #include "tests/experiments/test_files.h"
+#include "tests/under_asan.h"
 
 extern char** environ;
 
@@ -36,7 +37,15 @@ const std::string kConfig =
     std::string(MPCAL_SOURCE_DIR) + "/experiments/configs/table1.yaml";
 
 // Raw noise makes a trial ~1 ms, so 3000 trials (39 blocks of 78) run for a second or
-// two: long enough to be interrupted between checkpoints written every 0.05 s.
+// two: long enough to be interrupted between checkpoints written every 0.05 s. Under
+// AddressSanitizer a trial is ~20 ms: 1000 trials (13 blocks, ~1 s each) run ~10 s,
+// still interrupted between checkpoints, instead of ~a minute a run.
+#ifdef MPCAL_UNDER_ASAN
+constexpr char kTrials[] = "1000";
+#else
+constexpr char kTrials[] = "3000";
+#endif
+
 std::vector<std::string> RunArgs(const fs::path& out) {
   return {MPCAL_BINARY,
           "run",
@@ -44,7 +53,7 @@ std::vector<std::string> RunArgs(const fs::path& out) {
           "--out",
           out.string(),
           "--trials",
-          "3000",
+          kTrials,
           "--set",
           "noise_generation=raw",
           "--write-trials",
