@@ -3,7 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <functional>
+#include <initializer_list>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -195,6 +197,20 @@ std::optional<ImucalSection> FaceOf(const Eigen::Vector3d& u) {
   return std::nullopt;
 }
 
+// --sections naming the log or its truth would write the section list over them.
+void RefuseSectionsOverOwnOutput(const std::filesystem::path& sections,
+                                 std::initializer_list<std::filesystem::path> outputs) {
+  for (const std::filesystem::path& output : outputs) {
+    if (std::filesystem::weakly_canonical(sections) !=
+        std::filesystem::weakly_canonical(output)) {
+      continue;
+    }
+    throw ConfigError("--sections '" + sections.string() + "' is the file '" +
+                      output.string() +
+                      "' this command writes too: give the section list another path");
+  }
+}
+
 }  // namespace
 
 std::string RestSectionsJson(const StudyConfig& config, const std::string& source,
@@ -334,7 +350,10 @@ int SimulateLogCommand(const SimulateLogArgs& args) {
   RefuseInputAsOutput(out, inputs);
   RefuseInputAsOutput(truth, inputs);
   const std::filesystem::path sections(args.sections);
-  if (!args.sections.empty()) RefuseInputAsOutput(sections, inputs);
+  if (!args.sections.empty()) {
+    RefuseInputAsOutput(sections, inputs);
+    RefuseSectionsOverOwnOutput(sections, {out, truth});
+  }
   RefuseSpecialFileWithSiblings(out, "the truth (" + truth.filename().string() + ")");
   const Activity activity(
       "simulating the log of study '" + config.name + "' into '" + out.string() +

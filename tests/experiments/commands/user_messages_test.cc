@@ -134,6 +134,13 @@ TEST(UserMessages, BadFlagsAndStudiesExit2NamingTheFlagOrKey) {
         "positions=[[1,0,0],[1,0,0],[0,1,0],[0,-1,0],[0,0,1],[0,0,-1]]", "--sections",
         (dir / "s.json").string(), "--out", log},
        {"simulate-log --sections", "the face x_p twice"}},
+      // --sections over the log or its truth, spelt as given or otherwise.
+      {{"simulate-log", handheld, "--set", "positions=six", "--sections", log, "--out",
+        log},
+       {"--sections '" + log + "' is the file", "this command writes too"}},
+      {{"simulate-log", handheld, "--set", "positions=six", "--sections",
+        (dir / "out" / ".." / "log.truth.json").string(), "--out", log},
+       {"is the file '" + (dir / "log.truth.json").string() + "'"}},
       // The gyroscope by integration: poses that cannot determine it, a bad log.
       {{"crlb", integration, "--set", "positions=six"},
        {"study 'turntable_or_not': key 'positions': value 'six' (6 directions)",
