@@ -2,6 +2,7 @@
 #include "estimators/base/number_format.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -12,9 +13,12 @@ namespace mpcal {
 
 std::string FormatNumber(const std::optional<double>& value) {
   if (!value || !std::isfinite(*value)) return "";
+  // to_chars in general format with a precision is printf's %.9g in the "C" locale
+  // ([charconv.to.chars]), byte for byte, without the locale and the format parse.
   char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.9g", *value);
-  return buffer;
+  const std::to_chars_result end = std::to_chars(buffer, buffer + sizeof buffer, *value,
+                                                 std::chars_format::general, 9);
+  return std::string(buffer, end.ptr);
 }
 
 std::string ThreeDigits(const std::optional<double>& value) {

@@ -7,11 +7,39 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
 #include <limits>
+#include <random>
+#include <string>
 #include <vector>
 
 namespace mpcal {
 namespace {
+
+// The CSV files' nine digits were written by printf's %.9g; every committed CSV stays
+// the same bytes only if FormatNumber is that format exactly: random bit patterns (all
+// exponents, subnormals included) and the values at the edges of its notation.
+TEST(FormatNumber, IsPrintfsNineSignificantDigits) {
+  std::mt19937_64 bits(20261225);
+  std::vector<double> values = {
+      0.0, -0.0,        1e-5,   9.99999999e-5,          1e-4, 123456789.0,
+      1e9, 999999999.5, 5e-324, 1.7976931348623157e308, 0.1,  -2.5};
+  for (int k = 0; k < 200000; ++k) {
+    const double v = std::bit_cast<double>(bits());
+    if (std::isfinite(v)) values.push_back(v);
+  }
+  for (const double v : values) {
+    char expected[32];
+    std::snprintf(expected, sizeof expected, "%.9g", v);
+    ASSERT_EQ(FormatNumber(v), std::string(expected))
+        << "bits " << std::bit_cast<std::uint64_t>(v);
+  }
+  EXPECT_EQ(FormatNumber(std::nullopt), "");
+  EXPECT_EQ(FormatNumber(std::numeric_limits<double>::quiet_NaN()), "");
+}
 
 TEST(ReadableNumber, FourSignificantDigitsWithoutFloatNoise) {
   EXPECT_EQ(ReadableNumber(0.7800000000000011), "0.78");
