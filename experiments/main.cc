@@ -2,6 +2,8 @@
 // mpcal: Monte Carlo studies of the laboratory calibration of MEMS accelerometers
 // and gyroscopes. This file only wires CLI11 to the subcommands (commands/); exit
 // status: 0 ok, 1 runtime failure, 2 bad usage or input, 130 interrupted.
+#include <malloc.h>
+
 #include <CLI/CLI.hpp>
 #include <iostream>
 #include <string>
@@ -128,4 +130,19 @@ int Main(int argc, char** argv) {
 }  // namespace
 }  // namespace mpcal::experiments
 
-int main(int argc, char** argv) { return mpcal::experiments::Main(argc, argv); }
+// The heap keeps what a command frees below 32 MB for its next allocation, instead of
+// giving each block of 128 kB or more back to the system and taking it again as
+// fresh, zeroed pages: a calibration reads a log into vectors of a few MB, and on a
+// 52k-row log those page faults were 11 % of `calibrate --sensor imu`'s CPU time
+// (177 -> 158 ms, scripts/bench). A command's peak memory is unchanged; what it holds
+// after a free is at most 32 MB more.
+void KeepFreedMemoryForReuse() {
+  constexpr int kBytes = 32 << 20;
+  mallopt(M_MMAP_THRESHOLD, kBytes);
+  mallopt(M_TRIM_THRESHOLD, kBytes);
+}
+
+int main(int argc, char** argv) {
+  KeepFreedMemoryForReuse();
+  return mpcal::experiments::Main(argc, argv);
+}
