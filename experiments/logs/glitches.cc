@@ -23,9 +23,11 @@ double Median(std::vector<double>& values) {
 
 // s_a of (G): the robust white noise per sample of axis a, and at least the axis's
 // resolution (its smallest step that is not 0), since a quantised axis quieter than
-// half a count has most steps 0 (a MAD of 0) and one count is no glitch.
-double RobustStepNoise(const std::vector<Eigen::Vector3d>& x, int a) {
-  std::vector<double> steps;
+// half a count has most steps 0 (a MAD of 0) and one count is no glitch. `steps` is
+// the caller's buffer, reused across axes.
+double RobustStepNoise(const std::vector<Eigen::Vector3d>& x, int a,
+                       std::vector<double>& steps) {
+  steps.clear();
   double resolution = std::numeric_limits<double>::infinity();
   for (std::size_t j = 0; j + 1 < x.size(); ++j) {
     const double step = x[j + 1][a] - x[j][a];
@@ -38,14 +40,21 @@ double RobustStepNoise(const std::vector<Eigen::Vector3d>& x, int a) {
   return std::isfinite(resolution) ? std::max(noise, resolution) : noise;
 }
 
-// m of (G) when row i of axis a is a glitch.
+// m of (G) when row i of axis a is a glitch. The median m of the four neighbours lies
+// in [lo, hi], their range, and their spread d is at least (hi - lo) / 2, so a row
+// within 10 max((hi - lo) / 2, s_a) of both ends passes (G) without the sort: the
+// test is exact, and most rows of a log take only this first branch.
 std::optional<double> GlitchAt(const std::vector<Eigen::Vector3d>& x, std::size_t i,
                                int a, double noise) {
   std::array<double, 4> n{x[i - 2][a], x[i - 1][a], x[i + 1][a], x[i + 2][a]};
+  const auto [lo, hi] = std::minmax_element(n.begin(), n.end());
+  const double v = x[i][a];
+  const double least_bound = kGlitchRatio * std::max(0.5 * (*hi - *lo), noise);
+  if (std::max(std::abs(v - *lo), std::abs(v - *hi)) <= least_bound) return std::nullopt;
   std::sort(n.begin(), n.end());
   const double m = 0.5 * (n[1] + n[2]);
   const double d = std::max(m - n[0], n[3] - m);
-  if (std::abs(x[i][a] - m) > kGlitchRatio * std::max(d, noise)) return m;  // (G)
+  if (std::abs(v - m) > kGlitchRatio * std::max(d, noise)) return m;  // (G)
   return std::nullopt;
 }
 
@@ -56,10 +65,12 @@ std::vector<Glitch> DropGlitches(RecordedLog& log) {
   std::vector<Glitch> glitches;
   if (n < 5) return glitches;
   std::vector<bool> drop(n, false);
+  std::vector<double> steps;
+  steps.reserve(n);
   for (std::size_t s = 0; s < log.series.size(); ++s) {
     const std::vector<Eigen::Vector3d>& x = log.series[s];
     for (int a = 0; a < 3; ++a) {
-      const double noise = RobustStepNoise(x, a);
+      const double noise = RobustStepNoise(x, a, steps);
       for (std::size_t i = 2; i + 2 < n; ++i) {
         const std::optional<double> m = GlitchAt(x, i, a, noise);
         if (!m || drop[i]) continue;
