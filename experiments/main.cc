@@ -134,8 +134,8 @@ int Main(int argc, char** argv) {
 // giving each block of 128 kB or more back to the system and taking it again as
 // fresh, zeroed pages: a calibration reads a log into vectors of a few MB, and on a
 // 52k-row log those page faults were 11 % of `calibrate --sensor imu`'s CPU time
-// (177 -> 158 ms, scripts/bench). A command's peak memory is unchanged; what it holds
-// after a free is at most 32 MB more.
+// (177 -> 158 ms). What a command holds after a free is at most 32 MB more; its peak
+// grew by 1-2 MB on a Table 1 run and a population run.
 void KeepFreedMemoryForReuse() {
   constexpr int kBytes = 32 << 20;
   mallopt(M_MMAP_THRESHOLD, kBytes);
