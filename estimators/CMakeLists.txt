@@ -17,6 +17,7 @@ add_library(mpcal_estimators
   gyro/gyro_frame_model.cc
   gyro/gyro_integration.cc
   gyro/integration_data.cc
+  gyro/stream_offset.cc
   internal/correlated_norm_positions.cc
   internal/design_checks.cc
   internal/design_objective.cc
