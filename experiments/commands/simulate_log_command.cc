@@ -59,6 +59,10 @@ sim::LogOptions Options(const StudyConfig& c) {
   }
   o.motion = {c.log.initial_static_s, c.log.motion_s, c.log.handheld_rad, c.log.twist_rad,
               c.log.timestamp_jitter};
+  o.misfits = {
+      .latitude_rad = c.log.latitude_rad,
+      .gyroscope_time_offset_s = -c.log.gyroscope_late_s,  // its sample k at t_k - late
+      .gyroscope_full_scale_radps = c.log.gyroscope_full_scale_radps};
   return o;
 }
 

@@ -14,6 +14,13 @@ struct LogSettings {
   double handheld_rad = 0.0;       // wobble of each reorientation, >= 0
   double twist_rad = 0.0;          // random twist about the new up, >= 0
   double timestamp_jitter = 0.0;   // of the sample period, in [0, 0.45]
+  // What a real IMU's log has and a calibration may not model (sim/log_generator.h):
+  // the gyroscope's stream late against the accelerometer's, |.| <= 1 [s]; the
+  // Earth's rate at a latitude, |.| <= pi/2; the gyroscope clipped at a full scale,
+  // > 0 [rad/s].
+  double gyroscope_late_s = 0.0;
+  std::optional<double> latitude_rad;
+  std::optional<double> gyroscope_full_scale_radps;
   // Raw ADC counts: reading = round(offset + S l), with S the counts per unit of
   // each sensor (m/s^2, deg/s); absent: the log in units (m/s^2 and deg/s).
   std::optional<double> adc_offset_counts;

@@ -237,6 +237,11 @@ constexpr KeySchema kSweepKeys[] = {
 constexpr NumberRule kJitter{[](double x) { return x >= 0.0 && x <= 0.45; },
                              "must be in [0, 0.45] (a fraction of the sample period)"};
 
+constexpr NumberRule kLate{[](double x) { return std::abs(x) <= 1.0; },
+                           "must be in [-1, 1] s"};
+constexpr NumberRule kLogLatitude{[](double x) { return std::abs(x) <= 90.0; },
+                                  "must be in [-90, 90] deg"};
+
 constexpr KeySchema kLogKeys[] = {
     {.name = "initial_static_s",
      .required = false,
@@ -280,6 +285,38 @@ constexpr KeySchema kLogKeys[] = {
          .set = [](StudyConfig& s,
                    const SettingValue& v) { s.log.timestamp_jitter = Number(v); },
          .get = [](const StudyConfig& s) { return KeyValue(s.log.timestamp_jitter); }}},
+    {.name = "gyroscope_late_s",
+     .required = false,
+     .value = {.rule = kLate,
+               .set = [](StudyConfig& s,
+                         const SettingValue& v) { s.log.gyroscope_late_s = Number(v); },
+               .get =
+                   [](const StudyConfig& s) {
+                     return UnlessDefault(s.log.gyroscope_late_s, 0.0);
+                   }}},
+    {.name = "site_latitude_deg",
+     .required = false,
+     .value = {
+         .unit = schema::kDegrees,
+         .rule = kLogLatitude,
+         .set = [](StudyConfig& s,
+                   const SettingValue& v) { s.log.latitude_rad = DegToRad(Number(v)); },
+         .get = [](const StudyConfig& s) -> KeyValue {
+           if (!s.log.latitude_rad) return std::nullopt;
+           return FromSi(schema::kDegrees, *s.log.latitude_rad);
+         }}},
+    {.name = "gyroscope_full_scale_dps",
+     .required = false,
+     .value = {.unit = schema::kDegrees,
+               .rule = schema::kPositive,
+               .set =
+                   [](StudyConfig& s, const SettingValue& v) {
+                     s.log.gyroscope_full_scale_radps = DegToRad(Number(v));
+                   },
+               .get = [](const StudyConfig& s) -> KeyValue {
+                 if (!s.log.gyroscope_full_scale_radps) return std::nullopt;
+                 return FromSi(schema::kDegrees, *s.log.gyroscope_full_scale_radps);
+               }}},
     {.name = "adc_offset_counts",
      .required = false,
      .value = {.set = [](StudyConfig& s,
