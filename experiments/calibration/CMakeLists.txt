@@ -13,6 +13,7 @@ add_library(mpcal_calibration
   gyro_motions.cc
   gyro_rests.cc
   gyro_saturation.cc
+  gyro_time_offset.cc
   identifiability.cc
   imu_calibration.cc
   imucal_file.cc

@@ -203,6 +203,20 @@ json RestsJson(const std::vector<GyroRest>& rests) {
           {"rule", "|mean| <= 3 sd + 7.292115e-5 rad/s on every axis"}};
 }
 
+// The gyroscope stream's offset (gyro_time_offset.h): what was done, the offset the
+// fit read it at [s], and the estimate with its interval when there is one.
+json TimeOffsetJson(const GyroTimeOffset& offset) {
+  json j = {{"from", offset.from}, {"applied_s", offset.applied_s}};
+  if (const std::optional<estimators::StreamOffset>& e = offset.estimate) {
+    j["estimate_s"] = e->offset_s;
+    j["standard_deviation_s"] = e->sd_s;
+    j["interval_95_s"] = {e->offset_s - e->half_interval_s,
+                          e->offset_s + e->half_interval_s};
+    j["motions"] = e->motions;
+  }
+  return j;
+}
+
 // The motions left out of the fit as clipped (gyro_saturation.h).
 json ClippedJson(const std::vector<ClippedMotion>& clipped) {
   json motions = json::array();
@@ -243,6 +257,7 @@ json GyroscopeJson(const GyroCalibrationResult& g, const CalibrationLogFile& fil
       {"bias_from", GyroBiasFrom(g)},
       {"rests", RestsJson(g.rests)},
       {"motions_left_out", ClippedJson(g.clipped)},
+      {"time_offset", TimeOffsetJson(g.time_offset)},
       {"residuals", g.estimate.residuals},
       {"sigma0", std::sqrt(g.estimate.variance_factor)},
       {"white_noise_per_sample", g.sigma},

@@ -304,7 +304,8 @@ std::string GyroscopeReportSection(const GyroCalibrationResult& g) {
        "carry the gravity direction the calibrated accelerometer measured before it "
        "onto the one after it; "
     << g.poses << " static intervals, " << g.estimate.residuals << " residuals; the bias "
-    << GyroBiasFrom(g) << ". σ0 " << ReadableNumber(std::sqrt(g.estimate.variance_factor))
+    << GyroBiasFrom(g) << "; its stream's time offset " << g.time_offset.from << ". σ0 "
+    << ReadableNumber(std::sqrt(g.estimate.variance_factor))
     << "; white noise per sample (pooled over the intervals) " << ReadableNumber(g.sigma)
     << " rad/s. The correction maps the gyro's reading into the accelerometer's "
        "frame; frame_rotation is the rotation of the gyro's axes relative to it, "

@@ -211,10 +211,10 @@ void Validate(const CalibrationRequest& q) {
     return;
   }
   if (q.gyro_units || q.gyro_nominal_scale || q.gyro_nominal_unit || q.gyro_bias ||
-      q.gyro_full_scale_radps) {
+      q.gyro_full_scale_radps || q.gyro_time_offset) {
     Refuse(
-        "--gyro-units, --gyro-nominal-scale, --gyro-nominal-unit, --gyro-bias and "
-        "--gyro-full-scale-dps are for --sensor imu");
+        "--gyro-units, --gyro-nominal-scale, --gyro-nominal-unit, --gyro-bias, "
+        "--gyro-full-scale-dps and --gyro-time-offset are for --sensor imu");
   }
   CheckOneSensor(q);
 }
@@ -267,6 +267,7 @@ CalibrationRequest AccelerometerRequest(const CalibrationRequest& imu) {
   q.gyro_nominal_unit.reset();
   q.gyro_bias.reset();
   q.gyro_full_scale_radps.reset();
+  q.gyro_time_offset.reset();
   return q;
 }
 

@@ -39,6 +39,7 @@
 
 #include "estimators/gyro/gyro_integration.h"
 #include "estimators/solvers/method.h"
+#include "experiments/calibration/gyro_time_offset.h"
 #include "experiments/calibration/log_units.h"
 #include "experiments/logs/static_intervals.h"
 #include "experiments/logs/user_intervals.h"
@@ -101,6 +102,8 @@ struct CalibrationRequest {
   std::optional<estimators::GyroBiasSource> gyro_bias;
   // The gyroscope's full scale [rad/s] (gyro_saturation.h), finite and > 0.
   std::optional<double> gyro_full_scale_radps;
+  // Its stream's offset against the accelerometer's (gyro_time_offset.h).
+  std::optional<GyroTimeOffsetRequest> gyro_time_offset;
 };
 
 // Every rule of the header, once; throws ConfigError naming the flag (and value).

@@ -149,6 +149,10 @@ ImuCalibrationResult CalibrateImuLog(std::span<const double> t,
       t, accel_si, gyro_si, rests, accel.sigma, gyro.sigma);
   LeaveOutClippedMotions(t, gyroscope, gyro_si, rests, request, gyro, data, source);
   const estimators::CalibrationModel accel_model(accel.estimate.xi);
+  gyro.time_offset =
+      AlignGyroStream(t, accel_si, gyro_si, accel_model, rests,
+                      request.gyro_time_offset.value_or(GyroTimeOffsetRequest{}),
+                      accel.sigma, gyro.sigma, data);
   const estimators::IntegrationOptions options{.bias = gyro.bias, .solver = {}};
   gyro.estimate = estimators::CalibrateGyroByIntegration(data, accel_model,
                                                          accel.setup.reference, options);

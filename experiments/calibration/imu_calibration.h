@@ -25,6 +25,7 @@
 #include "experiments/calibration/gyro_motions.h"
 #include "experiments/calibration/gyro_rests.h"
 #include "experiments/calibration/gyro_saturation.h"
+#include "experiments/calibration/gyro_time_offset.h"
 #include "experiments/calibration/log_calibration.h"
 #include "experiments/calibration/log_units.h"
 
@@ -41,6 +42,7 @@ struct GyroCalibrationResult {
   std::vector<GyroRest> rests;           // one per pose, in time order (rests.csv)
   std::vector<ClippedMotion> clipped;    // the motions left out (gyro_saturation.h)
   std::vector<GyroMotionCheck> motions;  // one per motion, in order (motions.csv)
+  GyroTimeOffset time_offset;            // its stream against the accelerometer's
   // What the calibration found at rest, one sentence each (printed, in the report).
   std::vector<std::string> notes;
 };

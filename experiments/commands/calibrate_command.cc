@@ -185,6 +185,11 @@ CLI::App* AddCalibrateCommand(CLI::App& app, CalibrateArgs& args) {
                 "is left out of the fit (as is one within 2 % of the ADC's rails, in "
                 "counts)")
       ->check(DecimalInRange(1e-3, 1e6));
+  c->add_option("--gyro-time-offset", args.gyro_time_offset,
+                "imu: how late the gyroscope's stream is against the "
+                "accelerometer's: estimate (default: from how the motions tilt the "
+                "accelerometer, applied when it is told from zero), none, or a "
+                "known delay in seconds (0.05: the gyroscope 50 ms late)");
   args.threads = omp_get_max_threads();
   c->add_option("--threads", args.threads, "threads of that Monte Carlo")
       ->transform(IntegerInRange(1, 1024));
@@ -213,6 +218,9 @@ CalibrationRequest RequestOf(const CalibrateArgs& a) {
   if (a.turntable_rate_dps) q.turntable_rate_radps = DegToRad(*a.turntable_rate_dps);
   if (a.units) q.units = *a.units;
   if (a.gyro_full_scale_dps) q.gyro_full_scale_radps = DegToRad(*a.gyro_full_scale_dps);
+  if (!a.gyro_time_offset.empty()) {
+    q.gyro_time_offset = ParseGyroTimeOffset(a.gyro_time_offset);
+  }
   const bool section_list =
       !a.intervals_csv.empty() && IsSectionListFile(a.intervals_csv);
   if (!a.intervals_csv.empty() && !section_list) {

@@ -27,7 +27,8 @@ void PrintGyroscopeSummary(const GyroCalibrationResult& g) {
   for (const std::string& note : g.notes) std::cerr << "mpcal: note: " << note << "\n";
   std::cout << "gyroscope calibrated by integration over " << g.poses
             << " static intervals; sigma0 "
-            << ReadableNumber(std::sqrt(g.estimate.variance_factor)) << "\n";
+            << ReadableNumber(std::sqrt(g.estimate.variance_factor)) << "\n"
+            << "  time offset: " << g.time_offset.from << "\n";
   for (int j = 0; j < estimators::kNumGyroParams; ++j) {
     const bool bias = j >= estimators::kBiasX && j <= estimators::kBiasZ;
     const double f = j <= estimators::kSfZ ? 1.0

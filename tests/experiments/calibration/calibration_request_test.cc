@@ -153,8 +153,8 @@ TEST(CalibrationRequestRules, TheImuIsCalibratedByMpmAndIntegration) {
 
 TEST(CalibrationRequestRules, TheGyroscopeSettingsAreTheImus) {
   const std::string message =
-      "--gyro-units, --gyro-nominal-scale, --gyro-nominal-unit, --gyro-bias and "
-      "--gyro-full-scale-dps are for --sensor imu";
+      "--gyro-units, --gyro-nominal-scale, --gyro-nominal-unit, --gyro-bias, "
+      "--gyro-full-scale-dps and --gyro-time-offset are for --sensor imu";
   ExpectEachRefused(
       Accelerometer(),
       {{[](auto& q) { q.gyro_units = LogUnit::kDps; }, {message}},
@@ -162,11 +162,14 @@ TEST(CalibrationRequestRules, TheGyroscopeSettingsAreTheImus) {
        {[](auto& q) { q.gyro_nominal_unit = LogUnit::kRps; }, {message}},
        {[](auto& q) { q.gyro_bias = GyroBiasSource::kAllRests; }, {message}},
        {[](auto& q) { q.gyro_bias = GyroBiasSource::kInitialRest; }, {message}},
-       {[](auto& q) { q.gyro_full_scale_radps = 5.0; }, {message}}});
+       {[](auto& q) { q.gyro_full_scale_radps = 5.0; }, {message}},
+       {[](auto& q) { q.gyro_time_offset = GyroTimeOffsetRequest{}; }, {message}}});
   ExpectEachRefused(Imu(), {{[](auto& q) { q.gyro_full_scale_radps = -DegToRad(300.0); },
                              {"--gyro-full-scale-dps -300 must be finite and > 0"}}});
-  ExpectEachRefused(Gyroscope(),
-                    {{[](auto& q) { q.gyro_units = LogUnit::kDps; }, {message}}});
+  ExpectEachRefused(
+      Gyroscope(),
+      {{[](auto& q) { q.gyro_units = LogUnit::kDps; }, {message}},
+       {[](auto& q) { q.gyro_time_offset = ParseGyroTimeOffset("0.01"); }, {message}}});
 }
 
 // mmpm is the gyroscope's; mpm names the same estimator, and a gyroscope given it is

@@ -209,5 +209,46 @@ TEST(CalibrateImuRests, ImuYamlGivesTheLogsWhiteNoiseDensities) {
   EXPECT_NE(text.find("made by: mpcal calibrate"), std::string::npos);
 }
 
+// A log whose gyroscope's stream is 40 ms late (log.gyroscope_late_s): the offset is
+// estimated, its 95 % interval holds 40 ms (one seed: a check of the path, the
+// coverage is stream_offset_test's), it is applied and said in the report; with
+// --gyro-time-offset none nothing is estimated; a given one is applied as given.
+TEST(CalibrateImuRests, TheGyroscopesTimeOffsetIsEstimatedAndApplied) {
+  const TempDir dir = FreshTempDir("calibrate_imu_time_offset");
+  const StudyConfig study = ExampleStudy(
+      "log_imu.yaml",
+      {"positions=fibonacci:16", "log.initial_static_s=35", "log.gyroscope_late_s=0.04"});
+  const SimulatedLogFiles files =
+      SimulateLog(study, "log_imu.yaml", study.seed, "made by: a test");
+  fs::create_directories(dir.path());
+  WriteFileAtomically(dir.path() / "late.csv", files.log);
+  const auto offset_of = [&](const std::string& flag, const std::string& out) {
+    CalibrateArgs args = ImuArgs(dir.path() / "late.csv", dir.path() / out);
+    args.gyro_time_offset = flag;
+    EXPECT_EQ(CalibrateCommand(args), kExitOk) << flag;
+    return nlohmann::json::parse(ReadFile(dir.path() / out / "calibration.json"))
+        .at("gyroscope")
+        .at("time_offset");
+  };
+  const nlohmann::json estimated = offset_of("", "estimated");
+  const double lo = estimated.at("interval_95_s")[0],
+               hi = estimated.at("interval_95_s")[1];
+  EXPECT_LE(lo, 0.04);
+  EXPECT_GE(hi, 0.04);
+  EXPECT_EQ(estimated.at("applied_s").get<double>(),
+            estimated.at("estimate_s").get<double>());
+  EXPECT_EQ(estimated.at("motions").get<int>(), 15);
+  EXPECT_NE(
+      ReadFile(dir.path() / "estimated" / "report.md").find("applied before the fit"),
+      std::string::npos);
+
+  const nlohmann::json none = offset_of("none", "none");
+  EXPECT_EQ(none.at("applied_s").get<double>(), 0.0);
+  EXPECT_FALSE(none.contains("estimate_s"));
+  const nlohmann::json given = offset_of("0.04", "given");
+  EXPECT_EQ(given.at("applied_s").get<double>(), 0.04);
+  EXPECT_NE(given.at("from").get<std::string>().find("given"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace mpcal::experiments::testing

@@ -99,6 +99,15 @@ TEST(UserMessages, BadFlagsAndStudiesExit2NamingTheFlagOrKey) {
       {{"calibrate", table1, "--sensor", "gyroscope", "--units", "counts",
         "--nominal-scale", "100", "--nominal-unit", "dps", "--out", out},
        {"needs --turntable-rate-dps", "--sensor imu", "rotations between"}},
+      // The gyroscope stream's offset: a word or seconds within 0.25 s, for an imu.
+      {{"calibrate", table1, "--sensor", "imu", "--units", "counts",
+        "--gyro-nominal-scale", "100", "--gyro-time-offset", "later", "--out", out},
+       {"--gyro-time-offset 'later'", "estimate, none, or the gyroscope stream's delay"}},
+      {{"calibrate", table1, "--sensor", "imu", "--units", "counts",
+        "--gyro-nominal-scale", "100", "--gyro-time-offset", "0.3", "--out", out},
+       {"--gyro-time-offset '0.3'", "within +-0.25"}},
+      {{"simulate-log", handheld, "--set", "log.gyroscope_late_s=2", "--out", log},
+       {"key 'log.gyroscope_late_s'", "must be in [-1, 1] s"}},
       // A log the study's keys do not allow: the key, not the log's member.
       {{"simulate-log", handheld, "--set", "log.motion_s=0.001", "--out", log},
        {"key 'log.motion_s': value '0.001'", "must round to at least one sample"}},
