@@ -11,8 +11,13 @@
 namespace mpcal::estimators {
 namespace {
 
+// The scan's step [s]: a hand's move turns over a second or more, so S_m(d) falls
+// into its minimum over a good part of that, and the scan only has to land within
+// it (at least a period apart, for a log slower than 40 Hz).
+constexpr double kScanStep_s = 0.025;
 // Gauss-Newton steps from the scan's best, and the step below which it stops [s].
 constexpr int kMaxNewtonSteps = 20;
+constexpr int kMaxHalvings = 8;
 constexpr double kStepTolerance_s = 1e-7;
 
 // g(t_k + d) and the slope of its piece, walking `j` (the piece's left sample) from
@@ -81,6 +86,21 @@ Fit Evaluate(const MotionSamples& m, RateReader& g, double d) {
   return fit;
 }
 
+// The d of least S_m on the grid center + s step, |s step| <= reach, within the
+// search's limit.
+double Scan(const MotionSamples& m, RateReader& g, double center, double step,
+            double reach, double max_offset_s) {
+  const int steps = static_cast<int>(std::floor(reach / step));
+  double best = center, best_cost = Evaluate(m, g, center).cost;
+  for (int s = -steps; s <= steps; ++s) {
+    const double d = center + s * step;
+    if (std::abs(d) > max_offset_s) continue;
+    const double cost = Evaluate(m, g, d).cost;
+    if (cost < best_cost) best_cost = cost, best = d;
+  }
+  return best;
+}
+
 struct MotionOffset {
   double d = 0.0, weight = 0.0;
 };
@@ -89,18 +109,23 @@ struct MotionOffset {
 std::optional<MotionOffset> FitMotion(const MotionSamples& m, RateReader& g,
                                       double period, double max_offset_s) {
   if (m.t.size() < 3) return std::nullopt;
-  const int steps = static_cast<int>(std::floor(max_offset_s / period));
-  double best = 0.0, best_cost = Evaluate(m, g, 0.0).cost;
-  for (int s = -steps; s <= steps; ++s) {
-    const double cost = Evaluate(m, g, s * period).cost;
-    if (cost < best_cost) best_cost = cost, best = s * period;
-  }
-  double d = best;
+  const double coarse = std::max(kScanStep_s, period);
+  double d = Scan(m, g, 0.0, coarse, max_offset_s, max_offset_s);
+  d = Scan(m, g, d, period, coarse, max_offset_s);
   Fit fit = Evaluate(m, g, d);
   for (int i = 0; i < kMaxNewtonSteps && fit.information > 0.0; ++i) {
-    const double step = std::clamp(-fit.gradient / fit.information, -period, period);
-    d = std::clamp(d + step, -max_offset_s, max_offset_s);
-    fit = Evaluate(m, g, d);
+    // The Gauss-Newton step, halved until S_m falls: the slope of g jumps at each
+    // sample, so a full step can overshoot.
+    double step = std::clamp(-fit.gradient / fit.information, -period, period);
+    Fit next = fit;
+    double tried = d;
+    for (int halving = 0; halving < kMaxHalvings; ++halving, step *= 0.5) {
+      tried = std::clamp(d + step, -max_offset_s, max_offset_s);
+      next = Evaluate(m, g, tried);
+      if (next.cost < fit.cost) break;
+    }
+    if (!(next.cost < fit.cost)) break;
+    d = tried, fit = next;
     if (std::abs(step) < kStepTolerance_s) break;
   }
   const double dof = 3.0 * static_cast<double>(m.t.size()) - 1.0;

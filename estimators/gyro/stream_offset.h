@@ -15,9 +15,11 @@
 //
 // over the motion's samples k and the two rest samples that bound it, with
 // u'_k = (u_{k+1} - u_{k-1}) / (t_{k+1} - t_{k-1}) and g linearly interpolated
-// between the gyroscope's samples: first a scan over whole median periods within
-// max_offset_s, then Gauss-Newton on the one unknown from the scan's best, with
-// J_k = dr_k/dd = -u_k x g'(t_k + d) (g' the slope of the interpolation's piece).
+// between the gyroscope's samples: first a scan in steps of 25 ms (or the median
+// period, if longer) within max_offset_s, then one in periods about its best, then
+// Gauss-Newton with step halving on the one unknown from the
+// scan's best, with J_k = dr_k/dd = -u_k x g'(t_k + d) (g' the slope of the
+// interpolation's piece).
 //
 // The log's offset is the mean of the d_m weighted by their information,
 // w_m = sum_k |J_k|^2 / s_m^2 (s_m^2 the motion's residual variance per component),
