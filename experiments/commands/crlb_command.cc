@@ -11,10 +11,15 @@
 namespace mpcal::experiments {
 
 CLI::App* AddCrlbCommand(CLI::App& app, CrlbArgs& args) {
-  CLI::App* crlb = app.add_subcommand("crlb",
-                                      "print the Cramer-Rao bound of the study's design "
-                                      "and with --out write crlb.csv, criteria.csv and "
-                                      "positions.csv; no simulation");
+  CLI::App* crlb =
+      app.add_subcommand("crlb",
+                         "print the Cramer-Rao bound at every design point of "
+                         "the study (every N of a sample_size_sweep, set of "
+                         "position_sets, value of a parameter_sweep: one "
+                         "table, each row led by its point) and with --out "
+                         "write crlb.csv, criteria.csv and positions.csv "
+                         "(the design point's; directions.csv of every "
+                         "point when they differ); no simulation");
   AddStudyArgs(*crlb, args.study);
   return crlb;
 }
@@ -30,7 +35,7 @@ int CrlbCommand(const CrlbArgs& args) {
     return kExitOk;
   }
   OutputFolder folder(args.study.out, StudyInputFiles(config, args.study.config));
-  folder.Claim(std::vector<std::string>{"crlb.csv", "criteria.csv", "positions.csv"});
+  folder.Claim(StudyBoundFiles(config));
   std::cout << WriteStudyBound(config, folder.path());
   folder.Commit();
   return kExitOk;

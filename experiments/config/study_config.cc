@@ -2,6 +2,7 @@
 #include "experiments/config/study_config.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "experiments/config/parameter_labels.h"
 #include "experiments/config/sweep_points.h"
@@ -59,6 +60,12 @@ std::vector<int> TrialsAtSamplesPerPosition(const SampleSizeSweepStudy& sweep) {
     }
   }
   return at;
+}
+
+int SharedSamples(std::int64_t total_samples, const sim::PositionSet& set) {
+  const auto n = static_cast<double>(set.directions.size());
+  return static_cast<int>(
+      std::max<long long>(1, std::llround(static_cast<double>(total_samples) / n)));
 }
 
 const SensorStudyConfig* FindSensor(const StudyConfig& study, sim::SensorKind kind) {

@@ -122,6 +122,10 @@ struct PositionSetsStudy {
   std::optional<std::int64_t> total_samples;
   bool operator==(const PositionSetsStudy&) const = default;
 };
+// A set's samples per position at an equal total: total / its positions, rounded,
+// at least 1. Without samples_per_position it is the design point's too (the first
+// set's).
+int SharedSamples(std::int64_t total_samples, const sim::PositionSet& set);
 
 // parameter_sweep: the monte_carlo study run once for every value of `values` (and
 // every method of `methods`), each value written to every key of `keys`

@@ -65,9 +65,11 @@ void CheckIncreasing(const std::vector<int>& sizes, const std::string& path) {
   }
 }
 
-// samples_per_position: needed unless every set gives its positions' counts, and
-// refused (it would be ignored) when every set does; a sweep sets every position's
-// count, so its positions cannot have the column.
+// samples_per_position: needed unless every set gives its positions' counts or
+// position_sets' total_samples gives them (the key's reader then sets the design
+// point's: SharedSamples), and refused (it would be ignored) when every set gives
+// them; a sweep sets every position's count, so its positions cannot have the
+// column.
 void CheckSampleSizes(const StudyConfig& study) {
   const bool counted = EverySetCounted(study);
   const auto* sweep = std::get_if<SampleSizeSweepStudy>(&study.variant);

@@ -466,8 +466,16 @@ constexpr KeySchema kStudyKeys[] = {
                .max = kMaxInt,
                .set =
                    [](StudyConfig& s, const SettingValue& v) {
-                     KindPart<PositionSetsStudy>(s, "total_samples", "position_sets")
-                         .total_samples = schema::Integer(v);
+                     auto& sets =
+                         KindPart<PositionSetsStudy>(s, "total_samples", "position_sets");
+                     sets.total_samples = schema::Integer(v);
+                     // After positions and samples_per_position (the rows' order):
+                     // without the latter the design point is the first set at
+                     // its share of the total, as the study's points are.
+                     if (s.samples_per_position == 0 && !sets.sets.empty()) {
+                       s.samples_per_position =
+                           SharedSamples(*sets.total_samples, sets.sets.front());
+                     }
                    },
                .get = [](const StudyConfig& s) -> KeyValue {
                  const auto* sets = std::get_if<PositionSetsStudy>(&s.variant);

@@ -3,6 +3,7 @@
 // report.md: the human-readable tables of a study.
 
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -43,8 +44,17 @@ std::string FormatRatio(const std::optional<double>& ratio);
 // A sensor's failed fits (every row of a sensor holds the same count).
 std::int64_t FailedFits(const std::vector<SummaryRow>& rows, std::string_view sensor);
 
-// The bound alone and the design's scores, as `mpcal crlb` prints them.
-std::string RenderCrlbTable(const StudyConfig& config, const std::vector<CrlbRow>& rows,
-                            const std::vector<CriteriaRow>& criteria);
+// One design point's bound as `mpcal crlb` prints it: the point's leading cells (none
+// for monte_carlo), its rows and its design scores.
+struct BoundTable {
+  std::vector<std::string> cells;
+  std::vector<CrlbRow> rows;
+  std::vector<CriteriaRow> criteria;
+};
+// The bound alone and the design's scores, as `mpcal crlb` prints them: one table of
+// every point, each row led by its point's cells under leading_names.
+std::string RenderCrlbTable(const StudyConfig& config,
+                            std::span<const std::string> leading_names,
+                            std::span<const BoundTable> points);
 
 }  // namespace mpcal::experiments

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "experiments/output/summary.h"
 
+#include <algorithm>
 #include <boost/math/distributions/binomial.hpp>
 #include <cmath>
 #include <cstdio>
@@ -217,9 +218,15 @@ std::vector<SummaryRow> BuildSummaryRows(const SensorStudyConfig& sensor,
   return rows;
 }
 
-void WriteCrlbCsv(std::ostream& out, const std::vector<CrlbRow>& rows) {
+void WriteCrlbCsv(std::ostream& out, const std::vector<CrlbRow>& rows,
+                  const LeadingColumns& leading) {
+  for (const std::string& name : leading.names) out << name << ',';
   WriteCsvHeader(out, kCrlbColumns);
-  for (const CrlbRow& r : rows) {
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const CrlbRow& r = rows[k];
+    if (!leading.names.empty()) {
+      for (const std::string& cell : leading.cells.at(k)) out << cell << ',';
+    }
     out << r.sensor << ',' << r.label.parameter << ',' << r.label.axis << ','
         << FormatNumber(r.true_value) << ',' << r.label.unit << ','
         << FormatNumber(r.crlb_std) << ',' << FormatNumber(r.relative_crlb_pct) << ','
@@ -229,9 +236,21 @@ void WriteCrlbCsv(std::ostream& out, const std::vector<CrlbRow>& rows) {
   }
 }
 
-void WriteCriteriaCsv(std::ostream& out, const std::vector<CriteriaRow>& rows) {
+void WriteCriteriaCsv(std::ostream& out, const std::vector<CriteriaRow>& rows,
+                      const LeadingColumns& leading) {
+  std::vector<std::size_t> kept;  // the leading columns the table does not hold
+  for (std::size_t j = 0; j < leading.names.size(); ++j) {
+    if (std::find(std::begin(kCriteriaColumns), std::end(kCriteriaColumns),
+                  leading.names[j]) != std::end(kCriteriaColumns)) {
+      continue;
+    }
+    kept.push_back(j);
+    out << leading.names[j] << ',';
+  }
   WriteCsvHeader(out, kCriteriaColumns);
-  for (const CriteriaRow& r : rows) {
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const CriteriaRow& r = rows[k];
+    for (const std::size_t j : kept) out << leading.cells.at(k).at(j) << ',';
     std::string unobservable;
     for (std::string_view name : r.scores.unobservable) {
       if (!unobservable.empty()) unobservable += ';';

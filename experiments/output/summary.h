@@ -103,8 +103,6 @@ std::vector<SummaryRow> BuildSummaryRows(const SensorStudyConfig& sensor,
                                          const SensorAccumulator& accumulator,
                                          const SensorBounds& bounds);
 
-void WriteCrlbCsv(std::ostream& out, const std::vector<CrlbRow>& rows);
-
 // How informative the positions are for one sensor and its method: rank,
 // unobservable parameters, the scaled D-, A-, E-criteria and the condition number
 // (estimators/design/design_scores.h), at the truth (studies/sensor_setup.h builds it).
@@ -118,7 +116,6 @@ struct CriteriaRow {
 };
 // criteria.csv: the unobservable parameters joined by ';', empty criteria when the
 // design does not identify every estimated parameter.
-void WriteCriteriaCsv(std::ostream& out, const std::vector<CriteriaRow>& rows);
 
 // Extra first columns of a table (e.g. samples_per_position of a sweep; the value
 // and the method of a parameter sweep): their names and each row's cells.
@@ -126,6 +123,15 @@ struct LeadingColumns {
   std::vector<std::string> names;
   std::vector<std::vector<std::string>> cells;  // per row, one per name
 };
+
+// With leading columns (a study's points), those the table does not already hold
+// (position_set, samples_per_position) come first.
+void WriteCriteriaCsv(std::ostream& out, const std::vector<CriteriaRow>& rows,
+                      const LeadingColumns& leading = {});
+// crlb.csv: the leading columns (a study's points), then one row per sensor x
+// parameter x axis.
+void WriteCrlbCsv(std::ostream& out, const std::vector<CrlbRow>& rows,
+                  const LeadingColumns& leading = {});
 void WriteSummaryCsv(std::ostream& out, const std::vector<SummaryRow>& rows,
                      const LeadingColumns& leading = {});
 

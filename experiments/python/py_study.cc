@@ -47,9 +47,7 @@ void Set(PyStudy& study, const std::string& key, const py::handle value) {
 }
 
 std::string CrlbCsv(const PyStudy& study) {
-  std::ostringstream csv;
-  experiments::WriteCrlbCsv(csv, experiments::StudyCrlbRows(study.config));
-  return csv.str();
+  return experiments::StudyCrlbCsv(study.config);
 }
 
 std::string Repr(const PyStudy& study) {
@@ -98,9 +96,10 @@ void BindStudy(py::module_& m) {
           "Study.from_yaml of it gives an equal study.")
       .def(
           "crlb", [](const PyStudy& s) { return Table(CrlbCsv(s)); },
-          "The Cramer-Rao bound of the design point, as `mpcal crlb --out` writes "
+          "The Cramer-Rao bound at every design point, as `mpcal crlb --out` writes "
           "crlb.csv: a pandas DataFrame (a dict of numpy arrays without pandas), one "
-          "row per sensor, parameter and axis.")
+          "row per point, sensor, parameter and axis (a study of several points "
+          "leads with its summary.csv's columns, e.g. samples_per_position).")
       .def("run", &RunStudyFromPython, py::arg("trials") = py::none(),
            py::arg("threads") = py::none(), py::arg("progress") = true,
            py::arg("out") = py::none(),

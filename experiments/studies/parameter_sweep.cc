@@ -59,12 +59,17 @@ std::vector<StudyPoint> ParameterSweepStudyPoints(const StudyConfig& config) {
   return points;
 }
 
-StudyRun RunParameterSweep(const StudyConfig& config, const RunStudyOptions& options) {
+std::vector<std::string> ParameterSweepLeadingNames(const StudyConfig& config) {
   const auto& sweep = config.As<ParameterSweepStudy>();
-  const std::vector<StudyPoint> points = ParameterSweepStudyPoints(config);
   std::vector<std::string> leading = {SweepColumn(sweep)};
   if (!sweep.methods.empty()) leading.push_back("method");
-  StudyRun run = RunMultiPointStudy(config, points, leading, options);
+  return leading;
+}
+
+StudyRun RunParameterSweep(const StudyConfig& config, const RunStudyOptions& options) {
+  const std::vector<StudyPoint> points = ParameterSweepStudyPoints(config);
+  StudyRun run =
+      RunMultiPointStudy(config, points, ParameterSweepLeadingNames(config), options);
   if (!CompletePoints(run).empty()) {
     WriteRunFile(run, options, "report.md", Report(config, options, run));
   }

@@ -18,6 +18,9 @@ namespace mpcal::experiments {
 
 // A point per value (and method), in the sweep's order.
 std::vector<StudyPoint> ParameterSweepStudyPoints(const StudyConfig& config);
+// The leading columns of its tables: the swept keys' column (SweepColumn) and, with
+// sweep.methods, method.
+std::vector<std::string> ParameterSweepLeadingNames(const StudyConfig& config);
 StudyRun RunParameterSweep(const StudyConfig& config, const RunStudyOptions& options);
 
 }  // namespace mpcal::experiments

@@ -19,10 +19,8 @@ std::vector<StudyPoint> PositionSetsStudyPoints(const StudyConfig& config) {
   for (std::size_t k = 0; k < study.sets.size(); ++k) {
     StudyPoint p{{study.sets[k].name}, config, false};
     p.config.positions = study.sets[k];
-    const auto n = static_cast<double>(p.config.positions.directions.size());
     if (study.total_samples) {
-      p.config.samples_per_position = static_cast<int>(std::max<long long>(
-          1, std::llround(static_cast<double>(*study.total_samples) / n)));
+      p.config.samples_per_position = SharedSamples(*study.total_samples, study.sets[k]);
     }
     p.config.seed = PointSeed(config.seed, k);
     p.keep_trials = config.write_trials;
@@ -102,12 +100,14 @@ std::string Report(const StudyConfig& config, const RunStudyOptions& options,
 
 }  // namespace
 
+std::vector<std::string> PositionSetsLeadingNames() { return {"position_set"}; }
+
 StudyRun RunPositionSets(const StudyConfig& config, const RunStudyOptions& options) {
   const std::vector<StudyPoint> points = PositionSetsStudyPoints(config);
   std::ostringstream criteria;
   WriteCriteriaCsv(criteria, Criteria(points));
   const std::string directions = DirectionsCsv(points);
-  StudyRun run = RunMultiPointStudy(config, points, {"position_set"}, options);
+  StudyRun run = RunMultiPointStudy(config, points, PositionSetsLeadingNames(), options);
   WriteRunFile(run, options, "criteria.csv", criteria.str());
   WriteRunFile(run, options, "directions.csv", directions);
   if (!CompletePoints(run).empty()) {

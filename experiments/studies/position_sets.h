@@ -16,6 +16,8 @@ namespace mpcal::experiments {
 
 // A point per position set, in the study's order.
 std::vector<StudyPoint> PositionSetsStudyPoints(const StudyConfig& config);
+// The leading column of its tables: {"position_set"}.
+std::vector<std::string> PositionSetsLeadingNames();
 StudyRun RunPositionSets(const StudyConfig& config, const RunStudyOptions& options);
 
 }  // namespace mpcal::experiments

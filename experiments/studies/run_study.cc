@@ -48,7 +48,26 @@ struct PointMaker {
   }
 };
 
+struct LeadingNamer {
+  const StudyConfig& config;
+
+  std::vector<std::string> operator()(const MonteCarloStudy&) const { return {}; }
+  std::vector<std::string> operator()(const SampleSizeSweepStudy&) const {
+    return SampleSizeSweepLeadingNames();
+  }
+  std::vector<std::string> operator()(const PositionSetsStudy&) const {
+    return PositionSetsLeadingNames();
+  }
+  std::vector<std::string> operator()(const ParameterSweepStudy&) const {
+    return ParameterSweepLeadingNames(config);
+  }
+};
+
 }  // namespace
+
+std::vector<std::string> StudyLeadingNames(const StudyConfig& config) {
+  return std::visit(LeadingNamer{config}, config.variant);
+}
 
 std::vector<StudyPoint> StudyPoints(const StudyConfig& config) {
   return std::visit(PointMaker{config}, config.variant);

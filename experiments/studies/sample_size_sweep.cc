@@ -143,9 +143,14 @@ std::vector<StudyPoint> SampleSizeSweepStudyPoints(const StudyConfig& config) {
   return points;
 }
 
+std::vector<std::string> SampleSizeSweepLeadingNames() {
+  return {"samples_per_position"};
+}
+
 StudyRun RunSampleSizeSweep(const StudyConfig& config, const RunStudyOptions& options) {
   const std::vector<StudyPoint> points = SampleSizeSweepStudyPoints(config);
-  StudyRun run = RunMultiPointStudy(config, points, {"samples_per_position"}, options);
+  StudyRun run =
+      RunMultiPointStudy(config, points, SampleSizeSweepLeadingNames(), options);
   const std::vector<const PointResult*> complete = CompletePoints(run);
   if (!complete.empty()) {
     const std::string slopes = SlopesCsv(complete);

@@ -20,6 +20,8 @@ namespace mpcal::experiments {
 
 // A point per samples_per_position, in the grid's order.
 std::vector<StudyPoint> SampleSizeSweepStudyPoints(const StudyConfig& config);
+// The leading column of its tables: {"samples_per_position"}.
+std::vector<std::string> SampleSizeSweepLeadingNames();
 StudyRun RunSampleSizeSweep(const StudyConfig& config, const RunStudyOptions& options);
 
 }  // namespace mpcal::experiments

@@ -13,12 +13,17 @@ TABLE1 = CONFIGS / "table1.yaml"
 
 
 def test_crlb_is_crlb_csv(tmp_path):
-    for config in [TABLE1, CONFIGS / "rig_pose_error.yaml", CONFIGS / "drift.yaml"]:
+    # every kind: a sweep's and a set comparison's at every point, led by its columns
+    leading = {"convergence": ["samples_per_position"], "position_sets": ["position_set"]}
+    for config in [TABLE1, CONFIGS / "rig_pose_error.yaml", CONFIGS / "drift.yaml",
+                   CONFIGS / "convergence.yaml", CONFIGS / "position_sets.yaml"]:
         run_cli("crlb", config, "--out", tmp_path / config.stem)
         cli = exact_columns(tmp_path / config.stem / "crlb.csv")
         table = mpcal.Study.from_yaml(config).crlb()
         assert list(table.columns) == list(cli)
         assert frame_columns(table) == cli, config
+        for name in leading.get(config.stem, []):
+            assert list(table.columns)[0] == name and table[name].nunique() > 1
 
 
 def test_without_pandas_a_table_is_a_dict_of_numpy_arrays(monkeypatch):

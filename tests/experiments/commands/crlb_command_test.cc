@@ -2,6 +2,7 @@
 // `mpcal crlb`: the bound and the design scores of a study, without trials.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -9,10 +10,12 @@
 #include <string>
 #include <vector>
 
+#include "estimators/base/config_error.h"
 #include "estimators/design/design_scores.h"
 #include "experiments/config/study_config.h"
 #include "experiments/config/study_yaml.h"
 #include "experiments/output/summary.h"
+#include "experiments/studies/run_study.h"
 #include "experiments/studies/sensor_setup.h"
 #include "experiments/studies/study_bound.h"
 #include "tests/experiments/test_files.h"
@@ -126,6 +129,126 @@ TEST(CrlbCommand, BothDirectionsDoubleTheVisits) {
   EXPECT_EQ(SensorDesign(both, both.sensors[1]).directions.size(), 52u);
   for (int j = 0; j < estimators::kNumParams; ++j) {
     EXPECT_NEAR(b.std[j] * std::sqrt(2.0), a.std[j], 1e-12 * a.std[j]) << j;
+  }
+}
+
+// Every study kind gives the bound at every point `mpcal run` runs, in one long
+// crlb.csv led by summary.csv's columns: each point's rows are the bound of that
+// point's own study (StudyCrlbRows of its config, to the byte) and the printed
+// table has a row per point, sensor, parameter and axis.
+TEST(CrlbCommand, GivesTheBoundAtEveryPointOfEveryKind) {
+  const std::vector<std::string> kinds = EveryStudyKind("\nname: kinds\nseed: 1\n", 2);
+  const std::vector<std::string> leading[] = {
+      {}, {"samples_per_position"}, {"position_set"}, {"pose_error_deg", "method"}};
+  for (std::size_t k = 0; k < kinds.size(); ++k) {
+    const StudyConfig c = ParseStudyConfig(
+        Concat({kinds[k], "sample_rate_hz: 819.2\nnoise_generation: aggregate\n"}),
+        "kinds.yaml");
+    const TempDir dir = FreshTempDir("crlb_kind_" + std::to_string(k));
+    const std::string table = WriteStudyBound(c, dir);
+    const std::vector<StudyPoint> points = StudyPoints(c);
+    const std::vector<std::string> lines = Lines(ReadFile(dir / "crlb.csv"));
+    const std::size_t rows = 9 * c.sensors.size();
+    ASSERT_EQ(lines.size(), 1 + points.size() * rows) << kinds[k];
+    std::string header;
+    for (const std::string& name : leading[k]) header.append(name).append(",");
+    EXPECT_EQ(lines[0].rfind(header + "sensor,parameter,", 0), 0u) << lines[0];
+    for (std::size_t p = 0; p < points.size(); ++p) {
+      std::ostringstream one;
+      WriteCrlbCsv(one, StudyCrlbRows(points[p].config));
+      const std::vector<std::string> expected = Lines(one.str());
+      std::string cells;
+      for (const std::string& cell : points[p].cells) cells.append(cell).append(",");
+      for (std::size_t r = 0; r < rows; ++r) {
+        EXPECT_EQ(lines[1 + p * rows + r], cells + expected[1 + r]) << kinds[k];
+      }
+    }
+    const std::vector<std::string> printed = Lines(table);
+    const auto crlb_rows = static_cast<std::size_t>(
+        std::count_if(printed.begin(), printed.end(), [](const std::string& line) {
+          return line.find(" scale_factor ") != std::string::npos;
+        }));
+    EXPECT_EQ(crlb_rows, 3 * points.size() * c.sensors.size()) << table;
+    EXPECT_EQ(Lines(ReadFile(dir / "criteria.csv")).size(),
+              1 + points.size() * c.sensors.size());
+  }
+}
+
+// A sample_size_sweep's bound falls as 1/sqrt(N) from point to point (white noise:
+// the information is N times one sample's; 1e-9 is the bound's rounding).
+TEST(CrlbCommand, TheSweepsBoundFollowsItsPoints) {
+  const StudyConfig c =
+      ParseStudyConfig(Concat({EveryStudyKind("\nname: n\nseed: 1\n", 2)[1],
+                               "sample_rate_hz: 819.2\nnoise_generation: aggregate\n"}),
+                       "n.yaml");
+  const std::vector<BoundTable> points = StudyPointBounds(c);
+  ASSERT_EQ(points.size(), 2u);
+  EXPECT_EQ(points[1].cells, std::vector<std::string>{"1000"});
+  for (std::size_t r = 0; r < points[0].rows.size(); ++r) {
+    const double at_100 = *points[0].rows[r].crlb_std;
+    const double at_1000 = *points[1].rows[r].crlb_std;
+    EXPECT_NEAR(at_1000 * std::sqrt(10.0), at_100, 1e-9 * at_100) << r;
+  }
+  EXPECT_EQ(points[1].criteria.front().samples_per_position, 1000);
+}
+
+// A parameter sweep's criteria.csv leads with the point's value (the table already
+// names the set, N and method), and the sets of position_sets, whose positions
+// differ, go to directions.csv led by the set.
+TEST(CrlbCommand, NamesEachPointInEveryFile) {
+  const std::vector<std::string> kinds = EveryStudyKind("\nname: files\nseed: 1\n", 2);
+  const std::string tail = "sample_rate_hz: 819.2\nnoise_generation: aggregate\n";
+  const TempDir dir = FreshTempDir("crlb_files");
+  WriteStudyBound(ParseStudyConfig(Concat({kinds[3], tail}), "s.yaml"), dir / "sweep");
+  const std::vector<std::string> criteria = Lines(ReadFile(dir / "sweep/criteria.csv"));
+  ASSERT_EQ(criteria.size(), 5u);
+  EXPECT_EQ(criteria[0].rfind("pose_error_deg,position_set,positions,", 0), 0u);
+  EXPECT_EQ(criteria[3].rfind("0.1,cube26,26,4100,accelerometer,mspm,9,", 0), 0u)
+      << criteria[3];
+  EXPECT_EQ(criteria[4].rfind("0.1,cube26,26,4100,accelerometer,mpm,9,", 0), 0u)
+      << criteria[4];
+  EXPECT_FALSE(fs::exists(dir / "sweep/directions.csv"));
+  WriteStudyBound(ParseStudyConfig(Concat({kinds[2], tail}), "p.yaml"), dir / "sets");
+  const std::vector<std::string> directions =
+      Lines(ReadFile(dir / "sets/directions.csv"));
+  ASSERT_EQ(directions.size(), 1u + 26u + 14u);
+  EXPECT_EQ(directions[0], "position_set,x,y,z");
+  EXPECT_EQ(directions[1].rfind("cube26,", 0), 0u);
+  EXPECT_EQ(directions.back().rfind("cube14,", 0), 0u);
+  EXPECT_EQ(Lines(ReadFile(dir / "sets/positions.csv")).size(), 2u + 26u);
+  EXPECT_EQ(ReadFile(dir / "sets/criteria.csv").find("position_set,position_set"),
+            std::string::npos);
+}
+
+// position_sets at an equal total needs no samples_per_position: the design point
+// is the first set at its share (106600 / 26 = 4100), and each set's bound is at
+// its own share (106600 / 14 = 7614.3 -> 7614), whether total_samples is in the
+// file or given by --set.
+TEST(CrlbCommand, PositionSetsAtAnEqualTotalNeedNoSamplesPerPosition) {
+  const std::string sets =
+      Concat({"study: position_sets\nname: total\nseed: 1\n"
+              "trials: 2\nsample_rate_hz: 819.2\nnoise_generation: aggregate\n"
+              "positions: [cube26, cube14, fibonacci:20]\n",
+              kGyroscopeYaml});
+  for (const StudyConfig& c :
+       {ParseStudyConfig(Concat({sets, "total_samples: 106600\n"}), "t.yaml"),
+        ParseStudyConfig(sets, "t.yaml", {"total_samples=106600"})}) {
+    EXPECT_EQ(c.samples_per_position, 4100);
+    const std::vector<BoundTable> points = StudyPointBounds(c);
+    ASSERT_EQ(points.size(), 3u);
+    EXPECT_EQ(points[0].criteria.front().samples_per_position, 4100);
+    EXPECT_EQ(points[1].criteria.front().samples_per_position, 7614);
+    EXPECT_EQ(points[2].criteria.front().samples_per_position, 5330);
+    const StudyConfig again = ParseStudyConfig(WriteStudyYaml(c), "again.yaml");
+    EXPECT_EQ(again, c);
+  }
+  try {
+    ParseStudyConfig(sets, "t.yaml");
+    ADD_FAILURE() << "no samples at all was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("key 'samples_per_position': missing"),
+              std::string::npos)
+        << e.what();
   }
 }
 
