@@ -23,6 +23,7 @@ add_library(mpcal_output
   fixture_table.cc
   navigation_table.cc
   output_folder.cc
+  point_cells.cc
   progress.cc
   report.cc
   shard_file.cc

@@ -253,22 +253,6 @@ std::string MadeBy(std::string_view command_line) {
   return s.append(command_line).append("` (mpcal ").append(Version()).append(").");
 }
 
-std::string KeyParameterCells(const std::vector<SummaryRow>& rows,
-                              std::string_view sensor) {
-  std::string cells;
-  for (const auto& [parameter, axis] :
-       {std::pair{"scale_factor", "x"}, {"bias", "x"}, {"nonorthogonality", "zx"}}) {
-    for (const SummaryRow& r : rows) {
-      if (r.bound.sensor == sensor && r.bound.label.parameter == parameter &&
-          r.bound.label.axis == axis) {
-        cells.append(" | ").append(ThreeDigits(r.relative_rms_pct));
-        cells.append(" (").append(ThreeDigits(r.bound.relative_crlb_pct)).append(")");
-      }
-    }
-  }
-  return cells;
-}
-
 std::optional<double> WorstRmsToCrlb(const std::vector<SummaryRow>& rows,
                                      std::string_view sensor) {
   std::optional<double> worst;

@@ -8,6 +8,7 @@
 #include <string_view>
 #include <vector>
 
+#include "experiments/output/point_cells.h"
 #include "experiments/output/summary.h"
 
 namespace mpcal::experiments {
@@ -32,10 +33,6 @@ std::string RenderMonteCarloReport(const ReportContext& context,
                                    const std::vector<SummaryRow>& rows,
                                    const std::vector<SensorAccumulator>& accumulators);
 
-// Cells of a multi-point report for one sensor's rows: " | SF_x | b_x | th_zx",
-// each "relative RMS (relative CRLB)", %.
-std::string KeyParameterCells(const std::vector<SummaryRow>& rows,
-                              std::string_view sensor);
 // The largest RMS / CRLB over a sensor's observable parameters, if any.
 std::optional<double> WorstRmsToCrlb(const std::vector<SummaryRow>& rows,
                                      std::string_view sensor);

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "experiments/studies/parameter_sweep.h"
 
+#include <algorithm>
 #include <sstream>
 
 #include "experiments/config/parameter_labels.h"
@@ -15,6 +16,32 @@ namespace {
 std::vector<std::string> Cells(const SweepPoint& p) {
   if (!p.method) return {p.value};
   return {p.value, std::string(estimators::MethodName(*p.method))};
+}
+
+// Sensor k's key parameters at every point in their units, and its yield when a
+// point gives it a spec.
+void AbsoluteTable(std::ostringstream& s, const ParameterSweepStudy& sweep,
+                   const StudyRun& run, std::size_t k) {
+  const std::vector<const PointResult*> points = CompletePoints(run);
+  const std::string_view name = SensorName(points.front()->point->config.sensors[k].kind);
+  const bool yields = std::any_of(
+      points.begin(), points.end(),
+      [&](const PointResult* p) { return p->point->config.sensors[k].has_spec(); });
+  s << "\nRMS error (CRLB) in each parameter's unit"
+    << (yields ? "; yield: the share of trials with every limited parameter within "
+                 "the spec (a failed fit is out), % (exact 95 % interval)"
+               : "")
+    << ":\n\n| " << SweepColumn(sweep) << " | method"
+    << KeyParameterAbsoluteHeader(points.front()->rows, name)
+    << (yields ? " | yield" : "") << " |\n|---|---|---|---|---|" << (yields ? "---|" : "")
+    << '\n';
+  for (const PointResult* p : points) {
+    const SensorStudyConfig& used = p->point->config.sensors[k];
+    s << "| " << p->point->cells.front() << " | " << MethodLabel(used.kind, used.method)
+      << KeyParameterAbsoluteCells(p->rows, name);
+    if (yields) s << " | " << JointYieldCell(used, p->accumulator.sensors[k]);
+    s << " |\n";
+  }
 }
 
 std::string Report(const StudyConfig& config, const RunStudyOptions& options,
@@ -44,6 +71,7 @@ std::string Report(const StudyConfig& config, const RunStudyOptions& options,
         << FormatRatio(WorstRmsToCrlb(p.rows, name)) << " | " << FailedFits(p.rows, name)
         << " |\n";
     }
+    AbsoluteTable(s, sweep, run, k);
   }
   s << IncompleteRunNote(run);
   return s.str();

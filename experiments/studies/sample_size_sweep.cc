@@ -84,7 +84,52 @@ std::string SlopesCsv(const std::vector<const PointResult*>& points) {
   return out.str();
 }
 
-// report.md: relative RMS [%] of every parameter against N, then the slopes.
+// The header cell of a row's parameter: "accel bias x".
+std::string ColumnName(const SummaryRow& r) {
+  return std::string(r.bound.sensor.substr(0, 5)) + ' ' +
+         std::string(r.bound.label.parameter.substr(0, 5)) + ' ' +
+         std::string(r.bound.label.axis);
+}
+
+// The RMS error (white-noise CRLB) of every parameter against N, in its unit.
+void AbsoluteTable(std::ostringstream& s, const std::vector<const PointResult*>& points) {
+  const std::vector<SummaryRow>& first = points.front()->rows;
+  s << "\nRMS error (CRLB under white noise) in each parameter's unit:\n\n| N |";
+  for (const SummaryRow& r : first) {
+    const std::string_view unit = r.bound.label.unit;
+    s << ' ' << ColumnName(r) << (unit == "1" ? "" : ", " + std::string(unit)) << " |";
+  }
+  s << "\n|---|";
+  for (std::size_t k = 0; k < first.size(); ++k) s << "---|";
+  s << '\n';
+  for (const PointResult* p : points) {
+    s << "| " << p->point->Label() << " |";
+    for (const SummaryRow& r : p->rows) {
+      s << ' ' << ThreeDigits(r.rms_error) << " (" << ThreeDigits(r.bound.crlb_std)
+        << ") |";
+    }
+    s << '\n';
+  }
+}
+
+// Each sensor's yield against its spec at every N, when it has one.
+void YieldTable(std::ostringstream& s, const StudyConfig& config,
+                const std::vector<const PointResult*>& points) {
+  for (std::size_t k = 0; k < config.sensors.size(); ++k) {
+    if (!config.sensors[k].has_spec()) continue;
+    s << "\nYield of the " << SensorName(config.sensors[k].kind)
+      << ": the share of trials with every limited parameter within the spec (a "
+         "failed fit is out), % (exact 95 % interval):\n\n| N | yield |\n|---|---|\n";
+    for (const PointResult* p : points) {
+      s << "| " << p->point->Label() << " | "
+        << JointYieldCell(p->point->config.sensors[k], p->accumulator.sensors[k])
+        << " |\n";
+    }
+  }
+}
+
+// report.md: relative RMS [%] of every parameter against N, the same absolute, the
+// yields, then the slopes.
 std::string Report(const StudyConfig& config, const RunStudyOptions& options,
                    const StudyRun& run, const std::string& slopes_csv) {
   const std::vector<const PointResult*> points = CompletePoints(run);
@@ -100,10 +145,7 @@ std::string Report(const StudyConfig& config, const RunStudyOptions& options,
             : "(relative CRLB, %)")
     << ":\n\n| N |";
   const std::vector<SummaryRow>& first = points.front()->rows;
-  for (const SummaryRow& r : first) {
-    s << ' ' << r.bound.sensor.substr(0, 5) << ' ' << r.bound.label.parameter.substr(0, 5)
-      << ' ' << r.bound.label.axis << " |";
-  }
+  for (const SummaryRow& r : first) s << ' ' << ColumnName(r) << " |";
   s << "\n|---|";
   for (std::size_t k = 0; k < first.size(); ++k) s << "---|";
   s << '\n';
@@ -119,6 +161,8 @@ std::string Report(const StudyConfig& config, const RunStudyOptions& options,
     }
     s << '\n';
   }
+  AbsoluteTable(s, points);
+  YieldTable(s, config, points);
   s << "\nLog-log slope of the RMS error against N (weighted least squares over the "
        "grid, 95 % interval; -0.5 is the 1/sqrt(N) law):\n\n```\n"
     << slopes_csv << "```\n"

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "estimators/base/number_format.h"
 #include "experiments/config/study_config.h"
 #include "experiments/config/study_yaml.h"
 #include "experiments/studies/run_study.h"
@@ -158,6 +159,54 @@ TEST(JointYield, IsAtMostEveryParametersYield) {
       EXPECT_LE(joint, std::stod(cell) + 1e-6);
     }
     EXPECT_EQ(std::stoi(Column(yield, row, "limited_parameters").at(0)), limited);
+  }
+}
+
+// A sweep's report.md gives, beside the relative table, each point's RMS error and
+// bound in the parameter's unit (as summary.csv has them, to three digits) and the
+// joint yield with its exact interval (as yield.csv has it): a parameter sweep and a
+// sample_size_sweep, whose reports are written apart.
+TEST(JointYield, EverySweepsReportGivesTheAbsoluteErrorsAndTheYield) {
+  const std::vector<std::string> kinds = EveryStudyKind("\nname: abs\nseed: 2\n", 200);
+  const std::string tail = "sample_rate_hz: 819.2\nnoise_generation: aggregate\n";
+  // Each sweep's points, as their rows in summary.csv and yield.csv begin, and as the
+  // report's rows begin.
+  const std::vector<std::pair<std::string, std::string>> sweep = {
+      {"0,mspm,", "| 0 | mspm"}, {"0.1,mpm,", "| 0.1 | mpm"}};
+  const std::vector<std::pair<std::string, std::string>> sizes = {{"100,", "| 100 "},
+                                                                  {"1000,", "| 1000 "}};
+  const TempDir dir = FreshTempDir("sweep_abs");
+  for (const auto& [text, points] :
+       {std::pair{kinds[3], sweep}, std::pair{kinds[1], sizes}}) {
+    std::string study = Concat({text, tail});
+    const std::string section = "accelerometer:\n";
+    study.insert(study.find(section) + section.size(),
+                 "  spec:\n    bias_mg: [0.03, 0.03, 0.03]\n");
+    const StudyConfig config = ParseStudyConfig(study, "<test>");
+    RunInto(config, dir / config.name);
+    const std::string summary = ReadFile(dir / config.name / "summary.csv");
+    const std::string yield = ReadFile(dir / config.name / "yield.csv");
+    const std::vector<std::string> report =
+        Lines(ReadFile(dir / config.name / "report.md"));
+    for (const auto& [prefix, row_start] : points) {
+      SCOPED_TRACE(prefix);
+      const std::string row = prefix + "accelerometer,bias,x,";
+      const std::string absolute =
+          ThreeDigits(std::stod(Column(summary, row, "rms_error").at(0))) + " (" +
+          ThreeDigits(std::stod(Column(summary, row, "crlb_std").at(0))) + ")";
+      const std::string within =
+          ThreeDigits(std::stod(Column(yield, prefix, "yield_pct").at(0))) + " (" +
+          ThreeDigits(std::stod(Column(yield, prefix, "yield_ci_low_pct").at(0))) +
+          " – " +
+          ThreeDigits(std::stod(Column(yield, prefix, "yield_ci_high_pct").at(0))) + ")";
+      const auto has = [&](const std::string& cell) {
+        return std::any_of(report.begin(), report.end(), [&](const std::string& line) {
+          return line.starts_with(row_start) && line.find(cell) != std::string::npos;
+        });
+      };
+      EXPECT_TRUE(has(" " + absolute + " |")) << absolute;
+      EXPECT_TRUE(has(" " + within + " |")) << within;
+    }
   }
 }
 
