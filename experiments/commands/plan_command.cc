@@ -18,7 +18,8 @@ CLI::App* AddPlanCommand(CLI::App& app, PlanArgs& args) {
       "find the shortest procedure on a rig whose Cramer-Rao bound meets every "
       "--target: the method, the positions (named sets and the design search's best "
       "N, in a nearest-neighbour visiting order) and the samples per position, for the "
-      "least total time n N/fs + (n-1) remount; checks it by Monte Carlo, prints the "
+      "least total time n N/fs + (n-1) r (r: a remount on a turntable, a transition on "
+      "a fixture or by hand); checks it by Monte Carlo, prints the "
       "next best plans and what halving each target costs; with --out writes plan.md "
       "(the procedure: fixture roll/pitch or cube face/edge/corner of each position, "
       "dwell, order, turntable rate and sense, total time), plan.yaml (its study, for "
@@ -45,9 +46,25 @@ CLI::App* AddPlanCommand(CLI::App& app, PlanArgs& args) {
                    "largest tilt of the reference from +z the rig reaches (90: never "
                    "upside down); sets beyond it are not considered")
       ->check(DecimalInRange(1.0, 180.0));
-  plan->add_option("--remount-s", args.remount_s,
-                   "time of one remount or transition between two positions (default 10)")
+  plan->add_option(
+          "--remount-s", args.remount_s,
+          "time of one remount (default 10): the sensor, in its cube or bracket, "
+          "taken off and clamped again on its next face, edge or corner; how a "
+          "turntable (one axis) goes from one position to the next")
       ->check(DecimalInRange(0.0, 1e6));
+  plan->add_option("--transition-s", args.transition_s,
+                   "time of one transition (default 10): the sensor turned to the next "
+                   "position without taking it out, by the two-axis fixture's roll and "
+                   "pitch (--rig fixture) or by hand (--rig handheld)")
+      ->check(DecimalInRange(0.0, 1e6));
+  plan->add_option("--yield", args.yield_pct,
+                   "PERCENT in (0, 100): each target becomes a limit on a calibrated "
+                   "sensor's error |estimate - true| (a spec) and at least this share "
+                   "of the sensors (of the study's population_sd, or one sensor under "
+                   "fresh noise) must meet every target of their kind; plan.yaml gets "
+                   "the targets as its spec and the check reports the yield with its "
+                   "exact (Clopper-Pearson) 95 % interval")
+      ->check(DecimalInRange(0.0, 100.0));
   plan->add_option("--max-total-s", args.max_total_s,
                    "longest total time on the rig (default 3600)")
       ->check(DecimalInRange(1e-3, 1e9));
@@ -66,6 +83,8 @@ int PlanCommand(const PlanArgs& args) {
   options.rig = args.rig;
   options.max_tilt_deg = args.max_tilt_deg;
   options.remount_s = args.remount_s;
+  options.transition_s = args.transition_s;
+  options.yield_pct = args.yield_pct;
   options.max_total_s = args.max_total_s;
   for (const std::string& text : args.targets) {
     options.targets.push_back(ParsePlanTarget(text));

@@ -22,6 +22,8 @@ struct PlanArgs {
   PlanRig rig = PlanRig::kTurntable;
   std::optional<double> max_tilt_deg;
   double remount_s = 10.0;
+  double transition_s = 10.0;
+  std::optional<double> yield_pct;
   double max_total_s = 3600.0;
   std::int64_t trials = 200;
   int threads = 1;

@@ -62,35 +62,50 @@ py::dict CheckDict(const ex::TargetCheck& c, const ex::PlanTarget& target) {
   return check;
 }
 
-// The options of `mpcal plan`'s flags, from the keyword arguments.
-ex::PlanOptions OptionsOf(const std::vector<std::string>& targets, const std::string& rig,
-                          std::optional<double> max_tilt_deg, double remount_s,
-                          double max_total_s) {
+// The targets and the rig of `mpcal plan`'s flags, from the keyword arguments.
+ex::PlanOptions OptionsOf(const std::vector<std::string>& targets,
+                          const std::string& rig) {
   using R = ex::PlanRig;
   ex::PlanOptions options;
   options.rig =
       ChoiceOf("rig", rig, {R::kTurntable, R::kFixture, R::kHandheld}, ex::PlanRigName);
-  options.max_tilt_deg = max_tilt_deg;
-  options.remount_s = remount_s;
-  options.max_total_s = max_total_s;
   for (const std::string& text : targets)
     options.targets.push_back(ex::ParsePlanTarget(text));
   return options;
+}
+
+// Each sensor's Monte Carlo yield: within, trials, pct and its exact 95 % interval.
+py::dict YieldsDict(const ex::Plan& plan) {
+  py::dict yields;
+  for (const ex::YieldCheck& y : plan.yields) {
+    py::dict d;
+    d["within"] = y.within;
+    d["trials"] = y.trials;
+    d["pct"] = y.yield.pct;
+    d["interval"] = py::make_tuple(y.yield.ci_low_pct, y.yield.ci_high_pct);
+    yields[py::str(std::string(ex::SensorName(y.sensor)))] = d;
+  }
+  return yields;
 }
 
 struct PyPlan {
   bool reached = false;
   py::object best, study;  // None when not reached
   py::list alternatives;   // the next choices, by time
-  py::dict checks, closest, tightened;
+  py::dict checks, yields, closest, tightened;
   std::string text, markdown, positions_csv, study_yaml;
 };
 
 PyPlan Plan(const PyStudy& study, const std::vector<std::string>& targets,
             const std::string& rig, std::optional<double> max_tilt_deg, double remount_s,
-            double max_total_s, std::int64_t trials, int threads) {
-  const ex::PlanOptions options =
-      OptionsOf(targets, rig, max_tilt_deg, remount_s, max_total_s);
+            double transition_s, std::optional<double> yield_pct, double max_total_s,
+            std::int64_t trials, int threads) {
+  ex::PlanOptions options = OptionsOf(targets, rig);
+  options.max_tilt_deg = max_tilt_deg;
+  options.remount_s = remount_s;
+  options.transition_s = transition_s;
+  options.yield_pct = yield_pct;
+  options.max_total_s = max_total_s;
   if (trials < 0)
     throw ConfigError("plan: trials " + std::to_string(trials) + " must be >= 0");
   if (threads < 1)
@@ -118,6 +133,7 @@ PyPlan Plan(const PyStudy& study, const std::vector<std::string>& targets,
   out.study = py::none();
   if (!plan.reached()) return out;
   out.best = ChoiceDict(plan, plan.result.choices.front());
+  out.yields = YieldsDict(plan);
   for (std::size_t k = 1; k < plan.result.choices.size(); ++k) {
     out.alternatives.append(ChoiceDict(plan, plan.result.choices[k]));
   }
@@ -145,6 +161,10 @@ void BindPlan(py::module_& m) {
       .def_readonly("checks", &PyPlan::checks,
                     "By target: the Monte Carlo rms, bound, ratio, ratio_interval (95 %) "
                     "and fits of its worst axis.")
+      .def_readonly("yields", &PyPlan::yields,
+                    "With yield_pct and a check: by sensor, the Monte Carlo trials "
+                    "within every target (within, trials), their share pct and its "
+                    "exact 95 % interval (Clopper-Pearson), in %.")
       .def_readonly("closest", &PyPlan::closest,
                     "Not reached: by target, the least bound any plan gets within the "
                     "limits (in its unit).")
@@ -157,12 +177,17 @@ void BindPlan(py::module_& m) {
       .def_readonly("study_yaml", &PyPlan::study_yaml, "plan.yaml.");
   m.def("plan", &Plan, py::arg("study"), py::kw_only(), py::arg("targets"),
         py::arg("rig") = "turntable", py::arg("max_tilt_deg") = py::none(),
-        py::arg("remount_s") = 10.0, py::arg("max_total_s") = 3600.0,
+        py::arg("remount_s") = 10.0, py::arg("transition_s") = 10.0,
+        py::arg("yield_pct") = py::none(), py::arg("max_total_s") = 3600.0,
         py::arg("trials") = 200, py::arg("threads") = 1,
         "The search of `mpcal plan STUDY --target ...`: the least total time on the "
         "rig whose Cramer-Rao bound meets every target (KEY<=VALUE[UNIT], the 1-sigma "
-        "error), checked by a Monte Carlo run of `trials` trials. Raises ConfigError "
-        "for a bad target or argument; a plan out of reach has reached False.");
+        "error), checked by a Monte Carlo run of `trials` trials. remount_s: "
+        "--remount-s (a turntable's change of position), transition_s: "
+        "--transition-s (a fixture's or a hand's), yield_pct: --yield (each target "
+        "then a limit on every sensor's error, met by this share of the sensors; "
+        "the check's yields). Raises ConfigError for a bad target or argument; a "
+        "plan out of reach has reached False.");
 }
 
 }  // namespace mpcal::python

@@ -2,6 +2,7 @@
 #include "experiments/studies/plan_candidates.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <span>
 #include <string>
@@ -31,11 +32,33 @@ void CheckOptions(const PlanOptions& options) {
     throw ConfigError("plan: --remount-s " + NumberText(options.remount_s) +
                       " must be >= 0");
   }
+  if (!(options.transition_s >= 0.0) || !std::isfinite(options.transition_s)) {
+    throw ConfigError("plan: --transition-s " + NumberText(options.transition_s) +
+                      " must be >= 0");
+  }
+  if (options.yield_pct && !(*options.yield_pct > 0.0 && *options.yield_pct < 100.0)) {
+    throw ConfigError("plan: --yield " + NumberText(*options.yield_pct) +
+                      " must be in (0, 100) %");
+  }
   if (!(options.max_total_s > 0.0) || !std::isfinite(options.max_total_s)) {
     throw ConfigError("plan: --max-total-s " + NumberText(options.max_total_s) +
                       " must be > 0");
   }
   if (options.design_starts < 1) throw ConfigError("plan: design starts must be >= 1");
+}
+
+// The spec of the targets of one sensor [SI]: the least limit of each parameter.
+std::array<std::optional<double>, estimators::kNumParams> TargetSpec(
+    std::span<const PlanTarget> targets, sim::SensorKind kind) {
+  std::array<std::optional<double>, estimators::kNumParams> spec{};
+  for (const PlanTarget& t : targets) {
+    if (t.sensor != kind) continue;
+    for (const int index : t.indices) {
+      auto& limit = spec[static_cast<std::size_t>(index)];
+      limit = std::min(limit.value_or(t.limit_si), t.limit_si);
+    }
+  }
+  return spec;
 }
 
 bool Targets(std::span<const PlanTarget> targets, sim::SensorKind kind) {
@@ -140,11 +163,17 @@ std::string_view PlanRigName(PlanRig rig) {
   return "turntable";
 }
 
+bool RemountsBetweenPositions(PlanRig rig) { return rig == PlanRig::kTurntable; }
+
+double BetweenPositionsSeconds(const PlanOptions& options) {
+  return RemountsBetweenPositions(options.rig) ? options.remount_s : options.transition_s;
+}
+
 StudyConfig PlanBaseStudy(const StudyConfig& study, const PlanOptions& options) {
   CheckOptions(options);
   StudyConfig base = study;
   base.variant = MonteCarloStudy{};
-  base.transition_s = options.remount_s;
+  base.transition_s = BetweenPositionsSeconds(options);
   base.navigation.reset();
   base.sensors.clear();
   for (const auto kind : {sim::SensorKind::kAccelerometer, sim::SensorKind::kGyroscope}) {
@@ -156,6 +185,7 @@ StudyConfig PlanBaseStudy(const StudyConfig& study, const PlanOptions& options) 
                         std::string(SensorName(kind)) + " section");
     }
     base.sensors.push_back(*sensor);
+    if (options.yield_pct) base.sensors.back().spec = TargetSpec(options.targets, kind);
   }
   return base;
 }

@@ -40,9 +40,13 @@ struct PlanOptions {
   std::vector<PlanTarget> targets;  // at least one
   PlanRig rig = PlanRig::kTurntable;
   std::optional<double> max_tilt_deg;  // (0, 180]; absent: the whole sphere
-  double remount_s = 10.0;             // >= 0
+  double remount_s = 10.0;             // >= 0: the sensor taken out and mounted again
+  double transition_s = 10.0;          // >= 0: the fixture turned, the sensor in it
   double max_total_s = 3600.0;         // > 0
-  int design_starts = 8;               // of each design search
+  // (0, 100): the share of sensors [%] that must meet every target of their kind
+  // (plan_target.h SigmaTargets); absent: each target limits the 1-sigma error.
+  std::optional<double> yield_pct;
+  int design_starts = 8;  // of each design search
   std::uint64_t design_seed = 1;
 };
 
@@ -54,10 +58,24 @@ struct PlanCandidate {
   sim::PositionSet positions;               // in the visiting order
 };
 
+// How the rig goes from one position to the next:
+//   turntable  a remount: a rate table has one axis, so the sensor (in its cube or
+//              bracket) is taken off, turned to the next face, edge or corner and
+//              clamped again
+//   fixture    a transition: the two-axis fixture's roll and pitch reach every
+//              direction (estimators/design/fixture_pose.h), the sensor stays in it
+//   handheld   a transition: the sensor is turned by hand to the next pose
+// Whether a change of position on `rig` is a remount.
+bool RemountsBetweenPositions(PlanRig rig);
+// The time of one change of position [s]: remount_s or transition_s by the rule.
+double BetweenPositionsSeconds(const PlanOptions& options);
+
 // `study` reduced to what a plan runs: a monte_carlo study (of any kind's design
 // point) of the sensors the targets name, without a navigation section, transition_s
-// the remount time. Throws ConfigError for options out of range and a target whose
-// sensor the study lacks.
+// the time between positions (BetweenPositionsSeconds), and with a yield each
+// sensor's spec the targets' limits (and only those), so that its run counts the
+// sensors within every target. Throws ConfigError for options out of range and a target
+// whose sensor the study lacks.
 StudyConfig PlanBaseStudy(const StudyConfig& study, const PlanOptions& options);
 
 // Every candidate the rig allows for the targets' sensors (the design searches

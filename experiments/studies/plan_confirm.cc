@@ -31,14 +31,24 @@ const SummaryRow& RowOf(const std::vector<SummaryRow>& rows, const PlanTarget& t
                     " (no converged fit)");
 }
 
-}  // namespace
+std::vector<YieldCheck> YieldChecks(const StudyConfig& study,
+                                    const StudyAccumulator& accumulator) {
+  std::vector<YieldCheck> yields;
+  for (std::size_t k = 0; k < study.sensors.size(); ++k) {
+    if (!study.sensors[k].has_spec()) continue;
+    const SensorAccumulator& acc = accumulator.sensors[k];
+    YieldCheck check{.sensor = study.sensors[k].kind,
+                     .within = acc.all_within_spec,
+                     .trials = acc.ok() + acc.failed(),
+                     .yield = {}};
+    if (check.trials > 0) check.yield = BinomialYield(check.within, check.trials);
+    yields.push_back(check);
+  }
+  return yields;
+}
 
-std::vector<TargetCheck> ConfirmPlan(const StudyConfig& study,
-                                     std::span<const PlanTarget> targets, int threads) {
-  RunStudyOptions options;
-  options.threads = threads;
-  const StudyRun run = RunStudy(study, options);
-  const std::vector<SummaryRow>& rows = run.points.front().rows;
+std::vector<TargetCheck> TargetChecks(const std::vector<SummaryRow>& rows,
+                                      std::span<const PlanTarget> targets) {
   std::vector<TargetCheck> checks;
   for (const PlanTarget& target : targets) {
     TargetCheck check;
@@ -60,6 +70,17 @@ std::vector<TargetCheck> ConfirmPlan(const StudyConfig& study,
     checks.push_back(check);
   }
   return checks;
+}
+
+}  // namespace
+
+PlanCheck ConfirmPlan(const StudyConfig& study, std::span<const PlanTarget> targets,
+                      int threads) {
+  RunStudyOptions options;
+  options.threads = threads;
+  const StudyRun run = RunStudy(study, options);
+  return {.targets = TargetChecks(run.points.front().rows, targets),
+          .yields = YieldChecks(study, run.points.front().accumulator)};
 }
 
 }  // namespace mpcal::experiments

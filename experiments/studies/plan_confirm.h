@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "experiments/config/study_config.h"
+#include "experiments/output/summary.h"
 #include "experiments/studies/plan_target.h"
 
 namespace mpcal::experiments {
@@ -27,9 +28,24 @@ struct TargetCheck {
   std::int64_t fits = 0;  // the fewest converged fits of its axes
 };
 
-// Runs `study` (trials and seed as it says) on `threads` and checks each target.
-// Throws ConfigError when a target's parameter has no RMS (no converged fit).
-std::vector<TargetCheck> ConfirmPlan(const StudyConfig& study,
-                                     std::span<const PlanTarget> targets, int threads);
+// The share of one sensor's trials (each a sensor of the study's population, or the
+// one sensor under fresh noise) with every parameter within its spec (a failed fit is
+// out), and its exact 95 % interval (BinomialYield, [ClopperPearson1934]).
+struct YieldCheck {
+  sim::SensorKind sensor = sim::SensorKind::kAccelerometer;
+  std::int64_t within = 0, trials = 0;
+  Yield yield;
+};
+
+struct PlanCheck {
+  std::vector<TargetCheck> targets;  // per target
+  std::vector<YieldCheck> yields;    // per sensor with a spec
+};
+
+// Runs `study` (trials and seed as it says) on `threads` and checks each target,
+// and the yield of each sensor with a spec. Throws ConfigError when a target's
+// parameter has no RMS (no converged fit).
+PlanCheck ConfirmPlan(const StudyConfig& study, std::span<const PlanTarget> targets,
+                      int threads);
 
 }  // namespace mpcal::experiments

@@ -52,17 +52,51 @@ std::string BoundsList(const Plan& plan, const PlanChoice& c) {
   return list;
 }
 
+// "a remount of 10 s": how the rig goes from one position to the next.
+std::string ChangeText(const PlanOptions& options) {
+  return std::string(RemountsBetweenPositions(options.rig) ? "a remount"
+                                                           : "a transition") +
+         " of " + Seconds(BetweenPositionsSeconds(options));
+}
+
+// What a change of position is on the rig, for the technician (the rule of
+// plan_candidates.h RemountsBetweenPositions).
+std::string ChangeRule(PlanRig rig) {
+  switch (rig) {
+    case PlanRig::kFixture:
+      return "a transition turns the fixture's roll and pitch to the next position, the "
+             "sensor staying in it (a remount, taking the sensor out, is never needed: "
+             "the two axes reach every direction).";
+    case PlanRig::kHandheld:
+      return "a transition turns the sensor by hand to the next pose, without a "
+             "remount.";
+    case PlanRig::kTurntable:
+      break;
+  }
+  return "a remount takes the sensor (in its cube or bracket) off the table, turns it "
+         "to the next face, edge or corner and clamps it again (the table has one "
+         "axis: it cannot turn the sensor to the next position by itself).";
+}
+
+std::string YieldText(const PlanOptions& options) {
+  return NumberText(*options.yield_pct) + " %";
+}
+
 std::string Header(const Plan& plan) {
   std::ostringstream text;
   text << "plan for study '" << plan.base.name << "' on a "
-       << PlanRigName(plan.options.rig) << " (remount " << Seconds(plan.options.remount_s)
-       << ", at most " << Seconds(plan.options.max_total_s);
+       << PlanRigName(plan.options.rig) << " (" << ChangeText(plan.options)
+       << " between positions, at most " << Seconds(plan.options.max_total_s);
   if (plan.options.max_tilt_deg) {
     text << ", tilt <= " << NumberText(*plan.options.max_tilt_deg) << " deg";
   }
-  text << "): " << plan.result.candidates
-       << " methods x position sets searched; a target limits the 1-sigma (RMS) error, "
-          "against the Cramer-Rao bound of the study's whole noise model\n";
+  if (plan.options.yield_pct) text << ", a yield of " << YieldText(plan.options);
+  text << "): " << plan.result.candidates << " methods x position sets searched; "
+       << (plan.options.yield_pct
+               ? "a target limits every sensor's error |estimate - true|, met by the "
+                 "yield's share of them (1-sigma limits by Sidak's inequality)"
+               : "a target limits the 1-sigma (RMS) error")
+       << ", against the Cramer-Rao bound of the study's whole noise model\n";
   return text.str();
 }
 
@@ -80,7 +114,44 @@ std::string CheckLines(const Plan& plan) {
          << " [" << ReadableNumber(c.ratio_low) << ", " << ReadableNumber(c.ratio_high)
          << "]\n";
   }
+  for (const YieldCheck& y : plan.yields) {
+    text << "  yield of the " << SensorName(y.sensor) << ": " << y.within << " of "
+         << y.trials << " trials within every target, " << ReadableNumber(y.yield.pct)
+         << " % (exact 95 % interval " << ReadableNumber(y.yield.ci_low_pct) << " - "
+         << ReadableNumber(y.yield.ci_high_pct) << " %; asked " << YieldText(plan.options)
+         << ")\n";
+  }
   return text.str();
+}
+
+// ": bound X", and with a yield the 1-sigma limit it takes.
+std::string BoundLine(const Plan& plan, std::size_t t, double bound_si) {
+  const PlanTarget& target = plan.options.targets[t];
+  std::string line = target.text + ": bound " + InUnit(bound_si, target);
+  if (plan.options.yield_pct) {
+    line += " (1-sigma at most " + InUnit(plan.sigma_targets[t].limit_si, target) +
+            " for the yield)";
+  }
+  return line;
+}
+
+// plan.md's yield paragraph: what the plan asks and what its check found.
+std::string YieldMarkdown(const Plan& plan) {
+  if (!plan.options.yield_pct) return "";
+  std::ostringstream md;
+  md << "\nYield: at least " << YieldText(plan.options)
+     << " of the sensors meet every target of their kind, each target a limit on "
+        "|estimate - true|; the plan meets it with 1-sigma limits from Sidak's "
+        "inequality (every limited parameter missing equally often).";
+  for (const YieldCheck& y : plan.yields) {
+    md << " Monte Carlo: " << y.within << " of " << y.trials << " "
+       << SensorName(y.sensor) << " trials within every target, "
+       << ReadableNumber(y.yield.pct) << " % (exact 95 % interval "
+       << ReadableNumber(y.yield.ci_low_pct) << " – "
+       << ReadableNumber(y.yield.ci_high_pct) << " %).";
+  }
+  md << "\n";
+  return md.str();
 }
 
 std::string TighteningLines(const Plan& plan) {
@@ -128,19 +199,25 @@ Plan MakePlan(const StudyConfig& study, const PlanOptions& options,
   Plan plan;
   plan.options = options;
   plan.base = PlanBaseStudy(study, options);
+  plan.sigma_targets = SigmaTargets(options.targets, options.yield_pct);
   if (run.trials > 0) plan.base.trials = run.trials;
   const std::vector<PlanCandidate> candidates = PlanCandidates(plan.base, options);
-  plan.result = SearchPlan(plan.base, candidates, options.targets, options);
+  plan.result = SearchPlan(plan.base, candidates, plan.sigma_targets, options);
   plan.result.candidates = static_cast<int>(candidates.size());
   plan.study = plan.base;
   if (!plan.reached()) return plan;
   plan.study = PlanStudy(plan.base, plan.result.choices.front());
   plan.study.name = plan.base.name + "_plan";
-  if (run.trials > 0) plan.checks = ConfirmPlan(plan.study, options.targets, run.threads);
+  if (run.trials > 0) {
+    PlanCheck check = ConfirmPlan(plan.study, options.targets, run.threads);
+    plan.checks = std::move(check.targets);
+    plan.yields = std::move(check.yields);
+  }
   for (std::size_t t = 0; t < options.targets.size(); ++t) {
     std::vector<PlanTarget> tighter = options.targets;
     tighter[t] = ScaledTarget(tighter[t], 0.5);
-    PlanResult r = SearchPlan(plan.base, candidates, tighter, options);
+    PlanResult r = SearchPlan(plan.base, candidates,
+                              SigmaTargets(tighter, options.yield_pct), options);
     plan.tightened.push_back(r.choices.empty() ? std::nullopt
                                                : std::optional(r.choices.front()));
   }
@@ -161,9 +238,14 @@ std::string UnreachableText(const Plan& plan) {
     const PlanTarget& target = plan.options.targets[t];
     const double closest = plan.result.closest_si[t];
     text << "\n  " << target.text << ": "
-         << (closest <= target.limit_si ? "met alone, at best "
-                                        : "not met; alone, the closest any plan gets is ")
+         << (closest <= plan.sigma_targets[t].limit_si
+                 ? "met alone, at best "
+                 : "not met; alone, the closest any plan gets is ")
          << InUnit(closest, target);
+    if (plan.options.yield_pct) {
+      text << " (1-sigma at most " << InUnit(plan.sigma_targets[t].limit_si, target)
+           << " for the yield)";
+    }
   }
   return text.str();
 }
@@ -174,8 +256,7 @@ std::string PlanText(const Plan& plan) {
   std::ostringstream text;
   text << Header(plan) << "\nbest: " << ChoiceLine(plan, best) << "\n";
   for (std::size_t t = 0; t < plan.options.targets.size(); ++t) {
-    text << "  " << plan.options.targets[t].text << ": bound "
-         << InUnit(best.bound_si[t], plan.options.targets[t]) << "\n";
+    text << "  " << BoundLine(plan, t, best.bound_si[t]) << "\n";
   }
   if (!plan.checks.empty()) text << "\n" << CheckLines(plan);
   text << "\nnext best:\n";
@@ -202,16 +283,17 @@ std::string PlanMarkdown(const Plan& plan) {
      << " deg of turns in all).\n\n"
      << "At each position: " << best.samples_per_position << " samples at "
      << NumberText(plan.base.sample_rate_hz) << " Hz (" << Seconds(dwell_s)
-     << "); between two positions a remount of " << Seconds(plan.options.remount_s)
-     << ". Total time on the rig: " << Seconds(best.total_s) << " ("
-     << Seconds(dwell_s * static_cast<double>(u.size())) << " recording, "
-     << Seconds(plan.options.remount_s * static_cast<double>(u.size() - 1))
-     << " remounting).\n\n"
+     << "); between two positions " << ChangeText(plan.options) << ": "
+     << ChangeRule(plan.options.rig)
+     << " Total time on the rig: " << Seconds(best.total_s) << " ("
+     << Seconds(dwell_s * static_cast<double>(u.size())) << " recording, " << u.size() - 1
+     << (RemountsBetweenPositions(plan.options.rig) ? " remounts" : " transitions")
+     << " of " << Seconds(BetweenPositionsSeconds(plan.options)) << ").\n\n"
      << TurntableLine(plan) << (TurntableLine(plan).empty() ? "" : "\n")
      << FixtureConvention() << "\n\n"
      << FixtureTable(u, {.samples_per_position = best.samples_per_position,
                          .sample_rate_hz = plan.base.sample_rate_hz,
-                         .remount_s = plan.options.remount_s})
+                         .remount_s = BetweenPositionsSeconds(plan.options)})
      << "\n## Expected accuracy (1-sigma)\n\n"
      << "| target | Cramer-Rao bound | Monte Carlo RMS | RMS/bound [95 %] |\n"
      << "|---|---|---|---|\n";
@@ -227,6 +309,7 @@ std::string PlanMarkdown(const Plan& plan) {
       md << "- | - |\n";
     }
   }
+  md << YieldMarkdown(plan);
   md << "\nThe study of this plan is plan.yaml (`mpcal run plan.yaml --out DIR`, `mpcal "
         "crlb plan.yaml`); positions.csv lists the positions in this order.\n";
   return md.str();

@@ -23,10 +23,13 @@ struct PlanRunOptions {
 
 struct Plan {
   PlanOptions options;
+  // The 1-sigma limits the search meets: the targets, or for a yield SigmaTargets.
+  std::vector<PlanTarget> sigma_targets;
   StudyConfig base;                 // PlanBaseStudy
   PlanResult result;                // the choices, best first; none: unreachable
   StudyConfig study;                // the best choice's (plan.yaml); the base when none
   std::vector<TargetCheck> checks;  // per target; empty without a check
+  std::vector<YieldCheck> yields;   // per sensor, with a yield and a check
   // Per target: the best choice with that target's limit halved (none: unreachable).
   std::vector<std::optional<PlanChoice>> tightened;
 

@@ -37,7 +37,8 @@ bool Identifiable(const StudyConfig& study) {
 int MostSamples(std::size_t positions, double sample_rate_hz,
                 const PlanOptions& options) {
   const double n = static_cast<double>(positions);
-  const double dwell_s = (options.max_total_s - (n - 1.0) * options.remount_s) / n;
+  const double dwell_s =
+      (options.max_total_s - (n - 1.0) * BetweenPositionsSeconds(options)) / n;
   return static_cast<int>(std::clamp(std::floor(dwell_s * sample_rate_hz), 0.0,
                                      static_cast<double>(INT_MAX)));
 }
@@ -164,7 +165,7 @@ std::optional<PlanChoice> LeastDwell(const StudyConfig& base,
   if (least) {
     least->total_s = PlanTotalSeconds(candidate.positions.directions.size(),
                                       least->samples_per_position, base.sample_rate_hz,
-                                      options.remount_s);
+                                      BetweenPositionsSeconds(options));
   }
   return least;
 }
@@ -172,9 +173,9 @@ std::optional<PlanChoice> LeastDwell(const StudyConfig& base,
 }  // namespace
 
 double PlanTotalSeconds(std::size_t positions, int samples_per_position,
-                        double sample_rate_hz, double remount_s) {
+                        double sample_rate_hz, double between_s) {
   const double n = static_cast<double>(positions);
-  return n * samples_per_position / sample_rate_hz + (n - 1.0) * remount_s;
+  return n * samples_per_position / sample_rate_hz + (n - 1.0) * between_s;
 }
 
 PlanResult SearchPlan(const StudyConfig& base, std::span<const PlanCandidate> candidates,

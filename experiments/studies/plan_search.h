@@ -6,7 +6,9 @@
 // The methods and sets it searches: plan_candidates.h.
 //
 //
-// Time on the rig of n positions of N samples at fs, a remount of r between two:
+// Time on the rig of n positions of N samples at fs, a change of position of r
+// between two (a remount on a turntable, a transition on a fixture or by hand:
+// plan_candidates.h BetweenPositionsSeconds):
 //
 //   T = n N / fs + (n - 1) r
 //
@@ -17,7 +19,7 @@
 // drift (a noise that correlates the positions) the bound need not fall with N: the
 // octaves N_max, N_max/2, ... 1 are evaluated and the least that meets is bisected
 // down to the octave below. The bound is the full-noise one (drift included, in the
-// nearest-neighbour order, a remount of r as the study's transition_s), with the
+// nearest-neighbour order, r as the study's transition_s), with the
 // norm methods' full weighting under drift (README, "Drift").
 
 #include <cstdint>
@@ -61,8 +63,8 @@ StudyConfig PlanStudy(const StudyConfig& base, const PlanChoice& choice);
 std::vector<double> TargetBounds(const StudyConfig& study,
                                  std::span<const PlanTarget> targets);
 
-// T above [s].
+// T above [s], r = between_s.
 double PlanTotalSeconds(std::size_t positions, int samples_per_position,
-                        double sample_rate_hz, double remount_s);
+                        double sample_rate_hz, double between_s);
 
 }  // namespace mpcal::experiments

@@ -2,7 +2,9 @@
 #include "experiments/studies/plan_target.h"
 
 #include <array>
+#include <boost/math/distributions/normal.hpp>
 #include <cmath>
+#include <set>
 #include <span>
 
 #include "estimators/base/config_error.h"
@@ -153,6 +155,23 @@ PlanTarget ScaledTarget(const PlanTarget& target, double factor) {
   scaled.limit_si *= factor;
   scaled.text = target.key + "<=" + NumberText(scaled.value) + scaled.unit;
   return scaled;
+}
+
+std::vector<PlanTarget> SigmaTargets(std::span<const PlanTarget> targets,
+                                     std::optional<double> yield_pct) {
+  std::vector<PlanTarget> sigma(targets.begin(), targets.end());
+  if (!yield_pct) return sigma;
+  for (PlanTarget& target : sigma) {
+    std::set<int> limited;  // m_s: the parameters of its sensor the targets limit
+    for (const PlanTarget& t : targets) {
+      if (t.sensor == target.sensor) limited.insert(t.indices.begin(), t.indices.end());
+    }
+    const double each =
+        std::pow(0.01 * *yield_pct, 1.0 / static_cast<double>(limited.size()));
+    const double z = boost::math::quantile(boost::math::normal(), 0.5 * (1.0 + each));
+    target = ScaledTarget(target, 1.0 / z);
+  }
+  return sigma;
 }
 
 }  // namespace mpcal::experiments

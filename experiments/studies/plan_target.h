@@ -16,6 +16,8 @@
 //                      (deg/s), dph (deg/h), rps (rad/s)
 //   nonorthogonality   deg, arcsec, mrad, rad
 
+#include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -44,5 +46,20 @@ PlanTarget ParsePlanTarget(std::string_view text);
 
 // The target with its limit multiplied by `factor` (> 0): the same key and unit.
 PlanTarget ScaledTarget(const PlanTarget& target, double factor);
+
+// The 1-sigma limits that make a share Y of the sensors meet every target of their
+// kind, each target then a limit L on a sensor's |estimate - true| (a spec):
+//
+//   sigma_i <= L_i / z_s,   z_s = Phi^-1((1 + Y^(1/m_s)) / 2)
+//
+//   m_s   the parameters of sensor s the targets limit (each counted once)
+//   Phi   the standard normal distribution function
+// Each limited parameter then misses with the same probability, P(|e_i| <= L_i) >=
+// Y^(1/m_s), and by Sidak's inequality [Sidak1967] the errors of zero-mean jointly
+// normal estimates (at the bound) all meet with P >= prod_i P(|e_i| <= L_i) >= Y
+// whatever their correlation. Without a yield: the targets as given (each a 1-sigma
+// limit). yield_pct in (0, 100).
+std::vector<PlanTarget> SigmaTargets(std::span<const PlanTarget> targets,
+                                     std::optional<double> yield_pct);
 
 }  // namespace mpcal::experiments

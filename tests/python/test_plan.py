@@ -33,6 +33,31 @@ def test_plan_is_the_clis(tmp_path):
     assert all(a["total_s"] >= p.best["total_s"] for a in p.alternatives)
 
 
+def test_transition_and_yield_are_the_clis(tmp_path):
+    # a fixture changes position by a transition (the remount time is not used), and
+    # a yield makes the targets a spec: plan.yaml carries it and the check counts it
+    target = "accelerometer.bias<=0.5mg"
+    args = ["--rig", "fixture", "--transition-s", 3, "--remount-s", 50, "--yield", 95,
+            "--trials", 40]
+    run_cli("plan", CONFIGS / "table1.yaml", "--target", target, *args, "--out", tmp_path)
+    p = mpcal.plan(table1(), targets=[target], rig="fixture", transition_s=3, remount_s=50,
+                   yield_pct=95, trials=40)
+    assert p.reached
+    assert p.markdown == (tmp_path / "plan.md").read_text()
+    assert "transitions of 3 s" in p.markdown
+    n = p.best["positions"].shape[0]
+    assert p.best["total_s"] == pytest.approx(
+        n * p.best["samples_per_position"] / 819.2 + (n - 1) * 3, rel=1e-12)
+    # 95 % of sensors within 0.5 mg on each of the three axes: 1-sigma at most
+    # 0.5 / z with z = Phi^-1((1 + 0.95^(1/3)) / 2) = 2.388
+    assert p.best["bounds"][target] <= 0.5 / 2.388
+    assert "spec:" in (tmp_path / "plan.yaml").read_text()
+    y = p.yields["accelerometer"]
+    assert y["trials"] == 40 and 0 <= y["within"] <= 40
+    assert y["interval"][0] <= y["pct"] <= y["interval"][1]
+    assert y["pct"] == pytest.approx(100 * y["within"] / 40)
+
+
 def test_a_target_out_of_reach_is_reported_not_raised():
     p = mpcal.plan(table1(), targets=["accelerometer.bias<=0.0001mg"], max_total_s=600,
                    trials=0)
@@ -51,6 +76,8 @@ def test_bad_plan_arguments_are_config_errors():
         (dict(targets=["accelerometer.bias<=1mg"], rig="bench"), "rig='bench'"),
         (dict(targets=["accelerometer.bias<=1mg"], trials=-1), "trials -1"),
         (dict(targets=[]), "at least one --target"),
+        (dict(targets=["accelerometer.bias<=1mg"], yield_pct=100), "--yield 100"),
+        (dict(targets=["accelerometer.bias<=1mg"], transition_s=-1), "--transition-s -1"),
     ]:
         with pytest.raises(mpcal.ConfigError, match=match):
             mpcal.plan(table1(), **kwargs)

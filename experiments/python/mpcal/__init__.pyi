@@ -141,6 +141,7 @@ class Plan:
     alternatives: list
     study: Optional[Study]
     checks: dict
+    yields: dict
     closest: dict
     tightened: dict
     text: str
@@ -155,6 +156,8 @@ def plan(
     rig: str = "turntable",
     max_tilt_deg: Optional[float] = None,
     remount_s: float = 10.0,
+    transition_s: float = 10.0,
+    yield_pct: Optional[float] = None,
     max_total_s: float = 3600.0,
     trials: int = 200,
     threads: int = 1,

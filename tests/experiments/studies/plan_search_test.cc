@@ -204,5 +204,94 @@ TEST(PlanBaseStudy, RefusesATargetOfASensorTheStudyLacks) {
                ConfigError);
 }
 
+// A change of position is a remount on a turntable and a transition on a fixture or
+// by hand (plan_candidates.h): each rig's time and its drift model (the study's
+// transition_s) take its own, and the other flag changes nothing.
+TEST(MakePlan, EachRigChangesPositionByItsOwnMove) {
+  const std::vector<std::string> targets = {"accelerometer.bias<=0.5mg"};
+  for (const PlanRig rig : {PlanRig::kTurntable, PlanRig::kFixture, PlanRig::kHandheld}) {
+    SCOPED_TRACE(PlanRigName(rig));
+    PlanOptions options = Options(targets, rig);
+    const bool remounts = rig == PlanRig::kTurntable;
+    options.remount_s = remounts ? 3.0 : 1000.0;
+    options.transition_s = remounts ? 1000.0 : 3.0;
+    EXPECT_EQ(RemountsBetweenPositions(rig), remounts);
+    const Plan plan = MakePlan(Table1(1), options, {.trials = 0, .threads = 1});
+    ASSERT_TRUE(plan.reached());
+    const PlanChoice& best = plan.result.choices.front();
+    EXPECT_DOUBLE_EQ(best.total_s,
+                     PlanTotalSeconds(best.candidate.positions.directions.size(),
+                                      best.samples_per_position, 819.2, 3.0));
+    EXPECT_EQ(plan.study.transition_s, 3.0);
+    const std::string md = PlanMarkdown(plan);
+    EXPECT_NE(md.find(remounts ? " remounts of 3 s" : " transitions of 3 s"),
+              std::string::npos)
+        << md;
+    EXPECT_NE(PlanText(plan).find(remounts ? "(a remount of 3 s between positions"
+                                           : "(a transition of 3 s between positions"),
+              std::string::npos);
+  }
+}
+
+// --yield 95 of six accelerometer parameters (three biases, three angles): each
+// 1-sigma at most L / z with z = Phi^-1((1 + 0.95^(1/6)) / 2) = 2.6310 (to 1e-4:
+// the table's rounding), the targets as the plan's spec, and the check's yield with
+// its exact interval. By Sidak's inequality the sensors' yield is at least 95 %, so
+// the interval of 300 trials (a 95 % one) reaches 95 % unless the plan misses it.
+TEST(MakePlan, MeetsAYieldAndChecksItWithItsExactInterval) {
+  PlanOptions options =
+      Options({"accelerometer.bias<=0.1mg", "accelerometer.nonorthogonality<=0.01deg"});
+  options.yield_pct = 95.0;
+  const Plan plan = MakePlan(Table1(1), options, {.trials = 300, .threads = 2});
+  ASSERT_TRUE(plan.reached());
+  for (std::size_t t = 0; t < 2; ++t) {
+    const double limit_si = options.targets[t].limit_si;
+    EXPECT_NEAR(plan.sigma_targets[t].limit_si * 2.6310, limit_si, 1e-4 * limit_si);
+    EXPECT_LE(plan.result.choices.front().bound_si[t], plan.sigma_targets[t].limit_si);
+  }
+  const SensorStudyConfig& accelerometer = plan.study.sensors.front();
+  for (int j = 0; j < estimators::kNumParams; ++j) {
+    const auto& limit = accelerometer.spec[static_cast<std::size_t>(j)];
+    EXPECT_EQ(limit.has_value(), j >= 3) << j;  // the biases and the angles
+    if (limit) {
+      EXPECT_EQ(*limit, options.targets[j < 6 ? 0 : 1].limit_si) << j;
+    }
+  }
+  const StudyConfig read_back = ParseStudyConfig(WriteStudyYaml(plan.study), "plan.yaml");
+  EXPECT_EQ(read_back.sensors.front().spec, accelerometer.spec);
+  ASSERT_EQ(plan.yields.size(), 1u);
+  const YieldCheck& y = plan.yields.front();
+  EXPECT_EQ(y.trials, 300);
+  const Yield exact = BinomialYield(y.within, y.trials);
+  EXPECT_EQ(y.yield.pct, exact.pct);
+  EXPECT_EQ(y.yield.ci_low_pct, exact.ci_low_pct);
+  EXPECT_GE(y.yield.ci_high_pct, 95.0);
+  EXPECT_NE(
+      PlanText(plan).find("yield of the accelerometer: " + std::to_string(y.within) +
+                          " of 300 trials within every target"),
+      std::string::npos)
+      << PlanText(plan);
+  EXPECT_NE(PlanMarkdown(plan).find("Yield: at least 95 %"), std::string::npos);
+}
+
+// The 1-sigma limits of a yield: one limited parameter takes Phi^-1((1 + Y) / 2)
+// (1.95996 for 95 %), six of two targets of one sensor each Y^(1/6), another
+// sensor's its own; no yield leaves the targets as they are.
+TEST(SigmaTargets, ShareTheMissAmongASensorsLimitedParameters) {
+  const std::vector<PlanTarget> targets = {ParsePlanTarget("accelerometer.bias.x<=1mg")};
+  EXPECT_NEAR(SigmaTargets(targets, 95.0)[0].limit_si * 1.959964, targets[0].limit_si,
+              1e-6 * targets[0].limit_si);
+  EXPECT_EQ(SigmaTargets(targets, std::nullopt)[0].limit_si, targets[0].limit_si);
+  const std::vector<PlanTarget> three = {
+      ParsePlanTarget("accelerometer.bias<=1mg"),
+      ParsePlanTarget("accelerometer.scale_factor<=50ppm"),
+      ParsePlanTarget("gyroscope.bias.z<=0.01dps")};
+  const std::vector<PlanTarget> sigma = SigmaTargets(three, 99.0);
+  // Phi^-1((1 + 0.99^(1/6)) / 2) = 3.1428 (to 1e-4); the gyroscope's one: 2.5758.
+  EXPECT_NEAR(sigma[0].limit_si * 3.1428, three[0].limit_si, 1e-4 * three[0].limit_si);
+  EXPECT_NEAR(sigma[1].limit_si * 3.1428, three[1].limit_si, 1e-4 * three[1].limit_si);
+  EXPECT_NEAR(sigma[2].limit_si * 2.5758, three[2].limit_si, 1e-4 * three[2].limit_si);
+}
+
 }  // namespace
 }  // namespace mpcal::experiments::testing
