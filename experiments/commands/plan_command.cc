@@ -17,7 +17,8 @@ CLI::App* AddPlanCommand(CLI::App& app, PlanArgs& args) {
       "plan",
       "find the shortest procedure on a rig whose Cramer-Rao bound meets every "
       "--target: the method, the positions (named sets and the design search's best "
-      "N, in a nearest-neighbour visiting order) and the samples per position, for the "
+      "N, in a nearest-neighbour visiting order, searched further under drift) and the "
+      "samples per position, for the "
       "least total time n N/fs + (n-1) r (r: a remount on a turntable, a transition on "
       "a fixture or by hand); checks it by Monte Carlo, prints the "
       "next best plans and what halving each target costs; with --out writes plan.md "

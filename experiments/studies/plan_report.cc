@@ -135,6 +135,26 @@ std::string BoundLine(const Plan& plan, std::size_t t, double bound_si) {
   return line;
 }
 
+// Whether the order mattered: white noise, or what the search under drift found.
+std::string OrderText(const Plan& plan) {
+  const PlanOrder& o = plan.order;
+  if (!o.searched) {
+    return "Order: under white noise the order does not change the bound; the "
+           "nearest-neighbour order keeps the turns short.";
+  }
+  const std::string ratios = "the worst target's bound over its limit " +
+                             ReadableNumber(o.listed) + " in the nearest-neighbour order";
+  if (!o.adopted) {
+    return "Order: under drift the order changes the bound; a swap search over the "
+           "visiting orders found none better than the nearest-neighbour order (" +
+           ratios + ").";
+  }
+  return "Order: under drift the order changes the bound; a swap search over the "
+         "visiting orders (" +
+         std::to_string(o.swaps) + " swaps) lowered " + ratios + " to " +
+         ReadableNumber(o.found) + ", and the dwell was searched again in this order.";
+}
+
 // plan.md's yield paragraph: what the plan asks and what its check found.
 std::string YieldMarkdown(const Plan& plan) {
   if (!plan.options.yield_pct) return "";
@@ -206,6 +226,8 @@ Plan MakePlan(const StudyConfig& study, const PlanOptions& options,
   plan.result.candidates = static_cast<int>(candidates.size());
   plan.study = plan.base;
   if (!plan.reached()) return plan;
+  plan.order = SearchPlanOrder(plan.base, plan.result.choices.front(), plan.sigma_targets,
+                               options);
   plan.study = PlanStudy(plan.base, plan.result.choices.front());
   plan.study.name = plan.base.name + "_plan";
   if (run.trials > 0) {
@@ -258,6 +280,7 @@ std::string PlanText(const Plan& plan) {
   for (std::size_t t = 0; t < plan.options.targets.size(); ++t) {
     text << "  " << BoundLine(plan, t, best.bound_si[t]) << "\n";
   }
+  text << "  " << OrderText(plan) << "\n";
   if (!plan.checks.empty()) text << "\n" << CheckLines(plan);
   text << "\nnext best:\n";
   for (std::size_t k = 1; k < plan.result.choices.size() && k <= kAlternatives; ++k) {
@@ -276,11 +299,15 @@ std::string PlanMarkdown(const Plan& plan) {
   md << "# Calibration procedure: " << plan.base.name << "\n\n"
      << "Rig: " << PlanRigName(plan.options.rig)
      << ". Methods: " << ChoiceMethods(plan.base, best)
-     << ". Positions: " << best.candidate.set_label << ", " << u.size()
-     << " of them, in nearest-neighbour order (from the position nearest level, each "
-        "next the nearest one not yet visited; "
+     << ". Positions: " << best.candidate.set_label << ", " << u.size() << " of them, in "
+     << (plan.order.adopted
+             ? "the order searched under drift, from the nearest-neighbour "
+               "order"
+             : "nearest-neighbour order")
+     << " (from the position nearest level, each next the nearest one not yet visited; "
      << ReadableNumber(RadToDeg(estimators::TotalTurnRad(u, ListedOrder(u.size()))))
      << " deg of turns in all).\n\n"
+     << OrderText(plan) << "\n\n"
      << "At each position: " << best.samples_per_position << " samples at "
      << NumberText(plan.base.sample_rate_hz) << " Hz (" << Seconds(dwell_s)
      << "); between two positions " << ChangeText(plan.options) << ": "

@@ -30,6 +30,7 @@ struct Plan {
   StudyConfig study;                // the best choice's (plan.yaml); the base when none
   std::vector<TargetCheck> checks;  // per target; empty without a check
   std::vector<YieldCheck> yields;   // per sensor, with a yield and a check
+  PlanOrder order;                  // the best choice's order search (under drift)
   // Per target: the best choice with that target's limit halved (none: unreachable).
   std::vector<std::optional<PlanChoice>> tightened;
 

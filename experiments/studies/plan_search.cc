@@ -7,10 +7,12 @@
 #include <limits>
 #include <utility>
 
+#include "estimators/design/order_search.h"
 #include "experiments/config/parameter_labels.h"
 #include "experiments/studies/sensor_setup.h"
 #include "experiments/studies/study_bound.h"
 #include "sim/mean_covariance.h"
+#include "sim/position_set.h"
 
 namespace mpcal::experiments {
 namespace {
@@ -170,7 +172,51 @@ std::optional<PlanChoice> LeastDwell(const StudyConfig& base,
   return least;
 }
 
+// f(p) of the header: the worst target's bound over its limit.
+double WorstRatio(std::span<const double> bounds, std::span<const PlanTarget> targets) {
+  double worst = 0.0;
+  for (std::size_t t = 0; t < targets.size(); ++t) {
+    worst = std::max(worst, bounds[t] / targets[t].limit_si);
+  }
+  return worst;
+}
+
 }  // namespace
+
+PlanOrder SearchPlanOrder(const StudyConfig& base, PlanChoice& choice,
+                          std::span<const PlanTarget> targets,
+                          const PlanOptions& options) {
+  PlanOrder result;
+  if (!Drifts(base)) return result;
+  result.searched = true;
+  const std::vector<Eigen::Vector3d>& listed = choice.candidate.positions.directions;
+  const auto reordered = [&](std::span<const int> order) {
+    PlanChoice c = choice;
+    std::vector<Eigen::Vector3d> directions;
+    for (const int k : order) directions.push_back(listed[static_cast<std::size_t>(k)]);
+    c.candidate.positions = sim::MakePositionSet(directions);
+    return c;
+  };
+  const auto f = [&](std::span<const int> order) {
+    return WorstRatio(TargetBounds(PlanStudy(base, reordered(order)), targets), targets);
+  };
+  estimators::OrderSearchOptions search_options;
+  search_options.random_orders = 0;  // the searched order alone
+  const estimators::OrderSearchResult search =
+      estimators::SearchOrder(static_cast<int>(listed.size()), f, search_options);
+  result.listed = search.listed.value;
+  result.found = search.searched.value;
+  result.swaps = search.swaps;
+  if (search.swaps == 0) return result;
+  const PlanCandidate candidate = reordered(search.searched.order).candidate;
+  std::vector<double> closest(targets.size(), kInfinity);
+  if (auto again = LeastDwell(base, candidate, targets, options, closest);
+      again && again->total_s <= choice.total_s) {
+    choice = std::move(*again);
+    result.adopted = true;
+  }
+  return result;
+}
 
 double PlanTotalSeconds(std::size_t positions, int samples_per_position,
                         double sample_rate_hz, double between_s) {

@@ -55,6 +55,28 @@ struct PlanResult {
 PlanResult SearchPlan(const StudyConfig& base, std::span<const PlanCandidate> candidates,
                       std::span<const PlanTarget> targets, const PlanOptions& options);
 
+// Under drift the visiting order of a choice's positions changes its bound: the swap
+// search of estimators/design/order_search.h from the nearest-neighbour order, for
+// the least
+//
+//   f(p) = max_t sigma_t(p) / limit_t      (the worst target's bound over its limit)
+//
+// then, in the order found, the least dwell again (a lower bound may take fewer
+// samples). Without drift the order does not change the bound and nothing is
+// searched.
+struct PlanOrder {
+  bool searched = false;  // the study drifts
+  double listed = 0.0;    // f of the nearest-neighbour order, at the chosen dwell
+  double found = 0.0;     // f of the searched order, at the same dwell
+  int swaps = 0;          // the swaps kept: 0 when no order was better
+  bool adopted = false;   // the choice is now in the searched order
+};
+// The order search of `choice` (replaced by its reordered, re-dwelled self when a
+// better order shortens or keeps its time).
+PlanOrder SearchPlanOrder(const StudyConfig& base, PlanChoice& choice,
+                          std::span<const PlanTarget> targets,
+                          const PlanOptions& options);
+
 // The study of a choice: the base with its methods, positions and dwell.
 StudyConfig PlanStudy(const StudyConfig& base, const PlanChoice& choice);
 

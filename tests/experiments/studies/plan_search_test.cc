@@ -197,6 +197,46 @@ TEST(MakePlan, UnderDriftMeetsTheTargetsWithTheFullWeight) {
               bounds[1] > plan.options.targets[1].limit_si);
 }
 
+// Under drift the chosen plan's order is searched (swaps from the nearest-neighbour
+// order, for the least worst bound / limit): never worse than that order, the same
+// positions, its dwell searched again in that order so that it still meets every
+// target, and plan.md says what the order did; under white noise nothing is
+// searched and plan.md says the order does not matter.
+TEST(MakePlan, SearchesTheOrderUnderDriftAndSaysWhetherItMattered) {
+  const StudyConfig drift =
+      LoadStudyConfig(std::string(MPCAL_SOURCE_DIR) + "/experiments/configs/drift.yaml");
+  const Plan plan =
+      MakePlan(drift, Options({"accelerometer.bias<=0.3mg", "gyroscope.bias<=0.05dps"}),
+               {.trials = 0, .threads = 1});
+  ASSERT_TRUE(plan.reached());
+  const PlanOrder& order = plan.order;
+  EXPECT_TRUE(order.searched);
+  EXPECT_LE(order.found, order.listed);
+  const PlanChoice& best = plan.result.choices.front();
+  const std::vector<double> bounds = TargetBounds(plan.study, plan.options.targets);
+  for (std::size_t t = 0; t < bounds.size(); ++t) {
+    EXPECT_LE(bounds[t], plan.options.targets[t].limit_si) << t;
+    EXPECT_EQ(bounds[t], best.bound_si[t]) << t;
+  }
+  const std::vector<PlanCandidate> all = PlanCandidates(plan.base, plan.options);
+  const auto same = std::find_if(all.begin(), all.end(), [&](const PlanCandidate& c) {
+    return c.set_label == best.candidate.set_label && c.methods == best.candidate.methods;
+  });
+  ASSERT_NE(same, all.end());
+  const std::vector<Eigen::Vector3d>& visited = best.candidate.positions.directions;
+  ASSERT_EQ(visited.size(), same->positions.directions.size());
+  for (const Eigen::Vector3d& u : same->positions.directions) {
+    EXPECT_NE(std::find(visited.begin(), visited.end(), u), visited.end());
+  }
+  EXPECT_NE(PlanMarkdown(plan).find("Order: under drift the order changes the bound"),
+            std::string::npos);
+  EXPECT_NE(PlanMarkdown(TurntablePlan())
+                .find("Order: under white noise the order does "
+                      "not change the bound"),
+            std::string::npos);
+  EXPECT_FALSE(TurntablePlan().order.searched);
+}
+
 TEST(PlanBaseStudy, RefusesATargetOfASensorTheStudyLacks) {
   const StudyConfig accelerometer_only = ParseStudyConfig(
       Concat({Table1Header("plan", 1, 1), kAccelerometerYaml}), "plan test study");
