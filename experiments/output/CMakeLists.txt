@@ -20,6 +20,7 @@ add_custom_target(mpcal_build_info
 
 add_library(mpcal_output
   checkpoint_file.cc
+  crlb_table.cc
   fixture_table.cc
   navigation_table.cc
   output_folder.cc

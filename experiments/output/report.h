@@ -3,7 +3,6 @@
 // report.md: the human-readable tables of a study.
 
 #include <optional>
-#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -41,17 +40,10 @@ std::string FormatRatio(const std::optional<double>& ratio);
 // A sensor's failed fits (every row of a sensor holds the same count).
 std::int64_t FailedFits(const std::vector<SummaryRow>& rows, std::string_view sensor);
 
-// One design point's bound as `mpcal crlb` prints it: the point's leading cells (none
-// for monte_carlo), its rows and its design scores.
-struct BoundTable {
-  std::vector<std::string> cells;
-  std::vector<CrlbRow> rows;
-  std::vector<CriteriaRow> criteria;
-};
-// The bound alone and the design's scores, as `mpcal crlb` prints them: one table of
-// every point, each row led by its point's cells under leading_names.
-std::string RenderCrlbTable(const StudyConfig& config,
-                            std::span<const std::string> leading_names,
-                            std::span<const BoundTable> points);
+// A value a person reads in a table (number_format.h's rule), "–" when absent.
+std::string ReadableCell(const std::optional<double>& value);
+// "4100 samples per position", or, for a positions file with its own counts,
+// "19200 samples in all (each position's own count, from the file)".
+std::string SampleCountText(const StudyConfig& config);
 
 }  // namespace mpcal::experiments

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "experiments/config/study_config.h"
-#include "experiments/output/report.h"
+#include "experiments/output/crlb_table.h"
 #include "experiments/output/summary.h"
 
 namespace mpcal::experiments {

@@ -47,7 +47,7 @@ TEST(CrlbCommand, WritesTheBoundAndTheDesignScores) {
         FormatNumber(scores.criteria->a) + "," + FormatNumber(scores.criteria->e) + "," +
         FormatNumber(scores.criteria->condition_number);
     EXPECT_EQ(criteria[k + 1], expected);
-    EXPECT_NE(table.find(" " + ReadableNumber(scores.criteria->a) + " "),
+    EXPECT_NE(table.find(Concat({" ", ReadableNumber(scores.criteria->a), " "})),
               std::string::npos)
         << table;
   }
