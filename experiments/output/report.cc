@@ -2,7 +2,6 @@
 #include "experiments/output/report.h"
 
 #include <algorithm>
-#include <initializer_list>
 #include <sstream>
 #include <utility>
 
@@ -12,16 +11,29 @@
 #include "sim/mean_covariance.h"
 
 namespace mpcal::experiments {
+// A value a person reads in a table (number_format.h's rule), "–" when absent.
+std::string ReadableCell(const std::optional<double>& value) {
+  return value ? ReadableNumber(*value) : "–";
+}
+
+// "4100 samples per position", or, for a positions file with its own counts,
+// "19200 samples in all (each position's own count, from the file)".
+std::string SampleCountText(const StudyConfig& config) {
+  const std::vector<int>& counts = config.positions.samples;
+  if (counts.empty()) {
+    return std::to_string(config.samples_per_position) + " samples per position";
+  }
+  long long total = 0;
+  for (const int n : counts) total += n;
+  return std::to_string(total) +
+         " samples in all (each position's own count, from the file)";
+}
+
 namespace {
 
 std::string Cell(const std::optional<double>& value) {
   const std::string s = FormatNumber(value);
   return s.empty() ? "–" : s;
-}
-
-// A value a person reads in a table (number_format.h's rule), "–" when absent.
-std::string ReadableCell(const std::optional<double>& value) {
-  return value ? ReadableNumber(*value) : "–";
 }
 
 // The rig's errors in the study file's units, "" for the ideal rig.
@@ -37,19 +49,6 @@ std::string RigText(const sim::RigErrors& rig) {
   if (rig.latitude_rad)
     s << "; Earth rate at latitude " << RadToDeg(*rig.latitude_rad) << " deg";
   return s.str();
-}
-
-// "4100 samples per position", or, for a positions file with its own counts,
-// "19200 samples in all (each position's own count, from the file)".
-std::string SampleCountText(const StudyConfig& config) {
-  const std::vector<int>& counts = config.positions.samples;
-  if (counts.empty()) {
-    return std::to_string(config.samples_per_position) + " samples per position";
-  }
-  long long total = 0;
-  for (const int n : counts) total += n;
-  return std::to_string(total) +
-         " samples in all (each position's own count, from the file)";
 }
 
 std::string DesignLine(const StudyConfig& config, const SensorStudyConfig& sensor) {
@@ -253,22 +252,6 @@ std::string MadeBy(std::string_view command_line) {
   return s.append(command_line).append("` (mpcal ").append(Version()).append(").");
 }
 
-std::string KeyParameterCells(const std::vector<SummaryRow>& rows,
-                              std::string_view sensor) {
-  std::string cells;
-  for (const auto& [parameter, axis] :
-       {std::pair{"scale_factor", "x"}, {"bias", "x"}, {"nonorthogonality", "zx"}}) {
-    for (const SummaryRow& r : rows) {
-      if (r.bound.sensor == sensor && r.bound.label.parameter == parameter &&
-          r.bound.label.axis == axis) {
-        cells.append(" | ").append(ThreeDigits(r.relative_rms_pct));
-        cells.append(" (").append(ThreeDigits(r.bound.relative_crlb_pct)).append(")");
-      }
-    }
-  }
-  return cells;
-}
-
 std::optional<double> WorstRmsToCrlb(const std::vector<SummaryRow>& rows,
                                      std::string_view sensor) {
   std::optional<double> worst;
@@ -292,92 +275,6 @@ std::int64_t FailedFits(const std::vector<SummaryRow>& rows, std::string_view se
     if (r.bound.sensor == sensor) return r.trials_failed;
   }
   return 0;
-}
-
-namespace {
-
-// A row of aligned columns: each cell padded to its width in characters (UTF-8 code
-// points, so that "–" takes one), one space between.
-std::string AlignedRow(std::initializer_list<std::pair<std::string, int>> cells) {
-  std::string row;
-  for (const auto& [text, width] : cells) {
-    row += text;
-    const auto chars = std::count_if(text.begin(), text.end(),
-                                     [](char c) { return (c & 0xC0) != 0x80; });
-    row.append(static_cast<std::size_t>(std::max<std::ptrdiff_t>(1, width - chars + 1)),
-               ' ');
-  }
-  row.back() = '\n';
-  return row;
-}
-
-std::string CriterionCell(const std::optional<estimators::DesignCriteria>& c,
-                          double estimators::DesignCriteria::*member) {
-  return ReadableCell(c ? std::optional<double>((*c).*member) : std::nullopt);
-}
-
-}  // namespace
-
-std::string RenderCrlbTable(const StudyConfig& config, const std::vector<CrlbRow>& rows,
-                            const std::vector<CriteriaRow>& criteria) {
-  std::ostringstream s;
-  s << "Cramér–Rao bound, positions " << config.positions.name << " ("
-    << config.positions.directions.size() << "), " << SampleCountText(config)
-    << "\ncrlb_std: under white noise alone; full_noise_std: under the sensor's whole "
-       "noise model (drift, turn-on bias), the same when nothing correlates the "
-       "positions\n\n";
-  s << AlignedRow({{"sensor", 14},
-                   {"parameter", 17},
-                   {"axis", 4},
-                   {"true", 12},
-                   {"unit", 4},
-                   {"crlb_std", 14},
-                   {"rel_crlb_%", 10},
-                   {"full_noise_std", 14},
-                   {"rel_full_%", 10},
-                   {"observable", 0}});
-  for (const CrlbRow& r : rows) {
-    const bool offset = r.label.parameter == "bias";  // no relative error: SensorTable
-    s << AlignedRow({{std::string(r.sensor), 14},
-                     {std::string(r.label.parameter), 17},
-                     {std::string(r.label.axis), 4},
-                     {ReadableCell(r.true_value), 12},
-                     {std::string(r.label.unit), 4},
-                     {ReadableCell(r.crlb_std), 14},
-                     {offset ? "–" : ThreeDigits(r.relative_crlb_pct), 10},
-                     {ReadableCell(r.crlb_full_noise_std), 14},
-                     {offset ? "–" : ThreeDigits(r.relative_crlb_full_noise_pct), 10},
-                     {std::string(ObservabilityName(r.observability)), 0}});
-  }
-  s << "\nDesign scores (scaled information, estimators/design/design_scores.h; A "
-       "smaller, D "
-       "and E larger is better)\n\n";
-  s << AlignedRow({{"sensor", 14},
-                   {"method", 6},
-                   {"positions", 9},
-                   {"rank", 4},
-                   {"D", 14},
-                   {"A", 14},
-                   {"E", 14},
-                   {"condition", 0}});
-  using estimators::DesignCriteria;
-  for (const CriteriaRow& r : criteria) {
-    const auto& c = r.scores.criteria;
-    s << AlignedRow({{std::string(r.sensor), 14},
-                     {std::string(r.method), 6},
-                     {std::to_string(r.positions), 9},
-                     {std::to_string(r.scores.rank), 4},
-                     {CriterionCell(c, &DesignCriteria::d), 14},
-                     {CriterionCell(c, &DesignCriteria::a), 14},
-                     {CriterionCell(c, &DesignCriteria::e), 14},
-                     {CriterionCell(c, &DesignCriteria::condition_number), 0}});
-    if (!r.scores.unobservable.empty()) {
-      s << "  " << r.sensor << " (" << r.method << "): not identifiable; unobservable:";
-      for (std::string_view name : r.scores.unobservable) s << ' ' << name;
-      s << '\n';
-    }
-  }
-  return s.str();
 }
 
 }  // namespace mpcal::experiments

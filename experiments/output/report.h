@@ -7,6 +7,7 @@
 #include <string_view>
 #include <vector>
 
+#include "experiments/output/point_cells.h"
 #include "experiments/output/summary.h"
 
 namespace mpcal::experiments {
@@ -31,10 +32,6 @@ std::string RenderMonteCarloReport(const ReportContext& context,
                                    const std::vector<SummaryRow>& rows,
                                    const std::vector<SensorAccumulator>& accumulators);
 
-// Cells of a multi-point report for one sensor's rows: " | SF_x | b_x | th_zx",
-// each "relative RMS (relative CRLB)", %.
-std::string KeyParameterCells(const std::vector<SummaryRow>& rows,
-                              std::string_view sensor);
 // The largest RMS / CRLB over a sensor's observable parameters, if any.
 std::optional<double> WorstRmsToCrlb(const std::vector<SummaryRow>& rows,
                                      std::string_view sensor);
@@ -43,8 +40,10 @@ std::string FormatRatio(const std::optional<double>& ratio);
 // A sensor's failed fits (every row of a sensor holds the same count).
 std::int64_t FailedFits(const std::vector<SummaryRow>& rows, std::string_view sensor);
 
-// The bound alone and the design's scores, as `mpcal crlb` prints them.
-std::string RenderCrlbTable(const StudyConfig& config, const std::vector<CrlbRow>& rows,
-                            const std::vector<CriteriaRow>& criteria);
+// A value a person reads in a table (number_format.h's rule), "–" when absent.
+std::string ReadableCell(const std::optional<double>& value);
+// "4100 samples per position", or, for a positions file with its own counts,
+// "19200 samples in all (each position's own count, from the file)".
+std::string SampleCountText(const StudyConfig& config);
 
 }  // namespace mpcal::experiments

@@ -6,7 +6,9 @@
 // The methods and sets it searches: plan_candidates.h.
 //
 //
-// Time on the rig of n positions of N samples at fs, a remount of r between two:
+// Time on the rig of n positions of N samples at fs, a change of position of r
+// between two (a remount on a turntable, a transition on a fixture or by hand:
+// plan_candidates.h BetweenPositionsSeconds):
 //
 //   T = n N / fs + (n - 1) r
 //
@@ -17,7 +19,7 @@
 // drift (a noise that correlates the positions) the bound need not fall with N: the
 // octaves N_max, N_max/2, ... 1 are evaluated and the least that meets is bisected
 // down to the octave below. The bound is the full-noise one (drift included, in the
-// nearest-neighbour order, a remount of r as the study's transition_s), with the
+// nearest-neighbour order, r as the study's transition_s), with the
 // norm methods' full weighting under drift (README, "Drift").
 
 #include <cstdint>
@@ -53,6 +55,28 @@ struct PlanResult {
 PlanResult SearchPlan(const StudyConfig& base, std::span<const PlanCandidate> candidates,
                       std::span<const PlanTarget> targets, const PlanOptions& options);
 
+// Under drift the visiting order of a choice's positions changes its bound: the swap
+// search of estimators/design/order_search.h from the nearest-neighbour order, for
+// the least
+//
+//   f(p) = max_t sigma_t(p) / limit_t      (the worst target's bound over its limit)
+//
+// then, in the order found, the least dwell again (a lower bound may take fewer
+// samples). Without drift the order does not change the bound and nothing is
+// searched.
+struct PlanOrder {
+  bool searched = false;  // the study drifts
+  double listed = 0.0;    // f of the nearest-neighbour order, at the chosen dwell
+  double found = 0.0;     // f of the searched order, at the same dwell
+  int swaps = 0;          // the swaps kept: 0 when no order was better
+  bool adopted = false;   // the choice is now in the searched order
+};
+// The order search of `choice` (replaced by its reordered, re-dwelled self when a
+// better order shortens or keeps its time).
+PlanOrder SearchPlanOrder(const StudyConfig& base, PlanChoice& choice,
+                          std::span<const PlanTarget> targets,
+                          const PlanOptions& options);
+
 // The study of a choice: the base with its methods, positions and dwell.
 StudyConfig PlanStudy(const StudyConfig& base, const PlanChoice& choice);
 
@@ -61,8 +85,8 @@ StudyConfig PlanStudy(const StudyConfig& base, const PlanChoice& choice);
 std::vector<double> TargetBounds(const StudyConfig& study,
                                  std::span<const PlanTarget> targets);
 
-// T above [s].
+// T above [s], r = between_s.
 double PlanTotalSeconds(std::size_t positions, int samples_per_position,
-                        double sample_rate_hz, double remount_s);
+                        double sample_rate_hz, double between_s);
 
 }  // namespace mpcal::experiments
