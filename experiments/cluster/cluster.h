@@ -40,15 +40,23 @@ struct RankFailure : std::runtime_error {
   int exit_status;
 };
 
+// A stop request (a signal) that came while rank 0 waited for other ranks to join:
+// no block ran and nothing was written. Its message names the ranks.
+struct StoppedBeforeJoin : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 class MpiJob {
  public:
   virtual ~MpiJob() = default;  // MPI_Finalize
   virtual int rank() const = 0;
   virtual int size() const = 0;
 
-  // Rank 0: the other ranks' threads, for the engine (RunStudyOptions::remote).
-  // Its Serve throws RankFailure when a rank reports one.
-  virtual RemoteWorkers<BlockResult>& Workers() = 0;
+  // Rank 0: the other ranks' threads, for the engine (RunStudyOptions::remote), once
+  // every rank has joined. Throws RankFailure when a rank reports one (its Serve too),
+  // and StoppedBeforeJoin when `stop` is set before every rank has joined (a rank
+  // that dies first never does: the launcher then stops the others).
+  virtual RemoteWorkers<BlockResult>& Workers(const std::atomic<bool>* stop) = 0;
   // Rank 0, last: answers what the other ranks still ask, tells every rank the
   // job's exit status and returns it. The status is `status`, or a rank's failure's
   // when rank 0's run ended without one of its own.
@@ -62,6 +70,21 @@ class MpiJob {
   // is unreadable); rank 0 ends the job with the message. Returns the job's status.
   virtual int Fail(int status, const std::string& message) = 0;
 };
+
+// Test hooks: deterministic faults of a worker rank, for the fault tests of
+// tests/experiments/cluster/mpi_jobs_test.sh. Read once, when the job starts:
+//   MPCAL_TEST_FAIL_BLOCK=R:B      on rank R, the first block of index B or more
+//                                  that one of its threads starts throws
+//   MPCAL_TEST_EXIT_BEFORE_JOIN=R  rank R exits with status 1 before its first
+//                                  message to rank 0, as a rank that crashes
+// A rank is 1 or more (rank 0 computes its blocks as one process does).
+struct TestFaults {
+  int fail_rank = -1;  // -1: no block fails
+  std::int64_t fail_from_block = 0;
+  int exit_rank = -1;  // -1: no rank exits
+};
+// Throws ConfigError naming the variable and its value when one is malformed.
+TestFaults TestFaultsFromEnvironment();
 
 // The number of ranks the launcher started, from its environment (Open MPI's
 // OMPI_COMM_WORLD_SIZE, PMI_SIZE of MPICH and Intel MPI); 1 when none.

@@ -3,11 +3,13 @@
 #include <mpi.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <cstring>
 #include <deque>
 #include <functional>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <thread>
 #include <utility>
@@ -147,12 +149,15 @@ class Root final : public RemoteWorkers<BlockResult> {
  public:
   Root(Mpi& mpi, int size) : mpi_(mpi), size_(size) {}
 
-  // Until every rank has joined or failed; throws the first failure.
-  void AwaitRanks() {
+  // Until every rank has joined or failed, or `stop` is set; throws the first
+  // failure, or StoppedBeforeJoin.
+  void AwaitRanks(const std::atomic<bool>* stop) {
+    const auto stopped = [&] { return stop != nullptr && stop->load(); };
     // An early ask waits (kNoRoom) until the run starts.
     Loop([] { return BlockPort<BlockResult>::kNoRoom; }, nullptr,
-         [&] { return ranks_heard_ == size_ - 1; }, /*grace=*/false);
+         [&] { return AllHeard() || stopped(); }, /*grace=*/false);
     if (failure_) throw *failure_;
+    if (!AllHeard()) throw StoppedBeforeJoin(Unheard());
   }
   int threads() const override { return threads_total_; }
   bool interrupted() const override { return interrupted_; }
@@ -178,8 +183,23 @@ class Root final : public RemoteWorkers<BlockResult> {
   };
   using Key = std::pair<int, int>;  // rank, thread
 
+  // "rank 2 (of 3) had not joined the job": the ranks not heard from.
+  std::string Unheard() const {
+    std::string ranks;
+    int count = 0;
+    for (int r = 1; r < size_; ++r) {
+      if (heard_.contains(r)) continue;
+      ranks += (ranks.empty() ? "" : ", ") + std::to_string(r);
+      ++count;
+    }
+    return (count == 1 ? "rank " : "ranks ") + ranks + " (of " + std::to_string(size_) +
+           ") had not joined the job";
+  }
+
+  bool AllHeard() const { return static_cast<int>(heard_.size()) == size_ - 1; }
+
   bool AllDone() const {
-    if (ranks_heard_ < size_ - 1) return false;
+    if (!AllHeard()) return false;
     for (const auto& [key, t] : threads_) {
       if (!t.closed || !t.out.empty()) return false;
     }
@@ -241,12 +261,12 @@ class Root final : public RemoteWorkers<BlockResult> {
     switch (m.kind) {
       case Kind::kJoin:
         threads_total_ += m.thread;
-        ++ranks_heard_;
+        heard_.insert(from);
         return;
       case Kind::kSetupFailed: {
         std::string_view payload = m.payload;
         const auto status = Take<std::int32_t>(payload);
-        ++ranks_heard_;
+        heard_.insert(from);
         fail(status, std::string(payload));
         return;
       }
@@ -273,7 +293,7 @@ class Root final : public RemoteWorkers<BlockResult> {
         Thread& t = threads_[key];
         t.out.clear();
         t.closed = !t.asking;  // an ask that waits is answered none
-        fail(1, m.payload);
+        fail(1, "block " + std::to_string(m.block) + " failed: " + m.payload);
         return;
       }
       case Kind::kLeave:
@@ -285,7 +305,7 @@ class Root final : public RemoteWorkers<BlockResult> {
 
   Mpi& mpi_;
   int size_;
-  int ranks_heard_ = 0;
+  std::set<int> heard_;  // the ranks that joined or failed
   int threads_total_ = 0;
   std::map<Key, Thread> threads_;
   std::deque<Key> asks_;
@@ -294,10 +314,35 @@ class Root final : public RemoteWorkers<BlockResult> {
   bool interrupted_ = false;
 };
 
+// MPCAL_TEST_FAIL_BLOCK on this rank (TestFaults): the first block of index `from`
+// or more that one of the rank's threads starts throws; every other block runs.
+class InjectedFault {
+ public:
+  explicit InjectedFault(std::optional<std::int64_t> from) : from_(from) {}
+  void Check(std::int64_t block) {
+    if (!from_ || block < *from_ || fired_.exchange(true)) return;
+    throw std::runtime_error("a fault injected for a test (MPCAL_TEST_FAIL_BLOCK)");
+  }
+
+ private:
+  std::optional<std::int64_t> from_;
+  std::atomic<bool> fired_{false};
+};
+
+// What the threads of a rank other than 0 share.
+struct RankContext {
+  Mpi& mpi;
+  std::span<const PlanPoint> plan;
+  const BlockSchedule& schedule;
+  const std::atomic<bool>* stop;
+  InjectedFault& fault;
+};
+
 // One thread of another rank: asks for a block, asks for the next while computing
 // it, sends it; until rank 0 answers none or the rank stops.
-void ServeThread(Mpi& mpi, int thread, std::span<const PlanPoint> plan,
-                 const BlockSchedule& schedule, const std::atomic<bool>* stop) {
+void ServeThread(const RankContext& rank, int thread) {
+  Mpi& mpi = rank.mpi;
+  const std::atomic<bool>* stop = rank.stop;
   const auto send = [&](Kind kind, std::int64_t block, std::string payload = {}) {
     mpi.Send(0, kToRoot, Encode({kind, thread, block, std::move(payload)}));
   };
@@ -314,8 +359,9 @@ void ServeThread(Mpi& mpi, int thread, std::span<const PlanPoint> plan,
     }
     send(Kind::kAsk, -1);
     try {
-      const BlockSchedule::Block b = schedule.at(block);
-      const PlanPoint& point = plan[b.point];
+      rank.fault.Check(block);
+      const BlockSchedule::Block b = rank.schedule.at(block);
+      const PlanPoint& point = rank.plan[b.point];
       std::string bytes;
       AppendBlockResult(RunBlock(point, b.begin, b.end, stop),
                         static_cast<int>(point.sensors.size()), bytes);
@@ -332,13 +378,14 @@ void ServeThread(Mpi& mpi, int thread, std::span<const PlanPoint> plan,
 
 class Job final : public MpiJob {
  public:
-  Job(int rank, int size) : rank_(rank), size_(size), root_(mpi_, size) {}
+  Job(int rank, int size, const TestFaults& faults)
+      : rank_(rank), size_(size), faults_(faults), root_(mpi_, size) {}
   ~Job() override { MPI_Finalize(); }
   int rank() const override { return rank_; }
   int size() const override { return size_; }
 
-  RemoteWorkers<BlockResult>& Workers() override {
-    root_.AwaitRanks();
+  RemoteWorkers<BlockResult>& Workers(const std::atomic<bool>* stop) override {
+    root_.AwaitRanks(stop);
     return root_;
   }
   int Finish(int status) override {
@@ -347,10 +394,15 @@ class Job final : public MpiJob {
   }
   int Serve(std::span<const PlanPoint> plan, const BlockSchedule& schedule, int threads,
             const std::atomic<bool>* stop) override {
+    if (faults_.exit_rank == rank_) std::_Exit(1);
     mpi_.Send(0, kToRoot, Encode({Kind::kJoin, threads, -1, {}}));
+    InjectedFault fault(faults_.fail_rank == rank_
+                            ? std::optional(faults_.fail_from_block)
+                            : std::nullopt);
+    const RankContext context{mpi_, plan, schedule, stop, fault};
     std::vector<std::thread> workers;
     for (int t = 0; t < threads; ++t) {
-      workers.emplace_back([&, t] { ServeThread(mpi_, t, plan, schedule, stop); });
+      workers.emplace_back([&, t] { ServeThread(context, t); });
     }
     for (std::thread& w : workers) w.join();
     return ExitStatus();
@@ -369,6 +421,7 @@ class Job final : public MpiJob {
   }
 
   int rank_, size_;
+  TestFaults faults_;
   Mpi mpi_;
   Root root_;
 };
@@ -377,6 +430,7 @@ class Job final : public MpiJob {
 
 std::unique_ptr<MpiJob> JoinMpiJob() {
   if (LaunchedRanks() <= 1) return nullptr;
+  const TestFaults faults = TestFaultsFromEnvironment();
   int provided = 0;
   MPI_Init_thread(nullptr, nullptr, MPI_THREAD_MULTIPLE, &provided);
   if (provided < MPI_THREAD_SERIALIZED) {
@@ -388,7 +442,7 @@ std::unique_ptr<MpiJob> JoinMpiJob() {
   int rank = 0, size = 1;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   MPI_Comm_size(MPI_COMM_WORLD, &size);
-  return std::make_unique<Job>(rank, size);
+  return std::make_unique<Job>(rank, size, faults);
 }
 
 }  // namespace mpcal::experiments

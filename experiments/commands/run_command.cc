@@ -3,6 +3,7 @@
 
 #include <omp.h>
 
+#include <filesystem>
 #include <iostream>
 #include <optional>
 
@@ -165,7 +166,7 @@ int RunWhole(const RunArgs& args, MpiJob* job) {
   std::optional<ProgressBar> bar;
   RunStudyOptions options = Options(args, bar);
   if (job != nullptr) {
-    options.remote = &job->Workers();
+    options.remote = &job->Workers(&StopFlag());
     options.ranks = job->size();
   }
   const StudyRun run = RunStudy(config, options);
@@ -215,15 +216,37 @@ int ServeRankZero(MpiJob& job, const RunArgs& args) {
   return job.Serve(blocks->plan, blocks->schedule, args.threads, &StopFlag());
 }
 
+// After another rank's failure in the run: how to continue, when a checkpoint was
+// written (the launcher may stop rank 0 before it prints more).
+void PrintResumeHint(const RunArgs& args) {
+  const std::filesystem::path checkpoint =
+      std::filesystem::path(args.study.out) / "checkpoint.json";
+  std::error_code error;
+  if (!std::filesystem::exists(checkpoint, error)) return;
+  std::cerr << "mpcal: " << checkpoint.string()
+            << " holds the blocks finished before the failure. Continue with: "
+            << args.command_line << (args.resume ? "" : " --resume") << "\n";
+}
+
 // Rank 0: the study, with the other ranks as remote workers; then the job's end.
 int RunAsRankZero(MpiJob& job, const RunArgs& args) {
+  const auto report = [&](std::exception_ptr error) {
+    const Failure failure = DescribeFailure(error, args.command_line);
+    std::cerr << "mpcal: error: " << failure.message << '\n';
+    return failure.status;
+  };
   int status = kExitOk;
   try {
     status = RunWhole(args, &job);
+  } catch (const StoppedBeforeJoin& e) {
+    std::cerr << "mpcal: interrupted before the run began: " << e.what()
+              << "; no trial ran and '" << args.study.out << "' is as it was\n";
+    status = kExitInterrupted;
+  } catch (const RankFailure&) {
+    status = report(std::current_exception());
+    if (status == kExitRuntime) PrintResumeHint(args);
   } catch (...) {
-    const Failure failure = DescribeFailure(std::current_exception(), args.command_line);
-    std::cerr << "mpcal: error: " << failure.message << '\n';
-    status = failure.status;
+    status = report(std::current_exception());
   }
   return job.Finish(status);
 }

@@ -6,7 +6,12 @@
 # and run.json (ranks, threads, times); a rank killed with SIGKILL fails the job and
 # --resume (on another number of ranks) finishes to the same bytes; SIGTERM to the
 # ranks checkpoints and exits 130; a setup error on the ranks ends the job with its
-# message and status 2 on every rank; shards of different studies do not merge.
+# message and status 2 on every rank; shards of different studies do not merge. Faults
+# by the test hooks (cluster/cluster.h): a block that fails on one rank ends the job
+# with the rank, the block and the cause, and --resume (or a new run, before the first
+# checkpoint) finishes to the same bytes; a rank that exits before it joins ends the
+# job, leaves the folder as it was, and --resume finishes. Each fault job runs under a
+# hang guard (timeout) and reports how long it took to end.
 #   mpi_jobs_test.sh MPCAL MPIEXEC SOURCE_DIR
 set -euo pipefail
 mpcal=$1 mpiexec=$2 source_dir=$3
@@ -92,6 +97,84 @@ grep -q -- "--resume" "$stopped.log" || fail "no 'Continue with' line"
 same_outputs "$work/raw_one" "$stopped"
 echo "mpi_jobs_test: SIGTERM to the ranks checkpoints, exits 130 and resumes to the" \
   "same bytes"
+
+# run_fault_job SECONDS LOG MPIRUN_ARGS...: a job that must fail, under a hang guard of
+# SECONDS; its status in $status (fail() on 0 or on the guard), its time from start to
+# end in $took.
+run_fault_job() {
+  local guard=$1 log=$2
+  shift 2
+  local start=$EPOCHREALTIME
+  status=0
+  timeout "$guard" "${mpirun[@]}" "$@" >"$log" 2>&1 || status=$?
+  took=$(awk -v a="$start" -v b="$EPOCHREALTIME" 'BEGIN { printf "%.1f", b - a }')
+  ((status != 124)) || fail "the job did not end within $guard s: $(cat "$log")"
+  ((status != 0)) || fail "the job with a fault exited 0"
+}
+# expect_in LOG TEXT...: every TEXT is in LOG.
+expect_in() {
+  local log=$1 text
+  shift
+  for text in "$@"; do grep -qF -- "$text" "$log" || fail "no '$text' in: $(cat "$log")"; done
+}
+
+# A block that fails on rank 1 of 2, after the first checkpoints: one message naming
+# the rank, the block and the cause, and the command that continues; --resume on 3
+# ranks finishes to the same bytes.
+failed=$work/raw_failed
+MPCAL_TEST_FAIL_BLOCK=1:20 run_fault_job 60 "$failed.log" -n 2 "$mpcal" run "${raw[@]}" \
+  --threads 1 --out "$failed" --checkpoint-interval 0.1 --no-progress
+expect_in "$failed.log" "mpcal: error: rank 1: block " \
+  "failed: a fault injected for a test (MPCAL_TEST_FAIL_BLOCK)" "Continue with:" "--resume"
+[[ -f $failed/checkpoint.json ]] || fail "no checkpoint after the failed block"
+"${mpirun[@]}" -n 3 "$mpcal" run "${raw[@]}" --threads 1 --out "$failed" --resume \
+  --no-progress >/dev/null 2>&1 || fail "--resume after the failed block failed"
+same_outputs "$work/raw_one" "$failed"
+echo "mpi_jobs_test: a block failing on rank 1 of 2 ends the job (status $status, $took s" \
+  "from start to end) naming the rank and the block; --resume finishes to the same bytes"
+
+# The same on rank 2 of 3, two threads each, before any checkpoint (an aggregate
+# study of a fraction of a second, trials.csv written): a new run finishes.
+aggregate=(experiments/configs/table1.yaml --trials 30000 --write-trials)
+"$mpcal" run "${aggregate[@]}" --threads 2 --out "$work/aggregate_one" >/dev/null 2>&1
+early=$work/early_failed
+MPCAL_TEST_FAIL_BLOCK=2:0 run_fault_job 60 "$early.log" -n 3 "$mpcal" run \
+  "${aggregate[@]}" --threads 2 --out "$early" --no-progress
+expect_in "$early.log" "mpcal: error: rank 2: block " "(MPCAL_TEST_FAIL_BLOCK)"
+[[ ! -f $early/checkpoint.json ]] || fail "a checkpoint within the first 5 s"
+"$mpcal" run "${aggregate[@]}" --threads 2 --out "$early" --no-progress >/dev/null 2>&1 ||
+  fail "a new run after the early failure failed"
+same_outputs "$work/aggregate_one" "$early"
+echo "mpi_jobs_test: a block failing on rank 2 of 3 (2 threads) from the start ends the" \
+  "job in $took s; a new run finishes to the same bytes"
+
+# A rank that exits before it joins (rank 2 of 3): the launcher ends the job (Open
+# MPI's mpirun stops the other ranks; rank 0 says which rank never joined), and the
+# output folder is not created.
+absent=$work/absent
+MPCAL_TEST_EXIT_BEFORE_JOIN=2 run_fault_job 60 "$absent.log" -n 3 "$mpcal" run \
+  "${raw[@]}" --threads 1 --out "$absent" --no-progress
+expect_in "$absent.log" "rank 2 (of 3) had not joined the job" "no trial ran"
+[[ ! -e $absent ]] || fail "a job whose rank never joined created $absent"
+echo "mpi_jobs_test: rank 2 of 3 exiting before it joins ends the job in $took s"
+
+# The same at a --resume (rank 1 of 2): the checkpoint is untouched, and --resume
+# finishes to the same bytes.
+resumed=$work/raw_resumed
+start_raw_job "$resumed"
+pkill -TERM -P "$job"
+wait "$job" || true
+cp "$resumed/checkpoint.json" "$work/checkpoint_before.json"
+MPCAL_TEST_EXIT_BEFORE_JOIN=1 run_fault_job 60 "$resumed.log" -n 2 "$mpcal" run \
+  "${raw[@]}" --threads 1 --out "$resumed" --resume --no-progress
+expect_in "$resumed.log" "rank 1 (of 2) had not joined the job"
+cmp -s "$resumed/checkpoint.json" "$work/checkpoint_before.json" ||
+  fail "the job whose rank never joined changed the checkpoint"
+"${mpirun[@]}" -n 2 "$mpcal" run "${raw[@]}" --threads 1 --out "$resumed" --resume \
+  --no-progress >/dev/null 2>&1 || fail "--resume after the absent rank failed"
+same_outputs "$work/raw_one" "$resumed"
+echo "mpi_jobs_test: rank 1 of 2 exiting before it joins a --resume ends the job in" \
+  "$took s and leaves the checkpoint; --resume finishes to the same bytes"
 
 # A bad study file: every rank fails its setup; one message, status 2 everywhere.
 status=0
