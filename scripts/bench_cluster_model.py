@@ -95,6 +95,18 @@ def scaling_table(costs, cores):
     return out
 
 
+def unmodelled_per_block(costs, cores):
+    """What the aggregate MPI runs here took beyond the model, as CPU seconds a block
+    (the median over the rank counts): rank 0's MPI thread, which polls, receives and
+    answers, and the ranks' own polling, none of which c_0 holds."""
+    mode = "aggregate"
+    W, (_, n_blocks) = costs.W(mode), costs.blocks[mode]
+    C = cores_got(costs, mode, cores)
+    extra = [(measured - mpi_time(W, n_blocks, costs.c_0, R, C)) * C / n_blocks
+             for R, measured in zip(RANKS_HERE, costs.walls[mode][2:])]
+    return statistics.median(extra)
+
+
 def cluster_table(costs):
     c_0 = costs.c_0
     out = ["| study | W | R | E, default block | E >= 0.9 at R = 1000 with blocks of |",
@@ -154,6 +166,12 @@ def main():
             "cores): the model's times above use it and the measured c_0. On a cluster "
             "C = R. Rank 0 is the limit once R c_0 > t_b; the last block once R t_b nears a "
             "tenth of W. E >= 0.9 needs blocks of t_b in [R c_0 / 0.9, W / 9R].", ""]
+    extra = unmodelled_per_block(costs, a.cores)
+    out += [f"The aggregate MPI runs take {extra * 1e6:.0f} µs of CPU a block more "
+            "than the model (the median over 2, 4 and 8 ranks): what c_0 leaves out, rank "
+            "0's thread that polls MPI, receives and answers, and the other ranks' polling "
+            "for their answers, on cores the workers share. On a cluster, rank 0's part of it "
+            "adds to c_0.", ""]
     out += cluster_table(costs)
     R = 1000
     out += ["",
