@@ -195,26 +195,37 @@ BlockResult RunBlock(const PlanPoint& point, std::int64_t begin, std::int64_t en
 }
 
 EngineResult RunPlan(std::span<const PlanPoint> points, const EngineOptions& options,
-                     EngineState start, const BlockObserver& observer) {
+                     EngineState start, const BlockObserver& observer,
+                     const FailureObserver& on_failure) {
   if (points.empty()) throw std::invalid_argument("RunPlan: the plan has no points");
   const BlockSchedule schedule(TrialsOf(points), options.block_size);
   CheckPlan(points, options, start, schedule);
   EngineResult out;
   out.state = std::move(start);
   out.state.points.resize(points.size());
-  out.state.next_block = RunBlocksInOrder(
-      schedule.num_blocks(), out.state.next_block, options.threads, options.stop,
-      [&](std::int64_t index, int /*thread*/) {
-        const BlockSchedule::Block b = schedule.at(index);
-        return RunBlock(points[b.point], b.begin, b.end, options.stop);
-      },
-      [&](std::int64_t index, BlockResult&& result) {
-        const BlockSchedule::Block b = schedule.at(index);
-        out.state.points[b.point].Merge(result.accumulator);
-        out.state.next_block = index + 1;
-        if (observer) observer(b, result, out.state);
-      },
-      options.remote);
+  // False while a block is merged and observed, so a failure there leaves a state
+  // that may hold part of a block. Read after the consumer thread has ended.
+  bool whole_blocks = true;
+  try {
+    out.state.next_block = RunBlocksInOrder(
+        schedule.num_blocks(), out.state.next_block, options.threads, options.stop,
+        [&](std::int64_t index, int /*thread*/) {
+          const BlockSchedule::Block b = schedule.at(index);
+          return RunBlock(points[b.point], b.begin, b.end, options.stop);
+        },
+        [&](std::int64_t index, BlockResult&& result) {
+          const BlockSchedule::Block b = schedule.at(index);
+          whole_blocks = false;
+          out.state.points[b.point].Merge(result.accumulator);
+          out.state.next_block = index + 1;
+          if (observer) observer(b, result, out.state);
+          whole_blocks = true;
+        },
+        options.remote);
+  } catch (...) {
+    if (on_failure && whole_blocks) on_failure(out.state);
+    throw;
+  }
   out.complete = out.state.next_block == schedule.num_blocks();
   out.stop_requested = (options.stop != nullptr && options.stop->load()) ||
                        (options.remote != nullptr && options.remote->interrupted());

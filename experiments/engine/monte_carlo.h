@@ -126,6 +126,11 @@ struct EngineState {
 using BlockObserver = std::function<void(const BlockSchedule::Block&, const BlockResult&,
                                          const EngineState&)>;
 
+// Called when a run fails (a worker's error, another rank's), before the failure
+// reaches the caller, with the state of the blocks merged before it (a prefix of
+// whole blocks); not when merging a block or the observer failed.
+using FailureObserver = std::function<void(const EngineState&)>;
+
 struct EngineResult {
   EngineState state;
   bool complete = false;        // every block merged
@@ -144,6 +149,7 @@ BlockResult RunBlock(const PlanPoint& point, std::int64_t begin, std::int64_t en
 // uninterrupted run, hence the same bits. Throws std::invalid_argument for an empty
 // plan, a point without sensors or trials, or a start that does not fit the plan.
 EngineResult RunPlan(std::span<const PlanPoint> points, const EngineOptions& options,
-                     EngineState start = {}, const BlockObserver& observer = {});
+                     EngineState start = {}, const BlockObserver& observer = {},
+                     const FailureObserver& on_failure = {});
 
 }  // namespace mpcal::experiments

@@ -447,27 +447,40 @@ StudyRun RunStudyPoints(const StudyConfig& study, std::span<const StudyPoint> po
   // state there is reported like an interrupted run's, and the reason kept.
   std::optional<EngineState> state_at_failure;
   std::string write_failure;
+  // In an MPI job another rank's failure ends the run: the checkpoint keeps the
+  // blocks merged before it, for --resume. The rank's failure is what the job
+  // reports; should this write fail, the checkpoint written before it stays (the
+  // last one --resume can continue).
+  FailureObserver keep_merged_blocks;
+  if (options.ranks > 1) {
+    keep_merged_blocks = [&](const EngineState& state) {
+      try {
+        checkpoint.Write(state);
+      } catch (const std::exception&) {
+      }
+    };
+  }
   EngineResult result;
   try {
-    result =
-        RunPlan(plan, {options.block_size, options.threads, options.stop, options.remote},
-                start.checkpoint.state,
-                [&](const BlockSchedule::Block& b, const BlockResult& r,
-                    const EngineState& state) {
-                  try {
-                    if (!r.records.empty() && (start.trials || start.trials_text)) {
-                      const std::string rows = TrialRows(points[b.point], r);
-                      if (start.trials) start.trials->Write(rows);
-                      if (start.trials_text) *start.trials_text += rows;
-                    }
-                    if (options.on_progress)
-                      options.on_progress(TrialsDone(state), total);
-                    checkpoint.WriteEvery(options.checkpoint_interval_s, state);
-                  } catch (const std::exception&) {
-                    state_at_failure = state;
-                    throw;
-                  }
-                });
+    result = RunPlan(
+        plan, {options.block_size, options.threads, options.stop, options.remote},
+        start.checkpoint.state,
+        [&](const BlockSchedule::Block& b, const BlockResult& r,
+            const EngineState& state) {
+          try {
+            if (!r.records.empty() && (start.trials || start.trials_text)) {
+              const std::string rows = TrialRows(points[b.point], r);
+              if (start.trials) start.trials->Write(rows);
+              if (start.trials_text) *start.trials_text += rows;
+            }
+            if (options.on_progress) options.on_progress(TrialsDone(state), total);
+            checkpoint.WriteEvery(options.checkpoint_interval_s, state);
+          } catch (const std::exception&) {
+            state_at_failure = state;
+            throw;
+          }
+        },
+        keep_merged_blocks);
   } catch (const std::exception& e) {
     if (!state_at_failure) throw;
     write_failure = e.what();

@@ -8,10 +8,10 @@
 # ranks checkpoints and exits 130; a setup error on the ranks ends the job with its
 # message and status 2 on every rank; shards of different studies do not merge. Faults
 # by the test hooks (cluster/cluster.h): a block that fails on one rank ends the job
-# with the rank, the block and the cause, and --resume (or a new run, before the first
-# checkpoint) finishes to the same bytes; a rank that exits before it joins ends the
-# job, leaves the folder as it was, and --resume finishes. Each fault job runs under a
-# hang guard (timeout) and reports how long it took to end.
+# with the rank, the block and the cause, and --resume from the checkpoint of the
+# blocks before it finishes to the same bytes; a rank that exits before it joins ends
+# the job, leaves the folder as it was, and --resume finishes. Each fault job runs
+# under a hang guard (timeout) and reports how long it took to end.
 #   mpi_jobs_test.sh MPCAL MPIEXEC SOURCE_DIR
 set -euo pipefail
 mpcal=$1 mpiexec=$2 source_dir=$3
@@ -118,35 +118,35 @@ expect_in() {
   for text in "$@"; do grep -qF -- "$text" "$log" || fail "no '$text' in: $(cat "$log")"; done
 }
 
-# A block that fails on rank 1 of 2, after the first checkpoints: one message naming
-# the rank, the block and the cause, and the command that continues; --resume on 3
-# ranks finishes to the same bytes.
+# A block that fails on rank 1 of 2, with no checkpoint due for a day: one message
+# naming the rank, the block and the cause, and the command that continues from the
+# checkpoint of the blocks merged before it; --resume on 3 ranks finishes to the same
+# bytes.
 failed=$work/raw_failed
 MPCAL_TEST_FAIL_BLOCK=1:20 run_fault_job 60 "$failed.log" -n 2 "$mpcal" run "${raw[@]}" \
-  --threads 1 --out "$failed" --checkpoint-interval 0.1 --no-progress
+  --threads 1 --out "$failed" --checkpoint-interval 86400 --no-progress
 expect_in "$failed.log" "mpcal: error: rank 1: block " \
   "failed: a fault injected for a test (MPCAL_TEST_FAIL_BLOCK)" "Continue with:" "--resume"
-[[ -f $failed/checkpoint.json ]] || fail "no checkpoint after the failed block"
+[[ -f $failed/checkpoint.json ]] || fail "no checkpoint of the blocks before the failed one"
 "${mpirun[@]}" -n 3 "$mpcal" run "${raw[@]}" --threads 1 --out "$failed" --resume \
   --no-progress >/dev/null 2>&1 || fail "--resume after the failed block failed"
 same_outputs "$work/raw_one" "$failed"
 echo "mpi_jobs_test: a block failing on rank 1 of 2 ends the job (status $status, $took s" \
   "from start to end) naming the rank and the block; --resume finishes to the same bytes"
 
-# The same on rank 2 of 3, two threads each, before any checkpoint (an aggregate
-# study of a fraction of a second, trials.csv written): a new run finishes.
+# The same on rank 2 of 3, two threads each, at its first block (an aggregate study
+# of a fraction of a second, trials.csv written): --resume finishes.
 aggregate=(experiments/configs/table1.yaml --trials 30000 --write-trials)
 "$mpcal" run "${aggregate[@]}" --threads 2 --out "$work/aggregate_one" >/dev/null 2>&1
 early=$work/early_failed
 MPCAL_TEST_FAIL_BLOCK=2:0 run_fault_job 60 "$early.log" -n 3 "$mpcal" run \
   "${aggregate[@]}" --threads 2 --out "$early" --no-progress
 expect_in "$early.log" "mpcal: error: rank 2: block " "(MPCAL_TEST_FAIL_BLOCK)"
-[[ ! -f $early/checkpoint.json ]] || fail "a checkpoint within the first 5 s"
-"$mpcal" run "${aggregate[@]}" --threads 2 --out "$early" --no-progress >/dev/null 2>&1 ||
-  fail "a new run after the early failure failed"
+"$mpcal" run "${aggregate[@]}" --threads 2 --out "$early" --resume --no-progress \
+  >/dev/null 2>&1 || fail "--resume after the early failure failed"
 same_outputs "$work/aggregate_one" "$early"
 echo "mpi_jobs_test: a block failing on rank 2 of 3 (2 threads) from the start ends the" \
-  "job in $took s; a new run finishes to the same bytes"
+  "job in $took s; --resume in one process finishes to the same bytes"
 
 # A rank that exits before it joins (rank 2 of 3): the launcher ends the job (Open
 # MPI's mpirun stops the other ranks; rank 0 says which rank never joined), and the

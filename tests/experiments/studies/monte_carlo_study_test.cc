@@ -5,8 +5,11 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -291,6 +294,70 @@ TEST(RunPlan, AStopInsideTheRunResumesToTheBitsOfOneRun) {
       RunPlan(blocks.plan, {.block_size = 64, .threads = 2}, cut.state);
   ASSERT_TRUE(resumed.complete);
   EXPECT_EQ(resumed.state.points, whole.state.points);
+}
+
+// Workers elsewhere that compute the blocks before `fail_at` and fail at it, as a
+// rank whose block throws.
+class FailingWorkers final : public RemoteWorkers<BlockResult> {
+ public:
+  FailingWorkers(const StudyBlocks& blocks, std::int64_t fail_at)
+      : blocks_(blocks), fail_at_(fail_at) {}
+  int threads() const override { return 1; }
+  void Serve(BlockPort<BlockResult>& port) override {
+    for (;;) {
+      const std::int64_t index = port.Claim();
+      if (index == BlockPort<BlockResult>::kNoMore) return;
+      if (index == BlockPort<BlockResult>::kNoRoom) {
+        port.Wait(std::chrono::milliseconds(1));
+        continue;
+      }
+      if (index >= fail_at_) throw std::runtime_error("block failed elsewhere");
+      const BlockSchedule::Block b = blocks_.schedule.at(index);
+      port.Deliver(index, RunBlock(blocks_.plan[b.point], b.begin, b.end));
+    }
+  }
+
+ private:
+  const StudyBlocks& blocks_;
+  std::int64_t fail_at_;
+};
+
+// A failure elsewhere at block 6 hands the failure's observer the state of the whole
+// blocks merged before it (however many the consumer reached), and continuing from it
+// merges the same blocks as one run: the same bits.
+TEST(RunPlan, AFailureHandsOnTheStateOfTheBlocksMergedBeforeIt) {
+  const StudyConfig config = ParseStudyConfig(kStudy, "<test>", {"trials=1000"});
+  const StudyBlocks blocks = MakeStudyBlocks(StudyPoints(config), 64);
+  const EngineResult whole = RunPlan(blocks.plan, {.block_size = 64, .threads = 2});
+  ASSERT_TRUE(whole.complete);
+  FailingWorkers workers(blocks, 6);
+  std::optional<EngineState> kept;
+  EXPECT_THROW(RunPlan(blocks.plan, {.block_size = 64, .threads = 0, .remote = &workers},
+                       {}, {}, [&](const EngineState& state) { kept = state; }),
+               std::runtime_error);
+  ASSERT_TRUE(kept.has_value());
+  EXPECT_LE(kept->next_block, 6);
+  const EngineResult resumed =
+      RunPlan(blocks.plan, {.block_size = 64, .threads = 2}, *kept);
+  ASSERT_TRUE(resumed.complete);
+  EXPECT_EQ(resumed.state.points, whole.state.points);
+}
+
+// A failure of the block observer (a write, say) may leave part of a block in the
+// state: no state is handed on.
+TEST(RunPlan, AFailedObserverHandsOnNoState) {
+  const StudyConfig config = ParseStudyConfig(kStudy, "<test>", {"trials=1000"});
+  const StudyBlocks blocks = MakeStudyBlocks(StudyPoints(config), 64);
+  bool handed_on = false;
+  EXPECT_THROW(
+      RunPlan(
+          blocks.plan, {.block_size = 64, .threads = 2}, {},
+          [](const BlockSchedule::Block& b, const BlockResult&, const EngineState&) {
+            if (b.index == 3) throw std::runtime_error("the disk is full");
+          },
+          [&](const EngineState&) { handed_on = true; }),
+      std::runtime_error);
+  EXPECT_FALSE(handed_on);
 }
 
 }  // namespace
