@@ -16,6 +16,9 @@ add_library(mpcal_estimators
   design/order_search.cc
   gyro/gyro_frame_model.cc
   gyro/gyro_integration.cc
+  gyro/known_angle.cc
+  gyro/known_angle_data.cc
+  gyro/segment_integral.cc
   gyro/integration_data.cc
   internal/correlated_norm_positions.cc
   internal/design_checks.cc

@@ -18,6 +18,8 @@ mpcal_add_test(estimators_tests
     solvers/gauss_helmert_test.cc
     gyro/gyro_frame_model_test.cc
     gyro/gyro_integration_test.cc
+    gyro/known_angle_test.cc
+    gyro/segment_integral_test.cc
     solvers/invariance_test.cc
     solvers/known_orientation_lsq_test.cc
     solvers/method_test.cc
