@@ -100,8 +100,18 @@ Eigen::Vector3d EarthRateWorld(const LogMisfits& m) {
          Eigen::Vector3d(std::cos(*m.latitude_rad), 0.0, std::sin(*m.latitude_rad));
 }
 
+void ValidateTurns(const std::optional<LogTurns>& turns) {
+  if (!turns) return;
+  if (!std::isfinite(turns->angle_rad) || turns->angle_rad == 0.0) {
+    Reject("known_angle_turns.angle_rad", NumberText(turns->angle_rad),
+           "must be finite and non-zero");
+  }
+  CheckAtLeast("known_angle_turns.turn_s", turns->turn_s, 0.0, true);
+}
+
 void Validate(const LogOptions& options) {
   ValidatePositionSet(options.positions, "LogOptions");
+  ValidateTurns(options.known_angle_turns);
   if (options.samples_per_position < 1) {
     Reject("samples_per_position", std::to_string(options.samples_per_position),
            "must be >= 1");
@@ -139,15 +149,39 @@ std::int64_t Samples(const std::string& field, double seconds, double fs,
   return rounded;
 }
 
+// The first position along each fixture axis (u = +-e_c), for the turns; throws
+// naming the axis that has none.
+std::array<int, 3> TurnPositions(const std::vector<Eigen::Vector3d>& u) {
+  std::array<int, 3> at = {-1, -1, -1};
+  for (int k = static_cast<int>(u.size()) - 1; k >= 0; --k) {
+    for (int c = 0; c < 3; ++c) {
+      if (std::abs(std::abs(u[k][c]) - 1.0) <= estimators::kUnitVectorTolerance)
+        at[c] = k;
+    }
+  }
+  for (int c = 0; c < 3; ++c) {
+    if (at[c] < 0) {
+      Reject("known_angle_turns", "on",
+             std::string("needs a position along the fixture's ") + "xyz"[c] +
+                 " axis (+-e_" + "xyz"[c] + "), to turn about it");
+    }
+  }
+  return at;
+}
+
 // Throws when L of the header's phase list exceeds kMaxSamples.
-void CheckLogLength(const LogOptions& options, std::int64_t initial,
-                    std::int64_t motion) {
+void CheckLogLength(const LogOptions& options, std::int64_t initial, std::int64_t motion,
+                    std::int64_t turn) {
   const auto n = static_cast<double>(options.positions.directions.size());
   const auto dwell = static_cast<double>(options.samples_per_position);
   const auto rest = static_cast<double>(initial), move = static_cast<double>(motion);
   // In double: exact up to 2^53, and past 2^31 only the comparison matters.
   const double dwells = options.both_directions ? 2.0 * dwell + move : dwell;
-  const double total = rest + n * dwells + (n - 1.0) * move;
+  const double turns = options.known_angle_turns
+                           ? (options.known_angle_turns->both_senses ? 6.0 : 3.0) *
+                                 (static_cast<double>(turn) + dwell)
+                           : 0.0;
+  const double total = rest + n * dwells + (n - 1.0) * move + turns;
   if (!(total <= kMaxSamples)) {
     Reject("positions", NumberText(n) + " positions",
            "the log would have " + NumberText(total) + " samples, more than 2^31 - 1");
@@ -228,15 +262,26 @@ LogTrajectory::LogTrajectory(const LogOptions& options, std::uint64_t seed)
   const std::int64_t initial =
       Samples("motion.initial_static_s", options_.motion.initial_static_s, fs, 0);
   motion_samples_ = Samples("motion.motion_s", options_.motion.motion_s, fs, 1);
-  CheckLogLength(options_, initial, motion_samples_);
+  const std::optional<LogTurns>& turns = options_.known_angle_turns;
+  if (turns) turn_samples_ = Samples("known_angle_turns.turn_s", turns->turn_s, fs, 1);
+  CheckLogLength(options_, initial, motion_samples_, turn_samples_);
   const std::vector<Eigen::Vector3d>& u = options_.positions.directions;
+  const std::array<int, 3> turn_at =
+      turns ? TurnPositions(u) : std::array<int, 3>{-1, -1, -1};
+  const auto dwell_and_turns = [&](int k, Eigen::Quaterniond at) {
+    at = AddDwells(k, at);
+    for (int c = 0; c < 3; ++c) {
+      if (turn_at[c] == k) at = AddTurns(k, c, at);
+    }
+    return at;
+  };
   const Eigen::Vector3d fixed_perpendicular = estimators::PerpendicularBasis(u[0]).col(0);
   Eigen::Quaterniond q =
       RotationTaking(u[0], Eigen::Vector3d::UnitZ(), fixed_perpendicular);
   q = AddPhase(Phase{.segment = {.kind = LogSegment::kStatic}}, initial, q);
-  q = AddDwells(0, q);
+  q = dwell_and_turns(0, q);
   for (int k = 1; k < static_cast<int>(u.size()); ++k) {
-    q = AddDwells(k, AddMove(k, q));
+    q = dwell_and_turns(k, AddMove(k, q));
   }
 }
 
@@ -254,6 +299,9 @@ Eigen::Quaterniond LogTrajectory::AddPhase(Phase phase, std::int64_t samples,
   Eigen::Quaterniond end = q;
   if (segment.kind == LogSegment::kMoving) {
     end = q * RotationExp(phase.rotation);
+  } else if (segment.kind == LogSegment::kTurn) {
+    segment.up = Up(q);
+    end = q * RotationExp(segment.turn_rad);
   } else {
     segment.up = Up(q);
     end = q * RotationExp((phase.duration_s * segment.rate_radps) * segment.up);
@@ -280,6 +328,22 @@ Eigen::Quaterniond LogTrajectory::AddDwells(int position, const Eigen::Quaternio
   end = AddPhase(Phase{.segment = {.kind = LogSegment::kStatic, .position = position}},
                  motion_samples_, end);
   return AddPhase(turning(-w), n, end);
+}
+
+Eigen::Quaterniond LogTrajectory::AddTurns(int position, int axis,
+                                           const Eigen::Quaterniond& q) {
+  const LogTurns& turns = *options_.known_angle_turns;
+  const auto turn = [&](double angle) {
+    return Phase{.segment = {.kind = LogSegment::kTurn,
+                             .position = position,
+                             .turn_rad = angle * Eigen::Vector3d::Unit(axis)}};
+  };
+  const Phase rest{.segment = {.kind = LogSegment::kStatic, .position = position}};
+  const std::int64_t n = options_.samples_per_position;
+  Eigen::Quaterniond end =
+      AddPhase(rest, n, AddPhase(turn(turns.angle_rad), turn_samples_, q));
+  if (!turns.both_senses) return end;
+  return AddPhase(rest, n, AddPhase(turn(-turns.angle_rad), turn_samples_, end));
 }
 
 // The move into position k from the attitude q: Phi and the wobble's coefficients
@@ -318,6 +382,7 @@ LogState LogTrajectory::At(double t_s) const {
   const Phase& phase = *(after - 1);
   const LogSegment& segment = phase.segment;
   if (segment.kind == LogSegment::kMoving) return MovingState(phase, t_s);
+  if (segment.kind == LogSegment::kTurn) return TurnState(phase, t_s);
   const double g = options_.gravity_mps2;
   const double angle = (t_s - phase.begin_s) * segment.rate_radps;
   return LogState{phase.start * RotationExp(angle * segment.up),
@@ -336,6 +401,15 @@ LogState LogTrajectory::MovingState(const Phase& phase, double t_s) const {
   const Eigen::Vector3d rate = wobble.conjugate() * ((s.rate / d) * phase.rotation) +
                                RightJacobian(phi.value) * (phi.rate / d);  // (RATE)
   return LogState{q, rate, options_.gravity_mps2 * Up(q)};
+}
+
+// q(t) = q_b exp(s theta e_c), w_b = s' / D theta e_c (header: turn).
+LogState LogTrajectory::TurnState(const Phase& phase, double t_s) const {
+  const double d = phase.duration_s;
+  const Profile s = Smoothstep(std::clamp((t_s - phase.begin_s) / d, 0.0, 1.0));
+  const Eigen::Vector3d& turn = phase.segment.turn_rad;
+  return LogState{phase.start * RotationExp(s.value * turn), (s.rate / d) * turn,
+                  options_.gravity_mps2 * phase.segment.up};
 }
 
 // ---- GenerateLog -------------------------------------------------------------------

@@ -43,6 +43,10 @@
 //     moving   M samples from u_{k-1} to u_k                      (k > 0 only)
 //     dwell    N samples at u_k: static, or turning at w about u_k (turntable);
 //              with both_directions: N at +w, a stop (M samples static), N at -w
+//     turns    with known_angle_turns, at the first pose along each fixture axis c
+//              (u_k = +-e_c, the axis vertical): after its dwell, a turn by theta
+//              about e_c (U = round(turn_s fs) samples), then N samples static; with
+//              both_senses a turn by -theta and N static more [Ferraris1995]
 //
 // Phase [b, e) of samples spans the times [(b - 1/2)/fs, (e - 1/2)/fs), so that a
 // sample's jittered time t_k = (k + d_k)/fs, |d_k| < j <= 0.45, stays inside its
@@ -50,6 +54,10 @@
 // 0.45/fs.) A motion lasts M/fs: motion_s rounded to whole samples.
 //
 //   static     q(t) = q_b                        w_b = 0
+//   turn       q(t) = q_b exp(s(tau) theta e_c), tau = (t - t_b) / D, D = U / fs,
+//              s of (S7) below: w_b = theta s'(tau) / D e_c, f_b = g u_k (e_c is
+//              vertical), and int w_b dt = theta e_c over the turn: the rate is 0
+//              with its first two derivatives at both ends, at rest
 //   turning    q(t) = q_b exp((t - t_b) w u_k)   w_b = w u_k, f_b = g u_k: the table
 //              axis is vertical, so gravity stays put in the body frame. The table
 //              starts and stops between two samples (its rate is a step; the ramp of
@@ -119,6 +127,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <numbers>
 #include <optional>
 #include <span>
 #include <stdexcept>
@@ -148,6 +157,13 @@ struct LogMisfits {
   std::optional<double> gyroscope_full_scale_radps;  // F, finite and > 0
 };
 
+// Turns of known angle about the fixture's axes (header: turns).
+struct LogTurns {
+  double angle_rad = 2.0 * std::numbers::pi;  // theta, finite and non-zero
+  double turn_s = 4.0;                        // D of each turn, > 0
+  bool both_senses = false;                   // a turn back by -theta after each
+};
+
 struct LogOptions {
   SensorTruth accelerometer, gyroscope;        // both are always logged
   double gravity_mps2 = kStandardGravityMps2;  // g, finite and > 0
@@ -162,6 +178,8 @@ struct LogOptions {
   std::optional<double> turntable_rate_radps;
   bool both_directions = false;
   LogMotion motion;
+  // A six-face session's turns (header); the positions need one along each axis.
+  std::optional<LogTurns> known_angle_turns;
   // rho [rad] of the gyroscope's readings above (finite).
   Eigen::Vector3d gyroscope_rotation_rad = Eigen::Vector3d::Zero();
   // phi [rad] of the mounting above (finite).
@@ -170,7 +188,7 @@ struct LogOptions {
 };
 
 struct LogSegment {
-  enum Kind { kStatic, kRotating, kMoving };
+  enum Kind { kStatic, kRotating, kMoving, kTurn };
   Kind kind = kStatic;
   std::int64_t begin = 0, end = 0;  // sample indices [begin, end)
   // The index in positions of the dwell's pose; of the destination for a move.
@@ -179,6 +197,8 @@ struct LogSegment {
   // zero for a move.
   Eigen::Vector3d up = Eigen::Vector3d::Zero();
   double rate_radps = 0.0;  // the table's signed rate of a rotating segment, else 0
+  // theta e_c of a turn [rad] in the fixture's frame, else 0.
+  Eigen::Vector3d turn_rad = Eigen::Vector3d::Zero();
 };
 
 struct SyntheticLog {
@@ -248,11 +268,15 @@ class LogTrajectory {
                               const Eigen::Quaterniond& q);
   Eigen::Quaterniond AddDwells(int position, const Eigen::Quaterniond& q);
   Eigen::Quaterniond AddMove(int position, const Eigen::Quaterniond& q);
+  // The turns about axis c at position k (header: turns).
+  Eigen::Quaterniond AddTurns(int position, int axis, const Eigen::Quaterniond& q);
   LogState MovingState(const Phase& phase, double t_s) const;
+  LogState TurnState(const Phase& phase, double t_s) const;
 
   LogOptions options_;
   RandomKey key_;
-  std::int64_t motion_samples_;  // M
+  std::int64_t motion_samples_;    // M
+  std::int64_t turn_samples_ = 0;  // U
   std::int64_t num_samples_ = 0;
   std::vector<Phase> phases_;
 };

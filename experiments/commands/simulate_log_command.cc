@@ -59,6 +59,11 @@ sim::LogOptions Options(const StudyConfig& c) {
   }
   o.motion = {c.log.initial_static_s, c.log.motion_s, c.log.handheld_rad, c.log.twist_rad,
               c.log.timestamp_jitter};
+  if (c.log.known_angle_turn_rad) {
+    o.known_angle_turns = sim::LogTurns{.angle_rad = *c.log.known_angle_turn_rad,
+                                        .turn_s = c.log.known_angle_turn_s,
+                                        .both_senses = c.log.known_angle_both_senses};
+  }
   return o;
 }
 
@@ -164,6 +169,7 @@ json SegmentsJson(const std::vector<sim::LogSegment>& segments, const SegmentTim
     const sim::LogSegment& g = segments[i];
     const char* kind = g.kind == sim::LogSegment::kStatic     ? "static"
                        : g.kind == sim::LogSegment::kRotating ? "rotating"
+                       : g.kind == sim::LogSegment::kTurn     ? "turn"
                                                               : "moving";
     list.push_back({{"kind", kind},
                     {"begin", g.begin},
@@ -172,7 +178,8 @@ json SegmentsJson(const std::vector<sim::LogSegment>& segments, const SegmentTim
                     {"t_end_s", t.last(i)},
                     {"position", g.position},
                     {"up", Vector(g.up)},
-                    {"rate_dps", RadToDeg(g.rate_radps)}});
+                    {"rate_dps", RadToDeg(g.rate_radps)},
+                    {"turn_deg", Vector(g.turn_rad * kDegPerRad)}});
   }
   return list;
 }
@@ -243,14 +250,40 @@ std::string RestSectionsJson(const StudyConfig& config, const std::string& sourc
   } catch (const sim::LogOptionsError& e) {
     ThrowAtStudyKey(e, source);
   }
-  bool in_rest = false;  // each pose's run of static segments, as sim::RestRanges
+  if (options.known_angle_turns && options.known_angle_turns->both_senses) {
+    RefuseSections(source,
+                   "log.known_angle_both_senses: imucal's section list has one rotation "
+                   "per axis (calibrate finds both senses between the rests without it)");
+  }
+  // Each face: its first run of static segments (the dwell; the rest after a turn is
+  // not the face's). Each turn: its own samples (sections may not overlap), whose
+  // integral misses the turn's first and last half sample, ~35 (1 / 2U)^4 theta
+  // each (sim/log_generator.h: turn; 1e-10 of a 4 s turn at 100 Hz).
+  std::vector<bool> face_done(sections.size(), false);
+  bool in_rest = false;
+  std::size_t rest_at = 0;  // the position of the run of rests last seen
   for (const sim::LogSegment& g : trajectory->segments()) {
     const bool rest = g.kind == sim::LogSegment::kStatic;
-    ImucalSection& s = sections[static_cast<std::size_t>(g.position)];
-    if (rest && !in_rest) s.start = g.begin;
-    if (rest) s.end = g.end;
+    const auto k = static_cast<std::size_t>(g.position);
+    if (!rest && in_rest) face_done[rest_at] = true;
+    if (rest && !face_done[k]) {
+      if (!in_rest) sections[k].start = g.begin;
+      sections[k].end = g.end;
+    }
+    if (rest) rest_at = k;
     in_rest = rest;
+    if (g.kind != sim::LogSegment::kTurn) continue;
+    int axis = 0;
+    g.turn_rad.cwiseAbs().maxCoeff(&axis);
+    sections.push_back({.name = std::string(1, "xyz"[axis]) + "_rot",
+                        .axis = axis,
+                        .sign = 0,
+                        .start = g.begin,
+                        .end = g.end});
   }
+  std::sort(
+      sections.begin(), sections.end(),
+      [](const ImucalSection& a, const ImucalSection& b) { return a.start < b.start; });
   return ImucalSectionsJson(sections);
 }
 

@@ -14,6 +14,12 @@ struct LogSettings {
   double handheld_rad = 0.0;       // wobble of each reorientation, >= 0
   double twist_rad = 0.0;          // random twist about the new up, >= 0
   double timestamp_jitter = 0.0;   // of the sample period, in [0, 0.45]
+  // A six-face session's turns of known angle about the fixture's axes
+  // (sim/log_generator.h: turns): the angle (absent: no turns), each turn's
+  // duration, and whether each is followed by one back.
+  std::optional<double> known_angle_turn_rad;
+  double known_angle_turn_s = 4.0;
+  bool known_angle_both_senses = false;
   // Raw ADC counts: reading = round(offset + S l), with S the counts per unit of
   // each sensor (m/s^2, deg/s); absent: the log in units (m/s^2 and deg/s).
   std::optional<double> adc_offset_counts;

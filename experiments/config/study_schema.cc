@@ -237,6 +237,10 @@ constexpr KeySchema kSweepKeys[] = {
 constexpr NumberRule kJitter{[](double x) { return x >= 0.0 && x <= 0.45; },
                              "must be in [0, 0.45] (a fraction of the sample period)"};
 
+constexpr NumberRule kTurnAngle{
+    [](double x) { return x != 0.0 && std::abs(x) <= 3600.0; },
+    "must be non-zero and within [-3600, 3600] deg"};
+
 constexpr KeySchema kLogKeys[] = {
     {.name = "initial_static_s",
      .required = false,
@@ -280,6 +284,36 @@ constexpr KeySchema kLogKeys[] = {
          .set = [](StudyConfig& s,
                    const SettingValue& v) { s.log.timestamp_jitter = Number(v); },
          .get = [](const StudyConfig& s) { return KeyValue(s.log.timestamp_jitter); }}},
+    {.name = "known_angle_turn_deg",
+     .required = false,
+     .value = {.unit = schema::kDegrees,
+               .rule = kTurnAngle,
+               .set =
+                   [](StudyConfig& s, const SettingValue& v) {
+                     s.log.known_angle_turn_rad = DegToRad(Number(v));
+                   },
+               .get = [](const StudyConfig& s) -> KeyValue {
+                 if (!s.log.known_angle_turn_rad) return std::nullopt;
+                 return FromSi(schema::kDegrees, *s.log.known_angle_turn_rad);
+               }}},
+    {.name = "known_angle_turn_s",
+     .required = false,
+     .value = {
+         .rule = schema::kPositive,
+         .set = [](StudyConfig& s,
+                   const SettingValue& v) { s.log.known_angle_turn_s = Number(v); },
+         .get = [](const StudyConfig& s) { return KeyValue(s.log.known_angle_turn_s); }}},
+    {.name = "known_angle_both_senses",
+     .required = false,
+     .value = {.type = ValueType::kBool,
+               .set =
+                   [](StudyConfig& s, const SettingValue& v) {
+                     s.log.known_angle_both_senses = schema::Bool(v);
+                   },
+               .get =
+                   [](const StudyConfig& s) {
+                     return KeyValue(s.log.known_angle_both_senses);
+                   }}},
     {.name = "adc_offset_counts",
      .required = false,
      .value = {.set = [](StudyConfig& s,

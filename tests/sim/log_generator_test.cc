@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <functional>
+#include <numbers>
 #include <optional>
 #include <string>
 #include <vector>
@@ -397,6 +398,69 @@ TEST(LogGeneratorTest, GyroIntegratedOverEachMoveCarriesUpToTheNextPosition) {
   EXPECT_GT(coarse.attitude, 0.0);
   EXPECT_NEAR(coarse.attitude / fine.attitude, 16.0, 4.0)
       << "coarse " << coarse.attitude << ", fine " << fine.attitude;
+}
+
+// ---- Known-angle turns ---------------------------------------------------------------
+
+// The six faces with a full turn about each axis (both senses): after the dwell at the
+// first face along each axis, turn, rest, turn back, rest; each turn's true rate is
+// about its axis alone and integrates to theta e_c (Simpson on 20x the sample rate:
+// error ~1e-12), gravity does not move in the body during it, and the attitude
+// after it is the one before.
+TEST(LogGeneratorTest, KnownAngleTurnsAreAboutTheFixtureAxesByTheirAngle) {
+  LogOptions o = BaseOptions();
+  o.known_angle_turns =
+      LogTurns{.angle_rad = 2.0 * std::numbers::pi, .turn_s = 3.0, .both_senses = true};
+  const LogTrajectory trajectory(o, 5);
+  std::vector<LogSegment> turns;
+  for (const LogSegment& g : trajectory.segments()) {
+    if (g.kind == LogSegment::kTurn) turns.push_back(g);
+  }
+  ASSERT_EQ(turns.size(), 6u);
+  const double fs = o.sample_rate_hz;
+  for (std::size_t i = 0; i < turns.size(); ++i) {
+    const LogSegment& g = turns[i];
+    const int axis = static_cast<int>(i / 2);
+    const double sense = i % 2 == 0 ? 1.0 : -1.0;
+    EXPECT_EQ(g.end - g.begin, 300);
+    EXPECT_EQ(g.position, 2 * axis) << "the first face along the axis";
+    const double t0 = (static_cast<double>(g.begin) - 0.5) / fs;
+    const double t1 = (static_cast<double>(g.end) - 0.5) / fs;
+    const int n = 20 * static_cast<int>(g.end - g.begin);  // even
+    const double h = (t1 - t0) / n;
+    Eigen::Vector3d integral = Eigen::Vector3d::Zero();
+    for (int k = 0; k <= n; ++k) {
+      const double w = (k == 0 || k == n) ? 1.0 : (k % 2 == 1 ? 4.0 : 2.0);
+      integral += w * trajectory.At(t0 + k * h).rate_radps;
+    }
+    integral *= h / 3.0;
+    const Eigen::Vector3d expected =
+        sense * 2.0 * std::numbers::pi * Eigen::Vector3d::Unit(axis);
+    EXPECT_LT((integral - expected).norm(), 1e-9) << "turn " << i;
+    const LogState start = trajectory.At(t0 + 1e-9),
+                   middle = trajectory.At(0.5 * (t0 + t1));
+    EXPECT_LT((middle.specific_force_mps2 - start.specific_force_mps2).norm(), 1e-9);
+    EXPECT_LT(AngleBetween(trajectory.At(t0).attitude, trajectory.At(t1).attitude), 1e-9);
+  }
+}
+
+TEST(LogGeneratorTest, KnownAngleTurnsNeedAPositionAlongEachAxis) {
+  LogOptions o = BaseOptions();
+  o.positions = MakePositionSet("fibonacci:8");
+  o.known_angle_turns = LogTurns{};
+  try {
+    LogTrajectory(o, 5);
+    ADD_FAILURE() << "turned about an axis without a position along it";
+  } catch (const LogOptionsError& e) {
+    EXPECT_EQ(e.member(), "known_angle_turns");
+    EXPECT_NE(std::string(e.what()).find("along the fixture's x axis"), std::string::npos)
+        << e.what();
+  }
+  o = BaseOptions();
+  o.known_angle_turns = LogTurns{.angle_rad = 0.0};
+  EXPECT_THROW(LogTrajectory(o, 5), LogOptionsError);
+  o.known_angle_turns = LogTurns{.turn_s = 0.0};
+  EXPECT_THROW(LogTrajectory(o, 5), LogOptionsError);
 }
 
 // ---- Determinism --------------------------------------------------------------------
