@@ -17,6 +17,8 @@ add_library(mpcal_calibration
   imu_calibration.cc
   imucal_file.cc
   interval_checks.cc
+  known_angle_calibration.cc
+  known_angle_turns.cc
   log_calibration.cc
   log_units.cc
   nominal_scale.cc

@@ -183,14 +183,16 @@ json GyroParameters(const estimators::GyroParamVector& display) {
 }
 
 // x_a = R T^-1 (G l - b_SI) = (R T^-1 G) (l - G^-1 b_SI)                    (G)
-json GyroCorrection(const estimators::GyroFrameModel& model, const LogScale& scale) {
+// The frame: the accelerometer's (integration), the fixture's (known angles).
+json GyroCorrection(const estimators::GyroFrameModel& model, const LogScale& scale,
+                    const std::string& frame) {
   return {
       {"offset", Vector(scale.FromSi(model.paper().bias()))},
       {"matrix", Matrix(model.InverseJacobianObservation() * scale.gain.asDiagonal())},
-      {"frame", "accelerometer"},
+      {"frame", frame},
       {"equation",
-       "x = matrix (l - offset): l the log's gyro reading, x in rad/s in the "
-       "accelerometer's frame"}};
+       "x = matrix (l - offset): l the log's gyro reading, x in rad/s in the " + frame +
+           "'s frame"}};
 }
 
 // How many rests read zero after the correction (gyro_rests.h), and where each is.
@@ -216,6 +218,36 @@ json ClippedJson(const std::vector<ClippedMotion>& clipped) {
   return motions;
 }
 
+// The turns of the known-angle method, each with its misfit against its noise.
+json SegmentsJson(const std::vector<KnownAngleSegment>& segments) {
+  json list = json::array();
+  for (const KnownAngleSegment& s : segments) {
+    list.push_back({{"name", s.name},
+                    {"start_s", s.start_s},
+                    {"end_s", s.end_s},
+                    {"axis", std::string(1, "xyz"[s.axis])},
+                    {"angle_deg", RadToDeg(s.angle_rad)},
+                    {"chi2", s.chi2}});
+  }
+  return list;
+}
+
+// What only one method has: the integration's rests and clipped motions, the known
+// angles' turns.
+void AddMethodKeys(const GyroCalibrationResult& g, json& j) {
+  if (g.method == GyroMethod::kKnownAngle) {
+    j["segments_from"] =
+        g.segments_given ? "given (--intervals)" : "found between the static intervals";
+    j["segments"] = SegmentsJson(g.segments);
+    j["segments_chi2_rule"] =
+        "chi2 = |S - theta A e - D b|^2 / (sigma^2 sum a_j^2) at the estimate; 0 for "
+        "the only turn about its axis (fitted exactly)";
+    return;
+  }
+  j["rests"] = RestsJson(g.rests);
+  j["motions_left_out"] = ClippedJson(g.clipped);
+}
+
 json GyroscopeJson(const GyroCalibrationResult& g, const CalibrationLogFile& file,
                    const std::string& columns) {
   const LogScale& scale = g.scale;
@@ -233,16 +265,17 @@ json GyroscopeJson(const GyroCalibrationResult& g, const CalibrationLogFile& fil
     units["nominal_scale"] = Vector(scale.nominal_scale);
     units["nominal_unit"] = LogUnitName(scale.nominal_unit);
   }
-  return {
+  const bool known_angle = g.method == GyroMethod::kKnownAngle;
+  const std::string frame = known_angle ? "fixture" : "accelerometer";
+  json j = {
       {"format", kFormat},
       {"format_version", kFormatVersion},
       {"sensor", "gyroscope"},
-      {"method", "integration"},
+      {"method", known_angle ? "known_angle" : "integration"},
+      {"frame", frame},
       {"units", units},
       {"poses_used", g.poses},
       {"bias_from", GyroBiasFrom(g)},
-      {"rests", RestsJson(g.rests)},
-      {"motions_left_out", ClippedJson(g.clipped)},
       {"residuals", g.estimate.residuals},
       {"sigma0", std::sqrt(g.estimate.variance_factor)},
       {"white_noise_per_sample", g.sigma},
@@ -255,12 +288,15 @@ json GyroscopeJson(const GyroCalibrationResult& g, const CalibrationLogFile& fil
       {"covariance_order",
        "sf_x sf_y sf_z b_x b_y b_z theta_yz theta_zy theta_zx rho_x rho_y rho_z (units "
        "as parameters; rho = frame_rotation_deg)"},
-      {"correction", GyroCorrection(estimators::GyroFrameModel(g.estimate.xi), scale)},
+      {"correction",
+       GyroCorrection(estimators::GyroFrameModel(g.estimate.xi), scale, frame)},
       {"log",
        {{"path", file.path},
         {"bytes", file.bytes},
         {"sha256", file.sha256},
         {"columns", columns}}}};
+  AddMethodKeys(g, j);
+  return j;
 }
 
 // ---- reading ---------------------------------------------------------------------

@@ -293,10 +293,33 @@ void MotionSection(std::ostream& s, const GyroCalibrationResult& g) {
        "chi2 and p).\n";
 }
 
-}  // namespace
-
-std::string GyroscopeReportSection(const GyroCalibrationResult& g) {
-  std::ostringstream s;
+// The method's paragraph of the gyroscope's section.
+void GyroMethodParagraph(std::ostream& s, const GyroCalibrationResult& g) {
+  if (g.method == GyroMethod::kKnownAngle) {
+    s << "\n## Gyroscope: by turns of known angle\n\n"
+      << "Known-angle method [Ferraris1995] (estimators/gyro/known_angle.h): the "
+         "trapezoid integral of the raw readings over each turn about one of the "
+         "fixture's axes, less the bias times its duration, is A theta e, A = T R^T; "
+      << g.segments.size() << " turns ("
+      << (g.segments_given ? "given" : "found between the static intervals") << "), "
+      << g.poses << " static intervals, " << g.estimate.residuals
+      << " residuals; the bias " << GyroBiasFrom(g) << ". σ0 "
+      << ReadableNumber(std::sqrt(g.estimate.variance_factor))
+      << "; white noise per sample (pooled over the intervals) "
+      << ReadableNumber(g.sigma)
+      << " rad/s. The correction maps the gyro's reading into the fixture's frame; "
+         "frame_rotation is the rotation of the gyro's axes in the fixture.\n\n"
+      << "| turn | start [s] | end [s] | axis | angle [deg] | χ² "
+         "|\n|---|---|---|---|---|---|\n";
+    for (const KnownAngleSegment& t : g.segments) {
+      s << "| " << t.name << " | " << ReadableNumber(t.start_s) << " | "
+        << ReadableNumber(t.end_s) << " | "
+        << "xyz"[t.axis] << " | " << ReadableNumber(RadToDeg(t.angle_rad)) << " | "
+        << ReadableNumber(t.chi2) << " |\n";
+    }
+    s << "\n";
+    return;
+  }
   s << "\n## Gyroscope: by the rotations between the static intervals\n\n"
     << "Integration method [Tedaldi2014] (estimators/gyro/gyro_integration.h): the "
        "gyro's "
@@ -309,6 +332,13 @@ std::string GyroscopeReportSection(const GyroCalibrationResult& g) {
     << " rad/s. The correction maps the gyro's reading into the accelerometer's "
        "frame; frame_rotation is the rotation of the gyro's axes relative to it, "
        "which a turntable's norm condition (MMPM) cannot see.\n\n";
+}
+
+}  // namespace
+
+std::string GyroscopeReportSection(const GyroCalibrationResult& g) {
+  std::ostringstream s;
+  GyroMethodParagraph(s, g);
   for (const std::string& note : g.notes) s << "- " << note << "\n\n";
   s << "| parameter | estimate | σ | σ a priori |\n|---|---|---|---|\n";
   for (int j = 0; j < estimators::kNumGyroParams; ++j) {
@@ -326,10 +356,14 @@ std::string GyroscopeReportSection(const GyroCalibrationResult& g) {
       << " | " << SigmaText(std::sqrt(g.estimate.covariance(j, j)) * f) << " |\n";
   }
   s << "\nσ is max(1, σ0) times the a-priori σ, the Cramér–Rao bound of these "
-       "residuals under the measured white noise of both sensors (the "
-       "accelerometer's calibration error included).\n";
-  RestSection(s, g);
-  MotionSection(s, g);
+    << (g.method == GyroMethod::kKnownAngle
+            ? "turns' integrals and rests' means under the measured white noise.\n"
+            : "residuals under the measured white noise of both sensors (the "
+              "accelerometer's calibration error included).\n");
+  if (g.method == GyroMethod::kIntegration) {
+    RestSection(s, g);
+    MotionSection(s, g);
+  }
   return s.str();
 }
 

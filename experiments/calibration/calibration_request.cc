@@ -2,6 +2,7 @@
 #include "experiments/calibration/calibration_request.h"
 
 #include <cmath>
+#include <numbers>
 #include <string>
 
 #include "estimators/base/config_error.h"
@@ -54,18 +55,36 @@ void CheckValues(const CalibrationRequest& q) {
 
 // What `--sensor imu` leaves no choice in.
 void CheckImuChoices(const CalibrationRequest& q) {
-  if (q.method && *q.method != CalibrationMethod::kMpm) {
+  const bool known_angle = GyroMethodOf(q) == GyroMethod::kKnownAngle;
+  const bool mspm = q.method == CalibrationMethod::kMspm;
+  if (q.method && *q.method != CalibrationMethod::kMpm && !mspm) {
+    Refuse("--sensor imu calibrates the accelerometer by mpm or mspm: --method " +
+           std::string(CalibrationMethodName(*q.method)) + " is not one");
+  }
+  if (mspm && !known_angle) {
     Refuse(
-        "--sensor imu calibrates the accelerometer by mpm and the gyroscope by "
-        "integration: --method " +
-        std::string(CalibrationMethodName(*q.method)) + " is not one");
+        "--sensor imu --method mspm needs --gyro-method known-angle: the integration "
+        "method's weights take the accelerometer's mpm fit");
+  }
+  if (known_angle && q.gyro_bias) {
+    Refuse(
+        "--gyro-bias is the integration method's: by known angles the bias is the "
+        "static intervals' (and the turns')");
+  }
+  if (!known_angle && (q.rotation_angle_rad || !q.rotation_intervals.empty())) {
+    Refuse(
+        "--rotation-angle-deg and rotation sections are for --gyro-method known-angle");
+  }
+  if (q.rotation_angle_rad &&
+      !(std::isfinite(*q.rotation_angle_rad) && *q.rotation_angle_rad > 0.0)) {
+    Refuse("--rotation-angle-deg " + NumberText(RadToDeg(*q.rotation_angle_rad)) +
+           " must be finite and > 0 (each turn's sense is read from its integral)");
   }
   if (q.turntable_rate_radps) {
     Refuse(
         "--sensor imu needs no turntable: --turntable-rate-dps is for --sensor "
         "gyroscope (mmpm)");
   }
-  if (q.positions) Refuse("--positions is for mspm and spm");
   if (q.weighting == FitWeighting::kFull) {
     Refuse(
         "--sensor imu with --weighting full: the gyroscope's weight takes the "
@@ -202,6 +221,10 @@ std::string_view FitWeightingName(FitWeighting weighting) {
   return weighting == FitWeighting::kFull ? "full" : "diagonal";
 }
 
+std::string_view GyroMethodName(GyroMethod method) {
+  return method == GyroMethod::kKnownAngle ? "known-angle" : "integration";
+}
+
 void Validate(const CalibrationRequest& q) {
   CheckValues(q);
   if (q.sensor == CalibrationSensor::kImu) {
@@ -211,10 +234,11 @@ void Validate(const CalibrationRequest& q) {
     return;
   }
   if (q.gyro_units || q.gyro_nominal_scale || q.gyro_nominal_unit || q.gyro_bias ||
-      q.gyro_full_scale_radps) {
+      q.gyro_full_scale_radps || q.gyro_method || q.rotation_angle_rad) {
     Refuse(
-        "--gyro-units, --gyro-nominal-scale, --gyro-nominal-unit, --gyro-bias and "
-        "--gyro-full-scale-dps are for --sensor imu");
+        "--gyro-units, --gyro-nominal-scale, --gyro-nominal-unit, --gyro-bias, "
+        "--gyro-full-scale-dps, --gyro-method and --rotation-angle-deg are for --sensor "
+        "imu");
   }
   CheckOneSensor(q);
 }
@@ -267,7 +291,20 @@ CalibrationRequest AccelerometerRequest(const CalibrationRequest& imu) {
   q.gyro_nominal_unit.reset();
   q.gyro_bias.reset();
   q.gyro_full_scale_radps.reset();
+  q.gyro_method.reset();
+  q.rotation_angle_rad.reset();
+  q.rotation_intervals.clear();
   return q;
+}
+
+GyroMethod GyroMethodOf(const CalibrationRequest& imu) {
+  if (imu.gyro_method) return *imu.gyro_method;
+  return imu.rotation_intervals.empty() ? GyroMethod::kIntegration
+                                        : GyroMethod::kKnownAngle;
+}
+
+double RotationAngle(const CalibrationRequest& imu) {
+  return imu.rotation_angle_rad.value_or(2.0 * std::numbers::pi);
 }
 
 estimators::GyroBiasSource GyroBias(const CalibrationRequest& imu) {

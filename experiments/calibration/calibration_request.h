@@ -11,9 +11,12 @@
 //   values       gravity, turntable rate, threshold, the multipliers finite and > 0;
 //                window_s, init_static_s > 0, min_interval_s >= 0; the rate
 //                tolerance in (0, 0.5), the false-alarm rate in (0, 1)
-//   imu          the accelerometer by mpm and the gyroscope by integration: no other
-//                --method, no --turntable-rate-dps, no --positions, the diagonal
-//                weight (the gyroscope's weights take the accelerometer's mpm fit)
+//   imu          the accelerometer by mpm, or by mspm on its faces' known directions,
+//                and the gyroscope by integration (mpm only: its weights take the
+//                accelerometer's mpm fit) or by known angles: no other --method, no
+//                --turntable-rate-dps, the diagonal weight; --gyro-bias is the
+//                integration's, --rotation-angle-deg (finite, > 0) and rotation
+//                intervals the known angles'
 //   one sensor   the --gyro-* settings are the imu's
 //   method       mmpm is the gyroscope's (mpm names the same estimator with the
 //                turntable's rate as K for a gyroscope: accepted)
@@ -34,12 +37,14 @@
 
 #include <Eigen/Core>
 #include <optional>
+#include <string>
 #include <string_view>
 #include <vector>
 
 #include "estimators/gyro/gyro_integration.h"
 #include "estimators/solvers/method.h"
 #include "experiments/calibration/log_units.h"
+#include "experiments/logs/imucal_sections.h"
 #include "experiments/logs/static_intervals.h"
 #include "experiments/logs/user_intervals.h"
 
@@ -64,6 +69,13 @@ estimators::Method EstimatorOf(CalibrationMethod method);
 enum class FitWeighting { kDiagonal, kFull };
 // "diagonal" | "full".
 std::string_view FitWeightingName(FitWeighting weighting);
+
+// The imu's gyroscope: by the rotations between the accelerometer's poses
+// (estimators/gyro/gyro_integration.h), or by turns of known angle about the
+// fixture's axes (estimators/gyro/known_angle.h).
+enum class GyroMethod { kIntegration, kKnownAngle };
+// "integration" | "known-angle".
+std::string_view GyroMethodName(GyroMethod method);
 
 struct CalibrationRequest {
   CalibrationSensor sensor = CalibrationSensor::kAccelerometer;
@@ -101,6 +113,12 @@ struct CalibrationRequest {
   std::optional<estimators::GyroBiasSource> gyro_bias;
   // The gyroscope's full scale [rad/s] (gyro_saturation.h), finite and > 0.
   std::optional<double> gyro_full_scale_radps;
+  // The imu's gyroscope method (default GyroMethodOf's), the known angle of every
+  // turn (default 2 pi; its magnitude: each turn's sense is its integral's) and the turns
+  // as intervals (none: found between the rests, known_angle_segments.h).
+  std::optional<GyroMethod> gyro_method;
+  std::optional<double> rotation_angle_rad;
+  std::vector<RotationInterval> rotation_intervals;
 };
 
 // Every rule of the header, once; throws ConfigError naming the flag (and value).
@@ -144,6 +162,11 @@ CalibrationRequest AccelerometerRequest(const CalibrationRequest& imu);
 // off zero by the bias drift between them, which every rest averages out; the motions'
 // pull on a joint bias is held by the rests' weight.
 estimators::GyroBiasSource GyroBias(const CalibrationRequest& imu);
+// The imu's gyroscope method: as given, or known angles when rotation intervals are
+// given (a section list with turns asks for them), else integration.
+GyroMethod GyroMethodOf(const CalibrationRequest& imu);
+// The known angle of each turn [rad]: as given, or a full turn.
+double RotationAngle(const CalibrationRequest& imu);
 // The imu's gyroscope columns: their units and scale.
 LogUnit GyroscopeUnits(const CalibrationRequest& imu);
 LogScale GyroscopeScale(const CalibrationRequest& imu);

@@ -10,6 +10,7 @@
 #include "estimators/base/number_text.h"
 #include "estimators/base/units.h"
 #include "estimators/gyro/integration_data.h"
+#include "experiments/calibration/known_angle_calibration.h"
 
 namespace mpcal::experiments {
 namespace {
@@ -30,20 +31,6 @@ std::vector<estimators::SampleRange> Rests(const CalibrationResult& accel) {
   std::sort(ranges.begin(), ranges.end(),
             [](const auto& a, const auto& b) { return a.begin < b.begin; });
   return ranges;
-}
-
-// (P) of log_calibration.h over the rests, for the gyroscope's readings.
-double PooledSigma(std::span<const double> t, std::span<const Eigen::Vector3d> si,
-                   const std::vector<estimators::SampleRange>& rests) {
-  double sum = 0.0, dof = 0.0;
-  for (const estimators::SampleRange& r : rests) {
-    const LogInterval in = IntervalOf(t, si, r.begin, r.end);
-    const double n1 = static_cast<double>(in.samples) - 1.0;
-    sum += n1 * in.std.squaredNorm();
-    dof += 3.0 * n1;
-  }
-  const double sigma = dof > 0.0 ? std::sqrt(sum / dof) : 0.0;
-  return std::max(sigma, kNoiseFreeSigmaRadps);
 }
 
 std::vector<GyroRestTimes> RestTimes(std::span<const double> t,
@@ -98,7 +85,24 @@ void LeaveOutClippedMotions(std::span<const double> t,
   }
 }
 
-void CheckDetermined(const estimators::GyroEstimate& e, const std::string& source) {
+}  // namespace
+
+// (P) of log_calibration.h over the rests, for the gyroscope's readings.
+double PooledGyroSigma(std::span<const double> t, std::span<const Eigen::Vector3d> si,
+                       const std::vector<estimators::SampleRange>& rests) {
+  double sum = 0.0, dof = 0.0;
+  for (const estimators::SampleRange& r : rests) {
+    const LogInterval in = IntervalOf(t, si, r.begin, r.end);
+    const double n1 = static_cast<double>(in.samples) - 1.0;
+    sum += n1 * in.std.squaredNorm();
+    dof += 3.0 * n1;
+  }
+  const double sigma = dof > 0.0 ? std::sqrt(sum / dof) : 0.0;
+  return std::max(sigma, kNoiseFreeSigmaRadps);
+}
+
+void CheckGyroDetermined(const estimators::GyroEstimate& e, const std::string& data,
+                         const std::string& source) {
   std::string names;
   for (int j = 0; j < estimators::kNumGyroParams; ++j) {
     const double limit = j <= estimators::kSfZ     ? kMaxScaleFactorSd
@@ -110,16 +114,12 @@ void CheckDetermined(const estimators::GyroEstimate& e, const std::string& sourc
     }
   }
   if (!names.empty()) {
-    throw CalibrationError(source +
-                           ": the rotations between the static intervals do "
-                           "not determine the gyroscope's " +
+    throw CalibrationError(source + ": " + data + " do not determine the gyroscope's " +
                            names +
                            " (an a-priori standard deviation beyond SF 0.1, bias 0.1 "
                            "rad/s, angle 5 deg): turn the IMU about every axis");
   }
 }
-
-}  // namespace
 
 ImuCalibrationResult CalibrateImuLog(std::span<const double> t,
                                      std::span<const Eigen::Vector3d> accelerometer,
@@ -144,7 +144,11 @@ ImuCalibrationResult CalibrateImuLog(std::span<const double> t,
   const std::vector<Eigen::Vector3d> gyro_si = ReadingsToSi(gyroscope, gyro.scale);
   const std::vector<estimators::SampleRange> rests = Rests(accel);
   gyro.poses = static_cast<int>(rests.size());
-  gyro.sigma = PooledSigma(t, gyro_si, rests);
+  if (GyroMethodOf(request) == GyroMethod::kKnownAngle) {
+    CalibrateGyroscopeByKnownAngles(t, gyro_si, rests, request, source, gyro);
+    return result;
+  }
+  gyro.sigma = PooledGyroSigma(t, gyro_si, rests);
   estimators::IntegrationData data = estimators::IntegrationDataFromIntervals(
       t, accel_si, gyro_si, rests, accel.sigma, gyro.sigma);
   LeaveOutClippedMotions(t, gyroscope, gyro_si, rests, request, gyro, data, source);
@@ -158,7 +162,8 @@ ImuCalibrationResult CalibrateImuLog(std::span<const double> t,
                            "): " + gyro.estimate.message +
                            (gyro.clipped.empty() ? "" : "; " + gyro.notes.front()));
   }
-  CheckDetermined(gyro.estimate, source);
+  CheckGyroDetermined(gyro.estimate, "the rotations between the static intervals",
+                      source);
   gyro.covariance =
       std::max(1.0, gyro.estimate.variance_factor) * gyro.estimate.covariance;
   gyro.rests = CheckGyroRests(data, RestTimes(t, rests), gyro.estimate.xi,
@@ -173,6 +178,12 @@ ImuCalibrationResult CalibrateImuLog(std::span<const double> t,
 }
 
 std::string GyroBiasFrom(const GyroCalibrationResult& gyro) {
+  if (gyro.method == GyroMethod::kKnownAngle) {
+    return "the means of the " + std::to_string(gyro.poses) +
+           " static intervals, each an observation of zero rate (the Earth's rate not "
+           "modelled), fitted jointly with the turns (which see it too when an axis "
+           "is turned both ways)";
+  }
   if (gyro.bias == estimators::GyroBiasSource::kAllRests) {
     return "estimated jointly with the rotations, each of the " +
            std::to_string(gyro.rests.size()) +

@@ -4,7 +4,10 @@
 // accelerometer by MPM on its static intervals (log_calibration.h), then the
 // gyroscope by the rotations between those same intervals [Tedaldi2014]
 // (estimators/gyro/gyro_integration.h), its correction mapping into the
-// accelerometer's frame.
+// accelerometer's frame; or, for a six-face fixture session (GyroMethod kKnownAngle),
+// the accelerometer by MPM or MSPM and the gyroscope by its turns of known angle
+// about the fixture's axes [Ferraris1995] (known_angle_calibration.h), its
+// correction mapping into the fixture's frame.
 //
 // The gyroscope's white noise per sample is pooled over the same intervals by the
 // accelerometer's rule (P), so each motion's integrated noise and each rest's mean
@@ -21,6 +24,7 @@
 #include <string>
 
 #include "estimators/gyro/gyro_integration.h"
+#include "estimators/gyro/integration_data.h"
 #include "experiments/calibration/calibration_request.h"
 #include "experiments/calibration/gyro_motions.h"
 #include "experiments/calibration/gyro_rests.h"
@@ -30,7 +34,20 @@
 
 namespace mpcal::experiments {
 
+// One turn of the known-angle method as the fit used it: where, about which of the
+// fixture's axes, by which signed angle, and its misfit against its noise at the
+// estimate (chi2 of estimators::KnownAngleResiduals; 0 for the only turn about its
+// axis, which the fit takes exactly).
+struct KnownAngleSegment {
+  std::string name;
+  double start_s = 0.0, end_s = 0.0;
+  int axis = 0;
+  double angle_rad = 0.0;
+  double chi2 = 0.0;
+};
+
 struct GyroCalibrationResult {
+  GyroMethod method = GyroMethod::kIntegration;
   LogScale scale;  // of the gyroscope's columns (GyroscopeScale)
   estimators::GyroBiasSource bias = estimators::GyroBiasSource::kAllRests;
   int poses = 0;                      // the accelerometer's used intervals
@@ -41,6 +58,10 @@ struct GyroCalibrationResult {
   std::vector<GyroRest> rests;           // one per pose, in time order (rests.csv)
   std::vector<ClippedMotion> clipped;    // the motions left out (gyro_saturation.h)
   std::vector<GyroMotionCheck> motions;  // one per motion, in order (motions.csv)
+  // Known angles: the turns, in time order, found or given (the rests and motions
+  // above are the integration method's and stay empty).
+  std::vector<KnownAngleSegment> segments;
+  bool segments_given = false;  // from the request's rotation intervals
   // What the calibration found at rest, one sentence each (printed, in the report).
   std::vector<std::string> notes;
 };
@@ -52,6 +73,16 @@ struct ImuCalibrationResult {
   CalibrationResult accelerometer;
   GyroCalibrationResult gyroscope;
 };
+
+// (P) of log_calibration.h over the rests, for the gyroscope's readings in SI (at
+// least 1e-12 rad/s: the weight of a noise-free log).
+double PooledGyroSigma(std::span<const double> t, std::span<const Eigen::Vector3d> si,
+                       const std::vector<estimators::SampleRange>& rests);
+// CalibrationError "<source>: <data> do not determine the gyroscope's <names> ..." for
+// the parameters with an a-priori standard deviation beyond SF 0.1, bias 0.1 rad/s,
+// angle 5 deg (or not > 0).
+void CheckGyroDetermined(const estimators::GyroEstimate& estimate,
+                         const std::string& data, const std::string& source);
 
 // request.sensor must be imu (std::invalid_argument otherwise): the accelerometer's
 // part (AccelerometerRequest) as CalibrateLog calibrates it, the gyroscope's columns

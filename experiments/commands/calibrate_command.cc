@@ -180,6 +180,18 @@ CLI::App* AddCalibrateCommand(CLI::App& app, CalibrateArgs& args) {
                             "jointly with the rotations) or initial-rest (fixed to the "
                             "mean of the first static interval, the initial stretch)"),
               kGyroBias);
+  WithChoices(
+      c->add_option("--gyro-method", q.gyro_method,
+                    "imu: integration (the rotations between the static "
+                    "intervals) or known-angle (turns of --rotation-angle-deg "
+                    "about the fixture's axes, output in the fixture's frame); "
+                    "default: known-angle when --intervals has x_rot, y_rot, "
+                    "z_rot, else integration"),
+      NamedChoices({GyroMethod::kIntegration, GyroMethod::kKnownAngle}, GyroMethodName));
+  c->add_option("--rotation-angle-deg", args.rotation_angle_deg,
+                "imu, known-angle: the angle of every turn (default 360; each turn's "
+                "sense is read from its integral)")
+      ->check(DecimalInRange(1.0, 36000.0));
   c->add_option("--gyro-full-scale-dps", args.gyro_full_scale_dps,
                 "imu: the gyroscope's full scale; a motion with a rate at 98 % of it "
                 "is left out of the fit (as is one within 2 % of the ADC's rails, in "
@@ -213,6 +225,7 @@ CalibrationRequest RequestOf(const CalibrateArgs& a) {
   if (a.turntable_rate_dps) q.turntable_rate_radps = DegToRad(*a.turntable_rate_dps);
   if (a.units) q.units = *a.units;
   if (a.gyro_full_scale_dps) q.gyro_full_scale_radps = DegToRad(*a.gyro_full_scale_dps);
+  if (a.rotation_angle_deg) q.rotation_angle_rad = DegToRad(*a.rotation_angle_deg);
   const bool section_list =
       !a.intervals_csv.empty() && IsSectionListFile(a.intervals_csv);
   if (!a.intervals_csv.empty() && !section_list) {
@@ -220,8 +233,14 @@ CalibrationRequest RequestOf(const CalibrateArgs& a) {
   }
   const bool known =
       q.method == CalibrationMethod::kMspm || q.method == CalibrationMethod::kSpm;
-  if (section_list && known && a.positions_csv.empty()) {
-    q.positions = FaceDirections(ReadImucalSections(a.intervals_csv));
+  if (section_list) {
+    const std::vector<ImucalSection> sections = ReadImucalSections(a.intervals_csv);
+    if (known && a.positions_csv.empty()) q.positions = FaceDirections(sections);
+    const bool turns = std::any_of(sections.begin(), sections.end(),
+                                   [](const ImucalSection& s) { return s.sign == 0; });
+    if (q.sensor == CalibrationSensor::kImu && turns && !q.gyro_method) {
+      q.gyro_method = GyroMethod::kKnownAngle;  // GyroMethodOf's choice, before the log
+    }
   }
   if (!a.positions_csv.empty()) {
     try {
@@ -290,7 +309,12 @@ LogInput ReadCalibrationLog(const CalibrateArgs& args, CalibrationRequest& reque
     const std::vector<ImucalSection> sections = ReadImucalSections(args.intervals_csv);
     request.user_intervals = FaceIntervals(sections, args.intervals_csv, input.log.t,
                                            input.log.sample_rate_hz, args.log);
-    input.notes.push_back(SectionListNote(sections, args.intervals_csv));
+    if (imu && request.gyro_method != GyroMethod::kIntegration) {
+      request.rotation_intervals = RotationIntervals(
+          sections, args.intervals_csv, input.log.t, input.log.sample_rate_hz, args.log);
+    }
+    input.notes.push_back(SectionListNote(sections, args.intervals_csv,
+                                          !request.rotation_intervals.empty()));
   }
   const std::optional<LogUnit> units = UnitOf(input, 0, sensor, args.units, "--units");
   if (!units) {

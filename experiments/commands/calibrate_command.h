@@ -37,6 +37,7 @@ struct CalibrateArgs {
   std::vector<double> gyro_nominal_scale;
   std::optional<double> turntable_rate_dps;
   std::optional<double> gyro_full_scale_dps;  // --gyro-full-scale-dps
+  std::optional<double> rotation_angle_deg;   // --rotation-angle-deg
   std::string intervals_csv;
   std::string positions_csv;
   std::string out;      // required: no default folder inside the current one

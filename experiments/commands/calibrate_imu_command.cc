@@ -25,9 +25,22 @@ namespace {
 
 void PrintGyroscopeSummary(const GyroCalibrationResult& g) {
   for (const std::string& note : g.notes) std::cerr << "mpcal: note: " << note << "\n";
-  std::cout << "gyroscope calibrated by integration over " << g.poses
-            << " static intervals; sigma0 "
-            << ReadableNumber(std::sqrt(g.estimate.variance_factor)) << "\n";
+  if (g.method == GyroMethod::kKnownAngle) {
+    std::cout << "gyroscope calibrated by known angles from " << g.segments.size()
+              << " turns and " << g.poses << " static intervals (in the fixture's "
+              << "frame); sigma0 "
+              << ReadableNumber(std::sqrt(g.estimate.variance_factor)) << "\n";
+    for (const KnownAngleSegment& t : g.segments) {
+      std::cout << "  " << t.name << ": " << ReadableNumber(t.start_s) << " to "
+                << ReadableNumber(t.end_s) << " s about "
+                << "xyz"[t.axis] << " by " << ReadableNumber(RadToDeg(t.angle_rad))
+                << " deg\n";
+    }
+  } else {
+    std::cout << "gyroscope calibrated by integration over " << g.poses
+              << " static intervals; sigma0 "
+              << ReadableNumber(std::sqrt(g.estimate.variance_factor)) << "\n";
+  }
   for (int j = 0; j < estimators::kNumGyroParams; ++j) {
     const bool bias = j >= estimators::kBiasX && j <= estimators::kBiasZ;
     const double f = j <= estimators::kSfZ ? 1.0

@@ -164,7 +164,7 @@ std::vector<Eigen::Vector3d> FaceDirections(std::span<const ImucalSection> secti
 }
 
 std::string SectionListNote(std::span<const ImucalSection> sections,
-                            const std::string& source) {
+                            const std::string& source, bool turns_used) {
   std::string faces, rotations;
   for (const ImucalSection& s : sections) {
     std::string& list = s.sign == 0 ? rotations : faces;
@@ -174,8 +174,9 @@ std::string SectionListNote(std::span<const ImucalSection> sections,
          " as the intervals, in this order (x_p: the x axis up, +g on x; x_a: down)" +
          (rotations.empty() ? std::string()
                             : "; the rotations " + rotations +
-                                  " read and not used (no method here calibrates "
-                                  "from a rotation of known angle)");
+                                  (turns_used ? " as the gyroscope's turns of known angle"
+                                              : " read and not used (they are the "
+                                                "known-angle method's: --sensor imu)"));
 }
 
 bool IsSectionListFile(const std::filesystem::path& path) {
@@ -187,11 +188,11 @@ bool IsSectionListFile(const std::filesystem::path& path) {
   return IsSectionList(start);
 }
 
-UserIntervalFile FaceIntervals(std::span<const ImucalSection> sections,
-                               const std::string& source, std::span<const double> t,
-                               std::optional<double> sample_rate_hz,
-                               const std::string& log_source) {
-  // The sample of each row: k, or round((t_k - t_0) R).
+namespace {
+
+// The sample of each row: k, or round((t_k - t_0) R).
+std::vector<std::int64_t> SampleNumbers(std::span<const double> t,
+                                        std::optional<double> sample_rate_hz) {
   std::vector<std::int64_t> sample(t.size());
   for (std::size_t k = 0; k < t.size(); ++k) {
     sample[k] =
@@ -199,21 +200,55 @@ UserIntervalFile FaceIntervals(std::span<const ImucalSection> sections,
             ? static_cast<std::int64_t>(std::llround((t[k] - t[0]) * *sample_rate_hz))
             : static_cast<std::int64_t>(k);
   }
+  return sample;
+}
+
+// The times of the first and last sample of section s.
+std::pair<double, double> SectionTimes(const ImucalSection& s,
+                                       std::span<const std::int64_t> sample,
+                                       std::span<const double> t,
+                                       const std::string& source,
+                                       const std::string& log_source) {
+  const auto first = std::lower_bound(sample.begin(), sample.end(), s.start);
+  const auto past = std::lower_bound(sample.begin(), sample.end(), s.end);
+  if (sample.empty() || s.end - 1 > sample.back() || past - first < 2) {
+    Fail(source + ":" + std::to_string(s.line),
+         "section '" + s.name + "': end " + std::to_string(s.end) +
+             " is beyond the log '" + log_source + "' (its samples are 0 to " +
+             std::to_string(sample.empty() ? 0 : sample.back()) + ")");
+  }
+  return {t[first - sample.begin()], t[past - sample.begin() - 1]};
+}
+
+}  // namespace
+
+UserIntervalFile FaceIntervals(std::span<const ImucalSection> sections,
+                               const std::string& source, std::span<const double> t,
+                               std::optional<double> sample_rate_hz,
+                               const std::string& log_source) {
+  const std::vector<std::int64_t> sample = SampleNumbers(t, sample_rate_hz);
   UserIntervalFile file{.source = source, .intervals = {}};
   for (const ImucalSection& s : Faces(sections)) {
-    const auto first = std::lower_bound(sample.begin(), sample.end(), s.start);
-    const auto past = std::lower_bound(sample.begin(), sample.end(), s.end);
-    if (sample.empty() || s.end - 1 > sample.back() || past - first < 2) {
-      Fail(source + ":" + std::to_string(s.line),
-           "section '" + s.name + "': end " + std::to_string(s.end) +
-               " is beyond the log '" + log_source + "' (its samples are 0 to " +
-               std::to_string(sample.empty() ? 0 : sample.back()) + ")");
-    }
-    file.intervals.push_back(UserInterval{.start_s = t[first - sample.begin()],
-                                          .end_s = t[past - sample.begin() - 1],
-                                          .line = s.line});
+    const auto [start, end] = SectionTimes(s, sample, t, source, log_source);
+    file.intervals.push_back(
+        UserInterval{.start_s = start, .end_s = end, .line = s.line});
   }
   return file;
+}
+
+std::vector<RotationInterval> RotationIntervals(std::span<const ImucalSection> sections,
+                                                const std::string& source,
+                                                std::span<const double> t,
+                                                std::optional<double> sample_rate_hz,
+                                                const std::string& log_source) {
+  const std::vector<std::int64_t> sample = SampleNumbers(t, sample_rate_hz);
+  std::vector<RotationInterval> turns;
+  for (const ImucalSection& s : sections) {
+    if (s.sign != 0) continue;
+    const auto [start, end] = SectionTimes(s, sample, t, source, log_source);
+    turns.push_back({.name = s.name, .start_s = start, .end_s = end, .axis = s.axis});
+  }
+  return turns;
 }
 
 std::string ImucalSectionsJson(std::span<const ImucalSection> sections) {

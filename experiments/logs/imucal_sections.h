@@ -11,8 +11,8 @@
 // accelerometer's x reads +g), x_a the x axis down (-g), and rotations about each
 // axis (*_rot). Each face is one interval of the six-position method with its known
 // direction, the specific force in the sensor frame: x_p +e_x, x_a -e_x, y_p +e_y,
-// y_a -e_y, z_p +e_z, z_a -e_z. The rotations are read and kept (a known-angle
-// method takes them), not used as intervals.
+// y_a -e_y, z_p +e_z, z_a -e_z. The rotations are the known-angle method's turns
+// (RotationIntervals), not intervals of the accelerometer.
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -57,12 +57,29 @@ std::vector<ImucalSection> Faces(std::span<const ImucalSection> sections);
 std::vector<Eigen::Vector3d> FaceDirections(std::span<const ImucalSection> sections);
 
 // What a calibration says of the list: the faces used, in which order, and the
-// rotations read and not used (no method here takes a rotation of known angle).
+// rotations: the gyroscope's turns of known angle (`turns_used`), or read and not
+// used.
 std::string SectionListNote(std::span<const ImucalSection> sections,
-                            const std::string& source);
+                            const std::string& source, bool turns_used);
 
 // The text of a section list of these sections, in their order, each {"start",
 // "end"} (ParseImucalSections reads it back; `line` is not written).
+// A turn about one of the fixture's axes in the log's time [s] (x_rot, y_rot,
+// z_rot): its samples with start_s <= t <= end_s.
+struct RotationInterval {
+  std::string name;  // the section's, for messages
+  double start_s = 0.0, end_s = 0.0;
+  int axis = 0;  // 0, 1, 2
+};
+
+// The rotations as intervals of the log's times, mapped as FaceIntervals maps the
+// faces (and refused as it refuses them).
+std::vector<RotationInterval> RotationIntervals(std::span<const ImucalSection> sections,
+                                                const std::string& source,
+                                                std::span<const double> t,
+                                                std::optional<double> sample_rate_hz,
+                                                const std::string& log_source);
+
 std::string ImucalSectionsJson(std::span<const ImucalSection> sections);
 
 // The faces as intervals of the log's times `t`: sample k is row k, or, for a log

@@ -171,6 +171,7 @@ mpcal_add_test(commands_tests
     commands/resume_test.cc
     commands/unknown_names_test.cc
     commands/shipped_files_test.cc
+    commands/known_angle_session_test.cc
     commands/six_face_session_test.cc
     commands/user_messages_test.cc
 )

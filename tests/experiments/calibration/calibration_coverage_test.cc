@@ -31,6 +31,7 @@
 
 #include "estimators/base/units.h"
 #include "estimators/model/mounting_rotation.h"
+#include "estimators/model/so3.h"
 #include "experiments/calibration/calibration_file.h"
 #include "experiments/commands/simulate_log_command.h"
 #include "experiments/logs/imucal_sections.h"
@@ -227,6 +228,74 @@ TEST(CalibrationCoverage, HandheldGyroscopeByIntegration) {
   for (int j = 0; j < estimators::kNumGyroParams; ++j) {
     EXPECT_NEAR(covered[static_cast<std::size_t>(j)], mean,
                 kToleranceSd * std::sqrt(variance))
+        << estimators::GyroParamName(j) << ": covered in "
+        << covered[static_cast<std::size_t>(j)] << " of " << kSeeds << " seeds";
+  }
+}
+
+// The gyroscope by turns of known angle (calibrate --sensor imu --method mspm
+// --intervals sections.json with x_rot, y_rot, z_rot) on a six-face session of
+// log_imu.yaml's sensors with the IMU held 1.97 deg rotated in its fixture: raw
+// counts, the hand's motion between the faces, +-10 % jitter, a full turn of 4 s
+// about each axis. The truth in the fixture's frame is T and R' = R_m R(rho), A = T
+// R^T R_m^T (sim/log_generator.h: mounting): rho' = log(exp(phi) exp(rho)). Its
+// reported sd is max(1, sigma0) times the bound, sigma0^2 of 3 (6 faces + 3 turns)
+// rows against 12 parameters: r = 15, and p(r) as above for each of the twelve.
+TEST(CalibrationCoverage, SixFaceGyroscopeByKnownAngles) {
+  const StudyConfig study =
+      ExampleStudy("log_imu.yaml", {"positions=six", "samples_per_position=400",
+                                    "log.initial_static_s=35",
+                                    "accelerometer.mounting_rotation_deg=[1.2,-1.0,1.2]",
+                                    "log.known_angle_turn_deg=360"});
+  CalibrationRequest request = ImuCountsRequest();
+  request.method = CalibrationMethod::kMspm;
+  request.mounting = estimators::MountingRotation::kEstimate;
+  request.gyro_method = GyroMethod::kKnownAngle;
+  const double p = ReportedCoverage(3 * (6 + 3) - estimators::kNumGyroParams);
+  std::array<int, estimators::kNumGyroParams> covered{};
+  double sigma0_squared = 0.0;
+  for (int s = 0; s < kSeeds; ++s) {
+    const std::uint64_t seed = kFirstSeed + s;
+    const SimulatedRecording rec = SimulateRecording(study, seed);
+    const std::vector<ImucalSection> sections =
+        ParseImucalSections(RestSectionsJson(study, "six.yaml", seed), "sections.json");
+    request.user_intervals =
+        FaceIntervals(sections, "sections.json", rec.log.t, std::nullopt, "imu.csv");
+    request.rotation_intervals =
+        RotationIntervals(sections, "sections.json", rec.log.t, std::nullopt, "imu.csv");
+    request.positions = FaceDirections(sections);
+    const ImuCalibrationResult result = CalibrateImuLog(
+        rec.log.t, rec.log.series[0], rec.log.series[1], request, "imu.csv");
+    ASSERT_EQ(result.gyroscope.segments.size(), 3u) << "seed " << seed;
+    sigma0_squared += result.gyroscope.estimate.variance_factor;
+    const ReportedGyroCalibration reported = ReadReportedGyroscope(
+        nlohmann::json::parse(ImuCalibrationJson(result, {}, "")).at("gyroscope"));
+    estimators::GyroParamVector truth = TrueGyroParameters(rec.truth);
+    Eigen::Vector3d phi_deg, rho_deg;
+    for (int a = 0; a < 3; ++a) {
+      phi_deg[a] = rec.truth["accelerometer"]["mounting_rotation_deg"][a].get<double>();
+      rho_deg[a] = rec.truth["gyroscope"]["frame_rotation_deg"][a].get<double>();
+    }
+    truth.tail<3>() =
+        estimators::RotationLog(estimators::RotationExp(phi_deg * kRadPerDeg) *
+                                estimators::RotationExp(rho_deg * kRadPerDeg)) *
+        kDegPerRad;
+    for (int j = 0; j < estimators::kNumGyroParams; ++j) {
+      covered[static_cast<std::size_t>(j)] +=
+          std::abs(reported.parameters[j] - truth[j]) <=
+          kZ95 * reported.standard_deviation[j];
+    }
+  }
+  // sigma0^2 ~ chi^2_15 / 15: the mean of 200 within 4 sd, sqrt(2 / 15 / 200).
+  EXPECT_NEAR(sigma0_squared / kSeeds, 1.0, 4.0 * std::sqrt(2.0 / 15.0 / kSeeds));
+  const double mean = kSeeds * p;
+  std::printf("mean sigma0^2 %.3f; expected %.1f of %d seeds covered:",
+              sigma0_squared / kSeeds, mean, kSeeds);
+  for (const int c : covered) std::printf(" %d", c);
+  std::printf("\n");
+  const double tolerance = kToleranceSd * std::sqrt(kSeeds * p * (1.0 - p));
+  for (int j = 0; j < estimators::kNumGyroParams; ++j) {
+    EXPECT_NEAR(covered[static_cast<std::size_t>(j)], mean, tolerance)
         << estimators::GyroParamName(j) << ": covered in "
         << covered[static_cast<std::size_t>(j)] << " of " << kSeeds << " seeds";
   }

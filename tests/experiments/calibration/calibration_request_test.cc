@@ -9,6 +9,7 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -141,9 +142,11 @@ TEST(CalibrationRequestRules, TheImuIsCalibratedByMpmAndIntegration) {
   ExpectEachRefused(
       Imu(),
       {{[](auto& q) { q.method = CalibrationMethod::kMspm; },
-        {"--sensor imu calibrates the accelerometer by mpm", "--method mspm is not one"}},
+        {"--sensor imu --method mspm needs --gyro-method known-angle"}},
        {[](auto& q) { q.method = CalibrationMethod::kMmpm; },
-        {"--method mmpm is not one"}},
+        {"--sensor imu calibrates the accelerometer by mpm or mspm",
+         "--method mmpm is not one"}},
+       {[](auto& q) { q.method = CalibrationMethod::kSpm; }, {"--method spm is not one"}},
        {[](auto& q) { q.turntable_rate_radps = 1.0; },
         {"--sensor imu needs no turntable: --turntable-rate-dps"}},
        {[](auto& q) { q.positions = kSixFaces; }, {"--positions is for mspm and spm"}},
@@ -151,10 +154,43 @@ TEST(CalibrationRequestRules, TheImuIsCalibratedByMpmAndIntegration) {
         {"--sensor imu with --weighting full"}}});
 }
 
+// The known angles: the accelerometer by mpm or mspm (with its positions), the
+// gyroscope's bias from the rests, a positive angle, and their flags the imu's.
+TEST(CalibrationRequestRules, TheKnownAnglesRules) {
+  CalibrationRequest mspm = Imu();
+  mspm.gyro_method = GyroMethod::kKnownAngle;
+  mspm.method = CalibrationMethod::kMspm;
+  mspm.positions = kSixFaces;
+  EXPECT_NO_THROW(Validate(mspm));
+  CalibrationRequest turns = Imu();
+  turns.rotation_intervals = {{.name = "x_rot", .start_s = 1.0, .end_s = 2.0, .axis = 0}};
+  EXPECT_EQ(GyroMethodOf(turns), GyroMethod::kKnownAngle);
+  EXPECT_NO_THROW(Validate(turns));
+  EXPECT_EQ(GyroMethodOf(Imu()), GyroMethod::kIntegration);
+  EXPECT_DOUBLE_EQ(RotationAngle(Imu()), 2.0 * std::numbers::pi);
+  ExpectEachRefused(
+      mspm,
+      {{[](auto& q) { q.gyro_bias = GyroBiasSource::kAllRests; },
+        {"--gyro-bias is the integration method's"}},
+       {[](auto& q) { q.rotation_angle_rad = -1.0; },
+        {"--rotation-angle-deg -57.2957795", "must be finite and > 0"}},
+       {[](auto& q) { q.rotation_angle_rad = 0.0; }, {"--rotation-angle-deg 0"}},
+       {[](auto& q) { q.positions.reset(); }, {"--method mspm needs --positions"}}});
+  ExpectEachRefused(Imu(), {{[](auto& q) { q.rotation_angle_rad = 1.0; },
+                             {"--rotation-angle-deg and rotation sections are for "
+                              "--gyro-method known-angle"}},
+                            {[](auto& q) {
+                               q.gyro_method = GyroMethod::kIntegration;
+                               q.rotation_intervals = {{.name = "y_rot", .axis = 1}};
+                             },
+                             {"rotation sections are for --gyro-method known-angle"}}});
+}
+
 TEST(CalibrationRequestRules, TheGyroscopeSettingsAreTheImus) {
   const std::string message =
-      "--gyro-units, --gyro-nominal-scale, --gyro-nominal-unit, --gyro-bias and "
-      "--gyro-full-scale-dps are for --sensor imu";
+      "--gyro-units, --gyro-nominal-scale, --gyro-nominal-unit, --gyro-bias, "
+      "--gyro-full-scale-dps, --gyro-method and --rotation-angle-deg are for --sensor "
+      "imu";
   ExpectEachRefused(
       Accelerometer(),
       {{[](auto& q) { q.gyro_units = LogUnit::kDps; }, {message}},
@@ -162,7 +198,9 @@ TEST(CalibrationRequestRules, TheGyroscopeSettingsAreTheImus) {
        {[](auto& q) { q.gyro_nominal_unit = LogUnit::kRps; }, {message}},
        {[](auto& q) { q.gyro_bias = GyroBiasSource::kAllRests; }, {message}},
        {[](auto& q) { q.gyro_bias = GyroBiasSource::kInitialRest; }, {message}},
-       {[](auto& q) { q.gyro_full_scale_radps = 5.0; }, {message}}});
+       {[](auto& q) { q.gyro_full_scale_radps = 5.0; }, {message}},
+       {[](auto& q) { q.gyro_method = GyroMethod::kKnownAngle; }, {message}},
+       {[](auto& q) { q.rotation_angle_rad = 1.0; }, {message}}});
   ExpectEachRefused(Imu(), {{[](auto& q) { q.gyro_full_scale_radps = -DegToRad(300.0); },
                              {"--gyro-full-scale-dps -300 must be finite and > 0"}}});
   ExpectEachRefused(Gyroscope(),
