@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "estimators/base/config_error.h"
-#include "estimators/base/number_text.h"
+#include "estimators/base/number_format.h"
 #include "estimators/base/units.h"
 #include "estimators/gyro/segment_integral.h"
 
@@ -53,7 +53,7 @@ std::vector<KnownAngleTurn> GivenTurns(std::span<const double> t,
   for (const RotationInterval& in : intervals) {
     const auto begin = std::lower_bound(t.begin(), t.end(), in.start_s) - t.begin();
     const auto end = std::upper_bound(t.begin(), t.end(), in.end_s) - t.begin();
-    const std::string at = source + ": section '" + in.name + "'";
+    const std::string at = source + ": section '" + in.name + "' of --intervals";
     if (end - begin < 2) throw ConfigError(at + ": fewer than 2 samples of the log");
     const estimators::SampleRange range{static_cast<std::size_t>(begin),
                                         static_cast<std::size_t>(end)};
@@ -62,7 +62,7 @@ std::vector<KnownAngleTurn> GivenTurns(std::span<const double> t,
     if (largest != in.axis) {
       throw ConfigError(
           at + ": the gyroscope turned most about " + std::string(1, "xyz"[largest]) +
-          " (" + NumberText(RadToDeg(s[largest])) + " deg), not about its own axis " +
+          " (" + ReadableNumber(RadToDeg(s[largest])) + " deg), not about its own axis " +
           std::string(1, "xyz"[in.axis]));
     }
     turns.push_back({.name = in.name,

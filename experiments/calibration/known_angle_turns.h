@@ -39,7 +39,8 @@ struct KnownAngleTurn {
   double start_s = 0.0, end_s = 0.0;
 };
 
-// The given intervals' turns. Throws ConfigError naming `source` and the section: an
+// The given intervals' turns. Throws ConfigError naming `source` (the log) and the
+// section: an
 // interval with fewer than 2 samples of the log, or whose integral is largest about
 // another axis than its own.
 std::vector<KnownAngleTurn> GivenTurns(std::span<const double> t,

@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "estimators/base/atomic_files.h"
@@ -194,7 +195,8 @@ TEST(KnownAngleSession, TheMethodsFlagsAreChecked) {
 }
 
 // A log without turns: the axes without one are named (exit 1, nothing written);
-// a section list whose x_rot holds a face change names the section.
+// a section list whose rotations are named the other way round names the section
+// and the axis it turned about (exit 2).
 TEST(KnownAngleSession, MissingOrWrongTurnsAreNamed) {
   const TempDir dir = FreshTempDir("known_angle_missing");
   const Session s = WriteSession(
@@ -217,6 +219,16 @@ TEST(KnownAngleSession, MissingOrWrongTurnsAreNamed) {
         << e.what();
   }
   EXPECT_FALSE(fs::exists(dir / "cal/calibration.json"));
+  const Session turns = WriteSession(dir / "turns", TurnSession(), true);
+  std::string list = ReadFile(turns.sections);
+  for (const auto& [from, to] :
+       {std::pair{"\"x_rot\"", "\"TMP\""}, std::pair{"\"y_rot\"", "\"x_rot\""},
+        std::pair{"\"TMP\"", "\"y_rot\""}}) {
+    list.replace(list.find(from), std::string(from).size(), to);
+  }
+  WriteFileAtomically(turns.sections, list);
+  ExpectConfigError(SectionArgs(turns, dir / "cal"),
+                    "section 'y_rot' of --intervals: the gyroscope turned most about x");
 }
 
 }  // namespace
