@@ -42,7 +42,10 @@
 // paper's nine parameters and frame_rotation_deg, 12 x 12 covariance, and its
 // correction maps the log's gyro reading into the accelerometer's frame, in rad/s
 // ("frame": "accelerometer"); it has no "conventions" (those forms have no rotation
-// to the other sensor).
+// to the other sensor). By turns of known angle (method "known_angle",
+// known_angle_calibration.h) the same twelve, frame_rotation_deg the gyroscope's
+// rotation in the fixture, "frame": "fixture", and the turns used ("segments": name,
+// start_s, end_s, axis, angle_deg, chi2) instead of the rests and clipped motions.
 
 #include <Eigen/Core>
 #include <filesystem>
