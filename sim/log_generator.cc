@@ -151,7 +151,8 @@ std::int64_t Samples(const std::string& field, double seconds, double fs,
 
 // The first position along each fixture axis (u = +-e_c), for the turns; throws
 // naming the axis that has none.
-std::array<int, 3> TurnPositions(const std::vector<Eigen::Vector3d>& u) {
+std::array<int, 3> TurnPositions(const PositionSet& positions) {
+  const std::vector<Eigen::Vector3d>& u = positions.directions;
   std::array<int, 3> at = {-1, -1, -1};
   for (int k = static_cast<int>(u.size()) - 1; k >= 0; --k) {
     for (int c = 0; c < 3; ++c) {
@@ -161,9 +162,9 @@ std::array<int, 3> TurnPositions(const std::vector<Eigen::Vector3d>& u) {
   }
   for (int c = 0; c < 3; ++c) {
     if (at[c] < 0) {
-      Reject("known_angle_turns", "on",
+      Reject("known_angle_turns", positions.name,
              std::string("needs a position along the fixture's ") + "xyz"[c] +
-                 " axis (+-e_" + "xyz"[c] + "), to turn about it");
+                 " axis (+-e_" + "xyz"[c] + ") for the known-angle turn about it");
     }
   }
   return at;
@@ -267,7 +268,7 @@ LogTrajectory::LogTrajectory(const LogOptions& options, std::uint64_t seed)
   CheckLogLength(options_, initial, motion_samples_, turn_samples_);
   const std::vector<Eigen::Vector3d>& u = options_.positions.directions;
   const std::array<int, 3> turn_at =
-      turns ? TurnPositions(u) : std::array<int, 3>{-1, -1, -1};
+      turns ? TurnPositions(options_.positions) : std::array<int, 3>{-1, -1, -1};
   const auto dwell_and_turns = [&](int k, Eigen::Quaterniond at) {
     at = AddDwells(k, at);
     for (int c = 0; c < 3; ++c) {

@@ -23,6 +23,8 @@ constexpr MemberKey kMemberKeys[] = {
     {"motion.initial_static_s", "log.initial_static_s"},
     {"motion.motion_s", "log.motion_s"},
     {"motion.timestamp_jitter", "log.timestamp_jitter"},
+    {"known_angle_turns", "positions"},
+    {"known_angle_turns.turn_s", "log.known_angle_turn_s"},
 };
 
 }  // namespace

@@ -231,5 +231,24 @@ TEST(KnownAngleSession, MissingOrWrongTurnsAreNamed) {
                     "section 'y_rot' of --intervals: the gyroscope turned most about x");
 }
 
+// simulate-log names the study's key for turns it cannot make: no face along an
+// axis (positions), a turn shorter than a sample.
+TEST(KnownAngleSession, SimulateLogNamesTheKeyOfATurnItCannotMake) {
+  const auto expect = [](const StudyConfig& study, const std::string& text) {
+    try {
+      SimulateLog(study, "turns.yaml", 1, "made by: a test");
+      ADD_FAILURE() << "simulated; expected: " << text;
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
+    }
+  };
+  expect(ExampleStudy("log_imu.yaml",
+                      {"positions=fibonacci:8", "log.known_angle_turn_deg=360"}),
+         "key 'positions': value 'fibonacci:8': needs a position along the fixture's x");
+  expect(
+      TurnSession({"log.known_angle_turn_s=0.001"}),
+      "key 'log.known_angle_turn_s': value '0.001': must round to at least one sample");
+}
+
 }  // namespace
 }  // namespace mpcal::experiments::testing
