@@ -151,14 +151,6 @@ std::optional<StreamOffset> Combine(const std::vector<MotionOffset>& offsets) {
                       .motions = n};
 }
 
-double MedianPeriod(std::span<const double> t) {
-  std::vector<double> steps;
-  for (std::size_t k = 1; k < t.size(); ++k) steps.push_back(t[k] - t[k - 1]);
-  const auto middle = steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2);
-  std::nth_element(steps.begin(), middle, steps.end());
-  return *middle;
-}
-
 }  // namespace
 
 std::optional<StreamOffset> EstimateStreamOffset(
@@ -195,6 +187,14 @@ std::optional<StreamOffset> EstimateStreamOffset(
     }
   }
   return Combine(offsets);
+}
+
+double MedianPeriod(std::span<const double> t) {
+  std::vector<double> steps;
+  for (std::size_t k = 1; k < t.size(); ++k) steps.push_back(t[k] - t[k - 1]);
+  const auto middle = steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2);
+  std::nth_element(steps.begin(), middle, steps.end());
+  return *middle;
 }
 
 std::vector<Eigen::Vector3d> ShiftedRate(std::span<const double> t,

@@ -65,6 +65,9 @@ std::optional<StreamOffset> EstimateStreamOffset(
     std::span<const Eigen::Vector3d> rate, std::span<const SampleRange> rests,
     const std::vector<bool>& motion_used, double max_offset_s);
 
+// The median of the steps between consecutive times (at least two): a log's period.
+double MedianPeriod(std::span<const double> t);
+
 // The rate at every sample time t_k read d later, g(t_k + d), linearly interpolated
 // between the samples (held at the first or last sample beyond the log's ends): the
 // gyroscope's stream aligned with the accelerometer's.

@@ -33,14 +33,6 @@ std::vector<Eigen::Vector3d> RateLessRestMean(
   return rate;
 }
 
-double MedianPeriod(std::span<const double> t) {
-  std::vector<double> steps;
-  for (std::size_t k = 1; k < t.size(); ++k) steps.push_back(t[k] - t[k - 1]);
-  const auto middle = steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2);
-  std::nth_element(steps.begin(), middle, steps.end());
-  return *middle;
-}
-
 // The estimate's words, and whether it is applied (the header's rule).
 std::string Estimated(const estimators::StreamOffset& e, double period, bool& apply) {
   const double d = e.offset_s, half = e.half_interval_s;
@@ -119,7 +111,7 @@ GyroTimeOffset AlignGyroStream(std::span<const double> t,
       return out;
     }
     bool apply = false;
-    out.from = Estimated(*out.estimate, MedianPeriod(t), apply) + flag;
+    out.from = Estimated(*out.estimate, estimators::MedianPeriod(t), apply) + flag;
     if (apply) out.applied_s = out.estimate->offset_s;
   }
   if (out.applied_s == 0.0) return out;

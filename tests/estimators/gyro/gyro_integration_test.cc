@@ -11,6 +11,7 @@
 #include "estimators/gyro/integration_data.h"
 #include "estimators/solvers/nonlinear_least_squares.h"
 #include "sim/log_generator.h"
+#include "tests/estimators/gyro/imu_truth.h"
 
 namespace mpcal::estimators {
 namespace {
@@ -22,18 +23,6 @@ struct ImuSetup {
   int poses = 16;
   double dwell_s = 2.0;
 };
-
-CalibrationModel AccelTruth() {
-  return CalibrationModel::FromParts({0.004, -0.003, 0.006}, {0.12, -0.08, 0.2},
-                                     {0.0014, -0.0009, 0.0021});
-}
-
-GyroFrameModel GyroTruth() {
-  return GyroFrameModel(
-      CalibrationModel::FromParts({0.002, 0.003, -0.002}, {0.005, -0.0035, 0.0017},
-                                  {0.0005, 0.0009, -0.0007}),
-      Eigen::Vector3d(0.01, -0.02, 0.015));
-}
 
 // A handheld IMU calibration as a user records it: 30 s static, then the poses,
 // 2 s moves with wobble and a random twist, +-10 % timestamp jitter.

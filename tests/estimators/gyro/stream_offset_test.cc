@@ -11,21 +11,10 @@
 #include "estimators/base/units.h"
 #include "estimators/gyro/gyro_frame_model.h"
 #include "sim/log_generator.h"
+#include "tests/estimators/gyro/imu_truth.h"
 
 namespace mpcal::estimators {
 namespace {
-
-CalibrationModel AccelTruth() {
-  return CalibrationModel::FromParts({0.004, -0.003, 0.006}, {0.12, -0.08, 0.2},
-                                     {0.0014, -0.0009, 0.0021});
-}
-
-GyroFrameModel GyroTruth() {
-  return GyroFrameModel(
-      CalibrationModel::FromParts({0.002, 0.003, -0.002}, {0.005, -0.0035, 0.0017},
-                                  {0.0005, 0.0009, -0.0007}),
-      Eigen::Vector3d(0.01, -0.02, 0.015));
-}
 
 // 16 poses of 1 s by hand at 100 Hz after 5 s static, 2 s moves with a 5 deg wobble and a
 // twist of up to 45 deg, +-10 % jitter; the gyroscope's stream late by `late_s` (the

@@ -71,7 +71,8 @@ TEST(StudyValue, EveryKeyAwayFromItsDefaultReadsBackAsItself) {
        "29.9,\n"
        "  timestamp_jitter: 0.11, adc_offset_counts: 32768.5,\n"
        "  known_angle_turn_deg: -359.5, known_angle_turn_s: 3.3,\n"
-       "  known_angle_both_senses: true,\n"
+       "  known_angle_both_senses: true, gyroscope_late_s: -0.0375,\n"
+       "  site_latitude_deg: 47.25, gyroscope_full_scale_dps: 187.5,\n"
        "  accelerometer_counts_per_mps2: 311.1, gyroscope_counts_per_dps: 14.3}\n"
        "navigation: {durations_s: [1.5, 60, 299.9], speed_mps: 7.7, turn_deg: -45.3,\n"
        "  turn_rate_dps: 13.1, mount_roll_deg: 20.2, mount_pitch_deg: -10.1}\n",
