@@ -334,11 +334,17 @@ constexpr KeySchema kLogKeys[] = {
                }}},
     {.name = "known_angle_turn_s",
      .required = false,
-     .value = {
-         .rule = schema::kPositive,
-         .set = [](StudyConfig& s,
-                   const SettingValue& v) { s.log.known_angle_turn_s = Number(v); },
-         .get = [](const StudyConfig& s) { return KeyValue(s.log.known_angle_turn_s); }}},
+     .value = {.rule = schema::kPositive,
+               .set = [](StudyConfig& s,
+                         const SettingValue& v) { s.log.known_angle_turn_s = Number(v); },
+               // Written with the turns or away from its default only: a study without
+               // turns keeps the log section it had.
+               .get = [](const StudyConfig& s) -> KeyValue {
+                 if (!s.log.known_angle_turn_rad)
+                   return UnlessDefault(s.log.known_angle_turn_s,
+                                        LogSettings{}.known_angle_turn_s);
+                 return s.log.known_angle_turn_s;
+               }}},
     {.name = "known_angle_both_senses",
      .required = false,
      .value = {.type = ValueType::kBool,
@@ -346,10 +352,12 @@ constexpr KeySchema kLogKeys[] = {
                    [](StudyConfig& s, const SettingValue& v) {
                      s.log.known_angle_both_senses = schema::Bool(v);
                    },
-               .get =
-                   [](const StudyConfig& s) {
-                     return KeyValue(s.log.known_angle_both_senses);
-                   }}},
+               .get = [](const StudyConfig& s) -> KeyValue {
+                 if (!s.log.known_angle_turn_rad) {
+                   return UnlessDefault(s.log.known_angle_both_senses, false);
+                 }
+                 return s.log.known_angle_both_senses;
+               }}},
     {.name = "adc_offset_counts",
      .required = false,
      .value = {.set = [](StudyConfig& s,
