@@ -188,7 +188,11 @@ TEST(JointYield, EverySweepsReportGivesTheAbsoluteErrorsAndTheYield) {
     const std::string yield = ReadFile(dir / config.name / "yield.csv");
     const std::vector<std::string> report =
         Lines(ReadFile(dir / config.name / "report.md"));
-    for (const auto& [prefix, row_start] : points) {
+    for (const auto& point : points) {
+      // Named, not bound: clang before 16 refuses a lambda that captures a
+      // structured binding, and the sanitizer build is clang's.
+      const std::string& prefix = point.first;
+      const std::string& row_start = point.second;
       SCOPED_TRACE(prefix);
       const std::string row = prefix + "accelerometer,bias,x,";
       const std::string absolute =
