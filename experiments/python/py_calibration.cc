@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "estimators/base/number_text.h"
 #include "estimators/base/units.h"
 #include "experiments/calibration/calibration_file.h"
 #include "experiments/calibration/calibration_request.h"
@@ -119,7 +120,8 @@ struct CalibrateKwargs {
       init_static_s, min_interval_s, window_s, threshold;
   bool reject_outliers = false;
   std::string weighting;
-  py::object gyro_units, gyro_nominal_scale, gyro_nominal_unit, gyro_bias;
+  py::object gyro_units, gyro_nominal_scale, gyro_nominal_unit, gyro_bias,
+      gyro_time_offset;
 };
 
 ex::CalibrationRequest RequestOf(const CalibrateKwargs& a) {
@@ -158,6 +160,13 @@ ex::CalibrationRequest RequestOf(const CalibrateKwargs& a) {
                              // the --gyro-bias names
                              return b == B::kInitialRest ? "initial-rest" : "all-rests";
                            });
+  }
+  // "estimate", "none", or seconds, by --gyro-time-offset's rule and message.
+  if (!a.gyro_time_offset.is_none()) {
+    q.gyro_time_offset =
+        ex::ParseGyroTimeOffset(py::isinstance<py::str>(a.gyro_time_offset)
+                                    ? a.gyro_time_offset.cast<std::string>()
+                                    : NumberText(a.gyro_time_offset.cast<double>()));
   }
   return q;
 }
@@ -302,7 +311,7 @@ void BindCalibration(py::module_& m) {
          const py::object& window_s, const py::object& threshold, bool reject_outliers,
          const std::string& weighting, const py::object& gyro_units,
          const py::object& gyro_nominal_scale, const py::object& gyro_nominal_unit,
-         const py::object& gyro_bias) {
+         const py::object& gyro_bias, const py::object& gyro_time_offset) {
         const std::string sensor_name = !sensor.is_none() ? sensor.cast<std::string>()
                                         : !gyro.is_none()
                                             ? (acc.is_none() ? "gyroscope" : "imu")
@@ -324,7 +333,8 @@ void BindCalibration(py::module_& m) {
                           .gyro_units = gyro_units,
                           .gyro_nominal_scale = gyro_nominal_scale,
                           .gyro_nominal_unit = gyro_nominal_unit,
-                          .gyro_bias = gyro_bias});
+                          .gyro_bias = gyro_bias,
+                          .gyro_time_offset = gyro_time_offset});
       },
       py::arg("t"), py::arg("acc") = py::none(), py::arg("gyro") = py::none(),
       py::kw_only(), py::arg("sensor") = py::none(), py::arg("units") = "counts",
@@ -336,6 +346,7 @@ void BindCalibration(py::module_& m) {
       py::arg("weighting") = "diagonal", py::arg("gyro_units") = py::none(),
       py::arg("gyro_nominal_scale") = py::none(),
       py::arg("gyro_nominal_unit") = py::none(), py::arg("gyro_bias") = py::none(),
+      py::arg("gyro_time_offset") = py::none(),
       "Calibrates a sensor from arrays as `mpcal calibrate` does from a log: t (n,) "
       "[s], acc and/or gyro (n, 3) in `units`. sensor: accelerometer (acc alone), "
       "gyroscope (gyro alone) or imu (both). The other arguments are the flags of "

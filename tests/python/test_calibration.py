@@ -93,10 +93,24 @@ def test_imu_calibration_is_the_clis(tmp_path, lab_log):
     for sensor in ["accelerometer", "gyroscope"]:
         same_numbers(cal.json[sensor], cli[sensor],
                      ["parameters", "standard_deviation", "covariance", "correction"])
+    assert cal.json["gyroscope"]["time_offset"] == cli["gyroscope"]["time_offset"]
     acc_cov, gyro_cov = cal.covariance
     assert acc_cov.shape == (9, 9) and gyro_cov.shape == (12, 12)
     acc_si, gyro_si = cal.apply(acc, gyro)
     assert acc_si.shape == gyro_si.shape == acc.shape
+    # --gyro-time-offset: a known delay is applied as given, as the CLI does
+    run_cli("calibrate", path, "--sensor", "imu", "--units", "counts", "--nominal-scale",
+            300, "--gyro-nominal-scale", 100, "--gyro-time-offset", "0.02", "--trials", 0,
+            "--out", tmp_path / "late")
+    late_cli = json.loads((tmp_path / "late" / "calibration.json").read_text())
+    late = mpcal.calibrate(t, acc, gyro, units="counts", nominal_scale=300,
+                           gyro_nominal_scale=100, gyro_time_offset=0.02)
+    assert late.json["gyroscope"]["time_offset"]["applied_s"] == 0.02
+    same_numbers(late.json["gyroscope"], late_cli["gyroscope"],
+                 ["parameters", "time_offset"])
+    with pytest.raises(mpcal.ConfigError, match="--gyro-time-offset 'later'"):
+        mpcal.calibrate(t, acc, gyro, units="counts", nominal_scale=300,
+                        gyro_nominal_scale=100, gyro_time_offset="later")
 
 
 def test_bad_arguments_name_the_argument_or_the_flag(lab_log):

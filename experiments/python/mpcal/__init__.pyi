@@ -107,6 +107,8 @@ def calibrate(
     gyro_nominal_scale: Optional[Union[float, Sequence[float]]] = None,
     gyro_nominal_unit: Optional[str] = None,
     gyro_bias: Optional[str] = None,  # "all-rests" (the default) or "initial-rest"
+    # "estimate" (the default), "none", or the gyroscope stream's delay in seconds
+    gyro_time_offset: Optional[Union[str, float]] = None,
 ) -> Calibration: ...
 
 class Design:
