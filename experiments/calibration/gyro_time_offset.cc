@@ -71,13 +71,13 @@ GyroTimeOffsetRequest ParseGyroTimeOffset(const std::string& text) {
   return {.mode = GyroTimeOffsetRequest::Mode::kGiven, .given_s = *n.value};
 }
 
-GyroTimeOffset AlignGyroStream(std::span<const double> t,
-                               std::span<const Eigen::Vector3d> accel_si,
-                               std::span<const Eigen::Vector3d> gyro_si,
-                               const estimators::CalibrationModel& accel_model,
-                               const std::vector<estimators::SampleRange>& rests,
-                               const GyroTimeOffsetRequest& request, double accel_sigma,
-                               double gyro_sigma, estimators::IntegrationData& data) {
+GyroTimeOffset GyroStreamOffset(std::span<const double> t,
+                                std::span<const Eigen::Vector3d> accel_si,
+                                std::span<const Eigen::Vector3d> gyro_si,
+                                const estimators::CalibrationModel& accel_model,
+                                const std::vector<estimators::SampleRange>& rests,
+                                const std::vector<bool>& motion_used,
+                                const GyroTimeOffsetRequest& request) {
   using Mode = GyroTimeOffsetRequest::Mode;
   GyroTimeOffset out{
       .request = request, .estimate = std::nullopt, .applied_s = 0.0, .from = ""};
@@ -99,10 +99,9 @@ GyroTimeOffset AlignGyroStream(std::span<const double> t,
     std::vector<Eigen::Vector3d> force;
     force.reserve(accel_si.size());
     for (const Eigen::Vector3d& l : accel_si) force.push_back(accel_model.Inverse(l));
-    std::vector<bool> used;
-    for (const estimators::GyroMotion& m : data.motions) used.push_back(!m.left_out);
-    out.estimate = estimators::EstimateStreamOffset(
-        t, force, RateLessRestMean(gyro_si, rests), rests, used, kMaxGyroTimeOffsetS);
+    out.estimate =
+        estimators::EstimateStreamOffset(t, force, RateLessRestMean(gyro_si, rests),
+                                         rests, motion_used, kMaxGyroTimeOffsetS);
     if (!out.estimate) {
       out.from =
           "not estimated: fewer than two motions tilt the sensor; the streams "
@@ -114,15 +113,6 @@ GyroTimeOffset AlignGyroStream(std::span<const double> t,
     out.from = Estimated(*out.estimate, estimators::MedianPeriod(t), apply) + flag;
     if (apply) out.applied_s = out.estimate->offset_s;
   }
-  if (out.applied_s == 0.0) return out;
-  const std::vector<Eigen::Vector3d> aligned =
-      estimators::ShiftedRate(t, gyro_si, out.applied_s);
-  estimators::IntegrationData again = estimators::IntegrationDataFromIntervals(
-      t, accel_si, aligned, rests, accel_sigma, gyro_sigma);
-  for (std::size_t m = 0; m < again.motions.size(); ++m) {
-    again.motions[m].left_out = data.motions[m].left_out;
-  }
-  data = std::move(again);
   return out;
 }
 

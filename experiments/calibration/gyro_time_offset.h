@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
-// The imu's gyroscope stream aligned with its accelerometer's before the fit by
+// The imu's gyroscope stream's offset against its accelerometer's, for the fit by
 // integration: the offset estimated from the log's motions
 // (estimators/gyro/stream_offset.h), given, or not looked at. An estimated offset is
 // applied (the gyroscope's rate read d later, linearly interpolated) when its 95 %
@@ -42,15 +42,15 @@ struct GyroTimeOffset {
 };
 
 // The offset of `request` for the log (t, the accelerometer's readings corrected by
-// accel_model from accel_si, the gyroscope's rate gyro_si in rad/s), and, when one
-// is applied, `data` made again from the aligned rate with its motions' left_out
-// kept.
-GyroTimeOffset AlignGyroStream(std::span<const double> t,
-                               std::span<const Eigen::Vector3d> accel_si,
-                               std::span<const Eigen::Vector3d> gyro_si,
-                               const estimators::CalibrationModel& accel_model,
-                               const std::vector<estimators::SampleRange>& rests,
-                               const GyroTimeOffsetRequest& request, double accel_sigma,
-                               double gyro_sigma, estimators::IntegrationData& data);
+// accel_model from accel_si, the gyroscope's rate gyro_si in rad/s, between the
+// rests), estimated over the motions with motion_used true; the caller reads the
+// gyroscope at applied_s (estimators::ShiftedRate) when it is not 0.
+GyroTimeOffset GyroStreamOffset(std::span<const double> t,
+                                std::span<const Eigen::Vector3d> accel_si,
+                                std::span<const Eigen::Vector3d> gyro_si,
+                                const estimators::CalibrationModel& accel_model,
+                                const std::vector<estimators::SampleRange>& rests,
+                                const std::vector<bool>& motion_used,
+                                const GyroTimeOffsetRequest& request);
 
 }  // namespace mpcal::experiments

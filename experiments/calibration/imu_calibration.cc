@@ -10,6 +10,7 @@
 #include "estimators/base/number_text.h"
 #include "estimators/base/units.h"
 #include "estimators/gyro/integration_data.h"
+#include "estimators/gyro/stream_offset.h"
 #include "experiments/calibration/known_angle_calibration.h"
 
 namespace mpcal::experiments {
@@ -54,28 +55,27 @@ std::vector<std::string> RestNotes(const std::vector<GyroRest>& rests) {
           "motion the model does not explain"};
 }
 
-// The motions that may clip (gyro_saturation.h), left out and said; CalibrationError
-// when too few are left for the twelve.
-void LeaveOutClippedMotions(std::span<const double> t,
-                            std::span<const Eigen::Vector3d> readings,
-                            std::span<const Eigen::Vector3d> si,
-                            const std::vector<estimators::SampleRange>& rests,
-                            const CalibrationRequest& request,
-                            GyroCalibrationResult& gyro,
-                            estimators::IntegrationData& data,
-                            const std::string& source) {
+// The motions that may clip (gyro_saturation.h), found and said; CalibrationError
+// when too few are left for the twelve. Returns whether each motion is used.
+std::vector<bool> UsedMotions(std::span<const double> t,
+                              std::span<const Eigen::Vector3d> readings,
+                              std::span<const Eigen::Vector3d> si,
+                              const std::vector<estimators::SampleRange>& rests,
+                              const CalibrationRequest& request,
+                              GyroCalibrationResult& gyro, const std::string& source) {
   const SaturationOptions options{.units = GyroscopeUnits(request),
                                   .full_scale_radps = request.gyro_full_scale_radps};
   gyro.clipped = FindClippedMotions(t, readings, si, rests, options);
-  if (gyro.clipped.empty()) return;
+  std::vector<bool> used(rests.size() - 1, true);
+  if (gyro.clipped.empty()) return used;
   for (const ClippedMotion& c : gyro.clipped) {
-    data.motions[static_cast<std::size_t>(c.motion)].left_out = true;
+    used[static_cast<std::size_t>(c.motion)] = false;
   }
-  const int motions = static_cast<int>(data.motions.size());
+  const int motions = static_cast<int>(used.size());
   gyro.notes.push_back(ClippedMotionsNote(gyro.clipped, motions, options));
   const int kept = motions - static_cast<int>(gyro.clipped.size());
   const int bias_rows = gyro.bias == estimators::GyroBiasSource::kAllRests
-                            ? 3 * static_cast<int>(data.poses.size())
+                            ? 3 * static_cast<int>(rests.size())
                             : 3;
   if (2 * kept + bias_rows < estimators::kNumGyroParams) {
     throw CalibrationError(source + ": " + gyro.notes.back() + "; " +
@@ -83,6 +83,7 @@ void LeaveOutClippedMotions(std::span<const double> t,
                            " motions are too few to calibrate the gyroscope: turn it "
                            "more slowly");
   }
+  return used;
 }
 
 }  // namespace
@@ -149,14 +150,23 @@ ImuCalibrationResult CalibrateImuLog(std::span<const double> t,
     return result;
   }
   gyro.sigma = PooledGyroSigma(t, gyro_si, rests);
-  estimators::IntegrationData data = estimators::IntegrationDataFromIntervals(
-      t, accel_si, gyro_si, rests, accel.sigma, gyro.sigma);
-  LeaveOutClippedMotions(t, gyroscope, gyro_si, rests, request, gyro, data, source);
+  const std::vector<bool> used =
+      UsedMotions(t, gyroscope, gyro_si, rests, request, gyro, source);
   const estimators::CalibrationModel accel_model(accel.estimate.xi);
   gyro.time_offset =
-      AlignGyroStream(t, accel_si, gyro_si, accel_model, rests,
-                      request.gyro_time_offset.value_or(GyroTimeOffsetRequest{}),
-                      accel.sigma, gyro.sigma, data);
+      GyroStreamOffset(t, accel_si, gyro_si, accel_model, rests, used,
+                       request.gyro_time_offset.value_or(GyroTimeOffsetRequest{}));
+  // The fit reads the gyroscope aligned with the accelerometer (its white noise, the
+  // samples' as recorded: gyro.sigma above).
+  std::vector<Eigen::Vector3d> aligned;
+  std::span<const Eigen::Vector3d> rate = gyro_si;
+  if (gyro.time_offset.applied_s != 0.0) {
+    aligned = estimators::ShiftedRate(t, gyro_si, gyro.time_offset.applied_s);
+    rate = aligned;
+  }
+  estimators::IntegrationData data = estimators::IntegrationDataFromIntervals(
+      t, accel_si, rate, rests, accel.sigma, gyro.sigma);
+  for (std::size_t m = 0; m < used.size(); ++m) data.motions[m].left_out = !used[m];
   const estimators::IntegrationOptions options{.bias = gyro.bias, .solver = {}};
   gyro.estimate = estimators::CalibrateGyroByIntegration(data, accel_model,
                                                          accel.setup.reference, options);
