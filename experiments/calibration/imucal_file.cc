@@ -16,7 +16,6 @@ namespace {
 using nlohmann::ordered_json;
 
 constexpr char kCalType[] = "Ferraris";
-constexpr char kFormatVersion[] = "2.0.0";
 constexpr char kAccUnit[] = "m/s^2";
 constexpr char kGyrUnit[] = "deg/s";  // what imucal writes
 constexpr char kGyrUnitSi[] = "rad/s";
