@@ -6,10 +6,13 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
 #include "estimators/base/number_text.h"
+#include "estimators/base/units.h"
 #include "estimators/internal/rotation_integration.h"
 #include "estimators/model/so3.h"
 #include "estimators/model/unit_vector.h"
@@ -64,6 +67,10 @@ int NumRotationResiduals(const IntegrationData& data) {
   return m;
 }
 
+int NumHeadings(const IntegrationData& data, const IntegrationOptions& options) {
+  return options.latitude_rad ? IntegrationChains(data) : 0;
+}
+
 int NumResiduals(const IntegrationData& data, const IntegrationOptions& options) {
   const int n = static_cast<int>(data.poses.size());
   const int bias = options.bias == GyroBiasSource::kAllRests ? n : 1;
@@ -93,6 +100,76 @@ ThetaJacobian ThetaJacobianOf(const GyroFrameModel& model) {
   return d;
 }
 
+using EarthXiJacobian = Eigen::Matrix<double, 3, kNumGyroParams>;
+
+// (EARTH) at one pose: n_k and w_e,k with their derivatives by the chain's heading
+// psi_c and by xi_g (through the rotations that carried n_k there).
+struct PoseEarth {
+  Eigen::Vector3d north = Eigen::Vector3d::Zero();        // n_k
+  Eigen::Vector3d d_north_psi = Eigen::Vector3d::Zero();  // d n_k / d psi_c
+  EarthXiJacobian d_north_xi = EarthXiJacobian::Zero();   // d n_k / d xi_g
+  Eigen::Vector3d rate = Eigen::Vector3d::Zero();         // w_e,k
+  int chain = 0;
+};
+
+// exp([phi]x) v, that rotation, and its derivative by phi, -R(phi) [v]x J_r(phi)
+// (so3.h's right Jacobian).
+struct TurnedVector {
+  Eigen::Vector3d value;
+  Eigen::Matrix3d rotation;
+  Eigen::Matrix3d d_phi;
+};
+TurnedVector Turn(const Eigen::Vector3d& phi, const Eigen::Vector3d& v) {
+  const Eigen::Matrix3d r = RotationExp(phi).toRotationMatrix();
+  return {.value = r * v, .rotation = r, .d_phi = -r * Skew(v) * RightJacobian(phi)};
+}
+
+class EarthRate {
+ public:
+  explicit EarthRate(double latitude_rad)
+      : horizontal_(kEarthRateRadPerS * std::cos(latitude_rad)),
+        vertical_(kEarthRateRadPerS * std::sin(latitude_rad)) {}
+  double horizontal() const { return horizontal_; }  // W cos lat
+  // At a chain's first pose, of up u: n_c = E_c (cos psi, sin psi).
+  PoseEarth Start(const Eigen::Vector3d& u, double psi, int chain) const {
+    const Basis e = PerpendicularBasis(u);
+    PoseEarth at{.north = e * Eigen::Vector2d(std::cos(psi), std::sin(psi)),
+                 .d_north_psi = e * Eigen::Vector2d(-std::sin(psi), std::cos(psi)),
+                 .chain = chain};
+    at.rate = horizontal_ * at.north + vertical_ * u;
+    return at;
+  }
+  // Carried over a motion of rotation q (d_q: its left perturbation by xi_g, as
+  // (RES)'s) and duration dt to the next pose, of up u:
+  //   m = R(q)^T exp([w_e,k]x dt) n_k,  n_k+1 = P m / |P m|,  P = I - u u^T,
+  // w_e,k moving with n_k by W cos lat.
+  PoseEarth Carry(const PoseEarth& at, const Eigen::Quaterniond& q,
+                  const EarthXiJacobian& d_q, double dt, const Eigen::Vector3d& u) const {
+    const Eigen::Matrix3d rt = q.conjugate().toRotationMatrix();
+    const TurnedVector turned = Turn(at.rate * dt, at.north);
+    const Eigen::Matrix3d by_north =
+        rt * (turned.rotation + dt * horizontal_ * turned.d_phi);
+    const Eigen::Vector3d m = rt * turned.value;
+    const Eigen::Vector3d dm_psi = by_north * at.d_north_psi;
+    const EarthXiJacobian dm_xi =
+        by_north * at.d_north_xi + rt * Skew(turned.value) * d_q;
+    const Eigen::Matrix3d p = Eigen::Matrix3d::Identity() - u * u.transpose();
+    const Eigen::Vector3d projected = p * m;
+    const double norm = projected.norm();
+    PoseEarth next{.north = projected / norm, .chain = at.chain};
+    const Eigen::Matrix3d d_unit =
+        (Eigen::Matrix3d::Identity() - next.north * next.north.transpose()) * p / norm;
+    next.d_north_psi = d_unit * dm_psi;
+    next.d_north_xi = d_unit * dm_xi;
+    next.rate = horizontal_ * next.north + vertical_ * u;
+    return next;
+  }
+
+ private:
+  double horizontal_;  // W cos lat
+  double vertical_;    // W sin lat
+};
+
 // The tables of one motion that do not depend on xi_g.
 struct MotionTables {
   std::vector<MidpointStencil> stencils;
@@ -111,10 +188,19 @@ class IntegrationProblem {
   void SetWeight(const GyroFrameModel& model);
   // Each motion's residual before whitening, with its block of the weight's
   // covariance (after SetWeight).
-  std::vector<MotionResidual> MotionResiduals(const GyroFrameModel& model) const;
-  // Whitened residuals and their Jacobian at model, in one pass over the samples.
-  void Evaluate(const GyroFrameModel& model, Eigen::VectorXd& residual,
-                Eigen::MatrixXd& jacobian) const;
+  std::vector<MotionResidual> MotionResiduals(const GyroFrameModel& model,
+                                              const std::vector<double>& headings) const;
+  // Whitened residuals and their Jacobian (12 + headings columns) at model and
+  // headings, in one pass over the samples.
+  void Evaluate(const GyroFrameModel& model, const std::vector<double>& headings,
+                Eigen::VectorXd& residual, Eigen::MatrixXd& jacobian) const;
+  int num_headings() const { return num_headings_; }
+  // (EARTH) at every pose, at model and headings; empty without a latitude.
+  std::vector<PoseEarth> EarthAlongPoses(const GyroFrameModel& model,
+                                         const std::vector<double>& headings) const;
+  // psi_c of each chain at its least (BIAS) residual at model, by a 10 deg scan with
+  // b the mean of every rest's g_k: the start of the fit.
+  std::vector<double> StartingHeadings(const GyroFrameModel& model) const;
 
  private:
   Eigen::MatrixXd AccelerometerGain() const;    // K_a, 9 x 3n
@@ -132,6 +218,8 @@ class IntegrationProblem {
   double gravity_;
   IntegrationOptions options_;
   int num_residuals_;
+  int num_headings_;
+  std::optional<EarthRate> earth_;
   std::vector<int> rows_;           // MotionRows
   std::vector<Eigen::Vector3d> u_;  // u_k
   std::vector<double> x_norm_;      // |x_k|
@@ -149,7 +237,9 @@ IntegrationProblem::IntegrationProblem(const IntegrationData& data,
       gravity_(gravity),
       options_(options),
       num_residuals_(NumResiduals(data, options)),
+      num_headings_(NumHeadings(data, options)),
       rows_(MotionRows(data)) {
+  if (options.latitude_rad) earth_.emplace(*options.latitude_rad);
   for (const StaticPose& pose : data.poses) {
     const Eigen::Vector3d x = accel.Inverse(pose.accelerometer_mean);
     x_norm_.push_back(x.norm());
@@ -266,15 +356,24 @@ void IntegrationProblem::SetWeight(const GyroFrameModel& model) {
   }
 }
 
-void IntegrationProblem::Evaluate(const GyroFrameModel& model, Eigen::VectorXd& residual,
+double Duration(const GyroMotion& motion) { return motion.t.back() - motion.t.front(); }
+
+void IntegrationProblem::Evaluate(const GyroFrameModel& model,
+                                  const std::vector<double>& headings,
+                                  Eigen::VectorXd& residual,
                                   Eigen::MatrixXd& jacobian) const {
   const int n = static_cast<int>(data_.poses.size());
   const int m = NumRotationResiduals(data_);
   residual.resize(num_residuals_);
-  jacobian.setZero(num_residuals_, kNumGyroParams);
+  jacobian.setZero(num_residuals_, kNumGyroParams + num_headings_);
   const AffineRate rate_of(model);
   const ThetaJacobian d_theta = ThetaJacobianOf(model);
+  std::vector<PoseEarth> earth;  // (EARTH) of the poses so far, with a latitude
   for (int k = 0; k + 1 < n; ++k) {
+    if (earth_ && (k == 0 || rows_[static_cast<std::size_t>(k - 1)] < 0)) {
+      const int chain = k == 0 ? 0 : earth.back().chain + 1;
+      earth.push_back(earth_->Start(u_[k], headings[chain], chain));
+    }
     const int row = rows_[static_cast<std::size_t>(k)];
     if (row < 0) continue;
     const GyroMotion& motion = data_.motions[static_cast<std::size_t>(k)];
@@ -282,36 +381,131 @@ void IntegrationProblem::Evaluate(const GyroFrameModel& model, Eigen::VectorXd& 
     const Eigen::Matrix<double, 2, 3> et = basis_[k].transpose();
     const CorrectedRotationTangent rotation =
         IntegrateCorrectedRotationTangent(motion.t, motion.readings, midpoints, rate_of);
-    residual.segment<2>(row) =
-        et * (rotation.q.conjugate() * u_[k] - u_[k + 1]);  // (RES)
-    // Q -> Exp(phi) Q moves p = R(Q)^T u by R(Q)^T [u]x phi.
-    jacobian.middleRows<2>(row) = et * rotation.q.conjugate().toRotationMatrix() *
-                                  Skew(u_[k]) * rotation.d_phi * d_theta;
+    const EarthXiJacobian d_q = rotation.d_phi * d_theta;  // Q -> Exp(d_q dxi) Q
+    const Eigen::Matrix<double, 2, 3> et_rt =
+        et * rotation.q.conjugate().toRotationMatrix();
+    if (!earth_) {
+      residual.segment<2>(row) =
+          et * (rotation.q.conjugate() * u_[k] - u_[k + 1]);  // (RES)
+      // Q -> Exp(phi) Q moves p = R(Q)^T u by R(Q)^T [u]x phi.
+      jacobian.middleRows<2>(row).leftCols<kNumGyroParams>() = et_rt * Skew(u_[k]) * d_q;
+      continue;
+    }
+    // (RES) with v = exp([w_e,k]x dt) u_k, w_e,k moving with n_k by W cos lat.
+    const PoseEarth at = earth.back();
+    const double dt = Duration(motion);
+    const TurnedVector v = Turn(at.rate * dt, u_[k]);
+    const Eigen::Matrix<double, 2, 3> by_north =
+        et_rt * v.d_phi * (dt * earth_->horizontal());
+    residual.segment<2>(row) = et * (rotation.q.conjugate() * v.value - u_[k + 1]);
+    jacobian.middleRows<2>(row).leftCols<kNumGyroParams>() =
+        et_rt * Skew(v.value) * d_q + by_north * at.d_north_xi;
+    jacobian.block<2, 1>(row, kNumGyroParams + at.chain) = by_north * at.d_north_psi;
+    earth.push_back(earth_->Carry(at, rotation.q, d_q, dt, u_[k + 1]));
+  }
+  if (earth_ && rows_.back() < 0) {  // the last pose starts a chain of its own
+    earth.push_back(earth_->Start(u_.back(), headings.back(), earth.back().chain + 1));
   }
   const auto lower = weight_.matrixL();
   lower.solveInPlace(residual.head(m));
   lower.solveInPlace(jacobian.topRows(m));
   int row = m;
+  const Eigen::Matrix3d forward = model.InverseJacobianObservation().inverse();  // T R^T
   for (int k = 0; k < n; ++k) {
     if (k > 0 && options_.bias != GyroBiasSource::kAllRests) break;
     const StaticPose& pose = data_.poses[static_cast<std::size_t>(k)];
     const double w = std::sqrt(pose.samples) / data_.gyroscope_sigma;
-    residual.segment<3>(row) =
-        w * (pose.gyroscope_mean - model.paper().bias());  // (BIAS)
-    jacobian.block<3, 3>(row, kBiasX) = -w * Eigen::Matrix3d::Identity();
+    if (!earth_) {
+      residual.segment<3>(row) =
+          w * (pose.gyroscope_mean - model.paper().bias());  // (BIAS)
+      jacobian.block<3, 3>(row, kBiasX) = -w * Eigen::Matrix3d::Identity();
+      row += 3;
+      continue;
+    }
+    // (BIAS) with l = T R^T w_e,k + b: dl/dxi at a fixed rate is -(R T^-1)^-1 times
+    // d w_a / dxi at l (w_a(l(xi)) = w_e,k), plus T R^T d w_e,k / dxi.
+    const PoseEarth& e = earth[static_cast<std::size_t>(k)];
+    const Eigen::Vector3d l = model.Forward(e.rate);
+    const double h = earth_->horizontal();
+    residual.segment<3>(row) = w * (pose.gyroscope_mean - l);
+    jacobian.block<3, kNumGyroParams>(row, 0) =
+        -w * (-forward * model.InverseJacobianParams(l) + forward * h * e.d_north_xi);
+    jacobian.block<3, 1>(row, kNumGyroParams + e.chain) =
+        -w * forward * h * e.d_north_psi;
     row += 3;
   }
 }
 
-std::vector<MotionResidual> IntegrationProblem::MotionResiduals(
+std::vector<PoseEarth> IntegrationProblem::EarthAlongPoses(
+    const GyroFrameModel& model, const std::vector<double>& headings) const {
+  std::vector<PoseEarth> earth;
+  if (!earth_) return earth;
+  const int n = static_cast<int>(data_.poses.size());
+  for (int k = 0; k < n; ++k) {
+    if (k == 0 || rows_[static_cast<std::size_t>(k - 1)] < 0) {
+      const int chain = k == 0 ? 0 : earth.back().chain + 1;
+      earth.push_back(earth_->Start(u_[k], headings[chain], chain));
+    }
+    if (k + 1 == n || rows_[static_cast<std::size_t>(k)] < 0) continue;
+    earth.push_back(earth_->Carry(  // the derivatives are not asked for here
+        earth.back(), Rotation(k, model), EarthXiJacobian::Zero(),
+        Duration(data_.motions[static_cast<std::size_t>(k)]), u_[k + 1]));
+  }
+  return earth;
+}
+
+std::vector<double> IntegrationProblem::StartingHeadings(
     const GyroFrameModel& model) const {
+  std::vector<double> headings(num_headings_, 0.0);
+  if (!earth_) return headings;
+  Eigen::Vector3d b = Eigen::Vector3d::Zero();
+  double samples = 0.0;
+  for (const StaticPose& pose : data_.poses) {
+    b += pose.samples * pose.gyroscope_mean;
+    samples += pose.samples;
+  }
+  b /= samples;
+  // The least sum of N_k |g_k - T R^T w_e,k(psi) - b|^2 over the chain's poses,
+  // with n_k carried from heading 0 and turned about u_k by psi:
+  // n(psi) = cos psi n_0 + sin psi dn_0/dpsi (= u x n_0).
+  const std::vector<PoseEarth> at_zero = EarthAlongPoses(model, headings);
+  std::vector<double> best(num_headings_, std::numeric_limits<double>::infinity());
+  for (int step = 0; step < 36; ++step) {
+    const double psi = step * std::numbers::pi / 18.0;
+    std::vector<double> cost(num_headings_, 0.0);
+    for (std::size_t k = 0; k < at_zero.size(); ++k) {
+      const PoseEarth& e = at_zero[k];
+      const Eigen::Vector3d horizontal = e.rate - e.rate.dot(u_[k]) * u_[k];
+      const Eigen::Vector3d rate = e.rate + (std::cos(psi) - 1.0) * horizontal +
+                                   std::sin(psi) * earth_->horizontal() * e.d_north_psi;
+      const Eigen::Vector3d earth = model.Forward(rate) - model.paper().bias();
+      const StaticPose& pose = data_.poses[k];
+      cost[e.chain] += pose.samples * (pose.gyroscope_mean - earth - b).squaredNorm();
+    }
+    for (int c = 0; c < num_headings_; ++c) {
+      if (cost[c] < best[c]) {
+        best[c] = cost[c];
+        headings[c] = psi;
+      }
+    }
+  }
+  return headings;
+}
+
+std::vector<MotionResidual> IntegrationProblem::MotionResiduals(
+    const GyroFrameModel& model, const std::vector<double>& headings) const {
+  const std::vector<PoseEarth> earth = EarthAlongPoses(model, headings);
   std::vector<MotionResidual> out(data_.motions.size());
   for (std::size_t k = 0; k < data_.motions.size(); ++k) {
     const int row = rows_[k];
     MotionResidual& m = out[k];
     m.left_out = row < 0;
     if (m.left_out) continue;
-    const Eigen::Vector3d p = Rotation(static_cast<int>(k), model).conjugate() * u_[k];
+    // (RES), v = exp([w_e,k]x dt) u_k with a latitude.
+    const Eigen::Vector3d v =
+        earth.empty() ? u_[k]
+                      : Turn(earth[k].rate * Duration(data_.motions[k]), u_[k]).value;
+    const Eigen::Vector3d p = Rotation(static_cast<int>(k), model).conjugate() * v;
     m.r = basis_[k].transpose() * (p - u_[k + 1]);  // (RES)
     m.covariance = covariance_.block<2, 2>(row, row);
     m.chi2 = m.r.dot(m.covariance.ldlt().solve(m.r));
@@ -326,28 +520,53 @@ GyroParamVector StartingPoint(const IntegrationData& data) {
 }
 
 // The unknowns of the solve: all twelve, or the nine but b (initial rest: b fixed
-// at the start's g_0).
+// at the start's g_0); then the headings psi_c, columns 12 + c of the Jacobian.
 class FreeParameters {
  public:
-  FreeParameters(GyroBiasSource bias, const GyroParamVector& start) : start_(start) {
+  FreeParameters(GyroBiasSource bias, const GyroParamVector& start, int headings)
+      : start_(start), headings_(headings) {
     for (int j = 0; j < kNumGyroParams; ++j) {
       const bool is_bias = j >= kBiasX && j <= kBiasZ;
       if (bias != GyroBiasSource::kInitialRest || !is_bias) index_.push_back(j);
     }
+    xi_count_ = static_cast<int>(index_.size());
+    for (int c = 0; c < headings; ++c) index_.push_back(kNumGyroParams + c);
   }
   GyroParamVector Full(const Eigen::VectorXd& x) const {
     GyroParamVector xi = start_;
-    for (std::size_t i = 0; i < index_.size(); ++i) xi[index_[i]] = x[i];
+    for (int i = 0; i < xi_count_; ++i) xi[index_[static_cast<std::size_t>(i)]] = x[i];
     return xi;
   }
-  Eigen::VectorXd Reduced(const GyroParamVector& xi) const { return xi(index_); }
+  std::vector<double> Headings(const Eigen::VectorXd& x) const {
+    return {x.data() + xi_count_, x.data() + x.size()};
+  }
+  Eigen::VectorXd Reduced(const GyroParamVector& xi,
+                          const std::vector<double>& headings) const {
+    Eigen::VectorXd x(index_.size());
+    for (int i = 0; i < xi_count_; ++i) x[i] = xi[index_[static_cast<std::size_t>(i)]];
+    for (int c = 0; c < headings_; ++c) x[xi_count_ + c] = headings[c];
+    return x;
+  }
   Eigen::MatrixXd Columns(const Eigen::MatrixXd& m) const {
     return m(Eigen::all, index_);
   }
+  // The twelve's columns and rows of the solve's covariance.
+  GyroParamMatrix XiBlock(const Eigen::MatrixXd& covariance) const {
+    GyroParamMatrix c = GyroParamMatrix::Zero();
+    for (int a = 0; a < xi_count_; ++a) {
+      for (int b = 0; b < xi_count_; ++b) {
+        c(index_[a], index_[b]) = covariance(a, b);
+      }
+    }
+    return c;
+  }
   const std::vector<int>& index() const { return index_; }
+  int xi_count() const { return xi_count_; }
 
  private:
   GyroParamVector start_;
+  int headings_;
+  int xi_count_ = 0;
   std::vector<int> index_;
 };
 
@@ -389,7 +608,7 @@ class OnePassEvaluation {
       j.setConstant(r.size(), x.size(), std::numeric_limits<double>::quiet_NaN());
       return;
     }
-    problem_.Evaluate(GyroFrameModel(xi), r, full_);
+    problem_.Evaluate(GyroFrameModel(xi), free_.Headings(x), r, full_);
     j = free_.Columns(full_);
   }
 
@@ -452,12 +671,58 @@ void ValidateIntegrationData(const IntegrationData& data, const CalibrationModel
   for (std::size_t k = 0; k + 1 < n; ++k) {
     ValidateMotion(data.motions[k], "motions[" + std::to_string(k) + "]");
   }
-  if (NumResiduals(data, options) < kNumGyroParams) {
+  if (options.latitude_rad) {
+    if (!(std::abs(*options.latitude_rad) <= std::numbers::pi / 2.0)) {
+      throw std::invalid_argument(
+          "IntegrationOptions.latitude_rad: " + NumberText(*options.latitude_rad) +
+          " must be in [-pi/2, pi/2]");
+    }
+    if (options.bias != GyroBiasSource::kAllRests) {
+      throw std::invalid_argument(
+          "IntegrationOptions.latitude_rad: the headings need the bias from every "
+          "rest (GyroBiasSource::kAllRests)");
+    }
+  }
+  const int unknowns = kNumGyroParams + NumHeadings(data, options);
+  if (NumResiduals(data, options) < unknowns) {
     Reject("poses", std::to_string(n) + " poses give " +
                         std::to_string(NumResiduals(data, options)) +
-                        " residuals: need at least 12");
+                        " residuals: need at least " + std::to_string(unknowns));
   }
 }
+
+int IntegrationChains(const IntegrationData& data) {
+  return 1 + static_cast<int>(std::ranges::count_if(
+                 data.motions, [](const GyroMotion& m) { return m.left_out; }));
+}
+
+namespace {
+
+void CheckHeadings(const IntegrationData& data, const IntegrationOptions& options,
+                   const std::vector<double>& headings) {
+  if (static_cast<int>(headings.size()) != NumHeadings(data, options)) {
+    throw std::invalid_argument(std::to_string(headings.size()) + " headings for " +
+                                std::to_string(NumHeadings(data, options)) +
+                                " chains (one a chain with a latitude, none without)");
+  }
+}
+
+// psi_c, their a-priori sd and w_e,k of the estimate.
+void SetEarthRate(const IntegrationProblem& problem, const FreeParameters& free,
+                  const NonlinearLeastSquaresResult& fit, GyroEstimate& estimate) {
+  if (problem.num_headings() == 0) return;
+  estimate.heading_rad = free.Headings(fit.x);
+  for (int c = 0; c < problem.num_headings(); ++c) {
+    const int i = free.xi_count() + c;
+    estimate.heading_sd_rad.push_back(std::sqrt(fit.covariance_unscaled(i, i)));
+  }
+  for (const PoseEarth& e :
+       problem.EarthAlongPoses(GyroFrameModel(estimate.xi), estimate.heading_rad)) {
+    estimate.earth_rate.push_back(e.rate);
+  }
+}
+
+}  // namespace
 
 GyroEstimate CalibrateGyroByIntegration(const IntegrationData& data,
                                         const CalibrationModel& accelerometer,
@@ -467,10 +732,12 @@ GyroEstimate CalibrateGyroByIntegration(const IntegrationData& data,
   IntegrationProblem problem(data, accelerometer, gravity, options);
   const GyroParamVector start = StartingPoint(data);
   problem.SetWeight(GyroFrameModel(start));
-  const FreeParameters free(options.bias, start);
+  const FreeParameters free(options.bias, start, problem.num_headings());
   OnePassEvaluation evaluation(problem, free);
   const NonlinearLeastSquaresResult fit = SolveNonlinearLeastSquares(
-      evaluation.Problem(), free.Reduced(start), options.solver);
+      evaluation.Problem(),
+      free.Reduced(start, problem.StartingHeadings(GyroFrameModel(start))),
+      options.solver);
   GyroEstimate estimate;
   estimate.xi = free.Full(fit.x);
   estimate.residuals = problem.num_residuals();
@@ -483,12 +750,13 @@ GyroEstimate CalibrateGyroByIntegration(const IntegrationData& data,
   estimate.message = fit.message;
   if (fit.covariance_unscaled.size() == 0 || !fit.ok()) return estimate;
   if (options.bias != GyroBiasSource::kInitialRest) {
-    estimate.covariance = fit.covariance_unscaled;
+    estimate.covariance = free.XiBlock(fit.covariance_unscaled);
+    SetEarthRate(problem, free, fit, estimate);
     return estimate;
   }
   Eigen::VectorXd r;
   Eigen::MatrixXd jacobian;
-  problem.Evaluate(GyroFrameModel(estimate.xi), r, jacobian);
+  problem.Evaluate(GyroFrameModel(estimate.xi), {}, r, jacobian);
   const double first = data.poses.front().samples;
   estimate.covariance = FixedBiasCovariance(
       free, fit.covariance_unscaled, jacobian.middleCols<3>(kBiasX),
@@ -496,36 +764,43 @@ GyroEstimate CalibrateGyroByIntegration(const IntegrationData& data,
   return estimate;
 }
 
-IntegrationResiduals EvaluateIntegrationResiduals(const IntegrationData& data,
-                                                  const CalibrationModel& accelerometer,
-                                                  double gravity,
-                                                  const GyroFrameModel& gyroscope,
-                                                  const GyroFrameModel& weight_at,
-                                                  const IntegrationOptions& options) {
+IntegrationResiduals EvaluateIntegrationResiduals(
+    const IntegrationData& data, const CalibrationModel& accelerometer, double gravity,
+    const GyroFrameModel& gyroscope, const GyroFrameModel& weight_at,
+    const IntegrationOptions& options, const std::vector<double>& headings_rad) {
   ValidateIntegrationData(data, accelerometer, gravity, options);
+  CheckHeadings(data, options, headings_rad);
   IntegrationProblem problem(data, accelerometer, gravity, options);
   problem.SetWeight(weight_at);
   IntegrationResiduals result;
-  problem.Evaluate(gyroscope, result.residual, result.jacobian);
+  problem.Evaluate(gyroscope, headings_rad, result.residual, result.jacobian);
   return result;
 }
 
 GyroParamMatrix IntegrationInformation(const IntegrationData& data,
                                        const CalibrationModel& accelerometer,
                                        const GyroFrameModel& gyroscope, double gravity,
-                                       const IntegrationOptions& options) {
+                                       const IntegrationOptions& options,
+                                       const std::vector<double>& headings_rad) {
   const IntegrationResiduals r = EvaluateIntegrationResiduals(
-      data, accelerometer, gravity, gyroscope, gyroscope, options);
-  return r.jacobian.transpose() * r.jacobian;
+      data, accelerometer, gravity, gyroscope, gyroscope, options, headings_rad);
+  const Eigen::MatrixXd info = r.jacobian.transpose() * r.jacobian;
+  const int h = static_cast<int>(headings_rad.size());
+  if (h == 0) return info;
+  const Eigen::MatrixXd cross = info.topRightCorner(kNumGyroParams, h);
+  return info.topLeftCorner<kNumGyroParams, kNumGyroParams>() -
+         cross * info.bottomRightCorner(h, h).ldlt().solve(cross.transpose());
 }
 
 std::vector<MotionResidual> IntegrationMotionResiduals(
     const IntegrationData& data, const CalibrationModel& accelerometer, double gravity,
-    const GyroFrameModel& gyroscope, const IntegrationOptions& options) {
+    const GyroFrameModel& gyroscope, const IntegrationOptions& options,
+    const std::vector<double>& headings_rad) {
   ValidateIntegrationData(data, accelerometer, gravity, options);
+  CheckHeadings(data, options, headings_rad);
   IntegrationProblem problem(data, accelerometer, gravity, options);
   problem.SetWeight(gyroscope);
-  return problem.MotionResiduals(gyroscope);
+  return problem.MotionResiduals(gyroscope, headings_rad);
 }
 
 }  // namespace mpcal::estimators

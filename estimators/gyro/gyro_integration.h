@@ -36,8 +36,31 @@
 //                 against IntegrationInformation; under a misfit of the motions b
 //                 leaves g_0, so a calibration of a real log takes one of the two
 //                 above
-// No Earth rate: at rest the gyroscope reads b (7.3e-5 rad/s of the Earth is not
-// modelled).
+// The Earth's rate (IntegrationOptions.latitude_rad; without it, at rest the
+// gyroscope reads b and the Earth's 7.3e-5 rad/s is not modelled). The gyroscope
+// reads the rate against inertial space; the poses are still against the Earth,
+// which turns at W = 7.292115e-5 rad/s about its axis, at latitude lat
+// W (cos lat north + sin lat up). At pose k, in the accelerometer's frame,
+//
+//   w_e,k = W (cos lat n_k + sin lat u_k)                               (EARTH)
+//
+//   n_k   north: n_c = E_c (cos psi_c, sin psi_c) at the first pose c of a chain
+//         (poses joined by the motions the fit uses; a left-out motion starts the
+//         next), E_c = PerpendicularBasis(u_c), psi_c fitted; then carried by each
+//         motion, n_k+1 = R(Q_k)^T exp([w_e,k]x dt_k) n_k, made perpendicular to
+//         u_k+1 and of unit length (dt_k the motion's duration)
+//
+// and the rows become
+//
+//   p_k   = R(Q_k)^T exp([w_e,k]x dt_k) u_k                               (RES)
+//   r_b,k = g_k - T R^T w_e,k - b                                        (BIAS)
+//
+// exactly, since the Earth's turn over a motion is one fixed rotation in the
+// Earth's frame, w_e,k dt_k in pose k's: the body's rotation against the Earth is
+// exp(-[w_e,k]x dt_k) R(Q_k). The Jacobian stays exact: n_k's derivatives by psi_c
+// and by xi_g (through the Q_j that carried it) are carried along with it, and
+// d l / d xi_g of the rest's l = T R^T w_e,k + b is -(R T^-1)^-1 d w_a / d xi_g.
+// The headings need the bias from every rest (GyroBiasSource::kAllRests).
 //
 // Weight. The residuals are whitened by their covariance at the start, to first
 // order in the noise (white, per sample: sigma_a, sigma_g):
@@ -75,6 +98,7 @@
 // counts it, is a bound this estimate comes within that much of).
 
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -117,6 +141,9 @@ struct IntegrationOptions {
   // The accelerometer was calibrated by MPM (diagonal weight) on these poses'
   // means: its error is in the weight (K_a above). false: it is known exactly.
   bool accelerometer_from_poses = true;
+  // The site's latitude [rad], |lat| <= pi/2: the Earth's rate (EARTH) is
+  // modelled, with one heading psi_c a chain fitted beside the twelve.
+  std::optional<double> latitude_rad;
   NonlinearLeastSquaresOptions solver;
 };
 
@@ -126,6 +153,11 @@ struct GyroEstimate {
   GyroParamMatrix covariance = GyroParamMatrix::Zero();
   double variance_factor = 0.0;  // sigma0^2 = |r|^2 / (m - 12) of the whitened r
   int residuals = 0;             // m (with the one (BIAS) row of a fixed b)
+  // With a latitude: psi_c of each chain and its a-priori sd [rad], and w_e,k of
+  // each pose [rad/s, accelerometer's frame]; empty without.
+  std::vector<double> heading_rad;
+  std::vector<double> heading_sd_rad;
+  std::vector<Eigen::Vector3d> earth_rate;
   int iterations = 0;
   Status status = Status::kInvalidInput;
   std::string message;  // empty when converged
@@ -136,8 +168,8 @@ struct GyroEstimate {
 // Throws std::invalid_argument naming the field: fewer than 2 poses, motions not n
 // - 1, a motion with fewer than 2 samples or sizes that differ or times that do
 // not increase, a non-finite mean or reading, N_k < 1, a sigma or the gravity not
-// finite and > 0, an accelerometer mean at its bias (no direction), or fewer
-// residuals than 12.
+// finite and > 0, an accelerometer mean at its bias (no direction), fewer
+// residuals than the unknowns, or a latitude beyond +-pi/2 or without kAllRests.
 void ValidateIntegrationData(const IntegrationData& data, const CalibrationModel& accel,
                              double gravity, const IntegrationOptions& options);
 
@@ -148,25 +180,31 @@ GyroEstimate CalibrateGyroByIntegration(const IntegrationData& data,
                                         double gravity,
                                         const IntegrationOptions& options = {});
 
+// The number of chains (EARTH): 1 + the motions left out.
+int IntegrationChains(const IntegrationData& data);
+
 // What the fit minimises: the whitened residuals (RES) then (BIAS), and their
-// Jacobian (m x 12), at `gyroscope`, weighted at `weight_at`.
+// Jacobian (m x (12 + the headings)), at `gyroscope` and `headings_rad` (one a
+// chain with a latitude, none without), weighted at `weight_at`. Throws
+// std::invalid_argument for a wrong number of headings.
 struct IntegrationResiduals {
   Eigen::VectorXd residual;
   Eigen::MatrixXd jacobian;
 };
-IntegrationResiduals EvaluateIntegrationResiduals(const IntegrationData& data,
-                                                  const CalibrationModel& accelerometer,
-                                                  double gravity,
-                                                  const GyroFrameModel& gyroscope,
-                                                  const GyroFrameModel& weight_at,
-                                                  const IntegrationOptions& options = {});
+IntegrationResiduals EvaluateIntegrationResiduals(
+    const IntegrationData& data, const CalibrationModel& accelerometer, double gravity,
+    const GyroFrameModel& gyroscope, const GyroFrameModel& weight_at,
+    const IntegrationOptions& options = {}, const std::vector<double>& headings_rad = {});
 
 // J^T J of the whitened residuals at `gyroscope`, weighted at it: on noise-free
-// data at the truth, the Fisher information of xi_g (its inverse the bound).
+// data at the truth, the Fisher information of xi_g (its inverse the bound). With
+// a latitude, the information of xi_g with the headings unknown: the Schur
+// complement of their block.
 GyroParamMatrix IntegrationInformation(const IntegrationData& data,
                                        const CalibrationModel& accelerometer,
                                        const GyroFrameModel& gyroscope, double gravity,
-                                       const IntegrationOptions& options = {});
+                                       const IntegrationOptions& options = {},
+                                       const std::vector<double>& headings_rad = {});
 
 // Each motion's (RES) before whitening, at `gyroscope` and weighted at it: r_k
 // [rad] in the basis E_k+1 and its 2 x 2 block of the residuals' covariance, the
@@ -182,6 +220,7 @@ struct MotionResidual {
 };
 std::vector<MotionResidual> IntegrationMotionResiduals(
     const IntegrationData& data, const CalibrationModel& accelerometer, double gravity,
-    const GyroFrameModel& gyroscope, const IntegrationOptions& options = {});
+    const GyroFrameModel& gyroscope, const IntegrationOptions& options = {},
+    const std::vector<double>& headings_rad = {});
 
 }  // namespace mpcal::estimators

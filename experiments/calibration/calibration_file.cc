@@ -196,13 +196,29 @@ json GyroCorrection(const estimators::GyroFrameModel& model, const LogScale& sca
 }
 
 // How many rests read zero after the correction (gyro_rests.h), and where each is.
-json RestsJson(const std::vector<GyroRest>& rests) {
+json RestsJson(const std::vector<GyroRest>& rests, bool earth_modelled) {
   int zero = 0;
   for (const GyroRest& r : rests) zero += r.reads_zero ? 1 : 0;
   return {{"file", "rests.csv"},
           {"intervals", rests.size()},
           {"reading_zero", zero},
-          {"rule", "|mean| <= 3 sd + 7.292115e-5 rad/s on every axis"}};
+          {"rule", earth_modelled ? "|mean - Earth's rate| <= 3 sd on every axis"
+                                  : "|mean| <= 3 sd + 7.292115e-5 rad/s on every axis"}};
+}
+
+// The Earth's rate of the fit (gyro_integration.h (EARTH)): the latitude, north's
+// heading of each chain with its sd, in the accelerometer's frame at the chain's
+// first pose (PerpendicularBasis of its up).
+json EarthRateJson(const GyroCalibrationResult& g) {
+  json headings = json::array();
+  for (std::size_t c = 0; c < g.estimate.heading_rad.size(); ++c) {
+    headings.push_back(
+        {{"heading_deg", RadToDeg(g.estimate.heading_rad[c])},
+         {"standard_deviation_deg", RadToDeg(g.estimate.heading_sd_rad[c])}});
+  }
+  return {{"latitude_deg", RadToDeg(*g.latitude_rad)},
+          {"rate_radps", kEarthRateRadPerS},
+          {"chains", headings}};
 }
 
 // The gyroscope stream's offset (gyro_time_offset.h): what was done, the offset the
@@ -258,7 +274,8 @@ void AddMethodKeys(const GyroCalibrationResult& g, json& j) {
         "the only turn about its axis (fitted exactly)";
     return;
   }
-  j["rests"] = RestsJson(g.rests);
+  j["rests"] = RestsJson(g.rests, g.latitude_rad.has_value());
+  if (g.latitude_rad) j["earth_rate"] = EarthRateJson(g);
   j["motions_left_out"] = ClippedJson(g.clipped);
   j["time_offset"] = TimeOffsetJson(g.time_offset);
 }

@@ -71,6 +71,20 @@ void CheckImuChoices(const CalibrationRequest& q) {
         "--gyro-bias is the integration method's: by known angles the bias is the "
         "static intervals' (and the turns')");
   }
+  if (q.latitude_rad) {
+    if (known_angle) {
+      Refuse("--latitude-deg is the integration method's (--gyro-method integration)");
+    }
+    if (q.gyro_bias && *q.gyro_bias != estimators::GyroBiasSource::kAllRests) {
+      Refuse(
+          "--latitude-deg needs --gyro-bias all-rests: north's heading is fitted from "
+          "how the Earth's rate differs between the static intervals");
+    }
+    if (!(std::abs(*q.latitude_rad) <= std::numbers::pi / 2.0)) {
+      Refuse("--latitude-deg " + NumberText(RadToDeg(*q.latitude_rad)) +
+             " is not a latitude: it must be in [-90, 90]");
+    }
+  }
   if (!known_angle && (q.rotation_angle_rad || !q.rotation_intervals.empty())) {
     Refuse(
         "--rotation-angle-deg and rotation sections are for --gyro-method known-angle");
@@ -235,11 +249,11 @@ void Validate(const CalibrationRequest& q) {
   }
   if (q.gyro_units || q.gyro_nominal_scale || q.gyro_nominal_unit || q.gyro_bias ||
       q.gyro_full_scale_radps || q.gyro_time_offset || q.gyro_method ||
-      q.rotation_angle_rad) {
+      q.rotation_angle_rad || q.latitude_rad) {
     Refuse(
         "--gyro-units, --gyro-nominal-scale, --gyro-nominal-unit, --gyro-bias, "
-        "--gyro-full-scale-dps, --gyro-time-offset, --gyro-method and "
-        "--rotation-angle-deg are for --sensor imu");
+        "--gyro-full-scale-dps, --gyro-time-offset, --gyro-method, "
+        "--rotation-angle-deg and --latitude-deg are for --sensor imu");
   }
   CheckOneSensor(q);
 }
@@ -293,6 +307,7 @@ CalibrationRequest AccelerometerRequest(const CalibrationRequest& imu) {
   q.gyro_bias.reset();
   q.gyro_full_scale_radps.reset();
   q.gyro_time_offset.reset();
+  q.latitude_rad.reset();
   q.gyro_method.reset();
   q.rotation_angle_rad.reset();
   q.rotation_intervals.clear();

@@ -116,6 +116,9 @@ struct CalibrationRequest {
   std::optional<double> gyro_full_scale_radps;
   // Its stream's offset against the accelerometer's (gyro_time_offset.h).
   std::optional<GyroTimeOffsetRequest> gyro_time_offset;
+  // The site's latitude [rad]: the Earth's rate modelled in the integration fit
+  // (gyro_integration.h (EARTH)), which needs the bias from every rest.
+  std::optional<double> latitude_rad;
   // The imu's gyroscope method (default GyroMethodOf's), the known angle of every
   // turn (default 2 pi; its magnitude: each turn's sense is its integral's) and the turns
   // as intervals (none: found between the rests, known_angle_segments.h).

@@ -32,10 +32,12 @@ double PeakRate(const estimators::GyroMotion& motion,
 std::vector<GyroMotionCheck> CheckGyroMotions(
     const estimators::IntegrationData& data, const estimators::CalibrationModel& accel,
     double gravity, const estimators::GyroParamVector& xi,
-    const estimators::IntegrationOptions& options) {
+    const estimators::IntegrationOptions& options,
+    const std::vector<double>& headings_rad) {
   const estimators::GyroFrameModel model(xi);
   const std::vector<estimators::MotionResidual> residuals =
-      estimators::IntegrationMotionResiduals(data, accel, gravity, model, options);
+      estimators::IntegrationMotionResiduals(data, accel, gravity, model, options,
+                                             headings_rad);
   std::vector<GyroMotionCheck> checks;
   for (std::size_t k = 0; k < data.motions.size(); ++k) {
     const estimators::GyroMotion& motion = data.motions[k];

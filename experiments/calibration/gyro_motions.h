@@ -38,11 +38,13 @@ struct GyroMotionCheck {
   double p_value = 1.0;
 };
 
-// One row per motion of `data`, at the fitted xi; `options` as the fit's.
+// One row per motion of `data`, at the fitted xi and headings (with a latitude);
+// `options` as the fit's.
 std::vector<GyroMotionCheck> CheckGyroMotions(
     const estimators::IntegrationData& data, const estimators::CalibrationModel& accel,
     double gravity, const estimators::GyroParamVector& xi,
-    const estimators::IntegrationOptions& options);
+    const estimators::IntegrationOptions& options,
+    const std::vector<double>& headings_rad = {});
 
 // The motions whose misfit is beyond what the noise gives at p < 0.001, worst
 // first, as one note ("" when none): where a large sigma0 comes from.

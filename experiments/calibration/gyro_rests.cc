@@ -16,9 +16,10 @@ constexpr std::string_view kRestColumns[] = {
     "mean_y_dps", "mean_z_dps", "sd_x_dps", "sd_y_dps",    "sd_z_dps",
     "z_x",        "z_y",        "z_z",      "bias_source", "reads_zero"};
 
-bool ReadsZero(const Eigen::Vector3d& mean, const Eigen::Vector3d& sd) {
-  return (mean.cwiseAbs().array() <= kRestSigmas * sd.array() + kEarthRateRadPerS)
-      .all();  // (REST)
+bool ReadsZero(const Eigen::Vector3d& mean, const Eigen::Vector3d& sd,
+               bool earth_modelled) {
+  const double earth = earth_modelled ? 0.0 : kEarthRateRadPerS;
+  return (mean.cwiseAbs().array() <= kRestSigmas * sd.array() + earth).all();  // (REST)
 }
 
 }  // namespace
@@ -27,10 +28,13 @@ std::vector<GyroRest> CheckGyroRests(const estimators::IntegrationData& data,
                                      const std::vector<GyroRestTimes>& times,
                                      const estimators::GyroParamVector& xi,
                                      const estimators::GyroParamMatrix& covariance,
-                                     estimators::GyroBiasSource bias) {
-  if (times.size() != data.poses.size()) {
+                                     estimators::GyroBiasSource bias,
+                                     const std::vector<Eigen::Vector3d>& earth_rate) {
+  if (times.size() != data.poses.size() ||
+      (!earth_rate.empty() && earth_rate.size() != data.poses.size())) {
     throw std::invalid_argument("CheckGyroRests: " + std::to_string(times.size()) +
-                                " times for " + std::to_string(data.poses.size()) +
+                                " times and " + std::to_string(earth_rate.size()) +
+                                " Earth rates for " + std::to_string(data.poses.size()) +
                                 " poses");
   }
   const estimators::GyroFrameModel model(xi);
@@ -46,10 +50,13 @@ std::vector<GyroRest> CheckGyroRests(const estimators::IntegrationData& data,
         .start_s = times[k].start_s,
         .end_s = times[k].end_s,
         .samples = pose.samples,
-        .mean_radps = model.Inverse(pose.gyroscope_mean),
+        .mean_radps =
+            earth_rate.empty()
+                ? model.Inverse(pose.gyroscope_mean)
+                : Eigen::Vector3d(model.Inverse(pose.gyroscope_mean) - earth_rate[k]),
         .sd_radps = (s * (own + bias_cov) * s.transpose()).diagonal().cwiseSqrt(),
         .bias_source = bias == estimators::GyroBiasSource::kAllRests || k == 0};
-    rest.reads_zero = ReadsZero(rest.mean_radps, rest.sd_radps);
+    rest.reads_zero = ReadsZero(rest.mean_radps, rest.sd_radps, !earth_rate.empty());
     rests.push_back(rest);
   }
   return rests;

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "estimators/base/number_format.h"
 #include "estimators/base/number_text.h"
 #include "estimators/base/units.h"
 #include "estimators/gyro/integration_data.h"
@@ -167,7 +168,10 @@ ImuCalibrationResult CalibrateImuLog(std::span<const double> t,
   estimators::IntegrationData data = estimators::IntegrationDataFromIntervals(
       t, accel_si, rate, rests, accel.sigma, gyro.sigma);
   for (std::size_t m = 0; m < used.size(); ++m) data.motions[m].left_out = !used[m];
-  const estimators::IntegrationOptions options{.bias = gyro.bias, .solver = {}};
+  gyro.latitude_rad = request.latitude_rad;
+  estimators::IntegrationOptions options{
+      .bias = gyro.bias, .latitude_rad = request.latitude_rad, .solver = {}};
+  if (options.latitude_rad) options.solver.max_iterations = kEarthRateFitSteps;
   gyro.estimate = estimators::CalibrateGyroByIntegration(data, accel_model,
                                                          accel.setup.reference, options);
   if (!gyro.estimate.ok()) {
@@ -181,10 +185,10 @@ ImuCalibrationResult CalibrateImuLog(std::span<const double> t,
   gyro.covariance =
       std::max(1.0, gyro.estimate.variance_factor) * gyro.estimate.covariance;
   gyro.rests = CheckGyroRests(data, RestTimes(t, rests), gyro.estimate.xi,
-                              gyro.covariance, gyro.bias);
+                              gyro.covariance, gyro.bias, gyro.estimate.earth_rate);
   for (std::string& note : RestNotes(gyro.rests)) gyro.notes.push_back(note);
   gyro.motions = CheckGyroMotions(data, accel_model, accel.setup.reference,
-                                  gyro.estimate.xi, options);
+                                  gyro.estimate.xi, options, gyro.estimate.heading_rad);
   if (std::string note = MisfitMotionsNote(gyro.motions); !note.empty()) {
     gyro.notes.push_back(std::move(note));
   }
@@ -197,6 +201,17 @@ std::string GyroBiasFrom(const GyroCalibrationResult& gyro) {
            " static intervals, each an observation of zero rate (the Earth's rate not "
            "modelled), fitted jointly with the turns (which see it too when an axis "
            "is turned both ways)";
+  }
+  if (gyro.bias == estimators::GyroBiasSource::kAllRests && gyro.latitude_rad) {
+    return "estimated jointly with the rotations, each of the " +
+           std::to_string(gyro.rests.size()) +
+           " static intervals an observation of the Earth's rate at latitude " +
+           FormatNumber(RadToDeg(*gyro.latitude_rad)) +
+           " deg, with north's heading "
+           "fitted (" +
+           std::to_string(gyro.estimate.heading_rad.size()) +
+           " heading(s), one for each run of poses the used motions join) "
+           "(--gyro-bias all-rests --latitude-deg)";
   }
   if (gyro.bias == estimators::GyroBiasSource::kAllRests) {
     return "estimated jointly with the rotations, each of the " +

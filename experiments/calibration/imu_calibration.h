@@ -20,6 +20,7 @@
 // a note.
 
 #include <Eigen/Core>
+#include <optional>
 #include <span>
 #include <string>
 
@@ -47,6 +48,13 @@ struct KnownAngleSegment {
   double chi2 = 0.0;
 };
 
+// The integration fit's steps with the Earth's rate modelled: north's heading is
+// weakly determined (its sd 0.5 rad on a 12-pose log at 0.1 deg/s a sample), and
+// over that range its rows are not linear, so Levenberg-Marquardt takes more steps
+// than the twelve alone: a median of ~20 and at most 108 on 200 such logs
+// (gyro_earth_rate_test), against the solver's default of 100.
+inline constexpr int kEarthRateFitSteps = 500;
+
 struct GyroCalibrationResult {
   GyroMethod method = GyroMethod::kIntegration;
   LogScale scale;  // of the gyroscope's columns (GyroscopeScale)
@@ -60,6 +68,9 @@ struct GyroCalibrationResult {
   std::vector<ClippedMotion> clipped;    // the motions left out (gyro_saturation.h)
   std::vector<GyroMotionCheck> motions;  // one per motion, in order (motions.csv)
   GyroTimeOffset time_offset;            // its stream against the accelerometer's
+  // The site's latitude when the fit modelled the Earth's rate (estimate's
+  // heading_rad and earth_rate then filled).
+  std::optional<double> latitude_rad;
   // Known angles: the turns, in time order, found or given (the rests and motions
   // above are the integration method's and stay empty).
   std::vector<KnownAngleSegment> segments;

@@ -202,6 +202,12 @@ CLI::App* AddCalibrateCommand(CLI::App& app, CalibrateArgs& args) {
                 "accelerometer's: estimate (default: from how the motions tilt the "
                 "accelerometer, applied when it is told from zero), none, or a "
                 "known delay in seconds (0.05: the gyroscope 50 ms late)");
+  c->add_option("--latitude-deg", args.latitude_deg,
+                "imu, integration: the site's latitude; the Earth's rate is then "
+                "modelled at every static interval and over every motion, with "
+                "north's heading fitted (needs --gyro-bias all-rests); without it a "
+                "rest may read up to the Earth's 0.0042 deg/s")
+      ->check(DecimalInRange(-90.0, 90.0));
   args.threads = omp_get_max_threads();
   c->add_option("--threads", args.threads, "threads of that Monte Carlo")
       ->transform(IntegerInRange(1, 1024));
@@ -234,6 +240,7 @@ CalibrationRequest RequestOf(const CalibrateArgs& a) {
     q.gyro_time_offset = ParseGyroTimeOffset(a.gyro_time_offset);
   }
   if (a.rotation_angle_deg) q.rotation_angle_rad = DegToRad(*a.rotation_angle_deg);
+  if (a.latitude_deg) q.latitude_rad = DegToRad(*a.latitude_deg);
   const bool section_list =
       !a.intervals_csv.empty() && IsSectionListFile(a.intervals_csv);
   if (!a.intervals_csv.empty() && !section_list) {

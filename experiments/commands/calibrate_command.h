@@ -39,6 +39,7 @@ struct CalibrateArgs {
   std::optional<double> gyro_full_scale_dps;  // --gyro-full-scale-dps
   std::string gyro_time_offset;               // --gyro-time-offset, as typed
   std::optional<double> rotation_angle_deg;   // --rotation-angle-deg
+  std::optional<double> latitude_deg;         // --latitude-deg
   std::string intervals_csv;
   std::string positions_csv;
   std::string out;      // required: no default folder inside the current one

@@ -41,6 +41,12 @@ void PrintGyroscopeSummary(const GyroCalibrationResult& g) {
               << " static intervals; sigma0 "
               << ReadableNumber(std::sqrt(g.estimate.variance_factor)) << "\n"
               << "  time offset: " << g.time_offset.from << "\n";
+    if (g.latitude_rad) {
+      std::cout << "  Earth's rate at latitude "
+                << ReadableNumber(RadToDeg(*g.latitude_rad))
+                << " deg modelled; north's heading fitted in "
+                << g.estimate.heading_rad.size() << " chain(s) of poses\n";
+    }
   }
   for (int j = 0; j < estimators::kNumGyroParams; ++j) {
     const bool bias = j >= estimators::kBiasX && j <= estimators::kBiasZ;

@@ -121,7 +121,7 @@ struct CalibrateKwargs {
   bool reject_outliers = false;
   std::string weighting;
   py::object gyro_units, gyro_nominal_scale, gyro_nominal_unit, gyro_bias,
-      gyro_time_offset;
+      gyro_time_offset, latitude_deg;
 };
 
 ex::CalibrationRequest RequestOf(const CalibrateKwargs& a) {
@@ -167,6 +167,9 @@ ex::CalibrationRequest RequestOf(const CalibrateKwargs& a) {
         ex::ParseGyroTimeOffset(py::isinstance<py::str>(a.gyro_time_offset)
                                     ? a.gyro_time_offset.cast<std::string>()
                                     : NumberText(a.gyro_time_offset.cast<double>()));
+  }
+  if (const auto latitude = Optional<double>(a.latitude_deg)) {
+    q.latitude_rad = DegToRad(*latitude);
   }
   return q;
 }
@@ -311,7 +314,8 @@ void BindCalibration(py::module_& m) {
          const py::object& window_s, const py::object& threshold, bool reject_outliers,
          const std::string& weighting, const py::object& gyro_units,
          const py::object& gyro_nominal_scale, const py::object& gyro_nominal_unit,
-         const py::object& gyro_bias, const py::object& gyro_time_offset) {
+         const py::object& gyro_bias, const py::object& gyro_time_offset,
+         const py::object& latitude_deg) {
         const std::string sensor_name = !sensor.is_none() ? sensor.cast<std::string>()
                                         : !gyro.is_none()
                                             ? (acc.is_none() ? "gyroscope" : "imu")
@@ -334,7 +338,8 @@ void BindCalibration(py::module_& m) {
                           .gyro_nominal_scale = gyro_nominal_scale,
                           .gyro_nominal_unit = gyro_nominal_unit,
                           .gyro_bias = gyro_bias,
-                          .gyro_time_offset = gyro_time_offset});
+                          .gyro_time_offset = gyro_time_offset,
+                          .latitude_deg = latitude_deg});
       },
       py::arg("t"), py::arg("acc") = py::none(), py::arg("gyro") = py::none(),
       py::kw_only(), py::arg("sensor") = py::none(), py::arg("units") = "counts",
@@ -346,7 +351,7 @@ void BindCalibration(py::module_& m) {
       py::arg("weighting") = "diagonal", py::arg("gyro_units") = py::none(),
       py::arg("gyro_nominal_scale") = py::none(),
       py::arg("gyro_nominal_unit") = py::none(), py::arg("gyro_bias") = py::none(),
-      py::arg("gyro_time_offset") = py::none(),
+      py::arg("gyro_time_offset") = py::none(), py::arg("latitude_deg") = py::none(),
       "Calibrates a sensor from arrays as `mpcal calibrate` does from a log: t (n,) "
       "[s], acc and/or gyro (n, 3) in `units`. sensor: accelerometer (acc alone), "
       "gyroscope (gyro alone) or imu (both). The other arguments are the flags of "

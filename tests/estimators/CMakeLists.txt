@@ -18,6 +18,7 @@ mpcal_add_test(estimators_tests
     solvers/gauss_helmert_test.cc
     gyro/gyro_frame_model_test.cc
     gyro/gyro_integration_test.cc
+    gyro/gyro_integration_earth_test.cc
     gyro/stream_offset_test.cc
     gyro/known_angle_test.cc
     gyro/segment_integral_test.cc

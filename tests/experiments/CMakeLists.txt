@@ -141,6 +141,7 @@ mpcal_add_test(gyro_misfit_tests
   LIBS mpcal::calibration mpcal::sim
   SOURCES
     calibration/gyro_bias_source_test.cc
+    calibration/gyro_earth_rate_test.cc
     calibration/gyro_saturation_test.cc
   LABELS statistical
 )

@@ -111,6 +111,19 @@ def test_imu_calibration_is_the_clis(tmp_path, lab_log):
     with pytest.raises(mpcal.ConfigError, match="--gyro-time-offset 'later'"):
         mpcal.calibrate(t, acc, gyro, units="counts", nominal_scale=300,
                         gyro_nominal_scale=100, gyro_time_offset="later")
+    # --latitude-deg: the Earth's rate modelled, the same numbers as the CLI's
+    run_cli("calibrate", path, "--sensor", "imu", "--units", "counts", "--nominal-scale",
+            300, "--gyro-nominal-scale", 100, "--latitude-deg", 48, "--trials", 0,
+            "--out", tmp_path / "earth")
+    earth_cli = json.loads((tmp_path / "earth" / "calibration.json").read_text())
+    earth = mpcal.calibrate(t, acc, gyro, units="counts", nominal_scale=300,
+                            gyro_nominal_scale=100, latitude_deg=48)
+    assert earth.json["gyroscope"]["earth_rate"]["latitude_deg"] == pytest.approx(48)
+    same_numbers(earth.json["gyroscope"], earth_cli["gyroscope"],
+                 ["parameters", "earth_rate"])
+    with pytest.raises(mpcal.ConfigError, match="--latitude-deg needs --gyro-bias all-rests"):
+        mpcal.calibrate(t, acc, gyro, units="counts", nominal_scale=300,
+                        gyro_nominal_scale=100, latitude_deg=48, gyro_bias="initial-rest")
 
 
 def test_bad_arguments_name_the_argument_or_the_flag(lab_log):

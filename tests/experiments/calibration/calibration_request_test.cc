@@ -189,8 +189,8 @@ TEST(CalibrationRequestRules, TheKnownAnglesRules) {
 TEST(CalibrationRequestRules, TheGyroscopeSettingsAreTheImus) {
   const std::string message =
       "--gyro-units, --gyro-nominal-scale, --gyro-nominal-unit, --gyro-bias, "
-      "--gyro-full-scale-dps, --gyro-time-offset, --gyro-method and "
-      "--rotation-angle-deg are for --sensor imu";
+      "--gyro-full-scale-dps, --gyro-time-offset, --gyro-method, "
+      "--rotation-angle-deg and --latitude-deg are for --sensor imu";
   ExpectEachRefused(
       Accelerometer(),
       {{[](auto& q) { q.gyro_units = LogUnit::kDps; }, {message}},
@@ -201,9 +201,23 @@ TEST(CalibrationRequestRules, TheGyroscopeSettingsAreTheImus) {
        {[](auto& q) { q.gyro_full_scale_radps = 5.0; }, {message}},
        {[](auto& q) { q.gyro_time_offset = GyroTimeOffsetRequest{}; }, {message}},
        {[](auto& q) { q.gyro_method = GyroMethod::kKnownAngle; }, {message}},
-       {[](auto& q) { q.rotation_angle_rad = 1.0; }, {message}}});
+       {[](auto& q) { q.rotation_angle_rad = 1.0; }, {message}},
+       {[](auto& q) { q.latitude_rad = 0.5; }, {message}}});
   ExpectEachRefused(Imu(), {{[](auto& q) { q.gyro_full_scale_radps = -DegToRad(300.0); },
                              {"--gyro-full-scale-dps -300 must be finite and > 0"}}});
+  ExpectEachRefused(
+      Imu(), {{[](auto& q) {
+                 q.latitude_rad = 0.5;
+                 q.gyro_bias = GyroBiasSource::kInitialRest;
+               },
+               {"--latitude-deg needs --gyro-bias all-rests"}},
+              {[](auto& q) {
+                 q.latitude_rad = 0.5;
+                 q.gyro_method = GyroMethod::kKnownAngle;
+               },
+               {"--latitude-deg is the integration method's"}},
+              {[](auto& q) { q.latitude_rad = DegToRad(91.0); },
+               {"--latitude-deg 91 is not a latitude"}}});
   ExpectEachRefused(
       Gyroscope(),
       {{[](auto& q) { q.gyro_units = LogUnit::kDps; }, {message}},

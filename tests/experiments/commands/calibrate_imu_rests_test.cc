@@ -250,5 +250,41 @@ TEST(CalibrateImuRests, TheGyroscopesTimeOffsetIsEstimatedAndApplied) {
   EXPECT_NE(given.at("from").get<std::string>().find("given"), std::string::npos);
 }
 
+// --latitude-deg on a log with the Earth's rate at 48 deg: calibration.json says the
+// rate was modelled, with one heading a chain of poses (one more for each motion left
+// out), bias_from says so, and each rest's mean in rests.csv is the applied mean less
+// the modelled rate, which reads zero by the rule without the Earth's allowance.
+TEST(CalibrateImuRests, TheEarthsRateIsModelledAtTheGivenLatitude) {
+  const TempDir dir = FreshTempDir("calibrate_imu_earth_rate");
+  const StudyConfig study = ExampleStudy(
+      "log_imu.yaml",
+      {"positions=fibonacci:16", "log.initial_static_s=35", "log.site_latitude_deg=48"});
+  const SimulatedLogFiles files =
+      SimulateLog(study, "log_imu.yaml", study.seed, "made by: a test");
+  fs::create_directories(dir.path());
+  WriteFileAtomically(dir.path() / "earth.csv", files.log);
+  CalibrateArgs args = ImuArgs(dir.path() / "earth.csv", dir.path() / "out");
+  args.latitude_deg = 48.0;
+  ASSERT_EQ(CalibrateCommand(args), kExitOk);
+  const nlohmann::json gyro =
+      nlohmann::json::parse(ReadFile(dir.path() / "out" / "calibration.json"))
+          .at("gyroscope");
+  const nlohmann::json& earth = gyro.at("earth_rate");
+  EXPECT_NEAR(earth.at("latitude_deg").get<double>(), 48.0, 1e-12);  // via radians
+  EXPECT_EQ(earth.at("chains").size(), 1 + gyro.at("motions_left_out").size());
+  for (const nlohmann::json& chain : earth.at("chains")) {
+    EXPECT_GT(chain.at("standard_deviation_deg").get<double>(), 0.0);
+  }
+  EXPECT_NE(gyro.at("bias_from").get<std::string>().find("latitude 48 deg"),
+            std::string::npos);
+  EXPECT_EQ(gyro.at("rests").at("rule").get<std::string>(),
+            "|mean - Earth's rate| <= 3 sd on every axis");
+  const std::vector<RestRow> rests = ReadRests(dir.path() / "out" / "rests.csv");
+  ASSERT_EQ(rests.size(), 16u);
+  for (const RestRow& r : rests) {
+    EXPECT_TRUE(r.reads_zero) << r.start_s;
+  }
+}
+
 }  // namespace
 }  // namespace mpcal::experiments::testing

@@ -1,0 +1,113 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The Earth's rate modelled (--latitude-deg): on short handheld logs at 48 deg with a
+// gyroscope of 0.1 deg/s per sample, where the Earth's 0.0042 deg/s is 0.7 of a
+// 3 s rest's noise and its turn over a 2 s move 0.6 of the move's, the fit with the
+// rate modelled covers the truth at the nominal rate, its sigma0 is 1, and the
+// corrected rests, less the modelled rate, read zero within their noise alone.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "estimators/gyro/integration_data.h"
+#include "estimators/solvers/method.h"
+#include "experiments/calibration/gyro_rests.h"
+#include "experiments/calibration/imu_calibration.h"
+#include "sim/log_generator.h"
+#include "tests/experiments/calibration/short_handheld_log.h"
+
+namespace mpcal::experiments {
+namespace {
+
+using estimators::GyroBiasSource;
+
+constexpr double kLatitudeDeg = 48.0;
+
+struct EarthFit {
+  estimators::IntegrationData data;
+  estimators::GyroEstimate estimate;
+  estimators::GyroParamMatrix covariance;  // max(1, sigma0^2) a priori, as reported
+};
+
+EarthFit Fit(const sim::LogOptions& log, std::uint64_t seed, bool model_earth) {
+  const sim::SyntheticLog l = sim::GenerateLog(log, seed);
+  EarthFit fit;
+  fit.data = estimators::IntegrationDataFromIntervals(
+      l.t, l.accelerometer, l.gyroscope, sim::RestRanges(l),
+      log.accelerometer.noise.white_sigma, log.gyroscope.noise.white_sigma);
+  std::vector<estimators::StaticObservation> obs;
+  for (const estimators::StaticPose& p : fit.data.poses) {
+    obs.push_back({.mean = p.accelerometer_mean,
+                   .sample_count = p.samples,
+                   .sigma = fit.data.accelerometer_sigma,
+                   .direction = std::nullopt});
+  }
+  const estimators::Estimate accel =
+      estimators::Calibrate(estimators::Method::kNorm, obs, log.gravity_mps2);
+  EXPECT_TRUE(accel.ok()) << accel.message;
+  const estimators::IntegrationOptions options{
+      .bias = GyroBiasSource::kAllRests,
+      .latitude_rad =
+          model_earth ? std::optional<double>(DegToRad(kLatitudeDeg)) : std::nullopt,
+      .solver = {.max_iterations = kEarthRateFitSteps}};
+  fit.estimate = estimators::CalibrateGyroByIntegration(
+      fit.data, estimators::CalibrationModel(accel.xi), log.gravity_mps2, options);
+  EXPECT_TRUE(fit.estimate.ok()) << fit.estimate.message;
+  fit.covariance = std::max(1.0, fit.estimate.variance_factor) * fit.estimate.covariance;
+  return fit;
+}
+
+// 200 seeds. Each parameter inside its 95 % interval: Binomial(200, 0.95), 190
+// expected, sd 3.1, at least 178 (4 sd). sigma0^2 is chi-square over
+// m - 13 = 22 + 36 - 13 = 45 degrees of freedom divided by them: sd sqrt(2/45) = 0.21
+// a log, 0.015 for the mean of 200; |mean - 1| < 0.06 is 4 sd. Rests: under white
+// noise a rest fails (REST) with probability <= 1 - 0.9973^3 = 0.8 % (its sd is an
+// upper bound), <= 19 of the 2400 expected; at most 37 (4 sd of Poisson(19)).
+// Without the Earth's rate the same logs give a larger sigma0^2: each 3 s rest's mean
+// is off by up to W / (sigma_g / sqrt(300)) = 0.7 sd on an axis and each move's turn by
+// W 2 s / 2.5e-4 rad = 0.6 sd, ~9 of chi-square over 45 degrees of freedom, +0.2;
+// asserted above +0.1 (the difference of the two means has an sd of ~0.02).
+TEST(GyroEarthRate, ModelledItCoversTheTruthWithSigma0One) {
+  constexpr int kSeeds = 200;
+  sim::LogOptions log = ShortHandheldLog(12);
+  log.misfits.latitude_rad = DegToRad(kLatitudeDeg);
+  const estimators::GyroParamVector truth =
+      estimators::GyroFrameModel(log.gyroscope.model, log.gyroscope_rotation_rad).xi();
+  Eigen::Matrix<int, estimators::kNumGyroParams, 1> inside =
+      Eigen::Matrix<int, estimators::kNumGyroParams, 1>::Zero();
+  double variance_factor = 0.0, unmodelled_variance_factor = 0.0;
+  int rests = 0, reading_zero = 0;
+  for (int seed = 1; seed <= kSeeds; ++seed) {
+    const EarthFit fit = Fit(log, 7000 + seed, true);
+    ASSERT_EQ(fit.estimate.heading_rad.size(), 1u);
+    variance_factor += fit.estimate.variance_factor / kSeeds;
+    for (int j = 0; j < estimators::kNumGyroParams; ++j) {
+      const double z = (fit.estimate.xi[j] - truth[j]) / std::sqrt(fit.covariance(j, j));
+      inside[j] += std::abs(z) <= 1.96 ? 1 : 0;
+    }
+    const std::vector<GyroRestTimes> times(fit.data.poses.size());
+    for (const GyroRest& r :
+         CheckGyroRests(fit.data, times, fit.estimate.xi, fit.covariance,
+                        GyroBiasSource::kAllRests, fit.estimate.earth_rate)) {
+      ++rests;
+      reading_zero += r.reads_zero ? 1 : 0;
+    }
+    unmodelled_variance_factor +=
+        Fit(log, 7000 + seed, false).estimate.variance_factor / kSeeds;
+  }
+  std::printf(
+      "mean sigma0^2 %.4f modelled, %.4f not; %d of %d rests read zero; inside "
+      "%d..%d of %d\n",
+      variance_factor, unmodelled_variance_factor, reading_zero, rests, inside.minCoeff(),
+      inside.maxCoeff(), kSeeds);
+  for (int j = 0; j < estimators::kNumGyroParams; ++j) {
+    EXPECT_GE(inside[j], 178) << estimators::GyroParamName(j);
+  }
+  EXPECT_NEAR(variance_factor, 1.0, 0.06);
+  EXPECT_GE(reading_zero, rests - 37);
+  EXPECT_GT(unmodelled_variance_factor, variance_factor + 0.1);
+}
+
+}  // namespace
+}  // namespace mpcal::experiments
