@@ -74,29 +74,38 @@ ParamMatrix InverseFromFactor(const ParamMatrix& l, const ParamVector& inv_pivot
       l_inv(i, j) = s;
     }
   }
+  // S^-1(i, j) = sum_{k >= i} (L^-1(k, i) / D_k) L^-1(k, j) for j <= i, k ascending:
+  // for one i, the same sum for every j at once, over the rows of L^-1 (the columns
+  // of its transpose). Each entry is the same products added in the same order as
+  // one entry at a time; the entries j > i it also forms are not kept.
+  const ParamMatrix l_inv_rows = l_inv.transpose();
   ParamMatrix inverse;
   MPCAL_UNROLL
-  for (int j = 0; j < kNumParams; ++j) {
+  for (int i = 0; i < kNumParams; ++i) {
+    ParamVector s = ParamVector::Zero();
     MPCAL_UNROLL
-    for (int i = j; i < kNumParams; ++i) {
-      double s = 0.0;
-      MPCAL_UNROLL
-      for (int k = i; k < kNumParams; ++k) s += l_inv(k, i) * inv_pivot[k] * l_inv(k, j);
-      inverse(i, j) = s;
-      inverse(j, i) = s;
-    }
+    for (int k = i; k < kNumParams; ++k)
+      s += (l_inv(k, i) * inv_pivot[k]) * l_inv_rows.col(k);
+    inverse.col(i) = s;  // the upper triangle, (j, i) for j <= i
   }
+  inverse.triangularView<Eigen::StrictlyLower>() = inverse.transpose();
   return inverse;
 }
 
 // Whether every entry of the lower triangle of N and of rhs is finite, without a
-// branch per entry: x * 0 is 0 for finite x and NaN for an infinity or a NaN.
+// branch per entry: |x| <= DBL_MAX is false for an infinity and a NaN. The tests are
+// independent (no chain of additions, no vector stored and reloaded), so they
+// overlap with the scaling that follows.
 bool LowerTriangleFinite(const ParamMatrix& N, const ParamVector& rhs) {
-  double probe = (rhs * 0.0).sum();
+  constexpr double kMax = std::numeric_limits<double>::max();
+  bool finite = true;
+  MPCAL_UNROLL
   for (int j = 0; j < kNumParams; ++j) {
-    for (int i = j; i < kNumParams; ++i) probe += N(i, j) * 0.0;
+    finite &= std::abs(rhs[j]) <= kMax;
+    MPCAL_UNROLL
+    for (int i = j; i < kNumParams; ++i) finite &= std::abs(N(i, j)) <= kMax;
   }
-  return probe == 0.0;
+  return finite;
 }
 
 }  // namespace
@@ -104,9 +113,14 @@ bool LowerTriangleFinite(const ParamMatrix& N, const ParamVector& rhs) {
 NormalSolution SolveNormalEquations(const ParamMatrix& N, const ParamVector& rhs) {
   NormalSolution out;
   if (!LowerTriangleFinite(N, rhs) || (N.diagonal().array() <= 0.0).any()) return out;
-  out.scale = N.diagonal().cwiseSqrt().cwiseInverse();
+  // The diagonal copied first: contiguous, its roots and reciprocals are vector
+  // operations (on the strided diagonal itself they were nine scalar pairs).
+  const ParamVector diagonal = N.diagonal();
+  out.scale = diagonal.cwiseSqrt().cwiseInverse();
   const ParamVector& d = out.scale;
+  MPCAL_UNROLL
   for (int j = 0; j < kNumParams; ++j) {  // S = D N D, lower triangle
+    MPCAL_UNROLL
     for (int i = j; i < kNumParams; ++i) out.factor(i, j) = N(i, j) * (d[i] * d[j]);
   }
   out.min_pivot = LdltInPlace(out.factor, out.inv_pivot);

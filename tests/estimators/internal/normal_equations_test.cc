@@ -250,6 +250,27 @@ TEST(SolveNormalEquations, NonFiniteOrNonPositiveDiagonalIsSingular) {
   }
 }
 
+// Every entry of the lower triangle and of rhs is checked, not only some: a NaN or an
+// infinity at each position in turn makes the matrix singular (the check keeps one
+// probe per row, so each row and column is tried).
+TEST(SolveNormalEquations, NonFiniteAnywhereInTheLowerTriangleIsSingular) {
+  Uniform uniform(29);
+  const ParamMatrix N = RandomPositiveDefinite(uniform, 10.0, /*badly_scaled=*/false);
+  const ParamVector rhs = uniform.Vector();
+  for (const double bad : {kNaN, kInf, -kInf}) {
+    for (int j = 0; j < kN; ++j) {
+      for (int i = j; i < kN; ++i) {
+        ParamMatrix off = N;
+        off(i, j) = bad;
+        EXPECT_TRUE(SolveNormalEquations(off, rhs).singular) << i << ", " << j;
+      }
+      ParamVector bad_rhs = rhs;
+      bad_rhs[j] = bad;
+      EXPECT_TRUE(SolveNormalEquations(N, bad_rhs).singular) << "rhs " << j;
+    }
+  }
+}
+
 // AccumulateSparseRow against w a^T a and w a^T y formed explicitly, over 30 dense
 // rows (all nine parameters) and 30 rows on four parameters listed out of order, of
 // mixed scale, onto a starting matrix: each entry is a sum of at most 61 terms, each
