@@ -2,6 +2,7 @@
 #include "estimators/internal/observation_checks.h"
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "estimators/base/number_text.h"
@@ -45,6 +46,20 @@ std::optional<Estimate> CheckOne(const StaticObservation& o, std::size_t i,
   return std::nullopt;
 }
 
+// Whether CheckOne passes every observation: the same tests in one pass, without a
+// branch or a message per test (a study's trials nearly always pass; CheckOne then
+// finds the first that fails and names it). sigma > 0 and <= DBL_MAX is finite and
+// > 0.
+bool AllUsable(std::span<const StaticObservation> observations, bool need_directions) {
+  bool usable = true;
+  for (const StaticObservation& o : observations) {
+    usable &= o.mean.allFinite() & (o.sample_count >= 1) & (o.sigma > 0.0) &
+              (o.sigma <= std::numeric_limits<double>::max());
+    if (need_directions) usable &= o.direction && IsUnitVector(*o.direction);
+  }
+  return usable;
+}
+
 }  // namespace
 
 std::optional<Estimate> CheckObservations(std::span<const StaticObservation> observations,
@@ -57,6 +72,7 @@ std::optional<Estimate> CheckObservations(std::span<const StaticObservation> obs
     return Invalid(observations.size(), " positions given; the method needs at least ",
                    needs.min_positions);
   }
+  if (AllUsable(observations, needs.need_directions)) return std::nullopt;
   for (std::size_t i = 0; i < observations.size(); ++i) {
     if (auto bad = CheckOne(observations[i], i, needs.need_directions)) return bad;
   }

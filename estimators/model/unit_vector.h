@@ -14,10 +14,20 @@ namespace mpcal::estimators {
 // below any difference between distinct positions of a design.
 inline constexpr double kUnitVectorTolerance = 1e-6;
 
-// Finite and of unit norm within kUnitVectorTolerance. Inline: every solver checks
-// each direction, and a call per direction kept the square roots from overlapping.
+// The first and the last double n2 with | sqrt(n2) - 1 | <= kUnitVectorTolerance:
+// the square root is correctly rounded and so non-decreasing, and these are the ends
+// of the interval where the test holds (unit_vector_test.cc checks them and their
+// neighbours against it). Comparing |u|^2 with them is the test without the root.
+inline constexpr double kUnitSquaredNormMin = 0x1.ffffbce423b03p-1;
+inline constexpr double kUnitSquaredNormMax = 0x1.0000218df05aep+0;
+
+// Finite and of unit norm within kUnitVectorTolerance: | |u| - 1 | <= the tolerance,
+// decided on |u|^2 (kUnitSquaredNormMin/Max), which an infinite or NaN component
+// makes infinite or NaN, outside the interval. Inline and without a square root:
+// every solver checks each direction of every trial.
 inline bool IsUnitVector(const Eigen::Vector3d& u) {
-  return u.allFinite() && std::abs(u.norm() - 1.0) <= kUnitVectorTolerance;
+  const double n2 = u.squaredNorm();
+  return n2 >= kUnitSquaredNormMin && n2 <= kUnitSquaredNormMax;
 }
 
 // An orthonormal pair (e1, e2) perpendicular to the unit vector u, built on the axis
