@@ -125,14 +125,21 @@ double OpenUniform53(std::uint32_t hi, std::uint32_t lo) {
 
 // Blocks per group: 64 counters, 256 variates; four 512-bit vectors per word, so
 // that the Philox rounds and the polynomial chains of the transform have enough
-// independent work to hide their latencies.
+// independent work to hide their latencies. The last part of a call that is not a
+// whole group takes groups of kTailLanes (one 512-bit vector per word): a call for
+// the 78 variates of a trial's aggregate means then draws 128, not 256. A lane's
+// variates are the same bits in a group of either size (no operation mixes lanes).
 constexpr int kLanes = 64;
+constexpr int kTailLanes = 16;
 constexpr std::size_t kGroupVariates = 4 * kLanes;
+constexpr std::size_t kTailVariates = 4 * kTailLanes;
 static_assert(kGroupVariates == kFastNormalsGroup, "the group normal.h documents");
 
-// The four Philox words of kLanes counters, word-major (structure of arrays).
+// The four Philox words of Lanes counters, word-major (structure of arrays).
+template <int Lanes>
 struct LaneWords {
-  alignas(64) std::uint32_t w[4][kLanes];
+  static_assert(Lanes % 16 == 0, "whole 512-bit vectors per word");
+  alignas(64) std::uint32_t w[4][Lanes];
 };
 
 // Philox4x32-10 [Salmon2011] in place on every lane of c, one round:
@@ -144,8 +151,9 @@ struct LaneWords {
 // (three vpmuludq and shuffles per 8 lanes): 2.8 ns per variate overall against
 // 1.3 ns with the even/odd vpmuludq intrinsics below. So the AVX2 and AVX-512
 // versions use intrinsics; the rest of the transform is auto-vectorised loops.
-void PhiloxLanesBaseline(const RandomKey& key, LaneWords& c) {
-  for (int l = 0; l < kLanes; ++l) {
+template <int Lanes>
+void PhiloxLanesBaseline(const RandomKey& key, LaneWords<Lanes>& c) {
+  for (int l = 0; l < Lanes; ++l) {
     std::uint32_t k0 = key.seed;
     std::uint32_t k1 = key.trial;
     for (int round = 0; round < kPhiloxRounds; ++round) {
@@ -188,12 +196,13 @@ void PhiloxLanesBaseline(const RandomKey& key, LaneWords& c) {
 
 // 16 lanes at a time: two 8-lane vectors per word, so that the state (8 ymm) and
 // the temporaries fit in the 16 ymm registers.
-[[gnu::target("avx2")]] void PhiloxLanesAvx2(const RandomKey& key, LaneWords& c) {
+template <int Lanes>
+[[gnu::target("avx2")]] void PhiloxLanesAvx2(const RandomKey& key, LaneWords<Lanes>& c) {
   constexpr int kWidth = 8;
   constexpr int kVectors = 2;
   const __m256i m0 = _mm256_set1_epi32(static_cast<int>(kPhiloxM0));
   const __m256i m1 = _mm256_set1_epi32(static_cast<int>(kPhiloxM1));
-  for (int first = 0; first < kLanes; first += kWidth * kVectors) {
+  for (int first = 0; first < Lanes; first += kWidth * kVectors) {
     __m256i x[4][kVectors];
     for (int k = 0; k < 4; ++k) {
       for (int v = 0; v < kVectors; ++v) {
@@ -227,10 +236,12 @@ void PhiloxLanesBaseline(const RandomKey& key, LaneWords& c) {
   }
 }
 
-// All 64 lanes at once: four 16-lane vectors per word.
-[[gnu::target("avx512f")]] void PhiloxLanesAvx512(const RandomKey& key, LaneWords& c) {
+// All lanes at once: Lanes / 16 vectors of 16 lanes per word.
+template <int Lanes>
+[[gnu::target("avx512f")]] void PhiloxLanesAvx512(const RandomKey& key,
+                                                  LaneWords<Lanes>& c) {
   constexpr int kWidth = 16;
-  constexpr int kVectors = kLanes / kWidth;
+  constexpr int kVectors = Lanes / kWidth;
   const __m512i m0 = _mm512_set1_epi32(static_cast<int>(kPhiloxM0));
   const __m512i m1 = _mm512_set1_epi32(static_cast<int>(kPhiloxM1));
   __m512i x[4][kVectors];
@@ -261,24 +272,25 @@ void PhiloxLanesBaseline(const RandomKey& key, LaneWords& c) {
 
 #endif  // MPCAL_NORMALS_X86
 
-using PhiloxLanesFunction = void (*)(const RandomKey&, LaneWords&);
+template <int Lanes>
+using PhiloxLanesFunction = void (*)(const RandomKey&, LaneWords<Lanes>&);
 
-// Variates 4 block0 .. 4 (block0 + kLanes) - 1 of the stream into dst: (BM) on
+// Variates 4 block0 .. 4 (block0 + Lanes) - 1 of the stream into dst: (BM) on
 // the lanes of c, then interleaved so that block b's four variates are adjacent.
-template <PhiloxLanesFunction kPhilox>
+template <int Lanes, PhiloxLanesFunction<Lanes> kPhilox>
 [[gnu::always_inline]] inline void GroupNormals(const RandomKey& key,
                                                 const StreamId& stream,
                                                 std::uint32_t block0, float* dst) {
-  LaneWords c;
-  for (int l = 0; l < kLanes; ++l) {
+  LaneWords<Lanes> c;
+  for (int l = 0; l < Lanes; ++l) {
     c.w[0][l] = block0 + static_cast<std::uint32_t>(l);
     c.w[1][l] = stream.position;
     c.w[2][l] = stream.sensor;
     c.w[3][l] = static_cast<std::uint32_t>(stream.tag);
   }
   kPhilox(key, c);
-  alignas(64) float z[4][kLanes];
-  for (int l = 0; l < kLanes; ++l) {
+  alignas(64) float z[4][Lanes];
+  for (int l = 0; l < Lanes; ++l) {
     for (int pair = 0; pair < 2; ++pair) {
       const float u = FastUniformImpl(c.w[2 * pair][l]);
       const float r = std::sqrt(-2.0f * FastLogImpl(u));  // (BM)
@@ -287,12 +299,14 @@ template <PhiloxLanesFunction kPhilox>
       z[2 * pair + 1][l] = r * sc.sin;
     }
   }
-  for (int l = 0; l < kLanes; ++l) {
+  for (int l = 0; l < Lanes; ++l) {
     for (int k = 0; k < 4; ++k) dst[4 * l + k] = z[k][l];
   }
 }
 
-template <PhiloxLanesFunction kPhilox>
+// Whole groups of kLanes, then the rest in groups of kTailLanes, the last of them
+// through a buffer when it is not whole.
+template <PhiloxLanesFunction<kLanes> kPhilox, PhiloxLanesFunction<kTailLanes> kTail>
 [[gnu::always_inline]] inline void FillNormals(const RandomKey& key,
                                                const StreamId& stream,
                                                std::uint32_t first_block, float* out,
@@ -300,11 +314,14 @@ template <PhiloxLanesFunction kPhilox>
   std::size_t i = 0;
   std::uint32_t block = first_block;
   for (; i + kGroupVariates <= n; i += kGroupVariates, block += kLanes) {
-    GroupNormals<kPhilox>(key, stream, block, out + i);
+    GroupNormals<kLanes, kPhilox>(key, stream, block, out + i);
+  }
+  for (; i + kTailVariates <= n; i += kTailVariates, block += kTailLanes) {
+    GroupNormals<kTailLanes, kTail>(key, stream, block, out + i);
   }
   if (i < n) {
-    alignas(64) float tail[kGroupVariates];
-    GroupNormals<kPhilox>(key, stream, block, tail);
+    alignas(64) float tail[kTailVariates];
+    GroupNormals<kTailLanes, kTail>(key, stream, block, tail);
     std::copy_n(tail, n - i, out + i);
   }
 }
@@ -318,17 +335,20 @@ using FillFunction = void (*)(const RandomKey&, const StreamId&, std::uint32_t, 
 [[gnu::target("avx512f")]] void FillAvx512(const RandomKey& key, const StreamId& stream,
                                            std::uint32_t first_block, float* out,
                                            std::size_t n) {
-  FillNormals<PhiloxLanesAvx512>(key, stream, first_block, out, n);
+  FillNormals<PhiloxLanesAvx512<kLanes>, PhiloxLanesAvx512<kTailLanes>>(
+      key, stream, first_block, out, n);
 }
 [[gnu::target("avx2")]] void FillAvx2(const RandomKey& key, const StreamId& stream,
                                       std::uint32_t first_block, float* out,
                                       std::size_t n) {
-  FillNormals<PhiloxLanesAvx2>(key, stream, first_block, out, n);
+  FillNormals<PhiloxLanesAvx2<kLanes>, PhiloxLanesAvx2<kTailLanes>>(key, stream,
+                                                                    first_block, out, n);
 }
 #endif  // MPCAL_NORMALS_X86
 void FillBaseline(const RandomKey& key, const StreamId& stream, std::uint32_t first_block,
                   float* out, std::size_t n) {
-  FillNormals<PhiloxLanesBaseline>(key, stream, first_block, out, n);
+  FillNormals<PhiloxLanesBaseline<kLanes>, PhiloxLanesBaseline<kTailLanes>>(
+      key, stream, first_block, out, n);
 }
 
 SimdLevel DetectSimdLevel() {
