@@ -10,6 +10,7 @@ add_library(mpcal_calibration
   calibration_request.cc
   drift_weight.cc
   header_units.cc
+  gyro_g_sensitivity.cc
   gyro_motions.cc
   gyro_rests.cc
   gyro_saturation.cc
@@ -26,4 +27,5 @@ add_library(mpcal_calibration
 )
 add_library(mpcal::calibration ALIAS mpcal_calibration)
 target_include_directories(mpcal_calibration PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(mpcal_calibration PUBLIC mpcal::logs nlohmann_json::nlohmann_json)
+target_link_libraries(mpcal_calibration PUBLIC mpcal::logs nlohmann_json::nlohmann_json
+  PRIVATE Boost::headers)

@@ -276,6 +276,17 @@ void AddMethodKeys(const GyroCalibrationResult& g, json& j) {
   }
   j["rests"] = RestsJson(g.rests, g.latitude_rad.has_value());
   if (g.latitude_rad) j["earth_rate"] = EarthRateJson(g);
+  if (const std::optional<GSensitivityCheck>& c = g.g_sensitivity) {
+    j["g_sensitivity"] = {
+        {"chi2", c->chi2},
+        {"degrees_of_freedom", c->degrees_of_freedom},
+        {"p_value", c->p_value},
+        {"matrix_radps_per_mps2", Matrix(c->matrix)},
+        {"modelled", false},
+        {"rule",
+         "the drop of chi2 of the rests' residuals when G f is added to the bias, "
+         "chi-square with 9 degrees of freedom without g-sensitivity"}};
+  }
   j["motions_left_out"] = ClippedJson(g.clipped);
   j["time_offset"] = TimeOffsetJson(g.time_offset);
 }

@@ -333,6 +333,13 @@ void GyroMethodParagraph(std::ostream& s, const GyroCalibrationResult& g) {
     << " rad/s. The correction maps the gyro's reading into the accelerometer's "
        "frame; frame_rotation is the rotation of the gyro's axes relative to it, "
        "which a turntable's norm condition (MMPM) cannot see.\n\n";
+  if (const std::optional<GSensitivityCheck>& c = g.g_sensitivity) {
+    s << "g-sensitivity (not modelled): adding G f to the bias lowers the rests' chi2 by "
+      << FormatNumber(c->chi2) << " over 9 terms, p = " << FormatNumber(c->p_value)
+      << (c->p_value < kGSensitivityP ? ": the rests show it, and the fit leaves it in "
+                                        "the bias and the rotations.\n\n"
+                                      : ": the rests do not show it.\n\n");
+  }
 }
 
 }  // namespace

@@ -187,6 +187,15 @@ ImuCalibrationResult CalibrateImuLog(std::span<const double> t,
   gyro.rests = CheckGyroRests(data, RestTimes(t, rests), gyro.estimate.xi,
                               gyro.covariance, gyro.bias, gyro.estimate.earth_rate);
   for (std::string& note : RestNotes(gyro.rests)) gyro.notes.push_back(note);
+  gyro.g_sensitivity = CheckGSensitivity(data, accel_model, gyro.estimate);
+  if (gyro.g_sensitivity && gyro.g_sensitivity->p_value < kGSensitivityP) {
+    gyro.notes.push_back(
+        "the gyroscope's rests follow the specific force beyond their noise "
+        "(g-sensitivity: chi2 " +
+        FormatNumber(gyro.g_sensitivity->chi2) +
+        " over 9 terms, p = " + FormatNumber(gyro.g_sensitivity->p_value) +
+        "); the fit does not model it, so it is in the bias and the rotations");
+  }
   gyro.motions = CheckGyroMotions(data, accel_model, accel.setup.reference,
                                   gyro.estimate.xi, options, gyro.estimate.heading_rad);
   if (std::string note = MisfitMotionsNote(gyro.motions); !note.empty()) {

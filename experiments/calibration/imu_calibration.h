@@ -27,6 +27,7 @@
 #include "estimators/gyro/gyro_integration.h"
 #include "estimators/gyro/integration_data.h"
 #include "experiments/calibration/calibration_request.h"
+#include "experiments/calibration/gyro_g_sensitivity.h"
 #include "experiments/calibration/gyro_motions.h"
 #include "experiments/calibration/gyro_rests.h"
 #include "experiments/calibration/gyro_saturation.h"
@@ -71,6 +72,9 @@ struct GyroCalibrationResult {
   // The site's latitude when the fit modelled the Earth's rate (estimate's
   // heading_rad and earth_rate then filled).
   std::optional<double> latitude_rad;
+  // Whether the rests show g-sensitivity (gyro_g_sensitivity.h); none when they
+  // cannot tell.
+  std::optional<GSensitivityCheck> g_sensitivity;
   // Known angles: the turns, in time order, found or given (the rests and motions
   // above are the integration method's and stay empty).
   std::vector<KnownAngleSegment> segments;

@@ -12,6 +12,7 @@
 
 #include "estimators/gyro/integration_data.h"
 #include "estimators/solvers/method.h"
+#include "experiments/calibration/gyro_g_sensitivity.h"
 #include "experiments/calibration/gyro_rests.h"
 #include "experiments/calibration/imu_calibration.h"
 #include "sim/log_generator.h"
@@ -26,6 +27,7 @@ constexpr double kLatitudeDeg = 48.0;
 
 struct EarthFit {
   estimators::IntegrationData data;
+  estimators::CalibrationModel accelerometer;
   estimators::GyroEstimate estimate;
   estimators::GyroParamMatrix covariance;  // max(1, sigma0^2) a priori, as reported
 };
@@ -51,8 +53,9 @@ EarthFit Fit(const sim::LogOptions& log, std::uint64_t seed, bool model_earth) {
       .latitude_rad =
           model_earth ? std::optional<double>(DegToRad(kLatitudeDeg)) : std::nullopt,
       .solver = {.max_iterations = kEarthRateFitSteps}};
-  fit.estimate = estimators::CalibrateGyroByIntegration(
-      fit.data, estimators::CalibrationModel(accel.xi), log.gravity_mps2, options);
+  fit.accelerometer = estimators::CalibrationModel(accel.xi);
+  fit.estimate = estimators::CalibrateGyroByIntegration(fit.data, fit.accelerometer,
+                                                        log.gravity_mps2, options);
   EXPECT_TRUE(fit.estimate.ok()) << fit.estimate.message;
   fit.covariance = std::max(1.0, fit.estimate.variance_factor) * fit.estimate.covariance;
   return fit;
@@ -77,7 +80,8 @@ TEST(GyroEarthRate, ModelledItCoversTheTruthWithSigma0One) {
   Eigen::Matrix<int, estimators::kNumGyroParams, 1> inside =
       Eigen::Matrix<int, estimators::kNumGyroParams, 1>::Zero();
   double variance_factor = 0.0, unmodelled_variance_factor = 0.0;
-  int rests = 0, reading_zero = 0;
+  int rests = 0, reading_zero = 0, g_sensitive = 0;
+  double g_chi2 = 0.0;
   for (int seed = 1; seed <= kSeeds; ++seed) {
     const EarthFit fit = Fit(log, 7000 + seed, true);
     ASSERT_EQ(fit.estimate.heading_rad.size(), 1u);
@@ -93,6 +97,11 @@ TEST(GyroEarthRate, ModelledItCoversTheTruthWithSigma0One) {
       ++rests;
       reading_zero += r.reads_zero ? 1 : 0;
     }
+    const std::optional<GSensitivityCheck> g =
+        CheckGSensitivity(fit.data, fit.accelerometer, fit.estimate);
+    ASSERT_TRUE(g.has_value());
+    g_chi2 += g->chi2 / kSeeds;
+    g_sensitive += g->p_value < 0.05 ? 1 : 0;
     unmodelled_variance_factor +=
         Fit(log, 7000 + seed, false).estimate.variance_factor / kSeeds;
   }
@@ -107,6 +116,46 @@ TEST(GyroEarthRate, ModelledItCoversTheTruthWithSigma0One) {
   EXPECT_NEAR(variance_factor, 1.0, 0.06);
   EXPECT_GE(reading_zero, rests - 37);
   EXPECT_GT(unmodelled_variance_factor, variance_factor + 0.1);
+  // No g-sensitivity in these logs: (GSENS)'s chi2 has mean 9 (sd of the mean of 200
+  // sqrt(18 / 200) = 0.3; 4 sd 1.2), and p < 0.05 in Binomial(200, 0.05), 10
+  // expected, sd 3.1: at most 22.
+  std::printf("g-sensitivity: mean chi2 %.3f over 9; p < 0.05 in %d of %d\n", g_chi2,
+              g_sensitive, kSeeds);
+  EXPECT_NEAR(g_chi2, 9.0, 1.2);
+  EXPECT_LE(g_sensitive, 22);
+}
+
+// A gyroscope with g-sensitivity reads G f at rest: 0.05 deg/s per g on the diagonal
+// and 0.02 off it (MEMS parts quote 0.01 to 0.1), planted in one log's rest means and
+// fitted again. A 3 s rest's mean has an sd of 0.0058 deg/s here, so (GSENS) finds it
+// far beyond chance, and G comes back within its noise: the matrix's entries have an
+// sd of ~0.003 deg/s per g over 12 rests (0.0058 / sqrt(12) / (1 g of spread)), 4 sd
+// = 0.012.
+TEST(GyroGSensitivity, FoundWhereTheRestsHaveIt) {
+  sim::LogOptions log = ShortHandheldLog(12);
+  EarthFit fit = Fit(log, 11, false);
+  const double per_g = DegToRad(1.0) / log.gravity_mps2;  // 1 deg/s per g
+  Eigen::Matrix3d g = Eigen::Matrix3d::Constant(0.02 * per_g);
+  g.diagonal().setConstant(0.05 * per_g);
+  estimators::IntegrationData planted = fit.data;
+  for (estimators::StaticPose& pose : planted.poses) {
+    pose.gyroscope_mean += g * fit.accelerometer.Inverse(pose.accelerometer_mean);
+  }
+  const std::optional<GSensitivityCheck> clean =
+      CheckGSensitivity(fit.data, fit.accelerometer, fit.estimate);
+  const estimators::GyroEstimate refit = estimators::CalibrateGyroByIntegration(
+      planted, fit.accelerometer, log.gravity_mps2,
+      {.bias = GyroBiasSource::kAllRests, .solver = {}});
+  ASSERT_TRUE(refit.ok()) << refit.message;
+  const std::optional<GSensitivityCheck> found =
+      CheckGSensitivity(planted, fit.accelerometer, refit);
+  ASSERT_TRUE(clean && found);
+  std::printf("p %.3g clean, %.3g planted; max |G - truth| %.3g deg/s per g\n",
+              clean->p_value, found->p_value,
+              ((found->matrix - g) / per_g).cwiseAbs().maxCoeff());
+  EXPECT_GT(clean->p_value, kGSensitivityP);
+  EXPECT_LT(found->p_value, 1e-9);
+  EXPECT_LT(((found->matrix - g) / per_g).cwiseAbs().maxCoeff(), 0.012);
 }
 
 }  // namespace
