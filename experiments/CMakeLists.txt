@@ -58,12 +58,15 @@ endforeach()
 # Two builds of one CLI: `mpcal` runs as one process and links no MPI, so that a lab
 # that never uses a cluster needs no MPI library; `mpcal-mpi` is the same program whose
 # `run` shares a study among the ranks of an MPI job (cluster/CMakeLists.txt).
-add_executable(mpcal main.cc)
-target_link_libraries(mpcal PRIVATE mpcal::commands mpcal::cluster_alone CLI11::CLI11)
-target_compile_definitions(mpcal PRIVATE MPCAL_VERSION="${PROJECT_VERSION}")
+# main.cc compiles once for both (it includes CLI11, ~10 s of CPU): only the cluster
+# library each links differs.
+add_library(mpcal_main OBJECT main.cc)
+target_link_libraries(mpcal_main PRIVATE mpcal::commands CLI11::CLI11)
+target_compile_definitions(mpcal_main PRIVATE MPCAL_VERSION="${PROJECT_VERSION}")
+add_executable(mpcal $<TARGET_OBJECTS:mpcal_main>)
+target_link_libraries(mpcal PRIVATE mpcal::commands mpcal::cluster_alone)
 if(MPCAL_WITH_MPI)
-  add_executable(mpcal-mpi main.cc)
-  target_link_libraries(mpcal-mpi PRIVATE mpcal::commands mpcal::cluster_mpi CLI11::CLI11)
-  target_compile_definitions(mpcal-mpi PRIVATE MPCAL_VERSION="${PROJECT_VERSION}")
+  add_executable(mpcal-mpi $<TARGET_OBJECTS:mpcal_main>)
+  target_link_libraries(mpcal-mpi PRIVATE mpcal::commands mpcal::cluster_mpi)
 endif()
 add_subdirectory(install)
