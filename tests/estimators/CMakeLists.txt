@@ -1,6 +1,10 @@
 # SPDX-License-Identifier: BSD-3-Clause
+# The designs both programs below fit, compiled once.
+add_library(mpcal_test_designs STATIC test_designs.cc)
+target_link_libraries(mpcal_test_designs PUBLIC mpcal::sim)
+
 mpcal_add_test(estimators_tests
-  LIBS mpcal::estimators mpcal::sim
+  LIBS mpcal_test_designs
   SOURCES
     model/calibration_conventions_test.cc
     model/calibration_model_test.cc
@@ -32,17 +36,14 @@ mpcal_add_test(estimators_tests
     internal/rotation_integration_test.cc
     solvers/six_position_test.cc
     solvers/sphere_fit_test.cc
-    test_designs.cc
     test_util.cc
     model/unit_vector_test.cc
 )
 
 # Counts the process's heap allocations: a binary of its own.
 mpcal_add_test(estimators_allocation_tests
-  LIBS mpcal::estimators mpcal::sim
-  SOURCES
-    solvers/fit_allocation_test.cc
-    test_designs.cc
+  LIBS mpcal_test_designs
+  SOURCES solvers/fit_allocation_test.cc
 )
 
 # The base layer's own tests: it links nothing else of mpcal.

@@ -50,11 +50,15 @@ mpcal_add_test(output_tests
     output/summary_test.cc
     output/trials_csv_test.cc
 )
+# The generated logs of the readers' and the calibration's tests, compiled once.
+add_library(mpcal_synthetic_log STATIC logs/synthetic_log.cc)
+target_include_directories(mpcal_synthetic_log PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(mpcal_synthetic_log PUBLIC Eigen3::Eigen)
 # allan_test draws noise with sim/, and the positions CSV reader (sim/) shares a fuzz
 # target with the user intervals; the tests of the readers and detectors generate
 # their logs themselves (logs/synthetic_log.h), as the library may not use sim/.
 mpcal_add_test(logs_tests
-  LIBS mpcal::logs mpcal::sim mpcal_experiments_test_files
+  LIBS mpcal::logs mpcal::sim mpcal_experiments_test_files mpcal_synthetic_log
   SOURCES
     logs/allan_fit_test.cc
     logs/allan_test.cc
@@ -67,7 +71,6 @@ mpcal_add_test(logs_tests
     logs/recorded_log_test.cc
     logs/sample_index_test.cc
     logs/static_intervals_test.cc
-    logs/synthetic_log.cc
     logs/user_intervals_test.cc
 )
 mpcal_add_test(studies_tests
@@ -114,7 +117,7 @@ add_library(mpcal_simulated_calibration STATIC calibration/simulated_calibration
 target_link_libraries(mpcal_simulated_calibration PUBLIC mpcal::experiments
   mpcal_experiments_test_files)
 mpcal_add_test(calibration_tests
-  LIBS mpcal_simulated_calibration
+  LIBS mpcal_simulated_calibration mpcal_synthetic_log
   SOURCES
     calibration/apply_calibration_test.cc
     calibration/drift_weight_test.cc
@@ -126,7 +129,6 @@ mpcal_add_test(calibration_tests
     calibration/log_calibration_test.cc
     calibration/log_checks_test.cc
     calibration/nominal_scale_test.cc
-    logs/synthetic_log.cc
 )
 # 200 seeds of simulate-log and calibrate each for two sensors; Student's t quantiles
 # from Boost.Math (header-only).
