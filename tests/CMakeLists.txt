@@ -1,14 +1,27 @@
 # SPDX-License-Identifier: BSD-3-Clause
 include(GoogleTest)
 
-# mpcal_add_test(NAME LIBS <libraries> SOURCES <files> [LABELS <labels>])
+# mpcal_add_test(NAME [UNITY] LIBS <libraries> SOURCES <files> [LABELS <labels>]
+#                [UNITY_EXCLUDE <files>])
 # Label `statistical`: Monte Carlo coverage checks of hundreds of seeds, run in the
 # Release suite and left out of the sanitizer one (CMakePresets.json), where they
 # would take most of CI's time and check nothing the Release run does not.
+# UNITY compiles the program's sources in batches of 8, one translation unit each:
+# gtest, Eigen and the headers under test are parsed and instantiated once a batch,
+# which cuts the compile's CPU time by 40-55 % (the 18 files of calibration_tests,
+# base_tests and gyro_misfit_tests: 100 s alone, 44 s in 4 units). Two files of one
+# unit must share no file-local name (anonymous namespace, static, constant): the
+# names would collide, or one file's helper silently join another's overloads.
+# UNITY_EXCLUDE lists the files that compile alone because they share such a name.
 function(mpcal_add_test name)
-  cmake_parse_arguments(ARG "" "" "LIBS;SOURCES;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "UNITY" "" "LIBS;SOURCES;LABELS;UNITY_EXCLUDE" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
+  if(ARG_UNITY)
+    set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+    set_source_files_properties(${ARG_UNITY_EXCLUDE} PROPERTIES
+      SKIP_UNITY_BUILD_INCLUSION ON)
+  endif()
   if(ARG_LABELS)
     # A statistical suite's tests take up to half a minute each: a COST starts them
     # first where ctest has no timings of its own yet (a fresh clone), rather than

@@ -3,7 +3,7 @@
 add_library(mpcal_test_designs STATIC test_designs.cc)
 target_link_libraries(mpcal_test_designs PUBLIC mpcal::sim)
 
-mpcal_add_test(estimators_tests
+mpcal_add_test(estimators_tests UNITY
   LIBS mpcal_test_designs
   SOURCES
     model/calibration_conventions_test.cc
@@ -38,6 +38,21 @@ mpcal_add_test(estimators_tests
     solvers/sphere_fit_test.cc
     test_util.cc
     model/unit_vector_test.cc
+  UNITY_EXCLUDE
+    bound/crlb_test.cc
+    solvers/nonlinear_least_squares_test.cc
+    design/design_scores_test.cc
+    solvers/mounted_known_orientation_test.cc
+    solvers/fit_diagnostics_test.cc
+    internal/normal_equations_test.cc
+    solvers/gauss_helmert_test.cc
+    model/calibration_model_test.cc
+    gyro/gyro_integration_test.cc
+    design/order_search_test.cc
+    solvers/full_weight_test.cc
+    bound/crlb_estimability_test.cc
+    gyro/gyro_frame_model_test.cc
+    design/design_search_test.cc
 )
 
 # Counts the process's heap allocations: a binary of its own.
@@ -47,7 +62,7 @@ mpcal_add_test(estimators_allocation_tests
 )
 
 # The base layer's own tests: it links nothing else of mpcal.
-mpcal_add_test(base_tests
+mpcal_add_test(base_tests UNITY
   LIBS mpcal::base mpcal_experiments_test_files
   SOURCES
     base/activity_test.cc

@@ -8,7 +8,7 @@ target_link_libraries(mpcal_experiments_test_files PUBLIC GTest::gtest)
 target_compile_definitions(mpcal_experiments_test_files PUBLIC
   MPCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-mpcal_add_test(config_tests
+mpcal_add_test(config_tests UNITY
   LIBS mpcal::config mpcal_experiments_test_files
   SOURCES
     config/config_yaml_test.cc
@@ -17,8 +17,11 @@ mpcal_add_test(config_tests
     config/study_config_counts_test.cc
     config/study_config_test.cc
     config/study_value_test.cc
+  UNITY_EXCLUDE
+    config/study_config_counts_test.cc
+    config/study_value_test.cc
 )
-mpcal_add_test(engine_tests
+mpcal_add_test(engine_tests UNITY
   LIBS mpcal::engine mpcal_experiments_test_files
   SOURCES
     engine/accumulator_test.cc
@@ -27,6 +30,8 @@ mpcal_add_test(engine_tests
     engine/internal/sketch_codec_test.cc
     engine/population_test.cc
     engine/quantile_sketch_test.cc
+  UNITY_EXCLUDE
+    engine/internal/sketch_codec_test.cc
 )
 # The budget and the strapdown against each other; its own program, as it counts
 # the C allocator's calls (the trial loop must not allocate).
@@ -40,7 +45,7 @@ mpcal_add_test(integration_trial_tests
   SOURCES engine/integration_trial_test.cc
   LABELS statistical
 )
-mpcal_add_test(output_tests
+mpcal_add_test(output_tests UNITY
   LIBS mpcal::output mpcal_experiments_test_files
   SOURCES
     output/checkpoint_file_fuzz_inputs_test.cc
@@ -49,6 +54,8 @@ mpcal_add_test(output_tests
     output/shard_file_fuzz_inputs_test.cc
     output/summary_test.cc
     output/trials_csv_test.cc
+  UNITY_EXCLUDE
+    output/checkpoint_file_test.cc
 )
 # The generated logs of the readers' and the calibration's tests, compiled once.
 add_library(mpcal_synthetic_log STATIC logs/synthetic_log.cc)
@@ -57,7 +64,7 @@ target_link_libraries(mpcal_synthetic_log PUBLIC Eigen3::Eigen)
 # allan_test draws noise with sim/, and the positions CSV reader (sim/) shares a fuzz
 # target with the user intervals; the tests of the readers and detectors generate
 # their logs themselves (logs/synthetic_log.h), as the library may not use sim/.
-mpcal_add_test(logs_tests
+mpcal_add_test(logs_tests UNITY
   LIBS mpcal::logs mpcal::sim mpcal_experiments_test_files mpcal_synthetic_log
   SOURCES
     logs/allan_fit_test.cc
@@ -72,8 +79,14 @@ mpcal_add_test(logs_tests
     logs/sample_index_test.cc
     logs/static_intervals_test.cc
     logs/user_intervals_test.cc
+  UNITY_EXCLUDE
+    logs/imucal_sections_test.cc
+    logs/static_intervals_test.cc
+    logs/allan_fit_test.cc
+    logs/sample_index_test.cc
+    logs/recorded_log_test.cc
 )
-mpcal_add_test(studies_tests
+mpcal_add_test(studies_tests UNITY
   LIBS mpcal::studies mpcal_experiments_test_files
   SOURCES
     studies/fit_table_test.cc
@@ -91,6 +104,14 @@ mpcal_add_test(studies_tests
     studies/study_order_test.cc
     studies/study_shard_test.cc
     studies/study_tables_test.cc
+  UNITY_EXCLUDE
+    studies/point_runner_test.cc
+    studies/manifest_test.cc
+    studies/plan_search_test.cc
+    studies/monte_carlo_study_test.cc
+    studies/study_tables_test.cc
+    studies/previous_release_test.cc
+    studies/position_sets_test.cc
 )
 mpcal_add_test(cluster_tests
   LIBS mpcal::cluster_alone
@@ -116,7 +137,7 @@ endif()
 add_library(mpcal_simulated_calibration STATIC calibration/simulated_calibration.cc)
 target_link_libraries(mpcal_simulated_calibration PUBLIC mpcal::experiments
   mpcal_experiments_test_files)
-mpcal_add_test(calibration_tests
+mpcal_add_test(calibration_tests UNITY
   LIBS mpcal_simulated_calibration mpcal_synthetic_log
   SOURCES
     calibration/apply_calibration_test.cc
@@ -139,7 +160,7 @@ find_package(Boost 1.74 REQUIRED)
 # Release, 4 min for one of them under the sanitizers), so they run in Release only,
 # with the rail and bias-fixing checks beside them; the sanitizer stage still runs
 # the clipped-motion path through calibrate (CalibrateImuRests).
-mpcal_add_test(gyro_misfit_tests
+mpcal_add_test(gyro_misfit_tests UNITY
   LIBS mpcal::calibration mpcal::sim
   SOURCES
     calibration/gyro_bias_source_test.cc
@@ -151,7 +172,7 @@ mpcal_add_test(calibration_coverage_tests
   SOURCES calibration/calibration_coverage_test.cc
   LABELS statistical
 )
-mpcal_add_test(commands_tests
+mpcal_add_test(commands_tests UNITY
   LIBS mpcal::experiments mpcal_simulated_calibration mpcal_experiments_test_files
   SOURCES
     commands/allan_command_test.cc
@@ -176,6 +197,15 @@ mpcal_add_test(commands_tests
     commands/known_angle_session_test.cc
     commands/six_face_session_test.cc
     commands/user_messages_test.cc
+  UNITY_EXCLUDE
+    commands/allan_command_test.cc
+    commands/known_angle_session_test.cc
+    commands/mounting_rotation_session_test.cc
+    commands/unknown_names_test.cc
+    commands/no_default_out_test.cc
+    commands/calibrate_imu_rests_test.cc
+    commands/calibrate_outputs_test.cc
+    commands/output_safety_test.cc
 )
 # The tests of what a user sees run the mpcal binary as a child process.
 add_dependencies(commands_tests mpcal)

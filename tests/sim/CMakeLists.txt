@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: BSD-3-Clause
-mpcal_add_test(sim_tests
+mpcal_add_test(sim_tests UNITY
   LIBS mpcal::sim
   SOURCES
     generator_test.cc
@@ -13,6 +13,12 @@ mpcal_add_test(sim_tests
     rig_test.cc
     strapdown_test.cc
     test_util.cc
+  UNITY_EXCLUDE
+    noise_process_test.cc
+    rig_test.cc
+    raw_sampler_test.cc
+    generator_test.cc
+    log_generator_test.cc
 )
 # normal_test recomputes the fast transform from its scalar pieces and compares
 # bits: like sim/normal.cc it must not contract float operations into FMAs.
