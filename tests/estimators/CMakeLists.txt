@@ -49,6 +49,7 @@ mpcal_add_test(estimators_tests UNITY
     solvers/gauss_helmert_test.cc
     model/calibration_model_test.cc
     gyro/gyro_integration_test.cc
+    gyro/gyro_integration_earth_test.cc
     design/order_search_test.cc
     solvers/full_weight_test.cc
     bound/crlb_estimability_test.cc

@@ -23,7 +23,7 @@ namespace {
 
 using estimators::GyroBiasSource;
 
-constexpr double kLatitudeDeg = 48.0;
+constexpr double kEarthLatitudeDeg = 48.0;
 
 struct EarthFit {
   estimators::IntegrationData data;
@@ -32,7 +32,7 @@ struct EarthFit {
   estimators::GyroParamMatrix covariance;  // max(1, sigma0^2) a priori, as reported
 };
 
-EarthFit Fit(const sim::LogOptions& log, std::uint64_t seed, bool model_earth) {
+EarthFit FitAtLatitude(const sim::LogOptions& log, std::uint64_t seed, bool model_earth) {
   const sim::SyntheticLog l = sim::GenerateLog(log, seed);
   EarthFit fit;
   fit.data = estimators::IntegrationDataFromIntervals(
@@ -51,7 +51,7 @@ EarthFit Fit(const sim::LogOptions& log, std::uint64_t seed, bool model_earth) {
   const estimators::IntegrationOptions options{
       .bias = GyroBiasSource::kAllRests,
       .latitude_rad =
-          model_earth ? std::optional<double>(DegToRad(kLatitudeDeg)) : std::nullopt,
+          model_earth ? std::optional<double>(DegToRad(kEarthLatitudeDeg)) : std::nullopt,
       .solver = {.max_iterations = kEarthRateFitSteps}};
   fit.accelerometer = estimators::CalibrationModel(accel.xi);
   fit.estimate = estimators::CalibrateGyroByIntegration(fit.data, fit.accelerometer,
@@ -74,7 +74,7 @@ EarthFit Fit(const sim::LogOptions& log, std::uint64_t seed, bool model_earth) {
 TEST(GyroEarthRate, ModelledItCoversTheTruthWithSigma0One) {
   constexpr int kSeeds = 200;
   sim::LogOptions log = ShortHandheldLog(12);
-  log.misfits.latitude_rad = DegToRad(kLatitudeDeg);
+  log.misfits.latitude_rad = DegToRad(kEarthLatitudeDeg);
   const estimators::GyroParamVector truth =
       estimators::GyroFrameModel(log.gyroscope.model, log.gyroscope_rotation_rad).xi();
   Eigen::Matrix<int, estimators::kNumGyroParams, 1> inside =
@@ -83,7 +83,7 @@ TEST(GyroEarthRate, ModelledItCoversTheTruthWithSigma0One) {
   int rests = 0, reading_zero = 0, g_sensitive = 0;
   double g_chi2 = 0.0;
   for (int seed = 1; seed <= kSeeds; ++seed) {
-    const EarthFit fit = Fit(log, 7000 + seed, true);
+    const EarthFit fit = FitAtLatitude(log, 7000 + seed, true);
     ASSERT_EQ(fit.estimate.heading_rad.size(), 1u);
     variance_factor += fit.estimate.variance_factor / kSeeds;
     for (int j = 0; j < estimators::kNumGyroParams; ++j) {
@@ -103,7 +103,7 @@ TEST(GyroEarthRate, ModelledItCoversTheTruthWithSigma0One) {
     g_chi2 += g->chi2 / kSeeds;
     g_sensitive += g->p_value < 0.05 ? 1 : 0;
     unmodelled_variance_factor +=
-        Fit(log, 7000 + seed, false).estimate.variance_factor / kSeeds;
+        FitAtLatitude(log, 7000 + seed, false).estimate.variance_factor / kSeeds;
   }
   std::printf(
       "mean sigma0^2 %.4f modelled, %.4f not; %d of %d rests read zero; inside "
@@ -133,7 +133,7 @@ TEST(GyroEarthRate, ModelledItCoversTheTruthWithSigma0One) {
 // = 0.012.
 TEST(GyroGSensitivity, FoundWhereTheRestsHaveIt) {
   sim::LogOptions log = ShortHandheldLog(12);
-  EarthFit fit = Fit(log, 11, false);
+  EarthFit fit = FitAtLatitude(log, 11, false);
   const double per_g = DegToRad(1.0) / log.gravity_mps2;  // 1 deg/s per g
   Eigen::Matrix3d g = Eigen::Matrix3d::Constant(0.02 * per_g);
   g.diagonal().setConstant(0.05 * per_g);
