@@ -3,6 +3,7 @@
 # checkpoint holds. No file formats.
 add_library(mpcal_engine
   accumulator.cc
+  block_batch.cc
   block_codec.cc
   integration_trial.cc
   checkpoint.cc

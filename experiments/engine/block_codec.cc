@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "experiments/engine/block_batch.h"
 #include "experiments/engine/internal/sketch_codec.h"
 
 namespace mpcal::experiments {
@@ -33,17 +34,23 @@ void PutCount(std::int64_t n, std::string& out) {
   PutVarint(static_cast<std::uint64_t>(n), out);
 }
 
-// Writes a state's fields in the order of its list (the layout of block_codec.h).
+void PutMoments(const RunningMoments& m, std::string& out) {
+  PutCount(m.count, out);
+  Put(m.mean, out);
+  Put(m.m2, out);
+}
+
+// Writes a state's fields in the order of its list (the layout of block_codec.h);
+// without `moments`, all but the moments (a batch's).
 class FieldWriter {
  public:
   // `states`: how many of an array of states the block has (its sensors).
-  FieldWriter(std::string& out, std::uint32_t states) : out_(out), states_(states) {}
+  FieldWriter(std::string& out, std::uint32_t states, bool moments = true)
+      : out_(out), states_(states), moments_(moments) {}
 
   void operator()(const char*, std::int64_t n) { PutCount(n, out_); }
   void operator()(const char*, const RunningMoments& m) {
-    PutCount(m.count, out_);
-    Put(m.mean, out_);
-    Put(m.m2, out_);
+    if (moments_) PutMoments(m, out_);
   }
   void operator()(const char*, const RunningMax& m) {
     PutCount(m.count, out_);
@@ -72,6 +79,7 @@ class FieldWriter {
  private:
   std::string& out_;
   std::uint32_t states_;
+  bool moments_;
 };
 
 // The bytes of a default (empty) T: the fewest any T takes.
@@ -186,13 +194,16 @@ class Cursor {
   bool varints_ = false;
 };
 
-// Reads a state's fields in the order of its list, each checked (Cursor).
+// Reads a state's fields in the order of its list, each checked (Cursor); without
+// `moments`, all but the moments (a batch's), which stay empty.
 class FieldReader {
  public:
-  explicit FieldReader(Cursor& in) : in_(in) {}
+  explicit FieldReader(Cursor& in, bool moments = true) : in_(in), moments_(moments) {}
 
   void operator()(const char* name, std::int64_t& n) { n = in_.Count(name); }
-  void operator()(const char*, RunningMoments& m) { m = in_.Moments(); }
+  void operator()(const char*, RunningMoments& m) {
+    if (moments_) m = in_.Moments();
+  }
   void operator()(const char*, RunningMax& m) { m = in_.Max(); }
   void operator()(const char*, QuantileSketch& q) { q = in_.Sketch(); }
   template <HasFieldList T>
@@ -227,6 +238,7 @@ class FieldReader {
 
  private:
   Cursor& in_;
+  bool moments_;
   std::uint32_t states_ = 0;
 };
 
@@ -328,18 +340,9 @@ std::uint32_t GetAccumulator(Cursor& in, StudyAccumulator& a) {
                std::to_string(kBlockFormatVersion3) + " nor release 0.1's");
 }
 
-}  // namespace
-
-void AppendBlockResult(const BlockResult& result, int sensors, std::string& out) {
-  if (sensors < 1 || sensors > kMaxSensors) {
-    throw std::invalid_argument(
-        "AppendBlockResult: sensors = " + std::to_string(sensors) + " (must be 1 or 2)");
-  }
-  Put(kBlockFormatVersion, out);
-  FieldWriter writer(out, static_cast<std::uint32_t>(sensors));
-  StudyAccumulator::VisitFields(writer, result.accumulator);
-  PutVarint(result.records.size(), out);
-  for (const TrialRecord& t : result.records) {
+void PutRecords(const std::vector<TrialRecord>& records, std::string& out) {
+  PutVarint(records.size(), out);
+  for (const TrialRecord& t : records) {
     Put(t.trial, out);
     Put(static_cast<std::int32_t>(t.sensor), out);
     Put(static_cast<std::int32_t>(t.status), out);
@@ -348,11 +351,8 @@ void AppendBlockResult(const BlockResult& result, int sensors, std::string& out)
   }
 }
 
-BlockResult DecodeBlockResult(std::string_view bytes) {
-  Cursor in(bytes);
-  BlockResult result;
-  const std::uint32_t sensors = GetAccumulator(in, result.accumulator);
-  if (const auto why = AccumulatorInconsistency(result.accumulator)) Cursor::Fail(*why);
+// The records that end every encoding: no more than the fits, exactly to the end.
+void GetRecords(Cursor& in, std::uint32_t sensors, BlockResult& result) {
   const auto records = in.Unsigned<std::uint64_t>("the record count");
   const auto fits = static_cast<std::uint64_t>(result.accumulator.trials) * sensors;
   if (records > fits) Cursor::Fail("it has more records than fits");
@@ -364,6 +364,94 @@ BlockResult DecodeBlockResult(std::string_view bytes) {
   for (std::uint64_t k = 0; k < records; ++k) {
     result.records.push_back(GetRecord(in, static_cast<int>(sensors)));
   }
+}
+
+// A batch's blocks' moments (block_codec.h) into result.block_moments, those of the
+// sensors it lacks empty, their counts summed into its accumulator's moments.
+void GetBlockMoments(Cursor& in, std::uint32_t sensors, BlockResult& result) {
+  const std::size_t per_block = MomentsPerBlock(result.accumulator.navigation.size());
+  const std::size_t sensor_moments = sensors * MomentsPerSensor();
+  const std::size_t cells_from = kMaxSensors * MomentsPerSensor();
+  const std::size_t written = per_block - (cells_from - sensor_moments);
+  constexpr std::size_t kFewestMomentBytes = 1 + 2 * sizeof(double);
+  if (static_cast<std::uint64_t>(result.blocks) >
+      in.left() / (written * kFewestMomentBytes)) {
+    Cursor::Fail("it ends inside its blocks' moments");
+  }
+  result.block_moments.resize(per_block * static_cast<std::size_t>(result.blocks));
+  for (std::size_t at = 0; at < result.block_moments.size(); at += per_block) {
+    RunningMoments* block = &result.block_moments[at];
+    for (std::size_t k = 0; k < sensor_moments; ++k) block[k] = in.Moments();
+    for (std::size_t k = cells_from; k < per_block; ++k) block[k] = in.Moments();
+    try {
+      AddMomentCounts({block, per_block}, QuantileSketch::kMaxCount, result.accumulator);
+    } catch (const std::invalid_argument& e) {
+      Cursor::Fail(e.what());
+    }
+  }
+}
+
+}  // namespace
+
+void AppendBlockResult(const BlockResult& result, int sensors, std::string& out) {
+  if (sensors < 1 || sensors > kMaxSensors) {
+    throw std::invalid_argument(
+        "AppendBlockResult: sensors = " + std::to_string(sensors) + " (must be 1 or 2)");
+  }
+  Put(kBlockFormatVersion, out);
+  FieldWriter writer(out, static_cast<std::uint32_t>(sensors));
+  StudyAccumulator::VisitFields(writer, result.accumulator);
+  PutRecords(result.records, out);
+}
+
+BlockResult DecodeBlockResult(std::string_view bytes) {
+  Cursor in(bytes);
+  BlockResult result;
+  const std::uint32_t sensors = GetAccumulator(in, result.accumulator);
+  if (const auto why = AccumulatorInconsistency(result.accumulator)) Cursor::Fail(*why);
+  GetRecords(in, sensors, result);
+  return result;
+}
+
+void AppendBatchResult(const BlockResult& batch, int sensors, std::string& out) {
+  const std::size_t per_block = MomentsPerBlock(batch.accumulator.navigation.size());
+  if (sensors < 1 || sensors > kMaxSensors || batch.blocks < 1 ||
+      batch.block_moments.size() != per_block * static_cast<std::size_t>(batch.blocks)) {
+    throw std::invalid_argument("AppendBatchResult: not a batch of " +
+                                std::to_string(sensors) + " sensors");
+  }
+  Put(kBatchFormat, out);
+  PutCount(batch.blocks, out);
+  FieldWriter writer(out, static_cast<std::uint32_t>(sensors), /*moments=*/false);
+  StudyAccumulator::VisitFields(writer, batch.accumulator);
+  const std::size_t sensor_moments =
+      static_cast<std::size_t>(sensors) * MomentsPerSensor();
+  const std::size_t cells_from = kMaxSensors * MomentsPerSensor();
+  for (std::size_t at = 0; at < batch.block_moments.size(); at += per_block) {
+    for (std::size_t k = 0; k < per_block; ++k) {
+      if (k < sensor_moments || k >= cells_from)
+        PutMoments(batch.block_moments[at + k], out);
+    }
+  }
+  PutRecords(batch.records, out);
+}
+
+BlockResult DecodeBatchResult(std::string_view bytes) {
+  Cursor in(bytes);
+  const auto word = in.Get<std::uint32_t>("the format version");
+  if (word != kBatchFormat) {
+    Cursor::Fail("its format " + std::to_string(word) + " is not a batch's");
+  }
+  in.UseVarints();
+  BlockResult result;
+  result.blocks = in.Count("the batch's blocks");
+  if (result.blocks < 1) Cursor::Fail("a batch of no blocks");
+  FieldReader reader(in, /*moments=*/false);
+  StudyAccumulator::VisitFields(reader, result.accumulator);
+  const std::uint32_t sensors = reader.states();
+  GetBlockMoments(in, sensors, result);
+  if (const auto why = AccumulatorInconsistency(result.accumulator)) Cursor::Fail(*why);
+  GetRecords(in, sensors, result);
   return result;
 }
 

@@ -46,6 +46,24 @@ inline constexpr std::uint32_t kBlockFormatVersion = 4;
 // Appends the encoding of `result` (its first `sensors` sensors) to `out`.
 void AppendBlockResult(const BlockResult& result, int sensors, std::string& out);
 
+// A batch's result (block_batch.h) as bytes: what a rank sends rank 0 for a batch
+// of blocks. Never a shard's (DecodeBlockResult refuses it).
+//
+//   u32 kBatchFormat
+//   varint blocks (>= 1)
+//   the batch's accumulator as in format 4, without its moments
+//   per block, in block order: its moments (block_batch.h, of the first n sensors
+//     and every cell), each varint count, f64 mean, f64 m2
+//   the records as in format 4
+//
+// Of Table 1 aggregate, ~820 bytes a block for its 48 moments and ~6 KB a batch for
+// the rest, against ~3.5 KB a block sent alone.
+inline constexpr std::uint32_t kBatchFormat = 0x1004;
+void AppendBatchResult(const BlockResult& batch, int sensors, std::string& out);
+// The batch encoded in `bytes`, checked as DecodeBlockResult checks a block, its
+// moment counts (the blocks' summed) as a block's. Throws std::invalid_argument.
+BlockResult DecodeBatchResult(std::string_view bytes);
+
 // The result encoded in `bytes` (format 4 or 3, or release 0.1's encoding), which
 // must hold exactly one. Checked as a checkpoint is: finite moments, counts that
 // agree (AccumulatorInconsistency), no list longer than its bytes could hold,

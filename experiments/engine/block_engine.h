@@ -17,15 +17,19 @@
 //
 // Blocks may also be computed elsewhere (other MPI ranks) or read back (shard files):
 // a RemoteWorkers object, run on a thread of its own, claims blocks from the same
-// counter through a BlockPort and hands their results over as the local workers do.
+// counter through a BlockPort and hands their results over as the local workers do;
+// it may claim a batch, a range of consecutive blocks (BatchRule), and hand over one
+// result for the range, consumed as one step in its place in the block order.
 
 #include <omp.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <exception>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <thread>
@@ -37,14 +41,29 @@ namespace mpcal::experiments {
 // left out, as if it had never started.
 struct BlockAbandoned {};
 
+// How the claims of remote workers are cut into batches (BlockPort::ClaimBatch): at
+// most max_blocks consecutive blocks, never past segment_end(first) (e.g. the end of
+// a study point's blocks; null: no segments).
+struct BatchRule {
+  std::int64_t max_blocks = 1;
+  std::function<std::int64_t(std::int64_t)> segment_end;
+};
+
 namespace block_engine_internal {
+
+// A result waiting to be consumed: of the blocks [its key, end).
+template <typename Result>
+struct Pending {
+  std::int64_t end = 0;
+  Result result;
+};
 
 // The hand-over between the workers and the consumer.
 template <typename Result>
 struct Exchange {
   std::mutex mutex;
   std::condition_variable changed;
-  std::map<std::int64_t, Result> pending;  // finished, not yet consumed
+  std::map<std::int64_t, Pending<Result>> pending;  // finished, not yet consumed
   bool workers_done = false;
   // The first block a worker gave up (BlockAbandoned); no block starts after one is.
   std::int64_t abandoned = -1;
@@ -55,6 +74,23 @@ struct Exchange {
   std::atomic<std::int64_t> claimed{0};  // the next block to hand out
   std::int64_t num_blocks = 0;
   std::size_t max_pending = 0;
+  int workers = 1;  // local threads and remote workers
+  BatchRule batching;
+
+  // The end of the batch that starts at `first` (< num_blocks): a share of
+  // 1 / (2 workers) of the blocks left, at most the rule's max_blocks and at least an
+  // eighth of it. So batches are long while many blocks are left and shorter at the
+  // end, where a long one would keep the run waiting for it alone (guided
+  // self-scheduling), but not so short that the messages of the last ones outrun
+  // rank 0 (scripts/bench_cluster_model.py plays the rule out).
+  std::int64_t BatchEnd(std::int64_t first) const {
+    const std::int64_t share = (num_blocks - first) / (2 * std::int64_t{workers});
+    const std::int64_t fewest = std::max<std::int64_t>(1, batching.max_blocks / 8);
+    std::int64_t end = first + std::clamp<std::int64_t>(
+                                   share, fewest, std::max(fewest, batching.max_blocks));
+    if (batching.segment_end) end = std::min(end, batching.segment_end(first));
+    return std::clamp(end, first + 1, num_blocks);
+  }
 
   bool Stopping() const {
     return failed.load() || any_abandoned.load() || (stop != nullptr && stop->load());
@@ -94,11 +130,35 @@ class BlockPort {
     const std::int64_t block = x_.claimed.fetch_add(1);
     return block < x_.num_blocks ? block : kNoMore;
   }
-  void Deliver(std::int64_t block, Result result) {
+  // The blocks [first, end) to compute and deliver as one result, cut by the run's
+  // BatchRule (one block without one); first is kNoRoom or kNoMore as Claim's.
+  struct Batch {
+    std::int64_t first = kNoMore;
+    std::int64_t end = kNoMore;
+  };
+  Batch ClaimBatch() {
     const std::lock_guard<std::mutex> lock(x_.mutex);
-    x_.pending.emplace(block, std::move(result));
+    if (x_.Stopping()) return {};
+    if (x_.pending.size() > x_.max_pending) return {kNoRoom, kNoRoom};
+    // The local threads take one block at a time from the counter, without the lock.
+    std::int64_t first = x_.claimed.load();
+    while (first < x_.num_blocks) {
+      const std::int64_t end = x_.BatchEnd(first);
+      if (x_.claimed.compare_exchange_weak(first, end)) return {first, end};
+    }
+    return {};
+  }
+  void Deliver(std::int64_t block, Result result) {
+    Deliver(block, block + 1, std::move(result));
+  }
+  // The result of the batch [first, end).
+  void Deliver(std::int64_t first, std::int64_t end, Result result) {
+    const std::lock_guard<std::mutex> lock(x_.mutex);
+    x_.pending.emplace(first,
+                       block_engine_internal::Pending<Result>{end, std::move(result)});
     x_.changed.notify_all();
   }
+  // A block, or the first of a batch, given up.
   void Abandon(std::int64_t block) { x_.Abandon(block); }
   void Fail(std::exception_ptr e) { x_.Fail(e); }
   bool Stopping() const { return x_.Stopping(); }
@@ -127,8 +187,9 @@ class RemoteWorkers {
 };
 
 // Runs run(block, thread) for blocks [first_block, num_blocks) on `threads` worker
-// threads (and `remote`'s, when given; threads may then be 0) and calls
-// consume(block, result) in increasing block order on one more thread. A worker that
+// threads (and `remote`'s, when given; threads may then be 0, and its claims are cut
+// by `batching`) and calls consume(block, result) in increasing block order on one
+// more thread (for a batch: consume(its first block, its result)). A worker that
 // finds more than max_pending = 4 threads + 4 blocks waiting to be consumed waits for
 // the consumer (memory stays bounded when consuming is the slower part). So after a
 // stop at most max_pending + 2 threads blocks finish: those waiting, those just
@@ -138,7 +199,8 @@ template <typename RunFn, typename ConsumeFn>
 std::int64_t RunBlocksInOrder(
     std::int64_t num_blocks, std::int64_t first_block, int threads,
     const std::atomic<bool>* stop, RunFn run, ConsumeFn consume,
-    RemoteWorkers<decltype(run(std::int64_t{0}, 0))>* remote = nullptr) {
+    RemoteWorkers<decltype(run(std::int64_t{0}, 0))>* remote = nullptr,
+    BatchRule batching = {}) {
   using Result = decltype(run(std::int64_t{0}, 0));
   block_engine_internal::Exchange<Result> x;
   const int all_threads = threads + (remote != nullptr ? remote->threads() : 0);
@@ -147,6 +209,8 @@ std::int64_t RunBlocksInOrder(
   x.claimed.store(first_block);
   x.num_blocks = num_blocks;
   x.max_pending = max_pending;
+  x.workers = std::max(all_threads, 1);
+  x.batching = std::move(batching);
   std::int64_t next = first_block;
   std::thread consumer([&] {
     std::unique_lock<std::mutex> lock(x.mutex);
@@ -165,7 +229,8 @@ std::int64_t RunBlocksInOrder(
         if (x.workers_done || x.failed.load() || x.abandoned == next) break;
         continue;
       }
-      Result result = std::move(x.pending.begin()->second);
+      const std::int64_t end = x.pending.begin()->second.end;
+      Result result = std::move(x.pending.begin()->second.result);
       x.pending.erase(x.pending.begin());
       x.changed.notify_all();  // a worker may wait for room
       lock.unlock();
@@ -175,7 +240,7 @@ std::int64_t RunBlocksInOrder(
         x.Fail(std::current_exception());
       }
       lock.lock();
-      ++next;
+      next = end;
     }
   });
   // Blocks are claimed from one counter, so in index order: the loop schedule may not
@@ -202,7 +267,8 @@ std::int64_t RunBlocksInOrder(
     try {
       Result result = run(block, omp_get_thread_num());
       std::unique_lock<std::mutex> lock(x.mutex);
-      x.pending.emplace(block, std::move(result));
+      x.pending.emplace(
+          block, block_engine_internal::Pending<Result>{block + 1, std::move(result)});
       x.changed.notify_all();
       // Room before the next block: a worker claims one only while at most
       // max_pending wait. (No deadlock: the block the consumer waits for was claimed

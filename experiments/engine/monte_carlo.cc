@@ -6,6 +6,7 @@
 #include <string>
 #include <utility>
 
+#include "experiments/engine/block_batch.h"
 #include "experiments/engine/block_engine.h"
 #include "experiments/engine/population.h"
 
@@ -216,12 +217,16 @@ EngineResult RunPlan(std::span<const PlanPoint> points, const EngineOptions& opt
         [&](std::int64_t index, BlockResult&& result) {
           const BlockSchedule::Block b = schedule.at(index);
           whole_blocks = false;
-          out.state.points[b.point].Merge(result.accumulator);
-          out.state.next_block = index + 1;
+          MergeBlockResult(out.state.points[b.point], result);
+          out.state.next_block = index + result.blocks;
           if (observer) observer(b, result, out.state);
           whole_blocks = true;
         },
-        options.remote);
+        options.remote,
+        BatchRule{.max_blocks = options.max_batch,
+                  .segment_end = [&](std::int64_t first) {
+                    return schedule.first_block(schedule.at(first).point + 1);
+                  }});
   } catch (...) {
     if (on_failure && whole_blocks) on_failure(out.state);
     throw;

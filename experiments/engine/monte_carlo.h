@@ -95,9 +95,16 @@ class BlockSchedule {
   std::int64_t block_size_;
 };
 
+// The result of a block, or of a batch: consecutive blocks of one point that another
+// process computed and hands over as one (block_batch.h). A batch's accumulator holds
+// its blocks' counts, sketches and maxima merged (they add exactly) and, of the
+// moments, only the counts; block_moments every block's moments, in block order, for
+// rank 0 to merge one block at a time, as one process does.
 struct BlockResult {
   StudyAccumulator accumulator;
-  std::vector<TrialRecord> records;  // only with keep_trials
+  std::vector<TrialRecord> records;  // only with keep_trials; a batch's in block order
+  std::int64_t blocks = 1;
+  std::vector<RunningMoments> block_moments = {};  // a batch's; empty for a block
 };
 
 // The largest block: 2^16 trials, about a quarter of a second of one core for the
@@ -112,6 +119,8 @@ struct EngineOptions {
   const std::atomic<bool>* stop = nullptr;  // set asynchronously to stop early
   // Blocks computed by other processes or read back from shards (block_engine.h).
   RemoteWorkers<BlockResult>* remote = nullptr;
+  // The most blocks `remote` may take as one batch (never past a point's last).
+  std::int64_t max_batch = 1;
 };
 
 // The whole state of a run after a prefix of blocks: what a checkpoint holds.
@@ -120,9 +129,10 @@ struct EngineState {
   std::vector<StudyAccumulator> points;  // one per point
 };
 
-// Called in block order, on the engine's consumer thread, with each block, its
-// result and the state up to and including it (to write trials, show progress,
-// write checkpoints). May throw: the run stops and the exception reaches the caller.
+// Called in block order, on the engine's consumer thread, with each block (a batch's
+// first), its result and the state up to and including it (to write trials, show
+// progress, write checkpoints). May throw: the run stops and the exception reaches
+// the caller.
 using BlockObserver = std::function<void(const BlockSchedule::Block&, const BlockResult&,
                                          const EngineState&)>;
 

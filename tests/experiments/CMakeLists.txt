@@ -22,6 +22,7 @@ mpcal_add_test(engine_tests
   LIBS mpcal::engine mpcal_experiments_test_files
   SOURCES
     engine/accumulator_test.cc
+    engine/block_batch_test.cc
     engine/block_codec_test.cc
     engine/block_engine_test.cc
     engine/internal/sketch_codec_test.cc

@@ -3,10 +3,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <stdexcept>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "experiments/engine/monte_carlo.h"
@@ -218,6 +220,70 @@ TEST(RunBlocksInOrder, ARemoteFailureEndsTheRunWithIt) {
                    [&](std::int64_t b, std::int64_t&&) { seen.push_back(b); }, &remote),
                std::runtime_error);
   EXPECT_TRUE(seen.empty());
+}
+
+// Remote workers that claim batches (BlockPort::ClaimBatch) and deliver, for each,
+// the list of its blocks; they record every batch they were given.
+class BatchingWorkers final : public RemoteWorkers<std::vector<std::int64_t>> {
+ public:
+  int threads() const override { return 1; }
+  void Serve(BlockPort<std::vector<std::int64_t>>& port) override {
+    for (;;) {
+      const auto batch = port.ClaimBatch();
+      if (batch.first == BlockPort<std::vector<std::int64_t>>::kNoMore) return;
+      if (batch.first == BlockPort<std::vector<std::int64_t>>::kNoRoom) {
+        port.Wait(std::chrono::milliseconds(1));
+        continue;
+      }
+      std::vector<std::int64_t> blocks;
+      for (std::int64_t b = batch.first; b < batch.end; ++b) blocks.push_back(b);
+      std::this_thread::sleep_for(std::chrono::microseconds(20));
+      port.Deliver(batch.first, batch.end, std::move(blocks));
+      given.push_back({batch.first, batch.end});
+    }
+  }
+  std::vector<std::pair<std::int64_t, std::int64_t>> given;
+};
+
+// Batches of at most max_blocks, never across a segment (every 50 blocks here), are
+// consumed in their place in the block order, between the local threads' blocks;
+// they grow with the blocks left and shrink to one block at the end.
+TEST(RunBlocksInOrder, RemoteBatchesKeepTheOrderAndTheSegments) {
+  constexpr std::int64_t kBlocks = 1000, kSegment = 50, kMaxBatch = 16;
+  for (int threads : {0, 1, 2}) {
+    BatchingWorkers remote;
+    std::vector<std::int64_t> seen;
+    const std::int64_t done = RunBlocksInOrder(
+        kBlocks, 0, threads, nullptr,
+        [](std::int64_t b, int) {
+          std::this_thread::sleep_for(std::chrono::microseconds(20));
+          return std::vector<std::int64_t>{b};
+        },
+        [&](std::int64_t b, std::vector<std::int64_t>&& r) {
+          EXPECT_EQ(r.front(), b);
+          seen.insert(seen.end(), r.begin(), r.end());
+        },
+        &remote, {.max_blocks = kMaxBatch, .segment_end = [](std::int64_t b) {
+                    return (b / kSegment + 1) * kSegment;
+                  }});
+    ASSERT_EQ(done, kBlocks);
+    ASSERT_EQ(seen.size(), static_cast<std::size_t>(kBlocks));
+    for (std::size_t i = 0; i < seen.size(); ++i) {
+      ASSERT_EQ(seen[i], static_cast<std::int64_t>(i)) << threads << " local threads";
+    }
+    ASSERT_FALSE(remote.given.empty());
+    std::int64_t longest = 0;
+    for (const auto& [first, end] : remote.given) {
+      EXPECT_LE(end - first, kMaxBatch);
+      EXPECT_EQ(first / kSegment, (end - 1) / kSegment) << first << ".." << end;
+      longest = std::max(longest, end - first);
+    }
+    // 1000 blocks for 1 to 3 workers: the first batches take the most.
+    EXPECT_EQ(longest, kMaxBatch) << threads << " local threads";
+    if (threads == 0) {
+      EXPECT_EQ(remote.given.back().second - remote.given.back().first, 1);
+    }
+  }
 }
 
 TEST(BlockSchedule, NumbersTheBlocksOfEveryPointInTurn) {
