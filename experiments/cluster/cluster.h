@@ -9,14 +9,17 @@
 // The protocol (point to point, MPI_COMM_WORLD; every message to rank 0 carries its
 // kind, the sender's thread and a block index):
 //   a rank's main thread:  join (its threads) | setup failed (exit status, message)
-//   a rank's thread:       ask | result (the block, block_codec.h) | abandoned |
-//                          error (message) | leave
-//   rank 0 to a thread:    a block, or none (no more: every block is claimed, or the
-//                          run stops); an ask waits for an answer while more than
-//                          the engine's bound of blocks wait to be merged
+//   a rank's thread:       ask | result (of the batch, block_codec.h) | abandoned |
+//                          error (the block, message) | leave
+//   rank 0 to a thread:    a batch [first, end) of a point's blocks, or none (no
+//                          more: every block is claimed, or the run stops); an ask
+//                          waits for an answer while more than the engine's bound of
+//                          results wait to be merged
 //   rank 0 to a rank:      exit (the job's exit status), once its threads are done
-// A thread asks for its next block before computing the current one, so the answer
-// travels while it computes.
+// A thread asks for its next batch before computing the current one, so the answer
+// travels while it computes. A batch (engine/block_batch.h) is one message for up to
+// RunStudyOptions' BatchBlocksFor blocks, fewer as the blocks run out: rank 0 merges
+// its exact parts once and its moments block by block, the bits of one process.
 //
 // Built without MPI (MPCAL_WITH_MPI off) JoinMpiJob refuses to run as one of several
 // ranks instead of running R copies of the study into one folder.

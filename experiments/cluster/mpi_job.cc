@@ -16,6 +16,7 @@
 
 #include "estimators/base/config_error.h"
 #include "experiments/cluster/cluster.h"
+#include "experiments/engine/block_batch.h"
 #include "experiments/engine/block_codec.h"
 
 namespace mpcal::experiments {
@@ -43,7 +44,7 @@ struct Message {
   Kind kind = Kind::kAsk;
   std::int32_t thread = 0;
   std::int64_t block = -1;
-  std::string payload;
+  std::string_view payload;  // into the bytes sent or received: not copied
 };
 
 template <typename T>
@@ -63,17 +64,19 @@ T Take(std::string_view& in) {
 
 std::string Encode(const Message& m) {
   std::string out;
+  out.reserve(1 + sizeof m.thread + sizeof m.block + m.payload.size());
   Put(static_cast<std::uint8_t>(m.kind), out);
   Put(m.thread, out);
   Put(m.block, out);
-  return out + m.payload;
+  out += m.payload;
+  return out;
 }
 Message Decode(std::string_view in) {
   Message m;
   m.kind = static_cast<Kind>(Take<std::uint8_t>(in));
   m.thread = Take<std::int32_t>(in);
   m.block = Take<std::int64_t>(in);
-  m.payload = std::string(in);
+  m.payload = in;
   return m;
 }
 
@@ -138,9 +141,12 @@ class Mpi {
   std::mutex mutex_;
 };
 
-std::string BlockAnswer(std::int64_t block) {
+using Batch = BlockPort<BlockResult>::Batch;
+
+std::string BatchAnswer(const Batch& batch) {
   std::string out;
-  Put(block, out);
+  Put(batch.first, out);
+  Put(batch.end, out);
   return out;
 }
 
@@ -154,22 +160,24 @@ class Root final : public RemoteWorkers<BlockResult> {
   void AwaitRanks(const std::atomic<bool>* stop) {
     const auto stopped = [&] { return stop != nullptr && stop->load(); };
     // An early ask waits (kNoRoom) until the run starts.
-    Loop([] { return BlockPort<BlockResult>::kNoRoom; }, nullptr,
-         [&] { return AllHeard() || stopped(); }, /*grace=*/false);
+    Loop(
+        [] {
+          return Batch{BlockPort<BlockResult>::kNoRoom, BlockPort<BlockResult>::kNoRoom};
+        },
+        nullptr, [&] { return AllHeard() || stopped(); }, /*grace=*/false);
     if (failure_) throw *failure_;
     if (!AllHeard()) throw StoppedBeforeJoin(Unheard());
   }
   int threads() const override { return threads_total_; }
   bool interrupted() const override { return interrupted_; }
   void Serve(BlockPort<BlockResult>& port) override {
-    Loop([&] { return port.Claim(); }, &port, [&] { return AllDone(); }, true);
+    Loop([&] { return port.ClaimBatch(); }, &port, [&] { return AllDone(); }, true);
     if (failure_) throw *failure_;
   }
   // Answers none to every ask until all are done, then sends every rank `status`.
   void Finish(int status) {
     if (!stop_seen_) stop_seen_ = Clock::now();
-    Loop([] { return BlockPort<BlockResult>::kNoMore; }, nullptr,
-         [&] { return AllDone(); }, true);
+    Loop([] { return Batch{}; }, nullptr, [&] { return AllDone(); }, true);
     std::string bytes;
     Put(static_cast<std::int32_t>(status), bytes);
     for (int r = 1; r < size_; ++r) mpi_.Send(r, kExitTag, bytes);
@@ -179,7 +187,7 @@ class Root final : public RemoteWorkers<BlockResult> {
   struct Thread {
     bool asking = false;
     bool closed = false;
-    std::set<std::int64_t> out;  // blocks handed to it, not yet back
+    std::map<std::int64_t, std::int64_t> out;  // batches handed to it: first -> end
   };
   using Key = std::pair<int, int>;  // rank, thread
 
@@ -208,7 +216,7 @@ class Root final : public RemoteWorkers<BlockResult> {
 
   // Answers asks by `claim` and handles messages until `done`; with `grace`, gives
   // up kGrace after the run began to stop (a rank that was killed never answers).
-  void Loop(const std::function<std::int64_t()>& claim, BlockPort<BlockResult>* port,
+  void Loop(const std::function<Batch()>& claim, BlockPort<BlockResult>* port,
             const std::function<bool()>& done, bool grace) {
     for (Mpi::Backoff wait; !done();) {
       Answer(claim);
@@ -234,20 +242,40 @@ class Root final : public RemoteWorkers<BlockResult> {
   }
 
   // The asks that wait, answered in order while there is room.
-  void Answer(const std::function<std::int64_t()>& claim) {
+  void Answer(const std::function<Batch()>& claim) {
     while (!asks_.empty()) {
-      const std::int64_t block = failure_ ? BlockPort<BlockResult>::kNoMore : claim();
-      if (block == BlockPort<BlockResult>::kNoRoom) return;
+      const Batch batch = failure_ ? Batch{} : claim();
+      if (batch.first == BlockPort<BlockResult>::kNoRoom) return;
       const Key key = asks_.front();
       asks_.pop_front();
       Thread& t = threads_[key];
       t.asking = false;
-      if (block >= 0) {
-        t.out.insert(block);
+      if (batch.first >= 0) {
+        t.out.emplace(batch.first, batch.end);
       } else {
         t.closed = true;
       }
-      mpi_.Send(key.first, kReplyTag + key.second, BlockAnswer(block));
+      mpi_.Send(key.first, kReplyTag + key.second, BatchAnswer(batch));
+    }
+  }
+
+  // A batch's result from a thread: handed to the engine when it is the batch the
+  // thread was given, whole.
+  void Deliver(Thread& t, const Message& m, BlockPort<BlockResult>* port,
+               const std::function<void(const std::string&)>& fail) {
+    const auto given = t.out.find(m.block);
+    const std::int64_t end = given == t.out.end() ? -1 : given->second;
+    if (given != t.out.end()) t.out.erase(given);
+    if (port == nullptr) return;  // the run is over: dropped
+    try {
+      BlockResult batch = DecodeBatchResult(m.payload);
+      if (m.block + batch.blocks != end) {
+        throw std::invalid_argument("it is not the batch handed out");
+      }
+      port->Deliver(m.block, end, std::move(batch));
+    } catch (const std::exception& e) {
+      fail(std::string("its result of block ") + std::to_string(m.block) +
+           " is damaged: " + e.what());
     }
   }
 
@@ -275,14 +303,7 @@ class Root final : public RemoteWorkers<BlockResult> {
         asks_.push_back(key);
         return;
       case Kind::kResult:
-        threads_[key].out.erase(m.block);
-        if (port == nullptr) return;  // the run is over: dropped
-        try {
-          port->Deliver(m.block, DecodeBlockResult(m.payload));
-        } catch (const std::exception& e) {
-          fail(1, std::string("its result of block ") + std::to_string(m.block) +
-                      " is damaged: " + e.what());
-        }
+        Deliver(threads_[key], m, port, [&](const std::string& what) { fail(1, what); });
         return;
       case Kind::kAbandoned:
         threads_[key].out.erase(m.block);
@@ -293,7 +314,8 @@ class Root final : public RemoteWorkers<BlockResult> {
         Thread& t = threads_[key];
         t.out.clear();
         t.closed = !t.asking;  // an ask that waits is answered none
-        fail(1, "block " + std::to_string(m.block) + " failed: " + m.payload);
+        fail(1,
+             "block " + std::to_string(m.block) + " failed: " + std::string(m.payload));
         return;
       }
       case Kind::kLeave:
@@ -338,39 +360,56 @@ struct RankContext {
   InjectedFault& fault;
 };
 
-// One thread of another rank: asks for a block, asks for the next while computing
+// The blocks [first, end) of one point, computed in order into one batch
+// (engine/block_batch.h), encoded. Throws what a block throws; `failed` is then the
+// block.
+std::string ComputeBatch(const RankContext& rank, std::int64_t first, std::int64_t end,
+                         std::int64_t& failed) {
+  BatchBuilder batch;
+  int sensors = 0;
+  for (std::int64_t block = first; block < end; ++block) {
+    failed = block;
+    rank.fault.Check(block);
+    const BlockSchedule::Block b = rank.schedule.at(block);
+    const PlanPoint& point = rank.plan[b.point];
+    sensors = static_cast<int>(point.sensors.size());
+    batch.Add(RunBlock(point, b.begin, b.end, rank.stop));
+  }
+  std::string bytes;
+  AppendBatchResult(std::move(batch).Take(), sensors, bytes);
+  return bytes;
+}
+
+// One thread of another rank: asks for a batch, asks for the next while computing
 // it, sends it; until rank 0 answers none or the rank stops.
 void ServeThread(const RankContext& rank, int thread) {
   Mpi& mpi = rank.mpi;
   const std::atomic<bool>* stop = rank.stop;
   const auto send = [&](Kind kind, std::int64_t block, std::string payload = {}) {
-    mpi.Send(0, kToRoot, Encode({kind, thread, block, std::move(payload)}));
+    mpi.Send(0, kToRoot, Encode({kind, thread, block, payload}));
   };
   const auto answer = [&] {
-    std::string_view bytes = mpi.Receive(0, kReplyTag + thread);
-    return Take<std::int64_t>(bytes);
+    const std::string received = mpi.Receive(0, kReplyTag + thread);
+    std::string_view bytes = received;
+    const auto first = Take<std::int64_t>(bytes);
+    return Batch{first, Take<std::int64_t>(bytes)};
   };
   send(Kind::kAsk, -1);
-  for (std::int64_t block = answer(); block >= 0; block = answer()) {
+  for (Batch batch = answer(); batch.first >= 0; batch = answer()) {
     if (stop != nullptr && stop->load()) {
-      send(Kind::kAbandoned, block);
+      send(Kind::kAbandoned, batch.first);
       send(Kind::kLeave, -1);
       return;
     }
     send(Kind::kAsk, -1);
+    std::int64_t block = batch.first;
     try {
-      rank.fault.Check(block);
-      const BlockSchedule::Block b = rank.schedule.at(block);
-      const PlanPoint& point = rank.plan[b.point];
-      std::string bytes;
-      AppendBlockResult(RunBlock(point, b.begin, b.end, stop),
-                        static_cast<int>(point.sensors.size()), bytes);
-      send(Kind::kResult, block, std::move(bytes));
+      send(Kind::kResult, batch.first, ComputeBatch(rank, batch.first, batch.end, block));
     } catch (const BlockAbandoned&) {
-      send(Kind::kAbandoned, block);
+      send(Kind::kAbandoned, batch.first);
     } catch (const std::exception& e) {
       send(Kind::kError, block, e.what());
-      answer();  // rank 0 answers none (or a block it no longer expects)
+      answer();  // rank 0 answers none (or a batch it no longer expects)
       return;
     }
   }
@@ -416,7 +455,8 @@ class Job final : public MpiJob {
 
  private:
   int ExitStatus() {
-    std::string_view bytes = mpi_.Receive(0, kExitTag);
+    const std::string received = mpi_.Receive(0, kExitTag);
+    std::string_view bytes = received;
     return Take<std::int32_t>(bytes);
   }
 

@@ -402,11 +402,12 @@ RunFingerprint StudyFingerprint(const StudyConfig& study, std::int64_t block_siz
           std::string(GitRevision()), StudyInputs(study)};
 }
 
-std::int64_t BlockSizeFor(std::span<const StudyPoint> points) {
-  constexpr double kWorkPerBlock = 1 << 24;  // [samples]
+namespace {
+
+// The work of a trial of the costliest point [samples], as BlockSizeFor counts it.
+double CostliestTrial(std::span<const StudyPoint> points) {
   constexpr double kAggregateWorkPerPosition = 64;
-  constexpr std::int64_t kMaxBlock = 256;
-  double most = 0.0;  // the costliest point's trial [samples]
+  double most = 0.0;
   for (const StudyPoint& p : points) {
     const StudyConfig& c = p.config;
     const auto positions = static_cast<double>(c.positions.directions.size());
@@ -421,8 +422,22 @@ std::int64_t BlockSizeFor(std::span<const StudyPoint> points) {
                                   : positions * kAggregateWorkPerPosition;
     most = std::max(most, per_sensor * static_cast<double>(c.sensors.size()));
   }
-  const double fit = std::floor(kWorkPerBlock / std::max(most, 1.0));
+  return std::max(most, 1.0);
+}
+
+}  // namespace
+
+std::int64_t BlockSizeFor(std::span<const StudyPoint> points) {
+  constexpr double kWorkPerBlock = 1 << 24;  // [samples]
+  constexpr std::int64_t kMaxBlock = 256;
+  const double fit = std::floor(kWorkPerBlock / CostliestTrial(points));
   return static_cast<std::int64_t>(std::clamp(fit, 1.0, double{kMaxBlock}));
+}
+
+std::int64_t BatchBlocksFor(std::span<const StudyPoint> points, std::int64_t block_size) {
+  constexpr double kWorkPerBatch = 1 << 27;  // [samples]
+  const double block = CostliestTrial(points) * static_cast<double>(block_size);
+  return static_cast<std::int64_t>(std::max(1.0, std::floor(kWorkPerBatch / block)));
 }
 
 StudyRun RunStudyPoints(const StudyConfig& study, std::span<const StudyPoint> points,
@@ -463,7 +478,12 @@ StudyRun RunStudyPoints(const StudyConfig& study, std::span<const StudyPoint> po
   EngineResult result;
   try {
     result = RunPlan(
-        plan, {options.block_size, options.threads, options.stop, options.remote},
+        plan,
+        {.block_size = options.block_size,
+         .threads = options.threads,
+         .stop = options.stop,
+         .remote = options.remote,
+         .max_batch = BatchBlocksFor(points, options.block_size)},
         start.checkpoint.state,
         [&](const BlockSchedule::Block& b, const BlockResult& r,
             const EngineState& state) {

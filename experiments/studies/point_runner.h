@@ -110,6 +110,13 @@ struct StudyPoint {
 // of its costliest point, and at least one trial.
 std::int64_t BlockSizeFor(std::span<const StudyPoint> points);
 
+// The most blocks of `block_size` trials an MPI rank computes and hands over as one
+// batch (engine/block_batch.h): 2^27 samples of work, as BlockSizeFor counts it, and
+// at least one block. Table 1 aggregate: 157 blocks of 256 trials, ~0.2 s of a core;
+// raw: 8 blocks, ~0.4 s. So rank 0 handles one message per ~0.2 s of a core's work,
+// not one per 1 ms block, and a killed rank loses well under a second a thread.
+std::int64_t BatchBlocksFor(std::span<const StudyPoint> points, std::int64_t block_size);
+
 // The plan of a study's points and its schedule of blocks (block_size 0:
 // BlockSizeFor), for a process that computes blocks for another (an MPI rank, a
 // shard). Validates every point.

@@ -84,6 +84,36 @@ TEST(BlockSizeFor, LongTrialsGetSmallBlocks) {
             1);
 }
 
+// BatchBlocksFor: blocks of 2^27 samples' work per batch, at least one
+// (point_runner.h), from the costliest point and the block size.
+TEST(BatchBlocksFor, ShortBlocksGetLongBatches) {
+  const auto study = [](const std::string& noise, int samples) {
+    return ParseStudyConfig(
+        Concat({"study: monte_carlo\nname: b\nseed: 1\nsample_rate_hz: 819.2\n",
+                "positions: cube26\nsamples_per_position: ", std::to_string(samples),
+                "\ntrials: 9\nnoise_generation: ", noise, "\n", kAccelerometerYaml,
+                kGyroscopeYaml}),
+        "t.yaml");
+  };
+  const auto batch = [](std::vector<StudyConfig> configs, std::int64_t block_size) {
+    std::vector<StudyPoint> points;
+    for (StudyConfig& c : configs)
+      points.push_back({.cells = {}, .config = std::move(c)});
+    return BatchBlocksFor(points, block_size);
+  };
+  // Aggregate, 3328 samples' work a trial: 2^27 / (3328 x 256) = 157.5 blocks.
+  const StudyConfig aggregate = study("aggregate", 4100);
+  EXPECT_EQ(batch({aggregate}, 256), 157);
+  EXPECT_EQ(batch({aggregate}, 1), 40329);  // 2^27 / 3328 = 40329.8
+  // Raw, 213200 a trial, at its 78-trial blocks: 2^27 / (213200 x 78) = 8.07; the
+  // costliest point of several decides.
+  const StudyConfig raw = study("raw", 4100);
+  EXPECT_EQ(batch({raw}, 78), 8);
+  EXPECT_EQ(batch({aggregate, raw}, 78), 8);
+  // A block of more than a batch's work: one block a batch.
+  EXPECT_EQ(batch({study("raw", 10000000)}, 1), 1);
+}
+
 // The files whose bytes a resumed run must reproduce.
 std::vector<std::string> Outputs(const fs::path& dir) {
   std::vector<std::string> files;
