@@ -4,30 +4,51 @@ measurements: strong scaling on this machine beside the model's time for the sam
 and the model's efficiency of many workers.
 
 The model. A study is N_b blocks of t_b seconds of one core each (W = N_b t_b of work,
-the time of one process on one thread). R workers (ranks x threads) on C cores compute
-them while rank 0 receives, checks, decodes and merges every block in order, c_0
-seconds each, one at a time, on a core the workers share. So an MPI run takes
+the time of one process on one thread). R workers (ranks x threads) each compute a
+batch of consecutive blocks at a time (engine/block_batch.h): rank 0 hands out m =
+min(M, (blocks left) / 2R) blocks, at least one (guided self-scheduling, M =
+BatchBlocksFor: 157 blocks of Table 1 aggregate, 8 of raw), and a worker asks for its
+next batch before computing the current one, so its answer travels meanwhile
+(and m is never below M / 8, so the last batches' messages do not outrun rank 0). Rank 0
+takes in one message a batch and spends on it
 
-    T_R = max((W + N_b c_0) / min(R, C), N_b c_0) + t_b      (the last block ends alone)
+    c(m) = c_msg + d(m)
 
-and one process on R threads W / R + t_b (it merges without decoding; W holds that).
-On a cluster every worker has a core (C = R) and the efficiency is E = W / (R T_R).
-Rank 0 is not the limit while t_b >= R c_0; E >= 0.9 needs
-t_b in [R c_0 / 0.9, W / 9R] roughly. Assumed: equal blocks (aggregate noise; raw
-blocks are cut to equal work, BlockSizeFor), c_0 independent of the block size (an
-accumulator a block; no trials.csv) and measured without a network (the slope of
-`mpcal merge`, which reads, checks, decodes and merges blocks in order as rank 0 does
-a rank's message), messages that overlap with computing (a rank asks for its next
-block before computing the current one, so a latency below t_b is hidden), and a
-network into rank 0 that carries R results of the measured size, and 3 R messages
-(ask, answer, result), per t_b.
+one message at a time: c_msg receiving it and handing it to the thread that merges
+(the slope of `mpcal merge`'s time against its blocks less BM_BlockToRankZero: a
+shard's block read and handed over), d(m) decoding, checking and merging it: its
+counts, sketches and maxima once, and every block's 48 moments, which must merge
+block by block to give one process's bits (BM_BatchToRankZero at 1, 19 and 157
+blocks; linear in between, d grows less than linearly as a batch's sketches fill
+their span of bins). Its message is b(m) bytes, from the same benchmark.
+
+simulate() plays this out: the workers on cores of their own, rank 0 as one server
+handling results in the order they arrive (after a link into rank 0 of a given
+bandwidth, or none), and the run ends when rank 0 has handled the last; E = W / (R T).
+Rank 0 keeps up while R c(M) < M t_b, i.e. its cost a block c(M) / M stays below t_b /
+R. On this machine the C cores the runs got are shared by the workers and rank 0:
+
+    T_R = max((W + C_0) / min(R, C), C_0) + t_b,   C_0 = the sum of c(m) over the batches
+
+Assumed: equal blocks (aggregate noise; raw blocks are cut to equal work,
+BlockSizeFor); results handled in arrival order (rank 0 merges in block order, but
+batches are claimed in order and take time in proportion to their blocks, so they
+arrive nearly in order); a latency below a batch's time (hidden by the ask ahead); rank
+0's node computing no blocks itself; and, unless a bandwidth is given, a network into
+rank 0 that carries every result at once: the weakest assumption, since every rank
+sends to rank 0's one link.
 """
 import argparse
+import heapq
 import math
 import statistics
 
 RANKS_HERE = (2, 4, 8)  # the MPI runs of scripts/bench_cluster, 1 thread a rank
 STUDIES = (("aggregate", 1_000_000), ("raw", 16_384))
+# BatchBlocksFor (studies/point_runner.h) at the default block size of each study.
+BATCH_BLOCKS = {"aggregate": 157, "raw": 8}
+# BM_BatchToRankZero's batches (experiments/engine/bench/engine_bench.cc).
+TEN_GBE = 1.25e9  # [bytes/s], a 10 Gb/s Ethernet link into rank 0
 
 
 def read(path):
@@ -38,12 +59,86 @@ def read(path):
     return values
 
 
-def mpi_time(W, n_blocks, c_0, workers, cores):
-    return max((W + n_blocks * c_0) / min(workers, cores), n_blocks * c_0) + W / n_blocks
+def interpolate(points, m):
+    """Piecewise linear through points [(m, y)] sorted by m, extended by the end slopes."""
+    if len(points) == 1:
+        return points[0][1] * m / points[0][0]
+    k = 1
+    while k < len(points) - 1 and points[k][0] < m:
+        k += 1
+    (m0, y0), (m1, y1) = points[k - 1], points[k]
+    return y0 + (y1 - y0) * (m - m0) / (m1 - m0)
 
 
-def efficiency(R, W, n_blocks, c_0):
-    return W / (R * mpi_time(W, n_blocks, c_0, R, R))
+class Rank0:
+    """Rank 0's time and bytes for a batch of m blocks: c_msg + d(m) [s] and b(m),
+    from measured [(m, d, b)]."""
+
+    def __init__(self, c_msg, measured):
+        self.c_msg = c_msg
+        self.d = sorted((m, d) for m, d, _ in measured)
+        self.b = sorted((m, b) for m, _, b in measured)
+
+    def cost(self, m):
+        return self.c_msg + interpolate(self.d, m)
+
+    def bytes(self, m):
+        return interpolate(self.b, m)
+
+
+def batch_size(left, workers, max_batch):
+    """The blocks rank 0 hands out when `left` are unclaimed (BlockPort::ClaimBatch,
+    engine/block_engine.h): a share of 1 / (2 workers), at most max_batch, at least an
+    eighth of it."""
+    fewest = max(1, max_batch // 8)
+    return min(left, max(fewest, min(max_batch, left // (2 * workers))))
+
+
+def simulate(n_blocks, t_b, workers, max_batch, rank0, link=None):
+    """(T, rank 0's busy time, the largest rate into rank 0 in bytes/s) of a run of
+    `workers` on cores of their own (the model above); `link`: the bandwidth into rank
+    0 [bytes/s], None for a free one."""
+    claimed = 0
+
+    def claim():
+        nonlocal claimed
+        m = batch_size(n_blocks - claimed, workers, max_batch)
+        claimed += m
+        return m
+
+    held = {}  # worker -> the batch it asked for ahead
+    running = []  # (end, worker, blocks)
+    for w in range(min(workers, n_blocks)):
+        m = claim()
+        if m:
+            held[w] = claim()
+            heapq.heappush(running, (m * t_b, w, m))
+    link_free = cpu_free = busy = 0.0
+    sent = 0.0
+    while running:
+        t, w, m = heapq.heappop(running)
+        sent += rank0.bytes(m)
+        arrived = t
+        if link is not None:
+            link_free = max(t, link_free) + rank0.bytes(m) / link
+            arrived = link_free
+        cpu_free = max(arrived, cpu_free) + rank0.cost(m)
+        busy += rank0.cost(m)
+        nxt = held.pop(w, 0)
+        if nxt:
+            held[w] = claim()
+            heapq.heappush(running, (t + nxt * t_b, w, nxt))
+    return cpu_free, busy, sent / cpu_free
+
+
+def efficiency(R, n_blocks, t_b, max_batch, rank0, link=None):
+    T, _, _ = simulate(n_blocks, t_b, R, max_batch, rank0, link)
+    return n_blocks * t_b / (R * T)
+
+
+def shared_cores_time(W, t_b, C_0, workers, cores):
+    """An MPI run of `workers` on `cores` shared with rank 0's C_0 seconds."""
+    return max((W + C_0) / min(workers, cores), C_0) + t_b
 
 
 class Costs:
@@ -61,15 +156,25 @@ class Costs:
         block, n_blocks = self.blocks["aggregate"]
         self.bytes_per_block = m["shard_bytes"][0][0] / n_blocks
         small_blocks = math.ceil(200_000 / block)
-        self.c_0 = statistics.median((r[0] - r[1]) / (n_blocks - small_blocks)
-                                     for r in m["merge"])
+        self.merge_s = statistics.median((r[0] - r[1]) / (n_blocks - small_blocks)
+                                         for r in m["merge"])
         self.codec_s = m["codec_ns"][0][0] * 1e-9
+        # BM_BatchToRankZero: [blocks, ns a block, bytes a block].
+        self.rank0 = Rank0(max(self.merge_s - self.codec_s, 0.0),
+                           [(r[0], r[0] * r[1] * 1e-9, r[0] * r[2]) for r in m["batch_ns"]])
 
     def W(self, mode):
         return self.walls[mode][0]
 
     def t_b(self, mode):
         return self.W(mode) / self.blocks[mode][1]
+
+    def rank0_total(self, mode, workers):
+        """Rank 0's time over the batches of a run of `workers` here."""
+        _, n_blocks = self.blocks[mode]
+        _, busy, _ = simulate(n_blocks, self.t_b(mode), workers, BATCH_BLOCKS[mode],
+                              self.rank0)
+        return busy
 
 
 def cores_got(costs, mode, cores):
@@ -82,11 +187,11 @@ def scaling_table(costs, cores):
     out = ["| study | cores the runs got | run | measured | model | measured / model |",
            "|---|---|---|---|---|---|"]
     for mode, trials in STUDIES:
-        W, (_, n_blocks) = costs.W(mode), costs.blocks[mode]
+        W, t_b = costs.W(mode), costs.t_b(mode)
         C = cores_got(costs, mode, cores)
-        runs = [("1 rank x 1 thread", W),
-                ("1 rank x 2 threads", W / min(2, C) + costs.t_b(mode))]
-        runs += [(f"{R} ranks x 1 thread", mpi_time(W, n_blocks, costs.c_0, R, C))
+        runs = [("1 rank x 1 thread", W), ("1 rank x 2 threads", W / min(2, C) + t_b)]
+        runs += [(f"{R} ranks x 1 thread",
+                  shared_cores_time(W, t_b, costs.rank0_total(mode, R), R, C))
                  for R in RANKS_HERE]
         for (name, model), measured in zip(runs, costs.walls[mode]):
             note = " (gives C)" if name.endswith("2 threads") and C < cores else ""
@@ -97,34 +202,31 @@ def scaling_table(costs, cores):
 
 def unmodelled_per_block(costs, cores):
     """What the aggregate MPI runs here took beyond the model, as CPU seconds a block
-    (the median over the rank counts): rank 0's MPI thread, which polls, receives and
-    answers, and the ranks' own polling, none of which c_0 holds."""
+    (the median over the rank counts): rank 0's MPI thread's polling and answering and
+    the ranks' polling for their answers, which c(m) does not hold."""
     mode = "aggregate"
-    W, (_, n_blocks) = costs.W(mode), costs.blocks[mode]
+    W, t_b, (_, n_blocks) = costs.W(mode), costs.t_b(mode), costs.blocks[mode]
     C = cores_got(costs, mode, cores)
-    extra = [(measured - mpi_time(W, n_blocks, costs.c_0, R, C)) * C / n_blocks
-             for R, measured in zip(RANKS_HERE, costs.walls[mode][2:])]
+    extra = [(measured - shared_cores_time(W, t_b, costs.rank0_total(mode, R), R, C))
+             * C / n_blocks for R, measured in zip(RANKS_HERE, costs.walls[mode][2:])]
     return statistics.median(extra)
 
 
 def cluster_table(costs):
-    c_0 = costs.c_0
-    out = ["| study | W | R | E, default block | E >= 0.9 at R = 1000 with blocks of |",
-           "|---|---|---|---|---|"]
+    out = ["| study | W | R | E | rank 0 busy | into rank 0 | E, 10 Gb/s into rank 0 |",
+           "|---|---|---|---|---|---|---|"]
     for name, n, mode in (("Table 1 aggregate, 10^7 trials", 10**7, "aggregate"),
                           ("Table 1 aggregate, 10^9 trials", 10**9, "aggregate"),
                           ("Table 1 raw, 10^6 trials", 10**6, "raw")):
-        default, _ = costs.blocks[mode]
-        t_trial = costs.W(mode) / dict(STUDIES)[mode]
-        W = n * t_trial
-        low, high = 1000 * c_0 / 0.9 / t_trial, W / 9000 / t_trial
-        window = (f"{math.ceil(low)} to {math.floor(high)} trials" if low <= high
-                  else "none: too little work for 1000 workers")
+        block, _ = costs.blocks[mode]
+        t_b = costs.t_b(mode)
+        n_blocks = math.ceil(n / block)
+        W = n_blocks * t_b
         for R in (100, 1000):
-            E = efficiency(R, W, math.ceil(n / default), c_0)
-            limit = " (rank 0's merge)" if R * c_0 > default * t_trial else ""
-            out.append(f"| {name} | {W:.0f} core-s | {R} | {E:.2f} at {default} trials"
-                       f"{limit} | {window if R == 1000 else ''} |")
+            T, busy, rate = simulate(n_blocks, t_b, R, BATCH_BLOCKS[mode], costs.rank0)
+            slow = efficiency(R, n_blocks, t_b, BATCH_BLOCKS[mode], costs.rank0, TEN_GBE)
+            out.append(f"| {name} | {W:.0f} core-s | {R} | {W / (R * T):.2f} | "
+                       f"{busy / T:.0%} | {rate / 1e6:.0f} MB/s | {slow:.2f} |")
     return out
 
 
@@ -137,9 +239,10 @@ def main():
     p.add_argument("--load", required=True)
     a = p.parse_args()
     costs = Costs(read(a.measured))
+    r0 = costs.rank0
     block, n_blocks = costs.blocks["aggregate"]
-    t_b, c_0 = costs.t_b("aggregate"), costs.c_0
-    raw_block, raw_blocks = costs.blocks["raw"]
+    t_b, M = costs.t_b("aggregate"), BATCH_BLOCKS["aggregate"]
+    raw_block, _ = costs.blocks["raw"]
     out = ["## Beyond one machine", "",
            f"Written by `scripts/bench_cluster`; {a.machine}; {a.mpi}, shared memory "
            "(`mpirun --oversubscribe --mca btl self,vader`); load average "
@@ -148,44 +251,52 @@ def main():
     out += scaling_table(costs, a.cores)
     out += ["",
             f"Per block of Table 1, aggregate ({block} trials, {n_blocks} blocks): "
-            f"**{costs.bytes_per_block:.0f} bytes** sent to rank 0 (the block's "
-            "accumulators, engine/block_codec.h; a shard file holds the same), "
-            f"**{t_b * 1e3:.2f} ms** on one core, and **{c_0 * 1e6:.1f} µs** of rank 0's "
-            "time (the slope of `mpcal merge`'s wall time against the blocks, 4 shards of "
-            "10^6 and of 2 x 10^5 trials: reading, checking, decoding and merging in order, "
-            "as rank 0 does a message; of it, decoding with its checks and merging take "
-            f"{costs.codec_s * 1e6:.1f} µs, BM_BlockToRankZero). A raw block "
-            f"({raw_block} trials) is the same bytes and "
-            f"{costs.t_b('raw') * 1e3:.0f} ms.", "",
-            "The model (scripts/bench_cluster_model.py), for R workers (ranks x threads) "
-            "on C cores:", "",
-            "    T_R = max((W + N_b c_0) / min(R, C), N_b c_0) + t_b,   E = W / (R T_R)", "",
-            "with W = N_b t_b the work (the 1 x 1 run), t_b a block's time, c_0 rank 0's "
-            "time per block; one process on R threads takes W / min(R, C) + t_b. Here C is "
-            "the cores the runs got of this shared machine, W / (T_1x2 - t_b) (at most its "
-            "cores): the model's times above use it and the measured c_0. On a cluster "
-            "C = R. Rank 0 is the limit once R c_0 > t_b; the last block once R t_b nears a "
-            "tenth of W. E >= 0.9 needs blocks of t_b in [R c_0 / 0.9, W / 9R].", ""]
+            f"**{t_b * 1e3:.2f} ms** on one core; sent alone (a shard's block, "
+            f"engine/block_codec.h) **{costs.bytes_per_block:.0f} bytes**, which rank 0 "
+            f"decodes, checks and merges in **{costs.codec_s * 1e6:.1f} µs** "
+            "(BM_BlockToRankZero). A rank sends batches of up to "
+            f"{M} blocks (engine/block_batch.h), of which rank 0 decodes, checks and "
+            f"merges one of {M} blocks in **{(r0.cost(M) - r0.c_msg) * 1e6:.0f} µs, "
+            f"{(r0.cost(M) - r0.c_msg) / M * 1e6:.2f} µs a block** ({r0.bytes(M) / M:.0f} "
+            f"bytes a block), and one of {max(1, M // 8)} in "
+            f"{(r0.cost(max(1, M // 8)) - r0.c_msg) * 1e6:.0f} µs (BM_BatchToRankZero); "
+            f"it takes a message in in c_msg = **{r0.c_msg * 1e6:.1f} µs** (the slope "
+            "of `mpcal merge`'s wall time against its blocks, 4 shards of 10^6 and of "
+            f"2 x 10^5 trials, {costs.merge_s * 1e6:.1f} µs a block, less the decoding "
+            f"and merging). So rank 0 spends **{r0.cost(M) / M * 1e6:.2f} µs a block** of "
+            f"a full batch against {(r0.c_msg + costs.codec_s) * 1e6:.1f} µs for a block "
+            f"sent alone. A raw block ({raw_block} trials) takes "
+            f"{costs.t_b('raw') * 1e3:.0f} ms, in batches "
+            f"of up to {BATCH_BLOCKS['raw']}.", "",
+            "The model (scripts/bench_cluster_model.py): R workers compute batches of "
+            "m = min(M, blocks left / 2R) blocks, at least M / 8, asking for the next "
+            "before computing the current; rank 0 handles the results one at a time, "
+            "c(m) = c_msg + d(m) each, in the "
+            "order they arrive; E = W / (R T), T when rank 0 has handled the last. Rank 0 "
+            "keeps up while c(M) / M < t_b / R. On this machine the runs share C cores "
+            "(W / (T_1x2 - t_b), at most its cores) with rank 0:", "",
+            "    T_R = max((W + C_0) / min(R, C), C_0) + t_b,   C_0 = the sum of c(m) over "
+            "the run's batches", ""]
     extra = unmodelled_per_block(costs, a.cores)
     out += [f"The aggregate MPI runs take {extra * 1e6:.0f} µs of CPU a block more "
-            "than the model (the median over 2, 4 and 8 ranks): what c_0 leaves out, rank "
+            "than the model (the median over 2, 4 and 8 ranks): what c(m) leaves out, rank "
             "0's thread that polls MPI, receives and answers, and the other ranks' polling "
-            "for their answers, on cores the workers share. On a cluster, rank 0's part of it "
-            "adds to c_0.", ""]
+            "for their answers, on cores the workers share.", ""]
     out += cluster_table(costs)
     R = 1000
+    T, _, rate = simulate(math.ceil(10**9 / block), t_b, R, M, r0)
     out += ["",
-            f"So from ~{t_b / c_0:.0f} workers on, the default {block}-trial aggregate block "
-            f"({t_b * 1e3:.2f} ms) is too short: rank 0 then spends more per block than "
-            "the workers take to make one; at the default block, E >= 0.9 at 1000 "
-            f"workers needs c_0 <= {t_b / (0.9 * R) * 1e6:.2f} µs. `--block-size` in the "
-            "window reaches it today. The network: at 1000 workers and the default "
-            f"aggregate block rank 0 takes in {R * costs.bytes_per_block / t_b / 1e9:.1f} "
-            f"GB/s in {R / t_b / 1e6:.2f} M results/s (and as many asks and answers); a "
-            "block k times larger, about 1/k of both. Not measured here: a real network (its latency is assumed hidden behind "
-            "the ask ahead; its bandwidth and message rate into rank 0 are assumed free, the "
-            "weakest assumption: many ranks sending to one at once share its one link) and "
-            "more than 2 cores."]
+            f"Rank 0 keeps up with 1000 workers while its cost a block stays below "
+            f"t_b / 1000 = {t_b / R * 1e6:.2f} µs: a full batch costs it "
+            f"{r0.cost(M) / M * 1e6:.2f} µs a block; a block sent alone "
+            f"{(r0.c_msg + costs.codec_s) * 1e6:.1f} µs. The network: at 1000 workers "
+            f"rank 0 takes in {rate / 1e6:.0f} MB/s (10^9 aggregate trials) in "
+            f"~{R / (M * t_b):.0f} results a second; the last column gives E when that passes through one 10 "
+            "Gb/s link into rank 0 after the workers. Not measured here: a real network "
+            "(its latency is assumed hidden behind the ask ahead, and its bandwidth into "
+            "rank 0 free but in the last column: the weakest assumption, as every rank "
+            "sends to rank 0's one link), c_msg of a real MPI receive (taken from a "
+            "shard's read and hand-over), and more than 2 cores."]
     print("\n".join(out))
 
 

@@ -13,6 +13,7 @@
 #include "estimators/gyro/integration_data.h"
 #include "experiments/config/study_config.h"
 #include "experiments/config/study_yaml.h"
+#include "experiments/engine/block_batch.h"
 #include "experiments/engine/block_codec.h"
 #include "experiments/engine/integration_trial.h"
 #include "experiments/engine/monte_carlo.h"
@@ -184,6 +185,57 @@ void BM_BlockEncode(benchmark::State& state) {
   state.counters["bytes"] = static_cast<double>(bytes.size());
 }
 BENCHMARK(BM_BlockEncode);
+
+// A batch of such blocks, as a rank sends it (engine/block_batch.h): blocks 0 to
+// n - 1 of the run, n = 1, 19 and 157 (the fewest and the most a batch of Table 1
+// aggregate takes: BatchBlocksFor's and an eighth of it).
+// BM_BatchToRankZero: rank 0's decoding, checking and merging of it; items: blocks,
+// so its time per item is rank 0's per block. BM_BatchOnARank: the rank's share, the
+// batch made of its blocks and encoded. The counter "bytes" is per block.
+std::string BatchOfALargeRun(std::int64_t blocks) {
+  const StudyConfig config = LoadStudyConfig(kTable1, {"noise_generation=aggregate"});
+  const PlanPoint point{MakeSensorSetups(config), 1, 1000000, false, nullptr};
+  BatchBuilder batch;
+  for (std::int64_t b = 0; b < blocks; ++b)
+    batch.Add(RunBlock(point, 256 * b, 256 * (b + 1)));
+  std::string bytes;
+  AppendBatchResult(std::move(batch).Take(), 2, bytes);
+  return bytes;
+}
+
+void BM_BatchToRankZero(benchmark::State& state) {
+  const std::int64_t blocks = state.range(0);
+  const std::string bytes = BatchOfALargeRun(blocks);
+  StudyAccumulator merged;
+  for (auto _ : state) {
+    MergeBlockResult(merged, DecodeBatchResult(bytes));
+    benchmark::DoNotOptimize(merged.trials);
+  }
+  state.SetItemsProcessed(state.iterations() * blocks);
+  state.counters["bytes"] =
+      static_cast<double>(bytes.size()) / static_cast<double>(blocks);
+}
+BENCHMARK(BM_BatchToRankZero)->Arg(1)->Arg(19)->Arg(157);
+
+void BM_BatchOnARank(benchmark::State& state) {
+  const std::int64_t blocks = state.range(0);
+  const StudyConfig config = LoadStudyConfig(kTable1, {"noise_generation=aggregate"});
+  const PlanPoint point{MakeSensorSetups(config), 1, 1000000, false, nullptr};
+  std::vector<BlockResult> results;
+  for (std::int64_t b = 0; b < blocks; ++b) {
+    results.push_back(RunBlock(point, 256 * b, 256 * (b + 1)));
+  }
+  std::string bytes;
+  for (auto _ : state) {
+    BatchBuilder batch;
+    for (const BlockResult& r : results) batch.Add(r);
+    bytes.clear();
+    AppendBatchResult(std::move(batch).Take(), 2, bytes);
+    benchmark::DoNotOptimize(bytes.data());
+  }
+  state.SetItemsProcessed(state.iterations() * blocks);
+}
+BENCHMARK(BM_BatchOnARank)->Arg(157);
 
 }  // namespace
 }  // namespace mpcal::experiments
