@@ -5,6 +5,7 @@ add_library(mpcal_engine
   accumulator.cc
   block_codec.cc
   integration_trial.cc
+  known_angle_trial.cc
   checkpoint.cc
   monte_carlo.cc
   navigation_trial.cc

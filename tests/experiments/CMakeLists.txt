@@ -40,6 +40,11 @@ mpcal_add_test(integration_trial_tests
   SOURCES engine/integration_trial_test.cc
   LABELS statistical
 )
+mpcal_add_test(known_angle_trial_tests
+  LIBS mpcal::engine
+  SOURCES engine/known_angle_trial_test.cc
+  LABELS statistical
+)
 mpcal_add_test(output_tests
   LIBS mpcal::output mpcal_experiments_test_files
   SOURCES
