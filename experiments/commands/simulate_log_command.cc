@@ -53,7 +53,9 @@ sim::LogOptions Options(const StudyConfig& c) {
   o.sample_rate_hz = c.sample_rate_hz;
   const SensorStudyConfig* g = FindSensor(c, sim::SensorKind::kGyroscope);
   if (g != nullptr) o.gyroscope_rotation_rad = g->frame_rotation_rad;
-  if (g != nullptr && g->method == estimators::Method::kNorm) {
+  // MMPM's dwells turn on the table; a gyroscope from its own log (integration,
+  // known angles) keeps them static, as its trials' logs do.
+  if (g != nullptr && g->method == estimators::Method::kNorm && !g->from_log()) {
     o.turntable_rate_radps = g->reference;
     o.both_directions = g->rig.both_directions;
   }

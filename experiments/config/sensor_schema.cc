@@ -46,8 +46,10 @@ constexpr Unit UnitOf(SensorKind kind) {
   return kind == SensorKind::kAccelerometer ? schema::kMilliG : schema::kDegrees;
 }
 
-// The gyroscope's method without a turntable (SensorStudyConfig::integration).
+// The gyroscope's methods without a turntable (SensorStudyConfig::integration,
+// SensorStudyConfig::known_angle).
 constexpr std::string_view kIntegration = "integration";
+constexpr std::string_view kKnownAngle = "known_angle";
 
 // One of the sensor's methods (estimators::ParseMethodName); the other sensor's name
 // of the norm method ("mmpm" for the accelerometer) is an error that gives this
@@ -56,7 +58,8 @@ void SetMethod(SensorStudyConfig& sensor, const std::string& text) {
   const SensorKind kind = sensor.kind;
   const std::string path = std::string(SensorName(kind)) + ".method";
   sensor.integration = kind == SensorKind::kGyroscope && text == kIntegration;
-  if (sensor.integration) {
+  sensor.known_angle = kind == SensorKind::kGyroscope && text == kKnownAngle;
+  if (sensor.from_log()) {
     sensor.method = Method::kNorm;
     return;
   }
@@ -78,7 +81,10 @@ void SetMethod(SensorStudyConfig& sensor, const std::string& text) {
   std::vector<std::string_view> names = {MethodLabel(kind, Method::kSixPosition),
                                          MethodLabel(kind, Method::kKnownOrientationLsq),
                                          MethodLabel(kind, Method::kNorm)};
-  if (kind == SensorKind::kGyroscope) names.push_back(kIntegration);
+  if (kind == SensorKind::kGyroscope) {
+    names.push_back(kIntegration);
+    names.push_back(kKnownAngle);
+  }
   throw KeyError(path, KeyError::Place::kValue, config_yaml::ChoiceMessage(text, names),
                  text);
 }

@@ -36,7 +36,9 @@ sim::NoiseModel PerSampleNoise(const SensorStudyConfig& sensor, double sample_ra
 }
 
 std::string_view MethodLabelOf(const SensorStudyConfig& sensor) {
-  return sensor.integration ? "integration" : MethodLabel(sensor.kind, sensor.method);
+  if (sensor.integration) return "integration";
+  if (sensor.known_angle) return "known_angle";
+  return MethodLabel(sensor.kind, sensor.method);
 }
 
 std::string_view StudyKindName(StudyKind kind) {

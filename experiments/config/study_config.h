@@ -46,6 +46,13 @@ struct SensorStudyConfig {
   // `method` is then kNorm and read by nothing, `reference` not used. Validate
   // states where it applies (monte_carlo, raw noise, an MPM accelerometer, no rig).
   bool integration = false;
+  // The gyroscope by turns of known angle about the fixture's axes between rests of
+  // a six-face session (method: known_angle, estimators/gyro/known_angle.h), from a
+  // whole log of the study's poses, `log` motion and turns
+  // (experiments/engine/known_angle_trial.h); `method` is then kNorm and read by
+  // nothing, `reference` not used. Validate states where it applies (monte_carlo,
+  // raw noise, the log's turns, no rig).
+  bool known_angle = false;
   // The gyroscope's axes relative to the accelerometer's frame (rho of
   // estimators/gyro/gyro_frame_model.h) [rad]; zero for the accelerometer. The logs
   // of simulate-log and the integration method see it; MMPM cannot.
@@ -68,6 +75,9 @@ struct SensorStudyConfig {
   std::array<std::optional<double>, estimators::kNumParams> spec{};
 
   bool drawn() const { return (population_sd.array() > 0.0).any(); }
+  // The gyroscope from a whole log of its own (integration or known angles), not
+  // from the positions' generator and a turntable.
+  bool from_log() const { return integration || known_angle; }
   bool has_spec() const {
     for (const auto& s : spec) {
       if (s) return true;
@@ -82,7 +92,8 @@ struct SensorStudyConfig {
 // take.
 sim::NoiseModel PerSampleNoise(const SensorStudyConfig& sensor, double sample_rate_hz);
 
-// The method as the study file names it: "integration", or MethodLabel's name.
+// The method as the study file names it: "integration", "known_angle", or
+// MethodLabel's name.
 std::string_view MethodLabelOf(const SensorStudyConfig& sensor);
 
 // The kinds of study, in the order of StudyVariant's alternatives.

@@ -342,10 +342,10 @@ void CheckSensor(const SensorPaths& p, const StudyConfig& study) {
   }
   CheckPopulationAndSpec(p);
   if (s.kind == SensorKind::kAccelerometer &&
-      (s.integration || !s.frame_rotation_rad.isZero(0.0))) {
+      (s.from_log() || !s.frame_rotation_rad.isZero(0.0))) {
     throw KeyError(p.section, Place::kKey,
-                   "the accelerometer's frame is the reference: no integration, no frame "
-                   "rotation");
+                   "the accelerometer's frame is the reference: no integration, no known "
+                   "angles, no frame rotation");
   }
 }
 
@@ -381,12 +381,44 @@ void CheckIntegration(const StudyConfig& study) {
   }
 }
 
+// The gyroscope by known angles fits a whole log's turns and rests (a six-face
+// session): one design point (monte_carlo), raw noise, the log's turns, the paper's
+// diagonal weight and the ideal rig (no rig in a log); its design and bound are made
+// once from one truth, so no population. The accelerometer is the study's own, by
+// its own method on the positions.
+void CheckKnownAngle(const StudyConfig& study) {
+  const SensorStudyConfig* gyroscope = FindSensor(study, SensorKind::kGyroscope);
+  if (gyroscope == nullptr || !gyroscope->known_angle) return;
+  const auto fail = [](const std::string& why) {
+    throw KeyError("gyroscope.method", Place::kValue, why, "known_angle");
+  };
+  if (study.kind() != StudyKind::kMonteCarlo) {
+    fail("is for study: monte_carlo only (one design: its log's turns)");
+  }
+  if (study.noise_generation != sim::NoiseGeneration::kRaw) {
+    fail("needs noise_generation: raw (it integrates the samples of each turn)");
+  }
+  if (!study.log.known_angle_turn_rad) {
+    throw KeyError("log.known_angle_turn_deg", Place::kKey,
+                   "is needed by gyroscope.method: known_angle (the angle of the turns "
+                   "about the fixture's axes, e.g. 360)");
+  }
+  if (gyroscope->weighting != Weighting::kDiagonal) fail("has no weighting: full");
+  if (gyroscope->rig != sim::RigErrors{}) {
+    fail("takes the ideal rig: a log has no rig section");
+  }
+  if (gyroscope->drawn()) {
+    throw KeyError("gyroscope.population_sd", Place::kKey,
+                   "is not for method: known_angle (one truth per design)");
+  }
+}
+
 // ---------------------------------------------------------------------------------
 // The navigation error
 
 // It needs both sensors' residuals in the same frame: an accelerometer and a
-// gyroscope, neither by integration (its frame rotation is a twelfth parameter the
-// budget does not take).
+// gyroscope, neither by integration nor by known angles (their frame rotation is a
+// twelfth parameter the budget does not take).
 void CheckNavigation(const StudyConfig& study) {
   if (!study.navigation) return;
   const std::vector<double>& durations = study.navigation->durations_s;
@@ -409,9 +441,10 @@ void CheckNavigation(const StudyConfig& study) {
     throw KeyError("navigation", Place::kKey,
                    "needs both an accelerometer and a gyroscope section");
   }
-  if (study.sensors[1].integration) {
+  if (study.sensors[1].from_log()) {
     throw KeyError("navigation", Place::kKey,
-                   "is not for the gyroscope's method: integration");
+                   "is not for the gyroscope's method: " +
+                       std::string(MethodLabelOf(study.sensors[1])));
   }
 }
 
@@ -431,6 +464,7 @@ void Validate(const StudyConfig& study) {
     CheckSensor({s, std::string(SensorName(s.kind))}, study);
   }
   CheckIntegration(study);
+  CheckKnownAngle(study);
   CheckNavigation(study);
   CheckSweep(study);
 }

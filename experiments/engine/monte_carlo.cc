@@ -50,7 +50,7 @@ void CheckPlan(std::span<const PlanPoint> points, const EngineOptions& options,
   }
 }
 
-// The paper's nine of a fit by integration as an Estimate (its covariance block).
+// The paper's nine of a fit of the twelve as an Estimate (its covariance block).
 estimators::Estimate NineParameterEstimate(const estimators::GyroEstimate& g) {
   estimators::Estimate e;
   e.xi = g.xi.head<estimators::kNumParams>();
@@ -63,11 +63,14 @@ estimators::Estimate NineParameterEstimate(const estimators::GyroEstimate& g) {
   return e;
 }
 
-// One trial of an integration sensor into its accumulator.
-estimators::Estimate RunIntegration(const SensorSetup& setup, std::uint64_t seed,
-                                    std::uint64_t trial, SensorAccumulator& accumulator) {
+// One trial of a gyroscope from its own log (integration or known angles) into its
+// accumulator.
+estimators::Estimate RunGyroscopeLog(const SensorSetup& setup, std::uint64_t seed,
+                                     std::uint64_t trial,
+                                     SensorAccumulator& accumulator) {
   const estimators::GyroEstimate g =
-      RunIntegrationTrial(*setup.integration, seed, trial).gyroscope;
+      setup.integration ? RunIntegrationTrial(*setup.integration, seed, trial).gyroscope
+                        : RunKnownAngleTrial(*setup.known_angle, seed, trial);
   const estimators::Estimate estimate = NineParameterEstimate(g);
   accumulator.Add(estimate, setup.generator.options().truth.model.xi(), setup.spec);
   if (estimate.ok())
@@ -172,9 +175,9 @@ BlockResult RunBlock(const PlanPoint& point, std::int64_t begin, std::int64_t en
       const SensorSetup& setup = point.sensors[s];
       const auto t = static_cast<std::uint64_t>(trial);
       SensorAccumulator& accumulator = result.accumulator.sensors[s];
-      if (setup.integration) {
+      if (setup.integration || setup.known_angle) {
         truths[s] = setup.generator.options().truth.model.xi();
-        estimates[s] = RunIntegration(setup, point.seed, t, accumulator);
+        estimates[s] = RunGyroscopeLog(setup, point.seed, t, accumulator);
       } else {
         truths[s] = TrialTruth(setup, point.seed, t);
         estimates[s] = RunPositions(setup, point.seed, t, truths[s], ws);

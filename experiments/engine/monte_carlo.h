@@ -20,6 +20,7 @@
 #include "experiments/engine/accumulator.h"
 #include "experiments/engine/block_engine.h"
 #include "experiments/engine/integration_trial.h"
+#include "experiments/engine/known_angle_trial.h"
 #include "experiments/engine/navigation_trial.h"
 #include "sim/generator.h"
 
@@ -37,7 +38,10 @@ struct SensorSetup {
   // paper's nine go to the accumulator as any method's, the frame rotation to its
   // own moments. Null: the generator and `method`.
   std::shared_ptr<const IntegrationDesign> integration;
-  // The truth of the frame rotation rho [rad] (integration only).
+  // The gyroscope by known angles (known_angle_trial.h), as `integration` is run:
+  // each trial a whole six-face session's log. Null: not this method.
+  std::shared_ptr<const KnownAngleDesign> known_angle;
+  // The truth of the frame rotation rho [rad] (integration and known angles only).
   Eigen::Vector3d frame_rotation_rad = Eigen::Vector3d::Zero();
   // A population (population.h): each trial's truth drawn about the generator's,
   // with these SDs [SI]; all zero: the generator's truth in every trial.
@@ -48,9 +52,9 @@ struct SensorSetup {
   bool drawn() const { return (population_sd.array() > 0.0).any(); }
 };
 
-// One design point: its sensors, seed and trials (for the integration method the
-// seed also draws the design's motion, trial-independent); keep_trials fills each block's
-// records (what trials.csv records).
+// One design point: its sensors, seed and trials (for the integration and
+// known-angle methods the seed also draws the design's motion, trial-independent);
+// keep_trials fills each block's records (what trials.csv records).
 struct PlanPoint {
   std::vector<SensorSetup> sensors;  // 1 or 2
   std::uint64_t seed = 0;

@@ -60,11 +60,12 @@ std::string DesignLine(const StudyConfig& config, const SensorStudyConfig& senso
 }
 
 // Why every fit of a norm-method sensor fails when the design has fewer positions
-// than that fit takes (kNormFitMinPositions); empty otherwise.
+// than that fit takes (kNormFitMinPositions); empty otherwise (and for a gyroscope
+// from its own log, whose fit is not the norm method's).
 std::string TooFewPositionsLine(const StudyConfig& config,
                                 const SensorStudyConfig& sensor) {
   const auto positions = std::ssize(config.positions.directions);
-  if (sensor.method != estimators::Method::kNorm ||
+  if (sensor.method != estimators::Method::kNorm || sensor.from_log() ||
       positions >= estimators::kNormFitMinPositions) {
     return "";
   }

@@ -36,8 +36,9 @@ std::string_view ObservabilityName(
 struct SensorBounds {
   estimators::Crlb white;
   estimators::Crlb full_noise;
-  // The gyroscope by integration: the bound of its frame rotation rho [rad] (rows
-  // frame_rotation x y z after the nine); absent for every other method.
+  // The gyroscope by integration or known angles: the bound of its frame rotation
+  // rho [rad] (rows frame_rotation x y z after the nine); absent for every other
+  // method.
   std::optional<Eigen::Vector3d> frame_rotation_std;
 };
 

@@ -248,6 +248,7 @@ StudyConfig PlanStudy(const StudyConfig& base, const PlanChoice& choice) {
     SensorStudyConfig& s = study.sensors[i];
     s.method = choice.candidate.methods[i];
     s.integration = false;
+    s.known_angle = false;
     // Under drift the full-noise bound is the full-weight fit's (README, "Drift").
     const bool drift = sim::CorrelatesPositions(PerSampleNoise(s, study.sample_rate_hz));
     s.weighting =

@@ -41,6 +41,21 @@ IntegrationDesign IntegrationDesignOf(const StudyConfig& config,
   return d;
 }
 
+// The design of the gyroscope by known angles (SensorStudyConfig::known_angle): the
+// log of the integration's design (the same poses, samples, rate and `log` motion)
+// with the `log` turns.
+KnownAngleDesign KnownAngleDesignOf(const StudyConfig& config,
+                                    const SensorStudyConfig& gyroscope) {
+  KnownAngleDesign d{IntegrationDesignOf(config, gyroscope).log};
+  const LogSettings& log = config.log;
+  if (log.known_angle_turn_rad) {
+    d.log.known_angle_turns = sim::LogTurns{.angle_rad = *log.known_angle_turn_rad,
+                                            .turn_s = log.known_angle_turn_s,
+                                            .both_senses = log.known_angle_both_senses};
+  }
+  return d;
+}
+
 // The covariance of one axis' position means under the sensor's whole noise model
 // (sim::PositionMeanCovariance), the visits in the order SensorDesign lists them:
 // the full weight of the norm method's fit and the full-noise bound.
@@ -90,6 +105,24 @@ estimators::GyroParamMatrix IntegrationCovariance(const StudyConfig& config,
   }
 }
 
+// The known-angle method's bound, all twelve [SI]; ConfigError naming the key for a
+// study whose log it cannot be computed for (poses without one along each axis).
+estimators::GyroParamMatrix KnownAngleCovariance(const StudyConfig& config,
+                                                 const SensorStudyConfig& gyroscope) {
+  try {
+    return KnownAngleTrialBound(KnownAngleDesignOf(config, gyroscope), config.seed);
+  } catch (const sim::LogOptionsError& e) {
+    ThrowAtStudyKey(e, "study '" + config.name + "'");
+  }
+}
+
+// The bound of the twelve of a gyroscope from its own log (from_log()).
+estimators::GyroParamMatrix GyroscopeLogCovariance(const StudyConfig& config,
+                                                   const SensorStudyConfig& gyroscope) {
+  return gyroscope.integration ? IntegrationCovariance(config, gyroscope)
+                               : KnownAngleCovariance(config, gyroscope);
+}
+
 }  // namespace
 
 std::string UnobservableNames(const estimators::Crlb& bound) {
@@ -126,9 +159,20 @@ std::vector<SensorSetup> MakeSensorSetups(const StudyConfig& config) {
       integration =
           std::make_shared<const IntegrationDesign>(IntegrationDesignOf(config, s));
     }
-    setups.push_back({sim::Generator(g), s.method, std::abs(s.reference),
-                      std::move(full_weight), std::move(integration),
-                      s.frame_rotation_rad, s.population_sd, s.spec});
+    std::shared_ptr<const KnownAngleDesign> known_angle;
+    if (s.known_angle) {
+      known_angle =
+          std::make_shared<const KnownAngleDesign>(KnownAngleDesignOf(config, s));
+    }
+    setups.push_back({.generator = sim::Generator(g),
+                      .method = s.method,
+                      .K = std::abs(s.reference),
+                      .full_weight = std::move(full_weight),
+                      .integration = std::move(integration),
+                      .known_angle = std::move(known_angle),
+                      .frame_rotation_rad = s.frame_rotation_rad,
+                      .population_sd = s.population_sd,
+                      .spec = s.spec});
   }
   return setups;
 }
@@ -169,13 +213,13 @@ estimators::Design SensorDesign(const StudyConfig& config,
 }
 
 estimators::Crlb SensorCrlb(const StudyConfig& config, const SensorStudyConfig& sensor) {
-  if (!sensor.integration) {
+  if (!sensor.from_log()) {
     return estimators::ComputeCrlb(sensor.method, sensor.truth,
                                    SensorDesign(config, sensor));
   }
   constexpr int n = estimators::kNumParams;
   estimators::Crlb crlb;
-  crlb.covariance = IntegrationCovariance(config, sensor).topLeftCorner<n, n>();
+  crlb.covariance = GyroscopeLogCovariance(config, sensor).topLeftCorner<n, n>();
   crlb.std = crlb.covariance.diagonal().cwiseSqrt();
   crlb.fisher = crlb.covariance.inverse();
   crlb.estimated.set();
@@ -222,10 +266,10 @@ SensorBounds SensorBoundsOf(const StudyConfig& config, const SensorStudyConfig& 
     return bounds;
   }
   SensorBounds bounds{SensorCrlb(config, sensor), {}, std::nullopt};
-  if (sensor.integration) {
+  if (sensor.from_log()) {
     bounds.full_noise = bounds.white;  // the bound of white noise only
     bounds.frame_rotation_std =
-        IntegrationCovariance(config, sensor).diagonal().tail<3>().cwiseSqrt();
+        GyroscopeLogCovariance(config, sensor).diagonal().tail<3>().cwiseSqrt();
     return bounds;
   }
   if (!sim::CorrelatesPositions(sensor.noise)) {
@@ -246,7 +290,7 @@ CriteriaRow BuildCriteriaRow(const StudyConfig& config, const SensorStudyConfig&
           config.samples_per_position,
           SensorName(sensor.kind),
           MethodLabelOf(sensor),
-          sensor.integration
+          sensor.from_log()
               ? estimators::ScoreBound(SensorCrlb(config, sensor), design.K)
               : estimators::ScoreDesign(sensor.method, sensor.truth, design)};
 }

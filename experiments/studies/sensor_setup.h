@@ -34,12 +34,14 @@ estimators::Design SensorDesign(const StudyConfig& config,
                                 const SensorStudyConfig& sensor);
 // The bound of one sensor of a study (its method and SensorDesign), for white
 // noise and the ideal rig: the rig's errors are not in it. The gyroscope by
-// integration: the paper's nine of IntegrationBound (its marginal bound; the
-// information is the inverse of that block).
+// integration or by known angles: the paper's nine of IntegrationBound or
+// KnownAngleTrialBound (its marginal bound; the information is the inverse of that
+// block).
 // ConfigError naming the key when the gyroscope's integration cannot be computed
 // for the study: poses that do not determine the accelerometer (which it calibrates
 // on them first), rotations that do not determine the gyroscope, a log the study's
-// log keys do not allow.
+// log keys do not allow (known angles: poses without one along each of the
+// fixture's axes).
 estimators::Crlb SensorCrlb(const StudyConfig& config, const SensorStudyConfig& sensor);
 // The parameters the bound's method estimates and leaves unobservable,
 // space-separated ("" when none).
@@ -49,7 +51,8 @@ std::string UnobservableNames(const estimators::Crlb& bound);
 // SensorDesign with the covariance of the position means under the sensor's whole
 // noise model (sim::PositionMeanCovariance) when the noise correlates the positions
 // (the white bound itself when it does not). The rig's errors are in neither. The
-// gyroscope by integration: its white bound twice, and the frame rotation's.
+// gyroscope by integration or by known angles: its white bound twice, and the frame
+// rotation's.
 SensorBounds SensorBoundsOf(const StudyConfig& config, const SensorStudyConfig& sensor);
 
 CriteriaRow BuildCriteriaRow(const StudyConfig& config, const SensorStudyConfig& sensor,

@@ -74,7 +74,7 @@ std::optional<std::string> RigPredictionCsv(const StudyRun& run,
   for (const PointResult& p : run.points) {
     if (!Reported(p, include_partial)) continue;
     for (const SensorStudyConfig& s : p.point->config.sensors) {
-      if (s.kind != sim::SensorKind::kGyroscope || s.integration) continue;
+      if (s.kind != sim::SensorKind::kGyroscope || s.from_log()) continue;
       shifted |= sim::ShiftsScaleFactors(s.rig);
       const Eigen::Vector3d sf = s.truth.scale_factor();
       const Eigen::Vector3d bias =

@@ -79,6 +79,7 @@ mpcal_add_test(studies_tests
   LIBS mpcal::studies mpcal_experiments_test_files
   SOURCES
     studies/fit_table_test.cc
+    studies/known_angle_study_test.cc
     studies/manifest_test.cc
     studies/monte_carlo_study_test.cc
     studies/parameter_sweep_test.cc

@@ -152,6 +152,50 @@ TEST(StudyConfig, IntegrationIsTheGyroscopesAndNeedsItsSetting) {
                {"accelerometer.method"});
 }
 
+// The gyroscope by known angles: turntable_or_not.yaml made a six-face session with
+// turns (the overrides of scripts/mpcal_results/equal_time.py) reads it, with any
+// accelerometer method; what it cannot run with is refused naming the key and why,
+// each rule in another spelling too (--set and the file's text).
+TEST(StudyConfig, KnownAngleIsTheGyroscopesAndNeedsTheLogsTurns) {
+  const std::string text = ReadFile(ConfigsDir() + "/turntable_or_not.yaml");
+  const std::vector<std::string> session = {"gyroscope.method=known_angle",
+                                            "accelerometer.method=mspm", "positions=six",
+                                            "log.known_angle_turn_deg=360"};
+  const auto with = [&](std::vector<std::string> more) {
+    more.insert(more.begin(), session.begin(), session.end());
+    return more;
+  };
+  const StudyConfig c = ParseStudyConfig(text, "test.yaml", session);
+  ASSERT_EQ(c.sensors.size(), 2u);
+  EXPECT_TRUE(c.sensors[1].known_angle);
+  EXPECT_FALSE(c.sensors[1].integration);
+  EXPECT_TRUE(c.sensors[1].from_log());
+  EXPECT_EQ(MethodLabelOf(c.sensors[1]), "known_angle");
+  EXPECT_EQ(ParseStudyConfig(WriteStudyYaml(c), "again.yaml"), c);
+  // No turns: the key that gives them, from --set and from the file.
+  ExpectHasAll(ErrorOf(text, {"gyroscope.method=known_angle", "positions=six"}),
+               {"log.known_angle_turn_deg", "gyroscope.method: known_angle"});
+  ExpectHasAll(ErrorOf(Replace(text, "  method: integration", "  method: known_angle")),
+               {"log.known_angle_turn_deg", "known_angle"});
+  ExpectHasAll(ErrorOf(text, with({"noise_generation=aggregate"})),
+               {"gyroscope.method", "known_angle", "noise_generation: raw"});
+  ExpectHasAll(
+      ErrorOf(text, with({"study=sample_size_sweep", "samples_per_position=[100, 200]"})),
+      {"gyroscope.method", "monte_carlo"});
+  ExpectHasAll(ErrorOf(text, with({"gyroscope.rig.pose_error_deg=0.1"})),
+               {"gyroscope.method", "ideal rig"});
+  ExpectHasAll(ErrorOf(text, with({"gyroscope.rig.both_directions=true"})),
+               {"gyroscope.method", "ideal rig"});
+  ExpectHasAll(ErrorOf(text, with({"gyroscope.weighting=full"})),
+               {"gyroscope.method", "weighting: full"});
+  ExpectHasAll(ErrorOf(text, with({"gyroscope.population_sd.bias_dps=[0.1, 0.1, 0.1]"})),
+               {"gyroscope.population_sd", "known_angle"});
+  ExpectHasAll(ErrorOf(text, with({"accelerometer.method=known_angle"})),
+               {"accelerometer.method", "known_angle"});
+  ExpectHasAll(ErrorOf(text, with({"gyroscope.method=known-angle"})),
+               {"gyroscope.method", "known_angle"});
+}
+
 // adis16354_population.yaml: Table 3's spread in SI, the spec, the navigation
 // section; what cannot run with them is refused naming the key and why.
 TEST(StudyConfig, PopulationSpecAndNavigationAreReadAndChecked) {
