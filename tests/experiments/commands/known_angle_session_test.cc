@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
@@ -248,6 +249,32 @@ TEST(KnownAngleSession, SimulateLogNamesTheKeyOfATurnItCannotMake) {
   expect(
       TurnSession({"log.known_angle_turn_s=0.001"}),
       "key 'log.known_angle_turn_s': value '0.001': must round to at least one sample");
+}
+
+// A study whose gyroscope takes its own log (method: known_angle, integration) is
+// simulated as its trials are: the dwells at rest, not on the turntable its kNorm
+// method would otherwise put them on; the known-angle study with its three turns.
+TEST(KnownAngleSession, SimulateLogKeepsAGyroscopeFromItsOwnLogAtRest) {
+  const auto kinds = [](const StudyConfig& study) {
+    std::map<std::string, int> count;
+    const json truth =
+        json::parse(SimulateLog(study, "turns.yaml", 1, "made by: a test").truth_json);
+    for (const json& segment : truth.at("segments")) ++count[segment.at("kind")];
+    return count;
+  };
+  std::map<std::string, int> known_angle =
+      kinds(ExampleStudy("turntable_or_not.yaml",
+                         {"gyroscope.method=known_angle", "accelerometer.method=mspm",
+                          "positions=six", "samples_per_position=100",
+                          "log.initial_static_s=5", "log.known_angle_turn_deg=360"}));
+  EXPECT_EQ(known_angle["turn"], 3);
+  EXPECT_EQ(known_angle["rotating"], 0);
+  EXPECT_EQ(known_angle["static"], 10);  // the initial rest, 6 faces, 3 after turns
+  std::map<std::string, int> integration = kinds(ExampleStudy(
+      "turntable_or_not.yaml",
+      {"positions=fibonacci:12", "samples_per_position=100", "log.initial_static_s=5"}));
+  EXPECT_EQ(integration["rotating"], 0);
+  EXPECT_EQ(integration["static"], 13);  // the initial rest and 12 dwells
 }
 
 }  // namespace
