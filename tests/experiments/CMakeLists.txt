@@ -32,6 +32,7 @@ mpcal_add_test(engine_tests UNITY
     engine/population_test.cc
     engine/quantile_sketch_test.cc
   UNITY_EXCLUDE
+    engine/block_batch_test.cc
     engine/internal/sketch_codec_test.cc
 )
 # The budget and the strapdown against each other; its own program, as it counts
@@ -44,6 +45,11 @@ mpcal_add_test(navigation_tests
 mpcal_add_test(integration_trial_tests
   LIBS mpcal::engine
   SOURCES engine/integration_trial_test.cc
+  LABELS statistical
+)
+mpcal_add_test(known_angle_trial_tests
+  LIBS mpcal::engine
+  SOURCES engine/known_angle_trial_test.cc
   LABELS statistical
 )
 mpcal_add_test(output_tests UNITY
@@ -91,6 +97,7 @@ mpcal_add_test(studies_tests UNITY
   LIBS mpcal::studies mpcal_experiments_test_files
   SOURCES
     studies/fit_table_test.cc
+    studies/known_angle_study_test.cc
     studies/manifest_test.cc
     studies/monte_carlo_study_test.cc
     studies/parameter_sweep_test.cc
@@ -106,6 +113,7 @@ mpcal_add_test(studies_tests UNITY
     studies/study_shard_test.cc
     studies/study_tables_test.cc
   UNITY_EXCLUDE
+    studies/known_angle_study_test.cc
     studies/point_runner_test.cc
     studies/manifest_test.cc
     studies/plan_search_test.cc
