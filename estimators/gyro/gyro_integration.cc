@@ -381,16 +381,17 @@ void IntegrationProblem::Evaluate(const GyroFrameModel& model,
     const Eigen::Matrix<double, 2, 3> et = basis_[k].transpose();
     const CorrectedRotationTangent rotation =
         IntegrateCorrectedRotationTangent(motion.t, motion.readings, midpoints, rate_of);
-    const EarthXiJacobian d_q = rotation.d_phi * d_theta;  // Q -> Exp(d_q dxi) Q
     const Eigen::Matrix<double, 2, 3> et_rt =
         et * rotation.q.conjugate().toRotationMatrix();
     if (!earth_) {
       residual.segment<2>(row) =
           et * (rotation.q.conjugate() * u_[k] - u_[k + 1]);  // (RES)
       // Q -> Exp(phi) Q moves p = R(Q)^T u by R(Q)^T [u]x phi.
-      jacobian.middleRows<2>(row).leftCols<kNumGyroParams>() = et_rt * Skew(u_[k]) * d_q;
+      jacobian.middleRows<2>(row).leftCols<kNumGyroParams>() =
+          et_rt * Skew(u_[k]) * rotation.d_phi * d_theta;
       continue;
     }
+    const EarthXiJacobian d_q = rotation.d_phi * d_theta;  // Q -> Exp(d_q dxi) Q
     // (RES) with v = exp([w_e,k]x dt) u_k, w_e,k moving with n_k by W cos lat.
     const PoseEarth at = earth.back();
     const double dt = Duration(motion);

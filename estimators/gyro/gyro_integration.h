@@ -143,7 +143,7 @@ struct IntegrationOptions {
   bool accelerometer_from_poses = true;
   // The site's latitude [rad], |lat| <= pi/2: the Earth's rate (EARTH) is
   // modelled, with one heading psi_c a chain fitted beside the twelve.
-  std::optional<double> latitude_rad;
+  std::optional<double> latitude_rad = std::nullopt;
   NonlinearLeastSquaresOptions solver;
 };
 

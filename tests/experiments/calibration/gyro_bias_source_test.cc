@@ -45,35 +45,8 @@ std::vector<Misfit> Misfits() {
   return m;
 }
 
-// One log calibrated: the accelerometer by MPM on the log's rests, then the gyro.
-struct GyroFit {
-  estimators::IntegrationData data;
-  estimators::GyroEstimate estimate;
-  estimators::GyroParamMatrix covariance;  // max(1, sigma0^2) a priori, as reported
-};
-
-GyroFit Fit(const sim::LogOptions& log, std::uint64_t seed, GyroBiasSource bias) {
-  const sim::SyntheticLog l = sim::GenerateLog(log, seed);
-  GyroFit fit;
-  fit.data = estimators::IntegrationDataFromIntervals(
-      l.t, l.accelerometer, l.gyroscope, sim::RestRanges(l),
-      log.accelerometer.noise.white_sigma, log.gyroscope.noise.white_sigma);
-  std::vector<estimators::StaticObservation> obs;
-  for (const estimators::StaticPose& p : fit.data.poses) {
-    obs.push_back({.mean = p.accelerometer_mean,
-                   .sample_count = p.samples,
-                   .sigma = fit.data.accelerometer_sigma,
-                   .direction = std::nullopt});
-  }
-  const estimators::Estimate accel =
-      estimators::Calibrate(estimators::Method::kNorm, obs, log.gravity_mps2);
-  EXPECT_TRUE(accel.ok()) << accel.message;
-  fit.estimate = estimators::CalibrateGyroByIntegration(
-      fit.data, estimators::CalibrationModel(accel.xi), log.gravity_mps2,
-      {.bias = bias, .solver = {}});
-  EXPECT_TRUE(fit.estimate.ok()) << fit.estimate.message;
-  fit.covariance = std::max(1.0, fit.estimate.variance_factor) * fit.estimate.covariance;
-  return fit;
+ShortLogFit Fit(const sim::LogOptions& log, std::uint64_t seed, GyroBiasSource bias) {
+  return FitShortLog(log, seed, {.bias = bias, .solver = {}});
 }
 
 estimators::GyroParamVector Truth(const sim::LogOptions& log) {
@@ -90,7 +63,7 @@ Outcome Measure(const sim::LogOptions& log, GyroBiasSource bias, int seeds) {
   Outcome out;
   double squares = 0.0;
   for (int seed = 1; seed <= seeds; ++seed) {
-    const GyroFit fit = Fit(log, 1000 + seed, bias);
+    const ShortLogFit fit = Fit(log, 1000 + seed, bias);
     const std::vector<GyroRestTimes> times(fit.data.poses.size());
     for (const GyroRest& r :
          CheckGyroRests(fit.data, times, fit.estimate.xi, fit.covariance, bias)) {
@@ -162,7 +135,7 @@ TEST(GyroBiasSource, ReportedCovarianceCoversTheTruthForBothSources) {
     Eigen::Matrix<int, estimators::kNumGyroParams, 1> inside =
         Eigen::Matrix<int, estimators::kNumGyroParams, 1>::Zero();
     for (int seed = 1; seed <= kSeeds; ++seed) {
-      const GyroFit fit = Fit(log, 5000 + seed, bias);
+      const ShortLogFit fit = Fit(log, 5000 + seed, bias);
       for (int j = 0; j < estimators::kNumGyroParams; ++j) {
         const double z =
             (fit.estimate.xi[j] - truth[j]) / std::sqrt(fit.covariance(j, j));
@@ -179,7 +152,7 @@ TEST(GyroBiasSource, ReportedCovarianceCoversTheTruthForBothSources) {
 // Fixed to the initial rest, the bias is that rest's mean to the last bit and its
 // variance sigma_g^2 / N_0; the rest then reads exactly zero.
 TEST(GyroBiasSource, InitialRestFixesTheBiasToItsMean) {
-  const GyroFit fit = Fit(ShortHandheldLog(12), 3, GyroBiasSource::kInitialRest);
+  const ShortLogFit fit = Fit(ShortHandheldLog(12), 3, GyroBiasSource::kInitialRest);
   const estimators::StaticPose& first = fit.data.poses.front();
   EXPECT_EQ(fit.estimate.xi.segment<3>(estimators::kBiasX), first.gyroscope_mean);
   const double variance = fit.data.gyroscope_sigma * fit.data.gyroscope_sigma;

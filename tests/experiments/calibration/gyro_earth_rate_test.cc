@@ -25,40 +25,14 @@ using estimators::GyroBiasSource;
 
 constexpr double kEarthLatitudeDeg = 48.0;
 
-struct EarthFit {
-  estimators::IntegrationData data;
-  estimators::CalibrationModel accelerometer;
-  estimators::GyroEstimate estimate;
-  estimators::GyroParamMatrix covariance;  // max(1, sigma0^2) a priori, as reported
-};
-
-EarthFit FitAtLatitude(const sim::LogOptions& log, std::uint64_t seed, bool model_earth) {
-  const sim::SyntheticLog l = sim::GenerateLog(log, seed);
-  EarthFit fit;
-  fit.data = estimators::IntegrationDataFromIntervals(
-      l.t, l.accelerometer, l.gyroscope, sim::RestRanges(l),
-      log.accelerometer.noise.white_sigma, log.gyroscope.noise.white_sigma);
-  std::vector<estimators::StaticObservation> obs;
-  for (const estimators::StaticPose& p : fit.data.poses) {
-    obs.push_back({.mean = p.accelerometer_mean,
-                   .sample_count = p.samples,
-                   .sigma = fit.data.accelerometer_sigma,
-                   .direction = std::nullopt});
-  }
-  const estimators::Estimate accel =
-      estimators::Calibrate(estimators::Method::kNorm, obs, log.gravity_mps2);
-  EXPECT_TRUE(accel.ok()) << accel.message;
-  const estimators::IntegrationOptions options{
-      .bias = GyroBiasSource::kAllRests,
-      .latitude_rad =
-          model_earth ? std::optional<double>(DegToRad(kEarthLatitudeDeg)) : std::nullopt,
-      .solver = {.max_iterations = kEarthRateFitSteps}};
-  fit.accelerometer = estimators::CalibrationModel(accel.xi);
-  fit.estimate = estimators::CalibrateGyroByIntegration(fit.data, fit.accelerometer,
-                                                        log.gravity_mps2, options);
-  EXPECT_TRUE(fit.estimate.ok()) << fit.estimate.message;
-  fit.covariance = std::max(1.0, fit.estimate.variance_factor) * fit.estimate.covariance;
-  return fit;
+ShortLogFit FitAtLatitude(const sim::LogOptions& log, std::uint64_t seed,
+                          bool model_earth) {
+  return FitShortLog(
+      log, seed,
+      {.bias = GyroBiasSource::kAllRests,
+       .latitude_rad = model_earth ? std::optional<double>(DegToRad(kEarthLatitudeDeg))
+                                   : std::nullopt,
+       .solver = {.max_iterations = kEarthRateFitSteps}});
 }
 
 // 200 seeds. Each parameter inside its 95 % interval: Binomial(200, 0.95), 190
@@ -83,7 +57,7 @@ TEST(GyroEarthRate, ModelledItCoversTheTruthWithSigma0One) {
   int rests = 0, reading_zero = 0, g_sensitive = 0;
   double g_chi2 = 0.0;
   for (int seed = 1; seed <= kSeeds; ++seed) {
-    const EarthFit fit = FitAtLatitude(log, 7000 + seed, true);
+    const ShortLogFit fit = FitAtLatitude(log, 7000 + seed, true);
     ASSERT_EQ(fit.estimate.heading_rad.size(), 1u);
     variance_factor += fit.estimate.variance_factor / kSeeds;
     for (int j = 0; j < estimators::kNumGyroParams; ++j) {
@@ -133,7 +107,7 @@ TEST(GyroEarthRate, ModelledItCoversTheTruthWithSigma0One) {
 // = 0.012.
 TEST(GyroGSensitivity, FoundWhereTheRestsHaveIt) {
   sim::LogOptions log = ShortHandheldLog(12);
-  EarthFit fit = FitAtLatitude(log, 11, false);
+  ShortLogFit fit = FitAtLatitude(log, 11, false);
   const double per_g = DegToRad(1.0) / log.gravity_mps2;  // 1 deg/s per g
   Eigen::Matrix3d g = Eigen::Matrix3d::Constant(0.02 * per_g);
   g.diagonal().setConstant(0.05 * per_g);

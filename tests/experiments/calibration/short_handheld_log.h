@@ -1,9 +1,16 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The short handheld log the gyroscope calibration's tests share.
+#include <gtest/gtest.h>
+
+#include <algorithm>
 #include <string>
+#include <vector>
 
 #include "estimators/base/units.h"
+#include "estimators/gyro/gyro_integration.h"
+#include "estimators/gyro/integration_data.h"
+#include "estimators/solvers/method.h"
 #include "sim/log_generator.h"
 
 namespace mpcal::experiments {
@@ -31,6 +38,40 @@ inline sim::LogOptions ShortHandheldLog(int poses) {
               .twist_rad = DegToRad(30.0),
               .timestamp_jitter = 0.1};
   return o;
+}
+
+// One such log calibrated: the accelerometer by MPM on the log's rests, then the gyro
+// by integration with `options`.
+struct ShortLogFit {
+  estimators::IntegrationData data;
+  estimators::CalibrationModel accelerometer;
+  estimators::GyroEstimate estimate;
+  estimators::GyroParamMatrix covariance;  // max(1, sigma0^2) a priori, as reported
+};
+
+inline ShortLogFit FitShortLog(const sim::LogOptions& log, std::uint64_t seed,
+                               const estimators::IntegrationOptions& options) {
+  const sim::SyntheticLog l = sim::GenerateLog(log, seed);
+  ShortLogFit fit;
+  fit.data = estimators::IntegrationDataFromIntervals(
+      l.t, l.accelerometer, l.gyroscope, sim::RestRanges(l),
+      log.accelerometer.noise.white_sigma, log.gyroscope.noise.white_sigma);
+  std::vector<estimators::StaticObservation> obs;
+  for (const estimators::StaticPose& p : fit.data.poses) {
+    obs.push_back({.mean = p.accelerometer_mean,
+                   .sample_count = p.samples,
+                   .sigma = fit.data.accelerometer_sigma,
+                   .direction = std::nullopt});
+  }
+  const estimators::Estimate accel =
+      estimators::Calibrate(estimators::Method::kNorm, obs, log.gravity_mps2);
+  EXPECT_TRUE(accel.ok()) << accel.message;
+  fit.accelerometer = estimators::CalibrationModel(accel.xi);
+  fit.estimate = estimators::CalibrateGyroByIntegration(fit.data, fit.accelerometer,
+                                                        log.gravity_mps2, options);
+  EXPECT_TRUE(fit.estimate.ok()) << fit.estimate.message;
+  fit.covariance = std::max(1.0, fit.estimate.variance_factor) * fit.estimate.covariance;
+  return fit;
 }
 
 }  // namespace mpcal::experiments
