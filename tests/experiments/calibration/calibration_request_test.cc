@@ -205,19 +205,18 @@ TEST(CalibrationRequestRules, TheGyroscopeSettingsAreTheImus) {
        {[](auto& q) { q.latitude_rad = 0.5; }, {message}}});
   ExpectEachRefused(Imu(), {{[](auto& q) { q.gyro_full_scale_radps = -DegToRad(300.0); },
                              {"--gyro-full-scale-dps -300 must be finite and > 0"}}});
-  ExpectEachRefused(
-      Imu(), {{[](auto& q) {
-                 q.latitude_rad = 0.5;
-                 q.gyro_bias = GyroBiasSource::kInitialRest;
-               },
-               {"--latitude-deg needs --gyro-bias all-rests"}},
-              {[](auto& q) {
-                 q.latitude_rad = 0.5;
-                 q.gyro_method = GyroMethod::kKnownAngle;
-               },
-               {"--latitude-deg is the integration method's"}},
-              {[](auto& q) { q.latitude_rad = DegToRad(91.0); },
-               {"--latitude-deg 91 is not a latitude"}}});
+  ExpectEachRefused(Imu(), {{[](auto& q) {
+                               q.latitude_rad = 0.5;
+                               q.gyro_bias = GyroBiasSource::kInitialRest;
+                             },
+                             {"--latitude-deg needs --gyro-bias all-rests"}},
+                            {[](auto& q) {
+                               q.latitude_rad = 0.5;
+                               q.gyro_method = GyroMethod::kKnownAngle;
+                             },
+                             {"--latitude-deg is the integration method's"}},
+                            {[](auto& q) { q.latitude_rad = DegToRad(91.0); },
+                             {"--latitude-deg 91 is not a latitude"}}});
   ExpectEachRefused(
       Gyroscope(),
       {{[](auto& q) { q.gyro_units = LogUnit::kDps; }, {message}},

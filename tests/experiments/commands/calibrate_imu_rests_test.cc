@@ -51,15 +51,19 @@ std::vector<RestRow> ReadRests(const fs::path& csv) {
   return rows;
 }
 
-// log_imu.yaml shortened to 16 poses, raw counts with jitter: `simulate-log`'s text.
-fs::path WriteImuLog(const fs::path& dir) {
-  const StudyConfig study =
-      ExampleStudy("log_imu.yaml", {"positions=fibonacci:16", "log.initial_static_s=35"});
+// log_imu.yaml shortened to 16 poses, raw counts with jitter, with `misfit` (a study
+// override, or none): `simulate-log`'s text in dir / name.
+fs::path WriteImuLog(const fs::path& dir, const std::string& misfit = "",
+                     const std::string& name = "imu.csv") {
+  std::vector<std::string> overrides = {"positions=fibonacci:16",
+                                        "log.initial_static_s=35"};
+  if (!misfit.empty()) overrides.push_back(misfit);
+  const StudyConfig study = ExampleStudy("log_imu.yaml", overrides);
   const SimulatedLogFiles files =
       SimulateLog(study, "log_imu.yaml", study.seed, "made by: a test");
   fs::create_directories(dir);
-  WriteFileAtomically(dir / "imu.csv", files.log);
-  return dir / "imu.csv";
+  WriteFileAtomically(dir / name, files.log);
+  return dir / name;
 }
 
 CalibrateArgs ImuArgs(const fs::path& log, const fs::path& out) {
@@ -215,13 +219,7 @@ TEST(CalibrateImuRests, ImuYamlGivesTheLogsWhiteNoiseDensities) {
 // --gyro-time-offset none nothing is estimated; a given one is applied as given.
 TEST(CalibrateImuRests, TheGyroscopesTimeOffsetIsEstimatedAndApplied) {
   const TempDir dir = FreshTempDir("calibrate_imu_time_offset");
-  const StudyConfig study = ExampleStudy(
-      "log_imu.yaml",
-      {"positions=fibonacci:16", "log.initial_static_s=35", "log.gyroscope_late_s=0.04"});
-  const SimulatedLogFiles files =
-      SimulateLog(study, "log_imu.yaml", study.seed, "made by: a test");
-  fs::create_directories(dir.path());
-  WriteFileAtomically(dir.path() / "late.csv", files.log);
+  WriteImuLog(dir.path(), "log.gyroscope_late_s=0.04", "late.csv");
   const auto offset_of = [&](const std::string& flag, const std::string& out) {
     CalibrateArgs args = ImuArgs(dir.path() / "late.csv", dir.path() / out);
     args.gyro_time_offset = flag;
@@ -256,14 +254,9 @@ TEST(CalibrateImuRests, TheGyroscopesTimeOffsetIsEstimatedAndApplied) {
 // the modelled rate, which reads zero by the rule without the Earth's allowance.
 TEST(CalibrateImuRests, TheEarthsRateIsModelledAtTheGivenLatitude) {
   const TempDir dir = FreshTempDir("calibrate_imu_earth_rate");
-  const StudyConfig study = ExampleStudy(
-      "log_imu.yaml",
-      {"positions=fibonacci:16", "log.initial_static_s=35", "log.site_latitude_deg=48"});
-  const SimulatedLogFiles files =
-      SimulateLog(study, "log_imu.yaml", study.seed, "made by: a test");
-  fs::create_directories(dir.path());
-  WriteFileAtomically(dir.path() / "earth.csv", files.log);
-  CalibrateArgs args = ImuArgs(dir.path() / "earth.csv", dir.path() / "out");
+  CalibrateArgs args =
+      ImuArgs(WriteImuLog(dir.path(), "log.site_latitude_deg=48", "earth.csv"),
+              dir.path() / "out");
   args.latitude_deg = 48.0;
   ASSERT_EQ(CalibrateCommand(args), kExitOk);
   const nlohmann::json gyro =
