@@ -11,6 +11,8 @@
 #include <cstdio>
 #include <string>
 
+#include "tests/experiments/engine/gyro_spread_check.h"
+
 namespace mpcal::experiments {
 namespace {
 
@@ -54,26 +56,13 @@ TEST(IntegrationTrial, MonteCarloSpreadIsTheBound) {
                                  design.log.gyroscope_rotation_rad)
           .xi();
   constexpr int kTrials = 400;
-  estimators::GyroParamVector sum = estimators::GyroParamVector::Zero();
-  estimators::GyroParamVector squares = estimators::GyroParamVector::Zero();
+  GyroErrorSums errors;
   for (int trial = 0; trial < kTrials; ++trial) {
     const IntegrationTrialResult r = RunIntegrationTrial(design, kSeed, trial);
     ASSERT_TRUE(r.gyroscope.ok()) << "trial " << trial << ": " << r.gyroscope.message;
-    const estimators::GyroParamVector e = r.gyroscope.xi - truth;
-    sum += e;
-    squares += e.cwiseProduct(e);
+    errors.Add(r.gyroscope.xi - truth);
   }
-  for (int j = 0; j < estimators::kNumGyroParams; ++j) {
-    const double sigma = std::sqrt(bound(j, j));
-    const double rms = std::sqrt(squares[j] / kTrials);
-    std::printf("%-8s bound %.3g rms %.3g ratio %.3f\n",
-                std::string(estimators::GyroParamName(j)).c_str(), sigma, rms,
-                rms / sigma);
-    EXPECT_NEAR(rms / sigma, 1.0, 5.0 / std::sqrt(2.0 * kTrials))
-        << estimators::GyroParamName(j);
-    EXPECT_LT(std::abs(sum[j] / kTrials), 5.0 * sigma / std::sqrt(kTrials))
-        << estimators::GyroParamName(j);
-  }
+  ExpectSpreadAtTheBound(errors, bound);
 }
 
 TEST(IntegrationTrial, NeedsAWhiteSigmaForBothSensors) {
