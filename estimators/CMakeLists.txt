@@ -17,6 +17,7 @@ add_library(mpcal_estimators
   gyro/gyro_frame_model.cc
   gyro/gyro_integration.cc
   gyro/known_angle.cc
+  gyro/motion_rotation.cc
   gyro/known_angle_data.cc
   gyro/segment_integral.cc
   gyro/integration_data.cc

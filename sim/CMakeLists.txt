@@ -10,6 +10,7 @@ add_library(mpcal_sim
   noise_process.cc
   normal.cc
   position_set.cc
+  recorded_motion.cc
   rig.cc
   rig_first_order.cc
   strapdown.cc

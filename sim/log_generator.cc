@@ -577,6 +577,64 @@ SyntheticLog GenerateLog(const LogOptions& options, std::uint64_t seed,
   return log;
 }
 
+namespace {
+
+// A segment of `kind` over rows [begin, end) (none when empty).
+void AddSegment(LogSegment::Kind kind, std::size_t begin, std::size_t end,
+                std::vector<LogSegment>& segments) {
+  if (begin == end) return;
+  segments.push_back({.kind = kind,
+                      .begin = static_cast<std::int64_t>(begin),
+                      .end = static_cast<std::int64_t>(end)});
+}
+
+std::vector<LogSegment> MotionSegments(const RecordedMotion& motion) {
+  std::vector<LogSegment> segments;
+  std::size_t next = 0;
+  for (const estimators::SampleRange& rest : motion.rests) {
+    AddSegment(LogSegment::kMoving, next, rest.begin, segments);
+    AddSegment(LogSegment::kStatic, rest.begin, rest.end, segments);
+    next = rest.end;
+  }
+  AddSegment(LogSegment::kMoving, next, motion.t.size(), segments);
+  return segments;
+}
+
+}  // namespace
+
+SyntheticLog SimulateMotionReadings(const LogOptions& sensors,
+                                    const RecordedMotion& motion, std::uint64_t seed,
+                                    std::uint64_t trial) {
+  ValidateNoiseModel(sensors.accelerometer.noise, sensors.sample_rate_hz, true,
+                     "LogOptions.accelerometer.noise", "LogOptions.sample_rate_hz");
+  ValidateNoiseModel(sensors.gyroscope.noise, sensors.sample_rate_hz, true,
+                     "LogOptions.gyroscope.noise", "LogOptions.sample_rate_hz");
+  const RandomKey key = MakeRandomKey(seed, trial);
+  const auto samples = static_cast<std::int64_t>(motion.t.size());
+  SensorNoise accelerometer_noise(sensors.accelerometer.noise, sensors.sample_rate_hz,
+                                  key, SensorKind::kAccelerometer, samples);
+  SensorNoise gyroscope_noise(sensors.gyroscope.noise, sensors.sample_rate_hz, key,
+                              SensorKind::kGyroscope, samples);
+  const estimators::GyroFrameModel gyroscope(sensors.gyroscope.model,
+                                             sensors.gyroscope_rotation_rad);
+  SyntheticLog log{.t = motion.t,
+                   .accelerometer = std::vector<Eigen::Vector3d>(motion.t.size()),
+                   .gyroscope = std::vector<Eigen::Vector3d>(motion.t.size()),
+                   .segments = MotionSegments(motion)};
+  for (std::size_t first = 0; first < motion.t.size(); first += kLogChunk) {
+    const std::size_t n = std::min(kLogChunk, motion.t.size() - first);
+    const std::span<Eigen::Vector3d> a = std::span(log.accelerometer).subspan(first, n);
+    const std::span<Eigen::Vector3d> g = std::span(log.gyroscope).subspan(first, n);
+    for (std::size_t k = 0; k < n; ++k) {
+      a[k] = sensors.accelerometer.model.Forward(motion.specific_force_mps2[first + k]);
+      g[k] = gyroscope.Forward(motion.rate_radps[first + k]);  // (4), R^T
+    }
+    accelerometer_noise.Add(a);
+    gyroscope_noise.Add(g);
+  }
+  return log;
+}
+
 std::vector<estimators::SampleRange> RestRanges(const SyntheticLog& log) {
   std::vector<estimators::SampleRange> ranges;
   bool in_rest = false;

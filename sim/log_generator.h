@@ -139,6 +139,7 @@
 #include "estimators/gyro/integration_data.h"
 #include "sim/normal.h"
 #include "sim/position_set.h"
+#include "sim/recorded_motion.h"
 #include "sim/sensor_truth.h"
 
 namespace mpcal::sim {
@@ -331,6 +332,20 @@ class LogGenerator {
   std::vector<double> t_;
   std::vector<Eigen::Vector3d> accelerometer_, rate_;
 };
+
+// Both sensors' readings on a recorded motion (recorded_motion.h) instead of the
+// generated one: at the motion's own times t_k,
+//   l_a = T(xi_a) f_k + b_a + noise,  l_g = T(xi_g) R^T w_k + b_g + noise   (4)
+// (R of gyroscope_rotation_rad), the noise of `trial` as GenerateLog draws it for a
+// log of the motion's length (header: noise; sample_rate_hz its discretisation);
+// segments: one kStatic per rest, one kMoving for the rows between two rests (and
+// before the first, after the last). Only the sensors, gyroscope_rotation_rad and
+// sample_rate_hz of `sensors` are used: the rest of LogOptions makes the generated
+// motion. Throws std::invalid_argument for a noise ValidateNoiseModel (raw)
+// rejects, a gyroscope_rotation_rad not finite, or a seed or trial beyond 32 bits.
+SyntheticLog SimulateMotionReadings(const LogOptions& sensors,
+                                    const RecordedMotion& motion, std::uint64_t seed,
+                                    std::uint64_t trial);
 
 // The log's rests, one per pose: each run of consecutive static segments as one
 // range of samples (the initial stretch and the first dwell are one), in order.

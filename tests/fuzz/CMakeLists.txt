@@ -35,6 +35,8 @@ mpcal_add_fuzzer(positions_intervals_csv_fuzz LIBS mpcal::logs mpcal::sim)
 mpcal_add_fuzzer(imucal_sections_fuzz LIBS mpcal::logs)
 # imucal's calibration file (what `mpcal apply` also reads) alone.
 mpcal_add_fuzzer(imucal_file_fuzz LIBS mpcal::calibration)
+# The recorded motion of a study's log.motion alone.
+mpcal_add_fuzzer(recorded_motion_fuzz LIBS mpcal::sim)
 
 get_property(fuzzers GLOBAL PROPERTY MPCAL_FUZZERS)
 add_custom_target(mpcal_fuzzers)

@@ -8,6 +8,7 @@ mpcal_add_test(sim_tests UNITY
     noise_process_test.cc
     normal_test.cc
     position_set_test.cc
+    recorded_motion_test.cc
     raw_sampler_test.cc
     rig_first_order_test.cc
     rig_test.cc
