@@ -4,9 +4,23 @@
 // study as the text a logger records (sim/log_generator.h has the physics). In SI,
 // but for the counts per unit of a log in counts, which are the logger's own.
 
+#include <memory>
 #include <optional>
+#include <string>
+
+#include "sim/recorded_motion.h"
 
 namespace mpcal::experiments {
+
+// A recorded motion as a study holds it (`log.motion`): two studies with the same
+// file (its path as the study names it, and its digest) are the same study.
+struct MotionFile {
+  std::shared_ptr<const sim::RecordedMotion> motion;  // never null
+
+  bool operator==(const MotionFile& other) const {
+    return motion->name == other.motion->name && motion->sha256 == other.motion->sha256;
+  }
+};
 
 struct LogSettings {
   double initial_static_s = 40.0;  // static at the first position, >= 0 [s]
@@ -32,6 +46,10 @@ struct LogSettings {
   std::optional<double> adc_offset_counts;
   double accelerometer_counts_per_mps2 = 0.0;  // > 0 with an offset
   double gyroscope_counts_per_dps = 0.0;       // > 0 with an offset
+  // The gyroscope by integration on this motion instead of the generated one
+  // (sim/recorded_motion.h; IntegrationDesign::motion): the motion keys above are
+  // then simulate-log's only.
+  std::optional<MotionFile> motion;
 
   bool operator==(const LogSettings&) const = default;
 };

@@ -17,13 +17,18 @@ constexpr std::string_view kStudyKindNames[] = {"monte_carlo", "sample_size_swee
 // Fig. 2b's sizes: the default of trials_at_samples_per_position, where in the grid.
 constexpr int kDefaultTrialsAt[] = {500, 7000};
 
+void AddInput(const std::string& name, const std::string& sha256,
+              std::vector<std::pair<std::string, std::string>>& inputs) {
+  if (sha256.empty()) return;
+  for (const auto& input : inputs) {
+    if (input.first == name) return;
+  }
+  inputs.emplace_back(name, sha256);
+}
+
 void AddInput(const sim::PositionSet& set,
               std::vector<std::pair<std::string, std::string>>& inputs) {
-  if (set.sha256.empty()) return;
-  for (const auto& input : inputs) {
-    if (input.first == set.name) return;
-  }
-  inputs.emplace_back(set.name, set.sha256);
+  AddInput(set.name, set.sha256, inputs);
 }
 
 }  // namespace
@@ -87,6 +92,9 @@ std::vector<std::pair<std::string, std::string>> StudyInputs(const StudyConfig& 
     for (const SweepPoint& point : ParameterSweepPoints(study)) {
       AddInput(point.config.positions, inputs);
     }
+  }
+  if (study.log.motion) {
+    AddInput(study.log.motion->motion->name, study.log.motion->motion->sha256, inputs);
   }
   return inputs;
 }

@@ -201,7 +201,8 @@ const SensorStudyConfig* FindSensor(const StudyConfig& study, sim::SensorKind ki
 // naming the key, the value and the rule.
 void Validate(const StudyConfig& study);
 
-// Every file the study reads (positions CSVs, also those of a sweep's points), with
+// Every file the study reads (positions CSVs, also those of a sweep's points, and
+// the log's motion file), with
 // the SHA-256 of the content it read: a resume refuses a run whose inputs have
 // changed.
 std::vector<std::pair<std::string, std::string>> StudyInputs(const StudyConfig& study);

@@ -413,6 +413,18 @@ void CheckKnownAngle(const StudyConfig& study) {
   }
 }
 
+// A recorded motion is what the gyroscope by integration integrates; nothing else
+// reads it.
+void CheckMotionFile(const StudyConfig& study) {
+  if (!study.log.motion) return;
+  const SensorStudyConfig* gyroscope = FindSensor(study, SensorKind::kGyroscope);
+  if (gyroscope == nullptr || !gyroscope->integration) {
+    throw KeyError("log.motion", Place::kKey,
+                   "is the motion of the gyroscope's method: integration, which this "
+                   "study does not have");
+  }
+}
+
 // ---------------------------------------------------------------------------------
 // The navigation error
 
@@ -465,6 +477,7 @@ void Validate(const StudyConfig& study) {
   }
   CheckIntegration(study);
   CheckKnownAngle(study);
+  CheckMotionFile(study);
   CheckNavigation(study);
   CheckSweep(study);
 }

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 
 #include "estimators/base/activity.h"
 #include "estimators/base/number_text.h"
@@ -245,6 +246,19 @@ constexpr NumberRule kTurnAngle{
     [](double x) { return x != 0.0 && std::abs(x) <= 3600.0; },
     "must be non-zero and within [-3600, 3600] deg"};
 
+// log.motion: a recorded motion's CSV (sim/recorded_motion.h), read once.
+void SetMotionFile(StudyConfig& study, const SettingValue& value) {
+  const std::string& path = schema::Text(value);
+  const Activity activity("reading the motion file '" + path + "' (key log.motion)");
+  try {
+    study.log.motion = MotionFile{
+        std::make_shared<const sim::RecordedMotion>(sim::ReadRecordedMotionCsv(path))};
+  } catch (const std::invalid_argument& e) {
+    throw KeyError("log.motion", KeyError::Place::kValue,
+                   std::string("is not a motion file: ") + e.what(), path);
+  }
+}
+
 constexpr KeySchema kLogKeys[] = {
     {.name = "initial_static_s",
      .required = false,
@@ -387,6 +401,14 @@ constexpr KeySchema kLogKeys[] = {
              [](const StudyConfig& s) {
                return UnlessDefault(s.log.gyroscope_counts_per_dps, 0.0);
              }}},
+    {.name = "motion",
+     .required = false,
+     .value = {.type = ValueType::kText,
+               .set = SetMotionFile,
+               .get = [](const StudyConfig& s) -> KeyValue {
+                 if (!s.log.motion) return std::nullopt;
+                 return s.log.motion->motion->name;
+               }}},
 };
 
 // ---------------------------------------------------------------------------------

@@ -516,12 +516,23 @@ void ResolvePositionFiles(YAML::Node& root, const std::filesystem::path& folder)
   }
 }
 
+// The file's `log.motion` (a recorded motion's CSV) as a path from the current
+// folder, when it is relative to `folder`, the study file's.
+void ResolveMotionFile(YAML::Node& root, const std::filesystem::path& folder) {
+  if (folder.empty() || !root.IsMap() || !root["log"] || !root["log"].IsMap()) return;
+  YAML::Node motion = root["log"]["motion"];
+  if (!motion || !motion.IsScalar()) return;
+  const std::filesystem::path path(motion.Scalar());
+  if (path.is_relative()) motion = (folder / path).lexically_normal().string();
+}
+
 StudyConfig ParseStudyFile(const std::string& yaml_text, std::string_view source,
                            const std::filesystem::path& folder,
                            const std::vector<std::string>& overrides,
                            const StudyPatch& settings) {
   YAML::Node root = ParseYaml(yaml_text, source);
   ResolvePositionFiles(root, folder);
+  ResolveMotionFile(root, folder);
   std::vector<Override> applied;
   for (const std::string& text : overrides) ApplyOverride(root, text, source, applied);
   return ReadStudy(root, source, std::move(applied), settings);

@@ -22,10 +22,10 @@ namespace mpcal::experiments {
 // user writes it: a scalar or a flow sequence such as [1, 0, 0]) and then each typed
 // setting of `settings` (--trials, --seed; an override of a key the file gives wins),
 // and validates. A relative PATH.csv the file gives as `positions` (or in its list
-// of sets) is relative to the file's folder, so that a folder of a study and its
-// files works from anywhere and after a move; one an override gives is relative to
-// the current folder, as a command line's paths are. Throws ConfigError naming the
-// file, line or override, and key.
+// of sets), and a relative `log.motion`, is relative to the file's folder, so that a
+// folder of a study and its files works from anywhere and after a move; one an override
+// gives is relative to the current folder, as a command line's paths are. Throws
+// ConfigError naming the file, line or override, and key.
 StudyConfig LoadStudyConfig(const std::string& path,
                             const std::vector<std::string>& overrides = {},
                             const StudyPatch& settings = {});

@@ -20,6 +20,13 @@ void CheckWhiteNoise(const sim::LogOptions& log) {
   }
 }
 
+// The log of one trial: on the design's recorded motion, or on its generated one.
+sim::SyntheticLog TrialLog(const IntegrationDesign& design, const sim::LogOptions& log,
+                           std::uint64_t seed, std::uint64_t trial) {
+  if (design.motion) return sim::SimulateMotionReadings(log, *design.motion, seed, trial);
+  return sim::GenerateLog(log, seed, trial);
+}
+
 // The poses and motions of one log, weighted by the design's white sigmas.
 estimators::IntegrationData DataOf(const IntegrationDesign& design,
                                    const sim::SyntheticLog& log) {
@@ -47,7 +54,7 @@ estimators::Estimate FitAccelerometer(const estimators::IntegrationData& data,
 IntegrationTrialResult RunIntegrationTrial(const IntegrationDesign& design,
                                            std::uint64_t seed, std::uint64_t trial) {
   CheckWhiteNoise(design.log);
-  const sim::SyntheticLog log = sim::GenerateLog(design.log, seed, trial);
+  const sim::SyntheticLog log = TrialLog(design, design.log, seed, trial);
   const estimators::IntegrationData data = DataOf(design, log);
   IntegrationTrialResult result;
   result.accelerometer = FitAccelerometer(data, design.log.gravity_mps2);
@@ -70,7 +77,7 @@ estimators::GyroParamMatrix IntegrationBound(const IntegrationDesign& design,
   noise_free.accelerometer.noise = {};
   noise_free.gyroscope.noise = {};
   const estimators::IntegrationData data =
-      DataOf(design, sim::GenerateLog(noise_free, seed));
+      DataOf(design, TrialLog(design, noise_free, seed, 0));
   const estimators::GyroParamMatrix information = estimators::IntegrationInformation(
       data, design.log.accelerometer.model,
       estimators::GyroFrameModel(design.log.gyroscope.model,

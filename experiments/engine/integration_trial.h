@@ -17,10 +17,14 @@
 // two noise models: the Cramer-Rao bound of the 12 under white noise. Drift and
 // quantization are in the trials but not in the bound (as for the other methods).
 //
+// With a recorded motion (IntegrationDesign::motion) the motion and the sample times
+// are the file's, the same in every trial, and only the noise is drawn.
+//
 // Cost: the whole log is generated (raw), O(samples) time and memory per trial;
 // the log's vectors are allocated per trial.
 
 #include <cstdint>
+#include <memory>
 #include <stdexcept>
 
 #include "estimators/gyro/gyro_integration.h"
@@ -32,6 +36,9 @@ namespace mpcal::experiments {
 struct IntegrationDesign {
   sim::LogOptions log;  // both sensors (white sigma > 0), the poses, the motion
   estimators::IntegrationOptions options;
+  // A recorded motion in place of the generated one (a study's `log.motion`): each
+  // trial's readings are sim::SimulateMotionReadings on it, its rests the poses.
+  std::shared_ptr<const sim::RecordedMotion> motion;
 };
 
 struct IntegrationTrialResult {

@@ -38,6 +38,7 @@ IntegrationDesign IntegrationDesignOf(const StudyConfig& config,
   const LogSettings& log = config.log;
   d.log.motion = {log.initial_static_s, log.motion_s, log.handheld_rad, log.twist_rad,
                   log.timestamp_jitter};
+  if (log.motion) d.motion = log.motion->motion;
   return d;
 }
 
@@ -73,6 +74,12 @@ std::string PositionsKey(const StudyConfig& config) {
          std::to_string(config.positions.directions.size()) + " directions)";
 }
 
+// What makes the integration's motion: the recorded motion's key, or the positions.
+std::string MotionOf(const StudyConfig& config) {
+  if (!config.log.motion) return PositionsKey(config) + " with the log's motion";
+  return "key 'log.motion': value '" + config.log.motion->motion->name + "'";
+}
+
 // The integration calibrates the accelerometer by MPM on the same poses first (its
 // error is in the gyroscope's weight): poses that do not determine it are refused,
 // naming what they leave open.
@@ -100,8 +107,12 @@ estimators::GyroParamMatrix IntegrationCovariance(const StudyConfig& config,
   } catch (const sim::LogOptionsError& e) {
     ThrowAtStudyKey(e, where);
   } catch (const UndeterminedIntegration& e) {
-    throw ConfigError(where + ": " + PositionsKey(config) +
-                      " with the log's motion: " + e.what());
+    throw ConfigError(where + ": " + MotionOf(config) + ": " + e.what());
+  } catch (const std::invalid_argument& e) {
+    if (!config.log.motion) throw;
+    throw ConfigError(
+        where + ": " + MotionOf(config) +
+        ": the integration cannot be fitted on its rests and motions: " + e.what());
   }
 }
 

@@ -9,7 +9,11 @@
 
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <string>
+#include <utility>
+
+#include "sim/recorded_motion.h"
 
 #include "tests/experiments/engine/gyro_spread_check.h"
 
@@ -63,6 +67,91 @@ TEST(IntegrationTrial, MonteCarloSpreadIsTheBound) {
     errors.Add(r.gyroscope.xi - truth);
   }
   ExpectSpreadAtTheBound(errors, bound);
+}
+
+// The handheld design's own motion as a recorded one (a study's log.motion): its
+// trajectory at the sample times of its log, the rests closed by the fit's own
+// scheme (sim::CloseRests), as calibrate writes a log's motion.
+std::shared_ptr<const sim::RecordedMotion> RecordedMotionOf(const IntegrationDesign& d,
+                                                            std::uint64_t seed) {
+  const sim::SyntheticLog log = sim::GenerateLog(d.log, seed);
+  const sim::LogTrajectory trajectory(d.log, seed);
+  sim::RecordedMotion motion{.name = "handheld"};
+  motion.t = log.t;
+  for (const double t : log.t) {
+    const sim::LogState state = trajectory.At(t);
+    motion.specific_force_mps2.push_back(state.specific_force_mps2);
+    motion.rate_radps.push_back(state.rate_radps);
+  }
+  motion.rests = sim::RestRanges(log);
+  sim::CloseRests(motion, d.log.gravity_mps2);
+  return std::make_shared<const sim::RecordedMotion>(std::move(motion));
+}
+
+// Both sensors' white noise times `factor`.
+IntegrationDesign Scaled(IntegrationDesign d, double factor) {
+  d.log.accelerometer.noise.white_sigma *= factor;
+  d.log.gyroscope.noise.white_sigma *= factor;
+  return d;
+}
+
+// On a recorded motion whose rests its rates close, a trial at 1e-9 of the noise
+// recovers the twelve to 1e-9 of their bound at the design's noise (the estimate
+// moves with the noise, by the bound scaled by 1e-9; 5 of those) plus 1e-13, the
+// rounding of the rotations' sums (~1e3 steps of 1e-16) through the fit. The truth's
+// SF of 2e-3 and angles of ~1e-2 rad are far beyond that, so the fit's start (zero
+// but the bias) was not already the answer.
+TEST(IntegrationTrial, ARecordedMotionIsRecoveredNoiseFree) {
+  IntegrationDesign design = HandheldDesign();
+  design.motion = RecordedMotionOf(design, 17);
+  const estimators::GyroParamMatrix bound = IntegrationBound(design, 17);
+  const IntegrationDesign quiet = Scaled(design, 1e-9);
+  const estimators::GyroParamVector truth =
+      estimators::GyroFrameModel(design.log.gyroscope.model,
+                                 design.log.gyroscope_rotation_rad)
+          .xi();
+  for (const std::uint64_t trial : {0u, 1u}) {
+    const IntegrationTrialResult r = RunIntegrationTrial(quiet, 17, trial);
+    ASSERT_TRUE(r.gyroscope.ok()) << r.gyroscope.message;
+    for (int j = 0; j < estimators::kNumGyroParams; ++j) {
+      EXPECT_NEAR(r.gyroscope.xi[j], truth[j], 5e-9 * std::sqrt(bound(j, j)) + 1e-13)
+          << estimators::GyroParamName(j);
+    }
+  }
+  EXPECT_GT(std::abs(truth[estimators::kSfX]), 1e-3);
+}
+
+// The same recorded motion's Monte Carlo against its bound, as for the generated
+// motion above: M = 200 trials, RMS within 5 RMS / sqrt(2 M) = 25 % of the bound's
+// sigma, mean within 5 sigma / sqrt(M) (the RMS of M normal errors has a relative sd
+// of 1/sqrt(2 M)). The trials share the motion and draw their own noise.
+TEST(IntegrationTrial, OnARecordedMotionTheSpreadIsItsBound) {
+  IntegrationDesign design = HandheldDesign();
+  constexpr std::uint64_t kSeed = 23;
+  design.motion = RecordedMotionOf(design, kSeed);
+  const estimators::GyroParamMatrix bound = IntegrationBound(design, kSeed);
+  const estimators::GyroParamVector truth =
+      estimators::GyroFrameModel(design.log.gyroscope.model,
+                                 design.log.gyroscope_rotation_rad)
+          .xi();
+  constexpr int kTrials = 200;
+  estimators::GyroParamVector sum = estimators::GyroParamVector::Zero();
+  estimators::GyroParamVector squares = estimators::GyroParamVector::Zero();
+  for (int trial = 0; trial < kTrials; ++trial) {
+    const IntegrationTrialResult r = RunIntegrationTrial(design, kSeed, trial);
+    ASSERT_TRUE(r.gyroscope.ok()) << "trial " << trial << ": " << r.gyroscope.message;
+    const estimators::GyroParamVector e = r.gyroscope.xi - truth;
+    sum += e;
+    squares += e.cwiseProduct(e);
+  }
+  for (int j = 0; j < estimators::kNumGyroParams; ++j) {
+    const double sigma = std::sqrt(bound(j, j));
+    const double rms = std::sqrt(squares[j] / kTrials);
+    EXPECT_NEAR(rms / sigma, 1.0, 5.0 / std::sqrt(2.0 * kTrials))
+        << estimators::GyroParamName(j);
+    EXPECT_LT(std::abs(sum[j] / kTrials), 5.0 * sigma / std::sqrt(kTrials))
+        << estimators::GyroParamName(j);
+  }
 }
 
 TEST(IntegrationTrial, NeedsAWhiteSigmaForBothSensors) {
