@@ -344,11 +344,44 @@ void GyroMethodParagraph(std::ostream& s, const GyroCalibrationResult& g) {
 
 }  // namespace
 
-std::string GyroscopeReportSection(const GyroCalibrationResult& g) {
+namespace {
+
+// What the prediction of the gyroscope's rows assumed (calibrate_imu_command.cc).
+void GyroPredictionParagraph(std::ostream& s, const GyroCalibrationResult& g,
+                             const CalibrationPrediction& p) {
+  const double sigma0 = std::sqrt(g.estimate.variance_factor);
+  s << "\nThe RMS column is the Monte Carlo of design.yaml (" << p.trials << " trials, "
+    << p.study_dir
+    << "): the gyroscope by integration on this log's own motion (motion.csv: the "
+       "calibrated readings, each rest's exactly), with the white noise the fit "
+       "measured, "
+    << ReadableNumber(g.sigma)
+    << " rad/s per sample, and the accelerometer's. Its fit observes the bias at "
+       "the first rest only (the study's estimator, whatever --gyro-bias chose): the "
+       "bias rows are that estimator's spread, which all rests would shrink.";
+  if (sigma0 > 2.0 || sigma0 < 0.5) {
+    s << " σ0 = " << ReadableNumber(sigma0)
+      << " is far from 1: the prediction assumes the model holds (the noise "
+         "alone), so it is "
+      << (sigma0 > 1.0 ? "smaller than σ, which carries the misfit"
+                       : "a noise the motions do not show");
+    s << ".";
+  }
+  s << "\n";
+}
+
+}  // namespace
+
+std::string GyroscopeReportSection(
+    const GyroCalibrationResult& g,
+    const std::optional<CalibrationPrediction>& prediction) {
   std::ostringstream s;
   GyroMethodParagraph(s, g);
   for (const std::string& note : g.notes) s << "- " << note << "\n\n";
-  s << "| parameter | estimate | σ | σ a priori |\n|---|---|---|---|\n";
+  const std::optional<estimators::GyroParamVector> rms =
+      prediction ? prediction->gyroscope_rms : std::nullopt;
+  s << "| parameter | estimate | σ | σ a priori |" << (rms ? " RMS (Monte Carlo) |" : "")
+    << "\n|---|---|---|---|" << (rms ? "---|" : "") << "\n";
   for (int j = 0; j < estimators::kNumGyroParams; ++j) {
     const double f = j <= estimators::kSfZ     ? 1.0
                      : j <= estimators::kBiasZ ? BiasUnitPerSi(LogSensor::kGyroscope)
@@ -361,8 +394,11 @@ std::string GyroscopeReportSection(const GyroCalibrationResult& g) {
     }
     const double sigma = std::sqrt(g.covariance(j, j)) * f;
     s << " | " << ReadableNumber(g.estimate.xi[j] * f, sigma) << " | " << SigmaText(sigma)
-      << " | " << SigmaText(std::sqrt(g.estimate.covariance(j, j)) * f) << " |\n";
+      << " | " << SigmaText(std::sqrt(g.estimate.covariance(j, j)) * f) << " |";
+    if (rms) s << " " << SigmaText((*rms)[j] * f) << " |";
+    s << "\n";
   }
+  if (rms) GyroPredictionParagraph(s, g, *prediction);
   s << "\nσ is max(1, σ0) times the a-priori σ, the Cramér–Rao bound of these "
     << (g.method == GyroMethod::kKnownAngle
             ? "turns' integrals and rests' means under the measured white noise.\n"

@@ -39,6 +39,8 @@ struct CalibrationPrediction {
   std::int64_t trials = 0;
   estimators::ParamVector rms = estimators::ParamVector::Zero();
   std::string study_dir;
+  // An IMU's: the gyroscope's twelve by integration on the log's motion [SI].
+  std::optional<estimators::GyroParamVector> gyroscope_rms = std::nullopt;
 };
 
 // The bound of another procedure at the same truth and noise: a label ("cube26 at
@@ -56,6 +58,10 @@ std::string CalibrationReport(const CalibrationResult& result,
 // The gyroscope's section of an IMU's report.md: its twelve parameters in the
 // file's units (bias in log units, angles in degrees) with both deviations, the
 // fit's sigma0 and where the bias came from.
-std::string GyroscopeReportSection(const GyroCalibrationResult& gyroscope);
+// With a prediction that has the gyroscope's rows, its RMS column beside them and
+// what the prediction assumed.
+std::string GyroscopeReportSection(
+    const GyroCalibrationResult& gyroscope,
+    const std::optional<CalibrationPrediction>& prediction = std::nullopt);
 
 }  // namespace mpcal::experiments

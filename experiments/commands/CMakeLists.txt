@@ -7,6 +7,7 @@ add_library(mpcal_commands
   calibrate_command.cc
   calibrate_imu_command.cc
   calibration_study.cc
+  imu_calibration_study.cc
   cli.cc
   crlb_command.cc
   design_command.cc

@@ -286,6 +286,10 @@ bool RemoveEarlierPrediction(const std::filesystem::path& prediction) {
   return true;
 }
 
+}  // namespace
+
+std::filesystem::path CalibrationOutDir(const CalibrateArgs& a) { return a.out; }
+
 // The log's median sample rate [Hz], as its timestamps resolve it: the median period
 // P rounded to the timestamps' decimal step q (at most 1 ns), its inverse to the
 // digits that step carries (P is known to q/2, relative q/(2P), so ceil(log10(2P/q))
@@ -301,10 +305,6 @@ double MedianSampleRate(const std::vector<double>& t) {
   const int digits = static_cast<int>(std::ceil(std::log10(2.0 * period / q)));
   return RoundedToSignificant(1.0 / period, std::max(digits, 1));
 }
-
-}  // namespace
-
-std::filesystem::path CalibrationOutDir(const CalibrateArgs& a) { return a.out; }
 
 LogInput ReadCalibrationLog(const CalibrateArgs& args, CalibrationRequest& request) {
   const bool imu = request.sensor == CalibrationSensor::kImu;
@@ -403,16 +403,21 @@ int CalibrationEnd(const std::filesystem::path& dir,
   return kExitInterrupted;
 }
 
+StudyConfig OneSensorStudy(const std::vector<double>& t, const CalibrationResult& result,
+                           const CalibrateArgs& args) {
+  return CalibrationStudy(result, MedianSampleRate(t), "positions.csv",
+                          std::max(args.trials, 1), "made by: " + args.command_line);
+}
+
 std::optional<CalibrationPrediction> WriteCalibrationStudy(
     const std::filesystem::path& dir, const std::vector<double>& t,
     std::span<const Eigen::Vector3d> readings, const CalibrationResult& result,
-    const CalibrateArgs& args, std::optional<Activity>& activity) {
+    const StudyConfig& study, const CalibrateArgs& args,
+    std::optional<Activity>& activity) {
   const LogScale& scale = result.setup.scale;
   const std::string made_by = "made by: " + args.command_line;
   WriteFileAtomically(dir / "intervals.csv", IntervalsCsv(result, scale));
   WriteFileAtomically(dir / "norm.csv", NormCsv(t, readings, result, scale));
-  const StudyConfig study = CalibrationStudy(result, MedianSampleRate(t), "positions.csv",
-                                             std::max(args.trials, 1), made_by);
   WriteFileAtomically(dir / "positions.csv", CalibrationPositionsCsv(study, made_by));
   WriteFileAtomically(dir / "design.yaml", CalibrationDesignYaml(study, made_by));
   if (StopFlag().load()) return std::nullopt;
@@ -432,7 +437,10 @@ std::optional<CalibrationPrediction> WriteCalibrationStudy(
                  "are the bound with it\n";
     return std::nullopt;
   }
-  activity.emplace("predicting the " + std::string(LogSensorName(result.setup.sensor)) +
+  activity.emplace("predicting the " +
+                   std::string(study.sensors.size() == 2
+                                   ? "IMU"
+                                   : LogSensorName(result.setup.sensor)) +
                    "'s accuracy (--trials " + std::to_string(args.trials) + ")");
   const CalibrationPrediction prediction =
       PredictCalibration(study, dir / "design.yaml", dir / "prediction", args.threads,
@@ -511,7 +519,8 @@ int CalibrateCommand(const CalibrateArgs& args) {
       dir / "imu.yaml",
       CalibrationImuYaml(MeasuredNoise(result, log.t), "made by: " + args.command_line));
   const std::optional<CalibrationPrediction> prediction =
-      WriteCalibrationStudy(dir, log.t, log.series.front(), result, args, activity);
+      WriteCalibrationStudy(dir, log.t, log.series.front(), result,
+                            OneSensorStudy(log.t, result, args), args, activity);
   WriteFileAtomically(
       dir / "report.md",
       CalibrationReport(result, provenance, prediction, AlternativeProcedures(result)));

@@ -19,6 +19,7 @@
 #include "experiments/commands/cli.h"
 #include "experiments/commands/internal/log_input.h"
 #include "experiments/commands/internal/noise_figures.h"
+#include "experiments/config/study_config.h"
 #include "experiments/logs/glitches.h"
 #include "experiments/logs/recorded_log.h"
 #include "experiments/output/output_folder.h"
@@ -84,15 +85,23 @@ CalibrationNoise MeasuredNoise(const CalibrationResult& result,
 int CalibrationEnd(const std::filesystem::path& dir,
                    const std::optional<CalibrationPrediction>& prediction,
                    const CalibrateArgs& args);
-// intervals.csv, norm.csv, positions.csv and design.yaml of one sensor's calibration
-// into dir, and (args.trials > 0, no stop requested) the Monte Carlo of that design
-// into dir/prediction, which a stop request ends early. An earlier run's prediction/
-// is removed first (only the files its manifest names); with --trials 0 a note on
-// stderr says so.
+// The log's median sample rate [Hz], as its timestamps resolve it: the median period
+// rounded to the timestamps' decimal step, its inverse to the digits that step
+// carries (100 for "0.0000, 0.0100, ...").
+double MedianSampleRate(const std::vector<double>& t);
+// The study of one sensor's calibration (CalibrationStudy) over the log's times `t`.
+StudyConfig OneSensorStudy(const std::vector<double>& t, const CalibrationResult& result,
+                           const CalibrateArgs& args);
+// intervals.csv, norm.csv of one sensor's calibration, positions.csv and design.yaml
+// of its `study` (OneSensorStudy, or an IMU's) into dir, and (args.trials > 0, no
+// stop requested) the Monte Carlo of that design into dir/prediction, which a stop
+// request ends early. An earlier run's prediction/ is removed first (only the files
+// its manifest names); with --trials 0 a note on stderr says so.
 std::optional<CalibrationPrediction> WriteCalibrationStudy(
     const std::filesystem::path& dir, const std::vector<double>& t,
     std::span<const Eigen::Vector3d> readings, const CalibrationResult& result,
-    const CalibrateArgs& args, std::optional<Activity>& activity);
+    const StudyConfig& study, const CalibrateArgs& args,
+    std::optional<Activity>& activity);
 // The log of the request's sensors (commands/internal/log_input.h), and the request
 // with the units its header declares where no flag gives them (--units, and for an
 // imu --gyro-units), validated. Throws ConfigError: the reader's, the units neither

@@ -2,12 +2,16 @@
 // `mpcal calibrate LOG --sensor imu`: the accelerometer by MPM and the gyroscope by
 // the rotations between its static intervals, from one log of both sensors.
 
+#include <algorithm>
 #include <iostream>
+#include <memory>
 #include <optional>
+#include <utility>
 
 #include "estimators/base/activity.h"
 #include "estimators/base/atomic_files.h"
 #include "estimators/base/config_error.h"
+#include "estimators/base/digest.h"
 #include "estimators/base/number_format.h"
 #include "estimators/base/units.h"
 #include "experiments/calibration/calibration_file.h"
@@ -15,6 +19,7 @@
 #include "experiments/calibration/imu_calibration.h"
 #include "experiments/commands/calibrate_command.h"
 #include "experiments/commands/calibration_study.h"
+#include "experiments/commands/imu_calibration_study.h"
 #include "experiments/commands/internal/noise_figures.h"
 #include "experiments/output/build_info.h"
 #include "experiments/output/output_folder.h"
@@ -23,7 +28,10 @@
 namespace mpcal::experiments {
 namespace {
 
-void PrintGyroscopeSummary(const GyroCalibrationResult& g) {
+void PrintGyroscopeSummary(const GyroCalibrationResult& g,
+                           const std::optional<CalibrationPrediction>& prediction) {
+  const std::optional<estimators::GyroParamVector> rms =
+      prediction ? prediction->gyroscope_rms : std::nullopt;
   for (const std::string& note : g.notes) std::cerr << "mpcal: note: " << note << "\n";
   if (g.method == GyroMethod::kKnownAngle) {
     std::cout << "gyroscope calibrated by known angles from " << g.segments.size()
@@ -58,16 +66,42 @@ void PrintGyroscopeSummary(const GyroCalibrationResult& g) {
               << ReadableNumber(g.estimate.xi[j] * f, sigma) << " +- "
               << ReadableNumber(sigma, sigma)
               << (bias ? " " + std::string(BiasUnitName(LogSensor::kGyroscope))
-                       : std::string(j > estimators::kBiasZ ? " deg" : ""))
-              << "\n";
+                       : std::string(j > estimators::kBiasZ ? " deg" : ""));
+    if (rms)
+      std::cout << " (predicted RMS " << ReadableNumber((*rms)[j] * f, sigma) << ")";
+    std::cout << "\n";
   }
+}
+
+// motion.csv (the log's motion as the calibration sees it) into dir, and the study
+// of both sensors on it.
+StudyConfig ImuStudy(const std::filesystem::path& dir, const LogInput& input,
+                     const ImuCalibrationResult& result, const CalibrateArgs& args) {
+  const RecordedLog& log = input.log;
+  const std::string made_by = "made by: " + args.command_line;
+  sim::RecordedMotion motion = CalibrationMotion(
+      log.t, ReadingsToSi(log.series[0], result.accelerometer.setup.scale),
+      ReadingsToSi(log.series[1], result.gyroscope.scale), result, "motion.csv");
+  const std::string text = sim::RecordedMotionCsv(
+      motion.t, motion.specific_force_mps2, motion.rate_radps,
+      made_by +
+          "\nthe log's motion as the calibration sees it (design.yaml's log.motion): "
+          "its calibrated readings\nin the accelerometer's frame, each rest exactly "
+          "(zero rate, gravity along the direction\nthe calibrated rates carry the "
+          "first rest's to)");
+  motion.sha256 = Sha256Hex(text);
+  WriteFileAtomically(dir / "motion.csv", text);
+  return CalibrationImuStudy(
+      result, MedianSampleRate(log.t), "positions.csv",
+      std::make_shared<const sim::RecordedMotion>(std::move(motion)),
+      std::max(args.trials, 1), made_by);
 }
 
 }  // namespace
 
 int CalibrateImuCommand(const CalibrateArgs& args, const CalibrationRequest& request,
                         const LogInput& input, OutputFolder& folder) {
-  folder.Claim(std::vector<std::string>{"rests.csv", "motions.csv"});
+  folder.Claim(std::vector<std::string>{"rests.csv", "motions.csv", "motion.csv"});
   const RecordedLog& log = input.log;
   const std::string& accel_columns = input.specs[0];
   const std::string& gyro_columns = input.specs[1];
@@ -97,17 +131,19 @@ int CalibrateImuCommand(const CalibrateArgs& args, const CalibrationRequest& req
   WriteFileAtomically(dir / "imu.yaml",
                       CalibrationImuYaml(noise, "made by: " + args.command_line));
   const std::optional<CalibrationPrediction> prediction =
-      WriteCalibrationStudy(dir, log.t, log.series[0], accel, args, activity);
-  WriteFileAtomically(dir / "report.md", CalibrationReport(accel, provenance, prediction,
-                                                           AlternativeProcedures(accel)) +
-                                             GyroscopeReportSection(result.gyroscope));
+      WriteCalibrationStudy(dir, log.t, log.series[0], accel,
+                            ImuStudy(dir, input, result, args), args, activity);
+  WriteFileAtomically(
+      dir / "report.md",
+      CalibrationReport(accel, provenance, prediction, AlternativeProcedures(accel)) +
+          GyroscopeReportSection(result.gyroscope, prediction));
   folder.Commit();
   PrintCalibrationSummary(accel);
-  PrintGyroscopeSummary(result.gyroscope);
-  std::cout
-      << "wrote " << (dir / "calibration.json").string() << ", "
-      << (dir / "report.md").string()
-      << ", calibration.imucal.json, rests.csv, motions.csv, imu.yaml, design.yaml\n";
+  PrintGyroscopeSummary(result.gyroscope, prediction);
+  std::cout << "wrote " << (dir / "calibration.json").string() << ", "
+            << (dir / "report.md").string()
+            << ", calibration.imucal.json, rests.csv, motions.csv, imu.yaml, "
+               "motion.csv, design.yaml\n";
   return CalibrationEnd(dir, prediction, args);
 }
 

@@ -104,10 +104,23 @@ CalibrationPrediction PredictCalibration(const StudyConfig& study,
   options.study_source = design_yaml.string();
   options.study_command = made_by;
   const StudyRun run = RunStudy(study, options);
-  const SensorAccumulator& a = run.points.front().accumulator.sensors.front();
-  CalibrationPrediction p{run.outcome.trials_done, {}, out_dir.string()};
+  const auto& sensors = run.points.front().accumulator.sensors;
+  CalibrationPrediction p{
+      .trials = run.outcome.trials_done, .rms = {}, .study_dir = out_dir.string()};
   for (int j = 0; j < estimators::kNumParams; ++j) {
-    p.rms[j] = std::sqrt(a.squared_error[static_cast<std::size_t>(j)].mean);
+    p.rms[j] = std::sqrt(sensors.front().squared_error[static_cast<std::size_t>(j)].mean);
+  }
+  if (study.sensors.size() == 2 && study.sensors[1].integration) {
+    const SensorAccumulator& g = sensors[1];
+    estimators::GyroParamVector rms;
+    for (std::size_t j = 0; j < estimators::kNumParams; ++j) {
+      rms[static_cast<int>(j)] = std::sqrt(g.squared_error[j].mean);
+    }
+    for (std::size_t a = 0; a < 3; ++a) {
+      rms[estimators::kRhoX + static_cast<int>(a)] =
+          std::sqrt(g.frame_rotation_squared_error[a].mean);
+    }
+    p.gyroscope_rms = rms;
   }
   return p;
 }

@@ -77,6 +77,7 @@ mpcal_add_test(logs_tests UNITY
     logs/allan_fit_test.cc
     logs/allan_test.cc
     logs/positions_intervals_csv_fuzz_inputs_test.cc
+    logs/recorded_motion_fuzz_inputs_test.cc
     logs/imucal_sections_fuzz_inputs_test.cc
     logs/imucal_sections_test.cc
     logs/log_alignment_test.cc
@@ -189,6 +190,7 @@ mpcal_add_test(commands_tests UNITY
     commands/apply_command_test.cc
     commands/calibrate_command_test.cc
     commands/calibrate_formats_test.cc
+    commands/calibrate_imu_prediction_test.cc
     commands/calibrate_imu_rests_test.cc
     commands/calibrate_log_checks_test.cc
     commands/calibrate_outputs_test.cc
