@@ -26,19 +26,19 @@ void WriteText(const fs::path& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
 }
 
-// log_imu.yaml at 12 poses of 2 s (a raw-count log of ~76 s at 100 Hz, +-10 %
+// log_imu.yaml at 12 poses of 3 s (a raw-count log of ~81 s at 100 Hz, +-10 %
 // jitter, handheld moves, 45 s static first), calibrated with `trials` trials.
 void CalibratedImu(const fs::path& dir, const std::string& trials) {
   fs::create_directories(dir);
   const MpcalOutcome log =
       RunMpcalBinary({"simulate-log", "log_imu", "--set", "positions=fibonacci:12",
-                      "--set", "samples_per_position=200", "--out", "imu.csv"},
+                      "--set", "samples_per_position=300", "--out", "imu.csv"},
                      dir);
   ASSERT_EQ(log.status, 0) << log.error;
-  const MpcalOutcome cal =
-      RunMpcalBinary({"calibrate", "imu.csv", "--sensor", "imu", "--units", "counts",
-                      "--gyro-nominal-scale", "100", "--trials", trials, "--out", "cal"},
-                     dir);
+  const MpcalOutcome cal = RunMpcalBinary(
+      {"calibrate", "imu.csv", "--sensor", "imu", "--units", "counts", "--nominal-scale",
+       "300", "--gyro-nominal-scale", "100", "--trials", trials, "--out", "cal"},
+      dir);
   ASSERT_EQ(cal.status, 0) << cal.error;
 }
 
@@ -97,10 +97,10 @@ TEST(CalibrateImuPrediction, NoTrialsWritesTheDesignAndNoPrediction) {
   const TempDir dir = FreshTempDir("calibrate_imu_no_trials");
   CalibratedImu(dir.path(), "4");
   ASSERT_TRUE(fs::exists(dir.path() / "cal" / "prediction" / "summary.csv"));
-  const MpcalOutcome again =
-      RunMpcalBinary({"calibrate", "imu.csv", "--sensor", "imu", "--units", "counts",
-                      "--gyro-nominal-scale", "100", "--trials", "0", "--out", "cal"},
-                     dir.path());
+  const MpcalOutcome again = RunMpcalBinary(
+      {"calibrate", "imu.csv", "--sensor", "imu", "--units", "counts", "--nominal-scale",
+       "300", "--gyro-nominal-scale", "100", "--trials", "0", "--out", "cal"},
+      dir.path());
   ASSERT_EQ(again.status, 0) << again.error;
   EXPECT_NE(again.error.find("removed the earlier prediction"), std::string::npos);
   EXPECT_FALSE(fs::exists(dir.path() / "cal" / "prediction"));
