@@ -73,6 +73,14 @@ void PrintGyroscopeSummary(const GyroCalibrationResult& g,
   }
 }
 
+// The study can simulate both: the gyroscope by integration after an MPM
+// accelerometer (the known-angle method's turns have no study yet: its design.yaml
+// is the accelerometer's alone).
+bool PredictsBoth(const ImuCalibrationResult& result) {
+  return result.gyroscope.method == GyroMethod::kIntegration &&
+         result.accelerometer.setup.method == estimators::Method::kNorm;
+}
+
 // motion.csv (the log's motion as the calibration sees it) into dir, and the study
 // of both sensors on it.
 StudyConfig ImuStudy(const std::filesystem::path& dir, const LogInput& input,
@@ -132,7 +140,9 @@ int CalibrateImuCommand(const CalibrateArgs& args, const CalibrationRequest& req
                       CalibrationImuYaml(noise, "made by: " + args.command_line));
   const std::optional<CalibrationPrediction> prediction =
       WriteCalibrationStudy(dir, log.t, log.series[0], accel,
-                            ImuStudy(dir, input, result, args), args, activity);
+                            PredictsBoth(result) ? ImuStudy(dir, input, result, args)
+                                                 : OneSensorStudy(log.t, accel, args),
+                            args, activity);
   WriteFileAtomically(
       dir / "report.md",
       CalibrationReport(accel, provenance, prediction, AlternativeProcedures(accel)) +
@@ -143,7 +153,7 @@ int CalibrateImuCommand(const CalibrateArgs& args, const CalibrationRequest& req
   std::cout << "wrote " << (dir / "calibration.json").string() << ", "
             << (dir / "report.md").string()
             << ", calibration.imucal.json, rests.csv, motions.csv, imu.yaml, "
-               "motion.csv, design.yaml\n";
+            << (PredictsBoth(result) ? "motion.csv, " : "") << "design.yaml\n";
   return CalibrationEnd(dir, prediction, args);
 }
 
