@@ -18,15 +18,14 @@
 namespace mpcal::experiments {
 namespace {
 
-using sim::fuzzing::kFuzzSource;
-
 // The seeds reach both outcomes: two motions are valid (two rests with a move, three
 // with CRLF line ends), six files are refused (a repeated time, a NaN, six fields,
 // one rest, another header, a NUL byte in a row).
 TEST(RecordedMotionFuzzInputs, TheSeedCorpusHasValidAndInvalidFiles) {
-  const testing::SeedTally tally = testing::TallySeeds<std::invalid_argument>(
-      "recorded_motion",
-      [](const auto& text) { sim::ParseRecordedMotionCsv(text, kFuzzSource); });
+  const testing::SeedTally tally =
+      testing::TallySeeds<std::invalid_argument>("recorded_motion", [](const auto& text) {
+        sim::ParseRecordedMotionCsv(text, sim::fuzzing::kFuzzSource);
+      });
   EXPECT_EQ(tally.accepted, 2);
   EXPECT_EQ(tally.rejected, 6);
 }
@@ -35,7 +34,7 @@ TEST(RecordedMotionFuzzInputs, EveryInputGivesAValidMotionOrTheReadersError) {
   testing::ForEachFuzzInput("recorded_motion", [](const std::string& text) {
     EXPECT_EQ(testing::ProblemOf<std::invalid_argument>([&] {
                 return sim::fuzzing::RecordedMotionProblem(
-                    sim::ParseRecordedMotionCsv(text, kFuzzSource));
+                    sim::ParseRecordedMotionCsv(text, sim::fuzzing::kFuzzSource));
               }),
               "");
   });
