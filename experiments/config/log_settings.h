@@ -7,6 +7,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "sim/recorded_motion.h"
 
@@ -50,6 +51,10 @@ struct LogSettings {
   // (sim/recorded_motion.h; IntegrationDesign::motion): the motion keys above are
   // then simulate-log's only.
   std::optional<MotionFile> motion;
+  // The motions the gyroscope's integration leaves out of its fit (0-based: motion
+  // k from pose k to pose k + 1, as motions.csv numbers them), ascending: those a
+  // calibration left out for clipping (estimators::GyroMotion::left_out).
+  std::vector<int> motions_left_out;
 
   bool operator==(const LogSettings&) const = default;
 };

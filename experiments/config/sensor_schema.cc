@@ -395,6 +395,34 @@ constexpr KeySchema kGyroscopeRigKeys[] = {
                }}},
 };
 
+// gyroscope.bias_from: where the integration's fit observes the bias.
+constexpr Choice<estimators::GyroBiasSource> kIntegrationBias[] = {
+    {"initial_rest_observed", estimators::GyroBiasSource::kInitialRestObserved},
+    {"all_rests", estimators::GyroBiasSource::kAllRests},
+};
+
+constexpr KeySchema kIntegrationBiasKey{
+    .name = "bias_from",
+    .required = false,
+    .value = {
+        .type = ValueType::kText,
+        .set =
+            [](StudyConfig& s, const SettingValue& v) {
+              SensorFor(s, SensorKind::kGyroscope).integration_bias =
+                  schema::ChoiceOf<estimators::GyroBiasSource>(
+                      "gyroscope.bias_from", schema::Text(v), kIntegrationBias);
+            },
+        .get = [](const StudyConfig& s) -> KeyValue {
+          const SensorStudyConfig* sensor = FindSensor(s, SensorKind::kGyroscope);
+          if (sensor == nullptr || sensor->integration_bias ==
+                                       estimators::GyroBiasSource::kInitialRestObserved) {
+            return std::nullopt;
+          }
+          return std::string(schema::NameOf(
+              sensor->integration_bias,
+              std::span<const Choice<estimators::GyroBiasSource>>(kIntegrationBias)));
+        }}};
+
 constexpr KeySchema kAccelerometerKeys[] = {
     Accelerometer::MethodKey(),
     Accelerometer::WeightingKey(),
@@ -441,6 +469,7 @@ constexpr KeySchema kGyroscopeKeys[] = {
     Gyroscope::Truth<estimators::kBiasX>("bias_dps", config_yaml::kAnyFinite),
     Gyroscope::Truth<estimators::kThetaYz>("nonorthogonality_deg", kAngleDeg),
     Gyroscope::Rotation<&SensorStudyConfig::frame_rotation_rad>("frame_rotation_deg"),
+    kIntegrationBiasKey,
     {.name = "noise", .children = kGyroscopeNoiseKeys},
     {.name = "rig", .required = false, .children = kGyroscopeRigKeys},
     {.name = "population_sd", .required = false, .children = kGyroscopeSpreadKeys},

@@ -16,6 +16,7 @@
 #include <variant>
 #include <vector>
 
+#include "estimators/gyro/gyro_integration.h"
 #include "estimators/model/calibration_model.h"
 #include "estimators/solvers/method.h"
 #include "experiments/config/log_settings.h"
@@ -46,6 +47,11 @@ struct SensorStudyConfig {
   // `method` is then kNorm and read by nothing, `reference` not used. Validate
   // states where it applies (monte_carlo, raw noise, an MPM accelerometer, no rig).
   bool integration = false;
+  // Where the integration's fit observes the bias (`bias_from`): the first rest
+  // only, the integration study's efficient default, or every rest, as calibrate
+  // does by default (estimators::GyroBiasSource); integration only.
+  estimators::GyroBiasSource integration_bias =
+      estimators::GyroBiasSource::kInitialRestObserved;
   // The gyroscope by turns of known angle about the fixture's axes between rests of
   // a six-face session (method: known_angle, estimators/gyro/known_angle.h), from a
   // whole log of the study's poses, `log` motion and turns

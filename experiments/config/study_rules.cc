@@ -413,15 +413,42 @@ void CheckKnownAngle(const StudyConfig& study) {
   }
 }
 
-// A recorded motion is what the gyroscope by integration integrates; nothing else
-// reads it.
-void CheckMotionFile(const StudyConfig& study) {
-  if (!study.log.motion) return;
+// A recorded motion, the motions left out and where the bias is observed are the
+// gyroscope's by integration; nothing else reads them. A left-out motion is one of
+// the log's: motion k from pose k to pose k + 1, the poses the motion file's rests
+// or the positions.
+void CheckIntegrationLog(const StudyConfig& study) {
   const SensorStudyConfig* gyroscope = FindSensor(study, SensorKind::kGyroscope);
-  if (gyroscope == nullptr || !gyroscope->integration) {
-    throw KeyError("log.motion", Place::kKey,
-                   "is the motion of the gyroscope's method: integration, which this "
-                   "study does not have");
+  const bool integration = gyroscope != nullptr && gyroscope->integration;
+  const auto needs_integration = [&](const std::string& key) {
+    if (integration) return;
+    throw KeyError(key, Place::kKey,
+                   "is for the gyroscope's method: integration, which this study does "
+                   "not have");
+  };
+  if (study.log.motion) needs_integration("log.motion");
+  if (gyroscope != nullptr &&
+      gyroscope->integration_bias != estimators::GyroBiasSource::kInitialRestObserved) {
+    needs_integration("gyroscope.bias_from");
+  }
+  const std::vector<int>& left_out = study.log.motions_left_out;
+  if (left_out.empty()) return;
+  needs_integration("log.motions_left_out");
+  const std::size_t poses = study.log.motion ? study.log.motion->motion->rests.size()
+                                             : study.positions.directions.size();
+  const int motions = static_cast<int>(poses) - 1;
+  for (std::size_t i = 0; i < left_out.size(); ++i) {
+    const std::string key = "log.motions_left_out[" + std::to_string(i) + "]";
+    if (left_out[i] >= motions) {
+      throw KeyError(key, Place::kValue,
+                     "must be a motion of the log: 0 .. " + std::to_string(motions - 1) +
+                         " (" + std::to_string(poses) + " poses)",
+                     std::to_string(left_out[i]));
+    }
+    if (i > 0 && left_out[i] <= left_out[i - 1]) {
+      throw KeyError(key, Place::kValue, "must be after the one before it (ascending)",
+                     std::to_string(left_out[i]));
+    }
   }
 }
 
@@ -477,7 +504,7 @@ void Validate(const StudyConfig& study) {
   }
   CheckIntegration(study);
   CheckKnownAngle(study);
-  CheckMotionFile(study);
+  CheckIntegrationLog(study);
   CheckNavigation(study);
   CheckSweep(study);
 }

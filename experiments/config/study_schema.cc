@@ -409,6 +409,19 @@ constexpr KeySchema kLogKeys[] = {
                  if (!s.log.motion) return std::nullopt;
                  return s.log.motion->motion->name;
                }}},
+    {.name = "motions_left_out",
+     .required = false,
+     .value = {
+         .type = ValueType::kIntegerList,
+         .min = 0,
+         .max = kMaxInt,
+         .set = [](StudyConfig& s,
+                   const SettingValue& v) { s.log.motions_left_out = schema::Sizes(v); },
+         .get = [](const StudyConfig& s) -> KeyValue {
+           if (s.log.motions_left_out.empty()) return std::nullopt;
+           return std::vector<std::int64_t>(s.log.motions_left_out.begin(),
+                                            s.log.motions_left_out.end());
+         }}},
 };
 
 // ---------------------------------------------------------------------------------

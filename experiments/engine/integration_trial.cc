@@ -3,6 +3,7 @@
 
 #include <Eigen/LU>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "estimators/gyro/integration_data.h"
@@ -31,9 +32,18 @@ sim::SyntheticLog TrialLog(const IntegrationDesign& design, const sim::LogOption
 estimators::IntegrationData DataOf(const IntegrationDesign& design,
                                    const sim::SyntheticLog& log) {
   const std::vector<estimators::SampleRange> rests = sim::RestRanges(log);
-  return estimators::IntegrationDataFromIntervals(
+  estimators::IntegrationData data = estimators::IntegrationDataFromIntervals(
       log.t, log.accelerometer, log.gyroscope, rests,
       design.log.accelerometer.noise.white_sigma, design.log.gyroscope.noise.white_sigma);
+  for (const int k : design.motions_left_out) {
+    if (k < 0 || static_cast<std::size_t>(k) >= data.motions.size()) {
+      throw std::invalid_argument("IntegrationDesign.motions_left_out: motion " +
+                                  std::to_string(k) + " is not one of the log's " +
+                                  std::to_string(data.motions.size()));
+    }
+    data.motions[static_cast<std::size_t>(k)].left_out = true;
+  }
+  return data;
 }
 
 estimators::Estimate FitAccelerometer(const estimators::IntegrationData& data,

@@ -26,6 +26,7 @@
 #include <cstdint>
 #include <memory>
 #include <stdexcept>
+#include <vector>
 
 #include "estimators/gyro/gyro_integration.h"
 #include "estimators/model/estimate.h"
@@ -39,6 +40,9 @@ struct IntegrationDesign {
   // A recorded motion in place of the generated one (a study's `log.motion`): each
   // trial's readings are sim::SimulateMotionReadings on it, its rests the poses.
   std::shared_ptr<const sim::RecordedMotion> motion;
+  // The motions the fit leaves out (0-based, ascending; a study's
+  // `log.motions_left_out`): estimators::GyroMotion::left_out.
+  std::vector<int> motions_left_out;
 };
 
 struct IntegrationTrialResult {

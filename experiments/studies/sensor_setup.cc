@@ -39,6 +39,8 @@ IntegrationDesign IntegrationDesignOf(const StudyConfig& config,
   d.log.motion = {log.initial_static_s, log.motion_s, log.handheld_rad, log.twist_rad,
                   log.timestamp_jitter};
   if (log.motion) d.motion = log.motion->motion;
+  d.motions_left_out = log.motions_left_out;
+  d.options.bias = gyroscope.integration_bias;
   return d;
 }
 

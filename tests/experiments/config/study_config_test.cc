@@ -152,6 +152,44 @@ TEST(StudyConfig, IntegrationIsTheGyroscopesAndNeedsItsSetting) {
                {"accelerometer.method"});
 }
 
+// Where the integration observes the bias and which motions it leaves out: read,
+// written back, and refused naming the key where they cannot apply (another method,
+// a motion the log does not have, out of order, an unknown name), from --set and
+// from the file's text.
+TEST(StudyConfig, IntegrationBiasAndLeftOutMotionsAreTheIntegrations) {
+  const std::string text = ReadFile(ConfigsDir() + "/turntable_or_not.yaml");
+  const StudyConfig c =
+      ParseStudyConfig(text, "test.yaml",
+                       {"gyroscope.bias_from=all_rests", "log.motions_left_out=[3, 34]"});
+  EXPECT_EQ(c.sensors[1].integration_bias, estimators::GyroBiasSource::kAllRests);
+  EXPECT_EQ(c.log.motions_left_out, (std::vector<int>{3, 34}));
+  EXPECT_EQ(ParseStudyConfig(WriteStudyYaml(c), "again.yaml"), c);
+  EXPECT_EQ(ParseStudyConfig(text, "test.yaml").sensors[1].integration_bias,
+            estimators::GyroBiasSource::kInitialRestObserved);
+  // fibonacci:36 has 35 motions: 0 .. 34.
+  ExpectHasAll(ErrorOf(text, {"log.motions_left_out=[35]"}),
+               {"log.motions_left_out[0]", "'35'", "0 .. 34", "36 poses"});
+  ExpectHasAll(ErrorOf(text, {"log.motions_left_out=[4, 2]"}),
+               {"log.motions_left_out[1]", "'2'", "ascending"});
+  ExpectHasAll(ErrorOf(text, {"log.motions_left_out=[-1]"}), {"log.motions_left_out"});
+  ExpectHasAll(ErrorOf(text, {"gyroscope.bias_from=all-rests"}),
+               {"gyroscope.bias_from", "all_rests"});
+  const std::vector<std::string> turntable = {"gyroscope.method=mmpm",
+                                              "accelerometer.method=mpm"};
+  const auto with = [&](std::string more) {
+    std::vector<std::string> all = turntable;
+    all.push_back(std::move(more));
+    return all;
+  };
+  ExpectHasAll(ErrorOf(text, with("log.motions_left_out=[1]")),
+               {"log.motions_left_out", "method: integration"});
+  ExpectHasAll(ErrorOf(text, with("gyroscope.bias_from=all_rests")),
+               {"gyroscope.bias_from", "method: integration"});
+  ExpectHasAll(ErrorOf(Replace(text, "  method: integration",
+                               "  method: integration\n  bias_from: every_rest")),
+               {"gyroscope.bias_from", "every_rest"});
+}
+
 // The gyroscope by known angles: turntable_or_not.yaml made a six-face session with
 // turns (the overrides of scripts/mpcal_results/equal_time.py) reads it, with any
 // accelerometer method; what it cannot run with is refused naming the key and why,

@@ -112,8 +112,8 @@ gyroscope:
   ExpectRoundTrip(study, "all keys");
   // Every key this study can hold was away from its default, so each was written
   // and read back: all but those of other kinds, and of the forms it does not use
-  // (log.motion is the gyroscope's integration's; calibrate_imu_prediction_test
-  // reads a design.yaml with it back).
+  // (log.motion, log.motions_left_out and gyroscope.bias_from are the gyroscope's
+  // integration's; calibrate_imu_prediction_test reads a design.yaml with them back).
   const std::vector<std::string> elsewhere = {
       "trials_at_samples_per_position",
       "total_samples",
@@ -123,7 +123,9 @@ gyroscope:
       "gyroscope.frame_rotation_deg",
       "accelerometer.noise.white_density_mg_per_sqrt_hz",
       "gyroscope.noise.white_sigma_dps",
-      "log.motion"};
+      "log.motion",
+      "log.motions_left_out",
+      "gyroscope.bias_from"};
   for (const std::string& path : SchemaKeyPaths()) {
     const bool held = FindValueKey(path)->row->value.get(study).has_value();
     const bool expected =

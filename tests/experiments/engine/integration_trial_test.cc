@@ -14,7 +14,6 @@
 #include <utility>
 
 #include "sim/recorded_motion.h"
-
 #include "tests/experiments/engine/gyro_spread_check.h"
 
 namespace mpcal::experiments {
@@ -47,26 +46,29 @@ IntegrationDesign HandheldDesign() {
   return d;
 }
 
+// The spread of `trials` trials of `design` against its bound (gyro_spread_check.h).
+void ExpectTrialsAtTheBound(const IntegrationDesign& design, std::uint64_t seed,
+                            int trials) {
+  const estimators::GyroParamMatrix bound = IntegrationBound(design, seed);
+  const estimators::GyroParamVector truth =
+      estimators::GyroFrameModel(design.log.gyroscope.model,
+                                 design.log.gyroscope_rotation_rad)
+          .xi();
+  GyroErrorSums errors;
+  for (int trial = 0; trial < trials; ++trial) {
+    const IntegrationTrialResult r = RunIntegrationTrial(design, seed, trial);
+    ASSERT_TRUE(r.gyroscope.ok()) << "trial " << trial << ": " << r.gyroscope.message;
+    errors.Add(r.gyroscope.xi - truth);
+  }
+  ExpectSpreadAtTheBound(errors, bound);
+}
+
 // M = 400 trials: RMS within 5 RMS / sqrt(2 M) = 17.7 % of the bound's sigma (the
 // RMS of M normal errors has a relative sd of 1/sqrt(2 M)), mean within 5 sigma /
 // sqrt(M). The accelerometer is calibrated on each trial's poses, so its error is
 // in both the trials and the bound (K_a of gyro_integration.h).
 TEST(IntegrationTrial, MonteCarloSpreadIsTheBound) {
-  const IntegrationDesign design = HandheldDesign();
-  constexpr std::uint64_t kSeed = 17;
-  const estimators::GyroParamMatrix bound = IntegrationBound(design, kSeed);
-  const estimators::GyroParamVector truth =
-      estimators::GyroFrameModel(design.log.gyroscope.model,
-                                 design.log.gyroscope_rotation_rad)
-          .xi();
-  constexpr int kTrials = 400;
-  GyroErrorSums errors;
-  for (int trial = 0; trial < kTrials; ++trial) {
-    const IntegrationTrialResult r = RunIntegrationTrial(design, kSeed, trial);
-    ASSERT_TRUE(r.gyroscope.ok()) << "trial " << trial << ": " << r.gyroscope.message;
-    errors.Add(r.gyroscope.xi - truth);
-  }
-  ExpectSpreadAtTheBound(errors, bound);
+  ExpectTrialsAtTheBound(HandheldDesign(), 17, 400);
 }
 
 // The handheld design's own motion as a recorded one (a study's log.motion): its
@@ -122,36 +124,40 @@ TEST(IntegrationTrial, ARecordedMotionIsRecoveredNoiseFree) {
 }
 
 // The same recorded motion's Monte Carlo against its bound, as for the generated
-// motion above: M = 200 trials, RMS within 5 RMS / sqrt(2 M) = 25 % of the bound's
-// sigma, mean within 5 sigma / sqrt(M) (the RMS of M normal errors has a relative sd
-// of 1/sqrt(2 M)). The trials share the motion and draw their own noise.
+// motion above, at M = 200 trials (RMS within 25 % of the bound's sigma). The trials
+// share the motion and draw their own noise.
 TEST(IntegrationTrial, OnARecordedMotionTheSpreadIsItsBound) {
   IntegrationDesign design = HandheldDesign();
   constexpr std::uint64_t kSeed = 23;
   design.motion = RecordedMotionOf(design, kSeed);
-  const estimators::GyroParamMatrix bound = IntegrationBound(design, kSeed);
-  const estimators::GyroParamVector truth =
-      estimators::GyroFrameModel(design.log.gyroscope.model,
-                                 design.log.gyroscope_rotation_rad)
-          .xi();
-  constexpr int kTrials = 200;
-  estimators::GyroParamVector sum = estimators::GyroParamVector::Zero();
-  estimators::GyroParamVector squares = estimators::GyroParamVector::Zero();
-  for (int trial = 0; trial < kTrials; ++trial) {
-    const IntegrationTrialResult r = RunIntegrationTrial(design, kSeed, trial);
-    ASSERT_TRUE(r.gyroscope.ok()) << "trial " << trial << ": " << r.gyroscope.message;
-    const estimators::GyroParamVector e = r.gyroscope.xi - truth;
-    sum += e;
-    squares += e.cwiseProduct(e);
-  }
+  ExpectTrialsAtTheBound(design, kSeed, 200);
+}
+
+// As calibrate's prediction runs it: the bias observed at every rest and two
+// motions left out (as for clipping). The bound is then that fit's, which loses the
+// two motions' information (every sigma at least the one with all motions, the
+// scale factors' larger) and gains the later rests' on the bias (its sigma smaller);
+// the spread of M = 200 trials is at it.
+TEST(IntegrationTrial, AllRestsAndLeftOutMotionsHaveTheirOwnBound) {
+  IntegrationDesign design = HandheldDesign();
+  constexpr std::uint64_t kSeed = 29;
+  design.motion = RecordedMotionOf(design, kSeed);
+  const estimators::GyroParamMatrix first_rest = IntegrationBound(design, kSeed);
+  IntegrationDesign all_rests = design;
+  all_rests.options.bias = estimators::GyroBiasSource::kAllRests;
+  const estimators::GyroParamMatrix every_motion = IntegrationBound(all_rests, kSeed);
+  all_rests.motions_left_out = {4, 11};
+  const estimators::GyroParamMatrix bound = IntegrationBound(all_rests, kSeed);
   for (int j = 0; j < estimators::kNumGyroParams; ++j) {
-    const double sigma = std::sqrt(bound(j, j));
-    const double rms = std::sqrt(squares[j] / kTrials);
-    EXPECT_NEAR(rms / sigma, 1.0, 5.0 / std::sqrt(2.0 * kTrials))
-        << estimators::GyroParamName(j);
-    EXPECT_LT(std::abs(sum[j] / kTrials), 5.0 * sigma / std::sqrt(kTrials))
-        << estimators::GyroParamName(j);
+    EXPECT_GE(bound(j, j), every_motion(j, j)) << estimators::GyroParamName(j);
   }
+  EXPECT_GT(bound(estimators::kSfX, estimators::kSfX),
+            1.01 * every_motion(estimators::kSfX, estimators::kSfX));
+  EXPECT_LT(every_motion(estimators::kBiasX, estimators::kBiasX),
+            first_rest(estimators::kBiasX, estimators::kBiasX));
+  ExpectTrialsAtTheBound(all_rests, kSeed, 200);
+  all_rests.motions_left_out = {19};  // 20 poses: motions 0 .. 18
+  EXPECT_THROW(RunIntegrationTrial(all_rests, kSeed, 0), std::invalid_argument);
 }
 
 TEST(IntegrationTrial, NeedsAWhiteSigmaForBothSensors) {
