@@ -355,10 +355,17 @@ void GyroPredictionParagraph(std::ostream& s, const GyroCalibrationResult& g,
     << "): the gyroscope by integration on this log's own motion (motion.csv: the "
        "calibrated readings, each rest's exactly), with the white noise the fit "
        "measured, "
-    << ReadableNumber(g.sigma)
-    << " rad/s per sample, and the accelerometer's. Its fit observes the bias at "
-       "the first rest only (the study's estimator, whatever --gyro-bias chose): the "
-       "bias rows are that estimator's spread, which all rests would shrink.";
+    << ReadableNumber(g.sigma) << " rad/s per sample, and the accelerometer's. "
+    << (g.bias == estimators::GyroBiasSource::kAllRests
+            ? "Its fit observes the bias at every rest, as this one did"
+            : "Its fit observes the bias at the first rest (gyroscope.bias_from: "
+              "initial_rest_observed): this calibration fixed it there, whose spread "
+              "the motions' information on the bias, which that fit uses, makes a "
+              "little larger")
+    << (g.clipped.empty() ? "" : ", and leaves out the motions this one left out") << "."
+    << (g.latitude_rad ? " It leaves out the Earth's rate, which this fit "
+                         "modelled: the headings it fitted are not in it."
+                       : "");
   if (sigma0 > 2.0 || sigma0 < 0.5) {
     s << " σ0 = " << ReadableNumber(sigma0)
       << " is far from 1: the prediction assumes the model holds (the noise "

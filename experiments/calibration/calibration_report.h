@@ -36,7 +36,8 @@ std::string NormCsv(std::span<const double> t, std::span<const Eigen::Vector3d> 
 // The spread the Monte Carlo of this calibration's design (design.yaml) gives, in
 // the file's units, for each parameter; empty cells where it has none.
 struct CalibrationPrediction {
-  std::int64_t trials = 0;
+  std::int64_t trials = 0;  // done
+  std::int64_t of = 0;      // asked for (the study's)
   estimators::ParamVector rms = estimators::ParamVector::Zero();
   std::string study_dir;
   // An IMU's: the gyroscope's twelve by integration on the log's motion [SI].

@@ -159,7 +159,8 @@ CLI::App* AddCalibrateCommand(CLI::App& app, CalibrateArgs& args) {
       NamedChoices({FitWeighting::kDiagonal, FitWeighting::kFull}, FitWeightingName));
   c->add_option("--trials", args.trials,
                 "trials of the Monte Carlo that predicts this calibration's spread "
-                "(default 2000; 0: none)")
+                "(default 2000; with --sensor imu, whose gyroscope trials fit the "
+                "whole log, 200; 0: none)")
       ->transform(IntegerInRange(0, 10000000));
   WithChoices(c->add_option("--gyro-units", q.gyro_units,
                             "imu: the gyroscope's units, counts, dps or rps (default: "
@@ -395,9 +396,9 @@ int CalibrationEnd(const std::filesystem::path& dir,
             << dir.string() << "'; ";
   if (prediction) {
     std::cerr << "the prediction in '" << prediction->study_dir << "' covers "
-              << prediction->trials << " of " << args.trials << " trials";
+              << prediction->trials << " of " << prediction->of << " trials";
   } else {
-    std::cerr << "the prediction (--trials " << args.trials << ") was not run";
+    std::cerr << "the prediction was not run";
   }
   std::cerr << "; run the command again for the whole of it\n";
   return kExitInterrupted;
@@ -406,7 +407,12 @@ int CalibrationEnd(const std::filesystem::path& dir,
 StudyConfig OneSensorStudy(const std::vector<double>& t, const CalibrationResult& result,
                            const CalibrateArgs& args) {
   return CalibrationStudy(result, MedianSampleRate(t), "positions.csv",
-                          std::max(args.trials, 1), "made by: " + args.command_line);
+                          PredictionTrials(args, false), "made by: " + args.command_line);
+}
+
+int PredictionTrials(const CalibrateArgs& args, bool integration) {
+  if (args.trials) return std::max(*args.trials, 1);
+  return integration ? kIntegrationPredictionTrials : kPredictionTrials;
 }
 
 std::optional<CalibrationPrediction> WriteCalibrationStudy(
@@ -422,14 +428,15 @@ std::optional<CalibrationPrediction> WriteCalibrationStudy(
   WriteFileAtomically(dir / "design.yaml", CalibrationDesignYaml(study, made_by));
   if (StopFlag().load()) return std::nullopt;
   const std::filesystem::path earlier = dir / "prediction";
-  if (RemoveEarlierPrediction(earlier) && args.trials == 0) {
+  const bool none = args.trials == 0;
+  if (RemoveEarlierPrediction(earlier) && none) {
     std::cerr << "mpcal: note: --trials 0: removed the earlier prediction in '"
               << earlier.string() << "'"
               << (std::filesystem::exists(earlier) ? " (other files there were kept)"
                                                    : "")
               << "\n";
   }
-  if (args.trials == 0) return std::nullopt;
+  if (none) return std::nullopt;
   if (result.mounting) {
     std::cerr << "mpcal: note: --mounting-rotation estimate: no prediction (--trials): "
                  "design.yaml is mspm's study without the rotation, which the Monte "
@@ -441,7 +448,7 @@ std::optional<CalibrationPrediction> WriteCalibrationStudy(
                    std::string(study.sensors.size() == 2
                                    ? "IMU"
                                    : LogSensorName(result.setup.sensor)) +
-                   "'s accuracy (--trials " + std::to_string(args.trials) + ")");
+                   "'s accuracy (" + std::to_string(study.trials) + " trials)");
   const CalibrationPrediction prediction =
       PredictCalibration(study, dir / "design.yaml", dir / "prediction", args.threads,
                          args.command_line, &StopFlag());

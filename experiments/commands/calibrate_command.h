@@ -50,10 +50,20 @@ struct CalibrateArgs {
   std::string gyro_columns;           // its columns (default as for columns)
   std::optional<TimeUnit> time_unit;  // default: the header's, else detected
   std::optional<double> sample_rate_hz;  // a log without times
-  int trials = 2000;                     // of the prediction; 0: none
+  std::optional<int> trials;             // of the prediction; 0: none; absent:
+                                         // PredictionTrials
   int threads = 1;
   std::string command_line;
 };
+
+// The prediction's trials by default: one sensor's trials cost microseconds; an
+// IMU's, with the gyroscope by integration, fit the whole log's motion each (about
+// 20 ms at 50k rows), where 200 trials give each RMS to 5 % (1 / sqrt(2 M)).
+inline constexpr int kPredictionTrials = 2000;
+inline constexpr int kIntegrationPredictionTrials = 200;
+// The trials of the prediction (--trials, else the default above; at least 1: a
+// design.yaml's study runs at least one).
+int PredictionTrials(const CalibrateArgs& args, bool integration);
 
 CLI::App* AddCalibrateCommand(CLI::App& app, CalibrateArgs& args);
 // Returns the exit status; throws ConfigError for bad flags or an unreadable log

@@ -102,7 +102,7 @@ StudyConfig ImuStudy(const std::filesystem::path& dir, const LogInput& input,
   return CalibrationImuStudy(
       result, MedianSampleRate(log.t), "positions.csv",
       std::make_shared<const sim::RecordedMotion>(std::move(motion)),
-      std::max(args.trials, 1), made_by);
+      PredictionTrials(args, true), made_by);
 }
 
 }  // namespace

@@ -105,8 +105,10 @@ CalibrationPrediction PredictCalibration(const StudyConfig& study,
   options.study_command = made_by;
   const StudyRun run = RunStudy(study, options);
   const auto& sensors = run.points.front().accumulator.sensors;
-  CalibrationPrediction p{
-      .trials = run.outcome.trials_done, .rms = {}, .study_dir = out_dir.string()};
+  CalibrationPrediction p{.trials = run.outcome.trials_done,
+                          .of = study.trials,
+                          .rms = {},
+                          .study_dir = out_dir.string()};
   for (int j = 0; j < estimators::kNumParams; ++j) {
     p.rms[j] = std::sqrt(sensors.front().squared_error[static_cast<std::size_t>(j)].mean);
   }

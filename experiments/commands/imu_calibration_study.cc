@@ -89,8 +89,17 @@ StudyConfig CalibrationImuStudy(const ImuCalibrationResult& result, double sampl
   gyroscope.truth = model.paper();
   gyroscope.frame_rotation_rad = model.rho_rad();
   gyroscope.noise.white_sigma = gyro.sigma;
+  // calibrate's fixed bias (initial rest) has no study: the nearest, which observes
+  // it at the same rest, says so in report.md.
+  if (gyro.bias == estimators::GyroBiasSource::kAllRests) {
+    gyroscope.integration_bias = estimators::GyroBiasSource::kAllRests;
+  }
   study.sensors.push_back(gyroscope);
   study.log.motion = MotionFile{std::move(motion)};
+  for (std::size_t k = 0; k < gyro.motions.size(); ++k) {
+    if (gyro.motions[k].left_out)
+      study.log.motions_left_out.push_back(static_cast<int>(k));
+  }
   Validate(study);
   return study;
 }

@@ -9,6 +9,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -28,17 +29,30 @@ void WriteText(const fs::path& path, const std::string& text) {
 
 // log_imu.yaml at 12 poses of 3 s (a raw-count log of ~81 s at 100 Hz, +-10 %
 // jitter, handheld moves, 45 s static first), calibrated with `trials` trials.
-void CalibratedImu(const fs::path& dir, const std::string& trials) {
+void CalibratedImu(const fs::path& dir, const std::string& trials,
+                   const std::vector<std::string>& more = {}) {
   fs::create_directories(dir);
   const MpcalOutcome log =
       RunMpcalBinary({"simulate-log", "log_imu", "--set", "positions=fibonacci:12",
                       "--set", "samples_per_position=300", "--out", "imu.csv"},
                      dir);
   ASSERT_EQ(log.status, 0) << log.error;
-  const MpcalOutcome cal = RunMpcalBinary(
-      {"calibrate", "imu.csv", "--sensor", "imu", "--units", "counts", "--nominal-scale",
-       "300", "--gyro-nominal-scale", "100", "--trials", trials, "--out", "cal"},
-      dir);
+  std::vector<std::string> args = {"calibrate",
+                                   "imu.csv",
+                                   "--sensor",
+                                   "imu",
+                                   "--units",
+                                   "counts",
+                                   "--nominal-scale",
+                                   "300",
+                                   "--gyro-nominal-scale",
+                                   "100",
+                                   "--trials",
+                                   trials,
+                                   "--out",
+                                   "cal"};
+  args.insert(args.end(), more.begin(), more.end());
+  const MpcalOutcome cal = RunMpcalBinary(args, dir);
   ASSERT_EQ(cal.status, 0) << cal.error;
 }
 
@@ -107,6 +121,47 @@ TEST(CalibrateImuPrediction, NoTrialsWritesTheDesignAndNoPrediction) {
   EXPECT_TRUE(fs::exists(dir.path() / "cal" / "motion.csv"));
   EXPECT_EQ(ReadFile(dir.path() / "cal" / "report.md").find("RMS (Monte Carlo)"),
             std::string::npos);
+}
+
+// The prediction fits as the calibration did: the bias at every rest (the default
+// --gyro-bias all-rests), and without the motions it left out at a full scale the
+// handheld moves reach (motions.csv's left_out rows, numbered as
+// log.motions_left_out numbers them). With --gyro-bias initial-rest the study
+// observes the bias at the first rest, and report.md says so.
+TEST(CalibrateImuPrediction, TheStudyFitsAsTheCalibrationDid) {
+  const TempDir dir = FreshTempDir("calibrate_imu_prediction_fit");
+  CalibratedImu(dir.path(), "0", {"--gyro-full-scale-dps", "100"});
+  const fs::path cal = dir.path() / "cal";
+  std::vector<int> left_out;
+  const std::string motions = ReadFile(cal / "motions.csv");
+  std::istringstream lines(motions);
+  std::string line;
+  while (std::getline(lines, line)) {
+    if (line.empty() || line[0] == '#' || line.rfind("motion,", 0) == 0) continue;
+    std::vector<std::string> f;
+    std::istringstream fields(line);
+    for (std::string cell; std::getline(fields, cell, ',');) f.push_back(cell);
+    ASSERT_GE(f.size(), 6u) << line;
+    if (f[5] == "true") left_out.push_back(std::stoi(f[0]));
+  }
+  ASSERT_FALSE(left_out.empty()) << motions;
+  const StudyConfig study = LoadStudyConfig((cal / "design.yaml").string());
+  EXPECT_EQ(study.log.motions_left_out, left_out);
+  EXPECT_EQ(study.sensors[1].integration_bias, estimators::GyroBiasSource::kAllRests);
+  const MpcalOutcome crlb =
+      RunMpcalBinary({"crlb", "cal/design.yaml", "--out", "bound"}, dir.path());
+  ASSERT_EQ(crlb.status, 0) << crlb.error;
+
+  const TempDir fixed = FreshTempDir("calibrate_imu_prediction_fixed_bias");
+  CalibratedImu(fixed.path(), "2", {"--gyro-bias", "initial-rest"});
+  const StudyConfig first =
+      LoadStudyConfig((fixed.path() / "cal" / "design.yaml").string());
+  EXPECT_EQ(first.sensors[1].integration_bias,
+            estimators::GyroBiasSource::kInitialRestObserved);
+  EXPECT_TRUE(first.log.motions_left_out.empty());
+  const std::string report = ReadFile(fixed.path() / "cal" / "report.md");
+  EXPECT_NE(report.find("observes the bias at the first rest"), std::string::npos)
+      << report;
 }
 
 }  // namespace
