@@ -9,6 +9,7 @@ add_subdirectory(base)
 add_library(mpcal_estimators
   bound/crlb.cc
   bound/mounted_crlb.cc
+  bound/six_position_covariance.cc
   design/design_scores.cc
   design/design_search.cc
   design/design_subset.cc

@@ -12,6 +12,7 @@ mpcal_add_test(estimators_tests UNITY
     bound/crlb_estimability_test.cc
     bound/crlb_sample_counts_test.cc
     bound/crlb_test.cc
+    bound/six_position_covariance_test.cc
     design/design_scores_test.cc
     design/design_search_test.cc
     design/fixture_pose_test.cc
@@ -41,6 +42,7 @@ mpcal_add_test(estimators_tests UNITY
     model/unit_vector_test.cc
   UNITY_EXCLUDE
     bound/crlb_test.cc
+    bound/six_position_covariance_test.cc
     solvers/nonlinear_least_squares_test.cc
     design/design_scores_test.cc
     solvers/mounted_known_orientation_test.cc
