@@ -25,7 +25,9 @@ CLI::App* AddPlanCommand(CLI::App& app, PlanArgs& args) {
       "(the procedure: fixture roll/pitch or cube face/edge/corner of each position, "
       "dwell, order, turntable rate and sense, total time), plan.yaml (its study, for "
       "run and crlb) and positions.csv. Methods by --rig: turntable: accelerometer "
-      "SPM, MSPM or MPM, gyroscope MMPM; fixture: accelerometer SPM, MSPM or MPM; "
+      "SPM, MSPM or MPM (SPM scored by its estimator's own covariance, which its "
+      "faces' Cramer-Rao bound understates), gyroscope MMPM; fixture: accelerometer "
+      "SPM, MSPM or MPM; "
       "handheld: accelerometer MPM (the gyroscope by integration is not searched). "
       "Exit 1 when no plan within the limits meets the targets (the message names "
       "each target and the closest any plan gets)");

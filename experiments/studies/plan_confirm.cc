@@ -4,26 +4,35 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include "estimators/base/config_error.h"
 #include "experiments/config/parameter_labels.h"
 #include "experiments/studies/run_study.h"
+#include "experiments/studies/study_bound.h"
 
 namespace mpcal::experiments {
 
 namespace {
 
-// The summary row of parameter `index` of the target's sensor, with an RMS and a
-// bound; ConfigError when it has none.
-const SummaryRow& RowOf(const std::vector<SummaryRow>& rows, const PlanTarget& target,
-                        int index) {
+bool IsRowOf(const CrlbRow& row, const PlanTarget& target, const ParameterLabel& label) {
+  return row.sensor == SensorName(target.sensor) &&
+         row.label.parameter == label.parameter && row.label.axis == label.axis;
+}
+
+// The RMS and the bound of parameter `index` of the target's sensor (display unit):
+// the summary row's RMS, the estimator row's full-noise bound (what the plan
+// scored); ConfigError when either is missing.
+std::pair<const SummaryRow&, double> RowOf(const std::vector<SummaryRow>& rows,
+                                           const std::vector<CrlbRow>& bounds,
+                                           const PlanTarget& target, int index) {
   const ParameterLabel label = LabelOf(target.sensor, index);
+  const auto bound = std::find_if(bounds.begin(), bounds.end(), [&](const CrlbRow& b) {
+    return IsRowOf(b, target, label) && b.crlb_full_noise_std;
+  });
   for (const SummaryRow& row : rows) {
-    if (row.bound.sensor == SensorName(target.sensor) &&
-        row.bound.label.parameter == label.parameter &&
-        row.bound.label.axis == label.axis && row.rms_error &&
-        row.bound.crlb_full_noise_std) {
-      return row;
+    if (IsRowOf(row.bound, target, label) && row.rms_error && bound != bounds.end()) {
+      return {row, *bound->crlb_full_noise_std};
     }
   }
   throw ConfigError("plan: the Monte Carlo check of " + target.key + " has no RMS of " +
@@ -48,16 +57,17 @@ std::vector<YieldCheck> YieldChecks(const StudyConfig& study,
 }
 
 std::vector<TargetCheck> TargetChecks(const std::vector<SummaryRow>& rows,
+                                      const std::vector<CrlbRow>& bounds,
                                       std::span<const PlanTarget> targets) {
   std::vector<TargetCheck> checks;
   for (const PlanTarget& target : targets) {
     TargetCheck check;
     double sum_squares = 0.0;
     for (const int index : target.indices) {
-      const SummaryRow& row = RowOf(rows, target, index);
+      const auto [row, bound_display] = RowOf(rows, bounds, target, index);
       const double si_to_display = row.bound.label.si_to_display;
       const double rms = *row.rms_error / si_to_display;
-      const double bound = *row.bound.crlb_full_noise_std / si_to_display;
+      const double bound = bound_display / si_to_display;
       sum_squares += (rms / bound) * (rms / bound);
       check.rms_si = std::max(check.rms_si, rms);
       check.bound_si = std::max(check.bound_si, bound);
@@ -79,7 +89,8 @@ PlanCheck ConfirmPlan(const StudyConfig& study, std::span<const PlanTarget> targ
   RunStudyOptions options;
   options.threads = threads;
   const StudyRun run = RunStudy(study, options);
-  return {.targets = TargetChecks(run.points.front().rows, targets),
+  return {.targets =
+              TargetChecks(run.points.front().rows, StudyEstimatorRows(study), targets),
           .yields = YieldChecks(study, run.points.front().accumulator)};
 }
 

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The Monte Carlo check of a plan: its study run in memory (run_study.h, what `mpcal
-// run` runs), each target's RMS error against its bound.
+// run` runs), each target's RMS error against the bound the plan scored it by (its
+// full-noise Cramer-Rao bound; SPM's: its estimator's covariance, plan_search.h).
 //
 // The RMS of n unbiased normal errors of std sigma: RMS^2 ~ sigma^2 chi^2_n / n, so
 // RMS / sigma has the relative standard error 1 / sqrt(2 n). A target of k axes

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "experiments/studies/plan_report.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <sstream>
@@ -82,6 +83,24 @@ std::string YieldText(const PlanOptions& options) {
   return NumberText(*options.yield_pct) + " %";
 }
 
+bool UsesSixPosition(const PlanChoice& c) {
+  return std::find(c.candidate.methods.begin(), c.candidate.methods.end(),
+                   estimators::Method::kSixPosition) != c.candidate.methods.end();
+}
+
+// What "bound" means in the texts (plan_search.h): SPM's own covariance where a
+// choice uses it.
+std::string BoundMeaning(const std::vector<PlanChoice>& choices) {
+  std::string meaning = "the Cramer-Rao bound of the study's whole noise model";
+  if (std::any_of(choices.begin(), choices.end(), UsesSixPosition)) {
+    meaning +=
+        " (SPM: its estimator's own covariance, which reads each axis at its two faces "
+        "only; the bound of the faces that `mpcal crlb` prints is sqrt(3) smaller for "
+        "the bias)";
+  }
+  return meaning;
+}
+
 std::string Header(const Plan& plan) {
   std::ostringstream text;
   text << "plan for study '" << plan.base.name << "' on a "
@@ -96,7 +115,7 @@ std::string Header(const Plan& plan) {
                ? "a target limits every sensor's error |estimate - true|, met by the "
                  "yield's share of them (1-sigma limits by Sidak's inequality)"
                : "a target limits the 1-sigma (RMS) error")
-       << ", against the Cramer-Rao bound of the study's whole noise model\n";
+       << ", against " << BoundMeaning(plan.result.choices) << "\n";
   return text.str();
 }
 
@@ -322,7 +341,8 @@ std::string PlanMarkdown(const Plan& plan) {
                          .sample_rate_hz = plan.base.sample_rate_hz,
                          .remount_s = BetweenPositionsSeconds(plan.options)})
      << "\n## Expected accuracy (1-sigma)\n\n"
-     << "| target | Cramer-Rao bound | Monte Carlo RMS | RMS/bound [95 %] |\n"
+     << "The bound: " << BoundMeaning({best}) << ".\n\n"
+     << "| target | bound | Monte Carlo RMS | RMS/bound [95 %] |\n"
      << "|---|---|---|---|\n";
   for (std::size_t t = 0; t < plan.options.targets.size(); ++t) {
     const PlanTarget& target = plan.options.targets[t];

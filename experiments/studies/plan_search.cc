@@ -260,7 +260,7 @@ StudyConfig PlanStudy(const StudyConfig& base, const PlanChoice& choice) {
 
 std::vector<double> TargetBounds(const StudyConfig& study,
                                  std::span<const PlanTarget> targets) {
-  const std::vector<CrlbRow> rows = StudyCrlbRows(study);
+  const std::vector<CrlbRow> rows = StudyEstimatorRows(study);
   std::vector<double> bounds;
   for (const PlanTarget& target : targets) {
     double worst = 0.0;

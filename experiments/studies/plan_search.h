@@ -2,7 +2,8 @@
 #pragma once
 // `mpcal plan`: the shortest procedure on a rig whose Cramer-Rao bound meets every
 // target (plan_target.h), from the bound alone (studies/study_bound.h: what `mpcal
-// crlb` prints), confirmed by a Monte Carlo run of the chosen study (run_study.h).
+// crlb` prints; for SPM its estimator's covariance, below), confirmed by a Monte Carlo
+// run of the chosen study (run_study.h).
 // The methods and sets it searches: plan_candidates.h.
 //
 //
@@ -20,7 +21,9 @@
 // octaves N_max, N_max/2, ... 1 are evaluated and the least that meets is bisected
 // down to the octave below. The bound is the full-noise one (drift included, in the
 // nearest-neighbour order, r as the study's transition_s), with the
-// norm methods' full weighting under drift (README, "Drift").
+// norm methods' full weighting under drift (README, "Drift"); for SPM, which does not
+// reach the bound of its faces, its estimator's exact covariance instead
+// (studies/sensor_setup.h SensorEstimatorBounds). "The bound" below is that.
 
 #include <cstdint>
 #include <optional>
@@ -81,7 +84,8 @@ PlanOrder SearchPlanOrder(const StudyConfig& base, PlanChoice& choice,
 StudyConfig PlanStudy(const StudyConfig& base, const PlanChoice& choice);
 
 // Per target, the largest full-noise bound of its axes in `study` [SI], from the
-// rows `mpcal crlb` prints (StudyCrlbRows); infinite when one is unobservable.
+// rows of the sensors' own estimators (StudyEstimatorRows: the rows `mpcal crlb`
+// prints, but SPM's exact covariance for SPM); infinite when one is unobservable.
 std::vector<double> TargetBounds(const StudyConfig& study,
                                  std::span<const PlanTarget> targets);
 

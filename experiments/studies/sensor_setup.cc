@@ -3,10 +3,12 @@
 
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <utility>
 
 #include "estimators/base/config_error.h"
+#include "estimators/bound/six_position_covariance.h"
 #include "estimators/design/design_scores.h"
 #include "experiments/config/navigation_settings.h"
 #include "experiments/engine/navigation_trial.h"
@@ -279,6 +281,34 @@ SensorBounds SensorBoundsOf(const StudyConfig& config, const SensorStudyConfig& 
   estimators::Design design = SensorDesign(config, sensor);
   design.covariance = SensorMeanCovariance(config, sensor);
   bounds.full_noise = estimators::ComputeCrlb(sensor.method, sensor.truth, design);
+  return bounds;
+}
+
+namespace {
+
+// The bound's covariance and std replaced by SPM's covariance, when SPM has one
+// (without every face the bound is unobservable already).
+void TakeCovariance(estimators::Crlb& crlb,
+                    const std::optional<estimators::ParamMatrix>& covariance) {
+  if (!covariance) return;
+  crlb.covariance = *covariance;
+  crlb.std = covariance->diagonal().cwiseSqrt();
+}
+
+}  // namespace
+
+SensorBounds SensorEstimatorBounds(const StudyConfig& config,
+                                   const SensorStudyConfig& sensor) {
+  SensorBounds bounds = SensorBoundsOf(config, sensor);
+  if (sensor.method != estimators::Method::kSixPosition) return bounds;
+  // Linear in the means with weights that do not depend on the truth: the same for
+  // every sensor of a population.
+  estimators::Design design = SensorDesign(config, sensor);
+  TakeCovariance(bounds.white, estimators::SixPositionCovariance(design));
+  if (sim::CorrelatesPositions(sensor.noise)) {
+    design.covariance = SensorMeanCovariance(config, sensor);
+  }
+  TakeCovariance(bounds.full_noise, estimators::SixPositionCovariance(design));
   return bounds;
 }
 

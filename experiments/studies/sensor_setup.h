@@ -54,6 +54,13 @@ std::string UnobservableNames(const estimators::Crlb& bound);
 // gyroscope by integration or by known angles: its white bound twice, and the frame
 // rotation's.
 SensorBounds SensorBoundsOf(const StudyConfig& config, const SensorStudyConfig& sensor);
+// The spread of the sensor's own estimator, white and under the whole noise model:
+// SensorBoundsOf, which the efficient methods (MSPM, MPM, MMPM) reach, but for SPM its
+// estimator's exact covariance (estimators/bound/six_position_covariance.h), which
+// the bound of its faces understates (the bias: by sqrt(3) on the six faces). What
+// `mpcal plan` scores a plan by; `mpcal crlb` and a run's report keep the bound.
+SensorBounds SensorEstimatorBounds(const StudyConfig& config,
+                                   const SensorStudyConfig& sensor);
 
 CriteriaRow BuildCriteriaRow(const StudyConfig& config, const SensorStudyConfig& sensor,
                              std::string position_set);

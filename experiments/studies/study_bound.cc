@@ -73,6 +73,15 @@ std::vector<CrlbRow> StudyCrlbRows(const StudyConfig& config) {
   return rows;
 }
 
+std::vector<CrlbRow> StudyEstimatorRows(const StudyConfig& config) {
+  std::vector<CrlbRow> rows;
+  for (const SensorStudyConfig& s : config.sensors) {
+    const auto sensor_rows = BuildCrlbRows(s, SensorEstimatorBounds(config, s));
+    rows.insert(rows.end(), sensor_rows.begin(), sensor_rows.end());
+  }
+  return rows;
+}
+
 std::vector<BoundTable> StudyPointBounds(const StudyConfig& config) {
   return BoundsAt(StudyPoints(config));
 }

@@ -17,6 +17,9 @@ namespace mpcal::experiments {
 
 // The rows of crlb.csv of one design point: every sensor's bound at `config`'s.
 std::vector<CrlbRow> StudyCrlbRows(const StudyConfig& config);
+// The same rows with every sensor's estimator's own spread in place of the bound
+// (SensorEstimatorBounds: SPM's exact covariance, the others' bound).
+std::vector<CrlbRow> StudyEstimatorRows(const StudyConfig& config);
 
 // The bound and the scores at every point of the study, in the order its run visits
 // them, each led by the point's cells (none for monte_carlo).
