@@ -5,6 +5,7 @@
 
 #include "estimators/base/activity.h"
 #include "estimators/base/atomic_files.h"
+#include "estimators/base/units.h"
 #include "experiments/commands/internal/flag_choices.h"
 #include "experiments/config/study_yaml.h"
 #include "experiments/output/output_folder.h"
@@ -20,14 +21,16 @@ CLI::App* AddPlanCommand(CLI::App& app, PlanArgs& args) {
       "N, in a nearest-neighbour visiting order, searched further under drift) and the "
       "samples per position, for the "
       "least total time n N/fs + (n-1) r (r: a remount on a turntable, a transition on "
-      "a fixture or by hand); checks it by Monte Carlo, prints the "
+      "a fixture or by hand; turning both ways at each position adds n N/fs + n "
+      "--reverse-s); checks it by Monte Carlo, prints the "
       "next best plans and what halving each target costs; with --out writes plan.md "
       "(the procedure: fixture roll/pitch or cube face/edge/corner of each position, "
-      "dwell, order, turntable rate and sense, total time), plan.yaml (its study, for "
+      "dwell, order, turntable rate and senses, total time), plan.yaml (its study, for "
       "run and crlb) and positions.csv. Methods by --rig: turntable: accelerometer "
       "SPM, MSPM or MPM (SPM scored by its estimator's own covariance, which its "
-      "faces' Cramer-Rao bound understates), gyroscope MMPM; fixture: accelerometer "
-      "SPM, MSPM or MPM; "
+      "faces' Cramer-Rao bound understates), gyroscope MMPM (at the fastest rate "
+      "within --max-rate-dps, one sense or both); fixture: accelerometer SPM, MSPM or "
+      "MPM; "
       "handheld: accelerometer MPM (the gyroscope by integration is not searched). "
       "Exit 1 when no plan within the limits meets the targets (the message names "
       "each target and the closest any plan gets)");
@@ -71,6 +74,16 @@ CLI::App* AddPlanCommand(CLI::App& app, PlanArgs& args) {
   plan->add_option("--max-total-s", args.max_total_s,
                    "longest total time on the rig (default 3600)")
       ->check(DecimalInRange(1e-3, 1e9));
+  plan->add_option("--max-rate-dps", args.max_rate_dps,
+                   "fastest the turntable turns: the gyroscope's rate is the fastest "
+                   "within it (and within the gyroscope's full scale, "
+                   "log.gyroscope_full_scale_dps), as the bound never rises with the "
+                   "rate; default: the study's turntable_rate_dps")
+      ->check(DecimalInRange(0.001, 100000.0));
+  plan->add_option("--reverse-s", args.reverse_s,
+                   "time to stop the turntable and turn it the other way (default 2), "
+                   "for the plans that turn both ways at every position")
+      ->check(DecimalInRange(0.0, 1e6));
   plan->add_option("--trials", args.trials,
                    "trials of the Monte Carlo check (default 200: RMS/bound to ~5 %; 0: "
                    "no check)")
@@ -89,6 +102,8 @@ int PlanCommand(const PlanArgs& args) {
   options.transition_s = args.transition_s;
   options.yield_pct = args.yield_pct;
   options.max_total_s = args.max_total_s;
+  if (args.max_rate_dps) options.max_rate_radps = DegToRad(*args.max_rate_dps);
+  options.reverse_s = args.reverse_s;
   for (const std::string& text : args.targets) {
     options.targets.push_back(ParsePlanTarget(text));
   }

@@ -25,6 +25,8 @@ struct PlanArgs {
   double transition_s = 10.0;
   std::optional<double> yield_pct;
   double max_total_s = 3600.0;
+  std::optional<double> max_rate_dps;
+  double reverse_s = 2.0;
   std::int64_t trials = 200;
   int threads = 1;
   std::string command_line;  // recorded in plan.yaml's comment

@@ -37,7 +37,12 @@ std::string FixtureTable(std::span<const Eigen::Vector3d> directions,
        << (dwell ? " samples | dwell [s] | starts at [s] |" : "") << "\n"
        << "|---|---|---|---|---|---|---|" << (dwell ? "---|---|---|" : "") << "\n";
   const double dwell_s =
-      dwell ? options.samples_per_position / options.sample_rate_hz : 0.0;
+      dwell ? options.senses * options.samples_per_position / options.sample_rate_hz +
+                  (options.senses - 1) * options.reverse_s
+            : 0.0;
+  const std::string samples =
+      (options.senses > 1 ? std::to_string(options.senses) + " x " : "") +
+      std::to_string(options.samples_per_position);
   for (std::size_t k = 0; k < directions.size(); ++k) {
     const Eigen::Vector3d u = directions[k].normalized();
     const estimators::FixtureAngles a = estimators::FixtureAnglesOf(u);
@@ -48,8 +53,8 @@ std::string FixtureTable(std::span<const Eigen::Vector3d> directions,
          << " |";
     if (dwell) {
       const double start_s = static_cast<double>(k) * (dwell_s + options.remount_s);
-      text << " " << options.samples_per_position << " | " << ReadableNumber(dwell_s)
-           << " | " << ReadableNumber(start_s) << " |";
+      text << " " << samples << " | " << ReadableNumber(dwell_s) << " | "
+           << ReadableNumber(start_s) << " |";
     }
     text << "\n";
   }

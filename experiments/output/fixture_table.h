@@ -16,6 +16,10 @@ struct FixtureTableOptions {
   int samples_per_position = 0;  // 0: no dwell columns
   double sample_rate_hz = 0.0;
   double remount_s = 0.0;  // between two positions, for the start times
+  // Visits of each position (2: a turntable turning both ways, samples_per_position
+  // each), reverse_s between them.
+  int senses = 1;
+  double reverse_s = 0.0;
 };
 
 // A Markdown table of `directions` in this order.

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "estimators/base/units.h"
 #include "experiments/config/parameter_labels.h"
 #include "experiments/config/study_yaml.h"
 #include "experiments/python/py_common.h"
@@ -20,8 +21,9 @@ namespace {
 
 namespace ex = experiments;
 
-// One choice as a dict: methods, set, positions, samples_per_position, total_s and
-// the bound of each target in the target's unit.
+// One choice as a dict: methods, set, positions, samples_per_position, total_s, the
+// bound of each target in the target's unit, and with a gyroscope its turntable's
+// rate [deg/s] and whether it turns both ways.
 py::dict ChoiceDict(const ex::Plan& plan, const ex::PlanChoice& choice) {
   py::dict bounds;
   for (std::size_t t = 0; t < plan.options.targets.size(); ++t) {
@@ -48,6 +50,10 @@ py::dict ChoiceDict(const ex::Plan& plan, const ex::PlanChoice& choice) {
   d["samples_per_position"] = choice.samples_per_position;
   d["total_s"] = choice.total_s;
   d["bounds"] = bounds;
+  if (choice.candidate.turntable_rate_radps > 0.0) {
+    d["turntable_rate_dps"] = RadToDeg(choice.candidate.turntable_rate_radps);
+    d["both_senses"] = choice.candidate.both_senses;
+  }
   return d;
 }
 
@@ -99,13 +105,16 @@ struct PyPlan {
 PyPlan Plan(const PyStudy& study, const std::vector<std::string>& targets,
             const std::string& rig, std::optional<double> max_tilt_deg, double remount_s,
             double transition_s, std::optional<double> yield_pct, double max_total_s,
-            std::int64_t trials, int threads) {
+            std::optional<double> max_rate_dps, double reverse_s, std::int64_t trials,
+            int threads) {
   ex::PlanOptions options = OptionsOf(targets, rig);
   options.max_tilt_deg = max_tilt_deg;
   options.remount_s = remount_s;
   options.transition_s = transition_s;
   options.yield_pct = yield_pct;
   options.max_total_s = max_total_s;
+  if (max_rate_dps) options.max_rate_radps = DegToRad(*max_rate_dps);
+  options.reverse_s = reverse_s;
   if (trials < 0)
     throw ConfigError("plan: trials " + std::to_string(trials) + " must be >= 0");
   if (threads < 1)
@@ -179,6 +188,7 @@ void BindPlan(py::module_& m) {
         py::arg("rig") = "turntable", py::arg("max_tilt_deg") = py::none(),
         py::arg("remount_s") = 10.0, py::arg("transition_s") = 10.0,
         py::arg("yield_pct") = py::none(), py::arg("max_total_s") = 3600.0,
+        py::arg("max_rate_dps") = py::none(), py::arg("reverse_s") = 2.0,
         py::arg("trials") = 200, py::arg("threads") = 1,
         "The search of `mpcal plan STUDY --target ...`: the least total time on the "
         "rig whose Cramer-Rao bound meets every target (KEY<=VALUE[UNIT], the 1-sigma "
@@ -186,7 +196,9 @@ void BindPlan(py::module_& m) {
         "--remount-s (a turntable's change of position), transition_s: "
         "--transition-s (a fixture's or a hand's), yield_pct: --yield (each target "
         "then a limit on every sensor's error, met by this share of the sensors; "
-        "the check's yields). Raises ConfigError for a bad target or argument; a "
+        "the check's yields), max_rate_dps: --max-rate-dps (the gyroscope's turntable "
+        "at the fastest rate within it), reverse_s: --reverse-s. Raises ConfigError for "
+        "a bad target or argument; a "
         "plan out of reach has reached False.");
 }
 

@@ -8,6 +8,7 @@ add_library(mpcal_studies
   plan_candidates.cc
   plan_confirm.cc
   plan_report.cc
+  plan_turntable_text.cc
   plan_search.cc
   plan_target.cc
   parameter_sweep.cc

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
+#include <numbers>
 #include <span>
 #include <string>
 #include <utility>
@@ -43,6 +45,15 @@ void CheckOptions(const PlanOptions& options) {
   if (!(options.max_total_s > 0.0) || !std::isfinite(options.max_total_s)) {
     throw ConfigError("plan: --max-total-s " + NumberText(options.max_total_s) +
                       " must be > 0");
+  }
+  if (options.max_rate_radps &&
+      !(*options.max_rate_radps > 0.0 && std::isfinite(*options.max_rate_radps))) {
+    throw ConfigError("plan: --max-rate-dps " +
+                      NumberText(RadToDeg(*options.max_rate_radps)) + " must be > 0");
+  }
+  if (!(options.reverse_s >= 0.0) || !std::isfinite(options.reverse_s)) {
+    throw ConfigError("plan: --reverse-s " + NumberText(options.reverse_s) +
+                      " must be >= 0");
   }
   if (options.design_starts < 1) throw ConfigError("plan: design starts must be >= 1");
 }
@@ -149,7 +160,50 @@ bool Fits(const PlanCandidate& c) {
   return !norm || std::ssize(c.positions.directions) >= estimators::kNormFitMinPositions;
 }
 
+// The fastest rate whose readings stay within the full scale FS on every axis
+// (plan_candidates.h): min_a (FS - |b_a|) / |row a of T|.
+double FullScaleRate(const SensorStudyConfig& gyroscope, double full_scale_radps) {
+  const Eigen::Matrix3d T = gyroscope.truth.T();
+  double rate = std::numeric_limits<double>::infinity();
+  for (int a = 0; a < 3; ++a) {
+    rate = std::min(
+        rate, (full_scale_radps - std::abs(gyroscope.truth.bias()[a])) / T.row(a).norm());
+  }
+  if (!(rate > 0.0)) {
+    throw ConfigError("plan: the gyroscope's bias reaches log.gyroscope_full_scale_dps " +
+                      NumberText(RadToDeg(full_scale_radps)) +
+                      ": no turntable rate keeps its readings within it");
+  }
+  return rate;
+}
+
+// The gyroscope's candidates of one set: one sense (unless a site latitude rules it
+// out, plan_candidates.h) and both.
+void AddSenses(const StudyConfig& base, const PlanOptions& options, PlanCandidate c,
+               std::vector<PlanCandidate>& candidates) {
+  const SensorStudyConfig& gyroscope = base.sensors.back();
+  c.turntable_rate_radps = PlanTurntableRate(base, gyroscope, options);
+  if (!gyroscope.rig.latitude_rad) candidates.push_back(c);
+  c.both_senses = true;
+  candidates.push_back(std::move(c));
+}
+
 }  // namespace
+
+int SensesOf(const PlanCandidate& candidate) { return candidate.both_senses ? 2 : 1; }
+
+double PlanTurntableRate(const StudyConfig& base, const SensorStudyConfig& gyroscope,
+                         const PlanOptions& options) {
+  if (!options.max_rate_radps) return std::abs(gyroscope.reference);
+  double rate = *options.max_rate_radps;
+  if (base.log.gyroscope_full_scale_radps) {
+    rate = std::min(rate, FullScaleRate(gyroscope, *base.log.gyroscope_full_scale_radps));
+  }
+  if (gyroscope.rig.latitude_rad) {
+    rate = std::min(rate, std::nextafter(std::numbers::pi * base.sample_rate_hz, 0.0));
+  }
+  return rate;
+}
 
 std::string_view PlanRigName(PlanRig rig) {
   switch (rig) {
@@ -225,7 +279,12 @@ std::vector<PlanCandidate> PlanCandidates(const StudyConfig& base,
     for (PlanCandidate c : sets) {
       c.methods = {method};
       if (base.sensors.size() == 2) c.methods.push_back(Method::kNorm);
-      if (Fits(c)) candidates.push_back(std::move(c));
+      if (!Fits(c)) continue;
+      if (base.sensors.back().kind == sim::SensorKind::kGyroscope) {
+        AddSenses(base, options, std::move(c), candidates);
+      } else {
+        candidates.push_back(std::move(c));
+      }
     }
   }
   return candidates;

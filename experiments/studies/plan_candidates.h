@@ -4,8 +4,8 @@
 // method and set of positions the rig allows for the sensors the targets name.
 //
 // Methods by rig (the sensors the targets name; each plan calibrates only those):
-//   turntable  accelerometer SPM, MSPM or MPM; gyroscope MMPM (its rate and sense
-//              the study's turntable_rate_dps)
+//   turntable  accelerometer SPM, MSPM or MPM; gyroscope MMPM (its rate and senses
+//              below)
 //   fixture    accelerometer SPM, MSPM or MPM; no gyroscope method
 //   handheld   accelerometer MPM; the gyroscope by integration is not searched
 // Candidates whose design leaves a parameter of a method unobservable (targeted or
@@ -14,6 +14,23 @@
 // (estimators/design/design_search.h, the A-criterion for the accelerometer's method) for
 // N in kPlanDesignCounts; every set in the nearest-neighbour visiting order
 // (estimators/design/fixture_pose.h), and only sets within the tilt limit.
+//
+// The turntable's rate K (PlanTurntableRate). The norm condition's information is
+// J = S M S, S = diag(K I, I, K I) over (SF, b, th) (bound/crlb.cc), M free of K, also
+// under drift (the noise is in the sensor's units, whatever the rate): the bounds of
+// the scale factors and angles fall as 1/K, the biases' stay. A faster table never
+// needs more samples, and no rig error outside the bound grows with K either (a rate
+// error or jitter is relative: a scale-factor error of its own size at any K; the
+// axial Earth rate's, W sin(lat) / K, falls). So the plan takes the fastest rate
+// allowed: --max-rate-dps, kept within the gyroscope's full scale when the study's
+// log has one (every axis's reading |(T K u)_a + b_a| <= FS for every u:
+// K <= min_a (FS - |b_a|) / |row a of T|) and, with a site latitude, below half a turn
+// per sample (the rig's model, |K| < pi fs). Without --max-rate-dps: the study's rate.
+//
+// The senses: each position turning +K, or turning +K and then -K (the gyroscope's
+// rig.both_directions), N samples each with a stop of --reverse-s between. Both are
+// searched; with a site latitude, both senses only: one sense leaves the axial Earth
+// rate in every scale factor (W sin(lat) / K), an error the bound does not see.
 
 #include <cstdint>
 #include <optional>
@@ -46,7 +63,11 @@ struct PlanOptions {
   // (0, 100): the share of sensors [%] that must meet every target of their kind
   // (plan_target.h SigmaTargets); absent: each target limits the 1-sigma error.
   std::optional<double> yield_pct;
-  int design_starts = 8;  // of each design search
+  // > 0 [rad/s]: the fastest the turntable turns (PlanTurntableRate); absent: the
+  // study's turntable_rate_dps.
+  std::optional<double> max_rate_radps;
+  double reverse_s = 2.0;  // >= 0: the table stopped and turning the other way
+  int design_starts = 8;   // of each design search
   std::uint64_t design_seed = 1;
 };
 
@@ -56,7 +77,14 @@ struct PlanCandidate {
   std::string set_label;                    // "cube26", "design:14", "cap:12:90"
   std::vector<estimators::Method> methods;  // per sensor of the plan's base study
   sim::PositionSet positions;               // in the visiting order
+  // The gyroscope's turntable: its rate [rad/s] (0 without a gyroscope) and whether
+  // each position is visited turning both ways.
+  double turntable_rate_radps = 0.0;
+  bool both_senses = false;
 };
+
+// The visits of each position: 2 turning both ways, else 1.
+int SensesOf(const PlanCandidate& candidate);
 
 // How the rig goes from one position to the next:
 //   turntable  a remount: a rate table has one axis, so the sensor (in its cube or
@@ -78,8 +106,15 @@ double BetweenPositionsSeconds(const PlanOptions& options);
 // whose sensor the study lacks.
 StudyConfig PlanBaseStudy(const StudyConfig& study, const PlanOptions& options);
 
+// The gyroscope's rate of a plan on the turntable [rad/s] (the rule above); the
+// study's gyroscope `gyroscope`. Throws ConfigError when the gyroscope's bias alone
+// reaches its full scale.
+double PlanTurntableRate(const StudyConfig& base, const SensorStudyConfig& gyroscope,
+                         const PlanOptions& options);
+
 // Every candidate the rig allows for the targets' sensors (the design searches
-// run here). Empty when the rig has no method for a targeted sensor.
+// run here), the gyroscope's at PlanTurntableRate in each sense it may take. Empty
+// when the rig has no method for a targeted sensor.
 std::vector<PlanCandidate> PlanCandidates(const StudyConfig& base,
                                           const PlanOptions& options);
 // Why the rig has no candidates ("" when it has some).

@@ -12,6 +12,7 @@
 #include "estimators/design/fixture_pose.h"
 #include "experiments/config/parameter_labels.h"
 #include "experiments/output/fixture_table.h"
+#include "experiments/studies/plan_turntable_text.h"
 
 namespace mpcal::experiments {
 namespace {
@@ -36,8 +37,9 @@ std::string Seconds(double s) { return ReadableNumber(s) + " s"; }
 
 std::string ChoiceLine(const Plan& plan, const PlanChoice& c) {
   std::ostringstream line;
-  line << ChoiceMethods(plan.base, c) << " on " << c.candidate.set_label << ": "
-       << c.candidate.positions.directions.size() << " positions x "
+  line << ChoiceMethods(plan.base, c) << " on " << c.candidate.set_label
+       << TurntableWords(c) << ": " << c.candidate.positions.directions.size()
+       << " positions x " << (c.candidate.both_senses ? "2 x " : "")
        << c.samples_per_position << " samples ("
        << Seconds(c.samples_per_position / plan.base.sample_rate_hz) << "), total "
        << Seconds(c.total_s);
@@ -110,6 +112,10 @@ std::string Header(const Plan& plan) {
     text << ", tilt <= " << NumberText(*plan.options.max_tilt_deg) << " deg";
   }
   if (plan.options.yield_pct) text << ", a yield of " << YieldText(plan.options);
+  if (plan.options.max_rate_radps) {
+    text << ", the table at most "
+         << ReadableNumber(RadToDeg(*plan.options.max_rate_radps)) << " deg/s";
+  }
   text << "): " << plan.result.candidates << " methods x position sets searched; "
        << (plan.options.yield_pct
                ? "a target limits every sensor's error |estimate - true|, met by the "
@@ -210,17 +216,6 @@ std::string TighteningLines(const Plan& plan) {
   return text.str();
 }
 
-std::string TurntableLine(const Plan& plan) {
-  const SensorStudyConfig* gyro = FindSensor(plan.study, sim::SensorKind::kGyroscope);
-  if (gyro == nullptr) return "";
-  const double rate_dps = RadToDeg(gyro->reference);
-  return "Turntable: " + ReadableNumber(std::abs(rate_dps)) + " deg/s, " +
-         (rate_dps > 0 ? "counter-clockwise" : "clockwise") +
-         " seen from above (the sense of turntable_rate_dps: positive about the table's "
-         "up axis), the same at every position; record the samples while it turns at "
-         "that constant rate.\n";
-}
-
 }  // namespace
 
 std::string ChoiceMethods(const StudyConfig& base, const PlanChoice& choice) {
@@ -314,6 +309,9 @@ std::string PlanMarkdown(const Plan& plan) {
   const PlanChoice& best = plan.result.choices.front();
   const auto& u = best.candidate.positions.directions;
   const double dwell_s = best.samples_per_position / plan.base.sample_rate_hz;
+  const int senses = SensesOf(best.candidate);
+  const double reverse_s = senses > 1 ? plan.options.reverse_s : 0.0;
+  const double n = static_cast<double>(u.size());
   std::ostringstream md;
   md << "# Calibration procedure: " << plan.base.name << "\n\n"
      << "Rig: " << PlanRigName(plan.options.rig)
@@ -332,14 +330,21 @@ std::string PlanMarkdown(const Plan& plan) {
      << "); between two positions " << ChangeText(plan.options) << ": "
      << ChangeRule(plan.options.rig)
      << " Total time on the rig: " << Seconds(best.total_s) << " ("
-     << Seconds(dwell_s * static_cast<double>(u.size())) << " recording, " << u.size() - 1
+     << Seconds(dwell_s * senses * n) << " recording, " << u.size() - 1
      << (RemountsBetweenPositions(plan.options.rig) ? " remounts" : " transitions")
-     << " of " << Seconds(BetweenPositionsSeconds(plan.options)) << ").\n\n"
-     << TurntableLine(plan) << (TurntableLine(plan).empty() ? "" : "\n")
-     << FixtureConvention() << "\n\n"
+     << " of " << Seconds(BetweenPositionsSeconds(plan.options))
+     << (senses > 1
+             ? ", " + std::to_string(u.size()) + " reversals of " + Seconds(reverse_s)
+             : "")
+     << ").\n\n"
+     << TurntableProcedure(plan, best)
+     << (TurntableProcedure(plan, best).empty() ? "" : "\n") << FixtureConvention()
+     << "\n\n"
      << FixtureTable(u, {.samples_per_position = best.samples_per_position,
                          .sample_rate_hz = plan.base.sample_rate_hz,
-                         .remount_s = BetweenPositionsSeconds(plan.options)})
+                         .remount_s = BetweenPositionsSeconds(plan.options),
+                         .senses = senses,
+                         .reverse_s = reverse_s})
      << "\n## Expected accuracy (1-sigma)\n\n"
      << "The bound: " << BoundMeaning({best}) << ".\n\n"
      << "| target | bound | Monte Carlo RMS | RMS/bound [95 %] |\n"

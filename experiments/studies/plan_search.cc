@@ -35,12 +35,16 @@ bool Identifiable(const StudyConfig& study) {
   });
 }
 
-// The most samples per position within max_total_s (0: not one).
-int MostSamples(std::size_t positions, double sample_rate_hz,
+// The most samples per visit within max_total_s (0: not one): T of the header
+// solved for N.
+int MostSamples(const PlanCandidate& candidate, double sample_rate_hz,
                 const PlanOptions& options) {
-  const double n = static_cast<double>(positions);
+  const double n = static_cast<double>(candidate.positions.directions.size());
+  const double v = SensesOf(candidate);
   const double dwell_s =
-      (options.max_total_s - (n - 1.0) * BetweenPositionsSeconds(options)) / n;
+      (options.max_total_s - (n - 1.0) * BetweenPositionsSeconds(options) -
+       n * (v - 1.0) * options.reverse_s) /
+      (n * v);
   return static_cast<int>(std::clamp(std::floor(dwell_s * sample_rate_hz), 0.0,
                                      static_cast<double>(INT_MAX)));
 }
@@ -155,8 +159,7 @@ std::optional<PlanChoice> LeastDwell(const StudyConfig& base,
                                      std::span<const PlanTarget> targets,
                                      const PlanOptions& options,
                                      std::vector<double>& closest) {
-  const int most =
-      MostSamples(candidate.positions.directions.size(), base.sample_rate_hz, options);
+  const int most = MostSamples(candidate, base.sample_rate_hz, options);
   if (most < 1) return std::nullopt;
   const DwellBounds dwell(base, candidate, targets);
   PlanChoice at_most = dwell.At(most);
@@ -165,9 +168,10 @@ std::optional<PlanChoice> LeastDwell(const StudyConfig& base,
       Drifts(base) ? DriftLeastDwell(dwell, std::move(at_most), closest)
                    : WhiteLeastDwell(dwell, std::move(at_most), targets, closest);
   if (least) {
-    least->total_s = PlanTotalSeconds(candidate.positions.directions.size(),
-                                      least->samples_per_position, base.sample_rate_hz,
-                                      BetweenPositionsSeconds(options));
+    least->total_s = PlanTotalSeconds(
+        candidate.positions.directions.size(), least->samples_per_position,
+        base.sample_rate_hz, BetweenPositionsSeconds(options),
+        {.senses = SensesOf(candidate), .reverse_s = options.reverse_s});
   }
   return least;
 }
@@ -219,9 +223,11 @@ PlanOrder SearchPlanOrder(const StudyConfig& base, PlanChoice& choice,
 }
 
 double PlanTotalSeconds(std::size_t positions, int samples_per_position,
-                        double sample_rate_hz, double between_s) {
+                        double sample_rate_hz, double between_s, PlanSenses senses) {
   const double n = static_cast<double>(positions);
-  return n * samples_per_position / sample_rate_hz + (n - 1.0) * between_s;
+  const double v = senses.senses;
+  return n * v * samples_per_position / sample_rate_hz + (n - 1.0) * between_s +
+         n * (v - 1.0) * senses.reverse_s;
 }
 
 PlanResult SearchPlan(const StudyConfig& base, std::span<const PlanCandidate> candidates,
@@ -249,6 +255,10 @@ StudyConfig PlanStudy(const StudyConfig& base, const PlanChoice& choice) {
     s.method = choice.candidate.methods[i];
     s.integration = false;
     s.known_angle = false;
+    if (s.kind == sim::SensorKind::kGyroscope) {
+      s.reference = std::copysign(choice.candidate.turntable_rate_radps, s.reference);
+      s.rig.both_directions = choice.candidate.both_senses;
+    }
     // Under drift the full-noise bound is the full-weight fit's (README, "Drift").
     const bool drift = sim::CorrelatesPositions(PerSampleNoise(s, study.sample_rate_hz));
     s.weighting =

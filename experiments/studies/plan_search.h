@@ -9,19 +9,21 @@
 //
 // Time on the rig of n positions of N samples at fs, a change of position of r
 // between two (a remount on a turntable, a transition on a fixture or by hand:
-// plan_candidates.h BetweenPositionsSeconds):
+// plan_candidates.h BetweenPositionsSeconds), v = 1 sense or 2 (a turntable turning
+// both ways at each position, a stop of s between them: plan_candidates.h):
 //
-//   T = n N / fs + (n - 1) r
+//   T = n v N / fs + (n - 1) r + n (v - 1) s
 //
 // (on a turntable the samples are taken while it turns, so its rotation time is the
-// dwell). The dwell: under white noise the bound falls as 1/sqrt(N), so the least N
-// meeting every target is N_max max_t (sigma_t(N_max) / limit_t)^2 rounded up (N_max
-// the longest dwell within max_total_s), checked and bisected on the bound. Under
-// drift (a noise that correlates the positions) the bound need not fall with N: the
-// octaves N_max, N_max/2, ... 1 are evaluated and the least that meets is bisected
-// down to the octave below. The bound is the full-noise one (drift included, in the
-// nearest-neighbour order, r as the study's transition_s), with the
-// norm methods' full weighting under drift (README, "Drift"); for SPM, which does not
+// dwell; under drift the bound's model puts r, not s, between the two senses, as
+// the study's transition_s does between every two visits). The dwell: under white noise
+// the bound falls as 1/sqrt(N), so the least N meeting every target is N_max max_t
+// (sigma_t(N_max) / limit_t)^2 rounded up (N_max the longest dwell within max_total_s),
+// checked and bisected on the bound. Under drift (a noise that correlates the positions)
+// the bound need not fall with N: the octaves N_max, N_max/2, ... 1 are evaluated and the
+// least that meets is bisected down to the octave below. The bound is the full-noise one
+// (drift included, in the nearest-neighbour order, r as the study's transition_s), with
+// the norm methods' full weighting under drift (README, "Drift"); for SPM, which does not
 // reach the bound of its faces, its estimator's exact covariance instead
 // (studies/sensor_setup.h SensorEstimatorBounds). "The bound" below is that.
 
@@ -89,8 +91,13 @@ StudyConfig PlanStudy(const StudyConfig& base, const PlanChoice& choice);
 std::vector<double> TargetBounds(const StudyConfig& study,
                                  std::span<const PlanTarget> targets);
 
+// v and s of T.
+struct PlanSenses {
+  int senses = 1;  // 1 or 2
+  double reverse_s = 0.0;
+};
 // T above [s], r = between_s.
 double PlanTotalSeconds(std::size_t positions, int samples_per_position,
-                        double sample_rate_hz, double between_s);
+                        double sample_rate_hz, double between_s, PlanSenses senses = {});
 
 }  // namespace mpcal::experiments

@@ -58,6 +58,20 @@ def test_transition_and_yield_are_the_clis(tmp_path):
     assert y["pct"] == pytest.approx(100 * y["within"] / 40)
 
 
+def test_the_turntables_rate_and_senses_are_the_clis(tmp_path):
+    # the table at the fastest rate --max-rate-dps allows, one sense or both: the
+    # same choice, plan.md and study as the command's
+    target = "gyroscope.scale_factor<=300ppm"
+    run_cli("plan", CONFIGS / "table1.yaml", "--target", target, "--max-rate-dps", 60,
+            "--reverse-s", 1, "--trials", 0, "--out", tmp_path)
+    p = mpcal.plan(table1(), targets=[target], max_rate_dps=60, reverse_s=1, trials=0)
+    assert p.reached
+    assert p.best["turntable_rate_dps"] == pytest.approx(60, rel=1e-12)
+    assert p.markdown == (tmp_path / "plan.md").read_text()
+    assert "turntable_rate_dps: 60" in (tmp_path / "plan.yaml").read_text()
+    assert ("both_directions: true" in p.study_yaml) == p.best["both_senses"]
+
+
 def test_a_target_out_of_reach_is_reported_not_raised():
     p = mpcal.plan(table1(), targets=["accelerometer.bias<=0.0001mg"], max_total_s=600,
                    trials=0)
@@ -78,6 +92,8 @@ def test_bad_plan_arguments_are_config_errors():
         (dict(targets=[]), "at least one --target"),
         (dict(targets=["accelerometer.bias<=1mg"], yield_pct=100), "--yield 100"),
         (dict(targets=["accelerometer.bias<=1mg"], transition_s=-1), "--transition-s -1"),
+        (dict(targets=["gyroscope.bias<=1dps"], max_rate_dps=0), "--max-rate-dps 0"),
+        (dict(targets=["gyroscope.bias<=1dps"], reverse_s=-1), "--reverse-s -1"),
     ]:
         with pytest.raises(mpcal.ConfigError, match=match):
             mpcal.plan(table1(), **kwargs)

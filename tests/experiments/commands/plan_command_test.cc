@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "estimators/base/units.h"
 #include "experiments/config/study_yaml.h"
 #include "experiments/studies/study_bound.h"
 #include "sim/position_set.h"
@@ -52,6 +53,28 @@ TEST(PlanCommand, WritesAProcedureAStudyAndItsPositions) {
     EXPECT_NE(md.find(part), std::string::npos) << part;
   }
   EXPECT_NE(ReadFile(dir.path() / "manifest.json").find("plan.md"), std::string::npos);
+}
+
+// --max-rate-dps: plan.yaml turns the table at the fastest rate allowed, in the
+// study's sense and with the senses chosen, and plan.md says so.
+TEST(PlanCommand, TurnsTheTableAtTheFastestRateAllowed) {
+  const TempDir dir = FreshTempDir("plan_rate");
+  const MpcalOutcome o = RunMpcalBinary(
+      PlanArgs({"--target", "gyroscope.scale_factor<=300ppm", "--max-rate-dps", "60",
+                "--reverse-s", "5", "--out", dir.path().string()}));
+  ASSERT_EQ(o.status, 0) << o.error;
+  const StudyConfig study = LoadStudyConfig((dir.path() / "plan.yaml").string());
+  const SensorStudyConfig* gyro = FindSensor(study, sim::SensorKind::kGyroscope);
+  ASSERT_NE(gyro, nullptr);
+  EXPECT_DOUBLE_EQ(gyro->reference, DegToRad(60.0));
+  const std::string md = ReadFile(dir.path() / "plan.md");
+  EXPECT_NE(md.find("Turntable: 60 deg/s, the fastest within --max-rate-dps 60"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find(gyro->rig.both_directions ? "both senses at every position"
+                                              : "counter-clockwise at every position"),
+            std::string::npos)
+      << md;
 }
 
 TEST(PlanCommand, RefusesAFileOfTheUsersOwnInItsFolder) {
@@ -114,6 +137,16 @@ TEST(PlanCommand, RefusesBadTargetsAndFlagsWithExitTwo) {
        "--yield 0 must be in (0, 100) %"},
       {PlanArgs({"--target", "accelerometer.bias<=0.5mg", "--yield", "101"}), "--yield"},
       {PlanArgs({"--target", "accelerometer.bias<=0.5mg", "--yield", "95%"}), "--yield"},
+      {PlanArgs({"--target", "gyroscope.bias<=0.02dps", "--max-rate-dps", "0"}),
+       "--max-rate-dps"},
+      {PlanArgs({"--target", "gyroscope.bias<=0.02dps", "--max-rate-dps", "-30"}),
+       "--max-rate-dps"},
+      {PlanArgs({"--target", "gyroscope.bias<=0.02dps", "--max-rate-dps", "60dps"}),
+       "--max-rate-dps"},
+      {PlanArgs({"--target", "gyroscope.bias<=0.02dps", "--max-rate-dps", "200000"}),
+       "--max-rate-dps"},
+      {PlanArgs({"--target", "gyroscope.bias<=0.02dps", "--reverse-s", "-1"}),
+       "--reverse-s"},
       {PlanArgs({}), "--target"},
       {PlanArgs({"--taget", "accelerometer.bias<=0.5mg"}), "did you mean '--target'"},
   };
