@@ -62,24 +62,26 @@ std::string DirectionsCsv(const std::vector<std::string>& names,
   return out.str();
 }
 
-}  // namespace
-
-std::vector<CrlbRow> StudyCrlbRows(const StudyConfig& config) {
+// Every sensor's rows of its bounds by `bounds_of`, in the study's order.
+std::vector<CrlbRow> RowsOf(const StudyConfig& config,
+                            SensorBounds (*bounds_of)(const StudyConfig&,
+                                                      const SensorStudyConfig&)) {
   std::vector<CrlbRow> rows;
   for (const SensorStudyConfig& s : config.sensors) {
-    const auto sensor_rows = BuildCrlbRows(s, SensorBoundsOf(config, s));
+    const auto sensor_rows = BuildCrlbRows(s, bounds_of(config, s));
     rows.insert(rows.end(), sensor_rows.begin(), sensor_rows.end());
   }
   return rows;
 }
 
+}  // namespace
+
+std::vector<CrlbRow> StudyCrlbRows(const StudyConfig& config) {
+  return RowsOf(config, SensorBoundsOf);
+}
+
 std::vector<CrlbRow> StudyEstimatorRows(const StudyConfig& config) {
-  std::vector<CrlbRow> rows;
-  for (const SensorStudyConfig& s : config.sensors) {
-    const auto sensor_rows = BuildCrlbRows(s, SensorEstimatorBounds(config, s));
-    rows.insert(rows.end(), sensor_rows.begin(), sensor_rows.end());
-  }
-  return rows;
+  return RowsOf(config, SensorEstimatorBounds);
 }
 
 std::vector<BoundTable> StudyPointBounds(const StudyConfig& config) {
