@@ -147,6 +147,9 @@ TEST(PlanCommand, RefusesBadTargetsAndFlagsWithExitTwo) {
        "--max-rate-dps"},
       {PlanArgs({"--target", "gyroscope.bias<=0.02dps", "--reverse-s", "-1"}),
        "--reverse-s"},
+      {PlanArgs({"--target", "gyroscope.bias<=0.02dps", "--max-rate-dps", "60", "--set",
+                 "log.gyroscope_full_scale_dps=0.01"}),
+       "the gyroscope's bias reaches log.gyroscope_full_scale_dps 0.01"},
       {PlanArgs({}), "--target"},
       {PlanArgs({"--taget", "accelerometer.bias<=0.5mg"}), "did you mean '--target'"},
   };
