@@ -24,17 +24,6 @@ constexpr double kMaxAngleSdRad = 5.0 * kRadPerDeg;
 // The white noise given to the fit of a noise-free log [rad/s].
 constexpr double kNoiseFreeSigmaRadps = 1e-12;
 
-// The used intervals in time order, as sample ranges.
-std::vector<estimators::SampleRange> Rests(const CalibrationResult& accel) {
-  std::vector<estimators::SampleRange> ranges;
-  for (const std::size_t i : accel.used) {
-    ranges.push_back({accel.intervals[i].begin, accel.intervals[i].end});
-  }
-  std::sort(ranges.begin(), ranges.end(),
-            [](const auto& a, const auto& b) { return a.begin < b.begin; });
-  return ranges;
-}
-
 std::vector<GyroRestTimes> RestTimes(std::span<const double> t,
                                      const std::vector<estimators::SampleRange>& rests) {
   std::vector<GyroRestTimes> times;
@@ -144,7 +133,7 @@ ImuCalibrationResult CalibrateImuLog(std::span<const double> t,
   const std::vector<Eigen::Vector3d> accel_si =
       ReadingsToSi(accelerometer, accel.setup.scale);
   const std::vector<Eigen::Vector3d> gyro_si = ReadingsToSi(gyroscope, gyro.scale);
-  const std::vector<estimators::SampleRange> rests = Rests(accel);
+  const std::vector<estimators::SampleRange> rests = UsedRests(accel);
   gyro.poses = static_cast<int>(rests.size());
   if (GyroMethodOf(request) == GyroMethod::kKnownAngle) {
     CalibrateGyroscopeByKnownAngles(t, gyro_si, rests, request, source, gyro);
@@ -234,6 +223,16 @@ std::string GyroBiasFrom(const GyroCalibrationResult& gyro) {
          std::to_string(first.samples) +
          " samples), not fitted; the other nine parameters fitted at it "
          "(--gyro-bias initial-rest)";
+}
+
+std::vector<estimators::SampleRange> UsedRests(const CalibrationResult& accel) {
+  std::vector<estimators::SampleRange> ranges;
+  for (const std::size_t i : accel.used) {
+    ranges.push_back({accel.intervals[i].begin, accel.intervals[i].end});
+  }
+  std::sort(ranges.begin(), ranges.end(),
+            [](const auto& a, const auto& b) { return a.begin < b.begin; });
+  return ranges;
 }
 
 }  // namespace mpcal::experiments

@@ -91,6 +91,10 @@ struct ImuCalibrationResult {
   GyroCalibrationResult gyroscope;
 };
 
+// The accelerometer's used intervals in time order, as sample ranges: the rests
+// the gyroscope's fit takes, one pose each.
+std::vector<estimators::SampleRange> UsedRests(const CalibrationResult& accel);
+
 // (P) of log_calibration.h over the rests, for the gyroscope's readings in SI (at
 // least 1e-12 rad/s: the weight of a noise-free log).
 double PooledGyroSigma(std::span<const double> t, std::span<const Eigen::Vector3d> si,

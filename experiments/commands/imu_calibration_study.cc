@@ -1,7 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "experiments/commands/imu_calibration_study.h"
 
-#include <algorithm>
 #include <cmath>
 #include <utility>
 #include <vector>
@@ -12,18 +11,6 @@
 
 namespace mpcal::experiments {
 namespace {
-
-// The accelerometer's used intervals in time order, as sample ranges (the rests the
-// gyroscope's fit took).
-std::vector<estimators::SampleRange> UsedRests(const CalibrationResult& accel) {
-  std::vector<estimators::SampleRange> rests;
-  for (const std::size_t i : accel.used) {
-    rests.push_back({accel.intervals[i].begin, accel.intervals[i].end});
-  }
-  std::sort(rests.begin(), rests.end(),
-            [](const auto& a, const auto& b) { return a.begin < b.begin; });
-  return rests;
-}
 
 // The RMS of |w| over the rows that move: the scale of the gyroscope's design
 // scores (the reference the integration itself does not use).
