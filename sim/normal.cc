@@ -126,9 +126,11 @@ double OpenUniform53(std::uint32_t hi, std::uint32_t lo) {
 // Blocks per group: 64 counters, 256 variates; four 512-bit vectors per word, so
 // that the Philox rounds and the polynomial chains of the transform have enough
 // independent work to hide their latencies. The last part of a call that is not a
-// whole group takes groups of kTailLanes (one 512-bit vector per word): a call for
-// the 78 variates of a trial's aggregate means then draws 128, not 256. A lane's
-// variates are the same bits in a group of either size (no operation mixes lanes).
+// whole group takes one group of as many 16-lane steps (one 512-bit vector per
+// word) as it needs: a call for the 78 variates of a trial's aggregate means draws
+// 128 in one group of two vectors per word, whose chains overlap, where two groups
+// of one vector had run one after the other. A lane's variates are the same bits
+// in a group of any size (no operation mixes lanes).
 constexpr int kLanes = 64;
 constexpr int kTailLanes = 16;
 constexpr std::size_t kGroupVariates = 4 * kLanes;
@@ -304,9 +306,26 @@ template <int Lanes, PhiloxLanesFunction<Lanes> kPhilox>
   }
 }
 
-// Whole groups of kLanes, then the rest in groups of kTailLanes, the last of them
-// through a buffer when it is not whole.
-template <PhiloxLanesFunction<kLanes> kPhilox, PhiloxLanesFunction<kTailLanes> kTail>
+// The last n <= 4 Lanes variates of a call, from block `block` on, in one group of
+// Lanes: through a buffer unless the group is whole.
+template <int Lanes, typename Philox>
+[[gnu::always_inline]] inline void RestNormals(const RandomKey& key,
+                                               const StreamId& stream,
+                                               std::uint32_t block, float* out,
+                                               std::size_t n) {
+  constexpr PhiloxLanesFunction<Lanes> kPhilox = Philox::template kRounds<Lanes>;
+  if (n == 4 * Lanes) {
+    GroupNormals<Lanes, kPhilox>(key, stream, block, out);
+    return;
+  }
+  alignas(64) float rest[4 * Lanes];
+  GroupNormals<Lanes, kPhilox>(key, stream, block, rest);
+  std::copy_n(rest, n, out);
+}
+
+// Whole groups of kLanes, then the rest in one group of 16, 32, 48 or 64 lanes.
+// Philox::kRounds<Lanes>: the Philox rounds of one instruction set.
+template <typename Philox>
 [[gnu::always_inline]] inline void FillNormals(const RandomKey& key,
                                                const StreamId& stream,
                                                std::uint32_t first_block, float* out,
@@ -314,17 +333,23 @@ template <PhiloxLanesFunction<kLanes> kPhilox, PhiloxLanesFunction<kTailLanes> k
   std::size_t i = 0;
   std::uint32_t block = first_block;
   for (; i + kGroupVariates <= n; i += kGroupVariates, block += kLanes) {
-    GroupNormals<kLanes, kPhilox>(key, stream, block, out + i);
+    GroupNormals<kLanes, Philox::template kRounds<kLanes>>(key, stream, block, out + i);
   }
-  for (; i + kTailVariates <= n; i += kTailVariates, block += kTailLanes) {
-    GroupNormals<kTailLanes, kTail>(key, stream, block, out + i);
-  }
-  if (i < n) {
-    alignas(64) float tail[kTailVariates];
-    GroupNormals<kTailLanes, kTail>(key, stream, block, tail);
-    std::copy_n(tail, n - i, out + i);
+  const std::size_t rest = n - i;
+  switch ((rest + kTailVariates - 1) / kTailVariates) {
+    case 0:
+      return;
+    case 1:
+      return RestNormals<kTailLanes, Philox>(key, stream, block, out + i, rest);
+    case 2:
+      return RestNormals<2 * kTailLanes, Philox>(key, stream, block, out + i, rest);
+    case 3:
+      return RestNormals<3 * kTailLanes, Philox>(key, stream, block, out + i, rest);
+    default:
+      return RestNormals<kLanes, Philox>(key, stream, block, out + i, rest);
   }
 }
+static_assert(kLanes == 4 * kTailLanes, "FillNormals: the rest in one to four steps");
 
 using FillFunction = void (*)(const RandomKey&, const StreamId&, std::uint32_t, float*,
                               std::size_t);
@@ -332,23 +357,32 @@ using FillFunction = void (*)(const RandomKey&, const StreamId&, std::uint32_t, 
 // The same loops compiled for three instruction sets (GCC inlines the baseline
 // helpers into each target and vectorises them there).
 #if MPCAL_NORMALS_X86
+struct PhiloxAvx512 {
+  template <int Lanes>
+  static constexpr PhiloxLanesFunction<Lanes> kRounds = PhiloxLanesAvx512<Lanes>;
+};
+struct PhiloxAvx2 {
+  template <int Lanes>
+  static constexpr PhiloxLanesFunction<Lanes> kRounds = PhiloxLanesAvx2<Lanes>;
+};
 [[gnu::target("avx512f")]] void FillAvx512(const RandomKey& key, const StreamId& stream,
                                            std::uint32_t first_block, float* out,
                                            std::size_t n) {
-  FillNormals<PhiloxLanesAvx512<kLanes>, PhiloxLanesAvx512<kTailLanes>>(
-      key, stream, first_block, out, n);
+  FillNormals<PhiloxAvx512>(key, stream, first_block, out, n);
 }
 [[gnu::target("avx2")]] void FillAvx2(const RandomKey& key, const StreamId& stream,
                                       std::uint32_t first_block, float* out,
                                       std::size_t n) {
-  FillNormals<PhiloxLanesAvx2<kLanes>, PhiloxLanesAvx2<kTailLanes>>(key, stream,
-                                                                    first_block, out, n);
+  FillNormals<PhiloxAvx2>(key, stream, first_block, out, n);
 }
 #endif  // MPCAL_NORMALS_X86
+struct PhiloxBaseline {
+  template <int Lanes>
+  static constexpr PhiloxLanesFunction<Lanes> kRounds = PhiloxLanesBaseline<Lanes>;
+};
 void FillBaseline(const RandomKey& key, const StreamId& stream, std::uint32_t first_block,
                   float* out, std::size_t n) {
-  FillNormals<PhiloxLanesBaseline<kLanes>, PhiloxLanesBaseline<kTailLanes>>(
-      key, stream, first_block, out, n);
+  FillNormals<PhiloxBaseline>(key, stream, first_block, out, n);
 }
 
 SimdLevel DetectSimdLevel() {

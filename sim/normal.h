@@ -94,9 +94,9 @@ void PreciseNormals(const RandomKey& key, const StreamId& stream,
 // out[i] = variate (4 first_block + i) of the stream. Cost: see
 // sim/bench/normal_bench.cc (about 1 ns per variate with AVX-512), paid in
 // whole groups of kFastNormalsGroup variates counted from first_block and, for the
-// rest of the call, in groups of 64: a call for n costs n rounded up to a multiple
-// of 64, so consecutive calls that each ask for a multiple of kFastNormalsGroup
-// cost no more than one call for all.
+// rest of the call, one group of the rest rounded up to a multiple of 64: a call for
+// n costs n rounded up to a multiple of 64, so consecutive calls that each ask for
+// a multiple of kFastNormalsGroup cost no more than one call for all.
 // Throws std::invalid_argument if the blocks needed run past block 2^32 - 1.
 void FastNormals(const RandomKey& key, const StreamId& stream, std::uint32_t first_block,
                  std::span<float> out);

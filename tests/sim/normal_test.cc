@@ -169,6 +169,21 @@ TEST(NormalTest, EverySimdLevelGivesTheSameBits) {
   }
 }
 
+// A call's last part, short of a whole group, is drawn in one group of 16, 32, 48 or
+// 64 lanes: every length up to beyond two groups, at every level, gives the prefix of
+// one long call, so the group sizes do not show in the bits.
+TEST(NormalTest, EveryLengthIsAPrefixOfALongCall) {
+  const std::vector<float> whole = Fast(kKey, kStream, 1024, 7);
+  for (int level = 0; level <= static_cast<int>(BestSimdLevel()); ++level) {
+    for (std::size_t n = 1; n <= 2 * kFastNormalsGroup + 80; ++n) {
+      std::vector<float> x(n);
+      FastNormals(static_cast<SimdLevel>(level), kKey, kStream, 7, x);
+      ASSERT_EQ(std::memcmp(x.data(), whole.data(), n * sizeof(float)), 0)
+          << "level " << level << ", n " << n;
+    }
+  }
+}
+
 TEST(NormalTest, FastUniformRange) {
   EXPECT_EQ(FastUniform(0), 0x1p-32f);
   EXPECT_EQ(FastUniform(1), 0x1p-32f);
