@@ -59,10 +59,9 @@ ParamVector LdltSolve(const ParamMatrix& l, const ParamVector& inv_pivot, ParamV
   return b;
 }
 
-// The inverse of S = L D L^T from its factor: S^-1 = L^-T D^-1 L^-1, with the unit
-// lower triangular L^-1 by forward substitution (n^3/6 products each; solving for the
-// n unit vectors instead costs n^3).
-ParamMatrix InverseFromFactor(const ParamMatrix& l, const ParamVector& inv_pivot) {
+// L^-1 of a unit lower triangular L (its strict lower triangle in `l`), by forward
+// substitution: n^3/6 products.
+ParamMatrix UnitLowerInverse(const ParamMatrix& l) {
   ParamMatrix l_inv = ParamMatrix::Identity();  // lower triangle of L^-1
   MPCAL_UNROLL
   for (int j = 0; j < kNumParams; ++j) {
@@ -74,6 +73,12 @@ ParamMatrix InverseFromFactor(const ParamMatrix& l, const ParamVector& inv_pivot
       l_inv(i, j) = s;
     }
   }
+  return l_inv;
+}
+
+// The inverse of S = L D L^T from L^-1: S^-1 = L^-T D^-1 L^-1 (solving for the n
+// unit vectors instead costs n^3).
+ParamMatrix InverseFromFactor(const ParamMatrix& l_inv, const ParamVector& inv_pivot) {
   // S^-1(i, j) = sum_{k >= i} (L^-1(k, i) / D_k) L^-1(k, j) for j <= i, k ascending:
   // for one i, the same sum for every j at once, over the rows of L^-1 (the columns
   // of its transpose). Each entry is the same products added in the same order as
@@ -90,6 +95,20 @@ ParamMatrix InverseFromFactor(const ParamMatrix& l, const ParamVector& inv_pivot
   }
   inverse.triangularView<Eigen::StrictlyLower>() = inverse.transpose();
   return inverse;
+}
+
+// The diagonal of S^-1 from L^-1: InverseFromFactor's sums for j = i alone, the same
+// products added in the same order, so the same bits as its diagonal.
+ParamVector DiagonalFromFactor(const ParamMatrix& l_inv, const ParamVector& inv_pivot) {
+  ParamVector diagonal;
+  MPCAL_UNROLL
+  for (int i = 0; i < kNumParams; ++i) {
+    double s = 0.0;
+    MPCAL_UNROLL
+    for (int k = i; k < kNumParams; ++k) s += (l_inv(k, i) * inv_pivot[k]) * l_inv(k, i);
+    diagonal[i] = s;
+  }
+  return diagonal;
 }
 
 // Whether every entry of the lower triangle of N and of rhs is finite, without a
@@ -133,8 +152,15 @@ NormalSolution SolveNormalEquations(const ParamMatrix& N, const ParamVector& rhs
 
 ParamMatrix NormalSolution::Inverse() const {
   if (singular) return ParamMatrix::Zero();
-  return scale.asDiagonal() * InverseFromFactor(factor, inv_pivot) *
+  return scale.asDiagonal() * InverseFromFactor(UnitLowerInverse(factor), inv_pivot) *
          scale.asDiagonal();  // N^-1 = D S^-1 D
+}
+
+ParamVector NormalSolution::Variances() const {
+  if (singular) return ParamVector::Zero();
+  // (D S^-1 D)(i, i) = (d_i S^-1(i, i)) d_i, Inverse()'s products in its order.
+  return scale.cwiseProduct(DiagonalFromFactor(UnitLowerInverse(factor), inv_pivot))
+      .cwiseProduct(scale);
 }
 
 }  // namespace mpcal::estimators

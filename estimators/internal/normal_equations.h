@@ -18,6 +18,9 @@ struct NormalSolution {
   // N^-1 (the covariance) from the factorisation below, n^3/3 products; zero when
   // singular. An iteration needs it at its last step only.
   ParamMatrix Inverse() const;
+  // The diagonal of N^-1 (the variances), the same bits as Inverse().diagonal(), in
+  // n^3/6 + n^2/2 products; zero when singular.
+  ParamVector Variances() const;
 
   // The factorisation D N D = L diag(1 / inv_pivot) L^T, with L unit lower
   // triangular in the strict lower triangle of `factor` and D = diag(scale).

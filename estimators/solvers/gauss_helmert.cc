@@ -183,6 +183,12 @@ void ValidateGaussHelmertOptions(const GaussHelmertOptions& o) {
   if (!std::isfinite(o.max_abs_scale_or_angle) || !(o.max_abs_scale_or_angle > 0.0)) {
     RejectOption("max_abs_scale_or_angle", o.max_abs_scale_or_angle, "finite and > 0");
   }
+  if (o.covariance != CovarianceOutput::kFull &&
+      o.covariance != CovarianceOutput::kVariances) {
+    throw std::invalid_argument("GaussHelmertOptions.covariance = " +
+                                std::to_string(static_cast<int>(o.covariance)) +
+                                " must be kFull or kVariances");
+  }
 }
 
 namespace {
@@ -220,10 +226,16 @@ void Diverged(int k, double limit, Estimate& e) {
   e.message = m.str();
 }
 
-// The fit converged: its covariance N^-1, and kConverged unless the solution
-// leaves a scale factor or angle undetermined (UndeterminedParameter).
-void Finish(const NormalSolution& n, double limit, Estimate& e) {
-  e.covariance = n.Inverse();
+// The fit converged: its covariance N^-1 (or its diagonal, as asked), and kConverged
+// unless the solution leaves a scale factor or angle undetermined
+// (UndeterminedParameter, which reads the diagonal only).
+void Finish(const NormalSolution& n, const GaussHelmertOptions& options, Estimate& e) {
+  if (options.covariance == CovarianceOutput::kFull) {
+    e.covariance = n.Inverse();
+  } else {
+    e.covariance.diagonal() = n.Variances();  // the rest stays 0
+  }
+  const double limit = options.max_abs_scale_or_angle;
   const std::optional<int> undetermined = UndeterminedParameter(e.covariance, limit);
   if (!undetermined) {
     e.status = Status::kConverged;
@@ -265,7 +277,7 @@ Estimate Iterate(std::span<const StaticObservation> observations, double K,
     }
     model = CalibrationModel(e.xi);
     if (Converged(e.final_correction, previous_step, options.step_tolerance)) {
-      Finish(n, options.max_abs_scale_or_angle, e);
+      Finish(n, options, e);
       return e;
     }
     previous_step = e.final_correction;

@@ -12,6 +12,14 @@
 
 namespace mpcal::estimators {
 
+// What the covariance of a fit's estimate holds.
+enum class CovarianceOutput {
+  kFull,       // N^-1, the normal matrix inverted at the last linearisation
+  kVariances,  // only its diagonal, the same bits, every other entry 0: for a caller
+               // that reads no more (the Monte Carlo engine reads none of it), at
+               // about half the inverse's products
+};
+
 struct GaussHelmertOptions {
   int max_iterations = 30;  // >= 1
   // Converged when the scaled step s_k = max_j |Delta_j| / scale_j, or the error left
@@ -24,6 +32,7 @@ struct GaussHelmertOptions {
   // Diverged when |SF_j| or |th_j| exceeds this (finite, > 0; the model is for small
   // errors) or an iterate leaves the model's domain (CalibrationModel::Admits).
   double max_abs_scale_or_angle = 0.5;
+  CovarianceOutput covariance = CovarianceOutput::kFull;
 };
 
 // Throws std::invalid_argument "GaussHelmertOptions.<field> = <value> must be ..."

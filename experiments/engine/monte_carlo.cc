@@ -117,6 +117,12 @@ estimators::ParamVector TrialTruth(const SensorSetup& setup, std::uint64_t seed,
   return DrawTruth(g.truth.model.xi(), setup.population_sd, g.sensor, seed, trial);
 }
 
+// The norm fits of the trials: the engine reads an estimate's parameters, status
+// and iterations, never its covariance, so the fit forms only the variances its
+// own test of the solution needs.
+constexpr estimators::GaussHelmertOptions kTrialNormFit{
+    .covariance = estimators::CovarianceOutput::kVariances};
+
 // One trial of a generator sensor: its positions, its fit.
 estimators::Estimate RunPositions(const SensorSetup& setup, std::uint64_t seed,
                                   std::uint64_t trial,
@@ -135,8 +141,9 @@ estimators::Estimate RunPositions(const SensorSetup& setup, std::uint64_t seed,
   }
   return setup.full_weight
              ? estimators::SolveGaussHelmertNorm(ws.observations, setup.K,
-                                                 *setup.full_weight)
-             : estimators::Calibrate(setup.method, ws.observations, setup.K);
+                                                 *setup.full_weight, kTrialNormFit)
+             : estimators::Calibrate(setup.method, ws.observations, setup.K,
+                                     kTrialNormFit);
 }
 
 // A point of more than QuantileSketch::kExactCapacity trials ends in histograms

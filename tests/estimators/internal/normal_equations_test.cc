@@ -8,6 +8,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/QR>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -160,12 +161,36 @@ TEST(SolveNormalEquations, ReadsOnlyTheLowerTriangle) {
   EXPECT_EQ(dirty.Inverse(), clean.Inverse());
 }
 
+// The variances are the inverse's diagonal to the bit (the same products in the same
+// order), on random SPD matrices of condition 1 to 1e10, well and badly scaled.
+TEST(SolveNormalEquations, VariancesAreTheInversesDiagonalBitForBit) {
+  Uniform uniform(31);
+  for (const bool badly_scaled : {false, true}) {
+    for (const double condition : {1.0, 1e3, 1e6, 1e10}) {
+      for (int trial = 0; trial < 5; ++trial) {
+        const NormalSolution n = SolveNormalEquations(
+            RandomPositiveDefinite(uniform, condition, badly_scaled), uniform.Vector());
+        ASSERT_FALSE(n.singular) << "condition " << condition;
+        const ParamVector variances = n.Variances();
+        const ParamMatrix inverse = n.Inverse();
+        for (int i = 0; i < kN; ++i) {
+          EXPECT_EQ(std::bit_cast<std::uint64_t>(variances[i]),
+                    std::bit_cast<std::uint64_t>(inverse(i, i)))
+              << "entry " << i << ", condition " << condition << ", badly_scaled "
+              << badly_scaled;
+        }
+      }
+    }
+  }
+}
+
 void ExpectSingular(const ParamMatrix& N, const ParamVector& rhs, const char* what) {
   const NormalSolution n = SolveNormalEquations(N, rhs);
   EXPECT_TRUE(n.singular) << what << ", min_pivot " << n.min_pivot;
   EXPECT_LT(n.min_pivot, kMinPivot) << what;
   EXPECT_EQ(n.solution, ParamVector::Zero()) << what;
   EXPECT_EQ(n.Inverse(), ParamMatrix::Zero()) << what;
+  EXPECT_EQ(n.Variances(), ParamVector::Zero()) << what;
 }
 
 // A 20 x 9 random design's A^T A, badly scaled columns.

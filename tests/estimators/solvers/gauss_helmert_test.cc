@@ -4,6 +4,7 @@
 
 #include <Eigen/Cholesky>
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -389,6 +390,77 @@ TEST(GaussHelmertNorm, AStopWhereThePositionsSayNothingIsNotConvergence) {
   EXPECT_GT(singular, 0) << "no fit reached the stationary points this test is about";
 }
 
+bool SameBits(double a, double b) {
+  return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
+}
+
+// The fit asked for variances only is the full fit but for the covariance's
+// off-diagonal entries, which are 0: the same parameters, status, iterations, last
+// step and variances, to the bit.
+void ExpectVariancesOnlyAsFull(const Estimate& full, const Estimate& variances,
+                               const std::string& what) {
+  EXPECT_EQ(variances.status, full.status) << what;
+  EXPECT_EQ(variances.iterations, full.iterations) << what;
+  EXPECT_EQ(variances.message, full.message) << what;
+  EXPECT_TRUE(SameBits(variances.final_correction, full.final_correction)) << what;
+  for (int i = 0; i < kNumParams; ++i) {
+    EXPECT_TRUE(SameBits(variances.xi[i], full.xi[i])) << what << ' ' << ParamName(i);
+    for (int j = 0; j < kNumParams; ++j) {
+      const double expected = i == j ? full.covariance(i, i) : 0.0;
+      EXPECT_TRUE(SameBits(variances.covariance(i, j), expected))
+          << what << " covariance (" << i << ", " << j << ")";
+    }
+  }
+}
+
+// kVariances against kFull on `trials` noisy trials of a sensor on `directions`, by
+// the diagonal weight and, when given, by a full one; the fits that stopped singular.
+int CompareVariancesOnly(const CalibrationModel& truth, double sigma, double K,
+                         const std::vector<Eigen::Vector3d>& directions, int trials,
+                         const PositionCovariance* weight) {
+  const GaussHelmertOptions variances{.covariance = CovarianceOutput::kVariances};
+  sim::GeneratorOptions options;
+  options.truth = {truth, {.white_sigma = sigma}};
+  options.positions = sim::MakePositionSet(directions);
+  options.reference = K;
+  options.samples_per_position = 4100;
+  const sim::Generator generator(options);
+  std::vector<StaticObservation> obs(directions.size());
+  sim::GeneratorWorkspace workspace;
+  int singular = 0;
+  for (int t = 0; t < trials; ++t) {
+    generator.Generate(/*seed=*/3, t, obs, workspace);
+    const std::string what = "trial " + std::to_string(t);
+    const Estimate full = SolveGaussHelmertNorm(obs, K);
+    singular += full.status == Status::kSingularDesign ? 1 : 0;
+    ExpectVariancesOnlyAsFull(full, SolveGaussHelmertNorm(obs, K, variances), what);
+    if (weight == nullptr) continue;
+    ExpectVariancesOnlyAsFull(SolveGaussHelmertNorm(obs, K, *weight),
+                              SolveGaussHelmertNorm(obs, K, *weight, variances),
+                              what + ", full weight");
+  }
+  return singular;
+}
+
+// The Table 1 accelerometer and gyroscope on cube26 (the gyroscope's 0.6 deg/s noise
+// on a 30 deg/s turntable), by the diagonal and a full weight, and the six faces
+// listed twice, where some fits stop singular
+// (AStopWhereThePositionsSayNothingIsNotConvergence): kVariances changes nothing
+// else, converged or not. Seed fixed, not tuned.
+TEST(GaussHelmertNorm, VariancesOnlyChangeNothingElse) {
+  const PositionCovariance drift = DriftLikeCovariance(26);
+  CompareVariancesOnly(Table1Accelerometer(), 4.7e-3 * kGravity, kGravity,
+                       Cube26Directions(), 50, &drift);
+  CompareVariancesOnly(Table1Gyroscope(), 0.6 * kDeg, kTurntableRadps, Cube26Directions(),
+                       50, &drift);
+  std::vector<Eigen::Vector3d> twice = FaceDirections();
+  for (const Eigen::Vector3d& u : FaceDirections()) twice.push_back(u);
+  EXPECT_GT(CompareVariancesOnly(Table1Accelerometer(), 4.7e-3 * kGravity, kGravity,
+                                 twice, 1000, nullptr),
+            0)
+      << "no fit stopped singular: the test does not cover it";
+}
+
 // Each field's bad values throw, naming the field and the value.
 TEST(ValidateGaussHelmertOptions, RejectsEveryBadField) {
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -405,6 +477,10 @@ TEST(ValidateGaussHelmertOptions, RejectsEveryBadField) {
     expect_rejected({.step_tolerance = bad}, "step_tolerance", bad);
     expect_rejected({.max_abs_scale_or_angle = bad}, "max_abs_scale_or_angle", bad);
   }
+  for (const int bad : {-1, 2, 7}) {
+    expect_rejected({.covariance = static_cast<CovarianceOutput>(bad)}, "covariance",
+                    bad);
+  }
 }
 
 TEST(ValidateGaussHelmertOptions, AcceptsTheDefaultsAndTheEdgesOfEachRange) {
@@ -414,6 +490,8 @@ TEST(ValidateGaussHelmertOptions, AcceptsTheDefaultsAndTheEdgesOfEachRange) {
       {.step_tolerance = std::numeric_limits<double>::denorm_min()}));
   EXPECT_NO_THROW(ValidateGaussHelmertOptions(
       {.max_abs_scale_or_angle = std::numeric_limits<double>::max()}));
+  EXPECT_NO_THROW(
+      ValidateGaussHelmertOptions({.covariance = CovarianceOutput::kVariances}));
 }
 
 // The solver validates before it looks at the data.
