@@ -206,15 +206,22 @@ std::pair<std::size_t, std::size_t> QuantileSketch::Occupied() const {
           static_cast<std::size_t>(counts_.rend() - last)};
 }
 
+// The room on each side of a histogram's first bin: ~2.2 decades, about what a
+// block's 256 values of |N(0, s)| reach on either side of the first (~3 decades in
+// all, most of them below it), so that a block's span is set once, not widened
+// three or four times over.
+constexpr std::int32_t kFirstRoom = 512;
+
 // Widens the dense span to hold bins lo..hi, with room beyond them on each side it
-// widens: kMinRoom bins, or half the span, within the range of bins. A block's values
+// widens: kFirstRoom bins for the first span, then kMinRoom bins or half the span,
+// within the range of bins. A block's values
 // then move the span a few times rather than at each new extreme (a new lowest value
 // moved every count), and the merges in block order rarely.
 void QuantileSketch::Span(std::int32_t lo, std::int32_t hi) {
   const auto size = static_cast<std::int32_t>(counts_.size());
   const std::int32_t last = first_index_ + size - 1;
   if (size > 0 && lo >= first_index_ && hi <= last) return;
-  const std::int32_t room = std::max(kMinRoom, size / 2);
+  const std::int32_t room = size == 0 ? kFirstRoom : std::max(kMinRoom, size / 2);
   const std::int32_t new_first =
       size > 0 && lo >= first_index_ ? first_index_ : std::max(kMinBinIndex, lo - room);
   const std::int32_t new_last =
