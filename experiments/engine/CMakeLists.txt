@@ -12,6 +12,7 @@ add_library(mpcal_engine
   navigation_trial.cc
   population.cc
   quantile_sketch.cc
+  internal/bit_runs.cc
   internal/sketch_codec.cc
 )
 add_library(mpcal::engine ALIAS mpcal_engine)

@@ -130,6 +130,22 @@ std::int64_t CheckHistogramForm(std::int64_t zero_count, const std::vector<Bin>&
   return total;
 }
 
+void CheckZeroCount(std::int64_t zero_count) {
+  if (zero_count < 0) {
+    throw std::invalid_argument("QuantileSketch::FromParts: zero_count = " +
+                                std::to_string(zero_count) + " (must be >= 0)");
+  }
+}
+
+void CheckNoExactValues(const std::vector<double>& exact_values) {
+  if (!exact_values.empty()) {
+    throw std::invalid_argument(
+        "QuantileSketch::FromParts: " + std::to_string(exact_values.size()) +
+        " exact values and a histogram at once (a sketch is "
+        "one or the other)");
+  }
+}
+
 [[noreturn]] void RejectMagnitude(double magnitude) {
   throw std::invalid_argument("QuantileSketch::Add: magnitude = " + Str(magnitude) +
                               " (must be finite and >= 0)");
@@ -190,6 +206,10 @@ bool QuantileSketch::operator==(const QuantileSketch& other) const {
 const std::vector<QuantileSketch::Bin>& QuantileSketch::bins() const {
   if (!sparse_bins_.empty()) return sparse_bins_;
   bins_.clear();
+  if (!bit_runs_.empty()) {
+    bit_runs_.AppendTo(bins_);
+    return bins_;
+  }
   for (std::size_t k = 0; k < counts_.size(); ++k) {
     if (counts_[k] > 0)
       bins_.push_back({first_index_ + static_cast<std::int32_t>(k), counts_[k]});
@@ -230,7 +250,7 @@ void QuantileSketch::Span(std::int32_t lo, std::int32_t hi) {
 
 // Out of line: AddToHistogram's rare path.
 [[gnu::noinline]] void QuantileSketch::CountBin(std::int32_t index, std::int64_t n) {
-  if (!sparse_bins_.empty()) Densify();
+  if (sparse()) Densify();
   Span(index, index);
   counts_[static_cast<std::size_t>(index - first_index_)] += n;
 }
@@ -253,7 +273,7 @@ void QuantileSketch::Merge(const QuantileSketch& other) {
     return;
   }
   if (!binned_) ConvertToHistogram();
-  if (!sparse_bins_.empty()) Densify();
+  if (sparse()) Densify();
   if (!other.binned_) {
     for (const double v : other.exact_values_) AddToHistogram(v);
   } else {
@@ -266,6 +286,12 @@ void QuantileSketch::Merge(const QuantileSketch& other) {
 // Adds the bins of the histogram `other` to the dense counts: a sparse one bin by
 // bin (a block rank 0 received), a dense one over its occupied span.
 void QuantileSketch::MergeBins(const QuantileSketch& other) {
+  if (!other.bit_runs_.empty()) {
+    const BitRuns& runs = other.bit_runs_;
+    Span(runs.first(), runs.last());
+    runs.AddTo(&counts_[static_cast<std::size_t>(runs.first() - first_index_)]);
+    return;
+  }
   if (!other.sparse_bins_.empty()) {
     Span(other.sparse_bins_.front().index, other.sparse_bins_.back().index);
     for (const Bin& b : other.sparse_bins_) {
@@ -283,6 +309,13 @@ void QuantileSketch::MergeBins(const QuantileSketch& other) {
 
 // The sparse bins of FromParts into dense counts, for values to be added.
 void QuantileSketch::Densify() {
+  if (!bit_runs_.empty()) {
+    const BitRuns runs = std::move(bit_runs_);
+    bit_runs_ = {};
+    Span(runs.first(), runs.last());
+    runs.AddTo(&counts_[static_cast<std::size_t>(runs.first() - first_index_)]);
+    return;
+  }
   const std::vector<Bin> sparse = std::move(sparse_bins_);
   sparse_bins_ = {};
   Span(sparse.front().index, sparse.back().index);
@@ -310,7 +343,7 @@ std::optional<double> QuantileSketch::Quantile(std::int64_t numerator,
   // the k-th value; only its value is rounded, to the bin's representative.
   std::int64_t cumulative = zero_count_;
   if (k <= cumulative) return 0.0;
-  for (const Bin& b : sparse_bins_) {
+  for (const Bin& b : sparse() ? bins() : sparse_bins_) {  // (empty when dense)
     cumulative += b.count;
     if (k <= cumulative) return BinRepresentative(b.index);
   }
@@ -348,26 +381,39 @@ double QuantileSketch::BinRepresentative(std::int32_t index) {
 
 QuantileSketch QuantileSketch::FromParts(std::vector<double> exact_values,
                                          std::int64_t zero_count, std::vector<Bin> bins) {
-  if (zero_count < 0) {
-    throw std::invalid_argument("QuantileSketch::FromParts: zero_count = " +
-                                std::to_string(zero_count) + " (must be >= 0)");
-  }
+  CheckZeroCount(zero_count);
   QuantileSketch sketch;
   if (zero_count == 0 && bins.empty()) {
     CheckExactForm(exact_values);
     sketch.exact_values_ = std::move(exact_values);
     return sketch;
   }
-  if (!exact_values.empty()) {
-    throw std::invalid_argument(
-        "QuantileSketch::FromParts: " + std::to_string(exact_values.size()) +
-        " exact values and a histogram at once (a sketch is "
-        "one or the other)");
-  }
+  CheckNoExactValues(exact_values);
   sketch.histogram_count_ = CheckHistogramForm(zero_count, bins);
   sketch.binned_ = true;
   sketch.zero_count_ = zero_count;
   sketch.sparse_bins_ = std::move(bins);
+  return sketch;
+}
+
+QuantileSketch QuantileSketch::FromBitRuns(std::vector<double> exact_values,
+                                           std::int64_t zero_count, BitRuns bins) {
+  if (bins.empty()) {
+    return FromParts(std::move(exact_values), zero_count, std::vector<Bin>{});
+  }
+  CheckZeroCount(zero_count);
+  CheckNoExactValues(exact_values);
+  // Each count within 2^53 already: the bits of a string.
+  if (zero_count > kMaxCount - bins.total()) {
+    throw std::invalid_argument(
+        "QuantileSketch::FromBitRuns: the total count exceeds 2^53 with zero_count = " +
+        std::to_string(zero_count));
+  }
+  QuantileSketch sketch;
+  sketch.histogram_count_ = zero_count + bins.total();
+  sketch.binned_ = true;
+  sketch.zero_count_ = zero_count;
+  sketch.bit_runs_ = std::move(bins);
   return sketch;
 }
 

@@ -40,6 +40,8 @@
 #include <utility>
 #include <vector>
 
+#include "experiments/engine/internal/bit_runs.h"
+
 namespace mpcal::experiments {
 
 class QuantileSketch {
@@ -133,6 +135,11 @@ class QuantileSketch {
   // span between its lowest and highest.
   static QuantileSketch FromParts(std::vector<double> exact_values,
                                   std::int64_t zero_count, std::vector<Bin> bins);
+  // The same, of bins as block format 4's bit runs hold them (internal/bit_runs.h,
+  // checked as they were read), kept as those bits until values are added or merged
+  // into it. Merged into another, it costs its bins, with no list of them made.
+  static QuantileSketch FromBitRuns(std::vector<double> exact_values,
+                                    std::int64_t zero_count, BitRuns bins);
 
   // Same multiset (exact) or same counts (histogram).
   bool operator==(const QuantileSketch& other) const;
@@ -148,8 +155,9 @@ class QuantileSketch {
   // every bin holding a value, and room around them (Span), so that a block's values
   // and the merges in block order only add counts nearly always. bins() gives it
   // sparse, in bins_; Occupied(): the offsets [begin, end) from the lowest to the
-  // highest bin holding a value. Or, from FromParts, sparse_bins_ and no counts_
-  // until Densify (at the first value added or merged into it).
+  // highest bin holding a value. Or, from FromParts, sparse_bins_ or bit_runs_ and no
+  // counts_ until Densify (at the first value added or merged into it).
+  bool sparse() const { return !sparse_bins_.empty() || !bit_runs_.empty(); }
   void Span(std::int32_t lo, std::int32_t hi);
   void CountBin(std::int32_t index, std::int64_t n);
   void Densify();
@@ -159,6 +167,7 @@ class QuantileSketch {
   std::int32_t first_index_ = 0;
   std::vector<std::int64_t> counts_;
   std::vector<Bin> sparse_bins_;      // FromParts's histogram, until Densify
+  BitRuns bit_runs_;                  // or the one of bit runs
   mutable std::vector<Bin> bins_;     // bins()'s answer, rebuilt at each call
   std::int64_t histogram_count_ = 0;  // zero_count_ + sum of counts_
   bool binned_ = false;               // the histogram regime

@@ -28,11 +28,13 @@ mpcal_add_test(engine_tests UNITY
     engine/block_batch_test.cc
     engine/block_codec_test.cc
     engine/block_engine_test.cc
+    engine/internal/bit_runs_test.cc
     engine/internal/sketch_codec_test.cc
     engine/population_test.cc
     engine/quantile_sketch_test.cc
   UNITY_EXCLUDE
     engine/block_batch_test.cc
+    engine/internal/bit_runs_test.cc
     engine/internal/sketch_codec_test.cc
 )
 # The budget and the strapdown against each other; its own program, as it counts

@@ -53,71 +53,6 @@ class BitWriter {
   int used_ = 0;
 };
 
-// Reads runs of one-bits, least significant first, 64 bits at a time.
-class BitReader {
- public:
-  static constexpr std::uint64_t kEnded = ~std::uint64_t{0};
-  explicit BitReader(std::string_view bytes)
-      : begin_(bytes.data()), next_(begin_), end_(begin_ + bytes.size()) {}
-
-  // The length of the run of one-bits from here, passing the zero-bit that ends
-  // it; kEnded if the bytes end first.
-  std::uint64_t TakeRun() {
-    if (held_ < 57) Refill();
-    const int run = std::countr_one(buffer_);
-    if (run >= held_) return TakeLongRun();
-    buffer_ = (buffer_ >> run) >> 1;  // run + 1 may be 64
-    held_ -= run + 1;
-    return static_cast<std::uint64_t>(run);
-  }
-  // The bytes the runs took, up to the end of the last one's byte.
-  std::size_t BytesTaken() const {
-    return static_cast<std::size_t>(next_ - begin_) - static_cast<std::size_t>(held_ / 8);
-  }
-  // Whether the rest of the last run's byte is zero-bits.
-  bool PaddingIsZero() const { return (buffer_ & ((1u << (held_ % 8)) - 1)) == 0; }
-
- private:
-  // Fills the buffer to 57 bits or more while there are bytes. Eight bytes at once
-  // may put bits beyond held_ too: the stream's own, put again at the next refill.
-  void Refill() {
-    if (end_ - next_ >= 8) {
-      std::uint64_t word = 0;
-      std::memcpy(&word, next_, sizeof word);
-      buffer_ |= word << held_;
-      const int bytes = (63 - held_) / 8;
-      next_ += bytes;
-      held_ += 8 * bytes;
-      return;
-    }
-    for (; held_ <= 56 && next_ < end_; held_ += 8) {
-      buffer_ |= std::uint64_t{static_cast<unsigned char>(*next_++)} << held_;
-    }
-  }
-  // A run reaching past the bits held: every bit held is a one.
-  std::uint64_t TakeLongRun() {
-    std::uint64_t ones = 0;
-    for (;;) {
-      const int run = std::countr_one(buffer_);
-      if (run < held_) {
-        buffer_ = (buffer_ >> run) >> 1;
-        held_ -= run + 1;
-        return ones + static_cast<std::uint64_t>(run);
-      }
-      ones += static_cast<std::uint64_t>(held_);
-      buffer_ = 0;
-      held_ = 0;
-      Refill();
-      if (held_ == 0) return kEnded;
-    }
-  }
-  const char* begin_;
-  const char* next_;
-  const char* end_;
-  std::uint64_t buffer_ = 0;
-  int held_ = 0;  // the bits of buffer_ not yet taken
-};
-
 std::size_t GapsAndCountsBytes(const std::vector<Bin>& bins) {
   std::size_t bytes = 0;
   for (std::size_t k = 0; k < bins.size(); ++k) {
@@ -170,40 +105,6 @@ std::vector<Bin> TakeGapsAndCounts(std::string_view& in, std::size_t bins,
   return out;
 }
 
-std::vector<Bin> TakeBitRuns(std::string_view& in, std::size_t bins, std::int64_t first) {
-  const auto span =
-      Take(in, static_cast<std::uint64_t>(QuantileSketch::kMaxBinIndex - first),
-           "a sketch's span");
-  const std::size_t map_bytes = span / 8 + 1;
-  if (in.size() < map_bytes) Fail("it ends inside a sketch's bins");
-  std::vector<Bin> out(bins);
-  std::size_t k = 0;
-  BitReader counts(in.substr(map_bytes));
-  for (std::size_t at = 0; at < map_bytes; at += 8) {
-    std::uint64_t word = 0;
-    std::memcpy(&word, in.data() + at, std::min<std::size_t>(8, map_bytes - at));
-    for (; word != 0; word &= word - 1, ++k) {
-      if (k == bins) Fail("a sketch holds more bins than it says");
-      const std::uint64_t ones = counts.TakeRun();
-      if (ones == BitReader::kEnded) Fail("it ends inside a sketch's bin counts");
-      out[k].index = static_cast<std::int32_t>(first + static_cast<std::int64_t>(8 * at) +
-                                               std::countr_zero(word));
-      out[k].count = static_cast<std::int64_t>(ones) + 1;
-    }
-  }
-  if (k != bins) Fail("a sketch holds fewer bins than it says");
-  // Bit 0 and bit s set, none beyond: one span for one set of bins.
-  if (out.front().index != first ||
-      out.back().index != first + static_cast<std::int64_t>(span)) {
-    Fail("a sketch's span does not end at bins that hold values");
-  }
-  if (!counts.PaddingIsZero()) {
-    Fail("a sketch's bin counts end in bits that are not zero");
-  }
-  in.remove_prefix(map_bytes + counts.BytesTaken());
-  return out;
-}
-
 }  // namespace
 
 void AppendSketch(const QuantileSketch& sketch, std::string& out) {
@@ -238,26 +139,29 @@ QuantileSketch TakeSketch(std::string_view& in) {
   in.remove_prefix(values.size() * sizeof(double));
   const auto zeros = Take(in, QuantileSketch::kMaxCount, "a sketch's zero count");
   const auto bins = Take(in, kBinRange + 1, "a sketch's bin count");
-  std::vector<Bin> parts;
-  if (bins > 0) {
-    // A bin takes a byte of kGapsAndCounts, two bits of kBitRuns at the least.
-    if (bins > 4 * in.size()) Fail("it ends inside a sketch's bins");
-    const std::int64_t first =
-        QuantileSketch::kMinBinIndex +
-        static_cast<std::int64_t>(Take(in, kBinRange, "a sketch's lowest bin"));
-    if (in.empty()) Fail("it ends inside a sketch's layout");
-    const auto layout = static_cast<std::uint8_t>(in.front());
-    in.remove_prefix(1);
-    if (layout == static_cast<std::uint8_t>(SketchLayout::kGapsAndCounts)) {
-      parts = TakeGapsAndCounts(in, static_cast<std::size_t>(bins), first);
-    } else if (layout == static_cast<std::uint8_t>(SketchLayout::kBitRuns)) {
-      parts = TakeBitRuns(in, static_cast<std::size_t>(bins), first);
-    } else {
-      Fail("a sketch's bin layout " + std::to_string(layout) + " is unknown");
-    }
+  if (bins == 0) {
+    return QuantileSketch::FromParts(std::move(values), static_cast<std::int64_t>(zeros),
+                                     std::vector<Bin>{});
   }
-  return QuantileSketch::FromParts(std::move(values), static_cast<std::int64_t>(zeros),
-                                   std::move(parts));
+  // A bin takes a byte of kGapsAndCounts, two bits of kBitRuns at the least.
+  if (bins > 4 * in.size()) Fail("it ends inside a sketch's bins");
+  const std::int64_t first =
+      QuantileSketch::kMinBinIndex +
+      static_cast<std::int64_t>(Take(in, kBinRange, "a sketch's lowest bin"));
+  if (in.empty()) Fail("it ends inside a sketch's layout");
+  const auto layout = static_cast<std::uint8_t>(in.front());
+  in.remove_prefix(1);
+  if (layout == static_cast<std::uint8_t>(SketchLayout::kGapsAndCounts)) {
+    return QuantileSketch::FromParts(
+        std::move(values), static_cast<std::int64_t>(zeros),
+        TakeGapsAndCounts(in, static_cast<std::size_t>(bins), first));
+  }
+  if (layout == static_cast<std::uint8_t>(SketchLayout::kBitRuns)) {
+    return QuantileSketch::FromBitRuns(std::move(values),
+                                       static_cast<std::int64_t>(zeros),
+                                       BitRuns::Take(in, bins, first));
+  }
+  Fail("a sketch's bin layout " + std::to_string(layout) + " is unknown");
 }
 
 }  // namespace mpcal::experiments

@@ -62,7 +62,8 @@ void AppendSketch(const QuantileSketch& sketch, std::string& out);
 // The sketch at the front of `in`, which it passes. Throws std::invalid_argument
 // saying what is wrong: `in` ends inside it, a count beyond 2^53, a bin outside
 // the sketch's range, an unknown layout, bits that disagree with the bin count,
-// padding that is not zero, or parts QuantileSketch::FromParts refuses.
+// padding that is not zero, or parts QuantileSketch::FromParts refuses. A histogram
+// of kBitRuns keeps its bins as those bits (bit_runs.h, QuantileSketch::FromBitRuns).
 QuantileSketch TakeSketch(std::string_view& in);
 
 }  // namespace mpcal::experiments
