@@ -81,11 +81,13 @@ void CheckBitmap(std::string_view map, std::uint64_t bins, std::uint64_t span) {
   }
 }
 
-// The one-bits of the counts, in order, each as the bin whose count it is part of.
+// The one-bits of the counts, in order, run by run, each run as the bin whose count
+// it is part of.
 class OneBits {
  public:
   OneBits(const std::uint64_t* words, std::size_t n) : words_(words), n_(n) {}
-  // Calls f(k) for each one-bit of a bin k < end, from where the last call stopped.
+  // Calls f(k, n) for each run of n one-bits of a bin k < end (a bin's run across
+  // words in pieces), from where the last call stopped.
   template <class F>
   void Before(std::size_t end, F f) {
     for (;;) {
@@ -94,13 +96,15 @@ class OneBits {
         base_ = 64 * at_;
         word_ = words_[at_++];
       }
-      // A one-bit at bit p after u one-bits: part of bin p - u.
-      const std::uint64_t k =
-          base_ + static_cast<std::uint64_t>(std::countr_zero(word_)) - ones_;
+      // A one-bit at bit p after u one-bits: part of bin p - u, as the ones up to the
+      // next zero-bit.
+      const int from = std::countr_zero(word_);
+      const std::uint64_t k = base_ + static_cast<std::uint64_t>(from) - ones_;
       if (k >= end) return;
-      f(static_cast<std::size_t>(k));
-      word_ &= word_ - 1;
-      ++ones_;
+      const int run = std::countr_one(word_ >> from);
+      f(static_cast<std::size_t>(k), static_cast<std::int64_t>(run));
+      word_ &= word_ + (word_ & (0 - word_));  // the lowest run cleared
+      ones_ += static_cast<std::uint64_t>(run);
     }
   }
 
@@ -146,7 +150,8 @@ void BitRuns::Walk(OnBin on_bin, OnOne on_one) const {
         }
       }
     }
-    ones.Before(k + n, [&](std::size_t bin) { on_one(at[bin - k], bin); });
+    ones.Before(
+        k + n, [&](std::size_t bin, std::int64_t run) { on_one(at[bin - k], bin, run); });
     k += n;
   }
 }
@@ -154,7 +159,9 @@ void BitRuns::Walk(OnBin on_bin, OnOne on_one) const {
 void BitRuns::AddTo(std::int64_t* counts) const {
   Walk([counts](std::size_t offset, std::size_t,
                 bool bin) { counts[offset] += bin ? 1 : 0; },
-       [counts](std::size_t offset, std::size_t) { ++counts[offset]; });
+       [counts](std::size_t offset, std::size_t, std::int64_t run) {
+         counts[offset] += run;
+       });
 }
 
 template <class Bin>
@@ -164,7 +171,9 @@ void BitRuns::AppendTo(std::vector<Bin>& bins) const {
       [&](std::size_t offset, std::size_t, bool bin) {
         if (bin) bins.push_back({first_ + static_cast<std::int32_t>(offset), 1});
       },
-      [&](std::size_t, std::size_t k) { ++bins[start + k].count; });
+      [&](std::size_t, std::size_t k, std::int64_t run) {
+        bins[start + k].count += run;
+      });
 }
 
 template void BitRuns::AppendTo(std::vector<QuantileSketch::Bin>&) const;

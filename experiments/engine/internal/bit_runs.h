@@ -46,8 +46,8 @@ class BitRuns {
 
  private:
   // on_bin(i - first(), k, true) for each bin i, the k-th, ascending (and between
-  // them on_bin(an offset, k, false), no bin), and on_one(i - first(), k) for each
-  // one-bit of its count (bit_runs.cc).
+  // them on_bin(an offset, k, false), no bin), and on_one(i - first(), k, n) for
+  // each run of n one-bits of its count (bit_runs.cc).
   template <class OnBin, class OnOne>
   void Walk(OnBin on_bin, OnOne on_one) const;
 
