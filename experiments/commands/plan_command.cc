@@ -31,7 +31,9 @@ CLI::App* AddPlanCommand(CLI::App& app, PlanArgs& args) {
       "faces' Cramer-Rao bound understates), gyroscope MMPM (at the fastest rate "
       "within --max-rate-dps, one sense or both); fixture: accelerometer SPM, MSPM or "
       "MPM; "
-      "handheld: accelerometer MPM (the gyroscope by integration is not searched). "
+      "handheld: accelerometer MPM, gyroscope by integration (each trial a whole log "
+      "of the poses moved by hand, with the accelerometer by MPM and the study's "
+      "log.initial_static_s first: the total time adds it). "
       "Exit 1 when no plan within the limits meets the targets (the message names "
       "each target and the closest any plan gets)");
   AddStudyArgs(*plan, args.study);
@@ -61,7 +63,9 @@ CLI::App* AddPlanCommand(CLI::App& app, PlanArgs& args) {
   plan->add_option("--transition-s", args.transition_s,
                    "time of one transition (default 10): the sensor turned to the next "
                    "position without taking it out, by the two-axis fixture's roll and "
-                   "pitch (--rig fixture) or by hand (--rig handheld)")
+                   "pitch (--rig fixture) or by hand (--rig handheld); with a gyroscope "
+                   "target by hand it is the move the integration integrates and "
+                   "replaces the study's log.motion_s (default: log.motion_s)")
       ->check(DecimalInRange(0.0, 1e6));
   plan->add_option("--yield", args.yield_pct,
                    "PERCENT in (0, 100): each target becomes a limit on a calibrated "
@@ -85,8 +89,9 @@ CLI::App* AddPlanCommand(CLI::App& app, PlanArgs& args) {
                    "for the plans that turn both ways at every position")
       ->check(DecimalInRange(0.0, 1e6));
   plan->add_option("--trials", args.trials,
-                   "trials of the Monte Carlo check (default 200: RMS/bound to ~5 %; 0: "
-                   "no check)")
+                   "trials of the Monte Carlo check (default 200: RMS/bound to ~5 %; "
+                   "100 for a gyroscope by integration, whose trials fit a whole log "
+                   "each: ~7 %; 0: no check)")
       ->transform(IntegerInRange(0, 1000000));
   plan->add_option("--threads", args.threads, "threads of the check (default 1)")
       ->transform(IntegerInRange(1, 1024));

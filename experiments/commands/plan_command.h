@@ -22,12 +22,12 @@ struct PlanArgs {
   PlanRig rig = PlanRig::kTurntable;
   std::optional<double> max_tilt_deg;
   double remount_s = 10.0;
-  double transition_s = 10.0;
+  std::optional<double> transition_s;  // absent: PlanOptions' default
   std::optional<double> yield_pct;
   double max_total_s = 3600.0;
   std::optional<double> max_rate_dps;
   double reverse_s = 2.0;
-  std::int64_t trials = 200;
+  std::optional<std::int64_t> trials;  // absent: PlanRunOptions' default
   int threads = 1;
   std::string command_line;  // recorded in plan.yaml's comment
 };

@@ -104,9 +104,9 @@ struct PyPlan {
 
 PyPlan Plan(const PyStudy& study, const std::vector<std::string>& targets,
             const std::string& rig, std::optional<double> max_tilt_deg, double remount_s,
-            double transition_s, std::optional<double> yield_pct, double max_total_s,
-            std::optional<double> max_rate_dps, double reverse_s, std::int64_t trials,
-            int threads) {
+            std::optional<double> transition_s, std::optional<double> yield_pct,
+            double max_total_s, std::optional<double> max_rate_dps, double reverse_s,
+            std::optional<std::int64_t> trials, int threads) {
   ex::PlanOptions options = OptionsOf(targets, rig);
   options.max_tilt_deg = max_tilt_deg;
   options.remount_s = remount_s;
@@ -115,8 +115,8 @@ PyPlan Plan(const PyStudy& study, const std::vector<std::string>& targets,
   options.max_total_s = max_total_s;
   if (max_rate_dps) options.max_rate_radps = DegToRad(*max_rate_dps);
   options.reverse_s = reverse_s;
-  if (trials < 0)
-    throw ConfigError("plan: trials " + std::to_string(trials) + " must be >= 0");
+  if (trials && *trials < 0)
+    throw ConfigError("plan: trials " + std::to_string(*trials) + " must be >= 0");
   if (threads < 1)
     throw ConfigError("plan: threads " + std::to_string(threads) + " must be >= 1");
   ex::Plan plan;
@@ -186,15 +186,18 @@ void BindPlan(py::module_& m) {
       .def_readonly("study_yaml", &PyPlan::study_yaml, "plan.yaml.");
   m.def("plan", &Plan, py::arg("study"), py::kw_only(), py::arg("targets"),
         py::arg("rig") = "turntable", py::arg("max_tilt_deg") = py::none(),
-        py::arg("remount_s") = 10.0, py::arg("transition_s") = 10.0,
+        py::arg("remount_s") = 10.0, py::arg("transition_s") = py::none(),
         py::arg("yield_pct") = py::none(), py::arg("max_total_s") = 3600.0,
         py::arg("max_rate_dps") = py::none(), py::arg("reverse_s") = 2.0,
-        py::arg("trials") = 200, py::arg("threads") = 1,
+        py::arg("trials") = py::none(), py::arg("threads") = 1,
         "The search of `mpcal plan STUDY --target ...`: the least total time on the "
         "rig whose Cramer-Rao bound meets every target (KEY<=VALUE[UNIT], the 1-sigma "
-        "error), checked by a Monte Carlo run of `trials` trials. remount_s: "
+        "error), checked by a Monte Carlo run of `trials` trials (None: 200, or 100 "
+        "for a gyroscope by integration, rig='handheld'). remount_s: "
         "--remount-s (a turntable's change of position), transition_s: "
-        "--transition-s (a fixture's or a hand's), yield_pct: --yield (each target "
+        "--transition-s (a fixture's or a hand's, None: 10 s; by hand with a "
+        "gyroscope: the log's motion_s, None: the study's), yield_pct: --yield (each "
+        "target "
         "then a limit on every sensor's error, met by this share of the sensors; "
         "the check's yields), max_rate_dps: --max-rate-dps (the gyroscope's turntable "
         "at the fastest rate within it), reverse_s: --reverse-s. Raises ConfigError for "

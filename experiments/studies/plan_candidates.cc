@@ -34,8 +34,9 @@ void CheckOptions(const PlanOptions& options) {
     throw ConfigError("plan: --remount-s " + NumberText(options.remount_s) +
                       " must be >= 0");
   }
-  if (!(options.transition_s >= 0.0) || !std::isfinite(options.transition_s)) {
-    throw ConfigError("plan: --transition-s " + NumberText(options.transition_s) +
+  if (options.transition_s &&
+      (!(*options.transition_s >= 0.0) || !std::isfinite(*options.transition_s))) {
+    throw ConfigError("plan: --transition-s " + NumberText(*options.transition_s) +
                       " must be >= 0");
   }
   if (options.yield_pct && !(*options.yield_pct > 0.0 && *options.yield_pct < 100.0)) {
@@ -83,8 +84,8 @@ std::vector<Method> RigMethods(PlanRig rig, sim::SensorKind kind) {
     if (rig == PlanRig::kHandheld) return {Method::kNorm};
     return {Method::kSixPosition, Method::kKnownOrientationLsq, Method::kNorm};
   }
-  if (rig == PlanRig::kTurntable) return {Method::kNorm};
-  return {};
+  if (rig == PlanRig::kFixture) return {};
+  return {Method::kNorm};  // MMPM, or by hand the integration (kNorm, read by none)
 }
 
 bool WithinTilt(const sim::PositionSet& set, std::optional<double> max_tilt_deg) {
@@ -188,7 +189,63 @@ void AddSenses(const StudyConfig& base, const PlanOptions& options, PlanCandidat
   candidates.push_back(std::move(c));
 }
 
+// The integration's study (plan_candidates.h): the accelerometer by MPM before the
+// gyroscope, raw noise, the ideal rig, the move by hand --transition-s long; what the
+// integration cannot take is refused here, naming its key, before any search.
+void MakeIntegrationStudy(const StudyConfig& study, const PlanOptions& options,
+                          StudyConfig& base) {
+  if (base.sensors.front().kind != sim::SensorKind::kAccelerometer) {
+    const SensorStudyConfig* accelerometer =
+        FindSensor(study, sim::SensorKind::kAccelerometer);
+    if (accelerometer == nullptr) {
+      throw ConfigError(
+          "plan: --rig handheld calibrates the gyroscope by integration, "
+          "which needs the accelerometer (its calibrated gravity "
+          "directions are the reference), and study '" +
+          study.name + "' has no accelerometer section");
+    }
+    base.sensors.insert(base.sensors.begin(), *accelerometer);
+    base.sensors.front().spec = {};  // no target: not in the yield
+  }
+  if (base.log.motion) {
+    throw ConfigError(
+        "plan: --rig handheld searches the poses, and the study's key "
+        "'log.motion' fixes them (a recorded motion): remove it");
+  }
+  if (!base.log.motions_left_out.empty()) {
+    throw ConfigError(
+        "plan: --rig handheld searches the poses, and the study's key "
+        "'log.motions_left_out' names motions of its own poses: remove it");
+  }
+  if (options.transition_s) {
+    if (!(*options.transition_s > 0.0)) {
+      throw ConfigError("plan: --transition-s " + NumberText(*options.transition_s) +
+                        " must be > 0 on --rig handheld with a gyroscope target (the "
+                        "move by hand is the log's motion)");
+    }
+    base.log.motion_s = *options.transition_s;
+  }
+  base.noise_generation = sim::NoiseGeneration::kRaw;
+  for (SensorStudyConfig& s : base.sensors) {
+    s.rig = {};
+    s.weighting = Weighting::kDiagonal;
+    s.known_angle = false;
+    s.integration = s.kind == sim::SensorKind::kGyroscope;
+    if (s.kind == sim::SensorKind::kAccelerometer) s.method = Method::kNorm;
+  }
+  Validate(base);  // the integration's rules: a population_sd, named by its key
+}
+
 }  // namespace
+
+bool IntegratesGyroscope(const StudyConfig& base) {
+  return std::any_of(base.sensors.begin(), base.sensors.end(),
+                     [](const SensorStudyConfig& s) { return s.integration; });
+}
+
+double StartSeconds(const StudyConfig& base) {
+  return IntegratesGyroscope(base) ? base.log.initial_static_s : 0.0;
+}
 
 int SensesOf(const PlanCandidate& candidate) { return candidate.both_senses ? 2 : 1; }
 
@@ -219,15 +276,16 @@ std::string_view PlanRigName(PlanRig rig) {
 
 bool RemountsBetweenPositions(PlanRig rig) { return rig == PlanRig::kTurntable; }
 
-double BetweenPositionsSeconds(const PlanOptions& options) {
-  return RemountsBetweenPositions(options.rig) ? options.remount_s : options.transition_s;
+double BetweenPositionsSeconds(const StudyConfig& base, const PlanOptions& options) {
+  if (IntegratesGyroscope(base)) return base.log.motion_s;
+  return RemountsBetweenPositions(options.rig) ? options.remount_s
+                                               : options.transition_s.value_or(10.0);
 }
 
 StudyConfig PlanBaseStudy(const StudyConfig& study, const PlanOptions& options) {
   CheckOptions(options);
   StudyConfig base = study;
   base.variant = MonteCarloStudy{};
-  base.transition_s = BetweenPositionsSeconds(options);
   base.navigation.reset();
   base.sensors.clear();
   for (const auto kind : {sim::SensorKind::kAccelerometer, sim::SensorKind::kGyroscope}) {
@@ -241,22 +299,24 @@ StudyConfig PlanBaseStudy(const StudyConfig& study, const PlanOptions& options) 
     base.sensors.push_back(*sensor);
     if (options.yield_pct) base.sensors.back().spec = TargetSpec(options.targets, kind);
   }
+  for (SensorStudyConfig& s : base.sensors) s.integration = s.known_angle = false;
+  if (options.rig == PlanRig::kHandheld &&
+      base.sensors.back().kind == sim::SensorKind::kGyroscope) {
+    MakeIntegrationStudy(study, options, base);
+  }
+  base.transition_s = BetweenPositionsSeconds(base, options);
   return base;
 }
 
 std::string NoMethodReason(const StudyConfig& base, const PlanOptions& options) {
   for (const SensorStudyConfig& s : base.sensors) {
     if (!RigMethods(options.rig, s.kind).empty()) continue;
-    if (options.rig == PlanRig::kHandheld) {
-      return "plan does not search the gyroscope by integration (a handheld log) yet: "
-             "give --rig turntable for MMPM, or run a study with gyroscope.method: "
-             "integration";
-    }
     return "no method of --rig " + std::string(PlanRigName(options.rig)) +
            " calibrates the " + std::string(SensorName(s.kind)) +
            " (MMPM needs --rig turntable)";
   }
-  if (base.sensors.back().kind == sim::SensorKind::kGyroscope &&
+  if (options.rig == PlanRig::kTurntable &&
+      base.sensors.back().kind == sim::SensorKind::kGyroscope &&
       base.sensors.back().reference == 0.0) {
     return "the study's gyroscope has no turntable_rate_dps for MMPM";
   }
@@ -280,7 +340,10 @@ std::vector<PlanCandidate> PlanCandidates(const StudyConfig& base,
       c.methods = {method};
       if (base.sensors.size() == 2) c.methods.push_back(Method::kNorm);
       if (!Fits(c)) continue;
-      if (base.sensors.back().kind == sim::SensorKind::kGyroscope) {
+      if (IntegratesGyroscope(base)) {
+        c.integration = true;
+        candidates.push_back(std::move(c));
+      } else if (base.sensors.back().kind == sim::SensorKind::kGyroscope) {
         AddSenses(base, options, std::move(c), candidates);
       } else {
         candidates.push_back(std::move(c));

@@ -7,7 +7,7 @@
 //   turntable  accelerometer SPM, MSPM or MPM; gyroscope MMPM (its rate and senses
 //              below)
 //   fixture    accelerometer SPM, MSPM or MPM; no gyroscope method
-//   handheld   accelerometer MPM; the gyroscope by integration is not searched
+//   handheld   accelerometer MPM; the gyroscope by integration (below)
 // Candidates whose design leaves a parameter of a method unobservable (targeted or
 // not: a run refuses them) are left out. Position sets: six, cube14, cube18, cube26,
 // fibonacci:N, with a tilt limit cap:N:DEG, and the design search's best N
@@ -26,6 +26,16 @@
 // log has one (every axis's reading |(T K u)_a + b_a| <= FS for every u:
 // K <= min_a (FS - |b_a|) / |row a of T|) and, with a site latitude, below half a turn
 // per sample (the rig's model, |K| < pi fs). Without --max-rate-dps: the study's rate.
+//
+// The gyroscope by integration (gyroscope.method: integration): each trial a whole
+// log of the positions, the first held for log.initial_static_s, then moved by hand
+// to the next within log.motion_s (the `log` section's wobble and twist), the
+// rotations of the moves integrated against the accelerometer's calibrated gravity
+// directions (experiments/engine/integration_trial.h). So the plan's study of a
+// handheld gyroscope keeps the accelerometer (by MPM, targeted or not), raw noise
+// and the ideal rig (a log has none), as the integration's rules ask
+// (config/study_rules.cc); the move by hand is the change of position: its time,
+// --transition-s, replaces log.motion_s (absent: the study's log.motion_s).
 //
 // The senses: each position turning +K, or turning +K and then -K (the gyroscope's
 // rig.both_directions), N samples each with a stop of --reverse-s between. Both are
@@ -58,8 +68,11 @@ struct PlanOptions {
   PlanRig rig = PlanRig::kTurntable;
   std::optional<double> max_tilt_deg;  // (0, 180]; absent: the whole sphere
   double remount_s = 10.0;             // >= 0: the sensor taken out and mounted again
-  double transition_s = 10.0;          // >= 0: the fixture turned, the sensor in it
-  double max_total_s = 3600.0;         // > 0
+  // >= 0: the fixture turned, the sensor in it, or the sensor turned by hand (> 0
+  // with a handheld gyroscope: the log's motion_s); absent: 10 s, or with a
+  // handheld gyroscope the study's log.motion_s.
+  std::optional<double> transition_s;
+  double max_total_s = 3600.0;  // > 0
   // (0, 100): the share of sensors [%] that must meet every target of their kind
   // (plan_target.h SigmaTargets); absent: each target limits the 1-sigma error.
   std::optional<double> yield_pct;
@@ -81,6 +94,8 @@ struct PlanCandidate {
   // each position is visited turning both ways.
   double turntable_rate_radps = 0.0;
   bool both_senses = false;
+  // The gyroscope by integration of a handheld log (its method kNorm, read by none).
+  bool integration = false;
 };
 
 // The visits of each position: 2 turning both ways, else 1.
@@ -95,15 +110,26 @@ int SensesOf(const PlanCandidate& candidate);
 //   handheld   a transition: the sensor is turned by hand to the next pose
 // Whether a change of position on `rig` is a remount.
 bool RemountsBetweenPositions(PlanRig rig);
-// The time of one change of position [s]: remount_s or transition_s by the rule.
-double BetweenPositionsSeconds(const PlanOptions& options);
+// The time of one change of position [s] of a plan's base study (PlanBaseStudy):
+// remount_s or transition_s by the rule, and with a handheld gyroscope the log's
+// motion_s (the move the integration integrates).
+double BetweenPositionsSeconds(const StudyConfig& base, const PlanOptions& options);
+// The time on the rig before the first dwell [s]: log.initial_static_s with a
+// handheld gyroscope (the log's first rest, where the integration sees the bias),
+// else 0.
+double StartSeconds(const StudyConfig& base);
+// Whether the gyroscope of a plan's base study is calibrated by integration.
+bool IntegratesGyroscope(const StudyConfig& base);
 
 // `study` reduced to what a plan runs: a monte_carlo study (of any kind's design
 // point) of the sensors the targets name, without a navigation section, transition_s
 // the time between positions (BetweenPositionsSeconds), and with a yield each
 // sensor's spec the targets' limits (and only those), so that its run counts the
-// sensors within every target. Throws ConfigError for options out of range and a target
-// whose sensor the study lacks.
+// sensors within every target; with a handheld gyroscope the integration's study
+// (above). Throws ConfigError for options out of range, a target whose sensor the
+// study lacks, and a handheld gyroscope the integration cannot take (no accelerometer
+// section, a recorded log.motion or log.motions_left_out, which fix the poses, a
+// gyroscope.population_sd).
 StudyConfig PlanBaseStudy(const StudyConfig& study, const PlanOptions& options);
 
 // The gyroscope's rate of a plan on the turntable [rad/s] (the rule above); the

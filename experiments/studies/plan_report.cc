@@ -56,16 +56,22 @@ std::string BoundsList(const Plan& plan, const PlanChoice& c) {
 }
 
 // "a remount of 10 s": how the rig goes from one position to the next.
-std::string ChangeText(const PlanOptions& options) {
-  return std::string(RemountsBetweenPositions(options.rig) ? "a remount"
-                                                           : "a transition") +
-         " of " + Seconds(BetweenPositionsSeconds(options));
+std::string ChangeText(const Plan& plan) {
+  return std::string(RemountsBetweenPositions(plan.options.rig) ? "a remount"
+                                                                : "a transition") +
+         " of " + Seconds(BetweenPositionsSeconds(plan.base, plan.options));
 }
 
 // What a change of position is on the rig, for the technician (the rule of
 // plan_candidates.h RemountsBetweenPositions).
-std::string ChangeRule(PlanRig rig) {
-  switch (rig) {
+std::string ChangeRule(const Plan& plan) {
+  if (IntegratesGyroscope(plan.base)) {
+    return "a transition: move by hand to the next pose within log.motion_s (" +
+           Seconds(plan.base.log.motion_s) +
+           ", one smooth turn from rest to rest: the gyroscope integrates it), then "
+           "hold it still for the dwell.";
+  }
+  switch (plan.options.rig) {
     case PlanRig::kFixture:
       return "a transition turns the fixture's roll and pitch to the next position, the "
              "sensor staying in it (a remount, taking the sensor out, is never needed: "
@@ -103,11 +109,24 @@ std::string BoundMeaning(const std::vector<PlanChoice>& choices) {
   return meaning;
 }
 
+// The handheld gyroscope's first rest, before the first dwell ("" on other rigs).
+std::string StartText(const Plan& plan) {
+  if (!IntegratesGyroscope(plan.base)) return "";
+  return "Start: hold the sensor still in the first pose for log.initial_static_s (" +
+         Seconds(StartSeconds(plan.base)) +
+         ", where the integration observes the gyroscope's bias) before its dwell; "
+         "the table's start times count from the end of it.\n\n";
+}
+
 std::string Header(const Plan& plan) {
   std::ostringstream text;
   text << "plan for study '" << plan.base.name << "' on a "
-       << PlanRigName(plan.options.rig) << " (" << ChangeText(plan.options)
-       << " between positions, at most " << Seconds(plan.options.max_total_s);
+       << PlanRigName(plan.options.rig) << " (" << ChangeText(plan)
+       << " between positions, ";
+  if (IntegratesGyroscope(plan.base)) {
+    text << Seconds(StartSeconds(plan.base)) << " static first, ";
+  }
+  text << "at most " << Seconds(plan.options.max_total_s);
   if (plan.options.max_tilt_deg) {
     text << ", tilt <= " << NumberText(*plan.options.max_tilt_deg) << " deg";
   }
@@ -163,6 +182,11 @@ std::string BoundLine(const Plan& plan, std::size_t t, double bound_si) {
 // Whether the order mattered: white noise, or what the search under drift found.
 std::string OrderText(const Plan& plan) {
   const PlanOrder& o = plan.order;
+  if (IntegratesGyroscope(plan.base)) {
+    return "Order: nearest-neighbour, for short moves by hand; the gyroscope's "
+           "integration sees the moves, so the bound is this order's (another order "
+           "is another log, not searched).";
+  }
   if (!o.searched) {
     return "Order: under white noise the order does not change the bound; the "
            "nearest-neighbour order keeps the turns short.";
@@ -222,8 +246,11 @@ std::string ChoiceMethods(const StudyConfig& base, const PlanChoice& choice) {
   std::string text;
   for (std::size_t i = 0; i < base.sensors.size(); ++i) {
     const sim::SensorKind kind = base.sensors[i].kind;
-    text += (i == 0 ? "" : ", ") + std::string(SensorName(kind)) + " " +
-            std::string(MethodLabel(kind, choice.candidate.methods[i]));
+    const std::string_view method = base.sensors[i].integration
+                                        ? MethodLabelOf(base.sensors[i])
+                                        : MethodLabel(kind, choice.candidate.methods[i]);
+    text +=
+        (i == 0 ? "" : ", ") + std::string(SensorName(kind)) + " " + std::string(method);
   }
   return text;
 }
@@ -234,7 +261,9 @@ Plan MakePlan(const StudyConfig& study, const PlanOptions& options,
   plan.options = options;
   plan.base = PlanBaseStudy(study, options);
   plan.sigma_targets = SigmaTargets(options.targets, options.yield_pct);
-  if (run.trials > 0) plan.base.trials = run.trials;
+  const std::int64_t trials = run.trials.value_or(
+      IntegratesGyroscope(plan.base) ? kIntegrationTrials : kPlanTrials);
+  if (trials > 0) plan.base.trials = trials;
   const std::vector<PlanCandidate> candidates = PlanCandidates(plan.base, options);
   plan.result = SearchPlan(plan.base, candidates, plan.sigma_targets, options);
   plan.result.candidates = static_cast<int>(candidates.size());
@@ -244,7 +273,7 @@ Plan MakePlan(const StudyConfig& study, const PlanOptions& options,
                                options);
   plan.study = PlanStudy(plan.base, plan.result.choices.front());
   plan.study.name = plan.base.name + "_plan";
-  if (run.trials > 0) {
+  if (trials > 0) {
     PlanCheck check = ConfirmPlan(plan.study, options.targets, run.threads);
     plan.checks = std::move(check.targets);
     plan.yields = std::move(check.yields);
@@ -327,22 +356,24 @@ std::string PlanMarkdown(const Plan& plan) {
      << OrderText(plan) << "\n\n"
      << "At each position: " << best.samples_per_position << " samples at "
      << NumberText(plan.base.sample_rate_hz) << " Hz (" << Seconds(dwell_s)
-     << "); between two positions " << ChangeText(plan.options) << ": "
-     << ChangeRule(plan.options.rig)
+     << "); between two positions " << ChangeText(plan) << ": " << ChangeRule(plan)
      << " Total time on the rig: " << Seconds(best.total_s) << " ("
+     << (IntegratesGyroscope(plan.base)
+             ? Seconds(StartSeconds(plan.base)) + " static first, "
+             : "")
      << Seconds(dwell_s * senses * n) << " recording, " << u.size() - 1
      << (RemountsBetweenPositions(plan.options.rig) ? " remounts" : " transitions")
-     << " of " << Seconds(BetweenPositionsSeconds(plan.options))
+     << " of " << Seconds(BetweenPositionsSeconds(plan.base, plan.options))
      << (senses > 1
              ? ", " + std::to_string(u.size()) + " reversals of " + Seconds(reverse_s)
              : "")
      << ").\n\n"
-     << TurntableProcedure(plan, best)
+     << StartText(plan) << TurntableProcedure(plan, best)
      << (TurntableProcedure(plan, best).empty() ? "" : "\n") << FixtureConvention()
      << "\n\n"
      << FixtureTable(u, {.samples_per_position = best.samples_per_position,
                          .sample_rate_hz = plan.base.sample_rate_hz,
-                         .remount_s = BetweenPositionsSeconds(plan.options),
+                         .remount_s = BetweenPositionsSeconds(plan.base, plan.options),
                          .senses = senses,
                          .reverse_s = reverse_s})
      << "\n## Expected accuracy (1-sigma)\n\n"

@@ -16,8 +16,15 @@
 
 namespace mpcal::experiments {
 
+// The Monte Carlo check's trials by default: 200 (RMS/bound to ~5 %), and 100 for a
+// handheld gyroscope, each of whose trials fits a whole log (5 - 25 ms; RMS/bound to
+// ~7 %).
+inline constexpr std::int64_t kPlanTrials = 200;
+inline constexpr std::int64_t kIntegrationTrials = 100;
+
 struct PlanRunOptions {
-  std::int64_t trials = 200;  // of the Monte Carlo check; 0: none
+  // Of the Monte Carlo check; 0: none; absent: kPlanTrials or kIntegrationTrials.
+  std::optional<std::int64_t> trials;
   int threads = 1;
 };
 

@@ -37,15 +37,15 @@ bool Identifiable(const StudyConfig& study) {
 
 // The most samples per visit within max_total_s (0: not one): T of the header
 // solved for N.
-int MostSamples(const PlanCandidate& candidate, double sample_rate_hz,
+int MostSamples(const StudyConfig& base, const PlanCandidate& candidate,
                 const PlanOptions& options) {
   const double n = static_cast<double>(candidate.positions.directions.size());
   const double v = SensesOf(candidate);
-  const double dwell_s =
-      (options.max_total_s - (n - 1.0) * BetweenPositionsSeconds(options) -
-       n * (v - 1.0) * options.reverse_s) /
-      (n * v);
-  return static_cast<int>(std::clamp(std::floor(dwell_s * sample_rate_hz), 0.0,
+  const double dwell_s = (options.max_total_s - StartSeconds(base) -
+                          (n - 1.0) * BetweenPositionsSeconds(base, options) -
+                          n * (v - 1.0) * options.reverse_s) /
+                         (n * v);
+  return static_cast<int>(std::clamp(std::floor(dwell_s * base.sample_rate_hz), 0.0,
                                      static_cast<double>(INT_MAX)));
 }
 
@@ -146,6 +146,24 @@ std::optional<PlanChoice> DriftLeastDwell(const DwellBounds& dwell, PlanChoice a
   return dwell.Bisect(below, std::move(*least));
 }
 
+// The integration's bound is not the white 1/sqrt(N) (the motions carry the scale
+// factors' information, whatever the dwell; the rests the bias and directions):
+// bisected on the bound over (0, most]. It falls with N up to a plateau: checked with
+// `mpcal crlb --set samples_per_position=N` on experiments/configs/log_imu.yaml's
+// sensors and motion (5 deg wobble, 30 deg twist, 10 % jitter) on fibonacci:10,
+// fibonacci:14, cube14 and fibonacci:26, N = 1, 4, .. 148, 200, 400, .. 4000, 5000,
+// 7500, .. 30000: none of the twelve bounds rose by more than the last of its four
+// printed digits (4e-4 relative, where the scale factors and angles have levelled
+// off, past N = 3000). So the dwell found meets every target, and is the least to
+// within that wobble (plan_handheld_test.cc keeps a sweep of it).
+std::optional<PlanChoice> IntegrationLeastDwell(const DwellBounds& dwell,
+                                                PlanChoice at_most,
+                                                std::vector<double>& closest) {
+  TakeClosest(at_most, closest);
+  if (!dwell.Meets(at_most)) return std::nullopt;
+  return dwell.Bisect(0, std::move(at_most));
+}
+
 bool Drifts(const StudyConfig& study) {
   return std::any_of(study.sensors.begin(), study.sensors.end(), [&](const auto& s) {
     return sim::CorrelatesPositions(PerSampleNoise(s, study.sample_rate_hz));
@@ -159,19 +177,25 @@ std::optional<PlanChoice> LeastDwell(const StudyConfig& base,
                                      std::span<const PlanTarget> targets,
                                      const PlanOptions& options,
                                      std::vector<double>& closest) {
-  const int most = MostSamples(candidate, base.sample_rate_hz, options);
+  const int most = MostSamples(base, candidate, options);
   if (most < 1) return std::nullopt;
   const DwellBounds dwell(base, candidate, targets);
   PlanChoice at_most = dwell.At(most);
   if (!Identifiable(PlanStudy(base, at_most))) return std::nullopt;
-  std::optional<PlanChoice> least =
-      Drifts(base) ? DriftLeastDwell(dwell, std::move(at_most), closest)
-                   : WhiteLeastDwell(dwell, std::move(at_most), targets, closest);
+  std::optional<PlanChoice> least;
+  if (candidate.integration) {
+    least = IntegrationLeastDwell(dwell, std::move(at_most), closest);
+  } else if (Drifts(base)) {
+    least = DriftLeastDwell(dwell, std::move(at_most), closest);
+  } else {
+    least = WhiteLeastDwell(dwell, std::move(at_most), targets, closest);
+  }
   if (least) {
     least->total_s = PlanTotalSeconds(
         candidate.positions.directions.size(), least->samples_per_position,
-        base.sample_rate_hz, BetweenPositionsSeconds(options),
-        {.senses = SensesOf(candidate), .reverse_s = options.reverse_s});
+        base.sample_rate_hz, BetweenPositionsSeconds(base, options),
+        {.senses = SensesOf(candidate), .reverse_s = options.reverse_s},
+        StartSeconds(base));
   }
   return least;
 }
@@ -191,7 +215,7 @@ PlanOrder SearchPlanOrder(const StudyConfig& base, PlanChoice& choice,
                           std::span<const PlanTarget> targets,
                           const PlanOptions& options) {
   PlanOrder result;
-  if (!Drifts(base)) return result;
+  if (choice.candidate.integration || !Drifts(base)) return result;
   result.searched = true;
   const std::vector<Eigen::Vector3d>& listed = choice.candidate.positions.directions;
   const auto reordered = [&](std::span<const int> order) {
@@ -223,10 +247,11 @@ PlanOrder SearchPlanOrder(const StudyConfig& base, PlanChoice& choice,
 }
 
 double PlanTotalSeconds(std::size_t positions, int samples_per_position,
-                        double sample_rate_hz, double between_s, PlanSenses senses) {
+                        double sample_rate_hz, double between_s, PlanSenses senses,
+                        double start_s) {
   const double n = static_cast<double>(positions);
   const double v = senses.senses;
-  return n * v * samples_per_position / sample_rate_hz + (n - 1.0) * between_s +
+  return start_s + n * v * samples_per_position / sample_rate_hz + (n - 1.0) * between_s +
          n * (v - 1.0) * senses.reverse_s;
 }
 
@@ -253,8 +278,7 @@ StudyConfig PlanStudy(const StudyConfig& base, const PlanChoice& choice) {
   for (std::size_t i = 0; i < study.sensors.size(); ++i) {
     SensorStudyConfig& s = study.sensors[i];
     s.method = choice.candidate.methods[i];
-    s.integration = false;
-    s.known_angle = false;
+    if (s.integration) continue;  // the base's integration study (plan_candidates.h)
     if (s.kind == sim::SensorKind::kGyroscope) {
       s.reference = std::copysign(choice.candidate.turntable_rate_radps, s.reference);
       s.rig.both_directions = choice.candidate.both_senses;

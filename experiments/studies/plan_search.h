@@ -12,8 +12,10 @@
 // plan_candidates.h BetweenPositionsSeconds), v = 1 sense or 2 (a turntable turning
 // both ways at each position, a stop of s between them: plan_candidates.h):
 //
-//   T = n v N / fs + (n - 1) r + n (v - 1) s
+//   T = S + n v N / fs + (n - 1) r + n (v - 1) s
 //
+// (S: the handheld gyroscope's initial static stretch, log.initial_static_s, and r
+// its log.motion_s, the move by hand; else S = 0: plan_candidates.h StartSeconds)
 // (on a turntable the samples are taken while it turns, so its rotation time is the
 // dwell; under drift the bound's model puts r, not s, between the two senses, as
 // the study's transition_s does between every two visits). The dwell: under white noise
@@ -25,7 +27,12 @@
 // (drift included, in the nearest-neighbour order, r as the study's transition_s), with
 // the norm methods' full weighting under drift (README, "Drift"); for SPM, which does not
 // reach the bound of its faces, its estimator's exact covariance instead
-// (studies/sensor_setup.h SensorEstimatorBounds). "The bound" below is that.
+// (studies/sensor_setup.h SensorEstimatorBounds). "The bound" below is that. The
+// gyroscope by integration: the bound `mpcal crlb` prints for it (IntegrationBound on
+// a noise-free log of the candidate, one log and one information matrix a dwell,
+// milliseconds), which does not fall as 1/sqrt(N): bisected on the bound from N_max,
+// and not searched for an order (each order is another log; the nearest-neighbour
+// one keeps the moves by hand short).
 
 #include <cstdint>
 #include <optional>
@@ -96,8 +103,9 @@ struct PlanSenses {
   int senses = 1;  // 1 or 2
   double reverse_s = 0.0;
 };
-// T above [s], r = between_s.
+// T above [s], r = between_s, S = start_s.
 double PlanTotalSeconds(std::size_t positions, int samples_per_position,
-                        double sample_rate_hz, double between_s, PlanSenses senses = {});
+                        double sample_rate_hz, double between_s, PlanSenses senses = {},
+                        double start_s = 0.0);
 
 }  // namespace mpcal::experiments

@@ -102,6 +102,7 @@ mpcal_add_test(studies_tests UNITY
     studies/manifest_test.cc
     studies/monte_carlo_study_test.cc
     studies/parameter_sweep_test.cc
+    studies/plan_handheld_test.cc
     studies/plan_methods_test.cc
     studies/plan_search_test.cc
     studies/plan_target_test.cc
@@ -118,6 +119,7 @@ mpcal_add_test(studies_tests UNITY
     studies/known_angle_study_test.cc
     studies/point_runner_test.cc
     studies/manifest_test.cc
+    studies/plan_handheld_test.cc
     studies/plan_methods_test.cc
     studies/plan_search_test.cc
     studies/monte_carlo_study_test.cc

@@ -158,10 +158,10 @@ def plan(
     rig: str = "turntable",
     max_tilt_deg: Optional[float] = None,
     remount_s: float = 10.0,
-    transition_s: float = 10.0,
+    transition_s: Optional[float] = None,
     yield_pct: Optional[float] = None,
     max_total_s: float = 3600.0,
-    trials: int = 200,
+    trials: Optional[int] = None,
     threads: int = 1,
 ) -> Plan: ...
 

@@ -77,6 +77,48 @@ TEST(PlanCommand, TurnsTheTableAtTheFastestRateAllowed) {
       << md;
 }
 
+// --rig handheld with a gyroscope target, on the handheld IMU's study: the gyroscope
+// by integration; plan.yaml an integration study that crlb and run accept (the
+// check's default 100 trials for it), plan.md the poses by hand with the first rest
+// and the moves; the study's own moves (2 s) unless --transition-s replaces them.
+// Within 200 s, for short logs.
+TEST(PlanCommand, PlansTheGyroscopeByHandAsAnIntegrationStudy) {
+  const std::string log_imu =
+      std::string(MPCAL_SOURCE_DIR) + "/experiments/configs/log_imu.yaml";
+  for (const char* transition_s : {"", "3"}) {
+    SCOPED_TRACE(transition_s);
+    const TempDir dir = FreshTempDir("plan_handheld");
+    std::vector<std::string> args = {"plan",          log_imu,
+                                     "--rig",         "handheld",
+                                     "--target",      "gyroscope.bias<=0.01dps",
+                                     "--max-total-s", "200",
+                                     "--out",         dir.path().string()};
+    if (*transition_s != '\0') {
+      args.insert(args.end(), {"--transition-s", transition_s});
+    }
+    const MpcalOutcome o = RunMpcalBinary(args);
+    ASSERT_EQ(o.status, 0) << o.error;
+    const std::string yaml = (dir.path() / "plan.yaml").string();
+    const StudyConfig study = LoadStudyConfig(yaml);
+    EXPECT_EQ(study.trials, 100);
+    const SensorStudyConfig* gyro = FindSensor(study, sim::SensorKind::kGyroscope);
+    ASSERT_NE(gyro, nullptr);
+    EXPECT_TRUE(gyro->integration);
+    EXPECT_EQ(study.log.motion_s, *transition_s == '\0' ? 2.0 : 3.0);
+    const std::string md = ReadFile(dir.path() / "plan.md");
+    for (const char* part :
+         {"roll [deg]", "pitch [deg]", "Start: hold the sensor still in the first pose",
+          "for log.initial_static_s (45 s", "move by hand to the next pose within "}) {
+      EXPECT_NE(md.find(part), std::string::npos) << part << " in: " << md;
+    }
+    EXPECT_EQ(RunMpcalBinary({"crlb", yaml}).status, 0);
+    const TempDir run = FreshTempDir("plan_handheld_run");
+    const MpcalOutcome ran =
+        RunMpcalBinary({"run", yaml, "--set", "trials=5", "--out", run.path().string()});
+    EXPECT_EQ(ran.status, 0) << ran.error;
+  }
+}
+
 TEST(PlanCommand, RefusesAFileOfTheUsersOwnInItsFolder) {
   const TempDir dir = FreshTempDir("plan_own_file");
   fs::create_directories(dir.path());
@@ -131,6 +173,12 @@ TEST(PlanCommand, RefusesBadTargetsAndFlagsWithExitTwo) {
        "--transition-s"},
       {PlanArgs({"--target", "accelerometer.bias<=0.5mg", "--transition-s", "1s"}),
        "--transition-s"},
+      {PlanArgs({"--target", "gyroscope.bias<=0.01dps", "--rig", "handheld",
+                 "--transition-s", "0"}),
+       "--transition-s 0 must be > 0 on --rig handheld"},
+      {PlanArgs({"--target", "gyroscope.bias<=0.01dps", "--rig", "handheld", "--set",
+                 "gyroscope.population_sd.bias_dps=[0.1,0.1,0.1]"}),
+       "gyroscope.population_sd"},
       {PlanArgs({"--target", "accelerometer.bias<=0.5mg", "--yield", "100"}),
        "--yield 100 must be in (0, 100) %"},
       {PlanArgs({"--target", "accelerometer.bias<=0.5mg", "--yield", "0"}),

@@ -147,14 +147,16 @@ TEST(MakePlan, ReportsATargetOutOfReachWithTheClosestItGets) {
   EXPECT_NE(text.find("gyroscope.bias<=1dps: met alone"), std::string::npos) << text;
 }
 
-TEST(MakePlan, FindsNoGyroscopeMethodOnAFixtureOrByHand) {
-  for (const PlanRig rig : {PlanRig::kFixture, PlanRig::kHandheld}) {
-    const Plan plan = MakePlan(Table1(1), Options({"gyroscope.bias<=0.02dps"}, rig),
-                               {.trials = 0, .threads = 1});
-    EXPECT_FALSE(plan.reached());
-    EXPECT_EQ(plan.result.candidates, 0);
-    EXPECT_NE(UnreachableText(plan).find("gyroscope"), std::string::npos);
-  }
+// By hand the gyroscope is integrated (plan_handheld_test.cc); a fixture has none.
+TEST(MakePlan, FindsNoGyroscopeMethodOnAFixture) {
+  const Plan plan =
+      MakePlan(Table1(1), Options({"gyroscope.bias<=0.02dps"}, PlanRig::kFixture),
+               {.trials = 0, .threads = 1});
+  EXPECT_FALSE(plan.reached());
+  EXPECT_EQ(plan.result.candidates, 0);
+  EXPECT_NE(UnreachableText(plan).find("no method of --rig fixture calibrates the "
+                                       "gyroscope"),
+            std::string::npos);
 }
 
 TEST(MakePlan, KeepsEveryPositionWithinTheTiltLimitOnAFixture) {
