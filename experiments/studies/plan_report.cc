@@ -66,7 +66,7 @@ std::string ChangeText(const Plan& plan) {
 // plan_candidates.h RemountsBetweenPositions).
 std::string ChangeRule(const Plan& plan) {
   if (IntegratesGyroscope(plan.base)) {
-    return "a transition: move by hand to the next pose within log.motion_s (" +
+    return "move by hand to the next pose within log.motion_s (" +
            Seconds(plan.base.log.motion_s) +
            ", one smooth turn from rest to rest: the gyroscope integrates it), then "
            "hold it still for the dwell.";
@@ -115,7 +115,7 @@ std::string StartText(const Plan& plan) {
   return "Start: hold the sensor still in the first pose for log.initial_static_s (" +
          Seconds(StartSeconds(plan.base)) +
          ", where the integration observes the gyroscope's bias) before its dwell; "
-         "the table's start times count from the end of it.\n\n";
+         "the start times below count from the end of it.\n\n";
 }
 
 std::string Header(const Plan& plan) {

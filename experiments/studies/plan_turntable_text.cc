@@ -32,7 +32,7 @@ std::string TurntableWords(const PlanChoice& choice) {
 
 std::string TurntableProcedure(const Plan& plan, const PlanChoice& best) {
   const SensorStudyConfig* gyro = FindSensor(plan.study, sim::SensorKind::kGyroscope);
-  if (gyro == nullptr) return "";
+  if (gyro == nullptr || gyro->integration) return "";  // by hand: no turntable
   const double rate_dps = RadToDeg(gyro->reference);
   const std::string sense = rate_dps > 0 ? "counter-clockwise" : "clockwise";
   const std::string other = rate_dps > 0 ? "clockwise" : "counter-clockwise";

@@ -13,7 +13,7 @@ namespace mpcal::experiments {
 std::string TurntableWords(const PlanChoice& choice);
 
 // plan.md's paragraph for the technician: the rate and why, the sense or both at
-// every position ("" without a gyroscope).
+// every position ("" without a gyroscope on a turntable, or by integration).
 std::string TurntableProcedure(const Plan& plan, const PlanChoice& best);
 
 }  // namespace mpcal::experiments

@@ -111,6 +111,7 @@ TEST(PlanCommand, PlansTheGyroscopeByHandAsAnIntegrationStudy) {
           "for log.initial_static_s (45 s", "move by hand to the next pose within "}) {
       EXPECT_NE(md.find(part), std::string::npos) << part << " in: " << md;
     }
+    EXPECT_EQ(md.find("Turntable:"), std::string::npos) << md;
     EXPECT_EQ(RunMpcalBinary({"crlb", yaml}).status, 0);
     const TempDir run = FreshTempDir("plan_handheld_run");
     const MpcalOutcome ran =
