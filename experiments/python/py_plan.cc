@@ -34,7 +34,7 @@ py::dict ChoiceDict(const ex::Plan& plan, const ex::PlanChoice& choice) {
   for (std::size_t i = 0; i < plan.base.sensors.size(); ++i) {
     const sim::SensorKind kind = plan.base.sensors[i].kind;
     methods[py::str(std::string(ex::SensorName(kind)))] =
-        std::string(ex::MethodLabel(kind, choice.candidate.methods[i]));
+        std::string(ex::ChoiceMethod(plan.base, choice, i));
   }
   const auto& u = choice.candidate.positions.directions;
   py::array_t<double> positions({static_cast<py::ssize_t>(u.size()), py::ssize_t{3}});

@@ -242,15 +242,18 @@ std::string TighteningLines(const Plan& plan) {
 
 }  // namespace
 
+std::string_view ChoiceMethod(const StudyConfig& base, const PlanChoice& choice,
+                              std::size_t i) {
+  const SensorStudyConfig& sensor = base.sensors[i];
+  if (sensor.integration) return MethodLabelOf(sensor);
+  return MethodLabel(sensor.kind, choice.candidate.methods[i]);
+}
+
 std::string ChoiceMethods(const StudyConfig& base, const PlanChoice& choice) {
   std::string text;
   for (std::size_t i = 0; i < base.sensors.size(); ++i) {
-    const sim::SensorKind kind = base.sensors[i].kind;
-    const std::string_view method = base.sensors[i].integration
-                                        ? MethodLabelOf(base.sensors[i])
-                                        : MethodLabel(kind, choice.candidate.methods[i]);
-    text +=
-        (i == 0 ? "" : ", ") + std::string(SensorName(kind)) + " " + std::string(method);
+    text += (i == 0 ? "" : ", ") + std::string(SensorName(base.sensors[i].kind)) + " " +
+            std::string(ChoiceMethod(base, choice, i));
   }
   return text;
 }

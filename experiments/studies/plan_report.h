@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "experiments/config/study_config.h"
@@ -17,8 +18,8 @@
 namespace mpcal::experiments {
 
 // The Monte Carlo check's trials by default: 200 (RMS/bound to ~5 %), and 100 for a
-// handheld gyroscope, each of whose trials fits a whole log (5 - 25 ms; RMS/bound to
-// ~7 %).
+// handheld gyroscope, each of whose trials fits a whole log (about 20 ms on 100 000
+// samples; RMS/bound to ~7 %).
 inline constexpr std::int64_t kPlanTrials = 200;
 inline constexpr std::int64_t kIntegrationTrials = 100;
 
@@ -61,7 +62,10 @@ std::string PlanMarkdown(const Plan& plan);
 // positions.csv: the positions in the order visited (the format `positions:` reads).
 std::string PlanPositionsCsv(const Plan& plan);
 
-// "mpm", "mmpm", ... of each sensor of the choice: "accelerometer mpm, gyroscope mmpm".
+// "mpm", "mmpm", "integration", ... of sensor `i` of the base study in the choice.
+std::string_view ChoiceMethod(const StudyConfig& base, const PlanChoice& choice,
+                              std::size_t i);
+// ChoiceMethod of each sensor of the choice: "accelerometer mpm, gyroscope mmpm".
 std::string ChoiceMethods(const StudyConfig& base, const PlanChoice& choice);
 
 }  // namespace mpcal::experiments

@@ -72,6 +72,26 @@ def test_the_turntables_rate_and_senses_are_the_clis(tmp_path):
     assert ("both_directions: true" in p.study_yaml) == p.best["both_senses"]
 
 
+def test_the_gyroscope_by_hand_is_the_clis(tmp_path):
+    # rig="handheld" with a gyroscope target: the gyroscope by integration, the same
+    # plan.md and study as the command's; the move by hand replaces the log's motion_s
+    # and the total counts the 45 s first rest and one move per transition
+    target = "gyroscope.bias<=0.01dps"
+    args = ["--rig", "handheld", "--transition-s", 3, "--max-total-s", 200, "--trials", 10]
+    run_cli("plan", CONFIGS / "log_imu.yaml", "--target", target, *args, "--out", tmp_path)
+    study = mpcal.Study.from_yaml(CONFIGS / "log_imu.yaml")
+    p = mpcal.plan(study, targets=[target], rig="handheld", transition_s=3,
+                   max_total_s=200, trials=10)
+    assert p.reached
+    assert p.best["methods"]["gyroscope"] == "integration"
+    assert p.markdown == (tmp_path / "plan.md").read_text()
+    assert "method: integration" in p.study_yaml and "motion_s: 3" in p.study_yaml
+    n = p.best["positions"].shape[0]
+    assert p.best["total_s"] == pytest.approx(
+        45 + n * p.best["samples_per_position"] / 100 + (n - 1) * 3, rel=1e-12)
+    assert 0 < p.best["bounds"][target] <= 0.01
+
+
 def test_a_target_out_of_reach_is_reported_not_raised():
     p = mpcal.plan(table1(), targets=["accelerometer.bias<=0.0001mg"], max_total_s=600,
                    trials=0)
