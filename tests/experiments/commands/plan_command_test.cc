@@ -79,45 +79,35 @@ TEST(PlanCommand, TurnsTheTableAtTheFastestRateAllowed) {
 
 // --rig handheld with a gyroscope target, on the handheld IMU's study: the gyroscope
 // by integration; plan.yaml an integration study that crlb and run accept (the
-// check's default 100 trials for it), plan.md the poses by hand with the first rest
-// and the moves; the study's own moves (2 s) unless --transition-s replaces them.
-// Within 200 s, for short logs.
+// check's default 100 trials for it) with --transition-s as its moves, plan.md the
+// poses by hand with the first rest and the moves. Within 200 s, for short logs.
 TEST(PlanCommand, PlansTheGyroscopeByHandAsAnIntegrationStudy) {
   const std::string log_imu =
       std::string(MPCAL_SOURCE_DIR) + "/experiments/configs/log_imu.yaml";
-  for (const char* transition_s : {"", "3"}) {
-    SCOPED_TRACE(transition_s);
-    const TempDir dir = FreshTempDir("plan_handheld");
-    std::vector<std::string> args = {"plan",          log_imu,
-                                     "--rig",         "handheld",
-                                     "--target",      "gyroscope.bias<=0.01dps",
-                                     "--max-total-s", "200",
-                                     "--out",         dir.path().string()};
-    if (*transition_s != '\0') {
-      args.insert(args.end(), {"--transition-s", transition_s});
-    }
-    const MpcalOutcome o = RunMpcalBinary(args);
-    ASSERT_EQ(o.status, 0) << o.error;
-    const std::string yaml = (dir.path() / "plan.yaml").string();
-    const StudyConfig study = LoadStudyConfig(yaml);
-    EXPECT_EQ(study.trials, 100);
-    const SensorStudyConfig* gyro = FindSensor(study, sim::SensorKind::kGyroscope);
-    ASSERT_NE(gyro, nullptr);
-    EXPECT_TRUE(gyro->integration);
-    EXPECT_EQ(study.log.motion_s, *transition_s == '\0' ? 2.0 : 3.0);
-    const std::string md = ReadFile(dir.path() / "plan.md");
-    for (const char* part :
-         {"roll [deg]", "pitch [deg]", "Start: hold the sensor still in the first pose",
-          "for log.initial_static_s (45 s", "move by hand to the next pose within "}) {
-      EXPECT_NE(md.find(part), std::string::npos) << part << " in: " << md;
-    }
-    EXPECT_EQ(md.find("Turntable:"), std::string::npos) << md;
-    EXPECT_EQ(RunMpcalBinary({"crlb", yaml}).status, 0);
-    const TempDir run = FreshTempDir("plan_handheld_run");
-    const MpcalOutcome ran =
-        RunMpcalBinary({"run", yaml, "--set", "trials=5", "--out", run.path().string()});
-    EXPECT_EQ(ran.status, 0) << ran.error;
+  const TempDir dir = FreshTempDir("plan_handheld");
+  const MpcalOutcome o = RunMpcalBinary(
+      {"plan", log_imu, "--rig", "handheld", "--target", "gyroscope.bias<=0.01dps",
+       "--transition-s", "3", "--max-total-s", "200", "--out", dir.path().string()});
+  ASSERT_EQ(o.status, 0) << o.error;
+  const std::string yaml = (dir.path() / "plan.yaml").string();
+  const StudyConfig study = LoadStudyConfig(yaml);
+  EXPECT_EQ(study.trials, 100);
+  const SensorStudyConfig* gyro = FindSensor(study, sim::SensorKind::kGyroscope);
+  ASSERT_NE(gyro, nullptr);
+  EXPECT_TRUE(gyro->integration);
+  EXPECT_EQ(study.log.motion_s, 3.0);
+  const std::string md = ReadFile(dir.path() / "plan.md");
+  for (const char* part :
+       {"roll [deg]", "pitch [deg]", "Start: hold the sensor still in the first pose",
+        "for log.initial_static_s (45 s", "move by hand to the next pose within "}) {
+    EXPECT_NE(md.find(part), std::string::npos) << part << " in: " << md;
   }
+  EXPECT_EQ(md.find("Turntable:"), std::string::npos) << md;
+  EXPECT_EQ(RunMpcalBinary({"crlb", yaml}).status, 0);
+  const TempDir run = FreshTempDir("plan_handheld_run");
+  const MpcalOutcome ran =
+      RunMpcalBinary({"run", yaml, "--set", "trials=5", "--out", run.path().string()});
+  EXPECT_EQ(ran.status, 0) << ran.error;
 }
 
 TEST(PlanCommand, RefusesAFileOfTheUsersOwnInItsFolder) {

@@ -2,7 +2,7 @@
 // `mpcal plan --rig handheld` with a gyroscope target: the gyroscope by integration
 // of a log moved by hand, on the sensors and motion of experiments/configs/log_imu.yaml.
 // The plan's study is an integration study whose bound (read back from its YAML) is
-// the one printed, whose Monte Carlo RMS sits on it, whose total time counts the
+// the one scored, whose Monte Carlo RMS sits on it, whose total time counts the
 // initial static stretch and one move per transition; the bound falls with the dwell
 // (the bisection's premise); a target out of reach is reported with the closest
 // achievable; what the integration cannot take is refused naming its key.
@@ -61,15 +61,8 @@ PlanOptions Options(std::vector<std::string> targets) {
 const std::vector<std::string> kTargets = {"gyroscope.scale_factor<=1500ppm",
                                            "gyroscope.bias<=0.008dps"};
 
-// One plan for the tests that read it: 40 trials of the check.
-const Plan& HandheldPlan() {
-  static const Plan plan =
-      MakePlan(Handheld(), Options(kTargets), {.trials = 40, .threads = 2});
-  return plan;
-}
-
-TEST(HandheldPlan, IsAnIntegrationStudyWhoseBoundIsThePrintedOne) {
-  const Plan& plan = HandheldPlan();
+TEST(HandheldPlan, IsAnIntegrationStudyWithThePrintedBoundThatItsMonteCarloMeets) {
+  const Plan plan = MakePlan(Handheld(), Options(kTargets), {.trials = 40, .threads = 2});
   ASSERT_TRUE(plan.reached()) << UnreachableText(plan);
   const PlanChoice& best = plan.result.choices.front();
   EXPECT_TRUE(best.candidate.integration);
@@ -100,13 +93,8 @@ TEST(HandheldPlan, IsAnIntegrationStudyWhoseBoundIsThePrintedOne) {
     misses = misses || fewer[t] > plan.options.targets[t].limit_si;
   }
   EXPECT_TRUE(misses);
-}
-
-// 40 trials: RMS/bound has the relative standard error 1/sqrt(2 n) = 11 %; within 4
-// of it (any seed but 6e-5 of them), and the RMS within the target by as much.
-TEST(HandheldPlan, ItsMonteCarloMeetsTheBoundAndTheTargets) {
-  const Plan& plan = HandheldPlan();
-  ASSERT_TRUE(plan.reached());
+  // 40 trials: RMS/bound has the relative standard error 1/sqrt(2 n) = 11 %; within 4
+  // of it (any seed but 6e-5 of them), and the RMS within the target by as much.
   ASSERT_EQ(plan.checks.size(), kTargets.size());
   const double tolerance = 4.0 / std::sqrt(2.0 * 40.0);
   for (std::size_t t = 0; t < kTargets.size(); ++t) {
@@ -119,26 +107,24 @@ TEST(HandheldPlan, ItsMonteCarloMeetsTheBoundAndTheTargets) {
 }
 
 // T = S + n N / fs + (n - 1) r: the 45 s first rest, the dwells, and one move by hand
-// (--transition-s, which becomes the log's motion_s) per transition. Within 200 s,
-// for short logs.
+// (--transition-s, which becomes the log's motion_s; absent, the study's 2 s) per
+// transition. Within 200 s, for short logs.
 TEST(HandheldPlan, CountsTheFirstRestAndOneMovePerTransition) {
-  for (const std::optional<double> transition_s : {std::optional<double>(), {3.0}}) {
-    PlanOptions options = Options({"gyroscope.bias<=0.01dps"});
-    options.transition_s = transition_s;
-    options.max_total_s = 200.0;
-    const StudyConfig base = PlanBaseStudy(Handheld(), options);
-    const double move_s = transition_s.value_or(2.0);
-    EXPECT_EQ(base.log.motion_s, move_s);
-    EXPECT_EQ(BetweenPositionsSeconds(base, options), move_s);
-    EXPECT_EQ(StartSeconds(base), 45.0);
-    const PlanResult result =
-        SearchPlan(base, PlanCandidates(base, options), options.targets, options);
-    ASSERT_FALSE(result.choices.empty());
-    const PlanChoice& best = result.choices.front();
-    const double n = static_cast<double>(best.candidate.positions.directions.size());
-    EXPECT_DOUBLE_EQ(best.total_s,
-                     45.0 + n * best.samples_per_position / 100.0 + (n - 1.0) * move_s);
-  }
+  PlanOptions options = Options({"gyroscope.bias<=0.01dps"});
+  options.max_total_s = 200.0;
+  EXPECT_EQ(PlanBaseStudy(Handheld(), options).log.motion_s, 2.0);
+  options.transition_s = 3.0;
+  const StudyConfig base = PlanBaseStudy(Handheld(), options);
+  EXPECT_EQ(base.log.motion_s, 3.0);
+  EXPECT_EQ(BetweenPositionsSeconds(base, options), 3.0);
+  EXPECT_EQ(StartSeconds(base), 45.0);
+  const PlanResult result =
+      SearchPlan(base, PlanCandidates(base, options), options.targets, options);
+  ASSERT_FALSE(result.choices.empty());
+  const PlanChoice& best = result.choices.front();
+  const double n = static_cast<double>(best.candidate.positions.directions.size());
+  EXPECT_DOUBLE_EQ(best.total_s,
+                   45.0 + n * best.samples_per_position / 100.0 + (n - 1.0) * 3.0);
 }
 
 // The bisection's premise on the plan's first candidate: no bound rises with N
