@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "experiments/config/study_config.h"
@@ -16,8 +17,15 @@
 
 namespace mpcal::experiments {
 
+// The Monte Carlo check's trials by default: 200 (RMS/bound to ~5 %), and 100 for a
+// handheld gyroscope, each of whose trials fits a whole log (about 20 ms on 100 000
+// samples; RMS/bound to ~7 %).
+inline constexpr std::int64_t kPlanTrials = 200;
+inline constexpr std::int64_t kIntegrationTrials = 100;
+
 struct PlanRunOptions {
-  std::int64_t trials = 200;  // of the Monte Carlo check; 0: none
+  // Of the Monte Carlo check; 0: none; absent: kPlanTrials or kIntegrationTrials.
+  std::optional<std::int64_t> trials;
   int threads = 1;
 };
 
@@ -54,7 +62,10 @@ std::string PlanMarkdown(const Plan& plan);
 // positions.csv: the positions in the order visited (the format `positions:` reads).
 std::string PlanPositionsCsv(const Plan& plan);
 
-// "mpm", "mmpm", ... of each sensor of the choice: "accelerometer mpm, gyroscope mmpm".
+// "mpm", "mmpm", "integration", ... of sensor `i` of the base study in the choice.
+std::string_view ChoiceMethod(const StudyConfig& base, const PlanChoice& choice,
+                              std::size_t i);
+// ChoiceMethod of each sensor of the choice: "accelerometer mpm, gyroscope mmpm".
 std::string ChoiceMethods(const StudyConfig& base, const PlanChoice& choice);
 
 }  // namespace mpcal::experiments
