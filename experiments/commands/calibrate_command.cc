@@ -387,8 +387,7 @@ void WriteCalibrationFiles(const std::filesystem::path& dir,
 }
 
 int CalibrationEnd(const std::filesystem::path& dir,
-                   const std::optional<CalibrationPrediction>& prediction,
-                   const CalibrateArgs& args) {
+                   const std::optional<CalibrationPrediction>& prediction) {
   if (!StopFlag().load()) return kExitOk;
   std::cerr << "mpcal: interrupted: kept calibration.json, calibration.imucal.json, "
                "report.md, intervals.csv, "
@@ -536,7 +535,7 @@ int CalibrateCommand(const CalibrateArgs& args) {
   std::cout << "wrote " << (dir / "calibration.json").string() << ", "
             << (dir / "report.md").string()
             << ", calibration.imucal.json, imu.yaml, design.yaml\n";
-  return CalibrationEnd(dir, prediction, args);
+  return CalibrationEnd(dir, prediction);
 }
 
 }  // namespace mpcal::experiments

@@ -84,17 +84,16 @@ std::span<const std::string> CalibrationOutputNames();
 // imucal's form, calibration.imucal.json (calibration/imucal_file.h), into dir.
 void WriteCalibrationFiles(const std::filesystem::path& dir,
                            const std::string& calibration_json);
-// The end of a calibration whose files are written: kExitOk, or after a stop request
-// (SIGINT, SIGTERM) one line on stderr of what the folder holds and
-// kExitInterrupted.
 // What the calibration measured of the sensor's noise (imu.yaml), at the log's mean
 // rate over `t`.
 CalibrationNoise MeasuredNoise(const CalibrationResult& result,
                                std::span<const double> t);
 
+// The end of a calibration whose files are written: kExitOk, or after a stop request
+// (SIGINT, SIGTERM) one line on stderr of what the folder holds and
+// kExitInterrupted.
 int CalibrationEnd(const std::filesystem::path& dir,
-                   const std::optional<CalibrationPrediction>& prediction,
-                   const CalibrateArgs& args);
+                   const std::optional<CalibrationPrediction>& prediction);
 // The log's median sample rate [Hz], as its timestamps resolve it: the median period
 // rounded to the timestamps' decimal step, its inverse to the digits that step
 // carries (100 for "0.0000, 0.0100, ...").

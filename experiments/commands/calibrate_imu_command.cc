@@ -154,7 +154,7 @@ int CalibrateImuCommand(const CalibrateArgs& args, const CalibrationRequest& req
             << (dir / "report.md").string()
             << ", calibration.imucal.json, rests.csv, motions.csv, imu.yaml, "
             << (PredictsBoth(result) ? "motion.csv, " : "") << "design.yaml\n";
-  return CalibrationEnd(dir, prediction, args);
+  return CalibrationEnd(dir, prediction);
 }
 
 }  // namespace mpcal::experiments
