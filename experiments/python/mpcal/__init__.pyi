@@ -161,6 +161,8 @@ def plan(
     transition_s: Optional[float] = None,
     yield_pct: Optional[float] = None,
     max_total_s: float = 3600.0,
+    max_rate_dps: Optional[float] = None,
+    reverse_s: float = 2.0,
     trials: Optional[int] = None,
     threads: int = 1,
 ) -> Plan: ...
