@@ -17,6 +17,8 @@
 #include <string>
 #include <vector>
 
+#include "tests/experiments/engine/sketch_checks.h"
+
 namespace mpcal::experiments {
 namespace {
 
@@ -423,38 +425,12 @@ TEST(QuantileSketch, AHistogramFromItsPartsActsAsTheOneItCameFrom) {
   for (const double v : SixDecades(300, 29, 7)) block.Add(v);
   const QuantileSketch read =
       QuantileSketch::FromParts({}, block.zero_count(), block.bins());
-  ASSERT_EQ(read, block);
-  QuantileSketch run_dense = SketchOf(AbsNormal(2000, 30)), run_read = run_dense;
-  run_dense.Merge(block);
-  run_read.Merge(read);  // the sparse bins into dense counts
-  EXPECT_EQ(run_read, run_dense);
-  EXPECT_EQ(run_read.bins(), run_dense.bins());
-  for (const std::int64_t num : {0, 1, 500, 999, 1000}) {
-    EXPECT_EQ(Bits(*read.Quantile(num, 1000)), Bits(*block.Quantile(num, 1000))) << num;
-  }
-  // Into the sparse one: a dense histogram, exact values, added values, itself.
+  ExpectActsAsTheSketch(read, block, SketchOf(AbsNormal(2000, 30)));
+  // Into the sparse one: exact values.
   QuantileSketch into = read, expected = block;
-  into.Merge(run_dense);
-  expected.Merge(run_dense);
-  EXPECT_EQ(into, expected);
-  into = read;
-  expected = block;
   into.Merge(SketchOf({0.5, 0.0, 7.0}));
   expected.Merge(SketchOf({0.5, 0.0, 7.0}));
   EXPECT_EQ(into, expected);
-  into = read;
-  expected = block;
-  for (const double v : {0.0, 1e-3, 3e2}) {
-    into.Add(v);
-    expected.Add(v);
-  }
-  EXPECT_EQ(into, expected);
-  into = read;
-  expected = block;
-  into.Merge(into);
-  expected.Merge(expected);
-  EXPECT_EQ(into, expected);
-  EXPECT_EQ(into.count(), 2 * block.count());
   // The same count with the top bin one higher is another histogram, either way.
   std::vector<Bin> shifted = block.bins();
   ++shifted.back().index;

@@ -7,16 +7,14 @@
 
 #include <gtest/gtest.h>
 
-#include <bit>
-#include <cmath>
 #include <cstdint>
-#include <random>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "experiments/engine/internal/sketch_codec.h"
 #include "experiments/engine/quantile_sketch.h"
+#include "tests/experiments/engine/sketch_checks.h"
 
 namespace mpcal::experiments {
 namespace {
@@ -59,16 +57,6 @@ std::vector<Bin> BinsOf(const BitRuns& runs) {
   EXPECT_EQ(out.front(), (Bin{-7, 3}));
   out.erase(out.begin());
   return out;
-}
-
-// A block's sketch: `n` values |N(0, 1)|, binned from the start.
-QuantileSketch BlockSketch(int n, std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> z;  // test data only
-  QuantileSketch q;
-  q.StartBinned();
-  for (int i = 0; i < n; ++i) q.Add(std::abs(z(rng)));
-  return q;
 }
 
 // Bins at `offsets` from bin 100, each of count `count(k)` for the k-th.
@@ -217,34 +205,7 @@ TEST(BitRuns, ASketchOfThemActsAsTheOneItCameFrom) {
   AppendSketch(block, bytes);
   std::string_view in = bytes;
   const QuantileSketch read = TakeSketch(in);
-  ASSERT_EQ(read, block);
-  ASSERT_EQ(read.bins(), block.bins());
-  QuantileSketch run_dense = BlockSketch(3000, 10), run_read = run_dense;
-  run_dense.Merge(block);
-  run_read.Merge(read);
-  EXPECT_EQ(run_read, run_dense);
-  EXPECT_EQ(run_read.bins(), run_dense.bins());
-  for (const std::int64_t num : {0, 1, 500, 999, 1000}) {
-    EXPECT_EQ(std::bit_cast<std::uint64_t>(*read.Quantile(num, 1000)),
-              std::bit_cast<std::uint64_t>(*block.Quantile(num, 1000)))
-        << num;
-  }
-  QuantileSketch into = read, expected = block;
-  into.Merge(run_dense);
-  expected.Merge(run_dense);
-  EXPECT_EQ(into, expected);
-  into = read;
-  expected = block;
-  for (const double v : {0.0, 1e-3, 3e2}) {
-    into.Add(v);
-    expected.Add(v);
-  }
-  EXPECT_EQ(into, expected);
-  into = read;
-  expected = block;
-  into.Merge(into);
-  expected.Merge(expected);
-  EXPECT_EQ(into, expected);
+  ExpectActsAsTheSketch(read, block, BlockSketch(3000, 10));
   const std::vector<Bin> two = {{0, 2}};
   const std::string runs_bytes = RunsBytes(two);
   EXPECT_EQ(QuantileSketch::FromBitRuns({}, QuantileSketch::kMaxCount - 2,

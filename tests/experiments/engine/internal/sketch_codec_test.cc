@@ -6,28 +6,18 @@
 
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <cstdint>
 #include <limits>
-#include <random>
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "tests/experiments/engine/sketch_checks.h"
 
 namespace mpcal::experiments {
 namespace {
 
 using Bin = QuantileSketch::Bin;
-
-// A block's sketch: `n` values |N(0, 1)|, binned from the start.
-QuantileSketch BlockSketch(int n, std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> z;  // test data only
-  QuantileSketch q;
-  q.StartBinned();
-  for (int i = 0; i < n; ++i) q.Add(std::abs(z(rng)));
-  return q;
-}
 
 std::string Encoded(const QuantileSketch& q) {
   std::string bytes;
