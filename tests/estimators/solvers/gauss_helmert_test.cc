@@ -10,6 +10,7 @@
 #include <limits>
 #include <numbers>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "estimators/base/number_text.h"
@@ -50,6 +51,18 @@ Estimate ExpectRecovers(const CalibrationModel& truth,
     EXPECT_NEAR(e.xi[j], truth.xi()[j], 1e-12 * scale) << ParamName(j);
   }
   return e;
+}
+
+// The noisy trials of a sensor on `positions`: white noise `sigma`, reference K,
+// 4100 samples a position (the paper's).
+sim::Generator WhiteNoiseGenerator(const CalibrationModel& truth, double sigma, double K,
+                                   sim::PositionSet positions) {
+  sim::GeneratorOptions options;
+  options.truth = {truth, {.white_sigma = sigma}};
+  options.positions = std::move(positions);
+  options.reference = K;
+  options.samples_per_position = 4100;
+  return sim::Generator(options);
 }
 
 // With the six faces the start (SPM formulas, th from the faces' cross-axis
@@ -144,14 +157,10 @@ TEST(GaussHelmertNorm, MonteCarloSpreadMatchesTheCramerRaoBound) {
   constexpr double kK = 4.5;
   const CalibrationModel truth = Table1Accelerometer();
   const double sigma = 4.7e-3 * kGravity;
-  sim::GeneratorOptions options;
-  options.truth = {truth, {.white_sigma = sigma}};
-  options.positions = sim::MakePositionSet("cube26");
-  options.reference = kGravity;
-  options.samples_per_position = 4100;
-  const sim::Generator generator(options);
-  const Crlb bound = ComputeCrlb(Method::kNorm, truth,
-                                 {options.positions.directions, kGravity, sigma, 4100});
+  const sim::PositionSet cube26 = sim::MakePositionSet("cube26");
+  const sim::Generator generator = WhiteNoiseGenerator(truth, sigma, kGravity, cube26);
+  const Crlb bound =
+      ComputeCrlb(Method::kNorm, truth, {cube26.directions, kGravity, sigma, 4100});
   std::vector<StaticObservation> obs(26);
   sim::GeneratorWorkspace workspace;
   ParamVector sum = ParamVector::Zero(), sum_sq = ParamVector::Zero();
@@ -361,12 +370,8 @@ TEST(GaussHelmertNorm, AStopWhereThePositionsSayNothingIsNotConvergence) {
   const double sigma = 4.7e-3 * kGravity;
   std::vector<Eigen::Vector3d> twice = FaceDirections();
   for (const Eigen::Vector3d& u : FaceDirections()) twice.push_back(u);
-  sim::GeneratorOptions options;
-  options.truth = {truth, {.white_sigma = sigma}};
-  options.positions = sim::MakePositionSet(twice);
-  options.reference = kGravity;
-  options.samples_per_position = 4100;
-  const sim::Generator generator(options);
+  const sim::Generator generator =
+      WhiteNoiseGenerator(truth, sigma, kGravity, sim::MakePositionSet(twice));
   const Crlb bound = ComputeCrlb(Method::kNorm, truth, {twice, kGravity, sigma, 4100});
   ASSERT_FALSE(bound.observable[kThetaYz]) << "the design is meant to be degenerate";
   ASSERT_TRUE(bound.observable[kSfX]);
@@ -419,12 +424,8 @@ int CompareVariancesOnly(const CalibrationModel& truth, double sigma, double K,
                          const std::vector<Eigen::Vector3d>& directions, int trials,
                          const PositionCovariance* weight) {
   const GaussHelmertOptions variances{.covariance = CovarianceOutput::kVariances};
-  sim::GeneratorOptions options;
-  options.truth = {truth, {.white_sigma = sigma}};
-  options.positions = sim::MakePositionSet(directions);
-  options.reference = K;
-  options.samples_per_position = 4100;
-  const sim::Generator generator(options);
+  const sim::Generator generator =
+      WhiteNoiseGenerator(truth, sigma, K, sim::MakePositionSet(directions));
   std::vector<StaticObservation> obs(directions.size());
   sim::GeneratorWorkspace workspace;
   int singular = 0;
