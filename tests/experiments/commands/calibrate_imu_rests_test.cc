@@ -79,6 +79,11 @@ CalibrateArgs ImuArgs(const fs::path& log, const fs::path& out) {
   return a;
 }
 
+// The gyroscope's section of the calibration.json in `out`.
+nlohmann::json GyroscopeJson(const fs::path& out) {
+  return nlohmann::json::parse(ReadFile(out / "calibration.json")).at("gyroscope");
+}
+
 // The applied log's gyro columns (4, 5, 6 in rad/s) averaged over [start, end]: the
 // same samples the rest's mean was taken over. rests.csv prints %.9g of deg/s and
 // the applied log %.9g of rad/s: a relative 1e-8 of each sample's |w| <~ 0.05 rad/s
@@ -93,8 +98,7 @@ TEST(CalibrateImuRests, AppliedGyroReadsZeroInEveryRestForEachBiasSource) {
                                  : estimators::GyroBiasSource::kInitialRest;
     ASSERT_EQ(CalibrateCommand(args), kExitOk);
     const fs::path out = dir.path() / source;
-    const nlohmann::json gyro =
-        nlohmann::json::parse(ReadFile(out / "calibration.json")).at("gyroscope");
+    const nlohmann::json gyro = GyroscopeJson(out);
     const std::string bias_from = gyro.at("bias_from");
     EXPECT_NE(bias_from.find("--gyro-bias " + source), std::string::npos) << bias_from;
     const std::vector<RestRow> rests = ReadRests(out / "rests.csv");
@@ -143,9 +147,7 @@ TEST(CalibrateImuRests, MotionsAtTheFullScaleAreLeftOutAndListed) {
   CalibrateArgs args = ImuArgs(log, dir.path() / "out");
   args.gyro_full_scale_dps = 100.0;
   ASSERT_EQ(CalibrateCommand(args), kExitOk);
-  const nlohmann::json gyro =
-      nlohmann::json::parse(ReadFile(dir.path() / "out" / "calibration.json"))
-          .at("gyroscope");
+  const nlohmann::json gyro = GyroscopeJson(dir.path() / "out");
   const nlohmann::json& left_out = gyro.at("motions_left_out");
   ASSERT_GT(left_out.size(), 0u);
   EXPECT_LT(left_out.size(), 15u);
@@ -224,9 +226,7 @@ TEST(CalibrateImuRests, TheGyroscopesTimeOffsetIsEstimatedAndApplied) {
     CalibrateArgs args = ImuArgs(dir.path() / "late.csv", dir.path() / out);
     args.gyro_time_offset = flag;
     EXPECT_EQ(CalibrateCommand(args), kExitOk) << flag;
-    return nlohmann::json::parse(ReadFile(dir.path() / out / "calibration.json"))
-        .at("gyroscope")
-        .at("time_offset");
+    return GyroscopeJson(dir.path() / out).at("time_offset");
   };
   const nlohmann::json estimated = offset_of("", "estimated");
   const double lo = estimated.at("interval_95_s")[0],
@@ -259,9 +259,7 @@ TEST(CalibrateImuRests, TheEarthsRateIsModelledAtTheGivenLatitude) {
               dir.path() / "out");
   args.latitude_deg = 48.0;
   ASSERT_EQ(CalibrateCommand(args), kExitOk);
-  const nlohmann::json gyro =
-      nlohmann::json::parse(ReadFile(dir.path() / "out" / "calibration.json"))
-          .at("gyroscope");
+  const nlohmann::json gyro = GyroscopeJson(dir.path() / "out");
   const nlohmann::json& earth = gyro.at("earth_rate");
   EXPECT_NEAR(earth.at("latitude_deg").get<double>(), 48.0, 1e-12);  // via radians
   EXPECT_EQ(earth.at("chains").size(), 1 + gyro.at("motions_left_out").size());
