@@ -365,18 +365,14 @@ struct RankContext {
 // block.
 std::string ComputeBatch(const RankContext& rank, std::int64_t first, std::int64_t end,
                          std::int64_t& failed) {
-  BatchBuilder batch;
-  int sensors = 0;
-  for (std::int64_t block = first; block < end; ++block) {
-    failed = block;
-    rank.fault.Check(block);
-    const BlockSchedule::Block b = rank.schedule.at(block);
-    const PlanPoint& point = rank.plan[b.point];
-    sensors = static_cast<int>(point.sensors.size());
-    batch.Add(RunBlock(point, b.begin, b.end, rank.stop));
-  }
+  const BlockResult batch =
+      RunBatch(rank.plan, rank.schedule, first, end, rank.stop, [&](std::int64_t block) {
+        failed = block;
+        rank.fault.Check(block);
+      });
+  const PlanPoint& point = rank.plan[rank.schedule.at(first).point];
   std::string bytes;
-  AppendBatchResult(std::move(batch).Take(), sensors, bytes);
+  AppendBatchResult(batch, static_cast<int>(point.sensors.size()), bytes);
   return bytes;
 }
 

@@ -130,6 +130,18 @@ void BatchBuilder::Add(BlockResult block) {
   ++batch_.blocks;
 }
 
+BlockResult RunBatch(std::span<const PlanPoint> plan, const BlockSchedule& schedule,
+                     std::int64_t first, std::int64_t end, const std::atomic<bool>* stop,
+                     const std::function<void(std::int64_t)>& before_block) {
+  BatchBuilder batch;
+  for (std::int64_t block = first; block < end; ++block) {
+    if (before_block) before_block(block);
+    const BlockSchedule::Block b = schedule.at(block);
+    batch.Add(RunBlock(plan[b.point], b.begin, b.end, stop));
+  }
+  return std::move(batch).Take();
+}
+
 void AddMomentCounts(std::span<const RunningMoments> block, std::int64_t most,
                      StudyAccumulator& batch) {
   if (block.size() != MomentsPerBlock(batch.navigation.size())) {

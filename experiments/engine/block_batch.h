@@ -24,7 +24,10 @@
 // study of one sensor has the second's empty) and of every navigation cell, in the
 // order of the accumulator's field list: MomentsPerBlock of them.
 
+#include <atomic>
 #include <cstddef>
+#include <cstdint>
+#include <functional>
 #include <span>
 
 #include "experiments/engine/accumulator.h"
@@ -51,6 +54,13 @@ class BatchBuilder {
  private:
   BlockResult batch_;
 };
+
+// The blocks [first, end) of `schedule` (all of one point of `plan`) computed in
+// order (RunBlock) into one batch; before_block(block), when given, is called before
+// each. Throws what a block throws.
+BlockResult RunBatch(std::span<const PlanPoint> plan, const BlockSchedule& schedule,
+                     std::int64_t first, std::int64_t end, const std::atomic<bool>* stop,
+                     const std::function<void(std::int64_t)>& before_block = {});
 
 // Adds the moment counts of one block (MomentsPerBlock moments) to those of a batch's
 // accumulator, which holds only counts. Throws std::invalid_argument when a sum

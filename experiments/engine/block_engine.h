@@ -33,6 +33,7 @@
 #include <map>
 #include <mutex>
 #include <thread>
+#include <type_traits>
 #include <utility>
 
 namespace mpcal::experiments {
@@ -50,6 +51,12 @@ struct BatchRule {
 };
 
 namespace block_engine_internal {
+
+// The blocks [first, end).
+struct Range {
+  std::int64_t first = 0;
+  std::int64_t end = 0;
+};
 
 // A result waiting to be consumed: of the blocks [its key, end).
 template <typename Result>
@@ -190,17 +197,24 @@ class RemoteWorkers {
 // threads (and `remote`'s, when given; threads may then be 0, and its claims are cut
 // by `batching`) and calls consume(block, result) in increasing block order on one
 // more thread (for a batch: consume(its first block, its result)). A worker that
-// finds more than max_pending = 4 threads + 4 blocks waiting to be consumed waits for
-// the consumer (memory stays bounded when consuming is the slower part). So after a
-// stop at most max_pending + 2 threads blocks finish: those waiting, those just
+// finds more than max_pending = 4 threads + 4 results waiting to be consumed waits
+// for the consumer (memory stays bounded when consuming is the slower part). So after
+// a stop at most max_pending + 2 threads results finish: those waiting, those just
 // handed over and those being computed.
+// With `remote` and run_batch(first, end, thread) (the result of the blocks
+// [first, end) as one), the local threads too claim batches by `batching`. Results
+// are consumed in order, so while a remote batch is out a local thread that took
+// single blocks would stop after max_pending of them and wait, idle, for the batch
+// (Table 1 aggregate, 10^6 trials, on 2 ranks of 1 thread each: 3.6-4.1 s, one
+// core's time; with local batches 2.1-2.2 s, as one process's 2 threads). A local
+// batch as long as a remote one keeps both busy.
 // Returns the index one past the last consumed block.
-template <typename RunFn, typename ConsumeFn>
+template <typename RunFn, typename ConsumeFn, typename RunBatchFn = std::nullptr_t>
 std::int64_t RunBlocksInOrder(
     std::int64_t num_blocks, std::int64_t first_block, int threads,
     const std::atomic<bool>* stop, RunFn run, ConsumeFn consume,
     RemoteWorkers<decltype(run(std::int64_t{0}, 0))>* remote = nullptr,
-    BatchRule batching = {}) {
+    BatchRule batching = {}, RunBatchFn run_batch = nullptr) {
   using Result = decltype(run(std::int64_t{0}, 0));
   block_engine_internal::Exchange<Result> x;
   const int all_threads = threads + (remote != nullptr ? remote->threads() : 0);
@@ -259,16 +273,36 @@ std::int64_t RunBlocksInOrder(
       }
     });
   }
+  constexpr bool kCanBatch = !std::is_same_v<RunBatchFn, std::nullptr_t>;
+  const bool local_batches = kCanBatch && remote != nullptr;
   std::atomic<std::int64_t>& claimed = x.claimed;
+  const auto claim = [&]() -> block_engine_internal::Range {
+    if (threads == 0) return {num_blocks, num_blocks};
+    if (!local_batches) {
+      const std::int64_t block = claimed.fetch_add(1);
+      return {block, block + 1};
+    }
+    std::int64_t first = claimed.load();
+    while (first < num_blocks) {
+      const std::int64_t end = x.BatchEnd(first);
+      if (claimed.compare_exchange_weak(first, end)) return {first, end};
+    }
+    return {num_blocks, num_blocks};
+  };
 #pragma omp parallel num_threads(threads > 0 ? threads : 1) if (threads > 0)
-  for (std::int64_t block = threads > 0 ? claimed.fetch_add(1) : num_blocks;
-       block < num_blocks; block = claimed.fetch_add(1)) {
+  for (block_engine_internal::Range r = claim(); r.first < num_blocks; r = claim()) {
     if (x.Stopping()) break;
     try {
-      Result result = run(block, omp_get_thread_num());
+      const int thread = omp_get_thread_num();
+      Result result = [&] {
+        if constexpr (kCanBatch) {
+          if (r.end > r.first + 1) return run_batch(r.first, r.end, thread);
+        }
+        return run(r.first, thread);
+      }();
       std::unique_lock<std::mutex> lock(x.mutex);
-      x.pending.emplace(
-          block, block_engine_internal::Pending<Result>{block + 1, std::move(result)});
+      x.pending.emplace(r.first,
+                        block_engine_internal::Pending<Result>{r.end, std::move(result)});
       x.changed.notify_all();
       // Room before the next block: a worker claims one only while at most
       // max_pending wait. (No deadlock: the block the consumer waits for was claimed
@@ -277,7 +311,7 @@ std::int64_t RunBlocksInOrder(
       x.changed.wait(lock,
                      [&] { return x.Stopping() || x.pending.size() <= max_pending; });
     } catch (const BlockAbandoned&) {
-      x.Abandon(block);  // a gap: the consumer stops before it
+      x.Abandon(r.first);  // a gap: the consumer stops before it
     } catch (...) {
       x.Fail(std::current_exception());
     }

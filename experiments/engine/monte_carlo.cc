@@ -234,9 +234,13 @@ EngineResult RunPlan(std::span<const PlanPoint> points, const EngineOptions& opt
         },
         options.remote,
         BatchRule{.max_blocks = options.max_batch,
-                  .segment_end = [&](std::int64_t first) {
-                    return schedule.first_block(schedule.at(first).point + 1);
-                  }});
+                  .segment_end =
+                      [&](std::int64_t first) {
+                        return schedule.first_block(schedule.at(first).point + 1);
+                      }},
+        [&](std::int64_t first, std::int64_t end, int /*thread*/) {
+          return RunBatch(points, schedule, first, end, options.stop);
+        });
   } catch (...) {
     if (on_failure && whole_blocks) on_failure(out.state);
     throw;

@@ -286,6 +286,66 @@ TEST(RunBlocksInOrder, RemoteBatchesKeepTheOrderAndTheSegments) {
   }
 }
 
+// A remote worker that claims one batch and holds it until the local threads have
+// run `enough` blocks (or WaitFor's 10 s pass), then delivers it and leaves.
+class HoldingWorker final : public RemoteWorkers<std::vector<std::int64_t>> {
+ public:
+  HoldingWorker(const std::atomic<std::int64_t>& local_blocks, std::int64_t enough)
+      : local_blocks_(local_blocks), enough_(enough) {}
+  int threads() const override { return 1; }
+  void Serve(BlockPort<std::vector<std::int64_t>>& port) override {
+    const auto batch = port.ClaimBatch();
+    holding = batch.first >= 0;
+    if (!holding) return;
+    WaitFor([&] { return local_blocks_.load() >= enough_; });
+    local_blocks_while_held = local_blocks_.load();
+    std::vector<std::int64_t> blocks;
+    for (std::int64_t b = batch.first; b < batch.end; ++b) blocks.push_back(b);
+    port.Deliver(batch.first, batch.end, std::move(blocks));
+  }
+  std::atomic<bool> holding{false};
+  std::int64_t local_blocks_while_held = 0;
+
+ private:
+  const std::atomic<std::int64_t>& local_blocks_;
+  std::int64_t enough_;
+};
+
+// Results are consumed in order, and at most max_pending (here 4 * 2 + 4 = 12) may
+// wait. A local thread taking single blocks would stop after 12 of them while the
+// remote batch of 64 is out; taking batches too, it runs on through 12 batches.
+TEST(RunBlocksInOrder, LocalBatchesRunOnWhileARemoteBatchIsOut) {
+  constexpr std::int64_t kBlocks = 4000, kMaxBatch = 64, kEnough = 4 * kMaxBatch;
+  std::atomic<std::int64_t> local_blocks{0};
+  HoldingWorker remote(local_blocks, kEnough);
+  std::vector<std::int64_t> seen;
+  const std::int64_t done = RunBlocksInOrder(
+      kBlocks, 0, 1, nullptr,
+      [&](std::int64_t b, int) {
+        WaitFor([&] { return remote.holding.load(); });  // the remote claims first
+        ++local_blocks;
+        return std::vector<std::int64_t>{b};
+      },
+      [&](std::int64_t b, std::vector<std::int64_t>&& r) {
+        EXPECT_EQ(r.front(), b);
+        seen.insert(seen.end(), r.begin(), r.end());
+      },
+      &remote, {.max_blocks = kMaxBatch, .segment_end = {}},
+      [&](std::int64_t first, std::int64_t end, int) {
+        WaitFor([&] { return remote.holding.load(); });
+        std::vector<std::int64_t> blocks;
+        for (std::int64_t b = first; b < end; ++b) blocks.push_back(b);
+        local_blocks += end - first;
+        return blocks;
+      });
+  EXPECT_GE(remote.local_blocks_while_held, kEnough);
+  ASSERT_EQ(done, kBlocks);
+  ASSERT_EQ(seen.size(), static_cast<std::size_t>(kBlocks));
+  for (std::size_t i = 0; i < seen.size(); ++i) {
+    ASSERT_EQ(seen[i], static_cast<std::int64_t>(i));
+  }
+}
+
 TEST(BlockSchedule, NumbersTheBlocksOfEveryPointInTurn) {
   const std::int64_t trials[] = {1000, 256, 1};
   const BlockSchedule s(trials, 256);
