@@ -82,6 +82,25 @@ find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
 add_library(Random123 INTERFACE IMPORTED)
 target_include_directories(Random123 SYSTEM INTERFACE ${RANDOM123_INCLUDE_DIR})
 
+# mpcal_unity(<library> [EXCLUDE <files>]): the library's sources compiled in batches
+# of 16, one translation unit each, so that Eigen, nlohmann-json, yaml-cpp and Boost
+# are parsed and their templates instantiated once a batch rather than once a file:
+# a fresh build of `mpcal` takes 7.4 min of CPU (4.4 min on 2 cores) instead of 14
+# (8). It changes no arithmetic: the build has no FMA and no value-changing math
+# flag, so inlining across files cannot round differently (scripts/reproduce's
+# results are the same bytes, and a population study's trials run within 0.0002 % of
+# the instructions they ran file by file). Two files of one batch must share
+# no file-local name (anonymous namespace, static, constant): the second would not
+# compile, or silently join the first's overloads. EXCLUDE lists the files that
+# compile alone because they share such a name.
+function(mpcal_unity library)
+  cmake_parse_arguments(ARG "" "" "EXCLUDE" ${ARGN})
+  set_target_properties(${library} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 16)
+  if(ARG_EXCLUDE)
+    set_source_files_properties(${ARG_EXCLUDE} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+  endif()
+endfunction()
+
 add_subdirectory(estimators)
 add_subdirectory(sim)
 add_subdirectory(experiments)

@@ -46,6 +46,8 @@ add_library(mpcal_estimators
   solvers/sphere_fit.cc
 )
 add_library(mpcal::estimators ALIAS mpcal_estimators)
+mpcal_unity(mpcal_estimators EXCLUDE solvers/fit_diagnostics.cc design/order_search.cc
+  solvers/nonlinear_least_squares.cc)
 # Installed as mpcal::estimators (experiments/install), its headers under include/mpcal/.
 set_target_properties(mpcal_estimators PROPERTIES EXPORT_NAME estimators)
 target_include_directories(mpcal_estimators PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>

@@ -16,6 +16,7 @@ add_library(mpcal_sim
   strapdown.cc
 )
 add_library(mpcal::sim ALIAS mpcal_sim)
+mpcal_unity(mpcal_sim EXCLUDE log_generator.cc recorded_motion.cc)
 # Installed as mpcal::sim (experiments/install), its headers under include/mpcal/.
 set_target_properties(mpcal_sim PROPERTIES EXPORT_NAME sim)
 target_include_directories(mpcal_sim PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>

@@ -14,6 +14,7 @@ add_library(mpcal_base
   text_file.cc
 )
 add_library(mpcal::base ALIAS mpcal_base)
+mpcal_unity(mpcal_base)
 # Installed as mpcal::base (experiments/install), its headers under include/mpcal/.
 set_target_properties(mpcal_base PROPERTIES EXPORT_NAME base)
 target_include_directories(mpcal_base PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>

@@ -26,6 +26,7 @@ add_library(mpcal_calibration
   nominal_scale.cc
 )
 add_library(mpcal::calibration ALIAS mpcal_calibration)
+mpcal_unity(mpcal_calibration EXCLUDE imu_calibration.cc imucal_file.cc)
 target_include_directories(mpcal_calibration PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mpcal_calibration PUBLIC mpcal::logs nlohmann_json::nlohmann_json
   PRIVATE Boost::headers)

@@ -16,5 +16,6 @@ add_library(mpcal_config
   sweep_points.cc
 )
 add_library(mpcal::config ALIAS mpcal_config)
+mpcal_unity(mpcal_config EXCLUDE study_rules.cc)
 target_include_directories(mpcal_config PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mpcal_config PUBLIC mpcal::sim mpcal::estimators yaml-cpp)

@@ -16,6 +16,7 @@ add_library(mpcal_engine
   internal/sketch_codec.cc
 )
 add_library(mpcal::engine ALIAS mpcal_engine)
+mpcal_unity(mpcal_engine EXCLUDE internal/sketch_codec.cc)
 target_include_directories(mpcal_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mpcal_engine PUBLIC mpcal::navigation mpcal::sim mpcal::estimators
   OpenMP::OpenMP_CXX)

@@ -16,5 +16,6 @@ add_library(mpcal_logs
   user_intervals.cc
 )
 add_library(mpcal::logs ALIAS mpcal_logs)
+mpcal_unity(mpcal_logs EXCLUDE user_intervals.cc)
 target_include_directories(mpcal_logs PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mpcal_logs PUBLIC mpcal::estimators PRIVATE Boost::headers)

@@ -6,5 +6,6 @@ add_library(mpcal_navigation
   navigation_error.cc
 )
 add_library(mpcal::navigation ALIAS mpcal_navigation)
+mpcal_unity(mpcal_navigation)
 target_include_directories(mpcal_navigation PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mpcal_navigation PUBLIC mpcal::sim mpcal::estimators)

@@ -34,6 +34,7 @@ add_library(mpcal_output
 )
 add_dependencies(mpcal_output mpcal_build_info)
 add_library(mpcal::output ALIAS mpcal_output)
+mpcal_unity(mpcal_output EXCLUDE shard_file.cc)
 target_include_directories(mpcal_output PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mpcal_output
   PUBLIC mpcal::engine mpcal::config nlohmann_json::nlohmann_json

@@ -24,6 +24,7 @@ add_library(mpcal_studies
   study_tables.cc
 )
 add_library(mpcal::studies ALIAS mpcal_studies)
+mpcal_unity(mpcal_studies EXCLUDE plan_turntable_text.cc position_sets.cc)
 target_include_directories(mpcal_studies PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mpcal_studies PUBLIC mpcal::output mpcal::engine mpcal::config
   PRIVATE Boost::headers)
