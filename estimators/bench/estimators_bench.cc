@@ -73,6 +73,16 @@ void BM_KnownOrientationLsqCube26(benchmark::State& state) {
 }
 BENCHMARK(BM_KnownOrientationLsqCube26);
 
+// As the engine's trials call it: the variances only, no full inverse.
+void BM_KnownOrientationLsqCube26Variances(benchmark::State& state) {
+  const auto obs = Table1Trial();
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(estimators::SolveKnownOrientationLsq(
+        obs, kGravity, estimators::CovarianceOutput::kVariances));
+  }
+}
+BENCHMARK(BM_KnownOrientationLsqCube26Variances);
+
 void BM_SixPositionCube26(benchmark::State& state) {
   const auto obs = Table1Trial();
   for (auto _ : state) {

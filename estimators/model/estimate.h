@@ -31,6 +31,14 @@ struct MountingEstimate {
 // "converged", "max_iterations", "singular_design", "diverged", "invalid_input".
 std::string_view StatusName(Status status);
 
+// What the covariance of a fit's estimate holds.
+enum class CovarianceOutput {
+  kFull,       // N^-1, the normal matrix inverted (a norm fit: at its last linearisation)
+  kVariances,  // only its diagonal, the same bits, every other entry 0: for a caller
+               // that reads no more (the Monte Carlo engine reads none of it), at
+               // about half the inverse's products
+};
+
 struct Estimate {
   ParamVector xi = ParamVector::Zero();
   // Covariance of xi from the normal matrix, (A^T (B G^-1 B^T)^-1 A)^-1 for the

@@ -12,14 +12,6 @@
 
 namespace mpcal::estimators {
 
-// What the covariance of a fit's estimate holds.
-enum class CovarianceOutput {
-  kFull,       // N^-1, the normal matrix inverted at the last linearisation
-  kVariances,  // only its diagonal, the same bits, every other entry 0: for a caller
-               // that reads no more (the Monte Carlo engine reads none of it), at
-               // about half the inverse's products
-};
-
 struct GaussHelmertOptions {
   int max_iterations = 30;  // >= 1
   // Converged when the scaled step s_k = max_j |Delta_j| / scale_j, or the error left

@@ -56,7 +56,7 @@ MountedMatrix MountedInformation(const MountedParameters& p,
 }  // namespace
 
 Estimate SolveKnownOrientationLsq(std::span<const StaticObservation> observations,
-                                  double K) {
+                                  double K, CovarianceOutput covariance) {
   if (auto bad = CheckObservations(observations, K,
                                    {.min_positions = 1, .need_directions = true})) {
     return *bad;
@@ -84,7 +84,11 @@ Estimate SolveKnownOrientationLsq(std::span<const StaticObservation> observation
   }
   Estimate e;
   e.xi = s.solution;
-  e.covariance = s.Inverse();
+  if (covariance == CovarianceOutput::kFull) {
+    e.covariance = s.Inverse();
+  } else {
+    e.covariance.diagonal() = s.Variances();  // the rest stays 0
+  }
   e.estimated.set();
   e.status = Status::kConverged;
   return e;

@@ -11,9 +11,10 @@ namespace mpcal::estimators {
 
 // All nine parameters by weighted linear least squares on l = T (K d) + b with the
 // known directions d. Status kSingularDesign when the directions do not determine
-// them (e.g. all in one plane).
+// them (e.g. all in one plane). `covariance`: N^-1 whole or its diagonal only.
 Estimate SolveKnownOrientationLsq(std::span<const StaticObservation> observations,
-                                  double K);
+                                  double K,
+                                  CovarianceOutput covariance = CovarianceOutput::kFull);
 
 // MSPM with the mounting rotation phi of the sensor in its fixture (M1)
 // (mounting_rotation.h), the directions d in the fixture's frame: the general matrix

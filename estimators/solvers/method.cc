@@ -57,7 +57,7 @@ Estimate Calibrate(Method method, std::span<const StaticObservation> observation
     case Method::kSixPosition:
       return SolveSixPosition(observations, K);
     case Method::kKnownOrientationLsq:
-      return SolveKnownOrientationLsq(observations, K);
+      return SolveKnownOrientationLsq(observations, K, options.covariance);
     case Method::kNorm:
       return SolveGaussHelmertNorm(observations, K, options);
   }

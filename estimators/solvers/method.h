@@ -47,7 +47,8 @@ std::optional<std::string_view> MountingRotationRefusal(Method method);
 
 // Dispatches to the solver of `method`; with MountingRotation::kEstimate, MSPM's
 // SolveMountedKnownOrientationLsq, and for any other method an Estimate with
-// Status kInvalidInput and MountingRotationRefusal's message.
+// Status kInvalidInput and MountingRotationRefusal's message. options.covariance
+// reaches the norm fit and MSPM without a mounting rotation; the others give N^-1.
 Estimate Calibrate(Method method, std::span<const StaticObservation> observations,
                    double K, const GaussHelmertOptions& options = {},
                    MountingRotation mounting = MountingRotation::kNone);

@@ -4,7 +4,6 @@
 
 #include <Eigen/Cholesky>
 #include <algorithm>
-#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -393,29 +392,6 @@ TEST(GaussHelmertNorm, AStopWhereThePositionsSayNothingIsNotConvergence) {
     }
   }
   EXPECT_GT(singular, 0) << "no fit reached the stationary points this test is about";
-}
-
-bool SameBits(double a, double b) {
-  return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
-}
-
-// The fit asked for variances only is the full fit but for the covariance's
-// off-diagonal entries, which are 0: the same parameters, status, iterations, last
-// step and variances, to the bit.
-void ExpectVariancesOnlyAsFull(const Estimate& full, const Estimate& variances,
-                               const std::string& what) {
-  EXPECT_EQ(variances.status, full.status) << what;
-  EXPECT_EQ(variances.iterations, full.iterations) << what;
-  EXPECT_EQ(variances.message, full.message) << what;
-  EXPECT_TRUE(SameBits(variances.final_correction, full.final_correction)) << what;
-  for (int i = 0; i < kNumParams; ++i) {
-    EXPECT_TRUE(SameBits(variances.xi[i], full.xi[i])) << what << ' ' << ParamName(i);
-    for (int j = 0; j < kNumParams; ++j) {
-      const double expected = i == j ? full.covariance(i, i) : 0.0;
-      EXPECT_TRUE(SameBits(variances.covariance(i, j), expected))
-          << what << " covariance (" << i << ", " << j << ")";
-    }
-  }
 }
 
 // kVariances against kFull on `trials` noisy trials of a sensor on `directions`, by

@@ -1,10 +1,14 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <limits>
+#include <string>
+#include <vector>
 
 #include "estimators/solvers/method.h"
 #include "tests/estimators/test_designs.h"
+#include "tests/estimators/test_util.h"
 
 namespace mpcal::estimators::testing {
 namespace {
@@ -32,6 +36,34 @@ TEST(KnownOrientationLsq, RecoversAllParametersExactly) {
 // -K d_y] are independent over +-x, +-y, +-z (the paper measures >= 9 positions).
 TEST(KnownOrientationLsq, SixFacesSuffice) {
   ExpectRecovers(LargeErrorAccelerometer(), FaceDirections());
+}
+
+// The engine's trials ask for the variances only (monte_carlo.cc): the same fit, to
+// the bit, without the full inverse; and so through Calibrate, as the engine calls
+// it. Noisy Table 1 trials on cube26, the six faces and a singular design.
+void ExpectVariancesOnlyAsFull(const std::vector<StaticObservation>& obs,
+                               const std::string& what) {
+  const CovarianceOutput variances = CovarianceOutput::kVariances;
+  const Estimate full = SolveKnownOrientationLsq(obs, kGravity);
+  ExpectVariancesOnlyAsFull(full, SolveKnownOrientationLsq(obs, kGravity, variances),
+                            what);
+  ExpectVariancesOnlyAsFull(
+      full,
+      Calibrate(Method::kKnownOrientationLsq, obs, kGravity, {.covariance = variances}),
+      what + ", by Calibrate");
+}
+
+TEST(KnownOrientationLsq, VariancesOnlyAreTheFullFitsDiagonal) {
+  for (std::uint64_t t = 0; t < 20; ++t) {
+    ExpectVariancesOnlyAsFull(NoisyTable1Trial(/*seed=*/5, t),
+                              "trial " + std::to_string(t));
+  }
+  ExpectVariancesOnlyAsFull(
+      NoiseFreeObservations(LargeErrorAccelerometer(), FaceDirections(), kGravity),
+      "faces");
+  ExpectVariancesOnlyAsFull(
+      NoiseFreeObservations(Table1Accelerometer(), EquatorDirections(12), kGravity),
+      "coplanar");
 }
 
 TEST(KnownOrientationLsq, CoplanarDirectionsAreSingular) {
