@@ -41,8 +41,8 @@ TEST(KnownOrientationLsq, SixFacesSuffice) {
 // The engine's trials ask for the variances only (monte_carlo.cc): the same fit, to
 // the bit, without the full inverse; and so through Calibrate, as the engine calls
 // it. Noisy Table 1 trials on cube26, the six faces and a singular design.
-void ExpectVariancesOnlyAsFull(const std::vector<StaticObservation>& obs,
-                               const std::string& what) {
+void ExpectLsqVariancesOnlyAsFull(const std::vector<StaticObservation>& obs,
+                                  const std::string& what) {
   const CovarianceOutput variances = CovarianceOutput::kVariances;
   const Estimate full = SolveKnownOrientationLsq(obs, kGravity);
   ExpectVariancesOnlyAsFull(full, SolveKnownOrientationLsq(obs, kGravity, variances),
@@ -55,13 +55,13 @@ void ExpectVariancesOnlyAsFull(const std::vector<StaticObservation>& obs,
 
 TEST(KnownOrientationLsq, VariancesOnlyAreTheFullFitsDiagonal) {
   for (std::uint64_t t = 0; t < 20; ++t) {
-    ExpectVariancesOnlyAsFull(NoisyTable1Trial(/*seed=*/5, t),
-                              "trial " + std::to_string(t));
+    ExpectLsqVariancesOnlyAsFull(NoisyTable1Trial(/*seed=*/5, t),
+                                 "trial " + std::to_string(t));
   }
-  ExpectVariancesOnlyAsFull(
+  ExpectLsqVariancesOnlyAsFull(
       NoiseFreeObservations(LargeErrorAccelerometer(), FaceDirections(), kGravity),
       "faces");
-  ExpectVariancesOnlyAsFull(
+  ExpectLsqVariancesOnlyAsFull(
       NoiseFreeObservations(Table1Accelerometer(), EquatorDirections(12), kGravity),
       "coplanar");
 }
