@@ -200,6 +200,22 @@ def scaling_table(costs, cores):
     return out
 
 
+def unmodelled_text(extra):
+    """The sentence on the MPI runs' CPU a block beyond the model, `extra` seconds."""
+    if extra >= 0:
+        return (f"The aggregate MPI runs take {extra * 1e6:.0f} µs of CPU a block more "
+                "than the model (the median over 2, 4 and 8 ranks): what c(m) leaves out, "
+                "rank 0's thread that polls MPI, receives and answers, and the other ranks' "
+                "polling for their answers, on cores the workers share.")
+    # Less than the model: no cost c(m) leaves out can be negative, so the machine ran
+    # the MPI runs faster than the one-process runs that give t_b and C.
+    return (f"The aggregate MPI runs take {-extra * 1e6:.0f} µs of CPU a block less than "
+            "the model (the median over 2, 4 and 8 ranks): no cost the model leaves out "
+            "is negative, so the machine's speed changed between the one-process runs "
+            "that give t_b and C and the MPI runs, and the table's ratios are no closer "
+            "than that.")
+
+
 def unmodelled_per_block(costs, cores):
     """What the aggregate MPI runs here took beyond the model, as CPU seconds a block
     (the median over the rank counts): rank 0's MPI thread's polling and answering and
@@ -278,10 +294,7 @@ def main():
             "    T_R = max((W + C_0) / min(R, C), C_0) + t_b,   C_0 = the sum of c(m) over "
             "the run's batches", ""]
     extra = unmodelled_per_block(costs, a.cores)
-    out += [f"The aggregate MPI runs take {extra * 1e6:.0f} µs of CPU a block more "
-            "than the model (the median over 2, 4 and 8 ranks): what c(m) leaves out, rank "
-            "0's thread that polls MPI, receives and answers, and the other ranks' polling "
-            "for their answers, on cores the workers share.", ""]
+    out += [unmodelled_text(extra), ""]
     out += cluster_table(costs)
     R = 1000
     T, _, rate = simulate(math.ceil(10**9 / block), t_b, R, M, r0)

@@ -44,3 +44,12 @@ def test_oversubscribed_ranks_share_the_cores():
     assert model.shared_cores_time(1.0, 1e-3, 0.01, 8, 2) == \
         model.shared_cores_time(1.0, 1e-3, 0.01, 2, 2)
     assert model.shared_cores_time(1.0, 1e-3, 0.01, 2, 2) == pytest.approx(0.505 + 1e-3)
+
+
+def test_runs_faster_than_the_model_are_not_called_an_overhead():
+    # A negative "cost a block beyond the model" is the machine's speed changing
+    # between runs: the report says less, with the magnitude, and no minus sign.
+    assert "13 µs of CPU a block more" in model.unmodelled_text(13e-6)
+    less = model.unmodelled_text(-259e-6)
+    assert "259 µs of CPU a block less" in less and "-" not in less.split("(")[0]
+    assert "speed changed" in less
