@@ -404,9 +404,28 @@ RunFingerprint StudyFingerprint(const StudyConfig& study, std::int64_t block_siz
 
 namespace {
 
+// A gyroscope from a whole log costs more than drawing its samples: the fit integrates
+// the log and iterates. Measured against Table 1 raw (0.88 ms a trial on one core,
+// 2 x 26 x 4100 samples), on turntable_or_not.yaml: by integration 14.4 ms a trial
+// (36 poses x 300 samples), by known-angle turns 3.35 ms (six faces x 1733, MSPM):
+// 16.4 and 3.8 raw trials, so the gyroscope costs about 320 and 80 samples' work per
+// rest sample beside the accelerometer's one.
+constexpr double kIntegrationWorkPerSample = 320;
+constexpr double kKnownAngleWorkPerSample = 80;
+constexpr double kAggregateWorkPerPosition = 64;
+
+// The work of one sensor's part of a trial [samples], as BlockSizeFor counts it.
+double SensorWork(const StudyConfig& c, const SensorStudyConfig& sensor, double positions,
+                  double samples) {
+  if (sensor.integration) return kIntegrationWorkPerSample * samples;
+  if (sensor.known_angle) return kKnownAngleWorkPerSample * samples;
+  return c.noise_generation == sim::NoiseGeneration::kRaw
+             ? samples
+             : positions * kAggregateWorkPerPosition;
+}
+
 // The work of a trial of the costliest point [samples], as BlockSizeFor counts it.
 double CostliestTrial(std::span<const StudyPoint> points) {
-  constexpr double kAggregateWorkPerPosition = 64;
   double most = 0.0;
   for (const StudyPoint& p : points) {
     const StudyConfig& c = p.config;
@@ -417,10 +436,11 @@ double CostliestTrial(std::span<const StudyPoint> points) {
     } else {
       for (const int n : c.positions.samples) samples += n;
     }
-    const double per_sensor = c.noise_generation == sim::NoiseGeneration::kRaw
-                                  ? samples
-                                  : positions * kAggregateWorkPerPosition;
-    most = std::max(most, per_sensor * static_cast<double>(c.sensors.size()));
+    double work = 0.0;
+    for (const SensorStudyConfig& sensor : c.sensors) {
+      work += SensorWork(c, sensor, positions, samples);
+    }
+    most = std::max(most, work);
   }
   return std::max(most, 1.0);
 }

@@ -106,8 +106,12 @@ struct StudyPoint {
 // little work. A trial's work is counted in samples: raw noise draws every sample
 // (~5.5 ns each: Table 1 raw runs 1.7k trials/s of 2 x 26 x 4100 samples on 2
 // threads), aggregate noise costs about 64 samples' time per position and sensor
-// (0.35 us: 110k trials/s of 2 x 26 positions). A block holds 2^24 of them (0.09 s)
-// of its costliest point, and at least one trial.
+// (0.35 us: 110k trials/s of 2 x 26 positions), and a gyroscope from a whole log
+// about 320 samples' work per rest sample by integration, 80 by known-angle turns
+// (the fit integrates the log and iterates: 14.4 and 3.35 ms a trial of
+// turntable_or_not.yaml). A block holds 2^24 of them (0.09 s) of its costliest point,
+// and at least one trial: a 200-trial prediction of a handheld gyroscope runs on every
+// thread, not as one block of 256.
 std::int64_t BlockSizeFor(std::span<const StudyPoint> points);
 
 // The most blocks of `block_size` trials an MPI rank computes and hands over as one

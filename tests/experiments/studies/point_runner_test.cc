@@ -84,6 +84,30 @@ TEST(BlockSizeFor, LongTrialsGetSmallBlocks) {
             1);
 }
 
+// A gyroscope from a whole log: 320 samples' work per rest sample by integration, 80
+// by known-angle turns, beside the accelerometer's one (point_runner.h). So a
+// prediction of 200 trials is many blocks, not one block of 256 on one thread.
+TEST(BlockSizeFor, AGyroscopeFromALogGetsBlocksOfItsFitsCost) {
+  const auto block = [](std::vector<std::string> overrides) {
+    std::vector<StudyPoint> points;
+    points.push_back(
+        {.cells = {},
+         .config = LoadStudyConfig(
+             std::string(MPCAL_SOURCE_DIR) + "/experiments/configs/turntable_or_not.yaml",
+             overrides)});
+    return BlockSizeFor(points);
+  };
+  // 36 poses x 300 = 10800 samples: 2^24 / (10800 x 321) = 4.84.
+  EXPECT_EQ(block({}), 4);
+  // Six faces x 1733 = 10398 samples: 2^24 / (10398 x 81) = 19.9.
+  EXPECT_EQ(block({"gyroscope.method=known_angle", "accelerometer.method=mspm",
+                   "positions=six", "samples_per_position=1733",
+                   "log.known_angle_turn_deg=360", "log.known_angle_turn_s=4"}),
+            19);
+  // The same poses with the gyroscope on a turntable: raw samples, 2 x 10800.
+  EXPECT_EQ(block({"gyroscope.method=mmpm"}), 256);
+}
+
 // BatchBlocksFor: blocks of 2^27 samples' work per batch, at least one
 // (point_runner.h), from the costliest point and the block size.
 TEST(BatchBlocksFor, ShortBlocksGetLongBatches) {
